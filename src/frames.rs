@@ -1,0 +1,534 @@
+//! Rotation chains inertial → ship → crane and the exact kinematics of crane-fixed points
+//! (paper §4.2, Eq. 19–27; `MODEL.md` §1).
+//!
+//! # Frames
+//! - `x0y0z0` inertial, `z0` up, gravity `−g·z0`.
+//! - `x1y1z1` ship-fixed, origin `O1` at `0P1` (the ship translation: surge, sway, heave).
+//! - `x2y2z2` crane-fixed, origin `O2` at `1P2 = [Lx, Ly, Lz]` in ship coordinates.
+//!
+//! # Angles (named by axis)
+//! The ship attitude is three rotations about the ship's x, y and z axes, `θ1x`, `θ1y`, `θ1z`,
+//! composed as
+//!
+//! ```text
+//! R_ship = Rz(θ1z) · Ry(θ1y) · Rx(θ1x)        (1 about x − 2 about y − 3 about z)
+//! ```
+//!
+//! with `Rx, Ry, Rz` the right-handed *active* rotation matrices. With `θ1z = 0` this is the
+//! paper's `Ry(θ1y)·Rx(θ1x)`. **Naming warning:** the paper calls the rotation about x "pitch"
+//! and the rotation about y "roll" — the reverse of the usual ship convention (x forward, so the
+//! rotation about x is roll). This crate therefore never says roll or pitch in its API: angles are
+//! named by axis (`angle.x`, `angle.y`, `angle.z`).
+//!
+//! # The two chain orders ([`ChainOrder`])
+//! ```text
+//! paper chain:  0p = 0P1 + R_ship·1P2 + Rz(θ2z)·R_ship·2p      (Eq. 25–27 exactly)
+//! deck chain:   0p = 0P1 + R_ship·(1P2 + Rz(θ2z)·2p)           (slew about the deck normal)
+//! ```
+//! In the paper chain the slew acts about the *inertial* vertical after the ship rotation; a real
+//! crane slews about its deck normal (deck chain). They agree exactly when `θ2z = 0`.
+//!
+//! # Kinematics
+//! A frame moving with origin `o(t)` and rotation `R(t)` (angular velocity `ω`, angular
+//! acceleration `α`, both in inertial coordinates) carries a point with local coordinates `p(t)`
+//! to
+//!
+//! ```text
+//! r  = o + R p
+//! ṙ  = ȯ + ω × (R p) + R ṗ
+//! r̈  = ö + α × (R p) + ω × (ω × R p) + 2 ω × (R ṗ) + R p̈
+//! ```
+//!
+//! For `R_ship = Rz(c)Ry(b)Rx(a)`:
+//! `ω = ċ z0 + ḃ Rz(c) y0 + ȧ Rz(c)Ry(b) x0`, and `α = dω/dt` is differentiated analytically
+//! (no finite differences anywhere in library code).
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::error::{check, ParamError};
+use crate::{lit, Scalar};
+
+/// Active rotation about x by `a` [rad]: `[[1,0,0],[0,cos a,−sin a],[0,sin a,cos a]]`.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// let r = ttas::frames::rot_x(core::f64::consts::FRAC_PI_2);
+/// let v = r * nalgebra::Vector3::y();
+/// assert_relative_eq!(v, nalgebra::Vector3::z(), epsilon = 1e-15);
+/// ```
+#[inline]
+#[must_use]
+pub fn rot_x<T: Scalar>(a: T) -> Matrix3<T> {
+    let (s, c) = a.sin_cos();
+    let (o, z) = (T::one(), T::zero());
+    Matrix3::new(o, z, z, z, c, -s, z, s, c)
+}
+
+/// Active rotation about y by `b` [rad]: `[[cos b,0,sin b],[0,1,0],[−sin b,0,cos b]]`.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// let r = ttas::frames::rot_y(core::f64::consts::FRAC_PI_2);
+/// assert_relative_eq!(r * nalgebra::Vector3::z(), nalgebra::Vector3::x(), epsilon = 1e-15);
+/// ```
+#[inline]
+#[must_use]
+pub fn rot_y<T: Scalar>(b: T) -> Matrix3<T> {
+    let (s, c) = b.sin_cos();
+    let (o, z) = (T::one(), T::zero());
+    Matrix3::new(c, z, s, z, o, z, -s, z, c)
+}
+
+/// Active rotation about z by `c` [rad]: `[[cos c,−sin c,0],[sin c,cos c,0],[0,0,1]]`.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// let r = ttas::frames::rot_z(core::f64::consts::FRAC_PI_2);
+/// assert_relative_eq!(r * nalgebra::Vector3::x(), nalgebra::Vector3::y(), epsilon = 1e-15);
+/// ```
+#[inline]
+#[must_use]
+pub fn rot_z<T: Scalar>(c: T) -> Matrix3<T> {
+    let (s, co) = c.sin_cos();
+    let (o, z) = (T::one(), T::zero());
+    Matrix3::new(co, -s, z, s, co, z, z, z, o)
+}
+
+/// Position, velocity and acceleration of a point (in whichever frame the context says).
+///
+/// # Example
+/// ```
+/// use ttas::frames::PointMotion;
+/// let p = PointMotion::at_rest(nalgebra::Vector3::new(1.0, 2.0, 3.0));
+/// assert_eq!(p.velocity, nalgebra::Vector3::zeros());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointMotion<T: Scalar> {
+    /// Position [m].
+    pub position: Vector3<T>,
+    /// Velocity [m/s].
+    pub velocity: Vector3<T>,
+    /// Acceleration [m/s²].
+    pub acceleration: Vector3<T>,
+}
+
+impl<T: Scalar> PointMotion<T> {
+    /// A point at `position` with zero velocity and acceleration.
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::frames::PointMotion::<f32>::at_rest(nalgebra::Vector3::zeros());
+    /// assert_eq!(p.acceleration.norm(), 0.0);
+    /// ```
+    #[must_use]
+    pub fn at_rest(position: Vector3<T>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+        }
+    }
+
+    /// `true` if every component is finite.
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::frames::PointMotion::at_rest(nalgebra::Vector3::new(f64::NAN, 0.0, 0.0));
+    /// assert!(!p.is_finite());
+    /// ```
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.position) && all_finite(&self.velocity) && all_finite(&self.acceleration)
+    }
+}
+
+pub(crate) fn all_finite<T: Scalar>(v: &Vector3<T>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// The motion of a frame: origin, orientation, angular velocity and angular acceleration, all
+/// expressed in inertial coordinates.
+///
+/// # Example
+/// ```
+/// use ttas::frames::{FrameMotion, PointMotion};
+/// use nalgebra::Vector3;
+/// // A frame spinning about z at 1 rad/s carries the point (1,0,0) at speed 1 along y.
+/// let mut f = FrameMotion::<f64>::identity();
+/// f.omega = Vector3::z();
+/// let p = f.carry(&PointMotion::at_rest(Vector3::x()));
+/// assert_eq!(p.velocity, Vector3::y());
+/// assert_eq!(p.acceleration, -Vector3::x());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameMotion<T: Scalar> {
+    /// Origin position, velocity and acceleration [m, m/s, m/s²].
+    pub origin: PointMotion<T>,
+    /// Rotation matrix: local → inertial coordinates.
+    pub rotation: Matrix3<T>,
+    /// Angular velocity ω [rad/s], inertial coordinates.
+    pub omega: Vector3<T>,
+    /// Angular acceleration α = dω/dt [rad/s²], inertial coordinates.
+    pub alpha: Vector3<T>,
+}
+
+impl<T: Scalar> FrameMotion<T> {
+    /// The inertial frame itself (at rest, no rotation).
+    ///
+    /// # Example
+    /// ```
+    /// let f = ttas::frames::FrameMotion::<f64>::identity();
+    /// assert_eq!(f.rotation, nalgebra::Matrix3::identity());
+    /// ```
+    #[must_use]
+    pub fn identity() -> Self {
+        Self {
+            origin: PointMotion::at_rest(Vector3::zeros()),
+            rotation: Matrix3::identity(),
+            omega: Vector3::zeros(),
+            alpha: Vector3::zeros(),
+        }
+    }
+
+    /// Inertial motion of a point given by its local position, velocity and acceleration:
+    /// `r = o + R p`, `ṙ = ȯ + ω×Rp + R ṗ`, `r̈ = ö + α×Rp + ω×(ω×Rp) + 2ω×Rṗ + R p̈`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::{FrameMotion, PointMotion};
+    /// let f = FrameMotion::<f64>::identity();
+    /// let p = PointMotion::at_rest(nalgebra::Vector3::new(1.0, 2.0, 3.0));
+    /// assert_eq!(f.carry(&p), p);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn carry(&self, local: &PointMotion<T>) -> PointMotion<T> {
+        let rp = self.rotation * local.position;
+        let rv = self.rotation * local.velocity;
+        let ra = self.rotation * local.acceleration;
+        let w_rp = self.omega.cross(&rp);
+        let two = lit::<T>(2.0);
+        PointMotion {
+            position: self.origin.position + rp,
+            velocity: self.origin.velocity + w_rp + rv,
+            acceleration: self.origin.acceleration
+                + self.alpha.cross(&rp)
+                + self.omega.cross(&w_rp)
+                + self.omega.cross(&rv) * two
+                + ra,
+        }
+    }
+}
+
+/// The ship's rigid-body motion: three attitude angles about the ship's x, y, z axes with their
+/// first and second time derivatives, and the translation `0P1` of the ship origin with its
+/// derivatives.
+///
+/// The attitude is `R_ship = Rz(angle.z)·Ry(angle.y)·Rx(angle.x)`; see the [module docs](self)
+/// for the paper's (swapped) roll/pitch naming.
+///
+/// Fields are public because this is a per-step state, not a parameter set; use
+/// [`ShipMotion::validate`] on values that come from outside. Non-finite values never panic:
+/// they propagate to non-finite results.
+///
+/// # Example
+/// ```
+/// use ttas::frames::ShipMotion;
+/// // The paper's Condition 1 at t = 1.5 s (θ1x = 3° sin(πt/3), θ1y = 6° sin(πt/3)).
+/// let ship = ShipMotion::<f64>::sine_xy(3f64.to_radians(), 6f64.to_radians(),
+///                                       core::f64::consts::PI / 3.0, 1.5);
+/// assert!((ship.angle.y - 6f64.to_radians()).abs() < 1e-15);
+/// assert!(ship.angle_rate.y.abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShipMotion<T: Scalar> {
+    /// `[θ1x, θ1y, θ1z]` rotations about the ship's x, y, z axes [rad].
+    pub angle: Vector3<T>,
+    /// Their first time derivatives [rad/s].
+    pub angle_rate: Vector3<T>,
+    /// Their second time derivatives [rad/s²].
+    pub angle_acc: Vector3<T>,
+    /// Translation `0P1` of the ship origin (surge, sway, heave) [m], its velocity and
+    /// acceleration, in inertial coordinates.
+    pub translation: PointMotion<T>,
+}
+
+impl<T: Scalar> ShipMotion<T> {
+    /// The ship at rest, level, at the inertial origin.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::frames::ShipMotion::<f64>::at_rest();
+    /// assert_eq!(s.frame().rotation, nalgebra::Matrix3::identity());
+    /// ```
+    #[must_use]
+    pub fn at_rest() -> Self {
+        Self {
+            angle: Vector3::zeros(),
+            angle_rate: Vector3::zeros(),
+            angle_acc: Vector3::zeros(),
+            translation: PointMotion::at_rest(Vector3::zeros()),
+        }
+    }
+
+    /// The paper's regular excitation (§5): `θ1x = ax sin(ωt)`, `θ1y = ay sin(ωt)` with exact
+    /// rates `ax ω cos ωt` and accelerations `−ax ω² sin ωt`; no yaw, no translation.
+    /// Amplitudes in radians, `omega` in rad/s, `t` in s.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::frames::ShipMotion::<f64>::sine_xy(0.1, 0.0, 1.0, 0.0);
+    /// assert_eq!(s.angle_rate.x, 0.1);
+    /// ```
+    #[must_use]
+    pub fn sine_xy(ax: T, ay: T, omega: T, t: T) -> Self {
+        let (s, c) = (omega * t).sin_cos();
+        let w2 = omega * omega;
+        Self {
+            angle: Vector3::new(ax * s, ay * s, T::zero()),
+            angle_rate: Vector3::new(ax * omega * c, ay * omega * c, T::zero()),
+            angle_acc: Vector3::new(-ax * w2 * s, -ay * w2 * s, T::zero()),
+            translation: PointMotion::at_rest(Vector3::zeros()),
+        }
+    }
+
+    /// Checks that every value is finite and that the x and y angles lie in `[−π/2, π/2]`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the first offending field.
+    ///
+    /// # Example
+    /// ```
+    /// let mut s = ttas::frames::ShipMotion::<f64>::at_rest();
+    /// s.angle.x = 2.0;
+    /// assert!(s.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        check::in_range("ship.angle.x", self.angle.x, -half_pi, half_pi)?;
+        check::in_range("ship.angle.y", self.angle.y, -half_pi, half_pi)?;
+        check::finite("ship.angle.z", self.angle.z)?;
+        let names = [
+            ("ship.angle_rate", &self.angle_rate),
+            ("ship.angle_acc", &self.angle_acc),
+            ("ship.translation.position", &self.translation.position),
+            ("ship.translation.velocity", &self.translation.velocity),
+            (
+                "ship.translation.acceleration",
+                &self.translation.acceleration,
+            ),
+        ];
+        for (field, v) in names {
+            for x in v.iter() {
+                check::finite(field, *x)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The ship frame's motion: `R = Rz(c)Ry(b)Rx(a)`, `ω`, `α` and the origin `0P1`.
+    ///
+    /// ```text
+    /// ω = ċ z0 + ḃ Rz(c) y0 + ȧ Rz(c) Ry(b) x0
+    /// α = c̈ z0 + b̈ Rz y0 + ḃ (ċ z0 × Rz y0) + ä RzRy x0 + ȧ (ω_zy × RzRy x0),
+    ///     ω_zy = ċ z0 + ḃ Rz y0
+    /// ```
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::ShipMotion;
+    /// let mut s = ShipMotion::<f64>::at_rest();
+    /// s.angle_rate.x = 0.2;
+    /// assert_eq!(s.frame().omega, nalgebra::Vector3::new(0.2, 0.0, 0.0));
+    /// ```
+    #[must_use]
+    pub fn frame(&self) -> FrameMotion<T> {
+        let rz = rot_z(self.angle.z);
+        let ry = rot_y(self.angle.y);
+        let rx = rot_x(self.angle.x);
+        let rzy = rz * ry;
+        let ez = Vector3::z();
+        let ey = rz.column(1).into_owned();
+        let ex = rzy.column(0).into_owned();
+        let (ad, bd, cd) = (self.angle_rate.x, self.angle_rate.y, self.angle_rate.z);
+        let (add, bdd, cdd) = (self.angle_acc.x, self.angle_acc.y, self.angle_acc.z);
+        let w_z = ez * cd;
+        let w_zy = w_z + ey * bd;
+        let omega = w_zy + ex * ad;
+        let alpha = ez * cdd + ey * bdd + w_z.cross(&ey) * bd + ex * add + w_zy.cross(&ex) * ad;
+        FrameMotion {
+            origin: self.translation,
+            rotation: rzy * rx,
+            omega,
+            alpha,
+        }
+    }
+}
+
+/// The order in which the slew rotation is applied (see the [module docs](self)).
+///
+/// # Example
+/// ```
+/// use ttas::frames::ChainOrder;
+/// assert_eq!(ChainOrder::default(), ChainOrder::Paper);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum ChainOrder {
+    /// The paper's chain, Eq. 25–27: `0p = 0P1 + R_ship·1P2 + Rz(θ2z)·R_ship·2p` — the slew acts
+    /// about the inertial vertical after the ship rotation.
+    #[default]
+    Paper,
+    /// The deck chain: `0p = 0P1 + R_ship·(1P2 + Rz(θ2z)·2p)` — the slew acts about the deck
+    /// normal, as a real crane slews.
+    Deck,
+}
+
+/// The crane's slew `θ2z` and luff `θ2y` angles with their first and second time derivatives.
+///
+/// The slew enters the rotation chain; the luff enters the crane-frame coordinates of the jib
+/// points (see [`crate::geometry`]).
+///
+/// # Example
+/// ```
+/// let c = ttas::frames::CraneConfig::<f64>::paper();
+/// assert!((c.luff - 45f64.to_radians()).abs() < 1e-15);
+/// assert_eq!(c.slew, 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraneConfig<T: Scalar> {
+    /// Slew angle θ2z about z [rad].
+    pub slew: T,
+    /// Slew rate [rad/s].
+    pub slew_rate: T,
+    /// Slew acceleration [rad/s²].
+    pub slew_acc: T,
+    /// Luff angle θ2y of the main jib above the x2y2 plane [rad].
+    pub luff: T,
+    /// Luff rate [rad/s].
+    pub luff_rate: T,
+    /// Luff acceleration [rad/s²].
+    pub luff_acc: T,
+}
+
+impl<T: Scalar> CraneConfig<T> {
+    /// A fixed crane at slew `slew` and luff `luff` [rad], validated: slew finite, luff in
+    /// `[−π/2, π/2]`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `slew` or `luff`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::CraneConfig;
+    /// assert!(CraneConfig::new(0.0, 0.5_f64).is_ok());
+    /// assert!(CraneConfig::new(0.0, 3.0_f64).is_err());
+    /// ```
+    pub fn new(slew: T, luff: T) -> Result<Self, ParamError> {
+        let c = Self {
+            slew,
+            slew_rate: T::zero(),
+            slew_acc: T::zero(),
+            luff,
+            luff_rate: T::zero(),
+            luff_acc: T::zero(),
+        };
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// Table 1: θ2y = 45°, θ2z = 0° (the θ2z value is unreadable in the source; 0° is this
+    /// crate's documented assumption), crane fixed.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::frames::CraneConfig::<f32>::paper().luff_rate, 0.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            slew: T::zero(),
+            slew_rate: T::zero(),
+            slew_acc: T::zero(),
+            luff: lit(45f64.to_radians()),
+            luff_rate: T::zero(),
+            luff_acc: T::zero(),
+        }
+    }
+
+    /// Checks finiteness of every field and `luff ∈ [−π/2, π/2]`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the first offending field.
+    ///
+    /// # Example
+    /// ```
+    /// let mut c = ttas::frames::CraneConfig::<f64>::paper();
+    /// c.slew_rate = f64::INFINITY;
+    /// assert!(c.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        check::finite("slew", self.slew)?;
+        check::finite("slew_rate", self.slew_rate)?;
+        check::finite("slew_acc", self.slew_acc)?;
+        check::in_range("luff", self.luff, -half_pi, half_pi)?;
+        check::finite("luff_rate", self.luff_rate)?;
+        check::finite("luff_acc", self.luff_acc)?;
+        Ok(())
+    }
+}
+
+/// The crane frame's motion for a ship motion, a crane base offset `1P2` (ship coordinates),
+/// a crane configuration and a chain order.
+///
+/// Paper chain: `R = Rz(θ2z)·R_ship`, `ω = θ̇2z z0 + Rz ω_s`,
+/// `α = θ̈2z z0 + θ̇2z z0 × (Rz ω_s) + Rz α_s`.
+/// Deck chain: `R = R_ship·Rz(θ2z)`, `ω = ω_s + θ̇2z R_ship z1`,
+/// `α = α_s + ω_s × (θ̇2z R_ship z1) + θ̈2z R_ship z1`.
+/// In both the origin is `O2 = 0P1 + R_ship·1P2`.
+///
+/// # Example
+/// ```
+/// use ttas::frames::{crane_frame, ChainOrder, CraneConfig, ShipMotion};
+/// use nalgebra::Vector3;
+/// let ship = ShipMotion::<f64>::at_rest();
+/// let f = crane_frame(&ship.frame(), &Vector3::new(0.0, 0.0, 0.42),
+///                     &CraneConfig::paper(), ChainOrder::Paper);
+/// assert_eq!(f.origin.position.z, 0.42);
+/// ```
+#[inline]
+#[must_use]
+pub fn crane_frame<T: Scalar>(
+    ship: &FrameMotion<T>,
+    base_offset: &Vector3<T>,
+    crane: &CraneConfig<T>,
+    order: ChainOrder,
+) -> FrameMotion<T> {
+    let origin = ship.carry(&PointMotion::at_rest(*base_offset));
+    let rz = rot_z(crane.slew);
+    let ez = Vector3::z();
+    match order {
+        ChainOrder::Paper => {
+            let rz_ws = rz * ship.omega;
+            FrameMotion {
+                origin,
+                rotation: rz * ship.rotation,
+                omega: ez * crane.slew_rate + rz_ws,
+                alpha: ez * crane.slew_acc + ez.cross(&rz_ws) * crane.slew_rate + rz * ship.alpha,
+            }
+        }
+        ChainOrder::Deck => {
+            let n = ship.rotation.column(2).into_owned();
+            let w_rel = n * crane.slew_rate;
+            FrameMotion {
+                origin,
+                rotation: ship.rotation * rz,
+                omega: ship.omega + w_rel,
+                alpha: ship.alpha + ship.omega.cross(&w_rel) + n * crane.slew_acc,
+            }
+        }
+    }
+}

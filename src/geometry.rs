@@ -1,0 +1,516 @@
+//! Crane geometry: the jib points in the crane frame (paper Eq. 10–14, Table 1; `MODEL.md` §2)
+//! and their inertial motion through a rotation chain.
+//!
+//! With `c2 = cos θ2y`, `s2 = sin θ2y` (luff angle):
+//!
+//! ```text
+//! D = [L_O2D c2, 0, L_O2D s2]                          jib head (hoist sheave)
+//! E = [L_OE  c2, 0, L_OE  s2]                          root of knuckle jib I
+//! F = E + L_EF [cos β1, 0, −sin β1]                    tip of knuckle jib I  (tagline 1 exit)
+//! H = [L_OH  c2, 0, L_OH  s2]                          root of knuckle jibs II and III
+//! M = H + [0, −L_HM, 0],  R = H + [0, +L_HM, 0]
+//! N = M + L_MN [sin β2 c2, −cos β2, sin β2 s2]         tip of jib II  (tagline 2 exit)
+//! S = R + L_MN [sin β2 c2, +cos β2, sin β2 s2]         tip of jib III (tagline 3 exit)
+//! ```
+//!
+//! Every point has the form `p(θ2y) = k + c2·a + s2·b` with constant vectors `k, a, b`
+//! ([`CranePoint`]), so its luff derivatives are exact: `p' = −s2·a + c2·b`, `p'' = −c2·a − s2·b`,
+//! and its crane-frame velocity and acceleration under luffing are `ṗ = p' θ̇2y`,
+//! `p̈ = p'' θ̇2y² + p' θ̈2y`.
+//!
+//! Table 1 defaults ([`CraneGeometry::paper`]): `L_O2D = 1.20, L_OE = 1.20, L_EF = 0.50,
+//! L_OH = 0.32, L_HM = 0.25, L_MN = 0.75` m, `1P2 = [0, 0, 0.42]` m, `β2 = 10°`; `β1 = 0°` is an
+//! assumption of this crate (the value is unreadable in the source).
+
+use nalgebra::Vector3;
+
+use crate::error::{check, ParamError};
+use crate::frames::{crane_frame, ChainOrder, CraneConfig, FrameMotion, PointMotion, ShipMotion};
+use crate::{lit, Scalar};
+
+/// The named points of the crane (paper Fig. 3–4).
+///
+/// # Example
+/// ```
+/// use ttas::geometry::{CraneGeometry, PointId};
+/// let g = CraneGeometry::<f64>::paper();
+/// let d = g.point(PointId::D).position(45f64.to_radians());
+/// assert!((d.x - 1.2 * 45f64.to_radians().cos()).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PointId {
+    /// Jib head: the hoist rope leaves here.
+    D,
+    /// Root of knuckle jib I.
+    E,
+    /// Tip of knuckle jib I: tagline 1 exit.
+    F,
+    /// Root of knuckle jibs II and III.
+    H,
+    /// Offset point towards −y (jib II side).
+    M,
+    /// Tip of jib II: tagline 2 exit.
+    N,
+    /// Offset point towards +y (jib III side).
+    R,
+    /// Tip of jib III: tagline 3 exit.
+    S,
+}
+
+impl PointId {
+    /// All eight points in the order D, E, F, H, M, N, R, S.
+    pub const ALL: [PointId; 8] = [
+        PointId::D,
+        PointId::E,
+        PointId::F,
+        PointId::H,
+        PointId::M,
+        PointId::N,
+        PointId::R,
+        PointId::S,
+    ];
+    /// The three tagline exit points, tagline 1, 2, 3: F, N, S.
+    pub const EXITS: [PointId; 3] = [PointId::F, PointId::N, PointId::S];
+}
+
+/// A crane-fixed point as a function of the luff angle: `p(θ2y) = k + cos θ2y·a + sin θ2y·b`.
+///
+/// # Example
+/// ```
+/// use ttas::geometry::CranePoint;
+/// use nalgebra::Vector3;
+/// let p = CranePoint { k: Vector3::zeros(), a: Vector3::x(), b: Vector3::z() };
+/// let m = p.local_motion(0.0_f64, 2.0, 0.0);
+/// assert_eq!(m.velocity, Vector3::new(0.0, 0.0, 2.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CranePoint<T: Scalar> {
+    /// Constant part [m].
+    pub k: Vector3<T>,
+    /// Coefficient of `cos θ2y` [m].
+    pub a: Vector3<T>,
+    /// Coefficient of `sin θ2y` [m].
+    pub b: Vector3<T>,
+}
+
+impl<T: Scalar> CranePoint<T> {
+    /// Crane-frame position at luff `luff` [rad].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{CraneGeometry, PointId};
+    /// let h = CraneGeometry::<f64>::paper().point(PointId::H).position(0.0);
+    /// assert_eq!(h, nalgebra::Vector3::new(0.32, 0.0, 0.0));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn position(&self, luff: T) -> Vector3<T> {
+        let (s, c) = luff.sin_cos();
+        self.k + self.a * c + self.b * s
+    }
+
+    /// Crane-frame position, velocity and acceleration for a luff angle and its rates.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{CraneGeometry, PointId};
+    /// let m = CraneGeometry::<f64>::paper().point(PointId::F).local_motion(0.3, 0.0, 0.0);
+    /// assert_eq!(m.velocity, nalgebra::Vector3::zeros());
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn local_motion(&self, luff: T, luff_rate: T, luff_acc: T) -> PointMotion<T> {
+        let (s, c) = luff.sin_cos();
+        let d1 = self.b * c - self.a * s;
+        let d2 = -(self.a * c + self.b * s);
+        PointMotion {
+            position: self.k + self.a * c + self.b * s,
+            velocity: d1 * luff_rate,
+            acceleration: d2 * (luff_rate * luff_rate) + d1 * luff_acc,
+        }
+    }
+}
+
+/// Every length and angle of the crane's Table 1, validated at construction.
+///
+/// Lengths must be finite and > 0 (`L_HM`, `L_EF` and `L_MN` may be 0: a jib of zero length is a
+/// valid degenerate design); `β1`, `β2` must lie in `[−π/2, π/2]`; the base offset must be finite.
+///
+/// # Example
+/// ```
+/// use ttas::geometry::CraneGeometry;
+/// let g = CraneGeometry::<f64>::paper();
+/// assert_eq!(g.l_mn(), 0.75);
+/// assert!(CraneGeometry::new(1.2, 1.2, 0.5, 0.32, 0.25, 0.75, 0.0, f64::NAN,
+///                            nalgebra::Vector3::zeros()).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraneGeometry<T: Scalar> {
+    l_o2d: T,
+    l_oe: T,
+    l_ef: T,
+    l_oh: T,
+    l_hm: T,
+    l_mn: T,
+    beta1: T,
+    beta2: T,
+    base_offset: Vector3<T>,
+}
+
+impl<T: Scalar> CraneGeometry<T> {
+    /// Builds and validates a geometry.
+    ///
+    /// Arguments [m, rad]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
+    /// `l_oh` (O2 to H), `l_hm` (H to M and to R), `l_mn` (knuckle jibs II, III), `beta1`, `beta2`
+    /// (knuckle jib angles), `base_offset` (`1P2`, crane base in ship coordinates).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the first offending field.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{geometry::CraneGeometry, ParamError};
+    /// let e = CraneGeometry::new(0.0, 1.2, 0.5, 0.32, 0.25, 0.75, 0.0, 0.17,
+    ///                            nalgebra::Vector3::<f64>::zeros()).unwrap_err();
+    /// assert_eq!(e, ParamError::NotPositive { field: "l_o2d", value: 0.0 });
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        l_o2d: T,
+        l_oe: T,
+        l_ef: T,
+        l_oh: T,
+        l_hm: T,
+        l_mn: T,
+        beta1: T,
+        beta2: T,
+        base_offset: Vector3<T>,
+    ) -> Result<Self, ParamError> {
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        check::positive("l_o2d", l_o2d)?;
+        check::positive("l_oe", l_oe)?;
+        check::non_negative("l_ef", l_ef)?;
+        check::positive("l_oh", l_oh)?;
+        check::non_negative("l_hm", l_hm)?;
+        check::non_negative("l_mn", l_mn)?;
+        check::in_range("beta1", beta1, -half_pi, half_pi)?;
+        check::in_range("beta2", beta2, -half_pi, half_pi)?;
+        check::finite("base_offset.x", base_offset.x)?;
+        check::finite("base_offset.y", base_offset.y)?;
+        check::finite("base_offset.z", base_offset.z)?;
+        Ok(Self {
+            l_o2d,
+            l_oe,
+            l_ef,
+            l_oh,
+            l_hm,
+            l_mn,
+            beta1,
+            beta2,
+            base_offset,
+        })
+    }
+
+    /// The paper's Table 1 crane, with `β1 = 0°` (assumed; unreadable in the source).
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f32>::paper();
+    /// assert_eq!(g.base_offset().z, 0.42);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            l_o2d: lit(1.20),
+            l_oe: lit(1.20),
+            l_ef: lit(0.50),
+            l_oh: lit(0.32),
+            l_hm: lit(0.25),
+            l_mn: lit(0.75),
+            beta1: T::zero(),
+            beta2: lit(10f64.to_radians()),
+            base_offset: Vector3::new(T::zero(), T::zero(), lit(0.42)),
+        }
+    }
+
+    fn rebuild(self) -> Result<Self, ParamError> {
+        Self::new(
+            self.l_o2d,
+            self.l_oe,
+            self.l_ef,
+            self.l_oh,
+            self.l_hm,
+            self.l_mn,
+            self.beta1,
+            self.beta2,
+            self.base_offset,
+        )
+    }
+
+    /// O2 to jib head D [m].
+    #[must_use]
+    pub fn l_o2d(&self) -> T {
+        self.l_o2d
+    }
+    /// O2 to E [m].
+    #[must_use]
+    pub fn l_oe(&self) -> T {
+        self.l_oe
+    }
+    /// Knuckle jib I length E–F [m].
+    #[must_use]
+    pub fn l_ef(&self) -> T {
+        self.l_ef
+    }
+    /// O2 to H [m].
+    #[must_use]
+    pub fn l_oh(&self) -> T {
+        self.l_oh
+    }
+    /// H to M and H to R [m].
+    #[must_use]
+    pub fn l_hm(&self) -> T {
+        self.l_hm
+    }
+    /// Knuckle jibs II and III length M–N, R–S [m].
+    #[must_use]
+    pub fn l_mn(&self) -> T {
+        self.l_mn
+    }
+    /// Knuckle jib I angle β1 [rad].
+    #[must_use]
+    pub fn beta1(&self) -> T {
+        self.beta1
+    }
+    /// Knuckle jibs II/III angle β2 [rad].
+    #[must_use]
+    pub fn beta2(&self) -> T {
+        self.beta2
+    }
+    /// Crane base `1P2` in ship coordinates [m].
+    #[must_use]
+    pub fn base_offset(&self) -> Vector3<T> {
+        self.base_offset
+    }
+
+    /// A copy with another `L_O2D`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_o2d(2.0).unwrap();
+    /// assert_eq!(g.l_o2d(), 2.0);
+    /// ```
+    pub fn with_l_o2d(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_o2d = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `β1`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_beta1(0.2).unwrap();
+    /// assert_eq!(g.beta1(), 0.2);
+    /// ```
+    pub fn with_beta1(mut self, v: T) -> Result<Self, ParamError> {
+        self.beta1 = v;
+        self.rebuild()
+    }
+
+    /// A copy with another crane base offset `1P2`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if a component is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper()
+    ///     .with_base_offset(Vector3::new(10.0, 0.0, 3.0)).unwrap();
+    /// assert_eq!(g.base_offset().x, 10.0);
+    /// ```
+    pub fn with_base_offset(mut self, v: Vector3<T>) -> Result<Self, ParamError> {
+        self.base_offset = v;
+        self.rebuild()
+    }
+
+    /// The point `id` as a function of the luff angle (see the [module docs](self)).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{CraneGeometry, PointId};
+    /// let g = CraneGeometry::<f64>::paper();
+    /// let n = g.point(PointId::N).position(0.0);
+    /// let s = g.point(PointId::S).position(0.0);
+    /// assert_eq!(n.y, -s.y); // jibs II and III are mirror images
+    /// ```
+    #[must_use]
+    pub fn point(&self, id: PointId) -> CranePoint<T> {
+        let z = Vector3::zeros();
+        let along = |len: T| Vector3::new(len, T::zero(), T::zero());
+        let up = |len: T| Vector3::new(T::zero(), T::zero(), len);
+        let side = |y: T| Vector3::new(T::zero(), y, T::zero());
+        let (sb1, cb1) = self.beta1.sin_cos();
+        let (sb2, cb2) = self.beta2.sin_cos();
+        let reach = self.l_oh + self.l_mn * sb2;
+        let jib_y = self.l_hm + self.l_mn * cb2;
+        let (k, len) = match id {
+            PointId::D => (z, self.l_o2d),
+            PointId::E => (z, self.l_oe),
+            PointId::F => (
+                Vector3::new(self.l_ef * cb1, T::zero(), -self.l_ef * sb1),
+                self.l_oe,
+            ),
+            PointId::H => (z, self.l_oh),
+            PointId::M => (side(-self.l_hm), self.l_oh),
+            PointId::R => (side(self.l_hm), self.l_oh),
+            PointId::N => (side(-jib_y), reach),
+            PointId::S => (side(jib_y), reach),
+        };
+        CranePoint {
+            k,
+            a: along(len),
+            b: up(len),
+        }
+    }
+
+    /// The tagline exit points F, N, S (taglines 1, 2, 3).
+    ///
+    /// # Example
+    /// ```
+    /// let exits = ttas::geometry::CraneGeometry::<f64>::paper().exits();
+    /// assert_eq!(exits.len(), 3);
+    /// ```
+    #[must_use]
+    pub fn exits(&self) -> [CranePoint<T>; 3] {
+        PointId::EXITS.map(|id| self.point(id))
+    }
+}
+
+/// A crane: its geometry and the chain order used to place it on the ship.
+///
+/// # Example
+/// ```
+/// use ttas::geometry::Crane;
+/// use ttas::frames::{CraneConfig, ShipMotion};
+/// let crane = Crane::<f64>::paper();
+/// let k = crane.kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+/// // At rest, D is at 0.42 m + 1.2 m·sin 45° above the inertial origin.
+/// assert!((k.jib_head.position.z - (0.42 + 1.2 * 45f64.to_radians().sin())).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crane<T: Scalar> {
+    /// The crane's dimensions.
+    pub geometry: CraneGeometry<T>,
+    /// How the slew is composed with the ship attitude.
+    pub order: ChainOrder,
+}
+
+/// Inertial motion of the jib head and the three tagline exit points at one instant.
+///
+/// # Example
+/// ```
+/// use ttas::geometry::Crane;
+/// use ttas::frames::{CraneConfig, ShipMotion};
+/// let k = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+/// assert_eq!(k.exits[0].velocity, nalgebra::Vector3::zeros());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraneKinematics<T: Scalar> {
+    /// The crane frame's motion.
+    pub frame: FrameMotion<T>,
+    /// Jib head D (hoist rope suspension point).
+    pub jib_head: PointMotion<T>,
+    /// Exit points F, N, S of taglines 1, 2, 3.
+    pub exits: [PointMotion<T>; 3],
+}
+
+impl<T: Scalar> Crane<T> {
+    /// The paper's crane with the paper's chain order.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::geometry::Crane::<f64>::paper().order, ttas::frames::ChainOrder::Paper);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            geometry: CraneGeometry::paper(),
+            order: ChainOrder::Paper,
+        }
+    }
+
+    /// The crane frame's motion for a ship motion and crane configuration.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::Crane;
+    /// use ttas::frames::{CraneConfig, ShipMotion};
+    /// let f = Crane::<f64>::paper().frame(&ShipMotion::at_rest(), &CraneConfig::paper());
+    /// assert_eq!(f.origin.position.z, 0.42);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn frame(&self, ship: &ShipMotion<T>, config: &CraneConfig<T>) -> FrameMotion<T> {
+        crane_frame(
+            &ship.frame(),
+            &self.geometry.base_offset,
+            config,
+            self.order,
+        )
+    }
+
+    /// Inertial position, velocity and acceleration of any crane point.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{Crane, PointId};
+    /// use ttas::frames::{CraneConfig, ShipMotion};
+    /// let c = Crane::<f64>::paper();
+    /// let f = c.frame(&ShipMotion::at_rest(), &CraneConfig::paper());
+    /// let h = c.point_motion(&f, &CraneConfig::paper(), PointId::H);
+    /// assert!(h.position.x > 0.0);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn point_motion(
+        &self,
+        frame: &FrameMotion<T>,
+        config: &CraneConfig<T>,
+        id: PointId,
+    ) -> PointMotion<T> {
+        frame.carry(&self.geometry.point(id).local_motion(
+            config.luff,
+            config.luff_rate,
+            config.luff_acc,
+        ))
+    }
+
+    /// Inertial motion of D and of the exits F, N, S for one state.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::Crane;
+    /// use ttas::frames::{CraneConfig, ShipMotion};
+    /// let ship = ShipMotion::<f64>::sine_xy(0.05, 0.1, 1.0, 0.3);
+    /// let k = Crane::paper().kinematics(&ship, &CraneConfig::paper());
+    /// assert!(k.jib_head.velocity.norm() > 0.0);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn kinematics(&self, ship: &ShipMotion<T>, config: &CraneConfig<T>) -> CraneKinematics<T> {
+        let frame = self.frame(ship, config);
+        let m = |id| self.point_motion(&frame, config, id);
+        CraneKinematics {
+            frame,
+            jib_head: m(PointId::D),
+            exits: [m(PointId::F), m(PointId::N), m(PointId::S)],
+        }
+    }
+}

@@ -1,0 +1,56 @@
+//! # ttas — dynamics of the triple-tagline anti-swing system of marine cranes
+//!
+//! A payload hangs from a crane on a rolling, pitching ship; three taglines pulled by winches
+//! damp its swing (Sun et al. 2022, *J. Mar. Sci. Eng.* 10, 1146). This crate models the system
+//! end to end:
+//!
+//! - [`frames`]: the rotation chain inertial → ship → crane (paper Eq. 19–27) and the exact
+//!   position, velocity and acceleration of crane-fixed points;
+//! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
+//! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
+//! - [`ode`]: the ODE system and stepper traits and the integrators.
+//!
+//! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
+//! nothing. Everything is generic over one float bound, [`Scalar`] (`f32` and `f64`).
+//!
+//! ## Example
+//! ```
+//! use ttas::frames::{CraneConfig, PointMotion, ShipMotion};
+//! use ttas::geometry::Crane;
+//! use ttas::tagline::taglines;
+//!
+//! let crane = Crane::<f64>::paper();
+//! let ship = ShipMotion::sine_xy(3f64.to_radians(), 6f64.to_radians(),
+//!                                core::f64::consts::PI / 3.0, 0.0);
+//! let k = crane.kinematics(&ship, &CraneConfig::paper());
+//! let payload = PointMotion::at_rest(k.jib_head.position - nalgebra::Vector3::z() * 1.2);
+//! let lines = taglines(&k.exits, &payload)?;
+//! assert!(lines.iter().all(|l| l.length > 0.3));
+//! # Ok::<(), ttas::Error>(())
+//! ```
+#![cfg_attr(not(feature = "std"), no_std)]
+#![deny(missing_docs)]
+#![deny(clippy::float_cmp)]
+#![warn(missing_debug_implementations, unreachable_pub)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "ttas needs either the `std` feature (default) or the `libm` feature for float maths"
+);
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+pub mod error;
+pub mod frames;
+pub mod geometry;
+pub mod ode;
+mod scalar;
+pub mod tagline;
+
+pub use error::{Error, KinematicsError, ParamError};
+pub use scalar::{lit, to_f64, Scalar};
+
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctest;

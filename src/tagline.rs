@@ -1,0 +1,124 @@
+//! Tagline kinematics (paper Eq. 15–18; `MODEL.md` §3).
+//!
+//! Tagline `i` runs from the payload `P` to its exit point `Q_i ∈ {F, N, S}`. With
+//! `d = Q − P` (inertial):
+//!
+//! ```text
+//! L  = |d|                         length
+//! e  = d / L                       unit pull direction (on the payload, towards the exit)
+//! L̇  = e·ḋ = e·(Q̇ − Ṗ)             length rate
+//! L̈  = (ḋ·ḋ + d·d̈ − L̇²) / L        second derivative (winch acceleration)
+//! ```
+//!
+//! The paper's Eq. 17–18 are the special case of a fixed ship, luffing jib (`θ̇2y`) and `θ = 0`;
+//! the general rate above contains them.
+
+use nalgebra::Vector3;
+
+use crate::error::KinematicsError;
+use crate::frames::PointMotion;
+use crate::{lit, to_f64, Scalar};
+
+/// Smallest line length [m] for which a direction is defined: `1e-9 m` (well below any physical
+/// tagline, well above the f64 rounding of crane-sized coordinates).
+pub const MIN_LINE_LENGTH: f64 = 1e-9;
+
+/// Length, pull direction and length derivatives of one line.
+///
+/// # Example
+/// ```
+/// use ttas::{frames::PointMotion, tagline::tagline};
+/// use nalgebra::Vector3;
+/// let q = PointMotion::at_rest(Vector3::new(0.0, 0.0, 2.0));
+/// let p = PointMotion::at_rest(Vector3::zeros());
+/// let t = tagline(&q, &p).unwrap();
+/// assert_eq!(t.length, 2.0);
+/// assert_eq!(t.direction, Vector3::z());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineState<T: Scalar> {
+    /// Length `L` [m].
+    pub length: T,
+    /// Unit pull direction `e` from the payload towards the exit point.
+    pub direction: Vector3<T>,
+    /// Length rate `L̇` [m/s] (positive: paying out).
+    pub rate: T,
+    /// Second derivative `L̈` [m/s²].
+    pub acceleration: T,
+}
+
+/// Kinematics of the line from payload `payload` to exit point `exit` (both inertial).
+///
+/// # Errors
+/// [`KinematicsError::NonFinite`] for a non-finite input,
+/// [`KinematicsError::ZeroLength`] when `L <` [`MIN_LINE_LENGTH`].
+///
+/// # Example
+/// ```
+/// use ttas::{frames::PointMotion, tagline::tagline};
+/// use nalgebra::Vector3;
+/// let mut p = PointMotion::at_rest(Vector3::zeros());
+/// p.velocity = Vector3::new(0.0, 0.0, -1.0); // payload moving away from the exit
+/// let q = PointMotion::at_rest(Vector3::new(0.0, 0.0, 2.0));
+/// assert_eq!(tagline(&q, &p).unwrap().rate, 1.0);
+/// ```
+#[inline]
+pub fn tagline<T: Scalar>(
+    exit: &PointMotion<T>,
+    payload: &PointMotion<T>,
+) -> Result<LineState<T>, KinematicsError> {
+    if !exit.is_finite() {
+        return Err(KinematicsError::NonFinite { field: "exit" });
+    }
+    if !payload.is_finite() {
+        return Err(KinematicsError::NonFinite { field: "payload" });
+    }
+    let d = exit.position - payload.position;
+    let dv = exit.velocity - payload.velocity;
+    let da = exit.acceleration - payload.acceleration;
+    // Inputs are finite, so `length` is finite and the comparison is total.
+    let length = d.norm();
+    if length < lit::<T>(MIN_LINE_LENGTH) {
+        return Err(KinematicsError::ZeroLength {
+            length: to_f64(length),
+            min: MIN_LINE_LENGTH,
+        });
+    }
+    let inv = T::one() / length;
+    let direction = d * inv;
+    let rate = direction.dot(&dv);
+    let acceleration = (dv.dot(&dv) + d.dot(&da) - rate * rate) * inv;
+    Ok(LineState {
+        length,
+        direction,
+        rate,
+        acceleration,
+    })
+}
+
+/// Kinematics of the three taglines from the payload to the exits F, N, S.
+///
+/// # Errors
+/// As [`tagline`], for the first line that fails.
+///
+/// # Example
+/// ```
+/// use ttas::{geometry::Crane, frames::{CraneConfig, PointMotion, ShipMotion}, tagline::taglines};
+/// let crane = Crane::<f64>::paper();
+/// let k = crane.kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+/// // Payload hanging 1.2 m below the jib head.
+/// let p = PointMotion::at_rest(k.jib_head.position - nalgebra::Vector3::z() * 1.2);
+/// let lines = taglines(&k.exits, &p).unwrap();
+/// assert!(lines.iter().all(|l| l.length > 0.0 && l.rate == 0.0));
+/// ```
+#[inline]
+pub fn taglines<T: Scalar>(
+    exits: &[PointMotion<T>; 3],
+    payload: &PointMotion<T>,
+) -> Result<[LineState<T>; 3], KinematicsError> {
+    Ok([
+        tagline(&exits[0], payload)?,
+        tagline(&exits[1], payload)?,
+        tagline(&exits[2], payload)?,
+    ])
+}
