@@ -532,3 +532,120 @@ pub fn crane_frame<T: Scalar>(
         }
     }
 }
+
+/// Anything that gives the ship's motion at a time `t` [s]: the paper's sine laws
+/// ([`SineExcitation`]), the sea-state module's vessel motion, a recorded time series.
+///
+/// Implementations must not allocate and must return finite values for finite `t`.
+///
+/// # Example
+/// ```
+/// use ttas::frames::{ShipMotionSource, SineExcitation};
+/// let c1 = SineExcitation::<f64>::paper_condition(1).unwrap();
+/// let s = c1.ship_motion(1.5);
+/// assert!((s.angle.y - 6f64.to_radians()).abs() < 1e-15);
+/// ```
+pub trait ShipMotionSource<T: Scalar> {
+    /// The ship motion at time `t` [s].
+    fn ship_motion(&self, t: T) -> ShipMotion<T>;
+}
+
+/// The paper's regular excitation (§5): `θ1x = ax sin(ωt)`, `θ1y = ay sin(ωt)`.
+///
+/// # Example
+/// ```
+/// use ttas::frames::SineExcitation;
+/// let c = SineExcitation::new(0.05_f64, 0.1, 1.0).unwrap();
+/// assert!(SineExcitation::new(0.05_f64, 0.1, -1.0).is_err());
+/// # let _ = c;
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SineExcitation<T: Scalar> {
+    amp_x: T,
+    amp_y: T,
+    omega: T,
+}
+
+impl<T: Scalar> SineExcitation<T> {
+    /// Amplitudes about x and y [rad] (each within `[0, π/2]`), angular frequency `omega` > 0
+    /// [rad/s].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `amp_x`, `amp_y` or `omega`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::frames::SineExcitation::new(f64::NAN, 0.1, 1.0).is_err());
+    /// ```
+    pub fn new(amp_x: T, amp_y: T, omega: T) -> Result<Self, ParamError> {
+        let half_pi = core::f64::consts::FRAC_PI_2;
+        check::in_range("amp_x", amp_x, 0.0, half_pi)?;
+        check::in_range("amp_y", amp_y, 0.0, half_pi)?;
+        check::positive("omega", omega)?;
+        Ok(Self {
+            amp_x,
+            amp_y,
+            omega,
+        })
+    }
+
+    /// The paper's Conditions 1–3: `(3°, 6°)`, `(6°, 3°)`, `(4°, 4°)` at `ω = π/3` rad/s.
+    ///
+    /// # Errors
+    /// [`ParamError::OutOfRange`] for a condition other than 1, 2, 3.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::frames::SineExcitation::<f64>::paper_condition(4).is_err());
+    /// ```
+    pub fn paper_condition(condition: u8) -> Result<Self, ParamError> {
+        let (ax, ay) = match condition {
+            1 => (3.0, 6.0),
+            2 => (6.0, 3.0),
+            3 => (4.0, 4.0),
+            _ => {
+                return Err(ParamError::OutOfRange {
+                    field: "condition",
+                    value: f64::from(condition),
+                    min: 1.0,
+                    max: 3.0,
+                })
+            }
+        };
+        Self::new(
+            lit(f64::to_radians(ax)),
+            lit(f64::to_radians(ay)),
+            lit(core::f64::consts::PI / 3.0),
+        )
+    }
+
+    /// Amplitude about x [rad].
+    #[must_use]
+    pub fn amp_x(&self) -> T {
+        self.amp_x
+    }
+    /// Amplitude about y [rad].
+    #[must_use]
+    pub fn amp_y(&self) -> T {
+        self.amp_y
+    }
+    /// Angular frequency [rad/s].
+    #[must_use]
+    pub fn omega(&self) -> T {
+        self.omega
+    }
+}
+
+impl<T: Scalar> ShipMotionSource<T> for SineExcitation<T> {
+    #[inline]
+    fn ship_motion(&self, t: T) -> ShipMotion<T> {
+        ShipMotion::sine_xy(self.amp_x, self.amp_y, self.omega, t)
+    }
+}
+
+impl<T: Scalar, S: ShipMotionSource<T> + ?Sized> ShipMotionSource<T> for &S {
+    #[inline]
+    fn ship_motion(&self, t: T) -> ShipMotion<T> {
+        (**self).ship_motion(t)
+    }
+}
