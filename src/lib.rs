@@ -8,7 +8,8 @@
 //!   position, velocity and acceleration of crane-fixed points;
 //! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
-//! - [`ode`]: the ODE system and stepper traits and the integrators.
+//! - [`ode`]: the ODE system and stepper traits and the integrators;
+//! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
 //! nothing. Everything is generic over one float bound, [`Scalar`] (`f32` and `f64`).
@@ -46,6 +47,7 @@ pub mod frames;
 pub mod geometry;
 pub mod ode;
 mod scalar;
+pub mod swing;
 pub mod tagline;
 
 pub use error::{Error, KinematicsError, ParamError};

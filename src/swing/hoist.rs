@@ -1,0 +1,138 @@
+//! Hoist-length profiles `l(t)` with exact `l̇(t)`, `l̈(t)`.
+
+use crate::error::{check, ParamError};
+use crate::{lit, Scalar};
+
+/// A hoist rope length profile: constant, constant-speed, or a smooth (quintic) transfer between
+/// two lengths.
+///
+/// ```text
+/// Constant:  l = l0
+/// Linear:    l = l0 + v t                         (l̈ = 0; v > 0 lowers the payload)
+/// Smooth:    l = l0 + (l1 − l0) s(τ),  τ = (t − t0)/T clamped to [0, 1],
+///            s = 10τ³ − 15τ⁴ + 6τ⁵                (l̇, l̈ continuous, zero at both ends)
+/// ```
+///
+/// # Example
+/// ```
+/// use ttas::swing::HoistProfile;
+/// let h = HoistProfile::smooth(1.8_f64, 0.6, 5.0, 10.0).unwrap();
+/// assert_eq!(h.at(0.0), [1.8, 0.0, 0.0]);
+/// assert!((h.at(10.0)[0] - 1.2).abs() < 1e-12);
+/// assert_eq!(h.at(20.0)[0], 0.6);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HoistProfile<T: Scalar> {
+    /// Fixed length [m].
+    Constant {
+        /// Length [m].
+        length: T,
+    },
+    /// Constant paying-out speed from `l0` at `t = 0` (negative: hoisting).
+    Linear {
+        /// Length at `t = 0` [m].
+        l0: T,
+        /// Rate [m/s].
+        rate: T,
+    },
+    /// Quintic transfer from `l0` to `l1`, starting at `t0`, lasting `duration`.
+    Smooth {
+        /// Initial length [m].
+        l0: T,
+        /// Final length [m].
+        l1: T,
+        /// Start time [s].
+        t0: T,
+        /// Duration [s].
+        duration: T,
+    },
+}
+
+impl<T: Scalar> HoistProfile<T> {
+    /// A constant length `length` > 0 [m].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `hoist_length`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::swing::HoistProfile::constant(0.0_f64).is_err());
+    /// ```
+    pub fn constant(length: T) -> Result<Self, ParamError> {
+        Ok(Self::Constant {
+            length: check::positive("hoist_length", length)?,
+        })
+    }
+
+    /// Constant speed `rate` [m/s] from `l0` > 0 [m]. The length reaches zero at
+    /// `t = −l0/rate` when hoisting; the model reports that as an error.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `l0` or `rate`.
+    ///
+    /// # Example
+    /// ```
+    /// let h = ttas::swing::HoistProfile::linear(1.8_f64, -0.2).unwrap();
+    /// assert!((h.at(1.0)[0] - 1.6).abs() < 1e-15);
+    /// ```
+    pub fn linear(l0: T, rate: T) -> Result<Self, ParamError> {
+        Ok(Self::Linear {
+            l0: check::positive("l0", l0)?,
+            rate: check::finite("rate", rate)?,
+        })
+    }
+
+    /// Smooth transfer from `l0` to `l1` (both > 0) starting at `t0` (finite) over
+    /// `duration` > 0 [s].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the offending argument.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::swing::HoistProfile::smooth(1.0_f64, 2.0, 0.0, -1.0).is_err());
+    /// ```
+    pub fn smooth(l0: T, l1: T, t0: T, duration: T) -> Result<Self, ParamError> {
+        Ok(Self::Smooth {
+            l0: check::positive("l0", l0)?,
+            l1: check::positive("l1", l1)?,
+            t0: check::finite("t0", t0)?,
+            duration: check::positive("duration", duration)?,
+        })
+    }
+
+    /// `[l, l̇, l̈]` at time `t` [m, m/s, m/s²].
+    ///
+    /// # Example
+    /// ```
+    /// let h = ttas::swing::HoistProfile::linear(1.0_f64, 0.5).unwrap();
+    /// assert_eq!(h.at(2.0), [2.0, 0.5, 0.0]);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn at(&self, t: T) -> [T; 3] {
+        match *self {
+            Self::Constant { length } => [length, T::zero(), T::zero()],
+            Self::Linear { l0, rate } => [l0 + rate * t, rate, T::zero()],
+            Self::Smooth {
+                l0,
+                l1,
+                t0,
+                duration,
+            } => {
+                let tau = ((t - t0) / duration).max(T::zero()).min(T::one());
+                let (t2, t3) = (tau * tau, tau * tau * tau);
+                let c = |x: f64| lit::<T>(x);
+                let s = t3 * (c(10.0) - c(15.0) * tau + c(6.0) * t2);
+                let ds = t2 * (c(30.0) - c(60.0) * tau + c(30.0) * t2);
+                let dds = tau * (c(60.0) - c(180.0) * tau + c(120.0) * t2);
+                let dl = l1 - l0;
+                [
+                    l0 + dl * s,
+                    dl * ds / duration,
+                    dl * dds / (duration * duration),
+                ]
+            }
+        }
+    }
+}

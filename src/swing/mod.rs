@@ -1,0 +1,662 @@
+//! Payload swing dynamics on the moving crane (paper §4.4, Eq. 41–56; `MODEL.md` §5).
+//!
+//! The payload is a point mass `m` on a hoist rope of length `l(t)` hung from the moving jib
+//! head `D(t)`, pulled by three taglines towards their exit points `Q_i(t)`. Its position is
+//! described by two angles of the rope measured in the **inertial** frame: `θ` in the x0–z0
+//! plane ("in-plane") and `ψ` out of it:
+//!
+//! ```text
+//! u   = [sinθ cosψ, −sinψ, −cosθ cosψ]        P = D + l u
+//! e_θ = ∂u/∂θ = [cosθ cosψ, 0, sinθ cosψ]
+//! e_ψ = ∂u/∂ψ = [−sinθ sinψ, −cosψ, cosθ sinψ]
+//! A   = (f + f_ext)/m − g z0 − D̈              f = Σ T_i e_i   (tagline resultant)
+//!
+//! θ̈  = (A·e_θ) / (l cos²ψ) − 2 (l̇/l) θ̇ + 2 tanψ θ̇ ψ̇
+//! ψ̈  = (A·e_ψ) / l         − 2 (l̇/l) ψ̇ − sinψ cosψ θ̇²
+//! F_R = m (A·u) + m l (cos²ψ θ̇² + ψ̇²) − m l̈         (hoist tension)
+//! ```
+//!
+//! These follow from projecting Newton's law `m P̈ = f + f_ext − m g z0 − F_R u` on the
+//! orthogonal basis `(e_θ, e_ψ, u)` (`|e_θ| = cos ψ`, `|e_ψ| = 1`); see `docs/derivation.md`.
+//! The paper's own Eq. 55–56 are garbled in the source (an undefined `ϕ`); these equations replace
+//! them. They are checked in `tests/swing.rs` against an independent Cartesian formulation, energy
+//! conservation and the pendulum's elliptic-integral period.
+//!
+//! The coordinates are singular at `cos ψ = 0`: [`SwingModel`] refuses states with
+//! `|cos ψ|` below [`SwingParams::min_cos_psi`] with [`SwingError::Singular`], and it refuses a
+//! slack hoist rope (`F_R < F_R,min`) with [`SwingError::SlackRope`] — the point-mass-on-a-rope
+//! model is invalid there, so it never integrates on with a negative `F_R`.
+//!
+//! Two ODE systems are provided: [`SwingSystem`] (state `[θ, ψ, θ̇, ψ̇]`, tensions applied as
+//! given) and [`SwingWithWinches`] (state `[θ, ψ, θ̇, ψ̇, T1, T2, T3]`, each tension following its
+//! command through a first-order winch lag with a rate limit).
+
+mod hoist;
+
+pub use hoist::HoistProfile;
+
+use nalgebra::{SVector, Vector3};
+
+use crate::error::{check, KinematicsError, ParamError};
+use crate::frames::{CraneConfig, PointMotion, ShipMotionSource};
+use crate::geometry::{Crane, CraneKinematics};
+use crate::ode::OdeSystem;
+use crate::tagline::{taglines, LineState};
+use crate::{lit, to_f64, Scalar};
+
+/// Swing state `[θ, ψ, θ̇, ψ̇]` [rad, rad, rad/s, rad/s].
+pub type SwingState<T> = SVector<T, 4>;
+/// Swing state with winch tensions `[θ, ψ, θ̇, ψ̇, T1, T2, T3]` [rad, rad/s, N].
+pub type WinchState<T> = SVector<T, 7>;
+
+/// Index of θ in the state vectors.
+pub const THETA: usize = 0;
+/// Index of ψ in the state vectors.
+pub const PSI: usize = 1;
+/// Index of θ̇ in the state vectors.
+pub const THETA_DOT: usize = 2;
+/// Index of ψ̇ in the state vectors.
+pub const PSI_DOT: usize = 3;
+/// Index of the first winch tension in [`WinchState`].
+pub const TENSION: usize = 4;
+
+/// Why the swing model cannot be evaluated.
+///
+/// # Example
+/// ```
+/// use ttas::swing::SwingError;
+/// let e = SwingError::SlackRope { t: 1.0, hoist_tension: -2.0 };
+/// assert!(e.to_string().contains("slack"));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SwingError {
+    /// The hoist tension fell below its minimum: the rope goes slack.
+    #[error("hoist rope slack at t = {t} s (F_R = {hoist_tension} N)")]
+    SlackRope {
+        /// Time [s].
+        t: f64,
+        /// Hoist tension found [N].
+        hoist_tension: f64,
+    },
+    /// `|cos ψ|` fell below its threshold: the θ/ψ coordinates are singular.
+    #[error("θ/ψ coordinates singular at t = {t} s (cos ψ = {cos_psi})")]
+    Singular {
+        /// Time [s].
+        t: f64,
+        /// `cos ψ` found.
+        cos_psi: f64,
+    },
+    /// The hoist length is not positive (or not finite).
+    #[error("hoist length {length} m at t = {t} s is not positive")]
+    HoistLength {
+        /// Time [s].
+        t: f64,
+        /// Length found [m].
+        length: f64,
+    },
+    /// A tagline has zero length, or an input is not finite.
+    #[error("tagline kinematics at t = {t} s: {source}")]
+    Kinematics {
+        /// Time [s].
+        t: f64,
+        /// The kinematic failure.
+        source: KinematicsError,
+    },
+    /// A non-finite state was given.
+    #[error("non-finite swing state at t = {t} s")]
+    NonFinite {
+        /// Time [s].
+        t: f64,
+    },
+}
+
+/// Payload and model parameters, validated at construction.
+///
+/// # Example
+/// ```
+/// use ttas::swing::SwingParams;
+/// let p = SwingParams::<f64>::paper();
+/// assert_eq!(p.mass(), 25.0);
+/// assert!(SwingParams::new(-1.0_f64, 9.8).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingParams<T: Scalar> {
+    mass: T,
+    gravity: T,
+    external_force: Vector3<T>,
+    min_hoist_tension: T,
+    min_cos_psi: T,
+}
+
+impl<T: Scalar> SwingParams<T> {
+    /// Mass `m` [kg] > 0 and gravity `g` [m/s²] > 0; no external force, slack threshold
+    /// `F_R,min = 0`, singularity threshold `|cos ψ| ≥ 0.05` (ψ within ±87.1°).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `mass` or `gravity`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::swing::SwingParams::new(25.0_f32, 9.8).is_ok());
+    /// ```
+    pub fn new(mass: T, gravity: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            mass: check::positive("mass", mass)?,
+            gravity: check::positive("gravity", gravity)?,
+            external_force: Vector3::zeros(),
+            min_hoist_tension: T::zero(),
+            min_cos_psi: lit(0.05),
+        })
+    }
+
+    /// Table 1: `m = 25 kg`, `g = 9.8 m/s²`.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::swing::SwingParams::<f64>::paper().gravity(), 9.8);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            mass: lit(25.0),
+            gravity: lit(9.8),
+            external_force: Vector3::zeros(),
+            min_hoist_tension: T::zero(),
+            min_cos_psi: lit(0.05),
+        }
+    }
+
+    /// A constant external force on the payload (wind, current) [N], inertial coordinates.
+    ///
+    /// # Errors
+    /// [`ParamError::NotFinite`] for a non-finite component.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let p = ttas::swing::SwingParams::<f64>::paper().with_external_force(Vector3::x()).unwrap();
+    /// assert_eq!(p.external_force().x, 1.0);
+    /// ```
+    pub fn with_external_force(mut self, f: Vector3<T>) -> Result<Self, ParamError> {
+        for x in f.iter() {
+            check::finite("external_force", *x)?;
+        }
+        self.external_force = f;
+        Ok(self)
+    }
+
+    /// The hoist tension below which the rope counts as slack [N] (≥ 0).
+    ///
+    /// # Errors
+    /// [`ParamError`] for a negative or non-finite value.
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::swing::SwingParams::<f64>::paper().with_min_hoist_tension(10.0).unwrap();
+    /// assert_eq!(p.min_hoist_tension(), 10.0);
+    /// ```
+    pub fn with_min_hoist_tension(mut self, f: T) -> Result<Self, ParamError> {
+        self.min_hoist_tension = check::non_negative("min_hoist_tension", f)?;
+        Ok(self)
+    }
+
+    /// The smallest accepted `|cos ψ|` (in `(0, 1)`).
+    ///
+    /// # Errors
+    /// [`ParamError::OutOfRange`] outside `[1e-6, 0.99]`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::swing::SwingParams::<f64>::paper().with_min_cos_psi(0.0).is_err());
+    /// ```
+    pub fn with_min_cos_psi(mut self, c: T) -> Result<Self, ParamError> {
+        self.min_cos_psi = check::in_range("min_cos_psi", c, 1e-6, 0.99)?;
+        Ok(self)
+    }
+
+    /// Payload mass [kg].
+    #[must_use]
+    pub fn mass(&self) -> T {
+        self.mass
+    }
+    /// Gravity [m/s²].
+    #[must_use]
+    pub fn gravity(&self) -> T {
+        self.gravity
+    }
+    /// Constant external force [N].
+    #[must_use]
+    pub fn external_force(&self) -> Vector3<T> {
+        self.external_force
+    }
+    /// Slack threshold `F_R,min` [N].
+    #[must_use]
+    pub fn min_hoist_tension(&self) -> T {
+        self.min_hoist_tension
+    }
+    /// Singularity threshold on `|cos ψ|`.
+    #[must_use]
+    pub fn min_cos_psi(&self) -> T {
+        self.min_cos_psi
+    }
+}
+
+/// The rope's unit vector `u` and its partial derivatives `e_θ`, `e_ψ` for angles θ, ψ.
+///
+/// # Example
+/// ```
+/// let (u, e_theta, e_psi) = ttas::swing::rope_basis(0.0_f64, 0.0);
+/// assert_eq!(u, nalgebra::Vector3::new(0.0, -0.0, -1.0));
+/// assert_eq!(e_theta.x, 1.0);
+/// assert_eq!(e_psi.y, -1.0);
+/// ```
+#[inline]
+#[must_use]
+pub fn rope_basis<T: Scalar>(theta: T, psi: T) -> (Vector3<T>, Vector3<T>, Vector3<T>) {
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = psi.sin_cos();
+    (
+        Vector3::new(st * cp, -sp, -ct * cp),
+        Vector3::new(ct * cp, T::zero(), st * cp),
+        Vector3::new(-st * sp, -cp, ct * sp),
+    )
+}
+
+/// Everything the model computes at one instant.
+///
+/// # Example
+/// ```
+/// use ttas::swing::{SwingModel, HoistProfile, SwingParams, SwingState};
+/// use ttas::frames::{CraneConfig, ShipMotion, ShipMotionSource};
+/// use ttas::geometry::Crane;
+/// struct Still;
+/// impl ShipMotionSource<f64> for Still {
+///     fn ship_motion(&self, _t: f64) -> ShipMotion<f64> { ShipMotion::at_rest() }
+/// }
+/// let model = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+///                             HoistProfile::constant(1.2).unwrap(), Still);
+/// let out = model.evaluate(0.0, &SwingState::zeros(), &[0.0; 3]).unwrap();
+/// assert!((out.hoist_tension - 25.0 * 9.8).abs() < 1e-9);
+/// assert_eq!(out.theta_acc, 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingOutput<T: Scalar> {
+    /// θ̈ [rad/s²].
+    pub theta_acc: T,
+    /// ψ̈ [rad/s²].
+    pub psi_acc: T,
+    /// Hoist tension `F_R` [N].
+    pub hoist_tension: T,
+    /// Payload position, velocity and acceleration (inertial).
+    pub payload: PointMotion<T>,
+    /// Jib head D, exits F, N, S and the crane frame (inertial).
+    pub crane: CraneKinematics<T>,
+    /// Taglines 1–3: length, direction, rates.
+    pub lines: [LineState<T>; 3],
+    /// Tensions applied [N] (negative inputs clamped to 0: taglines only pull).
+    pub tensions: [T; 3],
+    /// Tagline resultant `f = Σ T_i e_i` [N].
+    pub resultant: Vector3<T>,
+    /// Hoist length `l`, rate `l̇`, acceleration `l̈` [m, m/s, m/s²].
+    pub hoist: [T; 3],
+}
+
+/// The swing model: crane, crane configuration, payload parameters, hoist profile and ship motion.
+///
+/// [`SwingModel::evaluate`] is the one place the equations of the [module docs](self) are
+/// computed; the ODE systems [`SwingSystem`] and [`SwingWithWinches`] wrap it.
+///
+/// # Example
+/// See [`SwingOutput`].
+#[derive(Debug, Clone)]
+pub struct SwingModel<T: Scalar, S> {
+    /// The crane (geometry and chain order).
+    pub crane: Crane<T>,
+    /// The crane's slew and luff.
+    pub config: CraneConfig<T>,
+    /// Payload parameters.
+    pub params: SwingParams<T>,
+    /// Hoist length profile.
+    pub hoist: HoistProfile<T>,
+    /// Ship motion.
+    pub ship: S,
+}
+
+impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
+    /// Bundles the parts of the model.
+    ///
+    /// # Example
+    /// See [`SwingOutput`].
+    pub fn new(
+        crane: Crane<T>,
+        config: CraneConfig<T>,
+        params: SwingParams<T>,
+        hoist: HoistProfile<T>,
+        ship: S,
+    ) -> Self {
+        Self {
+            crane,
+            config,
+            params,
+            hoist,
+            ship,
+        }
+    }
+
+    /// The crane's kinematics at time `t`.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+    ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+    /// assert!(m.crane_kinematics(0.0_f64).jib_head.velocity.norm() > 0.0);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn crane_kinematics(&self, t: T) -> CraneKinematics<T> {
+        self.crane
+            .kinematics(&self.ship.ship_motion(t), &self.config)
+    }
+
+    /// Payload position and velocity at time `t` for swing state `y` (acceleration left zero;
+    /// see [`payload_motion`]).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+    ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+    /// let p = m.payload_motion_at(0.0_f64, &SwingState::zeros());
+    /// let d = m.crane_kinematics(0.0).jib_head;
+    /// assert!((d.position.z - p.position.z - 1.2).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn payload_motion_at(&self, t: T, y: &SwingState<T>) -> PointMotion<T> {
+        let k = self.crane_kinematics(t);
+        payload_motion(&k.jib_head, [y[0], y[1], y[2], y[3]], self.hoist.at(t))
+    }
+
+    /// Evaluates the model for swing state `q = [θ, ψ, θ̇, ψ̇]` (the first four components of
+    /// either state type) and tagline tensions `tensions` [N] at time `t`.
+    ///
+    /// # Errors
+    /// [`SwingError`]: singular coordinates, non-positive hoist length, zero-length tagline,
+    /// non-finite state, or a slack hoist rope (`F_R < F_R,min`).
+    ///
+    /// # Example
+    /// See [`SwingOutput`].
+    pub fn evaluate(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: &[T; 3],
+    ) -> Result<SwingOutput<T>, SwingError> {
+        let mut out = self.evaluate_core(t, q, tensions)?;
+        // The tagline second derivatives need the payload acceleration: recompute the lines
+        // now that it is known (the RHS path skips this).
+        out.lines =
+            taglines(&out.crane.exits, &out.payload).map_err(|source| SwingError::Kinematics {
+                t: to_f64(t),
+                source,
+            })?;
+        Ok(out)
+    }
+
+    /// The angular accelerations and hoist tension only: what the ODE right-hand side needs.
+    ///
+    /// # Errors
+    /// As [`SwingModel::evaluate`].
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+    ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+    /// let [theta_acc, psi_acc, f_r] = m.accelerations(0.0, &SwingState::zeros(), &[0.0; 3])?;
+    /// assert!(f_r > 0.0 && theta_acc.is_finite() && psi_acc.is_finite());
+    /// # Ok::<(), SwingError>(())
+    /// ```
+    #[inline]
+    pub fn accelerations(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: &[T; 3],
+    ) -> Result<[T; 3], SwingError> {
+        let out = self.evaluate_core(t, q, tensions)?;
+        Ok([out.theta_acc, out.psi_acc, out.hoist_tension])
+    }
+
+    /// Everything but the tagline second derivatives (`lines[i].acceleration` is computed with
+    /// the payload acceleration taken as zero).
+    #[inline]
+    fn evaluate_core(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: &[T; 3],
+    ) -> Result<SwingOutput<T>, SwingError> {
+        let tf = to_f64(t);
+        if !q.iter().all(|x| x.is_finite()) || !t.is_finite() {
+            return Err(SwingError::NonFinite { t: tf });
+        }
+        let (theta, psi, theta_dot, psi_dot) = (q[0], q[1], q[2], q[3]);
+        let (sin_psi, cos_psi) = psi.sin_cos();
+        if cos_psi.abs() < self.params.min_cos_psi {
+            return Err(SwingError::Singular {
+                t: tf,
+                cos_psi: to_f64(cos_psi),
+            });
+        }
+        let hoist = self.hoist.at(t);
+        let [l, l_dot, l_dd] = hoist;
+        if !(l > T::zero()) {
+            return Err(SwingError::HoistLength {
+                t: tf,
+                length: to_f64(l),
+            });
+        }
+        let crane = self.crane_kinematics(t);
+        let d = crane.jib_head;
+        let (u, e_theta, e_psi) = rope_basis(theta, psi);
+        let mut payload = PointMotion {
+            position: d.position + u * l,
+            velocity: d.velocity + u * l_dot + (e_theta * theta_dot + e_psi * psi_dot) * l,
+            acceleration: Vector3::zeros(),
+        };
+        let lines = taglines(&crane.exits, &payload)
+            .map_err(|source| SwingError::Kinematics { t: tf, source })?;
+        let tensions = tensions.map(|x| x.max(T::zero()));
+        let resultant = lines[0].direction * tensions[0]
+            + lines[1].direction * tensions[1]
+            + lines[2].direction * tensions[2];
+        let m = self.params.mass;
+        let inv_m = T::one() / m;
+        let a = (resultant + self.params.external_force) * inv_m
+            - Vector3::z() * self.params.gravity
+            - d.acceleration;
+        let inv_l = T::one() / l;
+        let two = lit::<T>(2.0);
+        let theta_acc = a.dot(&e_theta) * inv_l / (cos_psi * cos_psi)
+            - two * l_dot * inv_l * theta_dot
+            + two * sin_psi / cos_psi * theta_dot * psi_dot;
+        let psi_acc = a.dot(&e_psi) * inv_l
+            - two * l_dot * inv_l * psi_dot
+            - sin_psi * cos_psi * theta_dot * theta_dot;
+        let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
+        let hoist_tension = m * a.dot(&u) + m * l * omega2 - m * l_dd;
+        if !(hoist_tension >= self.params.min_hoist_tension) {
+            return Err(SwingError::SlackRope {
+                t: tf,
+                hoist_tension: to_f64(hoist_tension),
+            });
+        }
+        payload.acceleration = a + d.acceleration - u * (hoist_tension * inv_m);
+        Ok(SwingOutput {
+            theta_acc,
+            psi_acc,
+            hoist_tension,
+            payload,
+            crane,
+            lines,
+            tensions,
+            resultant,
+            hoist,
+        })
+    }
+}
+
+/// Payload position and velocity `P = D + l u`, `Ṗ = Ḋ + l̇ u + l (e_θ θ̇ + e_ψ ψ̇)` from the jib
+/// head motion `d`, the swing state `[θ, ψ, θ̇, ψ̇]` and the hoist state `[l, l̇, l̈]`.
+/// The acceleration is left zero (it needs the forces: see [`SwingModel::evaluate`]).
+///
+/// # Example
+/// ```
+/// use ttas::frames::PointMotion;
+/// let d = PointMotion::at_rest(nalgebra::Vector3::zeros());
+/// let p = ttas::swing::payload_motion(&d, [0.0_f64, 0.0, 1.0, 0.0], [2.0, 0.0, 0.0]);
+/// assert_eq!(p.velocity.x, 2.0);
+/// ```
+#[inline]
+#[must_use]
+pub fn payload_motion<T: Scalar>(d: &PointMotion<T>, q: [T; 4], hoist: [T; 3]) -> PointMotion<T> {
+    let (u, e_theta, e_psi) = rope_basis(q[0], q[1]);
+    PointMotion {
+        position: d.position + u * hoist[0],
+        velocity: d.velocity + u * hoist[1] + (e_theta * q[2] + e_psi * q[3]) * hoist[0],
+        acceleration: Vector3::zeros(),
+    }
+}
+
+/// The swing model as an ODE with state `[θ, ψ, θ̇, ψ̇]` and tensions held at
+/// [`SwingSystem::tensions`] (the caller changes them between integration intervals, as a
+/// controller's sample-and-hold does).
+///
+/// # Example
+/// ```
+/// use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+/// use ttas::ode::OdeSystem;
+/// let model = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+/// let sys = SwingSystem { model, tensions: [0.0; 3] };
+/// let mut dy = SwingState::zeros();
+/// sys.rhs(0.0, &SwingState::zeros(), &mut dy).unwrap();
+/// assert!(dy[THETA_DOT].abs() > 0.0); // the ship's motion starts the swing
+/// ```
+#[derive(Debug, Clone)]
+pub struct SwingSystem<T: Scalar, S> {
+    /// The model.
+    pub model: SwingModel<T, S>,
+    /// Tagline tensions applied [N].
+    pub tensions: [T; 3],
+}
+
+impl<T: Scalar, S: ShipMotionSource<T>> OdeSystem<T, 4> for SwingSystem<T, S> {
+    type Error = SwingError;
+    #[inline]
+    fn rhs(&self, t: T, y: &SwingState<T>, dydt: &mut SwingState<T>) -> Result<(), SwingError> {
+        let [theta_acc, psi_acc, _] = self.model.accelerations(t, y, &self.tensions)?;
+        *dydt = SwingState::new(y[2], y[3], theta_acc, psi_acc);
+        Ok(())
+    }
+}
+
+/// Winch actuator model: first-order lag `Ṫ = (T_cmd − T)/τ` with `|Ṫ| ≤ rate_max`.
+///
+/// # Example
+/// ```
+/// use ttas::swing::WinchParams;
+/// let w = WinchParams::new(0.1_f64, 1000.0).unwrap();
+/// assert_eq!(w.tension_rate(10.0, 0.0), 100.0);
+/// assert_eq!(w.tension_rate(1000.0, 0.0), 1000.0); // rate-limited
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WinchParams<T: Scalar> {
+    tau: T,
+    rate_max: T,
+}
+
+impl<T: Scalar> WinchParams<T> {
+    /// Time constant `tau` > 0 [s] and tension rate limit `rate_max` > 0 [N/s].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `tau` or `rate_max`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::swing::WinchParams::new(0.0_f64, 100.0).is_err());
+    /// ```
+    pub fn new(tau: T, rate_max: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            tau: check::positive("tau", tau)?,
+            rate_max: check::positive("rate_max", rate_max)?,
+        })
+    }
+
+    /// Time constant [s].
+    #[must_use]
+    pub fn tau(&self) -> T {
+        self.tau
+    }
+    /// Rate limit [N/s].
+    #[must_use]
+    pub fn rate_max(&self) -> T {
+        self.rate_max
+    }
+
+    /// `dT/dt` for command `cmd` and actual tension `actual`.
+    #[inline]
+    #[must_use]
+    pub fn tension_rate(&self, cmd: T, actual: T) -> T {
+        let r = (cmd - actual) / self.tau;
+        r.max(-self.rate_max).min(self.rate_max)
+    }
+}
+
+/// The swing model with three winches: state `[θ, ψ, θ̇, ψ̇, T1, T2, T3]`; the tensions follow
+/// [`SwingWithWinches::command`] through [`WinchParams`].
+///
+/// # Example
+/// ```
+/// use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+/// use ttas::ode::OdeSystem;
+/// let model = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+/// let sys = SwingWithWinches { model, winch: WinchParams::new(0.1, 1000.0).unwrap(),
+///                              command: [20.0; 3] };
+/// let mut dy = WinchState::zeros();
+/// sys.rhs(0.0, &WinchState::zeros(), &mut dy).unwrap();
+/// assert_eq!(dy[TENSION], 200.0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct SwingWithWinches<T: Scalar, S> {
+    /// The model.
+    pub model: SwingModel<T, S>,
+    /// The winches' dynamics.
+    pub winch: WinchParams<T>,
+    /// Commanded tensions [N], held between controller samples.
+    pub command: [T; 3],
+}
+
+impl<T: Scalar, S: ShipMotionSource<T>> OdeSystem<T, 7> for SwingWithWinches<T, S> {
+    type Error = SwingError;
+    #[inline]
+    fn rhs(&self, t: T, y: &WinchState<T>, dydt: &mut WinchState<T>) -> Result<(), SwingError> {
+        let q = SwingState::new(y[0], y[1], y[2], y[3]);
+        let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
+        let [theta_acc, psi_acc, _] = self.model.accelerations(t, &q, &tensions)?;
+        let w = &self.winch;
+        *dydt = WinchState::from_column_slice(&[
+            y[2],
+            y[3],
+            theta_acc,
+            psi_acc,
+            w.tension_rate(self.command[0], tensions[0]),
+            w.tension_rate(self.command[1], tensions[1]),
+            w.tension_rate(self.command[2], tensions[2]),
+        ]);
+        Ok(())
+    }
+}
