@@ -487,7 +487,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             - sin_psi * cos_psi * theta_dot * theta_dot;
         let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
         let hoist_tension = m * a.dot(&u) + m * l * omega2 - m * l_dd;
-        if hoist_tension.is_nan() || hoist_tension < self.params.min_hoist_tension {
+        if !hoist_tension.is_finite() || hoist_tension < self.params.min_hoist_tension {
             return Err(SwingError::SlackRope {
                 t: tf,
                 hoist_tension: to_f64(hoist_tension),
