@@ -42,9 +42,11 @@ compile_error!(
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+pub mod control;
 pub mod error;
 pub mod frames;
 pub mod geometry;
+pub mod metrics;
 pub mod ode;
 mod scalar;
 pub mod swing;

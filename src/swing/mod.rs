@@ -23,9 +23,11 @@
 //! conservation and the pendulum's elliptic-integral period.
 //!
 //! The coordinates are singular at `cos ψ = 0`: [`SwingModel`] refuses states with
-//! `|cos ψ|` below [`SwingParams::min_cos_psi`] with [`SwingError::Singular`], and it refuses a
-//! slack hoist rope (`F_R < F_R,min`) with [`SwingError::SlackRope`] — the point-mass-on-a-rope
-//! model is invalid there, so it never integrates on with a negative `F_R`.
+//! `|cos ψ|` below [`SwingParams::min_cos_psi`] with [`SwingError::Singular`]. The hoist tension
+//! `F_R` is returned as computed, negative or not: a negative value means the rope would have to
+//! push, where the point-mass-on-a-rope model is invalid. The [`crate::simulation`] runner stops
+//! on a located event before either happens (slack: `F_R` falling through its threshold; cos ψ
+//! falling through a threshold above the model's), so it never integrates on with a slack rope.
 //!
 //! Two ODE systems are provided: [`SwingSystem`] (state `[θ, ψ, θ̇, ψ̇]`, tensions applied as
 //! given) and [`SwingWithWinches`] (state `[θ, ψ, θ̇, ψ̇, T1, T2, T3]`, each tension following its
@@ -125,13 +127,12 @@ pub struct SwingParams<T: Scalar> {
     mass: T,
     gravity: T,
     external_force: Vector3<T>,
-    min_hoist_tension: T,
     min_cos_psi: T,
 }
 
 impl<T: Scalar> SwingParams<T> {
-    /// Mass `m` [kg] > 0 and gravity `g` [m/s²] > 0; no external force, slack threshold
-    /// `F_R,min = 0`, singularity threshold `|cos ψ| ≥ 0.05` (ψ within ±87.1°).
+    /// Mass `m` [kg] > 0 and gravity `g` [m/s²] > 0; no external force, validity threshold
+    /// `|cos ψ| ≥ 0.05` (ψ within ±87.1°).
     ///
     /// # Errors
     /// [`ParamError`] naming `mass` or `gravity`.
@@ -145,7 +146,6 @@ impl<T: Scalar> SwingParams<T> {
             mass: check::positive("mass", mass)?,
             gravity: check::positive("gravity", gravity)?,
             external_force: Vector3::zeros(),
-            min_hoist_tension: T::zero(),
             min_cos_psi: lit(0.05),
         })
     }
@@ -162,7 +162,6 @@ impl<T: Scalar> SwingParams<T> {
             mass: lit(25.0),
             gravity: lit(9.8),
             external_force: Vector3::zeros(),
-            min_hoist_tension: T::zero(),
             min_cos_psi: lit(0.05),
         }
     }
@@ -183,21 +182,6 @@ impl<T: Scalar> SwingParams<T> {
             check::finite("external_force", *x)?;
         }
         self.external_force = f;
-        Ok(self)
-    }
-
-    /// The hoist tension below which the rope counts as slack [N] (≥ 0).
-    ///
-    /// # Errors
-    /// [`ParamError`] for a negative or non-finite value.
-    ///
-    /// # Example
-    /// ```
-    /// let p = ttas::swing::SwingParams::<f64>::paper().with_min_hoist_tension(10.0).unwrap();
-    /// assert_eq!(p.min_hoist_tension(), 10.0);
-    /// ```
-    pub fn with_min_hoist_tension(mut self, f: T) -> Result<Self, ParamError> {
-        self.min_hoist_tension = check::non_negative("min_hoist_tension", f)?;
         Ok(self)
     }
 
@@ -229,11 +213,6 @@ impl<T: Scalar> SwingParams<T> {
     #[must_use]
     pub fn external_force(&self) -> Vector3<T> {
         self.external_force
-    }
-    /// Slack threshold `F_R,min` [N].
-    #[must_use]
-    pub fn min_hoist_tension(&self) -> T {
-        self.min_hoist_tension
     }
     /// Singularity threshold on `|cos ψ|`.
     #[must_use]
@@ -383,7 +362,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     ///
     /// # Errors
     /// [`SwingError`]: singular coordinates, non-positive hoist length, zero-length tagline,
-    /// non-finite state, or a slack hoist rope (`F_R < F_R,min`).
+    /// non-finite state. A slack rope is not an error here (`hoist_tension < 0` is returned).
     ///
     /// # Example
     /// See [`SwingOutput`].
@@ -487,12 +466,6 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             - sin_psi * cos_psi * theta_dot * theta_dot;
         let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
         let hoist_tension = m * a.dot(&u) + m * l * omega2 - m * l_dd;
-        if !hoist_tension.is_finite() || hoist_tension < self.params.min_hoist_tension {
-            return Err(SwingError::SlackRope {
-                t: tf,
-                hoist_tension: to_f64(hoist_tension),
-            });
-        }
         payload.acceleration = a + d.acceleration - u * (hoist_tension * inv_m);
         Ok(SwingOutput {
             theta_acc,

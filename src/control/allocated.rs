@@ -1,0 +1,415 @@
+//! Laws that compute a wanted tagline resultant and turn it into bounded tensions through the
+//! statics allocation ([`crate::statics::allocate`]): the paper's air-damping principle and the
+//! tracking law.
+//!
+//! Both work from the sensors only: rope angles and rates, the MRU's ship motion, the hoist
+//! length and rate. With their own [`PlantModel`] they compute the jib head's motion `D, Ḋ, D̈`
+//! and the exit points, the rope basis `u, e_θ, e_ψ` (see [`crate::swing`]) and the relative
+//! motion of the payload with respect to the plumb line under D:
+//!
+//! ```text
+//! r   = l (u + z0)                         offset from hanging plumb (≈ horizontal)
+//! ṙ⊥  = l (e_θ θ̇ + e_ψ ψ̇)                   swing velocity relative to D
+//! ```
+//!
+//! The allocation's hoist guard uses the dynamic hoist tension: the law passes
+//! `f_ext = −m̂ D̈ − (m̂ l ω² − m̂ l̈) h` (`h = −u`, `ω² = cos²ψ θ̇² + ψ̇²`) as the load's external
+//! force, so `F_R = (m̂ g z0 − f_ext)·h − f·h` is the model's
+//! `F_R = m(A·u) + m l ω² − m l̈` (`MODEL.md` §5).
+
+use nalgebra::Vector3;
+
+use super::{Measurement, PlantModel, TensionBounds, TensionLaw};
+use crate::error::{check, ParamError};
+use crate::statics::{allocate, Bounds, Load, LineGeometry, Preference, StaticsProblem};
+use crate::swing::rope_basis;
+use crate::{lit, Scalar};
+
+/// Condition-number limit of the tagline direction matrix above which a law refuses to
+/// allocate and falls back to its pretension (near-coplanar taglines).
+const MAX_CONDITION: f64 = 1e6;
+
+/// What both allocated laws need besides their gains: the plant model, bounds, the hoist guard
+/// and the pretension level the free along-rope share is set to.
+///
+/// # Example
+/// ```
+/// use ttas::control::{AllocationSettings, PlantModel, TensionBounds};
+/// let s = AllocationSettings::new(PlantModel::<f64>::paper(), TensionBounds::actuator_default(),
+///                                 0.3, 20.0).unwrap();
+/// assert!((s.hoist_min() - 0.3 * 25.0 * 9.8).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AllocationSettings<T: Scalar> {
+    plant: PlantModel<T>,
+    bounds: TensionBounds<T>,
+    hoist_min: T,
+    pretension: T,
+}
+
+impl<T: Scalar> AllocationSettings<T> {
+    /// `hoist_min_fraction` ∈ [0, 1]: the hoist guard `F_R ≥ fraction·m̂ g`; `pretension` [N]:
+    /// the preferred mean tagline tension (within the bounds).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `hoist_min_fraction` or `pretension`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, PlantModel, TensionBounds};
+    /// assert!(AllocationSettings::new(PlantModel::<f64>::paper(),
+    ///     TensionBounds::actuator_default(), 0.3, 500.0).is_err());
+    /// ```
+    pub fn new(
+        plant: PlantModel<T>,
+        bounds: TensionBounds<T>,
+        hoist_min_fraction: T,
+        pretension: T,
+    ) -> Result<Self, ParamError> {
+        check::in_range("hoist_min_fraction", hoist_min_fraction, 0.0, 1.0)?;
+        check::in_range(
+            "pretension",
+            pretension,
+            crate::to_f64(bounds.min()),
+            crate::to_f64(bounds.max()),
+        )?;
+        Ok(Self {
+            plant,
+            bounds,
+            hoist_min: hoist_min_fraction * plant.mass() * plant.gravity(),
+            pretension,
+        })
+    }
+
+    /// The issue's actuator defaults: `[5, 150]` N, `F_R ≥ 0.3 m̂ g`, pretension 20 N.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::control::AllocationSettings::<f64>::paper();
+    /// assert_eq!(s.pretension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        let plant = PlantModel::paper();
+        Self {
+            plant,
+            bounds: TensionBounds::actuator_default(),
+            hoist_min: lit::<T>(0.3) * plant.mass() * plant.gravity(),
+            pretension: lit(20.0),
+        }
+    }
+
+    /// The same settings with another plant model (e.g. a wrong mass estimate); the hoist guard
+    /// keeps its fraction of the new `m̂ g`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, PlantModel};
+    /// let p = PlantModel::<f64>::paper().with_mass_error_pct(20.0).unwrap();
+    /// let s = AllocationSettings::paper().with_plant(p);
+    /// assert!((s.hoist_min() - 0.3 * 30.0 * 9.8).abs() < 1e-9);
+    /// ```
+    #[must_use]
+    pub fn with_plant(mut self, plant: PlantModel<T>) -> Self {
+        let fraction = self.hoist_min / (self.plant.mass() * self.plant.gravity());
+        self.hoist_min = fraction * plant.mass() * plant.gravity();
+        self.plant = plant;
+        self
+    }
+
+    /// The law's plant model.
+    #[must_use]
+    pub fn plant(&self) -> &PlantModel<T> {
+        &self.plant
+    }
+    /// Tension bounds.
+    #[must_use]
+    pub fn bounds(&self) -> TensionBounds<T> {
+        self.bounds
+    }
+    /// Hoist guard `F_R,min` [N].
+    #[must_use]
+    pub fn hoist_min(&self) -> T {
+        self.hoist_min
+    }
+    /// Preferred mean tagline tension [N].
+    #[must_use]
+    pub fn pretension(&self) -> T {
+        self.pretension
+    }
+
+    /// What the law's model says about the current sample.
+    fn estimate(&self, m: &Measurement<T>) -> Estimate<T> {
+        let kin = self.plant.crane.kinematics(&m.ship, &self.plant.config);
+        let [l, _, l_dd] = m.hoist;
+        let (theta, psi, theta_dot, psi_dot) = (m.swing[0], m.swing[1], m.swing[2], m.swing[3]);
+        let (u, e_theta, e_psi) = rope_basis(theta, psi);
+        let cos_psi = psi.cos();
+        let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
+        let payload = kin.jib_head.position + u * l;
+        let exits = kin.exits.map(|q| q.position - payload);
+        let mass = self.plant.mass();
+        let h = -u;
+        Estimate {
+            d_acc: kin.jib_head.acceleration,
+            u,
+            offset: (u + Vector3::z()) * l,
+            rel_vel: (e_theta * theta_dot + e_psi * psi_dot) * l,
+            exits,
+            f_ext: -kin.jib_head.acceleration * mass - h * (mass * l * omega2 - mass * l_dd),
+        }
+    }
+
+    /// Bounded tensions producing `f_des⊥` (or the largest feasible scaling of it); the
+    /// pretension on every line if the geometry is degenerate or the inputs non-finite.
+    /// Returns the tensions and whether the allocation saturated.
+    fn allocate(&self, est: &Estimate<T>, f_des: &Vector3<T>) -> ([T; 3], bool) {
+        let fallback = ([self.bounds.clamp(self.pretension); 3], true);
+        let Ok(geometry) =
+            LineGeometry::from_directions(&(-est.u), &est.exits, lit(MAX_CONDITION))
+        else {
+            return fallback;
+        };
+        let Ok(load) = Load::new(self.plant.mass(), self.plant.gravity(), est.f_ext) else {
+            return fallback;
+        };
+        let Ok(bounds) = Bounds::uniform(self.bounds.min(), self.bounds.max(), self.hoist_min)
+        else {
+            return fallback;
+        };
+        let problem = StaticsProblem::new(geometry, load, bounds);
+        match allocate(&problem, f_des, Preference::MeanTension(self.pretension)) {
+            Ok(a) => (
+                [a.tensions[0], a.tensions[1], a.tensions[2]].map(|x| self.bounds.clamp(x)),
+                a.saturated,
+            ),
+            Err(_) => fallback,
+        }
+    }
+}
+
+/// The law's model-based picture of one sample.
+#[derive(Debug, Clone, Copy)]
+struct Estimate<T: Scalar> {
+    d_acc: Vector3<T>,
+    u: Vector3<T>,
+    offset: Vector3<T>,
+    rel_vel: Vector3<T>,
+    exits: [Vector3<T>; 3],
+    f_ext: Vector3<T>,
+}
+
+/// The paper's principle ("air damping"): a tagline resultant `f = −c·ṙ⊥` opposing the swing
+/// velocity relative to the jib head, turned into bounded tensions by the statics allocation.
+///
+/// The paper gives neither its gain nor its tension range; this crate's default is
+/// `c = 60 N·s/m` (about 0.4 of critical damping for the 1.2 m, 25 kg pendulum) with the
+/// actuator range `[5, 150]` N and a 20 N pretension.
+///
+/// # Example
+/// ```
+/// use ttas::control::{AirDamping, AllocationSettings, Measurement, TensionLaw};
+/// let mut law = AirDamping::new(AllocationSettings::<f64>::paper(), 60.0).unwrap();
+/// let t = law.command(&Measurement::at_rest(1.2));
+/// // No swing: only the pretension, balanced horizontally.
+/// assert!(t.iter().all(|&x| (5.0..=150.0).contains(&x)));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirDamping<T: Scalar> {
+    settings: AllocationSettings<T>,
+    damping: T,
+}
+
+impl<T: Scalar> AirDamping<T> {
+    /// Damping coefficient `c` ≥ 0 [N·s/m].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `damping`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AirDamping, AllocationSettings};
+    /// assert!(AirDamping::new(AllocationSettings::<f64>::paper(), f64::NAN).is_err());
+    /// ```
+    pub fn new(settings: AllocationSettings<T>, damping: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            settings,
+            damping: check::non_negative("damping", damping)?,
+        })
+    }
+}
+
+impl<T: Scalar> TensionLaw<T> for AirDamping<T> {
+    fn name(&self) -> &'static str {
+        "air damping (paper principle)"
+    }
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        let est = self.settings.estimate(m);
+        let f_des = -est.rel_vel * self.damping;
+        self.settings.allocate(&est, &f_des).0
+    }
+}
+
+/// Gains of the [`Tracking`] law, in acceleration units (independent of the mass):
+/// `a_des = −kp·r − kd·ṙ⊥ − ki·∫r`, and the lead factor `k_lead` applied to the sample-to-sample
+/// change of the wanted force (`f_cmd = f + k_lead (f − f_prev)`), which compensates the winch lag
+/// and the sample-and-hold delay: `k_lead ≈ (τ + T_s/2)/T_s`.
+///
+/// # Example
+/// ```
+/// use ttas::control::TrackingGains;
+/// let g = TrackingGains::<f64>::default_for(0.1, 0.02).unwrap();
+/// assert!((g.lead() - 5.5).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingGains<T: Scalar> {
+    kp: T,
+    kd: T,
+    ki: T,
+    lead: T,
+}
+
+impl<T: Scalar> TrackingGains<T> {
+    /// All gains finite and ≥ 0: `kp` [1/s²], `kd` [1/s], `ki` [1/s³], `lead` [–].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the gain.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::control::TrackingGains::new(-1.0_f64, 1.0, 0.0, 0.0).is_err());
+    /// ```
+    pub fn new(kp: T, kd: T, ki: T, lead: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            kp: check::non_negative("kp", kp)?,
+            kd: check::non_negative("kd", kd)?,
+            ki: check::non_negative("ki", ki)?,
+            lead: check::non_negative("lead", lead)?,
+        })
+    }
+
+    /// This crate's tuning for a winch time constant `tau` and sample period `ts` [s]:
+    /// closed-loop `kp = 64 s⁻²` (8 rad/s), `kd = 12 s⁻¹` (ζ ≈ 0.75), `ki = 0`,
+    /// `lead = (τ + T_s/2)/T_s`.
+    ///
+    /// # Errors
+    /// [`ParamError`] for non-positive `tau` or `ts`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::control::TrackingGains::<f64>::default_for(0.1, 0.0).is_err());
+    /// ```
+    pub fn default_for(tau: T, ts: T) -> Result<Self, ParamError> {
+        check::positive("tau", tau)?;
+        check::positive("sample_period", ts)?;
+        Self::new(
+            lit(64.0),
+            lit(12.0),
+            T::zero(),
+            (tau + ts * lit::<T>(0.5)) / ts,
+        )
+    }
+    /// Proportional gain [1/s²].
+    #[must_use]
+    pub fn kp(&self) -> T {
+        self.kp
+    }
+    /// Derivative gain [1/s].
+    #[must_use]
+    pub fn kd(&self) -> T {
+        self.kd
+    }
+    /// Integral gain [1/s³].
+    #[must_use]
+    pub fn ki(&self) -> T {
+        self.ki
+    }
+    /// Lead factor [–].
+    #[must_use]
+    pub fn lead(&self) -> T {
+        self.lead
+    }
+}
+
+/// The tracking law: holds the payload under the jib head.
+///
+/// ```text
+/// a_des = −kp r − kd ṙ⊥ − ki ∫r dt                 (relative to the plumb line under D)
+/// f     = m̂ (D̈ + a_des)                            (feedforward of the force to follow D)
+/// f_cmd = f + k_lead (f − f_prev)                   (winch-lag and hold-delay lead)
+/// T     = allocate(f_cmd⊥; T ∈ [T_min, T_max], F_R ≥ F_R,min, mean T → pretension)
+/// ```
+///
+/// Anti-windup: the integral is frozen while the allocation saturates.
+///
+/// # Example
+/// ```
+/// use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+/// let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+/// let mut law = Tracking::new(AllocationSettings::<f64>::paper(), gains, 0.02).unwrap();
+/// let t = law.command(&Measurement::at_rest(1.2));
+/// assert!(t.iter().all(|&x| (5.0..=150.0).contains(&x)));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tracking<T: Scalar> {
+    settings: AllocationSettings<T>,
+    gains: TrackingGains<T>,
+    sample_period: T,
+    previous: Option<Vector3<T>>,
+    integral: Vector3<T>,
+}
+
+impl<T: Scalar> Tracking<T> {
+    /// The law with its settings, gains and controller sample period `sample_period` > 0 [s]
+    /// (used by the integral term).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `sample_period`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, Tracking, TrackingGains};
+    /// let g = TrackingGains::default_for(0.1, 0.02).unwrap();
+    /// assert!(Tracking::new(AllocationSettings::<f64>::paper(), g, -0.02).is_err());
+    /// ```
+    pub fn new(
+        settings: AllocationSettings<T>,
+        gains: TrackingGains<T>,
+        sample_period: T,
+    ) -> Result<Self, ParamError> {
+        Ok(Self {
+            settings,
+            gains,
+            sample_period: check::positive("sample_period", sample_period)?,
+            previous: None,
+            integral: Vector3::zeros(),
+        })
+    }
+}
+
+impl<T: Scalar> TensionLaw<T> for Tracking<T> {
+    fn name(&self) -> &'static str {
+        "tracking"
+    }
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        let est = self.settings.estimate(m);
+        let g = &self.gains;
+        let a_des = -(est.offset * g.kp + est.rel_vel * g.kd + self.integral * g.ki);
+        let f = (est.d_acc + a_des) * self.settings.plant.mass();
+        let f = f - est.u * f.dot(&est.u);
+        let f_cmd = match self.previous {
+            Some(prev) => f + (f - prev) * g.lead,
+            None => f,
+        };
+        self.previous = Some(f);
+        let (tensions, saturated) = self.settings.allocate(&est, &f_cmd);
+        if !saturated {
+            self.integral += est.offset * self.sample_period;
+        }
+        tensions
+    }
+    fn reset(&mut self) {
+        self.previous = None;
+        self.integral = Vector3::zeros();
+    }
+}

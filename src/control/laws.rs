@@ -1,0 +1,115 @@
+//! The laws that need no allocation: none, constant pretension, per-line damper.
+
+use super::{Measurement, TensionBounds, TensionLaw};
+use crate::error::{check, ParamError};
+use crate::Scalar;
+
+/// No control: all taglines slack (zero tension) — the paper's "without control".
+///
+/// # Example
+/// ```
+/// use ttas::control::{Measurement, NoControl, TensionLaw};
+/// assert_eq!(NoControl.command(&Measurement::<f64>::at_rest(1.2)), [0.0; 3]);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NoControl;
+
+impl<T: Scalar> TensionLaw<T> for NoControl {
+    fn name(&self) -> &'static str {
+        "none"
+    }
+    fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
+        [T::zero(); 3]
+    }
+}
+
+/// The same constant tension `T0` on every tagline.
+///
+/// # Example
+/// ```
+/// use ttas::control::ConstantPretension;
+/// assert!(ConstantPretension::new(-1.0_f64).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstantPretension<T: Scalar> {
+    tension: T,
+}
+
+impl<T: Scalar> ConstantPretension<T> {
+    /// Pretension `tension` ≥ 0 [N].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `pretension`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::control::ConstantPretension::new(10.0_f32).is_ok());
+    /// ```
+    pub fn new(tension: T) -> Result<Self, ParamError> {
+        Ok(Self {
+            tension: check::non_negative("pretension", tension)?,
+        })
+    }
+}
+
+impl<T: Scalar> TensionLaw<T> for ConstantPretension<T> {
+    fn name(&self) -> &'static str {
+        "constant pretension"
+    }
+    fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
+        [self.tension; 3]
+    }
+}
+
+/// Per-tagline damper `T_i = clamp(T0 + c·L̇_i, T_min, T_max)`, with `L̇_i` the measured rate of
+/// the tagline's length (against its moving exit point).
+///
+/// This is the naive reading of the paper's "air damping". It is kept as a reference: in the
+/// paper's cases it *increases* the swing (see `docs/reproduction.md` for the measured figures),
+/// because `L̇_i` is dominated by the exit points' motion with the ship, not by the swing.
+///
+/// # Example
+/// ```
+/// use ttas::control::{LineDamper, Measurement, TensionBounds, TensionLaw};
+/// let mut law = LineDamper::new(20.0_f64, 100.0, TensionBounds::new(5.0, 150.0).unwrap()).unwrap();
+/// let mut m = Measurement::at_rest(1.2);
+/// m.lines[0].rate = 0.1;
+/// m.lines[1].rate = -1.0;
+/// assert_eq!(law.command(&m), [30.0, 5.0, 20.0]);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineDamper<T: Scalar> {
+    pretension: T,
+    damping: T,
+    bounds: TensionBounds<T>,
+}
+
+impl<T: Scalar> LineDamper<T> {
+    /// Pretension `T0` ≥ 0 [N], damping `c` ≥ 0 [N·s/m], bounds.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `pretension` or `damping`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{LineDamper, TensionBounds};
+    /// assert!(LineDamper::new(20.0_f64, -1.0, TensionBounds::actuator_default()).is_err());
+    /// ```
+    pub fn new(pretension: T, damping: T, bounds: TensionBounds<T>) -> Result<Self, ParamError> {
+        Ok(Self {
+            pretension: check::non_negative("pretension", pretension)?,
+            damping: check::non_negative("damping", damping)?,
+            bounds,
+        })
+    }
+}
+
+impl<T: Scalar> TensionLaw<T> for LineDamper<T> {
+    fn name(&self) -> &'static str {
+        "line damper"
+    }
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        m.lines
+            .map(|l| self.bounds.clamp(self.pretension + self.damping * l.rate))
+    }
+}

@@ -1,0 +1,269 @@
+//! Tagline tension control laws (paper §5 "with control"; `MODEL.md` §6).
+//!
+//! A [`TensionLaw`] is called at every controller sample with what real sensors give
+//! ([`Measurement`]: rope angles and rates, the ship's motion from a motion reference unit,
+//! hoist length, tagline lengths, rates and tensions) and returns commanded tensions. A law
+//! that needs a model of the plant (mass, crane geometry) holds its own [`PlantModel`], which
+//! may be wrong (mass error studies).
+//!
+//! Laws:
+//! 1. [`NoControl`] — taglines slack (the paper's "without control");
+//! 2. [`ConstantPretension`];
+//! 3. [`LineDamper`] — `T_i = clamp(T0 + c·L̇_i, T_min, T_max)`, the naive reading of the paper;
+//! 4. [`AirDamping`] — the paper's principle: a resultant `f = −c·(Ṗ − Ḋ)⊥` opposing the swing
+//!    velocity relative to the jib head, turned into bounded tensions by the statics allocation;
+//! 5. [`Tracking`] — holds the payload under the jib head: feedforward `m̂·D̈⊥` of the force the
+//!    payload needs to follow D, plus PD(+I) feedback on the swing relative to D, with lead
+//!    compensation of the winch lag and sample-hold delay, through the statics allocation with
+//!    the hoist-tension guard and anti-windup.
+
+mod laws;
+
+pub use laws::{ConstantPretension, LineDamper, NoControl};
+
+use crate::error::{check, ParamError};
+use crate::frames::{CraneConfig, ShipMotion};
+use crate::geometry::Crane;
+use crate::swing::SwingState;
+use crate::tagline::LineState;
+use crate::{lit, Scalar};
+
+/// What the sensors give a tension law at one sample.
+///
+/// # Example
+/// ```
+/// use ttas::control::Measurement;
+/// let m = Measurement::<f64>::at_rest(1.2);
+/// assert_eq!(m.hoist[0], 1.2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement<T: Scalar> {
+    /// Sample time [s].
+    pub t: T,
+    /// Rope angles and rates `[θ, ψ, θ̇, ψ̇]` (inertial, see [`crate::swing`]).
+    pub swing: SwingState<T>,
+    /// Ship motion from the motion reference unit.
+    pub ship: ShipMotion<T>,
+    /// Hoist length, rate and acceleration `[l, l̇, l̈]` (winch encoder).
+    pub hoist: [T; 3],
+    /// Tagline lengths, directions and rates (winch encoders and geometry).
+    pub lines: [LineState<T>; 3],
+    /// Measured tagline tensions [N].
+    pub tensions: [T; 3],
+}
+
+impl<T: Scalar> Measurement<T> {
+    /// A measurement of a payload at rest on a level ship, rope length `l`, taglines unset.
+    ///
+    /// # Example
+    /// ```
+    /// let m = ttas::control::Measurement::<f32>::at_rest(0.6);
+    /// assert_eq!(m.tensions, [0.0; 3]);
+    /// ```
+    #[must_use]
+    pub fn at_rest(l: T) -> Self {
+        let line = LineState {
+            length: T::one(),
+            direction: nalgebra::Vector3::z(),
+            rate: T::zero(),
+            acceleration: T::zero(),
+        };
+        Self {
+            t: T::zero(),
+            swing: SwingState::zeros(),
+            ship: ShipMotion::at_rest(),
+            hoist: [l, T::zero(), T::zero()],
+            lines: [line; 3],
+            tensions: [T::zero(); 3],
+        }
+    }
+}
+
+/// A tension control law, called once per controller sample.
+///
+/// Laws may keep state between samples (filters, integrators, the previous command); they
+/// must not allocate.
+///
+/// # Example
+/// ```
+/// use ttas::control::{ConstantPretension, Measurement, TensionLaw};
+/// let mut law = ConstantPretension::new(20.0_f64).unwrap();
+/// assert_eq!(law.command(&Measurement::at_rest(1.2)), [20.0; 3]);
+/// assert_eq!(law.name(), "constant pretension");
+/// ```
+pub trait TensionLaw<T: Scalar> {
+    /// A short human-readable name.
+    fn name(&self) -> &'static str;
+    /// Commanded tensions [N] for this sample.
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3];
+    /// Forgets any internal state (start of a new run).
+    fn reset(&mut self) {}
+}
+
+impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        (**self).command(m)
+    }
+    fn reset(&mut self) {
+        (**self).reset();
+    }
+}
+
+/// Tension bounds of the winches `[T_min, T_max]` [N].
+///
+/// # Example
+/// ```
+/// use ttas::control::TensionBounds;
+/// let b = TensionBounds::new(5.0_f64, 150.0).unwrap();
+/// assert_eq!(b.clamp(200.0), 150.0);
+/// assert!(TensionBounds::new(10.0_f64, 5.0).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensionBounds<T: Scalar> {
+    min: T,
+    max: T,
+}
+
+impl<T: Scalar> TensionBounds<T> {
+    /// `0 ≤ min ≤ max`, both finite.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `t_min`/`t_max`.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::control::TensionBounds::new(-1.0_f64, 5.0).is_err());
+    /// ```
+    pub fn new(min: T, max: T) -> Result<Self, ParamError> {
+        check::non_negative("t_min", min)?;
+        check::non_negative("t_max", max)?;
+        if min > max {
+            return Err(ParamError::Inconsistent {
+                field: "t_min",
+                value: crate::to_f64(min),
+                other: "t_max",
+                other_value: crate::to_f64(max),
+            });
+        }
+        Ok(Self { min, max })
+    }
+    /// The issue's actuator range `[5, 150]` N.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::TensionBounds::<f64>::actuator_default().max(), 150.0);
+    /// ```
+    #[must_use]
+    pub fn actuator_default() -> Self {
+        Self {
+            min: lit(5.0),
+            max: lit(150.0),
+        }
+    }
+    /// Lower bound [N].
+    #[must_use]
+    pub fn min(&self) -> T {
+        self.min
+    }
+    /// Upper bound [N].
+    #[must_use]
+    pub fn max(&self) -> T {
+        self.max
+    }
+    /// `x` clamped into `[min, max]` (NaN maps to `min`).
+    #[must_use]
+    pub fn clamp(&self, x: T) -> T {
+        if x.is_finite() {
+            x.max(self.min).min(self.max)
+        } else {
+            self.min
+        }
+    }
+}
+
+/// A law's own model of the plant: what it believes the payload mass, gravity and crane are.
+///
+/// # Example
+/// ```
+/// use ttas::control::PlantModel;
+/// let m = PlantModel::<f64>::paper().with_mass_error_pct(-20.0).unwrap();
+/// assert!((m.mass() - 20.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantModel<T: Scalar> {
+    mass: T,
+    gravity: T,
+    /// The crane the law believes in.
+    pub crane: Crane<T>,
+    /// Its slew and luff.
+    pub config: CraneConfig<T>,
+}
+
+impl<T: Scalar> PlantModel<T> {
+    /// Mass [kg] > 0, gravity [m/s²] > 0, crane and configuration.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `mass`, `gravity` or a crane configuration field.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{control::PlantModel, geometry::Crane, frames::CraneConfig};
+    /// assert!(PlantModel::new(0.0_f64, 9.8, Crane::paper(), CraneConfig::paper()).is_err());
+    /// ```
+    pub fn new(
+        mass: T,
+        gravity: T,
+        crane: Crane<T>,
+        config: CraneConfig<T>,
+    ) -> Result<Self, ParamError> {
+        config.validate()?;
+        Ok(Self {
+            mass: check::positive("mass", mass)?,
+            gravity: check::positive("gravity", gravity)?,
+            crane,
+            config,
+        })
+    }
+    /// Table 1 plant: 25 kg, 9.8 m/s², the paper's crane.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::PlantModel::<f64>::paper().mass(), 25.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            mass: lit(25.0),
+            gravity: lit(9.8),
+            crane: Crane::paper(),
+            config: CraneConfig::paper(),
+        }
+    }
+    /// The same model with its mass estimate off by `pct` percent (`−20` = 20 % too low).
+    ///
+    /// # Errors
+    /// [`ParamError`] if the resulting mass is not positive.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::control::PlantModel::<f64>::paper().with_mass_error_pct(-100.0).is_err());
+    /// ```
+    pub fn with_mass_error_pct(mut self, pct: T) -> Result<Self, ParamError> {
+        let f = T::one() + check::finite("mass_error_pct", pct)? / lit::<T>(100.0);
+        self.mass = check::positive("mass", self.mass * f)?;
+        Ok(self)
+    }
+    /// Mass estimate [kg].
+    #[must_use]
+    pub fn mass(&self) -> T {
+        self.mass
+    }
+    /// Gravity [m/s²].
+    #[must_use]
+    pub fn gravity(&self) -> T {
+        self.gravity
+    }
+}
