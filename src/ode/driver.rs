@@ -1,0 +1,529 @@
+//! The driver: integrate from `t0` to `t_end` with sample times, stop times and events.
+//!
+//! ```text
+//! repeat until t = t_end:
+//!   t_limit = min(next stop time > t, t_end);  step, landing exactly on t_limit
+//!   for each event i with a crossing in [t_prev, t]: locate t_i on the dense output
+//!   in time order: samples ≤ t_i (dense output), then event i (Stop: return state at t_i)
+//!   samples ≤ t (dense output; the step end itself is delivered exactly)
+//! ```
+//!
+//! Samples never shorten a step: they are interpolated ([`Stepper::interpolate`]), and a sample
+//! that coincides with a step end (a stop time, `t_end`) is the step's own state. Stop times are
+//! landed on bit for bit. Samples in `[t0, t_end]` are delivered, both ends included, so
+//! consecutive calls that share an end point deliver it twice. The driver allocates nothing.
+
+use nalgebra::SVector;
+
+use super::events::illinois;
+use super::{all_finite, Action, EventSet, OdeError, OdeSystem, StepInfo, Stats, Stepper};
+use crate::error::check;
+use crate::{lit, to_f64, ParamError, Scalar};
+
+/// Default step limit per call: 10⁶ accepted steps (a 60 s run at h = 1 ms takes 6·10⁴).
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+/// Largest number of evaluations spent locating one event.
+const MAX_EVENT_ITER: u32 = 100;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Samples<'a, T> {
+    None,
+    At(&'a [T]),
+    Every { start: T, period: T },
+}
+
+/// Settings of one [`integrate`] call: sample times, stop times, step limit, event tolerance.
+///
+/// # Example
+/// ```
+/// use ttas::ode::Options;
+/// let samples = [0.0, 0.5, 1.0];
+/// let stops = [0.25];
+/// let o = Options::new().with_samples(&samples)?.with_stop_times(&stops)?.with_max_steps(1000)?;
+/// assert_eq!(o.max_steps(), 1000);
+/// assert!(Options::new().with_samples(&[1.0, 0.5]).is_err()); // unsorted
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options<'a, T> {
+    samples: Samples<'a, T>,
+    stop_times: &'a [T],
+    max_steps: u64,
+    event_tol: Option<T>,
+    keep_derivative: bool,
+}
+
+impl<T: Scalar> Default for Options<'_, T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn check_sorted<T: Scalar>(field: &'static str, times: &[T]) -> Result<(), ParamError> {
+    for &t in times {
+        check::finite(field, t)?;
+    }
+    if let Some(w) = times.windows(2).find(|w| !(w[0] <= w[1])) {
+        return Err(ParamError::Inconsistent {
+            field,
+            value: to_f64(w[1]),
+            other: "the previous entry (must be sorted)",
+            other_value: to_f64(w[0]),
+        });
+    }
+    Ok(())
+}
+
+impl<'a, T: Scalar> Options<'a, T> {
+    /// No samples, no stop times, [`DEFAULT_MAX_STEPS`], event tolerance near machine precision,
+    /// stepper reset at entry.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            samples: Samples::None,
+            stop_times: &[],
+            max_steps: DEFAULT_MAX_STEPS,
+            event_tol: None,
+            keep_derivative: false,
+        }
+    }
+
+    /// Sample times [s], sorted; those in `[t0, t_end]` go to [`Observer::sample`].
+    ///
+    /// # Errors
+    /// [`ParamError::NotFinite`] for a non-finite time, [`ParamError::Inconsistent`] when
+    /// unsorted.
+    pub fn with_samples(mut self, times: &'a [T]) -> Result<Self, ParamError> {
+        check_sorted("samples", times)?;
+        self.samples = Samples::At(times);
+        Ok(self)
+    }
+
+    /// Samples at `start + k·period` [s], `k = 0, 1, …` (computed by multiplication, so no
+    /// drift).
+    ///
+    /// # Errors
+    /// [`ParamError::NotFinite`] for `start`, [`ParamError::NotPositive`] for `period`.
+    pub fn with_sample_period(mut self, start: T, period: T) -> Result<Self, ParamError> {
+        let start = check::finite("sample start", start)?;
+        let period = check::positive("sample period", period)?;
+        self.samples = Samples::Every { start, period };
+        Ok(self)
+    }
+
+    /// Stop times [s], sorted: steps land on each one in `(t0, t_end)` exactly (controller
+    /// sample instants, known discontinuities of `f` in `t`).
+    ///
+    /// # Errors
+    /// As [`Options::with_samples`].
+    pub fn with_stop_times(mut self, times: &'a [T]) -> Result<Self, ParamError> {
+        check_sorted("stop_times", times)?;
+        self.stop_times = times;
+        Ok(self)
+    }
+
+    /// The largest number of accepted steps of one call; reaching it is
+    /// [`OdeError::StepLimit`] (the state is valid there and the run can resume).
+    ///
+    /// # Errors
+    /// [`ParamError::NotPositive`] for 0.
+    pub fn with_max_steps(mut self, max_steps: u64) -> Result<Self, ParamError> {
+        if max_steps == 0 {
+            return Err(ParamError::NotPositive {
+                field: "max_steps",
+                value: 0.0,
+            });
+        }
+        self.max_steps = max_steps;
+        Ok(self)
+    }
+
+    /// Width [s] of the final bracket of an event's location (default: 4 ε (|t_prev| + |t|),
+    /// a few ulps).
+    ///
+    /// # Errors
+    /// [`ParamError::NotPositive`] unless positive and finite.
+    pub fn with_event_tolerance(mut self, tol: T) -> Result<Self, ParamError> {
+        self.event_tol = Some(check::positive("event_tolerance", tol)?);
+        Ok(self)
+    }
+
+    /// Keep the stepper's cached derivative at entry (default `false`: [`Stepper::reset`] is
+    /// called, as needed when the system's input changed since the last call). Set it when
+    /// continuing an unchanged system to save one evaluation per call.
+    #[must_use]
+    pub fn keep_derivative(mut self, keep: bool) -> Self {
+        self.keep_derivative = keep;
+        self
+    }
+
+    /// The step limit.
+    #[must_use]
+    pub fn max_steps(&self) -> u64 {
+        self.max_steps
+    }
+}
+
+/// Receives the samples, events and steps of an [`integrate`] call (all methods default to
+/// doing nothing).
+///
+/// Implemented for `()` (ignore everything) and for closures `FnMut(t, &y)` (samples only).
+///
+/// # Example
+/// ```
+/// use nalgebra::SVector;
+/// use ttas::ode::Observer;
+/// #[derive(Default)]
+/// struct Log { samples: usize, events: usize }
+/// impl Observer<f64, 2> for Log {
+///     fn sample(&mut self, _t: f64, _y: &SVector<f64, 2>) { self.samples += 1; }
+///     fn event(&mut self, _i: usize, _t: f64, _y: &SVector<f64, 2>) { self.events += 1; }
+/// }
+/// let mut log = Log::default();
+/// log.sample(0.0, &SVector::zeros());
+/// assert_eq!(log.samples, 1);
+/// ```
+pub trait Observer<T: Scalar, const N: usize> {
+    /// The solution at a requested sample time.
+    fn sample(&mut self, t: T, y: &SVector<T, N>) {
+        let _ = (t, y);
+    }
+    /// A located event (both actions), with the state at the event time.
+    fn event(&mut self, index: usize, t: T, y: &SVector<T, N>) {
+        let _ = (index, t, y);
+    }
+    /// An accepted step that was not cut short by a stopping event, with its end state.
+    fn step(&mut self, info: &StepInfo<T>, t: T, y: &SVector<T, N>) {
+        let _ = (info, t, y);
+    }
+}
+
+impl<T: Scalar, const N: usize> Observer<T, N> for () {}
+
+impl<T: Scalar, const N: usize, F: FnMut(T, &SVector<T, N>)> Observer<T, N> for F {
+    fn sample(&mut self, t: T, y: &SVector<T, N>) {
+        self(t, y);
+    }
+}
+
+/// Why an [`integrate`] call returned successfully.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reason<T: Scalar, const N: usize> {
+    /// `t_end` was reached.
+    Finished,
+    /// An event with [`Action::Stop`] fired.
+    Event {
+        /// Index of the event in its set.
+        index: usize,
+        /// Located event time [s].
+        t: T,
+        /// State at the event.
+        y: SVector<T, N>,
+    },
+}
+
+/// The result of an [`integrate`] call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome<T: Scalar, const N: usize> {
+    /// Where the integration ended [s]: `t_end` exactly, or the event time.
+    pub t: T,
+    /// Why it ended.
+    pub reason: Reason<T, N>,
+    /// Evaluations and steps of this call.
+    pub stats: Stats,
+}
+
+/// Iterator-free cursor over the sample times.
+struct SampleCursor<'a, T> {
+    samples: Samples<'a, T>,
+    next: usize,
+}
+
+impl<'a, T: Scalar> SampleCursor<'a, T> {
+    /// Positioned at the first sample `≥ t0`.
+    fn new(samples: Samples<'a, T>, t0: T) -> Self {
+        let next = match samples {
+            Samples::None => 0,
+            Samples::At(s) => s.partition_point(|&x| x < t0),
+            Samples::Every { start, period } => {
+                let mut k = if t0 > start {
+                    // Saturating float-to-int cast; corrected below.
+                    libm_free_ceil(to_f64((t0 - start) / period)) as usize
+                } else {
+                    0
+                };
+                let at = |k: usize| start + lit::<T>(k as f64) * period;
+                while at(k) < t0 && k < usize::MAX {
+                    k += 1;
+                }
+                while k > 0 && at(k - 1) >= t0 {
+                    k -= 1;
+                }
+                k
+            }
+        };
+        Self { samples, next }
+    }
+
+    fn peek(&self) -> Option<T> {
+        match self.samples {
+            Samples::None => None,
+            Samples::At(s) => s.get(self.next).copied(),
+            Samples::Every { start, period } => {
+                Some(start + lit::<T>(self.next as f64) * period)
+            }
+        }
+    }
+
+    fn advance(&mut self) {
+        self.next = self.next.saturating_add(1);
+    }
+}
+
+/// `ceil` for a non-negative f64 without `std`/`libm` (exact for values below 2⁵³).
+fn libm_free_ceil(x: f64) -> f64 {
+    if !(x < 9.0e15) {
+        return if x.is_nan() { 0.0 } else { 9.0e15 };
+    }
+    let i = x as u64 as f64;
+    if i < x {
+        i + 1.0
+    } else {
+        i
+    }
+}
+
+/// The step's state at `s ∈ [t_prev, t]`: exact at both ends, dense output inside.
+fn state_at<T, const N: usize, St, S>(
+    stepper: &mut St,
+    sys: &S,
+    s: T,
+    t_prev: T,
+    y_prev: &SVector<T, N>,
+    t: T,
+    y: &SVector<T, N>,
+) -> Result<SVector<T, N>, OdeError<S::Error>>
+where
+    T: Scalar,
+    St: Stepper<T, N> + ?Sized,
+    S: OdeSystem<T, N> + ?Sized,
+{
+    if s >= t {
+        return Ok(*y);
+    }
+    if s <= t_prev {
+        return Ok(*y_prev);
+    }
+    let mut out = SVector::zeros();
+    stepper.interpolate(sys, s, &mut out)?;
+    Ok(out)
+}
+
+fn event_value<T: Scalar, const N: usize, const M: usize, Ev, E>(
+    events: &Ev,
+    index: usize,
+    t: T,
+    y: &SVector<T, N>,
+) -> Result<T, OdeError<E>>
+where
+    Ev: EventSet<T, N, M> + ?Sized,
+{
+    let g = events.value(index, t, y);
+    if g.is_finite() {
+        Ok(g)
+    } else {
+        Err(OdeError::EventNotFinite {
+            index,
+            t: to_f64(t),
+        })
+    }
+}
+
+/// Integrates `sys` from `(t0, y)` to `t_end ≥ t0` with `stepper`.
+///
+/// On success `y` holds the state at the returned [`Outcome::t`] (`t_end` exactly, or a stopping
+/// event's time). Samples in `[t0, t_end]` and events go to `observer`; events are `events`
+/// (`&()` for none). Unless [`Options::keep_derivative`] is set, [`Stepper::reset`] is called
+/// first. The step size carries over between calls in the stepper (for [`super::Dopri5`]).
+///
+/// Integration is forward only (`t_end ≥ t0`).
+///
+/// # Errors
+/// [`OdeError::InvalidParam`] for non-finite `t0`/`t_end` or `t_end < t0`;
+/// [`OdeError::NonFinite`] for a non-finite `y`; [`OdeError::StepLimit`] after
+/// `options.max_steps()` steps; [`OdeError::EventNotFinite`]; and the stepper's errors. On
+/// error, `y` holds the last accepted state (at the error's `t`, or `t0`).
+///
+/// # Example
+/// ```
+/// use nalgebra::SVector;
+/// use ttas::ode::{integrate, Action, Direction, Dopri5, Event, OdeSystem, Options, Reason, Tolerances};
+/// /// A ball falling from 5 m: y = (height, velocity).
+/// struct Ball;
+/// impl OdeSystem<f64, 2> for Ball {
+///     type Error = core::convert::Infallible;
+///     fn rhs(&self, _t: f64, y: &SVector<f64, 2>, d: &mut SVector<f64, 2>) -> Result<(), Self::Error> {
+///         *d = SVector::<f64, 2>::new(y[1], -9.81);
+///         Ok(())
+///     }
+/// }
+/// let ground = Event::new(|_t: f64, y: &SVector<f64, 2>| y[0], Direction::Falling, Action::Stop);
+/// let mut heights = Vec::new();
+/// let samples = [0.0, 0.5, 1.0, 1.5];
+/// let opts = Options::new().with_samples(&samples)?;
+/// let mut y = SVector::<f64, 2>::new(5.0, 0.0);
+/// let mut s = Dopri5::new(Tolerances::new(1e-10, 1e-10)?);
+/// let out = integrate(&mut s, &Ball, 0.0, &mut y, 10.0, &opts,
+///                     &mut |_t: f64, y: &SVector<f64, 2>| heights.push(y[0]), &[ground])?;
+/// let t_hit = (2.0 * 5.0 / 9.81_f64).sqrt();
+/// assert!(matches!(out.reason, Reason::Event { index: 0, .. }));
+/// assert!((out.t - t_hit).abs() < 1e-10);
+/// assert!(y[0].abs() < 1e-9);
+/// assert_eq!(heights.len(), 3); // 1.5 s is after the impact
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[allow(clippy::too_many_arguments)] // eight distinct roles; grouping them would only add types
+pub fn integrate<T, const N: usize, const M: usize, St, S, O, Ev>(
+    stepper: &mut St,
+    sys: &S,
+    t0: T,
+    y: &mut SVector<T, N>,
+    t_end: T,
+    options: &Options<'_, T>,
+    observer: &mut O,
+    events: &Ev,
+) -> Result<Outcome<T, N>, OdeError<S::Error>>
+where
+    T: Scalar,
+    St: Stepper<T, N> + ?Sized,
+    S: OdeSystem<T, N> + ?Sized,
+    O: Observer<T, N> + ?Sized,
+    Ev: EventSet<T, N, M> + ?Sized,
+{
+    check::finite("t0", t0)?;
+    check::finite("t_end", t_end)?;
+    if t_end < t0 {
+        return Err(ParamError::Inconsistent {
+            field: "t_end",
+            value: to_f64(t_end),
+            other: "t0",
+            other_value: to_f64(t0),
+        }
+        .into());
+    }
+    if !all_finite(y) {
+        return Err(OdeError::NonFinite { t: to_f64(t0) });
+    }
+    if !options.keep_derivative {
+        stepper.reset();
+    }
+    let stats0 = stepper.stats();
+    let mut g_prev = [T::zero(); M];
+    for (i, g) in g_prev.iter_mut().enumerate() {
+        *g = event_value(events, i, t0, y)?;
+    }
+    let mut samples = SampleCursor::new(options.samples, t0);
+    while let Some(ts) = samples.peek() {
+        if ts > t0 {
+            break;
+        }
+        observer.sample(ts, y);
+        samples.advance();
+    }
+    let stops = options.stop_times;
+    let mut stop_idx = stops.partition_point(|&s| s <= t0);
+    let four_eps = T::default_epsilon() * lit(4.0);
+    let mut t = t0;
+    let mut steps = 0_u64;
+    while t < t_end {
+        if steps >= options.max_steps {
+            return Err(OdeError::StepLimit {
+                t: to_f64(t),
+                steps,
+            });
+        }
+        while stops.get(stop_idx).is_some_and(|&s| s <= t) {
+            stop_idx += 1;
+        }
+        let t_limit = match stops.get(stop_idx) {
+            Some(&s) if s < t_end => s,
+            _ => t_end,
+        };
+        let t_prev = t;
+        let y_prev = *y;
+        let info = stepper.step(sys, &mut t, y, t_limit)?;
+        steps += 1;
+
+        // Events: detect on the step ends, locate on the dense output.
+        let mut g_new = [T::zero(); M];
+        let mut found = [(T::zero(), 0_usize); M];
+        let mut n_found = 0_usize;
+        for (i, (gp, gn)) in g_prev.iter().zip(g_new.iter_mut()).enumerate() {
+            *gn = event_value(events, i, t, y)?;
+            if !events.direction(i).accepts(*gp, *gn) {
+                continue;
+            }
+            let tol = options
+                .event_tol
+                .unwrap_or_else(|| four_eps * (t_prev.abs() + t.abs()));
+            let (yp, yc) = (y_prev, *y);
+            let te = illinois(t_prev, *gp, t, *gn, tol, MAX_EVENT_ITER, |s| {
+                let ys = state_at(stepper, sys, s, t_prev, &yp, t, &yc)?;
+                event_value(events, i, s, &ys)
+            })?;
+            if let Some(slot) = found.get_mut(n_found) {
+                *slot = (te, i);
+                n_found += 1;
+            }
+        }
+        let found = found.get_mut(..n_found).unwrap_or(&mut []);
+        // Time order (ties by index); M is small, insertion sort allocates nothing.
+        for i in 1..found.len() {
+            let mut j = i;
+            while j > 0 && found[j].0 < found[j - 1].0 {
+                found.swap(j, j - 1);
+                j -= 1;
+            }
+        }
+        for &(te, i) in found.iter() {
+            while let Some(ts) = samples.peek() {
+                if ts > te || ts > t_end {
+                    break;
+                }
+                let ys = state_at(stepper, sys, ts, t_prev, &y_prev, t, y)?;
+                observer.sample(ts, &ys);
+                samples.advance();
+            }
+            let ye = state_at(stepper, sys, te, t_prev, &y_prev, t, y)?;
+            observer.event(i, te, &ye);
+            if events.action(i) == Action::Stop {
+                *y = ye;
+                return Ok(Outcome {
+                    t: te,
+                    reason: Reason::Event {
+                        index: i,
+                        t: te,
+                        y: ye,
+                    },
+                    stats: stepper.stats().since(&stats0),
+                });
+            }
+        }
+        while let Some(ts) = samples.peek() {
+            if ts > t || ts > t_end {
+                break;
+            }
+            let ys = state_at(stepper, sys, ts, t_prev, &y_prev, t, y)?;
+            observer.sample(ts, &ys);
+            samples.advance();
+        }
+        g_prev = g_new;
+        observer.step(&info, t, y);
+    }
+    Ok(Outcome {
+        t,
+        reason: Reason::Finished,
+        stats: stepper.stats().since(&stats0),
+    })
+}
