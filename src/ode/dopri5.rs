@@ -24,7 +24,7 @@
 use nalgebra::SVector;
 
 use super::explicit::{check_step_args, model};
-use super::{all_finite, OdeError, OdeSystem, StepInfo, Stats, Stepper};
+use super::{all_finite, OdeError, OdeSystem, Stats, StepInfo, Stepper};
 use crate::error::check;
 use crate::{lit, to_f64, ParamError, Scalar};
 
@@ -188,8 +188,7 @@ impl<T: Scalar> StepControl<T> {
     /// # Errors
     /// [`ParamError::OutOfRange`] / [`ParamError::NotPositive`] outside (0, 1].
     pub fn with_fac_min(mut self, fac_min: T) -> Result<Self, ParamError> {
-        self.fac_min =
-            check::in_range("fac_min", check::positive("fac_min", fac_min)?, 0.0, 1.0)?;
+        self.fac_min = check::in_range("fac_min", check::positive("fac_min", fac_min)?, 0.0, 1.0)?;
         Ok(self)
     }
 
@@ -497,8 +496,7 @@ impl<T: Scalar, const N: usize> Dopri5<T, N> {
             ydiff,
             bspl,
             ydiff - k[6] * h - bspl,
-            (k[0] * d[0] + k[2] * d[1] + k[3] * d[2] + k[4] * d[3] + k[5] * d[4] + k[6] * d[5])
-                * h,
+            (k[0] * d[0] + k[2] * d[1] + k[3] * d[2] + k[4] * d[3] + k[5] * d[4] + k[6] * d[5]) * h,
         ];
         self.rcont_valid = true;
     }
@@ -555,7 +553,10 @@ impl<T: Scalar, const N: usize> Stepper<T, N> for Dopri5<T, N> {
                 h = t_limit - t_start;
             }
             let too_small = !landed && h < self.ctl.h_min;
-            if too_small || !(lit::<T>(0.1) * h > eps * t_start.abs()) || rejected >= self.ctl.max_rejects {
+            if too_small
+                || !(lit::<T>(0.1) * h > eps * t_start.abs())
+                || rejected >= self.ctl.max_rejects
+            {
                 return Err(OdeError::StepSizeUnderflow {
                     t: to_f64(t_start),
                     h: to_f64(h),
@@ -573,8 +574,8 @@ impl<T: Scalar, const N: usize> Stepper<T, N> for Dopri5<T, N> {
             let y4 = *y + (k[0] * co.a4[0] + k[1] * co.a4[1] + k[2] * co.a4[2]) * h;
             let t4 = t_start + c4 * h;
             sys.rhs(t4, &y4, &mut k[3]).map_err(model(t4))?;
-            let y5 = *y
-                + (k[0] * co.a5[0] + k[1] * co.a5[1] + k[2] * co.a5[2] + k[3] * co.a5[3]) * h;
+            let y5 =
+                *y + (k[0] * co.a5[0] + k[1] * co.a5[1] + k[2] * co.a5[2] + k[3] * co.a5[3]) * h;
             let t5 = t_start + c5 * h;
             sys.rhs(t5, &y5, &mut k[4]).map_err(model(t5))?;
             let y6 = *y

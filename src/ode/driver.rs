@@ -16,7 +16,7 @@
 use nalgebra::SVector;
 
 use super::events::illinois;
-use super::{all_finite, Action, EventSet, OdeError, OdeSystem, StepInfo, Stats, Stepper};
+use super::{all_finite, Action, EventSet, OdeError, OdeSystem, Stats, StepInfo, Stepper};
 use crate::error::check;
 use crate::{lit, to_f64, ParamError, Scalar};
 
@@ -270,9 +270,7 @@ impl<'a, T: Scalar> SampleCursor<'a, T> {
         match self.samples {
             Samples::None => None,
             Samples::At(s) => s.get(self.next).copied(),
-            Samples::Every { start, period } => {
-                Some(start + lit::<T>(self.next as f64) * period)
-            }
+            Samples::Every { start, period } => Some(start + lit::<T>(self.next as f64) * period),
         }
     }
 
@@ -459,16 +457,34 @@ where
         let mut g_new = [T::zero(); M];
         let mut found = [(T::zero(), 0_usize); M];
         let mut n_found = 0_usize;
-        for (i, (gp, gn)) in g_prev.iter().zip(g_new.iter_mut()).enumerate() {
+        let tol = options
+            .event_tol
+            .unwrap_or_else(|| four_eps * (t_prev.abs() + t.abs()));
+        let (yp, yc) = (y_prev, *y);
+        for (i, (gp, gn)) in g_prev.iter_mut().zip(g_new.iter_mut()).enumerate() {
             *gn = event_value(events, i, t, y)?;
+            let mut a = t_prev;
+            if steps == 1 {
+                // Look-ahead at the start of a call: a run that starts on (or a rounding
+                // error away from) a root — typically the state returned by a stopping event —
+                // takes the sign just after t0 as its reference, so that root neither re-fires
+                // nor hides the next crossing in the same step.
+                let delta = (tol * lit(100.0)).min((t - t_prev) * lit(0.5));
+                let ta = t_prev + delta;
+                if ta > t_prev && ta < t {
+                    let ya = state_at(stepper, sys, ta, t_prev, &yp, t, &yc)?;
+                    let ga = event_value(events, i, ta, &ya)?;
+                    let zero = T::zero();
+                    if *gp == zero || (ga < zero) != (*gp < zero) {
+                        *gp = ga;
+                        a = ta;
+                    }
+                }
+            }
             if !events.direction(i).accepts(*gp, *gn) {
                 continue;
             }
-            let tol = options
-                .event_tol
-                .unwrap_or_else(|| four_eps * (t_prev.abs() + t.abs()));
-            let (yp, yc) = (y_prev, *y);
-            let te = illinois(t_prev, *gp, t, *gn, tol, MAX_EVENT_ITER, |s| {
+            let te = illinois(a, *gp, t, *gn, tol, MAX_EVENT_ITER, |s| {
                 let ys = state_at(stepper, sys, s, t_prev, &yp, t, &yc)?;
                 event_value(events, i, s, &ys)
             })?;

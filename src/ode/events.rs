@@ -308,13 +308,24 @@ mod tests {
         assert!(r.cos() <= 0.0, "root must be on the new side");
         // A very flat-then-steep function (regula falsi's bad case): t^9 − 0.5^9 on [0, 1].
         let mut n = 0;
-        let r = illinois(0.0, -(0.5f64.powi(9)), 1.0, 1.0 - 0.5f64.powi(9), 1e-13, 200, |t| {
-            n += 1;
-            Ok::<_, ()>(t.powi(9) - 0.5f64.powi(9))
-        })
+        let r = illinois(
+            0.0,
+            -(0.5f64.powi(9)),
+            1.0,
+            1.0 - 0.5f64.powi(9),
+            1e-13,
+            200,
+            |t| {
+                n += 1;
+                Ok::<_, ()>(t.powi(9) - 0.5f64.powi(9))
+            },
+        )
         .unwrap();
         assert!((r - 0.5).abs() < 1e-12, "{r}");
-        assert!(n < 60, "Illinois must not stall like regula falsi: {n} evaluations");
+        assert!(
+            n < 60,
+            "Illinois must not stall like regula falsi: {n} evaluations"
+        );
     }
 
     #[test]

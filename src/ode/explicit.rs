@@ -12,7 +12,7 @@
 
 use nalgebra::SVector;
 
-use super::{all_finite, OdeError, OdeSystem, StepInfo, Stats, Stepper, Tableau};
+use super::{all_finite, OdeError, OdeSystem, Stats, StepInfo, Stepper, Tableau};
 use crate::error::check;
 use crate::{lit, to_f64, ParamError, Scalar};
 
@@ -140,7 +140,10 @@ impl<T: Scalar, const N: usize> ExplicitRk<T, N, 4> {
 /// Wraps a model error with the time of the failing evaluation.
 #[inline]
 pub(crate) fn model<T: Scalar, E>(t: T) -> impl FnOnce(E) -> OdeError<E> {
-    move |error| OdeError::Model { t: to_f64(t), error }
+    move |error| OdeError::Model {
+        t: to_f64(t),
+        error,
+    }
 }
 
 /// Checks the common preconditions of a step.
