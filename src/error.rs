@@ -168,4 +168,7 @@ pub enum Error {
     /// Undefined kinematics (zero-length line, non-finite input).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// Undefined or ill-conditioned statics (coplanar taglines, payload above the jib head).
+    #[error(transparent)]
+    Statics(#[from] crate::statics::StaticsError),
 }

@@ -8,6 +8,8 @@
 //!   position, velocity and acceleration of crane-fixed points;
 //! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
+//! - [`statics`]: equilibrium family, feasible tension intervals, tension allocation and the
+//!   holdable workspace (Eq. 28–40);
 //! - [`ode`]: the ODE system and stepper traits and the integrators.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
@@ -46,6 +48,7 @@ pub mod frames;
 pub mod geometry;
 pub mod ode;
 mod scalar;
+pub mod statics;
 pub mod tagline;
 
 pub use error::{Error, KinematicsError, ParamError};

@@ -1,0 +1,1143 @@
+//! Statics of the payload: equilibrium under the hoist rope and three taglines, the
+//! one-parameter family of tension sets, its feasible interval under tension bounds, tension
+//! allocation for controllers, and the statically holdable workspace (paper §4.3, Eq. 28–40;
+//! `MODEL.md` §4).
+//!
+//! # Equilibrium
+//! Inertial frame, `z0` up. With `h = (D − P)/|D − P|` the hoist direction (from the payload
+//! `P` towards the jib head `D`), `e_i = (Q_i − P)/|Q_i − P|` the tagline pull directions,
+//! `E = [e1 e2 e3]` and the *load* `w = m g z0 − f_ext`:
+//!
+//! ```text
+//! Σ T_i e_i + F_R h + f_ext − m g z0 = 0      ⇔      E·T + F_R·h = w
+//! ```
+//!
+//! Three equations, four unknowns `(T1, T2, T3, F_R)`: a one-parameter family.
+//!
+//! # Parametrisation (this crate's choice)
+//! The parameter is the hoist tension itself, `s = F_R` [N]. When `E` is invertible (the three
+//! exits and the payload not coplanar):
+//!
+//! ```text
+//! T(s) = a + s·b,     a = E⁻¹·w,     b = −E⁻¹·h,     F_R(s) = s
+//! ```
+//!
+//! `E⁻¹` is the closed-form adjugate: its rows are `(e2×e3, e3×e1, e1×e2)/det`,
+//! `det = e1·(e2×e3)`. Conditioning is measured by the Frobenius condition number
+//! `κ_F = ‖E‖_F·‖E⁻¹‖_F` (≥ 3 for unit columns); a geometry with `κ_F` above a caller-given limit
+//! is a typed error ([`StaticsError::Singular`]) that reports `κ_F`.
+//!
+//! # Feasible interval
+//! Bounds `T_min,i ≤ T_i ≤ T_max,i` (six constraints, linear in `s`) and `F_R ≥ F_R,min`
+//! (one) cut the family to an interval `[s_lo, s_hi]`:
+//!
+//! ```text
+//! b_i > 0:  (T_min,i − a_i)/b_i ≤ s ≤ (T_max,i − a_i)/b_i
+//! b_i < 0:  (T_max,i − a_i)/b_i ≤ s ≤ (T_min,i − a_i)/b_i
+//! b_i = 0:  T_min,i ≤ a_i ≤ T_max,i  (independent of s)
+//! s ≥ F_R,min
+//! ```
+//!
+//! `s_lo` is the largest lower bound and `s_hi` the smallest upper bound; the constraints that
+//! give them are the *binding* constraints ([`Interval`]). If `s_lo > s_hi` the result is
+//! [`Feasibility::Infeasible`] naming the two conflicting constraints and the gap `s_lo − s_hi`
+//! [N]. It is a result, never an error and never NaN.
+//!
+//! The paper's symmetric planar case (Eq. 28–40) is in [`planar`], the controller-facing
+//! allocation in [`allocation`], the holdable workspace in [`workspace`]. Derivations and the
+//! Table 1 numbers: `docs/statics.md`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::error::{check, ParamError};
+use crate::frames::PointMotion;
+use crate::geometry::CraneKinematics;
+use crate::tagline::{LineState, MIN_LINE_LENGTH};
+use crate::{lit, to_f64, Scalar};
+
+pub mod allocation;
+pub mod planar;
+pub mod workspace;
+
+pub use allocation::{allocate, Allocation, AllocationStatus, Preference};
+pub use planar::Planar;
+pub use workspace::{Cell, Grid, Workspace};
+
+/// Default limit on the Frobenius condition number `κ_F` of `E = [e1 e2 e3]`: `1e6`.
+///
+/// Tensions amplify the load by up to `κ_F`; at `1e6` the f64 equilibrium residual of the
+/// closed-form inverse stays below about `1e-10` of the load. For `f32` pick a smaller limit
+/// (about `1e3`).
+pub const DEFAULT_MAX_CONDITION: f64 = 1e6;
+
+/// One of the three taglines (paper: taglines I, II, III; exits F, N, S).
+///
+/// # Example
+/// ```
+/// use ttas::statics::Line;
+/// assert_eq!(Line::Two.index(), 1);
+/// assert_eq!(Line::ALL.map(Line::index), [0, 1, 2]);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Line {
+    /// Tagline I (exit F).
+    One,
+    /// Tagline II (exit N).
+    Two,
+    /// Tagline III (exit S).
+    Three,
+}
+
+impl Line {
+    /// The three lines in order.
+    pub const ALL: [Line; 3] = [Line::One, Line::Two, Line::Three];
+
+    /// Zero-based index (`One → 0`).
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::statics::Line::Three.index(), 2);
+    /// ```
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            Line::One => 0,
+            Line::Two => 1,
+            Line::Three => 2,
+        }
+    }
+}
+
+/// A rope of the system: a tagline or the hoist.
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Line, Member};
+/// assert_ne!(Member::Tagline(Line::One), Member::Hoist);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Member {
+    /// A tagline.
+    Tagline(Line),
+    /// The hoist rope from the payload to the jib head D.
+    Hoist,
+}
+
+/// One of the seven constraints on the family.
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Constraint, Line};
+/// let c = Constraint::Max(Line::One);
+/// assert!(matches!(c, Constraint::Max(Line::One)));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Constraint {
+    /// `T_i ≥ T_min,i`.
+    Min(Line),
+    /// `T_i ≤ T_max,i`.
+    Max(Line),
+    /// `F_R ≥ F_R,min` (hoist taut).
+    Hoist,
+}
+
+/// Errors of the statics: inputs for which equilibrium is undefined or numerically meaningless.
+///
+/// An *infeasible* state (no tensions within bounds) is not an error: see [`Feasibility`].
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::statics::{LineGeometry, StaticsError};
+/// let d = Vector3::new(0.0, 0.0, 2.0);
+/// let p = Vector3::new(0.0, 0.0, f64::NAN);
+/// let e = LineGeometry::from_points(&d, &p, &[d, d, d], 1e6).unwrap_err();
+/// assert_eq!(e, StaticsError::NonFinite { field: "payload" });
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StaticsError {
+    /// An input vector or value was NaN or infinite.
+    #[error("non-finite statics input `{field}`")]
+    NonFinite {
+        /// Which input.
+        field: &'static str,
+    },
+    /// A rope is shorter than [`MIN_LINE_LENGTH`] (payload at an exit point or at the jib head),
+    /// or a given direction vector is zero.
+    #[error("{member:?} length {length} m is below the minimum {min} m")]
+    ZeroLength {
+        /// Which rope.
+        member: Member,
+        /// The length (or direction norm) found.
+        length: f64,
+        /// The smallest accepted value.
+        min: f64,
+    },
+    /// The payload is level with or above the jib head: the hoist rope would not hang.
+    #[error("payload is not below the jib head (elevation sine {elevation} >= 0)")]
+    PayloadAboveJibHead {
+        /// `(P − D)·z0 / |P − D|`: sine of the payload's elevation seen from D (≥ 0 here).
+        elevation: f64,
+    },
+    /// The three tagline directions are (nearly) coplanar: `E` is singular or ill-conditioned.
+    #[error("tagline directions nearly coplanar: condition number {condition} > {max_condition}")]
+    Singular {
+        /// Frobenius condition number `κ_F = ‖E‖_F ‖E⁻¹‖_F` (infinite when `det E = 0`).
+        condition: f64,
+        /// The accepted limit.
+        max_condition: f64,
+    },
+    /// The geometry is not the paper's symmetric planar case (see [`Planar`]).
+    #[error("geometry is not symmetric planar: asymmetry {asymmetry} > {tolerance}")]
+    NotPlanar {
+        /// Largest deviation from the symmetry conditions (unit-vector components).
+        asymmetry: f64,
+        /// The accepted tolerance.
+        tolerance: f64,
+    },
+    /// An invalid parameter.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+/// The load on the payload: mass, gravity and an optional external force.
+///
+/// The load vector is `w = m g z0 − f_ext` [N]. For a quasi-static check of a moving payload
+/// put the inertial force into `f_ext` with [`Load::with_inertia`] (`f_ext − m·a`).
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::statics::Load;
+/// let load = Load::new(25.0, 9.8, Vector3::new(10.0, 0.0, 0.0)).unwrap();
+/// assert_eq!(load.demand(), Vector3::new(-10.0, 0.0, 245.0));
+/// assert!(Load::new(-1.0, 9.8, Vector3::zeros()).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Load<T: Scalar> {
+    mass: T,
+    gravity: T,
+    external: Vector3<T>,
+}
+
+impl<T: Scalar> Load<T> {
+    /// Builds a load: `mass` [kg] > 0, `gravity` [m/s²] ≥ 0, `external` force [N] finite.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `mass`, `gravity` or `external.x|y|z`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{statics::Load, ParamError};
+    /// let e = Load::new(-2.0, 9.8, nalgebra::Vector3::zeros()).unwrap_err();
+    /// assert_eq!(e, ParamError::NotPositive { field: "mass", value: -2.0 });
+    /// ```
+    pub fn new(mass: T, gravity: T, external: Vector3<T>) -> Result<Self, ParamError> {
+        check::positive("mass", mass)?;
+        check::non_negative("gravity", gravity)?;
+        check::finite("external.x", external.x)?;
+        check::finite("external.y", external.y)?;
+        check::finite("external.z", external.z)?;
+        Ok(Self {
+            mass,
+            gravity,
+            external,
+        })
+    }
+
+    /// The paper's payload: `m = 25 kg`, `g = 9.8 m/s²`, no external force.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::statics::Load::<f64>::paper().weight(), 245.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            mass: lit(25.0),
+            gravity: lit(9.8),
+            external: Vector3::zeros(),
+        }
+    }
+
+    /// A copy with the inertial force of an acceleration `a` [m/s²] added: `f_ext − m·a`.
+    ///
+    /// # Errors
+    /// [`ParamError::NotFinite`] (`external.x|y|z`) if the result is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let l = ttas::statics::Load::<f64>::paper().with_inertia(&Vector3::new(1.0, 0.0, 0.0))
+    ///     .unwrap();
+    /// assert_eq!(l.external(), Vector3::new(-25.0, 0.0, 0.0));
+    /// ```
+    pub fn with_inertia(self, acceleration: &Vector3<T>) -> Result<Self, ParamError> {
+        Self::new(
+            self.mass,
+            self.gravity,
+            self.external - acceleration * self.mass,
+        )
+    }
+
+    /// Mass `m` [kg].
+    #[must_use]
+    pub fn mass(&self) -> T {
+        self.mass
+    }
+    /// Gravity `g` [m/s²].
+    #[must_use]
+    pub fn gravity(&self) -> T {
+        self.gravity
+    }
+    /// External force `f_ext` [N].
+    #[must_use]
+    pub fn external(&self) -> Vector3<T> {
+        self.external
+    }
+    /// Weight `m g` [N], the scale used by tolerances.
+    #[must_use]
+    pub fn weight(&self) -> T {
+        self.mass * self.gravity
+    }
+
+    /// The load vector `w = m g z0 − f_ext` [N] that taglines and hoist must balance.
+    ///
+    /// # Example
+    /// ```
+    /// let w = ttas::statics::Load::<f64>::paper().demand();
+    /// assert_eq!(w.z, 245.0);
+    /// ```
+    #[must_use]
+    pub fn demand(&self) -> Vector3<T> {
+        Vector3::new(T::zero(), T::zero(), self.weight()) - self.external
+    }
+}
+
+const T_MIN_NAMES: [&str; 3] = ["t_min[0]", "t_min[1]", "t_min[2]"];
+const T_MAX_NAMES: [&str; 3] = ["t_max[0]", "t_max[1]", "t_max[2]"];
+
+/// Tension bounds: per tagline `0 ≤ T_min,i ≤ T_i ≤ T_max,i` (finite) and the hoist minimum
+/// `F_R ≥ F_R,min ≥ 0` [N].
+///
+/// Taglines only pull, so `T_min,i ≥ 0`; `F_R,min = 0` is the paper's `F_Rz ≥ 0` (Eq. 39).
+///
+/// # Example
+/// ```
+/// use ttas::{statics::Bounds, ParamError};
+/// let b = Bounds::uniform(5.0, 400.0, 0.0).unwrap();
+/// assert_eq!(b.t_max(), [400.0; 3]);
+/// let e = Bounds::new([0.0, 50.0, 0.0], [100.0, 40.0, 100.0], 0.0).unwrap_err();
+/// assert!(matches!(e, ParamError::Inconsistent { field: "t_min[1]", other: "t_max[1]", .. }));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds<T: Scalar> {
+    t_min: [T; 3],
+    t_max: [T; 3],
+    hoist_min: T,
+}
+
+impl<T: Scalar> Bounds<T> {
+    /// Builds and validates the bounds [N].
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `t_min[i]` (not finite or negative), `t_max[i]` (not finite),
+    /// `t_min[i]`/`t_max[i]` ([`ParamError::Inconsistent`] if `T_min > T_max`) or `hoist_min`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{statics::Bounds, ParamError};
+    /// let e = Bounds::new([-1.0, 0.0, 0.0], [9.0; 3], 0.0).unwrap_err();
+    /// assert_eq!(e, ParamError::Negative { field: "t_min[0]", value: -1.0 });
+    /// ```
+    pub fn new(t_min: [T; 3], t_max: [T; 3], hoist_min: T) -> Result<Self, ParamError> {
+        for i in 0..3 {
+            check::non_negative(T_MIN_NAMES[i], t_min[i])?;
+            check::finite(T_MAX_NAMES[i], t_max[i])?;
+            if t_min[i] > t_max[i] {
+                return Err(ParamError::Inconsistent {
+                    field: T_MIN_NAMES[i],
+                    value: to_f64(t_min[i]),
+                    other: T_MAX_NAMES[i],
+                    other_value: to_f64(t_max[i]),
+                });
+            }
+        }
+        check::non_negative("hoist_min", hoist_min)?;
+        Ok(Self {
+            t_min,
+            t_max,
+            hoist_min,
+        })
+    }
+
+    /// The same bounds on all three taglines.
+    ///
+    /// # Errors
+    /// As [`Bounds::new`].
+    ///
+    /// # Example
+    /// ```
+    /// let b = ttas::statics::Bounds::uniform(0.0, 100.0, 10.0).unwrap();
+    /// assert_eq!(b.hoist_min(), 10.0);
+    /// ```
+    pub fn uniform(t_min: T, t_max: T, hoist_min: T) -> Result<Self, ParamError> {
+        Self::new([t_min; 3], [t_max; 3], hoist_min)
+    }
+
+    /// Lower tagline bounds `T_min,i` [N].
+    #[must_use]
+    pub fn t_min(&self) -> [T; 3] {
+        self.t_min
+    }
+    /// Upper tagline bounds `T_max,i` [N].
+    #[must_use]
+    pub fn t_max(&self) -> [T; 3] {
+        self.t_max
+    }
+    /// Hoist minimum `F_R,min` [N].
+    #[must_use]
+    pub fn hoist_min(&self) -> T {
+        self.hoist_min
+    }
+
+    /// The seven slacks of a state (≥ 0 when satisfied) [N]:
+    /// `[T1−T_min,1, T2−T_min,2, T3−T_min,3, T_max,1−T1, T_max,2−T2, T_max,3−T3, F_R−F_R,min]`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let b = ttas::statics::Bounds::uniform(0.0, 10.0, 1.0).unwrap();
+    /// let s = b.slacks(&Vector3::new(1.0, 2.0, 3.0), 4.0);
+    /// assert_eq!(s, [1.0, 2.0, 3.0, 9.0, 8.0, 7.0, 3.0]);
+    /// ```
+    #[must_use]
+    pub fn slacks(&self, tensions: &Vector3<T>, hoist: T) -> [T; 7] {
+        let t = tensions;
+        [
+            t.x - self.t_min[0],
+            t.y - self.t_min[1],
+            t.z - self.t_min[2],
+            self.t_max[0] - t.x,
+            self.t_max[1] - t.y,
+            self.t_max[2] - t.z,
+            hoist - self.hoist_min,
+        ]
+    }
+
+    /// The smallest of the seven [`slacks`](Self::slacks) [N]: ≥ 0 iff the state satisfies every
+    /// bound.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let b = ttas::statics::Bounds::uniform(0.0, 10.0, 1.0).unwrap();
+    /// assert_eq!(b.margin(&Vector3::new(1.0, 2.0, 3.0), 4.0), 1.0);
+    /// assert_eq!(b.margin(&Vector3::new(1.0, 12.0, 3.0), 4.0), -2.0);
+    /// ```
+    #[must_use]
+    pub fn margin(&self, tensions: &Vector3<T>, hoist: T) -> T {
+        let s = self.slacks(tensions, hoist);
+        s.iter().fold(s[6], |m, &x| m.min(x))
+    }
+
+    /// Clamps each tension into its bounds and the hoist tension to `≥ F_R,min`.
+    #[inline]
+    pub(crate) fn clamp(&self, t: &Vector3<T>, hoist: T) -> (Vector3<T>, T) {
+        (
+            Vector3::new(
+                t.x.max(self.t_min[0]).min(self.t_max[0]),
+                t.y.max(self.t_min[1]).min(self.t_max[1]),
+                t.z.max(self.t_min[2]).min(self.t_max[2]),
+            ),
+            hoist.max(self.hoist_min),
+        )
+    }
+}
+
+/// The rope directions at the payload and the closed-form inverse of `E = [e1 e2 e3]`.
+///
+/// Built from inertial points, from unit directions, or from crane kinematics; validated:
+/// finite, ropes longer than [`MIN_LINE_LENGTH`], payload below the jib head, and
+/// `κ_F(E) ≤ max_condition`.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::statics::{LineGeometry, StaticsError};
+/// let d = Vector3::new(0.0, 0.0, 3.0);
+/// let p = Vector3::zeros();
+/// let exits = [Vector3::new(1.0, 0.0, 2.0), Vector3::new(-1.0, -1.0, 2.0),
+///              Vector3::new(-1.0, 1.0, 2.0)];
+/// let g = LineGeometry::from_points(&d, &p, &exits, 1e6).unwrap();
+/// assert_eq!(g.hoist(), Vector3::z());
+/// // Exits in one plane with the payload: singular.
+/// let flat = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0),
+///             Vector3::new(-1.0, -1.0, 0.0)];
+/// assert!(matches!(LineGeometry::from_points(&d, &p, &flat, 1e6),
+///                  Err(StaticsError::Singular { .. })));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineGeometry<T: Scalar> {
+    hoist: Vector3<T>,
+    directions: Matrix3<T>,
+    inverse: Matrix3<T>,
+    condition: T,
+}
+
+/// Unit vector and length of `v`, or the error for rope `member`.
+#[inline]
+fn unit<T: Scalar>(v: Vector3<T>, member: Member) -> Result<(Vector3<T>, T), StaticsError> {
+    let n = v.norm();
+    if n < lit::<T>(MIN_LINE_LENGTH) {
+        return Err(StaticsError::ZeroLength {
+            member,
+            length: to_f64(n),
+            min: MIN_LINE_LENGTH,
+        });
+    }
+    Ok((v / n, n))
+}
+
+#[inline]
+fn finite_vec<T: Scalar>(field: &'static str, v: &Vector3<T>) -> Result<(), StaticsError> {
+    if v.x.is_finite() && v.y.is_finite() && v.z.is_finite() {
+        Ok(())
+    } else {
+        Err(StaticsError::NonFinite { field })
+    }
+}
+
+impl<T: Scalar> LineGeometry<T> {
+    /// From inertial points: jib head `D`, payload `P`, exits `Q_1..3` [m].
+    ///
+    /// # Errors
+    /// [`StaticsError::NonFinite`] (`jib_head`, `payload`, `exits`),
+    /// [`StaticsError::ZeroLength`], [`StaticsError::PayloadAboveJibHead`],
+    /// [`StaticsError::Singular`], [`StaticsError::Param`] for an invalid `max_condition`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{LineGeometry, StaticsError};
+    /// let d = Vector3::new(0.0, 0.0, 1.0);
+    /// let p = Vector3::new(0.0, 0.0, 2.0); // above D
+    /// let q = [Vector3::x(), Vector3::y(), -Vector3::y()];
+    /// assert!(matches!(LineGeometry::from_points(&d, &p, &q, 1e6),
+    ///                  Err(StaticsError::PayloadAboveJibHead { .. })));
+    /// ```
+    pub fn from_points(
+        jib_head: &Vector3<T>,
+        payload: &Vector3<T>,
+        exits: &[Vector3<T>; 3],
+        max_condition: T,
+    ) -> Result<Self, StaticsError> {
+        finite_vec("jib_head", jib_head)?;
+        finite_vec("payload", payload)?;
+        for q in exits {
+            finite_vec("exits", q)?;
+        }
+        let (h, _) = unit(jib_head - payload, Member::Hoist)?;
+        let (e1, _) = unit(exits[0] - payload, Member::Tagline(Line::One))?;
+        let (e2, _) = unit(exits[1] - payload, Member::Tagline(Line::Two))?;
+        let (e3, _) = unit(exits[2] - payload, Member::Tagline(Line::Three))?;
+        Self::build(h, [e1, e2, e3], max_condition)
+    }
+
+    /// From directions: the hoist direction `h` (payload towards D) and the tagline pull
+    /// directions `e_i`; each is normalised (it need not be unit, but must be non-zero).
+    ///
+    /// # Errors
+    /// As [`LineGeometry::from_points`] (`hoist`, `directions`).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::LineGeometry;
+    /// let g = LineGeometry::from_directions(&Vector3::new(0.0, 0.0, 2.0),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// assert!(g.condition() >= 3.0);
+    /// ```
+    pub fn from_directions(
+        hoist: &Vector3<T>,
+        directions: &[Vector3<T>; 3],
+        max_condition: T,
+    ) -> Result<Self, StaticsError> {
+        finite_vec("hoist", hoist)?;
+        for e in directions {
+            finite_vec("directions", e)?;
+        }
+        let (h, _) = unit(*hoist, Member::Hoist)?;
+        let (e1, _) = unit(directions[0], Member::Tagline(Line::One))?;
+        let (e2, _) = unit(directions[1], Member::Tagline(Line::Two))?;
+        let (e3, _) = unit(directions[2], Member::Tagline(Line::Three))?;
+        Self::build(h, [e1, e2, e3], max_condition)
+    }
+
+    /// From the tagline states of [`crate::tagline::taglines`] and the hoist direction.
+    ///
+    /// # Errors
+    /// As [`LineGeometry::from_directions`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::{CraneConfig, PointMotion, ShipMotion};
+    /// use ttas::{geometry::Crane, statics::LineGeometry, tagline::taglines};
+    /// let k = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+    /// let p = PointMotion::at_rest(k.jib_head.position - nalgebra::Vector3::z() * 1.2);
+    /// let lines = taglines(&k.exits, &p).unwrap();
+    /// let g = LineGeometry::from_lines(&nalgebra::Vector3::z(), &lines, 1e6).unwrap();
+    /// assert_eq!(g.direction(ttas::statics::Line::One), lines[0].direction);
+    /// ```
+    pub fn from_lines(
+        hoist: &Vector3<T>,
+        lines: &[LineState<T>; 3],
+        max_condition: T,
+    ) -> Result<Self, StaticsError> {
+        Self::from_directions(
+            hoist,
+            &[lines[0].direction, lines[1].direction, lines[2].direction],
+            max_condition,
+        )
+    }
+
+    /// From crane kinematics (positions of D and of the exits F, N, S) and the payload.
+    ///
+    /// Only positions are used; for a quasi-static check add the payload's acceleration to the
+    /// load with [`Load::with_inertia`].
+    ///
+    /// # Errors
+    /// As [`LineGeometry::from_points`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::{CraneConfig, PointMotion, ShipMotion};
+    /// use ttas::{geometry::Crane, statics::LineGeometry};
+    /// let k = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+    /// let p = PointMotion::at_rest(k.jib_head.position - nalgebra::Vector3::z() * 1.2);
+    /// let g = LineGeometry::from_kinematics(&k, &p, 1e6).unwrap();
+    /// assert!((g.hoist() - nalgebra::Vector3::z()).norm() < 1e-15);
+    /// ```
+    pub fn from_kinematics(
+        kinematics: &CraneKinematics<T>,
+        payload: &PointMotion<T>,
+        max_condition: T,
+    ) -> Result<Self, StaticsError> {
+        Self::from_points(
+            &kinematics.jib_head.position,
+            &payload.position,
+            &[
+                kinematics.exits[0].position,
+                kinematics.exits[1].position,
+                kinematics.exits[2].position,
+            ],
+            max_condition,
+        )
+    }
+
+    #[inline]
+    fn build(h: Vector3<T>, e: [Vector3<T>; 3], max_condition: T) -> Result<Self, StaticsError> {
+        check::positive("max_condition", max_condition)?;
+        if h.z <= T::zero() {
+            return Err(StaticsError::PayloadAboveJibHead {
+                elevation: to_f64(-h.z),
+            });
+        }
+        let [e1, e2, e3] = e;
+        let r1 = e2.cross(&e3);
+        let r2 = e3.cross(&e1);
+        let r3 = e1.cross(&e2);
+        let det = e1.dot(&r1);
+        let norm_e = (e1.norm_squared() + e2.norm_squared() + e3.norm_squared()).sqrt();
+        let norm_adj = (r1.norm_squared() + r2.norm_squared() + r3.norm_squared()).sqrt();
+        let num = norm_e * norm_adj;
+        // κ_F = num/|det|; compared without dividing so that det = 0 needs no special case.
+        let well_conditioned = num <= max_condition * det.abs();
+        if !well_conditioned {
+            return Err(StaticsError::Singular {
+                condition: to_f64(num) / to_f64(det.abs()),
+                max_condition: to_f64(max_condition),
+            });
+        }
+        let inv_det = T::one() / det;
+        let inverse = Matrix3::from_rows(&[
+            (r1 * inv_det).transpose(),
+            (r2 * inv_det).transpose(),
+            (r3 * inv_det).transpose(),
+        ]);
+        Ok(Self {
+            hoist: h,
+            directions: Matrix3::from_columns(&[e1, e2, e3]),
+            inverse,
+            condition: num / det.abs(),
+        })
+    }
+
+    /// Hoist direction `h = (D − P)/|D − P|` (unit).
+    #[must_use]
+    pub fn hoist(&self) -> Vector3<T> {
+        self.hoist
+    }
+    /// `E = [e1 e2 e3]`: the unit tagline pull directions as columns.
+    #[must_use]
+    pub fn directions(&self) -> Matrix3<T> {
+        self.directions
+    }
+    /// Pull direction `e_i` of one tagline (unit).
+    #[must_use]
+    pub fn direction(&self, line: Line) -> Vector3<T> {
+        self.directions.column(line.index()).into_owned()
+    }
+    /// Closed-form `E⁻¹` (adjugate over determinant).
+    #[must_use]
+    pub fn inverse(&self) -> Matrix3<T> {
+        self.inverse
+    }
+    /// Frobenius condition number `κ_F = ‖E‖_F ‖E⁻¹‖_F` (≥ 3).
+    #[must_use]
+    pub fn condition(&self) -> T {
+        self.condition
+    }
+}
+
+/// A validated statics problem: geometry, load and bounds.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::statics::{Bounds, Feasibility, LineGeometry, Load, StaticsProblem};
+/// let g = LineGeometry::from_directions(&Vector3::z(),
+///     &[Vector3::new(1.0, 0.0, 1.0), Vector3::new(-1.0, -1.0, 1.0),
+///       Vector3::new(-1.0, 1.0, 1.0)], 1e6).unwrap();
+/// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 500.0, 0.0).unwrap());
+/// let Feasibility::Feasible(iv) = p.feasibility() else { panic!() };
+/// let t = p.family().tensions(iv.hi);
+/// assert!(p.residual(&t, iv.hi).norm() < 1e-9 * 245.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticsProblem<T: Scalar> {
+    geometry: LineGeometry<T>,
+    load: Load<T>,
+    bounds: Bounds<T>,
+}
+
+/// The one-parameter family `T(s) = a + s·b`, `F_R(s) = s` (parameter: the hoist tension [N]).
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// let f = ttas::statics::Family { offset: Vector3::new(1.0, 2.0, 3.0),
+///                                 slope: Vector3::new(-1.0, 0.0, 1.0) };
+/// assert_eq!(f.tensions(2.0), Vector3::new(-1.0, 2.0, 5.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Family<T: Scalar> {
+    /// `a = E⁻¹ w`: the tensions at `F_R = 0` [N].
+    pub offset: Vector3<T>,
+    /// `b = −E⁻¹ h`: tension change per newton of hoist tension [N/N].
+    pub slope: Vector3<T>,
+}
+
+impl<T: Scalar> Family<T> {
+    /// Tagline tensions `a + s·b` at hoist tension `s` [N].
+    #[inline]
+    #[must_use]
+    pub fn tensions(&self, hoist: T) -> Vector3<T> {
+        self.offset + self.slope * hoist
+    }
+}
+
+/// A non-empty feasible interval `[lo, hi]` of the hoist tension and its binding constraints.
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Constraint, Interval, Line};
+/// let iv = Interval { lo: 1.0, hi: 3.0, lower: Constraint::Hoist,
+///                     upper: Constraint::Min(Line::One) };
+/// assert_eq!(iv.width(), 2.0);
+/// assert!(iv.contains(2.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval<T: Scalar> {
+    /// Smallest feasible hoist tension `s_lo` [N].
+    pub lo: T,
+    /// Largest feasible hoist tension `s_hi` [N].
+    pub hi: T,
+    /// Constraint active at `lo` (violated just below it).
+    pub lower: Constraint,
+    /// Constraint active at `hi` (violated just above it).
+    pub upper: Constraint,
+}
+
+impl<T: Scalar> Interval<T> {
+    /// `hi − lo` [N].
+    #[must_use]
+    pub fn width(&self) -> T {
+        self.hi - self.lo
+    }
+    /// Whether `lo ≤ s ≤ hi`.
+    #[must_use]
+    pub fn contains(&self, s: T) -> bool {
+        self.lo <= s && s <= self.hi
+    }
+    /// `s` clamped into `[lo, hi]` (`lo` if `s` is NaN).
+    #[must_use]
+    pub fn clamp(&self, s: T) -> T {
+        // `max` of RealField returns the non-NaN operand for f32/f64; guard anyway.
+        if s >= self.lo {
+            s.min(self.hi)
+        } else {
+            self.lo
+        }
+    }
+}
+
+/// Why the family has no feasible member: the largest lower bound exceeds the smallest upper
+/// bound.
+///
+/// When `lower == upper` the constraint does not depend on the parameter (its line has
+/// `b_i = 0`) and is violated for every member by `gap` [N].
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Conflict, Constraint, Line};
+/// let c = Conflict { lower: Constraint::Hoist, upper: Constraint::Min(Line::Two), gap: 3.5 };
+/// assert!(c.gap > 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conflict<T: Scalar> {
+    /// The constraint giving the largest lower bound on `s`.
+    pub lower: Constraint,
+    /// The constraint giving the smallest upper bound on `s`.
+    pub upper: Constraint,
+    /// `s_lo − s_hi > 0` [N].
+    pub gap: T,
+}
+
+/// Whether a family has feasible members.
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Constraint, Feasibility, Interval};
+/// let f = Feasibility::Feasible(Interval { lo: 0.0, hi: 1.0, lower: Constraint::Hoist,
+///                                          upper: Constraint::Hoist });
+/// assert!(f.interval().is_some());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Feasibility<T: Scalar> {
+    /// The feasible interval of the hoist tension.
+    Feasible(Interval<T>),
+    /// No member satisfies all bounds.
+    Infeasible(Conflict<T>),
+}
+
+impl<T: Scalar> Feasibility<T> {
+    /// The interval, if feasible.
+    #[must_use]
+    pub fn interval(&self) -> Option<Interval<T>> {
+        match self {
+            Feasibility::Feasible(iv) => Some(*iv),
+            Feasibility::Infeasible(_) => None,
+        }
+    }
+    /// Whether feasible.
+    #[must_use]
+    pub fn is_feasible(&self) -> bool {
+        matches!(self, Feasibility::Feasible(_))
+    }
+}
+
+/// Raw 1-D bounds on the parameter before the verdict.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RawBounds<T: Scalar> {
+    pub(crate) lo: T,
+    pub(crate) lower: Constraint,
+    pub(crate) hi: T,
+    pub(crate) upper: Constraint,
+    /// A parameter-independent violation (`b_i = 0` and `a_i` outside its bounds).
+    pub(crate) fixed: Option<(Constraint, T)>,
+}
+
+impl<T: Scalar> RawBounds<T> {
+    #[inline]
+    pub(crate) fn verdict(&self) -> Feasibility<T> {
+        if let Some((c, gap)) = self.fixed {
+            return Feasibility::Infeasible(Conflict {
+                lower: c,
+                upper: c,
+                gap,
+            });
+        }
+        if self.lo <= self.hi {
+            Feasibility::Feasible(Interval {
+                lo: self.lo,
+                hi: self.hi,
+                lower: self.lower,
+                upper: self.upper,
+            })
+        } else {
+            Feasibility::Infeasible(Conflict {
+                lower: self.lower,
+                upper: self.upper,
+                gap: self.lo - self.hi,
+            })
+        }
+    }
+}
+
+/// Lower and upper bound that line `i` puts on `s` for `T_i = k_i + s b_i`.
+/// Returns `None` when `b_i = 0` (then the line does not bound `s`).
+#[inline]
+pub(crate) fn line_bounds<T: Scalar>(
+    k: T,
+    b: T,
+    t_min: T,
+    t_max: T,
+    line: Line,
+) -> Option<((T, Constraint), (T, Constraint))> {
+    if b > T::zero() {
+        Some((
+            ((t_min - k) / b, Constraint::Min(line)),
+            ((t_max - k) / b, Constraint::Max(line)),
+        ))
+    } else if b < T::zero() {
+        Some((
+            ((t_max - k) / b, Constraint::Max(line)),
+            ((t_min - k) / b, Constraint::Min(line)),
+        ))
+    } else {
+        None
+    }
+}
+
+/// Largest finite value of `T` (upper bound before any line bounds `s`).
+#[inline]
+fn big<T: Scalar>() -> T {
+    T::max_value().unwrap_or_else(|| lit(f64::MAX))
+}
+
+/// The 1-D feasible set of `s` for `T(s) = k + s·b` under `bounds` and `s ≥ F_R,min`.
+#[inline]
+pub(crate) fn raw_bounds<T: Scalar>(
+    k: &Vector3<T>,
+    b: &Vector3<T>,
+    bounds: &Bounds<T>,
+) -> RawBounds<T> {
+    let mut r = RawBounds {
+        lo: bounds.hoist_min,
+        lower: Constraint::Hoist,
+        // Never returned as is: with E invertible, b = −E⁻¹h ≠ 0, so some line sets `hi`.
+        hi: big(),
+        upper: Constraint::Hoist,
+        fixed: None,
+    };
+    for line in Line::ALL {
+        let i = line.index();
+        let (ki, bi) = (k[i], b[i]);
+        let (tmin, tmax) = (bounds.t_min[i], bounds.t_max[i]);
+        match line_bounds(ki, bi, tmin, tmax, line) {
+            Some(((lo, lc), (hi, hc))) => {
+                if lo > r.lo {
+                    r.lo = lo;
+                    r.lower = lc;
+                }
+                if hi < r.hi {
+                    r.hi = hi;
+                    r.upper = hc;
+                }
+            }
+            None => {
+                if ki < tmin {
+                    r.fixed = Some((Constraint::Min(line), tmin - ki));
+                } else if ki > tmax {
+                    r.fixed = Some((Constraint::Max(line), ki - tmax));
+                }
+            }
+        }
+    }
+    r
+}
+
+/// The parameter `s` in `[lo, hi]` maximising the smallest slack of the seven constraints, and
+/// that slack [N]. Closed form: the optimum of a concave piecewise-linear function in one
+/// variable lies where an increasing slack meets a decreasing one (≤ 4 × 3 candidates).
+#[inline]
+pub(crate) fn max_margin<T: Scalar>(
+    k: &Vector3<T>,
+    b: &Vector3<T>,
+    bounds: &Bounds<T>,
+    iv: &Interval<T>,
+) -> (T, T) {
+    // Slacks σ(s) = α + β s. Increasing ones: hoist and one per line with b ≠ 0; decreasing:
+    // one per line with b ≠ 0.
+    let mut inc = [(T::zero(), T::zero()); 4];
+    let mut dec = [(T::zero(), T::zero()); 3];
+    let mut n_inc = 1;
+    let mut n_dec = 0;
+    inc[0] = (-bounds.hoist_min, T::one());
+    for i in 0..3 {
+        let (ki, bi) = (k[i], b[i]);
+        let low = (ki - bounds.t_min[i], bi); // T_i − T_min
+        let high = (bounds.t_max[i] - ki, -bi); // T_max − T_i
+        if bi > T::zero() {
+            inc[n_inc] = low;
+            dec[n_dec] = high;
+            n_inc += 1;
+            n_dec += 1;
+        } else if bi < T::zero() {
+            inc[n_inc] = high;
+            dec[n_dec] = low;
+            n_inc += 1;
+            n_dec += 1;
+        }
+    }
+    let eval = |s: T| {
+        let t = k + b * s;
+        bounds.margin(&t, s)
+    };
+    let mut best_s = iv.lo;
+    let mut best = eval(iv.lo);
+    let at_hi = eval(iv.hi);
+    if at_hi > best {
+        best = at_hi;
+        best_s = iv.hi;
+    }
+    for &(ai, bi) in inc.iter().take(n_inc) {
+        for &(aj, bj) in dec.iter().take(n_dec) {
+            // ai + bi s = aj + bj s, bi > 0 > bj.
+            let s = iv.clamp((aj - ai) / (bi - bj));
+            let m = eval(s);
+            if m > best {
+                best = m;
+                best_s = s;
+            }
+        }
+    }
+    (best_s, best)
+}
+
+impl<T: Scalar> StaticsProblem<T> {
+    /// Combines validated parts.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{Bounds, LineGeometry, Load, StaticsProblem};
+    /// let g = LineGeometry::from_directions(&Vector3::z(),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 1e3, 0.0).unwrap());
+    /// assert_eq!(p.load().mass(), 25.0);
+    /// ```
+    #[must_use]
+    pub fn new(geometry: LineGeometry<T>, load: Load<T>, bounds: Bounds<T>) -> Self {
+        Self {
+            geometry,
+            load,
+            bounds,
+        }
+    }
+
+    /// The geometry.
+    #[must_use]
+    pub fn geometry(&self) -> &LineGeometry<T> {
+        &self.geometry
+    }
+    /// The load.
+    #[must_use]
+    pub fn load(&self) -> &Load<T> {
+        &self.load
+    }
+    /// The bounds.
+    #[must_use]
+    pub fn bounds(&self) -> &Bounds<T> {
+        &self.bounds
+    }
+
+    /// The one-parameter family `T(s) = E⁻¹w − s E⁻¹h`, `F_R = s`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{Bounds, LineGeometry, Load, StaticsProblem};
+    /// let g = LineGeometry::from_directions(&Vector3::z(),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 1e3, 0.0).unwrap());
+    /// let f = p.family();
+    /// // At F_R = m g the hoist carries everything: no tagline tension.
+    /// assert!(f.tensions(245.0).norm() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn family(&self) -> Family<T> {
+        let inv = &self.geometry.inverse;
+        Family {
+            offset: inv * self.load.demand(),
+            slope: -(inv * self.geometry.hoist),
+        }
+    }
+
+    /// The feasible interval of the hoist tension with its binding constraints, or the
+    /// conflict that empties it.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{Bounds, Constraint, Feasibility, LineGeometry, Load, StaticsProblem};
+    /// let g = LineGeometry::from_directions(&Vector3::z(),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// // Pretension of 200 N per line cannot be carried by a 245 N payload with the hoist taut.
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(200.0, 1e3, 0.0).unwrap());
+    /// let Feasibility::Infeasible(c) = p.feasibility() else { panic!() };
+    /// assert_eq!(c.lower, Constraint::Hoist);
+    /// assert!(c.gap > 0.0);
+    /// ```
+    #[must_use]
+    pub fn feasibility(&self) -> Feasibility<T> {
+        let f = self.family();
+        raw_bounds(&f.offset, &f.slope, &self.bounds).verdict()
+    }
+
+    /// The feasible hoist tension that maximises the smallest slack, with that slack [N]
+    /// (`None` if infeasible).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{Bounds, LineGeometry, Load, StaticsProblem};
+    /// let g = LineGeometry::from_directions(&Vector3::z(),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 1e3, 0.0).unwrap());
+    /// let (s, m) = p.best_margin().unwrap();
+    /// assert!(m > 0.0 && s > 0.0);
+    /// ```
+    #[must_use]
+    pub fn best_margin(&self) -> Option<(T, T)> {
+        let f = self.family();
+        let iv = raw_bounds(&f.offset, &f.slope, &self.bounds)
+            .verdict()
+            .interval()?;
+        Some(max_margin(&f.offset, &f.slope, &self.bounds, &iv))
+    }
+
+    /// Equilibrium residual `E·T + F_R·h − w` [N] of a tension set.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use ttas::statics::{Bounds, LineGeometry, Load, StaticsProblem};
+    /// let g = LineGeometry::from_directions(&Vector3::z(),
+    ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
+    ///     .unwrap();
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 1e3, 0.0).unwrap());
+    /// assert_eq!(p.residual(&Vector3::zeros(), 245.0), Vector3::zeros());
+    /// ```
+    #[must_use]
+    pub fn residual(&self, tensions: &Vector3<T>, hoist: T) -> Vector3<T> {
+        self.geometry.directions * tensions + self.geometry.hoist * hoist - self.load.demand()
+    }
+}
