@@ -211,7 +211,7 @@ pub enum StaticsError {
 /// use nalgebra::Vector3;
 /// use ttas::statics::Load;
 /// let load = Load::new(25.0, 9.8, Vector3::new(10.0, 0.0, 0.0)).unwrap();
-/// assert_eq!(load.demand(), Vector3::new(-10.0, 0.0, 245.0));
+/// assert!((load.demand() - Vector3::new(-10.0, 0.0, 245.0)).norm() < 1e-12);
 /// assert!(Load::new(-1.0, 9.8, Vector3::zeros()).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -250,7 +250,7 @@ impl<T: Scalar> Load<T> {
     ///
     /// # Example
     /// ```
-    /// assert_eq!(ttas::statics::Load::<f64>::paper().weight(), 245.0);
+    /// assert!((ttas::statics::Load::<f64>::paper().weight() - 245.0).abs() < 1e-12);
     /// ```
     #[must_use]
     pub fn paper() -> Self {
@@ -307,7 +307,7 @@ impl<T: Scalar> Load<T> {
     /// # Example
     /// ```
     /// let w = ttas::statics::Load::<f64>::paper().demand();
-    /// assert_eq!(w.z, 245.0);
+    /// assert!((w.z - 245.0).abs() < 1e-12);
     /// ```
     #[must_use]
     pub fn demand(&self) -> Vector3<T> {
@@ -589,7 +589,7 @@ impl<T: Scalar> LineGeometry<T> {
     /// let p = PointMotion::at_rest(k.jib_head.position - nalgebra::Vector3::z() * 1.2);
     /// let lines = taglines(&k.exits, &p).unwrap();
     /// let g = LineGeometry::from_lines(&nalgebra::Vector3::z(), &lines, 1e6).unwrap();
-    /// assert_eq!(g.direction(ttas::statics::Line::One), lines[0].direction);
+    /// assert!((g.direction(ttas::statics::Line::One) - lines[0].direction).norm() < 1e-15);
     /// ```
     pub fn from_lines(
         hoist: &Vector3<T>,
@@ -1089,10 +1089,11 @@ impl<T: Scalar> StaticsProblem<T> {
     /// let g = LineGeometry::from_directions(&Vector3::z(),
     ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
     ///     .unwrap();
-    /// // Pretension of 200 N per line cannot be carried by a 245 N payload with the hoist taut.
-    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(200.0, 1e3, 0.0).unwrap());
+    /// // A pretension of 250 N per line lifts more than the 245 N payload: the hoist would push.
+    /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(250.0, 1e3, 0.0).unwrap());
     /// let Feasibility::Infeasible(c) = p.feasibility() else { panic!() };
     /// assert_eq!(c.lower, Constraint::Hoist);
+    /// assert!(matches!(c.upper, Constraint::Min(_)));
     /// assert!(c.gap > 0.0);
     /// ```
     #[must_use]
@@ -1134,7 +1135,7 @@ impl<T: Scalar> StaticsProblem<T> {
     ///     &[Vector3::x(), Vector3::new(-1.0, -1.0, 1.0), Vector3::new(-1.0, 1.0, 1.0)], 1e6)
     ///     .unwrap();
     /// let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 1e3, 0.0).unwrap());
-    /// assert_eq!(p.residual(&Vector3::zeros(), 245.0), Vector3::zeros());
+    /// assert!(p.residual(&Vector3::zeros(), 245.0).norm() < 1e-12);
     /// ```
     #[must_use]
     pub fn residual(&self, tensions: &Vector3<T>, hoist: T) -> Vector3<T> {

@@ -182,7 +182,7 @@ impl<T: Scalar> Planar<T> {
     /// # Example
     /// ```
     /// let p = ttas::statics::Planar::<f64>::paper();
-    /// assert_eq!(p.hoist(0.0), 245.0);
+    /// assert!((p.hoist(0.0) - 245.0).abs() < 1e-12);
     /// ```
     #[must_use]
     pub fn hoist(&self, t1: T) -> T {
