@@ -8,8 +8,12 @@
 //!   position, velocity and acceleration of crane-fixed points;
 //! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
+//! - [`statics`]: equilibrium family, feasible tension intervals, tension allocation and the
+//!   holdable workspace (Eq. 28–40);
 //! - [`ode`]: the ODE system and stepper traits and the integrators;
-//! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane.
+//! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane;
+//! - [`control`]: tagline tension laws; [`simulation`]: the closed loop; [`metrics`]: the
+//!   paper's swing measures.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
 //! nothing. Everything is generic over one float bound, [`Scalar`] (`f32` and `f64`).
@@ -49,6 +53,8 @@ pub mod geometry;
 pub mod metrics;
 pub mod ode;
 mod scalar;
+pub mod simulation;
+pub mod statics;
 pub mod swing;
 pub mod tagline;
 

@@ -15,7 +15,7 @@
 //!
 //! Nothing here allocates: the observer receives each [`Sample`] by reference.
 
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 
 use crate::control::{Measurement, TensionBounds, TensionLaw};
 use crate::error::{check, ParamError};
@@ -629,6 +629,7 @@ mod tests {
     use crate::frames::{CraneConfig, SineExcitation};
     use crate::geometry::Crane;
     use crate::swing::{HoistProfile, SwingParams};
+    use nalgebra::SVector;
 
     #[test]
     fn rk4_and_dopri5_runs_agree() {

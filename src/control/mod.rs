@@ -17,8 +17,10 @@
 //!    compensation of the winch lag and sample-hold delay, through the statics allocation with
 //!    the hoist-tension guard and anti-windup.
 
+mod allocated;
 mod laws;
 
+pub use allocated::{AirDamping, AllocationSettings, Tracking, TrackingGains};
 pub use laws::{ConstantPretension, LineDamper, NoControl};
 
 use crate::error::{check, ParamError};
