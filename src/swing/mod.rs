@@ -633,3 +633,19 @@ impl<T: Scalar, S: ShipMotionSource<T>> OdeSystem<T, 7> for SwingWithWinches<T, 
         Ok(())
     }
 }
+
+/// A frozen ship motion is a (constant) motion source: `ShipMotion::at_rest()` models a fixed
+/// crane base. Non-zero rates in a frozen motion are returned as given (they are not integrated).
+///
+/// # Example
+/// ```
+/// use ttas::frames::{ShipMotion, ShipMotionSource};
+/// let still = ShipMotion::<f64>::at_rest();
+/// assert_eq!(still.ship_motion(12.0), still);
+/// ```
+impl<T: Scalar> ShipMotionSource<T> for crate::frames::ShipMotion<T> {
+    #[inline]
+    fn ship_motion(&self, _t: T) -> crate::frames::ShipMotion<T> {
+        *self
+    }
+}

@@ -1,0 +1,149 @@
+//! Swing model checks against closed forms: energy conservation on a fixed base, small- and
+//! large-amplitude pendulum periods (elliptic integral), and the located events of the
+//! closed-loop runner.
+
+use nalgebra::Vector3;
+use ttas::frames::{CraneConfig, ShipMotion};
+use ttas::geometry::Crane;
+use ttas::ode::{integrate, Action, Direction, Dopri5, Event, Observer, Options, Tolerances};
+use ttas::swing::{
+    payload_motion, HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem, PSI, THETA,
+};
+
+const G: f64 = 9.8;
+const M: f64 = 25.0;
+
+fn fixed_base(l: f64) -> SwingSystem<f64, ShipMotion<f64>> {
+    SwingSystem {
+        model: SwingModel::new(
+            Crane::paper(),
+            CraneConfig::paper(),
+            SwingParams::paper(),
+            HoistProfile::constant(l).unwrap(),
+            ShipMotion::at_rest(),
+        ),
+        tensions: [0.0; 3],
+    }
+}
+
+fn energy(sys: &SwingSystem<f64, ShipMotion<f64>>, y: &SwingState<f64>) -> f64 {
+    let d = sys.model.crane_kinematics(0.0).jib_head;
+    let l = sys.model.hoist.at(0.0)[0];
+    let p = payload_motion(&d, [y[0], y[1], y[2], y[3]], [l, 0.0, 0.0]);
+    0.5 * M * p.velocity.norm_squared() + M * G * p.position.z
+}
+
+#[test]
+fn fixed_base_energy_is_conserved() {
+    // Free 3-D swing (no taglines) on a fixed crane: E = ½ m |Ṗ|² + m g z_P is constant.
+    let sys = fixed_base(1.2);
+    let mut y = SwingState::new(0.5, 0.3, 0.2, -0.4);
+    let e0 = energy(&sys, &y);
+    let mut stepper = Dopri5::new(Tolerances::new(1e-13, 1e-13).unwrap());
+    let mut worst = 0.0f64;
+    let mut obs = |_t: f64, s: &SwingState<f64>| {
+        worst = worst.max(((energy(&sys, s) - e0) / e0).abs());
+    };
+    let opts = Options::new().with_sample_period(0.0, 0.1).unwrap();
+    integrate(&mut stepper, &sys, 0.0, &mut y, 20.0, &opts, &mut obs, &()).unwrap();
+    // Dopri5 at rtol 1e-13 over ~7 periods: drift of a few 1e-13 relative; 1e-10 is the
+    // issue's bound and two orders above the observed drift, below any modelling error (a wrong
+    // Coriolis term changes E at the 1e-3 level).
+    assert!(worst < 1e-10, "relative energy drift {worst:e}");
+}
+
+/// Collects the times of recorded events.
+struct Times(Vec<f64>);
+impl Observer<f64, 4> for Times {
+    fn event(&mut self, _index: usize, t: f64, _y: &SwingState<f64>) {
+        self.0.push(t);
+    }
+}
+
+/// Period of a planar swing (ψ = 0) released at rest from θ0: twice the time between the
+/// first two zero crossings of θ.
+fn measured_period(l: f64, theta0: f64) -> f64 {
+    let sys = fixed_base(l);
+    let mut y = SwingState::new(theta0, 0.0, 0.0, 0.0);
+    let mut stepper = Dopri5::new(Tolerances::new(1e-13, 1e-14).unwrap());
+    let crossing = Event::new(
+        |_t: f64, y: &SwingState<f64>| y[THETA],
+        Direction::Both,
+        Action::Continue,
+    );
+    let opts = Options::new().with_event_tolerance(1e-14).unwrap();
+    let mut times = Times(Vec::new());
+    let t_end = 3.0 * 2.0 * std::f64::consts::PI * (l / G).sqrt();
+    integrate(&mut stepper, &sys, 0.0, &mut y, t_end, &opts, &mut times, &[crossing]).unwrap();
+    assert!(times.0.len() >= 3, "crossings: {:?}", times.0);
+    times.0[2] - times.0[0]
+}
+
+/// Complete elliptic integral of the first kind by the arithmetic–geometric mean:
+/// K(k) = π / (2 AGM(1, √(1 − k²))).
+fn ellip_k(k: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, (1.0 - k * k).sqrt());
+    for _ in 0..30 {
+        let (a1, b1) = (0.5 * (a + b), (a * b).sqrt());
+        a = a1;
+        b = b1;
+    }
+    std::f64::consts::PI / (2.0 * a)
+}
+
+#[test]
+fn small_swing_period_is_two_pi_sqrt_l_over_g() {
+    for l in [0.6, 1.2, 1.8] {
+        let t = measured_period(l, 1e-3);
+        let t0 = 2.0 * std::f64::consts::PI * (l / G).sqrt();
+        // The finite amplitude lengthens the period by θ0²/16 = 6.3e-8 relative: 1e-6 leaves
+        // room for that and the event tolerance, far below the error of a wrong g/l (≥ 1e-2).
+        assert!(((t - t0) / t0).abs() < 1e-6, "l = {l}: {t} vs {t0}");
+    }
+}
+
+#[test]
+fn large_swing_period_matches_elliptic_integral() {
+    for theta0_deg in [30.0f64, 60.0, 80.0] {
+        let theta0 = theta0_deg.to_radians();
+        let l = 1.2;
+        let t = measured_period(l, theta0);
+        let exact = 4.0 * (l / G).sqrt() * ellip_k((theta0 / 2.0).sin());
+        // Events located to 1e-14 s on a dense output accurate to ~1e-12: 1e-9 s (the issue's
+        // bound) is met with margin.
+        assert!((t - exact).abs() < 1e-9, "θ0 = {theta0_deg}°: {t} vs {exact}");
+    }
+}
+
+#[test]
+fn out_of_plane_swing_is_the_same_pendulum() {
+    // Released from ψ0 with θ = 0 the swing stays in the y–z plane with the same period.
+    let l = 1.2;
+    let psi0 = 40f64.to_radians();
+    let sys = fixed_base(l);
+    let mut y = SwingState::new(0.0, psi0, 0.0, 0.0);
+    let mut stepper = Dopri5::new(Tolerances::new(1e-13, 1e-14).unwrap());
+    let crossing = Event::new(
+        |_t: f64, y: &SwingState<f64>| y[PSI],
+        Direction::Both,
+        Action::Continue,
+    );
+    let opts = Options::new().with_event_tolerance(1e-14).unwrap();
+    let mut times = Times(Vec::new());
+    integrate(&mut stepper, &sys, 0.0, &mut y, 8.0, &opts, &mut times, &[crossing]).unwrap();
+    let exact = 4.0 * (l / G).sqrt() * ellip_k((psi0 / 2.0).sin());
+    assert!((times.0[2] - times.0[0] - exact).abs() < 1e-9);
+    assert!(y[THETA].abs() < 1e-12, "θ stays 0: {}", y[THETA]);
+}
+
+#[test]
+fn hanging_payload_tension_is_weight_and_rope_is_vertical() {
+    let sys = fixed_base(1.2);
+    let out = sys
+        .model
+        .evaluate(0.0, &SwingState::zeros(), &[0.0; 3])
+        .unwrap();
+    assert!((out.hoist_tension - M * G).abs() < 1e-9);
+    let d = out.crane.jib_head.position;
+    assert!((out.payload.position - (d - Vector3::z() * 1.2)).norm() < 1e-15);
+}
