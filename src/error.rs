@@ -93,12 +93,18 @@ pub enum KinematicsError {
         /// Which input.
         field: &'static str,
     },
+    /// The inputs were finite but a result overflowed (coordinates beyond about 1e150 m).
+    #[error("`{quantity}` overflowed although every input was finite")]
+    Overflow {
+        /// Which result.
+        quantity: &'static str,
+    },
 }
 
 /// Validation helpers shared by the constructors of every module.
 pub(crate) mod check {
     use super::ParamError;
-    use crate::{to_f64, Scalar};
+    use crate::{lit, to_f64, Scalar};
 
     /// `Ok(x)` if finite.
     pub(crate) fn finite<T: Scalar>(field: &'static str, x: T) -> Result<T, ParamError> {
@@ -131,6 +137,10 @@ pub(crate) mod check {
     }
 
     /// `Ok(x)` if finite and within `[min, max]`.
+    ///
+    /// The comparison is made in `T` against `min`, `max` rounded to `T`, so that a bound given
+    /// as an `f64` constant accepts the same constant in `T` (`f32::consts::FRAC_PI_2` rounds
+    /// *up* from the `f64` value and was wrongly rejected by a comparison in `f64`).
     pub(crate) fn in_range<T: Scalar>(
         field: &'static str,
         x: T,
@@ -138,7 +148,7 @@ pub(crate) mod check {
         max: f64,
     ) -> Result<T, ParamError> {
         let v = to_f64(finite(field, x)?);
-        if (min..=max).contains(&v) {
+        if x >= lit::<T>(min) && x <= lit::<T>(max) {
             Ok(x)
         } else {
             Err(ParamError::OutOfRange {

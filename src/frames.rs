@@ -206,18 +206,46 @@ impl<T: Scalar> FrameMotion<T> {
     #[inline]
     #[must_use]
     pub fn carry(&self, local: &PointMotion<T>) -> PointMotion<T> {
-        let rp = self.rotation * local.position;
-        let rv = self.rotation * local.velocity;
-        let ra = self.rotation * local.acceleration;
-        let w_rp = self.omega.cross(&rp);
+        self.carry_rotated(
+            &(self.rotation * local.position),
+            &(self.rotation * local.velocity),
+            &(self.rotation * local.acceleration),
+        )
+    }
+
+    /// As [`FrameMotion::carry`] with the local position, velocity and acceleration already
+    /// rotated to inertial axes (`R p`, `R ṗ`, `R p̈`): lets a caller that knows the structure of
+    /// its points skip the general matrix–vector products.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::{FrameMotion, PointMotion, ShipMotion};
+    /// use nalgebra::Vector3;
+    /// let f = ShipMotion::<f64>::sine_xy(0.1, 0.2, 1.0, 0.4).frame();
+    /// let p = PointMotion { position: Vector3::new(1.0, 2.0, 3.0),
+    ///                       velocity: Vector3::new(0.1, 0.0, 0.0),
+    ///                       acceleration: Vector3::zeros() };
+    /// let r = f.rotation;
+    /// let q = f.carry_rotated(&(r * p.position), &(r * p.velocity), &(r * p.acceleration));
+    /// assert_eq!(q, f.carry(&p));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn carry_rotated(
+        &self,
+        rp: &Vector3<T>,
+        rv: &Vector3<T>,
+        ra: &Vector3<T>,
+    ) -> PointMotion<T> {
+        let w_rp = self.omega.cross(rp);
         let two = lit::<T>(2.0);
         PointMotion {
             position: self.origin.position + rp,
             velocity: self.origin.velocity + w_rp + rv,
             acceleration: self.origin.acceleration
-                + self.alpha.cross(&rp)
+                + self.alpha.cross(rp)
                 + self.omega.cross(&w_rp)
-                + self.omega.cross(&rv) * two
+                + self.omega.cross(rv) * two
                 + ra,
         }
     }
@@ -346,13 +374,26 @@ impl<T: Scalar> ShipMotion<T> {
     /// ```
     #[must_use]
     pub fn frame(&self) -> FrameMotion<T> {
-        let rz = rot_z(self.angle.z);
-        let ry = rot_y(self.angle.y);
-        let rx = rot_x(self.angle.x);
-        let rzy = rz * ry;
+        let (sa, ca) = self.angle.x.sin_cos();
+        let (sb, cb) = self.angle.y.sin_cos();
+        let (sc, cc) = self.angle.z.sin_cos();
+        // Rz(c)·Ry(b)·Rx(a) written out (the generic product costs four times the flops);
+        // checked against the product of `rot_z`, `rot_y`, `rot_x` in the unit tests.
+        let (sc_sb, cc_sb) = (sc * sb, cc * sb);
+        let rotation = Matrix3::new(
+            cc * cb,
+            cc_sb * sa - sc * ca,
+            cc_sb * ca + sc * sa,
+            sc * cb,
+            sc_sb * sa + cc * ca,
+            sc_sb * ca - cc * sa,
+            -sb,
+            cb * sa,
+            cb * ca,
+        );
         let ez = Vector3::z();
-        let ey = rz.column(1).into_owned();
-        let ex = rzy.column(0).into_owned();
+        let ey = Vector3::new(-sc, cc, T::zero()); // Rz(c)·y0
+        let ex = rotation.column(0).into_owned(); // Rz(c)·Ry(b)·x0 (Rx leaves x0 fixed)
         let (ad, bd, cd) = (self.angle_rate.x, self.angle_rate.y, self.angle_rate.z);
         let (add, bdd, cdd) = (self.angle_acc.x, self.angle_acc.y, self.angle_acc.z);
         let w_z = ez * cd;
@@ -361,7 +402,7 @@ impl<T: Scalar> ShipMotion<T> {
         let alpha = ez * cdd + ey * bdd + w_z.cross(&ey) * bd + ex * add + w_zy.cross(&ex) * ad;
         FrameMotion {
             origin: self.translation,
-            rotation: rzy * rx,
+            rotation,
             omega,
             alpha,
         }
@@ -508,24 +549,50 @@ pub fn crane_frame<T: Scalar>(
     order: ChainOrder,
 ) -> FrameMotion<T> {
     let origin = ship.carry(&PointMotion::at_rest(*base_offset));
-    let rz = rot_z(crane.slew);
+    let (s, c) = crane.slew.sin_cos();
     let ez = Vector3::z();
+    let r = &ship.rotation;
     match order {
         ChainOrder::Paper => {
-            let rz_ws = rz * ship.omega;
+            // Rz(θ2z)·R_ship: only rows 0 and 1 mix.
+            let rotation = Matrix3::new(
+                c * r.m11 - s * r.m21,
+                c * r.m12 - s * r.m22,
+                c * r.m13 - s * r.m23,
+                s * r.m11 + c * r.m21,
+                s * r.m12 + c * r.m22,
+                s * r.m13 + c * r.m23,
+                r.m31,
+                r.m32,
+                r.m33,
+            );
+            let rz = |v: &Vector3<T>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
+            let rz_ws = rz(&ship.omega);
             FrameMotion {
                 origin,
-                rotation: rz * ship.rotation,
+                rotation,
                 omega: ez * crane.slew_rate + rz_ws,
-                alpha: ez * crane.slew_acc + ez.cross(&rz_ws) * crane.slew_rate + rz * ship.alpha,
+                alpha: ez * crane.slew_acc + ez.cross(&rz_ws) * crane.slew_rate + rz(&ship.alpha),
             }
         }
         ChainOrder::Deck => {
-            let n = ship.rotation.column(2).into_owned();
+            // R_ship·Rz(θ2z): only columns 0 and 1 mix.
+            let rotation = Matrix3::new(
+                c * r.m11 + s * r.m12,
+                c * r.m12 - s * r.m11,
+                r.m13,
+                c * r.m21 + s * r.m22,
+                c * r.m22 - s * r.m21,
+                r.m23,
+                c * r.m31 + s * r.m32,
+                c * r.m32 - s * r.m31,
+                r.m33,
+            );
+            let n = r.column(2).into_owned();
             let w_rel = n * crane.slew_rate;
             FrameMotion {
                 origin,
-                rotation: ship.rotation * rz,
+                rotation,
                 omega: ship.omega + w_rel,
                 alpha: ship.alpha + ship.omega.cross(&w_rel) + n * crane.slew_acc,
             }

@@ -71,6 +71,28 @@ impl PointId {
     ];
     /// The three tagline exit points, tagline 1, 2, 3: F, N, S.
     pub const EXITS: [PointId; 3] = [PointId::F, PointId::N, PointId::S];
+
+    /// Position of this point in [`PointId::ALL`] (D = 0, …, S = 7).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::PointId;
+    /// assert!(PointId::ALL.iter().enumerate().all(|(i, p)| p.index() == i));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            PointId::D => 0,
+            PointId::E => 1,
+            PointId::F => 2,
+            PointId::H => 3,
+            PointId::M => 4,
+            PointId::N => 5,
+            PointId::R => 6,
+            PointId::S => 7,
+        }
+    }
 }
 
 /// A crane-fixed point as a function of the luff angle: `p(θ2y) = k + cos θ2y·a + sin θ2y·b`.
@@ -121,6 +143,29 @@ impl<T: Scalar> CranePoint<T> {
     #[must_use]
     pub fn local_motion(&self, luff: T, luff_rate: T, luff_acc: T) -> PointMotion<T> {
         let (s, c) = luff.sin_cos();
+        self.local_motion_sin_cos(s, c, luff_rate, luff_acc)
+    }
+
+    /// As [`CranePoint::local_motion`] with `sin θ2y`, `cos θ2y` already evaluated (so a caller
+    /// placing several points evaluates them once).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{CraneGeometry, PointId};
+    /// let p = CraneGeometry::<f64>::paper().point(PointId::N);
+    /// let (s, c) = 0.7_f64.sin_cos();
+    /// assert_eq!(p.local_motion_sin_cos(s, c, 0.1, 0.2), p.local_motion(0.7, 0.1, 0.2));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn local_motion_sin_cos(
+        &self,
+        sin_luff: T,
+        cos_luff: T,
+        luff_rate: T,
+        luff_acc: T,
+    ) -> PointMotion<T> {
+        let (s, c) = (sin_luff, cos_luff);
         let d1 = self.b * c - self.a * s;
         let d2 = -(self.a * c + self.b * s);
         PointMotion {
@@ -155,6 +200,10 @@ pub struct CraneGeometry<T: Scalar> {
     beta1: T,
     beta2: T,
     base_offset: Vector3<T>,
+    /// The eight points D, E, F, H, M, N, R, S (order of [`PointId::ALL`]), derived from the
+    /// fields above once at construction so that per-step kinematics never re-evaluates the
+    /// sines and cosines of β1, β2. Never mutated: every setter rebuilds through `new`.
+    points: [CranePoint<T>; 8],
 }
 
 impl<T: Scalar> CraneGeometry<T> {
@@ -198,7 +247,7 @@ impl<T: Scalar> CraneGeometry<T> {
         check::finite("base_offset.x", base_offset.x)?;
         check::finite("base_offset.y", base_offset.y)?;
         check::finite("base_offset.z", base_offset.z)?;
-        Ok(Self {
+        Ok(Self::build(
             l_o2d,
             l_oe,
             l_ef,
@@ -208,7 +257,57 @@ impl<T: Scalar> CraneGeometry<T> {
             beta1,
             beta2,
             base_offset,
-        })
+        ))
+    }
+
+    /// Assembles the struct and its derived points (no validation).
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        l_o2d: T,
+        l_oe: T,
+        l_ef: T,
+        l_oh: T,
+        l_hm: T,
+        l_mn: T,
+        beta1: T,
+        beta2: T,
+        base_offset: Vector3<T>,
+    ) -> Self {
+        let (sb1, cb1) = beta1.sin_cos();
+        let (sb2, cb2) = beta2.sin_cos();
+        let zero = T::zero();
+        let z = Vector3::zeros();
+        let side = |y: T| Vector3::new(zero, y, zero);
+        // Every point is k + cos θ2y·[len, 0, 0] + sin θ2y·[0, 0, len].
+        let point = |k: Vector3<T>, len: T| CranePoint {
+            k,
+            a: Vector3::new(len, zero, zero),
+            b: Vector3::new(zero, zero, len),
+        };
+        let reach = l_oh + l_mn * sb2;
+        let jib_y = l_hm + l_mn * cb2;
+        let points = [
+            point(z, l_o2d),                                          // D
+            point(z, l_oe),                                           // E
+            point(Vector3::new(l_ef * cb1, zero, -l_ef * sb1), l_oe), // F
+            point(z, l_oh),                                           // H
+            point(side(-l_hm), l_oh),                                 // M
+            point(side(-jib_y), reach),                               // N
+            point(side(l_hm), l_oh),                                  // R
+            point(side(jib_y), reach),                                // S
+        ];
+        Self {
+            l_o2d,
+            l_oe,
+            l_ef,
+            l_oh,
+            l_hm,
+            l_mn,
+            beta1,
+            beta2,
+            base_offset,
+            points,
+        }
     }
 
     /// The paper's Table 1 crane, with `β1 = 0°` (assumed; unreadable in the source).
@@ -220,17 +319,17 @@ impl<T: Scalar> CraneGeometry<T> {
     /// ```
     #[must_use]
     pub fn paper() -> Self {
-        Self {
-            l_o2d: lit(1.20),
-            l_oe: lit(1.20),
-            l_ef: lit(0.50),
-            l_oh: lit(0.32),
-            l_hm: lit(0.25),
-            l_mn: lit(0.75),
-            beta1: T::zero(),
-            beta2: lit(10f64.to_radians()),
-            base_offset: Vector3::new(T::zero(), T::zero(), lit(0.42)),
-        }
+        Self::build(
+            lit(1.20),
+            lit(1.20),
+            lit(0.50),
+            lit(0.32),
+            lit(0.25),
+            lit(0.75),
+            T::zero(),
+            lit(10f64.to_radians()),
+            Vector3::new(T::zero(), T::zero(), lit(0.42)),
+        )
     }
 
     fn rebuild(self) -> Result<Self, ParamError> {
@@ -308,6 +407,102 @@ impl<T: Scalar> CraneGeometry<T> {
         self.rebuild()
     }
 
+    /// A copy with another `L_OE`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_oe(1.0).unwrap();
+    /// assert_eq!(g.l_oe(), 1.0);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_oe(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_oe(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_oe = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_EF`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_ef(0.4).unwrap();
+    /// assert_eq!(g.l_ef(), 0.4);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_ef(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_ef(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_ef = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_OH`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_oh(0.3).unwrap();
+    /// assert_eq!(g.l_oh(), 0.3);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_oh(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_oh(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_oh = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_HM`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_hm(0.2).unwrap();
+    /// assert_eq!(g.l_hm(), 0.2);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_hm(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_hm(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_hm = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_MN`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_mn(0.6).unwrap();
+    /// assert_eq!(g.l_mn(), 0.6);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_mn(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_mn(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_mn = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `β2`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_beta2(0.3).unwrap();
+    /// assert_eq!(g.beta2(), 0.3);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_beta2(f64::NAN).is_err());
+    /// ```
+    pub fn with_beta2(mut self, v: T) -> Result<Self, ParamError> {
+        self.beta2 = v;
+        self.rebuild()
+    }
+
     /// A copy with another `β1`, validated.
     ///
     /// # Errors
@@ -350,34 +545,10 @@ impl<T: Scalar> CraneGeometry<T> {
     /// let s = g.point(PointId::S).position(0.0);
     /// assert_eq!(n.y, -s.y); // jibs II and III are mirror images
     /// ```
+    #[inline]
     #[must_use]
     pub fn point(&self, id: PointId) -> CranePoint<T> {
-        let z = Vector3::zeros();
-        let along = |len: T| Vector3::new(len, T::zero(), T::zero());
-        let up = |len: T| Vector3::new(T::zero(), T::zero(), len);
-        let side = |y: T| Vector3::new(T::zero(), y, T::zero());
-        let (sb1, cb1) = self.beta1.sin_cos();
-        let (sb2, cb2) = self.beta2.sin_cos();
-        let reach = self.l_oh + self.l_mn * sb2;
-        let jib_y = self.l_hm + self.l_mn * cb2;
-        let (k, len) = match id {
-            PointId::D => (z, self.l_o2d),
-            PointId::E => (z, self.l_oe),
-            PointId::F => (
-                Vector3::new(self.l_ef * cb1, T::zero(), -self.l_ef * sb1),
-                self.l_oe,
-            ),
-            PointId::H => (z, self.l_oh),
-            PointId::M => (side(-self.l_hm), self.l_oh),
-            PointId::R => (side(self.l_hm), self.l_oh),
-            PointId::N => (side(-jib_y), reach),
-            PointId::S => (side(jib_y), reach),
-        };
-        CranePoint {
-            k,
-            a: along(len),
-            b: up(len),
-        }
+        self.points[id.index()]
     }
 
     /// The tagline exit points F, N, S (taglines 1, 2, 3).
@@ -468,6 +639,8 @@ impl<T: Scalar> Crane<T> {
 
     /// Inertial position, velocity and acceleration of any crane point.
     ///
+    /// Like [`Crane::kinematics`], unvalidated: non-finite inputs propagate, never panic.
+    ///
     /// # Example
     /// ```
     /// use ttas::geometry::{Crane, PointId};
@@ -494,6 +667,10 @@ impl<T: Scalar> Crane<T> {
 
     /// Inertial motion of D and of the exits F, N, S for one state.
     ///
+    /// A pure per-step function: it does not validate `ship` or `config` (use
+    /// [`ShipMotion::validate`], [`CraneConfig::validate`] on outside data). It never panics;
+    /// NaN or infinite inputs propagate to NaN or infinite outputs.
+    ///
     /// # Example
     /// ```
     /// use ttas::geometry::Crane;
@@ -506,7 +683,23 @@ impl<T: Scalar> Crane<T> {
     #[must_use]
     pub fn kinematics(&self, ship: &ShipMotion<T>, config: &CraneConfig<T>) -> CraneKinematics<T> {
         let frame = self.frame(ship, config);
-        let m = |id| self.point_motion(&frame, config, id);
+        let (s, c) = config.luff.sin_cos();
+        let (rate, acc) = (config.luff_rate, config.luff_acc);
+        // Every crane point is p = k + len·[c, 0, s] (see `CraneGeometry::build`), so with the
+        // inertial jib direction u = R·[c, 0, s] and its luff derivative w = R·[−s, 0, c]:
+        // R p = R k + len u,  R ṗ = len θ̇ w,  R p̈ = len (θ̈ w − θ̇² u).
+        let r = &frame.rotation;
+        let (x, z) = (r.column(0).into_owned(), r.column(2).into_owned());
+        let u = x * c + z * s;
+        let w = z * c - x * s;
+        let w_rate = w * rate;
+        let a_jib = w * acc - u * (rate * rate);
+        let m = |id: PointId| {
+            let p = &self.geometry.points[id.index()];
+            // `a.x` is the point's distance along the jib (`a = len·x2`, `b = len·z2`).
+            let len = p.a.x;
+            frame.carry_rotated(&(r * p.k + u * len), &(w_rate * len), &(a_jib * len))
+        };
         CraneKinematics {
             frame,
             jib_head: m(PointId::D),

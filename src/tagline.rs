@@ -16,7 +16,7 @@
 use nalgebra::Vector3;
 
 use crate::error::KinematicsError;
-use crate::frames::PointMotion;
+use crate::frames::{all_finite, PointMotion};
 use crate::{lit, to_f64, Scalar};
 
 /// Smallest line length [m] for which a direction is defined: `1e-9 m` (well below any physical
@@ -49,9 +49,13 @@ pub struct LineState<T: Scalar> {
 
 /// Kinematics of the line from payload `payload` to exit point `exit` (both inertial).
 ///
+/// Every `Ok` value is finite.
+///
 /// # Errors
 /// [`KinematicsError::NonFinite`] for a non-finite input,
-/// [`KinematicsError::ZeroLength`] when `L <` [`MIN_LINE_LENGTH`].
+/// [`KinematicsError::ZeroLength`] when `L <` [`MIN_LINE_LENGTH`],
+/// [`KinematicsError::Overflow`] when finite but huge inputs (beyond about 1e150 m in `f64`,
+/// 1e19 m in `f32`) overflow a result.
 ///
 /// # Example
 /// ```
@@ -76,7 +80,7 @@ pub fn tagline<T: Scalar>(
     let d = exit.position - payload.position;
     let dv = exit.velocity - payload.velocity;
     let da = exit.acceleration - payload.acceleration;
-    // Inputs are finite, so `length` is finite and the comparison is total.
+    // Inputs are finite, so `length` is finite or +inf (overflow) and the comparison is total.
     let length = d.norm();
     if length < lit::<T>(MIN_LINE_LENGTH) {
         return Err(KinematicsError::ZeroLength {
@@ -88,6 +92,19 @@ pub fn tagline<T: Scalar>(
     let direction = d * inv;
     let rate = direction.dot(&dv);
     let acceleration = (dv.dot(&dv) + d.dot(&da) - rate * rate) * inv;
+    // Finite inputs can still overflow (|d|² beyond the float range): report, never return inf
+    // or NaN inside `Ok`.
+    if !length.is_finite() {
+        return Err(KinematicsError::Overflow { quantity: "length" });
+    }
+    if !(all_finite(&direction) && rate.is_finite()) {
+        return Err(KinematicsError::Overflow { quantity: "rate" });
+    }
+    if !acceleration.is_finite() {
+        return Err(KinematicsError::Overflow {
+            quantity: "acceleration",
+        });
+    }
     Ok(LineState {
         length,
         direction,

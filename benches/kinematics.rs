@@ -1,0 +1,115 @@
+//! Kinematics benchmarks: one per-step evaluation of the crane chain and the taglines.
+//!
+//! `kinematics_step_f64` is the figure the issue targets (≤ 50 ns): positions, velocities and
+//! accelerations of the jib head D and the three exits F, N, S plus the three tagline lengths,
+//! directions, rates and second derivatives for one state (ship with all three angles and a
+//! translation, slewing and luffing crane). Inputs go through `black_box` so nothing is
+//! constant-folded.
+//!
+//! ```sh
+//! cargo bench --bench kinematics -- --warm-up-time 1 --measurement-time 3
+//! ```
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Vector3;
+use ttas::frames::{ChainOrder, CraneConfig, PointMotion, ShipMotion};
+use ttas::geometry::Crane;
+use ttas::tagline::taglines;
+use ttas::{lit, Scalar};
+
+/// A representative moving state: all ship angles, rates and accelerations non-zero, ship
+/// translating, crane slewing and luffing; payload 1.2 m below the jib head, swinging.
+fn state<T: Scalar>() -> (ShipMotion<T>, CraneConfig<T>, PointMotion<T>) {
+    let v = |x: f64, y: f64, z: f64| Vector3::new(lit::<T>(x), lit(y), lit(z));
+    let ship = ShipMotion {
+        angle: v(0.05, 0.1, 0.3),
+        angle_rate: v(0.05, 0.1, 0.02),
+        angle_acc: v(-0.05, -0.1, 0.01),
+        translation: PointMotion {
+            position: v(1.0, -0.5, 0.3),
+            velocity: v(0.2, 0.1, -0.3),
+            acceleration: v(0.0, 0.05, 0.4),
+        },
+    };
+    let config = CraneConfig {
+        slew: lit(0.2),
+        slew_rate: lit(0.05),
+        slew_acc: lit(0.01),
+        luff: lit(45f64.to_radians()),
+        luff_rate: lit(0.03),
+        luff_acc: lit(-0.02),
+    };
+    let payload = PointMotion {
+        position: v(1.7, -0.3, 0.1),
+        velocity: v(0.1, 0.05, 0.0),
+        acceleration: v(-0.2, 0.1, 0.05),
+    };
+    (ship, config, payload)
+}
+
+fn step<T: Scalar>(
+    crane: &Crane<T>,
+    ship: &ShipMotion<T>,
+    config: &CraneConfig<T>,
+    payload: &PointMotion<T>,
+) -> (PointMotion<T>, [T; 6]) {
+    let k = crane.kinematics(ship, config);
+    match taglines(&k.exits, payload) {
+        Ok(l) => (
+            k.jib_head,
+            [
+                l[0].length,
+                l[1].length,
+                l[2].length,
+                l[0].rate,
+                l[1].rate,
+                l[2].rate,
+            ],
+        ),
+        Err(_) => (k.jib_head, [T::zero(); 6]),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let (ship, config, payload) = state::<f64>();
+    for (name, order) in [
+        ("kinematics_step_f64", ChainOrder::Paper),
+        ("kinematics_step_f64_deck", ChainOrder::Deck),
+    ] {
+        let crane = Crane {
+            order,
+            ..Crane::paper()
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                step(
+                    black_box(&crane),
+                    black_box(&ship),
+                    black_box(&config),
+                    black_box(&payload),
+                )
+            });
+        });
+    }
+    let crane = Crane::<f64>::paper();
+    c.bench_function("crane_kinematics_only_f64", |b| {
+        b.iter(|| black_box(&crane).kinematics(black_box(&ship), black_box(&config)));
+    });
+    let (ship32, config32, payload32) = state::<f32>();
+    let crane32 = Crane::<f32>::paper();
+    c.bench_function("kinematics_step_f32", |b| {
+        b.iter(|| {
+            step(
+                black_box(&crane32),
+                black_box(&ship32),
+                black_box(&config32),
+                black_box(&payload32),
+            )
+        });
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
