@@ -35,6 +35,13 @@ pub const FD_H1: f64 = 1e-2;
 /// rounding error ε|f|/h² too large — tried, failed at 5e-9.)
 pub const FD_H2: f64 = 2e-2;
 
+/// Step for tagline lengths [s]. Lines are ~1 m long and the relative speed of exit and payload
+/// reaches ~3.5 m/s here, so L's derivatives grow like n!·vⁿ/Lⁿ⁻¹ (|L⁽⁷⁾| ≲ 3e7): the O(h⁶)
+/// first-derivative stencil needs h ≲ 2e-3 for truncation ≈ h⁶|L⁽⁷⁾|/140 ≈ 1.5e-11; its
+/// rounding ≈ 2ε|L|/h ≈ 1e-12. A second difference at such h would be rounding-bound
+/// (≈ 23ε|L|/h² ≈ 2e-8), so L̈ is checked as the derivative of L̇ (itself checked against L).
+pub const FD_H_LINE: f64 = 2e-3;
+
 /// f32 vs f64 on the same generic body: f32 ε = 1.19e-7; the chain is ~30 dependent operations
 /// deep (trig, three rotations, cross products), so ≲ 30·ε ≈ 4e-6 relative error of the
 /// quantity's scale; we allow 64·ε ≈ 7.6e-6 times the scale (|p| + 1 m, etc.).
