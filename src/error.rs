@@ -179,3 +179,71 @@ pub enum Error {
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::check::*;
+    use super::*;
+
+    #[test]
+    fn validators_name_field_and_value() {
+        assert_eq!(
+            positive("m", 0.0_f64),
+            Err(ParamError::NotPositive {
+                field: "m",
+                value: 0.0
+            })
+        );
+        assert_eq!(
+            non_negative("l", -1.0_f32),
+            Err(ParamError::Negative {
+                field: "l",
+                value: -1.0
+            })
+        );
+        assert!(matches!(
+            finite("x", f64::NAN),
+            Err(ParamError::NotFinite { field: "x", .. })
+        ));
+        assert!(matches!(
+            positive("x", f32::INFINITY),
+            Err(ParamError::NotFinite { field: "x", .. })
+        ));
+        assert_eq!(
+            in_range("a", 2.0_f64, -1.0, 1.0),
+            Err(ParamError::OutOfRange {
+                field: "a",
+                value: 2.0,
+                min: -1.0,
+                max: 1.0
+            })
+        );
+        assert_eq!(non_negative("l", 0.0_f64), Ok(0.0));
+        assert_eq!(
+            non_negative("l", -0.0_f64).map(f64::is_sign_negative),
+            Ok(true)
+        );
+    }
+
+    /// Regression: `f32::consts::FRAC_PI_2` is the f64 value rounded *up*; a comparison in f64
+    /// rejected it. The bounds are now rounded to `T` first.
+    #[test]
+    fn in_range_accepts_bound_constants_in_f32() {
+        let h = core::f64::consts::FRAC_PI_2;
+        assert!(in_range("a", core::f32::consts::FRAC_PI_2, -h, h).is_ok());
+        assert!(in_range("a", -core::f32::consts::FRAC_PI_2, -h, h).is_ok());
+        assert!(in_range("a", core::f64::consts::FRAC_PI_2, -h, h).is_ok());
+        // The next f32 above is outside.
+        let above = f32::from_bits(core::f32::consts::FRAC_PI_2.to_bits() + 1);
+        assert!(in_range("a", above, -h, h).is_err());
+    }
+
+    #[test]
+    fn crate_error_wraps_domains() {
+        let e: Error = KinematicsError::Overflow { quantity: "length" }.into();
+        assert_eq!(
+            e,
+            Error::Kinematics(KinematicsError::Overflow { quantity: "length" })
+        );
+    }
+}

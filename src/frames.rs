@@ -313,7 +313,13 @@ impl<T: Scalar> ShipMotion<T> {
     /// ```
     #[must_use]
     pub fn sine_xy(ax: T, ay: T, omega: T, t: T) -> Self {
-        let (s, c) = (omega * t).sin_cos();
+        let mut phase = omega * t;
+        if !phase.is_finite() {
+            // ωt overflowed for a huge finite t: reduce t modulo the period first (exact fmod),
+            // so finite inputs keep giving finite angles. Ordinary t never takes this branch.
+            phase = omega * (t % (T::two_pi() / omega));
+        }
+        let (s, c) = phase.sin_cos();
         let w2 = omega * omega;
         Self {
             angle: Vector3::new(ax * s, ay * s, T::zero()),
@@ -634,8 +640,12 @@ pub struct SineExcitation<T: Scalar> {
 }
 
 impl<T: Scalar> SineExcitation<T> {
-    /// Amplitudes about x and y [rad] (each within `[0, π/2]`), angular frequency `omega` > 0
-    /// [rad/s].
+    /// Largest accepted angular frequency [rad/s].
+    pub const MAX_OMEGA: f64 = 1e3;
+
+    /// Amplitudes about x and y [rad] (each within `[0, π/2]`), angular frequency
+    /// `0 < omega ≤` [`SineExcitation::MAX_OMEGA`] [rad/s] (ship motions are below 10 rad/s; the
+    /// bound keeps `omega²` and every output finite for every finite `t`).
     ///
     /// # Errors
     /// [`ParamError`] naming `amp_x`, `amp_y` or `omega`.
@@ -649,6 +659,7 @@ impl<T: Scalar> SineExcitation<T> {
         check::in_range("amp_x", amp_x, 0.0, half_pi)?;
         check::in_range("amp_y", amp_y, 0.0, half_pi)?;
         check::positive("omega", omega)?;
+        check::in_range("omega", omega, 0.0, Self::MAX_OMEGA)?;
         Ok(Self {
             amp_x,
             amp_y,
@@ -714,5 +725,119 @@ impl<T: Scalar, S: ShipMotionSource<T> + ?Sized> ShipMotionSource<T> for &S {
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
         (**self).ship_motion(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn max_abs<T: Scalar>(m: &Matrix3<T>) -> f64 {
+        m.iter().fold(0.0, |a, x| a.max(crate::to_f64(x.abs())))
+    }
+
+    /// The written-out R_ship equals the product of the elementary matrices; both chains equal
+    /// their defining products. Tolerance: a few ulp of 1 (8 ε).
+    fn closed_forms_equal_products<T: Scalar>() {
+        let eps = 8.0 * crate::to_f64(T::default_epsilon());
+        for (a, b, c, slew) in [
+            (0.1, -0.2, 2.5, 0.7),
+            (-1.2, 1.4, -3.0, -2.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ] {
+            let mut ship = ShipMotion::<T>::at_rest();
+            ship.angle = Vector3::new(lit(a), lit(b), lit(c));
+            let f = ship.frame();
+            let r = rot_z(ship.angle.z) * rot_y(ship.angle.y) * rot_x(ship.angle.x);
+            assert!(max_abs(&(f.rotation - r)) <= eps);
+            let config = CraneConfig::new(lit(slew), lit(0.5)).unwrap();
+            let o = Vector3::zeros();
+            let p = crane_frame(&f, &o, &config, ChainOrder::Paper);
+            assert!(max_abs(&(p.rotation - rot_z(config.slew) * f.rotation)) <= eps);
+            let d = crane_frame(&f, &o, &config, ChainOrder::Deck);
+            assert!(max_abs(&(d.rotation - f.rotation * rot_z(config.slew))) <= eps);
+        }
+    }
+
+    #[test]
+    fn closed_forms_equal_products_f64() {
+        closed_forms_equal_products::<f64>();
+    }
+
+    #[test]
+    fn closed_forms_equal_products_f32() {
+        closed_forms_equal_products::<f32>();
+    }
+
+    /// ω for single-axis motions is that axis scaled by the rate; a constant-rate rotation
+    /// about one fixed axis has α = 0.
+    #[test]
+    fn single_axis_rates() {
+        let mut s = ShipMotion::<f64>::at_rest();
+        s.angle.y = 0.3;
+        s.angle_rate.y = 0.5;
+        let f = s.frame();
+        assert_eq!(f.omega, Vector3::new(0.0, 0.5, 0.0));
+        assert_eq!(f.alpha, Vector3::zeros());
+        // Yaw rotates the y axis of the pitch rotation: ω = ḃ·Rz(c)·y0.
+        s.angle.z = core::f64::consts::FRAC_PI_2;
+        let w = s.frame().omega;
+        assert!((w - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn sine_xy_finite_for_huge_t() {
+        for t in [f64::MAX, -f64::MAX, 1e300] {
+            let s = ShipMotion::sine_xy(0.1, 0.2, core::f64::consts::PI / 3.0, t);
+            assert!(s
+                .angle
+                .iter()
+                .chain(s.angle_rate.iter())
+                .all(|x| x.is_finite()));
+        }
+        let s = ShipMotion::sine_xy(0.1_f32, 0.2, 1.0, f32::MAX);
+        assert!(s.angle.iter().all(|x| x.is_finite()));
+        // Ordinary t are untouched by the reduction branch.
+        let s = ShipMotion::sine_xy(0.1, 0.2, 2.0, 1.25);
+        assert_eq!(s.angle.x, 0.1 * 2.5f64.sin());
+    }
+
+    #[test]
+    fn excitation_validation() {
+        assert!(SineExcitation::new(0.1, 0.1, SineExcitation::<f64>::MAX_OMEGA).is_ok());
+        assert!(matches!(
+            SineExcitation::new(0.1, 0.1, 1e4_f64),
+            Err(ParamError::OutOfRange { field: "omega", .. })
+        ));
+        assert!(matches!(
+            SineExcitation::new(-0.1, 0.1, 1.0_f64),
+            Err(ParamError::OutOfRange { field: "amp_x", .. })
+        ));
+        let c = SineExcitation::<f64>::paper_condition(2).unwrap();
+        assert!((c.amp_x() - 6f64.to_radians()).abs() < 1e-16);
+    }
+
+    #[test]
+    fn validate_names_the_field() {
+        let mut s = ShipMotion::<f64>::at_rest();
+        s.translation.velocity.z = f64::NAN;
+        assert!(matches!(
+            s.validate(),
+            Err(ParamError::NotFinite {
+                field: "ship.translation.velocity",
+                ..
+            })
+        ));
+        let mut c = CraneConfig::<f32>::paper();
+        c.luff = core::f32::consts::FRAC_PI_2; // boundary accepted in f32 too
+        assert!(c.validate().is_ok());
+        c.luff_acc = f32::NAN;
+        assert!(matches!(
+            c.validate(),
+            Err(ParamError::NotFinite {
+                field: "luff_acc",
+                ..
+            })
+        ));
     }
 }

@@ -707,3 +707,68 @@ impl<T: Scalar> Crane<T> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cached points equal MODEL.md §2 / paper Eq. 11–14 written out, for a non-symmetric
+    /// geometry (β1 ≠ 0), and stay right after every setter.
+    #[test]
+    fn points_match_model_formulas() {
+        let g = CraneGeometry::new(1.5, 1.1, 0.4, 0.3, 0.2, 0.7, 0.3, 0.25, Vector3::zeros())
+            .unwrap()
+            .with_beta2(0.4)
+            .unwrap()
+            .with_l_mn(0.6)
+            .unwrap();
+        let th = 0.6_f64;
+        let (c2, s2) = (th.cos(), th.sin());
+        let (sb1, cb1) = 0.3_f64.sin_cos();
+        let (sb2, cb2) = 0.4_f64.sin_cos();
+        let d = Vector3::new(1.5 * c2, 0.0, 1.5 * s2);
+        let e = Vector3::new(1.1 * c2, 0.0, 1.1 * s2);
+        let f = e + Vector3::new(cb1, 0.0, -sb1) * 0.4;
+        let h = Vector3::new(0.3 * c2, 0.0, 0.3 * s2);
+        let m = h - Vector3::new(0.0, 0.2, 0.0);
+        let r = h + Vector3::new(0.0, 0.2, 0.0);
+        let n = m + Vector3::new(sb2 * c2, -cb2, sb2 * s2) * 0.6;
+        let s = r + Vector3::new(sb2 * c2, cb2, sb2 * s2) * 0.6;
+        for (id, p) in PointId::ALL.into_iter().zip([d, e, f, h, m, n, r, s]) {
+            assert!((g.point(id).position(th) - p).norm() < 1e-15, "{id:?}");
+        }
+    }
+
+    /// Luff derivatives of a point: ṗ, p̈ against a central difference (h = 1e-4 rad;
+    /// truncation h²|p'''|/6 ≈ 2e-9 m, rounding ε/h ≈ 2e-12), tolerance 1e-7.
+    #[test]
+    fn local_motion_derivatives() {
+        let p = CraneGeometry::<f64>::paper().point(PointId::N);
+        let (th, rate, acc, h) = (0.8, 0.3, -0.2, 1e-4);
+        let m = p.local_motion(th, rate, acc);
+        let dp = (p.position(th + h) - p.position(th - h)) / (2.0 * h);
+        let ddp = (p.position(th + h) - p.position(th) * 2.0 + p.position(th - h)) / (h * h);
+        assert!((m.velocity - dp * rate).norm() < 1e-7);
+        assert!((m.acceleration - (ddp * rate * rate + dp * acc)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn setters_validate_and_rebuild() {
+        let g = CraneGeometry::<f64>::paper();
+        assert_eq!(
+            g.with_l_oe(-1.0),
+            Err(ParamError::NotPositive {
+                field: "l_oe",
+                value: -1.0
+            })
+        );
+        assert!(matches!(
+            g.with_beta2(2.0),
+            Err(ParamError::OutOfRange { field: "beta2", .. })
+        ));
+        let g2 = g.with_l_hm(0.5).unwrap();
+        assert!((g2.point(PointId::R).position(0.0).y - 0.5).abs() < 1e-16);
+        assert_eq!(g2.with_l_hm(0.25).unwrap(), g);
+        assert!(PointId::ALL.iter().enumerate().all(|(i, p)| p.index() == i));
+    }
+}

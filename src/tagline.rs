@@ -139,3 +139,62 @@ pub fn taglines<T: Scalar>(
         tagline(&exits[2], payload)?,
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(x: f64, y: f64, z: f64) -> PointMotion<f64> {
+        PointMotion::at_rest(Vector3::new(x, y, z))
+    }
+
+    #[test]
+    fn degenerate_inputs_are_errors() {
+        let p = at(1.0, 2.0, 3.0);
+        assert!(matches!(
+            tagline(&p, &p),
+            Err(KinematicsError::ZeroLength { .. })
+        ));
+        assert!(matches!(
+            tagline(&at(1.0, 2.0, 3.0 + 1e-10), &p),
+            Err(KinematicsError::ZeroLength { .. })
+        ));
+        assert_eq!(
+            tagline(&at(f64::NAN, 0.0, 0.0), &p),
+            Err(KinematicsError::NonFinite { field: "exit" })
+        );
+        assert_eq!(
+            tagline(&p, &at(0.0, f64::INFINITY, 0.0)),
+            Err(KinematicsError::NonFinite { field: "payload" })
+        );
+        // Finite but overflowing: |d|² = 1e400.
+        assert_eq!(
+            tagline(&at(1e200, 0.0, 0.0), &at(0.0, 0.0, 0.0)),
+            Err(KinematicsError::Overflow { quantity: "length" })
+        );
+        let mut fast = at(1.0, 0.0, 0.0);
+        fast.velocity.y = 1e200;
+        assert_eq!(
+            tagline(&fast, &at(0.0, 0.0, 0.0)),
+            Err(KinematicsError::Overflow {
+                quantity: "acceleration"
+            })
+        );
+    }
+
+    /// A payload passing an exit point at speed v, perpendicular at distance L: L̇ = 0 and
+    /// L̈ = v²/L (closed form of √(L² + v²t²)).
+    #[test]
+    fn perpendicular_pass() {
+        let q = at(0.0, 0.0, 2.0);
+        let mut p = at(0.0, 0.0, 0.0);
+        p.velocity.x = 3.0;
+        let l = tagline(&q, &p).unwrap();
+        assert_eq!(l.rate, 0.0);
+        assert!((l.acceleration - 9.0 / 2.0).abs() < 1e-15);
+        let q32 = PointMotion::at_rest(Vector3::new(0.0_f32, 0.0, 2.0));
+        let mut p32 = PointMotion::at_rest(Vector3::<f32>::zeros());
+        p32.velocity.x = 3.0;
+        assert!((tagline(&q32, &p32).unwrap().acceleration - 4.5).abs() < 1e-6);
+    }
+}

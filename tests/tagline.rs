@@ -219,8 +219,17 @@ proptest! {
 
 /// A random valid geometry (β1 ≠ 0 and L_OE ≠ L_O2D allowed, unlike Table 1).
 fn geometry_strategy() -> impl Strategy<Value = CraneGeometry<f64>> {
-    (0.5..3.0f64, 0.3..3.0f64, 0.0..1.0f64, 0.1..1.0f64, 0.0..0.5f64, 0.0..1.0f64,
-     -1.0..1.0f64, -1.0..1.0f64, vec3(2.0))
+    (
+        0.5..3.0f64,
+        0.3..3.0f64,
+        0.0..1.0f64,
+        0.1..1.0f64,
+        0.0..0.5f64,
+        0.0..1.0f64,
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        vec3(2.0),
+    )
         .prop_map(|(d, e, ef, h, hm, mn, b1, b2, base)| {
             CraneGeometry::new(d, e, ef, h, hm, mn, b1, b2, base).expect("ranges are valid")
         })
@@ -243,6 +252,10 @@ fn table1_pure_luffing() {
     let a = 0.32 + 0.75 * 10f64.to_radians().sin() - 1.2; // = −0.74976386674980225
     let c = 45f64.to_radians().cos();
     let expected = a * 1.2 * 0.1 * c / l[1].length;
-    assert!((l[1].rate - expected).abs() <= 1e-15, "{} vs {expected}", l[1].rate);
+    assert!(
+        (l[1].rate - expected).abs() <= 1e-15,
+        "{} vs {expected}",
+        l[1].rate
+    );
     assert!(l[1].rate < 0.0); // the payload follows D, which swings up towards N: II shortens
 }
