@@ -1,13 +1,15 @@
-//! Prints the paper's crane geometry (Table 1) and the three tagline lengths over one ship-roll
-//! cycle of Condition 1 (θ1x = 3° sin(πt/3), θ1y = 6° sin(πt/3)), payload hanging plumb 1.2 m
-//! below the jib head.
+//! Prints the paper's crane geometry (Table 1) and the three tagline lengths and rates over one
+//! ship-motion cycle of Condition 1 (θ1x = 3° sin(πt/3), θ1y = 6° sin(πt/3), period 6 s).
+//!
+//! The payload is held 1.2 m (Table 1's `l`) below the jib head D and moves with D, so the
+//! tagline rates are those a winch must follow to keep a plumb payload in place relative to D.
 //!
 //! ```sh
 //! cargo run --release --example crane_geometry
 //! ```
 
 use nalgebra::Vector3;
-use ttas::frames::{CraneConfig, PointMotion, ShipMotion};
+use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
 use ttas::geometry::{Crane, PointId};
 use ttas::tagline::taglines;
 
@@ -15,8 +17,10 @@ use ttas::tagline::taglines;
 struct Config {
     /// Hoist rope length [m].
     hoist_length: f64,
-    /// Number of samples over one period.
+    /// Number of samples over one period (first and last at t = 0 and t = 6 s).
     samples: usize,
+    /// The paper's regular-excitation condition (1, 2 or 3).
+    condition: u8,
 }
 
 fn main() -> Result<(), ttas::Error> {
@@ -27,25 +31,50 @@ fn main() -> Result<(), ttas::Error> {
     let cfg = Config {
         hoist_length: 1.2,
         samples: 13,
+        condition: 1,
     };
     let crane = Crane::<f64>::paper();
-    let config = CraneConfig::paper();
-    println!("Crane points in the crane frame x2y2z2 (θ2y = 45°) [m]:");
-    for id in PointId::ALL {
-        let p = crane.geometry.point(id).position(config.luff);
-        println!("  {id:?}: [{:8.4}, {:8.4}, {:8.4}]", p.x, p.y, p.z);
-    }
-    let omega = std::f64::consts::PI / 3.0;
+    let config = CraneConfig::<f64>::paper();
+    let g = &crane.geometry;
+    println!("Table 1 crane (β1 = 0°, θ2z = 0° assumed):");
     println!(
-        "\n  t [s]  θ1x [°]  θ1y [°]   L1 [m]   L2 [m]   L3 [m]  dL1 [m/s] dL2 [m/s] dL3 [m/s]"
+        "  L_O2D = {} m, L_OE = {} m, L_EF = {} m, L_OH = {} m, L_HM = {} m, L_MN = {} m",
+        g.l_o2d(),
+        g.l_oe(),
+        g.l_ef(),
+        g.l_oh(),
+        g.l_hm(),
+        g.l_mn()
     );
+    println!(
+        "  β2 = {:.1}°, θ2y = {:.1}°, 1P2 = {:?} m",
+        g.beta2().to_degrees(),
+        config.luff.to_degrees(),
+        g.base_offset().as_slice()
+    );
+    let excitation = SineExcitation::<f64>::paper_condition(cfg.condition)?;
+    let frame0 = crane.frame(&excitation.ship_motion(0.0), &config);
+    println!("\nPoints [m]: crane frame x2y2z2 | inertial x0y0z0 at t = 0");
+    for id in PointId::ALL {
+        let p = g.point(id).position(config.luff);
+        let q = crane.point_motion(&frame0, &config, id).position;
+        println!(
+            "  {id:?}: [{:7.4}, {:7.4}, {:7.4}] | [{:7.4}, {:7.4}, {:7.4}]",
+            p.x, p.y, p.z, q.x, q.y, q.z
+        );
+    }
+    println!(
+        "\nCondition {}: taglines I (F), II (N), III (S); payload {} m below D",
+        cfg.condition, cfg.hoist_length
+    );
+    println!("  t [s]  θ1x [°]  θ1y [°]   L1 [m]   L2 [m]   L3 [m]  L̇1 [m/s]  L̇2 [m/s]  L̇3 [m/s]");
+    let period = 2.0 * std::f64::consts::PI / excitation.omega();
     for k in 0..cfg.samples {
-        let t = 6.0 * k as f64 / (cfg.samples - 1) as f64;
-        let ship = ShipMotion::sine_xy(3f64.to_radians(), 6f64.to_radians(), omega, t);
+        let t = period * k as f64 / (cfg.samples - 1) as f64;
+        let ship = excitation.ship_motion(t);
         let kin = crane.kinematics(&ship, &config);
         let mut payload = kin.jib_head;
         payload.position -= Vector3::z() * cfg.hoist_length;
-        let payload = PointMotion { ..payload };
         let l = taglines(&kin.exits, &payload)?;
         println!(
             "  {t:5.2} {:8.3} {:8.3} {:8.4} {:8.4} {:8.4} {:9.5} {:9.5} {:9.5}",

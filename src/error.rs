@@ -2,8 +2,8 @@
 //!
 //! One enum per domain, each `Copy + PartialEq` with structured `f64` fields (so the float type
 //! `T` does not leak into every `Result`), and the crate-wide [`Error`] that wraps them.
-//! Domain enums that belong to one module live beside it ([`crate::ode::OdeError`],
-//! [`crate::statics::StaticsError`], …) and are re-exported here through [`Error`].
+//! Domain enums that belong to one module live beside it (`ode::OdeError`,
+//! `statics::StaticsError`, … as those modules land) and are wrapped by [`Error`].
 
 /// An invalid parameter: the field that was rejected and its value.
 ///
@@ -82,9 +82,9 @@ pub enum KinematicsError {
     /// A tagline (or rope) is shorter than the smallest length its direction is defined for.
     #[error("line length {length} m is below the minimum {min} m (payload at an exit point)")]
     ZeroLength {
-        /// The length found [m].
+        /// The length found, in m.
         length: f64,
-        /// The smallest accepted length [m].
+        /// The smallest accepted length, in m.
         min: f64,
     },
     /// An input was NaN or infinite.

@@ -48,7 +48,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::{check, ParamError};
 use crate::{lit, Scalar};
 
-/// Active rotation about x by `a` [rad]: `[[1,0,0],[0,cos a,−sin a],[0,sin a,cos a]]`.
+/// Active rotation about x by `a` (rad): `[[1,0,0],[0,cos a,−sin a],[0,sin a,cos a]]`.
 ///
 /// # Example
 /// ```
@@ -65,7 +65,7 @@ pub fn rot_x<T: Scalar>(a: T) -> Matrix3<T> {
     Matrix3::new(o, z, z, z, c, -s, z, s, c)
 }
 
-/// Active rotation about y by `b` [rad]: `[[cos b,0,sin b],[0,1,0],[−sin b,0,cos b]]`.
+/// Active rotation about y by `b` (rad): `[[cos b,0,sin b],[0,1,0],[−sin b,0,cos b]]`.
 ///
 /// # Example
 /// ```
@@ -81,7 +81,7 @@ pub fn rot_y<T: Scalar>(b: T) -> Matrix3<T> {
     Matrix3::new(c, z, s, z, o, z, -s, z, c)
 }
 
-/// Active rotation about z by `c` [rad]: `[[cos c,−sin c,0],[sin c,cos c,0],[0,0,1]]`.
+/// Active rotation about z by `c` (rad): `[[cos c,−sin c,0],[sin c,cos c,0],[0,0,1]]`.
 ///
 /// # Example
 /// ```
@@ -107,11 +107,11 @@ pub fn rot_z<T: Scalar>(c: T) -> Matrix3<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointMotion<T: Scalar> {
-    /// Position [m].
+    /// Position \[m\].
     pub position: Vector3<T>,
-    /// Velocity [m/s].
+    /// Velocity \[m/s\].
     pub velocity: Vector3<T>,
-    /// Acceleration [m/s²].
+    /// Acceleration \[m/s²\].
     pub acceleration: Vector3<T>,
 }
 
@@ -165,13 +165,13 @@ pub(crate) fn all_finite<T: Scalar>(v: &Vector3<T>) -> bool {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameMotion<T: Scalar> {
-    /// Origin position, velocity and acceleration [m, m/s, m/s²].
+    /// Origin position, velocity and acceleration \[m, m/s, m/s²\].
     pub origin: PointMotion<T>,
     /// Rotation matrix: local → inertial coordinates.
     pub rotation: Matrix3<T>,
-    /// Angular velocity ω [rad/s], inertial coordinates.
+    /// Angular velocity ω \[rad/s\], inertial coordinates.
     pub omega: Vector3<T>,
-    /// Angular acceleration α = dω/dt [rad/s²], inertial coordinates.
+    /// Angular acceleration α = dω/dt \[rad/s²\], inertial coordinates.
     pub alpha: Vector3<T>,
 }
 
@@ -273,13 +273,13 @@ impl<T: Scalar> FrameMotion<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShipMotion<T: Scalar> {
-    /// `[θ1x, θ1y, θ1z]` rotations about the ship's x, y, z axes [rad].
+    /// `[θ1x, θ1y, θ1z]` rotations about the ship's x, y, z axes \[rad\].
     pub angle: Vector3<T>,
-    /// Their first time derivatives [rad/s].
+    /// Their first time derivatives \[rad/s\].
     pub angle_rate: Vector3<T>,
-    /// Their second time derivatives [rad/s²].
+    /// Their second time derivatives \[rad/s²\].
     pub angle_acc: Vector3<T>,
-    /// Translation `0P1` of the ship origin (surge, sway, heave) [m], its velocity and
+    /// Translation `0P1` of the ship origin (surge, sway, heave) \[m\], its velocity and
     /// acceleration, in inertial coordinates.
     pub translation: PointMotion<T>,
 }
@@ -446,22 +446,22 @@ pub enum ChainOrder {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CraneConfig<T: Scalar> {
-    /// Slew angle θ2z about z [rad].
+    /// Slew angle θ2z about z \[rad\].
     pub slew: T,
-    /// Slew rate [rad/s].
+    /// Slew rate \[rad/s\].
     pub slew_rate: T,
-    /// Slew acceleration [rad/s²].
+    /// Slew acceleration \[rad/s²\].
     pub slew_acc: T,
-    /// Luff angle θ2y of the main jib above the x2y2 plane [rad].
+    /// Luff angle θ2y of the main jib above the x2y2 plane \[rad\].
     pub luff: T,
-    /// Luff rate [rad/s].
+    /// Luff rate \[rad/s\].
     pub luff_rate: T,
-    /// Luff acceleration [rad/s²].
+    /// Luff acceleration \[rad/s²\].
     pub luff_acc: T,
 }
 
 impl<T: Scalar> CraneConfig<T> {
-    /// A fixed crane at slew `slew` and luff `luff` [rad], validated: slew finite, luff in
+    /// A fixed crane at slew `slew` and luff `luff` \[rad\], validated: slew finite, luff in
     /// `[−π/2, π/2]`.
     ///
     /// # Errors
@@ -606,7 +606,7 @@ pub fn crane_frame<T: Scalar>(
     }
 }
 
-/// Anything that gives the ship's motion at a time `t` [s]: the paper's sine laws
+/// Anything that gives the ship's motion at a time `t` \[s\]: the paper's sine laws
 /// ([`SineExcitation`]), the sea-state module's vessel motion, a recorded time series.
 ///
 /// Implementations must not allocate and must return finite values for finite `t`.
@@ -619,7 +619,7 @@ pub fn crane_frame<T: Scalar>(
 /// assert!((s.angle.y - 6f64.to_radians()).abs() < 1e-15);
 /// ```
 pub trait ShipMotionSource<T: Scalar> {
-    /// The ship motion at time `t` [s].
+    /// The ship motion at time `t` \[s\].
     fn ship_motion(&self, t: T) -> ShipMotion<T>;
 }
 
@@ -640,11 +640,11 @@ pub struct SineExcitation<T: Scalar> {
 }
 
 impl<T: Scalar> SineExcitation<T> {
-    /// Largest accepted angular frequency [rad/s].
+    /// Largest accepted angular frequency \[rad/s\].
     pub const MAX_OMEGA: f64 = 1e3;
 
-    /// Amplitudes about x and y [rad] (each within `[0, π/2]`), angular frequency
-    /// `0 < omega ≤` [`SineExcitation::MAX_OMEGA`] [rad/s] (ship motions are below 10 rad/s; the
+    /// Amplitudes about x and y \[rad\] (each within `[0, π/2]`), angular frequency
+    /// `0 < omega ≤` [`SineExcitation::MAX_OMEGA`] \[rad/s\] (ship motions are below 10 rad/s; the
     /// bound keeps `omega²` and every output finite for every finite `t`).
     ///
     /// # Errors
@@ -697,17 +697,17 @@ impl<T: Scalar> SineExcitation<T> {
         )
     }
 
-    /// Amplitude about x [rad].
+    /// Amplitude about x \[rad\].
     #[must_use]
     pub fn amp_x(&self) -> T {
         self.amp_x
     }
-    /// Amplitude about y [rad].
+    /// Amplitude about y \[rad\].
     #[must_use]
     pub fn amp_y(&self) -> T {
         self.amp_y
     }
-    /// Angular frequency [rad/s].
+    /// Angular frequency \[rad/s\].
     #[must_use]
     pub fn omega(&self) -> T {
         self.omega
@@ -798,8 +798,8 @@ mod tests {
         let s = ShipMotion::sine_xy(0.1_f32, 0.2, 1.0, f32::MAX);
         assert!(s.angle.iter().all(|x| x.is_finite()));
         // Ordinary t are untouched by the reduction branch.
-        let s = ShipMotion::sine_xy(0.1, 0.2, 2.0, 1.25);
-        assert_eq!(s.angle.x, 0.1 * 2.5f64.sin());
+        let s = ShipMotion::sine_xy(0.1_f64, 0.2, 2.0, 1.25);
+        assert_eq!(s.angle.x.to_bits(), (0.1 * 2.5f64.sin()).to_bits());
     }
 
     #[test]

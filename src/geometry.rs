@@ -107,16 +107,16 @@ impl PointId {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CranePoint<T: Scalar> {
-    /// Constant part [m].
+    /// Constant part \[m\].
     pub k: Vector3<T>,
-    /// Coefficient of `cos θ2y` [m].
+    /// Coefficient of `cos θ2y` \[m\].
     pub a: Vector3<T>,
-    /// Coefficient of `sin θ2y` [m].
+    /// Coefficient of `sin θ2y` \[m\].
     pub b: Vector3<T>,
 }
 
 impl<T: Scalar> CranePoint<T> {
-    /// Crane-frame position at luff `luff` [rad].
+    /// Crane-frame position at luff `luff` \[rad\].
     ///
     /// # Example
     /// ```
@@ -209,7 +209,7 @@ pub struct CraneGeometry<T: Scalar> {
 impl<T: Scalar> CraneGeometry<T> {
     /// Builds and validates a geometry.
     ///
-    /// Arguments [m, rad]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
+    /// Arguments \[m, rad\]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
     /// `l_oh` (O2 to H), `l_hm` (H to M and to R), `l_mn` (knuckle jibs II, III), `beta1`, `beta2`
     /// (knuckle jib angles), `base_offset` (`1P2`, crane base in ship coordinates).
     ///
@@ -346,47 +346,47 @@ impl<T: Scalar> CraneGeometry<T> {
         )
     }
 
-    /// O2 to jib head D [m].
+    /// O2 to jib head D \[m\].
     #[must_use]
     pub fn l_o2d(&self) -> T {
         self.l_o2d
     }
-    /// O2 to E [m].
+    /// O2 to E \[m\].
     #[must_use]
     pub fn l_oe(&self) -> T {
         self.l_oe
     }
-    /// Knuckle jib I length E–F [m].
+    /// Knuckle jib I length E–F \[m\].
     #[must_use]
     pub fn l_ef(&self) -> T {
         self.l_ef
     }
-    /// O2 to H [m].
+    /// O2 to H \[m\].
     #[must_use]
     pub fn l_oh(&self) -> T {
         self.l_oh
     }
-    /// H to M and H to R [m].
+    /// H to M and H to R \[m\].
     #[must_use]
     pub fn l_hm(&self) -> T {
         self.l_hm
     }
-    /// Knuckle jibs II and III length M–N, R–S [m].
+    /// Knuckle jibs II and III length M–N, R–S \[m\].
     #[must_use]
     pub fn l_mn(&self) -> T {
         self.l_mn
     }
-    /// Knuckle jib I angle β1 [rad].
+    /// Knuckle jib I angle β1 \[rad\].
     #[must_use]
     pub fn beta1(&self) -> T {
         self.beta1
     }
-    /// Knuckle jibs II/III angle β2 [rad].
+    /// Knuckle jibs II/III angle β2 \[rad\].
     #[must_use]
     pub fn beta2(&self) -> T {
         self.beta2
     }
-    /// Crane base `1P2` in ship coordinates [m].
+    /// Crane base `1P2` in ship coordinates \[m\].
     #[must_use]
     pub fn base_offset(&self) -> Vector3<T> {
         self.base_offset

@@ -19,7 +19,7 @@ use crate::error::KinematicsError;
 use crate::frames::{all_finite, PointMotion};
 use crate::{lit, to_f64, Scalar};
 
-/// Smallest line length [m] for which a direction is defined: `1e-9 m` (well below any physical
+/// Smallest line length \[m\] for which a direction is defined: `1e-9 m` (well below any physical
 /// tagline, well above the f64 rounding of crane-sized coordinates).
 pub const MIN_LINE_LENGTH: f64 = 1e-9;
 
@@ -37,13 +37,13 @@ pub const MIN_LINE_LENGTH: f64 = 1e-9;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineState<T: Scalar> {
-    /// Length `L` [m].
+    /// Length `L` \[m\].
     pub length: T,
     /// Unit pull direction `e` from the payload towards the exit point.
     pub direction: Vector3<T>,
-    /// Length rate `L̇` [m/s] (positive: paying out).
+    /// Length rate `L̇` \[m/s\] (positive: paying out).
     pub rate: T,
-    /// Second derivative `L̈` [m/s²].
+    /// Second derivative `L̈` \[m/s²\].
     pub acceleration: T,
 }
 
@@ -190,7 +190,7 @@ mod tests {
         let mut p = at(0.0, 0.0, 0.0);
         p.velocity.x = 3.0;
         let l = tagline(&q, &p).unwrap();
-        assert_eq!(l.rate, 0.0);
+        assert_eq!(l.rate.abs().to_bits(), 0.0f64.to_bits());
         assert!((l.acceleration - 9.0 / 2.0).abs() < 1e-15);
         let q32 = PointMotion::at_rest(Vector3::new(0.0_f32, 0.0, 2.0));
         let mut p32 = PointMotion::at_rest(Vector3::<f32>::zeros());

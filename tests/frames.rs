@@ -234,6 +234,8 @@ proptest! {
 /// inertial frame lifted by 1P2 = [0, 0, 0.42] m. Numbers computed by hand:
 /// cos 45° = sin 45° = √2/2 = 0.70710678118654752, sin 10° = 0.17364817766693033,
 /// cos 10° = 0.98480775301220806.
+// The literals are the hand-computed 17-digit values, kept as computed.
+#[allow(clippy::excessive_precision)]
 #[test]
 fn table1_points_at_t0() {
     let crane = Crane::<f64>::paper();

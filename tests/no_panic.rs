@@ -141,7 +141,8 @@ fn exercise<T: Scalar>(i: &Input) {
         assert!(fin(e.amp_x()) && fin(e.amp_y()) && fin(e.omega()));
         assert!(to_f64(e.omega()) > 0.0);
         let _ = e.ship_motion(s[3]);
-        let _ = (&e).ship_motion(s[4]);
+        let by_ref: &dyn ShipMotionSource<T> = &e;
+        let _ = by_ref.ship_motion(s[4]);
     }
     if let Ok(e) = SineExcitation::<T>::paper_condition(i.cond) {
         assert!((1..=3).contains(&i.cond));
@@ -169,7 +170,8 @@ fn exercise<T: Scalar>(i: &Input) {
         assert!(to_f64(g.l_o2d()) > 0.0 && to_f64(g.l_oe()) > 0.0 && to_f64(g.l_oh()) > 0.0);
     }
     let paper = CraneGeometry::<T>::paper();
-    let setters: [fn(CraneGeometry<T>, T) -> Result<CraneGeometry<T>, ttas::ParamError>; 8] = [
+    type Setter<T> = fn(CraneGeometry<T>, T) -> Result<CraneGeometry<T>, ttas::ParamError>;
+    let setters: [Setter<T>; 8] = [
         CraneGeometry::with_l_o2d,
         CraneGeometry::with_l_oe,
         CraneGeometry::with_l_ef,

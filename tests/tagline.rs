@@ -53,18 +53,18 @@ proptest! {
             taglines(&k.exits, &payload_at(&d0, &path, t)).expect("payload away from exits")
         };
         let exact = lines_at(0.0);
-        for i in 0..3 {
+        for (i, ex) in exact.iter().enumerate() {
             // L̇ from L; L̈ from L̇ (see FD_H_LINE for why not a second difference of L).
             let rate = d1s(|t| lines_at(t)[i].length, FD_H_LINE);
             let acc = d1s(|t| lines_at(t)[i].rate, FD_H_LINE);
-            prop_assert!((rate - exact[i].rate).abs()
-                <= FD_REL_TOL * exact[i].rate.abs().max(FD_FLOOR),
-                "line {i}: rate {rate} vs {}", exact[i].rate);
-            prop_assert!((acc - exact[i].acceleration).abs()
-                <= FD_REL_TOL * exact[i].acceleration.abs().max(FD_FLOOR),
-                "line {i}: acceleration {acc} vs {}", exact[i].acceleration);
+            prop_assert!((rate - ex.rate).abs()
+                <= FD_REL_TOL * ex.rate.abs().max(FD_FLOOR),
+                "line {i}: rate {rate} vs {}", ex.rate);
+            prop_assert!((acc - ex.acceleration).abs()
+                <= FD_REL_TOL * ex.acceleration.abs().max(FD_FLOOR),
+                "line {i}: acceleration {acc} vs {}", ex.acceleration);
             // The direction is a unit vector pointing from the payload to the exit.
-            prop_assert!((exact[i].direction.norm() - 1.0).abs() <= 1e-15);
+            prop_assert!((ex.direction.norm() - 1.0).abs() <= 1e-15);
         }
     }
 
