@@ -2,8 +2,8 @@
 //!
 //! One enum per domain, each `Copy + PartialEq` with structured `f64` fields (so the float type
 //! `T` does not leak into every `Result`), and the crate-wide [`Error`] that wraps them.
-//! Domain enums that belong to one module live beside it ([`crate::ode::OdeError`],
-//! [`crate::statics::StaticsError`], …) and are re-exported here through [`Error`].
+//! Domain enums that belong to one module live beside it (`ode::OdeError`,
+//! `statics::StaticsError`, … as those modules land) and are wrapped by [`Error`].
 
 /// An invalid parameter: the field that was rejected and its value.
 ///
@@ -82,9 +82,9 @@ pub enum KinematicsError {
     /// A tagline (or rope) is shorter than the smallest length its direction is defined for.
     #[error("line length {length} m is below the minimum {min} m (payload at an exit point)")]
     ZeroLength {
-        /// The length found [m].
+        /// The length found, in m.
         length: f64,
-        /// The smallest accepted length [m].
+        /// The smallest accepted length, in m.
         min: f64,
     },
     /// An input was NaN or infinite.
@@ -93,12 +93,18 @@ pub enum KinematicsError {
         /// Which input.
         field: &'static str,
     },
+    /// The inputs were finite but a result overflowed (coordinates beyond about 1e150 m).
+    #[error("`{quantity}` overflowed although every input was finite")]
+    Overflow {
+        /// Which result.
+        quantity: &'static str,
+    },
 }
 
 /// Validation helpers shared by the constructors of every module.
 pub(crate) mod check {
     use super::ParamError;
-    use crate::{to_f64, Scalar};
+    use crate::{lit, to_f64, Scalar};
 
     /// `Ok(x)` if finite.
     pub(crate) fn finite<T: Scalar>(field: &'static str, x: T) -> Result<T, ParamError> {
@@ -131,6 +137,10 @@ pub(crate) mod check {
     }
 
     /// `Ok(x)` if finite and within `[min, max]`.
+    ///
+    /// The comparison is made in `T` against `min`, `max` rounded to `T`, so that a bound given
+    /// as an `f64` constant accepts the same constant in `T` (`f32::consts::FRAC_PI_2` rounds
+    /// *up* from the `f64` value and was wrongly rejected by a comparison in `f64`).
     pub(crate) fn in_range<T: Scalar>(
         field: &'static str,
         x: T,
@@ -138,7 +148,7 @@ pub(crate) mod check {
         max: f64,
     ) -> Result<T, ParamError> {
         let v = to_f64(finite(field, x)?);
-        if (min..=max).contains(&v) {
+        if x >= lit::<T>(min) && x <= lit::<T>(max) {
             Ok(x)
         } else {
             Err(ParamError::OutOfRange {
@@ -171,4 +181,72 @@ pub enum Error {
     /// Undefined or ill-conditioned statics (coplanar taglines, payload above the jib head).
     #[error(transparent)]
     Statics(#[from] crate::statics::StaticsError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check::*;
+    use super::*;
+
+    #[test]
+    fn validators_name_field_and_value() {
+        assert_eq!(
+            positive("m", 0.0_f64),
+            Err(ParamError::NotPositive {
+                field: "m",
+                value: 0.0
+            })
+        );
+        assert_eq!(
+            non_negative("l", -1.0_f32),
+            Err(ParamError::Negative {
+                field: "l",
+                value: -1.0
+            })
+        );
+        assert!(matches!(
+            finite("x", f64::NAN),
+            Err(ParamError::NotFinite { field: "x", .. })
+        ));
+        assert!(matches!(
+            positive("x", f32::INFINITY),
+            Err(ParamError::NotFinite { field: "x", .. })
+        ));
+        assert_eq!(
+            in_range("a", 2.0_f64, -1.0, 1.0),
+            Err(ParamError::OutOfRange {
+                field: "a",
+                value: 2.0,
+                min: -1.0,
+                max: 1.0
+            })
+        );
+        assert_eq!(non_negative("l", 0.0_f64), Ok(0.0));
+        assert_eq!(
+            non_negative("l", -0.0_f64).map(f64::is_sign_negative),
+            Ok(true)
+        );
+    }
+
+    /// Regression: `f32::consts::FRAC_PI_2` is the f64 value rounded *up*; a comparison in f64
+    /// rejected it. The bounds are now rounded to `T` first.
+    #[test]
+    fn in_range_accepts_bound_constants_in_f32() {
+        let h = core::f64::consts::FRAC_PI_2;
+        assert!(in_range("a", core::f32::consts::FRAC_PI_2, -h, h).is_ok());
+        assert!(in_range("a", -core::f32::consts::FRAC_PI_2, -h, h).is_ok());
+        assert!(in_range("a", core::f64::consts::FRAC_PI_2, -h, h).is_ok());
+        // The next f32 above is outside.
+        let above = f32::from_bits(core::f32::consts::FRAC_PI_2.to_bits() + 1);
+        assert!(in_range("a", above, -h, h).is_err());
+    }
+
+    #[test]
+    fn crate_error_wraps_domains() {
+        let e: Error = KinematicsError::Overflow { quantity: "length" }.into();
+        assert_eq!(
+            e,
+            Error::Kinematics(KinematicsError::Overflow { quantity: "length" })
+        );
+    }
 }

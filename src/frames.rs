@@ -48,7 +48,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::{check, ParamError};
 use crate::{lit, Scalar};
 
-/// Active rotation about x by `a` [rad]: `[[1,0,0],[0,cos a,−sin a],[0,sin a,cos a]]`.
+/// Active rotation about x by `a` (rad): `[[1,0,0],[0,cos a,−sin a],[0,sin a,cos a]]`.
 ///
 /// # Example
 /// ```
@@ -65,7 +65,7 @@ pub fn rot_x<T: Scalar>(a: T) -> Matrix3<T> {
     Matrix3::new(o, z, z, z, c, -s, z, s, c)
 }
 
-/// Active rotation about y by `b` [rad]: `[[cos b,0,sin b],[0,1,0],[−sin b,0,cos b]]`.
+/// Active rotation about y by `b` (rad): `[[cos b,0,sin b],[0,1,0],[−sin b,0,cos b]]`.
 ///
 /// # Example
 /// ```
@@ -81,7 +81,7 @@ pub fn rot_y<T: Scalar>(b: T) -> Matrix3<T> {
     Matrix3::new(c, z, s, z, o, z, -s, z, c)
 }
 
-/// Active rotation about z by `c` [rad]: `[[cos c,−sin c,0],[sin c,cos c,0],[0,0,1]]`.
+/// Active rotation about z by `c` (rad): `[[cos c,−sin c,0],[sin c,cos c,0],[0,0,1]]`.
 ///
 /// # Example
 /// ```
@@ -107,11 +107,11 @@ pub fn rot_z<T: Scalar>(c: T) -> Matrix3<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointMotion<T: Scalar> {
-    /// Position [m].
+    /// Position \[m\].
     pub position: Vector3<T>,
-    /// Velocity [m/s].
+    /// Velocity \[m/s\].
     pub velocity: Vector3<T>,
-    /// Acceleration [m/s²].
+    /// Acceleration \[m/s²\].
     pub acceleration: Vector3<T>,
 }
 
@@ -165,13 +165,13 @@ pub(crate) fn all_finite<T: Scalar>(v: &Vector3<T>) -> bool {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameMotion<T: Scalar> {
-    /// Origin position, velocity and acceleration [m, m/s, m/s²].
+    /// Origin position, velocity and acceleration \[m, m/s, m/s²\].
     pub origin: PointMotion<T>,
     /// Rotation matrix: local → inertial coordinates.
     pub rotation: Matrix3<T>,
-    /// Angular velocity ω [rad/s], inertial coordinates.
+    /// Angular velocity ω \[rad/s\], inertial coordinates.
     pub omega: Vector3<T>,
-    /// Angular acceleration α = dω/dt [rad/s²], inertial coordinates.
+    /// Angular acceleration α = dω/dt \[rad/s²\], inertial coordinates.
     pub alpha: Vector3<T>,
 }
 
@@ -206,18 +206,46 @@ impl<T: Scalar> FrameMotion<T> {
     #[inline]
     #[must_use]
     pub fn carry(&self, local: &PointMotion<T>) -> PointMotion<T> {
-        let rp = self.rotation * local.position;
-        let rv = self.rotation * local.velocity;
-        let ra = self.rotation * local.acceleration;
-        let w_rp = self.omega.cross(&rp);
+        self.carry_rotated(
+            &(self.rotation * local.position),
+            &(self.rotation * local.velocity),
+            &(self.rotation * local.acceleration),
+        )
+    }
+
+    /// As [`FrameMotion::carry`] with the local position, velocity and acceleration already
+    /// rotated to inertial axes (`R p`, `R ṗ`, `R p̈`): lets a caller that knows the structure of
+    /// its points skip the general matrix–vector products.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::{FrameMotion, PointMotion, ShipMotion};
+    /// use nalgebra::Vector3;
+    /// let f = ShipMotion::<f64>::sine_xy(0.1, 0.2, 1.0, 0.4).frame();
+    /// let p = PointMotion { position: Vector3::new(1.0, 2.0, 3.0),
+    ///                       velocity: Vector3::new(0.1, 0.0, 0.0),
+    ///                       acceleration: Vector3::zeros() };
+    /// let r = f.rotation;
+    /// let q = f.carry_rotated(&(r * p.position), &(r * p.velocity), &(r * p.acceleration));
+    /// assert_eq!(q, f.carry(&p));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn carry_rotated(
+        &self,
+        rp: &Vector3<T>,
+        rv: &Vector3<T>,
+        ra: &Vector3<T>,
+    ) -> PointMotion<T> {
+        let w_rp = self.omega.cross(rp);
         let two = lit::<T>(2.0);
         PointMotion {
             position: self.origin.position + rp,
             velocity: self.origin.velocity + w_rp + rv,
             acceleration: self.origin.acceleration
-                + self.alpha.cross(&rp)
+                + self.alpha.cross(rp)
                 + self.omega.cross(&w_rp)
-                + self.omega.cross(&rv) * two
+                + self.omega.cross(rv) * two
                 + ra,
         }
     }
@@ -245,13 +273,13 @@ impl<T: Scalar> FrameMotion<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShipMotion<T: Scalar> {
-    /// `[θ1x, θ1y, θ1z]` rotations about the ship's x, y, z axes [rad].
+    /// `[θ1x, θ1y, θ1z]` rotations about the ship's x, y, z axes \[rad\].
     pub angle: Vector3<T>,
-    /// Their first time derivatives [rad/s].
+    /// Their first time derivatives \[rad/s\].
     pub angle_rate: Vector3<T>,
-    /// Their second time derivatives [rad/s²].
+    /// Their second time derivatives \[rad/s²\].
     pub angle_acc: Vector3<T>,
-    /// Translation `0P1` of the ship origin (surge, sway, heave) [m], its velocity and
+    /// Translation `0P1` of the ship origin (surge, sway, heave) \[m\], its velocity and
     /// acceleration, in inertial coordinates.
     pub translation: PointMotion<T>,
 }
@@ -285,7 +313,13 @@ impl<T: Scalar> ShipMotion<T> {
     /// ```
     #[must_use]
     pub fn sine_xy(ax: T, ay: T, omega: T, t: T) -> Self {
-        let (s, c) = (omega * t).sin_cos();
+        let mut phase = omega * t;
+        if !phase.is_finite() {
+            // ωt overflowed for a huge finite t: reduce t modulo the period first (exact fmod),
+            // so finite inputs keep giving finite angles. Ordinary t never takes this branch.
+            phase = omega * (t % (T::two_pi() / omega));
+        }
+        let (s, c) = phase.sin_cos();
         let w2 = omega * omega;
         Self {
             angle: Vector3::new(ax * s, ay * s, T::zero()),
@@ -346,13 +380,26 @@ impl<T: Scalar> ShipMotion<T> {
     /// ```
     #[must_use]
     pub fn frame(&self) -> FrameMotion<T> {
-        let rz = rot_z(self.angle.z);
-        let ry = rot_y(self.angle.y);
-        let rx = rot_x(self.angle.x);
-        let rzy = rz * ry;
+        let (sa, ca) = self.angle.x.sin_cos();
+        let (sb, cb) = self.angle.y.sin_cos();
+        let (sc, cc) = self.angle.z.sin_cos();
+        // Rz(c)·Ry(b)·Rx(a) written out (the generic product costs four times the flops);
+        // checked against the product of `rot_z`, `rot_y`, `rot_x` in the unit tests.
+        let (sc_sb, cc_sb) = (sc * sb, cc * sb);
+        let rotation = Matrix3::new(
+            cc * cb,
+            cc_sb * sa - sc * ca,
+            cc_sb * ca + sc * sa,
+            sc * cb,
+            sc_sb * sa + cc * ca,
+            sc_sb * ca - cc * sa,
+            -sb,
+            cb * sa,
+            cb * ca,
+        );
         let ez = Vector3::z();
-        let ey = rz.column(1).into_owned();
-        let ex = rzy.column(0).into_owned();
+        let ey = Vector3::new(-sc, cc, T::zero()); // Rz(c)·y0
+        let ex = rotation.column(0).into_owned(); // Rz(c)·Ry(b)·x0 (Rx leaves x0 fixed)
         let (ad, bd, cd) = (self.angle_rate.x, self.angle_rate.y, self.angle_rate.z);
         let (add, bdd, cdd) = (self.angle_acc.x, self.angle_acc.y, self.angle_acc.z);
         let w_z = ez * cd;
@@ -361,7 +408,7 @@ impl<T: Scalar> ShipMotion<T> {
         let alpha = ez * cdd + ey * bdd + w_z.cross(&ey) * bd + ex * add + w_zy.cross(&ex) * ad;
         FrameMotion {
             origin: self.translation,
-            rotation: rzy * rx,
+            rotation,
             omega,
             alpha,
         }
@@ -399,22 +446,22 @@ pub enum ChainOrder {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CraneConfig<T: Scalar> {
-    /// Slew angle θ2z about z [rad].
+    /// Slew angle θ2z about z \[rad\].
     pub slew: T,
-    /// Slew rate [rad/s].
+    /// Slew rate \[rad/s\].
     pub slew_rate: T,
-    /// Slew acceleration [rad/s²].
+    /// Slew acceleration \[rad/s²\].
     pub slew_acc: T,
-    /// Luff angle θ2y of the main jib above the x2y2 plane [rad].
+    /// Luff angle θ2y of the main jib above the x2y2 plane \[rad\].
     pub luff: T,
-    /// Luff rate [rad/s].
+    /// Luff rate \[rad/s\].
     pub luff_rate: T,
-    /// Luff acceleration [rad/s²].
+    /// Luff acceleration \[rad/s²\].
     pub luff_acc: T,
 }
 
 impl<T: Scalar> CraneConfig<T> {
-    /// A fixed crane at slew `slew` and luff `luff` [rad], validated: slew finite, luff in
+    /// A fixed crane at slew `slew` and luff `luff` \[rad\], validated: slew finite, luff in
     /// `[−π/2, π/2]`.
     ///
     /// # Errors
@@ -508,24 +555,50 @@ pub fn crane_frame<T: Scalar>(
     order: ChainOrder,
 ) -> FrameMotion<T> {
     let origin = ship.carry(&PointMotion::at_rest(*base_offset));
-    let rz = rot_z(crane.slew);
+    let (s, c) = crane.slew.sin_cos();
     let ez = Vector3::z();
+    let r = &ship.rotation;
     match order {
         ChainOrder::Paper => {
-            let rz_ws = rz * ship.omega;
+            // Rz(θ2z)·R_ship: only rows 0 and 1 mix.
+            let rotation = Matrix3::new(
+                c * r.m11 - s * r.m21,
+                c * r.m12 - s * r.m22,
+                c * r.m13 - s * r.m23,
+                s * r.m11 + c * r.m21,
+                s * r.m12 + c * r.m22,
+                s * r.m13 + c * r.m23,
+                r.m31,
+                r.m32,
+                r.m33,
+            );
+            let rz = |v: &Vector3<T>| Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
+            let rz_ws = rz(&ship.omega);
             FrameMotion {
                 origin,
-                rotation: rz * ship.rotation,
+                rotation,
                 omega: ez * crane.slew_rate + rz_ws,
-                alpha: ez * crane.slew_acc + ez.cross(&rz_ws) * crane.slew_rate + rz * ship.alpha,
+                alpha: ez * crane.slew_acc + ez.cross(&rz_ws) * crane.slew_rate + rz(&ship.alpha),
             }
         }
         ChainOrder::Deck => {
-            let n = ship.rotation.column(2).into_owned();
+            // R_ship·Rz(θ2z): only columns 0 and 1 mix.
+            let rotation = Matrix3::new(
+                c * r.m11 + s * r.m12,
+                c * r.m12 - s * r.m11,
+                r.m13,
+                c * r.m21 + s * r.m22,
+                c * r.m22 - s * r.m21,
+                r.m23,
+                c * r.m31 + s * r.m32,
+                c * r.m32 - s * r.m31,
+                r.m33,
+            );
+            let n = r.column(2).into_owned();
             let w_rel = n * crane.slew_rate;
             FrameMotion {
                 origin,
-                rotation: ship.rotation * rz,
+                rotation,
                 omega: ship.omega + w_rel,
                 alpha: ship.alpha + ship.omega.cross(&w_rel) + n * crane.slew_acc,
             }
@@ -533,7 +606,7 @@ pub fn crane_frame<T: Scalar>(
     }
 }
 
-/// Anything that gives the ship's motion at a time `t` [s]: the paper's sine laws
+/// Anything that gives the ship's motion at a time `t` \[s\]: the paper's sine laws
 /// ([`SineExcitation`]), the sea-state module's vessel motion, a recorded time series.
 ///
 /// Implementations must not allocate and must return finite values for finite `t`.
@@ -546,7 +619,7 @@ pub fn crane_frame<T: Scalar>(
 /// assert!((s.angle.y - 6f64.to_radians()).abs() < 1e-15);
 /// ```
 pub trait ShipMotionSource<T: Scalar> {
-    /// The ship motion at time `t` [s].
+    /// The ship motion at time `t` \[s\].
     fn ship_motion(&self, t: T) -> ShipMotion<T>;
 }
 
@@ -567,8 +640,12 @@ pub struct SineExcitation<T: Scalar> {
 }
 
 impl<T: Scalar> SineExcitation<T> {
-    /// Amplitudes about x and y [rad] (each within `[0, π/2]`), angular frequency `omega` > 0
-    /// [rad/s].
+    /// Largest accepted angular frequency \[rad/s\].
+    pub const MAX_OMEGA: f64 = 1e3;
+
+    /// Amplitudes about x and y \[rad\] (each within `[0, π/2]`), angular frequency
+    /// `0 < omega ≤` [`SineExcitation::MAX_OMEGA`] \[rad/s\] (ship motions are below 10 rad/s; the
+    /// bound keeps `omega²` and every output finite for every finite `t`).
     ///
     /// # Errors
     /// [`ParamError`] naming `amp_x`, `amp_y` or `omega`.
@@ -582,6 +659,7 @@ impl<T: Scalar> SineExcitation<T> {
         check::in_range("amp_x", amp_x, 0.0, half_pi)?;
         check::in_range("amp_y", amp_y, 0.0, half_pi)?;
         check::positive("omega", omega)?;
+        check::in_range("omega", omega, 0.0, Self::MAX_OMEGA)?;
         Ok(Self {
             amp_x,
             amp_y,
@@ -619,17 +697,17 @@ impl<T: Scalar> SineExcitation<T> {
         )
     }
 
-    /// Amplitude about x [rad].
+    /// Amplitude about x \[rad\].
     #[must_use]
     pub fn amp_x(&self) -> T {
         self.amp_x
     }
-    /// Amplitude about y [rad].
+    /// Amplitude about y \[rad\].
     #[must_use]
     pub fn amp_y(&self) -> T {
         self.amp_y
     }
-    /// Angular frequency [rad/s].
+    /// Angular frequency \[rad/s\].
     #[must_use]
     pub fn omega(&self) -> T {
         self.omega
@@ -647,5 +725,119 @@ impl<T: Scalar, S: ShipMotionSource<T> + ?Sized> ShipMotionSource<T> for &S {
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
         (**self).ship_motion(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn max_abs<T: Scalar>(m: &Matrix3<T>) -> f64 {
+        m.iter().fold(0.0, |a, x| a.max(crate::to_f64(x.abs())))
+    }
+
+    /// The written-out R_ship equals the product of the elementary matrices; both chains equal
+    /// their defining products. Tolerance: a few ulp of 1 (8 ε).
+    fn closed_forms_equal_products<T: Scalar>() {
+        let eps = 8.0 * crate::to_f64(T::default_epsilon());
+        for (a, b, c, slew) in [
+            (0.1, -0.2, 2.5, 0.7),
+            (-1.2, 1.4, -3.0, -2.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ] {
+            let mut ship = ShipMotion::<T>::at_rest();
+            ship.angle = Vector3::new(lit(a), lit(b), lit(c));
+            let f = ship.frame();
+            let r = rot_z(ship.angle.z) * rot_y(ship.angle.y) * rot_x(ship.angle.x);
+            assert!(max_abs(&(f.rotation - r)) <= eps);
+            let config = CraneConfig::new(lit(slew), lit(0.5)).unwrap();
+            let o = Vector3::zeros();
+            let p = crane_frame(&f, &o, &config, ChainOrder::Paper);
+            assert!(max_abs(&(p.rotation - rot_z(config.slew) * f.rotation)) <= eps);
+            let d = crane_frame(&f, &o, &config, ChainOrder::Deck);
+            assert!(max_abs(&(d.rotation - f.rotation * rot_z(config.slew))) <= eps);
+        }
+    }
+
+    #[test]
+    fn closed_forms_equal_products_f64() {
+        closed_forms_equal_products::<f64>();
+    }
+
+    #[test]
+    fn closed_forms_equal_products_f32() {
+        closed_forms_equal_products::<f32>();
+    }
+
+    /// ω for single-axis motions is that axis scaled by the rate; a constant-rate rotation
+    /// about one fixed axis has α = 0.
+    #[test]
+    fn single_axis_rates() {
+        let mut s = ShipMotion::<f64>::at_rest();
+        s.angle.y = 0.3;
+        s.angle_rate.y = 0.5;
+        let f = s.frame();
+        assert_eq!(f.omega, Vector3::new(0.0, 0.5, 0.0));
+        assert_eq!(f.alpha, Vector3::zeros());
+        // Yaw rotates the y axis of the pitch rotation: ω = ḃ·Rz(c)·y0.
+        s.angle.z = core::f64::consts::FRAC_PI_2;
+        let w = s.frame().omega;
+        assert!((w - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn sine_xy_finite_for_huge_t() {
+        for t in [f64::MAX, -f64::MAX, 1e300] {
+            let s = ShipMotion::sine_xy(0.1, 0.2, core::f64::consts::PI / 3.0, t);
+            assert!(s
+                .angle
+                .iter()
+                .chain(s.angle_rate.iter())
+                .all(|x| x.is_finite()));
+        }
+        let s = ShipMotion::sine_xy(0.1_f32, 0.2, 1.0, f32::MAX);
+        assert!(s.angle.iter().all(|x| x.is_finite()));
+        // Ordinary t are untouched by the reduction branch.
+        let s = ShipMotion::sine_xy(0.1_f64, 0.2, 2.0, 1.25);
+        assert_eq!(s.angle.x.to_bits(), (0.1 * 2.5f64.sin()).to_bits());
+    }
+
+    #[test]
+    fn excitation_validation() {
+        assert!(SineExcitation::new(0.1, 0.1, SineExcitation::<f64>::MAX_OMEGA).is_ok());
+        assert!(matches!(
+            SineExcitation::new(0.1, 0.1, 1e4_f64),
+            Err(ParamError::OutOfRange { field: "omega", .. })
+        ));
+        assert!(matches!(
+            SineExcitation::new(-0.1, 0.1, 1.0_f64),
+            Err(ParamError::OutOfRange { field: "amp_x", .. })
+        ));
+        let c = SineExcitation::<f64>::paper_condition(2).unwrap();
+        assert!((c.amp_x() - 6f64.to_radians()).abs() < 1e-16);
+    }
+
+    #[test]
+    fn validate_names_the_field() {
+        let mut s = ShipMotion::<f64>::at_rest();
+        s.translation.velocity.z = f64::NAN;
+        assert!(matches!(
+            s.validate(),
+            Err(ParamError::NotFinite {
+                field: "ship.translation.velocity",
+                ..
+            })
+        ));
+        let mut c = CraneConfig::<f32>::paper();
+        c.luff = core::f32::consts::FRAC_PI_2; // boundary accepted in f32 too
+        assert!(c.validate().is_ok());
+        c.luff_acc = f32::NAN;
+        assert!(matches!(
+            c.validate(),
+            Err(ParamError::NotFinite {
+                field: "luff_acc",
+                ..
+            })
+        ));
     }
 }

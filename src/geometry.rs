@@ -71,6 +71,28 @@ impl PointId {
     ];
     /// The three tagline exit points, tagline 1, 2, 3: F, N, S.
     pub const EXITS: [PointId; 3] = [PointId::F, PointId::N, PointId::S];
+
+    /// Position of this point in [`PointId::ALL`] (D = 0, …, S = 7).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::PointId;
+    /// assert!(PointId::ALL.iter().enumerate().all(|(i, p)| p.index() == i));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub const fn index(self) -> usize {
+        match self {
+            PointId::D => 0,
+            PointId::E => 1,
+            PointId::F => 2,
+            PointId::H => 3,
+            PointId::M => 4,
+            PointId::N => 5,
+            PointId::R => 6,
+            PointId::S => 7,
+        }
+    }
 }
 
 /// A crane-fixed point as a function of the luff angle: `p(θ2y) = k + cos θ2y·a + sin θ2y·b`.
@@ -85,16 +107,16 @@ impl PointId {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CranePoint<T: Scalar> {
-    /// Constant part [m].
+    /// Constant part \[m\].
     pub k: Vector3<T>,
-    /// Coefficient of `cos θ2y` [m].
+    /// Coefficient of `cos θ2y` \[m\].
     pub a: Vector3<T>,
-    /// Coefficient of `sin θ2y` [m].
+    /// Coefficient of `sin θ2y` \[m\].
     pub b: Vector3<T>,
 }
 
 impl<T: Scalar> CranePoint<T> {
-    /// Crane-frame position at luff `luff` [rad].
+    /// Crane-frame position at luff `luff` \[rad\].
     ///
     /// # Example
     /// ```
@@ -121,6 +143,29 @@ impl<T: Scalar> CranePoint<T> {
     #[must_use]
     pub fn local_motion(&self, luff: T, luff_rate: T, luff_acc: T) -> PointMotion<T> {
         let (s, c) = luff.sin_cos();
+        self.local_motion_sin_cos(s, c, luff_rate, luff_acc)
+    }
+
+    /// As [`CranePoint::local_motion`] with `sin θ2y`, `cos θ2y` already evaluated (so a caller
+    /// placing several points evaluates them once).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{CraneGeometry, PointId};
+    /// let p = CraneGeometry::<f64>::paper().point(PointId::N);
+    /// let (s, c) = 0.7_f64.sin_cos();
+    /// assert_eq!(p.local_motion_sin_cos(s, c, 0.1, 0.2), p.local_motion(0.7, 0.1, 0.2));
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn local_motion_sin_cos(
+        &self,
+        sin_luff: T,
+        cos_luff: T,
+        luff_rate: T,
+        luff_acc: T,
+    ) -> PointMotion<T> {
+        let (s, c) = (sin_luff, cos_luff);
         let d1 = self.b * c - self.a * s;
         let d2 = -(self.a * c + self.b * s);
         PointMotion {
@@ -155,12 +200,16 @@ pub struct CraneGeometry<T: Scalar> {
     beta1: T,
     beta2: T,
     base_offset: Vector3<T>,
+    /// The eight points D, E, F, H, M, N, R, S (order of [`PointId::ALL`]), derived from the
+    /// fields above once at construction so that per-step kinematics never re-evaluates the
+    /// sines and cosines of β1, β2. Never mutated: every setter rebuilds through `new`.
+    points: [CranePoint<T>; 8],
 }
 
 impl<T: Scalar> CraneGeometry<T> {
     /// Builds and validates a geometry.
     ///
-    /// Arguments [m, rad]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
+    /// Arguments \[m, rad\]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
     /// `l_oh` (O2 to H), `l_hm` (H to M and to R), `l_mn` (knuckle jibs II, III), `beta1`, `beta2`
     /// (knuckle jib angles), `base_offset` (`1P2`, crane base in ship coordinates).
     ///
@@ -198,7 +247,7 @@ impl<T: Scalar> CraneGeometry<T> {
         check::finite("base_offset.x", base_offset.x)?;
         check::finite("base_offset.y", base_offset.y)?;
         check::finite("base_offset.z", base_offset.z)?;
-        Ok(Self {
+        Ok(Self::build(
             l_o2d,
             l_oe,
             l_ef,
@@ -208,7 +257,57 @@ impl<T: Scalar> CraneGeometry<T> {
             beta1,
             beta2,
             base_offset,
-        })
+        ))
+    }
+
+    /// Assembles the struct and its derived points (no validation).
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        l_o2d: T,
+        l_oe: T,
+        l_ef: T,
+        l_oh: T,
+        l_hm: T,
+        l_mn: T,
+        beta1: T,
+        beta2: T,
+        base_offset: Vector3<T>,
+    ) -> Self {
+        let (sb1, cb1) = beta1.sin_cos();
+        let (sb2, cb2) = beta2.sin_cos();
+        let zero = T::zero();
+        let z = Vector3::zeros();
+        let side = |y: T| Vector3::new(zero, y, zero);
+        // Every point is k + cos θ2y·[len, 0, 0] + sin θ2y·[0, 0, len].
+        let point = |k: Vector3<T>, len: T| CranePoint {
+            k,
+            a: Vector3::new(len, zero, zero),
+            b: Vector3::new(zero, zero, len),
+        };
+        let reach = l_oh + l_mn * sb2;
+        let jib_y = l_hm + l_mn * cb2;
+        let points = [
+            point(z, l_o2d),                                          // D
+            point(z, l_oe),                                           // E
+            point(Vector3::new(l_ef * cb1, zero, -l_ef * sb1), l_oe), // F
+            point(z, l_oh),                                           // H
+            point(side(-l_hm), l_oh),                                 // M
+            point(side(-jib_y), reach),                               // N
+            point(side(l_hm), l_oh),                                  // R
+            point(side(jib_y), reach),                                // S
+        ];
+        Self {
+            l_o2d,
+            l_oe,
+            l_ef,
+            l_oh,
+            l_hm,
+            l_mn,
+            beta1,
+            beta2,
+            base_offset,
+            points,
+        }
     }
 
     /// The paper's Table 1 crane, with `β1 = 0°` (assumed; unreadable in the source).
@@ -220,17 +319,17 @@ impl<T: Scalar> CraneGeometry<T> {
     /// ```
     #[must_use]
     pub fn paper() -> Self {
-        Self {
-            l_o2d: lit(1.20),
-            l_oe: lit(1.20),
-            l_ef: lit(0.50),
-            l_oh: lit(0.32),
-            l_hm: lit(0.25),
-            l_mn: lit(0.75),
-            beta1: T::zero(),
-            beta2: lit(10f64.to_radians()),
-            base_offset: Vector3::new(T::zero(), T::zero(), lit(0.42)),
-        }
+        Self::build(
+            lit(1.20),
+            lit(1.20),
+            lit(0.50),
+            lit(0.32),
+            lit(0.25),
+            lit(0.75),
+            T::zero(),
+            lit(10f64.to_radians()),
+            Vector3::new(T::zero(), T::zero(), lit(0.42)),
+        )
     }
 
     fn rebuild(self) -> Result<Self, ParamError> {
@@ -247,47 +346,47 @@ impl<T: Scalar> CraneGeometry<T> {
         )
     }
 
-    /// O2 to jib head D [m].
+    /// O2 to jib head D \[m\].
     #[must_use]
     pub fn l_o2d(&self) -> T {
         self.l_o2d
     }
-    /// O2 to E [m].
+    /// O2 to E \[m\].
     #[must_use]
     pub fn l_oe(&self) -> T {
         self.l_oe
     }
-    /// Knuckle jib I length E–F [m].
+    /// Knuckle jib I length E–F \[m\].
     #[must_use]
     pub fn l_ef(&self) -> T {
         self.l_ef
     }
-    /// O2 to H [m].
+    /// O2 to H \[m\].
     #[must_use]
     pub fn l_oh(&self) -> T {
         self.l_oh
     }
-    /// H to M and H to R [m].
+    /// H to M and H to R \[m\].
     #[must_use]
     pub fn l_hm(&self) -> T {
         self.l_hm
     }
-    /// Knuckle jibs II and III length M–N, R–S [m].
+    /// Knuckle jibs II and III length M–N, R–S \[m\].
     #[must_use]
     pub fn l_mn(&self) -> T {
         self.l_mn
     }
-    /// Knuckle jib I angle β1 [rad].
+    /// Knuckle jib I angle β1 \[rad\].
     #[must_use]
     pub fn beta1(&self) -> T {
         self.beta1
     }
-    /// Knuckle jibs II/III angle β2 [rad].
+    /// Knuckle jibs II/III angle β2 \[rad\].
     #[must_use]
     pub fn beta2(&self) -> T {
         self.beta2
     }
-    /// Crane base `1P2` in ship coordinates [m].
+    /// Crane base `1P2` in ship coordinates \[m\].
     #[must_use]
     pub fn base_offset(&self) -> Vector3<T> {
         self.base_offset
@@ -305,6 +404,102 @@ impl<T: Scalar> CraneGeometry<T> {
     /// ```
     pub fn with_l_o2d(mut self, v: T) -> Result<Self, ParamError> {
         self.l_o2d = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_OE`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_oe(1.0).unwrap();
+    /// assert_eq!(g.l_oe(), 1.0);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_oe(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_oe(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_oe = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_EF`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_ef(0.4).unwrap();
+    /// assert_eq!(g.l_ef(), 0.4);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_ef(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_ef(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_ef = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_OH`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_oh(0.3).unwrap();
+    /// assert_eq!(g.l_oh(), 0.3);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_oh(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_oh(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_oh = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_HM`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_hm(0.2).unwrap();
+    /// assert_eq!(g.l_hm(), 0.2);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_hm(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_hm(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_hm = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `L_MN`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_l_mn(0.6).unwrap();
+    /// assert_eq!(g.l_mn(), 0.6);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_l_mn(f64::NAN).is_err());
+    /// ```
+    pub fn with_l_mn(mut self, v: T) -> Result<Self, ParamError> {
+        self.l_mn = v;
+        self.rebuild()
+    }
+
+    /// A copy with another `β2`, validated.
+    ///
+    /// # Errors
+    /// [`ParamError`] if the new value is invalid.
+    ///
+    /// # Example
+    /// ```
+    /// let g = ttas::geometry::CraneGeometry::<f64>::paper().with_beta2(0.3).unwrap();
+    /// assert_eq!(g.beta2(), 0.3);
+    /// assert!(ttas::geometry::CraneGeometry::<f64>::paper().with_beta2(f64::NAN).is_err());
+    /// ```
+    pub fn with_beta2(mut self, v: T) -> Result<Self, ParamError> {
+        self.beta2 = v;
         self.rebuild()
     }
 
@@ -350,34 +545,10 @@ impl<T: Scalar> CraneGeometry<T> {
     /// let s = g.point(PointId::S).position(0.0);
     /// assert_eq!(n.y, -s.y); // jibs II and III are mirror images
     /// ```
+    #[inline]
     #[must_use]
     pub fn point(&self, id: PointId) -> CranePoint<T> {
-        let z = Vector3::zeros();
-        let along = |len: T| Vector3::new(len, T::zero(), T::zero());
-        let up = |len: T| Vector3::new(T::zero(), T::zero(), len);
-        let side = |y: T| Vector3::new(T::zero(), y, T::zero());
-        let (sb1, cb1) = self.beta1.sin_cos();
-        let (sb2, cb2) = self.beta2.sin_cos();
-        let reach = self.l_oh + self.l_mn * sb2;
-        let jib_y = self.l_hm + self.l_mn * cb2;
-        let (k, len) = match id {
-            PointId::D => (z, self.l_o2d),
-            PointId::E => (z, self.l_oe),
-            PointId::F => (
-                Vector3::new(self.l_ef * cb1, T::zero(), -self.l_ef * sb1),
-                self.l_oe,
-            ),
-            PointId::H => (z, self.l_oh),
-            PointId::M => (side(-self.l_hm), self.l_oh),
-            PointId::R => (side(self.l_hm), self.l_oh),
-            PointId::N => (side(-jib_y), reach),
-            PointId::S => (side(jib_y), reach),
-        };
-        CranePoint {
-            k,
-            a: along(len),
-            b: up(len),
-        }
+        self.points[id.index()]
     }
 
     /// The tagline exit points F, N, S (taglines 1, 2, 3).
@@ -468,6 +639,8 @@ impl<T: Scalar> Crane<T> {
 
     /// Inertial position, velocity and acceleration of any crane point.
     ///
+    /// Like [`Crane::kinematics`], unvalidated: non-finite inputs propagate, never panic.
+    ///
     /// # Example
     /// ```
     /// use ttas::geometry::{Crane, PointId};
@@ -494,6 +667,10 @@ impl<T: Scalar> Crane<T> {
 
     /// Inertial motion of D and of the exits F, N, S for one state.
     ///
+    /// A pure per-step function: it does not validate `ship` or `config` (use
+    /// [`ShipMotion::validate`], [`CraneConfig::validate`] on outside data). It never panics;
+    /// NaN or infinite inputs propagate to NaN or infinite outputs.
+    ///
     /// # Example
     /// ```
     /// use ttas::geometry::Crane;
@@ -506,11 +683,92 @@ impl<T: Scalar> Crane<T> {
     #[must_use]
     pub fn kinematics(&self, ship: &ShipMotion<T>, config: &CraneConfig<T>) -> CraneKinematics<T> {
         let frame = self.frame(ship, config);
-        let m = |id| self.point_motion(&frame, config, id);
+        let (s, c) = config.luff.sin_cos();
+        let (rate, acc) = (config.luff_rate, config.luff_acc);
+        // Every crane point is p = k + len·[c, 0, s] (see `CraneGeometry::build`), so with the
+        // inertial jib direction u = R·[c, 0, s] and its luff derivative w = R·[−s, 0, c]:
+        // R p = R k + len u,  R ṗ = len θ̇ w,  R p̈ = len (θ̈ w − θ̇² u).
+        let r = &frame.rotation;
+        let (x, z) = (r.column(0).into_owned(), r.column(2).into_owned());
+        let u = x * c + z * s;
+        let w = z * c - x * s;
+        let w_rate = w * rate;
+        let a_jib = w * acc - u * (rate * rate);
+        let m = |id: PointId| {
+            let p = &self.geometry.points[id.index()];
+            // `a.x` is the point's distance along the jib (`a = len·x2`, `b = len·z2`).
+            let len = p.a.x;
+            frame.carry_rotated(&(r * p.k + u * len), &(w_rate * len), &(a_jib * len))
+        };
         CraneKinematics {
             frame,
             jib_head: m(PointId::D),
             exits: [m(PointId::F), m(PointId::N), m(PointId::S)],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cached points equal MODEL.md §2 / paper Eq. 11–14 written out, for a non-symmetric
+    /// geometry (β1 ≠ 0), and stay right after every setter.
+    #[test]
+    fn points_match_model_formulas() {
+        let g = CraneGeometry::new(1.5, 1.1, 0.4, 0.3, 0.2, 0.7, 0.3, 0.25, Vector3::zeros())
+            .unwrap()
+            .with_beta2(0.4)
+            .unwrap()
+            .with_l_mn(0.6)
+            .unwrap();
+        let th = 0.6_f64;
+        let (c2, s2) = (th.cos(), th.sin());
+        let (sb1, cb1) = 0.3_f64.sin_cos();
+        let (sb2, cb2) = 0.4_f64.sin_cos();
+        let d = Vector3::new(1.5 * c2, 0.0, 1.5 * s2);
+        let e = Vector3::new(1.1 * c2, 0.0, 1.1 * s2);
+        let f = e + Vector3::new(cb1, 0.0, -sb1) * 0.4;
+        let h = Vector3::new(0.3 * c2, 0.0, 0.3 * s2);
+        let m = h - Vector3::new(0.0, 0.2, 0.0);
+        let r = h + Vector3::new(0.0, 0.2, 0.0);
+        let n = m + Vector3::new(sb2 * c2, -cb2, sb2 * s2) * 0.6;
+        let s = r + Vector3::new(sb2 * c2, cb2, sb2 * s2) * 0.6;
+        for (id, p) in PointId::ALL.into_iter().zip([d, e, f, h, m, n, r, s]) {
+            assert!((g.point(id).position(th) - p).norm() < 1e-15, "{id:?}");
+        }
+    }
+
+    /// Luff derivatives of a point: ṗ, p̈ against a central difference (h = 1e-4 rad;
+    /// truncation h²|p'''|/6 ≈ 2e-9 m, rounding ε/h ≈ 2e-12), tolerance 1e-7.
+    #[test]
+    fn local_motion_derivatives() {
+        let p = CraneGeometry::<f64>::paper().point(PointId::N);
+        let (th, rate, acc, h) = (0.8, 0.3, -0.2, 1e-4);
+        let m = p.local_motion(th, rate, acc);
+        let dp = (p.position(th + h) - p.position(th - h)) / (2.0 * h);
+        let ddp = (p.position(th + h) - p.position(th) * 2.0 + p.position(th - h)) / (h * h);
+        assert!((m.velocity - dp * rate).norm() < 1e-7);
+        assert!((m.acceleration - (ddp * rate * rate + dp * acc)).norm() < 1e-6);
+    }
+
+    #[test]
+    fn setters_validate_and_rebuild() {
+        let g = CraneGeometry::<f64>::paper();
+        assert_eq!(
+            g.with_l_oe(-1.0),
+            Err(ParamError::NotPositive {
+                field: "l_oe",
+                value: -1.0
+            })
+        );
+        assert!(matches!(
+            g.with_beta2(2.0),
+            Err(ParamError::OutOfRange { field: "beta2", .. })
+        ));
+        let g2 = g.with_l_hm(0.5).unwrap();
+        assert!((g2.point(PointId::R).position(0.0).y - 0.5).abs() < 1e-16);
+        assert_eq!(g2.with_l_hm(0.25).unwrap(), g);
+        assert!(PointId::ALL.iter().enumerate().all(|(i, p)| p.index() == i));
     }
 }

@@ -16,10 +16,10 @@
 use nalgebra::Vector3;
 
 use crate::error::KinematicsError;
-use crate::frames::PointMotion;
+use crate::frames::{all_finite, PointMotion};
 use crate::{lit, to_f64, Scalar};
 
-/// Smallest line length [m] for which a direction is defined: `1e-9 m` (well below any physical
+/// Smallest line length \[m\] for which a direction is defined: `1e-9 m` (well below any physical
 /// tagline, well above the f64 rounding of crane-sized coordinates).
 pub const MIN_LINE_LENGTH: f64 = 1e-9;
 
@@ -37,21 +37,25 @@ pub const MIN_LINE_LENGTH: f64 = 1e-9;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineState<T: Scalar> {
-    /// Length `L` [m].
+    /// Length `L` \[m\].
     pub length: T,
     /// Unit pull direction `e` from the payload towards the exit point.
     pub direction: Vector3<T>,
-    /// Length rate `L̇` [m/s] (positive: paying out).
+    /// Length rate `L̇` \[m/s\] (positive: paying out).
     pub rate: T,
-    /// Second derivative `L̈` [m/s²].
+    /// Second derivative `L̈` \[m/s²\].
     pub acceleration: T,
 }
 
 /// Kinematics of the line from payload `payload` to exit point `exit` (both inertial).
 ///
+/// Every `Ok` value is finite.
+///
 /// # Errors
 /// [`KinematicsError::NonFinite`] for a non-finite input,
-/// [`KinematicsError::ZeroLength`] when `L <` [`MIN_LINE_LENGTH`].
+/// [`KinematicsError::ZeroLength`] when `L <` [`MIN_LINE_LENGTH`],
+/// [`KinematicsError::Overflow`] when finite but huge inputs (beyond about 1e150 m in `f64`,
+/// 1e19 m in `f32`) overflow a result.
 ///
 /// # Example
 /// ```
@@ -76,7 +80,7 @@ pub fn tagline<T: Scalar>(
     let d = exit.position - payload.position;
     let dv = exit.velocity - payload.velocity;
     let da = exit.acceleration - payload.acceleration;
-    // Inputs are finite, so `length` is finite and the comparison is total.
+    // Inputs are finite, so `length` is finite or +inf (overflow) and the comparison is total.
     let length = d.norm();
     if length < lit::<T>(MIN_LINE_LENGTH) {
         return Err(KinematicsError::ZeroLength {
@@ -88,6 +92,19 @@ pub fn tagline<T: Scalar>(
     let direction = d * inv;
     let rate = direction.dot(&dv);
     let acceleration = (dv.dot(&dv) + d.dot(&da) - rate * rate) * inv;
+    // Finite inputs can still overflow (|d|² beyond the float range): report, never return inf
+    // or NaN inside `Ok`.
+    if !length.is_finite() {
+        return Err(KinematicsError::Overflow { quantity: "length" });
+    }
+    if !(all_finite(&direction) && rate.is_finite()) {
+        return Err(KinematicsError::Overflow { quantity: "rate" });
+    }
+    if !acceleration.is_finite() {
+        return Err(KinematicsError::Overflow {
+            quantity: "acceleration",
+        });
+    }
     Ok(LineState {
         length,
         direction,
@@ -121,4 +138,63 @@ pub fn taglines<T: Scalar>(
         tagline(&exits[1], payload)?,
         tagline(&exits[2], payload)?,
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(x: f64, y: f64, z: f64) -> PointMotion<f64> {
+        PointMotion::at_rest(Vector3::new(x, y, z))
+    }
+
+    #[test]
+    fn degenerate_inputs_are_errors() {
+        let p = at(1.0, 2.0, 3.0);
+        assert!(matches!(
+            tagline(&p, &p),
+            Err(KinematicsError::ZeroLength { .. })
+        ));
+        assert!(matches!(
+            tagline(&at(1.0, 2.0, 3.0 + 1e-10), &p),
+            Err(KinematicsError::ZeroLength { .. })
+        ));
+        assert_eq!(
+            tagline(&at(f64::NAN, 0.0, 0.0), &p),
+            Err(KinematicsError::NonFinite { field: "exit" })
+        );
+        assert_eq!(
+            tagline(&p, &at(0.0, f64::INFINITY, 0.0)),
+            Err(KinematicsError::NonFinite { field: "payload" })
+        );
+        // Finite but overflowing: |d|² = 1e400.
+        assert_eq!(
+            tagline(&at(1e200, 0.0, 0.0), &at(0.0, 0.0, 0.0)),
+            Err(KinematicsError::Overflow { quantity: "length" })
+        );
+        let mut fast = at(1.0, 0.0, 0.0);
+        fast.velocity.y = 1e200;
+        assert_eq!(
+            tagline(&fast, &at(0.0, 0.0, 0.0)),
+            Err(KinematicsError::Overflow {
+                quantity: "acceleration"
+            })
+        );
+    }
+
+    /// A payload passing an exit point at speed v, perpendicular at distance L: L̇ = 0 and
+    /// L̈ = v²/L (closed form of √(L² + v²t²)).
+    #[test]
+    fn perpendicular_pass() {
+        let q = at(0.0, 0.0, 2.0);
+        let mut p = at(0.0, 0.0, 0.0);
+        p.velocity.x = 3.0;
+        let l = tagline(&q, &p).unwrap();
+        assert_eq!(l.rate.abs().to_bits(), 0.0f64.to_bits());
+        assert!((l.acceleration - 9.0 / 2.0).abs() < 1e-15);
+        let q32 = PointMotion::at_rest(Vector3::new(0.0_f32, 0.0, 2.0));
+        let mut p32 = PointMotion::at_rest(Vector3::<f32>::zeros());
+        p32.velocity.x = 3.0;
+        assert!((tagline(&q32, &p32).unwrap().acceleration - 4.5).abs() < 1e-6);
+    }
 }
