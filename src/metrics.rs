@@ -182,7 +182,7 @@ pub struct SwingMeter<T: Scalar> {
 /// # Example
 /// ```
 /// use ttas::metrics::SwingSummary;
-/// let without = SwingSummary { theta_amplitude: 0.1, psi_amplitude: 0.2, extent: 0.3 };
+/// let without = SwingSummary { theta_amplitude: 0.1_f64, psi_amplitude: 0.2, extent: 0.3 };
 /// let with = SwingSummary { theta_amplitude: 0.01, psi_amplitude: 0.02, extent: 0.03 };
 /// let r = with.reduction_from(&without);
 /// assert!((r.theta_amplitude - 90.0).abs() < 1e-12);

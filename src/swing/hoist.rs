@@ -19,7 +19,7 @@ use crate::{lit, Scalar};
 /// let h = HoistProfile::smooth(1.8_f64, 0.6, 5.0, 10.0).unwrap();
 /// assert_eq!(h.at(0.0), [1.8, 0.0, 0.0]);
 /// assert!((h.at(10.0)[0] - 1.2).abs() < 1e-12);
-/// assert_eq!(h.at(20.0)[0], 0.6);
+/// assert!((h.at(20.0)[0] - 0.6).abs() < 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum HoistProfile<T: Scalar> {

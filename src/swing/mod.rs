@@ -393,7 +393,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
     /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
     ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
-    /// let [theta_acc, psi_acc, f_r] = m.accelerations(0.0, &SwingState::zeros(), &[0.0; 3])?;
+    /// let [theta_acc, psi_acc, f_r]: [f64; 3] =
+    ///     m.accelerations(0.0, &SwingState::zeros(), &[0.0; 3])?;
     /// assert!(f_r > 0.0 && theta_acc.is_finite() && psi_acc.is_finite());
     /// # Ok::<(), SwingError>(())
     /// ```
@@ -514,7 +515,7 @@ pub fn payload_motion<T: Scalar>(d: &PointMotion<T>, q: [T; 4], hoist: [T; 3]) -
 /// let model = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
 ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
 /// let sys = SwingSystem { model, tensions: [0.0; 3] };
-/// let mut dy = SwingState::zeros();
+/// let mut dy = SwingState::<f64>::zeros();
 /// sys.rhs(0.0, &SwingState::zeros(), &mut dy).unwrap();
 /// assert!(dy[THETA_DOT].abs() > 0.0); // the ship's motion starts the swing
 /// ```
