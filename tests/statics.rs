@@ -45,8 +45,18 @@ fn crane_geometry() -> impl Strategy<Value = CraneGeometry<f64>> {
         0.0..0.5f64,
     )
         .prop_map(|(o2d, oe, ef, oh, hm, mn, b1, b2)| {
-            CraneGeometry::new(o2d, oe, ef, oh, hm, mn, b1, b2, Vector3::new(0.0, 0.0, 0.42))
-                .unwrap()
+            CraneGeometry::new(
+                o2d,
+                oe,
+                ef,
+                oh,
+                hm,
+                mn,
+                b1,
+                b2,
+                Vector3::new(0.0, 0.0, 0.42),
+            )
+            .unwrap()
         })
 }
 
@@ -88,7 +98,11 @@ fn state() -> impl Strategy<Value = State> {
             State {
                 d: k.jib_head.position,
                 p,
-                q: [k.exits[0].position, k.exits[1].position, k.exits[2].position],
+                q: [
+                    k.exits[0].position,
+                    k.exits[1].position,
+                    k.exits[2].position,
+                ],
                 load: Load::new(m, g, Vector3::new(fx, fy, fz) * mg).unwrap(),
                 bounds: Bounds::uniform(t0 * mg, (t0 + dt) * mg, h0 * mg).unwrap(),
             }
@@ -420,7 +434,10 @@ fn strategy_covers_feasible_infeasible_and_singular() {
         }
     }
     eprintln!("coverage: feasible {feas}, infeasible {infeas}, error {err}");
-    assert!(feas > 200 && infeas > 200, "feasible {feas}, infeasible {infeas}, error {err}");
+    assert!(
+        feas > 200 && infeas > 200,
+        "feasible {feas}, infeasible {infeas}, error {err}"
+    );
 }
 
 /// Table 1, hand-derived (MODEL.md §2): D = (1.2 c45, 0, 0.42 + 1.2 s45), P = D − 1.2 z0,
@@ -563,7 +580,12 @@ fn invalid_inputs_are_typed_errors() {
         StaticsError::NonFinite { field: "f_des" }
     );
     assert_eq!(
-        allocate(&prob, &Vector3::zeros(), Preference::HoistTension(f64::INFINITY)).unwrap_err(),
+        allocate(
+            &prob,
+            &Vector3::zeros(),
+            Preference::HoistTension(f64::INFINITY)
+        )
+        .unwrap_err(),
         StaticsError::NonFinite { field: "preferred" }
     );
 }

@@ -38,8 +38,8 @@
 use nalgebra::Vector3;
 
 use super::{
-    max_margin, raw_bounds, Conflict, Constraint, Feasibility, Interval, RawBounds,
-    StaticsError, StaticsProblem,
+    max_margin, raw_bounds, Conflict, Constraint, Feasibility, Interval, RawBounds, StaticsError,
+    StaticsProblem,
 };
 use crate::{lit, Scalar};
 
@@ -56,11 +56,11 @@ pub enum Preference<T: Scalar> {
     /// The along-rope share of `f_des` itself (`s = f_des·h`): reproduces all of `f_des` when
     /// feasible.
     Wanted,
-    /// A given along-rope share `s` [N] of the tagline resultant.
+    /// A given along-rope share `s` \[N\] of the tagline resultant.
     AlongRope(T),
-    /// A given hoist tension `F_R` [N].
+    /// A given hoist tension `F_R` \[N\].
     HoistTension(T),
-    /// A given mean tagline tension `(T1 + T2 + T3)/3` [N] (a pretension level).
+    /// A given mean tagline tension `(T1 + T2 + T3)/3` \[N\] (a pretension level).
     MeanTension(T),
     /// The hoist tension that maximises the smallest slack to any bound.
     MaxMargin,
@@ -98,17 +98,17 @@ pub enum AllocationStatus<T: Scalar> {
 /// See [`allocate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Allocation<T: Scalar> {
-    /// Tagline tensions `T1, T2, T3` [N], within their bounds.
+    /// Tagline tensions `T1, T2, T3` \[N\], within their bounds.
     pub tensions: Vector3<T>,
-    /// Hoist tension `F_R` [N], `≥ F_R,min`.
+    /// Hoist tension `F_R` \[N\], `≥ F_R,min`.
     pub hoist: T,
-    /// Along-rope share `s = f·h` of the produced resultant `f = Σ T_i e_i` [N].
+    /// Along-rope share `s = f·h` of the produced resultant `f = Σ T_i e_i` \[N\].
     pub along: T,
     /// Scaling `λ ∈ [0, 1]` of `f_des⊥` actually produced.
     pub lambda: T,
     /// `λ < 1` or infeasible.
     pub saturated: bool,
-    /// Smallest slack of the seven bounds at the returned state [N] (≥ 0 unless infeasible;
+    /// Smallest slack of the seven bounds at the returned state \[N\] (≥ 0 unless infeasible;
     /// ≈ 0 when scaled).
     pub margin: T,
     /// Exact, scaled or infeasible.
@@ -162,7 +162,7 @@ struct Affine<T: Scalar> {
     c: Constraint,
 }
 
-/// Allocates bounded tensions for a wanted tagline resultant `f_des` [N].
+/// Allocates bounded tensions for a wanted tagline resultant `f_des` \[N\].
 ///
 /// Returns the tensions that produce `f_des⊥` (its part orthogonal to the hoist) exactly, with
 /// the along-rope share chosen by `preferred` inside the feasible interval; if that is
@@ -330,4 +330,35 @@ fn max_lambda<T: Scalar>(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::statics::{Bounds, Line, LineGeometry, Load};
+
+    /// With `e3 = h = z0`, lines 1 and 2 carry `T1 = λ f_x`, `T2 = λ f_y` whatever the hoist
+    /// does (`g_1 = g_2 = 0`): λ is limited by `T_max,1 = 10` for `f = (20, 5, 0)`, λ* = 0.5.
+    #[test]
+    fn parameter_free_lines_limit_lambda() {
+        let g = LineGeometry::<f64>::from_directions(
+            &Vector3::z(),
+            &[Vector3::x(), Vector3::y(), Vector3::z()],
+            1e6,
+        )
+        .unwrap();
+        let p = StaticsProblem::new(g, Load::paper(), Bounds::uniform(0.0, 10.0, 0.0).unwrap());
+        let a = allocate(&p, &Vector3::new(20.0, 5.0, 0.0), Preference::Midpoint).unwrap();
+        assert_eq!(
+            a.status,
+            AllocationStatus::Scaled {
+                lower: Constraint::Max(Line::One),
+                upper: Constraint::Max(Line::One)
+            }
+        );
+        assert!((a.lambda - 0.5).abs() < 1e-15);
+        assert!((a.tensions - Vector3::new(10.0, 2.5, a.tensions.z)).norm() < 1e-12);
+        // T3 + F_R = m g (vertical balance), both within bounds.
+        assert!((a.tensions.z + a.hoist - 245.0).abs() < 1e-9);
+    }
 }

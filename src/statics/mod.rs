@@ -15,7 +15,7 @@
 //! Three equations, four unknowns `(T1, T2, T3, F_R)`: a one-parameter family.
 //!
 //! # Parametrisation (this crate's choice)
-//! The parameter is the hoist tension itself, `s = F_R` [N]. When `E` is invertible (the three
+//! The parameter is the hoist tension itself, `s = F_R` \[N\]. When `E` is invertible (the three
 //! exits and the payload not coplanar):
 //!
 //! ```text
@@ -41,7 +41,7 @@
 //! `s_lo` is the largest lower bound and `s_hi` the smallest upper bound; the constraints that
 //! give them are the *binding* constraints ([`Interval`]). If `s_lo > s_hi` the result is
 //! [`Feasibility::Infeasible`] naming the two conflicting constraints and the gap `s_lo − s_hi`
-//! [N]. It is a result, never an error and never NaN.
+//! \[N\]. It is a result, never an error and never NaN.
 //!
 //! The paper's symmetric planar case (Eq. 28–40) is in [`planar`], the controller-facing
 //! allocation in [`allocation`], the holdable workspace in [`workspace`]. Derivations and the
@@ -203,7 +203,7 @@ pub enum StaticsError {
 
 /// The load on the payload: mass, gravity and an optional external force.
 ///
-/// The load vector is `w = m g z0 − f_ext` [N]. For a quasi-static check of a moving payload
+/// The load vector is `w = m g z0 − f_ext` \[N\]. For a quasi-static check of a moving payload
 /// put the inertial force into `f_ext` with [`Load::with_inertia`] (`f_ext − m·a`).
 ///
 /// # Example
@@ -222,7 +222,7 @@ pub struct Load<T: Scalar> {
 }
 
 impl<T: Scalar> Load<T> {
-    /// Builds a load: `mass` [kg] > 0, `gravity` [m/s²] ≥ 0, `external` force [N] finite.
+    /// Builds a load: `mass` \[kg\] > 0, `gravity` [m/s²] ≥ 0, `external` force \[N\] finite.
     ///
     /// # Errors
     /// [`ParamError`] naming `mass`, `gravity` or `external.x|y|z`.
@@ -281,7 +281,7 @@ impl<T: Scalar> Load<T> {
         )
     }
 
-    /// Mass `m` [kg].
+    /// Mass `m` \[kg\].
     #[must_use]
     pub fn mass(&self) -> T {
         self.mass
@@ -291,18 +291,18 @@ impl<T: Scalar> Load<T> {
     pub fn gravity(&self) -> T {
         self.gravity
     }
-    /// External force `f_ext` [N].
+    /// External force `f_ext` \[N\].
     #[must_use]
     pub fn external(&self) -> Vector3<T> {
         self.external
     }
-    /// Weight `m g` [N], the scale used by tolerances.
+    /// Weight `m g` \[N\], the scale used by tolerances.
     #[must_use]
     pub fn weight(&self) -> T {
         self.mass * self.gravity
     }
 
-    /// The load vector `w = m g z0 − f_ext` [N] that taglines and hoist must balance.
+    /// The load vector `w = m g z0 − f_ext` \[N\] that taglines and hoist must balance.
     ///
     /// # Example
     /// ```
@@ -319,7 +319,7 @@ const T_MIN_NAMES: [&str; 3] = ["t_min[0]", "t_min[1]", "t_min[2]"];
 const T_MAX_NAMES: [&str; 3] = ["t_max[0]", "t_max[1]", "t_max[2]"];
 
 /// Tension bounds: per tagline `0 ≤ T_min,i ≤ T_i ≤ T_max,i` (finite) and the hoist minimum
-/// `F_R ≥ F_R,min ≥ 0` [N].
+/// `F_R ≥ F_R,min ≥ 0` \[N\].
 ///
 /// Taglines only pull, so `T_min,i ≥ 0`; `F_R,min = 0` is the paper's `F_Rz ≥ 0` (Eq. 39).
 ///
@@ -339,7 +339,7 @@ pub struct Bounds<T: Scalar> {
 }
 
 impl<T: Scalar> Bounds<T> {
-    /// Builds and validates the bounds [N].
+    /// Builds and validates the bounds \[N\].
     ///
     /// # Errors
     /// [`ParamError`] naming `t_min[i]` (not finite or negative), `t_max[i]` (not finite),
@@ -386,23 +386,23 @@ impl<T: Scalar> Bounds<T> {
         Self::new([t_min; 3], [t_max; 3], hoist_min)
     }
 
-    /// Lower tagline bounds `T_min,i` [N].
+    /// Lower tagline bounds `T_min,i` \[N\].
     #[must_use]
     pub fn t_min(&self) -> [T; 3] {
         self.t_min
     }
-    /// Upper tagline bounds `T_max,i` [N].
+    /// Upper tagline bounds `T_max,i` \[N\].
     #[must_use]
     pub fn t_max(&self) -> [T; 3] {
         self.t_max
     }
-    /// Hoist minimum `F_R,min` [N].
+    /// Hoist minimum `F_R,min` \[N\].
     #[must_use]
     pub fn hoist_min(&self) -> T {
         self.hoist_min
     }
 
-    /// The seven slacks of a state (≥ 0 when satisfied) [N]:
+    /// The seven slacks of a state (≥ 0 when satisfied) \[N\]:
     /// `[T1−T_min,1, T2−T_min,2, T3−T_min,3, T_max,1−T1, T_max,2−T2, T_max,3−T3, F_R−F_R,min]`.
     ///
     /// # Example
@@ -426,7 +426,7 @@ impl<T: Scalar> Bounds<T> {
         ]
     }
 
-    /// The smallest of the seven [`slacks`](Self::slacks) [N]: ≥ 0 iff the state satisfies every
+    /// The smallest of the seven [`slacks`](Self::slacks) \[N\]: ≥ 0 iff the state satisfies every
     /// bound.
     ///
     /// # Example
@@ -497,7 +497,7 @@ fn unit<T: Scalar>(v: Vector3<T>, member: Member) -> Result<(Vector3<T>, T), Sta
             min: MIN_LINE_LENGTH,
         });
     }
-    Ok((v / n, n))
+    Ok((v * (T::one() / n), n))
 }
 
 #[inline]
@@ -510,7 +510,7 @@ fn finite_vec<T: Scalar>(field: &'static str, v: &Vector3<T>) -> Result<(), Stat
 }
 
 impl<T: Scalar> LineGeometry<T> {
-    /// From inertial points: jib head `D`, payload `P`, exits `Q_1..3` [m].
+    /// From inertial points: jib head `D`, payload `P`, exits `Q_1..3` \[m\].
     ///
     /// # Errors
     /// [`StaticsError::NonFinite`] (`jib_head`, `payload`, `exits`),
@@ -723,7 +723,7 @@ pub struct StaticsProblem<T: Scalar> {
     bounds: Bounds<T>,
 }
 
-/// The one-parameter family `T(s) = a + s·b`, `F_R(s) = s` (parameter: the hoist tension [N]).
+/// The one-parameter family `T(s) = a + s·b`, `F_R(s) = s` (parameter: the hoist tension \[N\]).
 ///
 /// # Example
 /// ```
@@ -734,14 +734,14 @@ pub struct StaticsProblem<T: Scalar> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Family<T: Scalar> {
-    /// `a = E⁻¹ w`: the tensions at `F_R = 0` [N].
+    /// `a = E⁻¹ w`: the tensions at `F_R = 0` \[N\].
     pub offset: Vector3<T>,
     /// `b = −E⁻¹ h`: tension change per newton of hoist tension [N/N].
     pub slope: Vector3<T>,
 }
 
 impl<T: Scalar> Family<T> {
-    /// Tagline tensions `a + s·b` at hoist tension `s` [N].
+    /// Tagline tensions `a + s·b` at hoist tension `s` \[N\].
     #[inline]
     #[must_use]
     pub fn tensions(&self, hoist: T) -> Vector3<T> {
@@ -761,9 +761,9 @@ impl<T: Scalar> Family<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interval<T: Scalar> {
-    /// Smallest feasible hoist tension `s_lo` [N].
+    /// Smallest feasible hoist tension `s_lo` \[N\].
     pub lo: T,
-    /// Largest feasible hoist tension `s_hi` [N].
+    /// Largest feasible hoist tension `s_hi` \[N\].
     pub hi: T,
     /// Constraint active at `lo` (violated just below it).
     pub lower: Constraint,
@@ -772,7 +772,7 @@ pub struct Interval<T: Scalar> {
 }
 
 impl<T: Scalar> Interval<T> {
-    /// `hi − lo` [N].
+    /// `hi − lo` \[N\].
     #[must_use]
     pub fn width(&self) -> T {
         self.hi - self.lo
@@ -798,7 +798,7 @@ impl<T: Scalar> Interval<T> {
 /// bound.
 ///
 /// When `lower == upper` the constraint does not depend on the parameter (its line has
-/// `b_i = 0`) and is violated for every member by `gap` [N].
+/// `b_i = 0`) and is violated for every member by `gap` \[N\].
 ///
 /// # Example
 /// ```
@@ -812,7 +812,7 @@ pub struct Conflict<T: Scalar> {
     pub lower: Constraint,
     /// The constraint giving the smallest upper bound on `s`.
     pub upper: Constraint,
-    /// `s_lo − s_hi > 0` [N].
+    /// `s_lo − s_hi > 0` \[N\].
     pub gap: T,
 }
 
@@ -961,7 +961,7 @@ pub(crate) fn raw_bounds<T: Scalar>(
 }
 
 /// The parameter `s` in `[lo, hi]` maximising the smallest slack of the seven constraints, and
-/// that slack [N]. Closed form: the optimum of a concave piecewise-linear function in one
+/// that slack \[N\]. Closed form: the optimum of a concave piecewise-linear function in one
 /// variable lies where an increasing slack meets a decreasing one (≤ 4 × 3 candidates).
 #[inline]
 pub(crate) fn max_margin<T: Scalar>(
@@ -993,29 +993,24 @@ pub(crate) fn max_margin<T: Scalar>(
             n_dec += 1;
         }
     }
-    let eval = |s: T| {
-        let t = k + b * s;
-        bounds.margin(&t, s)
-    };
-    let mut best_s = iv.lo;
-    let mut best = eval(iv.lo);
-    let at_hi = eval(iv.hi);
-    if at_hi > best {
-        best = at_hi;
-        best_s = iv.hi;
-    }
+    // max_s min_k σ_k = min over (increasing i, decreasing j) of the value where σ_i = σ_j
+    // (LP duality in one variable); the optimum lies inside the interval when it is non-empty.
+    let mut best_s = iv.hi;
+    let mut best = big::<T>();
     for &(ai, bi) in inc.iter().take(n_inc) {
         for &(aj, bj) in dec.iter().take(n_dec) {
-            // ai + bi s = aj + bj s, bi > 0 > bj.
-            let s = iv.clamp((aj - ai) / (bi - bj));
-            let m = eval(s);
-            if m > best {
-                best = m;
+            // ai + bi s = aj + bj s with bi > 0 > bj, so the denominator is > 0.
+            let s = (aj - ai) / (bi - bj);
+            let v = ai + bi * s;
+            if v < best {
+                best = v;
                 best_s = s;
             }
         }
     }
-    (best_s, best)
+    let s = iv.clamp(best_s);
+    // The reported margin is evaluated at the returned point (also covers lines with b_i = 0).
+    (s, bounds.margin(&(k + b * s), s))
 }
 
 impl<T: Scalar> StaticsProblem<T> {
@@ -1102,7 +1097,7 @@ impl<T: Scalar> StaticsProblem<T> {
         raw_bounds(&f.offset, &f.slope, &self.bounds).verdict()
     }
 
-    /// The feasible hoist tension that maximises the smallest slack, with that slack [N]
+    /// The feasible hoist tension that maximises the smallest slack, with that slack \[N\]
     /// (`None` if infeasible).
     ///
     /// # Example
@@ -1125,7 +1120,7 @@ impl<T: Scalar> StaticsProblem<T> {
         Some(max_margin(&f.offset, &f.slope, &self.bounds, &iv))
     }
 
-    /// Equilibrium residual `E·T + F_R·h − w` [N] of a tension set.
+    /// Equilibrium residual `E·T + F_R·h − w` \[N\] of a tension set.
     ///
     /// # Example
     /// ```
@@ -1140,5 +1135,59 @@ impl<T: Scalar> StaticsProblem<T> {
     #[must_use]
     pub fn residual(&self, tensions: &Vector3<T>, hoist: T) -> Vector3<T> {
         self.geometry.directions * tensions + self.geometry.hoist * hoist - self.load.demand()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A line with `b_i = 0` does not bound `s`; if its fixed tension violates a bound, the
+    /// conflict names that constraint twice and the gap is the violation.
+    #[test]
+    fn parameter_free_line() {
+        let k = Vector3::new(10.0_f64, 5.0, 5.0);
+        let b = Vector3::new(0.0, -1.0, -1.0);
+        let ok = Bounds::uniform(0.0, 100.0, 0.0).unwrap();
+        let Feasibility::Feasible(iv) = raw_bounds(&k, &b, &ok).verdict() else {
+            panic!()
+        };
+        assert_eq!((iv.lo, iv.hi), (0.0, 5.0));
+        assert_eq!(iv.lower, Constraint::Hoist);
+        assert_eq!(iv.upper, Constraint::Min(Line::Two));
+        let high_min = Bounds::new([20.0, 0.0, 0.0], [100.0; 3], 0.0).unwrap();
+        let Feasibility::Infeasible(c) = raw_bounds(&k, &b, &high_min).verdict() else {
+            panic!()
+        };
+        assert_eq!(
+            (c.lower, c.upper),
+            (Constraint::Min(Line::One), Constraint::Min(Line::One))
+        );
+        assert!((c.gap - 10.0).abs() < 1e-15);
+    }
+
+    /// Max-margin on a hand case: T1 = 10 − s, T2 = T3 = s on [0, 10] with bounds [0, 100]:
+    /// the smallest slack is min(10 − s, s), maximal (5) at s = 5.
+    #[test]
+    fn max_margin_hand_case() {
+        let k = Vector3::new(10.0_f64, 0.0, 0.0);
+        let b = Vector3::new(-1.0, 1.0, 1.0);
+        let bounds = Bounds::uniform(0.0, 100.0, 0.0).unwrap();
+        let iv = raw_bounds(&k, &b, &bounds).verdict().interval().unwrap();
+        let (s, m) = max_margin(&k, &b, &bounds, &iv);
+        assert!((s - 5.0).abs() < 1e-12 && (m - 5.0).abs() < 1e-12);
+    }
+
+    /// κ_F of an orthonormal frame is exactly 3 (‖E‖_F = ‖E⁻¹‖_F = √3).
+    #[test]
+    fn condition_of_orthonormal_frame() {
+        let g = LineGeometry::from_directions(
+            &Vector3::new(0.0_f64, 1.0, 1.0),
+            &[Vector3::x(), Vector3::y(), Vector3::z()],
+            1e6,
+        )
+        .unwrap();
+        assert!((g.condition() - 3.0).abs() < 1e-12);
+        assert_eq!(g.inverse(), Matrix3::identity());
     }
 }

@@ -44,7 +44,7 @@ pub struct Planar<T: Scalar> {
 }
 
 impl<T: Scalar> Planar<T> {
-    /// From direction components (unit vectors' x and z parts) and the weight `m g` [N].
+    /// From direction components (unit vectors' x and z parts) and the weight `m g` \[N\].
     ///
     /// # Errors
     /// [`ParamError`]: a non-finite component, `weight ≤ 0`, or `|i2x| < 1e-9` (field
@@ -159,13 +159,13 @@ impl<T: Scalar> Planar<T> {
     pub fn i2(&self) -> nalgebra::Vector2<T> {
         nalgebra::Vector2::new(self.i2x, self.i2z)
     }
-    /// Weight `m g` [N].
+    /// Weight `m g` \[N\].
     #[must_use]
     pub fn weight(&self) -> T {
         self.weight
     }
 
-    /// `T2 = T3 = −T1 i1x / (2 i2x)` [N] (Eq. 37).
+    /// `T2 = T3 = −T1 i1x / (2 i2x)` \[N\] (Eq. 37).
     ///
     /// # Example
     /// ```
@@ -177,7 +177,7 @@ impl<T: Scalar> Planar<T> {
         -t1 * self.i1x / (lit::<T>(2.0) * self.i2x)
     }
 
-    /// Hoist tension `F_Rz = m g + T1 (i1x i2z − i2x i1z) / i2x` [N] (Eq. 38).
+    /// Hoist tension `F_Rz = m g + T1 (i1x i2z − i2x i1z) / i2x` \[N\] (Eq. 38).
     ///
     /// # Example
     /// ```
@@ -219,7 +219,7 @@ impl<T: Scalar> Planar<T> {
         }
     }
 
-    /// Tagline tensions `(T1, T2, T2)` [N].
+    /// Tagline tensions `(T1, T2, T2)` \[N\].
     ///
     /// # Example
     /// ```

@@ -14,7 +14,7 @@
 //! `(0, 0)` is the plumb hanging position. Offsets with `r ≥ l` are [`Cell::Unreachable`].
 //!
 //! # Margin
-//! For a holdable offset the *margin* is `max over s ∈ [s_lo, s_hi] of min_k σ_k(s)` [N], the
+//! For a holdable offset the *margin* is `max over s ∈ [s_lo, s_hi] of min_k σ_k(s)` \[N\], the
 //! largest smallest slack `σ_k` of the seven bounds (see [`super::Bounds::slacks`]) over the
 //! family: how far the best tension set stays from every bound.
 
@@ -41,9 +41,9 @@ pub enum Cell<T: Scalar> {
     Holdable {
         /// Feasible hoist-tension interval.
         interval: Interval<T>,
-        /// Best margin [N] (see the [module docs](self)).
+        /// Best margin \[N\] (see the [module docs](self)).
         margin: T,
-        /// Hoist tension at which the best margin is reached [N].
+        /// Hoist tension at which the best margin is reached \[N\].
         hoist: T,
     },
     /// No tension set within the bounds holds the payload here.
@@ -60,7 +60,7 @@ impl<T: Scalar> Cell<T> {
     pub fn is_holdable(&self) -> bool {
         matches!(self, Cell::Holdable { .. })
     }
-    /// Best margin [N] if holdable, minus the gap if infeasible, `None` otherwise.
+    /// Best margin \[N\] if holdable, minus the gap if infeasible, `None` otherwise.
     #[must_use]
     pub fn margin(&self) -> Option<T> {
         match self {
@@ -69,7 +69,7 @@ impl<T: Scalar> Cell<T> {
             Cell::Unreachable | Cell::Degenerate(_) => None,
         }
     }
-    /// Width of the feasible interval [N] if holdable.
+    /// Width of the feasible interval \[N\] if holdable.
     #[must_use]
     pub fn width(&self) -> Option<T> {
         match self {
@@ -79,7 +79,7 @@ impl<T: Scalar> Cell<T> {
     }
 }
 
-/// A rectangular grid of offsets `(dx, dy)` [m], row-major (`index = iy·nx + ix`).
+/// A rectangular grid of offsets `(dx, dy)` \[m\], row-major (`index = iy·nx + ix`).
 ///
 /// # Example
 /// ```
@@ -180,7 +180,7 @@ impl<T: Scalar> Grid<T> {
         }
     }
 
-    /// Spacing `(Δx, Δy)` [m] (the full extent for a single point per axis).
+    /// Spacing `(Δx, Δy)` \[m\] (the full extent for a single point per axis).
     #[must_use]
     pub fn spacing(&self) -> (T, T) {
         let d = |lo: T, hi: T, n: usize| {
@@ -234,7 +234,7 @@ pub struct Workspace<T: Scalar> {
 }
 
 impl<T: Scalar> Workspace<T> {
-    /// From inertial points [m], the hoist rope length `l` [m], load, bounds and the condition
+    /// From inertial points \[m\], the hoist rope length `l` \[m\], load, bounds and the condition
     /// limit (see [`LineGeometry`]).
     ///
     /// # Errors
@@ -301,7 +301,7 @@ impl<T: Scalar> Workspace<T> {
         )
     }
 
-    /// Payload position for offset `(dx, dy)` [m], or `None` if out of reach (`r ≥ l`).
+    /// Payload position for offset `(dx, dy)` \[m\], or `None` if out of reach (`r ≥ l`).
     ///
     /// # Example
     /// ```
@@ -324,7 +324,7 @@ impl<T: Scalar> Workspace<T> {
         }
     }
 
-    /// The statics at offset `(dx, dy)` [m].
+    /// The statics at offset `(dx, dy)` \[m\].
     ///
     /// # Example
     /// See [`Workspace`].
