@@ -650,9 +650,10 @@ impl<T: Scalar> LineGeometry<T> {
         let r2 = e3.cross(&e1);
         let r3 = e1.cross(&e2);
         let det = e1.dot(&r1);
-        let norm_e = (e1.norm_squared() + e2.norm_squared() + e3.norm_squared()).sqrt();
-        let norm_adj = (r1.norm_squared() + r2.norm_squared() + r3.norm_squared()).sqrt();
-        let num = norm_e * norm_adj;
+        // ‖E‖_F ‖adj E‖_F with a single square root.
+        let num = ((e1.norm_squared() + e2.norm_squared() + e3.norm_squared())
+            * (r1.norm_squared() + r2.norm_squared() + r3.norm_squared()))
+        .sqrt();
         // κ_F = num/|det|; compared without dividing so that det = 0 needs no special case.
         let well_conditioned = num <= max_condition * det.abs();
         if !well_conditioned {
@@ -897,15 +898,19 @@ pub(crate) fn line_bounds<T: Scalar>(
     t_max: T,
     line: Line,
 ) -> Option<((T, Constraint), (T, Constraint))> {
+    // One division per line. For a subnormal b, 1/b may overflow: a bound is then ±∞ (ordered
+    // correctly) or NaN (0·∞), which every comparison in `raw_bounds` skips, so the interval
+    // never becomes NaN.
+    let r = T::one() / b;
     if b > T::zero() {
         Some((
-            ((t_min - k) / b, Constraint::Min(line)),
-            ((t_max - k) / b, Constraint::Max(line)),
+            ((t_min - k) * r, Constraint::Min(line)),
+            ((t_max - k) * r, Constraint::Max(line)),
         ))
     } else if b < T::zero() {
         Some((
-            ((t_max - k) / b, Constraint::Max(line)),
-            ((t_min - k) / b, Constraint::Min(line)),
+            ((t_max - k) * r, Constraint::Max(line)),
+            ((t_min - k) * r, Constraint::Min(line)),
         ))
     } else {
         None
