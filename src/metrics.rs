@@ -189,11 +189,11 @@ pub struct SwingMeter<T: Scalar> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwingSummary<T: Scalar> {
-    /// Mean |θ| over its extrema [rad] (or a reduction in %, see [`SwingSummary::reduction_from`]).
+    /// Mean |θ| over its extrema \[rad\] (or a reduction in %, see [`SwingSummary::reduction_from`]).
     pub theta_amplitude: T,
-    /// Mean |ψ| over its extrema [rad] (or %).
+    /// Mean |ψ| over its extrema \[rad\] (or %).
     pub psi_amplitude: T,
-    /// Larger of the x and y ranges of the payload relative to the jib head [m] (or %).
+    /// Larger of the x and y ranges of the payload relative to the jib head \[m\] (or %).
     pub extent: T,
 }
 
@@ -210,7 +210,7 @@ impl<T: Scalar> SwingSummary<T> {
     }
 }
 
-/// `100·(1 − with/without)` [%].
+/// `100·(1 − with/without)` \[%\].
 ///
 /// # Example
 /// ```

@@ -21,7 +21,7 @@ use crate::control::{Measurement, TensionBounds, TensionLaw};
 use crate::error::{check, ParamError};
 use crate::frames::ShipMotionSource;
 use crate::ode::{
-    integrate, Action, Direction, Dopri5, EventSet, ExplicitRk, OdeError, Observer, Options,
+    integrate, Action, Direction, Dopri5, EventSet, ExplicitRk, Observer, OdeError, Options,
     Reason, Stats, Stepper, Tolerances,
 };
 use crate::statics::{Bounds, LineGeometry, Load, StaticsProblem};
@@ -40,9 +40,9 @@ use crate::{lit, to_f64, Scalar};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator<T: Scalar> {
-    /// Classical RK4 with a fixed step [s] (the sample period should be a multiple of it).
+    /// Classical RK4 with a fixed step \[s\] (the sample period should be a multiple of it).
     Rk4 {
-        /// Step size [s].
+        /// Step size \[s\].
         step: T,
     },
     /// Adaptive Dormand–Prince 5(4).
@@ -76,8 +76,8 @@ pub struct SimConfig<T: Scalar> {
 }
 
 impl<T: Scalar> SimConfig<T> {
-    /// The issue's actuator realism for a run of `duration` [s]: 50 Hz sample-and-hold, winch
-    /// lag τ = 0.1 s with a 1000 N/s rate limit, tensions `[5, 150]` N (counted for
+    /// The issue's actuator realism for a run of `duration` \[s\]: 50 Hz sample-and-hold, winch
+    /// lag τ = 0.1 s with a 1000 N/s rate limit, tensions `\[5, 150\]` N (counted for
     /// saturation), slack threshold `F_R = 0`, singularity threshold `|cos ψ| = 0.1`, winch speed
     /// limit 2 m/s, Dopri5 at rtol = 1e-8, atol = 1e-10.
     ///
@@ -105,7 +105,7 @@ impl<T: Scalar> SimConfig<T> {
         })
     }
 
-    /// With another controller sample period [s] (> 0, ≤ duration).
+    /// With another controller sample period \[s\] (> 0, ≤ duration).
     ///
     /// # Errors
     /// [`ParamError`] naming `sample_period`.
@@ -156,7 +156,7 @@ impl<T: Scalar> SimConfig<T> {
         self.bounds = bounds;
         self
     }
-    /// With another slack threshold `F_R,min` ≥ 0 [N].
+    /// With another slack threshold `F_R,min` ≥ 0 \[N\].
     ///
     /// # Errors
     /// [`ParamError`] naming `slack_threshold`.
@@ -170,7 +170,7 @@ impl<T: Scalar> SimConfig<T> {
         self.slack_threshold = check::non_negative("slack_threshold", f)?;
         Ok(self)
     }
-    /// With another winch speed limit > 0 [m/s].
+    /// With another winch speed limit > 0 \[m/s\].
     ///
     /// # Errors
     /// [`ParamError`] naming `speed_limit`.
@@ -184,7 +184,7 @@ impl<T: Scalar> SimConfig<T> {
         self.speed_limit = check::positive("speed_limit", v)?;
         Ok(self)
     }
-    /// With another singularity threshold on `|cos ψ|` (in `[0.01, 0.99]`; it should exceed the
+    /// With another singularity threshold on `|cos ψ|` (in `\[0.01, 0.99\]`; it should exceed the
     /// model's own validity threshold, 0.05 by default).
     ///
     /// # Errors
@@ -200,12 +200,12 @@ impl<T: Scalar> SimConfig<T> {
         Ok(self)
     }
 
-    /// Duration [s].
+    /// Duration \[s\].
     #[must_use]
     pub fn duration(&self) -> T {
         self.duration
     }
-    /// Controller sample period [s].
+    /// Controller sample period \[s\].
     #[must_use]
     pub fn sample_period(&self) -> T {
         self.sample_period
@@ -228,29 +228,29 @@ impl<T: Scalar> SimConfig<T> {
 /// See [`simulate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample<T: Scalar> {
-    /// Time [s].
+    /// Time \[s\].
     pub t: T,
-    /// `[θ, ψ, θ̇, ψ̇]` [rad, rad/s].
+    /// `[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\].
     pub swing: SwingState<T>,
-    /// Payload position [m] (inertial).
+    /// Payload position \[m\] (inertial).
     pub payload: Vector3<T>,
-    /// Payload velocity [m/s] (inertial).
+    /// Payload velocity \[m/s\] (inertial).
     pub payload_velocity: Vector3<T>,
-    /// Jib head position [m] (inertial).
+    /// Jib head position \[m\] (inertial).
     pub jib_head: Vector3<T>,
-    /// Hoist tension `F_R` [N].
+    /// Hoist tension `F_R` \[N\].
     pub hoist_tension: T,
-    /// Hoist length [m].
+    /// Hoist length \[m\].
     pub hoist_length: T,
-    /// Tagline lengths `L_i` [m].
+    /// Tagline lengths `L_i` \[m\].
     pub lengths: [T; 3],
-    /// Tagline length rates `L̇_i` [m/s].
+    /// Tagline length rates `L̇_i` \[m/s\].
     pub rates: [T; 3],
-    /// Actual (winch) tensions `T_i` [N].
+    /// Actual (winch) tensions `T_i` \[N\].
     pub tensions: [T; 3],
-    /// Commanded tensions for the interval starting here [N].
+    /// Commanded tensions for the interval starting here \[N\].
     pub commands: [T; 3],
-    /// Largest margin to the statics feasibility interval at this state [N] (the slack to the
+    /// Largest margin to the statics feasibility interval at this state \[N\] (the slack to the
     /// nearest bound at the best along-rope share; negative: not statically holdable within the
     /// bounds); `None` where the geometry is degenerate.
     pub margin: Option<T>,
@@ -269,12 +269,12 @@ pub enum StopReason {
     Finished,
     /// The hoist tension fell through the slack threshold (located event).
     SlackRope {
-        /// Event time [s].
+        /// Event time \[s\].
         t: f64,
     },
     /// `|cos ψ|` fell through its threshold (located event).
     Singular {
-        /// Event time [s].
+        /// Event time \[s\].
         t: f64,
     },
 }
@@ -287,17 +287,17 @@ pub enum StopReason {
 pub struct SimReport<T: Scalar> {
     /// Why the run ended.
     pub stop: StopReason,
-    /// Time reached [s].
+    /// Time reached \[s\].
     pub t_end: T,
     /// Controller samples at which some command was at `T_min` or `T_max`.
     pub saturated_samples: u64,
     /// Located crossings of the winch speed limit (all lines).
     pub speed_limit_events: u64,
-    /// Smallest hoist tension over the samples [N].
+    /// Smallest hoist tension over the samples \[N\].
     pub min_hoist_tension: T,
-    /// Smallest actual tagline tension over the samples [N].
+    /// Smallest actual tagline tension over the samples \[N\].
     pub min_tension: T,
-    /// Largest actual tagline tension over the samples [N].
+    /// Largest actual tagline tension over the samples \[N\].
     pub max_tension: T,
     /// Integrator counters.
     pub stats: Stats,
@@ -527,7 +527,13 @@ where
 
 /// Commands must be finite and non-negative (taglines only pull).
 fn sanitize<T: Scalar>(c: [T; 3]) -> [T; 3] {
-    c.map(|x| if x.is_finite() { x.max(T::zero()) } else { T::zero() })
+    c.map(|x| {
+        if x.is_finite() {
+            x.max(T::zero())
+        } else {
+            T::zero()
+        }
+    })
 }
 
 /// Perfect sensors: the true state as a measurement.
@@ -607,8 +613,7 @@ fn statics_margin<T: Scalar, S: ShipMotionSource<T>>(
     let [l, _, l_dd] = out.hoist;
     let rel_v = out.payload.velocity - out.crane.jib_head.velocity - u * out.hoist[1];
     let omega2 = rel_v.norm_squared() / (l * l);
-    let f_ext = sys.model.params.external_force()
-        - out.crane.jib_head.acceleration * m
+    let f_ext = sys.model.params.external_force() - out.crane.jib_head.acceleration * m
         + u * (m * l * omega2 - m * l_dd);
     let load = Load::new(m, sys.model.params.gravity(), f_ext).ok()?;
     let bounds = Bounds::uniform(
@@ -651,10 +656,19 @@ mod tests {
         .into_iter()
         .enumerate()
         {
-            let cfg = SimConfig::paper(10.0).unwrap().with_integrator(integ).unwrap();
-            simulate(&model, &mut NoControl, SwingState::zeros(), &cfg, &mut |s: &Sample<f64>| {
-                last[i] = s.swing;
-            })
+            let cfg = SimConfig::paper(10.0)
+                .unwrap()
+                .with_integrator(integ)
+                .unwrap();
+            simulate(
+                &model,
+                &mut NoControl,
+                SwingState::zeros(),
+                &cfg,
+                &mut |s: &Sample<f64>| {
+                    last[i] = s.swing;
+                },
+            )
             .unwrap();
         }
         // RK4 at 1 ms: global error ~ (ωh)⁴ ≈ 3e-10 relative for ω ≈ 3 rad/s.

@@ -74,7 +74,17 @@ fn measured_period(l: f64, theta0: f64) -> f64 {
     let opts = Options::new().with_event_tolerance(1e-14).unwrap();
     let mut times = Times(Vec::new());
     let t_end = 3.0 * 2.0 * std::f64::consts::PI * (l / G).sqrt();
-    integrate(&mut stepper, &sys, 0.0, &mut y, t_end, &opts, &mut times, &[crossing]).unwrap();
+    integrate(
+        &mut stepper,
+        &sys,
+        0.0,
+        &mut y,
+        t_end,
+        &opts,
+        &mut times,
+        &[crossing],
+    )
+    .unwrap();
     assert!(times.0.len() >= 3, "crossings: {:?}", times.0);
     times.0[2] - times.0[0]
 }
@@ -111,7 +121,10 @@ fn large_swing_period_matches_elliptic_integral() {
         let exact = 4.0 * (l / G).sqrt() * ellip_k((theta0 / 2.0).sin());
         // Events located to 1e-14 s on a dense output accurate to ~1e-12: 1e-9 s (the issue's
         // bound) is met with margin.
-        assert!((t - exact).abs() < 1e-9, "θ0 = {theta0_deg}°: {t} vs {exact}");
+        assert!(
+            (t - exact).abs() < 1e-9,
+            "θ0 = {theta0_deg}°: {t} vs {exact}"
+        );
     }
 }
 
@@ -130,7 +143,17 @@ fn out_of_plane_swing_is_the_same_pendulum() {
     );
     let opts = Options::new().with_event_tolerance(1e-14).unwrap();
     let mut times = Times(Vec::new());
-    integrate(&mut stepper, &sys, 0.0, &mut y, 8.0, &opts, &mut times, &[crossing]).unwrap();
+    integrate(
+        &mut stepper,
+        &sys,
+        0.0,
+        &mut y,
+        8.0,
+        &opts,
+        &mut times,
+        &[crossing],
+    )
+    .unwrap();
     let exact = 4.0 * (l / G).sqrt() * ellip_k((psi0 / 2.0).sin());
     assert!((times.0[2] - times.0[0] - exact).abs() < 1e-9);
     assert!(y[THETA].abs() < 1e-12, "θ stays 0: {}", y[THETA]);

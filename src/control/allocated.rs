@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 
 use super::{Measurement, PlantModel, TensionBounds, TensionLaw};
 use crate::error::{check, ParamError};
-use crate::statics::{allocate, Bounds, Load, LineGeometry, Preference, StaticsProblem};
+use crate::statics::{allocate, Bounds, LineGeometry, Load, Preference, StaticsProblem};
 use crate::swing::rope_basis;
 use crate::{lit, Scalar};
 
@@ -48,7 +48,7 @@ pub struct AllocationSettings<T: Scalar> {
 }
 
 impl<T: Scalar> AllocationSettings<T> {
-    /// `hoist_min_fraction` ∈ [0, 1]: the hoist guard `F_R ≥ fraction·m̂ g`; `pretension` [N]:
+    /// `hoist_min_fraction` ∈ [0, 1]: the hoist guard `F_R ≥ fraction·m̂ g`; `pretension` \[N\]:
     /// the preferred mean tagline tension (within the bounds).
     ///
     /// # Errors
@@ -81,7 +81,7 @@ impl<T: Scalar> AllocationSettings<T> {
         })
     }
 
-    /// The issue's actuator defaults: `[5, 150]` N, `F_R ≥ 0.3 m̂ g`, pretension 20 N.
+    /// The issue's actuator defaults: `\[5, 150\]` N, `F_R ≥ 0.3 m̂ g`, pretension 20 N.
     ///
     /// # Example
     /// ```
@@ -127,12 +127,12 @@ impl<T: Scalar> AllocationSettings<T> {
     pub fn bounds(&self) -> TensionBounds<T> {
         self.bounds
     }
-    /// Hoist guard `F_R,min` [N].
+    /// Hoist guard `F_R,min` \[N\].
     #[must_use]
     pub fn hoist_min(&self) -> T {
         self.hoist_min
     }
-    /// Preferred mean tagline tension [N].
+    /// Preferred mean tagline tension \[N\].
     #[must_use]
     pub fn pretension(&self) -> T {
         self.pretension
@@ -165,8 +165,7 @@ impl<T: Scalar> AllocationSettings<T> {
     /// Returns the tensions and whether the allocation saturated.
     fn allocate(&self, est: &Estimate<T>, f_des: &Vector3<T>) -> ([T; 3], bool) {
         let fallback = ([self.bounds.clamp(self.pretension); 3], true);
-        let Ok(geometry) =
-            LineGeometry::from_directions(&(-est.u), &est.exits, lit(MAX_CONDITION))
+        let Ok(geometry) = LineGeometry::from_directions(&(-est.u), &est.exits, lit(MAX_CONDITION))
         else {
             return fallback;
         };
@@ -204,7 +203,7 @@ struct Estimate<T: Scalar> {
 ///
 /// The paper gives neither its gain nor its tension range; this crate's default is
 /// `c = 60 N·s/m` (about 0.4 of critical damping for the 1.2 m, 25 kg pendulum) with the
-/// actuator range `[5, 150]` N and a 20 N pretension.
+/// actuator range `\[5, 150\]` N and a 20 N pretension.
 ///
 /// # Example
 /// ```
@@ -221,7 +220,7 @@ pub struct AirDamping<T: Scalar> {
 }
 
 impl<T: Scalar> AirDamping<T> {
-    /// Damping coefficient `c` ≥ 0 [N·s/m].
+    /// Damping coefficient `c` ≥ 0 \[N·s/m\].
     ///
     /// # Errors
     /// [`ParamError`] naming `damping`.
@@ -270,7 +269,7 @@ pub struct TrackingGains<T: Scalar> {
 }
 
 impl<T: Scalar> TrackingGains<T> {
-    /// All gains finite and ≥ 0: `kp` [1/s²], `kd` [1/s], `ki` [1/s³], `lead` [–].
+    /// All gains finite and ≥ 0: `kp` \[1/s²\], `kd` \[1/s\], `ki` \[1/s³\], `lead` \[–\].
     ///
     /// # Errors
     /// [`ParamError`] naming the gain.
@@ -288,7 +287,7 @@ impl<T: Scalar> TrackingGains<T> {
         })
     }
 
-    /// This crate's tuning for a winch time constant `tau` and sample period `ts` [s]:
+    /// This crate's tuning for a winch time constant `tau` and sample period `ts` \[s\]:
     /// closed-loop `kp = 64 s⁻²` (8 rad/s), `kd = 12 s⁻¹` (ζ ≈ 0.75), `ki = 0`,
     /// `lead = (τ + T_s/2)/T_s`.
     ///
@@ -309,22 +308,22 @@ impl<T: Scalar> TrackingGains<T> {
             (tau + ts * lit::<T>(0.5)) / ts,
         )
     }
-    /// Proportional gain [1/s²].
+    /// Proportional gain \[1/s²\].
     #[must_use]
     pub fn kp(&self) -> T {
         self.kp
     }
-    /// Derivative gain [1/s].
+    /// Derivative gain \[1/s\].
     #[must_use]
     pub fn kd(&self) -> T {
         self.kd
     }
-    /// Integral gain [1/s³].
+    /// Integral gain \[1/s³\].
     #[must_use]
     pub fn ki(&self) -> T {
         self.ki
     }
-    /// Lead factor [–].
+    /// Lead factor \[–\].
     #[must_use]
     pub fn lead(&self) -> T {
         self.lead
@@ -360,7 +359,7 @@ pub struct Tracking<T: Scalar> {
 }
 
 impl<T: Scalar> Tracking<T> {
-    /// The law with its settings, gains and controller sample period `sample_period` > 0 [s]
+    /// The law with its settings, gains and controller sample period `sample_period` > 0 \[s\]
     /// (used by the integral term).
     ///
     /// # Errors

@@ -36,7 +36,7 @@ pub struct ConstantPretension<T: Scalar> {
 }
 
 impl<T: Scalar> ConstantPretension<T> {
-    /// Pretension `tension` ≥ 0 [N].
+    /// Pretension `tension` ≥ 0 \[N\].
     ///
     /// # Errors
     /// [`ParamError`] naming `pretension`.
@@ -85,7 +85,7 @@ pub struct LineDamper<T: Scalar> {
 }
 
 impl<T: Scalar> LineDamper<T> {
-    /// Pretension `T0` ≥ 0 [N], damping `c` ≥ 0 [N·s/m], bounds.
+    /// Pretension `T0` ≥ 0 \[N\], damping `c` ≥ 0 \[N·s/m\], bounds.
     ///
     /// # Errors
     /// [`ParamError`] naming `pretension` or `damping`.

@@ -40,7 +40,7 @@ use crate::{lit, Scalar};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement<T: Scalar> {
-    /// Sample time [s].
+    /// Sample time \[s\].
     pub t: T,
     /// Rope angles and rates `[θ, ψ, θ̇, ψ̇]` (inertial, see [`crate::swing`]).
     pub swing: SwingState<T>,
@@ -50,7 +50,7 @@ pub struct Measurement<T: Scalar> {
     pub hoist: [T; 3],
     /// Tagline lengths, directions and rates (winch encoders and geometry).
     pub lines: [LineState<T>; 3],
-    /// Measured tagline tensions [N].
+    /// Measured tagline tensions \[N\].
     pub tensions: [T; 3],
 }
 
@@ -96,7 +96,7 @@ impl<T: Scalar> Measurement<T> {
 pub trait TensionLaw<T: Scalar> {
     /// A short human-readable name.
     fn name(&self) -> &'static str;
-    /// Commanded tensions [N] for this sample.
+    /// Commanded tensions \[N\] for this sample.
     fn command(&mut self, m: &Measurement<T>) -> [T; 3];
     /// Forgets any internal state (start of a new run).
     fn reset(&mut self) {}
@@ -114,7 +114,7 @@ impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
     }
 }
 
-/// Tension bounds of the winches `[T_min, T_max]` [N].
+/// Tension bounds of the winches `[T_min, T_max]` \[N\].
 ///
 /// # Example
 /// ```
@@ -152,7 +152,7 @@ impl<T: Scalar> TensionBounds<T> {
         }
         Ok(Self { min, max })
     }
-    /// The issue's actuator range `[5, 150]` N.
+    /// The issue's actuator range `\[5, 150\]` N.
     ///
     /// # Example
     /// ```
@@ -165,17 +165,17 @@ impl<T: Scalar> TensionBounds<T> {
             max: lit(150.0),
         }
     }
-    /// Lower bound [N].
+    /// Lower bound \[N\].
     #[must_use]
     pub fn min(&self) -> T {
         self.min
     }
-    /// Upper bound [N].
+    /// Upper bound \[N\].
     #[must_use]
     pub fn max(&self) -> T {
         self.max
     }
-    /// `x` clamped into `[min, max]` (NaN maps to `min`).
+    /// `x` clamped into `\[min, max\]` (NaN maps to `min`).
     #[must_use]
     pub fn clamp(&self, x: T) -> T {
         if x.is_finite() {
@@ -205,7 +205,7 @@ pub struct PlantModel<T: Scalar> {
 }
 
 impl<T: Scalar> PlantModel<T> {
-    /// Mass [kg] > 0, gravity [m/s²] > 0, crane and configuration.
+    /// Mass \[kg\] > 0, gravity \[m/s²\] > 0, crane and configuration.
     ///
     /// # Errors
     /// [`ParamError`] naming `mass`, `gravity` or a crane configuration field.
@@ -258,12 +258,12 @@ impl<T: Scalar> PlantModel<T> {
         self.mass = check::positive("mass", self.mass * f)?;
         Ok(self)
     }
-    /// Mass estimate [kg].
+    /// Mass estimate \[kg\].
     #[must_use]
     pub fn mass(&self) -> T {
         self.mass
     }
-    /// Gravity [m/s²].
+    /// Gravity \[m/s²\].
     #[must_use]
     pub fn gravity(&self) -> T {
         self.gravity

@@ -23,33 +23,33 @@ use crate::{lit, Scalar};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum HoistProfile<T: Scalar> {
-    /// Fixed length [m].
+    /// Fixed length \[m\].
     Constant {
-        /// Length [m].
+        /// Length \[m\].
         length: T,
     },
     /// Constant paying-out speed from `l0` at `t = 0` (negative: hoisting).
     Linear {
-        /// Length at `t = 0` [m].
+        /// Length at `t = 0` \[m\].
         l0: T,
-        /// Rate [m/s].
+        /// Rate \[m/s\].
         rate: T,
     },
     /// Quintic transfer from `l0` to `l1`, starting at `t0`, lasting `duration`.
     Smooth {
-        /// Initial length [m].
+        /// Initial length \[m\].
         l0: T,
-        /// Final length [m].
+        /// Final length \[m\].
         l1: T,
-        /// Start time [s].
+        /// Start time \[s\].
         t0: T,
-        /// Duration [s].
+        /// Duration \[s\].
         duration: T,
     },
 }
 
 impl<T: Scalar> HoistProfile<T> {
-    /// A constant length `length` > 0 [m].
+    /// A constant length `length` > 0 \[m\].
     ///
     /// # Errors
     /// [`ParamError`] naming `hoist_length`.
@@ -64,7 +64,7 @@ impl<T: Scalar> HoistProfile<T> {
         })
     }
 
-    /// Constant speed `rate` [m/s] from `l0` > 0 [m]. The length reaches zero at
+    /// Constant speed `rate` \[m/s\] from `l0` > 0 \[m\]. The length reaches zero at
     /// `t = −l0/rate` when hoisting; the model reports that as an error.
     ///
     /// # Errors
@@ -83,7 +83,7 @@ impl<T: Scalar> HoistProfile<T> {
     }
 
     /// Smooth transfer from `l0` to `l1` (both > 0) starting at `t0` (finite) over
-    /// `duration` > 0 [s].
+    /// `duration` > 0 \[s\].
     ///
     /// # Errors
     /// [`ParamError`] naming the offending argument.
@@ -101,7 +101,7 @@ impl<T: Scalar> HoistProfile<T> {
         })
     }
 
-    /// `[l, l̇, l̈]` at time `t` [m, m/s, m/s²].
+    /// `[l, l̇, l̈]` at time `t` \[m, m/s, m/s²\].
     ///
     /// # Example
     /// ```

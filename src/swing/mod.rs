@@ -48,7 +48,7 @@ use crate::{lit, to_f64, Scalar};
 
 /// Swing state `[θ, ψ, θ̇, ψ̇]` [rad, rad, rad/s, rad/s].
 pub type SwingState<T> = SVector<T, 4>;
-/// Swing state with winch tensions `[θ, ψ, θ̇, ψ̇, T1, T2, T3]` [rad, rad/s, N].
+/// Swing state with winch tensions `[θ, ψ, θ̇, ψ̇, T1, T2, T3]` \[rad, rad/s, N\].
 pub type WinchState<T> = SVector<T, 7>;
 
 /// Index of θ in the state vectors.
@@ -76,15 +76,15 @@ pub enum SwingError {
     /// The hoist tension fell below its minimum: the rope goes slack.
     #[error("hoist rope slack at t = {t} s (F_R = {hoist_tension} N)")]
     SlackRope {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
-        /// Hoist tension found [N].
+        /// Hoist tension found \[N\].
         hoist_tension: f64,
     },
     /// `|cos ψ|` fell below its threshold: the θ/ψ coordinates are singular.
     #[error("θ/ψ coordinates singular at t = {t} s (cos ψ = {cos_psi})")]
     Singular {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// `cos ψ` found.
         cos_psi: f64,
@@ -92,15 +92,15 @@ pub enum SwingError {
     /// The hoist length is not positive (or not finite).
     #[error("hoist length {length} m at t = {t} s is not positive")]
     HoistLength {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
-        /// Length found [m].
+        /// Length found \[m\].
         length: f64,
     },
     /// A tagline has zero length, or an input is not finite.
     #[error("tagline kinematics at t = {t} s: {source}")]
     Kinematics {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// The kinematic failure.
         source: KinematicsError,
@@ -108,7 +108,7 @@ pub enum SwingError {
     /// A non-finite state was given.
     #[error("non-finite swing state at t = {t} s")]
     NonFinite {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
     },
 }
@@ -131,7 +131,7 @@ pub struct SwingParams<T: Scalar> {
 }
 
 impl<T: Scalar> SwingParams<T> {
-    /// Mass `m` [kg] > 0 and gravity `g` [m/s²] > 0; no external force, validity threshold
+    /// Mass `m` \[kg\] > 0 and gravity `g` \[m/s²\] > 0; no external force, validity threshold
     /// `|cos ψ| ≥ 0.05` (ψ within ±87.1°).
     ///
     /// # Errors
@@ -166,7 +166,7 @@ impl<T: Scalar> SwingParams<T> {
         }
     }
 
-    /// A constant external force on the payload (wind, current) [N], inertial coordinates.
+    /// A constant external force on the payload (wind, current) \[N\], inertial coordinates.
     ///
     /// # Errors
     /// [`ParamError::NotFinite`] for a non-finite component.
@@ -188,7 +188,7 @@ impl<T: Scalar> SwingParams<T> {
     /// The smallest accepted `|cos ψ|` (in `(0, 1)`).
     ///
     /// # Errors
-    /// [`ParamError::OutOfRange`] outside `[1e-6, 0.99]`.
+    /// [`ParamError::OutOfRange`] outside `\[1e-6, 0.99\]`.
     ///
     /// # Example
     /// ```
@@ -199,17 +199,17 @@ impl<T: Scalar> SwingParams<T> {
         Ok(self)
     }
 
-    /// Payload mass [kg].
+    /// Payload mass \[kg\].
     #[must_use]
     pub fn mass(&self) -> T {
         self.mass
     }
-    /// Gravity [m/s²].
+    /// Gravity \[m/s²\].
     #[must_use]
     pub fn gravity(&self) -> T {
         self.gravity
     }
-    /// Constant external force [N].
+    /// Constant external force \[N\].
     #[must_use]
     pub fn external_force(&self) -> Vector3<T> {
         self.external_force
@@ -261,11 +261,11 @@ pub fn rope_basis<T: Scalar>(theta: T, psi: T) -> (Vector3<T>, Vector3<T>, Vecto
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwingOutput<T: Scalar> {
-    /// θ̈ [rad/s²].
+    /// θ̈ \[rad/s²\].
     pub theta_acc: T,
-    /// ψ̈ [rad/s²].
+    /// ψ̈ \[rad/s²\].
     pub psi_acc: T,
-    /// Hoist tension `F_R` [N].
+    /// Hoist tension `F_R` \[N\].
     pub hoist_tension: T,
     /// Payload position, velocity and acceleration (inertial).
     pub payload: PointMotion<T>,
@@ -273,11 +273,11 @@ pub struct SwingOutput<T: Scalar> {
     pub crane: CraneKinematics<T>,
     /// Taglines 1–3: length, direction, rates.
     pub lines: [LineState<T>; 3],
-    /// Tensions applied [N] (negative inputs clamped to 0: taglines only pull).
+    /// Tensions applied \[N\] (negative inputs clamped to 0: taglines only pull).
     pub tensions: [T; 3],
-    /// Tagline resultant `f = Σ T_i e_i` [N].
+    /// Tagline resultant `f = Σ T_i e_i` \[N\].
     pub resultant: Vector3<T>,
-    /// Hoist length `l`, rate `l̇`, acceleration `l̈` [m, m/s, m/s²].
+    /// Hoist length `l`, rate `l̇`, acceleration `l̈` \[m, m/s, m/s²\].
     pub hoist: [T; 3],
 }
 
@@ -358,7 +358,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     }
 
     /// Evaluates the model for swing state `q = [θ, ψ, θ̇, ψ̇]` (the first four components of
-    /// either state type) and tagline tensions `tensions` [N] at time `t`.
+    /// either state type) and tagline tensions `tensions` \[N\] at time `t`.
     ///
     /// # Errors
     /// [`SwingError`]: singular coordinates, non-positive hoist length, zero-length tagline,
@@ -409,7 +409,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         Ok([out.theta_acc, out.psi_acc, out.hoist_tension])
     }
 
-    /// Everything but the tagline second derivatives (`lines[i].acceleration` is computed with
+    /// Everything but the tagline second derivatives (`lines\[i\].acceleration` is computed with
     /// the payload acceleration taken as zero).
     #[inline]
     fn evaluate_core(
@@ -523,7 +523,7 @@ pub fn payload_motion<T: Scalar>(d: &PointMotion<T>, q: [T; 4], hoist: [T; 3]) -
 pub struct SwingSystem<T: Scalar, S> {
     /// The model.
     pub model: SwingModel<T, S>,
-    /// Tagline tensions applied [N].
+    /// Tagline tensions applied \[N\].
     pub tensions: [T; 3],
 }
 
@@ -553,7 +553,7 @@ pub struct WinchParams<T: Scalar> {
 }
 
 impl<T: Scalar> WinchParams<T> {
-    /// Time constant `tau` > 0 [s] and tension rate limit `rate_max` > 0 [N/s].
+    /// Time constant `tau` > 0 \[s\] and tension rate limit `rate_max` > 0 \[N/s\].
     ///
     /// # Errors
     /// [`ParamError`] naming `tau` or `rate_max`.
@@ -569,12 +569,12 @@ impl<T: Scalar> WinchParams<T> {
         })
     }
 
-    /// Time constant [s].
+    /// Time constant \[s\].
     #[must_use]
     pub fn tau(&self) -> T {
         self.tau
     }
-    /// Rate limit [N/s].
+    /// Rate limit \[N/s\].
     #[must_use]
     pub fn rate_max(&self) -> T {
         self.rate_max
@@ -610,7 +610,7 @@ pub struct SwingWithWinches<T: Scalar, S> {
     pub model: SwingModel<T, S>,
     /// The winches' dynamics.
     pub winch: WinchParams<T>,
-    /// Commanded tensions [N], held between controller samples.
+    /// Commanded tensions \[N\], held between controller samples.
     pub command: [T; 3],
 }
 
