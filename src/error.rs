@@ -168,4 +168,7 @@ pub enum Error {
     /// Undefined kinematics (zero-length line, non-finite input).
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// Sea-state, RAO-table or vessel-motion error.
+    #[error(transparent)]
+    Wave(#[from] crate::waves::WaveError),
 }

@@ -8,6 +8,7 @@
 //!   position, velocity and acceleration of crane-fixed points;
 //! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
+//! - [`waves`]: sea spectra, dispersion, irregular-sea synthesis, RAOs and vessel motion;
 //! - [`ode`]: the ODE system and stepper traits and the integrators.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
@@ -47,6 +48,7 @@ pub mod geometry;
 pub mod ode;
 mod scalar;
 pub mod tagline;
+pub mod waves;
 
 pub use error::{Error, KinematicsError, ParamError};
 pub use scalar::{lit, to_f64, Scalar};

@@ -1,0 +1,210 @@
+//! Sea state and vessel motion: wave spectra, directional spreading, linear dispersion,
+//! irregular-sea synthesis, response amplitude operators (RAOs) and the ship's 6-DOF motion that
+//! drives the crane (paper §4.1 and §5, "irregular sea"; `MODEL.md` §6).
+//!
+//! The paper drives the crane by a ship rolling and pitching in an irregular sea: a wave spectrum
+//! times the vessel's RAOs, synthesised as a sum of harmonics with random phases. The paper gives
+//! no equation numbers for this part; the forms below are those of DNV-RP-C205 (2010/2014, §3.5)
+//! and are written out in every item's docs.
+//!
+//! # Conventions (see also `docs/waves.md`)
+//! - **Frequency**: every spectrum is a one-sided density `S(ω)` in m²·s/rad over the angular
+//!   frequency `ω` [rad/s]. The Hz view is named: `S_f(f) = 2π S(2π f)` in m²/Hz
+//!   ([`WaveSpectrum::density_hz`]).
+//! - **Periods**: `Tp = 2π/ωp` (peak), `Tm01 = 2π m0/m1`, `Tz = Tm02 = 2π √(m0/m2)`,
+//!   `Te = Tm−10 = 2π m−1/m0`, with `mn = ∫ ωⁿ S(ω) dω` ([`SpectralMoments`]).
+//! - **Amplitude vs height**: `Hs = Hm0 = 4√m0` is a *height*; a harmonic component
+//!   `a cos(ωt + φ)` has *amplitude* `a`, with `a² / 2 = S(ω) Δω`. RAOs are per metre of wave
+//!   *amplitude*.
+//! - **Heading** (the sample table's, this crate's internal one): the direction the waves travel
+//!   *towards*, measured from the ship's +X (bow) towards +Y (port); 180° = head seas,
+//!   90° = beam seas travelling to port. "Coming from" tables are converted on load
+//!   ([`HeadingConvention`]).
+//! - **Phase**: the incident elevation at the RAO origin is `η(t) = Σ aᵢ cos(ωᵢ t + φᵢ)`; a
+//!   response is `x(t) = Σ aᵢ |H| cos(ωᵢ t + φᵢ − ε)` with `ε` the phase *lag* (the sample
+//!   table's `phase_rad`). Internally a response is the complex `H = |H| e^{−iε}` and
+//!   `x(t) = Re(H a e^{i(ωt + φ)})`.
+//! - **Axes**: the RAO table's frame is X forward, Y port, Z up (origin on the waterline),
+//!   roll about X, pitch about Y, yaw about Z (right-handed: roll > 0 = starboard down, pitch > 0
+//!   = bow down). The crane's (paper's) ship frame is x1 = starboard, y1 = forward, z1 = up, so
+//!
+//!   ```text
+//!   x1 = −Y,  y1 = X,  z1 = Z                      (a +90° rotation about Z)
+//!   θ1x = −pitch,  θ1y = +roll,  θ1z = yaw         (small-angle rotation vector, same map)
+//!   translation: x1 = −sway, y1 = surge, z1 = heave (of the chosen ship origin O1)
+//!   ```
+//!
+//!   The paper calls `θ1x` "pitch" and `θ1y` "roll" (rotation about its athwartships and
+//!   longitudinal axes respectively), so the names agree; only the axes are relabelled.
+//! - **Point transfer**: table translations are motions of the RAO reference point (the sample
+//!   table's CoG at Z = −2 m); the ship origin O1 moves as `x_O1 = x_ref + θ × (r_O1 − r_ref)`
+//!   (linear, small angle), applied to the complex amplitudes so derivatives stay exact.
+//!
+//! # What is core and what needs `std`
+//! Spectra, moments (fixed Gauss–Legendre quadrature), spreading, dispersion, the direct
+//! harmonic-sum evaluator over slices and the fixed-capacity phasor evaluator are `no_std` and
+//! allocation-free. Discretisation into `Vec`s, the seeded generator (ChaCha20), RAO-table
+//! loading and [`VesselMotion`] need `std`.
+
+mod dispersion;
+mod parametric;
+mod quad;
+#[cfg(feature = "std")]
+mod rao;
+mod response;
+mod special;
+mod spectrum;
+mod spreading;
+mod synthesis;
+mod vessel;
+
+pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD};
+pub use parametric::ParametricVessel;
+#[cfg(feature = "std")]
+pub use rao::{AngleUnit, HeadingConvention, PhaseConvention, RaoFormat, RaoTable, Symmetry};
+pub use response::{Dof, ResponseModel};
+pub use special::{gamma, ln_gamma};
+pub use spectrum::{
+    peak_frequency, Bretschneider, DepthFunction, Jonswap, Normalisation, OchiHubble,
+    PiersonMoskowitz, SpectralMoments, Tma, Torsethaugen, WaveSpectrum,
+};
+pub use spreading::{CosN, CosTwoS, Spreading};
+#[cfg(feature = "std")]
+pub use synthesis::{
+    discretise, discretise_spread, Discretisation, Sea, SeaComponent, SeaOptions,
+};
+pub use synthesis::{harmonic_sum, HarmonicValue};
+#[cfg(feature = "std")]
+pub use vessel::{response_significant_amplitude, VesselMotion};
+pub use vessel::{
+    paper_from_table, table_from_paper, FixedStepMotion, HarmonicShipMotion, MotionComponent,
+};
+
+/// Errors of the sea-state module: bad RAO tables (naming the 1-based line and the column),
+/// look-ups outside a table, and invalid parameters.
+///
+/// # Example
+/// ```
+/// use ttas::waves::{RaoFormat, RaoTable, WaveError};
+/// let csv = "omega_rad_s,heading_deg,dof,amplitude,amplitude_unit,phase_rad,damping_case\n\
+///            0.5,90,roll,abc,deg/m,0,potential_only\n";
+/// let err = RaoTable::<f64>::from_csv_str(csv, &RaoFormat::sample()).unwrap_err();
+/// assert_eq!(err, WaveError::BadNumber { line: 2, column: "amplitude" });
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum WaveError {
+    /// An invalid parameter.
+    #[error(transparent)]
+    Param(#[from] crate::ParamError),
+    /// A required column is missing from the header line.
+    #[error("RAO table: missing column `{column}` in the header (line 1)")]
+    MissingColumn {
+        /// The column name looked for.
+        column: &'static str,
+    },
+    /// A row has fewer fields than the header.
+    #[error("RAO table line {line}: missing field `{column}`")]
+    MissingField {
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        column: &'static str,
+    },
+    /// A field that should be a number does not parse.
+    #[error("RAO table line {line}: column `{column}` is not a number")]
+    BadNumber {
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        column: &'static str,
+    },
+    /// A number is NaN or infinite.
+    #[error("RAO table line {line}: column `{column}` is not finite ({value})")]
+    NotFinite {
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        column: &'static str,
+        /// The value read.
+        value: f64,
+    },
+    /// A negative amplitude or frequency.
+    #[error("RAO table line {line}: column `{column}` must be >= 0, got {value}")]
+    Negative {
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        column: &'static str,
+        /// The value read.
+        value: f64,
+    },
+    /// The `dof` field is not one of surge, sway, heave, roll, pitch, yaw.
+    #[error("RAO table line {line}: unknown degree of freedom in column `dof`")]
+    UnknownDof {
+        /// 1-based line number.
+        line: usize,
+    },
+    /// The amplitude unit is not one this crate knows, or does not fit the DOF.
+    #[error("RAO table line {line}: unknown or mismatched unit in column `amplitude_unit`")]
+    UnknownUnit {
+        /// 1-based line number.
+        line: usize,
+    },
+    /// The frequencies of one (heading, DOF) block are not strictly increasing, or the grid
+    /// differs between blocks.
+    #[error(
+        "RAO table line {line}: column `{column}` value {value} breaks the strictly increasing \
+         grid (previous {previous})"
+    )]
+    NonMonotone {
+        /// 1-based line number.
+        line: usize,
+        /// Column name (`omega_rad_s` or `heading_deg`).
+        column: &'static str,
+        /// The value read.
+        value: f64,
+        /// The previous grid value.
+        previous: f64,
+    },
+    /// The same (ω, heading, DOF) appears twice.
+    #[error("RAO table line {line}: duplicate entry (same omega, heading and dof)")]
+    Duplicate {
+        /// 1-based line number.
+        line: usize,
+    },
+    /// A (ω, heading) grid point lacks a degree of freedom.
+    #[error("RAO table: no `{dof}` entry at omega = {omega} rad/s, heading = {heading_deg} deg")]
+    MissingDof {
+        /// The missing DOF's name.
+        dof: &'static str,
+        /// Frequency of the grid point [rad/s].
+        omega: f64,
+        /// Heading of the grid point [deg].
+        heading_deg: f64,
+    },
+    /// The table holds fewer than two frequencies (nothing to interpolate) or no row of the
+    /// selected damping case.
+    #[error("RAO table: no usable data (at least two frequencies of the selected case needed)")]
+    Empty,
+    /// A look-up outside the table's frequency or heading range.
+    #[error("RAO look-up: `{field}` = {value} is outside the table range [{min}, {max}]")]
+    OutOfTable {
+        /// `omega` [rad/s] or `heading` [rad].
+        field: &'static str,
+        /// The requested value.
+        value: f64,
+        /// Lowest tabulated value.
+        min: f64,
+        /// Highest tabulated value.
+        max: f64,
+    },
+    /// More harmonic components than a fixed-capacity evaluator holds.
+    #[error("{count} harmonic components exceed the evaluator capacity {capacity}")]
+    Capacity {
+        /// Components offered.
+        count: usize,
+        /// Capacity of the evaluator.
+        capacity: usize,
+    },
+}

@@ -1,0 +1,103 @@
+//! A parametric vessel for users without panel-code data: roll and pitch as damped 1-DOF
+//! oscillators driven by the wave slope.
+//!
+//! ```text
+//! k = ω²/g (deep water),  r = ω/ωn,  D(ω) = 1 / (1 − r² + 2iζr)
+//! H_roll(ω, β)  = −i · k sin β · D_roll(ω)        (rad per metre of wave amplitude)
+//! H_pitch(ω, β) = +i · k cos β · D_pitch(ω)
+//! ```
+//! At long waves this is the wave slope with a 90° lag, the limit the sample table shows
+//! (roll(90°)/k = 1.01 at +π/2 lag; pitch(180°)/k = 0.99 at +π/2 lag). Surge, sway, heave and
+//! yaw are zero.
+
+use nalgebra::{Complex, Vector3};
+
+use crate::error::{check, ParamError};
+use crate::{lit, Scalar};
+
+use super::dispersion::G_STANDARD;
+use super::response::{Dof, ResponseModel};
+use super::WaveError;
+
+/// Roll and pitch as damped oscillators (natural period, damping ratio); see the
+/// [module docs](self).
+///
+/// # Example
+/// ```
+/// use ttas::waves::{Dof, ParametricVessel, ResponseModel};
+/// let v = ParametricVessel::new(6.96_f64, 0.05, 5.67, 0.1)?;
+/// // beam sea at the roll resonance: |H| = k / (2ζ)
+/// let w = 2.0 * core::f64::consts::PI / 6.96;
+/// let h = v.response(w, core::f64::consts::FRAC_PI_2)?[Dof::Roll.index()];
+/// assert!((h.norm() - w * w / 9.81 / 0.1).abs() < 1e-12);
+/// # Ok::<(), ttas::waves::WaveError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParametricVessel<T: Scalar> {
+    roll_wn: T,
+    roll_zeta: T,
+    pitch_wn: T,
+    pitch_zeta: T,
+    g: T,
+}
+
+impl<T: Scalar> ParametricVessel<T> {
+    /// Roll natural period `roll_period` [s] > 0 and damping ratio `roll_damping` ∈ (0, 2],
+    /// pitch likewise; `g` = 9.81 m/s².
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the offending field.
+    ///
+    /// # Example
+    /// ```
+    /// assert!(ttas::waves::ParametricVessel::new(7.0_f64, 0.0, 5.0, 0.1).is_err());
+    /// ```
+    pub fn new(
+        roll_period: T,
+        roll_damping: T,
+        pitch_period: T,
+        pitch_damping: T,
+    ) -> Result<Self, ParamError> {
+        check::positive("roll_period", roll_period)?;
+        check::positive("roll_damping", roll_damping)?;
+        check::in_range("roll_damping", roll_damping, 0.0, 2.0)?;
+        check::positive("pitch_period", pitch_period)?;
+        check::positive("pitch_damping", pitch_damping)?;
+        check::in_range("pitch_damping", pitch_damping, 0.0, 2.0)?;
+        Ok(Self {
+            roll_wn: T::two_pi() / roll_period,
+            roll_zeta: roll_damping,
+            pitch_wn: T::two_pi() / pitch_period,
+            pitch_zeta: pitch_damping,
+            g: lit(G_STANDARD),
+        })
+    }
+
+    fn oscillator(omega: T, wn: T, zeta: T) -> Complex<T> {
+        let r = omega / wn;
+        Complex::new(T::one() - r * r, lit::<T>(2.0) * zeta * r).inv()
+    }
+}
+
+impl<T: Scalar> ResponseModel<T> for ParametricVessel<T> {
+    fn response(&self, omega: T, heading: T) -> Result<[Complex<T>; 6], WaveError> {
+        check::non_negative("omega", omega)?;
+        check::finite("heading", heading)?;
+        let k = omega * omega / self.g;
+        let (s, c) = heading.sin_cos();
+        let minus_i = Complex::new(T::zero(), -T::one());
+        let z = Complex::new(T::zero(), T::zero());
+        let mut h = [z; 6];
+        h[Dof::Roll.index()] =
+            minus_i * Self::oscillator(omega, self.roll_wn, self.roll_zeta) * (k * s);
+        h[Dof::Pitch.index()] =
+            -minus_i * Self::oscillator(omega, self.pitch_wn, self.pitch_zeta) * (k * c);
+        Ok(h)
+    }
+    fn reference_point(&self) -> Vector3<T> {
+        Vector3::zeros()
+    }
+    fn frequency_range(&self) -> (T, T) {
+        (T::zero(), T::one() / T::zero())
+    }
+}

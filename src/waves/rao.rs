@@ -1,0 +1,553 @@
+//! RAO tables: loading a long-format CSV (one row per ω, heading, DOF), conventions made
+//! explicit ([`RaoFormat`]), and bilinear complex interpolation in frequency and heading.
+//!
+//! ```text
+//! columns: omega_rad_s, heading_deg, dof, amplitude, [amplitude_unit], phase_rad | phase_deg,
+//!          [damping_case]
+//! stored:  H = s_basis · s_unit · |RAO| · e^{∓iε}     (− for a lag, + for a lead)
+//!          s_basis = 1 (per amplitude) or 2 (per height);  s_unit = 1 (m/m, rad/m), π/180 (deg/m)
+//! heading: β = heading_deg (towards)  or  heading_deg + 180° (coming from), in radians
+//! H(ω, β) = bilinear in (ω, β) on the complex values (so phase wrap-around is harmless)
+//! ```
+//!
+//! With [`Symmetry::PortStarboard`] a table given on 0°–180° is mirrored to 180°–360°
+//! (`β → −β`; surge, heave, pitch kept, sway, roll, yaw negated) and the heading axis becomes
+//! periodic. Look-ups outside the frequency range (or outside the heading range of a
+//! non-periodic table) are errors, not extrapolations.
+
+use std::vec::Vec;
+
+use nalgebra::{Complex, Vector3};
+
+use crate::error::check;
+use crate::{lit, Scalar};
+
+use super::response::{Dof, ResponseModel};
+use super::WaveError;
+
+/// The sample table shipped in `data/raos_barge80.csv` (see `data/README.md`).
+const SAMPLE_CSV: &str = include_str!("../../data/raos_barge80.csv");
+
+/// Unit of rotational RAOs when the table has no `amplitude_unit` column.
+///
+/// # Example
+/// ```
+/// assert_eq!(ttas::waves::AngleUnit::default(), ttas::waves::AngleUnit::DegPerMetre);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum AngleUnit {
+    /// deg/m (the sample table's).
+    #[default]
+    DegPerMetre,
+    /// rad/m.
+    RadPerMetre,
+}
+
+/// Sign convention of the tabulated phase.
+///
+/// # Example
+/// ```
+/// assert_eq!(ttas::waves::PhaseConvention::default(), ttas::waves::PhaseConvention::Lag);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum PhaseConvention {
+    /// `x = a|H| cos(ωt − ε)`: ε > 0 is a lag (Capytaine, the sample table).
+    #[default]
+    Lag,
+    /// `x = a|H| cos(ωt + ε)`: ε > 0 is a lead (WAMIT style).
+    Lead,
+}
+
+/// Meaning of the tabulated heading.
+///
+/// # Example
+/// ```
+/// assert_eq!(ttas::waves::HeadingConvention::default(), ttas::waves::HeadingConvention::Towards);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum HeadingConvention {
+    /// Direction the waves travel towards, from +X towards +Y (the sample table's).
+    #[default]
+    Towards,
+    /// Direction the waves come from, from +X towards +Y.
+    ComingFrom,
+}
+
+/// Hull symmetry used to extend a half table.
+///
+/// # Example
+/// ```
+/// assert_eq!(ttas::waves::Symmetry::default(), ttas::waves::Symmetry::None);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Symmetry {
+    /// Use the tabulated headings only.
+    #[default]
+    None,
+    /// Mirror about the XZ plane (port–starboard symmetric hull).
+    PortStarboard,
+}
+
+/// How to read an RAO table. [`RaoFormat::sample`] gives the sample file's conventions.
+///
+/// # Example
+/// ```
+/// let f = ttas::waves::RaoFormat::sample();
+/// assert_eq!(f.damping_case, Some("roll_5pct_critical"));
+/// assert!(!f.per_wave_height);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaoFormat<'a> {
+    /// `true` if the amplitudes are per metre of wave *height* (they are then doubled to per
+    /// metre of amplitude); `false` (the sample's) for per metre of amplitude.
+    pub per_wave_height: bool,
+    /// Rotation unit when the file has no `amplitude_unit` column.
+    pub rotation_unit: AngleUnit,
+    /// Phase sign convention.
+    pub phase: PhaseConvention,
+    /// Heading convention.
+    pub heading: HeadingConvention,
+    /// Keep only rows with this `damping_case` (ignored if the column is absent).
+    pub damping_case: Option<&'a str>,
+    /// The point the translation RAOs refer to, in table coordinates [m].
+    pub reference_point: [f64; 3],
+    /// Symmetry used to extend the heading range.
+    pub symmetry: Symmetry,
+}
+
+impl RaoFormat<'static> {
+    /// The sample table's conventions: per unit amplitude, deg/m, phase lag, heading towards,
+    /// `roll_5pct_critical`, reference point = CoG `(0, 0, −2)` m, port–starboard symmetry.
+    #[must_use]
+    pub fn sample() -> Self {
+        Self {
+            per_wave_height: false,
+            rotation_unit: AngleUnit::DegPerMetre,
+            phase: PhaseConvention::Lag,
+            heading: HeadingConvention::Towards,
+            damping_case: Some("roll_5pct_critical"),
+            reference_point: [0.0, 0.0, -2.0],
+            symmetry: Symmetry::PortStarboard,
+        }
+    }
+}
+
+/// A validated RAO table on a regular (ω, heading) grid; a [`ResponseModel`].
+///
+/// # Example
+/// ```
+/// use ttas::waves::{Dof, RaoTable, ResponseModel};
+/// let t = RaoTable::<f64>::sample_barge()?;
+/// let beam = t.response(0.9, 90f64.to_radians())?;
+/// let head = t.response(0.9, 180f64.to_radians())?;
+/// assert!(beam[Dof::Roll.index()].norm() > 0.3);         // ≈ 21 deg/m at resonance
+/// assert!(head[Dof::Roll.index()].norm() < 1e-12);       // forbidden by symmetry
+/// # Ok::<(), ttas::waves::WaveError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaoTable<T: Scalar> {
+    omegas: Vec<T>,
+    /// Ascending, radians, within `[h0, h0 + 2π)`.
+    headings: Vec<T>,
+    periodic: bool,
+    /// `values[ih * n_omega + iw]`.
+    values: Vec<[Complex<T>; 6]>,
+    reference: Vector3<T>,
+}
+
+struct Columns {
+    omega: usize,
+    heading: usize,
+    dof: usize,
+    amplitude: usize,
+    unit: Option<usize>,
+    phase: usize,
+    phase_deg: bool,
+    case: Option<usize>,
+}
+
+struct Row {
+    line: usize,
+    omega: f64,
+    heading: f64,
+    dof: Dof,
+    h: Complex<f64>,
+}
+
+fn field<'s>(fields: &[&'s str], idx: usize, line: usize, column: &'static str) -> Result<&'s str, WaveError> {
+    fields
+        .get(idx)
+        .copied()
+        .ok_or(WaveError::MissingField { line, column })
+}
+
+fn number(fields: &[&str], idx: usize, line: usize, column: &'static str) -> Result<f64, WaveError> {
+    let s = field(fields, idx, line, column)?;
+    let v: f64 = s
+        .parse()
+        .map_err(|_| WaveError::BadNumber { line, column })?;
+    if !v.is_finite() {
+        return Err(WaveError::NotFinite {
+            line,
+            column,
+            value: v,
+        });
+    }
+    Ok(v)
+}
+
+impl<T: Scalar> RaoTable<T> {
+    /// The sample barge (`data/raos_barge80.csv`, embedded) with [`RaoFormat::sample`].
+    ///
+    /// # Errors
+    /// None in practice (the embedded file is valid); kept fallible for uniformity.
+    pub fn sample_barge() -> Result<Self, WaveError> {
+        Self::from_csv_str(SAMPLE_CSV, &RaoFormat::sample())
+    }
+
+    /// The sample barge with a chosen `damping_case` (`potential_only` or
+    /// `roll_5pct_critical`).
+    ///
+    /// # Errors
+    /// [`WaveError::Empty`] for an unknown case.
+    pub fn sample_barge_case(damping_case: &str) -> Result<Self, WaveError> {
+        let mut f = RaoFormat::sample();
+        f.damping_case = Some(damping_case);
+        Self::from_csv_str(SAMPLE_CSV, &f)
+    }
+
+    /// Reads a CSV file (see [`RaoTable::from_csv_str`]).
+    ///
+    /// # Errors
+    /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Empty`].
+    pub fn from_csv_file(path: &std::path::Path, format: &RaoFormat<'_>) -> Result<Self, WaveError> {
+        let text = std::fs::read_to_string(path).map_err(|_| WaveError::Empty)?;
+        Self::from_csv_str(&text, format)
+    }
+
+    /// Parses a long-format CSV table (header on line 1; columns in any order; blank lines
+    /// and lines starting with `#` skipped).
+    ///
+    /// # Errors
+    /// A [`WaveError`] naming the 1-based line and the column: missing column or field,
+    /// unparsable or non-finite number, negative amplitude or frequency, unknown DOF or unit,
+    /// frequencies not strictly increasing within a (heading, DOF) block, duplicates, a grid
+    /// point lacking a DOF ([`WaveError::MissingDof`]), or no usable rows.
+    pub fn from_csv_str(text: &str, format: &RaoFormat<'_>) -> Result<Self, WaveError> {
+        let mut lines = text.lines().enumerate();
+        let header = loop {
+            match lines.next() {
+                Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => {}
+                Some((_, l)) => break l,
+                None => return Err(WaveError::Empty),
+            }
+        };
+        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        let find = |c: &'static str| names.iter().position(|n| n.eq_ignore_ascii_case(c));
+        let need = |c: &'static str| find(c).ok_or(WaveError::MissingColumn { column: c });
+        let (phase, phase_deg) = match (find("phase_rad"), find("phase_deg")) {
+            (Some(i), _) => (i, false),
+            (None, Some(i)) => (i, true),
+            (None, None) => return Err(WaveError::MissingColumn { column: "phase_rad" }),
+        };
+        let cols = Columns {
+            omega: need("omega_rad_s")?,
+            heading: need("heading_deg")?,
+            dof: need("dof")?,
+            amplitude: need("amplitude")?,
+            unit: find("amplitude_unit"),
+            phase,
+            phase_deg,
+            case: find("damping_case"),
+        };
+        let basis = if format.per_wave_height { 2.0 } else { 1.0 };
+        let mut rows: Vec<Row> = Vec::new();
+        for (idx, raw) in lines {
+            let line = idx + 1;
+            let l = raw.trim();
+            if l.is_empty() || l.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+            if let (Some(ci), Some(want)) = (cols.case, format.damping_case) {
+                if field(&fields, ci, line, "damping_case")? != want {
+                    continue;
+                }
+            }
+            let omega = number(&fields, cols.omega, line, "omega_rad_s")?;
+            if omega < 0.0 {
+                return Err(WaveError::Negative {
+                    line,
+                    column: "omega_rad_s",
+                    value: omega,
+                });
+            }
+            let heading = number(&fields, cols.heading, line, "heading_deg")?;
+            let dof = Dof::from_name(field(&fields, cols.dof, line, "dof")?)
+                .ok_or(WaveError::UnknownDof { line })?;
+            let amp = number(&fields, cols.amplitude, line, "amplitude")?;
+            if amp < 0.0 {
+                return Err(WaveError::Negative {
+                    line,
+                    column: "amplitude",
+                    value: amp,
+                });
+            }
+            let unit_scale = match cols.unit {
+                Some(ui) => {
+                    let u = field(&fields, ui, line, "amplitude_unit")?.to_ascii_lowercase();
+                    match (u.as_str(), dof.is_rotation()) {
+                        ("m/m", false) => 1.0,
+                        ("deg/m", true) => core::f64::consts::PI / 180.0,
+                        ("rad/m", true) => 1.0,
+                        _ => return Err(WaveError::UnknownUnit { line }),
+                    }
+                }
+                None => match (dof.is_rotation(), format.rotation_unit) {
+                    (false, _) | (true, AngleUnit::RadPerMetre) => 1.0,
+                    (true, AngleUnit::DegPerMetre) => core::f64::consts::PI / 180.0,
+                },
+            };
+            let mut eps = number(&fields, cols.phase, line, if cols.phase_deg { "phase_deg" } else { "phase_rad" })?;
+            if cols.phase_deg {
+                eps = eps.to_radians();
+            }
+            let arg = match format.phase {
+                PhaseConvention::Lag => -eps,
+                PhaseConvention::Lead => eps,
+            };
+            let mag = amp * unit_scale * basis;
+            let mut hdg = heading;
+            if format.heading == HeadingConvention::ComingFrom {
+                hdg += 180.0;
+            }
+            hdg = hdg.rem_euclid(360.0);
+            rows.push(Row {
+                line,
+                omega,
+                heading: hdg,
+                dof,
+                h: Complex::new(mag * arg.cos(), mag * arg.sin()),
+            });
+        }
+        Self::from_rows(&rows, format)
+    }
+
+    fn from_rows(rows: &[Row], format: &RaoFormat<'_>) -> Result<Self, WaveError> {
+        // Frequencies strictly increasing within each (heading, dof) block, in file order.
+        let mut last: Vec<(u64, Dof, f64)> = Vec::new();
+        for r in rows {
+            let key = r.heading.to_bits();
+            match last.iter_mut().find(|(h, d, _)| *h == key && *d == r.dof) {
+                Some(entry) => {
+                    if r.omega.to_bits() == entry.2.to_bits() {
+                        return Err(WaveError::Duplicate { line: r.line });
+                    }
+                    if r.omega <= entry.2 {
+                        return Err(WaveError::NonMonotone {
+                            line: r.line,
+                            column: "omega_rad_s",
+                            value: r.omega,
+                            previous: entry.2,
+                        });
+                    }
+                    entry.2 = r.omega;
+                }
+                None => last.push((key, r.dof, r.omega)),
+            }
+        }
+        let mut omegas: Vec<f64> = rows.iter().map(|r| r.omega).collect();
+        omegas.sort_by(f64::total_cmp);
+        omegas.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        let mut headings: Vec<f64> = rows.iter().map(|r| r.heading).collect();
+        headings.sort_by(f64::total_cmp);
+        headings.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        if omegas.len() < 2 || headings.is_empty() {
+            return Err(WaveError::Empty);
+        }
+        let nw = omegas.len();
+        let nan = Complex::new(f64::NAN, f64::NAN);
+        let mut grid = vec![[nan; 6]; nw * headings.len()];
+        for r in rows {
+            // Both searches succeed: the grids were built from these very rows.
+            let iw = omegas.partition_point(|w| *w < r.omega);
+            let ih = headings.partition_point(|h| *h < r.heading);
+            if let Some(cell) = grid.get_mut(ih * nw + iw) {
+                cell[r.dof.index()] = r.h;
+            }
+        }
+        for (ih, h) in headings.iter().enumerate() {
+            for (iw, w) in omegas.iter().enumerate() {
+                for d in Dof::ALL {
+                    if grid[ih * nw + iw][d.index()].re.is_nan() {
+                        return Err(WaveError::MissingDof {
+                            dof: d.name(),
+                            omega: *w,
+                            heading_deg: *h,
+                        });
+                    }
+                }
+            }
+        }
+        // Mirror a port–starboard symmetric hull: β → 360° − β.
+        if format.symmetry == Symmetry::PortStarboard {
+            let mut extra: Vec<(f64, Vec<[Complex<f64>; 6]>)> = Vec::new();
+            for (ih, h) in headings.iter().enumerate() {
+                let m = (360.0 - h).rem_euclid(360.0);
+                let exists = headings.iter().any(|x| (x - m).abs() < 1e-9)
+                    || extra.iter().any(|(x, _)| (x - m).abs() < 1e-9);
+                if !exists {
+                    let block = grid[ih * nw..(ih + 1) * nw]
+                        .iter()
+                        .map(|c| {
+                            let mut c = *c;
+                            for d in [Dof::Sway, Dof::Roll, Dof::Yaw] {
+                                c[d.index()] = -c[d.index()];
+                            }
+                            c
+                        })
+                        .collect();
+                    extra.push((m, block));
+                }
+            }
+            let mut all: Vec<(f64, Vec<[Complex<f64>; 6]>)> = headings
+                .iter()
+                .enumerate()
+                .map(|(ih, h)| (*h, grid[ih * nw..(ih + 1) * nw].to_vec()))
+                .chain(extra)
+                .collect();
+            all.sort_by(|a, b| a.0.total_cmp(&b.0));
+            headings = all.iter().map(|a| a.0).collect();
+            grid = all.into_iter().flat_map(|a| a.1).collect();
+        }
+        // Periodic if the wrap-around gap is no larger than the largest interior gap.
+        let max_gap = headings
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(0.0_f64, f64::max);
+        let (h0, hn) = (headings[0], headings[headings.len() - 1]);
+        let wrap_gap = h0 + 360.0 - hn;
+        let periodic = headings.len() >= 2 && wrap_gap <= max_gap + 1e-9;
+        let c = |z: Complex<f64>| Complex::new(lit::<T>(z.re), lit::<T>(z.im));
+        Ok(Self {
+            omegas: omegas.into_iter().map(lit).collect(),
+            headings: headings.into_iter().map(|h| lit(h.to_radians())).collect(),
+            periodic,
+            values: grid
+                .into_iter()
+                .map(|cell| [c(cell[0]), c(cell[1]), c(cell[2]), c(cell[3]), c(cell[4]), c(cell[5])])
+                .collect(),
+            reference: Vector3::new(
+                lit(format.reference_point[0]),
+                lit(format.reference_point[1]),
+                lit(format.reference_point[2]),
+            ),
+        })
+    }
+
+    /// Tabulated frequencies [rad/s], ascending.
+    #[must_use]
+    pub fn omegas(&self) -> &[T] {
+        &self.omegas
+    }
+    /// Tabulated headings [rad], ascending (after any symmetry extension).
+    #[must_use]
+    pub fn headings(&self) -> &[T] {
+        &self.headings
+    }
+    /// `true` if the heading axis wraps around (full circle covered).
+    #[must_use]
+    pub fn is_periodic(&self) -> bool {
+        self.periodic
+    }
+
+    fn cell(&self, ih: usize, iw: usize) -> [Complex<T>; 6] {
+        let z = Complex::new(T::zero(), T::zero());
+        self.values
+            .get(ih * self.omegas.len() + iw)
+            .copied()
+            .unwrap_or([z; 6])
+    }
+
+    /// Bracketing index and weight on a sorted axis; `None` outside.
+    fn bracket(axis: &[T], x: T) -> Option<(usize, T)> {
+        let n = axis.len();
+        if n == 0 || x < axis[0] || x > axis[n - 1] {
+            return None;
+        }
+        if n == 1 {
+            return Some((0, T::zero()));
+        }
+        let i = axis.partition_point(|a| *a <= x).clamp(1, n - 1) - 1;
+        let w = (x - axis[i]) / (axis[i + 1] - axis[i]);
+        Some((i, w))
+    }
+}
+
+impl<T: Scalar> ResponseModel<T> for RaoTable<T> {
+    fn response(&self, omega: T, heading: T) -> Result<[Complex<T>; 6], WaveError> {
+        check::finite("omega", omega)?;
+        check::finite("heading", heading)?;
+        let nw = self.omegas.len();
+        let (w_lo, w_hi) = (self.omegas[0], self.omegas[nw - 1]);
+        let (iw, fw) = Self::bracket(&self.omegas, omega).ok_or(WaveError::OutOfTable {
+            field: "omega",
+            value: crate::to_f64(omega),
+            min: crate::to_f64(w_lo),
+            max: crate::to_f64(w_hi),
+        })?;
+        let nh = self.headings.len();
+        let h0 = self.headings[0];
+        // bring the heading into [h0, h0 + 2π)
+        let two_pi = T::two_pi();
+        let mut b = heading - h0;
+        b -= two_pi * (b / two_pi).floor();
+        b += h0;
+        let (ih0, ih1, fh) = if self.periodic && b > self.headings[nh - 1] {
+            let span = h0 + two_pi - self.headings[nh - 1];
+            (nh - 1, 0, (b - self.headings[nh - 1]) / span)
+        } else {
+            // allow a tiny tolerance at the upper end of a non-periodic table
+            let (i, f) = Self::bracket(&self.headings, b)
+                .or_else(|| {
+                    let eps = lit::<T>(1e-9);
+                    let alt = b - two_pi;
+                    if (alt - h0).abs() < eps {
+                        Some((0, T::zero()))
+                    } else {
+                        None
+                    }
+                })
+                .ok_or(WaveError::OutOfTable {
+                    field: "heading",
+                    value: crate::to_f64(heading),
+                    min: crate::to_f64(h0),
+                    max: crate::to_f64(self.headings[nh - 1]),
+                })?;
+            (i, (i + 1).min(nh - 1), f)
+        };
+        let iw1 = (iw + 1).min(nw - 1);
+        let (a, bq, c, d) = (
+            self.cell(ih0, iw),
+            self.cell(ih0, iw1),
+            self.cell(ih1, iw),
+            self.cell(ih1, iw1),
+        );
+        let one = T::one();
+        let mut out = [Complex::new(T::zero(), T::zero()); 6];
+        for k in 0..6 {
+            let lo = a[k] * (one - fw) + bq[k] * fw;
+            let hi = c[k] * (one - fw) + d[k] * fw;
+            out[k] = lo * (one - fh) + hi * fh;
+        }
+        Ok(out)
+    }
+
+    fn reference_point(&self) -> Vector3<T> {
+        self.reference
+    }
+
+    fn frequency_range(&self) -> (T, T) {
+        (self.omegas[0], self.omegas[self.omegas.len() - 1])
+    }
+}

@@ -1,0 +1,466 @@
+//! Irregular-sea synthesis: a spectrum discretised into harmonic components with seeded random
+//! phases (DNV-RP-C205 §3.5.9 random-phase method).
+//!
+//! ```text
+//! η(x, y, t) = Σᵢ aᵢ cos(ωᵢ t − kᵢ (x cos βᵢ + y sin βᵢ) + φᵢ)
+//! aᵢ = √(2 S(ωᵢ) Δωᵢ D(βᵢ) Δβ)            (deterministic amplitudes)
+//! aᵢ = √(2 S(ωᵢ) Δωᵢ D Δβ) · √(−ln(1 − u)) (Rayleigh amplitudes, E[aᵢ²] unchanged)
+//! φᵢ = 2π u,  u uniform on [0, 1)
+//! ```
+//!
+//! Discretisations ([`Discretisation`]):
+//! - equal Δω on `[ω_min, ω_max]`: `ωᵢ = ω_min + (i + ½)Δω (+ jitter (u − ½) Δω)`;
+//! - equal energy: bin edges where the cumulative `∫ S` reaches `j m0/n`, `ωᵢ` at the bin's
+//!   energy median, `aᵢ = √(2 m0/n)`.
+//!
+//! The random stream is ChaCha20 (`rand_chacha::ChaCha20Rng::seed_from_u64(seed)`), portable and
+//! bit-identical on every platform; uniforms are `(next_u64 >> 11) · 2⁻⁵³`. Draw order, per
+//! frequency bin in ascending order: the jitter (if enabled), then for each direction the phase
+//! and (if enabled) the Rayleigh amplitude.
+
+use crate::Scalar;
+
+/// A harmonic sum and its first and second time derivatives at one time.
+///
+/// # Example
+/// ```
+/// let v = ttas::waves::harmonic_sum(&[2.0_f64], &[3.0], &[0.0], 0.0);
+/// assert_eq!((v.value, v.rate, v.acc), (2.0, 0.0, -18.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicValue<T: Scalar> {
+    /// `Σ a cos(ωt + φ)`.
+    pub value: T,
+    /// `−Σ a ω sin(ωt + φ)`.
+    pub rate: T,
+    /// `−Σ a ω² cos(ωt + φ)`.
+    pub acc: T,
+}
+
+/// Direct evaluation of `Σ aᵢ cos(ωᵢ t + φᵢ)` and its exact derivatives over equal-length
+/// slices (extra entries of a longer slice are ignored). Core, no allocation.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// let v = ttas::waves::harmonic_sum(&[1.0_f64, 0.5], &[1.0, 2.0], &[0.0, 1.0], 0.3);
+/// let want = 0.3_f64.cos() + 0.5 * (0.6_f64 + 1.0).cos();
+/// assert_relative_eq!(v.value, want, max_relative = 1e-15);
+/// ```
+#[must_use]
+pub fn harmonic_sum<T: Scalar>(
+    amplitudes: &[T],
+    omegas: &[T],
+    phases: &[T],
+    t: T,
+) -> HarmonicValue<T> {
+    let mut out = HarmonicValue {
+        value: T::zero(),
+        rate: T::zero(),
+        acc: T::zero(),
+    };
+    for ((a, w), p) in amplitudes.iter().zip(omegas).zip(phases) {
+        let (s, c) = (*w * t + *p).sin_cos();
+        out.value += *a * c;
+        out.rate -= *a * *w * s;
+        out.acc -= *a * *w * *w * c;
+    }
+    out
+}
+
+#[cfg(feature = "std")]
+pub use self::heap::{discretise, Discretisation, Sea, SeaComponent, SeaOptions};
+
+#[cfg(feature = "std")]
+mod heap {
+    use std::vec::Vec;
+
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha20Rng;
+
+    use super::HarmonicValue;
+    use crate::error::{check, ParamError};
+    use crate::waves::dispersion::{wavenumber, G_STANDARD};
+    use crate::waves::quad::integrate;
+    use crate::waves::spectrum::WaveSpectrum;
+    use crate::waves::special::not_positive;
+    use crate::waves::spreading::Spreading;
+    use crate::{lit, Scalar};
+
+    /// How a spectrum is cut into harmonic components.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::Discretisation;
+    /// let d = Discretisation::EqualDeltaOmega { n: 200, omega_min: 0.2, omega_max: 2.0, jitter: true };
+    /// # let _ = d;
+    /// ```
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum Discretisation {
+        /// `n` bins of equal width on `[omega_min, omega_max]` [rad/s], frequencies at the bin
+        /// centres, optionally jittered uniformly within the bin.
+        EqualDeltaOmega {
+            /// Number of frequency components (≥ 1).
+            n: usize,
+            /// Lower band edge [rad/s].
+            omega_min: f64,
+            /// Upper band edge [rad/s].
+            omega_max: f64,
+            /// Jitter the frequencies within their bins (avoids a repeat period 2π/Δω).
+            jitter: bool,
+        },
+        /// `n` bins of equal energy on `[omega_min, omega_max]` [rad/s].
+        EqualEnergy {
+            /// Number of frequency components (≥ 1).
+            n: usize,
+            /// Lower band edge [rad/s].
+            omega_min: f64,
+            /// Upper band edge [rad/s].
+            omega_max: f64,
+        },
+    }
+
+    /// Options of [`discretise`].
+    ///
+    /// # Example
+    /// ```
+    /// let o = ttas::waves::SeaOptions::<f64>::long_crested(135f64.to_radians(), 7);
+    /// assert_eq!(o.seed, 7);
+    /// ```
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct SeaOptions<T: Scalar> {
+        /// Seed of the ChaCha20 stream.
+        pub seed: u64,
+        /// Mean wave heading [rad] (travelling towards, from +X towards +Y).
+        pub heading: T,
+        /// Draw Rayleigh-distributed amplitudes instead of deterministic ones.
+        pub rayleigh_amplitudes: bool,
+        /// Water depth for the wavenumbers [m] (`∞` for deep water).
+        pub depth: T,
+        /// Number of directions for a short-crested sea (1 = long-crested).
+        pub directions: usize,
+    }
+
+    impl<T: Scalar> SeaOptions<T> {
+        /// Long-crested, deterministic amplitudes, deep water.
+        ///
+        /// # Example
+        /// ```
+        /// let o = ttas::waves::SeaOptions::<f64>::long_crested(0.0, 1);
+        /// assert_eq!(o.directions, 1);
+        /// ```
+        #[must_use]
+        pub fn long_crested(heading: T, seed: u64) -> Self {
+            Self {
+                seed,
+                heading,
+                rayleigh_amplitudes: false,
+                depth: T::one() / T::zero(),
+                directions: 1,
+            }
+        }
+    }
+
+    /// One harmonic wave component.
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::waves::SeaComponent { omega: 1.0_f64, amplitude: 0.5, phase: 0.0,
+    ///                                     heading: 0.0, wavenumber: 1.0 / 9.81 };
+    /// assert_eq!(c.elevation(0.0, 0.0, 0.0), 0.5);
+    /// ```
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct SeaComponent<T: Scalar> {
+        /// Angular frequency ω [rad/s].
+        pub omega: T,
+        /// Amplitude a [m] (not height).
+        pub amplitude: T,
+        /// Phase φ at the origin [rad].
+        pub phase: T,
+        /// Heading β [rad] (travelling towards, from +X towards +Y).
+        pub heading: T,
+        /// Wavenumber k [rad/m].
+        pub wavenumber: T,
+    }
+
+    impl<T: Scalar> SeaComponent<T> {
+        /// `a cos(ωt − k(x cos β + y sin β) + φ)` [m] at `(x, y)` [m], time `t` [s].
+        #[must_use]
+        pub fn elevation(&self, x: T, y: T, t: T) -> T {
+            let (s, c) = self.heading.sin_cos();
+            self.amplitude
+                * (self.omega * t - self.wavenumber * (x * c + y * s) + self.phase).cos()
+        }
+    }
+
+    /// A discretised irregular sea: a list of harmonic components.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{discretise, Discretisation, Jonswap, Normalisation, SeaOptions};
+    /// let s = Jonswap::new(2.5_f64, 8.0, 3.3, Normalisation::Exact)?;
+    /// let d = Discretisation::EqualDeltaOmega { n: 100, omega_min: 0.2, omega_max: 3.0, jitter: true };
+    /// let sea = discretise(&s, d, &SeaOptions::long_crested(0.0, 1))?;
+    /// assert_eq!(sea.components().len(), 100);
+    /// // Σ a²/2 approximates m0 = Hs²/16
+    /// assert!((sea.variance() / (2.5 * 2.5 / 16.0) - 1.0).abs() < 0.05);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct Sea<T: Scalar> {
+        components: Vec<SeaComponent<T>>,
+    }
+
+    impl<T: Scalar> Sea<T> {
+        /// A sea from explicit components (e.g. one regular wave).
+        ///
+        /// # Example
+        /// ```
+        /// use ttas::waves::{Sea, SeaComponent};
+        /// let sea = Sea::from_components(vec![SeaComponent { omega: 1.0_f64, amplitude: 1.0,
+        ///     phase: 0.0, heading: 0.0, wavenumber: 0.1 }]);
+        /// assert_eq!(sea.variance(), 0.5);
+        /// ```
+        #[must_use]
+        pub fn from_components(components: Vec<SeaComponent<T>>) -> Self {
+            Self { components }
+        }
+        /// The components.
+        #[must_use]
+        pub fn components(&self) -> &[SeaComponent<T>] {
+            &self.components
+        }
+        /// `Σ aᵢ²/2` [m²], the variance of the elevation.
+        #[must_use]
+        pub fn variance(&self) -> T {
+            self.components
+                .iter()
+                .fold(T::zero(), |s, c| s + c.amplitude * c.amplitude)
+                * lit::<T>(0.5)
+        }
+        /// Elevation at the origin and its exact time derivatives at `t` [s].
+        #[must_use]
+        pub fn elevation(&self, t: T) -> HarmonicValue<T> {
+            let mut out = HarmonicValue {
+                value: T::zero(),
+                rate: T::zero(),
+                acc: T::zero(),
+            };
+            for c in &self.components {
+                let (s, co) = (c.omega * t + c.phase).sin_cos();
+                out.value += c.amplitude * co;
+                out.rate -= c.amplitude * c.omega * s;
+                out.acc -= c.amplitude * c.omega * c.omega * co;
+            }
+            out
+        }
+        /// Elevation at `(x, y)` [m] and time `t` [s].
+        #[must_use]
+        pub fn elevation_at(&self, x: T, y: T, t: T) -> T {
+            self.components
+                .iter()
+                .fold(T::zero(), |s, c| s + c.elevation(x, y, t))
+        }
+    }
+
+    fn uniform(rng: &mut ChaCha20Rng) -> f64 {
+        // 53 random bits → [0, 1), exactly representable: portable.
+        (rng.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+
+    /// Discretises `spectrum` (long-crested, or spread with `spreading` over
+    /// `options.directions` equal direction bins when given).
+    ///
+    /// # Errors
+    /// [`ParamError`] for `n = 0`, a band with `omega_min < 0` or `omega_max ≤ omega_min`, a
+    /// non-finite heading, or `directions = 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{discretise, Discretisation, PiersonMoskowitz, SeaOptions};
+    /// let s = PiersonMoskowitz::new(2.0_f64, 9.0)?;
+    /// let d = Discretisation::EqualEnergy { n: 50, omega_min: 0.2, omega_max: 4.0 };
+    /// let a = discretise(&s, d, &SeaOptions::long_crested(0.0, 42))?;
+    /// let b = discretise(&s, d, &SeaOptions::long_crested(0.0, 42))?;
+    /// assert_eq!(a, b); // same seed, bit-identical
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn discretise<T: Scalar, S: WaveSpectrum<T> + ?Sized>(
+        spectrum: &S,
+        method: Discretisation,
+        options: &SeaOptions<T>,
+    ) -> Result<Sea<T>, ParamError> {
+        discretise_spread(spectrum, method, options, None::<&NoSpread>)
+    }
+
+    /// Placeholder spreading type for the long-crested case.
+    #[derive(Debug)]
+    struct NoSpread;
+    impl<T: Scalar> Spreading<T> for NoSpread {
+        fn density(&self, _: T) -> T {
+            T::one()
+        }
+        fn half_width(&self) -> T {
+            T::zero()
+        }
+        fn mean(&self) -> T {
+            T::zero()
+        }
+    }
+
+    /// As [`discretise`], with a directional spreading function (short-crested sea): each
+    /// frequency is split over `options.directions` equal bins of the spreading's support
+    /// around its mean (the mean of `spreading` is used as the heading).
+    ///
+    /// # Errors
+    /// As [`discretise`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{Discretisation, CosTwoS, PiersonMoskowitz, SeaOptions, Sea};
+    /// let s = PiersonMoskowitz::new(2.0_f64, 9.0)?;
+    /// let mut o = SeaOptions::long_crested(0.0, 3);
+    /// o.directions = 15;
+    /// let d = Discretisation::EqualDeltaOmega { n: 40, omega_min: 0.2, omega_max: 4.0, jitter: false };
+    /// let sea = ttas::waves::discretise_spread(&s, d, &o, Some(&CosTwoS::new(0.0, 10.0)?))?;
+    /// assert_eq!(sea.components().len(), 600);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn discretise_spread<T: Scalar, S, D>(
+        spectrum: &S,
+        method: Discretisation,
+        options: &SeaOptions<T>,
+        spreading: Option<&D>,
+    ) -> Result<Sea<T>, ParamError>
+    where
+        S: WaveSpectrum<T> + ?Sized,
+        D: Spreading<T> + ?Sized,
+    {
+        check::finite("heading", options.heading)?;
+        if options.directions == 0 {
+            return Err(ParamError::NotPositive {
+                field: "directions",
+                value: 0.0,
+            });
+        }
+        if not_positive(options.depth) {
+            return Err(ParamError::NotPositive {
+                field: "depth",
+                value: crate::to_f64(options.depth),
+            });
+        }
+        let (n, lo, hi) = match method {
+            Discretisation::EqualDeltaOmega {
+                n,
+                omega_min,
+                omega_max,
+                ..
+            }
+            | Discretisation::EqualEnergy {
+                n,
+                omega_min,
+                omega_max,
+            } => (n, omega_min, omega_max),
+        };
+        if n == 0 {
+            return Err(ParamError::NotPositive {
+                field: "n",
+                value: 0.0,
+            });
+        }
+        check::non_negative("omega_min", lo)?;
+        check::positive("omega_max", hi)?;
+        if hi <= lo {
+            return Err(ParamError::Inconsistent {
+                field: "omega_min",
+                value: lo,
+                other: "omega_max",
+                other_value: hi,
+            });
+        }
+        let mut rng = ChaCha20Rng::seed_from_u64(options.seed);
+        let (lo_t, hi_t) = (lit::<T>(lo), lit::<T>(hi));
+        // (omega, variance a²/2) per frequency bin, before direction split
+        let mut bins: Vec<(T, T)> = Vec::with_capacity(n);
+        match method {
+            Discretisation::EqualDeltaOmega { jitter, .. } => {
+                let dw = (hi_t - lo_t) / lit::<T>(n as f64);
+                for i in 0..n {
+                    let mut w = lo_t + dw * (lit::<T>(i as f64) + lit::<T>(0.5));
+                    if jitter {
+                        w += dw * lit::<T>(uniform(&mut rng) - 0.5);
+                    }
+                    bins.push((w, spectrum.density(w) * dw));
+                }
+            }
+            Discretisation::EqualEnergy { .. } => {
+                let fine = 16 * n.max(64);
+                let h = (hi_t - lo_t) / lit::<T>(fine as f64);
+                let mut cum = Vec::with_capacity(fine + 1);
+                cum.push(T::zero());
+                let f = |w: T| spectrum.density(w);
+                let mut acc = T::zero();
+                for j in 0..fine {
+                    let a = lo_t + h * lit::<T>(j as f64);
+                    acc += integrate(&f, a, a + h, 1);
+                    cum.push(acc);
+                }
+                let total = acc;
+                let invert = |target: T| -> T {
+                    // first index with cum >= target
+                    let idx = cum.partition_point(|c| *c < target).clamp(1, fine);
+                    let (c0, c1) = (cum[idx - 1], cum[idx]);
+                    let frac = if c1 > c0 {
+                        (target - c0) / (c1 - c0)
+                    } else {
+                        T::zero()
+                    };
+                    lo_t + h * (lit::<T>((idx - 1) as f64) + frac)
+                };
+                let per = total / lit::<T>(n as f64);
+                for i in 0..n {
+                    let w = invert(per * (lit::<T>(i as f64) + lit::<T>(0.5)));
+                    bins.push((w, per));
+                }
+            }
+        }
+        let g = lit::<T>(G_STANDARD);
+        let mut components = Vec::with_capacity(n * options.directions);
+        let nd = options.directions;
+        for (w, var) in bins {
+            let k = wavenumber(w, options.depth, g)?;
+            for jd in 0..nd {
+                let (heading, weight) = match spreading {
+                    Some(sp) if nd > 1 => {
+                        let hw = sp.half_width();
+                        let dth = (hw + hw) / lit::<T>(nd as f64);
+                        let th =
+                            sp.mean() - hw + dth * (lit::<T>(jd as f64) + lit::<T>(0.5));
+                        (th, sp.density(th) * dth)
+                    }
+                    _ => (
+                        spreading.map_or(options.heading, |s| s.mean()),
+                        T::one() / lit::<T>(nd as f64),
+                    ),
+                };
+                let phase = T::two_pi() * lit::<T>(uniform(&mut rng));
+                let mut amplitude = (lit::<T>(2.0) * var * weight).sqrt();
+                if options.rayleigh_amplitudes {
+                    amplitude *= lit::<T>((-(1.0 - uniform(&mut rng)).ln()).sqrt());
+                }
+                components.push(SeaComponent {
+                    omega: w,
+                    amplitude,
+                    phase,
+                    heading,
+                    wavenumber: k,
+                });
+            }
+        }
+        Ok(Sea { components })
+    }
+
+}
+
+#[cfg(feature = "std")]
+pub use heap::discretise_spread;

@@ -1,0 +1,565 @@
+//! Vessel motion for the crane: the ship's 6-DOF motion as a harmonic sum with exact first and
+//! second time derivatives, in the paper's ship frame, at a chosen ship origin O1.
+//!
+//! ```text
+//! wave component i:       η = Re(Aᵢ e^{iωᵢt}),  Aᵢ = aᵢ e^{iφᵢ}
+//! table-frame response:   t_ref = H_trans Aᵢ,  θ = H_rot Aᵢ              (complex 3-vectors)
+//! point transfer:         t_O1 = t_ref + θ × (r_O1 − r_ref)             (linear, small angle)
+//! paper frame:            angle = (−θ_Y, θ_X, θ_Z),  translation = (−t_Y, t_X, t_Z)
+//! channel c:              q_c(t)  = Σᵢ Re(C_ci e^{iωᵢt})
+//!                         q̇_c(t)  = Σᵢ Re(iωᵢ C_ci e^{iωᵢt}),  q̈_c = Σᵢ Re(−ωᵢ² C_ci e^{iωᵢt})
+//! ```
+//! Channels in order: `[θ1x, θ1y, θ1z, x1, y1, z1]` (rad, m).
+//!
+//! The fixed-step evaluator ([`FixedStepMotion`]) advances the unit phasors by the recurrence
+//! `zᵢ ← zᵢ · e^{iωᵢΔt}` (no sin/cos per component per step) and re-anchors them from exact
+//! `sin/cos(ωᵢ t_k)` every `M` steps, `t_k = t0 + k Δt`.
+
+use nalgebra::{Complex, Vector3};
+
+use crate::error::{check, ParamError};
+use crate::frames::{PointMotion, ShipMotion, ShipMotionSource};
+use crate::{lit, Scalar};
+
+use super::WaveError;
+
+/// Maps a vector from the RAO table frame (X forward, Y port, Z up) to the paper's ship frame
+/// (x1 starboard, y1 forward, z1 up): `(−Y, X, Z)`. Also maps small rotation vectors
+/// (roll, pitch, yaw) to `(θ1x, θ1y, θ1z) = (−pitch, roll, yaw)`.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// let p = ttas::waves::paper_from_table(Vector3::new(1.0_f64, 2.0, 3.0));
+/// assert_eq!(p, Vector3::new(-2.0, 1.0, 3.0));
+/// ```
+#[must_use]
+pub fn paper_from_table<T: Scalar>(v: Vector3<T>) -> Vector3<T> {
+    Vector3::new(-v.y, v.x, v.z)
+}
+
+/// The inverse of [`paper_from_table`]: `(X, Y, Z) = (y1, −x1, z1)`.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::waves::{paper_from_table, table_from_paper};
+/// let v = Vector3::new(1.0_f64, 2.0, 3.0);
+/// assert_eq!(table_from_paper(paper_from_table(v)), v);
+/// ```
+#[must_use]
+pub fn table_from_paper<T: Scalar>(v: Vector3<T>) -> Vector3<T> {
+    Vector3::new(v.y, -v.x, v.z)
+}
+
+/// One harmonic of the ship motion: angular frequency and the complex amplitudes of the six
+/// paper-frame channels `[θ1x, θ1y, θ1z, x1, y1, z1]` (rad, m), `q(t) = Re(C e^{iωt})`.
+///
+/// # Example
+/// ```
+/// use nalgebra::{Complex, Vector3};
+/// use ttas::waves::MotionComponent;
+/// // a 1 m amplitude wave on a ship with roll RAO 0.1 rad/m (lag 0): θ1y = 0.1 cos ωt
+/// let mut h = [Complex::new(0.0_f64, 0.0); 6];
+/// h[3] = Complex::new(0.1, 0.0);
+/// let c = MotionComponent::from_table(0.8, &h, Complex::new(1.0, 0.0), &Vector3::zeros());
+/// assert_eq!(c.amplitude[1], Complex::new(0.1, 0.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionComponent<T: Scalar> {
+    /// Angular frequency ω [rad/s].
+    pub omega: T,
+    /// Complex amplitudes of `[θ1x, θ1y, θ1z, x1, y1, z1]` [rad, m].
+    pub amplitude: [Complex<T>; 6],
+}
+
+impl<T: Scalar> MotionComponent<T> {
+    /// Builds the component from table-frame RAOs `rao` (surge…yaw, SI, lag form), the wave's
+    /// complex amplitude `wave = a e^{iφ}` [m] and the lever `r_O1 − r_ref` [m] in table
+    /// coordinates.
+    #[must_use]
+    pub fn from_table(
+        omega: T,
+        rao: &[Complex<T>; 6],
+        wave: Complex<T>,
+        lever: &Vector3<T>,
+    ) -> Self {
+        let t = [rao[0] * wave, rao[1] * wave, rao[2] * wave];
+        let r = [rao[3] * wave, rao[4] * wave, rao[5] * wave];
+        let (lx, ly, lz) = (lever.x, lever.y, lever.z);
+        // t_O1 = t_ref + θ × lever
+        let tx = t[0] + r[1] * lz - r[2] * ly;
+        let ty = t[1] + r[2] * lx - r[0] * lz;
+        let tz = t[2] + r[0] * ly - r[1] * lx;
+        Self {
+            omega,
+            amplitude: [-r[1], r[0], r[2], -ty, tx, tz],
+        }
+    }
+}
+
+/// Direct evaluation of the ship motion of `components` at `t` [s] (core, no allocation).
+fn evaluate<T: Scalar>(components: &[MotionComponent<T>], t: T) -> ShipMotion<T> {
+    let mut q = [[T::zero(); 6]; 3];
+    for c in components {
+        let (s, co) = (c.omega * t).sin_cos();
+        let w = c.omega;
+        for (ch, a) in c.amplitude.iter().enumerate() {
+            let v = a.re * co - a.im * s;
+            q[0][ch] += v;
+            q[1][ch] -= w * (a.re * s + a.im * co);
+            q[2][ch] -= w * w * v;
+        }
+    }
+    to_ship_motion(&q)
+}
+
+fn to_ship_motion<T: Scalar>(q: &[[T; 6]; 3]) -> ShipMotion<T> {
+    let v = |d: usize, o: usize| Vector3::new(q[d][o], q[d][o + 1], q[d][o + 2]);
+    ShipMotion {
+        angle: v(0, 0),
+        angle_rate: v(1, 0),
+        angle_acc: v(2, 0),
+        translation: PointMotion {
+            position: v(0, 3),
+            velocity: v(1, 3),
+            acceleration: v(2, 3),
+        },
+    }
+}
+
+/// A borrowed list of motion harmonics evaluated directly (core, `no_std`, no allocation).
+///
+/// # Example
+/// ```
+/// use nalgebra::Complex;
+/// use ttas::frames::{ShipMotionSource, SineExcitation};
+/// use ttas::waves::{HarmonicShipMotion, MotionComponent};
+/// // the paper's Condition 1 as two channels of one harmonic: θ = A sin ωt = Re(−iA e^{iωt})
+/// let w = core::f64::consts::PI / 3.0;
+/// let mut a = [Complex::new(0.0, 0.0); 6];
+/// a[0] = Complex::new(0.0, -3f64.to_radians());
+/// a[1] = Complex::new(0.0, -6f64.to_radians());
+/// let comps = [MotionComponent { omega: w, amplitude: a }];
+/// let s = HarmonicShipMotion(&comps).ship_motion(0.7);
+/// let r = SineExcitation::paper_condition(1)?.ship_motion(0.7);
+/// assert!((s.angle - r.angle).norm() < 1e-15 && (s.angle_acc - r.angle_acc).norm() < 1e-15);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct HarmonicShipMotion<'a, T: Scalar>(pub &'a [MotionComponent<T>]);
+
+impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
+    fn ship_motion(&self, t: T) -> ShipMotion<T> {
+        evaluate(self.0, t)
+    }
+}
+
+/// Fixed-step evaluator of a motion harmonic sum by phasor recurrence, with capacity `N`
+/// components (used in multiples of 4), allocation-free (`no_std`). Its memory is about
+/// `41 N` scalars; box it (`Box::new`) for large `N` on small stacks.
+///
+/// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
+/// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
+///
+/// # Example
+/// ```
+/// use nalgebra::Complex;
+/// use ttas::frames::ShipMotionSource;
+/// use ttas::waves::{FixedStepMotion, HarmonicShipMotion, MotionComponent};
+/// let mut a = [Complex::new(0.0, 0.0); 6];
+/// a[1] = Complex::new(0.05_f64, 0.02);
+/// let comps = [MotionComponent { omega: 0.9, amplitude: a }];
+/// let mut f = FixedStepMotion::<f64, 4>::new(&comps, 0.0, 0.01, 256)?;
+/// for _ in 0..1000 { f.advance(); }
+/// let direct = HarmonicShipMotion(&comps).ship_motion(f.time());
+/// assert!((f.motion().angle - direct.angle).norm() < 1e-14);
+/// # Ok::<(), ttas::waves::WaveError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct FixedStepMotion<T: Scalar, const N: usize> {
+    used: usize,
+    omega: [T; N],
+    zr: [T; N],
+    zi: [T; N],
+    rot_c: [T; N],
+    rot_s: [T; N],
+    /// `[channel·3 + derivative]` real and imaginary coefficient rows.
+    qr: [[T; N]; 18],
+    qi: [[T; N]; 18],
+    t0: T,
+    dt: T,
+    step: u64,
+    reanchor: u64,
+}
+
+impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
+    /// Starts at `t0` [s] with step `dt` [s] (> 0), re-anchoring every `reanchor_every` steps
+    /// (≥ 1; 256 keeps f64 errors near 1e-13).
+    ///
+    /// # Errors
+    /// [`WaveError::Capacity`] if `components.len()` rounded up to a multiple of 4 exceeds `N`;
+    /// [`WaveError::Param`] for a bad `t0`, `dt` or `reanchor_every`.
+    pub fn new(
+        components: &[MotionComponent<T>],
+        t0: T,
+        dt: T,
+        reanchor_every: usize,
+    ) -> Result<Self, WaveError> {
+        check::finite("t0", t0)?;
+        check::positive("dt", dt)?;
+        if reanchor_every == 0 {
+            return Err(ParamError::NotPositive {
+                field: "reanchor_every",
+                value: 0.0,
+            }
+            .into());
+        }
+        let used = components.len().div_ceil(4) * 4;
+        if used > N {
+            return Err(WaveError::Capacity {
+                count: components.len(),
+                capacity: N,
+            });
+        }
+        let z = T::zero();
+        let mut s = Self {
+            used,
+            omega: [z; N],
+            zr: [z; N],
+            zi: [z; N],
+            rot_c: [z; N],
+            rot_s: [z; N],
+            qr: [[z; N]; 18],
+            qi: [[z; N]; 18],
+            t0,
+            dt,
+            step: 0,
+            reanchor: reanchor_every as u64,
+        };
+        for (i, c) in components.iter().enumerate() {
+            let w = c.omega;
+            s.omega[i] = w;
+            let (sn, cs) = (w * dt).sin_cos();
+            s.rot_c[i] = cs;
+            s.rot_s[i] = sn;
+            for (ch, a) in c.amplitude.iter().enumerate() {
+                let v = *a * Complex::new(z, w);
+                let acc = *a * (-(w * w));
+                s.qr[ch * 3][i] = a.re;
+                s.qi[ch * 3][i] = a.im;
+                s.qr[ch * 3 + 1][i] = v.re;
+                s.qi[ch * 3 + 1][i] = v.im;
+                s.qr[ch * 3 + 2][i] = acc.re;
+                s.qi[ch * 3 + 2][i] = acc.im;
+            }
+        }
+        s.anchor();
+        Ok(s)
+    }
+
+    /// The current grid time `t_k = t0 + k Δt` [s].
+    #[must_use]
+    pub fn time(&self) -> T {
+        self.t0 + self.dt * lit::<T>(self.step as f64)
+    }
+
+    /// The number of steps taken.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    fn anchor(&mut self) {
+        let t = self.time();
+        for i in 0..self.used {
+            let (s, c) = (self.omega[i] * t).sin_cos();
+            self.zr[i] = c;
+            self.zi[i] = s;
+        }
+    }
+
+    /// Advances one step `Δt`.
+    #[inline]
+    pub fn advance(&mut self) {
+        self.step += 1;
+        if self.step.is_multiple_of(self.reanchor) {
+            self.anchor();
+            return;
+        }
+        let n = self.used;
+        let (zr, zi) = (&mut self.zr[..n], &mut self.zi[..n]);
+        for (((r, i), c), s) in zr
+            .iter_mut()
+            .zip(zi.iter_mut())
+            .zip(&self.rot_c[..n])
+            .zip(&self.rot_s[..n])
+        {
+            let (a, b) = (*r, *i);
+            *r = a * *c - b * *s;
+            *i = a * *s + b * *c;
+        }
+    }
+
+    /// The ship motion at the current grid time (positions, rates, accelerations).
+    #[inline]
+    #[must_use]
+    pub fn motion(&self) -> ShipMotion<T> {
+        let n = self.used;
+        let zr = &self.zr[..n];
+        let zi = &self.zi[..n];
+        let mut out = [[T::zero(); 6]; 3];
+        for q in 0..18 {
+            let qr = &self.qr[q][..n];
+            let qi = &self.qi[q][..n];
+            let mut acc = [T::zero(); 4];
+            for (((a, b), c), d) in qr
+                .chunks_exact(4)
+                .zip(qi.chunks_exact(4))
+                .zip(zr.chunks_exact(4))
+                .zip(zi.chunks_exact(4))
+            {
+                for l in 0..4 {
+                    acc[l] += a[l] * c[l] - b[l] * d[l];
+                }
+            }
+            out[q % 3][q / 3] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+        }
+        to_ship_motion(&out)
+    }
+}
+
+#[cfg(feature = "std")]
+pub use self::heap::{response_significant_amplitude, VesselMotion};
+
+#[cfg(feature = "std")]
+mod heap {
+    use std::vec::Vec;
+
+    use nalgebra::{Complex, Vector3};
+
+    use super::{evaluate, FixedStepMotion, MotionComponent};
+    use crate::error::{check, ParamError};
+    use crate::frames::{ShipMotion, ShipMotionSource};
+    use crate::waves::quad::integrate;
+    use crate::waves::response::{Dof, ResponseModel};
+    use crate::waves::spectrum::{Jonswap, Normalisation, WaveSpectrum};
+    use crate::waves::synthesis::{discretise, Discretisation, Sea, SeaOptions};
+    use crate::waves::{RaoTable, WaveError};
+    use crate::{lit, Scalar};
+
+    /// The ship's motion in an irregular (or regular) sea: motion harmonics in the paper's
+    /// ship frame at the ship origin O1; implements [`ShipMotionSource`].
+    ///
+    /// O1 is chosen by the caller in *table* coordinates (X forward, Y port, Z up, origin on
+    /// the waterline midships). Two ways to place the crane:
+    /// - O1 = the RAO reference point (the sample table's CoG, `(0, 0, −2)`), and the crane's
+    ///   `CraneGeometry::base_offset` (`1P2`) = `paper_from_table(r_base − r_CoG)`;
+    /// - O1 = the crane base's deck point, and `base_offset = 0`.
+    ///
+    /// Both give the same crane-base motion to first order in the angles.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::ShipMotionSource;
+    /// use ttas::waves::VesselMotion;
+    /// let v = VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED)?;
+    /// assert_eq!(v.components().len(), 200);
+    /// let s = v.ship_motion(100.0);
+    /// assert!(s.angle.norm() < 0.5);
+    /// # Ok::<(), ttas::waves::WaveError>(())
+    /// ```
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct VesselMotion<T: Scalar> {
+        components: Vec<MotionComponent<T>>,
+    }
+
+    impl<T: Scalar> VesselMotion<T> {
+        /// Seed of the documented irregular case ([`VesselMotion::paper_irregular`]).
+        pub const PAPER_IRREGULAR_SEED: u64 = 1146;
+
+        /// The motion of O1 (`origin`, table coordinates [m]) for the sea `sea` and the
+        /// response model `model`.
+        ///
+        /// # Errors
+        /// [`WaveError::OutOfTable`] if a component lies outside the model's range,
+        /// [`WaveError::Param`] for a non-finite origin.
+        pub fn new<M: ResponseModel<T> + ?Sized>(
+            sea: &Sea<T>,
+            model: &M,
+            origin: Vector3<T>,
+        ) -> Result<Self, WaveError> {
+            for (f, v) in [("origin.x", origin.x), ("origin.y", origin.y), ("origin.z", origin.z)]
+            {
+                check::finite(f, v)?;
+            }
+            let lever = origin - model.reference_point();
+            let mut components = Vec::with_capacity(sea.components().len());
+            for c in sea.components() {
+                let h = model.response(c.omega, c.heading)?;
+                let (s, co) = c.phase.sin_cos();
+                let wave = Complex::new(c.amplitude * co, c.amplitude * s);
+                components.push(MotionComponent::from_table(c.omega, &h, wave, &lever));
+            }
+            Ok(Self { components })
+        }
+
+        /// A motion from explicit harmonics (e.g. recorded or hand-made).
+        #[must_use]
+        pub fn from_components(components: Vec<MotionComponent<T>>) -> Self {
+            Self { components }
+        }
+
+        /// The paper's regular excitation (§5) as a one-component motion:
+        /// `θ1x = ax sin ωt`, `θ1y = ay sin ωt` (amplitudes [rad], ω [rad/s] > 0).
+        ///
+        /// # Errors
+        /// [`ParamError`] naming `ax`, `ay` or `omega`.
+        ///
+        /// # Example
+        /// ```
+        /// use ttas::frames::{ShipMotionSource, SineExcitation};
+        /// use ttas::waves::VesselMotion;
+        /// let w = core::f64::consts::PI / 3.0;
+        /// let v = VesselMotion::regular_paper(6f64.to_radians(), 3f64.to_radians(), w)?;
+        /// let r = SineExcitation::paper_condition(2)?;
+        /// let (a, b) = (v.ship_motion(1.1), r.ship_motion(1.1));
+        /// assert!((a.angle_rate - b.angle_rate).norm() < 1e-15);
+        /// # Ok::<(), ttas::ParamError>(())
+        /// ```
+        pub fn regular_paper(ax: T, ay: T, omega: T) -> Result<Self, ParamError> {
+            check::finite("ax", ax)?;
+            check::finite("ay", ay)?;
+            check::positive("omega", omega)?;
+            let z = Complex::new(T::zero(), T::zero());
+            let mut a = [z; 6];
+            a[0] = Complex::new(T::zero(), -ax);
+            a[1] = Complex::new(T::zero(), -ay);
+            Ok(Self {
+                components: vec![MotionComponent {
+                    omega,
+                    amplitude: a,
+                }],
+            })
+        }
+
+        /// The irregular case used by the dynamics: JONSWAP Hs = 2.5 m, Tp = 8 s, γ = 3.3
+        /// (exact normalisation), long-crested, heading 135° (towards; quartering from
+        /// starboard aft… see `docs/waves.md`), the sample barge's `roll_5pct_critical` RAOs,
+        /// 200 equal-Δω components with jittered frequencies on the table's band
+        /// 0.2–2.0 rad/s, deterministic amplitudes, random phases from `seed`
+        /// ([`Self::PAPER_IRREGULAR_SEED`] = 1146 for the documented case), O1 at the CoG.
+        ///
+        /// # Errors
+        /// Never for the embedded table (kept fallible for symmetry with [`Self::new`]).
+        pub fn paper_irregular(seed: u64) -> Result<Self, WaveError> {
+            let table = RaoTable::<T>::sample_barge()?;
+            let spec = Jonswap::new(lit(2.5), lit(8.0), lit(3.3), Normalisation::Exact)?;
+            let (lo, hi) = table.frequency_range();
+            let sea = discretise(
+                &spec,
+                Discretisation::EqualDeltaOmega {
+                    n: 200,
+                    omega_min: crate::to_f64(lo),
+                    omega_max: crate::to_f64(hi),
+                    jitter: true,
+                },
+                &SeaOptions::long_crested(lit(135f64.to_radians()), seed),
+            )?;
+            let origin = table.reference_point();
+            Self::new(&sea, &table, origin)
+        }
+
+        /// The harmonics.
+        #[must_use]
+        pub fn components(&self) -> &[MotionComponent<T>] {
+            &self.components
+        }
+
+        /// Variance `Σ |C|²/2` of each channel `[θ1x, θ1y, θ1z, x1, y1, z1]` [rad², m²].
+        #[must_use]
+        pub fn variances(&self) -> [T; 6] {
+            let mut v = [T::zero(); 6];
+            for c in &self.components {
+                for (vi, a) in v.iter_mut().zip(c.amplitude.iter()) {
+                    *vi += a.norm_sqr() * lit::<T>(0.5);
+                }
+            }
+            v
+        }
+
+        /// A fixed-step evaluator of capacity `N` starting at `t0` with step `dt`
+        /// (re-anchoring every 256 steps).
+        ///
+        /// # Errors
+        /// As [`FixedStepMotion::new`].
+        pub fn fixed_step<const N: usize>(
+            &self,
+            t0: T,
+            dt: T,
+        ) -> Result<FixedStepMotion<T, N>, WaveError> {
+            FixedStepMotion::new(&self.components, t0, dt, 256)
+        }
+    }
+
+    impl<T: Scalar> ShipMotionSource<T> for VesselMotion<T> {
+        fn ship_motion(&self, t: T) -> ShipMotion<T> {
+            evaluate(&self.components, t)
+        }
+    }
+
+    /// Significant amplitude `2√m0` of one table-frame DOF for a long-crested sea
+    /// `spectrum` at `heading` [rad], `m0 = ∫ |H(ω)|² S(ω) dω` over `[omega_min, omega_max]`
+    /// [rad/s] (composite Gauss–Legendre, 1024 panels). The standard deviation is half of it.
+    ///
+    /// # Errors
+    /// [`WaveError::OutOfTable`] if the band leaves the model's range; [`WaveError::Param`]
+    /// for a bad band.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{response_significant_amplitude, Dof, Jonswap, Normalisation, RaoTable};
+    /// let t = RaoTable::<f64>::sample_barge()?;
+    /// let s = Jonswap::new(2.5, 8.0, 3.3, Normalisation::Exact)?;
+    /// let beam = core::f64::consts::FRAC_PI_2;
+    /// let roll = response_significant_amplitude(&s, &t, Dof::Roll, beam, 0.2, 2.0)?;
+    /// // the data README: roll standard deviation ≈ 6.5° in beam seas
+    /// assert!(((roll / 2.0).to_degrees() - 6.5).abs() < 0.3);
+    /// # Ok::<(), ttas::waves::WaveError>(())
+    /// ```
+    pub fn response_significant_amplitude<T, S, M>(
+        spectrum: &S,
+        model: &M,
+        dof: Dof,
+        heading: T,
+        omega_min: T,
+        omega_max: T,
+    ) -> Result<T, WaveError>
+    where
+        T: Scalar,
+        S: WaveSpectrum<T> + ?Sized,
+        M: ResponseModel<T> + ?Sized,
+    {
+        check::non_negative("omega_min", omega_min)?;
+        check::positive("omega_max", omega_max)?;
+        check::finite("heading", heading)?;
+        if omega_max <= omega_min {
+            return Err(ParamError::Inconsistent {
+                field: "omega_min",
+                value: crate::to_f64(omega_min),
+                other: "omega_max",
+                other_value: crate::to_f64(omega_max),
+            }
+            .into());
+        }
+        // Check the band ends once so the integrand can be infallible.
+        model.response(omega_min, heading)?;
+        model.response(omega_max, heading)?;
+        let f = |w: T| match model.response(w, heading) {
+            Ok(h) => h[dof.index()].norm_sqr() * spectrum.density(w),
+            Err(_) => T::zero(),
+        };
+        let m0 = integrate(&f, omega_min, omega_max, 1024);
+        Ok(lit::<T>(2.0) * m0.sqrt())
+    }
+}
