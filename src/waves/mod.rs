@@ -87,7 +87,7 @@ pub use vessel::{
 /// ```
 /// use ttas::waves::{RaoFormat, RaoTable, WaveError};
 /// let csv = "omega_rad_s,heading_deg,dof,amplitude,amplitude_unit,phase_rad,damping_case\n\
-///            0.5,90,roll,abc,deg/m,0,potential_only\n";
+///            0.5,90,roll,abc,deg/m,0,roll_5pct_critical\n";
 /// let err = RaoTable::<f64>::from_csv_str(csv, &RaoFormat::sample()).unwrap_err();
 /// assert_eq!(err, WaveError::BadNumber { line: 2, column: "amplitude" });
 /// ```

@@ -245,16 +245,20 @@ impl<T: Scalar> RaoTable<T> {
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
         let find = |c: &'static str| names.iter().position(|n| n.eq_ignore_ascii_case(c));
         let need = |c: &'static str| find(c).ok_or(WaveError::MissingColumn { column: c });
+        let omega = need("omega_rad_s")?;
+        let heading = need("heading_deg")?;
+        let dof = need("dof")?;
+        let amplitude = need("amplitude")?;
         let (phase, phase_deg) = match (find("phase_rad"), find("phase_deg")) {
             (Some(i), _) => (i, false),
             (None, Some(i)) => (i, true),
             (None, None) => return Err(WaveError::MissingColumn { column: "phase_rad" }),
         };
         let cols = Columns {
-            omega: need("omega_rad_s")?,
-            heading: need("heading_deg")?,
-            dof: need("dof")?,
-            amplitude: need("amplitude")?,
+            omega,
+            heading,
+            dof,
+            amplitude,
             unit: find("amplitude_unit"),
             phase,
             phase_deg,

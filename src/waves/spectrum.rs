@@ -888,8 +888,8 @@ pub(crate) fn integrate_peaks<T: Scalar>(
 /// ```
 /// use ttas::waves::{PiersonMoskowitz, SpectralMoments};
 /// let m = SpectralMoments::of(&PiersonMoskowitz::new(2.0_f64, 10.0)?, f64::INFINITY);
-/// // PM closed form: Tz = Tp / 1.4083
-/// assert!((m.tz() / 10.0 - 0.710_05).abs() < 1e-4);
+/// // PM closed form: Tz = Tp / (5π²/4)^(1/4) = 0.71037 Tp
+/// assert!((m.tz() / 10.0 - 0.710_37).abs() < 1e-5);
 /// assert!(m.m4.is_infinite());
 /// # Ok::<(), ttas::ParamError>(())
 /// ```
