@@ -1,1 +1,39 @@
-fn main() {}
+//! Benchmarks of the sea-state module: the 6-DOF ship motion of the documented irregular case
+//! (200 components) at one time sample — fast fixed-step evaluator vs direct evaluation — and a
+//! spectrum evaluation.
+//!
+//! ```sh
+//! cargo bench --bench waves -- --warm-up-time 1 --measurement-time 3
+//! ```
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ttas::frames::ShipMotionSource;
+use ttas::waves::{Jonswap, Normalisation, VesselMotion, WaveSpectrum};
+
+fn ship_motion(c: &mut Criterion) {
+    let v = VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED)
+        .expect("embedded sample table is valid");
+    let mut fast = Box::new(v.fixed_step::<200>(0.0, 0.01).expect("200 components fit"));
+    c.bench_function("waves/fixed_step_6dof_200 (advance + motion)", |b| {
+        b.iter(|| {
+            fast.advance();
+            black_box(fast.motion())
+        })
+    });
+    let mut t = 0.0_f64;
+    c.bench_function("waves/direct_6dof_200", |b| {
+        b.iter(|| {
+            t += 0.01;
+            black_box(v.ship_motion(black_box(t)))
+        })
+    });
+    let s = Jonswap::new(2.5_f64, 8.0, 3.3, Normalisation::Exact).expect("valid");
+    c.bench_function("waves/jonswap_density", |b| {
+        b.iter(|| black_box(s.density(black_box(0.9))))
+    });
+}
+
+criterion_group!(benches, ship_motion);
+criterion_main!(benches);

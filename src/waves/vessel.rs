@@ -157,7 +157,7 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 
 /// Fixed-step evaluator of a motion harmonic sum by phasor recurrence, with capacity `N`
 /// components (used in multiples of 4), allocation-free (`no_std`). Its memory is about
-/// `41 N` scalars; box it (`Box::new`) for large `N` on small stacks.
+/// `19 N` scalars; box it (`Box::new`) for large `N` on small stacks.
 ///
 /// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
 /// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
@@ -184,9 +184,12 @@ pub struct FixedStepMotion<T: Scalar, const N: usize> {
     zi: [T; N],
     rot_c: [T; N],
     rot_s: [T; N],
-    /// `[channel·3 + derivative]` real and imaginary coefficient rows.
-    qr: [[T; N]; 18],
-    qi: [[T; N]; 18],
+    /// `−ωᵢ` and `−ωᵢ²` (derivative weights).
+    w1: [T; N],
+    w2: [T; N],
+    /// Real and imaginary parts of the channel amplitudes `C_ci`, one row per channel.
+    cr: [[T; N]; 6],
+    ci: [[T; N]; 6],
     t0: T,
     dt: T,
     step: u64,
@@ -230,8 +233,10 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             zi: [z; N],
             rot_c: [z; N],
             rot_s: [z; N],
-            qr: [[z; N]; 18],
-            qi: [[z; N]; 18],
+            w1: [z; N],
+            w2: [z; N],
+            cr: [[z; N]; 6],
+            ci: [[z; N]; 6],
             t0,
             dt,
             step: 0,
@@ -243,15 +248,11 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             let (sn, cs) = (w * dt).sin_cos();
             s.rot_c[i] = cs;
             s.rot_s[i] = sn;
+            s.w1[i] = -w;
+            s.w2[i] = -(w * w);
             for (ch, a) in c.amplitude.iter().enumerate() {
-                let v = *a * Complex::new(z, w);
-                let acc = *a * (-(w * w));
-                s.qr[ch * 3][i] = a.re;
-                s.qi[ch * 3][i] = a.im;
-                s.qr[ch * 3 + 1][i] = v.re;
-                s.qi[ch * 3 + 1][i] = v.im;
-                s.qr[ch * 3 + 2][i] = acc.re;
-                s.qi[ch * 3 + 2][i] = acc.im;
+                s.cr[ch][i] = a.re;
+                s.ci[ch][i] = a.im;
             }
         }
         s.anchor();
@@ -308,22 +309,34 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         let n = self.used;
         let zr = &self.zr[..n];
         let zi = &self.zi[..n];
+        let w1 = &self.w1[..n];
+        let w2 = &self.w2[..n];
         let mut out = [[T::zero(); 6]; 3];
-        for q in 0..18 {
-            let qr = &self.qr[q][..n];
-            let qi = &self.qi[q][..n];
-            let mut acc = [T::zero(); 4];
-            for (((a, b), c), d) in qr
+        for ch in 0..6 {
+            let cr = &self.cr[ch][..n];
+            let ci = &self.ci[ch][..n];
+            // p = C z; value += Re p, rate += −ω Im p, acc += −ω² Re p; 4 independent lanes.
+            let (mut v, mut r, mut a) = ([T::zero(); 4], [T::zero(); 4], [T::zero(); 4]);
+            for (((((c_r, c_i), z_r), z_i), o1), o2) in cr
                 .chunks_exact(4)
-                .zip(qi.chunks_exact(4))
+                .zip(ci.chunks_exact(4))
                 .zip(zr.chunks_exact(4))
                 .zip(zi.chunks_exact(4))
+                .zip(w1.chunks_exact(4))
+                .zip(w2.chunks_exact(4))
             {
                 for l in 0..4 {
-                    acc[l] += a[l] * c[l] - b[l] * d[l];
+                    let pr = c_r[l] * z_r[l] - c_i[l] * z_i[l];
+                    let pi = c_r[l] * z_i[l] + c_i[l] * z_r[l];
+                    v[l] += pr;
+                    r[l] += o1[l] * pi;
+                    a[l] += o2[l] * pr;
                 }
             }
-            out[q % 3][q / 3] = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            let sum = |x: [T; 4]| (x[0] + x[1]) + (x[2] + x[3]);
+            out[0][ch] = sum(v);
+            out[1][ch] = sum(r);
+            out[2][ch] = sum(a);
         }
         to_ship_motion(&out)
     }
