@@ -85,7 +85,11 @@ fn torsethaugen_ref(hs: f64, tp: f64, w: f64) -> f64 {
         let sigma = if fnn <= 1.0 { 0.07 } else { 0.09 };
         let ag = (1.0 + 1.1 * gm.ln().powf(1.19)) / gm;
         let e = h * h * t / 16.0;
-        let s_f = e * 3.26 * ag * fnn.powi(-4) * (-fnn.powi(-4)).exp()
+        let s_f = e
+            * 3.26
+            * ag
+            * fnn.powi(-4)
+            * (-fnn.powi(-4)).exp()
             * gm.powf((-(fnn - 1.0).powi(2) / (2.0 * sigma * sigma)).exp());
         s_f / (2.0 * PI)
     };
@@ -140,7 +144,10 @@ fn pm_and_jonswap_match_dnv_closed_forms() {
                     if want < 1e-280 {
                         continue;
                     }
-                    assert!(rel(j.density(w), want) < 1e-12, "J hs={hs} tp={tp} g={g} w={w}");
+                    assert!(
+                        rel(j.density(w), want) < 1e-12,
+                        "J hs={hs} tp={tp} g={g} w={w}"
+                    );
                     assert!(rel(jx.density(w), want * a_ratio) < 1e-12);
                     assert!(rel(pm.density(w), pm_ref(hs, tp, w)) < 1e-12);
                 }
@@ -164,8 +171,15 @@ fn tma_is_jonswap_times_kitaigorodskii() {
             }
             // Thompson–Vincent's piecewise φ agrees with the exact one within 10 %
             // in 0.3 < ωh < 3 (their published approximation error is a few %).
-            let tv = Tma::new(hs, tp, g, depth, DepthFunction::ThompsonVincent, Normalisation::Dnv)
-                .unwrap();
+            let tv = Tma::new(
+                hs,
+                tp,
+                g,
+                depth,
+                DepthFunction::ThompsonVincent,
+                Normalisation::Dnv,
+            )
+            .unwrap();
             for w in omegas() {
                 let wh = w * (depth / 9.81_f64).sqrt();
                 if (0.3..3.0).contains(&wh) {
@@ -181,7 +195,13 @@ fn tma_is_jonswap_times_kitaigorodskii() {
 fn ochi_hubble_matches_closed_form() {
     // λ with exactly known Γ(λ): 1, 2, 3 (factorials), 0.5, 1.5 (√π multiples).
     let sp = PI.sqrt();
-    let lambdas = [(1.0, 1.0), (2.0, 1.0), (3.0, 2.0), (0.5, sp), (1.5, 0.5 * sp)];
+    let lambdas = [
+        (1.0, 1.0),
+        (2.0, 1.0),
+        (3.0, 2.0),
+        (0.5, sp),
+        (1.5, 0.5 * sp),
+    ];
     for (l1, g1) in lambdas {
         for (l2, g2) in lambdas {
             let p = [3.0, 0.5, l1, 1.5, 1.1, l2];
@@ -229,21 +249,80 @@ fn hz_view_is_the_jacobian_scaled_density() {
 
 #[test]
 fn m0_integrates_back_to_hs_squared_over_16() {
-    let cases: Vec<(Box<dyn WaveSpectrum<f64>>, f64, f64, f64, &str)> = vec![
-        (Box::new(PiersonMoskowitz::new(2.5, 8.0).unwrap()), 2.5, 1e-9, -5.0, "PM"),
-        (Box::new(Jonswap::new(2.5, 8.0, 3.3, Normalisation::Exact).unwrap()), 2.5, 1e-9, -5.0, "J exact"),
-        (Box::new(Jonswap::new(4.0, 11.0, 7.0, Normalisation::Exact).unwrap()), 4.0, 1e-9, -5.0, "J exact g7"),
-        (Box::new(Tma::new(2.0, 9.0, 3.3, 8.0, DepthFunction::Exact, Normalisation::Exact).unwrap()), 2.0, 1e-9, -5.0, "TMA exact"),
-        (Box::new(OchiHubble::new(3.0, 0.5, 3.0, 2.0, 1.2, 1.5).unwrap()), 13f64.sqrt(), 1e-9, -7.0, "OH"),
-        (Box::new(Torsethaugen::new(4.0, 8.0, Normalisation::Exact).unwrap()), 4.0, 1e-9, -4.0, "T exact wind"),
-        (Box::new(Torsethaugen::new(4.0, 14.0, Normalisation::Exact).unwrap()), 4.0, 1e-9, -4.0, "T exact swell"),
+    type Case = (Box<dyn WaveSpectrum<f64>>, f64, f64, f64, &'static str);
+    let cases: Vec<Case> = vec![
+        (
+            Box::new(PiersonMoskowitz::new(2.5, 8.0).unwrap()),
+            2.5,
+            1e-9,
+            -5.0,
+            "PM",
+        ),
+        (
+            Box::new(Jonswap::new(2.5, 8.0, 3.3, Normalisation::Exact).unwrap()),
+            2.5,
+            1e-9,
+            -5.0,
+            "J exact",
+        ),
+        (
+            Box::new(Jonswap::new(4.0, 11.0, 7.0, Normalisation::Exact).unwrap()),
+            4.0,
+            1e-9,
+            -5.0,
+            "J exact g7",
+        ),
+        (
+            Box::new(
+                Tma::new(
+                    2.0,
+                    9.0,
+                    3.3,
+                    8.0,
+                    DepthFunction::Exact,
+                    Normalisation::Exact,
+                )
+                .unwrap(),
+            ),
+            2.0,
+            1e-9,
+            -5.0,
+            "TMA exact",
+        ),
+        (
+            Box::new(OchiHubble::new(3.0, 0.5, 3.0, 2.0, 1.2, 1.5).unwrap()),
+            13f64.sqrt(),
+            1e-9,
+            -7.0,
+            "OH",
+        ),
+        (
+            Box::new(Torsethaugen::new(4.0, 8.0, Normalisation::Exact).unwrap()),
+            4.0,
+            1e-9,
+            -4.0,
+            "T exact wind",
+        ),
+        (
+            Box::new(Torsethaugen::new(4.0, 14.0, Normalisation::Exact).unwrap()),
+            4.0,
+            1e-9,
+            -4.0,
+            "T exact swell",
+        ),
     ];
     for (s, hs, tol, p, name) in &cases {
         let m0_ref = simpson_m0(s.as_ref(), 0.01, 60.0, *p);
         let m0 = SpectralMoments::of(s.as_ref(), f64::INFINITY).m0;
         let target = hs * hs / 16.0;
-        assert!(rel(m0_ref, target) < *tol, "{name}: simpson m0 {m0_ref} vs {target}");
-        assert!(rel(m0, m0_ref) < 1e-9, "{name}: crate m0 {m0} vs simpson {m0_ref}");
+        assert!(
+            rel(m0_ref, target) < *tol,
+            "{name}: simpson m0 {m0_ref} vs {target}"
+        );
+        assert!(
+            rel(m0, m0_ref) < 1e-9,
+            "{name}: crate m0 {m0} vs simpson {m0_ref}"
+        );
     }
 }
 
@@ -255,7 +334,10 @@ fn dnv_normalisations_have_their_documented_error() {
         let s = Jonswap::new(2.5, 8.0, g, Normalisation::Dnv).unwrap();
         let m0 = simpson_m0(&s, 0.01, 60.0, -5.0);
         let err = rel(m0, 2.5 * 2.5 / 16.0);
-        eprintln!("JONSWAP A_gamma DNV: gamma {g}: m0 error {:.3} %", 100.0 * err);
+        eprintln!(
+            "JONSWAP A_gamma DNV: gamma {g}: m0 error {:.3} %",
+            100.0 * err
+        );
         assert!(err < 0.02, "gamma {g}: {err}");
     }
     // Torsethaugen with G0 = 3.26 and the parametric Aγ: within 3 % (measured ≤ 2.4 %,
@@ -264,7 +346,10 @@ fn dnv_normalisations_have_their_documented_error() {
         let s = Torsethaugen::new(hs, tp, Normalisation::Dnv).unwrap();
         let m0 = simpson_m0(&s, 0.01, 60.0, -4.0);
         let err = rel(m0, hs * hs / 16.0);
-        eprintln!("Torsethaugen DNV ({hs}, {tp}): m0 error {:.3} %", 100.0 * err);
+        eprintln!(
+            "Torsethaugen DNV ({hs}, {tp}): m0 error {:.3} %",
+            100.0 * err
+        );
         assert!(err < 0.03, "Torsethaugen ({hs}, {tp}): {err}");
     }
 }
@@ -302,7 +387,10 @@ fn dispersion_against_limits_and_bisection() {
         // deep limit exact once tanh(kh) rounds to 1
         let deep = wavenumber_deep(w, 9.81);
         assert_eq!(wavenumber(w, 1e6, 9.81).unwrap().to_bits(), deep.to_bits());
-        assert_eq!(wavenumber(w, f64::INFINITY, 9.81).unwrap().to_bits(), deep.to_bits());
+        assert_eq!(
+            wavenumber(w, f64::INFINITY, 9.81).unwrap().to_bits(),
+            deep.to_bits()
+        );
         // shallow limit: k/k_shallow − 1 = kh²/6 + … → 1e-12 at kh ~ 1e-6
         let h = 1e-13;
         let ks = wavenumber_shallow(w, h, 9.81);
@@ -338,8 +426,18 @@ fn spreading_normalised() {
         assert!((i - 1.0).abs() < 1e-9, "n = {n}: {i}");
     }
     // closed forms: G(2) = 4/(3π); cos⁴ normalisation 8/(3π)
-    assert!(rel(CosTwoS::new(0.0, 2.0).unwrap().normalisation(), 4.0 / (3.0 * PI)) < 1e-14);
-    assert!(rel(CosN::new(0.0, 4.0).unwrap().normalisation(), 8.0 / (3.0 * PI)) < 1e-14);
+    assert!(
+        rel(
+            CosTwoS::new(0.0, 2.0).unwrap().normalisation(),
+            4.0 / (3.0 * PI)
+        ) < 1e-14
+    );
+    assert!(
+        rel(
+            CosN::new(0.0, 4.0).unwrap().normalisation(),
+            8.0 / (3.0 * PI)
+        ) < 1e-14
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -352,7 +450,12 @@ fn issue_spectrum() -> Jonswap<f64> {
 
 #[test]
 fn same_seed_is_bit_identical_and_seeds_differ() {
-    let d = Discretisation::EqualDeltaOmega { n: 200, omega_min: 0.2, omega_max: 3.0, jitter: true };
+    let d = Discretisation::EqualDeltaOmega {
+        n: 200,
+        omega_min: 0.2,
+        omega_max: 3.0,
+        jitter: true,
+    };
     let mut o = SeaOptions::long_crested(1.0, 99);
     o.rayleigh_amplitudes = true;
     let a = discretise(&issue_spectrum(), d, &o).unwrap();
@@ -375,7 +478,12 @@ fn same_seed_is_bit_identical_and_seeds_differ() {
 fn record_variance_and_welch_spectrum_match_target() {
     // 600 jittered components; 4 h record at 0.25 s.
     let s = issue_spectrum();
-    let d = Discretisation::EqualDeltaOmega { n: 600, omega_min: 0.1, omega_max: 4.0, jitter: true };
+    let d = Discretisation::EqualDeltaOmega {
+        n: 600,
+        omega_min: 0.1,
+        omega_max: 4.0,
+        jitter: true,
+    };
     let sea = discretise(&s, d, &SeaOptions::long_crested(0.0, 7)).unwrap();
     let dt = 0.25;
     let n = 4 * 3600 * 4;
@@ -390,7 +498,9 @@ fn record_variance_and_welch_spectrum_match_target() {
     // Welch: Hann segments of 1024 samples (256 s), 50 % overlap; band-averaged over 8 bins
     // (Δω ≈ 0.2 rad/s), compared with the target integrated over the same band.
     let seg = 1024;
-    let hann: Vec<f64> = (0..seg).map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / seg as f64).cos()).collect();
+    let hann: Vec<f64> = (0..seg)
+        .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / seg as f64).cos())
+        .collect();
     let u = hann.iter().map(|h| h * h).sum::<f64>() / seg as f64;
     let nbins = 200;
     let mut psd = vec![0.0; nbins + 1];
@@ -421,7 +531,10 @@ fn record_variance_and_welch_spectrum_match_target() {
         // Bands holding ≥ 5 % of m0: 8 bins × ~110 half-overlapping segments give ≈ 600
         // degrees of freedom → 1σ ≈ 6 %; 20 % is > 3σ (and Hann leakage near the peak).
         if want > 0.05 * m0 {
-            assert!(rel(est, want) < 0.2, "band {w0:.2}–{w1:.2}: {est} vs {want}");
+            assert!(
+                rel(est, want) < 0.2,
+                "band {w0:.2}–{w1:.2}: {est} vs {want}"
+            );
         }
     }
 }
@@ -429,10 +542,17 @@ fn record_variance_and_welch_spectrum_match_target() {
 #[test]
 fn equal_energy_components_share_m0() {
     let s = issue_spectrum();
-    let d = Discretisation::EqualEnergy { n: 100, omega_min: 0.2, omega_max: 5.0 };
+    let d = Discretisation::EqualEnergy {
+        n: 100,
+        omega_min: 0.2,
+        omega_max: 5.0,
+    };
     let sea = discretise(&s, d, &SeaOptions::long_crested(0.0, 1)).unwrap();
     let a0 = sea.components()[0].amplitude;
-    assert!(sea.components().iter().all(|c| (c.amplitude - a0).abs() < 1e-14));
+    assert!(sea
+        .components()
+        .iter()
+        .all(|c| (c.amplitude - a0).abs() < 1e-14));
     let ws: Vec<f64> = sea.components().iter().map(|c| c.omega).collect();
     assert!(ws.windows(2).all(|w| w[1] > w[0]));
     // energy in [0.2, 5] is m0 minus the tail above 5 rad/s (≈ 0.03 %)
@@ -452,13 +572,14 @@ fn equal_energy_components_share_m0() {
 
 #[test]
 fn phasor_recurrence_matches_direct_over_one_hour() {
-    let v = VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
+    let v =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
     let comps = v.components();
     // per-channel scale: Σ|C| (value), Σ ω|C| (rate), Σ ω²|C| (acceleration)
     let mut scale = [[0.0_f64; 6]; 3];
     for c in comps {
-        for ch in 0..6 {
-            let a = c.amplitude[ch].norm();
+        for (ch, amp) in c.amplitude.iter().enumerate() {
+            let a = amp.norm();
             scale[0][ch] += a;
             scale[1][ch] += a * c.omega;
             scale[2][ch] += a * c.omega * c.omega;
@@ -478,7 +599,12 @@ fn phasor_recurrence_matches_direct_over_one_hour() {
                 (fast.angle_acc, d.angle_acc, 2, 0),
                 (fast.translation.position, d.translation.position, 0, 3),
                 (fast.translation.velocity, d.translation.velocity, 1, 3),
-                (fast.translation.acceleration, d.translation.acceleration, 2, 3),
+                (
+                    fast.translation.acceleration,
+                    d.translation.acceleration,
+                    2,
+                    3,
+                ),
             ];
             for (a, b, deriv, off) in pairs {
                 for i in 0..3 {
@@ -501,7 +627,10 @@ fn fixed_step_rejects_overflow_and_bad_steps() {
     let v = VesselMotion::<f64>::paper_irregular(1).unwrap();
     assert!(matches!(
         v.fixed_step::<100>(0.0, 0.01),
-        Err(WaveError::Capacity { count: 200, capacity: 100 })
+        Err(WaveError::Capacity {
+            count: 200,
+            capacity: 100
+        })
     ));
     assert!(v.fixed_step::<200>(0.0, -0.01).is_err());
     assert!(v.fixed_step::<200>(f64::NAN, 0.01).is_err());
@@ -527,7 +656,10 @@ fn full_rows(omega: f64, heading: f64) -> Vec<String> {
         .iter()
         .map(|d| {
             let unit = if d.is_rotation() { "deg/m" } else { "m/m" };
-            format!("{omega},{heading},{},1.0,{unit},0.5,roll_5pct_critical", d.name())
+            format!(
+                "{omega},{heading},{},1.0,{unit},0.5,roll_5pct_critical",
+                d.name()
+            )
         })
         .collect()
 }
@@ -541,10 +673,18 @@ fn bad_tables_give_typed_errors() {
     assert!(RaoTable::<f64>::from_csv_str(&small_table(&ok), &f).is_ok());
 
     // missing DOF
-    let missing: Vec<&str> = ok.iter().copied().filter(|r| !r.starts_with("0.6,90,yaw")).collect();
+    let missing: Vec<&str> = ok
+        .iter()
+        .copied()
+        .filter(|r| !r.starts_with("0.6,90,yaw"))
+        .collect();
     assert_eq!(
         RaoTable::<f64>::from_csv_str(&small_table(&missing), &f).unwrap_err(),
-        WaveError::MissingDof { dof: "yaw", omega: 0.6, heading_deg: 90.0 }
+        WaveError::MissingDof {
+            dof: "yaw",
+            omega: 0.6,
+            heading_deg: 90.0
+        }
     );
     // non-monotone frequencies: 0.6 block before 0.5 block → the second surge row (line 8)
     let mut swapped = full_rows(0.6, 90.0);
@@ -552,7 +692,12 @@ fn bad_tables_give_typed_errors() {
     let sw: Vec<&str> = swapped.iter().map(String::as_str).collect();
     assert_eq!(
         RaoTable::<f64>::from_csv_str(&small_table(&sw), &f).unwrap_err(),
-        WaveError::NonMonotone { line: 8, column: "omega_rad_s", value: 0.5, previous: 0.6 }
+        WaveError::NonMonotone {
+            line: 8,
+            column: "omega_rad_s",
+            value: 0.5,
+            previous: 0.6
+        }
     );
     // NaN amplitude on line 3
     let mut nan = rows.clone();
@@ -560,7 +705,11 @@ fn bad_tables_give_typed_errors() {
     let nn: Vec<&str> = nan.iter().map(String::as_str).collect();
     assert!(matches!(
         RaoTable::<f64>::from_csv_str(&small_table(&nn), &f).unwrap_err(),
-        WaveError::NotFinite { line: 3, column: "amplitude", .. }
+        WaveError::NotFinite {
+            line: 3,
+            column: "amplitude",
+            ..
+        }
     ));
     // unknown unit on line 5 (roll in m/m)
     let mut unit = rows.clone();
@@ -583,11 +732,16 @@ fn bad_tables_give_typed_errors() {
     let bnr: Vec<&str> = bn.iter().map(String::as_str).collect();
     assert_eq!(
         RaoTable::<f64>::from_csv_str(&small_table(&bnr), &f).unwrap_err(),
-        WaveError::BadNumber { line: 4, column: "heading_deg" }
+        WaveError::BadNumber {
+            line: 4,
+            column: "heading_deg"
+        }
     );
     assert_eq!(
         RaoTable::<f64>::from_csv_str("omega_rad_s,dof\n0.5,roll", &f).unwrap_err(),
-        WaveError::MissingColumn { column: "heading_deg" }
+        WaveError::MissingColumn {
+            column: "heading_deg"
+        }
     );
 }
 
@@ -596,23 +750,58 @@ fn conventions_are_applied() {
     let rows = [full_rows(0.5, 90.0), full_rows(0.6, 90.0)].concat();
     let r: Vec<&str> = rows.iter().map(String::as_str).collect();
     let text = small_table(&r);
-    let base = RaoFormat { symmetry: Symmetry::None, ..RaoFormat::sample() };
+    let base = RaoFormat {
+        symmetry: Symmetry::None,
+        ..RaoFormat::sample()
+    };
     let lag = RaoTable::<f64>::from_csv_str(&text, &base).unwrap();
     let h = lag.response(0.5, PI / 2.0).unwrap();
     // 1 deg/m with lag 0.5 rad: H = (π/180) e^{−0.5i}
     let want = Complex::from_polar(PI / 180.0, -0.5);
     assert!((h[Dof::Roll.index()] - want).norm() < 1e-15);
     assert!((h[Dof::Surge.index()] - Complex::from_polar(1.0, -0.5)).norm() < 1e-15);
-    let lead = RaoTable::<f64>::from_csv_str(&text, &RaoFormat { phase: PhaseConvention::Lead, ..base }).unwrap();
-    assert!((lead.response(0.5, PI / 2.0).unwrap()[0] - Complex::from_polar(1.0, 0.5)).norm() < 1e-15);
-    let height = RaoTable::<f64>::from_csv_str(&text, &RaoFormat { per_wave_height: true, ..base }).unwrap();
+    let lead = RaoTable::<f64>::from_csv_str(
+        &text,
+        &RaoFormat {
+            phase: PhaseConvention::Lead,
+            ..base
+        },
+    )
+    .unwrap();
+    assert!(
+        (lead.response(0.5, PI / 2.0).unwrap()[0] - Complex::from_polar(1.0, 0.5)).norm() < 1e-15
+    );
+    let height = RaoTable::<f64>::from_csv_str(
+        &text,
+        &RaoFormat {
+            per_wave_height: true,
+            ..base
+        },
+    )
+    .unwrap();
     assert!((height.response(0.5, PI / 2.0).unwrap()[0].norm() - 2.0).abs() < 1e-15);
     // coming-from 90° = travelling towards 270°
-    let from = RaoTable::<f64>::from_csv_str(&text, &RaoFormat { heading: HeadingConvention::ComingFrom, ..base }).unwrap();
+    let from = RaoTable::<f64>::from_csv_str(
+        &text,
+        &RaoFormat {
+            heading: HeadingConvention::ComingFrom,
+            ..base
+        },
+    )
+    .unwrap();
     assert!(from.response(0.5, 1.5 * PI).is_ok());
-    assert!(matches!(from.response(0.5, PI / 2.0), Err(WaveError::OutOfTable { field: "heading", .. })));
+    assert!(matches!(
+        from.response(0.5, PI / 2.0),
+        Err(WaveError::OutOfTable {
+            field: "heading",
+            ..
+        })
+    ));
     // out of frequency range
-    assert!(matches!(lag.response(0.7, PI / 2.0), Err(WaveError::OutOfTable { field: "omega", .. })));
+    assert!(matches!(
+        lag.response(0.7, PI / 2.0),
+        Err(WaveError::OutOfTable { field: "omega", .. })
+    ));
 }
 
 #[test]
@@ -623,7 +812,11 @@ fn sample_table_grid_values_and_symmetry() {
     assert!(t.is_periodic());
     // A grid value read back exactly: 0.2000,135,pitch,0.16416098 deg/m, phase 1.57079596
     // (damped case shares the long-wave value within 1e-3; check the file's own row).
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/raos_barge80.csv")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/raos_barge80.csv"
+    ))
+    .unwrap();
     let row = text
         .lines()
         .find(|l| l.starts_with("0.9000,90,roll,") && l.ends_with("roll_5pct_critical"))
@@ -651,11 +844,21 @@ fn complex_interpolation_is_wrap_safe() {
     for (w, ph) in [(0.5, 3.1), (0.6, -3.1)] {
         for d in Dof::ALL {
             let unit = if d.is_rotation() { "rad/m" } else { "m/m" };
-            rows.push(format!("{w},180,{},1.0,{unit},{ph},roll_5pct_critical", d.name()));
+            rows.push(format!(
+                "{w},180,{},1.0,{unit},{ph},roll_5pct_critical",
+                d.name()
+            ));
         }
     }
     let r: Vec<&str> = rows.iter().map(String::as_str).collect();
-    let t = RaoTable::<f64>::from_csv_str(&small_table(&r), &RaoFormat { symmetry: Symmetry::None, ..RaoFormat::sample() }).unwrap();
+    let t = RaoTable::<f64>::from_csv_str(
+        &small_table(&r),
+        &RaoFormat {
+            symmetry: Symmetry::None,
+            ..RaoFormat::sample()
+        },
+    )
+    .unwrap();
     let h = t.response(0.55, PI).unwrap()[0];
     assert!(h.re < -0.99, "{h}");
 }
@@ -668,14 +871,27 @@ fn complex_interpolation_is_wrap_safe() {
 fn beam_sea_rolls_head_sea_pitches() {
     let t = RaoTable::<f64>::sample_barge().unwrap();
     let s = issue_spectrum();
-    let sig = |dof, deg: f64| response_significant_amplitude(&s, &t, dof, deg.to_radians(), 0.2, 2.0).unwrap();
+    let sig = |dof, deg: f64| {
+        response_significant_amplitude(&s, &t, dof, deg.to_radians(), 0.2, 2.0).unwrap()
+    };
     let (roll_beam, pitch_beam) = (sig(Dof::Roll, 90.0), sig(Dof::Pitch, 90.0));
     let (roll_head, pitch_head) = (sig(Dof::Roll, 180.0), sig(Dof::Pitch, 180.0));
-    assert!(roll_beam > 0.1 && pitch_beam < 1e-9, "beam: {roll_beam} {pitch_beam}");
-    assert!(pitch_head > 0.01 && roll_head < 1e-9, "head: {roll_head} {pitch_head}");
+    assert!(
+        roll_beam > 0.1 && pitch_beam < 1e-9,
+        "beam: {roll_beam} {pitch_beam}"
+    );
+    assert!(
+        pitch_head > 0.01 && roll_head < 1e-9,
+        "head: {roll_head} {pitch_head}"
+    );
     // In the paper frame: beam → θ1y (= roll), head → θ1x (= −pitch).
     for (deg, big, small) in [(90.0, 1, 0), (180.0, 0, 1)] {
-        let d = Discretisation::EqualDeltaOmega { n: 100, omega_min: 0.2, omega_max: 2.0, jitter: true };
+        let d = Discretisation::EqualDeltaOmega {
+            n: 100,
+            omega_min: 0.2,
+            omega_max: 2.0,
+            jitter: true,
+        };
         let sea = discretise(&s, d, &SeaOptions::long_crested(f64::to_radians(deg), 3)).unwrap();
         let v = VesselMotion::new(&sea, &t, t.reference_point()).unwrap();
         let var = v.variances();
@@ -690,7 +906,12 @@ fn significant_amplitudes_two_ways_agree() {
     let t = RaoTable::<f64>::sample_barge().unwrap();
     let s = issue_spectrum();
     let hd = 135f64.to_radians();
-    let d = Discretisation::EqualDeltaOmega { n: 1000, omega_min: 0.2, omega_max: 2.0, jitter: true };
+    let d = Discretisation::EqualDeltaOmega {
+        n: 1000,
+        omega_min: 0.2,
+        omega_max: 2.0,
+        jitter: true,
+    };
     let sea = discretise(&s, d, &SeaOptions::long_crested(hd, 11)).unwrap();
     let v = VesselMotion::new(&sea, &t, t.reference_point()).unwrap();
     let n = 10_800;
@@ -707,8 +928,13 @@ fn significant_amplitudes_two_ways_agree() {
     let std_roll = (syy / nf - (sy / nf).powi(2)).sqrt();
     let roll = response_significant_amplitude(&s, &t, Dof::Roll, hd, 0.2, 2.0).unwrap();
     let pitch = response_significant_amplitude(&s, &t, Dof::Pitch, hd, 0.2, 2.0).unwrap();
-    eprintln!("135°: roll sig {:.3}° (series {:.3}°), pitch sig {:.3}° (series {:.3}°)",
-        roll.to_degrees(), (2.0 * std_roll).to_degrees(), pitch.to_degrees(), (2.0 * std_pitch).to_degrees());
+    eprintln!(
+        "135°: roll sig {:.3}° (series {:.3}°), pitch sig {:.3}° (series {:.3}°)",
+        roll.to_degrees(),
+        (2.0 * std_roll).to_degrees(),
+        pitch.to_degrees(),
+        (2.0 * std_pitch).to_degrees()
+    );
     assert!(rel(2.0 * std_roll, roll) < 0.02);
     assert!(rel(2.0 * std_pitch, pitch) < 0.02);
 }
@@ -717,12 +943,21 @@ fn significant_amplitudes_two_ways_agree() {
 fn exact_derivatives_match_finite_differences() {
     // Origin at a crane base 20 m forward, 5 m to starboard, 3 m above the waterline.
     let t = RaoTable::<f64>::sample_barge().unwrap();
-    let d = Discretisation::EqualDeltaOmega { n: 50, omega_min: 0.2, omega_max: 2.0, jitter: true };
+    let d = Discretisation::EqualDeltaOmega {
+        n: 50,
+        omega_min: 0.2,
+        omega_max: 2.0,
+        jitter: true,
+    };
     let sea = discretise(&issue_spectrum(), d, &SeaOptions::long_crested(2.3, 5)).unwrap();
     let v = VesselMotion::new(&sea, &t, Vector3::new(20.0, -5.0, 3.0)).unwrap();
     let h = 1e-4;
     for tt in [3.0, 47.5, 333.3] {
-        let (a, m, b) = (v.ship_motion(tt - h), v.ship_motion(tt), v.ship_motion(tt + h));
+        let (a, m, b) = (
+            v.ship_motion(tt - h),
+            v.ship_motion(tt),
+            v.ship_motion(tt + h),
+        );
         // central differences: error h² q'''/6 ≈ 1e-8 · |q'''|, round-off ε|q|/h ≈ 1e-12
         let fd = |x: Vector3<f64>, y: Vector3<f64>| (y - x) / (2.0 * h);
         assert!((fd(a.angle, b.angle) - m.angle_rate).norm() < 1e-8);
@@ -742,13 +977,19 @@ fn point_transfer_is_rigid() {
     let c = MotionComponent::<f64>::from_table(0.7, &h, Complex::new(1.0, 0.0), &lever);
     // θ = (0.02, 0, 0) → θ × r = (0, −0.1, 0.2) (table) → paper (0.1, 0, 0.2)
     let want = [0.1_f64, 0.0, 0.2];
-    for i in 0..3 {
-        assert!((c.amplitude[3 + i].re - want[i]).abs() < 1e-15);
+    for (i, w) in want.iter().enumerate() {
+        assert!((c.amplitude[3 + i].re - w).abs() < 1e-15);
     }
     // θ1y = +roll
     assert!((c.amplitude[1].re - 0.02).abs() < 1e-15);
-    assert_eq!(paper_from_table(Vector3::new(1.0, 0.0, 0.0)), Vector3::new(0.0, 1.0, 0.0));
-    assert_eq!(paper_from_table(Vector3::new(0.0, 1.0, 0.0)), Vector3::new(-1.0, 0.0, 0.0));
+    assert_eq!(
+        paper_from_table(Vector3::new(1.0, 0.0, 0.0)),
+        Vector3::new(0.0, 1.0, 0.0)
+    );
+    assert_eq!(
+        paper_from_table(Vector3::new(0.0, 1.0, 0.0)),
+        Vector3::new(-1.0, 0.0, 0.0)
+    );
 }
 
 #[test]
@@ -797,7 +1038,10 @@ fn f32_spectra_agree_with_f64() {
             assert!(((a - b) / b).abs() < 1e-5, "w={w}: {a} vs {b}");
         }
     }
-    let m = SpectralMoments::of(&Jonswap::new(2.5_f32, 8.0, 3.3, Normalisation::Exact).unwrap(), f32::INFINITY);
+    let m = SpectralMoments::of(
+        &Jonswap::new(2.5_f32, 8.0, 3.3, Normalisation::Exact).unwrap(),
+        f32::INFINITY,
+    );
     assert!((m.hs() - 2.5).abs() < 1e-4);
 }
 

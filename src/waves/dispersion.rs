@@ -20,7 +20,7 @@ use super::special::not_positive;
 /// table use it).
 pub const G_STANDARD: f64 = 9.81;
 
-/// Wavenumber `k` [rad/m] for angular frequency `omega` [rad/s] at depth `depth` [m]
+/// Wavenumber `k` [rad/m] for angular frequency `omega` [rad/s] at depth `depth` \[m\]
 /// (`f64::INFINITY` for deep water) and gravity `g` [m/s²].
 ///
 /// # Errors

@@ -46,17 +46,17 @@
 //! allocation-free. Discretisation into `Vec`s, the seeded generator (ChaCha20), RAO-table
 //! loading and [`VesselMotion`] need `std`.
 
-mod dispersion;
-mod parametric;
+pub mod dispersion;
+pub mod parametric;
 mod quad;
 #[cfg(feature = "std")]
-mod rao;
-mod response;
+pub mod rao;
+pub mod response;
 mod special;
-mod spectrum;
-mod spreading;
-mod synthesis;
-mod vessel;
+pub mod spectrum;
+pub mod spreading;
+pub mod synthesis;
+pub mod vessel;
 
 pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD};
 pub use parametric::ParametricVessel;
@@ -70,15 +70,13 @@ pub use spectrum::{
 };
 pub use spreading::{CosN, CosTwoS, Spreading};
 #[cfg(feature = "std")]
-pub use synthesis::{
-    discretise, discretise_spread, Discretisation, Sea, SeaComponent, SeaOptions,
-};
+pub use synthesis::{discretise, discretise_spread, Discretisation, Sea, SeaComponent, SeaOptions};
 pub use synthesis::{harmonic_sum, HarmonicValue};
-#[cfg(feature = "std")]
-pub use vessel::{response_significant_amplitude, VesselMotion};
 pub use vessel::{
     paper_from_table, table_from_paper, FixedStepMotion, HarmonicShipMotion, MotionComponent,
 };
+#[cfg(feature = "std")]
+pub use vessel::{response_significant_amplitude, VesselMotion};
 
 /// Errors of the sea-state module: bad RAO tables (naming the 1-based line and the column),
 /// look-ups outside a table, and invalid parameters.
@@ -180,7 +178,7 @@ pub enum WaveError {
         dof: &'static str,
         /// Frequency of the grid point [rad/s].
         omega: f64,
-        /// Heading of the grid point [deg].
+        /// Heading of the grid point \[deg\].
         heading_deg: f64,
     },
     /// The table holds fewer than two frequencies (nothing to interpolate) or no row of the
@@ -190,7 +188,7 @@ pub enum WaveError {
     /// A look-up outside the table's frequency or heading range.
     #[error("RAO look-up: `{field}` = {value} is outside the table range [{min}, {max}]")]
     OutOfTable {
-        /// `omega` [rad/s] or `heading` [rad].
+        /// `omega` [rad/s] or `heading` \[rad\].
         field: &'static str,
         /// The requested value.
         value: f64,

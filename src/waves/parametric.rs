@@ -42,7 +42,7 @@ pub struct ParametricVessel<T: Scalar> {
 }
 
 impl<T: Scalar> ParametricVessel<T> {
-    /// Roll natural period `roll_period` [s] > 0 and damping ratio `roll_damping` ∈ (0, 2],
+    /// Roll natural period `roll_period` \[s\] > 0 and damping ratio `roll_damping` ∈ (0, 2],
     /// pitch likewise; `g` = 9.81 m/s².
     ///
     /// # Errors

@@ -109,7 +109,7 @@ pub struct RaoFormat<'a> {
     pub heading: HeadingConvention,
     /// Keep only rows with this `damping_case` (ignored if the column is absent).
     pub damping_case: Option<&'a str>,
-    /// The point the translation RAOs refer to, in table coordinates [m].
+    /// The point the translation RAOs refer to, in table coordinates \[m\].
     pub reference_point: [f64; 3],
     /// Symmetry used to extend the heading range.
     pub symmetry: Symmetry,
@@ -174,14 +174,24 @@ struct Row {
     h: Complex<f64>,
 }
 
-fn field<'s>(fields: &[&'s str], idx: usize, line: usize, column: &'static str) -> Result<&'s str, WaveError> {
+fn field<'s>(
+    fields: &[&'s str],
+    idx: usize,
+    line: usize,
+    column: &'static str,
+) -> Result<&'s str, WaveError> {
     fields
         .get(idx)
         .copied()
         .ok_or(WaveError::MissingField { line, column })
 }
 
-fn number(fields: &[&str], idx: usize, line: usize, column: &'static str) -> Result<f64, WaveError> {
+fn number(
+    fields: &[&str],
+    idx: usize,
+    line: usize,
+    column: &'static str,
+) -> Result<f64, WaveError> {
     let s = field(fields, idx, line, column)?;
     let v: f64 = s
         .parse()
@@ -220,7 +230,10 @@ impl<T: Scalar> RaoTable<T> {
     ///
     /// # Errors
     /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Empty`].
-    pub fn from_csv_file(path: &std::path::Path, format: &RaoFormat<'_>) -> Result<Self, WaveError> {
+    pub fn from_csv_file(
+        path: &std::path::Path,
+        format: &RaoFormat<'_>,
+    ) -> Result<Self, WaveError> {
         let text = std::fs::read_to_string(path).map_err(|_| WaveError::Empty)?;
         Self::from_csv_str(&text, format)
     }
@@ -252,7 +265,11 @@ impl<T: Scalar> RaoTable<T> {
         let (phase, phase_deg) = match (find("phase_rad"), find("phase_deg")) {
             (Some(i), _) => (i, false),
             (None, Some(i)) => (i, true),
-            (None, None) => return Err(WaveError::MissingColumn { column: "phase_rad" }),
+            (None, None) => {
+                return Err(WaveError::MissingColumn {
+                    column: "phase_rad",
+                })
+            }
         };
         let cols = Columns {
             omega,
@@ -312,7 +329,16 @@ impl<T: Scalar> RaoTable<T> {
                     (true, AngleUnit::DegPerMetre) => core::f64::consts::PI / 180.0,
                 },
             };
-            let mut eps = number(&fields, cols.phase, line, if cols.phase_deg { "phase_deg" } else { "phase_rad" })?;
+            let mut eps = number(
+                &fields,
+                cols.phase,
+                line,
+                if cols.phase_deg {
+                    "phase_deg"
+                } else {
+                    "phase_rad"
+                },
+            )?;
             if cols.phase_deg {
                 eps = eps.to_radians();
             }
@@ -439,7 +465,16 @@ impl<T: Scalar> RaoTable<T> {
             periodic,
             values: grid
                 .into_iter()
-                .map(|cell| [c(cell[0]), c(cell[1]), c(cell[2]), c(cell[3]), c(cell[4]), c(cell[5])])
+                .map(|cell| {
+                    [
+                        c(cell[0]),
+                        c(cell[1]),
+                        c(cell[2]),
+                        c(cell[3]),
+                        c(cell[4]),
+                        c(cell[5]),
+                    ]
+                })
                 .collect(),
             reference: Vector3::new(
                 lit(format.reference_point[0]),
@@ -454,7 +489,7 @@ impl<T: Scalar> RaoTable<T> {
     pub fn omegas(&self) -> &[T] {
         &self.omegas
     }
-    /// Tabulated headings [rad], ascending (after any symmetry extension).
+    /// Tabulated headings \[rad\], ascending (after any symmetry extension).
     #[must_use]
     pub fn headings(&self) -> &[T] {
         &self.headings

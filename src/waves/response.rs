@@ -27,17 +27,17 @@ use crate::Scalar;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Dof {
-    /// Translation along X (forward) [m].
+    /// Translation along X (forward) \[m\].
     Surge,
-    /// Translation along Y (port) [m].
+    /// Translation along Y (port) \[m\].
     Sway,
-    /// Translation along Z (up) [m].
+    /// Translation along Z (up) \[m\].
     Heave,
-    /// Rotation about X (starboard down positive) [rad].
+    /// Rotation about X (starboard down positive) \[rad\].
     Roll,
-    /// Rotation about Y (bow down positive) [rad].
+    /// Rotation about Y (bow down positive) \[rad\].
     Pitch,
-    /// Rotation about Z [rad].
+    /// Rotation about Z \[rad\].
     Yaw,
 }
 
@@ -97,14 +97,14 @@ impl Dof {
 /// # Ok::<(), ttas::waves::WaveError>(())
 /// ```
 pub trait ResponseModel<T: Scalar> {
-    /// The six complex RAOs (index order of [`Dof`]) at `omega` [rad/s] and `heading` [rad].
+    /// The six complex RAOs (index order of [`Dof`]) at `omega` [rad/s] and `heading` \[rad\].
     ///
     /// # Errors
     /// [`WaveError::OutOfTable`] outside the model's range, [`WaveError::Param`] for
     /// non-finite input.
     fn response(&self, omega: T, heading: T) -> Result<[Complex<T>; 6], WaveError>;
 
-    /// The point whose motion the translation RAOs describe, in table coordinates [m].
+    /// The point whose motion the translation RAOs describe, in table coordinates \[m\].
     fn reference_point(&self) -> Vector3<T>;
 
     /// The frequency range `[min, max]` [rad/s] where [`ResponseModel::response`] is defined.

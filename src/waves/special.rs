@@ -89,7 +89,12 @@ mod tests {
             fact *= n as f64;
         }
         let sp = core::f64::consts::PI.sqrt();
-        let cases = [(0.5, sp), (1.5, sp / 2.0), (2.5, 0.75 * sp), (3.5, 1.875 * sp)];
+        let cases = [
+            (0.5, sp),
+            (1.5, sp / 2.0),
+            (2.5, 0.75 * sp),
+            (3.5, 1.875 * sp),
+        ];
         for (x, want) in cases {
             assert!((gamma(x) / want - 1.0).abs() < 1e-14, "x = {x}");
         }

@@ -149,7 +149,7 @@ pub struct PiersonMoskowitz<T: Scalar> {
 pub type Bretschneider<T> = PiersonMoskowitz<T>;
 
 impl<T: Scalar> PiersonMoskowitz<T> {
-    /// Significant wave height `hs` [m] (> 0) and peak period `tp` [s] (> 0).
+    /// Significant wave height `hs` \[m\] (> 0) and peak period `tp` \[s\] (> 0).
     ///
     /// # Errors
     /// [`ParamError`] naming `hs` or `tp`.
@@ -188,12 +188,12 @@ impl<T: Scalar> PiersonMoskowitz<T> {
         Self::new(hs, T::two_pi() / wp4.sqrt().sqrt())
     }
 
-    /// Significant wave height [m].
+    /// Significant wave height \[m\].
     #[must_use]
     pub fn hs(&self) -> T {
         self.hs
     }
-    /// Peak period [s].
+    /// Peak period \[s\].
     #[must_use]
     pub fn tp(&self) -> T {
         self.tp
@@ -242,7 +242,7 @@ pub struct Jonswap<T: Scalar> {
 }
 
 impl<T: Scalar> Jonswap<T> {
-    /// JONSWAP with `hs` [m] > 0, `tp` [s] > 0, peak enhancement `gamma` ∈ [1, 20] and the
+    /// JONSWAP with `hs` \[m\] > 0, `tp` \[s\] > 0, peak enhancement `gamma` ∈ [1, 20] and the
     /// standard widths σa = 0.07, σb = 0.09.
     ///
     /// # Errors
@@ -327,12 +327,12 @@ impl<T: Scalar> Jonswap<T> {
     pub fn normalisation(&self) -> Normalisation {
         self.normalisation
     }
-    /// Significant wave height parameter [m].
+    /// Significant wave height parameter \[m\].
     #[must_use]
     pub fn hs(&self) -> T {
         self.hs
     }
-    /// Peak period [s].
+    /// Peak period \[s\].
     #[must_use]
     pub fn tp(&self) -> T {
         self.tp
@@ -401,7 +401,7 @@ pub struct Tma<T: Scalar> {
 }
 
 impl<T: Scalar> Tma<T> {
-    /// TMA at depth `depth` [m] (> 0, finite) with `g` = 9.81 m/s²; the other parameters as for
+    /// TMA at depth `depth` \[m\] (> 0, finite) with `g` = 9.81 m/s²; the other parameters as for
     /// [`Jonswap::new`].
     ///
     /// # Errors
@@ -488,7 +488,7 @@ impl<T: Scalar> Tma<T> {
     pub fn normalisation_factor(&self) -> T {
         self.a
     }
-    /// Water depth [m].
+    /// Water depth \[m\].
     #[must_use]
     pub fn depth(&self) -> T {
         self.depth
@@ -537,7 +537,7 @@ pub struct OchiHubble<T: Scalar> {
 }
 
 impl<T: Scalar> OchiHubble<T> {
-    /// Peak 1 (`hs1` [m] > 0, `wp1` [rad/s] > 0, shape `lambda1` ∈ (0, 30]) and peak 2
+    /// Peak 1 (`hs1` \[m\] > 0, `wp1` [rad/s] > 0, shape `lambda1` ∈ (0, 30]) and peak 2
     /// (`hs2` ≥ 0, `wp2` > 0, `lambda2` ∈ (0, 30]).
     ///
     /// # Errors
@@ -547,14 +547,7 @@ impl<T: Scalar> OchiHubble<T> {
     /// ```
     /// assert!(ttas::waves::OchiHubble::new(1.0_f64, 0.5, -1.0, 1.0, 1.0, 1.0).is_err());
     /// ```
-    pub fn new(
-        hs1: T,
-        wp1: T,
-        lambda1: T,
-        hs2: T,
-        wp2: T,
-        lambda2: T,
-    ) -> Result<Self, ParamError> {
+    pub fn new(hs1: T, wp1: T, lambda1: T, hs2: T, wp2: T, lambda2: T) -> Result<Self, ParamError> {
         check::positive("hs1", hs1)?;
         check::positive("wp1", wp1)?;
         check::positive("lambda1", lambda1)?;
@@ -574,7 +567,7 @@ impl<T: Scalar> OchiHubble<T> {
         })
     }
 
-    /// Significant heights of the two peaks [m].
+    /// Significant heights of the two peaks \[m\].
     #[must_use]
     pub fn hs_peaks(&self) -> [T; 2] {
         self.hs
@@ -719,7 +712,7 @@ pub struct Torsethaugen<T: Scalar> {
 }
 
 impl<T: Scalar> Torsethaugen<T> {
-    /// Torsethaugen spectrum for `hs` [m] > 0 and `tp` [s] > 0, `g` = 9.81 m/s².
+    /// Torsethaugen spectrum for `hs` \[m\] > 0 and `tp` \[s\] > 0, `g` = 9.81 m/s².
     ///
     /// # Errors
     /// [`ParamError`] naming `hs` or `tp`.
@@ -782,13 +775,13 @@ impl<T: Scalar> Torsethaugen<T> {
         })
     }
 
-    /// The primary peak `(Hs1 [m], Tp1 [s], γ)`.
+    /// The primary peak `(Hs1 \[m\], Tp1 \[s\], γ)`.
     #[must_use]
     pub fn primary(&self) -> (T, T, T) {
         let p = &self.peaks[0];
         (p.hs, p.tp, p.gamma)
     }
-    /// The secondary peak `(Hs2 [m], Tp2 [s], γ = 1)`.
+    /// The secondary peak `(Hs2 \[m\], Tp2 \[s\], γ = 1)`.
     #[must_use]
     pub fn secondary(&self) -> (T, T, T) {
         let p = &self.peaks[1];
@@ -799,12 +792,12 @@ impl<T: Scalar> Torsethaugen<T> {
     pub fn normalisation_factors(&self) -> [T; 2] {
         [self.peaks[0].a, self.peaks[1].a]
     }
-    /// Significant wave height parameter [m].
+    /// Significant wave height parameter \[m\].
     #[must_use]
     pub fn hs(&self) -> T {
         self.hs
     }
-    /// Peak period parameter [s].
+    /// Peak period parameter \[s\].
     #[must_use]
     pub fn tp(&self) -> T {
         self.tp
@@ -897,7 +890,7 @@ pub(crate) fn integrate_peaks<T: Scalar>(
 pub struct SpectralMoments<T: Scalar> {
     /// `m−1` [m²·s].
     pub m_minus1: T,
-    /// `m0` [m²].
+    /// `m0` \[m²\].
     pub m0: T,
     /// `m1` [m²/s].
     pub m1: T,
@@ -944,22 +937,22 @@ impl<T: Scalar> SpectralMoments<T> {
         }
     }
 
-    /// `Hm0 = 4 √m0` [m].
+    /// `Hm0 = 4 √m0` \[m\].
     #[must_use]
     pub fn hs(&self) -> T {
         lit::<T>(4.0) * self.m0.sqrt()
     }
-    /// Mean period `Tm01 = 2π m0/m1` [s].
+    /// Mean period `Tm01 = 2π m0/m1` \[s\].
     #[must_use]
     pub fn tm01(&self) -> T {
         T::two_pi() * self.m0 / self.m1
     }
-    /// Zero-crossing period `Tz = Tm02 = 2π √(m0/m2)` [s].
+    /// Zero-crossing period `Tz = Tm02 = 2π √(m0/m2)` \[s\].
     #[must_use]
     pub fn tz(&self) -> T {
         T::two_pi() * (self.m0 / self.m2).sqrt()
     }
-    /// Energy period `Te = Tm−10 = 2π m−1/m0` [s].
+    /// Energy period `Te = Tm−10 = 2π m−1/m0` \[s\].
     #[must_use]
     pub fn te(&self) -> T {
         T::two_pi() * self.m_minus1 / self.m0
@@ -1038,9 +1031,8 @@ mod tests {
         let m = SpectralMoments::of(&s, f64::INFINITY);
         let wp = 2.0 * core::f64::consts::PI / 9.0;
         let m0 = 0.25;
-        let want = |n: f64| {
-            m0 * wp.powf(n) * 1.25_f64.powf(n / 4.0) * super::super::gamma(1.0 - n / 4.0)
-        };
+        let want =
+            |n: f64| m0 * wp.powf(n) * 1.25_f64.powf(n / 4.0) * super::super::gamma(1.0 - n / 4.0);
         assert!((m.m0 / m0 - 1.0).abs() < 1e-12);
         assert!((m.m1 / want(1.0) - 1.0).abs() < 1e-11);
         assert!((m.m2 / want(2.0) - 1.0).abs() < 1e-11);

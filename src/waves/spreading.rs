@@ -25,11 +25,11 @@ use super::special::ln_gamma;
 /// # Ok::<(), ttas::ParamError>(())
 /// ```
 pub trait Spreading<T: Scalar> {
-    /// `D(θ)` [1/rad] at direction `theta` [rad].
+    /// `D(θ)` [1/rad] at direction `theta` \[rad\].
     fn density(&self, theta: T) -> T;
-    /// Half-width of the support around the mean direction [rad] (π or π/2).
+    /// Half-width of the support around the mean direction \[rad\] (π or π/2).
     fn half_width(&self) -> T;
-    /// The mean direction θ0 [rad].
+    /// The mean direction θ0 \[rad\].
     fn mean(&self) -> T;
 }
 
@@ -64,7 +64,7 @@ pub struct CosTwoS<T: Scalar> {
 }
 
 impl<T: Scalar> CosTwoS<T> {
-    /// Mean direction `mean` [rad] (finite) and spreading exponent `s` ∈ (0, 500].
+    /// Mean direction `mean` \[rad\] (finite) and spreading exponent `s` ∈ (0, 500].
     ///
     /// # Errors
     /// [`ParamError`] naming `mean` or `s`.
@@ -131,7 +131,7 @@ pub struct CosN<T: Scalar> {
 }
 
 impl<T: Scalar> CosN<T> {
-    /// Mean direction `mean` [rad] (finite) and exponent `n` ∈ (0, 1000].
+    /// Mean direction `mean` \[rad\] (finite) and exponent `n` ∈ (0, 1000].
     ///
     /// # Errors
     /// [`ParamError`] naming `mean` or `n`.
@@ -145,9 +145,7 @@ impl<T: Scalar> CosN<T> {
         check::positive("n", n)?;
         check::in_range("n", n, 0.0, 1000.0)?;
         let half = lit::<T>(0.5);
-        let ln_g = ln_gamma(n * half + T::one())
-            - half * T::pi().ln()
-            - ln_gamma(n * half + half);
+        let ln_g = ln_gamma(n * half + T::one()) - half * T::pi().ln() - ln_gamma(n * half + half);
         Ok(Self {
             mean,
             n,

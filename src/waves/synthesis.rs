@@ -82,8 +82,8 @@ mod heap {
     use crate::error::{check, ParamError};
     use crate::waves::dispersion::{wavenumber, G_STANDARD};
     use crate::waves::quad::integrate;
-    use crate::waves::spectrum::WaveSpectrum;
     use crate::waves::special::not_positive;
+    use crate::waves::spectrum::WaveSpectrum;
     use crate::waves::spreading::Spreading;
     use crate::{lit, Scalar};
 
@@ -131,11 +131,11 @@ mod heap {
     pub struct SeaOptions<T: Scalar> {
         /// Seed of the ChaCha20 stream.
         pub seed: u64,
-        /// Mean wave heading [rad] (travelling towards, from +X towards +Y).
+        /// Mean wave heading \[rad\] (travelling towards, from +X towards +Y).
         pub heading: T,
         /// Draw Rayleigh-distributed amplitudes instead of deterministic ones.
         pub rayleigh_amplitudes: bool,
-        /// Water depth for the wavenumbers [m] (`∞` for deep water).
+        /// Water depth for the wavenumbers \[m\] (`∞` for deep water).
         pub depth: T,
         /// Number of directions for a short-crested sea (1 = long-crested).
         pub directions: usize,
@@ -173,23 +173,22 @@ mod heap {
     pub struct SeaComponent<T: Scalar> {
         /// Angular frequency ω [rad/s].
         pub omega: T,
-        /// Amplitude a [m] (not height).
+        /// Amplitude a \[m\] (not height).
         pub amplitude: T,
-        /// Phase φ at the origin [rad].
+        /// Phase φ at the origin \[rad\].
         pub phase: T,
-        /// Heading β [rad] (travelling towards, from +X towards +Y).
+        /// Heading β \[rad\] (travelling towards, from +X towards +Y).
         pub heading: T,
         /// Wavenumber k [rad/m].
         pub wavenumber: T,
     }
 
     impl<T: Scalar> SeaComponent<T> {
-        /// `a cos(ωt − k(x cos β + y sin β) + φ)` [m] at `(x, y)` [m], time `t` [s].
+        /// `a cos(ωt − k(x cos β + y sin β) + φ)` \[m\] at `(x, y)` \[m\], time `t` \[s\].
         #[must_use]
         pub fn elevation(&self, x: T, y: T, t: T) -> T {
             let (s, c) = self.heading.sin_cos();
-            self.amplitude
-                * (self.omega * t - self.wavenumber * (x * c + y * s) + self.phase).cos()
+            self.amplitude * (self.omega * t - self.wavenumber * (x * c + y * s) + self.phase).cos()
         }
     }
 
@@ -230,7 +229,7 @@ mod heap {
         pub fn components(&self) -> &[SeaComponent<T>] {
             &self.components
         }
-        /// `Σ aᵢ²/2` [m²], the variance of the elevation.
+        /// `Σ aᵢ²/2` \[m²\], the variance of the elevation.
         #[must_use]
         pub fn variance(&self) -> T {
             self.components
@@ -238,7 +237,7 @@ mod heap {
                 .fold(T::zero(), |s, c| s + c.amplitude * c.amplitude)
                 * lit::<T>(0.5)
         }
-        /// Elevation at the origin and its exact time derivatives at `t` [s].
+        /// Elevation at the origin and its exact time derivatives at `t` \[s\].
         #[must_use]
         pub fn elevation(&self, t: T) -> HarmonicValue<T> {
             let mut out = HarmonicValue {
@@ -254,7 +253,7 @@ mod heap {
             }
             out
         }
-        /// Elevation at `(x, y)` [m] and time `t` [s].
+        /// Elevation at `(x, y)` \[m\] and time `t` \[s\].
         #[must_use]
         pub fn elevation_at(&self, x: T, y: T, t: T) -> T {
             self.components
@@ -434,8 +433,7 @@ mod heap {
                     Some(sp) if nd > 1 => {
                         let hw = sp.half_width();
                         let dth = (hw + hw) / lit::<T>(nd as f64);
-                        let th =
-                            sp.mean() - hw + dth * (lit::<T>(jd as f64) + lit::<T>(0.5));
+                        let th = sp.mean() - hw + dth * (lit::<T>(jd as f64) + lit::<T>(0.5));
                         (th, sp.density(th) * dth)
                     }
                     _ => (
@@ -459,7 +457,6 @@ mod heap {
         }
         Ok(Sea { components })
     }
-
 }
 
 #[cfg(feature = "std")]

@@ -75,7 +75,7 @@ pub struct MotionComponent<T: Scalar> {
 
 impl<T: Scalar> MotionComponent<T> {
     /// Builds the component from table-frame RAOs `rao` (surge…yaw, SI, lag form), the wave's
-    /// complex amplitude `wave = a e^{iφ}` [m] and the lever `r_O1 − r_ref` [m] in table
+    /// complex amplitude `wave = a e^{iφ}` \[m\] and the lever `r_O1 − r_ref` \[m\] in table
     /// coordinates.
     #[must_use]
     pub fn from_table(
@@ -98,7 +98,7 @@ impl<T: Scalar> MotionComponent<T> {
     }
 }
 
-/// Direct evaluation of the ship motion of `components` at `t` [s] (core, no allocation).
+/// Direct evaluation of the ship motion of `components` at `t` \[s\] (core, no allocation).
 fn evaluate<T: Scalar>(components: &[MotionComponent<T>], t: T) -> ShipMotion<T> {
     let mut q = [[T::zero(); 6]; 3];
     for c in components {
@@ -197,7 +197,7 @@ pub struct FixedStepMotion<T: Scalar, const N: usize> {
 }
 
 impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
-    /// Starts at `t0` [s] with step `dt` [s] (> 0), re-anchoring every `reanchor_every` steps
+    /// Starts at `t0` \[s\] with step `dt` \[s\] (> 0), re-anchoring every `reanchor_every` steps
     /// (≥ 1; 256 keeps f64 errors near 1e-13).
     ///
     /// # Errors
@@ -259,7 +259,7 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         Ok(s)
     }
 
-    /// The current grid time `t_k = t0 + k Δt` [s].
+    /// The current grid time `t_k = t0 + k Δt` \[s\].
     #[must_use]
     pub fn time(&self) -> T {
         self.t0 + self.dt * lit::<T>(self.step as f64)
@@ -312,9 +312,8 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         let w1 = &self.w1[..n];
         let w2 = &self.w2[..n];
         let mut out = [[T::zero(); 6]; 3];
-        for ch in 0..6 {
-            let cr = &self.cr[ch][..n];
-            let ci = &self.ci[ch][..n];
+        for (ch, (cr, ci)) in self.cr.iter().zip(self.ci.iter()).enumerate() {
+            let (cr, ci) = (&cr[..n], &ci[..n]);
             // p = C z; value += Re p, rate += −ω Im p, acc += −ω² Re p; 4 independent lanes.
             let (mut v, mut r, mut a) = ([T::zero(); 4], [T::zero(); 4], [T::zero(); 4]);
             for (((((c_r, c_i), z_r), z_i), o1), o2) in cr
@@ -391,7 +390,7 @@ mod heap {
         /// Seed of the documented irregular case ([`VesselMotion::paper_irregular`]).
         pub const PAPER_IRREGULAR_SEED: u64 = 1146;
 
-        /// The motion of O1 (`origin`, table coordinates [m]) for the sea `sea` and the
+        /// The motion of O1 (`origin`, table coordinates \[m\]) for the sea `sea` and the
         /// response model `model`.
         ///
         /// # Errors
@@ -402,8 +401,11 @@ mod heap {
             model: &M,
             origin: Vector3<T>,
         ) -> Result<Self, WaveError> {
-            for (f, v) in [("origin.x", origin.x), ("origin.y", origin.y), ("origin.z", origin.z)]
-            {
+            for (f, v) in [
+                ("origin.x", origin.x),
+                ("origin.y", origin.y),
+                ("origin.z", origin.z),
+            ] {
                 check::finite(f, v)?;
             }
             let lever = origin - model.reference_point();
@@ -424,7 +426,7 @@ mod heap {
         }
 
         /// The paper's regular excitation (§5) as a one-component motion:
-        /// `θ1x = ax sin ωt`, `θ1y = ay sin ωt` (amplitudes [rad], ω [rad/s] > 0).
+        /// `θ1x = ax sin ωt`, `θ1y = ay sin ωt` (amplitudes \[rad\], ω [rad/s] > 0).
         ///
         /// # Errors
         /// [`ParamError`] naming `ax`, `ay` or `omega`.
@@ -522,7 +524,7 @@ mod heap {
     }
 
     /// Significant amplitude `2√m0` of one table-frame DOF for a long-crested sea
-    /// `spectrum` at `heading` [rad], `m0 = ∫ |H(ω)|² S(ω) dω` over `[omega_min, omega_max]`
+    /// `spectrum` at `heading` \[rad\], `m0 = ∫ |H(ω)|² S(ω) dω` over `[omega_min, omega_max]`
     /// [rad/s] (composite Gauss–Legendre, 1024 panels). The standard deviation is half of it.
     ///
     /// # Errors
