@@ -181,6 +181,9 @@ pub enum Error {
     /// Undefined or ill-conditioned statics (coplanar taglines, payload above the jib head).
     #[error(transparent)]
     Statics(#[from] crate::statics::StaticsError),
+    /// Sea-state, RAO-table or vessel-motion error.
+    #[error(transparent)]
+    Wave(#[from] crate::waves::WaveError),
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
 //! - [`statics`]: equilibrium family, feasible tension intervals, tension allocation and the
 //!   holdable workspace (Eq. 28–40);
+//! - [`waves`]: sea spectra, dispersion, irregular-sea synthesis, RAOs and vessel motion;
 //! - [`ode`]: the ODE system and stepper traits and the integrators.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
@@ -50,6 +51,7 @@ pub mod ode;
 mod scalar;
 pub mod statics;
 pub mod tagline;
+pub mod waves;
 
 pub use error::{Error, KinematicsError, ParamError};
 pub use scalar::{lit, to_f64, Scalar};
