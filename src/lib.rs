@@ -10,6 +10,7 @@
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
 //! - [`statics`]: equilibrium family, feasible tension intervals, tension allocation and the
 //!   holdable workspace (Eq. 28–40);
+//! - [`waves`]: sea spectra, dispersion, irregular-sea synthesis, RAOs and vessel motion;
 //! - [`ode`]: the ODE system and stepper traits and the integrators;
 //! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane;
 //! - [`control`]: tagline tension laws; [`simulation`]: the closed loop; [`metrics`]: the
@@ -57,6 +58,7 @@ pub mod simulation;
 pub mod statics;
 pub mod swing;
 pub mod tagline;
+pub mod waves;
 
 pub use error::{Error, KinematicsError, ParamError};
 pub use scalar::{lit, to_f64, Scalar};
