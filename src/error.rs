@@ -184,6 +184,12 @@ pub enum Error {
     /// Sea-state, RAO-table or vessel-motion error.
     #[error(transparent)]
     Wave(#[from] crate::waves::WaveError),
+    /// The swing model could not be evaluated (singular coordinates, zero-length line, …).
+    #[error(transparent)]
+    Swing(#[from] crate::swing::SwingError),
+    /// A closed-loop run failed.
+    #[error(transparent)]
+    Simulation(#[from] crate::simulation::SimError),
 }
 
 #[cfg(test)]

@@ -459,7 +459,7 @@ where
     let n_samples = {
         let n = to_f64(config.duration / ts);
         // Round to the nearest whole sample count (duration is a multiple of ts up to rounding).
-        (n + 0.5).max(1.0).min(1e9) as u64
+        (n + 0.5).clamp(1.0, 1e9) as u64
     };
     let mut y = WinchState::zeros();
     y.fixed_rows_mut::<4>(0).copy_from(&initial);
