@@ -2,6 +2,9 @@
 //! events against closed forms, dense output, the driver's sample/stop-time contract, errors,
 //! and no-panic properties.
 
+// The Arenstorf constants are quoted with all the digits Hairer publishes.
+#![allow(clippy::excessive_precision)]
+
 use core::convert::Infallible;
 
 use nalgebra::SVector;
@@ -428,7 +431,7 @@ fn bouncing_ball_impacts_match_the_geometric_series() {
             out.t
         );
         t = out.t;
-        y[1] = -e * y[1];
+        y[1] *= -e;
         expected += 2.0 * e.powi(n + 1) * v1 / G;
     }
 }

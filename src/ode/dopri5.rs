@@ -86,7 +86,7 @@ pub struct Tolerances<T> {
 }
 
 impl<T: Scalar> Tolerances<T> {
-    /// Relative tolerance `rtol` [-] and absolute tolerance `atol` [units of y], both ≥ 0 and
+    /// Relative tolerance `rtol` \[-\] and absolute tolerance `atol` \[units of y\], both ≥ 0 and
     /// not both zero.
     ///
     /// # Errors
@@ -127,8 +127,8 @@ impl<T: Scalar> Tolerances<T> {
 /// | `beta` (PI, Hairer's β) | 0.04 | [0, 0.2] |
 /// | `fac_min` (smallest `h_new / h`) | 0.2 | (0, 1] |
 /// | `fac_max` (largest `h_new / h`) | 10 | [1, 1e6] |
-/// | `h_min` [s] | 0 | ≥ 0, ≤ `h_max` |
-/// | `h_max` [s] | +∞ | > 0 |
+/// | `h_min` \[s\] | 0 | ≥ 0, ≤ `h_max` |
+/// | `h_max` \[s\] | +∞ | > 0 |
 /// | `max_rejects` (consecutive, per step) | 100 | ≥ 1 |
 ///
 /// # Example
@@ -201,7 +201,7 @@ impl<T: Scalar> StepControl<T> {
         Ok(self)
     }
 
-    /// Sets the smallest step size [s]; a shorter step (other than one landing on a stop time)
+    /// Sets the smallest step size \[s\]; a shorter step (other than one landing on a stop time)
     /// is a [`OdeError::StepSizeUnderflow`].
     ///
     /// # Errors
@@ -216,7 +216,7 @@ impl<T: Scalar> StepControl<T> {
         Ok(self)
     }
 
-    /// Sets the largest step size [s] (`+∞` allowed).
+    /// Sets the largest step size \[s\] (`+∞` allowed).
     ///
     /// # Errors
     /// [`ParamError::NotPositive`] unless `h_max > 0` (NaN included), or
@@ -250,13 +250,13 @@ impl<T: Scalar> StepControl<T> {
         Ok(self)
     }
 
-    /// The largest step size [s].
+    /// The largest step size \[s\].
     #[must_use]
     pub fn h_max(&self) -> T {
         self.h_max
     }
 
-    /// The smallest step size [s].
+    /// The smallest step size \[s\].
     #[must_use]
     pub fn h_min(&self) -> T {
         self.h_min
@@ -394,7 +394,7 @@ impl<T: Scalar, const N: usize> Dopri5<T, N> {
         }
     }
 
-    /// The step size the next step will try [s], once known (after a step, or a hint).
+    /// The step size the next step will try \[s\], once known (after a step, or a hint).
     #[must_use]
     pub fn next_step(&self) -> Option<T> {
         self.h_next
@@ -424,7 +424,7 @@ impl<T: Scalar, const N: usize> Dopri5<T, N> {
         self.tol
     }
 
-    /// The size of the last accepted step [s], if any.
+    /// The size of the last accepted step \[s\], if any.
     #[must_use]
     pub fn last_step(&self) -> Option<T> {
         self.has_step.then_some(self.h_last)

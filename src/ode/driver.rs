@@ -21,6 +21,11 @@ use crate::error::check;
 use crate::{lit, to_f64, ParamError, Scalar};
 
 /// Default step limit per call: 10⁶ accepted steps (a 60 s run at h = 1 ms takes 6·10⁴).
+///
+/// # Example
+/// ```
+/// assert_eq!(ttas::ode::Options::<f64>::new().max_steps(), ttas::ode::DEFAULT_MAX_STEPS);
+/// ```
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
 
 /// Largest number of evaluations spent locating one event.
@@ -89,7 +94,7 @@ impl<'a, T: Scalar> Options<'a, T> {
         }
     }
 
-    /// Sample times [s], sorted; those in `[t0, t_end]` go to [`Observer::sample`].
+    /// Sample times \[s\], sorted; those in `[t0, t_end]` go to [`Observer::sample`].
     ///
     /// # Errors
     /// [`ParamError::NotFinite`] for a non-finite time, [`ParamError::Inconsistent`] when
@@ -100,7 +105,7 @@ impl<'a, T: Scalar> Options<'a, T> {
         Ok(self)
     }
 
-    /// Samples at `start + k·period` [s], `k = 0, 1, …` (computed by multiplication, so no
+    /// Samples at `start + k·period` \[s\], `k = 0, 1, …` (computed by multiplication, so no
     /// drift).
     ///
     /// # Errors
@@ -112,7 +117,7 @@ impl<'a, T: Scalar> Options<'a, T> {
         Ok(self)
     }
 
-    /// Stop times [s], sorted: steps land on each one in `(t0, t_end)` exactly (controller
+    /// Stop times \[s\], sorted: steps land on each one in `(t0, t_end)` exactly (controller
     /// sample instants, known discontinuities of `f` in `t`).
     ///
     /// # Errors
@@ -139,7 +144,7 @@ impl<'a, T: Scalar> Options<'a, T> {
         Ok(self)
     }
 
-    /// Width [s] of the final bracket of an event's location (default: 4 ε (|t_prev| + |t|),
+    /// Width \[s\] of the final bracket of an event's location (default: 4 ε (|t_prev| + |t|),
     /// a few ulps).
     ///
     /// # Errors
@@ -208,6 +213,27 @@ impl<T: Scalar, const N: usize, F: FnMut(T, &SVector<T, N>)> Observer<T, N> for 
 }
 
 /// Why an [`integrate`] call returned successfully.
+///
+/// # Example
+/// ```
+/// use nalgebra::SVector;
+/// use ttas::ode::{integrate, Action, Direction, Event, ExplicitRk, OdeSystem, Options, Reason};
+/// struct Drift;
+/// impl OdeSystem<f64, 1> for Drift {
+///     type Error = core::convert::Infallible;
+///     fn rhs(&self, _t: f64, _y: &SVector<f64, 1>, d: &mut SVector<f64, 1>) -> Result<(), Self::Error> {
+///         d[0] = 2.0;
+///         Ok(())
+///     }
+/// }
+/// let at_one = Event::new(|_t: f64, y: &SVector<f64, 1>| y[0] - 1.0, Direction::Rising, Action::Stop);
+/// let mut y = SVector::<f64, 1>::zeros();
+/// let out = integrate(&mut ExplicitRk::rk4(0.1)?, &Drift, 0.0, &mut y, 3.0, &Options::new(), &mut (), &[at_one])?;
+/// let Reason::Event { index, t, y: at } = out.reason else { panic!("no event") };
+/// assert_eq!(index, 0);
+/// assert!((t - 0.5).abs() < 1e-12 && (at[0] - 1.0).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Reason<T: Scalar, const N: usize> {
     /// `t_end` was reached.
@@ -216,7 +242,7 @@ pub enum Reason<T: Scalar, const N: usize> {
     Event {
         /// Index of the event in its set.
         index: usize,
-        /// Located event time [s].
+        /// Located event time \[s\].
         t: T,
         /// State at the event.
         y: SVector<T, N>,
@@ -224,9 +250,30 @@ pub enum Reason<T: Scalar, const N: usize> {
 }
 
 /// The result of an [`integrate`] call.
+///
+/// # Example
+/// ```
+/// use nalgebra::SVector;
+/// use ttas::ode::{integrate, Dopri5, OdeSystem, Options, Reason, Tolerances};
+/// struct Decay;
+/// impl OdeSystem<f64, 1> for Decay {
+///     type Error = core::convert::Infallible;
+///     fn rhs(&self, _t: f64, y: &SVector<f64, 1>, d: &mut SVector<f64, 1>) -> Result<(), Self::Error> {
+///         *d = -*y;
+///         Ok(())
+///     }
+/// }
+/// let mut s = Dopri5::new(Tolerances::new(1e-8, 1e-8)?);
+/// let mut y = SVector::<f64, 1>::new(1.0);
+/// let out = integrate(&mut s, &Decay, 0.0, &mut y, 1.0, &Options::new(), &mut (), &())?;
+/// assert_eq!((out.t, out.reason), (1.0, Reason::Finished));
+/// // f(t0), HINIT's trial, and six per attempted step (FSAL saves the seventh).
+/// assert_eq!(out.stats.n_eval, 2 + 6 * (out.stats.n_accepted + out.stats.n_rejected));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome<T: Scalar, const N: usize> {
-    /// Where the integration ended [s]: `t_end` exactly, or the event time.
+    /// Where the integration ended \[s\]: `t_end` exactly, or the event time.
     pub t: T,
     /// Why it ended.
     pub reason: Reason<T, N>,

@@ -7,7 +7,7 @@
 
 use crate::ParamError;
 
-/// An integration failure: where it happened (`t` [s], `h` [s]) and why.
+/// An integration failure: where it happened (`t` \[s\], `h` \[s\]) and why.
 ///
 /// `Copy` and `PartialEq` whenever the model error `E` is.
 ///
@@ -24,7 +24,7 @@ pub enum OdeError<E> {
     /// The model reported leaving its domain when evaluated at time `t`.
     #[error("model error at t = {t} s: {error:?}")]
     Model {
-        /// Time of the failing evaluation [s] (a trial stage time, not necessarily a step end).
+        /// Time of the failing evaluation \[s\] (a trial stage time, not necessarily a step end).
         t: f64,
         /// The model's own error.
         error: E,
@@ -33,21 +33,21 @@ pub enum OdeError<E> {
     /// `max_rejects` times in a row.
     #[error("step size underflow at t = {t} s (h = {h} s)")]
     StepSizeUnderflow {
-        /// Time of the last accepted step [s].
+        /// Time of the last accepted step \[s\].
         t: f64,
-        /// The step size that was too small [s].
+        /// The step size that was too small \[s\].
         h: f64,
     },
     /// The state or its derivative is NaN or infinite at an accepted point.
     #[error("non-finite state or derivative at t = {t} s")]
     NonFinite {
-        /// Time of the non-finite state [s].
+        /// Time of the non-finite state \[s\].
         t: f64,
     },
     /// The driver took its maximum number of steps before reaching `t_end`.
     #[error("step limit reached at t = {t} s after {steps} steps")]
     StepLimit {
-        /// Time reached [s]; the caller's state holds the solution there.
+        /// Time reached \[s\]; the caller's state holds the solution there.
         t: f64,
         /// Number of accepted steps taken in this call.
         steps: u64,
@@ -57,7 +57,7 @@ pub enum OdeError<E> {
     EventNotFinite {
         /// Index of the event function in its set.
         index: usize,
-        /// Time of the evaluation [s].
+        /// Time of the evaluation \[s\].
         t: f64,
     },
     /// Dense output was requested before any step was accepted (or after a failed step).
@@ -69,7 +69,7 @@ pub enum OdeError<E> {
 }
 
 impl<E> OdeError<E> {
-    /// The time [s] the error refers to, when it has one.
+    /// The time \[s\] the error refers to, when it has one.
     ///
     /// # Example
     /// ```

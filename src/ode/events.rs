@@ -9,9 +9,12 @@
 //!
 //! A zero at the start of a step is never an event (it was reported at the end of the previous
 //! step, or the run started there), so an event exactly on a step end — a stop time — is
-//! reported once, and restarting from a returned event state does not fire it again. Two
-//! crossings inside one step cancel and go unseen: bound the step (`StepControl::with_h_max`)
-//! if `g` can oscillate faster than the solution. Reference: Hairer I, §II.6 (dense output and
+//! reported once. At the start of each driver call the reference sign is taken a hundred
+//! location tolerances after `t0` (on the dense output), so restarting from a returned event
+//! state neither fires that event again nor hides the next crossing in the same step (a ball
+//! bouncing off the ground with the velocity flipped by the caller). Two crossings inside one
+//! step cancel and go unseen: bound the step (`StepControl::with_h_max`) if `g` can oscillate
+//! faster than the solution. Reference: Hairer I, §II.6 (dense output and
 //! event location); Dowell & Jarratt (1971) for the Illinois method.
 
 use nalgebra::SVector;
@@ -331,7 +334,7 @@ mod tests {
     #[test]
     fn illinois_stops_at_exact_zero_and_propagates_errors() {
         let r = illinois(0.0, -1.0, 1.0, 0.0, 1e-12, 100, |_| Ok::<f64, ()>(1.0)).unwrap();
-        assert_eq!(r, 1.0);
+        assert_eq!(r.to_bits(), 1f64.to_bits());
         let e = illinois(0.0, -1.0, 1.0, 1.0, 1e-12, 100, |_| Err::<f64, u8>(7));
         assert_eq!(e, Err(7));
     }

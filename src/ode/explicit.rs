@@ -50,7 +50,8 @@ pub struct ExplicitRk<T: Scalar, const N: usize, const S: usize> {
     c: [T; S],
     h: T,
     stretch: T,
-    k: [SVector<T, N>; S],
+    /// `f(t0, y0)` of the last step (Hermite dense output; first stage).
+    f0: SVector<T, N>,
     /// Start and end of the last accepted step.
     t0: T,
     t1: T,
@@ -64,7 +65,7 @@ pub struct ExplicitRk<T: Scalar, const N: usize, const S: usize> {
 }
 
 impl<T: Scalar, const N: usize, const S: usize> ExplicitRk<T, N, S> {
-    /// A stepper for `tableau` with fixed step `h` [s].
+    /// A stepper for `tableau` with fixed step `h` \[s\].
     ///
     /// # Errors
     /// [`ParamError::NotPositive`] (field `h`) unless `h > 0` and finite; the tableau's own
@@ -72,14 +73,13 @@ impl<T: Scalar, const N: usize, const S: usize> ExplicitRk<T, N, S> {
     pub fn new(tableau: &Tableau<S>, h: T) -> Result<Self, ParamError> {
         tableau.validate()?;
         let h = check::positive("h", h)?;
-        let a = tableau.a().map(|row| row.map(lit::<T>));
         Ok(Self {
-            a,
+            a: tableau.a().map(|row| row.map(lit::<T>)),
             b: tableau.b().map(lit::<T>),
             c: tableau.c().map(lit::<T>),
             h,
             stretch: lit(1.0 + LANDING_STRETCH),
-            k: [SVector::zeros(); S],
+            f0: SVector::zeros(),
             t0: T::zero(),
             t1: T::zero(),
             y0: SVector::zeros(),
@@ -91,13 +91,13 @@ impl<T: Scalar, const N: usize, const S: usize> ExplicitRk<T, N, S> {
         })
     }
 
-    /// The fixed step size [s].
+    /// The fixed step size \[s\].
     #[must_use]
     pub fn step_size(&self) -> T {
         self.h
     }
 
-    /// Changes the fixed step size [s].
+    /// Changes the fixed step size \[s\].
     ///
     /// # Errors
     /// [`ParamError::NotPositive`] unless `h > 0` and finite (the old `h` is kept).
@@ -108,7 +108,7 @@ impl<T: Scalar, const N: usize, const S: usize> ExplicitRk<T, N, S> {
 }
 
 impl<T: Scalar, const N: usize> ExplicitRk<T, N, 1> {
-    /// Explicit Euler with step `h` [s].
+    /// Explicit Euler with step `h` \[s\].
     ///
     /// # Errors
     /// As [`ExplicitRk::new`].
@@ -118,7 +118,7 @@ impl<T: Scalar, const N: usize> ExplicitRk<T, N, 1> {
 }
 
 impl<T: Scalar, const N: usize> ExplicitRk<T, N, 2> {
-    /// Heun's method with step `h` [s].
+    /// Heun's method with step `h` \[s\].
     ///
     /// # Errors
     /// As [`ExplicitRk::new`].
@@ -128,7 +128,7 @@ impl<T: Scalar, const N: usize> ExplicitRk<T, N, 2> {
 }
 
 impl<T: Scalar, const N: usize> ExplicitRk<T, N, 4> {
-    /// The classical fourth-order Runge–Kutta method with step `h` [s].
+    /// The classical fourth-order Runge–Kutta method with step `h` \[s\].
     ///
     /// # Errors
     /// As [`ExplicitRk::new`].
@@ -196,36 +196,38 @@ impl<T: Scalar, const N: usize, const S: usize> Stepper<T, N> for ExplicitRk<T, 
         let reuse = self.f1_valid && t_start == self.t1 && *y == self.y1;
         self.has_step = false;
         self.f1_valid = false;
-        let Some(k0) = self.k.first_mut() else {
-            // S = 0 is rejected by `Tableau::validate` in `new`.
-            return Err(OdeError::NoStep);
-        };
         if reuse {
-            *k0 = self.f1;
+            self.f0 = self.f1;
         } else {
-            sys.rhs(t_start, y, k0).map_err(model(t_start))?;
+            sys.rhs(t_start, y, &mut self.f0).map_err(model(t_start))?;
             self.stats.n_eval += 1;
-            if !all_finite(k0) {
+            if !all_finite(&self.f0) {
                 return Err(OdeError::NonFinite { t: to_f64(t_start) });
             }
         }
-        // Stages 2..S.
-        for (i, (row, &ci)) in self.a.iter().zip(self.c.iter()).enumerate().skip(1) {
-            let (done, rest) = self.k.split_at_mut(i);
-            let Some(ki) = rest.first_mut() else {
-                break; // unreachable: i < S
-            };
+        // Stages 2..S in a local array (registers after unrolling); index loops with bounds
+        // fixed by `S` unroll completely, which iterator chains over a triangle do not.
+        // `S ≥ 1`: `new` rejects empty tableaux, so `k[0]` exists.
+        let mut k = [SVector::<T, N>::zeros(); S];
+        k[0] = self.f0;
+        #[allow(clippy::needless_range_loop)]
+        for i in 1..S {
             let mut yi = *y;
-            for (kj, &aij) in done.iter().zip(row.iter()) {
-                yi.axpy(h * aij, kj, T::one());
+            for j in 0..i {
+                let aij = self.a[i][j];
+                // Skip structural zeros (RK4 has three): a predictable branch is cheaper than
+                // a vector multiply-add.
+                if aij != T::zero() {
+                    yi += k[j] * (h * aij);
+                }
             }
-            let ti = t_start + ci * h;
-            sys.rhs(ti, &yi, ki).map_err(model(ti))?;
+            let ti = t_start + self.c[i] * h;
+            sys.rhs(ti, &yi, &mut k[i]).map_err(model(ti))?;
         }
         self.stats.n_eval += (S - 1) as u64;
         let mut y1 = *y;
-        for (kj, &bj) in self.k.iter().zip(self.b.iter()) {
-            y1.axpy(h * bj, kj, T::one());
+        for (kj, &bj) in k.iter().zip(self.b.iter()) {
+            y1 += kj * (h * bj);
         }
         let t_end = if landed { t_limit } else { t_start + h };
         if !all_finite(&y1) {
@@ -268,7 +270,7 @@ impl<T: Scalar, const N: usize, const S: usize> Stepper<T, N> for ExplicitRk<T, 
         let one = T::one();
         let two = one + one;
         let dy = self.y1 - self.y0;
-        let f0 = self.k.first().copied().unwrap_or_else(SVector::zeros);
+        let f0 = self.f0;
         // u(θ) = (1−θ)y0 + θy1 + θ(θ−1)((1−2θ)(y1−y0) + (θ−1)h f0 + θ h f1)
         let bracket = dy * (one - two * theta) + f0 * ((theta - one) * h) + self.f1 * (theta * h);
         *out = self.y0 * (one - theta) + self.y1 * theta + bracket * (theta * (theta - one));

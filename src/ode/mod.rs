@@ -69,6 +69,10 @@
 //! plus a few nanoseconds; dense output (only when samples or events need it) is the cubic
 //! Hermite interpolant, whose end derivative is reused as the next step's first stage.
 
+// Checks are written `!(a > b)` on purpose: NaN fails every comparison, so a NaN argument is
+// rejected by the same test as an out-of-range one.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod dopri5;
 mod driver;
 mod error;
@@ -172,9 +176,9 @@ impl Stats {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepInfo<T> {
-    /// Start time of the step [s].
+    /// Start time of the step \[s\].
     pub t_prev: T,
-    /// Size of the step [s].
+    /// Size of the step \[s\].
     pub h: T,
     /// Error norm of the accepted step (≤ 1 for adaptive methods; 0 for fixed-step methods).
     pub err: T,

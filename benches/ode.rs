@@ -1,0 +1,241 @@
+//! ODE benches: Dopri5 against `ode_solvers` on the Arenstorf orbit at equal tolerances, the
+//! per-step overhead of fixed-step RK4 over its four RHS calls on 4-state systems, and the
+//! 50 Hz sample-and-hold driver pattern. Figures are logged in `docs/benchmarks.md`.
+//!
+//! Run: `cargo bench --bench ode -- --warm-up-time 1 --measurement-time 3`.
+
+// The Arenstorf constants are quoted with all the digits Hairer publishes.
+#![allow(clippy::excessive_precision)]
+
+use core::convert::Infallible;
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::SVector;
+use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Stepper, Tolerances};
+
+const MU: f64 = 0.012277471;
+const T_ARENSTORF: f64 = 17.065_216_560_157_962_558_891_720_624_9;
+
+fn y0() -> SVector<f64, 4> {
+    SVector::<f64, 4>::new(0.994, 0.0, 0.0, -2.001_585_106_379_082_522_405_378_622_24)
+}
+
+/// Arenstorf orbit, one shared RHS for both crates.
+#[inline]
+fn arenstorf(y: &SVector<f64, 4>, d: &mut SVector<f64, 4>) {
+    let md = 1.0 - MU;
+    let r1 = ((y[0] + MU).powi(2) + y[1].powi(2)).powf(1.5);
+    let r2 = ((y[0] - md).powi(2) + y[1].powi(2)).powf(1.5);
+    d[0] = y[2];
+    d[1] = y[3];
+    d[2] = y[0] + 2.0 * y[3] - md * (y[0] + MU) / r1 - MU * (y[0] - md) / r2;
+    d[3] = y[1] - 2.0 * y[2] - md * y[1] / r1 - MU * y[1] / r2;
+}
+
+struct Ours;
+impl OdeSystem<f64, 4> for Ours {
+    type Error = Infallible;
+    fn rhs(&self, _t: f64, y: &SVector<f64, 4>, d: &mut SVector<f64, 4>) -> Result<(), Infallible> {
+        arenstorf(y, d);
+        Ok(())
+    }
+}
+
+struct Theirs;
+impl ode_solvers::System<f64, ode_solvers::Vector4<f64>> for Theirs {
+    fn system(&self, _t: f64, y: &ode_solvers::Vector4<f64>, d: &mut ode_solvers::Vector4<f64>) {
+        arenstorf(y, d);
+    }
+}
+
+/// Two coupled oscillators: a cheap 4-state RHS that makes stepper overhead visible.
+struct Coupled;
+impl OdeSystem<f64, 4> for Coupled {
+    type Error = Infallible;
+    #[inline]
+    fn rhs(&self, _t: f64, y: &SVector<f64, 4>, d: &mut SVector<f64, 4>) -> Result<(), Infallible> {
+        *d = SVector::<f64, 4>::new(y[2], y[3], -y[0] + 0.1 * y[1], -2.0 * y[1] + 0.1 * y[0]);
+        Ok(())
+    }
+}
+
+fn dopri5_vs_ode_solvers(c: &mut Criterion) {
+    for tol in [1e-7, 1e-10] {
+        let mut g = c.benchmark_group(format!("arenstorf_tol_{tol:e}"));
+        g.bench_function("ttas_dopri5", |b| {
+            b.iter(|| {
+                let mut s = Dopri5::new(Tolerances::new(black_box(tol), tol).unwrap());
+                let mut y = black_box(y0());
+                integrate(
+                    &mut s,
+                    &Ours,
+                    0.0,
+                    &mut y,
+                    T_ARENSTORF,
+                    &Options::new(),
+                    &mut (),
+                    &(),
+                )
+                .unwrap();
+                y
+            })
+        });
+        g.bench_function("ode_solvers_dopri5", |b| {
+            b.iter(|| {
+                let mut s = ode_solvers::Dopri5::new(
+                    Theirs,
+                    0.0,
+                    T_ARENSTORF,
+                    1.0,
+                    black_box(y0()),
+                    black_box(tol),
+                    tol,
+                );
+                s.set_output(ode_solvers::OutputType::Sparse);
+                s.integrate().unwrap()
+            })
+        });
+        g.finish();
+    }
+}
+
+fn rk4_overhead(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rk4_step_4_states");
+    let inf = f64::INFINITY;
+    // Coupled oscillators (cheap RHS).
+    g.bench_function("coupled_rk4_step", |b| {
+        let mut s = ExplicitRk::rk4(1e-3).unwrap();
+        let (mut t, mut y) = (0.0, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5));
+        b.iter(|| {
+            s.step(&Coupled, &mut t, black_box(&mut y), inf).unwrap();
+        })
+    });
+    // Reference: RK4 written out by hand for this system (no tableau, no checks, no cache).
+    g.bench_function("coupled_handwritten_rk4_step", |b| {
+        let (mut t, mut y) = (0.0, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5));
+        let h = 1e-3;
+        b.iter(|| {
+            let y = black_box(&mut y);
+            let mut k1 = SVector::zeros();
+            let mut k2 = SVector::zeros();
+            let mut k3 = SVector::zeros();
+            let mut k4 = SVector::zeros();
+            Coupled.rhs(t, y, &mut k1).unwrap();
+            Coupled
+                .rhs(t + 0.5 * h, &(*y + k1 * (0.5 * h)), &mut k2)
+                .unwrap();
+            Coupled
+                .rhs(t + 0.5 * h, &(*y + k2 * (0.5 * h)), &mut k3)
+                .unwrap();
+            Coupled.rhs(t + h, &(*y + k3 * h), &mut k4).unwrap();
+            *y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+            t += h;
+        })
+    });
+    g.bench_function("coupled_4_rhs_calls", |b| {
+        let y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5);
+        let mut d = SVector::zeros();
+        b.iter(|| {
+            for _ in 0..4 {
+                Coupled.rhs(0.0, black_box(&y), black_box(&mut d)).unwrap();
+            }
+        })
+    });
+    // The same four calls chained the way RK4 chains its stages (each input built from the
+    // previous output by one axpy): the latency floor of any RK4 step on this RHS.
+    g.bench_function("coupled_4_chained_rhs_calls", |b| {
+        let y = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5);
+        let mut d = SVector::zeros();
+        b.iter(|| {
+            let y = black_box(&y);
+            let mut yi = *y;
+            for _ in 0..4 {
+                Coupled.rhs(0.0, &yi, &mut d).unwrap();
+                yi = y + d * 5e-4;
+            }
+            yi
+        })
+    });
+    // Arenstorf (expensive RHS, powf).
+    g.bench_function("arenstorf_rk4_step", |b| {
+        let mut s = ExplicitRk::rk4(1e-5).unwrap();
+        let (mut t, mut y) = (0.0, y0());
+        b.iter(|| {
+            if t > 1.0 {
+                (t, y) = (0.0, y0());
+            }
+            s.step(&Ours, &mut t, black_box(&mut y), inf).unwrap();
+        })
+    });
+    g.bench_function("arenstorf_4_rhs_calls", |b| {
+        let y = y0();
+        let mut d = SVector::zeros();
+        b.iter(|| {
+            for _ in 0..4 {
+                Ours.rhs(0.0, black_box(&y), black_box(&mut d)).unwrap();
+            }
+        })
+    });
+    g.finish();
+}
+
+fn sample_and_hold(c: &mut Criterion) {
+    // 60 s at h = 1 ms through the driver, one call per 20 ms controller interval (3000 calls,
+    // 60 000 steps, each call resets the derivative cache as a changed input requires).
+    let mut g = c.benchmark_group("driver_60s");
+    g.sample_size(10);
+    g.bench_function("rk4_1ms_50hz_calls", |b| {
+        b.iter(|| {
+            let mut s = ExplicitRk::rk4(1e-3).unwrap();
+            let (mut t, mut y) = (0.0, black_box(SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5)));
+            for k in 1..=3000 {
+                let t_next = f64::from(k) * 0.02;
+                t = integrate(
+                    &mut s,
+                    &Coupled,
+                    t,
+                    &mut y,
+                    t_next,
+                    &Options::new(),
+                    &mut (),
+                    &(),
+                )
+                .unwrap()
+                .t;
+            }
+            y
+        })
+    });
+    g.bench_function("dopri5_1e-8_50hz_calls", |b| {
+        b.iter(|| {
+            let mut s = Dopri5::new(Tolerances::new(1e-8, 1e-8).unwrap());
+            let (mut t, mut y) = (0.0, black_box(SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5)));
+            for k in 1..=3000 {
+                let t_next = f64::from(k) * 0.02;
+                t = integrate(
+                    &mut s,
+                    &Coupled,
+                    t,
+                    &mut y,
+                    t_next,
+                    &Options::new(),
+                    &mut (),
+                    &(),
+                )
+                .unwrap()
+                .t;
+            }
+            y
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    dopri5_vs_ode_solvers,
+    rk4_overhead,
+    sample_and_hold
+);
+criterion_main!(benches);
