@@ -8,7 +8,8 @@
 //!   position, velocity and acceleration of crane-fixed points;
 //! - [`geometry`]: the crane's jib points D, E, F, H, M, N, R, S (Eq. 10–14, Table 1);
 //! - [`tagline`]: tagline lengths, pull directions and length rates (Eq. 15–18);
-//! - [`ode`]: the ODE system and stepper traits and the integrators.
+//! - [`ode`]: the ODE system and stepper traits, explicit Runge–Kutta tableaux, adaptive
+//!   Dormand–Prince 5(4) with dense output, and a driver with stop times, samples and events.
 //!
 //! The core is `no_std` (build with `--no-default-features --features libm`) and allocates
 //! nothing. Everything is generic over one float bound, [`Scalar`] (`f32` and `f64`).

@@ -956,9 +956,14 @@ proptest! {
     /// endless loop (the step limit bounds the work of each call).
     #[test]
     fn never_panics(rtol in any_f64(), atol in any_f64(), h in any_f64(), y0 in any_f64(),
-                    v0 in any_f64(), t_end in any_f64(), omega in any_f64()) {
+                    v0 in any_f64(), t_end in any_f64(), omega in any_f64(),
+                    start in any_f64(),
+                    period in prop_oneof![1e-2..10.0_f64, Just(f64::NAN), Just(0.0), -1.0..0.0_f64]) {
         let osc = Oscillator { omega };
-        let opts = Options::new().with_max_steps(2000).unwrap();
+        let mut opts = Options::new().with_max_steps(2000).unwrap();
+        if let Ok(o) = opts.with_sample_period(start, period) {
+            opts = o;
+        }
         let ev = Event::new(|_t: f64, y: &SVector<f64, 2>| y[0], Direction::Both, Action::Continue);
         if let Ok(tol) = Tolerances::new(rtol, atol) {
             let mut s = Dopri5::new(tol);

@@ -301,11 +301,13 @@ impl<'a, T: Scalar> SampleCursor<'a, T> {
                     0
                 };
                 let at = |k: usize| start + lit::<T>(k as f64) * period;
-                while at(k) < t0 && k < usize::MAX {
-                    k += 1;
-                }
-                while k > 0 && at(k - 1) >= t0 {
-                    k -= 1;
+                // The estimate is off by rounding only: a few corrections suffice.
+                for _ in 0..8 {
+                    if at(k) < t0 {
+                        k = k.saturating_add(1);
+                    } else if k > 0 && at(k - 1) >= t0 {
+                        k -= 1;
+                    }
                 }
                 k
             }
@@ -459,6 +461,19 @@ where
     }
     if !all_finite(y) {
         return Err(OdeError::NonFinite { t: to_f64(t0) });
+    }
+    if let Samples::Every { start, period } = options.samples {
+        // A grid finer than the float resolution would never advance past a time.
+        let scale = start.abs().max(t0.abs()).max(t_end.abs());
+        if !(period > T::default_epsilon() * lit(16.0) * scale) {
+            return Err(ParamError::OutOfRange {
+                field: "sample period (below the resolution of t)",
+                value: to_f64(period),
+                min: to_f64(T::default_epsilon() * lit(16.0) * scale),
+                max: f64::INFINITY,
+            }
+            .into());
+        }
     }
     if !options.keep_derivative {
         stepper.reset();
