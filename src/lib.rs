@@ -11,7 +11,8 @@
 //! - [`statics`]: equilibrium family, feasible tension intervals, tension allocation and the
 //!   holdable workspace (Eq. 28–40);
 //! - [`waves`]: sea spectra, dispersion, irregular-sea synthesis, RAOs and vessel motion;
-//! - [`ode`]: the ODE system and stepper traits and the integrators;
+//! - [`ode`]: the ODE system and stepper traits, explicit Runge–Kutta tableaux, adaptive
+//!   Dormand–Prince 5(4) with dense output, and a driver with stop times, samples and events;
 //! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane;
 //! - [`control`]: tagline tension laws; [`simulation`]: the closed loop; [`metrics`]: the
 //!   paper's swing measures.

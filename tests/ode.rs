@@ -2,6 +2,9 @@
 //! events against closed forms, dense output, the driver's sample/stop-time contract, errors,
 //! and no-panic properties.
 
+// The Arenstorf constants are quoted with all the digits Hairer publishes.
+#![allow(clippy::excessive_precision)]
+
 use core::convert::Infallible;
 
 use nalgebra::SVector;
@@ -428,7 +431,7 @@ fn bouncing_ball_impacts_match_the_geometric_series() {
             out.t
         );
         t = out.t;
-        y[1] = -e * y[1];
+        y[1] *= -e;
         expected += 2.0 * e.powi(n + 1) * v1 / G;
     }
 }
@@ -953,9 +956,14 @@ proptest! {
     /// endless loop (the step limit bounds the work of each call).
     #[test]
     fn never_panics(rtol in any_f64(), atol in any_f64(), h in any_f64(), y0 in any_f64(),
-                    v0 in any_f64(), t_end in any_f64(), omega in any_f64()) {
+                    v0 in any_f64(), t_end in any_f64(), omega in any_f64(),
+                    start in any_f64(),
+                    period in prop_oneof![1e-2..10.0_f64, Just(f64::NAN), Just(0.0), -1.0..0.0_f64]) {
         let osc = Oscillator { omega };
-        let opts = Options::new().with_max_steps(2000).unwrap();
+        let mut opts = Options::new().with_max_steps(2000).unwrap();
+        if let Ok(o) = opts.with_sample_period(start, period) {
+            opts = o;
+        }
         let ev = Event::new(|_t: f64, y: &SVector<f64, 2>| y[0], Direction::Both, Action::Continue);
         if let Ok(tol) = Tolerances::new(rtol, atol) {
             let mut s = Dopri5::new(tol);
