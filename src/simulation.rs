@@ -293,6 +293,8 @@ pub struct SimReport<T: Scalar> {
     pub saturated_samples: u64,
     /// Located crossings of the winch speed limit (all lines).
     pub speed_limit_events: u64,
+    /// Time of the first located speed-limit crossing [s] and its tagline index (0–2).
+    pub first_speed_event: Option<(f64, usize)>,
     /// Smallest hoist tension over the samples \[N\].
     pub min_hoist_tension: T,
     /// Smallest actual tagline tension over the samples \[N\].
@@ -370,12 +372,16 @@ impl<T: Scalar, S: ShipMotionSource<T>> EventSet<T, 7, 5> for SwingEvents<'_, T,
 /// Counts the record-and-continue events.
 struct EventCounter {
     speed: u64,
+    first: Option<(f64, usize)>,
 }
 
 impl<T: Scalar> Observer<T, 7> for EventCounter {
-    fn event(&mut self, index: usize, _t: T, _y: &WinchState<T>) {
+    fn event(&mut self, index: usize, t: T, _y: &WinchState<T>) {
         if index >= 2 {
             self.speed += 1;
+            if self.first.is_none() {
+                self.first = Some((to_f64(t), index - 2));
+            }
         }
     }
 }
@@ -474,12 +480,16 @@ where
         t_end: T::zero(),
         saturated_samples: 0,
         speed_limit_events: 0,
+        first_speed_event: None,
         min_hoist_tension: lit(f64::MAX),
         min_tension: lit(f64::MAX),
         max_tension: lit(f64::MIN),
         stats: Stats::default(),
     };
-    let mut counter = EventCounter { speed: 0 };
+    let mut counter = EventCounter {
+        speed: 0,
+        first: None,
+    };
     let options = Options::new();
     let mut t = T::zero();
     for k in 0..n_samples {
@@ -510,6 +520,7 @@ where
             };
             report.t_end = te;
             report.speed_limit_events = counter.speed;
+            report.first_speed_event = counter.first;
             // The state at the event is valid up to the threshold: deliver it as a last sample.
             emit(&sys, te, &y, config, &mut report, observer)?;
             return Ok(report);
@@ -522,6 +533,7 @@ where
     emit(&sys, t, &y, config, &mut report, observer)?;
     report.t_end = t;
     report.speed_limit_events = counter.speed;
+    report.first_speed_event = counter.first;
     Ok(report)
 }
 

@@ -110,8 +110,27 @@ impl<S: ShipMotionSource<f64>> AngleDamper<S> {
 }
 
 fn compare(condition: u8, l: f64, law: TensionLawKind, theta0: f64, psi0: f64) -> (f64, f64) {
+    compare_with(
+        condition,
+        HoistProfile::constant(l).unwrap(),
+        law,
+        theta0,
+        psi0,
+        60.0,
+    )
+}
+
+fn compare_with(
+    condition: u8,
+    hoist: HoistProfile<f64>,
+    law: TensionLawKind,
+    theta0: f64,
+    psi0: f64,
+    duration: f64,
+) -> (f64, f64) {
     let ship = SineExcitation::<f64>::paper_condition(condition).unwrap();
-    let hoist = HoistProfile::constant(l).unwrap();
+    let l = hoist.at(0.0)[0];
+    let l_dot = hoist.at(0.0)[1];
     let crane = Crane::paper();
     let config = CraneConfig::paper();
     let model = SwingModel::new(crane, config, SwingParams::paper(), hoist, ship);
@@ -127,7 +146,7 @@ fn compare(condition: u8, l: f64, law: TensionLawKind, theta0: f64, psi0: f64) -
     };
     let mut q = SwingState::new(theta0, psi0, 0.0, 0.0);
     let d0 = crane.kinematics(&ship.ship_motion(0.0), &config).jib_head;
-    let p0 = ttas::swing::payload_motion(&d0, [theta0, psi0, 0.0, 0.0], [l, 0.0, 0.0]);
+    let p0 = ttas::swing::payload_motion(&d0, [theta0, psi0, 0.0, 0.0], [l, l_dot, 0.0]);
     let mut y = SVector::<f64, 6>::from_column_slice(&[
         p0.position.x,
         p0.position.y,
@@ -148,7 +167,8 @@ fn compare(condition: u8, l: f64, law: TensionLawKind, theta0: f64, psi0: f64) -
     };
     let f_cart = |t: f64, y: &SVector<f64, 6>| cart.forces(t, y).0;
     let (mut max_angle, mut max_force) = (0.0f64, 0.0f64);
-    for k in 0..60_000 {
+    let steps = (duration / h).round() as usize;
+    for k in 0..steps {
         let t = k as f64 * h;
         q = rk4(&f_ang, t, &q, h);
         y = rk4(&f_cart, t, &y, h);
@@ -210,4 +230,42 @@ fn cartesian_agrees_damper_law_from_swing() {
         assert!(da < 1e-8, "condition {condition}: angle error {da:e}");
         assert!(df < 1e-6, "condition {condition}: F_R error {df:e}");
     }
+}
+
+#[test]
+fn cartesian_agrees_while_hoisting() {
+    // Hoisting at 0.2 m/s from 1.8 m for 5 s (to 0.8 m) and lowering from 0.8 m: the −2 l̇/l
+    // terms of the θ/ψ equations against the Cartesian constraint with l(t), l̇, l̈.
+    for (l0, rate) in [(1.8, -0.2), (0.8, 0.2)] {
+        for condition in 1..=3 {
+            let hoist = HoistProfile::linear(l0, rate).unwrap();
+            let (da, df) = compare_with(
+                condition,
+                hoist,
+                TensionLawKind::Constant([20.0, 15.0, 12.0]),
+                3f64.to_radians(),
+                -2f64.to_radians(),
+                5.0,
+            );
+            assert!(
+                da < 1e-8,
+                "condition {condition}, rate {rate}: angle error {da:e}"
+            );
+            assert!(
+                df < 1e-6,
+                "condition {condition}, rate {rate}: F_R error {df:e}"
+            );
+        }
+    }
+    // And a smooth transfer 1.8 → 0.6 m over 4 s (l̈ ≠ 0).
+    let hoist = HoistProfile::smooth(1.8, 0.6, 0.5, 4.0).unwrap();
+    let (da, df) = compare_with(
+        1,
+        hoist,
+        TensionLawKind::Damper { t0: 20.0, c: 100.0 },
+        0.0,
+        0.0,
+        5.0,
+    );
+    assert!(da < 1e-8 && df < 1e-6, "smooth hoist: {da:e} rad, {df:e} N");
 }
