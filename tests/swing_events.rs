@@ -49,6 +49,7 @@ fn cartesian<S: ShipMotionSource<f64>>(
     let r = p - k.jib_head.position;
     let rd = v - k.jib_head.velocity;
     let rn = r.norm();
+    // Constant rope length l: F_R = m (r·a_free + ṙ·ṙ)/|r| (the l l̈ + l̇² terms vanish).
     let _ = l;
     let f_r = M * (r.dot(&a_free) + rd.dot(&rd)) / rn;
     let acc = a_free + k.jib_head.acceleration - r / rn * (f_r / M);
@@ -59,6 +60,9 @@ fn cartesian<S: ShipMotionSource<f64>>(
     )
 }
 
+/// An event function of the Cartesian state: `g(F_R, L̇, y)`.
+type CartesianEvent<'a> = &'a dyn Fn(f64, [f64; 3], &SVector<f64, 6>) -> f64;
+
 /// Integrates the Cartesian model with RK4 at `h` until `g(F_R, L̇, y)` changes sign from
 /// positive to non-positive; returns the crossing time by linear interpolation.
 fn cartesian_crossing<S: ShipMotionSource<f64>>(
@@ -68,7 +72,7 @@ fn cartesian_crossing<S: ShipMotionSource<f64>>(
     q0: [f64; 4],
     t_end: f64,
     h: f64,
-    g: &dyn Fn(f64, [f64; 3], &SVector<f64, 6>) -> f64,
+    g: CartesianEvent<'_>,
 ) -> Option<f64> {
     let d0 = Crane::paper()
         .kinematics(&ship.ship_motion(0.0), &CraneConfig::paper())
