@@ -293,7 +293,7 @@ pub struct SimReport<T: Scalar> {
     pub saturated_samples: u64,
     /// Located crossings of the winch speed limit (all lines).
     pub speed_limit_events: u64,
-    /// Time of the first located speed-limit crossing [s] and its tagline index (0–2).
+    /// Time of the first located speed-limit crossing \[s\] and its tagline index (0–2).
     pub first_speed_event: Option<(f64, usize)>,
     /// Smallest hoist tension over the samples \[N\].
     pub min_hoist_tension: T,
