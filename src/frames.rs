@@ -145,6 +145,17 @@ impl<T: Scalar> PointMotion<T> {
     }
 }
 
+/// `(sin x, cos x)`, exact `(0, 1)` without evaluating trig when `x` is exactly zero (a level
+/// ship, an unslewed crane: the paper's cases), which saves a third of a step's trig.
+#[inline(always)]
+pub(crate) fn sin_cos<T: Scalar>(x: T) -> (T, T) {
+    if x.is_zero() {
+        (x, T::one())
+    } else {
+        x.sin_cos()
+    }
+}
+
 pub(crate) fn all_finite<T: Scalar>(v: &Vector3<T>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -380,9 +391,9 @@ impl<T: Scalar> ShipMotion<T> {
     /// ```
     #[must_use]
     pub fn frame(&self) -> FrameMotion<T> {
-        let (sa, ca) = self.angle.x.sin_cos();
-        let (sb, cb) = self.angle.y.sin_cos();
-        let (sc, cc) = self.angle.z.sin_cos();
+        let (sa, ca) = sin_cos(self.angle.x);
+        let (sb, cb) = sin_cos(self.angle.y);
+        let (sc, cc) = sin_cos(self.angle.z);
         // Rz(c)·Ry(b)·Rx(a) written out (the generic product costs four times the flops);
         // checked against the product of `rot_z`, `rot_y`, `rot_x` in the unit tests.
         let (sc_sb, cc_sb) = (sc * sb, cc * sb);
@@ -555,7 +566,7 @@ pub fn crane_frame<T: Scalar>(
     order: ChainOrder,
 ) -> FrameMotion<T> {
     let origin = ship.carry(&PointMotion::at_rest(*base_offset));
-    let (s, c) = crane.slew.sin_cos();
+    let (s, c) = sin_cos(crane.slew);
     let ez = Vector3::z();
     let r = &ship.rotation;
     match order {

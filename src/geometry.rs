@@ -683,7 +683,7 @@ impl<T: Scalar> Crane<T> {
     #[must_use]
     pub fn kinematics(&self, ship: &ShipMotion<T>, config: &CraneConfig<T>) -> CraneKinematics<T> {
         let frame = self.frame(ship, config);
-        let (s, c) = config.luff.sin_cos();
+        let (s, c) = crate::frames::sin_cos(config.luff);
         let (rate, acc) = (config.luff_rate, config.luff_acc);
         // Every crane point is p = k + len·[c, 0, s] (see `CraneGeometry::build`), so with the
         // inertial jib direction u = R·[c, 0, s] and its luff derivative w = R·[−s, 0, c]:
@@ -705,6 +705,53 @@ impl<T: Scalar> Crane<T> {
             jib_head: m(PointId::D),
             exits: [m(PointId::F), m(PointId::N), m(PointId::S)],
         }
+    }
+
+    /// The lean variant of [`Crane::kinematics`] for a right-hand side: the jib head's full
+    /// motion (position, velocity, acceleration) and the exit points' *positions* only (their
+    /// velocities and accelerations are not needed to compute the tagline forces).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::Crane;
+    /// use ttas::frames::{CraneConfig, ShipMotion};
+    /// let c = Crane::<f64>::paper();
+    /// let ship = ShipMotion::sine_xy(0.05, 0.1, 1.0, 0.3);
+    /// let full = c.kinematics(&ship, &CraneConfig::paper());
+    /// let (d, exits) = c.jib_head_and_exits(&ship, &CraneConfig::paper());
+    /// assert_eq!(d, full.jib_head);
+    /// assert_eq!(exits[2], full.exits[2].position);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn jib_head_and_exits(
+        &self,
+        ship: &ShipMotion<T>,
+        config: &CraneConfig<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        let frame = self.frame(ship, config);
+        let (s, c) = crate::frames::sin_cos(config.luff);
+        let (rate, acc) = (config.luff_rate, config.luff_acc);
+        let r = &frame.rotation;
+        let (x, z) = (r.column(0).into_owned(), r.column(2).into_owned());
+        let u = x * c + z * s;
+        let w = z * c - x * s;
+        let at = |id: PointId| {
+            let p = &self.geometry.points[id.index()];
+            r * p.k + u * p.a.x
+        };
+        let d = &self.geometry.points[PointId::D.index()];
+        let len = d.a.x;
+        let jib_head = frame.carry_rotated(
+            &(r * d.k + u * len),
+            &(w * (rate * len)),
+            &((w * acc - u * (rate * rate)) * len),
+        );
+        let o = frame.origin.position;
+        (
+            jib_head,
+            [o + at(PointId::F), o + at(PointId::N), o + at(PointId::S)],
+        )
     }
 }
 

@@ -385,6 +385,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
 
     /// The angular accelerations and hoist tension only: what the ODE right-hand side needs.
     ///
+    /// This is the lean path: it computes the jib head's motion and the exit points' positions
+    /// only ([`Crane::jib_head_and_exits`]) and the tagline directions, not their rates.
+    ///
     /// # Errors
     /// As [`SwingModel::evaluate`].
     ///
@@ -393,9 +396,11 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
     /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
     ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
-    /// let [theta_acc, psi_acc, f_r]: [f64; 3] =
-    ///     m.accelerations(0.0, &SwingState::zeros(), &[0.0; 3])?;
-    /// assert!(f_r > 0.0 && theta_acc.is_finite() && psi_acc.is_finite());
+    /// let q = SwingState::new(0.1, -0.05, 0.2, 0.1);
+    /// let [theta_acc, psi_acc, f_r]: [f64; 3] = m.accelerations(0.7, &q, &[20.0, 15.0, 12.0])?;
+    /// let full = m.evaluate(0.7, &q, &[20.0, 15.0, 12.0])?;
+    /// assert!((theta_acc - full.theta_acc).abs() < 1e-12);
+    /// assert!((psi_acc - full.psi_acc).abs() < 1e-12 && (f_r - full.hoist_tension).abs() < 1e-9);
     /// # Ok::<(), SwingError>(())
     /// ```
     #[inline]
@@ -405,11 +410,101 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<[T; 3], SwingError> {
-        let out = self.evaluate_core(t, q, tensions)?;
-        Ok([out.theta_acc, out.psi_acc, out.hoist_tension])
+        let pre = self.prepare(t, q)?;
+        let (d, exits) = self
+            .crane
+            .jib_head_and_exits(&self.ship.ship_motion(t), &self.config);
+        let p = d.position + pre.u * pre.hoist[0];
+        let min = lit::<T>(crate::tagline::MIN_LINE_LENGTH);
+        let mut resultant = Vector3::zeros();
+        for (q_i, &t_i) in exits.iter().zip(tensions) {
+            let v = q_i - p;
+            let n = v.norm();
+            if !n.is_finite() {
+                return Err(SwingError::Kinematics {
+                    t: to_f64(t),
+                    source: KinematicsError::NonFinite { field: "exit" },
+                });
+            }
+            if n < min {
+                return Err(SwingError::Kinematics {
+                    t: to_f64(t),
+                    source: KinematicsError::ZeroLength {
+                        length: to_f64(n),
+                        min: crate::tagline::MIN_LINE_LENGTH,
+                    },
+                });
+            }
+            resultant += v * (t_i.max(T::zero()) / n);
+        }
+        let (theta_acc, psi_acc, hoist_tension, _) =
+            self.dynamics(q, &pre, &d.acceleration, &resultant);
+        Ok([theta_acc, psi_acc, hoist_tension])
     }
 
-    /// Everything but the tagline second derivatives (`lines\[i\].acceleration` is computed with
+    /// Validation and the rope basis shared by both paths.
+    #[inline]
+    fn prepare(&self, t: T, q: &SwingState<T>) -> Result<Prepared<T>, SwingError> {
+        let tf = to_f64(t);
+        if !q.iter().all(|x| x.is_finite()) || !t.is_finite() {
+            return Err(SwingError::NonFinite { t: tf });
+        }
+        let (sin_theta, cos_theta) = q[0].sin_cos();
+        let (sin_psi, cos_psi) = q[1].sin_cos();
+        if cos_psi.abs() < self.params.min_cos_psi {
+            return Err(SwingError::Singular {
+                t: tf,
+                cos_psi: to_f64(cos_psi),
+            });
+        }
+        let hoist = self.hoist.at(t);
+        if !hoist[0].is_finite() || hoist[0] <= T::zero() {
+            return Err(SwingError::HoistLength {
+                t: tf,
+                length: to_f64(hoist[0]),
+            });
+        }
+        Ok(Prepared {
+            u: Vector3::new(sin_theta * cos_psi, -sin_psi, -cos_theta * cos_psi),
+            e_theta: Vector3::new(cos_theta * cos_psi, T::zero(), sin_theta * cos_psi),
+            e_psi: Vector3::new(-sin_theta * sin_psi, -cos_psi, cos_theta * sin_psi),
+            sin_psi,
+            cos_psi,
+            hoist,
+        })
+    }
+
+    /// The equations of the module docs: `(θ̈, ψ̈, F_R, A)` for the tagline resultant `f` and
+    /// the jib head's acceleration.
+    #[inline]
+    fn dynamics(
+        &self,
+        q: &SwingState<T>,
+        pre: &Prepared<T>,
+        d_acc: &Vector3<T>,
+        resultant: &Vector3<T>,
+    ) -> (T, T, T, Vector3<T>) {
+        let (theta_dot, psi_dot) = (q[2], q[3]);
+        let [l, l_dot, l_dd] = pre.hoist;
+        let (sin_psi, cos_psi) = (pre.sin_psi, pre.cos_psi);
+        let m = self.params.mass;
+        let a = (resultant + self.params.external_force) / m
+            - Vector3::z() * self.params.gravity
+            - d_acc;
+        let inv_l = T::one() / l;
+        let two = lit::<T>(2.0);
+        let theta_acc = a.dot(&pre.e_theta) * inv_l / (cos_psi * cos_psi)
+            - two * l_dot * inv_l * theta_dot
+            + two * sin_psi / cos_psi * theta_dot * psi_dot;
+        let psi_acc = a.dot(&pre.e_psi) * inv_l
+            - two * l_dot * inv_l * psi_dot
+            - sin_psi * cos_psi * theta_dot * theta_dot;
+        let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
+        let hoist_tension = m * a.dot(&pre.u) + m * l * omega2 - m * l_dd;
+        (theta_acc, psi_acc, hoist_tension, a)
+    }
+
+    /// Everything but the tagline second derivatives (`lines[i].acceleration` is computed with
     /// the payload acceleration taken as zero).
     #[inline]
     fn evaluate_core(
@@ -418,56 +513,28 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<SwingOutput<T>, SwingError> {
-        let tf = to_f64(t);
-        if !q.iter().all(|x| x.is_finite()) || !t.is_finite() {
-            return Err(SwingError::NonFinite { t: tf });
-        }
-        let (theta, psi, theta_dot, psi_dot) = (q[0], q[1], q[2], q[3]);
-        let (sin_psi, cos_psi) = psi.sin_cos();
-        if cos_psi.abs() < self.params.min_cos_psi {
-            return Err(SwingError::Singular {
-                t: tf,
-                cos_psi: to_f64(cos_psi),
-            });
-        }
-        let hoist = self.hoist.at(t);
-        let [l, l_dot, l_dd] = hoist;
-        if !l.is_finite() || l <= T::zero() {
-            return Err(SwingError::HoistLength {
-                t: tf,
-                length: to_f64(l),
-            });
-        }
+        let pre = self.prepare(t, q)?;
+        let [l, l_dot, _] = pre.hoist;
         let crane = self.crane_kinematics(t);
         let d = crane.jib_head;
-        let (u, e_theta, e_psi) = rope_basis(theta, psi);
         let mut payload = PointMotion {
-            position: d.position + u * l,
-            velocity: d.velocity + u * l_dot + (e_theta * theta_dot + e_psi * psi_dot) * l,
+            position: d.position + pre.u * l,
+            velocity: d.velocity
+                + pre.u * l_dot
+                + (pre.e_theta * q[2] + pre.e_psi * q[3]) * l,
             acceleration: Vector3::zeros(),
         };
-        let lines = taglines(&crane.exits, &payload)
-            .map_err(|source| SwingError::Kinematics { t: tf, source })?;
+        let lines = taglines(&crane.exits, &payload).map_err(|source| SwingError::Kinematics {
+            t: to_f64(t),
+            source,
+        })?;
         let tensions = tensions.map(|x| x.max(T::zero()));
         let resultant = lines[0].direction * tensions[0]
             + lines[1].direction * tensions[1]
             + lines[2].direction * tensions[2];
-        let m = self.params.mass;
-        let inv_m = T::one() / m;
-        let a = (resultant + self.params.external_force) * inv_m
-            - Vector3::z() * self.params.gravity
-            - d.acceleration;
-        let inv_l = T::one() / l;
-        let two = lit::<T>(2.0);
-        let theta_acc = a.dot(&e_theta) * inv_l / (cos_psi * cos_psi)
-            - two * l_dot * inv_l * theta_dot
-            + two * sin_psi / cos_psi * theta_dot * psi_dot;
-        let psi_acc = a.dot(&e_psi) * inv_l
-            - two * l_dot * inv_l * psi_dot
-            - sin_psi * cos_psi * theta_dot * theta_dot;
-        let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
-        let hoist_tension = m * a.dot(&u) + m * l * omega2 - m * l_dd;
-        payload.acceleration = a + d.acceleration - u * (hoist_tension * inv_m);
+        let (theta_acc, psi_acc, hoist_tension, a) =
+            self.dynamics(q, &pre, &d.acceleration, &resultant);
+        payload.acceleration = a + d.acceleration - pre.u * (hoist_tension / self.params.mass);
         Ok(SwingOutput {
             theta_acc,
             psi_acc,
@@ -477,9 +544,20 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             lines,
             tensions,
             resultant,
-            hoist,
+            hoist: pre.hoist,
         })
     }
+}
+
+/// The rope basis and hoist state of one evaluation.
+#[derive(Debug, Clone, Copy)]
+struct Prepared<T: Scalar> {
+    u: Vector3<T>,
+    e_theta: Vector3<T>,
+    e_psi: Vector3<T>,
+    sin_psi: T,
+    cos_psi: T,
+    hoist: [T; 3],
 }
 
 /// Payload position and velocity `P = D + l u`, `Ṗ = Ḋ + l̇ u + l (e_θ θ̇ + e_ψ ψ̇)` from the jib

@@ -1,0 +1,311 @@
+//! Swing-dynamics benches: the RHS (three taglines), the tracking law's command, 60 s of the
+//! paper's Condition 1 with RK4 at 1 ms and Dopri5 at rtol 1e-8, the same with the irregular sea
+//! of 200 harmonics, and a hand-written flat-f64 RHS of the same physics as the floor to
+//! compare against. Figures are logged in `docs/benchmarks.md`.
+//!
+//! Run: `cargo bench --bench swing -- --warm-up-time 1 --measurement-time 3`.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+use ttas::frames::{CraneConfig, ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::geometry::{Crane, PointId};
+use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Tolerances};
+use ttas::swing::{
+    HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem, SwingWithWinches, WinchParams,
+    WinchState,
+};
+use ttas::waves::VesselMotion;
+
+const TENSIONS: [f64; 3] = [20.0, 15.0, 12.0];
+
+fn model<S: ShipMotionSource<f64>>(ship: S) -> SwingModel<f64, S> {
+    SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        ship,
+    )
+}
+
+fn condition1() -> SineExcitation<f64> {
+    SineExcitation::paper_condition(1).unwrap()
+}
+
+/// The same physics written flat in f64 for the paper chain with θ2z = 0, a fixed crane,
+/// constant hoist length and the Condition 1 sine law: the floor the generic code is compared
+/// with.
+struct Flat {
+    /// Crane-frame points D, F, N, S at θ2y = 45°.
+    local: [[f64; 3]; 4],
+    base: [f64; 3],
+    ax: f64,
+    ay: f64,
+    w: f64,
+    l: f64,
+    m: f64,
+    g: f64,
+    tensions: [f64; 3],
+}
+
+impl Flat {
+    fn new() -> Self {
+        let g = Crane::<f64>::paper().geometry;
+        let luff = CraneConfig::<f64>::paper().luff;
+        let p = |id| {
+            let v = g.point(id).position(luff);
+            [v.x, v.y, v.z]
+        };
+        let s = condition1();
+        Self {
+            local: [p(PointId::D), p(PointId::F), p(PointId::N), p(PointId::S)],
+            base: [0.0, 0.0, 0.42],
+            ax: s.amp_x(),
+            ay: s.amp_y(),
+            w: s.omega(),
+            l: 1.2,
+            m: 25.0,
+            g: 9.8,
+            tensions: TENSIONS,
+        }
+    }
+
+    #[inline]
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
+        let (s, c) = (self.w * t).sin_cos();
+        let w2 = self.w * self.w;
+        let (a, ad, add) = (self.ax * s, self.ax * self.w * c, -self.ax * w2 * s);
+        let (b, bd, bdd) = (self.ay * s, self.ay * self.w * c, -self.ay * w2 * s);
+        let (sa, ca) = a.sin_cos();
+        let (sb, cb) = b.sin_cos();
+        // R = Ry(b) Rx(a), row-major.
+        let r = [
+            [cb, sb * sa, sb * ca],
+            [0.0, ca, -sa],
+            [-sb, cb * sa, cb * ca],
+        ];
+        // ω = ḃ y0 + ȧ Ry(b) x0; α = b̈ y0 + ä Ry x0 + ȧ ḃ (y0 × Ry x0).
+        let ex = [cb, 0.0, -sb];
+        let om = [ad * ex[0], bd, ad * ex[2]];
+        let y_cross_ex = [-sb, 0.0, -cb];
+        let al = [
+            add * ex[0] + ad * bd * y_cross_ex[0],
+            bdd,
+            add * ex[2] + ad * bd * y_cross_ex[2],
+        ];
+        let cross = |u: [f64; 3], v: [f64; 3]| {
+            [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ]
+        };
+        let rot = |v: [f64; 3]| {
+            [
+                r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+                r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+                r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+            ]
+        };
+        let base = rot(self.base);
+        // Crane points relative to the rotation centre: base + R p (a fixed crane).
+        let mut pos = [[0.0; 3]; 4];
+        for (k, p) in self.local.iter().enumerate() {
+            let rp = rot(*p);
+            pos[k] = [base[0] + rp[0], base[1] + rp[1], base[2] + rp[2]];
+        }
+        let d = pos[0];
+        let wd = cross(om, d);
+        let d_vel = wd;
+        let wwd = cross(om, wd);
+        let ad_ = cross(al, d);
+        let d_acc = [ad_[0] + wwd[0], ad_[1] + wwd[1], ad_[2] + wwd[2]];
+        let (st, ct) = y[0].sin_cos();
+        let (sp, cp) = y[1].sin_cos();
+        let u = [st * cp, -sp, -ct * cp];
+        let et = [ct * cp, 0.0, st * cp];
+        let ep = [-st * sp, -cp, ct * sp];
+        let _ = d_vel;
+        let p = [d[0] + self.l * u[0], d[1] + self.l * u[1], d[2] + self.l * u[2]];
+        let mut f = [0.0; 3];
+        for k in 0..3 {
+            let q = pos[k + 1];
+            let v = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let tk = self.tensions[k] / n;
+            f[0] += v[0] * tk;
+            f[1] += v[1] * tk;
+            f[2] += v[2] * tk;
+        }
+        let acc = [
+            f[0] / self.m - d_acc[0],
+            f[1] / self.m - d_acc[1],
+            f[2] / self.m - self.g - d_acc[2],
+        ];
+        let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        let theta_acc = dot(acc, et) / (self.l * cp * cp) + 2.0 * sp / cp * y[2] * y[3];
+        let psi_acc = dot(acc, ep) / self.l - sp * cp * y[2] * y[2];
+        [y[2], y[3], theta_acc, psi_acc]
+    }
+}
+
+fn rhs(c: &mut Criterion) {
+    let y4 = SwingState::new(0.05, -0.03, 0.1, 0.2);
+    let sys4 = SwingSystem {
+        model: model(condition1()),
+        tensions: TENSIONS,
+    };
+    let mut d4 = SwingState::zeros();
+    c.bench_function("swing rhs, 4 states, 3 taglines (f64)", |b| {
+        b.iter(|| {
+            sys4.rhs(black_box(1.3), black_box(&y4), &mut d4).unwrap();
+            black_box(d4)
+        })
+    });
+    let sys7 = SwingWithWinches {
+        model: model(condition1()),
+        winch: WinchParams::new(0.1, 1000.0).unwrap(),
+        command: TENSIONS,
+    };
+    let mut y7 = WinchState::zeros();
+    y7.fixed_rows_mut::<4>(0).copy_from(&y4);
+    y7[4] = 18.0;
+    y7[5] = 14.0;
+    y7[6] = 13.0;
+    let mut d7 = WinchState::zeros();
+    c.bench_function("swing rhs, 7 states with winches (f64)", |b| {
+        b.iter(|| {
+            sys7.rhs(black_box(1.3), black_box(&y7), &mut d7).unwrap();
+            black_box(d7)
+        })
+    });
+    let flat = Flat::new();
+    let yf = [y4[0], y4[1], y4[2], y4[3]];
+    // The floor must compute the same thing (checked here so the bench cannot drift).
+    let ref_d = flat.rhs(1.3, &yf);
+    sys4.rhs(1.3, &y4, &mut d4).unwrap();
+    for k in 0..4 {
+        assert!((ref_d[k] - d4[k]).abs() < 1e-10, "floor differs: {ref_d:?} vs {d4:?}");
+    }
+    c.bench_function("swing rhs, flat f64 floor", |b| {
+        b.iter(|| black_box(flat.rhs(black_box(1.3), black_box(&yf))))
+    });
+    let m32 = SwingModel::new(
+        Crane::<f32>::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        SineExcitation::<f32>::paper_condition(1).unwrap(),
+    );
+    let sys32 = SwingSystem {
+        model: m32,
+        tensions: [20.0f32, 15.0, 12.0],
+    };
+    let y32 = SwingState::<f32>::new(0.05, -0.03, 0.1, 0.2);
+    let mut d32 = SwingState::<f32>::zeros();
+    c.bench_function("swing rhs, 4 states, 3 taglines (f32)", |b| {
+        b.iter(|| {
+            sys32.rhs(black_box(1.3), black_box(&y32), &mut d32).unwrap();
+            black_box(d32)
+        })
+    });
+}
+
+fn controller(c: &mut Criterion) {
+    let m = model(condition1());
+    let out = m
+        .evaluate(1.3, &SwingState::new(0.05, -0.03, 0.1, 0.2), &TENSIONS)
+        .unwrap();
+    let meas = Measurement {
+        t: 1.3,
+        swing: SwingState::new(0.05, -0.03, 0.1, 0.2),
+        ship: condition1().ship_motion(1.3),
+        hoist: out.hoist,
+        lines: out.lines,
+        tensions: TENSIONS,
+    };
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+    c.bench_function("tracking law command (f64)", |b| {
+        b.iter(|| black_box(law.command(black_box(&meas))))
+    });
+}
+
+/// 60 s of free swing plus constant tensions, one driver call.
+fn run60<S: ShipMotionSource<f64>>(ship: S, dopri: bool) -> SwingState<f64> {
+    let sys = SwingSystem {
+        model: model(ship),
+        tensions: TENSIONS,
+    };
+    let mut y = SwingState::new(0.05, 0.03, 0.0, 0.0);
+    let opts = Options::new();
+    if dopri {
+        let mut s = Dopri5::new(Tolerances::new(1e-8, 1e-10).unwrap());
+        integrate(&mut s, &sys, 0.0, &mut y, 60.0, &opts, &mut (), &()).unwrap();
+    } else {
+        let mut s = ExplicitRk::<f64, 4, 4>::rk4(1e-3).unwrap();
+        integrate(&mut s, &sys, 0.0, &mut y, 60.0, &opts, &mut (), &()).unwrap();
+    }
+    y
+}
+
+/// Ship motion tabulated on the RK4 half-step grid by the sea-state module's phasor recurrence
+/// (no sin/cos per harmonic per step): valid only at grid times, which is where fixed-step RK4
+/// evaluates it.
+struct Tabulated {
+    dt: f64,
+    table: Vec<ShipMotion<f64>>,
+}
+
+impl Tabulated {
+    fn new(v: &VesselMotion<f64>, dt: f64, n: usize) -> Self {
+        let mut fast = v.fixed_step::<256>(0.0, dt).unwrap();
+        let mut table = Vec::with_capacity(n + 1);
+        for _ in 0..=n {
+            table.push(fast.motion());
+            fast.advance();
+        }
+        Self { dt, table }
+    }
+}
+
+impl ShipMotionSource<f64> for Tabulated {
+    fn ship_motion(&self, t: f64) -> ShipMotion<f64> {
+        let k = ((t / self.dt).round() as usize).min(self.table.len() - 1);
+        self.table[k]
+    }
+}
+
+fn runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("60 s run");
+    g.sample_size(10);
+    g.bench_function("Condition 1, RK4 h = 1 ms", |b| {
+        b.iter(|| black_box(run60(condition1(), false)))
+    });
+    g.bench_function("Condition 1, Dopri5 rtol 1e-8", |b| {
+        b.iter(|| black_box(run60(condition1(), true)))
+    });
+    let sea = VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED)
+        .unwrap();
+    g.bench_function("irregular sea 200 harmonics, RK4 h = 1 ms, direct", |b| {
+        b.iter(|| black_box(run60(&sea, false)))
+    });
+    g.bench_function("irregular sea 200 harmonics, Dopri5 rtol 1e-8, direct", |b| {
+        b.iter(|| black_box(run60(&sea, true)))
+    });
+    g.bench_function(
+        "irregular sea 200 harmonics, RK4 h = 1 ms, phasor table incl. build",
+        |b| {
+            b.iter(|| {
+                let tab = Tabulated::new(&sea, 5e-4, 120_000);
+                black_box(run60(&tab, false))
+            })
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(benches, rhs, controller, runs);
+criterion_main!(benches);
