@@ -128,7 +128,11 @@ impl Flat {
         let et = [ct * cp, 0.0, st * cp];
         let ep = [-st * sp, -cp, ct * sp];
         let _ = d_vel;
-        let p = [d[0] + self.l * u[0], d[1] + self.l * u[1], d[2] + self.l * u[2]];
+        let p = [
+            d[0] + self.l * u[0],
+            d[1] + self.l * u[1],
+            d[2] + self.l * u[2],
+        ];
         let mut f = [0.0; 3];
         for k in 0..3 {
             let q = pos[k + 1];
@@ -187,7 +191,10 @@ fn rhs(c: &mut Criterion) {
     let ref_d = flat.rhs(1.3, &yf);
     sys4.rhs(1.3, &y4, &mut d4).unwrap();
     for k in 0..4 {
-        assert!((ref_d[k] - d4[k]).abs() < 1e-10, "floor differs: {ref_d:?} vs {d4:?}");
+        assert!(
+            (ref_d[k] - d4[k]).abs() < 1e-10,
+            "floor differs: {ref_d:?} vs {d4:?}"
+        );
     }
     c.bench_function("swing rhs, flat f64 floor", |b| {
         b.iter(|| black_box(flat.rhs(black_box(1.3), black_box(&yf))))
@@ -207,7 +214,9 @@ fn rhs(c: &mut Criterion) {
     let mut d32 = SwingState::<f32>::zeros();
     c.bench_function("swing rhs, 4 states, 3 taglines (f32)", |b| {
         b.iter(|| {
-            sys32.rhs(black_box(1.3), black_box(&y32), &mut d32).unwrap();
+            sys32
+                .rhs(black_box(1.3), black_box(&y32), &mut d32)
+                .unwrap();
             black_box(d32)
         })
     });
@@ -287,14 +296,15 @@ fn runs(c: &mut Criterion) {
     g.bench_function("Condition 1, Dopri5 rtol 1e-8", |b| {
         b.iter(|| black_box(run60(condition1(), true)))
     });
-    let sea = VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED)
-        .unwrap();
+    let sea =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
     g.bench_function("irregular sea 200 harmonics, RK4 h = 1 ms, direct", |b| {
         b.iter(|| black_box(run60(&sea, false)))
     });
-    g.bench_function("irregular sea 200 harmonics, Dopri5 rtol 1e-8, direct", |b| {
-        b.iter(|| black_box(run60(&sea, true)))
-    });
+    g.bench_function(
+        "irregular sea 200 harmonics, Dopri5 rtol 1e-8, direct",
+        |b| b.iter(|| black_box(run60(&sea, true))),
+    );
     g.bench_function(
         "irregular sea 200 harmonics, RK4 h = 1 ms, phasor table incl. build",
         |b| {

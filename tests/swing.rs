@@ -170,3 +170,102 @@ fn hanging_payload_tension_is_weight_and_rope_is_vertical() {
     let d = out.crane.jib_head.position;
     assert!((out.payload.position - (d - Vector3::z() * 1.2)).norm() < 1e-15);
 }
+
+mod generic {
+    use proptest::prelude::*;
+    use ttas::control::{AllocationSettings, Tracking, TrackingGains};
+    use ttas::frames::{CraneConfig, SineExcitation};
+    use ttas::geometry::Crane;
+    use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
+    use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
+    use ttas::{lit, Scalar};
+
+    /// θ at every 0.02 s sample of 10 s of Condition 1 under the tracking law from an initial
+    /// swing, in the float type `T`.
+    fn theta_series<T: Scalar>(rtol: f64) -> Vec<f64> {
+        let model = SwingModel::new(
+            Crane::<T>::paper(),
+            CraneConfig::paper(),
+            SwingParams::paper(),
+            HoistProfile::constant(lit(1.2)).unwrap(),
+            SineExcitation::paper_condition(1).unwrap(),
+        );
+        let gains = TrackingGains::default_for(lit(0.1), lit(0.02)).unwrap();
+        let mut law = Tracking::new(AllocationSettings::paper(), gains, lit(0.02)).unwrap();
+        let cfg = SimConfig::paper(lit(10.0))
+            .unwrap()
+            .with_integrator(Integrator::Dopri5 {
+                rtol: lit(rtol),
+                atol: lit(rtol * 1e-2),
+            })
+            .unwrap();
+        let mut out = Vec::new();
+        let init = SwingState::new(lit(0.08), lit(0.05), T::zero(), T::zero());
+        simulate(&model, &mut law, init, &cfg, &mut |s: &Sample<T>| {
+            out.push(ttas::to_f64(s.swing[0]));
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn f32_closed_loop_follows_f64() {
+        let a = theta_series::<f64>(1e-10);
+        let b = theta_series::<f32>(1e-5);
+        assert_eq!(a.len(), b.len());
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        // f32 carries ~7 digits; the run is integrated at rtol 1e-5 (the tightest tolerance f32
+        // supports with margin) through 500 controller samples whose commands round to f32: a
+        // 1e-4 rad bound is 0.1 % of the 0.08 rad initial swing, well above f32's rounding and
+        // integration error and well below the swing itself (a wrong law or model in f32 would
+        // show errors of order 1e-2 rad).
+        assert!(worst < 1e-4, "f32 vs f64 θ differs by {worst:e} rad");
+    }
+
+    fn any_float() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            -10.0..10.0f64,
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            Just(f64::MAX),
+            Just(f64::MIN_POSITIVE),
+            Just(0.0),
+            Just(core::f64::consts::FRAC_PI_2),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// The model never panics: Ok with finite accelerations, or a typed error; and the lean
+        /// RHS path agrees with the full evaluation.
+        #[test]
+        fn model_never_panics(t in any_float(), th in any_float(), ps in any_float(),
+                              td in any_float(), pd in any_float(),
+                              t1 in any_float(), t2 in any_float(), t3 in any_float()) {
+            let model = SwingModel::new(
+                Crane::<f64>::paper(),
+                CraneConfig::paper(),
+                SwingParams::paper(),
+                HoistProfile::constant(1.2).unwrap(),
+                SineExcitation::paper_condition(2).unwrap(),
+            );
+            let q = SwingState::new(th, ps, td, pd);
+            let tens = [t1, t2, t3];
+            let full = model.evaluate(t, &q, &tens);
+            let lean = model.accelerations(t, &q, &tens);
+            prop_assert_eq!(full.is_ok(), lean.is_ok());
+            if let (Ok(f), Ok(l)) = (full, lean) {
+                if f.theta_acc.is_finite() {
+                    let scale = 1.0 + f.theta_acc.abs();
+                    prop_assert!((f.theta_acc - l[0]).abs() <= 1e-9 * scale);
+                }
+            }
+        }
+    }
+}

@@ -105,8 +105,8 @@ pub enum SwingError {
         /// The kinematic failure.
         source: KinematicsError,
     },
-    /// A non-finite state was given.
-    #[error("non-finite swing state at t = {t} s")]
+    /// A non-finite state was given, or the state overflows the equations.
+    #[error("non-finite swing state or result at t = {t} s")]
     NonFinite {
         /// Time \[s\].
         t: f64,
@@ -435,10 +435,13 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
                     },
                 });
             }
-            resultant += v * (t_i.max(T::zero()) / n);
+            resultant += (v / n) * t_i.max(T::zero());
         }
         let (theta_acc, psi_acc, hoist_tension, _) =
             self.dynamics(q, &pre, &d.acceleration, &resultant);
+        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
+            return Err(SwingError::NonFinite { t: to_f64(t) });
+        }
         Ok([theta_acc, psi_acc, hoist_tension])
     }
 
@@ -519,9 +522,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let d = crane.jib_head;
         let mut payload = PointMotion {
             position: d.position + pre.u * l,
-            velocity: d.velocity
-                + pre.u * l_dot
-                + (pre.e_theta * q[2] + pre.e_psi * q[3]) * l,
+            velocity: d.velocity + pre.u * l_dot + (pre.e_theta * q[2] + pre.e_psi * q[3]) * l,
             acceleration: Vector3::zeros(),
         };
         let lines = taglines(&crane.exits, &payload).map_err(|source| SwingError::Kinematics {
@@ -535,6 +536,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let (theta_acc, psi_acc, hoist_tension, a) =
             self.dynamics(q, &pre, &d.acceleration, &resultant);
         payload.acceleration = a + d.acceleration - pre.u * (hoist_tension / self.params.mass);
+        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
+            return Err(SwingError::NonFinite { t: to_f64(t) });
+        }
         Ok(SwingOutput {
             theta_acc,
             psi_acc,

@@ -1,0 +1,95 @@
+//! Proves that a closed-loop run allocates nothing: the swing model's RHS, the tension law
+//! (statics allocation inside), the ODE driver with the model's events, and the sample
+//! observer — for the regular sine excitation and for the irregular sea's vessel motion (whose
+//! harmonics were built beforehand). A counting global allocator wraps the system one; this is
+//! its own test binary with a single test so that nothing else allocates meanwhile.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use ttas::control::{AllocationSettings, Tracking, TrackingGains};
+use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
+use ttas::geometry::Crane;
+use ttas::metrics::SwingMeter;
+use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
+use ttas::waves::VesselMotion;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to `System`, only counting calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn run<S: ShipMotionSource<f64> + Clone>(ship: S, integrator: Integrator<f64>) -> (usize, f64) {
+    let model = SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        ship,
+    );
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+    let cfg = SimConfig::paper(5.0)
+        .unwrap()
+        .with_integrator(integrator)
+        .unwrap();
+    let mut meter = SwingMeter::new();
+    let initial = SwingState::new(0.05, 0.03, 0.0, 0.0);
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    simulate(&model, &mut law, initial, &cfg, &mut |s: &Sample<f64>| {
+        meter.push(
+            s.swing[0],
+            s.swing[1],
+            s.payload.x - s.jib_head.x,
+            s.payload.y - s.jib_head.y,
+        );
+    })
+    .unwrap();
+    let n = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    (n, meter.summary().unwrap().theta_amplitude)
+}
+
+#[test]
+fn closed_loop_runs_allocate_nothing() {
+    // The counter must see a real allocation, or the test could not fail.
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 16);
+
+    let sine = SineExcitation::<f64>::paper_condition(1).unwrap();
+    let sea =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
+    let dopri = Integrator::Dopri5 {
+        rtol: 1e-8,
+        atol: 1e-10,
+    };
+    let rk4 = Integrator::Rk4 { step: 1e-3 };
+    for (name, (n, amp)) in [
+        ("sine, Dopri5", run(sine, dopri)),
+        ("sine, RK4", run(sine, rk4)),
+        ("irregular sea, Dopri5", run(&sea, dopri)),
+    ] {
+        assert_eq!(n, 0, "{name}: {n} allocations");
+        assert!(amp.is_finite(), "{name}: the run produced samples");
+    }
+}
