@@ -1,0 +1,499 @@
+//! How crane software embeds `ttas`: a 50 Hz control loop with fixed-size types and no
+//! allocation, for `f32` and `f64` (one generic function), with per-step latency percentiles.
+//!
+//! Each controller step does what the crane's control task does, in order:
+//!
+//! ```text
+//! 1. read the sensors        rope angles/rates, ship motion (MRU), hoist encoder, tagline
+//!                            encoders and load cells → ttas::control::Measurement
+//! 2. call the tension law    Tracking::command(&measurement) → three tension set points
+//! 3. write the set points    to the winch drives (here: the plant's held command)
+//! ```
+//!
+//! The "sensors" read a plant simulated alongside: `SwingWithWinches` (payload swing, hoist
+//! rope, three winches with lag and rate limit) stepped over each 20 ms sample by classical RK4
+//! (`ExplicitRk::rk4`, fixed step, landing exactly on the sample instant). The plant step is
+//! timed separately: on a crane it is the real world.
+//!
+//! A `#[global_allocator]` counts every allocation; the loop must make none. The example prints
+//! the count and exits with status 1 if it is not zero (`--inject-alloc` allocates inside the
+//! loop on purpose, to show the check works).
+//!
+//! By default the loop runs as fast as it can (latency is measured per step); `--realtime`
+//! paces it at the sample period with `std::thread::sleep` and reports the wake-up lateness.
+//!
+//! ```sh
+//! cargo run --release --example embed_realtime -- --steps 3000 --precision both
+//! ```
+//!
+//! Output (`<out>/latency_<f32|f64>.csv`, one row per step):
+//!
+//! ```text
+//! step, t_s                  step index and sample time [s]
+//! theta_rad, psi_rad         rope angles read at the step
+//! cmd1_n, cmd2_n, cmd3_n     tension set points [N]
+//! sensor_ns, control_ns      time to build the measurement / to run the law [ns]
+//! plant_ns                   time to step the simulated plant over the sample [ns]
+//! loop_ns                    sensor + control (what runs on the crane) [ns]
+//! late_ns                    wake-up lateness with --realtime (0 otherwise) [ns]
+//! ```
+//!
+//! See `docs/embedding.md` for the error handling and the no_std build.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::fmt::Write as _;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
+use ttas::geometry::Crane;
+use ttas::ode::{ExplicitRk, Stepper};
+use ttas::simulation::SimError;
+use ttas::swing::{
+    HoistProfile, SwingModel, SwingParams, SwingState, SwingWithWinches, WinchParams, WinchState,
+    TENSION,
+};
+use ttas::{lit, to_f64, Scalar};
+
+/// Counts allocations (and reallocations) made through the global allocator.
+struct CountingAlloc;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+// SAFETY: forwards every call unchanged to `System`, only counting.
+unsafe impl GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.load(Ordering::Relaxed)
+}
+
+/// Which float types to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Precision {
+    F32,
+    F64,
+    Both,
+}
+
+/// Everything the example can be told on the command line.
+#[derive(Debug, Clone)]
+struct Config {
+    /// Controller steps to run.
+    steps: usize,
+    /// Controller sample period [s].
+    sample_period: f64,
+    /// RK4 step of the simulated plant [s] (the sample period should be a multiple of it).
+    plant_step: f64,
+    /// The paper's regular excitation condition (1, 2, 3).
+    condition: u8,
+    /// Initial rope angles [deg].
+    theta0_deg: f64,
+    /// Initial rope angle ψ [deg].
+    psi0_deg: f64,
+    /// Hoist rope length [m].
+    rope_length: f64,
+    /// Float types.
+    precision: Precision,
+    /// Pace the loop at the sample period.
+    realtime: bool,
+    /// Allocate inside the loop on purpose (checks the checker).
+    inject_alloc: bool,
+    /// Output folder.
+    out: String,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            steps: 3000,
+            sample_period: 0.02,
+            plant_step: 0.005,
+            condition: 2,
+            theta0_deg: 5.0,
+            psi0_deg: -3.0,
+            rope_length: 1.2,
+            precision: Precision::Both,
+            realtime: false,
+            inject_alloc: false,
+            out: "out/embed_realtime".into(),
+        }
+    }
+}
+
+const HELP: &str = "embed_realtime: a 50 Hz tension-control loop without allocation (f32/f64)
+
+options (defaults in brackets):
+  --steps N            controller steps [3000 = 60 s]
+  --sample-period S    controller sample period, s [0.02]
+  --plant-step H       RK4 step of the simulated plant, s [0.005]
+  --condition C        the paper's regular ship motion, 1, 2 or 3 [2]
+  --theta0-deg A       initial rope angle theta, deg [5]
+  --psi0-deg A         initial rope angle psi, deg [-3]
+  --rope-length L      hoist rope length, m [1.2]
+  --precision P        f32, f64 or both [both]
+  --realtime           pace the loop at the sample period (sleep) and report lateness
+  --inject-alloc       allocate inside the loop on purpose (the example must then fail)
+  --out DIR            output folder [out/embed_realtime]
+  --help               this text
+
+exit status: 0 on success, 1 if the loop allocated or a call failed, 2 on bad options";
+
+fn parse() -> Result<Option<Config>, String> {
+    let mut c = Config::default();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--help" | "-h" => return Ok(None),
+            "--realtime" => {
+                c.realtime = true;
+                continue;
+            }
+            "--inject-alloc" => {
+                c.inject_alloc = true;
+                continue;
+            }
+            _ => {}
+        }
+        let v = args.next().ok_or(format!("missing value after {a}"))?;
+        let num = || v.parse::<f64>().map_err(|e| format!("{a} {v}: {e}"));
+        match a.as_str() {
+            "--steps" => c.steps = v.parse().map_err(|e| format!("{a} {v}: {e}"))?,
+            "--sample-period" => c.sample_period = num()?,
+            "--plant-step" => c.plant_step = num()?,
+            "--condition" => c.condition = v.parse().map_err(|e| format!("{a} {v}: {e}"))?,
+            "--theta0-deg" => c.theta0_deg = num()?,
+            "--psi0-deg" => c.psi0_deg = num()?,
+            "--rope-length" => c.rope_length = num()?,
+            "--precision" => {
+                c.precision = match v.as_str() {
+                    "f32" => Precision::F32,
+                    "f64" => Precision::F64,
+                    "both" => Precision::Both,
+                    _ => return Err(format!("--precision {v}: expected f32, f64 or both")),
+                }
+            }
+            "--out" => c.out = v.clone(),
+            _ => return Err(format!("unknown option {a} (try --help)")),
+        }
+    }
+    if c.steps == 0 {
+        return Err("--steps must be at least 1".into());
+    }
+    Ok(Some(c))
+}
+
+/// Timings of one step [ns] and what was read and commanded.
+#[derive(Debug, Clone, Copy, Default)]
+struct StepRecord {
+    t: f64,
+    theta: f64,
+    psi: f64,
+    command: [f64; 3],
+    sensor_ns: u64,
+    control_ns: u64,
+    plant_ns: u64,
+    late_ns: u64,
+}
+
+/// What one run (one float type) gives.
+#[derive(Debug)]
+struct RunResult {
+    name: &'static str,
+    records: Vec<StepRecord>,
+    allocations_in_loop: u64,
+}
+
+/// Step 1 on the crane: read the sensors. Here they read the simulated plant (perfect sensors);
+/// on a crane this is the MRU, the winch encoders and the load cells.
+fn read_sensors<T: Scalar, S: ShipMotionSource<T>>(
+    plant: &SwingWithWinches<T, S>,
+    t: T,
+    y: &WinchState<T>,
+) -> Result<Measurement<T>, ttas::swing::SwingError> {
+    let swing = SwingState::new(y[0], y[1], y[2], y[3]);
+    let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
+    let out = plant.model.evaluate(t, &swing, &tensions)?;
+    Ok(Measurement {
+        t,
+        swing,
+        ship: plant.model.ship.ship_motion(t),
+        hoist: out.hoist,
+        lines: out.lines,
+        tensions,
+    })
+}
+
+fn ns(d: Duration) -> u64 {
+    u64::try_from(d.as_nanos()).unwrap_or(u64::MAX)
+}
+
+/// The control loop for one float type. Everything is built before the loop; the loop itself
+/// only reads, computes and writes fixed-size values.
+fn run<T: Scalar>(cfg: &Config, name: &'static str) -> Result<RunResult, ttas::Error> {
+    // --- set-up (may allocate; runs once at start-up) ---
+    let ship = SineExcitation::<T>::paper_condition(cfg.condition)?;
+    let model = SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(lit(cfg.rope_length))?,
+        ship,
+    );
+    let ts: T = lit(cfg.sample_period);
+    let mut plant = SwingWithWinches {
+        model,
+        winch: WinchParams::new(lit(0.1), lit(1000.0))?,
+        command: [T::zero(); 3],
+    };
+    let mut rk4 = ExplicitRk::<T, 7, 4>::rk4(lit(cfg.plant_step))?;
+    let gains = TrackingGains::default_for(lit(0.1), ts)?;
+    let mut law = Tracking::new(AllocationSettings::paper(), gains, ts)?;
+    let mut y = WinchState::<T>::zeros();
+    y[0] = lit(cfg.theta0_deg.to_radians());
+    y[1] = lit(cfg.psi0_deg.to_radians());
+    let mut t = T::zero();
+    let mut records = vec![StepRecord::default(); cfg.steps];
+    let mut leak: Vec<Box<u8>> = Vec::new();
+    let period = Duration::from_secs_f64(cfg.sample_period);
+
+    // --- the loop: no allocation from here on ---
+    let before = allocations();
+    let start = Instant::now();
+    for (k, rec) in records.iter_mut().enumerate() {
+        let mut late_ns = 0;
+        if cfg.realtime {
+            let deadline = start + period * u32::try_from(k).unwrap_or(u32::MAX);
+            let now = Instant::now();
+            if deadline > now {
+                std::thread::sleep(deadline - now);
+            }
+            late_ns = ns(Instant::now().saturating_duration_since(deadline));
+        }
+        let t0 = Instant::now();
+        // 1. sensors. On a crane: a failed read (here a model error, e.g. singular
+        //    coordinates) means the measurement cannot be trusted: hold the safe set point.
+        let m = read_sensors(&plant, t, &y)?;
+        let t1 = Instant::now();
+        // 2. the law (infallible; returns bounded, finite tensions).
+        let command = law.command(&m);
+        let t2 = Instant::now();
+        // 3. write the set points; the plant holds them over the sample.
+        plant.command = command;
+        if cfg.inject_alloc {
+            leak.push(Box::new(0));
+        }
+        // The simulated world: RK4 over [t, t + ts], landing exactly on t + ts.
+        let t_next = ts * lit::<T>((k + 1) as f64);
+        rk4.reset(); // the held command changed: forget the cached derivative
+        while t < t_next {
+            rk4.step(&plant, &mut t, &mut y, t_next)
+                .map_err(SimError::from)?;
+        }
+        let t3 = Instant::now();
+        *rec = StepRecord {
+            t: to_f64(m.t),
+            theta: to_f64(m.swing[0]),
+            psi: to_f64(m.swing[1]),
+            command: command.map(to_f64),
+            sensor_ns: ns(t1 - t0),
+            control_ns: ns(t2 - t1),
+            plant_ns: ns(t3 - t2),
+            late_ns,
+        };
+    }
+    let allocations_in_loop = allocations() - before;
+    drop(leak);
+    Ok(RunResult {
+        name,
+        records,
+        allocations_in_loop,
+    })
+}
+
+/// Nearest-rank percentile `p` ∈ (0, 100] of sorted values.
+fn percentile(sorted: &[u64], p: f64) -> u64 {
+    if sorted.is_empty() {
+        return 0;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// `p50 p90 p99 max` of a column, in µs.
+fn row(label: &str, mut v: Vec<u64>) -> String {
+    v.sort_unstable();
+    let us = |x: u64| x as f64 / 1000.0;
+    format!(
+        "  {label:<22}{:>9.2}{:>9.2}{:>9.2}{:>10.2}",
+        us(percentile(&v, 50.0)),
+        us(percentile(&v, 90.0)),
+        us(percentile(&v, 99.0)),
+        us(v.last().copied().unwrap_or(0))
+    )
+}
+
+/// Largest |θ|, |ψ| [deg] over the records with `t` in `[from, to)`.
+fn max_swing(r: &[StepRecord], from: f64, to: f64) -> (f64, f64) {
+    let (a, b) = r
+        .iter()
+        .filter(|s| s.t >= from && s.t < to)
+        .fold((0.0_f64, 0.0_f64), |(a, b), s| {
+            (a.max(s.theta.abs()), b.max(s.psi.abs()))
+        });
+    (a.to_degrees(), b.to_degrees())
+}
+
+fn report(cfg: &Config, r: &RunResult) -> Result<String, std::io::Error> {
+    let rec = &r.records;
+    let col = |f: fn(&StepRecord) -> u64| rec.iter().map(f).collect::<Vec<_>>();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: {} steps at {} Hz, plant RK4 h = {} s",
+        r.name,
+        rec.len(),
+        1.0 / cfg.sample_period,
+        cfg.plant_step
+    );
+    let _ = writeln!(
+        s,
+        "  latency [us]               p50      p90      p99       max"
+    );
+    let _ = writeln!(s, "{}", row("sensors", col(|x| x.sensor_ns)));
+    let _ = writeln!(s, "{}", row("tension law", col(|x| x.control_ns)));
+    let _ = writeln!(
+        s,
+        "{}",
+        row("loop (sensors+law)", col(|x| x.sensor_ns + x.control_ns))
+    );
+    let _ = writeln!(s, "{}", row("plant (simulated)", col(|x| x.plant_ns)));
+    if cfg.realtime {
+        let _ = writeln!(s, "{}", row("wake-up lateness", col(|x| x.late_ns)));
+    }
+    let period_ns = (cfg.sample_period * 1e9) as u64;
+    let overruns = rec
+        .iter()
+        .filter(|x| x.sensor_ns + x.control_ns + x.plant_ns > period_ns)
+        .count();
+    let _ = writeln!(s, "  steps over the sample period: {overruns}");
+    let t_end = rec.last().map_or(0.0, |x| x.t);
+    let (a0, b0) = max_swing(rec, 0.0, 2.0);
+    let (a1, b1) = max_swing(rec, t_end / 2.0, f64::INFINITY);
+    let _ = writeln!(
+        s,
+        "  swing max |theta|, |psi| [deg]: first 2 s {a0:.3}, {b0:.3}; second half {a1:.4}, {b1:.4}"
+    );
+    let _ = writeln!(s, "  allocations in the loop: {}", r.allocations_in_loop);
+
+    let mut csv = String::from(
+        "step,t_s,theta_rad,psi_rad,cmd1_n,cmd2_n,cmd3_n,sensor_ns,control_ns,plant_ns,loop_ns,late_ns\n",
+    );
+    for (k, x) in rec.iter().enumerate() {
+        let _ = writeln!(
+            csv,
+            "{k},{},{},{},{},{},{},{},{},{},{},{}",
+            x.t,
+            x.theta,
+            x.psi,
+            x.command[0],
+            x.command[1],
+            x.command[2],
+            x.sensor_ns,
+            x.control_ns,
+            x.plant_ns,
+            x.sensor_ns + x.control_ns,
+            x.late_ns
+        );
+    }
+    std::fs::create_dir_all(&cfg.out)?;
+    let path = format!("{}/latency_{}.csv", cfg.out, r.name);
+    std::fs::write(&path, csv)?;
+    let _ = writeln!(s, "  wrote {path}");
+    Ok(s)
+}
+
+fn main() -> ExitCode {
+    let cfg = match parse() {
+        Ok(Some(c)) => c,
+        Ok(None) => {
+            println!("{HELP}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("embed_realtime: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut results = Vec::new();
+    if cfg.precision != Precision::F64 {
+        results.push(run::<f32>(&cfg, "f32"));
+    }
+    if cfg.precision != Precision::F32 {
+        results.push(run::<f64>(&cfg, "f64"));
+    }
+    let mut failed = false;
+    let mut ok = Vec::new();
+    for r in results {
+        match r {
+            Ok(r) => {
+                match report(&cfg, &r) {
+                    Ok(text) => print!("{text}"),
+                    Err(e) => {
+                        eprintln!("embed_realtime: writing output: {e}");
+                        failed = true;
+                    }
+                }
+                failed |= r.allocations_in_loop > 0;
+                ok.push(r);
+            }
+            Err(e) => {
+                eprintln!("embed_realtime: {e}");
+                failed = true;
+            }
+        }
+    }
+    if let [a, b] = ok.as_slice() {
+        let d = a
+            .records
+            .iter()
+            .zip(&b.records)
+            .map(|(x, y)| (x.theta - y.theta).abs().max((x.psi - y.psi).abs()))
+            .fold(0.0_f64, f64::max);
+        println!(
+            "f32 vs f64: largest |d theta|, |d psi| over the run = {:.3e} deg",
+            d.to_degrees()
+        );
+    }
+    let total: u64 = ok.iter().map(|r| r.allocations_in_loop).sum();
+    println!("allocations inside the control loops: {total}");
+    if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
