@@ -289,7 +289,7 @@ pub struct SimReport<T: Scalar> {
     pub stop: StopReason,
     /// Time reached \[s\].
     pub t_end: T,
-    /// Controller samples at which some command was at `T_min` or `T_max`.
+    /// Controller samples at which some non-zero command was at `T_min` or `T_max`.
     pub saturated_samples: u64,
     /// Located crossings of the winch speed limit (all lines).
     pub speed_limit_events: u64,
@@ -585,7 +585,12 @@ where
     let out = sys.model.evaluate(t, &q, &tensions)?;
     let margin = statics_margin(sys, &out, config);
     let b = &config.bounds;
-    if sys.command.iter().any(|&c| c <= b.min() || c >= b.max()) {
+    // A zero command is a slack line (no control), not a tension held at its lower bound.
+    if sys
+        .command
+        .iter()
+        .any(|&c| c >= b.max() || (c <= b.min() && c > T::zero()))
+    {
         report.saturated_samples += 1;
     }
     report.min_hoist_tension = report.min_hoist_tension.min(out.hoist_tension);
