@@ -94,7 +94,7 @@ impl<T: Scalar> AllocationSettings<T> {
         Self {
             plant,
             bounds: TensionBounds::actuator_default(),
-            hoist_min: lit::<T>(0.3) * plant.mass() * plant.gravity(),
+            hoist_min: lit::<T>(0.35) * plant.mass() * plant.gravity(),
             pretension: lit(20.0),
         }
     }
@@ -107,7 +107,7 @@ impl<T: Scalar> AllocationSettings<T> {
     /// use ttas::control::{AllocationSettings, PlantModel};
     /// let p = PlantModel::<f64>::paper().with_mass_error_pct(20.0).unwrap();
     /// let s = AllocationSettings::paper().with_plant(p);
-    /// assert!((s.hoist_min() - 0.3 * 30.0 * 9.8).abs() < 1e-9);
+    /// assert!((s.hoist_min() - 0.35 * 30.0 * 9.8).abs() < 1e-9);
     /// ```
     #[must_use]
     pub fn with_plant(mut self, plant: PlantModel<T>) -> Self {
