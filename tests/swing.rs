@@ -46,9 +46,10 @@ fn fixed_base_energy_is_conserved() {
     };
     let opts = Options::new().with_sample_period(0.0, 0.1).unwrap();
     integrate(&mut stepper, &sys, 0.0, &mut y, 20.0, &opts, &mut obs, &()).unwrap();
-    // Dopri5 at rtol 1e-13 over ~7 periods: drift of a few 1e-13 relative; 1e-10 is the
-    // issue's bound and two orders above the observed drift, below any modelling error (a wrong
+    // Dopri5 at rtol 1e-13 over ~7 periods: measured drift 2.6e-12 relative; 1e-10 is the
+    // issue's bound, well above the observed drift and far below any modelling error (a wrong
     // Coriolis term changes E at the 1e-3 level).
+    eprintln!("fixed base: relative energy drift {worst:.2e}");
     assert!(worst < 1e-10, "relative energy drift {worst:e}");
 }
 
@@ -108,6 +109,7 @@ fn small_swing_period_is_two_pi_sqrt_l_over_g() {
         let t0 = 2.0 * std::f64::consts::PI * (l / G).sqrt();
         // The finite amplitude lengthens the period by θ0²/16 = 6.3e-8 relative: 1e-6 leaves
         // room for that and the event tolerance, far below the error of a wrong g/l (≥ 1e-2).
+        eprintln!("small swing l = {l}: (T − T0)/T0 = {:.2e}", (t - t0) / t0);
         assert!(((t - t0) / t0).abs() < 1e-6, "l = {l}: {t} vs {t0}");
     }
 }
@@ -121,6 +123,10 @@ fn large_swing_period_matches_elliptic_integral() {
         let exact = 4.0 * (l / G).sqrt() * ellip_k((theta0 / 2.0).sin());
         // Events located to 1e-14 s on a dense output accurate to ~1e-12: 1e-9 s (the issue's
         // bound) is met with margin.
+        eprintln!(
+            "large swing θ0 = {theta0_deg}°: T − T_elliptic = {:.2e} s",
+            t - exact
+        );
         assert!(
             (t - exact).abs() < 1e-9,
             "θ0 = {theta0_deg}°: {t} vs {exact}"
@@ -223,6 +229,7 @@ mod generic {
         // 1e-4 rad bound is 0.1 % of the 0.08 rad initial swing, well above f32's rounding and
         // integration error and well below the swing itself (a wrong law or model in f32 would
         // show errors of order 1e-2 rad).
+        eprintln!("f32 vs f64 closed loop: max |Δθ| = {worst:.2e} rad");
         assert!(worst < 1e-4, "f32 vs f64 θ differs by {worst:e} rad");
     }
 

@@ -186,6 +186,10 @@ fn compare_with(
             max_force = max_force.max((fr_ang - fr_cart).abs());
         }
     }
+    eprintln!(
+        "condition {condition}, l0 = {l}, {duration} s: max |Δθ|,|Δψ| = {max_angle:.2e} rad, \
+         max |ΔF_R| = {max_force:.2e} N"
+    );
     (max_angle, max_force)
 }
 

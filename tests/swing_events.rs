@@ -171,6 +171,10 @@ fn slack_rope_event_matches_cartesian() {
         (t_event - t_cart).abs() < EVENT_TIME_TOL,
         "slack at {t_event} s vs Cartesian {t_cart} s"
     );
+    eprintln!(
+        "slack at {t_event} s vs Cartesian {t_cart} s (Δ = {:.1e} s)",
+        t_event - t_cart
+    );
 }
 
 #[test]
@@ -226,6 +230,10 @@ fn singularity_event_matches_cartesian() {
         (t_event - t_cart).abs() < EVENT_TIME_TOL,
         "singular at {t_event} s vs Cartesian {t_cart} s"
     );
+    eprintln!(
+        "singular at {t_event} s vs Cartesian {t_cart} s (Δ = {:.1e} s)",
+        t_event - t_cart
+    );
 }
 
 #[test]
@@ -268,5 +276,9 @@ fn winch_speed_event_matches_cartesian() {
     assert!(
         (t_event - t_cart).abs() < EVENT_TIME_TOL,
         "speed limit on line {line} at {t_event} s vs Cartesian {t_cart} s"
+    );
+    eprintln!(
+        "speed limit on line {line} at {t_event} s vs Cartesian {t_cart} s (Δ = {:.1e} s)",
+        t_event - t_cart
     );
 }
