@@ -184,6 +184,10 @@ pub enum Error {
     /// Sea-state, RAO-table or vessel-motion error.
     #[error(transparent)]
     Wave(#[from] crate::waves::WaveError),
+    /// A recorded ship-motion time series is malformed.
+    #[cfg(feature = "std")]
+    #[error(transparent)]
+    Record(#[from] crate::waves::RecordError),
     /// The swing model could not be evaluated (singular coordinates, zero-length line, …).
     #[error(transparent)]
     Swing(#[from] crate::swing::SwingError),

@@ -51,6 +51,8 @@ pub mod parametric;
 mod quad;
 #[cfg(feature = "std")]
 pub mod rao;
+#[cfg(feature = "std")]
+pub mod recorded;
 pub mod response;
 mod special;
 pub mod spectrum;
@@ -62,6 +64,8 @@ pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD
 pub use parametric::ParametricVessel;
 #[cfg(feature = "std")]
 pub use rao::{AngleUnit, HeadingConvention, PhaseConvention, RaoFormat, RaoTable, Symmetry};
+#[cfg(feature = "std")]
+pub use recorded::{RecordError, RecordedMotion};
 pub use response::{Dof, ResponseModel};
 pub use special::{gamma, ln_gamma};
 pub use spectrum::{
