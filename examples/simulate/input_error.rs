@@ -1,0 +1,226 @@
+//! Bad-input messages: one line naming the file, the key (and line when known) and what was
+//! expected. Every failure of the scenario (TOML syntax, unknown key, missing field, wrong type,
+//! out-of-range value, unreadable or malformed referenced file) becomes an [`InputError`];
+//! `main` prints it and exits with code 2.
+
+use std::fmt;
+use std::path::Path;
+
+use ttas::ParamError;
+
+/// One bad-input failure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file at fault (scenario, or a CSV it references).
+    pub file: String,
+    /// 1-based line (and column) in `file`, when known.
+    pub line: Option<(usize, Option<usize>)>,
+    /// The dotted TOML key (`hoist.l0`), or a command-line option, when known.
+    pub key: Option<String>,
+    /// What was expected / what is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "error: {}", self.file)?;
+        match self.line {
+            Some((l, Some(c))) => write!(f, ":{l}:{c}")?,
+            Some((l, None)) => write!(f, ":{l}")?,
+            None => {}
+        }
+        if let Some(k) = &self.key {
+            write!(f, ": key `{k}`")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+/// Where the scenario text is, to locate keys by line.
+#[derive(Debug, Clone, Copy)]
+pub struct Source<'a> {
+    /// Display name of the file.
+    pub file: &'a str,
+    /// Its text.
+    pub text: &'a str,
+}
+
+impl<'a> Source<'a> {
+    /// An error at the dotted `key` with `message`, the line looked up in the text.
+    pub fn at(&self, key: &str, message: impl Into<String>) -> InputError {
+        InputError {
+            file: self.file.to_string(),
+            line: locate(self.text, key).map(|l| (l, None)),
+            key: Some(key.to_string()),
+            message: message.into(),
+        }
+    }
+
+    /// A library [`ParamError`] raised while building `section`: the library field name is
+    /// mapped to the TOML key through `keys` (`(library field, toml key)`); a `_deg` key shows
+    /// the value and range in degrees.
+    pub fn param(&self, section: &str, keys: &[(&str, &str)], e: ParamError) -> InputError {
+        let field = match e {
+            ParamError::NotFinite { field, .. }
+            | ParamError::NotPositive { field, .. }
+            | ParamError::Negative { field, .. }
+            | ParamError::OutOfRange { field, .. }
+            | ParamError::Inconsistent { field, .. } => field,
+            _ => "?",
+        };
+        let name = keys
+            .iter()
+            .find(|(f, _)| *f == field)
+            .map_or(field, |(_, k)| *k);
+        let deg = name.ends_with("_deg");
+        let v = |x: f64| {
+            if deg {
+                fmt_num(x.to_degrees())
+            } else {
+                fmt_num(x)
+            }
+        };
+        let message = match e {
+            ParamError::NotFinite { value, .. } => {
+                format!("expected a finite number, got {}", v(value))
+            }
+            ParamError::NotPositive { value, .. } => {
+                format!("expected a number > 0, got {}", v(value))
+            }
+            ParamError::Negative { value, .. } => {
+                format!("expected a number >= 0, got {}", v(value))
+            }
+            ParamError::OutOfRange {
+                value, min, max, ..
+            } => format!(
+                "expected a number in [{}, {}], got {}",
+                v(min),
+                v(max),
+                v(value)
+            ),
+            ParamError::Inconsistent {
+                value,
+                other,
+                other_value,
+                ..
+            } => {
+                let other_key = keys
+                    .iter()
+                    .find(|(f, _)| *f == other)
+                    .map_or(other, |(_, k)| *k);
+                format!(
+                    "{} is inconsistent with `{section}.{other_key}` = {} (expected {name} <= \
+                     {other_key})",
+                    v(value),
+                    fmt_num(other_value)
+                )
+            }
+            other => other.to_string(),
+        };
+        self.at(&format!("{section}.{name}"), message)
+    }
+
+    /// A TOML parse/deserialise error: line and column from its span, the key read from the
+    /// text at the span (with its table as prefix).
+    pub fn toml(&self, e: &toml::de::Error) -> InputError {
+        let message = e.message().trim().replace('\n', " ");
+        let (line, key) = match e.span() {
+            Some(span) => {
+                let (l, c) = line_col(self.text, span.start);
+                (Some((l, Some(c))), key_at(self.text, l))
+            }
+            None => (None, None),
+        };
+        InputError {
+            file: self.file.to_string(),
+            line,
+            key,
+            message,
+        }
+    }
+}
+
+/// An error about a whole file (unreadable, bad CSV) referenced by `key`.
+pub fn file_error(
+    path: &Path,
+    line: Option<usize>,
+    key: Option<&str>,
+    message: String,
+) -> InputError {
+    InputError {
+        file: path.display().to_string(),
+        line: line.map(|l| (l, None)),
+        key: key.map(str::to_string),
+        message,
+    }
+}
+
+/// Shortest round-trip text of a number.
+pub fn fmt_num(x: f64) -> String {
+    format!("{x}")
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |s| s.chars().count()) + 1;
+    (line, col)
+}
+
+/// The dotted key defined on 1-based `line` (`table.key`), or the table of a header line.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let this = strip_comment(lines.get(line.checked_sub(1)?)?).trim();
+    if let Some(h) = header(this) {
+        return Some(h.to_string());
+    }
+    let table = lines[..line - 1]
+        .iter()
+        .rev()
+        .find_map(|l| header(strip_comment(l).trim()));
+    let key = this.split('=').next()?.trim();
+    if key.is_empty() || !this.contains('=') {
+        return table.map(str::to_string);
+    }
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
+}
+
+/// 1-based line where the dotted `key` (`table.key` or top-level `key`) is set.
+fn locate(text: &str, key: &str) -> Option<usize> {
+    let (table, name) = match key.rsplit_once('.') {
+        Some((t, n)) => (Some(t), n),
+        None => (None, key),
+    };
+    let mut current: Option<&str> = None;
+    for (i, l) in text.lines().enumerate() {
+        let l = strip_comment(l).trim();
+        if let Some(h) = header(l) {
+            current = Some(h);
+            continue;
+        }
+        if current == table {
+            if let Some((k, _)) = l.split_once('=') {
+                if k.trim() == name {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    // Not set explicitly: point at the table's header if there is one.
+    let table = table?;
+    text.lines()
+        .position(|l| header(strip_comment(l).trim()) == Some(table))
+        .map(|i| i + 1)
+}
+
+fn header(l: &str) -> Option<&str> {
+    l.strip_prefix('[')?.strip_suffix(']').map(str::trim)
+}
+
+fn strip_comment(l: &str) -> &str {
+    // Good enough for scenario files: `#` inside strings is not expected in keys we locate.
+    l.split('#').next().unwrap_or(l)
+}

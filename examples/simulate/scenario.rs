@@ -1,0 +1,925 @@
+//! The scenario file (TOML) and its translation into library objects. Every key is documented
+//! in `docs/scenarios.md`; degrees only in `_deg` keys, SI units elsewhere. Every table and
+//! every variant rejects unknown keys; values are validated by the library constructors, whose
+//! [`ttas::ParamError`] is mapped back to the TOML key.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use serde::Deserialize;
+use ttas::control::{
+    AirDamping, AllocationSettings, ConstantPretension, LineDamper, NoControl, PlantModel,
+    TensionBounds, TensionLaw, Tracking, TrackingGains,
+};
+use ttas::frames::{ChainOrder, CraneConfig, ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::geometry::{Crane, CraneGeometry};
+use ttas::simulation::{Integrator, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState, WinchParams};
+use ttas::waves::{
+    discretise, Discretisation, Jonswap, Normalisation, PiersonMoskowitz, RaoFormat, RaoTable,
+    RecordedMotion, ResponseModel, SeaOptions, Torsethaugen, VesselMotion, WaveError,
+};
+
+use crate::input_error::{file_error, fmt_num, InputError, Source};
+
+/// The whole scenario file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Free text shown in the log.
+    pub title: Option<String>,
+    /// Duration, controller period, singularity threshold.
+    pub simulation: SimulationSection,
+    /// Initial swing state.
+    #[serde(default)]
+    pub initial: InitialSection,
+    /// Crane geometry and configuration (defaults: Table 1).
+    #[serde(default)]
+    pub crane: CraneSection,
+    /// Payload (defaults: Table 1).
+    #[serde(default)]
+    pub payload: PayloadSection,
+    /// Hoist length profile.
+    pub hoist: HoistSection,
+    /// Ship motion.
+    pub ship: ShipSection,
+    /// Tension law.
+    pub controller: ControllerSection,
+    /// Winches and tension range.
+    #[serde(default)]
+    pub actuator: ActuatorSection,
+    /// ODE integrator.
+    #[serde(default)]
+    pub integrator: IntegratorSection,
+    /// Output sampling.
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Simulated time \[s\] (required).
+    pub duration: f64,
+    /// Controller sample period \[s\] (default 0.02).
+    pub sample_period: Option<f64>,
+    /// Stop when `|cos ψ|` falls below this (default 0.1).
+    pub min_cos_psi: Option<f64>,
+}
+
+/// `[initial]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSection {
+    /// θ(0) \[deg\].
+    pub theta_deg: Option<f64>,
+    /// ψ(0) \[deg\].
+    pub psi_deg: Option<f64>,
+    /// θ̇(0) \[deg/s\].
+    pub theta_dot_deg_s: Option<f64>,
+    /// ψ̇(0) \[deg/s\].
+    pub psi_dot_deg_s: Option<f64>,
+}
+
+/// `[crane]`: each length overrides Table 1.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CraneSection {
+    pub l_o2d: Option<f64>,
+    pub l_oe: Option<f64>,
+    pub l_ef: Option<f64>,
+    pub l_oh: Option<f64>,
+    pub l_hm: Option<f64>,
+    pub l_mn: Option<f64>,
+    pub beta1_deg: Option<f64>,
+    pub beta2_deg: Option<f64>,
+    pub base_offset: Option<[f64; 3]>,
+    pub slew_deg: Option<f64>,
+    pub luff_deg: Option<f64>,
+    pub chain: Option<Chain>,
+}
+
+/// `crane.chain`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Chain {
+    /// The paper's chain.
+    Paper,
+    /// Slew about the deck normal.
+    Deck,
+}
+
+/// `[payload]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadSection {
+    /// Mass \[kg\] (25).
+    pub mass: Option<f64>,
+    /// Gravity \[m/s²\] (9.8).
+    pub gravity: Option<f64>,
+    /// Constant external force, inertial \[N\] (0).
+    pub external_force: Option<[f64; 3]>,
+}
+
+/// `[hoist]`, tagged by `kind`.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(missing_docs)]
+pub enum HoistSection {
+    Constant {
+        length: f64,
+    },
+    Linear {
+        l0: f64,
+        rate: f64,
+    },
+    Smooth {
+        l0: f64,
+        l1: f64,
+        t0: Option<f64>,
+        duration: f64,
+    },
+}
+
+/// `[ship]`, tagged by `kind`.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(missing_docs)]
+pub enum ShipSection {
+    Still {},
+    Sine {
+        condition: Option<u8>,
+        amp_x_deg: Option<f64>,
+        amp_y_deg: Option<f64>,
+        omega: Option<f64>,
+        period: Option<f64>,
+    },
+    Spectrum {
+        spectrum: Option<SpectrumKind>,
+        hs: Option<f64>,
+        tp: Option<f64>,
+        gamma: Option<f64>,
+        normalisation: Option<NormKind>,
+        heading_deg: Option<f64>,
+        seed: Option<u64>,
+        components: Option<usize>,
+        omega_min: Option<f64>,
+        omega_max: Option<f64>,
+        jitter: Option<bool>,
+        rao: Option<String>,
+        damping_case: Option<String>,
+        origin: Option<[f64; 3]>,
+    },
+    Timeseries {
+        path: String,
+    },
+}
+
+/// `ship.spectrum`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum SpectrumKind {
+    Jonswap,
+    PiersonMoskowitz,
+    Torsethaugen,
+}
+
+/// `ship.normalisation`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum NormKind {
+    Exact,
+    Dnv,
+}
+
+/// `[controller]`, tagged by `kind`.
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(missing_docs)]
+pub enum ControllerSection {
+    None {},
+    Pretension {
+        tension: Option<f64>,
+    },
+    LineDamper {
+        pretension: Option<f64>,
+        damping: Option<f64>,
+    },
+    AirDamping {
+        damping: Option<f64>,
+        pretension: Option<f64>,
+        hoist_min_fraction: Option<f64>,
+        mass_error_pct: Option<f64>,
+    },
+    Tracking {
+        kp: Option<f64>,
+        kd: Option<f64>,
+        ki: Option<f64>,
+        lead: Option<f64>,
+        pretension: Option<f64>,
+        hoist_min_fraction: Option<f64>,
+        mass_error_pct: Option<f64>,
+    },
+}
+
+/// `[actuator]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ActuatorSection {
+    pub t_min: Option<f64>,
+    pub t_max: Option<f64>,
+    pub tau: Option<f64>,
+    pub rate_max: Option<f64>,
+    pub speed_limit: Option<f64>,
+    pub slack_threshold: Option<f64>,
+}
+
+/// `[integrator]`, tagged by `kind` (default Dopri5).
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[allow(missing_docs)]
+pub enum IntegratorSection {
+    Dopri5 {
+        rtol: Option<f64>,
+        atol: Option<f64>,
+    },
+    Rk4 {
+        step: Option<f64>,
+    },
+}
+
+impl Default for IntegratorSection {
+    fn default() -> Self {
+        Self::Dopri5 {
+            rtol: None,
+            atol: None,
+        }
+    }
+}
+
+/// `[output]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Output rate \[Hz\]; the controller rate divided by a whole number (default: the
+    /// controller rate).
+    pub rate_hz: Option<f64>,
+}
+
+/// The ship motion of a scenario.
+#[derive(Debug, Clone)]
+pub enum Ship {
+    /// Level, at rest.
+    Still,
+    /// The paper's regular excitation.
+    Sine(SineExcitation<f64>),
+    /// Spectrum × RAOs.
+    Vessel(VesselMotion<f64>),
+    /// A recorded time series.
+    Recorded(RecordedMotion<f64>),
+}
+
+impl ShipMotionSource<f64> for Ship {
+    fn ship_motion(&self, t: f64) -> ShipMotion<f64> {
+        match self {
+            Ship::Still => ShipMotion::at_rest(),
+            Ship::Sine(s) => s.ship_motion(t),
+            Ship::Vessel(v) => v.ship_motion(t),
+            Ship::Recorded(r) => r.ship_motion(t),
+        }
+    }
+}
+
+/// What a scenario builds into.
+pub struct Built {
+    /// The swing model.
+    pub model: SwingModel<f64, Ship>,
+    /// The tension law.
+    pub law: Box<dyn TensionLaw<f64>>,
+    /// Whether the law works within the tension bounds (saturation is logged only then).
+    pub law_uses_bounds: bool,
+    /// Run settings.
+    pub config: SimConfig<f64>,
+    /// Initial swing state.
+    pub initial: SwingState<f64>,
+    /// Write every `output_every`-th controller sample.
+    pub output_every: u64,
+    /// Tension bounds \[N\].
+    pub bounds: TensionBounds<f64>,
+    /// Winch speed limit \[m/s\].
+    pub speed_limit: f64,
+    /// One-line description of the ship motion.
+    pub ship_text: String,
+}
+
+/// Builds the scenario; `duration_override` replaces `simulation.duration` (`--duration`).
+/// Relative paths are taken from the scenario file's folder `base`.
+pub fn build(
+    s: &Scenario,
+    src: &Source<'_>,
+    base: &Path,
+    duration_override: Option<f64>,
+) -> Result<Built, InputError> {
+    // [simulation]
+    let sim = &s.simulation;
+    let (duration, duration_key) = match duration_override {
+        Some(d) => (d, "--duration"),
+        None => (sim.duration, "simulation.duration"),
+    };
+    let err_duration = |msg: String| {
+        if duration_override.is_some() {
+            InputError {
+                file: "command line".into(),
+                line: None,
+                key: Some("--duration".into()),
+                message: msg,
+            }
+        } else {
+            src.at(duration_key, msg)
+        }
+    };
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(err_duration(format!(
+            "expected a number > 0, got {}",
+            fmt_num(duration)
+        )));
+    }
+    let ts = sim.sample_period.unwrap_or(0.02);
+    let mut config = SimConfig::paper(duration)
+        .map_err(pe(src, "simulation", &[]))?
+        .with_sample_period(ts)
+        .map_err(pe(src, "simulation", &[]))?;
+    if let Some(c) = sim.min_cos_psi {
+        config = config
+            .with_min_cos_psi(c)
+            .map_err(pe(src, "simulation", &[]))?;
+    }
+    let n = duration / ts;
+    if (n - n.round()).abs() > 1e-9 * n.max(1.0) {
+        return Err(err_duration(format!(
+            "expected a whole number of controller periods ({} s), got {} s",
+            fmt_num(ts),
+            fmt_num(duration)
+        )));
+    }
+
+    // [initial]
+    let i = &s.initial;
+    let deg = |x: Option<f64>| x.unwrap_or(0.0).to_radians();
+    let initial = SwingState::new(
+        deg(i.theta_deg),
+        deg(i.psi_deg),
+        deg(i.theta_dot_deg_s),
+        deg(i.psi_dot_deg_s),
+    );
+    for (key, v) in [
+        ("initial.theta_deg", i.theta_deg),
+        ("initial.psi_deg", i.psi_deg),
+        ("initial.theta_dot_deg_s", i.theta_dot_deg_s),
+        ("initial.psi_dot_deg_s", i.psi_dot_deg_s),
+    ] {
+        if let Some(v) = v {
+            if !v.is_finite() {
+                return Err(src.at(key, format!("expected a finite number, got {v}")));
+            }
+        }
+    }
+    if let Some(psi) = i.psi_deg {
+        if !(-80.0..=80.0).contains(&psi) {
+            return Err(src.at(
+                "initial.psi_deg",
+                format!("expected a number in [-80, 80], got {}", fmt_num(psi)),
+            ));
+        }
+    }
+
+    // [crane]
+    let c = &s.crane;
+    let ck = pe(
+        src,
+        "crane",
+        &[("beta1", "beta1_deg"), ("beta2", "beta2_deg")],
+    );
+    let mut g = CraneGeometry::<f64>::paper();
+    if let Some(v) = c.l_o2d {
+        g = g.with_l_o2d(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.l_oe {
+        g = g.with_l_oe(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.l_ef {
+        g = g.with_l_ef(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.l_oh {
+        g = g.with_l_oh(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.l_hm {
+        g = g.with_l_hm(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.l_mn {
+        g = g.with_l_mn(v).map_err(&ck)?;
+    }
+    if let Some(v) = c.beta1_deg {
+        g = g.with_beta1(v.to_radians()).map_err(&ck)?;
+    }
+    if let Some(v) = c.beta2_deg {
+        g = g.with_beta2(v.to_radians()).map_err(&ck)?;
+    }
+    if let Some(v) = c.base_offset {
+        g = g.with_base_offset(Vector3::from(v)).map_err(&ck)?;
+    }
+    let crane = Crane {
+        geometry: g,
+        order: match c.chain {
+            Some(Chain::Deck) => ChainOrder::Deck,
+            _ => ChainOrder::Paper,
+        },
+    };
+    let paper = CraneConfig::<f64>::paper();
+    let crane_config = CraneConfig::new(
+        c.slew_deg.map_or(paper.slew, f64::to_radians),
+        c.luff_deg.map_or(paper.luff, f64::to_radians),
+    )
+    .map_err(pe(
+        src,
+        "crane",
+        &[("slew", "slew_deg"), ("luff", "luff_deg")],
+    ))?;
+
+    // [payload]
+    let pl = &s.payload;
+    let pk = pe(src, "payload", &[]);
+    let mut params =
+        SwingParams::new(pl.mass.unwrap_or(25.0), pl.gravity.unwrap_or(9.8)).map_err(&pk)?;
+    if let Some(f) = pl.external_force {
+        params = params.with_external_force(Vector3::from(f)).map_err(&pk)?;
+    }
+
+    // [hoist]
+    let hk = pe(src, "hoist", &[("hoist_length", "length")]);
+    let hoist = match s.hoist {
+        HoistSection::Constant { length } => HoistProfile::constant(length),
+        HoistSection::Linear { l0, rate } => HoistProfile::linear(l0, rate),
+        HoistSection::Smooth {
+            l0,
+            l1,
+            t0,
+            duration,
+        } => HoistProfile::smooth(l0, l1, t0.unwrap_or(0.0), duration),
+    }
+    .map_err(&hk)?;
+    if let HoistSection::Linear { l0, rate } = s.hoist {
+        let end = l0 + rate * duration;
+        if end <= 0.05 {
+            return Err(src.at(
+                "hoist.rate",
+                format!(
+                    "the rope length reaches {} m at the end of the run; expected it to stay \
+                     above 0.05 m",
+                    fmt_num(end)
+                ),
+            ));
+        }
+    }
+
+    // [actuator]
+    let a = &s.actuator;
+    let ak = pe(src, "actuator", &[]);
+    let bounds =
+        TensionBounds::new(a.t_min.unwrap_or(5.0), a.t_max.unwrap_or(150.0)).map_err(&ak)?;
+    let winch =
+        WinchParams::new(a.tau.unwrap_or(0.1), a.rate_max.unwrap_or(1000.0)).map_err(&ak)?;
+    let speed_limit = a.speed_limit.unwrap_or(2.0);
+    config = config
+        .with_winch(winch)
+        .with_bounds(bounds)
+        .with_speed_limit(speed_limit)
+        .map_err(&ak)?
+        .with_slack_threshold(a.slack_threshold.unwrap_or(0.0))
+        .map_err(&ak)?;
+
+    // [integrator]
+    let integrator = match s.integrator {
+        IntegratorSection::Dopri5 { rtol, atol } => Integrator::Dopri5 {
+            rtol: rtol.unwrap_or(1e-8),
+            atol: atol.unwrap_or(1e-10),
+        },
+        IntegratorSection::Rk4 { step } => Integrator::Rk4 {
+            step: step.unwrap_or(1e-3),
+        },
+    };
+    config = config
+        .with_integrator(integrator)
+        .map_err(pe(src, "integrator", &[]))?;
+    if let Integrator::Rk4 { step } = integrator {
+        let k = ts / step;
+        if (k - k.round()).abs() > 1e-9 * k {
+            return Err(src.at(
+                "integrator.step",
+                format!(
+                    "expected the controller period {} s divided by a whole number, got {} s",
+                    fmt_num(ts),
+                    fmt_num(step)
+                ),
+            ));
+        }
+    }
+
+    // [output]
+    let output_every = match s.output.rate_hz {
+        None => 1,
+        Some(r) => {
+            let k = 1.0 / (r * ts);
+            if !(r.is_finite() && r > 0.0 && k >= 1.0 - 1e-9 && (k - k.round()).abs() < 1e-9 * k) {
+                return Err(src.at(
+                    "output.rate_hz",
+                    format!(
+                        "expected the controller rate {} Hz divided by a whole number, got {}",
+                        fmt_num(1.0 / ts),
+                        fmt_num(r)
+                    ),
+                ));
+            }
+            k.round() as u64
+        }
+    };
+
+    // [ship]
+    let (ship, ship_text) = build_ship(&s.ship, src, base, duration)?;
+
+    // [controller]
+    let plant = |mass_error_pct: Option<f64>| -> Result<PlantModel<f64>, InputError> {
+        let m = PlantModel::new(params.mass(), params.gravity(), crane, crane_config)
+            .map_err(pe(src, "payload", &[]))?;
+        m.with_mass_error_pct(mass_error_pct.unwrap_or(0.0))
+            .map_err(pe(src, "controller", &[("mass", "mass_error_pct")]))
+    };
+    let settings = |pct, frac: Option<f64>, pre: Option<f64>| -> Result<_, InputError> {
+        AllocationSettings::new(
+            plant(pct)?,
+            bounds,
+            frac.unwrap_or(0.3),
+            pre.unwrap_or(20.0),
+        )
+        .map_err(pe(src, "controller", &[]))
+    };
+    let kc = pe(src, "controller", &[("pretension", "pretension")]);
+    let (law, law_uses_bounds): (Box<dyn TensionLaw<f64>>, bool) = match s.controller {
+        ControllerSection::None {} => (Box::new(NoControl), false),
+        ControllerSection::Pretension { tension } => (
+            Box::new(ConstantPretension::new(tension.unwrap_or(20.0)).map_err(pe(
+                src,
+                "controller",
+                &[("pretension", "tension")],
+            ))?),
+            false,
+        ),
+        ControllerSection::LineDamper {
+            pretension,
+            damping,
+        } => (
+            Box::new(
+                LineDamper::new(pretension.unwrap_or(20.0), damping.unwrap_or(100.0), bounds)
+                    .map_err(&kc)?,
+            ),
+            true,
+        ),
+        ControllerSection::AirDamping {
+            damping,
+            pretension,
+            hoist_min_fraction,
+            mass_error_pct,
+        } => (
+            Box::new(
+                AirDamping::new(
+                    settings(mass_error_pct, hoist_min_fraction, pretension)?,
+                    damping.unwrap_or(60.0),
+                )
+                .map_err(&kc)?,
+            ),
+            true,
+        ),
+        ControllerSection::Tracking {
+            kp,
+            kd,
+            ki,
+            lead,
+            pretension,
+            hoist_min_fraction,
+            mass_error_pct,
+        } => {
+            let d = TrackingGains::default_for(winch.tau(), ts).map_err(&kc)?;
+            let gains = TrackingGains::new(
+                kp.unwrap_or(d.kp()),
+                kd.unwrap_or(d.kd()),
+                ki.unwrap_or(d.ki()),
+                lead.unwrap_or(d.lead()),
+            )
+            .map_err(&kc)?;
+            (
+                Box::new(
+                    Tracking::new(
+                        settings(mass_error_pct, hoist_min_fraction, pretension)?,
+                        gains,
+                        ts,
+                    )
+                    .map_err(&kc)?,
+                ),
+                true,
+            )
+        }
+    };
+
+    Ok(Built {
+        model: SwingModel::new(crane, crane_config, params, hoist, ship),
+        law,
+        law_uses_bounds,
+        config,
+        initial,
+        output_every,
+        bounds,
+        speed_limit,
+        ship_text,
+    })
+}
+
+fn resolve(base: &Path, path: &str) -> PathBuf {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        base.join(p)
+    }
+}
+
+fn build_ship(
+    ship: &ShipSection,
+    src: &Source<'_>,
+    base: &Path,
+    duration: f64,
+) -> Result<(Ship, String), InputError> {
+    match ship {
+        ShipSection::Still {} => Ok((Ship::Still, "still (level, at rest)".into())),
+        ShipSection::Sine {
+            condition,
+            amp_x_deg,
+            amp_y_deg,
+            omega,
+            period,
+        } => {
+            let sk = pe(
+                src,
+                "ship",
+                &[("amp_x", "amp_x_deg"), ("amp_y", "amp_y_deg")],
+            );
+            if let Some(c) = condition {
+                for (k, given) in [
+                    ("ship.amp_x_deg", amp_x_deg.is_some()),
+                    ("ship.amp_y_deg", amp_y_deg.is_some()),
+                    ("ship.omega", omega.is_some()),
+                    ("ship.period", period.is_some()),
+                ] {
+                    if given {
+                        return Err(src.at(
+                            k,
+                            "expected either `condition` or amplitudes and frequency, not both",
+                        ));
+                    }
+                }
+                let e = SineExcitation::paper_condition(*c).map_err(sk)?;
+                return Ok((Ship::Sine(e), format!("sine, the paper's Condition {c}")));
+            }
+            let omega = match (omega, period) {
+                (Some(_), Some(_)) => {
+                    return Err(src.at("ship.period", "expected `omega` or `period`, not both"))
+                }
+                (Some(w), None) => *w,
+                (None, Some(t)) => {
+                    if !(t.is_finite() && *t > 0.0) {
+                        return Err(src.at(
+                            "ship.period",
+                            format!("expected a number > 0, got {}", fmt_num(*t)),
+                        ));
+                    }
+                    2.0 * std::f64::consts::PI / t
+                }
+                (None, None) => {
+                    return Err(src.at(
+                        "ship",
+                        "missing field `condition` (or `omega`/`period` with `amp_x_deg`, \
+                         `amp_y_deg`)",
+                    ))
+                }
+            };
+            let e = SineExcitation::new(
+                amp_x_deg.unwrap_or(0.0).to_radians(),
+                amp_y_deg.unwrap_or(0.0).to_radians(),
+                omega,
+            )
+            .map_err(sk)?;
+            Ok((
+                Ship::Sine(e),
+                format!(
+                    "sine, {}° about x, {}° about y, ω = {} rad/s",
+                    fmt_num(amp_x_deg.unwrap_or(0.0)),
+                    fmt_num(amp_y_deg.unwrap_or(0.0)),
+                    fmt_num(omega)
+                ),
+            ))
+        }
+        ShipSection::Spectrum {
+            spectrum,
+            hs,
+            tp,
+            gamma,
+            normalisation,
+            heading_deg,
+            seed,
+            components,
+            omega_min,
+            omega_max,
+            jitter,
+            rao,
+            damping_case,
+            origin,
+        } => {
+            let sk = |e| {
+                src.param(
+                    "ship",
+                    &[("n", "components"), ("heading", "heading_deg")],
+                    e,
+                )
+            };
+            let case = damping_case.as_deref().unwrap_or("roll_5pct_critical");
+            let rao_name = rao.as_deref().unwrap_or("sample_barge");
+            let table = if rao_name == "sample_barge" {
+                RaoTable::<f64>::sample_barge_case(case).map_err(|e| match e {
+                    WaveError::Empty => src.at(
+                        "ship.damping_case",
+                        format!("expected `potential_only` or `roll_5pct_critical`, got `{case}`"),
+                    ),
+                    other => src.at("ship.rao", other.to_string()),
+                })?
+            } else {
+                let path = resolve(base, rao_name);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    file_error(&path, None, Some("ship.rao"), format!("cannot read: {e}"))
+                })?;
+                let mut fmt = RaoFormat::sample();
+                fmt.damping_case = Some(case);
+                RaoTable::from_csv_str(&text, &fmt).map_err(|e| {
+                    let line = wave_line(&e);
+                    file_error(&path, line, Some("ship.rao"), e.to_string())
+                })?
+            };
+            let (lo, hi) = table.frequency_range();
+            let kind = spectrum.unwrap_or(SpectrumKind::Jonswap);
+            let norm = match normalisation {
+                Some(NormKind::Dnv) => Normalisation::Dnv,
+                _ => Normalisation::Exact,
+            };
+            let hs = hs.unwrap_or(2.5);
+            let tp = tp.unwrap_or(8.0);
+            if gamma.is_some() && !matches!(kind, SpectrumKind::Jonswap) {
+                return Err(src.at(
+                    "ship.gamma",
+                    "`gamma` applies to `spectrum = \"jonswap\"` only",
+                ));
+            }
+            let heading = heading_deg.unwrap_or(135.0);
+            let options = SeaOptions::long_crested(heading.to_radians(), seed.unwrap_or(1146));
+            let method = Discretisation::EqualDeltaOmega {
+                n: components.unwrap_or(200),
+                omega_min: omega_min.unwrap_or(lo),
+                omega_max: omega_max.unwrap_or(hi),
+                jitter: jitter.unwrap_or(true),
+            };
+            if components.unwrap_or(200) > 5000 {
+                return Err(src.at(
+                    "ship.components",
+                    format!("expected at most 5000, got {}", components.unwrap_or(0)),
+                ));
+            }
+            let sea = match kind {
+                SpectrumKind::Jonswap => {
+                    let s = Jonswap::new(hs, tp, gamma.unwrap_or(3.3), norm).map_err(sk)?;
+                    discretise(&s, method, &options)
+                }
+                SpectrumKind::PiersonMoskowitz => {
+                    let s = PiersonMoskowitz::new(hs, tp).map_err(sk)?;
+                    discretise(&s, method, &options)
+                }
+                SpectrumKind::Torsethaugen => {
+                    let s = Torsethaugen::new(hs, tp, norm).map_err(sk)?;
+                    discretise(&s, method, &options)
+                }
+            }
+            .map_err(sk)?;
+            let origin = origin.map_or_else(|| table.reference_point(), Vector3::from);
+            let motion = VesselMotion::new(&sea, &table, origin).map_err(|e| match e {
+                WaveError::OutOfTable {
+                    value, min, max, ..
+                } => src.at(
+                    if value < min {
+                        "ship.omega_min"
+                    } else {
+                        "ship.omega_max"
+                    },
+                    format!(
+                        "expected a band within the RAO table's [{}, {}] rad/s, got a component \
+                         at {} rad/s",
+                        fmt_num(min),
+                        fmt_num(max),
+                        fmt_num(value)
+                    ),
+                ),
+                WaveError::Param(pe) => src.param("ship", &[], pe),
+                other => src.at("ship", other.to_string()),
+            })?;
+            Ok((
+                Ship::Vessel(motion),
+                format!(
+                    "{kind:?} Hs = {} m, Tp = {} s, heading {}°, {} components, seed {}, RAOs \
+                     {rao_name} ({case})",
+                    fmt_num(hs),
+                    fmt_num(tp),
+                    fmt_num(heading),
+                    components.unwrap_or(200),
+                    seed.unwrap_or(1146)
+                ),
+            ))
+        }
+        ShipSection::Timeseries { path } => {
+            let full = resolve(base, path);
+            let text = std::fs::read_to_string(&full).map_err(|e| {
+                file_error(&full, None, Some("ship.path"), format!("cannot read: {e}"))
+            })?;
+            let rec = RecordedMotion::<f64>::from_csv_str(&text).map_err(|e| {
+                file_error(&full, record_line(&e), Some("ship.path"), e.to_string())
+            })?;
+            let (t0, t1) = rec.time_range();
+            if t0 > 0.0 || t1 < duration {
+                return Err(file_error(
+                    &full,
+                    None,
+                    Some("ship.path"),
+                    format!(
+                        "expected a record covering the run [0, {}] s, got [{}, {}] s",
+                        fmt_num(duration),
+                        fmt_num(t0),
+                        fmt_num(t1)
+                    ),
+                ));
+            }
+            let text = format!(
+                "time series {} ({} samples, {}–{} s)",
+                full.display(),
+                rec.len(),
+                fmt_num(t0),
+                fmt_num(t1)
+            );
+            Ok((Ship::Recorded(rec), text))
+        }
+    }
+}
+
+fn pe<'a>(
+    src: &'a Source<'a>,
+    section: &'static str,
+    keys: &'static [(&'static str, &'static str)],
+) -> impl Fn(ttas::ParamError) -> InputError + 'a {
+    move |e| src.param(section, keys, e)
+}
+
+fn record_line(e: &ttas::waves::RecordError) -> Option<usize> {
+    use ttas::waves::RecordError as R;
+    match *e {
+        R::BadColumn { line, .. }
+        | R::MissingField { line, .. }
+        | R::ExtraField { line }
+        | R::BadNumber { line, .. }
+        | R::NotFinite { line, .. }
+        | R::NonMonotone { line, .. }
+        | R::AngleOutOfRange { line, .. } => Some(line),
+        _ => None,
+    }
+}
+
+fn wave_line(e: &WaveError) -> Option<usize> {
+    match *e {
+        WaveError::MissingField { line, .. }
+        | WaveError::BadNumber { line, .. }
+        | WaveError::NotFinite { line, .. }
+        | WaveError::Negative { line, .. }
+        | WaveError::UnknownDof { line }
+        | WaveError::UnknownUnit { line }
+        | WaveError::NonMonotone { line, .. }
+        | WaveError::Duplicate { line } => Some(line),
+        _ => None,
+    }
+}
