@@ -75,7 +75,8 @@ impl<'a> Source<'a> {
         let deg = name.ends_with("_deg");
         let v = |x: f64| {
             if deg {
-                fmt_num(x.to_degrees())
+                // Round away the radian round trip (119.99999999999999 → 120).
+                fmt_num((x.to_degrees() * 1e9).round() / 1e9)
             } else {
                 fmt_num(x)
             }
@@ -131,12 +132,58 @@ impl<'a> Source<'a> {
             }
             None => (None, None),
         };
+        if let Some(table) = key.as_deref().filter(|k| !k.contains('.')) {
+            if let Some(better) = self.refine(table) {
+                return better;
+            }
+        }
         InputError {
             file: self.file.to_string(),
             line,
             key,
             message,
         }
+    }
+}
+
+impl Source<'_> {
+    /// A tagged table's error reported at the table's header: re-read the table as its
+    /// variant's struct ([`crate::scenario::refine`]) on a copy of the text that keeps only the
+    /// table's body (same lines and columns), so the error points at the key itself.
+    fn refine(&self, table: &str) -> Option<InputError> {
+        let mut inside = false;
+        let mut kind: Option<String> = None;
+        let mut snippet = String::with_capacity(self.text.len());
+        for l in self.text.lines() {
+            let bare = strip_comment(l).trim();
+            if let Some(h) = header(bare) {
+                inside = h == table;
+            } else if inside {
+                if let Some((k, v)) = bare.split_once('=') {
+                    if k.trim() == "kind" {
+                        kind = Some(v.trim().trim_matches('"').to_string());
+                        snippet.push('\n');
+                        continue;
+                    }
+                }
+                snippet.push_str(l);
+            }
+            snippet.push('\n');
+        }
+        let e = crate::scenario::refine(table, kind.as_deref()?, &snippet)?;
+        let message = e.message().trim().replace('\n', " ");
+        if message.starts_with("missing field") {
+            return None;
+        }
+        let span = e.span()?;
+        let (l, c) = line_col(&snippet, span.start);
+        let key = key_at(&snippet, l).map_or_else(|| table.to_string(), |k| format!("{table}.{k}"));
+        Some(InputError {
+            file: self.file.to_string(),
+            line: Some((l, Some(c))),
+            key: Some(key),
+            message,
+        })
     }
 }
 

@@ -317,12 +317,21 @@ fn temp_name(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// Shortest round-trip text of `x`; scientific notation for very small or large magnitudes
+/// (`1.857e-6` rather than `0.000001857`).
+fn num(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e16).contains(&a) || !a.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 fn row(w: &mut impl Write, s: &Sample<f64>) -> std::io::Result<()> {
     let q = &s.swing;
     let p = &s.payload;
-    writeln!(
-        w,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+    let values = [
         s.t,
         q[0],
         q[1],
@@ -337,8 +346,17 @@ fn row(w: &mut impl Write, s: &Sample<f64>) -> std::io::Result<()> {
         s.lengths[2],
         s.tensions[0],
         s.tensions[1],
-        s.tensions[2]
-    )
+        s.tensions[2],
+    ];
+    let mut line = String::with_capacity(300);
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        line.push_str(&num(*v));
+    }
+    line.push('\n');
+    w.write_all(line.as_bytes())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -442,7 +460,7 @@ fn run(
     let mut ev = String::from("t,event,line,value\n");
     for e in &log.events {
         let line = e.line.map(|l| l.to_string()).unwrap_or_default();
-        let _ = writeln!(ev, "{},{},{},{}", e.t, e.kind, line, e.value);
+        let _ = writeln!(ev, "{},{},{},{}", num(e.t), e.kind, line, num(e.value));
     }
     std::fs::write(tmp_events, ev).map_err(io(events_path))?;
 

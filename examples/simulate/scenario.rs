@@ -128,19 +128,37 @@ pub struct PayloadSection {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)]
 pub enum HoistSection {
-    Constant {
-        length: f64,
-    },
-    Linear {
-        l0: f64,
-        rate: f64,
-    },
-    Smooth {
-        l0: f64,
-        l1: f64,
-        t0: Option<f64>,
-        duration: f64,
-    },
+    Constant(HoistConstant),
+    Linear(HoistLinear),
+    Smooth(HoistSmooth),
+}
+
+/// `hoist.kind = "constant"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct HoistConstant {
+    pub length: f64,
+}
+
+/// `hoist.kind = "linear"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct HoistLinear {
+    pub l0: f64,
+    pub rate: f64,
+}
+
+/// `hoist.kind = "smooth"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct HoistSmooth {
+    pub l0: f64,
+    pub l1: f64,
+    pub t0: Option<f64>,
+    pub duration: f64,
 }
 
 /// `[ship]`, tagged by `kind`.
@@ -148,33 +166,56 @@ pub enum HoistSection {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)]
 pub enum ShipSection {
-    Still {},
-    Sine {
-        condition: Option<u8>,
-        amp_x_deg: Option<f64>,
-        amp_y_deg: Option<f64>,
-        omega: Option<f64>,
-        period: Option<f64>,
-    },
-    Spectrum {
-        spectrum: Option<SpectrumKind>,
-        hs: Option<f64>,
-        tp: Option<f64>,
-        gamma: Option<f64>,
-        normalisation: Option<NormKind>,
-        heading_deg: Option<f64>,
-        seed: Option<u64>,
-        components: Option<usize>,
-        omega_min: Option<f64>,
-        omega_max: Option<f64>,
-        jitter: Option<bool>,
-        rao: Option<String>,
-        damping_case: Option<String>,
-        origin: Option<[f64; 3]>,
-    },
-    Timeseries {
-        path: String,
-    },
+    Still(Empty),
+    Sine(ShipSine),
+    Spectrum(ShipSpectrum),
+    Timeseries(ShipTimeseries),
+}
+
+/// A variant without keys.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Empty {}
+
+/// `ship.kind = "sine"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ShipSine {
+    pub condition: Option<u8>,
+    pub amp_x_deg: Option<f64>,
+    pub amp_y_deg: Option<f64>,
+    pub omega: Option<f64>,
+    pub period: Option<f64>,
+}
+
+/// `ship.kind = "spectrum"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ShipSpectrum {
+    pub spectrum: Option<SpectrumKind>,
+    pub hs: Option<f64>,
+    pub tp: Option<f64>,
+    pub gamma: Option<f64>,
+    pub normalisation: Option<NormKind>,
+    pub heading_deg: Option<f64>,
+    pub seed: Option<u64>,
+    pub components: Option<usize>,
+    pub omega_min: Option<f64>,
+    pub omega_max: Option<f64>,
+    pub jitter: Option<bool>,
+    pub rao: Option<String>,
+    pub damping_case: Option<String>,
+    pub origin: Option<[f64; 3]>,
+}
+
+/// `ship.kind = "timeseries"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct ShipTimeseries {
+    pub path: String,
 }
 
 /// `ship.spectrum`.
@@ -201,29 +242,53 @@ pub enum NormKind {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)]
 pub enum ControllerSection {
-    None {},
-    Pretension {
-        tension: Option<f64>,
-    },
-    LineDamper {
-        pretension: Option<f64>,
-        damping: Option<f64>,
-    },
-    AirDamping {
-        damping: Option<f64>,
-        pretension: Option<f64>,
-        hoist_min_fraction: Option<f64>,
-        mass_error_pct: Option<f64>,
-    },
-    Tracking {
-        kp: Option<f64>,
-        kd: Option<f64>,
-        ki: Option<f64>,
-        lead: Option<f64>,
-        pretension: Option<f64>,
-        hoist_min_fraction: Option<f64>,
-        mass_error_pct: Option<f64>,
-    },
+    None(Empty),
+    Pretension(CtlPretension),
+    LineDamper(CtlLineDamper),
+    AirDamping(CtlAirDamping),
+    Tracking(CtlTracking),
+}
+
+/// `controller.kind = "pretension"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CtlPretension {
+    pub tension: Option<f64>,
+}
+
+/// `controller.kind = "line_damper"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CtlLineDamper {
+    pub pretension: Option<f64>,
+    pub damping: Option<f64>,
+}
+
+/// `controller.kind = "air_damping"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CtlAirDamping {
+    pub damping: Option<f64>,
+    pub pretension: Option<f64>,
+    pub hoist_min_fraction: Option<f64>,
+    pub mass_error_pct: Option<f64>,
+}
+
+/// `controller.kind = "tracking"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct CtlTracking {
+    pub kp: Option<f64>,
+    pub kd: Option<f64>,
+    pub ki: Option<f64>,
+    pub lead: Option<f64>,
+    pub pretension: Option<f64>,
+    pub hoist_min_fraction: Option<f64>,
+    pub mass_error_pct: Option<f64>,
 }
 
 /// `[actuator]`.
@@ -244,21 +309,56 @@ pub struct ActuatorSection {
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 #[allow(missing_docs)]
 pub enum IntegratorSection {
-    Dopri5 {
-        rtol: Option<f64>,
-        atol: Option<f64>,
-    },
-    Rk4 {
-        step: Option<f64>,
-    },
+    Dopri5(IntDopri5),
+    Rk4(IntRk4),
+}
+
+/// `integrator.kind = "dopri5"`.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct IntDopri5 {
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+}
+
+/// `integrator.kind = "rk4"`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct IntRk4 {
+    pub step: Option<f64>,
 }
 
 impl Default for IntegratorSection {
     fn default() -> Self {
-        Self::Dopri5 {
-            rtol: None,
-            atol: None,
-        }
+        Self::Dopri5(IntDopri5::default())
+    }
+}
+
+/// Re-reads one tagged table (`[hoist]`, `[ship]`, `[controller]`, `[integrator]`) of
+/// kind `kind` as its variant's own struct, for a precise error (the tagged enum buffers its
+/// content, which loses the field name and position of a wrong type). `snippet` is the table's
+/// body with its `kind` line blanked; returns the variant's error, if any.
+pub fn refine(section: &str, kind: &str, snippet: &str) -> Option<toml::de::Error> {
+    fn check<T: serde::de::DeserializeOwned>(s: &str) -> Option<toml::de::Error> {
+        toml::from_str::<T>(s).err()
+    }
+    match (section, kind) {
+        ("hoist", "constant") => check::<HoistConstant>(snippet),
+        ("hoist", "linear") => check::<HoistLinear>(snippet),
+        ("hoist", "smooth") => check::<HoistSmooth>(snippet),
+        ("ship", "still") | ("controller", "none") => check::<Empty>(snippet),
+        ("ship", "sine") => check::<ShipSine>(snippet),
+        ("ship", "spectrum") => check::<ShipSpectrum>(snippet),
+        ("ship", "timeseries") => check::<ShipTimeseries>(snippet),
+        ("controller", "pretension") => check::<CtlPretension>(snippet),
+        ("controller", "line_damper") => check::<CtlLineDamper>(snippet),
+        ("controller", "air_damping") => check::<CtlAirDamping>(snippet),
+        ("controller", "tracking") => check::<CtlTracking>(snippet),
+        ("integrator", "dopri5") => check::<IntDopri5>(snippet),
+        ("integrator", "rk4") => check::<IntRk4>(snippet),
+        _ => None,
     }
 }
 
@@ -343,9 +443,9 @@ pub fn build(
             src.at(duration_key, msg)
         }
     };
-    if !(duration.is_finite() && duration > 0.0) {
+    if !(duration.is_finite() && duration > 0.0 && duration <= 86_400.0) {
         return Err(err_duration(format!(
-            "expected a number > 0, got {}",
+            "expected a number in (0, 86400] s, got {}",
             fmt_num(duration)
         )));
     }
@@ -463,17 +563,17 @@ pub fn build(
     // [hoist]
     let hk = pe(src, "hoist", &[("hoist_length", "length")]);
     let hoist = match s.hoist {
-        HoistSection::Constant { length } => HoistProfile::constant(length),
-        HoistSection::Linear { l0, rate } => HoistProfile::linear(l0, rate),
-        HoistSection::Smooth {
+        HoistSection::Constant(HoistConstant { length }) => HoistProfile::constant(length),
+        HoistSection::Linear(HoistLinear { l0, rate }) => HoistProfile::linear(l0, rate),
+        HoistSection::Smooth(HoistSmooth {
             l0,
             l1,
             t0,
             duration,
-        } => HoistProfile::smooth(l0, l1, t0.unwrap_or(0.0), duration),
+        }) => HoistProfile::smooth(l0, l1, t0.unwrap_or(0.0), duration),
     }
     .map_err(&hk)?;
-    if let HoistSection::Linear { l0, rate } = s.hoist {
+    if let HoistSection::Linear(HoistLinear { l0, rate }) = s.hoist {
         let end = l0 + rate * duration;
         if end <= 0.05 {
             return Err(src.at(
@@ -505,11 +605,11 @@ pub fn build(
 
     // [integrator]
     let integrator = match s.integrator {
-        IntegratorSection::Dopri5 { rtol, atol } => Integrator::Dopri5 {
+        IntegratorSection::Dopri5(IntDopri5 { rtol, atol }) => Integrator::Dopri5 {
             rtol: rtol.unwrap_or(1e-8),
             atol: atol.unwrap_or(1e-10),
         },
-        IntegratorSection::Rk4 { step } => Integrator::Rk4 {
+        IntegratorSection::Rk4(IntRk4 { step }) => Integrator::Rk4 {
             step: step.unwrap_or(1e-3),
         },
     };
@@ -570,8 +670,8 @@ pub fn build(
     };
     let kc = pe(src, "controller", &[("pretension", "pretension")]);
     let (law, law_uses_bounds): (Box<dyn TensionLaw<f64>>, bool) = match s.controller {
-        ControllerSection::None {} => (Box::new(NoControl), false),
-        ControllerSection::Pretension { tension } => (
+        ControllerSection::None(_) => (Box::new(NoControl), false),
+        ControllerSection::Pretension(CtlPretension { tension }) => (
             Box::new(ConstantPretension::new(tension.unwrap_or(20.0)).map_err(pe(
                 src,
                 "controller",
@@ -579,22 +679,22 @@ pub fn build(
             ))?),
             false,
         ),
-        ControllerSection::LineDamper {
+        ControllerSection::LineDamper(CtlLineDamper {
             pretension,
             damping,
-        } => (
+        }) => (
             Box::new(
                 LineDamper::new(pretension.unwrap_or(20.0), damping.unwrap_or(100.0), bounds)
                     .map_err(&kc)?,
             ),
             true,
         ),
-        ControllerSection::AirDamping {
+        ControllerSection::AirDamping(CtlAirDamping {
             damping,
             pretension,
             hoist_min_fraction,
             mass_error_pct,
-        } => (
+        }) => (
             Box::new(
                 AirDamping::new(
                     settings(mass_error_pct, hoist_min_fraction, pretension)?,
@@ -604,7 +704,7 @@ pub fn build(
             ),
             true,
         ),
-        ControllerSection::Tracking {
+        ControllerSection::Tracking(CtlTracking {
             kp,
             kd,
             ki,
@@ -612,7 +712,7 @@ pub fn build(
             pretension,
             hoist_min_fraction,
             mass_error_pct,
-        } => {
+        }) => {
             let d = TrackingGains::default_for(winch.tau(), ts).map_err(&kc)?;
             let gains = TrackingGains::new(
                 kp.unwrap_or(d.kp()),
@@ -664,14 +764,14 @@ fn build_ship(
     duration: f64,
 ) -> Result<(Ship, String), InputError> {
     match ship {
-        ShipSection::Still {} => Ok((Ship::Still, "still (level, at rest)".into())),
-        ShipSection::Sine {
+        ShipSection::Still(_) => Ok((Ship::Still, "still (level, at rest)".into())),
+        ShipSection::Sine(ShipSine {
             condition,
             amp_x_deg,
             amp_y_deg,
             omega,
             period,
-        } => {
+        }) => {
             let sk = pe(
                 src,
                 "ship",
@@ -732,7 +832,7 @@ fn build_ship(
                 ),
             ))
         }
-        ShipSection::Spectrum {
+        ShipSection::Spectrum(ShipSpectrum {
             spectrum,
             hs,
             tp,
@@ -747,7 +847,7 @@ fn build_ship(
             rao,
             damping_case,
             origin,
-        } => {
+        }) => {
             let sk = |e| {
                 src.param(
                     "ship",
@@ -854,7 +954,7 @@ fn build_ship(
                 ),
             ))
         }
-        ShipSection::Timeseries { path } => {
+        ShipSection::Timeseries(ShipTimeseries { path }) => {
             let full = resolve(base, path);
             let text = std::fs::read_to_string(&full).map_err(|e| {
                 file_error(&full, None, Some("ship.path"), format!("cannot read: {e}"))
