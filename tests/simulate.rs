@@ -1,0 +1,506 @@
+//! Tests of the `simulate` example, run as a binary: every sample scenario runs and writes the
+//! exact header; every class of bad input ends with exit code 2, one message naming the file,
+//! the key, the line and what was expected, and no output file; the time-series ship motion
+//! reproduces the sine excitation it was sampled from.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3";
+
+/// The example binary beside this test binary (`target/<profile>/examples/simulate`), built on
+/// demand if this test was built alone (`cargo test --test simulate`).
+fn binary() -> &'static Path {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let exe = std::env::current_exe().expect("test binary path");
+        let profile_dir = exe
+            .parent()
+            .and_then(Path::parent)
+            .expect("target/<profile>/deps");
+        let bin = profile_dir
+            .join("examples")
+            .join(format!("simulate{}", std::env::consts::EXE_SUFFIX));
+        if !bin.exists() {
+            let mut cmd = Command::new(env!("CARGO"));
+            cmd.args(["build", "--example", "simulate"]);
+            if profile_dir.ends_with("release") {
+                cmd.arg("--release");
+            }
+            let status = cmd.status().expect("cargo build");
+            assert!(status.success(), "building the simulate example failed");
+        }
+        bin
+    })
+}
+
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios")
+}
+
+/// A fresh scratch folder per test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ttas-simulate-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(binary())
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("run simulate")
+}
+
+fn run_scenario(scenario: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&std::ffi::OsStr> =
+        vec![scenario.as_os_str(), "--out".as_ref(), out.as_os_str()];
+    args.extend(extra.iter().map(|s| std::ffi::OsStr::new(*s)));
+    run(&args)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A minimal valid scenario, to be broken by each test.
+const BASE: &str = r#"
+[simulation]
+duration = 1.0
+
+[hoist]
+kind = "constant"
+length = 1.2
+
+[ship]
+kind = "sine"
+condition = 1
+
+[controller]
+kind = "tracking"
+"#;
+
+/// Writes `text` as `<dir>/<name>.toml`, runs it, and checks the bad-input contract: exit 2,
+/// exactly one stderr line starting `error: ` and containing each of `needles`, no panic, and
+/// nothing left in the output folder.
+fn assert_bad_input(name: &str, text: &str, needles: &[&str]) {
+    let dir = scratch(name);
+    let scenario = dir.join(format!("{name}.toml"));
+    std::fs::write(&scenario, text).unwrap();
+    let out_dir = dir.join("out");
+    let out = out_dir.join("run.csv");
+    let o = run_scenario(&scenario, &out, &[]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{name}: stderr {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{name}: one message expected, got {err}");
+    assert!(lines[0].starts_with("error: "), "{name}: {err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{name}: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{name}: `{n}` missing from {err}");
+    }
+    let left: Vec<_> = std::fs::read_dir(&out_dir)
+        .map(|r| r.filter_map(Result::ok).map(|e| e.file_name()).collect())
+        .unwrap_or_default();
+    assert!(left.is_empty(), "{name}: files left behind: {left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn base_scenario_is_valid() {
+    // The bad-input tests below break this scenario; it must run as given.
+    let dir = scratch("base");
+    let scenario = dir.join("base.toml");
+    std::fs::write(&scenario, BASE).unwrap();
+    let out = dir.join("run.csv");
+    let o = run_scenario(&scenario, &out, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().next(), Some(HEADER));
+    // 1 s at 50 Hz: t = 0, 0.02, …, 1.0.
+    assert_eq!(text.lines().count(), 1 + 51);
+    let events = std::fs::read_to_string(dir.join("run.csv.events.csv")).unwrap();
+    assert_eq!(events.lines().next(), Some("t,event,line,value"));
+    assert!(events.lines().last().unwrap().contains(",finished,"));
+    // No temporary files remain after success.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unknown_key() {
+    assert_bad_input(
+        "unknown_top",
+        &format!("{BASE}\n[payload]\nmass = 25.0\ncolour = \"red\"\n"),
+        &[
+            "unknown_top.toml:18:",
+            "key `payload.colour`",
+            "unknown field `colour`",
+            "expected one of",
+        ],
+    );
+    // Inside a tagged table (the variant's own keys are listed).
+    assert_bad_input(
+        "unknown_tagged",
+        &BASE.replace("condition = 1", "condition = 1\namp = 3.0"),
+        &["unknown_tagged.toml:12:", "key `ship.amp`", "`amp_x_deg`"],
+    );
+    assert_bad_input(
+        "unknown_kind",
+        &BASE.replace("kind = \"sine\"", "kind = \"sinus\""),
+        &[
+            "unknown_kind.toml:10:",
+            "key `ship.kind`",
+            "unknown variant `sinus`",
+            "`timeseries`",
+        ],
+    );
+}
+
+#[test]
+fn missing_field() {
+    assert_bad_input(
+        "missing_top",
+        &BASE.replace("duration = 1.0", ""),
+        &[
+            "missing_top.toml:2:",
+            "key `simulation`",
+            "missing field `duration`",
+        ],
+    );
+    assert_bad_input(
+        "missing_tagged",
+        &BASE.replace("length = 1.2", ""),
+        &[
+            "missing_tagged.toml:5:",
+            "key `hoist`",
+            "missing field `length`",
+        ],
+    );
+    assert_bad_input(
+        "missing_table",
+        &BASE.replace("[controller]\nkind = \"tracking\"", ""),
+        &["missing_table.toml", "missing field `controller`"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    assert_bad_input(
+        "type_top",
+        &BASE.replace("duration = 1.0", "duration = \"1\""),
+        &[
+            "type_top.toml:3:12",
+            "key `simulation.duration`",
+            "invalid type: string",
+            "expected f64",
+        ],
+    );
+    assert_bad_input(
+        "type_tagged",
+        &BASE.replace("length = 1.2", "length = \"long\""),
+        &[
+            "type_tagged.toml:7:10",
+            "key `hoist.length`",
+            "expected f64",
+        ],
+    );
+    assert_bad_input(
+        "type_syntax",
+        &BASE.replace("length = 1.2", "length = "),
+        &["type_syntax.toml:7:", "key `hoist.length`"],
+    );
+}
+
+#[test]
+fn out_of_range_value() {
+    assert_bad_input(
+        "range_hoist",
+        &BASE.replace("length = 1.2", "length = -1.2"),
+        &[
+            "range_hoist.toml:7:",
+            "key `hoist.length`",
+            "expected a number > 0, got -1.2",
+        ],
+    );
+    // Degrees at the edges: the message speaks degrees.
+    assert_bad_input(
+        "range_deg",
+        &format!("{BASE}\n[crane]\nluff_deg = 120\n"),
+        &[
+            "range_deg.toml:17:",
+            "key `crane.luff_deg`",
+            "expected a number in [-90, 90], got 120",
+        ],
+    );
+    assert_bad_input(
+        "range_pair",
+        &format!("{BASE}\n[actuator]\nt_min = 50\nt_max = 10\n"),
+        &[
+            "range_pair.toml:17:",
+            "key `actuator.t_min`",
+            "`actuator.t_max` = 10",
+        ],
+    );
+    assert_bad_input(
+        "range_condition",
+        &BASE.replace("condition = 1", "condition = 4"),
+        &[
+            "range_condition.toml:11:",
+            "key `ship.condition`",
+            "[1, 3], got 4",
+        ],
+    );
+    assert_bad_input(
+        "range_output",
+        &format!("{BASE}\n[output]\nrate_hz = 30\n"),
+        &[
+            "range_output.toml:17:",
+            "key `output.rate_hz`",
+            "divided by a whole number",
+        ],
+    );
+    assert_bad_input(
+        "range_mass_error",
+        &BASE.replace(
+            "kind = \"tracking\"",
+            "kind = \"tracking\"\nmass_error_pct = -100",
+        ),
+        &["key `controller.mass_error_pct`", "expected a number > 0"],
+    );
+}
+
+#[test]
+fn unreadable_files() {
+    let dir = scratch("unreadable");
+    let out = dir.join("out").join("run.csv");
+    let missing = dir.join("no_such_scenario.toml");
+    let o = run_scenario(&missing, &out, &[]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no_such_scenario.toml") && err.contains("cannot read"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+
+    assert_bad_input(
+        "missing_series",
+        &BASE.replace(
+            "kind = \"sine\"\ncondition = 1",
+            "kind = \"timeseries\"\npath = \"nope.csv\"",
+        ),
+        &["nope.csv", "key `ship.path`", "cannot read"],
+    );
+    assert_bad_input(
+        "missing_rao",
+        &BASE.replace(
+            "kind = \"sine\"\ncondition = 1",
+            "kind = \"spectrum\"\nrao = \"nope_rao.csv\"",
+        ),
+        &["nope_rao.csv", "key `ship.rao`", "cannot read"],
+    );
+}
+
+#[test]
+fn bad_timeseries_csv() {
+    let cases = [
+        (
+            "t,angle_x\n0,0\n1,zz\n",
+            "bad.csv:3",
+            "column `angle_x` is not a number",
+        ),
+        ("t,roll\n0,0\n1,0\n", "bad.csv:1", "header column 2"),
+        ("t,angle_x\n0,0\n0,0.1\n", "bad.csv:3", "does not increase"),
+        (
+            "t,angle_y\n0,0\n2,3.0\n",
+            "bad.csv:3",
+            "outside [-pi/2, pi/2]",
+        ),
+        // Valid, but shorter than the run.
+        (
+            "t,angle_x\n0,0\n0.5,0\n",
+            "bad.csv",
+            "covering the run [0, 1] s",
+        ),
+    ];
+    for (i, (csv, at, what)) in cases.iter().enumerate() {
+        let dir = scratch(&format!("badcsv{i}"));
+        std::fs::write(dir.join("bad.csv"), csv).unwrap();
+        let scenario = dir.join("s.toml");
+        let text = BASE.replace(
+            "kind = \"sine\"\ncondition = 1",
+            "kind = \"timeseries\"\npath = \"bad.csv\"",
+        );
+        std::fs::write(&scenario, text).unwrap();
+        let out = dir.join("out").join("run.csv");
+        let o = run_scenario(&scenario, &out, &[]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains(at) && err.contains(what) && err.contains("key `ship.path`"),
+            "{err}"
+        );
+        assert!(!out.exists() && !dir.join("out").join("run.csv.events.csv").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+#[test]
+fn bad_command_line() {
+    for (args, needle) in [
+        (vec!["--bogus"], "--bogus"),
+        (vec!["x.toml", "--duration", "abc"], "--duration"),
+        (vec![], "SCENARIO"),
+    ] {
+        let a: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{}", stderr(&o));
+    }
+    let o = run(&["--help".as_ref()]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("usage: simulate"));
+}
+
+#[test]
+fn every_sample_scenario_runs_short() {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(scenarios_dir())
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    let dir = scratch("samples");
+    for scenario in &names {
+        let stem = scenario.file_stem().unwrap().to_string_lossy().into_owned();
+        let out = dir.join(format!("{stem}.csv"));
+        let o = run_scenario(scenario, &out, &["--duration", "2", "--quiet"]);
+        assert_eq!(o.status.code(), Some(0), "{stem}: {}", stderr(&o));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(HEADER), "{stem}");
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert!(rows.len() >= 11, "{stem}: {} rows", rows.len());
+        assert!(
+            rows.iter()
+                .all(|r| r.len() == 15 && r.iter().all(|x| x.is_finite())),
+            "{stem}"
+        );
+        assert_eq!(rows[0][0], 0.0, "{stem}");
+        assert!((rows.last().unwrap()[0] - 2.0).abs() < 1e-12, "{stem}");
+        // The hoist rope stays taut (a slack rope stops the run with an event, not a finished
+        // 2 s) and carries less than the weight (245 N) plus three full tagline pulls
+        // (3 × 150 N) plus a generous dynamic share; a wrong column or unit would leave this.
+        assert!(rows.iter().all(|r| r[8] > 0.0 && r[8] < 1000.0), "{stem}");
+        // Tagline lengths: the exits are within ~2 m of the payload on the paper's crane.
+        assert!(rows.iter().all(|r| (9..12).all(|k| r[k] > 0.1 && r[k] < 3.0)), "{stem}");
+        assert!(
+            dir.join(format!("{stem}.csv.events.csv")).exists(),
+            "{stem}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn output_rate_thins_the_rows() {
+    let dir = scratch("rate");
+    let scenario = dir.join("rate.toml");
+    std::fs::write(&scenario, format!("{BASE}\n[output]\nrate_hz = 10\n")).unwrap();
+    let out = dir.join("run.csv");
+    let o = run_scenario(&scenario, &out, &["--duration", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let t: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    // 2 s at 10 Hz: t = 0, 0.1, …, 2.0.
+    assert_eq!(t.len(), 21);
+    assert!(
+        t.windows(2).all(|w| (w[1] - w[0] - 0.1).abs() < 1e-9),
+        "{t:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The time-series path against the closed-form sine it was sampled from: Condition 1
+/// (θ1x = 3° sin ωt, θ1y = 6° sin ωt, ω = π/3) sampled every 0.01 s on [0, 3] s (ωt = π at the
+/// end, where the true acceleration is 0 as the natural spline's end condition assumes).
+#[test]
+fn timeseries_reproduces_the_sine_it_was_sampled_from() {
+    let dir = scratch("series");
+    let w = std::f64::consts::PI / 3.0;
+    let (ax, ay) = (3f64.to_radians(), 6f64.to_radians());
+    let mut csv = String::from("t,angle_x,angle_y,angle_z,x,y,z\n");
+    for i in 0..=300 {
+        let t = f64::from(i) * 0.01;
+        let s = (w * t).sin();
+        csv.push_str(&format!("{t},{},{},0,0,0,0\n", ax * s, ay * s));
+    }
+    std::fs::write(dir.join("sine.csv"), csv).unwrap();
+    // No control: the free swing, so the rope angles show the base excitation fully.
+    let free = BASE.replace("kind = \"tracking\"", "kind = \"none\"");
+    let series = dir.join("series.toml");
+    std::fs::write(
+        &series,
+        free.replace(
+            "kind = \"sine\"\ncondition = 1",
+            "kind = \"timeseries\"\npath = \"sine.csv\"",
+        ),
+    )
+    .unwrap();
+    let sine = dir.join("sine.toml");
+    std::fs::write(&sine, &free).unwrap();
+    let read = |p: &Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    for (s, o) in [(&series, &a), (&sine, &b)] {
+        let out = run_scenario(s, o, &["--duration", "3"]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    }
+    let (ra, rb) = (read(&a), read(&b));
+    assert_eq!(ra.len(), rb.len());
+    let mut max_dtheta = 0.0_f64;
+    let mut max_theta = 0.0_f64;
+    for (x, y) in ra.iter().zip(&rb) {
+        max_dtheta = max_dtheta.max((x[1] - y[1]).abs()).max((x[2] - y[2]).abs());
+        max_theta = max_theta.max(y[1].abs()).max(y[2].abs());
+    }
+    // Spline error at h = 0.01 s: acceleration ~ h²/12·|y''''| ≈ 1e-6 rad/s² of a 0.11 rad/s²
+    // peak, so the rope angles agree to ~1e-7 rad; 1e-5 leaves room for the integrator's
+    // different step sequence, while a swapped or missing channel would differ by ~θ itself.
+    eprintln!("time series vs sine: max angle difference {max_dtheta:e} rad, swing {max_theta:e} rad");
+    assert!(max_theta > 1e-3, "the sine run should swing: {max_theta}");
+    assert!(
+        max_dtheta < 1e-5,
+        "time series vs sine: {max_dtheta} rad (swing {max_theta})"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
