@@ -412,7 +412,11 @@ fn every_sample_scenario_runs_short() {
         // (3 × 150 N) plus a generous dynamic share; a wrong column or unit would leave this.
         assert!(rows.iter().all(|r| r[8] > 0.0 && r[8] < 1000.0), "{stem}");
         // Tagline lengths: the exits are within ~2 m of the payload on the paper's crane.
-        assert!(rows.iter().all(|r| (9..12).all(|k| r[k] > 0.1 && r[k] < 3.0)), "{stem}");
+        assert!(
+            rows.iter()
+                .all(|r| (9..12).all(|k| r[k] > 0.1 && r[k] < 3.0)),
+            "{stem}"
+        );
         assert!(
             dir.join(format!("{stem}.csv.events.csv")).exists(),
             "{stem}"
@@ -496,7 +500,9 @@ fn timeseries_reproduces_the_sine_it_was_sampled_from() {
     // Spline error at h = 0.01 s: acceleration ~ h²/12·|y''''| ≈ 1e-6 rad/s² of a 0.11 rad/s²
     // peak, so the rope angles agree to ~1e-7 rad; 1e-5 leaves room for the integrator's
     // different step sequence, while a swapped or missing channel would differ by ~θ itself.
-    eprintln!("time series vs sine: max angle difference {max_dtheta:e} rad, swing {max_theta:e} rad");
+    eprintln!(
+        "time series vs sine: max angle difference {max_dtheta:e} rad, swing {max_theta:e} rad"
+    );
     assert!(max_theta > 1e-3, "the sine run should swing: {max_theta}");
     assert!(
         max_dtheta < 1e-5,

@@ -418,7 +418,7 @@ fn run(
     let started = Instant::now();
     let mut observer = |s: &Sample<f64>| {
         log.sample(s, &limits);
-        let written = index % every == 0;
+        let written = index.is_multiple_of(every);
         if written && write_err.is_none() {
             match row(&mut w, s) {
                 Ok(()) => rows += 1,

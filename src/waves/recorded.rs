@@ -346,8 +346,10 @@ impl<T: Scalar> RecordedMotion<T> {
         let n = self.times.len();
         let (first, last) = self.time_range();
         let zero = T::zero();
-        // `!(t >= first)` also catches NaN.
-        if !(t >= first) || t > last {
+        // `t != t` is NaN (RealField has no `is_nan`).
+        #[allow(clippy::eq_op)]
+        let nan = t != t;
+        if nan || t < first || t > last {
             let k = if t > last { n - 1 } else { 0 };
             return self.values[k].map(|v| [v, zero, zero]);
         }
@@ -532,6 +534,8 @@ mod tests {
     }
 
     #[test]
+    // Exact: clamping returns the stored end sample and literal zeros, no arithmetic.
+    #[allow(clippy::float_cmp)]
     fn clamps_outside_and_handles_nan() {
         let r = sine_record(11, 5.0);
         let last = *r.values.last().unwrap();
