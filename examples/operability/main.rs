@@ -143,14 +143,19 @@ running:
 
 fn list(flag: &str, v: &str) -> Result<Vec<f64>, String> {
     let bad = |e: &dyn std::fmt::Display| format!("{flag} {v}: {e}");
-    let num = |s: &str| s.trim().parse::<f64>().map_err(|e| bad(&e));
+    let num = |s: &str| match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(bad(&"expected a finite number")),
+        Err(e) => Err(bad(&e)),
+    };
     let out: Vec<f64> = if v.contains(':') {
         let parts: Vec<&str> = v.split(':').collect();
         let [a, b, h] = parts.as_slice() else {
             return Err(bad(&"expected start:stop:step"));
         };
         let (a, b, h) = (num(a)?, num(b)?, num(h)?);
-        if !(h > 0.0) || !(b >= a) || (b - a) / h > 1e5 {
+        // `num` returns only finite numbers, so these comparisons are total.
+        if h <= 0.0 || b < a || (b - a) / h > 1e5 {
             return Err(bad(&"need step > 0, stop >= start, at most 1e5 values"));
         }
         let n = ((b - a) / h + 1e-9).floor() as usize;
@@ -225,7 +230,12 @@ fn parse() -> Result<Option<Config>, String> {
     if c.seeds == 0 || c.components == 0 {
         return Err("--seeds and --components must be at least 1".into());
     }
-    if !(c.duration > 0.0) || !(c.measure_from >= 0.0) || c.measure_from >= c.duration {
+    if !c.duration.is_finite()
+        || !c.measure_from.is_finite()
+        || c.duration <= 0.0
+        || c.measure_from < 0.0
+        || c.measure_from >= c.duration
+    {
         return Err("need duration > 0 and 0 <= measure-from < duration".into());
     }
     if c.shard.is_some() && c.merge.is_some() {
