@@ -2,27 +2,15 @@
 //! loop must make no allocation for f32 and f64, report ordered latency percentiles, damp the
 //! initial swing, and fail (status 1) when an allocation is injected into the loop.
 
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
 use std::path::PathBuf;
 use std::process::Command;
 
-/// `target/<profile>/examples/embed_realtime`, next to this test's `deps/` folder.
-/// Panics when it is missing: `cargo test --all-targets` builds it (a bare `cargo test --test
-/// embed_realtime` does not; `cargo build --release --examples` first).
+/// `target/<profile>/examples/embed_realtime`, built on demand.
 fn example() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let profile = exe
-        .parent()
-        .and_then(|d| d.parent())
-        .expect("target/<profile>/deps");
-    let p = profile
-        .join("examples")
-        .join(format!("embed_realtime{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        p.exists(),
-        "{} not built: run `cargo test --all-targets`",
-        p.display()
-    );
-    p
+    example_bin::example_binary("embed_realtime")
 }
 
 fn run(args: &[&str]) -> Option<(i32, String)> {

@@ -3,26 +3,15 @@
 //! outputs byte for byte, merge refusing incomplete or mismatched shards, and the limiting-Hs
 //! logic checked on a hand-made run table.
 
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// `target/<profile>/examples/operability`. Panics when it is missing: `cargo test
-/// --all-targets` builds it (`cargo build --release --examples` first for a bare `--test`).
+/// `target/<profile>/examples/operability`, built on demand.
 fn example() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let profile = exe
-        .parent()
-        .and_then(|d| d.parent())
-        .expect("target/<profile>/deps");
-    let p = profile
-        .join("examples")
-        .join(format!("operability{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        p.exists(),
-        "{} not built: run `cargo test --all-targets`",
-        p.display()
-    );
-    p
+    example_bin::example_binary("operability")
 }
 
 /// A fresh scratch folder for one test.
