@@ -1,0 +1,799 @@
+//! Reproduces the study of Sun et al. 2022 (J. Mar. Sci. Eng. 10, 1146, §5) with this crate:
+//! the paper's regular Conditions 1–3 × hoist lengths l ∈ {0.6, 1.2, 1.8} m and an irregular
+//! sea, from rest and from an initial swing (θ 5°, ψ 3°), each without control, with the
+//! paper's principle (air damping, `AirDamping`), with the best law (`Tracking`), and with the
+//! best law's mass estimate 20 % low and 20 % high.
+//!
+//! ```sh
+//! cargo run --release --example reproduce_paper                      # full study, < 1 min
+//! cargo run --release --example reproduce_paper -- --json out/r.json  # + machine-readable
+//! cargo run --release --example reproduce_paper -- --quick            # a few seconds
+//! ```
+//!
+//! Measures (issue 6): samples every 0.02 s; regular runs last 60 s, measured over the last
+//! 30 s; the irregular sea runs 300 s and is measured over t ≥ 60 s.
+//!
+//! ```text
+//! swing amplitude    = mean |x| over the local extrema of the samples (x = θ, ψ)
+//! trajectory extent  = max(range(xP − xD), range(yP − yD))
+//! reduction          = 100·(1 − with / without control)   [%], positive = smaller
+//! ```
+//!
+//! Prints one table (both laws side by side per case, and the irregular sea against the paper's
+//! 63 / 82 / 92 %), PASS/FAIL per issue-6 target, and writes into `--out` (default
+//! `out/reproduce_paper`): `summary.csv`, `series/*.csv`, `fig10_*.svg`, `fig_trajectories_*.svg`.
+//! The runs are spread over the cores; each run is independent and deterministic, so the results
+//! do not depend on the thread count. See `docs/reproduction.md` for the measured figures.
+
+mod output;
+mod study;
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use ttas::waves::VesselMotion;
+
+use study::{Case, Initial, Law, Run, Sea, Timing};
+
+/// Everything the example can be told on the command line.
+#[derive(Debug, Clone)]
+struct Config {
+    /// Output folder.
+    out: PathBuf,
+    /// Where to write the JSON result (none: no JSON).
+    json: Option<PathBuf>,
+    /// Regular conditions to run (1–3).
+    conditions: Vec<u8>,
+    /// Hoist lengths of the regular cases \[m\].
+    lengths: Vec<f64>,
+    /// Whether to run the irregular sea.
+    irregular: bool,
+    /// Seed of the irregular sea's phases.
+    seed: u64,
+    /// Durations and windows.
+    timing: Timing,
+    /// Worker threads.
+    threads: usize,
+    /// Also run the naive per-line damper.
+    line_damper: bool,
+    /// Write time-series CSVs of every case (default: irregular and Condition 1, l = 1.2 m).
+    all_series: bool,
+    /// Set by `--quick` (reported in the output).
+    quick: bool,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            out: PathBuf::from("out/reproduce_paper"),
+            json: None,
+            conditions: vec![1, 2, 3],
+            lengths: vec![0.6, 1.2, 1.8],
+            irregular: true,
+            seed: VesselMotion::<f64>::PAPER_IRREGULAR_SEED,
+            timing: Timing {
+                regular_duration: 60.0,
+                regular_from: 30.0,
+                irregular_duration: 300.0,
+                irregular_from: 60.0,
+            },
+            threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            line_damper: false,
+            all_series: false,
+            quick: false,
+        }
+    }
+}
+
+const HELP: &str = "reproduce_paper: the study of Sun et al. 2022 §5 (regular Conditions 1-3 x
+l in {0.6, 1.2, 1.8} m and an irregular sea; no control, paper principle, best law, best law
+with +-20 % mass error), table against the paper's 63/82/92 %, PASS/FAIL per target, CSVs, SVGs.
+
+options (defaults in brackets):
+  --out DIR                 output folder [out/reproduce_paper]
+  --json PATH               also write the machine-readable result (JSON)
+  --quick                   short run for tests: Condition 1, l = 1.2 m, regular 10 s measured
+                            over t >= 5 s, irregular 20 s measured over t >= 10 s (the JSON then
+                            has 2 regular entries instead of 18)
+  --conditions LIST         regular conditions, comma-separated [1,2,3]
+  --lengths LIST            hoist lengths [m], comma-separated [0.6,1.2,1.8]
+  --no-irregular            skip the irregular sea
+  --seed N                  phase seed of the irregular sea [1146]
+  --regular-duration S      regular run length [60]; measured over the last half
+  --irregular-duration S    irregular run length [300]
+  --irregular-from S        start of the irregular measured window [60]
+  --threads N               worker threads [available cores]
+  --with-line-damper        also run the naive per-line damper LineDamper (c = 60 N s/m)
+  --all-series              time-series CSVs for every case
+  --help                    this text";
+
+fn list<T: std::str::FromStr>(a: &str, v: &str) -> Result<Vec<T>, String>
+where
+    T::Err: std::fmt::Display,
+{
+    v.split(',')
+        .map(|x| x.trim().parse::<T>().map_err(|e| format!("{a} {v}: {e}")))
+        .collect()
+}
+
+fn parse() -> Result<Option<Config>, String> {
+    let mut c = Config::default();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--help" | "-h" => return Ok(None),
+            "--quick" => {
+                c.quick = true;
+                c.conditions = vec![1];
+                c.lengths = vec![1.2];
+                c.timing = Timing {
+                    regular_duration: 10.0,
+                    regular_from: 5.0,
+                    irregular_duration: 20.0,
+                    irregular_from: 10.0,
+                };
+                continue;
+            }
+            "--no-irregular" => {
+                c.irregular = false;
+                continue;
+            }
+            "--with-line-damper" => {
+                c.line_damper = true;
+                continue;
+            }
+            "--all-series" => {
+                c.all_series = true;
+                continue;
+            }
+            _ => {}
+        }
+        let v = args.next().ok_or(format!("missing value after {a}"))?;
+        let num = || v.parse::<f64>().map_err(|e| format!("{a} {v}: {e}"));
+        match a.as_str() {
+            "--out" => c.out = PathBuf::from(&v),
+            "--json" => c.json = Some(PathBuf::from(&v)),
+            "--conditions" => c.conditions = list(&a, &v)?,
+            "--lengths" => c.lengths = list(&a, &v)?,
+            "--seed" => c.seed = v.parse().map_err(|e| format!("{a} {v}: {e}"))?,
+            "--regular-duration" => {
+                c.timing.regular_duration = num()?;
+                c.timing.regular_from = c.timing.regular_duration / 2.0;
+            }
+            "--irregular-duration" => c.timing.irregular_duration = num()?,
+            "--irregular-from" => c.timing.irregular_from = num()?,
+            "--threads" => {
+                c.threads = v.parse().map_err(|e| format!("{a} {v}: {e}"))?;
+            }
+            _ => return Err(format!("unknown option {a} (try --help)")),
+        }
+    }
+    if c.conditions.iter().any(|k| !(1..=3).contains(k)) {
+        return Err("--conditions: each in 1..=3".into());
+    }
+    if c.lengths.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
+        return Err("--lengths: each finite and > 0".into());
+    }
+    let t = c.timing;
+    if !(t.regular_duration > 0.0 && t.irregular_duration > 0.0)
+        || !(0.0..t.irregular_duration).contains(&t.irregular_from)
+    {
+        return Err("durations must be > 0 and the irregular window start inside the run".into());
+    }
+    c.threads = c.threads.max(1);
+    Ok(Some(c))
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON result (exactly the issue's shape).
+
+#[derive(Serialize)]
+struct JsonRegular {
+    condition: u8,
+    hoist_length_m: f64,
+    initial: &'static str,
+    theta_reduction_pct: f64,
+    psi_reduction_pct: f64,
+    trajectory_reduction_pct: f64,
+}
+
+#[derive(Serialize)]
+struct JsonIrregular {
+    initial: &'static str,
+    theta_reduction_pct: f64,
+    psi_reduction_pct: f64,
+    trajectory_reduction_pct: f64,
+}
+
+#[derive(Serialize)]
+struct JsonModelError {
+    mass_error_pct: u32,
+    worst_theta_reduction_pct: f64,
+    worst_psi_reduction_pct: f64,
+    worst_trajectory_reduction_pct: f64,
+}
+
+#[derive(Serialize)]
+struct JsonPaperPrinciple {
+    irregular_theta_reduction_pct: f64,
+    irregular_psi_reduction_pct: f64,
+    irregular_trajectory_reduction_pct: f64,
+}
+
+#[derive(Serialize)]
+struct JsonConstraints {
+    min_hoist_tension_n: f64,
+    min_tagline_tension_n: f64,
+    max_tagline_tension_n: f64,
+}
+
+#[derive(Serialize)]
+struct JsonResult {
+    controller: &'static str,
+    regular: Vec<JsonRegular>,
+    irregular: Vec<JsonIrregular>,
+    model_error: JsonModelError,
+    paper_principle: JsonPaperPrinciple,
+    constraints: JsonConstraints,
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// The finished runs with lookup by case and law.
+struct Results {
+    runs: Vec<Run>,
+    index: HashMap<(String, String), usize>,
+}
+
+impl Results {
+    fn new(runs: Vec<Run>) -> Self {
+        let index = runs
+            .iter()
+            .enumerate()
+            .map(|(i, r)| ((r.case.stem(), r.law.key()), i))
+            .collect();
+        Self { runs, index }
+    }
+    fn get(&self, case: &Case, law: Law) -> Option<&Run> {
+        self.index
+            .get(&(case.stem(), law.key()))
+            .and_then(|&i| self.runs.get(i))
+    }
+    /// Reductions `[θ, ψ, trajectory]` \[%\] of `law` in `case` against no control.
+    fn reduction(&self, case: &Case, law: Law) -> [f64; 3] {
+        match (self.get(case, law), self.get(case, Law::None)) {
+            (Some(w), Some(n)) => {
+                let r = w.summary.reduction_from(&n.summary);
+                [r.theta_amplitude, r.psi_amplitude, r.extent]
+            }
+            _ => [f64::NAN; 3],
+        }
+    }
+}
+
+/// Smallest of the values, NaN if any is NaN (a missing measure must fail a target).
+fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .fold(f64::INFINITY, |a, v| if a.is_nan() || v.is_nan() { f64::NAN } else { a.min(v) })
+}
+
+fn pass(ok: bool) -> &'static str {
+    if ok {
+        "PASS"
+    } else {
+        "FAIL"
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let cfg = match parse() {
+        Ok(Some(c)) => c,
+        Ok(None) => {
+            println!("{HELP}");
+            return Ok(());
+        }
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(2);
+        }
+    };
+    let wall = Instant::now();
+    let sea = VesselMotion::<f64>::paper_irregular(cfg.seed)?;
+
+    // The cases (irregular first: the longest runs start first) and the laws.
+    let inits = [Initial::Rest, Initial::Swing];
+    let mut cases = Vec::new();
+    if cfg.irregular {
+        cases.extend(inits.map(|initial| Case {
+            sea: Sea::Irregular,
+            initial,
+        }));
+    }
+    for &condition in &cfg.conditions {
+        for &hoist_length in &cfg.lengths {
+            for initial in inits {
+                cases.push(Case {
+                    sea: Sea::Regular {
+                        condition,
+                        hoist_length,
+                    },
+                    initial,
+                });
+            }
+        }
+    }
+    let mut laws = vec![Law::None, Law::AirDamping, Law::Tracking];
+    laws.extend(study::MASS_ERRORS_PCT.map(Law::TrackingMassError));
+    if cfg.line_damper {
+        laws.push(Law::LineDamper);
+    }
+    let jobs: Vec<(Case, Law)> = cases
+        .iter()
+        .flat_map(|c| laws.iter().map(move |l| (*c, *l)))
+        .collect();
+
+    let t = cfg.timing;
+    println!("reproduce_paper: Sun et al. 2022 §5 with ttas {}", env!("CARGO_PKG_VERSION"));
+    println!(
+        "  {} runs on {} threads; regular {} s measured over t >= {} s; irregular sea (JONSWAP \
+         Hs 2.5 m, Tp 8 s, gamma 3.3, heading 135 deg, sample barge, seed {}) {} s measured over \
+         t >= {} s, l = {} m{}",
+        jobs.len(),
+        cfg.threads,
+        t.regular_duration,
+        t.regular_from,
+        cfg.seed,
+        t.irregular_duration,
+        t.irregular_from,
+        study::IRREGULAR_HOIST_LENGTH,
+        if cfg.quick { "  [--quick: NOT the full study]" } else { "" }
+    );
+
+    // Run everything: workers take the next job; results land at the job's index.
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} runs  {elapsed} (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<Result<Run, String>>>> =
+        Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..cfg.threads.min(jobs.len().max(1)) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&(case, law)) = jobs.get(i) else {
+                    break;
+                };
+                let r = study::run(case, law, &cfg.timing, &sea).map_err(|e| e.to_string());
+                if let Ok(mut v) = slots.lock() {
+                    if let Some(slot) = v.get_mut(i) {
+                        *slot = Some(r);
+                    }
+                }
+                bar.inc(1);
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let slots = slots.into_inner().map_err(|_| "a worker panicked")?;
+    let mut runs = Vec::with_capacity(jobs.len());
+    let mut failed = false;
+    for (slot, (case, law)) in slots.into_iter().zip(&jobs) {
+        match slot {
+            Some(Ok(r)) => runs.push(r),
+            Some(Err(e)) => {
+                eprintln!("run {} / {} failed: {e}", case.stem(), law.key());
+                failed = true;
+            }
+            None => {
+                eprintln!("run {} / {} did not run", case.stem(), law.key());
+                failed = true;
+            }
+        }
+    }
+    if failed {
+        std::process::exit(1);
+    }
+    let res = Results::new(runs);
+    let compute_s: f64 = res.runs.iter().map(|r| r.wall_s).sum();
+
+    print_table(&cfg, &cases, &res);
+    let json = assemble(&cases, &res)?;
+    print_targets(&cfg, &res, &json);
+    write_files(&cfg, &cases, &res, &json)?;
+    println!(
+        "\nwall time {:.1} s ({:.1} s of runs on {} threads)",
+        wall.elapsed().as_secs_f64(),
+        compute_s,
+        cfg.threads
+    );
+    Ok(())
+}
+
+fn fmt3(r: [f64; 3]) -> String {
+    format!("{:>7.1}{:>7.1}{:>7.1}", r[0], r[1], r[2])
+}
+
+fn print_table(cfg: &Config, cases: &[Case], res: &Results) {
+    println!(
+        "\nReductions in % against no control (positive = smaller); θ, ψ = mean amplitude over \
+         extrema, traj = trajectory extent"
+    );
+    let mut head1 = format!(
+        "{:<22}| {:<21}| {:<21}| {:<21}| {:<21}| {:<21}",
+        "",
+        "without control",
+        "paper principle",
+        "best law (tracking)",
+        "tracking, mass −20 %",
+        "tracking, mass +20 %"
+    );
+    let mut head2 = format!(
+        "{:<12}{:<10}| {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6}",
+        "case", "initial", "θ[°]", "ψ[°]", "ex[mm]", "θ", "ψ", "traj", "θ", "ψ", "traj", "θ",
+        "ψ", "traj", "θ", "ψ", "traj"
+    );
+    if cfg.line_damper {
+        head1.push_str(&format!("| {:<21}", "line damper"));
+        head2.push_str(&format!(" | {:>6} {:>6} {:>6}", "θ", "ψ", "traj"));
+    }
+    println!("{head1}\n{head2}");
+    // Regular cases first, in condition / length order, then the irregular sea.
+    let ordered = cases
+        .iter()
+        .filter(|c| matches!(c.sea, Sea::Regular { .. }))
+        .chain(cases.iter().filter(|c| c.sea == Sea::Irregular));
+    for case in ordered {
+        let Some(none) = res.get(case, Law::None) else {
+            continue;
+        };
+        let s = &none.summary;
+        let mut line = format!(
+            "{:<12}{:<10}|{:>7.3}{:>7.3}{:>7.1} |",
+            case.label(),
+            case.initial.name(),
+            s.theta_amplitude.to_degrees(),
+            s.psi_amplitude.to_degrees(),
+            s.extent * 1e3
+        );
+        let mut laws = vec![Law::AirDamping, Law::Tracking];
+        laws.extend(study::MASS_ERRORS_PCT.map(Law::TrackingMassError));
+        if cfg.line_damper {
+            laws.push(Law::LineDamper);
+        }
+        for (k, law) in laws.iter().enumerate() {
+            if k > 0 {
+                line.push_str(" |");
+            }
+            line.push_str(&fmt3(res.reduction(case, *law)));
+        }
+        let stops: Vec<String> = laws
+            .iter()
+            .chain([Law::None].iter())
+            .filter_map(|l| res.get(case, *l))
+            .filter(|r| !r.finished())
+            .map(|r| format!("{} stopped: {:?}", r.law.key(), r.report.stop))
+            .collect();
+        if !stops.is_empty() {
+            line.push_str(&format!("   [{}]", stops.join("; ")));
+        }
+        println!("{line}");
+    }
+
+    let irr: Vec<&Case> = cases.iter().filter(|c| c.sea == Sea::Irregular).collect();
+    if !irr.is_empty() {
+        println!(
+            "\nIrregular sea (seed {}, l = {} m) against the paper (its Fig. 10-13 sea; reductions in %):",
+            cfg.seed,
+            study::IRREGULAR_HOIST_LENGTH
+        );
+        println!("{:<44}{:>7}{:>7}{:>7}", "", "θ", "ψ", "traj");
+        println!("{:<44}{:>7.1}{:>7.1}{:>7.1}", "paper (Sun et al. 2022), its air damping", 63.0, 82.0, 92.0);
+        for case in &irr {
+            for (law, name) in [
+                (Law::AirDamping, "paper principle (AirDamping)"),
+                (Law::Tracking, "best law (Tracking)"),
+            ] {
+                println!(
+                    "{:<44}{}",
+                    format!("{name}, from {}", case.initial.name()),
+                    fmt3(res.reduction(case, law))
+                );
+            }
+        }
+    }
+}
+
+/// The JSON result from the runs.
+fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
+    let controller = Law::Tracking.build()?.name();
+    let mut regular = Vec::new();
+    let mut irregular = Vec::new();
+    for case in cases {
+        let [th, ps, tr] = res.reduction(case, Law::Tracking);
+        match case.sea {
+            Sea::Regular {
+                condition,
+                hoist_length,
+            } => regular.push(JsonRegular {
+                condition,
+                hoist_length_m: hoist_length,
+                initial: case.initial.name(),
+                theta_reduction_pct: th,
+                psi_reduction_pct: ps,
+                trajectory_reduction_pct: tr,
+            }),
+            Sea::Irregular => irregular.push(JsonIrregular {
+                initial: case.initial.name(),
+                theta_reduction_pct: th,
+                psi_reduction_pct: ps,
+                trajectory_reduction_pct: tr,
+            }),
+        }
+    }
+    let mass: Vec<[f64; 3]> = cases
+        .iter()
+        .flat_map(|c| study::MASS_ERRORS_PCT.map(|p| res.reduction(c, Law::TrackingMassError(p))))
+        .collect();
+    let model_error = JsonModelError {
+        mass_error_pct: 20,
+        worst_theta_reduction_pct: worst(mass.iter().map(|r| r[0])),
+        worst_psi_reduction_pct: worst(mass.iter().map(|r| r[1])),
+        worst_trajectory_reduction_pct: worst(mass.iter().map(|r| r[2])),
+    };
+    let pp = cases
+        .iter()
+        .find(|c| c.sea == Sea::Irregular && c.initial == Initial::Rest)
+        .map_or([f64::NAN; 3], |c| res.reduction(c, Law::AirDamping));
+    let controlled = controlled_runs(res);
+    let constraints = JsonConstraints {
+        min_hoist_tension_n: worst(controlled.iter().map(|r| r.report.min_hoist_tension)),
+        min_tagline_tension_n: worst(controlled.iter().map(|r| r.report.min_tension)),
+        max_tagline_tension_n: -worst(controlled.iter().map(|r| -r.report.max_tension)),
+    };
+    Ok(JsonResult {
+        controller,
+        regular,
+        irregular,
+        model_error,
+        paper_principle: JsonPaperPrinciple {
+            irregular_theta_reduction_pct: pp[0],
+            irregular_psi_reduction_pct: pp[1],
+            irregular_trajectory_reduction_pct: pp[2],
+        },
+        constraints,
+    })
+}
+
+/// The runs the `constraints` span: every controlled run of the study (paper principle, best
+/// law, best law with mass error); not the no-control runs and not the optional line damper.
+fn controlled_runs(res: &Results) -> Vec<&Run> {
+    res.runs
+        .iter()
+        .filter(|r| matches!(r.law, Law::AirDamping | Law::Tracking | Law::TrackingMassError(_)))
+        .collect()
+}
+
+fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
+    let exact = worst(
+        json.regular
+            .iter()
+            .flat_map(|r| [r.theta_reduction_pct, r.psi_reduction_pct, r.trajectory_reduction_pct])
+            .chain(json.irregular.iter().flat_map(|r| {
+                [r.theta_reduction_pct, r.psi_reduction_pct, r.trajectory_reduction_pct]
+            })),
+    );
+    let me = &json.model_error;
+    let mass = worst([
+        me.worst_theta_reduction_pct,
+        me.worst_psi_reduction_pct,
+        me.worst_trajectory_reduction_pct,
+    ]);
+    let c = &json.constraints;
+    let (t_min, t_max) = (5.0, 150.0);
+    let hoist_min = 0.3 * 25.0 * 9.8;
+    // Actual tensions follow commands inside the bounds through a first-order lag, so they stay
+    // inside up to the integrator's rounding: 1e-9 N is that rounding, not a tolerance on the law.
+    let rounding = 1e-9;
+    let all_finished = res.runs.iter().all(Run::finished);
+    println!(
+        "\nTargets (issue 6){}:",
+        if cfg.quick { " — quick run, NOT the full study" } else { "" }
+    );
+    let rows = [
+        (
+            "best law >= 95 % (θ, ψ, trajectory) in every case, both initial states".to_string(),
+            format!("worst {exact:.2} %"),
+            exact >= 95.0,
+        ),
+        (
+            "best law, mass estimate -20 % and +20 %: >= 85 % in every case".to_string(),
+            format!("worst {mass:.2} %"),
+            mass >= 85.0,
+        ),
+        (
+            format!("tagline tensions within [{t_min}, {t_max}] N (every controlled run)"),
+            format!("[{:.3}, {:.3}] N", c.min_tagline_tension_n, c.max_tagline_tension_n),
+            c.min_tagline_tension_n >= t_min - rounding && c.max_tagline_tension_n <= t_max + rounding,
+        ),
+        (
+            format!("hoist tension >= 0.3 m g = {hoist_min:.1} N (every controlled run)"),
+            format!("min {:.2} N", c.min_hoist_tension_n),
+            c.min_hoist_tension_n >= hoist_min,
+        ),
+        (
+            "every run reached its full duration (no slack rope, no singular ψ)".to_string(),
+            format!(
+                "{}/{} finished",
+                res.runs.iter().filter(|r| r.finished()).count(),
+                res.runs.len()
+            ),
+            all_finished,
+        ),
+    ];
+    for (what, value, ok) in rows {
+        println!("  {:<4}  {what:<74} {value}", pass(ok));
+    }
+    println!("\nConstraints per law (over its runs): min F_R, min T_i, max T_i [N], saturated samples");
+    let mut laws = vec![Law::AirDamping, Law::Tracking];
+    laws.extend(study::MASS_ERRORS_PCT.map(Law::TrackingMassError));
+    if cfg.line_damper {
+        laws.push(Law::LineDamper);
+    }
+    for law in laws {
+        let rs: Vec<&Run> = res.runs.iter().filter(|r| r.law == law).collect();
+        let samples: usize = rs.iter().map(|r| r.rows.len()).sum();
+        let sat: u64 = rs.iter().map(|r| r.report.saturated_samples).sum();
+        println!(
+            "  {:<24} {:>8.2} {:>8.3} {:>8.3}   {:>5.1} % of {samples}",
+            law.key(),
+            worst(rs.iter().map(|r| r.report.min_hoist_tension)),
+            worst(rs.iter().map(|r| r.report.min_tension)),
+            -worst(rs.iter().map(|r| -r.report.max_tension)),
+            100.0 * sat as f64 / samples.max(1) as f64
+        );
+    }
+}
+
+fn write_files(
+    cfg: &Config,
+    cases: &[Case],
+    res: &Results,
+    json: &JsonResult,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let out = &cfg.out;
+    std::fs::create_dir_all(out.join("series"))?;
+    let mut written = Vec::new();
+
+    let summary = out.join("summary.csv");
+    output::write_summary(&summary, &res.runs, |r| {
+        if r.law == Law::None {
+            [0.0; 3]
+        } else {
+            res.reduction(&r.case, r.law)
+        }
+    })?;
+    written.push(summary);
+
+    // Time series: irregular and Condition 1, l = 1.2 m (every case with --all-series).
+    for r in &res.runs {
+        let wanted = cfg.all_series
+            || match r.case.sea {
+                Sea::Irregular => true,
+                Sea::Regular {
+                    condition,
+                    hoist_length,
+                } => condition == 1 && (hoist_length - 1.2).abs() < 1e-9,
+            };
+        if wanted {
+            let p = out
+                .join("series")
+                .join(format!("{}_{}.csv", r.case.stem(), r.law.key()));
+            output::write_series(&p, r)?;
+            written.push(p);
+        }
+    }
+
+    let three = [Law::None, Law::AirDamping, Law::Tracking];
+    let pick = |case: &Case| -> Vec<&Run> { three.iter().filter_map(|l| res.get(case, *l)).collect() };
+    // Fig. 10-like: θ and ψ in the irregular sea; and the same for Condition 1, l = 1.2 m.
+    for case in cases {
+        let (name, title) = match case.sea {
+            Sea::Irregular => (
+                format!("fig10_irregular_{}.svg", case.initial.name()),
+                format!(
+                    "Irregular sea (seed {}), l = {} m, from {}: θ and ψ",
+                    cfg.seed,
+                    study::IRREGULAR_HOIST_LENGTH,
+                    case.initial.name()
+                ),
+            ),
+            Sea::Regular {
+                condition: 1,
+                hoist_length,
+            } if (hoist_length - 1.2).abs() < 1e-9 => (
+                format!("fig_theta_psi_{}.svg", case.stem()),
+                format!("Condition 1, l = 1.2 m, from {}: θ and ψ", case.initial.name()),
+            ),
+            _ => continue,
+        };
+        let p = out.join(name);
+        output::time_series_figure(&p, &title, &pick(case))?;
+        written.push(p);
+    }
+    // Figs. 11-13-like: trajectories per condition (rows: hoist lengths) and initial state.
+    for &condition in &cfg.conditions {
+        for initial in [Initial::Rest, Initial::Swing] {
+            let rows: Vec<(String, Vec<&Run>)> = cfg
+                .lengths
+                .iter()
+                .map(|&hoist_length| {
+                    let case = Case {
+                        sea: Sea::Regular {
+                            condition,
+                            hoist_length,
+                        },
+                        initial,
+                    };
+                    (format!("l = {hoist_length} m"), pick(&case))
+                })
+                .collect();
+            let p = out.join(format!("fig_trajectories_c{condition}_{}.svg", initial.name()));
+            let title = format!(
+                "Condition {condition}, from {}: payload relative to the jib head, t >= {} s",
+                initial.name(),
+                cfg.timing.regular_from
+            );
+            output::trajectory_figure(&p, &title, &rows)?;
+            written.push(p);
+        }
+    }
+    if cfg.irregular {
+        let rows: Vec<(String, Vec<&Run>)> = [Initial::Rest, Initial::Swing]
+            .iter()
+            .map(|&initial| {
+                let case = Case {
+                    sea: Sea::Irregular,
+                    initial,
+                };
+                (format!("from {}", initial.name()), pick(&case))
+            })
+            .collect();
+        let p = out.join("fig_trajectories_irregular.svg");
+        let title = format!(
+            "Irregular sea (seed {}): payload relative to the jib head, t >= {} s",
+            cfg.seed, cfg.timing.irregular_from
+        );
+        output::trajectory_figure(&p, &title, &rows)?;
+        written.push(p);
+    }
+
+    if let Some(path) = &cfg.json {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        std::fs::write(path, serde_json::to_string_pretty(json)? + "\n")?;
+        written.push(path.clone());
+    }
+    let n_series = written
+        .iter()
+        .filter(|p| p.parent().is_some_and(|d| d.ends_with("series")))
+        .count();
+    println!(
+        "\nwrote {} files into {} ({} time series in series/):",
+        written.len(),
+        out.display(),
+        n_series
+    );
+    for p in written.iter().filter(|p| !p.parent().is_some_and(|d| d.ends_with("series"))) {
+        println!("  {}", p.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,205 @@
+//! Files of the study: `summary.csv`, time-series CSVs and the SVG figures.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::study::{Law, Run, Sea};
+
+type Res = Result<(), Box<dyn std::error::Error>>;
+
+/// `summary.csv`: one row per case and law; `reduction` gives the reductions against the
+/// case's no-control run (NaN for the no-control run itself is written as 0).
+pub fn write_summary(path: &Path, runs: &[Run], reduction: impl Fn(&Run) -> [f64; 3]) -> Res {
+    let mut s = String::from(
+        "case,sea,condition,hoist_length_m,initial,law,law_name,theta_amp_deg,psi_amp_deg,\
+         extent_mm,theta_reduction_pct,psi_reduction_pct,trajectory_reduction_pct,stop,t_end_s,\
+         min_hoist_tension_n,min_tagline_tension_n,max_tagline_tension_n,saturated_samples,\
+         speed_limit_events,rhs_evaluations,wall_s\n",
+    );
+    for r in runs {
+        let (sea, cond) = match r.case.sea {
+            Sea::Regular { condition, .. } => ("regular", condition.to_string()),
+            Sea::Irregular => ("irregular", String::new()),
+        };
+        let red = reduction(r);
+        let stop = match r.report.stop {
+            ttas::simulation::StopReason::Finished => "finished".to_string(),
+            ttas::simulation::StopReason::SlackRope { t } => format!("slack_rope@{t:.3}"),
+            ttas::simulation::StopReason::Singular { t } => format!("singular@{t:.3}"),
+        };
+        writeln!(
+            s,
+            "{},{sea},{cond},{:.1},{},{},{},{:.6},{:.6},{:.4},{:.3},{:.3},{:.3},{stop},{:.2},\
+             {:.3},{:.3},{:.3},{},{},{},{:.3}",
+            r.case.stem(),
+            r.case.hoist_length(),
+            r.case.initial.name(),
+            r.law.key(),
+            r.law_name,
+            r.summary.theta_amplitude.to_degrees(),
+            r.summary.psi_amplitude.to_degrees(),
+            r.summary.extent * 1e3,
+            red[0],
+            red[1],
+            red[2],
+            r.report.t_end,
+            r.report.min_hoist_tension,
+            r.report.min_tension,
+            r.report.max_tension,
+            r.report.saturated_samples,
+            r.report.speed_limit_events,
+            r.report.stats.n_eval,
+            r.wall_s,
+        )?;
+    }
+    std::fs::write(path, s)?;
+    Ok(())
+}
+
+/// One time-series CSV: every controller sample of the run.
+pub fn write_series(path: &Path, run: &Run) -> Res {
+    let mut s = String::with_capacity(run.rows.len() * 100);
+    s.push_str("t_s,theta_rad,psi_rad,dx_m,dy_m,hoist_tension_n,t1_n,t2_n,t3_n\n");
+    for r in &run.rows {
+        writeln!(
+            s,
+            "{:.2},{:.8},{:.8},{:.8},{:.8},{:.4},{:.4},{:.4},{:.4}",
+            r.t, r.theta, r.psi, r.dx, r.dy, r.hoist, r.tensions[0], r.tensions[1], r.tensions[2]
+        )?;
+    }
+    std::fs::write(path, s)?;
+    Ok(())
+}
+
+/// Colour and label of a law in the figures.
+fn style(law: Law) -> (RGBColor, &'static str) {
+    match law {
+        Law::None => (RGBColor(110, 110, 110), "without control"),
+        Law::AirDamping => (RGBColor(30, 90, 200), "paper principle (air damping)"),
+        Law::Tracking => (RGBColor(210, 40, 40), "best law (tracking)"),
+        Law::TrackingMassError(_) => (RGBColor(230, 140, 20), "tracking, mass error"),
+        Law::LineDamper => (RGBColor(40, 150, 60), "line damper"),
+    }
+}
+
+/// Every `stride`-th row, so a figure has at most `max` points per line (the SVG stays small).
+fn thin<T: Copy>(rows: &[T], max: usize) -> impl Iterator<Item = T> + '_ {
+    let stride = rows.len().div_ceil(max.max(1)).max(1);
+    rows.iter().step_by(stride).copied()
+}
+
+/// Fig. 10-like: θ and ψ \[deg\] against t for the given runs (one line per law).
+pub fn time_series_figure(path: &Path, title: &str, runs: &[&Run]) -> Res {
+    let root = SVGBackend::new(path, (1000, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 20))?;
+    let panels = root.split_evenly((2, 1));
+    let t_max = runs
+        .iter()
+        .filter_map(|r| r.rows.last().map(|x| x.t))
+        .fold(1e-3, f64::max);
+    for (k, (panel, name)) in panels.iter().zip(["θ", "ψ"]).enumerate() {
+        let value = |row: &crate::study::Row| {
+            if k == 0 {
+                row.theta.to_degrees()
+            } else {
+                row.psi.to_degrees()
+            }
+        };
+        let amax = runs
+            .iter()
+            .flat_map(|r| r.rows.iter().map(value))
+            .filter(|v| v.is_finite())
+            .fold(1e-3_f64, |a, v| a.max(v.abs()))
+            * 1.1;
+        let mut chart = ChartBuilder::on(panel)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..t_max, -amax..amax)?;
+        chart
+            .configure_mesh()
+            .x_desc("t [s]")
+            .y_desc(format!("{name} [deg]"))
+            .draw()?;
+        for run in runs {
+            let (colour, label) = style(run.law);
+            chart
+                .draw_series(LineSeries::new(
+                    thin(&run.rows, 4000).map(|r| (r.t, value(&r))),
+                    colour.stroke_width(1),
+                ))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Figs. 11–13-like: x–y trajectories of the payload relative to the jib head over the
+/// measured window; one row per entry of `rows` (a label and its runs), one column per run,
+/// each panel scaled to its own trajectory (equal axes, in mm) with its extent in the title.
+pub fn trajectory_figure(path: &Path, title: &str, rows: &[(String, Vec<&Run>)]) -> Res {
+    let n_rows = rows.len().max(1);
+    let n_cols = rows.iter().map(|r| r.1.len()).max().unwrap_or(1).max(1);
+    let size = (330 * n_cols as u32, 330 * n_rows as u32 + 40);
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 20))?;
+    let panels = root.split_evenly((n_rows, n_cols));
+    for (i, (label, runs)) in rows.iter().enumerate() {
+        for (j, run) in runs.iter().enumerate() {
+            let Some(panel) = panels.get(i * n_cols + j) else {
+                continue;
+            };
+            let pts: Vec<(f64, f64)> = run
+                .rows
+                .iter()
+                .filter(|r| r.t >= run.window_from - 1e-9)
+                .map(|r| (r.dx * 1e3, r.dy * 1e3))
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for &(x, y) in &pts {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+            if pts.is_empty() {
+                (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
+            }
+            let half = ((x1 - x0).max(y1 - y0) * 0.55).max(1e-3);
+            let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+            let (colour, name) = style(run.law);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(
+                    format!("{label}, {name}: {:.1} mm", run.summary.extent * 1e3),
+                    ("sans-serif", 12),
+                )
+                .margin(8)
+                .x_label_area_size(30)
+                .y_label_area_size(45)
+                .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
+            chart
+                .configure_mesh()
+                .x_labels(5)
+                .y_labels(5)
+                .x_desc("xP − xD [mm]")
+                .y_desc("yP − yD [mm]")
+                .draw()?;
+            chart.draw_series(LineSeries::new(thin(&pts, 4000), colour.stroke_width(1)))?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}

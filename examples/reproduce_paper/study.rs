@@ -1,0 +1,304 @@
+//! The study's cases, laws and runs: what is simulated, and the measures of one run.
+
+use ttas::control::{
+    AirDamping, AllocationSettings, LineDamper, NoControl, PlantModel, TensionBounds, TensionLaw,
+    Tracking, TrackingGains,
+};
+use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
+use ttas::geometry::Crane;
+use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::simulation::{simulate, Sample, SimConfig, SimReport, StopReason};
+use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
+use ttas::waves::VesselMotion;
+
+/// Controller sample period of the study \[s\] (`SimConfig::paper`).
+pub const SAMPLE_PERIOD: f64 = 0.02;
+/// Winch time constant of the study \[s\] (`SimConfig::paper`), used to tune the tracking lead.
+pub const WINCH_TAU: f64 = 0.1;
+/// Damping of the paper-principle law and of the line damper \[N·s/m\].
+pub const DAMPING: f64 = 60.0;
+/// Pretension of the line damper \[N\] (the allocated laws' default pretension).
+pub const LINE_DAMPER_PRETENSION: f64 = 20.0;
+/// Mass-estimate errors of the model-error study \[%\].
+pub const MASS_ERRORS_PCT: [f64; 2] = [-20.0, 20.0];
+/// Hoist length of the irregular-sea case \[m\].
+pub const IRREGULAR_HOIST_LENGTH: f64 = 1.2;
+/// Initial swing of the "swing" initial state \[deg\]: θ, ψ.
+pub const INITIAL_SWING_DEG: (f64, f64) = (5.0, 3.0);
+
+/// The sea of a case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sea {
+    /// Regular excitation: the paper's Condition 1–3 and hoist length \[m\].
+    Regular { condition: u8, hoist_length: f64 },
+    /// The documented irregular sea (`VesselMotion::paper_irregular`), l = 1.2 m.
+    Irregular,
+}
+
+/// Initial swing state of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// θ = ψ = 0, at rest relative to the inertial frame.
+    Rest,
+    /// θ = 5°, ψ = 3°, zero rates.
+    Swing,
+}
+
+impl Initial {
+    /// The JSON / CSV name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Rest => "rest",
+            Initial::Swing => "swing",
+        }
+    }
+    /// The swing state `[θ, ψ, θ̇, ψ̇]`.
+    pub fn state(self) -> SwingState<f64> {
+        match self {
+            Initial::Rest => SwingState::zeros(),
+            Initial::Swing => SwingState::new(
+                INITIAL_SWING_DEG.0.to_radians(),
+                INITIAL_SWING_DEG.1.to_radians(),
+                0.0,
+                0.0,
+            ),
+        }
+    }
+}
+
+/// One case of the study: sea, hoist length and initial state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Case {
+    /// The sea.
+    pub sea: Sea,
+    /// Initial state.
+    pub initial: Initial,
+}
+
+impl Case {
+    /// Hoist length \[m\].
+    pub fn hoist_length(&self) -> f64 {
+        match self.sea {
+            Sea::Regular { hoist_length, .. } => hoist_length,
+            Sea::Irregular => IRREGULAR_HOIST_LENGTH,
+        }
+    }
+    /// A short label, e.g. `C1 l=1.2` or `irregular`.
+    pub fn label(&self) -> String {
+        match self.sea {
+            Sea::Regular {
+                condition,
+                hoist_length,
+            } => format!("C{condition} l={hoist_length:.1}"),
+            Sea::Irregular => "irregular".into(),
+        }
+    }
+    /// A file-name stem, e.g. `c1_l1.2_rest` or `irregular_rest`.
+    pub fn stem(&self) -> String {
+        match self.sea {
+            Sea::Regular {
+                condition,
+                hoist_length,
+            } => format!("c{condition}_l{hoist_length:.1}_{}", self.initial.name()),
+            Sea::Irregular => format!("irregular_{}", self.initial.name()),
+        }
+    }
+}
+
+/// The laws of the study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// No control (the reference of every reduction).
+    None,
+    /// The paper's principle: `AirDamping` with c = 60 N·s/m.
+    AirDamping,
+    /// The best law, `Tracking`, its plant model exact.
+    Tracking,
+    /// `Tracking` with its mass estimate off by the given percentage.
+    TrackingMassError(f64),
+    /// The naive per-line damper (only with `--with-line-damper`).
+    LineDamper,
+}
+
+impl Law {
+    /// The short name used in files and tables.
+    pub fn key(&self) -> String {
+        match self {
+            Law::None => "none".into(),
+            Law::AirDamping => "air_damping".into(),
+            Law::Tracking => "tracking".into(),
+            Law::TrackingMassError(p) => format!("tracking_mass{p:+.0}pct"),
+            Law::LineDamper => "line_damper".into(),
+        }
+    }
+
+    /// The law object, freshly built.
+    pub fn build(&self) -> Result<Box<dyn TensionLaw<f64>>, ttas::Error> {
+        let gains = TrackingGains::default_for(WINCH_TAU, SAMPLE_PERIOD)?;
+        Ok(match *self {
+            Law::None => Box::new(NoControl),
+            Law::AirDamping => Box::new(AirDamping::new(AllocationSettings::paper(), DAMPING)?),
+            Law::Tracking => Box::new(Tracking::new(
+                AllocationSettings::paper(),
+                gains,
+                SAMPLE_PERIOD,
+            )?),
+            Law::TrackingMassError(p) => {
+                let plant = PlantModel::paper().with_mass_error_pct(p)?;
+                Box::new(Tracking::new(
+                    AllocationSettings::paper().with_plant(plant),
+                    gains,
+                    SAMPLE_PERIOD,
+                )?)
+            }
+            Law::LineDamper => Box::new(LineDamper::new(
+                LINE_DAMPER_PRETENSION,
+                DAMPING,
+                TensionBounds::actuator_default(),
+            )?),
+        })
+    }
+}
+
+/// Durations and measurement windows \[s\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Length of a regular run.
+    pub regular_duration: f64,
+    /// Start of the measured window of a regular run.
+    pub regular_from: f64,
+    /// Length of the irregular run.
+    pub irregular_duration: f64,
+    /// Start of the measured window of the irregular run.
+    pub irregular_from: f64,
+}
+
+/// One row of a time series (every controller sample).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// Time \[s\].
+    pub t: f64,
+    /// θ \[rad\].
+    pub theta: f64,
+    /// ψ \[rad\].
+    pub psi: f64,
+    /// xP − xD \[m\].
+    pub dx: f64,
+    /// yP − yD \[m\].
+    pub dy: f64,
+    /// Hoist tension \[N\].
+    pub hoist: f64,
+    /// Actual tagline tensions \[N\].
+    pub tensions: [f64; 3],
+}
+
+/// What one run gives.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The case.
+    pub case: Case,
+    /// The law.
+    pub law: Law,
+    /// The law's `TensionLaw::name()`.
+    pub law_name: &'static str,
+    /// The three measures over the measured window.
+    pub summary: SwingSummary<f64>,
+    /// The simulation's report.
+    pub report: SimReport<f64>,
+    /// Time series (every sample of the whole run).
+    pub rows: Vec<Row>,
+    /// Start of the measured window \[s\].
+    pub window_from: f64,
+    /// Wall time of the run \[s\].
+    pub wall_s: f64,
+}
+
+impl Run {
+    /// Whether the run reached its full duration.
+    pub fn finished(&self) -> bool {
+        self.report.stop == StopReason::Finished
+    }
+}
+
+/// The study's model for a case (the irregular ship motion is passed in, built once).
+fn model<S: ShipMotionSource<f64>>(
+    ship: S,
+    hoist_length: f64,
+) -> Result<SwingModel<f64, S>, ttas::Error> {
+    Ok(SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(hoist_length)?,
+        ship,
+    ))
+}
+
+/// Runs one case under one law.
+pub fn run(
+    case: Case,
+    law: Law,
+    timing: &Timing,
+    irregular: &VesselMotion<f64>,
+) -> Result<Run, Box<dyn std::error::Error + Send + Sync>> {
+    let start = std::time::Instant::now();
+    let mut tension_law = law.build()?;
+    let law_name = tension_law.name();
+    let (duration, from) = match case.sea {
+        Sea::Regular { .. } => (timing.regular_duration, timing.regular_from),
+        Sea::Irregular => (timing.irregular_duration, timing.irregular_from),
+    };
+    let config = SimConfig::paper(duration)?;
+    let mut meter = SwingMeter::new();
+    let mut rows = Vec::with_capacity((duration / SAMPLE_PERIOD) as usize + 2);
+    // Sample times are k·0.02 s computed as a product; the half-sample slack keeps the sample at
+    // the window's start whatever the rounding.
+    let threshold = from - 0.5 * SAMPLE_PERIOD;
+    let mut observe = |s: &Sample<f64>| {
+        let dx = s.payload.x - s.jib_head.x;
+        let dy = s.payload.y - s.jib_head.y;
+        if s.t >= threshold {
+            meter.push(s.swing[0], s.swing[1], dx, dy);
+        }
+        rows.push(Row {
+            t: s.t,
+            theta: s.swing[0],
+            psi: s.swing[1],
+            dx,
+            dy,
+            hoist: s.hoist_tension,
+            tensions: s.tensions,
+        });
+    };
+    let initial = case.initial.state();
+    let report = match case.sea {
+        Sea::Regular {
+            condition,
+            hoist_length,
+        } => {
+            let m = model(SineExcitation::paper_condition(condition)?, hoist_length)?;
+            simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
+        }
+        Sea::Irregular => {
+            let m = model(irregular.clone(), IRREGULAR_HOIST_LENGTH)?;
+            simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
+        }
+    };
+    // A run stopped before its window has no measure: NaN makes every reduction NaN (reported
+    // as such, and failing every target) rather than a made-up number.
+    let summary = meter.summary().unwrap_or(SwingSummary {
+        theta_amplitude: f64::NAN,
+        psi_amplitude: f64::NAN,
+        extent: f64::NAN,
+    });
+    Ok(Run {
+        case,
+        law,
+        law_name,
+        summary,
+        report,
+        rows,
+        window_from: from,
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}
