@@ -602,6 +602,12 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     // Actual tensions follow commands inside the bounds through a first-order lag, so they stay
     // inside up to the integrator's rounding: 1e-9 N is that rounding, not a tolerance on the law.
     let rounding = 1e-9;
+    let tensions_ok = |lo: f64, hi: f64| lo >= t_min - rounding && hi <= t_max + rounding;
+    // The issue's tension targets are for the best law with its model exact.
+    let best: Vec<&Run> = res.runs.iter().filter(|r| r.law == Law::Tracking).collect();
+    let best_lo = worst(best.iter().map(|r| r.report.min_tension));
+    let best_hi = -worst(best.iter().map(|r| -r.report.max_tension));
+    let best_hoist = worst(best.iter().map(|r| r.report.min_hoist_tension));
     let all_finished = res.runs.iter().all(Run::finished);
     println!(
         "\nTargets (issue 6){}:",
@@ -619,14 +625,14 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
             mass >= 85.0,
         ),
         (
-            format!("tagline tensions within [{t_min}, {t_max}] N (every controlled run)"),
-            format!("[{:.3}, {:.3}] N", c.min_tagline_tension_n, c.max_tagline_tension_n),
-            c.min_tagline_tension_n >= t_min - rounding && c.max_tagline_tension_n <= t_max + rounding,
+            format!("best law: tagline tensions within [{t_min}, {t_max}] N throughout"),
+            format!("[{best_lo:.3}, {best_hi:.3}] N"),
+            tensions_ok(best_lo, best_hi),
         ),
         (
-            format!("hoist tension >= 0.3 m g = {hoist_min:.1} N (every controlled run)"),
-            format!("min {:.2} N", c.min_hoist_tension_n),
-            c.min_hoist_tension_n >= hoist_min,
+            format!("best law: hoist tension >= 0.3 m g = {hoist_min:.1} N throughout"),
+            format!("min {best_hoist:.2} N"),
+            best_hoist >= hoist_min,
         ),
         (
             "every run reached its full duration (no slack rope, no singular ψ)".to_string(),
@@ -636,6 +642,16 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
                 res.runs.len()
             ),
             all_finished,
+        ),
+        (
+            "beyond the targets: tension bounds over every controlled run".to_string(),
+            format!("[{:.3}, {:.3}] N", c.min_tagline_tension_n, c.max_tagline_tension_n),
+            tensions_ok(c.min_tagline_tension_n, c.max_tagline_tension_n),
+        ),
+        (
+            "beyond the targets: hoist >= 0.3 m g over every controlled run".to_string(),
+            format!("min {:.2} N", c.min_hoist_tension_n),
+            c.min_hoist_tension_n >= hoist_min,
         ),
     ];
     for (what, value, ok) in rows {

@@ -4,7 +4,9 @@ use ttas::control::{
     AirDamping, AllocationSettings, LineDamper, NoControl, PlantModel, TensionBounds, TensionLaw,
     Tracking, TrackingGains,
 };
-use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
+use std::cell::Cell;
+
+use ttas::frames::{CraneConfig, ShipMotion, ShipMotionSource, SineExcitation};
 use ttas::geometry::Crane;
 use ttas::metrics::{SwingMeter, SwingSummary};
 use ttas::simulation::{simulate, Sample, SimConfig, SimReport, StopReason};
@@ -280,7 +282,7 @@ pub fn run(
             simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
         }
         Sea::Irregular => {
-            let m = model(irregular.clone(), IRREGULAR_HOIST_LENGTH)?;
+            let m = model(Memo::new(irregular), IRREGULAR_HOIST_LENGTH)?;
             simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
         }
     };
@@ -301,4 +303,38 @@ pub fn run(
         window_from: from,
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The irregular ship motion with a one-entry memo of the last evaluation: the integrator's
+/// events and its last stage evaluate the motion at the same instant several times per step.
+/// The memo returns the bit-identical value (same `t` bits, same answer), so the results do
+/// not change; it halves the irregular runs' time (measured: 12.2 s → 7.2 s for the two
+/// irregular cases at 100 s on one thread). One per run: it is not `Sync`.
+#[derive(Debug, Clone)]
+pub struct Memo<'a> {
+    inner: &'a VesselMotion<f64>,
+    last: Cell<Option<(f64, ShipMotion<f64>)>>,
+}
+
+impl<'a> Memo<'a> {
+    /// An empty memo over `inner`.
+    pub fn new(inner: &'a VesselMotion<f64>) -> Self {
+        Self {
+            inner,
+            last: Cell::new(None),
+        }
+    }
+}
+
+impl ShipMotionSource<f64> for Memo<'_> {
+    fn ship_motion(&self, t: f64) -> ShipMotion<f64> {
+        if let Some((t0, m)) = self.last.get() {
+            if t0.to_bits() == t.to_bits() {
+                return m;
+            }
+        }
+        let m = self.inner.ship_motion(t);
+        self.last.set(Some((t, m)));
+        m
+    }
 }
