@@ -278,9 +278,13 @@ impl Results {
 
 /// Smallest of the values, NaN if any is NaN (a missing measure must fail a target).
 fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
-    values
-        .into_iter()
-        .fold(f64::INFINITY, |a, v| if a.is_nan() || v.is_nan() { f64::NAN } else { a.min(v) })
+    values.into_iter().fold(f64::INFINITY, |a, v| {
+        if a.is_nan() || v.is_nan() {
+            f64::NAN
+        } else {
+            a.min(v)
+        }
+    })
 }
 
 fn pass(ok: bool) -> &'static str {
@@ -339,7 +343,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
 
     let t = cfg.timing;
-    println!("reproduce_paper: Sun et al. 2022 §5 with ttas {}", env!("CARGO_PKG_VERSION"));
+    println!(
+        "reproduce_paper: Sun et al. 2022 §5 with ttas {}",
+        env!("CARGO_PKG_VERSION")
+    );
     println!(
         "  {} runs on {} threads; regular {} s measured over t >= {} s; irregular sea (JONSWAP \
          Hs 2.5 m, Tp 8 s, gamma 3.3, heading 135 deg, sample barge, seed {}) {} s measured over \
@@ -352,7 +359,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t.irregular_duration,
         t.irregular_from,
         study::IRREGULAR_HOIST_LENGTH,
-        if cfg.quick { "  [--quick: NOT the full study]" } else { "" }
+        if cfg.quick {
+            "  [--quick: NOT the full study]"
+        } else {
+            ""
+        }
     );
 
     // Run everything: workers take the next job; results land at the job's index.
@@ -495,7 +506,10 @@ fn print_table(cfg: &Config, cases: &[Case], res: &Results) {
             study::IRREGULAR_HOIST_LENGTH
         );
         println!("{:<44}{:>7}{:>7}{:>7}", "", "θ", "ψ", "traj");
-        println!("{:<44}{:>7.1}{:>7.1}{:>7.1}", "paper (Sun et al. 2022), its air damping", 63.0, 82.0, 92.0);
+        println!(
+            "{:<44}{:>7.1}{:>7.1}{:>7.1}",
+            "paper (Sun et al. 2022), its air damping", 63.0, 82.0, 92.0
+        );
         for case in &irr {
             for (law, name) in [
                 (Law::AirDamping, "paper principle (AirDamping)"),
@@ -577,7 +591,12 @@ fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
 fn controlled_runs(res: &Results) -> Vec<&Run> {
     res.runs
         .iter()
-        .filter(|r| matches!(r.law, Law::AirDamping | Law::Tracking | Law::TrackingMassError(_)))
+        .filter(|r| {
+            matches!(
+                r.law,
+                Law::AirDamping | Law::Tracking | Law::TrackingMassError(_)
+            )
+        })
         .collect()
 }
 
@@ -585,9 +604,19 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     let exact = worst(
         json.regular
             .iter()
-            .flat_map(|r| [r.theta_reduction_pct, r.psi_reduction_pct, r.trajectory_reduction_pct])
+            .flat_map(|r| {
+                [
+                    r.theta_reduction_pct,
+                    r.psi_reduction_pct,
+                    r.trajectory_reduction_pct,
+                ]
+            })
             .chain(json.irregular.iter().flat_map(|r| {
-                [r.theta_reduction_pct, r.psi_reduction_pct, r.trajectory_reduction_pct]
+                [
+                    r.theta_reduction_pct,
+                    r.psi_reduction_pct,
+                    r.trajectory_reduction_pct,
+                ]
             })),
     );
     let me = &json.model_error;
@@ -611,7 +640,11 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     let all_finished = res.runs.iter().all(Run::finished);
     println!(
         "\nTargets (issue 6){}:",
-        if cfg.quick { " — quick run, NOT the full study" } else { "" }
+        if cfg.quick {
+            " — quick run, NOT the full study"
+        } else {
+            ""
+        }
     );
     let rows = [
         (
@@ -645,7 +678,10 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
         ),
         (
             "beyond the targets: tension bounds over every controlled run".to_string(),
-            format!("[{:.3}, {:.3}] N", c.min_tagline_tension_n, c.max_tagline_tension_n),
+            format!(
+                "[{:.3}, {:.3}] N",
+                c.min_tagline_tension_n, c.max_tagline_tension_n
+            ),
             tensions_ok(c.min_tagline_tension_n, c.max_tagline_tension_n),
         ),
         (
@@ -657,7 +693,9 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     for (what, value, ok) in rows {
         println!("  {:<4}  {what:<74} {value}", pass(ok));
     }
-    println!("\nConstraints per law (over its runs): min F_R, min T_i, max T_i [N], saturated samples");
+    println!(
+        "\nConstraints per law (over its runs): min F_R, min T_i, max T_i [N], saturated samples"
+    );
     let mut laws = vec![Law::AirDamping, Law::Tracking];
     laws.extend(study::MASS_ERRORS_PCT.map(Law::TrackingMassError));
     if cfg.line_damper {
@@ -718,7 +756,8 @@ fn write_files(
     }
 
     let three = [Law::None, Law::AirDamping, Law::Tracking];
-    let pick = |case: &Case| -> Vec<&Run> { three.iter().filter_map(|l| res.get(case, *l)).collect() };
+    let pick =
+        |case: &Case| -> Vec<&Run> { three.iter().filter_map(|l| res.get(case, *l)).collect() };
     // Fig. 10-like: θ and ψ in the irregular sea; and the same for Condition 1, l = 1.2 m.
     for case in cases {
         let (name, title) = match case.sea {
@@ -736,7 +775,10 @@ fn write_files(
                 hoist_length,
             } if (hoist_length - 1.2).abs() < 1e-9 => (
                 format!("fig_theta_psi_{}.svg", case.stem()),
-                format!("Condition 1, l = 1.2 m, from {}: θ and ψ", case.initial.name()),
+                format!(
+                    "Condition 1, l = 1.2 m, from {}: θ and ψ",
+                    case.initial.name()
+                ),
             ),
             _ => continue,
         };
@@ -761,9 +803,12 @@ fn write_files(
                     (format!("l = {hoist_length} m"), pick(&case))
                 })
                 .collect();
-            let p = out.join(format!("fig_trajectories_c{condition}_{}.svg", initial.name()));
+            let p = out.join(format!(
+                "fig_trajectories_c{condition}_{}.svg",
+                initial.name()
+            ));
             let title = format!(
-                "Condition {condition}, from {}: payload relative to the jib head, t >= {} s",
+                "Condition {condition}, from {}: payload relative to the jib head, t ≥ {} s",
                 initial.name(),
                 cfg.timing.regular_from
             );
@@ -784,7 +829,7 @@ fn write_files(
             .collect();
         let p = out.join("fig_trajectories_irregular.svg");
         let title = format!(
-            "Irregular sea (seed {}): payload relative to the jib head, t >= {} s",
+            "Irregular sea (seed {}): payload relative to the jib head, t ≥ {} s",
             cfg.seed, cfg.timing.irregular_from
         );
         output::trajectory_figure(&p, &title, &rows)?;
@@ -808,7 +853,10 @@ fn write_files(
         out.display(),
         n_series
     );
-    for p in written.iter().filter(|p| !p.parent().is_some_and(|d| d.ends_with("series"))) {
+    for p in written
+        .iter()
+        .filter(|p| !p.parent().is_some_and(|d| d.ends_with("series")))
+    {
         println!("  {}", p.display());
     }
     Ok(())

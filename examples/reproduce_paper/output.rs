@@ -84,6 +84,21 @@ fn style(law: Law) -> (RGBColor, &'static str) {
     }
 }
 
+/// An extent \[m\] in mm with three significant digits.
+fn mm(extent: f64) -> String {
+    let v = extent * 1e3;
+    let decimals = if v.abs() >= 100.0 {
+        0
+    } else if v.abs() >= 10.0 {
+        1
+    } else if v.abs() >= 1.0 {
+        2
+    } else {
+        3
+    };
+    format!("{v:.decimals$} mm")
+}
+
 /// Every `stride`-th row, so a figure has at most `max` points per line (the SVG stays small).
 fn thin<T: Copy>(rows: &[T], max: usize) -> impl Iterator<Item = T> + '_ {
     let stride = rows.len().div_ceil(max.max(1)).max(1);
@@ -183,7 +198,7 @@ pub fn trajectory_figure(path: &Path, title: &str, rows: &[(String, Vec<&Run>)])
             let (colour, name) = style(run.law);
             let mut chart = ChartBuilder::on(panel)
                 .caption(
-                    format!("{label}, {name}: {:.1} mm", run.summary.extent * 1e3),
+                    format!("{label}, {name}: {}", mm(run.summary.extent)),
                     ("sans-serif", 12),
                 )
                 .margin(8)

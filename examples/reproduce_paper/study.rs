@@ -1,10 +1,10 @@
 //! The study's cases, laws and runs: what is simulated, and the measures of one run.
 
+use std::cell::Cell;
 use ttas::control::{
     AirDamping, AllocationSettings, LineDamper, NoControl, PlantModel, TensionBounds, TensionLaw,
     Tracking, TrackingGains,
 };
-use std::cell::Cell;
 
 use ttas::frames::{CraneConfig, ShipMotion, ShipMotionSource, SineExcitation};
 use ttas::geometry::Crane;

@@ -1,0 +1,293 @@
+//! Runs the `reproduce_paper` example binary on its `--quick` study (Condition 1, l = 1.2 m,
+//! both initial states, and a short irregular sea: 2 regular and 2 irregular entries instead of
+//! the full run's 18 and 2) and checks the JSON's exact shape, that the JSON agrees with
+//! `summary.csv`, that the CSVs and SVG figures exist, and that the result does not depend on
+//! the thread count.
+//!
+//! The binary is built by `cargo test --all-targets` (examples are targets); it is looked up
+//! beside this test's own binary (`target/<profile>/deps/` → `target/<profile>/examples/`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn example_binary() -> PathBuf {
+    let exe = std::env::current_exe().expect("the test binary has a path");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("test binary lives in target/<profile>/deps");
+    let bin = profile_dir
+        .join("examples")
+        .join(format!("reproduce_paper{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        bin.exists(),
+        "{} not found: build it with `cargo test --all-targets` or `cargo build --example \
+         reproduce_paper` (same profile)",
+        bin.display()
+    );
+    bin
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Runs the quick study with `threads` workers; returns (stdout, JSON, output folder).
+fn quick_run(threads: usize) -> (String, Value, PathBuf) {
+    let out = out_dir(&format!("reproduce_paper_quick_{threads}"));
+    let json_path = out.join("result.json");
+    let o = Command::new(example_binary())
+        .args(["--quick", "--threads", &threads.to_string(), "--out"])
+        .arg(&out)
+        .arg("--json")
+        .arg(&json_path)
+        .output()
+        .expect("the example runs");
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout:\n{stdout}\nstderr:\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(&json_path).expect("JSON written");
+    (
+        stdout,
+        serde_json::from_str(&text).expect("valid JSON"),
+        out,
+    )
+}
+
+fn keys(v: &Value) -> Vec<String> {
+    let mut k: Vec<String> = v.as_object().expect("an object").keys().cloned().collect();
+    k.sort();
+    k
+}
+
+fn sorted(k: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = k.iter().map(|s| s.to_string()).collect();
+    v.sort();
+    v
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is a number in {v}"))
+}
+
+#[test]
+fn quick_study_json_shape_files_and_thread_independence() {
+    let (stdout, j, out) = quick_run(2);
+
+    // Top level and the fixed parts of the shape.
+    assert_eq!(
+        keys(&j),
+        sorted(&[
+            "controller",
+            "regular",
+            "irregular",
+            "model_error",
+            "paper_principle",
+            "constraints"
+        ])
+    );
+    assert_eq!(j["controller"], "tracking");
+    let reductions = [
+        "theta_reduction_pct",
+        "psi_reduction_pct",
+        "trajectory_reduction_pct",
+    ];
+    let regular = j["regular"].as_array().expect("regular is an array");
+    // --quick: Condition 1, l = 1.2 m, two initial states (the full run has 18 entries).
+    assert_eq!(regular.len(), 2);
+    let mut expect = vec!["condition", "hoist_length_m", "initial"];
+    expect.extend(reductions);
+    for (e, init) in regular.iter().zip(["rest", "swing"]) {
+        assert_eq!(keys(e), sorted(&expect));
+        assert_eq!(e["condition"].as_u64(), Some(1));
+        assert_eq!(e["hoist_length_m"].as_f64(), Some(1.2));
+        assert_eq!(e["initial"], init);
+        for r in reductions {
+            let x = num(e, r);
+            // A reduction is at most 100 % (amplitudes are non-negative).
+            assert!(x.is_finite() && x <= 100.0, "{r} = {x}");
+        }
+    }
+    let irregular = j["irregular"].as_array().expect("irregular is an array");
+    assert_eq!(irregular.len(), 2);
+    let mut expect = vec!["initial"];
+    expect.extend(reductions);
+    for (e, init) in irregular.iter().zip(["rest", "swing"]) {
+        assert_eq!(keys(e), sorted(&expect));
+        assert_eq!(e["initial"], init);
+        for r in reductions {
+            assert!(num(e, r).is_finite());
+        }
+    }
+    let me = &j["model_error"];
+    assert_eq!(
+        keys(me),
+        sorted(&[
+            "mass_error_pct",
+            "worst_theta_reduction_pct",
+            "worst_psi_reduction_pct",
+            "worst_trajectory_reduction_pct"
+        ])
+    );
+    assert_eq!(me["mass_error_pct"].as_u64(), Some(20));
+    let pp = &j["paper_principle"];
+    assert_eq!(
+        keys(pp),
+        sorted(&[
+            "irregular_theta_reduction_pct",
+            "irregular_psi_reduction_pct",
+            "irregular_trajectory_reduction_pct"
+        ])
+    );
+    let c = &j["constraints"];
+    assert_eq!(
+        keys(c),
+        sorted(&[
+            "min_hoist_tension_n",
+            "min_tagline_tension_n",
+            "max_tagline_tension_n"
+        ])
+    );
+    let (lo, hi, hoist) = (
+        num(c, "min_tagline_tension_n"),
+        num(c, "max_tagline_tension_n"),
+        num(c, "min_hoist_tension_n"),
+    );
+    // Actual tensions lag commands clamped to [5, 150] N, so they can only lie inside.
+    assert!(
+        5.0 - 1e-9 <= lo && lo <= hi && hi <= 150.0 + 1e-9,
+        "[{lo}, {hi}]"
+    );
+    assert!(hoist > 0.0);
+
+    // summary.csv: header + 4 cases × 5 laws; the JSON's numbers are the tracking rows'.
+    let summary = std::fs::read_to_string(out.join("summary.csv")).expect("summary.csv");
+    let lines: Vec<&str> = summary.lines().collect();
+    assert_eq!(lines.len(), 1 + 4 * 5);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (c_case, c_law) = (col("case"), col("law"));
+    let c_red = reductions.map(col);
+    let tracking_row = |case: &str| -> [f64; 3] {
+        let row: Vec<&str> = lines
+            .iter()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|r| r[c_case] == case && r[c_law] == "tracking")
+            .unwrap_or_else(|| panic!("row {case}/tracking"));
+        c_red.map(|i| row[i].parse().expect("a number"))
+    };
+    for (e, case) in regular.iter().zip(["c1_l1.2_rest", "c1_l1.2_swing"]) {
+        let csv = tracking_row(case);
+        for (k, r) in reductions.iter().enumerate() {
+            // The CSV is written with 3 decimals.
+            assert!((num(e, r) - csv[k]).abs() <= 5e-4 + 1e-12, "{case} {r}");
+        }
+    }
+    let csv = tracking_row("irregular_rest");
+    assert!((num(&irregular[0], "theta_reduction_pct") - csv[0]).abs() <= 5e-4 + 1e-12);
+
+    // Time series for the irregular sea and Condition 1, l = 1.2 m, per law.
+    for case in [
+        "irregular_rest",
+        "irregular_swing",
+        "c1_l1.2_rest",
+        "c1_l1.2_swing",
+    ] {
+        for law in [
+            "none",
+            "air_damping",
+            "tracking",
+            "tracking_mass-20pct",
+            "tracking_mass+20pct",
+        ] {
+            let p = out.join("series").join(format!("{case}_{law}.csv"));
+            let text = std::fs::read_to_string(&p).unwrap_or_else(|_| panic!("{}", p.display()));
+            let mut it = text.lines();
+            assert_eq!(
+                it.next(),
+                Some("t_s,theta_rad,psi_rad,dx_m,dy_m,hoist_tension_n,t1_n,t2_n,t3_n")
+            );
+            // Every 0.02 s sample of the run, both ends included: 10 s → 501, 20 s → 1001.
+            let n = if case.starts_with("irregular") {
+                1001
+            } else {
+                501
+            };
+            assert_eq!(it.count(), n, "{}", p.display());
+        }
+    }
+    for f in [
+        "fig10_irregular_rest.svg",
+        "fig10_irregular_swing.svg",
+        "fig_theta_psi_c1_l1.2_rest.svg",
+        "fig_trajectories_c1_rest.svg",
+        "fig_trajectories_c1_swing.svg",
+        "fig_trajectories_irregular.svg",
+    ] {
+        let svg = std::fs::read_to_string(out.join(f)).unwrap_or_else(|_| panic!("{f}"));
+        assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
+    }
+
+    // The printed table and target lines.
+    assert!(stdout.contains("63.0") && stdout.contains("82.0") && stdout.contains("92.0"));
+    assert!(stdout.contains("seed 1146"));
+    assert_eq!(
+        stdout
+            .lines()
+            .filter(|l| l.trim_start().starts_with("PASS") || l.trim_start().starts_with("FAIL"))
+            .count(),
+        7
+    );
+
+    // One thread gives the same result, to the bit (runs are independent).
+    let (_, j1, out1) = quick_run(1);
+    assert_eq!(j, j1);
+    let strip_wall = |s: String| -> Vec<String> {
+        s.lines()
+            .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string())
+            .collect()
+    };
+    assert_eq!(
+        strip_wall(summary),
+        strip_wall(std::fs::read_to_string(out1.join("summary.csv")).expect("summary.csv"))
+    );
+}
+
+#[test]
+fn help_and_bad_options() {
+    let o = Command::new(example_binary())
+        .arg("--help")
+        .output()
+        .expect("runs");
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for opt in [
+        "--quick",
+        "--json",
+        "--out",
+        "--threads",
+        "--with-line-damper",
+    ] {
+        assert!(text.contains(opt), "--help mentions {opt}");
+    }
+    let o = Command::new(example_binary())
+        .arg("--frobnicate")
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(2));
+    let o = Command::new(example_binary())
+        .args(["--conditions", "4"])
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(2));
+}
