@@ -180,9 +180,11 @@ fn parse() -> Result<Option<Config>, String> {
         return Err("--lengths: each finite and > 0".into());
     }
     let t = c.timing;
-    if !(t.regular_duration > 0.0 && t.irregular_duration > 0.0)
-        || !(0.0..t.irregular_duration).contains(&t.irregular_from)
-    {
+    let valid = t.regular_duration.is_finite()
+        && t.regular_duration > 0.0
+        && t.irregular_duration.is_finite()
+        && (0.0..t.irregular_duration).contains(&t.irregular_from);
+    if !valid {
         return Err("durations must be > 0 and the irregular window start inside the run".into());
     }
     c.threads = c.threads.max(1);
