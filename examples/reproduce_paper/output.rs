@@ -143,7 +143,7 @@ pub fn time_series_figure(path: &Path, title: &str, runs: &[&Run]) -> Res {
             let (colour, label) = style(run.law);
             chart
                 .draw_series(LineSeries::new(
-                    thin(&run.rows, 4000).map(|r| (r.t, value(&r))),
+                    thin(&run.rows, 2000).map(|r| (r.t, value(&r))),
                     colour.stroke_width(1),
                 ))?
                 .label(label)
@@ -212,7 +212,7 @@ pub fn trajectory_figure(path: &Path, title: &str, rows: &[(String, Vec<&Run>)])
                 .x_desc("xP − xD [mm]")
                 .y_desc("yP − yD [mm]")
                 .draw()?;
-            chart.draw_series(LineSeries::new(thin(&pts, 4000), colour.stroke_width(1)))?;
+            chart.draw_series(LineSeries::new(thin(&pts, 2000), colour.stroke_width(1)))?;
         }
     }
     root.present()?;
