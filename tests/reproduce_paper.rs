@@ -4,30 +4,55 @@
 //! `summary.csv`, that the CSVs and SVG figures exist, and that the result does not depend on
 //! the thread count.
 //!
-//! The binary is built by `cargo test --all-targets` (examples are targets); it is looked up
-//! beside this test's own binary (`target/<profile>/deps/` → `target/<profile>/examples/`).
+//! The plain example binary is built by the test itself (`cargo build --example` with this
+//! test's profile) and run from `target/<profile>/examples/`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::Value;
 
+/// The example's binary, built first with this test's profile: `cargo test --all-targets`
+/// compiles the examples as test harnesses, not as the plain binaries run here, so the test
+/// asks cargo for the plain one (a no-op when it is up to date).
 fn example_binary() -> PathBuf {
-    let exe = std::env::current_exe().expect("the test binary has a path");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("test binary lives in target/<profile>/deps");
-    let bin = profile_dir
-        .join("examples")
-        .join(format!("reproduce_paper{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        bin.exists(),
-        "{} not found: build it with `cargo test --all-targets` or `cargo build --example \
-         reproduce_paper` (same profile)",
-        bin.display()
-    );
-    bin
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let exe = std::env::current_exe().expect("the test binary has a path");
+            let profile_dir = exe
+                .parent()
+                .and_then(Path::parent)
+                .expect("test binary lives in target/<profile>/deps");
+            let profile = profile_dir
+                .file_name()
+                .and_then(|n| n.to_str())
+                .expect("a profile directory name");
+            let cargo_profile = if profile == "debug" { "dev" } else { profile };
+            let status = Command::new(env!("CARGO"))
+                .args([
+                    "build",
+                    "--quiet",
+                    "--example",
+                    "reproduce_paper",
+                    "--profile",
+                ])
+                .arg(cargo_profile)
+                .arg("--manifest-path")
+                .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml"))
+                .status()
+                .expect("cargo runs");
+            assert!(
+                status.success(),
+                "cargo build --example reproduce_paper failed"
+            );
+            let bin = profile_dir
+                .join("examples")
+                .join(format!("reproduce_paper{}", std::env::consts::EXE_SUFFIX));
+            assert!(bin.exists(), "{} not found", bin.display());
+            bin
+        })
+        .clone()
 }
 
 fn out_dir(name: &str) -> PathBuf {
