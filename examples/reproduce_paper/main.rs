@@ -730,11 +730,7 @@ fn write_files(
 
     let summary = out.join("summary.csv");
     output::write_summary(&summary, &res.runs, |r| {
-        if r.law == Law::None {
-            [0.0; 3]
-        } else {
-            res.reduction(&r.case, r.law)
-        }
+        (r.law != Law::None).then(|| res.reduction(&r.case, r.law))
     })?;
     written.push(summary);
 

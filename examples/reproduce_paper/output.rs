@@ -10,8 +10,12 @@ use crate::study::{Law, Run, Sea};
 type Res = Result<(), Box<dyn std::error::Error>>;
 
 /// `summary.csv`: one row per case and law; `reduction` gives the reductions against the
-/// case's no-control run (NaN for the no-control run itself is written as 0).
-pub fn write_summary(path: &Path, runs: &[Run], reduction: impl Fn(&Run) -> [f64; 3]) -> Res {
+/// case's no-control run (`None` for the no-control run itself: written as empty fields).
+pub fn write_summary(
+    path: &Path,
+    runs: &[Run],
+    reduction: impl Fn(&Run) -> Option<[f64; 3]>,
+) -> Res {
     let mut s = String::from(
         "case,sea,condition,hoist_length_m,initial,law,law_name,theta_amp_deg,psi_amp_deg,\
          extent_mm,theta_reduction_pct,psi_reduction_pct,trajectory_reduction_pct,stop,t_end_s,\
@@ -23,7 +27,10 @@ pub fn write_summary(path: &Path, runs: &[Run], reduction: impl Fn(&Run) -> [f64
             Sea::Regular { condition, .. } => ("regular", condition.to_string()),
             Sea::Irregular => ("irregular", String::new()),
         };
-        let red = reduction(r);
+        let red = reduction(r).map_or_else(
+            || [String::new(), String::new(), String::new()],
+            |x| x.map(|v| format!("{v:.3}")),
+        );
         let stop = match r.report.stop {
             ttas::simulation::StopReason::Finished => "finished".to_string(),
             ttas::simulation::StopReason::SlackRope { t } => format!("slack_rope@{t:.3}"),
@@ -31,7 +38,7 @@ pub fn write_summary(path: &Path, runs: &[Run], reduction: impl Fn(&Run) -> [f64
         };
         writeln!(
             s,
-            "{},{sea},{cond},{:.1},{},{},{},{:.6},{:.6},{:.4},{:.3},{:.3},{:.3},{stop},{:.2},\
+            "{},{sea},{cond},{:.1},{},{},{},{:.6},{:.6},{:.4},{},{},{},{stop},{:.2},\
              {:.3},{:.3},{:.3},{},{},{},{:.3}",
             r.case.stem(),
             r.case.hoist_length(),
