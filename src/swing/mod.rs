@@ -16,6 +16,14 @@
 //! F_R = m (A·u) + m l (cos²ψ θ̇² + ψ̇²) − m l̈         (hoist tension)
 //! ```
 //!
+//! In KaTeX (rendered on docs.rs):
+//!
+//! $$\ddot\theta = \frac{\mathbf A\cdot\mathbf e_\theta}{l\cos^2\psi} - 2\frac{\dot l}{l}\dot\theta + 2\tan\psi\thinspace \dot\theta\dot\psi,\qquad
+//! \ddot\psi = \frac{\mathbf A\cdot\mathbf e_\psi}{l} - 2\frac{\dot l}{l}\dot\psi - \sin\psi\cos\psi\thinspace \dot\theta^2$$
+//!
+//! $$F_R = m\thinspace \mathbf A\cdot\mathbf u + m l\left(\cos^2\psi\thinspace \dot\theta^2 + \dot\psi^2\right) - m\ddot l,\qquad
+//! \mathbf A = \frac{\mathbf f + \mathbf f_{ext}}{m} - g\thinspace \mathbf z_0 - \ddot{\mathbf D}$$
+//!
 //! These follow from projecting Newton's law `m P̈ = f + f_ext − m g z0 − F_R u` on the
 //! orthogonal basis `(e_θ, e_ψ, u)` (`|e_θ| = cos ψ`, `|e_ψ| = 1`); see `docs/derivation.md`.
 //! The paper's own Eq. 55–56 are garbled in the source (an undefined `ϕ`); these equations replace
