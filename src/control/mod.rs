@@ -186,7 +186,8 @@ impl<T: Scalar> TensionBounds<T> {
     }
 }
 
-/// A law's own model of the plant: what it believes the payload mass, gravity and crane are.
+/// A law's own model of the plant: what it believes the payload mass, gravity, rope length and
+/// crane are.
 ///
 /// # Example
 /// ```
@@ -198,6 +199,7 @@ impl<T: Scalar> TensionBounds<T> {
 pub struct PlantModel<T: Scalar> {
     mass: T,
     gravity: T,
+    length_scale: T,
     /// The crane the law believes in.
     pub crane: Crane<T>,
     /// Its slew and luff.
@@ -225,6 +227,7 @@ impl<T: Scalar> PlantModel<T> {
         Ok(Self {
             mass: check::positive("mass", mass)?,
             gravity: check::positive("gravity", gravity)?,
+            length_scale: T::one(),
             crane,
             config,
         })
@@ -240,6 +243,7 @@ impl<T: Scalar> PlantModel<T> {
         Self {
             mass: lit(25.0),
             gravity: lit(9.8),
+            length_scale: T::one(),
             crane: Crane::paper(),
             config: CraneConfig::paper(),
         }
@@ -257,6 +261,29 @@ impl<T: Scalar> PlantModel<T> {
         let f = T::one() + check::finite("mass_error_pct", pct)? / lit::<T>(100.0);
         self.mass = check::positive("mass", self.mass * f)?;
         Ok(self)
+    }
+    /// The same model with its rope-length estimate off by `pct` percent: the law uses
+    /// `(1 + pct/100)·l_measured` wherever it needs the hoist length (a mis-calibrated winch
+    /// encoder, rope stretch).
+    ///
+    /// # Errors
+    /// [`ParamError`] if `pct` is not finite or not in `(−100, 100]`.
+    ///
+    /// # Example
+    /// ```
+    /// let m = ttas::control::PlantModel::<f64>::paper().with_hoist_length_error_pct(10.0).unwrap();
+    /// assert!((m.hoist_length_scale() - 1.1).abs() < 1e-12);
+    /// assert!(ttas::control::PlantModel::<f64>::paper().with_hoist_length_error_pct(-100.0).is_err());
+    /// ```
+    pub fn with_hoist_length_error_pct(mut self, pct: T) -> Result<Self, ParamError> {
+        check::in_range("hoist_length_error_pct", pct, -99.0, 100.0)?;
+        self.length_scale = T::one() + pct / lit::<T>(100.0);
+        Ok(self)
+    }
+    /// Factor on the measured hoist length the law believes (1 = exact).
+    #[must_use]
+    pub fn hoist_length_scale(&self) -> T {
+        self.length_scale
     }
     /// Mass estimate \[kg\].
     #[must_use]

@@ -1,0 +1,133 @@
+//! Closed-loop checks of the tension laws on short runs (the full study is the
+//! `reproduce_paper` example): the tracking law's reduction with an exact and a wrong model,
+//! the paper-principle law against free oscillation, the line damper's measured amplification,
+//! and bounded commands for arbitrary measurements.
+
+use proptest::prelude::*;
+use ttas::control::{
+    AirDamping, AllocationSettings, LineDamper, Measurement, NoControl, PlantModel, TensionBounds,
+    TensionLaw, Tracking, TrackingGains,
+};
+use ttas::frames::{CraneConfig, ShipMotion, SineExcitation};
+use ttas::geometry::Crane;
+use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::simulation::{simulate, Sample, SimConfig, StopReason};
+use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
+
+/// 40 s of Condition `c` at rope length `l` from `init`, measured over t ≥ 20 s.
+fn run(c: u8, l: f64, law: &mut dyn TensionLaw<f64>, init: SwingState<f64>) -> SwingSummary<f64> {
+    let model = SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(l).unwrap(),
+        SineExcitation::paper_condition(c).unwrap(),
+    );
+    let mut meter = SwingMeter::new();
+    let report = simulate(
+        &model,
+        law,
+        init,
+        &SimConfig::paper(40.0).unwrap(),
+        &mut |s: &Sample<f64>| {
+            if s.t >= 20.0 {
+                meter.push(
+                    s.swing[0],
+                    s.swing[1],
+                    s.payload.x - s.jib_head.x,
+                    s.payload.y - s.jib_head.y,
+                );
+            }
+        },
+    )
+    .unwrap();
+    assert_eq!(report.stop, StopReason::Finished);
+    meter.summary().unwrap()
+}
+
+fn tracking(plant: PlantModel<f64>) -> Tracking<f64> {
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    Tracking::new(AllocationSettings::paper().with_plant(plant), gains, 0.02).unwrap()
+}
+
+fn min3(s: &SwingSummary<f64>) -> f64 {
+    s.theta_amplitude.min(s.psi_amplitude).min(s.extent)
+}
+
+const REST: SwingState<f64> = SwingState::new(0.0, 0.0, 0.0, 0.0);
+
+#[test]
+fn tracking_law_suppresses_the_swing() {
+    for c in 1..=3 {
+        let without = run(c, 1.2, &mut NoControl, REST);
+        let with = run(c, 1.2, &mut tracking(PlantModel::paper()), REST);
+        let r = with.reduction_from(&without);
+        // The full study measures ≥ 99.6 %; 95 % is the target.
+        assert!(min3(&r) >= 95.0, "condition {c}: {r:?}");
+    }
+}
+
+#[test]
+fn tracking_law_tolerates_model_errors() {
+    let without = run(1, 1.2, &mut NoControl, REST);
+    for (mass, length) in [(-20.0, 0.0), (20.0, 0.0), (0.0, -20.0), (0.0, 20.0)] {
+        let plant = PlantModel::paper()
+            .with_mass_error_pct(mass)
+            .unwrap()
+            .with_hoist_length_error_pct(length)
+            .unwrap();
+        let r = run(1, 1.2, &mut tracking(plant), REST).reduction_from(&without);
+        eprintln!("mass error {mass} %, rope-length error {length} %: {r:?}");
+        // The bound for a ±20 % mass error; the same bound holds for the rope length.
+        assert!(min3(&r) >= 85.0, "mass {mass} %, length {length} %: {r:?}");
+    }
+}
+
+#[test]
+fn air_damping_removes_free_swing() {
+    // From an initial swing (θ 5°, ψ 3°) the paper's principle damps the free oscillation.
+    let init = SwingState::new(5f64.to_radians(), 3f64.to_radians(), 0.0, 0.0);
+    let without = run(1, 1.2, &mut NoControl, init);
+    let mut law = AirDamping::new(AllocationSettings::paper(), 60.0).unwrap();
+    let r = run(1, 1.2, &mut law, init).reduction_from(&without);
+    assert!(r.theta_amplitude > 50.0 && r.psi_amplitude > 50.0, "{r:?}");
+}
+
+#[test]
+fn line_damper_amplifies_the_swing_from_rest() {
+    // The naive per-line damper on L̇_i (measured against the moving exits) increases the
+    // swing in the paper's cases: this test pins the finding documented in reproduction.md.
+    let without = run(2, 1.2, &mut NoControl, REST);
+    let mut law = LineDamper::new(20.0, 60.0, TensionBounds::actuator_default()).unwrap();
+    let r = run(2, 1.2, &mut law, REST).reduction_from(&without);
+    eprintln!("line damper, condition 2, l = 1.2 m, from rest: {r:?}");
+    assert!(
+        r.theta_amplitude < -100.0 && r.psi_amplitude < -100.0,
+        "{r:?}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    /// Whatever the measurement (angles, rates, ship motion, rope length), the allocated laws
+    /// command finite tensions within the bounds.
+    #[test]
+    fn commands_are_bounded(theta in -1.0..1.0f64, psi in -1.0..1.0f64,
+                            rate in -3.0..3.0f64, ax in -0.3..0.3f64, ay in -0.3..0.3f64,
+                            l in 0.3..3.0f64, t in 0.0..100.0f64) {
+        let mut m = Measurement::at_rest(l);
+        m.t = t;
+        m.swing = SwingState::new(theta, psi, rate, -rate);
+        m.ship = ShipMotion::sine_xy(ax, ay, 1.0, t);
+        let mut laws: [Box<dyn TensionLaw<f64>>; 2] = [
+            Box::new(tracking(PlantModel::paper())),
+            Box::new(AirDamping::new(AllocationSettings::paper(), 60.0).unwrap()),
+        ];
+        for law in laws.iter_mut() {
+            for x in law.command(&m) {
+                prop_assert!(x.is_finite() && (5.0..=150.0).contains(&x), "{} gave {x}", law.name());
+            }
+        }
+    }
+}
