@@ -1,0 +1,69 @@
+//! The smaller examples run on short cases and write what they promise: `statics_map` (CSV and
+//! SVG of the feasible interval, a summary), `wave_spectra` (spectra and motion CSV/SVG, a table
+//! with every spectrum), `crane_geometry` (the README's former main job: Table 1 points and
+//! tagline lengths). The larger examples have their own test files.
+
+#[path = "common/example_bin.rs"]
+mod example_bin;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ttas_examples_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(name: &str, args: &[&str]) -> String {
+    let out = Command::new(example_bin::example_binary(name))
+        .args(args)
+        .output()
+        .expect("spawn example");
+    assert!(
+        out.status.success(),
+        "{name} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn statics_map_writes_csv_svg_and_summary() {
+    let dir = out_dir("statics_map");
+    let prefix = dir.join("map");
+    let p = prefix.to_str().unwrap();
+    let text = run("statics_map", &["--n", "21", "--out", p]);
+    let csv = std::fs::read_to_string(format!("{p}.csv")).unwrap();
+    // Header plus 21 × 21 cells.
+    assert_eq!(csv.lines().count(), 1 + 21 * 21, "{}", &csv[..200.min(csv.len())]);
+    assert!(std::fs::read_to_string(format!("{p}.svg")).unwrap().contains("<svg"));
+    assert!(text.to_lowercase().contains("area"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn wave_spectra_prints_every_spectrum_and_writes_files() {
+    let dir = out_dir("wave_spectra");
+    let prefix = dir.join("ws");
+    let p = prefix.to_str().unwrap();
+    let text = run("wave_spectra", &["--hs", "2.0", "--tp", "7", "--out", p]);
+    for name in ["Pierson", "JONSWAP", "TMA", "Ochi", "Torsethaugen"] {
+        assert!(text.contains(name), "{name} missing from:\n{text}");
+    }
+    for f in ["_spectra.csv", "_spectra.svg", "_motion.csv", "_motion.svg"] {
+        let path = format!("{p}{f}");
+        assert!(std::fs::metadata(&path).map(|m| m.len() > 100).unwrap_or(false), "{path}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn crane_geometry_prints_points_and_lengths() {
+    let text = run("crane_geometry", &[]);
+    for id in ["D", "F", "N", "S"] {
+        assert!(text.contains(&format!("{id}:")), "{id} missing from:\n{text}");
+    }
+    assert!(text.contains("L1"), "{text}");
+}
