@@ -189,6 +189,13 @@ pub enum WaveError {
     /// selected damping case.
     #[error("RAO table: no usable data (at least two frequencies of the selected case needed)")]
     Empty,
+    /// The table file could not be read (missing, unreadable, not UTF-8).
+    #[cfg(feature = "std")]
+    #[error("RAO table file could not be read ({kind:?})")]
+    Unreadable {
+        /// What the operating system reported.
+        kind: std::io::ErrorKind,
+    },
     /// A look-up outside the table's frequency or heading range.
     #[error("RAO look-up: `{field}` = {value} is outside the table range [{min}, {max}]")]
     OutOfTable {

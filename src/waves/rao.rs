@@ -229,12 +229,14 @@ impl<T: Scalar> RaoTable<T> {
     /// Reads a CSV file (see [`RaoTable::from_csv_str`]).
     ///
     /// # Errors
-    /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Empty`].
+    /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Unreadable`] with
+    /// the operating system's error kind.
     pub fn from_csv_file(
         path: &std::path::Path,
         format: &RaoFormat<'_>,
     ) -> Result<Self, WaveError> {
-        let text = std::fs::read_to_string(path).map_err(|_| WaveError::Empty)?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| WaveError::Unreadable { kind: e.kind() })?;
         Self::from_csv_str(&text, format)
     }
 
