@@ -37,8 +37,15 @@ fn statics_map_writes_csv_svg_and_summary() {
     let text = run("statics_map", &["--n", "21", "--out", p]);
     let csv = std::fs::read_to_string(format!("{p}.csv")).unwrap();
     // Header plus 21 × 21 cells.
-    assert_eq!(csv.lines().count(), 1 + 21 * 21, "{}", &csv[..200.min(csv.len())]);
-    assert!(std::fs::read_to_string(format!("{p}.svg")).unwrap().contains("<svg"));
+    assert_eq!(
+        csv.lines().count(),
+        1 + 21 * 21,
+        "{}",
+        &csv[..200.min(csv.len())]
+    );
+    assert!(std::fs::read_to_string(format!("{p}.svg"))
+        .unwrap()
+        .contains("<svg"));
     assert!(text.to_lowercase().contains("area"), "{text}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -54,7 +61,12 @@ fn wave_spectra_prints_every_spectrum_and_writes_files() {
     }
     for f in ["_spectra.csv", "_spectra.svg", "_motion.csv", "_motion.svg"] {
         let path = format!("{p}{f}");
-        assert!(std::fs::metadata(&path).map(|m| m.len() > 100).unwrap_or(false), "{path}");
+        assert!(
+            std::fs::metadata(&path)
+                .map(|m| m.len() > 100)
+                .unwrap_or(false),
+            "{path}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -63,7 +75,10 @@ fn wave_spectra_prints_every_spectrum_and_writes_files() {
 fn crane_geometry_prints_points_and_lengths() {
     let text = run("crane_geometry", &[]);
     for id in ["D", "F", "N", "S"] {
-        assert!(text.contains(&format!("{id}:")), "{id} missing from:\n{text}");
+        assert!(
+            text.contains(&format!("{id}:")),
+            "{id} missing from:\n{text}"
+        );
     }
     assert!(text.contains("L1"), "{text}");
 }

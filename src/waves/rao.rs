@@ -235,8 +235,8 @@ impl<T: Scalar> RaoTable<T> {
         path: &std::path::Path,
         format: &RaoFormat<'_>,
     ) -> Result<Self, WaveError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| WaveError::Unreadable { kind: e.kind() })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| WaveError::Unreadable { kind: e.kind() })?;
         Self::from_csv_str(&text, format)
     }
 
