@@ -421,7 +421,7 @@ pub fn simulate<T, S, L, O>(
 ) -> Result<SimReport<T>, SimError>
 where
     T: Scalar,
-    S: ShipMotionSource<T> + Clone,
+    S: ShipMotionSource<T>,
     L: TensionLaw<T> + ?Sized,
     O: FnMut(&Sample<T>) + ?Sized,
 {
@@ -450,14 +450,21 @@ fn run<T, S, L, O, St>(
 ) -> Result<SimReport<T>, SimError>
 where
     T: Scalar,
-    S: ShipMotionSource<T> + Clone,
+    S: ShipMotionSource<T>,
     L: TensionLaw<T> + ?Sized,
     O: FnMut(&Sample<T>) + ?Sized,
     St: Stepper<T, 7>,
 {
     law.reset();
+    // Borrow the ship motion (a `&S` is a motion source too): nothing is cloned or allocated.
     let mut sys = SwingWithWinches {
-        model: model.clone(),
+        model: SwingModel::new(
+            model.crane,
+            model.config,
+            model.params,
+            model.hoist,
+            &model.ship,
+        ),
         winch: config.winch,
         command: [T::zero(); 3],
     };

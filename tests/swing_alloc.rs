@@ -39,7 +39,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn run<S: ShipMotionSource<f64> + Clone>(ship: S, integrator: Integrator<f64>) -> (usize, f64) {
+fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize, f64) {
     let model = SwingModel::new(
         Crane::paper(),
         CraneConfig::paper(),
@@ -87,7 +87,8 @@ fn closed_loop_runs_allocate_nothing() {
     for (name, (n, amp)) in [
         ("sine, Dopri5", run(sine, dopri)),
         ("sine, RK4", run(sine, rk4)),
-        ("irregular sea, Dopri5", run(&sea, dopri)),
+        ("irregular sea (owned), Dopri5", run(sea.clone(), dopri)),
+        ("irregular sea (borrowed), RK4", run(&sea, rk4)),
     ] {
         assert_eq!(n, 0, "{name}: {n} allocations");
         assert!(amp.is_finite(), "{name}: the run produced samples");
