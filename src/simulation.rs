@@ -334,11 +334,37 @@ impl From<OdeError<SwingError>> for SimError {
 }
 
 /// The model's events on the 7-dimensional winch state (see the [module docs](self)).
+///
+/// The driver asks for each event's value separately at the same `(t, y)`; the model is
+/// evaluated once per `(t, y)` and the hoist tension and line rates are cached for the others.
 struct SwingEvents<'a, T: Scalar, S> {
     sys: &'a SwingWithWinches<T, S>,
     slack: T,
     min_cos_psi: T,
     speed: T,
+    cache: core::cell::Cell<EventCache<T>>,
+}
+
+/// The last `(t, y, F_R, L̇)` the events evaluated.
+type EventCache<T> = Option<(T, WinchState<T>, T, [T; 3])>;
+
+impl<T: Scalar, S: ShipMotionSource<T>> SwingEvents<'_, T, S> {
+    /// `(F_R, [L̇_1, L̇_2, L̇_3])` at `(t, y)`, `None` where the model cannot be evaluated.
+    // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
+    #[allow(clippy::float_cmp)]
+    fn forces(&self, t: T, y: &WinchState<T>) -> Option<(T, [T; 3])> {
+        if let Some((tc, yc, f, r)) = self.cache.get() {
+            if tc == t && yc == *y {
+                return Some((f, r));
+            }
+        }
+        let q = SwingState::new(y[0], y[1], y[2], y[3]);
+        let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
+        let out = self.sys.model.evaluate_core(t, &q, &tensions).ok()?;
+        let rates = out.lines.map(|l| l.rate);
+        self.cache.set(Some((t, *y, out.hoist_tension, rates)));
+        Some((out.hoist_tension, rates))
+    }
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> EventSet<T, 7, 5> for SwingEvents<'_, T, S> {
@@ -346,15 +372,13 @@ impl<T: Scalar, S: ShipMotionSource<T>> EventSet<T, 7, 5> for SwingEvents<'_, T,
         if index == 1 {
             return y[1].cos().abs() - self.min_cos_psi;
         }
-        let q = SwingState::new(y[0], y[1], y[2], y[3]);
-        let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
-        match self.sys.model.evaluate(t, &q, &tensions) {
-            Ok(out) => match index {
-                0 => out.hoist_tension - self.slack,
-                i => self.speed - out.lines[(i - 2).min(2)].rate.abs(),
+        match self.forces(t, y) {
+            Some((hoist_tension, rates)) => match index {
+                0 => hoist_tension - self.slack,
+                i => self.speed - rates[(i - 2).min(2)].abs(),
             },
             // Non-finite on purpose: the driver reports `EventNotFinite` with the time.
-            Err(_) => T::zero() / T::zero(),
+            None => T::zero() / T::zero(),
         }
     }
     fn direction(&self, _index: usize) -> Direction {
@@ -507,6 +531,7 @@ where
             slack: config.slack_threshold,
             min_cos_psi: config.min_cos_psi,
             speed: config.speed_limit,
+            cache: core::cell::Cell::new(None),
         };
         let outcome = integrate(
             stepper,

@@ -516,9 +516,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     }
 
     /// Everything but the tagline second derivatives (`lines[i].acceleration` is computed with
-    /// the payload acceleration taken as zero).
+    /// the payload acceleration taken as zero): what event functions need (`F_R`, `L̇_i`).
     #[inline]
-    fn evaluate_core(
+    pub(crate) fn evaluate_core(
         &self,
         t: T,
         q: &SwingState<T>,
