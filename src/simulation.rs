@@ -501,11 +501,13 @@ where
     let mut y = WinchState::zeros();
     y.fixed_rows_mut::<4>(0).copy_from(&initial);
     // The winches start at the first command.
-    let first = measure(&sys, T::zero(), &y)?;
-    sys.command = sanitize(law.command(&first));
+    let first = evaluate_at(&sys, T::zero(), &y)?;
+    sys.command = sanitize(law.command(&measurement(&sys, T::zero(), &first)));
     for i in 0..3 {
         y[TENSION + i] = sys.command[i];
     }
+    // The state at the current sample, evaluated once for the observer and the law.
+    let mut current = evaluate_at(&sys, T::zero(), &y)?;
     let mut report = SimReport {
         stop: StopReason::Finished,
         t_end: T::zero(),
@@ -524,7 +526,7 @@ where
     let options = Options::new();
     let mut t = T::zero();
     for k in 0..n_samples {
-        emit(&sys, t, &y, config, &mut report, observer)?;
+        emit(&sys, t, &current, config, &mut report, observer);
         let t_next = ts * lit::<T>((k + 1) as f64);
         let events = SwingEvents {
             sys: &sys,
@@ -554,15 +556,16 @@ where
             report.speed_limit_events = counter.speed;
             report.first_speed_event = counter.first;
             // The state at the event is valid up to the threshold: deliver it as a last sample.
-            emit(&sys, te, &y, config, &mut report, observer)?;
+            current = evaluate_at(&sys, te, &y)?;
+            emit(&sys, te, &current, config, &mut report, observer);
             return Ok(report);
         }
         t = t_next;
         stepper.reset();
-        let m = measure(&sys, t, &y)?;
-        sys.command = sanitize(law.command(&m));
+        current = evaluate_at(&sys, t, &y)?;
+        sys.command = sanitize(law.command(&measurement(&sys, t, &current)));
     }
-    emit(&sys, t, &y, config, &mut report, observer)?;
+    emit(&sys, t, &current, config, &mut report, observer);
     report.t_end = t;
     report.speed_limit_events = counter.speed;
     report.first_speed_event = counter.first;
@@ -580,42 +583,59 @@ fn sanitize<T: Scalar>(c: [T; 3]) -> [T; 3] {
     })
 }
 
-/// Perfect sensors: the true state as a measurement.
-fn measure<T: Scalar, S: ShipMotionSource<T>>(
+/// The model's full output at a sample, with the state it was evaluated for.
+#[derive(Clone, Copy)]
+struct Evaluated<T: Scalar> {
+    swing: SwingState<T>,
+    tensions: [T; 3],
+    out: crate::swing::SwingOutput<T>,
+}
+
+fn evaluate_at<T: Scalar, S: ShipMotionSource<T>>(
     sys: &SwingWithWinches<T, S>,
     t: T,
     y: &WinchState<T>,
-) -> Result<Measurement<T>, SwingError> {
-    let q = SwingState::new(y[0], y[1], y[2], y[3]);
+) -> Result<Evaluated<T>, SwingError> {
+    let swing = SwingState::new(y[0], y[1], y[2], y[3]);
     let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
-    let out = sys.model.evaluate(t, &q, &tensions)?;
-    Ok(Measurement {
-        t,
-        swing: q,
-        ship: sys.model.ship.ship_motion(t),
-        hoist: out.hoist,
-        lines: out.lines,
+    let out = sys.model.evaluate(t, &swing, &tensions)?;
+    Ok(Evaluated {
+        swing,
         tensions,
+        out,
     })
+}
+
+/// Perfect sensors: the true state as a measurement.
+fn measurement<T: Scalar, S: ShipMotionSource<T>>(
+    sys: &SwingWithWinches<T, S>,
+    t: T,
+    e: &Evaluated<T>,
+) -> Measurement<T> {
+    Measurement {
+        t,
+        swing: e.swing,
+        ship: sys.model.ship.ship_motion(t),
+        hoist: e.out.hoist,
+        lines: e.out.lines,
+        tensions: e.tensions,
+    }
 }
 
 fn emit<T, S, O>(
     sys: &SwingWithWinches<T, S>,
     t: T,
-    y: &WinchState<T>,
+    e: &Evaluated<T>,
     config: &SimConfig<T>,
     report: &mut SimReport<T>,
     observer: &mut O,
-) -> Result<(), SwingError>
-where
+) where
     T: Scalar,
     S: ShipMotionSource<T>,
     O: FnMut(&Sample<T>) + ?Sized,
 {
-    let q = SwingState::new(y[0], y[1], y[2], y[3]);
-    let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
-    let out = sys.model.evaluate(t, &q, &tensions)?;
-    let margin = statics_margin(sys, &out, config);
+    let (q, tensions, out) = (e.swing, e.tensions, &e.out);
+    let margin = statics_margin(sys, out, config);
     let b = &config.bounds;
     // A zero command is a slack line (no control), not a tension held at its lower bound.
     if sys
@@ -645,7 +665,6 @@ where
         margin,
     };
     observer(&sample);
-    Ok(())
 }
 
 /// Best margin of the statics feasibility interval at this state, with the dynamic hoist

@@ -4,9 +4,6 @@
 //! harmonics were built beforehand). A counting global allocator wraps the system one; this is
 //! its own test binary with a single test so that nothing else allocates meanwhile.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
 use ttas::geometry::Crane;
@@ -15,29 +12,11 @@ use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
 use ttas::waves::VesselMotion;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to `System`, only counting calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize, f64) {
     let model = SwingModel::new(
@@ -55,7 +34,7 @@ fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize
         .unwrap();
     let mut meter = SwingMeter::new();
     let initial = SwingState::new(0.05, 0.03, 0.0, 0.0);
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = counting_alloc::count();
     simulate(&model, &mut law, initial, &cfg, &mut |s: &Sample<f64>| {
         meter.push(
             s.swing[0],
@@ -65,16 +44,16 @@ fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize
         );
     })
     .unwrap();
-    let n = ALLOCATIONS.load(Ordering::SeqCst) - before;
+    let n = counting_alloc::count() - before;
     (n, meter.summary().unwrap().theta_amplitude)
 }
 
 #[test]
 fn closed_loop_runs_allocate_nothing() {
     // The counter must see a real allocation, or the test could not fail.
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = counting_alloc::count();
     let v = std::hint::black_box(vec![1u8; 16]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 16);
+    assert!(counting_alloc::count() > before && v.len() == 16);
 
     let sine = SineExcitation::<f64>::paper_condition(1).unwrap();
     let sea =
