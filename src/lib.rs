@@ -45,8 +45,6 @@ compile_error!(
     "ttas needs either the `std` feature (default) or the `libm` feature for float maths"
 );
 
-#[cfg(feature = "alloc")]
-extern crate alloc;
 
 pub mod control;
 pub mod error;
