@@ -45,7 +45,6 @@ compile_error!(
     "ttas needs either the `std` feature (default) or the `libm` feature for float maths"
 );
 
-
 pub mod control;
 pub mod error;
 pub mod frames;

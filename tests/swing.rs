@@ -276,3 +276,71 @@ mod generic {
         }
     }
 }
+
+mod newton {
+    //! The θ/ψ equations checked instant by instant against Newton's law, independently of
+    //! their derivation: along the path `P(t0 + s) = D(t0 + s) + l(t0 + s) u(θ(s), ψ(s))` with
+    //! `θ(s) = θ + θ̇ s + ½ θ̈ s²` (θ̈, ψ̈ from the model), the payload acceleration is taken by
+    //! Richardson-extrapolated central differences of *positions only* (the jib head's position
+    //! from the rotation chain, no D̈), and `m P̈` must equal the forces: taglines (directions
+    //! recomputed here from the exit points), the hoist rope `−F_R u` with the model's `F_R`, and
+    //! gravity.
+
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+    use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
+    use ttas::geometry::Crane;
+    use ttas::swing::{rope_basis, HoistProfile, SwingModel, SwingParams, SwingState};
+
+    const M: f64 = 25.0;
+    const G: f64 = 9.8;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        #[test]
+        fn model_satisfies_newton(theta in -0.6..0.6f64, psi in -0.6..0.6f64,
+                                  theta_dot in -1.5..1.5f64, psi_dot in -1.5..1.5f64,
+                                  ax in 0.0..0.15f64, ay in 0.0..0.15f64, w in 0.3..2.0f64,
+                                  t0 in 0.0..1.0f64, l0 in 0.7..2.0f64, rate in -0.3..0.3f64,
+                                  t1 in 0.0..60.0f64, t2 in 0.0..60.0f64, t3 in 0.0..60.0f64) {
+            let ship = SineExcitation::new(ax, ay, w).unwrap();
+            let hoist = HoistProfile::linear(l0, rate).unwrap();
+            let crane = Crane::paper();
+            let config = CraneConfig::paper();
+            let model = SwingModel::new(crane, config, SwingParams::paper(), hoist, ship);
+            let tensions = [t1, t2, t3];
+            let q = SwingState::new(theta, psi, theta_dot, psi_dot);
+            let Ok(out) = model.evaluate(t0, &q, &tensions) else {
+                // Taglines of zero length are the only admissible failure here.
+                return Ok(());
+            };
+            let position = |s: f64| {
+                let t = t0 + s;
+                let d = crane.kinematics(&ship.ship_motion(t), &config).jib_head.position;
+                let th = theta + theta_dot * s + 0.5 * out.theta_acc * s * s;
+                let ps = psi + psi_dot * s + 0.5 * out.psi_acc * s * s;
+                d + rope_basis(th, ps).0 * hoist.at(t)[0]
+            };
+            let second = |h: f64| (position(h) - position(0.0) * 2.0 + position(-h)) / (h * h);
+            let h = 1e-3;
+            let p_dd = (second(h) * 4.0 - second(2.0 * h)) / 3.0;
+            let p = position(0.0);
+            let k = crane.kinematics(&ship.ship_motion(t0), &config);
+            let mut f = Vector3::zeros();
+            for (q_i, t_i) in k.exits.iter().zip(tensions) {
+                let v = q_i.position - p;
+                f += v / v.norm() * t_i;
+            }
+            let u = rope_basis(theta, psi).0;
+            let forces = f - u * out.hoist_tension - Vector3::z() * (M * G);
+            let residual = (p_dd * M - forces).norm();
+            // The rope stays ≥ 0.4 m (t0 ≤ 1 s, |l̇| ≤ 0.3 m/s), so |θ̈| ≲ 15 rad/s² and
+            // |P⁽⁶⁾| ≲ l·|θ̈|³ ≈ 2e3 m/s⁶: the Richardson error h⁴·|P⁽⁶⁾|/360 ≈ 6e-12 m/s²;
+            // rounding ≈ 5ε|P|/h² ≈ 1e-9 m/s². ×25 kg: ≲ 3e-8 N. 1e-6 N (4e-9 of the weight)
+            // still exposes any wrong term (a wrong factor in one term gives ~1 N: measured
+            // 2.3 N for a halved Coriolis term).
+            prop_assert!(residual < 1e-6, "Newton residual {residual:e} N");
+        }
+    }
+}
