@@ -32,8 +32,8 @@
 //!   theta_amp_deg, psi_amp_deg   mean |θ|, |ψ| over their extrema in that window [deg]
 //!   min_hoist_n        smallest hoist tension over the run [N]
 //!   slack              1 if the hoist rope went slack (the run stops there)
-//!   saturated_samples  controller samples with a command at T_min or T_max (without
-//!                      control every sample counts: the command 0 N is below T_min)
+//!   saturated_samples  controller samples with a non-zero command at T_min or T_max
+//!                      (0 without control: a zero command is a slack line)
 //!   speed_limit_events located crossings of the 2 m/s winch speed limit
 //!   operable           1: finished, no slack, max(|θ|,|ψ|) <= --max-swing-deg (and extent
 //!                      <= --max-extent-m if given)
