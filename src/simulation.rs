@@ -410,8 +410,9 @@ impl<T: Scalar> Observer<T, 7> for EventCounter {
     }
 }
 
-/// Runs `model` under `law` from the swing state `initial` for `config.duration()`, calling
-/// `observer` at every controller sample (including `t = 0` and the end).
+/// Runs `model` under `law` from the swing state `initial` for `config.duration()` (rounded to
+/// the nearest whole number of controller samples), calling `observer` at every controller
+/// sample (including `t = 0` and the end).
 ///
 /// # Errors
 /// [`SimError`] for a non-finite initial state, a model that cannot be evaluated at a sample,
