@@ -242,8 +242,13 @@ fn controller(c: &mut Criterion) {
     });
 }
 
-/// 60 s of free swing plus constant tensions, one driver call.
+/// 60 s of free swing plus constant tensions, one driver call (Dopri5 at rtol 1e-8 with
+/// atol 1e-10, or RK4 at 1 ms).
 fn run60<S: ShipMotionSource<f64>>(ship: S, dopri: bool) -> SwingState<f64> {
+    run60_tol(ship, dopri, 1e-10)
+}
+
+fn run60_tol<S: ShipMotionSource<f64>>(ship: S, dopri: bool, atol: f64) -> SwingState<f64> {
     let sys = SwingSystem {
         model: model(ship),
         tensions: TENSIONS,
@@ -251,7 +256,7 @@ fn run60<S: ShipMotionSource<f64>>(ship: S, dopri: bool) -> SwingState<f64> {
     let mut y = SwingState::new(0.05, 0.03, 0.0, 0.0);
     let opts = Options::new();
     if dopri {
-        let mut s = Dopri5::new(Tolerances::new(1e-8, 1e-10).unwrap());
+        let mut s = Dopri5::new(Tolerances::new(1e-8, atol).unwrap());
         integrate(&mut s, &sys, 0.0, &mut y, 60.0, &opts, &mut (), &()).unwrap();
     } else {
         let mut s = ExplicitRk::<f64, 4, 4>::rk4(1e-3).unwrap();
@@ -295,6 +300,9 @@ fn runs(c: &mut Criterion) {
     });
     g.bench_function("Condition 1, Dopri5 rtol 1e-8", |b| {
         b.iter(|| black_box(run60(condition1(), true)))
+    });
+    g.bench_function("Condition 1, Dopri5 rtol = atol = 1e-8", |b| {
+        b.iter(|| black_box(run60_tol(condition1(), true, 1e-8)))
     });
     let sea =
         VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
