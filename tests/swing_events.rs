@@ -109,6 +109,17 @@ fn cartesian_crossing<S: ShipMotionSource<f64>>(
     None
 }
 
+/// The paper's crane and payload on a rope of constant length `l` under `ship`.
+fn paper_model<S: ShipMotionSource<f64>>(l: f64, ship: S) -> SwingModel<f64, S> {
+    SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(l).unwrap(),
+        ship,
+    )
+}
+
 fn tight() -> Integrator<f64> {
     Integrator::Dopri5 {
         rtol: 1e-11,
@@ -135,13 +146,7 @@ fn slack_rope_event_matches_cartesian() {
     let t = geo.inverse() * Vector3::z() * 235.0;
     let tensions = [t[0], t[1], t[2]];
     assert!(tensions.iter().all(|&x| x > 0.0), "{tensions:?}");
-    let model = SwingModel::new(
-        Crane::paper(),
-        CraneConfig::paper(),
-        SwingParams::paper(),
-        HoistProfile::constant(l).unwrap(),
-        ship,
-    );
+    let model = paper_model(l, ship);
     let cfg = SimConfig::paper(10.0)
         .unwrap()
         .with_integrator(tight())
@@ -185,13 +190,7 @@ fn singularity_event_matches_cartesian() {
     let psi_max = 88f64.to_radians();
     let psi_dot0 = (2.0 * G * (1.0 - psi_max.cos()) / l).sqrt();
     let ship = ShipMotion::<f64>::at_rest();
-    let model = SwingModel::new(
-        Crane::paper(),
-        CraneConfig::paper(),
-        SwingParams::paper(),
-        HoistProfile::constant(l).unwrap(),
-        ship,
-    );
+    let model = paper_model(l, ship);
     let cfg = SimConfig::paper(3.0)
         .unwrap()
         .with_integrator(tight())
@@ -241,13 +240,7 @@ fn winch_speed_event_matches_cartesian() {
     // No control in Condition 1: the first time any |L̇_i| exceeds 0.05 m/s.
     let ship = SineExcitation::<f64>::paper_condition(1).unwrap();
     let l = 1.2;
-    let model = SwingModel::new(
-        Crane::paper(),
-        CraneConfig::paper(),
-        SwingParams::paper(),
-        HoistProfile::constant(l).unwrap(),
-        ship,
-    );
+    let model = paper_model(l, ship);
     let limit = 0.05;
     let cfg = SimConfig::paper(5.0)
         .unwrap()
