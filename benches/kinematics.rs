@@ -111,5 +111,41 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// One `(sin, cos)` pair of a small angle: the platform's two calls, the `libm` crate's
+/// shared-reduction `sincos` (out of line) and `ttas::trig::sin_cos` (inlined), throughput over
+/// 64 angles per iteration (reported per pair by dividing by 64).
+fn trig(c: &mut Criterion) {
+    let xs: Vec<f64> = (0..64).map(|i| 0.3 * (f64::from(i) * 0.37).sin()).collect();
+    let big: Vec<f64> = (0..64).map(|i| 30.0 + 7.3 * f64::from(i)).collect();
+    let mut g = c.benchmark_group("trig (64 pairs)");
+    for (name, xs) in [("small", &xs), ("medium 30..500", &big)] {
+        g.bench_function(format!("std sin_cos, {name}"), |b| {
+            b.iter(|| {
+                black_box(xs).iter().fold(0.0, |a, x| {
+                    let (s, c) = x.sin_cos();
+                    a + s + c
+                })
+            })
+        });
+        g.bench_function(format!("libm::sincos, {name}"), |b| {
+            b.iter(|| {
+                black_box(xs).iter().fold(0.0, |a, x| {
+                    let (s, c) = libm::sincos(*x);
+                    a + s + c
+                })
+            })
+        });
+        g.bench_function(format!("ttas::trig::sin_cos, {name}"), |b| {
+            b.iter(|| {
+                black_box(xs).iter().fold(0.0, |a, x| {
+                    let (s, c) = ttas::trig::sin_cos(*x);
+                    a + s + c
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, trig);
 criterion_main!(benches);

@@ -74,12 +74,12 @@ impl Flat {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
-        let (s, c) = (self.w * t).sin_cos();
+        let (s, c) = ttas::trig::sin_cos(self.w * t);
         let w2 = self.w * self.w;
         let (a, ad, add) = (self.ax * s, self.ax * self.w * c, -self.ax * w2 * s);
         let (b, bd, bdd) = (self.ay * s, self.ay * self.w * c, -self.ay * w2 * s);
-        let (sa, ca) = a.sin_cos();
-        let (sb, cb) = b.sin_cos();
+        let (sa, ca) = ttas::trig::sin_cos(a);
+        let (sb, cb) = ttas::trig::sin_cos(b);
         // R = Ry(b) Rx(a), row-major.
         let r = [
             [cb, sb * sa, sb * ca],
@@ -122,8 +122,8 @@ impl Flat {
         let wwd = cross(om, wd);
         let ad_ = cross(al, d);
         let d_acc = [ad_[0] + wwd[0], ad_[1] + wwd[1], ad_[2] + wwd[2]];
-        let (st, ct) = y[0].sin_cos();
-        let (sp, cp) = y[1].sin_cos();
+        let (st, ct) = ttas::trig::sin_cos(y[0]);
+        let (sp, cp) = ttas::trig::sin_cos(y[1]);
         let u = [st * cp, -sp, -ct * cp];
         let et = [ct * cp, 0.0, st * cp];
         let ep = [-st * sp, -cp, ct * sp];

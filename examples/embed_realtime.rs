@@ -241,7 +241,7 @@ fn read_sensors<T: Scalar, S: ShipMotionSource<T>>(
     Ok(Measurement {
         t,
         swing,
-        ship: plant.model.ship.ship_motion(t),
+        ship: plant.model.ship().ship_motion(t),
         hoist: out.hoist,
         lines: out.lines,
         tensions,

@@ -152,7 +152,7 @@ pub(crate) fn sin_cos<T: Scalar>(x: T) -> (T, T) {
     if x.is_zero() {
         (x, T::one())
     } else {
-        x.sin_cos()
+        crate::trig::sin_cos(x)
     }
 }
 
@@ -323,6 +323,7 @@ impl<T: Scalar> ShipMotion<T> {
     /// assert_eq!(s.angle_rate.x, 0.1);
     /// ```
     #[must_use]
+    #[inline(always)]
     pub fn sine_xy(ax: T, ay: T, omega: T, t: T) -> Self {
         let mut phase = omega * t;
         if !phase.is_finite() {
@@ -330,7 +331,7 @@ impl<T: Scalar> ShipMotion<T> {
             // so finite inputs keep giving finite angles. Ordinary t never takes this branch.
             phase = omega * (t % (T::two_pi() / omega));
         }
-        let (s, c) = phase.sin_cos();
+        let (s, c) = crate::trig::sin_cos(phase);
         let w2 = omega * omega;
         Self {
             angle: Vector3::new(ax * s, ay * s, T::zero()),
@@ -390,9 +391,44 @@ impl<T: Scalar> ShipMotion<T> {
     /// assert_eq!(s.frame().omega, nalgebra::Vector3::new(0.2, 0.0, 0.0));
     /// ```
     #[must_use]
+    #[inline(always)]
     pub fn frame(&self) -> FrameMotion<T> {
         let (sa, ca) = sin_cos(self.angle.x);
         let (sb, cb) = sin_cos(self.angle.y);
+        if self.angle.z.is_zero() && self.angle_rate.z.is_zero() && self.angle_acc.z.is_zero() {
+            // No yaw (the paper's and most crane cases): the general formulas below with
+            // sin c = 0, cos c = 1, ċ = c̈ = 0, written without the terms that vanish. Every
+            // dropped term is an exact zero or an exact factor 1, so the result is the same
+            // bit for bit (checked in the unit tests).
+            let rotation = Matrix3::new(
+                cb,
+                sb * sa,
+                sb * ca,
+                T::zero(),
+                ca,
+                -sa,
+                -sb,
+                cb * sa,
+                cb * ca,
+            );
+            let (ad, bd) = (self.angle_rate.x, self.angle_rate.y);
+            let (add, bdd) = (self.angle_acc.x, self.angle_acc.y);
+            // ex = Ry(b)·x0 = (cb, 0, −sb); y0 × ex = (−sb, 0, −cb).
+            let omega = Vector3::new(cb * ad, bd, -sb * ad);
+            let alpha = Vector3::new(cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad);
+            return FrameMotion {
+                origin: self.translation,
+                rotation,
+                omega,
+                alpha,
+            };
+        }
+        self.frame_general(sa, ca, sb, cb)
+    }
+
+    /// [`ShipMotion::frame`] for any yaw, given the roll and pitch trig.
+    #[inline]
+    fn frame_general(&self, sa: T, ca: T, sb: T, cb: T) -> FrameMotion<T> {
         let (sc, cc) = sin_cos(self.angle.z);
         // Rz(c)·Ry(b)·Rx(a) written out (the generic product costs four times the flops);
         // checked against the product of `rot_z`, `rot_y`, `rot_x` in the unit tests.
@@ -726,7 +762,7 @@ impl<T: Scalar> SineExcitation<T> {
 }
 
 impl<T: Scalar> ShipMotionSource<T> for SineExcitation<T> {
-    #[inline]
+    #[inline(always)]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
         ShipMotion::sine_xy(self.amp_x, self.amp_y, self.omega, t)
     }
@@ -770,6 +806,33 @@ mod tests {
         }
     }
 
+    /// The no-yaw branch of `ShipMotion::frame` drops only exact zeros and exact factors 1 of
+    /// the general formulas: equal bit for bit (up to the sign of zero, which `==` ignores).
+    #[test]
+    fn no_yaw_branch_equals_general_formulas() {
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..10_000 {
+            let mut s = ShipMotion::<f64>::at_rest();
+            s.angle = Vector3::new(1.5 * next(), 1.5 * next(), 0.0);
+            s.angle_rate = Vector3::new(next(), next(), 0.0);
+            s.angle_acc = Vector3::new(next(), next(), 0.0);
+            let (sa, ca) = sin_cos(s.angle.x);
+            let (sb, cb) = sin_cos(s.angle.y);
+            let (lean, general) = (s.frame(), s.frame_general(sa, ca, sb, cb));
+            assert!(lean.rotation == general.rotation, "{s:?}");
+            assert!(
+                lean.omega == general.omega && lean.alpha == general.alpha,
+                "{s:?}"
+            );
+        }
+    }
+
     #[test]
     fn closed_forms_equal_products_f64() {
         closed_forms_equal_products::<f64>();
@@ -810,7 +873,10 @@ mod tests {
         assert!(s.angle.iter().all(|x| x.is_finite()));
         // Ordinary t are untouched by the reduction branch.
         let s = ShipMotion::sine_xy(0.1_f64, 0.2, 2.0, 1.25);
-        assert_eq!(s.angle.x.to_bits(), (0.1 * 2.5f64.sin()).to_bits());
+        assert_eq!(
+            s.angle.x.to_bits(),
+            (0.1 * crate::trig::sin_cos(2.5f64).0).to_bits()
+        );
     }
 
     #[test]

@@ -127,7 +127,7 @@ impl<T: Scalar> CranePoint<T> {
     #[inline]
     #[must_use]
     pub fn position(&self, luff: T) -> Vector3<T> {
-        let (s, c) = luff.sin_cos();
+        let (s, c) = crate::trig::sin_cos(luff);
         self.k + self.a * c + self.b * s
     }
 
@@ -142,7 +142,7 @@ impl<T: Scalar> CranePoint<T> {
     #[inline]
     #[must_use]
     pub fn local_motion(&self, luff: T, luff_rate: T, luff_acc: T) -> PointMotion<T> {
-        let (s, c) = luff.sin_cos();
+        let (s, c) = crate::trig::sin_cos(luff);
         self.local_motion_sin_cos(s, c, luff_rate, luff_acc)
     }
 

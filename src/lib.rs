@@ -56,6 +56,7 @@ pub mod simulation;
 pub mod statics;
 pub mod swing;
 pub mod tagline;
+pub mod trig;
 pub mod waves;
 
 pub use error::{Error, KinematicsError, ParamError};

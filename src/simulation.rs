@@ -483,13 +483,7 @@ where
     law.reset();
     // Borrow the ship motion (a `&S` is a motion source too): nothing is cloned or allocated.
     let mut sys = SwingWithWinches {
-        model: SwingModel::new(
-            model.crane,
-            model.config,
-            model.params,
-            model.hoist,
-            &model.ship,
-        ),
+        model: model.borrowed(),
         winch: config.winch,
         command: [T::zero(); 3],
     };
@@ -616,7 +610,7 @@ fn measurement<T: Scalar, S: ShipMotionSource<T>>(
     Measurement {
         t,
         swing: e.swing,
-        ship: sys.model.ship.ship_motion(t),
+        ship: sys.model.ship().ship_motion(t),
         hoist: e.out.hoist,
         lines: e.out.lines,
         tensions: e.tensions,
@@ -678,13 +672,13 @@ fn statics_margin<T: Scalar, S: ShipMotionSource<T>>(
     let dirs = out.lines.map(|l| l.direction);
     let u = (out.payload.position - out.crane.jib_head.position) / out.hoist[0];
     let geometry = LineGeometry::from_directions(&(-u), &dirs, lit(1e6)).ok()?;
-    let m = sys.model.params.mass();
+    let m = sys.model.params().mass();
     let [l, _, l_dd] = out.hoist;
     let rel_v = out.payload.velocity - out.crane.jib_head.velocity - u * out.hoist[1];
     let omega2 = rel_v.norm_squared() / (l * l);
-    let f_ext = sys.model.params.external_force() - out.crane.jib_head.acceleration * m
+    let f_ext = sys.model.params().external_force() - out.crane.jib_head.acceleration * m
         + u * (m * l * omega2 - m * l_dd);
-    let load = Load::new(m, sys.model.params.gravity(), f_ext).ok()?;
+    let load = Load::new(m, sys.model.params().gravity(), f_ext).ok()?;
     let bounds = Bounds::uniform(
         config.bounds.min(),
         config.bounds.max(),

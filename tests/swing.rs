@@ -5,9 +5,12 @@
 use nalgebra::Vector3;
 use ttas::frames::{CraneConfig, ShipMotion};
 use ttas::geometry::Crane;
-use ttas::ode::{integrate, Action, Direction, Dopri5, Event, Observer, Options, Tolerances};
+use ttas::ode::{
+    integrate, Action, Direction, Dopri5, Event, Observer, OdeSystem, Options, Tolerances,
+};
 use ttas::swing::{
-    payload_motion, HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem, PSI, THETA,
+    payload_motion, HoistProfile, SwingError, SwingModel, SwingParams, SwingState, SwingSystem,
+    PSI, THETA,
 };
 
 const G: f64 = 9.8;
@@ -28,7 +31,7 @@ fn fixed_base(l: f64) -> SwingSystem<f64, ShipMotion<f64>> {
 
 fn energy(sys: &SwingSystem<f64, ShipMotion<f64>>, y: &SwingState<f64>) -> f64 {
     let d = sys.model.crane_kinematics(0.0).jib_head;
-    let l = sys.model.hoist.at(0.0)[0];
+    let l = sys.model.hoist().at(0.0)[0];
     let p = payload_motion(&d, [y[0], y[1], y[2], y[3]], [l, 0.0, 0.0]);
     0.5 * M * p.velocity.norm_squared() + M * G * p.position.z
 }
@@ -182,8 +185,9 @@ mod generic {
     use ttas::control::{AllocationSettings, Tracking, TrackingGains};
     use ttas::frames::{CraneConfig, SineExcitation};
     use ttas::geometry::Crane;
+    use ttas::ode::OdeSystem;
     use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
-    use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState};
+    use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem};
     use ttas::{lit, Scalar};
 
     /// θ at every 0.02 s sample of 10 s of Condition 1 under the tracking law from an initial
@@ -267,11 +271,64 @@ mod generic {
             let full = model.evaluate(t, &q, &tens);
             let lean = model.accelerations(t, &q, &tens);
             prop_assert_eq!(full.is_ok(), lean.is_ok());
+            // The ODE right-hand side (no up-front input check, no F_R) fails exactly when the
+            // checked path does on its θ̈/ψ̈ (F_R alone may overflow for huge tensions).
+            let sys = SwingSystem { model: model.borrowed(), tensions: tens };
+            let mut d = SwingState::zeros();
+            let rhs = sys.rhs(t, &q, &mut d);
+            if let Ok(f) = &full {
+                prop_assert!(rhs.is_ok());
+                prop_assert!(d[2] == f.theta_acc || (d[2] - f.theta_acc).abs() <= 1e-9 * (1.0 + f.theta_acc.abs()));
+            } else if !q.iter().chain([t].iter()).all(|x| x.is_finite()) {
+                // A typed error (NonFinite, or Singular for ψ = ±90° whatever t is).
+                prop_assert!(rhs.is_err());
+            }
             if let (Ok(f), Ok(l)) = (full, lean) {
                 if f.theta_acc.is_finite() {
                     let scale = 1.0 + f.theta_acc.abs();
                     prop_assert!((f.theta_acc - l[0]).abs() <= 1e-9 * scale);
                 }
+            }
+        }
+    }
+}
+
+/// The RHS path skips the up-front finiteness check of `t` and the state: every non-finite
+/// component must still end in `SwingError::NonFinite` (IEEE propagation through θ̈, ψ̈), from
+/// states where many terms vanish (θ = ψ = 0, rates zero: the products a NaN could hide in).
+#[test]
+fn rhs_rejects_every_non_finite_input() {
+    let model = SwingModel::new(
+        Crane::paper(),
+        CraneConfig::paper(),
+        SwingParams::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        ttas::frames::SineExcitation::paper_condition(1).unwrap(),
+    );
+    let sys = SwingSystem {
+        model,
+        tensions: [20.0, 15.0, 12.0],
+    };
+    let bases = [
+        (0.0, SwingState::zeros()),
+        (0.0, SwingState::new(0.1, -0.2, 0.0, 0.0)),
+        (1.3, SwingState::new(0.0, 0.0, 0.3, -0.1)),
+    ];
+    for (t0, q0) in bases {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..5 {
+                let (mut t, mut q) = (t0, q0);
+                if k == 4 {
+                    t = bad
+                } else {
+                    q[k] = bad
+                }
+                let mut d = SwingState::zeros();
+                let r = sys.rhs(t, &q, &mut d);
+                assert!(
+                    matches!(r, Err(SwingError::NonFinite { .. })),
+                    "t {t}, q {q:?}: {r:?}"
+                );
             }
         }
     }

@@ -48,7 +48,9 @@ pub use hoist::HoistProfile;
 use nalgebra::{SVector, Vector3};
 
 use crate::error::{check, KinematicsError, ParamError};
-use crate::frames::{CraneConfig, PointMotion, ShipMotionSource};
+use crate::frames::{
+    ChainOrder, CraneConfig, FrameMotion, PointMotion, ShipMotion, ShipMotionSource,
+};
 use crate::geometry::{Crane, CraneKinematics};
 use crate::ode::OdeSystem;
 use crate::tagline::{taglines, LineState};
@@ -133,6 +135,8 @@ pub enum SwingError {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwingParams<T: Scalar> {
     mass: T,
+    /// `1/m`, so the RHS multiplies instead of dividing.
+    inv_mass: T,
     gravity: T,
     external_force: Vector3<T>,
     min_cos_psi: T,
@@ -150,8 +154,10 @@ impl<T: Scalar> SwingParams<T> {
     /// assert!(ttas::swing::SwingParams::new(25.0_f32, 9.8).is_ok());
     /// ```
     pub fn new(mass: T, gravity: T) -> Result<Self, ParamError> {
+        let mass = check::positive("mass", mass)?;
         Ok(Self {
-            mass: check::positive("mass", mass)?,
+            mass,
+            inv_mass: T::one() / mass,
             gravity: check::positive("gravity", gravity)?,
             external_force: Vector3::zeros(),
             min_cos_psi: lit(0.05),
@@ -168,6 +174,7 @@ impl<T: Scalar> SwingParams<T> {
     pub fn paper() -> Self {
         Self {
             mass: lit(25.0),
+            inv_mass: lit(1.0 / 25.0),
             gravity: lit(9.8),
             external_force: Vector3::zeros(),
             min_cos_psi: lit(0.05),
@@ -241,8 +248,8 @@ impl<T: Scalar> SwingParams<T> {
 #[inline]
 #[must_use]
 pub fn rope_basis<T: Scalar>(theta: T, psi: T) -> (Vector3<T>, Vector3<T>, Vector3<T>) {
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = psi.sin_cos();
+    let (st, ct) = crate::trig::sin_cos(theta);
+    let (sp, cp) = crate::trig::sin_cos(psi);
     (
         Vector3::new(st * cp, -sp, -ct * cp),
         Vector3::new(ct * cp, T::zero(), st * cp),
@@ -298,20 +305,83 @@ pub struct SwingOutput<T: Scalar> {
 /// See [`SwingOutput`].
 #[derive(Debug, Clone)]
 pub struct SwingModel<T: Scalar, S> {
-    /// The crane (geometry and chain order).
-    pub crane: Crane<T>,
-    /// The crane's slew and luff.
-    pub config: CraneConfig<T>,
-    /// Payload parameters.
-    pub params: SwingParams<T>,
-    /// Hoist length profile.
-    pub hoist: HoistProfile<T>,
-    /// Ship motion.
-    pub ship: S,
+    crane: Crane<T>,
+    config: CraneConfig<T>,
+    params: SwingParams<T>,
+    hoist: HoistProfile<T>,
+    ship: S,
+    /// D, F, N, S in ship coordinates, when the crane frame is fixed in the ship.
+    mount: Option<Mount<T>>,
+}
+
+/// The crane points the RHS needs, expressed in the ship frame (origin O1): possible when the
+/// crane frame moves with the ship — the deck chain, or the paper chain without slew — so one
+/// evaluation of the crane chain at construction replaces the general chain at every step.
+#[derive(Debug, Clone, Copy)]
+struct Mount<T: Scalar> {
+    /// Jib head D relative to the ship frame (velocity and acceleration from slew/luff rates).
+    jib_head: PointMotion<T>,
+    /// Whether D moves relative to the ship (non-zero slew or luff rates).
+    moving: bool,
+    /// Exit points F, N, S.
+    exits: [Vector3<T>; 3],
+}
+
+impl<T: Scalar> Mount<T> {
+    fn new(crane: &Crane<T>, config: &CraneConfig<T>) -> Option<Self> {
+        let ship_fixed = crane.order == ChainOrder::Deck
+            || (config.slew.is_zero() && config.slew_rate.is_zero() && config.slew_acc.is_zero());
+        if !ship_fixed {
+            return None;
+        }
+        // The chain with the ship at rest at the inertial origin gives ship coordinates.
+        let k = crane.kinematics(&ShipMotion::at_rest(), config);
+        let d = k.jib_head;
+        Some(Self {
+            jib_head: d,
+            moving: !(d.velocity.iter().all(|x| x.is_zero())
+                && d.acceleration.iter().all(|x| x.is_zero())),
+            exits: [
+                k.exits[0].position,
+                k.exits[1].position,
+                k.exits[2].position,
+            ],
+        })
+    }
+
+    /// D's inertial motion and the exits' inertial positions for a ship frame.
+    #[inline(always)]
+    fn place(&self, ship: &FrameMotion<T>) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        let r = &ship.rotation;
+        let o = &ship.origin;
+        let rd = r * self.jib_head.position;
+        let w_rd = ship.omega.cross(&rd);
+        let mut d = PointMotion {
+            position: o.position + rd,
+            velocity: o.velocity + w_rd,
+            acceleration: o.acceleration + ship.alpha.cross(&rd) + ship.omega.cross(&w_rd),
+        };
+        if self.moving {
+            let rv = r * self.jib_head.velocity;
+            d.velocity += rv;
+            d.acceleration +=
+                ship.omega.cross(&rv) * lit::<T>(2.0) + r * self.jib_head.acceleration;
+        }
+        let e = &self.exits;
+        (
+            d,
+            [
+                o.position + r * e[0],
+                o.position + r * e[1],
+                o.position + r * e[2],
+            ],
+        )
+    }
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
-    /// Bundles the parts of the model.
+    /// Bundles the parts of the model (and, when the crane frame moves with the ship, computes
+    /// the crane points in ship coordinates once for the lean RHS path).
     ///
     /// # Example
     /// See [`SwingOutput`].
@@ -323,12 +393,94 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         ship: S,
     ) -> Self {
         Self {
+            mount: Mount::new(&crane, &config),
             crane,
             config,
             params,
             hoist,
             ship,
         }
+    }
+
+    /// The same model over a borrowed ship motion (nothing is cloned but the small parameter
+    /// structs).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let m = SwingModel::new(Crane::paper(), CraneConfig::paper(), SwingParams::paper(),
+    ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+    /// let q = SwingState::new(0.1, 0.0, 0.0, 0.0);
+    /// let a = m.accelerations(0.3_f64, &q, &[10.0; 3])?;
+    /// assert_eq!(m.borrowed().accelerations(0.3, &q, &[10.0; 3])?, a);
+    /// # Ok::<(), SwingError>(())
+    /// ```
+    #[must_use]
+    pub fn borrowed(&self) -> SwingModel<T, &S> {
+        SwingModel {
+            crane: self.crane,
+            config: self.config,
+            params: self.params,
+            hoist: self.hoist,
+            ship: &self.ship,
+            mount: self.mount,
+        }
+    }
+
+    /// The crane (geometry and chain order).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let m = SwingModel::new(Crane::<f64>::paper(), CraneConfig::paper(), SwingParams::paper(),
+    ///     HoistProfile::constant(1.2).unwrap(), SineExcitation::paper_condition(1).unwrap());
+    /// assert_eq!(m.crane().order, ChainOrder::Paper);
+    /// assert_eq!(m.config().slew, 0.0);
+    /// assert_eq!(m.params().mass(), 25.0);
+    /// assert_eq!(m.hoist().at(0.0)[0], 1.2);
+    /// assert_eq!(m.ship().omega(), SineExcitation::paper_condition(1).unwrap().omega());
+    /// ```
+    #[must_use]
+    pub fn crane(&self) -> &Crane<T> {
+        &self.crane
+    }
+
+    /// The crane's slew and luff (example: [`SwingModel::crane`]).
+    #[must_use]
+    pub fn config(&self) -> &CraneConfig<T> {
+        &self.config
+    }
+
+    /// Payload parameters (example: [`SwingModel::crane`]).
+    #[must_use]
+    pub fn params(&self) -> &SwingParams<T> {
+        &self.params
+    }
+
+    /// Hoist length profile (example: [`SwingModel::crane`]).
+    #[must_use]
+    pub fn hoist(&self) -> &HoistProfile<T> {
+        &self.hoist
+    }
+
+    /// Ship motion (example: [`SwingModel::crane`]).
+    #[must_use]
+    pub fn ship(&self) -> &S {
+        &self.ship
+    }
+
+    /// Ship motion, mutable (it enters no precomputed quantity).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::swing::*; use ttas::frames::*; use ttas::geometry::Crane;
+    /// let mut m = SwingModel::new(Crane::<f64>::paper(), CraneConfig::paper(),
+    ///     SwingParams::paper(), HoistProfile::constant(1.2).unwrap(), ShipMotion::at_rest());
+    /// m.ship_mut().angle.x = 0.1;
+    /// assert!(m.crane_kinematics(0.0).jib_head.position.y < 0.0);
+    /// ```
+    pub fn ship_mut(&mut self) -> &mut S {
+        &mut self.ship
     }
 
     /// The crane's kinematics at time `t`.
@@ -418,35 +570,52 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<[T; 3], SwingError> {
-        let pre = self.prepare(t, q)?;
-        let (d, exits) = self
-            .crane
-            .jib_head_and_exits(&self.ship.ship_motion(t), &self.config);
+        self.lean::<true>(t, q, tensions)
+    }
+
+    /// [`SwingModel::accelerations`] without `F_R` (returned as zero and not checked): what the
+    /// ODE right-hand sides need.
+    #[inline(always)]
+    fn lean<const HOIST: bool>(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: &[T; 3],
+    ) -> Result<[T; 3], SwingError> {
+        let pre = self.prepare::<false>(t, q)?;
+        let ship = self.ship.ship_motion(t);
+        let (d, exits) = match &self.mount {
+            Some(mount) => mount.place(&ship.frame()),
+            None => self.crane.jib_head_and_exits(&ship, &self.config),
+        };
         let p = d.position + pre.u * pre.hoist[0];
         let min = lit::<T>(crate::tagline::MIN_LINE_LENGTH);
         let mut resultant = Vector3::zeros();
         for (q_i, &t_i) in exits.iter().zip(tensions) {
             let v = q_i - p;
             let n = v.norm();
-            if !n.is_finite() {
-                return Err(SwingError::Kinematics {
-                    t: to_f64(t),
-                    source: KinematicsError::NonFinite { field: "exit" },
+            // One comparison on the hot path; NaN (from a non-finite input) and infinite
+            // lengths end in `NonFinite`.
+            let long_enough = n >= min; // false for NaN
+            if !long_enough {
+                return Err(if n.is_finite() {
+                    SwingError::Kinematics {
+                        t: to_f64(t),
+                        source: KinematicsError::ZeroLength {
+                            length: to_f64(n),
+                            min: crate::tagline::MIN_LINE_LENGTH,
+                        },
+                    }
+                } else {
+                    SwingError::NonFinite { t: to_f64(t) }
                 });
             }
-            if n < min {
-                return Err(SwingError::Kinematics {
-                    t: to_f64(t),
-                    source: KinematicsError::ZeroLength {
-                        length: to_f64(n),
-                        min: crate::tagline::MIN_LINE_LENGTH,
-                    },
-                });
-            }
-            resultant += (v / n) * t_i.max(T::zero());
+            // Unit vector first: `v·(T/n)` could overflow for a huge T and a short line.
+            resultant += (v * (T::one() / n)) * t_i.max(T::zero());
         }
         let (theta_acc, psi_acc, hoist_tension, _) =
             self.dynamics(q, &pre, &d.acceleration, &resultant);
+        let hoist_tension = if HOIST { hoist_tension } else { T::zero() };
         if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
             return Err(SwingError::NonFinite { t: to_f64(t) });
         }
@@ -454,14 +623,23 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     }
 
     /// Validation and the rope basis shared by both paths.
-    #[inline]
-    fn prepare(&self, t: T, q: &SwingState<T>) -> Result<Prepared<T>, SwingError> {
+    ///
+    /// `CHECK_INPUT = false` (the RHS path) skips the up-front finiteness check of `t` and `q`:
+    /// a non-finite input still ends in [`SwingError::NonFinite`], because every input enters
+    /// θ̈ and ψ̈ through a product or a trig function, so IEEE arithmetic carries a NaN or an
+    /// infinity to them (tested for every component in `tests/swing.rs`).
+    #[inline(always)]
+    fn prepare<const CHECK_INPUT: bool>(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+    ) -> Result<Prepared<T>, SwingError> {
         let tf = to_f64(t);
-        if !q.iter().all(|x| x.is_finite()) || !t.is_finite() {
+        if CHECK_INPUT && (!q.iter().all(|x| x.is_finite()) || !t.is_finite()) {
             return Err(SwingError::NonFinite { t: tf });
         }
-        let (sin_theta, cos_theta) = q[0].sin_cos();
-        let (sin_psi, cos_psi) = q[1].sin_cos();
+        let (sin_theta, cos_theta) = crate::trig::sin_cos(q[0]);
+        let (sin_psi, cos_psi) = crate::trig::sin_cos(q[1]);
         if cos_psi.abs() < self.params.min_cos_psi {
             return Err(SwingError::Singular {
                 t: tf,
@@ -469,7 +647,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             });
         }
         let hoist = self.hoist.at(t);
-        if !hoist[0].is_finite() || hoist[0] <= T::zero() {
+        // `!(l > 0)` also catches NaN; an infinite length ends in `NonFinite` (see above).
+        let positive = hoist[0] > T::zero(); // false for NaN
+        if !positive || (CHECK_INPUT && !hoist[0].is_finite()) {
             return Err(SwingError::HoistLength {
                 t: tf,
                 length: to_f64(hoist[0]),
@@ -499,7 +679,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let [l, l_dot, l_dd] = pre.hoist;
         let (sin_psi, cos_psi) = (pre.sin_psi, pre.cos_psi);
         let m = self.params.mass;
-        let a = (resultant + self.params.external_force) / m
+        let a = (resultant + self.params.external_force) * self.params.inv_mass
             - Vector3::z() * self.params.gravity
             - d_acc;
         let inv_l = T::one() / l;
@@ -524,7 +704,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<SwingOutput<T>, SwingError> {
-        let pre = self.prepare(t, q)?;
+        let pre = self.prepare::<true>(t, q)?;
         let [l, l_dot, _] = pre.hoist;
         let crane = self.crane_kinematics(t);
         let d = crane.jib_head;
@@ -621,7 +801,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> OdeSystem<T, 4> for SwingSystem<T, S> {
     type Error = SwingError;
     #[inline]
     fn rhs(&self, t: T, y: &SwingState<T>, dydt: &mut SwingState<T>) -> Result<(), SwingError> {
-        let [theta_acc, psi_acc, _] = self.model.accelerations(t, y, &self.tensions)?;
+        let [theta_acc, psi_acc, _] = self.model.lean::<false>(t, y, &self.tensions)?;
         *dydt = SwingState::new(y[2], y[3], theta_acc, psi_acc);
         Ok(())
     }
@@ -710,7 +890,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> OdeSystem<T, 7> for SwingWithWinches<T, 
     fn rhs(&self, t: T, y: &WinchState<T>, dydt: &mut WinchState<T>) -> Result<(), SwingError> {
         let q = SwingState::new(y[0], y[1], y[2], y[3]);
         let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
-        let [theta_acc, psi_acc, _] = self.model.accelerations(t, &q, &tensions)?;
+        let [theta_acc, psi_acc, _] = self.model.lean::<false>(t, &q, &tensions)?;
         let w = &self.winch;
         *dydt = WinchState::from_column_slice(&[
             y[2],

@@ -60,7 +60,7 @@ pub fn harmonic_sum<T: Scalar>(
         acc: T::zero(),
     };
     for ((a, w), p) in amplitudes.iter().zip(omegas).zip(phases) {
-        let (s, c) = (*w * t + *p).sin_cos();
+        let (s, c) = crate::trig::sin_cos(*w * t + *p);
         out.value += *a * c;
         out.rate -= *a * *w * s;
         out.acc -= *a * *w * *w * c;
@@ -246,7 +246,7 @@ mod heap {
                 acc: T::zero(),
             };
             for c in &self.components {
-                let (s, co) = (c.omega * t + c.phase).sin_cos();
+                let (s, co) = crate::trig::sin_cos(c.omega * t + c.phase);
                 out.value += c.amplitude * co;
                 out.rate -= c.amplitude * c.omega * s;
                 out.acc -= c.amplitude * c.omega * c.omega * co;

@@ -1,21 +1,29 @@
 //! A counting global allocator for the allocation tests: it forwards to `System` and counts
 //! every `alloc` and `realloc`. Each test binary that uses it declares
 //! `#[global_allocator] static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;`
-//! and keeps to one test, so that nothing else allocates while it counts.
+//! and keeps to one test. Counts are per thread, so the test harness's own threads (which may
+//! allocate while a test runs, e.g. on a loaded machine) never leak into a count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 /// The counting allocator.
 pub struct Counting;
 
-/// Allocations so far.
-pub static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations so far on this thread (const-initialised: touching it never allocates).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with`: during thread teardown the slot may be gone; such allocations are not ours.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: forwards to `System`, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        bump();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -24,13 +32,13 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        bump();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
-/// Allocations so far.
+/// Allocations so far on the calling thread.
 pub fn count() -> usize {
-    ALLOCATIONS.load(Ordering::SeqCst)
+    ALLOCATIONS.with(Cell::get)
 }
