@@ -15,7 +15,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use ttas::frames::{ChainOrder, CraneConfig, PointMotion, ShipMotion};
-use ttas::geometry::Crane;
+use ttas::geometry::{Crane, MountedCrane};
 use ttas::tagline::taglines;
 use ttas::{lit, Scalar};
 
@@ -72,6 +72,28 @@ fn step<T: Scalar>(
     }
 }
 
+fn mounted_step<T: Scalar>(
+    crane: &MountedCrane<T>,
+    ship: &ShipMotion<T>,
+    payload: &PointMotion<T>,
+) -> (PointMotion<T>, [T; 6]) {
+    let (d, exits) = crane.kinematics(ship);
+    match taglines(&exits, payload) {
+        Ok(l) => (
+            d,
+            [
+                l[0].length,
+                l[1].length,
+                l[2].length,
+                l[0].rate,
+                l[1].rate,
+                l[2].rate,
+            ],
+        ),
+        Err(_) => (d, [T::zero(); 6]),
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let (ship, config, payload) = state::<f64>();
     for (name, order) in [
@@ -93,6 +115,28 @@ fn bench(c: &mut Criterion) {
             });
         });
     }
+    // The same outputs through `MountedCrane` (crane points precomputed in ship coordinates):
+    // the general state on the deck chain (yaw, translation, slewing and luffing rates), and
+    // the paper's state (fixed crane at Table 1, Condition 1 ship motion: roll and pitch only).
+    let deck = Crane {
+        order: ChainOrder::Deck,
+        ..Crane::paper()
+    };
+    let mounted = MountedCrane::new(deck, config).expect("deck chain mounts");
+    c.bench_function("kinematics_step_f64_mounted_general_deck", |b| {
+        b.iter(|| mounted_step(black_box(&mounted), black_box(&ship), black_box(&payload)));
+    });
+    let paper = MountedCrane::new(Crane::paper(), CraneConfig::paper()).expect("no slew");
+    let paper_ship = ShipMotion::sine_xy(5f64.to_radians(), 6f64.to_radians(), 0.5, 1.3);
+    c.bench_function("kinematics_step_f64_mounted_paper", |b| {
+        b.iter(|| {
+            mounted_step(
+                black_box(&paper),
+                black_box(&paper_ship),
+                black_box(&payload),
+            )
+        });
+    });
     let crane = Crane::<f64>::paper();
     c.bench_function("crane_kinematics_only_f64", |b| {
         b.iter(|| black_box(&crane).kinematics(black_box(&ship), black_box(&config)));

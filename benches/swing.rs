@@ -36,16 +36,17 @@ fn condition1() -> SineExcitation<f64> {
 
 /// The same physics written flat in f64 for the paper chain with θ2z = 0, a fixed crane,
 /// constant hoist length and the Condition 1 sine law: the floor the generic code is compared
-/// with.
+/// with. Written as a competent hand-coder would: the crane points precomputed in ship
+/// coordinates (crane-frame point + base offset), `1/m` precomputed, the crate's inlined
+/// `sin_cos` (the fastest available; the platform's two calls cost twice as much).
 struct Flat {
-    /// Crane-frame points D, F, N, S at θ2y = 45°.
+    /// Points D, F, N, S at θ2y = 45° in ship coordinates (base offset included).
     local: [[f64; 3]; 4],
-    base: [f64; 3],
     ax: f64,
     ay: f64,
     w: f64,
     l: f64,
-    m: f64,
+    inv_m: f64,
     g: f64,
     tensions: [f64; 3],
 }
@@ -54,19 +55,19 @@ impl Flat {
     fn new() -> Self {
         let g = Crane::<f64>::paper().geometry;
         let luff = CraneConfig::<f64>::paper().luff;
+        let base = g.base_offset();
         let p = |id| {
-            let v = g.point(id).position(luff);
+            let v = g.point(id).position(luff) + base;
             [v.x, v.y, v.z]
         };
         let s = condition1();
         Self {
             local: [p(PointId::D), p(PointId::F), p(PointId::N), p(PointId::S)],
-            base: [0.0, 0.0, 0.42],
             ax: s.amp_x(),
             ay: s.amp_y(),
             w: s.omega(),
             l: 1.2,
-            m: 25.0,
+            inv_m: 1.0 / 25.0,
             g: 9.8,
             tensions: TENSIONS,
         }
@@ -109,13 +110,8 @@ impl Flat {
                 r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
             ]
         };
-        let base = rot(self.base);
-        // Crane points relative to the rotation centre: base + R p (a fixed crane).
-        let mut pos = [[0.0; 3]; 4];
-        for (k, p) in self.local.iter().enumerate() {
-            let rp = rot(*p);
-            pos[k] = [base[0] + rp[0], base[1] + rp[1], base[2] + rp[2]];
-        }
+        // Crane points relative to the rotation centre: R p (a fixed crane).
+        let pos = self.local.map(rot);
         let d = pos[0];
         let wd = cross(om, d);
         let d_vel = wd;
@@ -144,9 +140,9 @@ impl Flat {
             f[2] += v[2] * tk;
         }
         let acc = [
-            f[0] / self.m - d_acc[0],
-            f[1] / self.m - d_acc[1],
-            f[2] / self.m - self.g - d_acc[2],
+            f[0] * self.inv_m - d_acc[0],
+            f[1] * self.inv_m - d_acc[1],
+            f[2] * self.inv_m - self.g - d_acc[2],
         ];
         let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
         let theta_acc = dot(acc, et) / (self.l * cp * cp) + 2.0 * sp / cp * y[2] * y[3];

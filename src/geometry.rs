@@ -755,6 +755,154 @@ impl<T: Scalar> Crane<T> {
     }
 }
 
+/// A crane at a fixed configuration whose frame moves with the ship: its jib head D and exit
+/// points F, N, S are expressed in ship coordinates once, at construction, so that each state
+/// costs only the ship's rotation and the rigid-body transport
+///
+/// ```text
+/// r = 0P1 + R p,   ṙ = 0Ṗ1 + ω×Rp + R ṗ,   r̈ = 0P̈1 + α×Rp + ω×(ω×Rp) + 2ω×Rṗ + R p̈
+/// ```
+///
+/// (paper Eq. 25–27 with `p`, `ṗ`, `p̈` the point's motion relative to the ship, from the slew and
+/// luff rates; all zero for the paper's fixed crane). Possible for the deck chain, and for the
+/// paper chain when the crane does not slew (`θ2z = θ̇2z = θ̈2z = 0`, the paper's cases): with a
+/// slew, the paper chain's crane frame `Rz(θ2z)·R_ship` is not fixed in the ship.
+///
+/// Results equal [`Crane::kinematics`] to rounding (`tests/frames.rs`).
+///
+/// # Example
+/// ```
+/// use ttas::geometry::{Crane, MountedCrane};
+/// use ttas::frames::{CraneConfig, ShipMotion};
+/// let mounted = MountedCrane::new(Crane::<f64>::paper(), CraneConfig::paper()).unwrap();
+/// let ship = ShipMotion::sine_xy(0.05, 0.1, 1.0, 0.3);
+/// let (d, exits) = mounted.kinematics(&ship);
+/// let general = Crane::paper().kinematics(&ship, &CraneConfig::paper());
+/// assert!((d.acceleration - general.jib_head.acceleration).norm() < 1e-14);
+/// assert!((exits[1].velocity - general.exits[1].velocity).norm() < 1e-14);
+/// // A slewed crane on the paper chain is not fixed in the ship:
+/// assert!(MountedCrane::new(Crane::paper(), CraneConfig::new(0.3, 0.7).unwrap()).is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MountedCrane<T: Scalar> {
+    crane: Crane<T>,
+    config: CraneConfig<T>,
+    /// D, F, N, S relative to the ship frame (origin O1, ship axes).
+    points: [PointMotion<T>; 4],
+    /// Whether the points move relative to the ship (non-zero slew or luff rates).
+    moving: bool,
+}
+
+impl<T: Scalar> MountedCrane<T> {
+    /// Mounts `crane` at `config`; `None` when its frame is not fixed in the ship (the paper
+    /// chain with a non-zero slew angle, rate or acceleration).
+    ///
+    /// # Example
+    /// See [`MountedCrane`].
+    #[must_use]
+    pub fn new(crane: Crane<T>, config: CraneConfig<T>) -> Option<Self> {
+        let ship_fixed = crane.order == ChainOrder::Deck
+            || (config.slew.is_zero() && config.slew_rate.is_zero() && config.slew_acc.is_zero());
+        if !ship_fixed {
+            return None;
+        }
+        // The general chain with the ship at rest at the inertial origin: ship coordinates.
+        let k = crane.kinematics(&ShipMotion::at_rest(), &config);
+        let points = [k.jib_head, k.exits[0], k.exits[1], k.exits[2]];
+        let moving = points.iter().any(|p| {
+            !(p.velocity.iter().all(|x| x.is_zero()) && p.acceleration.iter().all(|x| x.is_zero()))
+        });
+        Some(Self {
+            crane,
+            config,
+            points,
+            moving,
+        })
+    }
+
+    /// The crane.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::geometry::{Crane, MountedCrane}; use ttas::frames::CraneConfig;
+    /// let m = MountedCrane::new(Crane::<f64>::paper(), CraneConfig::paper()).unwrap();
+    /// assert_eq!(*m.crane(), Crane::paper());
+    /// assert_eq!(*m.config(), CraneConfig::paper());
+    /// ```
+    #[must_use]
+    pub fn crane(&self) -> &Crane<T> {
+        &self.crane
+    }
+
+    /// The configuration it is mounted at (example: [`MountedCrane::crane`]).
+    #[must_use]
+    pub fn config(&self) -> &CraneConfig<T> {
+        &self.config
+    }
+
+    /// Inertial motion of a ship-frame point `p` (index into `points`).
+    #[inline(always)]
+    fn carry(&self, ship: &FrameMotion<T>, k: usize) -> PointMotion<T> {
+        let p = &self.points[k];
+        let r = &ship.rotation;
+        let o = &ship.origin;
+        let rp = r * p.position;
+        let w_rp = ship.omega.cross(&rp);
+        let mut m = PointMotion {
+            position: o.position + rp,
+            velocity: o.velocity + w_rp,
+            acceleration: o.acceleration + ship.alpha.cross(&rp) + ship.omega.cross(&w_rp),
+        };
+        if self.moving {
+            let rv = r * p.velocity;
+            m.velocity += rv;
+            m.acceleration += ship.omega.cross(&rv) * lit::<T>(2.0) + r * p.acceleration;
+        }
+        m
+    }
+
+    /// Jib head D and exits F, N, S (position, velocity, acceleration, inertial) for a ship
+    /// motion.
+    ///
+    /// # Example
+    /// See [`MountedCrane`].
+    #[inline]
+    #[must_use]
+    pub fn kinematics(&self, ship: &ShipMotion<T>) -> (PointMotion<T>, [PointMotion<T>; 3]) {
+        let f = ship.frame();
+        (
+            self.carry(&f, 0),
+            [self.carry(&f, 1), self.carry(&f, 2), self.carry(&f, 3)],
+        )
+    }
+
+    /// The lean variant for a right-hand side: D's full motion and the exits' positions only.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::geometry::{Crane, MountedCrane}; use ttas::frames::{CraneConfig, ShipMotion};
+    /// let m = MountedCrane::new(Crane::<f64>::paper(), CraneConfig::paper()).unwrap();
+    /// let ship = ShipMotion::sine_xy(0.05, 0.1, 1.0, 0.3);
+    /// let (d, exits) = m.jib_head_and_exits(&ship.frame());
+    /// assert_eq!((d, exits[0]), (m.kinematics(&ship).0, m.kinematics(&ship).1[0].position));
+    /// ```
+    #[inline(always)]
+    #[must_use]
+    pub fn jib_head_and_exits(&self, ship: &FrameMotion<T>) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        let r = &ship.rotation;
+        let o = ship.origin.position;
+        let e = &self.points;
+        (
+            self.carry(ship, 0),
+            [
+                o + r * e[1].position,
+                o + r * e[2].position,
+                o + r * e[3].position,
+            ],
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

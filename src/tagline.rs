@@ -16,7 +16,7 @@
 use nalgebra::Vector3;
 
 use crate::error::KinematicsError;
-use crate::frames::{all_finite, PointMotion};
+use crate::frames::PointMotion;
 use crate::{lit, to_f64, Scalar};
 
 /// Smallest line length \[m\] for which a direction is defined: `1e-9 m` (well below any physical
@@ -66,51 +66,67 @@ pub struct LineState<T: Scalar> {
 /// let q = PointMotion::at_rest(Vector3::new(0.0, 0.0, 2.0));
 /// assert_eq!(tagline(&q, &p).unwrap().rate, 1.0);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn tagline<T: Scalar>(
     exit: &PointMotion<T>,
     payload: &PointMotion<T>,
 ) -> Result<LineState<T>, KinematicsError> {
-    if !exit.is_finite() {
-        return Err(KinematicsError::NonFinite { field: "exit" });
-    }
-    if !payload.is_finite() {
-        return Err(KinematicsError::NonFinite { field: "payload" });
-    }
     let d = exit.position - payload.position;
     let dv = exit.velocity - payload.velocity;
     let da = exit.acceleration - payload.acceleration;
-    // Inputs are finite, so `length` is finite or +inf (overflow) and the comparison is total.
     let length = d.norm();
-    if length < lit::<T>(MIN_LINE_LENGTH) {
-        return Err(KinematicsError::ZeroLength {
-            length: to_f64(length),
-            min: MIN_LINE_LENGTH,
-        });
-    }
     let inv = T::one() / length;
     let direction = d * inv;
     let rate = direction.dot(&dv);
     let acceleration = (dv.dot(&dv) + d.dot(&da) - rate * rate) * inv;
-    // Finite inputs can still overflow (|d|² beyond the float range): report, never return inf
-    // or NaN inside `Ok`.
-    if !length.is_finite() {
-        return Err(KinematicsError::Overflow { quantity: "length" });
+    // One test on the hot path: every input component enters `length`, `rate` or
+    // `acceleration` through a difference and a product, so a NaN or infinite input makes one
+    // of them non-finite (IEEE: 0·∞ = NaN); `direction` is finite when `length` is finite and
+    // not below the minimum. Anything else is diagnosed off the hot path, in the documented
+    // order (non-finite input, zero length, overflow).
+    let long_enough = length >= lit::<T>(MIN_LINE_LENGTH); // false for NaN
+    if long_enough && length.is_finite() && rate.is_finite() && acceleration.is_finite() {
+        Ok(LineState {
+            length,
+            direction,
+            rate,
+            acceleration,
+        })
+    } else {
+        Err(diagnose(exit, payload, length, rate))
     }
-    if !(all_finite(&direction) && rate.is_finite()) {
-        return Err(KinematicsError::Overflow { quantity: "rate" });
-    }
-    if !acceleration.is_finite() {
-        return Err(KinematicsError::Overflow {
+}
+
+/// Why [`tagline`] failed (cold path).
+#[cold]
+#[inline(never)]
+fn diagnose<T: Scalar>(
+    exit: &PointMotion<T>,
+    payload: &PointMotion<T>,
+    length: T,
+    rate: T,
+) -> KinematicsError {
+    if !exit.is_finite() {
+        KinematicsError::NonFinite { field: "exit" }
+    } else if !payload.is_finite() {
+        KinematicsError::NonFinite { field: "payload" }
+    } else if length < lit::<T>(MIN_LINE_LENGTH) {
+        // Inputs are finite, so `length` is finite or +inf (overflow): the comparison is total.
+        KinematicsError::ZeroLength {
+            length: to_f64(length),
+            min: MIN_LINE_LENGTH,
+        }
+    } else if !length.is_finite() {
+        // Finite inputs can still overflow (|d|² beyond the float range): report, never return
+        // inf or NaN inside `Ok`.
+        KinematicsError::Overflow { quantity: "length" }
+    } else if !rate.is_finite() {
+        KinematicsError::Overflow { quantity: "rate" }
+    } else {
+        KinematicsError::Overflow {
             quantity: "acceleration",
-        });
+        }
     }
-    Ok(LineState {
-        length,
-        direction,
-        rate,
-        acceleration,
-    })
 }
 
 /// Kinematics of the three taglines from the payload to the exits F, N, S.

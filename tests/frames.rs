@@ -21,7 +21,7 @@ use ttas::frames::{
     crane_frame, rot_x, rot_y, rot_z, ChainOrder, CraneConfig, PointMotion, ShipMotion,
     ShipMotionSource, SineExcitation,
 };
-use ttas::geometry::{Crane, CraneGeometry, PointId};
+use ttas::geometry::{Crane, CraneGeometry, MountedCrane, PointId};
 use ttas::Scalar;
 
 /// The four points whose motion the dynamics and the taglines need.
@@ -195,6 +195,41 @@ proptest! {
             prop_assert!((f.velocity - g.velocity).amax() <= 1e-13 * (1.0 + g.velocity.amax()));
             prop_assert!((f.acceleration - g.acceleration).amax()
                 <= 1e-13 * (1.0 + g.acceleration.amax()));
+        }
+    }
+
+    /// `MountedCrane` (points precomputed in ship coordinates, ship-frame transport) equals the
+    /// general chain for D and the exits, whenever it exists: the deck chain always, the paper
+    /// chain only without slew (the random trajectories slew, so a second, unslewed config is
+    /// checked too). Same tolerance as above (rounding of a different operation order).
+    #[test]
+    fn mounted_crane_equals_general_chain(
+        traj in trajectory(), geometry in geometry(), deck in prop::bool::ANY,
+    ) {
+        let order = if deck { ChainOrder::Deck } else { ChainOrder::Paper };
+        let crane = Crane { geometry, order };
+        let ship = traj.ship_at(0.0);
+        let slewing = traj.config_at(0.0);
+        let unslewed = CraneConfig { slew: 0.0, slew_rate: 0.0, slew_acc: 0.0, ..slewing };
+        for config in [slewing, unslewed] {
+            let Some(mounted) = MountedCrane::new(crane, config) else {
+                prop_assert!(!deck && config.slew != 0.0);
+                continue;
+            };
+            let k = crane.kinematics(&ship, &config);
+            let (d, exits) = mounted.kinematics(&ship);
+            let (d_lean, exit_pos) = mounted.jib_head_and_exits(&ship.frame());
+            prop_assert_eq!(d, d_lean);
+            let general = [k.jib_head, k.exits[0], k.exits[1], k.exits[2]];
+            for (i, (f, g)) in [d, exits[0], exits[1], exits[2]].iter().zip(general).enumerate() {
+                prop_assert!((f.position - g.position).amax() <= 1e-13 * (1.0 + g.position.amax()));
+                prop_assert!((f.velocity - g.velocity).amax() <= 1e-13 * (1.0 + g.velocity.amax()));
+                prop_assert!((f.acceleration - g.acceleration).amax()
+                    <= 1e-13 * (1.0 + g.acceleration.amax()));
+                if i > 0 {
+                    prop_assert_eq!(f.position, exit_pos[i - 1]);
+                }
+            }
         }
     }
 

@@ -48,10 +48,8 @@ pub use hoist::HoistProfile;
 use nalgebra::{SVector, Vector3};
 
 use crate::error::{check, KinematicsError, ParamError};
-use crate::frames::{
-    ChainOrder, CraneConfig, FrameMotion, PointMotion, ShipMotion, ShipMotionSource,
-};
-use crate::geometry::{Crane, CraneKinematics};
+use crate::frames::{CraneConfig, PointMotion, ShipMotionSource};
+use crate::geometry::{Crane, CraneKinematics, MountedCrane};
 use crate::ode::OdeSystem;
 use crate::tagline::{taglines, LineState};
 use crate::{lit, to_f64, Scalar};
@@ -310,73 +308,8 @@ pub struct SwingModel<T: Scalar, S> {
     params: SwingParams<T>,
     hoist: HoistProfile<T>,
     ship: S,
-    /// D, F, N, S in ship coordinates, when the crane frame is fixed in the ship.
-    mount: Option<Mount<T>>,
-}
-
-/// The crane points the RHS needs, expressed in the ship frame (origin O1): possible when the
-/// crane frame moves with the ship — the deck chain, or the paper chain without slew — so one
-/// evaluation of the crane chain at construction replaces the general chain at every step.
-#[derive(Debug, Clone, Copy)]
-struct Mount<T: Scalar> {
-    /// Jib head D relative to the ship frame (velocity and acceleration from slew/luff rates).
-    jib_head: PointMotion<T>,
-    /// Whether D moves relative to the ship (non-zero slew or luff rates).
-    moving: bool,
-    /// Exit points F, N, S.
-    exits: [Vector3<T>; 3],
-}
-
-impl<T: Scalar> Mount<T> {
-    fn new(crane: &Crane<T>, config: &CraneConfig<T>) -> Option<Self> {
-        let ship_fixed = crane.order == ChainOrder::Deck
-            || (config.slew.is_zero() && config.slew_rate.is_zero() && config.slew_acc.is_zero());
-        if !ship_fixed {
-            return None;
-        }
-        // The chain with the ship at rest at the inertial origin gives ship coordinates.
-        let k = crane.kinematics(&ShipMotion::at_rest(), config);
-        let d = k.jib_head;
-        Some(Self {
-            jib_head: d,
-            moving: !(d.velocity.iter().all(|x| x.is_zero())
-                && d.acceleration.iter().all(|x| x.is_zero())),
-            exits: [
-                k.exits[0].position,
-                k.exits[1].position,
-                k.exits[2].position,
-            ],
-        })
-    }
-
-    /// D's inertial motion and the exits' inertial positions for a ship frame.
-    #[inline(always)]
-    fn place(&self, ship: &FrameMotion<T>) -> (PointMotion<T>, [Vector3<T>; 3]) {
-        let r = &ship.rotation;
-        let o = &ship.origin;
-        let rd = r * self.jib_head.position;
-        let w_rd = ship.omega.cross(&rd);
-        let mut d = PointMotion {
-            position: o.position + rd,
-            velocity: o.velocity + w_rd,
-            acceleration: o.acceleration + ship.alpha.cross(&rd) + ship.omega.cross(&w_rd),
-        };
-        if self.moving {
-            let rv = r * self.jib_head.velocity;
-            d.velocity += rv;
-            d.acceleration +=
-                ship.omega.cross(&rv) * lit::<T>(2.0) + r * self.jib_head.acceleration;
-        }
-        let e = &self.exits;
-        (
-            d,
-            [
-                o.position + r * e[0],
-                o.position + r * e[1],
-                o.position + r * e[2],
-            ],
-        )
-    }
+    /// The crane in ship coordinates, when its frame is fixed in the ship (the lean RHS path).
+    mount: Option<MountedCrane<T>>,
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
@@ -393,7 +326,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         ship: S,
     ) -> Self {
         Self {
-            mount: Mount::new(&crane, &config),
+            mount: MountedCrane::new(crane, config),
             crane,
             config,
             params,
@@ -585,7 +518,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let pre = self.prepare::<false>(t, q)?;
         let ship = self.ship.ship_motion(t);
         let (d, exits) = match &self.mount {
-            Some(mount) => mount.place(&ship.frame()),
+            Some(mount) => mount.jib_head_and_exits(&ship.frame()),
             None => self.crane.jib_head_and_exits(&ship, &self.config),
         };
         let p = d.position + pre.u * pre.hoist[0];
