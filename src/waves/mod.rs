@@ -58,6 +58,7 @@ mod special;
 pub mod spectrum;
 pub mod spreading;
 pub mod synthesis;
+pub mod tabulated;
 pub mod vessel;
 
 pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD};
@@ -76,6 +77,7 @@ pub use spreading::{CosN, CosTwoS, Spreading};
 #[cfg(feature = "std")]
 pub use synthesis::{discretise, discretise_spread, Discretisation, Sea, SeaComponent, SeaOptions};
 pub use synthesis::{harmonic_sum, HarmonicValue};
+pub use tabulated::{MotionNode, TabulatedMotion};
 pub use vessel::{
     paper_from_table, table_from_paper, FixedStepMotion, HarmonicShipMotion, MotionComponent,
 };
