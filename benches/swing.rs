@@ -9,14 +9,14 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
-use ttas::frames::{CraneConfig, ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::frames::{CraneConfig, ShipMotionSource, SineExcitation};
 use ttas::geometry::{Crane, PointId};
 use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Tolerances};
 use ttas::swing::{
     HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem, SwingWithWinches, WinchParams,
     WinchState,
 };
-use ttas::waves::VesselMotion;
+use ttas::waves::{MotionNode, TabulatedMotion, VesselMotion};
 
 const TENSIONS: [f64; 3] = [20.0, 15.0, 12.0];
 
@@ -265,31 +265,15 @@ fn run60_tol<S: ShipMotionSource<f64>>(ship: S, dopri: bool, atol: f64) -> Swing
     y
 }
 
-/// Ship motion tabulated on the RK4 half-step grid by the sea-state module's phasor recurrence
-/// (no sin/cos per harmonic per step): valid only at grid times, which is where fixed-step RK4
-/// evaluates it.
-struct Tabulated {
-    dt: f64,
-    table: Vec<ShipMotion<f64>>,
-}
+/// Node spacing of the quintic Hermite motion table [s]: ω ≤ 2 rad/s in the documented sea, so
+/// the interpolation error is at f64 rounding level for the position and ≈ 1e-10 (0.02 s) /
+/// 1e-9 (0.05 s) of the acceleration scale (`tests/waves_tabulated.rs`).
+const TABLE_DT: f64 = 0.02;
 
-impl Tabulated {
-    fn new(v: &VesselMotion<f64>, dt: f64, n: usize) -> Self {
-        let mut fast = v.fixed_step::<256>(0.0, dt).unwrap();
-        let mut table = Vec::with_capacity(n + 1);
-        for _ in 0..=n {
-            table.push(fast.motion());
-            fast.advance();
-        }
-        Self { dt, table }
-    }
-}
-
-impl ShipMotionSource<f64> for Tabulated {
-    fn ship_motion(&self, t: f64) -> ShipMotion<f64> {
-        let k = ((t / self.dt).round() as usize).min(self.table.len() - 1);
-        self.table[k]
-    }
+/// The irregular sea tabulated over the 60 s run plus 1 s margin, nodes by the phasor
+/// recurrence (`FixedStepMotion`, as `VesselMotion::fixed_step` builds it).
+fn quintic_table(sea: &VesselMotion<f64>) -> TabulatedMotion<f64, Vec<MotionNode<f64>>> {
+    TabulatedMotion::harmonics_span::<256>(sea.components(), 0.0, 61.0, TABLE_DT).unwrap()
 }
 
 fn runs(c: &mut Criterion) {
@@ -314,13 +298,16 @@ fn runs(c: &mut Criterion) {
         |b| b.iter(|| black_box(run60(&sea, true))),
     );
     g.bench_function(
-        "irregular sea 200 harmonics, RK4 h = 1 ms, phasor table incl. build",
-        |b| {
-            b.iter(|| {
-                let tab = Tabulated::new(&sea, 5e-4, 120_000);
-                black_box(run60(&tab, false))
-            })
-        },
+        "irregular sea 200 harmonics, RK4 h = 1 ms, quintic table incl. build",
+        |b| b.iter(|| black_box(run60(quintic_table(&sea), false))),
+    );
+    g.bench_function(
+        "irregular sea 200 harmonics, Dopri5 rtol 1e-8, quintic table incl. build",
+        |b| b.iter(|| black_box(run60(quintic_table(&sea), true))),
+    );
+    g.bench_function(
+        "irregular sea 200 harmonics, quintic table build only",
+        |b| b.iter(|| black_box(quintic_table(black_box(&sea)))),
     );
     g.finish();
 }

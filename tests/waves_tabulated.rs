@@ -143,10 +143,7 @@ fn worst_relative(
 fn matches_direct_evaluation_of_the_irregular_sea() {
     let sea =
         VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
-    let w_max = sea
-        .components()
-        .iter()
-        .fold(0.0_f64, |m, c| m.max(c.omega));
+    let w_max = sea.components().iter().fold(0.0_f64, |m, c| m.max(c.omega));
     assert!(w_max <= 2.0 + 1e-12, "band top {w_max}");
     let span = 300.0;
     for dt in [0.1, 0.05, 0.02] {
@@ -162,8 +159,8 @@ fn matches_direct_evaluation_of_the_irregular_sea() {
                     continue;
                 }
                 for d in 0..3 {
-                    let floor = [1e-13, 2e-13 / dt, 6e-13 / (dt * dt)][d] * scale[ch][0]
-                        / scale[ch][d];
+                    let floor =
+                        [1e-13, 2e-13 / dt, 6e-13 / (dt * dt)][d] * scale[ch][0] / scale[ch][d];
                     let tol = 1.5 * bound[ch][d] / scale[ch][d] + floor;
                     assert!(
                         worst[ch][d] <= tol,

@@ -208,7 +208,10 @@ pub fn node_count<T: Scalar>(t_start: T, t_end: T, dt: T) -> Result<usize, WaveE
     };
     let m = to_f64(intervals);
     let max = 9.007_199_254_740_992e15_f64.min(usize::MAX as f64 - 1.0);
-    if !(m + 1.0 <= max) {
+    // NaN-safe: an incomparable (NaN) count is refused too.
+    if m.partial_cmp(&(max - 1.0))
+        .is_none_or(|o| o == core::cmp::Ordering::Greater)
+    {
         return Err(ParamError::OutOfRange {
             field: "nodes",
             value: m + 1.0,
@@ -749,8 +752,8 @@ mod tests {
             .map(|k| {
                 let t = grid_time(t0, dt, k);
                 let mut node = MotionNode::zero();
-                for ch in 0..6 {
-                    let [v, r, a] = poly(&c[ch], t);
+                for (ch, cc) in c.iter().enumerate() {
+                    let [v, r, a] = poly(cc, t);
                     node.value[ch] = v;
                     node.rate[ch] = r;
                     node.acc[ch] = a;
