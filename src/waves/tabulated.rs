@@ -18,16 +18,21 @@
 //! `p`, `p'`, `p''` match `y`, `y'`, `y''` at both ends of every interval, so the interpolant is
 //! C² and piecewise quintic; it reproduces polynomials of degree ≤ 5 exactly. The rate and
 //! acceleration returned are the *exact* first and second derivatives of `p` (consistent with
-//! the position, as the crane kinematics assume), evaluated by Horner's rule in the monomial
-//! form `p = y_k + v0 s + (w0/2) s² + c3 s³ + c4 s⁴ + c5 s⁵` with `d = y_k+1 − y_k`,
-//! `v = Δ y'`, `w = Δ² y''`:
+//! the position, as the crane kinematics assume). The basis values and derivatives depend on
+//! `s` only and are computed once per evaluation for all six channels:
 //!
 //! ```text
-//!   c3 = 10d − 6v0 − 4v1 − (3w0 − w1)/2
-//!   c4 = −15d + 8v0 + 7v1 + (3w0 − 2w1)/2
-//!   c5 = 6d − 3v0 − 3v1 − (w0 − w1)/2
+//!   p'  = (H1'/Δ) d + G0' y'_k + G1' y'_k+1 + Δ (K0' y''_k + K1' y''_k+1),      d = y_k+1 − y_k
+//!   p'' = (H1''/Δ²) d + (G0'' y'_k + G1'' y'_k+1)/Δ + K0'' y''_k + K1'' y''_k+1
+//!   H1' = 30s²(1 − s)²            H1'' = 60s(1 − s)(1 − 2s)
+//!   G0' = 1 − 18s² + 32s³ − 15s⁴   G0'' = −36s + 96s² − 60s³
+//!   G1' = −12s² + 28s³ − 15s⁴      G1'' = −24s + 84s² − 60s³
+//!   K0' = s − 9s²/2 + 6s³ − 5s⁴/2  K0'' = 1 − 9s + 18s² − 10s³
+//!   K1' = 3s²/2 − 4s³ + 5s⁴/2      K1'' = 3s − 12s² + 10s³
 //! ```
 //!
+//! (every basis term but `G0'`, `K0''` vanishes at `s = 0`, so a node time returns the node).
+
 //! # Error bound
 //! For a channel with a bounded sixth derivative the Hermite remainder is
 //! `y(t) − p(t) = y⁽⁶⁾(ξ)/6! · (t − t_k)³ (t − t_k+1)³`, and `|s³(1 − s)³| ≤ 1/64`, so
@@ -158,15 +163,6 @@ impl<T: Scalar> MotionNode<T> {
             },
         }
     }
-
-    fn at_rest(&self) -> Self {
-        let z = [T::zero(); 6];
-        Self {
-            value: self.value,
-            rate: z,
-            acc: z,
-        }
-    }
 }
 
 /// The number of nodes `n = ⌈(t_end − t_start)/Δ⌉ + 1` (at least 2) of a table with step `dt`
@@ -253,7 +249,7 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
     ///
     /// # Errors
     /// [`WaveError::Param`] naming the field and value: `t0` not finite; `dt` not finite or
-    /// ≤ 0; fewer than 2 nodes (`nodes`); a non-finite node `value`, `rate` or `acc`; an
+    /// ≤ 0, or so small that 1/dt² overflows; fewer than 2 nodes (`nodes`); a non-finite node `value`, `rate` or `acc`; an
     /// interpolant that would overflow (`interpolant`: node data too large for `dt`); node
     /// times `t0 + k dt` not resolvable in `T` (`dt` inconsistent with `t0` or `t_end`: the
     /// step is below 64 ulp of the times).
@@ -293,6 +289,18 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
             }
             .into());
         }
+        // 1/Δ² scales the acceleration basis: it must be finite.
+        let inv = T::one() / dt;
+        if to_f64(inv * inv).is_infinite() {
+            let min = T::max_value().map_or(0.0, |m| 1.0 / to_f64(m.sqrt()));
+            return Err(ParamError::OutOfRange {
+                field: "dt",
+                value: to_f64(dt),
+                min,
+                max: f64::INFINITY,
+            }
+            .into());
+        }
         let t_end = t0 + dt * lit::<T>((n - 1) as f64);
         check::finite("t_end", t_end)?;
         // The node times must be resolvable: Δ ≥ 64 ulp of the largest |t|.
@@ -320,24 +328,24 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
                 }
             }
         }
-        // Bound |p|, |p'|, |p''| over each interval by the sums of the magnitudes of the Horner
-        // terms (s ≤ 1 + 3/64 by the grid check, so sᵏ ≤ 2 for k ≤ 5): finite bounds ⇒ finite output.
-        let two = lit::<T>(2.0);
+        // Bound |p|, |p'|, |p''| over each interval by the basis maxima (|H1| ≤ 1, |G| ≤ 0.2,
+        // |K| ≤ 0.02, |H1'| ≤ 1.875, |G'| ≤ 1, |K'| ≤ 0.07, |H1''| ≤ 5.78, |G''| ≤ 3.95,
+        // |K''| ≤ 1 on [0, 1]), times 4 for s ≤ 1 + 3/64 (grid check) and rounding: finite
+        // bounds ⇒ every intermediate term and the output are finite.
+        let (dt, inv) = (self.dt, self.inv_dt);
+        let four = lit::<T>(4.0);
         for w in nodes.windows(2) {
             for ch in 0..6 {
-                let c = coefficients(&w[0], &w[1], ch, self.dt);
-                let [y0, v0, a2, c3, c4, c5] = c.map(|x| x.abs());
-                let bound_v = two * (y0 + v0 + a2 + c3 + c4 + c5);
-                let bound_r = w[0].rate[ch].abs()
-                    + two
-                        * (two * a2 + lit::<T>(3.0) * c3 + lit::<T>(4.0) * c4 + lit::<T>(5.0) * c5)
-                        * self.inv_dt;
-                let bound_a = w[0].acc[ch].abs()
-                    + two
-                        * (lit::<T>(6.0) * c3 + lit::<T>(12.0) * c4 + lit::<T>(20.0) * c5)
-                        * self.inv_dt
-                        * self.inv_dt;
-                for b in [bound_v, bound_r, bound_a] {
+                let d = (w[1].value[ch] - w[0].value[ch]).abs();
+                let r = w[0].rate[ch].abs() + w[1].rate[ch].abs();
+                let a = w[0].acc[ch].abs() + w[1].acc[ch].abs();
+                let y = w[0].value[ch].abs();
+                let bounds = [
+                    four * (y + d + dt * r + dt * dt * a),
+                    four * (lit::<T>(2.0) * d * inv + r + dt * a),
+                    four * (lit::<T>(6.0) * d * inv * inv + four * r * inv + a),
+                ];
+                for b in bounds {
                     check::finite("interpolant", b)?;
                 }
             }
@@ -470,16 +478,24 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
         let node = self.node_at(t);
         let mut out = [[T::zero(); 3]; 6];
         match node {
-            Lookup::Node(n) => {
+            Lookup::Node(k) => {
+                let n = &self.nodes.as_ref()[k];
                 for (ch, o) in out.iter_mut().enumerate() {
                     *o = [n.value[ch], n.rate[ch], n.acc[ch]];
+                }
+            }
+            Lookup::AtRest(k) => {
+                let n = &self.nodes.as_ref()[k];
+                for (ch, o) in out.iter_mut().enumerate() {
+                    o[0] = n.value[ch];
                 }
             }
             Lookup::Interval(k, s) => {
                 let nodes = self.nodes.as_ref();
                 let (n0, n1) = (&nodes[k], &nodes[k + 1]);
+                let b = basis(s, self.dt, self.inv_dt);
                 for (ch, o) in out.iter_mut().enumerate() {
-                    *o = eval(n0, n1, ch, s, self.dt, self.inv_dt);
+                    *o = eval(n0, n1, ch, &b);
                 }
             }
         }
@@ -496,18 +512,20 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
         #[allow(clippy::eq_op)]
         let nan = t != t;
         if nan || t < first {
-            return Lookup::Node(nodes[0].at_rest());
+            return Lookup::AtRest(0);
         }
         if t > last {
-            return Lookup::Node(nodes[n - 1].at_rest());
+            return Lookup::AtRest(n - 1);
         }
         if t == last {
-            return Lookup::Node(nodes[n - 1]);
+            return Lookup::Node(n - 1);
         }
         // first ≤ t < last: 0 ≤ u < n − 1 up to rounding; correct k by one either way so that
         // node_time(k) ≤ t < node_time(k + 1) (the grid validation keeps Δ ≫ ulp(t)).
+        // u ≥ 0 up to rounding, so truncation is the floor (`as` saturates: −0.x → 0); no
+        // `floor` call (a libm call on the x86-64 baseline).
         let u = (t - self.t0) * self.inv_dt;
-        let mut k = (to_f64(u.floor()).max(0.0) as usize).min(n - 2);
+        let mut k = (to_f64(u) as usize).min(n - 2);
         if k > 0 && t < self.node_time(k) {
             k -= 1;
         } else if k + 2 < n && t >= self.node_time(k + 1) {
@@ -515,14 +533,17 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
         }
         let tk = self.node_time(k);
         if t == tk {
-            return Lookup::Node(nodes[k]);
+            return Lookup::Node(k);
         }
         Lookup::Interval(k, (t - tk) * self.inv_dt)
     }
 }
 
 enum Lookup<T: Scalar> {
-    Node(MotionNode<T>),
+    /// Node `k` exactly.
+    Node(usize),
+    /// Node `k`'s position, zero rates (clamped).
+    AtRest(usize),
     Interval(usize, T),
 }
 
@@ -531,49 +552,52 @@ fn grid_time<T: Scalar>(t0: T, dt: T, k: usize) -> T {
     t0 + dt * lit::<T>(k as f64)
 }
 
-/// Monomial coefficients `[y0, v0, w0/2, c3, c4, c5]` of channel `ch` on one interval
-/// (`p(s) = Σ c_j s^j`, see the module docs).
+/// The quintic Hermite basis at `s`, scaled by powers of Δ: rows value, rate, acceleration;
+/// columns the weights of `[d, y'_k, y'_k+1, y''_k, y''_k+1]` (see the module docs), so that
+/// `p = y_k + Σ b[0][j] x_j`, `p' = Σ b[1][j] x_j`, `p'' = Σ b[2][j] x_j`.
 #[inline(always)]
-fn coefficients<T: Scalar>(n0: &MotionNode<T>, n1: &MotionNode<T>, ch: usize, dt: T) -> [T; 6] {
-    let half = lit::<T>(0.5);
-    let d = n1.value[ch] - n0.value[ch];
-    let v0 = dt * n0.rate[ch];
-    let v1 = dt * n1.rate[ch];
-    let w0 = dt * dt * n0.acc[ch];
-    let w1 = dt * dt * n1.acc[ch];
-    let c3 = lit::<T>(10.0) * d
-        - lit::<T>(6.0) * v0
-        - lit::<T>(4.0) * v1
-        - half * (lit::<T>(3.0) * w0 - w1);
-    let c4 = lit::<T>(-15.0) * d
-        + lit::<T>(8.0) * v0
-        + lit::<T>(7.0) * v1
-        + half * (lit::<T>(3.0) * w0 - lit::<T>(2.0) * w1);
-    let c5 = lit::<T>(6.0) * d - lit::<T>(3.0) * (v0 + v1) - half * (w0 - w1);
-    [n0.value[ch], v0, half * w0, c3, c4, c5]
+fn basis<T: Scalar>(s: T, dt: T, inv_dt: T) -> [[T; 5]; 3] {
+    let c = |x: f64| lit::<T>(x);
+    let one = T::one();
+    let (s2, t) = (s * s, one - s);
+    let s3 = s2 * s;
+    let t2 = t * t;
+    let dt2 = dt * dt;
+    let inv2 = inv_dt * inv_dt;
+    let h1 = s3 * (c(10.0) + s * (c(-15.0) + s * c(6.0)));
+    let g0 = s * (one + s2 * (c(-6.0) + s * (c(8.0) + s * c(-3.0))));
+    let g1 = s3 * (c(-4.0) + s * (c(7.0) + s * c(-3.0)));
+    let k0 = c(0.5) * s2 * t2 * t;
+    let k1 = c(0.5) * s3 * t2;
+    let h1d = c(30.0) * s2 * t2;
+    let g0d = one + s2 * (c(-18.0) + s * (c(32.0) + s * c(-15.0)));
+    let g1d = s2 * (c(-12.0) + s * (c(28.0) + s * c(-15.0)));
+    let k0d = s * (one + s * (c(-4.5) + s * (c(6.0) + s * c(-2.5))));
+    let k1d = s2 * (c(1.5) + s * (c(-4.0) + s * c(2.5)));
+    let h1dd = c(60.0) * s * t * (one - c(2.0) * s);
+    let g0dd = s * (c(-36.0) + s * (c(96.0) + s * c(-60.0)));
+    let g1dd = s * (c(-24.0) + s * (c(84.0) + s * c(-60.0)));
+    let k0dd = one + s * (c(-9.0) + s * (c(18.0) + s * c(-10.0)));
+    let k1dd = s * (c(3.0) + s * (c(-12.0) + s * c(10.0)));
+    [
+        [h1, dt * g0, dt * g1, dt2 * k0, dt2 * k1],
+        [h1d * inv_dt, g0d, g1d, dt * k0d, dt * k1d],
+        [h1dd * inv2, g0dd * inv_dt, g1dd * inv_dt, k0dd, k1dd],
+    ]
 }
 
-/// `[p, p', p'']` at local `s`; written as `y0 + s(…)` so that `s = 0` returns the node exactly.
+/// `[p, p', p'']` of channel `ch` with the basis `b` of [`basis`].
 #[inline(always)]
-fn eval<T: Scalar>(
-    n0: &MotionNode<T>,
-    n1: &MotionNode<T>,
-    ch: usize,
-    s: T,
-    dt: T,
-    inv_dt: T,
-) -> [T; 3] {
-    let [y0, v0, a2, c3, c4, c5] = coefficients(n0, n1, ch, dt);
-    let value = y0 + s * (v0 + s * (a2 + s * (c3 + s * (c4 + s * c5))));
-    let two = lit::<T>(2.0);
-    let rate = n0.rate[ch]
-        + s * (two * a2
-            + s * (lit::<T>(3.0) * c3 + s * (lit::<T>(4.0) * c4 + s * lit::<T>(5.0) * c5)))
-            * inv_dt;
-    let acc = n0.acc[ch]
-        + s * (lit::<T>(6.0) * c3 + s * (lit::<T>(12.0) * c4 + s * lit::<T>(20.0) * c5))
-            * (inv_dt * inv_dt);
-    [value, rate, acc]
+fn eval<T: Scalar>(n0: &MotionNode<T>, n1: &MotionNode<T>, ch: usize, b: &[[T; 5]; 3]) -> [T; 3] {
+    let x = [
+        n1.value[ch] - n0.value[ch],
+        n0.rate[ch],
+        n1.rate[ch],
+        n0.acc[ch],
+        n1.acc[ch],
+    ];
+    let dot = |w: &[T; 5]| w[0] * x[0] + w[1] * x[1] + w[2] * x[2] + w[3] * x[3] + w[4] * x[4];
+    [n0.value[ch] + dot(&b[0]), dot(&b[1]), dot(&b[2])]
 }
 
 impl<T: Scalar, S: AsRef<[MotionNode<T>]> + AsMut<[MotionNode<T>]>> TabulatedMotion<T, S> {
