@@ -522,16 +522,22 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]>> TabulatedMotion<T, S> {
         }
         // first ≤ t < last: 0 ≤ u < n − 1 up to rounding; correct k by one either way so that
         // node_time(k) ≤ t < node_time(k + 1) (the grid validation keeps Δ ≫ ulp(t)).
-        // u ≥ 0 up to rounding, so truncation is the floor (`as` saturates: −0.x → 0); no
-        // `floor` call (a libm call on the x86-64 baseline).
-        let u = (t - self.t0) * self.inv_dt;
-        let mut k = (to_f64(u) as usize).min(n - 2);
-        if k > 0 && t < self.node_time(k) {
+        // u ≥ 0 up to rounding, so truncation is the floor (no `floor` call: a libm call on
+        // the x86-64 baseline; i64 conversions are single instructions, usize ones are not).
+        let u = to_f64((t - self.t0) * self.inv_dt);
+        let mut k = (u as i64).clamp(0, n as i64 - 2) as usize;
+        let mut tk = self.node_time(k);
+        if k > 0 && t < tk {
             k -= 1;
-        } else if k + 2 < n && t >= self.node_time(k + 1) {
-            k += 1;
+            tk = self.node_time(k);
+        } else if k + 2 < n && (t - tk) * self.inv_dt >= lit::<T>(0.999) {
+            // Only near the next node is its exact time needed.
+            let t1 = self.node_time(k + 1);
+            if t >= t1 {
+                k += 1;
+                tk = t1;
+            }
         }
-        let tk = self.node_time(k);
         if t == tk {
             return Lookup::Node(k);
         }
@@ -549,7 +555,8 @@ enum Lookup<T: Scalar> {
 
 #[inline(always)]
 fn grid_time<T: Scalar>(t0: T, dt: T, k: usize) -> T {
-    t0 + dt * lit::<T>(k as f64)
+    // Through i64 (one instruction); exact, and equal to `FixedStepMotion::time`'s u64 path.
+    t0 + dt * lit::<T>(k as i64 as f64)
 }
 
 /// The quintic Hermite basis at `s`, scaled by powers of Δ: rows value, rate, acceleration;
