@@ -265,10 +265,12 @@ fn run60_tol<S: ShipMotionSource<f64>>(ship: S, dopri: bool, atol: f64) -> Swing
     y
 }
 
-/// Node spacing of the quintic Hermite motion table [s]: ω ≤ 2 rad/s in the documented sea, so
-/// the interpolation error is at f64 rounding level for the position and ≈ 1e-10 (0.02 s) /
-/// 1e-9 (0.05 s) of the acceleration scale (`tests/waves_tabulated.rs`).
-const TABLE_DT: f64 = 0.02;
+/// Node spacing of the quintic Hermite motion table [s]. ω ≤ 2 rad/s in the documented sea:
+/// measured errors against direct evaluation (`tests/waves_tabulated.rs`) 8e-14 (position),
+/// 7e-12 (rate), 1e-9 (acceleration) of each channel's scale at 0.05 s; 0.02 s reaches rounding
+/// level (1e-14, 8e-13, 2e-10) but its build (3001 nodes by the phasor recurrence, ≈ 5.5 ms)
+/// costs more than a whole Dopri5 run.
+const TABLE_DT: f64 = 0.05;
 
 /// The irregular sea tabulated over the 60 s run plus 1 s margin, nodes by the phasor
 /// recurrence (`FixedStepMotion`, as `VesselMotion::fixed_step` builds it).

@@ -1,8 +1,8 @@
 //! Tabulated ship motion: any [`ShipMotionSource`] (or a harmonic sum advanced by the phasor
 //! recurrence of [`FixedStepMotion`]) sampled once on a uniform grid, then evaluated at any
-//! time by **quintic Hermite interpolation**, channel by channel. It turns the ~2–9 µs of a
-//! 200-harmonic sea into a few tens of nanoseconds per evaluation, so an irregular sea costs
-//! about what the paper's sine excitation costs inside an integrator.
+//! time by **quintic Hermite interpolation**, channel by channel. It turns the 1.8 µs (phasor
+//! recurrence) or 8.8 µs (direct) of a 200-harmonic sea into ≈ 70 ns per evaluation, so an
+//! irregular sea costs little more than the paper's sine excitation inside an integrator.
 //!
 //! ```text
 //! channels  y = [θ1x, θ1y, θ1z, x1, y1, z1]   (rad, rad, rad, m, m, m; as in `ShipMotion`)
@@ -46,10 +46,11 @@
 //! ```
 //!
 //! and for a harmonic sum the bounds add over the components. Wave-induced ship motion is
-//! band-limited (ω ≲ 2–3 rad/s): with Δ = 0.02 s and ω = 2 rad/s the relative errors are
-//! ≈ 1e-13 (position), 8e-12 (rate), 1.3e-9 (acceleration) at the *top* of the band, and far
-//! less for the energetic part of the spectrum (`tests/waves_tabulated.rs` measures them
-//! against direct evaluation of the documented irregular sea).
+//! band-limited (ω ≲ 2–3 rad/s): with Δ = 0.05 s and ω = 2 rad/s (ωΔ = 0.1) the bounds are
+//! 2e-11 (position), 7.5e-10 (rate), 5e-8 (acceleration) relative to `a`, `aω`, `aω²` at the
+//! *top* of the band. Measured against direct evaluation of the documented irregular sea
+//! (`tests/waves_tabulated.rs`, 300 s, relative to each channel's `Σ|C| ωʲ`): 8e-14, 7e-12,
+//! 1e-9 at Δ = 0.05 s; 9e-15, 8e-13, 2e-10 (rounding-limited) at Δ = 0.02 s.
 //!
 //! # Rounding
 //! The interpolant takes differences of node values: noise `δ` in the node data (the source's
