@@ -100,6 +100,20 @@ fn dopri5_vs_ode_solvers(c: &mut Criterion) {
     }
 }
 
+/// RK4 written out by hand for [`Coupled`] (no tableau, no checks, no cache).
+#[inline]
+fn handwritten_rk4(t: f64, y: &SVector<f64, 4>, h: f64) -> SVector<f64, 4> {
+    let mut k1 = SVector::zeros();
+    let mut k2 = SVector::zeros();
+    let mut k3 = SVector::zeros();
+    let mut k4 = SVector::zeros();
+    Coupled.rhs(t, y, &mut k1).unwrap();
+    Coupled.rhs(t + 0.5 * h, &(y + k1 * (0.5 * h)), &mut k2).unwrap();
+    Coupled.rhs(t + 0.5 * h, &(y + k2 * (0.5 * h)), &mut k3).unwrap();
+    Coupled.rhs(t + h, &(y + k3 * h), &mut k4).unwrap();
+    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+}
+
 fn rk4_overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("rk4_step_4_states");
     let inf = f64::INFINITY;
@@ -109,6 +123,27 @@ fn rk4_overhead(c: &mut Criterion) {
         let (mut t, mut y) = (0.0, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5));
         b.iter(|| {
             s.step(&Coupled, &mut t, black_box(&mut y), inf).unwrap();
+        })
+    });
+    // The same step from the same start every iteration: consecutive steps are independent,
+    // so this measures the work of a step (throughput), comparable with "4 RHS calls" below,
+    // which are independent too. The step above is latency-bound: each step waits for the
+    // previous one through the four stage dependencies.
+    g.bench_function("coupled_rk4_step_independent", |b| {
+        let mut s = ExplicitRk::rk4(1e-3).unwrap();
+        let y0 = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5);
+        b.iter(|| {
+            let (mut t, mut y) = (black_box(0.0), black_box(y0));
+            s.step(&Coupled, &mut t, &mut y, inf).unwrap();
+            y
+        })
+    });
+    g.bench_function("coupled_handwritten_rk4_step_independent", |b| {
+        let y0 = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5);
+        let h = 1e-3;
+        b.iter(|| {
+            let (t, y) = (black_box(0.0), black_box(y0));
+            handwritten_rk4(t, &y, h)
         })
     });
     // Reference: RK4 written out by hand for this system (no tableau, no checks, no cache).
