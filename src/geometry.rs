@@ -21,6 +21,12 @@
 //! Table 1 defaults ([`CraneGeometry::paper`]): `L_O2D = 1.20, L_OE = 1.20, L_EF = 0.50,
 //! L_OH = 0.32, L_HM = 0.25, L_MN = 0.75` m, `1P2 = [0, 0, 0.42]` m, `β2 = 10°`; `β1 = 0°` is an
 //! assumption of this crate (the value is unreadable in the source).
+//!
+//! [`Crane::kinematics`] runs the whole chain (ship, slew, luff) for every state. When the
+//! crane frame moves with the ship — the deck chain, or the paper chain without slew, which is
+//! every case of the paper — [`MountedCrane`] expresses D, F, N, S in ship coordinates once and
+//! each state then costs only the ship rotation and the rigid-body transport (the swing RHS
+//! uses it).
 
 use nalgebra::Vector3;
 
