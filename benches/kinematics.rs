@@ -56,29 +56,17 @@ fn step<T: Scalar>(
     payload: &PointMotion<T>,
 ) -> (PointMotion<T>, [T; 6]) {
     let k = crane.kinematics(ship, config);
-    match taglines(&k.exits, payload) {
-        Ok(l) => (
-            k.jib_head,
-            [
-                l[0].length,
-                l[1].length,
-                l[2].length,
-                l[0].rate,
-                l[1].rate,
-                l[2].rate,
-            ],
-        ),
-        Err(_) => (k.jib_head, [T::zero(); 6]),
-    }
+    with_lines(k.jib_head, &k.exits, payload)
 }
 
-fn mounted_step<T: Scalar>(
-    crane: &MountedCrane<T>,
-    ship: &ShipMotion<T>,
+/// The jib head with the three tagline lengths and rates (zeros if a line is degenerate).
+#[inline(always)]
+fn with_lines<T: Scalar>(
+    d: PointMotion<T>,
+    exits: &[PointMotion<T>; 3],
     payload: &PointMotion<T>,
 ) -> (PointMotion<T>, [T; 6]) {
-    let (d, exits) = crane.kinematics(ship);
-    match taglines(&exits, payload) {
+    match taglines(exits, payload) {
         Ok(l) => (
             d,
             [
@@ -92,6 +80,15 @@ fn mounted_step<T: Scalar>(
         ),
         Err(_) => (d, [T::zero(); 6]),
     }
+}
+
+fn mounted_step<T: Scalar>(
+    crane: &MountedCrane<T>,
+    ship: &ShipMotion<T>,
+    payload: &PointMotion<T>,
+) -> (PointMotion<T>, [T; 6]) {
+    let (d, exits) = crane.kinematics(ship);
+    with_lines(d, &exits, payload)
 }
 
 fn bench(c: &mut Criterion) {

@@ -108,8 +108,12 @@ fn handwritten_rk4(t: f64, y: &SVector<f64, 4>, h: f64) -> SVector<f64, 4> {
     let mut k3 = SVector::zeros();
     let mut k4 = SVector::zeros();
     Coupled.rhs(t, y, &mut k1).unwrap();
-    Coupled.rhs(t + 0.5 * h, &(y + k1 * (0.5 * h)), &mut k2).unwrap();
-    Coupled.rhs(t + 0.5 * h, &(y + k2 * (0.5 * h)), &mut k3).unwrap();
+    Coupled
+        .rhs(t + 0.5 * h, &(y + k1 * (0.5 * h)), &mut k2)
+        .unwrap();
+    Coupled
+        .rhs(t + 0.5 * h, &(y + k2 * (0.5 * h)), &mut k3)
+        .unwrap();
     Coupled.rhs(t + h, &(y + k3 * h), &mut k4).unwrap();
     y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
 }

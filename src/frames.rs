@@ -313,6 +313,35 @@ impl<T: Scalar> ShipMotion<T> {
         }
     }
 
+    /// From the six motion channels `[θ1x, θ1y, θ1z, x1, y1, z1]`, each as
+    /// `[value, rate, acceleration]` (the layout of recorded and tabulated motions).
+    ///
+    /// # Example
+    /// ```
+    /// let mut c = [[0.0_f64; 3]; 6];
+    /// c[0] = [0.1, 0.2, 0.3];
+    /// c[5] = [1.0, 2.0, 3.0];
+    /// let s = ttas::frames::ShipMotion::from_channels(&c);
+    /// assert_eq!((s.angle.x, s.angle_rate.x, s.angle_acc.x), (0.1, 0.2, 0.3));
+    /// assert_eq!(s.translation.acceleration.z, 3.0);
+    /// ```
+    #[inline]
+    #[must_use]
+    pub fn from_channels(c: &[[T; 3]; 6]) -> Self {
+        let v = |i: usize| Vector3::new(c[0][i], c[1][i], c[2][i]);
+        let p = |i: usize| Vector3::new(c[3][i], c[4][i], c[5][i]);
+        Self {
+            angle: v(0),
+            angle_rate: v(1),
+            angle_acc: v(2),
+            translation: PointMotion {
+                position: p(0),
+                velocity: p(1),
+                acceleration: p(2),
+            },
+        }
+    }
+
     /// The paper's regular excitation (§5): `θ1x = ax sin(ωt)`, `θ1y = ay sin(ωt)` with exact
     /// rates `ax ω cos ωt` and accelerations `−ax ω² sin ωt`; no yaw, no translation.
     /// Amplitudes in radians, `omega` in rad/s, `t` in s.

@@ -30,9 +30,7 @@
 
 use std::vec::Vec;
 
-use nalgebra::Vector3;
-
-use crate::frames::{PointMotion, ShipMotion, ShipMotionSource};
+use crate::frames::{ShipMotion, ShipMotionSource};
 use crate::{lit, to_f64, Scalar};
 
 /// Column names of the CSV format, in channel order after `t`.
@@ -378,19 +376,7 @@ impl<T: Scalar> RecordedMotion<T> {
 
 impl<T: Scalar> ShipMotionSource<T> for RecordedMotion<T> {
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
-        let c = self.channels(t);
-        let v = |i: usize| Vector3::new(c[0][i], c[1][i], c[2][i]);
-        let p = |i: usize| Vector3::new(c[3][i], c[4][i], c[5][i]);
-        ShipMotion {
-            angle: v(0),
-            angle_rate: v(1),
-            angle_acc: v(2),
-            translation: PointMotion {
-                position: p(0),
-                velocity: p(1),
-                acceleration: p(2),
-            },
-        }
+        ShipMotion::from_channels(&self.channels(t))
     }
 }
 

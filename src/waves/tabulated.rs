@@ -742,19 +742,7 @@ impl<T: Scalar> TabulatedMotion<T, std::vec::Vec<MotionNode<T>>> {
 impl<T: Scalar, S: AsRef<[MotionNode<T>]>> ShipMotionSource<T> for TabulatedMotion<T, S> {
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
-        let c = self.channels(t);
-        let v = |i: usize| Vector3::new(c[0][i], c[1][i], c[2][i]);
-        let p = |i: usize| Vector3::new(c[3][i], c[4][i], c[5][i]);
-        ShipMotion {
-            angle: v(0),
-            angle_rate: v(1),
-            angle_acc: v(2),
-            translation: PointMotion {
-                position: p(0),
-                velocity: p(1),
-                acceleration: p(2),
-            },
-        }
+        ShipMotion::from_channels(&self.channels(t))
     }
 }
 
