@@ -22,6 +22,10 @@ fn ship_motion(c: &mut Criterion) {
             black_box(fast.motion())
         })
     });
+    let mut fused = Box::new(v.fixed_step::<200>(0.0, 0.01).expect("200 components fit"));
+    c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
+        b.iter(|| black_box(fused.advance_and_motion()))
+    });
     let mut t = 0.0_f64;
     c.bench_function("waves/direct_6dof_200", |b| {
         b.iter(|| {

@@ -157,10 +157,20 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 
 /// Fixed-step evaluator of a motion harmonic sum by phasor recurrence, with capacity `N`
 /// components (used in multiples of 4), allocation-free (`no_std`). Its memory is about
-/// `19 N` scalars; box it (`Box::new`) for large `N` on small stacks.
+/// `24 N` scalars; box it (`Box::new`) for large `N` on small stacks.
 ///
 /// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
 /// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
+///
+/// [`advance_and_motion`](Self::advance_and_motion) is the fast path of a time-stepping loop:
+/// it advances the phasors and sums the motion in the same pass over the data. `advance`
+/// followed by `motion` gives the same result bit for bit, at the cost of a second pass.
+///
+/// Each step costs, per component, one complex multiply for the recurrence and, per channel,
+/// 5 multiplications and 5 additions: `C z` by the three-multiplication complex product
+/// (`Re = c_r(z_r + z_i) − (c_r + c_i) z_i`, `Im = c_r(z_r + z_i) + (c_i − c_r) z_r`, with the
+/// coefficient combinations precomputed), then the weights `−ω` and `−ω²` of the derivatives.
+/// The components are processed two at a time, two channels per pass.
 ///
 /// # Example
 /// ```
@@ -171,30 +181,33 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 /// a[1] = Complex::new(0.05_f64, 0.02);
 /// let comps = [MotionComponent { omega: 0.9, amplitude: a }];
 /// let mut f = FixedStepMotion::<f64, 4>::new(&comps, 0.0, 0.01, 256)?;
-/// for _ in 0..1000 { f.advance(); }
+/// for _ in 0..999 { f.advance(); }
+/// let m = f.advance_and_motion();
 /// let direct = HarmonicShipMotion(&comps).ship_motion(f.time());
-/// assert!((f.motion().angle - direct.angle).norm() < 1e-14);
+/// assert!((m.angle - direct.angle).norm() < 1e-14);
+/// assert_eq!(m, f.motion());
 /// # Ok::<(), ttas::waves::WaveError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct FixedStepMotion<T: Scalar, const N: usize> {
     used: usize,
-    omega: [T; N],
-    zr: [T; N],
-    zi: [T; N],
-    rot_c: [T; N],
-    rot_s: [T; N],
-    /// `−ωᵢ` and `−ωᵢ²` (derivative weights).
-    w1: [T; N],
-    w2: [T; N],
-    /// Real and imaginary parts of the channel amplitudes `C_ci`, one row per channel.
-    cr: [[T; N]; 6],
-    ci: [[T; N]; 6],
+    /// Phasors in blocks of two components: `[z_r(2k), z_r(2k+1), z_i(2k), z_i(2k+1)]`.
+    z: [[T; 2]; N],
+    /// The step rotation `e^{iωΔt}`, same layout as `z`.
+    rot: [[T; 2]; N],
+    /// Derivative weights `−ω` and `−ω²`, same layout as `z`.
+    w: [[T; 2]; N],
+    /// Per pass (channels `2p`, `2p+1`) and per block of two components, 12 scalars:
+    /// `[channel][c_r, c_i − c_r, c_r + c_i][lane]`.
+    coef: [[[T; 6]; N]; 3],
     t0: T,
     dt: T,
     step: u64,
     reanchor: u64,
 }
+
+/// Scalars per block of two components in `FixedStepMotion::coef` (2 channels × 3 × 2 lanes).
+const COEF_BLOCK: usize = 12;
 
 impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     /// Starts at `t0` \[s\] with step `dt` \[s\] (> 0), re-anchoring every `reanchor_every` steps
@@ -228,31 +241,38 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         let z = T::zero();
         let mut s = Self {
             used,
-            omega: [z; N],
-            zr: [z; N],
-            zi: [z; N],
-            rot_c: [z; N],
-            rot_s: [z; N],
-            w1: [z; N],
-            w2: [z; N],
-            cr: [[z; N]; 6],
-            ci: [[z; N]; 6],
+            z: [[z; 2]; N],
+            rot: [[z; 2]; N],
+            w: [[z; 2]; N],
+            coef: [[[z; 6]; N]; 3],
             t0,
             dt,
             step: 0,
             reanchor: reanchor_every as u64,
         };
-        for (i, c) in components.iter().enumerate() {
-            let w = c.omega;
-            s.omega[i] = w;
-            let (sn, cs) = (w * dt).sin_cos();
-            s.rot_c[i] = cs;
-            s.rot_s[i] = sn;
-            s.w1[i] = -w;
-            s.w2[i] = -(w * w);
-            for (ch, a) in c.amplitude.iter().enumerate() {
-                s.cr[ch][i] = a.re;
-                s.ci[ch][i] = a.im;
+        {
+            let rot = s.rot.as_flattened_mut();
+            let w = s.w.as_flattened_mut();
+            for (i, c) in components.iter().enumerate() {
+                let (b, l) = (4 * (i / 2), i % 2);
+                let om = c.omega;
+                let (sn, cs) = (om * dt).sin_cos();
+                rot[b + l] = cs;
+                rot[b + 2 + l] = sn;
+                w[b + l] = -om;
+                w[b + 2 + l] = -(om * om);
+            }
+        }
+        for (p, coef) in s.coef.iter_mut().enumerate() {
+            let coef = coef.as_flattened_mut();
+            for (i, c) in components.iter().enumerate() {
+                let b = COEF_BLOCK * (i / 2) + i % 2;
+                for k in 0..2 {
+                    let a = c.amplitude[2 * p + k];
+                    coef[b + 6 * k] = a.re;
+                    coef[b + 6 * k + 2] = a.im - a.re;
+                    coef[b + 6 * k + 4] = a.re + a.im;
+                }
             }
         }
         s.anchor();
@@ -273,72 +293,187 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
 
     fn anchor(&mut self) {
         let t = self.time();
-        for i in 0..self.used {
-            let (s, c) = (self.omega[i] * t).sin_cos();
-            self.zr[i] = c;
-            self.zi[i] = s;
+        let n = 2 * self.used;
+        for (z, w) in self.z.as_flattened_mut()[..n]
+            .chunks_exact_mut(4)
+            .zip(self.w.as_flattened()[..n].chunks_exact(4))
+        {
+            for l in 0..2 {
+                // w = −ω exactly, so −w is ω bit for bit
+                let (s, c) = (-w[l] * t).sin_cos();
+                z[l] = c;
+                z[2 + l] = s;
+            }
         }
+    }
+
+    /// Counts one step; `true` if this step re-anchors the phasors.
+    fn tick(&mut self) -> bool {
+        self.step += 1;
+        self.step.is_multiple_of(self.reanchor)
     }
 
     /// Advances one step `Δt`.
     #[inline]
     pub fn advance(&mut self) {
-        self.step += 1;
-        if self.step.is_multiple_of(self.reanchor) {
+        if self.tick() {
             self.anchor();
             return;
         }
-        let n = self.used;
-        let (zr, zi) = (&mut self.zr[..n], &mut self.zi[..n]);
-        for (((r, i), c), s) in zr
-            .iter_mut()
-            .zip(zi.iter_mut())
-            .zip(&self.rot_c[..n])
-            .zip(&self.rot_s[..n])
+        let n = 2 * self.used;
+        for (z, r) in self.z.as_flattened_mut()[..n]
+            .chunks_exact_mut(4)
+            .zip(self.rot.as_flattened()[..n].chunks_exact(4))
         {
-            let (a, b) = (*r, *i);
-            *r = a * *c - b * *s;
-            *i = a * *s + b * *c;
+            rotate(z, r);
         }
+    }
+
+    /// Advances one step `Δt` and returns the ship motion at the new grid time: the same
+    /// result as [`advance`](Self::advance) then [`motion`](Self::motion), with the phasor
+    /// update fused into the first pass of the sums.
+    #[inline]
+    pub fn advance_and_motion(&mut self) -> ShipMotion<T> {
+        if self.tick() {
+            self.anchor();
+            return self.motion();
+        }
+        let n = 2 * self.used;
+        let m = COEF_BLOCK * self.used / 2;
+        let [c01, c23, c45] = &self.coef;
+        let (z, r, w) = (
+            &mut self.z.as_flattened_mut()[..n],
+            &self.rot.as_flattened()[..n],
+            &self.w.as_flattened()[..n],
+        );
+        let mut out = [[T::zero(); 6]; 3];
+        store(&mut out, 0, &rotate_and_sums(z, r, w, &c01.as_flattened()[..m]));
+        store(&mut out, 2, &sums(z, w, &c23.as_flattened()[..m]));
+        store(&mut out, 4, &sums(z, w, &c45.as_flattened()[..m]));
+        to_ship_motion(&out)
     }
 
     /// The ship motion at the current grid time (positions, rates, accelerations).
     #[inline]
     #[must_use]
     pub fn motion(&self) -> ShipMotion<T> {
-        let n = self.used;
-        let zr = &self.zr[..n];
-        let zi = &self.zi[..n];
-        let w1 = &self.w1[..n];
-        let w2 = &self.w2[..n];
+        let n = 2 * self.used;
+        let m = COEF_BLOCK * self.used / 2;
+        let (z, w) = (&self.z.as_flattened()[..n], &self.w.as_flattened()[..n]);
         let mut out = [[T::zero(); 6]; 3];
-        for (ch, (cr, ci)) in self.cr.iter().zip(self.ci.iter()).enumerate() {
-            let (cr, ci) = (&cr[..n], &ci[..n]);
-            // p = C z; value += Re p, rate += −ω Im p, acc += −ω² Re p; 4 independent lanes.
-            let (mut v, mut r, mut a) = ([T::zero(); 4], [T::zero(); 4], [T::zero(); 4]);
-            for (((((c_r, c_i), z_r), z_i), o1), o2) in cr
-                .chunks_exact(4)
-                .zip(ci.chunks_exact(4))
-                .zip(zr.chunks_exact(4))
-                .zip(zi.chunks_exact(4))
-                .zip(w1.chunks_exact(4))
-                .zip(w2.chunks_exact(4))
-            {
-                for l in 0..4 {
-                    let pr = c_r[l] * z_r[l] - c_i[l] * z_i[l];
-                    let pi = c_r[l] * z_i[l] + c_i[l] * z_r[l];
-                    v[l] += pr;
-                    r[l] += o1[l] * pi;
-                    a[l] += o2[l] * pr;
-                }
-            }
-            let sum = |x: [T; 4]| (x[0] + x[1]) + (x[2] + x[3]);
-            out[0][ch] = sum(v);
-            out[1][ch] = sum(r);
-            out[2][ch] = sum(a);
+        for (p, c) in self.coef.iter().enumerate() {
+            store(&mut out, 2 * p, &sums(z, w, &c.as_flattened()[..m]));
         }
         to_ship_motion(&out)
     }
+}
+
+/// `z ← z · r` for a block of two phasors (layout of `FixedStepMotion::z`).
+#[inline(always)]
+fn rotate<T: Scalar>(z: &mut [T], r: &[T]) {
+    for l in 0..2 {
+        let (a, b) = (z[l], z[2 + l]);
+        let (c, s) = (r[l], r[2 + l]);
+        z[l] = a * c - b * s;
+        z[2 + l] = a * s + b * c;
+    }
+}
+
+/// Two-lane accumulators of value, rate and acceleration of two channels.
+struct Acc<T> {
+    v: [[T; 2]; 2],
+    r: [[T; 2]; 2],
+    a: [[T; 2]; 2],
+}
+
+impl<T: Scalar> Acc<T> {
+    /// Adds one block of two components (`z`, `w`: 4 scalars; `c`: [`COEF_BLOCK`] scalars).
+    #[inline(always)]
+    fn add(&mut self, z: &[T], w: &[T], c: &[T]) {
+        let zr = [z[0], z[1]];
+        let zi = [z[2], z[3]];
+        let s = [zr[0] + zi[0], zr[1] + zi[1]];
+        let (w1, w2) = ([w[0], w[1]], [w[2], w[3]]);
+        for k in 0..2 {
+            let c = &c[6 * k..6 * k + 6];
+            let k1 = [c[0] * s[0], c[1] * s[1]];
+            let k2 = [c[2] * zr[0], c[3] * zr[1]];
+            let k3 = [c[4] * zi[0], c[5] * zi[1]];
+            let re = [k1[0] - k3[0], k1[1] - k3[1]];
+            let im = [k1[0] + k2[0], k1[1] + k2[1]];
+            for l in 0..2 {
+                self.v[k][l] += re[l];
+                self.r[k][l] += w1[l] * im[l];
+                self.a[k][l] += w2[l] * re[l];
+            }
+        }
+    }
+
+    /// The accumulators, lanes unsummed, as `[value, rate, acc]` of the first channel, then of
+    /// the second.
+    #[inline(always)]
+    fn lanes(&self) -> Lanes<T> {
+        [
+            self.v[0], self.r[0], self.a[0], self.v[1], self.r[1], self.a[1],
+        ]
+    }
+}
+
+/// One pass's unsummed two-lane sums, `[value, rate, acc]` of its two channels.
+///
+/// The passes return their lanes unsummed, from functions that are not inlined: adjacent
+/// lanes stored side by side are what makes LLVM pack the two lanes of every operation into
+/// one SSE2 register (`mulpd`, `addpd`); summing the lanes in the same function leads it to
+/// pack the two channels instead, with a shuffle per operand.
+type Lanes<T> = [[T; 2]; 6];
+
+/// Writes the lane sums of one pass (channels `ch`, `ch + 1`) into `out`.
+#[inline(always)]
+fn store<T: Scalar>(out: &mut [[T; 6]; 3], ch: usize, lanes: &Lanes<T>) {
+    for k in 0..2 {
+        for d in 0..3 {
+            let x = lanes[3 * k + d];
+            out[d][ch + k] = x[0] + x[1];
+        }
+    }
+}
+
+impl<T: Scalar> Default for Acc<T> {
+    fn default() -> Self {
+        let z = [[T::zero(); 2]; 2];
+        Self { v: z, r: z, a: z }
+    }
+}
+
+/// One pass of the sums: two channels from the phasors `z`, weights `w` and that pass's
+/// coefficients `c`.
+#[inline(never)]
+fn sums<T: Scalar>(z: &[T], w: &[T], c: &[T]) -> Lanes<T> {
+    let mut acc = Acc::default();
+    for ((z, w), c) in z
+        .chunks_exact(4)
+        .zip(w.chunks_exact(4))
+        .zip(c.chunks_exact(COEF_BLOCK))
+    {
+        acc.add(z, w, c);
+    }
+    acc.lanes()
+}
+
+/// The phasor update `z ← z · r` fused with the first pass of the sums.
+#[inline(never)]
+fn rotate_and_sums<T: Scalar>(z: &mut [T], r: &[T], w: &[T], c: &[T]) -> Lanes<T> {
+    let mut acc = Acc::default();
+    for (((z, r), w), c) in z
+        .chunks_exact_mut(4)
+        .zip(r.chunks_exact(4))
+        .zip(w.chunks_exact(4))
+        .zip(c.chunks_exact(COEF_BLOCK))
+    {
+        rotate(z, r);
+        acc.add(z, w, c);
+    }
+    acc.lanes()
 }
 
 #[cfg(feature = "std")]
