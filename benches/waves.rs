@@ -26,6 +26,13 @@ fn ship_motion(c: &mut Criterion) {
     c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
         b.iter(|| black_box(fused.advance_and_motion()))
     });
+    for m in [100usize, 152] {
+        let vv = VesselMotion::from_components(v.components()[..m].to_vec());
+        let mut f = Box::new(vv.fixed_step::<200>(0.0, 0.01).unwrap());
+        c.bench_function(&format!("waves/fixed_step_scratch_{m}"), |b| {
+            b.iter(|| black_box(f.advance_and_motion()))
+        });
+    }
     let mut t = 0.0_f64;
     c.bench_function("waves/direct_6dof_200", |b| {
         b.iter(|| {

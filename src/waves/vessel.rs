@@ -192,22 +192,30 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 pub struct FixedStepMotion<T: Scalar, const N: usize> {
     used: usize,
     /// Phasors in blocks of two components: `[z_r(2k), z_r(2k+1), z_i(2k), z_i(2k+1)]`.
-    z: [[T; 2]; N],
+    z: Aligned<[[T; 2]; N]>,
     /// The step rotation `e^{iωΔt}`, same layout as `z`.
-    rot: [[T; 2]; N],
+    rot: Aligned<[[T; 2]; N]>,
     /// Derivative weights `−ω` and `−ω²`, same layout as `z`.
-    w: [[T; 2]; N],
-    /// Per pass (channels `2p`, `2p+1`) and per block of two components, 12 scalars:
-    /// `[channel][c_r, c_i − c_r, c_r + c_i][lane]`.
-    coef: [[[T; 6]; N]; 3],
+    w: Aligned<[[T; 2]; N]>,
+    /// Coefficients of the complex products, 18 per component: pass `p` (channels `G p` to
+    /// `G p + G − 1`) owns `3 G N` scalars from `3 G N p`, in blocks of two components of
+    /// `6 G` scalars, `[channel][c_r, c_i − c_r, c_r + c_i][lane]`.
+    coef: Aligned<[[T; CPC]; N]>,
     t0: T,
     dt: T,
     step: u64,
     reanchor: u64,
 }
 
-/// Scalars per block of two components in `FixedStepMotion::coef` (2 channels × 3 × 2 lanes).
-const COEF_BLOCK: usize = 12;
+/// Channels summed per pass over the components.
+const G: usize = 3;
+/// Scalars per block of two components of one pass in `FixedStepMotion::coef`
+/// (`G` channels × 3 coefficients × 2 lanes).
+const COEF_BLOCK: usize = 2 * K * G;
+/// Coefficients per channel and component.
+const K: usize = 4;
+/// Coefficients per component.
+const CPC: usize = 6 * K;
 
 impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     /// Starts at `t0` \[s\] with step `dt` \[s\] (> 0), re-anchoring every `reanchor_every` steps
@@ -241,18 +249,18 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         let z = T::zero();
         let mut s = Self {
             used,
-            z: [[z; 2]; N],
-            rot: [[z; 2]; N],
-            w: [[z; 2]; N],
-            coef: [[[z; 6]; N]; 3],
+            z: Aligned([[z; 2]; N]),
+            rot: Aligned([[z; 2]; N]),
+            w: Aligned([[z; 2]; N]),
+            coef: Aligned([[z; CPC]; N]),
             t0,
             dt,
             step: 0,
             reanchor: reanchor_every as u64,
         };
         {
-            let rot = s.rot.as_flattened_mut();
-            let w = s.w.as_flattened_mut();
+            let rot = s.rot.0.as_flattened_mut();
+            let w = s.w.0.as_flattened_mut();
             for (i, c) in components.iter().enumerate() {
                 let (b, l) = (4 * (i / 2), i % 2);
                 let om = c.omega;
@@ -263,16 +271,16 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
                 w[b + 2 + l] = -(om * om);
             }
         }
-        for (p, coef) in s.coef.iter_mut().enumerate() {
-            let coef = coef.as_flattened_mut();
-            for (i, c) in components.iter().enumerate() {
-                let b = COEF_BLOCK * (i / 2) + i % 2;
-                for k in 0..2 {
-                    let a = c.amplitude[2 * p + k];
-                    coef[b + 6 * k] = a.re;
-                    coef[b + 6 * k + 2] = a.im - a.re;
-                    coef[b + 6 * k + 4] = a.re + a.im;
-                }
+        let coef = s.coef.0.as_flattened_mut();
+        for (i, c) in components.iter().enumerate() {
+            for (ch, a) in c.amplitude.iter().enumerate() {
+                let (p, k) = (ch / G, ch % G);
+                let b = K * G * N * p + COEF_BLOCK * (i / 2) + 2 * K * k + i % 2;
+                let w = -c.omega;
+                coef[b] = a.re;
+                coef[b + 2] = a.im;
+                coef[b + 4] = w * a.re;
+                coef[b + 6] = w * a.im;
             }
         }
         s.anchor();
@@ -294,9 +302,9 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     fn anchor(&mut self) {
         let t = self.time();
         let n = 2 * self.used;
-        for (z, w) in self.z.as_flattened_mut()[..n]
+        for (z, w) in self.z.0.as_flattened_mut()[..n]
             .chunks_exact_mut(4)
-            .zip(self.w.as_flattened()[..n].chunks_exact(4))
+            .zip(self.w.0.as_flattened()[..n].chunks_exact(4))
         {
             for l in 0..2 {
                 // w = −ω exactly, so −w is ω bit for bit
@@ -321,9 +329,9 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             return;
         }
         let n = 2 * self.used;
-        for (z, r) in self.z.as_flattened_mut()[..n]
+        for (z, r) in self.z.0.as_flattened_mut()[..n]
             .chunks_exact_mut(4)
-            .zip(self.rot.as_flattened()[..n].chunks_exact(4))
+            .zip(self.rot.0.as_flattened()[..n].chunks_exact(4))
         {
             rotate(z, r);
         }
@@ -338,18 +346,16 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             self.anchor();
             return self.motion();
         }
-        let n = 2 * self.used;
-        let m = COEF_BLOCK * self.used / 2;
-        let [c01, c23, c45] = &self.coef;
-        let (z, r, w) = (
-            &mut self.z.as_flattened_mut()[..n],
-            &self.rot.as_flattened()[..n],
-            &self.w.as_flattened()[..n],
-        );
+        let used = self.used;
         let mut out = [[T::zero(); 6]; 3];
-        store(&mut out, 0, &rotate_and_sums(z, r, w, &c01.as_flattened()[..m]));
-        store(&mut out, 2, &sums(z, w, &c23.as_flattened()[..m]));
-        store(&mut out, 4, &sums(z, w, &c45.as_flattened()[..m]));
+        for p in 0..6 / G {
+            let acc = if p == 0 {
+                rotate_and_sums(&mut self.z, &self.rot, &self.w, &self.coef, used)
+            } else {
+                sums(&self.z, &self.w, &self.coef, used, p)
+            };
+            acc.store(&mut out, G * p);
+        }
         to_ship_motion(&out)
     }
 
@@ -357,12 +363,9 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     #[inline]
     #[must_use]
     pub fn motion(&self) -> ShipMotion<T> {
-        let n = 2 * self.used;
-        let m = COEF_BLOCK * self.used / 2;
-        let (z, w) = (&self.z.as_flattened()[..n], &self.w.as_flattened()[..n]);
         let mut out = [[T::zero(); 6]; 3];
-        for (p, c) in self.coef.iter().enumerate() {
-            store(&mut out, 2 * p, &sums(z, w, &c.as_flattened()[..m]));
+        for p in 0..6 / G {
+            sums(&self.z, &self.w, &self.coef, self.used, p).store(&mut out, G * p);
         }
         to_ship_motion(&out)
     }
@@ -379,101 +382,118 @@ fn rotate<T: Scalar>(z: &mut [T], r: &[T]) {
     }
 }
 
-/// Two-lane accumulators of value, rate and acceleration of two channels.
+/// A 16-byte aligned array, so that SSE2 instructions may take their operands from memory.
+#[derive(Debug, Clone)]
+#[repr(C, align(16))]
+struct Aligned<A>(A);
+
+/// The coefficients of pass `p` for the first `used` components.
+#[inline(always)]
+fn pass_coefficients<T: Scalar, const N: usize>(
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+    p: usize,
+) -> &[T] {
+    let start = K * G * N * p;
+    &coef.0.as_flattened()[start..start + K * G * used]
+}
+
+/// Two-lane accumulators of value, rate and acceleration of the `G` channels of one pass.
+///
+/// The passes return them with their lanes unsummed, from functions that are not inlined:
+/// adjacent lanes stored side by side are what makes LLVM pack the two lanes of every
+/// operation into one SSE2 register (`mulpd`, `addpd`); summing the lanes in the same function
+/// leads it to pack the channels instead, with a shuffle per operand.
 struct Acc<T> {
-    v: [[T; 2]; 2],
-    r: [[T; 2]; 2],
-    a: [[T; 2]; 2],
+    v: [[T; 2]; G],
+    r: [[T; 2]; G],
+    a: [[T; 2]; G],
 }
 
 impl<T: Scalar> Acc<T> {
+    #[inline(always)]
+    fn new() -> Self {
+        let z = [[T::zero(); 2]; G];
+        Self { v: z, r: z, a: z }
+    }
+
     /// Adds one block of two components (`z`, `w`: 4 scalars; `c`: [`COEF_BLOCK`] scalars).
     #[inline(always)]
     fn add(&mut self, z: &[T], w: &[T], c: &[T]) {
         let zr = [z[0], z[1]];
         let zi = [z[2], z[3]];
-        let s = [zr[0] + zi[0], zr[1] + zi[1]];
-        let (w1, w2) = ([w[0], w[1]], [w[2], w[3]]);
-        for k in 0..2 {
-            let c = &c[6 * k..6 * k + 6];
-            let k1 = [c[0] * s[0], c[1] * s[1]];
-            let k2 = [c[2] * zr[0], c[3] * zr[1]];
-            let k3 = [c[4] * zi[0], c[5] * zi[1]];
-            let re = [k1[0] - k3[0], k1[1] - k3[1]];
-            let im = [k1[0] + k2[0], k1[1] + k2[1]];
+        let w2 = [w[2], w[3]];
+        for k in 0..G {
+            let c = &c[2 * K * k..2 * K * k + 2 * K];
+            let re = [
+                c[0] * zr[0] - c[2] * zi[0],
+                c[1] * zr[1] - c[3] * zi[1],
+            ];
+            let im = [
+                c[4] * zi[0] + c[6] * zr[0],
+                c[5] * zi[1] + c[7] * zr[1],
+            ];
             for l in 0..2 {
                 self.v[k][l] += re[l];
-                self.r[k][l] += w1[l] * im[l];
+                self.r[k][l] += im[l];
                 self.a[k][l] += w2[l] * re[l];
             }
         }
     }
 
-    /// The accumulators, lanes unsummed, as `[value, rate, acc]` of the first channel, then of
-    /// the second.
+    /// Writes the lane sums into `out`, channels from `ch`.
     #[inline(always)]
-    fn lanes(&self) -> Lanes<T> {
-        [
-            self.v[0], self.r[0], self.a[0], self.v[1], self.r[1], self.a[1],
-        ]
-    }
-}
-
-/// One pass's unsummed two-lane sums, `[value, rate, acc]` of its two channels.
-///
-/// The passes return their lanes unsummed, from functions that are not inlined: adjacent
-/// lanes stored side by side are what makes LLVM pack the two lanes of every operation into
-/// one SSE2 register (`mulpd`, `addpd`); summing the lanes in the same function leads it to
-/// pack the two channels instead, with a shuffle per operand.
-type Lanes<T> = [[T; 2]; 6];
-
-/// Writes the lane sums of one pass (channels `ch`, `ch + 1`) into `out`.
-#[inline(always)]
-fn store<T: Scalar>(out: &mut [[T; 6]; 3], ch: usize, lanes: &Lanes<T>) {
-    for k in 0..2 {
-        for d in 0..3 {
-            let x = lanes[3 * k + d];
-            out[d][ch + k] = x[0] + x[1];
+    fn store(&self, out: &mut [[T; 6]; 3], ch: usize) {
+        for k in 0..G {
+            out[0][ch + k] = self.v[k][0] + self.v[k][1];
+            out[1][ch + k] = self.r[k][0] + self.r[k][1];
+            out[2][ch + k] = self.a[k][0] + self.a[k][1];
         }
     }
 }
 
-impl<T: Scalar> Default for Acc<T> {
-    fn default() -> Self {
-        let z = [[T::zero(); 2]; 2];
-        Self { v: z, r: z, a: z }
-    }
-}
-
-/// One pass of the sums: two channels from the phasors `z`, weights `w` and that pass's
-/// coefficients `c`.
+/// One pass of the sums over the first `used` components: channels `G p` to `G p + G − 1`.
 #[inline(never)]
-fn sums<T: Scalar>(z: &[T], w: &[T], c: &[T]) -> Lanes<T> {
-    let mut acc = Acc::default();
-    for ((z, w), c) in z
+fn sums<T: Scalar, const N: usize>(
+    z: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[[T; 2]; N]>,
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+    p: usize,
+) -> Acc<T> {
+    let n = 2 * used;
+    let mut acc = Acc::new();
+    for ((z, w), c) in z.0.as_flattened()[..n]
         .chunks_exact(4)
-        .zip(w.chunks_exact(4))
-        .zip(c.chunks_exact(COEF_BLOCK))
+        .zip(w.0.as_flattened()[..n].chunks_exact(4))
+        .zip(pass_coefficients(coef, used, p).chunks_exact(COEF_BLOCK))
     {
         acc.add(z, w, c);
     }
-    acc.lanes()
+    acc
 }
 
 /// The phasor update `z ← z · r` fused with the first pass of the sums.
 #[inline(never)]
-fn rotate_and_sums<T: Scalar>(z: &mut [T], r: &[T], w: &[T], c: &[T]) -> Lanes<T> {
-    let mut acc = Acc::default();
-    for (((z, r), w), c) in z
+fn rotate_and_sums<T: Scalar, const N: usize>(
+    z: &mut Aligned<[[T; 2]; N]>,
+    r: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[[T; 2]; N]>,
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+) -> Acc<T> {
+    let n = 2 * used;
+    let mut acc = Acc::new();
+    for (((z, r), w), c) in z.0.as_flattened_mut()[..n]
         .chunks_exact_mut(4)
-        .zip(r.chunks_exact(4))
-        .zip(w.chunks_exact(4))
-        .zip(c.chunks_exact(COEF_BLOCK))
+        .zip(r.0.as_flattened()[..n].chunks_exact(4))
+        .zip(w.0.as_flattened()[..n].chunks_exact(4))
+        .zip(pass_coefficients(coef, used, 0).chunks_exact(COEF_BLOCK))
     {
         rotate(z, r);
         acc.add(z, w, c);
     }
-    acc.lanes()
+    acc
 }
 
 #[cfg(feature = "std")]
