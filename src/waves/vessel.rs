@@ -463,12 +463,14 @@ fn sums<T: Scalar, const N: usize>(
 ) -> Acc<T> {
     let n = 2 * used;
     let mut acc = Acc::new();
+    // two blocks per iteration (`used` is a multiple of 4): half the loop overhead
     for ((z, w), c) in z.0.as_flattened()[..n]
-        .chunks_exact(4)
-        .zip(w.0.as_flattened()[..n].chunks_exact(4))
-        .zip(pass_coefficients(coef, used, p).chunks_exact(COEF_BLOCK))
+        .chunks_exact(8)
+        .zip(w.0.as_flattened()[..n].chunks_exact(8))
+        .zip(pass_coefficients(coef, used, p).chunks_exact(2 * COEF_BLOCK))
     {
-        acc.add(z, w, c);
+        acc.add(&z[..4], &w[..4], &c[..COEF_BLOCK]);
+        acc.add(&z[4..], &w[4..], &c[COEF_BLOCK..]);
     }
     acc
 }
@@ -485,13 +487,16 @@ fn rotate_and_sums<T: Scalar, const N: usize>(
     let n = 2 * used;
     let mut acc = Acc::new();
     for (((z, r), w), c) in z.0.as_flattened_mut()[..n]
-        .chunks_exact_mut(4)
-        .zip(r.0.as_flattened()[..n].chunks_exact(4))
-        .zip(w.0.as_flattened()[..n].chunks_exact(4))
-        .zip(pass_coefficients(coef, used, 0).chunks_exact(COEF_BLOCK))
+        .chunks_exact_mut(8)
+        .zip(r.0.as_flattened()[..n].chunks_exact(8))
+        .zip(w.0.as_flattened()[..n].chunks_exact(8))
+        .zip(pass_coefficients(coef, used, 0).chunks_exact(2 * COEF_BLOCK))
     {
-        rotate(z, r);
-        acc.add(z, w, c);
+        let (z0, z1) = z.split_at_mut(4);
+        rotate(z0, &r[..4]);
+        rotate(z1, &r[4..]);
+        acc.add(z0, &w[..4], &c[..COEF_BLOCK]);
+        acc.add(z1, &w[4..], &c[COEF_BLOCK..]);
     }
     acc
 }
