@@ -195,8 +195,10 @@ pub struct FixedStepMotion<T: Scalar, const N: usize> {
     z: Aligned<[[T; 2]; N]>,
     /// The step rotation `e^{iωΔt}`, same layout as `z`.
     rot: Aligned<[[T; 2]; N]>,
-    /// Derivative weights `−ω` and `−ω²`, same layout as `z`.
-    w: Aligned<[[T; 2]; N]>,
+    /// Angular frequencies ω (for re-anchoring).
+    omega: [T; N],
+    /// The acceleration weights `−ω²`.
+    w: Aligned<[T; N]>,
     /// Coefficients of the complex products, 18 per component: pass `p` (channels `G p` to
     /// `G p + G − 1`) owns `3 G N` scalars from `3 G N p`, in blocks of two components of
     /// `6 G` scalars, `[channel][c_r, c_i − c_r, c_r + c_i][lane]`.
@@ -251,7 +253,8 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             used,
             z: Aligned([[z; 2]; N]),
             rot: Aligned([[z; 2]; N]),
-            w: Aligned([[z; 2]; N]),
+            omega: [z; N],
+            w: Aligned([z; N]),
             coef: Aligned([[z; CPC]; N]),
             t0,
             dt,
@@ -260,15 +263,15 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         };
         {
             let rot = s.rot.0.as_flattened_mut();
-            let w = s.w.0.as_flattened_mut();
+            let w = &mut s.w.0;
             for (i, c) in components.iter().enumerate() {
                 let (b, l) = (4 * (i / 2), i % 2);
                 let om = c.omega;
                 let (sn, cs) = (om * dt).sin_cos();
                 rot[b + l] = cs;
                 rot[b + 2 + l] = sn;
-                w[b + l] = -om;
-                w[b + 2 + l] = -(om * om);
+                s.omega[i] = om;
+                w[i] = -(om * om);
             }
         }
         let coef = s.coef.0.as_flattened_mut();
@@ -302,13 +305,12 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     fn anchor(&mut self) {
         let t = self.time();
         let n = 2 * self.used;
-        for (z, w) in self.z.0.as_flattened_mut()[..n]
+        for (z, om) in self.z.0.as_flattened_mut()[..n]
             .chunks_exact_mut(4)
-            .zip(self.w.0.as_flattened()[..n].chunks_exact(4))
+            .zip(self.omega.chunks_exact(2))
         {
             for l in 0..2 {
-                // w = −ω exactly, so −w is ω bit for bit
-                let (s, c) = (-w[l] * t).sin_cos();
+                let (s, c) = (om[l] * t).sin_cos();
                 z[l] = c;
                 z[2 + l] = s;
             }
@@ -422,7 +424,7 @@ impl<T: Scalar> Acc<T> {
     fn add(&mut self, z: &[T], w: &[T], c: &[T]) {
         let zr = [z[0], z[1]];
         let zi = [z[2], z[3]];
-        let w2 = [w[2], w[3]];
+        let w2 = [w[0], w[1]];
         for k in 0..G {
             let c = &c[2 * K * k..2 * K * k + 2 * K];
             let re = [
@@ -456,7 +458,7 @@ impl<T: Scalar> Acc<T> {
 #[inline(never)]
 fn sums<T: Scalar, const N: usize>(
     z: &Aligned<[[T; 2]; N]>,
-    w: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[T; N]>,
     coef: &Aligned<[[T; CPC]; N]>,
     used: usize,
     p: usize,
@@ -466,11 +468,11 @@ fn sums<T: Scalar, const N: usize>(
     // two blocks per iteration (`used` is a multiple of 4): half the loop overhead
     for ((z, w), c) in z.0.as_flattened()[..n]
         .chunks_exact(8)
-        .zip(w.0.as_flattened()[..n].chunks_exact(8))
+        .zip(w.0[..used].chunks_exact(4))
         .zip(pass_coefficients(coef, used, p).chunks_exact(2 * COEF_BLOCK))
     {
-        acc.add(&z[..4], &w[..4], &c[..COEF_BLOCK]);
-        acc.add(&z[4..], &w[4..], &c[COEF_BLOCK..]);
+        acc.add(&z[..4], &w[..2], &c[..COEF_BLOCK]);
+        acc.add(&z[4..], &w[2..], &c[COEF_BLOCK..]);
     }
     acc
 }
@@ -480,7 +482,7 @@ fn sums<T: Scalar, const N: usize>(
 fn rotate_and_sums<T: Scalar, const N: usize>(
     z: &mut Aligned<[[T; 2]; N]>,
     r: &Aligned<[[T; 2]; N]>,
-    w: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[T; N]>,
     coef: &Aligned<[[T; CPC]; N]>,
     used: usize,
 ) -> Acc<T> {
@@ -489,14 +491,14 @@ fn rotate_and_sums<T: Scalar, const N: usize>(
     for (((z, r), w), c) in z.0.as_flattened_mut()[..n]
         .chunks_exact_mut(8)
         .zip(r.0.as_flattened()[..n].chunks_exact(8))
-        .zip(w.0.as_flattened()[..n].chunks_exact(8))
+        .zip(w.0[..used].chunks_exact(4))
         .zip(pass_coefficients(coef, used, 0).chunks_exact(2 * COEF_BLOCK))
     {
         let (z0, z1) = z.split_at_mut(4);
         rotate(z0, &r[..4]);
         rotate(z1, &r[4..]);
-        acc.add(z0, &w[..4], &c[..COEF_BLOCK]);
-        acc.add(z1, &w[4..], &c[COEF_BLOCK..]);
+        acc.add(z0, &w[..2], &c[..COEF_BLOCK]);
+        acc.add(z1, &w[2..], &c[COEF_BLOCK..]);
     }
     acc
 }
