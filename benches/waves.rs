@@ -1,6 +1,6 @@
 //! Benchmarks of the sea-state module: the 6-DOF ship motion of the documented irregular case
-//! (200 components) at one time sample — fast fixed-step evaluator vs direct evaluation — and a
-//! spectrum evaluation.
+//! (200 components) at one time sample — fast fixed-step evaluator (`advance` + `motion`, and
+//! the fused `advance_and_motion`) vs direct evaluation — and a spectrum evaluation.
 //!
 //! ```sh
 //! cargo bench --bench waves -- --warm-up-time 1 --measurement-time 3
@@ -26,13 +26,11 @@ fn ship_motion(c: &mut Criterion) {
     c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
         b.iter(|| black_box(fused.advance_and_motion()))
     });
-    for m in [100usize, 152] {
-        let vv = VesselMotion::from_components(v.components()[..m].to_vec());
-        let mut f = Box::new(vv.fixed_step::<200>(0.0, 0.01).unwrap());
-        c.bench_function(&format!("waves/fixed_step_scratch_{m}"), |b| {
-            b.iter(|| black_box(f.advance_and_motion()))
-        });
-    }
+    // the fused call a time-stepping loop makes (one pass over the data instead of two)
+    let mut fused = Box::new(v.fixed_step::<200>(0.0, 0.01).expect("200 components fit"));
+    c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
+        b.iter(|| black_box(fused.advance_and_motion()))
+    });
     let mut t = 0.0_f64;
     c.bench_function("waves/direct_6dof_200", |b| {
         b.iter(|| {

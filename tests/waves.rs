@@ -623,6 +623,30 @@ fn phasor_recurrence_matches_direct_over_one_hour() {
 }
 
 #[test]
+fn fused_advance_and_motion_is_advance_then_motion() {
+    let v =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
+    let mut fused = Box::new(v.fixed_step::<200>(0.0, 0.01).unwrap());
+    let mut split = fused.clone();
+    let mut worst = 0.0_f64;
+    // 1 h of 0.01 s steps, through 1406 re-anchorings
+    for k in 1..=360_000u64 {
+        let a = fused.advance_and_motion();
+        split.advance();
+        assert_eq!(a, split.motion(), "step {k}");
+        assert_eq!((fused.steps(), fused.time()), (k, split.time()));
+        if k % 97 == 0 {
+            let d = v.ship_motion(fused.time());
+            worst = worst
+                .max((a.angle - d.angle).norm())
+                .max((a.translation.acceleration - d.translation.acceleration).norm());
+        }
+    }
+    // absolute deviation (the per-channel relative check is the test above)
+    assert!(worst < 1e-12, "worst deviation {worst:e}");
+}
+
+#[test]
 fn fixed_step_rejects_overflow_and_bad_steps() {
     let v = VesselMotion::<f64>::paper_irregular(1).unwrap();
     assert!(matches!(

@@ -157,7 +157,7 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 
 /// Fixed-step evaluator of a motion harmonic sum by phasor recurrence, with capacity `N`
 /// components (used in multiples of 4), allocation-free (`no_std`). Its memory is about
-/// `24 N` scalars; box it (`Box::new`) for large `N` on small stacks.
+/// `30 N` scalars; box it (`Box::new`) for large `N` on small stacks.
 ///
 /// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
 /// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
@@ -167,10 +167,10 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 /// followed by `motion` gives the same result bit for bit, at the cost of a second pass.
 ///
 /// Each step costs, per component, one complex multiply for the recurrence and, per channel,
-/// 5 multiplications and 5 additions: `C z` by the three-multiplication complex product
-/// (`Re = c_r(z_r + z_i) − (c_r + c_i) z_i`, `Im = c_r(z_r + z_i) + (c_i − c_r) z_r`, with the
-/// coefficient combinations precomputed), then the weights `−ω` and `−ω²` of the derivatives.
-/// The components are processed two at a time, two channels per pass.
+/// 5 multiplications and 5 additions: `p = Re(C z)` from `c_r, c_i`, which gives the value
+/// and, times `−ω²`, the acceleration; the rate term `−ω Im(C z)` from the precomputed
+/// `−ω c_r, −ω c_i`. The components are processed two at a time (one SSE2 register per
+/// quantity in f64), three channels per pass, the first pass fused with the recurrence.
 ///
 /// # Example
 /// ```
@@ -199,9 +199,9 @@ pub struct FixedStepMotion<T: Scalar, const N: usize> {
     omega: [T; N],
     /// The acceleration weights `−ω²`.
     w: Aligned<[T; N]>,
-    /// Coefficients of the complex products, 18 per component: pass `p` (channels `G p` to
-    /// `G p + G − 1`) owns `3 G N` scalars from `3 G N p`, in blocks of two components of
-    /// `6 G` scalars, `[channel][c_r, c_i − c_r, c_r + c_i][lane]`.
+    /// Channel coefficients, `K` = 4 per channel and component: pass `p` (channels `G p` to
+    /// `G p + G − 1`) owns `K G N` scalars from `K G N p`, in blocks of two components of
+    /// [`COEF_BLOCK`] scalars, `[channel][c_r, c_i, −ω c_r, −ω c_i][lane]`.
     coef: Aligned<[[T; CPC]; N]>,
     t0: T,
     dt: T,
@@ -212,7 +212,7 @@ pub struct FixedStepMotion<T: Scalar, const N: usize> {
 /// Channels summed per pass over the components.
 const G: usize = 3;
 /// Scalars per block of two components of one pass in `FixedStepMotion::coef`
-/// (`G` channels × 3 coefficients × 2 lanes).
+/// (`G` channels × `K` coefficients × 2 lanes).
 const COEF_BLOCK: usize = 2 * K * G;
 /// Coefficients per channel and component.
 const K: usize = 4;
@@ -419,7 +419,7 @@ impl<T: Scalar> Acc<T> {
         Self { v: z, r: z, a: z }
     }
 
-    /// Adds one block of two components (`z`, `w`: 4 scalars; `c`: [`COEF_BLOCK`] scalars).
+    /// Adds one block of two components (`z`: 4 scalars, `w`: 2, `c`: [`COEF_BLOCK`]).
     #[inline(always)]
     fn add(&mut self, z: &[T], w: &[T], c: &[T]) {
         let zr = [z[0], z[1]];
@@ -427,14 +427,8 @@ impl<T: Scalar> Acc<T> {
         let w2 = [w[0], w[1]];
         for k in 0..G {
             let c = &c[2 * K * k..2 * K * k + 2 * K];
-            let re = [
-                c[0] * zr[0] - c[2] * zi[0],
-                c[1] * zr[1] - c[3] * zi[1],
-            ];
-            let im = [
-                c[4] * zi[0] + c[6] * zr[0],
-                c[5] * zi[1] + c[7] * zr[1],
-            ];
+            let re = [c[0] * zr[0] - c[2] * zi[0], c[1] * zr[1] - c[3] * zi[1]];
+            let im = [c[4] * zi[0] + c[6] * zr[0], c[5] * zi[1] + c[7] * zr[1]];
             for l in 0..2 {
                 self.v[k][l] += re[l];
                 self.r[k][l] += im[l];
