@@ -22,10 +22,6 @@ fn ship_motion(c: &mut Criterion) {
             black_box(fast.motion())
         })
     });
-    let mut fused = Box::new(v.fixed_step::<200>(0.0, 0.01).expect("200 components fit"));
-    c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
-        b.iter(|| black_box(fused.advance_and_motion()))
-    });
     // the fused call a time-stepping loop makes (one pass over the data instead of two)
     let mut fused = Box::new(v.fixed_step::<200>(0.0, 0.01).expect("200 components fit"));
     c.bench_function("waves/fixed_step_6dof_200 (advance_and_motion)", |b| {
