@@ -157,10 +157,20 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 
 /// Fixed-step evaluator of a motion harmonic sum by phasor recurrence, with capacity `N`
 /// components (used in multiples of 4), allocation-free (`no_std`). Its memory is about
-/// `19 N` scalars; box it (`Box::new`) for large `N` on small stacks.
+/// `30 N` scalars; box it (`Box::new`) for large `N` on small stacks.
 ///
 /// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
 /// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
+///
+/// [`advance_and_motion`](Self::advance_and_motion) is the fast path of a time-stepping loop:
+/// it advances the phasors and sums the motion in the same pass over the data. `advance`
+/// followed by `motion` gives the same result bit for bit, at the cost of a second pass.
+///
+/// Each step costs, per component, one complex multiply for the recurrence and, per channel,
+/// 5 multiplications and 5 additions: `p = Re(C z)` from `c_r, c_i`, which gives the value
+/// and, times `−ω²`, the acceleration; the rate term `−ω Im(C z)` from the precomputed
+/// `−ω c_r, −ω c_i`. The components are processed two at a time (one SSE2 register per
+/// quantity in f64), three channels per pass, the first pass fused with the recurrence.
 ///
 /// # Example
 /// ```
@@ -171,30 +181,43 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 /// a[1] = Complex::new(0.05_f64, 0.02);
 /// let comps = [MotionComponent { omega: 0.9, amplitude: a }];
 /// let mut f = FixedStepMotion::<f64, 4>::new(&comps, 0.0, 0.01, 256)?;
-/// for _ in 0..1000 { f.advance(); }
+/// for _ in 0..999 { f.advance(); }
+/// let m = f.advance_and_motion();
 /// let direct = HarmonicShipMotion(&comps).ship_motion(f.time());
-/// assert!((f.motion().angle - direct.angle).norm() < 1e-14);
+/// assert!((m.angle - direct.angle).norm() < 1e-14);
+/// assert_eq!(m, f.motion());
 /// # Ok::<(), ttas::waves::WaveError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct FixedStepMotion<T: Scalar, const N: usize> {
     used: usize,
+    /// Phasors in blocks of two components: `[z_r(2k), z_r(2k+1), z_i(2k), z_i(2k+1)]`.
+    z: Aligned<[[T; 2]; N]>,
+    /// The step rotation `e^{iωΔt}`, same layout as `z`.
+    rot: Aligned<[[T; 2]; N]>,
+    /// Angular frequencies ω (for re-anchoring).
     omega: [T; N],
-    zr: [T; N],
-    zi: [T; N],
-    rot_c: [T; N],
-    rot_s: [T; N],
-    /// `−ωᵢ` and `−ωᵢ²` (derivative weights).
-    w1: [T; N],
-    w2: [T; N],
-    /// Real and imaginary parts of the channel amplitudes `C_ci`, one row per channel.
-    cr: [[T; N]; 6],
-    ci: [[T; N]; 6],
+    /// The acceleration weights `−ω²`.
+    w: Aligned<[T; N]>,
+    /// Channel coefficients, `K` = 4 per channel and component: pass `p` (channels `G p` to
+    /// `G p + G − 1`) owns `K G N` scalars from `K G N p`, in blocks of two components of
+    /// [`COEF_BLOCK`] scalars, `[channel][c_r, c_i, −ω c_r, −ω c_i][lane]`.
+    coef: Aligned<[[T; CPC]; N]>,
     t0: T,
     dt: T,
     step: u64,
     reanchor: u64,
 }
+
+/// Channels summed per pass over the components.
+const G: usize = 3;
+/// Scalars per block of two components of one pass in `FixedStepMotion::coef`
+/// (`G` channels × `K` coefficients × 2 lanes).
+const COEF_BLOCK: usize = 2 * K * G;
+/// Coefficients per channel and component.
+const K: usize = 4;
+/// Coefficients per component.
+const CPC: usize = 6 * K;
 
 impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
     /// Starts at `t0` \[s\] with step `dt` \[s\] (> 0), re-anchoring every `reanchor_every` steps
@@ -228,31 +251,39 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
         let z = T::zero();
         let mut s = Self {
             used,
+            z: Aligned([[z; 2]; N]),
+            rot: Aligned([[z; 2]; N]),
             omega: [z; N],
-            zr: [z; N],
-            zi: [z; N],
-            rot_c: [z; N],
-            rot_s: [z; N],
-            w1: [z; N],
-            w2: [z; N],
-            cr: [[z; N]; 6],
-            ci: [[z; N]; 6],
+            w: Aligned([z; N]),
+            coef: Aligned([[z; CPC]; N]),
             t0,
             dt,
             step: 0,
             reanchor: reanchor_every as u64,
         };
+        {
+            let rot = s.rot.0.as_flattened_mut();
+            let w = &mut s.w.0;
+            for (i, c) in components.iter().enumerate() {
+                let (b, l) = (4 * (i / 2), i % 2);
+                let om = c.omega;
+                let (sn, cs) = (om * dt).sin_cos();
+                rot[b + l] = cs;
+                rot[b + 2 + l] = sn;
+                s.omega[i] = om;
+                w[i] = -(om * om);
+            }
+        }
+        let coef = s.coef.0.as_flattened_mut();
         for (i, c) in components.iter().enumerate() {
-            let w = c.omega;
-            s.omega[i] = w;
-            let (sn, cs) = (w * dt).sin_cos();
-            s.rot_c[i] = cs;
-            s.rot_s[i] = sn;
-            s.w1[i] = -w;
-            s.w2[i] = -(w * w);
             for (ch, a) in c.amplitude.iter().enumerate() {
-                s.cr[ch][i] = a.re;
-                s.ci[ch][i] = a.im;
+                let (p, k) = (ch / G, ch % G);
+                let b = K * G * N * p + COEF_BLOCK * (i / 2) + 2 * K * k + i % 2;
+                let w = -c.omega;
+                coef[b] = a.re;
+                coef[b + 2] = a.im;
+                coef[b + 4] = w * a.re;
+                coef[b + 6] = w * a.im;
             }
         }
         s.anchor();
@@ -273,72 +304,197 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
 
     fn anchor(&mut self) {
         let t = self.time();
-        for i in 0..self.used {
-            let (s, c) = (self.omega[i] * t).sin_cos();
-            self.zr[i] = c;
-            self.zi[i] = s;
+        let n = 2 * self.used;
+        for (z, om) in self.z.0.as_flattened_mut()[..n]
+            .chunks_exact_mut(4)
+            .zip(self.omega.chunks_exact(2))
+        {
+            for l in 0..2 {
+                let (s, c) = (om[l] * t).sin_cos();
+                z[l] = c;
+                z[2 + l] = s;
+            }
         }
+    }
+
+    /// Counts one step; `true` if this step re-anchors the phasors.
+    fn tick(&mut self) -> bool {
+        self.step += 1;
+        self.step.is_multiple_of(self.reanchor)
     }
 
     /// Advances one step `Δt`.
     #[inline]
     pub fn advance(&mut self) {
-        self.step += 1;
-        if self.step.is_multiple_of(self.reanchor) {
+        if self.tick() {
             self.anchor();
             return;
         }
-        let n = self.used;
-        let (zr, zi) = (&mut self.zr[..n], &mut self.zi[..n]);
-        for (((r, i), c), s) in zr
-            .iter_mut()
-            .zip(zi.iter_mut())
-            .zip(&self.rot_c[..n])
-            .zip(&self.rot_s[..n])
+        let n = 2 * self.used;
+        for (z, r) in self.z.0.as_flattened_mut()[..n]
+            .chunks_exact_mut(4)
+            .zip(self.rot.0.as_flattened()[..n].chunks_exact(4))
         {
-            let (a, b) = (*r, *i);
-            *r = a * *c - b * *s;
-            *i = a * *s + b * *c;
+            rotate(z, r);
         }
+    }
+
+    /// Advances one step `Δt` and returns the ship motion at the new grid time: the same
+    /// result as [`advance`](Self::advance) then [`motion`](Self::motion), with the phasor
+    /// update fused into the first pass of the sums.
+    #[inline]
+    pub fn advance_and_motion(&mut self) -> ShipMotion<T> {
+        if self.tick() {
+            self.anchor();
+            return self.motion();
+        }
+        let used = self.used;
+        let mut out = [[T::zero(); 6]; 3];
+        for p in 0..6 / G {
+            let acc = if p == 0 {
+                rotate_and_sums(&mut self.z, &self.rot, &self.w, &self.coef, used)
+            } else {
+                sums(&self.z, &self.w, &self.coef, used, p)
+            };
+            acc.store(&mut out, G * p);
+        }
+        to_ship_motion(&out)
     }
 
     /// The ship motion at the current grid time (positions, rates, accelerations).
     #[inline]
     #[must_use]
     pub fn motion(&self) -> ShipMotion<T> {
-        let n = self.used;
-        let zr = &self.zr[..n];
-        let zi = &self.zi[..n];
-        let w1 = &self.w1[..n];
-        let w2 = &self.w2[..n];
         let mut out = [[T::zero(); 6]; 3];
-        for (ch, (cr, ci)) in self.cr.iter().zip(self.ci.iter()).enumerate() {
-            let (cr, ci) = (&cr[..n], &ci[..n]);
-            // p = C z; value += Re p, rate += −ω Im p, acc += −ω² Re p; 4 independent lanes.
-            let (mut v, mut r, mut a) = ([T::zero(); 4], [T::zero(); 4], [T::zero(); 4]);
-            for (((((c_r, c_i), z_r), z_i), o1), o2) in cr
-                .chunks_exact(4)
-                .zip(ci.chunks_exact(4))
-                .zip(zr.chunks_exact(4))
-                .zip(zi.chunks_exact(4))
-                .zip(w1.chunks_exact(4))
-                .zip(w2.chunks_exact(4))
-            {
-                for l in 0..4 {
-                    let pr = c_r[l] * z_r[l] - c_i[l] * z_i[l];
-                    let pi = c_r[l] * z_i[l] + c_i[l] * z_r[l];
-                    v[l] += pr;
-                    r[l] += o1[l] * pi;
-                    a[l] += o2[l] * pr;
-                }
-            }
-            let sum = |x: [T; 4]| (x[0] + x[1]) + (x[2] + x[3]);
-            out[0][ch] = sum(v);
-            out[1][ch] = sum(r);
-            out[2][ch] = sum(a);
+        for p in 0..6 / G {
+            sums(&self.z, &self.w, &self.coef, self.used, p).store(&mut out, G * p);
         }
         to_ship_motion(&out)
     }
+}
+
+/// `z ← z · r` for a block of two phasors (layout of `FixedStepMotion::z`).
+#[inline(always)]
+fn rotate<T: Scalar>(z: &mut [T], r: &[T]) {
+    for l in 0..2 {
+        let (a, b) = (z[l], z[2 + l]);
+        let (c, s) = (r[l], r[2 + l]);
+        z[l] = a * c - b * s;
+        z[2 + l] = a * s + b * c;
+    }
+}
+
+/// A 16-byte aligned array, so that SSE2 instructions may take their operands from memory.
+#[derive(Debug, Clone)]
+#[repr(C, align(16))]
+struct Aligned<A>(A);
+
+/// The coefficients of pass `p` for the first `used` components.
+#[inline(always)]
+fn pass_coefficients<T: Scalar, const N: usize>(
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+    p: usize,
+) -> &[T] {
+    let start = K * G * N * p;
+    &coef.0.as_flattened()[start..start + K * G * used]
+}
+
+/// Two-lane accumulators of value, rate and acceleration of the `G` channels of one pass.
+///
+/// The passes return them with their lanes unsummed, from functions that are not inlined:
+/// adjacent lanes stored side by side are what makes LLVM pack the two lanes of every
+/// operation into one SSE2 register (`mulpd`, `addpd`); summing the lanes in the same function
+/// leads it to pack the channels instead, with a shuffle per operand.
+struct Acc<T> {
+    v: [[T; 2]; G],
+    r: [[T; 2]; G],
+    a: [[T; 2]; G],
+}
+
+impl<T: Scalar> Acc<T> {
+    #[inline(always)]
+    fn new() -> Self {
+        let z = [[T::zero(); 2]; G];
+        Self { v: z, r: z, a: z }
+    }
+
+    /// Adds one block of two components (`z`: 4 scalars, `w`: 2, `c`: [`COEF_BLOCK`]).
+    #[inline(always)]
+    fn add(&mut self, z: &[T], w: &[T], c: &[T]) {
+        let zr = [z[0], z[1]];
+        let zi = [z[2], z[3]];
+        let w2 = [w[0], w[1]];
+        for k in 0..G {
+            let c = &c[2 * K * k..2 * K * k + 2 * K];
+            let re = [c[0] * zr[0] - c[2] * zi[0], c[1] * zr[1] - c[3] * zi[1]];
+            let im = [c[4] * zi[0] + c[6] * zr[0], c[5] * zi[1] + c[7] * zr[1]];
+            for l in 0..2 {
+                self.v[k][l] += re[l];
+                self.r[k][l] += im[l];
+                self.a[k][l] += w2[l] * re[l];
+            }
+        }
+    }
+
+    /// Writes the lane sums into `out`, channels from `ch`.
+    #[inline(always)]
+    fn store(&self, out: &mut [[T; 6]; 3], ch: usize) {
+        for k in 0..G {
+            out[0][ch + k] = self.v[k][0] + self.v[k][1];
+            out[1][ch + k] = self.r[k][0] + self.r[k][1];
+            out[2][ch + k] = self.a[k][0] + self.a[k][1];
+        }
+    }
+}
+
+/// One pass of the sums over the first `used` components: channels `G p` to `G p + G − 1`.
+#[inline(never)]
+fn sums<T: Scalar, const N: usize>(
+    z: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[T; N]>,
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+    p: usize,
+) -> Acc<T> {
+    let n = 2 * used;
+    let mut acc = Acc::new();
+    // two blocks per iteration (`used` is a multiple of 4): half the loop overhead
+    for ((z, w), c) in z.0.as_flattened()[..n]
+        .chunks_exact(8)
+        .zip(w.0[..used].chunks_exact(4))
+        .zip(pass_coefficients(coef, used, p).chunks_exact(2 * COEF_BLOCK))
+    {
+        acc.add(&z[..4], &w[..2], &c[..COEF_BLOCK]);
+        acc.add(&z[4..], &w[2..], &c[COEF_BLOCK..]);
+    }
+    acc
+}
+
+/// The phasor update `z ← z · r` fused with the first pass of the sums.
+#[inline(never)]
+fn rotate_and_sums<T: Scalar, const N: usize>(
+    z: &mut Aligned<[[T; 2]; N]>,
+    r: &Aligned<[[T; 2]; N]>,
+    w: &Aligned<[T; N]>,
+    coef: &Aligned<[[T; CPC]; N]>,
+    used: usize,
+) -> Acc<T> {
+    let n = 2 * used;
+    let mut acc = Acc::new();
+    for (((z, r), w), c) in z.0.as_flattened_mut()[..n]
+        .chunks_exact_mut(8)
+        .zip(r.0.as_flattened()[..n].chunks_exact(8))
+        .zip(w.0[..used].chunks_exact(4))
+        .zip(pass_coefficients(coef, used, 0).chunks_exact(2 * COEF_BLOCK))
+    {
+        let (z0, z1) = z.split_at_mut(4);
+        rotate(z0, &r[..4]);
+        rotate(z1, &r[4..]);
+        acc.add(z0, &w[..2], &c[..COEF_BLOCK]);
+        acc.add(z1, &w[2..], &c[COEF_BLOCK..]);
+    }
+    acc
 }
 
 #[cfg(feature = "std")]
