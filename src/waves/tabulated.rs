@@ -672,11 +672,11 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]> + AsMut<[MotionNode<T>]>> TabulatedMot
         let buf = nodes.as_mut();
         Self::check_grid(t0, dt, buf.len())?;
         let mut fast = FixedStepMotion::<T, N>::new(components, t0, dt, 256)?;
-        let last = buf.len() - 1;
-        for (k, n) in buf.iter_mut().enumerate() {
-            *n = MotionNode::from_motion(&fast.motion());
-            if k < last {
-                fast.advance();
+        // `check_grid` guarantees at least two nodes.
+        if let Some((first, rest)) = buf.split_first_mut() {
+            *first = MotionNode::from_motion(&fast.motion());
+            for n in rest {
+                *n = MotionNode::from_motion(&fast.advance_and_motion());
             }
         }
         Self::new(t0, dt, nodes)
