@@ -37,8 +37,11 @@ fn condition1() -> SineExcitation<f64> {
 /// The same physics written flat in f64 for the paper chain with θ2z = 0, a fixed crane,
 /// constant hoist length and the Condition 1 sine law: the floor the generic code is compared
 /// with. Written as a competent hand-coder would: the crane points precomputed in ship
-/// coordinates (crane-frame point + base offset), `1/m` precomputed, the crate's inlined
-/// `sin_cos` (the fastest available; the platform's two calls cost twice as much).
+/// coordinates (crane-frame point + base offset), `1/m` and the specific force `f_ext/m − g z0`
+/// precomputed, the crate's inlined `sin_cos` (the fastest available; the platform's two calls
+/// cost twice as much). It keeps the library RHS's contract — an error instead of a value for
+/// |cos ψ| below 0.05, a tagline shorter than 1e-9 m, or a non-finite result — but none of its
+/// generality (no yaw, ship translation, slew, luff rates, hoist profile, tension clamping).
 struct Flat {
     /// Points D, F, N, S at θ2y = 45° in ship coordinates (base offset included).
     local: [[f64; 3]; 4],
@@ -47,7 +50,7 @@ struct Flat {
     w: f64,
     l: f64,
     inv_m: f64,
-    g: f64,
+    specific_force: [f64; 3],
     tensions: [f64; 3],
 }
 
@@ -68,13 +71,13 @@ impl Flat {
             w: s.omega(),
             l: 1.2,
             inv_m: 1.0 / 25.0,
-            g: 9.8,
+            specific_force: [0.0, 0.0, -9.8],
             tensions: TENSIONS,
         }
     }
 
     #[inline]
-    fn rhs(&self, t: f64, y: &[f64; 4]) -> [f64; 4] {
+    fn rhs(&self, t: f64, y: &[f64; 4]) -> Result<[f64; 4], ()> {
         let (s, c) = ttas::trig::sin_cos(self.w * t);
         let w2 = self.w * self.w;
         let (a, ad, add) = (self.ax * s, self.ax * self.w * c, -self.ax * w2 * s);
@@ -120,6 +123,9 @@ impl Flat {
         let d_acc = [ad_[0] + wwd[0], ad_[1] + wwd[1], ad_[2] + wwd[2]];
         let (st, ct) = ttas::trig::sin_cos(y[0]);
         let (sp, cp) = ttas::trig::sin_cos(y[1]);
+        if cp.abs() < 0.05 {
+            return Err(()); // the library's singularity threshold
+        }
         let u = [st * cp, -sp, -ct * cp];
         let et = [ct * cp, 0.0, st * cp];
         let ep = [-st * sp, -cp, ct * sp];
@@ -134,20 +140,30 @@ impl Flat {
             let q = pos[k + 1];
             let v = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
             let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let long_enough = n >= 1e-9; // the library's minimum line length; false for NaN
+            if !long_enough {
+                return Err(());
+            }
             let tk = self.tensions[k] / n;
             f[0] += v[0] * tk;
             f[1] += v[1] * tk;
             f[2] += v[2] * tk;
         }
+        // The constant specific force f_ext/m − g z0 (f_ext = 0 here, a parameter as in the
+        // library).
+        let c = self.specific_force;
         let acc = [
-            f[0] * self.inv_m - d_acc[0],
-            f[1] * self.inv_m - d_acc[1],
-            f[2] * self.inv_m - self.g - d_acc[2],
+            f[0] * self.inv_m + (c[0] - d_acc[0]),
+            f[1] * self.inv_m + (c[1] - d_acc[1]),
+            f[2] * self.inv_m + (c[2] - d_acc[2]),
         ];
         let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
         let theta_acc = dot(acc, et) / (self.l * cp * cp) + 2.0 * sp / cp * y[2] * y[3];
         let psi_acc = dot(acc, ep) / self.l - sp * cp * y[2] * y[2];
-        [y[2], y[3], theta_acc, psi_acc]
+        if !(theta_acc.is_finite() && psi_acc.is_finite()) {
+            return Err(());
+        }
+        Ok([y[2], y[3], theta_acc, psi_acc])
     }
 }
 
@@ -184,7 +200,7 @@ fn rhs(c: &mut Criterion) {
     let flat = Flat::new();
     let yf = [y4[0], y4[1], y4[2], y4[3]];
     // The floor must compute the same thing (checked here so the bench cannot drift).
-    let ref_d = flat.rhs(1.3, &yf);
+    let ref_d = flat.rhs(1.3, &yf).unwrap();
     sys4.rhs(1.3, &y4, &mut d4).unwrap();
     for k in 0..4 {
         assert!(

@@ -137,6 +137,8 @@ pub struct SwingParams<T: Scalar> {
     inv_mass: T,
     gravity: T,
     external_force: Vector3<T>,
+    /// `f_ext/m − g z0`: the constant part of the payload's specific force.
+    specific_force: Vector3<T>,
     min_cos_psi: T,
 }
 
@@ -153,11 +155,13 @@ impl<T: Scalar> SwingParams<T> {
     /// ```
     pub fn new(mass: T, gravity: T) -> Result<Self, ParamError> {
         let mass = check::positive("mass", mass)?;
+        let gravity = check::positive("gravity", gravity)?;
         Ok(Self {
             mass,
             inv_mass: T::one() / mass,
-            gravity: check::positive("gravity", gravity)?,
+            gravity,
             external_force: Vector3::zeros(),
+            specific_force: Vector3::new(T::zero(), T::zero(), -gravity),
             min_cos_psi: lit(0.05),
         })
     }
@@ -175,6 +179,7 @@ impl<T: Scalar> SwingParams<T> {
             inv_mass: lit(1.0 / 25.0),
             gravity: lit(9.8),
             external_force: Vector3::zeros(),
+            specific_force: Vector3::new(T::zero(), T::zero(), -lit::<T>(9.8)),
             min_cos_psi: lit(0.05),
         }
     }
@@ -195,6 +200,7 @@ impl<T: Scalar> SwingParams<T> {
             check::finite("external_force", *x)?;
         }
         self.external_force = f;
+        self.specific_force = f * self.inv_mass - Vector3::z() * self.gravity;
         Ok(self)
     }
 
@@ -612,17 +618,19 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let [l, l_dot, l_dd] = pre.hoist;
         let (sin_psi, cos_psi) = (pre.sin_psi, pre.cos_psi);
         let m = self.params.mass;
-        let a = (resultant + self.params.external_force) * self.params.inv_mass
-            - Vector3::z() * self.params.gravity
-            - d_acc;
+        // a = (f + f_ext)/m − g z0 − D̈, with the constant part precomputed.
+        let a = resultant * self.params.inv_mass + (self.params.specific_force - d_acc);
         let inv_l = T::one() / l;
         let two = lit::<T>(2.0);
-        let theta_acc = a.dot(&pre.e_theta) * inv_l / (cos_psi * cos_psi)
-            - two * l_dot * inv_l * theta_dot
+        let mut theta_acc = a.dot(&pre.e_theta) * inv_l / (cos_psi * cos_psi)
             + two * sin_psi / cos_psi * theta_dot * psi_dot;
-        let psi_acc = a.dot(&pre.e_psi) * inv_l
-            - two * l_dot * inv_l * psi_dot
-            - sin_psi * cos_psi * theta_dot * theta_dot;
+        let mut psi_acc = a.dot(&pre.e_psi) * inv_l - sin_psi * cos_psi * theta_dot * theta_dot;
+        if !l_dot.is_zero() {
+            // Hoisting or lowering: −2 l̇/l θ̇ and −2 l̇/l ψ̇ (zero for a constant length).
+            let k = two * l_dot * inv_l;
+            theta_acc -= k * theta_dot;
+            psi_acc -= k * psi_dot;
+        }
         let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
         let hoist_tension = m * a.dot(&pre.u) + m * l * omega2 - m * l_dd;
         (theta_acc, psi_acc, hoist_tension, a)
