@@ -278,11 +278,11 @@ fn run60_tol<S: ShipMotionSource<f64>>(ship: S, dopri: bool, atol: f64) -> Swing
 }
 
 /// Node spacing of the quintic Hermite motion table [s]. ω ≤ 2 rad/s in the documented sea:
-/// measured errors against direct evaluation (`tests/waves_tabulated.rs`) 8e-14 (position),
-/// 7e-12 (rate), 1e-9 (acceleration) of each channel's scale at 0.05 s; 0.02 s reaches rounding
-/// level (1e-14, 8e-13, 2e-10) but its build (3001 nodes by the phasor recurrence, ≈ 5.5 ms)
-/// costs more than a whole Dopri5 run.
-const TABLE_DT: f64 = 0.05;
+/// measured errors against direct evaluation (`tests/waves_tabulated.rs`) at 0.1 s: 5e-12
+/// (position), 2e-10 (rate), 1.7e-8 (acceleration) of each channel's scale — far below any model
+/// error; 0.05 s gives 8e-14, 7e-12, 1e-9 but doubles the build (≈ 1.3 ms against 0.64 ms),
+/// which is most of a Dopri5 run's cost.
+const TABLE_DT: f64 = 0.1;
 
 /// The irregular sea tabulated over the 60 s run plus 1 s margin, nodes by the phasor
 /// recurrence (`FixedStepMotion`, as `VesselMotion::fixed_step` builds it).

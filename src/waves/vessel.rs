@@ -102,7 +102,7 @@ impl<T: Scalar> MotionComponent<T> {
 fn evaluate<T: Scalar>(components: &[MotionComponent<T>], t: T) -> ShipMotion<T> {
     let mut q = [[T::zero(); 6]; 3];
     for c in components {
-        let (s, co) = (c.omega * t).sin_cos();
+        let (s, co) = crate::trig::sin_cos(c.omega * t);
         let w = c.omega;
         for (ch, a) in c.amplitude.iter().enumerate() {
             let v = a.re * co - a.im * s;
@@ -310,7 +310,7 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
             .zip(self.omega.chunks_exact(2))
         {
             for l in 0..2 {
-                let (s, c) = (om[l] * t).sin_cos();
+                let (s, c) = crate::trig::sin_cos(om[l] * t);
                 z[l] = c;
                 z[2 + l] = s;
             }
