@@ -91,6 +91,75 @@ fn mounted_step<T: Scalar>(
     with_lines(d, &exits, payload)
 }
 
+/// The paper's state written flat in f64 — the floor for the mounted-paper bench: crane points
+/// D, F, N, S precomputed in ship coordinates (Table 1 at θ2y = 45°, base offset included), the
+/// ship's roll and pitch with rates and accelerations, no yaw or translation; D and the exits
+/// with position, velocity, acceleration, and the three tagline lengths and rates. Same
+/// `sin_cos` as the crate (the fastest available).
+struct FlatKinematics {
+    local: [[f64; 3]; 4],
+}
+
+type V3 = [f64; 3];
+
+impl FlatKinematics {
+    fn new() -> Self {
+        let k = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
+        let v = |p: Vector3<f64>| [p.x, p.y, p.z];
+        Self {
+            local: [
+                v(k.jib_head.position),
+                v(k.exits[0].position),
+                v(k.exits[1].position),
+                v(k.exits[2].position),
+            ],
+        }
+    }
+
+    /// `angles = [a, ȧ, ä, b, ḃ, b̈]` (rotation about x, then y), payload position and
+    /// velocity; returns D's motion and the three lengths and rates.
+    #[inline]
+    fn step(&self, angles: &[f64; 6], payload: &[V3; 2]) -> ([V3; 3], [f64; 6]) {
+        let [a, ad, add, b, bd, bdd] = *angles;
+        let (sa, ca) = ttas::trig::sin_cos(a);
+        let (sb, cb) = ttas::trig::sin_cos(b);
+        let r = [[cb, sb * sa, sb * ca], [0.0, ca, -sa], [-sb, cb * sa, cb * ca]];
+        let om = [cb * ad, bd, -sb * ad];
+        let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
+        let cross = |u: V3, v: V3| {
+            [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ]
+        };
+        let add3 = |u: V3, v: V3| [u[0] + v[0], u[1] + v[1], u[2] + v[2]];
+        let rot = |v: V3| {
+            [
+                r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+                r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+                r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
+            ]
+        };
+        let mut motion = [[[0.0; 3]; 3]; 4];
+        for (m, p) in motion.iter_mut().zip(&self.local) {
+            let rp = rot(*p);
+            let w_rp = cross(om, rp);
+            *m = [rp, w_rp, add3(cross(al, rp), cross(om, w_rp))];
+        }
+        let mut lines = [0.0; 6];
+        for k in 0..3 {
+            let q = &motion[k + 1];
+            let d = [q[0][0] - payload[0][0], q[0][1] - payload[0][1], q[0][2] - payload[0][2]];
+            let dv = [q[1][0] - payload[1][0], q[1][1] - payload[1][1], q[1][2] - payload[1][2]];
+            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            lines[k] = len;
+            lines[k + 3] = (d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / len;
+        }
+        (motion[0], lines)
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let (ship, config, payload) = state::<f64>();
     for (name, order) in [
@@ -133,6 +202,31 @@ fn bench(c: &mut Criterion) {
                 black_box(&payload),
             )
         });
+    });
+    // Its flat floor (positions, velocities, accelerations of D, F, N, S; lengths and rates),
+    // checked against the mounted path so the two cannot drift apart.
+    let flat = FlatKinematics::new();
+    let s = &paper_ship;
+    let angles = [
+        s.angle.x,
+        s.angle_rate.x,
+        s.angle_acc.x,
+        s.angle.y,
+        s.angle_rate.y,
+        s.angle_acc.y,
+    ];
+    let pl = [
+        [payload.position.x, payload.position.y, payload.position.z],
+        [payload.velocity.x, payload.velocity.y, payload.velocity.z],
+    ];
+    let (d_flat, l_flat) = flat.step(&angles, &pl);
+    let (d_lib, l_lib) = mounted_step(&paper, &paper_ship, &payload);
+    assert!((d_flat[2][0] - d_lib.acceleration.x).abs() < 1e-12);
+    for k in 0..6 {
+        assert!((l_flat[k] - l_lib[k]).abs() < 1e-12, "{l_flat:?} vs {l_lib:?}");
+    }
+    c.bench_function("kinematics_step_f64_paper_flat_floor", |b| {
+        b.iter(|| flat.step(black_box(&angles), black_box(&pl)));
     });
     let crane = Crane::<f64>::paper();
     c.bench_function("crane_kinematics_only_f64", |b| {
