@@ -16,7 +16,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use ttas::frames::{ChainOrder, CraneConfig, PointMotion, ShipMotion};
 use ttas::geometry::{Crane, MountedCrane};
-use ttas::tagline::taglines;
+use ttas::tagline::{length_and_rate, taglines};
 use ttas::{lit, Scalar};
 
 /// A representative moving state: all ship angles, rates and accelerations non-zero, ship
@@ -117,13 +117,18 @@ impl FlatKinematics {
     }
 
     /// `angles = [a, ȧ, ä, b, ḃ, b̈]` (rotation about x, then y), payload position and
-    /// velocity; returns D's motion and the three lengths and rates.
+    /// velocity; returns the motion of D, F, N, S and the three lengths and rates (all of it,
+    /// so that nothing the issue asks for is optimised away).
     #[inline]
-    fn step(&self, angles: &[f64; 6], payload: &[V3; 2]) -> ([V3; 3], [f64; 6]) {
+    fn step(&self, angles: &[f64; 6], payload: &[V3; 2]) -> ([[V3; 3]; 4], [f64; 6]) {
         let [a, ad, add, b, bd, bdd] = *angles;
         let (sa, ca) = ttas::trig::sin_cos(a);
         let (sb, cb) = ttas::trig::sin_cos(b);
-        let r = [[cb, sb * sa, sb * ca], [0.0, ca, -sa], [-sb, cb * sa, cb * ca]];
+        let r = [
+            [cb, sb * sa, sb * ca],
+            [0.0, ca, -sa],
+            [-sb, cb * sa, cb * ca],
+        ];
         let om = [cb * ad, bd, -sb * ad];
         let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
         let cross = |u: V3, v: V3| {
@@ -150,13 +155,21 @@ impl FlatKinematics {
         let mut lines = [0.0; 6];
         for k in 0..3 {
             let q = &motion[k + 1];
-            let d = [q[0][0] - payload[0][0], q[0][1] - payload[0][1], q[0][2] - payload[0][2]];
-            let dv = [q[1][0] - payload[1][0], q[1][1] - payload[1][1], q[1][2] - payload[1][2]];
+            let d = [
+                q[0][0] - payload[0][0],
+                q[0][1] - payload[0][1],
+                q[0][2] - payload[0][2],
+            ];
+            let dv = [
+                q[1][0] - payload[1][0],
+                q[1][1] - payload[1][1],
+                q[1][2] - payload[1][2],
+            ];
             let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
             lines[k] = len;
             lines[k + 3] = (d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / len;
         }
-        (motion[0], lines)
+        (motion, lines)
     }
 }
 
@@ -203,6 +216,22 @@ fn bench(c: &mut Criterion) {
             )
         });
     });
+    // The same through `tagline::length_and_rate` (the issue's outputs: lengths and rates, no
+    // directions or L̈).
+    c.bench_function("kinematics_step_f64_mounted_paper_lengths_rates", |b| {
+        b.iter(|| {
+            let (d, exits) = black_box(&paper).kinematics(black_box(&paper_ship));
+            let p = black_box(&payload);
+            let mut out = [0.0; 6];
+            for (k, e) in exits.iter().enumerate() {
+                if let Ok((l, r)) = length_and_rate(e, p) {
+                    out[k] = l;
+                    out[k + 3] = r;
+                }
+            }
+            (d, exits, out)
+        });
+    });
     // Its flat floor (positions, velocities, accelerations of D, F, N, S; lengths and rates),
     // checked against the mounted path so the two cannot drift apart.
     let flat = FlatKinematics::new();
@@ -221,9 +250,12 @@ fn bench(c: &mut Criterion) {
     ];
     let (d_flat, l_flat) = flat.step(&angles, &pl);
     let (d_lib, l_lib) = mounted_step(&paper, &paper_ship, &payload);
-    assert!((d_flat[2][0] - d_lib.acceleration.x).abs() < 1e-12);
+    assert!((d_flat[0][2][0] - d_lib.acceleration.x).abs() < 1e-12);
     for k in 0..6 {
-        assert!((l_flat[k] - l_lib[k]).abs() < 1e-12, "{l_flat:?} vs {l_lib:?}");
+        assert!(
+            (l_flat[k] - l_lib[k]).abs() < 1e-12,
+            "{l_flat:?} vs {l_lib:?}"
+        );
     }
     c.bench_function("kinematics_step_f64_paper_flat_floor", |b| {
         b.iter(|| flat.step(black_box(&angles), black_box(&pl)));

@@ -129,6 +129,47 @@ fn diagnose<T: Scalar>(
     }
 }
 
+/// Length `L = |Q − P|` and length rate `L̇ = (Q − P)·(Q̇ − Ṗ)/L` of one tagline only — what a
+/// winch speed limit needs each step — without the direction and `L̈` of [`tagline`].
+///
+/// # Errors
+/// As [`tagline`]: [`KinematicsError::NonFinite`] for a non-finite input,
+/// [`KinematicsError::ZeroLength`] below [`MIN_LINE_LENGTH`], [`KinematicsError::Overflow`].
+///
+/// # Example
+/// ```
+/// use ttas::{frames::PointMotion, tagline::{length_and_rate, tagline}};
+/// use nalgebra::Vector3;
+/// let mut p = PointMotion::at_rest(Vector3::new(0.3, 0.1, 0.0));
+/// p.velocity = Vector3::new(0.2, 0.0, -1.0);
+/// let q = PointMotion::at_rest(Vector3::new(0.0, 0.0, 2.0));
+/// let (l, rate) = length_and_rate(&q, &p).unwrap();
+/// let full = tagline(&q, &p).unwrap();
+/// assert!((l - full.length).abs() < 1e-15 && (rate - full.rate).abs() < 1e-15);
+/// ```
+#[inline(always)]
+pub fn length_and_rate<T: Scalar>(
+    exit: &PointMotion<T>,
+    payload: &PointMotion<T>,
+) -> Result<(T, T), KinematicsError> {
+    let d = exit.position - payload.position;
+    let dv = exit.velocity - payload.velocity;
+    let length = d.norm();
+    let rate = d.dot(&dv) / length;
+    // As in `tagline`: one test on the hot path (every position and velocity component enters
+    // `length` or `rate`), the diagnosis off it. Accelerations are not used here.
+    let long_enough = length >= lit::<T>(MIN_LINE_LENGTH); // false for NaN
+    if long_enough && length.is_finite() && rate.is_finite() {
+        Ok((length, rate))
+    } else {
+        let at_rest = |m: &PointMotion<T>| PointMotion {
+            acceleration: Vector3::zeros(),
+            ..*m
+        };
+        Err(diagnose(&at_rest(exit), &at_rest(payload), length, rate))
+    }
+}
+
 /// Kinematics of the three taglines from the payload to the exits F, N, S.
 ///
 /// # Errors

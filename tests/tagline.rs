@@ -259,3 +259,46 @@ fn table1_pure_luffing() {
     );
     assert!(l[1].rate < 0.0); // the payload follows D, which swings up towards N: II shortens
 }
+
+/// A motion component drawn from ordinary values and the non-finite ones.
+fn component() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => -5.0..5.0f64,
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(1e200),
+    ]
+}
+
+fn point() -> impl Strategy<Value = PointMotion<f64>> {
+    proptest::array::uniform9(component()).prop_map(|c| PointMotion {
+        position: Vector3::new(c[0], c[1], c[2]),
+        velocity: Vector3::new(c[3], c[4], c[5]),
+        acceleration: Vector3::new(c[6], c[7], c[8]),
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    /// `length_and_rate` is `tagline` without direction and L̈: the same length and rate to
+    /// rounding (the rate is `d·dv/L` instead of `(d/L)·dv`: 4 ε relative), and the same error
+    /// whenever the accelerations play no part (they are ignored here) — except an overflow of
+    /// L̈ alone, which only `tagline` computes.
+    #[test]
+    fn length_and_rate_matches_tagline(exit in point(), payload in point()) {
+        let lean = ttas::tagline::length_and_rate(&exit, &payload);
+        let still = |m: &PointMotion<f64>| PointMotion { acceleration: Vector3::zeros(), ..*m };
+        let full = tagline(&still(&exit), &still(&payload));
+        match (lean, full) {
+            (Ok((l, r)), Ok(f)) => {
+                prop_assert!((l - f.length).abs() <= 4.0 * f64::EPSILON * f.length);
+                prop_assert!((r - f.rate).abs() <= 4.0 * f64::EPSILON * (f.rate.abs() + f.length));
+            }
+            (Err(a), Err(b)) => prop_assert_eq!(a, b),
+            // L̈ (|dv|², which `length_and_rate` does not form) may overflow alone.
+            (Ok(_), Err(ttas::KinematicsError::Overflow { quantity: "acceleration" })) => {}
+            (a, b) => prop_assert!(false, "{a:?} vs {b:?}"),
+        }
+    }
+}
