@@ -846,9 +846,12 @@ impl<T: Scalar> MountedCrane<T> {
         &self.config
     }
 
-    /// Inertial motion of a ship-frame point `p` (index into `points`).
+    /// Inertial motion of a ship-frame point `p` (index into `points`); `MOVING` adds the
+    /// terms of the point's motion relative to the ship. The flag is a const parameter so each
+    /// caller branches once and every point's code is straight-line (a per-point branch cost
+    /// ≈ 10 % of the RHS, measured in `benches/swing.rs`).
     #[inline(always)]
-    fn carry(&self, ship: &FrameMotion<T>, k: usize) -> PointMotion<T> {
+    fn carry<const MOVING: bool>(&self, ship: &FrameMotion<T>, k: usize) -> PointMotion<T> {
         let p = &self.points[k];
         let r = &ship.rotation;
         let o = &ship.origin;
@@ -859,12 +862,27 @@ impl<T: Scalar> MountedCrane<T> {
             velocity: o.velocity + w_rp,
             acceleration: o.acceleration + ship.alpha.cross(&rp) + ship.omega.cross(&w_rp),
         };
-        if self.moving {
+        if MOVING {
             let rv = r * p.velocity;
             m.velocity += rv;
             m.acceleration += ship.omega.cross(&rv) * lit::<T>(2.0) + r * p.acceleration;
         }
         m
+    }
+
+    #[inline(always)]
+    fn carry_all<const MOVING: bool>(
+        &self,
+        f: &FrameMotion<T>,
+    ) -> (PointMotion<T>, [PointMotion<T>; 3]) {
+        (
+            self.carry::<MOVING>(f, 0),
+            [
+                self.carry::<MOVING>(f, 1),
+                self.carry::<MOVING>(f, 2),
+                self.carry::<MOVING>(f, 3),
+            ],
+        )
     }
 
     /// Jib head D and exits F, N, S (position, velocity, acceleration, inertial) for a ship
@@ -876,10 +894,11 @@ impl<T: Scalar> MountedCrane<T> {
     #[must_use]
     pub fn kinematics(&self, ship: &ShipMotion<T>) -> (PointMotion<T>, [PointMotion<T>; 3]) {
         let f = ship.frame();
-        (
-            self.carry(&f, 0),
-            [self.carry(&f, 1), self.carry(&f, 2), self.carry(&f, 3)],
-        )
+        if self.moving {
+            self.carry_all::<true>(&f)
+        } else {
+            self.carry_all::<false>(&f)
+        }
     }
 
     /// The lean variant for a right-hand side: D's full motion and the exits' positions only.
@@ -898,14 +917,16 @@ impl<T: Scalar> MountedCrane<T> {
         let r = &ship.rotation;
         let o = ship.origin.position;
         let e = &self.points;
-        (
-            self.carry(ship, 0),
-            [
-                o + r * e[1].position,
-                o + r * e[2].position,
-                o + r * e[3].position,
-            ],
-        )
+        let exits = [
+            o + r * e[1].position,
+            o + r * e[2].position,
+            o + r * e[3].position,
+        ];
+        if self.moving {
+            (self.carry::<true>(ship, 0), exits)
+        } else {
+            (self.carry::<false>(ship, 0), exits)
+        }
     }
 }
 
