@@ -914,19 +914,30 @@ impl<T: Scalar> MountedCrane<T> {
     #[inline(always)]
     #[must_use]
     pub fn jib_head_and_exits(&self, ship: &FrameMotion<T>) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        if self.moving {
+            self.place::<true>(ship)
+        } else {
+            self.place::<false>(ship)
+        }
+    }
+
+    /// [`MountedCrane::jib_head_and_exits`] for a known `moving` (no branch inside).
+    #[inline(always)]
+    fn place<const MOVING: bool>(
+        &self,
+        ship: &FrameMotion<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3]) {
         let r = &ship.rotation;
         let o = ship.origin.position;
         let e = &self.points;
-        let exits = [
-            o + r * e[1].position,
-            o + r * e[2].position,
-            o + r * e[3].position,
-        ];
-        if self.moving {
-            (self.carry::<true>(ship, 0), exits)
-        } else {
-            (self.carry::<false>(ship, 0), exits)
-        }
+        (
+            self.carry::<MOVING>(ship, 0),
+            [
+                o + r * e[1].position,
+                o + r * e[2].position,
+                o + r * e[3].position,
+            ],
+        )
     }
 }
 
