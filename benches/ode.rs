@@ -156,19 +156,7 @@ fn rk4_overhead(c: &mut Criterion) {
         let h = 1e-3;
         b.iter(|| {
             let y = black_box(&mut y);
-            let mut k1 = SVector::zeros();
-            let mut k2 = SVector::zeros();
-            let mut k3 = SVector::zeros();
-            let mut k4 = SVector::zeros();
-            Coupled.rhs(t, y, &mut k1).unwrap();
-            Coupled
-                .rhs(t + 0.5 * h, &(*y + k1 * (0.5 * h)), &mut k2)
-                .unwrap();
-            Coupled
-                .rhs(t + 0.5 * h, &(*y + k2 * (0.5 * h)), &mut k3)
-                .unwrap();
-            Coupled.rhs(t + h, &(*y + k3 * h), &mut k4).unwrap();
-            *y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+            *y = handwritten_rk4(t, y, h);
             t += h;
         })
     });
