@@ -140,7 +140,7 @@ fn diagnose<T: Scalar>(
 /// ```
 /// use ttas::{frames::PointMotion, tagline::{length_and_rate, tagline}};
 /// use nalgebra::Vector3;
-/// let mut p = PointMotion::at_rest(Vector3::new(0.3, 0.1, 0.0));
+/// let mut p = PointMotion::at_rest(Vector3::new(0.3_f64, 0.1, 0.0));
 /// p.velocity = Vector3::new(0.2, 0.0, -1.0);
 /// let q = PointMotion::at_rest(Vector3::new(0.0, 0.0, 2.0));
 /// let (l, rate) = length_and_rate(&q, &p).unwrap();
