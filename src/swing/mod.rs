@@ -485,10 +485,15 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// The angular accelerations and hoist tension only: what the ODE right-hand side needs.
     ///
     /// This is the lean path: it computes the jib head's motion and the exit points' positions
-    /// only ([`Crane::jib_head_and_exits`]) and the tagline directions, not their rates.
+    /// only ([`MountedCrane::jib_head_and_exits`] when the crane frame is fixed in the ship,
+    /// [`Crane::jib_head_and_exits`] otherwise) and the tagline directions, not their rates. It
+    /// does not check `t` and `q` up front: a non-finite input reaches θ̈ or ψ̈ through IEEE
+    /// arithmetic and is reported there.
     ///
     /// # Errors
-    /// As [`SwingModel::evaluate`].
+    /// As [`SwingModel::evaluate`], for the same inputs; with a non-finite input the variant may
+    /// differ ([`SwingError::Singular`] when ψ is also singular, where `evaluate` reports
+    /// [`SwingError::NonFinite`] first).
     ///
     /// # Example
     /// ```
