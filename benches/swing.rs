@@ -45,10 +45,13 @@ fn condition1() -> SineExcitation<f64> {
 struct Flat {
     /// Points D, F, N, S at θ2y = 45° in ship coordinates (base offset included).
     local: [[f64; 3]; 4],
+    /// F − D, N − D, S − D in ship coordinates.
+    offsets: [[f64; 3]; 3],
     ax: f64,
     ay: f64,
     w: f64,
     l: f64,
+    inv_l: f64,
     inv_m: f64,
     specific_force: [f64; 3],
     tensions: [f64; 3],
@@ -64,12 +67,22 @@ impl Flat {
             [v.x, v.y, v.z]
         };
         let s = condition1();
+        let local = [p(PointId::D), p(PointId::F), p(PointId::N), p(PointId::S)];
+        let offset = |k: usize| {
+            [
+                local[k][0] - local[0][0],
+                local[k][1] - local[0][1],
+                local[k][2] - local[0][2],
+            ]
+        };
         Self {
-            local: [p(PointId::D), p(PointId::F), p(PointId::N), p(PointId::S)],
+            local,
+            offsets: [offset(1), offset(2), offset(3)],
             ax: s.amp_x(),
             ay: s.amp_y(),
             w: s.omega(),
             l: 1.2,
+            inv_l: 1.0 / 1.2,
             inv_m: 1.0 / 25.0,
             specific_force: [0.0, 0.0, -9.8],
             tensions: TENSIONS,
@@ -113,9 +126,10 @@ impl Flat {
                 r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2],
             ]
         };
-        // Crane points relative to the rotation centre: R p (a fixed crane).
-        let pos = self.local.map(rot);
-        let d = pos[0];
+        // Crane points relative to the rotation centre: R p (a fixed crane); the exits seen
+        // from the jib head, R (Q_i − D), for the lines Q_i − P = R (Q_i − D) − l u.
+        let d = rot(self.local[0]);
+        let offsets = self.offsets.map(rot);
         let wd = cross(om, d);
         let d_vel = wd;
         let wwd = cross(om, wd);
@@ -130,15 +144,12 @@ impl Flat {
         let et = [ct * cp, 0.0, st * cp];
         let ep = [-st * sp, -cp, ct * sp];
         let _ = d_vel;
-        let p = [
-            d[0] + self.l * u[0],
-            d[1] + self.l * u[1],
-            d[2] + self.l * u[2],
-        ];
+        let lu = [self.l * u[0], self.l * u[1], self.l * u[2]];
+        // Off the force path: 1/(l cos²ψ) depends on ψ only.
+        let inv_l_cp2 = self.inv_l / (cp * cp);
         let mut f = [0.0; 3];
-        for k in 0..3 {
-            let q = pos[k + 1];
-            let v = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        for (k, o) in offsets.iter().enumerate() {
+            let v = [o[0] - lu[0], o[1] - lu[1], o[2] - lu[2]];
             let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             let long_enough = n >= 1e-9; // the library's minimum line length; false for NaN
             if !long_enough {
@@ -158,8 +169,8 @@ impl Flat {
             f[2] * self.inv_m + (c[2] - d_acc[2]),
         ];
         let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-        let theta_acc = dot(acc, et) / (self.l * cp * cp) + 2.0 * sp / cp * y[2] * y[3];
-        let psi_acc = dot(acc, ep) / self.l - sp * cp * y[2] * y[2];
+        let theta_acc = dot(acc, et) * inv_l_cp2 + 2.0 * sp / cp * y[2] * y[3];
+        let psi_acc = dot(acc, ep) * self.inv_l - sp * cp * y[2] * y[2];
         if !(theta_acc.is_finite() && psi_acc.is_finite()) {
             return Err(());
         }

@@ -795,6 +795,8 @@ pub struct MountedCrane<T: Scalar> {
     config: CraneConfig<T>,
     /// D, F, N, S relative to the ship frame (origin O1, ship axes).
     points: [PointMotion<T>; 4],
+    /// `F − D`, `N − D`, `S − D` in ship axes (the tagline exits seen from the jib head).
+    offsets: [Vector3<T>; 3],
     /// Whether the points move relative to the ship (non-zero slew or luff rates).
     moving: bool,
 }
@@ -818,10 +820,12 @@ impl<T: Scalar> MountedCrane<T> {
         let moving = points.iter().any(|p| {
             !(p.velocity.iter().all(|x| x.is_zero()) && p.acceleration.iter().all(|x| x.is_zero()))
         });
+        let offsets = [1, 2, 3].map(|k| points[k].position - points[0].position);
         Some(Self {
             crane,
             config,
             points,
+            offsets,
             moving,
         })
     }
@@ -919,6 +923,39 @@ impl<T: Scalar> MountedCrane<T> {
         } else {
             self.place::<false>(ship)
         }
+    }
+
+    /// Jib head D (position, velocity, acceleration, inertial) and the exits seen from it,
+    /// `Q_i − D` (inertial axes) for `Q_i = F, N, S`: the ship's translation cancels from the
+    /// differences, so a right-hand side that needs the tagline vectors
+    /// `Q_i − P = (Q_i − D) − l·u` never forms the exits' absolute positions.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::geometry::{Crane, MountedCrane};
+    /// use ttas::frames::{CraneConfig, ShipMotion};
+    /// let mounted = MountedCrane::new(Crane::<f64>::paper(), CraneConfig::paper()).unwrap();
+    /// let frame = ShipMotion::sine_xy(0.05, 0.1, 1.0, 0.3).frame();
+    /// let (d, exits) = mounted.jib_head_and_exits(&frame);
+    /// let (d2, offsets) = mounted.jib_head_and_exit_offsets(&frame);
+    /// assert_eq!(d, d2);
+    /// for (q, o) in exits.iter().zip(&offsets) {
+    ///     assert!((q - d.position - o).norm() < 1e-15);
+    /// }
+    /// ```
+    #[inline(always)]
+    #[must_use]
+    pub fn jib_head_and_exit_offsets(
+        &self,
+        ship: &FrameMotion<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        let r = &ship.rotation;
+        let d = if self.moving {
+            self.carry::<true>(ship, 0)
+        } else {
+            self.carry::<false>(ship, 0)
+        };
+        (d, self.offsets.map(|o| r * o))
     }
 
     /// [`MountedCrane::jib_head_and_exits`] for a known `moving` (no branch inside).

@@ -220,6 +220,14 @@ proptest! {
             let (d, exits) = mounted.kinematics(&ship);
             let (d_lean, exit_pos) = mounted.jib_head_and_exits(&ship.frame());
             prop_assert_eq!(d, d_lean);
+            // The exits seen from the jib head (no ship translation in them) equal the
+            // differences of the general chain's inertial points, to rounding of the positions.
+            let (d_off, offsets) = mounted.jib_head_and_exit_offsets(&ship.frame());
+            prop_assert_eq!(d, d_off);
+            for (o, g) in offsets.iter().zip(&k.exits) {
+                let diff = g.position - k.jib_head.position;
+                prop_assert!((o - diff).amax() <= 1e-13 * (1.0 + k.jib_head.position.amax()));
+            }
             let general = [k.jib_head, k.exits[0], k.exits[1], k.exits[2]];
             for (i, (f, g)) in [d, exits[0], exits[1], exits[2]].iter().zip(general).enumerate() {
                 prop_assert!((f.position - g.position).amax() <= 1e-13 * (1.0 + g.position.amax()));

@@ -526,17 +526,25 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<[T; 3], SwingError> {
-        let pre = self.prepare::<false>(t, q)?;
+        // The ship's motion first: its chain (t → sin ωt → the ship's rotation → D̈ and the
+        // exits) is the longest of the RHS, so it is issued before the swing angles' (measured:
+        // 113 → 107 ns; issuing the crane transport first as well is slower, 117 ns).
         let ship = self.ship.ship_motion(t);
-        let (d, exits) = match &self.mount {
-            Some(mount) => mount.jib_head_and_exits(&ship.frame()),
-            None => self.crane.jib_head_and_exits(&ship, &self.config),
+        let pre = self.prepare::<false>(t, q)?;
+        // The lines from the jib head's frame: Q_i − P = (Q_i − D) − l·u (the ship's
+        // translation and D's position drop out).
+        let (d, offsets) = match &self.mount {
+            Some(mount) => mount.jib_head_and_exit_offsets(&ship.frame()),
+            None => {
+                let (d, exits) = self.crane.jib_head_and_exits(&ship, &self.config);
+                (d, exits.map(|q| q - d.position))
+            }
         };
-        let p = d.position + pre.u * pre.hoist[0];
+        let lu = pre.u * pre.hoist[0];
         let min = lit::<T>(crate::tagline::MIN_LINE_LENGTH);
         let mut resultant = Vector3::zeros();
-        for (q_i, &t_i) in exits.iter().zip(tensions) {
-            let v = q_i - p;
+        for (o_i, &t_i) in offsets.iter().zip(tensions) {
+            let v = o_i - lu;
             let n = v.norm();
             // One comparison on the hot path; NaN (from a non-finite input) and infinite
             // lengths end in `NonFinite`.
@@ -554,8 +562,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
                     SwingError::NonFinite { t: to_f64(t) }
                 });
             }
-            // Unit vector first: `v·(T/n)` could overflow for a huge T and a short line.
-            resultant += (v * (T::one() / n)) * t_i.max(T::zero());
+            // `T/n` first: one multiply fewer after the square root than `(v/n)·T` (a tension
+            // beyond `n·MAX` overflows to an error, in `evaluate` alike).
+            resultant += v * (t_i.max(T::zero()) / n);
         }
         let (theta_acc, psi_acc, hoist_tension, _) =
             self.dynamics(q, &pre, &d.acceleration, &resultant);
@@ -625,10 +634,14 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let m = self.params.mass;
         // a = (f + f_ext)/m − g z0 − D̈, with the constant part precomputed.
         let a = resultant * self.params.inv_mass + (self.params.specific_force - d_acc);
-        let inv_l = T::one() / l;
+        // One division, off the force path (it needs ψ and l only): 1/(l cos²ψ), and 1/l
+        // from it.
+        let cos2 = cos_psi * cos_psi;
+        let inv_l_cos2 = T::one() / (l * cos2);
+        let inv_l = inv_l_cos2 * cos2;
         let two = lit::<T>(2.0);
-        let mut theta_acc = a.dot(&pre.e_theta) * inv_l / (cos_psi * cos_psi)
-            + two * sin_psi / cos_psi * theta_dot * psi_dot;
+        let mut theta_acc =
+            a.dot(&pre.e_theta) * inv_l_cos2 + two * sin_psi / cos_psi * theta_dot * psi_dot;
         let mut psi_acc = a.dot(&pre.e_psi) * inv_l - sin_psi * cos_psi * theta_dot * theta_dot;
         if !l_dot.is_zero() {
             // Hoisting or lowering: −2 l̇/l θ̇ and −2 l̇/l ψ̇ (zero for a constant length).
@@ -664,9 +677,12 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             source,
         })?;
         let tensions = tensions.map(|x| x.max(T::zero()));
-        let resultant = lines[0].direction * tensions[0]
-            + lines[1].direction * tensions[1]
-            + lines[2].direction * tensions[2];
+        // `(Q_i − P)·(T_i/L_i)`, the same expression as the RHS path, so both overflow alike
+        // (a tension beyond `L_i·f64::MAX` is an error in both).
+        let pull = |k: usize| {
+            (crane.exits[k].position - payload.position) * (tensions[k] / lines[k].length)
+        };
+        let resultant = pull(0) + pull(1) + pull(2);
         let (theta_acc, psi_acc, hoist_tension, a) =
             self.dynamics(q, &pre, &d.acceleration, &resultant);
         payload.acceleration = a + d.acceleration - pre.u * (hoist_tension / self.params.mass);
