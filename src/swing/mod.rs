@@ -634,12 +634,11 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let m = self.params.mass;
         // a = (f + f_ext)/m − g z0 − D̈, with the constant part precomputed.
         let a = resultant * self.params.inv_mass + (self.params.specific_force - d_acc);
-        // One division, off the force path (it needs ψ and l only): 1/(l cos²ψ), and 1/l
-        // from it.
-        let cos2 = cos_psi * cos_psi;
-        let inv_l_cos2 = T::one() / (l * cos2);
-        let inv_l = inv_l_cos2 * cos2;
+        let inv_l = T::one() / l;
         let two = lit::<T>(2.0);
+        // 1/(l cos²ψ) needs ψ and l only: computed alongside the tagline forces, so no
+        // division waits for the resultant.
+        let inv_l_cos2 = inv_l / (cos_psi * cos_psi);
         let mut theta_acc =
             a.dot(&pre.e_theta) * inv_l_cos2 + two * sin_psi / cos_psi * theta_dot * psi_dot;
         let mut psi_acc = a.dot(&pre.e_psi) * inv_l - sin_psi * cos_psi * theta_dot * theta_dot;
