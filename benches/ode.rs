@@ -118,6 +118,83 @@ fn handwritten_rk4(t: f64, y: &SVector<f64, 4>, h: f64) -> SVector<f64, 4> {
     y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
 }
 
+/// RK4 for [`Coupled`] written out by hand **with the stepper's contract**: the checks that
+/// `t` and `y` are finite and `t_limit > t`, landing on `t_limit` (stretch 0.1 %), the step
+/// underflow check, reuse of a cached `f(t1, y1)`, the finiteness checks of `f0` and `y1`, the
+/// dense-output state (`t0`, `y0`, `f0`, `t1`, `y1`) and the counters. What a step that keeps
+/// the `Stepper` contract costs at the least, with no tableau and no generic code.
+#[derive(Default)]
+struct ContractRk4 {
+    h: f64,
+    f0: SVector<f64, 4>,
+    y0: SVector<f64, 4>,
+    y1: SVector<f64, 4>,
+    f1: SVector<f64, 4>,
+    t0: f64,
+    t1: f64,
+    f1_valid: bool,
+    has_step: bool,
+    n_eval: u64,
+    n_accepted: u64,
+}
+
+// `!(a > b)` on purpose: NaN fails the comparison, as in the library.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+impl ContractRk4 {
+    #[inline]
+    fn step(&mut self, t: &mut f64, y: &mut SVector<f64, 4>, t_limit: f64) -> Result<f64, u8> {
+        let finite = |v: &SVector<f64, 4>| v.iter().all(|x| x.is_finite());
+        let t_start = *t;
+        if !t_start.is_finite() || !(t_limit > t_start) || !finite(y) {
+            return Err(1);
+        }
+        let (h, landed) = if t_start + self.h * 1.001 >= t_limit {
+            (t_limit - t_start, true)
+        } else {
+            (self.h, false)
+        };
+        if !(t_start + h > t_start) {
+            return Err(2);
+        }
+        #[allow(clippy::float_cmp)]
+        let reuse = self.f1_valid && t_start == self.t1 && *y == self.y1;
+        self.has_step = false;
+        self.f1_valid = false;
+        let k1 = if reuse {
+            self.f1
+        } else {
+            let mut k = SVector::zeros();
+            Coupled.rhs(t_start, y, &mut k).unwrap();
+            self.n_eval += 1;
+            if !finite(&k) {
+                return Err(3);
+            }
+            k
+        };
+        let half = 0.5 * h;
+        let (mut k2, mut k3, mut k4) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
+        Coupled
+            .rhs(t_start + half, &(*y + k1 * half), &mut k2)
+            .unwrap();
+        Coupled
+            .rhs(t_start + half, &(*y + k2 * half), &mut k3)
+            .unwrap();
+        Coupled.rhs(t_start + h, &(*y + k3 * h), &mut k4).unwrap();
+        self.n_eval += 3;
+        let y1 = *y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        let t_end = if landed { t_limit } else { t_start + h };
+        if !finite(&y1) {
+            return Err(4);
+        }
+        (self.f0, self.t0, self.y0, self.t1, self.y1) = (k1, t_start, *y, t_end, y1);
+        self.has_step = true;
+        self.n_accepted += 1;
+        *t = t_end;
+        *y = y1;
+        Ok(h)
+    }
+}
+
 fn rk4_overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("rk4_step_4_states");
     let inf = f64::INFINITY;
@@ -158,6 +235,28 @@ fn rk4_overhead(c: &mut Criterion) {
             let y = black_box(&mut y);
             *y = handwritten_rk4(t, y, h);
             t += h;
+        })
+    });
+    g.bench_function("coupled_contract_rk4_step", |b| {
+        let mut s = ContractRk4 {
+            h: 1e-3,
+            ..ContractRk4::default()
+        };
+        let (mut t, mut y) = (0.0, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5));
+        b.iter(|| {
+            s.step(&mut t, black_box(&mut y), inf).unwrap();
+        })
+    });
+    g.bench_function("coupled_contract_rk4_step_independent", |b| {
+        let mut s = ContractRk4 {
+            h: 1e-3,
+            ..ContractRk4::default()
+        };
+        let y0 = SVector::<f64, 4>::new(1.0, 0.0, 0.0, 0.5);
+        b.iter(|| {
+            let (mut t, mut y) = (black_box(0.0), black_box(y0));
+            s.step(&mut t, &mut y, inf).unwrap();
+            y
         })
     });
     g.bench_function("coupled_4_rhs_calls", |b| {
