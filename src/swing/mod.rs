@@ -535,10 +535,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         // translation and D's position drop out).
         let (d, offsets) = match &self.mount {
             Some(mount) => mount.jib_head_and_exit_offsets(&ship.frame()),
-            None => {
-                let (d, exits) = self.crane.jib_head_and_exits(&ship, &self.config);
-                (d, exits.map(|q| q - d.position))
-            }
+            None => self.general_offsets(&ship),
         };
         let lu = pre.u * pre.hoist[0];
         let min = lit::<T>(crate::tagline::MIN_LINE_LENGTH);
@@ -573,6 +570,18 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             return Err(SwingError::NonFinite { t: to_f64(t) });
         }
         Ok([theta_acc, psi_acc, hoist_tension])
+    }
+
+    /// [`MountedCrane::jib_head_and_exit_offsets`] through the general chain (a slewing crane
+    /// on the paper chain). Out of line, so the mounted path's code stays small (criterion,
+    /// `benches/swing.rs`: the mounted RHS 106.1 ns with it inlined, 104.3–104.7 ns without).
+    #[inline(never)]
+    fn general_offsets(
+        &self,
+        ship: &crate::frames::ShipMotion<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3]) {
+        let (d, exits) = self.crane.jib_head_and_exits(ship, &self.config);
+        (d, exits.map(|q| q - d.position))
     }
 
     /// Validation and the rope basis shared by both paths.
