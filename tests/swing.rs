@@ -276,17 +276,29 @@ mod generic {
             let sys = SwingSystem { model: model.borrowed(), tensions: tens };
             let mut d = SwingState::zeros();
             let rhs = sys.rhs(t, &q, &mut d);
+            // θ̈ is a sum of terms (the forces over l cos²ψ, the Coriolis-like product); the two
+            // paths round the tagline vectors differently (Q − P from inertial points, or from
+            // the jib head's frame), so they agree to a few ε of the largest term, not of θ̈
+            // itself (which may cancel). 1e-9 of that scale is ≈ 10⁷ ε.
+            let theta_scale = |f: &ttas::swing::SwingOutput<f64>| {
+                let (l, c) = (f.hoist[0], q[1].cos());
+                let forces = f.resultant.norm() / model.params().mass()
+                    + model.params().gravity()
+                    + f.crane.jib_head.acceleration.norm();
+                1.0 + f.theta_acc.abs()
+                    + forces / (l * c * c)
+                    + (2.0 * q[1].tan() * q[2] * q[3]).abs()
+            };
             if let Ok(f) = &full {
                 prop_assert!(rhs.is_ok());
-                prop_assert!(d[2] == f.theta_acc || (d[2] - f.theta_acc).abs() <= 1e-9 * (1.0 + f.theta_acc.abs()));
+                prop_assert!(d[2] == f.theta_acc || (d[2] - f.theta_acc).abs() <= 1e-9 * theta_scale(f));
             } else if !q.iter().chain([t].iter()).all(|x| x.is_finite()) {
                 // A typed error (NonFinite, or Singular for ψ = ±90° whatever t is).
                 prop_assert!(rhs.is_err());
             }
             if let (Ok(f), Ok(l)) = (full, lean) {
                 if f.theta_acc.is_finite() {
-                    let scale = 1.0 + f.theta_acc.abs();
-                    prop_assert!((f.theta_acc - l[0]).abs() <= 1e-9 * scale);
+                    prop_assert!((f.theta_acc - l[0]).abs() <= 1e-9 * theta_scale(&f));
                 }
             }
         }
