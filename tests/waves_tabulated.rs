@@ -137,8 +137,9 @@ fn worst_relative(
 /// times. Per channel c and derivative j the error relative to the scale `Σ|C_ci| ωᵢʲ` must stay
 /// below 1.5 × the leading-order bound `Σ|C_ci| ωᵢʲ (ωᵢΔ)^(6−j)/K_j / scale` plus a rounding
 /// floor (node noise δ ≈ 1e-13 of the amplitude sum, amplified by 2/Δ and 6/Δ²; module docs).
-/// Checked at Δ = 0.1 s (the truncation term dominates and the (ωΔ)⁶ law is visible), 0.05 s
-/// and 0.02 s (the bench's choice), with nodes sampled directly and by the phasor recurrence.
+/// Checked at Δ = 0.2 s (the benches' choice) and 0.1 s (the truncation term dominates and the
+/// (ωΔ)⁶ law is visible), 0.05 s and 0.02 s, with nodes sampled directly and by the phasor
+/// recurrence.
 #[test]
 fn matches_direct_evaluation_of_the_irregular_sea() {
     let sea =
@@ -146,7 +147,7 @@ fn matches_direct_evaluation_of_the_irregular_sea() {
     let w_max = sea.components().iter().fold(0.0_f64, |m, c| m.max(c.omega));
     assert!(w_max <= 2.0 + 1e-12, "band top {w_max}");
     let span = 300.0;
-    for dt in [0.1, 0.05, 0.02] {
+    for dt in [0.2, 0.1, 0.05, 0.02] {
         let (scale, bound) = scales_and_bounds(&sea, dt);
         let direct = TabulatedMotion::sample_span(&sea, 0.0, span, dt).unwrap();
         let phasor =
@@ -396,4 +397,79 @@ proptest! {
             })
         );
     }
+}
+
+/// (4) What the table's error does to the swing: 60 s of the payload on the paper's crane in
+/// the documented irregular sea (all six degrees of freedom, constant tensions), Dopri5 at
+/// rtol 1e-10, the ship motion evaluated directly or from tables at Δ = 0.1 s and 0.2 s.
+/// Measured (θ, ψ every 0.5 s, swing ≈ 0.05 rad): 2.8e-11 rad (Δ 0.1 s) and 5.2e-10 rad
+/// (Δ 0.2 s) from the direct run, while the direct run at rtol 1e-8 is 5.1e-9 rad from it. So
+/// at the benches' rtol 1e-8 the table is not the accuracy limit even at Δ = 0.2 s: asserted
+/// as Δ 0.2 s closer to the reference than the rtol 1e-8 run, and both below bounds ≈ 5× the
+/// measured figures.
+#[test]
+fn swing_driven_by_tables_follows_direct_evaluation() {
+    use ttas::frames::CraneConfig;
+    use ttas::geometry::Crane;
+    use ttas::ode::{integrate, Dopri5, Options, Tolerances};
+    use ttas::swing::{HoistProfile, SwingModel, SwingParams, SwingState, SwingSystem};
+    fn history<S: ShipMotionSource<f64>>(ship: S, rtol: f64) -> Vec<[f64; 2]> {
+        let model = SwingModel::new(
+            Crane::paper(),
+            CraneConfig::paper(),
+            SwingParams::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            ship,
+        );
+        let sys = SwingSystem {
+            model,
+            tensions: [20.0, 15.0, 12.0],
+        };
+        let mut s = Dopri5::new(Tolerances::new(rtol, rtol * 1e-2).unwrap());
+        let (mut t, mut y) = (0.0, SwingState::zeros());
+        let mut out = Vec::new();
+        for k in 1..=120 {
+            let t_next = 0.5 * f64::from(k);
+            t = integrate(
+                &mut s,
+                &sys,
+                t,
+                &mut y,
+                t_next,
+                &Options::new(),
+                &mut (),
+                &(),
+            )
+            .unwrap()
+            .t;
+            out.push([y[0], y[1]]);
+        }
+        out
+    }
+    let worst = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x[0] - y[0]).abs().max((x[1] - y[1]).abs()))
+            .fold(0.0, f64::max)
+    };
+    let sea =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
+    let direct = history(&sea, 1e-10);
+    let amplitude = direct
+        .iter()
+        .map(|x| x[0].abs().max(x[1].abs()))
+        .fold(0.0, f64::max);
+    let table =
+        |dt| TabulatedMotion::harmonics_span::<256>(sea.components(), 0.0, 61.0, dt).unwrap();
+    let d01 = worst(&direct, &history(table(0.1), 1e-10));
+    let d02 = worst(&direct, &history(table(0.2), 1e-10));
+    let d_rtol = worst(&direct, &history(&sea, 1e-8));
+    println!(
+        "swing amplitude {amplitude:.3} rad; table Δ 0.1 s: {d01:.1e} rad, Δ 0.2 s: {d02:.1e} rad; \
+         direct at rtol 1e-8: {d_rtol:.1e} rad"
+    );
+    assert!(amplitude > 1e-2, "the sea moves the payload: {amplitude}");
+    assert!(d01 < 2e-10, "Δ 0.1 s: {d01:e}");
+    assert!(d02 < 3e-9, "Δ 0.2 s: {d02:e}");
+    assert!(d02 < d_rtol, "Δ 0.2 s {d02:e} vs rtol 1e-8 {d_rtol:e}");
 }
