@@ -15,7 +15,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use ttas::frames::{ChainOrder, CraneConfig, PointMotion, ShipMotion};
-use ttas::geometry::{Crane, MountedCrane};
+use ttas::geometry::{Crane, CranePoints, MountedCrane};
 use ttas::tagline::{length_and_rate, taglines};
 use ttas::{lit, Scalar};
 
@@ -173,6 +173,85 @@ impl FlatKinematics {
     }
 }
 
+/// The same outputs with the four points as the rows of `[f64; 4]` coordinate arrays
+/// (structure of arrays): each formula then runs on two SSE2 pairs. The floor a hand-coder who
+/// vectorises reaches; the library's `MountedCrane::points` has the same layout.
+struct SoaKinematics {
+    /// x, y, z of D, F, N, S in ship coordinates.
+    local: [[f64; 4]; 3],
+}
+
+/// Positions, velocities, accelerations (`[coordinate][point]`), lengths and rates of the
+/// lines from the payload to F, N, S.
+type SoaOut = ([[[f64; 4]; 3]; 3], [f64; 4], [f64; 4]);
+
+impl SoaKinematics {
+    fn new(flat: &FlatKinematics) -> Self {
+        let l = &flat.local;
+        Self {
+            local: [0, 1, 2].map(|k| [l[0][k], l[1][k], l[2][k], l[3][k]]),
+        }
+    }
+
+    #[inline]
+    fn step(&self, angles: &[f64; 6], payload: &[V3; 2]) -> SoaOut {
+        let mut out = ([[[0.0; 4]; 3]; 3], [0.0; 4], [0.0; 4]);
+        self.step_to(angles, payload, &mut out);
+        out
+    }
+
+    /// [`SoaKinematics::step`] into `out` (the outputs written where they are kept, not
+    /// returned and copied: 56 doubles).
+    #[inline]
+    fn step_to(&self, angles: &[f64; 6], payload: &[V3; 2], out: &mut SoaOut) {
+        let [a, ad, add, b, bd, bdd] = *angles;
+        let (sa, ca) = ttas::trig::sin_cos(a);
+        let (sb, cb) = ttas::trig::sin_cos(b);
+        let r = [
+            [cb, sb * sa, sb * ca],
+            [0.0, ca, -sa],
+            [-sb, cb * sa, cb * ca],
+        ];
+        let om = [cb * ad, bd, -sb * ad];
+        let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
+        let q = &self.local;
+        let (mut p, mut v, mut ac) = ([[0.0; 4]; 3], [[0.0; 4]; 3], [[0.0; 4]; 3]);
+        for i in 0..4 {
+            for k in 0..3 {
+                p[k][i] = r[k][0] * q[0][i] + r[k][1] * q[1][i] + r[k][2] * q[2][i];
+            }
+        }
+        for i in 0..4 {
+            v[0][i] = om[1] * p[2][i] - om[2] * p[1][i];
+            v[1][i] = om[2] * p[0][i] - om[0] * p[2][i];
+            v[2][i] = om[0] * p[1][i] - om[1] * p[0][i];
+        }
+        for i in 0..4 {
+            ac[0][i] = (al[1] * p[2][i] - al[2] * p[1][i]) + (om[1] * v[2][i] - om[2] * v[1][i]);
+            ac[1][i] = (al[2] * p[0][i] - al[0] * p[2][i]) + (om[2] * v[0][i] - om[0] * v[2][i]);
+            ac[2][i] = (al[0] * p[1][i] - al[1] * p[0][i]) + (om[0] * v[1][i] - om[1] * v[0][i]);
+        }
+        // Four lanes (D's too: two SSE2 pairs), the exits' three returned.
+        let (mut len, mut rate) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let d = [
+                p[0][i] - payload[0][0],
+                p[1][i] - payload[0][1],
+                p[2][i] - payload[0][2],
+            ];
+            let dv = [
+                v[0][i] - payload[1][0],
+                v[1][i] - payload[1][1],
+                v[2][i] - payload[1][2],
+            ];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            len[i] = l;
+            rate[i] = (d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / l;
+        }
+        *out = ([p, v, ac], len, rate);
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let (ship, config, payload) = state::<f64>();
     for (name, order) in [
@@ -232,6 +311,37 @@ fn bench(c: &mut Criterion) {
             (d, exits, out)
         });
     });
+    // The same outputs with the four points side by side (`MountedCrane::points_to`, rows of
+    // four) into buffers kept across iterations, as a control loop keeps them.
+    let mut pts = CranePoints::zeros();
+    let mut lines = ([0.0; 4], [0.0; 4]);
+    c.bench_function("kinematics_step_f64_mounted_paper_points", |b| {
+        b.iter(|| {
+            let res = black_box(&paper).points_and_lines_to(
+                black_box(&paper_ship),
+                black_box(&payload),
+                black_box(&mut pts),
+            );
+            if let Ok(l) = res {
+                lines = l;
+            }
+            black_box(&mut lines);
+        });
+    });
+    c.bench_function("kinematics_step_f64_mounted_paper_points_then_lines", |b| {
+        b.iter(|| {
+            black_box(&paper).points_to(black_box(&paper_ship), black_box(&mut pts));
+            if let Ok(l) = pts.line_lengths_and_rates(black_box(&payload)) {
+                lines = l;
+            }
+            black_box(&mut lines);
+        });
+    });
+    c.bench_function("kinematics_step_f64_mounted_paper_points_only", |b| {
+        b.iter(|| {
+            black_box(&paper).points_to(black_box(&paper_ship), black_box(&mut pts));
+        });
+    });
     // Its flat floor (positions, velocities, accelerations of D, F, N, S; lengths and rates),
     // checked against the mounted path so the two cannot drift apart.
     let flat = FlatKinematics::new();
@@ -259,6 +369,33 @@ fn bench(c: &mut Criterion) {
     }
     c.bench_function("kinematics_step_f64_paper_flat_floor", |b| {
         b.iter(|| flat.step(black_box(&angles), black_box(&pl)));
+    });
+    let soa = SoaKinematics::new(&flat);
+    let (m_soa, l_soa, r_soa) = soa.step(&angles, &pl);
+    for k in 0..3 {
+        assert!(
+            (l_soa[k + 1] - l_flat[k]).abs() < 1e-12
+                && (r_soa[k + 1] - l_flat[k + 3]).abs() < 1e-12
+        );
+        for i in 0..4 {
+            assert!((m_soa[2][k][i] - d_flat[i][2][k]).abs() < 1e-12);
+        }
+    }
+    c.bench_function("kinematics_step_f64_paper_soa_floor", |b| {
+        b.iter(|| soa.step(black_box(&angles), black_box(&pl)));
+    });
+    let mut sink = soa.step(&angles, &pl);
+    c.bench_function("kinematics_step_f64_paper_soa_floor_sink", |b| {
+        b.iter(|| {
+            soa.step_to(black_box(&angles), black_box(&pl), black_box(&mut sink));
+        });
+    });
+    let mut sink2 = flat.step(&angles, &pl);
+    c.bench_function("kinematics_step_f64_paper_flat_floor_sink", |b| {
+        b.iter(|| {
+            sink2 = flat.step(black_box(&angles), black_box(&pl));
+            black_box(&mut sink2);
+        });
     });
     let crane = Crane::<f64>::paper();
     c.bench_function("crane_kinematics_only_f64", |b| {

@@ -21,7 +21,8 @@ use ttas::frames::{
     crane_frame, rot_x, rot_y, rot_z, ChainOrder, CraneConfig, PointMotion, ShipMotion,
     ShipMotionSource, SineExcitation,
 };
-use ttas::geometry::{Crane, CraneGeometry, MountedCrane, PointId};
+use ttas::geometry::{Crane, CraneGeometry, CranePoints, MountedCrane, PointId};
+use ttas::tagline::length_and_rate;
 use ttas::Scalar;
 
 /// The four points whose motion the dynamics and the taglines need.
@@ -236,6 +237,65 @@ proptest! {
                     <= 1e-13 * (1.0 + g.acceleration.amax()));
                 if i > 0 {
                     prop_assert_eq!(f.position, exit_pos[i - 1]);
+                }
+            }
+        }
+    }
+
+    /// The four-points-at-once path (`MountedCrane::points`, rows of four) equals the per-point
+    /// transport to rounding, for random geometry and trajectories, both chain orders, fixed
+    /// and luffing/slewing cranes; its line lengths and rates equal `tagline::length_and_rate`
+    /// for each of D, F, N, S to 8 ε of the line's scale (same formula, other rounding of the
+    /// points), and `points_and_lines_to` returns the same as the two calls.
+    #[test]
+    fn crane_points_equal_the_per_point_transport(
+        traj in trajectory(), geometry in geometry(), deck in prop::bool::ANY,
+        off in prop::array::uniform3(-2.0..2.0f64), vel in prop::array::uniform3(-1.0..1.0f64),
+    ) {
+        let order = if deck { ChainOrder::Deck } else { ChainOrder::Paper };
+        let crane = Crane { geometry, order };
+        let ship = traj.ship_at(0.0);
+        let slewing = traj.config_at(0.0);
+        let unslewed = CraneConfig { slew: 0.0, slew_rate: 0.0, slew_acc: 0.0, ..slewing };
+        for config in [slewing, unslewed] {
+            let Some(mounted) = MountedCrane::new(crane, config) else { continue };
+            let (d, exits) = mounted.kinematics(&ship);
+            let pts = mounted.points(&ship);
+            for (f, g) in [pts.jib_head(), pts.exits()[0], pts.exits()[1], pts.exits()[2]]
+                .iter()
+                .zip([d, exits[0], exits[1], exits[2]])
+            {
+                prop_assert!((f.position - g.position).amax() <= 1e-13 * (1.0 + g.position.amax()));
+                prop_assert!((f.velocity - g.velocity).amax() <= 1e-13 * (1.0 + g.velocity.amax()));
+                prop_assert!((f.acceleration - g.acceleration).amax()
+                    <= 1e-13 * (1.0 + g.acceleration.amax()));
+            }
+            let payload = PointMotion {
+                position: d.position + Vector3::from(off),
+                velocity: d.velocity + Vector3::from(vel),
+                acceleration: Vector3::zeros(),
+            };
+            let mut out = CranePoints::zeros();
+            let fused = mounted.points_and_lines_to(&ship, &payload, &mut out);
+            prop_assert_eq!(out, pts);
+            prop_assert_eq!(&fused, &pts.line_lengths_and_rates(&payload));
+            let all = [d, exits[0], exits[1], exits[2]];
+            match fused {
+                Ok((lengths, rates)) => {
+                    for (k, q) in all.iter().enumerate() {
+                        let (l, r) = length_and_rate(q, &payload).unwrap();
+                        let scale = 1.0 + q.position.amax() + payload.position.amax();
+                        prop_assert!((lengths[k] - l).abs() <= 8.0 * f64::EPSILON * scale);
+                        let vscale = 1.0 + q.velocity.amax() + payload.velocity.amax();
+                        prop_assert!((rates[k] - r).abs()
+                            <= 8.0 * f64::EPSILON * scale * vscale / l.min(1.0));
+                    }
+                }
+                // Only when some line is shorter than the minimum (a random payload next to
+                // a point): the same error as the per-line function's.
+                Err(e) => {
+                    let first = all.iter().find_map(|q| length_and_rate(q, &payload).err());
+                    prop_assert_eq!(Some(e), first);
                 }
             }
         }

@@ -10,7 +10,7 @@ use ttas::frames::{
     crane_frame, rot_x, rot_y, rot_z, ChainOrder, CraneConfig, FrameMotion, PointMotion,
     ShipMotion, ShipMotionSource, SineExcitation,
 };
-use ttas::geometry::{Crane, CraneGeometry, CranePoint, PointId};
+use ttas::geometry::{Crane, CraneGeometry, CranePoint, CranePoints, MountedCrane, PointId};
 use ttas::tagline::{tagline, taglines};
 use ttas::{lit, to_f64, Error, Scalar};
 
@@ -216,6 +216,33 @@ fn exercise<T: Scalar>(i: &Input) {
             }
             Err(e) => {
                 let _ = Error::from(e).to_string();
+            }
+        }
+    }
+    // The mounted crane (points in ship coordinates) and its four-points-at-once path.
+    for order in [ChainOrder::Paper, ChainOrder::Deck] {
+        let Some(mounted) = MountedCrane::new(Crane { geometry: g, order }, config) else {
+            continue;
+        };
+        let _ = mounted.kinematics(&ship);
+        let _ = mounted.jib_head_and_exits(&ship_frame);
+        let _ = mounted.jib_head_and_exit_offsets(&ship_frame);
+        let points = mounted.points(&ship);
+        for k in 0..6 {
+            assert_eq!(points.point(k).is_some(), k < 4);
+        }
+        let mut out = CranePoints::zeros();
+        match mounted.points_and_lines_to(&ship, &a, &mut out) {
+            Ok((lengths, rates)) => {
+                assert!(lengths.iter().chain(&rates).all(|x| fin(*x)));
+                assert!(lengths
+                    .iter()
+                    .all(|l| to_f64(*l) >= ttas::tagline::MIN_LINE_LENGTH));
+                assert_eq!(out.line_lengths_and_rates(&a).ok(), Some((lengths, rates)));
+            }
+            Err(e) => {
+                let _ = Error::from(e).to_string();
+                assert!(out.line_lengths_and_rates(&a).is_err());
             }
         }
     }
