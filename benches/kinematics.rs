@@ -204,6 +204,23 @@ impl SoaKinematics {
     /// returned and copied: 56 doubles).
     #[inline]
     fn step_to(&self, angles: &[f64; 6], payload: &[V3; 2], out: &mut SoaOut) {
+        self.step_contract::<false>(angles, &[[0.0; 3]; 3], payload, out);
+    }
+
+    /// With `CONTRACT`, what the library's call must also do: add the ship's translation
+    /// (`origin` = position, velocity, acceleration of the ship origin) to every point and
+    /// test the lines (each at least 1e-9 m, lengths and rates finite), returning `false` where
+    /// the library returns an error.
+    // Index loops on purpose: the point index is the SIMD lane.
+    #[allow(clippy::needless_range_loop)]
+    #[inline]
+    fn step_contract<const CONTRACT: bool>(
+        &self,
+        angles: &[f64; 6],
+        origin: &[V3; 3],
+        payload: &[V3; 2],
+        out: &mut SoaOut,
+    ) -> bool {
         let [a, ad, add, b, bd, bdd] = *angles;
         let (sa, ca) = ttas::trig::sin_cos(a);
         let (sb, cb) = ttas::trig::sin_cos(b);
@@ -231,6 +248,15 @@ impl SoaKinematics {
             ac[1][i] = (al[2] * p[0][i] - al[0] * p[2][i]) + (om[2] * v[0][i] - om[0] * v[2][i]);
             ac[2][i] = (al[0] * p[1][i] - al[1] * p[0][i]) + (om[0] * v[1][i] - om[1] * v[0][i]);
         }
+        if CONTRACT {
+            for i in 0..4 {
+                for k in 0..3 {
+                    p[k][i] += origin[0][k];
+                    v[k][i] += origin[1][k];
+                    ac[k][i] += origin[2][k];
+                }
+            }
+        }
         // Four lanes (D's too: two SSE2 pairs), the exits' three returned.
         let (mut len, mut rate) = ([0.0; 4], [0.0; 4]);
         for i in 0..4 {
@@ -249,6 +275,10 @@ impl SoaKinematics {
             rate[i] = (d[0] * dv[0] + d[1] * dv[1] + d[2] * dv[2]) / l;
         }
         *out = ([p, v, ac], len, rate);
+        !CONTRACT
+            || (0..4).fold(true, |ok, i| {
+                ok & (len[i] >= 1e-9) & len[i].is_finite() & rate[i].is_finite()
+            })
     }
 }
 
@@ -381,22 +411,26 @@ fn bench(c: &mut Criterion) {
             assert!((m_soa[2][k][i] - d_flat[i][2][k]).abs() < 1e-12);
         }
     }
-    c.bench_function("kinematics_step_f64_paper_soa_floor", |b| {
-        b.iter(|| soa.step(black_box(&angles), black_box(&pl)));
-    });
+    // Written in place (returned by value, the 56 doubles are copied once more: 78 ns).
     let mut sink = soa.step(&angles, &pl);
-    c.bench_function("kinematics_step_f64_paper_soa_floor_sink", |b| {
+    c.bench_function("kinematics_step_f64_paper_soa_floor", |b| {
         b.iter(|| {
             soa.step_to(black_box(&angles), black_box(&pl), black_box(&mut sink));
         });
     });
-    let mut sink2 = flat.step(&angles, &pl);
-    c.bench_function("kinematics_step_f64_paper_flat_floor_sink", |b| {
+    let origin = [[0.0; 3]; 3];
+    let mut ok = true;
+    c.bench_function("kinematics_step_f64_paper_soa_contract_floor", |b| {
         b.iter(|| {
-            sink2 = flat.step(black_box(&angles), black_box(&pl));
-            black_box(&mut sink2);
+            ok &= soa.step_contract::<true>(
+                black_box(&angles),
+                black_box(&origin),
+                black_box(&pl),
+                black_box(&mut sink),
+            );
         });
     });
+    assert!(ok);
     let crane = Crane::<f64>::paper();
     c.bench_function("crane_kinematics_only_f64", |b| {
         b.iter(|| black_box(&crane).kinematics(black_box(&ship), black_box(&config)));
