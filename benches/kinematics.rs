@@ -102,6 +102,23 @@ struct FlatKinematics {
 
 type V3 = [f64; 3];
 
+/// `R = Ry(b) Rx(a)` (row-major), `ω` and `α` from `angles = [a, ȧ, ä, b, ḃ, b̈]`, written flat:
+/// ω = ḃ y0 + ȧ Ry(b) x0; α = b̈ y0 + ä Ry x0 + ȧ ḃ (y0 × Ry x0). Shared by both floors.
+#[inline(always)]
+fn ship_rotation(angles: &[f64; 6]) -> ([V3; 3], V3, V3) {
+    let [a, ad, add, b, bd, bdd] = *angles;
+    let (sa, ca) = ttas::trig::sin_cos(a);
+    let (sb, cb) = ttas::trig::sin_cos(b);
+    let r = [
+        [cb, sb * sa, sb * ca],
+        [0.0, ca, -sa],
+        [-sb, cb * sa, cb * ca],
+    ];
+    let om = [cb * ad, bd, -sb * ad];
+    let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
+    (r, om, al)
+}
+
 impl FlatKinematics {
     fn new() -> Self {
         let k = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest(), &CraneConfig::paper());
@@ -121,16 +138,7 @@ impl FlatKinematics {
     /// so that nothing the issue asks for is optimised away).
     #[inline]
     fn step(&self, angles: &[f64; 6], payload: &[V3; 2]) -> ([[V3; 3]; 4], [f64; 6]) {
-        let [a, ad, add, b, bd, bdd] = *angles;
-        let (sa, ca) = ttas::trig::sin_cos(a);
-        let (sb, cb) = ttas::trig::sin_cos(b);
-        let r = [
-            [cb, sb * sa, sb * ca],
-            [0.0, ca, -sa],
-            [-sb, cb * sa, cb * ca],
-        ];
-        let om = [cb * ad, bd, -sb * ad];
-        let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
+        let (r, om, al) = ship_rotation(angles);
         let cross = |u: V3, v: V3| {
             [
                 u[1] * v[2] - u[2] * v[1],
@@ -221,16 +229,7 @@ impl SoaKinematics {
         payload: &[V3; 2],
         out: &mut SoaOut,
     ) -> bool {
-        let [a, ad, add, b, bd, bdd] = *angles;
-        let (sa, ca) = ttas::trig::sin_cos(a);
-        let (sb, cb) = ttas::trig::sin_cos(b);
-        let r = [
-            [cb, sb * sa, sb * ca],
-            [0.0, ca, -sa],
-            [-sb, cb * sa, cb * ca],
-        ];
-        let om = [cb * ad, bd, -sb * ad];
-        let al = [cb * add - sb * bd * ad, bdd, -sb * add - cb * bd * ad];
+        let (r, om, al) = ship_rotation(angles);
         let q = &self.local;
         let (mut p, mut v, mut ac) = ([[0.0; 4]; 3], [[0.0; 4]; 3], [[0.0; 4]; 3]);
         for i in 0..4 {

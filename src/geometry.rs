@@ -28,8 +28,9 @@
 //! each state then costs only the ship rotation and the rigid-body transport (the swing RHS
 //! uses it). [`MountedCrane::points_to`] does the same for the four points at once with their
 //! coordinates as rows of four ([`CranePoints`], structure of arrays: each formula then runs on
-//! SIMD pairs, 46 ns per state for positions, velocities and accelerations of D, F, N, S and the
-//! three tagline lengths and rates, `docs/benchmarks.md`).
+//! SIMD pairs); [`MountedCrane::points_and_lines_to`] adds the lengths and rates of the lines
+//! from the payload (62 ns per state for all of it, against 87 ns point by point;
+//! `docs/benchmarks.md`).
 
 use nalgebra::{ArrayStorage, Matrix4x3, Vector3};
 
@@ -1062,8 +1063,8 @@ impl<T: Scalar> MountedCrane<T> {
     #[allow(clippy::needless_range_loop)]
     #[inline(always)]
     fn points_rows<const MOVING: bool>(&self, f: &FrameMotion<T>) -> [[[T; 4]; 3]; 3] {
-        // Plain arrays, point index innermost: each statement is then the same operation on
-        // four lanes, which the compiler packs into SIMD pairs.
+        // Plain arrays indexed [coordinate][point]: each statement is then the same operation
+        // on the four points, which the compiler packs into SIMD pairs.
         let m = &f.rotation;
         let r: [[T; 3]; 3] = [0, 1, 2].map(|k| [m[(k, 0)], m[(k, 1)], m[(k, 2)]]);
         let w = [f.omega.x, f.omega.y, f.omega.z];
