@@ -29,6 +29,32 @@ use ttas::Scalar;
 const CHECKED: [PointId; 4] = [PointId::D, PointId::F, PointId::N, PointId::S];
 
 /// A random but valid crane geometry around Table 1 (β1 ≠ 0, L_OE ≠ L_O2D allowed).
+/// The crane on either chain, the ship at t = 0 of `traj`, and two configurations: the
+/// trajectory's (slewing: not mountable on the paper chain) and the same without slew.
+fn mounted_cases(
+    traj: &Trajectory,
+    geometry: CraneGeometry<f64>,
+    deck: bool,
+) -> (Crane<f64>, ShipMotion<f64>, [CraneConfig<f64>; 2]) {
+    let order = if deck {
+        ChainOrder::Deck
+    } else {
+        ChainOrder::Paper
+    };
+    let slewing = traj.config_at(0.0);
+    let unslewed = CraneConfig {
+        slew: 0.0,
+        slew_rate: 0.0,
+        slew_acc: 0.0,
+        ..slewing
+    };
+    (
+        Crane { geometry, order },
+        traj.ship_at(0.0),
+        [slewing, unslewed],
+    )
+}
+
 fn geometry() -> impl Strategy<Value = CraneGeometry<f64>> {
     (
         0.5..3.0f64,
@@ -207,12 +233,8 @@ proptest! {
     fn mounted_crane_equals_general_chain(
         traj in trajectory(), geometry in geometry(), deck in prop::bool::ANY,
     ) {
-        let order = if deck { ChainOrder::Deck } else { ChainOrder::Paper };
-        let crane = Crane { geometry, order };
-        let ship = traj.ship_at(0.0);
-        let slewing = traj.config_at(0.0);
-        let unslewed = CraneConfig { slew: 0.0, slew_rate: 0.0, slew_acc: 0.0, ..slewing };
-        for config in [slewing, unslewed] {
+        let (crane, ship, configs) = mounted_cases(&traj, geometry, deck);
+        for config in configs {
             let Some(mounted) = MountedCrane::new(crane, config) else {
                 prop_assert!(!deck && config.slew != 0.0);
                 continue;
@@ -252,12 +274,8 @@ proptest! {
         traj in trajectory(), geometry in geometry(), deck in prop::bool::ANY,
         off in prop::array::uniform3(-2.0..2.0f64), vel in prop::array::uniform3(-1.0..1.0f64),
     ) {
-        let order = if deck { ChainOrder::Deck } else { ChainOrder::Paper };
-        let crane = Crane { geometry, order };
-        let ship = traj.ship_at(0.0);
-        let slewing = traj.config_at(0.0);
-        let unslewed = CraneConfig { slew: 0.0, slew_rate: 0.0, slew_acc: 0.0, ..slewing };
-        for config in [slewing, unslewed] {
+        let (crane, ship, configs) = mounted_cases(&traj, geometry, deck);
+        for config in configs {
             let Some(mounted) = MountedCrane::new(crane, config) else { continue };
             let (d, exits) = mounted.kinematics(&ship);
             let pts = mounted.points(&ship);
