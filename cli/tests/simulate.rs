@@ -514,3 +514,141 @@ fn payload_table_is_the_library_type() {
         &["key `payload.gravity`", "must be > 0, got 0"],
     );
 }
+
+#[test]
+fn integrator_fields_default_on_their_own() {
+    // Only `rtol`: the kind is the documented default (dopri5), `atol` its default.
+    let dir = scratch("int_rtol");
+    let scenario = dir.join("s.toml");
+    std::fs::write(&scenario, format!("{BASE}\n[integrator]\nrtol = 1e-9\n")).unwrap();
+    let o = run_scenario(&scenario, &dir.join("run.csv"), &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+    // A key of the other kind is refused, naming the key and the kind.
+    assert_bad_input(
+        "int_rk4_rtol",
+        &format!("{BASE}\n[integrator]\nkind = \"rk4\"\nrtol = 1e-9\n"),
+        &["key `integrator.rtol`", "kind = \"dopri5\""],
+    );
+    assert_bad_input(
+        "int_default_step",
+        &format!("{BASE}\n[integrator]\nstep = 0.001\n"),
+        &["key `integrator.step`", "kind = \"rk4\""],
+    );
+}
+
+/// Every default of the scenario file is the library's preset: the same scenario with each
+/// optional key written out — the values read from the library's presets here, not restated —
+/// gives the same bytes as the scenario that leaves them out.
+#[test]
+fn scenario_defaults_are_the_library_presets() {
+    use ttas::control::{AirDamping, AllocationSettings, ConstantPretension, LineDamper};
+    use ttas::simulation::{Integrator, SimConfig};
+    let c = SimConfig::<f64>::paper(2.0).unwrap();
+    let (Integrator::Dopri5 { rtol, atol }, Integrator::Rk4 { step }) = (
+        Integrator::<f64>::dopri5_default(),
+        Integrator::<f64>::rk4_default(),
+    ) else {
+        panic!("the integrator presets changed kind");
+    };
+    let alloc = AllocationSettings::<f64>::paper();
+    let sim = format!(
+        "[simulation]\nduration = 2.0\nsample_period = {:?}\nmin_cos_psi = {:?}\n",
+        c.sample_period(),
+        c.min_cos_psi()
+    );
+    let rest =
+        "[hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"sine\"\ncondition = 1\n";
+    let actuator = format!(
+        "[actuator]\nt_min = {:?}\nt_max = {:?}\ntau = {:?}\nrate_max = {:?}\nspeed_limit = {:?}\n\
+         slack_threshold = {:?}\n",
+        c.bounds().t_min()[0],
+        c.bounds().t_max()[0],
+        c.winch().tau(),
+        c.winch().rate_max(),
+        c.speed_limit(),
+        c.slack_threshold()
+    );
+    let frac = format!("hoist_min_fraction = {:?}", alloc.hoist_min_fraction());
+    // (kind and keys both files have, the preset keys only the long file writes out). With
+    // a 140 N pretension the hoist guard binds (F_R falls to the guard within 2 s), so a
+    // different guard fraction changes the output.
+    let laws = [
+        (
+            "kind = \"pretension\"".to_string(),
+            format!(
+                "tension = {:?}",
+                ConstantPretension::<f64>::paper().tension()
+            ),
+        ),
+        (
+            "kind = \"line_damper\"".to_string(),
+            format!(
+                "pretension = {:?}\ndamping = {:?}",
+                LineDamper::<f64>::paper().pretension(),
+                LineDamper::<f64>::paper().damping()
+            ),
+        ),
+        (
+            "kind = \"air_damping\"".to_string(),
+            format!(
+                "damping = {:?}\npretension = {:?}\n{frac}\nmass_error_pct = 0.0",
+                AirDamping::<f64>::paper().damping(),
+                alloc.pretension(),
+            ),
+        ),
+        (
+            "kind = \"tracking\"".to_string(),
+            format!("pretension = {:?}\n{frac}", alloc.pretension()),
+        ),
+        (
+            "kind = \"air_damping\"\npretension = 140.0".to_string(),
+            frac.clone(),
+        ),
+        (
+            "kind = \"tracking\"\npretension = 140.0".to_string(),
+            frac.clone(),
+        ),
+    ];
+    for (i, (kind, keys)) in laws.iter().enumerate() {
+        for (j, integ) in [
+            (String::new(), format!("rtol = {rtol:?}\natol = {atol:?}")),
+            ("kind = \"rk4\"".to_string(), format!("step = {step:?}")),
+        ]
+        .iter()
+        .enumerate()
+        {
+            let dir = scratch(&format!("presets_{i}_{j}"));
+            let short = dir.join("short.toml");
+            let long = dir.join("long.toml");
+            std::fs::write(
+                &short,
+                format!(
+                    "[simulation]\nduration = 2.0\n{rest}[controller]\n{kind}\n[integrator]\n{}\n",
+                    integ.0
+                ),
+            )
+            .unwrap();
+            std::fs::write(
+                &long,
+                format!(
+                    "{sim}{rest}[controller]\n{kind}\n{keys}\n{actuator}[integrator]\n{}\n{}\n",
+                    integ.0, integ.1
+                ),
+            )
+            .unwrap();
+            let (a, b) = (dir.join("short.csv"), dir.join("long.csv"));
+            for (s, o) in [(&short, &a), (&long, &b)] {
+                let r = run_scenario(s, o, &[]);
+                assert_eq!(r.status.code(), Some(0), "{kind}: {}", stderr(&r));
+            }
+            assert_eq!(
+                std::fs::read(&a).unwrap(),
+                std::fs::read(&b).unwrap(),
+                "{kind} {}: defaults differ from the library presets",
+                integ.0
+            );
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+}

@@ -269,6 +269,47 @@ impl<T: Scalar> AirDamping<T> {
             damping: check::non_negative("damping", damping)?,
         })
     }
+
+    /// The crate's preset: [`AllocationSettings::paper`] and `c` = 60 N·s/m (a value the
+    /// paper does not give; see `docs/reproduction.md` for what it does).
+    ///
+    /// # Example
+    /// ```
+    /// let law = ttas::control::AirDamping::<f64>::paper();
+    /// assert_eq!(law.damping(), 60.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            settings: AllocationSettings::paper(),
+            damping: lit(60.0),
+        }
+    }
+
+    /// Damping coefficient `c` \[N·s/m\].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AirDamping, AllocationSettings};
+    /// let law = AirDamping::new(AllocationSettings::<f64>::paper(), 250.0).unwrap();
+    /// assert_eq!(law.damping(), 250.0);
+    /// ```
+    #[must_use]
+    pub fn damping(&self) -> T {
+        self.damping
+    }
+
+    /// The allocation settings.
+    ///
+    /// # Example
+    /// ```
+    /// let law = ttas::control::AirDamping::<f64>::paper();
+    /// assert_eq!(law.settings().pretension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn settings(&self) -> &AllocationSettings<T> {
+        &self.settings
+    }
 }
 
 impl<T: Scalar> TensionLaw<T> for AirDamping<T> {

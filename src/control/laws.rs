@@ -1,7 +1,7 @@
 //! The laws that need no allocation: none, constant pretension, per-line damper.
 
 use super::{Measurement, TensionLaw};
-use crate::scalar::Scalar;
+use crate::scalar::{lit, Scalar};
 use crate::statics::TensionBounds;
 use crate::validate::{check, ParamError};
 
@@ -50,6 +50,31 @@ impl<T: Scalar> ConstantPretension<T> {
         Ok(Self {
             tension: check::non_negative("pretension", tension)?,
         })
+    }
+
+    /// The crate's preset: 20 N on every line (the preferred mean tagline tension of
+    /// [`AllocationSettings::paper`](crate::control::AllocationSettings::paper)).
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::control::ConstantPretension::<f64>::paper();
+    /// assert_eq!(p.tension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self { tension: lit(20.0) }
+    }
+
+    /// The pretension \[N\].
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::control::ConstantPretension::new(12.5_f64).unwrap();
+    /// assert_eq!(p.tension(), 12.5);
+    /// ```
+    #[must_use]
+    pub fn tension(&self) -> T {
+        self.tension
     }
 }
 
@@ -104,6 +129,45 @@ impl<T: Scalar> LineDamper<T> {
             damping: check::non_negative("damping", damping)?,
             bounds,
         })
+    }
+
+    /// The crate's preset: `T0` = 20 N, `c` = 100 N·s/m, bounds
+    /// [`TensionBounds::actuator_default`] (\[5, 150\] N).
+    ///
+    /// # Example
+    /// ```
+    /// let d = ttas::control::LineDamper::<f64>::paper();
+    /// assert_eq!((d.pretension(), d.damping()), (20.0, 100.0));
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            pretension: lit(20.0),
+            damping: lit(100.0),
+            bounds: TensionBounds::actuator_default(),
+        }
+    }
+
+    /// Pretension `T0` \[N\].
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::LineDamper::<f32>::paper().pretension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn pretension(&self) -> T {
+        self.pretension
+    }
+
+    /// Damping `c` \[N·s/m\].
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::LineDamper::<f32>::paper().damping(), 100.0);
+    /// ```
+    #[must_use]
+    pub fn damping(&self) -> T {
+        self.damping
     }
 }
 

@@ -547,6 +547,17 @@ mod heap {
     impl<T: Scalar> VesselMotion<T> {
         /// Seed of the documented irregular case ([`VesselMotion::paper_irregular`]).
         pub const PAPER_IRREGULAR_SEED: u64 = 1146;
+        /// Significant wave height of the documented irregular case \[m\].
+        pub const PAPER_IRREGULAR_HS: f64 = 2.5;
+        /// Peak period of the documented irregular case \[s\].
+        pub const PAPER_IRREGULAR_TP: f64 = 8.0;
+        /// JONSWAP peak enhancement γ of the documented irregular case.
+        pub const PAPER_IRREGULAR_GAMMA: f64 = 3.3;
+        /// Wave heading of the documented irregular case \[deg\] (direction of travel, see
+        /// `docs/waves.md`).
+        pub const PAPER_IRREGULAR_HEADING_DEG: f64 = 135.0;
+        /// Number of equal-Δω components of the documented irregular case.
+        pub const PAPER_IRREGULAR_COMPONENTS: usize = 200;
 
         /// The motion of O1 (`origin`, table coordinates \[m\]) for the sea `sea` and the
         /// response model `model`.
@@ -648,17 +659,25 @@ mod heap {
         /// Never for the embedded table (kept fallible for symmetry with [`Self::new`]).
         pub fn paper_irregular(seed: u64) -> Result<Self, WaveError> {
             let table = RaoTable::<T>::sample_barge()?;
-            let spec = Jonswap::new(lit(2.5), lit(8.0), lit(3.3), Normalisation::Exact)?;
+            let spec = Jonswap::new(
+                lit(Self::PAPER_IRREGULAR_HS),
+                lit(Self::PAPER_IRREGULAR_TP),
+                lit(Self::PAPER_IRREGULAR_GAMMA),
+                Normalisation::Exact,
+            )?;
             let (lo, hi) = table.frequency_range();
             let sea = discretise(
                 &spec,
                 Discretisation::EqualDeltaOmega {
-                    n: 200,
+                    n: Self::PAPER_IRREGULAR_COMPONENTS,
                     omega_min: crate::scalar::to_f64(lo),
                     omega_max: crate::scalar::to_f64(hi),
                     jitter: true,
                 },
-                &SeaOptions::long_crested(lit(135f64.to_radians()), seed),
+                &SeaOptions::long_crested(
+                    lit(Self::PAPER_IRREGULAR_HEADING_DEG.to_radians()),
+                    seed,
+                ),
             )?;
             let origin = table.reference_point();
             Self::new(&sea, &table, origin)

@@ -65,6 +65,37 @@ pub enum Integrator<T: Scalar> {
     },
 }
 
+impl<T: Scalar> Integrator<T> {
+    /// The crate's default: Dopri5 at `rtol = 1e-8`, `atol = 1e-10` (the integrator of
+    /// [`SimConfig::paper`]; its accuracy is stated in `docs/validation.md`).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::Integrator;
+    /// assert_eq!(Integrator::<f64>::dopri5_default(), Integrator::Dopri5 { rtol: 1e-8, atol: 1e-10 });
+    /// ```
+    #[must_use]
+    pub fn dopri5_default() -> Self {
+        Self::Dopri5 {
+            rtol: lit(1e-8),
+            atol: lit(1e-10),
+        }
+    }
+
+    /// The crate's default fixed-step integrator: RK4 at a 1 ms step (20 steps per 50 Hz
+    /// controller period).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::Integrator;
+    /// assert_eq!(Integrator::<f32>::rk4_default(), Integrator::Rk4 { step: 1e-3 });
+    /// ```
+    #[must_use]
+    pub fn rk4_default() -> Self {
+        Self::Rk4 { step: lit(1e-3) }
+    }
+}
+
 /// Settings of a closed-loop run.
 ///
 /// # Example
@@ -111,10 +142,7 @@ impl<T: Scalar> SimConfig<T> {
             )?,
             sample_period: lit(0.02),
             winch: WinchParams::new(lit(0.1), lit(1000.0))?,
-            integrator: Integrator::Dopri5 {
-                rtol: lit(1e-8),
-                atol: lit(1e-10),
-            },
+            integrator: Integrator::dopri5_default(),
             bounds: TensionBounds::actuator_default(),
             slack_threshold: T::zero(),
             min_cos_psi: lit(0.1),
@@ -236,6 +264,50 @@ impl<T: Scalar> SimConfig<T> {
     #[must_use]
     pub fn integrator(&self) -> Integrator<T> {
         self.integrator
+    }
+    /// Tension bounds the saturation count uses.
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::simulation::SimConfig::<f64>::paper(1.0).unwrap();
+    /// assert_eq!(c.bounds().t_max(), [150.0; 3]);
+    /// ```
+    #[must_use]
+    pub fn bounds(&self) -> TensionBounds<T> {
+        self.bounds
+    }
+    /// Slack threshold `F_R,min` \[N\].
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::simulation::SimConfig::<f64>::paper(1.0).unwrap();
+    /// assert_eq!(c.slack_threshold(), 0.0);
+    /// ```
+    #[must_use]
+    pub fn slack_threshold(&self) -> T {
+        self.slack_threshold
+    }
+    /// Singularity threshold on `|cos ψ|`.
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::simulation::SimConfig::<f64>::paper(1.0).unwrap();
+    /// assert_eq!(c.min_cos_psi(), 0.1);
+    /// ```
+    #[must_use]
+    pub fn min_cos_psi(&self) -> T {
+        self.min_cos_psi
+    }
+    /// Winch speed limit \[m/s\] (an event, counted).
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::simulation::SimConfig::<f64>::paper(1.0).unwrap();
+    /// assert_eq!(c.speed_limit(), 2.0);
+    /// ```
+    #[must_use]
+    pub fn speed_limit(&self) -> T {
+        self.speed_limit
     }
 }
 

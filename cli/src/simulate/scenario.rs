@@ -301,39 +301,33 @@ pub struct ActuatorSection {
     pub slack_threshold: Option<f64>,
 }
 
-/// `[integrator]`, tagged by `kind` (default Dopri5).
-#[derive(Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-#[allow(missing_docs)]
-pub enum IntegratorSection {
-    Dopri5(IntDopri5),
-    Rk4(IntRk4),
-}
-
-/// `integrator.kind = "dopri5"`.
+/// `[integrator]`: every field defaults on its own (kind `dopri5` with the library's
+/// tolerances, [`Integrator::dopri5_default`]; `rk4` with [`Integrator::rk4_default`]'s step).
+/// `rtol`/`atol` belong to `dopri5`, `step` to `rk4`; a key of the other kind is refused.
 #[derive(Debug, Clone, Copy, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct IntDopri5 {
+pub struct IntegratorSection {
+    /// `dopri5` (default) or `rk4`.
+    pub kind: Option<IntegratorKind>,
+    /// Dopri5 relative tolerance.
     pub rtol: Option<f64>,
+    /// Dopri5 absolute tolerance.
     pub atol: Option<f64>,
-}
-
-/// `integrator.kind = "rk4"`.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(missing_docs)]
-pub struct IntRk4 {
+    /// RK4 step \[s\].
     pub step: Option<f64>,
 }
 
-impl Default for IntegratorSection {
-    fn default() -> Self {
-        Self::Dopri5(IntDopri5::default())
-    }
+/// `integrator.kind`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum IntegratorKind {
+    #[default]
+    Dopri5,
+    Rk4,
 }
 
-/// Re-reads one tagged table (`[hoist]`, `[ship]`, `[controller]`, `[integrator]`) of
+/// Re-reads one tagged table (`[hoist]`, `[ship]`, `[controller]`) of
 /// kind `kind` as its variant's own struct, for a precise error (the tagged enum buffers its
 /// content, which loses the field name and position of a wrong type). `snippet` is the table's
 /// body with its `kind` line blanked; returns the variant's error, if any.
@@ -353,8 +347,6 @@ pub fn refine(section: &str, kind: &str, snippet: &str) -> Option<toml::de::Erro
         ("controller", "line_damper") => check::<CtlLineDamper>(snippet),
         ("controller", "air_damping") => check::<CtlAirDamping>(snippet),
         ("controller", "tracking") => check::<CtlTracking>(snippet),
-        ("integrator", "dopri5") => check::<IntDopri5>(snippet),
-        ("integrator", "rk4") => check::<IntRk4>(snippet),
         _ => None,
     }
 }
@@ -422,7 +414,9 @@ pub fn build(
             fmt_num(duration)
         )));
     }
-    let ts = sim.sample_period.unwrap_or(0.02);
+    // Every default is the library's preset: `SimConfig::paper` and the laws' `paper()`.
+    let preset = SimConfig::<f64>::paper(1.0).map_err(pe(src, "simulation", &[]))?;
+    let ts = sim.sample_period.unwrap_or(preset.sample_period());
     if duration_override.is_some() && ts.is_finite() && ts > 0.0 && ts > duration {
         return Err(err_duration(format!(
             "{} s is shorter than one controller period (simulation.sample_period = {} s)",
@@ -558,30 +552,58 @@ pub fn build(
         }
     }
 
-    // [actuator]
+    // [actuator]: defaults from `SimConfig::paper`.
     let a = &s.actuator;
     let ak = pe(src, "actuator", &[]);
-    let bounds = TensionBounds::uniform(a.t_min.unwrap_or(5.0), a.t_max.unwrap_or(150.0), 0.0)
-        .map_err(&ak)?;
-    let winch =
-        WinchParams::new(a.tau.unwrap_or(0.1), a.rate_max.unwrap_or(1000.0)).map_err(&ak)?;
-    let speed_limit = a.speed_limit.unwrap_or(2.0);
+    let pb = preset.bounds();
+    let bounds = TensionBounds::uniform(
+        a.t_min.unwrap_or(pb.t_min()[0]),
+        a.t_max.unwrap_or(pb.t_max()[0]),
+        pb.hoist_min(),
+    )
+    .map_err(&ak)?;
+    let pw = preset.winch();
+    let winch = WinchParams::new(
+        a.tau.unwrap_or(pw.tau()),
+        a.rate_max.unwrap_or(pw.rate_max()),
+    )
+    .map_err(&ak)?;
+    let speed_limit = a.speed_limit.unwrap_or(preset.speed_limit());
     config = config
         .with_winch(winch)
         .with_bounds(bounds)
         .with_speed_limit(speed_limit)
         .map_err(&ak)?
-        .with_slack_threshold(a.slack_threshold.unwrap_or(0.0))
+        .with_slack_threshold(a.slack_threshold.unwrap_or(preset.slack_threshold()))
         .map_err(&ak)?;
 
-    // [integrator]
-    let integrator = match s.integrator {
-        IntegratorSection::Dopri5(IntDopri5 { rtol, atol }) => Integrator::Dopri5 {
-            rtol: rtol.unwrap_or(1e-8),
-            atol: atol.unwrap_or(1e-10),
+    // [integrator]: each field defaults on its own.
+    let it = &s.integrator;
+    let kind = it.kind.unwrap_or_default();
+    let foreign: &[(&str, Option<f64>)] = match kind {
+        IntegratorKind::Dopri5 => &[("step", it.step)],
+        IntegratorKind::Rk4 => &[("rtol", it.rtol), ("atol", it.atol)],
+    };
+    if let Some((key, _)) = foreign.iter().find(|(_, v)| v.is_some()) {
+        let (owner, this) = match kind {
+            IntegratorKind::Dopri5 => ("rk4", "dopri5 (the default kind)"),
+            IntegratorKind::Rk4 => ("dopri5", "rk4"),
+        };
+        return Err(src.at(
+            &format!("integrator.{key}"),
+            format!("`{key}` applies to kind = \"{owner}\", but the integrator is {this}"),
+        ));
+    }
+    let integrator = match (kind, Integrator::<f64>::dopri5_default()) {
+        (IntegratorKind::Dopri5, Integrator::Dopri5 { rtol, atol }) => Integrator::Dopri5 {
+            rtol: it.rtol.unwrap_or(rtol),
+            atol: it.atol.unwrap_or(atol),
         },
-        IntegratorSection::Rk4(IntRk4 { step }) => Integrator::Rk4 {
-            step: step.unwrap_or(1e-3),
+        _ => match Integrator::<f64>::rk4_default() {
+            Integrator::Rk4 { step } => Integrator::Rk4 {
+                step: it.step.unwrap_or(step),
+            },
+            other => other,
         },
     };
     config = config
@@ -631,12 +653,13 @@ pub fn build(
         m.with_mass_error_pct(mass_error_pct.unwrap_or(0.0))
             .map_err(pe(src, "controller", &[("mass", "mass_error_pct")]))
     };
+    let alloc = AllocationSettings::<f64>::paper();
     let settings = |pct, frac: Option<f64>, pre: Option<f64>| -> Result<_, InputError> {
         AllocationSettings::new(
             plant(pct)?,
             bounds,
-            frac.unwrap_or(0.3),
-            pre.unwrap_or(20.0),
+            frac.unwrap_or(alloc.hoist_min_fraction()),
+            pre.unwrap_or(alloc.pretension()),
         )
         .map_err(pe(src, "controller", &[]))
     };
@@ -644,11 +667,10 @@ pub fn build(
     let (law, law_uses_bounds): (Box<dyn TensionLaw<f64>>, bool) = match s.controller {
         ControllerSection::None(_) => (Box::new(NoControl), false),
         ControllerSection::Pretension(CtlPretension { tension }) => (
-            Box::new(ConstantPretension::new(tension.unwrap_or(20.0)).map_err(pe(
-                src,
-                "controller",
-                &[("pretension", "tension")],
-            ))?),
+            Box::new(
+                ConstantPretension::new(tension.unwrap_or(ConstantPretension::paper().tension()))
+                    .map_err(pe(src, "controller", &[("pretension", "tension")]))?,
+            ),
             false,
         ),
         ControllerSection::LineDamper(CtlLineDamper {
@@ -656,8 +678,12 @@ pub fn build(
             damping,
         }) => (
             Box::new(
-                LineDamper::new(pretension.unwrap_or(20.0), damping.unwrap_or(100.0), bounds)
-                    .map_err(&kc)?,
+                LineDamper::new(
+                    pretension.unwrap_or(LineDamper::<f64>::paper().pretension()),
+                    damping.unwrap_or(LineDamper::<f64>::paper().damping()),
+                    bounds,
+                )
+                .map_err(&kc)?,
             ),
             true,
         ),
@@ -670,7 +696,7 @@ pub fn build(
             Box::new(
                 AirDamping::new(
                     settings(mass_error_pct, hoist_min_fraction, pretension)?,
-                    damping.unwrap_or(60.0),
+                    damping.unwrap_or(AirDamping::<f64>::paper().damping()),
                 )
                 .map_err(&kc)?,
             ),
@@ -827,7 +853,11 @@ fn build_ship(
                     e,
                 )
             };
-            let case = damping_case.as_deref().unwrap_or("roll_5pct_critical");
+            // Default: the shipped table's documented damping case.
+            let case = damping_case
+                .as_deref()
+                .or(RaoFormat::sample().damping_case)
+                .unwrap_or_default();
             let rao_name = rao.as_deref().unwrap_or("sample_barge");
             let table = if rao_name == "sample_barge" {
                 RaoTable::<f64>::sample_barge_case(case).map_err(|e| match e {
@@ -855,31 +885,37 @@ fn build_ship(
                 Some(NormKind::Dnv) => Normalisation::Dnv,
                 _ => Normalisation::Exact,
             };
-            let hs = hs.unwrap_or(2.5);
-            let tp = tp.unwrap_or(8.0);
+            // Defaults: the library's documented irregular case (`VesselMotion::paper_irregular`).
+            type Paper = VesselMotion<f64>;
+            let hs = hs.unwrap_or(Paper::PAPER_IRREGULAR_HS);
+            let tp = tp.unwrap_or(Paper::PAPER_IRREGULAR_TP);
+            let components = components.unwrap_or(Paper::PAPER_IRREGULAR_COMPONENTS);
+            let seed = seed.unwrap_or(Paper::PAPER_IRREGULAR_SEED);
             if gamma.is_some() && !matches!(kind, SpectrumKind::Jonswap) {
                 return Err(src.at(
                     "ship.gamma",
                     "`gamma` applies to `spectrum = \"jonswap\"` only",
                 ));
             }
-            let heading = heading_deg.unwrap_or(135.0);
-            let options = SeaOptions::long_crested(heading.to_radians(), seed.unwrap_or(1146));
+            let heading = heading_deg.unwrap_or(Paper::PAPER_IRREGULAR_HEADING_DEG);
+            let options = SeaOptions::long_crested(heading.to_radians(), seed);
             let method = Discretisation::EqualDeltaOmega {
-                n: components.unwrap_or(200),
+                n: components,
                 omega_min: omega_min.unwrap_or(lo),
                 omega_max: omega_max.unwrap_or(hi),
                 jitter: jitter.unwrap_or(true),
             };
-            if components.unwrap_or(200) > 5000 {
+            if components > 5000 {
                 return Err(src.at(
                     "ship.components",
-                    format!("expected at most 5000, got {}", components.unwrap_or(0)),
+                    format!("expected at most 5000, got {components}"),
                 ));
             }
             let sea = match kind {
                 SpectrumKind::Jonswap => {
-                    let s = Jonswap::new(hs, tp, gamma.unwrap_or(3.3), norm).map_err(sk)?;
+                    let s =
+                        Jonswap::new(hs, tp, gamma.unwrap_or(Paper::PAPER_IRREGULAR_GAMMA), norm)
+                            .map_err(sk)?;
                     discretise(&s, method, &options)
                 }
                 SpectrumKind::PiersonMoskowitz => {
@@ -921,8 +957,8 @@ fn build_ship(
                     fmt_num(hs),
                     fmt_num(tp),
                     fmt_num(heading),
-                    components.unwrap_or(200),
-                    seed.unwrap_or(1146)
+                    components,
+                    seed
                 ),
             ))
         }
