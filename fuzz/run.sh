@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs one cargo-fuzz (libFuzzer) target for a fixed time: `fuzz/run.sh TARGET SECONDS`.
 #
-# Targets: rao_table, recorded_motion, numeric (see fuzz_targets/). Each asserts
+# Targets: rao_table, recorded_motion, numeric, scenario (see fuzz_targets/). Each asserts
 # "finite value or typed error", so a finding is a crash (panic) or an assertion failure;
 # the failing input lands in fuzz/artifacts/TARGET/ and the script exits non-zero.
 #

@@ -289,6 +289,26 @@ fn unreadable_files() {
         ),
         &["nope_rao.csv", "key `ship.rao`", "cannot read"],
     );
+    // Devices, directories and FIFOs are refused before reading (/dev/zero would never end).
+    #[cfg(unix)]
+    for (name, path) in [("dev_zero", "/dev/zero"), ("a_dir", "/")] {
+        assert_bad_input(
+            name,
+            &BASE.replace(
+                "kind = \"sine\"\ncondition = 1",
+                &format!("kind = \"timeseries\"\npath = \"{path}\""),
+            ),
+            &["key `ship.path`", "not a regular file"],
+        );
+        assert_bad_input(
+            &format!("{name}_rao"),
+            &BASE.replace(
+                "kind = \"sine\"\ncondition = 1",
+                &format!("kind = \"spectrum\"\nrao = \"{path}\""),
+            ),
+            &["key `ship.rao`", "not a regular file"],
+        );
+    }
 }
 
 #[test]

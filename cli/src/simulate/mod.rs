@@ -25,7 +25,7 @@
 //! Both files are written to temporary files beside their targets and renamed only when the
 //! run succeeded and both are complete; SIGINT/SIGTERM/SIGHUP remove the temporaries (exit
 //! 128 + signal). `--out` follows symlinks and refuses the scenario itself, non-regular files
-//! and read-only files without `--force` ([`files`]; `docs/scenarios.md`). Exit codes: 0 success (also for a run ended by a slack-rope or singular event,
+//! and read-only files without `--force` (`files.rs`; `docs/scenarios.md`). Exit codes: 0 success (also for a run ended by a slack-rope or singular event,
 //! which is logged), 2 bad input (one message naming the file, key, line and what was
 //! expected; no output written), 1 a run or write failure.
 
@@ -37,7 +37,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use input_error::{InputError, Source};
-use scenario::{Built, Scenario};
+pub use scenario::Built;
+use scenario::Scenario;
 use ttas::simulation::{simulate, Sample, SimReport, StopReason};
 
 use crate::csv_out::{num, CsvOut};
@@ -141,6 +142,33 @@ struct Limits {
     speed_limit: f64,
 }
 
+/// Reads a scenario's text (named `file` in messages; relative paths from `base`) into the
+/// library objects, as `simulate` does before it runs: the TOML, every key and value, and
+/// the files it names. `duration` replaces `simulation.duration` (`--duration`).
+///
+/// # Errors
+/// The [`InputError`] `simulate` reports (exit 2): file, line and key named.
+pub fn check_scenario(
+    file: &str,
+    text: &str,
+    base: &Path,
+    duration: Option<f64>,
+) -> Result<Built, InputError> {
+    read_scenario(file, text, base, duration).map(|(_, built)| built)
+}
+
+fn read_scenario(
+    file: &str,
+    text: &str,
+    base: &Path,
+    duration: Option<f64>,
+) -> Result<(Scenario, Built), InputError> {
+    let src = Source { file, text };
+    let scenario: Scenario = toml::from_str(text).map_err(|e| src.toml(&e))?;
+    let built = scenario::build(&scenario, &src, base, duration)?;
+    Ok((scenario, built))
+}
+
 /// Runs the scenario.
 pub fn run(cli: Args) -> Result<(), CliError> {
     let file = cli.scenario.display().to_string();
@@ -150,16 +178,11 @@ pub fn run(cli: Args) -> Result<(), CliError> {
         key: None,
         message: format!("cannot read the scenario file: {e}"),
     })?;
-    let src = Source {
-        file: &file,
-        text: &text,
-    };
-    let scenario: Scenario = toml::from_str(&text).map_err(|e| src.toml(&e))?;
     let base = cli
         .scenario
         .parent()
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    let built = scenario::build(&scenario, &src, &base, cli.duration)?;
+    let (scenario, built) = read_scenario(&file, &text, &base, cli.duration)?;
 
     let out = cli.out.clone().unwrap_or_else(|| {
         let stem = cli

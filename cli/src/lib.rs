@@ -1,0 +1,101 @@
+//! `ttas`: the applications of the `ttas` library as subcommands of one binary.
+//!
+//! ```sh
+//! ttas reproduce-paper            # the paper's study: table, PASS/FAIL, CSVs, SVGs, JSON
+//! ttas simulate SCENARIO.toml     # one scenario file -> trajectory CSV + event log
+//! ttas operability                # Hs x Tp x heading x hoist-length sweep, shards, --merge
+//! ttas statics-map                # holdable workspace (feasible hoist-tension interval)
+//! ttas wave-spectra               # every spectrum at one sea state, 10 min of barge motion
+//! ttas crane-geometry             # Table 1 points and tagline lengths over one cycle
+//! ttas embed-bench                # the 50 Hz loop in f32/f64: allocations, latency percentiles
+//! ttas help <COMMAND>             # every option of a subcommand
+//! ```
+//!
+//! Exit status: 0 success; 2 bad arguments (clap names the argument) or bad scenario input
+//! (file, line and key named; nothing written); 1 a run or write failure.
+//!
+//! The library target holds the applications so that other harnesses (the scenario-file fuzz
+//! target in `fuzz/`) reach the scenario reader: [`simulate::check_scenario`]. The binary's
+//! reference is its `--help`.
+
+// The `Args` doc comments are clap help texts (plain text shown by `--help`, e.g.
+// `<scenario name>`), not HTML.
+#![allow(rustdoc::invalid_html_tags)]
+
+mod args;
+mod crane_geometry;
+mod csv_out;
+mod embed_bench;
+mod error;
+mod operability;
+mod plot;
+mod progress;
+mod reproduce_paper;
+pub mod simulate;
+mod statics_map;
+mod wave_spectra;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// The command line.
+#[derive(Debug, Parser)]
+#[command(
+    name = "ttas",
+    version,
+    about = "Triple-tagline anti-swing system of marine cranes (Sun et al. 2022): the paper's study, scenario runs, sweeps and maps",
+    after_help = "Exit status: 0 success; 2 bad arguments or bad scenario input; 1 a run or write failure."
+)]
+struct Cli {
+    /// The application to run.
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The applications.
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// The paper's study (Sun et al. 2022 §5): table, PASS/FAIL per target, CSVs, SVGs, JSON.
+    ReproducePaper(reproduce_paper::Args),
+    /// One scenario file (TOML) through the closed loop: trajectory CSV and event log.
+    Simulate(simulate::Args),
+    /// Hs × Tp × heading × hoist-length sweep with and without control (shards, --merge).
+    Operability(operability::Args),
+    /// Holdable workspace of the paper's crane for one ship attitude (CSV + SVG).
+    StaticsMap(statics_map::Args),
+    /// Every wave spectrum at one sea state, and 10 min of the sample barge's roll and pitch.
+    WaveSpectra(wave_spectra::Args),
+    /// Table 1 crane points and the tagline lengths and rates over one cycle.
+    CraneGeometry(crane_geometry::Args),
+    /// The 50 Hz embedding loop in f32 and f64: allocations in the loop, latency percentiles.
+    EmbedBench(embed_bench::Args),
+}
+
+/// Parses the command line and runs the subcommand; the binary's whole `main`.
+#[must_use]
+pub fn main() -> ExitCode {
+    // Help and bad arguments: clap prints and exits (0 for help, 2 for a bad argument).
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::ReproducePaper(a) => reproduce_paper::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Operability(a) => operability::run(a),
+        Command::StaticsMap(a) => statics_map::run(a),
+        Command::WaveSpectra(a) => wave_spectra::run(a),
+        Command::CraneGeometry(a) => crane_geometry::run(a),
+        Command::EmbedBench(a) => embed_bench::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e @ error::CliError::Input(_)) => {
+            // Already one line `error: FILE:LINE:COL: key `K`: ...`.
+            eprintln!("{e}");
+            ExitCode::from(e.exit_code())
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
