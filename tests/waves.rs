@@ -386,7 +386,7 @@ fn dispersion_against_limits_and_bisection() {
             assert!(rel(k, k_bisect(w, h, 9.81)) < 1e-12, "w={w} h={h}");
         }
         // deep limit exact once tanh(kh) rounds to 1
-        let deep = wavenumber_deep(w, 9.81);
+        let deep = wavenumber_deep(w, 9.81).unwrap();
         assert_eq!(wavenumber(w, 1e6, 9.81).unwrap().to_bits(), deep.to_bits());
         assert_eq!(
             wavenumber(w, f64::INFINITY, 9.81).unwrap().to_bits(),
@@ -394,7 +394,7 @@ fn dispersion_against_limits_and_bisection() {
         );
         // shallow limit: k/k_shallow − 1 = kh²/6 + … → 1e-12 at kh ~ 1e-6
         let h = 1e-13;
-        let ks = wavenumber_shallow(w, h, 9.81);
+        let ks = wavenumber_shallow(w, h, 9.81).unwrap();
         assert!(rel(wavenumber(w, h, 9.81).unwrap(), ks) < 1e-12);
     }
     assert!(wavenumber(1.0_f32, 10.0, 9.81).unwrap() > 0.0);

@@ -118,6 +118,9 @@ pub struct SimConfig<T: Scalar> {
 }
 
 impl<T: Scalar> SimConfig<T> {
+    /// Most controller samples one run may have (`duration / sample_period`), 10⁹.
+    pub const MAX_SAMPLES: u64 = 1_000_000_000;
+
     /// The crate's realistic actuators for a run of `duration` \[s\]: 50 Hz sample-and-hold, winch
     /// lag τ = 0.1 s with a 1000 N/s rate limit, tensions `\[5, 150\]` N (counted for
     /// saturation), slack threshold `F_R = 0`, singularity threshold `|cos ψ| = 0.1`, winch speed
@@ -150,18 +153,28 @@ impl<T: Scalar> SimConfig<T> {
         })
     }
 
-    /// With another controller sample period \[s\] (> 0, ≤ duration).
+    /// With another controller sample period \[s\] (≥ 1 µs, ≤ duration, and at most
+    /// [`SimConfig::MAX_SAMPLES`] samples in the run).
     ///
     /// # Errors
     /// [`ParamError`] naming `sample_period`.
     ///
     /// # Example
     /// ```
-    /// let c = ttas::simulation::SimConfig::<f64>::paper(1.0).unwrap();
+    /// use ttas::simulation::SimConfig;
+    /// let c = SimConfig::<f64>::paper(1.0).unwrap();
     /// assert!(c.with_sample_period(2.0).is_err());
+    /// // 1e5 s at 1 µs would be 1e11 samples.
+    /// assert!(SimConfig::<f64>::paper(1e5).unwrap().with_sample_period(1e-6).is_err());
     /// ```
     pub fn with_sample_period(mut self, ts: T) -> Result<Self, ParamError> {
-        check::in_range("sample_period", ts, 1e-6, to_f64(self.duration))?;
+        let duration = to_f64(self.duration);
+        check::in_range(
+            "sample_period",
+            ts,
+            (duration / Self::MAX_SAMPLES as f64).max(1e-6),
+            duration,
+        )?;
         self.sample_period = ts;
         Ok(self)
     }
@@ -427,8 +440,9 @@ where
     let ts = config.sample_period;
     let n_samples = {
         let n = to_f64(config.duration / ts);
-        // Round to the nearest whole sample count (duration is a multiple of ts up to rounding).
-        (n + 0.5).clamp(1.0, 1e9) as u64
+        // Round to the nearest whole sample count (duration is a multiple of ts up to rounding);
+        // `with_sample_period` keeps n ≤ MAX_SAMPLES, `paper` keeps n ≤ 5·10⁶.
+        (n + 0.5).clamp(1.0, SimConfig::<T>::MAX_SAMPLES as f64) as u64
     };
     let mut y = WinchState::zeros();
     y.fixed_rows_mut::<4>(0).copy_from(&initial);

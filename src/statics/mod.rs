@@ -595,7 +595,9 @@ pub struct Conflict<T: Scalar> {
     pub lower: Constraint,
     /// The constraint giving the smallest upper bound on `s`.
     pub upper: Constraint,
-    /// `s_lo − s_hi > 0` \[N\].
+    /// `s_lo − s_hi > 0` \[N\]; always finite: a gap beyond the float range (a bound at ±∞,
+    /// from a line nearly perpendicular to its share of the load) saturates at the largest
+    /// finite value of `T`.
     pub gap: T,
 }
 
@@ -651,7 +653,7 @@ impl<T: Scalar> RawBounds<T> {
             return Feasibility::Infeasible(Conflict {
                 lower: c,
                 upper: c,
-                gap,
+                gap: saturate(gap),
             });
         }
         if self.lo <= self.hi {
@@ -665,9 +667,20 @@ impl<T: Scalar> RawBounds<T> {
             Feasibility::Infeasible(Conflict {
                 lower: self.lower,
                 upper: self.upper,
-                gap: self.lo - self.hi,
+                gap: saturate(self.lo - self.hi),
             })
         }
+    }
+}
+
+/// A gap beyond the float range (a bound at ±∞: a line nearly perpendicular to its share of
+/// the load, slope → 0) is reported as the largest finite value of `T`.
+#[inline]
+fn saturate<T: Scalar>(gap: T) -> T {
+    if gap.is_finite() {
+        gap
+    } else {
+        big()
     }
 }
 
@@ -702,7 +715,7 @@ pub(crate) fn line_bounds<T: Scalar>(
 
 /// Largest finite value of `T` (upper bound before any line bounds `s`).
 #[inline]
-fn big<T: Scalar>() -> T {
+pub(crate) fn big<T: Scalar>() -> T {
     T::max_value().unwrap_or_else(|| lit(f64::MAX))
 }
 
@@ -934,6 +947,44 @@ impl<T: Scalar> StaticsProblem<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A hoist direction with a component at the bottom of the float range puts one line's
+    /// bound beyond it (slope ≈ 1e-308 in f64, 1e-38 in f32): the conflict's gap saturates at
+    /// the largest finite value instead of being ∞.
+    #[test]
+    fn gap_is_finite_when_a_bound_overflows() {
+        fn check<T: Scalar>(tiny: f64) {
+            let h = Vector3::new(T::one(), T::one(), lit(tiny));
+            let dirs = [Vector3::x(), Vector3::y(), Vector3::z()];
+            let g = LineGeometry::from_directions(&h, &dirs, lit(1e6)).unwrap();
+            let bounds = TensionBounds::uniform(lit(5.0), lit(150.0), T::zero()).unwrap();
+            let p = StaticsProblem::new(g, crate::payload::Payload::paper(), bounds);
+            match p.feasibility() {
+                Feasibility::Infeasible(c) => assert!(c.gap.is_finite() && c.gap > T::zero()),
+                Feasibility::Feasible(iv) => assert!(iv.lo.is_finite() && iv.hi.is_finite()),
+            }
+            if let Some((s, m)) = p.best_margin() {
+                assert!(s.is_finite() && m.is_finite());
+            }
+        }
+        check::<f64>(1e-308);
+        check::<f64>(5e-324);
+        check::<f32>(1e-38);
+        check::<f32>(1e-45);
+        // The f64 case is the saturating one.
+        let h = Vector3::new(1.0_f64, 1.0, 1e-308);
+        let g = LineGeometry::from_directions(&h, &[Vector3::x(), Vector3::y(), Vector3::z()], 1e6)
+            .unwrap();
+        let p = StaticsProblem::new(
+            g,
+            crate::payload::Payload::paper(),
+            TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+        );
+        let Feasibility::Infeasible(c) = p.feasibility() else {
+            panic!("expected a conflict")
+        };
+        assert_eq!(c.gap.to_bits(), f64::MAX.to_bits());
+    }
 
     /// A line with `b_i = 0` does not bound `s`; if its fixed tension violates a bound, the
     /// conflict names that constraint twice and the gap is the violation.

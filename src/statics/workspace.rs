@@ -364,7 +364,8 @@ impl<T: Scalar> Workspace<T> {
                     hoist,
                 }
             }
-            Feasibility::Infeasible(c) if !c.gap.is_finite() => overflow,
+            // A saturated gap (see `Conflict::gap`): a bound overflowed.
+            Feasibility::Infeasible(c) if c.gap >= super::big() => overflow,
             Feasibility::Infeasible(c) => Cell::Infeasible(c),
         }
     }

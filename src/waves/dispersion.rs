@@ -98,24 +98,57 @@ pub fn wavenumber<T: Scalar>(omega: T, depth: T, g: T) -> Result<T, ParamError> 
 
 /// Deep-water wavenumber `k = ω²/g` [rad/m].
 ///
+/// # Errors
+/// [`ParamError`] as [`wavenumber`]: `omega` in `[0,` [`MAX_OMEGA`](super::MAX_OMEGA)`]`
+/// rad/s and `g` in `[1e-3, 1e3]` m/s², which keeps `ω²/g` finite in `f32` and `f64`.
+///
 /// # Example
 /// ```
-/// assert_eq!(ttas::waves::wavenumber_deep(1.0_f64, 9.81), 1.0 / 9.81);
+/// assert_eq!(ttas::waves::wavenumber_deep(1.0_f64, 9.81)?, 1.0 / 9.81);
+/// assert!(ttas::waves::wavenumber_deep(1e170_f64, 9.81).is_err());
+/// # Ok::<(), ttas::ParamError>(())
 /// ```
-#[must_use]
-pub fn wavenumber_deep<T: Scalar>(omega: T, g: T) -> T {
-    omega * omega / g
+pub fn wavenumber_deep<T: Scalar>(omega: T, g: T) -> Result<T, ParamError> {
+    check::in_range("omega", omega, 0.0, super::MAX_OMEGA)?;
+    check::in_range("g", g, 1.0e-3, 1.0e3)?;
+    Ok(omega * omega / g)
 }
 
 /// Shallow-water wavenumber `k = ω/√(g h)` [rad/m] (the `k h → 0` limit).
 ///
+/// # Errors
+/// [`ParamError`] for `omega` or `g` outside the ranges of [`wavenumber`], or a `depth` that
+/// is not a finite positive number, or so small that `k` is not finite in `T`.
+///
 /// # Example
 /// ```
-/// assert_eq!(ttas::waves::wavenumber_shallow(1.0_f64, 1.0, 4.0), 0.5);
+/// assert_eq!(ttas::waves::wavenumber_shallow(1.0_f64, 1.0, 4.0)?, 0.5);
+/// assert!(ttas::waves::wavenumber_shallow(1.0_f64, 0.0, 9.81).is_err());
+/// # Ok::<(), ttas::ParamError>(())
 /// ```
-#[must_use]
-pub fn wavenumber_shallow<T: Scalar>(omega: T, depth: T, g: T) -> T {
-    omega / (g * depth).sqrt()
+pub fn wavenumber_shallow<T: Scalar>(omega: T, depth: T, g: T) -> Result<T, ParamError> {
+    check::in_range("omega", omega, 0.0, super::MAX_OMEGA)?;
+    check::in_range("g", g, 1.0e-3, 1.0e3)?;
+    check::positive("depth", depth)?;
+    let gh = g * depth;
+    // √g·√h where g·h underflows (h below 1e-305 in f64): no 0 in the denominator.
+    let k = if gh > T::zero() {
+        omega / gh.sqrt()
+    } else {
+        omega / g.sqrt() / depth.sqrt()
+    };
+    // With ω ≤ 1e3 and g ≥ 1e-3, k ≤ 1e3/√(1e-3·h_min) is finite in f32 and f64 even at the
+    // smallest subnormal depth; the check keeps the promise for any `Scalar`.
+    if k.is_finite() {
+        Ok(k)
+    } else {
+        Err(ParamError::OutOfRange {
+            field: "depth",
+            value: crate::scalar::to_f64(depth),
+            min: 0.0,
+            max: f64::INFINITY,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -135,5 +168,32 @@ mod tests {
         assert!(wavenumber(1.0, 0.0, 9.81).is_err());
         assert!(wavenumber(1.0, f64::NAN, 9.81).is_err());
         assert_eq!(wavenumber(0.0_f64, 1.0, 9.81).unwrap().to_bits(), 0);
+    }
+
+    /// The two limits: a finite value or a `ParamError` over magnitudes 1e-300 … 1e300 of
+    /// every argument, in f32 and f64.
+    #[test]
+    fn limits_are_finite_or_refused() {
+        let mags: Vec<f64> = (-30..=30).map(|e| 10f64.powi(10 * e)).collect();
+        for &w in &mags {
+            for &g in &mags {
+                if let Ok(k) = wavenumber_deep(w, g) {
+                    assert!(k.is_finite() && k >= 0.0, "deep({w}, {g}) = {k}");
+                }
+                if let Ok(k) = wavenumber_deep(w as f32, g as f32) {
+                    assert!(k.is_finite(), "deep f32({w}, {g}) = {k}");
+                }
+                for &h in &mags {
+                    if let Ok(k) = wavenumber_shallow(w, h, g) {
+                        assert!(k.is_finite() && k >= 0.0, "shallow({w}, {h}, {g}) = {k}");
+                    }
+                    if let Ok(k) = wavenumber_shallow(w as f32, h as f32, g as f32) {
+                        assert!(k.is_finite(), "shallow f32({w}, {h}, {g}) = {k}");
+                    }
+                }
+            }
+        }
+        assert!(wavenumber_deep(1e170_f64, 9.81).is_err());
+        assert!(wavenumber_shallow(1.0_f64, 1e-320, 9.81).is_ok());
     }
 }

@@ -19,13 +19,17 @@
 //! and (if enabled) the Rayleigh amplitude.
 
 use crate::scalar::Scalar;
+use crate::validate::ParamError;
+
+use super::WaveError;
 
 /// A harmonic sum and its first and second time derivatives at one time.
 ///
 /// # Example
 /// ```
-/// let v = ttas::waves::harmonic_sum(&[2.0_f64], &[3.0], &[0.0], 0.0);
+/// let v = ttas::waves::harmonic_sum(&[2.0_f64], &[3.0], &[0.0], 0.0)?;
 /// assert_eq!((v.value, v.rate, v.acc), (2.0, 0.0, -18.0));
+/// # Ok::<(), ttas::waves::WaveError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HarmonicValue<T: Scalar> {
@@ -37,23 +41,42 @@ pub struct HarmonicValue<T: Scalar> {
     pub acc: T,
 }
 
-/// Direct evaluation of `Σ aᵢ cos(ωᵢ t + φᵢ)` and its exact derivatives over equal-length
-/// slices (extra entries of a longer slice are ignored). Core, no allocation.
+/// Direct evaluation of `Σ aᵢ cos(ωᵢ t + φᵢ)` and its exact derivatives over three slices of
+/// equal length. Core, no allocation.
+///
+/// # Errors
+/// [`WaveError::Param`] naming `omegas` or `phases` when a slice's length differs from
+/// `amplitudes`' (the value would silently drop harmonics); [`WaveError::Overflow`] when the
+/// sum or a derivative is not finite (a non-finite input, or amplitudes and frequencies too
+/// large for `T`: every `Ok` is finite).
 ///
 /// # Example
 /// ```
 /// use approx::assert_relative_eq;
-/// let v = ttas::waves::harmonic_sum(&[1.0_f64, 0.5], &[1.0, 2.0], &[0.0, 1.0], 0.3);
+/// let v = ttas::waves::harmonic_sum(&[1.0_f64, 0.5], &[1.0, 2.0], &[0.0, 1.0], 0.3)?;
 /// let want = 0.3_f64.cos() + 0.5 * (0.6_f64 + 1.0).cos();
 /// assert_relative_eq!(v.value, want, max_relative = 1e-15);
+/// assert!(ttas::waves::harmonic_sum(&[1e300_f64], &[1e10], &[0.0], 0.0).is_err());
+/// assert!(ttas::waves::harmonic_sum(&[1.0_f64], &[1.0, 2.0], &[0.0], 0.0).is_err());
+/// # Ok::<(), ttas::waves::WaveError>(())
 /// ```
-#[must_use]
 pub fn harmonic_sum<T: Scalar>(
     amplitudes: &[T],
     omegas: &[T],
     phases: &[T],
     t: T,
-) -> HarmonicValue<T> {
+) -> Result<HarmonicValue<T>, WaveError> {
+    let n = amplitudes.len();
+    for (field, len) in [("omegas", omegas.len()), ("phases", phases.len())] {
+        if len != n {
+            return Err(WaveError::Param(ParamError::OutOfRange {
+                field,
+                value: len as f64,
+                min: n as f64,
+                max: n as f64,
+            }));
+        }
+    }
     let mut out = HarmonicValue {
         value: T::zero(),
         rate: T::zero(),
@@ -65,7 +88,13 @@ pub fn harmonic_sum<T: Scalar>(
         out.rate -= *a * *w * s;
         out.acc -= *a * *w * *w * c;
     }
-    out
+    if out.value.is_finite() && out.rate.is_finite() && out.acc.is_finite() {
+        Ok(out)
+    } else {
+        Err(WaveError::Overflow {
+            quantity: "harmonic sum",
+        })
+    }
 }
 
 #[cfg(feature = "std")]
@@ -485,3 +514,31 @@ mod heap {
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use heap::discretise_spread;
+
+#[cfg(test)]
+mod tests {
+    use super::harmonic_sum;
+
+    /// Finite value or typed error over amplitudes, frequencies and times from 1e-300 to
+    /// 1e300 (both signs for the time), f32 and f64.
+    #[test]
+    fn harmonic_sum_is_finite_or_refused() {
+        let mags: Vec<f64> = (-30..=30).map(|e| 10f64.powi(10 * e)).collect();
+        for &a in &mags {
+            for &w in &mags {
+                for &t in &[0.0, 1.0, -1e3, 1e300] {
+                    if let Ok(v) = harmonic_sum(&[a, a], &[w, 2.0 * w], &[0.0, 1.0], t) {
+                        assert!(v.value.is_finite() && v.rate.is_finite() && v.acc.is_finite());
+                    }
+                    let (a32, w32, t32) = (a as f32, w as f32, t as f32);
+                    if let Ok(v) = harmonic_sum(&[a32], &[w32], &[0.0], t32) {
+                        assert!(v.value.is_finite() && v.rate.is_finite() && v.acc.is_finite());
+                    }
+                }
+            }
+        }
+        assert!(harmonic_sum(&[f64::NAN], &[1.0], &[0.0], 0.0).is_err());
+        assert!(harmonic_sum::<f64>(&[], &[], &[], 0.0).is_ok());
+        assert!(harmonic_sum(&[1.0_f64, 1.0], &[1.0, 1.0], &[0.0], 0.0).is_err());
+    }
+}
