@@ -139,11 +139,10 @@ impl<T: Scalar> Payload<T> {
         let v = check::in_range("mass_error_pct", pct, -100.0, 1000.0)?;
         let f = T::one() + v / crate::scalar::lit::<T>(100.0);
         if f <= T::zero() {
-            return Err(ParamError::OutOfRange {
+            return Err(ParamError::NotAbove {
                 field: "mass_error_pct",
                 value: crate::scalar::to_f64(pct),
                 min: -100.0,
-                max: 1000.0,
             });
         }
         self.mass = check::positive("mass", self.mass * f)?;

@@ -42,6 +42,17 @@ pub enum ParamError {
         /// The rejected value.
         value: f64,
     },
+    /// The value must be strictly greater than `min` (an open lower bound, e.g. a mass error
+    /// above −100 %).
+    #[error("parameter `{field}` must be > {min}, got {value}")]
+    NotAbove {
+        /// Name of the field.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The exclusive lower bound.
+        min: f64,
+    },
     /// The value lies outside its physical range `[min, max]`.
     #[error("parameter `{field}` = {value} is outside [{min}, {max}]")]
     OutOfRange {

@@ -252,7 +252,7 @@ fn out_of_range_value() {
         // The value typed is named, not the mass derived from it.
         &[
             "key `controller.mass_error_pct`",
-            "expected a number in [-100, 1000], got -100",
+            "expected a number > -100, got -100",
         ],
     );
 }

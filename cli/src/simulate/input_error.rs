@@ -67,6 +67,7 @@ impl<'a> Source<'a> {
             | ParamError::NotPositive { field, .. }
             | ParamError::Negative { field, .. }
             | ParamError::OutOfRange { field, .. }
+            | ParamError::NotAbove { field, .. }
             | ParamError::Inconsistent { field, .. } => field,
             _ => "?",
         };
@@ -92,6 +93,9 @@ impl<'a> Source<'a> {
             }
             ParamError::Negative { value, .. } => {
                 format!("expected a number >= 0, got {}", v(value))
+            }
+            ParamError::NotAbove { value, min, .. } => {
+                format!("expected a number > {}, got {}", v(min), v(value))
             }
             ParamError::OutOfRange {
                 value, min, max, ..
