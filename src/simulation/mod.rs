@@ -20,9 +20,11 @@
 //! Nothing here allocates: the observer receives each [`Sample`] by reference.
 
 mod events;
+mod plant;
 mod report;
 
 pub use events::SwingEvent;
+pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 
 use events::{EventCounter, SwingEvents};
