@@ -1,0 +1,309 @@
+//! The C ABI called as a C program calls it: no allocation in the per-sample calls (a counting
+//! global allocator), status codes and last-error messages, NULL handling, reset, statics,
+//! and the JONSWAP and recorded ship motions.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::CStr;
+use std::ptr::{null, null_mut};
+use std::cell::Cell;
+
+use ttas_ffi::*;
+
+/// Counts the allocations of the calling thread (a const-initialised thread-local without a
+/// destructor: reading it does not allocate), so the test harness's threads do not count.
+struct Counting;
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+fn allocations() -> u64 {
+    ALLOCS.with(Cell::get)
+}
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn last_error() -> String {
+    let mut buf = [0 as std::ffi::c_char; 512];
+    let mut needed = 0usize;
+    unsafe { ttas_last_error_message(buf.as_mut_ptr(), buf.len(), &mut needed) };
+    let s = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_str().unwrap().to_owned();
+    assert_eq!(needed, s.len() + 1);
+    s
+}
+
+fn params() -> TtasPlantParams {
+    let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+    assert_eq!(unsafe { ttas_plant_params_default(p.as_mut_ptr()) }, TtasStatus::TTAS_OK);
+    unsafe { p.assume_init() }
+}
+
+fn controller_params() -> TtasControllerParams {
+    let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
+    assert_eq!(
+        unsafe { ttas_controller_params_default(p.as_mut_ptr()) },
+        TtasStatus::TTAS_OK
+    );
+    unsafe { p.assume_init() }
+}
+
+fn new_plant(p: &TtasPlantParams) -> Result<*mut TtasPlant, (TtasStatus, String)> {
+    let mut h = null_mut();
+    match unsafe { ttas_plant_new(p, &mut h) } {
+        TtasStatus::TTAS_OK => Ok(h),
+        s => {
+            assert!(h.is_null());
+            Err((s, last_error()))
+        }
+    }
+}
+
+#[test]
+fn step_update_and_output_do_not_allocate() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    for law in [
+        TtasLaw::TTAS_LAW_NONE,
+        TtasLaw::TTAS_LAW_PRETENSION,
+        TtasLaw::TTAS_LAW_LINE_DAMPER,
+        TtasLaw::TTAS_LAW_AIR_DAMPING,
+        TtasLaw::TTAS_LAW_TRACKING,
+    ] {
+        let pp = params();
+        let created = allocations();
+        let plant = new_plant(&pp).unwrap();
+        // The counter sees this thread's allocations (the handle is one).
+        assert!(allocations() > created);
+        let mut cp = controller_params();
+        cp.law = law;
+        let mut ctl = null_mut();
+        assert_eq!(unsafe { ttas_controller_new(&cp, &mut ctl) }, TtasStatus::TTAS_OK);
+        let mut m = TtasMeasurement::default();
+        let mut o = TtasPlantOutput::default();
+        let mut cmd = [0.0; 3];
+        let before = allocations();
+        for _ in 0..500 {
+            unsafe {
+                assert_eq!(ttas_plant_measurement(plant, &mut m), TtasStatus::TTAS_OK);
+                assert_eq!(
+                    ttas_controller_update(ctl, &m, cmd.as_mut_ptr()),
+                    TtasStatus::TTAS_OK
+                );
+                assert_eq!(
+                    ttas_plant_step(plant, pp.sample_period, cmd.as_ptr(), &mut o),
+                    TtasStatus::TTAS_OK
+                );
+                assert_eq!(ttas_plant_output(plant, &mut o), TtasStatus::TTAS_OK);
+            }
+        }
+        assert_eq!(unsafe { ttas_plant_reset(plant, null()) }, TtasStatus::TTAS_OK);
+        assert_eq!(unsafe { ttas_controller_reset(ctl) }, TtasStatus::TTAS_OK);
+        let after = allocations();
+        assert_eq!(after, before, "{law:?}: {} allocations", after - before);
+        assert!((o.t - 10.0).abs() < 1e-12 && o.theta.is_finite());
+        if law != TtasLaw::TTAS_LAW_NONE {
+            assert!(o.command.iter().all(|&c| c >= 5.0 - 1e-9), "{law:?}: {:?}", o.command);
+        }
+        unsafe {
+            ttas_controller_free(ctl);
+            ttas_plant_free(plant);
+        }
+    }
+}
+
+#[test]
+fn errors_are_status_codes_with_messages() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let mut h = null_mut();
+    assert_eq!(unsafe { ttas_plant_new(null(), &mut h) }, TtasStatus::TTAS_ERR_NULL);
+    assert!(last_error().contains("params"));
+    assert_eq!(
+        unsafe { ttas_plant_new(&params(), null_mut()) },
+        TtasStatus::TTAS_ERR_NULL
+    );
+    let mut p = params();
+    p.payload_mass = -1.0;
+    let (s, msg) = new_plant(&p).unwrap_err();
+    assert_eq!(s, TtasStatus::TTAS_ERR_INVALID);
+    assert!(msg.contains("mass") && msg.contains("-1"), "{msg}");
+    let mut p = params();
+    p.ship.condition = 4;
+    let (_, msg) = new_plant(&p).unwrap_err();
+    assert!(msg.contains("condition"), "{msg}");
+    let mut p = params();
+    p.initial[0] = f64::NAN;
+    assert_eq!(new_plant(&p).unwrap_err().0, TtasStatus::TTAS_ERR_INVALID);
+
+    let plant = new_plant(&params()).unwrap();
+    let mut o = TtasPlantOutput::default();
+    let cmd = [20.0; 3];
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.01, cmd.as_ptr(), &mut o) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert!(last_error().contains("dt"));
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.02, null(), &mut o) },
+        TtasStatus::TTAS_ERR_NULL
+    );
+    assert_eq!(
+        unsafe { ttas_plant_step(null_mut(), 0.02, cmd.as_ptr(), &mut o) },
+        TtasStatus::TTAS_ERR_NULL
+    );
+    // Pulling the payload up slackens the hoist rope: the plant stops at the crossing (the
+    // winches ramp at 1000 N/s, so F_R falls through 0 inside an interval) with a flag, then
+    // refuses to step until reset.
+    let big = [1e3; 3];
+    let mut stopped = false;
+    for k in 0..200 {
+        let c = if k < 10 { &cmd } else { &big };
+        assert_eq!(
+            unsafe { ttas_plant_step(plant, 0.02, c.as_ptr(), &mut o) },
+            TtasStatus::TTAS_OK
+        );
+        if o.flags & TTAS_FLAG_SLACK_ROPE != 0 {
+            stopped = true;
+            break;
+        }
+    }
+    assert!(stopped && o.hoist_tension.abs() < 1e-6, "{o:?}");
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o) },
+        TtasStatus::TTAS_ERR_STOPPED
+    );
+    let bad = [f64::INFINITY, 0.0, 0.0, 0.0];
+    assert_eq!(
+        unsafe { ttas_plant_reset(plant, bad.as_ptr()) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert_eq!(unsafe { ttas_plant_reset(plant, null()) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o) },
+        TtasStatus::TTAS_OK
+    );
+    unsafe { ttas_plant_free(plant) };
+
+    let mut cp = controller_params();
+    cp.t_min = 200.0;
+    let mut c = null_mut();
+    assert_eq!(unsafe { ttas_controller_new(&cp, &mut c) }, TtasStatus::TTAS_ERR_INVALID);
+    assert!(c.is_null() && !last_error().is_empty());
+    let cp = controller_params();
+    assert_eq!(unsafe { ttas_controller_new(&cp, &mut c) }, TtasStatus::TTAS_OK);
+    // Garbage in: an error code, or a finite command within the bounds; never NaN with OK.
+    let m = TtasMeasurement {
+        swing: [f64::NAN; 4],
+        line_rate: [f64::NAN; 3],
+        ..TtasMeasurement::default()
+    };
+    let mut out = [0.0; 3];
+    let s = unsafe { ttas_controller_update(c, &m, out.as_mut_ptr()) };
+    assert!(
+        s != TtasStatus::TTAS_OK || out.iter().all(|x| (5.0..=150.0).contains(x)),
+        "{s:?} {out:?}"
+    );
+    unsafe { ttas_controller_free(c) };
+
+    // A small buffer: truncated, NUL-terminated, TTAS_ERR_BUFFER, the full length reported.
+    let mut small = [1 as std::ffi::c_char; 4];
+    let mut needed = 0;
+    assert_eq!(
+        unsafe { ttas_last_error_message(small.as_mut_ptr(), 4, &mut needed) },
+        TtasStatus::TTAS_ERR_BUFFER
+    );
+    assert_eq!(small[3], 0);
+    assert!(needed > 4);
+}
+
+#[test]
+fn plant_equals_the_crates_plant_and_the_other_ship_motions_run() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    // JONSWAP through the bundled RAO table: the same motion as the crate's paper sea.
+    let mut p = params();
+    p.ship.kind = TtasShipKind::TTAS_SHIP_JONSWAP;
+    let plant = new_plant(&p).unwrap();
+    let paper = ttas::ship::VesselMotion::<f64>::paper_irregular(1146).unwrap();
+    let mut o = TtasPlantOutput::default();
+    let cmd = [20.0; 3];
+    for _ in 0..100 {
+        assert_eq!(
+            unsafe { ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o) },
+            TtasStatus::TTAS_OK
+        );
+    }
+    use ttas::ship::ShipMotionSource;
+    let want = paper.ship_motion(o.t);
+    assert_eq!(o.ship_angle, [want.angle.x, want.angle.y, want.angle.z]);
+    assert!(o.ship_angle.iter().any(|a| a.abs() > 1e-4));
+    unsafe { ttas_plant_free(plant) };
+
+    // Recorded motion: a slow roll, linear in time.
+    let times: Vec<f64> = (0..=100).map(|i| f64::from(i) * 0.1).collect();
+    let values: Vec<f64> = times
+        .iter()
+        .flat_map(|&t| [0.01 * t, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .collect();
+    let mut p = params();
+    p.ship.kind = TtasShipKind::TTAS_SHIP_RECORDED;
+    p.ship.record_times = times.as_ptr();
+    p.ship.record_values = values.as_ptr();
+    p.ship.record_len = times.len();
+    let plant = new_plant(&p).unwrap();
+    for _ in 0..50 {
+        unsafe { ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o) };
+    }
+    assert!((o.ship_angle[0] - 0.01).abs() < 1e-9, "{:?}", o.ship_angle);
+    unsafe { ttas_plant_free(plant) };
+    p.ship.record_len = 1;
+    assert_eq!(new_plant(&p).unwrap_err().0, TtasStatus::TTAS_ERR_INVALID);
+}
+
+#[test]
+fn statics_of_the_hanging_payload() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let mut m = TtasMeasurement::default();
+    let plant = new_plant(&params()).unwrap();
+    unsafe { ttas_plant_measurement(plant, &mut m) };
+    let mut o = TtasPlantOutput::default();
+    unsafe { ttas_plant_output(plant, &mut o) };
+    unsafe { ttas_plant_free(plant) };
+    // Exits: the payload minus each line's length along its direction (points from the
+    // payload towards the exit).
+    let exits: [[f64; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| o.payload_position[j] + o.line_length[i] * o.line_direction[i][j])
+    });
+    let input = TtasStaticsInput {
+        jib_head: o.jib_head,
+        payload: o.payload_position,
+        exits,
+        mass: 25.0,
+        gravity: 9.8,
+        t_min: 5.0,
+        t_max: 150.0,
+        hoist_min: 0.0,
+        f_des: [0.0; 3],
+        mean_tension: 20.0,
+    };
+    let mut r = TtasStaticsResult::default();
+    assert_eq!(unsafe { ttas_statics_solve(&input, &mut r) }, TtasStatus::TTAS_OK);
+    assert_eq!(r.feasible, 1, "{r:?}");
+    assert!(r.hoist_lo < r.hoist && r.hoist < r.hoist_hi, "{r:?}");
+    assert!(r.tensions.iter().all(|t| (5.0..=150.0).contains(t)));
+    let bad = TtasStaticsInput {
+        mass: f64::NAN,
+        ..input
+    };
+    assert_eq!(unsafe { ttas_statics_solve(&bad, &mut r) }, TtasStatus::TTAS_ERR_INVALID);
+    assert_eq!(unsafe { ttas_statics_solve(null(), &mut r) }, TtasStatus::TTAS_ERR_NULL);
+}
