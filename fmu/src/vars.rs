@@ -1,0 +1,582 @@
+//! The two models' variables (one table each, used by the FMU at run time and by the builder
+//! for `modelDescription.xml`) and the model description itself.
+
+use ttas_ffi::{TtasMeasurement, TtasPlantOutput};
+
+/// Which of the two FMUs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Model {
+    /// `ttas_plant`: the swing model with ship motion, winches and events.
+    Plant,
+    /// `ttas_controller`: one of the crate's tension laws.
+    Controller,
+}
+
+impl Model {
+    /// Both models.
+    pub const ALL: [Model; 2] = [Model::Plant, Model::Controller];
+
+    /// The FMI model identifier (the shared library's name in `binaries/linux64/`).
+    #[must_use]
+    pub fn identifier(self) -> &'static str {
+        match self {
+            Model::Plant => "ttas_plant",
+            Model::Controller => "ttas_controller",
+        }
+    }
+
+    /// The GUID `fmi2Instantiate` is given (fixed per model and variable table version).
+    #[must_use]
+    pub fn guid(self) -> &'static str {
+        match self {
+            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e01}",
+            Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e02}",
+        }
+    }
+
+    /// The model with this GUID.
+    #[must_use]
+    pub fn from_guid(guid: &str) -> Option<Model> {
+        Model::ALL.into_iter().find(|m| m.guid() == guid)
+    }
+
+    fn description(self) -> &'static str {
+        match self {
+            Model::Plant => {
+                "Triple-tagline anti-swing system of a marine crane (ttas crate): payload swing \
+                 on the hoist rope with ship motion, three tagline winches (first-order lag, rate \
+                 limit) driven by commanded tensions held over each communication step, and the \
+                 slack-rope and singularity events."
+            }
+            Model::Controller => {
+                "Tagline tension law of the ttas crate (none, constant pretension, line damper, \
+                 air damping, tracking) sampled once per communication step."
+            }
+        }
+    }
+}
+
+/// Causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// `parameter`, variability `fixed`, initial `exact`.
+    Parameter,
+    /// `input`, with a start value.
+    Input,
+    /// `output`, initial `calculated`.
+    Output,
+}
+
+/// A scalar variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Var {
+    /// Name (flat naming convention).
+    pub name: String,
+    /// Value reference: reals `0..`, integers [`INT_BASE`]`..`, each contiguous.
+    pub vr: u32,
+    /// `true`: `Integer`; `false`: `Real`.
+    pub integer: bool,
+    /// Causality.
+    pub causality: Causality,
+    /// `true`: variability `discrete` (changes at communication points only).
+    pub discrete: bool,
+    /// Unit (declared in the unit definitions).
+    pub unit: Option<&'static str>,
+    /// Start value (parameters and inputs; outputs have none).
+    pub start: f64,
+    /// Description.
+    pub description: String,
+}
+
+/// First value reference of the integers.
+pub const INT_BASE: u32 = 1000;
+
+/// The units used, with their SI base-unit exponents `(kg, m, s, rad)` and a display unit.
+const UNITS: [(&str, [i32; 4], Option<(&str, f64)>); 15] = [
+    ("m", [0, 1, 0, 0], None),
+    ("m/s", [0, 1, -1, 0], None),
+    ("m/s2", [0, 1, -2, 0], None),
+    ("kg", [1, 0, 0, 0], None),
+    ("s", [0, 0, 1, 0], None),
+    ("N", [1, 1, -2, 0], None),
+    ("N.s/m", [1, 0, -1, 0], None),
+    ("rad", [0, 0, 0, 1], Some(("deg", 57.295_779_513_082_32))),
+    ("rad/s", [0, 0, -1, 1], None),
+    ("rad/s2", [0, 0, -2, 1], None),
+    ("deg", [0, 0, 0, 1], None),
+    ("1", [0, 0, 0, 0], None),
+    ("1/s", [0, 0, -1, 0], None),
+    ("1/s2", [0, 0, -2, 0], None),
+    ("1/s3", [0, 0, -3, 0], None),
+];
+
+/// Number of measurement variables (the plant's outputs that are the law's inputs).
+pub const N_MEASUREMENT: usize = 46;
+
+/// The measurement variables in order: name, unit, description.
+#[must_use]
+pub fn measurement_vars() -> Vec<(String, &'static str, String)> {
+    let mut v: Vec<(String, &'static str, String)> = vec![
+        ("theta".into(), "rad", "rope angle theta (inertial)".into()),
+        ("psi".into(), "rad", "rope angle psi (inertial)".into()),
+        ("theta_dot".into(), "rad/s", "rate of theta".into()),
+        ("psi_dot".into(), "rad/s", "rate of psi".into()),
+    ];
+    for (suffix, unit, what) in [
+        ("", "rad", "ship rotation about its"),
+        ("_dot", "rad/s", "rate of the ship rotation about its"),
+        ("_ddot", "rad/s2", "acceleration of the ship rotation about its"),
+    ] {
+        for axis in ["x", "y", "z"] {
+            v.push((format!("ship_r{axis}{suffix}"), unit, format!("{what} {axis} axis")));
+        }
+    }
+    for (suffix, unit, what) in [
+        ("", "m", "ship origin translation"),
+        ("_dot", "m/s", "ship origin velocity"),
+        ("_ddot", "m/s2", "ship origin acceleration"),
+    ] {
+        for axis in ["x", "y", "z"] {
+            v.push((format!("ship_{axis}{suffix}"), unit, format!("{what}, {axis} (inertial)")));
+        }
+    }
+    v.push(("hoist_l".into(), "m", "hoist rope length".into()));
+    v.push(("hoist_l_dot".into(), "m/s", "hoist rope length rate".into()));
+    v.push(("hoist_l_ddot".into(), "m/s2", "hoist rope length acceleration".into()));
+    for i in 1..=3 {
+        v.push((format!("L{i}"), "m", format!("tagline {i} length")));
+    }
+    for i in 1..=3 {
+        for axis in ["x", "y", "z"] {
+            v.push((
+                format!("e{i}_{axis}"),
+                "1",
+                format!("tagline {i} unit direction, {axis} (inertial)"),
+            ));
+        }
+    }
+    for i in 1..=3 {
+        v.push((format!("L{i}_dot"), "m/s", format!("tagline {i} length rate")));
+    }
+    for i in 1..=3 {
+        v.push((format!("L{i}_ddot"), "m/s2", format!("tagline {i} length acceleration")));
+    }
+    for i in 1..=3 {
+        v.push((format!("T{i}"), "N", format!("tagline {i} actual (winch) tension")));
+    }
+    debug_assert_eq!(v.len(), N_MEASUREMENT);
+    v
+}
+
+/// The measurement's values in the order of [`measurement_vars`] (its time excluded).
+#[must_use]
+pub fn measurement_to_array(m: &TtasMeasurement) -> [f64; N_MEASUREMENT] {
+    let mut a = [0.0; N_MEASUREMENT];
+    let mut i = 0;
+    let mut put = |xs: &[f64]| {
+        for &x in xs {
+            a[i] = x;
+            i += 1;
+        }
+    };
+    put(&m.swing);
+    put(&m.ship_angle);
+    put(&m.ship_angle_rate);
+    put(&m.ship_angle_acc);
+    put(&m.ship_position);
+    put(&m.ship_velocity);
+    put(&m.ship_acceleration);
+    put(&m.hoist);
+    put(&m.line_length);
+    for d in &m.line_direction {
+        put(d);
+    }
+    put(&m.line_rate);
+    put(&m.line_acceleration);
+    put(&m.tension);
+    a
+}
+
+/// The measurement at time `t` from values in the order of [`measurement_vars`].
+#[must_use]
+pub fn measurement_from_slice(t: f64, a: &[f64]) -> TtasMeasurement {
+    let swing = [a[0], a[1], a[2], a[3]];
+    let mut i = 4;
+    let t3 = |j: &mut usize| {
+        let s = [a[*j], a[*j + 1], a[*j + 2]];
+        *j += 3;
+        s
+    };
+    let ship_angle = t3(&mut i);
+    let ship_angle_rate = t3(&mut i);
+    let ship_angle_acc = t3(&mut i);
+    let ship_position = t3(&mut i);
+    let ship_velocity = t3(&mut i);
+    let ship_acceleration = t3(&mut i);
+    let hoist = t3(&mut i);
+    let line_length = t3(&mut i);
+    let line_direction = [t3(&mut i), t3(&mut i), t3(&mut i)];
+    let line_rate = t3(&mut i);
+    let line_acceleration = t3(&mut i);
+    let tension = t3(&mut i);
+    TtasMeasurement {
+        t,
+        swing,
+        ship_angle,
+        ship_angle_rate,
+        ship_angle_acc,
+        ship_position,
+        ship_velocity,
+        ship_acceleration,
+        hoist,
+        line_length,
+        line_direction,
+        line_rate,
+        line_acceleration,
+        tension,
+    }
+}
+
+/// The plant's extra outputs after the measurement: payload position, hoist tension, margin.
+#[must_use]
+pub fn plant_extra_outputs(o: &TtasPlantOutput) -> [f64; 5] {
+    [
+        o.payload_position[0],
+        o.payload_position[1],
+        o.payload_position[2],
+        o.hoist_tension,
+        o.margin,
+    ]
+}
+
+/// Plant parameters (reals, `vr 0..`): name, unit, start, description.
+pub const PLANT_PARAMS: [(&str, Option<&str>, f64, &str); 9] = [
+    ("hoist_length", Some("m"), 1.2, "hoist rope length (constant)"),
+    ("payload_mass", Some("kg"), 25.0, "payload mass"),
+    ("hs", Some("m"), 2.5, "excitation = 4: JONSWAP significant wave height"),
+    ("tp", Some("s"), 8.0, "excitation = 4: JONSWAP peak period"),
+    ("gamma", Some("1"), 3.3, "excitation = 4: JONSWAP peak enhancement factor"),
+    (
+        "heading",
+        Some("deg"),
+        135.0,
+        "excitation = 4: direction the waves travel towards, from the bow towards port",
+    ),
+    ("theta0", Some("rad"), 0.0, "initial rope angle theta"),
+    ("psi0", Some("rad"), 0.0, "initial rope angle psi"),
+    (
+        "sample_period",
+        Some("s"),
+        0.02,
+        "communication step size the plant is stepped with (commands held over it)",
+    ),
+];
+
+/// Plant integer parameters (`vr INT_BASE..`).
+pub const PLANT_INT_PARAMS: [(&str, f64, &str); 3] = [
+    (
+        "excitation",
+        1.0,
+        "ship motion: 0 still, 1/2/3 the paper's sine Condition 1/2/3, 4 JONSWAP sea through the \
+         bundled RAO table (resources/raos_barge80.csv)",
+    ),
+    ("seed", 1146.0, "excitation = 4: seed of the random phases (>= 0)"),
+    ("components", 200.0, "excitation = 4: number of harmonic components (1..5000)"),
+];
+
+/// Controller parameters (reals, `vr 0..`).
+pub const CONTROLLER_PARAMS: [(&str, Option<&str>, f64, &str); 12] = [
+    ("pretension", Some("N"), 20.0, "preferred (or constant) tagline tension"),
+    ("damping", Some("N.s/m"), 60.0, "damping of the line damper (per line) or of the air-damping resultant"),
+    ("hoist_min_fraction", Some("1"), 0.3, "allocation: keep F_R >= this fraction of the believed weight"),
+    ("t_min", Some("N"), 5.0, "lower tagline tension bound"),
+    ("t_max", Some("N"), 150.0, "upper tagline tension bound"),
+    ("payload_mass", Some("kg"), 25.0, "the law's believed payload mass"),
+    ("kp", Some("1/s2"), 64.0, "tracking: proportional gain"),
+    ("kd", Some("1/s"), 12.0, "tracking: derivative gain"),
+    ("ki", Some("1/s3"), 0.0, "tracking: integral gain"),
+    ("lead", Some("1"), 5.5, "tracking: lead factor (default (tau + Ts/2)/Ts)"),
+    ("winch_tau", Some("s"), 0.1, "winch lag the tracking law is tuned for"),
+    ("sample_period", Some("s"), 0.02, "communication step size (the law's sample period)"),
+];
+
+/// Controller integer parameters.
+pub const CONTROLLER_INT_PARAMS: [(&str, f64, &str); 1] = [(
+    "law",
+    3.0,
+    "tension law: 0 none, 1 constant pretension, 2 line damper, 3 air damping (the paper's \
+     principle), 4 tracking",
+)];
+
+/// The variables of `model`, in `ModelVariables` order. `measurement_start`: the start values
+/// of the controller's inputs (the plant's initial measurement).
+#[must_use]
+pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<Var> {
+    let mut v = Vec::new();
+    let mut vr = 0;
+    let mut real = |v: &mut Vec<Var>, name: String, unit, c, discrete, start, d: String| {
+        v.push(Var {
+            name,
+            vr,
+            integer: false,
+            causality: c,
+            discrete,
+            unit,
+            start,
+            description: d,
+        });
+        vr += 1;
+    };
+    let meas = measurement_vars();
+    match model {
+        Model::Plant => {
+            for (n, u, s, d) in PLANT_PARAMS {
+                real(&mut v, n.into(), u, Causality::Parameter, false, s, d.into());
+            }
+            for i in 1..=3 {
+                real(
+                    &mut v,
+                    format!("T{i}_cmd"),
+                    Some("N"),
+                    Causality::Input,
+                    false,
+                    20.0,
+                    format!("commanded tension of tagline {i}, held over the step"),
+                );
+            }
+            for (n, u, d) in meas {
+                real(&mut v, n, Some(u), Causality::Output, false, 0.0, d);
+            }
+            for (n, d) in [
+                ("payload_x", "payload position x (inertial)"),
+                ("payload_y", "payload position y (inertial)"),
+                ("payload_z", "payload position z (inertial)"),
+                ("F_R", "hoist rope tension"),
+                (
+                    "margin",
+                    "margin to the statics feasibility interval (NaN: degenerate geometry)",
+                ),
+            ] {
+                real(&mut v, n.into(), Some("N"), Causality::Output, false, 0.0, d.into());
+            }
+            // The payload position is in m, not N.
+            for x in v.iter_mut().filter(|x| x.name.starts_with("payload_")) {
+                x.unit = Some("m");
+            }
+            let mut ivr = INT_BASE;
+            let mut int = |v: &mut Vec<Var>, name: &str, c, start, d: &str| {
+                v.push(Var {
+                    name: name.into(),
+                    vr: ivr,
+                    integer: true,
+                    causality: c,
+                    discrete: true,
+                    unit: None,
+                    start,
+                    description: d.into(),
+                });
+                ivr += 1;
+            };
+            for (n, s, d) in PLANT_INT_PARAMS {
+                int(&mut v, n, Causality::Parameter, s, d);
+            }
+            int(
+                &mut v,
+                "flags",
+                Causality::Output,
+                0.0,
+                "event flags: 1 stopped on a slack hoist rope, 2 stopped on singular psi, 4/8/16 \
+                 tagline 1/2/3 beyond the winch speed limit now",
+            );
+            int(
+                &mut v,
+                "speed_events",
+                Causality::Output,
+                0.0,
+                "winch speed-limit crossings since the start",
+            );
+        }
+        Model::Controller => {
+            for (n, u, s, d) in CONTROLLER_PARAMS {
+                real(&mut v, n.into(), u, Causality::Parameter, false, s, d.into());
+            }
+            for (i, (n, u, d)) in meas.into_iter().enumerate() {
+                real(
+                    &mut v,
+                    n,
+                    Some(u),
+                    Causality::Input,
+                    false,
+                    measurement_start[i],
+                    format!("measured {d}"),
+                );
+            }
+            for i in 1..=3 {
+                real(
+                    &mut v,
+                    format!("T{i}_cmd"),
+                    Some("N"),
+                    Causality::Output,
+                    true,
+                    0.0,
+                    format!("commanded tension of tagline {i}"),
+                );
+            }
+            v.push(Var {
+                name: CONTROLLER_INT_PARAMS[0].0.into(),
+                vr: INT_BASE,
+                integer: true,
+                causality: Causality::Parameter,
+                discrete: true,
+                unit: None,
+                start: CONTROLLER_INT_PARAMS[0].1,
+                description: CONTROLLER_INT_PARAMS[0].2.into(),
+            });
+        }
+    }
+    v
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Formats a start value so that it parses back to the same double.
+fn num(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// `modelDescription.xml` of `model` with the variables `vars` (FMI 2.0 Co-Simulation).
+#[must_use]
+pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
+    use std::fmt::Write;
+    let mut x = String::new();
+    let id = model.identifier();
+    let _ = write!(
+        x,
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="{id}"
+  guid="{guid}"
+  description="{desc}"
+  author="ttas crate"
+  version="{version}"
+  generationTool="ttas-fmu build-fmus"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+  <!-- Not supported: getting, setting and serialising the FMU state, directional and output
+       derivatives, input derivatives (interpolation), variable or asynchronous communication
+       steps, cancelling a step. Every communication step must equal the parameter
+       sample_period; the model's time starts at 0 at the experiment's start time. -->
+  <CoSimulation
+    modelIdentifier="{id}"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="false"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="false"
+    canSerializeFMUstate="false"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+"#,
+        guid = model.guid(),
+        desc = esc(model.description()),
+    );
+    for (name, [kg, m, s, rad], display) in UNITS {
+        let mut base = String::new();
+        for (k, e) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
+            if e != 0 {
+                let _ = write!(base, r#" {k}="{e}""#);
+            }
+        }
+        let _ = write!(x, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n", esc(name));
+        if let Some((d, factor)) = display {
+            let _ = writeln!(x, r#"      <DisplayUnit name="{d}" factor="{}"/>"#, num(factor));
+        }
+        x.push_str("    </Unit>\n");
+    }
+    x.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
+    x.push_str("    <Category name=\"logStatusError\" description=\"errors\"/>\n");
+    x.push_str("    <Category name=\"logAll\" description=\"every call and event\"/>\n");
+    x.push_str("  </LogCategories>\n");
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.02"/>"#
+    );
+    x.push_str("  <ModelVariables>\n");
+    for (i, v) in vars.iter().enumerate() {
+        let (causality, variability, initial) = match v.causality {
+            Causality::Parameter => ("parameter", "fixed", Some("exact")),
+            Causality::Input => ("input", if v.discrete { "discrete" } else { "continuous" }, None),
+            Causality::Output => (
+                "output",
+                if v.discrete { "discrete" } else { "continuous" },
+                Some("calculated"),
+            ),
+        };
+        let _ = write!(
+            x,
+            "    <!-- {index} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" \
+             causality=\"{causality}\" variability=\"{variability}\"",
+            esc(&v.name),
+            v.vr,
+            index = i + 1,
+        );
+        if let Some(init) = initial {
+            let _ = write!(x, " initial=\"{init}\"");
+        }
+        let _ = write!(x, " description=\"{}\">\n      ", esc(&v.description));
+        let ty = if v.integer { "Integer" } else { "Real" };
+        let _ = write!(x, "<{ty}");
+        if let Some(u) = v.unit {
+            let _ = write!(x, " unit=\"{}\"", esc(u));
+        }
+        if v.causality != Causality::Output {
+            if v.integer {
+                let _ = write!(x, " start=\"{}\"", v.start as i64);
+            } else {
+                let _ = write!(x, " start=\"{}\"", num(v.start));
+            }
+        }
+        x.push_str("/>\n    </ScalarVariable>\n");
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    let outputs: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    // Outputs: the plant's depend on its state only (no direct feedthrough of the commands);
+    // the controller's are computed at the communication points from the inputs.
+    let deps = match model {
+        Model::Plant => String::new(),
+        Model::Controller => vars
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Input)
+            .map(|(i, _)| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" "),
+    };
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\" dependencies=\"{deps}\"/>");
+    }
+    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    }
+    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
