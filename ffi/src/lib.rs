@@ -636,6 +636,12 @@ impl TtasPlant {
         }
     }
 
+    /// Holds `command` \[N\] from now on without integrating (the first command also starts
+    /// the winches at it): [`Plant::command`].
+    pub fn hold(&mut self, command: [f64; 3]) {
+        self.plant.command(command);
+    }
+
     /// Back to the initial state (Rust side of [`ttas_plant_reset`]).
     ///
     /// # Errors

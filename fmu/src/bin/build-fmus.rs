@@ -12,7 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use ttas_fmu::model_variables;
+use ttas_fmu::{model_variables, osp_system_structure};
 use ttas_fmu::vars::{model_description, Model};
 
 /// The bundled RAO table (the library's sample barge).
@@ -135,6 +135,9 @@ fn run() -> Result<(), String> {
     for model in Model::ALL {
         println!("{}", build(model, &bytes, &out)?.display());
     }
+    let osp = out.join("OspSystemStructure.xml");
+    std::fs::write(&osp, osp_system_structure()).map_err(|e| format!("{}: {e}", osp.display()))?;
+    println!("{}", osp.display());
     Ok(())
 }
 

@@ -1,0 +1,115 @@
+"""The FMUs driven by third-party masters (run by .ci/fmu_test.sh inside its venv).
+
+1. fmpy.validation.validate_fmu: no problem for either FMU.
+2. fmpy.simulate_fmu of ttas_plant.fmu with constant inputs T1..T3 = 30 N, 60 s at a 0.02 s
+   communication step, against `ttas simulate ffi/tests/fmu_pretension.toml` (the crate's
+   closed loop with a constant 30 N law): theta, psi within 1e-9 rad, F_R and T1..T3 within
+   1e-6 N at every one of the 3001 samples.
+3. libcosimpy: docs/OspSystemStructure.xml (copied beside the FMUs) loaded, 3000 steps of
+   0.02 s; theta, psi, F_R after every step against the crate's own loop with the same
+   sample-and-hold semantics (`--example cosim_reference`): within 1e-9 rad (theta, psi) and
+   1e-6 N (F_R).
+
+Usage: python fmu_test.py FMU_DIR REFERENCE_SIMULATE_CSV REFERENCE_COSIM_CSV
+"""
+import csv
+import math
+import shutil
+import sys
+
+# Tolerances: the plant FMU runs the same code with the same commands as the crate's loop,
+# so the runs agree to rounding (the masters' time points may differ from k*0.02 by an ulp);
+# 1e-9 rad and 1e-6 N are the required bounds, far above that and far below any modelling
+# difference (a one-step change of command moves theta by ~1e-4 rad).
+TOL_RAD = 1e-9
+TOL_N = 1e-6
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def worst(a, b):
+    assert len(a) == len(b), (len(a), len(b))
+    return max(abs(x - y) for x, y in zip(a, b))
+
+
+def main():
+    fmu_dir, ref_sim, ref_cosim = sys.argv[1:4]
+    plant = f"{fmu_dir}/ttas_plant.fmu"
+    controller = f"{fmu_dir}/ttas_controller.fmu"
+    failures = 0
+    passed = 0
+
+    def check(name, ok, detail=""):
+        nonlocal failures, passed
+        print(("ok   " if ok else "FAIL ") + name + (f": {detail}" if detail else ""))
+        if ok:
+            passed += 1
+        else:
+            failures += 1
+
+    import fmpy
+    from fmpy.validation import validate_fmu
+
+    for f in (plant, controller):
+        problems = validate_fmu(f)
+        check(f"fmpy {fmpy.__version__} validate_fmu {f.split('/')[-1]}", problems == [], "; ".join(problems))
+
+    res = fmpy.simulate_fmu(
+        plant,
+        fmi_type="CoSimulation",
+        start_time=0.0,
+        stop_time=60.0,
+        output_interval=0.02,
+        start_values={"T1_cmd": 30.0, "T2_cmd": 30.0, "T3_cmd": 30.0},
+        output=["theta", "psi", "F_R", "T1", "T2", "T3"],
+    )
+    ref = read_csv(ref_sim)
+    check("simulate_fmu rows", len(res) == len(ref["t"]) == 3001, f"{len(res)} vs {len(ref['t'])}")
+    if len(res) == len(ref["t"]):
+        check("simulate_fmu time grid", worst(list(res["time"]), ref["t"]) < 1e-9)
+        for name, tol in [("theta", TOL_RAD), ("psi", TOL_RAD), ("F_R", TOL_N), ("T1", TOL_N), ("T2", TOL_N), ("T3", TOL_N)]:
+            e = worst(list(res[name]), ref[name])
+            check(f"simulate_fmu {name} vs ttas simulate", e <= tol, f"max |diff| = {e:.3e} (tolerance {tol:g})")
+        swing = max(abs(x) for x in ref["theta"])
+        check("the compared run swings", swing > 1e-3, f"max |theta| = {swing:.3e} rad")
+
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.WARNING)
+
+    shutil.copy("docs/OspSystemStructure.xml", f"{fmu_dir}/OspSystemStructure.xml")
+    ex = CosimExecution.from_osp_config_file(f"{fmu_dir}/OspSystemStructure.xml")
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    p = ex.slave_index_from_instance_name("plant")
+    names = {v.name.decode(): v.reference for v in ex.slave_variables(p)}
+    refs = [names["theta"], names["psi"], names["F_R"]]
+    got = {"theta": [], "psi": [], "F_R": []}
+    for _ in range(3000):
+        ok = ex.step()
+        if not ok:
+            break
+        theta, psi, fr = obs.last_real_values(p, refs)
+        got["theta"].append(theta)
+        got["psi"].append(psi)
+        got["F_R"].append(fr)
+    ref = read_csv(ref_cosim)
+    check("libcosimpy 3000 steps", len(got["theta"]) == 3000 == len(ref["t"]), f"{len(got['theta'])} steps")
+    if len(got["theta"]) == len(ref["t"]):
+        for name, tol in [("theta", TOL_RAD), ("psi", TOL_RAD), ("F_R", TOL_N)]:
+            e = worst(got[name], ref[name])
+            check(f"libcosimpy {name} vs the crate's loop", e <= tol, f"max |diff| = {e:.3e} (tolerance {tol:g})")
+        swing = max(abs(x) for x in ref["theta"])
+        check("the co-simulated run swings", swing > 1e-3, f"max |theta| = {swing:.3e} rad")
+    print(f"{passed} passed, {failures} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The FMUs with third-party masters: builds ttas_plant.fmu and ttas_controller.fmu, checks the
+# shared library links only the C library, the committed docs/OspSystemStructure.xml is the
+# builder's, then runs .ci/fmu_test.py (fmpy validate_fmu and simulate_fmu, libcosimpy
+# co-simulation) in a venv under target/ with pinned fmpy and libcosimpy.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+FMPY_VERSION=0.3.32
+LIBCOSIMPY_VERSION=0.0.6
+venv=target/fmu-venv
+if ! "$venv/bin/python" -c "import fmpy, libcosimpy, sys; from importlib.metadata import version as v; \
+sys.exit(not (v('fmpy') == '$FMPY_VERSION' and v('libcosimpy') == '$LIBCOSIMPY_VERSION'))" 2> /dev/null; then
+    rm -rf "$venv"
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q --disable-pip-version-check "fmpy==$FMPY_VERSION" "libcosimpy==$LIBCOSIMPY_VERSION"
+fi
+cargo build --release -p ttas-fmu -p ttas-cli
+cargo build --release -p ttas-fmu --examples
+out=target/fmu
+target/release/build-fmus --out "$out"
+# No runtime dependency beyond the C library (libc, libm, libgcc_s, the loader).
+extra=$(ldd target/release/libttas_fmu.so | grep -vE 'linux-vdso|libc\.so|libm\.so|libgcc_s\.so|ld-linux' || true)
+[ -z "$extra" ] || { echo "unexpected runtime dependencies: $extra"; exit 1; }
+cmp "$out/OspSystemStructure.xml" docs/OspSystemStructure.xml || {
+    echo "docs/OspSystemStructure.xml differs from the builder's: copy $out/OspSystemStructure.xml"; exit 1; }
+target/release/ttas simulate ffi/tests/fmu_pretension.toml --out "$out/simulate.csv" > /dev/null
+target/release/examples/cosim_reference > "$out/cosim_reference.csv"
+"$venv/bin/python" .ci/fmu_test.py "$out" "$out/simulate.csv" "$out/cosim_reference.csv"
