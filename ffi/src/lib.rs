@@ -34,9 +34,7 @@ use ttas::frames::PointMotion;
 use ttas::payload::Payload;
 use ttas::ship::{AnyShip, RecordedMotion, ShipMotion, SineExcitation, VesselMotion};
 use ttas::simulation::{Advance, Integrator, Plant, SimConfig, StopReason};
-use ttas::statics::{
-    allocate, LineGeometry, Preference, StaticsProblem, TensionBounds,
-};
+use ttas::statics::{allocate, LineGeometry, Preference, StaticsProblem, TensionBounds};
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
 use ttas::tagline::LineState;
 use ttas::waves::{
@@ -453,7 +451,8 @@ impl core::fmt::Debug for TtasPlant {
 const DAMPING_CASE: &str = "roll_5pct_critical";
 
 fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
-    let inv = |field: &str, e: &dyn std::fmt::Display| FfiError::invalid(format!("ship.{field}: {e}"));
+    let inv =
+        |field: &str, e: &dyn std::fmt::Display| FfiError::invalid(format!("ship.{field}: {e}"));
     match p.kind {
         TtasShipKind::TTAS_SHIP_STILL => Ok(AnyShip::Still),
         TtasShipKind::TTAS_SHIP_SINE => {
@@ -517,8 +516,7 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
             }
             // SAFETY: the caller passes `record_len` times and `6·record_len` values.
             let times = unsafe { std::slice::from_raw_parts(p.record_times, p.record_len) };
-            let values =
-                unsafe { std::slice::from_raw_parts(p.record_values, 6 * p.record_len) };
+            let values = unsafe { std::slice::from_raw_parts(p.record_values, 6 * p.record_len) };
             let values = values
                 .chunks_exact(6)
                 .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5]])
@@ -554,7 +552,8 @@ pub fn build_plant(p: &TtasPlantParams) -> Result<TtasPlant, FfiError> {
         .map_err(pe)?
         .with_winch(WinchParams::new(p.winch_tau, p.winch_rate_max).map_err(pe)?);
     let initial = SwingState::new(p.initial[0], p.initial[1], p.initial[2], p.initial[3]);
-    let plant = Plant::new(model, initial, &config).map_err(|e| FfiError::invalid(e.to_string()))?;
+    let plant =
+        Plant::new(model, initial, &config).map_err(|e| FfiError::invalid(e.to_string()))?;
     Ok(TtasPlant {
         plant,
         speed_limit: p.speed_limit,
@@ -619,7 +618,9 @@ impl TtasPlant {
     /// [`FfiError`]: `dt` not the sample period, a stopped plant, a model failure.
     pub fn step(&mut self, dt: f64, command: [f64; 3]) -> Result<(), FfiError> {
         let ts = self.plant.config().sample_period();
-        if !((dt - ts).abs() <= 1e-9 * ts) {
+        // NaN fails the test too.
+        let close = (dt - ts).abs() <= 1e-9 * ts;
+        if !close {
             return Err(FfiError::invalid(format!(
                 "dt: expected the plant's sample period {ts} s, got {dt} s"
             )));
@@ -806,7 +807,10 @@ pub unsafe extern "C" fn ttas_plant_measurement(
 /// # Safety
 /// `plant` a live handle; `initial` NULL or 4 readable doubles.
 #[no_mangle]
-pub unsafe extern "C" fn ttas_plant_reset(plant: *mut TtasPlant, initial: *const f64) -> TtasStatus {
+pub unsafe extern "C" fn ttas_plant_reset(
+    plant: *mut TtasPlant,
+    initial: *const f64,
+) -> TtasStatus {
     guard(|| {
         let plant = deref_mut(plant, "plant")?;
         let initial = unsafe { initial.cast::<[f64; 4]>().as_ref() }.copied();

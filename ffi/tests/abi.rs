@@ -3,9 +3,9 @@
 //! and the JONSWAP and recorded ship motions.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
-use std::cell::Cell;
 
 use ttas_ffi::*;
 
@@ -39,14 +39,20 @@ fn last_error() -> String {
     let mut buf = [0 as std::ffi::c_char; 512];
     let mut needed = 0usize;
     unsafe { ttas_last_error_message(buf.as_mut_ptr(), buf.len(), &mut needed) };
-    let s = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_str().unwrap().to_owned();
+    let s = unsafe { CStr::from_ptr(buf.as_ptr()) }
+        .to_str()
+        .unwrap()
+        .to_owned();
     assert_eq!(needed, s.len() + 1);
     s
 }
 
 fn params() -> TtasPlantParams {
     let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
-    assert_eq!(unsafe { ttas_plant_params_default(p.as_mut_ptr()) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_plant_params_default(p.as_mut_ptr()) },
+        TtasStatus::TTAS_OK
+    );
     unsafe { p.assume_init() }
 }
 
@@ -88,7 +94,10 @@ fn step_update_and_output_do_not_allocate() {
         let mut cp = controller_params();
         cp.law = law;
         let mut ctl = null_mut();
-        assert_eq!(unsafe { ttas_controller_new(&cp, &mut ctl) }, TtasStatus::TTAS_OK);
+        assert_eq!(
+            unsafe { ttas_controller_new(&cp, &mut ctl) },
+            TtasStatus::TTAS_OK
+        );
         let mut m = TtasMeasurement::default();
         let mut o = TtasPlantOutput::default();
         let mut cmd = [0.0; 3];
@@ -107,13 +116,20 @@ fn step_update_and_output_do_not_allocate() {
                 assert_eq!(ttas_plant_output(plant, &mut o), TtasStatus::TTAS_OK);
             }
         }
-        assert_eq!(unsafe { ttas_plant_reset(plant, null()) }, TtasStatus::TTAS_OK);
+        assert_eq!(
+            unsafe { ttas_plant_reset(plant, null()) },
+            TtasStatus::TTAS_OK
+        );
         assert_eq!(unsafe { ttas_controller_reset(ctl) }, TtasStatus::TTAS_OK);
         let after = allocations();
         assert_eq!(after, before, "{law:?}: {} allocations", after - before);
         assert!((o.t - 10.0).abs() < 1e-12 && o.theta.is_finite());
         if law != TtasLaw::TTAS_LAW_NONE {
-            assert!(o.command.iter().all(|&c| c >= 5.0 - 1e-9), "{law:?}: {:?}", o.command);
+            assert!(
+                o.command.iter().all(|&c| c >= 5.0 - 1e-9),
+                "{law:?}: {:?}",
+                o.command
+            );
         }
         unsafe {
             ttas_controller_free(ctl);
@@ -126,7 +142,10 @@ fn step_update_and_output_do_not_allocate() {
 fn errors_are_status_codes_with_messages() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let mut h = null_mut();
-    assert_eq!(unsafe { ttas_plant_new(null(), &mut h) }, TtasStatus::TTAS_ERR_NULL);
+    assert_eq!(
+        unsafe { ttas_plant_new(null(), &mut h) },
+        TtasStatus::TTAS_ERR_NULL
+    );
     assert!(last_error().contains("params"));
     assert_eq!(
         unsafe { ttas_plant_new(&params(), null_mut()) },
@@ -187,7 +206,10 @@ fn errors_are_status_codes_with_messages() {
         unsafe { ttas_plant_reset(plant, bad.as_ptr()) },
         TtasStatus::TTAS_ERR_INVALID
     );
-    assert_eq!(unsafe { ttas_plant_reset(plant, null()) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_plant_reset(plant, null()) },
+        TtasStatus::TTAS_OK
+    );
     assert_eq!(
         unsafe { ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o) },
         TtasStatus::TTAS_OK
@@ -197,10 +219,16 @@ fn errors_are_status_codes_with_messages() {
     let mut cp = controller_params();
     cp.t_min = 200.0;
     let mut c = null_mut();
-    assert_eq!(unsafe { ttas_controller_new(&cp, &mut c) }, TtasStatus::TTAS_ERR_INVALID);
+    assert_eq!(
+        unsafe { ttas_controller_new(&cp, &mut c) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
     assert!(c.is_null() && !last_error().is_empty());
     let cp = controller_params();
-    assert_eq!(unsafe { ttas_controller_new(&cp, &mut c) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_controller_new(&cp, &mut c) },
+        TtasStatus::TTAS_OK
+    );
     // Garbage in: an error code, or a finite command within the bounds; never NaN with OK.
     let m = TtasMeasurement {
         swing: [f64::NAN; 4],
@@ -296,7 +324,10 @@ fn statics_of_the_hanging_payload() {
         mean_tension: 20.0,
     };
     let mut r = TtasStaticsResult::default();
-    assert_eq!(unsafe { ttas_statics_solve(&input, &mut r) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_statics_solve(&input, &mut r) },
+        TtasStatus::TTAS_OK
+    );
     assert_eq!(r.feasible, 1, "{r:?}");
     assert!(r.hoist_lo < r.hoist && r.hoist < r.hoist_hi, "{r:?}");
     assert!(r.tensions.iter().all(|t| (5.0..=150.0).contains(t)));
@@ -304,6 +335,12 @@ fn statics_of_the_hanging_payload() {
         mass: f64::NAN,
         ..input
     };
-    assert_eq!(unsafe { ttas_statics_solve(&bad, &mut r) }, TtasStatus::TTAS_ERR_INVALID);
-    assert_eq!(unsafe { ttas_statics_solve(null(), &mut r) }, TtasStatus::TTAS_ERR_NULL);
+    assert_eq!(
+        unsafe { ttas_statics_solve(&bad, &mut r) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert_eq!(
+        unsafe { ttas_statics_solve(null(), &mut r) },
+        TtasStatus::TTAS_ERR_NULL
+    );
 }

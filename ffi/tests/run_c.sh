@@ -24,6 +24,9 @@ lines=$(grep -vc '^#' "$out/rust.txt")
 cmp "$out/rust.txt" "$out/c.txt"
 cmp "$out/rust.txt" "$out/cpp.txt"
 echo "C99 and C++17 closed loops equal the crate's simulate bit for bit ($lines steps)"
+if ! command -v valgrind > /dev/null; then
+    apt-get update -q && apt-get install -y -q valgrind
+fi
 if command -v valgrind > /dev/null; then
     for p in closed_loop_c closed_loop_cpp; do
         valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \

@@ -35,7 +35,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let mut law = AirDamping::new(settings, 60.0)?;
     // The controller's output after initialisation: the law's command on a copy.
-    let mut held = law.clone().command(&plant.measurement());
+    let mut held = {
+        let mut copy = law;
+        copy.command(&plant.measurement())
+    };
     println!("t,theta,psi,F_R");
     for _ in 0..3000 {
         let command = law.command(&plant.measurement());

@@ -187,7 +187,9 @@ pub fn osp_system_structure() -> String {
 }
 
 fn file_uri_to_path(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:"))?;
+    let rest = uri
+        .strip_prefix("file://")
+        .or_else(|| uri.strip_prefix("file:"))?;
     // `file://host/path`: only an empty host or localhost.
     let rest = if rest.starts_with('/') {
         rest
@@ -293,7 +295,9 @@ impl Instance {
             4 => {
                 p.ship.kind = TtasShipKind::TTAS_SHIP_JONSWAP;
                 let dir = self.resources.as_ref().ok_or_else(|| {
-                    invalid("excitation = 4 needs the FMU's resources (no resource location)".into())
+                    invalid(
+                        "excitation = 4 needs the FMU's resources (no resource location)".into(),
+                    )
                 })?;
                 let path = dir.join("raos_barge80.csv");
                 let text = std::fs::read_to_string(&path)
@@ -367,7 +371,11 @@ impl Instance {
     }
 
     fn plant_inputs(&self) -> [f64; 3] {
-        [self.reals[P_INPUTS], self.reals[P_INPUTS + 1], self.reals[P_INPUTS + 2]]
+        [
+            self.reals[P_INPUTS],
+            self.reals[P_INPUTS + 1],
+            self.reals[P_INPUTS + 2],
+        ]
     }
 
     fn update_plant_outputs(&mut self) {
@@ -435,7 +443,11 @@ impl Instance {
                 self.dirty = true;
             }
             Some(Causality::Input) => {}
-            _ => return Err(format!("value reference {vr} is an output: it cannot be set")),
+            _ => {
+                return Err(format!(
+                    "value reference {vr} is an output: it cannot be set"
+                ))
+            }
         }
         if integer {
             self.ints[i] = value as i32;
@@ -470,7 +482,8 @@ impl Instance {
             return self.fail("fmi2DoStep: call fmi2ExitInitializationMode first");
         }
         let ts = self.reals[if self.model == Model::Plant { 8 } else { 11 }];
-        if !((h - ts).abs() <= 1e-9 * ts) {
+        let close = (h - ts).abs() <= 1e-9 * ts;
+        if !close {
             return self.fail(&format!(
                 "fmi2DoStep: the communication step size {h} s must equal the parameter \
                  sample_period = {ts} s"
@@ -482,7 +495,8 @@ impl Instance {
                     return self.fail("fmi2DoStep: no plant");
                 };
                 let now = self.start_time + plant.inner().time();
-                if !((t - now).abs() <= 1e-9 * ts) {
+                let close = (t - now).abs() <= 1e-9 * ts;
+                if !close {
                     return self.fail(&format!(
                         "fmi2DoStep: currentCommunicationPoint {t} s differs from the model time \
                          {now} s"
@@ -491,7 +505,11 @@ impl Instance {
                 if self.terminated {
                     return self.fail("fmi2DoStep: the plant has stopped (see the last message)");
                 }
-                let cmd = [self.reals[P_INPUTS], self.reals[P_INPUTS + 1], self.reals[P_INPUTS + 2]];
+                let cmd = [
+                    self.reals[P_INPUTS],
+                    self.reals[P_INPUTS + 1],
+                    self.reals[P_INPUTS + 2],
+                ];
                 if plant.inner().steps() == 0 {
                     // Still at t = 0: the command held over the first step is the one the
                     // winches start at (as in the crate's loop), whatever the inputs were at
@@ -522,7 +540,8 @@ impl Instance {
                 FMI2_OK
             }
             Model::Controller => {
-                let m = measurement_from_slice(t - self.start_time, &self.reals[C_INPUTS..C_OUTPUTS]);
+                let m =
+                    measurement_from_slice(t - self.start_time, &self.reals[C_INPUTS..C_OUTPUTS]);
                 let Some(c) = self.controller.as_mut() else {
                     return self.fail("fmi2DoStep: no controller");
                 };
@@ -948,7 +967,9 @@ pub extern "C" fn fmi2SetString(
 
 fn unsupported(c: *mut c_void, what: &str) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(i) => i.fail(&format!("{what} is not supported (see modelDescription.xml)")),
+        Some(i) => i.fail(&format!(
+            "{what} is not supported (see modelDescription.xml)"
+        )),
         None => FMI2_ERROR,
     })
 }
@@ -1061,8 +1082,18 @@ pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
 
 /// `fmi2GetStatus`: `fmi2Discard` (no asynchronous step).
 #[no_mangle]
-pub extern "C" fn fmi2GetStatus(c: *mut c_void, _kind: c_int, _value: *mut Fmi2Status) -> Fmi2Status {
-    guarded(|| if instance(c).is_some() { FMI2_DISCARD } else { FMI2_ERROR })
+pub extern "C" fn fmi2GetStatus(
+    c: *mut c_void,
+    _kind: c_int,
+    _value: *mut Fmi2Status,
+) -> Fmi2Status {
+    guarded(|| {
+        if instance(c).is_some() {
+            FMI2_DISCARD
+        } else {
+            FMI2_ERROR
+        }
+    })
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` \[s\].
@@ -1088,8 +1119,18 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 
 /// `fmi2GetIntegerStatus`: `fmi2Discard` (no such status).
 #[no_mangle]
-pub extern "C" fn fmi2GetIntegerStatus(c: *mut c_void, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    guarded(|| if instance(c).is_some() { FMI2_DISCARD } else { FMI2_ERROR })
+pub extern "C" fn fmi2GetIntegerStatus(
+    c: *mut c_void,
+    _kind: c_int,
+    _value: *mut c_int,
+) -> Fmi2Status {
+    guarded(|| {
+        if instance(c).is_some() {
+            FMI2_DISCARD
+        } else {
+            FMI2_ERROR
+        }
+    })
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (true once the plant stopped on an event).
@@ -1120,7 +1161,13 @@ pub extern "C" fn fmi2GetStringStatus(
     _kind: c_int,
     _value: *mut *const c_char,
 ) -> Fmi2Status {
-    guarded(|| if instance(c).is_some() { FMI2_DISCARD } else { FMI2_ERROR })
+    guarded(|| {
+        if instance(c).is_some() {
+            FMI2_DISCARD
+        } else {
+            FMI2_ERROR
+        }
+    })
 }
 
 #[cfg(test)]
@@ -1133,13 +1180,19 @@ mod tests {
             file_uri_to_path("file:///tmp/a%20b/resources"),
             Some(PathBuf::from("/tmp/a b/resources"))
         );
-        assert_eq!(file_uri_to_path("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
+        assert_eq!(
+            file_uri_to_path("file:/tmp/x"),
+            Some(PathBuf::from("/tmp/x"))
+        );
         assert_eq!(
             file_uri_to_path("file://localhost/tmp/x"),
             Some(PathBuf::from("/tmp/x"))
         );
         assert_eq!(file_uri_to_path("http://x/y"), None);
-        assert_eq!(file_uri_to_path("file:///bad%2"), Some(PathBuf::from("/bad%2")));
+        assert_eq!(
+            file_uri_to_path("file:///bad%2"),
+            Some(PathBuf::from("/bad%2"))
+        );
     }
 
     #[test]
@@ -1158,6 +1211,9 @@ mod tests {
         // The tracking defaults written as start values are the crate's.
         let d = ttas::control::TrackingGains::<f64>::default_for(0.1, 0.02).unwrap();
         let start = |n: &str| c.iter().find(|v| v.name == n).unwrap().start;
-        assert_eq!([start("kp"), start("kd"), start("ki"), start("lead")], [d.kp(), d.kd(), d.ki(), d.lead()]);
+        assert_eq!(
+            [start("kp"), start("kd"), start("ki"), start("lead")],
+            [d.kp(), d.kd(), d.ki(), d.lead()]
+        );
     }
 }

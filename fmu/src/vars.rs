@@ -92,7 +92,10 @@ pub struct Var {
 pub const INT_BASE: u32 = 1000;
 
 /// The units used, with their SI base-unit exponents `(kg, m, s, rad)` and a display unit.
-const UNITS: [(&str, [i32; 4], Option<(&str, f64)>); 15] = [
+/// A unit: name, `(kg, m, s, rad)` exponents, an optional display unit and its factor.
+type UnitDef = (&'static str, [i32; 4], Option<(&'static str, f64)>);
+
+const UNITS: [UnitDef; 15] = [
     ("m", [0, 1, 0, 0], None),
     ("m/s", [0, 1, -1, 0], None),
     ("m/s2", [0, 1, -2, 0], None),
@@ -125,10 +128,18 @@ pub fn measurement_vars() -> Vec<(String, &'static str, String)> {
     for (suffix, unit, what) in [
         ("", "rad", "ship rotation about its"),
         ("_dot", "rad/s", "rate of the ship rotation about its"),
-        ("_ddot", "rad/s2", "acceleration of the ship rotation about its"),
+        (
+            "_ddot",
+            "rad/s2",
+            "acceleration of the ship rotation about its",
+        ),
     ] {
         for axis in ["x", "y", "z"] {
-            v.push((format!("ship_r{axis}{suffix}"), unit, format!("{what} {axis} axis")));
+            v.push((
+                format!("ship_r{axis}{suffix}"),
+                unit,
+                format!("{what} {axis} axis"),
+            ));
         }
     }
     for (suffix, unit, what) in [
@@ -137,12 +148,20 @@ pub fn measurement_vars() -> Vec<(String, &'static str, String)> {
         ("_ddot", "m/s2", "ship origin acceleration"),
     ] {
         for axis in ["x", "y", "z"] {
-            v.push((format!("ship_{axis}{suffix}"), unit, format!("{what}, {axis} (inertial)")));
+            v.push((
+                format!("ship_{axis}{suffix}"),
+                unit,
+                format!("{what}, {axis} (inertial)"),
+            ));
         }
     }
     v.push(("hoist_l".into(), "m", "hoist rope length".into()));
     v.push(("hoist_l_dot".into(), "m/s", "hoist rope length rate".into()));
-    v.push(("hoist_l_ddot".into(), "m/s2", "hoist rope length acceleration".into()));
+    v.push((
+        "hoist_l_ddot".into(),
+        "m/s2",
+        "hoist rope length acceleration".into(),
+    ));
     for i in 1..=3 {
         v.push((format!("L{i}"), "m", format!("tagline {i} length")));
     }
@@ -156,13 +175,25 @@ pub fn measurement_vars() -> Vec<(String, &'static str, String)> {
         }
     }
     for i in 1..=3 {
-        v.push((format!("L{i}_dot"), "m/s", format!("tagline {i} length rate")));
+        v.push((
+            format!("L{i}_dot"),
+            "m/s",
+            format!("tagline {i} length rate"),
+        ));
     }
     for i in 1..=3 {
-        v.push((format!("L{i}_ddot"), "m/s2", format!("tagline {i} length acceleration")));
+        v.push((
+            format!("L{i}_ddot"),
+            "m/s2",
+            format!("tagline {i} length acceleration"),
+        ));
     }
     for i in 1..=3 {
-        v.push((format!("T{i}"), "N", format!("tagline {i} actual (winch) tension")));
+        v.push((
+            format!("T{i}"),
+            "N",
+            format!("tagline {i} actual (winch) tension"),
+        ));
     }
     debug_assert_eq!(v.len(), N_MEASUREMENT);
     v
@@ -251,11 +282,26 @@ pub fn plant_extra_outputs(o: &TtasPlantOutput) -> [f64; 5] {
 
 /// Plant parameters (reals, `vr 0..`): name, unit, start, description.
 pub const PLANT_PARAMS: [(&str, Option<&str>, f64, &str); 9] = [
-    ("hoist_length", Some("m"), 1.2, "hoist rope length (constant)"),
+    (
+        "hoist_length",
+        Some("m"),
+        1.2,
+        "hoist rope length (constant)",
+    ),
     ("payload_mass", Some("kg"), 25.0, "payload mass"),
-    ("hs", Some("m"), 2.5, "excitation = 4: JONSWAP significant wave height"),
+    (
+        "hs",
+        Some("m"),
+        2.5,
+        "excitation = 4: JONSWAP significant wave height",
+    ),
     ("tp", Some("s"), 8.0, "excitation = 4: JONSWAP peak period"),
-    ("gamma", Some("1"), 3.3, "excitation = 4: JONSWAP peak enhancement factor"),
+    (
+        "gamma",
+        Some("1"),
+        3.3,
+        "excitation = 4: JONSWAP peak enhancement factor",
+    ),
     (
         "heading",
         Some("deg"),
@@ -280,24 +326,67 @@ pub const PLANT_INT_PARAMS: [(&str, f64, &str); 3] = [
         "ship motion: 0 still, 1/2/3 the paper's sine Condition 1/2/3, 4 JONSWAP sea through the \
          bundled RAO table (resources/raos_barge80.csv)",
     ),
-    ("seed", 1146.0, "excitation = 4: seed of the random phases (>= 0)"),
-    ("components", 200.0, "excitation = 4: number of harmonic components (1..5000)"),
+    (
+        "seed",
+        1146.0,
+        "excitation = 4: seed of the random phases (>= 0)",
+    ),
+    (
+        "components",
+        200.0,
+        "excitation = 4: number of harmonic components (1..5000)",
+    ),
 ];
 
 /// Controller parameters (reals, `vr 0..`).
 pub const CONTROLLER_PARAMS: [(&str, Option<&str>, f64, &str); 12] = [
-    ("pretension", Some("N"), 20.0, "preferred (or constant) tagline tension"),
-    ("damping", Some("N.s/m"), 60.0, "damping of the line damper (per line) or of the air-damping resultant"),
-    ("hoist_min_fraction", Some("1"), 0.3, "allocation: keep F_R >= this fraction of the believed weight"),
+    (
+        "pretension",
+        Some("N"),
+        20.0,
+        "preferred (or constant) tagline tension",
+    ),
+    (
+        "damping",
+        Some("N.s/m"),
+        60.0,
+        "damping of the line damper (per line) or of the air-damping resultant",
+    ),
+    (
+        "hoist_min_fraction",
+        Some("1"),
+        0.3,
+        "allocation: keep F_R >= this fraction of the believed weight",
+    ),
     ("t_min", Some("N"), 5.0, "lower tagline tension bound"),
     ("t_max", Some("N"), 150.0, "upper tagline tension bound"),
-    ("payload_mass", Some("kg"), 25.0, "the law's believed payload mass"),
+    (
+        "payload_mass",
+        Some("kg"),
+        25.0,
+        "the law's believed payload mass",
+    ),
     ("kp", Some("1/s2"), 64.0, "tracking: proportional gain"),
     ("kd", Some("1/s"), 12.0, "tracking: derivative gain"),
     ("ki", Some("1/s3"), 0.0, "tracking: integral gain"),
-    ("lead", Some("1"), 5.5, "tracking: lead factor (default (tau + Ts/2)/Ts)"),
-    ("winch_tau", Some("s"), 0.1, "winch lag the tracking law is tuned for"),
-    ("sample_period", Some("s"), 0.02, "communication step size (the law's sample period)"),
+    (
+        "lead",
+        Some("1"),
+        5.5,
+        "tracking: lead factor (default (tau + Ts/2)/Ts)",
+    ),
+    (
+        "winch_tau",
+        Some("s"),
+        0.1,
+        "winch lag the tracking law is tuned for",
+    ),
+    (
+        "sample_period",
+        Some("s"),
+        0.02,
+        "communication step size (the law's sample period)",
+    ),
 ];
 
 /// Controller integer parameters.
@@ -331,7 +420,15 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
     match model {
         Model::Plant => {
             for (n, u, s, d) in PLANT_PARAMS {
-                real(&mut v, n.into(), u, Causality::Parameter, false, s, d.into());
+                real(
+                    &mut v,
+                    n.into(),
+                    u,
+                    Causality::Parameter,
+                    false,
+                    s,
+                    d.into(),
+                );
             }
             for i in 1..=3 {
                 real(
@@ -357,7 +454,15 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                     "margin to the statics feasibility interval (NaN: degenerate geometry)",
                 ),
             ] {
-                real(&mut v, n.into(), Some("N"), Causality::Output, false, 0.0, d.into());
+                real(
+                    &mut v,
+                    n.into(),
+                    Some("N"),
+                    Causality::Output,
+                    false,
+                    0.0,
+                    d.into(),
+                );
             }
             // The payload position is in m, not N.
             for x in v.iter_mut().filter(|x| x.name.starts_with("payload_")) {
@@ -398,7 +503,15 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
         }
         Model::Controller => {
             for (n, u, s, d) in CONTROLLER_PARAMS {
-                real(&mut v, n.into(), u, Causality::Parameter, false, s, d.into());
+                real(
+                    &mut v,
+                    n.into(),
+                    u,
+                    Causality::Parameter,
+                    false,
+                    s,
+                    d.into(),
+                );
             }
             for (i, (n, u, d)) in meas.into_iter().enumerate() {
                 real(
@@ -500,9 +613,17 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
                 let _ = write!(base, r#" {k}="{e}""#);
             }
         }
-        let _ = write!(x, "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n", esc(name));
+        let _ = write!(
+            x,
+            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n",
+            esc(name)
+        );
         if let Some((d, factor)) = display {
-            let _ = writeln!(x, r#"      <DisplayUnit name="{d}" factor="{}"/>"#, num(factor));
+            let _ = writeln!(
+                x,
+                r#"      <DisplayUnit name="{d}" factor="{}"/>"#,
+                num(factor)
+            );
         }
         x.push_str("    </Unit>\n");
     }
@@ -518,7 +639,11 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
     for (i, v) in vars.iter().enumerate() {
         let (causality, variability, initial) = match v.causality {
             Causality::Parameter => ("parameter", "fixed", Some("exact")),
-            Causality::Input => ("input", if v.discrete { "discrete" } else { "continuous" }, None),
+            Causality::Input => (
+                "input",
+                if v.discrete { "discrete" } else { "continuous" },
+                None,
+            ),
             Causality::Output => (
                 "output",
                 if v.discrete { "discrete" } else { "continuous" },

@@ -20,8 +20,8 @@
 use super::events::{EventCounter, SwingEvents};
 use super::report::Tally;
 use super::{
-    emit, evaluate_at, holding_stop, sanitize, Evaluated, Integrator, Sample, SimConfig,
-    SimError, SimReport, StopReason,
+    emit, evaluate_at, holding_stop, sanitize, Evaluated, Integrator, Sample, SimConfig, SimError,
+    SimReport, StopReason,
 };
 
 use crate::control::Measurement;
@@ -576,7 +576,7 @@ mod tests {
             }
         }
         let mut a = AirDamping::new(AllocationSettings::paper(), 60.0).unwrap();
-        let mut b = a.clone();
+        let mut b = a;
         let cfg = SimConfig::paper(20.0).unwrap();
         let got = drive(model(1), &mut a, SwingState::zeros(), &cfg);
         let want = reference(&model(1), &mut b, SwingState::zeros(), &cfg);
@@ -610,8 +610,12 @@ mod tests {
 
     #[test]
     fn reset_replays_the_same_run() {
-        let mut plant = Plant::new(model(2), SwingState::zeros(), &SimConfig::paper(1.0).unwrap())
-            .unwrap();
+        let mut plant = Plant::new(
+            model(2),
+            SwingState::zeros(),
+            &SimConfig::paper(1.0).unwrap(),
+        )
+        .unwrap();
         let mut first = Vec::new();
         for _ in 0..30 {
             plant.step([25.0, 20.0, 15.0]).unwrap();

@@ -12,8 +12,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use ttas_fmu::{model_variables, osp_system_structure};
 use ttas_fmu::vars::{model_description, Model};
+use ttas_fmu::{model_variables, osp_system_structure};
 
 /// The bundled RAO table (the library's sample barge).
 const RAO_CSV: &str = include_str!("../../../data/raos_barge80.csv");
@@ -23,7 +23,11 @@ fn crc32(data: &[u8]) -> u32 {
     for (i, e) in table.iter_mut().enumerate() {
         let mut c = i as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
         *e = c;
     }
@@ -66,7 +70,11 @@ fn zip(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>, String> {
         central.extend(0u16.to_le_bytes()); // comment
         central.extend(0u16.to_le_bytes()); // disk
         central.extend(0u16.to_le_bytes()); // internal attributes
-        let mode: u32 = if name.ends_with(".so") { 0o100_755 } else { 0o100_644 };
+        let mode: u32 = if name.ends_with(".so") {
+            0o100_755
+        } else {
+            0o100_644
+        };
         central.extend((mode << 16).to_le_bytes());
         central.extend(offset.to_le_bytes());
         central.extend(name.as_bytes());
@@ -95,7 +103,10 @@ fn build(model: Model, lib: &[u8], out: &Path) -> Result<PathBuf, String> {
         (format!("binaries/linux64/{id}.so"), lib.to_vec()),
     ];
     if model == Model::Plant {
-        entries.push(("resources/raos_barge80.csv".into(), RAO_CSV.as_bytes().to_vec()));
+        entries.push((
+            "resources/raos_barge80.csv".into(),
+            RAO_CSV.as_bytes().to_vec(),
+        ));
     }
     let path = out.join(format!("{id}.fmu"));
     std::fs::write(&path, zip(&entries)?).map_err(|e| format!("{}: {e}", path.display()))?;
