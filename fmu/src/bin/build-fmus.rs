@@ -161,3 +161,23 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crc32_check_value() {
+        // The CRC-32 (IEEE) check value of the ASCII digits 1–9.
+        assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
+    }
+
+    #[test]
+    fn zip_layout() {
+        let z = zip(&[("a.txt".into(), b"hello".to_vec())]).unwrap();
+        assert_eq!(&z[..4], &[0x50, 0x4b, 0x03, 0x04]);
+        // Local header (30 + 5 name + 5 data), central entry (46 + 5), end record (22).
+        assert_eq!(z.len(), 40 + 51 + 22);
+        assert_eq!(&z[z.len() - 22..z.len() - 18], &[0x50, 0x4b, 0x05, 0x06]);
+    }
+}
