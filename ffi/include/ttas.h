@@ -303,6 +303,17 @@ extern "C" {
 // Returns `TTAS_ERR_BUFFER` (and copies a truncated, NUL-terminated message) when `len` is too
 // small; an empty message when no call has failed on this thread.
 //
+// # Example
+// ```
+// use ttas_ffi::*;
+// let mut h = std::ptr::null_mut();
+// assert_eq!(unsafe { ttas_plant_new(std::ptr::null(), &mut h) }, TtasStatus::TTAS_ERR_NULL);
+// let mut buf = [0 as std::ffi::c_char; 128];
+// unsafe { ttas_last_error_message(buf.as_mut_ptr(), buf.len(), std::ptr::null_mut()) };
+// let msg = unsafe { std::ffi::CStr::from_ptr(buf.as_ptr()) }.to_str().unwrap();
+// assert_eq!(msg, "`params` is NULL");
+// ```
+//
 // # Safety
 // `buf` must point to `len` writable bytes (or be NULL with `len = 0`); `needed` NULL or valid.
 enum TtasStatus ttas_last_error_message(char *buf, size_t len, size_t *needed);
@@ -347,6 +358,23 @@ void ttas_plant_free(struct TtasPlant *plant);
 // with the event's flag set in `out->flags`; later steps return `TTAS_ERR_STOPPED`.
 //
 // Does not allocate. Thread safety: one thread at a time per handle.
+//
+// # Example
+// ```
+// use ttas_ffi::*;
+// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+// let mut p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+// let mut plant = std::ptr::null_mut();
+// let mut out = TtasPlantOutput::default();
+// unsafe {
+//     assert_eq!(ttas_plant_new(&p, &mut plant), TtasStatus::TTAS_OK);
+//     let cmd = [20.0; 3];
+//     assert_eq!(ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut out), TtasStatus::TTAS_OK);
+//     assert_eq!(ttas_plant_step(plant, 0.5, cmd.as_ptr(), &mut out), TtasStatus::TTAS_ERR_INVALID);
+//     ttas_plant_free(plant);
+// }
+// assert_eq!((out.t, out.tension), (0.02, [20.0; 3]));
+// ```
 //
 // # Safety
 // `plant` a live handle; `command` 3 readable doubles; `out` NULL or valid.

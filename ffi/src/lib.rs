@@ -147,6 +147,17 @@ fn deref_mut<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, FfiError> {
 /// Returns `TTAS_ERR_BUFFER` (and copies a truncated, NUL-terminated message) when `len` is too
 /// small; an empty message when no call has failed on this thread.
 ///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut h = std::ptr::null_mut();
+/// assert_eq!(unsafe { ttas_plant_new(std::ptr::null(), &mut h) }, TtasStatus::TTAS_ERR_NULL);
+/// let mut buf = [0 as std::ffi::c_char; 128];
+/// unsafe { ttas_last_error_message(buf.as_mut_ptr(), buf.len(), std::ptr::null_mut()) };
+/// let msg = unsafe { std::ffi::CStr::from_ptr(buf.as_ptr()) }.to_str().unwrap();
+/// assert_eq!(msg, "`params` is NULL");
+/// ```
+///
 /// # Safety
 /// `buf` must point to `len` writable bytes (or be NULL with `len = 0`); `needed` NULL or valid.
 #[no_mangle]
@@ -532,6 +543,20 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
 ///
 /// # Errors
 /// [`FfiError`] naming the invalid field.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+/// let mut p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+/// let mut plant = build_plant(&p)?;
+/// plant.step(0.02, [20.0; 3])?;
+/// assert_eq!(plant.output().t, 0.02);
+/// assert_eq!(plant.measurement().tension, [20.0; 3]);
+/// p.payload_mass = -1.0;
+/// assert_eq!(build_plant(&p).unwrap_err().status, TtasStatus::TTAS_ERR_INVALID);
+/// # Ok::<(), FfiError>(())
+/// ```
 pub fn build_plant(p: &TtasPlantParams) -> Result<TtasPlant, FfiError> {
     let pe = |e: ttas::ParamError| FfiError::invalid(e.to_string());
     let hoist = HoistProfile::constant(p.hoist_length).map_err(pe)?;
@@ -749,6 +774,23 @@ pub unsafe extern "C" fn ttas_plant_free(plant: *mut TtasPlant) {
 ///
 /// Does not allocate. Thread safety: one thread at a time per handle.
 ///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+/// let mut p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+/// let mut plant = std::ptr::null_mut();
+/// let mut out = TtasPlantOutput::default();
+/// unsafe {
+///     assert_eq!(ttas_plant_new(&p, &mut plant), TtasStatus::TTAS_OK);
+///     let cmd = [20.0; 3];
+///     assert_eq!(ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut out), TtasStatus::TTAS_OK);
+///     assert_eq!(ttas_plant_step(plant, 0.5, cmd.as_ptr(), &mut out), TtasStatus::TTAS_ERR_INVALID);
+///     ttas_plant_free(plant);
+/// }
+/// assert_eq!((out.t, out.tension), (0.02, [20.0; 3]));
+/// ```
+///
 /// # Safety
 /// `plant` a live handle; `command` 3 readable doubles; `out` NULL or valid.
 #[no_mangle]
@@ -903,6 +945,19 @@ pub struct TtasController {
 ///
 /// # Errors
 /// [`FfiError`] naming the invalid field.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
+/// let mut p = unsafe { ttas_controller_params_default(p.as_mut_ptr()); p.assume_init() };
+/// p.law = TtasLaw::TTAS_LAW_PRETENSION;
+/// p.pretension = 35.0;
+/// let mut c = build_controller(&p)?;
+/// assert_eq!(c.update(&TtasMeasurement::default())?, [35.0; 3]);
+/// assert_eq!(c.name(), "constant pretension");
+/// # Ok::<(), FfiError>(())
+/// ```
 pub fn build_controller(p: &TtasControllerParams) -> Result<TtasController, FfiError> {
     let pe = |e: ttas::ParamError| FfiError::invalid(e.to_string());
     let bounds = TensionBounds::uniform(p.t_min, p.t_max, 0.0).map_err(pe)?;
@@ -1121,6 +1176,23 @@ pub struct TtasStaticsResult {
 ///
 /// # Errors
 /// [`FfiError`] for non-finite or degenerate input.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// // A payload 1 m below the jib head, three exits around it 0.5 m higher.
+/// let input = TtasStaticsInput {
+///     jib_head: [0.0, 0.0, 1.0],
+///     payload: [0.0, 0.0, 0.0],
+///     exits: [[1.0, 0.0, 0.5], [-0.5, 0.866, 0.5], [-0.5, -0.866, 0.5]],
+///     mass: 25.0, gravity: 9.8, t_min: 5.0, t_max: 150.0, hoist_min: 0.0,
+///     f_des: [0.0; 3], mean_tension: f64::NAN,
+/// };
+/// let r = statics_solve(&input)?;
+/// assert_eq!(r.feasible, 1);
+/// assert!(r.hoist_lo <= r.hoist && r.hoist <= r.hoist_hi);
+/// # Ok::<(), FfiError>(())
+/// ```
 pub fn statics_solve(i: &TtasStaticsInput) -> Result<TtasStaticsResult, FfiError> {
     let v = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
     let inv = |e: &dyn std::fmt::Display| FfiError::invalid(e.to_string());

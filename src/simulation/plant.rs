@@ -402,36 +402,115 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
 
     /// The state now, with the command held now (before the first command: zero tensions and
     /// commands).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// plant.step([25.0; 3])?;
+    /// let s = plant.sample();
+    /// assert_eq!((s.t, s.commands), (0.02, [25.0; 3]));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn sample(&self) -> &Sample<T> {
         &self.sample
     }
 
     /// Time now \[s\].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// assert_eq!(plant.time(), 0.0);
+    /// plant.step([25.0; 3])?;
+    /// assert_eq!(plant.time(), 0.02);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn time(&self) -> T {
         self.t
     }
 
     /// Completed sample intervals since the start.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// plant.step([25.0; 3])?;
+    /// plant.step([25.0; 3])?;
+    /// assert_eq!(plant.steps(), 2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn steps(&self) -> u64 {
         self.k
     }
 
     /// Why the plant stopped, `None` while it runs.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// plant.step([25.0; 3])?;
+    /// assert_eq!(plant.stopped(), None);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn stopped(&self) -> Option<StopReason<T>> {
         self.stop
     }
 
     /// The configuration.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// assert_eq!(plant.config().sample_period(), 0.02);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn config(&self) -> &SimConfig<T> {
         &self.config
     }
 
     /// The model.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// assert_eq!(plant.model().payload().mass(), 25.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn model(&self) -> &SwingModel<T, S> {
         &self.sys.model
@@ -439,6 +518,21 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
 
     /// The run so far as [`simulate`](super::simulate) would report it (the stop reason
     /// [`StopReason::Finished`] while the plant runs).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// for _ in 0..10 { plant.step([25.0; 3])?; }
+    /// let r = plant.report();
+    /// assert_eq!(r.stop, ttas::simulation::StopReason::Finished);
+    /// assert_eq!((r.min_tension, r.max_tension), (25.0, 25.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[must_use]
     pub fn report(&self) -> SimReport<T> {
         self.tally.finish(
