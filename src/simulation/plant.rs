@@ -17,18 +17,14 @@
 //!
 //! Nothing here allocates after construction.
 
-use super::events::{EventCounter, SwingEvents};
-use super::report::Tally;
-use super::{
-    emit, evaluate_at, holding_stop, sanitize, Evaluated, Integrator, Sample, SimConfig, SimError,
-    SimReport, StopReason,
-};
+use super::events::{EventCounter, SwingEvent, SwingEvents};
+use super::report::{SimError, SimReport, StopReason, Tally};
+use super::{emit, evaluate_at, holding_stop, sanitize, Evaluated, Integrator, Sample, SimConfig};
 
 use crate::control::Measurement;
 use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper, Tolerances};
 use crate::scalar::{lit, Scalar};
 use crate::ship::ShipMotionSource;
-use crate::simulation::SwingEvent;
 use crate::swing::{SwingModel, SwingState, SwingWithWinches, WinchState, TENSION};
 use crate::validate::check;
 
