@@ -91,7 +91,7 @@ fn plant_sequence_reset_and_refusals() {
     assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut last) }, FMI2_OK);
     assert!((last - 1.0).abs() < 1e-12);
     let mut s = std::ptr::null_mut();
-    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, FMI2_ERROR);
+    assert_eq!(fmi2GetFMUstate(c, &mut s), FMI2_ERROR);
     assert_eq!(fmi2CancelStep(c), FMI2_ERROR);
     // Reset: the same run again.
     unsafe {
@@ -183,10 +183,7 @@ fn controller_outputs_follow_the_law() {
     );
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.02, 1) }, FMI2_OK);
     assert_eq!(get(c, Model::Controller, &["T1_cmd"]), vec![42.0]);
-    assert_eq!(
-        unsafe { fmi2GetBoolean(c, null(), 0, std::ptr::null_mut()) },
-        FMI2_OK
-    );
+    assert_eq!(fmi2GetBoolean(c, null(), 0, std::ptr::null_mut()), FMI2_OK);
     assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     // An invalid law is refused at the end of initialisation, with the FMU still usable.
     assert_eq!(
