@@ -36,6 +36,50 @@ def worst(a, b):
     return max(abs(x - y) for x, y in zip(a, b))
 
 
+def fmpy_pair(plant_fmu, controller_fmu, steps, h):
+    """Plant and controller FMUs in closed loop with FMPy's FMU2Slave (see docs/embedding.md)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    slaves, vrs = {}, {}
+    for name, fmu in (("plant", plant_fmu), ("controller", controller_fmu)):
+        md = read_model_description(fmu)
+        vrs[name] = {v.name: v.valueReference for v in md.modelVariables}
+        slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu),
+                          modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        slave.instantiate()
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slaves[name] = slave
+    p, c = slaves["plant"], slaves["controller"]
+    meas = [v.name for v in read_model_description(controller_fmu).modelVariables if v.causality == "input"]
+    cmds = ["T1_cmd", "T2_cmd", "T3_cmd"]
+    link_m = lambda: c.setReal([vrs["controller"][n] for n in meas], p.getReal([vrs["plant"][n] for n in meas]))
+    link_c = lambda: p.setReal([vrs["plant"][n] for n in cmds], c.getReal([vrs["controller"][n] for n in cmds]))
+    link_m()
+    link_c()
+    p.exitInitializationMode()
+    c.exitInitializationMode()
+    out = {"theta": [], "psi": [], "F_R": []}
+    t = 0.0
+    for k in range(steps):
+        m = p.getReal([vrs["plant"][n] for n in meas])
+        u = c.getReal([vrs["controller"][n] for n in cmds])
+        c.setReal([vrs["controller"][n] for n in meas], m)
+        p.setReal([vrs["plant"][n] for n in cmds], u)
+        p.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        c.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        t = (k + 1) * h
+        theta, psi, fr = p.getReal([vrs["plant"][n] for n in ("theta", "psi", "F_R")])
+        out["theta"].append(theta)
+        out["psi"].append(psi)
+        out["F_R"].append(fr)
+    for s in (p, c):
+        s.terminate()
+        s.freeInstance()
+    return out
+
+
 def main():
     fmu_dir, ref_sim, ref_cosim = sys.argv[1:4]
     plant = f"{fmu_dir}/ttas_plant.fmu"
@@ -76,6 +120,16 @@ def main():
             check(f"simulate_fmu {name} vs ttas simulate", e <= tol, f"max |diff| = {e:.3e} (tolerance {tol:g})")
         swing = max(abs(x) for x in ref["theta"])
         check("the compared run swings", swing > 1e-3, f"max |theta| = {swing:.3e} rad")
+
+    # The pair in FMPy: its FMU2Slave API under a hand-written fixed-step Jacobi master (the
+    # master of libcosim below: outputs read at a communication point reach the other FMU's
+    # inputs for the next step).
+    got = fmpy_pair(plant, controller, 3000, 0.02)
+    ref = read_csv(ref_cosim)
+    check("fmpy pair 3000 steps", len(got["theta"]) == 3000 == len(ref["t"]))
+    for name, tol in [("theta", TOL_RAD), ("psi", TOL_RAD), ("F_R", TOL_N)]:
+        e = worst(got[name], ref[name])
+        check(f"fmpy pair {name} vs the crate's loop", e <= tol, f"max |diff| = {e:.3e} (tolerance {tol:g})")
 
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
