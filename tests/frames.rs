@@ -18,7 +18,7 @@ use common::*;
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 use ttas::crane::{crane_frame, ChainOrder, CraneConfig};
-use ttas::crane::{Crane, CraneGeometry, CranePoints, MountedCrane, PointId};
+use ttas::crane::{Crane, CraneGeometry, CraneGeometrySpec, CranePoints, MountedCrane, PointId};
 use ttas::frames::{rot_x, rot_y, rot_z, PointMotion};
 use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
 use ttas::tagline::length_and_rate;
@@ -64,7 +64,18 @@ fn geometry() -> impl Strategy<Value = CraneGeometry<f64>> {
         vec3(2.0),
     )
         .prop_map(|(d, e, ef, h, hm, mn, b1, b2, base)| {
-            CraneGeometry::new(d, e, ef, h, hm, mn, b1, b2, base).expect("ranges are valid")
+            CraneGeometry::new(CraneGeometrySpec {
+                l_o2d: d,
+                l_oe: e,
+                l_ef: ef,
+                l_oh: h,
+                l_hm: hm,
+                l_mn: mn,
+                beta1: b1,
+                beta2: b2,
+                base_offset: base,
+            })
+            .expect("ranges are valid")
         })
 }
 

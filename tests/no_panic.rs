@@ -14,7 +14,9 @@
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use ttas::crane::{crane_frame, ChainOrder, CraneConfig};
-use ttas::crane::{Crane, CraneGeometry, CranePoint, CranePoints, MountedCrane, PointId};
+use ttas::crane::{
+    Crane, CraneGeometry, CraneGeometrySpec, CranePoint, CranePoints, MountedCrane, PointId,
+};
 use ttas::frames::{rot_x, rot_y, rot_z, FrameMotion, PointMotion};
 use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
 use ttas::tagline::{tagline, taglines};
@@ -151,7 +153,17 @@ fn exercise<T: Scalar>(i: &Input) {
     }
 
     // Geometry: the constructor and every setter reject non-finite or out-of-range values.
-    let g = CraneGeometry::new(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], vt(&i.v[0]));
+    let g = CraneGeometry::new(CraneGeometrySpec {
+        l_o2d: s[0],
+        l_oe: s[1],
+        l_ef: s[2],
+        l_oh: s[3],
+        l_hm: s[4],
+        l_mn: s[5],
+        beta1: s[6],
+        beta2: s[7],
+        base_offset: vt(&i.v[0]),
+    });
     if let Ok(g) = &g {
         let f = [
             g.l_o2d(),
@@ -310,15 +322,16 @@ mod numeric {
     };
     use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
     use ttas::statics::{
-        allocate, Grid, LineGeometry, Planar, Preference, StaticsProblem, TensionBounds, Workspace,
+        allocate, Grid, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem,
+        TensionBounds, Workspace,
     };
     use ttas::swing::HoistProfile;
     use ttas::tagline::{length_and_rate, tagline};
     use ttas::waves::{
         discretise, discretise_spread, peak_frequency, wavenumber, Bretschneider, CosN, CosTwoS,
-        DepthFunction, Discretisation, Dof, Jonswap, Normalisation, OchiHubble, ParametricVessel,
-        PiersonMoskowitz, ResponseModel, SeaOptions, SpectralMoments, Spreading, Tma, Torsethaugen,
-        WaveSpectrum, MAX_COMPONENTS,
+        DepthFunction, Discretisation, Dof, Jonswap, Normalisation, OchiHubble, OchiHubbleSpec,
+        ParametricVessel, PiersonMoskowitz, ResponseModel, SeaOptions, SpectralMoments, Spreading,
+        Tma, Torsethaugen, WaveSpectrum, MAX_COMPONENTS,
     };
 
     /// Magnitudes 1e-300 … 1e300 of either sign, plus the specials of [`wild`].
@@ -449,7 +462,14 @@ mod numeric {
             }
             check_spectrum(&mut f, &sp, s[4], "Tma::density");
         }
-        if let Ok(sp) = OchiHubble::new(s[0], s[1], s[2], s[3], s[4], s[5]) {
+        if let Ok(sp) = OchiHubble::new(OchiHubbleSpec {
+            hs1: s[0],
+            wp1: s[1],
+            lambda1: s[2],
+            hs2: s[3],
+            wp2: s[4],
+            lambda2: s[5],
+        }) {
             check_spectrum(&mut f, &sp, s[6], "OchiHubble::density");
         }
         if let Ok(sp) = Torsethaugen::new(s[0], s[1], norm) {
@@ -827,7 +847,13 @@ mod numeric {
                 ok!(f, fin(pl.coefficient()), "Planar::from_geometry");
             }
         }
-        if let Ok(pl) = Planar::new(s[0], s[1], s[2], s[3], s[4]) {
+        if let Ok(pl) = Planar::new(PlanarSpec {
+            i1x: s[0],
+            i1z: s[1],
+            i2x: s[2],
+            i2z: s[3],
+            weight: s[4],
+        }) {
             ok!(
                 f,
                 fin(pl.coefficient()) && pl.t1_max().is_none_or(|x| fin(x)),

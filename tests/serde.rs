@@ -29,7 +29,7 @@ use ttas::tagline::{taglines, LineState};
 
 use ttas::waves::{
     Bretschneider, CosN, CosTwoS, DepthFunction, Discretisation, Jonswap, Normalisation,
-    OchiHubble, ParametricVessel, PiersonMoskowitz, Tma, Torsethaugen,
+    OchiHubble, OchiHubbleSpec, ParametricVessel, PiersonMoskowitz, Tma, Torsethaugen,
 };
 use ttas::{lit, Scalar};
 
@@ -226,7 +226,17 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
         )
         .unwrap(),
     );
-    both(OchiHubble::new(l(2.0), l(0.6), l(3.0), l(1.0), l(1.2), l(2.0)).unwrap());
+    both(
+        OchiHubble::new(OchiHubbleSpec {
+            hs1: l(2.0),
+            wp1: l(0.6),
+            lambda1: l(3.0),
+            hs2: l(1.0),
+            wp2: l(1.2),
+            lambda2: l(2.0),
+        })
+        .unwrap(),
+    );
     both(Torsethaugen::new(l(3.0), l(8.0), Normalisation::Dnv).unwrap());
     both(Torsethaugen::new(l(4.0), l(14.0), Normalisation::Exact).unwrap());
     both(CosTwoS::new(l(0.5), l(10.0)).unwrap());

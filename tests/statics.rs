@@ -11,7 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 use ttas::crane::{ChainOrder, CraneConfig};
-use ttas::crane::{Crane, CraneGeometry};
+use ttas::crane::{Crane, CraneGeometry, CraneGeometrySpec};
 use ttas::payload::Payload;
 use ttas::ship::ShipMotion;
 use ttas::statics::{
@@ -47,17 +47,17 @@ fn crane_geometry() -> impl Strategy<Value = CraneGeometry<f64>> {
         0.0..0.5f64,
     )
         .prop_map(|(o2d, oe, ef, oh, hm, mn, b1, b2)| {
-            CraneGeometry::new(
-                o2d,
-                oe,
-                ef,
-                oh,
-                hm,
-                mn,
-                b1,
-                b2,
-                Vector3::new(0.0, 0.0, 0.42),
-            )
+            CraneGeometry::new(CraneGeometrySpec {
+                l_o2d: o2d,
+                l_oe: oe,
+                l_ef: ef,
+                l_oh: oh,
+                l_hm: hm,
+                l_mn: mn,
+                beta1: b1,
+                beta2: b2,
+                base_offset: Vector3::new(0.0, 0.0, 0.42),
+            })
             .unwrap()
         })
 }

@@ -14,7 +14,7 @@ use common::*;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use ttas::crane::{ChainOrder, CraneConfig};
-use ttas::crane::{Crane, CraneGeometry};
+use ttas::crane::{Crane, CraneGeometry, CraneGeometrySpec};
 use ttas::frames::PointMotion;
 use ttas::ship::ShipMotion;
 use ttas::tagline::{tagline, taglines, LineState};
@@ -233,7 +233,18 @@ fn geometry_strategy() -> impl Strategy<Value = CraneGeometry<f64>> {
         vec3(2.0),
     )
         .prop_map(|(d, e, ef, h, hm, mn, b1, b2, base)| {
-            CraneGeometry::new(d, e, ef, h, hm, mn, b1, b2, base).expect("ranges are valid")
+            CraneGeometry::new(CraneGeometrySpec {
+                l_o2d: d,
+                l_oe: e,
+                l_ef: ef,
+                l_oh: h,
+                l_hm: hm,
+                l_mn: mn,
+                beta1: b1,
+                beta2: b2,
+                base_offset: base,
+            })
+            .expect("ranges are valid")
         })
 }
 

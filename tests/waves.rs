@@ -206,7 +206,15 @@ fn ochi_hubble_matches_closed_form() {
     for (l1, g1) in lambdas {
         for (l2, g2) in lambdas {
             let p = [3.0, 0.5, l1, 1.5, 1.1, l2];
-            let s = OchiHubble::new(p[0], p[1], p[2], p[3], p[4], p[5]).unwrap();
+            let s = OchiHubble::new(OchiHubbleSpec {
+                hs1: p[0],
+                wp1: p[1],
+                lambda1: p[2],
+                hs2: p[3],
+                wp2: p[4],
+                lambda2: p[5],
+            })
+            .unwrap();
             for w in omegas() {
                 let want = ochi_hubble_ref(p, w, [g1, g2]);
                 if want < 1e-280 {
@@ -291,7 +299,17 @@ fn m0_integrates_back_to_hs_squared_over_16() {
             "TMA exact",
         ),
         (
-            Box::new(OchiHubble::new(3.0, 0.5, 3.0, 2.0, 1.2, 1.5).unwrap()),
+            Box::new(
+                OchiHubble::new(OchiHubbleSpec {
+                    hs1: 3.0,
+                    wp1: 0.5,
+                    lambda1: 3.0,
+                    hs2: 2.0,
+                    wp2: 1.2,
+                    lambda2: 1.5,
+                })
+                .unwrap(),
+            ),
             13f64.sqrt(),
             1e-9,
             -7.0,
@@ -1085,7 +1103,7 @@ proptest! {
             Box::new(Jonswap::new(hs, tp, g, Normalisation::Exact).unwrap()),
             Box::new(Jonswap::new(hs, tp, g, Normalisation::Dnv).unwrap()),
             Box::new(Tma::new(hs, tp, g, depth, DepthFunction::Exact, Normalisation::Exact).unwrap()),
-            Box::new(OchiHubble::new(hs, 2.0 * PI / tp, g, hs * 0.5, 4.0 * PI / tp, 1.0 + g / 2.0).unwrap()),
+            Box::new(OchiHubble::new(OchiHubbleSpec { hs1: hs, wp1: 2.0 * PI / tp, lambda1: g, hs2: hs * 0.5, wp2: 4.0 * PI / tp, lambda2: 1.0 + g / 2.0 }).unwrap()),
             Box::new(Torsethaugen::new(hs, tp, Normalisation::Dnv).unwrap()),
         ];
         for s in &specs {
@@ -1104,7 +1122,8 @@ proptest! {
             Err(ttas::ParamError::NotFinite { field: "hs", .. }));
         prop_assert!(e1 && e2 && e3);
         prop_assert!(Torsethaugen::new(2.0, tp, Normalisation::Dnv).is_err());
-        prop_assert!(OchiHubble::new(2.0, tp, 1.0, 1.0, 1.0, 1.0).is_err());
+        let bad = OchiHubbleSpec { hs1: 2.0, wp1: tp, lambda1: 1.0, hs2: 1.0, wp2: 1.0, lambda2: 1.0 };
+        prop_assert!(OchiHubble::new(bad).is_err());
         prop_assert!(Tma::new(2.0, 8.0, 3.3, tp, DepthFunction::Exact, Normalisation::Dnv).is_err());
     }
 

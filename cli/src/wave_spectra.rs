@@ -13,8 +13,8 @@ use ttas::ship::ShipMotionSource;
 use ttas::ship::VesselMotion;
 use ttas::waves::{
     discretise, peak_frequency, DepthFunction, Discretisation, Jonswap, Normalisation, OchiHubble,
-    PiersonMoskowitz, RaoTable, ResponseModel, SeaOptions, SpectralMoments, Tma, Torsethaugen,
-    WaveSpectrum,
+    OchiHubbleSpec, PiersonMoskowitz, RaoTable, ResponseModel, SeaOptions, SpectralMoments, Tma,
+    Torsethaugen, WaveSpectrum,
 };
 
 use crate::csv_out::write_table;
@@ -87,14 +87,14 @@ fn spectra(cfg: &Args) -> Result<Vec<NamedSpectrum>, ttas::waves::WaveError> {
         ),
         (
             "Ochi-Hubble",
-            Box::new(OchiHubble::new(
-                cfg.hs * 0.8,
-                wp,
-                3.0,
-                cfg.hs * 0.6,
-                1.6 * wp,
-                1.5,
-            )?),
+            Box::new(OchiHubble::new(OchiHubbleSpec {
+                hs1: cfg.hs * 0.8,
+                wp1: wp,
+                lambda1: 3.0,
+                hs2: cfg.hs * 0.6,
+                wp2: 1.6 * wp,
+                lambda2: 1.5,
+            })?),
         ),
         (
             "Torsethaugen DNV",

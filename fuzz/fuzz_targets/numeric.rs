@@ -6,7 +6,7 @@ use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{SVector, Vector3};
 use ttas::crane::CraneConfig;
-use ttas::crane::{Crane, CraneGeometry};
+use ttas::crane::{Crane, CraneGeometry, CraneGeometrySpec};
 use ttas::frames::PointMotion;
 use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Tolerances};
 use ttas::payload::Payload;
@@ -14,12 +14,12 @@ use ttas::ship::tabulated::node_count;
 use ttas::ship::MAX_NODES;
 use ttas::ship::{response_significant_amplitude, VesselMotion};
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::statics::{allocate, LineGeometry, Planar, Preference, StaticsProblem, TensionBounds};
+use ttas::statics::{allocate, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem, TensionBounds};
 use ttas::swing::HoistProfile;
 use ttas::tagline::taglines;
 use ttas::waves::{
     discretise, wavenumber, CosTwoS, DepthFunction, Discretisation, Dof, Jonswap, Normalisation,
-    OchiHubble, ParametricVessel, PiersonMoskowitz, ResponseModel, SeaOptions, SpectralMoments,
+    OchiHubble, OchiHubbleSpec, ParametricVessel, PiersonMoskowitz, ResponseModel, SeaOptions, SpectralMoments,
     Spreading, Tma, Torsethaugen, WaveSpectrum, MAX_COMPONENTS,
 };
 use ttas::{lit, to_f64, Scalar};
@@ -94,7 +94,7 @@ fn waves<T: Scalar>(i: &Input, s: &[T; 12]) {
             }
         }
         3 => {
-            if let Ok(sp) = OchiHubble::new(s[3], s[4], s[5], s[6], s[7], s[8]) {
+            if let Ok(sp) = OchiHubble::new(OchiHubbleSpec { hs1: s[3], wp1: s[4], lambda1: s[5], hs2: s[6], wp2: s[7], lambda2: s[8] }) {
                 spectrum_ok(&sp, s[9]);
             }
         }
@@ -171,17 +171,7 @@ fn frames_and_taglines<T: Scalar>(s: &[T; 12]) {
             assert!(vfin(&m.angle) && vfin(&m.angle_rate) && vfin(&m.angle_acc));
         }
     }
-    let g = CraneGeometry::new(
-        s[0],
-        s[1],
-        s[2],
-        s[3],
-        s[4],
-        s[5],
-        s[6],
-        s[7],
-        Vector3::new(s[8], s[9], s[10]),
-    )
+    let g = CraneGeometry::new(CraneGeometrySpec { l_o2d: s[0], l_oe: s[1], l_ef: s[2], l_oh: s[3], l_hm: s[4], l_mn: s[5], beta1: s[6], beta2: s[7], base_offset: Vector3::new(s[8], s[9], s[10]) })
     .unwrap_or(CraneGeometry::paper());
     if let Ok(cfg) = CraneConfig::new(s[9], s[10]) {
         let crane = Crane::paper().with_geometry(g);
@@ -229,7 +219,7 @@ fn statics<T: Scalar>(s: &[T; 12]) {
             }
         }
     }
-    if let Ok(pl) = Planar::new(s[0], s[1], s[2], s[3], s[4]) {
+    if let Ok(pl) = Planar::new(PlanarSpec { i1x: s[0], i1z: s[1], i2x: s[2], i2z: s[3], weight: s[4] }) {
         assert!(fin(pl.coefficient()) && pl.t1_max().is_none_or(|x| fin(x)));
     }
 }

@@ -186,6 +186,66 @@ impl<T: Scalar> CranePoint<T> {
     }
 }
 
+/// The named lengths and angles of a crane (Table 1) before validation: what
+/// [`CraneGeometry::new`] takes. Plain data with public fields, so a call names every value
+/// (`CraneGeometrySpec { l_oe: 1.0, ..CraneGeometrySpec::paper() }`) and two lengths cannot be
+/// swapped silently; the ranges are checked by [`CraneGeometry::new`].
+///
+/// # Example
+/// ```
+/// use ttas::crane::{CraneGeometry, CraneGeometrySpec};
+/// let spec = CraneGeometrySpec { l_mn: 0.6, ..CraneGeometrySpec::<f64>::paper() };
+/// assert_eq!(CraneGeometry::new(spec)?.l_mn(), 0.6);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraneGeometrySpec<T: Scalar> {
+    /// O2 to the jib head D \[m\], > 0.
+    pub l_o2d: T,
+    /// O2 to E, the root of knuckle jib I \[m\], > 0.
+    pub l_oe: T,
+    /// Knuckle jib I, E to F \[m\], ≥ 0.
+    pub l_ef: T,
+    /// O2 to H, the root of knuckle jibs II and III \[m\], > 0.
+    pub l_oh: T,
+    /// H to M and H to R \[m\], ≥ 0.
+    pub l_hm: T,
+    /// Knuckle jibs II and III, M to N and R to S \[m\], ≥ 0.
+    pub l_mn: T,
+    /// Knuckle jib I angle β1 \[rad\] ∈ `[−π/2, π/2]`.
+    pub beta1: T,
+    /// Knuckle jibs II/III angle β2 \[rad\] ∈ `[−π/2, π/2]`.
+    pub beta2: T,
+    /// Crane base `1P2` in ship coordinates \[m\], finite.
+    pub base_offset: Vector3<T>,
+}
+
+impl<T: Scalar> CraneGeometrySpec<T> {
+    /// The paper's Table 1 values, with `β1 = 0°` (assumed; unreadable in the source).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::crane::{CraneGeometry, CraneGeometrySpec};
+    /// let g = CraneGeometry::new(CraneGeometrySpec::<f64>::paper())?;
+    /// assert_eq!(g, CraneGeometry::paper());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            l_o2d: lit(1.20),
+            l_oe: lit(1.20),
+            l_ef: lit(0.50),
+            l_oh: lit(0.32),
+            l_hm: lit(0.25),
+            l_mn: lit(0.75),
+            beta1: T::zero(),
+            beta2: lit(10f64.to_radians()),
+            base_offset: Vector3::new(T::zero(), T::zero(), lit(0.42)),
+        }
+    }
+}
+
 /// Every length and angle of the crane's Table 1, validated at construction.
 ///
 /// Lengths must be finite and > 0 (`L_HM`, `L_EF` and `L_MN` may be 0: a jib of zero length is a
@@ -193,11 +253,11 @@ impl<T: Scalar> CranePoint<T> {
 ///
 /// # Example
 /// ```
-/// use ttas::crane::CraneGeometry;
+/// use ttas::crane::{CraneGeometry, CraneGeometrySpec};
 /// let g = CraneGeometry::<f64>::paper();
 /// assert_eq!(g.l_mn(), 0.75);
-/// assert!(CraneGeometry::new(1.2, 1.2, 0.5, 0.32, 0.25, 0.75, 0.0, f64::NAN,
-///                            nalgebra::Vector3::zeros()).is_err());
+/// let bad = CraneGeometrySpec { beta2: f64::NAN, ..CraneGeometrySpec::paper() };
+/// assert!(CraneGeometry::new(bad).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CraneGeometry<T: Scalar> {
@@ -217,47 +277,38 @@ pub struct CraneGeometry<T: Scalar> {
 }
 
 impl<T: Scalar> CraneGeometry<T> {
-    /// Builds and validates a geometry.
-    ///
-    /// Arguments \[m, rad\]: `l_o2d` (O2 to jib head D), `l_oe` (O2 to E), `l_ef` (knuckle jib I),
-    /// `l_oh` (O2 to H), `l_hm` (H to M and to R), `l_mn` (knuckle jibs II, III), `beta1`, `beta2`
-    /// (knuckle jib angles), `base_offset` (`1P2`, crane base in ship coordinates).
+    /// Builds and validates a geometry from its named values ([`CraneGeometrySpec`]: lengths
+    /// \[m\], angles \[rad\], the crane base `1P2` in ship coordinates).
     ///
     /// # Errors
     /// [`ParamError`] naming the first offending field.
     ///
     /// # Example
     /// ```
-    /// use ttas::{crane::CraneGeometry, ParamError};
-    /// let e = CraneGeometry::new(0.0, 1.2, 0.5, 0.32, 0.25, 0.75, 0.0, 0.17,
-    ///                            nalgebra::Vector3::<f64>::zeros()).unwrap_err();
+    /// use ttas::{crane::{CraneGeometry, CraneGeometrySpec}, ParamError};
+    /// let spec = CraneGeometrySpec { l_o2d: 0.0, ..CraneGeometrySpec::<f64>::paper() };
+    /// let e = CraneGeometry::new(spec).unwrap_err();
     /// assert_eq!(e, ParamError::NotPositive { field: "l_o2d", value: 0.0 });
     /// ```
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        l_o2d: T,
-        l_oe: T,
-        l_ef: T,
-        l_oh: T,
-        l_hm: T,
-        l_mn: T,
-        beta1: T,
-        beta2: T,
-        base_offset: Vector3<T>,
-    ) -> Result<Self, ParamError> {
+    pub fn new(spec: CraneGeometrySpec<T>) -> Result<Self, ParamError> {
         let half_pi = core::f64::consts::FRAC_PI_2;
-        check::positive("l_o2d", l_o2d)?;
-        check::positive("l_oe", l_oe)?;
-        check::non_negative("l_ef", l_ef)?;
-        check::positive("l_oh", l_oh)?;
-        check::non_negative("l_hm", l_hm)?;
-        check::non_negative("l_mn", l_mn)?;
-        check::in_range("beta1", beta1, -half_pi, half_pi)?;
-        check::in_range("beta2", beta2, -half_pi, half_pi)?;
-        check::finite("base_offset.x", base_offset.x)?;
-        check::finite("base_offset.y", base_offset.y)?;
-        check::finite("base_offset.z", base_offset.z)?;
-        Ok(Self::build(
+        check::positive("l_o2d", spec.l_o2d)?;
+        check::positive("l_oe", spec.l_oe)?;
+        check::non_negative("l_ef", spec.l_ef)?;
+        check::positive("l_oh", spec.l_oh)?;
+        check::non_negative("l_hm", spec.l_hm)?;
+        check::non_negative("l_mn", spec.l_mn)?;
+        check::in_range("beta1", spec.beta1, -half_pi, half_pi)?;
+        check::in_range("beta2", spec.beta2, -half_pi, half_pi)?;
+        check::finite("base_offset.x", spec.base_offset.x)?;
+        check::finite("base_offset.y", spec.base_offset.y)?;
+        check::finite("base_offset.z", spec.base_offset.z)?;
+        Ok(Self::build(spec))
+    }
+
+    /// Assembles the struct and its derived points (no validation).
+    fn build(spec: CraneGeometrySpec<T>) -> Self {
+        let CraneGeometrySpec {
             l_o2d,
             l_oe,
             l_ef,
@@ -267,22 +318,7 @@ impl<T: Scalar> CraneGeometry<T> {
             beta1,
             beta2,
             base_offset,
-        ))
-    }
-
-    /// Assembles the struct and its derived points (no validation).
-    #[allow(clippy::too_many_arguments)]
-    fn build(
-        l_o2d: T,
-        l_oe: T,
-        l_ef: T,
-        l_oh: T,
-        l_hm: T,
-        l_mn: T,
-        beta1: T,
-        beta2: T,
-        base_offset: Vector3<T>,
-    ) -> Self {
+        } = spec;
         let (sb1, cb1) = beta1.sin_cos();
         let (sb2, cb2) = beta2.sin_cos();
         let zero = T::zero();
@@ -320,7 +356,8 @@ impl<T: Scalar> CraneGeometry<T> {
         }
     }
 
-    /// The paper's Table 1 crane, with `β1 = 0°` (assumed; unreadable in the source).
+    /// The paper's Table 1 crane ([`CraneGeometrySpec::paper`]), with `β1 = 0°` (assumed;
+    /// unreadable in the source).
     ///
     /// # Example
     /// ```
@@ -329,31 +366,35 @@ impl<T: Scalar> CraneGeometry<T> {
     /// ```
     #[must_use]
     pub fn paper() -> Self {
-        Self::build(
-            lit(1.20),
-            lit(1.20),
-            lit(0.50),
-            lit(0.32),
-            lit(0.25),
-            lit(0.75),
-            T::zero(),
-            lit(10f64.to_radians()),
-            Vector3::new(T::zero(), T::zero(), lit(0.42)),
-        )
+        Self::build(CraneGeometrySpec::paper())
+    }
+
+    /// Its named values: `CraneGeometry::new(g.spec())` rebuilds `g`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::crane::CraneGeometry;
+    /// let g = CraneGeometry::<f64>::paper();
+    /// assert_eq!(CraneGeometry::new(g.spec())?, g);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn spec(&self) -> CraneGeometrySpec<T> {
+        CraneGeometrySpec {
+            l_o2d: self.l_o2d,
+            l_oe: self.l_oe,
+            l_ef: self.l_ef,
+            l_oh: self.l_oh,
+            l_hm: self.l_hm,
+            l_mn: self.l_mn,
+            beta1: self.beta1,
+            beta2: self.beta2,
+            base_offset: self.base_offset,
+        }
     }
 
     fn rebuild(self) -> Result<Self, ParamError> {
-        Self::new(
-            self.l_o2d,
-            self.l_oe,
-            self.l_ef,
-            self.l_oh,
-            self.l_hm,
-            self.l_mn,
-            self.beta1,
-            self.beta2,
-            self.base_offset,
-        )
+        Self::new(self.spec())
     }
 
     /// O2 to jib head D \[m\].
@@ -582,12 +623,22 @@ mod tests {
     /// geometry (β1 ≠ 0), and stay right after every setter.
     #[test]
     fn points_match_model_formulas() {
-        let g = CraneGeometry::new(1.5, 1.1, 0.4, 0.3, 0.2, 0.7, 0.3, 0.25, Vector3::zeros())
-            .unwrap()
-            .with_beta2(0.4)
-            .unwrap()
-            .with_l_mn(0.6)
-            .unwrap();
+        let g = CraneGeometry::new(CraneGeometrySpec {
+            l_o2d: 1.5,
+            l_oe: 1.1,
+            l_ef: 0.4,
+            l_oh: 0.3,
+            l_hm: 0.2,
+            l_mn: 0.7,
+            beta1: 0.3,
+            beta2: 0.25,
+            base_offset: Vector3::zeros(),
+        })
+        .unwrap()
+        .with_beta2(0.4)
+        .unwrap()
+        .with_l_mn(0.6)
+        .unwrap();
         let th = 0.6_f64;
         let (c2, s2) = (th.cos(), th.sin());
         let (sb1, cb1) = 0.3_f64.sin_cos();
@@ -647,7 +698,7 @@ mod serde_impl {
     use nalgebra::Vector3;
     use serde::{Deserialize, Serialize};
 
-    use super::CraneGeometry;
+    use super::{CraneGeometry, CraneGeometrySpec};
     use crate::scalar::Scalar;
     use crate::validate::ParamError;
 
@@ -697,17 +748,17 @@ mod serde_impl {
 
     impl<T: Scalar> Repr<T> {
         fn build(self) -> Result<CraneGeometry<T>, ParamError> {
-            CraneGeometry::new(
-                self.l_o2d,
-                self.l_oe,
-                self.l_ef,
-                self.l_oh,
-                self.l_hm,
-                self.l_mn,
-                self.beta1,
-                self.beta2,
-                self.base_offset,
-            )
+            CraneGeometry::new(CraneGeometrySpec {
+                l_o2d: self.l_o2d,
+                l_oe: self.l_oe,
+                l_ef: self.l_ef,
+                l_oh: self.l_oh,
+                l_hm: self.l_hm,
+                l_mn: self.l_mn,
+                beta1: self.beta1,
+                beta2: self.beta2,
+                base_offset: self.base_offset,
+            })
         }
     }
 

@@ -23,7 +23,7 @@ use crate::validate::{check, ParamError};
 mod geometry;
 mod mounted;
 
-pub use geometry::{CraneGeometry, CranePoint, PointId};
+pub use geometry::{CraneGeometry, CraneGeometrySpec, CranePoint, PointId};
 pub use mounted::{CranePoints, MountedCrane};
 
 /// The order in which the slew rotation is applied (see the [module docs](self)).

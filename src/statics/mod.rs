@@ -64,7 +64,7 @@ pub mod workspace;
 
 pub use allocation::{allocate, Allocation, AllocationStatus, Preference, MAX_FORCE};
 pub use bounds::TensionBounds;
-pub use planar::Planar;
+pub use planar::{Planar, PlanarSpec};
 pub use swinging::margin_while_swinging;
 pub use workspace::{Cell, Grid, Workspace};
 

@@ -25,6 +25,30 @@ use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::ShipMotion;
 use crate::validate::{check, ParamError};
 
+/// The named values of a [`Planar`] case before validation: what [`Planar::new`] takes (plain
+/// data; the ranges are checked there).
+///
+/// # Example
+/// ```
+/// use ttas::statics::{Planar, PlanarSpec};
+/// let spec = PlanarSpec { i1x: 0.6_f64, i1z: 0.8, i2x: -0.6, i2z: 0.8, weight: 100.0 };
+/// assert_eq!(Planar::new(spec)?.spec(), spec);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarSpec<T: Scalar> {
+    /// x component of tagline I's unit pull direction, ∈ `[−1, 1]`.
+    pub i1x: T,
+    /// z component of tagline I's unit pull direction, ∈ `[−1, 1]`.
+    pub i1z: T,
+    /// x component of tagline II's (and III's) unit pull direction, ∈ `[−1, 1]`, `|i2x| ≥ 1e-9`.
+    pub i2x: T,
+    /// z component of tagline II's (and III's) unit pull direction, ∈ `[−1, 1]`.
+    pub i2z: T,
+    /// The weight `m g` \[N\] ∈ `(0, 1e12]`.
+    pub weight: T,
+}
+
 /// The paper's planar case: the x and z components of the pull directions of taglines I and
 /// II, and the weight `m g`.
 ///
@@ -45,7 +69,8 @@ pub struct Planar<T: Scalar> {
 }
 
 impl<T: Scalar> Planar<T> {
-    /// From direction components (unit vectors' x and z parts) and the weight `m g` \[N\].
+    /// From named direction components (unit vectors' x and z parts) and the weight `m g` \[N\]
+    /// ([`PlanarSpec`]).
     ///
     /// # Errors
     /// [`ParamError`]: a component outside `[−1, 1]` (they are unit-vector components) or not
@@ -54,12 +79,20 @@ impl<T: Scalar> Planar<T> {
     ///
     /// # Example
     /// ```
-    /// use ttas::statics::Planar;
-    /// let p = Planar::new(0.6, 0.8, -0.6, 0.8, 100.0).unwrap();
+    /// use ttas::statics::{Planar, PlanarSpec};
+    /// let spec = PlanarSpec { i1x: 0.6, i1z: 0.8, i2x: -0.6, i2z: 0.8, weight: 100.0 };
+    /// let p = Planar::new(spec).unwrap();
     /// assert_eq!(p.t2(10.0), 5.0);
-    /// assert!(Planar::new(0.6, 0.8, 0.0, 1.0, 100.0).is_err());
+    /// assert!(Planar::new(PlanarSpec { i2x: 0.0, i2z: 1.0, ..spec }).is_err());
     /// ```
-    pub fn new(i1x: T, i1z: T, i2x: T, i2z: T, weight: T) -> Result<Self, ParamError> {
+    pub fn new(spec: PlanarSpec<T>) -> Result<Self, ParamError> {
+        let PlanarSpec {
+            i1x,
+            i1z,
+            i2x,
+            i2z,
+            weight,
+        } = spec;
         check::in_range("i1x", i1x, -1.0, 1.0)?;
         check::in_range("i1z", i1z, -1.0, 1.0)?;
         check::in_range("i2x", i2x, -1.0, 1.0)?;
@@ -125,7 +158,13 @@ impl<T: Scalar> Planar<T> {
                 tolerance: to_f64(tolerance),
             });
         }
-        Ok(Self::new(e1.x, e1.z, e2.x, e2.z, load.weight())?)
+        Ok(Self::new(PlanarSpec {
+            i1x: e1.x,
+            i1z: e1.z,
+            i2x: e2.x,
+            i2z: e2.z,
+            weight: load.weight(),
+        })?)
     }
 
     /// The paper's Table 1 configuration: crane at rest (`θ2y = 45°`, `θ2z = 0`, `β1 = 0`),
@@ -150,6 +189,21 @@ impl<T: Scalar> Planar<T> {
             i2x: e2.x,
             i2z: e2.z,
             weight: lit::<T>(25.0 * 9.8),
+        }
+    }
+
+    /// Its named values: `Planar::new(p.spec())` rebuilds `p`.
+    ///
+    /// # Example
+    /// See [`PlanarSpec`].
+    #[must_use]
+    pub fn spec(&self) -> PlanarSpec<T> {
+        PlanarSpec {
+            i1x: self.i1x,
+            i1z: self.i1z,
+            i2x: self.i2x,
+            i2z: self.i2z,
+            weight: self.weight,
         }
     }
 
@@ -288,7 +342,13 @@ mod serde_impl {
 
     impl<T: Scalar> Repr<T> {
         fn build(self) -> Result<Planar<T>, ParamError> {
-            Planar::new(self.i1x, self.i1z, self.i2x, self.i2z, self.weight)
+            Planar::new(super::PlanarSpec {
+                i1x: self.i1x,
+                i1z: self.i1z,
+                i2x: self.i2x,
+                i2z: self.i2z,
+                weight: self.weight,
+            })
         }
     }
 

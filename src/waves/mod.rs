@@ -83,7 +83,7 @@ pub use response::{Dof, ResponseModel};
 pub use special::{gamma, ln_gamma};
 pub use spectrum::{
     peak_frequency, Bretschneider, DepthFunction, Jonswap, Normalisation, OchiHubble,
-    PiersonMoskowitz, SpectralMoments, Tma, Torsethaugen, WaveSpectrum,
+    OchiHubbleSpec, PiersonMoskowitz, SpectralMoments, Tma, Torsethaugen, WaveSpectrum,
 };
 pub use spreading::{CosN, CosTwoS, Spreading};
 #[cfg(feature = "std")]

@@ -49,7 +49,8 @@ pub struct ParametricVessel<T: Scalar> {
 
 impl<T: Scalar> ParametricVessel<T> {
     /// Roll natural period `roll_period` \[s\] ∈ [`PERIOD_RANGE`] (`[0.1, 1000]` s) and damping
-    /// ratio `roll_damping` ∈ (0, 2], pitch likewise; `g` = 9.81 m/s². The response is
+    /// ratio `roll_damping` ∈ (0, 2], pitch likewise; `g` = [`G_STANDARD`] (9.81 m/s²; another
+    /// value: [`ParametricVessel::with_gravity`]) in the wavenumber `k = ω²/g`. The response is
     /// defined on `[0,` [`MAX_OMEGA`](super::MAX_OMEGA)`]` rad/s (its
     /// [`frequency_range`](ResponseModel::frequency_range)).
     ///
@@ -82,6 +83,32 @@ impl<T: Scalar> ParametricVessel<T> {
             g: lit(G_STANDARD),
             periods: [roll_period, pitch_period],
         })
+    }
+
+    /// The same vessel with gravity `g` [m/s²] ∈ `[1e-3, 1e3]` in the deep-water wavenumber
+    /// `k = ω²/g` of the wave slope.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `g`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{Dof, ParametricVessel, ResponseModel};
+    /// let v = ParametricVessel::new(6.96_f64, 0.05, 5.67, 0.1)?.with_gravity(9.8)?;
+    /// assert_eq!(v.g(), 9.8);
+    /// let h = v.response(0.1, core::f64::consts::FRAC_PI_2)?[Dof::Roll.index()];
+    /// assert!((h.norm() / (0.01 / 9.8) - 1.0).abs() < 1e-3); // the wave slope k = ω²/g
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_gravity(mut self, g: T) -> Result<Self, ParamError> {
+        self.g = check::in_range("g", g, 1.0e-3, 1.0e3)?;
+        Ok(self)
+    }
+
+    /// Gravity in the wavenumber [m/s²] (example: [`ParametricVessel::with_gravity`]).
+    #[must_use]
+    pub fn g(&self) -> T {
+        self.g
     }
 
     fn oscillator(omega: T, wn: T, zeta: T) -> Complex<T> {
@@ -121,8 +148,10 @@ impl<T: Scalar> ResponseModel<T> for ParametricVessel<T> {
     }
 }
 
-/// `serde` (feature `serde`): `{roll_period, roll_damping, pitch_period, pitch_damping}`
-/// \[s, –\], validated by [`ParametricVessel::new`]; every field required.
+/// `serde` (feature `serde`): `{roll_period, roll_damping, pitch_period, pitch_damping, g}`
+/// \[s, –, m/s²\], validated by [`ParametricVessel::new`] and
+/// [`ParametricVessel::with_gravity`]; `g` defaults to [`G_STANDARD`], the other fields are
+/// required.
 #[cfg(feature = "serde")]
 mod serde_impl {
     use serde::{Deserialize, Serialize};
@@ -145,6 +174,12 @@ mod serde_impl {
         roll_damping: T,
         pitch_period: T,
         pitch_damping: T,
+        #[serde(default = "g_standard")]
+        g: T,
+    }
+
+    fn g_standard<T: Scalar>() -> T {
+        crate::scalar::lit(super::G_STANDARD)
     }
 
     impl<T: Scalar> From<&ParametricVessel<T>> for Repr<T> {
@@ -154,6 +189,7 @@ mod serde_impl {
                 roll_damping: v.roll_zeta,
                 pitch_period: v.periods[1],
                 pitch_damping: v.pitch_zeta,
+                g: v.g,
             }
         }
     }
@@ -165,7 +201,8 @@ mod serde_impl {
                 self.roll_damping,
                 self.pitch_period,
                 self.pitch_damping,
-            )
+            )?
+            .with_gravity(self.g)
         }
     }
 

@@ -413,8 +413,9 @@ pub struct Tma<T: Scalar> {
 }
 
 impl<T: Scalar> Tma<T> {
-    /// TMA at depth `depth` \[m\] ∈ `[0.01, 1e5]` with `g` = 9.81 m/s²; the other parameters
-    /// as for [`Jonswap::new`] (same ranges).
+    /// TMA at depth `depth` \[m\] ∈ `[0.01, 1e5]` with `g` = [`G_STANDARD`](super::G_STANDARD)
+    /// (9.81 m/s², DNV-RP-C205; another value: [`Tma::with_gravity`]); the other parameters as
+    /// for [`Jonswap::new`] (same ranges).
     ///
     /// # Errors
     /// [`ParamError`] naming `hs`, `tp`, `gamma` or `depth`.
@@ -432,13 +433,63 @@ impl<T: Scalar> Tma<T> {
         depth_function: DepthFunction,
         normalisation: Normalisation,
     ) -> Result<Self, ParamError> {
+        Self::build(
+            hs,
+            tp,
+            gamma,
+            depth,
+            depth_function,
+            normalisation,
+            lit(G_STANDARD),
+        )
+    }
+
+    /// The same spectrum with gravity `g` [m/s²] ∈ `[1e-3, 1e3]` in the dispersion relation
+    /// and the depth function (the range of [`wavenumber`](super::wavenumber)); the
+    /// normalisation is recomputed.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `g`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{DepthFunction, Normalisation, Tma, WaveSpectrum};
+    /// let s = Tma::new(2.0_f64, 9.0, 3.3, 10.0, DepthFunction::Exact, Normalisation::Dnv)?;
+    /// let paper = s.with_gravity(9.8)?;
+    /// assert_eq!(paper.g(), 9.8);
+    /// assert!(paper.phi(0.5) != s.phi(0.5)); // k = k(ω, h, g) changes with g
+    /// assert!(s.with_gravity(0.0).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_gravity(&self, g: T) -> Result<Self, ParamError> {
+        check::in_range("g", g, 1.0e-3, 1.0e3)?;
+        Self::build(
+            self.jonswap.hs,
+            self.jonswap.tp,
+            self.jonswap.gamma,
+            self.depth,
+            self.depth_function,
+            self.normalisation,
+            g,
+        )
+    }
+
+    fn build(
+        hs: T,
+        tp: T,
+        gamma: T,
+        depth: T,
+        depth_function: DepthFunction,
+        normalisation: Normalisation,
+        g: T,
+    ) -> Result<Self, ParamError> {
         let jonswap = Jonswap::new(hs, tp, gamma, Normalisation::Dnv)?;
         check::positive("depth", depth)?;
         check::in_range("depth", depth, 1.0e-2, 1.0e5)?;
         let mut s = Self {
             jonswap,
             depth,
-            g: lit(G_STANDARD),
+            g,
             depth_function,
             normalisation,
             a: jonswap.a,
@@ -464,8 +515,9 @@ impl<T: Scalar> Tma<T> {
     pub fn phi(&self, omega: T) -> T {
         match self.depth_function {
             DepthFunction::Exact => {
-                // Above MAX_OMEGA (1e3 rad/s) k h ≥ 1e6 · 0.01 / 9.81 for every accepted
-                // depth: deep water, φ = 1 (wavenumber refuses such frequencies).
+                // Above MAX_OMEGA (1e3 rad/s) k h ≥ 1e6 · 0.01 / 1e3 = 10 for every accepted
+                // depth and g: deep water, φ = 1 within 1e-8 (wavenumber refuses such
+                // frequencies).
                 if omega.is_finite() && omega.abs() > lit::<T>(super::MAX_OMEGA) {
                     return T::one();
                 }
@@ -513,6 +565,11 @@ impl<T: Scalar> Tma<T> {
     pub fn depth(&self) -> T {
         self.depth
     }
+    /// Gravity in the dispersion relation [m/s²] (example: [`Tma::with_gravity`]).
+    #[must_use]
+    pub fn g(&self) -> T {
+        self.g
+    }
     /// The normalisation asked for at construction.
     #[must_use]
     pub fn normalisation(&self) -> Normalisation {
@@ -536,6 +593,32 @@ impl<T: Scalar> WaveSpectrum<T> for Tma<T> {
     }
 }
 
+/// The six named parameters of an [`OchiHubble`] spectrum before validation: what
+/// [`OchiHubble::new`] takes (plain data; the ranges are checked there).
+///
+/// # Example
+/// ```
+/// use ttas::waves::{OchiHubble, OchiHubbleSpec};
+/// let spec = OchiHubbleSpec { hs1: 2.0_f64, wp1: 0.6, lambda1: 3.0, hs2: 1.0, wp2: 1.2, lambda2: 2.0 };
+/// assert_eq!(OchiHubble::new(spec)?.spec(), spec);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OchiHubbleSpec<T: Scalar> {
+    /// Significant height of peak 1 \[m\].
+    pub hs1: T,
+    /// Peak frequency of peak 1 [rad/s].
+    pub wp1: T,
+    /// Shape parameter λ of peak 1.
+    pub lambda1: T,
+    /// Significant height of peak 2 \[m\] (0: no second peak).
+    pub hs2: T,
+    /// Peak frequency of peak 2 [rad/s].
+    pub wp2: T,
+    /// Shape parameter λ of peak 2.
+    pub lambda2: T,
+}
+
 /// The six-parameter Ochi–Hubble spectrum: two generalised-gamma peaks (Ochi & Hubble 1976).
 ///
 /// ```text
@@ -545,8 +628,11 @@ impl<T: Scalar> WaveSpectrum<T> for Tma<T> {
 ///
 /// # Example
 /// ```
-/// use ttas::waves::{OchiHubble, SpectralMoments};
-/// let s = OchiHubble::new(3.0_f64, 0.5, 3.0, 2.0, 1.2, 1.5)?;
+/// use ttas::waves::{OchiHubble, OchiHubbleSpec, SpectralMoments};
+/// let s = OchiHubble::new(OchiHubbleSpec {
+///     hs1: 3.0_f64, wp1: 0.5, lambda1: 3.0,
+///     hs2: 2.0, wp2: 1.2, lambda2: 1.5,
+/// })?;
 /// let hs = SpectralMoments::of(&s, f64::INFINITY).hs();
 /// assert!((hs - 13f64.sqrt()).abs() < 1e-8);
 /// # Ok::<(), ttas::ParamError>(())
@@ -573,9 +659,19 @@ impl<T: Scalar> OchiHubble<T> {
     ///
     /// # Example
     /// ```
-    /// assert!(ttas::waves::OchiHubble::new(1.0_f64, 0.5, -1.0, 1.0, 1.0, 1.0).is_err());
+    /// use ttas::waves::{OchiHubble, OchiHubbleSpec};
+    /// let spec = OchiHubbleSpec { hs1: 1.0_f64, wp1: 0.5, lambda1: -1.0, hs2: 1.0, wp2: 1.0, lambda2: 1.0 };
+    /// assert!(OchiHubble::new(spec).is_err());
     /// ```
-    pub fn new(hs1: T, wp1: T, lambda1: T, hs2: T, wp2: T, lambda2: T) -> Result<Self, ParamError> {
+    pub fn new(spec: OchiHubbleSpec<T>) -> Result<Self, ParamError> {
+        let OchiHubbleSpec {
+            hs1,
+            wp1,
+            lambda1,
+            hs2,
+            wp2,
+            lambda2,
+        } = spec;
         let (wp_min, wp_max) = (
             core::f64::consts::TAU / super::TP_RANGE.1,
             core::f64::consts::TAU / super::TP_RANGE.0,
@@ -601,6 +697,22 @@ impl<T: Scalar> OchiHubble<T> {
             ln_c: [c(lambda1), c(lambda2)],
             ln_g: [ln_gamma(lambda1), ln_gamma(lambda2)],
         })
+    }
+
+    /// Its named parameters: `OchiHubble::new(s.spec())` rebuilds `s`.
+    ///
+    /// # Example
+    /// See [`OchiHubbleSpec`].
+    #[must_use]
+    pub fn spec(&self) -> OchiHubbleSpec<T> {
+        OchiHubbleSpec {
+            hs1: self.hs[0],
+            wp1: self.wp[0],
+            lambda1: self.lambda[0],
+            hs2: self.hs[1],
+            wp2: self.wp[1],
+            lambda2: self.lambda[1],
+        }
     }
 
     /// Significant heights of the two peaks \[m\].
@@ -744,13 +856,16 @@ impl<T: Scalar> TorsethaugenPeak<T> {
 pub struct Torsethaugen<T: Scalar> {
     hs: T,
     tp: T,
+    g: T,
     peaks: [TorsethaugenPeak<T>; 2],
     normalisation: Normalisation,
 }
 
 impl<T: Scalar> Torsethaugen<T> {
     /// Torsethaugen spectrum for `hs` \[m\] ∈ [`HS_RANGE`](super::HS_RANGE) (`[1e-3, 100]`)
-    /// and `tp` \[s\] ∈ [`TP_RANGE`](super::TP_RANGE) (`[0.1, 100]`), `g` = 9.81 m/s². A
+    /// and `tp` \[s\] ∈ [`TP_RANGE`](super::TP_RANGE) (`[0.1, 100]`), `g` =
+    /// [`G_STANDARD`](super::G_STANDARD) (9.81 m/s², DNV-RP-C205; another value:
+    /// [`Torsethaugen::with_gravity`]) in the steepness of the peak-enhancement factor. A
     /// secondary peak below 1e-6 `hs` is dropped (its energy is below 1e-12 of the total and
     /// its exact normalisation would underflow).
     ///
@@ -763,11 +878,35 @@ impl<T: Scalar> Torsethaugen<T> {
     /// assert!(Torsethaugen::new(f64::NAN, 10.0, Normalisation::Dnv).is_err());
     /// ```
     pub fn new(hs: T, tp: T, normalisation: Normalisation) -> Result<Self, ParamError> {
+        Self::build(hs, tp, normalisation, lit(G_STANDARD))
+    }
+
+    /// The same sea state with gravity `g` [m/s²] ∈ `[1e-3, 1e3]` in the steepness
+    /// `2π H/(g Tp²)` that sets the peaks' γ (and so their normalisation).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `g`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{Normalisation, Torsethaugen};
+    /// let s = Torsethaugen::new(4.0_f64, 8.0, Normalisation::Dnv)?;
+    /// let paper = s.with_gravity(9.8)?;
+    /// assert_eq!(paper.g(), 9.8);
+    /// assert!(paper.primary().2 > s.primary().2); // γ grows with the steepness 2πH/(gTp²)
+    /// assert!(s.with_gravity(f64::NAN).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_gravity(&self, g: T) -> Result<Self, ParamError> {
+        check::in_range("g", g, 1.0e-3, 1.0e3)?;
+        Self::build(self.hs, self.tp, self.normalisation, g)
+    }
+
+    fn build(hs: T, tp: T, normalisation: Normalisation, g: T) -> Result<Self, ParamError> {
         check::positive("hs", hs)?;
         check::positive("tp", tp)?;
         check::in_range("hs", hs, super::HS_RANGE.0, super::HS_RANGE.1)?;
         check::in_range("tp", tp, super::TP_RANGE.0, super::TP_RANGE.1)?;
-        let g = lit::<T>(G_STANDARD);
         let third = lit::<T>(1.0 / 3.0);
         let tpf = lit::<T>(6.6) * hs.powf(third);
         let steep_exp = lit::<T>(0.857);
@@ -816,6 +955,7 @@ impl<T: Scalar> Torsethaugen<T> {
         Ok(Self {
             hs,
             tp,
+            g,
             peaks: [p1, p2],
             normalisation,
         })
@@ -847,6 +987,11 @@ impl<T: Scalar> Torsethaugen<T> {
     #[must_use]
     pub fn tp(&self) -> T {
         self.tp
+    }
+    /// Gravity in the steepness [m/s²] (example: [`Torsethaugen::with_gravity`]).
+    #[must_use]
+    pub fn g(&self) -> T {
+        self.g
     }
     /// The normalisation asked for at construction.
     #[must_use]
@@ -1109,11 +1254,14 @@ mod tests {
 /// - [`Jonswap`]: `{hs, tp, gamma, sigma_a, sigma_b, normalisation}`
 ///   ([`Jonswap::with_widths`]; `sigma_a`, `sigma_b` default to 0.07, 0.09 and
 ///   `normalisation` to [`Normalisation::Exact`]);
-/// - [`Tma`]: `{hs, tp, gamma, depth, depth_function, normalisation}` ([`Tma::new`];
-///   `depth_function`, `normalisation` default to `Exact`);
-/// - [`OchiHubble`]: `{hs1, wp1, lambda1, hs2, wp2, lambda2}` ([`OchiHubble::new`]);
-/// - [`Torsethaugen`]: `{hs, tp, normalisation}` ([`Torsethaugen::new`]; `normalisation`
-///   defaults to `Exact`).
+/// - [`Tma`]: `{hs, tp, gamma, depth, depth_function, normalisation, g}` ([`Tma::new`],
+///   [`Tma::with_gravity`]; `depth_function`, `normalisation` default to `Exact`, `g` to
+///   [`G_STANDARD`](super::G_STANDARD));
+/// - [`OchiHubble`]: `{hs1, wp1, lambda1, hs2, wp2, lambda2}` ([`OchiHubble::new`] of an
+///   [`OchiHubbleSpec`](super::OchiHubbleSpec));
+/// - [`Torsethaugen`]: `{hs, tp, normalisation, g}` ([`Torsethaugen::new`],
+///   [`Torsethaugen::with_gravity`]; `normalisation` defaults to `Exact`, `g` to
+///   [`G_STANDARD`](super::G_STANDARD)).
 ///
 /// The other fields are required. [`Normalisation`] and [`DepthFunction`] are their variant
 /// names (`"Exact"`, `"Dnv"`, `"ThompsonVincent"`).
@@ -1125,13 +1273,16 @@ mod serde_impl {
     use super::{DepthFunction, Jonswap, Normalisation, OchiHubble, PiersonMoskowitz, Tma};
     use crate::scalar::lit;
     use crate::scalar::Scalar;
-    use crate::validate::ParamError;
+    use crate::validate::{check, ParamError};
 
     fn sigma_a<T: Scalar>() -> T {
         lit(0.07)
     }
     fn sigma_b<T: Scalar>() -> T {
         lit(0.09)
+    }
+    fn g_standard<T: Scalar>() -> T {
+        lit(super::G_STANDARD)
     }
 
     #[derive(Serialize, Deserialize)]
@@ -1229,6 +1380,8 @@ mod serde_impl {
         depth_function: DepthFunction,
         #[serde(default)]
         normalisation: Normalisation,
+        #[serde(default = "g_standard")]
+        g: T,
     }
 
     impl<T: Scalar> From<&Tma<T>> for TmaRepr<T> {
@@ -1240,19 +1393,22 @@ mod serde_impl {
                 depth: s.depth,
                 depth_function: s.depth_function,
                 normalisation: s.normalisation,
+                g: s.g,
             }
         }
     }
 
     impl<T: Scalar> TmaRepr<T> {
         fn build(self) -> Result<Tma<T>, ParamError> {
-            Tma::new(
+            check::in_range("g", self.g, 1.0e-3, 1.0e3)?;
+            Tma::build(
                 self.hs,
                 self.tp,
                 self.gamma,
                 self.depth,
                 self.depth_function,
                 self.normalisation,
+                self.g,
             )
         }
     }
@@ -1292,14 +1448,14 @@ mod serde_impl {
 
     impl<T: Scalar> OchiRepr<T> {
         fn build(self) -> Result<OchiHubble<T>, ParamError> {
-            OchiHubble::new(
-                self.hs1,
-                self.wp1,
-                self.lambda1,
-                self.hs2,
-                self.wp2,
-                self.lambda2,
-            )
+            OchiHubble::new(super::OchiHubbleSpec {
+                hs1: self.hs1,
+                wp1: self.wp1,
+                lambda1: self.lambda1,
+                hs2: self.hs2,
+                wp2: self.wp2,
+                lambda2: self.lambda2,
+            })
         }
     }
 
@@ -1319,6 +1475,8 @@ mod serde_impl {
         tp: T,
         #[serde(default)]
         normalisation: Normalisation,
+        #[serde(default = "g_standard")]
+        g: T,
     }
 
     impl<T: Scalar> From<&Torsethaugen<T>> for TorsethaugenRepr<T> {
@@ -1327,13 +1485,15 @@ mod serde_impl {
                 hs: s.hs,
                 tp: s.tp,
                 normalisation: s.normalisation,
+                g: s.g,
             }
         }
     }
 
     impl<T: Scalar> TorsethaugenRepr<T> {
         fn build(self) -> Result<Torsethaugen<T>, ParamError> {
-            Torsethaugen::new(self.hs, self.tp, self.normalisation)
+            check::in_range("g", self.g, 1.0e-3, 1.0e3)?;
+            Torsethaugen::build(self.hs, self.tp, self.normalisation, self.g)
         }
     }
 

@@ -146,6 +146,9 @@ mod heap {
         pub depth: T,
         /// Number of directions for a short-crested sea (1 = long-crested).
         pub directions: usize,
+        /// Gravity in the dispersion relation of the wavenumbers [m/s²] ∈ `[1e-3, 1e3]`
+        /// ([`wavenumber`]; [`G_STANDARD`] by default).
+        pub g: T,
     }
 
     impl<T: Scalar> SeaOptions<T> {
@@ -164,6 +167,7 @@ mod heap {
                 rayleigh_amplitudes: false,
                 depth: T::one() / T::zero(),
                 directions: 1,
+                g: lit(G_STANDARD),
             }
         }
     }
@@ -446,7 +450,7 @@ mod heap {
                 }
             }
         }
-        let g = lit::<T>(G_STANDARD);
+        let g = options.g;
         let mut components = Vec::with_capacity(n * options.directions);
         let nd = options.directions;
         for (w, var) in bins {
