@@ -5,8 +5,8 @@
 
 use proptest::prelude::*;
 use ttas::control::{
-    AirDamping, AllocationSettings, LineDamper, Measurement, NoControl, PlantModel, TensionLaw,
-    Tracking, TrackingGains,
+    AirDamping, AllocationSettings, ConstantPretension, LineDamper, Measurement, NoControl,
+    PlantModel, RateReference, TensionLaw, Tracking, TrackingGains,
 };
 use ttas::crane::Crane;
 use ttas::metrics::{SwingMeter, SwingSummary};
@@ -106,6 +106,58 @@ fn line_damper_amplifies_the_swing_from_rest() {
         r.theta_amplitude < -100.0 && r.psi_amplitude < -100.0,
         "{r:?}"
     );
+}
+
+#[test]
+fn per_line_pretension_commands_each_line() {
+    let mut law = ConstantPretension::per_line([35.0, 20.0, 25.0]).unwrap();
+    let m = Measurement::<f64>::at_rest(1.2);
+    assert_eq!(law.command(&m), [35.0, 20.0, 25.0]);
+    // the one-level form is the per-line form with three equal values
+    assert_eq!(
+        ConstantPretension::new(20.0).unwrap(),
+        ConstantPretension::per_line([20.0; 3]).unwrap()
+    );
+    assert!(ConstantPretension::per_line([20.0, -1.0, 20.0]).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The damper's two rate references on the paper's moving ship: with bounds too wide to
+    /// clamp, `T_i = T0 + c L̇_i`, so the command against the jib head is `T0 + c e_i·(Ḋ − Ṗ)`
+    /// and against the exit point `T0 + c e_i·(Q̇_i − Ṗ)`, with Ḋ, Q̇_i, Ṗ from the model's
+    /// own kinematics (independent of the law's rope-basis formula). Tolerance 1e-9 N on
+    /// tensions of order 500 N: a few ulps of the velocities times c.
+    #[test]
+    fn damper_rate_references(theta in -0.4..0.4f64, psi in -0.4..0.4f64,
+                              dtheta in -1.0..1.0f64, dpsi in -1.0..1.0f64,
+                              t in 0.0..20.0f64, c in 0u8..3) {
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            SineExcitation::paper_condition(c + 1).unwrap(),
+        );
+        let q = SwingState::new(theta, psi, dtheta, dpsi);
+        let m = Measurement::perfect(&model, t, &q, &[0.0; 3]).unwrap();
+        // T0 = 500 N > c·|v| (|v| < 2 m/s here): never clamped at 0.
+        let wide = TensionBounds::uniform(0.0, 1e6, 0.0).unwrap();
+        let (t0, damping) = (500.0, 60.0);
+        let mut exit = LineDamper::new(t0, damping, wide).unwrap();
+        let mut head = exit.with_reference(RateReference::JibHead);
+        prop_assert_eq!(exit.reference(), RateReference::ExitPoint);
+        let k = model.crane_kinematics(t);
+        let p = model.payload_motion_at(t, &q);
+        let (ce, ch) = (exit.command(&m), head.command(&m));
+        for i in 0..3 {
+            let e = m.lines[i].direction;
+            let want_exit = t0 + damping * e.dot(&(k.exits[i].velocity - p.velocity));
+            let want_head = t0 + damping * e.dot(&(k.jib_head.velocity - p.velocity));
+            prop_assert!((ce[i] - want_exit).abs() < 1e-9, "{} vs {want_exit}", ce[i]);
+            prop_assert!((ch[i] - want_head).abs() < 1e-9, "{} vs {want_head}", ch[i]);
+        }
+    }
 }
 
 proptest! {

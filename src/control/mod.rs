@@ -21,7 +21,7 @@ mod allocated;
 mod laws;
 
 pub use allocated::{AirDamping, AllocationSettings, Tracking, TrackingGains};
-pub use laws::{ConstantPretension, LineDamper, NoControl};
+pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;
 use crate::payload::Payload;

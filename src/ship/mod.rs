@@ -46,7 +46,7 @@ pub use memo::Memo;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use recorded::{RecordError, RecordedMotion};
-pub use sine::SineExcitation;
+pub use sine::{SineAxis, SineExcitation};
 pub use tabulated::{MotionNode, TabulatedMotion, MAX_NODES};
 pub use vessel::{
     paper_from_table, table_from_paper, FixedStepMotion, HarmonicShipMotion, MotionComponent,
@@ -429,8 +429,10 @@ mod tests {
             SineExcitation::new(0.1, 0.1, 1e4_f64),
             Err(ParamError::OutOfRange { field: "omega", .. })
         ));
+        // Signed amplitudes: −0.1 is accepted, beyond −π/2 is not.
+        assert!(SineExcitation::new(-0.1, 0.1, 1.0_f64).is_ok());
         assert!(matches!(
-            SineExcitation::new(-0.1, 0.1, 1.0_f64),
+            SineExcitation::new(-1.6, 0.1, 1.0_f64),
             Err(ParamError::OutOfRange { field: "amp_x", .. })
         ));
         let c = SineExcitation::<f64>::paper_condition(2).unwrap();
