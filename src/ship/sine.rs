@@ -163,7 +163,11 @@ impl<T: Scalar> SineExcitation<T> {
         // `== 0` also holds for −0: sin(ωt − 0) = sin(ωt) bit for bit.
         let synchronous = x.omega == y.omega && x.phase.is_zero() && y.phase.is_zero();
         let zero_phase = |a: SineAxis<T>| SineAxis {
-            phase: if a.phase.is_zero() { T::zero() } else { a.phase },
+            phase: if a.phase.is_zero() {
+                T::zero()
+            } else {
+                a.phase
+            },
             ..a
         };
         Ok(Self {
@@ -301,7 +305,10 @@ mod tests {
         let e = SineExcitation::per_axis(x, y).unwrap();
         for t in [0.0, 0.5, 9.25] {
             let m = e.ship_motion(t);
-            for (a, got) in [(x, [m.angle.x, m.angle_rate.x, m.angle_acc.x]), (y, [m.angle.y, m.angle_rate.y, m.angle_acc.y])] {
+            for (a, got) in [
+                (x, [m.angle.x, m.angle_rate.x, m.angle_acc.x]),
+                (y, [m.angle.y, m.angle_rate.y, m.angle_acc.y]),
+            ] {
                 let (s, c) = crate::trig::sin_cos(a.omega * t + a.phase);
                 let want = [
                     a.amplitude * s,
@@ -315,7 +322,11 @@ mod tests {
         }
         // huge t stays finite
         let m = e.ship_motion(f64::MAX);
-        assert!(m.angle.iter().chain(m.angle_acc.iter()).all(|v| v.is_finite()));
+        assert!(m
+            .angle
+            .iter()
+            .chain(m.angle_acc.iter())
+            .all(|v| v.is_finite()));
     }
 
     /// A negative amplitude is the positive one half a period later.
@@ -350,10 +361,24 @@ mod tests {
             phase: 0.0,
         };
         let cases = [
-            (SineAxis { amplitude: 2.0, ..ok }, ok, "amp_x"),
+            (
+                SineAxis {
+                    amplitude: 2.0,
+                    ..ok
+                },
+                ok,
+                "amp_x",
+            ),
             (ok, SineAxis { omega: 0.0, ..ok }, "omega_y"),
             (SineAxis { omega: 1e4, ..ok }, ok, "omega_x"),
-            (ok, SineAxis { phase: f64::NAN, ..ok }, "phase_y"),
+            (
+                ok,
+                SineAxis {
+                    phase: f64::NAN,
+                    ..ok
+                },
+                "phase_y",
+            ),
             (SineAxis { phase: -7.0, ..ok }, ok, "phase_x"),
         ];
         for (x, y, field) in cases {

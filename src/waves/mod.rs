@@ -78,7 +78,10 @@ pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD
 pub use parametric::ParametricVessel;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
-pub use rao::{AngleUnit, HeadingConvention, PhaseConvention, RaoFormat, RaoTable, Symmetry};
+pub use rao::{
+    AngleUnit, HeadingConvention, PhaseConvention, RaoFileError, RaoFormat, RaoTable, Symmetry,
+    RAO_COLUMNS,
+};
 pub use response::{Dof, ResponseModel};
 pub use special::{gamma, ln_gamma};
 pub use spectrum::{
@@ -108,11 +111,41 @@ pub enum WaveError {
     /// An invalid parameter.
     #[error(transparent)]
     Param(#[from] crate::validate::ParamError),
-    /// A required column is missing from the header line.
-    #[error("RAO table: missing column `{column}` in the header (line 1)")]
+    /// A required column is missing from the header line (the first line that is neither
+    /// blank nor a `#` comment).
+    #[error("RAO table: missing column `{column}` in the header")]
     MissingColumn {
         /// The column name looked for.
         column: &'static str,
+    },
+    /// A header name that is not one of [`rao::RAO_COLUMNS`], a repeated one, or `phase_deg`
+    /// beside `phase_rad`.
+    #[error(
+        "RAO table line {line}: header column {position} is unknown, repeated or conflicting \
+         (expected omega_rad_s, heading_deg, dof, amplitude, [amplitude_unit], phase_rad or \
+         phase_deg, [damping_case], each once)"
+    )]
+    BadColumn {
+        /// 1-based line of the header.
+        line: usize,
+        /// 1-based position of the column in the header.
+        position: usize,
+    },
+    /// Two tabulated headings name the same direction once taken modulo 360° (e.g. 0° and
+    /// 360°, or −90° and 270°): each direction must be given once.
+    #[error(
+        "RAO table line {line}: heading {heading_deg} deg is the same direction as heading \
+         {other_deg} deg (line {other_line}); give each direction once"
+    )]
+    SameHeading {
+        /// 1-based line of the second heading.
+        line: usize,
+        /// The heading read on that line \[deg\].
+        heading_deg: f64,
+        /// The heading first read for that direction \[deg\].
+        other_deg: f64,
+        /// 1-based line where it was first read.
+        other_line: usize,
     },
     /// A row has fewer fields than the header.
     #[error("RAO table line {line}: missing field `{column}`")]

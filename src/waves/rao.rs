@@ -145,6 +145,54 @@ impl RaoFormat<'static> {
     }
 }
 
+/// An RAO file that could not be loaded: its path and what was wrong
+/// ([`RaoTable::from_csv_file`]).
+///
+/// # Example
+/// See [`RaoTable::from_csv_file`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("RAO table `{}`: {error}", path.display())]
+pub struct RaoFileError {
+    /// The file named by the caller.
+    pub path: std::path::PathBuf,
+    /// What was wrong with it (the line and column for a content error).
+    pub error: WaveError,
+}
+
+/// The columns an RAO table may have (any other header name is refused).
+pub const RAO_COLUMNS: [&str; 8] = [
+    "omega_rad_s",
+    "heading_deg",
+    "dof",
+    "amplitude",
+    "amplitude_unit",
+    "phase_rad",
+    "phase_deg",
+    "damping_case",
+];
+
+/// The lines of `text` with their 1-based numbers, each line ended by `\n`, `\r\n` or a lone
+/// `\r` (classic Mac OS), so a file with any of the three line endings (or a mix) reads alike.
+fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let mut rest = Some(text);
+    let mut n = 0;
+    core::iter::from_fn(move || {
+        let r = rest?;
+        n += 1;
+        match r.find(['\n', '\r']) {
+            Some(i) => {
+                let skip = if r[i..].starts_with("\r\n") { 2 } else { 1 };
+                rest = Some(&r[i + skip..]);
+                Some((n, &r[..i]))
+            }
+            None => {
+                rest = None;
+                (!r.is_empty()).then_some((n, r))
+            }
+        }
+    })
+}
+
 /// A validated RAO table on a regular (ω, heading) grid; a [`ResponseModel`].
 ///
 /// # Example
@@ -242,15 +290,30 @@ impl<T: Scalar> RaoTable<T> {
     /// Reads a CSV file (see [`RaoTable::from_csv_str`]).
     ///
     /// # Errors
-    /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Unreadable`] with
-    /// the operating system's error kind.
+    /// [`RaoFileError`]: the file's path with the [`WaveError`] of [`RaoTable::from_csv_str`],
+    /// or [`WaveError::Unreadable`] with the operating system's error kind when the file cannot
+    /// be read.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{RaoFormat, RaoTable, WaveError};
+    /// let path = std::path::Path::new("no/such/raos.csv");
+    /// let e = RaoTable::<f64>::from_csv_file(path, &RaoFormat::sample()).unwrap_err();
+    /// assert_eq!(e.path, path);
+    /// assert!(matches!(e.error, WaveError::Unreadable { .. }));
+    /// assert!(e.to_string().starts_with("RAO table `no/such/raos.csv`: "));
+    /// ```
     pub fn from_csv_file(
         path: &std::path::Path,
         format: &RaoFormat<'_>,
-    ) -> Result<Self, WaveError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| WaveError::Unreadable { kind: e.kind() })?;
-        Self::from_csv_str(&text, format)
+    ) -> Result<Self, RaoFileError> {
+        let named = |error| RaoFileError {
+            path: path.to_path_buf(),
+            error,
+        };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| named(WaveError::Unreadable { kind: e.kind() }))?;
+        Self::from_csv_str(&text, format).map_err(named)
     }
 
     /// Parses a long-format CSV table (header on line 1; columns in any order; blank lines
@@ -275,15 +338,32 @@ impl<T: Scalar> RaoTable<T> {
         {
             check::in_range(field, x, -MAX_REFERENCE, MAX_REFERENCE)?;
         }
-        let mut lines = text.lines().enumerate();
-        let header = loop {
+        // A byte-order mark (UTF-8 editors on Windows write one) is not part of the first name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut lines = numbered_lines(text);
+        let (header_line, header) = loop {
             match lines.next() {
                 Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => {}
-                Some((_, l)) => break l,
+                Some(numbered) => break numbered,
                 None => return Err(WaveError::Empty),
             }
         };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        // Every name known and given once (a misspelt `amplitude_unit` would otherwise be
+        // ignored and the rotations read in the format's default unit); `phase_rad` and
+        // `phase_deg` exclude each other.
+        for (i, n) in names.iter().enumerate() {
+            let known = RAO_COLUMNS.iter().any(|c| n.eq_ignore_ascii_case(c));
+            let repeated = names[..i].iter().any(|m| m.eq_ignore_ascii_case(n));
+            let both_phases = n.eq_ignore_ascii_case("phase_deg")
+                && names.iter().any(|m| m.eq_ignore_ascii_case("phase_rad"));
+            if !known || repeated || both_phases {
+                return Err(WaveError::BadColumn {
+                    line: header_line,
+                    position: i + 1,
+                });
+            }
+        }
         let find = |c: &'static str| names.iter().position(|n| n.eq_ignore_ascii_case(c));
         let need = |c: &'static str| find(c).ok_or(WaveError::MissingColumn { column: c });
         let omega = need("omega_rad_s")?;
@@ -312,8 +392,10 @@ impl<T: Scalar> RaoTable<T> {
         let basis = if format.per_wave_height { 2.0 } else { 1.0 };
         let mut rows: Vec<Row> = Vec::new();
         let mut fields: Vec<&str> = Vec::new();
-        for (idx, raw) in lines {
-            let line = idx + 1;
+        // Raw heading (before the convention and the reduction modulo 360°) and line of each
+        // reduced heading: two raw headings naming one direction (0° and 360°) are refused.
+        let mut directions: HashMap<u64, (f64, usize)> = HashMap::new();
+        for (line, raw) in lines {
             let l = raw.trim();
             if l.is_empty() || l.starts_with('#') {
                 continue;
@@ -399,6 +481,25 @@ impl<T: Scalar> RaoTable<T> {
                 hdg += 180.0;
             }
             hdg = hdg.rem_euclid(360.0);
+            // −0° and 0° are one direction (rem_euclid keeps the sign of a zero); headings are
+            // finite, so `first − heading = 0` is equality with −0 = 0.
+            if hdg == 0.0 {
+                hdg = 0.0;
+            }
+            match directions.get(&hdg.to_bits()) {
+                Some(&(first, first_line)) if first - heading != 0.0 => {
+                    return Err(WaveError::SameHeading {
+                        line,
+                        heading_deg: heading,
+                        other_deg: first,
+                        other_line: first_line,
+                    });
+                }
+                Some(_) => {}
+                None => {
+                    directions.insert(hdg.to_bits(), (heading, line));
+                }
+            }
             rows.push(Row {
                 line,
                 omega,
