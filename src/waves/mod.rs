@@ -79,8 +79,8 @@ pub use parametric::ParametricVessel;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use rao::{
-    AngleUnit, HeadingConvention, PhaseConvention, RaoFileError, RaoFormat, RaoTable, Symmetry,
-    RAO_COLUMNS,
+    AngleUnit, HeadingConvention, PhaseConvention, RaoFileError, RaoFormat, RaoInterpolation,
+    RaoTable, Symmetry, RAO_COLUMNS,
 };
 pub use response::{Dof, ResponseModel};
 pub use special::{gamma, ln_gamma};

@@ -1,5 +1,6 @@
 //! RAO tables: loading a long-format CSV (one row per ω, heading, DOF), conventions made
-//! explicit ([`RaoFormat`]), and bilinear complex interpolation in frequency and heading.
+//! explicit ([`RaoFormat`]), and bilinear interpolation in frequency and heading, of the
+//! modulus and the unwrapped phase or of the complex value ([`RaoInterpolation`]).
 //!
 //! ```text
 //! columns: omega_rad_s, heading_deg, dof, amplitude, [amplitude_unit], phase_rad | phase_deg,
@@ -7,8 +8,22 @@
 //! stored:  H = s_basis · s_unit · |RAO| · e^{∓iε}     (− for a lag, + for a lead)
 //!          s_basis = 1 (per amplitude) or 2 (per height);  s_unit = 1 (m/m, rad/m), π/180 (deg/m)
 //! heading: β = heading_deg (towards)  or  heading_deg + 180° (coming from), in radians
-//! H(ω, β) = bilinear in (ω, β) on the complex values (so phase wrap-around is harmless)
+//! H(ω, β) = bilinear in (ω, β) of |H| and of arg H unwrapped     (RaoInterpolation::ModulusPhase)
+//!         = bilinear in (ω, β) of the complex values             (RaoInterpolation::Complex)
 //! ```
+//!
+//! Between two nodes `H0 = m0 e^{iφ0}`, `H1 = m1 e^{iφ1}` at weight `f ∈ [0, 1]`:
+//!
+//! ```text
+//! ModulusPhase:  m = (1 − f) m0 + f m1,   φ = φ0 + f · wrap(φ1 − φ0),   wrap(d) ∈ (−π, π]
+//! Complex:       H = (1 − f) H0 + f H1
+//! ```
+//!
+//! (the phase of a zero node is taken from the other node). Across a lightly damped resonance
+//! the phase turns by up to π between two nodes; the complex chord then cuts inside the circle
+//! and `|H|` dips between the nodes (on the sample barge's 0.05 rad/s table, by up to 7 % in
+//! roll near 0.9 rad/s), while the modulus–phase form keeps `|H|` on the line between the node
+//! moduli, as the panel-code post-processors (and the tools that read their tables) do.
 //!
 //! With [`Symmetry::PortStarboard`] a table given on 0°–180° is mirrored to 180°–360°
 //! (`β → −β`; surge, heave, pitch kept, sway, roll, yaw negated) and the heading axis becomes
@@ -84,6 +99,42 @@ pub enum HeadingConvention {
     Towards,
     /// Direction the waves come from, from +X towards +Y.
     ComingFrom,
+}
+
+/// How a [`RaoTable`] interpolates between its nodes (equations in the
+/// [module docs](self)).
+///
+/// # Example
+/// ```
+/// use ttas::waves::RaoInterpolation;
+/// assert_eq!(RaoInterpolation::default(), RaoInterpolation::ModulusPhase);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum RaoInterpolation {
+    /// Bilinear in the modulus and in the unwrapped phase (the default).
+    #[default]
+    ModulusPhase,
+    /// Bilinear in the complex value (real and imaginary parts).
+    Complex,
+}
+
+/// `(1 − f) a + f b` on modulus–phase pairs, the phase along the shorter arc; a zero node takes
+/// the other node's phase.
+#[inline]
+fn polar_lerp<T: Scalar>(a: (T, T), b: (T, T), f: T) -> (T, T) {
+    let (ma, mut pa) = a;
+    let (mb, mut pb) = b;
+    if ma.is_zero() {
+        pa = pb;
+    }
+    if mb.is_zero() {
+        pb = pa;
+    }
+    let two_pi = T::two_pi();
+    let mut d = pb - pa;
+    d -= two_pi * (d / two_pi).round();
+    (ma * (T::one() - f) + mb * f, pa + d * f)
 }
 
 /// Hull symmetry used to extend a half table.
@@ -214,6 +265,7 @@ pub struct RaoTable<T: Scalar> {
     /// `values[ih * n_omega + iw]`.
     values: Vec<[Complex<T>; 6]>,
     reference: Vector3<T>,
+    interpolation: RaoInterpolation,
 }
 
 struct Columns {
@@ -720,7 +772,39 @@ impl<T: Scalar> RaoTable<T> {
                 lit(format.reference_point[1]),
                 lit(format.reference_point[2]),
             ),
+            interpolation: RaoInterpolation::default(),
         })
+    }
+
+    /// The same table interpolating by `interpolation` (the default:
+    /// [`RaoInterpolation::ModulusPhase`]).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{Dof, RaoInterpolation, RaoTable, ResponseModel};
+    /// let polar = RaoTable::<f64>::sample_barge()?;
+    /// let complex = polar.clone().with_interpolation(RaoInterpolation::Complex);
+    /// assert_eq!(complex.interpolation(), RaoInterpolation::Complex);
+    /// // Between the nodes 0.90 and 0.95 rad/s, past the roll resonance, the complex chord
+    /// // dips below both node moduli; the modulus–phase form stays between them.
+    /// let beam = 90f64.to_radians();
+    /// let roll = |t: &RaoTable<f64>, w: f64| t.response(w, beam).map(|h| h[Dof::Roll.index()].norm());
+    /// let (lo, hi) = (roll(&polar, 0.90)?, roll(&polar, 0.95)?);
+    /// let mid = roll(&polar, 0.925)?;
+    /// assert!(mid <= lo.max(hi) && mid >= lo.min(hi));
+    /// assert!(roll(&complex, 0.925)? < mid);
+    /// # Ok::<(), ttas::waves::WaveError>(())
+    /// ```
+    #[must_use]
+    pub fn with_interpolation(mut self, interpolation: RaoInterpolation) -> Self {
+        self.interpolation = interpolation;
+        self
+    }
+
+    /// How the table interpolates (example: [`RaoTable::with_interpolation`]).
+    #[must_use]
+    pub fn interpolation(&self) -> RaoInterpolation {
+        self.interpolation
     }
 
     /// Tabulated frequencies [rad/s], ascending.
@@ -833,10 +917,24 @@ impl<T: Scalar> ResponseModel<T> for RaoTable<T> {
         );
         let one = T::one();
         let mut out = [Complex::new(T::zero(), T::zero()); 6];
-        for k in 0..6 {
-            let lo = a[k] * (one - fw) + bq[k] * fw;
-            let hi = c[k] * (one - fw) + d[k] * fw;
-            out[k] = lo * (one - fh) + hi * fh;
+        match self.interpolation {
+            RaoInterpolation::Complex => {
+                for k in 0..6 {
+                    let lo = a[k] * (one - fw) + bq[k] * fw;
+                    let hi = c[k] * (one - fw) + d[k] * fw;
+                    out[k] = lo * (one - fh) + hi * fh;
+                }
+            }
+            RaoInterpolation::ModulusPhase => {
+                let polar = |z: Complex<T>| (z.re.hypot(z.im), z.im.atan2(z.re));
+                for k in 0..6 {
+                    let lo = polar_lerp(polar(a[k]), polar(bq[k]), fw);
+                    let hi = polar_lerp(polar(c[k]), polar(d[k]), fw);
+                    let (m, phi) = polar_lerp(lo, hi, fh);
+                    let (s, co) = phi.sin_cos();
+                    out[k] = Complex::new(m * co, m * s);
+                }
+            }
         }
         Ok(out)
     }
