@@ -2,7 +2,7 @@
 //! per-line damper (line rate against the exit point or against the jib head).
 
 use super::{Measurement, TensionLaw};
-use crate::scalar::Scalar;
+use crate::scalar::{lit, Scalar};
 use crate::statics::TensionBounds;
 use crate::swing::rope_basis;
 use crate::validate::{check, ParamError};
@@ -91,6 +91,34 @@ impl<T: Scalar> ConstantPretension<T> {
     #[must_use]
     pub fn tensions(&self) -> [T; 3] {
         self.tensions
+    }
+
+    /// The crate's preset: 20 N on every line (the preferred mean tagline tension of
+    /// [`AllocationSettings::paper`](crate::control::AllocationSettings::paper)).
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::control::ConstantPretension::<f64>::paper();
+    /// assert_eq!(p.tension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            tensions: [lit(20.0); 3],
+        }
+    }
+
+    /// The pretension \[N\] of tagline 1 (of every tagline for [`ConstantPretension::new`] and
+    /// [`ConstantPretension::paper`]; each tagline's: [`ConstantPretension::tensions`]).
+    ///
+    /// # Example
+    /// ```
+    /// let p = ttas::control::ConstantPretension::new(12.5_f64).unwrap();
+    /// assert_eq!(p.tension(), 12.5);
+    /// ```
+    #[must_use]
+    pub fn tension(&self) -> T {
+        self.tensions[0]
     }
 }
 
@@ -202,6 +230,46 @@ impl<T: Scalar> LineDamper<T> {
     #[must_use]
     pub fn reference(&self) -> RateReference {
         self.reference
+    }
+
+    /// The crate's preset: `T0` = 20 N, `c` = 100 N·s/m, bounds
+    /// [`TensionBounds::actuator_default`] (\[5, 150\] N).
+    ///
+    /// # Example
+    /// ```
+    /// let d = ttas::control::LineDamper::<f64>::paper();
+    /// assert_eq!((d.pretension(), d.damping()), (20.0, 100.0));
+    /// ```
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            pretension: lit(20.0),
+            damping: lit(100.0),
+            bounds: TensionBounds::actuator_default(),
+            reference: RateReference::ExitPoint,
+        }
+    }
+
+    /// Pretension `T0` \[N\].
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::LineDamper::<f32>::paper().pretension(), 20.0);
+    /// ```
+    #[must_use]
+    pub fn pretension(&self) -> T {
+        self.pretension
+    }
+
+    /// Damping `c` \[N·s/m\].
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(ttas::control::LineDamper::<f32>::paper().damping(), 100.0);
+    /// ```
+    #[must_use]
+    pub fn damping(&self) -> T {
+        self.damping
     }
 }
 
