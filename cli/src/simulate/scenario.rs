@@ -9,19 +9,19 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 use ttas::control::{
     AirDamping, AllocationSettings, ConstantPretension, LineDamper, NoControl, PlantModel,
-    TensionLaw, Tracking, TrackingGains,
+    RateReference, TensionLaw, Tracking, TrackingGains,
 };
 use ttas::crane::{ChainOrder, CraneConfig};
 use ttas::crane::{Crane, CraneGeometry};
 use ttas::payload::Payload;
-use ttas::ship::SineExcitation;
 use ttas::ship::{RecordedMotion, VesselMotion};
+use ttas::ship::{SineAxis, SineExcitation};
 use ttas::simulation::{Integrator, SimConfig};
 use ttas::statics::TensionBounds;
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
 use ttas::waves::{
-    discretise, Discretisation, Jonswap, Normalisation, PiersonMoskowitz, RaoFormat, RaoTable,
-    ResponseModel, SeaOptions, Torsethaugen, WaveError,
+    discretise, Discretisation, Jonswap, Normalisation, PiersonMoskowitz, RaoFormat,
+    RaoInterpolation, RaoTable, ResponseModel, SeaOptions, Torsethaugen, WaveError,
 };
 
 use super::input_error::{file_error, fmt_num, InputError, Source};
@@ -184,6 +184,10 @@ pub struct ShipSine {
     pub amp_y_deg: Option<f64>,
     pub omega: Option<f64>,
     pub period: Option<f64>,
+    pub omega_x: Option<f64>,
+    pub omega_y: Option<f64>,
+    pub phase_x_deg: Option<f64>,
+    pub phase_y_deg: Option<f64>,
 }
 
 /// `ship.kind = "spectrum"`.
@@ -204,7 +208,17 @@ pub struct ShipSpectrum {
     pub jitter: Option<bool>,
     pub rao: Option<String>,
     pub damping_case: Option<String>,
+    pub rao_interpolation: Option<InterpolationKind>,
     pub origin: Option<[f64; 3]>,
+}
+
+/// `ship.rao_interpolation`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum InterpolationKind {
+    ModulusPhase,
+    Complex,
 }
 
 /// `ship.kind = "timeseries"`.
@@ -252,6 +266,7 @@ pub enum ControllerSection {
 #[allow(missing_docs)]
 pub struct CtlPretension {
     pub tension: Option<f64>,
+    pub tensions: Option<[f64; 3]>,
 }
 
 /// `controller.kind = "line_damper"`.
@@ -261,6 +276,16 @@ pub struct CtlPretension {
 pub struct CtlLineDamper {
     pub pretension: Option<f64>,
     pub damping: Option<f64>,
+    pub rate_reference: Option<RateReferenceKind>,
+}
+
+/// `controller.rate_reference` of the line damper.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum RateReferenceKind {
+    ExitPoint,
+    JibHead,
 }
 
 /// `controller.kind = "air_damping"`.
@@ -666,16 +691,33 @@ pub fn build(
     let kc = pe(src, "controller", &[("pretension", "pretension")]);
     let (law, law_uses_bounds): (Box<dyn TensionLaw<f64>>, bool) = match s.controller {
         ControllerSection::None(_) => (Box::new(NoControl), false),
-        ControllerSection::Pretension(CtlPretension { tension }) => (
-            Box::new(
-                ConstantPretension::new(tension.unwrap_or(ConstantPretension::paper().tension()))
-                    .map_err(pe(src, "controller", &[("pretension", "tension")]))?,
-            ),
-            false,
-        ),
+        ControllerSection::Pretension(CtlPretension { tension, tensions }) => {
+            let law =
+                match (tension, tensions) {
+                    (Some(_), Some(_)) => return Err(src.at(
+                        "controller.tensions",
+                        "expected `tension` (every line) or `tensions` (one per line), not both",
+                    )),
+                    (_, Some(t)) => ConstantPretension::per_line(t).map_err(pe(
+                        src,
+                        "controller",
+                        &[
+                            ("pretension[0]", "tensions"),
+                            ("pretension[1]", "tensions"),
+                            ("pretension[2]", "tensions"),
+                        ],
+                    ))?,
+                    (t, None) => {
+                        ConstantPretension::new(t.unwrap_or(ConstantPretension::paper().tension()))
+                            .map_err(pe(src, "controller", &[("pretension", "tension")]))?
+                    }
+                };
+            (Box::new(law), false)
+        }
         ControllerSection::LineDamper(CtlLineDamper {
             pretension,
             damping,
+            rate_reference,
         }) => (
             Box::new(
                 LineDamper::new(
@@ -683,7 +725,11 @@ pub fn build(
                     damping.unwrap_or(LineDamper::<f64>::paper().damping()),
                     bounds,
                 )
-                .map_err(&kc)?,
+                .map_err(&kc)?
+                .with_reference(match rate_reference {
+                    Some(RateReferenceKind::JibHead) => RateReference::JibHead,
+                    Some(RateReferenceKind::ExitPoint) | None => RateReference::ExitPoint,
+                }),
             ),
             true,
         ),
@@ -769,11 +815,20 @@ fn build_ship(
             amp_y_deg,
             omega,
             period,
+            omega_x,
+            omega_y,
+            phase_x_deg,
+            phase_y_deg,
         }) => {
             let sk = pe(
                 src,
                 "ship",
-                &[("amp_x", "amp_x_deg"), ("amp_y", "amp_y_deg")],
+                &[
+                    ("amp_x", "amp_x_deg"),
+                    ("amp_y", "amp_y_deg"),
+                    ("phase_x", "phase_x_deg"),
+                    ("phase_y", "phase_y_deg"),
+                ],
             );
             if let Some(c) = condition {
                 for (k, given) in [
@@ -781,6 +836,10 @@ fn build_ship(
                     ("ship.amp_y_deg", amp_y_deg.is_some()),
                     ("ship.omega", omega.is_some()),
                     ("ship.period", period.is_some()),
+                    ("ship.omega_x", omega_x.is_some()),
+                    ("ship.omega_y", omega_y.is_some()),
+                    ("ship.phase_x_deg", phase_x_deg.is_some()),
+                    ("ship.phase_y_deg", phase_y_deg.is_some()),
                 ] {
                     if given {
                         return Err(src.at(
@@ -792,11 +851,12 @@ fn build_ship(
                 let e = SineExcitation::paper_condition(*c).map_err(sk)?;
                 return Ok((AnyShip::Sine(e), format!("sine, the paper's Condition {c}")));
             }
+            let both_axes = omega_x.is_some() && omega_y.is_some();
             let omega = match (omega, period) {
                 (Some(_), Some(_)) => {
                     return Err(src.at("ship.period", "expected `omega` or `period`, not both"))
                 }
-                (Some(w), None) => *w,
+                (Some(w), None) => Some(*w),
                 (None, Some(t)) => {
                     if !(t.is_finite() && *t > 0.0) {
                         return Err(src.at(
@@ -804,29 +864,58 @@ fn build_ship(
                             format!("expected a number > 0, got {}", fmt_num(*t)),
                         ));
                     }
-                    2.0 * std::f64::consts::PI / t
+                    Some(2.0 * std::f64::consts::PI / t)
                 }
+                (None, None) if both_axes => None,
                 (None, None) => {
                     return Err(src.at(
                         "ship",
-                        "missing field `condition` (or `omega`/`period` with `amp_x_deg`, \
-                         `amp_y_deg`)",
+                        "missing field `condition` (or `omega`/`period`, or `omega_x` and \
+                         `omega_y`, with `amp_x_deg`, `amp_y_deg`)",
                     ))
                 }
             };
-            let e = SineExcitation::new(
-                amp_x_deg.unwrap_or(0.0).to_radians(),
-                amp_y_deg.unwrap_or(0.0).to_radians(),
-                omega,
-            )
-            .map_err(sk)?;
+            let (ax, ay) = (amp_x_deg.unwrap_or(0.0), amp_y_deg.unwrap_or(0.0));
+            let per_axis = omega_x.is_some()
+                || omega_y.is_some()
+                || phase_x_deg.is_some()
+                || phase_y_deg.is_some();
+            if !per_axis {
+                // The paper's form: one frequency, no phase (the library's two-parameter
+                // constructor; `omega` is always set here).
+                let w = omega.unwrap_or_default();
+                let e = SineExcitation::new(ax.to_radians(), ay.to_radians(), w).map_err(sk)?;
+                return Ok((
+                    AnyShip::Sine(e),
+                    format!(
+                        "sine, {}° about x, {}° about y, ω = {} rad/s",
+                        fmt_num(ax),
+                        fmt_num(ay),
+                        fmt_num(w)
+                    ),
+                ));
+            }
+            // `omega`/`period` is set unless both per-axis frequencies are (checked above).
+            let axis = |amp: f64, w: Option<f64>, phase: Option<f64>| SineAxis {
+                amplitude: amp.to_radians(),
+                omega: w.or(omega).unwrap_or_default(),
+                phase: phase.unwrap_or(0.0).to_radians(),
+            };
+            let x = axis(ax, *omega_x, *phase_x_deg);
+            let y = axis(ay, *omega_y, *phase_y_deg);
+            let e = SineExcitation::per_axis(x, y).map_err(sk)?;
+            let (px, py) = (phase_x_deg.unwrap_or(0.0), phase_y_deg.unwrap_or(0.0));
             Ok((
                 AnyShip::Sine(e),
                 format!(
-                    "sine, {}° about x, {}° about y, ω = {} rad/s",
-                    fmt_num(amp_x_deg.unwrap_or(0.0)),
-                    fmt_num(amp_y_deg.unwrap_or(0.0)),
-                    fmt_num(omega)
+                    "sine, {}° about x at ω = {} rad/s, phase {}°; {}° about y at ω = {} rad/s, \
+                     phase {}°",
+                    fmt_num(ax),
+                    fmt_num(x.omega),
+                    fmt_num(px),
+                    fmt_num(ay),
+                    fmt_num(y.omega),
+                    fmt_num(py)
                 ),
             ))
         }
@@ -844,6 +933,7 @@ fn build_ship(
             jitter,
             rao,
             damping_case,
+            rao_interpolation,
             origin,
         }) => {
             let sk = |e| {
@@ -879,6 +969,10 @@ fn build_ship(
                     file_error(&path, line, Some("ship.rao"), e.to_string())
                 })?
             };
+            let table = table.with_interpolation(match rao_interpolation {
+                Some(InterpolationKind::Complex) => RaoInterpolation::Complex,
+                Some(InterpolationKind::ModulusPhase) | None => RaoInterpolation::ModulusPhase,
+            });
             let (lo, hi) = table.frequency_range();
             let kind = spectrum.unwrap_or(SpectrumKind::Jonswap);
             let norm = match normalisation {
@@ -1026,6 +1120,8 @@ fn wave_line(e: &WaveError) -> Option<usize> {
         | WaveError::Negative { line, .. }
         | WaveError::UnknownDof { line }
         | WaveError::UnknownUnit { line }
+        | WaveError::BadColumn { line, .. }
+        | WaveError::SameHeading { line, .. }
         | WaveError::NonMonotone { line, .. }
         | WaveError::Duplicate { line } => Some(line),
         _ => None,
