@@ -725,6 +725,12 @@ mod heap {
     /// `spectrum` at `heading` \[rad\], `m0 = ∫ |H(ω)|² S(ω) dω` over `[omega_min, omega_max]`
     /// [rad/s] (composite Gauss–Legendre, 1024 panels). The standard deviation is half of it.
     ///
+    /// The result is in the model's units per metre of wave amplitude times metres: metres for
+    /// surge, sway, heave and radians for roll, pitch, yaw (a [`RaoTable`](crate::waves::RaoTable)
+    /// converts a deg/m file to rad/m on load, so `to_degrees()` gives degrees). `|H|` between
+    /// the table's nodes is the table's interpolation
+    /// ([`RaoInterpolation`](crate::waves::RaoInterpolation)).
+    ///
     /// # Errors
     /// [`WaveError::OutOfTable`] if the band leaves the model's range; [`WaveError::Param`]
     /// for a bad band.

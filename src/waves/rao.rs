@@ -21,9 +21,12 @@
 //!
 //! (the phase of a zero node is taken from the other node). Across a lightly damped resonance
 //! the phase turns by up to π between two nodes; the complex chord then cuts inside the circle
-//! and `|H|` dips between the nodes (on the sample barge's 0.05 rad/s table, by up to 7 % in
-//! roll near 0.9 rad/s), while the modulus–phase form keeps `|H|` on the line between the node
-//! moduli, as the panel-code post-processors (and the tools that read their tables) do.
+//! and `|H|` dips between the nodes (on the sample barge's 0.05 rad/s table, roll between 0.7
+//! and 1.1 rad/s: by up to 7.4 % in beam seas, where the phase turns by up to 0.78 rad per node,
+//! and 28 % at 135°, up to 1.52 rad per node), while the modulus–phase form keeps `|H|` on the
+//! line between the node moduli, as the panel-code post-processors (and the tools that read
+//! their tables) do. Measurements against a table refined at the resonance: `docs/waves.md`,
+//! "RAO interpolation".
 //!
 //! With [`Symmetry::PortStarboard`] a table given on 0°–180° is mirrored to 180°–360°
 //! (`β → −β`; surge, heave, pitch kept, sway, roll, yaw negated) and the heading axis becomes
