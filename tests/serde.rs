@@ -10,7 +10,7 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use ttas::control::{
     AirDamping, AllocationSettings, ConstantPretension, LineDamper, Measurement, PlantModel,
-    TensionLaw, Tracking, TrackingGains,
+    RateReference, TensionLaw, Tracking, TrackingGains,
 };
 use ttas::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry};
 use ttas::estimation::EstimatorSettings;
@@ -19,7 +19,7 @@ use ttas::metrics::SwingSummary;
 use ttas::ode::{StepControl, Tolerances};
 use ttas::payload::Payload;
 use ttas::sensors::{ChannelSpec, MruSpec, Timing};
-use ttas::ship::{ShipMotion, SineExcitation};
+use ttas::ship::{ShipMotion, SineAxis, SineExcitation};
 use ttas::statics::{
     Allocation, AllocationStatus, Conflict, Constraint, Feasibility, Grid, Interval, Line, Planar,
     Preference, TensionBounds,
@@ -166,7 +166,13 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
     both(gains);
     both(Tracking::new(settings, gains, l(0.02)).unwrap());
     both(ConstantPretension::new(l(20.0)).unwrap());
+    both(ConstantPretension::per_line([l(30.0), l(20.0), l(25.0)]).unwrap());
     both(LineDamper::new(l(20.0), l(100.0), bounds).unwrap());
+    both(
+        LineDamper::new(l(20.0), l(100.0), bounds)
+            .unwrap()
+            .with_reference(RateReference::JibHead),
+    );
 
     // States.
     let ship = ShipMotion::sine_xy(l(0.05), l(0.1), l(1.0), l(0.7));
@@ -198,6 +204,31 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
 
     // Sea state and ship excitation.
     both(SineExcitation::<T>::paper_condition(2).unwrap());
+    let axis = SineAxis {
+        amplitude: l(-0.05),
+        omega: l(1.1),
+        phase: l(0.0),
+    };
+    both(
+        SineExcitation::per_axis(
+            axis,
+            SineAxis {
+                phase: l(-1.5),
+                ..axis
+            },
+        )
+        .unwrap(),
+    );
+    both(
+        SineExcitation::per_axis(
+            axis,
+            SineAxis {
+                omega: l(0.7),
+                ..axis
+            },
+        )
+        .unwrap(),
+    );
     both(PiersonMoskowitz::new(l(3.0), l(10.0)).unwrap());
     both::<Bretschneider<T>>(PiersonMoskowitz::new(l(2.0), l(7.0)).unwrap());
     both(Jonswap::new(l(2.5), l(8.0), l(3.3), Normalisation::Exact).unwrap());
@@ -239,6 +270,31 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
     );
     both(Torsethaugen::new(l(3.0), l(8.0), Normalisation::Dnv).unwrap());
     both(Torsethaugen::new(l(4.0), l(14.0), Normalisation::Exact).unwrap());
+    both(
+        Torsethaugen::new(l(4.0), l(8.0), Normalisation::Exact)
+            .unwrap()
+            .with_gravity(l(9.8))
+            .unwrap(),
+    );
+    both(
+        Tma::new(
+            l(2.0),
+            l(9.0),
+            l(3.3),
+            l(10.0),
+            DepthFunction::Exact,
+            Normalisation::Exact,
+        )
+        .unwrap()
+        .with_gravity(l(9.8))
+        .unwrap(),
+    );
+    both(
+        ParametricVessel::new(l(6.96), l(0.05), l(5.67), l(0.1))
+            .unwrap()
+            .with_gravity(l(9.8))
+            .unwrap(),
+    );
     both(CosTwoS::new(l(0.5), l(10.0)).unwrap());
     both(CosN::new(l(-0.5), l(4.0)).unwrap());
     both(ParametricVessel::new(l(6.96), l(0.05), l(5.67), l(0.1)).unwrap());
@@ -366,6 +422,14 @@ refused! {
     refuses_constant_pretension: ConstantPretension<f64>, r#"{"pretension": -5}"#, "pretension";
     refuses_line_damper: LineDamper<f64>, r#"{"pretension": 20, "damping": -1}"#, "damping";
     refuses_sine: SineExcitation<f64>, r#"{"amp_x": 0.1, "amp_y": 0.1, "omega": -1}"#, "omega";
+    refuses_sine_phase: SineExcitation<f64>, r#"{"amp_x": 0.1, "amp_y": 0.1, "omega": 1, "phase_y": 7}"#, "phase_y";
+    refuses_sine_without_frequency: SineExcitation<f64>, r#"{"amp_x": 0.1, "amp_y": 0.1, "omega_x": 1}"#, "omega";
+    refuses_per_line_pretension: ConstantPretension<f64>, r#"{"per_line": [20, -1, 20]}"#, "pretension[1]";
+    refuses_both_pretensions: ConstantPretension<f64>, r#"{"pretension": 20, "per_line": [20, 20, 20]}"#, "per_line";
+    refuses_damper_reference: LineDamper<f64>, r#"{"pretension": 20, "damping": 1, "reference": "Hook"}"#, "Hook";
+    refuses_tma_gravity: Tma<f64>, r#"{"hs": 2, "tp": 9, "gamma": 3.3, "depth": 10, "g": 0}"#, "g";
+    refuses_torsethaugen_gravity: Torsethaugen<f64>, r#"{"hs": 3, "tp": 8, "g": -9.8}"#, "g";
+    refuses_vessel_gravity: ParametricVessel<f64>, r#"{"roll_period": 7, "roll_damping": 0.1, "pitch_period": 5, "pitch_damping": 0.1, "g": 1e4}"#, "g";
     refuses_pierson_moskowitz: PiersonMoskowitz<f64>, r#"{"hs": 2, "tp": 0}"#, "tp";
     refuses_jonswap: Jonswap<f64>, r#"{"hs": 2, "tp": 8, "gamma": 0.5}"#, "gamma";
     refuses_tma: Tma<f64>, r#"{"hs": 2, "tp": 9, "gamma": 3.3, "depth": -1}"#, "depth";

@@ -450,6 +450,11 @@ mod serde_impl {
     impl<T: Scalar> Repr<T> {
         fn build(self) -> Result<SineExcitation<T>, ParamError> {
             // A frequency given nowhere is reported as the missing `omega` (NaN: not finite).
+            if let Some(w) = self.omega {
+                // Named `omega` (not `omega_x`) when it is the key the document gave.
+                crate::validate::check::positive("omega", w)?;
+                crate::validate::check::in_range("omega", w, 0.0, SineExcitation::<T>::MAX_OMEGA)?;
+            }
             let omega = |axis: Option<T>| axis.or(self.omega);
             let missing = |field| ParamError::NotFinite {
                 field,
