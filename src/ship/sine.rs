@@ -315,9 +315,10 @@ mod tests {
                     a.amplitude * a.omega * c,
                     -a.amplitude * (a.omega * a.omega) * s,
                 ];
-                assert_eq!(got, want);
+                // bit for bit: the same operations in the same order
+                assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits));
             }
-            assert_eq!(m.angle.z, 0.0);
+            assert_eq!(m.angle.z.to_bits(), 0.0_f64.to_bits());
             assert_eq!(m.translation.position, nalgebra::Vector3::zeros());
         }
         // huge t stays finite

@@ -94,10 +94,12 @@ impl<T: Scalar> ParametricVessel<T> {
     /// # Example
     /// ```
     /// use ttas::waves::{Dof, ParametricVessel, ResponseModel};
-    /// let v = ParametricVessel::new(6.96_f64, 0.05, 5.67, 0.1)?.with_gravity(9.8)?;
+    /// let standard = ParametricVessel::new(6.96_f64, 0.05, 5.67, 0.1)?;
+    /// let v = standard.with_gravity(9.8)?;
     /// assert_eq!(v.g(), 9.8);
-    /// let h = v.response(0.1, core::f64::consts::FRAC_PI_2)?[Dof::Roll.index()];
-    /// assert!((h.norm() / (0.01 / 9.8) - 1.0).abs() < 1e-3); // the wave slope k = ω²/g
+    /// let roll = |v: &ParametricVessel<f64>| v.response(0.5, 1.0).map(|h| h[Dof::Roll.index()].norm());
+    /// // the wave slope k = ω²/g scales the response by 9.81/9.8
+    /// assert!((roll(&v)? / roll(&standard)? - 9.81 / 9.8).abs() < 1e-14);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_gravity(mut self, g: T) -> Result<Self, ParamError> {

@@ -413,7 +413,7 @@ pub struct Tma<T: Scalar> {
 }
 
 impl<T: Scalar> Tma<T> {
-    /// TMA at depth `depth` \[m\] ∈ `[0.01, 1e5]` with `g` = [`G_STANDARD`](super::G_STANDARD)
+    /// TMA at depth `depth` \[m\] ∈ `[0.01, 1e5]` with `g` = [`G_STANDARD`]
     /// (9.81 m/s², DNV-RP-C205; another value: [`Tma::with_gravity`]); the other parameters as
     /// for [`Jonswap::new`] (same ranges).
     ///
@@ -445,7 +445,7 @@ impl<T: Scalar> Tma<T> {
     }
 
     /// The same spectrum with gravity `g` [m/s²] ∈ `[1e-3, 1e3]` in the dispersion relation
-    /// and the depth function (the range of [`wavenumber`](super::wavenumber)); the
+    /// and the depth function (the range of [`wavenumber`]); the
     /// normalisation is recomputed.
     ///
     /// # Errors
@@ -864,7 +864,7 @@ pub struct Torsethaugen<T: Scalar> {
 impl<T: Scalar> Torsethaugen<T> {
     /// Torsethaugen spectrum for `hs` \[m\] ∈ [`HS_RANGE`](super::HS_RANGE) (`[1e-3, 100]`)
     /// and `tp` \[s\] ∈ [`TP_RANGE`](super::TP_RANGE) (`[0.1, 100]`), `g` =
-    /// [`G_STANDARD`](super::G_STANDARD) (9.81 m/s², DNV-RP-C205; another value:
+    /// [`G_STANDARD`] (9.81 m/s², DNV-RP-C205; another value:
     /// [`Torsethaugen::with_gravity`]) in the steepness of the peak-enhancement factor. A
     /// secondary peak below 1e-6 `hs` is dropped (its energy is below 1e-12 of the total and
     /// its exact normalisation would underflow).
