@@ -371,11 +371,23 @@ impl<T: Scalar> RaoTable<T> {
         Self::from_csv_str(&text, format).map_err(named)
     }
 
-    /// Parses a long-format CSV table (header on line 1; columns in any order; blank lines
-    /// and lines starting with `#` skipped).
+    /// Parses a long-format CSV table: a header (the first line that is neither blank nor a
+    /// `#` comment) naming columns of [`RAO_COLUMNS`] in any order, each once; blank lines and
+    /// lines starting with `#` skipped. A leading UTF-8 byte-order mark is skipped and lines
+    /// may end in `\n`, `\r\n` or `\r` (line numbers count each ending once).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{RaoFormat, RaoTable, WaveError};
+    /// let csv = "omega_rad_s,heading_deg,dof,amplitude,amp_unit,phase_rad\n";
+    /// let e = RaoTable::<f64>::from_csv_str(csv, &RaoFormat::sample()).unwrap_err();
+    /// assert_eq!(e, WaveError::BadColumn { line: 1, position: 5 }); // not `amplitude_unit`
+    /// ```
     ///
     /// # Errors
-    /// A [`WaveError`] naming the 1-based line and the column: missing column or field,
+    /// A [`WaveError`] naming the 1-based line and the column: an unknown, repeated or
+    /// conflicting header column ([`WaveError::BadColumn`]), two headings naming one direction
+    /// modulo 360° ([`WaveError::SameHeading`]), missing column or field,
     /// unparsable or non-finite number, negative amplitude or frequency, a frequency above
     /// [`MAX_OMEGA`](super::MAX_OMEGA) or an RAO magnitude above [`MAX_RAO`]
     /// ([`WaveError::TooLarge`]), a reference point coordinate beyond [`MAX_REFERENCE`]
