@@ -728,7 +728,9 @@ pub fn build(
                 .map_err(&kc)?
                 .with_reference(match rate_reference {
                     Some(RateReferenceKind::JibHead) => RateReference::JibHead,
-                    Some(RateReferenceKind::ExitPoint) | None => RateReference::ExitPoint,
+                    Some(RateReferenceKind::ExitPoint) => RateReference::ExitPoint,
+                    // Left out: the library's default.
+                    None => LineDamper::<f64>::paper().reference(),
                 }),
             ),
             true,
@@ -969,10 +971,16 @@ fn build_ship(
                     file_error(&path, line, Some("ship.rao"), e.to_string())
                 })?
             };
-            let table = table.with_interpolation(match rao_interpolation {
-                Some(InterpolationKind::Complex) => RaoInterpolation::Complex,
-                Some(InterpolationKind::ModulusPhase) | None => RaoInterpolation::ModulusPhase,
-            });
+            // Left out: the library's default interpolation.
+            let table = match rao_interpolation {
+                Some(InterpolationKind::Complex) => {
+                    table.with_interpolation(RaoInterpolation::Complex)
+                }
+                Some(InterpolationKind::ModulusPhase) => {
+                    table.with_interpolation(RaoInterpolation::ModulusPhase)
+                }
+                None => table,
+            };
             let (lo, hi) = table.frequency_range();
             let kind = spectrum.unwrap_or(SpectrumKind::Jonswap);
             let norm = match normalisation {
