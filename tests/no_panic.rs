@@ -18,7 +18,7 @@ use ttas::crane::{
     Crane, CraneGeometry, CraneGeometrySpec, CranePoint, CranePoints, MountedCrane, PointId,
 };
 use ttas::frames::{rot_x, rot_y, rot_z, FrameMotion, PointMotion};
-use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::ship::{ShipMotion, ShipMotionSource, SineAxis, SineExcitation};
 use ttas::tagline::{tagline, taglines};
 use ttas::{lit, to_f64, Error, Scalar};
 
@@ -142,6 +142,22 @@ fn exercise<T: Scalar>(i: &Input) {
         let _ = e.ship_motion(s[3]);
         let by_ref: &dyn ShipMotionSource<T> = &e;
         let _ = by_ref.ship_motion(s[4]);
+    }
+    // Per axis: every accepted input gives finite motion at every finite t (the huge-t
+    // reduction of each axis), angles within ±π/2.
+    let axis = |a: T, w: T, p: T| SineAxis {
+        amplitude: a,
+        omega: w,
+        phase: p,
+    };
+    if let Ok(e) = SineExcitation::per_axis(axis(s[0], s[2], s[4]), axis(s[1], s[3], s[5])) {
+        for t in [s[6], s[7]] {
+            if fin(t) {
+                let m = e.ship_motion(t);
+                assert!(vfin(&m.angle) && vfin(&m.angle_rate) && vfin(&m.angle_acc));
+                assert!(to_f64(m.angle.x).abs() <= half_pi && to_f64(m.angle.y).abs() <= half_pi);
+            }
+        }
     }
     if let Ok(e) = SineExcitation::<T>::paper_condition(i.cond) {
         assert!((1..=3).contains(&i.cond));
@@ -320,7 +336,7 @@ mod numeric {
     use ttas::ship::{
         response_significant_amplitude, MotionNode, RecordedMotion, TabulatedMotion, VesselMotion,
     };
-    use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
+    use ttas::ship::{ShipMotion, ShipMotionSource, SineAxis, SineExcitation};
     use ttas::statics::{
         allocate, Grid, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem,
         TensionBounds, Workspace,

@@ -13,7 +13,7 @@ use ttas::payload::Payload;
 use ttas::ship::tabulated::node_count;
 use ttas::ship::MAX_NODES;
 use ttas::ship::{response_significant_amplitude, VesselMotion};
-use ttas::ship::{ShipMotionSource, SineExcitation};
+use ttas::ship::{ShipMotionSource, SineAxis, SineExcitation};
 use ttas::statics::{allocate, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem, TensionBounds};
 use ttas::swing::HoistProfile;
 use ttas::tagline::taglines;
@@ -165,6 +165,17 @@ fn waves<T: Scalar>(i: &Input, s: &[T; 12]) {
 }
 
 fn frames_and_taglines<T: Scalar>(s: &[T; 12]) {
+    let axis = |a: T, w: T, p: T| SineAxis {
+        amplitude: a,
+        omega: w,
+        phase: p,
+    };
+    if let Ok(e) = SineExcitation::per_axis(axis(s[0], s[2], s[4]), axis(s[1], s[3], s[5])) {
+        if fin(s[6]) {
+            let m = e.ship_motion(s[6]);
+            assert!(vfin(&m.angle) && vfin(&m.angle_rate) && vfin(&m.angle_acc));
+        }
+    }
     if let Ok(e) = SineExcitation::new(s[0], s[1], s[2]) {
         if moderate(to_f64(s[3])) {
             let m = e.ship_motion(s[3]);
