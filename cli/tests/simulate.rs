@@ -604,9 +604,13 @@ fn scenario_defaults_are_the_library_presets() {
         (
             "kind = \"line_damper\"".to_string(),
             format!(
-                "pretension = {:?}\ndamping = {:?}",
+                "pretension = {:?}\ndamping = {:?}\nrate_reference = {:?}",
                 LineDamper::<f64>::paper().pretension(),
-                LineDamper::<f64>::paper().damping()
+                LineDamper::<f64>::paper().damping(),
+                match LineDamper::<f64>::paper().reference() {
+                    ttas::control::RateReference::ExitPoint => "exit_point",
+                    ttas::control::RateReference::JibHead => "jib_head",
+                }
             ),
         ),
         (
