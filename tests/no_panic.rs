@@ -336,7 +336,7 @@ mod numeric {
     use ttas::ship::{
         response_significant_amplitude, MotionNode, RecordedMotion, TabulatedMotion, VesselMotion,
     };
-    use ttas::ship::{ShipMotion, ShipMotionSource, SineAxis, SineExcitation};
+    use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
     use ttas::statics::{
         allocate, Grid, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem,
         TensionBounds, Workspace,
