@@ -597,3 +597,44 @@ proptest! {
         }
     }
 }
+
+/// The no-panic search's statics finding: a `max_condition` near `f64::MAX` admitted an inverse
+/// near 1e308 and the tension family `E⁻¹ w` overflowed. Bounds above
+/// `LineGeometry::MAX_CONDITION_LIMIT` are refused; at the limit every family is finite.
+#[test]
+fn statics_family_is_finite_at_every_accepted_condition_bound() {
+    use nalgebra::Vector3;
+    use ttas::payload::Payload;
+    use ttas::statics::{LineGeometry, StaticsError, StaticsProblem, TensionBounds};
+    let jib = Vector3::new(0.0, 0.0, 17.98409628528771);
+    let payload = Vector3::new(-f64::MAX, 2.2250738585072014e-308, 1.0);
+    let exits = [
+        Vector3::new(-f64::MAX, 2.688717753273574, 1.0),
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(0.0, 2.2250738585072014e-308, 12.826478020825592),
+    ];
+    assert!(matches!(
+        LineGeometry::from_points(&jib, &payload, &exits, f64::MAX),
+        Err(StaticsError::Param(ParamError::OutOfRange {
+            field: "max_condition",
+            ..
+        }))
+    ));
+    let bounds = TensionBounds::uniform(5.0, 150.0, 0.0).unwrap();
+    proptest!(ProptestConfig::with_cases(2000), |(
+        p in prop::array::uniform3(-1e300_f64..1e300),
+        q in prop::array::uniform9(-1e300_f64..1e300),
+        e in -300_i32..=12,
+    )| {
+        let exits = [
+            Vector3::new(q[0], q[1], q[2]),
+            Vector3::new(q[3], q[4], q[5]),
+            Vector3::new(q[6], q[7], q[8]),
+        ];
+        let kappa = 10f64.powi(e).min(LineGeometry::<f64>::MAX_CONDITION_LIMIT);
+        if let Ok(g) = LineGeometry::from_points(&Vector3::zeros(), &Vector3::from(p), &exits, kappa) {
+            let f = StaticsProblem::new(g, Payload::paper(), bounds).family();
+            prop_assert!(f.offset.iter().chain(f.slope.iter()).all(|x| x.is_finite()));
+        }
+    });
+}

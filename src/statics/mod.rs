@@ -277,12 +277,18 @@ fn finite_vec<T: Scalar>(field: &'static str, v: &Vector3<T>) -> Result<(), Stat
 }
 
 impl<T: Scalar> LineGeometry<T> {
+    /// Largest accepted `max_condition` (κ_F ≤ 10¹²): with unit directions ‖E⁻¹‖ ≤ κ_F, so the
+    /// tension family `E⁻¹ w` stays finite in `f32` and `f64` for every load the crate accepts
+    /// (a larger bound admitted inverses near 1e308 whose products overflowed).
+    pub const MAX_CONDITION_LIMIT: f64 = 1e12;
+
     /// From inertial points: jib head `D`, payload `P`, exits `Q_1..3` \[m\].
     ///
     /// # Errors
     /// [`StaticsError::NonFinite`] (`jib_head`, `payload`, `exits`),
     /// [`StaticsError::ZeroLength`], [`StaticsError::PayloadAboveJibHead`],
-    /// [`StaticsError::Singular`], [`StaticsError::Param`] for an invalid `max_condition`.
+    /// [`StaticsError::Singular`], [`StaticsError::Param`] for a `max_condition` outside
+    /// `(0,` [`MAX_CONDITION_LIMIT`](Self::MAX_CONDITION_LIMIT)`]`.
     ///
     /// # Example
     /// ```
@@ -411,6 +417,12 @@ impl<T: Scalar> LineGeometry<T> {
     #[inline]
     fn build(h: Vector3<T>, e: [Vector3<T>; 3], max_condition: T) -> Result<Self, StaticsError> {
         check::positive("max_condition", max_condition)?;
+        check::in_range(
+            "max_condition",
+            max_condition,
+            0.0,
+            Self::MAX_CONDITION_LIMIT,
+        )?;
         if h.z <= T::zero() {
             return Err(StaticsError::PayloadAboveJibHead {
                 elevation: to_f64(-h.z),
