@@ -133,6 +133,20 @@ impl<T: Scalar> AllocationSettings<T> {
         self
     }
 
+    /// The same settings with the plant's payload mass replaced by `mass` \[kg\] (the hoist
+    /// guard follows); unchanged for a non-finite or non-positive mass.
+    fn with_mass_estimate(self, mass: T) -> Self {
+        let gravity = self.plant.payload().gravity();
+        match crate::payload::Payload::new(mass, gravity) {
+            Ok(payload) => {
+                let mut plant = self.plant;
+                plant.payload = payload;
+                self.with_plant(plant)
+            }
+            Err(_) => self,
+        }
+    }
+
     /// The law's plant model.
     #[must_use]
     pub fn plant(&self) -> &PlantModel<T> {
@@ -279,6 +293,9 @@ impl<T: Scalar> TensionLaw<T> for AirDamping<T> {
         let est = self.settings.estimate(m);
         let f_des = -est.rel_vel * self.damping;
         self.settings.allocate(&est, &f_des).0
+    }
+    fn set_mass_estimate(&mut self, mass: T) {
+        self.settings = self.settings.with_mass_estimate(mass);
     }
 }
 
@@ -443,6 +460,9 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
     fn reset(&mut self) {
         self.previous = None;
         self.integral = Vector3::zeros();
+    }
+    fn set_mass_estimate(&mut self, mass: T) {
+        self.settings = self.settings.with_mass_estimate(mass);
     }
 }
 

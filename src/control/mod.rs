@@ -173,6 +173,18 @@ pub trait TensionLaw<T: Scalar> {
     fn command(&mut self, m: &Measurement<T>) -> [T; 3];
     /// Forgets any internal state (start of a new run).
     fn reset(&mut self) {}
+    /// Takes an online estimate of the payload mass \[kg\] (from [`crate::estimation`]): a law
+    /// with a [`PlantModel`] uses it in place of its prior from now on (its hoist guard keeps
+    /// its fraction of `m̂ g`); the default ignores it. Non-finite or non-positive values are
+    /// ignored.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{NoControl, TensionLaw};
+    /// let mut law = NoControl;
+    /// TensionLaw::<f64>::set_mass_estimate(&mut law, 30.0); // no model: nothing to update
+    /// ```
+    fn set_mass_estimate(&mut self, _mass: T) {}
 }
 
 impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
@@ -184,6 +196,9 @@ impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
     }
     fn reset(&mut self) {
         (**self).reset();
+    }
+    fn set_mass_estimate(&mut self, mass: T) {
+        (**self).set_mass_estimate(mass);
     }
 }
 

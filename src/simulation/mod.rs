@@ -21,16 +21,18 @@
 
 mod events;
 mod report;
+mod sensing;
 
 pub use events::SwingEvent;
 pub use report::{SimError, SimReport, StopReason};
+pub use sensing::{Sensing, MAX_LOOP_LATENCY_SAMPLES};
 
 use events::{EventCounter, SwingEvents};
 use report::Tally;
 
 use nalgebra::Vector3;
 
-use crate::control::{Measurement, TensionLaw};
+use crate::control::TensionLaw;
 use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stepper, Tolerances};
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::ShipMotionSource;
@@ -84,6 +86,8 @@ pub struct SimConfig<T: Scalar> {
     slack_threshold: T,
     min_cos_psi: T,
     speed_limit: T,
+    sensing: Sensing<T>,
+    loop_latency: T,
 }
 
 impl<T: Scalar> SimConfig<T> {
@@ -119,6 +123,8 @@ impl<T: Scalar> SimConfig<T> {
             slack_threshold: T::zero(),
             min_cos_psi: lit(0.1),
             speed_limit: lit(2.0),
+            sensing: Sensing::perfect(),
+            loop_latency: T::zero(),
         })
     }
 
@@ -236,6 +242,53 @@ impl<T: Scalar> SimConfig<T> {
     #[must_use]
     pub fn integrator(&self) -> Integrator<T> {
         self.integrator
+    }
+
+    /// With what the law sees ([`Sensing`]; default [`Sensing::perfect`], the true state).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::EstimatorSettings;
+    /// use ttas::sensors::SensorSuite;
+    /// use ttas::simulation::{Sensing, SimConfig};
+    /// let s = Sensing::perfect().with_suite(SensorSuite::typical(1), EstimatorSettings::paper());
+    /// let c = SimConfig::<f64>::paper(10.0).unwrap().with_sensing(s);
+    /// assert_eq!(c.sensing(), s);
+    /// ```
+    #[must_use]
+    pub fn with_sensing(mut self, sensing: Sensing<T>) -> Self {
+        self.sensing = sensing;
+        self
+    }
+    /// With a loop latency \[s\]: every command acts that much after the sample it was computed
+    /// from (see [`Sensing`]); a whole number of controller samples, at most
+    /// [`MAX_LOOP_LATENCY_SAMPLES`]. Set the sample period first.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `loop_latency` (negative, not finite, not a whole number of sample
+    /// periods, or too long).
+    ///
+    /// # Example
+    /// ```
+    /// let c = ttas::simulation::SimConfig::<f64>::paper(10.0).unwrap();
+    /// assert_eq!(c.with_loop_latency(0.06).unwrap().loop_latency(), 0.06);
+    /// assert!(c.with_loop_latency(0.05).is_err()); // 2.5 samples of 20 ms
+    /// assert!(c.with_loop_latency(-0.02).is_err());
+    /// ```
+    pub fn with_loop_latency(mut self, latency: T) -> Result<Self, ParamError> {
+        sensing::latency_samples(latency, self.sample_period)?;
+        self.loop_latency = latency;
+        Ok(self)
+    }
+    /// What the law sees (example: [`SimConfig::with_sensing`]).
+    #[must_use]
+    pub fn sensing(&self) -> Sensing<T> {
+        self.sensing
+    }
+    /// Loop latency \[s\] (example: [`SimConfig::with_loop_latency`]).
+    #[must_use]
+    pub fn loop_latency(&self) -> T {
+        self.loop_latency
     }
 }
 
@@ -362,13 +415,14 @@ where
     y.fixed_rows_mut::<4>(0).copy_from(&initial);
     // The winches start at the first command.
     let first = evaluate_at(&sys, T::zero(), &y)?;
-    sys.command = sanitize(law.command(&Measurement::from_output(
-        T::zero(),
-        &first.swing,
-        sys.model.ship().ship_motion(T::zero()),
-        &first.out,
-        first.tensions,
-    )));
+    let mut pipeline = sensing::Pipeline::new(
+        model,
+        &config.sensing,
+        sensing::latency_samples(config.loop_latency, ts)?,
+        ts,
+        config.bounds.t_min(),
+    )?;
+    sys.command = pipeline.command(law, T::zero(), &first, sys.model.ship().ship_motion(T::zero()));
     for i in 0..3 {
         y[TENSION + i] = sys.command[i];
     }
@@ -421,13 +475,7 @@ where
         t = t_next;
         stepper.reset();
         current = evaluate_at(&sys, t, &y)?;
-        sys.command = sanitize(law.command(&Measurement::from_output(
-            t,
-            &current.swing,
-            sys.model.ship().ship_motion(t),
-            &current.out,
-            current.tensions,
-        )));
+        sys.command = pipeline.command(law, t, &current, sys.model.ship().ship_motion(t));
     };
     Ok(tally.finish(stop, t, (counter.speed, counter.first), stepper.stats()))
 }

@@ -1,0 +1,331 @@
+//! What the law sees in a closed-loop run, and how late its command acts: the sensing pipeline
+//! between the plant and the [`TensionLaw`].
+//!
+//! ```text
+//! every controller sample t_k:
+//!   truth     = Truth(t_k, ship, q, lengths, rates, [F_R, T1, T2, T3])    (the plant)
+//!   readings  = suite.sample(t_k, truth)                 crate::sensors (noise, rates, latency)
+//!   estimate  = estimator.update(readings @ t_k + d)     crate::estimation: fix, swing EKF, mass
+//!               (propagated across the sensors' latencies *and* the loop latency d)
+//!   m         = estimator.measurement(estimate, readings), ship carried to t_k + d
+//!   command_k = law.command(m)                           (law.set_mass_estimate(m̂) first)
+//!   applied on [t_k+n, t_k+n+1):  command_k,  n = d / T_s                (the loop latency)
+//! ```
+//!
+//! [`Sensing::perfect`] (the default of [`super::SimConfig`]) is the plant's own state: the law
+//! gets [`Measurement::from_output`] of the true state (rates included), no filter runs, and
+//! with zero loop latency the run is bit for bit the plain loop. [`Sensing::with_suite`] puts a
+//! [`SensorSuite`] and an [`Estimator`] between the plant and the law. The loop latency `d`
+//! (computation, bus and winch-drive dead time, on top of each sensor's own latency) delays
+//! every command by a whole number of controller samples through a fixed ring of
+//! [`MAX_LOOP_LATENCY_SAMPLES`] entries.
+//!
+//! **The configuration is `Copy` and holds specifications and seeds only**: [`Sensing`] lives
+//! in [`super::SimConfig`]; every run builds its own stateful sensors (reset to their seeds),
+//! estimator and ring, so that two runs of the same configuration are identical and a
+//! configuration can be shared between threads.
+//!
+//! Sensors are sampled at the controller's instants only (the truth is not evaluated between
+//! them): a sensor faster than the controller gives one output per controller sample, and a
+//! latency of `N` of its samples delays its output by `N` controller samples (20 ms each at
+//! 50 Hz, twice the 10 ms the [`SensorSuite::typical`] MRU and load cells state: conservative).
+//! Until the estimator has its first estimate (the sensors' latency rings filling) the winches
+//! hold the lower tension bound of the run ([`super::SimConfig::with_bounds`]), taut and slack
+//! of nothing. The suite's MRU is placed at the jib head of the model's crane (the estimator
+//! needs `D̈`); an estimation error at a sample (a degenerate fix, a reading flagged invalid)
+//! holds the last measurement. The estimated payload mass is handed to the law
+//! ([`TensionLaw::set_mass_estimate`]) unless [`Sensing::with_mass_feedback`] turns it off.
+//!
+//! Nothing here allocates: the ring and every estimator state are fixed-size.
+
+use crate::control::{Measurement, TensionLaw};
+use crate::crane::MountedCrane;
+use crate::estimation::{Estimator, EstimatorSettings};
+use crate::frames::PointMotion;
+use crate::scalar::{lit, to_f64, Scalar};
+use crate::sensors::{SensorSuite, Truth};
+use crate::ship::{ShipMotion, ShipMotionSource};
+use crate::swing::SwingModel;
+use crate::validate::{check, ParamError};
+
+use super::Evaluated;
+
+/// Largest loop latency, in controller samples (0.32 s at the crate's 50 Hz).
+///
+/// # Example
+/// ```
+/// use ttas::simulation::{SimConfig, MAX_LOOP_LATENCY_SAMPLES};
+/// let c = SimConfig::<f64>::paper(10.0).unwrap();
+/// let too_late = 0.02 * (MAX_LOOP_LATENCY_SAMPLES + 1) as f64;
+/// assert!(c.with_loop_latency(too_late).is_err());
+/// ```
+pub const MAX_LOOP_LATENCY_SAMPLES: usize = 16;
+
+/// Ring length: the commands of the last `MAX_LOOP_LATENCY_SAMPLES` samples and the new one.
+const RING: usize = MAX_LOOP_LATENCY_SAMPLES + 1;
+
+/// What the law sees: the plant's true state, or a sensor suite through the estimator.
+///
+/// # Example
+/// ```
+/// use ttas::estimation::EstimatorSettings;
+/// use ttas::sensors::SensorSuite;
+/// use ttas::simulation::Sensing;
+/// assert!(Sensing::<f64>::perfect().suite().is_none());
+/// let s = Sensing::perfect().with_suite(SensorSuite::typical(7), EstimatorSettings::paper());
+/// assert!(s.suite().is_some() && s.mass_feedback());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensing<T: Scalar> {
+    suite: Option<(SensorSuite<T>, EstimatorSettings<T>)>,
+    mass_feedback: bool,
+}
+
+impl<T: Scalar> Sensing<T> {
+    /// Perfect sensing: the law gets the plant's true state (today's loop, no filter).
+    ///
+    /// # Example
+    /// See [`Sensing`].
+    #[must_use]
+    pub fn perfect() -> Self {
+        Self {
+            suite: None,
+            mass_feedback: true,
+        }
+    }
+
+    /// The law sees `suite` through an [`Estimator`] tuned by `settings` (its MRU is moved to
+    /// the jib head of the run's crane).
+    ///
+    /// # Example
+    /// See [`Sensing`].
+    #[must_use]
+    pub fn with_suite(mut self, suite: SensorSuite<T>, settings: EstimatorSettings<T>) -> Self {
+        self.suite = Some((suite, settings));
+        self
+    }
+
+    /// Whether the estimator's payload mass is handed to the law at every estimate (default
+    /// `true`; no effect with perfect sensing).
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::simulation::Sensing::<f64>::perfect().with_mass_feedback(false);
+    /// assert!(!s.mass_feedback());
+    /// ```
+    #[must_use]
+    pub fn with_mass_feedback(mut self, on: bool) -> Self {
+        self.mass_feedback = on;
+        self
+    }
+
+    /// The suite and estimator settings, `None` for perfect sensing (example: [`Sensing`]).
+    #[must_use]
+    pub fn suite(&self) -> Option<&(SensorSuite<T>, EstimatorSettings<T>)> {
+        self.suite.as_ref()
+    }
+
+    /// Whether the mass estimate is fed to the law (example: [`Sensing::with_mass_feedback`]).
+    #[must_use]
+    pub fn mass_feedback(&self) -> bool {
+        self.mass_feedback
+    }
+}
+
+impl<T: Scalar> Default for Sensing<T> {
+    fn default() -> Self {
+        Self::perfect()
+    }
+}
+
+/// The loop latency \[s\] as a whole number of samples of period `ts`.
+///
+/// # Errors
+/// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-6 of a whole
+/// number of samples and at most [`MAX_LOOP_LATENCY_SAMPLES`] samples.
+pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
+    let l = check::non_negative("loop_latency", latency)?;
+    let n = to_f64(l / ts);
+    let whole = n.round();
+    let max = MAX_LOOP_LATENCY_SAMPLES as f64;
+    if !(whole <= max) {
+        return Err(ParamError::OutOfRange {
+            field: "loop_latency",
+            value: to_f64(l),
+            min: 0.0,
+            max: max * to_f64(ts),
+        });
+    }
+    if !((n - whole).abs() <= 1e-6) {
+        return Err(ParamError::Inconsistent {
+            field: "loop_latency",
+            value: to_f64(l),
+            other: "sample_period",
+            other_value: to_f64(ts),
+        });
+    }
+    Ok(whole as usize)
+}
+
+/// The estimating part of a run's pipeline.
+struct Estimating<T: Scalar> {
+    suite: SensorSuite<T>,
+    estimator: Estimator<T>,
+    /// The jib head in ship coordinates (where the MRU measures).
+    jib_head: nalgebra::Vector3<T>,
+    last: Option<Measurement<T>>,
+    mass_feedback: bool,
+}
+
+/// One run's sensing pipeline (stateful; built by the run from the configuration).
+pub(super) struct Pipeline<T: Scalar> {
+    estimating: Option<Estimating<T>>,
+    /// Loop latency in samples and seconds.
+    delay: usize,
+    latency: T,
+    /// The command held until the first estimate.
+    hold: [T; 3],
+    ring: [[T; 3]; RING],
+    write: usize,
+    primed: bool,
+}
+
+impl<T: Scalar> Pipeline<T> {
+    /// The pipeline of a run of `model` with `sensing`, a loop latency of `delay` samples of
+    /// `ts`, holding `hold` until the first estimate.
+    pub(super) fn new<S: ShipMotionSource<T>>(
+        model: &SwingModel<T, S>,
+        sensing: &Sensing<T>,
+        delay: usize,
+        ts: T,
+        hold: [T; 3],
+    ) -> Result<Self, ParamError> {
+        let estimating = match sensing.suite {
+            None => None,
+            Some((suite, settings)) => {
+                let crane = MountedCrane::new(*model.crane()).ok_or(ParamError::Inconsistent {
+                    field: "sensing",
+                    value: 1.0,
+                    other: "crane slew (the estimator needs a crane fixed in the ship)",
+                    other_value: to_f64(model.crane().config().slew()),
+                })?;
+                let jib_head = Estimator::jib_head_in_ship(&crane);
+                let mut suite = suite.with_mru_point(jib_head)?;
+                suite.reset();
+                let estimator = Estimator::new(crane, &suite, settings)?;
+                Some(Estimating {
+                    suite,
+                    estimator,
+                    jib_head,
+                    last: None,
+                    mass_feedback: sensing.mass_feedback,
+                })
+            }
+        };
+        Ok(Self {
+            estimating,
+            delay: delay.min(MAX_LOOP_LATENCY_SAMPLES),
+            latency: ts * lit::<T>(delay as f64),
+            hold,
+            ring: [[T::zero(); 3]; RING],
+            write: 0,
+            primed: false,
+        })
+    }
+
+    /// The command that acts from sample `t` on: the law's command from what the sensing gives
+    /// at `t` (the plant state `e`, the true ship motion `ship`), delayed by the loop latency.
+    pub(super) fn command<L: TensionLaw<T> + ?Sized>(
+        &mut self,
+        law: &mut L,
+        t: T,
+        e: &Evaluated<T>,
+        ship: ShipMotion<T>,
+    ) -> [T; 3] {
+        let new = match self.estimating.as_mut() {
+            None => super::sanitize(law.command(&Measurement::from_output(
+                t, &e.swing, ship, &e.out, e.tensions,
+            ))),
+            Some(est) => match est.measure(t, self.latency, e, ship) {
+                Some((m, mass)) => {
+                    if let Some(mass) = mass {
+                        law.set_mass_estimate(mass);
+                    }
+                    super::sanitize(law.command(&m))
+                }
+                None => self.hold,
+            },
+        };
+        if self.delay == 0 {
+            return new;
+        }
+        if !self.primed {
+            // The winches start at the first command and hold it until the delayed ones arrive.
+            self.ring = [new; RING];
+            self.primed = true;
+        }
+        self.ring[self.write] = new;
+        let out = self.ring[(self.write + RING - self.delay) % RING];
+        self.write = (self.write + 1) % RING;
+        out
+    }
+}
+
+impl<T: Scalar> Estimating<T> {
+    /// The measurement for the law at `t` predicted to `t + latency`, with the mass estimate to
+    /// hand over; the last measurement (no mass) when nothing new could be estimated, `None`
+    /// before the first estimate.
+    fn measure(
+        &mut self,
+        t: T,
+        latency: T,
+        e: &Evaluated<T>,
+        ship: ShipMotion<T>,
+    ) -> Option<(Measurement<T>, Option<T>)> {
+        let out = &e.out;
+        let [a, b, c] = out.lines;
+        let truth = Truth {
+            t,
+            ship,
+            swing: e.swing,
+            line_lengths: [out.hoist[0], a.length, b.length, c.length],
+            line_rates: [out.hoist[1], a.rate, b.rate, c.rate],
+            tensions: [
+                out.hoist_tension,
+                e.tensions[0],
+                e.tensions[1],
+                e.tensions[2],
+            ],
+        };
+        let fresh = self.suite.sample(t, &truth).and_then(|mut r| {
+            // Propagate to the instant the command will act (latency compensation).
+            r.t = t + latency;
+            let estimate = self.estimator.update(&r).ok()?;
+            let mut m = self.estimator.measurement(&estimate, &r)?;
+            let mru = r.mru?;
+            m.ship = self.ship_for_law(mru.ship_motion_at(r.t), mru.acceleration);
+            let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
+            valid.then_some((m, estimate.mass))
+        });
+        match fresh {
+            Some((m, mass)) => {
+                self.last = Some(m);
+                Some((m, self.mass_feedback.then_some(mass)))
+            }
+            None => self.last.map(|m| (m, None)),
+        }
+    }
+
+    /// The MRU's attitude and rates with the translation acceleration set so that the jib head
+    /// accelerates as the MRU measured: the laws' kinematics then give `D̈` = the measurement
+    /// (the MRU does not measure the angular accelerations; they are taken as zero).
+    fn ship_for_law(&self, mut ship: ShipMotion<T>, measured: nalgebra::Vector3<T>) -> ShipMotion<T> {
+        ship.translation = PointMotion::at_rest(nalgebra::Vector3::zeros());
+        let rotational = ship
+            .frame()
+            .carry(&PointMotion::at_rest(self.jib_head))
+            .acceleration;
+        ship.translation.acceleration = measured - rotational;
+        ship
+    }
+}
