@@ -421,6 +421,7 @@ where
         sensing::latency_samples(config.loop_latency, ts)?,
         ts,
         config.bounds.t_min(),
+        config.winch.tau(),
     )?;
     sys.command = pipeline.command(law, T::zero(), &first, sys.model.ship().ship_motion(T::zero()));
     for i in 0..3 {

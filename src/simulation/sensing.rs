@@ -40,7 +40,7 @@
 
 use crate::control::{Measurement, TensionLaw};
 use crate::crane::MountedCrane;
-use crate::estimation::{Estimator, EstimatorSettings};
+use crate::estimation::{Estimator, EstimatorSettings, SwingInput};
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{SensorSuite, Truth};
@@ -171,18 +171,23 @@ pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
 struct Estimating<T: Scalar> {
     suite: SensorSuite<T>,
     estimator: Estimator<T>,
-    /// The jib head in ship coordinates (where the MRU measures).
+    /// The crane (fixed in the ship) and its jib head in ship coordinates (where the MRU
+    /// measures).
+    crane: MountedCrane<T>,
     jib_head: nalgebra::Vector3<T>,
     last: Option<Measurement<T>>,
     mass_feedback: bool,
+    /// Controller sample period and winch time constant \[s\] (the forecast's winch model).
+    ts: T,
+    tau: T,
+    gravity: T,
 }
 
 /// One run's sensing pipeline (stateful; built by the run from the configuration).
 pub(super) struct Pipeline<T: Scalar> {
     estimating: Option<Estimating<T>>,
-    /// Loop latency in samples and seconds.
+    /// Loop latency in samples.
     delay: usize,
-    latency: T,
     /// The command held until the first estimate.
     hold: [T; 3],
     ring: [[T; 3]; RING],
@@ -192,13 +197,14 @@ pub(super) struct Pipeline<T: Scalar> {
 
 impl<T: Scalar> Pipeline<T> {
     /// The pipeline of a run of `model` with `sensing`, a loop latency of `delay` samples of
-    /// `ts`, holding `hold` until the first estimate.
+    /// `ts`, holding `hold` until the first estimate; `tau` is the winch time constant.
     pub(super) fn new<S: ShipMotionSource<T>>(
         model: &SwingModel<T, S>,
         sensing: &Sensing<T>,
         delay: usize,
         ts: T,
         hold: [T; 3],
+        tau: T,
     ) -> Result<Self, ParamError> {
         let estimating = match sensing.suite {
             None => None,
@@ -214,18 +220,21 @@ impl<T: Scalar> Pipeline<T> {
                 suite.reset();
                 let estimator = Estimator::new(crane, &suite, settings)?;
                 Some(Estimating {
+                    crane,
                     suite,
                     estimator,
                     jib_head,
                     last: None,
                     mass_feedback: sensing.mass_feedback,
+                    ts,
+                    tau,
+                    gravity: settings.gravity(),
                 })
             }
         };
         Ok(Self {
             estimating,
             delay: delay.min(MAX_LOOP_LATENCY_SAMPLES),
-            latency: ts * lit::<T>(delay as f64),
             hold,
             ring: [[T::zero(); 3]; RING],
             write: 0,
@@ -242,46 +251,64 @@ impl<T: Scalar> Pipeline<T> {
         e: &Evaluated<T>,
         ship: ShipMotion<T>,
     ) -> [T; 3] {
+        // The commands already on their way: the one acting on [t + j T_s, t + (j+1) T_s) for
+        // j < delay (computed `delay − j` samples ago); and the ones that acted on
+        // [t − (j+1) T_s, t − j T_s) (history, for load-cell readings older than t). Before
+        // the first call every entry is the first command (the ring is primed with it).
+        let delay = self.delay;
+        let mut in_flight = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
+        let mut applied = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
+        if self.primed {
+            for (j, c) in in_flight.iter_mut().take(delay).enumerate() {
+                *c = self.ring[(self.write + RING - delay + j) % RING];
+            }
+            for (j, c) in applied.iter_mut().take(RING - 1 - delay).enumerate() {
+                *c = self.ring[(self.write + 2 * RING - 1 - j - delay) % RING];
+            }
+        }
         let new = match self.estimating.as_mut() {
             None => super::sanitize(law.command(&Measurement::from_output(
                 t, &e.swing, ship, &e.out, e.tensions,
             ))),
-            Some(est) => match est.measure(t, self.latency, e, ship) {
-                Some((m, mass)) => {
-                    if let Some(mass) = mass {
-                        law.set_mass_estimate(mass);
+            Some(est) => {
+                let history = (&in_flight[..delay], &applied[..RING - 1 - delay]);
+                match est.measure(t, e, ship, history) {
+                    Some((m, mass)) => {
+                        if let Some(mass) = mass {
+                            law.set_mass_estimate(mass);
+                        }
+                        super::sanitize(law.command(&m))
                     }
-                    super::sanitize(law.command(&m))
+                    None => self.hold,
                 }
-                None => self.hold,
-            },
+            }
         };
-        if self.delay == 0 {
-            return new;
-        }
         if !self.primed {
             // The winches start at the first command and hold it until the delayed ones arrive.
             self.ring = [new; RING];
             self.primed = true;
         }
         self.ring[self.write] = new;
-        let out = self.ring[(self.write + RING - self.delay) % RING];
+        // delay 0: the new command itself (bit for bit).
+        let out = self.ring[(self.write + RING - delay) % RING];
         self.write = (self.write + 1) % RING;
         out
     }
 }
 
 impl<T: Scalar> Estimating<T> {
-    /// The measurement for the law at `t` predicted to `t + latency`, with the mass estimate to
-    /// hand over; the last measurement (no mass) when nothing new could be estimated, `None`
-    /// before the first estimate.
+    /// The measurement for the law at `t`, forecast to the instant its command will act
+    /// (`t + d`, `d = in_flight.len()` samples), with the mass estimate to hand over; the last
+    /// measurement (no mass) when nothing new could be estimated, `None` before the first
+    /// estimate.
     fn measure(
         &mut self,
         t: T,
-        latency: T,
         e: &Evaluated<T>,
         ship: ShipMotion<T>,
+        history: (&[[T; 3]], &[[T; 3]]),
     ) -> Option<(Measurement<T>, Option<T>)> {
+        let in_flight = history.0;
         let out = &e.out;
         let [a, b, c] = out.lines;
         let truth = Truth {
@@ -297,13 +324,14 @@ impl<T: Scalar> Estimating<T> {
                 e.tensions[2],
             ],
         };
-        let fresh = self.suite.sample(t, &truth).and_then(|mut r| {
-            // Propagate to the instant the command will act (latency compensation).
-            r.t = t + latency;
+        let fresh = self.suite.sample(t, &truth).and_then(|r| {
             let estimate = self.estimator.update(&r).ok()?;
             let mut m = self.estimator.measurement(&estimate, &r)?;
             let mru = r.mru?;
-            m.ship = self.ship_for_law(mru.ship_motion_at(r.t), mru.acceleration);
+            let horizon = self.ts * lit::<T>(in_flight.len() as f64);
+            m.t = t + horizon;
+            m.swing = self.forecast(&estimate, &r, history)?;
+            m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
             valid.then_some((m, estimate.mass))
         });
@@ -314,6 +342,83 @@ impl<T: Scalar> Estimating<T> {
             }
             None => self.last.map(|m| (m, None)),
         }
+    }
+
+    /// The swing state at `t + d`: the estimate at `t` carried across the loop latency with
+    /// the swing model, driven by the tensions the commands in flight will produce through the
+    /// winch lag (`T → c` with time constant `τ`, averaged over each sample; the rate limit is
+    /// not modelled), the tagline directions of the last fix and the MRU's `D̈` held.
+    fn forecast(
+        &self,
+        estimate: &crate::estimation::Estimate<T>,
+        r: &crate::sensors::Readings<T>,
+        (in_flight, applied): (&[[T; 3]], &[[T; 3]]),
+    ) -> Option<crate::swing::SwingState<T>> {
+        if in_flight.is_empty() {
+            return Some(estimate.swing);
+        }
+        let (mru, enc, lc) = (r.mru?, r.encoders?, r.load_cells?);
+        let decay = (-self.ts / self.tau).exp();
+        let mean_factor = self.tau / self.ts * (T::one() - decay);
+        let mut filter = *self.estimator.filter();
+        // The filter's state is at the encoders' time stamp; bring it to t first if needed.
+        let points = self.estimator_points(&mru.ship_motion_at(r.t));
+        let dirs = [1, 2, 3].map(|i| {
+            let v: nalgebra::Vector3<T> = points.row(i).transpose() - estimate.payload;
+            let n = v.norm();
+            if n > lit(1e-9) {
+                v / n
+            } else {
+                nalgebra::Vector3::zeros()
+            }
+        });
+        let hoist = [
+            enc.lengths[0],
+            enc.speeds.map_or(T::zero(), |s| s[0]),
+            T::zero(),
+        ];
+        // The load cells' reading is `age` samples old: bring it to t through the commands
+        // that acted since.
+        let mut tensions = lc.taglines;
+        let age = to_f64(((r.t - lc.t) / self.ts).round());
+        let age = if age.is_finite() && age > 0.0 {
+            (age as usize).min(applied.len())
+        } else {
+            0
+        };
+        for c in applied[..age].iter().rev() {
+            for i in 0..3 {
+                tensions[i] = c[i] + (tensions[i] - c[i]) * decay;
+            }
+        }
+        let lag = (r.t - enc.t).max(T::zero());
+        let mut first = true;
+        for c in in_flight {
+            let mut force = nalgebra::Vector3::zeros();
+            let mut next = tensions;
+            for i in 0..3 {
+                let mean = c[i] + (tensions[i] - c[i]) * mean_factor;
+                force += dirs[i] * mean.max(T::zero());
+                next[i] = c[i] + (tensions[i] - c[i]) * decay;
+            }
+            tensions = next;
+            let input = SwingInput::new(
+                force,
+                estimate.mass,
+                self.gravity,
+                mru.acceleration,
+                hoist,
+            );
+            let dt = if first { self.ts + lag } else { self.ts };
+            first = false;
+            filter.predict(dt, &input).ok()?;
+        }
+        Some(filter.state())
+    }
+
+    /// Crane points `[D, F, N, S]` (rows) for a ship attitude.
+    fn estimator_points(&self, ship: &ShipMotion<T>) -> nalgebra::Matrix4x3<T> {
+        self.crane.points(ship).position
     }
 
     /// The MRU's attitude and rates with the translation acceleration set so that the jib head
