@@ -26,6 +26,7 @@
 //! do not depend on the thread count. See `docs/reproduction.md` for the measured figures.
 
 mod output;
+mod sensing;
 mod study;
 
 use std::collections::HashMap;
@@ -38,7 +39,7 @@ use serde::Serialize;
 use ttas::ship::VesselMotion;
 
 use crate::error::{create_parent, CliError};
-use study::{Case, Initial, Law, Run, Sea, Timing};
+use study::{Case, Initial, Law, Loop, Run, Sea, Timing};
 
 /// `ttas reproduce-paper`: the command line.
 #[derive(Debug, Clone, clap::Args)]
@@ -92,6 +93,10 @@ pub struct Args {
     /// Time-series CSVs for every case (default: the irregular sea and Condition 1, l = 1.2 m).
     #[arg(long)]
     all_series: bool,
+    /// Skip the sensing study (typical sensors, loop latency) and the paper-principle
+    /// damping sweep and calibration.
+    #[arg(long)]
+    no_sensing: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -99,7 +104,7 @@ pub struct Args {
 
 /// Everything the study is told, the command line resolved.
 #[derive(Debug, Clone)]
-struct Config {
+pub(crate) struct Config {
     /// Output folder.
     out: PathBuf,
     /// Where to write the JSON result (none: no JSON).
@@ -120,6 +125,8 @@ struct Config {
     line_damper: bool,
     /// Write time-series CSVs of every case (default: irregular and Condition 1, l = 1.2 m).
     all_series: bool,
+    /// Run the sensing study and the damping calibration.
+    sensing: bool,
     /// Set by `--quick` (reported in the output).
     quick: bool,
     /// No progress bar.
@@ -183,6 +190,7 @@ impl Config {
             threads: threads.max(1),
             line_damper: a.with_line_damper,
             all_series: a.all_series,
+            sensing: !a.no_sensing,
             quick: a.quick,
             quiet: a.quiet,
         })
@@ -193,29 +201,29 @@ impl Config {
 // JSON result (exactly the issue's shape).
 
 #[derive(Serialize)]
-struct JsonRegular {
-    condition: u8,
-    hoist_length_m: f64,
-    initial: &'static str,
-    theta_reduction_pct: f64,
-    psi_reduction_pct: f64,
-    trajectory_reduction_pct: f64,
+pub(crate) struct JsonRegular {
+    pub(crate) condition: u8,
+    pub(crate) hoist_length_m: f64,
+    pub(crate) initial: &'static str,
+    pub(crate) theta_reduction_pct: f64,
+    pub(crate) psi_reduction_pct: f64,
+    pub(crate) trajectory_reduction_pct: f64,
 }
 
 #[derive(Serialize)]
-struct JsonIrregular {
-    initial: &'static str,
-    theta_reduction_pct: f64,
-    psi_reduction_pct: f64,
-    trajectory_reduction_pct: f64,
+pub(crate) struct JsonIrregular {
+    pub(crate) initial: &'static str,
+    pub(crate) theta_reduction_pct: f64,
+    pub(crate) psi_reduction_pct: f64,
+    pub(crate) trajectory_reduction_pct: f64,
 }
 
 #[derive(Serialize)]
-struct JsonModelError {
-    mass_error_pct: u32,
-    worst_theta_reduction_pct: f64,
-    worst_psi_reduction_pct: f64,
-    worst_trajectory_reduction_pct: f64,
+pub(crate) struct JsonModelError {
+    pub(crate) mass_error_pct: u32,
+    pub(crate) worst_theta_reduction_pct: f64,
+    pub(crate) worst_psi_reduction_pct: f64,
+    pub(crate) worst_trajectory_reduction_pct: f64,
 }
 
 #[derive(Serialize)]
@@ -226,26 +234,30 @@ struct JsonPaperPrinciple {
 }
 
 #[derive(Serialize)]
-struct JsonConstraints {
-    min_hoist_tension_n: f64,
-    min_tagline_tension_n: f64,
-    max_tagline_tension_n: f64,
+pub(crate) struct JsonConstraints {
+    pub(crate) min_hoist_tension_n: f64,
+    pub(crate) min_tagline_tension_n: f64,
+    pub(crate) max_tagline_tension_n: f64,
 }
 
 #[derive(Serialize)]
-struct JsonResult {
+pub(crate) struct JsonResult {
     controller: &'static str,
     regular: Vec<JsonRegular>,
     irregular: Vec<JsonIrregular>,
     model_error: JsonModelError,
     paper_principle: JsonPaperPrinciple,
     constraints: JsonConstraints,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sensing: Option<sensing::JsonSensing>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    paper_principle_calibration: Option<sensing::JsonCalibration>,
 }
 
 // ---------------------------------------------------------------------------------------------
 
 /// The finished runs with lookup by case and law.
-struct Results {
+pub(crate) struct Results {
     runs: Vec<Run>,
     index: HashMap<(String, String), usize>,
 }
@@ -255,13 +267,16 @@ impl Results {
         let index = runs
             .iter()
             .enumerate()
-            .map(|(i, r)| ((r.case.stem(), r.law.key()), i))
+            .map(|(i, r)| ((r.case.stem(), r.key()), i))
             .collect();
         Self { runs, index }
     }
     fn get(&self, case: &Case, law: Law) -> Option<&Run> {
+        self.get_with(case, law, Loop::PERFECT)
+    }
+    fn get_with(&self, case: &Case, law: Law, sensing: Loop) -> Option<&Run> {
         self.index
-            .get(&(case.stem(), law.key()))
+            .get(&(case.stem(), law.key() + &sensing.suffix()))
             .and_then(|&i| self.runs.get(i))
     }
     /// Reductions `[θ, ψ, trajectory]` \[%\] of `law` in `case` against no control.
@@ -277,7 +292,7 @@ impl Results {
 }
 
 /// Smallest of the values, NaN if any is NaN (a missing measure must fail a target).
-fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
+pub(crate) fn worst(values: impl IntoIterator<Item = f64>) -> f64 {
     values.into_iter().fold(f64::INFINITY, |a, v| {
         if a.is_nan() || v.is_nan() {
             f64::NAN
@@ -339,7 +354,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         env!("CARGO_PKG_VERSION")
     );
     println!(
-        "  {} runs on {} threads; regular {} s measured over t >= {} s; irregular sea (JONSWAP \
+        "  {} runs (+ the sensing study) on {} threads; regular {} s measured over t >= {} s; irregular sea (JONSWAP \
          Hs 2.5 m, Tp 8 s, gamma 3.3, heading 135 deg, sample barge, seed {}) {} s measured over \
          t >= {} s, l = {} m{}",
         jobs.len(),
@@ -357,7 +372,42 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     );
 
-    // Run everything: workers take the next job; results land at the job's index.
+    let jobs: Vec<(Case, Law, Loop)> = jobs.into_iter().map(|(c, l)| (c, l, Loop::PERFECT)).collect();
+    let extra = if cfg.sensing {
+        sensing::phase_one(&cases)
+    } else {
+        Vec::new()
+    };
+    let all: Vec<(Case, Law, Loop)> = jobs.iter().chain(extra.iter()).copied().collect();
+    let mut runs = run_jobs(&cfg, &sea, &all)?;
+    let others = runs.split_off(jobs.len());
+    let res = Results::new(runs);
+    let mut compute_s: f64 = res.runs.iter().map(|r| r.wall_s).sum();
+
+    print_table(&cfg, &cases, &res);
+    let mut json = assemble(&cases, &res)?;
+    print_targets(&cfg, &res, &json);
+    write_files(&cfg, &cases, &res, &json)?;
+    if cfg.sensing {
+        compute_s += sensing::finish(&cfg, &sea, &cases, &res, others, &mut json)?;
+        write_json(&cfg, &json)?;
+    }
+    println!(
+        "\nwall time {:.1} s ({:.1} s of runs on {} threads)",
+        wall.elapsed().as_secs_f64(),
+        compute_s,
+        cfg.threads
+    );
+    Ok(())
+}
+
+/// Runs `jobs` on the configured threads (workers take the next job; results land at the
+/// job's index), in job order.
+fn run_jobs(
+    cfg: &Config,
+    sea: &VesselMotion<f64>,
+    jobs: &[(Case, Law, Loop)],
+) -> Result<Vec<Run>, CliError> {
     let bar = crate::progress::bar(jobs.len(), "runs", cfg.quiet);
     let next = AtomicUsize::new(0);
     let slots: Mutex<Vec<Option<Result<Run, String>>>> =
@@ -366,10 +416,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         for _ in 0..cfg.threads.min(jobs.len().max(1)) {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&(case, law)) = jobs.get(i) else {
+                let Some(&(case, law, sensing)) = jobs.get(i) else {
                     break;
                 };
-                let r = study::run(case, law, &cfg.timing, &sea).map_err(|e| e.to_string());
+                let r = study::run_with(case, law, sensing, &cfg.timing, sea)
+                    .map_err(|e| e.to_string());
                 if let Ok(mut v) = slots.lock() {
                     if let Some(slot) = v.get_mut(i) {
                         *slot = Some(r);
@@ -385,15 +436,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .map_err(|_| CliError::Failed("a worker panicked".into()))?;
     let mut runs = Vec::with_capacity(jobs.len());
     let mut failed = false;
-    for (slot, (case, law)) in slots.into_iter().zip(&jobs) {
+    for (slot, (case, law, sensing)) in slots.into_iter().zip(jobs) {
+        let key = law.key() + &sensing.suffix();
         match slot {
             Some(Ok(r)) => runs.push(r),
             Some(Err(e)) => {
-                eprintln!("run {} / {} failed: {e}", case.stem(), law.key());
+                eprintln!("run {} / {key} failed: {e}", case.stem());
                 failed = true;
             }
             None => {
-                eprintln!("run {} / {} did not run", case.stem(), law.key());
+                eprintln!("run {} / {key} did not run", case.stem());
                 failed = true;
             }
         }
@@ -401,20 +453,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if failed {
         return Err(CliError::Failed("some runs failed (listed above)".into()));
     }
-    let res = Results::new(runs);
-    let compute_s: f64 = res.runs.iter().map(|r| r.wall_s).sum();
-
-    print_table(&cfg, &cases, &res);
-    let json = assemble(&cases, &res)?;
-    print_targets(&cfg, &res, &json);
-    write_files(&cfg, &cases, &res, &json)?;
-    println!(
-        "\nwall time {:.1} s ({:.1} s of runs on {} threads)",
-        wall.elapsed().as_secs_f64(),
-        compute_s,
-        cfg.threads
-    );
-    Ok(())
+    Ok(runs)
 }
 
 fn fmt3(r: [f64; 3]) -> String {
@@ -572,6 +611,8 @@ fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
             irregular_trajectory_reduction_pct: pp[2],
         },
         constraints,
+        sensing: None,
+        paper_principle_calibration: None,
     })
 }
 
@@ -705,6 +746,16 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     }
 }
 
+/// Writes the JSON result to `--json` (if given).
+fn write_json(cfg: &Config, json: &JsonResult) -> Result<(), CliError> {
+    if let Some(path) = &cfg.json {
+        create_parent(path)?;
+        std::fs::write(path, serde_json::to_string_pretty(json)? + "\n")
+            .map_err(CliError::io(path))?;
+    }
+    Ok(())
+}
+
 fn write_files(
     cfg: &Config,
     cases: &[Case],
@@ -823,9 +874,9 @@ fn write_files(
     }
 
     if let Some(path) = &cfg.json {
-        create_parent(path)?;
-        std::fs::write(path, serde_json::to_string_pretty(json)? + "\n")
-            .map_err(CliError::io(path))?;
+        if !cfg.sensing {
+            write_json(cfg, json)?;
+        }
         written.push(path.clone());
     }
     let n_series = written

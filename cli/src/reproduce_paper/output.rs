@@ -42,7 +42,7 @@ pub fn write_summary(
             cond,
             format!("{:.1}", r.case.hoist_length()),
             r.case.initial.name().to_string(),
-            r.law.key(),
+            r.key(),
             r.law_name.to_string(),
             format!("{:.6}", r.summary.theta_amplitude.to_degrees()),
             format!("{:.6}", r.summary.psi_amplitude.to_degrees()),
@@ -94,6 +94,7 @@ fn style(law: Law) -> (RGBColor, &'static str) {
         Law::Tracking => (RGBColor(210, 40, 40), "best law (tracking)"),
         Law::TrackingMassError(_) => (RGBColor(230, 140, 20), "tracking, mass error"),
         Law::LineDamper => (RGBColor(40, 150, 60), "line damper"),
+        Law::AirDampingAt(_) => (RGBColor(120, 60, 180), "paper principle, calibrated"),
     }
 }
 

@@ -4,6 +4,8 @@ use ttas::control::{
     AirDamping, AllocationSettings, LineDamper, NoControl, PlantModel, TensionLaw, Tracking,
     TrackingGains,
 };
+use ttas::estimation::EstimatorSettings;
+use ttas::sensors::SensorSuite;
 use ttas::statics::TensionBounds;
 
 use ttas::crane::Crane;
@@ -11,7 +13,7 @@ use ttas::metrics::{SwingMeter, SwingSummary};
 use ttas::payload::Payload;
 use ttas::ship::VesselMotion;
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Sample, SimConfig, SimReport, StopReason};
+use ttas::simulation::{simulate, Sample, Sensing, SimConfig, SimReport, StopReason};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 use ttas::ship::Memo;
@@ -30,6 +32,69 @@ pub const MASS_ERRORS_PCT: [f64; 2] = [-20.0, 20.0];
 pub const IRREGULAR_HOIST_LENGTH: f64 = 1.2;
 /// Initial swing of the "swing" initial state \[deg\]: θ, ψ.
 pub const INITIAL_SWING_DEG: (f64, f64) = (5.0, 3.0);
+/// Seed of the `SensorSuite::typical` noise streams of the sensing study.
+pub const SENSOR_SEED: u64 = 1146;
+/// Process-noise density of the swing filter in the sensing study \[rad²/s³\] (measured:
+/// the estimate's rms angle error is smallest near it, see `docs/reproduction.md`).
+pub const PROCESS_NOISE: f64 = 1e-5;
+/// Loop latencies of the latency sweep \[controller samples of 20 ms\]: 0–200 ms.
+pub const LATENCY_SWEEP_SAMPLES: [u32; 11] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+/// Damping coefficients of the paper-principle sweep \[N·s/m\].
+pub const DAMPING_SWEEP: [f64; 12] = [
+    60.0, 120.0, 250.0, 500.0, 700.0, 1000.0, 1200.0, 1400.0, 1700.0, 2000.0, 2800.0, 4000.0,
+];
+
+/// What the law sees in a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Sensors {
+    /// The true state (`Sensing::perfect`): today's study.
+    Perfect,
+    /// `SensorSuite::typical(SENSOR_SEED)` through the estimator (`PROCESS_NOISE`).
+    Typical,
+}
+
+impl Sensors {
+    /// The JSON / CSV name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sensors::Perfect => "perfect",
+            Sensors::Typical => "typical",
+        }
+    }
+}
+
+/// How a run senses and how late its commands act (the study's default: perfect, 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Loop {
+    /// What the law sees.
+    pub sensors: Sensors,
+    /// Loop latency in controller samples.
+    pub latency_samples: u32,
+}
+
+impl Loop {
+    /// Perfect sensing, no latency: today's loop.
+    pub const PERFECT: Loop = Loop {
+        sensors: Sensors::Perfect,
+        latency_samples: 0,
+    };
+    /// Loop latency \[s\].
+    pub fn latency_s(self) -> f64 {
+        f64::from(self.latency_samples) * SAMPLE_PERIOD
+    }
+    /// A key suffix: empty for today's loop, e.g. `@typical_60ms` otherwise.
+    pub fn suffix(self) -> String {
+        if self == Loop::PERFECT {
+            String::new()
+        } else {
+            format!(
+                "@{}_{}ms",
+                self.sensors.name(),
+                self.latency_samples * (SAMPLE_PERIOD * 1000.0) as u32
+            )
+        }
+    }
+}
 
 /// The sea of a case.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,6 +188,8 @@ pub enum Law {
     TrackingMassError(f64),
     /// The naive per-line damper (only with `--with-line-damper`).
     LineDamper,
+    /// The paper's principle at another damping coefficient \[N·s/m\] (the calibration).
+    AirDampingAt(f64),
 }
 
 impl Law {
@@ -134,6 +201,7 @@ impl Law {
             Law::Tracking => "tracking".into(),
             Law::TrackingMassError(p) => format!("tracking_mass{p:+.0}pct"),
             Law::LineDamper => "line_damper".into(),
+            Law::AirDampingAt(c) => format!("air_damping_c{c:.0}"),
         }
     }
 
@@ -156,6 +224,7 @@ impl Law {
                     SAMPLE_PERIOD,
                 )?)
             }
+            Law::AirDampingAt(c) => Box::new(AirDamping::new(AllocationSettings::paper(), c)?),
             Law::LineDamper => Box::new(LineDamper::new(
                 LINE_DAMPER_PRETENSION,
                 DAMPING,
@@ -204,6 +273,8 @@ pub struct Run {
     pub case: Case,
     /// The law.
     pub law: Law,
+    /// Sensing and loop latency.
+    pub sensing: Loop,
     /// The law's `TensionLaw::name()`.
     pub law_name: &'static str,
     /// The three measures over the measured window.
@@ -223,6 +294,10 @@ impl Run {
     pub fn finished(&self) -> bool {
         self.report.stop == StopReason::Finished
     }
+    /// The lookup key of the run's law and loop (the law's key for today's loop).
+    pub fn key(&self) -> String {
+        self.law.key() + &self.sensing.suffix()
+    }
 }
 
 /// The study's model for a case (the irregular ship motion is passed in, built once).
@@ -238,10 +313,32 @@ fn model<S: ShipMotionSource<f64>>(
     ))
 }
 
-/// Runs one case under one law.
-pub fn run(
+/// The run's `SimConfig`: `SimConfig::paper`, with the sensing of `sensing` (the estimator's
+/// mass prior off by the law's own mass error, so that both start from the same wrong mass).
+fn sim_config(duration: f64, law: Law, sensing: Loop) -> Result<SimConfig<f64>, ttas::Error> {
+    let config = SimConfig::paper(duration)?.with_loop_latency(sensing.latency_s())?;
+    Ok(match sensing.sensors {
+        Sensors::Perfect => config,
+        Sensors::Typical => {
+            let prior = match law {
+                Law::TrackingMassError(p) => Payload::paper().with_mass_error_pct(p)?.mass(),
+                _ => Payload::<f64>::paper().mass(),
+            };
+            let settings = EstimatorSettings::paper()
+                .with_process_noise(PROCESS_NOISE)?
+                .with_mass_prior(prior, EstimatorSettings::<f64>::paper().mass_variance())?;
+            config.with_sensing(
+                Sensing::perfect().with_suite(SensorSuite::typical(SENSOR_SEED), settings),
+            )
+        }
+    })
+}
+
+/// Runs one case under one law with the given sensing and loop latency.
+pub fn run_with(
     case: Case,
     law: Law,
+    sensing: Loop,
     timing: &Timing,
     irregular: &VesselMotion<f64>,
 ) -> Result<Run, ttas::Error> {
@@ -252,7 +349,7 @@ pub fn run(
         Sea::Regular { .. } => (timing.regular_duration, timing.regular_from),
         Sea::Irregular => (timing.irregular_duration, timing.irregular_from),
     };
-    let config = SimConfig::paper(duration)?;
+    let config = sim_config(duration, law, sensing)?;
     let mut meter = SwingMeter::new();
     let mut rows = Vec::with_capacity((duration / SAMPLE_PERIOD) as usize + 2);
     // Sample times are k·0.02 s computed as a product; the half-sample slack keeps the sample at
@@ -298,6 +395,7 @@ pub fn run(
     Ok(Run {
         case,
         law,
+        sensing,
         law_name,
         summary,
         report,
