@@ -423,7 +423,12 @@ where
         config.bounds.t_min(),
         config.winch.tau(),
     )?;
-    sys.command = pipeline.command(law, T::zero(), &first, sys.model.ship().ship_motion(T::zero()));
+    sys.command = pipeline.command(
+        law,
+        T::zero(),
+        &first,
+        sys.model.ship().ship_motion(T::zero()),
+    );
     for i in 0..3 {
         y[TENSION + i] = sys.command[i];
     }

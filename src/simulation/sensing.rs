@@ -402,13 +402,8 @@ impl<T: Scalar> Estimating<T> {
                 next[i] = c[i] + (tensions[i] - c[i]) * decay;
             }
             tensions = next;
-            let input = SwingInput::new(
-                force,
-                estimate.mass,
-                self.gravity,
-                mru.acceleration,
-                hoist,
-            );
+            let input =
+                SwingInput::new(force, estimate.mass, self.gravity, mru.acceleration, hoist);
             let dt = if first { self.ts + lag } else { self.ts };
             first = false;
             filter.predict(dt, &input).ok()?;
@@ -424,7 +419,11 @@ impl<T: Scalar> Estimating<T> {
     /// The MRU's attitude and rates with the translation acceleration set so that the jib head
     /// accelerates as the MRU measured: the laws' kinematics then give `D̈` = the measurement
     /// (the MRU does not measure the angular accelerations; they are taken as zero).
-    fn ship_for_law(&self, mut ship: ShipMotion<T>, measured: nalgebra::Vector3<T>) -> ShipMotion<T> {
+    fn ship_for_law(
+        &self,
+        mut ship: ShipMotion<T>,
+        measured: nalgebra::Vector3<T>,
+    ) -> ShipMotion<T> {
         ship.translation = PointMotion::at_rest(nalgebra::Vector3::zeros());
         let rotational = ship
             .frame()

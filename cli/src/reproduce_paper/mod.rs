@@ -372,7 +372,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     );
 
-    let jobs: Vec<(Case, Law, Loop)> = jobs.into_iter().map(|(c, l)| (c, l, Loop::PERFECT)).collect();
+    let jobs: Vec<(Case, Law, Loop)> = jobs
+        .into_iter()
+        .map(|(c, l)| (c, l, Loop::PERFECT))
+        .collect();
     let extra = if cfg.sensing {
         sensing::phase_one(&cases)
     } else {

@@ -20,8 +20,8 @@ use ttas::ship::VesselMotion;
 
 use super::study::{self, Case, Initial, Law, Loop, Run, Sea, Sensors};
 use super::{
-    fmt3, output, pass, run_jobs, worst, Config, JsonConstraints, JsonIrregular,
-    JsonModelError, JsonRegular, JsonResult, Results,
+    fmt3, output, pass, run_jobs, worst, Config, JsonConstraints, JsonIrregular, JsonModelError,
+    JsonRegular, JsonResult, Results,
 };
 use crate::csv_out::write_table;
 use crate::error::CliError;
@@ -259,7 +259,13 @@ pub(crate) fn finish(
             .map(|&c| {
                 (
                     c,
-                    distance(reduction(base, &one, &case, Law::AirDampingAt(c), Loop::PERFECT)),
+                    distance(reduction(
+                        base,
+                        &one,
+                        &case,
+                        Law::AirDampingAt(c),
+                        Loop::PERFECT,
+                    )),
                 )
             })
             .filter(|(_, d)| d.is_finite())
@@ -438,7 +444,11 @@ fn print_sensing(
         TYPICAL_60.latency_s() * 1e3
     );
     let cal_head = calibrated.map_or(String::new(), |(c, _)| {
-        format!("| {:<21}| {:<21}", format!("air damping c={c:.0}"), "c cal., typical 60 ms")
+        format!(
+            "| {:<21}| {:<21}",
+            format!("air damping c={c:.0}"),
+            "c cal., typical 60 ms"
+        )
     });
     println!(
         "{:<22}| {:<21}| {:<21}| {:<21}| {:<21}{cal_head}",
@@ -461,8 +471,20 @@ fn print_sensing(
             reduction(base, more, case, Law::Tracking, margin_at),
         ];
         if let Some((c, _)) = calibrated {
-            cols.push(reduction(base, more, case, Law::AirDampingAt(c), Loop::PERFECT));
-            cols.push(reduction(base, more, case, Law::AirDampingAt(c), TYPICAL_60));
+            cols.push(reduction(
+                base,
+                more,
+                case,
+                Law::AirDampingAt(c),
+                Loop::PERFECT,
+            ));
+            cols.push(reduction(
+                base,
+                more,
+                case,
+                Law::AirDampingAt(c),
+                TYPICAL_60,
+            ));
         }
         let parts: Vec<String> = cols.into_iter().map(fmt3).collect();
         line.push_str(&parts.join(" |"));
@@ -499,7 +521,10 @@ fn print_sensing(
         "\nPaper principle (AirDamping), damping sweep, perfect sensing, from rest: θ / ψ / traj \
          reduction %, saturated samples %"
     );
-    let rest: Vec<&Case> = cases.iter().filter(|c| c.initial == Initial::Rest).collect();
+    let rest: Vec<&Case> = cases
+        .iter()
+        .filter(|c| c.initial == Initial::Rest)
+        .collect();
     print!("{:>8}", "c");
     for case in &rest {
         print!(" | {:^26}", case.label());
@@ -545,11 +570,21 @@ fn print_sensing(
     let mut mass_worst = (f64::INFINITY, String::new());
     for case in cases {
         for p in study::MASS_ERRORS_PCT {
-            let m = min3(reduction(base, more, case, Law::TrackingMassError(p), TYPICAL_60));
+            let m = min3(reduction(
+                base,
+                more,
+                case,
+                Law::TrackingMassError(p),
+                TYPICAL_60,
+            ));
             if !(m >= mass_worst.0) {
                 mass_worst = (
                     m,
-                    format!("{} from {}, mass {p:+.0} %", case.label(), case.initial.name()),
+                    format!(
+                        "{} from {}, mass {p:+.0} %",
+                        case.label(),
+                        case.initial.name()
+                    ),
                 );
             }
         }
@@ -570,7 +605,10 @@ fn print_sensing(
     let (_, all_at_margin, name_at_margin) =
         worst_case(base, more, cases, Law::Tracking, margin_at);
     let margin = worst(sweep_margin.chain([all_at_margin]));
-    let sensed_all = more.runs.iter().filter(|r| r.sensing.sensors == Sensors::Typical);
+    let sensed_all = more
+        .runs
+        .iter()
+        .filter(|r| r.sensing.sensors == Sensors::Typical);
     let all_c = constraints(sensed_all.clone());
     let controlled_hoist = worst(
         more.runs
@@ -755,7 +793,10 @@ fn draw_sweep(path: &Path, curves: &[(String, Vec<(f64, [f64; 3])>)]) -> DrawRes
         ("sans-serif", 20),
     )?;
     let panels = root.split_evenly((1, 3));
-    let (c0, c1) = (study::DAMPING_SWEEP[0], study::DAMPING_SWEEP[study::DAMPING_SWEEP.len() - 1]);
+    let (c0, c1) = (
+        study::DAMPING_SWEEP[0],
+        study::DAMPING_SWEEP[study::DAMPING_SWEEP.len() - 1],
+    );
     let lo = curves
         .iter()
         .flat_map(|(_, v)| v.iter().flat_map(|(_, r)| r.iter().copied()))
@@ -776,7 +817,11 @@ fn draw_sweep(path: &Path, curves: &[(String, Vec<(f64, [f64; 3])>)]) -> DrawRes
             .draw()?;
         let n = curves.len().max(2) - 1;
         for (i, (label, pts)) in curves.iter().enumerate() {
-            let colour = ramp((30.0, 90.0, 200.0), (220.0, 60.0, 30.0), i as f64 / n as f64);
+            let colour = ramp(
+                (30.0, 90.0, 200.0),
+                (220.0, 60.0, 30.0),
+                i as f64 / n as f64,
+            );
             chart
                 .draw_series(LineSeries::new(
                     pts.iter()

@@ -1,0 +1,66 @@
+//! Proves that a closed-loop run *with sensors* allocates nothing: `SensorSuite::typical`
+//! sampled at every controller sample, the estimator, the forecast across the loop latency,
+//! the latency ring and the law, under a counting global allocator (its own test binary with a
+//! single test, as `tests/swing_alloc.rs`).
+
+use ttas::control::{AllocationSettings, Tracking, TrackingGains};
+use ttas::crane::Crane;
+use ttas::estimation::EstimatorSettings;
+use ttas::metrics::SwingMeter;
+use ttas::payload::Payload;
+use ttas::sensors::SensorSuite;
+use ttas::ship::SineExcitation;
+use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel, SwingState};
+
+#[path = "common/counting_alloc.rs"]
+mod counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
+
+#[test]
+fn closed_loop_with_sensors_allocates_nothing() {
+    // The counter must see a real allocation, or the test could not fail.
+    let before = counting_alloc::count();
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(counting_alloc::count() > before && v.len() == 16);
+
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        SineExcitation::<f64>::paper_condition(1).unwrap(),
+    );
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    for latency in [0.0, 0.06] {
+        let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+        let sensing =
+            Sensing::perfect().with_suite(SensorSuite::typical(5), EstimatorSettings::paper());
+        let cfg = SimConfig::paper(5.0)
+            .unwrap()
+            .with_sensing(sensing)
+            .with_loop_latency(latency)
+            .unwrap();
+        let mut meter = SwingMeter::new();
+        let before = counting_alloc::count();
+        simulate(
+            &model,
+            &mut law,
+            SwingState::new(0.05, 0.03, 0.0, 0.0),
+            &cfg,
+            &mut |s: &Sample<f64>| {
+                meter.push(
+                    s.swing[0],
+                    s.swing[1],
+                    s.payload.x - s.jib_head.x,
+                    s.payload.y - s.jib_head.y,
+                );
+            },
+        )
+        .unwrap();
+        let n = counting_alloc::count() - before;
+        assert_eq!(n, 0, "latency {latency} s: {n} allocations");
+        assert!(meter.summary().unwrap().theta_amplitude.is_finite());
+    }
+}
