@@ -69,7 +69,9 @@ fn quick_study_json_shape_files_and_thread_independence() {
             "irregular",
             "model_error",
             "paper_principle",
-            "constraints"
+            "constraints",
+            "sensing",
+            "paper_principle_calibration"
         ])
     );
     assert_eq!(j["controller"], "tracking");
@@ -214,6 +216,59 @@ fn quick_study_json_shape_files_and_thread_independence() {
         assert!(svg.starts_with("<svg") && svg.contains("polyline"), "{f}");
     }
 
+    // The sensing block: the best law under typical sensors and 60 ms, in the same cases.
+    let se = &j["sensing"];
+    assert_eq!(
+        keys(se),
+        sorted(&[
+            "suite",
+            "seed",
+            "latency_s",
+            "process_noise",
+            "regular",
+            "irregular",
+            "model_error",
+            "latency_sweep",
+            "constraints"
+        ])
+    );
+    assert_eq!(se["suite"], "typical");
+    assert_eq!(se["latency_s"].as_f64(), Some(0.06));
+    assert_eq!(se["regular"].as_array().map(Vec::len), Some(2));
+    assert_eq!(se["irregular"].as_array().map(Vec::len), Some(2));
+    assert_eq!(keys(&se["model_error"]), keys(me));
+    let sweep = se["latency_sweep"].as_array().expect("latency_sweep");
+    assert_eq!(sweep.len(), 11);
+    for (k, p) in sweep.iter().enumerate() {
+        assert!((num(p, "latency_s") - 0.02 * k as f64).abs() < 1e-12);
+        assert!(num(p, "worst_theta_reduction_pct") <= 100.0);
+    }
+    let sc = &se["constraints"];
+    assert!(num(sc, "min_tagline_tension_n") >= 5.0 - 1e-9);
+    assert!(num(sc, "max_tagline_tension_n") <= 150.0 + 1e-9);
+    // The calibration: a swept damping, the paper's figures, both sensings.
+    let cal = &j["paper_principle_calibration"];
+    let swept: Vec<f64> = cal["sweep"]
+        .as_array()
+        .expect("sweep")
+        .iter()
+        .map(|p| num(p, "damping_n_s_per_m"))
+        .collect();
+    assert_eq!(swept.len(), 12);
+    assert!(swept.contains(&num(cal, "calibrated_damping_n_s_per_m")));
+    assert_eq!(cal["paper_irregular_pct"], serde_json::json!([63.0, 82.0, 92.0]));
+    for part in ["perfect", "typical_60ms"] {
+        assert_eq!(cal[part]["regular"].as_array().map(Vec::len), Some(2), "{part}");
+    }
+    for f in [
+        "summary.csv",
+        "damping_sweep.csv",
+        "latency_sweep.csv",
+        "fig_damping_sweep.svg",
+    ] {
+        assert!(out.join("sensing").join(f).is_file(), "sensing/{f}");
+    }
+
     // The printed table and target lines.
     assert!(stdout.contains("63.0") && stdout.contains("82.0") && stdout.contains("92.0"));
     assert!(stdout.contains("seed 1146"));
@@ -222,7 +277,7 @@ fn quick_study_json_shape_files_and_thread_independence() {
             .lines()
             .filter(|l| l.trim_start().starts_with("PASS") || l.trim_start().starts_with("FAIL"))
             .count(),
-        7
+        7 + 9
     );
 
     // One thread gives the same result, to the bit (runs are independent).

@@ -672,3 +672,59 @@ fn scenario_defaults_are_the_library_presets() {
         }
     }
 }
+
+#[test]
+fn sensors_table_is_checked_key_by_key() {
+    let with = |table: &str| format!("{BASE}\n[sensors]\n{table}\n");
+    assert_bad_input(
+        "sensors_unknown",
+        &with("suite = \"typical\"\nbogus = 1"),
+        &["bogus"],
+    );
+    assert_bad_input(
+        "sensors_latency",
+        &with("suite = \"typical\"\nlatency_s = 0.05"),
+        &["sensors.latency_s"],
+    );
+    assert_bad_input(
+        "sensors_latency_long",
+        &with("latency_s = 1.0"),
+        &["sensors.latency_s", "[0, 0.32]"],
+    );
+    assert_bad_input(
+        "sensors_perfect_seed",
+        &with("seed = 3"),
+        &["sensors.seed", "typical"],
+    );
+    assert_bad_input(
+        "sensors_mass_prior",
+        &with("suite = \"typical\"\nmass_prior_error_pct = -100"),
+        &["sensors.mass_prior_error_pct"],
+    );
+    assert_bad_input(
+        "sensors_suite",
+        &with("suite = \"great\""),
+        &["suite"],
+    );
+}
+
+#[test]
+fn sensors_change_the_run_and_perfect_is_the_default() {
+    let dir = scratch("sensors_runs");
+    let mut texts = Vec::new();
+    for (name, table) in [
+        ("default", ""),
+        ("perfect", "[sensors]\nsuite = \"perfect\"\nlatency_s = 0.0\n"),
+        ("typical", "[sensors]\nsuite = \"typical\"\nseed = 4\nlatency_s = 0.06\n"),
+    ] {
+        let scenario = dir.join(format!("{name}.toml"));
+        std::fs::write(&scenario, format!("{BASE}\n{table}")).unwrap();
+        let out = dir.join(format!("{name}.csv"));
+        let o = run_scenario(&scenario, &out, &["--quiet"]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        texts.push(std::fs::read_to_string(&out).unwrap());
+    }
+    assert_eq!(texts[0], texts[1], "explicit perfect sensing is the default, byte for byte");
+    assert_ne!(texts[0], texts[2], "typical sensors change the run");
+    let _ = std::fs::remove_dir_all(&dir);
+}

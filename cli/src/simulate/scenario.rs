@@ -16,7 +16,9 @@ use ttas::crane::{Crane, CraneGeometry};
 use ttas::payload::Payload;
 use ttas::ship::SineExcitation;
 use ttas::ship::{RecordedMotion, VesselMotion};
-use ttas::simulation::{Integrator, SimConfig};
+use ttas::estimation::EstimatorSettings;
+use ttas::sensors::SensorSuite;
+use ttas::simulation::{Integrator, Sensing, SimConfig};
 use ttas::statics::TensionBounds;
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
 use ttas::waves::{
@@ -63,6 +65,41 @@ pub struct Scenario {
     /// Output sampling.
     #[serde(default)]
     pub output: OutputSection,
+    /// What the law sees: perfect sensing (default) or a sensor suite through the estimator,
+    /// and the loop latency.
+    #[serde(default)]
+    pub sensors: SensorsSection,
+}
+
+/// `[sensors]`: every field defaults on its own (perfect sensing, no latency: the plain loop).
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorsSection {
+    /// `perfect` (default: the law sees the true state) or `typical`
+    /// (`SensorSuite::typical` through the estimator).
+    pub suite: Option<SuiteKind>,
+    /// Noise seed of the typical suite (default 1).
+    pub seed: Option<u64>,
+    /// Loop latency \[s\]: a whole number of controller periods, at most 16 (default 0).
+    pub latency_s: Option<f64>,
+    /// Fit the rope-angle sensor (typical suite; default true).
+    pub rope_angle: Option<bool>,
+    /// The estimator's initial payload mass off by this percentage (default 0).
+    pub mass_prior_error_pct: Option<f64>,
+    /// Process-noise density of the swing filter \[rad²/s³\] (default: the library's).
+    pub process_noise: Option<f64>,
+    /// Hand the estimated mass to the law (default true).
+    pub mass_feedback: Option<bool>,
+}
+
+/// `sensors.suite`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum SuiteKind {
+    #[default]
+    Perfect,
+    Typical,
 }
 
 /// `[simulation]`.
@@ -623,6 +660,9 @@ pub fn build(
         }
     }
 
+    // [sensors]: perfect sensing and no latency unless given.
+    config = sensing(&s.sensors, &params, src, config)?;
+
     // [output]
     let output_every = match s.output.rate_hz {
         None => 1,
@@ -744,6 +784,64 @@ pub fn build(
         speed_limit,
         ship_text,
     })
+}
+
+/// `[sensors]` into the run settings.
+fn sensing(
+    se: &SensorsSection,
+    payload: &Payload<f64>,
+    src: &Source<'_>,
+    config: SimConfig<f64>,
+) -> Result<SimConfig<f64>, InputError> {
+    let sk = pe(src, "sensors", &[]);
+    let kind = se.suite.unwrap_or_default();
+    if kind == SuiteKind::Perfect {
+        let only_typical = [
+            ("seed", se.seed.is_some()),
+            ("rope_angle", se.rope_angle.is_some()),
+            ("mass_prior_error_pct", se.mass_prior_error_pct.is_some()),
+            ("process_noise", se.process_noise.is_some()),
+            ("mass_feedback", se.mass_feedback.is_some()),
+        ];
+        if let Some((key, _)) = only_typical.iter().find(|(_, set)| *set) {
+            return Err(src.at(
+                &format!("sensors.{key}"),
+                format!(
+                    "`{key}` applies to suite = \"typical\", but the sensing is perfect (the \
+                     default suite)"
+                ),
+            ));
+        }
+    }
+    let mut config = config;
+    if kind == SuiteKind::Typical {
+        let mut suite = SensorSuite::typical(se.seed.unwrap_or(1));
+        if !se.rope_angle.unwrap_or(true) {
+            suite = suite.without_rope_angle();
+        }
+        let paper = EstimatorSettings::<f64>::paper();
+        let prior = payload
+            .with_mass_error_pct(se.mass_prior_error_pct.unwrap_or(0.0))
+            .map_err(pe(
+                src,
+                "sensors",
+                &[("mass", "mass_prior_error_pct"), ("mass_error_pct", "mass_prior_error_pct")],
+            ))?
+            .mass();
+        let settings = paper
+            .with_mass_prior(prior, paper.mass_variance())
+            .and_then(|s| s.with_gravity(payload.gravity()))
+            .and_then(|s| s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise())))
+            .map_err(&sk)?;
+        config = config.with_sensing(
+            Sensing::perfect()
+                .with_suite(suite, settings)
+                .with_mass_feedback(se.mass_feedback.unwrap_or(true)),
+        );
+    }
+    config
+        .with_loop_latency(se.latency_s.unwrap_or(0.0))
+        .map_err(pe(src, "sensors", &[("loop_latency", "latency_s")]))
 }
 
 fn resolve(base: &Path, path: &str) -> PathBuf {
