@@ -141,14 +141,15 @@ impl<T: Scalar> Default for Sensing<T> {
 /// The loop latency \[s\] as a whole number of samples of period `ts`.
 ///
 /// # Errors
-/// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-6 of a whole
+/// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-4 sample of a whole
 /// number of samples and at most [`MAX_LOOP_LATENCY_SAMPLES`] samples.
 pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
     let l = check::non_negative("loop_latency", latency)?;
-    let n = to_f64(l / ts);
+    // In `T` (its `round`/`abs` work without `std`); the ratio's float type is the run's.
+    let n = l / ts;
     let whole = n.round();
     let max = MAX_LOOP_LATENCY_SAMPLES as f64;
-    if !(whole <= max) {
+    if !(to_f64(whole) <= max) {
         return Err(ParamError::OutOfRange {
             field: "loop_latency",
             value: to_f64(l),
@@ -156,7 +157,7 @@ pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
             max: max * to_f64(ts),
         });
     }
-    if !((n - whole).abs() <= 1e-6) {
+    if !(to_f64((n - whole).abs()) <= 1e-4) {
         return Err(ParamError::Inconsistent {
             field: "loop_latency",
             value: to_f64(l),
@@ -164,7 +165,7 @@ pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
             other_value: to_f64(ts),
         });
     }
-    Ok(whole as usize)
+    Ok(to_f64(whole) as usize)
 }
 
 /// The estimating part of a run's pipeline.
@@ -431,5 +432,55 @@ impl<T: Scalar> Estimating<T> {
             .acceleration;
         ship.translation.acceleration = measured - rotational;
         ship
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::Crane;
+    use crate::payload::Payload;
+    use crate::ship::SineExcitation;
+    use crate::swing::HoistProfile;
+
+    #[test]
+    fn latency_in_whole_samples_for_f32_and_f64() {
+        assert_eq!(latency_samples(0.06_f64, 0.02), Ok(3));
+        assert_eq!(latency_samples(0.06_f32, 0.02), Ok(3));
+        // 16 samples: the f32 ratio is off by a few ulps (~1e-6), inside the 1e-4 slack.
+        assert_eq!(
+            latency_samples(0.32_f32, 0.02),
+            Ok(MAX_LOOP_LATENCY_SAMPLES)
+        );
+        assert_eq!(latency_samples(0.0_f32, 0.02), Ok(0));
+        assert!(latency_samples(0.05_f32, 0.02).is_err());
+        assert!(latency_samples(0.34_f64, 0.02).is_err());
+        assert!(latency_samples(f32::NAN, 0.02).is_err());
+    }
+
+    /// The ship motion handed to the law makes the law's own kinematics give the MRU's
+    /// jib-head acceleration (the MRU does not measure angular accelerations).
+    #[test]
+    fn the_laws_kinematics_see_the_measured_jib_head_acceleration() {
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            SineExcitation::paper_condition(3).unwrap(),
+        );
+        let hold = [5.0; 3];
+        let sensing =
+            Sensing::perfect().with_suite(SensorSuite::typical(2), EstimatorSettings::paper());
+        let p = Pipeline::new(&model, &sensing, 0, 0.02, hold, 0.1).unwrap();
+        let est = p.estimating.as_ref().unwrap();
+        let mut ship = ShipMotion::<f64>::at_rest();
+        ship.angle = nalgebra::Vector3::new(0.04, -0.06, 0.0);
+        ship.angle_rate = nalgebra::Vector3::new(0.2, 0.1, 0.0);
+        let measured = nalgebra::Vector3::new(0.3, -0.2, 0.05);
+        let for_law = est.ship_for_law(ship, measured);
+        let d_acc = model.crane().kinematics(&for_law).jib_head.acceleration;
+        // One rigid-body evaluation each way: rounding only.
+        assert!((d_acc - measured).norm() < 1e-12, "{d_acc:?}");
+        assert_eq!(for_law.angle, ship.angle);
     }
 }
