@@ -256,9 +256,16 @@ fn quick_study_json_shape_files_and_thread_independence() {
         .collect();
     assert_eq!(swept.len(), 12);
     assert!(swept.contains(&num(cal, "calibrated_damping_n_s_per_m")));
-    assert_eq!(cal["paper_irregular_pct"], serde_json::json!([63.0, 82.0, 92.0]));
+    assert_eq!(
+        cal["paper_irregular_pct"],
+        serde_json::json!([63.0, 82.0, 92.0])
+    );
     for part in ["perfect", "typical_60ms"] {
-        assert_eq!(cal[part]["regular"].as_array().map(Vec::len), Some(2), "{part}");
+        assert_eq!(
+            cal[part]["regular"].as_array().map(Vec::len),
+            Some(2),
+            "{part}"
+        );
     }
     for f in [
         "summary.csv",

@@ -701,11 +701,7 @@ fn sensors_table_is_checked_key_by_key() {
         &with("suite = \"typical\"\nmass_prior_error_pct = -100"),
         &["sensors.mass_prior_error_pct"],
     );
-    assert_bad_input(
-        "sensors_suite",
-        &with("suite = \"great\""),
-        &["suite"],
-    );
+    assert_bad_input("sensors_suite", &with("suite = \"great\""), &["suite"]);
 }
 
 #[test]
@@ -714,8 +710,14 @@ fn sensors_change_the_run_and_perfect_is_the_default() {
     let mut texts = Vec::new();
     for (name, table) in [
         ("default", ""),
-        ("perfect", "[sensors]\nsuite = \"perfect\"\nlatency_s = 0.0\n"),
-        ("typical", "[sensors]\nsuite = \"typical\"\nseed = 4\nlatency_s = 0.06\n"),
+        (
+            "perfect",
+            "[sensors]\nsuite = \"perfect\"\nlatency_s = 0.0\n",
+        ),
+        (
+            "typical",
+            "[sensors]\nsuite = \"typical\"\nseed = 4\nlatency_s = 0.06\n",
+        ),
     ] {
         let scenario = dir.join(format!("{name}.toml"));
         std::fs::write(&scenario, format!("{BASE}\n{table}")).unwrap();
@@ -724,7 +726,10 @@ fn sensors_change_the_run_and_perfect_is_the_default() {
         assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
         texts.push(std::fs::read_to_string(&out).unwrap());
     }
-    assert_eq!(texts[0], texts[1], "explicit perfect sensing is the default, byte for byte");
+    assert_eq!(
+        texts[0], texts[1],
+        "explicit perfect sensing is the default, byte for byte"
+    );
     assert_ne!(texts[0], texts[2], "typical sensors change the run");
     let _ = std::fs::remove_dir_all(&dir);
 }

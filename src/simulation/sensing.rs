@@ -143,6 +143,7 @@ impl<T: Scalar> Default for Sensing<T> {
 /// # Errors
 /// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-4 sample of a whole
 /// number of samples and at most [`MAX_LOOP_LATENCY_SAMPLES`] samples.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= max)` is also true for NaN
 pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
     let l = check::non_negative("loop_latency", latency)?;
     // In `T` (its `round`/`abs` work without `std`); the ratio's float type is the run's.

@@ -12,6 +12,9 @@
 //! The runs of today's study are not touched: these are further runs, their files in
 //! `--out/sensing/`, their JSON in the `sensing` and `paper_principle_calibration` blocks.
 
+// `!(x >= worst)` is deliberate: true for NaN, so that a missing measure becomes the worst.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -32,6 +35,9 @@ const TYPICAL_60: Loop = Loop {
     sensors: Sensors::Typical,
     latency_samples: 3,
 };
+/// One case's reductions `[θ, ψ, trajectory]` against the damping: label and points.
+type Curve = (String, Vec<(f64, [f64; 3])>);
+
 /// The paper's irregular-sea reductions (θ, ψ, trajectory) \[%\].
 const PAPER: [f64; 3] = [63.0, 82.0, 92.0];
 /// Tension bounds and hoist floor of the targets \[N\].
@@ -731,7 +737,7 @@ fn write_sensing_files(
         &sweep_csv,
         "damping_n_s_per_m,case,theta_reduction_pct,psi_reduction_pct,trajectory_reduction_pct,\
 saturated_pct,min_tagline_tension_n,max_tagline_tension_n,min_hoist_tension_n,finished",
-        rows.into_iter(),
+        rows,
     )?;
     let lat_csv = dir.join("latency_sweep.csv");
     let mut rows = Vec::new();
@@ -752,10 +758,10 @@ saturated_pct,min_tagline_tension_n,max_tagline_tension_n,min_hoist_tension_n,fi
     write_table(
         &lat_csv,
         "latency_ms,case,theta_reduction_pct,psi_reduction_pct,trajectory_reduction_pct",
-        rows.into_iter(),
+        rows,
     )?;
     let fig = dir.join("fig_damping_sweep.svg");
-    let curves: Vec<(String, Vec<(f64, [f64; 3])>)> = rest
+    let curves: Vec<Curve> = rest
         .iter()
         .map(|case| {
             (
@@ -785,7 +791,7 @@ saturated_pct,min_tagline_tension_n,max_tagline_tension_n,min_hoist_tension_n,fi
 
 /// Reduction against c (log axis), one line per case, one panel per measure; the paper's
 /// irregular-sea figure as a dashed line.
-fn draw_sweep(path: &Path, curves: &[(String, Vec<(f64, [f64; 3])>)]) -> DrawResult {
+fn draw_sweep(path: &Path, curves: &[Curve]) -> DrawResult {
     let root = SVGBackend::new(path, (1500, 520)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(

@@ -13,11 +13,11 @@ use ttas::control::{
 };
 use ttas::crane::{ChainOrder, CraneConfig};
 use ttas::crane::{Crane, CraneGeometry};
+use ttas::estimation::EstimatorSettings;
 use ttas::payload::Payload;
+use ttas::sensors::SensorSuite;
 use ttas::ship::SineExcitation;
 use ttas::ship::{RecordedMotion, VesselMotion};
-use ttas::estimation::EstimatorSettings;
-use ttas::sensors::SensorSuite;
 use ttas::simulation::{Integrator, Sensing, SimConfig};
 use ttas::statics::TensionBounds;
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
@@ -825,7 +825,10 @@ fn sensing(
             .map_err(pe(
                 src,
                 "sensors",
-                &[("mass", "mass_prior_error_pct"), ("mass_error_pct", "mass_prior_error_pct")],
+                &[
+                    ("mass", "mass_prior_error_pct"),
+                    ("mass_error_pct", "mass_prior_error_pct"),
+                ],
             ))?
             .mass();
         let settings = paper
