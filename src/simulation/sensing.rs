@@ -72,7 +72,8 @@ const RING: usize = MAX_LOOP_LATENCY_SAMPLES + 1;
 /// use ttas::sensors::SensorSuite;
 /// use ttas::simulation::Sensing;
 /// assert!(Sensing::<f64>::perfect().suite().is_none());
-/// let s = Sensing::perfect().with_suite(SensorSuite::typical(7), EstimatorSettings::paper());
+/// let s = Sensing::<f64>::perfect()
+///     .with_suite(SensorSuite::typical(7), EstimatorSettings::paper());
 /// assert!(s.suite().is_some() && s.mass_feedback());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
