@@ -291,6 +291,18 @@ fn run_scenario(
         1.0 / built.config.sample_period(),
         built.output_every
     );
+    let sensing = built.config.sensing();
+    if sensing.suite().is_some() || built.config.loop_latency() > 0.0 {
+        eprintln!(
+            "  sensors: {}; loop latency {} ms",
+            if sensing.suite().is_some() {
+                "a sensor suite through the estimator"
+            } else {
+                "perfect (the true state)"
+            },
+            built.config.loop_latency() * 1e3
+        );
+    }
 
     let Built {
         model,
