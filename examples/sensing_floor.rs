@@ -113,3 +113,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    /// `cargo test --examples` runs the example once.
+    #[test]
+    fn runs() {
+        super::main().expect("the example runs");
+    }
+}
