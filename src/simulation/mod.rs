@@ -10,7 +10,9 @@
 //!
 //! The parts have a home each: the loop and its settings here, the events in `events.rs`
 //! ([`SwingEvent`]), the report and the error in `report.rs` ([`SimReport`], [`StopReason`],
-//! [`SimError`]), the perfect-sensor measurement on the measurement type
+//! [`SimError`]), what the law sees and how late its command acts in `sensing.rs` ([`Sensing`],
+//! [`SimConfig::with_loop_latency`]: perfect sensing and no latency by default), the
+//! perfect-sensor measurement on the measurement type
 //! ([`crate::control::Measurement::perfect`]) and the statics margin of a
 //! swinging state in the statics ([`margin_while_swinging`]).
 //!

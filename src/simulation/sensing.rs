@@ -2,15 +2,22 @@
 //! between the plant and the [`TensionLaw`].
 //!
 //! ```text
-//! every controller sample t_k:
+//! every controller sample t_k  (d = n·T_s the loop latency, c_j the commands in flight):
 //!   truth     = Truth(t_k, ship, q, lengths, rates, [F_R, T1, T2, T3])    (the plant)
 //!   readings  = suite.sample(t_k, truth)                 crate::sensors (noise, rates, latency)
-//!   estimate  = estimator.update(readings @ t_k + d)     crate::estimation: fix, swing EKF, mass
-//!               (propagated across the sensors' latencies *and* the loop latency d)
-//!   m         = estimator.measurement(estimate, readings), ship carried to t_k + d
+//!   estimate  = estimator.update(readings)               crate::estimation: fix, swing EKF, mass
+//!   x̂(t_k+d)  = the filter's state carried over [t_k, t_k + d] by the swing model with
+//!               A = f/m̂ − g z0 − D̈,  f = Σ T̄_i e_i,  T̄_i the mean over each sample of the
+//!               winch lag  T_i → c_j,i  (T_i(t_k) from the load cells, brought forward from
+//!               their time stamp through the commands that acted since)
+//!   m         = estimator.measurement(estimate, readings) with x̂(t_k+d), the MRU's attitude
+//!               carried to t_k + d and its D̈
 //!   command_k = law.command(m)                           (law.set_mass_estimate(m̂) first)
-//!   applied on [t_k+n, t_k+n+1):  command_k,  n = d / T_s                (the loop latency)
+//!   applied on [t_k+n, t_k+n+1):  command_k                                (the loop latency)
 //! ```
+//!
+//! This is a Smith-predictor-like forecast: the law acts on the state its command will meet.
+//! The winch rate limit and the tagline directions' change over the horizon are not modelled.
 //!
 //! [`Sensing::perfect`] (the default of [`super::SimConfig`]) is the plant's own state: the law
 //! gets [`Measurement::from_output`] of the true state (rates included), no filter runs, and
@@ -261,7 +268,7 @@ impl<T: Scalar> Pipeline<T> {
         let delay = self.delay;
         let mut in_flight = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
         let mut applied = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
-        if self.primed {
+        if self.primed && self.estimating.is_some() {
             for (j, c) in in_flight.iter_mut().take(delay).enumerate() {
                 *c = self.ring[(self.write + RING - delay + j) % RING];
             }
