@@ -472,7 +472,7 @@ fn print_table(cfg: &Config, cases: &[Case], res: &Results) {
         "{:<22}| {:<21}| {:<21}| {:<21}| {:<21}| {:<21}",
         "",
         "without control",
-        "paper principle",
+        "paper princ. c=60 *",
         "best law (tracking)",
         "tracking, mass −20 %",
         "tracking, mass +20 %"
@@ -528,6 +528,10 @@ fn print_table(cfg: &Config, cases: &[Case], res: &Results) {
         }
         println!("{line}");
     }
+    println!(
+        "* AirDamping at c = 60 N·s/m: a gain the paper does not give, uncalibrated (the damping \
+         sweep and the calibrated law follow the sensing study)"
+    );
 
     let irr: Vec<&Case> = cases.iter().filter(|c| c.sea == Sea::Irregular).collect();
     if !irr.is_empty() {
@@ -543,7 +547,7 @@ fn print_table(cfg: &Config, cases: &[Case], res: &Results) {
         );
         for case in &irr {
             for (law, name) in [
-                (Law::AirDamping, "paper principle (AirDamping)"),
+                (Law::AirDamping, "paper principle, c=60 (uncal.)"),
                 (Law::Tracking, "best law (Tracking)"),
             ] {
                 println!(

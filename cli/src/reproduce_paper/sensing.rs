@@ -790,7 +790,8 @@ saturated_pct,min_tagline_tension_n,max_tagline_tension_n,min_hoist_tension_n,fi
 }
 
 /// Reduction against c (log axis), one line per case, one panel per measure; the paper's
-/// irregular-sea figure as a dashed line.
+/// irregular-sea figure as a dashed line. The axis ends at −105 %: larger growths (the unstable
+/// high-gain end) are drawn on its edge.
 fn draw_sweep(path: &Path, curves: &[Curve]) -> DrawResult {
     let root = SVGBackend::new(path, (1500, 520)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -808,7 +809,7 @@ fn draw_sweep(path: &Path, curves: &[Curve]) -> DrawResult {
         .flat_map(|(_, v)| v.iter().flat_map(|(_, r)| r.iter().copied()))
         .filter(|x| x.is_finite())
         .fold(0.0_f64, f64::min)
-        .max(-300.0)
+        .max(-100.0)
         - 5.0;
     for (k, (panel, name)) in panels.iter().zip(["θ", "ψ", "trajectory"]).enumerate() {
         let mut chart = ChartBuilder::on(panel)
