@@ -19,6 +19,11 @@
 //! reduction          = 100·(1 − with / without control)   [%], positive = smaller
 //! ```
 //!
+//! Then, unless `--no-sensing`: the best law under `SensorSuite::typical` with a 60 ms loop
+//! latency, with its mass ±20 % off, a latency sweep of its worst case, and the paper
+//! principle's damping swept and calibrated (`sensing.rs`; JSON blocks `sensing`,
+//! `paper_principle_calibration`; files in `--out/sensing/`).
+//!
 //! Prints one table (both laws side by side per case, and the irregular sea against the paper's
 //! 63 / 82 / 92 %), PASS/FAIL per issue-6 target, and writes into `--out` (default
 //! `out/reproduce_paper`): `summary.csv`, `series/*.csv`, `fig10_*.svg`, `fig_trajectories_*.svg`.
@@ -48,8 +53,11 @@ use study::{Case, Initial, Law, Loop, Run, Sea, Timing};
     long_about = "The study of Sun et al. 2022 §5 (regular Conditions 1-3 x l in {0.6, 1.2, 1.8} m \
 and an irregular sea; no control, paper principle, best law, best law with +-20 % mass error): \
 a table against the paper's 63/82/92 %, PASS/FAIL per issue-6 target, CSVs and SVGs in --out, \
-and with --json the machine-readable result. Runs are independent and deterministic: the \
-results do not depend on --threads."
+and with --json the machine-readable result. Then the best law under typical sensors with a \
+60 ms loop latency (exact and +-20 % mass, a latency sweep of the worst case) and the paper \
+principle's damping swept and calibrated against the paper's figures (--no-sensing skips \
+these; files in --out/sensing/). Runs are independent and deterministic: the results do not \
+depend on --threads."
 )]
 pub struct Args {
     /// Output folder.
