@@ -22,10 +22,12 @@
 //! Nothing here allocates: the observer receives each [`Sample`] by reference.
 
 mod events;
+mod plant;
 mod report;
 mod sensing;
 
 pub use events::SwingEvent;
+pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 pub use sensing::{Sensing, MAX_LOOP_LATENCY_SAMPLES};
 
