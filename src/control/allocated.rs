@@ -275,6 +275,11 @@ impl<T: Scalar> TensionLaw<T> for AirDamping<T> {
     fn name(&self) -> &'static str {
         "air damping (paper principle)"
     }
+    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        let mut law = *self;
+        Some(law.command(m))
+    }
     fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
         let est = self.settings.estimate(m);
         let f_des = -est.rel_vel * self.damping;

@@ -19,6 +19,11 @@ impl<T: Scalar> TensionLaw<T> for NoControl {
     fn name(&self) -> &'static str {
         "none"
     }
+    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        let mut law = *self;
+        Some(law.command(m))
+    }
     fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
         [T::zero(); 3]
     }
@@ -56,6 +61,11 @@ impl<T: Scalar> ConstantPretension<T> {
 impl<T: Scalar> TensionLaw<T> for ConstantPretension<T> {
     fn name(&self) -> &'static str {
         "constant pretension"
+    }
+    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        let mut law = *self;
+        Some(law.command(m))
     }
     fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
         [self.tension; 3]
@@ -110,6 +120,11 @@ impl<T: Scalar> LineDamper<T> {
 impl<T: Scalar> TensionLaw<T> for LineDamper<T> {
     fn name(&self) -> &'static str {
         "line damper"
+    }
+    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        let mut law = *self;
+        Some(law.command(m))
     }
     fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
         let l = &m.lines;

@@ -173,6 +173,34 @@ pub trait TensionLaw<T: Scalar> {
     fn command(&mut self, m: &Measurement<T>) -> [T; 3];
     /// Forgets any internal state (start of a new run).
     fn reset(&mut self) {}
+    /// The command as a function of this measurement alone, for a law without memory: what
+    /// the closed loop's continuous evaluation calls inside the right-hand side
+    /// ([`crate::simulation::LawEvaluation::Continuous`]), at every stage of every step,
+    /// trial steps included.
+    ///
+    /// `None` (the default) declares that the law keeps state between samples (a filter, an
+    /// integrator, a lead on the previous command, as [`Tracking`]): such a law has no
+    /// meaning evaluated at arbitrary, non-monotone trial instants, and a continuous run
+    /// refuses it with [`crate::simulation::SimError::NotMemoryless`]. A law that returns
+    /// `Some` must return the same value as [`TensionLaw::command`] would for the same
+    /// measurement, and must not read `m.lines[i].acceleration` (zero in continuous
+    /// evaluation: `L̈_i` depends on the tensions being decided).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, ConstantPretension, Measurement, TensionLaw};
+    /// use ttas::control::{Tracking, TrackingGains};
+    /// let law = ConstantPretension::new(20.0_f64)?;
+    /// assert_eq!(law.memoryless_command(&Measurement::at_rest(1.2)), Some([20.0; 3]));
+    /// let gains = TrackingGains::default_for(0.1, 0.02)?;
+    /// let tracking = Tracking::new(AllocationSettings::<f64>::paper(), gains, 0.02)?;
+    /// assert_eq!(tracking.memoryless_command(&Measurement::at_rest(1.2)), None);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        let _ = m;
+        None
+    }
 }
 
 impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
@@ -184,6 +212,9 @@ impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
     }
     fn reset(&mut self) {
         (**self).reset();
+    }
+    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
+        (**self).memoryless_command(m)
     }
 }
 

@@ -174,6 +174,39 @@ impl<T: Scalar> MountedCrane<T> {
         (d, self.offsets.map(|o| r * o))
     }
 
+    /// [`MountedCrane::jib_head_and_exit_offsets`] with the offsets' rates `d(Q_i − D)/dt`
+    /// (inertial axes): `ω × R(q_i − d)`, plus `R(q̇_i − ḋ)` when the crane slews or luffs. What
+    /// a right-hand side needs for the tagline length rates
+    /// `L̇_i = e_i·(d(Q_i − D)/dt − (Ṗ − Ḋ))`, without the exits' absolute motion.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::crane::{Crane, MountedCrane};
+    /// use ttas::ship::ShipMotion;
+    /// let mounted = MountedCrane::new(Crane::<f64>::paper()).unwrap();
+    /// let ship = ShipMotion::sine_xy(0.05, 0.1, 1.0, 0.3);
+    /// let (d, exits) = mounted.kinematics(&ship);
+    /// let (_, _, rates) = mounted.jib_head_exit_offsets_and_rates(&ship.frame());
+    /// for (q, r) in exits.iter().zip(&rates) {
+    ///     assert!((q.velocity - d.velocity - r).norm() < 1e-14);
+    /// }
+    /// ```
+    #[inline(always)]
+    #[must_use]
+    pub fn jib_head_exit_offsets_and_rates(
+        &self,
+        ship: &FrameMotion<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3], [Vector3<T>; 3]) {
+        let (d, offsets) = self.jib_head_and_exit_offsets(ship);
+        let mut rates = offsets.map(|o| ship.omega.cross(&o));
+        if self.moving {
+            for (k, rate) in rates.iter_mut().enumerate() {
+                *rate += ship.rotation * (self.points[k + 1].velocity - self.points[0].velocity);
+            }
+        }
+        (d, offsets, rates)
+    }
+
     /// Inertial position, velocity and acceleration of D, F, N, S for a ship motion, as the
     /// rows of a [`CranePoints`]: the same quantities as [`MountedCrane::kinematics`] (equal to
     /// rounding, `tests/frames.rs`), computed with the four points side by side.

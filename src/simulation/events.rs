@@ -164,8 +164,8 @@ impl<T: Scalar> EventCounter<T> {
     }
 }
 
-impl<T: Scalar> Observer<T, 7> for EventCounter<T> {
-    fn event(&mut self, index: usize, t: T, _y: &WinchState<T>) {
+impl<T: Scalar, const N: usize> Observer<T, N> for EventCounter<T> {
+    fn event(&mut self, index: usize, t: T, _y: &nalgebra::SVector<T, N>) {
         if let Some(SwingEvent::SpeedLimit { line }) = SwingEvent::from_index(index) {
             self.speed += 1;
             if self.first.is_none() {

@@ -19,9 +19,11 @@
 //!
 //! Nothing here allocates: the observer receives each [`Sample`] by reference.
 
+mod continuous;
 mod events;
 mod report;
 
+pub use continuous::ContinuousLaw;
 pub use events::SwingEvent;
 pub use report::{SimError, SimReport, StopReason};
 
@@ -84,6 +86,8 @@ pub struct SimConfig<T: Scalar> {
     slack_threshold: T,
     min_cos_psi: T,
     speed_limit: T,
+    actuators: Actuators,
+    law_evaluation: LawEvaluation,
 }
 
 impl<T: Scalar> SimConfig<T> {
@@ -119,6 +123,8 @@ impl<T: Scalar> SimConfig<T> {
             slack_threshold: T::zero(),
             min_cos_psi: lit(0.1),
             speed_limit: lit(2.0),
+            actuators: Actuators::Winch,
+            law_evaluation: LawEvaluation::Sampled,
         })
     }
 
@@ -237,6 +243,105 @@ impl<T: Scalar> SimConfig<T> {
     pub fn integrator(&self) -> Integrator<T> {
         self.integrator
     }
+
+    /// With other actuators: [`Actuators::Winch`] (the default: the lag and rate limit of
+    /// [`SimConfig::winch`]) or [`Actuators::Ideal`] (the tensions are the commands, the ODE
+    /// state is the 4-dimensional swing state).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::{Actuators, SimConfig};
+    /// let c = SimConfig::<f64>::paper(1.0)?.with_actuators(Actuators::Ideal);
+    /// assert_eq!(c.actuators(), Actuators::Ideal);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_actuators(mut self, actuators: Actuators) -> Self {
+        self.actuators = actuators;
+        self
+    }
+    /// With the law evaluated another way: [`LawEvaluation::Sampled`] (the default: once per
+    /// controller sample, held) or [`LawEvaluation::Continuous`] (inside the right-hand side;
+    /// memoryless laws only, see [`TensionLaw::memoryless_command`]).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::{LawEvaluation, SimConfig};
+    /// let c = SimConfig::<f64>::paper(1.0)?.with_law_evaluation(LawEvaluation::Continuous);
+    /// assert_eq!(c.law_evaluation(), LawEvaluation::Continuous);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_law_evaluation(mut self, law_evaluation: LawEvaluation) -> Self {
+        self.law_evaluation = law_evaluation;
+        self
+    }
+    /// Actuators (example: [`SimConfig::with_actuators`]).
+    #[must_use]
+    pub fn actuators(&self) -> Actuators {
+        self.actuators
+    }
+    /// How the law is evaluated (example: [`SimConfig::with_law_evaluation`]).
+    #[must_use]
+    pub fn law_evaluation(&self) -> LawEvaluation {
+        self.law_evaluation
+    }
+}
+
+/// The actuators between the law's command and the tagline tensions.
+///
+/// `Ideal` is for model validation, textbook comparisons and independent references: the
+/// tension is the command at every instant, with no state of its own (approximating it with a
+/// tiny winch lag τ makes the problem stiff: an explicit integrator then takes steps of a few
+/// τ). `Winch` is the crate's realistic default.
+///
+/// With `serde`, written `"winch"` / `"ideal"`.
+///
+/// # Example
+/// ```
+/// use ttas::simulation::Actuators;
+/// assert_ne!(Actuators::Ideal, Actuators::Winch);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum Actuators {
+    /// A first-order lag with a rate limit per winch ([`SimConfig::winch`]); the ODE state
+    /// carries the three tensions, which start at the first command.
+    #[default]
+    Winch,
+    /// The tensions are the commands (negative or non-finite ones applied as zero).
+    Ideal,
+}
+
+/// When the tension law is evaluated.
+///
+/// With `serde`, written `"sampled"` / `"continuous"`.
+///
+/// # Example
+/// ```
+/// use ttas::simulation::LawEvaluation;
+/// assert_eq!(LawEvaluation::default(), LawEvaluation::Sampled);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
+pub enum LawEvaluation {
+    /// Once per controller sample (`t_k = k·T_s`), the command held until the next one: a
+    /// digital controller.
+    #[default]
+    Sampled,
+    /// At every right-hand-side evaluation, from the perfect-sensor measurement of the state
+    /// being integrated (an analogue controller, or the continuous law of a model study). Only
+    /// memoryless laws ([`TensionLaw::memoryless_command`] is `Some`); others are refused with
+    /// [`SimError::NotMemoryless`]. The observer is still called on the controller grid.
+    Continuous,
 }
 
 /// The state of the run at one controller sample.
@@ -317,6 +422,9 @@ where
 {
     for x in initial.iter() {
         check::finite("initial_state", *x)?;
+    }
+    if (config.actuators, config.law_evaluation) != (Actuators::Winch, LawEvaluation::Sampled) {
+        return continuous::simulate_mode(model, law, initial, config, observer);
     }
     match config.integrator {
         Integrator::Rk4 { step } => {

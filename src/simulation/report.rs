@@ -144,6 +144,13 @@ pub enum SimError {
     /// The integrator failed.
     #[error("integrator: {0}")]
     Ode(OdeError<SwingError>),
+    /// A law with memory was asked to be evaluated continuously
+    /// ([`crate::control::TensionLaw::memoryless_command`] is `None`).
+    #[error("law `{law}` keeps state between samples: it cannot be evaluated continuously")]
+    NotMemoryless {
+        /// The law's name.
+        law: &'static str,
+    },
 }
 
 impl From<OdeError<SwingError>> for SimError {

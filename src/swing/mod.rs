@@ -255,6 +255,34 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         }
     }
 
+    /// The same model over another ship-motion source `ship` (nothing else changes; the
+    /// crane's precomputed points do not depend on the ship). [`SwingModel::borrowed`] is
+    /// `with_ship(self.ship())`; a closed loop wraps the source in a [`crate::ship::Memo`].
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::{crane::Crane, payload::Payload, ship::*, swing::*};
+    /// let m = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let memo = m.with_ship(Memo::new(m.ship()));
+    /// let q = SwingState::new(0.1, 0.0, 0.0, 0.0);
+    /// assert_eq!(memo.accelerations(0.3_f64, &q, &[10.0; 3])?, m.accelerations(0.3, &q, &[10.0; 3])?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_ship<S2: ShipMotionSource<T>>(&self, ship: S2) -> SwingModel<T, S2> {
+        SwingModel {
+            crane: self.crane,
+            payload: self.payload,
+            inv_mass: self.inv_mass,
+            specific_force: self.specific_force,
+            min_cos_psi: self.min_cos_psi,
+            hoist: self.hoist,
+            ship,
+            mount: self.mount,
+        }
+    }
+
     /// The crane (geometry and chain order).
     ///
     /// # Example
@@ -464,6 +492,17 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         self.lean::<true>(t, q, tensions)
     }
 
+    /// [`SwingModel::lean`] without `F_R`, for the closed loop's own systems.
+    #[inline]
+    pub(crate) fn accelerations_lean(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: &[T; 3],
+    ) -> Result<[T; 3], SwingError> {
+        self.lean::<false>(t, q, tensions)
+    }
+
     /// [`SwingModel::accelerations`] without `F_R` (returned as zero and not checked): what the
     /// ODE right-hand sides need.
     #[inline(always)]
@@ -502,6 +541,138 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             return Err(SwingError::NonFinite { t: to_f64(t) });
         }
         Ok([theta_acc, psi_acc, hoist_tension])
+    }
+
+    /// θ̈, ψ̈ and `F_R` with the tagline tensions a function of the state's line kinematics:
+    /// `tensions(ship, hoist, lines)` receives the ship's motion at `t`, the hoist state
+    /// `[l, l̇, l̈]` and the three taglines (length, unit direction towards the exit, length rate;
+    /// `acceleration` is zero, because `L̈_i` depends on the tensions being decided) and returns
+    /// the tensions \[N\]; negative or non-finite ones are applied as zero (taglines only pull).
+    /// Returns `([θ̈, ψ̈, F_R], tensions applied)`.
+    ///
+    /// This is the lean path of [`SwingModel::accelerations`] with the line rates added: the
+    /// ship's motion, the jib head and the exits seen from it (with their rates) are computed
+    /// once per call, on [`MountedCrane`] when the crane frame is fixed in the ship. It is what
+    /// a tension law evaluated inside the right-hand side needs (the closed loop's continuous
+    /// mode, `crate::simulation::LawEvaluation::Continuous`), at the cost of one
+    /// [`SwingModel::accelerations`] plus the three rates.
+    ///
+    /// # Errors
+    /// As [`SwingModel::accelerations`].
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::{crane::Crane, payload::Payload, ship::SineExcitation, swing::*};
+    /// let m = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let q = SwingState::new(0.1, -0.05, 0.2, 0.1);
+    /// // A damper on each line's rate, T_i = 30 + 200 L̇_i:
+    /// let (acc, tensions) = m.accelerations_with(0.7_f64, &q, |_ship, _hoist, lines| {
+    ///     lines.map(|l| 30.0 + 200.0 * l.rate)
+    /// })?;
+    /// let full = m.evaluate(0.7, &q, &tensions)?;
+    /// for i in 0..3 {
+    ///     assert!((tensions[i] - (30.0 + 200.0 * full.lines[i].rate).max(0.0)).abs() < 1e-9);
+    /// }
+    /// assert!((acc[0] - full.theta_acc).abs() < 1e-9 && (acc[2] - full.hoist_tension).abs() < 1e-6);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[inline]
+    pub fn accelerations_with<F>(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: F,
+    ) -> Result<([T; 3], [T; 3]), SwingError>
+    where
+        F: FnOnce(&crate::ship::ShipMotion<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3],
+    {
+        self.lean_with::<true, F>(t, q, tensions)
+    }
+
+    /// [`SwingModel::accelerations_with`]; `HOIST = false` (the RHS) returns `F_R` as zero.
+    #[inline(always)]
+    pub(crate) fn lean_with<const HOIST: bool, F>(
+        &self,
+        t: T,
+        q: &SwingState<T>,
+        tensions: F,
+    ) -> Result<([T; 3], [T; 3]), SwingError>
+    where
+        F: FnOnce(&crate::ship::ShipMotion<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3],
+    {
+        let ship = self.ship.ship_motion(t);
+        let pre = self.prepare::<false>(t, q)?;
+        let (d, offsets, offset_rates) = match &self.mount {
+            Some(mount) => mount.jib_head_exit_offsets_and_rates(&ship.frame()),
+            None => self.general_offsets_and_rates(&ship),
+        };
+        let [l, l_dot, _] = pre.hoist;
+        let lu = pre.u * l;
+        // Ṗ − Ḋ = l̇ u + l (e_θ θ̇ + e_ψ ψ̇).
+        let v_rel = pre.u * l_dot + (pre.e_theta * q[2] + pre.e_psi * q[3]) * l;
+        let mut lines = [LineState {
+            length: T::one(),
+            direction: Vector3::zeros(),
+            rate: T::zero(),
+            acceleration: T::zero(),
+        }; 3];
+        for (k, line) in lines.iter_mut().enumerate() {
+            let r = offsets[k] - lu;
+            let n = r.norm();
+            let long_enough = n >= lit::<T>(crate::tagline::MIN_LINE_LENGTH); // false for NaN
+            if !long_enough {
+                return Err(if n.is_finite() {
+                    SwingError::Kinematics {
+                        t: to_f64(t),
+                        source: KinematicsError::ZeroLength {
+                            length: to_f64(n),
+                            min: crate::tagline::MIN_LINE_LENGTH,
+                        },
+                    }
+                } else {
+                    SwingError::NonFinite { t: to_f64(t) }
+                });
+            }
+            let e = r / n;
+            line.length = n;
+            line.rate = e.dot(&(offset_rates[k] - v_rel));
+            line.direction = e;
+        }
+        let applied = tensions(&ship, &pre.hoist, &lines).map(|x| {
+            if x.is_finite() {
+                x.max(T::zero())
+            } else {
+                T::zero()
+            }
+        });
+        let resultant = lines[0].direction * applied[0]
+            + lines[1].direction * applied[1]
+            + lines[2].direction * applied[2];
+        let (theta_acc, psi_acc, hoist_tension, _) =
+            self.dynamics(q, &pre, &d.acceleration, &resultant);
+        let hoist_tension = if HOIST { hoist_tension } else { T::zero() };
+        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
+            return Err(SwingError::NonFinite { t: to_f64(t) });
+        }
+        Ok(([theta_acc, psi_acc, hoist_tension], applied))
+    }
+
+    /// The jib head, the exits seen from it and their rates through the general chain (out of
+    /// line, as [`SwingModel::general_offsets`]).
+    #[inline(never)]
+    #[allow(clippy::type_complexity)]
+    fn general_offsets_and_rates(
+        &self,
+        ship: &crate::ship::ShipMotion<T>,
+    ) -> (PointMotion<T>, [Vector3<T>; 3], [Vector3<T>; 3]) {
+        let k = self.crane.kinematics(ship);
+        let d = k.jib_head;
+        (
+            d,
+            k.exits.map(|q| q.position - d.position),
+            k.exits.map(|q| q.velocity - d.velocity),
+        )
     }
 
     /// [`MountedCrane::jib_head_and_exit_offsets`] through the general chain (a slewing crane
