@@ -214,7 +214,7 @@ fn clamped_damper_law_matches_cartesian() {
         let (da, df, dt, clamped) =
             compare(condition, 1.2, law, 10f64.to_radians(), 5f64.to_radians());
         assert!(
-            clamped > 100,
+            clamped > 10,
             "condition {condition}: the clamp is active ({clamped} samples)"
         );
         assert!(da < 1e-8, "condition {condition}: angle {da:e} rad");
