@@ -223,19 +223,15 @@ fn clamped_damper_law_matches_cartesian() {
     }
 }
 
-/// Right-hand-side calls of a 60 s ideal continuous run at the crate's default tolerances.
-fn rhs_calls<L: TensionLaw<f64>>(law: &mut L) -> u64 {
-    let cfg = SimConfig::paper(60.0)
-        .unwrap()
-        .with_actuators(Actuators::Ideal)
-        .with_law_evaluation(LawEvaluation::Continuous);
-    let report = simulate(
-        &model(1, 1.2),
-        law,
-        SwingState::zeros(),
-        &cfg,
-        &mut |_: &Sample<f64>| {},
-    )
+/// Right-hand-side calls of a 60 s ideal continuous run at `rtol`, `atol = rtol/100`.
+fn rhs_calls<L: TensionLaw<f64>>(law: &mut L, rtol: f64) -> u64 {
+    let cfg = ideal_continuous(60.0, rtol, rtol / 100.0);
+    // From a 10°/5° swing, where the damper below reaches its lower bound (as in
+    // `clamped_damper_law_matches_cartesian`): the clamp's kinks are in the count.
+    let initial = SwingState::new(10f64.to_radians(), 5f64.to_radians(), 0.0, 0.0);
+    let report = simulate(&model(1, 1.2), law, initial, &cfg, &mut |_: &Sample<
+        f64,
+    >| {})
     .unwrap();
     assert_eq!(report.stop, StopReason::Finished);
     report.stats.n_eval
@@ -245,12 +241,18 @@ fn rhs_calls<L: TensionLaw<f64>>(law: &mut L) -> u64 {
 fn continuous_law_costs_what_constant_tensions_cost() {
     // The 1 µs winch lag that approximated this made Dopri5 take ~3 µs steps (≈ 10⁸ calls for
     // 60 s); the continuous law is a non-stiff right-hand side: within ±20 % of constant ones.
-    let constant = rhs_calls(&mut ConstantPretension::new(30.0).unwrap());
-    let bounds = TensionBounds::uniform(5.0, 150.0, 0.0).unwrap();
-    let damper = rhs_calls(&mut LineDamper::new(30.0, 200.0, bounds).unwrap());
-    let ratio = damper as f64 / constant as f64;
-    eprintln!("RHS calls: constant {constant}, clamped damper {damper} (×{ratio:.2})");
-    assert!((0.8..=1.2).contains(&ratio), "×{ratio}");
+    // At the crate's default tolerance the 50 Hz sample grid bounds the steps (≈ 7 calls per
+    // sample in both cases); at the validation tolerance the accuracy does.
+    for rtol in [1e-8, 1e-12] {
+        let constant = rhs_calls(&mut ConstantPretension::new(30.0).unwrap(), rtol);
+        let bounds = TensionBounds::uniform(5.0, 150.0, 0.0).unwrap();
+        let damper = rhs_calls(&mut LineDamper::new(30.0, 200.0, bounds).unwrap(), rtol);
+        let ratio = damper as f64 / constant as f64;
+        eprintln!(
+            "rtol {rtol:e}: RHS calls constant {constant}, clamped damper {damper} (×{ratio:.2})"
+        );
+        assert!((0.8..=1.2).contains(&ratio), "rtol {rtol:e}: ×{ratio}");
+    }
 }
 
 #[test]
