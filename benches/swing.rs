@@ -8,13 +8,17 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+use ttas::control::{
+    AllocationSettings, LineDamper, Measurement, TensionLaw, Tracking, TrackingGains,
+};
 use ttas::crane::CraneConfig;
 use ttas::crane::{Crane, PointId};
 use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Tolerances};
 use ttas::payload::Payload;
 use ttas::ship::{MotionNode, TabulatedMotion, VesselMotion};
 use ttas::ship::{ShipMotionSource, SineExcitation};
+use ttas::simulation::ContinuousLaw;
+use ttas::statics::TensionBounds;
 use ttas::swing::{
     HoistProfile, SwingModel, SwingState, SwingSystem, SwingWithWinches, WinchParams, WinchState,
 };
@@ -91,6 +95,18 @@ impl Flat {
 
     #[inline]
     fn rhs(&self, t: f64, y: &[f64; 4]) -> Result<[f64; 4], ()> {
+        self.rhs_impl::<false>(t, y)
+    }
+
+    /// The same with the damper law `T_i = clamp(30 + 200·L̇_i, 5, 150)` in the right-hand
+    /// side: `L̇_i = e_i·(ω × R(Q_i − D) − (Ṗ − Ḋ))`, `Ṗ − Ḋ = l (e_θ θ̇ + e_ψ ψ̇)`.
+    #[inline]
+    fn rhs_damper(&self, t: f64, y: &[f64; 4]) -> Result<[f64; 4], ()> {
+        self.rhs_impl::<true>(t, y)
+    }
+
+    #[inline(always)]
+    fn rhs_impl<const DAMPER: bool>(&self, t: f64, y: &[f64; 4]) -> Result<[f64; 4], ()> {
         let (s, c) = ttas::trig::sin_cos(self.w * t);
         let w2 = self.w * self.w;
         let (a, ad, add) = (self.ax * s, self.ax * self.w * c, -self.ax * w2 * s);
@@ -155,7 +171,20 @@ impl Flat {
             if !long_enough {
                 return Err(());
             }
-            let tk = self.tensions[k] / n;
+            let tension = if DAMPER {
+                // Exit velocity relative to D minus the payload's: ω × v_o − l (e_θ θ̇ + e_ψ ψ̇).
+                let ov = cross(om, *o);
+                let rel = [
+                    ov[0] - self.l * (et[0] * y[2] + ep[0] * y[3]),
+                    ov[1] - self.l * (et[1] * y[2] + ep[1] * y[3]),
+                    ov[2] - self.l * (et[2] * y[2] + ep[2] * y[3]),
+                ];
+                let rate = (v[0] * rel[0] + v[1] * rel[1] + v[2] * rel[2]) / n;
+                (30.0 + 200.0 * rate).clamp(5.0, 150.0)
+            } else {
+                self.tensions[k]
+            };
+            let tk = tension / n;
             f[0] += v[0] * tk;
             f[1] += v[1] * tk;
             f[2] += v[2] * tk;
@@ -337,5 +366,104 @@ fn runs(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, controller, runs);
+/// Hand-written RK4 at 1 ms over 60 s on the flat damper RHS (the floor of the continuous law).
+fn flat_damper_run60(flat: &Flat) -> [f64; 4] {
+    let h = 1e-3;
+    let mut y = [0.05, 0.03, 0.0, 0.0];
+    let add = |y: &[f64; 4], k: &[f64; 4], a: f64| {
+        [
+            y[0] + a * k[0],
+            y[1] + a * k[1],
+            y[2] + a * k[2],
+            y[3] + a * k[3],
+        ]
+    };
+    for i in 0..60_000 {
+        let t = i as f64 * h;
+        let k1 = flat.rhs_damper(t, &y).unwrap();
+        let k2 = flat
+            .rhs_damper(t + h / 2.0, &add(&y, &k1, h / 2.0))
+            .unwrap();
+        let k3 = flat
+            .rhs_damper(t + h / 2.0, &add(&y, &k2, h / 2.0))
+            .unwrap();
+        let k4 = flat.rhs_damper(t + h, &add(&y, &k3, h)).unwrap();
+        for j in 0..4 {
+            y[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+    }
+    y
+}
+
+/// The library's continuous-law RHS ([`ContinuousLaw`]) under the crate's RK4 driver, same run.
+fn library_damper_run60<S: ShipMotionSource<f64>>(model: &SwingModel<f64, S>) -> SwingState<f64> {
+    let law = LineDamper::new(
+        30.0,
+        200.0,
+        TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+    )
+    .unwrap();
+    let sys = ContinuousLaw::new(model, &law).unwrap();
+    let mut y = SwingState::new(0.05, 0.03, 0.0, 0.0);
+    let mut s = ExplicitRk::<f64, 4, 4>::rk4(1e-3).unwrap();
+    integrate(
+        &mut s,
+        &sys,
+        0.0,
+        &mut y,
+        60.0,
+        &Options::new(),
+        &mut (),
+        &(),
+    )
+    .unwrap();
+    y
+}
+
+/// The damper law `clamp(30 + 200·L̇_i, 5, 150)` evaluated in the right-hand side: the library's
+/// [`ContinuousLaw`] against the flat floor, per call and over a 60 s RK4 run.
+fn continuous_law(c: &mut Criterion) {
+    let flat = Flat::new();
+    let m = model(condition1());
+    let law = LineDamper::new(
+        30.0,
+        200.0,
+        TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+    )
+    .unwrap();
+    let sys = ContinuousLaw::new(&m, &law).unwrap();
+    let y4 = SwingState::new(0.05, -0.03, 0.1, 0.2);
+    let yf = [y4[0], y4[1], y4[2], y4[3]];
+    let mut d4 = SwingState::zeros();
+    // Same computation (checked here so the bench cannot drift): per call and over 60 s.
+    let ref_d = flat.rhs_damper(1.3, &yf).unwrap();
+    sys.rhs(1.3, &y4, &mut d4).unwrap();
+    for k in 0..4 {
+        assert!((ref_d[k] - d4[k]).abs() < 1e-10, "{ref_d:?} vs {d4:?}");
+    }
+    let (yl, yh) = (library_damper_run60(&m), flat_damper_run60(&flat));
+    for k in 0..2 {
+        assert!((yl[k] - yh[k]).abs() < 1e-13, "60 s: {yl:?} vs {yh:?}");
+    }
+    let mut g = c.benchmark_group("continuous damper law");
+    g.bench_function("rhs, library ContinuousLaw", |b| {
+        b.iter(|| {
+            sys.rhs(black_box(1.3), black_box(&y4), &mut d4).unwrap();
+            black_box(d4)
+        })
+    });
+    g.bench_function("rhs, flat f64 floor", |b| {
+        b.iter(|| black_box(flat.rhs_damper(black_box(1.3), black_box(&yf))))
+    });
+    g.sample_size(10);
+    g.bench_function("60 s RK4 1 ms, library ContinuousLaw", |b| {
+        b.iter(|| black_box(library_damper_run60(black_box(&m))))
+    });
+    g.bench_function("60 s RK4 1 ms, flat f64 floor", |b| {
+        b.iter(|| black_box(flat_damper_run60(black_box(&flat))))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rhs, controller, runs, continuous_law);
 criterion_main!(benches);
