@@ -527,8 +527,10 @@ where
 {
     law.reset();
     // Borrow the ship motion (a `&S` is a motion source too): nothing is cloned or allocated.
+    // The memo evaluates it once per distinct time (RK4's midpoint stages, the events at a
+    // step's end), bit for bit.
     let mut sys = SwingWithWinches {
-        model: model.borrowed(),
+        model: model.with_ship(crate::ship::Memo::new(model.ship())),
         winch: config.winch,
         command: [T::zero(); 3],
     };
