@@ -462,6 +462,64 @@ fn continuous_law(c: &mut Criterion) {
     g.bench_function("60 s RK4 1 ms, flat f64 floor", |b| {
         b.iter(|| black_box(flat_damper_run60(black_box(&flat))))
     });
+    // On a shared machine the load changes between two benches of a few seconds each: the
+    // ratio is also measured interleaved, library and floor alternating (in both orders) at a
+    // fine grain within each iteration, so both see the same load. Reported: the library's
+    // time; the ratio to the floor over all iterations goes to stderr.
+    let mut totals = [std::time::Duration::ZERO; 2];
+    g.bench_function("60 s RK4 1 ms, library interleaved with the floor", |b| {
+        b.iter_custom(|iters| {
+            let mut lib = std::time::Duration::ZERO;
+            for i in 0..iters {
+                for k in 0..2 {
+                    let t0 = std::time::Instant::now();
+                    if (i + k) % 2 == 0 {
+                        black_box(library_damper_run60(black_box(&m)));
+                        lib += t0.elapsed();
+                    } else {
+                        black_box(flat_damper_run60(black_box(&flat)));
+                        totals[1] += t0.elapsed();
+                    }
+                }
+            }
+            totals[0] += lib;
+            lib
+        })
+    });
+    eprintln!(
+        "continuous damper law, 60 s RK4 interleaved: library / flat floor = {:.3}",
+        totals[0].as_secs_f64() / totals[1].as_secs_f64()
+    );
+    let mut totals = [std::time::Duration::ZERO; 2];
+    g.sample_size(30);
+    g.bench_function("rhs, library interleaved with the floor (10k calls)", |b| {
+        b.iter_custom(|iters| {
+            let mut lib = std::time::Duration::ZERO;
+            for i in 0..iters {
+                for k in 0..2 {
+                    let t0 = std::time::Instant::now();
+                    if (i + k) % 2 == 0 {
+                        for _ in 0..10_000 {
+                            sys.rhs(black_box(1.3), black_box(&y4), &mut d4).unwrap();
+                            black_box(d4);
+                        }
+                        lib += t0.elapsed();
+                    } else {
+                        for _ in 0..10_000 {
+                            black_box(flat.rhs_damper(black_box(1.3), black_box(&yf)).unwrap());
+                        }
+                        totals[1] += t0.elapsed();
+                    }
+                }
+            }
+            totals[0] += lib;
+            lib
+        })
+    });
+    eprintln!(
+        "continuous damper law, RHS interleaved: library / flat floor = {:.3}",
+        totals[0].as_secs_f64() / totals[1].as_secs_f64()
+    );
     g.finish();
 }
 

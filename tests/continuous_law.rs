@@ -394,3 +394,65 @@ fn winches_with_a_continuous_law_follow_it() {
     assert!((end[0].swing - end[1].swing).amax() < 1e-7, "{:?}", end);
     assert_eq!(end[1].tensions, [25.0; 3]);
 }
+
+/// Largest |Δθ|, |Δψ| over the samples of two runs of the same scenario at the crate's default
+/// tolerances and at rtol 1e-12, atol 1e-14.
+fn default_tolerance_error<L: TensionLaw<f64>>(
+    law: &mut L,
+    base: SimConfig<f64>,
+    initial: SwingState<f64>,
+) -> f64 {
+    let m = model(1, 1.2);
+    let mut runs = Vec::new();
+    for tight in [false, true] {
+        let cfg = if tight {
+            base.with_integrator(Integrator::Dopri5 {
+                rtol: 1e-12,
+                atol: 1e-14,
+            })
+            .unwrap()
+        } else {
+            base
+        };
+        let mut swing = Vec::new();
+        simulate(&m, &mut *law, initial, &cfg, &mut |s: &Sample<f64>| {
+            swing.push(s.swing)
+        })
+        .unwrap();
+        runs.push(swing);
+    }
+    runs[0]
+        .iter()
+        .zip(&runs[1])
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn default_tolerances_accuracy() {
+    // The figure `docs/scenarios.md` states for the defaults (Dopri5 rtol 1e-8, atol 1e-10),
+    // 60 s of Condition 1. The bound is the documented order of magnitude: the error is
+    // ~rtol × (swing amplitude) × (number of swing periods), well under 1e-6 rad.
+    let base = SimConfig::paper(60.0).unwrap();
+    let air = ttas::control::AirDamping::paper();
+    let sampled = default_tolerance_error(&mut air.clone(), base, SwingState::zeros());
+    let bounds = TensionBounds::uniform(5.0, 150.0, 0.0).unwrap();
+    let continuous = default_tolerance_error(
+        &mut LineDamper::new(30.0, 200.0, bounds).unwrap(),
+        base.with_actuators(Actuators::Ideal)
+            .with_law_evaluation(LawEvaluation::Continuous),
+        SwingState::new(10f64.to_radians(), 5f64.to_radians(), 0.0, 0.0),
+    );
+    eprintln!(
+        "default tolerances, 60 s Condition 1: sampled air damping with winches {sampled:.1e} rad, \
+         continuous clamped damper, ideal {continuous:.1e} rad"
+    );
+    assert!(
+        sampled < 1e-6 && continuous < 1e-6,
+        "{sampled:e}, {continuous:e}"
+    );
+    assert!(
+        sampled > 0.0 && continuous > 0.0,
+        "the tolerances make a difference"
+    );
+}

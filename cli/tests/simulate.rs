@@ -8,7 +8,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3";
+const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3";
 
 fn scenarios_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
@@ -387,7 +387,7 @@ fn every_sample_scenario_runs_short() {
         assert!(rows.len() >= 11, "{stem}: {} rows", rows.len());
         assert!(
             rows.iter()
-                .all(|r| r.len() == 15 && r.iter().all(|x| x.is_finite())),
+                .all(|r| r.len() == 18 && r.iter().all(|x| x.is_finite())),
             "{stem}"
         );
         assert_eq!(rows[0][0], 0.0, "{stem}");
@@ -553,9 +553,12 @@ fn scenario_defaults_are_the_library_presets() {
     };
     let alloc = AllocationSettings::<f64>::paper();
     let sim = format!(
-        "[simulation]\nduration = 2.0\nsample_period = {:?}\nmin_cos_psi = {:?}\n",
+        "[simulation]\nduration = 2.0\nsample_period = {:?}\nmin_cos_psi = {:?}\n\
+         actuators = \"{}\"\nlaw = \"{}\"\n",
         c.sample_period(),
-        c.min_cos_psi()
+        c.min_cos_psi(),
+        format!("{:?}", c.actuators()).to_lowercase(),
+        format!("{:?}", c.law_evaluation()).to_lowercase()
     );
     let rest =
         "[hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"sine\"\ncondition = 1\n";
@@ -651,4 +654,107 @@ fn scenario_defaults_are_the_library_presets() {
             let _ = std::fs::remove_dir_all(&dir);
         }
     }
+}
+
+/// The rows of a written trajectory: the time column as text, the rest as numbers.
+fn rows_of(path: &Path) -> Vec<(String, Vec<f64>)> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (t, rest) = l.split_once(',').unwrap();
+            (
+                t.to_string(),
+                rest.split(',').map(|x| x.parse().unwrap()).collect(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn time_column_is_the_grid_and_commands_are_written() {
+    // Default actuators (winches): T (actual) lags C (commanded) after the first sample; the
+    // winches start at the first command, so at t = 0 they are equal.
+    let dir = scratch("grid");
+    let scenario = dir.join("s.toml");
+    std::fs::write(&scenario, BASE).unwrap();
+    let out = dir.join("run.csv");
+    let o = run_scenario(&scenario, &out, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let rows = rows_of(&out);
+    assert_eq!(rows.len(), 51);
+    for (k, (t, _)) in rows.iter().enumerate() {
+        // k × 0.02 written as the grid defines it: 0.7, never 0.7000000000000001.
+        let expect = format!("{}", k as f64 / 50.0);
+        assert_eq!(t, &expect, "row {k}");
+    }
+    assert_eq!(rows[35].0, "0.7");
+    // Columns after t: T1..T3 at 11..14, C1..C3 at 14..17.
+    assert_eq!(rows[0].1[11..14], rows[0].1[14..17]);
+    assert!(
+        rows.iter()
+            .skip(1)
+            .any(|(_, r)| (0..3).any(|i| (r[11 + i] - r[14 + i]).abs() > 1e-6)),
+        "the winch lag separates actual from commanded tensions"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ideal_actuators_and_continuous_law_keys() {
+    let dir = scratch("ideal");
+    let scenario = dir.join("s.toml");
+    let text = BASE
+        .replace(
+            "duration = 1.0",
+            "duration = 1.0\nactuators = \"ideal\"\nlaw = \"continuous\"",
+        )
+        .replace(
+            "kind = \"tracking\"",
+            "kind = \"line_damper\"\npretension = 30.0\ndamping = 200.0",
+        );
+    std::fs::write(&scenario, &text).unwrap();
+    let out = dir.join("run.csv");
+    let o = run_scenario(&scenario, &out, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let rows = rows_of(&out);
+    assert_eq!(rows.len(), 51);
+    // Ideal actuators: the actual tensions are the commands; the continuous damper follows the
+    // line rates, so they change between samples.
+    assert!(rows.iter().all(|(_, r)| r[11..14] == r[14..17]));
+    assert!(rows.windows(2).any(|w| w[0].1[11] != w[1].1[11]));
+    // The same scenario sampled: a different run (the law held for 20 ms, winches).
+    let sampled = dir.join("sampled.toml");
+    std::fs::write(
+        &sampled,
+        text.replace("actuators = \"ideal\"\nlaw = \"continuous\"", ""),
+    )
+    .unwrap();
+    let out2 = dir.join("sampled.csv");
+    let o = run_scenario(&sampled, &out2, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let theta = |rows: &[(String, Vec<f64>)]| rows.last().unwrap().1[0];
+    assert!((theta(&rows) - theta(&rows_of(&out2))).abs() > 1e-9);
+    let _ = std::fs::remove_dir_all(&dir);
+    // A law with memory cannot be evaluated continuously; winch keys need winches; a wrong
+    // word is named.
+    assert_bad_input(
+        "cont_tracking",
+        &BASE.replace("duration = 1.0", "duration = 1.0\nlaw = \"continuous\""),
+        &["key `simulation.law`", "tracking", "line_damper"],
+    );
+    assert_bad_input(
+        "ideal_tau",
+        &format!(
+            "{}\n[actuator]\ntau = 0.05\n",
+            BASE.replace("duration = 1.0", "duration = 1.0\nactuators = \"ideal\"")
+        ),
+        &["key `actuator.tau`", "ideal"],
+    );
+    assert_bad_input(
+        "ideal_typo",
+        &BASE.replace("duration = 1.0", "duration = 1.0\nactuators = \"idel\""),
+        &["idel", "ideal"],
+    );
 }

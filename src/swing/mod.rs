@@ -634,7 +634,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
                     SwingError::NonFinite { t: to_f64(t) }
                 });
             }
-            let e = r / n;
+            // One division per line (three would wait on each other's divider).
+            let e = r * (T::one() / n);
             line.length = n;
             line.rate = e.dot(&(offset_rates[k] - v_rel));
             line.direction = e;

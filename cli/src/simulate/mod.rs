@@ -13,12 +13,16 @@
 //! Output (`--out`, default `out/simulate/<scenario name>.csv`), one row per output sample:
 //!
 //! ```text
-//! t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3
-//! s, rad, rad, rad/s,   rad/s,  m, m, m, N,  m, m, m, N, N, N
+//! t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3
+//! s, rad, rad, rad/s,   rad/s,  m, m, m, N,  m, m, m, N, N, N, N, N, N
 //! ```
 //!
 //! (θ, ψ: rope angles in the inertial frame; P: payload, inertial; F_R: hoist tension;
-//! L_i: tagline lengths; T_i: actual winch tensions.) Beside it, `<out>.events.csv`
+//! L_i: tagline lengths; T_i: the actual tagline tensions — the winch states, which lag the
+//! commands, or the commands themselves with ideal actuators; C_i: the commanded tensions
+//! for the interval starting at the row. `t` is the sample time as the controller grid defines
+//! it, `k·sample_period` in decimal (`0.7`, not the float product `0.7000000000000001`); a
+//! final row at a located event has the event time.) Beside it, `<out>.events.csv`
 //! (`t,event,line,value`) logs saturation, winch speed limit, slack rope and singular
 //! coordinates; the same events go to stderr with a summary.
 //!
@@ -44,7 +48,7 @@ use crate::csv_out::{num, CsvOut};
 use crate::error::CliError;
 
 /// The exact header of the trajectory CSV.
-const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3";
+const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3";
 
 /// At most this many events are echoed to stderr (all are in the events file).
 const STDERR_EVENTS: usize = 40;
@@ -53,7 +57,8 @@ const STDERR_EVENTS: usize = 40;
 #[derive(Debug, Clone, PartialEq, clap::Args)]
 #[command(
     about = "Run one TTAS scenario file and write its trajectory",
-    after_help = "CSV header: t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3 (SI, radians)\n\
+    after_help = "CSV header: t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3 \
+(SI, radians; T = actual tagline tensions, C = commanded; t = k·sample_period exactly)\n\
 exit codes: 0 ok, 2 bad input (nothing written), 1 run or write failure"
 )]
 pub struct Args {
@@ -210,12 +215,54 @@ fn sibling(path: &Path, suffix: &str) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// The CSV record of one sample.
-fn row(s: &Sample<f64>) -> [String; 15] {
+/// `k·ts` in decimal, exactly as the grid defines it: the shortest decimal of `ts` (what the
+/// scenario wrote) times `k`, in integer arithmetic (`35 × 0.02 = 0.7`); `None` if it does not
+/// fit.
+fn grid_time(k: u64, ts: f64) -> Option<String> {
+    let sci = format!("{ts:e}");
+    let (mantissa, exp) = sci.split_once('e')?;
+    let exp: i32 = exp.parse().ok()?;
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let digits: u128 = format!("{int}{frac}").parse().ok()?;
+    let scale = exp - i32::try_from(frac.len()).ok()?;
+    let value = digits.checked_mul(u128::from(k))?.to_string();
+    if scale >= 0 {
+        return Some(if value == "0" {
+            value
+        } else {
+            format!("{value}{}", "0".repeat(usize::try_from(scale).ok()?))
+        });
+    }
+    let places = usize::try_from(-scale).ok()?;
+    let padded = format!("{value:0>width$}", width = places + 1);
+    let (whole, fraction) = padded.split_at(padded.len() - places);
+    let fraction = fraction.trim_end_matches('0');
+    Some(if fraction.is_empty() {
+        whole.to_string()
+    } else {
+        format!("{whole}.{fraction}")
+    })
+}
+
+/// A time column: the grid time `k·ts` when `t` lies on the controller grid (bit for bit the
+/// loop's `ts·k`), `t` itself otherwise (a located event).
+fn time_text(ts: f64, t: f64) -> String {
+    let k = (t / ts).round();
+    #[allow(clippy::float_cmp)] // the loop computes exactly `ts·k` for a grid sample
+    let on_grid = k >= 0.0 && k < 1e15 && t == ts * k;
+    match grid_time(k as u64, ts) {
+        // Written in the CSV's notation (scientific far from 1, as `num`) when that is shorter.
+        Some(g) if on_grid && (t == 0.0 || (1e-4..1e16).contains(&t.abs())) => g,
+        _ => num(t),
+    }
+}
+
+/// The CSV record of one sample (`ts` the controller period).
+fn row(s: &Sample<f64>, ts: f64) -> [String; 18] {
     let q = &s.swing;
     let p = &s.payload;
-    [
-        s.t,
+    let mut r = [
+        0.0,
         q[0],
         q[1],
         q[2],
@@ -230,8 +277,13 @@ fn row(s: &Sample<f64>) -> [String; 15] {
         s.tensions[0],
         s.tensions[1],
         s.tensions[2],
+        s.commands[0],
+        s.commands[1],
+        s.commands[2],
     ]
-    .map(num)
+    .map(num);
+    r[0] = time_text(ts, s.t);
+    r
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -291,11 +343,12 @@ fn run_scenario(
     let mut write_err: Option<CliError> = None;
     let mut last: Option<(Sample<f64>, bool)> = None;
     let started = Instant::now();
+    let ts = config.sample_period();
     let mut observer = |s: &Sample<f64>| {
         log.sample(s, &limits);
         let written = index.is_multiple_of(every);
         if written && write_err.is_none() {
-            match w.record(row(s)) {
+            match w.record(row(s, ts)) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
@@ -308,7 +361,7 @@ fn run_scenario(
     // The final sample (end of run or event) is always written.
     if let Some((s, false)) = last {
         if write_err.is_none() {
-            match w.record(row(&s)) {
+            match w.record(row(&s, ts)) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
@@ -334,7 +387,7 @@ fn run_scenario(
 
     let events = log.events.iter().map(|e| {
         [
-            num(e.t),
+            time_text(ts, e.t),
             e.kind.to_string(),
             e.line.map(|l| l.to_string()).unwrap_or_default(),
             num(e.value),
@@ -450,5 +503,35 @@ fn sim_message(e: &ttas::simulation::SimError) -> String {
             human(*t)
         ),
         other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{grid_time, time_text};
+
+    #[test]
+    fn grid_times_are_written_as_the_grid_defines_them() {
+        // 35 × 0.02 is 0.7000000000000001 in floating point; the grid says 0.7.
+        assert_eq!(0.02 * 35.0, 0.7000000000000001);
+        assert_eq!(time_text(0.02, 0.02 * 35.0), "0.7");
+        assert_eq!(time_text(0.02, 0.0), "0");
+        assert_eq!(time_text(0.02, 0.02 * 3000.0), "60");
+        assert_eq!(time_text(0.015, 0.015 * 7.0), "0.105");
+        assert_eq!(time_text(0.1, 0.1 * 3.0), "0.3");
+        assert_eq!(grid_time(12, 2.5), Some("30".into()));
+        assert_eq!(grid_time(3, 1e-5), Some("0.00003".into()));
+        // Off the grid (a located event): the time itself.
+        assert_eq!(time_text(0.02, 2.737565761059598), "2.737565761059598");
+        // Every grid time reads back as the nearest double to k·ts.
+        for k in 0..20_000u64 {
+            let text = time_text(0.02, 0.02 * k as f64);
+            let back: f64 = text.parse().unwrap();
+            assert!(
+                (back - 0.02 * k as f64).abs() <= 1e-12 * (k as f64).max(1.0),
+                "{k}: {text}"
+            );
+            assert!(!text.contains("000000"), "{k}: {text}");
+        }
     }
 }

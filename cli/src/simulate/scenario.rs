@@ -16,7 +16,7 @@ use ttas::crane::{Crane, CraneGeometry};
 use ttas::payload::Payload;
 use ttas::ship::SineExcitation;
 use ttas::ship::{RecordedMotion, VesselMotion};
-use ttas::simulation::{Integrator, SimConfig};
+use ttas::simulation::{Actuators, Integrator, LawEvaluation, SimConfig};
 use ttas::statics::TensionBounds;
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
 use ttas::waves::{
@@ -75,6 +75,11 @@ pub struct SimulationSection {
     pub sample_period: Option<f64>,
     /// Stop when `|cos ψ|` falls below this (default 0.1).
     pub min_cos_psi: Option<f64>,
+    /// `"winch"` (default: lag and rate limit of `[actuator]`) or `"ideal"` (tension = command).
+    pub actuators: Option<Actuators>,
+    /// `"sampled"` (default: once per controller period, held) or `"continuous"` (inside the
+    /// right-hand side; memoryless laws only).
+    pub law: Option<LawEvaluation>,
 }
 
 /// `[initial]`.
@@ -732,6 +737,43 @@ pub fn build(
             )
         }
     };
+
+    // simulation.actuators / simulation.law: the winch keys need winches, a continuous law a
+    // memoryless one.
+    let actuators = sim.actuators.unwrap_or_default();
+    if actuators == Actuators::Ideal {
+        if let Some((key, _)) = [("tau", a.tau), ("rate_max", a.rate_max)]
+            .into_iter()
+            .find(|(_, v)| v.is_some())
+        {
+            return Err(src.at(
+                &format!("actuator.{key}"),
+                format!(
+                    "`{key}` is a winch parameter, but simulation.actuators = \"ideal\" (no winch \
+                     dynamics); remove it or use actuators = \"winch\""
+                ),
+            ));
+        }
+    }
+    let evaluation = sim.law.unwrap_or_default();
+    if evaluation == LawEvaluation::Continuous
+        && law
+            .memoryless_command(&ttas::control::Measurement::at_rest(1.0))
+            .is_none()
+    {
+        return Err(src.at(
+            "simulation.law",
+            format!(
+                "controller \"{}\" keeps state between samples and cannot be evaluated \
+                 continuously; law = \"continuous\" takes none, pretension, line_damper or \
+                 air_damping",
+                law.name()
+            ),
+        ));
+    }
+    config = config
+        .with_actuators(actuators)
+        .with_law_evaluation(evaluation);
 
     Ok(Built {
         model: SwingModel::new(crane.with_config(crane_config), params, hoist, ship),
