@@ -420,6 +420,54 @@ fn library_damper_run60<S: ShipMotionSource<f64>>(model: &SwingModel<f64, S>) ->
     y
 }
 
+/// The flat damper RHS as an ODE system, for the same-driver comparison.
+struct FlatDamper(Flat);
+
+impl OdeSystem<f64, 4> for FlatDamper {
+    type Error = ();
+    #[inline]
+    fn rhs(&self, t: f64, y: &SwingState<f64>, d: &mut SwingState<f64>) -> Result<(), ()> {
+        let r = self.0.rhs_damper(t, &[y[0], y[1], y[2], y[3]])?;
+        *d = SwingState::new(r[0], r[1], r[2], r[3]);
+        Ok(())
+    }
+}
+
+/// Times `lib` and `floor` alternating (in both orders) within every iteration; reports the
+/// library's time and prints the ratio of the totals.
+fn interleaved(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    lib: &mut dyn FnMut(),
+    floor: &mut dyn FnMut(),
+) {
+    let mut totals = [std::time::Duration::ZERO; 2];
+    g.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut this = [std::time::Duration::ZERO; 2];
+            for i in 0..iters {
+                for k in 0..2 {
+                    let which = ((i + k) % 2) as usize;
+                    let t0 = std::time::Instant::now();
+                    if which == 0 {
+                        lib();
+                    } else {
+                        floor();
+                    }
+                    this[which] += t0.elapsed();
+                }
+            }
+            totals[0] += this[0];
+            totals[1] += this[1];
+            this[0]
+        })
+    });
+    eprintln!(
+        "{name}: library / floor = {:.3}",
+        totals[0].as_secs_f64() / totals[1].as_secs_f64()
+    );
+}
+
 /// The damper law `clamp(30 + 200·L̇_i, 5, 150)` evaluated in the right-hand side: the library's
 /// [`ContinuousLaw`] against the flat floor, per call and over a 60 s RK4 run.
 fn continuous_law(c: &mut Criterion) {
@@ -463,62 +511,58 @@ fn continuous_law(c: &mut Criterion) {
         b.iter(|| black_box(flat_damper_run60(black_box(&flat))))
     });
     // On a shared machine the load changes between two benches of a few seconds each: the
-    // ratio is also measured interleaved, library and floor alternating (in both orders) at a
-    // fine grain within each iteration, so both see the same load. Reported: the library's
-    // time; the ratio to the floor over all iterations goes to stderr.
-    let mut totals = [std::time::Duration::ZERO; 2];
-    g.bench_function("60 s RK4 1 ms, library interleaved with the floor", |b| {
-        b.iter_custom(|iters| {
-            let mut lib = std::time::Duration::ZERO;
-            for i in 0..iters {
-                for k in 0..2 {
-                    let t0 = std::time::Instant::now();
-                    if (i + k) % 2 == 0 {
-                        black_box(library_damper_run60(black_box(&m)));
-                        lib += t0.elapsed();
-                    } else {
-                        black_box(flat_damper_run60(black_box(&flat)));
-                        totals[1] += t0.elapsed();
-                    }
-                }
-            }
-            totals[0] += lib;
-            lib
-        })
-    });
-    eprintln!(
-        "continuous damper law, 60 s RK4 interleaved: library / flat floor = {:.3}",
-        totals[0].as_secs_f64() / totals[1].as_secs_f64()
+    // ratios are also measured interleaved, library and floor alternating (in both orders)
+    // within each iteration, so both see the same load. Reported: the library's time; the
+    // ratio to the floor over all iterations goes to stderr.
+    interleaved(
+        &mut g,
+        "60 s RK4 1 ms, library vs hand-written RK4 on the floor",
+        &mut || {
+            black_box(library_damper_run60(black_box(&m)));
+        },
+        &mut || {
+            black_box(flat_damper_run60(black_box(&flat)));
+        },
     );
-    let mut totals = [std::time::Duration::ZERO; 2];
+    let flat_sys = FlatDamper(Flat::new());
+    interleaved(
+        &mut g,
+        "60 s RK4 1 ms, library vs the floor under the crate's driver",
+        &mut || {
+            black_box(library_damper_run60(black_box(&m)));
+        },
+        &mut || {
+            let mut y = SwingState::new(0.05, 0.03, 0.0, 0.0);
+            let mut s = ExplicitRk::<f64, 4, 4>::rk4(1e-3).unwrap();
+            integrate(
+                &mut s,
+                &flat_sys,
+                0.0,
+                &mut y,
+                60.0,
+                &Options::new(),
+                &mut (),
+                &(),
+            )
+            .unwrap();
+            black_box(y);
+        },
+    );
     g.sample_size(30);
-    g.bench_function("rhs, library interleaved with the floor (10k calls)", |b| {
-        b.iter_custom(|iters| {
-            let mut lib = std::time::Duration::ZERO;
-            for i in 0..iters {
-                for k in 0..2 {
-                    let t0 = std::time::Instant::now();
-                    if (i + k) % 2 == 0 {
-                        for _ in 0..10_000 {
-                            sys.rhs(black_box(1.3), black_box(&y4), &mut d4).unwrap();
-                            black_box(d4);
-                        }
-                        lib += t0.elapsed();
-                    } else {
-                        for _ in 0..10_000 {
-                            black_box(flat.rhs_damper(black_box(1.3), black_box(&yf)).unwrap());
-                        }
-                        totals[1] += t0.elapsed();
-                    }
-                }
+    interleaved(
+        &mut g,
+        "rhs x 10k, library vs floor",
+        &mut || {
+            for _ in 0..10_000 {
+                sys.rhs(black_box(1.3), black_box(&y4), &mut d4).unwrap();
+                black_box(d4);
             }
-            totals[0] += lib;
-            lib
-        })
-    });
-    eprintln!(
-        "continuous damper law, RHS interleaved: library / flat floor = {:.3}",
-        totals[0].as_secs_f64() / totals[1].as_secs_f64()
+        },
+        &mut || {
+            for _ in 0..10_000 {
+                black_box(flat.rhs_damper(black_box(1.3), black_box(&yf)).unwrap());
+            }
+        },
     );
     g.finish();
 }
