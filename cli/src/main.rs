@@ -23,6 +23,7 @@ mod operability;
 mod plot;
 mod progress;
 mod reproduce_paper;
+mod sea;
 mod simulate;
 mod statics_map;
 mod wave_spectra;

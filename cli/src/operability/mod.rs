@@ -83,6 +83,11 @@ pub struct Args {
     /// Harmonic components per sea.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000), help_heading = "Sweep")]
     components: u64,
+    /// Ship motion per run: `tabulated` (a quintic Hermite table at 0.2 s, built once per run:
+    /// error <= 3e-10 (position), 7e-9 (rate), 3e-7 (acceleration) of each channel's scale,
+    /// ~5e-10 rad of swing over 60 s) or `direct` (the harmonic sum at every evaluation).
+    #[arg(long, value_enum, default_value_t = crate::sea::SeaEval::Tabulated, help_heading = "Sweep")]
+    sea: crate::sea::SeaEval,
     /// Simulated time per run [s].
     #[arg(long, value_name = "S", default_value_t = 60.0, allow_negative_numbers = true, value_parser = crate::args::positive, help_heading = "Sweep")]
     duration: f64,
@@ -131,6 +136,8 @@ pub struct Config {
     pub gamma: f64,
     /// Harmonic components per sea.
     pub components: usize,
+    /// How each run evaluates the sea's motion.
+    pub sea: crate::sea::SeaEval,
     /// Simulated time per run [s].
     pub duration: f64,
     /// Swing measures are taken over t >= this [s].
@@ -169,6 +176,7 @@ impl Config {
             base_seed: a.base_seed,
             gamma: a.gamma,
             components: size(a.components),
+            sea: a.sea,
             duration: a.duration,
             measure_from: a.measure_from,
             max_swing_deg: a.max_swing_deg,

@@ -39,6 +39,14 @@ pub fn sweep_options(cfg: &Config) -> Vec<(&'static str, String)> {
         ("--base-seed", cfg.base_seed.to_string()),
         ("--gamma", format!("{}", cfg.gamma)),
         ("--components", cfg.components.to_string()),
+        (
+            "--sea",
+            match cfg.sea {
+                crate::sea::SeaEval::Tabulated => "tabulated",
+                crate::sea::SeaEval::Direct => "direct",
+            }
+            .into(),
+        ),
         ("--duration", format!("{}", cfg.duration)),
         ("--measure-from", format!("{}", cfg.measure_from)),
         ("--max-swing-deg", format!("{}", cfg.max_swing_deg)),

@@ -5,7 +5,9 @@ use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, Trackin
 use ttas::crane::Crane;
 use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
-use ttas::ship::VesselMotion;
+use ttas::ship::{ShipMotionSource, VesselMotion};
+
+use crate::sea::SeaEval;
 use ttas::simulation::{simulate, Sample, SimConfig, StopReason};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 use ttas::waves::{
@@ -203,6 +205,21 @@ fn try_run(cfg: &Config, table: &RaoTable<f64>, case: &Case) -> Result<Outcome, 
         &SeaOptions::long_crested(case.heading_deg.to_radians(), case.seed),
     )?;
     let ship = VesselMotion::new(&sea, table, table.reference_point())?;
+    match cfg.sea {
+        SeaEval::Direct => simulate_case(cfg, case, ship),
+        SeaEval::Tabulated => {
+            let table = crate::sea::tabulate(&ship, cfg.duration)?;
+            simulate_case(cfg, case, table)
+        }
+    }
+}
+
+/// One case's closed-loop run over the ship motion `ship`.
+fn simulate_case<S: ShipMotionSource<f64>>(
+    cfg: &Config,
+    case: &Case,
+    ship: S,
+) -> Result<Outcome, ttas::Error> {
     let model = SwingModel::new(
         Crane::paper(),
         Payload::paper(),

@@ -1,0 +1,43 @@
+//! How the commands that run many irregular seas evaluate the ship's motion: the direct sum
+//! of the harmonics at every right-hand-side call, or a quintic Hermite table of it built once
+//! per run (`ttas::ship::TabulatedMotion`, nodes by the phasor recurrence).
+//!
+//! The table's error (its module's bound, measured in `tests/waves_tabulated.rs` against the
+//! direct sum of the documented irregular sea at Δ = 0.2 s): 3.2e-10 (position), 6.6e-9 (rate),
+//! 2.7e-7 (acceleration) of each channel's scale; over 60 s of swing it moves θ, ψ by 5.2e-10
+//! rad, ten times less than the integrator's own error at its default tolerance (5.1e-9 rad,
+//! `docs/validation.md`).
+
+use ttas::ship::{MotionNode, TabulatedMotion, VesselMotion};
+use ttas::waves::WaveError;
+
+/// Node spacing of the table \[s\].
+pub const TABLE_DT: f64 = 0.2;
+
+/// `--sea`: how the ship motion of an irregular sea is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SeaEval {
+    /// A quintic Hermite table at 0.2 s, built once per run.
+    Tabulated,
+    /// The harmonic sum at every evaluation.
+    Direct,
+}
+
+/// The harmonics each table build can take by the phasor recurrence (beyond: sampled directly).
+const RECURRENCE_CAPACITY: usize = 512;
+
+/// The sea tabulated over `[0, duration + 1 s]` (the margin covers the last step's stages).
+///
+/// # Errors
+/// As [`TabulatedMotion::harmonics_span`] and [`TabulatedMotion::sample_span`].
+pub fn tabulate(
+    sea: &VesselMotion<f64>,
+    duration: f64,
+) -> Result<TabulatedMotion<f64, Vec<MotionNode<f64>>>, WaveError> {
+    let end = duration + 1.0;
+    if sea.components().len() <= RECURRENCE_CAPACITY {
+        TabulatedMotion::harmonics_span::<RECURRENCE_CAPACITY>(sea.components(), 0.0, end, TABLE_DT)
+    } else {
+        TabulatedMotion::sample_span(sea, 0.0, end, TABLE_DT)
+    }
+}
