@@ -8,7 +8,7 @@
 //! rad, ten times less than the integrator's own error at its default tolerance (5.1e-9 rad,
 //! `docs/validation.md`).
 
-use ttas::ship::{MotionNode, TabulatedMotion, VesselMotion};
+use ttas::ship::{MotionNode, ShipMotion, ShipMotionSource, TabulatedMotion, VesselMotion};
 use ttas::waves::WaveError;
 
 /// Node spacing of the table \[s\].
@@ -39,5 +39,37 @@ pub fn tabulate(
         TabulatedMotion::harmonics_span::<RECURRENCE_CAPACITY>(sea.components(), 0.0, end, TABLE_DT)
     } else {
         TabulatedMotion::sample_span(sea, 0.0, end, TABLE_DT)
+    }
+}
+
+/// An irregular sea evaluated as [`SeaEval`] asks, for runs that share it across threads.
+#[derive(Debug, Clone)]
+pub enum Irregular {
+    /// The harmonic sum.
+    Direct(VesselMotion<f64>),
+    /// Its table over the run ([`tabulate`]).
+    Tabulated(TabulatedMotion<f64, Vec<MotionNode<f64>>>),
+}
+
+impl Irregular {
+    /// `sea` for runs of up to `duration` \[s\].
+    ///
+    /// # Errors
+    /// As [`tabulate`].
+    pub fn new(sea: VesselMotion<f64>, eval: SeaEval, duration: f64) -> Result<Self, WaveError> {
+        Ok(match eval {
+            SeaEval::Direct => Self::Direct(sea),
+            SeaEval::Tabulated => Self::Tabulated(tabulate(&sea, duration)?),
+        })
+    }
+}
+
+impl ShipMotionSource<f64> for Irregular {
+    #[inline]
+    fn ship_motion(&self, t: f64) -> ShipMotion<f64> {
+        match self {
+            Self::Direct(s) => s.ship_motion(t),
+            Self::Tabulated(s) => s.ship_motion(t),
+        }
     }
 }

@@ -95,6 +95,12 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Ship motion of the irregular sea: `direct` (the harmonic sum at every evaluation; the
+    /// study's reference) or `tabulated` (a quintic Hermite table at 0.2 s: error <= 3e-10
+    /// (position), 7e-9 (rate), 3e-7 (acceleration) of each channel's scale, ~5e-10 rad of
+    /// swing over 60 s; the figures then differ from the direct run's in their last digits).
+    #[arg(long, value_enum, default_value_t = crate::sea::SeaEval::Direct)]
+    sea: crate::sea::SeaEval,
 }
 
 /// Everything the study is told, the command line resolved.
@@ -124,6 +130,8 @@ struct Config {
     quick: bool,
     /// No progress bar.
     quiet: bool,
+    /// How the irregular sea is evaluated.
+    sea: crate::sea::SeaEval,
 }
 
 impl Config {
@@ -185,6 +193,7 @@ impl Config {
             all_series: a.all_series,
             quick: a.quick,
             quiet: a.quiet,
+            sea: a.sea,
         })
     }
 }
@@ -300,6 +309,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let cfg = Config::from_args(args)?;
     let wall = Instant::now();
     let sea = VesselMotion::<f64>::paper_irregular(cfg.seed).map_err(ttas::Error::from)?;
+    let sea = crate::sea::Irregular::new(sea, cfg.sea, cfg.timing.irregular_duration)
+        .map_err(ttas::Error::from)?;
 
     // The cases (irregular first: the longest runs start first) and the laws.
     let inits = [Initial::Rest, Initial::Swing];
@@ -341,7 +352,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     println!(
         "  {} runs on {} threads; regular {} s measured over t >= {} s; irregular sea (JONSWAP \
          Hs 2.5 m, Tp 8 s, gamma 3.3, heading 135 deg, sample barge, seed {}) {} s measured over \
-         t >= {} s, l = {} m{}",
+         t >= {} s, l = {} m{}{}",
         jobs.len(),
         cfg.threads,
         t.regular_duration,
@@ -352,6 +363,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         study::IRREGULAR_HOIST_LENGTH,
         if cfg.quick {
             "  [--quick: NOT the full study]"
+        } else {
+            ""
+        },
+        if cfg.sea == crate::sea::SeaEval::Tabulated {
+            "; sea tabulated (quintic Hermite, 0.2 s)"
         } else {
             ""
         }

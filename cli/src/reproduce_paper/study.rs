@@ -9,7 +9,6 @@ use ttas::statics::TensionBounds;
 use ttas::crane::Crane;
 use ttas::metrics::{SwingMeter, SwingSummary};
 use ttas::payload::Payload;
-use ttas::ship::VesselMotion;
 use ttas::ship::{ShipMotionSource, SineExcitation};
 use ttas::simulation::{simulate, Sample, SimConfig, SimReport, StopReason};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
@@ -243,7 +242,7 @@ pub fn run(
     case: Case,
     law: Law,
     timing: &Timing,
-    irregular: &VesselMotion<f64>,
+    irregular: &crate::sea::Irregular,
 ) -> Result<Run, ttas::Error> {
     let start = std::time::Instant::now();
     let mut tension_law = law.build()?;
