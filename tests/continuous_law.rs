@@ -164,11 +164,11 @@ fn compare(condition: u8, l: f64, law: Damper, theta0: f64, psi0: f64) -> (f64, 
         da = da.max((th - s.swing[0]).abs()).max((ps - s.swing[1]).abs());
         let (_, f_r, tens) = cartesian(&ship, l, &law, s.t, &y);
         df = df.max((f_r - s.hoist_tension).abs());
-        for i in 0..3 {
-            dt = dt.max((tens[i] - s.tensions[i]).abs());
-            // Ideal actuators: the tension is the command.
-            assert_eq!(s.tensions[i], s.commands[i]);
+        for (i, x) in tens.iter().enumerate() {
+            dt = dt.max((x - s.tensions[i]).abs());
         }
+        // Ideal actuators: the tension is the command.
+        assert_eq!(s.tensions, s.commands);
     }
     eprintln!(
         "condition {condition}, l = {l}, law {}+{}·L̇ in [{}, {}]: max |Δθ|,|Δψ| = {da:.1e} rad, \

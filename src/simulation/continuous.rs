@@ -272,8 +272,11 @@ struct LoopEvents<'a, 'b, T: Scalar, S, L: ?Sized, const N: usize> {
     slack: T,
     min_cos_psi: T,
     speed: T,
-    cache: core::cell::Cell<Option<(T, SVector<T, N>, T, [T; 3])>>,
+    cache: core::cell::Cell<LoopCache<T, N>>,
 }
+
+/// The last `(t, y, F_R, L̇)` the events evaluated.
+type LoopCache<T, const N: usize> = Option<(T, SVector<T, N>, T, [T; 3])>;
 
 impl<T: Scalar, S: ShipMotionSource<T>, L: TensionLaw<T> + ?Sized, const N: usize>
     LoopEvents<'_, '_, T, S, L, N>

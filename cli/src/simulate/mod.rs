@@ -249,7 +249,7 @@ fn grid_time(k: u64, ts: f64) -> Option<String> {
 fn time_text(ts: f64, t: f64) -> String {
     let k = (t / ts).round();
     #[allow(clippy::float_cmp)] // the loop computes exactly `ts·k` for a grid sample
-    let on_grid = k >= 0.0 && k < 1e15 && t == ts * k;
+    let on_grid = (0.0..1e15).contains(&k) && t == ts * k;
     match grid_time(k as u64, ts) {
         // Written in the CSV's notation (scientific far from 1, as `num`) when that is shorter.
         Some(g) if on_grid && (t == 0.0 || (1e-4..1e16).contains(&t.abs())) => g,
