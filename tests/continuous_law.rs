@@ -456,3 +456,86 @@ fn default_tolerances_accuracy() {
         "the tolerances make a difference"
     );
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+    use ttas::ode::OdeSystem;
+
+    fn any_float() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            -10.0..10.0f64,
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            Just(f64::MAX),
+            Just(0.0),
+            Just(core::f64::consts::FRAC_PI_2),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+
+        /// The continuous-law path never panics and never returns a non-finite value as Ok,
+        /// whatever the state and whatever the law returns (NaN, ∞, negative); where it is Ok,
+        /// it is the model's own evaluation at the tensions it applied, and those are the law's
+        /// output clamped to [0, ∞).
+        #[test]
+        fn accelerations_with_is_the_model_at_the_applied_tensions(
+            t in any_float(), th in any_float(), ps in any_float(),
+            td in any_float(), pd in any_float(),
+            c1 in any_float(), c2 in any_float(), c3 in any_float()) {
+            let m = model(2, 1.2);
+            let q = SwingState::new(th, ps, td, pd);
+            let law = [c1 * 20.0, c2 * 20.0, c3 * 20.0];
+            match m.accelerations_with(t, &q, |_, _, _| law) {
+                Ok((acc, applied)) => {
+                    prop_assert!(acc.iter().chain(&applied).all(|x| x.is_finite()));
+                    for i in 0..3 {
+                        let want = if law[i].is_finite() { law[i].max(0.0) } else { 0.0 };
+                        prop_assert_eq!(applied[i], want);
+                    }
+                    if let Ok(full) = m.evaluate(t, &q, &applied) {
+                        let scale = 1.0 + full.theta_acc.abs().max(full.psi_acc.abs());
+                        prop_assert!((acc[0] - full.theta_acc).abs() <= 1e-9 * scale);
+                        prop_assert!((acc[1] - full.psi_acc).abs() <= 1e-9 * scale);
+                        let fs = 1.0 + full.hoist_tension.abs();
+                        prop_assert!((acc[2] - full.hoist_tension).abs() <= 1e-9 * fs);
+                    }
+                }
+                Err(_) => {}
+            }
+        }
+
+        /// The line kinematics handed to the law are the model's (lengths, rates) at the state.
+        #[test]
+        fn the_law_sees_the_models_line_rates(
+            t in 0.0..60.0f64, th in -0.5..0.5f64, ps in -0.5..0.5f64,
+            td in -1.0..1.0f64, pd in -1.0..1.0f64) {
+            let m = model(3, 1.2);
+            let q = SwingState::new(th, ps, td, pd);
+            let mut seen = [(0.0, 0.0); 3];
+            m.accelerations_with(t, &q, |_, _, lines| {
+                seen = lines.map(|l| (l.length, l.rate));
+                [0.0; 3]
+            }).unwrap();
+            let want = m.line_lengths_and_rates(t, &q).unwrap();
+            for i in 0..3 {
+                prop_assert!((seen[i].0 - want[i].0).abs() < 1e-12);
+                prop_assert!((seen[i].1 - want[i].1).abs() < 1e-12);
+            }
+            // And the ODE system is that law's right-hand side.
+            let law = LineDamper::new(30.0, 200.0, TensionBounds::uniform(5.0, 150.0, 0.0).unwrap()).unwrap();
+            let sys = ttas::simulation::ContinuousLaw::new(&m, &law).unwrap();
+            let tens = sys.tensions(t, &q).unwrap();
+            for i in 0..3 {
+                prop_assert!((tens[i] - (30.0 + 200.0 * want[i].1).clamp(5.0, 150.0)).abs() < 1e-9);
+            }
+            let mut d = SwingState::zeros();
+            sys.rhs(t, &q, &mut d).unwrap();
+            let full = m.evaluate(t, &q, &tens).unwrap();
+            prop_assert!((d[2] - full.theta_acc).abs() < 1e-9 && (d[3] - full.psi_acc).abs() < 1e-9);
+        }
+    }
+}
