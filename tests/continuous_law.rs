@@ -489,8 +489,8 @@ mod properties {
             let m = model(2, 1.2);
             let q = SwingState::new(th, ps, td, pd);
             let law = [c1 * 20.0, c2 * 20.0, c3 * 20.0];
-            match m.accelerations_with(t, &q, |_, _, _| law) {
-                Ok((acc, applied)) => {
+            if let Ok((acc, applied)) = m.accelerations_with(t, &q, |_, _, _| law) {
+                {
                     prop_assert!(acc.iter().chain(&applied).all(|x| x.is_finite()));
                     for i in 0..3 {
                         let want = if law[i].is_finite() { law[i].max(0.0) } else { 0.0 };
@@ -504,7 +504,6 @@ mod properties {
                         prop_assert!((acc[2] - full.hoist_tension).abs() <= 1e-9 * fs);
                     }
                 }
-                Err(_) => {}
             }
         }
 
