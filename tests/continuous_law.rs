@@ -490,19 +490,17 @@ mod properties {
             let q = SwingState::new(th, ps, td, pd);
             let law = [c1 * 20.0, c2 * 20.0, c3 * 20.0];
             if let Ok((acc, applied)) = m.accelerations_with(t, &q, |_, _, _| law) {
-                {
-                    prop_assert!(acc.iter().chain(&applied).all(|x| x.is_finite()));
-                    for i in 0..3 {
-                        let want = if law[i].is_finite() { law[i].max(0.0) } else { 0.0 };
-                        prop_assert_eq!(applied[i], want);
-                    }
-                    if let Ok(full) = m.evaluate(t, &q, &applied) {
-                        let scale = 1.0 + full.theta_acc.abs().max(full.psi_acc.abs());
-                        prop_assert!((acc[0] - full.theta_acc).abs() <= 1e-9 * scale);
-                        prop_assert!((acc[1] - full.psi_acc).abs() <= 1e-9 * scale);
-                        let fs = 1.0 + full.hoist_tension.abs();
-                        prop_assert!((acc[2] - full.hoist_tension).abs() <= 1e-9 * fs);
-                    }
+                prop_assert!(acc.iter().chain(&applied).all(|x| x.is_finite()));
+                for i in 0..3 {
+                    let want = if law[i].is_finite() { law[i].max(0.0) } else { 0.0 };
+                    prop_assert_eq!(applied[i], want);
+                }
+                if let Ok(full) = m.evaluate(t, &q, &applied) {
+                    let scale = 1.0 + full.theta_acc.abs().max(full.psi_acc.abs());
+                    prop_assert!((acc[0] - full.theta_acc).abs() <= 1e-9 * scale);
+                    prop_assert!((acc[1] - full.psi_acc).abs() <= 1e-9 * scale);
+                    let fs = 1.0 + full.hoist_tension.abs();
+                    prop_assert!((acc[2] - full.hoist_tension).abs() <= 1e-9 * fs);
                 }
             }
         }
