@@ -238,3 +238,47 @@ fn help_and_usage_errors() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// `--sea tabulated` (the default) against `--sea direct` on the small sweep: the same stops,
+/// slack and operable flags; the swing measures to the table's accuracy (its error moves θ, ψ
+/// by ~1e-9 rad over these runs; 1e-6° leaves room for runs that saturate, where the bounds
+/// amplify it, and is far below any threshold a sweep uses).
+#[test]
+fn tabulated_sea_matches_the_direct_sum() {
+    let dir = scratch("sea");
+    let (mut rows, mut fields) = (Vec::new(), Vec::new());
+    for sea in ["direct", "tabulated"] {
+        let out = dir.join(sea);
+        let (code, o, e) = run(&[TINY, &["--sea", sea]].concat(), &out, None);
+        assert_eq!(code, 0, "{o}{e}");
+        let text = String::from_utf8(read(&out.join("runs.csv"))).unwrap();
+        let header: Vec<String> = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        fields = header;
+        rows.push(
+            text.lines()
+                .skip(1)
+                .map(|l| l.split(',').map(String::from).collect::<Vec<_>>())
+                .collect::<Vec<_>>(),
+        );
+    }
+    let col = |name: &str| fields.iter().position(|f| f == name).unwrap();
+    let mut differs = false;
+    for (d, t) in rows[0].iter().zip(&rows[1]) {
+        for name in ["stop", "slack", "operable"] {
+            assert_eq!(d[col(name)], t[col(name)], "{name}: {d:?} vs {t:?}");
+        }
+        for name in ["max_theta_deg", "max_psi_deg"] {
+            let (x, y): (f64, f64) = (d[col(name)].parse().unwrap(), t[col(name)].parse().unwrap());
+            assert!((x - y).abs() < 1e-6, "{name}: {x} vs {y}");
+            differs |= x != y;
+        }
+    }
+    assert!(differs, "the tabulated runs use the table");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -314,3 +314,62 @@ fn help_and_bad_options() {
         assert!(err.contains(named), "{bad:?}: {err}");
     }
 }
+
+/// `--sea tabulated`: the irregular sea from its quintic table. The same study to the table's
+/// accuracy: its error moves the rope angles by ~5e-10 rad over 60 s of swing against
+/// amplitudes of 1e-2 rad, so every figure of the quick study agrees with the golden (direct)
+/// one to 1e-6 relative, far below the third digit the paper's figures have, yet not equal
+/// (the table is really used).
+#[test]
+fn tabulated_sea_reproduces_the_direct_study() {
+    let out = scratch("reproduce_paper_quick_tabulated");
+    let json_path = out.join("result.json");
+    let o = ttas("reproduce-paper")
+        .args(["--quick", "--sea", "tabulated", "--out"])
+        .arg(&out)
+        .arg("--json")
+        .arg(&json_path)
+        .output()
+        .expect("ttas runs");
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains("sea tabulated"), "{stdout}");
+    let j: Value = serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let golden_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/quick.json");
+    let golden: Value =
+        serde_json::from_str(&std::fs::read_to_string(&golden_path).unwrap()).unwrap();
+    fn leaves(v: &Value, at: String, out: &mut Vec<(String, f64)>) {
+        match v {
+            Value::Number(x) => out.push((at, x.as_f64().unwrap())),
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    leaves(x, format!("{at}[{i}]"), out);
+                }
+            }
+            Value::Object(o) => {
+                for (k, x) in o {
+                    leaves(x, format!("{at}.{k}"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    leaves(&j, "$".into(), &mut a);
+    leaves(&golden, "$".into(), &mut b);
+    assert_eq!(a.len(), b.len());
+    let mut differs = false;
+    for ((ka, x), (kb, y)) in a.iter().zip(&b) {
+        assert_eq!(ka, kb);
+        assert!(
+            (x - y).abs() <= 1e-6 * x.abs().max(y.abs()).max(1.0),
+            "{ka}: {x} vs direct {y}"
+        );
+        differs |= ka.contains("irregular") && x != y;
+    }
+    assert!(differs, "the irregular figures come from the table");
+}
