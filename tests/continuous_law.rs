@@ -536,3 +536,29 @@ mod properties {
         }
     }
 }
+
+#[cfg(feature = "serde")]
+#[test]
+fn mode_names_in_serde() {
+    // The scenario files' words: lowercase variant names, an unknown word refused.
+    #[derive(serde::Deserialize)]
+    struct Modes {
+        actuators: Actuators,
+        law: LawEvaluation,
+    }
+    let m: Modes = toml::from_str("actuators = \"ideal\"\nlaw = \"continuous\"").unwrap();
+    assert_eq!(
+        (m.actuators, m.law),
+        (Actuators::Ideal, LawEvaluation::Continuous)
+    );
+    let m: Modes = toml::from_str("actuators = \"winch\"\nlaw = \"sampled\"").unwrap();
+    assert_eq!(
+        (m.actuators, m.law),
+        (Actuators::Winch, LawEvaluation::Sampled)
+    );
+    assert!(toml::from_str::<Modes>("actuators = \"Ideal\"\nlaw = \"sampled\"").is_err());
+    assert_eq!(
+        serde_json::to_string(&LawEvaluation::Continuous).unwrap(),
+        "\"continuous\""
+    );
+}
