@@ -519,3 +519,91 @@ where
     };
     Ok(tally.finish(stop, t, (counter.speed, counter.first), stepper.stats()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ConstantPretension;
+    use crate::crane::Crane;
+    use crate::payload::Payload;
+    use crate::ship::SineExcitation;
+    use crate::swing::{HoistProfile, SwingSystem, WinchState};
+
+    fn model() -> SwingModel<f64, SineExcitation<f64>> {
+        SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            SineExcitation::paper_condition(1).unwrap(),
+        )
+    }
+
+    #[test]
+    fn loop_systems_are_the_models_right_hand_sides() {
+        let m = model();
+        let law = ConstantPretension::new(20.0).unwrap();
+        let q = SwingState::new(0.05, -0.03, 0.1, 0.2);
+        let plain = SwingSystem {
+            model: m.clone(),
+            tensions: [20.0; 3],
+        };
+        let mut want = SwingState::zeros();
+        plain.rhs(1.3, &q, &mut want).unwrap();
+        // Held (ideal, sampled), continuous (ideal), and the public `ContinuousLaw`: the same
+        // derivative to rounding (the continuous path forms the pulls as e_i·T_i, the held one
+        // as (Q_i − P)·T_i/L_i).
+        for law_in_rhs in [None, Some(&law)] {
+            let sys = LoopSystem {
+                model: m.with_ship(Memo::new(m.ship())),
+                law: law_in_rhs,
+                held: [20.0; 3],
+                winch: WinchParams::new(0.1, 1000.0).unwrap(),
+            };
+            let mut d = SwingState::zeros();
+            OdeSystem::<f64, 4>::rhs(&sys, 1.3, &q, &mut d).unwrap();
+            assert!((d - want).amax() < 1e-12, "{d:?} vs {want:?}");
+            // With winches: the tensions are the state, their rates the lag toward the command.
+            let mut y = WinchState::zeros();
+            y.fixed_rows_mut::<4>(0).copy_from(&q);
+            y[TENSION] = 10.0;
+            y[TENSION + 1] = 20.0;
+            y[TENSION + 2] = 30.0;
+            let mut dy = WinchState::zeros();
+            OdeSystem::<f64, 7>::rhs(&sys, 1.3, &y, &mut dy).unwrap();
+            assert_eq!(
+                [dy[TENSION], dy[TENSION + 1], dy[TENSION + 2]],
+                [100.0, 0.0, -100.0]
+            );
+        }
+        let sys = ContinuousLaw::new(&m, &law).unwrap();
+        let mut d = SwingState::zeros();
+        sys.rhs(1.3, &q, &mut d).unwrap();
+        assert!((d - want).amax() < 1e-12);
+    }
+
+    #[test]
+    fn events_see_the_tensions_applied() {
+        // F_R from the events equals the model's at the tensions the mode applies.
+        let m = model();
+        let law = ConstantPretension::new(40.0).unwrap();
+        let sys = LoopSystem {
+            model: m.with_ship(Memo::new(m.ship())),
+            law: Some(&law),
+            held: [0.0; 3],
+            winch: WinchParams::new(0.1, 1000.0).unwrap(),
+        };
+        let events = LoopEvents::<'_, '_, f64, _, _, 4> {
+            sys: &sys,
+            slack: 0.0,
+            min_cos_psi: 0.1,
+            speed: 2.0,
+            cache: core::cell::Cell::new(None),
+        };
+        let q = SwingState::new(0.1, 0.05, 0.0, 0.0);
+        let f_r = events.value(SwingEvent::SlackRope.index(), 0.4, &q);
+        let full = m.evaluate(0.4, &q, &[40.0; 3]).unwrap();
+        assert!((f_r - full.hoist_tension).abs() < 1e-9);
+        let v = events.value(SwingEvent::SpeedLimit { line: 1 }.index(), 0.4, &q);
+        assert!((v - (2.0 - full.lines[1].rate.abs())).abs() < 1e-12);
+    }
+}
