@@ -570,10 +570,10 @@ mod tests {
             y[TENSION + 2] = 30.0;
             let mut dy = WinchState::zeros();
             OdeSystem::<f64, 7>::rhs(&sys, 1.3, &y, &mut dy).unwrap();
-            assert_eq!(
-                [dy[TENSION], dy[TENSION + 1], dy[TENSION + 2]],
-                [100.0, 0.0, -100.0]
-            );
+            // (20 − T)/τ with τ = 0.1 s, inside the 1000 N/s limit; exact in binary.
+            for (i, want) in [100.0, 0.0, -100.0].into_iter().enumerate() {
+                assert!((dy[TENSION + i] - want).abs() < 1e-12, "{dy:?}");
+            }
         }
         let sys = ContinuousLaw::new(&m, &law).unwrap();
         let mut d = SwingState::zeros();
