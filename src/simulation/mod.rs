@@ -17,6 +17,11 @@
 //! Tension commands at `T_min` or `T_max` are counted at the sample instants (commands are
 //! piecewise constant, so that is exact). The winch tensions start at the first command.
 //!
+//! [`SimConfig::with_actuators`] ([`Actuators::Ideal`]: the tension is the command, state
+//! `[θ, ψ, θ̇, ψ̇]`) and [`SimConfig::with_law_evaluation`] ([`LawEvaluation::Continuous`]: the
+//! law inside the right-hand side) select the other modes, run in `continuous.rs` with the same
+//! events and observer grid.
+//!
 //! Nothing here allocates: the observer receives each [`Sample`] by reference.
 
 mod continuous;
@@ -440,9 +445,12 @@ pub struct Sample<T: Scalar> {
     pub lengths: [T; 3],
     /// Tagline length rates `L̇_i` \[m/s\].
     pub rates: [T; 3],
-    /// Actual (winch) tensions `T_i` \[N\].
+    /// Actual tensions `T_i` \[N\]: the winch states ([`Actuators::Winch`]), the commands
+    /// themselves ([`Actuators::Ideal`]).
     pub tensions: [T; 3],
-    /// Commanded tensions for the interval starting here \[N\].
+    /// Commanded tensions \[N\]: held for the interval starting here
+    /// ([`LawEvaluation::Sampled`]), the law's output at this instant
+    /// ([`LawEvaluation::Continuous`]).
     pub commands: [T; 3],
     /// Largest margin to the statics feasibility interval at this state \[N\] (the slack to the
     /// nearest bound at the best along-rope share; negative: not statically holdable within the
