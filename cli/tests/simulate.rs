@@ -252,7 +252,7 @@ fn out_of_range_value() {
         // The value typed is named, not the mass derived from it.
         &[
             "key `controller.mass_error_pct`",
-            "expected a number in [-100, 1000], got -100",
+            "expected a number > -100, got -100",
         ],
     );
 }
@@ -289,6 +289,26 @@ fn unreadable_files() {
         ),
         &["nope_rao.csv", "key `ship.rao`", "cannot read"],
     );
+    // Devices, directories and FIFOs are refused before reading (/dev/zero would never end).
+    #[cfg(unix)]
+    for (name, path) in [("dev_zero", "/dev/zero"), ("a_dir", "/")] {
+        assert_bad_input(
+            name,
+            &BASE.replace(
+                "kind = \"sine\"\ncondition = 1",
+                &format!("kind = \"timeseries\"\npath = \"{path}\""),
+            ),
+            &["key `ship.path`", "not a regular file"],
+        );
+        assert_bad_input(
+            &format!("{name}_rao"),
+            &BASE.replace(
+                "kind = \"sine\"\ncondition = 1",
+                &format!("kind = \"spectrum\"\nrao = \"{path}\""),
+            ),
+            &["key `ship.rao`", "not a regular file"],
+        );
+    }
 }
 
 #[test]
@@ -587,9 +607,13 @@ fn scenario_defaults_are_the_library_presets() {
         (
             "kind = \"line_damper\"".to_string(),
             format!(
-                "pretension = {:?}\ndamping = {:?}",
+                "pretension = {:?}\ndamping = {:?}\nrate_reference = {:?}",
                 LineDamper::<f64>::paper().pretension(),
-                LineDamper::<f64>::paper().damping()
+                LineDamper::<f64>::paper().damping(),
+                match LineDamper::<f64>::paper().reference() {
+                    ttas::control::RateReference::ExitPoint => "exit_point",
+                    ttas::control::RateReference::JibHead => "jib_head",
+                }
             ),
         ),
         (

@@ -1,5 +1,6 @@
 //! RAO tables: loading a long-format CSV (one row per ω, heading, DOF), conventions made
-//! explicit ([`RaoFormat`]), and bilinear complex interpolation in frequency and heading.
+//! explicit ([`RaoFormat`]), and bilinear interpolation in frequency and heading, of the
+//! modulus and the unwrapped phase or of the complex value ([`RaoInterpolation`]).
 //!
 //! ```text
 //! columns: omega_rad_s, heading_deg, dof, amplitude, [amplitude_unit], phase_rad | phase_deg,
@@ -7,8 +8,25 @@
 //! stored:  H = s_basis · s_unit · |RAO| · e^{∓iε}     (− for a lag, + for a lead)
 //!          s_basis = 1 (per amplitude) or 2 (per height);  s_unit = 1 (m/m, rad/m), π/180 (deg/m)
 //! heading: β = heading_deg (towards)  or  heading_deg + 180° (coming from), in radians
-//! H(ω, β) = bilinear in (ω, β) on the complex values (so phase wrap-around is harmless)
+//! H(ω, β) = bilinear in (ω, β) of |H| and of arg H unwrapped     (RaoInterpolation::ModulusPhase)
+//!         = bilinear in (ω, β) of the complex values             (RaoInterpolation::Complex)
 //! ```
+//!
+//! Between two nodes `H0 = m0 e^{iφ0}`, `H1 = m1 e^{iφ1}` at weight `f ∈ [0, 1]`:
+//!
+//! ```text
+//! ModulusPhase:  m = (1 − f) m0 + f m1,   φ = φ0 + f · wrap(φ1 − φ0),   wrap(d) ∈ (−π, π]
+//! Complex:       H = (1 − f) H0 + f H1
+//! ```
+//!
+//! (the phase of a zero node is taken from the other node). Across a lightly damped resonance
+//! the phase turns by up to π between two nodes; the complex chord then cuts inside the circle
+//! and `|H|` dips between the nodes (on the sample barge's 0.05 rad/s table, roll between 0.7
+//! and 1.1 rad/s: by up to 7.4 % in beam seas, where the phase turns by up to 0.78 rad per node,
+//! and 28 % at 135°, up to 1.52 rad per node), while the modulus–phase form keeps `|H|` on the
+//! line between the node moduli, as the panel-code post-processors (and the tools that read
+//! their tables) do. Measurements against a table refined at the resonance: `docs/waves.md`,
+//! "RAO interpolation".
 //!
 //! With [`Symmetry::PortStarboard`] a table given on 0°–180° is mirrored to 180°–360°
 //! (`β → −β`; surge, heave, pitch kept, sway, roll, yaw negated) and the heading axis becomes
@@ -86,6 +104,42 @@ pub enum HeadingConvention {
     ComingFrom,
 }
 
+/// How a [`RaoTable`] interpolates between its nodes (equations in the
+/// [module docs](self)).
+///
+/// # Example
+/// ```
+/// use ttas::waves::RaoInterpolation;
+/// assert_eq!(RaoInterpolation::default(), RaoInterpolation::ModulusPhase);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum RaoInterpolation {
+    /// Bilinear in the modulus and in the unwrapped phase (the default).
+    #[default]
+    ModulusPhase,
+    /// Bilinear in the complex value (real and imaginary parts).
+    Complex,
+}
+
+/// `(1 − f) a + f b` on modulus–phase pairs, the phase along the shorter arc; a zero node takes
+/// the other node's phase.
+#[inline]
+fn polar_lerp<T: Scalar>(a: (T, T), b: (T, T), f: T) -> (T, T) {
+    let (ma, mut pa) = a;
+    let (mb, mut pb) = b;
+    if ma.is_zero() {
+        pa = pb;
+    }
+    if mb.is_zero() {
+        pb = pa;
+    }
+    let two_pi = T::two_pi();
+    let mut d = pb - pa;
+    d -= two_pi * (d / two_pi).round();
+    (ma * (T::one() - f) + mb * f, pa + d * f)
+}
+
 /// Hull symmetry used to extend a half table.
 ///
 /// # Example
@@ -145,6 +199,54 @@ impl RaoFormat<'static> {
     }
 }
 
+/// An RAO file that could not be loaded: its path and what was wrong
+/// ([`RaoTable::from_csv_file`]).
+///
+/// # Example
+/// See [`RaoTable::from_csv_file`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("RAO table `{}`: {error}", path.display())]
+pub struct RaoFileError {
+    /// The file named by the caller.
+    pub path: std::path::PathBuf,
+    /// What was wrong with it (the line and column for a content error).
+    pub error: WaveError,
+}
+
+/// The columns an RAO table may have (any other header name is refused).
+pub const RAO_COLUMNS: [&str; 8] = [
+    "omega_rad_s",
+    "heading_deg",
+    "dof",
+    "amplitude",
+    "amplitude_unit",
+    "phase_rad",
+    "phase_deg",
+    "damping_case",
+];
+
+/// The lines of `text` with their 1-based numbers, each line ended by `\n`, `\r\n` or a lone
+/// `\r` (classic Mac OS), so a file with any of the three line endings (or a mix) reads alike.
+fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let mut rest = Some(text);
+    let mut n = 0;
+    core::iter::from_fn(move || {
+        let r = rest?;
+        n += 1;
+        match r.find(['\n', '\r']) {
+            Some(i) => {
+                let skip = if r[i..].starts_with("\r\n") { 2 } else { 1 };
+                rest = Some(&r[i + skip..]);
+                Some((n, &r[..i]))
+            }
+            None => {
+                rest = None;
+                (!r.is_empty()).then_some((n, r))
+            }
+        }
+    })
+}
+
 /// A validated RAO table on a regular (ω, heading) grid; a [`ResponseModel`].
 ///
 /// # Example
@@ -166,6 +268,7 @@ pub struct RaoTable<T: Scalar> {
     /// `values[ih * n_omega + iw]`.
     values: Vec<[Complex<T>; 6]>,
     reference: Vector3<T>,
+    interpolation: RaoInterpolation,
 }
 
 struct Columns {
@@ -242,22 +345,49 @@ impl<T: Scalar> RaoTable<T> {
     /// Reads a CSV file (see [`RaoTable::from_csv_str`]).
     ///
     /// # Errors
-    /// As [`RaoTable::from_csv_str`]; an unreadable file gives [`WaveError::Unreadable`] with
-    /// the operating system's error kind.
+    /// [`RaoFileError`]: the file's path with the [`WaveError`] of [`RaoTable::from_csv_str`],
+    /// or [`WaveError::Unreadable`] with the operating system's error kind when the file cannot
+    /// be read.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{RaoFormat, RaoTable, WaveError};
+    /// let path = std::path::Path::new("no/such/raos.csv");
+    /// let e = RaoTable::<f64>::from_csv_file(path, &RaoFormat::sample()).unwrap_err();
+    /// assert_eq!(e.path, path);
+    /// assert!(matches!(e.error, WaveError::Unreadable { .. }));
+    /// assert!(e.to_string().starts_with("RAO table `no/such/raos.csv`: "));
+    /// ```
     pub fn from_csv_file(
         path: &std::path::Path,
         format: &RaoFormat<'_>,
-    ) -> Result<Self, WaveError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| WaveError::Unreadable { kind: e.kind() })?;
-        Self::from_csv_str(&text, format)
+    ) -> Result<Self, RaoFileError> {
+        let named = |error| RaoFileError {
+            path: path.to_path_buf(),
+            error,
+        };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| named(WaveError::Unreadable { kind: e.kind() }))?;
+        Self::from_csv_str(&text, format).map_err(named)
     }
 
-    /// Parses a long-format CSV table (header on line 1; columns in any order; blank lines
-    /// and lines starting with `#` skipped).
+    /// Parses a long-format CSV table: a header (the first line that is neither blank nor a
+    /// `#` comment) naming columns of [`RAO_COLUMNS`] in any order, each once; blank lines and
+    /// lines starting with `#` skipped. A leading UTF-8 byte-order mark is skipped and lines
+    /// may end in `\n`, `\r\n` or `\r` (line numbers count each ending once).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{RaoFormat, RaoTable, WaveError};
+    /// let csv = "omega_rad_s,heading_deg,dof,amplitude,amp_unit,phase_rad\n";
+    /// let e = RaoTable::<f64>::from_csv_str(csv, &RaoFormat::sample()).unwrap_err();
+    /// assert_eq!(e, WaveError::BadColumn { line: 1, position: 5 }); // not `amplitude_unit`
+    /// ```
     ///
     /// # Errors
-    /// A [`WaveError`] naming the 1-based line and the column: missing column or field,
+    /// A [`WaveError`] naming the 1-based line and the column: an unknown, repeated or
+    /// conflicting header column ([`WaveError::BadColumn`]), two headings naming one direction
+    /// modulo 360° ([`WaveError::SameHeading`]), missing column or field,
     /// unparsable or non-finite number, negative amplitude or frequency, a frequency above
     /// [`MAX_OMEGA`](super::MAX_OMEGA) or an RAO magnitude above [`MAX_RAO`]
     /// ([`WaveError::TooLarge`]), a reference point coordinate beyond [`MAX_REFERENCE`]
@@ -275,15 +405,32 @@ impl<T: Scalar> RaoTable<T> {
         {
             check::in_range(field, x, -MAX_REFERENCE, MAX_REFERENCE)?;
         }
-        let mut lines = text.lines().enumerate();
-        let header = loop {
+        // A byte-order mark (UTF-8 editors on Windows write one) is not part of the first name.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut lines = numbered_lines(text);
+        let (header_line, header) = loop {
             match lines.next() {
                 Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => {}
-                Some((_, l)) => break l,
+                Some(numbered) => break numbered,
                 None => return Err(WaveError::Empty),
             }
         };
         let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        // Every name known and given once (a misspelt `amplitude_unit` would otherwise be
+        // ignored and the rotations read in the format's default unit); `phase_rad` and
+        // `phase_deg` exclude each other.
+        for (i, n) in names.iter().enumerate() {
+            let known = RAO_COLUMNS.iter().any(|c| n.eq_ignore_ascii_case(c));
+            let repeated = names[..i].iter().any(|m| m.eq_ignore_ascii_case(n));
+            let both_phases = n.eq_ignore_ascii_case("phase_deg")
+                && names.iter().any(|m| m.eq_ignore_ascii_case("phase_rad"));
+            if !known || repeated || both_phases {
+                return Err(WaveError::BadColumn {
+                    line: header_line,
+                    position: i + 1,
+                });
+            }
+        }
         let find = |c: &'static str| names.iter().position(|n| n.eq_ignore_ascii_case(c));
         let need = |c: &'static str| find(c).ok_or(WaveError::MissingColumn { column: c });
         let omega = need("omega_rad_s")?;
@@ -312,8 +459,10 @@ impl<T: Scalar> RaoTable<T> {
         let basis = if format.per_wave_height { 2.0 } else { 1.0 };
         let mut rows: Vec<Row> = Vec::new();
         let mut fields: Vec<&str> = Vec::new();
-        for (idx, raw) in lines {
-            let line = idx + 1;
+        // Raw heading (before the convention and the reduction modulo 360°) and line of each
+        // reduced heading: two raw headings naming one direction (0° and 360°) are refused.
+        let mut directions: HashMap<u64, (f64, usize)> = HashMap::new();
+        for (line, raw) in lines {
             let l = raw.trim();
             if l.is_empty() || l.starts_with('#') {
                 continue;
@@ -399,6 +548,25 @@ impl<T: Scalar> RaoTable<T> {
                 hdg += 180.0;
             }
             hdg = hdg.rem_euclid(360.0);
+            // −0° and 0° are one direction (rem_euclid keeps the sign of a zero); headings are
+            // finite, so `first − heading = 0` is equality with −0 = 0.
+            if hdg == 0.0 {
+                hdg = 0.0;
+            }
+            match directions.get(&hdg.to_bits()) {
+                Some(&(first, first_line)) if first - heading != 0.0 => {
+                    return Err(WaveError::SameHeading {
+                        line,
+                        heading_deg: heading,
+                        other_deg: first,
+                        other_line: first_line,
+                    });
+                }
+                Some(_) => {}
+                None => {
+                    directions.insert(hdg.to_bits(), (heading, line));
+                }
+            }
             rows.push(Row {
                 line,
                 omega,
@@ -619,7 +787,39 @@ impl<T: Scalar> RaoTable<T> {
                 lit(format.reference_point[1]),
                 lit(format.reference_point[2]),
             ),
+            interpolation: RaoInterpolation::default(),
         })
+    }
+
+    /// The same table interpolating by `interpolation` (the default:
+    /// [`RaoInterpolation::ModulusPhase`]).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::waves::{Dof, RaoInterpolation, RaoTable, ResponseModel};
+    /// let polar = RaoTable::<f64>::sample_barge()?;
+    /// let complex = polar.clone().with_interpolation(RaoInterpolation::Complex);
+    /// assert_eq!(complex.interpolation(), RaoInterpolation::Complex);
+    /// // Between the nodes 0.90 and 0.95 rad/s, past the roll resonance, the complex chord
+    /// // dips below both node moduli; the modulus–phase form stays between them.
+    /// let beam = 90f64.to_radians();
+    /// let roll = |t: &RaoTable<f64>, w: f64| t.response(w, beam).map(|h| h[Dof::Roll.index()].norm());
+    /// let (lo, hi) = (roll(&polar, 0.90)?, roll(&polar, 0.95)?);
+    /// let mid = roll(&polar, 0.925)?;
+    /// assert!(mid <= lo.max(hi) && mid >= lo.min(hi));
+    /// assert!(roll(&complex, 0.925)? < mid);
+    /// # Ok::<(), ttas::waves::WaveError>(())
+    /// ```
+    #[must_use]
+    pub fn with_interpolation(mut self, interpolation: RaoInterpolation) -> Self {
+        self.interpolation = interpolation;
+        self
+    }
+
+    /// How the table interpolates (example: [`RaoTable::with_interpolation`]).
+    #[must_use]
+    pub fn interpolation(&self) -> RaoInterpolation {
+        self.interpolation
     }
 
     /// Tabulated frequencies [rad/s], ascending.
@@ -732,10 +932,24 @@ impl<T: Scalar> ResponseModel<T> for RaoTable<T> {
         );
         let one = T::one();
         let mut out = [Complex::new(T::zero(), T::zero()); 6];
-        for k in 0..6 {
-            let lo = a[k] * (one - fw) + bq[k] * fw;
-            let hi = c[k] * (one - fw) + d[k] * fw;
-            out[k] = lo * (one - fh) + hi * fh;
+        match self.interpolation {
+            RaoInterpolation::Complex => {
+                for k in 0..6 {
+                    let lo = a[k] * (one - fw) + bq[k] * fw;
+                    let hi = c[k] * (one - fw) + d[k] * fw;
+                    out[k] = lo * (one - fh) + hi * fh;
+                }
+            }
+            RaoInterpolation::ModulusPhase => {
+                let polar = |z: Complex<T>| (z.re.hypot(z.im), z.im.atan2(z.re));
+                for k in 0..6 {
+                    let lo = polar_lerp(polar(a[k]), polar(bq[k]), fw);
+                    let hi = polar_lerp(polar(c[k]), polar(d[k]), fw);
+                    let (m, phi) = polar_lerp(lo, hi, fh);
+                    let (s, co) = phi.sin_cos();
+                    out[k] = Complex::new(m * co, m * s);
+                }
+            }
         }
         Ok(out)
     }
