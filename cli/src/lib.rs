@@ -31,6 +31,7 @@ mod operability;
 mod plot;
 mod progress;
 mod reproduce_paper;
+mod sea;
 pub mod simulate;
 mod statics_map;
 mod wave_spectra;

@@ -11,7 +11,6 @@ use ttas::statics::TensionBounds;
 use ttas::crane::Crane;
 use ttas::metrics::{SwingMeter, SwingSummary};
 use ttas::payload::Payload;
-use ttas::ship::VesselMotion;
 use ttas::ship::{ShipMotionSource, SineExcitation};
 use ttas::simulation::{simulate, Sample, Sensing, SimConfig, SimReport, StopReason};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
@@ -340,7 +339,7 @@ pub fn run_with(
     law: Law,
     sensing: Loop,
     timing: &Timing,
-    irregular: &VesselMotion<f64>,
+    irregular: &crate::sea::Irregular,
 ) -> Result<Run, ttas::Error> {
     let start = std::time::Instant::now();
     let mut tension_law = law.build()?;
