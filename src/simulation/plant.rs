@@ -19,7 +19,10 @@
 
 use super::events::{EventCounter, SwingEvent, SwingEvents};
 use super::report::{SimError, SimReport, StopReason, Tally};
-use super::{emit, evaluate_at, holding_stop, sanitize, Evaluated, Integrator, Sample, SimConfig};
+use super::{
+    emit, evaluate_at, holding_stop, sanitize, Actuators, Evaluated, Integrator, LawEvaluation,
+    Sample, SimConfig,
+};
 
 use crate::control::Measurement;
 use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper, Tolerances};
@@ -148,7 +151,10 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// [`Plant::command`].
     ///
     /// # Errors
-    /// [`SimError`] for a non-finite initial state or a model that cannot be evaluated there.
+    /// [`SimError`] for a non-finite initial state or a model that cannot be evaluated there;
+    /// [`SimError::PlantSetting`] for a `config` with ideal actuators, a continuous law, a
+    /// sensor suite or a loop latency (the stepped plant is the default loop's plant: the
+    /// caller evaluates the law, with the inputs and the delay it chooses).
     ///
     /// # Example
     /// ```
@@ -159,6 +165,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(2)?);
     /// let bad = SwingState::new(f64::NAN, 0.0, 0.0, 0.0);
     /// assert!(Plant::new(model.clone(), bad, &SimConfig::paper(1.0)?).is_err());
+    /// let ideal = SimConfig::paper(1.0)?.with_actuators(ttas::simulation::Actuators::Ideal);
+    /// assert!(Plant::new(model.clone(), SwingState::zeros(), &ideal).is_err());
     /// let plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
     /// assert_eq!(plant.sample().tensions, [0.0; 3]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -170,6 +178,19 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     ) -> Result<Self, SimError> {
         for x in initial.iter() {
             check::finite("initial_state", *x)?;
+        }
+        let refuse = |setting| Err(SimError::PlantSetting { setting });
+        if config.actuators() != Actuators::Winch {
+            return refuse("actuators");
+        }
+        if config.law_evaluation() != LawEvaluation::Sampled {
+            return refuse("law_evaluation");
+        }
+        if config.sensing().suite().is_some() {
+            return refuse("sensing");
+        }
+        if config.loop_latency() != T::zero() {
+            return refuse("loop_latency");
         }
         let sys = SwingWithWinches {
             model,
@@ -594,6 +615,35 @@ mod tests {
             HoistProfile::constant(1.2).unwrap(),
             SineExcitation::paper_condition(condition).unwrap(),
         )
+    }
+
+    /// The settings the stepped plant does not run are refused, each by name.
+    #[test]
+    fn other_loop_settings_are_refused() {
+        use crate::estimation::EstimatorSettings;
+        use crate::sensors::SensorSuite;
+        use crate::simulation::Sensing;
+        let base = SimConfig::paper(1.0).unwrap();
+        let cases = [
+            (base.with_actuators(Actuators::Ideal), "actuators"),
+            (
+                base.with_law_evaluation(LawEvaluation::Continuous),
+                "law_evaluation",
+            ),
+            (
+                base.with_sensing(
+                    Sensing::perfect()
+                        .with_suite(SensorSuite::typical(1), EstimatorSettings::paper()),
+                ),
+                "sensing",
+            ),
+            (base.with_loop_latency(0.04).unwrap(), "loop_latency"),
+        ];
+        for (config, name) in cases {
+            let e = Plant::new(model(1), SwingState::zeros(), &config).unwrap_err();
+            assert_eq!(e, SimError::PlantSetting { setting: name });
+        }
+        assert!(Plant::new(model(1), SwingState::zeros(), &base).is_ok());
     }
 
     /// Drives a plant with `law` as `simulate` does; returns every sample `simulate` would emit.

@@ -151,6 +151,15 @@ pub enum SimError {
         /// The law's name.
         law: &'static str,
     },
+    /// A setting of the [`SimConfig`](super::SimConfig) that the caller-stepped
+    /// [`Plant`](super::Plant) does not run (it runs the default loop: winches, the law
+    /// sampled and held, perfect sensing, no loop latency — the caller owns the law and its
+    /// inputs).
+    #[error("the stepped plant does not run `{setting}` (winches, sampled law and perfect sensing only)")]
+    PlantSetting {
+        /// The setting: `actuators`, `law_evaluation`, `sensing` or `loop_latency`.
+        setting: &'static str,
+    },
 }
 
 impl From<OdeError<SwingError>> for SimError {

@@ -432,7 +432,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// job's index), in job order.
 fn run_jobs(
     cfg: &Config,
-    sea: &VesselMotion<f64>,
+    sea: &crate::sea::Irregular,
     jobs: &[(Case, Law, Loop)],
 ) -> Result<Vec<Run>, CliError> {
     let bar = crate::progress::bar(jobs.len(), "runs", cfg.quiet);

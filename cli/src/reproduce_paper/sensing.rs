@@ -19,7 +19,6 @@ use std::path::Path;
 
 use plotters::prelude::*;
 use serde::Serialize;
-use ttas::ship::VesselMotion;
 
 use super::study::{self, Case, Initial, Law, Loop, Run, Sea, Sensors};
 use super::{
@@ -243,7 +242,7 @@ fn worst_case(
 /// writes their files and fills the JSON blocks. Returns the compute time of its runs \[s\].
 pub(crate) fn finish(
     cfg: &Config,
-    sea: &VesselMotion<f64>,
+    sea: &crate::sea::Irregular,
     cases: &[Case],
     base: &Results,
     first: Vec<Run>,
