@@ -381,13 +381,16 @@ fn help_and_bad_options() {
 /// accuracy: its error moves the rope angles by ~5e-10 rad over 60 s of swing against
 /// amplitudes of 1e-2 rad, so every figure of the quick study agrees with the golden (direct)
 /// one to 1e-6 relative, far below the third digit the paper's figures have, yet not equal
-/// (the table is really used).
+/// (the table is really used). The sensing study and the damping sweep are left out
+/// (`--no-sensing`): their runs switch at the tension bounds (up to 88 % of samples in the
+/// unstable part of the sweep) and pass through the estimator, where a 5e-10 rad difference can
+/// move a saturation by a sample, so they are not a measure of the table's accuracy.
 #[test]
 fn tabulated_sea_reproduces_the_direct_study() {
     let out = scratch("reproduce_paper_quick_tabulated");
     let json_path = out.join("result.json");
     let o = ttas("reproduce-paper")
-        .args(["--quick", "--sea", "tabulated", "--out"])
+        .args(["--quick", "--no-sensing", "--sea", "tabulated", "--out"])
         .arg(&out)
         .arg("--json")
         .arg(&json_path)
@@ -422,7 +425,16 @@ fn tabulated_sea_reproduces_the_direct_study() {
     }
     let (mut a, mut b) = (Vec::new(), Vec::new());
     leaves(&j, "$".into(), &mut a);
-    leaves(&golden, "$".into(), &mut b);
+    // The golden run has the sensing blocks too: compare the study's own figures.
+    let study: serde_json::Map<String, Value> = golden
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(k, _)| j.get(k.as_str()).is_some())
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    leaves(&Value::Object(study), "$".into(), &mut b);
+    assert!(j.get("sensing").is_none() && !a.is_empty());
     assert_eq!(a.len(), b.len());
     let mut differs = false;
     for ((ka, x), (kb, y)) in a.iter().zip(&b) {
