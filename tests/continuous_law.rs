@@ -15,10 +15,12 @@ use ttas::control::{
     TrackingGains,
 };
 use ttas::crane::Crane;
+use ttas::ode::OdeSystem;
 use ttas::payload::Payload;
 use ttas::ship::{ShipMotionSource, SineExcitation};
 use ttas::simulation::{
-    simulate, Actuators, Integrator, LawEvaluation, Sample, SimConfig, SimError, StopReason,
+    simulate, Actuators, ContinuousLaw, Integrator, LawEvaluation, Sample, SimConfig, SimError,
+    StopReason,
 };
 use ttas::statics::{LineGeometry, TensionBounds};
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
@@ -460,7 +462,6 @@ fn default_tolerances_accuracy() {
 mod properties {
     use super::*;
     use proptest::prelude::*;
-    use ttas::ode::OdeSystem;
 
     fn any_float() -> impl Strategy<Value = f64> {
         prop_oneof![
@@ -561,4 +562,38 @@ fn mode_names_in_serde() {
         serde_json::to_string(&LawEvaluation::Continuous).unwrap(),
         "\"continuous\""
     );
+}
+
+/// What the law returns is applied only where it is a positive, finite tension: NaN, ±∞,
+/// negative values and −0 become 0 (taglines only pull), a positive value is applied as it is.
+/// The accelerations with the sanitised law equal those of a law returning the zeros directly.
+#[test]
+fn continuous_law_outputs_are_sanitised() {
+    let m = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        SineExcitation::<f64>::paper_condition(1).unwrap(),
+    );
+    let q = SwingState::new(0.05, -0.02, 0.1, 0.03);
+    for (given, applied) in [
+        ([f64::NAN, f64::INFINITY, 20.0], [0.0, 0.0, 20.0]),
+        ([f64::NEG_INFINITY, -3.0, -0.0], [0.0, 0.0, 0.0]),
+        ([1e-300, 0.0, 150.0], [1e-300, 0.0, 150.0]),
+    ] {
+        let law = Fixed(given);
+        let sys = ContinuousLaw::new(&m, &law).unwrap();
+        let got = sys.tensions(1.3, &q).unwrap();
+        assert_eq!(
+            got.map(f64::to_bits),
+            applied.map(f64::to_bits),
+            "{given:?}"
+        );
+        let reference = Fixed(applied);
+        let want = ContinuousLaw::new(&m, &reference).unwrap();
+        let (mut d1, mut d2) = (SwingState::zeros(), SwingState::zeros());
+        sys.rhs(1.3, &q, &mut d1).unwrap();
+        want.rhs(1.3, &q, &mut d2).unwrap();
+        assert_eq!(d1, d2);
+    }
 }

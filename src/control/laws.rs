@@ -1,10 +1,12 @@
 //! The laws that need no allocation: none, constant pretension (one level or one per line),
 //! per-line damper (line rate against the exit point or against the jib head).
 
+use nalgebra::Vector3;
+
 use super::{Measurement, TensionLaw};
 use crate::scalar::{lit, Scalar};
 use crate::statics::TensionBounds;
-use crate::swing::rope_basis;
+use crate::swing::{rope_basis, SwingState};
 use crate::validate::{check, ParamError};
 
 /// No control: all taglines slack (zero tension) — the paper's "without control".
@@ -21,11 +23,12 @@ impl<T: Scalar> TensionLaw<T> for NoControl {
     fn name(&self) -> &'static str {
         "none"
     }
-    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
-    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
-        let mut law = *self;
-        Some(law.command(m))
+    // Memoryless: the command reads nothing.
+    #[inline]
+    fn memoryless_command(&self, _m: &Measurement<T>) -> Option<[T; 3]> {
+        Some([T::zero(); 3])
     }
+    #[inline]
     fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
         [T::zero(); 3]
     }
@@ -131,11 +134,12 @@ impl<T: Scalar> TensionLaw<T> for ConstantPretension<T> {
     fn name(&self) -> &'static str {
         "constant pretension"
     }
-    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
-    fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
-        let mut law = *self;
-        Some(law.command(m))
+    // Memoryless: the command is the law's parameters.
+    #[inline]
+    fn memoryless_command(&self, _m: &Measurement<T>) -> Option<[T; 3]> {
+        Some(self.tensions)
     }
+    #[inline]
     fn command(&mut self, _m: &Measurement<T>) -> [T; 3] {
         self.tensions
     }
@@ -287,28 +291,45 @@ impl<T: Scalar> TensionLaw<T> for LineDamper<T> {
     fn name(&self) -> &'static str {
         "line damper"
     }
-    // Memoryless: `command` reads only the measurement (the copy is the law's parameters).
+    // Memoryless: the command reads only the measurement. Forced inline (a few operations):
+    // a right-hand side that evaluates the law then never builds the whole `Measurement`.
+    #[inline(always)]
     fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
-        let mut law = *self;
-        Some(law.command(m))
+        Some(self.commands(m))
     }
+    #[inline(always)]
     fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        self.commands(m)
+    }
+}
+
+impl<T: Scalar> LineDamper<T> {
+    /// The law's output for `m`. Inlined into a caller's right-hand side (the law evaluated
+    /// continuously), so that only the fields it reads are computed and nothing is copied; the
+    /// rope basis the jib-head reference needs is computed out of line.
+    #[inline(always)]
+    fn commands(&self, m: &Measurement<T>) -> [T; 3] {
         let l = &m.lines;
         match self.reference {
             RateReference::ExitPoint => self
                 .bounds
                 .clamp_lines([0, 1, 2].map(|i| self.pretension + self.damping * l[i].rate)),
             RateReference::JibHead => {
-                // Ṗ − Ḋ = u l̇ + l (e_θ θ̇ + e_ψ ψ̇), from the rope angles, rates and hoist.
-                let q = &m.swing;
-                let (u, e_theta, e_psi) = rope_basis(q[0], q[1]);
-                let v = u * m.hoist[1] + (e_theta * q[2] + e_psi * q[3]) * m.hoist[0];
+                let v = velocity_from_jib_head(m.swing, m.hoist[0], m.hoist[1]);
                 self.bounds.clamp_lines(
                     [0, 1, 2].map(|i| self.pretension - self.damping * l[i].direction.dot(&v)),
                 )
             }
         }
     }
+}
+
+/// `Ṗ − Ḋ = u l̇ + l (e_θ θ̇ + e_ψ ψ̇)`: the payload's velocity relative to the jib head from the
+/// rope angles and rates `q` and the hoist length `l` and rate `l̇` ([`RateReference::JibHead`]).
+#[inline(never)]
+fn velocity_from_jib_head<T: Scalar>(q: SwingState<T>, l: T, l_dot: T) -> Vector3<T> {
+    let (u, e_theta, e_psi) = rope_basis(q[0], q[1]);
+    u * l_dot + (e_theta * q[2] + e_psi * q[3]) * l
 }
 
 /// `serde` (feature `serde`): [`ConstantPretension`] as `{pretension}` \[N\] (one level) or

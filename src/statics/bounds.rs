@@ -193,12 +193,21 @@ impl<T: Scalar> TensionBounds<T> {
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
     #[must_use]
+    #[inline]
     pub fn clamp_line(&self, line: usize, x: T) -> T {
         let i = line.min(2);
+        let (lo, hi) = (self.t_min[i], self.t_max[i]);
+        // Comparisons rather than `max`/`min`, whose NaN rule costs instructions on every call:
+        // NaN and ±∞ take the `else` branch.
         if x.is_finite() {
-            x.max(self.t_min[i]).min(self.t_max[i])
+            let x = if x > lo { x } else { lo };
+            if x < hi {
+                x
+            } else {
+                hi
+            }
         } else {
-            self.t_min[i]
+            lo
         }
     }
 
@@ -210,6 +219,7 @@ impl<T: Scalar> TensionBounds<T> {
     /// assert_eq!(b.clamp_lines([0.0, 20.0, 1e9]), [5.0, 20.0, 150.0]);
     /// ```
     #[must_use]
+    #[inline]
     pub fn clamp_lines(&self, t: [T; 3]) -> [T; 3] {
         [
             self.clamp_line(0, t[0]),
@@ -299,4 +309,51 @@ mod serde_impl {
     }
 
     crate::serde_impls::via_repr!(TensionBounds, Repr);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TensionBounds;
+
+    /// `clamp_line` is written with comparisons: it equals `max`/`min` clamping for every finite
+    /// input (bounds themselves, just inside and outside them, signed zeros, the extremes) and
+    /// gives `T_min` for NaN and both infinities.
+    #[test]
+    fn clamp_line_is_max_min_clamping_and_t_min_for_non_finite() {
+        let b = TensionBounds::new([5.0, 0.0, 2.5], [150.0, 90.0, 2.5], 0.0).unwrap();
+        let xs = [
+            -f64::MAX,
+            -1e9,
+            -1.0,
+            -0.0,
+            0.0,
+            1e-300,
+            2.5,
+            4.999_999,
+            5.0,
+            5.000_001,
+            20.0,
+            89.999,
+            90.0,
+            90.001,
+            149.999,
+            150.0,
+            150.001,
+            1e9,
+            f64::MAX,
+        ];
+        for line in 0..4 {
+            let i = line.min(2);
+            for x in xs {
+                let want = x.max(b.t_min()[i]).min(b.t_max()[i]);
+                let got = b.clamp_line(line, x);
+                // equal as numbers; a bound of 0 may come back as +0 where max gives −0
+                assert_eq!(got, want, "line {line}, x {x}");
+                assert!(got >= b.t_min()[i] && got <= b.t_max()[i]);
+            }
+            for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert_eq!(b.clamp_line(line, x).to_bits(), b.t_min()[i].to_bits());
+            }
+        }
+    }
 }

@@ -605,7 +605,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         let pre = self.prepare::<false>(t, q)?;
         let (d, offsets, offset_rates) = match &self.mount {
             Some(mount) => mount.jib_head_exit_offsets_and_rates(&ship.frame()),
-            None => self.general_offsets_and_rates(&ship),
+            None => self.general_offsets_and_rates(ship),
         };
         let [l, l_dot, _] = pre.hoist;
         let lu = pre.u * l;
@@ -634,15 +634,17 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
                     SwingError::NonFinite { t: to_f64(t) }
                 });
             }
-            // One division per line (three would wait on each other's divider).
-            let e = r * (T::one() / n);
+            // One division per line (three would wait on each other's divider); the rate's dot
+            // product is formed with `r` while the square root and the division are in flight.
+            let inv_n = T::one() / n;
             line.length = n;
-            line.rate = e.dot(&(offset_rates[k] - v_rel));
-            line.direction = e;
+            line.rate = r.dot(&(offset_rates[k] - v_rel)) * inv_n;
+            line.direction = r * inv_n;
         }
+        // Positive and finite, else zero (NaN fails the comparison).
         let applied = tensions(&ship, &pre.hoist, &lines).map(|x| {
-            if x.is_finite() {
-                x.max(T::zero())
+            if x > T::zero() && x.is_finite() {
+                x
             } else {
                 T::zero()
             }
@@ -660,14 +662,15 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     }
 
     /// The jib head, the exits seen from it and their rates through the general chain (out of
-    /// line, as [`SwingModel::general_offsets`]).
+    /// line, as [`SwingModel::general_offsets`]). The ship's motion by value: the copy is made
+    /// on this branch only, so the mounted path keeps it in registers.
     #[inline(never)]
     #[allow(clippy::type_complexity)]
     fn general_offsets_and_rates(
         &self,
-        ship: &crate::ship::ShipMotion<T>,
+        ship: crate::ship::ShipMotion<T>,
     ) -> (PointMotion<T>, [Vector3<T>; 3], [Vector3<T>; 3]) {
-        let k = self.crane.kinematics(ship);
+        let k = self.crane.kinematics(&ship);
         let d = k.jib_head;
         (
             d,
