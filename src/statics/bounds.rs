@@ -319,6 +319,7 @@ mod tests {
     /// input (bounds themselves, just inside and outside them, signed zeros, the extremes) and
     /// gives `T_min` for NaN and both infinities.
     #[test]
+    #[allow(clippy::float_cmp)] // exact equality is the claim (signed zeros compare equal)
     fn clamp_line_is_max_min_clamping_and_t_min_for_non_finite() {
         let b = TensionBounds::new([5.0, 0.0, 2.5], [150.0, 90.0, 2.5], 0.0).unwrap();
         let xs = [
