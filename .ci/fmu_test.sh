@@ -2,18 +2,11 @@
 # The FMUs with third-party masters: builds ttas_plant.fmu and ttas_controller.fmu, checks the
 # shared library links only the C library, the committed docs/OspSystemStructure.xml is the
 # builder's, then runs .ci/fmu_test.py (fmpy validate_fmu and simulate_fmu, libcosimpy
-# co-simulation) in a venv under target/ with pinned fmpy and libcosimpy.
+# co-simulation) in a venv under target/ with pinned fmpy and libcosimpy (.ci/fmu_venv.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-FMPY_VERSION=0.3.32
-LIBCOSIMPY_VERSION=0.0.6
+bash .ci/fmu_venv.sh
 venv=target/fmu-venv
-if ! "$venv/bin/python" -c "import fmpy, libcosimpy, sys; from importlib.metadata import version as v; \
-sys.exit(not (v('fmpy') == '$FMPY_VERSION' and v('libcosimpy') == '$LIBCOSIMPY_VERSION'))" 2> /dev/null; then
-    rm -rf "$venv"
-    python3 -m venv "$venv"
-    "$venv/bin/pip" install -q --disable-pip-version-check "fmpy==$FMPY_VERSION" "libcosimpy==$LIBCOSIMPY_VERSION"
-fi
 cargo build --release -p ttas-fmu -p ttas-cli
 cargo build --release -p ttas-fmu --examples
 out=target/fmu

@@ -16,12 +16,8 @@ TIMEOUT="${TIMEOUT:-600}"
 START=$(date +%s)
 say() { echo "== slurm_test [$(( $(date +%s) - START )) s] $*"; }
 
-if ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
-    say "installing slurm-wlm and munge"
-    export DEBIAN_FRONTEND=noninteractive
-    apt-get update -qq
-    apt-get install -y -qq slurm-wlm munge > /dev/null
-fi
+say "slurm-wlm and munge"
+bash .ci/slurm_install.sh
 
 HOST="$(hostname -s)"
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/ttas_slurm.XXXXXX")"

@@ -317,7 +317,7 @@ fn run60_tol<S: ShipMotionSource<f64>>(ship: S, dopri: bool, atol: f64) -> Swing
 }
 
 /// Node spacing of the quintic Hermite motion table [s]. ω ≤ 2 rad/s in the documented sea:
-/// measured errors against direct evaluation (`tests/waves_tabulated.rs`) at 0.2 s: 3e-10
+/// measured errors against direct evaluation (`tests/it/waves_tabulated.rs`) at 0.2 s: 3e-10
 /// (position), 7e-9 (rate), 2.7e-7 (acceleration) of each channel's scale; over 60 s of swing
 /// they move θ, ψ by 5.2e-10 rad, ten times less than integrating at rtol 1e-8 instead of
 /// 1e-10 does (5.1e-9 rad; same test). 0.1 s (errors 5e-12, 2e-10, 1.7e-8; 2.8e-11 rad) doubles

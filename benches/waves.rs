@@ -41,7 +41,7 @@ fn ship_motion(c: &mut Criterion) {
     });
 }
 
-#[path = "../tests/common/rao_headings.rs"]
+#[path = "../tests/it/common/rao_headings.rs"]
 mod rao_headings;
 use rao_headings::many_headings_csv;
 

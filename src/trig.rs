@@ -17,7 +17,7 @@
 //! ```
 //!
 //! Accuracy: the kernels' error is below 1 ulp; the results are *bit-identical* to the `libm`
-//! crate's `sincos` for `|x| < 2²⁰·π/2` (checked in `tests/trig.rs` over 10⁶ arguments). `f32`
+//! crate's `sincos` for `|x| < 2²⁰·π/2` (checked in `tests/it/trig.rs` over 10⁶ arguments). `f32`
 //! arguments are evaluated in `f64` and rounded once (≤ 0.5 ulp + 2⁻²⁹ relative). Other
 //! [`Scalar`] types use their own `sin_cos`. No `unsafe`: the type is dispatched through
 //! [`core::any::Any`], which the compiler folds away after monomorphisation.
@@ -25,7 +25,7 @@
 //! Speed (`cargo bench --bench kinematics -- trig`): see `docs/benchmarks.md`.
 
 // fdlibm's published decimal coefficients (more digits than a double holds): each rounds to
-// the exact kernel constant; the bit-identity test against `libm` in tests/trig.rs would catch
+// the exact kernel constant; the bit-identity test against `libm` in tests/it/trig.rs would catch
 // a wrong digit.
 #![allow(clippy::excessive_precision)]
 
@@ -186,7 +186,7 @@ mod tests {
     use super::*;
 
     /// The polynomial kernels against the platform at a few points (1 ulp: both are
-    /// faithfully rounded); the full comparison is in `tests/trig.rs`.
+    /// faithfully rounded); the full comparison is in `tests/it/trig.rs`.
     #[test]
     fn kernels_match_platform() {
         for x in [0.1_f64, -0.5, 0.78, 1.0, 2.5, -3.0, 100.0, 1e5] {

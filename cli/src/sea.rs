@@ -2,7 +2,7 @@
 //! of the harmonics at every right-hand-side call, or a quintic Hermite table of it built once
 //! per run (`ttas::ship::TabulatedMotion`, nodes by the phasor recurrence).
 //!
-//! The table's error (its module's bound, measured in `tests/waves_tabulated.rs` against the
+//! The table's error (its module's bound, measured in `tests/it/waves_tabulated.rs` against the
 //! direct sum of the documented irregular sea at Δ = 0.2 s): 3.2e-10 (position), 6.6e-9 (rate),
 //! 2.7e-7 (acceleration) of each channel's scale; over 60 s of swing it moves θ, ψ by 5.2e-10
 //! rad, ten times less than the integrator's own error at its default tolerance (5.1e-9 rad,

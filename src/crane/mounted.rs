@@ -23,7 +23,7 @@ use super::{ChainOrder, Crane};
 /// paper chain when the crane does not slew (`θ2z = θ̇2z = θ̈2z = 0`, the paper's cases): with a
 /// slew, the paper chain's crane frame `Rz(θ2z)·R_ship` is not fixed in the ship.
 ///
-/// Results equal [`Crane::kinematics`] to rounding (`tests/frames.rs`).
+/// Results equal [`Crane::kinematics`] to rounding (`tests/it/frames.rs`).
 ///
 /// # Example
 /// ```
@@ -209,7 +209,7 @@ impl<T: Scalar> MountedCrane<T> {
 
     /// Inertial position, velocity and acceleration of D, F, N, S for a ship motion, as the
     /// rows of a [`CranePoints`]: the same quantities as [`MountedCrane::kinematics`] (equal to
-    /// rounding, `tests/frames.rs`), computed with the four points side by side.
+    /// rounding, `tests/it/frames.rs`), computed with the four points side by side.
     ///
     /// # Example
     /// ```

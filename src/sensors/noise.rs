@@ -12,7 +12,7 @@
 //! (all correctly rounded) are used. The logarithm is this module's own ([`ln`]: exponent split
 //! and the `atanh` series in `f64` arithmetic), not the platform's `ln`, whose last bit may
 //! differ between `std` and `libm`. Rust does not contract `a·b + c` into an FMA, so every
-//! build computes the same bits; `tests/sensors.rs` pins the first values.
+//! build computes the same bits; `tests/it/sensors.rs` pins the first values.
 
 /// SplitMix64 step (used to expand a seed into the xoshiro state and to derive sub-seeds).
 ///

@@ -50,7 +50,7 @@
 //! band-limited (ω ≲ 2–3 rad/s): with Δ = 0.05 s and ω = 2 rad/s (ωΔ = 0.1) the bounds are
 //! 2e-11 (position), 7.5e-10 (rate), 5e-8 (acceleration) relative to `a`, `aω`, `aω²` at the
 //! *top* of the band. Measured against direct evaluation of the documented irregular sea
-//! (`tests/waves_tabulated.rs`, 300 s, relative to each channel's `Σ|C| ωʲ`): 8e-14, 7e-12,
+//! (`tests/it/waves_tabulated.rs`, 300 s, relative to each channel's `Σ|C| ωʲ`): 8e-14, 7e-12,
 //! 1e-9 at Δ = 0.05 s; 9e-15, 8e-13, 2e-10 (rounding-limited) at Δ = 0.02 s.
 //!
 //! # Rounding

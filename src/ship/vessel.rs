@@ -161,7 +161,7 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 /// `30 N` scalars; box it (`Box::new`) for large `N` on small stacks.
 ///
 /// Matches direct evaluation at its grid times `t_k = t0 + k Δt` to ≈ 1e-13 of the channel's
-/// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/waves.rs`).
+/// amplitude sum over 3.6·10⁵ steps with re-anchoring every 256 steps (see `tests/it/waves.rs`).
 ///
 /// [`advance_and_motion`](Self::advance_and_motion) is the fast path of a time-stepping loop:
 /// it advances the phasors and sums the motion in the same pass over the data. `advance`

@@ -27,7 +27,7 @@
 //! These follow from projecting Newton's law `m P̈ = f + f_ext − m g z0 − F_R u` on the
 //! orthogonal basis `(e_θ, e_ψ, u)` (`|e_θ| = cos ψ`, `|e_ψ| = 1`); see `docs/derivation.md`.
 //! The paper's own Eq. 55–56 are garbled in the source (an undefined `ϕ`); these equations replace
-//! them. They are checked in `tests/swing.rs` against an independent Cartesian formulation, energy
+//! them. They are checked in `tests/it/swing.rs` against an independent Cartesian formulation, energy
 //! conservation and the pendulum's elliptic-integral period.
 //!
 //! The coordinates are singular at `cos ψ = 0`: [`SwingModel`] refuses states with
@@ -697,7 +697,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// `CHECK_INPUT = false` (the RHS path) skips the up-front finiteness check of `t` and `q`:
     /// a non-finite input still ends in [`SwingError::NonFinite`], because every input enters
     /// θ̈ and ψ̈ through a product or a trig function, so IEEE arithmetic carries a NaN or an
-    /// infinity to them (tested for every component in `tests/swing.rs`).
+    /// infinity to them (tested for every component in `tests/it/swing.rs`).
     #[inline(always)]
     fn prepare<const CHECK_INPUT: bool>(
         &self,

@@ -264,9 +264,7 @@ fn sim_config_duration_is_bounded() {
 
 // 3. RAO loading linear in the number of headings ---------------------------------------------
 
-#[path = "common/rao_headings.rs"]
-mod rao_headings;
-use rao_headings::many_headings_csv;
+use crate::common::rao_headings::many_headings_csv;
 
 #[test]
 fn rao_table_with_20000_headings_loads_fast_and_right() {

@@ -1,8 +1,8 @@
 //! Proves that a closed-loop run allocates nothing: the swing model's RHS, the tension law
 //! (statics allocation inside), the ODE driver with the model's events, and the sample
 //! observer — for the regular sine excitation and for the irregular sea's vessel motion (whose
-//! harmonics were built beforehand). A counting global allocator wraps the system one; this is
-//! its own test binary with a single test so that nothing else allocates meanwhile.
+//! harmonics were built beforehand). The test binary's counting global allocator wraps the system
+//! one and counts per thread, so the other tests running meanwhile do not disturb the count.
 
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::Crane;
@@ -13,11 +13,7 @@ use ttas::ship::{ShipMotionSource, SineExcitation};
 use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-
-#[global_allocator]
-static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
+use crate::common::counting_alloc;
 
 fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize, f64) {
     let model = SwingModel::new(

@@ -1,7 +1,7 @@
 //! Proves that a closed-loop run *with sensors* allocates nothing: `SensorSuite::typical`
 //! sampled at every controller sample, the estimator, the forecast across the loop latency,
-//! the latency ring and the law, under a counting global allocator (its own test binary with a
-//! single test, as `tests/swing_alloc.rs`).
+//! the latency ring and the law, under the test binary's counting global allocator (counts are
+//! per thread: the other tests running meanwhile do not disturb them).
 
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::Crane;
@@ -13,11 +13,7 @@ use ttas::ship::SineExcitation;
 use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-
-#[global_allocator]
-static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
+use crate::common::counting_alloc;
 
 #[test]
 fn closed_loop_with_sensors_allocates_nothing() {

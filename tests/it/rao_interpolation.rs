@@ -23,7 +23,7 @@ use ttas::waves::{
     Dof, Jonswap, Normalisation, RaoFormat, RaoInterpolation, RaoTable, ResponseModel, Symmetry,
 };
 
-const SAMPLE: &str = include_str!("../data/raos_barge80.csv");
+const SAMPLE: &str = include_str!("../../data/raos_barge80.csv");
 /// `B44_ext` of the `roll_5pct_critical` case \[N·m·s/rad\] (data/README.md).
 const B44_EXT: f64 = 1.019e7;
 

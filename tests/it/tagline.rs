@@ -8,7 +8,7 @@
 //! - taglines II and III are mirror images when the motion keeps the crane's symmetry plane;
 //! - f32 agrees with f64.
 
-mod common;
+use crate::common;
 
 use common::*;
 use nalgebra::Vector3;

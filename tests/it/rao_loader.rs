@@ -39,7 +39,7 @@ fn byte_order_mark_is_not_part_of_the_header() {
     let with_bom = format!("\u{feff}{plain}");
     assert_eq!(load(&with_bom).unwrap(), load(&plain).unwrap());
     // The shipped table, as a Windows editor would save it.
-    let sample = include_str!("../data/raos_barge80.csv");
+    let sample = include_str!("../../data/raos_barge80.csv");
     let t = RaoTable::<f64>::from_csv_str(&format!("\u{feff}{sample}"), &RaoFormat::sample());
     assert_eq!(t.unwrap(), RaoTable::sample_barge().unwrap());
 }

@@ -11,7 +11,7 @@
 //! - the Table 1 crane at t = 0 of Condition 1 matches hand-computed numbers;
 //! - f32 agrees with f64 on the same generic body.
 
-mod common;
+use crate::common;
 
 use approx::assert_relative_eq;
 use common::*;

@@ -1,5 +1,5 @@
 //! Proves that stepping and the driver's loop allocate nothing: a counting global allocator
-//! wraps the system one (its own test binary, so no other test disturbs the count).
+//! wraps the system one and counts per thread, so no other test disturbs the count.
 
 use core::convert::Infallible;
 
@@ -9,11 +9,7 @@ use ttas::ode::{
     Tolerances,
 };
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-
-#[global_allocator]
-static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
+use crate::common::counting_alloc;
 
 /// Allocations made while running `f`.
 fn allocations(f: impl FnOnce()) -> usize {

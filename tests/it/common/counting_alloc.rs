@@ -1,8 +1,7 @@
 //! A counting global allocator for the allocation tests: it forwards to `System` and counts
-//! every `alloc` and `realloc`. Each test binary that uses it declares
-//! `#[global_allocator] static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;`
-//! and keeps to one test. Counts are per thread, so the test harness's own threads (which may
-//! allocate while a test runs, e.g. on a loaded machine) never leak into a count.
+//! every `alloc` and `realloc`; `tests/it/main.rs` declares it the binary's global allocator.
+//! Counts are per thread, so the other tests and the harness's own threads (which allocate
+//! while a test runs) never leak into a count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

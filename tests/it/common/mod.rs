@@ -1,6 +1,5 @@
 //! Shared test support: smooth trajectories with known derivatives, proptest strategies,
 //! finite-difference stencils and the tolerance constants (each justified where defined).
-#![allow(dead_code)] // each test binary uses a subset
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -164,13 +163,9 @@ pub fn d2<F: Fn(f64) -> Vector3<f64>>(f: F, h: f64) -> Vector3<f64> {
     (d(h / 2.0) * 16.0 - d(h)) / 15.0
 }
 
-/// Scalar versions of [`d1`], [`d2`].
+/// The scalar version of [`d1`].
 pub fn d1s<F: Fn(f64) -> f64>(f: F, h: f64) -> f64 {
     d1(|t| Vector3::new(f(t), 0.0, 0.0), h).x
-}
-/// See [`d1s`].
-pub fn d2s<F: Fn(f64) -> f64>(f: F, h: f64) -> f64 {
-    d2(|t| Vector3::new(f(t), 0.0, 0.0), h).x
 }
 
 /// `|a − b| / max(|b|, floor)`.
@@ -182,3 +177,6 @@ pub fn rel_err(a: &Vector3<f64>, b: &Vector3<f64>, floor: f64) -> f64 {
 pub fn up(v: &Vector3<f32>) -> Vector3<f64> {
     v.map(f64::from)
 }
+
+pub mod counting_alloc;
+pub mod rao_headings;

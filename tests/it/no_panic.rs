@@ -9,7 +9,7 @@
 //! whose every float is finite (infallible evaluators of validated objects are checked at
 //! finite arguments up to 1e30 in magnitude). Sizes near and past the documented limits are
 //! included. The case count is 2000 (f64, f32 each; about 10 s in release together) unless
-//! `PROPTEST_CASES` is set, e.g. `PROPTEST_CASES=200000 cargo test --release --test no_panic`.
+//! `PROPTEST_CASES` is set, e.g. `PROPTEST_CASES=200000 cargo test --release --test it no_panic::`.
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -914,7 +914,7 @@ proptest! {
 }
 
 /// The seeded search behind the fixes: many cases, every failing class and panic collected
-/// (not stopped at the first). `cargo test --release --test no_panic -- --ignored --nocapture`.
+/// (not stopped at the first). `cargo test --release --test it no_panic:: -- --ignored --nocapture`.
 #[test]
 #[ignore = "long search; run on demand"]
 fn search_failure_classes() {

@@ -1,4 +1,4 @@
-//! A long-format RAO table with many headings, shared by `tests/reliability.rs` and
+//! A long-format RAO table with many headings, shared by `tests/it/reliability.rs` and
 //! `benches/waves.rs` (the loader's cost in the number of headings).
 
 /// `n` headings on the circle, two frequencies, six DOFs; the amplitude grows with the heading

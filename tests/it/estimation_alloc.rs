@@ -1,7 +1,7 @@
 //! Proves that sampling the sensor suite and running the estimators allocate nothing: 2000
 //! control ticks of `SensorSuite::sample` + `Estimator::update` + `Estimator::measurement`
-//! under a counting global allocator (its own test binary with a single test, as
-//! `tests/swing_alloc.rs`).
+//! under the test binary's counting global allocator (counts are per thread: the other tests
+//! running meanwhile do not disturb them).
 
 use ttas::crane::{Crane, MountedCrane};
 use ttas::estimation::{Estimator, EstimatorSettings};
@@ -10,11 +10,7 @@ use ttas::sensors::{SensorSuite, Truth};
 use ttas::ship::SineExcitation;
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
-#[path = "common/counting_alloc.rs"]
-mod counting_alloc;
-
-#[global_allocator]
-static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
+use crate::common::counting_alloc;
 
 #[test]
 fn sensors_and_estimators_allocate_nothing() {

@@ -5,7 +5,7 @@
 //! differentiated, `F_R = m (r·a_free + ṙ·ṙ − l l̈ − l̇²) / l`, where `a_free` is the payload's
 //! acceleration relative to D without the rope. It shares nothing with the θ/ψ derivation
 //! (no angles, no projection on e_θ, e_ψ): only the crane kinematics (verified separately
-//! against finite differences in `tests/frames.rs`) and the tagline directions.
+//! against finite differences in `tests/it/frames.rs`) and the tagline directions.
 
 use nalgebra::{SVector, Vector3};
 use ttas::crane::Crane;
