@@ -7,8 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/fmu_venv.sh
 venv=target/fmu-venv
-cargo build --release -p ttas-fmu -p ttas-cli
-cargo build --release -p ttas-fmu --examples
+bash .ci/build_release.sh
 out=target/fmu
 target/release/build-fmus --out "$out"
 # No runtime dependency beyond the C library (libc, libm, libgcc_s, the loader).

@@ -93,7 +93,7 @@ done
 sinfo -h -o "%P %t %c" | grep -q idle || { sinfo; cat "$WORK/slurmd.log"; exit 1; }
 
 say "building the binary"
-cargo build --release -p ttas-cli --quiet
+bash .ci/build_release.sh --quiet
 
 # The checkout as a user has it: the documented command, from the checkout root.
 SWEEP="--hs 1,2 --tp 6,8 --heading-deg 90,180 --components 20 --duration 6 --measure-from 2"

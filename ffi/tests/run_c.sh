@@ -2,21 +2,21 @@
 # The C ABI driven by real C and C++ clients: builds libttas_ffi, compiles the C99 and C++17
 # programs of ffi/tests/c against the committed header with strict flags, runs 60 s of
 # Condition 1 in closed loop through the handles, and checks their output equals the same loop
-# run with the crate itself (`--example closed_loop`, `ttas::simulation::simulate`) byte for
+# run with the crate itself (`--example ffi_reference`, `ttas::simulation::simulate`) byte for
 # byte; then runs both under valgrind (no error, no leak).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
 out="$root/target/ffi-c"
 mkdir -p "$out"
-cargo build --release -p ttas-ffi --lib --example closed_loop
+bash .ci/build_release.sh
 lib="$root/target/release"
 inc="$root/ffi/include"
 gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/closed_loop_c"
 g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.cpp \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/closed_loop_cpp"
-"$lib/examples/closed_loop" > "$out/rust.txt"
+"$lib/examples/ffi_reference" > "$out/rust.txt"
 "$out/closed_loop_c" > "$out/c.txt"
 "$out/closed_loop_cpp" > "$out/cpp.txt"
 lines=$(grep -vc '^#' "$out/rust.txt")

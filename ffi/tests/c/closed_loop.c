@@ -1,7 +1,7 @@
 /* C99 client of the ttas C ABI: 60 s of the paper's Condition 1 in closed loop (plant and
  * controller handles), for the air-damping and the line-damper law. Prints, after every step
  * k = 1..3000, the bit patterns of the plant's outputs and of the command held over the step,
- * in the format of `cargo run -p ttas-ffi --example closed_loop` (which runs the crate's
+ * in the format of `cargo run -p ttas-ffi --example ffi_reference` (which runs the crate's
  * `simulate`): the two must be identical bytes (ffi/tests/run_c.sh). */
 #include <inttypes.h>
 #include <stdio.h>

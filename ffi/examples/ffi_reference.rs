@@ -5,7 +5,7 @@
 //! checks the C and C++ programs print the same bytes.
 //!
 //! ```text
-//! cargo run --release -p ttas-ffi --example closed_loop > rust.txt
+//! cargo run --release -p ttas-ffi --example ffi_reference > rust.txt
 //! ```
 
 use ttas::control::{AirDamping, AllocationSettings, LineDamper, PlantModel, TensionLaw};
