@@ -95,13 +95,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     line_rates: [0.0, s.rates[0], s.rates[1], s.rates[2]],
                     tensions: [s.hoist_tension, s.tensions[0], s.tensions[1], s.tensions[2]],
                 };
-                if let Some(Ok(e)) = suite.sample(s.t, &truth).map(|r| est.update(&r)) {
-                    if s.t > 5.0 {
-                        for (i, v) in se.iter_mut().enumerate() {
-                            *v += (e.swing[i] - s.swing[i]).powi(2);
-                        }
-                        n += 1.0;
+                if let Some(Ok(e)) = suite.sample(s.t, &truth).map(|r| est.update(&r))
+                    && s.t > 5.0
+                {
+                    for (i, v) in se.iter_mut().enumerate() {
+                        *v += (e.swing[i] - s.swing[i]).powi(2);
                     }
+                    n += 1.0;
                 }
             },
         )?;

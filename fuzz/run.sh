@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Runs one cargo-fuzz (libFuzzer) target for a fixed time: `fuzz/run.sh TARGET SECONDS`.
+# Runs one cargo-fuzz (libFuzzer) target for a fixed time: `fuzz/run.sh TARGET SECONDS`;
+# `fuzz/run.sh all SECONDS` builds every target in one cargo invocation (in parallel), then runs
+# each in turn for SECONDS.
 #
 # Targets: rao_table, recorded_motion, numeric, scenario (see fuzz_targets/). Each asserts
 # "finite value or typed error", so a finding is a crash (panic) or an assertion failure;
@@ -21,9 +23,17 @@ if ! cargo fuzz --version 2>/dev/null | grep -q "$cargo_fuzz_version"; then
     cargo install cargo-fuzz --locked --version "$cargo_fuzz_version"
 fi
 export RUSTC_BOOTSTRAP=1
-mkdir -p "corpus/$target"
 # -O: optimised build with debug assertions off, as the library ships; the assertions in the
 # targets are plain `assert!`s and stay on.
-exec cargo fuzz run -O "$target" "corpus/$target" -- \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
-    -print_final_stats=1
+run() {
+    mkdir -p "corpus/$1"
+    cargo fuzz run -O "$1" "corpus/$1" -- \
+        -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+        -print_final_stats=1
+}
+if [ "$target" = all ]; then
+    cargo fuzz build -O
+    for t in $(cargo fuzz list); do run "$t"; done
+else
+    run "$target"
+fi

@@ -66,11 +66,11 @@ impl<T: Scalar> AmplitudeMeter<T> {
             // An extremum is where the last non-zero slope changes sign; a plateau between the
             // two slopes is one extremum (its value is `p`).
             if d != T::zero() {
-                if let Some(pd) = self.prev_diff {
-                    if (pd > T::zero()) != (d > T::zero()) {
-                        self.sum += p.abs();
-                        self.count += 1;
-                    }
+                if let Some(pd) = self.prev_diff
+                    && (pd > T::zero()) != (d > T::zero())
+                {
+                    self.sum += p.abs();
+                    self.count += 1;
                 }
                 self.prev_diff = Some(d);
             }

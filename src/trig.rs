@@ -172,11 +172,11 @@ pub fn sin_cos<T: Scalar>(x: T) -> (T, T) {
         if let Some((s, c)) = sin_cos_f64(v) {
             return (nalgebra::convert(s), nalgebra::convert(c));
         }
-    } else if let Some(&v) = any.downcast_ref::<f32>() {
-        if let Some((s, c)) = sin_cos_f64(f64::from(v)) {
-            // One rounding of the f64 result (the `as` cast rounds to nearest).
-            return (nalgebra::convert(s as f32), nalgebra::convert(c as f32));
-        }
+    } else if let Some(&v) = any.downcast_ref::<f32>()
+        && let Some((s, c)) = sin_cos_f64(f64::from(v))
+    {
+        // One rounding of the f64 result (the `as` cast rounds to nearest).
+        return (nalgebra::convert(s as f32), nalgebra::convert(c as f32));
     }
     x.sin_cos()
 }

@@ -431,11 +431,11 @@ impl<T: Scalar> Estimator<T> {
         if let (Some(ra), Some(rr)) = (
             r.rope_angle.filter(|_| r.fresh.rope_angle),
             self.rope_angle_r,
-        ) {
-            if ra.valid && ra.t <= t_f {
-                next.filter
-                    .update_delayed(&Vector2::new(ra.theta, ra.psi), &rr, t_f - ra.t)?;
-            }
+        ) && ra.valid
+            && ra.t <= t_f
+        {
+            next.filter
+                .update_delayed(&Vector2::new(ra.theta, ra.psi), &rr, t_f - ra.t)?;
         }
         let horizon = (r.t - t_f).max(T::zero());
         let (swing, covariance) = match next.input {

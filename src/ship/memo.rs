@@ -61,10 +61,11 @@ impl<T: Scalar, S: ShipMotionSource<T>> ShipMotionSource<T> for Memo<S, T> {
     #[allow(clippy::float_cmp)]
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
-        if let Some((t0, m)) = self.last.get() {
-            if t0 == t && (t0.is_sign_negative() == t.is_sign_negative()) {
-                return m;
-            }
+        if let Some((t0, m)) = self.last.get()
+            && t0 == t
+            && (t0.is_sign_negative() == t.is_sign_negative())
+        {
+            return m;
         }
         let m = self.inner.ship_motion(t);
         self.last.set(Some((t, m)));

@@ -278,14 +278,14 @@ impl<T: Scalar> RecordedMotion<T> {
                     value: t,
                 });
             }
-            if let Some(p) = previous {
-                if t <= p {
-                    return Err(RecordError::NonMonotone {
-                        line,
-                        value: t,
-                        previous: p,
-                    });
-                }
+            if let Some(p) = previous
+                && t <= p
+            {
+                return Err(RecordError::NonMonotone {
+                    line,
+                    value: t,
+                    previous: p,
+                });
             }
             previous = Some(t);
             for (v, column) in row.iter().zip(CHANNELS) {

@@ -284,10 +284,11 @@ impl<T: Scalar, S: ShipMotionSource<T>, L: TensionLaw<T> + ?Sized, const N: usiz
     // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
     #[allow(clippy::float_cmp)]
     fn forces(&self, t: T, y: &SVector<T, N>) -> Option<(T, [T; 3])> {
-        if let Some((tc, yc, f, r)) = self.cache.get() {
-            if tc == t && yc == *y {
-                return Some((f, r));
-            }
+        if let Some((tc, yc, f, r)) = self.cache.get()
+            && tc == t
+            && yc == *y
+        {
+            return Some((f, r));
         }
         let e = self.sys.eval::<true, N>(t, y).ok()?;
         self.cache.set(Some((t, *y, e.acc[2], e.rates)));

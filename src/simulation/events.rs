@@ -99,10 +99,11 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingEvents<'_, T, S> {
     // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
     #[allow(clippy::float_cmp)]
     fn forces(&self, t: T, y: &WinchState<T>) -> Option<(T, [T; 3])> {
-        if let Some((tc, yc, f, r)) = self.cache.get() {
-            if tc == t && yc == *y {
-                return Some((f, r));
-            }
+        if let Some((tc, yc, f, r)) = self.cache.get()
+            && tc == t
+            && yc == *y
+        {
+            return Some((f, r));
         }
         let q = SwingState::new(y[0], y[1], y[2], y[3]);
         let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];

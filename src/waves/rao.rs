@@ -470,10 +470,10 @@ impl<T: Scalar> RaoTable<T> {
             // One buffer for every row (no allocation per line).
             fields.clear();
             fields.extend(l.split(',').map(str::trim));
-            if let (Some(ci), Some(want)) = (cols.case, format.damping_case) {
-                if field(&fields, ci, line, "damping_case")? != want {
-                    continue;
-                }
+            if let (Some(ci), Some(want)) = (cols.case, format.damping_case)
+                && field(&fields, ci, line, "damping_case")? != want
+            {
+                continue;
             }
             let omega = number(&fields, cols.omega, line, "omega_rad_s")?;
             if omega < 0.0 {

@@ -383,22 +383,22 @@ fn end_to_end_with(mut suite: SensorSuite<f64>, duration: f64, mass_prior: f64) 
     for tick in 0..ticks {
         let tens = tension(t);
         let truth = Truth::from_model(&model, t, &q, &tens).unwrap();
-        if let Some(r) = suite.sample(t, &truth) {
-            if let Ok(e) = est.update(&r) {
-                if t >= 2.0 {
-                    let err = e.swing - q;
-                    let stale = est.filter().state() - q;
-                    for i in 0..2 {
-                        se_angle[i] += err[i] * err[i];
-                        se_rate[i] += err[i + 2] * err[i + 2];
-                        se_stale[i] += stale[i] * stale[i];
-                    }
-                    nees += err.dot(&(e.covariance.try_inverse().unwrap() * err));
-                    count += 1;
+        if let Some(r) = suite.sample(t, &truth)
+            && let Ok(e) = est.update(&r)
+        {
+            if t >= 2.0 {
+                let err = e.swing - q;
+                let stale = est.filter().state() - q;
+                for i in 0..2 {
+                    se_angle[i] += err[i] * err[i];
+                    se_rate[i] += err[i + 2] * err[i + 2];
+                    se_stale[i] += stale[i] * stale[i];
                 }
-                if tick % 200 == 0 {
-                    mass_at.push((t, e.mass));
-                }
+                nees += err.dot(&(e.covariance.try_inverse().unwrap() * err));
+                count += 1;
+            }
+            if tick % 200 == 0 {
+                mass_at.push((t, e.mass));
             }
         }
         q = integrate(&model, t, q, &tens, h * per_tick as f64, h);

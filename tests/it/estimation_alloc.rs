@@ -35,11 +35,11 @@ fn sensors_and_estimators_allocate_nothing() {
     for k in 0..2000 {
         let t = k as f64 * 0.005;
         let truth = Truth::from_model(&model, t, &q, &[15.0; 3]).unwrap();
-        if let Some(r) = suite.sample(t, &truth) {
-            if let Ok(e) = est.update(&r) {
-                updates += 1;
-                std::hint::black_box(est.measurement(&e, &r));
-            }
+        if let Some(r) = suite.sample(t, &truth)
+            && let Ok(e) = est.update(&r)
+        {
+            updates += 1;
+            std::hint::black_box(est.measurement(&e, &r));
         }
     }
     let n = counting_alloc::count() - before;

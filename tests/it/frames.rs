@@ -170,9 +170,9 @@ proptest! {
         let crane = Crane::paper().with_order(order);
         let f0 = crane.with_config(traj.config_at(0.0)).frame(&traj.ship_at(0.0));
         let col = |j: usize| {
-            let rdot = d1(|t| crane.with_config(traj.config_at(t)).frame(&traj.ship_at(t))
-                .rotation.column(j).into_owned(), FD_H1);
-            rdot
+
+            d1(|t| crane.with_config(traj.config_at(t)).frame(&traj.ship_at(t))
+                .rotation.column(j).into_owned(), FD_H1)
         };
         let rdot = Matrix3::from_columns(&[col(0), col(1), col(2)]);
         let w = rdot * f0.rotation.transpose();

@@ -495,19 +495,19 @@ mod numeric {
         }
 
         // Spreading.
-        if let Ok(sp) = CosTwoS::new(s[0], s[1]) {
-            if fin(s[2]) {
-                ok!(
-                    f,
-                    fin(sp.density(s[2])) && fin(sp.normalisation()),
-                    "CosTwoS"
-                );
-            }
+        if let Ok(sp) = CosTwoS::new(s[0], s[1])
+            && fin(s[2])
+        {
+            ok!(
+                f,
+                fin(sp.density(s[2])) && fin(sp.normalisation()),
+                "CosTwoS"
+            );
         }
-        if let Ok(sp) = CosN::new(s[0], s[1]) {
-            if fin(s[2]) {
-                ok!(f, fin(sp.density(s[2])) && fin(sp.normalisation()), "CosN");
-            }
+        if let Ok(sp) = CosN::new(s[0], s[1])
+            && fin(s[2])
+        {
+            ok!(f, fin(sp.density(s[2])) && fin(sp.normalisation()), "CosN");
         }
 
         // Synthesis: sizes near and past MAX_COMPONENTS, wild bands, depths, headings.
@@ -594,14 +594,14 @@ mod numeric {
             }
             if let Ok(sea) = &sea {
                 let origin = Vector3::new(s[11], s[12], s[13]);
-                if let Ok(m) = VesselMotion::new(sea, &v, origin) {
-                    if moderate(i.s[14]) {
-                        ok!(
-                            f,
-                            motion_finite(&m.ship_motion(s[14])),
-                            "VesselMotion::new motion"
-                        );
-                    }
+                if let Ok(m) = VesselMotion::new(sea, &v, origin)
+                    && moderate(i.s[14])
+                {
+                    ok!(
+                        f,
+                        motion_finite(&m.ship_motion(s[14])),
+                        "VesselMotion::new motion"
+                    );
                 }
             }
         }
@@ -625,14 +625,14 @@ mod numeric {
             ok!(f, (2..=MAX_NODES).contains(&n), "node_count limit");
             if n <= 2000 {
                 let sine = SineExcitation::<T>::paper_condition(1).unwrap();
-                if let Ok(tab) = TabulatedMotion::sample_span(&sine, s[0], s[1], s[2]) {
-                    if moderate(i.s[3]) {
-                        ok!(
-                            f,
-                            motion_finite(&tab.ship_motion(s[3])),
-                            "TabulatedMotion::sample_span"
-                        );
-                    }
+                if let Ok(tab) = TabulatedMotion::sample_span(&sine, s[0], s[1], s[2])
+                    && moderate(i.s[3])
+                {
+                    ok!(
+                        f,
+                        motion_finite(&tab.ship_motion(s[3])),
+                        "TabulatedMotion::sample_span"
+                    );
                 }
             }
         }
@@ -647,14 +647,14 @@ mod numeric {
                 n
             })
             .collect();
-        if let Ok(tab) = TabulatedMotion::new(s[3], s[4], &nodes[..]) {
-            if moderate(i.s[5]) {
-                ok!(
-                    f,
-                    motion_finite(&tab.ship_motion(s[5])),
-                    "TabulatedMotion::new motion"
-                );
-            }
+        if let Ok(tab) = TabulatedMotion::new(s[3], s[4], &nodes[..])
+            && moderate(i.s[5])
+        {
+            ok!(
+                f,
+                motion_finite(&tab.ship_motion(s[5])),
+                "TabulatedMotion::new motion"
+            );
         }
         let times: Vec<T> = (0..4).map(|j| s[j]).collect();
         let values: Vec<[T; 6]> = (0..4)
@@ -666,29 +666,29 @@ mod numeric {
                 r
             })
             .collect();
-        if let Ok(rec) = RecordedMotion::from_samples(times, values.clone()) {
-            if moderate(i.s[15]) {
-                let c = rec.channels(s[15]);
+        if let Ok(rec) = RecordedMotion::from_samples(times, values.clone())
+            && moderate(i.s[15])
+        {
+            let c = rec.channels(s[15]);
+            ok!(
+                f,
+                c.iter().flatten().all(|x| fin(*x)),
+                "RecordedMotion::channels finite"
+            );
+            // Documented bound: within MAX_OVERSHOOT sample ranges of the samples.
+            for ch in 0..6 {
+                let col: Vec<f64> = values.iter().map(|r| to_f64(r[ch])).collect();
+                let (lo, hi) = col
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+                let r = (hi - lo) * ttas::ship::recorded::MAX_OVERSHOOT;
+                let v = to_f64(c[ch][0]);
+                let slack = 1e-5 * (hi.abs() + lo.abs()) + 1e-30;
                 ok!(
                     f,
-                    c.iter().flatten().all(|x| fin(*x)),
-                    "RecordedMotion::channels finite"
+                    v >= lo - r - slack && v <= hi + r + slack,
+                    "RecordedMotion overshoot bound"
                 );
-                // Documented bound: within MAX_OVERSHOOT sample ranges of the samples.
-                for ch in 0..6 {
-                    let col: Vec<f64> = values.iter().map(|r| to_f64(r[ch])).collect();
-                    let (lo, hi) = col
-                        .iter()
-                        .fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
-                    let r = (hi - lo) * ttas::ship::recorded::MAX_OVERSHOOT;
-                    let v = to_f64(c[ch][0]);
-                    let slack = 1e-5 * (hi.abs() + lo.abs()) + 1e-30;
-                    ok!(
-                        f,
-                        v >= lo - r - slack && v <= hi + r + slack,
-                        "RecordedMotion overshoot bound"
-                    );
-                }
             }
         }
 
@@ -884,10 +884,10 @@ mod numeric {
             }
         }
         let _ = Grid::new(s[0], s[1], i.n[0], s[2], s[3], i.n[1]);
-        if let Ok(ws) = Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6)) {
-            if let Some(m) = ws.cell(s[4], s[5]).margin() {
-                ok!(f, fin(m), "Workspace::cell");
-            }
+        if let Ok(ws) = Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6))
+            && let Some(m) = ws.cell(s[4], s[5]).margin()
+        {
+            ok!(f, fin(m), "Workspace::cell");
         }
         f
     }

@@ -295,11 +295,10 @@ mod generic {
                 // A typed error (NonFinite, or Singular for ψ = ±90° whatever t is).
                 prop_assert!(rhs.is_err());
             }
-            if let (Ok(f), Ok(l)) = (full, lean) {
-                if f.theta_acc.is_finite() {
+            if let (Ok(f), Ok(l)) = (full, lean)
+                && f.theta_acc.is_finite() {
                     prop_assert!((f.theta_acc - l[0]).abs() <= 1e-9 * theta_scale(&f));
                 }
-            }
         }
     }
 }
