@@ -1,5 +1,6 @@
 //! A counting global allocator for the allocation tests: it forwards to `System` and counts
-//! every `alloc` and `realloc`; `tests/it/main.rs` declares it the binary's global allocator.
+//! every `alloc` and `realloc`; `tests/it/main.rs` and `tests/closed_loop/main.rs` declare it
+//! their binary's global allocator.
 //! Counts are per thread, so the other tests and the harness's own threads (which allocate
 //! while a test runs) never leak into a count.
 
@@ -40,4 +41,13 @@ unsafe impl GlobalAlloc for Counting {
 /// Allocations so far on the calling thread.
 pub fn count() -> usize {
     ALLOCATIONS.with(Cell::get)
+}
+
+/// The counter sees a real allocation on this thread (so the allocation tests, which assert a
+/// count of zero, could fail).
+#[test]
+fn the_counter_sees_an_allocation() {
+    let before = count();
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(count() > before && v.len() == 16);
 }

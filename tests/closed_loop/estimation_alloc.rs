@@ -10,14 +10,10 @@ use ttas::sensors::{SensorSuite, Truth};
 use ttas::ship::SineExcitation;
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
-use crate::common::counting_alloc;
+use crate::counting_alloc;
 
 #[test]
 fn sensors_and_estimators_allocate_nothing() {
-    let before = counting_alloc::count();
-    let v = std::hint::black_box(vec![1u8; 16]);
-    assert!(counting_alloc::count() > before && v.len() == 16);
-
     let model = SwingModel::new(
         Crane::paper(),
         Payload::paper(),

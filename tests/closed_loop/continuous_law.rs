@@ -308,7 +308,7 @@ fn every_mode_locates_the_same_slack_rope() {
     // command and stay there): taglines carrying 235 N of the 245 N weight, a brisk ship motion
     // (10° about x and y at 2 rad/s) slackens the hoist rope. The located times agree to the
     // location tolerance (Dopri5 at rtol 1e-11 on each mode's own state: 1e-6 s, as
-    // `tests/it/swing_events.rs` against a Cartesian crossing).
+    // `tests/closed_loop/swing_events.rs` against a Cartesian crossing).
     let ship = SineExcitation::<f64>::new(10f64.to_radians(), 10f64.to_radians(), 2.0).unwrap();
     let l = 1.2;
     let k = Crane::paper().kinematics(&ship.ship_motion(0.0));
