@@ -286,6 +286,22 @@ pub(crate) fn pull<T: Scalar>(v: &Vector3<T>, tension: T) -> Result<Vector3<T>, 
     Ok(v * (tension.max(T::zero()) / n))
 }
 
+/// A tension law's output as the taglines apply it: each tension positive and finite, else
+/// zero (taglines only pull; a NaN or infinite command pulls nothing). Used by the closed loop
+/// on every command and by the right-hand side on a law evaluated inside it. Written with a
+/// comparison rather than `max`, whose NaN rule costs instructions on every call.
+#[inline(always)]
+pub(crate) fn applied_tensions<T: Scalar>(t: [T; 3]) -> [T; 3] {
+    // NaN fails the comparison.
+    t.map(|x| {
+        if x > T::zero() && x.is_finite() {
+            x
+        } else {
+            T::zero()
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

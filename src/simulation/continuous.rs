@@ -32,7 +32,7 @@ use nalgebra::SVector;
 
 use super::events::EventCounter;
 use super::report::Tally;
-use super::{emit, sanitize, Evaluated, SimConfig, SimError, SimReport, StopReason, SwingEvent};
+use super::{emit, Evaluated, SimConfig, SimError, SimReport, StopReason, SwingEvent};
 use super::{Actuators, Integrator, LawEvaluation, Sample};
 use crate::control::{Measurement, TensionLaw};
 use crate::ode::{integrate, Action, Direction, Dopri5, EventSet, ExplicitRk, OdeSystem};
@@ -40,6 +40,7 @@ use crate::ode::{Options, Reason, Stepper, Tolerances};
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::{Memo, ShipMotionSource};
 use crate::swing::{SwingError, SwingModel, SwingState, SwingWithWinches, WinchParams, TENSION};
+use crate::tagline::applied_tensions;
 
 /// The swing model with a memoryless tension law evaluated inside the right-hand side and ideal
 /// actuators (the tensions are the law's output at every instant): state `[θ, ψ, θ̇, ψ̇]`.
@@ -110,7 +111,7 @@ impl<'a, T: Scalar, S: ShipMotionSource<T>, L: TensionLaw<T> + ?Sized> Continuou
     /// ```
     #[must_use]
     pub fn with_measured_tensions(mut self, tensions: [T; 3]) -> Self {
-        self.measured = sanitize(tensions);
+        self.measured = applied_tensions(tensions);
         self
     }
 
@@ -224,7 +225,8 @@ impl<T: Scalar, S: ShipMotionSource<T>, L: TensionLaw<T> + ?Sized> LoopSystem<'_
                         lines: *lines,
                         tensions: actual.unwrap_or(self.held),
                     };
-                    command = sanitize(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));
+                    command =
+                        applied_tensions(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));
                 }
                 actual.unwrap_or(command)
             })?;
@@ -407,7 +409,7 @@ where
     // command (sampled), the winches' start (winches start at the first command), or the
     // measured tensions reported to an ideal continuous law.
     let first = model.evaluate(T::zero(), &initial, &[T::zero(); 3])?;
-    let first = sanitize(law.command(&Measurement::from_output(
+    let first = applied_tensions(law.command(&Measurement::from_output(
         T::zero(),
         &initial,
         model.ship().ship_motion(T::zero()),
@@ -513,7 +515,7 @@ where
             let m =
                 Measurement::from_output(t, &swing, model.ship().ship_motion(t), &out, tensions);
             if let Some(law) = exclusive.as_mut() {
-                sys.held = sanitize(law.command(&m));
+                sys.held = applied_tensions(law.command(&m));
             }
             stepper.reset();
         }

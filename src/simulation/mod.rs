@@ -713,18 +713,6 @@ fn holding_stop<T: Scalar, S: ShipMotionSource<T>>(
     }
 }
 
-/// Commands must be finite and non-negative (taglines only pull).
-fn sanitize<T: Scalar>(c: [T; 3]) -> [T; 3] {
-    // Positive and finite, else zero (NaN fails the comparison).
-    c.map(|x| {
-        if x > T::zero() && x.is_finite() {
-            x
-        } else {
-            T::zero()
-        }
-    })
-}
-
 /// The model's full output at a sample, with the state it was evaluated for.
 #[derive(Clone, Copy)]
 struct Evaluated<T: Scalar> {

@@ -20,8 +20,8 @@
 use super::events::{EventCounter, SwingEvent, SwingEvents};
 use super::report::{SimError, SimReport, StopReason, Tally};
 use super::{
-    emit, evaluate_at, holding_stop, sanitize, Actuators, Evaluated, Integrator, LawEvaluation,
-    Sample, SimConfig,
+    emit, evaluate_at, holding_stop, Actuators, Evaluated, Integrator, LawEvaluation, Sample,
+    SimConfig,
 };
 
 use crate::control::Measurement;
@@ -29,6 +29,7 @@ use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper,
 use crate::scalar::{lit, Scalar};
 use crate::ship::ShipMotionSource;
 use crate::swing::{SwingModel, SwingState, SwingWithWinches, WinchState, TENSION};
+use crate::tagline::applied_tensions;
 use crate::validate::check;
 
 /// The integrator a [`Plant`] owns (the run-time choice of [`Integrator`]).
@@ -298,7 +299,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn command(&mut self, command: [T; 3]) -> Sample<T> {
-        self.sys.command = sanitize(command);
+        self.sys.command = applied_tensions(command);
         if !self.started && self.stop.is_none() {
             self.started = true;
             for i in 0..3 {

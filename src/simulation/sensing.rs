@@ -53,6 +53,7 @@ use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{SensorSuite, Truth};
 use crate::ship::{ShipMotion, ShipMotionSource};
 use crate::swing::SwingModel;
+use crate::tagline::applied_tensions;
 use crate::validate::{check, ParamError};
 
 use super::Evaluated;
@@ -277,7 +278,7 @@ impl<T: Scalar> Pipeline<T> {
             }
         }
         let new = match self.estimating.as_mut() {
-            None => super::sanitize(law.command(&Measurement::from_output(
+            None => applied_tensions(law.command(&Measurement::from_output(
                 t, &e.swing, ship, &e.out, e.tensions,
             ))),
             Some(est) => {
@@ -287,7 +288,7 @@ impl<T: Scalar> Pipeline<T> {
                         if let Some(mass) = mass {
                             law.set_mass_estimate(mass);
                         }
-                        super::sanitize(law.command(&m))
+                        applied_tensions(law.command(&m))
                     }
                     None => self.hold,
                 }

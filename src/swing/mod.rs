@@ -641,14 +641,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
             line.rate = r.dot(&(offset_rates[k] - v_rel)) * inv_n;
             line.direction = r * inv_n;
         }
-        // Positive and finite, else zero (NaN fails the comparison).
-        let applied = tensions(&ship, &pre.hoist, &lines).map(|x| {
-            if x > T::zero() && x.is_finite() {
-                x
-            } else {
-                T::zero()
-            }
-        });
+        let applied = crate::tagline::applied_tensions(tensions(&ship, &pre.hoist, &lines));
         let resultant = lines[0].direction * applied[0]
             + lines[1].direction * applied[1]
             + lines[2].direction * applied[2];
