@@ -38,6 +38,17 @@ use nalgebra::Vector3;
 use crate::scalar::Scalar;
 use crate::validate::{check, ParamError};
 
+/// Shortest accepted hoist rope length \[m\]: 1 mm. The swing frequency grows as `√(g/l)`: a
+/// rope of 1e-12 m made an adaptive integration take 3.5 s of wall time per 0.1 s simulated;
+/// at 1 mm it is 100 rad/s, well within the integrators' reach. The bound of every rope length
+/// the crate takes ([`HoistProfile`](crate::swing::HoistProfile),
+/// [`Workspace`](crate::statics::Workspace)).
+pub const MIN_ROPE_LENGTH: f64 = 1e-3;
+/// Longest accepted hoist rope length \[m\]: 1 km (offshore cranes reach 3000 m only with
+/// subsea winches the rigid-rope pendulum model does not describe; 1 km keeps `l θ̇²` and `l²`
+/// finite in `f32`).
+pub const MAX_ROPE_LENGTH: f64 = 1e3;
+
 /// Largest accepted payload mass \[kg\].
 pub const MAX_MASS: f64 = 1e9;
 /// Largest accepted gravity \[m/s²\].

@@ -17,6 +17,7 @@ use nalgebra::Vector3;
 
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
+use crate::validate::Readable;
 
 /// Errors of the kinematics: geometry that makes a quantity undefined.
 ///
@@ -30,7 +31,10 @@ use crate::scalar::{lit, to_f64, Scalar};
 #[non_exhaustive]
 pub enum KinematicsError {
     /// A tagline (or rope) is shorter than the smallest length its direction is defined for.
-    #[error("line length {length} m is below the minimum {min} m (payload at an exit point)")]
+    #[error(
+        "line length {} m is below the minimum {} m (payload at an exit point)",
+        Readable(*.length), Readable(*.min)
+    )]
     ZeroLength {
         /// The length found, in m.
         length: f64,

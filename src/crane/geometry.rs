@@ -278,7 +278,9 @@ pub struct CraneGeometry<T: Scalar> {
 
 impl<T: Scalar> CraneGeometry<T> {
     /// Builds and validates a geometry from its named values ([`CraneGeometrySpec`]: lengths
-    /// \[m\], angles \[rad\], the crane base `1P2` in ship coordinates).
+    /// \[m\], angles \[rad\], the crane base `1P2` in ship coordinates). Lengths and base-offset
+    /// components are bounded by [`MAX_LENGTH`](super::MAX_LENGTH) (1 km) in magnitude, the
+    /// angles `β1`, `β2` by `π/2`.
     ///
     /// # Errors
     /// [`ParamError`] naming the first offending field.
@@ -292,17 +294,27 @@ impl<T: Scalar> CraneGeometry<T> {
     /// ```
     pub fn new(spec: CraneGeometrySpec<T>) -> Result<Self, ParamError> {
         let half_pi = core::f64::consts::FRAC_PI_2;
-        check::positive("l_o2d", spec.l_o2d)?;
-        check::positive("l_oe", spec.l_oe)?;
-        check::non_negative("l_ef", spec.l_ef)?;
-        check::positive("l_oh", spec.l_oh)?;
-        check::non_negative("l_hm", spec.l_hm)?;
-        check::non_negative("l_mn", spec.l_mn)?;
+        let max = super::MAX_LENGTH;
+        for (field, l, zero_ok) in [
+            ("l_o2d", spec.l_o2d, false),
+            ("l_oe", spec.l_oe, false),
+            ("l_ef", spec.l_ef, true),
+            ("l_oh", spec.l_oh, false),
+            ("l_hm", spec.l_hm, true),
+            ("l_mn", spec.l_mn, true),
+        ] {
+            if zero_ok {
+                check::non_negative(field, l)?;
+            } else {
+                check::positive(field, l)?;
+            }
+            check::in_range(field, l, 0.0, max)?;
+        }
         check::in_range("beta1", spec.beta1, -half_pi, half_pi)?;
         check::in_range("beta2", spec.beta2, -half_pi, half_pi)?;
-        check::finite("base_offset.x", spec.base_offset.x)?;
-        check::finite("base_offset.y", spec.base_offset.y)?;
-        check::finite("base_offset.z", spec.base_offset.z)?;
+        check::magnitude("base_offset.x", spec.base_offset.x, max)?;
+        check::magnitude("base_offset.y", spec.base_offset.y, max)?;
+        check::magnitude("base_offset.z", spec.base_offset.z, max)?;
         Ok(Self::build(spec))
     }
 

@@ -26,6 +26,13 @@ mod mounted;
 pub use geometry::{CraneGeometry, CraneGeometrySpec, CranePoint, PointId};
 pub use mounted::{CranePoints, MountedCrane};
 
+/// Largest accepted crane length (each jib length of [`CraneGeometry`]) and base-offset
+/// component \[m\]: 1 km (the largest offshore cranes have booms near 200 m). With the ship's
+/// bounds ([`ShipMotion::validate`]) and the slew and luff rates bounded as the ship's
+/// attitude rates ([`CraneConfig::with_rates`]), it keeps every crane point's position,
+/// velocity and acceleration finite in `f32`.
+pub const MAX_LENGTH: f64 = 1e3;
+
 /// The order in which the slew rotation is applied (see the [module docs](self)).
 ///
 /// # Example
@@ -116,15 +123,19 @@ impl<T: Scalar> CraneConfig<T> {
     }
 
     /// The same angles with slew and luff rates \[rad/s\] and accelerations \[rad/s²\] (a
-    /// slewing or luffing crane), each finite.
+    /// slewing or luffing crane), rates within ±[`MAX_ANGLE_RATE`](crate::ship::MAX_ANGLE_RATE)
+    /// (1e4 rad/s) and accelerations within ±[`MAX_ANGLE_ACC`](crate::ship::MAX_ANGLE_ACC)
+    /// (1e8 rad/s²), the bounds of the ship's attitude.
     ///
     /// # Errors
-    /// [`ParamError::NotFinite`] naming `slew_rate`, `slew_acc`, `luff_rate` or `luff_acc`.
+    /// [`ParamError`] naming `slew_rate`, `slew_acc`, `luff_rate` or `luff_acc` (not finite or
+    /// out of range).
     ///
     /// # Example
     /// ```
     /// let c = ttas::crane::CraneConfig::<f64>::paper();
     /// assert!(c.with_rates(f64::INFINITY, 0.0, 0.0, 0.0).is_err());
+    /// assert!(c.with_rates(0.0, 0.0, 1e200, 0.0).is_err());
     /// ```
     pub fn with_rates(
         mut self,
@@ -133,10 +144,11 @@ impl<T: Scalar> CraneConfig<T> {
         luff_rate: T,
         luff_acc: T,
     ) -> Result<Self, ParamError> {
-        self.slew_rate = check::finite("slew_rate", slew_rate)?;
-        self.slew_acc = check::finite("slew_acc", slew_acc)?;
-        self.luff_rate = check::finite("luff_rate", luff_rate)?;
-        self.luff_acc = check::finite("luff_acc", luff_acc)?;
+        let (rate, acc) = (crate::ship::MAX_ANGLE_RATE, crate::ship::MAX_ANGLE_ACC);
+        self.slew_rate = check::magnitude("slew_rate", slew_rate, rate)?;
+        self.slew_acc = check::magnitude("slew_acc", slew_acc, acc)?;
+        self.luff_rate = check::magnitude("luff_rate", luff_rate, rate)?;
+        self.luff_acc = check::magnitude("luff_acc", luff_acc, acc)?;
         Ok(self)
     }
 

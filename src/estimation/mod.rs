@@ -22,6 +22,8 @@ pub mod kalman;
 pub mod mass;
 pub mod position_fix;
 
+use crate::validate::Readable;
+
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
 pub use kalman::{Innovation, SwingFilter, SwingInput};
 pub use mass::{mass_regressor, MassEstimator};
@@ -47,13 +49,13 @@ pub enum EstimationError {
     },
     /// The geometry does not determine the quantity: lines of (near) zero length, or a
     /// normal matrix with reciprocal condition number `rcond` below the threshold.
-    #[error("degenerate geometry (reciprocal condition {rcond})")]
+    #[error("degenerate geometry (reciprocal condition {})", Readable(*.rcond))]
     Degenerate {
         /// Smallest over largest eigenvalue of the normal matrix (0 for a zero-length line).
         rcond: f64,
     },
     /// The rope angles are at the coordinate singularity `|cos ψ|` below its threshold.
-    #[error("θ/ψ coordinates singular (cos ψ = {cos_psi})")]
+    #[error("θ/ψ coordinates singular (cos ψ = {})", Readable(*.cos_psi))]
     Singular {
         /// `cos ψ` found.
         cos_psi: f64,
@@ -71,7 +73,7 @@ pub enum EstimationError {
         sensor: &'static str,
     },
     /// Time went backwards (or did not advance) between updates.
-    #[error("time step {dt} s is negative or not finite")]
+    #[error("time step {} s is negative or not finite", Readable(*.dt))]
     Time {
         /// The step found.
         dt: f64,

@@ -5,7 +5,7 @@
 //! leak into `Result` types. When an integration fails, the caller's state is left at the last
 //! accepted step (the error's `t`), so it can be inspected or the run resumed.
 
-use crate::validate::ParamError;
+use crate::validate::{ParamError, Readable};
 
 /// An integration failure: where it happened (`t` \[s\], `h` \[s\]) and why.
 ///
@@ -22,7 +22,7 @@ use crate::validate::ParamError;
 #[non_exhaustive]
 pub enum OdeError<E> {
     /// The model reported leaving its domain when evaluated at time `t`.
-    #[error("model error at t = {t} s: {error:?}")]
+    #[error("model error at t = {} s: {error:?}", Readable(*.t))]
     Model {
         /// Time of the failing evaluation \[s\] (a trial stage time, not necessarily a step end).
         t: f64,
@@ -31,7 +31,7 @@ pub enum OdeError<E> {
     },
     /// The step size fell below `h_min`, below the rounding of `t`, or the step was rejected
     /// `max_rejects` times in a row.
-    #[error("step size underflow at t = {t} s (h = {h} s)")]
+    #[error("step size underflow at t = {} s (h = {} s)", Readable(*.t), Readable(*.h))]
     StepSizeUnderflow {
         /// Time of the last accepted step \[s\].
         t: f64,
@@ -39,13 +39,13 @@ pub enum OdeError<E> {
         h: f64,
     },
     /// The state or its derivative is NaN or infinite at an accepted point.
-    #[error("non-finite state or derivative at t = {t} s")]
+    #[error("non-finite state or derivative at t = {} s", Readable(*.t))]
     NonFinite {
         /// Time of the non-finite state \[s\].
         t: f64,
     },
     /// The driver took its maximum number of steps before reaching `t_end`.
-    #[error("step limit reached at t = {t} s after {steps} steps")]
+    #[error("step limit reached at t = {} s after {steps} steps", Readable(*.t))]
     StepLimit {
         /// Time reached \[s\]; the caller's state holds the solution there.
         t: f64,
@@ -53,7 +53,7 @@ pub enum OdeError<E> {
         steps: u64,
     },
     /// An event function returned NaN or infinity.
-    #[error("event function {index} is not finite at t = {t} s")]
+    #[error("event function {index} is not finite at t = {} s", Readable(*.t))]
     EventNotFinite {
         /// Index of the event function in its set.
         index: usize,

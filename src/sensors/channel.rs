@@ -29,8 +29,15 @@ pub struct ChannelSpec<T: Scalar> {
 }
 
 impl<T: Scalar> ChannelSpec<T> {
-    /// White-noise standard deviation `sigma` ≥ 0, constant `bias` (finite), quantisation step
-    /// `quantum` ≥ 0 (0 = none), all in the channel's unit.
+    /// Largest accepted `sigma`, `|bias|` and `quantum`, in the channel's unit: 1e9 (N, m,
+    /// rad, rad/s, m/s² — far beyond any sensor's error). The bound keeps the variance
+    /// `σ² + q²/12` finite in `f32` and the measurement of every truth up to 1e30 in magnitude
+    /// finite (see [`ChannelSpec::apply`]).
+    pub const MAX_ERROR: f64 = 1e9;
+
+    /// White-noise standard deviation `sigma` ∈ `[0, 1e9]`, constant `bias` ∈ `[−1e9, 1e9]`,
+    /// quantisation step `quantum` ∈ `[0, 1e9]` (0 = none), all in the channel's unit
+    /// ([`MAX_ERROR`](Self::MAX_ERROR)).
     ///
     /// # Errors
     /// [`ParamError`] naming `sigma`, `bias` or `quantum` and the value.
@@ -39,12 +46,17 @@ impl<T: Scalar> ChannelSpec<T> {
     /// ```
     /// let e = ttas::sensors::ChannelSpec::new(0.1_f64, f64::NAN, 0.0).unwrap_err();
     /// assert!(matches!(e, ttas::ParamError::NotFinite { field: "bias", .. }));
+    /// let e = ttas::sensors::ChannelSpec::new(0.01_f64, f64::MAX, 0.001).unwrap_err();
+    /// assert!(matches!(e, ttas::ParamError::OutOfRange { field: "bias", .. }));
     /// ```
     pub fn new(sigma: T, bias: T, quantum: T) -> Result<Self, ParamError> {
+        let max = Self::MAX_ERROR;
+        let sigma = check::non_negative("sigma", sigma)?;
+        let quantum = check::non_negative("quantum", quantum)?;
         Ok(Self {
-            sigma: check::non_negative("sigma", sigma)?,
-            bias: check::finite("bias", bias)?,
-            quantum: check::non_negative("quantum", quantum)?,
+            sigma: check::in_range("sigma", sigma, 0.0, max)?,
+            bias: check::magnitude("bias", bias, max)?,
+            quantum: check::in_range("quantum", quantum, 0.0, max)?,
         })
     }
 
@@ -103,8 +115,19 @@ impl<T: Scalar> ChannelSpec<T> {
 
     /// The measurement of true value `x`, drawing from `noise` only when `σ > 0`.
     ///
+    /// Finite for every `|x| ≤ 1e30` (in `f32` and `f64`): the bias and noise are bounded
+    /// ([`MAX_ERROR`](Self::MAX_ERROR)), and a quantisation step so fine that `y/q` would
+    /// overflow (or `q·round(y/q)` would) leaves `y` as it is — the step is below the
+    /// resolution of `y` there. A non-finite `x` gives a non-finite measurement, which
+    /// [`Sensor::sample`] flags invalid.
+    ///
     /// # Example
     /// See [`ChannelSpec`].
+    /// ```
+    /// use ttas::sensors::{ChannelSpec, NoiseSource};
+    /// let fine = ChannelSpec::new(0.0_f32, 0.0, 1e-38).unwrap();
+    /// assert_eq!(fine.apply(-1.57, &mut NoiseSource::new(0)), -1.57);
+    /// ```
     #[inline]
     pub fn apply(&self, x: T, noise: &mut NoiseSource) -> T {
         let mut y = x;
@@ -115,7 +138,10 @@ impl<T: Scalar> ChannelSpec<T> {
             y += self.sigma * lit::<T>(noise.normal());
         }
         if !self.quantum.is_zero() {
-            y = (y / self.quantum).round() * self.quantum;
+            let q = (y / self.quantum).round() * self.quantum;
+            if q.is_finite() {
+                y = q;
+            }
         }
         y
     }
@@ -445,6 +471,33 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression: `ChannelSpec::new(0.01, f64::MAX, 0.001)` was accepted and measured −1.57
+    /// as +∞; an `f32` quantum of 1e-38 made `y/q` overflow to ±∞. The bias is bounded now,
+    /// and a step below the resolution of `y` leaves it unquantised.
+    #[test]
+    fn extreme_specs_refused_or_finite() {
+        assert!(matches!(
+            ChannelSpec::new(0.01, f64::MAX, 0.001),
+            Err(ParamError::OutOfRange { field: "bias", .. })
+        ));
+        assert!(ChannelSpec::new(1e10_f64, 0.0, 0.0).is_err());
+        assert!(ChannelSpec::new(0.0_f64, 0.0, 1e10).is_err());
+        let mut noise = NoiseSource::new(3);
+        for q in [1e-38_f32, f32::MIN_POSITIVE, 1e-45] {
+            let s = ChannelSpec::new(1e9_f32, -1e9, q).unwrap();
+            for x in [-1.57_f32, 1e30, -1e30, 0.0] {
+                assert!(s.apply(x, &mut noise).is_finite(), "{q} {x}");
+            }
+            assert!(s.variance().is_finite());
+        }
+        let s = ChannelSpec::new(1e9_f64, 1e9, 1e-300).unwrap();
+        let mut sensor: Sensor<f64, 1> = Sensor::new([s], Timing::every_call(), 1).unwrap();
+        let r = sensor.sample(0.0, &[-1.57]).unwrap();
+        assert!(r.valid && r.values[0].is_finite());
+        // A non-finite truth stays flagged.
+        assert!(!sensor.sample(0.1, &[f64::INFINITY]).unwrap().valid);
+    }
 
     /// A caller slower than the sensor takes one sample per call and resumes at the next
     /// sample instant after the call; calls a hair early (rounding of `k·dt`) still count.

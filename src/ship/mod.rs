@@ -55,6 +55,18 @@ pub use vessel::{
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use vessel::{response_significant_amplitude, VesselMotion};
 
+/// Largest accepted attitude rate component of [`ShipMotion::validate`] \[rad/s\]: 1e4. Ships
+/// roll below 1 rad/s; the crate's own sources stay below `π/2 ·` [`SineExcitation::MAX_OMEGA`]
+/// ≈ 1.6e3 rad/s.
+pub const MAX_ANGLE_RATE: f64 = 1e4;
+/// Largest accepted attitude acceleration component \[rad/s²\]: 1e8 (the sine source reaches
+/// `π/2 · 1e6`).
+pub const MAX_ANGLE_ACC: f64 = 1e8;
+/// Largest accepted velocity component of the ship origin \[m/s\]: 1e4.
+pub const MAX_VELOCITY: f64 = 1e4;
+/// Largest accepted acceleration component of the ship origin \[m/s²\]: 1e8.
+pub const MAX_ACCELERATION: f64 = 1e8;
+
 /// The ship's rigid-body motion: three attitude angles about the ship's x, y, z axes with their
 /// first and second time derivatives, and the translation `0P1` of the ship origin with its
 /// derivatives.
@@ -164,7 +176,17 @@ impl<T: Scalar> ShipMotion<T> {
         }
     }
 
-    /// Checks that every value is finite and that the x and y angles lie in `[−π/2, π/2]`.
+    /// Checks that every value is finite, that the x and y angles lie in `[−π/2, π/2]` and
+    /// that every other value is within its bound (`angle.z` enters only through its sine and
+    /// cosine and may be any finite value): rates within
+    /// [`MAX_ANGLE_RATE`], angular accelerations within [`MAX_ANGLE_ACC`], the translation
+    /// within [`MAX_POSITION`](crate::validate::MAX_POSITION) (1e7 m), [`MAX_VELOCITY`],
+    /// [`MAX_ACCELERATION`] (per component).
+    ///
+    /// The bounds make every derived quantity finite in `f32` and `f64`: a motion that passes
+    /// gives a finite [`ShipMotion::frame`], and with a validated crane a finite
+    /// [`Crane::kinematics`](crate::crane::Crane::kinematics) (`ω²` up to 3e8 s⁻² times crane
+    /// lengths up to [`MAX_LENGTH`](crate::crane::MAX_LENGTH)).
     ///
     /// # Errors
     /// [`ParamError`] naming the first offending field.
@@ -174,6 +196,9 @@ impl<T: Scalar> ShipMotion<T> {
     /// let mut s = ttas::ship::ShipMotion::<f64>::at_rest();
     /// s.angle.x = 2.0;
     /// assert!(s.validate().is_err());
+    /// s.angle.x = 0.1;
+    /// s.angle_rate.x = -2e203; // ω² would overflow
+    /// assert!(s.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), ParamError> {
         let half_pi = core::f64::consts::FRAC_PI_2;
@@ -181,18 +206,27 @@ impl<T: Scalar> ShipMotion<T> {
         check::in_range("ship.angle.y", self.angle.y, -half_pi, half_pi)?;
         check::finite("ship.angle.z", self.angle.z)?;
         let names = [
-            ("ship.angle_rate", &self.angle_rate),
-            ("ship.angle_acc", &self.angle_acc),
-            ("ship.translation.position", &self.translation.position),
-            ("ship.translation.velocity", &self.translation.velocity),
+            ("ship.angle_rate", &self.angle_rate, MAX_ANGLE_RATE),
+            ("ship.angle_acc", &self.angle_acc, MAX_ANGLE_ACC),
+            (
+                "ship.translation.position",
+                &self.translation.position,
+                crate::validate::MAX_POSITION,
+            ),
+            (
+                "ship.translation.velocity",
+                &self.translation.velocity,
+                MAX_VELOCITY,
+            ),
             (
                 "ship.translation.acceleration",
                 &self.translation.acceleration,
+                MAX_ACCELERATION,
             ),
         ];
-        for (field, v) in names {
+        for (field, v, max) in names {
             for x in v.iter() {
-                check::finite(field, *x)?;
+                check::magnitude(field, *x, max)?;
             }
         }
         Ok(())

@@ -32,6 +32,7 @@ use std::vec::Vec;
 
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::{ShipMotion, ShipMotionSource};
+use crate::validate::Readable;
 
 /// Smallest accepted sample spacing, relative to the record's mean spacing
 /// `(t_last − t_first)/(n − 1)`: `1e-3`. Closer samples (duplicated or jittered time stamps)
@@ -40,8 +41,16 @@ use crate::ship::{ShipMotion, ShipMotionSource};
 /// so that a record's units of time do not matter.
 pub const MIN_SPACING_RATIO: f64 = 1e-3;
 
-/// Largest accepted `|t|` \[s\]: 1e10 s (317 years; Unix time stamps fit).
-pub const MAX_TIME: f64 = 1e10;
+/// Smallest accepted sample spacing \[s\]: 1e-4 s (10 kHz). Motion reference units log at
+/// up to a few hundred hertz and seakeeping codes write steps of milliseconds or more; samples
+/// 1e-9 s apart gave interpolated accelerations near 2e17 m/s² (finite, but no ship's). With
+/// the channel bounds it keeps the interpolant's rates and accelerations far inside `f32`.
+/// Checked with [`MIN_SPACING_RATIO`] (the larger of the two minima applies).
+pub const MIN_SPACING: f64 = 1e-4;
+
+/// Largest accepted `|t|` \[s\]: the crate's time range
+/// [`MAX_TIME`](crate::validate::MAX_TIME), 1e10 s (317 years; Unix time stamps fit).
+pub use crate::validate::MAX_TIME;
 
 /// Largest accepted `|angle_z|` \[rad\] and `|x|`, `|y|`, `|z|` \[m\]: 1e7.
 pub const MAX_CHANNEL: f64 = 1e7;
@@ -112,7 +121,7 @@ pub enum RecordError {
         column: &'static str,
     },
     /// A number is NaN or infinite.
-    #[error("motion record line {line}: column `{column}` is not finite ({value})")]
+    #[error("motion record line {line}: column `{column}` is not finite ({})", Readable(*.value))]
     NotFinite {
         /// 1-based line.
         line: usize,
@@ -122,7 +131,10 @@ pub enum RecordError {
         value: f64,
     },
     /// Times do not strictly increase.
-    #[error("motion record line {line}: t = {value} s does not increase (previous {previous} s)")]
+    #[error(
+        "motion record line {line}: t = {} s does not increase (previous {} s)",
+        Readable(*.value), Readable(*.previous)
+    )]
     NonMonotone {
         /// 1-based line.
         line: usize,
@@ -132,7 +144,10 @@ pub enum RecordError {
         previous: f64,
     },
     /// `angle_x` or `angle_y` outside `[−π/2, π/2]`.
-    #[error("motion record line {line}: `{column}` = {value} rad is outside [-pi/2, pi/2]")]
+    #[error(
+        "motion record line {line}: `{column}` = {} rad is outside [-pi/2, pi/2]",
+        Readable(*.value)
+    )]
     AngleOutOfRange {
         /// 1-based line.
         line: usize,
@@ -141,11 +156,12 @@ pub enum RecordError {
         /// The value read \[rad\].
         value: f64,
     },
-    /// A sample closer to its predecessor than [`MIN_SPACING_RATIO`] times the record's mean
-    /// spacing.
+    /// A sample closer to its predecessor than [`MIN_SPACING`] or [`MIN_SPACING_RATIO`]
+    /// times the record's mean spacing, whichever is larger.
     #[error(
-        "motion record line {line}: spacing {spacing} s to the previous sample is below the \
-         minimum {min} s (MIN_SPACING_RATIO of the mean spacing)"
+        "motion record line {line}: spacing {} s to the previous sample is below the \
+         minimum {} s (the larger of MIN_SPACING and MIN_SPACING_RATIO of the mean spacing)",
+        Readable(*.spacing), Readable(*.min)
     )]
     TooClose {
         /// 1-based line (sample index for `from_samples`) of the later sample.
@@ -158,7 +174,8 @@ pub enum RecordError {
     /// A finite value beyond its documented limit ([`MAX_TIME`] for `t`, [`MAX_CHANNEL`] for
     /// `angle_z`, `x`, `y`, `z`).
     #[error(
-        "motion record line {line}: `{column}` = {value} exceeds the limit {max} in magnitude"
+        "motion record line {line}: `{column}` = {} exceeds the limit {} in magnitude",
+        Readable(*.value), Readable(*.max)
     )]
     OutOfRange {
         /// 1-based line.
@@ -173,8 +190,9 @@ pub enum RecordError {
     /// The spline would leave [`MAX_OVERSHOOT`] sample ranges of the samples on the interval
     /// that ends at `line`.
     #[error(
-        "motion record line {line}: the spline of `{column}` may overshoot by {bound} before \
-         this sample, more than {max} (MAX_OVERSHOOT x the channel range)"
+        "motion record line {line}: the spline of `{column}` may overshoot by {} before \
+         this sample, more than {} (MAX_OVERSHOOT x the channel range)",
+        Readable(*.bound), Readable(*.max)
     )]
     Overshoot {
         /// 1-based line (sample index for `from_samples`) that ends the interval.
@@ -248,7 +266,8 @@ impl<T: Scalar> RecordedMotion<T> {
     /// [`RecordError`] for mismatched lengths, fewer than two samples, non-finite values,
     /// non-increasing times, `θ1x`, `θ1y` outside `[−π/2, π/2]`, `|t|` above [`MAX_TIME`]
     /// or another channel above [`MAX_CHANNEL`] ([`RecordError::OutOfRange`]), a spacing
-    /// below [`MIN_SPACING_RATIO`] of the mean ([`RecordError::TooClose`]), or a spline that
+    /// below [`MIN_SPACING`] or [`MIN_SPACING_RATIO`] of the mean ([`RecordError::TooClose`]),
+    /// or a spline that
     /// would overshoot by more than [`MAX_OVERSHOOT`] ([`RecordError::Overshoot`]) or whose
     /// rate or acceleration would overflow `T` ([`RecordError::Overflow`]) (`line` =
     /// 1-based index).
@@ -330,7 +349,7 @@ impl<T: Scalar> RecordedMotion<T> {
         }
         let n = times.len();
         let span = to_f64(times[n - 1]) - to_f64(times[0]);
-        let min = MIN_SPACING_RATIO * span / (n - 1) as f64;
+        let min = (MIN_SPACING_RATIO * span / (n - 1) as f64).max(MIN_SPACING);
         for (i, w) in times.windows(2).enumerate() {
             // The spacing as `T` computes it (an f32 record rounds its times).
             let spacing = to_f64(w[1] - w[0]);
@@ -397,6 +416,9 @@ impl<T: Scalar> RecordedMotion<T> {
     /// assert_eq!(e, RecordError::BadColumn { line: 1, position: 2 });
     /// ```
     pub fn from_csv_str(text: &str) -> Result<Self, RecordError> {
+        // A byte-order mark (UTF-8 editors on Windows write one) is not part of the first
+        // column name; the RAO loader drops it alike.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()

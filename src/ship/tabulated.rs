@@ -669,7 +669,7 @@ impl<T: Scalar, S: AsRef<[MotionNode<T>]> + AsMut<[MotionNode<T>]>> TabulatedMot
     /// let comps = [MotionComponent { omega: 0.9, amplitude: a }];
     /// let mut buf = [MotionNode::zero(); 2001];
     /// let tab = TabulatedMotion::from_harmonics::<4>(&comps, 0.0, 0.02, &mut buf[..])?;
-    /// let direct = HarmonicShipMotion(&comps).ship_motion(12.345);
+    /// let direct = HarmonicShipMotion::new(&comps)?.ship_motion(12.345);
     /// assert!((tab.ship_motion(12.345).angle - direct.angle).norm() < 1e-13);
     /// # Ok::<(), ttas::waves::WaveError>(())
     /// ```

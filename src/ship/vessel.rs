@@ -75,6 +75,30 @@ pub struct MotionComponent<T: Scalar> {
 }
 
 impl<T: Scalar> MotionComponent<T> {
+    /// Checks the component: `omega` in `[0,` [`MAX_OMEGA`](crate::waves::MAX_OMEGA)`]` rad/s
+    /// and every amplitude finite. The fields are public (a plain record); every source that
+    /// takes components ([`HarmonicShipMotion::new`], [`FixedStepMotion::new`],
+    /// `VesselMotion::from_components`) checks them and bounds their sum as well.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `omega` or `amplitude`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Complex;
+    /// use ttas::ship::MotionComponent;
+    /// let c = MotionComponent { omega: 1e160_f64, amplitude: [Complex::new(0.1, 0.0); 6] };
+    /// assert!(c.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check::in_range("omega", self.omega, 0.0, crate::waves::MAX_OMEGA)?;
+        for a in &self.amplitude {
+            check::finite("amplitude", a.re)?;
+            check::finite("amplitude", a.im)?;
+        }
+        Ok(())
+    }
+
     /// Builds the component from table-frame RAOs `rao` (surge…yaw, SI, lag form), the wave's
     /// complex amplitude `wave = a e^{iφ}` \[m\] and the lever `r_O1 − r_ref` \[m\] in table
     /// coordinates.
@@ -99,8 +123,34 @@ impl<T: Scalar> MotionComponent<T> {
     }
 }
 
-/// Direct evaluation of the ship motion of `components` at `t` \[s\] (core, no allocation).
+/// Checks a list of harmonics: every component valid ([`MotionComponent::validate`]) and the
+/// bound `Σ |C| (1 + ω + ω²)` of the value, rate and acceleration of every channel at every
+/// `t` within a quarter of the largest `T`, so the motion is finite at every finite `t`.
+pub(crate) fn check_harmonics<T: Scalar>(
+    components: &[MotionComponent<T>],
+) -> Result<(), WaveError> {
+    let mut bound = 0.0_f64;
+    for c in components {
+        c.validate()?;
+        let w = crate::scalar::to_f64(c.omega);
+        for a in &c.amplitude {
+            let mag = crate::scalar::to_f64(a.re).abs() + crate::scalar::to_f64(a.im).abs();
+            bound += mag * (1.0 + w + w * w);
+        }
+    }
+    let limit = T::max_value().map_or(f64::MAX, crate::scalar::to_f64) * 0.25;
+    if bound.is_nan() || bound > limit {
+        return Err(WaveError::Overflow {
+            quantity: "vessel motion",
+        });
+    }
+    Ok(())
+}
+
+/// Direct evaluation of the ship motion of `components` at `t` \[s\] (core, no allocation),
+/// `t` clamped to the crate's time range.
 fn evaluate<T: Scalar>(components: &[MotionComponent<T>], t: T) -> ShipMotion<T> {
+    let t = check::clamp_time(t);
     let mut q = [[T::zero(); 6]; 3];
     for c in components {
         let (s, co) = crate::trig::sin_cos(c.omega * t);
@@ -142,13 +192,42 @@ fn to_ship_motion<T: Scalar>(q: &[[T; 6]; 3]) -> ShipMotion<T> {
 /// a[0] = Complex::new(0.0, -3f64.to_radians());
 /// a[1] = Complex::new(0.0, -6f64.to_radians());
 /// let comps = [MotionComponent { omega: w, amplitude: a }];
-/// let s = HarmonicShipMotion(&comps).ship_motion(0.7);
+/// let s = HarmonicShipMotion::new(&comps)?.ship_motion(0.7);
 /// let r = SineExcitation::paper_condition(1)?.ship_motion(0.7);
 /// assert!((s.angle - r.angle).norm() < 1e-15 && (s.angle_acc - r.angle_acc).norm() < 1e-15);
-/// # Ok::<(), ttas::ParamError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy)]
-pub struct HarmonicShipMotion<'a, T: Scalar>(pub &'a [MotionComponent<T>]);
+pub struct HarmonicShipMotion<'a, T: Scalar>(&'a [MotionComponent<T>]);
+
+impl<'a, T: Scalar> HarmonicShipMotion<'a, T> {
+    /// The motion of `components`, checked: each component valid
+    /// ([`MotionComponent::validate`]) and their sum bounded so that the motion and its
+    /// derivatives are finite at every finite `t` (exact for `|t| ≤`
+    /// [`MAX_TIME`](crate::validate::MAX_TIME), beyond it the motion at the clamped time).
+    ///
+    /// # Errors
+    /// [`WaveError::Param`] naming `omega` or `amplitude`; [`WaveError::Overflow`] if the
+    /// amplitudes times `1 + ω + ω²`, summed, are not finite in `T`.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Complex;
+    /// use ttas::ship::{HarmonicShipMotion, MotionComponent};
+    /// let c = [MotionComponent { omega: 1e160_f64, amplitude: [Complex::new(0.1, 0.0); 6] }];
+    /// assert!(HarmonicShipMotion::new(&c).is_err());
+    /// ```
+    pub fn new(components: &'a [MotionComponent<T>]) -> Result<Self, WaveError> {
+        check_harmonics(components)?;
+        Ok(Self(components))
+    }
+
+    /// The components.
+    #[must_use]
+    pub fn components(&self) -> &'a [MotionComponent<T>] {
+        self.0
+    }
+}
 
 impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
@@ -184,7 +263,7 @@ impl<T: Scalar> ShipMotionSource<T> for HarmonicShipMotion<'_, T> {
 /// let mut f = FixedStepMotion::<f64, 4>::new(&comps, 0.0, 0.01, 256)?;
 /// for _ in 0..999 { f.advance(); }
 /// let m = f.advance_and_motion();
-/// let direct = HarmonicShipMotion(&comps).ship_motion(f.time());
+/// let direct = HarmonicShipMotion::new(&comps)?.ship_motion(f.time());
 /// assert!((m.angle - direct.angle).norm() < 1e-14);
 /// assert_eq!(m, f.motion());
 /// # Ok::<(), ttas::waves::WaveError>(())
@@ -221,20 +300,25 @@ const K: usize = 4;
 const CPC: usize = 6 * K;
 
 impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
-    /// Starts at `t0` \[s\] with step `dt` \[s\] (> 0), re-anchoring every `reanchor_every` steps
-    /// (≥ 1; 256 keeps f64 errors near 1e-13).
+    /// Starts at `t0` \[s\] (`|t0| ≤` [`MAX_TIME`](crate::validate::MAX_TIME)) with step `dt`
+    /// \[s\] in `(0, MAX_TIME]`, re-anchoring every `reanchor_every` steps (≥ 1; 256 keeps f64
+    /// errors near 1e-13). The components are checked as by [`HarmonicShipMotion::new`], so
+    /// the motion is finite at every step.
     ///
     /// # Errors
     /// [`WaveError::Capacity`] if `components.len()` rounded up to a multiple of 4 exceeds `N`;
-    /// [`WaveError::Param`] for a bad `t0`, `dt` or `reanchor_every`.
+    /// [`WaveError::Param`] for a bad `t0`, `dt`, `reanchor_every` or component;
+    /// [`WaveError::Overflow`] as [`HarmonicShipMotion::new`].
     pub fn new(
         components: &[MotionComponent<T>],
         t0: T,
         dt: T,
         reanchor_every: usize,
     ) -> Result<Self, WaveError> {
-        check::finite("t0", t0)?;
+        let max_t = crate::validate::MAX_TIME;
+        check::in_range("t0", t0, -max_t, max_t)?;
         check::positive("dt", dt)?;
+        check::in_range("dt", dt, 0.0, max_t)?;
         if reanchor_every == 0 {
             return Err(ParamError::NotPositive {
                 field: "reanchor_every",
@@ -249,6 +333,7 @@ impl<T: Scalar, const N: usize> FixedStepMotion<T, N> {
                 capacity: N,
             });
         }
+        check_harmonics(components)?;
         let z = T::zero();
         let mut s = Self {
             used,
@@ -508,7 +593,7 @@ mod heap {
 
     use nalgebra::{Complex, Vector3};
 
-    use super::{evaluate, FixedStepMotion, MotionComponent};
+    use super::{check_harmonics, evaluate, FixedStepMotion, MotionComponent};
     use crate::scalar::{lit, Scalar};
     use crate::ship::{ShipMotion, ShipMotionSource};
     use crate::validate::{check, ParamError};
@@ -581,34 +666,26 @@ mod heap {
             }
             let lever = origin - model.reference_point();
             let mut components = Vec::with_capacity(sea.components().len());
-            // Σ |C| (1 + ω + ω²) per channel bounds the value, rate and acceleration of the
-            // motion at every t: finite ⇒ `ship_motion` is finite (checked in f64).
-            let mut bound = 0.0_f64;
             for c in sea.components() {
                 let h = model.response(c.omega, c.heading)?;
                 let (s, co) = c.phase.sin_cos();
                 let wave = Complex::new(c.amplitude * co, c.amplitude * s);
-                let m = MotionComponent::from_table(c.omega, &h, wave, &lever);
-                let w = crate::scalar::to_f64(m.omega).abs();
-                for a in &m.amplitude {
-                    let mag = crate::scalar::to_f64(a.re).abs() + crate::scalar::to_f64(a.im).abs();
-                    bound += mag * (1.0 + w + w * w);
-                }
-                components.push(m);
+                components.push(MotionComponent::from_table(c.omega, &h, wave, &lever));
             }
-            let limit = T::max_value().map_or(f64::MAX, crate::scalar::to_f64) * 0.25;
-            if bound.is_nan() || bound > limit {
-                return Err(WaveError::Overflow {
-                    quantity: "vessel motion",
-                });
-            }
+            // Σ |C| (1 + ω + ω²) bounds the value, rate and acceleration of the motion at
+            // every t: finite ⇒ `ship_motion` is finite (checked in f64).
+            check_harmonics(&components)?;
             Ok(Self { components })
         }
 
-        /// A motion from explicit harmonics (e.g. recorded or hand-made).
-        #[must_use]
-        pub fn from_components(components: Vec<MotionComponent<T>>) -> Self {
-            Self { components }
+        /// A motion from explicit harmonics (e.g. recorded or hand-made), checked as by
+        /// [`HarmonicShipMotion::new`](super::HarmonicShipMotion::new).
+        ///
+        /// # Errors
+        /// As [`HarmonicShipMotion::new`](super::HarmonicShipMotion::new).
+        pub fn from_components(components: Vec<MotionComponent<T>>) -> Result<Self, WaveError> {
+            check_harmonics(&components)?;
+            Ok(Self { components })
         }
 
         /// The paper's regular excitation (§5) as a one-component motion:

@@ -54,7 +54,7 @@ use crate::frames::PointMotion;
 use crate::payload::Payload;
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::tagline::{LineState, MIN_LINE_LENGTH};
-use crate::validate::{check, ParamError};
+use crate::validate::{check, ParamError, Readable};
 
 pub mod allocation;
 mod bounds;
@@ -173,7 +173,10 @@ pub enum StaticsError {
     },
     /// A rope is shorter than [`MIN_LINE_LENGTH`] (payload at an exit point or at the jib head),
     /// or a given direction vector is zero.
-    #[error("{member:?} length {length} m is below the minimum {min} m")]
+    #[error(
+        "{member:?} length {} m is below the minimum {} m",
+        Readable(*.length), Readable(*.min)
+    )]
     ZeroLength {
         /// Which rope.
         member: Member,
@@ -183,13 +186,19 @@ pub enum StaticsError {
         min: f64,
     },
     /// The payload is level with or above the jib head: the hoist rope would not hang.
-    #[error("payload is not below the jib head (elevation sine {elevation} >= 0)")]
+    #[error(
+        "payload is not below the jib head (elevation sine {} >= 0)",
+        Readable(*.elevation)
+    )]
     PayloadAboveJibHead {
         /// `(P − D)·z0 / |P − D|`: sine of the payload's elevation seen from D (≥ 0 here).
         elevation: f64,
     },
     /// The three tagline directions are (nearly) coplanar: `E` is singular or ill-conditioned.
-    #[error("tagline directions nearly coplanar: condition number {condition} > {max_condition}")]
+    #[error(
+        "tagline directions nearly coplanar: condition number {} > {}",
+        Readable(*.condition), Readable(*.max_condition)
+    )]
     Singular {
         /// Frobenius condition number `κ_F = ‖E‖_F ‖E⁻¹‖_F` (infinite when `det E = 0`).
         condition: f64,
@@ -197,7 +206,10 @@ pub enum StaticsError {
         max_condition: f64,
     },
     /// The geometry is not the paper's symmetric planar case (see [`Planar`]).
-    #[error("geometry is not symmetric planar: asymmetry {asymmetry} > {tolerance}")]
+    #[error(
+        "geometry is not symmetric planar: asymmetry {} > {}",
+        Readable(*.asymmetry), Readable(*.tolerance)
+    )]
     NotPlanar {
         /// Largest deviation from the symmetry conditions (unit-vector components).
         asymmetry: f64,

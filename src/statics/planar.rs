@@ -225,17 +225,23 @@ impl<T: Scalar> Planar<T> {
 
     /// `T2 = T3 = −T1 i1x / (2 i2x)` \[N\] (Eq. 37).
     ///
+    /// `T1` is taken within `±`[`MAX_FORCE`](super::MAX_FORCE) (1e12 N, the crate's force
+    /// range): a larger `|T1|` gives the value at the bound, so every finite `T1` gives a
+    /// finite result (as for [`Planar::hoist`] and [`Planar::tensions`]). NaN propagates.
+    ///
     /// # Example
     /// ```
     /// let p = ttas::statics::Planar::<f64>::paper();
     /// assert!((p.t2(100.0) - 47.39).abs() < 0.01);
+    /// assert_eq!(p.t2(f64::MAX), p.t2(1e12));
     /// ```
     #[must_use]
     pub fn t2(&self, t1: T) -> T {
-        -t1 * self.i1x / (lit::<T>(2.0) * self.i2x)
+        -clamp_force(t1) * self.i1x / (lit::<T>(2.0) * self.i2x)
     }
 
-    /// Hoist tension `F_Rz = m g + T1 (i1x i2z − i2x i1z) / i2x` \[N\] (Eq. 38).
+    /// Hoist tension `F_Rz = m g + T1 (i1x i2z − i2x i1z) / i2x` \[N\] (Eq. 38), `T1` within
+    /// `±`[`MAX_FORCE`](super::MAX_FORCE) as for [`Planar::t2`].
     ///
     /// # Example
     /// ```
@@ -244,7 +250,7 @@ impl<T: Scalar> Planar<T> {
     /// ```
     #[must_use]
     pub fn hoist(&self, t1: T) -> T {
-        self.weight + t1 * (self.i1x * self.i2z - self.i2x * self.i1z) / self.i2x
+        self.weight + clamp_force(t1) * (self.i1x * self.i2z - self.i2x * self.i1z) / self.i2x
     }
 
     /// `κ = i1z − i1x i2z / i2x`: the hoist tension lost per newton of `T1`.
@@ -279,7 +285,8 @@ impl<T: Scalar> Planar<T> {
         }
     }
 
-    /// Tagline tensions `(T1, T2, T2)` \[N\].
+    /// Tagline tensions `(T1, T2, T2)` \[N\], `T1` within `±`[`MAX_FORCE`](super::MAX_FORCE)
+    /// as for [`Planar::t2`].
     ///
     /// # Example
     /// ```
@@ -289,8 +296,21 @@ impl<T: Scalar> Planar<T> {
     /// ```
     #[must_use]
     pub fn tensions(&self, t1: T) -> Vector3<T> {
+        let t1 = clamp_force(t1);
         let t2 = self.t2(t1);
         Vector3::new(t1, t2, t2)
+    }
+}
+
+/// `t1` within `±MAX_FORCE` (NaN unchanged).
+fn clamp_force<T: Scalar>(t1: T) -> T {
+    let hi = lit::<T>(super::MAX_FORCE);
+    if t1 > hi {
+        hi
+    } else if t1 < -hi {
+        -hi
+    } else {
+        t1
     }
 }
 

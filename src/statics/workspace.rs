@@ -104,8 +104,9 @@ impl<T: Scalar> Grid<T> {
     /// axis sits at the centre).
     ///
     /// # Errors
-    /// [`ParamError`]: non-finite limits, `x_min > x_max` (or y), `nx` or `ny` outside
-    /// `[1, 1e6]`.
+    /// [`ParamError`]: non-finite limits or limits beyond
+    /// `±`[`MAX_POSITION`](crate::validate::MAX_POSITION) (1e7 m, so the extent and the
+    /// spacing stay finite), `x_min > x_max` (or y), `nx` or `ny` outside `[1, 1e6]`.
     ///
     /// # Example
     /// ```
@@ -125,7 +126,7 @@ impl<T: Scalar> Grid<T> {
             ("y_min", y_min),
             ("y_max", y_max),
         ] {
-            check::finite(field, v)?;
+            check::magnitude(field, v, crate::validate::MAX_POSITION)?;
         }
         for (field, lo, hi) in [("x_min", x_min, x_max), ("y_min", y_min, y_max)] {
             if lo > hi {
@@ -237,8 +238,11 @@ pub struct Workspace<T: Scalar> {
 }
 
 impl<T: Scalar> Workspace<T> {
-    /// From inertial points \[m\], the hoist rope length `l` \[m\], load, bounds and the condition
-    /// limit (see [`LineGeometry`]).
+    /// From inertial points \[m\], the hoist rope length `l` \[m\] in
+    /// `[`[`MIN_ROPE_LENGTH`](crate::payload::MIN_ROPE_LENGTH)`,`
+    /// [`MAX_ROPE_LENGTH`](crate::payload::MAX_ROPE_LENGTH)`]` (1 mm … 1 km, the hoist's range:
+    /// `l²` stays finite in `f32`), load, bounds and the condition limit (see
+    /// [`LineGeometry`]).
     ///
     /// # Errors
     /// [`StaticsError::NonFinite`] (`jib_head`, `exits`), [`StaticsError::Param`]
@@ -266,6 +270,12 @@ impl<T: Scalar> Workspace<T> {
             super::finite_vec("exits", q)?;
         }
         check::positive("rope_length", rope_length)?;
+        check::in_range(
+            "rope_length",
+            rope_length,
+            crate::payload::MIN_ROPE_LENGTH,
+            crate::payload::MAX_ROPE_LENGTH,
+        )?;
         check::positive("max_condition", max_condition)?;
         Ok(Self {
             jib_head,

@@ -49,14 +49,12 @@ pub enum HoistProfile<T: Scalar> {
 }
 
 impl<T: Scalar> HoistProfile<T> {
-    /// Shortest accepted hoist length \[m\]: 1 mm. The swing frequency grows as `√(g/l)`:
-    /// a rope of 1e-12 m made an adaptive integration take 3.5 s of wall time per 0.1 s
-    /// simulated; at 1 mm it is 100 rad/s, well within the integrators' reach.
-    pub const MIN_LENGTH: f64 = 1e-3;
-    /// Longest accepted hoist length \[m\]: 1 km (offshore cranes reach 3000 m only with
-    /// subsea winches the rigid-rope pendulum model does not describe; 1 km keeps `l θ̇²`
-    /// finite in `f32`).
-    pub const MAX_LENGTH: f64 = 1e3;
+    /// Shortest accepted hoist length \[m\]: 1 mm,
+    /// [`MIN_ROPE_LENGTH`](crate::payload::MIN_ROPE_LENGTH) (why: there).
+    pub const MIN_LENGTH: f64 = crate::payload::MIN_ROPE_LENGTH;
+    /// Longest accepted hoist length \[m\]: 1 km,
+    /// [`MAX_ROPE_LENGTH`](crate::payload::MAX_ROPE_LENGTH) (why: there).
+    pub const MAX_LENGTH: f64 = crate::payload::MAX_ROPE_LENGTH;
     /// Largest accepted `|rate|` of [`HoistProfile::linear`] \[m/s\]: 100 (winches run below
     /// 5 m/s).
     pub const MAX_RATE: f64 = 1e2;
@@ -84,7 +82,8 @@ impl<T: Scalar> HoistProfile<T> {
     /// Constant speed `rate` \[m/s\] (`|rate| ≤` [`MAX_RATE`](Self::MAX_RATE)) from `l0` \[m\]
     /// in `[`[`MIN_LENGTH`](Self::MIN_LENGTH)`,` [`MAX_LENGTH`](Self::MAX_LENGTH)`]`. The
     /// length reaches zero at `t = −l0/rate` when hoisting; the model reports that as an error
-    /// (the range applies to `l0` only; the profile is not clipped in time).
+    /// (the range applies to `l0` only; the profile is not clipped in length, only in time:
+    /// see [`HoistProfile::at`]).
     ///
     /// # Errors
     /// [`ParamError`] naming `l0` or `rate`.
@@ -128,14 +127,20 @@ impl<T: Scalar> HoistProfile<T> {
 
     /// `[l, l̇, l̈]` at time `t` \[m, m/s, m/s²\].
     ///
+    /// Exact for `|t| ≤` [`MAX_TIME`](crate::validate::MAX_TIME) (1e10 s); beyond it the
+    /// profile at `t` clamped to `±MAX_TIME` (the crate's time range), so every finite `t`
+    /// gives finite values for a profile built by the constructors. NaN propagates.
+    ///
     /// # Example
     /// ```
     /// let h = ttas::swing::HoistProfile::linear(1.0_f64, 0.5).unwrap();
     /// assert_eq!(h.at(2.0), [2.0, 0.5, 0.0]);
+    /// assert_eq!(h.at(f64::MAX), h.at(ttas::validate::MAX_TIME));
     /// ```
     #[inline]
     #[must_use]
     pub fn at(&self, t: T) -> [T; 3] {
+        let t = check::clamp_time(t);
         match *self {
             Self::Constant { length } => [length, T::zero(), T::zero()],
             Self::Linear { l0, rate } => [l0 + rate * t, rate, T::zero()],

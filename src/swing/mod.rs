@@ -903,19 +903,42 @@ pub struct WinchParams<T: Scalar> {
 }
 
 impl<T: Scalar> WinchParams<T> {
-    /// Time constant `tau` > 0 \[s\] and tension rate limit `rate_max` > 0 \[N/s\].
+    /// Shortest accepted time constant `tau` \[s\]: 1 ms. A winch drive (motor, gearbox, drum
+    /// and the tagline's own elasticity) responds in tens to hundreds of milliseconds; a lag
+    /// below 1 ms is not a winch but an ideal actuator (`simulation::Actuators::Ideal` models
+    /// that without the stiffness). The lag's eigenvalue `−1/τ` sets the integrator's step: at
+    /// `τ = 1e-13` s a 0.2 s run took 7.9 million steps.
+    pub const MIN_TAU: f64 = 1e-3;
+    /// Longest accepted time constant `tau` \[s\]: 1000 s (a drive that needs a quarter of an
+    /// hour to follow its command does not take part in anti-swing control).
+    pub const MAX_TAU: f64 = 1e3;
+    /// Largest accepted tension rate limit `rate_max` \[N/s\]: 1e9. The largest offshore
+    /// cranes hold loads near 2e8 N and change a line tension over seconds, below 1e8 N/s; the
+    /// bound keeps `rate_max · τ` and the rate-limited tensions finite in `f32`.
+    pub const MAX_RATE: f64 = 1e9;
+
+    /// Time constant `tau` \[s\] in `[`[`MIN_TAU`](Self::MIN_TAU)`,`
+    /// [`MAX_TAU`](Self::MAX_TAU)`]` (1 ms … 1000 s) and tension rate limit `rate_max` \[N/s\]
+    /// in `(0,` [`MAX_RATE`](Self::MAX_RATE)`]`.
     ///
     /// # Errors
-    /// [`ParamError`] naming `tau` or `rate_max`.
+    /// [`ParamError`] naming `tau` or `rate_max` (not finite, not positive or out of range).
     ///
     /// # Example
     /// ```
-    /// assert!(ttas::swing::WinchParams::new(0.0_f64, 100.0).is_err());
+    /// use ttas::{swing::WinchParams, ParamError};
+    /// assert!(WinchParams::new(0.0_f64, 100.0).is_err());
+    /// assert!(matches!(WinchParams::new(1e-13_f64, 1000.0),
+    ///                  Err(ParamError::OutOfRange { field: "tau", .. })));
+    /// assert!(matches!(WinchParams::new(0.1_f64, 1e12),
+    ///                  Err(ParamError::OutOfRange { field: "rate_max", .. })));
     /// ```
     pub fn new(tau: T, rate_max: T) -> Result<Self, ParamError> {
+        let tau = check::positive("tau", tau)?;
+        let rate_max = check::positive("rate_max", rate_max)?;
         Ok(Self {
-            tau: check::positive("tau", tau)?,
-            rate_max: check::positive("rate_max", rate_max)?,
+            tau: check::in_range("tau", tau, Self::MIN_TAU, Self::MAX_TAU)?,
+            rate_max: check::in_range("rate_max", rate_max, 0.0, Self::MAX_RATE)?,
         })
     }
 

@@ -74,6 +74,8 @@ pub const HS_RANGE: (f64, f64) = (1.0e-3, 100.0);
 /// matching range `[2π/100, 2π/0.1]`.
 pub const TP_RANGE: (f64, f64) = (0.1, 100.0);
 
+use crate::validate::Readable;
+
 pub use dispersion::{wavenumber, wavenumber_deep, wavenumber_shallow, G_STANDARD};
 pub use parametric::ParametricVessel;
 #[cfg(feature = "std")]
@@ -134,8 +136,9 @@ pub enum WaveError {
     /// Two tabulated headings name the same direction once taken modulo 360° (e.g. 0° and
     /// 360°, or −90° and 270°): each direction must be given once.
     #[error(
-        "RAO table line {line}: heading {heading_deg} deg is the same direction as heading \
-         {other_deg} deg (line {other_line}); give each direction once"
+        "RAO table line {line}: heading {} deg is the same direction as heading \
+         {} deg (line {other_line}); give each direction once",
+        Readable(*.heading_deg), Readable(*.other_deg)
     )]
     SameHeading {
         /// 1-based line of the second heading.
@@ -164,7 +167,10 @@ pub enum WaveError {
         column: &'static str,
     },
     /// A number is NaN or infinite.
-    #[error("RAO table line {line}: column `{column}` is not finite ({value})")]
+    #[error(
+        "RAO table line {line}: column `{column}` is not finite ({})",
+        Readable(*.value)
+    )]
     NotFinite {
         /// 1-based line number.
         line: usize,
@@ -174,7 +180,10 @@ pub enum WaveError {
         value: f64,
     },
     /// A negative amplitude or frequency.
-    #[error("RAO table line {line}: column `{column}` must be >= 0, got {value}")]
+    #[error(
+        "RAO table line {line}: column `{column}` must be >= 0, got {}",
+        Readable(*.value)
+    )]
     Negative {
         /// 1-based line number.
         line: usize,
@@ -199,8 +208,9 @@ pub enum WaveError {
     /// differs between blocks, or two grid values are equal once rounded to the float type
     /// (`line` 0 when the clash is between a tabulated and a mirrored heading).
     #[error(
-        "RAO table line {line}: column `{column}` value {value} breaks the strictly increasing \
-         grid (previous {previous})"
+        "RAO table line {line}: column `{column}` value {} breaks the strictly increasing \
+         grid (previous {})",
+        Readable(*.value), Readable(*.previous)
     )]
     NonMonotone {
         /// 1-based line number.
@@ -214,7 +224,10 @@ pub enum WaveError {
     },
     /// A finite number above the documented limit of its column (`omega_rad_s` ≤
     /// [`MAX_OMEGA`], an RAO magnitude ≤ [`rao::MAX_RAO`] after unit conversion).
-    #[error("RAO table line {line}: column `{column}` = {value} exceeds the limit {max}")]
+    #[error(
+        "RAO table line {line}: column `{column}` = {} exceeds the limit {}",
+        Readable(*.value), Readable(*.max)
+    )]
     TooLarge {
         /// 1-based line number.
         line: usize,
@@ -232,7 +245,10 @@ pub enum WaveError {
         line: usize,
     },
     /// A (ω, heading) grid point lacks a degree of freedom.
-    #[error("RAO table: no `{dof}` entry at omega = {omega} rad/s, heading = {heading_deg} deg")]
+    #[error(
+        "RAO table: no `{dof}` entry at omega = {} rad/s, heading = {} deg",
+        Readable(*.omega), Readable(*.heading_deg)
+    )]
     MissingDof {
         /// The missing DOF's name.
         dof: &'static str,
@@ -254,7 +270,10 @@ pub enum WaveError {
         kind: std::io::ErrorKind,
     },
     /// A look-up outside the table's frequency or heading range.
-    #[error("RAO look-up: `{field}` = {value} is outside the table range [{min}, {max}]")]
+    #[error(
+        "RAO look-up: `{field}` = {} is outside the table range [{}, {}]",
+        Readable(*.value), Readable(*.min), Readable(*.max)
+    )]
     OutOfTable {
         /// `omega` [rad/s] or `heading` \[rad\].
         field: &'static str,

@@ -174,7 +174,9 @@ pub struct RaoFormat<'a> {
     pub phase: PhaseConvention,
     /// Heading convention.
     pub heading: HeadingConvention,
-    /// Keep only rows with this `damping_case` (ignored if the column is absent).
+    /// Keep only rows with this `damping_case` (ignored if the column is absent). The rows of
+    /// the other cases are checked all the same (numbers, units, DOF, ranges): a file is
+    /// valid or not whichever case is read from it.
     pub damping_case: Option<&'a str>,
     /// The point the translation RAOs refer to, in table coordinates \[m\].
     pub reference_point: [f64; 3],
@@ -470,11 +472,12 @@ impl<T: Scalar> RaoTable<T> {
             // One buffer for every row (no allocation per line).
             fields.clear();
             fields.extend(l.split(',').map(str::trim));
-            if let (Some(ci), Some(want)) = (cols.case, format.damping_case)
-                && field(&fields, ci, line, "damping_case")? != want
-            {
-                continue;
-            }
+            // Every row is checked in full, whichever damping case it belongs to: a bad value
+            // in a case not selected is still a bad file (it was accepted unread).
+            let selected = match (cols.case, format.damping_case) {
+                (Some(ci), Some(want)) => field(&fields, ci, line, "damping_case")? == want,
+                _ => true,
+            };
             let omega = number(&fields, cols.omega, line, "omega_rad_s")?;
             if omega < 0.0 {
                 return Err(WaveError::Negative {
@@ -542,6 +545,9 @@ impl<T: Scalar> RaoTable<T> {
                     value: mag,
                     max: MAX_RAO,
                 });
+            }
+            if !selected {
+                continue;
             }
             let mut hdg = heading;
             if format.heading == HeadingConvention::ComingFrom {

@@ -42,7 +42,8 @@ pub struct HarmonicValue<T: Scalar> {
 }
 
 /// Direct evaluation of `Σ aᵢ cos(ωᵢ t + φᵢ)` and its exact derivatives over three slices of
-/// equal length. Core, no allocation.
+/// equal length, `t` clamped to `±`[`MAX_TIME`](crate::validate::MAX_TIME). Core, no
+/// allocation.
 ///
 /// # Errors
 /// [`WaveError::Param`] naming `omegas` or `phases` when a slice's length differs from
@@ -77,6 +78,7 @@ pub fn harmonic_sum<T: Scalar>(
             }));
         }
     }
+    let t = crate::validate::check::clamp_time(t);
     let mut out = HarmonicValue {
         value: T::zero(),
         rate: T::zero(),
@@ -201,13 +203,16 @@ mod heap {
         }
     }
 
-    /// One harmonic wave component.
+    /// One harmonic wave component. The fields are public (a plain record);
+    /// [`SeaComponent::validate`] checks one, and [`Sea::from_components`] checks every
+    /// component it is given.
     ///
     /// # Example
     /// ```
     /// let c = ttas::waves::SeaComponent { omega: 1.0_f64, amplitude: 0.5, phase: 0.0,
     ///                                     heading: 0.0, wavenumber: 1.0 / 9.81 };
     /// assert_eq!(c.elevation(0.0, 0.0, 0.0), 0.5);
+    /// assert!(c.validate().is_ok());
     /// ```
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub struct SeaComponent<T: Scalar> {
@@ -224,9 +229,50 @@ mod heap {
     }
 
     impl<T: Scalar> SeaComponent<T> {
+        /// Largest accepted component amplitude \[m\]: 1e3 (ten times the largest accepted
+        /// significant wave height, [`HS_RANGE`](crate::waves::HS_RANGE)).
+        pub const MAX_AMPLITUDE: f64 = 1e3;
+        /// Largest accepted wavenumber \[rad/m\]: 1e9, the deep-water `ω²/g` at
+        /// [`MAX_OMEGA`](crate::waves::MAX_OMEGA) and the smallest accepted gravity (1e-3
+        /// m/s², see [`wavenumber`](crate::waves::wavenumber)).
+        pub const MAX_WAVENUMBER: f64 = 1e9;
+
+        /// Checks the component: `omega` in `[0,` [`MAX_OMEGA`](crate::waves::MAX_OMEGA)`]`,
+        /// `amplitude` in `[0,` [`MAX_AMPLITUDE`](Self::MAX_AMPLITUDE)`]`, `wavenumber` in
+        /// `[0,` [`MAX_WAVENUMBER`](Self::MAX_WAVENUMBER)`]`, `phase` and `heading` finite.
+        /// A valid component's elevation (and a [`Sea`]'s, with its derivatives) is finite at
+        /// every finite position and time.
+        ///
+        /// # Errors
+        /// [`ParamError`] naming the field.
+        ///
+        /// # Example
+        /// ```
+        /// let c = ttas::waves::SeaComponent { omega: 1e160_f64, amplitude: 0.5, phase: 0.0,
+        ///                                     heading: 0.0, wavenumber: 0.1 };
+        /// assert!(c.validate().is_err());
+        /// ```
+        pub fn validate(&self) -> Result<(), ParamError> {
+            check::in_range("omega", self.omega, 0.0, crate::waves::MAX_OMEGA)?;
+            check::in_range("amplitude", self.amplitude, 0.0, Self::MAX_AMPLITUDE)?;
+            check::finite("phase", self.phase)?;
+            check::finite("heading", self.heading)?;
+            check::in_range("wavenumber", self.wavenumber, 0.0, Self::MAX_WAVENUMBER)?;
+            Ok(())
+        }
+
         /// `a cos(ωt − k(x cos β + y sin β) + φ)` \[m\] at `(x, y)` \[m\], time `t` \[s\].
+        ///
+        /// Exact for `|t| ≤` [`MAX_TIME`](crate::validate::MAX_TIME) and `|x|, |y| ≤`
+        /// [`MAX_POSITION`](crate::validate::MAX_POSITION); beyond, the elevation at the
+        /// clamped time and position (finite for a valid component). NaN propagates.
         #[must_use]
         pub fn elevation(&self, x: T, y: T, t: T) -> T {
+            let (t, x, y) = (
+                check::clamp_time(t),
+                check::clamp_position(x),
+                check::clamp_position(y),
+            );
             let (s, c) = self.heading.sin_cos();
             self.amplitude * (self.omega * t - self.wavenumber * (x * c + y * s) + self.phase).cos()
         }
@@ -251,18 +297,25 @@ mod heap {
     }
 
     impl<T: Scalar> Sea<T> {
-        /// A sea from explicit components (e.g. one regular wave).
+        /// A sea from explicit components (e.g. one regular wave), each checked
+        /// ([`SeaComponent::validate`]).
+        ///
+        /// # Errors
+        /// [`ParamError`] naming the field of the first invalid component.
         ///
         /// # Example
         /// ```
         /// use ttas::waves::{Sea, SeaComponent};
         /// let sea = Sea::from_components(vec![SeaComponent { omega: 1.0_f64, amplitude: 1.0,
-        ///     phase: 0.0, heading: 0.0, wavenumber: 0.1 }]);
+        ///     phase: 0.0, heading: 0.0, wavenumber: 0.1 }])?;
         /// assert_eq!(sea.variance(), 0.5);
+        /// # Ok::<(), ttas::ParamError>(())
         /// ```
-        #[must_use]
-        pub fn from_components(components: Vec<SeaComponent<T>>) -> Self {
-            Self { components }
+        pub fn from_components(components: Vec<SeaComponent<T>>) -> Result<Self, ParamError> {
+            for c in &components {
+                c.validate()?;
+            }
+            Ok(Self { components })
         }
         /// The components.
         #[must_use]
@@ -277,9 +330,22 @@ mod heap {
                 .fold(T::zero(), |s, c| s + c.amplitude * c.amplitude)
                 * lit::<T>(0.5)
         }
-        /// Elevation at the origin and its exact time derivatives at `t` \[s\].
+        /// Elevation at the origin and its exact time derivatives at `t` \[s\]: exact for
+        /// `|t| ≤` [`MAX_TIME`](crate::validate::MAX_TIME), beyond it at the clamped time
+        /// (finite at every finite `t`).
+        ///
+        /// # Example
+        /// ```
+        /// use ttas::waves::{Sea, SeaComponent};
+        /// let sea = Sea::from_components(vec![SeaComponent { omega: 1.0_f64, amplitude: 1.0,
+        ///     phase: 0.0, heading: 0.0, wavenumber: 0.1 }])?;
+        /// assert_eq!(sea.elevation(0.0).value, 1.0);
+        /// assert!(sea.elevation(f64::MAX).acc.is_finite());
+        /// # Ok::<(), ttas::ParamError>(())
+        /// ```
         #[must_use]
         pub fn elevation(&self, t: T) -> HarmonicValue<T> {
+            let t = check::clamp_time(t);
             let mut out = HarmonicValue {
                 value: T::zero(),
                 rate: T::zero(),
@@ -293,7 +359,8 @@ mod heap {
             }
             out
         }
-        /// Elevation at `(x, y)` \[m\] and time `t` \[s\].
+        /// Elevation at `(x, y)` \[m\] and time `t` \[s\] (clamped as
+        /// [`SeaComponent::elevation`]).
         #[must_use]
         pub fn elevation_at(&self, x: T, y: T, t: T) -> T {
             self.components
@@ -315,7 +382,9 @@ mod heap {
     /// `omega_max >` [`MAX_OMEGA`](crate::waves::MAX_OMEGA), a non-finite heading,
     /// `directions = 0`, or `n · directions >` [`MAX_COMPONENTS`](super::MAX_COMPONENTS)
     /// (`OutOfRange { field: "components" }`, checked before any allocation, also when the
-    /// product overflows `usize`).
+    /// product overflows `usize`); water so shallow that a component's wavenumber exceeds
+    /// [`SeaComponent::MAX_WAVENUMBER`] (`OutOfRange { field: "wavenumber" }`). Every
+    /// component of an `Ok` sea passes [`SeaComponent::validate`].
     ///
     /// # Example
     /// ```
@@ -484,6 +553,7 @@ mod heap {
         let nd = options.directions;
         for (w, var) in bins {
             let k = wavenumber(w, options.depth, g)?;
+            check::in_range("wavenumber", k, 0.0, SeaComponent::<T>::MAX_WAVENUMBER)?;
             for jd in 0..nd {
                 let (heading, weight) = match spreading {
                     Some(sp) if nd > 1 => {

@@ -421,14 +421,19 @@ fn recorded_motion_limits_magnitudes_and_overshoot() {
 
 /// Fuzz finding (`recorded_motion` target): values of 1e-236 passed the overshoot check
 /// (its discriminant underflowed) and the spline swung to 123 sample ranges. Now refused.
+/// (The finding's times, 3.7e-6 s apart, are below `MIN_SPACING` now; stretched 1000-fold,
+/// which leaves the spline's shape and the scale-free overshoot bound unchanged.)
 #[test]
 fn recorded_motion_overshoot_check_at_tiny_magnitudes() {
-    let times = vec![
+    let finding = [
         3.763_512_219_666_723e-270,
         4.730_708_458_844_353e-4,
         4.767_922_794_117_647e-4,
         2.860_250_411_664_738_3e-3,
     ];
+    let e = RecordedMotion::<f64>::from_samples(finding.to_vec(), vec![[0.0; 6]; 4]).unwrap_err();
+    assert!(matches!(e, RecordError::TooClose { line: 3, .. }), "{e:?}");
+    let times: Vec<f64> = finding.iter().map(|t| t * 1e3).collect();
     let ch2 = [
         3.815_736_827_606_199_3e-236,
         3.815_736_827_118_017e-236,
@@ -457,7 +462,8 @@ fn recorded_motion_overshoot_check_at_tiny_magnitudes() {
 }
 
 /// Fuzz finding (`recorded_motion` target): an f32 record two samples 1.4e-42 s apart had an
-/// infinite rate. Now a typed error; the same record in f64 is fine (rate 4.4e39).
+/// infinite rate (then refused with `Overflow`; in f64 its rate was 4.4e39). Since the
+/// absolute bound `MIN_SPACING` (1e-4 s) the spacing itself is refused, in both types.
 #[test]
 fn recorded_motion_rates_must_fit_the_float_type() {
     let mut y1 = [0.0; 6];
@@ -467,15 +473,60 @@ fn recorded_motion_rates_must_fit_the_float_type() {
         vec![[0.0; 6], y1.map(|v| v as f32)],
     )
     .unwrap_err();
+    assert!(matches!(e, RecordError::TooClose { line: 2, .. }), "{e:?}");
+    let e =
+        RecordedMotion::<f64>::from_samples(vec![0.0, 1.4e-42], vec![[0.0; 6], y1]).unwrap_err();
+    assert!(matches!(e, RecordError::TooClose { line: 2, .. }), "{e:?}");
+}
+
+/// Regression: samples uniformly 1e-9 s apart passed the spacing check (relative to the mean
+/// spacing only) and gave accelerations near 2e17. `MIN_SPACING` = 1e-4 s refuses them; at
+/// 2e-4 s apart the same values are accepted and every rate and acceleration stays finite in
+/// f32.
+#[test]
+fn recorded_motion_has_an_absolute_minimum_spacing() {
+    use ttas::ship::recorded::MIN_SPACING;
+    let rows: Vec<[f64; 6]> = (0..50)
+        .map(|k| {
+            let v = if k % 2 == 0 { 0.5 } else { -0.5 };
+            [v, -v, v, 1e3 * v, -1e3 * v, 1e3 * v]
+        })
+        .collect();
+    let times = |dt: f64| (0..50).map(|k| f64::from(k) * dt).collect::<Vec<_>>();
+    let e = RecordedMotion::<f64>::from_samples(times(1e-9), rows.clone()).unwrap_err();
+    assert!(
+        matches!(e, RecordError::TooClose { line: 2, min, .. } if min == MIN_SPACING),
+        "{e:?}"
+    );
+    // In f32 at twice the bound (the spacing is checked as `T` computes it, and 1e-4 rounds
+    // below itself in f32).
+    let r = RecordedMotion::<f32>::from_samples(
+        times(2.0 * MIN_SPACING).iter().map(|&t| t as f32).collect(),
+        rows.iter().map(|r| r.map(|v| v as f32)).collect(),
+    )
+    .unwrap();
+    for k in 0..200 {
+        let c = r.channels(k as f32 * 5e-5);
+        assert!(c.iter().flatten().all(|x| x.is_finite()));
+    }
+}
+
+/// Regression: `RecordedMotion::from_csv_str` refused a UTF-8 byte-order mark ("header column
+/// 1 is unknown") although the RAO loader and the CLI accept it.
+#[test]
+fn recorded_motion_accepts_a_byte_order_mark() {
+    let csv = "\u{feff}t,angle_x\n0,0\n1,0.01\n";
+    let r = RecordedMotion::<f64>::from_csv_str(csv).unwrap();
+    assert_eq!(r.time_range(), (0.0, 1.0));
+    // Only at the very start: one inside the header is still an unknown name.
+    let e = RecordedMotion::<f64>::from_csv_str("t,\u{feff}angle_x\n0,0\n1,0\n").unwrap_err();
     assert_eq!(
         e,
-        RecordError::Overflow {
-            line: 2,
-            column: "angle_x"
+        RecordError::BadColumn {
+            line: 1,
+            position: 2
         }
     );
-    let r = RecordedMotion::<f64>::from_samples(vec![0.0, 1.4e-42], vec![[0.0; 6], y1]).unwrap();
-    assert!(r.channels(0.7e-42).iter().flatten().all(|x| x.is_finite()));
 }
 
 proptest! {
@@ -483,12 +534,12 @@ proptest! {
 
     /// Any accepted record: interpolated values stay within `MAX_OVERSHOOT` sample ranges of
     /// the samples (the documented bound) and are finite, in f32 and f64, at scales of
-    /// time from 1e-6 s to 1e9 s.
+    /// time from 1 s to 1e9 s (spacings from 1e-4 s, `MIN_SPACING`).
     #[test]
     fn recorded_motion_interpolant_is_bounded(
         gaps in prop::collection::vec(1e-4..1.0f64, 2..12),
         ys in prop::collection::vec(-1.0..1.0f64, 13),
-        scale_e in -6.0..9.0f64,
+        scale_e in 0.0..9.0f64,
         u in 0.0..1.0f64,
     ) {
         let scale = 10f64.powf(scale_e);
@@ -635,4 +686,293 @@ fn statics_family_is_finite_at_every_accepted_condition_bound() {
             prop_assert!(f.offset.iter().chain(f.slope.iter()).all(|x| x.is_finite()));
         }
     });
+}
+
+// 6. Bounds that keep every derived quantity finite (second pass) ---------------------------
+
+/// Regression: `WinchParams::new(1e-13, …)` was accepted and a 0.2 s line-damper run took 7.9
+/// million steps. `tau` is bounded to [1 ms, 1000 s], `rate_max` to 1e9 N/s.
+#[test]
+fn winch_time_constant_and_rate_are_bounded() {
+    use ttas::swing::WinchParams;
+    let e = WinchParams::new(1e-13_f64, 1000.0).unwrap_err();
+    assert!(
+        matches!(e, ParamError::OutOfRange { field: "tau", min, .. } if min == 1e-3),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("`tau` = 1e-13"), "{e}");
+    let e = WinchParams::new(0.1_f64, 1e12).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ParamError::OutOfRange {
+                field: "rate_max",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(WinchParams::new(1e4_f64, 1000.0).is_err());
+    for (tau, rate) in [(1e-3, 1e9), (1e3, 1e-300), (0.1, 1000.0)] {
+        assert!(WinchParams::new(tau, rate).is_ok(), "{tau} {rate}");
+        assert!(WinchParams::new(tau as f32, rate as f32).is_ok() || rate < 1e-40);
+    }
+}
+
+/// Regression: `ShipMotion::validate` accepted `angle_rate.x = -2e203`, and the paper's crane
+/// then gave a jib-head acceleration of −inf; values near 1e308 made `frame()` overflow. Every
+/// motion at the bounds now gives a finite frame and finite crane kinematics, f32 and f64.
+#[test]
+fn ship_motion_bounds_keep_the_kinematics_finite() {
+    use nalgebra::Vector3;
+    use ttas::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
+    use ttas::ship::{ShipMotion, MAX_ACCELERATION, MAX_ANGLE_ACC, MAX_ANGLE_RATE, MAX_VELOCITY};
+    use ttas::validate::MAX_POSITION;
+    let mut s = ShipMotion::<f64>::at_rest();
+    s.angle_rate.x = -2e203;
+    assert!(matches!(
+        s.validate(),
+        Err(ParamError::OutOfRange {
+            field: "ship.angle_rate",
+            ..
+        })
+    ));
+    let mut s = ShipMotion::<f64>::at_rest();
+    s.translation.acceleration.z = 1e308;
+    assert!(s.validate().is_err());
+    s.translation.acceleration.z = 0.0;
+    s.angle_acc.y = -1e308;
+    assert!(s.validate().is_err());
+
+    fn extreme<T: Scalar>(sign: f64) {
+        let h = core::f64::consts::FRAC_PI_2;
+        let v = |x: f64| Vector3::new(lit::<T>(x), lit(-x), lit(x));
+        let mut s = ShipMotion::<T>::at_rest();
+        s.angle = Vector3::new(lit(sign * h), lit(-sign * h), lit(1e30));
+        s.angle_rate = v(sign * MAX_ANGLE_RATE);
+        s.angle_acc = v(sign * MAX_ANGLE_ACC);
+        s.translation.position = v(sign * MAX_POSITION);
+        s.translation.velocity = v(sign * MAX_VELOCITY);
+        s.translation.acceleration = v(sign * MAX_ACCELERATION);
+        assert!(s.validate().is_ok());
+        let f = s.frame();
+        assert!(f
+            .omega
+            .iter()
+            .chain(f.alpha.iter())
+            .all(|x| to_f64(*x).is_finite()));
+        // The largest crane, slewing and luffing at the bounds of the rates.
+        let l = lit::<T>(ttas::crane::MAX_LENGTH);
+        let g = CraneGeometry::new(CraneGeometrySpec {
+            l_o2d: l,
+            l_oe: l,
+            l_ef: l,
+            l_oh: l,
+            l_hm: l,
+            l_mn: l,
+            base_offset: Vector3::new(l, -l, l),
+            ..CraneGeometrySpec::paper()
+        })
+        .unwrap();
+        let c = CraneConfig::new(lit(0.3), lit(0.7))
+            .and_then(|c| {
+                c.with_rates(
+                    lit(sign * MAX_ANGLE_RATE),
+                    lit(sign * MAX_ANGLE_ACC),
+                    lit(-sign * MAX_ANGLE_RATE),
+                    lit(sign * MAX_ANGLE_ACC),
+                )
+            })
+            .unwrap();
+        for order in [ChainOrder::Paper, ChainOrder::Deck] {
+            for geometry in [g, CraneGeometry::paper()] {
+                let k = Crane::paper()
+                    .with_geometry(geometry)
+                    .with_config(c)
+                    .with_order(order)
+                    .kinematics(&s);
+                for p in std::iter::once(&k.jib_head).chain(k.exits.iter()) {
+                    assert!(p.is_finite(), "{order:?} {p:?}");
+                }
+            }
+        }
+    }
+    for sign in [1.0, -1.0] {
+        extreme::<f64>(sign);
+        extreme::<f32>(sign);
+    }
+}
+
+/// Regression: `Workspace::new` accepted `rope_length = 1e300`, and `payload(0.1, -0.1)` was
+/// `Some([0.1, -0.1, -inf])`. The rope length is bounded as the hoist's (1 mm … 1 km).
+#[test]
+fn workspace_rope_length_is_bounded() {
+    use nalgebra::Vector3;
+    use ttas::payload::{Payload, MAX_ROPE_LENGTH};
+    use ttas::statics::{TensionBounds, Workspace};
+    let b = TensionBounds::uniform(0.0, 300.0, 0.0).unwrap();
+    let ex = [Vector3::x(), Vector3::y(), -Vector3::x()];
+    let e = Workspace::new(Vector3::zeros(), ex, 1e300, Payload::paper(), b, 1e6).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ttas::statics::StaticsError::Param(ParamError::OutOfRange {
+                field: "rope_length",
+                ..
+            })
+        ),
+        "{e:?}"
+    );
+    let b32 = TensionBounds::uniform(0.0_f32, 300.0, 0.0).unwrap();
+    let ex32 = [Vector3::x(), Vector3::y(), -Vector3::x()];
+    let ws = Workspace::new(
+        Vector3::zeros(),
+        ex32,
+        MAX_ROPE_LENGTH as f32,
+        Payload::paper(),
+        b32,
+        1e6,
+    )
+    .unwrap();
+    let p = ws.payload(0.1, -0.1).unwrap();
+    assert!(p.iter().all(|x| x.is_finite()));
+}
+
+/// Regression: evaluation at extreme finite arguments gave ±inf or NaN: `HoistProfile::at`,
+/// `Planar::t2`, `Sea::elevation`. Times are clamped to `±MAX_TIME` (1e10 s), the planar
+/// tension to `±MAX_FORCE`; every finite argument gives a finite value, f32 and f64.
+#[test]
+fn evaluators_are_finite_at_extreme_finite_arguments() {
+    use ttas::statics::Planar;
+    use ttas::validate::MAX_TIME;
+    use ttas::waves::{Sea, SeaComponent};
+    let h = HoistProfile::linear(1.2_f64, 1.57).unwrap();
+    assert!(h.at(f64::MAX).iter().all(|x| x.is_finite()));
+    assert_eq!(h.at(f64::MAX), h.at(MAX_TIME));
+    assert_eq!(h.at(-f64::MAX), h.at(-MAX_TIME));
+    assert_eq!(h.at(2.0), [1.2 + 1.57 * 2.0, 1.57, 0.0]);
+    let h32 = HoistProfile::linear(1.2_f32, -100.0).unwrap();
+    assert!(h32.at(f32::MAX).iter().all(|x| x.is_finite()));
+
+    let p = Planar::<f64>::paper();
+    assert!(p.t2(f64::MAX).is_finite() && p.hoist(-f64::MAX).is_finite());
+    assert!(p.tensions(f64::MAX).iter().all(|x| x.is_finite()));
+    assert!(Planar::<f32>::paper().t2(f32::MAX).is_finite());
+
+    let c = SeaComponent {
+        omega: 2.0_f64,
+        amplitude: 1.0,
+        phase: 0.3,
+        heading: 0.5,
+        wavenumber: 0.4,
+    };
+    let sea = Sea::from_components(vec![c; 3]).unwrap();
+    for t in [f64::MAX, -f64::MAX, 1e300] {
+        let v = sea.elevation(t);
+        assert!(
+            v.value.is_finite() && v.rate.is_finite() && v.acc.is_finite(),
+            "{t}"
+        );
+        assert!(sea.elevation_at(f64::MAX, -f64::MAX, t).is_finite());
+    }
+    assert_eq!(sea.elevation(f64::MAX), sea.elevation(MAX_TIME));
+    // A component out of range is refused by the sea (its fields are public).
+    let bad = SeaComponent { omega: 1e160, ..c };
+    assert!(matches!(
+        Sea::from_components(vec![c, bad]),
+        Err(ParamError::OutOfRange { field: "omega", .. })
+    ));
+}
+
+/// Regression: `HarmonicShipMotion` (public fields, never validated) with `omega = 1e160`
+/// gave a −inf acceleration. Every source of harmonics now checks its components.
+#[test]
+fn harmonic_motion_sources_check_their_components() {
+    use nalgebra::Complex;
+    use ttas::ship::{FixedStepMotion, HarmonicShipMotion, MotionComponent};
+    let mut a = [Complex::new(0.0_f64, 0.0); 6];
+    a[1] = Complex::new(0.05, 0.02);
+    let bad = [MotionComponent {
+        omega: 1e160,
+        amplitude: a,
+    }];
+    assert!(matches!(
+        HarmonicShipMotion::new(&bad),
+        Err(WaveError::Param(ParamError::OutOfRange {
+            field: "omega",
+            ..
+        }))
+    ));
+    assert!(FixedStepMotion::<f64, 4>::new(&bad, 0.0, 0.01, 256).is_err());
+    assert!(VesselMotion::from_components(bad.to_vec()).is_err());
+    // Finite fields whose sum would overflow: refused as an overflow.
+    let huge = [MotionComponent {
+        omega: 1e3,
+        amplitude: [Complex::new(1e303, 0.0); 6],
+    }];
+    assert!(matches!(
+        HarmonicShipMotion::new(&huge),
+        Err(WaveError::Overflow { .. })
+    ));
+    let good = [MotionComponent {
+        omega: 0.9,
+        amplitude: a,
+    }];
+    let m = HarmonicShipMotion::new(&good).unwrap();
+    for t in [0.7, f64::MAX, -f64::MAX] {
+        let s = m.ship_motion(t);
+        assert!(s
+            .angle_acc
+            .iter()
+            .chain(s.angle_rate.iter())
+            .all(|x| x.is_finite()));
+    }
+    let a32 = a.map(|c| Complex::new(c.re as f32, c.im as f32));
+    let g32 = [MotionComponent {
+        omega: 0.9_f32,
+        amplitude: a32,
+    }];
+    let s = HarmonicShipMotion::new(&g32).unwrap().ship_motion(f32::MAX);
+    assert!(s.angle.iter().all(|x| x.is_finite()));
+}
+
+/// Regression: the rows of a damping case not selected were never read: a `deg/s` unit in
+/// `potential_only` passed when the default case (`roll_5pct_critical`) was loaded.
+#[test]
+fn rao_rows_of_every_damping_case_are_checked() {
+    let header = "omega_rad_s,heading_deg,dof,amplitude,amplitude_unit,phase_rad,damping_case\n";
+    let mut good = String::from(header);
+    for case in ["potential_only", "roll_5pct_critical"] {
+        for w in [0.5, 1.0] {
+            for (dof, unit) in [
+                ("surge", "m/m"),
+                ("sway", "m/m"),
+                ("heave", "m/m"),
+                ("roll", "deg/m"),
+                ("pitch", "deg/m"),
+                ("yaw", "deg/m"),
+            ] {
+                good.push_str(&format!("{w},90,{dof},0.5,{unit},0,{case}\n"));
+            }
+        }
+    }
+    assert!(RaoTable::<f64>::from_csv_str(&good, &RaoFormat::sample()).is_ok());
+    // Line 5 is potential_only's roll at 0.5 rad/s.
+    let bad = good.replacen(
+        "0.5,90,roll,0.5,deg/m,0,potential_only",
+        "0.5,90,roll,0.5,deg/s,0,potential_only",
+        1,
+    );
+    assert_ne!(bad, good);
+    let e = RaoTable::<f64>::from_csv_str(&bad, &RaoFormat::sample()).unwrap_err();
+    assert_eq!(e, WaveError::UnknownUnit { line: 5 });
+    let nan = good.replacen(
+        "1,90,yaw,0.5,deg/m,0,potential_only",
+        "1,90,yaw,NaN,deg/m,0,potential_only",
+        1,
+    );
+    assert!(matches!(
+        RaoTable::<f64>::from_csv_str(&nan, &RaoFormat::sample()),
+        Err(WaveError::NotFinite { .. })
+    ));
 }
