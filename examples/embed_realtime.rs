@@ -1,6 +1,8 @@
 //! How crane software embeds `ttas`: the 50 Hz control task in one generic function, run for
 //! `f32` and `f64`, with fixed-size types only and no allocation inside the loop (a counting
-//! global allocator checks it). Each step does what the crane's control task does:
+//! global allocator checks it, counting per thread: the test harness's own threads allocate
+//! while the example runs as a test, and those allocations are not the loop's). Each step
+//! does what the crane's control task does:
 //!
 //! ```text
 //! 1. read the sensors       rope angles/rates, ship motion (MRU), hoist, tagline encoders and
@@ -20,7 +22,7 @@
 //! error handling and the no_std build: `docs/embedding.md`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::cell::Cell;
 
 use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
 use ttas::crane::Crane;
@@ -32,19 +34,39 @@ use ttas::swing::{HoistProfile, SwingModel, SwingState, SwingWithWinches};
 use ttas::swing::{WinchParams, WinchState, TENSION};
 use ttas::{lit, to_f64, Scalar};
 
-/// Counts allocations made through the global allocator.
+/// Counts allocations (and reallocations) made through the global allocator, per thread.
 struct Counting;
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    /// Allocations so far on this thread (const-initialised: touching it never allocates).
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with`: during thread teardown the slot may be gone; such allocations are not ours.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// Allocations so far on the calling thread.
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
 // SAFETY: forwards every call unchanged to `System`, only counting.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        bump();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         // SAFETY: same contract as the caller's.
         unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 #[global_allocator]
@@ -79,7 +101,7 @@ fn control_loop<T: Scalar>() -> Result<(f64, u64), ttas::Error> {
     let (mut t, mut late_swing) = (T::zero(), 0.0_f64);
 
     // The loop: fixed-size values only, no allocation from here on.
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     for k in 1..=500_u32 {
         // 1. Sensors (here: the simulated plant, perfect sensors).
         let swing = SwingState::new(y[0], y[1], y[2], y[3]);
@@ -98,10 +120,7 @@ fn control_loop<T: Scalar>() -> Result<(f64, u64), ttas::Error> {
             late_swing = late_swing.max(to_f64(y[0]).abs()).max(to_f64(y[1]).abs());
         }
     }
-    Ok((
-        late_swing.to_degrees(),
-        ALLOCATIONS.load(Ordering::Relaxed) - before,
-    ))
+    Ok((late_swing.to_degrees(), allocations() - before))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -121,5 +140,40 @@ mod tests {
     #[test]
     fn runs() {
         super::main().expect("the example runs without allocating");
+    }
+
+    /// The counter sees an allocation made on this thread (so `runs` could fail), and none
+    /// made by another thread meanwhile (so the harness's threads cannot make it fail).
+    #[test]
+    fn the_counter_is_per_thread() {
+        use std::sync::atomic::{AtomicU8, Ordering};
+        use std::sync::Arc;
+        let before = super::allocations();
+        let v = std::hint::black_box(vec![1u8; 16]);
+        assert!(super::allocations() > before && v.len() == 16);
+        // 0: wait, 1: allocate now, 2: done. Waiting on an atomic (yielding) allocates nothing.
+        let state = Arc::new(AtomicU8::new(0));
+        let other = {
+            let state = Arc::clone(&state);
+            std::thread::spawn(move || {
+                while state.load(Ordering::Acquire) == 0 {
+                    std::thread::yield_now();
+                }
+                let v: Vec<Vec<u8>> = (0..100).map(|k| vec![0u8; k + 1]).collect();
+                state.store(2, Ordering::Release);
+                v.len()
+            })
+        };
+        let before = super::allocations();
+        state.store(1, Ordering::Release);
+        while state.load(Ordering::Acquire) != 2 {
+            std::thread::yield_now();
+        }
+        let after = super::allocations();
+        assert_eq!(
+            after, before,
+            "another thread's allocations were counted here"
+        );
+        assert_eq!(other.join().expect("thread"), 100);
     }
 }

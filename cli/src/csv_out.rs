@@ -17,7 +17,9 @@ pub struct CsvOut {
 
 impl CsvOut {
     /// Creates `path` (its folder must exist) and writes the header, given as `a,b,c`.
+    /// Refuses (exit 2) a path that is a file this run read ([`crate::output_guard`]).
     pub fn create(path: &Path, header: &str) -> Result<Self, CliError> {
+        crate::output_guard::check(path, "output")?;
         let file = File::create(path).map_err(CliError::io(path))?;
         let mut out = Self {
             writer: csv::WriterBuilder::new().from_writer(file),

@@ -28,6 +28,7 @@ mod csv_out;
 mod embed_bench;
 mod error;
 mod operability;
+mod output_guard;
 mod plot;
 mod progress;
 mod reproduce_paper;

@@ -10,8 +10,10 @@ use crate::error::CliError;
 /// What a drawing function returns (plotters' errors are generic over the backend).
 pub type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-/// Draws the figure at `path` with `draw`, mapping its error to [`CliError::Plot`].
+/// Draws the figure at `path` with `draw`, mapping its error to [`CliError::Plot`]; refuses
+/// (exit 2) a path that is a file this run read ([`crate::output_guard`]).
 pub fn figure(path: &Path, draw: impl FnOnce(&Path) -> DrawResult) -> Result<(), CliError> {
+    crate::output_guard::check(path, "output")?;
     draw(path).map_err(|e| CliError::Plot {
         path: path.display().to_string(),
         message: e.to_string(),

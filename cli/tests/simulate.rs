@@ -525,7 +525,7 @@ fn payload_table_is_the_library_type() {
         &format!("{BASE}\n[payload]\nmass = 30.0\nexternal_force = [0.0, 0.0, 1e13]\n"),
         &[
             "key `payload.external_force`",
-            "outside [-1000000000000, 1000000000000]",
+            "= 1e13 is outside [-1e12, 1e12]",
         ],
     );
     assert_bad_input(

@@ -163,7 +163,8 @@ impl Config {
         if a.measure_from >= a.duration {
             return Err(CliError::Usage(format!(
                 "--measure-from ({} s) must be less than --duration ({} s)",
-                a.measure_from, a.duration
+                crate::simulate::input_error::fmt_num(a.measure_from),
+                crate::simulate::input_error::fmt_num(a.duration)
             )));
         }
         let size = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
@@ -190,18 +191,21 @@ impl Config {
     }
 }
 
+/// The files [`finish`] writes.
+const OUTPUTS: [&str; 4] = [
+    "runs.csv",
+    "limits.csv",
+    "limits_heading.csv",
+    "operability.svg",
+];
+
 /// Writes the full outputs from the rows of the whole sweep (run mode or merge mode).
 fn finish(cfg: &Config, cases: &[sweep::Case], rows: &[output::Row]) -> Result<(), CliError> {
     let lim = output::limits(cfg, cases, rows);
     let out = &cfg.out;
-    output::write_runs(&out.join("runs.csv"), rows)?;
-    output::write_limit_tables(
-        cfg,
-        &lim,
-        &out.join("limits.csv"),
-        &out.join("limits_heading.csv"),
-    )?;
-    output::heat_map(cfg, &lim, &out.join("operability.svg"))?;
+    output::write_runs(&out.join(OUTPUTS[0]), rows)?;
+    output::write_limit_tables(cfg, &lim, &out.join(OUTPUTS[1]), &out.join(OUTPUTS[2]))?;
+    output::heat_map(cfg, &lim, &out.join(OUTPUTS[3]))?;
     print!("{}", output::summary(cfg, &lim));
     println!(
         "  wrote {}/runs.csv, limits.csv, limits_heading.csv, operability.svg",
@@ -213,10 +217,14 @@ fn finish(cfg: &Config, cases: &[sweep::Case], rows: &[output::Row]) -> Result<(
 /// Runs the sweep (or a shard of it), or merges shards.
 pub fn run(args: Args) -> Result<(), CliError> {
     let cfg = Config::from_args(args)?;
-    std::fs::create_dir_all(&cfg.out).map_err(CliError::io(&cfg.out))?;
     let cases = sweep::cases(&cfg);
     if let Some(files) = &cfg.merge {
+        // The shards are read (and noted as inputs) first; no output may be one of them, and
+        // nothing (not even the folder) is created before that is checked.
         let rows = output::merge(&cfg, &cases, files)?;
+        let outputs: Vec<PathBuf> = OUTPUTS.iter().map(|f| cfg.out.join(f)).collect();
+        crate::output_guard::check_all(outputs.iter().map(PathBuf::as_path), "--out")?;
+        std::fs::create_dir_all(&cfg.out).map_err(CliError::io(&cfg.out))?;
         println!(
             "operability: merged {} runs from {} file(s)",
             rows.len(),
@@ -224,6 +232,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         );
         return finish(&cfg, &cases, &rows);
     }
+    std::fs::create_dir_all(&cfg.out).map_err(CliError::io(&cfg.out))?;
     if let Some(n) = cfg.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)

@@ -85,6 +85,7 @@ pub fn merge(cfg: &Config, cases: &[Case], files: &[PathBuf]) -> Result<Vec<Row>
         };
         let text = crate::simulate::input_error::read_text(path)
             .map_err(|e| bad(None, format!("cannot read the shard file: {e}")))?;
+        crate::output_guard::note_input(path, "shard (--merge)");
         let (first, body) = text.split_once('\n').unwrap_or((text.as_str(), ""));
         let Some(opts) = first.strip_prefix(OPTIONS_PREFIX) else {
             return Err(bad(
@@ -237,6 +238,7 @@ pub fn write_shard(cfg: &Config, path: &Path, rows: &[Row]) -> Result<(), CliErr
     let mut text = options_line(cfg).into_bytes();
     text.push(b'\n');
     text.extend(body);
+    crate::output_guard::check(path, "output")?;
     std::fs::write(path, text).map_err(CliError::io(path))
 }
 

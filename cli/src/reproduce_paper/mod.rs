@@ -188,7 +188,8 @@ impl Config {
         if timing.irregular_from >= timing.irregular_duration {
             return Err(CliError::Usage(format!(
                 "--irregular-from ({} s) must lie inside the irregular run (--irregular-duration {} s)",
-                timing.irregular_from, timing.irregular_duration
+                crate::simulate::input_error::fmt_num(timing.irregular_from),
+                crate::simulate::input_error::fmt_num(timing.irregular_duration)
             )));
         }
         let threads = a.threads.map_or_else(
@@ -780,6 +781,7 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
 /// Writes the JSON result to `--json` (if given).
 fn write_json(cfg: &Config, json: &JsonResult) -> Result<(), CliError> {
     if let Some(path) = &cfg.json {
+        crate::output_guard::check(path, "--json")?;
         create_parent(path)?;
         std::fs::write(path, serde_json::to_string_pretty(json)? + "\n")
             .map_err(CliError::io(path))?;

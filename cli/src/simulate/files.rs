@@ -2,7 +2,9 @@
 //! removal on SIGINT / SIGTERM / SIGHUP, and the commit of both files together.
 //!
 //! Rules (documented in `docs/scenarios.md`):
-//! * `--out` (or its `.events.csv` sibling) naming the scenario file itself is refused (exit 2).
+//! * `--out` (or its `.events.csv` sibling) naming a file the run reads (the scenario, its RAO
+//!   table or motion record) is refused (exit 2) before this module is reached
+//!   (`crate::output_guard`, which every subcommand's writes go through).
 //! * A symbolic link is written *through*: the link stays, its target gets the new contents
 //!   (as `cp` and shell redirection do). A dangling link creates its target.
 //! * Anything that is not a regular file (a device such as `/dev/null`, a FIFO, a directory) is
@@ -53,8 +55,8 @@ pub fn guard_temps(paths: &[&Path]) -> Result<(), CliError> {
 }
 
 /// The file `--out` (or the events file) really writes: a symbolic link's final target;
-/// refuses the scenario itself, non-regular files and (without `force`) read-only files.
-pub fn resolve(path: &Path, scenario: &Path, force: bool) -> Result<PathBuf, CliError> {
+/// refuses non-regular files and (without `force`) read-only files.
+pub fn resolve(path: &Path, force: bool) -> Result<PathBuf, CliError> {
     let shown = if path.to_string_lossy().ends_with(".events.csv") {
         format!("(event log) {}", path.display())
     } else {
@@ -67,12 +69,6 @@ pub fn resolve(path: &Path, scenario: &Path, force: bool) -> Result<PathBuf, Cli
         Err(e) => return Err(CliError::Usage(format!("--out {shown}: {e}"))),
     };
     if let Some(m) = &meta {
-        if same_file(&target, scenario) {
-            return Err(CliError::Usage(format!(
-                "--out {shown} is the scenario file {}; choose another output path",
-                scenario.display()
-            )));
-        }
         if !m.is_file() {
             let what = if m.is_dir() {
                 "a directory"
@@ -112,21 +108,6 @@ fn follow_links(path: &Path) -> Result<PathBuf, CliError> {
         "--out {}: too many levels of symbolic links",
         path.display()
     )))
-}
-
-/// Whether `a` and `b` are the same file (device and inode; the canonical path elsewhere).
-fn same_file(a: &Path, b: &Path) -> bool {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
-            return x.dev() == y.dev() && x.ino() == y.ino();
-        }
-    }
-    matches!(
-        (std::fs::canonicalize(a), std::fs::canonicalize(b)),
-        (Ok(x), Ok(y)) if x == y
-    )
 }
 
 /// A hidden name beside `path` with this process's id and `ext` (`.run.csv.123.tmp`).

@@ -239,14 +239,17 @@ pub fn file_error(
     }
 }
 
-/// Reads a text file (scenario, RAO table, ship-motion record) as the parsers want it: a UTF-8
-/// byte-order mark dropped and CR-only or CRLF line ends turned into LF (line numbers are kept).
-/// The error is the OS's message.
+/// Reads a text file (scenario, RAO table, ship-motion record, operability shard) as the
+/// parsers want it: a UTF-8 byte-order mark dropped and CR-only or CRLF line ends turned into
+/// LF (line numbers are kept). The error is the OS's message. The file is noted as an input of
+/// the run: no output may overwrite it (`output_guard`).
 pub fn read_text(path: &Path) -> std::io::Result<String> {
     use std::io::{Error, ErrorKind, Read};
     // Only a regular file (after symlinks), at most MAX_INPUT_BYTES: a device such as
     // /dev/zero, a FIFO or a huge file would otherwise read without end or exhaust memory.
     let file = std::fs::File::open(path)?;
+    // From here on no output of this run may name the file (`output_guard`).
+    crate::output_guard::note_input(path, crate::output_guard::GENERIC_ROLE);
     let meta = file.metadata()?;
     if !meta.is_file() {
         return Err(Error::new(
@@ -291,9 +294,12 @@ pub fn normalise(text: String) -> String {
     }
 }
 
-/// Shortest round-trip text of a number.
+/// A number in a message of the `ttas` binary: the library's notation
+/// ([`ttas::validate::Readable`]: the shortest round-trip decimal for magnitudes in
+/// `[1e-4, 1e6)`, scientific notation beyond, so no message carries a 300-digit number). The
+/// one formatting helper of the binary's messages.
 pub fn fmt_num(x: f64) -> String {
-    format!("{x}")
+    ttas::validate::Readable(x).to_string()
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {

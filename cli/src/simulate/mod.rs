@@ -28,13 +28,15 @@
 //!
 //! Both files are written to temporary files beside their targets and renamed only when the
 //! run succeeded and both are complete; SIGINT/SIGTERM/SIGHUP remove the temporaries (exit
-//! 128 + signal). `--out` follows symlinks and refuses the scenario itself, non-regular files
-//! and read-only files without `--force` (`files.rs`; `docs/scenarios.md`). Exit codes: 0 success (also for a run ended by a slack-rope or singular event,
+//! 128 + signal). `--out` follows symlinks and refuses any file the run reads (the scenario, its
+//! RAO table or motion record, however named: `output_guard.rs`), non-regular files and
+//! read-only files without `--force` (`files.rs`; `docs/scenarios.md`). Exit codes: 0 success (also for a run ended by a slack-rope or singular event,
 //! which is logged), 2 bad input (one message naming the file, key, line and what was
 //! expected; no output written), 1 a run or write failure.
 
 mod files;
 pub mod input_error;
+mod inputs;
 mod scenario;
 
 use std::path::{Path, PathBuf};
@@ -197,10 +199,20 @@ pub fn run(cli: Args) -> Result<(), CliError> {
         PathBuf::from("out/simulate").join(format!("{stem}.csv"))
     });
     let events_path = sibling(&out, ".events.csv");
-    // Where the files really go (a symlink's target); the scenario itself, devices, FIFOs,
-    // directories and (without --force) read-only files are refused before anything runs.
-    let out_file = files::resolve(&out, &cli.scenario, cli.force)?;
-    let events_file = files::resolve(&events_path, &cli.scenario, cli.force)?;
+    // No output may be a file the run read: the scenario and the files it names (all noted
+    // as they were read; named here by their role), resolved as the write will resolve them
+    // (folders still to be created, `..`, symbolic and hard links). Checked before anything,
+    // a folder included, is created.
+    crate::output_guard::note_input(&cli.scenario, "scenario");
+    for (role, path) in inputs::named_files(&scenario, &base) {
+        crate::output_guard::note_input(&path, role);
+    }
+    crate::output_guard::check(&out, "--out")?;
+    crate::output_guard::check(&events_path, "--out (event log)")?;
+    // Where the files really go (a symlink's target); devices, FIFOs, directories and
+    // (without --force) read-only files are refused before anything runs.
+    let out_file = files::resolve(&out, cli.force)?;
+    let events_file = files::resolve(&events_path, cli.force)?;
     for dir in [&out_file, &events_file].map(|p| match p.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
@@ -485,31 +497,15 @@ fn run_scenario(
     Ok(())
 }
 
-/// A number for a message: 6 significant digits at most, scientific notation far from 1
-/// (`5.49772e-5`, `1e-80`), never eighty digits.
+/// A number for a message: rounded to 6 significant digits, then in the messages' notation
+/// ([`input_error::fmt_num`]: `5.49772e-5`, `1e-80`, never eighty digits).
 fn human(x: f64) -> String {
-    let a = x.abs();
-    if a == 0.0 || !a.is_finite() {
-        return format!("{x}");
-    }
-    let s = if (1e-3..1e6).contains(&a) {
-        format!("{x:.6}")
+    let rounded = if x.is_finite() {
+        format!("{x:.5e}").parse().unwrap_or(x)
     } else {
-        format!("{x:.5e}")
+        x
     };
-    // Trim trailing zeros of the mantissa: 0.020000 -> 0.02, 5.00000e-5 -> 5e-5.
-    let (mantissa, exp) = s
-        .split_once('e')
-        .map_or((s.as_str(), None), |(m, e)| (m, Some(e)));
-    let mantissa = if mantissa.contains('.') {
-        mantissa.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        mantissa
-    };
-    match exp {
-        Some(e) => format!("{mantissa}e{e}"),
-        None => mantissa.to_string(),
-    }
+    input_error::fmt_num(rounded)
 }
 
 /// A run failure in words, its times and sizes formatted for reading (`1e-80`, not eighty
