@@ -2,13 +2,16 @@
 //! subnormal, negative, zero. Constructors return `Ok` only for finite, in-range values; the
 //! tagline functions return `Ok` only with finite results; the pure per-step kinematics
 //! (`ShipMotion::frame`, `crane_frame`, `Crane::kinematics`, …) may propagate NaN/inf from
-//! NaN/inf inputs (documented), but never panic. Run for f32 and f64.
+//! NaN/inf inputs (documented), but never panic, and give finite values for a ship motion that
+//! passes `ShipMotion::validate` on a validated crane (the bounds keep every derived quantity
+//! finite). Run for f32 and f64.
 //!
 //! The second half (`finite_or_typed_error_*`) covers the numeric API of `waves`, `ode`,
-//! `swing::HoistProfile`, `tagline` and `statics`: every call returns a typed error or an `Ok`
-//! whose every float is finite (infallible evaluators of validated objects are checked at
-//! finite arguments up to 1e30 in magnitude). Sizes near and past the documented limits are
-//! included. The case count is 2000 (f64, f32 each; about 10 s in release together) unless
+//! `ship`, `sensors`, `swing` (`HoistProfile`, `WinchParams`), `tagline` and `statics`: every
+//! call returns a typed error or an `Ok` whose every float is finite, and the infallible
+//! evaluators of validated objects are finite at *every* finite argument (times, positions,
+//! tensions up to ±MAX of the type: beyond the documented ranges they clamp). Sizes near and
+//! past the documented limits are included. The case count is 2000 (f64, f32 each; about 10 s in release together) unless
 //! `PROPTEST_CASES` is set, e.g. `PROPTEST_CASES=200000 cargo test --release --test it no_panic::`.
 
 use nalgebra::Vector3;
@@ -121,14 +124,22 @@ fn exercise<T: Scalar>(i: &Input) {
         assert!(ship.translation.is_finite());
         assert!(to_f64(ship.angle.x).abs() <= half_pi && to_f64(ship.angle.y).abs() <= half_pi);
     }
+    let ship_valid = ship.validate().is_ok();
     let _ = ShipMotion::<T>::at_rest();
     let _ = ShipMotion::sine_xy(s[0], s[1], s[2], s[3]).frame();
     let ship_frame = ship.frame();
+    if ship_valid {
+        assert!(vfin(&ship_frame.omega) && vfin(&ship_frame.alpha));
+        assert!(ship_frame.rotation.iter().all(|x| fin(*x)));
+    }
 
     let built = CraneConfig::new(s[4], s[7]).and_then(|c| c.with_rates(s[5], s[6], s[8], s[9]));
     if let Ok(c) = built {
         assert!([s[4], s[5], s[6], s[7], s[8], s[9]].iter().all(|x| fin(*x)));
         assert!(fin(c.slew()) && fin(c.luff()) && to_f64(c.luff()).abs() <= half_pi);
+        let (rate, acc) = (ttas::ship::MAX_ANGLE_RATE, ttas::ship::MAX_ANGLE_ACC);
+        assert!(to_f64(c.slew_rate()).abs() <= rate && to_f64(c.luff_rate()).abs() <= rate);
+        assert!(to_f64(c.slew_acc()).abs() <= acc && to_f64(c.luff_acc()).abs() <= acc);
     }
     let config = built.unwrap_or(CraneConfig::paper());
     for order in [ChainOrder::Paper, ChainOrder::Deck] {
@@ -224,12 +235,23 @@ fn exercise<T: Scalar>(i: &Input) {
     }
     let _ = g.exits();
 
-    // Crane kinematics (unvalidated per-step functions: may propagate NaN, never panic).
+    // Crane kinematics (unvalidated per-step functions: may propagate NaN, never panic;
+    // finite for a validated ship motion on a validated crane).
     for order in [ChainOrder::Paper, ChainOrder::Deck] {
         let crane = Crane::paper().with_geometry(g).with_order(order);
         let f = crane.with_config(config).frame(&ship);
-        let _ = crane.with_config(config).point_motion(&f, PointId::N);
+        let n = crane.with_config(config).point_motion(&f, PointId::N);
         let k = crane.with_config(config).kinematics(&ship);
+        if ship_valid {
+            assert!(
+                n.is_finite() && k.jib_head.is_finite(),
+                "{order:?} {ship:?}"
+            );
+            assert!(
+                k.exits.iter().all(PointMotion::is_finite),
+                "{order:?} {ship:?}"
+            );
+        }
         // Taglines: Ok only with finite values, otherwise a typed error.
         match taglines(&k.exits, &a) {
             Ok(lines) => {
@@ -324,6 +346,7 @@ fn errors_display() {
 
 mod numeric {
     use super::{fin, lit, to_f64, vfin, wild, Scalar};
+    use nalgebra::Complex;
     use nalgebra::{SVector, Vector3};
     use proptest::prelude::*;
     use ttas::frames::PointMotion;
@@ -331,17 +354,19 @@ mod numeric {
         integrate, Dopri5, ExplicitRk, OdeSystem, Options, StepControl, Tableau, Tolerances,
     };
     use ttas::payload::Payload;
+    use ttas::sensors::{ChannelSpec, NoiseSource};
     use ttas::ship::tabulated::node_count;
     use ttas::ship::MAX_NODES;
     use ttas::ship::{
         response_significant_amplitude, MotionNode, RecordedMotion, TabulatedMotion, VesselMotion,
     };
+    use ttas::ship::{FixedStepMotion, HarmonicShipMotion, MotionComponent};
     use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
     use ttas::statics::{
         allocate, Grid, LineGeometry, Planar, PlanarSpec, Preference, StaticsProblem,
         TensionBounds, Workspace,
     };
-    use ttas::swing::HoistProfile;
+    use ttas::swing::{HoistProfile, WinchParams};
     use ttas::tagline::{length_and_rate, tagline};
     use ttas::waves::{
         discretise, discretise_spread, peak_frequency, wavenumber, Bretschneider, CosN, CosTwoS,
@@ -349,6 +374,7 @@ mod numeric {
         ParametricVessel, PiersonMoskowitz, ResponseModel, SeaOptions, SpectralMoments, Spreading,
         Tma, Torsethaugen, WaveSpectrum, MAX_COMPONENTS,
     };
+    use ttas::waves::{harmonic_sum, Sea, SeaComponent};
 
     /// Magnitudes 1e-300 … 1e300 of either sign, plus the specials of [`wild`].
     fn mag() -> impl Strategy<Value = f64> {
@@ -408,8 +434,10 @@ mod numeric {
         }
     }
 
-    fn moderate(x: f64) -> bool {
-        x.is_finite() && x.abs() <= 1e30
+    /// A finite argument of `T` (any magnitude up to the type's largest: the evaluators of
+    /// validated objects are finite at every one).
+    fn finite_in<T: Scalar>(x: f64) -> bool {
+        fin(lit::<T>(x))
     }
 
     fn check_spectrum<T: Scalar, S: WaveSpectrum<T>>(
@@ -595,7 +623,7 @@ mod numeric {
             if let Ok(sea) = &sea {
                 let origin = Vector3::new(s[11], s[12], s[13]);
                 if let Ok(m) = VesselMotion::new(sea, &v, origin)
-                    && moderate(i.s[14])
+                    && finite_in::<T>(i.s[14])
                 {
                     ok!(
                         f,
@@ -611,7 +639,7 @@ mod numeric {
                 m.ship_motion(T::zero()).validate().is_ok(),
                 "regular_paper validate"
             );
-            if moderate(i.s[3]) {
+            if finite_in::<T>(i.s[3]) {
                 ok!(
                     f,
                     motion_finite(&m.ship_motion(s[3])),
@@ -626,7 +654,7 @@ mod numeric {
             if n <= 2000 {
                 let sine = SineExcitation::<T>::paper_condition(1).unwrap();
                 if let Ok(tab) = TabulatedMotion::sample_span(&sine, s[0], s[1], s[2])
-                    && moderate(i.s[3])
+                    && finite_in::<T>(i.s[3])
                 {
                     ok!(
                         f,
@@ -648,7 +676,7 @@ mod numeric {
             })
             .collect();
         if let Ok(tab) = TabulatedMotion::new(s[3], s[4], &nodes[..])
-            && moderate(i.s[5])
+            && finite_in::<T>(i.s[5])
         {
             ok!(
                 f,
@@ -667,7 +695,7 @@ mod numeric {
             })
             .collect();
         if let Ok(rec) = RecordedMotion::from_samples(times, values.clone())
-            && moderate(i.s[15])
+            && finite_in::<T>(i.s[15])
         {
             let c = rec.channels(s[15]);
             ok!(
@@ -699,7 +727,7 @@ mod numeric {
             HoistProfile::smooth(s[3], s[4], s[5], s[6]),
         ];
         for h in hoists.into_iter().flatten() {
-            if moderate(i.s[7]) {
+            if finite_in::<T>(i.s[7]) {
                 ok!(f, h.at(s[7]).iter().all(|x| fin(*x)), "HoistProfile::at");
             }
             let l = h.at(T::zero())[0];
@@ -875,7 +903,7 @@ mod numeric {
                 fin(pl.coefficient()) && pl.t1_max().is_none_or(|x| fin(x)),
                 "Planar::new"
             );
-            if moderate(i.s[5]) {
+            if finite_in::<T>(i.s[5]) {
                 ok!(
                     f,
                     fin(pl.t2(s[5])) && fin(pl.hoist(s[5])) && vfin(&pl.tensions(s[5])),
@@ -883,11 +911,105 @@ mod numeric {
                 );
             }
         }
-        let _ = Grid::new(s[0], s[1], i.n[0], s[2], s[3], i.n[1]);
-        if let Ok(ws) = Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6))
-            && let Some(m) = ws.cell(s[4], s[5]).margin()
-        {
-            ok!(f, fin(m), "Workspace::cell");
+        if let Ok(g) = Grid::new(s[0], s[1], i.n[0], s[2], s[3], i.n[1]) {
+            let (dx, dy) = g.spacing();
+            ok!(f, fin(dx) && fin(dy), "Grid::spacing");
+            let last = g.len() - 1;
+            for k in [0, last / 2, last] {
+                let p = g.point(k);
+                ok!(f, p.is_some_and(|(x, y)| fin(x) && fin(y)), "Grid::point");
+            }
+        }
+        if let Ok(ws) = Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6)) {
+            if let Some(m) = ws.cell(s[4], s[5]).margin() {
+                ok!(f, fin(m), "Workspace::cell");
+            }
+            if let Some(p) = ws.payload(s[6], s[7]) {
+                ok!(f, vfin(&p), "Workspace::payload");
+            }
+        }
+
+        // Sensors: a validated channel measures every truth up to 1e30 finitely.
+        if let Ok(spec) = ChannelSpec::new(s[0], s[1], s[2]) {
+            ok!(f, fin(spec.variance()), "ChannelSpec::variance");
+            let mut noise = NoiseSource::new(u64::from(i.k));
+            for x in [s[3], s[4], lit(1e30), lit(-1e30)] {
+                if fin(x) && to_f64(x).abs() <= 1e30 {
+                    ok!(f, fin(spec.apply(x, &mut noise)), "ChannelSpec::apply");
+                }
+            }
+        }
+        // Winches: finite tension rates for finite tensions.
+        if let Ok(w) = WinchParams::new(s[0], s[1]) {
+            let tau = to_f64(w.tau());
+            ok!(
+                f,
+                (WinchParams::<T>::MIN_TAU..=WinchParams::<T>::MAX_TAU).contains(&tau),
+                "WinchParams tau bound"
+            );
+            let (cmd, actual) = (s[2], s[3]);
+            if fin(cmd - actual) {
+                ok!(
+                    f,
+                    fin(w.tension_rate(cmd, actual)),
+                    "WinchParams::tension_rate"
+                );
+            }
+        }
+
+        // Hand-made harmonics (public fields): checked where used, finite at every finite t.
+        let mut amp = [Complex::new(T::zero(), T::zero()); 6];
+        for (k, a) in amp.iter_mut().enumerate() {
+            *a = Complex::new(s[(k + 1) % 16], s[(k + 7) % 16]);
+        }
+        let comps = [
+            MotionComponent {
+                omega: s[0],
+                amplitude: amp,
+            },
+            MotionComponent {
+                omega: s[13],
+                amplitude: amp,
+            },
+        ];
+        if let Ok(h) = HarmonicShipMotion::new(&comps) {
+            for t in [s[14], s[15], lit(f64::MAX), lit(-f64::MAX)] {
+                if fin(t) {
+                    ok!(f, motion_finite(&h.ship_motion(t)), "HarmonicShipMotion");
+                }
+            }
+        }
+        if let Ok(mut fs) = FixedStepMotion::<T, 4>::new(&comps, s[14], s[15], 1 + i.n[0] % 300) {
+            let mut all = motion_finite(&fs.motion());
+            for _ in 0..8 {
+                all &= motion_finite(&fs.advance_and_motion());
+            }
+            ok!(f, all && fin(fs.time()), "FixedStepMotion");
+        }
+        let sc = SeaComponent {
+            omega: s[0],
+            amplitude: s[1],
+            phase: s[2],
+            heading: s[3],
+            wavenumber: s[4],
+        };
+        if let Ok(sea) = Sea::from_components(vec![sc, sc]) {
+            for t in [s[5], lit(f64::MAX), lit(-f64::MAX)] {
+                if fin(t) {
+                    let v = sea.elevation(t);
+                    ok!(
+                        f,
+                        fin(v.value) && fin(v.rate) && fin(v.acc),
+                        "Sea::elevation"
+                    );
+                    if fin(s[6]) && fin(s[7]) {
+                        ok!(f, fin(sea.elevation_at(s[6], s[7], t)), "Sea::elevation_at");
+                    }
+                }
+            }
+        }
+        if let Ok(v) = harmonic_sum(&[s[0], s[1]], &[s[2], s[3]], &[s[4], s[5]], s[6]) {
+            ok!(f, fin(v.value) && fin(v.rate) && fin(v.acc), "harmonic_sum");
         }
         f
     }
