@@ -322,7 +322,9 @@ impl<T: Scalar> ShipMotion<T> {
 /// Anything that gives the ship's motion at a time `t` \[s\]: the paper's sine laws
 /// ([`SineExcitation`]), the sea-state module's vessel motion, a recorded time series.
 ///
-/// Implementations must not allocate and must return finite values for finite `t`.
+/// Implementations must not allocate and must return finite values for finite `t`: the
+/// crate's sources are exact for `|t| ≤` [`MAX_TIME`](crate::validate::MAX_TIME) and clamp
+/// beyond it (the sine excitation is exact at every finite `t`).
 ///
 /// # Example
 /// ```

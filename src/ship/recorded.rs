@@ -49,7 +49,7 @@ pub const MIN_SPACING_RATIO: f64 = 1e-3;
 pub const MIN_SPACING: f64 = 1e-4;
 
 /// Largest accepted `|t|` \[s\]: the crate's time range
-/// [`MAX_TIME`](crate::validate::MAX_TIME), 1e10 s (317 years; Unix time stamps fit).
+/// `validate::MAX_TIME`, 1e10 s (317 years; Unix time stamps fit).
 pub use crate::validate::MAX_TIME;
 
 /// Largest accepted `|angle_z|` \[rad\] and `|x|`, `|y|`, `|z|` \[m\]: 1e7.
