@@ -190,6 +190,8 @@ pub(crate) mod check {
 
     /// `x` clamped to `[−MAX_POSITION, MAX_POSITION]`; NaN passes through unchanged.
     #[inline(always)]
+    // Used by the sea elevation at a point (`std`: the heap-backed sea).
+    #[cfg_attr(not(feature = "std"), allow(dead_code))]
     pub(crate) fn clamp_position<T: Scalar>(x: T) -> T {
         let hi = lit::<T>(super::MAX_POSITION);
         if x > hi {

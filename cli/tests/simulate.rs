@@ -243,6 +243,33 @@ fn out_of_range_value() {
             "divided by a whole number",
         ],
     );
+    // A winch lag below 1 ms is not a winch (it made a 0.2 s run take 7.9 M steps): refused
+    // with the library's bound, naming `tau`.
+    assert_bad_input(
+        "range_tau",
+        &format!("{BASE}\n[actuator]\ntau = 1e-13\n"),
+        &[
+            "range_tau.toml:17:",
+            "key `actuator.tau`",
+            "expected a number in [0.001, 1000], got 1e-13",
+        ],
+    );
+    assert_bad_input(
+        "range_rate_max",
+        &format!("{BASE}\n[actuator]\nrate_max = 1e12\n"),
+        &["key `actuator.rate_max`", "[0, 1e9], got 1e12"],
+    );
+    // Huge and tiny numbers are printed in scientific notation, not 300 digits.
+    assert_bad_input(
+        "range_huge",
+        &BASE.replace("length = 1.2", "length = 1e300"),
+        &["key `hoist.length`", "[0.001, 1000], got 1e300"],
+    );
+    assert_bad_input(
+        "range_tiny",
+        &BASE.replace("length = 1.2", "length = 1.5e-200"),
+        &["key `hoist.length`", "got 1.5e-200"],
+    );
     assert_bad_input(
         "range_mass_error",
         &BASE.replace(
