@@ -22,9 +22,11 @@ use crate::validate::{check, ParamError};
 
 mod geometry;
 mod mounted;
+mod view;
 
 pub use geometry::{CraneGeometry, CraneGeometrySpec, CranePoint, PointId};
 pub use mounted::{CranePoints, MountedCrane};
+pub use view::{CraneRig, CraneView};
 
 /// The order in which the slew rotation is applied (see the [module docs](self)).
 ///

@@ -53,6 +53,21 @@ impl<T: Scalar, S: ShipMotionSource<T>> Memo<S, T> {
     pub fn inner(&self) -> &S {
         &self.inner
     }
+
+    /// The source, mutable (the cache is cleared: the source may answer differently now).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::ship::{Memo, ShipMotion, ShipMotionSource};
+    /// let mut memo = Memo::new(ShipMotion::<f64>::at_rest());
+    /// let _ = memo.ship_motion(1.0);
+    /// memo.inner_mut().angle.x = 0.1;
+    /// assert_eq!(memo.ship_motion(1.0).angle.x, 0.1);
+    /// ```
+    pub fn inner_mut(&mut self) -> &mut S {
+        self.last.set(None);
+        &mut self.inner
+    }
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> ShipMotionSource<T> for Memo<S, T> {

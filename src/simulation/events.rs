@@ -10,11 +10,13 @@
 //! An event whose value is already at or below zero when an interval starts (a rope slack from
 //! the first sample, a speed already beyond the limit) has no crossing to locate; the loop checks
 //! the stop events at every sample before integrating (see [`crate::simulation`]).
+//!
+//! The values come from the payload model ([`crate::swing::PayloadModel::forces`] and
+//! [`crate::swing::PayloadModel::singular_margin`]; `|cos ψ|` is the point mass's margin); the
+//! event set that evaluates them on the loop's state is in `system.rs`.
 
-use crate::ode::{Action, Direction, EventSet, Observer};
+use crate::ode::Observer;
 use crate::scalar::Scalar;
-use crate::ship::ShipMotionSource;
-use crate::swing::{SwingState, SwingWithWinches, WinchState, TENSION};
 
 /// One of the closed loop's events.
 ///
@@ -79,78 +81,8 @@ impl SwingEvent {
     }
 }
 
-/// The model's events on the 7-dimensional winch state.
-///
-/// The driver asks for each event's value separately at the same `(t, y)`; the model is
-/// evaluated once per `(t, y)` and the hoist tension and line rates are cached for the others.
-pub(super) struct SwingEvents<'a, T: Scalar, S> {
-    pub(super) sys: &'a SwingWithWinches<T, S>,
-    pub(super) slack: T,
-    pub(super) min_cos_psi: T,
-    pub(super) speed: T,
-    pub(super) cache: core::cell::Cell<EventCache<T>>,
-}
-
-/// The last `(t, y, F_R, L̇)` the events evaluated.
-type EventCache<T> = Option<(T, WinchState<T>, T, [T; 3])>;
-
-impl<T: Scalar, S: ShipMotionSource<T>> SwingEvents<'_, T, S> {
-    /// `(F_R, [L̇_1, L̇_2, L̇_3])` at `(t, y)`, `None` where the model cannot be evaluated.
-    // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
-    #[allow(clippy::float_cmp)]
-    fn forces(&self, t: T, y: &WinchState<T>) -> Option<(T, [T; 3])> {
-        if let Some((tc, yc, f, r)) = self.cache.get()
-            && tc == t
-            && yc == *y
-        {
-            return Some((f, r));
-        }
-        let q = SwingState::new(y[0], y[1], y[2], y[3]);
-        let tensions = [y[TENSION], y[TENSION + 1], y[TENSION + 2]];
-        let out = self.sys.model.evaluate_core(t, &q, &tensions).ok()?;
-        let rates = out.lines.map(|l| l.rate);
-        self.cache.set(Some((t, *y, out.hoist_tension, rates)));
-        Some((out.hoist_tension, rates))
-    }
-
-    /// The value of `event` at `(t, y)`; NaN where the model cannot be evaluated (the driver
-    /// reports `EventNotFinite` with the time).
-    pub(super) fn value_of(&self, event: SwingEvent, t: T, y: &WinchState<T>) -> T {
-        if event == SwingEvent::Singular {
-            return y[1].cos().abs() - self.min_cos_psi;
-        }
-        match self.forces(t, y) {
-            Some((hoist_tension, rates)) => match event {
-                SwingEvent::SpeedLimit { line } => self.speed - rates[line.min(2)].abs(),
-                _ => hoist_tension - self.slack,
-            },
-            None => T::zero() / T::zero(),
-        }
-    }
-}
-
-impl<T: Scalar, S: ShipMotionSource<T>> EventSet<T, 7, { SwingEvent::COUNT }>
-    for SwingEvents<'_, T, S>
-{
-    fn value(&self, index: usize, t: T, y: &WinchState<T>) -> T {
-        match SwingEvent::from_index(index) {
-            Some(e) => self.value_of(e, t, y),
-            None => T::zero() / T::zero(),
-        }
-    }
-    fn direction(&self, _index: usize) -> Direction {
-        Direction::Falling
-    }
-    fn action(&self, index: usize) -> Action {
-        match SwingEvent::from_index(index) {
-            Some(e) if !e.stops() => Action::Continue,
-            _ => Action::Stop,
-        }
-    }
-}
-
 /// Counts the record-and-continue events.
-#[derive(Debug)]
+#[derive(Debug, Clone, Copy)]
 pub(super) struct EventCounter<T: Scalar> {
     pub(super) speed: u64,
     pub(super) first: Option<(T, usize)>,

@@ -1,63 +1,99 @@
-//! The closed loop's plant advanced one controller interval at a time, for programs that run
-//! the law themselves (a C caller, a co-simulation master).
+//! The closed loop, written once: [`Plant`] advances a payload model on the moving crane one
+//! controller interval at a time, with its actuators, its law evaluation, its sensing and loop
+//! latency, and its events. [`simulate`](super::simulate), the C ABI and the FMUs drive it.
 //!
 //! ```text
-//! k = 0, 1, …:   m_k = plant.measurement()          (perfect sensors at t_k)
-//!                c_k = (the caller's law)(m_k)
-//!                plant.command(c_k)                 (held on [t_k, t_k+1); the winches start at c_0)
-//!                plant.advance()                    (integrate [θ, ψ, θ̇, ψ̇, T1, T2, T3] to t_k+1)
+//! k = 0, 1, …:   m_k = plant.measure()        the law's input at t_k: the true state, or the
+//!                                             sensors through the estimator (None: not yet)
+//!                c_k = law(m_k)               (the caller's, or Plant::step_law's)
+//!                plant.command(c_k)           acts on [t_k+n, t_k+n+1), n the loop latency in
+//!                                             samples; the winches start at the first command
+//!                plant.advance()              stop if an ending event already holds at t_k;
+//!                                             integrate to t_k+1 = (k+1)·T_s exactly, the events
+//!                                             located on the dense output
 //! ```
 //!
-//! Between two samples [`Plant`] does exactly what [`simulate`](super::simulate) does: the same
-//! [`SwingWithWinches`] system, the same `integrate` call with the same options and events
-//! ([`SwingEvent`](super::SwingEvent)), the stepper reset at every sample, the stop events that
-//! already hold checked before integrating, and the same [`Sample`]s. Driving a `Plant` with a
-//! law sample by sample gives `simulate`'s samples bit for bit (tested below). The sample times
-//! are `t_k = k·T_s` with the configuration's sample period `T_s`.
+//! Every combination of the settings of [`SimConfig`] runs, or is refused by [`Plant::new`] with
+//! [`SimError::Unsupported`] naming the setting:
+//!
+//! | actuators | law evaluation | sensing | loop latency | hoisting |
+//! |---|---|---|---|---|
+//! | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
+//! | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+//!
+//! A continuous law is evaluated inside the right-hand side from the perfect measurement of the
+//! state being integrated, so a sensor suite (sampled) and a command delay have no meaning for
+//! it; [`Plant::step_law`] refuses a law with memory ([`SimError::NotMemoryless`]), and the
+//! caller-commanded [`Plant::advance`] refuses the continuous mode (it has no law to evaluate).
+//!
+//! The state the integrator advances is the payload model's `Q` components followed, with
+//! winches, by the three winch tensions (`N = Q + 3`); with ideal actuators only the `Q`
+//! payload components are integrated and the tensions are algebraic. The ODE system and the
+//! event set are in `system.rs`.
+//!
+//! **Snapshots.** `Plant` is `Clone` and owns its complete state: the payload and winch state,
+//! the integrator (its step-size controller included), the ship-motion source, the sensors and
+//! their noise generators, the estimator, the latency ring and the event bookkeeping. A clone
+//! taken at a sample and stepped again gives the same samples, bit for bit. A law's memory is the
+//! law's own: clone it beside the plant ([`crate::control::TensionLaw`] implementations are
+//! `Clone`).
 //!
 //! Nothing here allocates after construction.
 
-use super::events::{EventCounter, SwingEvent, SwingEvents};
+use nalgebra::SVector;
+
+use super::config::{Actuators, Integrator, LawEvaluation, SimConfig};
+use super::events::{EventCounter, SwingEvent};
 use super::report::{SimError, SimReport, StopReason, Tally};
-use super::{
-    emit, evaluate_at, holding_stop, Actuators, Evaluated, Integrator, LawEvaluation, Sample,
-    SimConfig,
-};
+use super::sample::Sample;
+use super::sensing::{latency_samples, Pipeline};
+use super::system::{LoopEvents, LoopSystem};
 
-use crate::control::Measurement;
+use crate::control::{Measurement, TensionLaw};
+use crate::crane::{Crane, CraneRig};
 use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper, Tolerances};
-use crate::scalar::{lit, Scalar};
-use crate::ship::ShipMotionSource;
-use crate::swing::{SwingModel, SwingState, SwingWithWinches, WinchState, TENSION};
+use crate::scalar::{lit, to_f64, Scalar};
+use crate::ship::{Memo, ShipMotionSource};
+use crate::swing::{PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
 use crate::tagline::applied_tensions;
-use crate::validate::check;
 
-/// The integrator a [`Plant`] owns (the run-time choice of [`Integrator`]).
+/// The integrator a [`Plant`] owns: the run-time choice of [`Integrator`] on the winch state
+/// (`N`) or, with ideal actuators, on the payload state alone (`Q`).
 #[derive(Debug, Clone)]
-enum PlantStepper<T: Scalar> {
-    Rk4(ExplicitRk<T, 7, 4>),
-    Dopri5(Dopri5<T, 7>),
+enum LoopStepper<T: Scalar, const Q: usize, const N: usize> {
+    Rk4(ExplicitRk<T, N, 4>),
+    Dopri5(Dopri5<T, N>),
+    IdealRk4(ExplicitRk<T, Q, 4>),
+    IdealDopri5(Dopri5<T, Q>),
 }
 
-impl<T: Scalar> PlantStepper<T> {
-    fn new(integrator: Integrator<T>) -> Result<Self, SimError> {
-        Ok(match integrator {
-            Integrator::Rk4 { step } => PlantStepper::Rk4(ExplicitRk::<T, 7, 4>::rk4(step)?),
-            Integrator::Dopri5 { rtol, atol } => {
-                PlantStepper::Dopri5(Dopri5::<T, 7>::new(Tolerances::new(rtol, atol)?))
+impl<T: Scalar, const Q: usize, const N: usize> LoopStepper<T, Q, N> {
+    fn new(integrator: Integrator<T>, actuators: Actuators) -> Result<Self, SimError> {
+        Ok(match (actuators, integrator) {
+            (Actuators::Winch, Integrator::Rk4 { step }) => Self::Rk4(ExplicitRk::rk4(step)?),
+            (Actuators::Winch, Integrator::Dopri5 { rtol, atol }) => {
+                Self::Dopri5(Dopri5::new(Tolerances::new(rtol, atol)?))
+            }
+            (Actuators::Ideal, Integrator::Rk4 { step }) => Self::IdealRk4(ExplicitRk::rk4(step)?),
+            (Actuators::Ideal, Integrator::Dopri5 { rtol, atol }) => {
+                Self::IdealDopri5(Dopri5::new(Tolerances::new(rtol, atol)?))
             }
         })
     }
     fn reset(&mut self) {
         match self {
-            PlantStepper::Rk4(s) => s.reset(),
-            PlantStepper::Dopri5(s) => s.reset(),
+            Self::Rk4(s) => s.reset(),
+            Self::Dopri5(s) => s.reset(),
+            Self::IdealRk4(s) => s.reset(),
+            Self::IdealDopri5(s) => s.reset(),
         }
     }
     fn stats(&self) -> Stats {
         match self {
-            PlantStepper::Rk4(s) => s.stats(),
-            PlantStepper::Dopri5(s) => s.stats(),
+            Self::Rk4(s) => s.stats(),
+            Self::Dopri5(s) => s.stats(),
+            Self::IdealRk4(s) => s.stats(),
+            Self::IdealDopri5(s) => s.stats(),
         }
     }
 }
@@ -94,8 +130,50 @@ impl<T: Scalar> Advance<T> {
     }
 }
 
-/// The swing model with its winches and events, advanced one controller interval at a time
-/// with the commanded tensions held (the sample-and-hold plant of [`simulate`](super::simulate)).
+/// The plant's outputs at the current instant, with the state they were evaluated for.
+#[derive(Debug, Clone, Copy)]
+struct Current<T: Scalar> {
+    rope: SwingState<T>,
+    /// The tensions acting (winch states, the held command with ideal actuators, or a
+    /// continuous law's output).
+    tensions: [T; 3],
+    out: SwingOutput<T>,
+}
+
+/// Everything of a [`Plant`] that changes as it runs.
+#[derive(Debug, Clone)]
+struct LoopState<T: Scalar, const Q: usize, const N: usize> {
+    stepper: LoopStepper<T, Q, N>,
+    pipeline: Pipeline<T>,
+    initial: SVector<T, Q>,
+    /// The payload state and the three tensions (winch states; with ideal actuators the held
+    /// command, or the tensions a continuous law reads).
+    y: SVector<T, N>,
+    t: T,
+    k: u64,
+    /// The first command has been given (the winches are set).
+    started: bool,
+    stop: Option<StopReason<T>>,
+    /// The command acting on the current interval (after the loop latency).
+    held: [T; 3],
+    /// This sample's command as given (entered in the latency ring as the interval starts).
+    pending: [T; 3],
+    /// The commands the sample reports (the held command, or a continuous law's output).
+    commands: [T; 3],
+    /// The tensions a continuous law applied at the last sample.
+    delivered: [T; 3],
+    /// This sample's measurement once taken (`Some(None)`: no estimate yet).
+    measured: Option<Option<(Measurement<T>, Option<T>)>>,
+    current: Current<T>,
+    sample: Sample<T>,
+    counter: EventCounter<T>,
+    tally: Tally<T>,
+}
+
+/// The closed loop's engine: a payload model (`M`, `Q` state components; the point mass by
+/// default) hung from a crane on a moving ship `S`, with its actuators, law evaluation,
+/// sensing, loop latency, events and report, advanced one controller interval at a time (see
+/// the [module docs](self)).
 ///
 /// # Example
 /// ```
@@ -116,58 +194,57 @@ impl<T: Scalar> Advance<T> {
 /// }
 /// assert!((plant.time() - 1.0_f64).abs() < 1e-12);
 /// assert!(plant.sample().swing[0].abs() > 1e-4);
+/// // A snapshot: the clone steps on exactly as the original.
+/// let mut branch = plant.clone();
+/// let c = law.command(&plant.measurement());
+/// plant.step(c)?;
+/// branch.step(c)?;
+/// assert_eq!(branch.sample(), plant.sample());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub struct Plant<T: Scalar, S> {
-    sys: SwingWithWinches<T, S>,
-    stepper: PlantStepper<T>,
+#[derive(Clone)]
+pub struct Plant<T: Scalar, S, M = PointMass<T>, const Q: usize = 4, const N: usize = 7> {
+    ship: Memo<S, T>,
+    rig: CraneRig<T>,
+    model: M,
     config: SimConfig<T>,
-    initial: SwingState<T>,
-    y: WinchState<T>,
-    t: T,
-    k: u64,
-    started: bool,
-    stop: Option<StopReason<T>>,
-    current: Evaluated<T>,
-    sample: Sample<T>,
-    counter: EventCounter<T>,
-    tally: Tally<T>,
+    s: LoopState<T, Q, N>,
 }
 
-impl<T: Scalar, S> core::fmt::Debug for Plant<T, S> {
+impl<T: Scalar, S, M, const Q: usize, const N: usize> core::fmt::Debug for Plant<T, S, M, Q, N> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.debug_struct("Plant")
-            .field("t", &self.t)
-            .field("steps", &self.k)
-            .field("stop", &self.stop)
-            .field("sample", &self.sample)
+            .field("t", &self.s.t)
+            .field("steps", &self.s.k)
+            .field("stop", &self.s.stop)
+            .field("sample", &self.s.sample)
             .finish_non_exhaustive()
     }
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
-    /// The plant of `model` at rest in the swing state `initial` at `t = 0`, with the winches,
-    /// sample period, integrator and event thresholds of `config` (its duration is not used: the
-    /// plant runs as long as it is stepped). The winch tensions are zero until the first
-    /// [`Plant::command`].
+    /// The plant of the point-mass `model` in the swing state `initial` at `t = 0`, with the
+    /// settings of `config` (its duration is not used: the plant runs as long as it is
+    /// stepped). The winch tensions are zero until the first [`Plant::command`].
     ///
     /// # Errors
-    /// [`SimError`] for a non-finite initial state or a model that cannot be evaluated there;
-    /// [`SimError::PlantSetting`] for a `config` with ideal actuators, a continuous law, a
-    /// sensor suite or a loop latency (the stepped plant is the default loop's plant: the
-    /// caller evaluates the law, with the inputs and the delay it chooses).
+    /// [`SimError`] for a non-finite initial state, a model that cannot be evaluated there or
+    /// a combination of settings the loop does not run ([`SimError::Unsupported`], see the
+    /// [module docs](self)).
     ///
     /// # Example
     /// ```
     /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::simulation::{LawEvaluation, Plant, SimConfig, SimError};
     /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
     /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
     ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(2)?);
     /// let bad = SwingState::new(f64::NAN, 0.0, 0.0, 0.0);
     /// assert!(Plant::new(model.clone(), bad, &SimConfig::paper(1.0)?).is_err());
-    /// let ideal = SimConfig::paper(1.0)?.with_actuators(ttas::simulation::Actuators::Ideal);
-    /// assert!(Plant::new(model.clone(), SwingState::zeros(), &ideal).is_err());
+    /// let late = SimConfig::paper(1.0)?.with_loop_latency(0.04)?
+    ///     .with_law_evaluation(LawEvaluation::Continuous);
+    /// assert_eq!(Plant::new(model.clone(), SwingState::zeros(), &late).unwrap_err(),
+    ///            SimError::Unsupported { setting: "loop_latency", with: "a continuous law" });
     /// let plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
     /// assert_eq!(plant.sample().tensions, [0.0; 3]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -177,51 +254,81 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
         initial: SwingState<T>,
         config: &SimConfig<T>,
     ) -> Result<Self, SimError> {
-        for x in initial.iter() {
-            check::finite("initial_state", *x)?;
-        }
-        let refuse = |setting| Err(SimError::PlantSetting { setting });
-        if config.actuators() != Actuators::Winch {
-            return refuse("actuators");
-        }
-        if config.law_evaluation() != LawEvaluation::Sampled {
-            return refuse("law_evaluation");
-        }
-        if config.sensing().suite().is_some() {
-            return refuse("sensing");
-        }
-        if config.loop_latency() != T::zero() {
-            return refuse("loop_latency");
-        }
-        let sys = SwingWithWinches {
-            model,
-            winch: config.winch,
-            command: [T::zero(); 3],
+        let (rig, point, ship) = model.into_parts();
+        Plant::with_model(rig, point, ship, initial, config)
+    }
+}
+
+impl<T, S, M, const Q: usize, const N: usize> Plant<T, S, M, Q, N>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+{
+    /// The plant of any payload model `model` (state `initial`, `Q` components) hung from the
+    /// crane `rig` on the ship `ship` (see [`Plant::new`]).
+    ///
+    /// # Errors
+    /// As [`Plant::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::crane::{Crane, CraneRig};
+    /// use ttas::payload::Payload;
+    /// use ttas::ship::ShipMotion;
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, PointMass, SwingState};
+    /// let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let mut plant: Plant<f64, _> = Plant::with_model(CraneRig::new(Crane::paper()), pm,
+    ///     ShipMotion::at_rest(), SwingState::new(0.1, 0.0, 0.0, 0.0), &SimConfig::paper(1.0)?)?;
+    /// plant.step([10.0; 3])?;
+    /// assert!(plant.sample().swing[0] < 0.1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_model(
+        rig: CraneRig<T>,
+        model: M,
+        ship: S,
+        initial: SVector<T, Q>,
+        config: &SimConfig<T>,
+    ) -> Result<Self, SimError> {
+        const {
+            assert!(
+                N == Q + 3,
+                "the loop state is the payload's and three tensions"
+            )
         };
-        let mut y = WinchState::zeros();
-        y.fixed_rows_mut::<4>(0).copy_from(&initial);
-        let current = evaluate_at(&sys, T::zero(), &y)?;
+        let with = "a continuous law";
+        if config.law_evaluation() == LawEvaluation::Continuous {
+            if config.sensing().suite().is_some() {
+                return Err(SimError::Unsupported {
+                    setting: "sensing",
+                    with,
+                });
+            }
+            if config.loop_latency() != T::zero() {
+                return Err(SimError::Unsupported {
+                    setting: "loop_latency",
+                    with,
+                });
+            }
+        }
+        let ship = Memo::new(ship);
+        let s = start(&ship, &rig, &model, config, initial)?;
         let mut plant = Self {
-            stepper: PlantStepper::new(config.integrator)?,
+            ship,
+            rig,
+            model,
             config: *config,
-            initial,
-            y,
-            t: T::zero(),
-            k: 0,
-            started: false,
-            stop: None,
-            current,
-            sample: blank_sample(),
-            counter: EventCounter::new(),
-            tally: Tally::new(),
-            sys,
+            s,
         };
-        plant.sample = plant.sample_now(false);
+        plant.sample_now(false);
         Ok(plant)
     }
 
     /// Back to the initial state of [`Plant::new`] (or `initial`, when given) at `t = 0`, the
-    /// winches unset, the tallies cleared. Nothing is allocated.
+    /// winches unset, the sensors, estimator and latency ring back at their start, the tallies
+    /// cleared. Nothing is allocated.
     ///
     /// # Errors
     /// As [`Plant::new`]; on error the plant is unchanged.
@@ -240,50 +347,76 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// assert_eq!(*plant.sample(), first);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn reset(&mut self, initial: Option<SwingState<T>>) -> Result<(), SimError> {
-        let initial = initial.unwrap_or(self.initial);
-        for x in initial.iter() {
-            check::finite("initial_state", *x)?;
-        }
-        let mut y = WinchState::zeros();
-        y.fixed_rows_mut::<4>(0).copy_from(&initial);
-        let current = evaluate_at(&self.sys, T::zero(), &y)?;
-        // A new stepper, as `simulate` starts with (`Stepper::reset` keeps the step size).
-        let stepper = PlantStepper::new(self.config.integrator)?;
-        self.sys.command = [T::zero(); 3];
-        self.initial = initial;
-        self.y = y;
-        self.t = T::zero();
-        self.k = 0;
-        self.started = false;
-        self.stop = None;
-        self.current = current;
-        self.counter = EventCounter::new();
-        self.tally = Tally::new();
-        self.stepper = stepper;
-        self.sample = self.sample_now(false);
+    pub fn reset(&mut self, initial: Option<SVector<T, Q>>) -> Result<(), SimError> {
+        let initial = initial.unwrap_or(self.s.initial);
+        self.s = start(&self.ship, &self.rig, &self.model, &self.config, initial)?;
+        self.sample_now(false);
         Ok(())
     }
 
-    /// What perfect sensors measure now (the law's input at this sample; before the first
-    /// command the winch tensions are zero, as in [`simulate`](super::simulate)).
+    /// What the law gets at this sample: the plant's true state (perfect sensing) or the
+    /// sensors through the estimator, forecast across the loop latency (see
+    /// [`Sensing`](super::Sensing)); `None` until the estimator's first estimate. The sensors
+    /// are sampled once per sample: calling again returns the same measurement.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::EstimatorSettings;
+    /// use ttas::sensors::SensorSuite;
+    /// use ttas::simulation::{Plant, Sensing, SimConfig};
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let sensed = Sensing::perfect().with_suite(SensorSuite::typical(3), EstimatorSettings::paper());
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(5.0)?.with_sensing(sensed))?;
+    /// let mut seen = 0;
+    /// for _ in 0..50 {
+    ///     let c = match plant.measure() { Some(m) => { seen += 1; [20.0 + m.swing[0]; 3] } None => [5.0; 3] };
+    ///     plant.step(c)?;
+    /// }
+    /// assert!(seen > 40);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn measure(&mut self) -> Option<Measurement<T>> {
+        self.measure_with_mass().map(|(m, _)| m)
+    }
+
+    /// [`Plant::measure`] with the estimator's payload mass to hand to the law (`None` with
+    /// perfect sensing, or when nothing new was estimated at this sample).
+    fn measure_with_mass(&mut self) -> Option<(Measurement<T>, Option<T>)> {
+        if self.s.measured.is_none() {
+            let ship = self.ship.ship_motion(self.s.t);
+            let c = &self.s.current;
+            let m = self
+                .s
+                .pipeline
+                .measure(self.s.t, &c.rope, &c.out, c.tensions, ship);
+            self.s.measured = Some(m);
+        }
+        self.s.measured.flatten()
+    }
+
+    /// What perfect sensors measure now: the true state (the law's input with perfect sensing;
+    /// before the first command the winch tensions are zero).
     ///
     /// # Example
     /// See [`Plant`].
     #[must_use]
     pub fn measurement(&self) -> Measurement<T> {
+        let c = &self.s.current;
         Measurement::from_output(
-            self.t,
-            &self.current.swing,
-            self.sys.model.ship().ship_motion(self.t),
-            &self.current.out,
-            self.current.tensions,
+            self.s.t,
+            &c.rope,
+            self.ship.ship_motion(self.s.t),
+            &c.out,
+            c.tensions,
         )
     }
 
-    /// Holds `command` \[N\] from now on (non-finite or negative entries become 0, as in
-    /// [`simulate`](super::simulate)); the first command also sets the winch tensions. Returns
-    /// the sample at the current time with this command: the sample `simulate` reports here.
+    /// The command for this sample \[N\] (non-finite or negative entries become 0): it acts
+    /// after the loop latency, from now on with none; the first command also sets the winch
+    /// tensions. Returns the sample at the current time with the command acting now.
     ///
     /// # Example
     /// ```
@@ -299,98 +432,53 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn command(&mut self, command: [T; 3]) -> Sample<T> {
-        self.sys.command = applied_tensions(command);
-        if !self.started && self.stop.is_none() {
-            self.started = true;
-            for i in 0..3 {
-                self.y[TENSION + i] = self.sys.command[i];
-            }
-            match evaluate_at(&self.sys, self.t, &self.y) {
-                Ok(c) => self.current = c,
-                // The same state with other tensions cannot fail where it succeeded before
-                // (the tensions enter linearly); should it, the next `advance` reports it.
-                Err(_) => self.started = false,
-            }
-        }
-        self.sample = self.sample_now(true);
-        self.sample
+        self.set_command(command);
+        self.sample_now(true)
     }
 
-    /// Integrates one sample period with the held command, to `t_{k+1} = (k+1)·T_s` exactly
+    fn set_command(&mut self, command: [T; 3]) {
+        let command = applied_tensions(command);
+        let s = &mut self.s;
+        s.pending = command;
+        s.held = s.pipeline.peek(command);
+        s.commands = s.held;
+        let ideal = self.config.actuators() == Actuators::Ideal;
+        if s.stop.is_none() && (!s.started || ideal) {
+            s.started = true;
+            for i in 0..3 {
+                s.y[Q + i] = s.held[i];
+            }
+            match evaluate(&self.ship, &self.rig, &self.model, s.t, &s.y) {
+                Ok(c) => s.current = c,
+                // The same state with other tensions cannot fail where it succeeded before
+                // (the tensions enter linearly); should it, the next `advance` reports it.
+                Err(_) => s.started = false,
+            }
+        }
+    }
+
+    /// Integrates one sample period with the command held, to `t_{k+1} = (k+1)·T_s` exactly
     /// (or to an ending event inside the interval). A stopped plant stays stopped: it returns
-    /// the same stop again without integrating.
+    /// the same stop again without integrating. Before any command the winches start at zero.
     ///
     /// # Errors
     /// [`SimError`] when the integrator fails or the model cannot be evaluated at the new
-    /// sample; the plant should then be reset.
+    /// sample (the plant should then be reset); [`SimError::Unsupported`] naming
+    /// `law_evaluation` in the continuous mode (use [`Plant::step_law`]).
     ///
     /// # Example
     /// See [`Plant::step`].
     pub fn advance(&mut self) -> Result<Advance<T>, SimError> {
-        if let Some(stop) = self.stop {
-            return Ok(Advance::Held(stop));
+        if self.config.law_evaluation() == LawEvaluation::Continuous {
+            return Err(SimError::Unsupported {
+                setting: "law_evaluation",
+                with: "a plant stepped without its law (use step_law)",
+            });
         }
-        if !self.started {
-            // No command yet: the winches start at zero tension (a command of zero).
-            self.command([T::zero(); 3]);
-        }
-        let events = SwingEvents {
-            sys: &self.sys,
-            slack: self.config.slack_threshold,
-            min_cos_psi: self.config.min_cos_psi,
-            speed: self.config.speed_limit,
-            cache: core::cell::Cell::new(None),
-        };
-        if let Some(stop) = holding_stop(&events, self.t, &self.y) {
-            self.stop = Some(stop);
-            return Ok(Advance::Held(stop));
-        }
-        let t_next = self.config.sample_period * lit::<T>((self.k + 1) as f64);
-        let options = Options::new();
-        let outcome = match &mut self.stepper {
-            PlantStepper::Rk4(s) => integrate(
-                s,
-                &self.sys,
-                self.t,
-                &mut self.y,
-                t_next,
-                &options,
-                &mut self.counter,
-                &events,
-            ),
-            PlantStepper::Dopri5(s) => integrate(
-                s,
-                &self.sys,
-                self.t,
-                &mut self.y,
-                t_next,
-                &options,
-                &mut self.counter,
-                &events,
-            ),
-        }?;
-        if let Reason::Event { index, t: te, .. } = outcome.reason {
-            self.t = te;
-            self.current = evaluate_at(&self.sys, te, &self.y)?;
-            let stop = match SwingEvent::from_index(index) {
-                Some(SwingEvent::Singular) => StopReason::Singular { t: te },
-                _ => StopReason::SlackRope { t: te },
-            };
-            self.stop = Some(stop);
-            // The state at the event is the run's last sample (tallied, as `simulate` does).
-            self.sample = self.sample_now(true);
-            return Ok(Advance::Event(stop));
-        }
-        self.k += 1;
-        self.t = t_next;
-        self.stepper.reset();
-        self.current = evaluate_at(&self.sys, self.t, &self.y)?;
-        self.sample = self.sample_now(false);
-        Ok(Advance::Reached)
+        self.advance_with::<dyn TensionLaw<T>>(None, true)
     }
 
-    /// [`Plant::command`] then [`Plant::advance`]: one controller interval with `command` \[N\]
-    /// held.
+    /// [`Plant::command`] then [`Plant::advance`]: one controller interval with `command` \[N\].
     ///
     /// # Errors
     /// As [`Plant::advance`].
@@ -418,8 +506,353 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
         self.advance()
     }
 
-    /// The state now, with the command held now (before the first command: zero tensions and
-    /// commands).
+    /// One controller interval under `law`, in every mode: the law's command from
+    /// [`Plant::measure`] (the lower tension bound until the estimator's first estimate; the
+    /// estimated mass handed to the law first), then the interval. With a continuous law the
+    /// law is called once at the first sample (the winches start at its command) and evaluated
+    /// inside the right-hand side after that.
+    ///
+    /// # Errors
+    /// As [`Plant::advance`]; [`SimError::NotMemoryless`] for a law with memory in the
+    /// continuous mode.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::LineDamper;
+    /// use ttas::simulation::{LawEvaluation, Plant, SimConfig};
+    /// use ttas::statics::TensionBounds;
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let cfg = SimConfig::paper(1.0)?.with_law_evaluation(LawEvaluation::Continuous);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &cfg)?;
+    /// let mut law = LineDamper::new(20.0, 20.0, TensionBounds::actuator_default())?;
+    /// for _ in 0..10 { plant.step_law(&mut law)?; }
+    /// assert_eq!(plant.steps(), 10);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn step_law<L: TensionLaw<T> + ?Sized>(
+        &mut self,
+        law: &mut L,
+    ) -> Result<Advance<T>, SimError> {
+        if let Some(stop) = self.s.stop {
+            return Ok(Advance::Held(stop));
+        }
+        self.sample_under(law)?;
+        let continuous = self.config.law_evaluation() == LawEvaluation::Continuous;
+        self.advance_with(continuous.then_some(&*law), true)
+    }
+
+    /// Runs under `law` for `n` controller intervals from the current sample, calling
+    /// `observer` at every sample (this one, each one reached, and the event's last one): the
+    /// closed loop of [`simulate`](super::simulate).
+    ///
+    /// # Errors
+    /// As [`Plant::step_law`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::NoControl;
+    /// use ttas::simulation::{Plant, Sample, SimConfig, StopReason};
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// let mut n = 0;
+    /// let report = plant.run(&mut NoControl, 50, &mut |_: &Sample<f64>| n += 1)?;
+    /// assert_eq!((n, report.stop), (51, StopReason::Finished));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn run<L, O>(
+        &mut self,
+        law: &mut L,
+        n: u64,
+        observer: &mut O,
+    ) -> Result<SimReport<T>, SimError>
+    where
+        L: TensionLaw<T> + ?Sized,
+        O: FnMut(&Sample<T>) + ?Sized,
+    {
+        let continuous = self.config.law_evaluation() == LawEvaluation::Continuous;
+        let last = self.s.k.saturating_add(n);
+        loop {
+            if self.s.stop.is_some() {
+                break;
+            }
+            let sample = self.sample_under(law)?;
+            observer(&sample);
+            // An ending event that already holds has no crossing for the integrator to locate
+            // (a rope slack from the start, or after a law's step change): it ends the run here.
+            if let Some(stop) = self.holding_stop(continuous.then_some(&*law)) {
+                self.s.stop = Some(stop);
+                break;
+            }
+            if self.s.k == last {
+                break;
+            }
+            if let Advance::Event(_) = self.advance_with(continuous.then_some(&*law), false)? {
+                observer(&self.s.sample);
+            }
+        }
+        Ok(self.report())
+    }
+
+    /// The sample at the current instant under `law`: measured and commanded (law sampled, or
+    /// the first sample of a continuous law), then delivered (tallied).
+    fn sample_under<L: TensionLaw<T> + ?Sized>(
+        &mut self,
+        law: &mut L,
+    ) -> Result<Sample<T>, SimError> {
+        let continuous = self.config.law_evaluation() == LawEvaluation::Continuous;
+        if !self.s.started {
+            if continuous {
+                let probe = Measurement::at_rest(self.model.hoist(T::zero())[0]);
+                if law.memoryless_command(&probe).is_none() {
+                    return Err(SimError::NotMemoryless { law: law.name() });
+                }
+            }
+            if self.s.k == 0 {
+                law.reset();
+            }
+        }
+        if !continuous || !self.s.started {
+            let command = match self.measure_with_mass() {
+                Some((m, mass)) => {
+                    if let Some(mass) = mass {
+                        law.set_mass_estimate(mass);
+                    }
+                    applied_tensions(law.command(&m))
+                }
+                None => self.s.pipeline.hold(),
+            };
+            self.set_command(command);
+        }
+        if continuous {
+            self.deliver(&*law)?;
+        }
+        Ok(self.sample_now(true))
+    }
+
+    /// A continuous law's output at the current instant: the tensions it applies, the commands
+    /// it gives and the outputs at them.
+    fn deliver<L: TensionLaw<T> + ?Sized>(&mut self, law: &L) -> Result<(), SimError> {
+        let sys = LoopSystem {
+            ship: &self.ship,
+            rig: &self.rig,
+            model: &self.model,
+            law: Some(law),
+            held: self.s.held,
+            winch: self.config.winch(),
+        };
+        let s = &self.s;
+        let mut dq = SVector::<T, Q>::zeros();
+        let e = match self.config.actuators() {
+            Actuators::Winch => sys.eval::<true, N>(s.t, &s.y, &mut dq)?,
+            Actuators::Ideal => {
+                let q = s.y.fixed_rows::<Q>(0).into_owned();
+                sys.eval::<true, Q>(s.t, &q, &mut dq)?
+            }
+        };
+        let q = s.y.fixed_rows::<Q>(0).into_owned();
+        let applied = e.forces.applied;
+        let crane = self.rig.kinematics(&self.ship.ship_motion(s.t));
+        let out = self.model.output(s.t, &q, &crane, &applied)?;
+        let s = &mut self.s;
+        s.delivered = applied;
+        s.commands = e.command;
+        s.current = Current {
+            rope: self.model.rope_angles(&q),
+            tensions: applied,
+            out,
+        };
+        Ok(())
+    }
+
+    /// The ending event that already holds now, if any.
+    fn holding_stop<L: TensionLaw<T> + ?Sized>(&self, law: Option<&L>) -> Option<StopReason<T>> {
+        let sys = self.system(law);
+        let (slack, c, v) = self.thresholds();
+        let s = &self.s;
+        match self.config.actuators() {
+            Actuators::Winch => {
+                LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v).holding_stop(s.t, &s.y)
+            }
+            Actuators::Ideal => {
+                let q = s.y.fixed_rows::<Q>(0).into_owned();
+                LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v).holding_stop(s.t, &q)
+            }
+        }
+    }
+
+    fn thresholds(&self) -> (T, T, T) {
+        (
+            self.config.slack_threshold(),
+            self.config.min_cos_psi(),
+            self.config.speed_limit(),
+        )
+    }
+
+    fn system<'a, L: TensionLaw<T> + ?Sized>(
+        &'a self,
+        law: Option<&'a L>,
+    ) -> LoopSystem<'a, T, S, M, L, Q> {
+        LoopSystem {
+            ship: &self.ship,
+            rig: &self.rig,
+            model: &self.model,
+            law,
+            held: self.s.held,
+            winch: self.config.winch(),
+        }
+    }
+
+    /// One interval (`check`: first stop if an ending event already holds).
+    fn advance_with<L: TensionLaw<T> + ?Sized>(
+        &mut self,
+        law: Option<&L>,
+        check: bool,
+    ) -> Result<Advance<T>, SimError> {
+        if let Some(stop) = self.s.stop {
+            return Ok(Advance::Held(stop));
+        }
+        if !self.s.started {
+            // No command yet: the winches start at zero tension (a command of zero).
+            self.command([T::zero(); 3]);
+        }
+        if check && let Some(stop) = self.holding_stop(law) {
+            self.s.stop = Some(stop);
+            return Ok(Advance::Held(stop));
+        }
+        let pending = self.s.pending;
+        self.s.pipeline.commit(pending);
+        self.s.measured = None;
+        let t_next = self.config.sample_period() * lit::<T>((self.s.k + 1) as f64);
+        let event = self.integrate_to(law, t_next)?;
+        let continuous = law.is_some();
+        if let Some((index, te)) = event {
+            self.s.t = te;
+            if let Some(law) = law {
+                self.deliver(law)?;
+            } else {
+                self.s.current = evaluate(&self.ship, &self.rig, &self.model, te, &self.s.y)?;
+            }
+            let stop = match SwingEvent::from_index(index) {
+                Some(SwingEvent::Singular) => StopReason::Singular { t: te },
+                _ => StopReason::SlackRope { t: te },
+            };
+            self.s.stop = Some(stop);
+            // The state at the event is the run's last sample (tallied).
+            self.sample_now(true);
+            return Ok(Advance::Event(stop));
+        }
+        let ideal = self.config.actuators() == Actuators::Ideal;
+        let s = &mut self.s;
+        s.k += 1;
+        s.t = t_next;
+        if continuous {
+            if ideal {
+                // The tensions an ideal continuous law reads next: those it applied at the
+                // last delivered sample.
+                s.held = s.delivered;
+                for i in 0..3 {
+                    s.y[Q + i] = s.held[i];
+                }
+                s.stepper.reset();
+            }
+        } else {
+            s.stepper.reset();
+        }
+        self.s.current = evaluate(&self.ship, &self.rig, &self.model, t_next, &self.s.y)?;
+        self.sample_now(false);
+        Ok(Advance::Reached)
+    }
+
+    /// Integrates the current interval to `t_next`; the event `(index, time)` that stopped it.
+    fn integrate_to<L: TensionLaw<T> + ?Sized>(
+        &mut self,
+        law: Option<&L>,
+        t_next: T,
+    ) -> Result<Option<(usize, T)>, SimError> {
+        let (slack, c, v) = self.thresholds();
+        let sys = LoopSystem {
+            ship: &self.ship,
+            rig: &self.rig,
+            model: &self.model,
+            law,
+            held: self.s.held,
+            winch: self.config.winch(),
+        };
+        let s = &mut self.s;
+        let options = Options::new();
+        let event = |r: Reason<T, N>| match r {
+            Reason::Event { index, t, .. } => Some((index, t)),
+            _ => None,
+        };
+        let event_q = |r: Reason<T, Q>| match r {
+            Reason::Event { index, t, .. } => Some((index, t)),
+            _ => None,
+        };
+        let (t0, counter) = (s.t, &mut s.counter);
+        Ok(match &mut s.stepper {
+            LoopStepper::Rk4(st) => {
+                let ev = LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v);
+                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+            }
+            LoopStepper::Dopri5(st) => {
+                let ev = LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v);
+                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+            }
+            LoopStepper::IdealRk4(st) => {
+                let ev = LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v);
+                let mut q = s.y.fixed_rows::<Q>(0).into_owned();
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
+                event_q(r.reason)
+            }
+            LoopStepper::IdealDopri5(st) => {
+                let ev = LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v);
+                let mut q = s.y.fixed_rows::<Q>(0).into_owned();
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
+                event_q(r.reason)
+            }
+        })
+    }
+
+    /// The sample at the current state, stored; `tally`: counted in the report.
+    fn sample_now(&mut self, tally: bool) -> Sample<T> {
+        let c = &self.s.current;
+        let out = &c.out;
+        let bounds = self.config.bounds();
+        let margin = bounds
+            .with_hoist_min(self.config.slack_threshold())
+            .ok()
+            .and_then(|b| self.model.statics_margin(out, &b));
+        let sample = Sample {
+            t: self.s.t,
+            swing: c.rope,
+            payload: out.payload.position,
+            payload_velocity: out.payload.velocity,
+            jib_head: out.crane.jib_head.position,
+            hoist_tension: out.hoist_tension,
+            hoist_length: out.hoist[0],
+            lengths: out.lines.map(|l| l.length),
+            rates: out.lines.map(|l| l.rate),
+            tensions: c.tensions,
+            commands: self.s.commands,
+            margin,
+        };
+        if tally {
+            self.s.tally.record(&sample, &bounds);
+        }
+        self.s.sample = sample;
+        sample
+    }
+
+    /// The state now, with the command acting now (before the first command: zero tensions
+    /// and commands).
     ///
     /// # Example
     /// ```
@@ -431,110 +864,86 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
     /// plant.step([25.0; 3])?;
     /// let s = plant.sample();
-    /// assert_eq!((s.t, s.commands), (0.02, [25.0; 3]));
+    /// assert_eq!((s.t, s.commands, plant.steps()), (0.02, [25.0; 3], 1));
+    /// assert_eq!(plant.stopped(), None);
+    /// assert_eq!(plant.config().sample_period(), 0.02);
+    /// assert_eq!(plant.model().payload().mass(), 25.0);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[must_use]
     pub fn sample(&self) -> &Sample<T> {
-        &self.sample
+        &self.s.sample
     }
 
-    /// Time now \[s\].
-    ///
-    /// # Example
-    /// ```
-    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
-    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
-    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
-    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
-    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
-    /// assert_eq!(plant.time(), 0.0);
-    /// plant.step([25.0; 3])?;
-    /// assert_eq!(plant.time(), 0.02);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// Time now \[s\] (example: [`Plant::step`]).
     #[must_use]
     pub fn time(&self) -> T {
-        self.t
+        self.s.t
     }
 
-    /// Completed sample intervals since the start.
-    ///
-    /// # Example
-    /// ```
-    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
-    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
-    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
-    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
-    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
-    /// plant.step([25.0; 3])?;
-    /// plant.step([25.0; 3])?;
-    /// assert_eq!(plant.steps(), 2);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// Completed sample intervals since the start (example: [`Plant::sample`]).
     #[must_use]
     pub fn steps(&self) -> u64 {
-        self.k
+        self.s.k
     }
 
-    /// Why the plant stopped, `None` while it runs.
-    ///
-    /// # Example
-    /// ```
-    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
-    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
-    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
-    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
-    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
-    /// plant.step([25.0; 3])?;
-    /// assert_eq!(plant.stopped(), None);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// Why the plant stopped, `None` while it runs (example: [`Plant::sample`]).
     #[must_use]
     pub fn stopped(&self) -> Option<StopReason<T>> {
-        self.stop
+        self.s.stop
     }
 
-    /// The configuration.
-    ///
-    /// # Example
-    /// ```
-    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
-    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
-    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
-    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
-    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
-    /// assert_eq!(plant.config().sample_period(), 0.02);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
+    /// The configuration (example: [`Plant::sample`]).
     #[must_use]
     pub fn config(&self) -> &SimConfig<T> {
         &self.config
     }
 
-    /// The model.
+    /// The payload model (example: [`Plant::sample`]).
+    #[must_use]
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The crane.
     ///
     /// # Example
     /// ```
-    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
-    /// use ttas::simulation::{Plant, SimConfig};
-    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
-    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
-    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
-    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
-    /// assert_eq!(plant.model().payload().mass(), 25.0);
+    /// # use ttas::{crane::Crane, payload::Payload, ship::ShipMotion, swing::*};
+    /// # use ttas::simulation::{Plant, SimConfig};
+    /// let model = SwingModel::new(Crane::<f64>::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, ShipMotion::at_rest());
+    /// let plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// assert_eq!(*plant.crane(), Crane::paper());
+    /// assert_eq!(*plant.ship(), ShipMotion::at_rest());
+    /// assert_eq!(plant.state()[0], 0.0);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[must_use]
-    pub fn model(&self) -> &SwingModel<T, S> {
-        &self.sys.model
+    pub fn crane(&self) -> &Crane<T> {
+        self.rig.crane()
     }
 
-    /// The run so far as [`simulate`](super::simulate) would report it (the stop reason
+    /// The ship-motion source (example: [`Plant::crane`]).
+    #[must_use]
+    pub fn ship(&self) -> &S {
+        self.ship.inner()
+    }
+
+    /// The ship-motion source, mutable: a source the caller drives (inputs of a co-simulation)
+    /// is updated here between intervals.
+    pub fn ship_mut(&mut self) -> &mut S {
+        self.ship.inner_mut()
+    }
+
+    /// The integrated state: the payload model's `Q` components, then the three tensions
+    /// (example: [`Plant::crane`]).
+    #[must_use]
+    pub fn state(&self) -> &SVector<T, N> {
+        &self.s.y
+    }
+
+    /// The run so far as [`simulate`](super::simulate) reports it (the stop reason
     /// [`StopReason::Finished`] while the plant runs).
     ///
     /// # Example
@@ -553,48 +962,96 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// ```
     #[must_use]
     pub fn report(&self) -> SimReport<T> {
-        self.tally.finish(
-            self.stop.unwrap_or(StopReason::Finished),
-            self.t,
-            (self.counter.speed, self.counter.first),
-            self.stepper.stats(),
+        self.s.tally.finish(
+            self.s.stop.unwrap_or(StopReason::Finished),
+            self.s.t,
+            (self.s.counter.speed, self.s.counter.first),
+            self.s.stepper.stats(),
         )
-    }
-
-    /// The sample at the current state; `tally`: count it in the report (the samples
-    /// `simulate` hands its observer).
-    fn sample_now(&mut self, tally: bool) -> Sample<T> {
-        let mut out = blank_sample();
-        let mut scratch = Tally::new();
-        let tally = if tally { &mut self.tally } else { &mut scratch };
-        emit(
-            &self.sys,
-            self.t,
-            &self.current,
-            &self.config,
-            tally,
-            &mut |s: &Sample<T>| out = *s,
-        );
-        out
     }
 }
 
-fn blank_sample<T: Scalar>() -> Sample<T> {
-    let z = nalgebra::Vector3::zeros();
-    Sample {
+/// The run state at `t = 0` in `initial` (winches unset).
+fn start<T, S, M, const Q: usize, const N: usize>(
+    ship: &Memo<S, T>,
+    rig: &CraneRig<T>,
+    model: &M,
+    config: &SimConfig<T>,
+    initial: SVector<T, Q>,
+) -> Result<LoopState<T, Q, N>, SimError>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+{
+    model.check_state(&initial)?;
+    let ts = config.sample_period();
+    let tau = match config.actuators() {
+        Actuators::Winch => config.winch().tau(),
+        Actuators::Ideal => T::zero(),
+    };
+    let pipeline = Pipeline::new(
+        rig.crane(),
+        &config.sensing(),
+        latency_samples(config.loop_latency(), ts)?,
+        ts,
+        config.bounds().t_min(),
+        tau,
+    )?;
+    let mut y = SVector::<T, N>::zeros();
+    y.fixed_rows_mut::<Q>(0).copy_from(&initial);
+    let current = evaluate(ship, rig, model, T::zero(), &y)?;
+    Ok(LoopState {
+        stepper: LoopStepper::new(config.integrator(), config.actuators())?,
+        pipeline,
+        initial,
+        y,
         t: T::zero(),
-        swing: SwingState::zeros(),
-        payload: z,
-        payload_velocity: z,
-        jib_head: z,
-        hoist_tension: T::zero(),
-        hoist_length: T::zero(),
-        lengths: [T::zero(); 3],
-        rates: [T::zero(); 3],
-        tensions: [T::zero(); 3],
+        k: 0,
+        started: false,
+        stop: None,
+        held: [T::zero(); 3],
+        pending: [T::zero(); 3],
         commands: [T::zero(); 3],
-        margin: None,
-    }
+        delivered: [T::zero(); 3],
+        measured: None,
+        current,
+        sample: Sample::zeros(),
+        counter: EventCounter::new(),
+        tally: Tally::new(),
+    })
+}
+
+/// The outputs at `(t, y)` with the tensions in `y` (winch states, or the held command).
+fn evaluate<T, S, M, const Q: usize, const N: usize>(
+    ship: &Memo<S, T>,
+    rig: &CraneRig<T>,
+    model: &M,
+    t: T,
+    y: &SVector<T, N>,
+) -> Result<Current<T>, SimError>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+{
+    let q = y.fixed_rows::<Q>(0).into_owned();
+    let tensions = [y[Q], y[Q + 1], y[Q + 2]];
+    let crane = rig.kinematics(&ship.ship_motion(t));
+    let out = model.output(t, &q, &crane, &tensions)?;
+    Ok(Current {
+        rope: model.rope_angles(&q),
+        tensions,
+        out,
+    })
+}
+
+/// The number of controller intervals in `config`'s duration (rounded to the nearest whole
+/// number, at least one).
+pub(super) fn intervals<T: Scalar>(config: &SimConfig<T>) -> u64 {
+    let n = to_f64(config.duration() / config.sample_period());
+    // `with_sample_period` keeps n ≤ MAX_SAMPLES, `paper` keeps n ≤ 5·10⁶.
+    (n + 0.5).clamp(1.0, SimConfig::<T>::MAX_SAMPLES as f64) as u64
 }
 
 #[cfg(test)]
@@ -602,9 +1059,12 @@ mod tests {
     use super::*;
     use crate::control::{AirDamping, AllocationSettings, LineDamper, TensionLaw};
     use crate::crane::Crane;
+    use crate::estimation::EstimatorSettings;
     use crate::payload::Payload;
+    use crate::sensors::SensorSuite;
     use crate::ship::SineExcitation;
     use crate::simulation::simulate;
+    use crate::simulation::Sensing;
     use crate::statics::TensionBounds;
     use crate::swing::HoistProfile;
     use std::vec::Vec;
@@ -618,33 +1078,49 @@ mod tests {
         )
     }
 
-    /// The settings the stepped plant does not run are refused, each by name.
+    /// The settings the loop does not run together are refused, each by name; the others run.
     #[test]
-    fn other_loop_settings_are_refused() {
-        use crate::estimation::EstimatorSettings;
-        use crate::sensors::SensorSuite;
-        use crate::simulation::Sensing;
+    fn conflicting_loop_settings_are_refused() {
         let base = SimConfig::paper(1.0).unwrap();
+        let sensed =
+            Sensing::perfect().with_suite(SensorSuite::typical(1), EstimatorSettings::paper());
+        let continuous = base.with_law_evaluation(LawEvaluation::Continuous);
         let cases = [
-            (base.with_actuators(Actuators::Ideal), "actuators"),
+            (continuous.with_sensing(sensed), "sensing"),
             (
-                base.with_law_evaluation(LawEvaluation::Continuous),
-                "law_evaluation",
+                base.with_loop_latency(0.04)
+                    .unwrap()
+                    .with_law_evaluation(LawEvaluation::Continuous),
+                "loop_latency",
             ),
-            (
-                base.with_sensing(
-                    Sensing::perfect()
-                        .with_suite(SensorSuite::typical(1), EstimatorSettings::paper()),
-                ),
-                "sensing",
-            ),
-            (base.with_loop_latency(0.04).unwrap(), "loop_latency"),
         ];
         for (config, name) in cases {
             let e = Plant::new(model(1), SwingState::zeros(), &config).unwrap_err();
-            assert_eq!(e, SimError::PlantSetting { setting: name });
+            assert_eq!(
+                e,
+                SimError::Unsupported {
+                    setting: name,
+                    with: "a continuous law"
+                }
+            );
         }
-        assert!(Plant::new(model(1), SwingState::zeros(), &base).is_ok());
+        for config in [
+            base.with_actuators(Actuators::Ideal),
+            base.with_sensing(sensed).with_loop_latency(0.04).unwrap(),
+            base.with_actuators(Actuators::Ideal).with_sensing(sensed),
+            continuous,
+        ] {
+            assert!(Plant::new(model(1), SwingState::zeros(), &config).is_ok());
+        }
+        // Stepped by its caller, the continuous mode has no law to evaluate.
+        let mut plant = Plant::new(model(1), SwingState::zeros(), &continuous).unwrap();
+        assert!(matches!(
+            plant.advance(),
+            Err(SimError::Unsupported {
+                setting: "law_evaluation",
+                ..
+            })
+        ));
     }
 
     /// Drives a plant with `law` as `simulate` does; returns every sample `simulate` would emit.
@@ -771,5 +1247,37 @@ mod tests {
             .reset(Some(SwingState::new(f64::INFINITY, 0.0, 0.0, 0.0)))
             .is_err());
         assert_eq!(plant.sample(), first.last().unwrap());
+    }
+
+    /// A clone taken mid-run, with sensing and noise on and a loop latency, steps on as the
+    /// original, bit for bit.
+    #[test]
+    fn a_snapshot_replays_the_run_with_sensing() {
+        use crate::control::{Tracking, TrackingGains};
+        let sensed =
+            Sensing::perfect().with_suite(SensorSuite::typical(5), EstimatorSettings::paper());
+        let cfg = SimConfig::paper(10.0)
+            .unwrap()
+            .with_sensing(sensed)
+            .with_loop_latency(0.06)
+            .unwrap();
+        let mut plant = Plant::new(model(3), SwingState::new(0.05, 0.02, 0.0, 0.0), &cfg).unwrap();
+        let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+        let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+        for _ in 0..100 {
+            plant.step_law(&mut law).unwrap();
+        }
+        let (snap, snap_law) = (plant.clone(), law.clone());
+        let mut first = Vec::new();
+        for _ in 0..150 {
+            plant.step_law(&mut law).unwrap();
+            first.push(*plant.sample());
+        }
+        let (mut plant, mut law) = (snap, snap_law);
+        for s in &first {
+            plant.step_law(&mut law).unwrap();
+            assert_eq!(plant.sample(), s);
+        }
+        assert!(first.iter().any(|s| s.swing[0] != first[0].swing[0]));
     }
 }

@@ -9,7 +9,7 @@ use crate::statics::TensionBounds;
 use crate::swing::SwingError;
 use crate::validate::ParamError;
 
-use super::Sample;
+use super::sample::Sample;
 
 /// Why a run ended.
 ///
@@ -75,7 +75,7 @@ pub struct SimReport<T: Scalar> {
 }
 
 /// The running tally of a report, one [`Sample`] at a time.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Tally<T: Scalar> {
     saturated: u64,
     hoist: RangeMeter<T>,
@@ -151,14 +151,15 @@ pub enum SimError {
         /// The law's name.
         law: &'static str,
     },
-    /// A setting of the [`SimConfig`](super::SimConfig) that the caller-stepped
-    /// [`Plant`](super::Plant) does not run (it runs the default loop: winches, the law
-    /// sampled and held, perfect sensing, no loop latency — the caller owns the law and its
-    /// inputs).
-    #[error("the stepped plant does not run `{setting}` (winches, sampled law and perfect sensing only)")]
-    PlantSetting {
-        /// The setting: `actuators`, `law_evaluation`, `sensing` or `loop_latency`.
+    /// A combination of settings the loop does not run, named: a continuous law with a sensor
+    /// suite or a loop latency (a law evaluated inside the right-hand side reads the true state
+    /// at every instant), or a plant stepped without a law in the continuous mode.
+    #[error("the closed loop does not run `{setting}` with {with}")]
+    Unsupported {
+        /// The setting refused (`sensing`, `loop_latency`, `law_evaluation`).
         setting: &'static str,
+        /// What it conflicts with.
+        with: &'static str,
     },
 }
 

@@ -45,18 +45,15 @@
 //!
 //! Nothing here allocates: the ring and every estimator state are fixed-size.
 
-use crate::control::{Measurement, TensionLaw};
-use crate::crane::MountedCrane;
+use crate::control::Measurement;
+use crate::crane::{Crane, MountedCrane};
 use crate::estimation::{Estimator, EstimatorSettings, SwingInput};
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{SensorSuite, Truth};
-use crate::ship::{ShipMotion, ShipMotionSource};
-use crate::swing::SwingModel;
-use crate::tagline::applied_tensions;
+use crate::ship::ShipMotion;
+use crate::swing::{SwingOutput, SwingState};
 use crate::validate::{check, ParamError};
-
-use super::Evaluated;
 
 /// Largest loop latency, in controller samples (0.32 s at the crate's 50 Hz).
 ///
@@ -153,7 +150,7 @@ impl<T: Scalar> Default for Sensing<T> {
 /// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-4 sample of a whole
 /// number of samples and at most [`MAX_LOOP_LATENCY_SAMPLES`] samples.
 #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= max)` is also true for NaN
-pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
+pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
     let l = check::non_negative("loop_latency", latency)?;
     // In `T` (its `round`/`abs` work without `std`); the ratio's float type is the run's.
     let n = l / ts;
@@ -179,6 +176,7 @@ pub(super) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
 }
 
 /// The estimating part of a run's pipeline.
+#[derive(Debug, Clone, Copy)]
 struct Estimating<T: Scalar> {
     suite: SensorSuite<T>,
     estimator: Estimator<T>,
@@ -194,7 +192,9 @@ struct Estimating<T: Scalar> {
     gravity: T,
 }
 
-/// One run's sensing pipeline (stateful; built by the run from the configuration).
+/// One run's sensing pipeline (stateful; built by the run from the configuration; `Copy`, so a
+/// plant's snapshot holds the sensors' noise generators, the estimator and the latency ring).
+#[derive(Debug, Clone, Copy)]
 pub(super) struct Pipeline<T: Scalar> {
     estimating: Option<Estimating<T>>,
     /// Loop latency in samples.
@@ -207,10 +207,11 @@ pub(super) struct Pipeline<T: Scalar> {
 }
 
 impl<T: Scalar> Pipeline<T> {
-    /// The pipeline of a run of `model` with `sensing`, a loop latency of `delay` samples of
-    /// `ts`, holding `hold` until the first estimate; `tau` is the winch time constant.
-    pub(super) fn new<S: ShipMotionSource<T>>(
-        model: &SwingModel<T, S>,
+    /// The pipeline of a run on `crane` with `sensing`, a loop latency of `delay` samples of
+    /// `ts`, holding `hold` until the first estimate; `tau` is the winch time constant (zero:
+    /// ideal actuators).
+    pub(super) fn new(
+        crane: &Crane<T>,
         sensing: &Sensing<T>,
         delay: usize,
         ts: T,
@@ -220,11 +221,11 @@ impl<T: Scalar> Pipeline<T> {
         let estimating = match sensing.suite {
             None => None,
             Some((suite, settings)) => {
-                let crane = MountedCrane::new(*model.crane()).ok_or(ParamError::Inconsistent {
+                let crane = MountedCrane::new(*crane).ok_or(ParamError::Inconsistent {
                     field: "sensing",
                     value: 1.0,
                     other: "crane slew (the estimator needs a crane fixed in the ship)",
-                    other_value: to_f64(model.crane().config().slew()),
+                    other_value: to_f64(crane.config().slew()),
                 })?;
                 let jib_head = Estimator::jib_head_in_ship(&crane);
                 let mut suite = suite.with_mru_point(jib_head)?;
@@ -253,23 +254,30 @@ impl<T: Scalar> Pipeline<T> {
         })
     }
 
-    /// The command that acts from sample `t` on: the law's command from what the sensing gives
-    /// at `t` (the plant state `e`, the true ship motion `ship`), delayed by the loop latency.
-    pub(super) fn command<L: TensionLaw<T> + ?Sized>(
+    /// What the law gets at sample `t` from the plant's true state (`rope`, `out`, the actual
+    /// tensions `tensions`, the true ship motion `ship`): the perfect measurement, or the
+    /// sensors through the estimator forecast across the loop latency, with the mass estimate
+    /// to hand to the law; `None` until the estimator's first estimate (the caller then holds
+    /// [`Pipeline::hold`]). Called once per sample, before [`Pipeline::commit`].
+    pub(super) fn measure(
         &mut self,
-        law: &mut L,
         t: T,
-        e: &Evaluated<T>,
+        rope: &SwingState<T>,
+        out: &SwingOutput<T>,
+        tensions: [T; 3],
         ship: ShipMotion<T>,
-    ) -> [T; 3] {
+    ) -> Option<(Measurement<T>, Option<T>)> {
+        let Some(est) = self.estimating.as_mut() else {
+            return Some((Measurement::from_output(t, rope, ship, out, tensions), None));
+        };
         // The commands already on their way: the one acting on [t + j T_s, t + (j+1) T_s) for
         // j < delay (computed `delay − j` samples ago); and the ones that acted on
         // [t − (j+1) T_s, t − j T_s) (history, for load-cell readings older than t). Before
-        // the first call every entry is the first command (the ring is primed with it).
+        // the first command every entry is the hold command.
         let delay = self.delay;
         let mut in_flight = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
         let mut applied = [self.hold; MAX_LOOP_LATENCY_SAMPLES];
-        if self.primed && self.estimating.is_some() {
+        if self.primed {
             for (j, c) in in_flight.iter_mut().take(delay).enumerate() {
                 *c = self.ring[(self.write + RING - delay + j) % RING];
             }
@@ -277,33 +285,33 @@ impl<T: Scalar> Pipeline<T> {
                 *c = self.ring[(self.write + 2 * RING - 1 - j - delay) % RING];
             }
         }
-        let new = match self.estimating.as_mut() {
-            None => applied_tensions(law.command(&Measurement::from_output(
-                t, &e.swing, ship, &e.out, e.tensions,
-            ))),
-            Some(est) => {
-                let history = (&in_flight[..delay], &applied[..RING - 1 - delay]);
-                match est.measure(t, e, ship, history) {
-                    Some((m, mass)) => {
-                        if let Some(mass) = mass {
-                            law.set_mass_estimate(mass);
-                        }
-                        applied_tensions(law.command(&m))
-                    }
-                    None => self.hold,
-                }
-            }
-        };
+        let history = (&in_flight[..delay], &applied[..RING - 1 - delay]);
+        est.measure(t, rope, out, tensions, ship, history)
+    }
+
+    /// The command held until the estimator's first estimate \[N\].
+    pub(super) fn hold(&self) -> [T; 3] {
+        self.hold
+    }
+
+    /// The command that acts from this sample on if `new` is this sample's command: `new`
+    /// delayed by the loop latency (the first command acts until the delayed ones arrive).
+    pub(super) fn peek(&self, new: [T; 3]) -> [T; 3] {
+        if !self.primed || self.delay == 0 {
+            return new;
+        }
+        self.ring[(self.write + RING - self.delay) % RING]
+    }
+
+    /// Enters `new` as this sample's command (once per sample, as the interval starts).
+    pub(super) fn commit(&mut self, new: [T; 3]) {
         if !self.primed {
             // The winches start at the first command and hold it until the delayed ones arrive.
             self.ring = [new; RING];
             self.primed = true;
         }
         self.ring[self.write] = new;
-        // delay 0: the new command itself (bit for bit).
-        let out = self.ring[(self.write + RING - delay) % RING];
         self.write = (self.write + 1) % RING;
-        out
     }
 }
 
@@ -315,25 +323,21 @@ impl<T: Scalar> Estimating<T> {
     fn measure(
         &mut self,
         t: T,
-        e: &Evaluated<T>,
+        rope: &SwingState<T>,
+        out: &SwingOutput<T>,
+        tensions: [T; 3],
         ship: ShipMotion<T>,
         history: (&[[T; 3]], &[[T; 3]]),
     ) -> Option<(Measurement<T>, Option<T>)> {
         let in_flight = history.0;
-        let out = &e.out;
         let [a, b, c] = out.lines;
         let truth = Truth {
             t,
             ship,
-            swing: e.swing,
+            swing: *rope,
             line_lengths: [out.hoist[0], a.length, b.length, c.length],
             line_rates: [out.hoist[1], a.rate, b.rate, c.rate],
-            tensions: [
-                out.hoist_tension,
-                e.tensions[0],
-                e.tensions[1],
-                e.tensions[2],
-            ],
+            tensions: [out.hoist_tension, tensions[0], tensions[1], tensions[2]],
         };
         let fresh = self.suite.sample(t, &truth).and_then(|r| {
             let estimate = self.estimator.update(&r).ok()?;
@@ -451,7 +455,7 @@ mod tests {
     use crate::crane::Crane;
     use crate::payload::Payload;
     use crate::ship::SineExcitation;
-    use crate::swing::HoistProfile;
+    use crate::swing::{HoistProfile, SwingModel};
 
     #[test]
     fn latency_in_whole_samples_for_f32_and_f64() {
@@ -481,7 +485,7 @@ mod tests {
         let hold = [5.0; 3];
         let sensing =
             Sensing::perfect().with_suite(SensorSuite::typical(2), EstimatorSettings::paper());
-        let p = Pipeline::new(&model, &sensing, 0, 0.02, hold, 0.1).unwrap();
+        let p = Pipeline::new(model.crane(), &sensing, 0, 0.02, hold, 0.1).unwrap();
         let est = p.estimating.as_ref().unwrap();
         let mut ship = ShipMotion::<f64>::at_rest();
         ship.angle = nalgebra::Vector3::new(0.04, -0.06, 0.0);

@@ -42,19 +42,22 @@
 //! command through a first-order winch lag with a rate limit).
 
 mod hoist;
+mod payload_model;
+mod point_mass;
 
 pub use hoist::HoistProfile;
+pub use payload_model::{LawForces, PayloadModel};
+pub use point_mass::PointMass;
 
 use nalgebra::{SVector, Vector3};
 
-use crate::crane::{Crane, CraneKinematics, MountedCrane};
+use crate::crane::{Crane, CraneKinematics, CraneRig};
 use crate::frames::PointMotion;
 use crate::ode::OdeSystem;
 use crate::payload::Payload;
-use crate::scalar::{lit, to_f64, Scalar};
+use crate::scalar::Scalar;
 use crate::ship::ShipMotionSource;
-use crate::tagline::KinematicsError;
-use crate::tagline::{length_and_rate, pull, taglines, LineState};
+use crate::tagline::{KinematicsError, LineState};
 use crate::validate::{check, ParamError};
 
 /// Swing state `[θ, ψ, θ̇, ψ̇]` [rad, rad, rad/s, rad/s].
@@ -195,17 +198,11 @@ pub struct SwingOutput<T: Scalar> {
 /// See [`SwingOutput`].
 #[derive(Debug, Clone)]
 pub struct SwingModel<T: Scalar, S> {
-    crane: Crane<T>,
-    payload: Payload<T>,
-    /// `1/m`, so the RHS multiplies instead of dividing.
-    inv_mass: T,
-    /// `f_ext/m − g z0`: the constant part of the payload's specific force.
-    specific_force: Vector3<T>,
-    min_cos_psi: T,
-    hoist: HoistProfile<T>,
+    /// The crane, with its fast path when its frame is fixed in the ship.
+    rig: CraneRig<T>,
+    /// The payload on its hoist rope.
+    point: PointMass<T>,
     ship: S,
-    /// The crane in ship coordinates, when its frame is fixed in the ship (the lean RHS path).
-    mount: Option<MountedCrane<T>>,
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
@@ -215,17 +212,37 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// # Example
     /// See [`SwingOutput`].
     pub fn new(crane: Crane<T>, payload: Payload<T>, hoist: HoistProfile<T>, ship: S) -> Self {
-        let inv_mass = T::one() / payload.mass();
-        Self {
-            mount: MountedCrane::new(crane),
-            crane,
-            payload,
-            inv_mass,
-            specific_force: payload.external_force() * inv_mass - Vector3::z() * payload.gravity(),
-            min_cos_psi: lit(0.05),
-            hoist,
-            ship,
-        }
+        Self::from_parts(CraneRig::new(crane), PointMass::new(payload, hoist), ship)
+    }
+
+    /// The model of the crane `rig`, the point-mass payload `point` and the ship motion `ship`.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::{crane::{Crane, CraneRig}, payload::Payload, ship::ShipMotion, swing::*};
+    /// let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let m = SwingModel::from_parts(CraneRig::new(Crane::<f64>::paper()), pm, ShipMotion::at_rest());
+    /// assert_eq!(*m.point_mass(), pm);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn from_parts(rig: CraneRig<T>, point: PointMass<T>, ship: S) -> Self {
+        Self { rig, point, ship }
+    }
+
+    /// The crane, the payload model and the ship motion ([`SwingModel::from_parts`] back).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::{crane::Crane, payload::Payload, ship::ShipMotion, swing::*};
+    /// let m = SwingModel::new(Crane::<f64>::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, ShipMotion::at_rest());
+    /// let (rig, pm, ship) = m.clone().into_parts();
+    /// assert_eq!(SwingModel::from_parts(rig, pm, ship).payload(), m.payload());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn into_parts(self) -> (CraneRig<T>, PointMass<T>, S) {
+        (self.rig, self.point, self.ship)
     }
 
     /// The same model over a borrowed ship motion (nothing is cloned but the small parameter
@@ -244,14 +261,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     #[must_use]
     pub fn borrowed(&self) -> SwingModel<T, &S> {
         SwingModel {
-            crane: self.crane,
-            payload: self.payload,
-            inv_mass: self.inv_mass,
-            specific_force: self.specific_force,
-            min_cos_psi: self.min_cos_psi,
-            hoist: self.hoist,
+            rig: self.rig,
+            point: self.point,
             ship: &self.ship,
-            mount: self.mount,
         }
     }
 
@@ -272,14 +284,9 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     #[must_use]
     pub fn with_ship<S2: ShipMotionSource<T>>(&self, ship: S2) -> SwingModel<T, S2> {
         SwingModel {
-            crane: self.crane,
-            payload: self.payload,
-            inv_mass: self.inv_mass,
-            specific_force: self.specific_force,
-            min_cos_psi: self.min_cos_psi,
-            hoist: self.hoist,
+            rig: self.rig,
+            point: self.point,
             ship,
-            mount: self.mount,
         }
     }
 
@@ -298,13 +305,25 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// ```
     #[must_use]
     pub fn crane(&self) -> &Crane<T> {
-        &self.crane
+        self.rig.crane()
+    }
+
+    /// The crane with its fast path (example: [`SwingModel::from_parts`]).
+    #[must_use]
+    pub fn rig(&self) -> &CraneRig<T> {
+        &self.rig
+    }
+
+    /// The payload model (example: [`SwingModel::from_parts`]).
+    #[must_use]
+    pub fn point_mass(&self) -> &PointMass<T> {
+        &self.point
     }
 
     /// The payload (example: [`SwingModel::crane`]).
     #[must_use]
     pub fn payload(&self) -> &Payload<T> {
-        &self.payload
+        self.point.payload()
     }
 
     /// The same model with another validity threshold on `|cos ψ|` (default 0.05: ψ within
@@ -324,20 +343,20 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
     pub fn with_min_cos_psi(mut self, c: T) -> Result<Self, ParamError> {
-        self.min_cos_psi = check::in_range("min_cos_psi", c, 1e-6, 0.99)?;
+        self.point = self.point.with_min_cos_psi(c)?;
         Ok(self)
     }
 
     /// The validity threshold on `|cos ψ|` (example: [`SwingModel::with_min_cos_psi`]).
     #[must_use]
     pub fn min_cos_psi(&self) -> T {
-        self.min_cos_psi
+        self.point.min_cos_psi()
     }
 
     /// Hoist length profile (example: [`SwingModel::crane`]).
     #[must_use]
     pub fn hoist(&self) -> &HoistProfile<T> {
-        &self.hoist
+        self.point.hoist()
     }
 
     /// Ship motion (example: [`SwingModel::crane`]).
@@ -372,7 +391,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     #[inline]
     #[must_use]
     pub fn crane_kinematics(&self, t: T) -> CraneKinematics<T> {
-        self.crane.kinematics(&self.ship.ship_motion(t))
+        self.rig.kinematics(&self.ship.ship_motion(t))
     }
 
     /// Payload position and velocity at time `t` for swing state `y` (acceleration left zero;
@@ -390,7 +409,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     #[must_use]
     pub fn payload_motion_at(&self, t: T, y: &SwingState<T>) -> PointMotion<T> {
         let k = self.crane_kinematics(t);
-        payload_motion(&k.jib_head, [y[0], y[1], y[2], y[3]], self.hoist.at(t))
+        payload_motion(&k.jib_head, [y[0], y[1], y[2], y[3]], self.hoist().at(t))
     }
 
     /// Lengths and length rates `(L_i, L̇_i)` of the three taglines at time `t` for swing state
@@ -418,16 +437,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         t: T,
         q: &SwingState<T>,
     ) -> Result<[(T, T); 3], SwingError> {
-        let pre = self.prepare::<true>(t, q)?;
-        let crane = self.crane_kinematics(t);
-        let payload = pre.payload(&crane.jib_head, q);
-        let line = |k: usize| {
-            length_and_rate(&crane.exits[k], &payload).map_err(|source| SwingError::Kinematics {
-                t: to_f64(t),
-                source,
-            })
-        };
-        Ok([line(0)?, line(1)?, line(2)?])
+        self.point
+            .line_lengths_and_rates(t, q, &self.crane_kinematics(t))
     }
 
     /// Evaluates the model for swing state `q = [θ, ψ, θ̇, ψ̇]` (the first four components of
@@ -445,15 +456,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         q: &SwingState<T>,
         tensions: &[T; 3],
     ) -> Result<SwingOutput<T>, SwingError> {
-        let mut out = self.evaluate_core(t, q, tensions)?;
-        // The tagline second derivatives need the payload acceleration: recompute the lines
-        // now that it is known (the RHS path skips this).
-        out.lines =
-            taglines(&out.crane.exits, &out.payload).map_err(|source| SwingError::Kinematics {
-                t: to_f64(t),
-                source,
-            })?;
-        Ok(out)
+        self.point
+            .evaluate(t, q, &self.crane_kinematics(t), tensions)
     }
 
     /// The angular accelerations and hoist tension only: what the ODE right-hand side needs.
@@ -492,17 +496,6 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         self.lean::<true>(t, q, tensions)
     }
 
-    /// [`SwingModel::lean`] without `F_R`, for the closed loop's own systems.
-    #[inline]
-    pub(crate) fn accelerations_lean(
-        &self,
-        t: T,
-        q: &SwingState<T>,
-        tensions: &[T; 3],
-    ) -> Result<[T; 3], SwingError> {
-        self.lean::<false>(t, q, tensions)
-    }
-
     /// [`SwingModel::accelerations`] without `F_R` (returned as zero and not checked): what the
     /// ODE right-hand sides need.
     #[inline(always)]
@@ -513,34 +506,10 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         tensions: &[T; 3],
     ) -> Result<[T; 3], SwingError> {
         // The ship's motion first: its chain (t → sin ωt → the ship's rotation → D̈ and the
-        // exits) is the longest of the RHS, so it is issued before the swing angles' (issuing the
-        // crane transport first as well is slower; `docs/benchmarks.md`, "Design decisions").
+        // exits) is the longest of the RHS.
         let ship = self.ship.ship_motion(t);
-        let pre = self.prepare::<false>(t, q)?;
-        // The lines from the jib head's frame: Q_i − P = (Q_i − D) − l·u (the ship's
-        // translation and D's position drop out).
-        let (d, offsets) = match &self.mount {
-            Some(mount) => mount.jib_head_and_exit_offsets(&ship.frame()),
-            None => self.general_offsets(&ship),
-        };
-        let lu = pre.u * pre.hoist[0];
-        let mut resultant = Vector3::zeros();
-        for (o_i, &t_i) in offsets.iter().zip(tensions) {
-            resultant += pull(&(o_i - lu), t_i).map_err(|e| match e {
-                KinematicsError::ZeroLength { .. } => SwingError::Kinematics {
-                    t: to_f64(t),
-                    source: e,
-                },
-                _ => SwingError::NonFinite { t: to_f64(t) },
-            })?;
-        }
-        let (theta_acc, psi_acc, hoist_tension, _) =
-            self.dynamics(q, &pre, &d.acceleration, &resultant);
-        let hoist_tension = if HOIST { hoist_tension } else { T::zero() };
-        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
-            return Err(SwingError::NonFinite { t: to_f64(t) });
-        }
-        Ok([theta_acc, psi_acc, hoist_tension])
+        let view = self.rig.view::<false>(&ship);
+        self.point.lean::<HOIST>(t, q, &view, tensions)
     }
 
     /// θ̈, ψ̈ and `F_R` with the tagline tensions a function of the state's line kinematics:
@@ -602,233 +571,13 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
         F: FnOnce(&crate::ship::ShipMotion<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3],
     {
         let ship = self.ship.ship_motion(t);
-        let pre = self.prepare::<false>(t, q)?;
-        let (d, offsets, offset_rates) = match &self.mount {
-            Some(mount) => mount.jib_head_exit_offsets_and_rates(&ship.frame()),
-            None => self.general_offsets_and_rates(ship),
-        };
-        let [l, l_dot, _] = pre.hoist;
-        let lu = pre.u * l;
-        // Ṗ − Ḋ = l̇ u + l (e_θ θ̇ + e_ψ ψ̇).
-        let v_rel = pre.u * l_dot + (pre.e_theta * q[2] + pre.e_psi * q[3]) * l;
-        let mut lines = [LineState {
-            length: T::one(),
-            direction: Vector3::zeros(),
-            rate: T::zero(),
-            acceleration: T::zero(),
-        }; 3];
-        for (k, line) in lines.iter_mut().enumerate() {
-            let r = offsets[k] - lu;
-            let n = r.norm();
-            let long_enough = n >= lit::<T>(crate::tagline::MIN_LINE_LENGTH); // false for NaN
-            if !long_enough {
-                return Err(if n.is_finite() {
-                    SwingError::Kinematics {
-                        t: to_f64(t),
-                        source: KinematicsError::ZeroLength {
-                            length: to_f64(n),
-                            min: crate::tagline::MIN_LINE_LENGTH,
-                        },
-                    }
-                } else {
-                    SwingError::NonFinite { t: to_f64(t) }
-                });
-            }
-            // One division per line (three would wait on each other's divider); the rate's dot
-            // product is formed with `r` while the square root and the division are in flight.
-            let inv_n = T::one() / n;
-            line.length = n;
-            line.rate = r.dot(&(offset_rates[k] - v_rel)) * inv_n;
-            line.direction = r * inv_n;
-        }
-        let applied = crate::tagline::applied_tensions(tensions(&ship, &pre.hoist, &lines));
-        let resultant = lines[0].direction * applied[0]
-            + lines[1].direction * applied[1]
-            + lines[2].direction * applied[2];
-        let (theta_acc, psi_acc, hoist_tension, _) =
-            self.dynamics(q, &pre, &d.acceleration, &resultant);
-        let hoist_tension = if HOIST { hoist_tension } else { T::zero() };
-        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
-            return Err(SwingError::NonFinite { t: to_f64(t) });
-        }
-        Ok(([theta_acc, psi_acc, hoist_tension], applied))
-    }
-
-    /// The jib head, the exits seen from it and their rates through the general chain (out of
-    /// line, as [`SwingModel::general_offsets`]). The ship's motion by value: the copy is made
-    /// on this branch only, so the mounted path keeps it in registers.
-    #[inline(never)]
-    #[allow(clippy::type_complexity)]
-    fn general_offsets_and_rates(
-        &self,
-        ship: crate::ship::ShipMotion<T>,
-    ) -> (PointMotion<T>, [Vector3<T>; 3], [Vector3<T>; 3]) {
-        let k = self.crane.kinematics(&ship);
-        let d = k.jib_head;
-        (
-            d,
-            k.exits.map(|q| q.position - d.position),
-            k.exits.map(|q| q.velocity - d.velocity),
-        )
-    }
-
-    /// [`MountedCrane::jib_head_and_exit_offsets`] through the general chain (a slewing crane
-    /// on the paper chain). Out of line, so the mounted path's code stays small (inlined, it slows
-    /// the mounted RHS; `docs/benchmarks.md`, "Design decisions").
-    #[inline(never)]
-    fn general_offsets(
-        &self,
-        ship: &crate::ship::ShipMotion<T>,
-    ) -> (PointMotion<T>, [Vector3<T>; 3]) {
-        let k = self.crane.kinematics(ship);
-        let d = k.jib_head;
-        (d, k.exits.map(|q| q.position - d.position))
-    }
-
-    /// Validation and the rope basis shared by both paths.
-    ///
-    /// `CHECK_INPUT = false` (the RHS path) skips the up-front finiteness check of `t` and `q`:
-    /// a non-finite input still ends in [`SwingError::NonFinite`], because every input enters
-    /// θ̈ and ψ̈ through a product or a trig function, so IEEE arithmetic carries a NaN or an
-    /// infinity to them (tested for every component in `tests/it/swing.rs`).
-    #[inline(always)]
-    fn prepare<const CHECK_INPUT: bool>(
-        &self,
-        t: T,
-        q: &SwingState<T>,
-    ) -> Result<Prepared<T>, SwingError> {
-        let tf = to_f64(t);
-        if CHECK_INPUT && (!q.iter().all(|x| x.is_finite()) || !t.is_finite()) {
-            return Err(SwingError::NonFinite { t: tf });
-        }
-        let (sin_theta, cos_theta) = crate::trig::sin_cos(q[0]);
-        let (sin_psi, cos_psi) = crate::trig::sin_cos(q[1]);
-        if cos_psi.abs() < self.min_cos_psi {
-            return Err(SwingError::Singular {
-                t: tf,
-                cos_psi: to_f64(cos_psi),
-            });
-        }
-        let hoist = self.hoist.at(t);
-        // `!(l > 0)` also catches NaN; an infinite length ends in `NonFinite` (see above).
-        let positive = hoist[0] > T::zero(); // false for NaN
-        if !positive || (CHECK_INPUT && !hoist[0].is_finite()) {
-            return Err(SwingError::HoistLength {
-                t: tf,
-                length: to_f64(hoist[0]),
-            });
-        }
-        Ok(Prepared {
-            u: Vector3::new(sin_theta * cos_psi, -sin_psi, -cos_theta * cos_psi),
-            e_theta: Vector3::new(cos_theta * cos_psi, T::zero(), sin_theta * cos_psi),
-            e_psi: Vector3::new(-sin_theta * sin_psi, -cos_psi, cos_theta * sin_psi),
-            sin_psi,
-            cos_psi,
-            hoist,
-        })
-    }
-
-    /// The equations of the module docs: `(θ̈, ψ̈, F_R, A)` for the tagline resultant `f` and
-    /// the jib head's acceleration.
-    #[inline]
-    fn dynamics(
-        &self,
-        q: &SwingState<T>,
-        pre: &Prepared<T>,
-        d_acc: &Vector3<T>,
-        resultant: &Vector3<T>,
-    ) -> (T, T, T, Vector3<T>) {
-        let (theta_dot, psi_dot) = (q[2], q[3]);
-        let [l, l_dot, l_dd] = pre.hoist;
-        let (sin_psi, cos_psi) = (pre.sin_psi, pre.cos_psi);
-        let m = self.payload.mass();
-        // a = (f + f_ext)/m − g z0 − D̈, with the constant part precomputed.
-        let a = resultant * self.inv_mass + (self.specific_force - d_acc);
-        let inv_l = T::one() / l;
-        let two = lit::<T>(2.0);
-        // 1/(l cos²ψ) needs ψ and l only: computed alongside the tagline forces, so no
-        // division waits for the resultant.
-        let inv_l_cos2 = inv_l / (cos_psi * cos_psi);
-        let mut theta_acc =
-            a.dot(&pre.e_theta) * inv_l_cos2 + two * sin_psi / cos_psi * theta_dot * psi_dot;
-        let mut psi_acc = a.dot(&pre.e_psi) * inv_l - sin_psi * cos_psi * theta_dot * theta_dot;
-        if !l_dot.is_zero() {
-            // Hoisting or lowering: −2 l̇/l θ̇ and −2 l̇/l ψ̇ (zero for a constant length).
-            let k = two * l_dot * inv_l;
-            theta_acc -= k * theta_dot;
-            psi_acc -= k * psi_dot;
-        }
-        let omega2 = cos_psi * cos_psi * theta_dot * theta_dot + psi_dot * psi_dot;
-        let hoist_tension = m * a.dot(&pre.u) + m * l * omega2 - m * l_dd;
-        (theta_acc, psi_acc, hoist_tension, a)
-    }
-
-    /// Everything but the tagline second derivatives (`lines[i].acceleration` is computed with
-    /// the payload acceleration taken as zero): what event functions need (`F_R`, `L̇_i`).
-    #[inline]
-    pub(crate) fn evaluate_core(
-        &self,
-        t: T,
-        q: &SwingState<T>,
-        tensions: &[T; 3],
-    ) -> Result<SwingOutput<T>, SwingError> {
-        let pre = self.prepare::<true>(t, q)?;
-        let crane = self.crane_kinematics(t);
-        let d = crane.jib_head;
-        let mut payload = pre.payload(&d, q);
-        let lines = taglines(&crane.exits, &payload).map_err(|source| SwingError::Kinematics {
-            t: to_f64(t),
-            source,
-        })?;
-        let tensions = tensions.map(|x| x.max(T::zero()));
-        // `(Q_i − P)·(T_i/L_i)`, the same expression as the RHS path, so both overflow alike
-        // (a tension beyond `L_i·f64::MAX` is an error in both).
-        let pull = |k: usize| {
-            (crane.exits[k].position - payload.position) * (tensions[k] / lines[k].length)
-        };
-        let resultant = pull(0) + pull(1) + pull(2);
-        let (theta_acc, psi_acc, hoist_tension, a) =
-            self.dynamics(q, &pre, &d.acceleration, &resultant);
-        payload.acceleration = a + d.acceleration - pre.u * (hoist_tension / self.payload.mass());
-        if !(theta_acc.is_finite() && psi_acc.is_finite() && hoist_tension.is_finite()) {
-            return Err(SwingError::NonFinite { t: to_f64(t) });
-        }
-        Ok(SwingOutput {
-            theta_acc,
-            psi_acc,
-            hoist_tension,
-            payload,
-            crane,
-            lines,
-            tensions,
-            resultant,
-            hoist: pre.hoist,
-        })
-    }
-}
-
-/// The rope basis and hoist state of one evaluation.
-#[derive(Debug, Clone, Copy)]
-struct Prepared<T: Scalar> {
-    u: Vector3<T>,
-    e_theta: Vector3<T>,
-    e_psi: Vector3<T>,
-    sin_psi: T,
-    cos_psi: T,
-    hoist: [T; 3],
-}
-
-impl<T: Scalar> Prepared<T> {
-    /// Payload position and velocity `P = D + l u`, `Ṗ = Ḋ + l̇ u + l (e_θ θ̇ + e_ψ ψ̇)`
-    /// (acceleration zero: it needs the forces).
-    #[inline]
-    fn payload(&self, d: &PointMotion<T>, q: &SwingState<T>) -> PointMotion<T> {
-        let [l, l_dot, _] = self.hoist;
-        PointMotion {
-            position: d.position + self.u * l,
-            velocity: d.velocity + self.u * l_dot + (self.e_theta * q[2] + self.e_psi * q[3]) * l,
-            acceleration: Vector3::zeros(),
-        }
+        let view = self.rig.view::<true>(&ship);
+        let (acc, applied, _) =
+            self.point
+                .lean_with::<HOIST, _>(t, q, &view, |_, hoist, lines| {
+                    tensions(&ship, hoist, lines)
+                })?;
+        Ok((acc, applied))
     }
 }
 

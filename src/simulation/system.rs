@@ -1,0 +1,252 @@
+//! The closed loop's one ODE system and its one event set, for every payload model and every
+//! mode.
+//!
+//! ```text
+//! state        y = [q (the payload model's Q components), T1, T2, T3]   winches  (D = Q + 3)
+//!              y = q                                                   ideal    (D = Q)
+//! each call    ship motion (memo) → crane view → tensions → the model's q̇ → winch lags
+//! tensions     winches: the winch states; ideal: the held command, or the law's output
+//! law          sampled: held on the interval; continuous: evaluated here, from the perfect
+//!              measurement at (t, y) (the tensions it reads: the winch states, or with ideal
+//!              actuators the held tensions of the last sample)
+//! Ṫ_i          sat((c_i − T_i)/τ) toward the command c (held, or the law's output)
+//! ```
+//!
+//! The events ([`SwingEvent`]) read the payload model's `F_R` and `L̇_i` at `(t, y)`: through
+//! its full output path in the sampled loop with winches (`PayloadModel::forces`), and through
+//! the right-hand side's own path (`PayloadModel::derivative_with`) in the other modes, where the
+//! tensions applied are decided inside the right-hand side. The last `(t, y)` is cached: the
+//! driver asks for each event's value at the same point.
+
+use core::cell::Cell;
+
+use nalgebra::SVector;
+
+use super::events::SwingEvent;
+use super::report::StopReason;
+use crate::control::{Measurement, TensionLaw};
+use crate::crane::CraneRig;
+use crate::ode::{Action, Direction, EventSet, OdeSystem};
+use crate::scalar::Scalar;
+use crate::ship::{Memo, ShipMotionSource};
+use crate::swing::{LawForces, PayloadModel, SwingError, WinchParams};
+use crate::tagline::applied_tensions;
+
+/// The loop's right-hand side: payload model `M` with `Q` components, on the crane `rig` on
+/// the ship `ship`, with winches (`OdeSystem<T, Q + 3>`) or ideal actuators (`OdeSystem<T, Q>`).
+pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize> {
+    pub(super) ship: &'a Memo<S, T>,
+    pub(super) rig: &'a CraneRig<T>,
+    pub(super) model: &'a M,
+    /// `Some`: the law evaluated continuously; `None`: `held` applied.
+    pub(super) law: Option<&'a L>,
+    /// The command held on the interval (law sampled), or the tensions a continuous law reads
+    /// with ideal actuators.
+    pub(super) held: [T; 3],
+    pub(super) winch: WinchParams<T>,
+}
+
+/// One evaluation with the law inside: the model's forces and the law's command.
+#[derive(Clone, Copy)]
+pub(super) struct Eval<T: Scalar> {
+    pub(super) forces: LawForces<T>,
+    pub(super) command: [T; 3],
+}
+
+impl<T, S, M, L, const Q: usize> LoopSystem<'_, T, S, M, L, Q>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+    L: TensionLaw<T> + ?Sized,
+{
+    /// The evaluation at `(t, y)` on the right-hand side's path with the line rates (the law,
+    /// when there is one, decides the tensions); `HOIST = false` leaves `F_R` zero.
+    #[inline(always)]
+    pub(super) fn eval<const HOIST: bool, const D: usize>(
+        &self,
+        t: T,
+        y: &SVector<T, D>,
+        dq: &mut SVector<T, Q>,
+    ) -> Result<Eval<T>, SwingError> {
+        let q = y.fixed_rows::<Q>(0).into_owned();
+        let actual = (D == Q + 3).then(|| [y[Q], y[Q + 1], y[Q + 2]]);
+        let ship = self.ship.ship_motion(t);
+        let view = self.rig.view::<true>(&ship);
+        let mut command = self.held;
+        let forces = self.model.derivative_with::<HOIST, _>(
+            t,
+            &q,
+            &view,
+            |rope, hoist, lines| {
+                if let Some(law) = self.law {
+                    let m = Measurement {
+                        t,
+                        swing: *rope,
+                        ship,
+                        hoist: *hoist,
+                        lines: *lines,
+                        tensions: actual.unwrap_or(self.held),
+                    };
+                    command =
+                        applied_tensions(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));
+                }
+                actual.unwrap_or(command)
+            },
+            dq,
+        )?;
+        Ok(Eval { forces, command })
+    }
+}
+
+impl<T, S, M, L, const Q: usize, const D: usize> OdeSystem<T, D> for LoopSystem<'_, T, S, M, L, Q>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+    L: TensionLaw<T> + ?Sized,
+{
+    type Error = SwingError;
+    #[inline]
+    fn rhs(&self, t: T, y: &SVector<T, D>, dydt: &mut SVector<T, D>) -> Result<(), SwingError> {
+        let winched = D == Q + 3;
+        let mut dq = SVector::<T, Q>::zeros();
+        let command = if self.law.is_none() {
+            // Held tensions: the model's plain path (no line rates needed).
+            let ship = self.ship.ship_motion(t);
+            let view = self.rig.view::<false>(&ship);
+            let q = y.fixed_rows::<Q>(0).into_owned();
+            let tensions = if winched {
+                [y[Q], y[Q + 1], y[Q + 2]]
+            } else {
+                self.held
+            };
+            self.model.derivative(t, &q, &view, &tensions, &mut dq)?;
+            self.held
+        } else {
+            self.eval::<false, D>(t, y, &mut dq)?.command
+        };
+        dydt.fixed_rows_mut::<Q>(0).copy_from(&dq);
+        if winched {
+            for i in 0..3 {
+                dydt[Q + i] = self.winch.tension_rate(command[i], y[Q + i]);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The events of [`SwingEvent`] on the loop's system, with the last `(t, y, F_R, L̇)` cached.
+pub(super) struct LoopEvents<'a, 'b, T: Scalar, S, M, L: ?Sized, const Q: usize, const D: usize> {
+    pub(super) sys: &'b LoopSystem<'a, T, S, M, L, Q>,
+    pub(super) slack: T,
+    pub(super) min_cos_psi: T,
+    pub(super) speed: T,
+    cache: Cell<Option<(T, SVector<T, D>, T, [T; 3])>>,
+}
+
+impl<'a, 'b, T, S, M, L, const Q: usize, const D: usize> LoopEvents<'a, 'b, T, S, M, L, Q, D>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+    L: TensionLaw<T> + ?Sized,
+{
+    /// The events on `sys` with the thresholds `F_R,min`, `c_min` and the winch speed limit.
+    pub(super) fn new(
+        sys: &'b LoopSystem<'a, T, S, M, L, Q>,
+        slack: T,
+        min_cos_psi: T,
+        speed: T,
+    ) -> Self {
+        Self {
+            sys,
+            slack,
+            min_cos_psi,
+            speed,
+            cache: Cell::new(None),
+        }
+    }
+
+    /// `(F_R, L̇)` at `(t, y)`, `None` where the model cannot be evaluated.
+    // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
+    #[allow(clippy::float_cmp)]
+    fn forces(&self, t: T, y: &SVector<T, D>) -> Option<(T, [T; 3])> {
+        if let Some((tc, yc, f, r)) = self.cache.get()
+            && tc == t
+            && yc == *y
+        {
+            return Some((f, r));
+        }
+        let (f, r) = if self.sys.law.is_none() && D == Q + 3 {
+            // Sampled with winches: the tensions are the state; the model's full path.
+            let q = y.fixed_rows::<Q>(0).into_owned();
+            let tensions = [y[Q], y[Q + 1], y[Q + 2]];
+            let crane = self.sys.rig.kinematics(&self.sys.ship.ship_motion(t));
+            self.sys.model.forces(t, &q, &crane, &tensions).ok()?
+        } else {
+            let mut dq = SVector::<T, Q>::zeros();
+            let e = self.sys.eval::<true, D>(t, y, &mut dq).ok()?;
+            (e.forces.hoist_tension, e.forces.rates)
+        };
+        self.cache.set(Some((t, *y, f, r)));
+        Some((f, r))
+    }
+
+    /// The value of `event` at `(t, y)`; NaN where the model cannot be evaluated (the driver
+    /// reports `EventNotFinite` with the time).
+    fn value_of(&self, event: SwingEvent, t: T, y: &SVector<T, D>) -> T {
+        if event == SwingEvent::Singular {
+            let q = y.fixed_rows::<Q>(0).into_owned();
+            return self.sys.model.singular_margin(&q, self.min_cos_psi);
+        }
+        match self.forces(t, y) {
+            Some((hoist_tension, rates)) => match event {
+                SwingEvent::SpeedLimit { line } => self.speed - rates[line.min(2)].abs(),
+                _ => hoist_tension - self.slack,
+            },
+            None => T::zero() / T::zero(),
+        }
+    }
+
+    /// The ending event that already holds at `(t, y)` (its value at or below zero), if any.
+    pub(super) fn holding_stop(&self, t: T, y: &SVector<T, D>) -> Option<StopReason<T>> {
+        // `!(g > 0)`: NaN (a model that cannot be evaluated) is reported by the integrator.
+        let holds = |e| {
+            let g = self.value_of(e, t, y);
+            g.is_finite() && g <= T::zero()
+        };
+        if holds(SwingEvent::SlackRope) {
+            Some(StopReason::SlackRope { t })
+        } else if holds(SwingEvent::Singular) {
+            Some(StopReason::Singular { t })
+        } else {
+            None
+        }
+    }
+}
+
+impl<T, S, M, L, const Q: usize, const D: usize> EventSet<T, D, { SwingEvent::COUNT }>
+    for LoopEvents<'_, '_, T, S, M, L, Q, D>
+where
+    T: Scalar,
+    S: ShipMotionSource<T>,
+    M: PayloadModel<T, Q>,
+    L: TensionLaw<T> + ?Sized,
+{
+    fn value(&self, index: usize, t: T, y: &SVector<T, D>) -> T {
+        match SwingEvent::from_index(index) {
+            Some(e) => self.value_of(e, t, y),
+            None => T::zero() / T::zero(),
+        }
+    }
+    fn direction(&self, _index: usize) -> Direction {
+        Direction::Falling
+    }
+    fn action(&self, index: usize) -> Action {
+        match SwingEvent::from_index(index) {
+            Some(e) if !e.stops() => Action::Continue,
+            _ => Action::Stop,
+        }
+    }
+}

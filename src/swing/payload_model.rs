@@ -1,0 +1,249 @@
+//! The seam between the closed loop and the payload: [`PayloadModel`] owns what is specific to
+//! the payload — its state (dimension `Q` and layout), its right-hand side given the crane's
+//! points and the tagline tensions, its events, its outputs and its statics — so that the loop
+//! ([`crate::simulation::Plant`]) is written once for every payload model.
+//!
+//! ```text
+//! the loop gives          ship motion → crane view  (D, Ḋ, D̈; Q_i − D; d(Q_i − D)/dt)
+//!                         tensions T_i (winch states, held commands, or a law's output)
+//! the model answers       q̇ = f(t, q, view, T)                    derivative / derivative_with
+//!                         F_R, L̇_i (slack and speed events)       forces
+//!                         singular-coordinate margin              singular_margin
+//!                         the outputs (pose, lines, F_R, angles)  output
+//!                         the statics margin                      statics_margin
+//! ```
+//!
+//! The outputs are general: the payload's position and velocity, the hoist rope's angles
+//! `[θ, ψ, θ̇, ψ̇]` (the definitions of [`crate::swing`], whatever the payload's own state is),
+//! the hoist state and tension, and every tagline's length, direction, rate and tension
+//! ([`SwingOutput`]). A law, the sensors and the estimator see only these.
+//!
+//! The point mass ([`PointMass`], `Q = 4`) is the first implementation; a test model in
+//! `tests/closed_loop/seam.rs` (a pendulum confined to the jib plane, `Q = 2`) runs through the
+//! same loop without any change to it.
+
+use nalgebra::SVector;
+
+use crate::crane::{CraneKinematics, CraneView};
+use crate::scalar::Scalar;
+use crate::statics::{margin_while_swinging, TensionBounds};
+use crate::tagline::LineState;
+use crate::validate::{check, ParamError};
+
+use super::point_mass::PointMass;
+use super::{SwingError, SwingOutput, SwingState};
+
+/// What a right-hand side with the tensions decided inside it returns besides the derivative.
+///
+/// # Example
+/// ```
+/// let f = ttas::swing::LawForces { applied: [1.0_f64; 3], hoist_tension: 0.0, rates: [0.0; 3] };
+/// assert_eq!(f.applied[0], 1.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawForces<T: Scalar> {
+    /// Tensions applied \[N\] (the closure's output, negative or non-finite entries as zero).
+    pub applied: [T; 3],
+    /// Hoist tension `F_R` \[N\] (zero unless asked for).
+    pub hoist_tension: T,
+    /// Tagline length rates `L̇_i` \[m/s\].
+    pub rates: [T; 3],
+}
+
+/// A payload model behind the closed loop's seam (see the [module docs](self)). State
+/// dimension `Q`; the loop appends the three winch tensions after it when it models winches.
+///
+/// Implementations must not allocate, and must return finite values or a [`SwingError`].
+///
+/// # Example
+/// ```
+/// use ttas::crane::{Crane, CraneRig};
+/// use ttas::payload::Payload;
+/// use ttas::ship::ShipMotion;
+/// use ttas::swing::{HoistProfile, PayloadModel, PointMass, SwingState};
+/// let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2)?);
+/// let rig = CraneRig::new(Crane::<f64>::paper());
+/// let ship = ShipMotion::at_rest();
+/// let q = SwingState::new(0.1, 0.0, 0.0, 0.0);
+/// let mut dq = SwingState::zeros();
+/// pm.derivative(0.0, &q, &rig.view::<false>(&ship), &[0.0; 3], &mut dq)?;
+/// assert!(dq[2] < 0.0); // the pendulum swings back
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
+    /// A short name for messages.
+    fn name(&self) -> &'static str;
+
+    /// Checks an initial state.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `initial_state` for a state the model cannot start from.
+    fn check_state(&self, y: &SVector<T, Q>) -> Result<(), ParamError>;
+
+    /// The hoist rope's angles and rates `[θ, ψ, θ̇, ψ̇]` in state `y`.
+    fn rope_angles(&self, y: &SVector<T, Q>) -> SwingState<T>;
+
+    /// The hoist state `[l, l̇, l̈]` at `t` (the length a law's at-rest probe uses).
+    fn hoist(&self, t: T) -> [T; 3];
+
+    /// The derivative `dy` at `(t, y)` for the crane `view` and the tagline tensions applied
+    /// \[N\] (non-negative).
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    fn derivative(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        view: &CraneView<T>,
+        tensions: &[T; 3],
+        dy: &mut SVector<T, Q>,
+    ) -> Result<(), SwingError>;
+
+    /// The derivative with the tensions a function of the state's line kinematics:
+    /// `tensions(rope, hoist, lines)` gets the rope angles, the hoist state and the taglines
+    /// (`L̈_i` zero) and returns the tensions. `view` carries the exit rates; `HOIST` asks for
+    /// `F_R` (the events) as well.
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    fn derivative_with<const HOIST: bool, F>(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        view: &CraneView<T>,
+        tensions: F,
+        dy: &mut SVector<T, Q>,
+    ) -> Result<LawForces<T>, SwingError>
+    where
+        F: FnOnce(&SwingState<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3];
+
+    /// `(F_R, [L̇_1, L̇_2, L̇_3])` at `(t, y)` for the crane's kinematics and the tensions: what
+    /// the slack-rope and speed-limit events watch.
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    fn forces(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        crane: &CraneKinematics<T>,
+        tensions: &[T; 3],
+    ) -> Result<(T, [T; 3]), SwingError>;
+
+    /// How far state `y` is from the model's singular coordinates, against `threshold` (the
+    /// loop's event: it stops where this falls through zero).
+    fn singular_margin(&self, y: &SVector<T, Q>, threshold: T) -> T;
+
+    /// Every output at `(t, y)` (see [`SwingOutput`]).
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    fn output(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        crane: &CraneKinematics<T>,
+        tensions: &[T; 3],
+    ) -> Result<SwingOutput<T>, SwingError>;
+
+    /// The largest margin to the statics feasibility interval at the output `out` \[N\]
+    /// (negative: not statically holdable within `bounds`), `None` where degenerate.
+    fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T>;
+}
+
+impl<T: Scalar> PayloadModel<T, 4> for PointMass<T> {
+    fn name(&self) -> &'static str {
+        "point mass"
+    }
+
+    fn check_state(&self, y: &SwingState<T>) -> Result<(), ParamError> {
+        for x in y.iter() {
+            check::finite("initial_state", *x)?;
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn rope_angles(&self, y: &SwingState<T>) -> SwingState<T> {
+        *y
+    }
+
+    fn hoist(&self, t: T) -> [T; 3] {
+        self.hoist().at(t)
+    }
+
+    #[inline(always)]
+    fn derivative(
+        &self,
+        t: T,
+        y: &SwingState<T>,
+        view: &CraneView<T>,
+        tensions: &[T; 3],
+        dy: &mut SwingState<T>,
+    ) -> Result<(), SwingError> {
+        let [theta_acc, psi_acc, _] = self.lean::<false>(t, y, view, tensions)?;
+        *dy = SwingState::new(y[2], y[3], theta_acc, psi_acc);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn derivative_with<const HOIST: bool, F>(
+        &self,
+        t: T,
+        y: &SwingState<T>,
+        view: &CraneView<T>,
+        tensions: F,
+        dy: &mut SwingState<T>,
+    ) -> Result<LawForces<T>, SwingError>
+    where
+        F: FnOnce(&SwingState<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3],
+    {
+        let ([theta_acc, psi_acc, hoist_tension], applied, rates) =
+            self.lean_with::<HOIST, F>(t, y, view, tensions)?;
+        *dy = SwingState::new(y[2], y[3], theta_acc, psi_acc);
+        Ok(LawForces {
+            applied,
+            hoist_tension,
+            rates,
+        })
+    }
+
+    #[inline]
+    fn forces(
+        &self,
+        t: T,
+        y: &SwingState<T>,
+        crane: &CraneKinematics<T>,
+        tensions: &[T; 3],
+    ) -> Result<(T, [T; 3]), SwingError> {
+        let out = self.evaluate_core(t, y, crane, tensions)?;
+        Ok((out.hoist_tension, out.lines.map(|l| l.rate)))
+    }
+
+    #[inline]
+    fn singular_margin(&self, y: &SwingState<T>, threshold: T) -> T {
+        y[1].cos().abs() - threshold
+    }
+
+    fn output(
+        &self,
+        t: T,
+        y: &SwingState<T>,
+        crane: &CraneKinematics<T>,
+        tensions: &[T; 3],
+    ) -> Result<SwingOutput<T>, SwingError> {
+        self.evaluate(t, y, crane, tensions)
+    }
+
+    fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T> {
+        margin_while_swinging(
+            &out.crane.jib_head,
+            &out.payload,
+            &out.lines.map(|l| l.direction),
+            out.hoist,
+            self.payload(),
+            bounds,
+        )
+    }
+}
