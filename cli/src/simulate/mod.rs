@@ -48,8 +48,8 @@ use ttas::simulation::{simulate, Sample, SimReport, StopReason};
 use crate::csv_out::{num, CsvOut};
 use crate::error::CliError;
 
-/// The exact header of the trajectory CSV.
-const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3";
+/// The exact header of the trajectory CSV (one [`csv_row`] per sample).
+pub const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3";
 
 /// At most this many events are echoed to stderr (all are in the events file).
 const STDERR_EVENTS: usize = 40;
@@ -280,8 +280,9 @@ fn time_text(ts: f64, t: f64) -> String {
     }
 }
 
-/// The CSV record of one sample (`ts` the controller period).
-fn row(s: &Sample<f64>, ts: f64) -> [String; 18] {
+/// The CSV record of one sample of any payload model (`ts` the controller period): the
+/// trajectory file's row, in the order of [`HEADER`].
+pub fn csv_row(s: &Sample<f64>, ts: f64) -> [String; 18] {
     let q = &s.swing;
     let p = &s.payload;
     let mut r = [
@@ -383,7 +384,7 @@ fn run_scenario(
         log.sample(s, &limits);
         let written = index.is_multiple_of(every);
         if written && write_err.is_none() {
-            match w.record(row(s, ts)) {
+            match w.record(csv_row(s, ts)) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
@@ -396,7 +397,7 @@ fn run_scenario(
     // The final sample (end of run or event) is always written.
     if let Some((s, false)) = last {
         if write_err.is_none() {
-            match w.record(row(&s, ts)) {
+            match w.record(csv_row(&s, ts)) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
