@@ -3,8 +3,10 @@
  *
  * Conventions, for every function (details at each function and in docs/embedding.md):
  * - Errors: every function returns a TtasStatus; on anything but TTAS_OK the calling thread's
- *   last-error message is set (ttas_last_error_message) and outputs are unspecified. No Rust
- *   panic crosses the boundary (TTAS_ERR_PANIC would be a defect).
+ *   last-error message is set (ttas_last_error_message) and outputs are unspecified; TTAS_OK
+ *   clears it. No Rust panic crosses the boundary (TTAS_ERR_PANIC would be a defect).
+ * - Enumerations are int32_t fields with #define values (TTAS_SHIP_*, TTAS_LAW_*): any other
+ *   value is refused with TTAS_ERR_INVALID.
  * - Ownership: a handle from ttas_*_new belongs to the caller until the matching ttas_*_free
  *   (which accepts NULL). Input pointers are borrowed for the call only (the plant copies
  *   recorded motion and RAO text); output pointers must be valid for writing.
@@ -20,6 +22,24 @@
 #include <stddef.h>
 #include <stdint.h>
 
+// [`TtasShipParams::kind`]: a level ship at rest.
+#define TTAS_SHIP_STILL 0
+
+// [`TtasShipParams::kind`]: the paper's regular excitation, Condition `condition` (1, 2 or 3).
+#define TTAS_SHIP_SINE 1
+
+// [`TtasShipParams::kind`]: a JONSWAP sea through the vessel's RAO table (the bundled sample
+// barge unless `rao_csv` is given).
+#define TTAS_SHIP_JONSWAP 2
+
+// [`TtasShipParams::kind`]: recorded motion from arrays (`record_times`, `record_values`).
+#define TTAS_SHIP_RECORDED 3
+
+// [`TtasShipParams::kind`]: the motion the caller sets before each step
+// ([`ttas_plant_set_ship_motion`]), held over the step with constant acceleration
+// ([`ttas::ship::HeldMotion`]).
+#define TTAS_SHIP_INPUT 4
+
 // Bit flags of [`TtasPlantOutput::flags`].
 #define TTAS_FLAG_SLACK_ROPE 1
 
@@ -28,6 +48,38 @@
 
 // Tagline 1's length rate exceeds the winch speed limit now (line 2: `<< 1`, line 3: `<< 2`).
 #define TTAS_FLAG_SPEED_LINE1 4
+
+// The statics margin is undefined at this state (a degenerate geometry: a tagline of zero
+// length, the payload at the jib head); [`TtasPlantOutput::margin`] is then 0.
+#define TTAS_FLAG_NO_MARGIN 32
+
+// Relative tolerance of the time comparisons of the C ABI and the FMUs: two times (or a step
+// and a whole number of sample periods) agree when they differ by at most
+// `TIME_RTOL · max(|a|, |b|, step)`, and never by more than a quarter `step`.
+//
+// Why this size: a master's communication points carry the rounding of `start + k·h`
+// (an ulp of `t`, 1.2e-10 s at `t = 1e6` s) or of `t += h` accumulated over `N` steps (at most
+// `N/2` ulp of `t`, a relative `N·1.1e-16`). `1e-9` relative covers the accumulation over
+// 9·10⁶ steps (50 h at 50 Hz) and stays far below a step at any time a step can be resolved
+// in `f64`; the quarter-step cap keeps two grid points from ever agreeing.
+#define TIME_RTOL 1e-9
+
+// [`TtasControllerParams::law`]: no tagline tension.
+#define TTAS_LAW_NONE 0
+
+// [`TtasControllerParams::law`]: constant `pretension` on every line.
+#define TTAS_LAW_PRETENSION 1
+
+// [`TtasControllerParams::law`]: per-line damper, `pretension + damping·L̇_i`, clamped to the
+// bounds.
+#define TTAS_LAW_LINE_DAMPER 2
+
+// [`TtasControllerParams::law`]: the paper's principle, resultant `−damping·(swing
+// velocity)`, allocated.
+#define TTAS_LAW_AIR_DAMPING 3
+
+// [`TtasControllerParams::law`]: tracking of the jib head (PID + lead), allocated.
+#define TTAS_LAW_TRACKING 4
 
 // Status of every call.
 typedef enum TtasStatus {
@@ -47,43 +99,21 @@ typedef enum TtasStatus {
   TTAS_ERR_BUFFER = 6,
 } TtasStatus;
 
-// Which ship motion drives the plant ([`TtasShipParams::kind`]).
-typedef enum TtasShipKind {
-  // A level ship at rest.
-  TTAS_SHIP_STILL = 0,
-  // The paper's regular excitation, Condition `condition` (1, 2 or 3).
-  TTAS_SHIP_SINE = 1,
-  // A JONSWAP sea through the vessel's RAO table (the bundled sample barge unless
-  // `rao_csv` is given).
-  TTAS_SHIP_JONSWAP = 2,
-  // Recorded motion from arrays (`record_times`, `record_values`).
-  TTAS_SHIP_RECORDED = 3,
-} TtasShipKind;
-
-// Which tension law ([`TtasControllerParams::law`]).
-typedef enum TtasLaw {
-  // No tagline tension.
-  TTAS_LAW_NONE = 0,
-  // Constant `pretension` on every line.
-  TTAS_LAW_PRETENSION = 1,
-  // Per-line damper: `pretension + damping·L̇_i`, clamped to the bounds.
-  TTAS_LAW_LINE_DAMPER = 2,
-  // The paper's principle: resultant `−damping·(swing velocity)`, allocated.
-  TTAS_LAW_AIR_DAMPING = 3,
-  // Tracking of the jib head (PID + lead), allocated.
-  TTAS_LAW_TRACKING = 4,
-} TtasLaw;
-
 // The tension law behind a `TtasController*` handle.
 typedef struct TtasController TtasController;
+
+// The swing meter behind a `TtasMeter*` handle: the crate's [`SwingMeter`] with a sample
+// count.
+typedef struct TtasMeter TtasMeter;
 
 // The plant behind a `TtasPlant*` handle.
 typedef struct TtasPlant TtasPlant;
 
 // The ship motion.
 typedef struct TtasShipParams {
-  // The kind of motion.
-  enum TtasShipKind kind;
+  // The kind of motion: `TTAS_SHIP_STILL`, `TTAS_SHIP_SINE`, `TTAS_SHIP_JONSWAP`,
+  // `TTAS_SHIP_RECORDED` or `TTAS_SHIP_INPUT` (any other value: `TTAS_ERR_INVALID`).
+  int32_t kind;
   // `TTAS_SHIP_SINE`: the paper's condition, 1–3.
   uint32_t condition;
   // `TTAS_SHIP_JONSWAP`: significant wave height Hs \[m\].
@@ -174,7 +204,10 @@ typedef struct TtasPlantOutput {
   double line_direction[3][3];
   // Actual (winch) tensions T_i \[N\].
   double tension[3];
-  // Commanded tensions held now \[N\].
+  // The commanded tensions \[N\] held over the step that ended at `t` (the command of the
+  // last [`ttas_plant_step`]; zeros before the first). The CLI's `C1–C3` columns hold the
+  // command for the interval *starting* at their row: after the step to `t_k+1` this field
+  // equals `C1–C3` of the row `t_k`.
   double command[3];
   // Ship angles `[θ1x, θ1y, θ1z]` \[rad\].
   double ship_angle[3];
@@ -188,7 +221,9 @@ typedef struct TtasPlantOutput {
   double ship_velocity[3];
   // Its acceleration \[m/s²\].
   double ship_acceleration[3];
-  // Margin to the statics feasibility interval \[N\] (NaN where the geometry is degenerate).
+  // Largest margin to the statics feasibility interval \[N\] (negative: not statically
+  // holdable within the bounds). Always finite: where the geometry is degenerate it is 0 and
+  // `flags` has `TTAS_FLAG_NO_MARGIN`.
   double margin;
   // `TTAS_FLAG_*` bits.
   uint32_t flags;
@@ -228,10 +263,41 @@ typedef struct TtasMeasurement {
   double tension[3];
 } TtasMeasurement;
 
+// The ship's motion at one instant, in the crate's `ShipMotion` layout: the rotations about
+// the ship's x, y, z axes with their rates and accelerations, and the translation of the ship
+// origin (inertial) with its velocity and acceleration.
+typedef struct TtasShipMotion {
+  // `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]).
+  double angle[3];
+  // Their rates \[rad/s\].
+  double angle_rate[3];
+  // Their accelerations \[rad/s²\].
+  double angle_acc[3];
+  // Ship origin translation \[m\].
+  double position[3];
+  // Its velocity \[m/s\].
+  double velocity[3];
+  // Its acceleration \[m/s²\].
+  double acceleration[3];
+} TtasShipMotion;
+
+// The paper's swing measures of a run (see [`ttas_meter_summary`]).
+typedef struct TtasSwingSummary {
+  // Mean |θ| over its local extrema \[rad\] (`max |θ|` when it has none).
+  double theta_amplitude;
+  // Mean |ψ| over its local extrema \[rad\] (`max |ψ|` when it has none).
+  double psi_amplitude;
+  // Larger of the x and y ranges of the payload relative to the jib head \[m\].
+  double extent;
+  // Number of samples measured.
+  uint64_t samples;
+} TtasSwingSummary;
+
 // A tension law's parameters. Fill with [`ttas_controller_params_default`].
 typedef struct TtasControllerParams {
-  // The law.
-  enum TtasLaw law;
+  // The law: `TTAS_LAW_NONE`, `TTAS_LAW_PRETENSION`, `TTAS_LAW_LINE_DAMPER`,
+  // `TTAS_LAW_AIR_DAMPING` or `TTAS_LAW_TRACKING` (any other value: `TTAS_ERR_INVALID`).
+  int32_t law;
   // Preferred / constant tagline tension \[N\].
   double pretension;
   // Damping \[N·s/m\] (line damper: per line; air damping: of the resultant).
@@ -288,9 +354,9 @@ typedef struct TtasStaticsInput {
 typedef struct TtasStaticsResult {
   // 1 when a hoist tension interval satisfies every bound.
   uint32_t feasible;
-  // Smallest feasible hoist tension \[N\] (NaN when infeasible).
+  // Smallest feasible hoist tension \[N\] (0 when infeasible: `feasible` is 0).
   double hoist_lo;
-  // Largest feasible hoist tension \[N\] (NaN when infeasible).
+  // Largest feasible hoist tension \[N\] (0 when infeasible: `feasible` is 0).
   double hoist_hi;
   // Allocated tagline tensions \[N\].
   double tensions[3];
@@ -313,7 +379,8 @@ extern "C" {
 //
 // Ownership: `buf` is the caller's. Thread safety: reads this thread's message only.
 // Returns `TTAS_ERR_BUFFER` (and copies a truncated, NUL-terminated message) when `len` is too
-// small; an empty message when no call has failed on this thread.
+// small. The message describes the thread's last call that returns a status (other than this
+// one): empty when that call succeeded (a success clears it).
 //
 // # Example
 // ```
@@ -416,6 +483,54 @@ enum TtasStatus ttas_plant_measurement(const struct TtasPlant *plant, struct Tta
 // `plant` a live handle; `initial` NULL or 4 readable doubles.
 enum TtasStatus ttas_plant_reset(struct TtasPlant *plant, const double *initial);
 
+// Sets the ship motion of a plant created with `ship.kind = TTAS_SHIP_INPUT`: `*motion` is the
+// sample at the plant's current time, held over the following steps by constant-acceleration
+// extrapolation (`angle(t) = angle + angle_rate·τ + ½·angle_acc·τ²`, likewise the
+// translation, `τ` the time since this call) until the next call. Call it before each
+// [`ttas_plant_step`] with the motion at the step's start (a co-simulation's ship input).
+// Until the next step, [`ttas_plant_output`] and [`ttas_plant_measurement`] keep the state
+// computed with the previous sample, except their ship motion (the new sample); the step
+// integrates with the new one. At `t = 0`, [`ttas_plant_reset`] after this call makes the
+// initial outputs use it too. Does not allocate.
+//
+// `TTAS_ERR_INVALID` for another ship kind, a non-finite value or `θ1x`, `θ1y` outside
+// \[−π/2, π/2\].
+//
+// # Safety
+// `plant` a live handle; `motion` valid.
+enum TtasStatus ttas_plant_set_ship_motion(struct TtasPlant *plant,
+                                           const struct TtasShipMotion *motion);
+
+// Creates a swing meter: the paper's three measures (θ and ψ amplitudes, the mean of |θ|
+// and |ψ| over their local extrema, and the trajectory extent, the larger range of the
+// payload's x and y relative to the jib head) of the samples given to [`ttas_meter_push`],
+// computed by the crate's `ttas::metrics::SwingMeter`. Push the samples of the window to
+// measure (the paper measures from a time on, after the transient). `*out` receives the
+// handle (the caller's: release it with [`ttas_meter_free`]). Allocates the handle.
+//
+// # Safety
+// `out` valid.
+enum TtasStatus ttas_meter_new(struct TtasMeter **out);
+
+// Releases a meter (NULL: nothing happens).
+//
+// # Safety
+// `meter` NULL or a handle from [`ttas_meter_new`] not yet freed.
+void ttas_meter_free(struct TtasMeter *meter);
+
+// Adds the plant outputs `*o` (one sample, in time order) to the meter. Does not allocate.
+//
+// # Safety
+// `meter` a live handle; `o` valid.
+enum TtasStatus ttas_meter_push(struct TtasMeter *meter, const struct TtasPlantOutput *o);
+
+// The measures of the samples pushed so far into `*out`; `TTAS_ERR_INVALID` before the first
+// finite sample. Does not allocate (but an error message does).
+//
+// # Safety
+// `meter` a live handle; `out` valid.
+enum TtasStatus ttas_meter_summary(const struct TtasMeter *meter, struct TtasSwingSummary *out);
+
 // Fills `*out` with the defaults: the air-damping law (the paper's principle) with damping
 // 60 N·s/m, pretension 20 N, hoist guard 0.3, bounds \[5, 150\] N, the paper's payload (25 kg,
 // 9.8 m/s²), tracking gains NaN (defaults for τ = 0.1 s), sample period 0.02 s.
@@ -439,7 +554,11 @@ enum TtasStatus ttas_controller_new(const struct TtasControllerParams *params,
 void ttas_controller_free(struct TtasController *controller);
 
 // The law's commanded tensions \[N\] for the measurement `*m` into `command[3]`. Call once
-// per controller sample (laws keep state between samples). Does not allocate.
+// per controller sample (laws keep state between samples): after the first call since
+// [`ttas_controller_new`] or [`ttas_controller_reset`], `m->t` must be one
+// `params.sample_period` after the previous call's (to the rounding of times,
+// `TIME_RTOL` = 1e-9 relative); a plant sampled at another period is refused with
+// `TTAS_ERR_INVALID` and a message naming both periods. Does not allocate.
 //
 // # Safety
 // `controller` a live handle; `m` valid; `command` 3 writable doubles.

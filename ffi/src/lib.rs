@@ -6,8 +6,13 @@
 //! # Conventions (every function)
 //! - **Status codes.** Every function returns a [`TtasStatus`]; on anything but
 //!   [`TtasStatus::TTAS_OK`] the calling thread's last-error message is set
-//!   ([`ttas_last_error_message`]); outputs are then left unspecified. No Rust panic crosses
-//!   the boundary: a panic is caught and reported as [`TtasStatus::TTAS_ERR_PANIC`].
+//!   ([`ttas_last_error_message`]); outputs are then left unspecified; `TTAS_OK` clears the
+//!   message. No Rust panic crosses the boundary: a panic is caught and reported as
+//!   [`TtasStatus::TTAS_ERR_PANIC`].
+//! - **Enumerations** cross the boundary as `int32_t` fields with `#define`d values
+//!   (`TTAS_SHIP_*`, `TTAS_LAW_*`): C may store any integer there, and a value outside the
+//!   list is refused with `TTAS_ERR_INVALID` (a Rust `enum` field would make it undefined
+//!   behaviour).
 //! - **Ownership.** `ttas_*_new` returns a handle the caller owns and must release with the
 //!   matching `ttas_*_free` (which accepts NULL). Input pointers are borrowed for the call only
 //!   (the plant copies recorded motion and RAO text); output pointers must point to writable
@@ -31,8 +36,9 @@ use ttas::control::{
 };
 use ttas::crane::Crane;
 use ttas::frames::PointMotion;
+use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
-use ttas::ship::{AnyShip, RecordedMotion, ShipMotion, SineExcitation, VesselMotion};
+use ttas::ship::{AnyShip, HeldMotion, RecordedMotion, ShipMotion, SineExcitation, VesselMotion};
 use ttas::simulation::{Advance, Integrator, Plant, SimConfig, StopReason};
 use ttas::statics::{allocate, LineGeometry, Preference, StaticsProblem, TensionBounds};
 use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
@@ -107,10 +113,19 @@ fn set_last_error(message: &str) {
     });
 }
 
-/// Runs `f`, converting an error or a panic into a status code and the last-error message.
+/// Clears the calling thread's last-error message (keeps its buffer: no allocation).
+fn clear_last_error() {
+    LAST_ERROR.with(|e| e.borrow_mut().clear());
+}
+
+/// Runs `f`, converting an error or a panic into a status code and the last-error message; a
+/// success clears the message, so that it always describes the thread's last call.
 fn guard<F: FnOnce() -> Result<(), FfiError>>(f: F) -> TtasStatus {
     match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(Ok(())) => TtasStatus::TTAS_OK,
+        Ok(Ok(())) => {
+            clear_last_error();
+            TtasStatus::TTAS_OK
+        }
         Ok(Err(e)) => {
             set_last_error(&e.message);
             e.status
@@ -145,7 +160,8 @@ fn deref_mut<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, FfiError> {
 ///
 /// Ownership: `buf` is the caller's. Thread safety: reads this thread's message only.
 /// Returns `TTAS_ERR_BUFFER` (and copies a truncated, NUL-terminated message) when `len` is too
-/// small; an empty message when no call has failed on this thread.
+/// small. The message describes the thread's last call that returns a status (other than this
+/// one): empty when that call succeeded (a success clears it).
 ///
 /// # Example
 /// ```
@@ -210,28 +226,31 @@ pub extern "C" fn ttas_version() -> *const c_char {
 // ---------------------------------------------------------------------------------------------
 // Ship motion and plant parameters
 
-/// Which ship motion drives the plant ([`TtasShipParams::kind`]).
-#[repr(C)]
-#[allow(non_camel_case_types)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TtasShipKind {
-    /// A level ship at rest.
-    TTAS_SHIP_STILL = 0,
-    /// The paper's regular excitation, Condition `condition` (1, 2 or 3).
-    TTAS_SHIP_SINE = 1,
-    /// A JONSWAP sea through the vessel's RAO table (the bundled sample barge unless
-    /// `rao_csv` is given).
-    TTAS_SHIP_JONSWAP = 2,
-    /// Recorded motion from arrays (`record_times`, `record_values`).
-    TTAS_SHIP_RECORDED = 3,
-}
+// Which ship motion drives the plant ([`TtasShipParams::kind`]): an `int32_t` across the
+// boundary (any value can arrive from C; `ttas_plant_new` refuses the others with
+// `TTAS_ERR_INVALID`), one of these constants.
+
+/// [`TtasShipParams::kind`]: a level ship at rest.
+pub const TTAS_SHIP_STILL: i32 = 0;
+/// [`TtasShipParams::kind`]: the paper's regular excitation, Condition `condition` (1, 2 or 3).
+pub const TTAS_SHIP_SINE: i32 = 1;
+/// [`TtasShipParams::kind`]: a JONSWAP sea through the vessel's RAO table (the bundled sample
+/// barge unless `rao_csv` is given).
+pub const TTAS_SHIP_JONSWAP: i32 = 2;
+/// [`TtasShipParams::kind`]: recorded motion from arrays (`record_times`, `record_values`).
+pub const TTAS_SHIP_RECORDED: i32 = 3;
+/// [`TtasShipParams::kind`]: the motion the caller sets before each step
+/// ([`ttas_plant_set_ship_motion`]), held over the step with constant acceleration
+/// ([`ttas::ship::HeldMotion`]).
+pub const TTAS_SHIP_INPUT: i32 = 4;
 
 /// The ship motion.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct TtasShipParams {
-    /// The kind of motion.
-    pub kind: TtasShipKind,
+    /// The kind of motion: `TTAS_SHIP_STILL`, `TTAS_SHIP_SINE`, `TTAS_SHIP_JONSWAP`,
+    /// `TTAS_SHIP_RECORDED` or `TTAS_SHIP_INPUT` (any other value: `TTAS_ERR_INVALID`).
+    pub kind: i32,
     /// `TTAS_SHIP_SINE`: the paper's condition, 1–3.
     pub condition: u32,
     /// `TTAS_SHIP_JONSWAP`: significant wave height Hs \[m\].
@@ -298,6 +317,9 @@ pub const TTAS_FLAG_SLACK_ROPE: u32 = 1;
 pub const TTAS_FLAG_SINGULAR: u32 = 2;
 /// Tagline 1's length rate exceeds the winch speed limit now (line 2: `<< 1`, line 3: `<< 2`).
 pub const TTAS_FLAG_SPEED_LINE1: u32 = 4;
+/// The statics margin is undefined at this state (a degenerate geometry: a tagline of zero
+/// length, the payload at the jib head); [`TtasPlantOutput::margin`] is then 0.
+pub const TTAS_FLAG_NO_MARGIN: u32 = 32;
 
 /// The plant's outputs at one instant.
 #[repr(C)]
@@ -333,7 +355,10 @@ pub struct TtasPlantOutput {
     pub line_direction: [[f64; 3]; 3],
     /// Actual (winch) tensions T_i \[N\].
     pub tension: [f64; 3],
-    /// Commanded tensions held now \[N\].
+    /// The commanded tensions \[N\] held over the step that ended at `t` (the command of the
+    /// last [`ttas_plant_step`]; zeros before the first). The CLI's `C1–C3` columns hold the
+    /// command for the interval *starting* at their row: after the step to `t_k+1` this field
+    /// equals `C1–C3` of the row `t_k`.
     pub command: [f64; 3],
     /// Ship angles `[θ1x, θ1y, θ1z]` \[rad\].
     pub ship_angle: [f64; 3],
@@ -347,7 +372,9 @@ pub struct TtasPlantOutput {
     pub ship_velocity: [f64; 3],
     /// Its acceleration \[m/s²\].
     pub ship_acceleration: [f64; 3],
-    /// Margin to the statics feasibility interval \[N\] (NaN where the geometry is degenerate).
+    /// Largest margin to the statics feasibility interval \[N\] (negative: not statically
+    /// holdable within the bounds). Always finite: where the geometry is degenerate it is 0 and
+    /// `flags` has `TTAS_FLAG_NO_MARGIN`.
     pub margin: f64,
     /// `TTAS_FLAG_*` bits.
     pub flags: u32,
@@ -446,6 +473,86 @@ impl TtasMeasurement {
     }
 }
 
+/// A stop of the plant as a sentence (for the last-error message and the FMU's log).
+///
+/// # Example
+/// ```
+/// use ttas::simulation::StopReason;
+/// assert_eq!(
+///     ttas_ffi::stop_sentence(&StopReason::SlackRope { t: 1.25 }),
+///     "the plant stopped at t = 1.25 s: the hoist rope went slack"
+/// );
+/// ```
+#[must_use]
+pub fn stop_sentence(stop: &StopReason<f64>) -> String {
+    match *stop {
+        StopReason::SlackRope { t } => {
+            format!("the plant stopped at t = {t} s: the hoist rope went slack")
+        }
+        StopReason::Singular { t } => format!(
+            "the plant stopped at t = {t} s: |cos psi| fell below its threshold (the rope \
+             angles are singular)"
+        ),
+        StopReason::Finished => "the plant has finished".to_owned(),
+    }
+}
+
+/// Relative tolerance of the time comparisons of the C ABI and the FMUs: two times (or a step
+/// and a whole number of sample periods) agree when they differ by at most
+/// `TIME_RTOL · max(|a|, |b|, step)`, and never by more than a quarter `step`.
+///
+/// Why this size: a master's communication points carry the rounding of `start + k·h`
+/// (an ulp of `t`, 1.2e-10 s at `t = 1e6` s) or of `t += h` accumulated over `N` steps (at most
+/// `N/2` ulp of `t`, a relative `N·1.1e-16`). `1e-9` relative covers the accumulation over
+/// 9·10⁶ steps (50 h at 50 Hz) and stays far below a step at any time a step can be resolved
+/// in `f64`; the quarter-step cap keeps two grid points from ever agreeing.
+pub const TIME_RTOL: f64 = 1e-9;
+
+/// Whether `a` and `b` \[s\] agree to the rounding of times on a grid of spacing `step` \[s\]
+/// ([`TIME_RTOL`]). NaN never agrees.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::times_agree;
+/// let mut t = 0.0;
+/// for _ in 0..9169 { t += 0.02; }
+/// assert!(t != 183.38 && times_agree(t, 183.38, 0.02));   // accumulated rounding
+/// assert!(!times_agree(183.40, 183.38, 0.02));              // one step apart
+/// assert!(!times_agree(f64::NAN, 0.0, 0.02));
+/// ```
+#[must_use]
+pub fn times_agree(a: f64, b: f64, step: f64) -> bool {
+    let scale = a.abs().max(b.abs()).max(step.abs());
+    let tol = (TIME_RTOL * scale).min(0.25 * step.abs());
+    (a - b).abs() <= tol
+}
+
+/// The number of sample periods `ts` \[s\] in a step `h` \[s\] taken at time `t` \[s\]: `Some(n)`
+/// with `n ≥ 1` when `h` agrees with `n·ts` to the rounding of times near `t`
+/// ([`TIME_RTOL`] relative to `max(|t|, h)`), `None` otherwise.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::whole_periods;
+/// assert_eq!(whole_periods(0.08, 0.02, 0.0), Some(4));
+/// assert_eq!(whole_periods((1e6 + 0.02) - 1e6, 0.02, 1e6), Some(1));
+/// assert_eq!(whole_periods(0.03, 0.02, 0.0), None);
+/// assert_eq!(whole_periods(0.0, 0.02, 0.0), None);
+/// ```
+#[must_use]
+pub fn whole_periods(h: f64, ts: f64, t: f64) -> Option<u64> {
+    if !(h.is_finite() && ts.is_finite() && ts > 0.0 && h > 0.0) {
+        return None;
+    }
+    let n = (h / ts).round();
+    if !(1.0..=1e9).contains(&n) {
+        return None;
+    }
+    let scale = t.abs().max(h);
+    let tol = (TIME_RTOL * scale).min(0.25 * ts);
+    ((h - n * ts).abs() <= tol).then_some(n as u64)
+}
+
 /// The plant behind a `TtasPlant*` handle.
 pub struct TtasPlant {
     plant: Plant<f64, AnyShip<f64>>,
@@ -465,14 +572,15 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
     let inv =
         |field: &str, e: &dyn std::fmt::Display| FfiError::invalid(format!("ship.{field}: {e}"));
     match p.kind {
-        TtasShipKind::TTAS_SHIP_STILL => Ok(AnyShip::Still),
-        TtasShipKind::TTAS_SHIP_SINE => {
+        TTAS_SHIP_STILL => Ok(AnyShip::Still),
+        TTAS_SHIP_INPUT => Ok(AnyShip::Held(HeldMotion::new(0.0, ShipMotion::at_rest()))),
+        TTAS_SHIP_SINE => {
             let c = u8::try_from(p.condition).unwrap_or(0);
             SineExcitation::paper_condition(c)
                 .map(AnyShip::Sine)
                 .map_err(|e| inv("condition", &e))
         }
-        TtasShipKind::TTAS_SHIP_JONSWAP => {
+        TTAS_SHIP_JONSWAP => {
             let table = if p.rao_csv.is_null() {
                 RaoTable::<f64>::sample_barge_case(DAMPING_CASE)
             } else {
@@ -515,7 +623,7 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
                 .map(AnyShip::Vessel)
                 .map_err(|e| inv("jonswap", &e))
         }
-        TtasShipKind::TTAS_SHIP_RECORDED => {
+        TTAS_SHIP_RECORDED => {
             if p.record_times.is_null() || p.record_values.is_null() {
                 return Err(FfiError::null("ship.record_times/record_values"));
             }
@@ -536,6 +644,10 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
                 .map(AnyShip::Recorded)
                 .map_err(|e| inv("record", &e))
         }
+        k => Err(FfiError::invalid(format!(
+            "ship.kind: expected TTAS_SHIP_STILL (0), TTAS_SHIP_SINE (1), TTAS_SHIP_JONSWAP (2), \
+             TTAS_SHIP_RECORDED (3) or TTAS_SHIP_INPUT (4), got {k}"
+        ))),
     }
 }
 
@@ -625,8 +737,12 @@ impl TtasPlant {
             ship_position: arr(&m.ship.translation.position),
             ship_velocity: arr(&m.ship.translation.velocity),
             ship_acceleration: arr(&m.ship.translation.acceleration),
-            margin: s.margin.unwrap_or(f64::NAN),
-            flags,
+            margin: s.margin.unwrap_or(0.0),
+            flags: if s.margin.is_some() {
+                flags
+            } else {
+                flags | TTAS_FLAG_NO_MARGIN
+            },
             speed_events: self.plant.report().speed_limit_events,
         }
     }
@@ -643,9 +759,7 @@ impl TtasPlant {
     /// [`FfiError`]: `dt` not the sample period, a stopped plant, a model failure.
     pub fn step(&mut self, dt: f64, command: [f64; 3]) -> Result<(), FfiError> {
         let ts = self.plant.config().sample_period();
-        // NaN fails the test too.
-        let close = (dt - ts).abs() <= 1e-9 * ts;
-        if !close {
+        if !times_agree(dt, ts, ts) {
             return Err(FfiError::invalid(format!(
                 "dt: expected the plant's sample period {ts} s, got {dt} s"
             )));
@@ -653,13 +767,33 @@ impl TtasPlant {
         if let Some(stop) = self.plant.stopped() {
             return Err(FfiError {
                 status: TtasStatus::TTAS_ERR_STOPPED,
-                message: format!("the plant has stopped: {stop:?}"),
+                message: format!("{}; reset it", stop_sentence(&stop)),
             });
         }
         match self.plant.step(command) {
             Ok(Advance::Reached | Advance::Event(_) | Advance::Held(_)) => Ok(()),
             Err(e) => Err(FfiError::model(e.to_string())),
         }
+    }
+
+    /// Sets the ship motion held from now on (Rust side of [`ttas_plant_set_ship_motion`]): the
+    /// sample of the plant's [`HeldMotion`] at the plant's time.
+    ///
+    /// # Errors
+    /// [`FfiError`] when the plant's ship is not `TTAS_SHIP_INPUT` or `motion` is not finite
+    /// or its x and y angles lie outside \[−π/2, π/2\].
+    pub fn set_ship_motion(&mut self, motion: &ShipMotion<f64>) -> Result<(), FfiError> {
+        let AnyShip::Held(held) = self.plant.model().ship() else {
+            return Err(FfiError::invalid(
+                "ship motion: the plant's ship is not TTAS_SHIP_INPUT (its motion is not set \
+                 from outside)",
+            ));
+        };
+        motion
+            .validate()
+            .map_err(|e| FfiError::invalid(format!("ship motion: {e}")))?;
+        held.set(self.plant.time(), *motion);
+        Ok(())
     }
 
     /// Holds `command` \[N\] from now on without integrating (the first command also starts
@@ -711,7 +845,7 @@ pub unsafe extern "C" fn ttas_plant_params_default(out: *mut TtasPlantParams) ->
             min_cos_psi: 0.1,
             speed_limit: 2.0,
             ship: TtasShipParams {
-                kind: TtasShipKind::TTAS_SHIP_SINE,
+                kind: TTAS_SHIP_SINE,
                 condition: 1,
                 hs: 2.5,
                 tp: 8.0,
@@ -860,32 +994,215 @@ pub unsafe extern "C" fn ttas_plant_reset(
     })
 }
 
+/// The ship's motion at one instant, in the crate's `ShipMotion` layout: the rotations about
+/// the ship's x, y, z axes with their rates and accelerations, and the translation of the ship
+/// origin (inertial) with its velocity and acceleration.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TtasShipMotion {
+    /// `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]).
+    pub angle: [f64; 3],
+    /// Their rates \[rad/s\].
+    pub angle_rate: [f64; 3],
+    /// Their accelerations \[rad/s²\].
+    pub angle_acc: [f64; 3],
+    /// Ship origin translation \[m\].
+    pub position: [f64; 3],
+    /// Its velocity \[m/s\].
+    pub velocity: [f64; 3],
+    /// Its acceleration \[m/s²\].
+    pub acceleration: [f64; 3],
+}
+
+impl TtasShipMotion {
+    /// To the crate's ship motion.
+    #[must_use]
+    pub fn to_ship_motion(&self) -> ShipMotion<f64> {
+        let v = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
+        ShipMotion {
+            angle: v(self.angle),
+            angle_rate: v(self.angle_rate),
+            angle_acc: v(self.angle_acc),
+            translation: PointMotion {
+                position: v(self.position),
+                velocity: v(self.velocity),
+                acceleration: v(self.acceleration),
+            },
+        }
+    }
+}
+
+/// Sets the ship motion of a plant created with `ship.kind = TTAS_SHIP_INPUT`: `*motion` is the
+/// sample at the plant's current time, held over the following steps by constant-acceleration
+/// extrapolation (`angle(t) = angle + angle_rate·τ + ½·angle_acc·τ²`, likewise the
+/// translation, `τ` the time since this call) until the next call. Call it before each
+/// [`ttas_plant_step`] with the motion at the step's start (a co-simulation's ship input).
+/// Until the next step, [`ttas_plant_output`] and [`ttas_plant_measurement`] keep the state
+/// computed with the previous sample, except their ship motion (the new sample); the step
+/// integrates with the new one. At `t = 0`, [`ttas_plant_reset`] after this call makes the
+/// initial outputs use it too. Does not allocate.
+///
+/// `TTAS_ERR_INVALID` for another ship kind, a non-finite value or `θ1x`, `θ1y` outside
+/// \[−π/2, π/2\].
+///
+/// # Safety
+/// `plant` a live handle; `motion` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_set_ship_motion(
+    plant: *mut TtasPlant,
+    motion: *const TtasShipMotion,
+) -> TtasStatus {
+    guard(|| {
+        let plant = deref_mut(plant, "plant")?;
+        let m = deref(motion, "motion")?.to_ship_motion();
+        plant.set_ship_motion(&m)
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Swing measures
+
+/// The paper's swing measures of a run (see [`ttas_meter_summary`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TtasSwingSummary {
+    /// Mean |θ| over its local extrema \[rad\] (`max |θ|` when it has none).
+    pub theta_amplitude: f64,
+    /// Mean |ψ| over its local extrema \[rad\] (`max |ψ|` when it has none).
+    pub psi_amplitude: f64,
+    /// Larger of the x and y ranges of the payload relative to the jib head \[m\].
+    pub extent: f64,
+    /// Number of samples measured.
+    pub samples: u64,
+}
+
+/// The swing meter behind a `TtasMeter*` handle: the crate's [`SwingMeter`] with a sample
+/// count.
+#[derive(Debug, Clone, Default)]
+pub struct TtasMeter {
+    meter: SwingMeter<f64>,
+    samples: u64,
+}
+
+impl TtasMeter {
+    /// Adds one sample of the plant's outputs: `θ`, `ψ` and the payload's position relative to
+    /// the jib head (non-finite values are skipped by the meter).
+    pub fn push(&mut self, o: &TtasPlantOutput) {
+        let dx = o.payload_position[0] - o.jib_head[0];
+        let dy = o.payload_position[1] - o.jib_head[1];
+        self.meter.push(o.theta, o.psi, dx, dy);
+        self.samples += 1;
+    }
+
+    /// The measures of the samples so far (Rust side of [`ttas_meter_summary`]).
+    ///
+    /// # Errors
+    /// [`FfiError`] before the first finite sample.
+    pub fn summary(&self) -> Result<TtasSwingSummary, FfiError> {
+        let s = self
+            .meter
+            .summary()
+            .ok_or_else(|| FfiError::invalid("meter: no finite sample has been added yet"))?;
+        Ok(TtasSwingSummary {
+            theta_amplitude: s.theta_amplitude,
+            psi_amplitude: s.psi_amplitude,
+            extent: s.extent,
+            samples: self.samples,
+        })
+    }
+}
+
+/// Creates a swing meter: the paper's three measures (θ and ψ amplitudes, the mean of |θ|
+/// and |ψ| over their local extrema, and the trajectory extent, the larger range of the
+/// payload's x and y relative to the jib head) of the samples given to [`ttas_meter_push`],
+/// computed by the crate's `ttas::metrics::SwingMeter`. Push the samples of the window to
+/// measure (the paper measures from a time on, after the transient). `*out` receives the
+/// handle (the caller's: release it with [`ttas_meter_free`]). Allocates the handle.
+///
+/// # Safety
+/// `out` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_meter_new(out: *mut *mut TtasMeter) -> TtasStatus {
+    guard(|| {
+        let out = deref_mut(out, "out")?;
+        *out = Box::into_raw(Box::new(TtasMeter::default()));
+        Ok(())
+    })
+}
+
+/// Releases a meter (NULL: nothing happens).
+///
+/// # Safety
+/// `meter` NULL or a handle from [`ttas_meter_new`] not yet freed.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_meter_free(meter: *mut TtasMeter) {
+    if !meter.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: from `Box::into_raw` in `ttas_meter_new`, freed once.
+            drop(unsafe { Box::from_raw(meter) });
+        }));
+    }
+}
+
+/// Adds the plant outputs `*o` (one sample, in time order) to the meter. Does not allocate.
+///
+/// # Safety
+/// `meter` a live handle; `o` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_meter_push(
+    meter: *mut TtasMeter,
+    o: *const TtasPlantOutput,
+) -> TtasStatus {
+    guard(|| {
+        let meter = deref_mut(meter, "meter")?;
+        meter.push(deref(o, "o")?);
+        Ok(())
+    })
+}
+
+/// The measures of the samples pushed so far into `*out`; `TTAS_ERR_INVALID` before the first
+/// finite sample. Does not allocate (but an error message does).
+///
+/// # Safety
+/// `meter` a live handle; `out` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_meter_summary(
+    meter: *const TtasMeter,
+    out: *mut TtasSwingSummary,
+) -> TtasStatus {
+    guard(|| {
+        let s = deref(meter, "meter")?.summary()?;
+        *deref_mut(out, "out")? = s;
+        Ok(())
+    })
+}
+
 // ---------------------------------------------------------------------------------------------
 // Controllers
 
-/// Which tension law ([`TtasControllerParams::law`]).
-#[repr(C)]
-#[allow(non_camel_case_types)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TtasLaw {
-    /// No tagline tension.
-    TTAS_LAW_NONE = 0,
-    /// Constant `pretension` on every line.
-    TTAS_LAW_PRETENSION = 1,
-    /// Per-line damper: `pretension + damping·L̇_i`, clamped to the bounds.
-    TTAS_LAW_LINE_DAMPER = 2,
-    /// The paper's principle: resultant `−damping·(swing velocity)`, allocated.
-    TTAS_LAW_AIR_DAMPING = 3,
-    /// Tracking of the jib head (PID + lead), allocated.
-    TTAS_LAW_TRACKING = 4,
-}
+// Which tension law ([`TtasControllerParams::law`]): an `int32_t` across the boundary,
+// one of these constants (`ttas_controller_new` refuses any other with `TTAS_ERR_INVALID`).
+
+/// [`TtasControllerParams::law`]: no tagline tension.
+pub const TTAS_LAW_NONE: i32 = 0;
+/// [`TtasControllerParams::law`]: constant `pretension` on every line.
+pub const TTAS_LAW_PRETENSION: i32 = 1;
+/// [`TtasControllerParams::law`]: per-line damper, `pretension + damping·L̇_i`, clamped to the
+/// bounds.
+pub const TTAS_LAW_LINE_DAMPER: i32 = 2;
+/// [`TtasControllerParams::law`]: the paper's principle, resultant `−damping·(swing
+/// velocity)`, allocated.
+pub const TTAS_LAW_AIR_DAMPING: i32 = 3;
+/// [`TtasControllerParams::law`]: tracking of the jib head (PID + lead), allocated.
+pub const TTAS_LAW_TRACKING: i32 = 4;
 
 /// A tension law's parameters. Fill with [`ttas_controller_params_default`].
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TtasControllerParams {
-    /// The law.
-    pub law: TtasLaw,
+    /// The law: `TTAS_LAW_NONE`, `TTAS_LAW_PRETENSION`, `TTAS_LAW_LINE_DAMPER`,
+    /// `TTAS_LAW_AIR_DAMPING` or `TTAS_LAW_TRACKING` (any other value: `TTAS_ERR_INVALID`).
+    pub law: i32,
     /// Preferred / constant tagline tension \[N\].
     pub pretension: f64,
     /// Damping \[N·s/m\] (line damper: per line; air damping: of the resultant).
@@ -939,6 +1256,9 @@ impl AnyLaw {
 #[derive(Debug, Clone)]
 pub struct TtasController {
     law: AnyLaw,
+    sample_period: f64,
+    /// The time of the last measurement the law was given since creation or reset.
+    last_t: Option<f64>,
 }
 
 /// The law of `p` (Rust side of [`ttas_controller_new`]).
@@ -951,7 +1271,7 @@ pub struct TtasController {
 /// use ttas_ffi::*;
 /// let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
 /// let mut p = unsafe { ttas_controller_params_default(p.as_mut_ptr()); p.assume_init() };
-/// p.law = TtasLaw::TTAS_LAW_PRETENSION;
+/// p.law = TTAS_LAW_PRETENSION;
 /// p.pretension = 35.0;
 /// let mut c = build_controller(&p)?;
 /// assert_eq!(c.update(&TtasMeasurement::default())?, [35.0; 3]);
@@ -972,17 +1292,17 @@ pub fn build_controller(p: &TtasControllerParams) -> Result<TtasController, FfiE
         .map_err(pe)
     };
     let law = match p.law {
-        TtasLaw::TTAS_LAW_NONE => AnyLaw::None(NoControl),
-        TtasLaw::TTAS_LAW_PRETENSION => {
+        TTAS_LAW_NONE => AnyLaw::None(NoControl),
+        TTAS_LAW_PRETENSION => {
             AnyLaw::Pretension(ConstantPretension::new(p.pretension).map_err(pe)?)
         }
-        TtasLaw::TTAS_LAW_LINE_DAMPER => {
+        TTAS_LAW_LINE_DAMPER => {
             AnyLaw::LineDamper(LineDamper::new(p.pretension, p.damping, bounds).map_err(pe)?)
         }
-        TtasLaw::TTAS_LAW_AIR_DAMPING => {
+        TTAS_LAW_AIR_DAMPING => {
             AnyLaw::AirDamping(AirDamping::new(settings()?, p.damping).map_err(pe)?)
         }
-        TtasLaw::TTAS_LAW_TRACKING => {
+        TTAS_LAW_TRACKING => {
             let d = TrackingGains::default_for(p.winch_tau, p.sample_period).map_err(pe)?;
             let or = |x: f64, y: f64| if x.is_nan() { y } else { x };
             let gains = TrackingGains::new(
@@ -994,18 +1314,53 @@ pub fn build_controller(p: &TtasControllerParams) -> Result<TtasController, FfiE
             .map_err(pe)?;
             AnyLaw::Tracking(Tracking::new(settings()?, gains, p.sample_period).map_err(pe)?)
         }
+        l => {
+            return Err(FfiError::invalid(format!(
+                "law: expected TTAS_LAW_NONE (0), TTAS_LAW_PRETENSION (1), TTAS_LAW_LINE_DAMPER \
+                 (2), TTAS_LAW_AIR_DAMPING (3) or TTAS_LAW_TRACKING (4), got {l}"
+            )))
+        }
     };
-    Ok(TtasController { law })
+    if !(p.sample_period.is_finite() && p.sample_period > 0.0) {
+        return Err(FfiError::invalid(format!(
+            "sample_period: expected a finite period > 0 s, got {} s",
+            p.sample_period
+        )));
+    }
+    let sample_period = p.sample_period;
+    Ok(TtasController {
+        law,
+        sample_period,
+        last_t: None,
+    })
 }
 
 impl TtasController {
     /// Commanded tensions for `m` (Rust side of [`ttas_controller_update`]).
     ///
     /// # Errors
-    /// [`FfiError`] when the law's command is not finite (a non-finite measurement).
+    /// [`FfiError`] when `m.t` is not one sample period after the previous measurement's
+    /// (the plant is sampled at another period than the controller's), or when the law's
+    /// command is not finite (a non-finite measurement). The law's state is then unchanged.
     pub fn update(&mut self, m: &TtasMeasurement) -> Result<[f64; 3], FfiError> {
-        let c = self.law.as_law().command(&m.to_measurement());
+        let ts = self.sample_period;
+        if let Some(prev) = self.last_t {
+            let dt = m.t - prev;
+            if !times_agree(dt, ts, ts.max(m.t.abs())) || !m.t.is_finite() {
+                return Err(FfiError::invalid(format!(
+                    "measurement: t = {} s comes {dt} s after the previous measurement, but the \
+                     controller's sample_period is {ts} s: the plant must be sampled at the \
+                     controller's period (call ttas_controller_reset to start a new run)",
+                    m.t
+                )));
+            }
+        }
+        // On a copy: an error leaves the law as it was.
+        let mut law = self.law.clone();
+        let c = law.as_law().command(&m.to_measurement());
         if c.iter().all(|x| x.is_finite()) {
+            self.law = law;
+            self.last_t = Some(m.t);
             Ok(c)
         } else {
             Err(FfiError::invalid(
@@ -1013,9 +1368,15 @@ impl TtasController {
             ))
         }
     }
-    /// Forgets the law's state.
+    /// Forgets the law's state and the last measurement's time.
     pub fn reset(&mut self) {
         self.law.as_law().reset();
+        self.last_t = None;
+    }
+    /// The controller's sample period \[s\].
+    #[must_use]
+    pub fn sample_period(&self) -> f64 {
+        self.sample_period
     }
     /// The law's name.
     #[must_use]
@@ -1036,7 +1397,7 @@ pub unsafe extern "C" fn ttas_controller_params_default(
 ) -> TtasStatus {
     guard(|| {
         *deref_mut(out, "out")? = TtasControllerParams {
-            law: TtasLaw::TTAS_LAW_AIR_DAMPING,
+            law: TTAS_LAW_AIR_DAMPING,
             pretension: 20.0,
             damping: 60.0,
             hoist_min_fraction: 0.3,
@@ -1089,7 +1450,11 @@ pub unsafe extern "C" fn ttas_controller_free(controller: *mut TtasController) {
 }
 
 /// The law's commanded tensions \[N\] for the measurement `*m` into `command[3]`. Call once
-/// per controller sample (laws keep state between samples). Does not allocate.
+/// per controller sample (laws keep state between samples): after the first call since
+/// [`ttas_controller_new`] or [`ttas_controller_reset`], `m->t` must be one
+/// `params.sample_period` after the previous call's (to the rounding of times,
+/// `TIME_RTOL` = 1e-9 relative); a plant sampled at another period is refused with
+/// `TTAS_ERR_INVALID` and a message naming both periods. Does not allocate.
 ///
 /// # Safety
 /// `controller` a live handle; `m` valid; `command` 3 writable doubles.
@@ -1155,9 +1520,9 @@ pub struct TtasStaticsInput {
 pub struct TtasStaticsResult {
     /// 1 when a hoist tension interval satisfies every bound.
     pub feasible: u32,
-    /// Smallest feasible hoist tension \[N\] (NaN when infeasible).
+    /// Smallest feasible hoist tension \[N\] (0 when infeasible: `feasible` is 0).
     pub hoist_lo: f64,
-    /// Largest feasible hoist tension \[N\] (NaN when infeasible).
+    /// Largest feasible hoist tension \[N\] (0 when infeasible: `feasible` is 0).
     pub hoist_hi: f64,
     /// Allocated tagline tensions \[N\].
     pub tensions: [f64; 3],
@@ -1215,8 +1580,8 @@ pub fn statics_solve(i: &TtasStaticsInput) -> Result<TtasStaticsResult, FfiError
     let a = allocate(&problem, &v(i.f_des), pref).map_err(|e| inv(&e))?;
     Ok(TtasStaticsResult {
         feasible: u32::from(interval.is_some()),
-        hoist_lo: interval.map_or(f64::NAN, |iv| iv.lo),
-        hoist_hi: interval.map_or(f64::NAN, |iv| iv.hi),
+        hoist_lo: interval.map_or(0.0, |iv| iv.lo),
+        hoist_hi: interval.map_or(0.0, |iv| iv.hi),
         tensions: arr(&a.tensions),
         hoist: a.hoist,
         lambda: a.lambda,

@@ -80,11 +80,11 @@ fn new_plant(p: &TtasPlantParams) -> Result<*mut TtasPlant, (TtasStatus, String)
 fn step_update_and_output_do_not_allocate() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     for law in [
-        TtasLaw::TTAS_LAW_NONE,
-        TtasLaw::TTAS_LAW_PRETENSION,
-        TtasLaw::TTAS_LAW_LINE_DAMPER,
-        TtasLaw::TTAS_LAW_AIR_DAMPING,
-        TtasLaw::TTAS_LAW_TRACKING,
+        TTAS_LAW_NONE,
+        TTAS_LAW_PRETENSION,
+        TTAS_LAW_LINE_DAMPER,
+        TTAS_LAW_AIR_DAMPING,
+        TTAS_LAW_TRACKING,
     ] {
         let pp = params();
         let created = allocations();
@@ -98,12 +98,17 @@ fn step_update_and_output_do_not_allocate() {
             unsafe { ttas_controller_new(&cp, &mut ctl) },
             TtasStatus::TTAS_OK
         );
+        let mut meter = null_mut();
+        assert_eq!(unsafe { ttas_meter_new(&mut meter) }, TtasStatus::TTAS_OK);
         let mut m = TtasMeasurement::default();
         let mut o = TtasPlantOutput::default();
         let mut cmd = [0.0; 3];
+        let mut summary = TtasSwingSummary::default();
         let before = allocations();
         for _ in 0..500 {
             unsafe {
+                assert_eq!(ttas_meter_push(meter, &o), TtasStatus::TTAS_OK);
+                assert_eq!(ttas_meter_summary(meter, &mut summary), TtasStatus::TTAS_OK);
                 assert_eq!(ttas_plant_measurement(plant, &mut m), TtasStatus::TTAS_OK);
                 assert_eq!(
                     ttas_controller_update(ctl, &m, cmd.as_mut_ptr()),
@@ -122,9 +127,11 @@ fn step_update_and_output_do_not_allocate() {
         );
         assert_eq!(unsafe { ttas_controller_reset(ctl) }, TtasStatus::TTAS_OK);
         let after = allocations();
+        assert_eq!(summary.samples, 500);
+        unsafe { ttas_meter_free(meter) };
         assert_eq!(after, before, "{law:?}: {} allocations", after - before);
         assert!((o.t - 10.0).abs() < 1e-12 && o.theta.is_finite());
-        if law != TtasLaw::TTAS_LAW_NONE {
+        if law != TTAS_LAW_NONE {
             assert!(
                 o.command.iter().all(|&c| c >= 5.0 - 1e-9),
                 "{law:?}: {:?}",
@@ -244,6 +251,10 @@ fn errors_are_status_codes_with_messages() {
     unsafe { ttas_controller_free(c) };
 
     // A small buffer: truncated, NUL-terminated, TTAS_ERR_BUFFER, the full length reported.
+    assert_eq!(
+        unsafe { ttas_controller_new(null(), &mut c) },
+        TtasStatus::TTAS_ERR_NULL
+    );
     let mut small = [1 as std::ffi::c_char; 4];
     let mut needed = 0;
     assert_eq!(
@@ -259,7 +270,7 @@ fn plant_equals_the_crates_plant_and_the_other_ship_motions_run() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     // JONSWAP through the bundled RAO table: the same motion as the crate's paper sea.
     let mut p = params();
-    p.ship.kind = TtasShipKind::TTAS_SHIP_JONSWAP;
+    p.ship.kind = TTAS_SHIP_JONSWAP;
     let plant = new_plant(&p).unwrap();
     let paper = ttas::ship::VesselMotion::<f64>::paper_irregular(1146).unwrap();
     let mut o = TtasPlantOutput::default();
@@ -283,7 +294,7 @@ fn plant_equals_the_crates_plant_and_the_other_ship_motions_run() {
         .flat_map(|&t| [0.01 * t, 0.0, 0.0, 0.0, 0.0, 0.0])
         .collect();
     let mut p = params();
-    p.ship.kind = TtasShipKind::TTAS_SHIP_RECORDED;
+    p.ship.kind = TTAS_SHIP_RECORDED;
     p.ship.record_times = times.as_ptr();
     p.ship.record_values = values.as_ptr();
     p.ship.record_len = times.len();
@@ -343,4 +354,200 @@ fn statics_of_the_hanging_payload() {
         unsafe { ttas_statics_solve(null(), &mut r) },
         TtasStatus::TTAS_ERR_NULL
     );
+}
+
+#[test]
+fn out_of_range_enums_are_refused_and_success_clears_the_message() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    for kind in [5, -1, i32::MAX, i32::MIN] {
+        let mut p = params();
+        p.ship.kind = kind;
+        let (s, msg) = new_plant(&p).unwrap_err();
+        assert_eq!(s, TtasStatus::TTAS_ERR_INVALID);
+        assert!(
+            msg.contains("ship.kind") && msg.contains(&kind.to_string()),
+            "{msg}"
+        );
+        // The next successful call clears the message.
+        let plant = new_plant(&params()).unwrap();
+        assert_eq!(last_error(), "");
+        unsafe { ttas_plant_free(plant) };
+    }
+    for law in [5, -1, 100] {
+        let mut cp = controller_params();
+        cp.law = law;
+        let mut c = null_mut();
+        assert_eq!(
+            unsafe { ttas_controller_new(&cp, &mut c) },
+            TtasStatus::TTAS_ERR_INVALID
+        );
+        assert!(c.is_null());
+        let msg = last_error();
+        assert!(msg.contains("law") && msg.contains(&law.to_string()), "{msg}");
+    }
+    // Messages are sentences, not Rust debug output.
+    let plant = new_plant(&params()).unwrap();
+    let mut o = TtasPlantOutput::default();
+    for _ in 0..200 {
+        unsafe { ttas_plant_step(plant, 0.02, [1e3; 3].as_ptr(), &mut o) };
+        if o.flags & TTAS_FLAG_SLACK_ROPE != 0 {
+            break;
+        }
+    }
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.02, [20.0; 3].as_ptr(), &mut o) },
+        TtasStatus::TTAS_ERR_STOPPED
+    );
+    let msg = last_error();
+    assert!(
+        msg.starts_with("the plant stopped at t = ") && msg.contains("hoist rope went slack"),
+        "{msg}"
+    );
+    assert!(!msg.contains('{') && !msg.contains("Some("), "{msg}");
+    unsafe { ttas_plant_free(plant) };
+}
+
+#[test]
+fn a_controller_sampled_at_another_period_is_refused() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let mut pp = params();
+    pp.sample_period = 0.01;
+    let plant = new_plant(&pp).unwrap();
+    let cp = controller_params(); // 0.02 s
+    let mut ctl = null_mut();
+    assert_eq!(
+        unsafe { ttas_controller_new(&cp, &mut ctl) },
+        TtasStatus::TTAS_OK
+    );
+    let mut m = TtasMeasurement::default();
+    let mut cmd = [0.0; 3];
+    let mut statuses = Vec::new();
+    let mut msg = String::new();
+    for _ in 0..2 {
+        unsafe {
+            ttas_plant_measurement(plant, &mut m);
+            statuses.push(ttas_controller_update(ctl, &m, cmd.as_mut_ptr()));
+            msg = last_error();
+            ttas_plant_step(plant, 0.01, cmd.as_ptr(), null_mut());
+        }
+    }
+    assert_eq!(
+        statuses,
+        [TtasStatus::TTAS_OK, TtasStatus::TTAS_ERR_INVALID]
+    );
+    assert!(msg.contains("0.01 s") && msg.contains("0.02 s"), "{msg}");
+    // After a reset the controller starts a new run at any time.
+    assert_eq!(unsafe { ttas_controller_reset(ctl) }, TtasStatus::TTAS_OK);
+    assert_eq!(
+        unsafe { ttas_controller_update(ctl, &m, cmd.as_mut_ptr()) },
+        TtasStatus::TTAS_OK
+    );
+    unsafe {
+        ttas_controller_free(ctl);
+        ttas_plant_free(plant);
+    }
+}
+
+#[test]
+fn the_margin_is_always_finite_and_the_statics_of_an_infeasible_state_too() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let plant = new_plant(&params()).unwrap();
+    let mut o = TtasPlantOutput::default();
+    for _ in 0..100 {
+        unsafe { ttas_plant_step(plant, 0.02, [20.0; 3].as_ptr(), &mut o) };
+        assert!(o.margin.is_finite());
+        assert_eq!(o.flags & TTAS_FLAG_NO_MARGIN, 0);
+    }
+    unsafe { ttas_plant_free(plant) };
+    // Bounds no allocation meets: infeasible, every field finite.
+    let input = TtasStaticsInput {
+        jib_head: [0.0, 0.0, 1.0],
+        payload: [0.0, 0.0, 0.0],
+        exits: [[1.0, 0.0, 0.5], [-0.5, 0.866, 0.5], [-0.5, -0.866, 0.5]],
+        mass: 25.0,
+        gravity: 9.8,
+        t_min: 5.0,
+        t_max: 150.0,
+        hoist_min: 1000.0, // four times the weight: no tagline tensions reach it
+        f_des: [0.0; 3],
+        mean_tension: f64::NAN,
+    };
+    let mut r = TtasStaticsResult::default();
+    assert_eq!(
+        unsafe { ttas_statics_solve(&input, &mut r) },
+        TtasStatus::TTAS_OK
+    );
+    assert_eq!(r.feasible, 0, "{r:?}");
+    for x in [r.hoist_lo, r.hoist_hi, r.hoist, r.lambda, r.margin]
+        .into_iter()
+        .chain(r.tensions)
+    {
+        assert!(x.is_finite(), "{r:?}");
+    }
+}
+
+#[test]
+fn an_input_driven_ship_is_held_with_constant_acceleration() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let mut p = params();
+    p.ship.kind = TTAS_SHIP_INPUT;
+    let plant = new_plant(&p).unwrap();
+    let motion = TtasShipMotion {
+        angle: [0.01, 0.02, 0.0],
+        angle_rate: [0.1, -0.05, 0.0],
+        angle_acc: [-0.2, 0.1, 0.0],
+        position: [0.0, 0.0, 0.5],
+        velocity: [0.0, 0.0, 0.2],
+        acceleration: [0.0, 0.0, -0.3],
+    };
+    assert_eq!(
+        unsafe { ttas_plant_set_ship_motion(plant, &motion) },
+        TtasStatus::TTAS_OK
+    );
+    let mut o = TtasPlantOutput::default();
+    assert_eq!(
+        unsafe { ttas_plant_step(plant, 0.02, [20.0; 3].as_ptr(), &mut o) },
+        TtasStatus::TTAS_OK
+    );
+    // After one step of τ = 0.02 s, the extrapolated sample (tolerance: rounding, 1e-15).
+    let tau = 0.02;
+    let want = 0.01 + 0.1 * tau + 0.5 * -0.2 * tau * tau;
+    assert!((o.ship_angle[0] - want).abs() < 1e-15, "{:?}", o.ship_angle);
+    assert!((o.ship_velocity[2] - (0.2 - 0.3 * tau)).abs() < 1e-15);
+    assert_eq!(o.ship_angle_acc, [-0.2, 0.1, 0.0]);
+    // Invalid motions and other ship kinds are refused.
+    let bad = TtasShipMotion {
+        angle: [2.0, 0.0, 0.0],
+        ..motion
+    };
+    assert_eq!(
+        unsafe { ttas_plant_set_ship_motion(plant, &bad) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert!(last_error().contains("ship.angle.x"));
+    let nan = TtasShipMotion {
+        velocity: [f64::NAN, 0.0, 0.0],
+        ..motion
+    };
+    assert_eq!(
+        unsafe { ttas_plant_set_ship_motion(plant, &nan) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    unsafe { ttas_plant_free(plant) };
+    let plant = new_plant(&params()).unwrap();
+    assert_eq!(
+        unsafe { ttas_plant_set_ship_motion(plant, &motion) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert!(last_error().contains("TTAS_SHIP_INPUT"));
+    unsafe { ttas_plant_free(plant) };
+    // A meter before any sample: an error, not NaN.
+    let mut meter = null_mut();
+    unsafe { ttas_meter_new(&mut meter) };
+    let mut s = TtasSwingSummary::default();
+    assert_eq!(
+        unsafe { ttas_meter_summary(meter, &mut s) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    unsafe { ttas_meter_free(meter) };
 }

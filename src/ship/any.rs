@@ -1,6 +1,6 @@
 //! The run-time choice of a ship-motion source, for programs that read the ship from a file.
 
-use super::{ShipMotion, ShipMotionSource, SineExcitation, TabulatedMotion};
+use super::{HeldMotion, ShipMotion, ShipMotionSource, SineExcitation, TabulatedMotion};
 use crate::scalar::Scalar;
 
 #[cfg(feature = "std")]
@@ -9,7 +9,8 @@ use super::{RecordedMotion, VesselMotion};
 /// Any of the crate's ship-motion sources, chosen at run time (a scenario file's `[ship]`).
 ///
 /// Static dispatch through a `match`: no allocation, no virtual call. The table variant holds
-/// its nodes in a `Vec` (with `std`) or a borrowed slice.
+/// its nodes in a `Vec` (with `std`) or a borrowed slice. The held variant keeps its sample in a
+/// `Cell`, so `AnyShip` is `Send` but not `Sync`.
 ///
 /// # Example
 /// ```
@@ -39,6 +40,9 @@ pub enum AnyShip<T: Scalar> {
     #[cfg(feature = "std")]
     #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
     Recorded(RecordedMotion<T>),
+    /// A motion the caller sets sample by sample, held over each interval (a vessel model in
+    /// another co-simulation unit).
+    Held(HeldMotion<T>),
     /// A table over borrowed nodes (no_std).
     #[cfg(not(feature = "std"))]
     Table(TabulatedMotion<T, &'static [super::MotionNode<T>]>),
@@ -53,6 +57,7 @@ impl<T: Scalar> ShipMotionSource<T> for AnyShip<T> {
             #[cfg(feature = "std")]
             AnyShip::Vessel(v) => v.ship_motion(t),
             AnyShip::Table(m) => m.ship_motion(t),
+            AnyShip::Held(h) => h.ship_motion(t),
             #[cfg(feature = "std")]
             AnyShip::Recorded(r) => r.ship_motion(t),
         }

@@ -2,7 +2,8 @@
 //! every source of ship motion implements ([`ShipMotionSource`]), and the sources: the paper's
 //! sine excitation ([`SineExcitation`]), the vessel's response to a sea ([`VesselMotion`], its
 //! harmonic sum and phasor evaluators), a quintic Hermite table of any source
-//! ([`TabulatedMotion`]), a recorded time series ([`RecordedMotion`]), a memo of the last
+//! ([`TabulatedMotion`]), a recorded time series ([`RecordedMotion`]), a motion supplied by the
+//! caller sample by sample and held over each interval ([`HeldMotion`]), a memo of the last
 //! evaluated time ([`Memo`]) and the run-time choice among them ([`AnyShip`]).
 //!
 //! # Angles (named by axis)
@@ -33,6 +34,7 @@ use crate::scalar::Scalar;
 use crate::validate::{check, ParamError};
 
 mod any;
+mod held;
 mod memo;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
@@ -42,6 +44,7 @@ pub mod tabulated;
 pub mod vessel;
 
 pub use any::AnyShip;
+pub use held::HeldMotion;
 pub use memo::Memo;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
