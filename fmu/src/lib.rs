@@ -8,14 +8,20 @@
 //! (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`): `fmi2Component` is an opaque pointer,
 //! `fmi2Boolean` and the enumerations are C `int`s, `fmi2ValueReference` is `unsigned int`.
 //!
-//! Semantics: the plant holds its inputs `T1_cmd…T3_cmd` \[N\] over each `fmi2DoStep` and
-//! integrates exactly one `sample_period` (the communication step must equal it); its outputs
-//! are the state at the step's end. The controller computes its command in `fmi2DoStep` from
-//! the inputs set at the step's start (the measurement at `currentCommunicationPoint`); during
-//! initialisation its outputs are what the law would command for the current inputs (without
-//! changing the law's state). Not supported: FMU state get/set/serialisation, directional and
-//! output derivatives, input derivatives, cancelling a step (all return `fmi2Error`).
-//! No panic crosses the boundary: every entry point catches it and returns `fmi2Fatal`.
+//! Semantics: the plant holds its inputs `T1_cmd…T3_cmd` \[N\] (and, with `excitation = 5`,
+//! the ship motion of its `ship_*_in` inputs, extrapolated with constant acceleration:
+//! [`ttas::ship::HeldMotion`]) over each `fmi2DoStep` and integrates `n` sample periods for a
+//! communication step of `n·sample_period`; its outputs are the state at the step's end. The
+//! controller computes its command in `fmi2DoStep` from the inputs set at the step's start
+//! (the measurement at `currentCommunicationPoint`, held over the `n` samples of its law);
+//! during initialisation its outputs are what the law would command for the current inputs
+//! (without changing the law's state); non-finite inputs give the law's fallback command with
+//! `fmi2Warning` and a logged warning. Communication points and step sizes are compared to
+//! the rounding of times ([`ttas_ffi::TIME_RTOL`]). Calls are refused (`fmi2Error`, the
+//! instance then in the error state) outside the states where the FMI 2.0 Co-Simulation state
+//! table allows them. Not supported: FMU state get/set/serialisation, directional and output
+//! derivatives, input derivatives, cancelling a step (all return `fmi2Error`). No panic
+//! crosses the boundary: every entry point catches it and returns `fmi2Fatal`.
 
 pub mod vars;
 
@@ -24,12 +30,13 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 use ttas_ffi::{
-    build_controller, build_plant, FfiError, TtasController, TtasControllerParams, TtasLaw,
-    TtasPlant, TtasPlantParams, TtasShipKind, TtasStatus,
+    build_controller, build_plant, stop_sentence, times_agree, whole_periods, FfiError,
+    TtasController, TtasControllerParams, TtasPlant, TtasPlantParams, TtasStatus,
 };
 use vars::{
-    measurement_from_slice, measurement_to_array, plant_extra_outputs, variables, Causality, Model,
-    Var, CONTROLLER_PARAMS, INT_BASE, N_MEASUREMENT, PLANT_PARAMS,
+    measurement_from_slice, measurement_to_array, plant_extra_outputs, ship_motion_from_slice,
+    variables, Causality, Model, Var, CONTROLLER_PARAMS, INT_BASE, N_MEASUREMENT, N_SHIP_INPUTS,
+    PLANT_PARAMS,
 };
 
 /// `fmi2Status`.
@@ -76,22 +83,69 @@ pub struct Fmi2CallbackFunctions {
     pub component_environment: *mut c_void,
 }
 
+/// The states of the FMI 2.0 Co-Simulation state machine an instance can be in (`stepInProgress`
+/// and `stepCanceled` never occur: `fmi2DoStep` is synchronous).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum State {
     Instantiated,
     Initialisation,
     StepComplete,
+    /// `fmi2DoStep` returned `fmi2Discard` (the plant stopped on an event).
+    StepFailed,
     Terminated,
+    /// A call returned `fmi2Error`: only the getters, `fmi2Reset` and `fmi2FreeInstance`.
     Error,
 }
 
-/// Layout of the plant's reals: parameters, inputs, measurement outputs, extra outputs.
+use State::{Error as SError, Initialisation, Instantiated, StepComplete, StepFailed, Terminated};
+
+/// The states in which the standard allows each call (FMI 2.0, the Co-Simulation state table).
+mod allowed {
+    use super::State::{self, *};
+    /// `fmi2SetupExperiment`, `fmi2EnterInitializationMode`.
+    pub const SETUP: &[State] = &[Instantiated];
+    /// `fmi2ExitInitializationMode`.
+    pub const EXIT_INIT: &[State] = &[Initialisation];
+    /// `fmi2Terminate`.
+    pub const TERMINATE: &[State] = &[StepComplete, StepFailed];
+    /// `fmi2GetReal/Integer/Boolean/String`, `fmi2GetDirectionalDerivative`.
+    pub const GET: &[State] = &[Initialisation, StepComplete, StepFailed, Terminated, Error];
+    /// `fmi2SetReal/Integer/Boolean/String`, `fmi2SetRealInputDerivatives`.
+    pub const SET: &[State] = &[Instantiated, Initialisation, StepComplete];
+    /// `fmi2GetRealOutputDerivatives`.
+    pub const OUTPUT_DERIVATIVES: &[State] = &[StepComplete, StepFailed, Terminated, Error];
+    /// `fmi2DoStep`.
+    pub const DO_STEP: &[State] = &[StepComplete];
+    /// `fmi2CancelStep` (`stepInProgress`, which never occurs).
+    pub const CANCEL: &[State] = &[];
+    /// `fmi2GetStatus`, `fmi2Get…Status`.
+    pub const STATUS: &[State] = &[StepComplete, StepFailed, Terminated];
+    /// `fmi2Reset`, `fmi2FreeInstance`, `fmi2SetDebugLogging`, the FMU-state functions.
+    pub const ANY: &[State] = &[
+        Instantiated,
+        Initialisation,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ];
+}
+
+/// Layout of the plant's reals: parameters, command inputs, ship-motion inputs, measurement
+/// outputs, extra outputs.
 const P_INPUTS: usize = PLANT_PARAMS.len();
-const P_MEAS: usize = P_INPUTS + 3;
+const P_SHIP: usize = P_INPUTS + 3;
+const P_MEAS: usize = P_SHIP + N_SHIP_INPUTS;
 const P_EXTRA: usize = P_MEAS + N_MEASUREMENT;
+/// The plant's `sample_period` parameter.
+const P_SAMPLE_PERIOD: usize = 8;
+/// The plant's `excitation` value that takes the ship motion from the inputs.
+const EXCITATION_INPUT: i32 = 5;
 /// Layout of the controller's reals: parameters, inputs, outputs.
 const C_INPUTS: usize = CONTROLLER_PARAMS.len();
 const C_OUTPUTS: usize = C_INPUTS + N_MEASUREMENT;
+/// The controller's `sample_period` parameter.
+const C_SAMPLE_PERIOD: usize = 11;
 
 /// One FMU instance (an `fmi2Component`).
 struct Instance {
@@ -108,6 +162,9 @@ struct Instance {
     start_time: f64,
     plant: Option<TtasPlant>,
     controller: Option<TtasController>,
+    /// Controller samples taken since the start (the controller's model time is
+    /// `samples · sample_period`).
+    controller_samples: u64,
     dirty: bool,
     last_successful_time: f64,
     terminated: bool,
@@ -213,6 +270,9 @@ fn file_uri_to_path(uri: &str) -> Option<PathBuf> {
 }
 
 impl Instance {
+    /// Calls the master's logger. Messages of status `fmi2OK` (the `logAll` category) only
+    /// when logging is on; warnings and errors whatever `loggingOn` (so a refused call or a
+    /// replaced input is never silent).
     fn log(&self, status: Fmi2Status, category: &str, message: &str) {
         if status == FMI2_OK && !self.logging_on {
             return;
@@ -234,9 +294,25 @@ impl Instance {
         }
     }
 
+    /// Logs `message` as an error and enters the error state (FMI 2.0: after `fmi2Error` the
+    /// simulation cannot continue with this instance; `fmi2Reset` or `fmi2FreeInstance`).
     fn fail(&mut self, message: &str) -> Fmi2Status {
         self.log(FMI2_ERROR, "logStatusError", message);
+        self.state = SError;
         FMI2_ERROR
+    }
+
+    /// `None` when `function` may be called in the current state; otherwise the refusal
+    /// (logged, the error state entered).
+    fn refuse_unless(&mut self, function: &str, states: &[State]) -> Option<Fmi2Status> {
+        if states.contains(&self.state) {
+            return None;
+        }
+        let now = self.state;
+        Some(self.fail(&format!(
+            "{function} is not allowed in the state {} (FMI 2.0 Co-Simulation state machine)",
+            state_name(now)
+        )))
     }
 
     fn reset_values(&mut self) {
@@ -259,6 +335,7 @@ impl Instance {
         }
         self.plant = None;
         self.controller = None;
+        self.controller_samples = 0;
         self.dirty = true;
         self.start_time = 0.0;
         self.last_successful_time = 0.0;
@@ -280,23 +357,25 @@ impl Instance {
         p.ship.gamma = r[4];
         p.ship.heading_deg = r[5];
         p.initial = [r[6], r[7], 0.0, 0.0];
-        p.sample_period = r[8];
+        p.sample_period = r[P_SAMPLE_PERIOD];
         let invalid = |m: String| FfiError {
             status: TtasStatus::TTAS_ERR_INVALID,
             message: m,
         };
         let mut rao = None;
         match self.ints[0] {
-            0 => p.ship.kind = TtasShipKind::TTAS_SHIP_STILL,
+            0 => p.ship.kind = ttas_ffi::TTAS_SHIP_STILL,
             c @ 1..=3 => {
-                p.ship.kind = TtasShipKind::TTAS_SHIP_SINE;
+                p.ship.kind = ttas_ffi::TTAS_SHIP_SINE;
                 p.ship.condition = c as u32;
             }
             4 => {
-                p.ship.kind = TtasShipKind::TTAS_SHIP_JONSWAP;
+                p.ship.kind = ttas_ffi::TTAS_SHIP_JONSWAP;
                 let dir = self.resources.as_ref().ok_or_else(|| {
                     invalid(
-                        "excitation = 4 needs the FMU's resources (no resource location)".into(),
+                        "excitation = 4 needs the FMU's resources, and no resource location \
+                         was given"
+                            .into(),
                     )
                 })?;
                 let path = dir.join("raos_barge80.csv");
@@ -304,7 +383,8 @@ impl Instance {
                     .map_err(|e| invalid(format!("cannot read {}: {e}", path.display())))?;
                 rao = Some(CString::new(text).map_err(|e| invalid(e.to_string()))?);
             }
-            e => return Err(invalid(format!("excitation: expected 0 to 4, got {e}"))),
+            EXCITATION_INPUT => p.ship.kind = ttas_ffi::TTAS_SHIP_INPUT,
+            e => return Err(invalid(format!("excitation: expected 0 to 5, got {e}"))),
         }
         p.ship.seed = u64::try_from(self.ints[1])
             .map_err(|_| invalid(format!("seed: expected >= 0, got {}", self.ints[1])))?;
@@ -316,23 +396,10 @@ impl Instance {
         Ok((p, rao))
     }
 
-    fn controller_params(&self) -> Result<TtasControllerParams, FfiError> {
+    fn controller_params(&self) -> TtasControllerParams {
         let r = &self.reals;
-        let law = match self.ints[0] {
-            0 => TtasLaw::TTAS_LAW_NONE,
-            1 => TtasLaw::TTAS_LAW_PRETENSION,
-            2 => TtasLaw::TTAS_LAW_LINE_DAMPER,
-            3 => TtasLaw::TTAS_LAW_AIR_DAMPING,
-            4 => TtasLaw::TTAS_LAW_TRACKING,
-            l => {
-                return Err(FfiError {
-                    status: TtasStatus::TTAS_ERR_INVALID,
-                    message: format!("law: expected 0 to 4, got {l}"),
-                })
-            }
-        };
-        Ok(TtasControllerParams {
-            law,
+        TtasControllerParams {
+            law: self.ints[0],
             pretension: r[0],
             damping: r[1],
             hoist_min_fraction: r[2],
@@ -345,8 +412,8 @@ impl Instance {
             ki: r[8],
             lead: r[9],
             winch_tau: r[10],
-            sample_period: r[11],
-        })
+            sample_period: r[C_SAMPLE_PERIOD],
+        }
     }
 
     /// Builds the plant or the law from the parameters when they changed.
@@ -362,11 +429,44 @@ impl Instance {
                 self.update_plant_outputs();
             }
             Model::Controller => {
-                let p = self.controller_params().map_err(|e| e.message)?;
+                let p = self.controller_params();
                 self.controller = Some(build_controller(&p).map_err(|e| e.message)?);
             }
         }
         self.dirty = false;
+        Ok(())
+    }
+
+    fn ship_from_inputs(&self) -> bool {
+        self.model == Model::Plant && self.ints[0] == EXCITATION_INPUT
+    }
+
+    /// The ship inputs as the plant's held sample at its current time (`excitation = 5`).
+    fn set_ship_from_inputs(&mut self) -> Result<(), String> {
+        if !self.ship_from_inputs() {
+            return Ok(());
+        }
+        let motion = ship_motion_from_slice(&self.reals[P_SHIP..P_MEAS]).to_ship_motion();
+        if let Some(p) = self.plant.as_mut() {
+            p.set_ship_motion(&motion).map_err(|e| e.message)?;
+        }
+        Ok(())
+    }
+
+    /// Before the first step: the plant at t = 0 for the current inputs (the ship sample of
+    /// the inputs, the winches at the commands), its outputs updated.
+    fn plant_at_start(&mut self) -> Result<(), String> {
+        self.ensure_built()?;
+        self.set_ship_from_inputs()?;
+        let cmd = self.plant_inputs();
+        if let Some(p) = self.plant.as_mut() {
+            if self.ints[0] == EXCITATION_INPUT {
+                // Re-evaluates the state at t = 0 with the ship sample just set.
+                p.reset(None).map_err(|e| e.message)?;
+            }
+            p.hold(cmd);
+        }
+        self.update_plant_outputs();
         Ok(())
     }
 
@@ -411,17 +511,17 @@ impl Instance {
         }
     }
 
-    fn causality(&self, vr: c_uint, integer: bool) -> Option<Causality> {
+    fn var(&self, vr: c_uint, integer: bool) -> Option<&Var> {
         self.vars
             .iter()
             .find(|v| v.vr == vr && v.integer == integer)
-            .map(|v| v.causality)
     }
 
+    /// Outputs are computed on demand during initialisation.
     fn before_outputs(&mut self) -> Result<(), String> {
-        if matches!(self.state, State::Instantiated | State::Initialisation) {
+        if self.state == Initialisation {
             match self.model {
-                Model::Plant => self.ensure_built()?,
+                Model::Plant => self.plant_at_start()?,
                 Model::Controller => self.preview_controller()?,
             }
         }
@@ -431,23 +531,23 @@ impl Instance {
     fn set(&mut self, vr: c_uint, integer: bool, value: f64) -> Result<(), String> {
         let i = self
             .var_index(vr, integer)
-            .ok_or_else(|| format!("unknown value reference {vr}"))?;
-        match self.causality(vr, integer) {
-            Some(Causality::Parameter) => {
-                if !matches!(self.state, State::Instantiated | State::Initialisation) {
+            .ok_or_else(|| format!("there is no variable with value reference {vr}"))?;
+        let (name, causality) = match self.var(vr, integer) {
+            Some(v) => (v.name.clone(), v.causality),
+            None => return Err(format!("there is no variable with value reference {vr}")),
+        };
+        match causality {
+            Causality::Parameter => {
+                if !matches!(self.state, Instantiated | Initialisation) {
                     return Err(format!(
-                        "parameter (value reference {vr}) is fixed: set it before \
+                        "the parameter {name} is fixed: set it before \
                          fmi2ExitInitializationMode"
                     ));
                 }
                 self.dirty = true;
             }
-            Some(Causality::Input) => {}
-            _ => {
-                return Err(format!(
-                    "value reference {vr} is an output: it cannot be set"
-                ))
-            }
+            Causality::Input => {}
+            Causality::Output => return Err(format!("{name} is an output: it cannot be set")),
         }
         if integer {
             self.ints[i] = value as i32;
@@ -460,101 +560,156 @@ impl Instance {
     fn exit_initialisation(&mut self) -> Result<(), String> {
         // Build afresh: the law starts in its initial state, the plant at t = 0.
         self.dirty = true;
-        self.ensure_built()?;
         match self.model {
             Model::Controller => self.preview_controller()?,
-            Model::Plant => {
-                // The winches start at the first command: the inputs now (the first
-                // `fmi2DoStep` starts them afresh should its inputs differ).
-                let cmd = self.plant_inputs();
-                if let Some(p) = self.plant.as_mut() {
-                    p.hold(cmd);
-                }
-                self.update_plant_outputs();
-            }
+            Model::Plant => self.plant_at_start()?,
         }
         self.last_successful_time = self.start_time;
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status {
-        if self.state != State::StepComplete {
-            return self.fail("fmi2DoStep: call fmi2ExitInitializationMode first");
+    /// The model's time now \[s\] (the experiment's start time plus the plant's or the
+    /// controller's time).
+    fn model_time(&self) -> f64 {
+        match self.model {
+            Model::Plant => self.start_time + self.plant.as_ref().map_or(0.0, |p| p.inner().time()),
+            Model::Controller => {
+                self.start_time + self.reals[C_SAMPLE_PERIOD] * self.controller_samples as f64
+            }
         }
-        let ts = self.reals[if self.model == Model::Plant { 8 } else { 11 }];
-        let close = (h - ts).abs() <= 1e-9 * ts;
-        if !close {
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status {
+        if let Some(refused) = self.refuse_unless("fmi2DoStep", allowed::DO_STEP) {
+            return refused;
+        }
+        let ts = self.reals[if self.model == Model::Plant {
+            P_SAMPLE_PERIOD
+        } else {
+            C_SAMPLE_PERIOD
+        }];
+        let now = self.model_time();
+        if !times_agree(t, now, ts) {
             return self.fail(&format!(
-                "fmi2DoStep: the communication step size {h} s must equal the parameter \
-                 sample_period = {ts} s"
+                "fmi2DoStep: the communication point {t} s is not the model's time {now} s (the \
+                 previous point plus its step)"
             ));
         }
+        let Some(n) = whole_periods(h, ts, t) else {
+            return self.fail(&format!(
+                "fmi2DoStep: the communication step size {h} s is not a whole number of the \
+                 parameter sample_period = {ts} s"
+            ));
+        };
         match self.model {
-            Model::Plant => {
-                let Some(plant) = self.plant.as_mut() else {
-                    return self.fail("fmi2DoStep: no plant");
-                };
-                let now = self.start_time + plant.inner().time();
-                let close = (t - now).abs() <= 1e-9 * ts;
-                if !close {
-                    return self.fail(&format!(
-                        "fmi2DoStep: currentCommunicationPoint {t} s differs from the model time \
-                         {now} s"
-                    ));
-                }
-                if self.terminated {
-                    return self.fail("fmi2DoStep: the plant has stopped (see the last message)");
-                }
-                let cmd = [
-                    self.reals[P_INPUTS],
-                    self.reals[P_INPUTS + 1],
-                    self.reals[P_INPUTS + 2],
-                ];
-                if plant.inner().steps() == 0 {
-                    // Still at t = 0: the command held over the first step is the one the
-                    // winches start at (as in the crate's loop), whatever the inputs were at
-                    // fmi2ExitInitializationMode.
-                    if let Err(e) = plant.reset(None) {
-                        return self.fail(&format!("fmi2DoStep: {}", e.message));
-                    }
-                }
-                let r = plant.step(ts, cmd);
-                let stop = plant.inner().stopped();
-                let reached = self.start_time + plant.inner().time();
-                self.update_plant_outputs();
-                if let Err(e) = r {
-                    self.state = State::Error;
-                    return self.fail(&format!("fmi2DoStep at t = {t} s: {}", e.message));
-                }
-                self.last_successful_time = reached;
-                if let Some(stop) = stop {
-                    self.terminated = true;
-                    self.log(
-                        FMI2_WARNING,
-                        "logAll",
-                        &format!("the plant stopped at t = {reached} s: {stop:?}"),
-                    );
-                    return FMI2_DISCARD;
-                }
-                self.log(FMI2_OK, "logAll", &format!("fmi2DoStep to t = {reached} s"));
-                FMI2_OK
-            }
-            Model::Controller => {
-                let m =
-                    measurement_from_slice(t - self.start_time, &self.reals[C_INPUTS..C_OUTPUTS]);
-                let Some(c) = self.controller.as_mut() else {
-                    return self.fail("fmi2DoStep: no controller");
-                };
-                match c.update(&m) {
-                    Ok(cmd) => {
-                        self.reals[C_OUTPUTS..].copy_from_slice(&cmd);
-                        self.last_successful_time = t + h;
-                        FMI2_OK
-                    }
-                    Err(e) => self.fail(&format!("fmi2DoStep at t = {t} s: {}", e.message)),
-                }
+            Model::Plant => self.plant_step(t, n, ts),
+            Model::Controller => self.controller_step(t, n, ts),
+        }
+    }
+
+    fn plant_step(&mut self, t: f64, n: u64, ts: f64) -> Fmi2Status {
+        if self.terminated {
+            return self.fail("fmi2DoStep: the plant has stopped (see the last message)");
+        }
+        if let Err(e) = self.set_ship_from_inputs() {
+            return self.fail(&format!("fmi2DoStep at t = {t} s: the ship inputs: {e}"));
+        }
+        let cmd = self.plant_inputs();
+        let Some(plant) = self.plant.as_mut() else {
+            return self.fail("fmi2DoStep: no plant (not initialised)");
+        };
+        if plant.inner().steps() == 0 {
+            // Still at t = 0: the command held over the first step is the one the winches
+            // start at (as in the crate's loop), whatever the inputs were at
+            // fmi2ExitInitializationMode.
+            if let Err(e) = plant.reset(None) {
+                return self.fail(&format!("fmi2DoStep: {}", e.message));
             }
         }
+        let mut result = Ok(());
+        for _ in 0..n {
+            result = plant.step(ts, cmd);
+            if result.is_err() || plant.inner().stopped().is_some() {
+                break;
+            }
+        }
+        let stop = plant.inner().stopped();
+        let reached = self.start_time + plant.inner().time();
+        self.update_plant_outputs();
+        if let Err(e) = result {
+            return self.fail(&format!("fmi2DoStep at t = {t} s: {}", e.message));
+        }
+        self.last_successful_time = reached;
+        if let Some(stop) = stop {
+            self.terminated = true;
+            self.state = StepFailed;
+            self.log(
+                FMI2_WARNING,
+                "logAll",
+                &format!(
+                    "{} (model time; the experiment's time {reached} s)",
+                    stop_sentence(&stop)
+                ),
+            );
+            return FMI2_DISCARD;
+        }
+        self.log(FMI2_OK, "logAll", &format!("fmi2DoStep to t = {reached} s"));
+        FMI2_OK
+    }
+
+    fn controller_step(&mut self, t: f64, n: u64, ts: f64) -> Fmi2Status {
+        let mut inputs = [0.0; N_MEASUREMENT];
+        inputs.copy_from_slice(&self.reals[C_INPUTS..C_OUTPUTS]);
+        let bad: Vec<&str> = self
+            .vars
+            .iter()
+            .filter(|v| v.causality == Causality::Input && !v.integer)
+            .filter(|v| !self.reals[v.vr as usize].is_finite())
+            .map(|v| v.name.as_str())
+            .collect();
+        let mut status = FMI2_OK;
+        if !bad.is_empty() {
+            let list = bad.iter().take(6).copied().collect::<Vec<_>>().join(", ");
+            let more = if bad.len() > 6 {
+                format!(" and {} more", bad.len() - 6)
+            } else {
+                String::new()
+            };
+            let message = format!(
+                "fmi2DoStep at t = {t} s: the inputs {list}{more} are not finite; the law \
+                 commands its fallback (the pretension on every line) for this step"
+            );
+            self.log(FMI2_WARNING, "logStatusWarning", &message);
+            status = FMI2_WARNING;
+        }
+        let Some(c) = self.controller.as_mut() else {
+            return self.fail("fmi2DoStep: no controller (not initialised)");
+        };
+        let mut cmd = [0.0; 3];
+        for _ in 0..n {
+            // The controller's own sample times k·T_s (the plant's grid), inputs held.
+            let m = measurement_from_slice(ts * self.controller_samples as f64, &inputs);
+            match c.update(&m) {
+                Ok(c) => cmd = c,
+                Err(e) => return self.fail(&format!("fmi2DoStep at t = {t} s: {}", e.message)),
+            }
+            self.controller_samples += 1;
+        }
+        self.reals[C_OUTPUTS..].copy_from_slice(&cmd);
+        self.last_successful_time = self.model_time();
+        status
+    }
+}
+
+/// The standard's name of a state (for messages).
+fn state_name(s: State) -> &'static str {
+    match s {
+        Instantiated => "Instantiated",
+        Initialisation => "Initialization Mode",
+        StepComplete => "Step Complete",
+        StepFailed => "Step Failed",
+        Terminated => "Terminated",
+        SError => "Error",
     }
 }
 
@@ -615,7 +770,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             logger: f.and_then(|f| f.logger),
             env: f.map_or(std::ptr::null_mut(), |f| f.component_environment),
             logging_on: logging_on != 0,
-            state: State::Instantiated,
+            state: Instantiated,
             vars: Vec::new(),
             reals: Vec::new(),
             ints: Vec::new(),
@@ -623,6 +778,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             start_time: 0.0,
             plant: None,
             controller: None,
+            controller_samples: 0,
             dirty: true,
             last_successful_time: 0.0,
             terminated: false,
@@ -631,7 +787,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
             inst.log(
                 FMI2_ERROR,
                 "logStatusError",
-                &format!("fmi2Instantiate: unknown GUID {:?}", cstr(fmu_guid)),
+                &format!(
+                    "fmi2Instantiate: the GUID {} is neither ttas_plant's {} nor \
+                     ttas_controller's {} (a modelDescription.xml from another build?)",
+                    cstr(fmu_guid).unwrap_or("(none)"),
+                    Model::Plant.guid(),
+                    Model::Controller.guid()
+                ),
             );
             return std::ptr::null_mut();
         }
@@ -665,7 +827,8 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: *mut c_void) {
     }
 }
 
-/// `fmi2SetDebugLogging`: switches the `logAll` messages on or off (errors are always logged).
+/// `fmi2SetDebugLogging`: switches the `logAll` messages on or off (warnings and errors are
+/// always logged).
 ///
 /// # Safety
 /// FMI 2.0 contract.
@@ -700,15 +863,19 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_time: f64,
 ) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(i) if i.state == State::Instantiated => {
+        Some(i) => {
+            if let Some(refused) = i.refuse_unless("fmi2SetupExperiment", allowed::SETUP) {
+                return refused;
+            }
             if !start_time.is_finite() {
-                return i.fail("fmi2SetupExperiment: the start time must be finite");
+                return i.fail(&format!(
+                    "fmi2SetupExperiment: the start time must be finite, got {start_time}"
+                ));
             }
             i.start_time = start_time;
             i.last_successful_time = start_time;
             FMI2_OK
         }
-        Some(i) => i.fail("fmi2SetupExperiment: only after fmi2Instantiate"),
         None => FMI2_ERROR,
     })
 }
@@ -720,11 +887,14 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(i) if i.state == State::Instantiated => {
-            i.state = State::Initialisation;
+        Some(i) => {
+            if let Some(refused) = i.refuse_unless("fmi2EnterInitializationMode", allowed::SETUP)
+            {
+                return refused;
+            }
+            i.state = Initialisation;
             FMI2_OK
         }
-        Some(i) => i.fail("fmi2EnterInitializationMode: only after fmi2Instantiate/fmi2Reset"),
         None => FMI2_ERROR,
     })
 }
@@ -736,14 +906,20 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Stat
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(i) if i.state == State::Initialisation => match i.exit_initialisation() {
-            Ok(()) => {
-                i.state = State::StepComplete;
-                FMI2_OK
+        Some(i) => {
+            if let Some(refused) =
+                i.refuse_unless("fmi2ExitInitializationMode", allowed::EXIT_INIT)
+            {
+                return refused;
             }
-            Err(e) => i.fail(&format!("fmi2ExitInitializationMode: {e}")),
-        },
-        Some(i) => i.fail("fmi2ExitInitializationMode: call fmi2EnterInitializationMode first"),
+            match i.exit_initialisation() {
+                Ok(()) => {
+                    i.state = StepComplete;
+                    FMI2_OK
+                }
+                Err(e) => i.fail(&format!("fmi2ExitInitializationMode: {e}")),
+            }
+        }
         None => FMI2_ERROR,
     })
 }
@@ -756,7 +932,10 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Statu
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
         Some(i) => {
-            i.state = State::Terminated;
+            if let Some(refused) = i.refuse_unless("fmi2Terminate", allowed::TERMINATE) {
+                return refused;
+            }
+            i.state = Terminated;
             FMI2_OK
         }
         None => FMI2_ERROR,
@@ -772,7 +951,7 @@ pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
         Some(i) => {
             i.reset_values();
-            i.state = State::Instantiated;
+            i.state = Instantiated;
             FMI2_OK
         }
         None => FMI2_ERROR,
@@ -791,11 +970,19 @@ unsafe fn get_values<T: Copy>(
         let Some(i) = instance(c) else {
             return FMI2_ERROR;
         };
+        let function = if integer {
+            "fmi2GetInteger"
+        } else {
+            "fmi2GetReal"
+        };
+        if let Some(refused) = i.refuse_unless(function, allowed::GET) {
+            return refused;
+        }
         if n == 0 {
             return FMI2_OK;
         }
         if vr.is_null() || value.is_null() {
-            return i.fail("fmi2Get…: NULL array");
+            return i.fail(&format!("{function}: a NULL array for {n} values"));
         }
         if let Err(e) = i.before_outputs() {
             return i.fail(&e);
@@ -816,7 +1003,11 @@ unsafe fn get_values<T: Copy>(
                         conv(i.reals[j], 0)
                     };
                 }
-                None => return i.fail(&format!("fmi2Get…: unknown value reference {r}")),
+                None => {
+                    return i.fail(&format!(
+                        "{function}: there is no variable with value reference {r}"
+                    ))
+                }
             }
         }
         FMI2_OK
@@ -835,11 +1026,19 @@ unsafe fn set_values<T: Copy>(
         let Some(i) = instance(c) else {
             return FMI2_ERROR;
         };
+        let function = if integer {
+            "fmi2SetInteger"
+        } else {
+            "fmi2SetReal"
+        };
+        if let Some(refused) = i.refuse_unless(function, allowed::SET) {
+            return refused;
+        }
         if n == 0 {
             return FMI2_OK;
         }
         if vr.is_null() || value.is_null() {
-            return i.fail("fmi2Set…: NULL array");
+            return i.fail(&format!("{function}: a NULL array for {n} values"));
         }
         // SAFETY: FMI contract: `n` value references and `n` values.
         let (vrs, vals) = unsafe {
@@ -850,7 +1049,7 @@ unsafe fn set_values<T: Copy>(
         };
         for (&r, &x) in vrs.iter().zip(vals) {
             if let Err(e) = i.set(r, integer, conv(x)) {
-                return i.fail(&format!("fmi2Set…: {e}"));
+                return i.fail(&format!("{function}: {e}"));
             }
         }
         FMI2_OK
@@ -913,10 +1112,18 @@ pub unsafe extern "C" fn fmi2SetInteger(
     unsafe { set_values(c, vr, n, value, true, f64::from) }
 }
 
-fn no_variables(c: *mut c_void, n: usize, what: &str) -> Fmi2Status {
+fn no_variables(c: *mut c_void, n: usize, what: &str, states: &[State]) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(_) if n == 0 => FMI2_OK,
-        Some(i) => i.fail(&format!("{what}: the model has no such variables")),
+        Some(i) => {
+            if let Some(refused) = i.refuse_unless(what, states) {
+                return refused;
+            }
+            if n == 0 {
+                FMI2_OK
+            } else {
+                i.fail(&format!("{what}: the model has no variables of this type"))
+            }
+        }
         None => FMI2_ERROR,
     })
 }
@@ -929,7 +1136,7 @@ pub extern "C" fn fmi2GetBoolean(
     n: usize,
     _value: *mut c_int,
 ) -> Fmi2Status {
-    no_variables(c, n, "fmi2GetBoolean")
+    no_variables(c, n, "fmi2GetBoolean", allowed::GET)
 }
 
 /// `fmi2SetBoolean` (no Boolean variables).
@@ -940,7 +1147,7 @@ pub extern "C" fn fmi2SetBoolean(
     n: usize,
     _value: *const c_int,
 ) -> Fmi2Status {
-    no_variables(c, n, "fmi2SetBoolean")
+    no_variables(c, n, "fmi2SetBoolean", allowed::SET)
 }
 
 /// `fmi2GetString` (no String variables).
@@ -951,7 +1158,7 @@ pub extern "C" fn fmi2GetString(
     n: usize,
     _value: *mut *const c_char,
 ) -> Fmi2Status {
-    no_variables(c, n, "fmi2GetString")
+    no_variables(c, n, "fmi2GetString", allowed::GET)
 }
 
 /// `fmi2SetString` (no String variables).
@@ -962,14 +1169,19 @@ pub extern "C" fn fmi2SetString(
     n: usize,
     _value: *const *const c_char,
 ) -> Fmi2Status {
-    no_variables(c, n, "fmi2SetString")
+    no_variables(c, n, "fmi2SetString", allowed::SET)
 }
 
-fn unsupported(c: *mut c_void, what: &str) -> Fmi2Status {
+fn unsupported(c: *mut c_void, what: &str, states: &[State]) -> Fmi2Status {
     guarded(|| match instance(c) {
-        Some(i) => i.fail(&format!(
-            "{what} is not supported (see modelDescription.xml)"
-        )),
+        Some(i) => {
+            if let Some(refused) = i.refuse_unless(what, states) {
+                return refused;
+            }
+            i.fail(&format!(
+                "{what} is not supported (see the capability flags in modelDescription.xml)"
+            ))
+        }
         None => FMI2_ERROR,
     })
 }
@@ -977,17 +1189,17 @@ fn unsupported(c: *mut c_void, what: &str) -> Fmi2Status {
 /// `fmi2GetFMUstate`: not supported (`canGetAndSetFMUstate="false"`).
 #[no_mangle]
 pub extern "C" fn fmi2GetFMUstate(c: *mut c_void, _s: *mut *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2GetFMUstate")
+    unsupported(c, "fmi2GetFMUstate", allowed::ANY)
 }
 /// `fmi2SetFMUstate`: not supported.
 #[no_mangle]
 pub extern "C" fn fmi2SetFMUstate(c: *mut c_void, _s: *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2SetFMUstate")
+    unsupported(c, "fmi2SetFMUstate", allowed::ANY)
 }
 /// `fmi2FreeFMUstate`: not supported.
 #[no_mangle]
 pub extern "C" fn fmi2FreeFMUstate(c: *mut c_void, _s: *mut *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2FreeFMUstate")
+    unsupported(c, "fmi2FreeFMUstate", allowed::ANY)
 }
 /// `fmi2SerializedFMUstateSize`: not supported (`canSerializeFMUstate="false"`).
 #[no_mangle]
@@ -996,7 +1208,7 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
     _s: *mut c_void,
     _size: *mut usize,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2SerializedFMUstateSize")
+    unsupported(c, "fmi2SerializedFMUstateSize", allowed::ANY)
 }
 /// `fmi2SerializeFMUstate`: not supported.
 #[no_mangle]
@@ -1006,7 +1218,7 @@ pub extern "C" fn fmi2SerializeFMUstate(
     _bytes: *mut c_char,
     _size: usize,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2SerializeFMUstate")
+    unsupported(c, "fmi2SerializeFMUstate", allowed::ANY)
 }
 /// `fmi2DeSerializeFMUstate`: not supported.
 #[no_mangle]
@@ -1016,7 +1228,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
     _size: usize,
     _s: *mut *mut c_void,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2DeSerializeFMUstate")
+    unsupported(c, "fmi2DeSerializeFMUstate", allowed::ANY)
 }
 /// `fmi2GetDirectionalDerivative`: not supported (`providesDirectionalDerivative="false"`).
 #[no_mangle]
@@ -1029,7 +1241,7 @@ pub extern "C" fn fmi2GetDirectionalDerivative(
     _dv_known: *const f64,
     _dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2GetDirectionalDerivative")
+    unsupported(c, "fmi2GetDirectionalDerivative", allowed::GET)
 }
 /// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs="false"`).
 #[no_mangle]
@@ -1040,7 +1252,7 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const c_int,
     _value: *const f64,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2SetRealInputDerivatives")
+    unsupported(c, "fmi2SetRealInputDerivatives", allowed::SET)
 }
 /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder="0"`).
 #[no_mangle]
@@ -1051,13 +1263,16 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const c_int,
     _value: *mut f64,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2GetRealOutputDerivatives")
+    unsupported(c, "fmi2GetRealOutputDerivatives", allowed::OUTPUT_DERIVATIVES)
 }
 
-/// `fmi2DoStep`: one communication step of `communication_step_size` = `sample_period` \[s\]
-/// from `current_communication_point` (the model's time). `fmi2Discard` when the plant stops
-/// on an event inside the step (`fmi2GetRealStatus(fmi2LastSuccessfulTime)` gives the event
-/// time; `fmi2GetBooleanStatus(fmi2Terminated)` is then true).
+/// `fmi2DoStep`: one communication step of `communication_step_size` = `n·sample_period`
+/// \[s\] (`n ≥ 1`; the plant takes `n` samples with its inputs held, the controller `n`
+/// samples of its law with its inputs held) from `current_communication_point` (the model's
+/// time). Both are compared to the rounding of times ([`ttas_ffi::TIME_RTOL`]: 1e-9 relative to
+/// `max(|t|, step)`). `fmi2Discard` when the plant stops on an event inside the step
+/// (`fmi2GetRealStatus(fmi2LastSuccessfulTime)` gives the event time;
+/// `fmi2GetBooleanStatus(fmi2Terminated)` is then true).
 ///
 /// # Safety
 /// FMI 2.0 contract.
@@ -1077,7 +1292,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `fmi2CancelStep`: not supported (`fmi2DoStep` is synchronous).
 #[no_mangle]
 pub extern "C" fn fmi2CancelStep(c: *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2CancelStep")
+    unsupported(c, "fmi2CancelStep", allowed::CANCEL)
 }
 
 /// `fmi2GetStatus`: `fmi2Discard` (no asynchronous step).
@@ -1087,12 +1302,19 @@ pub extern "C" fn fmi2GetStatus(
     _kind: c_int,
     _value: *mut Fmi2Status,
 ) -> Fmi2Status {
-    guarded(|| {
-        if instance(c).is_some() {
-            FMI2_DISCARD
-        } else {
-            FMI2_ERROR
+    status_query(c, "fmi2GetStatus", |_| FMI2_DISCARD)
+}
+
+/// The body of the `fmi2Get…Status` functions: refused outside their states, else `f`.
+fn status_query(c: *mut c_void, what: &str, f: impl FnOnce(&Instance) -> Fmi2Status) -> Fmi2Status {
+    guarded(|| match instance(c) {
+        Some(i) => {
+            if let Some(refused) = i.refuse_unless(what, allowed::STATUS) {
+                return refused;
+            }
+            f(i)
         }
+        None => FMI2_ERROR,
     })
 }
 
@@ -1106,14 +1328,14 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     kind: c_int,
     value: *mut f64,
 ) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) if kind == FMI2_LAST_SUCCESSFUL_TIME && !value.is_null() => {
+    status_query(c, "fmi2GetRealStatus", |i| {
+        if kind == FMI2_LAST_SUCCESSFUL_TIME && !value.is_null() {
             // SAFETY: a valid pointer (checked non-NULL; FMI contract).
             unsafe { *value = i.last_successful_time };
             FMI2_OK
+        } else {
+            FMI2_DISCARD
         }
-        Some(_) => FMI2_DISCARD,
-        None => FMI2_ERROR,
     })
 }
 
@@ -1124,13 +1346,7 @@ pub extern "C" fn fmi2GetIntegerStatus(
     _kind: c_int,
     _value: *mut c_int,
 ) -> Fmi2Status {
-    guarded(|| {
-        if instance(c).is_some() {
-            FMI2_DISCARD
-        } else {
-            FMI2_ERROR
-        }
-    })
+    status_query(c, "fmi2GetIntegerStatus", |_| FMI2_DISCARD)
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (true once the plant stopped on an event).
@@ -1143,14 +1359,14 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: c_int,
     value: *mut c_int,
 ) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) if kind == FMI2_TERMINATED && !value.is_null() => {
+    status_query(c, "fmi2GetBooleanStatus", |i| {
+        if kind == FMI2_TERMINATED && !value.is_null() {
             // SAFETY: a valid pointer (checked non-NULL; FMI contract).
             unsafe { *value = c_int::from(i.terminated) };
             FMI2_OK
+        } else {
+            FMI2_DISCARD
         }
-        Some(_) => FMI2_DISCARD,
-        None => FMI2_ERROR,
     })
 }
 
@@ -1161,13 +1377,7 @@ pub extern "C" fn fmi2GetStringStatus(
     _kind: c_int,
     _value: *mut *const c_char,
 ) -> Fmi2Status {
-    guarded(|| {
-        if instance(c).is_some() {
-            FMI2_DISCARD
-        } else {
-            FMI2_ERROR
-        }
-    })
+    status_query(c, "fmi2GetStringStatus", |_| FMI2_DISCARD)
 }
 
 #[cfg(test)]
@@ -1199,7 +1409,14 @@ mod tests {
     fn variable_layout_matches_the_offsets() {
         let p = model_variables(Model::Plant);
         assert_eq!(p[P_INPUTS].name, "T1_cmd");
+        assert_eq!(p[P_SHIP].name, "ship_rx_in");
+        assert_eq!(p[P_MEAS - 1].name, "ship_z_ddot_in");
         assert_eq!(p[P_MEAS].name, "theta");
+        assert_eq!(p[P_SAMPLE_PERIOD].name, "sample_period");
+        assert_eq!(
+            model_variables(Model::Controller)[C_SAMPLE_PERIOD].name,
+            "sample_period"
+        );
         assert_eq!(p[P_EXTRA + 3].name, "F_R");
         let c = model_variables(Model::Controller);
         assert_eq!(c[C_INPUTS].name, "theta");

@@ -1,7 +1,7 @@
 //! The two models' variables (one table each, used by the FMU at run time and by the builder
 //! for `modelDescription.xml`) and the model description itself.
 
-use ttas_ffi::{TtasMeasurement, TtasPlantOutput};
+use ttas_ffi::{TtasMeasurement, TtasPlantOutput, TtasShipMotion};
 
 /// Which of the two FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,8 +29,8 @@ impl Model {
     #[must_use]
     pub fn guid(self) -> &'static str {
         match self {
-            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e01}",
-            Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e02}",
+            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e11}",
+            Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e12}",
         }
     }
 
@@ -44,9 +44,9 @@ impl Model {
         match self {
             Model::Plant => {
                 "Triple-tagline anti-swing system of a marine crane (ttas crate): payload swing \
-                 on the hoist rope with ship motion, three tagline winches (first-order lag, rate \
-                 limit) driven by commanded tensions held over each communication step, and the \
-                 slack-rope and singularity events."
+                 on the hoist rope with ship motion (built in, or from the ship inputs), three \
+                 tagline winches (first-order lag, rate limit) driven by commanded tensions held \
+                 over each communication step, and the slack-rope and singularity events."
             }
             Model::Controller => {
                 "Tagline tension law of the ttas crate (none, constant pretension, line damper, \
@@ -199,6 +199,59 @@ pub fn measurement_vars() -> Vec<(String, &'static str, String)> {
     v
 }
 
+/// Number of ship-motion inputs of the plant (`excitation = 5`).
+pub const N_SHIP_INPUTS: usize = 18;
+
+/// The plant's ship-motion inputs in the crate's `ShipMotion` layout: the rotations about the
+/// ship's x, y, z axes, their rates and accelerations, then the translation of the ship
+/// origin, its velocity and acceleration (inertial): name, unit, description.
+#[must_use]
+pub fn ship_input_vars() -> Vec<(String, &'static str, String)> {
+    let mut v = Vec::with_capacity(N_SHIP_INPUTS);
+    for (suffix, unit, what) in [
+        ("", "rad", "rotation of the ship about its"),
+        ("_dot", "rad/s", "rate of the rotation of the ship about its"),
+        ("_ddot", "rad/s2", "acceleration of the rotation of the ship about its"),
+    ] {
+        for axis in ["x", "y", "z"] {
+            v.push((
+                format!("ship_r{axis}{suffix}_in"),
+                unit,
+                format!("excitation = 5: {what} {axis} axis at the step's start"),
+            ));
+        }
+    }
+    for (suffix, unit, what) in [
+        ("", "m", "translation of the ship origin"),
+        ("_dot", "m/s", "velocity of the ship origin"),
+        ("_ddot", "m/s2", "acceleration of the ship origin"),
+    ] {
+        for axis in ["x", "y", "z"] {
+            v.push((
+                format!("ship_{axis}{suffix}_in"),
+                unit,
+                format!("excitation = 5: {what}, {axis} (inertial), at the step's start"),
+            ));
+        }
+    }
+    debug_assert_eq!(v.len(), N_SHIP_INPUTS);
+    v
+}
+
+/// The ship motion of the inputs in the order of [`ship_input_vars`].
+#[must_use]
+pub fn ship_motion_from_slice(a: &[f64]) -> TtasShipMotion {
+    let t3 = |j: usize| [a[j], a[j + 1], a[j + 2]];
+    TtasShipMotion {
+        angle: t3(0),
+        angle_rate: t3(3),
+        angle_acc: t3(6),
+        position: t3(9),
+        velocity: t3(12),
+        acceleration: t3(15),
+    }
+}
+
 /// The measurement's values in the order of [`measurement_vars`] (its time excluded).
 #[must_use]
 pub fn measurement_to_array(m: &TtasMeasurement) -> [f64; N_MEASUREMENT] {
@@ -324,7 +377,8 @@ pub const PLANT_INT_PARAMS: [(&str, f64, &str); 3] = [
         "excitation",
         1.0,
         "ship motion: 0 still, 1/2/3 the paper's sine Condition 1/2/3, 4 JONSWAP sea through the \
-         bundled RAO table (resources/raos_barge80.csv)",
+         bundled RAO table (resources/raos_barge80.csv), 5 the ship inputs ship_*_in (sampled at \
+         each step's start, held over the step with constant acceleration)",
     ),
     (
         "seed",
@@ -441,6 +495,9 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                     format!("commanded tension of tagline {i}, held over the step"),
                 );
             }
+            for (n, u, d) in ship_input_vars() {
+                real(&mut v, n, Some(u), Causality::Input, false, 0.0, d);
+            }
             for (n, u, d) in meas {
                 real(&mut v, n, Some(u), Causality::Output, false, 0.0, d);
             }
@@ -451,7 +508,8 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                 ("F_R", "hoist rope tension"),
                 (
                     "margin",
-                    "margin to the statics feasibility interval (NaN: degenerate geometry)",
+                    "largest margin to the statics feasibility interval (negative: not \
+                     statically holdable); 0 with flags bit 32 where the geometry is degenerate",
                 ),
             ] {
                 real(
@@ -491,7 +549,7 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                 Causality::Output,
                 0.0,
                 "event flags: 1 stopped on a slack hoist rope, 2 stopped on singular psi, 4/8/16 \
-                 tagline 1/2/3 beyond the winch speed limit now",
+                 tagline 1/2/3 beyond the winch speed limit now, 32 statics margin undefined",
             );
             int(
                 &mut v,
@@ -580,15 +638,18 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
   modelName="{id}"
   guid="{guid}"
   description="{desc}"
-  author="ttas crate"
+  author="the ttas developers"
   version="{version}"
+  copyright="Copyright (c) 2026 the ttas developers"
+  license="MIT OR Apache-2.0"
   generationTool="ttas-fmu build-fmus"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
   <!-- Not supported: getting, setting and serialising the FMU state, directional and output
-       derivatives, input derivatives (interpolation), variable or asynchronous communication
-       steps, cancelling a step. Every communication step must equal the parameter
-       sample_period; the model's time starts at 0 at the experiment's start time. -->
+       derivatives, input derivatives (interpolation), asynchronous communication steps,
+       cancelling a step. Every communication step must be a whole number of the parameter
+       sample_period (the FMU then takes that many samples with the inputs held); the
+       model's time starts at 0 at the experiment's start time. -->
   <CoSimulation
     modelIdentifier="{id}"
     needsExecutionTool="false"
@@ -703,5 +764,123 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
         let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
+
+/// An OSP-IS variable group of a model: the element (the group's type in the OSP-IS
+/// ontology), its name and its variables' names.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VariableGroup {
+    /// The OSP-IS element: `Generic`, `Force`, `LinearVelocity`, `AngularVelocity`,
+    /// `LinearDisplacement`, `AngularDisplacement`, `LinearAcceleration` or
+    /// `AngularAcceleration` (the typed ones hold 1 to 3 variables).
+    pub kind: &'static str,
+    /// The group's name (unique within the model).
+    pub name: String,
+    /// The variables, by name, in order.
+    pub variables: Vec<String>,
+}
+
+/// The OSP-IS group elements this crate uses, in the order the OSP-IS 1.0 schema's
+/// `VariableGroups` sequence requires them.
+pub const OSP_GROUP_ORDER: [&str; 8] = [
+    "Generic",
+    "Force",
+    "LinearVelocity",
+    "AngularVelocity",
+    "LinearDisplacement",
+    "AngularDisplacement",
+    "LinearAcceleration",
+    "AngularAcceleration",
+];
+
+/// The variable groups of `model` (the OSP model description's content), in
+/// [`OSP_GROUP_ORDER`]: the measurement the controller reads (`measurement`, the 46
+/// measurement variables, the plant's outputs and the controller's inputs), the commanded
+/// tensions (`tagline_command`), and on the plant the ship motion it outputs and the ship
+/// motion inputs (angles, angle rates and accelerations as angular groups, the origin's
+/// translation, velocity, acceleration as linear ones), the payload position, the hoist
+/// tension and the tagline tensions.
+#[must_use]
+pub fn variable_groups(model: Model) -> Vec<VariableGroup> {
+    let g = |kind, name: &str, variables: Vec<String>| VariableGroup {
+        kind,
+        name: name.into(),
+        variables,
+    };
+    let names = |f: &dyn Fn(&str) -> String| ["x", "y", "z"].map(|a| f(a)).to_vec();
+    let measurement: Vec<String> = measurement_vars().into_iter().map(|v| v.0).collect();
+    let commands: Vec<String> = (1..=3).map(|i| format!("T{i}_cmd")).collect();
+    let mut groups = vec![
+        g("Generic", "measurement", measurement),
+        g("Generic", "tagline_command", commands),
+    ];
+    if model == Model::Plant {
+        groups.push(g(
+            "Generic",
+            "tagline_tension",
+            (1..=3).map(|i| format!("T{i}")).collect(),
+        ));
+        groups.push(g("Force", "hoist_tension", vec!["F_R".into()]));
+        for (suffix, linear, angular) in [
+            ("", "LinearDisplacement", "AngularDisplacement"),
+            ("_dot", "LinearVelocity", "AngularVelocity"),
+            ("_ddot", "LinearAcceleration", "AngularAcceleration"),
+        ] {
+            let what = match suffix {
+                "" => ("ship_position", "ship_angle"),
+                "_dot" => ("ship_velocity", "ship_angle_rate"),
+                _ => ("ship_acceleration", "ship_angle_acc"),
+            };
+            for tail in ["", "_in"] {
+                groups.push(g(
+                    linear,
+                    &format!("{}{tail}", what.0),
+                    names(&|a| format!("ship_{a}{suffix}{tail}")),
+                ));
+                groups.push(g(
+                    angular,
+                    &format!("{}{tail}", what.1),
+                    names(&|a| format!("ship_r{a}{suffix}{tail}")),
+                ));
+            }
+        }
+        groups.push(g(
+            "LinearDisplacement",
+            "payload_position",
+            names(&|a| format!("payload_{a}")),
+        ));
+    }
+    groups.sort_by_key(|x| OSP_GROUP_ORDER.iter().position(|k| *k == x.kind));
+    groups
+}
+
+/// `<modelIdentifier>_OspModelDescription.xml` of `model` (OSP-IS 1.0, namespace
+/// `https://open-simulation-platform.com/OspModelDescription/1.0.0`), which libcosim reads
+/// beside the FMU: the [`variable_groups`], each variable with its unit from `vars`.
+#[must_use]
+pub fn osp_model_description(model: Model, vars: &[Var]) -> String {
+    use std::fmt::Write;
+    let mut x = String::from(
+        "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<!-- The OSP-IS variable groups of \
+         the ttas FMU beside this file (generated by build-fmus from the FMU's variable \
+         table). -->\n<OspModelDescription \
+         xmlns=\"https://open-simulation-platform.com/OspModelDescription/1.0.0\" \
+         version=\"1.0\">\n  <VariableGroups>\n",
+    );
+    for group in variable_groups(model) {
+        let _ = writeln!(x, "    <{} name=\"{}\">", group.kind, esc(&group.name));
+        for name in &group.variables {
+            let unit = vars
+                .iter()
+                .find(|v| &v.name == name)
+                .and_then(|v| v.unit)
+                .map(|u| format!(" unit=\"{}\"", esc(u)))
+                .unwrap_or_default();
+            let _ = writeln!(x, "      <Variable ref=\"{}\"{unit}/>", esc(name));
+        }
+        let _ = writeln!(x, "    </{}>", group.kind);
+    }
+    x.push_str("  </VariableGroups>\n</OspModelDescription>\n");
     x
 }

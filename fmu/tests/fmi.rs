@@ -1,6 +1,10 @@
 //! The `fmi2…` entry points called in a master's sequence (instantiate, setup, initialise,
 //! set/get, step, reset, terminate, free) and the refusals: unknown GUID, Model Exchange, a
-//! wrong step size, a fixed parameter after initialisation, the unsupported calls.
+//! step that is no whole number of sample periods, a fixed parameter after initialisation,
+//! calls outside the states the FMI 2.0 state table allows, the unsupported calls; the
+//! communication points of masters far from t = 0 or accumulating `t += h`; the ship inputs
+//! against the crate's own plant driven by the same samples; the Jacobi pair against
+//! `simulate` with a loop latency of one sample.
 
 use std::ffi::{c_void, CString};
 use std::ptr::null;
@@ -33,11 +37,12 @@ fn instantiate(guid: &str, fmu_type: i32) -> *mut c_void {
 }
 
 fn vr(model: Model, name: &str) -> u32 {
-    model_variables(model)
-        .into_iter()
-        .find(|v| v.name == name)
-        .unwrap()
-        .vr
+    // The tables, built once (building one evaluates the default plant).
+    static TABLES: std::sync::OnceLock<[Vec<ttas_fmu::vars::Var>; 2]> = std::sync::OnceLock::new();
+    let tables =
+        TABLES.get_or_init(|| [model_variables(Model::Plant), model_variables(Model::Controller)]);
+    let table = &tables[usize::from(model == Model::Controller)];
+    table.iter().find(|v| v.name == name).unwrap().vr
 }
 
 fn get(c: *mut c_void, model: Model, names: &[&str]) -> Vec<f64> {
@@ -53,6 +58,15 @@ fn get(c: *mut c_void, model: Model, names: &[&str]) -> Vec<f64> {
 fn set(c: *mut c_void, model: Model, name: &str, x: f64) -> Fmi2Status {
     let r = [vr(model, name)];
     unsafe { fmi2SetReal(c, r.as_ptr(), 1, [x].as_ptr()) }
+}
+
+/// Reset, the commands `cmd` on every line, and initialisation.
+fn reinitialise(c: *mut c_void, cmd: f64) {
+    assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
+    for i in 1..=3 {
+        assert_eq!(set(c, Model::Plant, &format!("T{i}_cmd"), cmd), FMI2_OK);
+    }
+    initialise(c);
 }
 
 fn initialise(c: *mut c_void) {
@@ -72,11 +86,31 @@ fn plant_sequence_reset_and_refusals() {
     for i in 1..=3 {
         assert_eq!(set(c, Model::Plant, &format!("T{i}_cmd"), 30.0), FMI2_OK);
     }
+    // Outputs before initialisation: refused (FMI 2.0 allows fmi2GetReal from Initialization
+    // Mode on), and the instance is then in the error state until fmi2Reset.
+    let theta = [vr(Model::Plant, "theta")];
+    let mut x = [0.0];
+    assert_eq!(
+        unsafe { fmi2GetReal(c, theta.as_ptr(), 1, x.as_mut_ptr()) },
+        FMI2_ERROR
+    );
+    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, FMI2_ERROR);
+    assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
+    for i in 1..=3 {
+        assert_eq!(set(c, Model::Plant, &format!("T{i}_cmd"), 30.0), FMI2_OK);
+    }
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.02, 1) }, FMI2_ERROR); // not initialised
+    assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
+    for i in 1..=3 {
+        assert_eq!(set(c, Model::Plant, &format!("T{i}_cmd"), 30.0), FMI2_OK);
+    }
     initialise(c);
     // After initialisation the winches hold the first command.
     assert_eq!(get(c, Model::Plant, &["T1", "T2", "T3"]), vec![30.0; 3]);
     assert_eq!(set(c, Model::Plant, "payload_mass", 30.0), FMI2_ERROR);
+    reinitialise(c, 30.0);
     assert_eq!(set(c, Model::Plant, "theta", 0.1), FMI2_ERROR); // an output
+    reinitialise(c, 30.0);
     let mut t = 0.0;
     let mut first = Vec::new();
     for k in 0..50 {
@@ -85,17 +119,24 @@ fn plant_sequence_reset_and_refusals() {
         first.push(get(c, Model::Plant, &["theta", "psi", "F_R"]));
     }
     assert!(first.last().unwrap()[0].abs() > 1e-4);
-    assert_eq!(unsafe { fmi2DoStep(c, t, 0.01, 1) }, FMI2_ERROR); // not the sample period
-    assert_eq!(unsafe { fmi2DoStep(c, t + 0.5, 0.02, 1) }, FMI2_ERROR); // not the model time
     let mut last = 0.0;
     assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut last) }, FMI2_OK);
     assert!((last - 1.0).abs() < 1e-12);
+    assert_eq!(unsafe { fmi2DoStep(c, t, 0.03, 1) }, FMI2_ERROR); // 1.5 sample periods
+    // In the error state: outputs still readable, stepping and terminating refused.
+    assert_eq!(get(c, Model::Plant, &["theta"]).len(), 1);
+    assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_ERROR);
+    assert_eq!(unsafe { fmi2Terminate(c) }, FMI2_ERROR);
+    assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut last) }, FMI2_ERROR);
+    reinitialise(c, 30.0);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.5, 0.02, 1) }, FMI2_ERROR); // not the model time
+    reinitialise(c, 30.0);
     let mut s = std::ptr::null_mut();
     assert_eq!(fmi2GetFMUstate(c, &mut s), FMI2_ERROR);
+    reinitialise(c, 30.0);
     assert_eq!(fmi2CancelStep(c), FMI2_ERROR);
     // Reset: the same run again.
     unsafe {
-        assert_eq!(fmi2Terminate(c), FMI2_OK);
         assert_eq!(fmi2Reset(c), FMI2_OK);
     }
     for i in 1..=3 {
@@ -163,6 +204,7 @@ fn jonswap_plant_reads_its_resource_and_a_slack_rope_discards() {
         FMI2_OK
     );
     assert_eq!(f[0] & 1, 1);
+    // Step Failed: the status functions and fmi2Terminate are allowed, fmi2DoStep is not.
     assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_ERROR);
     unsafe { fmi2FreeInstance(c) };
 }
@@ -184,6 +226,10 @@ fn controller_outputs_follow_the_law() {
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.02, 1) }, FMI2_OK);
     assert_eq!(get(c, Model::Controller, &["T1_cmd"]), vec![42.0]);
     assert_eq!(fmi2GetBoolean(c, null(), 0, std::ptr::null_mut()), FMI2_OK);
+    // A non-finite input: the law's fallback command, with a warning (not OK).
+    assert_eq!(set(c, Model::Controller, "theta_dot", f64::NAN), FMI2_OK);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.02, 0.02, 1) }, FMI2_WARNING);
+    assert_eq!(get(c, Model::Controller, &["T1_cmd"]), vec![42.0]);
     assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     // An invalid law is refused at the end of initialisation, with the FMU still usable.
     assert_eq!(
@@ -195,5 +241,266 @@ fn controller_outputs_follow_the_law() {
         assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
         assert_eq!(fmi2ExitInitializationMode(c), FMI2_ERROR);
         fmi2FreeInstance(c);
+    }
+}
+
+fn set_int(c: *mut c_void, model: Model, name: &str, x: i32) -> Fmi2Status {
+    let r = [vr(model, name)];
+    unsafe { fmi2SetInteger(c, r.as_ptr(), 1, [x].as_ptr()) }
+}
+
+/// A plant at `start` with 30 N on every line, stepped at the communication points `points`
+/// (each step from one point to the next); `theta, psi, F_R` after every step.
+fn plant_run(start: f64, points: &[f64]) -> Vec<[f64; 3]> {
+    let c = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+    for i in 1..=3 {
+        set(c, Model::Plant, &format!("T{i}_cmd"), 30.0);
+    }
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, start, 0, 0.0), FMI2_OK);
+        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
+        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
+    }
+    let mut out = Vec::new();
+    for w in points.windows(2) {
+        let s = unsafe { fmi2DoStep(c, w[0], w[1] - w[0], 1) };
+        assert_eq!(s, FMI2_OK, "step at {} of {}", w[0], w[1] - w[0]);
+        let v = get(c, Model::Plant, &["theta", "psi", "F_R"]);
+        out.push([v[0], v[1], v[2]]);
+    }
+    unsafe { fmi2FreeInstance(c) };
+    out
+}
+
+#[test]
+fn masters_far_from_zero_accumulating_times_or_taking_several_samples_are_accepted() {
+    // The model's time is k·sample_period whatever the master's rounding: the same run.
+    let grid: Vec<f64> = (0..=1000).map(|k| f64::from(k) * 0.02).collect();
+    let reference = plant_run(0.0, &grid);
+    // FMPy's points: start + k·h (at 1e6 s the step sizes are 0.02 ± 1.2e-10 s).
+    let far: Vec<f64> = (0..=1000).map(|k| 1e6 + f64::from(k) * 0.02).collect();
+    assert!(far.windows(2).any(|w| w[1] - w[0] != 0.02));
+    assert_eq!(plant_run(1e6, &far), reference);
+    // A master accumulating t += 0.02 over 10 000 steps (2e-11 s off by step 9 169).
+    let mut acc = vec![0.0];
+    for _ in 0..10_000 {
+        let t = *acc.last().unwrap() + 0.02;
+        acc.push(t);
+    }
+    let accumulated = plant_run(0.0, &acc);
+    assert_eq!(accumulated.len(), 10_000);
+    assert_eq!(accumulated[..1000], reference[..]);
+    // Four samples per communication step (FMPy's default output interval, 0.08 s): the
+    // states at the communication points are those of the 0.02 s run.
+    let coarse: Vec<f64> = (0..=250).map(|k| f64::from(k) * 0.08).collect();
+    let four = plant_run(0.0, &coarse);
+    for (k, x) in four.iter().enumerate() {
+        assert_eq!(*x, reference[4 * k + 3], "communication point {}", k + 1);
+    }
+    // The controller takes n samples of its law with the inputs held.
+    let c = instantiate(Model::Controller.guid(), FMI2_COSIMULATION);
+    initialise(c);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.08, 1) }, FMI2_OK);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.08, 0.08, 1) }, FMI2_OK);
+    assert_eq!(unsafe { fmi2DoStep(c, 0.16, 0.05, 1) }, FMI2_ERROR);
+    unsafe { fmi2FreeInstance(c) };
+}
+
+/// The crate's plant of the C ABI's defaults (`ttas_plant_params_default`) over `ship`.
+fn crate_plant<S: ttas::ship::ShipMotionSource<f64>>(ship: S) -> ttas::simulation::Plant<f64, S> {
+    use ttas::simulation::{Integrator, Plant, SimConfig};
+    let model = ttas::swing::SwingModel::new(
+        ttas::crane::Crane::paper(),
+        ttas::payload::Payload::new(25.0, 9.8).unwrap(),
+        ttas::swing::HoistProfile::constant(1.2).unwrap(),
+        ship,
+    );
+    let config = SimConfig::paper(1e5)
+        .and_then(|c| {
+            c.with_integrator(Integrator::Dopri5 {
+                rtol: 1e-8,
+                atol: 1e-10,
+            })
+        })
+        .unwrap()
+        .with_winch(ttas::swing::WinchParams::new(0.1, 1000.0).unwrap());
+    Plant::new(model, ttas::swing::SwingState::zeros(), &config).unwrap()
+}
+
+#[test]
+fn ship_inputs_equal_the_crates_held_motion_and_approach_the_recorded_motion() {
+    use ttas::ship::{HeldMotion, RecordedMotion, ShipMotion, ShipMotionSource};
+    // A recorded motion (10 Hz samples of a roll/pitch sine with heave) sampled at the
+    // communication points, as a vessel FMU would send it.
+    let times: Vec<f64> = (0..=300).map(|k| f64::from(k) * 0.1).collect();
+    let values: Vec<[f64; 6]> = times
+        .iter()
+        .map(|&t| {
+            let s = (std::f64::consts::PI / 3.0 * t).sin();
+            [0.05 * s, 0.1 * s, 0.0, 0.0, 0.0, 0.3 * (0.8 * t).sin()]
+        })
+        .collect();
+    let rec = RecordedMotion::from_samples(times, values).unwrap();
+    let sample = |t: f64| ShipMotion::from_channels(&rec.channels(t));
+    let names = vars_of_ship_inputs();
+    let put = |c: *mut c_void, m: &ShipMotion<f64>| {
+        let v = [
+            m.angle,
+            m.angle_rate,
+            m.angle_acc,
+            m.translation.position,
+            m.translation.velocity,
+            m.translation.acceleration,
+        ];
+        for (k, name) in names.iter().enumerate() {
+            assert_eq!(set(c, Model::Plant, name, v[k / 3][k % 3]), FMI2_OK);
+        }
+    };
+    let steps = 1000;
+    let c = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+    assert_eq!(set_int(c, Model::Plant, "excitation", 5), FMI2_OK);
+    for i in 1..=3 {
+        set(c, Model::Plant, &format!("T{i}_cmd"), 30.0);
+    }
+    put(c, &sample(0.0));
+    initialise(c);
+    let mut fmu = Vec::new();
+    for k in 0..steps {
+        let t = f64::from(k) * 0.02;
+        put(c, &sample(t));
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_OK);
+        fmu.push(get(c, Model::Plant, &["theta", "psi", "F_R", "ship_ry"]));
+    }
+    unsafe { fmi2FreeInstance(c) };
+    // The crate's plant over a HeldMotion given the same samples: bit for bit.
+    let mut held = crate_plant(HeldMotion::new(0.0, sample(0.0)));
+    held.reset(None).unwrap();
+    let mut recorded = crate_plant(rec.clone());
+    let (mut worst_theta, mut worst_psi) = (0.0_f64, 0.0_f64);
+    for (k, got) in fmu.iter().enumerate() {
+        let t = held.time();
+        held.model().ship().set(t, sample(t));
+        held.step([30.0; 3]).unwrap();
+        recorded.step([30.0; 3]).unwrap();
+        let (h, r) = (held.sample(), recorded.sample());
+        let ship = held.model().ship().ship_motion(held.time());
+        assert_eq!(
+            *got,
+            vec![h.swing[0], h.swing[1], h.hoist_tension, ship.angle.y],
+            "step {k}"
+        );
+        worst_theta = worst_theta.max((h.swing[0] - r.swing[0]).abs());
+        worst_psi = worst_psi.max((h.swing[1] - r.swing[1]).abs());
+    }
+    let swing = fmu.iter().map(|x| x[0].abs()).fold(0.0, f64::max);
+    eprintln!(
+        "held samples vs the recorded motion's spline over {steps} steps: max |dtheta| = \
+         {worst_theta:.3e} rad, max |dpsi| = {worst_psi:.3e} rad (max |theta| = {swing:.3e} rad)"
+    );
+    // The second-order hold's error per 20 ms is the third-order term, |q'''| τ³/6 ≈ 2e-8 rad
+    // here; the swing it drives stays within 1 % of its amplitude (a broken hold, holding the
+    // angle only, is off by the whole swing).
+    assert!(swing > 1e-3);
+    assert!(worst_theta < 1e-2 * swing && worst_psi < 1e-2 * swing);
+}
+
+fn vars_of_ship_inputs() -> Vec<String> {
+    ttas_fmu::vars::ship_input_vars()
+        .into_iter()
+        .map(|v| v.0)
+        .collect()
+}
+
+#[test]
+fn the_jacobi_pair_equals_simulate_with_one_sample_of_loop_latency() {
+    use ttas::control::{AirDamping, AllocationSettings, PlantModel, TensionLaw, Tracking, TrackingGains};
+    use ttas::simulation::{simulate, Sample, SimConfig};
+    let settings = AllocationSettings::new(
+        PlantModel::new(
+            ttas::payload::Payload::new(25.0, 9.8).unwrap(),
+            ttas::crane::Crane::paper(),
+        ),
+        ttas::statics::TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+        0.3,
+        20.0,
+    )
+    .unwrap();
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let laws: [(i32, Box<dyn TensionLaw<f64>>); 2] = [
+        (3, Box::new(AirDamping::new(settings, 60.0).unwrap())),
+        (4, Box::new(Tracking::new(settings, gains, 0.02).unwrap())),
+    ];
+    let steps = 1500;
+    for (law_code, mut law) in laws {
+        let model = ttas::swing::SwingModel::new(
+            ttas::crane::Crane::paper(),
+            ttas::payload::Payload::new(25.0, 9.8).unwrap(),
+            ttas::swing::HoistProfile::constant(1.2).unwrap(),
+            ttas::ship::SineExcitation::paper_condition(1).unwrap(),
+        );
+        let config = SimConfig::paper(f64::from(steps) * 0.02)
+            .unwrap()
+            .with_loop_latency(0.02)
+            .unwrap();
+        let mut samples: Vec<Sample<f64>> = Vec::new();
+        simulate(
+            &model,
+            law.as_mut(),
+            ttas::swing::SwingState::zeros(),
+            &config,
+            &mut |s: &Sample<f64>| samples.push(*s),
+        )
+        .unwrap();
+        // The FMU pair under a fixed-step Jacobi master.
+        let p = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+        let c = instantiate(Model::Controller.guid(), FMI2_COSIMULATION);
+        assert_eq!(set_int(c, Model::Controller, "law", law_code), FMI2_OK);
+        let meas: Vec<String> = ttas_fmu::vars::measurement_vars()
+            .into_iter()
+            .map(|v| v.0)
+            .collect();
+        let cmds = ["T1_cmd", "T2_cmd", "T3_cmd"];
+        let link = |from: *mut c_void, fm: Model, to: *mut c_void, tm: Model, names: &[&str]| {
+            let v = get(from, fm, names);
+            for (n, x) in names.iter().zip(v) {
+                assert_eq!(set(to, tm, n, x), FMI2_OK);
+            }
+        };
+        let meas: Vec<&str> = meas.iter().map(String::as_str).collect();
+        for x in [p, c] {
+            unsafe {
+                assert_eq!(fmi2SetupExperiment(x, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+                assert_eq!(fmi2EnterInitializationMode(x), FMI2_OK);
+            }
+        }
+        link(p, Model::Plant, c, Model::Controller, &meas);
+        link(c, Model::Controller, p, Model::Plant, &cmds);
+        for x in [p, c] {
+            assert_eq!(unsafe { fmi2ExitInitializationMode(x) }, FMI2_OK);
+        }
+        for k in 0..steps {
+            let t = f64::from(k) * 0.02;
+            let m = get(p, Model::Plant, &meas);
+            let u = get(c, Model::Controller, &cmds);
+            for (n, x) in meas.iter().zip(m) {
+                set(c, Model::Controller, n, x);
+            }
+            for (n, x) in cmds.iter().zip(u) {
+                set(p, Model::Plant, n, x);
+            }
+            assert_eq!(unsafe { fmi2DoStep(p, t, 0.02, 1) }, FMI2_OK);
+            assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_OK);
+            let s = &samples[k as usize + 1];
+            let want = vec![s.swing[0], s.swing[1], s.hoist_tension, s.tensions[0]];
+            assert_eq!(
+                get(p, Model::Plant, &["theta", "psi", "F_R", "T1"]),
+                want,
+                "law {law_code}, step {k}"
+            );
+        }
+        unsafe {
+            fmi2FreeInstance(p);
+            fmi2FreeInstance(c);
+        }
     }
 }
