@@ -397,9 +397,10 @@ fn ship_inputs_equal_the_crates_held_motion_and_approach_the_recorded_motion() {
         "held samples vs the recorded motion's spline over {steps} steps: max |dtheta| = \
          {worst_theta:.3e} rad, max |dpsi| = {worst_psi:.3e} rad (max |theta| = {swing:.3e} rad)"
     );
-    // The second-order hold's error per 20 ms is the third-order term, |q'''| τ³/6 ≈ 2e-8 rad
-    // here; the swing it drives stays within 1 % of its amplitude (a broken hold, holding the
-    // angle only, is off by the whole swing).
+    // The second-order hold's error per 20 ms is the third-order term |q'''| tau^3/6 of the
+    // motion; the lightly damped swing it drives differed by 0.3 % of its amplitude when
+    // measured (3.3e-4 of 0.108 rad). The bound, 1 %, catches a broken hold (holding the angle
+    // alone is off by the whole swing).
     assert!(swing > 1e-3);
     assert!(worst_theta < 1e-2 * swing && worst_psi < 1e-2 * swing);
 }
