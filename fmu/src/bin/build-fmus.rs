@@ -1,18 +1,24 @@
-//! Builds `ttas_plant.fmu` and `ttas_controller.fmu` (FMI 2.0 Co-Simulation, linux64):
-//! writes each `modelDescription.xml` from the variable tables of `ttas_fmu::vars`, copies the
-//! shared library `libttas_fmu.so` (built beside this binary) as
+//! Builds `ttas_plant.fmu` and `ttas_controller.fmu` (FMI 2.0 Co-Simulation, linux64): first
+//! the shared library `libttas_fmu.so` itself (`cargo build -p ttas-fmu --lib` with this
+//! binary's profile and target directory, through the cargo of `$CARGO`: `cargo run` does not
+//! build a package's cdylib for its binary), then writes each `modelDescription.xml` from the
+//! variable tables of `ttas_fmu::vars`, copies the library as
 //! `binaries/linux64/<modelIdentifier>.so`, adds the plant's RAO table as a resource
 //! (`resources/raos_barge80.csv`, read when `excitation = 4`) and zips each FMU (stored
-//! entries, written with `std`).
+//! entries, written with `std`). Beside the FMUs: each `<modelIdentifier>_OspModelDescription.xml`
+//! (OSP-IS variable groups, read by libcosim) and `OspSystemStructure.xml` (the pair).
 //!
 //! ```text
-//! cargo build --release -p ttas-fmu && target/release/build-fmus --out target/fmu
+//! cargo run --release -p ttas-fmu --bin build-fmus -- --out target/fmu
 //! ```
+//!
+//! `--lib PATH` packages a library built elsewhere instead (nothing is built); `--no-build`
+//! packages the library beside this binary as it is.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use ttas_fmu::vars::{model_description, Model};
+use ttas_fmu::vars::{model_description, osp_model_description, Model};
 use ttas_fmu::{model_variables, osp_system_structure};
 
 /// The bundled RAO table (the library's sample barge).
@@ -110,19 +116,53 @@ fn build(model: Model, lib: &[u8], out: &Path) -> Result<PathBuf, String> {
     }
     let path = out.join(format!("{id}.fmu"));
     std::fs::write(&path, zip(&entries)?).map_err(|e| format!("{}: {e}", path.display()))?;
+    let osp = out.join(format!("{id}_OspModelDescription.xml"));
+    std::fs::write(&osp, osp_model_description(model, &vars))
+        .map_err(|e| format!("{}: {e}", osp.display()))?;
+    println!("{}", osp.display());
     Ok(path)
+}
+
+/// Builds `libttas_fmu.so` into `dir` (this binary's directory, `<target dir>/<profile>`):
+/// `$CARGO build -p ttas-fmu --lib` with the same profile and target directory.
+fn build_cdylib(dir: &Path) -> Result<(), String> {
+    let profile = dir
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or("the executable's directory has no name")?;
+    let target_dir = dir.parent().ok_or("the executable has no target directory")?;
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
+    let mut cmd = std::process::Command::new(&cargo);
+    cmd.args(["build", "-p", "ttas-fmu", "--lib", "--manifest-path", manifest])
+        .arg("--target-dir")
+        .arg(target_dir)
+        .args(["--profile", if profile == "debug" { "dev" } else { profile }]);
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{} build -p ttas-fmu --lib` failed ({status})",
+            cargo.to_string_lossy()
+        ))
+    }
 }
 
 fn run() -> Result<(), String> {
     let mut args = std::env::args().skip(1);
     let mut out = PathBuf::from("target/fmu");
     let mut lib: Option<PathBuf> = None;
+    let mut build_lib = true;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--out" => out = args.next().ok_or("--out needs a directory")?.into(),
             "--lib" => lib = Some(args.next().ok_or("--lib needs a path")?.into()),
+            "--no-build" => build_lib = false,
             "-h" | "--help" => {
-                println!("build-fmus [--out DIR] [--lib PATH/libttas_fmu.so]");
+                println!("build-fmus [--out DIR] [--lib PATH/libttas_fmu.so | --no-build]");
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
@@ -130,18 +170,19 @@ fn run() -> Result<(), String> {
     }
     let lib = match lib {
         Some(l) => l,
-        None => std::env::current_exe()
-            .map_err(|e| e.to_string())?
-            .parent()
-            .ok_or("no directory of the executable")?
-            .join("libttas_fmu.so"),
+        None => {
+            let dir = std::env::current_exe()
+                .map_err(|e| e.to_string())?
+                .parent()
+                .ok_or("no directory of the executable")?
+                .to_path_buf();
+            if build_lib {
+                build_cdylib(&dir)?;
+            }
+            dir.join("libttas_fmu.so")
+        }
     };
-    let bytes = std::fs::read(&lib).map_err(|e| {
-        format!(
-            "cannot read {}: {e} (build it with `cargo build --release -p ttas-fmu`)",
-            lib.display()
-        )
-    })?;
+    let bytes = std::fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     for model in Model::ALL {
         println!("{}", build(model, &bytes, &out)?.display());
