@@ -7,10 +7,16 @@
    1e-6 N at every one of the 3001 samples.
 3. libcosimpy: docs/OspSystemStructure.xml (copied beside the FMUs) loaded, 3000 steps of
    0.02 s; theta, psi, F_R after every step against the crate's own loop with the same
-   sample-and-hold semantics (`--example cosim_reference`): within 1e-9 rad (theta, psi) and
-   1e-6 N (F_R).
+   sample-and-hold semantics (`--example cosim_reference`) and against `ttas simulate` with a
+   loop latency of one sample (ffi/tests/fmu_jacobi.toml): within 1e-9 rad (theta, psi) and
+   1e-6 N (F_R). The same pair connected by the OSP-IS variable groups of the
+   <model>_OspModelDescription.xml files (VariableGroupConnection) gives the same run.
+4. Masters' time points: simulate_fmu from t = 1e6 s (steps of 0.02 +- 1.2e-10 s), a master
+   accumulating t += 0.02 over 10 000 steps, and simulate_fmu with FMPy's defaults (its
+   output interval 0.08 s, four samples per step), for both FMUs; the controller's warning
+   for a NaN input reaches FMPy's logger.
 
-Usage: python fmu_test.py FMU_DIR REFERENCE_SIMULATE_CSV REFERENCE_COSIM_CSV
+Usage: python fmu_test.py FMU_DIR REFERENCE_SIMULATE_CSV REFERENCE_COSIM_CSV REFERENCE_JACOBI_CSV
 """
 import csv
 import math
@@ -80,8 +86,33 @@ def fmpy_pair(plant_fmu, controller_fmu, steps, h):
     return out
 
 
+def accumulate(fmu, steps, h):
+    """Steps `fmu` with communication points accumulated as t += h; the steps that succeed."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu)
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="acc")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    t, done = 0.0, 0
+    try:
+        for _ in range(steps):
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+            t += h
+            done += 1
+    except Exception as e:  # noqa: BLE001 (reported by the caller as a count)
+        print(f"  step {done + 1} at t = {t!r}: {e}")
+    s.terminate()
+    s.freeInstance()
+    return done
+
+
 def main():
-    fmu_dir, ref_sim, ref_cosim = sys.argv[1:4]
+    fmu_dir, ref_sim, ref_cosim, ref_jacobi = sys.argv[1:5]
     plant = f"{fmu_dir}/ttas_plant.fmu"
     controller = f"{fmu_dir}/ttas_controller.fmu"
     failures = 0
@@ -161,6 +192,88 @@ def main():
             check(f"libcosimpy {name} vs the crate's loop", e <= tol, f"max |diff| = {e:.3e} (tolerance {tol:g})")
         swing = max(abs(x) for x in ref["theta"])
         check("the co-simulated run swings", swing > 1e-3, f"max |theta| = {swing:.3e} rad")
+    # `ttas simulate` with one sample of loop latency is the Jacobi pair (docs/embedding.md).
+    jac = read_csv(ref_jacobi)
+    if len(got["theta"]) == 3000 and len(jac["t"]) == 3001:
+        for name, tol in [("theta", TOL_RAD), ("psi", TOL_RAD), ("F_R", TOL_N)]:
+            e = worst(got[name], jac[name][1:])
+            check(f"libcosimpy {name} vs ttas simulate, latency one sample", e <= tol,
+                  f"max |diff| = {e:.3e} (tolerance {tol:g})")
+    else:
+        check("ttas simulate (latency) rows", False, f"{len(jac['t'])} rows")
+
+    # The pair connected through the OSP-IS variable groups instead of variable by variable.
+    groups = open("docs/OspSystemStructure.xml").read()
+    start, end = groups.index("  <Connections>"), groups.index("  </Connections>")
+    groups = groups[:start] + """  <Connections>
+    <VariableGroupConnection>
+      <VariableGroup simulator="plant" name="measurement"/>
+      <VariableGroup simulator="controller" name="measurement"/>
+    </VariableGroupConnection>
+    <VariableGroupConnection>
+      <VariableGroup simulator="controller" name="tagline_command"/>
+      <VariableGroup simulator="plant" name="tagline_command"/>
+    </VariableGroupConnection>
+""" + groups[end:]
+    import os
+    os.makedirs(f"{fmu_dir}/groups", exist_ok=True)
+    for f in ("ttas_plant.fmu", "ttas_controller.fmu", "ttas_plant_OspModelDescription.xml",
+              "ttas_controller_OspModelDescription.xml"):
+        shutil.copy(f"{fmu_dir}/{f}", f"{fmu_dir}/groups/{f}")
+    with open(f"{fmu_dir}/groups/OspSystemStructure.xml", "w") as out:
+        out.write(groups)
+    ex2 = CosimExecution.from_osp_config_file(f"{fmu_dir}/groups/OspSystemStructure.xml")
+    obs2 = CosimObserver.create_last_value()
+    ex2.add_observer(obs2)
+    p2 = ex2.slave_index_from_instance_name("plant")
+    names2 = {v.name.decode(): v.reference for v in ex2.slave_variables(p2)}
+    refs2 = [names2["theta"], names2["psi"], names2["F_R"]]
+    same = True
+    for k in range(3000):
+        if not ex2.step():
+            same = False
+            break
+        if list(obs2.last_real_values(p2, refs2)) != [got["theta"][k], got["psi"][k], got["F_R"][k]]:
+            same = False
+            break
+    check("libcosimpy with OSP-IS variable-group connections: the same run", same)
+
+    # Masters' time points (both FMUs).
+    for f in (plant, controller):
+        short = f.split("/")[-1]
+        try:
+            r = fmpy.simulate_fmu(f, fmi_type="CoSimulation", start_time=1e6, stop_time=1e6 + 20,
+                                  output_interval=0.02)
+            check(f"simulate_fmu {short} from t = 1e6 s", len(r) == 1001, f"{len(r)} rows")
+        except Exception as e:  # noqa: BLE001 (the check reports any failure)
+            check(f"simulate_fmu {short} from t = 1e6 s", False, str(e))
+        try:
+            r = fmpy.simulate_fmu(f)
+            check(f"simulate_fmu {short} with FMPy's defaults", len(r) > 1, f"{len(r)} rows")
+        except Exception as e:  # noqa: BLE001
+            check(f"simulate_fmu {short} with FMPy's defaults", False, str(e))
+        check(f"{short}: t += 0.02 over 10 000 steps", accumulate(f, 10_000, 0.02) == 10_000)
+
+    # A NaN input of the controller: fmi2Warning and a warning through FMPy's logger.
+    messages = []
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(controller)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(controller),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="c")
+    s.instantiate(loggingOn=False, logger=lambda *a: messages.append((a[2], a[4])))
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.setReal([vr["theta_dot"]], [float("nan")])
+    status = s.fmi2DoStep(s.component, 0.0, 0.02, 1)
+    warned = [m for st, m in messages if st == 1 and b"theta_dot" in m]
+    check("controller: NaN input -> fmi2Warning", status == 1, f"status {status}")
+    check("controller: NaN input -> a logged warning", len(warned) == 1, str(messages))
+    s.terminate()
+    s.freeInstance()
+
     print(f"{passed} passed, {failures} failed")
     return 1 if failures else 0
 

@@ -1,8 +1,9 @@
 //! The closed loop of `ffi/tests/c/closed_loop.c`, run with the `ttas` crate directly
 //! (`ttas::simulation::simulate`): 60 s of the paper's Condition 1 under the air-damping and
 //! the line-damper law, printed in the C programs' format (after every step: the bit patterns
-//! of the state at the step's end and of the command held over the step). `ffi/tests/run_c.sh`
-//! checks the C and C++ programs print the same bytes.
+//! of the state at the step's end and of the command held over the step; after each run the
+//! swing measures of those samples, `ttas::metrics::SwingMeter`). `ffi/tests/run_c.sh` checks
+//! the C and C++ programs print the same bytes.
 //!
 //! ```text
 //! cargo run --release -p ttas-ffi --example ffi_reference > rust.txt
@@ -10,6 +11,7 @@
 
 use ttas::control::{AirDamping, AllocationSettings, LineDamper, PlantModel, TensionLaw};
 use ttas::crane::Crane;
+use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
 use ttas::ship::SineExcitation;
 use ttas::simulation::{simulate, Sample, SimConfig};
@@ -53,6 +55,18 @@ fn run(law: &mut dyn TensionLaw<f64>, name: &str) -> Result<(), Box<dyn std::err
         }
         println!("{line}");
     }
+    // The swing measures of the samples after each step (what the C programs push).
+    let mut meter = SwingMeter::new();
+    for s in &samples[1..] {
+        let d = s.payload - s.jib_head;
+        meter.push(s.swing[0], s.swing[1], d.x, d.y);
+    }
+    let m = meter.summary().ok_or("no sample")?;
+    let bits: String = [m.theta_amplitude, m.psi_amplitude, m.extent]
+        .iter()
+        .map(|x| format!(" {:016x}", x.to_bits()))
+        .collect();
+    println!("# metrics{bits} {}", samples.len() - 1);
     Ok(())
 }
 

@@ -1,29 +1,54 @@
 #!/usr/bin/env bash
 # The C ABI driven by real C and C++ clients: builds libttas_ffi, compiles the C99 and C++17
-# programs of ffi/tests/c against the committed header with strict flags, runs 60 s of
-# Condition 1 in closed loop through the handles, and checks their output equals the same loop
-# run with the crate itself (`--example ffi_reference`, `ttas::simulation::simulate`) byte for
-# byte; then runs both under valgrind (no error, no leak).
+# programs of ffi/tests/c against the committed header with strict flags (the C one twice:
+# against the shared library and statically against libttas_ffi.a, with the link line of
+# docs/embedding.md), runs 60 s of Condition 1 in closed loop through the handles, and checks
+# their output equals the same loop run with the crate itself (`--example ffi_reference`,
+# `ttas::simulation::simulate`) byte for byte, and that the `command` after each step is the
+# CLI's C1-C3 of the step's start (`ttas simulate ffi/tests/ffi_air_damping.toml`); runs the
+# refusals program (out-of-range enumerations, the last error cleared); then runs them under
+# valgrind (no error, no leak). Honours CARGO_TARGET_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
-out="$root/target/ffi-c"
+target="${CARGO_TARGET_DIR:-$root/target}"
+out="$target/ffi-c"
 mkdir -p "$out"
 bash .ci/build_release.sh
-lib="$root/target/release"
+lib="$target/release"
 inc="$root/ffi/include"
 gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/closed_loop_c"
+# The static link line of docs/embedding.md: the archive, then the C library's maths.
+gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.c \
+    "$lib/libttas_ffi.a" -lm -o "$out/closed_loop_static"
 g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.cpp \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/closed_loop_cpp"
+gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/errors.c \
+    -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/errors_c"
+if ldd "$out/closed_loop_static" | grep -q libttas_ffi; then
+    echo "closed_loop_static links libttas_ffi.so"; exit 1
+fi
 "$lib/examples/ffi_reference" > "$out/rust.txt"
-"$out/closed_loop_c" > "$out/c.txt"
+"$out/closed_loop_c" "$out/commands.txt" > "$out/c.txt"
+"$out/closed_loop_static" > "$out/static.txt"
 "$out/closed_loop_cpp" > "$out/cpp.txt"
 lines=$(grep -vc '^#' "$out/rust.txt")
 [ "$lines" -eq 6000 ] || { echo "expected 6000 steps from the Rust loop, got $lines"; exit 1; }
 cmp "$out/rust.txt" "$out/c.txt"
+cmp "$out/rust.txt" "$out/static.txt"
 cmp "$out/rust.txt" "$out/cpp.txt"
-echo "C99 and C++17 closed loops equal the crate's simulate bit for bit ($lines steps)"
+echo "C99 (shared and static) and C++17 closed loops equal the crate's simulate bit for bit ($lines steps, and the swing measures)"
+# `command` after the step to t_k+1 is C1-C3 of the CLI's row t_k (both parsed as doubles:
+# %.17g and the CLI's shortest round-trip decimals are exact).
+"$lib/ttas" simulate ffi/tests/ffi_air_damping.toml --out "$out/cli.csv" > /dev/null
+awk 'NR == FNR { if (FNR > 1) { split($0, f, ","); c1[FNR - 2] = f[16]; c2[FNR - 2] = f[17]; c3[FNR - 2] = f[18]; n = FNR - 1 } next }
+     { k = FNR - 1; if ($2 + 0 != c1[k] + 0 || $3 + 0 != c2[k] + 0 || $4 + 0 != c3[k] + 0) { print "row " k ": C " $0 " vs CLI " c1[k] "," c2[k] "," c3[k]; bad = 1; exit } m++ }
+     END { if (bad || m != 3000 || n != 3001) { print "commands vs CLI C1-C3: " m " rows of " n; exit 1 } }' \
+    FS=, "$out/cli.csv" FS=' ' "$out/commands.txt"
+echo "the C loop's command after each step equals the CLI's C1-C3 of the step's start (3000 steps)"
+"$out/errors_c" > "$out/errors.txt" || { cat "$out/errors.txt"; exit 1; }
+echo "refusals: $(grep -c '^ok' "$out/errors.txt") checks (out-of-range enumerations, the last error cleared)"
 if ! command -v valgrind > /dev/null; then
     apt-get update -q && apt-get install -y -q valgrind
 fi
@@ -33,6 +58,8 @@ if command -v valgrind > /dev/null; then
             "$out/$p" > "$out/$p.valgrind.txt"
         cmp "$out/rust.txt" "$out/$p.valgrind.txt"
     done
+    valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
+        "$out/errors_c" > "$out/errors.valgrind.txt"
     echo "valgrind: no error, no leak"
 else
     echo "valgrind not installed"; exit 1

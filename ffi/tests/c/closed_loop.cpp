@@ -20,6 +20,10 @@ struct ControllerDeleter {
 };
 using PlantPtr = std::unique_ptr<TtasPlant, PlantDeleter>;
 using ControllerPtr = std::unique_ptr<TtasController, ControllerDeleter>;
+struct MeterDeleter {
+    void operator()(TtasMeter *m) const noexcept { ttas_meter_free(m); }
+};
+using MeterPtr = std::unique_ptr<TtasMeter, MeterDeleter>;
 
 void check(TtasStatus s, const char *what) {
     if (s != TTAS_OK) {
@@ -35,7 +39,7 @@ void bits(double x) {
     std::printf(" %016" PRIx64, u);
 }
 
-void run(TtasLaw law, const char *name) {
+void run(std::int32_t law, const char *name) {
     TtasPlantParams pp{};
     TtasControllerParams cp{};
     check(ttas_plant_params_default(&pp), "params");
@@ -50,6 +54,9 @@ void run(TtasLaw law, const char *name) {
     TtasController *raw_ctl = nullptr;
     check(ttas_controller_new(&cp, &raw_ctl), "ttas_controller_new");
     ControllerPtr ctl(raw_ctl);
+    TtasMeter *raw_meter = nullptr;
+    check(ttas_meter_new(&raw_meter), "ttas_meter_new");
+    MeterPtr meter(raw_meter);
     std::printf("# %s\n", name);
     TtasMeasurement m{};
     TtasPlantOutput o{};
@@ -58,6 +65,7 @@ void run(TtasLaw law, const char *name) {
         check(ttas_plant_measurement(plant.get(), &m), "measurement");
         check(ttas_controller_update(ctl.get(), &m, cmd.data()), "update");
         check(ttas_plant_step(plant.get(), pp.sample_period, cmd.data(), &o), "step");
+        check(ttas_meter_push(meter.get(), &o), "meter");
         for (double x : {o.t, o.theta, o.psi, o.theta_dot, o.psi_dot, o.hoist_tension}) bits(x);
         for (double x : o.tension) bits(x);
         for (double x : o.payload_position) bits(x);
@@ -66,6 +74,11 @@ void run(TtasLaw law, const char *name) {
         std::printf("\n");
         if (o.flags & (TTAS_FLAG_SLACK_ROPE | TTAS_FLAG_SINGULAR)) break;
     }
+    TtasSwingSummary sum{};
+    check(ttas_meter_summary(meter.get(), &sum), "summary");
+    std::printf("# metrics");
+    for (double x : {sum.theta_amplitude, sum.psi_amplitude, sum.extent}) bits(x);
+    std::printf(" %" PRIu64 "\n", sum.samples);
     if (ttas_plant_step(plant.get(), 0.5, cmd.data(), &o) != TTAS_ERR_INVALID) {
         throw std::runtime_error("a wrong dt was accepted");
     }
