@@ -645,7 +645,7 @@ impl Instance {
             self.state = StepFailed;
             self.log(
                 FMI2_WARNING,
-                "logAll",
+                "logStatusWarning",
                 &format!(
                     "{} (model time; the experiment's time {reached} s)",
                     stop_sentence(&stop)

@@ -690,6 +690,10 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
     }
     x.push_str("  </UnitDefinitions>\n  <LogCategories>\n");
     x.push_str("    <Category name=\"logStatusError\" description=\"errors\"/>\n");
+    x.push_str(
+        "    <Category name=\"logStatusWarning\" description=\"warnings: non-finite inputs \
+         replaced, the plant stopped on an event\"/>\n",
+    );
     x.push_str("    <Category name=\"logAll\" description=\"every call and event\"/>\n");
     x.push_str("  </LogCategories>\n");
     let _ = writeln!(
