@@ -262,7 +262,18 @@ def main():
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(controller),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="c")
-    s.instantiate(loggingOn=False, logger=lambda *a: messages.append((a[2], a[4])))
+    from ctypes import byref
+    from fmpy.fmi2 import (fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                           fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE)
+    from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
+    callbacks = fmi2CallbackFunctions()
+    # FMPy's proxy formats the message's printf arguments before calling the Python logger.
+    callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, name, st, cat, msg: messages.append((st, msg)))
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    s.instantiate(callbacks=callbacks, loggingOn=False)
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     s.exitInitializationMode()
