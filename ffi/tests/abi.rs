@@ -383,7 +383,10 @@ fn out_of_range_enums_are_refused_and_success_clears_the_message() {
         );
         assert!(c.is_null());
         let msg = last_error();
-        assert!(msg.contains("law") && msg.contains(&law.to_string()), "{msg}");
+        assert!(
+            msg.contains("law") && msg.contains(&law.to_string()),
+            "{msg}"
+        );
     }
     // Messages are sentences, not Rust debug output.
     let plant = new_plant(&params()).unwrap();

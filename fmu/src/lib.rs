@@ -888,8 +888,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
         Some(i) => {
-            if let Some(refused) = i.refuse_unless("fmi2EnterInitializationMode", allowed::SETUP)
-            {
+            if let Some(refused) = i.refuse_unless("fmi2EnterInitializationMode", allowed::SETUP) {
                 return refused;
             }
             i.state = Initialisation;
@@ -907,8 +906,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Stat
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
     guarded(|| match instance(c) {
         Some(i) => {
-            if let Some(refused) =
-                i.refuse_unless("fmi2ExitInitializationMode", allowed::EXIT_INIT)
+            if let Some(refused) = i.refuse_unless("fmi2ExitInitializationMode", allowed::EXIT_INIT)
             {
                 return refused;
             }
@@ -1263,7 +1261,11 @@ pub extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const c_int,
     _value: *mut f64,
 ) -> Fmi2Status {
-    unsupported(c, "fmi2GetRealOutputDerivatives", allowed::OUTPUT_DERIVATIVES)
+    unsupported(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        allowed::OUTPUT_DERIVATIVES,
+    )
 }
 
 /// `fmi2DoStep`: one communication step of `communication_step_size` = `n·sample_period`

@@ -210,8 +210,16 @@ pub fn ship_input_vars() -> Vec<(String, &'static str, String)> {
     let mut v = Vec::with_capacity(N_SHIP_INPUTS);
     for (suffix, unit, what) in [
         ("", "rad", "rotation of the ship about its"),
-        ("_dot", "rad/s", "rate of the rotation of the ship about its"),
-        ("_ddot", "rad/s2", "acceleration of the rotation of the ship about its"),
+        (
+            "_dot",
+            "rad/s",
+            "rate of the rotation of the ship about its",
+        ),
+        (
+            "_ddot",
+            "rad/s2",
+            "acceleration of the rotation of the ship about its",
+        ),
     ] {
         for axis in ["x", "y", "z"] {
             v.push((

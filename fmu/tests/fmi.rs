@@ -39,8 +39,12 @@ fn instantiate(guid: &str, fmu_type: i32) -> *mut c_void {
 fn vr(model: Model, name: &str) -> u32 {
     // The tables, built once (building one evaluates the default plant).
     static TABLES: std::sync::OnceLock<[Vec<ttas_fmu::vars::Var>; 2]> = std::sync::OnceLock::new();
-    let tables =
-        TABLES.get_or_init(|| [model_variables(Model::Plant), model_variables(Model::Controller)]);
+    let tables = TABLES.get_or_init(|| {
+        [
+            model_variables(Model::Plant),
+            model_variables(Model::Controller),
+        ]
+    });
     let table = &tables[usize::from(model == Model::Controller)];
     table.iter().find(|v| v.name == name).unwrap().vr
 }
@@ -94,7 +98,10 @@ fn plant_sequence_reset_and_refusals() {
         unsafe { fmi2GetReal(c, theta.as_ptr(), 1, x.as_mut_ptr()) },
         FMI2_ERROR
     );
-    assert_eq!(unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) }, FMI2_ERROR);
+    assert_eq!(
+        unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) },
+        FMI2_ERROR
+    );
     assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     for i in 1..=3 {
         assert_eq!(set(c, Model::Plant, &format!("T{i}_cmd"), 30.0), FMI2_OK);
@@ -123,7 +130,7 @@ fn plant_sequence_reset_and_refusals() {
     assert_eq!(unsafe { fmi2GetRealStatus(c, 2, &mut last) }, FMI2_OK);
     assert!((last - 1.0).abs() < 1e-12);
     assert_eq!(unsafe { fmi2DoStep(c, t, 0.03, 1) }, FMI2_ERROR); // 1.5 sample periods
-    // In the error state: outputs still readable, stepping and terminating refused.
+                                                                  // In the error state: outputs still readable, stepping and terminating refused.
     assert_eq!(get(c, Model::Plant, &["theta"]).len(), 1);
     assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_ERROR);
     assert_eq!(unsafe { fmi2Terminate(c) }, FMI2_ERROR);
@@ -414,7 +421,9 @@ fn vars_of_ship_inputs() -> Vec<String> {
 
 #[test]
 fn the_jacobi_pair_equals_simulate_with_one_sample_of_loop_latency() {
-    use ttas::control::{AirDamping, AllocationSettings, PlantModel, TensionLaw, Tracking, TrackingGains};
+    use ttas::control::{
+        AirDamping, AllocationSettings, PlantModel, TensionLaw, Tracking, TrackingGains,
+    };
     use ttas::simulation::{simulate, Sample, SimConfig};
     let settings = AllocationSettings::new(
         PlantModel::new(

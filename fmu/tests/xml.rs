@@ -39,7 +39,11 @@ fn model_descriptions_parse_and_carry_the_licence() {
                 (ty == "Integer", n.attribute("valueReference"))
             })
             .collect();
-        assert_eq!(refs.len(), vars.len(), "{model:?}: value references are unique");
+        assert_eq!(
+            refs.len(),
+            vars.len(),
+            "{model:?}: value references are unique"
+        );
     }
 }
 
@@ -74,7 +78,10 @@ fn osp_model_descriptions_follow_the_osp_is_schema() {
             let members: Vec<_> = g.children().filter(|n| n.is_element()).collect();
             assert!(!members.is_empty(), "{name} is empty");
             if kind != "Generic" {
-                assert!(members.len() <= 3, "{name}: a {kind} holds 1 to 3 variables");
+                assert!(
+                    members.len() <= 3,
+                    "{name}: a {kind} holds 1 to 3 variables"
+                );
             }
             let mut causalities = HashSet::new();
             for m in members {

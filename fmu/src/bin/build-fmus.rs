@@ -130,14 +130,26 @@ fn build_cdylib(dir: &Path) -> Result<(), String> {
         .file_name()
         .and_then(|n| n.to_str())
         .ok_or("the executable's directory has no name")?;
-    let target_dir = dir.parent().ok_or("the executable has no target directory")?;
+    let target_dir = dir
+        .parent()
+        .ok_or("the executable has no target directory")?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/../Cargo.toml");
     let mut cmd = std::process::Command::new(&cargo);
-    cmd.args(["build", "-p", "ttas-fmu", "--lib", "--manifest-path", manifest])
-        .arg("--target-dir")
-        .arg(target_dir)
-        .args(["--profile", if profile == "debug" { "dev" } else { profile }]);
+    cmd.args([
+        "build",
+        "-p",
+        "ttas-fmu",
+        "--lib",
+        "--manifest-path",
+        manifest,
+    ])
+    .arg("--target-dir")
+    .arg(target_dir)
+    .args([
+        "--profile",
+        if profile == "debug" { "dev" } else { profile },
+    ]);
     let status = cmd
         .status()
         .map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
