@@ -820,7 +820,7 @@ pub fn variable_groups(model: Model) -> Vec<VariableGroup> {
         name: name.into(),
         variables,
     };
-    let names = |f: &dyn Fn(&str) -> String| ["x", "y", "z"].map(|a| f(a)).to_vec();
+    let names = |f: &dyn Fn(&str) -> String| ["x", "y", "z"].map(f).to_vec();
     let measurement: Vec<String> = measurement_vars().into_iter().map(|v| v.0).collect();
     let commands: Vec<String> = (1..=3).map(|i| format!("T{i}_cmd")).collect();
     let mut groups = vec![

@@ -147,7 +147,9 @@ mod tests {
     }
 
     /// The hold is exact for motions of constant acceleration: a quadratic in time is
-    /// reproduced from its sample at any τ (tolerance: a few ulp of the values, 1e-14).
+    /// reproduced from its sample at any τ (tolerance: a few ulp of the values, 1e-14); the
+    /// accelerations are held exactly (compared bit for bit).
+    #[allow(clippy::float_cmp)]
     #[test]
     fn quadratic_motion_is_reproduced() {
         let m = sample();
