@@ -33,8 +33,15 @@ use crate::frames::PointMotion;
 use crate::scalar::{lit, Scalar};
 
 /// A ship motion set by the caller before each interval ([`HeldMotion::set`]) and extrapolated
-/// with constant acceleration from that sample (see the [module docs](self)); a
-/// [`ShipMotionSource`].
+/// with constant acceleration from that sample; a [`ShipMotionSource`].
+///
+/// ```text
+/// τ = t − t0:   q(t) = q0 + q̇0 τ + ½ q̈0 τ²,   q̇(t) = q̇0 + q̈0 τ,   q̈(t) = q̈0
+/// ```
+///
+/// for each of the six channels; at `t = t0` the sample itself. It needs only the sample at
+/// the interval's start (no future input, as in a co-simulation); an interpolating source such
+/// as [`RecordedMotion`](super::RecordedMotion) would need the next sample too.
 ///
 /// # Example
 /// ```
