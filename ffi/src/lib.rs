@@ -783,17 +783,23 @@ impl TtasPlant {
     /// [`FfiError`] when the plant's ship is not `TTAS_SHIP_INPUT` or `motion` is not finite
     /// or its x and y angles lie outside \[−π/2, π/2\].
     pub fn set_ship_motion(&mut self, motion: &ShipMotion<f64>) -> Result<(), FfiError> {
-        let AnyShip::Held(held) = self.plant.model().ship() else {
+        if !matches!(self.plant.ship(), AnyShip::Held(_)) {
             return Err(FfiError::invalid(
                 "ship motion: the plant's ship is not TTAS_SHIP_INPUT (its motion is not set \
                  from outside)",
             ));
-        };
+        }
         motion
             .validate()
             .map_err(|e| FfiError::invalid(format!("ship motion: {e}")))?;
-        held.set(self.plant.time(), *motion);
-        Ok(())
+        let t = self.plant.time();
+        self.plant
+            .update_ship(|ship| {
+                if let AnyShip::Held(held) = ship {
+                    held.set(t, *motion);
+                }
+            })
+            .map_err(|e| FfiError::model(e.to_string()))
     }
 
     /// Holds `command` \[N\] from now on without integrating (the first command also starts

@@ -386,11 +386,11 @@ fn ship_inputs_equal_the_crates_held_motion_and_approach_the_recorded_motion() {
     let (mut worst_theta, mut worst_psi) = (0.0_f64, 0.0_f64);
     for (k, got) in fmu.iter().enumerate() {
         let t = held.time();
-        held.model().ship().set(t, sample(t));
+        held.update_ship(|ship| ship.set(t, sample(t))).unwrap();
         held.step([30.0; 3]).unwrap();
         recorded.step([30.0; 3]).unwrap();
         let (h, r) = (held.sample(), recorded.sample());
-        let ship = held.model().ship().ship_motion(held.time());
+        let ship = held.ship().ship_motion(held.time());
         assert_eq!(
             *got,
             vec![h.swing[0], h.swing[1], h.hoist_tension, ship.angle.y],

@@ -9,8 +9,7 @@ use super::{RecordedMotion, VesselMotion};
 /// Any of the crate's ship-motion sources, chosen at run time (a scenario file's `[ship]`).
 ///
 /// Static dispatch through a `match`: no allocation, no virtual call. The table variant holds
-/// its nodes in a `Vec` (with `std`) or a borrowed slice. The held variant keeps its sample in a
-/// `Cell`, so `AnyShip` is `Send` but not `Sync`.
+/// its nodes in a `Vec` (with `std`) or a borrowed slice.
 ///
 /// # Example
 /// ```

@@ -20,11 +20,9 @@
 //! a caller that sends inconsistent ones gets a motion that is not the derivative of itself
 //! (as with a frozen [`ShipMotion`]).
 //!
-//! The sample is held in a [`Cell`], so that the caller can replace it through a shared
-//! reference while the source sits inside a model (`HeldMotion` is therefore `Send` but not
-//! `Sync`: one per run, set by the thread that steps it).
-
-use core::cell::Cell;
+//! In a closed loop the caller replaces the sample between intervals through
+//! [`Plant::update_ship`](crate::simulation::Plant::update_ship), which also clears the loop's
+//! memo of the ship motion and refreshes the outputs at the current time.
 
 use nalgebra::Vector3;
 
@@ -56,12 +54,13 @@ use crate::scalar::{lit, Scalar};
 /// assert!((s.angle.x - (0.01 + 0.02 * 0.5 - 0.5 * 0.04 * 0.25)).abs() < 1e-17);
 /// assert!((s.angle_rate.x - (0.02 - 0.04 * 0.5)).abs() < 1e-17);
 /// assert_eq!(s.angle_acc.x, -0.04);
+/// let mut held = held;
 /// held.set(2.0, ShipMotion::at_rest());
 /// assert_eq!(held.ship_motion(2.3), ShipMotion::at_rest());
 /// ```
 #[derive(Debug, Clone)]
 pub struct HeldMotion<T: Scalar> {
-    sample: Cell<(T, ShipMotion<T>)>,
+    sample: (T, ShipMotion<T>),
 }
 
 impl<T: Scalar> HeldMotion<T> {
@@ -76,18 +75,17 @@ impl<T: Scalar> HeldMotion<T> {
     #[must_use]
     pub fn new(t0: T, motion: ShipMotion<T>) -> Self {
         Self {
-            sample: Cell::new((t0, motion)),
+            sample: (t0, motion),
         }
     }
 
-    /// Replaces the sample by `motion` at `t0` \[s\] (through a shared reference: the source
-    /// may sit inside a model the caller only borrows). Values are taken as given; check
-    /// outside values with [`ShipMotion::validate`] first.
+    /// Replaces the sample by `motion` at `t0` \[s\]. Values are taken as given; check outside
+    /// values with [`ShipMotion::validate`] first.
     ///
     /// # Example
     /// See [`HeldMotion`].
-    pub fn set(&self, t0: T, motion: ShipMotion<T>) {
-        self.sample.set((t0, motion));
+    pub fn set(&mut self, t0: T, motion: ShipMotion<T>) {
+        self.sample = (t0, motion);
     }
 
     /// The sample held now: its time \[s\] and motion.
@@ -96,7 +94,7 @@ impl<T: Scalar> HeldMotion<T> {
     /// See [`HeldMotion::new`].
     #[must_use]
     pub fn sample(&self) -> (T, ShipMotion<T>) {
-        self.sample.get()
+        self.sample
     }
 }
 
@@ -117,7 +115,7 @@ impl<T: Scalar> ShipMotionSource<T> for HeldMotion<T> {
     #[allow(clippy::float_cmp)]
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
-        let (t0, m) = self.sample.get();
+        let (t0, m) = self.sample;
         let tau = t - t0;
         if tau == T::zero() {
             return m;
@@ -181,7 +179,7 @@ mod tests {
     fn the_sample_time_gives_the_sample_bit_for_bit_and_set_replaces_it() {
         let mut m = sample();
         m.angle.x = -0.0;
-        let held = HeldMotion::new(0.7, m);
+        let mut held = HeldMotion::new(0.7, m);
         let s = held.ship_motion(0.7);
         assert_eq!(s, m);
         assert!(s.angle.x.is_sign_negative());

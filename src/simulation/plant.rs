@@ -930,10 +930,66 @@ where
         self.ship.inner()
     }
 
-    /// The ship-motion source, mutable: a source the caller drives (inputs of a co-simulation)
-    /// is updated here between intervals.
-    pub fn ship_mut(&mut self) -> &mut S {
-        self.ship.inner_mut()
+    /// Changes the ship-motion source through `f` (a source the caller drives, such as the
+    /// inputs of a co-simulation, [`crate::ship::HeldMotion`]) and refreshes the outputs at
+    /// the current time with it; returns `f`'s result.
+    ///
+    /// # Errors
+    /// [`SimError::Model`] when the model cannot be evaluated with the new motion (the plant
+    /// keeps the new source; step it only after a valid one).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::{HeldMotion, ShipMotion}};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::<f64>::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, HeldMotion::new(0.0, ShipMotion::at_rest()));
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// let mut tilted = ShipMotion::at_rest();
+    /// tilted.angle.x = 0.05;
+    /// let t = plant.time();
+    /// plant.update_ship(|held| held.set(t, tilted))?;
+    /// assert_eq!(plant.measurement().ship, tilted);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn update_ship<R>(&mut self, f: impl FnOnce(&mut S) -> R) -> Result<R, SimError> {
+        let r = f(self.ship.inner_mut());
+        self.refresh()?;
+        Ok(r)
+    }
+
+    /// Changes the payload model through `f` (a hoist profile set from outside, a parameter
+    /// changed between intervals) and refreshes the outputs at the current time; returns `f`'s
+    /// result.
+    ///
+    /// # Errors
+    /// As [`Plant::update_ship`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::Crane, payload::Payload, ship::ShipMotion};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::<f64>::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, ShipMotion::at_rest());
+    /// let mut plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+    /// plant.update_model(|pm| pm.set_hoist(HoistProfile::constant(1.5).unwrap()))?;
+    /// assert_eq!(plant.sample().hoist_length, 1.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn update_model<R>(&mut self, f: impl FnOnce(&mut M) -> R) -> Result<R, SimError> {
+        let r = f(&mut self.model);
+        self.refresh()?;
+        Ok(r)
+    }
+
+    /// The outputs at the current time evaluated again (the sample not tallied again).
+    fn refresh(&mut self) -> Result<(), SimError> {
+        self.s.measured = None;
+        self.s.current = evaluate(&self.ship, &self.rig, &self.model, self.s.t, &self.s.y)?;
+        self.sample_now(false);
+        Ok(())
     }
 
     /// The integrated state: the payload model's `Q` components, then the three tensions

@@ -103,6 +103,11 @@ impl<T: Scalar> PointMass<T> {
         &self.hoist
     }
 
+    /// Replaces the hoist profile (example: [`crate::simulation::Plant::update_model`]).
+    pub fn set_hoist(&mut self, hoist: HoistProfile<T>) {
+        self.hoist = hoist;
+    }
+
     /// The validity threshold on `|cos ψ|` (example: [`PointMass::with_min_cos_psi`]).
     #[must_use]
     pub fn min_cos_psi(&self) -> T {
