@@ -13,11 +13,15 @@ use ttas::control::{
 };
 use ttas::crane::CraneConfig;
 use ttas::crane::{Crane, PointId};
+use ttas::estimation::EstimatorSettings;
 use ttas::ode::{integrate, Dopri5, ExplicitRk, OdeSystem, Options, Tolerances};
 use ttas::payload::Payload;
+use ttas::sensors::SensorSuite;
 use ttas::ship::{MotionNode, TabulatedMotion, VesselMotion};
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::ContinuousLaw;
+use ttas::simulation::{
+    simulate, Actuators, ContinuousLaw, Integrator, LawEvaluation, Sample, Sensing, SimConfig,
+};
 use ttas::statics::TensionBounds;
 use ttas::swing::{
     HoistProfile, SwingModel, SwingState, SwingSystem, SwingWithWinches, WinchParams, WinchState,
@@ -567,5 +571,94 @@ fn continuous_law(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, controller, runs, continuous_law);
+/// `simulate` with ideal actuators and the damper law inside the right-hand side, RK4 1 ms,
+/// 60 s: the engine's general driver on the raw path's problem (plus its events, samples and
+/// report).
+fn engine_continuous<S: ShipMotionSource<f64>>(model: &SwingModel<f64, S>) -> SwingState<f64> {
+    let mut law = LineDamper::new(
+        30.0,
+        200.0,
+        TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+    )
+    .unwrap();
+    let cfg = SimConfig::paper(60.0)
+        .unwrap()
+        .with_integrator(Integrator::Rk4 { step: 1e-3 })
+        .unwrap()
+        .with_actuators(Actuators::Ideal)
+        .with_law_evaluation(LawEvaluation::Continuous);
+    let mut last = SwingState::zeros();
+    simulate(
+        model,
+        &mut law,
+        SwingState::new(0.05, 0.03, 0.0, 0.0),
+        &cfg,
+        &mut |s: &Sample<f64>| last = s.swing,
+    )
+    .unwrap();
+    last
+}
+
+/// The tracking law in the realistic loop (winches, 50 Hz, Dopri5 at the defaults) for 60 s of
+/// Condition 1, with perfect sensing or the typical suite and 60 ms of loop latency.
+fn engine_tracking<S: ShipMotionSource<f64>>(model: &SwingModel<f64, S>, sensed: bool) -> u64 {
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+    let mut cfg = SimConfig::paper(60.0).unwrap();
+    if sensed {
+        cfg = cfg
+            .with_sensing(
+                Sensing::perfect()
+                    .with_suite(SensorSuite::typical(1146), EstimatorSettings::paper()),
+            )
+            .with_loop_latency(0.06)
+            .unwrap();
+    }
+    let report = simulate(
+        model,
+        &mut law,
+        SwingState::new(0.087, 0.052, 0.0, 0.0),
+        &cfg,
+        &mut |_: &Sample<f64>| {},
+    )
+    .unwrap();
+    report.stats.n_eval
+}
+
+fn engine(c: &mut Criterion) {
+    let m = model(condition1());
+    // The same problem: the engine and the raw path agree to rounding after 60 s.
+    let (a, b) = (engine_continuous(&m), library_damper_run60(&m));
+    assert!((a - b).amax() < 1e-12, "{a:?} vs {b:?}");
+    let mut g = c.benchmark_group("engine");
+    g.sample_size(10);
+    interleaved(
+        &mut g,
+        "60 s RK4 1 ms, simulate (ideal, continuous) vs raw ContinuousLaw",
+        &mut || {
+            black_box(engine_continuous(black_box(&m)));
+        },
+        &mut || {
+            black_box(library_damper_run60(black_box(&m)));
+        },
+    );
+    eprintln!(
+        "tracking 60 s, Dopri5: RHS evaluations perfect {}, typical sensors + 60 ms {}",
+        engine_tracking(&m, false),
+        engine_tracking(&m, true)
+    );
+    interleaved(
+        &mut g,
+        "60 s tracking, Dopri5, typical sensors + 60 ms vs perfect sensing",
+        &mut || {
+            black_box(engine_tracking(black_box(&m), true));
+        },
+        &mut || {
+            black_box(engine_tracking(black_box(&m), false));
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(benches, rhs, controller, runs, continuous_law, engine);
 criterion_main!(benches);

@@ -628,9 +628,11 @@ where
                 None => self.s.pipeline.hold(),
             };
             self.set_command(command);
-        }
-        if continuous {
-            self.deliver(&*law)?;
+            if continuous {
+                // The first sample of a continuous law (later ones are delivered as each
+                // interval ends).
+                self.deliver(&*law)?;
+            }
         }
         Ok(self.sample_now(true))
     }
@@ -638,14 +640,14 @@ where
     /// A continuous law's output at the current instant: the tensions it applies, the commands
     /// it gives and the outputs at them.
     fn deliver<L: TensionLaw<T> + ?Sized>(&mut self, law: &L) -> Result<(), SimError> {
-        let sys = LoopSystem {
-            ship: &self.ship,
-            rig: &self.rig,
-            model: &self.model,
-            law: Some(law),
-            held: self.s.held,
-            winch: self.config.winch(),
-        };
+        let sys = LoopSystem::<_, _, _, _, Q, N>::new(
+            &self.ship,
+            &self.rig,
+            &self.model,
+            Some(law),
+            self.s.held,
+            self.config.winch(),
+        );
         let s = &self.s;
         let mut dq = SVector::<T, Q>::zeros();
         let e = match self.config.actuators() {
@@ -677,11 +679,11 @@ where
         let s = &self.s;
         match self.config.actuators() {
             Actuators::Winch => {
-                LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v).holding_stop(s.t, &s.y)
+                LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v).holding_stop(s.t, &s.y)
             }
             Actuators::Ideal => {
                 let q = s.y.fixed_rows::<Q>(0).into_owned();
-                LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v).holding_stop(s.t, &q)
+                LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v).holding_stop(s.t, &q)
             }
         }
     }
@@ -697,15 +699,15 @@ where
     fn system<'a, L: TensionLaw<T> + ?Sized>(
         &'a self,
         law: Option<&'a L>,
-    ) -> LoopSystem<'a, T, S, M, L, Q> {
-        LoopSystem {
-            ship: &self.ship,
-            rig: &self.rig,
-            model: &self.model,
+    ) -> LoopSystem<'a, T, S, M, L, Q, N> {
+        LoopSystem::new(
+            &self.ship,
+            &self.rig,
+            &self.model,
             law,
-            held: self.s.held,
-            winch: self.config.winch(),
-        }
+            self.s.held,
+            self.config.winch(),
+        )
     }
 
     /// One interval (`check`: first stop if an ending event already holds).
@@ -764,7 +766,13 @@ where
         } else {
             s.stepper.reset();
         }
-        self.s.current = evaluate(&self.ship, &self.rig, &self.model, t_next, &self.s.y)?;
+        match law {
+            // The continuous law's sample: its output at the new instant.
+            Some(law) => self.deliver(law)?,
+            None => {
+                self.s.current = evaluate(&self.ship, &self.rig, &self.model, t_next, &self.s.y)?;
+            }
+        }
         self.sample_now(false);
         Ok(Advance::Reached)
     }
@@ -776,14 +784,14 @@ where
         t_next: T,
     ) -> Result<Option<(usize, T)>, SimError> {
         let (slack, c, v) = self.thresholds();
-        let sys = LoopSystem {
-            ship: &self.ship,
-            rig: &self.rig,
-            model: &self.model,
+        let sys = LoopSystem::<_, _, _, _, Q, N>::new(
+            &self.ship,
+            &self.rig,
+            &self.model,
             law,
-            held: self.s.held,
-            winch: self.config.winch(),
-        };
+            self.s.held,
+            self.config.winch(),
+        );
         let s = &mut self.s;
         let options = Options::new();
         let event = |r: Reason<T, N>| match r {
@@ -797,22 +805,22 @@ where
         let (t0, counter) = (s.t, &mut s.counter);
         Ok(match &mut s.stepper {
             LoopStepper::Rk4(st) => {
-                let ev = LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v);
+                let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
                 event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
             }
             LoopStepper::Dopri5(st) => {
-                let ev = LoopEvents::<_, _, _, _, Q, N>::new(&sys, slack, c, v);
+                let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
                 event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
             }
             LoopStepper::IdealRk4(st) => {
-                let ev = LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v);
+                let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
                 let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
             LoopStepper::IdealDopri5(st) => {
-                let ev = LoopEvents::<_, _, _, _, Q, Q>::new(&sys, slack, c, v);
+                let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
                 let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);

@@ -18,7 +18,7 @@
 //! tensions applied are decided inside the right-hand side. The last `(t, y)` is cached: the
 //! driver asks for each event's value at the same point.
 
-use core::cell::Cell;
+use core::cell::{Cell, RefCell};
 
 use nalgebra::SVector;
 
@@ -33,8 +33,13 @@ use crate::swing::{LawForces, PayloadModel, SwingError, WinchParams};
 use crate::tagline::applied_tensions;
 
 /// The loop's right-hand side: payload model `M` with `Q` components, on the crane `rig` on
-/// the ship `ship`, with winches (`OdeSystem<T, Q + 3>`) or ideal actuators (`OdeSystem<T, Q>`).
-pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize> {
+/// the ship `ship`, with winches (`OdeSystem<T, N>`, `N = Q + 3`) or ideal actuators
+/// (`OdeSystem<T, Q>`).
+///
+/// With the law inside, the events' evaluation at a step's end (which decides the tensions as
+/// the right-hand side does, and gives the same derivative bit for bit) is kept: the next
+/// step's first stage at the same `(t, y)` is served from it instead of being evaluated again.
+pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize, const N: usize> {
     pub(super) ship: &'a Memo<S, T>,
     pub(super) rig: &'a CraneRig<T>,
     pub(super) model: &'a M,
@@ -44,6 +49,9 @@ pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize> {
     /// with ideal actuators.
     pub(super) held: [T; 3],
     pub(super) winch: WinchParams<T>,
+    /// The last events' evaluation with the law inside: `(t, y, dy/dt)`, `y` and `dy/dt`
+    /// padded to `N`.
+    kept: RefCell<Option<(T, SVector<T, N>, SVector<T, N>)>>,
 }
 
 /// One evaluation with the law inside: the model's forces and the law's command.
@@ -53,13 +61,33 @@ pub(super) struct Eval<T: Scalar> {
     pub(super) command: [T; 3],
 }
 
-impl<T, S, M, L, const Q: usize> LoopSystem<'_, T, S, M, L, Q>
+impl<'a, T, S, M, L, const Q: usize, const N: usize> LoopSystem<'a, T, S, M, L, Q, N>
 where
     T: Scalar,
     S: ShipMotionSource<T>,
     M: PayloadModel<T, Q>,
     L: TensionLaw<T> + ?Sized,
 {
+    /// The system of one interval.
+    pub(super) fn new(
+        ship: &'a Memo<S, T>,
+        rig: &'a CraneRig<T>,
+        model: &'a M,
+        law: Option<&'a L>,
+        held: [T; 3],
+        winch: WinchParams<T>,
+    ) -> Self {
+        Self {
+            ship,
+            rig,
+            model,
+            law,
+            held,
+            winch,
+            kept: RefCell::new(None),
+        }
+    }
+
     /// The evaluation at `(t, y)` on the right-hand side's path with the line rates (the law,
     /// when there is one, decides the tensions); `HOIST = false` leaves `F_R` zero.
     #[inline(always)]
@@ -97,9 +125,43 @@ where
         )?;
         Ok(Eval { forces, command })
     }
+
+    /// `dy/dt` from the kept evaluation when it is at exactly `(t, y)`.
+    // The key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
+    #[allow(clippy::float_cmp)]
+    #[inline]
+    fn kept_rhs<const D: usize>(&self, t: T, y: &SVector<T, D>, dydt: &mut SVector<T, D>) -> bool {
+        let kept = self.kept.borrow();
+        match &*kept {
+            Some((tk, yk, dk)) if *tk == t && (0..D).all(|i| yk[i] == y[i]) => {
+                for i in 0..D {
+                    dydt[i] = dk[i];
+                }
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Keeps the evaluation `e` at `(t, y)` (its payload derivative `dq`) for the next stage.
+    fn keep<const D: usize>(&self, t: T, y: &SVector<T, D>, dq: &SVector<T, Q>, e: &Eval<T>) {
+        let mut yk = SVector::<T, N>::zeros();
+        let mut dk = SVector::<T, N>::zeros();
+        for i in 0..D {
+            yk[i] = y[i];
+        }
+        dk.fixed_rows_mut::<Q>(0).copy_from(dq);
+        if D == Q + 3 {
+            for i in 0..3 {
+                dk[Q + i] = self.winch.tension_rate(e.command[i], y[Q + i]);
+            }
+        }
+        *self.kept.borrow_mut() = Some((t, yk, dk));
+    }
 }
 
-impl<T, S, M, L, const Q: usize, const D: usize> OdeSystem<T, D> for LoopSystem<'_, T, S, M, L, Q>
+impl<T, S, M, L, const Q: usize, const N: usize, const D: usize> OdeSystem<T, D>
+    for LoopSystem<'_, T, S, M, L, Q, N>
 where
     T: Scalar,
     S: ShipMotionSource<T>,
@@ -110,6 +172,9 @@ where
     #[inline]
     fn rhs(&self, t: T, y: &SVector<T, D>, dydt: &mut SVector<T, D>) -> Result<(), SwingError> {
         let winched = D == Q + 3;
+        if self.law.is_some() && self.kept_rhs(t, y, dydt) {
+            return Ok(());
+        }
         let mut dq = SVector::<T, Q>::zeros();
         let command = if self.law.is_none() {
             // Held tensions: the model's plain path (no line rates needed).
@@ -137,15 +202,26 @@ where
 }
 
 /// The events of [`SwingEvent`] on the loop's system, with the last `(t, y, F_R, L̇)` cached.
-pub(super) struct LoopEvents<'a, 'b, T: Scalar, S, M, L: ?Sized, const Q: usize, const D: usize> {
-    pub(super) sys: &'b LoopSystem<'a, T, S, M, L, Q>,
+pub(super) struct LoopEvents<
+    'a,
+    'b,
+    T: Scalar,
+    S,
+    M,
+    L: ?Sized,
+    const Q: usize,
+    const N: usize,
+    const D: usize,
+> {
+    pub(super) sys: &'b LoopSystem<'a, T, S, M, L, Q, N>,
     pub(super) slack: T,
     pub(super) min_cos_psi: T,
     pub(super) speed: T,
     cache: Cell<Option<(T, SVector<T, D>, T, [T; 3])>>,
 }
 
-impl<'a, 'b, T, S, M, L, const Q: usize, const D: usize> LoopEvents<'a, 'b, T, S, M, L, Q, D>
+impl<'a, 'b, T, S, M, L, const Q: usize, const N: usize, const D: usize>
+    LoopEvents<'a, 'b, T, S, M, L, Q, N, D>
 where
     T: Scalar,
     S: ShipMotionSource<T>,
@@ -154,7 +230,7 @@ where
 {
     /// The events on `sys` with the thresholds `F_R,min`, `c_min` and the winch speed limit.
     pub(super) fn new(
-        sys: &'b LoopSystem<'a, T, S, M, L, Q>,
+        sys: &'b LoopSystem<'a, T, S, M, L, Q, N>,
         slack: T,
         min_cos_psi: T,
         speed: T,
@@ -187,6 +263,9 @@ where
         } else {
             let mut dq = SVector::<T, Q>::zeros();
             let e = self.sys.eval::<true, D>(t, y, &mut dq).ok()?;
+            if self.sys.law.is_some() {
+                self.sys.keep(t, y, &dq, &e);
+            }
             (e.forces.hoist_tension, e.forces.rates)
         };
         self.cache.set(Some((t, *y, f, r)));
@@ -226,8 +305,8 @@ where
     }
 }
 
-impl<T, S, M, L, const Q: usize, const D: usize> EventSet<T, D, { SwingEvent::COUNT }>
-    for LoopEvents<'_, '_, T, S, M, L, Q, D>
+impl<T, S, M, L, const Q: usize, const N: usize, const D: usize>
+    EventSet<T, D, { SwingEvent::COUNT }> for LoopEvents<'_, '_, T, S, M, L, Q, N, D>
 where
     T: Scalar,
     S: ShipMotionSource<T>,

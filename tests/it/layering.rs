@@ -171,3 +171,67 @@ fn the_parser_sees_grouped_and_inline_paths() {
     g.insert("b".to_owned(), ["a".to_owned()].into());
     assert!(layers(&g).is_err());
 }
+
+/// Inside `simulation/` (the closed loop) the module file only declares its files and
+/// re-exports them, so no file of the module imports back from the module that contains it:
+/// every `super::` path in code names a sibling file (`super::config::SimConfig`), never an
+/// item of `mod.rs`.
+#[test]
+fn the_loops_files_do_not_import_from_their_module() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/simulation");
+    let module = std::fs::read_to_string(dir.join("mod.rs")).expect("read mod.rs");
+    let mut siblings = BTreeSet::new();
+    for line in code_lines(&module) {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with("#[") {
+            continue;
+        }
+        if let Some(name) = line.strip_prefix("mod ") {
+            siblings.insert(name.trim_end_matches(';').to_owned());
+            continue;
+        }
+        assert!(
+            line.starts_with("pub use ") || line.starts_with("//"),
+            "simulation/mod.rs defines more than declarations and re-exports: `{line}`"
+        );
+    }
+    assert!(
+        siblings.contains("plant") && siblings.contains("system"),
+        "{siblings:?}"
+    );
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).expect("read simulation/") {
+        let path = entry.expect("entry").path();
+        if path.file_name().is_some_and(|n| n == "mod.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("read file");
+        // Above the unit tests (whose `use super::*` is the file itself).
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        for line in code_lines(code) {
+            let mut rest = line;
+            while let Some(i) = rest.find("super::") {
+                rest = &rest[i + "super::".len()..];
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                let name = if name.is_empty() && rest.starts_with('{') {
+                    panic!(
+                        "{}: a grouped `super::{{…}}` import: name the sibling file",
+                        path.display()
+                    );
+                } else {
+                    name
+                };
+                assert!(
+                    siblings.contains(&name),
+                    "{}: `super::{name}` is not a sibling file of simulation/",
+                    path.display()
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 10, "{checked}");
+}
