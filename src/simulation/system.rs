@@ -217,7 +217,10 @@ pub(super) struct LoopEvents<
     pub(super) slack: T,
     pub(super) min_cos_psi: T,
     pub(super) speed: T,
-    cache: Cell<Option<(T, SVector<T, D>, T, [T; 3])>>,
+    /// The last `(t, y)` evaluated (when `valid`) and its `(F_R, L̇)`.
+    valid: Cell<bool>,
+    key: Cell<(T, SVector<T, D>)>,
+    forces: Cell<(T, [T; 3])>,
 }
 
 impl<'a, 'b, T, S, M, L, const Q: usize, const N: usize, const D: usize>
@@ -240,7 +243,9 @@ where
             slack,
             min_cos_psi,
             speed,
-            cache: Cell::new(None),
+            valid: Cell::new(false),
+            key: Cell::new((T::zero(), SVector::zeros())),
+            forces: Cell::new((T::zero(), [T::zero(); 3])),
         }
     }
 
@@ -248,11 +253,11 @@ where
     // The cache key is the exact `(t, y)` the driver passes again: bitwise equality is meant.
     #[allow(clippy::float_cmp)]
     fn forces(&self, t: T, y: &SVector<T, D>) -> Option<(T, [T; 3])> {
-        if let Some((tc, yc, f, r)) = self.cache.get()
-            && tc == t
-            && yc == *y
-        {
-            return Some((f, r));
+        if self.valid.get() {
+            let (tc, yc) = self.key.get();
+            if tc == t && yc == *y {
+                return Some(self.forces.get());
+            }
         }
         let (f, r) = if self.sys.law.is_none() && D == Q + 3 {
             // Sampled with winches: the tensions are the state; the model's full path.
@@ -268,7 +273,9 @@ where
             }
             (e.forces.hoist_tension, e.forces.rates)
         };
-        self.cache.set(Some((t, *y, f, r)));
+        self.key.set((t, *y));
+        self.forces.set((f, r));
+        self.valid.set(true);
         Some((f, r))
     }
 
