@@ -22,9 +22,11 @@ use crate::validate::{check, ParamError};
 
 mod geometry;
 mod mounted;
+mod view;
 
 pub use geometry::{CraneGeometry, CraneGeometrySpec, CranePoint, PointId};
 pub use mounted::{CranePoints, MountedCrane};
+pub use view::{CraneRig, CraneView};
 
 /// Largest accepted crane length (each jib length of [`CraneGeometry`]) and base-offset
 /// component \[m\]: 1 km (the largest offshore cranes have booms near 200 m). With the ship's

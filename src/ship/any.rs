@@ -1,6 +1,6 @@
 //! The run-time choice of a ship-motion source, for programs that read the ship from a file.
 
-use super::{ShipMotion, ShipMotionSource, SineExcitation, TabulatedMotion};
+use super::{HeldMotion, ShipMotion, ShipMotionSource, SineExcitation, TabulatedMotion};
 use crate::scalar::Scalar;
 
 #[cfg(feature = "std")]
@@ -39,6 +39,9 @@ pub enum AnyShip<T: Scalar> {
     #[cfg(feature = "std")]
     #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
     Recorded(RecordedMotion<T>),
+    /// A motion the caller sets sample by sample, held over each interval (a vessel model in
+    /// another co-simulation unit).
+    Held(HeldMotion<T>),
     /// A table over borrowed nodes (no_std).
     #[cfg(not(feature = "std"))]
     Table(TabulatedMotion<T, &'static [super::MotionNode<T>]>),
@@ -53,6 +56,7 @@ impl<T: Scalar> ShipMotionSource<T> for AnyShip<T> {
             #[cfg(feature = "std")]
             AnyShip::Vessel(v) => v.ship_motion(t),
             AnyShip::Table(m) => m.ship_motion(t),
+            AnyShip::Held(h) => h.ship_motion(t),
             #[cfg(feature = "std")]
             AnyShip::Recorded(r) => r.ship_motion(t),
         }
