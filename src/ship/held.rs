@@ -29,6 +29,7 @@ use nalgebra::Vector3;
 use super::{ShipMotion, ShipMotionSource};
 use crate::frames::PointMotion;
 use crate::scalar::{lit, Scalar};
+use crate::validate::check;
 
 /// A ship motion set by the caller before each interval ([`HeldMotion::set`]) and extrapolated
 /// with constant acceleration from that sample; a [`ShipMotionSource`].
@@ -39,7 +40,9 @@ use crate::scalar::{lit, Scalar};
 ///
 /// for each of the six channels; at `t = t0` the sample itself. It needs only the sample at
 /// the interval's start (no future input, as in a co-simulation); an interpolating source such
-/// as [`RecordedMotion`](super::RecordedMotion) would need the next sample too.
+/// as [`RecordedMotion`](super::RecordedMotion) would need the next sample too. Times are
+/// taken within the crate's range `±`[`MAX_TIME`](crate::validate::MAX_TIME) (clamped beyond):
+/// a sample that passes [`ShipMotion::validate`] gives finite values at every finite `t`.
 ///
 /// # Example
 /// ```
@@ -116,7 +119,9 @@ impl<T: Scalar> ShipMotionSource<T> for HeldMotion<T> {
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
         let (t0, m) = self.sample;
-        let tau = t - t0;
+        // The crate's time range: both times clamped to ±MAX_TIME, so a sample that passes
+        // `ShipMotion::validate` gives finite values at every finite `t` (exact within it).
+        let tau = check::clamp_time(t) - check::clamp_time(t0);
         if tau == T::zero() {
             return m;
         }

@@ -976,3 +976,31 @@ fn rao_rows_of_every_damping_case_are_checked() {
         Err(WaveError::NotFinite { .. })
     ));
 }
+
+/// The held (co-simulation) ship motion extrapolates `q0 + q̇0 τ + ½ q̈0 τ²`: a sample at the
+/// bounds of `ShipMotion::validate` stays finite at every finite time (times clamped to
+/// `±MAX_TIME`), f32 and f64.
+#[test]
+fn held_motion_is_finite_at_extreme_times() {
+    use nalgebra::Vector3;
+    use ttas::ship::{HeldMotion, ShipMotion, MAX_ACCELERATION, MAX_ANGLE_ACC, MAX_ANGLE_RATE};
+    fn check<T: Scalar>() {
+        let mut m = ShipMotion::<T>::at_rest();
+        m.angle_rate = Vector3::repeat(lit(MAX_ANGLE_RATE));
+        m.angle_acc = Vector3::repeat(lit(-MAX_ANGLE_ACC));
+        m.translation.acceleration = Vector3::repeat(lit(MAX_ACCELERATION));
+        assert!(m.validate().is_ok());
+        let max = T::max_value().unwrap();
+        for t0 in [T::zero(), max, -max] {
+            let held = HeldMotion::new(t0, m);
+            for t in [T::zero(), max, -max, lit(1e10)] {
+                let s = held.ship_motion(t);
+                let all = s.angle.iter().chain(s.angle_rate.iter()).chain(s.angle_acc.iter());
+                assert!(all.map(|x| to_f64(*x)).all(f64::is_finite));
+                assert!(s.translation.is_finite());
+            }
+        }
+    }
+    check::<f64>();
+    check::<f32>();
+}
