@@ -318,7 +318,10 @@ mod tests {
         assert_eq!(clamp_time(f64::MAX).to_bits(), MAX_TIME.to_bits());
         assert_eq!(clamp_time(-f32::MAX).to_bits(), (-1e10_f32).to_bits());
         assert_eq!(clamp_time(12.5_f64).to_bits(), 12.5_f64.to_bits());
-        assert_eq!(clamp_position(-1e300_f64).to_bits(), (-MAX_POSITION).to_bits());
+        assert_eq!(
+            clamp_position(-1e300_f64).to_bits(),
+            (-MAX_POSITION).to_bits()
+        );
         assert!(clamp_time(f64::NAN).is_nan());
     }
 

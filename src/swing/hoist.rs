@@ -13,6 +13,15 @@ use crate::validate::{check, ParamError};
 ///            s = 10τ³ − 15τ⁴ + 6τ⁵                (l̇, l̈ continuous, zero at both ends)
 /// ```
 ///
+/// Valid by construction: a profile is built by [`HoistProfile::constant`],
+/// [`HoistProfile::linear`] or [`HoistProfile::smooth`] (or deserialised through them). The
+/// variants are `#[non_exhaustive]`: their fields can be read by matching (with `..`), but a
+/// profile cannot be assembled from unchecked fields outside the crate:
+///
+/// ```compile_fail,E0639
+/// let h = ttas::swing::HoistProfile::Linear { l0: 1e300_f64, rate: 1e300 };
+/// ```
+///
 /// # Example
 /// ```
 /// use ttas::swing::HoistProfile;
@@ -24,11 +33,13 @@ use crate::validate::{check, ParamError};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum HoistProfile<T: Scalar> {
     /// Fixed length \[m\].
+    #[non_exhaustive]
     Constant {
         /// Length \[m\].
         length: T,
     },
     /// Constant paying-out speed from `l0` at `t = 0` (negative: hoisting).
+    #[non_exhaustive]
     Linear {
         /// Length at `t = 0` \[m\].
         l0: T,
@@ -36,6 +47,7 @@ pub enum HoistProfile<T: Scalar> {
         rate: T,
     },
     /// Quintic transfer from `l0` to `l1`, starting at `t0`, lasting `duration`.
+    #[non_exhaustive]
     Smooth {
         /// Initial length \[m\].
         l0: T,

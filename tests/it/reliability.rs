@@ -995,7 +995,11 @@ fn held_motion_is_finite_at_extreme_times() {
             let held = HeldMotion::new(t0, m);
             for t in [T::zero(), max, -max, lit(1e10)] {
                 let s = held.ship_motion(t);
-                let all = s.angle.iter().chain(s.angle_rate.iter()).chain(s.angle_acc.iter());
+                let all = s
+                    .angle
+                    .iter()
+                    .chain(s.angle_rate.iter())
+                    .chain(s.angle_acc.iter());
                 assert!(all.map(|x| to_f64(*x)).all(f64::is_finite));
                 assert!(s.translation.is_finite());
             }
