@@ -105,6 +105,9 @@ pub mod sensors;
 mod serde_impls;
 pub mod ship;
 pub mod simulation;
+#[cfg(feature = "serde")]
+#[cfg_attr(docsrs, doc(cfg(feature = "serde")))]
+pub mod spec;
 pub mod statics;
 pub mod swing;
 pub mod tagline;

@@ -16,11 +16,16 @@
 //!    payload needs to follow D, plus PD(+I) feedback on the swing relative to D, with lead
 //!    compensation of the winch lag and sample-hold delay, through the statics allocation with
 //!    the hoist-tension guard and anti-windup.
+//!
+//! [`AnyLaw`] holds any of them, chosen at run time (a plant specification's `[controller]`),
+//! without allocation.
 
 mod allocated;
+mod any;
 mod laws;
 
 pub use allocated::{AirDamping, AllocationSettings, Tracking, TrackingGains};
+pub use any::AnyLaw;
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;

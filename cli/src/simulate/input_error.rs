@@ -141,7 +141,7 @@ impl<'a> Source<'a> {
                 .text
                 .lines()
                 .any(|l| header(strip_comment(l).trim()) == Some(field));
-            if super::scenario::REQUIRED_TABLES.contains(&field) && !has_header {
+            if ttas::spec::PlantSpec::REQUIRED_TABLES.contains(&field) && !has_header {
                 return InputError {
                     file: self.file.to_string(),
                     line: None,
@@ -239,56 +239,12 @@ pub fn file_error(
     }
 }
 
-/// Reads a text file (scenario, RAO table, ship-motion record) as the parsers want it: a UTF-8
-/// byte-order mark dropped and CR-only or CRLF line ends turned into LF (line numbers are kept).
-/// The error is the OS's message.
+/// Reads a text file (scenario, RAO table, ship-motion record) as the parsers want it: the
+/// library's reader ([`ttas::spec::read_text`]: a regular file of at most 1 GiB, a UTF-8
+/// byte-order mark dropped, CR-only or CRLF line ends turned into LF). The error is the OS's
+/// message.
 pub fn read_text(path: &Path) -> std::io::Result<String> {
-    use std::io::{Error, ErrorKind, Read};
-    // Only a regular file (after symlinks), at most MAX_INPUT_BYTES: a device such as
-    // /dev/zero, a FIFO or a huge file would otherwise read without end or exhaust memory.
-    let file = std::fs::File::open(path)?;
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or directory)",
-        ));
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            format!(
-                "{} bytes, more than the {MAX_INPUT_BYTES} bytes an input file may have",
-                meta.len()
-            ),
-        ));
-    }
-    let mut text = String::new();
-    // `take`: a file that grows while it is read stops at the limit too.
-    file.take(MAX_INPUT_BYTES + 1).read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_INPUT_BYTES {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            format!("grew past the {MAX_INPUT_BYTES} bytes an input file may have"),
-        ));
-    }
-    Ok(normalise(text))
-}
-
-/// The largest scenario, RAO table or motion record `read_text` reads (1 GiB).
-pub const MAX_INPUT_BYTES: u64 = 1 << 30;
-
-/// See [`read_text`].
-pub fn normalise(text: String) -> String {
-    let text = match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_string(),
-        None => text,
-    };
-    if text.contains('\r') {
-        text.replace("\r\n", "\n").replace('\r', "\n")
-    } else {
-        text
-    }
+    ttas::spec::read_text(path)
 }
 
 /// Shortest round-trip text of a number.

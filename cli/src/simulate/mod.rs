@@ -43,6 +43,7 @@ use std::time::Instant;
 use input_error::{InputError, Source};
 pub use scenario::Built;
 use scenario::Scenario;
+use ttas::control::TensionLaw;
 use ttas::simulation::{simulate, Sample, SimReport, StopReason};
 
 use crate::csv_out::{num, CsvOut};
@@ -145,6 +146,16 @@ struct Limits {
     law_uses_bounds: bool,
     bounds: ttas::statics::TensionBounds<f64>,
     speed_limit: f64,
+}
+
+impl Limits {
+    fn of(built: &Built) -> Self {
+        Self {
+            law_uses_bounds: built.law.uses_bounds(),
+            bounds: built.config.bounds(),
+            speed_limit: built.config.speed_limit(),
+        }
+    }
 }
 
 /// Reads a scenario's text (named `file` in messages; relative paths from `base`) into the
@@ -337,11 +348,11 @@ fn run_scenario(
     );
     eprintln!(
         "  ship: {}; controller: {}; {} s at {} Hz, output every {} sample(s)",
-        built.ship_text,
+        built.ship,
         built.law.name(),
         built.config.duration(),
         1.0 / built.config.sample_period(),
-        built.output_every
+        built.output.every
     );
     let sensing = built.config.sensing();
     if sensing.suite().is_some() || built.config.loop_latency() > 0.0 {
@@ -356,22 +367,17 @@ fn run_scenario(
         );
     }
 
+    let limits = Limits::of(&built);
+    let law_uses_bounds = limits.law_uses_bounds;
     let Built {
         model,
         mut law,
-        law_uses_bounds,
         config,
         initial,
-        output_every: every,
-        bounds,
-        speed_limit,
+        output,
         ..
     } = built;
-    let limits = Limits {
-        law_uses_bounds,
-        bounds,
-        speed_limit,
-    };
+    let every = output.every;
     let mut log = EventLog::default();
     let mut index: u64 = 0;
     let mut rows: u64 = 0;
@@ -391,7 +397,7 @@ fn run_scenario(
         last = Some((*s, written));
         index += 1;
     };
-    let report: SimReport<f64> = simulate(&model, &mut *law, initial, &config, &mut observer)
+    let report: SimReport<f64> = simulate(&model, &mut law, initial, &config, &mut observer)
         .map_err(|e| CliError::Failed(format!("simulation failed: {}", sim_message(&e))))?;
     // The final sample (end of run or event) is always written.
     if let Some((s, false)) = last {

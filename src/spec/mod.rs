@@ -1,0 +1,734 @@
+//! One description of the whole plant and its run: [`PlantSpec`].
+//!
+//! A plant specification names everything a closed-loop run is made of — the crane (any
+//! crane of the paper's layout: its lengths and angles, the rotation chain, slew and luff),
+//! the payload, the hoist profile, where the ship motion comes from (still, a sine per axis,
+//! a sea spectrum through a vessel's RAO table, a recorded time series), the winches and the
+//! tension range, what the law sees (perfect sensing or a sensor suite through the
+//! estimator, and the loop latency), the tension law and its gains, the integrator, the event
+//! thresholds, the duration and controller period, the initial state and the output rate —
+//! in the terms of the scenario file (`docs/scenarios.md` is its key-by-key reference: SI
+//! units, degrees only in `_deg` keys, a `kind` tag on `[hoist]`, `[ship]`, `[controller]`).
+//!
+//! **Validated once, by the library.** A spec is plain data; [`PlantSpec::build`] hands each
+//! value to the validating constructor of the library type it describes ([`CraneGeometry`],
+//! [`HoistProfile`], [`SineExcitation`], [`VesselMotion`], [`SimConfig`], the laws …) and
+//! checks what no single constructor can (a duration that is a whole number of controller
+//! periods, a winch key with ideal actuators, a law with memory evaluated continuously, keys
+//! that exclude each other). A key left out takes the library preset of the object it
+//! describes (`SimConfig::paper`, `CraneGeometrySpec::paper`, `Payload::paper`, the laws'
+//! `paper()`, `TrackingGains::default_for`, `VesselMotion::paper_irregular`'s sea,
+//! `EstimatorSettings::paper`); no default is restated here. A refusal is a [`SpecError`]
+//! naming the key path (`actuator.tau`) and wrapping the library's error, so a reader of a
+//! file can point at its line.
+//!
+//! ```text
+//! PlantSpec ──build(base_dir)──► Built { model: SwingModel<f64, AnyShip<f64>>,
+//!                                        law: AnyLaw<f64>, config: SimConfig<f64>,
+//!                                        initial: SwingState<f64>, output, ship summary }
+//! ```
+//!
+//! **Serde.** `PlantSpec` serialises (a built spec can be written back: every key left out
+//! stays out) and, with `std`, deserialises with every table and variant refusing unknown
+//! keys. The spec is `f64` only: it describes a run, whose loop is `f64` in every program
+//! that reads one.
+//!
+//! **std.** Reading a spec (the tagged tables are buffered, strings are owned), the RAO
+//! table path and the motion record (`ship.kind = "spectrum"`, `"timeseries"`) and
+//! [`read_text`] need `std`; paths are resolved against the base directory the caller passes
+//! to [`PlantSpec::build`]. Without `std` a spec is written in code (still or sine ship) and
+//! built by [`PlantSpec::build_in_memory`].
+//!
+//! # Example
+//! ```
+//! use ttas::spec::PlantSpec;
+//! use ttas::simulation::simulate;
+//!
+//! let spec: PlantSpec = toml::from_str(r#"
+//!     [simulation]
+//!     duration = 2.0
+//!     [hoist]
+//!     kind = "constant"
+//!     length = 1.2
+//!     [ship]
+//!     kind = "sine"
+//!     condition = 1
+//!     [controller]
+//!     kind = "air_damping"
+//! "#)?;
+//! let mut built = spec.build(std::path::Path::new("."))?;
+//! let report = simulate(&built.model, &mut built.law, built.initial, &built.config, &mut |_| {})?;
+//! assert_eq!(report.t_end, 2.0);
+//! assert_eq!(built.ship.to_string(), "sine, the paper's Condition 1");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod error;
+#[cfg(feature = "std")]
+mod files;
+mod sections;
+mod ship;
+
+pub use error::{KeyPath, Problem, SpecError};
+#[cfg(feature = "std")]
+#[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+pub use files::{normalise, read_text, MAX_INPUT_BYTES};
+pub use sections::{
+    ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HoistSpec,
+    InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist, NoKeys, OutputSpec,
+    PretensionSpec, RateReferenceKind, SensorsSpec, SimulationSpec, SmoothHoist, SuiteKind,
+    TrackingSpec,
+};
+#[cfg(feature = "std")]
+#[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+pub use ship::{InterpolationKind, NormKind, SpectrumKind, SpectrumSpec, TimeseriesSpec};
+pub use ship::{ShipSpec, ShipSummary, SineSpec};
+
+#[cfg(feature = "std")]
+use serde::Deserialize;
+use serde::Serialize;
+
+use nalgebra::Vector3;
+
+use crate::control::{
+    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, LineDamper, Measurement, NoControl,
+    PlantModel, RateReference, TensionLaw, Tracking, TrackingGains,
+};
+use crate::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
+use crate::estimation::EstimatorSettings;
+use crate::payload::Payload;
+use crate::sensors::SensorSuite;
+use crate::ship::AnyShip;
+use crate::simulation::{Actuators, Integrator, LawEvaluation, Sensing, SimConfig};
+use crate::statics::TensionBounds;
+use crate::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
+use crate::validate::ParamError;
+use error::param;
+
+/// The whole plant and its run, as the scenario file describes it (see the
+/// [module docs](self) and `docs/scenarios.md`).
+///
+/// # Example
+/// A spec written in code (every table as a value; `..Default::default()` leaves keys out):
+/// ```
+/// use ttas::spec::*;
+/// let spec = PlantSpec::new(
+///     SimulationSpec::new(1.0),
+///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
+///     ShipSpec::Sine(SineSpec { condition: Some(2), ..Default::default() }),
+///     ControllerSpec::Tracking(TrackingSpec { kp: Some(50.0), ..Default::default() }),
+/// );
+/// let built = spec.build_in_memory()?;
+/// assert_eq!(built.config.sample_period(), 0.02); // SimConfig::paper's
+/// assert_eq!(ttas::control::TensionLaw::name(&built.law), "tracking");
+/// # Ok::<(), ttas::spec::SpecError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Free text shown in a run's log.
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<String>,
+    /// Duration, controller period, singularity threshold, the loop's modes.
+    pub simulation: SimulationSpec,
+    /// Initial swing state.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// Crane geometry and configuration (defaults: Table 1).
+    #[serde(default)]
+    pub crane: CraneSpec,
+    /// The payload: the library's own type, read through its validating constructor; missing
+    /// keys take [`Payload::paper`] (Table 1: 25 kg, 9.8 m/s², no external force).
+    #[serde(default = "Payload::paper")]
+    pub payload: Payload<f64>,
+    /// Hoist length profile.
+    pub hoist: HoistSpec,
+    /// Ship motion.
+    pub ship: ShipSpec,
+    /// Tension law.
+    pub controller: ControllerSpec,
+    /// Winches and tension range.
+    #[serde(default)]
+    pub actuator: ActuatorSpec,
+    /// ODE integrator.
+    #[serde(default)]
+    pub integrator: IntegratorSpec,
+    /// Output sampling.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// What the law sees, and the loop latency.
+    #[serde(default)]
+    pub sensors: SensorsSpec,
+}
+
+/// What a [`PlantSpec`] builds into: the library objects a closed-loop run takes.
+///
+/// `simulate(&built.model, &mut built.law, built.initial, &built.config, observer)` runs it.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// The swing model: crane, payload, hoist profile, ship motion.
+    pub model: SwingModel<f64, AnyShip<f64>>,
+    /// The tension law (`Copy`: a snapshot of the law is a copy).
+    pub law: AnyLaw<f64>,
+    /// Run settings: duration, period, winches, bounds, integrator, thresholds, sensing.
+    pub config: SimConfig<f64>,
+    /// Initial swing state.
+    pub initial: SwingState<f64>,
+    /// Output settings.
+    pub output: OutputSettings,
+    /// What the ship motion is, every default resolved.
+    pub ship: ShipSummary,
+}
+
+/// A run's output settings (`[output]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutputSettings {
+    /// Write every `every`-th controller sample (1: every sample).
+    pub every: u64,
+}
+
+/// `KeyPath::new` in the builders' terms.
+pub(crate) const fn key(table: &'static str, name: &'static str) -> KeyPath {
+    KeyPath::new(table, name)
+}
+
+fn round(x: f64) -> f64 {
+    num_traits::Float::round(x)
+}
+
+fn abs(x: f64) -> f64 {
+    num_traits::Float::abs(x)
+}
+
+impl PlantSpec {
+    /// The tables a spec must have (no default).
+    pub const REQUIRED_TABLES: [&'static str; 4] = ["simulation", "hoist", "ship", "controller"];
+
+    /// A spec of the four required tables, every optional table left out.
+    #[must_use]
+    pub fn new(
+        simulation: SimulationSpec,
+        hoist: HoistSpec,
+        ship: ShipSpec,
+        controller: ControllerSpec,
+    ) -> Self {
+        Self {
+            #[cfg(feature = "std")]
+            title: None,
+            simulation,
+            initial: InitialSpec::default(),
+            crane: CraneSpec::default(),
+            payload: Payload::paper(),
+            hoist,
+            ship,
+            controller,
+            actuator: ActuatorSpec::default(),
+            integrator: IntegratorSpec::default(),
+            output: OutputSpec::default(),
+            sensors: SensorsSpec::default(),
+        }
+    }
+
+    /// Builds the spec into the library objects of a run; the files it names (an RAO table,
+    /// a motion record) are read from `base_dir` when their paths are relative.
+    ///
+    /// # Errors
+    /// [`SpecError`] naming the first key refused (tables in the order simulation, initial,
+    /// crane, hoist, actuator, integrator, sensors, output, ship, controller).
+    ///
+    /// # Example
+    /// See the [module docs](self).
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    pub fn build(&self, base_dir: &std::path::Path) -> Result<Built, SpecError> {
+        self.build_with(ship::Files::In(base_dir))
+    }
+
+    /// Builds a spec that names no file (every ship but an RAO table given by path and a
+    /// recorded series); available without `std`.
+    ///
+    /// # Errors
+    /// As [`PlantSpec::build`]; a spec naming a file is refused with [`Problem::NeedsFiles`].
+    ///
+    /// # Example
+    /// See [`PlantSpec`].
+    pub fn build_in_memory(&self) -> Result<Built, SpecError> {
+        self.build_with(ship::Files::Nowhere(core::marker::PhantomData))
+    }
+
+    /// The controller sample period the spec runs at: `simulation.sample_period`, or the
+    /// preset's ([`SimConfig::paper`]) when left out (the value is checked by
+    /// [`PlantSpec::build`], not here).
+    ///
+    /// # Errors
+    /// The preset's [`ParamError`] (none: the preset is valid).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::*;
+    /// let spec = PlantSpec::new(SimulationSpec::new(1.0),
+    ///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
+    ///     ShipSpec::Still(NoKeys {}), ControllerSpec::None(NoKeys {}));
+    /// assert_eq!(spec.sample_period()?, 0.02);
+    /// # Ok::<(), SpecError>(())
+    /// ```
+    pub fn sample_period(&self) -> Result<f64, SpecError> {
+        match self.simulation.sample_period {
+            Some(ts) => Ok(ts),
+            None => Ok(preset()?.sample_period()),
+        }
+    }
+
+    #[allow(clippy::too_many_lines)]
+    fn build_with(&self, files: ship::Files<'_>) -> Result<Built, SpecError> {
+        // [simulation]
+        let sim = &self.simulation;
+        let duration = sim.checked_duration()?;
+        let sk = |e| param("simulation", &[], e);
+        // Every default is the library's preset: `SimConfig::paper` and the laws' `paper()`.
+        let preset = preset()?;
+        let ts = sim.sample_period.unwrap_or(preset.sample_period());
+        let mut config = SimConfig::paper(duration)
+            .map_err(sk)?
+            .with_sample_period(ts)
+            .map_err(sk)?;
+        if let Some(c) = sim.min_cos_psi {
+            config = config.with_min_cos_psi(c).map_err(sk)?;
+        }
+        let n = duration / ts;
+        if abs(n - round(n)) > 1e-9 * n.max(1.0) {
+            return Err(SpecError::new(
+                key("simulation", "duration"),
+                Problem::NotWholePeriods {
+                    duration,
+                    period: ts,
+                },
+            ));
+        }
+
+        let initial = self.initial()?;
+        let (crane, crane_config) = self.crane()?;
+        let payload = self.payload;
+        let hoist = self.hoist(duration)?;
+
+        // [actuator]: defaults from `SimConfig::paper`.
+        let a = &self.actuator;
+        let ak = |e| param("actuator", &[], e);
+        let pb = preset.bounds();
+        let bounds = TensionBounds::uniform(
+            a.t_min.unwrap_or(pb.t_min()[0]),
+            a.t_max.unwrap_or(pb.t_max()[0]),
+            pb.hoist_min(),
+        )
+        .map_err(ak)?;
+        let pw = preset.winch();
+        let winch = WinchParams::new(
+            a.tau.unwrap_or(pw.tau()),
+            a.rate_max.unwrap_or(pw.rate_max()),
+        )
+        .map_err(ak)?;
+        config = config
+            .with_winch(winch)
+            .with_bounds(bounds)
+            .with_speed_limit(a.speed_limit.unwrap_or(preset.speed_limit()))
+            .map_err(ak)?
+            .with_slack_threshold(a.slack_threshold.unwrap_or(preset.slack_threshold()))
+            .map_err(ak)?;
+
+        config = self.integrator(config, ts)?;
+        config = self.sensing(config)?;
+
+        // [output]
+        let every = match self.output.rate_hz {
+            None => 1,
+            Some(r) => {
+                let k = 1.0 / (r * ts);
+                if !(r.is_finite() && r > 0.0 && k >= 1.0 - 1e-9 && abs(k - round(k)) < 1e-9 * k) {
+                    return Err(SpecError::new(
+                        key("output", "rate_hz"),
+                        Problem::OutputRate {
+                            controller_rate: 1.0 / ts,
+                            rate: r,
+                        },
+                    ));
+                }
+                round(k) as u64
+            }
+        };
+
+        let (ship, summary) = ship::build(&self.ship, files, duration)?;
+        let crane = crane.with_config(crane_config);
+        let law = self.law(crane, bounds, winch, ts)?;
+
+        // simulation.actuators / simulation.law: the winch keys need winches, a continuous law
+        // a memoryless one.
+        let actuators = sim.actuators.unwrap_or_default();
+        if actuators == Actuators::Ideal
+            && let Some((k, _)) = [("tau", a.tau), ("rate_max", a.rate_max)]
+                .into_iter()
+                .find(|(_, v)| v.is_some())
+        {
+            return Err(SpecError::new(
+                key("actuator", k),
+                Problem::WinchKey { key: k },
+            ));
+        }
+        let evaluation = sim.law.unwrap_or_default();
+        if evaluation == LawEvaluation::Continuous
+            && law.memoryless_command(&Measurement::at_rest(1.0)).is_none()
+        {
+            return Err(SpecError::new(
+                key("simulation", "law"),
+                Problem::NotMemoryless { law: law.name() },
+            ));
+        }
+        config = config
+            .with_actuators(actuators)
+            .with_law_evaluation(evaluation);
+
+        Ok(Built {
+            model: SwingModel::new(crane, payload, hoist, ship),
+            law,
+            config,
+            initial,
+            output: OutputSettings { every },
+            ship: summary,
+        })
+    }
+
+    /// `[initial]`.
+    fn initial(&self) -> Result<SwingState<f64>, SpecError> {
+        let i = &self.initial;
+        let deg = |x: Option<f64>| x.unwrap_or(0.0).to_radians();
+        for (k, v) in [
+            ("theta_deg", i.theta_deg),
+            ("psi_deg", i.psi_deg),
+            ("theta_dot_deg_s", i.theta_dot_deg_s),
+            ("psi_dot_deg_s", i.psi_dot_deg_s),
+        ] {
+            if let Some(v) = v
+                && !v.is_finite()
+            {
+                return Err(SpecError::new(
+                    key("initial", k),
+                    Problem::NotFinite { value: v },
+                ));
+            }
+        }
+        if let Some(psi) = i.psi_deg
+            && !(-80.0..=80.0).contains(&psi)
+        {
+            return Err(SpecError::new(
+                key("initial", "psi_deg"),
+                Problem::OutOfRange {
+                    value: psi,
+                    min: -80.0,
+                    max: 80.0,
+                },
+            ));
+        }
+        Ok(SwingState::new(
+            deg(i.theta_deg),
+            deg(i.psi_deg),
+            deg(i.theta_dot_deg_s),
+            deg(i.psi_dot_deg_s),
+        ))
+    }
+
+    /// `[crane]`: the geometry through [`CraneGeometry::new`], the chain and the configuration.
+    fn crane(&self) -> Result<(Crane<f64>, CraneConfig<f64>), SpecError> {
+        let c = &self.crane;
+        let p = CraneGeometrySpec::<f64>::paper();
+        let geometry = CraneGeometry::new(CraneGeometrySpec {
+            l_o2d: c.l_o2d.unwrap_or(p.l_o2d),
+            l_oe: c.l_oe.unwrap_or(p.l_oe),
+            l_ef: c.l_ef.unwrap_or(p.l_ef),
+            l_oh: c.l_oh.unwrap_or(p.l_oh),
+            l_hm: c.l_hm.unwrap_or(p.l_hm),
+            l_mn: c.l_mn.unwrap_or(p.l_mn),
+            beta1: c.beta1_deg.map_or(p.beta1, f64::to_radians),
+            beta2: c.beta2_deg.map_or(p.beta2, f64::to_radians),
+            base_offset: c.base_offset.map_or(p.base_offset, Vector3::from),
+        })
+        .map_err(|e| {
+            param(
+                "crane",
+                &[("beta1", "beta1_deg"), ("beta2", "beta2_deg")],
+                e,
+            )
+        })?;
+        let order = match c.chain {
+            Some(Chain::Deck) => ChainOrder::Deck,
+            Some(Chain::Paper) | None => ChainOrder::default(),
+        };
+        let paper = CraneConfig::<f64>::paper();
+        let config = CraneConfig::new(
+            c.slew_deg.map_or(paper.slew(), f64::to_radians),
+            c.luff_deg.map_or(paper.luff(), f64::to_radians),
+        )
+        .map_err(|e| param("crane", &[("slew", "slew_deg"), ("luff", "luff_deg")], e))?;
+        Ok((Crane::new(geometry, order, paper), config))
+    }
+
+    /// `[hoist]` for a run of `duration` \[s\].
+    fn hoist(&self, duration: f64) -> Result<HoistProfile<f64>, SpecError> {
+        let hoist = match self.hoist {
+            HoistSpec::Constant(ConstantHoist { length }) => HoistProfile::constant(length),
+            HoistSpec::Linear(LinearHoist { l0, rate }) => HoistProfile::linear(l0, rate),
+            HoistSpec::Smooth(SmoothHoist {
+                l0,
+                l1,
+                t0,
+                duration,
+            }) => HoistProfile::smooth(l0, l1, t0.unwrap_or(0.0), duration),
+        }
+        .map_err(|e| param("hoist", &[("hoist_length", "length")], e))?;
+        if let HoistSpec::Linear(LinearHoist { l0, rate }) = self.hoist {
+            let end = l0 + rate * duration;
+            if end <= 0.05 {
+                return Err(SpecError::new(
+                    key("hoist", "rate"),
+                    Problem::HoistTooShort { end },
+                ));
+            }
+        }
+        Ok(hoist)
+    }
+
+    /// `[integrator]` into the run settings: each field defaults on its own.
+    fn integrator(&self, config: SimConfig<f64>, ts: f64) -> Result<SimConfig<f64>, SpecError> {
+        let it = &self.integrator;
+        let kind = it.kind.unwrap_or_default();
+        let foreign: &[(&'static str, Option<f64>)] = match kind {
+            IntegratorKind::Dopri5 => &[("step", it.step)],
+            IntegratorKind::Rk4 => &[("rtol", it.rtol), ("atol", it.atol)],
+        };
+        if let Some(&(k, _)) = foreign.iter().find(|(_, v)| v.is_some()) {
+            let (owner, this) = match kind {
+                IntegratorKind::Dopri5 => ("rk4", "dopri5 (the default kind)"),
+                IntegratorKind::Rk4 => ("dopri5", "rk4"),
+            };
+            return Err(SpecError::new(
+                key("integrator", k),
+                Problem::OtherIntegrator {
+                    key: k,
+                    owner,
+                    this,
+                },
+            ));
+        }
+        let integrator = match (kind, Integrator::<f64>::dopri5_default()) {
+            (IntegratorKind::Dopri5, Integrator::Dopri5 { rtol, atol }) => Integrator::Dopri5 {
+                rtol: it.rtol.unwrap_or(rtol),
+                atol: it.atol.unwrap_or(atol),
+            },
+            _ => match Integrator::<f64>::rk4_default() {
+                Integrator::Rk4 { step } => Integrator::Rk4 {
+                    step: it.step.unwrap_or(step),
+                },
+                other => other,
+            },
+        };
+        let config = config
+            .with_integrator(integrator)
+            .map_err(|e| param("integrator", &[], e))?;
+        if let Integrator::Rk4 { step } = integrator {
+            let k = ts / step;
+            if abs(k - round(k)) > 1e-9 * k {
+                return Err(SpecError::new(
+                    key("integrator", "step"),
+                    Problem::StepNotDividing { period: ts, step },
+                ));
+            }
+        }
+        Ok(config)
+    }
+
+    /// `[sensors]` into the run settings: perfect sensing and no latency unless given.
+    fn sensing(&self, config: SimConfig<f64>) -> Result<SimConfig<f64>, SpecError> {
+        let se = &self.sensors;
+        let sk = |e| param("sensors", &[], e);
+        let kind = se.suite.unwrap_or_default();
+        let mut config = config;
+        match kind {
+            SuiteKind::Perfect => {
+                let only_typical = [
+                    ("seed", se.seed.is_some()),
+                    ("rope_angle", se.rope_angle.is_some()),
+                    ("mass_prior_error_pct", se.mass_prior_error_pct.is_some()),
+                    ("process_noise", se.process_noise.is_some()),
+                    ("mass_feedback", se.mass_feedback.is_some()),
+                ];
+                if let Some(&(k, _)) = only_typical.iter().find(|(_, set)| *set) {
+                    return Err(SpecError::new(
+                        key("sensors", k),
+                        Problem::TypicalOnly { key: k },
+                    ));
+                }
+            }
+            SuiteKind::Typical => {
+                let mut suite = SensorSuite::typical(se.seed.unwrap_or(SensorsSpec::DEFAULT_SEED));
+                if !se.rope_angle.unwrap_or(true) {
+                    suite = suite.without_rope_angle();
+                }
+                let paper = EstimatorSettings::<f64>::paper();
+                let prior = self
+                    .payload
+                    .with_mass_error_pct(se.mass_prior_error_pct.unwrap_or(0.0))
+                    .map_err(|e| {
+                        param(
+                            "sensors",
+                            &[
+                                ("mass", "mass_prior_error_pct"),
+                                ("mass_error_pct", "mass_prior_error_pct"),
+                            ],
+                            e,
+                        )
+                    })?
+                    .mass();
+                let settings = paper
+                    .with_mass_prior(prior, paper.mass_variance())
+                    .and_then(|s| s.with_gravity(self.payload.gravity()))
+                    .and_then(|s| {
+                        s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise()))
+                    })
+                    .map_err(sk)?;
+                config = config.with_sensing(
+                    Sensing::perfect()
+                        .with_suite(suite, settings)
+                        .with_mass_feedback(se.mass_feedback.unwrap_or(true)),
+                );
+            }
+        }
+        config
+            .with_loop_latency(se.latency_s.unwrap_or(0.0))
+            .map_err(|e| param("sensors", &[("loop_latency", "latency_s")], e))
+    }
+
+    /// `[controller]`: the law, its plant model built on the spec's crane and payload.
+    fn law(
+        &self,
+        crane: Crane<f64>,
+        bounds: TensionBounds<f64>,
+        winch: WinchParams<f64>,
+        ts: f64,
+    ) -> Result<AnyLaw<f64>, SpecError> {
+        let payload = self.payload;
+        let plant = |mass_error_pct: Option<f64>| -> Result<PlantModel<f64>, SpecError> {
+            let believed = Payload::new(payload.mass(), payload.gravity())
+                .map_err(|e| param("payload", &[], e))?;
+            PlantModel::new(believed, crane)
+                .with_mass_error_pct(mass_error_pct.unwrap_or(0.0))
+                .map_err(|e| param("controller", &[("mass", "mass_error_pct")], e))
+        };
+        let alloc = AllocationSettings::<f64>::paper();
+        let settings = |pct, frac: Option<f64>, pre: Option<f64>| {
+            AllocationSettings::new(
+                plant(pct)?,
+                bounds,
+                frac.unwrap_or(alloc.hoist_min_fraction()),
+                pre.unwrap_or(alloc.pretension()),
+            )
+            .map_err(|e| param("controller", &[], e))
+        };
+        let kc = |e: ParamError| param("controller", &[("pretension", "pretension")], e);
+        Ok(match self.controller {
+            ControllerSpec::None(_) => AnyLaw::None(NoControl),
+            ControllerSpec::Pretension(PretensionSpec { tension, tensions }) => {
+                let law = match (tension, tensions) {
+                    (Some(_), Some(_)) => {
+                        return Err(SpecError::new(
+                            key("controller", "tensions"),
+                            Problem::Conflict(
+                                "expected `tension` (every line) or `tensions` (one per line), \
+                                 not both",
+                            ),
+                        ));
+                    }
+                    (_, Some(t)) => ConstantPretension::per_line(t).map_err(|e| {
+                        param(
+                            "controller",
+                            &[
+                                ("pretension[0]", "tensions"),
+                                ("pretension[1]", "tensions"),
+                                ("pretension[2]", "tensions"),
+                            ],
+                            e,
+                        )
+                    })?,
+                    (t, None) => {
+                        ConstantPretension::new(t.unwrap_or(ConstantPretension::paper().tension()))
+                            .map_err(|e| param("controller", &[("pretension", "tension")], e))?
+                    }
+                };
+                AnyLaw::Pretension(law)
+            }
+            ControllerSpec::LineDamper(LineDamperSpec {
+                pretension,
+                damping,
+                rate_reference,
+            }) => {
+                let paper = LineDamper::<f64>::paper();
+                let law = LineDamper::new(
+                    pretension.unwrap_or(paper.pretension()),
+                    damping.unwrap_or(paper.damping()),
+                    bounds,
+                )
+                .map_err(kc)?
+                .with_reference(match rate_reference {
+                    Some(RateReferenceKind::JibHead) => RateReference::JibHead,
+                    Some(RateReferenceKind::ExitPoint) => RateReference::ExitPoint,
+                    // Left out: the library's default.
+                    None => paper.reference(),
+                });
+                AnyLaw::LineDamper(law)
+            }
+            ControllerSpec::AirDamping(AirDampingSpec {
+                damping,
+                pretension,
+                hoist_min_fraction,
+                mass_error_pct,
+            }) => AnyLaw::AirDamping(
+                AirDamping::new(
+                    settings(mass_error_pct, hoist_min_fraction, pretension)?,
+                    damping.unwrap_or(AirDamping::<f64>::paper().damping()),
+                )
+                .map_err(kc)?,
+            ),
+            ControllerSpec::Tracking(TrackingSpec {
+                kp,
+                kd,
+                ki,
+                lead,
+                pretension,
+                hoist_min_fraction,
+                mass_error_pct,
+            }) => {
+                let d = TrackingGains::default_for(winch.tau(), ts).map_err(kc)?;
+                let gains = TrackingGains::new(
+                    kp.unwrap_or(d.kp()),
+                    kd.unwrap_or(d.kd()),
+                    ki.unwrap_or(d.ki()),
+                    lead.unwrap_or(d.lead()),
+                )
+                .map_err(kc)?;
+                AnyLaw::Tracking(
+                    Tracking::new(
+                        settings(mass_error_pct, hoist_min_fraction, pretension)?,
+                        gains,
+                        ts,
+                    )
+                    .map_err(kc)?,
+                )
+            }
+        })
+    }
+}
+
+/// The run-settings preset every default of `[simulation]` and `[actuator]` comes from.
+fn preset() -> Result<SimConfig<f64>, SpecError> {
+    SimConfig::<f64>::paper(1.0).map_err(|e| param("simulation", &[], e))
+}

@@ -1,0 +1,444 @@
+//! The tables of a plant specification other than `[ship]` (see `ship.rs`): what each key
+//! means, its unit and its default. Every table and every variant refuses unknown keys; an
+//! absent key is `None` and takes the library preset named on it when the spec is built.
+
+#[cfg(feature = "std")]
+use serde::Deserialize;
+use serde::Serialize;
+
+use super::error::{KeyPath, Problem, SpecError};
+use crate::simulation::{Actuators, LawEvaluation};
+
+/// `[simulation]`: duration, controller period, singularity threshold and the loop's modes.
+///
+/// # Example
+/// ```
+/// use ttas::spec::SimulationSpec;
+/// let s = SimulationSpec { sample_period: Some(0.01), ..SimulationSpec::new(10.0) };
+/// assert_eq!(s.duration, 10.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time \[s\] (required): in `(0, 86400]`, a whole number of controller periods.
+    pub duration: f64,
+    /// Controller sample period \[s\] (default: `SimConfig::paper`'s, 0.02).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_period: Option<f64>,
+    /// Stop when `|cos ψ|` falls below this (default: `SimConfig::paper`'s, 0.1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_cos_psi: Option<f64>,
+    /// `"winch"` (default: lag and rate limit of `[actuator]`) or `"ideal"` (tension = command).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuators: Option<Actuators>,
+    /// `"sampled"` (default: once per controller period, held) or `"continuous"` (inside the
+    /// right-hand side; memoryless laws only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<LawEvaluation>,
+}
+
+impl SimulationSpec {
+    /// The longest run a spec describes \[s\] (one day).
+    pub const MAX_DURATION: f64 = 86_400.0;
+
+    /// A run of `duration` \[s\], every other key left out.
+    #[must_use]
+    pub fn new(duration: f64) -> Self {
+        Self {
+            duration,
+            sample_period: None,
+            min_cos_psi: None,
+            actuators: None,
+            law: None,
+        }
+    }
+
+    /// The duration if it lies in `(0, MAX_DURATION]` (the first check of
+    /// [`PlantSpec::build`](super::PlantSpec::build); whether it is a whole number of
+    /// controller periods is checked there).
+    ///
+    /// # Errors
+    /// [`Problem::Duration`] at `simulation.duration`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::SimulationSpec;
+    /// assert_eq!(SimulationSpec::new(60.0).checked_duration()?, 60.0);
+    /// assert!(SimulationSpec::new(0.0).checked_duration().is_err());
+    /// # Ok::<(), ttas::spec::SpecError>(())
+    /// ```
+    pub fn checked_duration(&self) -> Result<f64, SpecError> {
+        let d = self.duration;
+        if d.is_finite() && d > 0.0 && d <= Self::MAX_DURATION {
+            Ok(d)
+        } else {
+            Err(SpecError::new(
+                KeyPath::new("simulation", "duration"),
+                Problem::Duration { value: d },
+            ))
+        }
+    }
+}
+
+/// `[initial]`: the initial swing state, in degrees (each 0 when left out).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// θ(0) \[deg\], finite.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_deg: Option<f64>,
+    /// ψ(0) \[deg\], in `[−80, 80]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi_deg: Option<f64>,
+    /// θ̇(0) \[deg/s\], finite.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_dot_deg_s: Option<f64>,
+    /// ψ̇(0) \[deg/s\], finite.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi_dot_deg_s: Option<f64>,
+}
+
+/// `[crane]`: any crane of the paper's layout. Each length and angle left out takes
+/// [`CraneGeometrySpec::paper`](crate::crane::CraneGeometrySpec::paper)'s value (Table 1),
+/// the slew and luff [`CraneConfig::paper`](crate::crane::CraneConfig::paper)'s; the values
+/// are validated together by [`CraneGeometry::new`](crate::crane::CraneGeometry::new) and
+/// [`CraneConfig::new`](crate::crane::CraneConfig::new).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct CraneSpec {
+    /// O2 to the jib head D \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_o2d: Option<f64>,
+    /// O2 to E, the root of knuckle jib I \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_oe: Option<f64>,
+    /// Knuckle jib I, E to F \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_ef: Option<f64>,
+    /// O2 to H, the root of knuckle jibs II and III \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_oh: Option<f64>,
+    /// H to M and H to R \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_hm: Option<f64>,
+    /// Knuckle jibs II and III \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l_mn: Option<f64>,
+    /// Knuckle jib I angle β1 \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta1_deg: Option<f64>,
+    /// Knuckle jibs II/III angle β2 \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta2_deg: Option<f64>,
+    /// Crane base `1P2` in ship coordinates \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_offset: Option<[f64; 3]>,
+    /// Slew θ2z \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slew_deg: Option<f64>,
+    /// Luff θ2y \[deg\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub luff_deg: Option<f64>,
+    /// The rotation chain (default `"paper"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<Chain>,
+}
+
+/// `crane.chain`: [`ChainOrder`](crate::crane::ChainOrder) as the file spells it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(rename_all = "snake_case")]
+pub enum Chain {
+    /// The paper's chain.
+    Paper,
+    /// Slew about the deck normal.
+    Deck,
+}
+
+/// `[hoist]`, tagged by `kind`: the hoist rope length over time
+/// ([`HoistProfile`](crate::swing::HoistProfile)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum HoistSpec {
+    /// `kind = "constant"`.
+    Constant(ConstantHoist),
+    /// `kind = "linear"`.
+    Linear(LinearHoist),
+    /// `kind = "smooth"`.
+    Smooth(SmoothHoist),
+}
+
+/// `hoist.kind = "constant"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct ConstantHoist {
+    /// Rope length \[m\] (required).
+    pub length: f64,
+}
+
+/// `hoist.kind = "linear"`: `l(t) = l0 + rate·t`, staying above 0.05 m over the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct LinearHoist {
+    /// Length at t = 0 \[m\] (required).
+    pub l0: f64,
+    /// Rate \[m/s\] (required; < 0 hoists).
+    pub rate: f64,
+}
+
+/// `hoist.kind = "smooth"`: a quintic transfer from `l0` to `l1` over `[t0, t0 + duration]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct SmoothHoist {
+    /// Start length \[m\] (required).
+    pub l0: f64,
+    /// End length \[m\] (required).
+    pub l1: f64,
+    /// Start time \[s\] (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t0: Option<f64>,
+    /// Transfer time \[s\] (required).
+    pub duration: f64,
+}
+
+/// A variant without keys (`ship.kind = "still"`, `controller.kind = "none"`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct NoKeys {}
+
+/// `[controller]`, tagged by `kind`: the tension law and its gains. Each gain left out takes
+/// the law's `paper()` preset ([`TrackingGains::default_for`](crate::control::TrackingGains::default_for)
+/// for the tracking law); the allocated laws' settings default to
+/// [`AllocationSettings::paper`](crate::control::AllocationSettings::paper), with the
+/// scenario's crane, payload and `[actuator]` bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// `kind = "none"`: taglines slack.
+    None(NoKeys),
+    /// `kind = "pretension"`.
+    Pretension(PretensionSpec),
+    /// `kind = "line_damper"`.
+    LineDamper(LineDamperSpec),
+    /// `kind = "air_damping"`.
+    AirDamping(AirDampingSpec),
+    /// `kind = "tracking"`.
+    Tracking(TrackingSpec),
+}
+
+/// `controller.kind = "pretension"`: `tension` (every line) or `tensions` (one per line), not
+/// both (default: `ConstantPretension::paper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct PretensionSpec {
+    /// One tension for every line \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tension: Option<f64>,
+    /// `[T1, T2, T3]` \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tensions: Option<[f64; 3]>,
+}
+
+/// `controller.kind = "line_damper"` (defaults: `LineDamper::paper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct LineDamperSpec {
+    /// Pretension T0 \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pretension: Option<f64>,
+    /// Damping c \[N·s/m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// What the line rate is measured against.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_reference: Option<RateReferenceKind>,
+}
+
+/// `controller.rate_reference` of the line damper ([`RateReference`](crate::control::RateReference)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(rename_all = "snake_case")]
+pub enum RateReferenceKind {
+    /// Against the moving exit point.
+    ExitPoint,
+    /// Against the jib head D.
+    JibHead,
+}
+
+/// `controller.kind = "air_damping"` (defaults: `AirDamping::paper`, `AllocationSettings::paper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct AirDampingSpec {
+    /// Damping c \[N·s/m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Preferred mean tagline tension \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pretension: Option<f64>,
+    /// Hoist guard `F_R ≥ fraction·m̂·g`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist_min_fraction: Option<f64>,
+    /// The law's mass estimate off by this percentage (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_error_pct: Option<f64>,
+}
+
+/// `controller.kind = "tracking"` (defaults: `TrackingGains::default_for(tau, sample_period)`,
+/// `AllocationSettings::paper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct TrackingSpec {
+    /// Proportional gain \[1/s²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp: Option<f64>,
+    /// Derivative gain \[1/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd: Option<f64>,
+    /// Integral gain \[1/s³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki: Option<f64>,
+    /// Lead on the command \[samples\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead: Option<f64>,
+    /// Preferred mean tagline tension \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pretension: Option<f64>,
+    /// Hoist guard `F_R ≥ fraction·m̂·g`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist_min_fraction: Option<f64>,
+    /// The law's mass estimate off by this percentage (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_error_pct: Option<f64>,
+}
+
+/// `[actuator]`: the winches and the tension range (defaults: `SimConfig::paper`'s).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Lowest tagline tension \[N\] (every line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_min: Option<f64>,
+    /// Highest tagline tension \[N\] (every line).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_max: Option<f64>,
+    /// Winch first-order lag \[s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau: Option<f64>,
+    /// Winch tension rate limit \[N/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_max: Option<f64>,
+    /// Winch speed limit \[m/s\] (crossings are counted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_limit: Option<f64>,
+    /// The run stops when the hoist tension falls through this \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slack_threshold: Option<f64>,
+}
+
+/// `[integrator]`: every field defaults on its own (kind `dopri5` with
+/// [`Integrator::dopri5_default`](crate::simulation::Integrator::dopri5_default)'s tolerances,
+/// `rk4` with [`Integrator::rk4_default`](crate::simulation::Integrator::rk4_default)'s step).
+/// `rtol`/`atol` belong to `dopri5`, `step` to `rk4`; a key of the other kind is refused.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorSpec {
+    /// `dopri5` (default) or `rk4`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<IntegratorKind>,
+    /// Dopri5 relative tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Dopri5 absolute tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    /// RK4 step \[s\], dividing the controller period.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<f64>,
+}
+
+/// `integrator.kind`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Adaptive Dormand–Prince 5(4).
+    #[default]
+    Dopri5,
+    /// Classical RK4, fixed step.
+    Rk4,
+}
+
+/// `[output]`: output sampling.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Output rate \[Hz\]; the controller rate divided by a whole number (default: the
+    /// controller rate).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+}
+
+/// `[sensors]`: what the law sees. Every field defaults on its own (perfect sensing, no
+/// latency: the plain loop); the keys of the typical suite are refused with the perfect one.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct SensorsSpec {
+    /// `perfect` (default: the law sees the true state) or `typical`
+    /// ([`SensorSuite::typical`](crate::sensors::SensorSuite::typical) through the estimator).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suite: Option<SuiteKind>,
+    /// Noise seed of the typical suite (default [`SensorsSpec::DEFAULT_SEED`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Loop latency \[s\]: a whole number of controller periods, at most
+    /// [`MAX_LOOP_LATENCY_SAMPLES`](crate::simulation::MAX_LOOP_LATENCY_SAMPLES) (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latency_s: Option<f64>,
+    /// Fit the rope-angle sensor (typical suite; default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_angle: Option<bool>,
+    /// The estimator's initial payload mass off by this percentage (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_prior_error_pct: Option<f64>,
+    /// Process-noise density of the swing filter \[rad²/s³\] (default:
+    /// [`EstimatorSettings::paper`](crate::estimation::EstimatorSettings::paper)'s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub process_noise: Option<f64>,
+    /// Hand the estimated mass to the law (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_feedback: Option<bool>,
+}
+
+impl SensorsSpec {
+    /// The noise seed of the typical suite when `seed` is left out.
+    pub const DEFAULT_SEED: u64 = 1;
+}
+
+/// `sensors.suite`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(rename_all = "snake_case")]
+pub enum SuiteKind {
+    /// The law sees the true state.
+    #[default]
+    Perfect,
+    /// `SensorSuite::typical` through the estimator.
+    Typical,
+}
