@@ -21,6 +21,8 @@
 //! - [`control`]: tagline tension laws and what they are given; [`sensors`] and
 //!   [`estimation`]: what a real crane measures and what is estimated from it;
 //!   [`simulation`]: the closed loop; [`metrics`]: the paper's swing measures;
+//! - `spec` (feature `serde`): the whole plant and its run as one description, the scenario
+//!   file's (`PlantSpec`), validated once by the constructors above;
 //! - [`validate`] (the bottom: field checks, [`ParamError`]) and [`error`] (the top: [`Error`]).
 //!
 //! Where each concept lives and how the modules layer: `docs/architecture.md`.

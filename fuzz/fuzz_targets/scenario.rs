@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
     let mut finite = true;
     let result = ttas::simulation::simulate(
         &built.model,
-        &mut *built.law,
+        &mut built.law,
         built.initial,
         &built.config,
         &mut |s: &ttas::simulation::Sample<f64>| {

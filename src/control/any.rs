@@ -150,6 +150,7 @@ mod tests {
     /// Every law behind the enum commands exactly what it commands alone, sample after sample
     /// (state included), and says the same about being memoryless.
     #[test]
+    #[allow(clippy::float_cmp)] // the same law on the same input: bit for bit
     fn delegates_to_the_law_held() {
         let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
         let tracking = Tracking::new(AllocationSettings::<f64>::paper(), gains, 0.02).unwrap();

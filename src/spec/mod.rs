@@ -63,6 +63,11 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+// `SpecError` carries the key, the library error and (std) the path of a file the spec names:
+// 136 bytes. It is returned once per build, never per step, and boxing it would need an
+// allocator the no_std build does not have.
+#![allow(clippy::result_large_err)]
+
 mod error;
 #[cfg(feature = "std")]
 mod files;
@@ -167,6 +172,20 @@ pub struct PlantSpec {
 /// What a [`PlantSpec`] builds into: the library objects a closed-loop run takes.
 ///
 /// `simulate(&built.model, &mut built.law, built.initial, &built.config, observer)` runs it.
+///
+/// # Example
+/// ```
+/// use ttas::spec::*;
+/// use ttas::swing::HoistProfile;
+/// let spec = PlantSpec::new(SimulationSpec::new(1.0),
+///     HoistSpec::Linear(LinearHoist { l0: 1.2, rate: -0.1 }),
+///     ShipSpec::Still(NoKeys {}), ControllerSpec::None(NoKeys {}));
+/// let built = spec.build_in_memory()?;
+/// assert_eq!(*built.model.hoist(), HoistProfile::linear(1.2, -0.1)?);
+/// assert_eq!(built.config.duration(), 1.0);
+/// assert_eq!(built.ship, ShipSummary::Still);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Built {
     /// The swing model: crane, payload, hoist profile, ship motion.
@@ -184,6 +203,17 @@ pub struct Built {
 }
 
 /// A run's output settings (`[output]`).
+///
+/// # Example
+/// ```
+/// use ttas::spec::*;
+/// let mut spec = PlantSpec::new(SimulationSpec::new(1.0),
+///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
+///     ShipSpec::Still(NoKeys {}), ControllerSpec::None(NoKeys {}));
+/// spec.output.rate_hz = Some(10.0); // the 50 Hz controller rate divided by 5
+/// assert_eq!(spec.build_in_memory()?.output, OutputSettings { every: 5 });
+/// # Ok::<(), SpecError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct OutputSettings {
     /// Write every `every`-th controller sample (1: every sample).

@@ -82,6 +82,13 @@ impl SimulationSpec {
 }
 
 /// `[initial]`: the initial swing state, in degrees (each 0 when left out).
+///
+/// # Example
+/// ```
+/// use ttas::spec::InitialSpec;
+/// let i = InitialSpec { psi_deg: Some(3.0), ..Default::default() };
+/// assert_eq!(i.theta_deg, None); // 0 when built
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]
@@ -105,6 +112,15 @@ pub struct InitialSpec {
 /// the slew and luff [`CraneConfig::paper`](crate::crane::CraneConfig::paper)'s; the values
 /// are validated together by [`CraneGeometry::new`](crate::crane::CraneGeometry::new) and
 /// [`CraneConfig::new`](crate::crane::CraneConfig::new).
+///
+/// # Example
+/// ```
+/// use ttas::spec::{Chain, CraneSpec};
+/// let c: CraneSpec = toml::from_str("l_mn = 0.6\nchain = \"deck\"\nluff_deg = 40.0")?;
+/// assert_eq!((c.l_mn, c.chain, c.l_oe), (Some(0.6), Some(Chain::Deck), None));
+/// assert!(toml::from_str::<CraneSpec>("l_mm = 0.6").is_err()); // unknown key
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]
@@ -160,6 +176,14 @@ pub enum Chain {
 
 /// `[hoist]`, tagged by `kind`: the hoist rope length over time
 /// ([`HoistProfile`](crate::swing::HoistProfile)).
+///
+/// # Example
+/// ```
+/// use ttas::spec::{HoistSpec, SmoothHoist};
+/// let h: HoistSpec = toml::from_str("kind = \"smooth\"\nl0 = 1.8\nl1 = 0.6\nduration = 20.0")?;
+/// assert_eq!(h, HoistSpec::Smooth(SmoothHoist { l0: 1.8, l1: 0.6, t0: None, duration: 20.0 }));
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -219,6 +243,17 @@ pub struct NoKeys {}
 /// for the tracking law); the allocated laws' settings default to
 /// [`AllocationSettings::paper`](crate::control::AllocationSettings::paper), with the
 /// scenario's crane, payload and `[actuator]` bounds.
+///
+/// # Example
+/// ```
+/// use ttas::spec::{ControllerSpec, PretensionSpec};
+/// let c: ControllerSpec = toml::from_str("kind = \"pretension\"\ntensions = [30.0, 20.0, 20.0]")?;
+/// assert_eq!(c, ControllerSpec::Pretension(PretensionSpec {
+///     tension: None,
+///     tensions: Some([30.0, 20.0, 20.0]),
+/// }));
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -325,6 +360,13 @@ pub struct TrackingSpec {
 }
 
 /// `[actuator]`: the winches and the tension range (defaults: `SimConfig::paper`'s).
+///
+/// # Example
+/// ```
+/// use ttas::spec::ActuatorSpec;
+/// let a = ActuatorSpec { tau: Some(0.2), ..Default::default() };
+/// assert_eq!(a.t_max, None); // SimConfig::paper's 150 N when built
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]
@@ -353,6 +395,14 @@ pub struct ActuatorSpec {
 /// [`Integrator::dopri5_default`](crate::simulation::Integrator::dopri5_default)'s tolerances,
 /// `rk4` with [`Integrator::rk4_default`](crate::simulation::Integrator::rk4_default)'s step).
 /// `rtol`/`atol` belong to `dopri5`, `step` to `rk4`; a key of the other kind is refused.
+///
+/// # Example
+/// ```
+/// use ttas::spec::{IntegratorKind, IntegratorSpec};
+/// let i: IntegratorSpec = toml::from_str("kind = \"rk4\"\nstep = 0.002")?;
+/// assert_eq!((i.kind, i.step, i.rtol), (Some(IntegratorKind::Rk4), Some(0.002), None));
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]
@@ -396,6 +446,14 @@ pub struct OutputSpec {
 
 /// `[sensors]`: what the law sees. Every field defaults on its own (perfect sensing, no
 /// latency: the plain loop); the keys of the typical suite are refused with the perfect one.
+///
+/// # Example
+/// ```
+/// use ttas::spec::{SensorsSpec, SuiteKind};
+/// let s: SensorsSpec = toml::from_str("suite = \"typical\"\nlatency_s = 0.06")?;
+/// assert_eq!((s.suite, s.seed), (Some(SuiteKind::Typical), None)); // seed: DEFAULT_SEED
+/// # Ok::<(), toml::de::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]

@@ -26,6 +26,19 @@ use crate::waves::{
 };
 
 /// `[ship]`, tagged by `kind`.
+///
+/// # Example
+/// ```
+/// use ttas::spec::{ShipSpec, SineSpec};
+/// let s: ShipSpec = toml::from_str("kind = \"sine\"\namp_x_deg = 3.0\nperiod = 6.0")?;
+/// assert_eq!(s, ShipSpec::Sine(SineSpec {
+///     amp_x_deg: Some(3.0),
+///     period: Some(6.0),
+///     ..Default::default()
+/// }));
+/// assert_eq!(toml::to_string(&s)?, "kind = \"sine\"\namp_x_deg = 3.0\nperiod = 6.0\n");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]

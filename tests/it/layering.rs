@@ -98,7 +98,7 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
     g
 }
 
-/// A topological order (dependencies first), or the modules left on a cycle.
+/// A topological order (dependencies first; `error` last), or the modules left on a cycle.
 fn layers(g: &BTreeMap<String, BTreeSet<String>>) -> Result<Vec<String>, Vec<String>> {
     let mut left: BTreeMap<&String, BTreeSet<&String>> = g
         .iter()
@@ -106,11 +106,16 @@ fn layers(g: &BTreeMap<String, BTreeSet<String>>) -> Result<Vec<String>, Vec<Str
         .collect();
     let mut order = Vec::new();
     loop {
-        let ready: Vec<&String> = left
+        let mut ready: Vec<&String> = left
             .iter()
             .filter(|(_, deps)| deps.is_empty())
             .map(|(k, _)| *k)
             .collect();
+        // The crate-wide error is the documented top: printed last, after every module it
+        // could wrap (a module ready in the same round as it goes first).
+        if left.len() > 1 && ready.len() > 1 {
+            ready.retain(|m| m.as_str() != "error");
+        }
         if ready.is_empty() {
             break;
         }
@@ -153,6 +158,20 @@ fn the_bottom_and_the_top() {
         assert!(
             !deps.contains("error") || m == "error",
             "{m} imports `error`"
+        );
+    }
+}
+
+#[test]
+fn the_plant_description_sits_above_the_loop() {
+    let g = graph();
+    // `spec` builds the closed loop's objects from one description: it uses `simulation`, and
+    // only the crate-wide error (the top) may use it.
+    assert!(g["spec"].contains("simulation"), "{:?}", g["spec"]);
+    for (m, deps) in &g {
+        assert!(
+            !deps.contains("spec") || m == "error",
+            "{m} imports `spec`, which sits above every module but `error`"
         );
     }
 }

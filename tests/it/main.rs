@@ -26,6 +26,7 @@ mod rao_loader;
 mod reliability;
 mod sensors;
 mod serde;
+mod spec;
 mod statics;
 mod swing;
 mod swing_cartesian;

@@ -1,0 +1,1156 @@
+//! The plant specification (`ttas::spec`): a spec written out and read back builds the same
+//! plant (a property over generated specs, TOML; one JSON document); every key's refusal names
+//! that key's path; a crane that is not the paper's, given as text, is the crane the library
+//! API builds from the same values; a spec that names a file needs a base directory.
+#![cfg(feature = "serde")]
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use proptest::prelude::*;
+use ttas::control::{AnyLaw, TensionLaw};
+use ttas::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
+use ttas::payload::Payload;
+use ttas::simulation::{Actuators, LawEvaluation};
+use ttas::spec::*;
+
+/// A minimal valid spec, to be changed by each check.
+const BASE: &str = r#"
+[simulation]
+duration = 1.0
+
+[hoist]
+kind = "constant"
+length = 1.2
+
+[ship]
+kind = "sine"
+condition = 1
+
+[controller]
+kind = "tracking"
+"#;
+
+/// A folder with a motion record covering 0–40 s (the files a spec may name).
+fn data_dir() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("ttas-it-spec-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("scratch folder");
+        let mut csv = String::from("t,angle_x,angle_y\n");
+        for k in 0..=200 {
+            let t = 0.2 * f64::from(k);
+            csv.push_str(&format!(
+                "{t},{},{}\n",
+                0.05 * (0.9 * t).sin(),
+                0.03 * (1.1 * t).sin()
+            ));
+        }
+        std::fs::write(dir.join("motion.csv"), csv).expect("write the record");
+        dir
+    })
+}
+
+fn parse(text: &str) -> PlantSpec {
+    toml::from_str(text).unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// The outcome of a build, comparable: the built objects' exact `Debug` (shortest round-trip
+/// floats: equal text is equal bits), or the key and message of the refusal.
+fn outcome(spec: &PlantSpec) -> Result<String, (String, String)> {
+    spec.build(data_dir())
+        .map(|b| format!("{b:?}"))
+        .map_err(|e| (e.key().to_string(), e.problem().to_string()))
+}
+
+// ---- generated specs ----------------------------------------------------------------------
+//
+// Each generator takes `bad`: `false` gives values every constructor accepts (most such specs
+// build), `true` mixes in refused values and keys that exclude each other (most are refused:
+// the round trip must keep the refusal too).
+
+/// Inside `lo..hi`, or (with `bad`) sometimes a refused value.
+fn num(lo: f64, hi: f64, bad: bool) -> BoxedStrategy<f64> {
+    if bad {
+        prop_oneof![
+            24 => lo..hi,
+            1 => Just(-1.0),
+            1 => Just(0.0),
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+        ]
+        .boxed()
+    } else {
+        (lo..hi).boxed()
+    }
+}
+
+fn opt<T: core::fmt::Debug + Clone + 'static>(s: BoxedStrategy<T>) -> BoxedStrategy<Option<T>> {
+    proptest::option::of(s).boxed()
+}
+
+/// One of `good`, or (with `bad`) also one of `refused`.
+fn pick<T: core::fmt::Debug + Clone + 'static>(
+    good: &[T],
+    refused: &[T],
+    bad: bool,
+) -> BoxedStrategy<T> {
+    let mut all = good.to_vec();
+    if bad {
+        all.extend_from_slice(refused);
+    }
+    proptest::sample::select(all).boxed()
+}
+
+/// A key only a refused spec sets (with `bad`, sometimes one of `refused`; otherwise absent).
+fn only_bad<T: core::fmt::Debug + Clone + 'static>(
+    refused: &[T],
+    bad: bool,
+) -> BoxedStrategy<Option<T>> {
+    if bad {
+        opt(proptest::sample::select(refused.to_vec()).boxed())
+    } else {
+        Just(None).boxed()
+    }
+}
+
+fn simulation(bad: bool) -> impl Strategy<Value = SimulationSpec> {
+    (
+        pick(&[0.5, 1.0, 2.0], &[1.01, -1.0], bad),
+        opt(pick(&[0.01, 0.02, 0.025], &[0.0, 3.0], bad)),
+        opt(num(0.01, 0.99, bad)),
+        opt(pick(&[Actuators::Winch], &[Actuators::Ideal], bad)),
+        opt(pick(
+            &[LawEvaluation::Sampled],
+            &[LawEvaluation::Continuous],
+            bad,
+        )),
+    )
+        .prop_map(
+            |(duration, sample_period, min_cos_psi, actuators, law)| SimulationSpec {
+                duration,
+                sample_period,
+                min_cos_psi,
+                actuators,
+                law,
+            },
+        )
+}
+
+fn initial(bad: bool) -> impl Strategy<Value = InitialSpec> {
+    (
+        opt(num(-10.0, 10.0, bad)),
+        opt(pick(&[-20.0, 0.0, 7.5], &[85.0], bad)),
+        opt(num(-5.0, 5.0, bad)),
+        opt(num(-5.0, 5.0, bad)),
+    )
+        .prop_map(
+            |(theta_deg, psi_deg, theta_dot_deg_s, psi_dot_deg_s)| InitialSpec {
+                theta_deg,
+                psi_deg,
+                theta_dot_deg_s,
+                psi_dot_deg_s,
+            },
+        )
+}
+
+fn crane(bad: bool) -> impl Strategy<Value = CraneSpec> {
+    (
+        (
+            opt(num(0.5, 2.0, bad)),
+            opt(num(0.5, 2.0, bad)),
+            opt(num(0.1, 1.0, bad)),
+            opt(num(0.1, 0.5, bad)),
+            opt(num(0.1, 0.4, bad)),
+            opt(num(0.3, 1.0, bad)),
+        ),
+        (
+            opt(num(-20.0, 20.0, bad)),
+            opt(num(-20.0, 20.0, bad)),
+            opt(pick(
+                &[[0.0, 0.0, 0.42], [0.1, -0.2, 0.5]],
+                &[[0.0, f64::NAN, 0.0]],
+                bad,
+            )),
+            opt(num(-30.0, 30.0, bad)),
+            opt(pick(&[30.0, 45.0, 60.0], &[95.0], bad)),
+            opt(pick(&[Chain::Paper, Chain::Deck], &[], bad)),
+        ),
+    )
+        .prop_map(
+            |((l_o2d, l_oe, l_ef, l_oh, l_hm, l_mn), (b1, b2, base_offset, slew, luff, chain))| {
+                CraneSpec {
+                    l_o2d,
+                    l_oe,
+                    l_ef,
+                    l_oh,
+                    l_hm,
+                    l_mn,
+                    beta1_deg: b1,
+                    beta2_deg: b2,
+                    base_offset,
+                    slew_deg: slew,
+                    luff_deg: luff,
+                    chain,
+                }
+            },
+        )
+}
+
+fn payload() -> impl Strategy<Value = Payload<f64>> {
+    (1.0..100.0_f64, 9.0..10.0_f64, -5.0..5.0_f64).prop_map(|(m, g, fx)| {
+        Payload::new(m, g)
+            .and_then(|p| p.with_external_force([fx, 0.0, 0.0].into()))
+            .expect("a valid payload")
+    })
+}
+
+fn hoist(bad: bool) -> impl Strategy<Value = HoistSpec> {
+    prop_oneof![
+        num(0.3, 2.0, bad).prop_map(|length| HoistSpec::Constant(ConstantHoist { length })),
+        (
+            num(0.5, 2.0, bad),
+            pick(&[-0.1, 0.0, 0.2], &[-1.0, 1e9], bad)
+        )
+            .prop_map(|(l0, rate)| HoistSpec::Linear(LinearHoist { l0, rate })),
+        (
+            num(0.5, 2.0, bad),
+            num(0.5, 2.0, bad),
+            opt(num(0.0, 1.0, bad)),
+            num(0.1, 2.0, bad)
+        )
+            .prop_map(|(l0, l1, t0, duration)| HoistSpec::Smooth(SmoothHoist {
+                l0,
+                l1,
+                t0,
+                duration
+            })),
+    ]
+}
+
+fn sine(bad: bool) -> BoxedStrategy<ShipSpec> {
+    let amps = (opt(num(-8.0, 8.0, bad)), opt(num(-8.0, 8.0, bad)));
+    let per_axis = (
+        opt(num(0.3, 2.0, bad)),
+        opt(num(0.3, 2.0, bad)),
+        opt(num(-90.0, 90.0, bad)),
+        opt(num(-90.0, 90.0, bad)),
+    );
+    if bad {
+        // Any combination: conditions out of range, keys that exclude each other.
+        (
+            opt((0u8..5).boxed()),
+            amps,
+            (opt(num(0.3, 2.0, bad)), opt(num(3.0, 12.0, bad))),
+            per_axis,
+        )
+            .prop_map(|(condition, (ax, ay), (omega, period), (wx, wy, px, py))| {
+                ShipSpec::Sine(SineSpec {
+                    condition,
+                    amp_x_deg: ax,
+                    amp_y_deg: ay,
+                    omega,
+                    period,
+                    omega_x: wx,
+                    omega_y: wy,
+                    phase_x_deg: px,
+                    phase_y_deg: py,
+                })
+            })
+            .boxed()
+    } else {
+        let condition = (1u8..=3).prop_map(|c| {
+            ShipSpec::Sine(SineSpec {
+                condition: Some(c),
+                ..SineSpec::default()
+            })
+        });
+        // One frequency for both axes (`omega` or `period`), per-axis keys on top.
+        let frequency = prop_oneof![
+            (0.3..2.0_f64).prop_map(|w| (Some(w), None)),
+            (3.0..12.0_f64).prop_map(|t| (None, Some(t))),
+        ];
+        let amplitudes = (amps, frequency, per_axis).prop_map(
+            |((ax, ay), (omega, period), (wx, wy, px, py))| {
+                ShipSpec::Sine(SineSpec {
+                    condition: None,
+                    amp_x_deg: ax,
+                    amp_y_deg: ay,
+                    omega,
+                    period,
+                    omega_x: wx,
+                    omega_y: wy,
+                    phase_x_deg: px,
+                    phase_y_deg: py,
+                })
+            },
+        );
+        prop_oneof![condition, amplitudes].boxed()
+    }
+}
+
+fn spectrum(bad: bool) -> impl Strategy<Value = ShipSpec> {
+    let name = |s: &[&str]| s.iter().map(|x| (*x).to_string()).collect::<Vec<_>>();
+    let kind = if bad {
+        opt(pick(
+            &[
+                SpectrumKind::Jonswap,
+                SpectrumKind::PiersonMoskowitz,
+                SpectrumKind::Torsethaugen,
+            ],
+            &[],
+            bad,
+        ))
+    } else {
+        // `gamma` is given below: JONSWAP only.
+        opt(pick(&[SpectrumKind::Jonswap], &[], bad))
+    };
+    (
+        (
+            kind,
+            opt(num(0.5, 3.0, bad)),
+            opt(num(5.0, 12.0, bad)),
+            opt(num(1.0, 5.0, bad)),
+            opt(pick(&[NormKind::Exact, NormKind::Dnv], &[], bad)),
+        ),
+        (
+            opt(num(0.0, 180.0, bad)),
+            opt(any::<u64>().boxed()),
+            pick(&[1usize, 3, 8], &[0, 6000], bad),
+            opt(num(0.2, 0.5, bad)),
+            opt(num(1.5, 2.0, bad)),
+            opt(any::<bool>().boxed()),
+        ),
+        (
+            opt(pick(
+                &name(&["sample_barge"]),
+                &name(&["no_such_table.csv"]),
+                bad,
+            )),
+            opt(pick(
+                &name(&["potential_only", "roll_5pct_critical"]),
+                &name(&["neither"]),
+                bad,
+            )),
+            opt(pick(
+                &[InterpolationKind::ModulusPhase, InterpolationKind::Complex],
+                &[],
+                bad,
+            )),
+            opt(pick(&[[0.0, 0.0, -2.0], [1.0, 0.5, 0.0]], &[], bad)),
+        ),
+    )
+        .prop_map(
+            |(
+                (spectrum, hs, tp, gamma, normalisation),
+                (heading_deg, seed, components, omega_min, omega_max, jitter),
+                (rao, damping_case, rao_interpolation, origin),
+            )| {
+                ShipSpec::Spectrum(SpectrumSpec {
+                    spectrum,
+                    hs,
+                    tp,
+                    gamma,
+                    normalisation,
+                    heading_deg,
+                    seed,
+                    // Always a few components: the sea is synthesised for every case.
+                    components: Some(components),
+                    omega_min,
+                    omega_max,
+                    jitter,
+                    rao,
+                    damping_case,
+                    rao_interpolation,
+                    origin,
+                })
+            },
+        )
+}
+
+fn ship(bad: bool) -> impl Strategy<Value = ShipSpec> {
+    let series = pick(&["motion.csv"], &["missing.csv"], bad).prop_map(|p| {
+        ShipSpec::Timeseries(TimeseriesSpec {
+            path: p.to_string(),
+        })
+    });
+    prop_oneof![
+        1 => Just(ShipSpec::Still(NoKeys {})),
+        4 => sine(bad),
+        2 => spectrum(bad),
+        1 => series,
+    ]
+}
+
+fn controller(bad: bool) -> impl Strategy<Value = ControllerSpec> {
+    // Pretensions within the bounds `actuator()` allows (t_min ≤ 20 N, t_max ≥ 100 N).
+    let allocated = (
+        opt(num(0.0, 200.0, bad)),
+        opt(num(20.0, 100.0, bad)),
+        opt(num(0.0, 1.0, bad)),
+        opt(num(-50.0, 50.0, bad)),
+    );
+    let pretension = if bad {
+        (
+            opt(num(0.0, 50.0, bad)),
+            opt(pick(&[[10.0, 20.0, 30.0]], &[[1.0, -2.0, 3.0]], bad)),
+        )
+            .boxed()
+    } else {
+        prop_oneof![
+            opt(num(0.0, 50.0, bad)).prop_map(|t| (t, None)),
+            Just((None, Some([10.0, 20.0, 30.0]))),
+        ]
+        .boxed()
+    };
+    prop_oneof![
+        Just(ControllerSpec::None(NoKeys {})),
+        pretension.prop_map(
+            |(tension, tensions)| ControllerSpec::Pretension(PretensionSpec { tension, tensions })
+        ),
+        (
+            opt(num(5.0, 150.0, bad)),
+            opt(num(0.0, 300.0, bad)),
+            opt(pick(
+                &[RateReferenceKind::ExitPoint, RateReferenceKind::JibHead],
+                &[],
+                bad
+            ))
+        )
+            .prop_map(|(pretension, damping, rate_reference)| {
+                ControllerSpec::LineDamper(LineDamperSpec {
+                    pretension,
+                    damping,
+                    rate_reference,
+                })
+            }),
+        allocated.clone().prop_map(
+            |(damping, pretension, hoist_min_fraction, mass_error_pct)| {
+                ControllerSpec::AirDamping(AirDampingSpec {
+                    damping,
+                    pretension,
+                    hoist_min_fraction,
+                    mass_error_pct,
+                })
+            }
+        ),
+        (
+            (
+                opt(num(10.0, 100.0, bad)),
+                opt(num(1.0, 20.0, bad)),
+                opt(num(0.0, 5.0, bad)),
+                opt(num(0.0, 10.0, bad))
+            ),
+            allocated
+        )
+            .prop_map(
+                |((kp, kd, ki, lead), (_, pretension, hoist_min_fraction, mass_error_pct))| {
+                    ControllerSpec::Tracking(TrackingSpec {
+                        kp,
+                        kd,
+                        ki,
+                        lead,
+                        pretension,
+                        hoist_min_fraction,
+                        mass_error_pct,
+                    })
+                }
+            ),
+    ]
+}
+
+fn actuator(bad: bool) -> impl Strategy<Value = ActuatorSpec> {
+    (
+        opt(num(0.0, 20.0, bad)),
+        opt(num(100.0, 200.0, bad)),
+        opt(num(0.01, 0.5, bad)),
+        opt(num(100.0, 2000.0, bad)),
+        opt(num(0.5, 3.0, bad)),
+        opt(num(0.0, 10.0, bad)),
+    )
+        .prop_map(
+            |(t_min, t_max, tau, rate_max, speed_limit, slack_threshold)| ActuatorSpec {
+                t_min,
+                t_max,
+                tau,
+                rate_max,
+                speed_limit,
+                slack_threshold,
+            },
+        )
+}
+
+fn integrator(bad: bool) -> BoxedStrategy<IntegratorSpec> {
+    let dopri5 = (
+        opt(pick(&[IntegratorKind::Dopri5], &[IntegratorKind::Rk4], bad)),
+        opt(num(1e-10, 1e-6, bad)),
+        opt(num(1e-12, 1e-8, bad)),
+        only_bad(&[0.001, 0.003], bad),
+    )
+        .prop_map(|(kind, rtol, atol, step)| IntegratorSpec {
+            kind,
+            rtol,
+            atol,
+            step,
+        });
+    // Steps dividing every controller period `simulation()` gives.
+    let rk4 = opt(pick(&[0.001, 0.005], &[0.003], bad)).prop_map(|step| IntegratorSpec {
+        kind: Some(IntegratorKind::Rk4),
+        rtol: None,
+        atol: None,
+        step,
+    });
+    prop_oneof![dopri5, rk4].boxed()
+}
+
+fn sensors(bad: bool) -> BoxedStrategy<SensorsSpec> {
+    let latency = opt(pick(&[0.0], &[0.05, 0.5], bad));
+    let typical = (
+        opt(any::<u64>().boxed()),
+        latency.clone(),
+        opt(any::<bool>().boxed()),
+        opt(num(-50.0, 50.0, bad)),
+        opt(num(1e-6, 1e-2, bad)),
+        opt(any::<bool>().boxed()),
+    )
+        .prop_map(
+            |(seed, latency_s, rope_angle, mass_prior_error_pct, process_noise, mass_feedback)| {
+                SensorsSpec {
+                    suite: Some(SuiteKind::Typical),
+                    seed,
+                    latency_s,
+                    rope_angle,
+                    mass_prior_error_pct,
+                    process_noise,
+                    mass_feedback,
+                }
+            },
+        );
+    let perfect = (
+        opt(pick(&[SuiteKind::Perfect], &[], bad)),
+        latency,
+        only_bad(&[7u64], bad),
+    )
+        .prop_map(|(suite, latency_s, seed)| SensorsSpec {
+            suite,
+            latency_s,
+            seed,
+            ..SensorsSpec::default()
+        });
+    prop_oneof![perfect, typical].boxed()
+}
+
+fn plant_spec(bad: bool) -> impl Strategy<Value = PlantSpec> {
+    (
+        (
+            opt(pick(
+                &["a run".to_string(), "ü \" # '".to_string()],
+                &[],
+                bad,
+            )),
+            simulation(bad),
+            initial(bad),
+            crane(bad),
+            payload(),
+            hoist(bad),
+        ),
+        (
+            ship(bad),
+            controller(bad),
+            actuator(bad),
+            integrator(bad),
+            opt(pick(&[50.0, 10.0], &[7.0], bad)),
+            sensors(bad),
+        ),
+    )
+        .prop_map(
+            |(
+                (title, simulation, initial, crane, payload, hoist),
+                (ship, controller, actuator, integrator, rate_hz, sensors),
+            )| {
+                PlantSpec {
+                    title,
+                    simulation,
+                    initial,
+                    crane,
+                    payload,
+                    hoist,
+                    ship,
+                    controller,
+                    actuator,
+                    integrator,
+                    output: OutputSpec { rate_hz },
+                    sensors,
+                }
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Serialise → deserialise gives a spec that writes the same text and builds the same
+    /// plant (or is refused at the same key with the same message).
+    #[test]
+    fn written_and_read_back_builds_the_same(spec in prop_oneof![plant_spec(false), plant_spec(true)]) {
+        let text = toml::to_string(&spec).unwrap();
+        let back: PlantSpec = toml::from_str(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        prop_assert_eq!(toml::to_string(&back).unwrap(), text.clone());
+        prop_assert_eq!(outcome(&back), outcome(&spec), "{}", text);
+    }
+}
+
+/// The generators reach both sides: most specs without refused values build, most with
+/// them are refused (so the round trip above is checked on built plants and on refusals).
+#[test]
+fn generated_specs_build_and_are_refused() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    for (bad, lo, hi) in [(false, 0.6, 1.0), (true, 0.0, 0.4)] {
+        let strategy = plant_spec(bad);
+        let n = 200;
+        let built = (0..n)
+            .filter(|_| {
+                let spec = strategy.new_tree(&mut runner).unwrap().current();
+                outcome(&spec).is_ok()
+            })
+            .count();
+        let share = built as f64 / f64::from(n);
+        println!("bad = {bad}: {built} of {n} built");
+        assert!(
+            (lo..=hi).contains(&share),
+            "bad = {bad}: {built} of {n} built"
+        );
+    }
+}
+
+/// A valid spec of every table through JSON: equal spec, equal build.
+#[test]
+fn json_round_trip() {
+    let text = format!(
+        "title = \"json\"\n{}\n[initial]\npsi_deg = 3.0\n[crane]\nl_mn = 0.6\nchain = \"deck\"\n\
+         [payload]\nmass = 30.0\n[actuator]\ntau = 0.2\n[integrator]\nkind = \"rk4\"\nstep = 0.002\n\
+         [output]\nrate_hz = 25.0\n[sensors]\nsuite = \"typical\"\nlatency_s = 0.04\n",
+        BASE.replace("condition = 1", "amp_x_deg = 3.0\nomega_x = 1.0\nomega_y = 0.8")
+    );
+    let spec = parse(&text);
+    let json = serde_json::to_string(&spec).unwrap();
+    let back: PlantSpec = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, spec);
+    assert_eq!(outcome(&back), outcome(&spec));
+    assert!(outcome(&spec).is_ok(), "{:?}", outcome(&spec));
+}
+
+/// Writing back leaves out what the text left out.
+#[test]
+fn keys_left_out_stay_out() {
+    let spec = parse(BASE);
+    let text = toml::to_string(&spec).unwrap();
+    for absent in [
+        "sample_period",
+        "amp_x_deg",
+        "kp",
+        "[crane]\nl_",
+        "tau",
+        "rate_hz",
+        "title",
+    ] {
+        assert!(!text.contains(absent), "{absent} in {text}");
+    }
+    assert_eq!(parse(&text), spec);
+}
+
+// ---- every key's refusal names its key ----------------------------------------------------
+
+/// `BASE` with `edit` applied: `(table, line)` appends `line` to the table (written anew when
+/// `BASE` has none); `(table, line)` with `table` = "" replaces the whole text.
+fn with(table: &str, lines: &str) -> String {
+    let header = format!("[{table}]\n");
+    match BASE.find(&header) {
+        Some(i) => {
+            let at = i + header.len();
+            format!("{}{lines}\n{}", &BASE[..at], &BASE[at..])
+        }
+        None => format!("{BASE}\n{header}{lines}\n"),
+    }
+}
+
+/// `BASE` with the tagged table `table` replaced by `body` (its `kind` line included).
+fn tagged(table: &str, body: &str) -> String {
+    let header = format!("[{table}]\n");
+    let i = BASE.find(&header).unwrap() + header.len();
+    let end = BASE[i..].find("\n\n").map_or(BASE.len(), |j| i + j);
+    format!("{}{body}{}", &BASE[..i], &BASE[end..])
+}
+
+/// Every key that can hold a refused value, with one such value: the refusal names exactly
+/// that key. (Keys of an enumeration — `chain`, `actuators`, `law` alone, `suite`, `kind`,
+/// `rate_reference`, `spectrum`, `normalisation`, `rao_interpolation` — and `seed`, `jitter`
+/// cannot hold a refused value once read; `[payload]` is refused while it is read.)
+#[test]
+fn every_refused_key_is_named() {
+    let cases: Vec<(String, &str)> = vec![
+        (
+            with("simulation", "sample_period = 0.0"),
+            "simulation.sample_period",
+        ),
+        (
+            BASE.replace("duration = 1.0", "duration = -1.0"),
+            "simulation.duration",
+        ),
+        (
+            BASE.replace("duration = 1.0", "duration = 1.01"),
+            "simulation.duration",
+        ),
+        (
+            with("simulation", "min_cos_psi = 1.5"),
+            "simulation.min_cos_psi",
+        ),
+        (with("simulation", "law = \"continuous\""), "simulation.law"),
+        (with("initial", "theta_deg = nan"), "initial.theta_deg"),
+        (with("initial", "psi_deg = 81.0"), "initial.psi_deg"),
+        (
+            with("initial", "theta_dot_deg_s = inf"),
+            "initial.theta_dot_deg_s",
+        ),
+        (
+            with("initial", "psi_dot_deg_s = nan"),
+            "initial.psi_dot_deg_s",
+        ),
+        (with("crane", "l_o2d = 0.0"), "crane.l_o2d"),
+        (with("crane", "l_oe = -1.0"), "crane.l_oe"),
+        (with("crane", "l_ef = -1.0"), "crane.l_ef"),
+        (with("crane", "l_oh = 0.0"), "crane.l_oh"),
+        (with("crane", "l_hm = -1.0"), "crane.l_hm"),
+        (with("crane", "l_mn = -1.0"), "crane.l_mn"),
+        (with("crane", "beta1_deg = 100.0"), "crane.beta1_deg"),
+        (with("crane", "beta2_deg = -100.0"), "crane.beta2_deg"),
+        (
+            with("crane", "base_offset = [0.0, 0.0, nan]"),
+            "crane.base_offset.z",
+        ),
+        (with("crane", "slew_deg = inf"), "crane.slew_deg"),
+        (with("crane", "luff_deg = 95.0"), "crane.luff_deg"),
+        (
+            tagged("hoist", "kind = \"constant\"\nlength = 0.0"),
+            "hoist.length",
+        ),
+        (
+            tagged("hoist", "kind = \"linear\"\nl0 = 0.0\nrate = 0.0"),
+            "hoist.l0",
+        ),
+        (
+            tagged("hoist", "kind = \"linear\"\nl0 = 1.0\nrate = -1.0"),
+            "hoist.rate",
+        ),
+        (
+            tagged("hoist", "kind = \"linear\"\nl0 = 1.0\nrate = 1e9"),
+            "hoist.rate",
+        ),
+        (
+            tagged(
+                "hoist",
+                "kind = \"smooth\"\nl0 = -1.0\nl1 = 1.0\nduration = 1.0",
+            ),
+            "hoist.l0",
+        ),
+        (
+            tagged(
+                "hoist",
+                "kind = \"smooth\"\nl0 = 1.0\nl1 = 0.0\nduration = 1.0",
+            ),
+            "hoist.l1",
+        ),
+        (
+            tagged(
+                "hoist",
+                "kind = \"smooth\"\nl0 = 1.0\nl1 = 1.0\nt0 = nan\nduration = 1.0",
+            ),
+            "hoist.t0",
+        ),
+        (
+            tagged(
+                "hoist",
+                "kind = \"smooth\"\nl0 = 1.0\nl1 = 1.0\nduration = 0.0",
+            ),
+            "hoist.duration",
+        ),
+        (with("actuator", "t_min = -1.0"), "actuator.t_min"),
+        (
+            with("actuator", "t_min = 20.0\nt_max = 10.0"),
+            "actuator.t_min",
+        ),
+        (with("actuator", "t_max = nan"), "actuator.t_max"),
+        (with("actuator", "tau = 0.0"), "actuator.tau"),
+        (with("actuator", "rate_max = 0.0"), "actuator.rate_max"),
+        (
+            with("actuator", "speed_limit = 0.0"),
+            "actuator.speed_limit",
+        ),
+        (
+            with("actuator", "slack_threshold = -1.0"),
+            "actuator.slack_threshold",
+        ),
+        (
+            with("actuator", "tau = 0.2")
+                .replace("duration = 1.0", "duration = 1.0\nactuators = \"ideal\""),
+            "actuator.tau",
+        ),
+        (
+            with("actuator", "rate_max = 10.0")
+                .replace("duration = 1.0", "duration = 1.0\nactuators = \"ideal\""),
+            "actuator.rate_max",
+        ),
+        (with("integrator", "rtol = 0.0"), "integrator.rtol"),
+        (with("integrator", "atol = nan"), "integrator.atol"),
+        (with("integrator", "step = 0.001"), "integrator.step"),
+        (
+            with("integrator", "kind = \"rk4\"\nstep = 0.003"),
+            "integrator.step",
+        ),
+        (
+            with("integrator", "kind = \"rk4\"\nstep = 0.0"),
+            "integrator.step",
+        ),
+        (
+            with("integrator", "kind = \"rk4\"\nrtol = 1e-6"),
+            "integrator.rtol",
+        ),
+        (
+            with("integrator", "kind = \"rk4\"\natol = 1e-6"),
+            "integrator.atol",
+        ),
+        (with("output", "rate_hz = 7.0"), "output.rate_hz"),
+        (with("sensors", "seed = 3"), "sensors.seed"),
+        (with("sensors", "rope_angle = false"), "sensors.rope_angle"),
+        (
+            with("sensors", "mass_prior_error_pct = 5.0"),
+            "sensors.mass_prior_error_pct",
+        ),
+        (
+            with("sensors", "process_noise = 1e-5"),
+            "sensors.process_noise",
+        ),
+        (
+            with("sensors", "mass_feedback = false"),
+            "sensors.mass_feedback",
+        ),
+        (
+            with(
+                "sensors",
+                "suite = \"typical\"\nmass_prior_error_pct = -100.0",
+            ),
+            "sensors.mass_prior_error_pct",
+        ),
+        (
+            with("sensors", "suite = \"typical\"\nprocess_noise = -1.0"),
+            "sensors.process_noise",
+        ),
+        (with("sensors", "latency_s = 0.05"), "sensors.latency_s"),
+        (with("sensors", "latency_s = 0.5"), "sensors.latency_s"),
+        (
+            tagged("ship", "kind = \"sine\"\ncondition = 4"),
+            "ship.condition",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\ncondition = 1\namp_y_deg = 1.0"),
+            "ship.amp_y_deg",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\ncondition = 1\nphase_y_deg = 1.0"),
+            "ship.phase_y_deg",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\nomega = 1.0\nperiod = 6.0"),
+            "ship.period",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\nperiod = -6.0"),
+            "ship.period",
+        ),
+        (tagged("ship", "kind = \"sine\"\namp_x_deg = 3.0"), "ship"),
+        (
+            tagged("ship", "kind = \"sine\"\namp_x_deg = 95.0\nomega = 1.0"),
+            "ship.amp_x_deg",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\namp_y_deg = -95.0\nomega = 1.0"),
+            "ship.amp_y_deg",
+        ),
+        (tagged("ship", "kind = \"sine\"\nomega = 0.0"), "ship.omega"),
+        (
+            tagged("ship", "kind = \"sine\"\nomega = 1.0\nomega_x = -1.0"),
+            "ship.omega_x",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\nomega = 1.0\nomega_y = nan"),
+            "ship.omega_y",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\nomega = 1.0\nphase_x_deg = 400.0"),
+            "ship.phase_x_deg",
+        ),
+        (
+            tagged("ship", "kind = \"sine\"\nomega = 1.0\nphase_y_deg = -400.0"),
+            "ship.phase_y_deg",
+        ),
+        (tagged("ship", "kind = \"spectrum\"\nhs = -1.0"), "ship.hs"),
+        (tagged("ship", "kind = \"spectrum\"\ntp = 0.0"), "ship.tp"),
+        (
+            tagged("ship", "kind = \"spectrum\"\ngamma = 0.5"),
+            "ship.gamma",
+        ),
+        (
+            tagged(
+                "ship",
+                "kind = \"spectrum\"\nspectrum = \"torsethaugen\"\ngamma = 2.0",
+            ),
+            "ship.gamma",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\nheading_deg = nan"),
+            "ship.heading_deg",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\ncomponents = 0"),
+            "ship.components",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\ncomponents = 6000"),
+            "ship.components",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\nomega_min = 0.01"),
+            "ship.omega_min",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\nomega_max = 9.0"),
+            "ship.omega_max",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\ndamping_case = \"x\""),
+            "ship.damping_case",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\nrao = \"missing.csv\""),
+            "ship.rao",
+        ),
+        (
+            tagged("ship", "kind = \"spectrum\"\nrao = \"motion.csv\""),
+            "ship.rao",
+        ),
+        (
+            tagged("ship", "kind = \"timeseries\"\npath = \"missing.csv\""),
+            "ship.path",
+        ),
+        (
+            tagged("ship", "kind = \"timeseries\"\npath = \"motion.csv\"")
+                .replace("duration = 1.0", "duration = 50.0"),
+            "ship.path",
+        ),
+        (
+            tagged("controller", "kind = \"pretension\"\ntension = -1.0"),
+            "controller.tension",
+        ),
+        (
+            tagged(
+                "controller",
+                "kind = \"pretension\"\ntensions = [1.0, -2.0, 3.0]",
+            ),
+            "controller.tensions",
+        ),
+        (
+            tagged(
+                "controller",
+                "kind = \"pretension\"\ntension = 1.0\ntensions = [1.0, 2.0, 3.0]",
+            ),
+            "controller.tensions",
+        ),
+        (
+            tagged("controller", "kind = \"line_damper\"\npretension = -1.0"),
+            "controller.pretension",
+        ),
+        (
+            tagged("controller", "kind = \"line_damper\"\ndamping = -1.0"),
+            "controller.damping",
+        ),
+        (
+            tagged("controller", "kind = \"air_damping\"\ndamping = -1.0"),
+            "controller.damping",
+        ),
+        (
+            tagged("controller", "kind = \"air_damping\"\npretension = 500.0"),
+            "controller.pretension",
+        ),
+        (
+            tagged(
+                "controller",
+                "kind = \"air_damping\"\nhoist_min_fraction = 2.0",
+            ),
+            "controller.hoist_min_fraction",
+        ),
+        (
+            tagged(
+                "controller",
+                "kind = \"air_damping\"\nmass_error_pct = -100.0",
+            ),
+            "controller.mass_error_pct",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\nkp = -1.0"),
+            "controller.kp",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\nkd = -1.0"),
+            "controller.kd",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\nki = -1.0"),
+            "controller.ki",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\nlead = nan"),
+            "controller.lead",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\npretension = 1.0"),
+            "controller.pretension",
+        ),
+        (
+            tagged(
+                "controller",
+                "kind = \"tracking\"\nhoist_min_fraction = -0.1",
+            ),
+            "controller.hoist_min_fraction",
+        ),
+        (
+            tagged("controller", "kind = \"tracking\"\nmass_error_pct = 2000.0"),
+            "controller.mass_error_pct",
+        ),
+    ];
+    let mut wrong = Vec::new();
+    for (text, want) in &cases {
+        match parse(text).build(data_dir()) {
+            Ok(_) => wrong.push(format!("{want}: accepted\n{text}")),
+            Err(e) if e.key().to_string() == *want => {
+                // The message is in the file's terms, never the library's debug form.
+                let m = e.problem().to_string();
+                assert!(!m.is_empty() && !m.contains("ParamError"), "{want}: {m}");
+                assert_eq!(e.to_string(), format!("key `{want}`: {m}"));
+            }
+            Err(e) => wrong.push(format!("{want}: got {e}")),
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// A library constructor's refusal is kept (the `ParamError` names the library's field); a
+/// `_deg` key's message is in degrees.
+#[test]
+fn the_library_error_is_wrapped() {
+    let e = parse(&with("crane", "beta1_deg = 100.0"))
+        .build(data_dir())
+        .unwrap_err();
+    assert!(matches!(
+        e.param_error(),
+        Some(ttas::ParamError::OutOfRange { field: "beta1", .. })
+    ));
+    assert_eq!(
+        e.problem().to_string(),
+        "expected a number in [-90, 90], got 100"
+    );
+    let source = std::error::Error::source(&e).expect("the problem");
+    assert!(
+        std::error::Error::source(source).is_some(),
+        "the ParamError"
+    );
+    let e = parse(&with("actuator", "t_min = 20.0\nt_max = 10.0"))
+        .build(data_dir())
+        .unwrap_err();
+    assert_eq!(
+        e.problem().to_string(),
+        "20 is inconsistent with `actuator.t_max` = 10 (expected t_min <= t_max)"
+    );
+    // A file the spec names is located in that file.
+    let dir = data_dir().join("bad-record");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("m.csv"), "t,angle_x\n0,0\n0.5,zz\n").unwrap();
+    let e = parse(&tagged("ship", "kind = \"timeseries\"\npath = \"m.csv\""))
+        .build(&dir)
+        .unwrap_err();
+    assert_eq!(e.file(), Some(dir.join("m.csv").as_path()));
+    assert_eq!(e.line(), Some(3));
+}
+
+// ---- any crane ----------------------------------------------------------------------------
+
+/// A crane that is not the paper's, written as text, is exactly the crane the library API
+/// builds from the same values: in the model and in the law's plant model.
+#[test]
+fn a_non_paper_crane_from_text_is_the_library_crane() {
+    let text = with(
+        "crane",
+        "l_o2d = 2.5\nl_oe = 2.1\nl_ef = 0.7\nl_oh = 0.5\nl_hm = 0.3\nl_mn = 0.9\n\
+         beta1_deg = 5.0\nbeta2_deg = 15.0\nbase_offset = [0.1, -0.2, 0.8]\nchain = \"deck\"\n\
+         slew_deg = 20.0\nluff_deg = 40.0",
+    )
+    .replace("kind = \"tracking\"", "kind = \"air_damping\"");
+    let built = parse(&text).build(data_dir()).unwrap();
+    let geometry = CraneGeometry::new(CraneGeometrySpec {
+        l_o2d: 2.5,
+        l_oe: 2.1,
+        l_ef: 0.7,
+        l_oh: 0.5,
+        l_hm: 0.3,
+        l_mn: 0.9,
+        beta1: 5f64.to_radians(),
+        beta2: 15f64.to_radians(),
+        base_offset: [0.1, -0.2, 0.8].into(),
+    })
+    .unwrap();
+    let config = CraneConfig::new(20f64.to_radians(), 40f64.to_radians()).unwrap();
+    let crane = Crane::new(geometry, ChainOrder::Deck, config);
+    assert_ne!(crane, Crane::paper());
+    assert_eq!(*built.model.crane(), crane);
+    match built.law {
+        AnyLaw::AirDamping(law) => assert_eq!(*law.settings().plant().crane(), crane),
+        other => panic!("{other:?}"),
+    }
+    // Keys left out are Table 1's.
+    let one = parse(&with("crane", "l_mn = 0.6"))
+        .build(data_dir())
+        .unwrap();
+    let want = CraneGeometry::new(CraneGeometrySpec {
+        l_mn: 0.6,
+        ..CraneGeometrySpec::paper()
+    })
+    .unwrap();
+    assert_eq!(*one.model.crane(), Crane::paper().with_geometry(want));
+}
+
+// ---- no files -----------------------------------------------------------------------------
+
+/// `build_in_memory` builds what names no file, the same as `build`, and refuses a file.
+#[test]
+fn in_memory_builds_need_no_files() {
+    let spec = parse(BASE);
+    assert_eq!(
+        format!("{:?}", spec.build_in_memory().unwrap()),
+        format!("{:?}", spec.build(data_dir()).unwrap())
+    );
+    let spectrum = parse(&tagged("ship", "kind = \"spectrum\"\ncomponents = 4"));
+    assert!(
+        spectrum.build_in_memory().is_ok(),
+        "the sample barge is built in"
+    );
+    for body in [
+        "kind = \"spectrum\"\nrao = \"motion.csv\"",
+        "kind = \"timeseries\"\npath = \"motion.csv\"",
+    ] {
+        let e = parse(&tagged("ship", body)).build_in_memory().unwrap_err();
+        assert!(matches!(e.problem(), Problem::NeedsFiles), "{e}");
+    }
+    let law = spec.build_in_memory().unwrap().law;
+    assert_eq!(law.name(), "tracking");
+}
