@@ -12,7 +12,7 @@
 //!
 //! **Validated once, by the library.** A spec is plain data; [`PlantSpec::build`] hands each
 //! value to the validating constructor of the library type it describes ([`CraneGeometry`],
-//! [`HoistProfile`], [`SineExcitation`], [`VesselMotion`], [`SimConfig`], the laws …) and
+//! [`HoistProfile`], [`SineExcitation`](crate::ship::SineExcitation), [`VesselMotion`](crate::ship::VesselMotion), [`SimConfig`], the laws …) and
 //! checks what no single constructor can (a duration that is a whole number of controller
 //! periods, a winch key with ideal actuators, a law with memory evaluated continuously, keys
 //! that exclude each other). A key left out takes the library preset of the object it

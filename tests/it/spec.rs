@@ -35,7 +35,7 @@ kind = "tracking"
 fn data_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("ttas-it-spec-{}", std::process::id()));
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("it-spec");
         std::fs::create_dir_all(&dir).expect("scratch folder");
         let mut csv = String::from("t,angle_x,angle_y\n");
         for k in 0..=200 {

@@ -7,7 +7,9 @@
 //! ```
 //!
 //! The scenario (crane, payload, hoist profile, ship motion, controller, actuator limits,
-//! integrator, duration, output rate) is documented key by key in `docs/scenarios.md`; the
+//! integrator, duration, output rate) is the library's plant description,
+//! `ttas::spec::PlantSpec`, read from TOML and built by the library (`scenario.rs` only maps
+//! its refusals to the file's lines); it is documented key by key in `docs/scenarios.md`; the
 //! samples in `cli/scenarios/` are commented.
 //!
 //! Output (`--out`, default `out/simulate/<scenario name>.csv`), one row per output sample:
