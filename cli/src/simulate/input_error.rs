@@ -6,8 +6,6 @@
 use std::fmt;
 use std::path::Path;
 
-use ttas::ParamError;
-
 /// One bad-input failure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
@@ -56,75 +54,6 @@ impl<'a> Source<'a> {
             key: Some(key.to_string()),
             message: message.into(),
         }
-    }
-
-    /// A library [`ParamError`] raised while building `section`: the library field name is
-    /// mapped to the TOML key through `keys` (`(library field, toml key)`); a `_deg` key shows
-    /// the value and range in degrees.
-    pub fn param(&self, section: &str, keys: &[(&str, &str)], e: ParamError) -> InputError {
-        let field = match e {
-            ParamError::NotFinite { field, .. }
-            | ParamError::NotPositive { field, .. }
-            | ParamError::Negative { field, .. }
-            | ParamError::OutOfRange { field, .. }
-            | ParamError::NotAbove { field, .. }
-            | ParamError::Inconsistent { field, .. } => field,
-            _ => "?",
-        };
-        let name = keys
-            .iter()
-            .find(|(f, _)| *f == field)
-            .map_or(field, |(_, k)| *k);
-        let deg = name.ends_with("_deg");
-        let v = |x: f64| {
-            if deg {
-                // Round away the radian round trip (119.99999999999999 → 120).
-                fmt_num((x.to_degrees() * 1e9).round() / 1e9)
-            } else {
-                fmt_num(x)
-            }
-        };
-        let message = match e {
-            ParamError::NotFinite { value, .. } => {
-                format!("expected a finite number, got {}", v(value))
-            }
-            ParamError::NotPositive { value, .. } => {
-                format!("expected a number > 0, got {}", v(value))
-            }
-            ParamError::Negative { value, .. } => {
-                format!("expected a number >= 0, got {}", v(value))
-            }
-            ParamError::NotAbove { value, min, .. } => {
-                format!("expected a number > {}, got {}", v(min), v(value))
-            }
-            ParamError::OutOfRange {
-                value, min, max, ..
-            } => format!(
-                "expected a number in [{}, {}], got {}",
-                v(min),
-                v(max),
-                v(value)
-            ),
-            ParamError::Inconsistent {
-                value,
-                other,
-                other_value,
-                ..
-            } => {
-                let other_key = keys
-                    .iter()
-                    .find(|(f, _)| *f == other)
-                    .map_or(other, |(_, k)| *k);
-                format!(
-                    "{} is inconsistent with `{section}.{other_key}` = {} (expected {name} <= \
-                     {other_key})",
-                    v(value),
-                    fmt_num(other_value)
-                )
-            }
-            other => other.to_string(),
-        };
-        self.at(&format!("{section}.{name}"), message)
     }
 
     /// A TOML parse/deserialise error: line and column from its span, the key read from the
