@@ -710,11 +710,13 @@ where
         )
     }
 
-    /// One interval (`check`: first stop if an ending event already holds).
+    /// One interval. `stepped` (a stepping call, not [`Plant::run`], which does both itself):
+    /// first stop if an ending event already holds, and leave the new sample in
+    /// [`Plant::sample`].
     fn advance_with<L: TensionLaw<T> + ?Sized>(
         &mut self,
         law: Option<&L>,
-        check: bool,
+        stepped: bool,
     ) -> Result<Advance<T>, SimError> {
         if let Some(stop) = self.s.stop {
             return Ok(Advance::Held(stop));
@@ -723,7 +725,7 @@ where
             // No command yet: the winches start at zero tension (a command of zero).
             self.command([T::zero(); 3]);
         }
-        if check && let Some(stop) = self.holding_stop(law) {
+        if stepped && let Some(stop) = self.holding_stop(law) {
             self.s.stop = Some(stop);
             return Ok(Advance::Held(stop));
         }
@@ -773,7 +775,9 @@ where
                 self.s.current = evaluate(&self.ship, &self.rig, &self.model, t_next, &self.s.y)?;
             }
         }
-        self.sample_now(false);
+        if stepped {
+            self.sample_now(false);
+        }
         Ok(Advance::Reached)
     }
 
