@@ -105,6 +105,7 @@ impl<T: Scalar> AmplitudeMeter<T> {
 /// assert_eq!(r.range(), Some(3.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RangeMeter<T: Scalar> {
     min: Option<T>,
     max: Option<T>,

@@ -41,3 +41,106 @@ macro_rules! via_repr {
     };
 }
 pub(crate) use via_repr;
+
+/// `#[serde(with = "crate::serde_impls::array")]` for an array `[T; N]` of a const-generic
+/// length (serde's own impls cover the lengths 0 to 32 written out, not a generic `N`): a
+/// tuple of `N` elements. Deserialising checks the length (an error, never a panic).
+pub(crate) mod array {
+    use core::fmt;
+    use core::marker::PhantomData;
+
+    use serde::de::{Deserializer, Error, SeqAccess, Visitor};
+    use serde::ser::{SerializeTuple, Serializer};
+    use serde::{Deserialize, Serialize};
+
+    /// An array serialised as a tuple (the element of a nested array).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Arr<T, const N: usize>(pub(crate) [T; N]);
+
+    impl<T: Serialize, const N: usize> Serialize for Arr<T, N> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            serialize(&self.0, s)
+        }
+    }
+
+    impl<'de, T: Deserialize<'de> + Copy, const N: usize> Deserialize<'de> for Arr<T, N> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            deserialize(d).map(Arr)
+        }
+    }
+
+    pub(crate) fn serialize<S: Serializer, T: Serialize, const N: usize>(
+        a: &[T; N],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let mut t = s.serialize_tuple(N)?;
+        for x in a {
+            t.serialize_element(x)?;
+        }
+        t.end()
+    }
+
+    struct ArrayVisitor<T, const N: usize>(PhantomData<T>);
+
+    impl<'de, T: Deserialize<'de> + Copy, const N: usize> Visitor<'de> for ArrayVisitor<T, N> {
+        type Value = [T; N];
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "an array of {N} elements")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<[T; N], A::Error> {
+            let mut out: [Option<T>; N] = [None; N];
+            for (i, slot) in out.iter_mut().enumerate() {
+                *slot = Some(
+                    seq.next_element()?
+                        .ok_or_else(|| A::Error::invalid_length(i, &self))?,
+                );
+            }
+            if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                return Err(A::Error::invalid_length(N + 1, &self));
+            }
+            // Every slot is filled here; `N = 0` has no element to fill with.
+            let Some(first) = out.first().copied().flatten() else {
+                return Ok(core::array::from_fn(|_| unreachable!("an empty array")));
+            };
+            Ok(out.map(|x| x.unwrap_or(first)))
+        }
+    }
+
+    pub(crate) fn deserialize<
+        'de,
+        D: Deserializer<'de>,
+        T: Deserialize<'de> + Copy,
+        const N: usize,
+    >(
+        d: D,
+    ) -> Result<[T; N], D::Error> {
+        d.deserialize_tuple(N, ArrayVisitor::<T, N>(PhantomData))
+    }
+}
+
+/// `#[serde(with = "crate::serde_impls::array2")]` for `[[T; M]; N]` (const-generic
+/// lengths): a tuple of `N` tuples of `M` elements.
+pub(crate) mod array2 {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::array::{self, Arr};
+
+    pub(crate) fn serialize<S: Serializer, T: Serialize + Copy, const M: usize, const N: usize>(
+        a: &[[T; M]; N],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        array::serialize(&a.map(Arr), s)
+    }
+
+    pub(crate) fn deserialize<
+        'de,
+        D: Deserializer<'de>,
+        T: Deserialize<'de> + Copy,
+        const M: usize,
+        const N: usize,
+    >(
+        d: D,
+    ) -> Result<[[T; M]; N], D::Error> {
+        array::deserialize::<D, Arr<T, M>, N>(d).map(|a| a.map(|r| r.0))
+    }
+}

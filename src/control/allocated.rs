@@ -482,6 +482,68 @@ impl<T: Scalar> Tracking<T> {
     }
 }
 
+impl<T: Scalar> Tracking<T> {
+    /// The law's memory between samples (what [`TensionLaw::reset`] clears): a snapshot to
+    /// restore with [`Tracking::set_memory`], beside a plant's
+    /// [`PlantState`](crate::simulation::PlantState).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+    /// let gains = TrackingGains::default_for(0.1, 0.02)?;
+    /// let mut law = Tracking::new(AllocationSettings::<f64>::paper(), gains, 0.02)?;
+    /// let mut m = Measurement::at_rest(1.2);
+    /// m.swing[0] = 0.05;
+    /// law.command(&m);
+    /// let saved = law.memory();
+    /// let next = law.command(&m);
+    /// law.set_memory(saved)?;
+    /// assert_eq!(law.command(&m), next);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn memory(&self) -> TrackingMemory<T> {
+        TrackingMemory {
+            previous: self.previous,
+            integral: self.integral,
+        }
+    }
+
+    /// Sets the law's memory (see [`Tracking::memory`]).
+    ///
+    /// # Errors
+    /// [`ParamError::NotFinite`] naming `previous` or `integral` for a non-finite component;
+    /// the law is then unchanged.
+    pub fn set_memory(&mut self, memory: TrackingMemory<T>) -> Result<(), ParamError> {
+        if let Some(p) = memory.previous {
+            for x in p.iter() {
+                check::finite("previous", *x)?;
+            }
+        }
+        for x in memory.integral.iter() {
+            check::finite("integral", *x)?;
+        }
+        self.previous = memory.previous;
+        self.integral = memory.integral;
+        Ok(())
+    }
+}
+
+/// The memory of a [`Tracking`] law between samples ([`Tracking::memory`]).
+///
+/// # Example
+/// See [`Tracking::memory`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct TrackingMemory<T: Scalar> {
+    /// The last sample's wanted tagline resultant (before the lead) \[N\], `None` before the
+    /// first command.
+    pub previous: Option<Vector3<T>>,
+    /// The integral of the payload's offset from the jib head \[m·s\] (anti-windup: not
+    /// integrated while the allocation saturates).
+    pub integral: Vector3<T>,
+}
+
 impl<T: Scalar> TensionLaw<T> for Tracking<T> {
     fn name(&self) -> &'static str {
         "tracking"

@@ -24,6 +24,7 @@ mod allocated;
 mod any;
 mod laws;
 
+pub use allocated::TrackingMemory;
 pub use allocated::{AirDamping, AllocationSettings, Tracking, TrackingGains};
 pub use any::AnyLaw;
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};

@@ -285,6 +285,7 @@ pub struct Crane<T: Scalar> {
 /// assert_eq!(k.exits[0].velocity, nalgebra::Vector3::zeros());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CraneKinematics<T: Scalar> {
     /// The crane frame's motion.
     pub frame: FrameMotion<T>,

@@ -40,6 +40,7 @@ use super::{ChainOrder, Crane};
 /// assert!(MountedCrane::new(Crane::paper().with_config(CraneConfig::new(0.3, 0.7).unwrap())).is_none());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MountedCrane<T: Scalar> {
     crane: Crane<T>,
     /// D, F, N, S relative to the ship frame (origin O1, ship axes).

@@ -210,6 +210,7 @@ pub struct Estimate<T: Scalar> {
 /// # Ok::<(), ttas::estimation::EstimationError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Estimator<T: Scalar> {
     crane: MountedCrane<T>,
     settings: EstimatorSettings<T>,

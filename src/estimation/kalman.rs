@@ -51,6 +51,7 @@ use crate::validate::{check, ParamError};
 /// assert_eq!(u.specific_force, Vector3::new(0.0, 0.0, -9.8));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SwingInput<T: Scalar> {
     /// `A = f/m − g z0 − D̈` \[m/s²\], inertial.
     pub specific_force: Vector3<T>,
@@ -113,6 +114,7 @@ pub struct Innovation<T: Scalar> {
 /// # Ok::<(), ttas::estimation::EstimationError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SwingFilter<T: Scalar> {
     x: SwingState<T>,
     p: Matrix4<T>,

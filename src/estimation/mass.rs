@@ -68,6 +68,7 @@ pub fn mass_regressor<T: Scalar>(
 /// assert!((est.mass() - 25.0).abs() < 1e-3); // the prior's weight is all but forgotten
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MassEstimator<T: Scalar> {
     mass: T,
     variance: T,

@@ -72,6 +72,7 @@ pub struct PositionFix<T: Scalar> {
 /// # Ok::<(), ttas::estimation::EstimationError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PositionFixer<T: Scalar> {
     weight: [T; 4],
     iterations: usize,

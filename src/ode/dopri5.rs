@@ -331,9 +331,11 @@ impl<T: Scalar> Coeffs<T> {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dopri5<T: Scalar, const N: usize> {
     tol: Tolerances<T>,
     ctl: StepControl<T>,
+    #[cfg_attr(feature = "serde", serde(skip, default = "Coeffs::new"))]
     co: Coeffs<T>,
     /// Stages of the last attempt; after an accepted step, those of that step.
     k: [SVector<T, N>; 7],

@@ -45,9 +45,13 @@ const LANDING_STRETCH: f64 = 1e-3;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ExplicitRk<T: Scalar, const N: usize, const S: usize> {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array2"))]
     a: [[T; S]; S],
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     b: [T; S],
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     c: [T; S],
     h: T,
     stretch: T,

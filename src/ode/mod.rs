@@ -134,6 +134,7 @@ pub trait OdeSystem<T: Scalar, const N: usize> {
 /// assert_eq!(s.since(&Stats { n_eval: 4, n_accepted: 1, n_rejected: 0 }).n_eval, 6);
 /// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stats {
     /// Number of right-hand-side evaluations.
     pub n_eval: u64,

@@ -235,10 +235,12 @@ impl<T: Scalar> Timing<T> {
 /// assert!(!s.valid);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stamped<T: Scalar, const N: usize> {
     /// Time the measured truth belongs to \[s\].
     pub t: T,
     /// Measured values.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     pub values: [T; N],
     /// `false` when a value is NaN or infinite (a non-finite truth, or overflow): the caller
     /// must not use the values.
@@ -267,11 +269,13 @@ pub struct Stamped<T: Scalar, const N: usize> {
 /// assert_eq!(out[4].unwrap().t, 0.2);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sensor<
     T: Scalar,
     const N: usize,
     const CAP: usize = { crate::sensors::LATENCY_CAPACITY },
 > {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     specs: [ChannelSpec<T>; N],
     timing: Timing<T>,
     seed: u64,
@@ -280,6 +284,7 @@ pub struct Sensor<
     next: u64,
     /// Samples taken so far.
     taken: u64,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     ring: [Stamped<T, N>; CAP],
     latest: Option<Stamped<T, N>>,
 }
@@ -473,8 +478,8 @@ mod tests {
 /// [`ChannelSpec::new`], missing fields from [`ChannelSpec::perfect`]); [`Timing`] as
 /// `{rate_hz, latency_samples}` (validated by [`Timing::new`]; an absent `rate_hz` is
 /// [`Timing::every_call`], which admits no latency; missing fields from
-/// [`Timing::every_call`]). The sensors themselves hold noise and delay-line state and have no
-/// serde impls: serialise their specs, timing and seed.
+/// [`Timing::every_call`]). The sensors serialise whole, their running state (noise generator,
+/// clock, latency ring) included, for snapshots of a run ([`crate::simulation::PlantState`]).
 #[cfg(feature = "serde")]
 mod serde_impl {
     use serde::{Deserialize, Serialize};

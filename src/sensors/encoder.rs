@@ -40,6 +40,7 @@ pub struct EncoderReading<T: Scalar> {
 /// # Example
 /// See [`EncoderReading`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Encoders<T: Scalar> {
     length: ChannelSpec<T>,
     speed: Option<ChannelSpec<T>>,

@@ -39,6 +39,7 @@ pub struct LoadCellReading<T: Scalar> {
 /// # Example
 /// See [`LoadCellReading`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LoadCells<T: Scalar> {
     hoist: ChannelSpec<T>,
     tagline: ChannelSpec<T>,

@@ -141,6 +141,7 @@ impl<T: Scalar> MruSpec<T> {
 /// # Example
 /// See [`MruReading`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Mru<T: Scalar> {
     spec: MruSpec<T>,
     sensor: Sensor<T, 7>,

@@ -90,6 +90,7 @@ pub fn ln(x: f64) -> f64 {
 /// assert!((0.0..1.0).contains(&a.uniform()));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NoiseSource {
     s: [u64; 4],
     spare: Option<f64>,

@@ -35,6 +35,7 @@ pub struct RopeAngleReading<T: Scalar> {
 /// # Example
 /// See [`RopeAngleReading`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RopeAngleSensor<T: Scalar> {
     spec: ChannelSpec<T>,
     sensor: Sensor<T, 2>,

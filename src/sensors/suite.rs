@@ -164,6 +164,7 @@ pub struct Readings<T: Scalar> {
 /// assert_eq!(got, 50); // the 100 Hz sensors give a new output every other 5 ms call
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SensorSuite<T: Scalar> {
     mru: Mru<T>,
     encoders: Encoders<T>,

@@ -83,6 +83,7 @@ impl SwingEvent {
 
 /// Counts the record-and-continue events.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct EventCounter<T: Scalar> {
     pub(super) speed: u64,
     pub(super) first: Option<(T, usize)>,

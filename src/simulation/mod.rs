@@ -16,6 +16,7 @@
 //! | file | what |
 //! |---|---|
 //! | `plant.rs` | the engine [`Plant`], [`Advance`]: every mode, snapshots (`Clone`) |
+//! | `snapshot.rs` | the run state saved and restored: [`PlantState`], [`Restorable`], [`AnyShipState`] |
 //! | `system.rs` | the loop's one ODE system and one event set |
 //! | `config.rs` | [`SimConfig`], [`Integrator`], [`Actuators`], [`LawEvaluation`] |
 //! | `sensing.rs` | what the law sees and how late its command acts: [`Sensing`], [`MAX_LOOP_LATENCY_SAMPLES`] |
@@ -41,6 +42,7 @@ mod report;
 mod run;
 mod sample;
 mod sensing;
+mod snapshot;
 mod system;
 
 pub use config::{Actuators, Integrator, LawEvaluation, SimConfig};
@@ -51,3 +53,4 @@ pub use report::{SimError, SimReport, StopReason};
 pub use run::simulate;
 pub use sample::Sample;
 pub use sensing::{Sensing, MAX_LOOP_LATENCY_SAMPLES};
+pub use snapshot::{AnyShipState, PlantState, Restorable};

@@ -60,6 +60,7 @@ use crate::tagline::applied_tensions;
 /// The integrator a [`Plant`] owns: the run-time choice of [`Integrator`] on the winch state
 /// (`N`) or, with ideal actuators, on the payload state alone (`Q`).
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 enum LoopStepper<T: Scalar, const Q: usize, const N: usize> {
     Rk4(ExplicitRk<T, N, 4>),
     Dopri5(Dopri5<T, N>),
@@ -98,6 +99,41 @@ impl<T: Scalar, const Q: usize, const N: usize> LoopStepper<T, Q, N> {
     }
 }
 
+impl<T: Scalar, const Q: usize, const N: usize> LoopState<T, Q, N> {
+    /// Whether `saved`, a run state of a plant of this plant's configuration, can be this
+    /// plant's: the same integrator and sensing pipeline, a finite time, indices in range.
+    pub(super) fn check_fits(&self, saved: &Self) -> Result<(), SimError> {
+        let bad = |what| Err(SimError::State { what });
+        if core::mem::discriminant(&self.stepper) != core::mem::discriminant(&saved.stepper) {
+            return bad("it holds another integrator than this plant's configuration");
+        }
+        let step_ok = match (&self.stepper, &saved.stepper) {
+            (LoopStepper::Rk4(a), LoopStepper::Rk4(b)) => a.step_size() == b.step_size(),
+            (LoopStepper::IdealRk4(a), LoopStepper::IdealRk4(b)) => a.step_size() == b.step_size(),
+            (LoopStepper::Dopri5(_), LoopStepper::Dopri5(b)) => positive_or_none(b.next_step()),
+            (LoopStepper::IdealDopri5(_), LoopStepper::IdealDopri5(b)) => {
+                positive_or_none(b.next_step())
+            }
+            _ => false,
+        };
+        if !step_ok {
+            return bad("its integrator's step size is not this configuration's");
+        }
+        if !(saved.t.is_finite() && saved.t >= T::zero()) || saved.k >= 1 << 53 {
+            return bad("its time or sample count is out of range");
+        }
+        if !self.pipeline.fits(&saved.pipeline) {
+            return bad("its sensing pipeline is not this configuration's");
+        }
+        Ok(())
+    }
+}
+
+/// `None` or a finite step > 0.
+fn positive_or_none<T: Scalar>(h: Option<T>) -> bool {
+    h.is_none_or(|h| h.is_finite() && h > T::zero())
+}
+
 /// How [`Plant::advance`] ended.
 ///
 /// # Example
@@ -132,6 +168,7 @@ impl<T: Scalar> Advance<T> {
 
 /// The plant's outputs at the current instant, with the state they were evaluated for.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Current<T: Scalar> {
     rope: SwingState<T>,
     /// The tensions acting (winch states, the held command with ideal actuators, or a
@@ -142,18 +179,19 @@ struct Current<T: Scalar> {
 
 /// Everything of a [`Plant`] that changes as it runs.
 #[derive(Debug, Clone)]
-struct LoopState<T: Scalar, const Q: usize, const N: usize> {
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub(super) struct LoopState<T: Scalar, const Q: usize, const N: usize> {
     stepper: LoopStepper<T, Q, N>,
     pipeline: Pipeline<T>,
     initial: SVector<T, Q>,
     /// The payload state and the three tensions (winch states; with ideal actuators the held
     /// command, or the tensions a continuous law reads).
     y: SVector<T, N>,
-    t: T,
-    k: u64,
+    pub(super) t: T,
+    pub(super) k: u64,
     /// The first command has been given (the winches are set).
     started: bool,
-    stop: Option<StopReason<T>>,
+    pub(super) stop: Option<StopReason<T>>,
     /// The command acting on the current interval (after the loop latency).
     held: [T; 3],
     /// This sample's command as given (entered in the latency ring as the interval starts).
@@ -165,7 +203,7 @@ struct LoopState<T: Scalar, const Q: usize, const N: usize> {
     /// This sample's measurement once taken (`Some(None)`: no estimate yet).
     measured: Option<Option<(Measurement<T>, Option<T>)>>,
     current: Current<T>,
-    sample: Sample<T>,
+    pub(super) sample: Sample<T>,
     counter: EventCounter<T>,
     tally: Tally<T>,
 }
@@ -204,11 +242,13 @@ struct LoopState<T: Scalar, const Q: usize, const N: usize> {
 /// ```
 #[derive(Clone)]
 pub struct Plant<T: Scalar, S, M = PointMass<T>, const Q: usize = 4, const N: usize = 7> {
-    ship: Memo<S, T>,
+    pub(super) ship: Memo<S, T>,
     rig: CraneRig<T>,
-    model: M,
+    pub(super) model: M,
     config: SimConfig<T>,
-    s: LoopState<T, Q, N>,
+    /// The configuration's and the crane's fingerprint (see `snapshot.rs`).
+    pub(super) fingerprint: u64,
+    pub(super) s: LoopState<T, Q, N>,
 }
 
 impl<T: Scalar, S, M, const Q: usize, const N: usize> core::fmt::Debug for Plant<T, S, M, Q, N> {
@@ -315,11 +355,13 @@ where
         }
         let ship = Memo::new(ship);
         let s = start(&ship, &rig, &model, config, initial)?;
+        let fingerprint = super::snapshot::fingerprint(config, rig.crane(), Q, N);
         let mut plant = Self {
             ship,
             rig,
             model,
             config: *config,
+            fingerprint,
             s,
         };
         plant.sample_now(false);

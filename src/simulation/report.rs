@@ -20,6 +20,7 @@ use super::sample::Sample;
 /// assert_eq!(StopReason::SlackRope { t: 2.5_f64 }.time(), Some(2.5));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StopReason<T: Scalar> {
     /// The whole duration was simulated.
     Finished,
@@ -76,6 +77,7 @@ pub struct SimReport<T: Scalar> {
 
 /// The running tally of a report, one [`Sample`] at a time.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Tally<T: Scalar> {
     saturated: u64,
     hoist: RangeMeter<T>,
@@ -160,6 +162,15 @@ pub enum SimError {
         setting: &'static str,
         /// What it conflicts with.
         with: &'static str,
+    },
+    /// A saved run state that does not fit the plant it is restored into
+    /// ([`Plant::restore_state`](super::Plant::restore_state)): saved by a plant of another
+    /// configuration, crane or kind of ship source, or holding what no plant of this
+    /// configuration holds.
+    #[error("the plant state cannot be restored into this plant: {what}")]
+    State {
+        /// Why.
+        what: &'static str,
     },
 }
 

@@ -12,6 +12,7 @@ use crate::swing::SwingState;
 /// # Example
 /// See [`simulate`](super::simulate).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sample<T: Scalar> {
     /// Time \[s\].
     pub t: T,

@@ -177,6 +177,7 @@ pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
 
 /// The estimating part of a run's pipeline.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Estimating<T: Scalar> {
     suite: SensorSuite<T>,
     estimator: Estimator<T>,
@@ -195,6 +196,7 @@ struct Estimating<T: Scalar> {
 /// One run's sensing pipeline (stateful; built by the run from the configuration; `Copy`, so a
 /// plant's snapshot holds the sensors' noise generators, the estimator and the latency ring).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Pipeline<T: Scalar> {
     estimating: Option<Estimating<T>>,
     /// Loop latency in samples.
@@ -252,6 +254,15 @@ impl<T: Scalar> Pipeline<T> {
             write: 0,
             primed: false,
         })
+    }
+
+    /// Whether `saved`, the pipeline of a saved run state, has this pipeline's structure:
+    /// the same loop latency, hold command and estimator presence, its ring index in range.
+    pub(super) fn fits(&self, saved: &Self) -> bool {
+        self.delay == saved.delay
+            && saved.write < RING
+            && self.hold == saved.hold
+            && self.estimating.is_some() == saved.estimating.is_some()
     }
 
     /// What the law gets at sample `t` from the plant's true state (`rope`, `out`, the actual

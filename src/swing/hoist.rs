@@ -102,6 +102,47 @@ impl<T: Scalar> HoistProfile<T> {
         })
     }
 
+    /// The constant-speed profile through `length` \[m\] at `t0` \[s\]:
+    /// `l(t) = length + rate·(t − t0)`, a [`HoistProfile::Linear`] with `l0 = length − rate·t0`
+    /// (corrected by the rounding residual so that `l(t0)` is `length` exactly wherever the
+    /// representation `l0 + rate·t` can hold it). This is the hold of a hoist length and rate
+    /// sampled at `t0` (a co-simulation input); unlike [`HoistProfile::linear`], the range
+    /// applies to `length`, the length at `t0`, and `l0` may lie outside it.
+    ///
+    /// `l0 + rate·t` and `length + rate·(t − t0)` can differ by a rounding of `l0` (an ulp of
+    /// `max(|l0|, |rate·t0|)`), so the profile through the samples of another linear profile
+    /// can differ from that profile by an ulp.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `hoist_length` (not finite, not positive or out of range), `rate`
+    /// (`|rate| >` [`MAX_RATE`](Self::MAX_RATE)) or `t0` (not finite).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::swing::HoistProfile;
+    /// let h = HoistProfile::linear_through(30.0_f64, 1.0, 0.05)?;
+    /// assert_eq!(h.at(30.0), [1.0, 0.05, 0.0]);
+    /// assert!((h.at(32.0)[0] - 1.1).abs() < 1e-14);
+    /// assert!(HoistProfile::linear_through(0.0_f64, 0.0, 0.1).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn linear_through(t0: T, length: T, rate: T) -> Result<Self, ParamError> {
+        let length = check::positive("hoist_length", length)?;
+        let length = check::in_range("hoist_length", length, Self::MIN_LENGTH, Self::MAX_LENGTH)?;
+        let rate = check::in_range("rate", rate, -Self::MAX_RATE, Self::MAX_RATE)?;
+        let t0 = check::finite("t0", t0)?;
+        let shift = rate * t0;
+        let mut l0 = length - shift;
+        for _ in 0..2 {
+            let residual = length - (l0 + shift);
+            if residual.is_zero() || !residual.is_finite() {
+                break;
+            }
+            l0 += residual;
+        }
+        Ok(Self::Linear { l0, rate })
+    }
+
     /// Smooth transfer from `l0` to `l1` (both in
     /// `[`[`MIN_LENGTH`](Self::MIN_LENGTH)`,` [`MAX_LENGTH`](Self::MAX_LENGTH)`]` m) starting at
     /// `t0` (finite) over `duration` ≥ [`MIN_DURATION`](Self::MIN_DURATION) \[s\] (finite).

@@ -168,6 +168,7 @@ pub fn rope_basis<T: Scalar>(theta: T, psi: T) -> (Vector3<T>, Vector3<T>, Vecto
 /// assert_eq!(out.theta_acc, 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SwingOutput<T: Scalar> {
     /// θ̈ \[rad/s²\].
     pub theta_acc: T,
