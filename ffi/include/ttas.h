@@ -12,8 +12,9 @@
  *   recorded motion and RAO text); output pointers must be valid for writing.
  * - Thread safety: a handle may move between threads but must not be used by two threads at
  *   once; handles are independent; the last-error message is per thread.
- * - Allocation: ttas_plant_step, _measurement, _output, _reset, ttas_controller_update and
- *   _reset allocate nothing; creating a handle and recording an error do.
+ * - Allocation: ttas_plant_step, _measurement, _output, _reset, _set_ship_motion, _set_hoist,
+ *   ttas_plant_state_restore, ttas_controller_update and _reset allocate nothing; creating or
+ *   cloning a handle, saving and (de)serialising a state, and recording an error do.
  * - Units: SI (s, m, rad, rad/s, N, kg); fields ending in _deg are in degrees. */
 
 #ifndef TTAS_H
@@ -81,6 +82,9 @@
 // [`TtasControllerParams::law`]: tracking of the jib head (PID + lead), allocated.
 #define TTAS_LAW_TRACKING 4
 
+// The format version of the serialised states this library writes and reads.
+#define TTAS_STATE_FORMAT_VERSION 1
+
 // Status of every call.
 typedef enum TtasStatus {
   // Success.
@@ -108,6 +112,13 @@ typedef struct TtasMeter TtasMeter;
 
 // The plant behind a `TtasPlant*` handle.
 typedef struct TtasPlant TtasPlant;
+
+// A saved run state of a plant (behind a `TtasPlantState*` handle): the crate's
+// [`PlantState`] (the integrated state and time, the integrator, the winches' commands, the
+// event counters and tallies, the cached outputs, the held ship sample, the hoist profile)
+// with the hash of the plant's parameters ([`plant_params_hash`]). It restores into the plant
+// that saved it or into any plant built from the same parameters.
+typedef struct TtasPlantState TtasPlantState;
 
 // The ship motion.
 typedef struct TtasShipParams {
@@ -501,6 +512,85 @@ enum TtasStatus ttas_plant_reset(struct TtasPlant *plant, const double *initial)
 enum TtasStatus ttas_plant_set_ship_motion(struct TtasPlant *plant,
                                            const struct TtasShipMotion *motion);
 
+// Sets the hoist rope's length `length` \[m\] and rate `rate` \[m/s\] at the plant's current
+// time, held over the following steps as the linear profile
+// `l(t) = length + rate·(t − t_now)` (`l̈ = 0`) until the next call: the hoist of a
+// co-simulation's winch input. Call it before each [`ttas_plant_step`] with the values at the
+// step's start. The outputs are evaluated again with the new hoist (as after
+// [`ttas_plant_set_ship_motion`]). At `t = 0`, [`ttas_plant_reset`] keeps the profile set.
+// Does not allocate.
+//
+// `TTAS_ERR_INVALID` (the plant unchanged) for a length outside \[1 mm, 1 km\] or not finite,
+// or `|rate|` above 100 m/s.
+//
+// # Safety
+// `plant` a live handle.
+enum TtasStatus ttas_plant_set_hoist(struct TtasPlant *plant, double length, double rate);
+
+// Creates a copy of `*plant` (its parameters, ship motion, state, integrator, events:
+// everything); `*out` receives the new handle (the caller's: release it with
+// [`ttas_plant_free`]). Stepped alike, the two give the same outputs bit for bit. Allocates
+// (the handle and the ship motion's copy: a recorded motion or a sea's harmonics); a
+// [`ttas_plant_state_save`] copies the run state only.
+//
+// # Safety
+// `plant` a live handle; `out` valid.
+enum TtasStatus ttas_plant_clone(const struct TtasPlant *plant, struct TtasPlant **out);
+
+// Saves the run state of `*plant` (the integrated state and time, the integrator, the
+// winches' commands, the event counters and tallies, the outputs, the held ship sample and
+// the hoist set by [`ttas_plant_set_hoist`]; not the ship motion's fixed data);
+// `*out` receives a new state handle (the caller's: release it with
+// [`ttas_plant_state_free`]). Allocates the handle only (a few hundred bytes).
+//
+// # Safety
+// `plant` a live handle; `out` valid.
+enum TtasStatus ttas_plant_state_save(const struct TtasPlant *plant, struct TtasPlantState **out);
+
+// Puts `*plant` into the saved run state `*state`: stepped on, it gives the outputs the
+// saving plant gave from there, bit for bit. The state may come from another plant (or from
+// [`ttas_plant_state_deserialize`]) built from the same parameters; from a plant of other
+// parameters it is refused with `TTAS_ERR_INVALID` and a message naming both parameter
+// hashes, the plant unchanged. Does not allocate (an error message does).
+//
+// # Safety
+// `plant` and `state` live handles.
+enum TtasStatus ttas_plant_state_restore(struct TtasPlant *plant,
+                                         const struct TtasPlantState *state);
+
+// Releases a plant state (NULL: nothing happens).
+//
+// # Safety
+// `state` NULL or a handle from [`ttas_plant_state_save`] or
+// [`ttas_plant_state_deserialize`] not yet freed.
+void ttas_plant_state_free(struct TtasPlantState *state);
+
+// Serialises `*state` into `buf` of `len` bytes; `*needed` (if not NULL) receives the size of
+// the serialised state. `TTAS_ERR_BUFFER` (nothing written) when `len` is too small: call
+// with `buf = NULL, len = 0` to learn the size. The bytes are a header (magic `TTASSTAT`,
+// format version, the parameter hash, a checksum) and the state in CBOR; the layout is in
+// `docs/embedding.md`. Allocates (a buffer for the encoding).
+//
+// # Safety
+// `state` a live handle; `buf` `len` writable bytes (or NULL with `len = 0`); `needed` NULL
+// or valid.
+enum TtasStatus ttas_plant_state_serialize(const struct TtasPlantState *state,
+                                           uint8_t *buf,
+                                           size_t len,
+                                           size_t *needed);
+
+// A plant state from `len` serialised bytes (from [`ttas_plant_state_serialize`], possibly of
+// another process); `*out` receives a new state handle (the caller's: release it with
+// [`ttas_plant_state_free`]). `TTAS_ERR_INVALID` with a message for bytes that are not a
+// plant state of this format version, or are truncated or corrupted. Restore it with
+// [`ttas_plant_state_restore`] into a plant built from the same parameters. Allocates.
+//
+// # Safety
+// `bytes` `len` readable bytes; `out` valid.
+enum TtasStatus ttas_plant_state_deserialize(const uint8_t *bytes,
+                                             size_t len,
+                                             struct TtasPlantState **out);
+
 // Creates a swing meter: the paper's three measures (θ and ψ amplitudes, the mean of |θ|
 // and |ψ| over their local extrema, and the trajectory extent, the larger range of the
 // payload's x and y relative to the jib head) of the samples given to [`ttas_meter_push`],
@@ -530,6 +620,16 @@ enum TtasStatus ttas_meter_push(struct TtasMeter *meter, const struct TtasPlantO
 // # Safety
 // `meter` a live handle; `out` valid.
 enum TtasStatus ttas_meter_summary(const struct TtasMeter *meter, struct TtasSwingSummary *out);
+
+// Creates a copy of `*controller` (its law with its memory, and the time of its last
+// measurement); `*out` receives the new handle (the caller's: release it with
+// [`ttas_controller_free`]). With [`ttas_plant_state_save`] or [`ttas_plant_clone`], the
+// snapshot of a closed loop. Allocates the handle.
+//
+// # Safety
+// `controller` a live handle; `out` valid.
+enum TtasStatus ttas_controller_clone(const struct TtasController *controller,
+                                      struct TtasController **out);
 
 // Fills `*out` with the defaults: the air-damping law (the paper's principle) with damping
 // 60 N·s/m, pretension 20 N, hoist guard 0.3, bounds \[5, 150\] N, the paper's payload (25 kg,

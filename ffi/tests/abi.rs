@@ -1,6 +1,7 @@
 //! The C ABI called as a C program calls it: no allocation in the per-sample calls (a counting
 //! global allocator), status codes and last-error messages, NULL handling, reset, statics,
-//! and the JONSWAP and recorded ship motions.
+//! the JONSWAP and recorded ship motions, plant states (saved, restored, serialised) and the
+//! hoist input.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -104,9 +105,16 @@ fn step_update_and_output_do_not_allocate() {
         let mut o = TtasPlantOutput::default();
         let mut cmd = [0.0; 3];
         let mut summary = TtasSwingSummary::default();
+        let mut saved = null_mut();
+        assert_eq!(
+            unsafe { ttas_plant_state_save(plant, &mut saved) },
+            TtasStatus::TTAS_OK
+        );
         let before = allocations();
         for _ in 0..500 {
             unsafe {
+                // A hoist input that holds the length (rate 0: the same profile).
+                assert_eq!(ttas_plant_set_hoist(plant, 1.2, 0.0), TtasStatus::TTAS_OK);
                 assert_eq!(ttas_meter_push(meter, &o), TtasStatus::TTAS_OK);
                 assert_eq!(ttas_meter_summary(meter, &mut summary), TtasStatus::TTAS_OK);
                 assert_eq!(ttas_plant_measurement(plant, &mut m), TtasStatus::TTAS_OK);
@@ -126,7 +134,12 @@ fn step_update_and_output_do_not_allocate() {
             TtasStatus::TTAS_OK
         );
         assert_eq!(unsafe { ttas_controller_reset(ctl) }, TtasStatus::TTAS_OK);
+        assert_eq!(
+            unsafe { ttas_plant_state_restore(plant, saved) },
+            TtasStatus::TTAS_OK
+        );
         let after = allocations();
+        unsafe { ttas_plant_state_free(saved) };
         assert_eq!(summary.samples, 500);
         unsafe { ttas_meter_free(meter) };
         assert_eq!(after, before, "{law:?}: {} allocations", after - before);
@@ -553,4 +566,209 @@ fn an_input_driven_ship_is_held_with_constant_acceleration() {
         TtasStatus::TTAS_ERR_INVALID
     );
     unsafe { ttas_meter_free(meter) };
+}
+
+/// Steps `plant` under `ctl` `n` times; the outputs after every step.
+fn closed_loop(plant: *mut TtasPlant, ctl: *mut TtasController, n: usize) -> Vec<TtasPlantOutput> {
+    let mut m = TtasMeasurement::default();
+    let mut o = TtasPlantOutput::default();
+    let mut cmd = [0.0; 3];
+    (0..n)
+        .map(|_| unsafe {
+            assert_eq!(ttas_plant_measurement(plant, &mut m), TtasStatus::TTAS_OK);
+            assert_eq!(
+                ttas_controller_update(ctl, &m, cmd.as_mut_ptr()),
+                TtasStatus::TTAS_OK
+            );
+            assert_eq!(
+                ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o),
+                TtasStatus::TTAS_OK
+            );
+            o
+        })
+        .collect()
+}
+
+/// Run to 17.3 s, save, run to 60 s, restore, run again: the same outputs bit for bit
+/// (`TtasPlantOutput` compared with `==`: no NaN in them); the same from the serialised state
+/// in a fresh plant; refused into a plant of other parameters; bytes truncated or corrupted
+/// refused; the clone of a plant steps as the plant.
+#[test]
+fn a_saved_state_replays_the_run_in_the_same_and_a_fresh_plant() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let pp = params();
+    let mut cp = controller_params();
+    cp.law = TTAS_LAW_TRACKING;
+    let plant = new_plant(&pp).unwrap();
+    let mut ctl = null_mut();
+    assert_eq!(
+        unsafe { ttas_controller_new(&cp, &mut ctl) },
+        TtasStatus::TTAS_OK
+    );
+    closed_loop(plant, ctl, 865);
+    let (mut saved, mut ctl_saved, mut twin) = (null_mut(), null_mut(), null_mut());
+    unsafe {
+        assert_eq!(
+            ttas_plant_state_save(plant, &mut saved),
+            TtasStatus::TTAS_OK
+        );
+        assert_eq!(
+            ttas_controller_clone(ctl, &mut ctl_saved),
+            TtasStatus::TTAS_OK
+        );
+        assert_eq!(ttas_plant_clone(plant, &mut twin), TtasStatus::TTAS_OK);
+    }
+    let later = closed_loop(plant, ctl, 2135);
+    assert!((later.last().unwrap().t - 60.0).abs() < 1e-9);
+    let replay = |target: *mut TtasPlant| {
+        let mut c = null_mut();
+        assert_eq!(
+            unsafe { ttas_controller_clone(ctl_saved, &mut c) },
+            TtasStatus::TTAS_OK
+        );
+        let got = closed_loop(target, c, 2135);
+        unsafe { ttas_controller_free(c) };
+        got
+    };
+    assert_eq!(
+        unsafe { ttas_plant_state_restore(plant, saved) },
+        TtasStatus::TTAS_OK
+    );
+    assert_eq!(replay(plant), later);
+    assert_eq!(replay(twin), later);
+    // Serialised: the size first, then the bytes; deserialised into a fresh plant.
+    let mut needed = 0;
+    assert_eq!(
+        unsafe { ttas_plant_state_serialize(saved, null_mut(), 0, &mut needed) },
+        TtasStatus::TTAS_ERR_BUFFER
+    );
+    let mut bytes = vec![0u8; needed];
+    assert_eq!(
+        unsafe { ttas_plant_state_serialize(saved, bytes.as_mut_ptr(), bytes.len(), &mut needed) },
+        TtasStatus::TTAS_OK
+    );
+    assert_eq!(&bytes[..8], b"TTASSTAT");
+    eprintln!("a plant state serialises to {} bytes", bytes.len());
+    let mut back = null_mut();
+    assert_eq!(
+        unsafe { ttas_plant_state_deserialize(bytes.as_ptr(), bytes.len(), &mut back) },
+        TtasStatus::TTAS_OK
+    );
+    let fresh = new_plant(&pp).unwrap();
+    assert_eq!(
+        unsafe { ttas_plant_state_restore(fresh, back) },
+        TtasStatus::TTAS_OK
+    );
+    assert_eq!(replay(fresh), later);
+    // Other parameters: refused, the plant unchanged.
+    let mut other = pp;
+    other.payload_mass = 30.0;
+    let other = new_plant(&other).unwrap();
+    let mut before = TtasPlantOutput::default();
+    unsafe { ttas_plant_output(other, &mut before) };
+    assert_eq!(
+        unsafe { ttas_plant_state_restore(other, back) },
+        TtasStatus::TTAS_ERR_INVALID
+    );
+    assert!(
+        last_error().contains("other parameters"),
+        "{}",
+        last_error()
+    );
+    let mut after = TtasPlantOutput::default();
+    unsafe { ttas_plant_output(other, &mut after) };
+    assert_eq!(before, after);
+    // Damaged bytes: each refused with a message, no handle.
+    let mut flipped = bytes.clone();
+    let last = flipped.len() - 1;
+    flipped[last] ^= 1;
+    let mut version = bytes.clone();
+    version[8] = 9;
+    for (bad, what) in [
+        (&bytes[..bytes.len() - 3], "too few"),
+        (&flipped[..], "checksum"),
+        (&version[..], "format version 9"),
+        (&b"not a state"[..], "TTASSTAT"),
+        (&b"TTAS"[..], "too few"),
+        (&[0u8; 64][..], "TTASSTAT"),
+    ] {
+        let mut h = null_mut();
+        assert_eq!(
+            unsafe { ttas_plant_state_deserialize(bad.as_ptr(), bad.len(), &mut h) },
+            TtasStatus::TTAS_ERR_INVALID
+        );
+        assert!(h.is_null());
+        assert!(last_error().contains(what), "{what}: {}", last_error());
+    }
+    unsafe {
+        for p in [plant, twin, fresh, other] {
+            ttas_plant_free(p);
+        }
+        ttas_plant_state_free(saved);
+        ttas_plant_state_free(back);
+        ttas_plant_state_free(null_mut());
+        ttas_controller_free(ctl);
+        ttas_controller_free(ctl_saved);
+    }
+}
+
+/// The hoist input held as `l(t) = l_k + l̇_k (t − t_k)`: driven with the samples of
+/// `HoistProfile::linear(1.2, −0.05)`, the plant follows the crate's plant of that profile;
+/// out-of-range inputs refused.
+#[test]
+fn the_hoist_input_follows_a_linear_profile() {
+    use ttas::simulation::{Integrator, Plant, SimConfig};
+    use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let profile = HoistProfile::linear(1.2, -0.05).unwrap();
+    let model = SwingModel::new(
+        ttas::crane::Crane::paper(),
+        ttas::payload::Payload::new(25.0, 9.8).unwrap(),
+        profile,
+        ttas::ship::SineExcitation::paper_condition(1).unwrap(),
+    );
+    let config = SimConfig::paper(1e5)
+        .and_then(|c| {
+            c.with_integrator(Integrator::Dopri5 {
+                rtol: 1e-8,
+                atol: 1e-10,
+            })
+        })
+        .unwrap()
+        .with_winch(WinchParams::new(0.1, 1000.0).unwrap());
+    let mut reference = Plant::new(model, SwingState::zeros(), &config).unwrap();
+    let plant = new_plant(&params()).unwrap();
+    let mut o = TtasPlantOutput::default();
+    let cmd = [30.0; 3];
+    let (mut worst_theta, mut worst_hoist) = (0.0_f64, 0.0_f64);
+    for _ in 0..500 {
+        let [l, rate, _] = profile.at(reference.time());
+        unsafe {
+            assert_eq!(ttas_plant_set_hoist(plant, l, rate), TtasStatus::TTAS_OK);
+            assert_eq!(
+                ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o),
+                TtasStatus::TTAS_OK
+            );
+        }
+        reference.step(cmd).unwrap();
+        let s = reference.sample();
+        assert_eq!(o.t, s.t);
+        worst_theta = worst_theta.max((o.theta - s.swing[0]).abs());
+        worst_hoist = worst_hoist.max((o.hoist[0] - s.hoist_length).abs());
+    }
+    eprintln!("hoist input vs the crate's linear profile over 10 s: max |dl| = {worst_hoist:.1e} m, max |dtheta| = {worst_theta:.1e} rad");
+    // The profile through (t_k, l_k) stores l0 = l_k + 0.05 t_k, 1.2 to an ulp (2.2e-16 m):
+    // the lengths agree to that ulp, the swing to its effect (measured: 2.2e-16 m, 5.6e-17
+    // rad). The bound 1e-12 rad is far below a modelling difference (a one-step change of
+    // command moves theta by ~1e-4 rad) and far above the rounding.
+    assert!(worst_hoist <= 1e-15, "{worst_hoist:e}");
+    assert!(worst_theta <= 1e-12, "{worst_theta:e}");
+    assert!((o.hoist[0] - 0.7).abs() < 1e-12 && o.hoist[1] == -0.05);
+    for (l, rate) in [(0.0, 0.0), (f64::NAN, 0.0), (1.2, 1e3), (2e3, 0.0)] {
+        assert_eq!(
+            unsafe { ttas_plant_set_hoist(plant, l, rate) },
+            TtasStatus::TTAS_ERR_INVALID
+        );
+    }
+    unsafe { ttas_plant_free(plant) };
 }

@@ -6,7 +6,8 @@
 # their output equals the same loop run with the crate itself (`--example ffi_reference`,
 # `ttas::simulation::simulate`) byte for byte, and that the `command` after each step is the
 # CLI's C1-C3 of the step's start (`ttas simulate ffi/tests/ffi_air_damping.toml`); runs the
-# refusals program (out-of-range enumerations, the last error cleared); then runs them under
+# refusals program (out-of-range enumerations, the last error cleared) and the plant-state
+# program (save at 17.3 s, restore, serialise into a fresh plant: bit for bit); then runs them under
 # valgrind (no error, no leak). Honours CARGO_TARGET_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -26,6 +27,8 @@ g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/closed_loop.
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/closed_loop_cpp"
 gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/errors.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/errors_c"
+gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/state.c \
+    -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/state_c"
 if ldd "$out/closed_loop_static" | grep -q libttas_ffi; then
     echo "closed_loop_static links libttas_ffi.so"; exit 1
 fi
@@ -49,6 +52,8 @@ awk 'NR == FNR { if (FNR > 1) { split($0, f, ","); c1[FNR - 2] = f[16]; c2[FNR -
 echo "the C loop's command after each step equals the CLI's C1-C3 of the step's start (3000 steps)"
 "$out/errors_c" > "$out/errors.txt" || { cat "$out/errors.txt"; exit 1; }
 echo "refusals: $(grep -c '^ok' "$out/errors.txt") checks (out-of-range enumerations, the last error cleared)"
+"$out/state_c" > "$out/state.txt" || { cat "$out/state.txt"; exit 1; }
+echo "plant states: $(grep -c '^ok' "$out/state.txt") checks (saved at 17.3 s, restored, serialised into a fresh plant: 60 s bit for bit; refusals)"
 if ! command -v valgrind > /dev/null; then
     apt-get update -q && apt-get install -y -q valgrind
 fi
@@ -60,6 +65,8 @@ if command -v valgrind > /dev/null; then
     done
     valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
         "$out/errors_c" > "$out/errors.valgrind.txt"
+    valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
+        "$out/state_c" > "$out/state.valgrind.txt"
     echo "valgrind: no error, no leak"
 else
     echo "valgrind not installed"; exit 1
