@@ -1361,6 +1361,7 @@ mod tests {
 
     /// A clone taken mid-run, with sensing and noise on and a loop latency, steps on as the
     /// original, bit for bit.
+    #[allow(clippy::float_cmp)] // a change of θ is meant: any
     #[test]
     fn a_snapshot_replays_the_run_with_sensing() {
         use crate::control::{Tracking, TrackingGains};
@@ -1377,7 +1378,7 @@ mod tests {
         for _ in 0..100 {
             plant.step_law(&mut law).unwrap();
         }
-        let (snap, snap_law) = (plant.clone(), law.clone());
+        let (snap, snap_law) = (plant.clone(), law);
         let mut first = Vec::new();
         for _ in 0..150 {
             plant.step_law(&mut law).unwrap();

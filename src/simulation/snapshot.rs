@@ -541,6 +541,7 @@ mod tests {
     /// Every mode of the loop: a state saved at a sample and restored (into the same plant
     /// and into a fresh one) steps on as a clone taken there, bit for bit (`==` on the
     /// samples: no NaN in these runs), with sensing and noise on and a loop latency.
+    #[allow(clippy::float_cmp)] // exact values are meant
     #[test]
     fn a_restored_state_steps_on_as_the_clone() {
         let base = SimConfig::paper(10.0).unwrap();
@@ -599,6 +600,7 @@ mod tests {
         }
     }
 
+    #[allow(clippy::float_cmp)] // exact values are meant
     #[test]
     fn a_state_of_another_configuration_or_ship_is_refused_and_the_plant_kept() {
         let config = SimConfig::paper(10.0).unwrap();
@@ -647,6 +649,7 @@ mod tests {
     }
 
     /// The held ship sample and a hoist profile set from outside are part of the state.
+    #[allow(clippy::float_cmp)] // exact values are meant
     #[test]
     fn the_held_ship_sample_and_the_hoist_profile_are_restored() {
         let m = SwingModel::new(
@@ -699,6 +702,7 @@ mod tests {
         assert_eq!(drive(&mut fresh, 20), later);
     }
 
+    #[allow(clippy::float_cmp)] // exact values are meant
     #[test]
     fn hoist_profile_through_a_sample() {
         // Exact at t0 where the representation holds it, whatever l0 becomes.

@@ -51,6 +51,7 @@ pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize, con
     pub(super) winch: WinchParams<T>,
     /// The last events' evaluation with the law inside: `(t, y, dy/dt)`, `y` and `dy/dt`
     /// padded to `N`.
+    #[allow(clippy::type_complexity)]
     kept: RefCell<Option<(T, SVector<T, N>, SVector<T, N>)>>,
 }
 

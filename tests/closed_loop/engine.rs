@@ -77,8 +77,8 @@ fn every_combination_runs_or_is_refused_and_none_is_ignored() {
         for l in 0..2 {
             for s in 0..2 {
                 for d in 0..2 {
-                    for h in 0..2 {
-                        let got = run(&config(a, l, s, d), hoists[h]);
+                    for (h, hoist) in hoists.iter().enumerate() {
+                        let got = run(&config(a, l, s, d), *hoist);
                         let refused = match (l, s, d) {
                             (1, 1, _) => Some("sensing"),
                             (1, 0, 1) => Some("loop_latency"),
@@ -150,7 +150,7 @@ fn snapshot_at_17_3_s_replays_to_60_s_bit_for_bit() {
     let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
     plant.run(&mut law, 865, &mut |_: &Sample<f64>| {}).unwrap();
     assert!((plant.time() - 17.3).abs() < 1e-12);
-    let saved = (plant.clone(), law.clone());
+    let saved = (plant.clone(), law);
     let mut first = Vec::new();
     let r1 = plant
         .run(&mut law, 3000 - 865, &mut |s: &Sample<f64>| first.push(*s))

@@ -70,6 +70,7 @@ impl Planar {
         for (i, line) in out.iter_mut().enumerate() {
             let r = view.exits[i] - p_rel;
             let n = r.norm();
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(n > ε)` is also true for NaN
             if !(n > 1e-9) {
                 return Err(SwingError::NonFinite { t });
             }
