@@ -8,22 +8,31 @@
 //! (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`): `fmi2Component` is an opaque pointer,
 //! `fmi2Boolean` and the enumerations are C `int`s, `fmi2ValueReference` is `unsigned int`.
 //!
-//! Semantics: the plant holds its inputs `T1_cmd…T3_cmd` \[N\] (and, with `excitation = 5`,
-//! the ship motion of its `ship_*_in` inputs, extrapolated with constant acceleration:
-//! [`ttas::ship::HeldMotion`]) over each `fmi2DoStep` and integrates `n` sample periods for a
-//! communication step of `n·sample_period`; its outputs are the state at the step's end. The
-//! controller computes its command in `fmi2DoStep` from the inputs set at the step's start
-//! (the measurement at `currentCommunicationPoint`, held over the `n` samples of its law);
-//! during initialisation its outputs are what the law would command for the current inputs
-//! (without changing the law's state); non-finite inputs give the law's fallback command with
-//! `fmi2Warning` and a logged warning. Communication points and step sizes are compared to
-//! the rounding of times ([`ttas_ffi::TIME_RTOL`]). Calls are refused (`fmi2Error`, the
-//! instance then in the error state) outside the states where the FMI 2.0 Co-Simulation state
-//! table allows them. Not supported: FMU state get/set/serialisation, directional and output
-//! derivatives, input derivatives, cancelling a step (all return `fmi2Error`). No panic
+//! Semantics: the plant holds its inputs `T1_cmd…T3_cmd` \[N\] (with `excitation = 5`, the
+//! ship motion of its `ship_*_in` inputs, extrapolated with constant acceleration:
+//! [`ttas::ship::HeldMotion`]; with `hoist = 1`, the hoist length and rate of `hoist_l_in`,
+//! `hoist_l_dot_in`, held as `l(t) = l_k + l̇_k (t − t_k)`:
+//! [`ttas::swing::HoistProfile::linear_through`]) over each `fmi2DoStep` and integrates `n`
+//! sample periods for a communication step of `n·sample_period`; its outputs are the state at
+//! the step's end. The controller computes its command in `fmi2DoStep` from the inputs set at
+//! the step's start (the measurement at `currentCommunicationPoint`, held over the `n` samples
+//! of its law); during initialisation its outputs are what the law would command for the
+//! current inputs (without changing the law's state); non-finite inputs give the law's
+//! fallback command with `fmi2Warning` and a logged warning. Communication points and step
+//! sizes are compared to the rounding of times ([`ttas_ffi::TIME_RTOL`]). Calls are refused
+//! (`fmi2Error`, the instance then in the error state) outside the states where the FMI 2.0
+//! Co-Simulation state table allows them. The FMU state is got, set and serialised (`state.rs`:
+//! what it holds, the serialised layout). Not supported: directional and output derivatives,
+//! input derivatives, cancelling a step (all return `fmi2Error`). No panic
 //! crosses the boundary: every entry point catches it and returns `fmi2Fatal`.
 
+mod state;
 pub mod vars;
+
+pub use state::{
+    fmi2DeSerializeFMUstate, fmi2FreeFMUstate, fmi2GetFMUstate, fmi2SerializeFMUstate,
+    fmi2SerializedFMUstateSize, fmi2SetFMUstate,
+};
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -35,8 +44,8 @@ use ttas_ffi::{
 };
 use vars::{
     measurement_from_slice, measurement_to_array, plant_extra_outputs, ship_motion_from_slice,
-    variables, Causality, Model, Var, CONTROLLER_PARAMS, INT_BASE, N_MEASUREMENT, N_SHIP_INPUTS,
-    PLANT_PARAMS,
+    variables, Causality, Model, Var, CONTROLLER_PARAMS, INT_BASE, N_HOIST_INPUTS, N_MEASUREMENT,
+    N_SHIP_INPUTS, PLANT_PARAMS,
 };
 
 /// `fmi2Status`.
@@ -131,16 +140,25 @@ mod allowed {
     ];
 }
 
-/// Layout of the plant's reals: parameters, command inputs, ship-motion inputs, measurement
-/// outputs, extra outputs.
+/// Layout of the plant's reals: parameters, command inputs, ship-motion inputs, hoist inputs,
+/// measurement outputs, extra outputs.
 const P_INPUTS: usize = PLANT_PARAMS.len();
 const P_SHIP: usize = P_INPUTS + 3;
-const P_MEAS: usize = P_SHIP + N_SHIP_INPUTS;
+const P_HOIST: usize = P_SHIP + N_SHIP_INPUTS;
+const P_MEAS: usize = P_HOIST + N_HOIST_INPUTS;
 const P_EXTRA: usize = P_MEAS + N_MEASUREMENT;
 /// The plant's `sample_period` parameter.
 const P_SAMPLE_PERIOD: usize = 8;
 /// The plant's `excitation` value that takes the ship motion from the inputs.
 const EXCITATION_INPUT: i32 = 5;
+/// The plant's integers: parameters `excitation`, `seed`, `components`, `hoist`, outputs
+/// `flags`, `speed_events`.
+const I_EXCITATION: usize = 0;
+const I_HOIST: usize = 3;
+const I_FLAGS: usize = 4;
+const I_SPEED_EVENTS: usize = 5;
+/// The plant's `hoist` value that takes the hoist length and rate from the inputs.
+const HOIST_INPUT: i32 = 1;
 /// Layout of the controller's reals: parameters, inputs, outputs.
 const C_INPUTS: usize = CONTROLLER_PARAMS.len();
 const C_OUTPUTS: usize = C_INPUTS + N_MEASUREMENT;
@@ -363,7 +381,7 @@ impl Instance {
             message: m,
         };
         let mut rao = None;
-        match self.ints[0] {
+        match self.ints[I_EXCITATION] {
             0 => p.ship.kind = ttas_ffi::TTAS_SHIP_STILL,
             c @ 1..=3 => {
                 p.ship.kind = ttas_ffi::TTAS_SHIP_SINE;
@@ -390,6 +408,12 @@ impl Instance {
             .map_err(|_| invalid(format!("seed: expected >= 0, got {}", self.ints[1])))?;
         p.ship.components = u32::try_from(self.ints[2])
             .map_err(|_| invalid(format!("components: expected >= 1, got {}", self.ints[2])))?;
+        if !matches!(self.ints[I_HOIST], 0 | HOIST_INPUT) {
+            return Err(invalid(format!(
+                "hoist: expected 0 (the constant hoist_length) or 1 (the hoist inputs), got {}",
+                self.ints[I_HOIST]
+            )));
+        }
         if let Some(text) = &rao {
             p.ship.rao_csv = text.as_ptr();
         }
@@ -438,7 +462,28 @@ impl Instance {
     }
 
     fn ship_from_inputs(&self) -> bool {
-        self.model == Model::Plant && self.ints[0] == EXCITATION_INPUT
+        self.model == Model::Plant && self.ints[I_EXCITATION] == EXCITATION_INPUT
+    }
+
+    fn hoist_from_inputs(&self) -> bool {
+        self.model == Model::Plant && self.ints[I_HOIST] == HOIST_INPUT
+    }
+
+    /// The hoist inputs as the plant's linear hoist profile from its current time (`hoist = 1`).
+    fn set_hoist_from_inputs(&mut self) -> Result<(), String> {
+        if !self.hoist_from_inputs() {
+            return Ok(());
+        }
+        let (l, rate) = (self.reals[P_HOIST], self.reals[P_HOIST + 1]);
+        if let Some(p) = self.plant.as_mut() {
+            p.set_hoist(l, rate).map_err(|e| {
+                format!(
+                    "{} (hoist_l_in = {l} m, hoist_l_dot_in = {rate} m/s)",
+                    e.message
+                )
+            })?;
+        }
+        Ok(())
     }
 
     /// The ship inputs as the plant's held sample at its current time (`excitation = 5`).
@@ -458,10 +503,12 @@ impl Instance {
     fn plant_at_start(&mut self) -> Result<(), String> {
         self.ensure_built()?;
         self.set_ship_from_inputs()?;
+        self.set_hoist_from_inputs()?;
+        let from_inputs = self.ship_from_inputs() || self.hoist_from_inputs();
         let cmd = self.plant_inputs();
         if let Some(p) = self.plant.as_mut() {
-            if self.ints[0] == EXCITATION_INPUT {
-                // Re-evaluates the state at t = 0 with the ship sample just set.
+            if from_inputs {
+                // Re-evaluates the state at t = 0 with the ship sample and hoist just set.
                 p.reset(None).map_err(|e| e.message)?;
             }
             p.hold(cmd);
@@ -484,8 +531,8 @@ impl Instance {
             let m = measurement_to_array(&plant.measurement());
             self.reals[P_MEAS..P_EXTRA].copy_from_slice(&m);
             self.reals[P_EXTRA..].copy_from_slice(&plant_extra_outputs(&o));
-            self.ints[3] = o.flags as i32;
-            self.ints[4] = i32::try_from(o.speed_events).unwrap_or(i32::MAX);
+            self.ints[I_FLAGS] = o.flags as i32;
+            self.ints[I_SPEED_EVENTS] = i32::try_from(o.speed_events).unwrap_or(i32::MAX);
         }
     }
 
@@ -613,6 +660,9 @@ impl Instance {
         }
         if let Err(e) = self.set_ship_from_inputs() {
             return self.fail(&format!("fmi2DoStep at t = {t} s: the ship inputs: {e}"));
+        }
+        if let Err(e) = self.set_hoist_from_inputs() {
+            return self.fail(&format!("fmi2DoStep at t = {t} s: the hoist inputs: {e}"));
         }
         let cmd = self.plant_inputs();
         let Some(plant) = self.plant.as_mut() else {
@@ -1184,50 +1234,6 @@ fn unsupported(c: *mut c_void, what: &str, states: &[State]) -> Fmi2Status {
     })
 }
 
-/// `fmi2GetFMUstate`: not supported (`canGetAndSetFMUstate="false"`).
-#[no_mangle]
-pub extern "C" fn fmi2GetFMUstate(c: *mut c_void, _s: *mut *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2GetFMUstate", allowed::ANY)
-}
-/// `fmi2SetFMUstate`: not supported.
-#[no_mangle]
-pub extern "C" fn fmi2SetFMUstate(c: *mut c_void, _s: *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2SetFMUstate", allowed::ANY)
-}
-/// `fmi2FreeFMUstate`: not supported.
-#[no_mangle]
-pub extern "C" fn fmi2FreeFMUstate(c: *mut c_void, _s: *mut *mut c_void) -> Fmi2Status {
-    unsupported(c, "fmi2FreeFMUstate", allowed::ANY)
-}
-/// `fmi2SerializedFMUstateSize`: not supported (`canSerializeFMUstate="false"`).
-#[no_mangle]
-pub extern "C" fn fmi2SerializedFMUstateSize(
-    c: *mut c_void,
-    _s: *mut c_void,
-    _size: *mut usize,
-) -> Fmi2Status {
-    unsupported(c, "fmi2SerializedFMUstateSize", allowed::ANY)
-}
-/// `fmi2SerializeFMUstate`: not supported.
-#[no_mangle]
-pub extern "C" fn fmi2SerializeFMUstate(
-    c: *mut c_void,
-    _s: *mut c_void,
-    _bytes: *mut c_char,
-    _size: usize,
-) -> Fmi2Status {
-    unsupported(c, "fmi2SerializeFMUstate", allowed::ANY)
-}
-/// `fmi2DeSerializeFMUstate`: not supported.
-#[no_mangle]
-pub extern "C" fn fmi2DeSerializeFMUstate(
-    c: *mut c_void,
-    _bytes: *const c_char,
-    _size: usize,
-    _s: *mut *mut c_void,
-) -> Fmi2Status {
-    unsupported(c, "fmi2DeSerializeFMUstate", allowed::ANY)
-}
 /// `fmi2GetDirectionalDerivative`: not supported (`providesDirectionalDerivative="false"`).
 #[no_mangle]
 pub extern "C" fn fmi2GetDirectionalDerivative(
@@ -1412,7 +1418,19 @@ mod tests {
         let p = model_variables(Model::Plant);
         assert_eq!(p[P_INPUTS].name, "T1_cmd");
         assert_eq!(p[P_SHIP].name, "ship_rx_in");
-        assert_eq!(p[P_MEAS - 1].name, "ship_z_ddot_in");
+        assert_eq!(p[P_HOIST - 1].name, "ship_z_ddot_in");
+        assert_eq!(p[P_HOIST].name, "hoist_l_in");
+        assert_eq!(p[P_MEAS - 1].name, "hoist_l_dot_in");
+        let int = |i: usize| p.iter().filter(|v| v.integer).nth(i).unwrap().name.as_str();
+        assert_eq!(
+            [
+                int(I_EXCITATION),
+                int(I_HOIST),
+                int(I_FLAGS),
+                int(I_SPEED_EVENTS)
+            ],
+            ["excitation", "hoist", "flags", "speed_events"]
+        );
         assert_eq!(p[P_MEAS].name, "theta");
         assert_eq!(p[P_SAMPLE_PERIOD].name, "sample_period");
         assert_eq!(

@@ -29,8 +29,8 @@ impl Model {
     #[must_use]
     pub fn guid(self) -> &'static str {
         match self {
-            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e11}",
-            Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e12}",
+            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e21}",
+            Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e22}",
         }
     }
 
@@ -44,8 +44,8 @@ impl Model {
         match self {
             Model::Plant => {
                 "Triple-tagline anti-swing system of a marine crane (ttas crate): payload swing \
-                 on the hoist rope with ship motion (built in, or from the ship inputs), three \
-                 tagline winches (first-order lag, rate limit) driven by commanded tensions held \
+                 on the hoist rope (of constant length, or from the hoist inputs) with ship \
+                 motion (built in, or from the ship inputs), three tagline winches (first-order lag, rate limit) driven by commanded tensions held \
                  over each communication step, and the slack-rope and singularity events."
             }
             Model::Controller => {
@@ -246,6 +246,30 @@ pub fn ship_input_vars() -> Vec<(String, &'static str, String)> {
     v
 }
 
+/// Number of hoist inputs of the plant (`hoist = 1`).
+pub const N_HOIST_INPUTS: usize = 2;
+
+/// The plant's hoist inputs: the hoist rope's length and rate at each step's start, held over
+/// the step as `l(t) = l_k + l̇_k (t − t_k)`: name, unit, start value, description.
+#[must_use]
+pub fn hoist_input_vars() -> [(&'static str, &'static str, f64, &'static str); N_HOIST_INPUTS] {
+    [
+        (
+            "hoist_l_in",
+            "m",
+            1.2,
+            "hoist = 1: hoist rope length at the step's start (1 mm to 1 km)",
+        ),
+        (
+            "hoist_l_dot_in",
+            "m/s",
+            0.0,
+            "hoist = 1: hoist rope length rate at the step's start, held over the step (|rate| \
+             <= 100 m/s)",
+        ),
+    ]
+}
+
 /// The ship motion of the inputs in the order of [`ship_input_vars`].
 #[must_use]
 pub fn ship_motion_from_slice(a: &[f64]) -> TtasShipMotion {
@@ -347,7 +371,7 @@ pub const PLANT_PARAMS: [(&str, Option<&str>, f64, &str); 9] = [
         "hoist_length",
         Some("m"),
         1.2,
-        "hoist rope length (constant)",
+        "hoist rope length (constant; with hoist = 1 the hoist inputs set it)",
     ),
     ("payload_mass", Some("kg"), 25.0, "payload mass"),
     (
@@ -380,7 +404,7 @@ pub const PLANT_PARAMS: [(&str, Option<&str>, f64, &str); 9] = [
 ];
 
 /// Plant integer parameters (`vr INT_BASE..`).
-pub const PLANT_INT_PARAMS: [(&str, f64, &str); 3] = [
+pub const PLANT_INT_PARAMS: [(&str, f64, &str); 4] = [
     (
         "excitation",
         1.0,
@@ -397,6 +421,13 @@ pub const PLANT_INT_PARAMS: [(&str, f64, &str); 3] = [
         "components",
         200.0,
         "excitation = 4: number of harmonic components (1..5000)",
+    ),
+    (
+        "hoist",
+        0.0,
+        "hoist rope: 0 the constant length hoist_length, 1 the hoist inputs hoist_l_in and \
+         hoist_l_dot_in (sampled at each step's start, held over the step as l(t) = l_k + \
+         l_dot_k (t - t_k))",
     ),
 ];
 
@@ -505,6 +536,17 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
             }
             for (n, u, d) in ship_input_vars() {
                 real(&mut v, n, Some(u), Causality::Input, false, 0.0, d);
+            }
+            for (n, u, start, d) in hoist_input_vars() {
+                real(
+                    &mut v,
+                    n.into(),
+                    Some(u),
+                    Causality::Input,
+                    false,
+                    start,
+                    d.into(),
+                );
             }
             for (n, u, d) in meas {
                 real(&mut v, n, Some(u), Causality::Output, false, 0.0, d);
@@ -653,11 +695,13 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
   generationTool="ttas-fmu build-fmus"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
-  <!-- Not supported: getting, setting and serialising the FMU state, directional and output
-       derivatives, input derivatives (interpolation), asynchronous communication steps,
-       cancelling a step. Every communication step must be a whole number of the parameter
-       sample_period (the FMU then takes that many samples with the inputs held); the
-       model's time starts at 0 at the experiment's start time. -->
+  <!-- The FMU state can be got, set and serialised (a header with the format version, this
+       GUID and a hash of the parameters, then CBOR; a serialised state is refused by an
+       instance with other parameters). Not supported: directional and output derivatives,
+       input derivatives (interpolation), asynchronous communication steps, cancelling a
+       step. Every communication step must be a whole number of the parameter sample_period
+       (the FMU then takes that many samples with the inputs held); the model's time starts
+       at 0 at the experiment's start time. -->
   <CoSimulation
     modelIdentifier="{id}"
     needsExecutionTool="false"
@@ -667,8 +711,8 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
     canRunAsynchronuously="false"
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false"
-    canSerializeFMUstate="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
   <UnitDefinitions>
 "#,

@@ -4,7 +4,9 @@
 //! calls outside the states the FMI 2.0 state table allows, the unsupported calls; the
 //! communication points of masters far from t = 0 or accumulating `t += h`; the ship inputs
 //! against the crate's own plant driven by the same samples; the Jacobi pair against
-//! `simulate` with a loop latency of one sample.
+//! `simulate` with a loop latency of one sample; the FMU states (got, set, serialised into a
+//! fresh instance, refused by one of other parameters); the hoist inputs against the crate's
+//! linear hoist profile.
 
 use std::ffi::{c_void, CString};
 use std::ptr::null;
@@ -138,8 +140,12 @@ fn plant_sequence_reset_and_refusals() {
     reinitialise(c, 30.0);
     assert_eq!(unsafe { fmi2DoStep(c, 0.5, 0.02, 1) }, FMI2_ERROR); // not the model time
     reinitialise(c, 30.0);
+    // The FMU state is supported: got and freed (the round trips: below).
     let mut s = std::ptr::null_mut();
-    assert_eq!(fmi2GetFMUstate(c, &mut s), FMI2_ERROR);
+    assert_eq!(unsafe { fmi2GetFMUstate(c, &mut s) }, FMI2_OK);
+    assert!(!s.is_null());
+    assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut s) }, FMI2_OK);
+    assert!(s.is_null());
     reinitialise(c, 30.0);
     assert_eq!(fmi2CancelStep(c), FMI2_ERROR);
     // Reset: the same run again.
@@ -513,4 +519,227 @@ fn the_jacobi_pair_equals_simulate_with_one_sample_of_loop_latency() {
             fmi2FreeInstance(c);
         }
     }
+}
+
+/// The plant and controller FMUs under a Jacobi master (as `the_jacobi_pair_…`), stepped from
+/// `from` to `to` (step indices of 0.02 s); `theta, psi, F_R, T1` after each step.
+fn jacobi(p: *mut c_void, c: *mut c_void, from: u32, to: u32) -> Vec<Vec<f64>> {
+    let meas: Vec<String> = ttas_fmu::vars::measurement_vars()
+        .into_iter()
+        .map(|v| v.0)
+        .collect();
+    let meas: Vec<&str> = meas.iter().map(String::as_str).collect();
+    let cmds = ["T1_cmd", "T2_cmd", "T3_cmd"];
+    (from..to)
+        .map(|k| {
+            let t = f64::from(k) * 0.02;
+            let m = get(p, Model::Plant, &meas);
+            let u = get(c, Model::Controller, &cmds);
+            for (n, x) in meas.iter().zip(m) {
+                set(c, Model::Controller, n, x);
+            }
+            for (n, x) in cmds.iter().zip(u) {
+                set(p, Model::Plant, n, x);
+            }
+            assert_eq!(unsafe { fmi2DoStep(p, t, 0.02, 1) }, FMI2_OK, "step {k}");
+            assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_OK, "step {k}");
+            get(p, Model::Plant, &["theta", "psi", "F_R", "T1"])
+        })
+        .collect()
+}
+
+/// A plant and a controller of law `law`, initialised and linked (the plant's `mass`).
+fn pair(law: i32, mass: f64) -> (*mut c_void, *mut c_void) {
+    let p = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+    let c = instantiate(Model::Controller.guid(), FMI2_COSIMULATION);
+    assert_eq!(set_int(c, Model::Controller, "law", law), FMI2_OK);
+    assert_eq!(set(p, Model::Plant, "payload_mass", mass), FMI2_OK);
+    initialise(p);
+    initialise(c);
+    (p, c)
+}
+
+/// The serialised bytes of the FMU state `s` of `c`.
+fn serialise(c: *mut c_void, s: *mut c_void) -> Vec<u8> {
+    let mut size = 0;
+    assert_eq!(
+        unsafe { fmi2SerializedFMUstateSize(c, s, &mut size) },
+        FMI2_OK
+    );
+    let mut bytes = vec![0u8; size];
+    assert_eq!(
+        unsafe { fmi2SerializeFMUstate(c, s, bytes.as_mut_ptr().cast(), size) },
+        FMI2_OK
+    );
+    bytes
+}
+
+/// Run to t = 17.3 s, get both FMUs' states, run to 60 s, set them, run again: the same
+/// outputs bit for bit (`==` on the values: no NaN in them); the same through serialised states
+/// deserialised into fresh instances; a serialised state refused by an instance of other
+/// parameters and by the other FMU; for the tracking law (with memory) and air damping.
+#[test]
+fn fmu_states_replay_the_run_in_the_same_and_fresh_instances() {
+    for law in [4, 3] {
+        let (p, c) = pair(law, 25.0);
+        jacobi(p, c, 0, 865);
+        let (mut sp, mut sc) = (std::ptr::null_mut(), std::ptr::null_mut());
+        unsafe {
+            assert_eq!(fmi2GetFMUstate(p, &mut sp), FMI2_OK);
+            assert_eq!(fmi2GetFMUstate(c, &mut sc), FMI2_OK);
+        }
+        let later = jacobi(p, c, 865, 3000);
+        unsafe {
+            assert_eq!(fmi2SetFMUstate(p, sp), FMI2_OK);
+            assert_eq!(fmi2SetFMUstate(c, sc), FMI2_OK);
+        }
+        assert_eq!(jacobi(p, c, 865, 3000), later, "law {law}: set state");
+        // Serialised, into fresh instances of the same parameters (just instantiated: the
+        // state brings the rest).
+        let (bp, bc) = (serialise(p, sp), serialise(c, sc));
+        let fp = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+        let fc = instantiate(Model::Controller.guid(), FMI2_COSIMULATION);
+        assert_eq!(set_int(fc, Model::Controller, "law", law), FMI2_OK);
+        let (mut dp, mut dc) = (std::ptr::null_mut(), std::ptr::null_mut());
+        unsafe {
+            assert_eq!(
+                fmi2DeSerializeFMUstate(fp, bp.as_ptr().cast(), bp.len(), &mut dp),
+                FMI2_OK
+            );
+            assert_eq!(
+                fmi2DeSerializeFMUstate(fc, bc.as_ptr().cast(), bc.len(), &mut dc),
+                FMI2_OK
+            );
+            assert_eq!(fmi2SetFMUstate(fp, dp), FMI2_OK);
+            assert_eq!(fmi2SetFMUstate(fc, dc), FMI2_OK);
+        }
+        assert_eq!(jacobi(fp, fc, 865, 3000), later, "law {law}: deserialised");
+        // Refused: another payload mass, the other FMU's bytes, damaged bytes.
+        let other = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+        let mut x = std::ptr::null_mut();
+        // After fmi2Reset (out of the error state of the last refusal) with `mass`.
+        let refused = |inst: *mut c_void, mass: f64, bytes: &[u8], x: &mut *mut c_void| unsafe {
+            assert_eq!(fmi2Reset(inst), FMI2_OK);
+            assert_eq!(set(inst, Model::Plant, "payload_mass", mass), FMI2_OK);
+            fmi2DeSerializeFMUstate(inst, bytes.as_ptr().cast(), bytes.len(), x)
+        };
+        assert_eq!(refused(other, 30.0, &bp, &mut x), FMI2_ERROR);
+        assert_eq!(refused(other, 25.0, &bc, &mut x), FMI2_ERROR); // the controller's
+        let mut damaged = bp.clone();
+        let last = damaged.len() - 1;
+        damaged[last] ^= 0x40;
+        assert_eq!(refused(other, 25.0, &damaged, &mut x), FMI2_ERROR);
+        assert!(x.is_null());
+        // The same bytes into the same parameters: accepted.
+        assert_eq!(refused(other, 25.0, &bp, &mut x), FMI2_OK);
+        assert_eq!(unsafe { fmi2FreeFMUstate(other, &mut x) }, FMI2_OK);
+        // A plant state into the controller: refused.
+        assert_eq!(unsafe { fmi2SetFMUstate(c, sp) }, FMI2_ERROR);
+        unsafe {
+            for (inst, mut s) in [(p, sp), (fp, dp), (fc, dc)] {
+                assert_eq!(fmi2FreeFMUstate(inst, &mut s), FMI2_OK);
+            }
+            assert_eq!(fmi2Reset(c), FMI2_OK);
+            assert_eq!(fmi2FreeFMUstate(c, &mut sc), FMI2_OK);
+            for inst in [p, c, fp, fc, other] {
+                fmi2FreeInstance(inst);
+            }
+        }
+    }
+}
+
+/// A state got before `fmi2Reset` and new parameters: set, it brings its own parameters back
+/// (the plant built again) and the run continues as it would have.
+#[test]
+fn a_state_set_after_a_reset_brings_its_parameters() {
+    let p = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+    for i in 1..=3 {
+        set(p, Model::Plant, &format!("T{i}_cmd"), 30.0);
+    }
+    initialise(p);
+    let step = |p: *mut c_void, k: u32| {
+        assert_eq!(
+            unsafe { fmi2DoStep(p, f64::from(k) * 0.02, 0.02, 1) },
+            FMI2_OK
+        );
+        get(p, Model::Plant, &["theta", "psi", "F_R", "payload_mass"])
+    };
+    for k in 0..100 {
+        step(p, k);
+    }
+    let mut s = std::ptr::null_mut();
+    assert_eq!(unsafe { fmi2GetFMUstate(p, &mut s) }, FMI2_OK);
+    let later: Vec<_> = (100..200).map(|k| step(p, k)).collect();
+    reinitialise(p, 10.0);
+    assert_eq!(set(p, Model::Plant, "payload_mass", 40.0), FMI2_ERROR); // fixed now
+    assert_eq!(unsafe { fmi2Reset(p) }, FMI2_OK);
+    assert_eq!(set(p, Model::Plant, "payload_mass", 40.0), FMI2_OK);
+    initialise(p);
+    assert_eq!(unsafe { fmi2SetFMUstate(p, s) }, FMI2_OK);
+    let again: Vec<_> = (100..200).map(|k| step(p, k)).collect();
+    assert_eq!(again, later);
+    assert_eq!(later[0][3], 25.0);
+    unsafe {
+        assert_eq!(fmi2FreeFMUstate(p, &mut s), FMI2_OK);
+        fmi2FreeInstance(p);
+    }
+}
+
+/// `hoist = 1`: the hoist inputs set at each communication point to the samples of
+/// `HoistProfile::linear(1.2, −0.05)` give the crate's plant of that profile to the rounding of
+/// `l0 = l_k − l̇_k t_k` (1.2 to an ulp at 22 of the first 500 points): the hoist length within
+/// an ulp, the swing within 1e-12 rad (measured: 2.2e-16 m and 5.6e-17 rad; the bound is far
+/// below a modelling difference, ~1e-4 rad for a one-step change of command, and far above
+/// rounding).
+#[test]
+fn the_hoist_inputs_follow_the_crates_linear_profile() {
+    use ttas::swing::HoistProfile;
+    let profile = HoistProfile::linear(1.2, -0.05).unwrap();
+    let model = ttas::swing::SwingModel::new(
+        ttas::crane::Crane::paper(),
+        ttas::payload::Payload::new(25.0, 9.8).unwrap(),
+        profile,
+        ttas::ship::SineExcitation::paper_condition(1).unwrap(),
+    );
+    let mut reference = crate_plant(ttas::ship::SineExcitation::paper_condition(1).unwrap());
+    reference
+        .update_model(|pm| pm.set_hoist(*model.hoist()))
+        .unwrap();
+    reference.reset(None).unwrap();
+    let c = instantiate(Model::Plant.guid(), FMI2_COSIMULATION);
+    assert_eq!(set_int(c, Model::Plant, "hoist", 1), FMI2_OK);
+    for i in 1..=3 {
+        set(c, Model::Plant, &format!("T{i}_cmd"), 30.0);
+    }
+    set(c, Model::Plant, "hoist_l_in", 1.2);
+    set(c, Model::Plant, "hoist_l_dot_in", -0.05);
+    initialise(c);
+    assert_eq!(
+        get(c, Model::Plant, &["hoist_l", "hoist_l_dot"]),
+        vec![1.2, -0.05]
+    );
+    let (mut worst_theta, mut worst_l) = (0.0_f64, 0.0_f64);
+    for k in 0..500 {
+        let t = f64::from(k) * 0.02;
+        let [l, rate, _] = profile.at(reference.time());
+        set(c, Model::Plant, "hoist_l_in", l);
+        set(c, Model::Plant, "hoist_l_dot_in", rate);
+        assert_eq!(unsafe { fmi2DoStep(c, t, 0.02, 1) }, FMI2_OK);
+        reference.step([30.0; 3]).unwrap();
+        let got = get(c, Model::Plant, &["theta", "hoist_l"]);
+        let s = reference.sample();
+        worst_theta = worst_theta.max((got[0] - s.swing[0]).abs());
+        worst_l = worst_l.max((got[1] - s.hoist_length).abs());
+    }
+    eprintln!(
+        "hoist inputs vs the crate's linear profile over 10 s: max |dl| = {worst_l:.1e} m, \
+         max |dtheta| = {worst_theta:.1e} rad"
+    );
+    assert!(worst_l <= 1e-15, "{worst_l:e}");
+    assert!(worst_theta <= 1e-12, "{worst_theta:e}");
+    assert!((reference.sample().hoist_length - 0.7).abs() < 1e-12);
+    // An input out of range: the step refused with fmi2Error.
+    set(c, Model::Plant, "hoist_l_in", 0.0);
+    assert_eq!(unsafe { fmi2DoStep(c, 10.0, 0.02, 1) }, FMI2_ERROR);
+    unsafe { fmi2FreeInstance(c) };
 }
