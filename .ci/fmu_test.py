@@ -11,7 +11,12 @@
    loop latency of one sample (ffi/tests/fmu_jacobi.toml): within 1e-9 rad (theta, psi) and
    1e-6 N (F_R). The same pair connected by the OSP-IS variable groups of the
    <model>_OspModelDescription.xml files (VariableGroupConnection) gives the same run.
-4. Masters' time points: simulate_fmu from t = 1e6 s (steps of 0.02 +- 1.2e-10 s), a master
+4. FMU states (FMPy's FMU2Slave): the pair under the Jacobi master, for the tracking law (with
+   memory) and air damping, run to t = 17.3 s, both states got, run to 60 s, set, run again:
+   theta, psi, F_R, T1 equal bit for bit (compared with ==); the same from the states
+   serialised and deserialised into fresh instances; a serialised state refused (fmi2Error) by
+   a plant instance with another payload mass, and by the other FMU.
+5. Masters' time points: simulate_fmu from t = 1e6 s (steps of 0.02 +- 1.2e-10 s), a master
    accumulating t += 0.02 over 10 000 steps, and simulate_fmu with FMPy's defaults (its
    output interval 0.08 s, four samples per step), for both FMUs; the controller's warning
    for a NaN input reaches FMPy's logger.
@@ -84,6 +89,86 @@ def fmpy_pair(plant_fmu, controller_fmu, steps, h):
         s.terminate()
         s.freeInstance()
     return out
+
+
+def states_pair(plant_fmu, controller_fmu, check):
+    """The FMU-state checks (item 4 of the module docs)."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    dirs = {f: extract(f) for f in (plant_fmu, controller_fmu)}
+    mds = {f: read_model_description(f) for f in (plant_fmu, controller_fmu)}
+    vrs = {f: {v.name: v.valueReference for v in mds[f].modelVariables} for f in mds}
+    meas = [v.name for v in mds[controller_fmu].modelVariables if v.causality == "input"]
+    cmds = ["T1_cmd", "T2_cmd", "T3_cmd"]
+
+    def slave(fmu, name, ints=None, reals=None, init=True):
+        s = FMU2Slave(guid=mds[fmu].guid, unzipDirectory=dirs[fmu],
+                      modelIdentifier=mds[fmu].coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        for n, x in (ints or {}).items():
+            s.setInteger([vrs[fmu][n]], [x])
+        for n, x in (reals or {}).items():
+            s.setReal([vrs[fmu][n]], [x])
+        if init:
+            s.setupExperiment(startTime=0.0)
+            s.enterInitializationMode()
+            s.exitInitializationMode()
+        return s
+
+    def run(p, c, k0, k1):
+        pv, cv = vrs[plant_fmu], vrs[controller_fmu]
+        out = []
+        for k in range(k0, k1):
+            m = p.getReal([pv[n] for n in meas])
+            u = c.getReal([cv[n] for n in cmds])
+            c.setReal([cv[n] for n in meas], m)
+            p.setReal([pv[n] for n in cmds], u)
+            p.doStep(currentCommunicationPoint=k * 0.02, communicationStepSize=0.02)
+            c.doStep(currentCommunicationPoint=k * 0.02, communicationStepSize=0.02)
+            out.append(tuple(p.getReal([pv[n] for n in ("theta", "psi", "F_R", "T1")])))
+        return out
+
+    def refused(f):
+        try:
+            f()
+        except Exception:  # noqa: BLE001 (FMPy raises on fmi2Error)
+            return True
+        return False
+
+    for law, name in ((4, "tracking"), (3, "air damping")):
+        p = slave(plant_fmu, "plant")
+        c = slave(controller_fmu, "controller", ints={"law": law})
+        run(p, c, 0, 865)
+        sp, sc = p.getFMUstate(), c.getFMUstate()
+        later = run(p, c, 865, 3000)
+        p.setFMUstate(sp)
+        c.setFMUstate(sc)
+        again = run(p, c, 865, 3000)
+        swing = max(abs(x[0]) for x in later)
+        check(f"FMU state ({name}): 17.3 s to 60 s again after fmi2SetFMUstate, bit for bit",
+              again == later and len(later) == 2135 and swing > 1e-6, f"max |theta| = {swing:.3e} rad")
+        bp, bc = p.serializeFMUstate(sp), c.serializeFMUstate(sc)
+        fp = slave(plant_fmu, "fresh_plant", init=False)
+        fc = slave(controller_fmu, "fresh_controller", ints={"law": law}, init=False)
+        dp, dc = fp.deSerializeFMUstate(bp), fc.deSerializeFMUstate(bc)
+        fp.setFMUstate(dp)
+        fc.setFMUstate(dc)
+        fresh = run(fp, fc, 865, 3000)
+        check(f"FMU state ({name}): serialised ({len(bp)} and {len(bc)} bytes) into fresh instances, "
+              "17.3 s to 60 s bit for bit", fresh == later)
+        other = slave(plant_fmu, "other", reals={"payload_mass": 30.0}, init=False)
+        check(f"FMU state ({name}): refused by a plant of another payload mass",
+              refused(lambda: other.deSerializeFMUstate(bp)))
+        other.reset()
+        check(f"FMU state ({name}): the controller's state refused by the plant",
+              refused(lambda: other.deSerializeFMUstate(bc)))
+        for s, st in ((p, sp), (c, sc), (fp, dp), (fc, dc)):
+            s.freeFMUstate(st)
+        for s in (p, c, fp, fc):
+            s.terminate()
+        for s in (p, c, fp, fc, other):
+            s.freeInstance()
 
 
 def accumulate(fmu, steps, h):
@@ -237,6 +322,9 @@ def main():
             same = False
             break
     check("libcosimpy with OSP-IS variable-group connections: the same run", same)
+
+    # FMU states: get/set, then serialised into fresh instances.
+    states_pair(plant, controller, check)
 
     # Masters' time points (both FMUs).
     for f in (plant, controller):

@@ -415,12 +415,14 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     })
 }
 
-/// `fmi2DeSerializeFMUstate`: a new FMU state `*s` from `size` serialised bytes; `fmi2Error`
+/// `fmi2DeSerializeFMUstate`: the FMU state `*s` from `size` serialised bytes (a new one when
+/// `*s` is NULL, else the one `*s` points to, overwritten); `fmi2Error`
 /// with a message for bytes of another FMU or format version, damaged bytes, or a state saved
 /// by an instance with other parameters than this instance's.
 ///
 /// # Safety
-/// FMI 2.0 contract: `bytes` `size` readable bytes, `s` valid.
+/// FMI 2.0 contract: `bytes` `size` readable bytes, `s` valid, `*s` NULL or an FMU state of
+/// this FMU not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: *mut c_void,
@@ -445,10 +447,17 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         // SAFETY: `size` readable bytes (FMI contract).
         let data = unsafe { std::slice::from_raw_parts(bytes.cast::<u8>(), size) };
         match i.deserialise(data) {
-            Ok(state) => {
-                *slot = Box::into_raw(Box::new(state)).cast::<c_void>();
-                FMI2_OK
-            }
+            // SAFETY: `*slot` NULL or one of this FMU's states, reused (as FMPy may pass).
+            Ok(state) => match unsafe { slot.cast::<FmuState>().as_mut() } {
+                Some(old) => {
+                    *old = state;
+                    FMI2_OK
+                }
+                None => {
+                    *slot = Box::into_raw(Box::new(state)).cast::<c_void>();
+                    FMI2_OK
+                }
+            },
             Err(e) => i.fail(&format!("fmi2DeSerializeFMUstate: {e}")),
         }
     })
