@@ -946,7 +946,7 @@ impl TtasPlant {
         }
         self.plant
             .restore_state(&state.state)
-            .map_err(|e| FfiError::invalid(format!("plant state: {e}")))
+            .map_err(|e| FfiError::invalid(e.to_string()))
     }
 
     /// The hash of the parameters the plant was built from ([`plant_params_hash`]).

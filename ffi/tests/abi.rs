@@ -772,3 +772,56 @@ fn the_hoist_input_follows_a_linear_profile() {
     }
     unsafe { ttas_plant_free(plant) };
 }
+
+/// Damaged states never panic: 3000 copies of a serialised state with a few body bytes changed
+/// (the checksum written again, so the body reaches the decoder) are refused or, when they
+/// decode and fit the plant, restored and stepped; every call returns a status.
+#[test]
+fn damaged_state_bytes_are_refused_or_stepped_never_a_panic() {
+    let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let p = params();
+    let mut plant = build_plant(&p).unwrap();
+    for _ in 0..20 {
+        plant.step(0.02, [25.0; 3]).unwrap();
+    }
+    let good = plant.save_state().to_bytes().unwrap();
+    let body_at = 38 + "TtasPlant".len();
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let (mut decoded, mut restored) = (0, 0);
+    for _ in 0..3000 {
+        let mut bytes = good.clone();
+        for _ in 0..1 + next() % 3 {
+            let i = body_at + (next() as usize) % (bytes.len() - body_at);
+            bytes[i] = next() as u8;
+        }
+        let sum = Fnv::default().bytes(&bytes[body_at..]).finish();
+        bytes[body_at - 8..body_at].copy_from_slice(&sum.to_le_bytes());
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let Ok(state) = TtasPlantState::from_bytes(&bytes) else {
+                return (false, false);
+            };
+            let mut target = plant.clone();
+            if target.restore_state(&state).is_err() {
+                return (true, false);
+            }
+            for _ in 0..5 {
+                if target.step(0.02, [25.0; 3]).is_err() {
+                    break;
+                }
+                let _ = target.output();
+            }
+            (true, true)
+        }));
+        let (d, r) = outcome.expect("a damaged state made the plant panic");
+        decoded += usize::from(d);
+        restored += usize::from(r);
+    }
+    eprintln!("damaged states: {decoded} of 3000 decoded, {restored} restored and stepped");
+    assert!(restored > 0);
+}

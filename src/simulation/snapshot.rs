@@ -328,9 +328,9 @@ impl<T: Scalar, S: Restorable<T>, M: Restorable<T>, const Q: usize, const N: usi
 mod serde_impl {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    use super::{PlantState, Restorable};
     use crate::scalar::Scalar;
     use crate::simulation::plant::LoopState;
+    use crate::simulation::snapshot::{PlantState, Restorable};
 
     #[derive(Serialize, Deserialize)]
     #[serde(rename = "PlantState", deny_unknown_fields)]
@@ -483,7 +483,7 @@ where
 
 /// The fingerprint of a plant's configuration and crane.
 pub(super) fn fingerprint<T: Scalar>(
-    config: &super::SimConfig<T>,
+    config: &super::config::SimConfig<T>,
     crane: &crate::crane::Crane<T>,
     q: usize,
     n: usize,
