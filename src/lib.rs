@@ -21,6 +21,8 @@
 //! - [`control`]: tagline tension laws and what they are given; [`sensors`] and
 //!   [`estimation`]: what a real crane measures and what is estimated from it;
 //!   [`simulation`]: the closed loop; [`metrics`]: the paper's swing measures;
+//! - `spec` (feature `serde`): the whole plant and its run as one description, the scenario
+//!   file's (`PlantSpec`), validated once by the constructors above;
 //! - [`validate`] (the bottom: field checks, [`ParamError`]) and [`error`] (the top: [`Error`]).
 //!
 //! Where each concept lives and how the modules layer: `docs/architecture.md`.
@@ -105,6 +107,9 @@ pub mod sensors;
 mod serde_impls;
 pub mod ship;
 pub mod simulation;
+#[cfg(feature = "serde")]
+#[cfg_attr(docsrs, doc(cfg(feature = "serde")))]
+pub mod spec;
 pub mod statics;
 pub mod swing;
 pub mod tagline;

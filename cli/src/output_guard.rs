@@ -1,11 +1,13 @@
 //! No output overwrites an input: the one check every write of the `ttas` binary goes through.
 //!
-//! Every file a run reads is noted here when it is read ([`note_input`]; the readers do it:
-//! [`crate::simulate::input_error::read_text`] for the scenario, its RAO table and motion record
-//! and the operability shards). Every output path is checked against all of them
-//! ([`check`]) before anything is written, and again where each file is created (the CSV
-//! writer, the figures, the JSON and shard writers), so no subcommand can write over a file it
-//! read. A refusal is bad input: exit 2, nothing written, a message naming both paths.
+//! Every file a run reads is noted here ([`note_input`]): the binary's reader
+//! [`crate::simulate::input_error::read_text`] notes what it reads (the scenario, the
+//! operability shards), and `simulate` notes the files its scenario names (the RAO table, the
+//! motion record: the library reads those, `simulate::inputs` lists them). Every output path is
+//! checked against all of them ([`check`]) before anything is written, and again where each
+//! file is created (the CSV writer, the figures, the JSON and shard writers), so no subcommand
+//! can write over a file it read. A refusal is bad input: exit 2, nothing written, a message
+//! naming both paths.
 //!
 //! The output is resolved the way the write will resolve it:
 //! * relative to the working directory; `.` dropped;

@@ -6,8 +6,6 @@
 use std::fmt;
 use std::path::Path;
 
-use ttas::ParamError;
-
 /// One bad-input failure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
@@ -58,75 +56,6 @@ impl<'a> Source<'a> {
         }
     }
 
-    /// A library [`ParamError`] raised while building `section`: the library field name is
-    /// mapped to the TOML key through `keys` (`(library field, toml key)`); a `_deg` key shows
-    /// the value and range in degrees.
-    pub fn param(&self, section: &str, keys: &[(&str, &str)], e: ParamError) -> InputError {
-        let field = match e {
-            ParamError::NotFinite { field, .. }
-            | ParamError::NotPositive { field, .. }
-            | ParamError::Negative { field, .. }
-            | ParamError::OutOfRange { field, .. }
-            | ParamError::NotAbove { field, .. }
-            | ParamError::Inconsistent { field, .. } => field,
-            _ => "?",
-        };
-        let name = keys
-            .iter()
-            .find(|(f, _)| *f == field)
-            .map_or(field, |(_, k)| *k);
-        let deg = name.ends_with("_deg");
-        let v = |x: f64| {
-            if deg {
-                // Round away the radian round trip (119.99999999999999 → 120).
-                fmt_num((x.to_degrees() * 1e9).round() / 1e9)
-            } else {
-                fmt_num(x)
-            }
-        };
-        let message = match e {
-            ParamError::NotFinite { value, .. } => {
-                format!("expected a finite number, got {}", v(value))
-            }
-            ParamError::NotPositive { value, .. } => {
-                format!("expected a number > 0, got {}", v(value))
-            }
-            ParamError::Negative { value, .. } => {
-                format!("expected a number >= 0, got {}", v(value))
-            }
-            ParamError::NotAbove { value, min, .. } => {
-                format!("expected a number > {}, got {}", v(min), v(value))
-            }
-            ParamError::OutOfRange {
-                value, min, max, ..
-            } => format!(
-                "expected a number in [{}, {}], got {}",
-                v(min),
-                v(max),
-                v(value)
-            ),
-            ParamError::Inconsistent {
-                value,
-                other,
-                other_value,
-                ..
-            } => {
-                let other_key = keys
-                    .iter()
-                    .find(|(f, _)| *f == other)
-                    .map_or(other, |(_, k)| *k);
-                format!(
-                    "{} is inconsistent with `{section}.{other_key}` = {} (expected {name} <= \
-                     {other_key})",
-                    v(value),
-                    fmt_num(other_value)
-                )
-            }
-            other => other.to_string(),
-        };
-        self.at(&format!("{section}.{name}"), message)
-    }
-
     /// A TOML parse/deserialise error: line and column from its span, the key read from the
     /// text at the span (with its table as prefix).
     pub fn toml(&self, e: &toml::de::Error) -> InputError {
@@ -141,7 +70,7 @@ impl<'a> Source<'a> {
                 .text
                 .lines()
                 .any(|l| header(strip_comment(l).trim()) == Some(field));
-            if super::scenario::REQUIRED_TABLES.contains(&field) && !has_header {
+            if ttas::spec::PlantSpec::REQUIRED_TABLES.contains(&field) && !has_header {
                 return InputError {
                     file: self.file.to_string(),
                     line: None,
@@ -240,58 +169,14 @@ pub fn file_error(
 }
 
 /// Reads a text file (scenario, RAO table, ship-motion record, operability shard) as the
-/// parsers want it: a UTF-8 byte-order mark dropped and CR-only or CRLF line ends turned into
-/// LF (line numbers are kept). The error is the OS's message. The file is noted as an input of
-/// the run: no output may overwrite it (`output_guard`).
+/// parsers want it: the library's reader ([`ttas::spec::read_text`]: a regular file of at most
+/// 1 GiB, a UTF-8 byte-order mark dropped, CR-only or CRLF line ends turned into LF). The error
+/// is the OS's message. The file is noted as an input of the run: no output may overwrite it
+/// (`output_guard`).
 pub fn read_text(path: &Path) -> std::io::Result<String> {
-    use std::io::{Error, ErrorKind, Read};
-    // Only a regular file (after symlinks), at most MAX_INPUT_BYTES: a device such as
-    // /dev/zero, a FIFO or a huge file would otherwise read without end or exhaust memory.
-    let file = std::fs::File::open(path)?;
-    // From here on no output of this run may name the file (`output_guard`).
+    let text = ttas::spec::read_text(path)?;
     crate::output_guard::note_input(path, crate::output_guard::GENERIC_ROLE);
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or directory)",
-        ));
-    }
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            format!(
-                "{} bytes, more than the {MAX_INPUT_BYTES} bytes an input file may have",
-                meta.len()
-            ),
-        ));
-    }
-    let mut text = String::new();
-    // `take`: a file that grows while it is read stops at the limit too.
-    file.take(MAX_INPUT_BYTES + 1).read_to_string(&mut text)?;
-    if text.len() as u64 > MAX_INPUT_BYTES {
-        return Err(Error::new(
-            ErrorKind::InvalidInput,
-            format!("grew past the {MAX_INPUT_BYTES} bytes an input file may have"),
-        ));
-    }
-    Ok(normalise(text))
-}
-
-/// The largest scenario, RAO table or motion record `read_text` reads (1 GiB).
-pub const MAX_INPUT_BYTES: u64 = 1 << 30;
-
-/// See [`read_text`].
-pub fn normalise(text: String) -> String {
-    let text = match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_string(),
-        None => text,
-    };
-    if text.contains('\r') {
-        text.replace("\r\n", "\n").replace('\r', "\n")
-    } else {
-        text
-    }
+    Ok(text)
 }
 
 /// A number in a message of the `ttas` binary: the library's notation
