@@ -4,7 +4,7 @@
 
 use core::fmt;
 
-use crate::validate::ParamError;
+use crate::validate::{ParamError, Readable};
 use crate::waves::WaveError;
 
 #[cfg(feature = "std")]
@@ -167,13 +167,16 @@ pub enum Problem {
         other: &'static str,
     },
     /// `simulation.duration` outside `(0, 86400]` s.
-    #[error("expected a number in (0, 86400] s, got {value}")]
+    #[error("expected a number in (0, 86400] s, got {}", Readable(*.value))]
     Duration {
         /// The value given.
         value: f64,
     },
     /// The duration is not a whole number of controller periods.
-    #[error("expected a whole number of controller periods ({period} s), got {duration} s")]
+    #[error(
+        "expected a whole number of controller periods ({} s), got {} s",
+        Readable(*.period), Readable(*.duration)
+    )]
     NotWholePeriods {
         /// The duration \[s\].
         duration: f64,
@@ -181,19 +184,22 @@ pub enum Problem {
         period: f64,
     },
     /// Not a finite number.
-    #[error("expected a finite number, got {value}")]
+    #[error("expected a finite number, got {}", Readable(*.value))]
     NotFinite {
         /// The value given.
         value: f64,
     },
     /// Not a number > 0.
-    #[error("expected a number > 0, got {value}")]
+    #[error("expected a number > 0, got {}", Readable(*.value))]
     NotPositive {
         /// The value given.
         value: f64,
     },
     /// Outside `[min, max]`.
-    #[error("expected a number in [{min}, {max}], got {value}")]
+    #[error(
+        "expected a number in [{}, {}], got {}",
+        Readable(*.min), Readable(*.max), Readable(*.value)
+    )]
     OutOfRange {
         /// The value given.
         value: f64,
@@ -215,8 +221,9 @@ pub enum Problem {
     Conflict(&'static str),
     /// A linear hoist profile shorter than 0.05 m before the run ends.
     #[error(
-        "the rope length reaches {end} m at the end of the run; expected it to stay above \
-         0.05 m"
+        "the rope length reaches {} m at the end of the run; expected it to stay above \
+         0.05 m",
+        Readable(*.end)
     )]
     HoistTooShort {
         /// The length at the end of the run \[m\].
@@ -233,7 +240,10 @@ pub enum Problem {
         this: &'static str,
     },
     /// An RK4 step that does not divide the controller period.
-    #[error("expected the controller period {period} s divided by a whole number, got {step} s")]
+    #[error(
+        "expected the controller period {} s divided by a whole number, got {} s",
+        Readable(*.period), Readable(*.step)
+    )]
     StepNotDividing {
         /// The controller period \[s\].
         period: f64,
@@ -250,7 +260,8 @@ pub enum Problem {
     },
     /// An output rate that is not the controller rate divided by a whole number.
     #[error(
-        "expected the controller rate {controller_rate} Hz divided by a whole number, got {rate}"
+        "expected the controller rate {} Hz divided by a whole number, got {}",
+        Readable(*.controller_rate), Readable(*.rate)
     )]
     OutputRate {
         /// The controller rate \[Hz\].
@@ -278,8 +289,9 @@ pub enum Problem {
     },
     /// A sea component outside the RAO table's band.
     #[error(
-        "expected a band within the RAO table's [{min}, {max}] rad/s, got a component at \
-         {value} rad/s"
+        "expected a band within the RAO table's [{}, {}] rad/s, got a component at \
+         {} rad/s",
+        Readable(*.min), Readable(*.max), Readable(*.value)
     )]
     OutsideRaoBand {
         /// The component's frequency \[rad/s\].
@@ -340,7 +352,10 @@ pub enum Problem {
     /// A motion record that does not cover the run.
     #[cfg(feature = "std")]
     #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
-    #[error("expected a record covering the run [0, {duration}] s, got [{start}, {end}] s")]
+    #[error(
+        "expected a record covering the run [0, {}] s, got [{}, {}] s",
+        Readable(*.duration), Readable(*.start), Readable(*.end)
+    )]
     RecordTooShort {
         /// The file.
         path: PathBuf,
@@ -374,12 +389,12 @@ impl fmt::Display for ParamMessage<'_> {
         let name = self.key.key.unwrap_or("?");
         let deg = name.ends_with("_deg");
         let v = |x: f64| {
-            if deg {
+            Readable(if deg {
                 // Round away the radian round trip (119.99999999999999 → 120).
                 num_traits::Float::round(x.to_degrees() * 1e9) / 1e9
             } else {
                 x
-            }
+            })
         };
         match *self.error {
             ParamError::NotFinite { value, .. } => {
@@ -407,10 +422,11 @@ impl fmt::Display for ParamMessage<'_> {
                 value, other_value, ..
             } => write!(
                 f,
-                "{} is inconsistent with `{}.{}` = {other_value} (expected {name} <= {})",
+                "{} is inconsistent with `{}.{}` = {} (expected {name} <= {})",
                 v(value),
                 self.key.table,
                 self.other,
+                Readable(other_value),
                 self.other
             ),
         }
