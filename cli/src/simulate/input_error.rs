@@ -168,17 +168,22 @@ pub fn file_error(
     }
 }
 
-/// Reads a text file (scenario, RAO table, ship-motion record) as the parsers want it: the
-/// library's reader ([`ttas::spec::read_text`]: a regular file of at most 1 GiB, a UTF-8
-/// byte-order mark dropped, CR-only or CRLF line ends turned into LF). The error is the OS's
-/// message.
+/// Reads a text file (scenario, RAO table, ship-motion record, operability shard) as the
+/// parsers want it: the library's reader ([`ttas::spec::read_text`]: a regular file of at most
+/// 1 GiB, a UTF-8 byte-order mark dropped, CR-only or CRLF line ends turned into LF). The error
+/// is the OS's message. The file is noted as an input of the run first: no output may overwrite
+/// it (`output_guard`).
 pub fn read_text(path: &Path) -> std::io::Result<String> {
+    crate::output_guard::note_input(path, crate::output_guard::GENERIC_ROLE);
     ttas::spec::read_text(path)
 }
 
-/// Shortest round-trip text of a number.
+/// A number in a message of the `ttas` binary: the library's notation
+/// ([`ttas::validate::Readable`]: the shortest round-trip decimal for magnitudes in
+/// `[1e-4, 1e6)`, scientific notation beyond, so no message carries a 300-digit number). The
+/// one formatting helper of the binary's messages.
 pub fn fmt_num(x: f64) -> String {
-    format!("{x}")
+    ttas::validate::Readable(x).to_string()
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
