@@ -171,12 +171,11 @@ pub fn file_error(
 /// Reads a text file (scenario, RAO table, ship-motion record, operability shard) as the
 /// parsers want it: the library's reader ([`ttas::spec::read_text`]: a regular file of at most
 /// 1 GiB, a UTF-8 byte-order mark dropped, CR-only or CRLF line ends turned into LF). The error
-/// is the OS's message. The file is noted as an input of the run: no output may overwrite it
-/// (`output_guard`).
+/// is the OS's message. The file is noted as an input of the run first: no output may overwrite
+/// it (`output_guard`).
 pub fn read_text(path: &Path) -> std::io::Result<String> {
-    let text = ttas::spec::read_text(path)?;
     crate::output_guard::note_input(path, crate::output_guard::GENERIC_ROLE);
-    Ok(text)
+    ttas::spec::read_text(path)
 }
 
 /// A number in a message of the `ttas` binary: the library's notation
