@@ -25,7 +25,7 @@ use crate::frames::PointMotion;
 use crate::scalar::Scalar;
 use crate::ship::ShipMotion;
 
-/// The jib head and the exits seen from it at one instant (see the [module docs](self)).
+/// The jib head and the exits seen from it at one instant (see [`crate::crane`] and `CraneRig::view`).
 ///
 /// # Example
 /// ```

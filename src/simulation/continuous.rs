@@ -1,8 +1,8 @@
 //! A memoryless tension law inside the swing model's right-hand side, as a system of its own
 //! ([`ContinuousLaw`], state `[θ, ψ, θ̇, ψ̇]`, the tensions the law's output at every instant):
 //! the raw system of the closed loop's continuous mode with ideal actuators
-//! ([`LawEvaluation::Continuous`](super::LawEvaluation::Continuous) ×
-//! [`Actuators::Ideal`](super::Actuators::Ideal) in [`Plant`](super::Plant)), usable with any
+//! ([`LawEvaluation::Continuous`](crate::simulation::LawEvaluation::Continuous) ×
+//! [`Actuators::Ideal`](crate::simulation::Actuators::Ideal) in [`Plant`](super::Plant)), usable with any
 //! integrator of [`crate::ode`].
 //!
 //! The measurement the law receives is the perfect-sensor one at `(t, y)`: the true swing state
@@ -22,8 +22,9 @@ use crate::tagline::applied_tensions;
 /// The swing model with a memoryless tension law evaluated inside the right-hand side and ideal
 /// actuators (the tensions are the law's output at every instant): state `[θ, ψ, θ̇, ψ̇]`.
 ///
-/// This is the right-hand side of the closed loop in [`Actuators::Ideal`] ×
-/// [`LawEvaluation::Continuous`], usable on its own with any integrator of [`crate::ode`]. One
+/// This is the right-hand side of the closed loop in
+/// [`Actuators::Ideal`](crate::simulation::Actuators::Ideal) ×
+/// [`LawEvaluation::Continuous`](crate::simulation::LawEvaluation::Continuous), usable on its own with any integrator of [`crate::ode`]. One
 /// call is one [`SwingModel::accelerations_with`]: the ship's motion, the crane's jib head and
 /// exits (on the [`crate::crane::MountedCrane`] fast path when the crane frame is fixed in the
 /// ship), the tagline lengths and rates, the law, and the swing equations, each once.

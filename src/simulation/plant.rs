@@ -211,7 +211,26 @@ pub(super) struct LoopState<T: Scalar, const Q: usize, const N: usize> {
 /// The closed loop's engine: a payload model (`M`, `Q` state components; the point mass by
 /// default) hung from a crane on a moving ship `S`, with its actuators, law evaluation,
 /// sensing, loop latency, events and report, advanced one controller interval at a time (see
-/// the [module docs](self)).
+/// the [module docs](crate::simulation)).
+///
+/// ```text
+/// k = 0, 1, …:   m_k = plant.measure()     the law's input at t_k (None: no estimate yet)
+///                c_k = law(m_k)            the caller's, or Plant::step_law's
+///                plant.command(c_k)        acts on [t_k+n, t_k+n+1), n the loop latency
+///                plant.advance()           integrate to t_k+1 = (k+1)·T_s, events located
+/// ```
+///
+/// Every combination of the settings runs, or [`Plant::new`] refuses it with
+/// [`SimError::Unsupported`] naming the setting:
+///
+/// | actuators | law evaluation | sensing | loop latency | hoisting |
+/// |---|---|---|---|---|
+/// | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
+/// | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+///
+/// `Plant` is `Clone` and owns its complete state (integrator, ship source, sensors and their
+/// noise generators, estimator, latency ring, tallies): a clone stepped again gives the same
+/// samples bit for bit; a law's memory is the law's, cloned beside it.
 ///
 /// # Example
 /// ```
@@ -270,7 +289,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// # Errors
     /// [`SimError`] for a non-finite initial state, a model that cannot be evaluated there or
     /// a combination of settings the loop does not run ([`SimError::Unsupported`], see the
-    /// [module docs](self)).
+    /// [module docs](crate::simulation)).
     ///
     /// # Example
     /// ```

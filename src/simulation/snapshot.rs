@@ -230,7 +230,7 @@ impl<T: Scalar> Restorable<T> for PointMass<T> {
     }
 }
 
-/// The run state of a [`Plant`] (see the [module docs](self)): what [`Plant::save_state`]
+/// The run state of a [`Plant`] (see the [module docs](crate::simulation)): what [`Plant::save_state`]
 /// saves and [`Plant::restore_state`] restores. `S` and `M` are the plant's ship source and
 /// payload model, `Q` and `N` its state dimensions. Always `Clone`; with the `serde` feature
 /// `Serialize` and `Deserialize`.
@@ -317,7 +317,7 @@ impl<T: Scalar, S: Restorable<T>, M: Restorable<T>, const Q: usize, const N: usi
     }
 
     /// The fingerprint of the saving plant's configuration and crane (see the
-    /// [module docs](self)).
+    /// [module docs](crate::simulation)).
     #[must_use]
     pub fn fingerprint(&self) -> u64 {
         self.fingerprint
@@ -410,7 +410,7 @@ where
     S: ShipMotionSource<T> + Restorable<T>,
     M: PayloadModel<T, Q> + Restorable<T>,
 {
-    /// The run state now (see the [module docs](self)): restore it with
+    /// The run state now (see the [module docs](crate::simulation)): restore it with
     /// [`Plant::restore_state`] into this plant or another of the same configuration. Does not
     /// allocate.
     ///
@@ -451,7 +451,7 @@ where
         }
     }
 
-    /// Puts the plant into the saved run state `state` (see the [module docs](self)): stepped
+    /// Puts the plant into the saved run state `state` (see the [module docs](crate::simulation)): stepped
     /// on, it gives the samples the saving plant gave from there. Does not allocate.
     ///
     /// # Errors

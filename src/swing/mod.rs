@@ -464,7 +464,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// The angular accelerations and hoist tension only: what the ODE right-hand side needs.
     ///
     /// This is the lean path: it computes the jib head's motion and the exits seen from it,
-    /// `Q_i − D` ([`MountedCrane::jib_head_and_exit_offsets`] when the crane frame is fixed in
+    /// `Q_i − D` ([`crate::crane::MountedCrane::jib_head_and_exit_offsets`] when the crane frame is fixed in
     /// the ship, [`Crane::kinematics`] otherwise), the tagline vectors
     /// `Q_i − P = (Q_i − D) − l·u` and their pulls, not their rates. It
     /// does not check `t` and `q` up front: a non-finite input reaches θ̈ or ψ̈ through IEEE
@@ -522,7 +522,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     ///
     /// This is the lean path of [`SwingModel::accelerations`] with the line rates added: the
     /// ship's motion, the jib head and the exits seen from it (with their rates) are computed
-    /// once per call, on [`MountedCrane`] when the crane frame is fixed in the ship. It is what
+    /// once per call, on [`crate::crane::MountedCrane`] when the crane frame is fixed in the ship. It is what
     /// a tension law evaluated inside the right-hand side needs (the closed loop's continuous
     /// mode, `crate::simulation::LawEvaluation::Continuous`), at the cost of one
     /// [`SwingModel::accelerations`] plus the three rates.

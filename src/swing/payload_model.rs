@@ -50,7 +50,7 @@ pub struct LawForces<T: Scalar> {
     pub rates: [T; 3],
 }
 
-/// A payload model behind the closed loop's seam (see the [module docs](self)). State
+/// A payload model behind the closed loop's seam (see the [module docs](crate::swing)). State
 /// dimension `Q`; the loop appends the three winch tensions after it when it models winches.
 ///
 /// Implementations must not allocate, and must return finite values or a [`SwingError`].
