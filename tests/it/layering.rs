@@ -254,3 +254,37 @@ fn the_loops_files_do_not_import_from_their_module() {
     }
     assert!(checked > 10, "{checked}");
 }
+
+/// Proptest replays the failures saved for `tests/it/<name>.rs` from
+/// `tests/proptest-regressions/<name>.txt` (its source-parallel persistence; likewise for
+/// `tests/closed_loop/`). A file saved
+/// anywhere else under `tests/` is never read, so a regression kept there would never run.
+#[test]
+fn proptest_regressions_sit_where_proptest_reads_them() {
+    let tests = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let mut stray = Vec::new();
+    let mut stack = vec![tests.clone()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("read tests") {
+            let p = entry.expect("dir entry").path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.to_string_lossy().ends_with(".proptest-regressions") {
+                stray.push(p);
+            }
+        }
+    }
+    assert!(
+        stray.is_empty(),
+        "regression files proptest does not read: {stray:?}"
+    );
+    let saved = tests.join("proptest-regressions");
+    for entry in std::fs::read_dir(&saved).expect("read tests/proptest-regressions") {
+        let p = entry.expect("dir entry").path();
+        let stem = p.file_stem().and_then(|s| s.to_str()).expect("file name");
+        let found = ["it", "closed_loop"]
+            .iter()
+            .any(|bin| tests.join(bin).join(format!("{stem}.rs")).is_file());
+        assert!(found, "{} has no test file of that name", p.display());
+    }
+}

@@ -168,14 +168,26 @@ impl Indep {
         }
     }
     /// Every breakpoint of a family `t(F)` (affine in F): where a constraint is active.
+    ///
+    /// A breakpoint extrapolated from `t(0)` carries the error of `t(0)`, which can be far larger
+    /// than the tensions near the interval (a nearly parallel family has `|t(0)|` of 500 m g
+    /// and more, and one LU solve of it is off by ~1e-6 m g in absolute terms). Each breakpoint
+    /// is therefore polished by two Newton steps on `t_i(F) − bound` with `t` solved afresh at
+    /// the current `F`: the family is affine, so a step is exact up to the error of that solve,
+    /// which is of the size of the tensions there, not of `t(0)`.
     fn breakpoints(&self, t: impl Fn(f64) -> Vector3<f64>) -> Vec<f64> {
         let t0 = t(0.0);
         let slope = t(1.0) - t0;
         let mut out = vec![self.f_min];
         for i in 0..3 {
             if slope[i] != 0.0 {
-                out.push((self.t_min[i] - t0[i]) / slope[i]);
-                out.push((self.t_max[i] - t0[i]) / slope[i]);
+                for bound in [self.t_min[i], self.t_max[i]] {
+                    let mut f = (bound - t0[i]) / slope[i];
+                    for _ in 0..2 {
+                        f += (bound - t(f)[i]) / slope[i];
+                    }
+                    out.push(f);
+                }
             }
         }
         out
