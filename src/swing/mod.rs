@@ -44,10 +44,15 @@
 mod hoist;
 mod payload_model;
 mod point_mass;
+mod rigid_body;
 
 pub use hoist::HoistProfile;
-pub use payload_model::{LawForces, PayloadModel};
+pub use payload_model::{LawForces, PayloadModel, Pose};
 pub use point_mass::PointMass;
+pub use rigid_body::{
+    unwrap_angle, Inertia, RigidBody, RigidLoad, RigidState, MAX_BODY_POINT, MAX_INERTIA,
+    MAX_INERTIA_RATIO,
+};
 
 use nalgebra::{SVector, Vector3};
 

@@ -18,13 +18,18 @@
 //! the hoist state and tension, and every tagline's length, direction, rate and tension
 //! ([`SwingOutput`]). A law, the sensors and the estimator see only these.
 //!
-//! The point mass ([`PointMass`], `Q = 4`) is the first implementation; a test model in
-//! `tests/closed_loop/seam.rs` (a pendulum confined to the jib plane, `Q = 2`) runs through the
+//! A model with an attitude reports its pose and twist as well ([`PayloadModel::pose`],
+//! [`Pose`]; `None` by default).
+//!
+//! The point mass ([`PointMass`], `Q = 4`) is the first implementation, the rigid body
+//! ([`super::RigidBody`], `Q = 13`) the second; a test model in
+//! `tests/it/common/planar.rs` (a pendulum confined to the jib plane, `Q = 2`) runs through the
 //! same loop without any change to it.
 
-use nalgebra::SVector;
+use nalgebra::{SVector, UnitQuaternion, Vector3};
 
 use crate::crane::{CraneKinematics, CraneView};
+use crate::frames::PointMotion;
 use crate::scalar::Scalar;
 use crate::statics::{margin_while_swinging, TensionBounds};
 use crate::tagline::LineState;
@@ -48,6 +53,78 @@ pub struct LawForces<T: Scalar> {
     pub hoist_tension: T,
     /// Tagline length rates `L̇_i` \[m/s\].
     pub rates: [T; 3],
+}
+
+/// A payload's pose and twist: the centre of mass's position and velocity (inertial), the
+/// attitude (the active rotation from body to inertial axes) and the body angular velocity;
+/// what a model with an attitude reports through [`PayloadModel::pose`].
+///
+/// # Example
+/// ```
+/// use nalgebra::{UnitQuaternion, Vector3};
+/// let yawed = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -2.5_f64);
+/// let pose = ttas::swing::Pose { position: Vector3::zeros(), velocity: Vector3::zeros(),
+///     attitude: yawed, angular_velocity: Vector3::new(0.0, 0.0, 0.4) };
+/// assert!((pose.yaw() + 2.5).abs() < 1e-15);
+/// assert!((pose.yaw_rate() - 0.4).abs() < 1e-15);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose<T: Scalar> {
+    /// Centre of mass \[m\] (inertial).
+    pub position: Vector3<T>,
+    /// Its velocity \[m/s\] (inertial).
+    pub velocity: Vector3<T>,
+    /// Attitude: body to inertial axes.
+    pub attitude: UnitQuaternion<T>,
+    /// Angular velocity \[rad/s\] in body axes.
+    pub angular_velocity: Vector3<T>,
+}
+
+impl<T: Scalar> Pose<T> {
+    /// The yaw of the load \[rad\], in `(−π, π]`: the heading of the body x axis in the
+    /// horizontal plane, `atan2(x_w,y, x_w,x)` with `x_w = R e_x` (positive from `x0` towards
+    /// `y0`; `docs/conventions.md`); 0 where the body x axis is vertical. Unwrap a sampled
+    /// yaw with [`crate::swing::unwrap_angle`].
+    ///
+    /// # Example
+    /// See [`Pose`].
+    #[must_use]
+    pub fn yaw(&self) -> T {
+        let x = self.attitude * Vector3::x();
+        x.y.atan2(x.x)
+    }
+
+    /// The yaw's rate \[rad/s\]: `(x_w × ẋ_w)·z0 / (x_w,x² + x_w,y²)` with `ẋ_w = ω_w × x_w`;
+    /// 0 where the body x axis is vertical.
+    ///
+    /// # Example
+    /// See [`Pose`].
+    #[must_use]
+    pub fn yaw_rate(&self) -> T {
+        let x = self.attitude * Vector3::x();
+        let x_dot = (self.attitude * self.angular_velocity).cross(&x);
+        let h2 = x.x * x.x + x.y * x.y;
+        if h2 > T::zero() {
+            (x.x * x_dot.y - x.y * x_dot.x) / h2
+        } else {
+            T::zero()
+        }
+    }
+
+    /// The angular velocity in inertial axes \[rad/s\].
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// let pitched = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), core::f64::consts::FRAC_PI_2);
+    /// let pose = ttas::swing::Pose { position: Vector3::zeros(), velocity: Vector3::zeros(),
+    ///     attitude: pitched, angular_velocity: Vector3::new(1.0, 0.0, 0.0) };
+    /// assert!((pose.angular_velocity_inertial() - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-15);
+    /// ```
+    #[must_use]
+    pub fn angular_velocity_inertial(&self) -> Vector3<T> {
+        self.attitude * self.angular_velocity
+    }
 }
 
 /// A payload model behind the closed loop's seam (see the [module docs](crate::swing)). State
@@ -150,6 +227,22 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
     /// The largest margin to the statics feasibility interval at the output `out` \[N\]
     /// (negative: not statically holdable within `bounds`), `None` where degenerate.
     fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T>;
+
+    /// The payload's pose and twist in state `y` with the jib head's motion `jib_head`, for
+    /// a model with an attitude (`None`, the default, for one without: the point mass).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::frames::PointMotion;
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PayloadModel, PointMass, SwingState}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// assert!(pm.pose(&SwingState::zeros(), &PointMotion::at_rest(nalgebra::Vector3::zeros())).is_none());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    fn pose(&self, y: &SVector<T, Q>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
+        let _ = (y, jib_head);
+        None
+    }
 }
 
 impl<T: Scalar> PayloadModel<T, 4> for PointMass<T> {

@@ -24,6 +24,7 @@ mod ode_alloc;
 mod rao_interpolation;
 mod rao_loader;
 mod reliability;
+mod rigid_body;
 mod sensors;
 mod serde;
 mod spec;

@@ -1,0 +1,704 @@
+//! The rigid-body payload (`ttas::swing::RigidBody`): the point-mass limit through the engine,
+//! energy and vertical angular momentum, an independent formulation written here (maximal
+//! coordinates with a rotation matrix, inertial angular velocity and the rope as a Lagrange
+//! multiplier of a 7 × 7 saddle-point system), the quaternion's norm over 10⁶ RK4 steps, a
+//! property test of the right-hand side, degenerate inputs, and every mode of the loop.
+
+use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+use ttas::control::{ConstantPretension, LineDamper, NoControl};
+use ttas::crane::{Crane, CraneRig};
+use ttas::frames::PointMotion;
+use ttas::ode::{Dopri5, OdeSystem, Stepper, Tolerances};
+use ttas::payload::Payload;
+use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::simulation::{
+    Actuators, Integrator, LawEvaluation, Plant, Sample, SimConfig, StopReason,
+};
+use ttas::statics::TensionBounds;
+use ttas::swing::{
+    unwrap_angle, HoistProfile, Inertia, PayloadModel, PointMass, RigidBody, RigidLoad, RigidState,
+    SwingError, SwingState,
+};
+use ttas::ParamError;
+
+type RigidPlant<S> = Plant<f64, S, RigidBody<f64>, 13, 16>;
+
+/// A 25 kg crate 0.6 × 0.4 × 0.3 m hung 0.2 m above its centre of mass (slightly off the
+/// axis), the taglines at three lower corners.
+fn crate_load() -> RigidLoad<f64> {
+    RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [0.6, 0.4, 0.3]).unwrap(),
+    )
+    .with_hook(Vector3::new(0.02, -0.01, 0.2))
+    .unwrap()
+    .with_attachments([
+        Vector3::new(0.3, 0.0, -0.15),
+        Vector3::new(-0.3, -0.2, -0.15),
+        Vector3::new(-0.3, 0.2, -0.15),
+    ])
+    .unwrap()
+}
+
+fn tight() -> Integrator<f64> {
+    Integrator::Dopri5 {
+        rtol: 1e-12,
+        atol: 1e-14,
+    }
+}
+
+/// The point-mass limit: hook and attachments at the centre of mass, any inertia (the
+/// rotation decouples: no moment acts), a spinning box; through the same engine, sine
+/// Condition 1, constant tensions, 60 s. Both run Dopri5 at rtol 1e-12 / atol 1e-14, so each
+/// is within ~1e-11 rad of its exact solution; the two exact solutions are the same, so the
+/// bound 1e-9 rad has two orders of margin (a wrong constraint force or a missing term gives
+/// errors of order 1e-3).
+#[test]
+fn point_mass_limit_matches_point_mass_runs() {
+    let ship = SineExcitation::paper_condition(1).unwrap();
+    let cfg = SimConfig::paper(60.0)
+        .unwrap()
+        .with_integrator(tight())
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let rig = CraneRig::new(Crane::paper());
+    let hoist = HoistProfile::constant(1.2).unwrap();
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::from_principal([0.3, 0.5, 0.7]).unwrap(),
+    );
+    let body = RigidBody::new(load, hoist);
+    let rope0 = SwingState::new(0.05, -0.03, 0.0, 0.1);
+    let y0 = body.state_from_rope(
+        0.0,
+        &rope0,
+        &UnitQuaternion::from_euler_angles(0.2, -0.1, 0.5),
+        &Vector3::new(0.3, 1.0, -0.5),
+    );
+    let mut rigid: RigidPlant<_> = Plant::with_model(rig, body, ship, y0, &cfg).unwrap();
+    let pm = PointMass::new(Payload::paper(), hoist);
+    let mut point: Plant<f64, _> = Plant::with_model(rig, pm, ship, rope0, &cfg).unwrap();
+    let law = ConstantPretension::per_line([30.0, 20.0, 25.0]).unwrap();
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    rigid
+        .run(&mut law.clone(), 3000, &mut |s: &Sample<f64>| a.push(*s))
+        .unwrap();
+    point
+        .run(&mut law.clone(), 3000, &mut |s: &Sample<f64>| b.push(*s))
+        .unwrap();
+    assert_eq!((a.len(), b.len()), (3001, 3001));
+    let (mut worst, mut worst_f) = (0.0_f64, 0.0_f64);
+    for (p, q) in a.iter().zip(&b) {
+        worst = worst.max((p.swing[0] - q.swing[0]).abs());
+        worst = worst.max((p.swing[1] - q.swing[1]).abs());
+        worst_f = worst_f.max((p.hoist_tension - q.hoist_tension).abs());
+        for i in 0..3 {
+            assert!((p.lengths[i] - q.lengths[i]).abs() < 1e-9);
+        }
+    }
+    assert!(b.iter().any(|s| s.swing[0].abs() > 0.05), "it swings");
+    assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
+    assert!(worst_f < 1e-6, "hoist tensions differ by {worst_f:e} N");
+}
+
+/// `m (r − D) × v + R I ω`, the angular momentum about the still jib head.
+fn angular_momentum(body: &RigidBody<f64>, y: &RigidState<f64>) -> Vector3<f64> {
+    let r = Vector3::new(y[0], y[1], y[2]);
+    let v = Vector3::new(y[3], y[4], y[5]);
+    let pose = body.pose_of(y, &PointMotion::at_rest(Vector3::zeros()));
+    let m = body.load().payload().mass();
+    r.cross(&v) * m + pose.attitude * (body.load().inertia().matrix() * pose.angular_velocity)
+}
+
+/// Ship still, taglines slack, no drag: the energy and the angular momentum about the
+/// vertical through the jib head are conserved (the rope's force passes through D, gravity is
+/// vertical) to 1e-9 relative over 60 s. Dopri5 at rtol 1e-12 / atol 1e-14 keeps the local
+/// error near 1e-13 per step over ~10⁴–10⁵ steps; the Baumgarte term is zero on the exact
+/// solution and holds the constraint drift at the integrator's error, so the drifts stay near
+/// 1e-11. A tumbling crate hung off its axis swinging 0.4 rad.
+#[test]
+fn energy_and_vertical_angular_momentum_are_conserved() {
+    let cfg = SimConfig::paper(60.0)
+        .unwrap()
+        .with_integrator(tight())
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let rig = CraneRig::new(Crane::paper());
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.4, 0.2, 0.0, 0.3),
+        &UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+        &Vector3::new(0.5, 1.5, 2.0),
+    );
+    let d = rig.kinematics(&ShipMotion::at_rest()).jib_head;
+    let mut plant: RigidPlant<_> =
+        Plant::with_model(rig, body, ShipMotion::at_rest(), y0, &cfg).unwrap();
+    let e0 = body.energy(&y0, &d);
+    let l0 = angular_momentum(&body, &y0).z;
+    let ke0 = e0
+        - body.energy(
+            &RigidState::from_fn(|i, _| if i < 3 { y0[i] } else { 0.0 }),
+            &d,
+        );
+    let (mut de, mut dl) = (0.0_f64, 0.0_f64);
+    let mut yaw = 0.0;
+    for _ in 0..3000 {
+        plant.step([0.0; 3]).unwrap();
+        let y = plant.state().fixed_rows::<13>(0).into_owned();
+        de = de.max((body.energy(&y, &d) - e0).abs());
+        dl = dl.max((angular_momentum(&body, &y).z - l0).abs());
+        yaw = unwrap_angle(yaw, body.pose_of(&y, &d).yaw());
+    }
+    // Relative to the energy that moves (the potential's zero is arbitrary) and to the
+    // angular momentum's scale.
+    let l_scale = angular_momentum(&body, &y0).norm();
+    assert!(ke0 > 10.0 && l_scale > 1.0);
+    assert!(de / ke0 < 1e-9, "energy drift {:e}", de / ke0);
+    assert!(dl / l_scale < 1e-9, "L_z drift {:e}", dl / l_scale);
+    assert!(
+        yaw.abs() > 3.0,
+        "the crate spins about the vertical: yaw {yaw}"
+    );
+}
+
+/// The independent formulation: state `[r, v, R (column-major), ω_w]` (inertial position,
+/// rotation matrix, inertial angular velocity), Euler's equations in inertial axes
+/// `I_w ω̇ + ω × I_w ω = τ` with `I_w = R I Rᵀ`, `Ṙ = [ω]× R`, and the rope as the multiplier
+/// `λ` of `φ = (|H − D|² − l²)/2` in the saddle-point system
+/// `[M Jᵀ; J 0] [a; λ] = [f; −γ]` (solved by LU), no stabilisation. Nothing is shared with
+/// the crate's model but the crane's kinematics (`Crane::kinematics`, the clear path).
+struct Maximal {
+    crane: Crane<f64>,
+    ship: SineExcitation<f64>,
+    mass: f64,
+    g: f64,
+    inertia: Matrix3<f64>,
+    hook: Vector3<f64>,
+    attachments: [Vector3<f64>; 3],
+    tensions: [f64; 3],
+}
+
+impl Maximal {
+    fn parts(y: &SVector<f64, 18>) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>, Vector3<f64>) {
+        (
+            Vector3::new(y[0], y[1], y[2]),
+            Vector3::new(y[3], y[4], y[5]),
+            Matrix3::from_column_slice(&y.as_slice()[6..15]),
+            Vector3::new(y[15], y[16], y[17]),
+        )
+    }
+
+    /// `H − D` and its rate at `t`.
+    fn rope(&self, t: f64, y: &SVector<f64, 18>) -> (Vector3<f64>, Vector3<f64>) {
+        let d = self.crane.kinematics(&self.ship.ship_motion(t)).jib_head;
+        let (r, v, rot, w) = Self::parts(y);
+        let h = rot * self.hook;
+        (r + h - d.position, v + w.cross(&h) - d.velocity)
+    }
+}
+
+impl OdeSystem<f64, 18> for Maximal {
+    type Error = ();
+    fn rhs(&self, t: f64, y: &SVector<f64, 18>, dy: &mut SVector<f64, 18>) -> Result<(), ()> {
+        let k = self.crane.kinematics(&self.ship.ship_motion(t));
+        let (r, v, rot, w) = Self::parts(y);
+        let mut f = Vector3::new(0.0, 0.0, -self.mass * self.g);
+        let mut tau = Vector3::zeros();
+        for i in 0..3 {
+            let arm = rot * self.attachments[i];
+            let line = k.exits[i].position - (r + arm);
+            let fi = line / line.norm() * self.tensions[i];
+            f += fi;
+            tau += arm.cross(&fi);
+        }
+        let iw = rot * self.inertia * rot.transpose();
+        let h = rot * self.hook;
+        let d = k.jib_head;
+        let e = r + h - d.position;
+        let e_dot = v + w.cross(&h) - d.velocity;
+        let j_w = h.cross(&e);
+        let gamma = e.dot(&(w.cross(&w.cross(&h)) - d.acceleration)) + e_dot.norm_squared();
+        let mut a = SMatrix::<f64, 7, 7>::zeros();
+        let mut b = SVector::<f64, 7>::zeros();
+        for i in 0..3 {
+            a[(i, i)] = self.mass;
+            a[(i, 6)] = e[i];
+            a[(6, i)] = e[i];
+            a[(3 + i, 6)] = j_w[i];
+            a[(6, 3 + i)] = j_w[i];
+            for j in 0..3 {
+                a[(3 + i, 3 + j)] = iw[(i, j)];
+            }
+        }
+        let gyro = w.cross(&(iw * w));
+        b.fixed_rows_mut::<3>(0).copy_from(&f);
+        b.fixed_rows_mut::<3>(3).copy_from(&(tau - gyro));
+        b[6] = -gamma;
+        let x = a.lu().solve(&b).ok_or(())?;
+        let r_dot = w.cross_matrix() * rot;
+        dy.fixed_rows_mut::<3>(0).copy_from(&v);
+        dy.fixed_rows_mut::<3>(3).copy_from(&x.fixed_rows::<3>(0));
+        dy.fixed_rows_mut::<9>(6).copy_from_slice(r_dot.as_slice());
+        dy.fixed_rows_mut::<3>(15).copy_from(&x.fixed_rows::<3>(3));
+        Ok(())
+    }
+}
+
+/// θ, ψ of the rope vector `e` (the definitions of `ttas::swing`, written out again).
+fn rope_angles(e: &Vector3<f64>) -> (f64, f64) {
+    let u = e / e.norm();
+    (u.x.atan2(-u.z), (-u.y).asin())
+}
+
+/// The crate's rigid body through the engine against the maximal-coordinate formulation
+/// above, integrated by Dopri5 alone (rtol 1e-12, atol 1e-14 for both): sine Condition 1,
+/// constant tensions (30, 20, 25) N, a crate with offset hook and attachments, 60 s; the rope
+/// angles agree to 1e-9 rad (both within ~1e-11 of the exact solution; the unstabilised
+/// constraint of the maximal formulation drifts by less than 1e-10 m, checked).
+#[test]
+fn independent_maximal_coordinates_agree_over_60_s() {
+    let ship = SineExcitation::paper_condition(1).unwrap();
+    let crane = Crane::paper();
+    let rig = CraneRig::new(crane);
+    let load = crate_load();
+    let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+    let tensions = [30.0, 20.0, 25.0];
+    let attitude = UnitQuaternion::from_euler_angles(0.05, -0.1, 0.4);
+    let omega = Vector3::new(0.2, -0.1, 0.5);
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.05, -0.03, 0.0, 0.0),
+        &attitude,
+        &omega,
+    );
+    let cfg = SimConfig::paper(60.0)
+        .unwrap()
+        .with_integrator(tight())
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let mut plant: RigidPlant<_> = Plant::with_model(rig, body, ship, y0, &cfg).unwrap();
+    let mut samples = Vec::new();
+    plant
+        .run(
+            &mut ConstantPretension::per_line(tensions).unwrap(),
+            3000,
+            &mut |s: &Sample<f64>| samples.push(*s),
+        )
+        .unwrap();
+
+    let sys = Maximal {
+        crane,
+        ship,
+        mass: 25.0,
+        g: 9.8,
+        inertia: load.inertia().matrix(),
+        hook: load.hook(),
+        attachments: load.attachments(),
+        tensions,
+    };
+    let d0 = crane.kinematics(&ship.ship_motion(0.0)).jib_head;
+    let rot = attitude.to_rotation_matrix().into_inner();
+    let mut y = SVector::<f64, 18>::zeros();
+    for i in 0..3 {
+        y[i] = y0[i] + d0.position[i];
+        y[3 + i] = y0[3 + i] + d0.velocity[i];
+    }
+    y.fixed_rows_mut::<9>(6).copy_from_slice(rot.as_slice());
+    y.fixed_rows_mut::<3>(15).copy_from(&(rot * omega));
+    let mut stepper = Dopri5::new(Tolerances::new(1e-12, 1e-14).unwrap());
+    let (mut t, mut worst, mut drift) = (0.0, 0.0_f64, 0.0_f64);
+    for (k, s) in samples.iter().enumerate() {
+        let t_k = k as f64 * 0.02;
+        while t < t_k {
+            stepper.step(&sys, &mut t, &mut y, t_k).unwrap();
+        }
+        let (e, _) = sys.rope(t, &y);
+        drift = drift.max((e.norm() - 1.2).abs());
+        let (theta, psi) = rope_angles(&e);
+        worst = worst.max((theta - s.swing[0]).abs().max((psi - s.swing[1]).abs()));
+    }
+    assert!(samples.iter().any(|s| s.swing[0].abs() > 0.05), "it swings");
+    assert!(
+        drift < 1e-10,
+        "maximal formulation's constraint drift {drift:e} m"
+    );
+    assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
+}
+
+/// The quaternion stays unit to 1e-12 over 10⁶ classical RK4 steps (h = 1 ms, 1000 s) of a
+/// crate tumbling about its intermediate axis while it swings (ship still, no tagline).
+#[test]
+fn quaternion_stays_unit_over_a_million_rk4_steps() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    let mut y = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.3, 0.1, 0.0, 0.0),
+        &UnitQuaternion::identity(),
+        &Vector3::new(0.05, 4.0, 0.05),
+    );
+    let f = |t: f64, y: &RigidState<f64>| {
+        let mut dy = RigidState::zeros();
+        body.derivative(t, y, &view, &[0.0; 3], &mut dy).unwrap();
+        dy
+    };
+    let h = 1e-3;
+    let (mut worst, mut t) = (0.0_f64, 0.0);
+    let mut flips = 0;
+    let mut last_sign = 1.0;
+    for _ in 0..1_000_000 {
+        let k1 = f(t, &y);
+        let k2 = f(t + 0.5 * h, &(y + k1 * (0.5 * h)));
+        let k3 = f(t + 0.5 * h, &(y + k2 * (0.5 * h)));
+        let k4 = f(t + h, &(y + k3 * h));
+        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        t += h;
+        let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
+        worst = worst.max((n - 1.0).abs());
+        if y[11].signum() != last_sign {
+            flips += 1;
+            last_sign = y[11].signum();
+        }
+    }
+    assert!(flips > 4, "it tumbles: ω_y changed sign {flips} times");
+    assert!(worst < 1e-12, "| |q| − 1 | reached {worst:e}");
+}
+
+/// Degenerate inputs are typed errors or finite results, never a panic or NaN.
+#[test]
+fn degenerate_inputs_are_typed_errors() {
+    let p = Payload::<f64>::paper();
+    assert!(matches!(
+        Inertia::<f64>::from_principal([0.0, 1.0, 1.0]),
+        Err(ParamError::NotPositive {
+            field: "inertia",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::from_principal([-1.0, 1.0, 1.0]),
+        Err(ParamError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::from_principal([1.0, 1.0, 2.5]),
+        Err(ParamError::Inconsistent {
+            field: "inertia_largest_moment",
+            ..
+        })
+    ));
+    // A thin plate, I_z = I_x + I_y exactly, is a body.
+    assert!(Inertia::<f64>::from_principal([1.0, 2.0, 3.0]).is_ok());
+    assert!(matches!(
+        Inertia::<f64>::from_principal([1e-10, 1.0, 1.0]),
+        Err(ParamError::NotAbove {
+            field: "inertia",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::from_principal([f64::NAN, 1.0, 1.0]),
+        Err(ParamError::NotFinite { .. })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::from_principal([1e16, 1e16, 1e16]),
+        Err(ParamError::OutOfRange { .. })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::solid_box(25.0, [0.0, 1.0, 1.0]),
+        Err(ParamError::NotPositive { field: "sides", .. })
+    ));
+    assert!(matches!(
+        Inertia::<f64>::solid_cylinder(25.0, 0.5, -1.0),
+        Err(ParamError::NotPositive {
+            field: "height",
+            ..
+        })
+    ));
+    let i = Inertia::from_principal([1.0, 1.0, 1.0]).unwrap();
+    let load = RigidLoad::new(p, i);
+    assert!(matches!(
+        load.with_attachments([
+            Vector3::zeros(),
+            Vector3::new(0.0, f64::INFINITY, 0.0),
+            Vector3::zeros()
+        ]),
+        Err(ParamError::NotFinite {
+            field: "attachment_2.y",
+            ..
+        })
+    ));
+    assert!(matches!(
+        load.with_hook(Vector3::new(0.0, 0.0, 2e3)),
+        Err(ParamError::OutOfRange {
+            field: "hook.z",
+            ..
+        })
+    ));
+
+    // Coincident attachment points, and a tiny inertia with every point at the centre of mass:
+    // finite derivatives.
+    let rig = CraneRig::new(Crane::paper());
+    let ship = SineExcitation::paper_condition(2).unwrap();
+    let view = rig.view::<true>(&ship.ship_motion(0.3));
+    let k = rig.kinematics(&ship.ship_motion(0.3));
+    let same = Vector3::new(0.1, 0.1, -0.1);
+    for load in [
+        crate_load().with_attachments([same; 3]).unwrap(),
+        RigidLoad::new(p, Inertia::from_principal([1e-12; 3]).unwrap()),
+    ] {
+        let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+        let y = body.state_from_rope(
+            0.3,
+            &SwingState::new(0.2, 0.1, 0.3, -0.2),
+            &UnitQuaternion::from_euler_angles(0.3, 0.2, 0.1),
+            &Vector3::new(0.1, 0.2, 0.3),
+        );
+        let mut dy = RigidState::zeros();
+        body.derivative(0.3, &y, &view, &[50.0, 40.0, 30.0], &mut dy)
+            .unwrap();
+        assert!(dy.iter().all(|x| x.is_finite()));
+        let out = body.output(0.3, &y, &k, &[50.0, 40.0, 30.0]).unwrap();
+        assert!(out.hoist_tension.is_finite() && out.theta_acc.is_finite());
+    }
+
+    // A zero quaternion, a non-finite state, an attachment on an exit, the hook on the jib
+    // head: typed errors.
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let mut y = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let mut dy = RigidState::zeros();
+    let mut zero_q = y;
+    zero_q.fixed_rows_mut::<4>(6).fill(0.0);
+    assert!(matches!(
+        body.check_state(&zero_q),
+        Err(ParamError::OutOfRange {
+            field: "initial_state",
+            ..
+        })
+    ));
+    assert_eq!(
+        body.derivative(0.3, &zero_q, &view, &[0.0; 3], &mut dy),
+        Err(SwingError::NonFinite { t: 0.3 })
+    );
+    let mut nan = y;
+    nan[11] = f64::NAN;
+    assert!(body.check_state(&nan).is_err());
+    assert!(body
+        .derivative(0.3, &nan, &view, &[0.0; 3], &mut dy)
+        .is_err());
+    assert!(body.output(0.3, &nan, &k, &[0.0; 3]).is_err());
+    let on_jib_head = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let mut at_d = on_jib_head;
+    at_d[2] -= at_d[2] + body.load().hook().z; // the hook on D
+    at_d[0] = -body.load().hook().x;
+    at_d[1] = -body.load().hook().y;
+    assert!(matches!(
+        body.derivative(0.3, &at_d, &view, &[0.0; 3], &mut dy),
+        Err(SwingError::HoistLength { .. })
+    ));
+    // The first attachment on exit F.
+    let a1 = body.load().attachments()[0];
+    y[0] = view.exits[0].x - a1.x;
+    y[1] = view.exits[0].y - a1.y;
+    y[2] = view.exits[0].z - a1.z;
+    assert!(matches!(
+        body.derivative(0.3, &y, &view, &[10.0; 3], &mut dy),
+        Err(SwingError::Kinematics { .. })
+    ));
+}
+
+/// The rigid body runs through the loop in every mode (winches or ideal, sampled or
+/// continuous law, a line damper): each 5 s run finishes with finite samples, and the
+/// yaw is reported.
+#[test]
+fn the_rigid_body_runs_in_every_mode() {
+    for actuators in [Actuators::Winch, Actuators::Ideal] {
+        for eval in [LawEvaluation::Sampled, LawEvaluation::Continuous] {
+            let cfg = SimConfig::paper(5.0)
+                .unwrap()
+                .with_actuators(actuators)
+                .with_law_evaluation(eval);
+            let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+            let y0 = body.state_from_rope(
+                0.0,
+                &SwingState::new(0.05, -0.03, 0.0, 0.0),
+                &UnitQuaternion::identity(),
+                &Vector3::zeros(),
+            );
+            let mut plant: RigidPlant<_> = Plant::with_model(
+                CraneRig::new(Crane::paper()),
+                body,
+                SineExcitation::paper_condition(1).unwrap(),
+                y0,
+                &cfg,
+            )
+            .unwrap();
+            let mut law = LineDamper::new(30.0, 200.0, TensionBounds::actuator_default()).unwrap();
+            let mut n = 0;
+            let mut finite = true;
+            let r = plant
+                .run(&mut law, 250, &mut |s: &Sample<f64>| {
+                    n += 1;
+                    finite &= s.swing.iter().all(|x| x.is_finite()) && s.hoist_tension > 0.0;
+                })
+                .unwrap();
+            assert_eq!(
+                (r.stop, n),
+                (StopReason::Finished, 251),
+                "{actuators:?} {eval:?}"
+            );
+            assert!(finite);
+            let y = plant.state().fixed_rows::<13>(0).into_owned();
+            let d = plant.sample().jib_head;
+            let pose = plant.model().pose(&y, &PointMotion::at_rest(d)).unwrap();
+            assert!(
+                pose.yaw().is_finite() && (pose.position - plant.sample().payload).norm() < 1e-12
+            );
+        }
+    }
+    // No control: the loop's zero tensions.
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        SineExcitation::paper_condition(1).unwrap(),
+        y0,
+        &SimConfig::paper(1.0).unwrap(),
+    )
+    .unwrap();
+    plant
+        .run(&mut NoControl, 50, &mut |_: &Sample<f64>| {})
+        .unwrap();
+    assert!(plant.sample().swing[0].abs() > 1e-4);
+}
+
+/// `f32` instantiates and agrees with `f64` to single precision.
+#[test]
+fn f32_right_hand_side_agrees_with_f64() {
+    let load32 = RigidLoad::new(
+        Payload::<f32>::paper(),
+        Inertia::solid_box(25.0_f32, [0.6, 0.4, 0.3]).unwrap(),
+    )
+    .with_hook(Vector3::new(0.02, -0.01, 0.2))
+    .unwrap();
+    let body32 = RigidBody::new(load32, HoistProfile::constant(1.2_f32).unwrap());
+    let body64 = RigidBody::new(
+        RigidLoad::new(
+            Payload::paper(),
+            Inertia::solid_box(25.0, [0.6, 0.4, 0.3]).unwrap(),
+        )
+        .with_hook(Vector3::new(
+            0.02_f32 as f64,
+            -0.01_f32 as f64,
+            0.2_f32 as f64,
+        ))
+        .unwrap(),
+        HoistProfile::constant(1.2_f32 as f64).unwrap(),
+    );
+    let rope = SwingState::new(0.2, 0.1, 0.3, -0.2);
+    let y64 = body64.state_from_rope(
+        0.0,
+        &rope,
+        &UnitQuaternion::identity(),
+        &Vector3::new(0.1, 0.2, 0.3),
+    );
+    let y32: RigidState<f32> = y64.map(|x| x as f32);
+    let (mut d32, mut d64) = (RigidState::<f32>::zeros(), RigidState::zeros());
+    body32
+        .derivative(
+            0.0,
+            &y32,
+            &CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest()),
+            &[10.0; 3],
+            &mut d32,
+        )
+        .unwrap();
+    body64
+        .derivative(
+            0.0,
+            &y64,
+            &CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest()),
+            &[10.0; 3],
+            &mut d64,
+        )
+        .unwrap();
+    for i in 0..13 {
+        assert!(
+            (d32[i] as f64 - d64[i]).abs() < 1e-3 * (1.0 + d64[i].abs()),
+            "{i}"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    /// The right-hand side is finite for random valid loads (boxes with rotated principal
+    /// axes, points within ±1 m), attitudes, rates and tensions, on or off the constraint; the
+    /// output's hoist tension is the one the derivative used (the rope's acceleration along
+    /// `n` then meets the constraint).
+    #[test]
+    fn right_hand_side_is_finite_for_valid_inputs(
+        sides in prop::array::uniform3(0.05..3.0_f64),
+        mass in 0.5..5000.0_f64,
+        axes in prop::array::uniform3(-3.0..3.0_f64),
+        hook in prop::array::uniform3(-1.0..1.0_f64),
+        a in prop::array::uniform3(prop::array::uniform3(-1.0..1.0_f64)),
+        euler in prop::array::uniform3(-3.0..3.0_f64),
+        omega in prop::array::uniform3(-5.0..5.0_f64),
+        rope in prop::array::uniform3(-0.8..0.8_f64),
+        off in -0.05..0.05_f64,
+        t in 0.0..20.0_f64,
+        tensions in prop::array::uniform3(0.0..500.0_f64),
+    ) {
+        let i = Inertia::solid_box(mass, sides).unwrap();
+        let m = i.matrix();
+        let rotated = Inertia::from_principal_axes(
+            [m[(0, 0)], m[(1, 1)], m[(2, 2)]],
+            &UnitQuaternion::from_euler_angles(axes[0], axes[1], axes[2]),
+        ).unwrap();
+        let load = RigidLoad::new(Payload::new(mass, 9.8).unwrap(), rotated)
+            .with_hook(Vector3::from(hook)).unwrap()
+            .with_attachments(a.map(Vector3::from)).unwrap();
+        let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+        let mut y = body.state_from_rope(
+            t,
+            &SwingState::new(rope[0], rope[1], rope[2], -rope[0]),
+            &UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]),
+            &Vector3::from(omega),
+        );
+        y[2] += off; // off the constraint: Baumgarte pulls it back
+        let ship = SineExcitation::paper_condition(3).unwrap().ship_motion(t);
+        let rig = CraneRig::new(Crane::paper());
+        let mut dy = RigidState::zeros();
+        match body.derivative(t, &y, &rig.view::<false>(&ship), &tensions, &mut dy) {
+            Ok(()) => prop_assert!(dy.iter().all(|x| x.is_finite())),
+            // A box of 3 m sides may reach an exit.
+            Err(e) => prop_assert!(matches!(e, SwingError::Kinematics { .. }), "{e:?}"),
+        }
+        if let Ok(out) = body.output(t, &y, &rig.kinematics(&ship), &tensions) {
+            prop_assert!(out.hoist_tension.is_finite() && out.theta_acc.is_finite() && out.psi_acc.is_finite());
+            let (f_r, rates) = body.forces(t, &y, &rig.kinematics(&ship), &tensions).unwrap();
+            prop_assert_eq!(f_r, out.hoist_tension);
+            for k in 0..3 {
+                prop_assert!((rates[k] - out.lines[k].rate).abs() < 1e-9 * (1.0 + rates[k].abs()));
+            }
+        }
+    }
+}
