@@ -186,7 +186,8 @@ impl<T: Scalar> Inertia<T> {
         let l1 = l.min();
         let l3 = l.max();
         let l2 = l.sum() - l1 - l3;
-        if !(l1 > 0.0) {
+        let positive = l1 > 0.0; // false for NaN
+        if !positive {
             return Err(ParamError::NotPositive {
                 field: "inertia",
                 value: l1,
@@ -580,12 +581,7 @@ impl<T: Scalar> Rope<T> {
     /// `l̇ → ρ̇ = u·ė` (kinematic, whatever the forces).
     fn accelerations(&self, e_dot: &Vector3<T>, e_ddot: &Vector3<T>) -> (T, T) {
         let two = lit::<T>(2.0);
-        let [_, _, theta_dot, psi_dot] = [
-            self.angles[0],
-            self.angles[1],
-            self.angles[2],
-            self.angles[3],
-        ];
+        let (theta_dot, psi_dot) = (self.angles[2], self.angles[3]);
         let k = two * self.u.dot(e_dot) / self.rho;
         let (s, c) = (self.sin_psi, self.cos_psi);
         let theta_acc = e_ddot.dot(&self.e_theta) / (self.rho * c * c) - k * theta_dot
@@ -1163,7 +1159,14 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         self.evaluate(t, y, crane, tensions)
     }
 
+    /// The crate's statics margin is a force balance at a point on the rope's end
+    /// ([`margin_while_swinging`]): with the hook at the centre of mass it is the load's force
+    /// balance (the moments are not part of it); with the hook elsewhere the output does not
+    /// carry the rope's end, and the margin is `None`.
     fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T> {
+        if self.load.hook != Vector3::zeros() {
+            return None;
+        }
         margin_while_swinging(
             &out.crane.jib_head,
             &out.payload,
@@ -1176,5 +1179,148 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
 
     fn pose(&self, y: &RigidState<T>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         Some(self.pose_of(y, jib_head))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::{Crane, CraneRig};
+    use crate::ship::{ShipMotionSource, SineExcitation};
+
+    fn body() -> RigidBody<f64> {
+        let load = RigidLoad::new(
+            Payload::paper(),
+            Inertia::solid_box(25.0, [0.6, 0.4, 0.3]).unwrap(),
+        )
+        .with_hook(Vector3::new(0.05, -0.02, 0.2))
+        .unwrap()
+        .with_attachments([
+            Vector3::new(0.3, 0.0, -0.15),
+            Vector3::new(-0.3, -0.2, -0.15),
+            Vector3::new(-0.3, 0.2, -0.15),
+        ])
+        .unwrap();
+        RigidBody::new(load, HoistProfile::linear(1.2, -0.05).unwrap())
+    }
+
+    fn state(b: &RigidBody<f64>, t: f64) -> RigidState<f64> {
+        b.state_from_rope(
+            t,
+            &SwingState::new(0.2, -0.1, 0.3, 0.2),
+            &UnitQuaternion::from_euler_angles(0.2, -0.3, 1.1),
+            &Vector3::new(0.4, -0.7, 1.3),
+        )
+    }
+
+    /// `R(q)` of a quaternion of any norm is nalgebra's rotation of `q/|q|`.
+    #[test]
+    fn rotation_of_any_norm_is_the_normalised_rotation() {
+        let q = UnitQuaternion::from_euler_angles(0.3, -1.2, 2.5_f64);
+        let mut y = RigidState::zeros();
+        for (k, c) in [q.w, q.i, q.j, q.k].into_iter().enumerate() {
+            y[6 + k] = 3.0 * c;
+        }
+        let (r, n2) = RigidBody::rotation(&y);
+        assert!((n2 - 9.0).abs() < 1e-13);
+        assert!((r - q.to_rotation_matrix().into_inner()).norm() < 1e-15);
+    }
+
+    /// On the constraint, the hook's acceleration from the output meets the twice-differentiated
+    /// constraint `e·ë + ė·ė = l̇² + l l̈` (to rounding): `F_R` is the constraint force. Hoisting
+    /// in, on a moving ship, under tensions.
+    #[test]
+    fn the_rope_force_keeps_the_hook_on_the_rope() {
+        let b = body();
+        let t = 0.7;
+        let y = state(&b, t);
+        let ship = SineExcitation::paper_condition(2).unwrap().ship_motion(t);
+        let k = CraneRig::new(Crane::paper()).kinematics(&ship);
+        let view = RigidBody::view_of(&k);
+        let c = b
+            .core::<true, _>(t, &y, &view, |_, _, _, _| [40.0, 20.0, 30.0])
+            .unwrap();
+        let [l, l_dot, l_dd] = c.hoist;
+        assert!((c.e.norm() - l).abs() < 1e-14 && (c.e.dot(&c.e_dot) - l * l_dot).abs() < 1e-14);
+        let out = b.evaluate(t, &y, &k, &[40.0, 20.0, 30.0]).unwrap();
+        let rot = c.rot;
+        let h_w = rot * b.load.hook;
+        let alpha_w = rot * Vector3::new(c.dy[10], c.dy[11], c.dy[12]);
+        let hook_acc = out.payload.acceleration
+            + alpha_w.cross(&h_w)
+            + c.omega_w.cross(&c.omega_w.cross(&h_w));
+        let e_dd = hook_acc - k.jib_head.acceleration;
+        let residual = c.e.dot(&e_dd) + c.e_dot.norm_squared() - l_dot * l_dot - l * l_dd;
+        assert!(residual.abs() < 1e-12, "{residual:e}");
+        assert!(out.hoist_tension > 100.0);
+        // The rope's θ̈ is the derivative of θ̇ along the solution (central difference).
+        let h = 1e-5;
+        let rate = |s: f64| {
+            let ys = y + c.dy * s;
+            b.rope_of(&ys)[2]
+        };
+        let fd = (rate(h) - rate(-h)) / (2.0 * h);
+        assert!(
+            (fd - out.theta_acc).abs() < 1e-6,
+            "{fd} vs {}",
+            out.theta_acc
+        );
+    }
+
+    /// The law path (`derivative_with`) with the same tensions is the plain path, and hands the
+    /// law the rope angles and the line rates of the output.
+    #[test]
+    fn the_law_path_is_the_plain_path() {
+        let b = body();
+        let t = 1.1;
+        let y = state(&b, t);
+        let ship = SineExcitation::paper_condition(3).unwrap().ship_motion(t);
+        let rig = CraneRig::new(Crane::paper());
+        let mut d1 = RigidState::zeros();
+        b.derivative(
+            t,
+            &y,
+            &rig.view::<false>(&ship),
+            &[10.0, 20.0, 30.0],
+            &mut d1,
+        )
+        .unwrap();
+        let mut d2 = RigidState::zeros();
+        let mut seen = (SwingState::zeros(), [0.0; 3]);
+        let f = b
+            .derivative_with::<true, _>(
+                t,
+                &y,
+                &rig.view::<true>(&ship),
+                |rope, _, lines| {
+                    seen = (*rope, lines.map(|l| l.rate));
+                    [10.0, 20.0, 30.0]
+                },
+                &mut d2,
+            )
+            .unwrap();
+        assert!((d1 - d2).norm() < 1e-12);
+        let out = b
+            .evaluate(t, &y, &rig.kinematics(&ship), &[10.0, 20.0, 30.0])
+            .unwrap();
+        assert!((f.hoist_tension - out.hoist_tension).abs() < 1e-9);
+        assert!((seen.0 - b.rope_of(&y)).norm() < 1e-15);
+        for k in 0..3 {
+            assert!((seen.1[k] - out.lines[k].rate).abs() < 1e-12);
+            assert!((f.rates[k] - out.lines[k].rate).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn unwrap_follows_the_nearest_branch() {
+        let pi = core::f64::consts::PI;
+        let mut a = 0.0;
+        for k in 0..100 {
+            let exact = 0.3 * f64::from(k);
+            a = unwrap_angle(a, exact.sin().atan2(exact.cos()));
+            assert!((a - exact).abs() < 1e-12);
+        }
+        assert_eq!(unwrap_angle(f64::NAN, 1.0).to_bits(), 1.0_f64.to_bits());
+        assert!((unwrap_angle(-3.0, 3.0) - (3.0 - 2.0 * pi)).abs() < 1e-15);
     }
 }

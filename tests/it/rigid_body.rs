@@ -98,6 +98,7 @@ fn point_mass_limit_matches_point_mass_runs() {
         }
     }
     assert!(b.iter().any(|s| s.swing[0].abs() > 0.05), "it swings");
+    eprintln!("MEASURE point-mass limit: {worst:e} rad, {worst_f:e} N");
     assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
     assert!(worst_f < 1e-6, "hoist tensions differ by {worst_f:e} N");
 }
@@ -154,6 +155,11 @@ fn energy_and_vertical_angular_momentum_are_conserved() {
     // Relative to the energy that moves (the potential's zero is arbitrary) and to the
     // angular momentum's scale.
     let l_scale = angular_momentum(&body, &y0).norm();
+    eprintln!(
+        "MEASURE energy {:e} L_z {:e} yaw {yaw}",
+        de / ke0,
+        dl / l_scale
+    );
     assert!(ke0 > 10.0 && l_scale > 1.0);
     assert!(de / ke0 < 1e-9, "energy drift {:e}", de / ke0);
     assert!(dl / l_scale < 1e-9, "L_z drift {:e}", dl / l_scale);
@@ -362,6 +368,7 @@ fn quaternion_stays_unit_over_a_million_rk4_steps() {
             last_sign = y[11].signum();
         }
     }
+    eprintln!("MEASURE quaternion {worst:e}, flips {flips}");
     assert!(flips > 4, "it tumbles: ω_y changed sign {flips} times");
     assert!(worst < 1e-12, "| |q| − 1 | reached {worst:e}");
 }
@@ -696,8 +703,8 @@ proptest! {
             prop_assert!(out.hoist_tension.is_finite() && out.theta_acc.is_finite() && out.psi_acc.is_finite());
             let (f_r, rates) = body.forces(t, &y, &rig.kinematics(&ship), &tensions).unwrap();
             prop_assert_eq!(f_r, out.hoist_tension);
-            for k in 0..3 {
-                prop_assert!((rates[k] - out.lines[k].rate).abs() < 1e-9 * (1.0 + rates[k].abs()));
+            for (rate, line) in rates.iter().zip(&out.lines) {
+                prop_assert!((rate - line.rate).abs() < 1e-9 * (1.0 + rate.abs()));
             }
         }
     }
