@@ -50,8 +50,8 @@ pub use hoist::HoistProfile;
 pub use payload_model::{LawForces, PayloadModel, Pose};
 pub use point_mass::PointMass;
 pub use rigid_body::{
-    unwrap_angle, Inertia, RigidBody, RigidLoad, RigidState, MAX_BODY_POINT, MAX_INERTIA,
-    MAX_INERTIA_RATIO,
+    unwrap_angle, ElasticRope, HoistRope, Inertia, RigidBody, RigidLoad, RigidState, RopeForce,
+    MAX_AXIAL_RIGIDITY, MAX_BODY_POINT, MAX_INERTIA, MAX_INERTIA_RATIO, MAX_ROPE_DAMPING,
 };
 
 use nalgebra::{SVector, Vector3};

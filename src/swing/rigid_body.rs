@@ -478,7 +478,127 @@ pub fn unwrap_angle<T: Scalar>(previous: T, wrapped: T) -> T {
     wrapped + turns * two_pi
 }
 
-/// The rigid-body payload on its inextensible hoist rope (see the [module docs](self)):
+/// Largest accepted axial rigidity `EA` of an elastic hoist rope \[N\] (a 200 mm steel wire rope
+/// is near 5e9 N).
+pub const MAX_AXIAL_RIGIDITY: f64 = 1e12;
+/// Largest accepted damping coefficient of an elastic hoist rope \[N s/m\].
+pub const MAX_ROPE_DAMPING: f64 = 1e12;
+
+/// An elastic hoist rope: axial rigidity `EA` \[N\] and a dashpot `c` \[N s/m\] in parallel
+/// (Kelvin–Voigt). Paid out to the unstretched length `l(t)` (the [`HoistProfile`]), it pulls
+/// the hook with
+///
+/// ```text
+/// s = |H − D| − l                       stretch
+/// ṡ = n·(Ḣ − Ḋ) − l̇                     stretch rate
+/// p = (EA/l) s + c ṡ   (s > 0),  (EA/l) s  (s ≤ 0)      the pull
+/// F_R = max(p, 0)                        a rope never pushes
+/// ```
+///
+/// `p` is the function whose zeros are the rope's events: falling through zero the rope goes
+/// slack (with damping, before the stretch is gone: the dashpot cannot push either), rising
+/// through zero it snaps taut again ([`RigidBody::rope_force`]).
+///
+/// # Example
+/// ```
+/// let rope = ttas::swing::ElasticRope::new(1e7_f64, 500.0)?;
+/// assert_eq!(rope.pull(1.0, 0.0, 1.001, 0.0), 1e4);
+/// assert_eq!(rope.pull(1.0, 0.0, 0.999, 2.0), -1e4); // slack: the dashpot does not act
+/// assert!(ttas::swing::ElasticRope::new(0.0_f64, 1.0).is_err());
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElasticRope<T: Scalar> {
+    axial_rigidity: T,
+    damping: T,
+}
+
+impl<T: Scalar> ElasticRope<T> {
+    /// Axial rigidity `EA` \[N\] in `(0, 1e12]` and damping `c` \[N s/m\] in `[0, 1e12]`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `axial_rigidity` or `damping`.
+    ///
+    /// # Example
+    /// See [`ElasticRope`].
+    pub fn new(axial_rigidity: T, damping: T) -> Result<Self, ParamError> {
+        check::positive("axial_rigidity", axial_rigidity)?;
+        Ok(Self {
+            axial_rigidity: check::in_range(
+                "axial_rigidity",
+                axial_rigidity,
+                0.0,
+                MAX_AXIAL_RIGIDITY,
+            )?,
+            damping: check::in_range("damping", damping, 0.0, MAX_ROPE_DAMPING)?,
+        })
+    }
+
+    /// `EA` \[N\] (example: [`ElasticRope`]).
+    #[must_use]
+    pub fn axial_rigidity(&self) -> T {
+        self.axial_rigidity
+    }
+
+    /// `c` \[N s/m\] (example: [`ElasticRope`]).
+    #[must_use]
+    pub fn damping(&self) -> T {
+        self.damping
+    }
+
+    /// The pull `p` \[N\] for the unstretched length `l` and its rate `l_dot`, the distance
+    /// `rho = |H − D|` and its rate `rho_dot` (see [`ElasticRope`]; the tension is `max(p, 0)`).
+    #[must_use]
+    pub fn pull(&self, l: T, l_dot: T, rho: T, rho_dot: T) -> T {
+        let stretch = rho - l;
+        let spring = self.axial_rigidity / l * stretch;
+        if stretch > T::zero() {
+            spring + self.damping * (rho_dot - l_dot)
+        } else {
+            spring
+        }
+    }
+}
+
+/// The hoist rope of a [`RigidBody`]: inextensible (a constraint, the default) or elastic.
+///
+/// # Example
+/// ```
+/// use ttas::{payload::Payload, swing::*};
+/// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
+/// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
+/// assert_eq!(b.hoist_rope(), HoistRope::Inextensible);
+/// let elastic = HoistRope::Elastic(ElasticRope::new(1e7, 100.0)?);
+/// assert_eq!(b.with_hoist_rope(elastic).hoist_rope(), elastic);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HoistRope<T: Scalar> {
+    /// `|H − D| = l(t)` held by the constraint force (Baumgarte-stabilised).
+    Inextensible,
+    /// An elastic rope paid out to `l(t)`.
+    Elastic(ElasticRope<T>),
+}
+
+/// The elastic rope's state and the functions its events watch (see
+/// [`RigidBody::rope_force`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RopeForce<T: Scalar> {
+    /// Stretch `s = |H − D| − l` \[m\] (the constraint's drift for an inextensible rope).
+    pub stretch: T,
+    /// Its rate `ṡ` \[m/s\].
+    pub stretch_rate: T,
+    /// The pull `p` \[N\] (the constraint force for an inextensible rope): slack where it
+    /// falls through zero, re-tensioned where it rises through zero.
+    pub pull: T,
+    /// Its rate `ṗ` \[N/s\] along the motion (elastic rope; zero for an inextensible one): a
+    /// snap's peak tension is where it falls through zero with `p > 0`.
+    pub pull_rate: T,
+    /// The tension `max(p, 0)` \[N\].
+    pub tension: T,
+}
+
+/// The rigid-body payload on its hoist rope (see the [module docs](self)):
 /// [`RigidLoad`], the hoist profile and the Baumgarte rate.
 ///
 /// # Example
@@ -508,6 +628,7 @@ pub fn unwrap_angle<T: Scalar>(previous: T, wrapped: T) -> T {
 pub struct RigidBody<T: Scalar> {
     load: RigidLoad<T>,
     hoist: HoistProfile<T>,
+    rope: HoistRope<T>,
     baumgarte: T,
     /// `1/m`.
     inv_mass: T,
@@ -612,6 +733,7 @@ impl<T: Scalar> RigidBody<T> {
         Self {
             load,
             hoist,
+            rope: HoistRope::Inextensible,
             baumgarte: lit(Self::DEFAULT_BAUMGARTE),
             inv_mass,
             specific_force: payload.external_force() * inv_mass - Vector3::z() * payload.gravity(),
@@ -643,6 +765,86 @@ impl<T: Scalar> RigidBody<T> {
     #[must_use]
     pub fn baumgarte(&self) -> T {
         self.baumgarte
+    }
+
+    /// With the hoist rope `rope` (example: [`HoistRope`]).
+    #[must_use]
+    pub fn with_hoist_rope(mut self, rope: HoistRope<T>) -> Self {
+        self.rope = rope;
+        self
+    }
+
+    /// The hoist rope (example: [`HoistRope`]).
+    #[must_use]
+    pub fn hoist_rope(&self) -> HoistRope<T> {
+        self.rope
+    }
+
+    /// The rope's stretch, pull and their rates at `(t, y)` for the crane `view` (with rates)
+    /// and the tagline tensions: the event functions of an elastic rope (slack: `pull` falling
+    /// through zero; snap: rising through zero; a snap's peak: `pull_rate` falling through
+    /// zero while `pull > 0`).
+    ///
+    /// # Errors
+    /// As [`RigidBody::evaluate`].
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use ttas::{crane::{Crane, CraneRig}, payload::Payload, ship::ShipMotion, swing::*};
+    /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
+    /// let rope = HoistRope::Elastic(ElasticRope::new(1e6, 0.0)?);
+    /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?).with_hoist_rope(rope);
+    /// let mut y = b.state_from_rope(0.0, &SwingState::zeros(), &UnitQuaternion::identity(),
+    ///     &Vector3::zeros());
+    /// y[2] -= 1e-3; // 1 mm of stretch, falling at 0.1 m/s
+    /// y[5] = -0.1;
+    /// let view = CraneRig::new(Crane::paper()).view::<true>(&ShipMotion::at_rest());
+    /// let f = b.rope_force(0.0, &y, &view, &[0.0; 3])?;
+    /// assert!((f.stretch - 1e-3).abs() < 1e-12 && (f.tension - 1e6 / 1.2 * 1e-3).abs() < 1e-6);
+    /// assert!((f.pull_rate - 1e6 / 1.2 * 0.1).abs() < 1e-6);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn rope_force(
+        &self,
+        t: T,
+        y: &RigidState<T>,
+        view: &CraneView<T>,
+        tensions: &[T; 3],
+    ) -> Result<RopeForce<T>, SwingError> {
+        let c = self.core::<false, _>(t, y, view, |_, _, _, _| *tensions)?;
+        let [l, l_dot, l_dd] = c.hoist;
+        let rho = c.e.norm();
+        let n = c.e / rho;
+        let rho_dot = n.dot(&c.e_dot);
+        let (pull, pull_rate) = match self.rope {
+            HoistRope::Inextensible => (c.hoist_tension, T::zero()),
+            HoistRope::Elastic(rope) => {
+                // ë = Ḧ − D̈ from the derivative: v̇ − D̈ is the state's, plus the rotation's.
+                let h_w = c.rot * self.load.hook;
+                let alpha_w = c.rot * Vector3::new(c.dy[10], c.dy[11], c.dy[12]);
+                let e_dd = Vector3::new(c.dy[3], c.dy[4], c.dy[5])
+                    + alpha_w.cross(&h_w)
+                    + c.omega_w.cross(&c.omega_w.cross(&h_w));
+                let rho_dd = (c.e_dot.norm_squared() + c.e.dot(&e_dd) - rho_dot * rho_dot) / rho;
+                let k = rope.axial_rigidity / l;
+                let stretch = rho - l;
+                let spring_rate = k * (rho_dot - l_dot) - k * l_dot / l * stretch;
+                let rate = if stretch > T::zero() {
+                    spring_rate + rope.damping * (rho_dd - l_dd)
+                } else {
+                    spring_rate
+                };
+                (rope.pull(l, l_dot, rho, rho_dot), rate)
+            }
+        };
+        Ok(RopeForce {
+            stretch: rho - l,
+            stretch_rate: rho_dot - l_dot,
+            pull,
+            pull_rate,
+            tension: c.hoist_tension,
+        })
     }
 
     /// The load's parameters.
@@ -913,23 +1115,29 @@ impl<T: Scalar> RigidBody<T> {
         let gyro = omega.cross(&(inertia.matrix * omega));
         let omega_dot0 = inertia.inverse * (tau_b - gyro);
 
-        // The rope's constraint force.
+        // The rope's force: the constraint force, or the elastic rope's pull.
         let n = e / rope_len;
         let n_b = rot.tr_mul(&n);
         let c = self.load.hook.cross(&n_b);
         let i_inv_c = inertia.inverse * c;
-        let mu = self.inv_mass + c.dot(&i_inv_c);
-        let hook_acc0 =
-            acc0 + rot * omega_dot0.cross(&self.load.hook) + omega_w.cross(&omega_w.cross(&h_w));
-        let g = (e.norm_squared() - l * l) * lit::<T>(0.5);
-        let g_dot = e.dot(&e_dot) - l * l_dot;
-        let alpha = self.baumgarte;
-        let rhs = e.dot(&(hook_acc0 - view.jib_head.acceleration)) + e_dot.norm_squared()
-            - l_dot * l_dot
-            - l * l_dd
-            + lit::<T>(2.0) * alpha * g_dot
-            + alpha * alpha * g;
-        let hoist_tension = rhs / (rope_len * mu);
+        let hoist_tension = match self.rope {
+            HoistRope::Inextensible => {
+                let mu = self.inv_mass + c.dot(&i_inv_c);
+                let hook_acc0 = acc0
+                    + rot * omega_dot0.cross(&self.load.hook)
+                    + omega_w.cross(&omega_w.cross(&h_w));
+                let g = (e.norm_squared() - l * l) * lit::<T>(0.5);
+                let g_dot = e.dot(&e_dot) - l * l_dot;
+                let alpha = self.baumgarte;
+                let rhs = e.dot(&(hook_acc0 - view.jib_head.acceleration)) + e_dot.norm_squared()
+                    - l_dot * l_dot
+                    - l * l_dd
+                    + lit::<T>(2.0) * alpha * g_dot
+                    + alpha * alpha * g;
+                rhs / (rope_len * mu)
+            }
+            HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)).max(T::zero()),
+        };
 
         let acc = acc0 - n * (hoist_tension * self.inv_mass) - view.jib_head.acceleration;
         let omega_dot = omega_dot0 - i_inv_c * hoist_tension;

@@ -2,7 +2,8 @@
 //! energy and vertical angular momentum, an independent formulation written here (maximal
 //! coordinates with a rotation matrix, inertial angular velocity and the rope as a Lagrange
 //! multiplier of a 7 × 7 saddle-point system), the quaternion's norm over 10⁶ RK4 steps, a
-//! property test of the right-hand side, degenerate inputs, and every mode of the loop.
+//! property test of the right-hand side, degenerate inputs, every mode of the loop, and the
+//! elastic hoist rope's snaps against the analytic bounce.
 
 use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
 use proptest::prelude::*;
@@ -17,8 +18,8 @@ use ttas::simulation::{
 };
 use ttas::statics::TensionBounds;
 use ttas::swing::{
-    unwrap_angle, HoistProfile, Inertia, PayloadModel, PointMass, RigidBody, RigidLoad, RigidState,
-    SwingError, SwingState,
+    unwrap_angle, ElasticRope, HoistProfile, HoistRope, Inertia, PayloadModel, PointMass,
+    RigidBody, RigidLoad, RigidState, SwingError, SwingState,
 };
 use ttas::ParamError;
 
@@ -707,5 +708,213 @@ proptest! {
                 prop_assert!((rate - line.rate).abs() < 1e-9 * (1.0 + rate.abs()));
             }
         }
+    }
+}
+
+/// The rigid body on an elastic hoist rope, integrated by the crate's driver with the rope's
+/// events located (Dopri5 rtol 1e-12 / atol 1e-14, event tolerance 1e-12 s; the driver stops at
+/// each slack and snap, where the rope force has a kink, and restarts).
+struct Elastic {
+    body: RigidBody<f64>,
+    view: ttas::crane::CraneView<f64>,
+}
+
+impl OdeSystem<f64, 13> for Elastic {
+    type Error = SwingError;
+    fn rhs(&self, t: f64, y: &RigidState<f64>, dy: &mut RigidState<f64>) -> Result<(), SwingError> {
+        self.body.derivative(t, y, &self.view, &[0.0; 3], dy)
+    }
+}
+
+#[derive(Debug, Default)]
+struct Snaps {
+    /// `(t, stretch, tension)` where the pull fell through zero.
+    slack: Vec<(f64, f64, f64)>,
+    /// Times where it rose through zero.
+    taut: Vec<f64>,
+    /// `(t, tension)` at each snap's peak.
+    peaks: Vec<(f64, f64)>,
+}
+
+/// Drops the load by `delta` onto the rope (ship still, taglines slack, hook and attachments
+/// at the centre of mass) for `duration`; returns the events and the largest energy drift
+/// (the rope's strain energy `½ (EA/l) s²` included) relative to the drop's energy `m g δ`.
+fn drop_on_elastic_rope(damping: f64, delta: f64, duration: f64) -> (Snaps, f64) {
+    use ttas::ode::{integrate, Action, Direction, Event, Observer, Options, Reason};
+    let (ea, l) = (1e6, 1.2);
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::from_principal([0.3, 0.4, 0.5]).unwrap(),
+    );
+    let rope = ElasticRope::new(ea, damping).unwrap();
+    let body = RigidBody::new(load, HoistProfile::constant(l).unwrap())
+        .with_hoist_rope(HoistRope::Elastic(rope));
+    let ship = ShipMotion::at_rest();
+    let view = CraneRig::new(Crane::paper()).view::<true>(&ship);
+    let d = CraneRig::new(Crane::paper()).kinematics(&ship).jib_head;
+    let sys = Elastic { body, view };
+    let mut y = RigidState::zeros();
+    y[2] = -(l - delta);
+    y[6] = 1.0;
+    y[12] = 0.5; // spinning about the vertical: decoupled from the drop
+    let force = move |t: f64, y: &RigidState<f64>| body.rope_force(t, y, &view, &[0.0; 3]).unwrap();
+    let energy = |t: f64, y: &RigidState<f64>| {
+        let s = force(t, y).stretch.max(0.0);
+        body.energy(y, &d) + 0.5 * ea / l * s * s
+    };
+    struct Obs<'a, F, E> {
+        snaps: Snaps,
+        force: F,
+        energy: E,
+        e0: f64,
+        drift: f64,
+        _b: core::marker::PhantomData<&'a ()>,
+    }
+    impl<
+            F: Fn(f64, &RigidState<f64>) -> ttas::swing::RopeForce<f64>,
+            E: Fn(f64, &RigidState<f64>) -> f64,
+        > Observer<f64, 13> for Obs<'_, F, E>
+    {
+        fn event(&mut self, index: usize, t: f64, y: &RigidState<f64>) {
+            let f = (self.force)(t, y);
+            match index {
+                0 if f.stretch_rate > 0.0 => self.snaps.taut.push(t),
+                0 => self.snaps.slack.push((t, f.stretch, f.tension)),
+                _ => self.snaps.peaks.push((t, f.tension)),
+            }
+        }
+        fn step(&mut self, _info: &ttas::ode::StepInfo<f64>, t: f64, y: &RigidState<f64>) {
+            self.drift = self.drift.max(((self.energy)(t, y) - self.e0).abs());
+        }
+    }
+    let mut obs = Obs {
+        snaps: Snaps::default(),
+        force,
+        energy,
+        e0: energy(0.0, &y),
+        drift: 0.0,
+        _b: core::marker::PhantomData,
+    };
+    let events = (
+        Event::new(
+            move |t: f64, y: &RigidState<f64>| force(t, y).pull,
+            Direction::Both,
+            Action::Stop,
+        ),
+        Event::new(
+            move |t: f64, y: &RigidState<f64>| {
+                let f = force(t, y);
+                if f.pull > 0.0 {
+                    f.pull_rate
+                } else {
+                    1.0
+                }
+            },
+            Direction::Falling,
+            Action::Continue,
+        ),
+    );
+    let opts = Options::new()
+        .with_event_tolerance(1e-12)
+        .unwrap()
+        .with_max_steps(10_000_000)
+        .unwrap();
+    let mut stepper = Dopri5::new(Tolerances::new(1e-12, 1e-14).unwrap());
+    let mut t = 0.0;
+    loop {
+        let out = integrate(
+            &mut stepper,
+            &sys,
+            t,
+            &mut y,
+            duration,
+            &opts,
+            &mut obs,
+            &events,
+        )
+        .unwrap();
+        t = out.t;
+        if matches!(out.reason, Reason::Finished) {
+            break;
+        }
+        stepper.restart();
+    }
+    let drift = obs.drift / (25.0 * 9.8 * delta);
+    (obs.snaps, drift)
+}
+
+/// A load dropped 1 cm onto an undamped elastic rope (EA = 1e6 N, l = 1.2 m) bounces: every
+/// snap is located where the analysis puts it and peaks at the analytic tension
+/// `F = m g + √((m g)² + 2 k m g δ)`, `k = EA/l`; the slack events follow at the stretch's
+/// zero with the rope's tension zero, and the energy (with the rope's strain energy) is
+/// conserved. Free flight `t_f = √(2δ/g)`, taut phase `τ = (π + 2φ)/ω`, `ω = √(k/m)`,
+/// `sin φ = x_s/A`, `x_s = m g/k`, `A = √(x_s² + 2 g δ/ω²)`.
+#[test]
+fn elastic_rope_snaps_at_the_analytic_times_and_peak_tension() {
+    let (m, g, k, delta): (f64, f64, f64, f64) = (25.0, 9.8, 1e6 / 1.2, 0.01);
+    let (snaps, drift) = drop_on_elastic_rope(0.0, delta, 0.5);
+    let t_f = (2.0 * delta / g).sqrt();
+    let w = (k / m).sqrt();
+    let x_s = m * g / k;
+    let amp = (x_s * x_s + 2.0 * g * delta / (w * w)).sqrt();
+    let tau = (std::f64::consts::PI + 2.0 * (x_s / amp).asin()) / w;
+    let period = 2.0 * t_f + tau;
+    let peak = m * g + ((m * g).powi(2) + 2.0 * k * m * g * delta).sqrt();
+    let n = snaps.taut.len();
+    assert!(
+        n >= 4 && snaps.peaks.len() == n && snaps.slack.len() >= n - 1,
+        "{snaps:?}"
+    );
+    for (i, t) in snaps.taut.iter().enumerate() {
+        let expected = t_f + i as f64 * period;
+        assert!(
+            (t - expected).abs() < 1e-8,
+            "snap {i} at {t}, expected {expected}"
+        );
+    }
+    for (i, (t, s, f)) in snaps.slack.iter().enumerate() {
+        let expected = t_f + tau + i as f64 * period;
+        assert!(
+            (t - expected).abs() < 1e-8,
+            "slack {i} at {t}, expected {expected}"
+        );
+        assert!(
+            s.abs() < 1e-9 && *f < 1e-3,
+            "slack {i}: stretch {s}, tension {f}"
+        );
+    }
+    for (i, (t, f)) in snaps.peaks.iter().enumerate() {
+        assert!(
+            (f - peak).abs() < 1e-6 * peak,
+            "peak {i}: {f} N, expected {peak} N"
+        );
+        let expected =
+            t_f + (std::f64::consts::FRAC_PI_2 + (x_s / amp).asin()) / w + i as f64 * period;
+        assert!(
+            (t - expected).abs() < 1e-8,
+            "peak {i} at {t}, expected {expected}"
+        );
+    }
+    eprintln!(
+        "MEASURE elastic: {n} snaps, peak {:?} vs {peak}, energy drift {drift:e}",
+        snaps.peaks.first()
+    );
+    assert!(drift < 1e-8, "energy drift {drift:e} of m g δ");
+}
+
+/// With damping the snaps die out: each peak below the last, the rope goes slack before its
+/// stretch is gone (the dashpot cannot push), and the tension is never negative.
+#[test]
+fn damped_elastic_rope_snaps_decay_and_never_push() {
+    let (snaps, _) = drop_on_elastic_rope(2000.0, 0.01, 0.5);
+    assert!(snaps.peaks.len() >= 2, "{snaps:?}");
+    for w in snaps.peaks.windows(2) {
+        assert!(w[1].1 < w[0].1, "{snaps:?}");
+    }
+    for (t, s, f) in &snaps.slack {
+        assert!(
+            *s > 0.0 && *f < 1e-3,
+            "slack at {t}: stretch {s}, tension {f}"
+        );
     }
 }
