@@ -56,11 +56,27 @@
 //! constraint ([`RigidBody::state_from_rope`] builds one that does); one that does not is drawn
 //! onto it with the same rate.
 //!
+//! **Elastic rope.** With [`HoistRope::Elastic`] the rope is a spring of axial rigidity `EA`
+//! and a dashpot `c` paid out to the unstretched length `l(t)`: `F_R = max(p, 0)`,
+//! `p = (EA/l) s + c ṡ` while stretched (`s = |H − D| − l > 0`), `(EA/l) s` otherwise
+//! ([`ElasticRope`]); there is no constraint and no Baumgarte term. The rope goes slack where
+//! `p` falls through zero and snaps taut where it rises through zero; a snap's peak tension is
+//! where `ṗ` falls through zero ([`RigidBody::rope_force`] gives `p`, `ṗ` and the stretch, the
+//! functions a driver locates these events on). The closed loop's slack event
+//! (`F_R` through its threshold) ends a run there, as for the inextensible rope; the snaps are
+//! located by a caller integrating the model itself (`tests/it/rigid_body.rs`: a load dropped
+//! onto the rope snaps at the analytic times with the analytic peak tension).
+//!
 //! **Attitude drift.** The rotation matrix is formed from `q/|q|` (the formula scaled by
 //! `2/|q|²`), so the dynamics do not depend on `|q|`; the radial term `λ_q (1 − |q|²) q`
-//! ([`RigidBody::QUATERNION_GAIN`] = 1 s⁻¹) only changes `|q|`, and pulls it back to 1 at rate
-//! `2λ_q`: the integrator's norm error (RK4: of order `(|ω|h)⁶` per step) does not accumulate.
-//! Tested: unit to 1e-12 over 10⁶ RK4 steps of a tumbling box.
+//! ([`RigidBody::QUATERNION_GAIN`] = 1 s⁻¹, [`RigidBody::with_quaternion_gain`]) only changes
+//! `|q|`, and pulls it back to 1 at rate `2λ_q`: the integrator's norm error (RK4 does not
+//! keep the quadratic invariant `|q|²`) does not accumulate. Measured over 10⁶ RK4 steps of
+//! 1 ms of a crate tumbling on its rope: without the term `|q|` drifts linearly (9e-11 after
+//! 10⁶ steps); with it `||q| − 1|` stays below 5e-12 (4.2e-12 at most; 2.4e-11 at
+//! `λ_q = 10 s⁻¹`, whose own truncation error is larger; 1.3e-12 for a crate yawing smoothly).
+//! Every use of `q` normalises it (`R(q/|q|)`, [`RigidBody::pose_of`]), so the attitude itself
+//! is unit to rounding. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
 //!
 //! # Outputs
 //!
@@ -630,6 +646,7 @@ pub struct RigidBody<T: Scalar> {
     hoist: HoistProfile<T>,
     rope: HoistRope<T>,
     baumgarte: T,
+    quaternion_gain: T,
     /// `1/m`.
     inv_mass: T,
     /// `f_ext/m − g z0`.
@@ -720,6 +737,8 @@ impl<T: Scalar> RigidBody<T> {
     pub const MAX_BAUMGARTE: f64 = 1e4;
     /// The quaternion norm's restoring gain `λ_q` \[1/s\].
     pub const QUATERNION_GAIN: f64 = 1.0;
+    /// Largest accepted quaternion gain \[1/s\].
+    pub const MAX_QUATERNION_GAIN: f64 = 1e3;
 
     /// The load `load` on a hoist rope of profile `hoist` (Baumgarte rate
     /// [`RigidBody::DEFAULT_BAUMGARTE`]).
@@ -735,6 +754,7 @@ impl<T: Scalar> RigidBody<T> {
             hoist,
             rope: HoistRope::Inextensible,
             baumgarte: lit(Self::DEFAULT_BAUMGARTE),
+            quaternion_gain: lit(Self::QUATERNION_GAIN),
             inv_mass,
             specific_force: payload.external_force() * inv_mass - Vector3::z() * payload.gravity(),
         }
@@ -765,6 +785,34 @@ impl<T: Scalar> RigidBody<T> {
     #[must_use]
     pub fn baumgarte(&self) -> T {
         self.baumgarte
+    }
+
+    /// With the quaternion norm's restoring gain `lambda` \[1/s\] in
+    /// `[0, `[`MAX_QUATERNION_GAIN`](Self::MAX_QUATERNION_GAIN)`]` (default
+    /// [`QUATERNION_GAIN`](Self::QUATERNION_GAIN); see the [module docs](self)).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `quaternion_gain`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::*};
+    /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
+    /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
+    /// assert_eq!(b.with_quaternion_gain(2.0)?.quaternion_gain(), 2.0);
+    /// assert!(b.with_quaternion_gain(f64::NAN).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_quaternion_gain(mut self, lambda: T) -> Result<Self, ParamError> {
+        self.quaternion_gain =
+            check::in_range("quaternion_gain", lambda, 0.0, Self::MAX_QUATERNION_GAIN)?;
+        Ok(self)
+    }
+
+    /// The quaternion gain \[1/s\] (example: [`RigidBody::with_quaternion_gain`]).
+    #[must_use]
+    pub fn quaternion_gain(&self) -> T {
+        self.quaternion_gain
     }
 
     /// With the hoist rope `rope` (example: [`HoistRope`]).
@@ -1145,7 +1193,7 @@ impl<T: Scalar> RigidBody<T> {
         // q̇ = ½ q ⊗ (0, ω) + λ_q (1 − |q|²) q.
         let (w, x, yq, z) = (y[6], y[7], y[8], y[9]);
         let half = lit::<T>(0.5);
-        let radial = lit::<T>(Self::QUATERNION_GAIN) * (T::one() - n2);
+        let radial = self.quaternion_gain * (T::one() - n2);
         let (ox, oy, oz) = (omega.x, omega.y, omega.z);
         let mut dy = RigidState::zeros();
         dy[0] = y[3];
