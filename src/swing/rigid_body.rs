@@ -3,98 +3,9 @@
 //! body points; a second [`PayloadModel`](super::PayloadModel) beside the point mass, so the
 //! load can yaw, tilt and swing about its hook.
 //!
-//! # State
-//!
-//! `y = [r − D, v − Ḋ, q, ω]` (13 components, [`RigidState`]): the centre of mass `r` and its
-//! velocity `v` relative to the jib head `D` (inertial axes, `y[0..3]`, `y[3..6]`; so the
-//! state alone fixes the rope, as the point mass's angles do, and neither the ship's
-//! translation nor an absolute position is formed on the hot path), the attitude as a unit quaternion
-//! `q = (w, x, y, z)` (scalar first, `y[6..10]`; the active rotation `R(q)` maps body to inertial
-//! coordinates, nalgebra's `Quaternion::new(w, x, y, z)`), and the body angular velocity `ω`
-//! (body coordinates, `y[10..13]`). The body points — hook `h`, tagline attachments `a_i` — are
-//! given in body coordinates relative to the centre of mass ([`RigidLoad`]).
-//!
-//! # Equations (Newton–Euler with the rope as a constraint force)
-//!
-//! ```text
-//! H = r + R h                 the hook; the rope runs from the jib head D to H
-//! A_i = r + R a_i             the attachments; tagline i pulls F_i = T_i (Q_i − A_i)/|Q_i − A_i|
-//! e = H − D,  n = e/|e|       the rope pulls the hook with −F_R n
-//! F = Σ F_i + f_ext − m g z0  applied force;  τ = Σ Rᵀ((R a_i) × F_i)  applied moment (body)
-//!
-//! m v̇        = F − F_R n                                      Newton (state: v̇ − D̈)
-//! I ω̇ + ω × Iω = τ − F_R (h × Rᵀn)                            Euler (gyroscopic term ω × Iω)
-//! q̇          = ½ q ⊗ (0, ω) + λ_q (1 − |q|²) q                quaternion kinematics
-//! ```
-//!
-//! The rope is inextensible: `|H − D| = l(t)` ([`HoistProfile`]). With `g = (e·e − l²)/2`, the
-//! accelerations are affine in `F_R`, so the twice-differentiated constraint
-//! `g̈ + 2α ġ + α² g = 0` (Baumgarte stabilisation, critically damped at rate `α`) is one scalar
-//! linear equation for `F_R`:
-//!
-//! ```text
-//! Ḣ = v + ω_w × (R h),   ë = Ḧ − D̈,   Ḧ = v̇ + R(ω̇ × h) + ω_w × (ω_w × R h)   (ω_w = R ω)
-//! ġ = e·ė − l l̇,         g̈ = ė·ė + e·ë − l̇² − l l̈
-//! c = h × Rᵀn,           μ = 1/m + c·I⁻¹c                     (the hook's inverse mass along n)
-//! F_R = (e·(Ḧ₀ − D̈) + ė·ė − l̇² − l l̈ + 2α ġ + α² g) / (|e| μ)
-//! ```
-//!
-//! where `Ḧ₀` is the hook's acceleration without the rope (`F_R = 0`). `μ ≥ 1/m > 0`, so the
-//! equation is never singular; with the hook at the centre of mass (`h = 0`) it is the point
-//! mass's `F_R` (module docs of [`crate::swing`]). In KaTeX:
-//!
-//! $$m\dot{\mathbf v} = \mathbf F - F_R\thinspace\mathbf n,\qquad
-//! \mathbf I\dot{\boldsymbol\omega} + \boldsymbol\omega\times\mathbf I\boldsymbol\omega =
-//! \boldsymbol\tau - F_R\thinspace\mathbf h\times R^\top\mathbf n,\qquad
-//! \dot q = \tfrac12\thinspace q\otimes(0,\boldsymbol\omega) + \lambda_q(1-|q|^2)\thinspace q$$
-//!
-//! **Constraint drift.** The Baumgarte term brings `g` and `ġ` back to zero at rate
-//! `α` ([`RigidBody::with_baumgarte`], default [`RigidBody::DEFAULT_BAUMGARTE`] = 10 s⁻¹, well
-//! above the pendulum's ~3 rad/s and well below the stability limit of a 20 ms RK4 step,
-//! `αh ≈ 2.8`). On the exact constraint manifold it adds nothing, so it changes neither the
-//! energy nor the momenta of the exact solution. The initial state should satisfy the
-//! constraint ([`RigidBody::state_from_rope`] builds one that does); one that does not is drawn
-//! onto it with the same rate.
-//!
-//! **Elastic rope.** With [`HoistRope::Elastic`] the rope is a spring of axial rigidity `EA`
-//! and a dashpot `c` paid out to the unstretched length `l(t)`: `F_R = max(p, 0)`,
-//! `p = (EA/l) s + c ṡ` while stretched (`s = |H − D| − l > 0`), `(EA/l) s` otherwise
-//! ([`ElasticRope`]); there is no constraint and no Baumgarte term. The rope goes slack where
-//! `p` falls through zero and snaps taut where it rises through zero; a snap's peak tension is
-//! where `ṗ` falls through zero ([`RigidBody::rope_force`] gives `p`, `ṗ` and the stretch, the
-//! functions a driver locates these events on). The closed loop's slack event
-//! (`F_R` through its threshold) ends a run there, as for the inextensible rope; the snaps are
-//! located by a caller integrating the model itself (`tests/it/rigid_body.rs`: a load dropped
-//! onto the rope snaps at the analytic times with the analytic peak tension).
-//!
-//! **Attitude drift.** The rotation matrix is formed from `q/|q|` (the formula scaled by
-//! `2/|q|²`), so the dynamics do not depend on `|q|`; the radial term `λ_q (1 − |q|²) q`
-//! ([`RigidBody::QUATERNION_GAIN`] = 1 s⁻¹, [`RigidBody::with_quaternion_gain`]) only changes
-//! `|q|`, and pulls it back to 1 at rate `2λ_q`: the integrator's norm error (RK4 does not
-//! keep the quadratic invariant `|q|²`) does not accumulate. Measured over 10⁶ RK4 steps of
-//! 1 ms of a crate tumbling on its rope: without the term `|q|` drifts linearly (9e-11 after
-//! 10⁶ steps); with it `||q| − 1|` stays below 5e-12 (4.2e-12 at most; 2.4e-11 at
-//! `λ_q = 10 s⁻¹`, whose own truncation error is larger; 1.3e-12 for a crate yawing smoothly).
-//! Every use of `q` normalises it (`R(q/|q|)`, [`RigidBody::pose_of`]), so the attitude itself
-//! is unit to rounding. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
-//!
-//! # Outputs
-//!
-//! The [`SwingOutput`] of the seam: the centre of mass's motion (`payload`), the rope's angles
-//! θ/ψ with the definitions of [`crate::swing`] from the rope vector `H − D` (not from the
-//! centre of mass), the hoist tension and state, and every tagline from its attachment point
-//! (length, direction, rate, second derivative, tension). The pose and twist are
-//! [`PayloadModel::pose`](super::PayloadModel::pose) ([`Pose`]); the load's yaw is
-//! [`Pose::yaw`] (the heading of the body x axis in the horizontal plane), unwrapped along a
-//! run with [`unwrap_angle`] (`docs/conventions.md`).
-//!
-//! Sources: the Newton–Euler equations with the gyroscopic term and the constraint force of a
-//! holonomic constraint, A. A. Shabana, *Dynamics of Multibody Systems*, 4th ed., Cambridge
-//! University Press 2020, ch. 3 and 5; Baumgarte's stabilisation, J. Baumgarte, "Stabilization
-//! of constraints and integrals of motion in dynamical systems", Comput. Methods Appl. Mech.
-//! Eng. 1 (1972) 1–16; the quaternion kinematics, J. Diebel, "Representing attitude: Euler
-//! angles, unit quaternions, and rotation vectors", Stanford University 2006 (§6, written here
-//! for the active body-to-inertial rotation).
+//! The state, the equations (Newton–Euler, the rope's constraint force or elastic pull, the
+//! quaternion kinematics), their stabilisation, the outputs and the sources are documented on
+//! [`RigidBody`] (this module is private; its items are re-exported by [`crate::swing`]).
 
 use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
 
@@ -110,7 +21,7 @@ use super::hoist::HoistProfile;
 use super::payload_model::{LawForces, PayloadModel, Pose};
 use super::{SwingError, SwingOutput, SwingState};
 
-/// The rigid body's state `[r, v, q (w, x, y, z), ω (body)]` (see the [module docs](self)).
+/// The rigid body's state `[r, v, q (w, x, y, z), ω (body)]` (see [`RigidBody`]).
 pub type RigidState<T> = SVector<T, 13>;
 
 /// Largest accepted principal moment of inertia \[kg m²\]: the heaviest payload
@@ -198,7 +109,14 @@ impl<T: Scalar> Inertia<T> {
             }
         }
         let sym64 = (m64 + m64.transpose()) * 0.5;
-        let l = sym64.symmetric_eigenvalues();
+        // Bounded iterations (a 3 × 3 converges in a few): no input can hang the constructor.
+        let l = sym64
+            .try_symmetric_eigen(f64::EPSILON, 1000)
+            .map(|e| e.eigenvalues)
+            .ok_or(ParamError::NotFinite {
+                field: "inertia",
+                value: f64::NAN,
+            })?;
         let l1 = l.min();
         let l3 = l.max();
         let l2 = l.sum() - l1 - l3;
@@ -518,8 +436,9 @@ pub const MAX_ROPE_DAMPING: f64 = 1e12;
 /// # Example
 /// ```
 /// let rope = ttas::swing::ElasticRope::new(1e7_f64, 500.0)?;
-/// assert_eq!(rope.pull(1.0, 0.0, 1.001, 0.0), 1e4);
-/// assert_eq!(rope.pull(1.0, 0.0, 0.999, 2.0), -1e4); // slack: the dashpot does not act
+/// assert!((rope.pull(1.0, 0.0, 1.001, 0.0) - 1e4).abs() < 1e-6);
+/// assert!((rope.pull(1.0, 0.0, 1.001, 0.1) - (1e4 + 50.0)).abs() < 1e-6);
+/// assert!((rope.pull(1.0, 0.0, 0.999, 2.0) + 1e4).abs() < 1e-6); // slack: no dashpot
 /// assert!(ttas::swing::ElasticRope::new(0.0_f64, 1.0).is_err());
 /// # Ok::<(), ttas::ParamError>(())
 /// ```
@@ -614,8 +533,101 @@ pub struct RopeForce<T: Scalar> {
     pub tension: T,
 }
 
-/// The rigid-body payload on its hoist rope (see the [module docs](self)):
-/// [`RigidLoad`], the hoist profile and the Baumgarte rate.
+/// The rigid-body payload on its hoist rope: [`RigidLoad`], the hoist profile, the rope
+/// ([`HoistRope`]) and the stabilisation rates.
+///
+/// # State
+///
+/// `y = [r − D, v − Ḋ, q, ω]` (13 components, [`RigidState`]): the centre of mass `r` and its
+/// velocity `v` relative to the jib head `D` (inertial axes, `y[0..3]`, `y[3..6]`; so the
+/// state alone fixes the rope, as the point mass's angles do, and neither the ship's
+/// translation nor an absolute position is formed on the hot path), the attitude as a unit quaternion
+/// `q = (w, x, y, z)` (scalar first, `y[6..10]`; the active rotation `R(q)` maps body to inertial
+/// coordinates, nalgebra's `Quaternion::new(w, x, y, z)`), and the body angular velocity `ω`
+/// (body coordinates, `y[10..13]`). The body points — hook `h`, tagline attachments `a_i` — are
+/// given in body coordinates relative to the centre of mass ([`RigidLoad`]).
+///
+/// # Equations (Newton–Euler with the rope as a constraint force)
+///
+/// ```text
+/// H = r + R h                 the hook; the rope runs from the jib head D to H
+/// A_i = r + R a_i             the attachments; tagline i pulls F_i = T_i (Q_i − A_i)/|Q_i − A_i|
+/// e = H − D,  n = e/|e|       the rope pulls the hook with −F_R n
+/// F = Σ F_i + f_ext − m g z0  applied force;  τ = Σ Rᵀ((R a_i) × F_i)  applied moment (body)
+///
+/// m v̇        = F − F_R n                                      Newton (state: v̇ − D̈)
+/// I ω̇ + ω × Iω = τ − F_R (h × Rᵀn)                            Euler (gyroscopic term ω × Iω)
+/// q̇          = ½ q ⊗ (0, ω) + λ_q (1 − |q|²) q                quaternion kinematics
+/// ```
+///
+/// The rope is inextensible: `|H − D| = l(t)` ([`HoistProfile`]). With `g = (e·e − l²)/2`, the
+/// accelerations are affine in `F_R`, so the twice-differentiated constraint
+/// `g̈ + 2α ġ + α² g = 0` (Baumgarte stabilisation, critically damped at rate `α`) is one scalar
+/// linear equation for `F_R`:
+///
+/// ```text
+/// Ḣ = v + ω_w × (R h),   ë = Ḧ − D̈,   Ḧ = v̇ + R(ω̇ × h) + ω_w × (ω_w × R h)   (ω_w = R ω)
+/// ġ = e·ė − l l̇,         g̈ = ė·ė + e·ë − l̇² − l l̈
+/// c = h × Rᵀn,           μ = 1/m + c·I⁻¹c                     (the hook's inverse mass along n)
+/// F_R = (e·(Ḧ₀ − D̈) + ė·ė − l̇² − l l̈ + 2α ġ + α² g) / (|e| μ)
+/// ```
+///
+/// where `Ḧ₀` is the hook's acceleration without the rope (`F_R = 0`). `μ ≥ 1/m > 0`, so the
+/// equation is never singular; with the hook at the centre of mass (`h = 0`) it is the point
+/// mass's `F_R` (module docs of [`crate::swing`]). In KaTeX:
+///
+/// $$m\dot{\mathbf v} = \mathbf F - F_R\thinspace\mathbf n,\qquad
+/// \mathbf I\dot{\boldsymbol\omega} + \boldsymbol\omega\times\mathbf I\boldsymbol\omega =
+/// \boldsymbol\tau - F_R\thinspace\mathbf h\times R^\top\mathbf n,\qquad
+/// \dot q = \tfrac12\thinspace q\otimes(0,\boldsymbol\omega) + \lambda_q(1-|q|^2)\thinspace q$$
+///
+/// **Constraint drift.** The Baumgarte term brings `g` and `ġ` back to zero at rate
+/// `α` ([`RigidBody::with_baumgarte`], default [`RigidBody::DEFAULT_BAUMGARTE`] = 10 s⁻¹, well
+/// above the pendulum's ~3 rad/s and well below the stability limit of a 20 ms RK4 step,
+/// `αh ≈ 2.8`). On the exact constraint manifold it adds nothing, so it changes neither the
+/// energy nor the momenta of the exact solution. The initial state should satisfy the
+/// constraint ([`RigidBody::state_from_rope`] builds one that does); one that does not is drawn
+/// onto it with the same rate.
+///
+/// **Elastic rope.** With [`HoistRope::Elastic`] the rope is a spring of axial rigidity `EA`
+/// and a dashpot `c` paid out to the unstretched length `l(t)`: `F_R = max(p, 0)`,
+/// `p = (EA/l) s + c ṡ` while stretched (`s = |H − D| − l > 0`), `(EA/l) s` otherwise
+/// ([`ElasticRope`]); there is no constraint and no Baumgarte term. The rope goes slack where
+/// `p` falls through zero and snaps taut where it rises through zero; a snap's peak tension is
+/// where `ṗ` falls through zero ([`RigidBody::rope_force`] gives `p`, `ṗ` and the stretch, the
+/// functions a driver locates these events on). The closed loop's slack event
+/// (`F_R` through its threshold) ends a run there, as for the inextensible rope; the snaps are
+/// located by a caller integrating the model itself (`tests/it/rigid_body.rs`: a load dropped
+/// onto the rope snaps at the analytic times with the analytic peak tension).
+///
+/// **Attitude drift.** The rotation matrix is formed from `q/|q|` (the formula scaled by
+/// `2/|q|²`), so the dynamics do not depend on `|q|`; the radial term `λ_q (1 − |q|²) q`
+/// ([`RigidBody::QUATERNION_GAIN`] = 1 s⁻¹, [`RigidBody::with_quaternion_gain`]) only changes
+/// `|q|`, and pulls it back to 1 at rate `2λ_q`: the integrator's norm error (RK4 does not
+/// keep the quadratic invariant `|q|²`) does not accumulate. Measured over 10⁶ RK4 steps of
+/// 1 ms of a crate tumbling on its rope: without the term `|q|` drifts linearly (9e-11 after
+/// 10⁶ steps); with it `||q| − 1|` stays below 5e-12 (4.2e-12 at most; 2.4e-11 at
+/// `λ_q = 10 s⁻¹`, whose own truncation error is larger; 1.3e-12 for a crate yawing smoothly).
+/// Every use of `q` normalises it (`R(q/|q|)`, [`RigidBody::pose_of`]), so the attitude itself
+/// is unit to rounding. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
+///
+/// # Outputs
+///
+/// The [`SwingOutput`] of the seam: the centre of mass's motion (`payload`), the rope's angles
+/// θ/ψ with the definitions of [`crate::swing`] from the rope vector `H − D` (not from the
+/// centre of mass), the hoist tension and state, and every tagline from its attachment point
+/// (length, direction, rate, second derivative, tension). The pose and twist are
+/// [`PayloadModel::pose`](super::PayloadModel::pose) ([`Pose`]); the load's yaw is
+/// [`Pose::yaw`] (the heading of the body x axis in the horizontal plane), unwrapped along a
+/// run with [`unwrap_angle`] (`docs/conventions.md`).
+///
+/// Sources: the Newton–Euler equations with the gyroscopic term and the constraint force of a
+/// holonomic constraint, A. A. Shabana, *Dynamics of Multibody Systems*, 4th ed., Cambridge
+/// University Press 2020, ch. 3 and 5; Baumgarte's stabilisation, J. Baumgarte, "Stabilization
+/// of constraints and integrals of motion in dynamical systems", Comput. Methods Appl. Mech.
+/// Eng. 1 (1972) 1–16; the quaternion kinematics, J. Diebel, "Representing attitude: Euler
+/// angles, unit quaternions, and rotation vectors", Stanford University 2006 (§6, written here
+/// for the active body-to-inertial rotation).
 ///
 /// # Example
 /// ```
@@ -731,7 +743,7 @@ impl<T: Scalar> Rope<T> {
 }
 
 impl<T: Scalar> RigidBody<T> {
-    /// Default Baumgarte rate `α` \[1/s\] (see the [module docs](self)).
+    /// Default Baumgarte rate `α` \[1/s\] (see [`RigidBody`]).
     pub const DEFAULT_BAUMGARTE: f64 = 10.0;
     /// Largest accepted Baumgarte rate \[1/s\].
     pub const MAX_BAUMGARTE: f64 = 1e4;
@@ -789,7 +801,7 @@ impl<T: Scalar> RigidBody<T> {
 
     /// With the quaternion norm's restoring gain `lambda` \[1/s\] in
     /// `[0, `[`MAX_QUATERNION_GAIN`](Self::MAX_QUATERNION_GAIN)`]` (default
-    /// [`QUATERNION_GAIN`](Self::QUATERNION_GAIN); see the [module docs](self)).
+    /// [`QUATERNION_GAIN`](Self::QUATERNION_GAIN); see [`RigidBody`]).
     ///
     /// # Errors
     /// [`ParamError`] naming `quaternion_gain`.
@@ -1066,7 +1078,7 @@ impl<T: Scalar> RigidBody<T> {
         )
     }
 
-    /// The equations of the module docs at `(t, y)` for the crane `view`, with the tensions
+    /// The equations of [`RigidBody`] at `(t, y)` for the crane `view`, with the tensions
     /// from `tensions(lines)` (the lines' rates only with `RATES`; `L̈_i` zero).
     #[inline(always)]
     fn core<const RATES: bool, F>(
@@ -1345,7 +1357,7 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         self.hoist.at(t)
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative(
         &self,
         t: T,
@@ -1360,7 +1372,7 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         Ok(())
     }
 
-    #[inline]
+    #[inline(always)]
     fn derivative_with<const HOIST: bool, F>(
         &self,
         t: T,

@@ -660,6 +660,47 @@ fn f32_right_hand_side_agrees_with_f64() {
     }
 }
 
+/// Floats of every kind: NaN, ±inf, huge, tiny, subnormal, zero, negative.
+fn any_float() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(-f64::INFINITY),
+        Just(f64::MAX),
+        Just(-f64::MAX),
+        Just(f64::MIN_POSITIVE / 4.0),
+        Just(0.0),
+        -1e300..1e300_f64,
+        -10.0..10.0_f64,
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+    /// No constructor of the rigid load panics, whatever it is fed; an `Ok` is a valid tensor
+    /// (finite inverse, positive diagonal) or rope.
+    #[test]
+    fn constructors_never_panic(m in prop::array::uniform9(any_float()), p in prop::array::uniform3(any_float()),
+                                a in any_float(), b in any_float()) {
+        if let Ok(i) = Inertia::new(Matrix3::from_column_slice(&m)) {
+            prop_assert!(i.inverse().iter().all(|x| x.is_finite()));
+            prop_assert!((0..3).all(|k| i.matrix()[(k, k)] > 0.0));
+        }
+        let _ = Inertia::from_principal([m[0], m[1], m[2]]);
+        let _ = Inertia::solid_box(a, p);
+        let _ = Inertia::solid_cylinder(a, b, p[0]);
+        let load = RigidLoad::new(Payload::paper(), Inertia::from_principal([1.0, 1.0, 1.0]).unwrap());
+        let _ = load.with_hook(Vector3::from(p));
+        let _ = load.with_attachments([Vector3::from(p), Vector3::new(a, b, 0.0), Vector3::zeros()]);
+        if let Ok(r) = ElasticRope::new(a, b) {
+            prop_assert!(r.axial_rigidity() > 0.0 && r.damping() >= 0.0);
+        }
+        let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+        let _ = body.with_baumgarte(a);
+        let _ = body.with_quaternion_gain(b);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
     /// The right-hand side is finite for random valid loads (boxes with rotated principal
