@@ -91,7 +91,12 @@ impl<T: Scalar> Pose<T> {
     #[must_use]
     pub fn yaw(&self) -> T {
         let x = self.attitude * Vector3::x();
-        x.y.atan2(x.x)
+        if x.x * x.x + x.y * x.y > T::zero() {
+            x.y.atan2(x.x)
+        } else {
+            // atan2(±0, −0) would be ±π.
+            T::zero()
+        }
     }
 
     /// The yaw's rate \[rad/s\]: `(x_w × ẋ_w)·z0 / (x_w,x² + x_w,y²)` with `ẋ_w = ω_w × x_w`;

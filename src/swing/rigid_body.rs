@@ -1176,7 +1176,8 @@ impl<T: Scalar> RigidBody<T> {
         let omega_dot0 = inertia.inverse * (tau_b - gyro);
 
         // The rope's force: the constraint force, or the elastic rope's pull.
-        let n = e / rope_len;
+        let inv_len = T::one() / rope_len;
+        let n = e * inv_len;
         let n_b = rot.tr_mul(&n);
         let c = self.load.hook.cross(&n_b);
         let i_inv_c = inertia.inverse * c;
@@ -1194,7 +1195,7 @@ impl<T: Scalar> RigidBody<T> {
                     - l * l_dd
                     + lit::<T>(2.0) * alpha * g_dot
                     + alpha * alpha * g;
-                rhs / (rope_len * mu)
+                rhs * inv_len / mu
             }
             HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)).max(T::zero()),
         };
