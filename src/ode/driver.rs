@@ -430,6 +430,26 @@ where
     }
 }
 
+/// Every event's value at `(t, y)` into `out`, or the first index whose value is not finite.
+fn event_values<T: Scalar, const N: usize, const M: usize, Ev, E>(
+    events: &Ev,
+    t: T,
+    y: &SVector<T, N>,
+    out: &mut [T; M],
+) -> Result<(), OdeError<E>>
+where
+    Ev: EventSet<T, N, M> + ?Sized,
+{
+    events.values(t, y, out);
+    match out.iter().position(|g| !g.is_finite()) {
+        Some(index) => Err(OdeError::EventNotFinite {
+            index,
+            t: to_f64(t),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Integrates `sys` from `(t0, y)` to `t_end ≥ t0` with `stepper`.
 ///
 /// On success `y` holds the state at the returned [`Outcome::t`] (`t_end` exactly, or a stopping
@@ -543,9 +563,7 @@ where
     }
     let stats0 = stepper.stats();
     let mut g_prev = [T::zero(); M];
-    for (i, g) in g_prev.iter_mut().enumerate() {
-        *g = event_value(events, i, t0, y)?;
-    }
+    event_values(events, t0, y, &mut g_prev)?;
     let mut samples = SampleCursor::new(options.samples, t0);
     while let Some(ts) = samples.peek() {
         if ts > t0 {
@@ -586,8 +604,8 @@ where
             .event_tol
             .unwrap_or_else(|| four_eps * (t_prev.abs() + t.abs()));
         let (yp, yc) = (y_prev, *y);
+        event_values(events, t, y, &mut g_new)?;
         for (i, (gp, gn)) in g_prev.iter_mut().zip(g_new.iter_mut()).enumerate() {
-            *gn = event_value(events, i, t, y)?;
             let mut a = t_prev;
             if steps == 1 {
                 // Look-ahead at the start of a call: a run that starts on (or a rounding

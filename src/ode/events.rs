@@ -177,6 +177,14 @@ impl<T: Scalar, const N: usize, F: Fn(T, &SVector<T, N>) -> T> EventFunction<T, 
 pub trait EventSet<T: Scalar, const N: usize, const M: usize> {
     /// `g_index(t, y)`.
     fn value(&self, index: usize, t: T, y: &SVector<T, N>) -> T;
+    /// Every `g_index(t, y)`, `index` in `0..M`, into `out` (the driver's call at each step's
+    /// end). The default asks [`EventSet::value`] for each index; a set whose values share work
+    /// at one point computes it once here, and must give the same numbers as `value`.
+    fn values(&self, t: T, y: &SVector<T, N>, out: &mut [T; M]) {
+        for (i, g) in out.iter_mut().enumerate() {
+            *g = self.value(i, t, y);
+        }
+    }
     /// Direction of event `index`.
     fn direction(&self, index: usize) -> Direction;
     /// Action of event `index`.

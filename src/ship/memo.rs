@@ -27,7 +27,10 @@ use crate::scalar::Scalar;
 #[derive(Debug, Clone)]
 pub struct Memo<S, T: Scalar> {
     inner: S,
-    last: Cell<Option<(T, ShipMotion<T>)>>,
+    /// The last time asked, `None` when the cache is empty. Kept apart from the motion so that a
+    /// lookup compares a time without copying the motion out.
+    key: Cell<Option<T>>,
+    last: Cell<ShipMotion<T>>,
 }
 
 impl<T: Scalar, S: ShipMotionSource<T>> Memo<S, T> {
@@ -36,7 +39,8 @@ impl<T: Scalar, S: ShipMotionSource<T>> Memo<S, T> {
     pub fn new(inner: S) -> Self {
         Self {
             inner,
-            last: Cell::new(None),
+            key: Cell::new(None),
+            last: Cell::new(ShipMotion::at_rest()),
         }
     }
 
@@ -65,7 +69,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> Memo<S, T> {
     /// assert_eq!(memo.ship_motion(1.0).angle.x, 0.1);
     /// ```
     pub fn inner_mut(&mut self) -> &mut S {
-        self.last.set(None);
+        self.key.set(None);
         &mut self.inner
     }
 }
@@ -76,14 +80,15 @@ impl<T: Scalar, S: ShipMotionSource<T>> ShipMotionSource<T> for Memo<S, T> {
     #[allow(clippy::float_cmp)]
     #[inline]
     fn ship_motion(&self, t: T) -> ShipMotion<T> {
-        if let Some((t0, m)) = self.last.get()
+        if let Some(t0) = self.key.get()
             && t0 == t
             && (t0.is_sign_negative() == t.is_sign_negative())
         {
-            return m;
+            return self.last.get();
         }
         let m = self.inner.ship_motion(t);
-        self.last.set(Some((t, m)));
+        self.key.set(Some(t));
+        self.last.set(m);
         m
     }
 }

@@ -327,6 +327,25 @@ where
             None => T::zero() / T::zero(),
         }
     }
+    /// The five values from one evaluation of `(F_R, L̇)` and one singular margin (the numbers
+    /// [`EventSet::value`] gives, index by index).
+    fn values(&self, t: T, y: &SVector<T, D>, out: &mut [T; SwingEvent::COUNT]) {
+        let q = y.fixed_rows::<Q>(0).into_owned();
+        let singular = self.sys.model.singular_margin(&q, self.min_cos_psi);
+        let forces = self.forces(t, y);
+        for (i, g) in out.iter_mut().enumerate() {
+            *g = match (SwingEvent::from_index(i), forces) {
+                (Some(SwingEvent::Singular), _) => singular,
+                (Some(SwingEvent::SpeedLimit { line }), Some((_, rates))) => {
+                    self.speed - rates[line.min(2)].abs()
+                }
+                (Some(SwingEvent::SlackRope), Some((hoist_tension, _))) => {
+                    hoist_tension - self.slack
+                }
+                _ => T::zero() / T::zero(),
+            };
+        }
+    }
     fn direction(&self, _index: usize) -> Direction {
         Direction::Falling
     }
@@ -334,6 +353,69 @@ where
         match SwingEvent::from_index(index) {
             Some(e) if !e.stops() => Action::Continue,
             _ => Action::Stop,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::LineDamper;
+    use crate::crane::Crane;
+    use crate::ode::EventSet;
+    use crate::payload::Payload;
+    use crate::ship::SineExcitation;
+    use crate::statics::TensionBounds;
+    use crate::swing::{HoistProfile, PointMass, SwingState};
+
+    /// `values` gives, index by index, the numbers `value` gives (each from its own cache): with the law inside and held
+    /// tensions, with and without winch states, at swinging and at near-singular states.
+    #[test]
+    fn all_values_at_once_equal_each_value() {
+        let ship = Memo::new(SineExcitation::<f64>::paper_condition(1).unwrap());
+        let rig = CraneRig::new(Crane::paper());
+        let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
+        let law = LineDamper::new(
+            30.0,
+            200.0,
+            TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+        )
+        .unwrap();
+        let winch = WinchParams::new(0.1, 1000.0).unwrap();
+        let states = [
+            SwingState::new(0.05, 0.03, 0.1, -0.2),
+            SwingState::new(-0.4, 0.2, 1.5, 0.7),
+            SwingState::new(0.2, 1.45, 0.0, 0.3),
+        ];
+        for law in [Some(&law), None] {
+            let sys = LoopSystem::<_, _, _, _, 4, 7>::new(&ship, &rig, &pm, law, [20.0; 3], winch);
+            let ev4 = LoopEvents::<_, _, _, _, 4, 7, 4>::new(&sys, 0.0, 0.1, 2.0);
+            let ev7 = LoopEvents::<_, _, _, _, 4, 7, 7>::new(&sys, 0.0, 0.1, 2.0);
+            // Separate sets ask `value`, so that no answer comes from the other's cache.
+            let one4 = LoopEvents::<_, _, _, _, 4, 7, 4>::new(&sys, 0.0, 0.1, 2.0);
+            let one7 = LoopEvents::<_, _, _, _, 4, 7, 7>::new(&sys, 0.0, 0.1, 2.0);
+            for (k, q) in states.iter().enumerate() {
+                let t = 0.37 * k as f64;
+                let mut all = [0.0; SwingEvent::COUNT];
+                ev4.values(t, q, &mut all);
+                for (i, g) in all.iter().enumerate() {
+                    assert_eq!(
+                        g.to_bits(),
+                        one4.value(i, t, q).to_bits(),
+                        "Q, {i} at {q:?}"
+                    );
+                }
+                let y =
+                    SVector::<f64, 7>::from_fn(|i, _| if i < 4 { q[i] } else { 15.0 + i as f64 });
+                ev7.values(t, &y, &mut all);
+                for (i, g) in all.iter().enumerate() {
+                    assert_eq!(
+                        g.to_bits(),
+                        one7.value(i, t, &y).to_bits(),
+                        "N, {i} at {y:?}"
+                    );
+                }
+            }
         }
     }
 }
