@@ -203,7 +203,7 @@ impl<T: Scalar> Inertia<T> {
     /// A homogeneous solid box of mass `mass` \[kg\] and side lengths `sides = [a, b, c]` \[m\]
     /// along the body x, y, z axes, centred on the centre of mass:
     /// `I = m/12 · diag(b² + c², a² + c², a² + b²)` (J. L. Meriam, L. G. Kraige, *Engineering
-    /// Mechanics: Dynamics*, Wiley, appendix "Properties of homogeneous solids": rectangular
+    /// Mechanics: Dynamics*, Wiley, the table of properties of homogeneous solids: rectangular
     /// parallelepiped).
     ///
     /// # Errors
@@ -583,8 +583,8 @@ pub struct RopeForce<T: Scalar> {
 ///
 /// **Constraint drift.** The Baumgarte term brings `g` and `ġ` back to zero at rate
 /// `α` ([`RigidBody::with_baumgarte`], default [`RigidBody::DEFAULT_BAUMGARTE`] = 10 s⁻¹, well
-/// above the pendulum's ~3 rad/s and well below the stability limit of a 20 ms RK4 step,
-/// `αh ≈ 2.8`). On the exact constraint manifold it adds nothing, so it changes neither the
+/// above the pendulum's ~3 rad/s and well inside the stability of explicit steps: `αh = 0.2`
+/// at a 20 ms RK4 step, whose limit is `αh ≈ 2.8`). On the exact constraint manifold it adds nothing, so it changes neither the
 /// energy nor the momenta of the exact solution. The initial state should satisfy the
 /// constraint ([`RigidBody::state_from_rope`] builds one that does); one that does not is drawn
 /// onto it with the same rate.
@@ -622,12 +622,12 @@ pub struct RopeForce<T: Scalar> {
 /// run with [`unwrap_angle`] (`docs/conventions.md`).
 ///
 /// Sources: the Newton–Euler equations with the gyroscopic term and the constraint force of a
-/// holonomic constraint, A. A. Shabana, *Dynamics of Multibody Systems*, 4th ed., Cambridge
-/// University Press 2020, ch. 3 and 5; Baumgarte's stabilisation, J. Baumgarte, "Stabilization
+/// holonomic constraint, A. A. Shabana, *Dynamics of Multibody Systems*, Cambridge University
+/// Press; Baumgarte's stabilisation, J. Baumgarte, "Stabilization
 /// of constraints and integrals of motion in dynamical systems", Comput. Methods Appl. Mech.
 /// Eng. 1 (1972) 1–16; the quaternion kinematics, J. Diebel, "Representing attitude: Euler
-/// angles, unit quaternions, and rotation vectors", Stanford University 2006 (§6, written here
-/// for the active body-to-inertial rotation).
+/// angles, unit quaternions, and rotation vectors", Stanford University 2006 (written here for
+/// the active body-to-inertial rotation).
 ///
 /// # Example
 /// ```
