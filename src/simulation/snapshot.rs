@@ -53,7 +53,7 @@ use crate::scalar::Scalar;
 use crate::ship::{
     AnyShip, HeldMotion, ShipMotion, ShipMotionSource, SineExcitation, TabulatedMotion,
 };
-use crate::swing::{HoistProfile, PayloadModel, PointMass};
+use crate::swing::{HoistProfile, PayloadModel, PointMass, RigidBody};
 
 #[cfg(feature = "std")]
 use crate::ship::{RecordedMotion, VesselMotion};
@@ -220,6 +220,19 @@ impl<T: Scalar> Restorable<T> for AnyShip<T> {
 }
 
 impl<T: Scalar> Restorable<T> for PointMass<T> {
+    type State = HoistProfile<T>;
+    fn save(&self) -> Self::State {
+        *self.hoist()
+    }
+    fn restore(&mut self, state: &Self::State) -> Result<(), SimError> {
+        self.set_hoist(*state);
+        Ok(())
+    }
+}
+
+/// The rigid body's mutable part is its hoist profile, as the point mass's (the load, the rope
+/// model and the stabilisation gains are parameters, fixed for a run).
+impl<T: Scalar> Restorable<T> for RigidBody<T> {
     type State = HoistProfile<T>;
     fn save(&self) -> Self::State {
         *self.hoist()

@@ -303,7 +303,7 @@ where
             let g = self.value_of(e, t, y);
             g.is_finite() && g <= T::zero()
         };
-        if holds(SwingEvent::SlackRope) {
+        if self.sys.model.slack_ends_run() && holds(SwingEvent::SlackRope) {
             Some(StopReason::SlackRope { t })
         } else if holds(SwingEvent::Singular) {
             Some(StopReason::Singular { t })
@@ -352,6 +352,9 @@ where
     fn action(&self, index: usize) -> Action {
         match SwingEvent::from_index(index) {
             Some(e) if !e.stops() => Action::Continue,
+            // A model whose rope can go slack and snap taut again: the crossing is located
+            // (the step lands on the kink) and the run goes on.
+            Some(SwingEvent::SlackRope) if !self.sys.model.slack_ends_run() => Action::Continue,
             _ => Action::Stop,
         }
     }

@@ -248,6 +248,23 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
         let _ = (y, jib_head);
         None
     }
+
+    /// Whether the hoist rope going slack (its tension `F_R` through the loop's slack
+    /// threshold) ends a run: `true` (the default) for an inextensible rope, whose model does
+    /// not hold without tension; `false` for a model whose rope can go slack and snap taut again
+    /// (an elastic rope), where the loop neither stops at the crossing nor refuses to start
+    /// from a slack state.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PayloadModel, PointMass}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// assert!(pm.slack_ends_run());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    fn slack_ends_run(&self) -> bool {
+        true
+    }
 }
 
 impl<T: Scalar> PayloadModel<T, 4> for PointMass<T> {

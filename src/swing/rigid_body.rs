@@ -1449,6 +1449,11 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
     fn pose(&self, y: &RigidState<T>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         Some(self.pose_of(y, jib_head))
     }
+
+    /// An elastic rope goes slack and snaps taut again: its slack does not end a run.
+    fn slack_ends_run(&self) -> bool {
+        matches!(self.rope, HoistRope::Inextensible)
+    }
 }
 
 #[cfg(test)]

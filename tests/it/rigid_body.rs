@@ -602,6 +602,46 @@ fn the_rigid_body_runs_in_every_mode() {
     assert!(plant.sample().swing[0].abs() > 1e-4);
 }
 
+/// A rigid plant's state saved at 1.3 s, run to 4 s, restored and run again, replays the first
+/// run bit for bit (winches, Dopri5, the line damper sampled; the hoist paid out on the way).
+#[test]
+fn a_saved_rigid_plant_replays_bit_for_bit() {
+    let body = RigidBody::new(crate_load(), HoistProfile::linear(1.0, 0.05).unwrap());
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.05, -0.03, 0.0, 0.0),
+        &UnitQuaternion::identity(),
+        &Vector3::new(0.0, 0.0, 0.4),
+    );
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        SineExcitation::paper_condition(1).unwrap(),
+        y0,
+        &SimConfig::paper(4.0).unwrap(),
+    )
+    .unwrap();
+    let mut law = LineDamper::new(30.0, 200.0, TensionBounds::actuator_default()).unwrap();
+    plant.run(&mut law, 65, &mut |_: &Sample<f64>| {}).unwrap();
+    let saved = plant.save_state();
+    let record = |plant: &mut RigidPlant<_>| {
+        let mut law = LineDamper::new(30.0, 200.0, TensionBounds::actuator_default()).unwrap();
+        let mut out = Vec::new();
+        plant
+            .run(&mut law, 135, &mut |s: &Sample<f64>| {
+                out.extend(s.swing.iter().chain(&s.tensions).map(|x| x.to_bits()));
+            })
+            .unwrap();
+        (out, *plant.state())
+    };
+    let first = record(&mut plant);
+    plant.restore_state(&saved).unwrap();
+    let again = record(&mut plant);
+    assert_eq!(first.0, again.0);
+    assert_eq!(first.1.map(f64::to_bits), again.1.map(f64::to_bits));
+    assert!(first.0.len() > 1000);
+}
+
 /// `f32` instantiates and agrees with `f64` to single precision.
 #[test]
 fn f32_right_hand_side_agrees_with_f64() {
@@ -959,6 +999,55 @@ fn damped_elastic_rope_snaps_decay_and_never_push() {
             "slack at {t}: stretch {s}, tension {f}"
         );
     }
+}
+
+/// Through the loop, an elastic rope's slack does not end the run (the inextensible rope's
+/// does): the load lifted 5 cm above the rope's length falls free, snaps the rope taut and
+/// bounces; the run finishes, the hoist tension is zero while slack and peaks above m g.
+#[test]
+fn an_elastic_rope_goes_slack_and_snaps_through_the_loop_without_stopping() {
+    let elastic = HoistRope::Elastic(ElasticRope::new(2e5, 200.0).unwrap());
+    let lifted = |body: &RigidBody<f64>| {
+        let mut y = body.state_from_rope(
+            0.0,
+            &SwingState::zeros(),
+            &UnitQuaternion::identity(),
+            &Vector3::zeros(),
+        );
+        y[2] += 0.05;
+        y
+    };
+    let run = |rope: Option<HoistRope<f64>>| {
+        let mut body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+        if let Some(rope) = rope {
+            body = body.with_hoist_rope(rope);
+        }
+        let y0 = lifted(&body);
+        let mut plant: RigidPlant<_> = Plant::with_model(
+            CraneRig::new(Crane::paper()),
+            body,
+            ShipMotion::at_rest(),
+            y0,
+            &SimConfig::paper(2.0).unwrap(),
+        )
+        .unwrap();
+        let mut f_r = Vec::new();
+        let report = plant
+            .run(&mut NoControl, 100, &mut |s: &Sample<f64>| {
+                f_r.push(s.hoist_tension);
+            })
+            .unwrap();
+        (report.stop, f_r)
+    };
+    let (stop, f_r) = run(Some(elastic));
+    assert_eq!(stop, StopReason::Finished);
+    assert_eq!(f_r.len(), 101);
+    let mg = 25.0 * 9.81;
+    assert_eq!(f_r[0], 0.0, "slack at the start");
+    assert!(f_r.iter().all(|f| *f >= 0.0), "a rope never pushes");
+    assert!(f_r.iter().any(|f| *f > 1.5 * mg), "the snap: {f_r:?}");
+    let (stop, _) = run(None);
+    assert!(matches!(stop, StopReason::SlackRope { .. }), "{stop:?}");
 }
 
 /// Through the loop, an elastic rope that stays taut tends to the inextensible one as its
