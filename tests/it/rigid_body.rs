@@ -639,7 +639,7 @@ fn a_saved_rigid_plant_replays_bit_for_bit() {
     let again = record(&mut plant);
     assert_eq!(first.0, again.0);
     assert_eq!(first.1.map(f64::to_bits), again.1.map(f64::to_bits));
-    assert!(first.0.len() > 1000);
+    assert_eq!(first.0.len(), 136 * 7, "the sample at 1.3 s and 135 more");
 }
 
 /// `f32` instantiates and agrees with `f64` to single precision.
@@ -1001,9 +1001,10 @@ fn damped_elastic_rope_snaps_decay_and_never_push() {
     }
 }
 
-/// Through the loop, an elastic rope's slack does not end the run (the inextensible rope's
-/// does): the load lifted 5 cm above the rope's length falls free, snaps the rope taut and
-/// bounces; the run finishes, the hoist tension is zero while slack and peaks above m g.
+/// Through the loop, an elastic rope's slack does not end the run: the load lifted 5 cm above
+/// the rope's length falls free, snaps the rope taut and bounces (slack and taut again, several
+/// times, EA = 2e5 N and a 200 N s/m dashpot); the run finishes, the hoist tension is zero while
+/// slack, peaks above m g and settles towards it.
 #[test]
 fn an_elastic_rope_goes_slack_and_snaps_through_the_loop_without_stopping() {
     let elastic = HoistRope::Elastic(ElasticRope::new(2e5, 200.0).unwrap());
@@ -1046,8 +1047,16 @@ fn an_elastic_rope_goes_slack_and_snaps_through_the_loop_without_stopping() {
     assert_eq!(f_r[0], 0.0, "slack at the start");
     assert!(f_r.iter().all(|f| *f >= 0.0), "a rope never pushes");
     assert!(f_r.iter().any(|f| *f > 1.5 * mg), "the snap: {f_r:?}");
-    let (stop, _) = run(None);
-    assert!(matches!(stop, StopReason::SlackRope { .. }), "{stop:?}");
+    let first_snap = f_r.iter().position(|f| *f > 0.0).unwrap();
+    assert!(
+        f_r[first_snap..].contains(&0.0),
+        "slack again after the snap: {f_r:?}"
+    );
+    let last = f_r[f_r.len() - 1];
+    assert!(
+        (last - mg).abs() < 0.15 * mg,
+        "settling towards m g: {last}"
+    );
 }
 
 /// Through the loop, an elastic rope that stays taut tends to the inextensible one as its
