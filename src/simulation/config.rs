@@ -156,11 +156,62 @@ impl<T: Scalar> SimConfig<T> {
         self.sample_period = ts;
         Ok(self)
     }
-    /// With another winch model.
+    /// With another winch model. With RK4, [`Plant::new`](super::Plant::new) refuses a winch
+    /// faster than the step (see [`SimConfig::check_winch_step`]).
     #[must_use]
     pub fn with_winch(mut self, winch: WinchParams<T>) -> Self {
         self.winch = winch;
         self
+    }
+
+    /// Whether the integrator resolves the winch lag: with [`Actuators::Winch`] and
+    /// [`Integrator::Rk4`] of step `h`, the time constant must be `τ ≥ h`.
+    /// [`Plant::new`](super::Plant::new) checks it (a combination of three settings, each set
+    /// on its own).
+    ///
+    /// RK4 on the lag `Ṫ = (c − T)/τ` multiplies the error `T − c` by
+    /// `R(−h/τ) = 1 − h/τ + (h/τ)²/2 − (h/τ)³/6 + (h/τ)⁴/24` per step: stable for
+    /// `h/τ < 2.785`, but at `h/τ = 2` it already overshoots the decay (`R = 1/3` against
+    /// `e⁻² = 0.135`) and near the stability edge the tension rings around the command. At
+    /// `h ≤ τ` the step response is within 0.71 % of the command jump of the exact
+    /// `1 − e^(−t/τ)` at every step (`R(−1) = 0.3750` against `e⁻¹ = 0.3679`), the error of
+    /// an ordinary RK4 step. The crate's default step (1 ms) resolves every accepted winch
+    /// ([`WinchParams::MIN_TAU`] = 1 ms).
+    ///
+    /// Dopri5 needs no bound: its step is chosen by the error estimate, so a fast winch only
+    /// makes it take steps of a fraction of `τ` after each command jump (`τ ≥ 1 ms`: a few
+    /// thousand steps per simulated second, 570 in 0.2 s at τ = 1 ms with the command
+    /// jumping every 20 ms sample). The sample period is not bounded against `τ` either: a winch that
+    /// settles within one sample is physical (a 10 ms lag under a 50 Hz controller), the
+    /// command is held over the sample and the integrator resolves the lag inside it. With
+    /// [`Actuators::Ideal`] the winch is not simulated and is not checked.
+    ///
+    /// # Errors
+    /// [`ParamError::OutOfRange`] naming `tau`, with the accepted range `[h, MAX_TAU]`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::{Actuators, Integrator, SimConfig};
+    /// use ttas::{swing::WinchParams, ParamError};
+    /// let c = SimConfig::<f64>::paper(1.0)?.with_integrator(Integrator::Rk4 { step: 0.02 })?;
+    /// assert!(c.check_winch_step().is_ok()); // τ = 0.1 s ≥ h = 0.02 s
+    /// let fast = c.with_winch(WinchParams::new(0.01, 1000.0)?);
+    /// assert!(matches!(fast.check_winch_step(),
+    ///                  Err(ParamError::OutOfRange { field: "tau", value: 0.01, min: 0.02, .. })));
+    /// assert!(fast.with_actuators(Actuators::Ideal).check_winch_step().is_ok());
+    /// # Ok::<(), ParamError>(())
+    /// ```
+    pub fn check_winch_step(&self) -> Result<(), ParamError> {
+        match (self.actuators, self.integrator) {
+            (Actuators::Winch, Integrator::Rk4 { step }) => check::in_range(
+                "tau",
+                self.winch.tau(),
+                to_f64(step),
+                WinchParams::<T>::MAX_TAU,
+            )
+            .map(|_| ()),
+            _ => Ok(()),
+        }
     }
     /// With another integrator (validated: RK4 step in `(0, sample_period]`, tolerances > 0).
     ///

@@ -287,9 +287,10 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// stepped). The winch tensions are zero until the first [`Plant::command`].
     ///
     /// # Errors
-    /// [`SimError`] for a non-finite initial state, a model that cannot be evaluated there or
-    /// a combination of settings the loop does not run ([`SimError::Unsupported`], see the
-    /// [module docs](crate::simulation)).
+    /// [`SimError`] for an initial state out of the model's range
+    /// ([`PayloadModel::check_state`]), a model that cannot be evaluated there, a winch faster
+    /// than the RK4 step ([`SimConfig::check_winch_step`]) or a combination of settings the
+    /// loop does not run ([`SimError::Unsupported`], see the [module docs](crate::simulation)).
     ///
     /// # Example
     /// ```
@@ -357,6 +358,7 @@ where
                 "the loop state is the payload's and three tensions"
             )
         };
+        config.check_winch_step()?;
         let with = "a continuous law";
         if config.law_evaluation() == LawEvaluation::Continuous {
             if config.sensing().suite().is_some() {

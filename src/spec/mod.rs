@@ -106,7 +106,7 @@ use crate::sensors::SensorSuite;
 use crate::ship::AnyShip;
 use crate::simulation::{Actuators, Integrator, LawEvaluation, Sensing, SimConfig};
 use crate::statics::TensionBounds;
-use crate::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
+use crate::swing::{HoistProfile, PointMass, SwingModel, SwingState, WinchParams};
 use crate::validate::ParamError;
 use error::param;
 
@@ -339,10 +339,10 @@ impl PlantSpec {
             ));
         }
 
-        let initial = self.initial()?;
         let (crane, crane_config) = self.crane()?;
         let payload = self.payload;
         let hoist = self.hoist(duration)?;
+        let initial = self.initial(&PointMass::new(payload, hoist))?;
 
         // [actuator]: defaults from `SimConfig::paper`.
         let a = &self.actuator;
@@ -418,6 +418,8 @@ impl PlantSpec {
         config = config
             .with_actuators(actuators)
             .with_law_evaluation(evaluation);
+        // The winch against the RK4 step (what `Plant::new` checks).
+        config.check_winch_step().map_err(ak)?;
 
         Ok(Built {
             model: SwingModel::new(crane, payload, hoist, ship),
@@ -429,8 +431,9 @@ impl PlantSpec {
         })
     }
 
-    /// `[initial]`.
-    fn initial(&self) -> Result<SwingState<f64>, SpecError> {
+    /// `[initial]`, in the point mass's range ([`PointMass::max_initial_rate`]; ψ within ±80°,
+    /// inside the model's `acos(min_cos_psi)`).
+    fn initial(&self, pm: &PointMass<f64>) -> Result<SwingState<f64>, SpecError> {
         let i = &self.initial;
         let deg = |x: Option<f64>| x.unwrap_or(0.0).to_radians();
         for (k, v) in [
@@ -448,17 +451,25 @@ impl PlantSpec {
                 ));
             }
         }
-        if let Some(psi) = i.psi_deg
-            && !(-80.0..=80.0).contains(&psi)
-        {
-            return Err(SpecError::new(
-                key("initial", "psi_deg"),
-                Problem::OutOfRange {
-                    value: psi,
-                    min: -80.0,
-                    max: 80.0,
-                },
-            ));
+        let rate = pm.max_initial_rate().to_degrees();
+        for (k, v, max) in [
+            ("theta_deg", i.theta_deg, 180.0),
+            ("psi_deg", i.psi_deg, 80.0),
+            ("theta_dot_deg_s", i.theta_dot_deg_s, rate),
+            ("psi_dot_deg_s", i.psi_dot_deg_s, rate),
+        ] {
+            if let Some(v) = v
+                && !(-max..=max).contains(&v)
+            {
+                return Err(SpecError::new(
+                    key("initial", k),
+                    Problem::OutOfRange {
+                        value: v,
+                        min: -max,
+                        max,
+                    },
+                ));
+            }
         }
         Ok(SwingState::new(
             deg(i.theta_deg),

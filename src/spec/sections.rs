@@ -93,16 +93,18 @@ impl SimulationSpec {
 #[cfg_attr(feature = "std", derive(Deserialize))]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
-    /// θ(0) \[deg\], finite.
+    /// θ(0) \[deg\], in `[−180, 180]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub theta_deg: Option<f64>,
     /// ψ(0) \[deg\], in `[−80, 80]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub psi_deg: Option<f64>,
-    /// θ̇(0) \[deg/s\], finite.
+    /// θ̇(0) \[deg/s\], within ± the point mass's
+    /// [`max_initial_rate`](crate::swing::PointMass::max_initial_rate) (`10 √(2 g / l(0))`:
+    /// ±2316 deg/s on a 1.2 m rope).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub theta_dot_deg_s: Option<f64>,
-    /// ψ̇(0) \[deg/s\], finite.
+    /// ψ̇(0) \[deg/s\], as θ̇(0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub psi_dot_deg_s: Option<f64>,
 }

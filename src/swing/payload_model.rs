@@ -25,7 +25,7 @@
 use nalgebra::SVector;
 
 use crate::crane::{CraneKinematics, CraneView};
-use crate::scalar::Scalar;
+use crate::scalar::{lit, to_f64, Scalar};
 use crate::statics::{margin_while_swinging, TensionBounds};
 use crate::tagline::LineState;
 use crate::validate::{check, ParamError};
@@ -152,15 +152,75 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
     fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T>;
 }
 
+/// The bounds of the point mass's initial state ([`PayloadModel::check_state`]).
+impl<T: Scalar> PointMass<T> {
+    /// The factor on the pendulum's figure in [`PointMass::max_initial_rate`]: 10.
+    pub const INITIAL_RATE_FACTOR: f64 = 10.0;
+    /// The gravity \[m/s²\] the rate bound uses at least (standard gravity): a payload
+    /// without gravity still starts with the rates of one under Earth's.
+    pub const INITIAL_RATE_GRAVITY: f64 = 9.806_65;
+
+    /// Largest `|θ̇|`, `|ψ̇|` \[rad/s\] of an initial state: ten times the rate a pendulum of
+    /// the rope's length at `t = 0` reaches at the bottom falling from horizontal,
+    /// `10 √(2 g / l(0))`, with `g` the payload's gravity, at least standard gravity. At that
+    /// rate the payload moves at `10 √(2 g l)` (48 m/s on the crate's 1.2 m rope, 5.4 rad/s ×
+    /// 10): ten times the fastest swing gravity gives the rope, where a real payload's swing
+    /// comes from gravity and the crane's motion of a few m/s. `6.8e38` rad/s was accepted and
+    /// one sample then took seconds of integration.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PointMass}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let w = 10.0 * (2.0 * 9.806_65_f64 / 1.2).sqrt();
+    /// assert!((pm.max_initial_rate() - w).abs() < 1e-12);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn max_initial_rate(&self) -> T {
+        let g = self
+            .payload()
+            .gravity()
+            .max(lit(Self::INITIAL_RATE_GRAVITY));
+        let l = self.hoist().at(T::zero())[0];
+        lit::<T>(Self::INITIAL_RATE_FACTOR) * (lit::<T>(2.0) * g / l).sqrt()
+    }
+
+    /// Largest `|ψ|` \[rad\] of an initial state: `acos(min_cos_psi)` (87.1° at the default
+    /// 0.05), where the model's own validity ends before the singular `|ψ| = π/2`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PointMass}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// assert!((pm.max_initial_psi().cos() - 0.05).abs() < 1e-12);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn max_initial_psi(&self) -> T {
+        self.min_cos_psi().acos()
+    }
+}
+
 impl<T: Scalar> PayloadModel<T, 4> for PointMass<T> {
     fn name(&self) -> &'static str {
         "point mass"
     }
 
+    /// `θ ∈ [−π, π]` (the chart's fundamental domain), `|ψ| ≤ acos(min_cos_psi)` (inside the
+    /// chart, away from its singular angle `|ψ| = π/2`), `|θ̇|, |ψ̇| ≤`
+    /// [`PointMass::max_initial_rate`].
     fn check_state(&self, y: &SwingState<T>) -> Result<(), ParamError> {
         for x in y.iter() {
             check::finite("initial_state", *x)?;
         }
+        let pi = core::f64::consts::PI;
+        let psi_max = to_f64(self.max_initial_psi());
+        let rate = to_f64(self.max_initial_rate());
+        check::in_range("initial_state", y[0], -pi, pi)?;
+        check::in_range("initial_state", y[1], -psi_max, psi_max)?;
+        check::in_range("initial_state", y[2], -rate, rate)?;
+        check::in_range("initial_state", y[3], -rate, rate)?;
         Ok(())
     }
 

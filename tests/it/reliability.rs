@@ -1008,3 +1008,180 @@ fn held_motion_is_finite_at_extreme_times() {
     check::<f64>();
     check::<f32>();
 }
+
+// 7. Initial state and the winch against the integrator (third pass) ------------------------
+
+/// Regression: `Plant::new` accepted `θ0 = f64::MAX` and `ψ̇0 = 6.8e38` rad/s, and one
+/// `advance` then integrated for 9–20 s before the step limit. The point mass's initial state
+/// is now bounded (θ in `[−π, π]`, `|ψ| ≤ acos(min_cos_psi)`, rates within
+/// `PointMass::max_initial_rate`): both are refused by `Plant::new` and by `Plant::reset`,
+/// before any step, f32 and f64.
+#[test]
+fn initial_state_is_bounded() {
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::simulation::Plant;
+    use ttas::swing::{PayloadModel, PointMass, SwingModel, SwingState};
+    fn check<T: Scalar>() {
+        let model = || {
+            SwingModel::new(
+                Crane::<T>::paper(),
+                Payload::paper(),
+                HoistProfile::constant(lit(1.2)).unwrap(),
+                SineExcitation::paper_condition(1).unwrap(),
+            )
+        };
+        let config = SimConfig::<T>::paper(lit(1.0)).unwrap();
+        let pm = PointMass::<T>::new(Payload::paper(), HoistProfile::constant(lit(1.2)).unwrap());
+        // 10 √(2 g / l) at g = 9.8 (the paper's payload, below standard gravity), l = 1.2 m.
+        let w = 10.0 * (2.0 * 9.806_65_f64 / 1.2).sqrt();
+        assert!((to_f64(pm.max_initial_rate()) - w).abs() < 1e-5 * w);
+        let max = to_f64(T::max_value().unwrap());
+        let bad = [
+            [max, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 6.8e38_f64.min(max)],
+            [3.2, 0.0, 0.0, 0.0],
+            [0.0, 1.53, 0.0, 0.0], // cos = 0.041 < 0.05
+            [0.0, 0.0, -1.01 * w, 0.0],
+            [0.0, 0.0, 0.0, 1.01 * w],
+        ];
+        for b in bad {
+            let y = SwingState::<T>::from_iterator(b.iter().map(|x| lit::<T>(*x)));
+            let e = pm.check_state(&y).unwrap_err();
+            assert!(
+                matches!(e, ParamError::OutOfRange { field: "initial_state", value, .. }
+                    if b.iter().any(|x| *x != 0.0 && value == to_f64(lit::<T>(*x)))),
+                "{b:?}: {e:?}"
+            );
+            let refused = Plant::new(model(), y, &config);
+            assert!(refused.is_err(), "{b:?}");
+            assert!(refused.err().unwrap().to_string().contains("initial_state"));
+            // Reset refuses it at once too, and leaves the plant as it was.
+            let mut plant = Plant::new(model(), SwingState::zeros(), &config).unwrap();
+            plant.step([lit(20.0); 3]).unwrap();
+            let (t, steps, state) = (plant.time(), plant.steps(), *plant.state());
+            assert!(plant.reset(Some(y)).is_err(), "{b:?}");
+            assert_eq!(
+                (plant.time(), plant.steps(), *plant.state()),
+                (t, steps, state)
+            );
+        }
+        // The edges are accepted and step.
+        let psi = to_f64(pm.max_initial_psi());
+        for b in [
+            [core::f64::consts::PI * 0.999_999, 0.0, 0.0, 0.0],
+            [0.0, 0.999_999 * psi, 0.0, 0.0],
+            [0.1, -0.1, 0.99 * w, -0.99 * w],
+        ] {
+            let y = SwingState::<T>::from_iterator(b.iter().map(|x| lit::<T>(*x)));
+            assert!(pm.check_state(&y).is_ok(), "{b:?}");
+            assert!(Plant::new(model(), y, &config).is_ok(), "{b:?}");
+        }
+    }
+    check::<f64>();
+    check::<f32>();
+}
+
+/// A winch lag faster than the RK4 step was accepted: at `h/τ = 20` (1 ms winch, 20 ms step)
+/// RK4 multiplies the tension's error by `R(−20) ≈ 6.9e3` per step, the tensions grew without
+/// bound until the step limit. `Plant::new` now refuses `τ < h` with winches and RK4, naming
+/// `tau`; `τ = h`, Dopri5 and ideal actuators run; the spec names `actuator.tau`.
+#[test]
+fn winch_faster_than_the_rk4_step_is_refused() {
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::simulation::{Actuators, Integrator, Plant, SimError};
+    use ttas::swing::{SwingModel, SwingState, WinchParams};
+    fn check<T: Scalar>() {
+        let model = || {
+            SwingModel::new(
+                Crane::<T>::paper(),
+                Payload::paper(),
+                HoistProfile::constant(lit(1.2)).unwrap(),
+                SineExcitation::paper_condition(1).unwrap(),
+            )
+        };
+        let step = lit::<T>(0.02);
+        let rk4 = SimConfig::<T>::paper(lit(0.2))
+            .unwrap()
+            .with_integrator(Integrator::Rk4 { step })
+            .unwrap();
+        let winch = |tau: f64| WinchParams::new(lit(tau), lit(1000.0)).unwrap();
+        let fast = rk4.with_winch(winch(1e-3));
+        let e = Plant::new(model(), SwingState::zeros(), &fast)
+            .err()
+            .unwrap();
+        assert!(
+            matches!(e, SimError::Param(ParamError::OutOfRange { field: "tau", min, .. })
+                if min == to_f64(step)),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("`tau` = 0.001"), "{e}");
+        // At τ = h the lag is resolved: the tension follows the command without overshoot.
+        let mut plant =
+            Plant::new(model(), SwingState::zeros(), &rk4.with_winch(winch(0.02))).unwrap();
+        let mut tensions = Vec::new();
+        for _ in 0..10 {
+            plant.step([lit(20.0); 3]).unwrap();
+            tensions.push(to_f64(plant.state()[4]));
+        }
+        assert!(tensions.iter().all(|t| *t <= 20.0 + 1e-4), "{tensions:?}");
+        // Ideal actuators have no lag to resolve; Dopri5 chooses its own step.
+        assert!(Plant::new(
+            model(),
+            SwingState::zeros(),
+            &fast.with_actuators(Actuators::Ideal)
+        )
+        .is_ok());
+        // Dopri5 on a 1 ms lag with a fast rate limit, the command jumping every sample: each
+        // jump's transient is resolved to rtol 1e-8 in steps of a fraction of τ (570 steps
+        // in 0.2 s measured, f64), a few thousand steps per simulated second; bound 5000/s.
+        let fast = WinchParams::new(lit(1e-3), lit(1e6)).unwrap();
+        let dopri = SimConfig::<T>::paper(lit(0.2)).unwrap().with_winch(fast);
+        let mut plant = Plant::new(model(), SwingState::zeros(), &dopri).unwrap();
+        for k in 0..10 {
+            plant
+                .step([lit(if k % 2 == 0 { 10.0 } else { 30.0 }); 3])
+                .unwrap();
+        }
+        let s = plant.report().stats;
+        assert!(s.n_accepted + s.n_rejected < 1000, "{s:?}");
+    }
+    check::<f64>();
+    check::<f32>();
+}
+
+/// The spec path of the check above: `actuator.tau` faster than `integrator.step` is refused
+/// with the key's path.
+#[cfg(feature = "serde")]
+#[test]
+fn spec_names_actuator_tau_against_the_rk4_step() {
+    let text = |tau: f64| {
+        format!(
+            "[simulation]\nduration = 1.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+             [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"none\"\n\
+             [actuator]\ntau = {tau}\n[integrator]\nkind = \"rk4\"\nstep = 0.01\n"
+        )
+    };
+    let spec: ttas::spec::PlantSpec = toml::from_str(&text(0.005)).unwrap();
+    let e = spec.build_in_memory().err().unwrap();
+    assert_eq!(e.key().to_string(), "actuator.tau", "{e}");
+    assert_eq!(
+        e.to_string(),
+        "key `actuator.tau`: expected a number in [0.01, 1000], got 0.005"
+    );
+    let spec: ttas::spec::PlantSpec = toml::from_str(&text(0.01)).unwrap();
+    assert!(spec.build_in_memory().is_ok());
+    // The initial state's keys are range-checked with the point mass's bounds.
+    for (k, v) in [
+        ("theta_deg", "1e300"),
+        ("theta_deg", "181.0"),
+        ("psi_dot_deg_s", "3.9e38"),
+        ("theta_dot_deg_s", "-2400.0"),
+    ] {
+        let t = format!("{}[initial]\n{k} = {v}\n", text(0.1));
+        let spec: ttas::spec::PlantSpec = toml::from_str(&t).unwrap();
+        let e = spec.build_in_memory().err().unwrap();
+        assert_eq!(e.key().to_string(), format!("initial.{k}"), "{e}");
+    }
+}
