@@ -125,7 +125,33 @@ impl<T: Scalar, const Q: usize, const N: usize> LoopState<T, Q, N> {
         if !self.pipeline.fits(&saved.pipeline) {
             return bad("its sensing pipeline is not this configuration's");
         }
+        if !saved.finite() {
+            return bad("it holds a value that is not finite");
+        }
         Ok(())
+    }
+
+    /// Whether the state, the commands and the sample hold finite values only (a state read
+    /// back from a format that carries NaN/∞, or an `f32` overflowing on the way, is refused).
+    fn finite(&self) -> bool {
+        let sample = &self.sample;
+        let all = |xs: &[T]| xs.iter().all(|x| x.is_finite());
+        all(self.y.as_slice())
+            && all(self.initial.as_slice())
+            && all(&self.held)
+            && all(&self.pending)
+            && all(&self.commands)
+            && all(&self.delivered)
+            && all(sample.swing.as_slice())
+            && all(sample.payload.as_slice())
+            && all(sample.payload_velocity.as_slice())
+            && all(sample.jib_head.as_slice())
+            && all(&[sample.t, sample.hoist_tension, sample.hoist_length])
+            && all(&sample.lengths)
+            && all(&sample.rates)
+            && all(&sample.tensions)
+            && all(&sample.commands)
+            && sample.margin.is_none_or(|m| m.is_finite())
     }
 }
 

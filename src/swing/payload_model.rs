@@ -163,7 +163,7 @@ impl<T: Scalar> PointMass<T> {
     /// Largest `|θ̇|`, `|ψ̇|` \[rad/s\] of an initial state: ten times the rate a pendulum of
     /// the rope's length at `t = 0` reaches at the bottom falling from horizontal,
     /// `10 √(2 g / l(0))`, with `g` the payload's gravity, at least standard gravity. At that
-    /// rate the payload moves at `10 √(2 g l)` (48 m/s on the crate's 1.2 m rope, 5.4 rad/s ×
+    /// rate the payload moves at `10 √(2 g l)` (48 m/s on the crate's 1.2 m rope, 4.04 rad/s ×
     /// 10): ten times the fastest swing gravity gives the rope, where a real payload's swing
     /// comes from gravity and the crane's motion of a few m/s. `6.8e38` rad/s was accepted and
     /// one sample then took seconds of integration.

@@ -307,6 +307,72 @@ fn exercise<T: Scalar>(i: &Input) {
     assert!(tagline(&a, &a).is_err());
 }
 
+/// The search's call meter: every fallible call (`call!`) and every checked evaluator result
+/// (`ok!`) is counted per kind on this thread, with its outcome and its slowest time, so the
+/// seeded search reports how many calls it made, per kind, and the slowest (a call must
+/// return within 1 s). Per thread (`thread_local`): the test harness runs tests in parallel.
+mod meter {
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+    use std::time::Duration;
+
+    /// One kind's tally.
+    #[derive(Debug, Clone, Copy, Default)]
+    pub(super) struct Tally {
+        /// Calls made.
+        pub calls: u64,
+        /// `Ok` returned (or the check held).
+        pub ok: u64,
+        /// A typed error returned (or the check failed: a non-finite `Ok`).
+        pub err: u64,
+        /// The slowest call.
+        pub slowest: Duration,
+    }
+
+    thread_local! {
+        static TALLY: RefCell<HashMap<&'static str, Tally>> = RefCell::new(HashMap::new());
+    }
+
+    fn add(kind: &'static str, took: Duration, ok: bool) {
+        TALLY.with(|t| {
+            let mut t = t.borrow_mut();
+            let e = t.entry(kind).or_default();
+            e.calls += 1;
+            if ok {
+                e.ok += 1;
+            } else {
+                e.err += 1;
+            }
+            e.slowest = e.slowest.max(took);
+        });
+    }
+
+    /// A fallible call's outcome.
+    pub(super) fn record(kind: &'static str, took: Duration, ok: bool) {
+        add(kind, took, ok);
+    }
+
+    /// An evaluator's checked result (`holds`: finite as documented).
+    pub(super) fn check(label: &'static str, took: Duration, holds: bool) {
+        add(label, took, holds);
+    }
+
+    /// This thread's tallies so far, emptied.
+    pub(super) fn take() -> HashMap<&'static str, Tally> {
+        TALLY.with(|t| std::mem::take(&mut *t.borrow_mut()))
+    }
+}
+
+/// `call!(kind, expr)`: evaluates the `Result` `expr`, counted and timed under `kind`.
+macro_rules! call {
+    ($kind:expr, $e:expr) => {{
+        let t0 = std::time::Instant::now();
+        let r = $e;
+        crate::no_panic::meter::record($kind, t0.elapsed(), r.is_ok());
+        r
+    }};
+}
+
 /// `PROPTEST_CASES` if set, else `default`.
 fn cases(default: u32) -> u32 {
     std::env::var("PROPTEST_CASES")
@@ -418,7 +484,9 @@ mod numeric {
 
     macro_rules! ok {
         ($fails:expr, $cond:expr, $label:expr) => {
+            let t0 = std::time::Instant::now();
             let holds: bool = $cond;
+            crate::no_panic::meter::check($label, t0.elapsed(), holds);
             if !holds {
                 $fails.push($label);
             }
@@ -470,24 +538,30 @@ mod numeric {
         };
 
         // Dispersion.
-        if let Ok(k) = wavenumber(s[0], s[1], s[2]) {
+        if let Ok(k) = call!("wavenumber", wavenumber(s[0], s[1], s[2])) {
             ok!(f, fin(k) && to_f64(k) >= 0.0, "wavenumber");
         }
 
         // Spectra.
-        if let Ok(sp) = PiersonMoskowitz::new(s[0], s[1]) {
+        if let Ok(sp) = call!("PiersonMoskowitz::new", PiersonMoskowitz::new(s[0], s[1])) {
             check_spectrum(&mut f, &sp, s[2], "PiersonMoskowitz::density");
         }
-        if let Ok(sp) = PiersonMoskowitz::fully_developed(s[0], s[1]) {
+        if let Ok(sp) = call!(
+            "PiersonMoskowitz::fully_developed",
+            PiersonMoskowitz::fully_developed(s[0], s[1])
+        ) {
             ok!(f, fin(sp.tp()), "PiersonMoskowitz::fully_developed");
             check_spectrum(&mut f, &sp, s[2], "PiersonMoskowitz(fd)::density");
         }
-        let _ = Bretschneider::<T>::new(s[0], s[1]);
-        if let Ok(sp) = Jonswap::new(s[0], s[1], s[2], norm) {
+        let _ = call!("Bretschneider::new", Bretschneider::<T>::new(s[0], s[1]));
+        if let Ok(sp) = call!("Jonswap::new", Jonswap::new(s[0], s[1], s[2], norm)) {
             ok!(f, fin(sp.normalisation_factor()), "Jonswap normalisation");
             check_spectrum(&mut f, &sp, s[3], "Jonswap::density");
         }
-        if let Ok(sp) = Jonswap::with_widths(s[0], s[1], s[2], s[3], s[4], norm) {
+        if let Ok(sp) = call!(
+            "Jonswap::with_widths",
+            Jonswap::with_widths(s[0], s[1], s[2], s[3], s[4], norm)
+        ) {
             ok!(
                 f,
                 fin(sp.normalisation_factor()),
@@ -499,31 +573,34 @@ mod numeric {
         } else {
             DepthFunction::ThompsonVincent
         };
-        if let Ok(sp) = Tma::new(s[0], s[1], s[2], s[3], df, norm) {
+        if let Ok(sp) = call!("Tma::new", Tma::new(s[0], s[1], s[2], s[3], df, norm)) {
             ok!(f, fin(sp.normalisation_factor()), "Tma normalisation");
             if fin(s[4]) {
                 ok!(f, fin(sp.phi(s[4])), "Tma::phi");
             }
             check_spectrum(&mut f, &sp, s[4], "Tma::density");
         }
-        if let Ok(sp) = OchiHubble::new(OchiHubbleSpec {
-            hs1: s[0],
-            wp1: s[1],
-            lambda1: s[2],
-            hs2: s[3],
-            wp2: s[4],
-            lambda2: s[5],
-        }) {
+        if let Ok(sp) = call!(
+            "OchiHubble::new",
+            OchiHubble::new(OchiHubbleSpec {
+                hs1: s[0],
+                wp1: s[1],
+                lambda1: s[2],
+                hs2: s[3],
+                wp2: s[4],
+                lambda2: s[5],
+            })
+        ) {
             check_spectrum(&mut f, &sp, s[6], "OchiHubble::density");
         }
-        if let Ok(sp) = Torsethaugen::new(s[0], s[1], norm) {
+        if let Ok(sp) = call!("Torsethaugen::new", Torsethaugen::new(s[0], s[1], norm)) {
             let [a, b] = sp.normalisation_factors();
             ok!(f, fin(a) && fin(b), "Torsethaugen normalisation");
             check_spectrum(&mut f, &sp, s[2], "Torsethaugen::density");
         }
 
         // Spreading.
-        if let Ok(sp) = CosTwoS::new(s[0], s[1])
+        if let Ok(sp) = call!("CosTwoS::new", CosTwoS::new(s[0], s[1]))
             && fin(s[2])
         {
             ok!(
@@ -532,7 +609,7 @@ mod numeric {
                 "CosTwoS"
             );
         }
-        if let Ok(sp) = CosN::new(s[0], s[1])
+        if let Ok(sp) = call!("CosN::new", CosN::new(s[0], s[1]))
             && fin(s[2])
         {
             ok!(f, fin(sp.density(s[2])) && fin(sp.normalisation()), "CosN");
@@ -569,7 +646,7 @@ mod numeric {
                 omega_max: band.1,
             }
         };
-        let sea = discretise(&spectrum, method, &options);
+        let sea = call!("discretise", discretise(&spectrum, method, &options));
         if let Ok(sea) = &sea {
             ok!(
                 f,
@@ -588,14 +665,17 @@ mod numeric {
         }
         let mut spread = options;
         spread.directions = i.n[1];
-        if let Ok(cs) = CosTwoS::new(T::zero(), lit(10.0)) {
+        if let Ok(cs) = call!("CosTwoS::new", CosTwoS::new(T::zero(), lit(10.0))) {
             let small = Discretisation::EqualDeltaOmega {
                 n: 4,
                 omega_min: 0.2,
                 omega_max: 2.0,
                 jitter: false,
             };
-            if let Ok(sea) = discretise_spread(&spectrum, small, &spread, Some(&cs)) {
+            if let Ok(sea) = call!(
+                "discretise_spread",
+                discretise_spread(&spectrum, small, &spread, Some(&cs))
+            ) {
                 ok!(
                     f,
                     sea.components().len() <= MAX_COMPONENTS,
@@ -605,10 +685,13 @@ mod numeric {
         }
 
         // Response models and vessel motion.
-        if let Ok(v) = ParametricVessel::new(s[0], s[1], s[2], s[3]) {
+        if let Ok(v) = call!(
+            "ParametricVessel::new",
+            ParametricVessel::new(s[0], s[1], s[2], s[3])
+        ) {
             let (lo, hi) = v.frequency_range();
             ok!(f, fin(lo) && fin(hi), "ParametricVessel::frequency_range");
-            if let Ok(h) = v.response(s[4], s[5]) {
+            if let Ok(h) = call!("ParametricVessel::response", v.response(s[4], s[5])) {
                 ok!(
                     f,
                     h.iter().all(|c| fin(c.re) && fin(c.im)),
@@ -622,7 +705,7 @@ mod numeric {
             }
             if let Ok(sea) = &sea {
                 let origin = Vector3::new(s[11], s[12], s[13]);
-                if let Ok(m) = VesselMotion::new(sea, &v, origin)
+                if let Ok(m) = call!("VesselMotion::new", VesselMotion::new(sea, &v, origin))
                     && finite_in::<T>(i.s[14])
                 {
                     ok!(
@@ -633,7 +716,10 @@ mod numeric {
                 }
             }
         }
-        if let Ok(m) = VesselMotion::regular_paper(s[0], s[1], s[2]) {
+        if let Ok(m) = call!(
+            "VesselMotion::regular_paper",
+            VesselMotion::regular_paper(s[0], s[1], s[2])
+        ) {
             ok!(
                 f,
                 m.ship_motion(T::zero()).validate().is_ok(),
@@ -649,12 +735,14 @@ mod numeric {
         }
 
         // Tabulated and recorded motion.
-        if let Ok(n) = node_count(s[0], s[1], s[2]) {
+        if let Ok(n) = call!("node_count", node_count(s[0], s[1], s[2])) {
             ok!(f, (2..=MAX_NODES).contains(&n), "node_count limit");
             if n <= 2000 {
                 let sine = SineExcitation::<T>::paper_condition(1).unwrap();
-                if let Ok(tab) = TabulatedMotion::sample_span(&sine, s[0], s[1], s[2])
-                    && finite_in::<T>(i.s[3])
+                if let Ok(tab) = call!(
+                    "TabulatedMotion::sample_span",
+                    TabulatedMotion::sample_span(&sine, s[0], s[1], s[2])
+                ) && finite_in::<T>(i.s[3])
                 {
                     ok!(
                         f,
@@ -675,8 +763,10 @@ mod numeric {
                 n
             })
             .collect();
-        if let Ok(tab) = TabulatedMotion::new(s[3], s[4], &nodes[..])
-            && finite_in::<T>(i.s[5])
+        if let Ok(tab) = call!(
+            "TabulatedMotion::new",
+            TabulatedMotion::new(s[3], s[4], &nodes[..])
+        ) && finite_in::<T>(i.s[5])
         {
             ok!(
                 f,
@@ -694,8 +784,10 @@ mod numeric {
                 r
             })
             .collect();
-        if let Ok(rec) = RecordedMotion::from_samples(times, values.clone())
-            && finite_in::<T>(i.s[15])
+        if let Ok(rec) = call!(
+            "RecordedMotion::from_samples",
+            RecordedMotion::from_samples(times, values.clone())
+        ) && finite_in::<T>(i.s[15])
         {
             let c = rec.channels(s[15]);
             ok!(
@@ -737,7 +829,7 @@ mod numeric {
         }
 
         // ODE: wild tolerances, times, sample grids, step limits; a bounded amount of work.
-        if let Ok(tol) = Tolerances::new(s[0], s[1]) {
+        if let Ok(tol) = call!("Tolerances::new", Tolerances::new(s[0], s[1])) {
             let ctl = StepControl::default()
                 .with_h_max(s[2])
                 .and_then(|c| c.with_h_min(s[3]))
@@ -754,15 +846,18 @@ mod numeric {
                 n_samples += 1;
                 assert!(y.iter().all(|x| fin(*x)), "sample not finite");
             };
-            if let Ok(out) = integrate(
-                &mut st,
-                &Oscillator,
-                s[8],
-                &mut y,
-                s[9],
-                &opts,
-                &mut obs,
-                &(),
+            if let Ok(out) = call!(
+                "integrate",
+                integrate(
+                    &mut st,
+                    &Oscillator,
+                    s[8],
+                    &mut y,
+                    s[9],
+                    &opts,
+                    &mut obs,
+                    &(),
+                )
             ) {
                 ok!(
                     f,
@@ -772,23 +867,29 @@ mod numeric {
             }
             ok!(f, n_samples <= 10_001, "integrate sample limit");
         }
-        if let Ok(mut rk) = ExplicitRk::<T, 2, 4>::rk4(s[10]) {
+        if let Ok(mut rk) = call!("ExplicitRk::rk4", ExplicitRk::<T, 2, 4>::rk4(s[10])) {
             let opts = Options::new().with_max_steps(500).unwrap();
             let mut y = SVector::<T, 2>::new(s[6], s[7]);
-            if let Ok(out) = integrate(
-                &mut rk,
-                &Oscillator,
-                s[8],
-                &mut y,
-                s[11],
-                &opts,
-                &mut (),
-                &(),
+            if let Ok(out) = call!(
+                "integrate",
+                integrate(
+                    &mut rk,
+                    &Oscillator,
+                    s[8],
+                    &mut y,
+                    s[11],
+                    &opts,
+                    &mut (),
+                    &(),
+                )
             ) {
                 ok!(f, fin(out.t) && y.iter().all(|x| fin(*x)), "integrate(rk4)");
             }
         }
-        let _ = Tableau::<2>::new([[0.0, 0.0], [i.s[0], 0.0]], [i.s[1], i.s[2]], [0.0, i.s[3]]);
+        let _ = call!(
+            "Tableau::new",
+            Tableau::<2>::new([[0.0, 0.0], [i.s[0], 0.0]], [i.s[1], i.s[2]], [0.0, i.s[3]])
+        );
 
         // Taglines.
         let a = PointMotion {
@@ -797,10 +898,10 @@ mod numeric {
             acceleration: Vector3::new(s[6], s[7], s[8]),
         };
         let b = PointMotion::at_rest(Vector3::new(s[9], s[10], s[11]));
-        if let Ok((l, r)) = length_and_rate(&a, &b) {
+        if let Ok((l, r)) = call!("length_and_rate", length_and_rate(&a, &b)) {
             ok!(f, fin(l) && fin(r), "length_and_rate");
         }
-        if let Ok(l) = tagline(&a, &b) {
+        if let Ok(l) = call!("tagline", tagline(&a, &b)) {
             ok!(
                 f,
                 fin(l.length) && fin(l.rate) && fin(l.acceleration) && vfin(&l.direction),
@@ -809,15 +910,20 @@ mod numeric {
         }
 
         // Statics.
-        if let Ok(load) = Payload::new(s[0], s[1])
-            .and_then(|p| p.with_external_force(Vector3::new(s[2], s[3], s[4])))
-        {
+        if let Ok(load) = call!(
+            "Payload::new, with_external_force",
+            Payload::new(s[0], s[1])
+                .and_then(|p| p.with_external_force(Vector3::new(s[2], s[3], s[4])))
+        ) {
             ok!(
                 f,
                 fin(load.weight()) && vfin(&load.demand()),
                 "Payload::new"
             );
-            if let Ok(l2) = load.with_inertia(&Vector3::new(s[5], s[6], s[7])) {
+            if let Ok(l2) = call!(
+                "Payload::with_inertia",
+                load.with_inertia(&Vector3::new(s[5], s[6], s[7]))
+            ) {
                 ok!(
                     f,
                     fin(l2.weight()) && vfin(&l2.demand()),
@@ -825,7 +931,10 @@ mod numeric {
                 );
             }
         }
-        let bounds = TensionBounds::new([s[8]; 3], [s[9]; 3], s[10]);
+        let bounds = call!(
+            "TensionBounds::new",
+            TensionBounds::new([s[8]; 3], [s[9]; 3], s[10])
+        );
         if let Ok(bd) = &bounds {
             let t = Vector3::new(lit::<T>(10.0), lit(20.0), lit(30.0));
             ok!(f, fin(bd.margin(&t, lit(100.0))), "TensionBounds::margin");
@@ -875,7 +984,10 @@ mod numeric {
                 Preference::HoistTension(s[1]),
             ];
             for pref in prefs {
-                if let Ok(al) = allocate(&p, &Vector3::new(s[12], s[13], s[14]), pref) {
+                if let Ok(al) = call!(
+                    "allocate",
+                    allocate(&p, &Vector3::new(s[12], s[13], s[14]), pref)
+                ) {
                     ok!(
                         f,
                         vfin(&al.tensions)
@@ -887,17 +999,23 @@ mod numeric {
                     );
                 }
             }
-            if let Ok(pl) = Planar::from_geometry(&g, &load, lit(1e-6)) {
+            if let Ok(pl) = call!(
+                "Planar::from_geometry",
+                Planar::from_geometry(&g, &load, lit(1e-6))
+            ) {
                 ok!(f, fin(pl.coefficient()), "Planar::from_geometry");
             }
         }
-        if let Ok(pl) = Planar::new(PlanarSpec {
-            i1x: s[0],
-            i1z: s[1],
-            i2x: s[2],
-            i2z: s[3],
-            weight: s[4],
-        }) {
+        if let Ok(pl) = call!(
+            "Planar::new",
+            Planar::new(PlanarSpec {
+                i1x: s[0],
+                i1z: s[1],
+                i2x: s[2],
+                i2z: s[3],
+                weight: s[4],
+            })
+        ) {
             ok!(
                 f,
                 fin(pl.coefficient()) && pl.t1_max().is_none_or(|x| fin(x)),
@@ -911,7 +1029,10 @@ mod numeric {
                 );
             }
         }
-        if let Ok(g) = Grid::new(s[0], s[1], i.n[0], s[2], s[3], i.n[1]) {
+        if let Ok(g) = call!(
+            "Grid::new",
+            Grid::new(s[0], s[1], i.n[0], s[2], s[3], i.n[1])
+        ) {
             let (dx, dy) = g.spacing();
             ok!(f, fin(dx) && fin(dy), "Grid::spacing");
             let last = g.len() - 1;
@@ -920,7 +1041,10 @@ mod numeric {
                 ok!(f, p.is_some_and(|(x, y)| fin(x) && fin(y)), "Grid::point");
             }
         }
-        if let Ok(ws) = Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6)) {
+        if let Ok(ws) = call!(
+            "Workspace::new",
+            Workspace::new(jib, exits, s[3], load, paper_bounds, lit(1e6))
+        ) {
             if let Some(m) = ws.cell(s[4], s[5]).margin() {
                 ok!(f, fin(m), "Workspace::cell");
             }
@@ -930,7 +1054,7 @@ mod numeric {
         }
 
         // Sensors: a validated channel measures every truth up to 1e30 finitely.
-        if let Ok(spec) = ChannelSpec::new(s[0], s[1], s[2]) {
+        if let Ok(spec) = call!("ChannelSpec::new", ChannelSpec::new(s[0], s[1], s[2])) {
             ok!(f, fin(spec.variance()), "ChannelSpec::variance");
             let mut noise = NoiseSource::new(u64::from(i.k));
             for x in [s[3], s[4], lit(1e30), lit(-1e30)] {
@@ -940,7 +1064,7 @@ mod numeric {
             }
         }
         // Winches: finite tension rates for finite tensions.
-        if let Ok(w) = WinchParams::new(s[0], s[1]) {
+        if let Ok(w) = call!("WinchParams::new", WinchParams::new(s[0], s[1])) {
             let tau = to_f64(w.tau());
             ok!(
                 f,
@@ -972,14 +1096,17 @@ mod numeric {
                 amplitude: amp,
             },
         ];
-        if let Ok(h) = HarmonicShipMotion::new(&comps) {
+        if let Ok(h) = call!("HarmonicShipMotion::new", HarmonicShipMotion::new(&comps)) {
             for t in [s[14], s[15], lit(f64::MAX), lit(-f64::MAX)] {
                 if fin(t) {
                     ok!(f, motion_finite(&h.ship_motion(t)), "HarmonicShipMotion");
                 }
             }
         }
-        if let Ok(mut fs) = FixedStepMotion::<T, 4>::new(&comps, s[14], s[15], 1 + i.n[0] % 300) {
+        if let Ok(mut fs) = call!(
+            "FixedStepMotion::new",
+            FixedStepMotion::<T, 4>::new(&comps, s[14], s[15], 1 + i.n[0] % 300)
+        ) {
             let mut all = motion_finite(&fs.motion());
             for _ in 0..8 {
                 all &= motion_finite(&fs.advance_and_motion());
@@ -993,7 +1120,7 @@ mod numeric {
             heading: s[3],
             wavenumber: s[4],
         };
-        if let Ok(sea) = Sea::from_components(vec![sc, sc]) {
+        if let Ok(sea) = call!("Sea::from_components", Sea::from_components(vec![sc, sc])) {
             for t in [s[5], lit(f64::MAX), lit(-f64::MAX)] {
                 if fin(t) {
                     let v = sea.elevation(t);
@@ -1008,7 +1135,10 @@ mod numeric {
                 }
             }
         }
-        if let Ok(v) = harmonic_sum(&[s[0], s[1]], &[s[2], s[3]], &[s[4], s[5]], s[6]) {
+        if let Ok(v) = call!(
+            "harmonic_sum",
+            harmonic_sum(&[s[0], s[1]], &[s[2], s[3]], &[s[4], s[5]], s[6])
+        ) {
             ok!(f, fin(v.value) && fin(v.rate) && fin(v.acc), "harmonic_sum");
         }
         f
@@ -1035,55 +1165,621 @@ proptest! {
     }
 }
 
-/// The seeded search behind the fixes: many cases, every failing class and panic collected
-/// (not stopped at the first). `cargo test --release --test it no_panic:: -- --ignored --nocapture`.
+/// The seeded search behind the fixes: cases until at least `TTAS_SEARCH_CALLS` calls
+/// (default 200 000) were made, every failing class and panic collected (not stopped at the
+/// first), the calls counted per kind with their outcome and the slowest call (see `meter`);
+/// `TTAS_SEARCH_SEED` (a byte, default 7) seeds the ChaCha generator.
+/// Each case runs the numeric API (f64, f32), the plant API (f64, f32), the spec (f64) and the
+/// no-panic exercise of frames, crane and taglines (f64, f32; timed as one call per case).
+/// It fails on a panic, a non-finite `Ok` or a call over 1 s.
+/// `TTAS_SEARCH_CALLS=10000000 cargo test --release --test it no_panic::search -- --ignored --nocapture`.
 #[test]
 #[ignore = "long search; run on demand"]
+#[allow(clippy::too_many_lines)]
 fn search_failure_classes() {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
     use std::collections::BTreeMap;
+    use std::panic::{catch_unwind, AssertUnwindSafe};
+    use std::time::{Duration, Instant};
+    let target: u64 = std::env::var("TTAS_SEARCH_CALLS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(200_000);
+    let seed: u8 = std::env::var("TTAS_SEARCH_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(7);
     let mut runner = TestRunner::new_with_rng(
         Config::default(),
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
     );
-    let strategy = numeric::input();
+    let numeric_inputs = numeric::input();
+    let api_inputs = api::input();
+    let crane_inputs = input();
     let mut classes: BTreeMap<String, (usize, String)> = BTreeMap::new();
+    let mut tallies: BTreeMap<&'static str, meter::Tally> = BTreeMap::new();
+    let (mut calls, mut cases) = (0_u64, 0_u64);
+    let start = Instant::now();
+    let _ = meter::take();
+    // A watchdog: a run still going after 10 s is printed (with its input) while it runs.
+    type Watch = std::sync::Arc<std::sync::Mutex<Option<(Instant, String)>>>;
+    let watch: Watch = Watch::default();
+    let seen = watch.clone();
+    std::thread::spawn(move || loop {
+        std::thread::sleep(Duration::from_secs(5));
+        if let Some((t0, ex)) = &mut *seen.lock().unwrap()
+            && t0.elapsed() > Duration::from_secs(10)
+        {
+            eprintln!("SLOW (over {:?}): {ex}", t0.elapsed());
+            *t0 = Instant::now();
+        }
+    });
     std::panic::set_hook(Box::new(|_| {}));
-    for _ in 0..cases(20_000) {
-        let i = strategy.new_tree(&mut runner).unwrap().current();
-        for (ty, r) in [
+    let message = |e: Box<dyn std::any::Any + Send>| {
+        e.downcast_ref::<String>()
+            .cloned()
+            .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_default()
+    };
+    let mut next_report = 250_000_u64;
+    while calls < target {
+        if calls >= next_report {
+            next_report += 250_000;
+            let slowest = tallies
+                .iter()
+                .map(|(k, t)| (t.slowest, *k))
+                .max()
+                .unwrap_or_default();
+            eprintln!(
+                "PROGRESS {calls} calls, {cases} cases, {:.0} s, slowest {:?} ({}), {} classes",
+                start.elapsed().as_secs_f64(),
+                slowest.0,
+                slowest.1,
+                classes.len()
+            );
+        }
+        cases += 1;
+        let n = numeric_inputs.new_tree(&mut runner).unwrap().current();
+        let a = api_inputs.new_tree(&mut runner).unwrap().current();
+        let c = crane_inputs.new_tree(&mut runner).unwrap().current();
+        type Run<'a> = Box<dyn Fn() -> Vec<&'static str> + 'a>;
+        let mut runs: Vec<(&str, String, Run<'_>)> = vec![
             (
                 "f64",
-                std::panic::catch_unwind(|| numeric::exercise::<f64>(&i)),
+                format!("{n:?}"),
+                Box::new(|| numeric::exercise::<f64>(&n)),
             ),
             (
                 "f32",
-                std::panic::catch_unwind(|| numeric::exercise::<f32>(&i)),
+                format!("{n:?}"),
+                Box::new(|| numeric::exercise::<f32>(&n)),
             ),
+            (
+                "f64",
+                format!("{a:?}"),
+                Box::new(|| api::exercise::<f64>(&a)),
+            ),
+            (
+                "f32",
+                format!("{a:?}"),
+                Box::new(|| api::exercise::<f32>(&a)),
+            ),
+        ];
+        #[cfg(feature = "serde")]
+        {
+            runs.push(("f64", format!("{a:?}"), Box::new(|| api::spec(&a))));
+            runs.push((
+                "f64",
+                format!("{a:?}"),
+                Box::new(|| api::restored::<f64>(&a)),
+            ));
+            runs.push((
+                "f32",
+                format!("{a:?}"),
+                Box::new(|| api::restored::<f32>(&a)),
+            ));
+        }
+        for (ty, label) in [
+            ("f64", "[case] frames, crane, taglines f64"),
+            ("f32", "[case] frames, crane, taglines f32"),
         ] {
-            let labels = match r {
+            let c = &c;
+            runs.push((
+                ty,
+                format!("{c:?}"),
+                Box::new(move || {
+                    let t0 = Instant::now();
+                    if ty == "f64" {
+                        exercise::<f64>(c);
+                    } else {
+                        exercise::<f32>(c);
+                    }
+                    meter::check(label, t0.elapsed(), true);
+                    Vec::new()
+                }),
+            ));
+        }
+        for (ty, example, run) in &runs {
+            *watch.lock().unwrap() = Some((Instant::now(), format!("{ty} {example}")));
+            let labels = match catch_unwind(AssertUnwindSafe(run)) {
                 Ok(f) => f
                     .into_iter()
                     .map(|l| format!("{ty} {l}"))
                     .collect::<Vec<_>>(),
-                Err(e) => vec![format!(
-                    "{ty} PANIC {}",
-                    e.downcast_ref::<String>()
-                        .cloned()
-                        .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
-                        .unwrap_or_default()
-                )],
+                Err(e) => vec![format!("{ty} PANIC {}", message(e))],
             };
             for l in labels {
-                let e = classes.entry(l).or_insert((0, format!("{i:?}")));
+                let e = classes.entry(l).or_insert((0, example.clone()));
                 e.0 += 1;
             }
         }
+        for (kind, t) in meter::take() {
+            calls += t.calls;
+            let e = tallies.entry(kind).or_default();
+            e.calls += t.calls;
+            e.ok += t.ok;
+            e.err += t.err;
+            e.slowest = e.slowest.max(t.slowest);
+        }
     }
+    *watch.lock().unwrap() = None;
     let _ = std::panic::take_hook();
+    let wall = start.elapsed();
+    println!(
+        "{:>10} {:>10} {:>10} {:>10}  kind",
+        "calls", "ok", "err/fail", "slowest"
+    );
+    let mut slowest = (Duration::ZERO, "");
+    for (kind, t) in &tallies {
+        println!(
+            "{:>10} {:>10} {:>10} {:>9.3?}  {kind}",
+            t.calls, t.ok, t.err, t.slowest
+        );
+        if t.slowest > slowest.0 {
+            slowest = (t.slowest, kind);
+        }
+    }
     for (k, (n, ex)) in &classes {
         println!("{n:6}  {k}\n        e.g. {ex}");
     }
-    println!("{} classes", classes.len());
+    println!(
+        "{calls} calls in {cases} cases, {:.1} s; slowest call {:?} ({}); {} failure classes",
+        wall.as_secs_f64(),
+        slowest.0,
+        slowest.1,
+        classes.len()
+    );
+    assert!(classes.is_empty(), "failure classes found");
+    assert!(slowest.0 < Duration::from_secs(1), "a call took over 1 s");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Finite or typed error: the closed loop's plant and its spec, snapshots and held motion.
+// ---------------------------------------------------------------------------------------------
+
+/// The plant's API: `Plant::new` (wild initial state, integrator, winch, actuators, hoist),
+/// `step`/`command`/`advance`, `reset`, `save_state`/`restore_state` (the state as saved, and
+/// with one saved number replaced through serde), `update_ship` with a wild `HeldMotion`
+/// sample, `update_model` with a wild hoist, the spec's build from a TOML text of wild values,
+/// and `validate::Readable`. Every `Ok` leaves the plant's time, state and sample finite.
+mod api {
+    use super::{fin, wild, Scalar};
+    use nalgebra::{SVector, Vector3};
+    use proptest::prelude::*;
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::ship::{HeldMotion, ShipMotion, ShipMotionSource};
+    use ttas::simulation::{Actuators, Integrator, Plant, SimConfig};
+    use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
+    use ttas::validate::Readable;
+    use ttas::{lit, to_f64};
+
+    /// A number of one of the plant's working ranges, or a wild one.
+    fn num() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            3 => wild(),
+            3 => -2.0..2.0f64,
+            2 => 0.0..0.2f64,
+            1 => (-300.0..300.0f64).prop_map(|e| 10f64.powf(e)),
+        ]
+    }
+
+    #[derive(Debug, Clone)]
+    pub(super) struct Input {
+        s: [f64; 16],
+        k: u8,
+    }
+
+    pub(super) fn input() -> impl Strategy<Value = Input> {
+        (prop::array::uniform16(num()), any::<u8>()).prop_map(|(s, k)| Input { s, k })
+    }
+
+    fn sample_finite<T: Scalar>(p: &Plant<T, HeldMotion<T>>) -> bool {
+        let s = p.sample();
+        fin(p.time())
+            && p.state().iter().all(|x| fin(*x))
+            && s.swing.iter().all(|x| fin(*x))
+            && s.payload
+                .iter()
+                .chain(s.payload_velocity.iter())
+                .all(|x| fin(*x))
+            && fin(s.hoist_tension)
+            && s.lengths.iter().chain(s.rates.iter()).all(|x| fin(*x))
+    }
+
+    fn motion<T: Scalar>(s: &[T]) -> ShipMotion<T> {
+        let mut m = ShipMotion::at_rest();
+        m.angle = Vector3::new(s[0], s[1], s[2]);
+        m.angle_rate = Vector3::new(s[3], s[4], T::zero());
+        m.angle_acc = Vector3::new(s[5], T::zero(), s[6]);
+        m.translation.velocity.z = s[7];
+        m
+    }
+
+    #[allow(clippy::too_many_lines)]
+    pub(super) fn exercise<T: Scalar>(i: &Input) -> Vec<&'static str> {
+        let mut f = Vec::new();
+        let s: [T; 16] = i.s.map(lit);
+        macro_rules! ok {
+            ($cond:expr, $label:expr) => {
+                let t0 = std::time::Instant::now();
+                let holds: bool = $cond;
+                crate::no_panic::meter::check($label, t0.elapsed(), holds);
+                if !holds {
+                    f.push($label);
+                }
+            };
+        }
+
+        // Readable: the message notation round-trips every f64.
+        for x in [i.s[0], i.s[1]] {
+            let t0 = std::time::Instant::now();
+            let text = Readable(x).to_string();
+            let back: Option<f64> = text.parse().ok();
+            let holds = back
+                .is_some_and(|b| b.to_bits() == x.to_bits() || (b.is_nan() && x.is_nan()))
+                && text.len() <= 24;
+            crate::no_panic::meter::check("Readable", t0.elapsed(), holds);
+            if !holds {
+                f.push("Readable");
+            }
+        }
+
+        // HeldMotion at wild sample times and query times.
+        let held = HeldMotion::new(s[8], motion(&s));
+        if motion(&s).validate().is_ok() && fin(s[8]) && fin(s[9]) {
+            let m = held.ship_motion(s[9]);
+            ok!(
+                m.angle.iter().chain(m.angle_rate.iter()).all(|x| fin(*x))
+                    && m.translation.is_finite(),
+                "HeldMotion::ship_motion"
+            );
+        }
+
+        // A plant of wild settings.
+        let Ok(hoist) = call!(
+            "HoistProfile::linear",
+            HoistProfile::linear(lit::<T>(0.5) + s[10].abs(), s[11])
+        ) else {
+            return f;
+        };
+        let model = SwingModel::new(
+            Crane::<T>::paper(),
+            Payload::paper(),
+            hoist,
+            HeldMotion::new(T::zero(), ShipMotion::at_rest()),
+        );
+        let duration = lit::<T>(0.1);
+        let mut config = SimConfig::paper(duration).unwrap();
+        if i.k & 1 == 0 {
+            match call!(
+                "SimConfig::with_integrator",
+                config.with_integrator(Integrator::Rk4 { step: s[12] })
+            ) {
+                Ok(c) => config = c,
+                Err(_) => return f,
+            }
+        }
+        if i.k & 2 == 0 {
+            match call!("WinchParams::new", WinchParams::new(s[13], s[14])) {
+                Ok(w) => config = config.with_winch(w),
+                Err(_) => return f,
+            }
+        }
+        if i.k & 4 == 0 {
+            config = config.with_actuators(Actuators::Ideal);
+        }
+        let initial = SwingState::new(s[0], s[1], s[2], s[3]);
+        let plant = call!("Plant::new", Plant::new(model.clone(), initial, &config));
+        let Ok(mut plant) = plant else {
+            // Refused: the plant at rest must still build, else nothing below runs.
+            let Ok(p) = call!(
+                "Plant::new",
+                Plant::new(model, SwingState::zeros(), &config)
+            ) else {
+                return f;
+            };
+            return steps(f, p, &s, i);
+        };
+        ok!(sample_finite(&plant), "Plant::new sample");
+        let saved = plant.save_state();
+        if call!("Plant::step", plant.step([s[4], s[5], s[6]])).is_ok() {
+            ok!(sample_finite(&plant), "Plant::step sample");
+        }
+        // Restore what was saved: back at the start, bit for bit.
+        if call!("Plant::restore_state", plant.restore_state(&saved)).is_ok() {
+            ok!(
+                plant.time() == T::zero() && sample_finite(&plant),
+                "Plant::restore_state"
+            );
+        }
+        steps(f, plant, &s, i)
+    }
+
+    /// Steps, the held ship and the hoist updated, reset.
+    fn steps<T: Scalar>(
+        mut f: Vec<&'static str>,
+        mut plant: Plant<T, HeldMotion<T>>,
+        s: &[T; 16],
+        i: &Input,
+    ) -> Vec<&'static str> {
+        macro_rules! ok {
+            ($cond:expr, $label:expr) => {
+                let t0 = std::time::Instant::now();
+                let holds: bool = $cond;
+                crate::no_panic::meter::check($label, t0.elapsed(), holds);
+                if !holds {
+                    f.push($label);
+                }
+            };
+        }
+        // The held sample as a co-simulation sets it (`HeldMotion::set`'s contract): a motion
+        // that passes `ShipMotion::validate`, sampled within a second of the plant's time.
+        let t = plant.time();
+        let m = motion(&s[4..]);
+        let dt = if to_f64(s[9]).abs() <= 1.0 {
+            s[9]
+        } else {
+            T::zero()
+        };
+        if m.validate().is_ok()
+            && call!(
+                "Plant::update_ship",
+                plant.update_ship(|h| h.set(t + dt, m))
+            )
+            .is_ok()
+        {
+            ok!(sample_finite(&plant), "Plant::update_ship sample");
+        }
+        if call!("Plant::step", plant.step([s[0], s[1], s[2]])).is_ok() {
+            ok!(sample_finite(&plant), "Plant::step sample");
+        }
+        let _ = plant.command([s[3], lit(20.0), lit(20.0)]);
+        if call!("Plant::advance", plant.advance()).is_ok() {
+            ok!(sample_finite(&plant), "Plant::advance sample");
+        }
+        if let Ok(h) = call!(
+            "HoistProfile::smooth",
+            HoistProfile::smooth(s[10], s[11], s[12], s[13])
+        ) && call!(
+            "Plant::update_model",
+            plant.update_model(|pm| pm.set_hoist(h))
+        )
+        .is_ok()
+        {
+            ok!(sample_finite(&plant), "Plant::update_model sample");
+            if call!("Plant::step", plant.step([lit(20.0); 3])).is_ok() {
+                ok!(sample_finite(&plant), "Plant::step sample");
+            }
+        }
+        let y = SVector::<T, 4>::new(s[12], s[13], s[14], s[15]);
+        if call!("Plant::reset", plant.reset(Some(y))).is_ok() {
+            ok!(sample_finite(&plant), "Plant::reset sample");
+        }
+        let _ = i;
+        f
+    }
+
+    /// A saved state with one number replaced by a wild one (through serde): refused, or
+    /// restored and stepped finite.
+    #[cfg(feature = "serde")]
+    pub(super) fn restored<T>(i: &Input) -> Vec<&'static str>
+    where
+        T: Scalar + serde::Serialize + serde::de::DeserializeOwned,
+    {
+        let mut f = Vec::new();
+        let model = SwingModel::new(
+            Crane::<T>::paper(),
+            Payload::paper(),
+            HoistProfile::constant(lit(1.2)).unwrap(),
+            HeldMotion::new(T::zero(), ShipMotion::at_rest()),
+        );
+        let mut config = SimConfig::paper(lit::<T>(0.1)).unwrap();
+        if i.k & 1 == 0 {
+            config = config.with_integrator(Integrator::rk4_default()).unwrap();
+        }
+        if i.k & 2 == 0 {
+            config = config.with_actuators(Actuators::Ideal);
+        }
+        let initial = SwingState::new(lit(0.1), lit(-0.05), T::zero(), lit(0.2));
+        let mut plant = Plant::new(model, initial, &config).unwrap();
+        plant.step([lit(20.0); 3]).unwrap();
+        let saved = plant.save_state();
+        let mut v = serde_json::to_value(&saved).unwrap();
+        let mut k = usize::from(i.k) * 7 + i.s[14].to_bits() as usize % 97;
+        replace_number(&mut v, &mut k, i.s[15]);
+        let back: Result<ttas::simulation::PlantState<T, HeldMotion<T>>, _> =
+            call!("PlantState deserialize", serde_json::from_value(v));
+        if let Ok(st) = back
+            && call!("Plant::restore_state(changed)", plant.restore_state(&st)).is_ok()
+        {
+            let t0 = std::time::Instant::now();
+            let holds = sample_finite(&plant);
+            crate::no_panic::meter::check(
+                "Plant::restore_state(changed) sample",
+                t0.elapsed(),
+                holds,
+            );
+            if !holds {
+                f.push("Plant::restore_state(changed) sample");
+            }
+            for _ in 0..2 {
+                if call!("Plant::step(restored)", plant.step([lit(20.0); 3])).is_ok() {
+                    let t0 = std::time::Instant::now();
+                    let holds = sample_finite(&plant);
+                    crate::no_panic::meter::check(
+                        "Plant::step(restored) sample",
+                        t0.elapsed(),
+                        holds,
+                    );
+                    if !holds {
+                        f.push("Plant::step(restored) sample");
+                    }
+                }
+            }
+        }
+        f
+    }
+
+    /// Replaces the `k`-th number (counted through the tree, wrapping) of `v` by `x`.
+    #[cfg(feature = "serde")]
+    fn replace_number(v: &mut serde_json::Value, k: &mut usize, x: f64) {
+        fn count(v: &serde_json::Value) -> usize {
+            match v {
+                serde_json::Value::Number(_) => 1,
+                serde_json::Value::Array(a) => a.iter().map(count).sum(),
+                serde_json::Value::Object(o) => o.values().map(count).sum(),
+                _ => 0,
+            }
+        }
+        fn walk(v: &mut serde_json::Value, k: &mut usize, x: f64) -> bool {
+            match v {
+                serde_json::Value::Number(_) => {
+                    if *k == 0 {
+                        *v = serde_json::Number::from_f64(x)
+                            .map_or(serde_json::Value::Null, serde_json::Value::Number);
+                        return true;
+                    }
+                    *k -= 1;
+                    false
+                }
+                serde_json::Value::Array(a) => a.iter_mut().any(|e| walk(e, k, x)),
+                serde_json::Value::Object(o) => o.values_mut().any(|e| walk(e, k, x)),
+                _ => false,
+            }
+        }
+        let n = count(v);
+        if n > 0 {
+            *k %= n;
+            walk(v, k, x);
+        }
+    }
+
+    /// The spec: a TOML text of wild values builds, or names a key; a built spec's plant runs
+    /// finite or stops with a typed error.
+    #[cfg(feature = "serde")]
+    pub(super) fn spec(i: &Input) -> Vec<&'static str> {
+        use ttas::spec::PlantSpec;
+        let mut f = Vec::new();
+        let n = |x: f64| {
+            if x.is_nan() {
+                "nan".to_string()
+            } else if x.is_infinite() {
+                if x > 0.0 { "inf" } else { "-inf" }.to_string()
+            } else {
+                format!("{x:?}")
+            }
+        };
+        let s = &i.s;
+        let k = i.k;
+        let mut text = format!(
+            "[simulation]\nduration = {}\nsample_period = {}\n\
+             [hoist]\nkind = \"linear\"\nl0 = {}\nrate = {}\n\
+             [ship]\nkind = \"sine\"\ncondition = {}\n\
+             [controller]\nkind = \"{}\"\n\
+             [initial]\ntheta_deg = {}\npsi_dot_deg_s = {}\n\
+             [actuator]\ntau = {}\nt_max = {}\n",
+            if k & 1 == 0 { "0.1".into() } else { n(s[0]) },
+            if k & 2 == 0 { "0.02".into() } else { n(s[1]) },
+            n(0.5 + s[2].abs()),
+            n(s[3]),
+            1 + k % 3,
+            ["none", "tracking", "line_damper", "constant"][usize::from(k >> 2) % 4],
+            n(s[4]),
+            n(s[5]),
+            n(s[6]),
+            n(150.0 + s[7].abs()),
+        );
+        if k & 64 == 0 {
+            text.push_str(&format!(
+                "[integrator]\nkind = \"rk4\"\nstep = {}\n",
+                n(s[8])
+            ));
+        }
+        let Ok(spec) = toml::from_str::<PlantSpec>(&text) else {
+            return f;
+        };
+        let built = call!("PlantSpec::build_in_memory", spec.build_in_memory());
+        let Ok(mut b) = built else {
+            return f;
+        };
+        let plant = call!(
+            "Plant::new(spec)",
+            Plant::new(b.model, b.initial, &b.config)
+        );
+        if let Ok(mut plant) = plant {
+            for _ in 0..3 {
+                match call!("Plant::step_law(spec)", plant.step_law(&mut b.law)) {
+                    Ok(_) => {
+                        let t0 = std::time::Instant::now();
+                        let holds = fin(plant.time()) && plant.state().iter().all(|x| fin(*x));
+                        crate::no_panic::meter::check(
+                            "Plant::step_law(spec) state",
+                            t0.elapsed(),
+                            holds,
+                        );
+                        if !holds {
+                            f.push("Plant::step_law(spec) state");
+                        }
+                    }
+                    Err(_) => break,
+                }
+            }
+        }
+        f
+    }
+}
+
+proptest! {
+    // Each case builds and steps plants: fewer cases than the numeric API (about 1 s in
+    // release for both float types).
+    #![proptest_config(ProptestConfig::with_cases(cases(300)))]
+
+    #[test]
+    fn plant_finite_or_typed_error_f64(i in api::input()) {
+        let fails = api::exercise::<f64>(&i);
+        prop_assert!(fails.is_empty(), "{fails:?}");
+    }
+
+    #[test]
+    fn plant_finite_or_typed_error_f32(i in api::input()) {
+        let fails = api::exercise::<f32>(&i);
+        prop_assert!(fails.is_empty(), "{fails:?}");
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn restored_state_finite_or_typed_error(i in api::input()) {
+        let mut fails = api::restored::<f64>(&i);
+        fails.extend(api::restored::<f32>(&i));
+        prop_assert!(fails.is_empty(), "{fails:?}");
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn spec_finite_or_typed_error(i in api::input()) {
+        let fails = api::spec(&i);
+        prop_assert!(fails.is_empty(), "{fails:?}");
+    }
 }

@@ -1185,3 +1185,77 @@ fn spec_names_actuator_tau_against_the_rk4_step() {
         assert_eq!(e.key().to_string(), format!("initial.{k}"), "{e}");
     }
 }
+
+/// Regression (the seeded search): a saved `f32` plant state read back with one number out of
+/// `f32`'s range (the sample's payload `z` = −1.8e308 in JSON, −∞ once read) was restored, and
+/// the plant's sample was then −∞. `Plant::restore_state` now refuses a state holding a value
+/// that is not finite, and leaves the plant unchanged.
+#[cfg(feature = "serde")]
+#[test]
+fn restore_refuses_a_non_finite_state() {
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::ship::{HeldMotion, ShipMotion};
+    use ttas::simulation::{Plant, PlantState, SimError};
+    use ttas::swing::{SwingModel, SwingState};
+    let model = SwingModel::new(
+        Crane::<f32>::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        HeldMotion::new(0.0, ShipMotion::at_rest()),
+    );
+    let config = SimConfig::paper(0.1).unwrap();
+    let mut plant = Plant::new(model, SwingState::new(0.1, -0.05, 0.0, 0.2), &config).unwrap();
+    plant.step([20.0; 3]).unwrap();
+    let saved = plant.save_state();
+    let mut v = serde_json::to_value(&saved).unwrap();
+    v["run"]["sample"]["payload"][2] = serde_json::json!(-1.797_693_134_862_315_7e308);
+    let bad: PlantState<f32, HeldMotion<f32>> = serde_json::from_value(v).unwrap();
+    assert_eq!(bad.sample().payload.z, f32::NEG_INFINITY);
+    let before = *plant.sample();
+    plant.step([20.0; 3]).unwrap();
+    let (t, state) = (plant.time(), *plant.state());
+    assert!(matches!(
+        plant.restore_state(&bad),
+        Err(SimError::State { what }) if what.contains("not finite")
+    ));
+    assert_eq!((plant.time(), *plant.state()), (t, state));
+    assert!(plant.restore_state(&saved).is_ok());
+    assert_eq!(*plant.sample(), before);
+}
+
+/// Finding of the seeded search, left to the engine's work bound: a plant at `ψ0 = 0.52` rad
+/// on a hoist paying out at 1.49 m/s from 0.62 m (winches, Dopri5), commanded `[0, 0.52, 0]` N
+/// for one sample and `[0, 20, 20]` N for the next: that `advance` spent over a minute in the
+/// event location (release build, seen in a backtrace). An `advance` must end within a bounded
+/// number of integrator steps; this checks the step count (not the time). Ignored until the
+/// bound holds.
+#[test]
+#[ignore = "the engine's per-advance work bound: one advance runs for over a minute"]
+fn advance_after_a_huge_command_is_bounded() {
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::ship::{HeldMotion, ShipMotion};
+    use ttas::simulation::Plant;
+    use ttas::swing::{SwingModel, SwingState};
+    let model = SwingModel::new(
+        Crane::<f64>::paper(),
+        Payload::paper(),
+        HoistProfile::linear(0.5 + 0.118_684_435_316_234_21, 1.490_628_650_068_034_6).unwrap(),
+        HeldMotion::new(0.0, ShipMotion::at_rest()),
+    );
+    let config = SimConfig::paper(0.1).unwrap();
+    let initial = SwingState::new(
+        3.063_322_564_125_286e-210,
+        0.517_877_211_457_867_4,
+        0.0,
+        0.0,
+    );
+    let mut plant = Plant::new(model, initial, &config).unwrap();
+    let _ = plant.step([3.063_322_564_125_286e-210, 0.517_877_211_457_867_4, 0.0]);
+    let _ = plant.command([0.0, 20.0, 20.0]);
+    let before = plant.report().stats;
+    let _ = plant.advance();
+    let s = plant.report().stats.since(&before);
+    assert!(s.n_accepted + s.n_rejected < 100_000, "{s:?}");
+}
