@@ -125,7 +125,33 @@ impl<T: Scalar, const Q: usize, const N: usize> LoopState<T, Q, N> {
         if !self.pipeline.fits(&saved.pipeline) {
             return bad("its sensing pipeline is not this configuration's");
         }
+        if !saved.finite() {
+            return bad("it holds a value that is not finite");
+        }
         Ok(())
+    }
+
+    /// Whether the state, the commands and the sample hold finite values only (a state read
+    /// back from a format that carries NaN/∞, or an `f32` overflowing on the way, is refused).
+    fn finite(&self) -> bool {
+        let sample = &self.sample;
+        let all = |xs: &[T]| xs.iter().all(|x| x.is_finite());
+        all(self.y.as_slice())
+            && all(self.initial.as_slice())
+            && all(&self.held)
+            && all(&self.pending)
+            && all(&self.commands)
+            && all(&self.delivered)
+            && all(sample.swing.as_slice())
+            && all(sample.payload.as_slice())
+            && all(sample.payload_velocity.as_slice())
+            && all(sample.jib_head.as_slice())
+            && all(&[sample.t, sample.hoist_tension, sample.hoist_length])
+            && all(&sample.lengths)
+            && all(&sample.rates)
+            && all(&sample.tensions)
+            && all(&sample.commands)
+            && sample.margin.is_none_or(|m| m.is_finite())
     }
 }
 
@@ -287,9 +313,10 @@ impl<T: Scalar, S: ShipMotionSource<T>> Plant<T, S> {
     /// stepped). The winch tensions are zero until the first [`Plant::command`].
     ///
     /// # Errors
-    /// [`SimError`] for a non-finite initial state, a model that cannot be evaluated there or
-    /// a combination of settings the loop does not run ([`SimError::Unsupported`], see the
-    /// [module docs](crate::simulation)).
+    /// [`SimError`] for an initial state out of the model's range
+    /// ([`PayloadModel::check_state`]), a model that cannot be evaluated there, a winch faster
+    /// than the RK4 step ([`SimConfig::check_winch_step`]) or a combination of settings the
+    /// loop does not run ([`SimError::Unsupported`], see the [module docs](crate::simulation)).
     ///
     /// # Example
     /// ```
@@ -357,6 +384,7 @@ where
                 "the loop state is the payload's and three tensions"
             )
         };
+        config.check_winch_step()?;
         let with = "a continuous law";
         if config.law_evaluation() == LawEvaluation::Continuous {
             if config.sensing().suite().is_some() {
