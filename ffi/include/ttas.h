@@ -65,6 +65,12 @@
 // in `f64`; the quarter-step cap keeps two grid points from ever agreeing.
 #define TIME_RTOL 1e-9
 
+// `TTAS_SPEC_TOML`: the text of [`ttas_plant_new_from_spec`] is TOML (the scenario file).
+#define TTAS_SPEC_TOML 0
+
+// `TTAS_SPEC_JSON`: the text is JSON (the same tables and keys as objects).
+#define TTAS_SPEC_JSON 1
+
 // [`TtasControllerParams::law`]: no tagline tension.
 #define TTAS_LAW_NONE 0
 
@@ -81,6 +87,54 @@
 
 // [`TtasControllerParams::law`]: tracking of the jib head (PID + lead), allocated.
 #define TTAS_LAW_TRACKING 4
+
+// An enumeration or flag field left out: the library preset (see the [module docs](self)).
+#define TTAS_PRESET -1
+
+// [`TtasSensorParams::seed`] left out: the preset (`SensorsSpec::DEFAULT_SEED`).
+#define TTAS_SEED_PRESET UINT64_MAX
+
+// [`TtasHoistParams::kind`]: a constant rope length `length`.
+#define TTAS_HOIST_CONSTANT 0
+
+// [`TtasHoistParams::kind`]: `l(t) = l0 + rate·t`.
+#define TTAS_HOIST_LINEAR 1
+
+// [`TtasHoistParams::kind`]: a quintic transfer from `l0` to `l1` over `[t0, t0 + duration]`.
+#define TTAS_HOIST_SMOOTH 2
+
+// [`TtasCraneParams::chain`]: the paper's rotation chain.
+#define TTAS_CHAIN_PAPER 0
+
+// [`TtasCraneParams::chain`]: slew about the deck normal.
+#define TTAS_CHAIN_DECK 1
+
+// [`TtasActuatorParams::kind`]: winches (first-order lag `tau`, rate limit `rate_max`).
+#define TTAS_ACTUATORS_WINCH 0
+
+// [`TtasActuatorParams::kind`]: ideal (tension = command; `tau`, `rate_max` must be NaN).
+#define TTAS_ACTUATORS_IDEAL 1
+
+// [`TtasIntegratorParams::kind`]: adaptive Dormand–Prince 5(4) (`rtol`, `atol`).
+#define TTAS_INTEGRATOR_DOPRI5 0
+
+// [`TtasIntegratorParams::kind`]: classical RK4 with the fixed step `step`.
+#define TTAS_INTEGRATOR_RK4 1
+
+// [`TtasSensorParams::suite`]: the law sees the true state.
+#define TTAS_SENSORS_PERFECT 0
+
+// [`TtasSensorParams::suite`]: the typical sensor suite through the estimator.
+#define TTAS_SENSORS_TYPICAL 1
+
+// The most samples a recorded motion from arrays may have (the arrays are copied; the
+// bound keeps a wrong `record_len` from reading far past the caller's memory's end or
+// exhausting memory).
+#define TTAS_MAX_RECORD_LEN 10000000
+
+// The hoist rope length of the paper's runs \[m\] (the `[hoist]` table has no preset: its
+// length is required).
+#define TTAS_PAPER_HOIST_LENGTH 1.2
 
 // The format version of the serialised states this library writes and reads.
 #define TTAS_STATE_FORMAT_VERSION 1
@@ -116,11 +170,58 @@ typedef struct TtasPlant TtasPlant;
 // A saved run state of a plant (behind a `TtasPlantState*` handle): the crate's
 // [`PlantState`] (the integrated state and time, the integrator, the winches' commands, the
 // event counters and tallies, the cached outputs, the held ship sample, the hoist profile)
-// with the hash of the plant's parameters ([`plant_params_hash`]). It restores into the plant
+// with the hash of the plant's description ([`plant_params_hash`]). It restores into the plant
 // that saved it or into any plant built from the same parameters.
 typedef struct TtasPlantState TtasPlantState;
 
-// The ship motion.
+// `[crane]`: any crane of the paper's layout (`ttas::crane::CraneGeometrySpec`, the chain,
+// the slew and luff).
+typedef struct TtasCraneParams {
+  // O2 to the jib head D \[m\].
+  double l_o2d;
+  // O2 to E, the root of knuckle jib I \[m\].
+  double l_oe;
+  // Knuckle jib I, E to F \[m\].
+  double l_ef;
+  // O2 to H, the root of knuckle jibs II and III \[m\].
+  double l_oh;
+  // H to M and H to R \[m\].
+  double l_hm;
+  // Knuckle jibs II and III \[m\].
+  double l_mn;
+  // Knuckle jib I angle β1 \[deg\].
+  double beta1_deg;
+  // Knuckle jibs II/III angle β2 \[deg\].
+  double beta2_deg;
+  // Crane base `1P2` in ship coordinates \[m\] (all three NaN: left out).
+  double base_offset[3];
+  // Slew θ2z \[deg\].
+  double slew_deg;
+  // Luff θ2y \[deg\].
+  double luff_deg;
+  // `TTAS_CHAIN_PAPER`, `TTAS_CHAIN_DECK` or `TTAS_PRESET`.
+  int32_t chain;
+} TtasCraneParams;
+
+// `[hoist]`: the rope length over time. The fields of the other kinds are ignored.
+typedef struct TtasHoistParams {
+  // `TTAS_HOIST_CONSTANT`, `TTAS_HOIST_LINEAR` or `TTAS_HOIST_SMOOTH` (required).
+  int32_t kind;
+  // Constant: the rope length \[m\].
+  double length;
+  // Linear, smooth: the length at the start \[m\].
+  double l0;
+  // Linear: the rate \[m/s\] (< 0 hoists).
+  double rate;
+  // Smooth: the end length \[m\].
+  double l1;
+  // Smooth: the start time \[s\] (NaN: 0).
+  double t0;
+  // Smooth: the transfer time \[s\].
+  double duration;
+} TtasHoistParams;
+
+// The ship motion (the kinds as `TTAS_SHIP_*`).
 typedef struct TtasShipParams {
   // The kind of motion: `TTAS_SHIP_STILL`, `TTAS_SHIP_SINE`, `TTAS_SHIP_JONSWAP`,
   // `TTAS_SHIP_RECORDED` or `TTAS_SHIP_INPUT` (any other value: `TTAS_ERR_INVALID`).
@@ -137,8 +238,8 @@ typedef struct TtasShipParams {
   double heading_deg;
   // `TTAS_SHIP_JONSWAP`: seed of the random phases.
   uint64_t seed;
-  // `TTAS_SHIP_JONSWAP`: number of harmonic components (1–5000; equal Δω, jittered, over
-  // the RAO table's band).
+  // `TTAS_SHIP_JONSWAP`: number of harmonic components (equal Δω, jittered, over the RAO
+  // table's band; at most the spec's `SpectrumSpec::MAX_COMPONENTS`).
   uint32_t components;
   // `TTAS_SHIP_JONSWAP`: an RAO table as CSV text (NUL-terminated, the format of the
   // bundled `raos_barge80.csv`), or NULL for the bundled table. Copied during the call.
@@ -152,44 +253,101 @@ typedef struct TtasShipParams {
   size_t record_len;
 } TtasShipParams;
 
-// Everything that defines a plant. Fill with [`ttas_plant_params_default`], then change
-// fields.
-typedef struct TtasPlantParams {
-  // Hoist rope length (constant) \[m\].
-  double hoist_length;
-  // Payload mass \[kg\].
-  double payload_mass;
-  // Gravity \[m/s²\].
-  double gravity;
-  // Initial `[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\].
-  double initial[4];
-  // Controller sample period (the step `dt` of [`ttas_plant_step`]) \[s\].
-  double sample_period;
-  // Winch first-order lag τ \[s\].
-  double winch_tau;
-  // Winch tension rate limit \[N/s\].
-  double winch_rate_max;
+// `[actuator]` and `simulation.actuators`: the winches, the tension range and the events'
+// thresholds.
+typedef struct TtasActuatorParams {
+  // `TTAS_ACTUATORS_WINCH`, `TTAS_ACTUATORS_IDEAL` or `TTAS_PRESET`.
+  int32_t kind;
+  // Lowest tagline tension \[N\] (every line).
+  double t_min;
+  // Highest tagline tension \[N\] (every line).
+  double t_max;
+  // Winch first-order lag τ \[s\] (winches only).
+  double tau;
+  // Winch tension rate limit \[N/s\] (winches only).
+  double rate_max;
+  // Winch speed limit (flagged when exceeded) \[m/s\].
+  double speed_limit;
+  // The plant stops when the hoist tension falls through this \[N\].
+  double slack_threshold;
+} TtasActuatorParams;
+
+// `[integrator]`.
+typedef struct TtasIntegratorParams {
+  // `TTAS_INTEGRATOR_DOPRI5`, `TTAS_INTEGRATOR_RK4` or `TTAS_PRESET`.
+  int32_t kind;
   // Dormand–Prince relative tolerance.
   double rtol;
   // Dormand–Prince absolute tolerance.
   double atol;
-  // The plant stops when the hoist tension falls through this \[N\].
-  double slack_threshold;
+  // RK4 step \[s\], dividing the sample period.
+  double step;
+} TtasIntegratorParams;
+
+// `[sensors]`: what a law sees through [`ttas_plant_measurement`](crate::ttas_plant_measurement)'s
+// counterpart in the crate, and the loop latency.
+typedef struct TtasSensorParams {
+  // `TTAS_SENSORS_PERFECT`, `TTAS_SENSORS_TYPICAL` or `TTAS_PRESET`.
+  int32_t suite;
+  // Typical suite: the noise seed (`TTAS_SEED_PRESET`: left out).
+  uint64_t seed;
+  // Loop latency \[s\]: a whole number of sample periods.
+  double latency_s;
+  // Typical suite: fit the rope-angle sensor (1), or not (0), or `TTAS_PRESET`.
+  int32_t rope_angle;
+  // Typical suite: the estimator's initial mass off by this percentage.
+  double mass_prior_error_pct;
+  // Typical suite: the swing filter's process-noise density \[rad²/s³\].
+  double process_noise;
+  // Typical suite: hand the estimated mass to the law (1), or not (0), or `TTAS_PRESET`.
+  int32_t mass_feedback;
+} TtasSensorParams;
+
+// Everything that defines a plant: the sections of the library's plant description
+// (`ttas::spec::PlantSpec`, see `docs/scenarios.md` for each key) the plant is built from.
+// Fill with [`ttas_plant_params_default`](crate::ttas_plant_params_default), then change
+// fields; NaN (a `double`), `TTAS_PRESET` (an enumeration or flag) and `TTAS_SEED_PRESET` are
+// keys left out, which take the library's preset.
+typedef struct TtasPlantParams {
+  // `simulation.duration` \[s\]: the run the spec describes (a linear hoist stays above its
+  // floor over it; a whole number of sample periods). The plant itself runs as long as it
+  // is stepped.
+  double duration;
+  // Controller sample period (the step `dt` of `ttas_plant_step`) \[s\].
+  double sample_period;
   // The plant stops when `|cos ψ|` falls below this.
   double min_cos_psi;
-  // Winch speed limit (flagged when exceeded) \[m/s\].
-  double speed_limit;
+  // Initial `[θ, ψ, θ̇, ψ̇]` of the hoist rope \[deg, deg/s\] (`[initial]`).
+  double initial_deg[4];
+  // The crane.
+  struct TtasCraneParams crane;
+  // Payload mass \[kg\] (required: the default's is `Payload::paper`'s).
+  double payload_mass;
+  // Gravity \[m/s²\] (required).
+  double gravity;
+  // Constant external force on the payload (inertial) \[N\] (required).
+  double external_force[3];
+  // The hoist rope length over time.
+  struct TtasHoistParams hoist;
   // The ship motion.
   struct TtasShipParams ship;
+  // Winches, tension range, event thresholds.
+  struct TtasActuatorParams actuator;
+  // The ODE integrator.
+  struct TtasIntegratorParams integrator;
+  // What a law is given, the loop latency.
+  struct TtasSensorParams sensors;
 } TtasPlantParams;
 
 // The plant's outputs at one instant.
 typedef struct TtasPlantOutput {
   // Time \[s\].
   double t;
-  // Rope angle θ \[rad\].
+  // The hoist rope's angle θ \[rad\] (defined for every payload model: the angles of the
+  // rope from the jib head to the payload, `ttas::swing`'s definitions; the payload
+  // model's own state is [`ttas_plant_state_get`]'s).
   double theta;
-  // Rope angle ψ \[rad\].
+  // The hoist rope's angle ψ \[rad\] (as `theta`).
   double psi;
   // θ̇ \[rad/s\].
   double theta_dot;
@@ -278,7 +436,8 @@ typedef struct TtasMeasurement {
 // the ship's x, y, z axes with their rates and accelerations, and the translation of the ship
 // origin (inertial) with its velocity and acceleration.
 typedef struct TtasShipMotion {
-  // `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]).
+  // `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]; the other fields within
+  // the bounds of `ShipMotion::validate`, see [`ttas_plant_set_ship_motion`]).
   double angle[3];
   // Their rates \[rad/s\].
   double angle_rate[3];
@@ -413,12 +572,63 @@ enum TtasStatus ttas_last_error_message(char *buf, size_t len, size_t *needed);
 // Thread safety: any thread.
 const char *ttas_version(void);
 
-// Fills `*out` with the defaults: the paper's plant (hoist 1.2 m, 25 kg, g = 9.8 m/s², at
-// rest), 50 Hz sampling, winch τ = 0.1 s and 1000 N/s, Dopri5 rtol 1e-8 / atol 1e-10, slack
-// threshold 0 N, |cos ψ| ≥ 0.1, speed limit 2 m/s, ship: Condition 1 (JONSWAP fields: Hs
-// 2.5 m, Tp 8 s, γ 3.3, heading 135°, seed 1146, 200 components, bundled RAOs).
+// Creates a plant from a plant description's text: `len` bytes of `text` (UTF-8, at most
+// `MAX_INPUT_BYTES` = 1 GiB, no NUL needed) in `format` (`TTAS_SPEC_TOML`: the scenario file
+// of `ttas simulate`, `docs/scenarios.md`; `TTAS_SPEC_JSON`: the same tables as JSON objects),
+// parsed and built by the library (`ttas::spec::PlantSpec`): crane, payload, hoist, ship,
+// winches, bounds, sensing, integrator, thresholds, sample period and initial state. The
+// files it names (an RAO table, a motion record) are read from `base_dir` (relative paths;
+// NULL: the spec must name no file). `[controller]` is not the plant's: build the law with
+// [`ttas_controller_new_from_spec`] from the same text; `[output]` and `title` are the CLI's.
+// `*out` receives the handle (the caller's: release it with [`ttas_plant_free`]).
+//
+// `TTAS_ERR_NULL` for a NULL `text` or `out`; `TTAS_ERR_INVALID` for another format, text
+// that is not UTF-8, too long or not a spec (the message: the parser's, with line and column)
+// or a value the library refuses (the message: the spec's sentence naming the key path,
+// ``key `crane.l_mn`: expected a number >= 0, got -0.6``). Allocates.
+//
+// # Safety
+// `text` `len` readable bytes (or NULL); `base_dir` NULL or NUL-terminated; `out` NULL or
+// valid.
+enum TtasStatus ttas_plant_new_from_spec(const char *text,
+                                         size_t len,
+                                         int32_t format,
+                                         const char *base_dir,
+                                         struct TtasPlant **out);
+
+// Creates the controller of a plant description's text (see [`ttas_plant_new_from_spec`]
+// for `text`, `len`, `format`, `base_dir`): the law of `[controller]` with its gains, built
+// by the library on the spec's crane, payload, tension bounds, winch lag and sample period
+// (`ttas::control::AnyLaw`), sampled at the spec's period. `*out` receives the handle (the
+// caller's: release it with [`ttas_controller_free`]). Errors as
+// [`ttas_plant_new_from_spec`]. Allocates.
+//
+// # Safety
+// As [`ttas_plant_new_from_spec`].
+enum TtasStatus ttas_controller_new_from_spec(const char *text,
+                                              size_t len,
+                                              int32_t format,
+                                              const char *base_dir,
+                                              struct TtasController **out);
+
+// Fills `*out` with the defaults: the library's preset plant (`preset_spec`: the paper's
+// crane, payload, winches, tension range, integrator and thresholds, a constant hoist of
+// 1.2 m, the paper's sine Condition 1, at rest, perfect sensing) converted into the struct,
+// each key the spec leaves out shown with the value its build resolves it to (`resolve`); the
+// JONSWAP fields hold the library's irregular-sea preset (Hs 2.5 m, Tp 8 s, γ 3.3, heading
+// 135°, seed 1146, 200 components, the bundled RAOs). The keys of the kinds not selected (the
+// RK4 step, the typical suite's) are left out (NaN, `TTAS_PRESET`, `TTAS_SEED_PRESET`).
 //
 // Ownership: `*out` is the caller's. Thread safety: any thread.
+//
+// # Example
+// ```
+// use ttas_ffi::*;
+// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+// let p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+// assert_eq!((p.sample_period, p.crane.l_mn, p.actuator.tau), (0.02, 0.75, 0.1));
+// assert!(p.integrator.step.is_nan() && p.sensors.rope_angle == TTAS_PRESET);
+// ```
 //
 // # Safety
 // `out` NULL or a valid pointer.
@@ -487,12 +697,40 @@ enum TtasStatus ttas_plant_output(const struct TtasPlant *plant, struct TtasPlan
 enum TtasStatus ttas_plant_measurement(const struct TtasPlant *plant, struct TtasMeasurement *out);
 
 // Back to `t = 0` in the swing state `initial[4]` (`[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\]), or the
-// creation's initial state when `initial` is NULL; winches unset, stop cleared. Does not
-// allocate.
+// creation's initial state when `initial` is NULL; winches unset, stop cleared. The point
+// mass's form of [`ttas_plant_reset_state`] (the general one: any payload model's state, its
+// length from [`ttas_plant_state_dim`]). Does not allocate.
 //
 // # Safety
 // `plant` a live handle; `initial` NULL or 4 readable doubles.
 enum TtasStatus ttas_plant_reset(struct TtasPlant *plant, const double *initial);
+
+// The number of components of the plant's payload-model state into `*dim` (the point mass:
+// 4, `[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\]): the length [`ttas_plant_state_get`] writes and
+// [`ttas_plant_reset_state`] reads. Does not allocate.
+//
+// # Safety
+// `plant` a live handle; `dim` valid.
+enum TtasStatus ttas_plant_state_dim(const struct TtasPlant *plant, size_t *dim);
+
+// The payload model's state now into `y[0..dim]` (`dim` from [`ttas_plant_state_dim`]; the
+// general form of the point mass's `[θ, ψ, θ̇, ψ̇]`, which [`TtasPlantOutput`] also holds).
+// `TTAS_ERR_BUFFER` (nothing written) when `len < dim`. Does not allocate (but an error
+// message does).
+//
+// # Safety
+// `plant` a live handle; `y` `len` writable doubles.
+enum TtasStatus ttas_plant_state_get(const struct TtasPlant *plant, double *y, size_t len);
+
+// Back to `t = 0` in the payload model's state `y[0..len]` (`len` must be
+// [`ttas_plant_state_dim`]'s), checked by the model (`PayloadModel::check_state`: finite
+// values, the model's own ranges); winches unset, stop cleared. `TTAS_ERR_INVALID` (the plant
+// unchanged) for another length or a state the model refuses. [`ttas_plant_reset`] is the
+// point mass's form. Does not allocate (but an error message does).
+//
+// # Safety
+// `plant` a live handle; `y` `len` readable doubles.
+enum TtasStatus ttas_plant_reset_state(struct TtasPlant *plant, const double *y, size_t len);
 
 // Sets the ship motion of a plant created with `ship.kind = TTAS_SHIP_INPUT`: `*motion` is the
 // sample at the plant's current time, held over the following steps by constant-acceleration
@@ -504,8 +742,13 @@ enum TtasStatus ttas_plant_reset(struct TtasPlant *plant, const double *initial)
 // integrates with the new one. At `t = 0`, [`ttas_plant_reset`] after this call makes the
 // initial outputs use it too. Does not allocate.
 //
-// `TTAS_ERR_INVALID` for another ship kind, a non-finite value or `θ1x`, `θ1y` outside
-// \[−π/2, π/2\].
+// `TTAS_ERR_INVALID` (the plant unchanged) for another ship kind or a motion the crate's
+// `ShipMotion::validate` refuses (the message names the field and its bound): every value
+// finite, `θ1x` and `θ1y` within \[−π/2, π/2\], the angular rates and accelerations and the
+// translation, velocity and acceleration of the origin each within the crate's bound
+// (`ttas::ship::MAX_ANGLE_RATE`, `MAX_ANGLE_ACC`, `ttas::validate::MAX_POSITION`,
+// `ttas::ship::MAX_VELOCITY`, `MAX_ACCELERATION`, per component), which keep every derived
+// quantity finite.
 //
 // # Safety
 // `plant` a live handle; `motion` valid.

@@ -32,27 +32,33 @@
 //!   `_deserialize` turn it into bytes and back ([`state_bytes`]: a header and CBOR);
 //!   `ttas_plant_clone` and `ttas_controller_clone` copy whole handles.
 
+mod params;
+
+pub use params::{
+    params_from_spec, plant_spec, preset_spec, resolve,
+    TtasActuatorParams, TtasCraneParams, TtasHoistParams, TtasIntegratorParams, TtasPlantParams,
+    TtasSensorParams, TtasShipParams, TTAS_MAX_RECORD_LEN, TTAS_PAPER_HOIST_LENGTH, TTAS_ACTUATORS_IDEAL,
+    TTAS_ACTUATORS_WINCH, TTAS_CHAIN_DECK, TTAS_CHAIN_PAPER, TTAS_HOIST_CONSTANT,
+    TTAS_HOIST_LINEAR, TTAS_HOIST_SMOOTH, TTAS_INTEGRATOR_DOPRI5, TTAS_INTEGRATOR_RK4,
+    TTAS_PRESET, TTAS_SEED_PRESET, TTAS_SENSORS_PERFECT, TTAS_SENSORS_TYPICAL,
+};
+
 use std::cell::RefCell;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use ttas::control::{
-    AirDamping, AllocationSettings, ConstantPretension, LineDamper, Measurement, NoControl,
-    PlantModel, TensionLaw, Tracking, TrackingGains, TrackingMemory,
+    AirDamping, AnyLaw, ConstantPretension, LineDamper, Measurement, NoControl, TensionLaw,
+    Tracking, TrackingMemory,
 };
-use ttas::crane::Crane;
 use ttas::frames::PointMotion;
 use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
-use ttas::ship::{AnyShip, HeldMotion, RecordedMotion, ShipMotion, SineExcitation, VesselMotion};
-use ttas::simulation::{Advance, Integrator, Plant, PlantState, SimConfig, StopReason};
+use ttas::ship::{AnyShip, ShipMotion};
+use ttas::simulation::{Advance, Plant, PlantState, StopReason};
 use ttas::statics::{allocate, LineGeometry, Preference, StaticsProblem, TensionBounds};
-use ttas::swing::{HoistProfile, SwingModel, SwingState, WinchParams};
+use ttas::swing::{HoistProfile, SwingState};
 use ttas::tagline::LineState;
-use ttas::waves::{
-    discretise, Discretisation, Jonswap, Normalisation, RaoFormat, RaoTable, ResponseModel,
-    SeaOptions,
-};
 
 use nalgebra::Vector3;
 
@@ -250,72 +256,6 @@ pub const TTAS_SHIP_RECORDED: i32 = 3;
 /// ([`ttas::ship::HeldMotion`]).
 pub const TTAS_SHIP_INPUT: i32 = 4;
 
-/// The ship motion.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct TtasShipParams {
-    /// The kind of motion: `TTAS_SHIP_STILL`, `TTAS_SHIP_SINE`, `TTAS_SHIP_JONSWAP`,
-    /// `TTAS_SHIP_RECORDED` or `TTAS_SHIP_INPUT` (any other value: `TTAS_ERR_INVALID`).
-    pub kind: i32,
-    /// `TTAS_SHIP_SINE`: the paper's condition, 1–3.
-    pub condition: u32,
-    /// `TTAS_SHIP_JONSWAP`: significant wave height Hs \[m\].
-    pub hs: f64,
-    /// `TTAS_SHIP_JONSWAP`: peak period Tp \[s\].
-    pub tp: f64,
-    /// `TTAS_SHIP_JONSWAP`: peak enhancement γ \[-\].
-    pub gamma: f64,
-    /// `TTAS_SHIP_JONSWAP`: direction the waves travel towards, from the bow towards port \[deg\].
-    pub heading_deg: f64,
-    /// `TTAS_SHIP_JONSWAP`: seed of the random phases.
-    pub seed: u64,
-    /// `TTAS_SHIP_JONSWAP`: number of harmonic components (1–5000; equal Δω, jittered, over
-    /// the RAO table's band).
-    pub components: u32,
-    /// `TTAS_SHIP_JONSWAP`: an RAO table as CSV text (NUL-terminated, the format of the
-    /// bundled `raos_barge80.csv`), or NULL for the bundled table. Copied during the call.
-    pub rao_csv: *const c_char,
-    /// `TTAS_SHIP_RECORDED`: `record_len` strictly increasing sample times \[s\].
-    pub record_times: *const f64,
-    /// `TTAS_SHIP_RECORDED`: `6·record_len` values, per sample `[θ1x, θ1y, θ1z, x1, y1, z1]`
-    /// \[rad, m\]. Copied during the call.
-    pub record_values: *const f64,
-    /// `TTAS_SHIP_RECORDED`: number of samples (≥ 2).
-    pub record_len: usize,
-}
-
-/// Everything that defines a plant. Fill with [`ttas_plant_params_default`], then change
-/// fields.
-#[repr(C)]
-#[derive(Debug, Clone, Copy)]
-pub struct TtasPlantParams {
-    /// Hoist rope length (constant) \[m\].
-    pub hoist_length: f64,
-    /// Payload mass \[kg\].
-    pub payload_mass: f64,
-    /// Gravity \[m/s²\].
-    pub gravity: f64,
-    /// Initial `[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\].
-    pub initial: [f64; 4],
-    /// Controller sample period (the step `dt` of [`ttas_plant_step`]) \[s\].
-    pub sample_period: f64,
-    /// Winch first-order lag τ \[s\].
-    pub winch_tau: f64,
-    /// Winch tension rate limit \[N/s\].
-    pub winch_rate_max: f64,
-    /// Dormand–Prince relative tolerance.
-    pub rtol: f64,
-    /// Dormand–Prince absolute tolerance.
-    pub atol: f64,
-    /// The plant stops when the hoist tension falls through this \[N\].
-    pub slack_threshold: f64,
-    /// The plant stops when `|cos ψ|` falls below this.
-    pub min_cos_psi: f64,
-    /// Winch speed limit (flagged when exceeded) \[m/s\].
-    pub speed_limit: f64,
-    /// The ship motion.
-    pub ship: TtasShipParams,
-}
 
 /// Bit flags of [`TtasPlantOutput::flags`].
 pub const TTAS_FLAG_SLACK_ROPE: u32 = 1;
@@ -333,9 +273,11 @@ pub const TTAS_FLAG_NO_MARGIN: u32 = 32;
 pub struct TtasPlantOutput {
     /// Time \[s\].
     pub t: f64,
-    /// Rope angle θ \[rad\].
+    /// The hoist rope's angle θ \[rad\] (defined for every payload model: the angles of the
+    /// rope from the jib head to the payload, `ttas::swing`'s definitions; the payload
+    /// model's own state is [`ttas_plant_state_get`]'s).
     pub theta: f64,
-    /// Rope angle ψ \[rad\].
+    /// The hoist rope's angle ψ \[rad\] (as `theta`).
     pub psi: f64,
     /// θ̇ \[rad/s\].
     pub theta_dot: f64,
@@ -564,7 +506,8 @@ pub fn whole_periods(h: f64, ts: f64, t: f64) -> Option<u64> {
 pub struct TtasPlant {
     plant: Plant<f64, AnyShip<f64>>,
     speed_limit: f64,
-    /// The hash of the parameters it was built from ([`plant_params_hash`]).
+    /// The hash of the description it was built from (its spec, and the ship data no spec
+    /// carries).
     params: u64,
 }
 
@@ -574,96 +517,15 @@ impl core::fmt::Debug for TtasPlant {
     }
 }
 
-/// The bundled RAO table's damping case.
-const DAMPING_CASE: &str = "roll_5pct_critical";
-
-fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
-    let inv =
-        |field: &str, e: &dyn std::fmt::Display| FfiError::invalid(format!("ship.{field}: {e}"));
-    match p.kind {
-        TTAS_SHIP_STILL => Ok(AnyShip::Still),
-        TTAS_SHIP_INPUT => Ok(AnyShip::Held(HeldMotion::new(0.0, ShipMotion::at_rest()))),
-        TTAS_SHIP_SINE => {
-            let c = u8::try_from(p.condition).unwrap_or(0);
-            SineExcitation::paper_condition(c)
-                .map(AnyShip::Sine)
-                .map_err(|e| inv("condition", &e))
-        }
-        TTAS_SHIP_JONSWAP => {
-            let table = if p.rao_csv.is_null() {
-                RaoTable::<f64>::sample_barge_case(DAMPING_CASE)
-            } else {
-                // SAFETY: the caller passes a NUL-terminated string (documented).
-                let text = unsafe { CStr::from_ptr(p.rao_csv) }
-                    .to_str()
-                    .map_err(|e| inv("rao_csv", &e))?;
-                let mut fmt = RaoFormat::sample();
-                fmt.damping_case = Some(DAMPING_CASE);
-                RaoTable::from_csv_str(text, &fmt)
-            }
-            .map_err(|e| inv("rao_csv", &e))?;
-            if !(1..=5000).contains(&p.components) {
-                return Err(FfiError::invalid(format!(
-                    "ship.components: expected 1 to 5000, got {}",
-                    p.components
-                )));
-            }
-            if !p.heading_deg.is_finite() {
-                return Err(FfiError::invalid(format!(
-                    "ship.heading_deg: expected a finite angle, got {}",
-                    p.heading_deg
-                )));
-            }
-            let spec = Jonswap::new(p.hs, p.tp, p.gamma, Normalisation::Exact)
-                .map_err(|e| inv("hs/tp/gamma", &e))?;
-            let (lo, hi) = table.frequency_range();
-            let sea = discretise(
-                &spec,
-                Discretisation::EqualDeltaOmega {
-                    n: p.components as usize,
-                    omega_min: lo,
-                    omega_max: hi,
-                    jitter: true,
-                },
-                &SeaOptions::long_crested(p.heading_deg.to_radians(), p.seed),
-            )
-            .map_err(|e| inv("jonswap", &e))?;
-            VesselMotion::new(&sea, &table, table.reference_point())
-                .map(AnyShip::Vessel)
-                .map_err(|e| inv("jonswap", &e))
-        }
-        TTAS_SHIP_RECORDED => {
-            if p.record_times.is_null() || p.record_values.is_null() {
-                return Err(FfiError::null("ship.record_times/record_values"));
-            }
-            if p.record_len > 10_000_000 {
-                return Err(FfiError::invalid(format!(
-                    "ship.record_len: expected at most 1e7 samples, got {}",
-                    p.record_len
-                )));
-            }
-            // SAFETY: the caller passes `record_len` times and `6·record_len` values.
-            let times = unsafe { std::slice::from_raw_parts(p.record_times, p.record_len) };
-            let values = unsafe { std::slice::from_raw_parts(p.record_values, 6 * p.record_len) };
-            let values = values
-                .chunks_exact(6)
-                .map(|c| [c[0], c[1], c[2], c[3], c[4], c[5]])
-                .collect();
-            RecordedMotion::from_samples(times.to_vec(), values)
-                .map(AnyShip::Recorded)
-                .map_err(|e| inv("record", &e))
-        }
-        k => Err(FfiError::invalid(format!(
-            "ship.kind: expected TTAS_SHIP_STILL (0), TTAS_SHIP_SINE (1), TTAS_SHIP_JONSWAP (2), \
-             TTAS_SHIP_RECORDED (3) or TTAS_SHIP_INPUT (4), got {k}"
-        ))),
-    }
-}
-
-/// The plant of `p` (Rust side of [`ttas_plant_new`]).
+/// The plant of `p` (Rust side of [`ttas_plant_new`]): `p` converted into the library's plant
+/// description ([`plant_spec`]) and built by it ([`ttas::spec::PlantSpec::build_in_memory`];
+/// an RAO text given as `ship.rao_csv` is the spec's `ship.rao` file), the recorded or held
+/// ship motion put in.
 ///
 /// # Errors
-/// [`FfiError`] naming the invalid field.
+/// [`FfiError`] naming the invalid field (an enumeration out of range) or the spec's key
+/// (the [`ttas::spec::SpecError`] sentence, ``key `actuator.tau`: expected a number > 0,
+/// got -1``).
 ///
 /// # Example
 /// ```
@@ -674,36 +536,209 @@ fn ship_from(p: &TtasShipParams) -> Result<AnyShip<f64>, FfiError> {
 /// plant.step(0.02, [20.0; 3])?;
 /// assert_eq!(plant.output().t, 0.02);
 /// assert_eq!(plant.measurement().tension, [20.0; 3]);
-/// p.payload_mass = -1.0;
-/// assert_eq!(build_plant(&p).unwrap_err().status, TtasStatus::TTAS_ERR_INVALID);
+/// p.actuator.tau = -1.0;
+/// let e = build_plant(&p).unwrap_err();
+/// assert_eq!(e.status, TtasStatus::TTAS_ERR_INVALID);
+/// assert_eq!(e.message, "key `actuator.tau`: expected a number > 0, got -1");
 /// # Ok::<(), FfiError>(())
 /// ```
 pub fn build_plant(p: &TtasPlantParams) -> Result<TtasPlant, FfiError> {
-    let pe = |e: ttas::ParamError| FfiError::invalid(e.to_string());
-    let hoist = HoistProfile::constant(p.hoist_length).map_err(pe)?;
-    let payload = Payload::new(p.payload_mass, p.gravity).map_err(pe)?;
-    let ship = ship_from(&p.ship)?;
-    let model = SwingModel::new(Crane::paper(), payload, hoist, ship);
-    let config = SimConfig::paper(1e5)
-        .and_then(|c| c.with_sample_period(p.sample_period))
-        .and_then(|c| {
-            c.with_integrator(Integrator::Dopri5 {
-                rtol: p.rtol,
-                atol: p.atol,
-            })
-        })
-        .and_then(|c| c.with_slack_threshold(p.slack_threshold))
-        .and_then(|c| c.with_min_cos_psi(p.min_cos_psi))
-        .and_then(|c| c.with_speed_limit(p.speed_limit))
-        .map_err(pe)?
-        .with_winch(WinchParams::new(p.winch_tau, p.winch_rate_max).map_err(pe)?);
-    let initial = SwingState::new(p.initial[0], p.initial[1], p.initial[2], p.initial[3]);
-    let plant =
-        Plant::new(model, initial, &config).map_err(|e| FfiError::invalid(e.to_string()))?;
-    Ok(TtasPlant {
-        plant,
-        speed_limit: p.speed_limit,
-        params: plant_params_hash(p),
+    let (spec, data, rao) = params::spec_and_data(p)?;
+    let built = match &rao {
+        Some(text) => spec.build_with_texts(&[(params::RAO_TEXT_NAME, text.as_str())]),
+        None => spec.build_in_memory(),
+    }
+    .map_err(|e| FfiError::invalid(e.to_string()))?;
+    let hash = params::spec_hash(&spec, data.as_ref(), rao.as_deref());
+    params::plant_of(built, data, hash)
+}
+
+/// The hash of everything that defines a plant: its spec ([`plant_spec`]; the keys the plant
+/// is built from, in CBOR) and the ship data no spec carries (the RAO text of
+/// `TTAS_SHIP_JONSWAP`, the arrays of `TTAS_SHIP_RECORDED` by content, the kind
+/// `TTAS_SHIP_INPUT`). [`TtasPlantState`] carries it: a state restores only into a plant of the
+/// same hash, whether built from the struct or from the spec's text.
+///
+/// # Errors
+/// As [`plant_spec`].
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+/// let mut p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+/// let h = plant_params_hash(&p)?;
+/// assert_eq!(build_plant(&p)?.params_hash(), h);
+/// p.payload_mass = 30.0;
+/// assert_ne!(plant_params_hash(&p)?, h);
+/// # Ok::<(), FfiError>(())
+/// ```
+pub fn plant_params_hash(p: &TtasPlantParams) -> Result<u64, FfiError> {
+    let (spec, data, rao) = params::spec_and_data(p)?;
+    Ok(params::spec_hash(&spec, data.as_ref(), rao.as_deref()))
+}
+
+/// `TTAS_SPEC_TOML`: the text of [`ttas_plant_new_from_spec`] is TOML (the scenario file).
+pub const TTAS_SPEC_TOML: i32 = 0;
+/// `TTAS_SPEC_JSON`: the text is JSON (the same tables and keys as objects).
+pub const TTAS_SPEC_JSON: i32 = 1;
+
+/// The plant description of `len` bytes of `text` in `format` (`TTAS_SPEC_*`), built with the
+/// files it names read from `base_dir` (NULL: no files) — the Rust side of the text
+/// constructors.
+///
+/// # Errors
+/// [`FfiError`]: NULL text (`TTAS_ERR_NULL`), a format out of range, text that is not UTF-8,
+/// too long or not a spec (the parser's message with line and column), or the
+/// [`ttas::spec::SpecError`] sentence naming the key path.
+///
+/// # Safety
+/// `text` `len` readable bytes; `base_dir` NULL or NUL-terminated.
+unsafe fn spec_of_text(
+    text: *const c_char,
+    len: usize,
+    format: i32,
+    base_dir: *const c_char,
+) -> Result<(ttas::spec::PlantSpec, ttas::spec::Built), FfiError> {
+    use ttas::spec::{PlantSpec, SpecFormat, MAX_INPUT_BYTES};
+    if text.is_null() {
+        return Err(FfiError::null("text"));
+    }
+    let format = match format {
+        TTAS_SPEC_TOML => SpecFormat::Toml,
+        TTAS_SPEC_JSON => SpecFormat::Json,
+        f => {
+            return Err(FfiError::invalid(format!(
+                "format: expected TTAS_SPEC_TOML (0) or TTAS_SPEC_JSON (1), got {f}"
+            )))
+        }
+    };
+    if len as u64 > MAX_INPUT_BYTES {
+        return Err(FfiError::invalid(format!(
+            "text: {len} bytes, more than the {MAX_INPUT_BYTES} bytes a specification may have"
+        )));
+    }
+    // SAFETY: the caller passes `len` readable bytes.
+    let bytes = unsafe { std::slice::from_raw_parts(text.cast::<u8>(), len) };
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| FfiError::invalid(format!("text: not UTF-8: {e}")))?;
+    let spec = PlantSpec::from_text(text, format).map_err(|e| FfiError::invalid(e.to_string()))?;
+    let built = if base_dir.is_null() {
+        spec.build_in_memory()
+    } else {
+        // SAFETY: a NUL-terminated string (documented).
+        let dir = unsafe { CStr::from_ptr(base_dir) }
+            .to_str()
+            .map_err(|e| FfiError::invalid(format!("base_dir: not UTF-8: {e}")))?;
+        spec.build(std::path::Path::new(dir))
+    }
+    .map_err(|e| FfiError::invalid(e.to_string()))?;
+    Ok((spec, built))
+}
+
+/// The plant of a plant description's text (Rust side of [`ttas_plant_new_from_spec`]).
+///
+/// # Errors
+/// As [`ttas_plant_new_from_spec`].
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let text = "[simulation]\nduration = 1.0\n[crane]\nl_mn = 0.6\nbeta2_deg = 15.0\n\
+///             [hoist]\nkind = \"constant\"\nlength = 1.0\n[ship]\nkind = \"sine\"\n\
+///             condition = 2\n[controller]\nkind = \"none\"\n";
+/// let mut plant = plant_from_spec(text, TTAS_SPEC_TOML, None)?;
+/// plant.step(0.02, [20.0; 3])?;
+/// assert_eq!(plant.inner().crane().geometry().l_mn(), 0.6);
+/// let e = plant_from_spec(&text.replace("0.6", "-0.6"), TTAS_SPEC_TOML, None).unwrap_err();
+/// assert_eq!(e.message, "key `crane.l_mn`: expected a number >= 0, got -0.6");
+/// # Ok::<(), FfiError>(())
+/// ```
+pub fn plant_from_spec(
+    text: &str,
+    format: i32,
+    base_dir: Option<&std::ffi::CStr>,
+) -> Result<TtasPlant, FfiError> {
+    // SAFETY: a slice's bytes and a CStr's pointer.
+    let (spec, built) = unsafe {
+        spec_of_text(
+            text.as_ptr().cast(),
+            text.len(),
+            format,
+            base_dir.map_or(std::ptr::null(), CStr::as_ptr),
+        )
+    }?;
+    let hash = params::spec_hash(&spec, None, None);
+    params::plant_of(built, None, hash)
+}
+
+/// Creates a plant from a plant description's text: `len` bytes of `text` (UTF-8, at most
+/// `MAX_INPUT_BYTES` = 1 GiB, no NUL needed) in `format` (`TTAS_SPEC_TOML`: the scenario file
+/// of `ttas simulate`, `docs/scenarios.md`; `TTAS_SPEC_JSON`: the same tables as JSON objects),
+/// parsed and built by the library (`ttas::spec::PlantSpec`): crane, payload, hoist, ship,
+/// winches, bounds, sensing, integrator, thresholds, sample period and initial state. The
+/// files it names (an RAO table, a motion record) are read from `base_dir` (relative paths;
+/// NULL: the spec must name no file). `[controller]` is not the plant's: build the law with
+/// [`ttas_controller_new_from_spec`] from the same text; `[output]` and `title` are the CLI's.
+/// `*out` receives the handle (the caller's: release it with [`ttas_plant_free`]).
+///
+/// `TTAS_ERR_NULL` for a NULL `text` or `out`; `TTAS_ERR_INVALID` for another format, text
+/// that is not UTF-8, too long or not a spec (the message: the parser's, with line and column)
+/// or a value the library refuses (the message: the spec's sentence naming the key path,
+/// ``key `crane.l_mn`: expected a number >= 0, got -0.6``). Allocates.
+///
+/// # Safety
+/// `text` `len` readable bytes (or NULL); `base_dir` NULL or NUL-terminated; `out` NULL or
+/// valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_new_from_spec(
+    text: *const c_char,
+    len: usize,
+    format: i32,
+    base_dir: *const c_char,
+    out: *mut *mut TtasPlant,
+) -> TtasStatus {
+    guard(|| {
+        let out = deref_mut(out, "out")?;
+        *out = std::ptr::null_mut();
+        // SAFETY: as documented for the caller.
+        let (spec, built) = unsafe { spec_of_text(text, len, format, base_dir) }?;
+        let hash = params::spec_hash(&spec, None, None);
+        let plant = params::plant_of(built, None, hash)?;
+        *out = Box::into_raw(Box::new(plant));
+        Ok(())
+    })
+}
+
+/// Creates the controller of a plant description's text (see [`ttas_plant_new_from_spec`]
+/// for `text`, `len`, `format`, `base_dir`): the law of `[controller]` with its gains, built
+/// by the library on the spec's crane, payload, tension bounds, winch lag and sample period
+/// (`ttas::control::AnyLaw`), sampled at the spec's period. `*out` receives the handle (the
+/// caller's: release it with [`ttas_controller_free`]). Errors as
+/// [`ttas_plant_new_from_spec`]. Allocates.
+///
+/// # Safety
+/// As [`ttas_plant_new_from_spec`].
+#[no_mangle]
+pub unsafe extern "C" fn ttas_controller_new_from_spec(
+    text: *const c_char,
+    len: usize,
+    format: i32,
+    base_dir: *const c_char,
+    out: *mut *mut TtasController,
+) -> TtasStatus {
+    guard(|| {
+        let out = deref_mut(out, "out")?;
+        *out = std::ptr::null_mut();
+        // SAFETY: as documented for the caller.
+        let (_, built) = unsafe { spec_of_text(text, len, format, base_dir) }?;
+        let c = TtasController {
+            law: built.law,
+            sample_period: built.config.sample_period(),
+            last_t: None,
+        };
+        *out = Box::into_raw(Box::new(c));
+        Ok(())
     })
 }
 
@@ -742,64 +777,6 @@ impl Fnv {
     }
 }
 
-/// The hash of everything that defines a plant: every field of `p` (each double by its bits),
-/// with the RAO text of `TTAS_SHIP_JONSWAP` and the arrays of `TTAS_SHIP_RECORDED` by content
-/// ([`TtasPlantState`] carries it; a state restores only into a plant of the same hash).
-///
-/// # Example
-/// ```
-/// use ttas_ffi::*;
-/// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
-/// let mut p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
-/// let h = plant_params_hash(&p);
-/// p.payload_mass = 30.0;
-/// assert_ne!(plant_params_hash(&p), h);
-/// ```
-#[must_use]
-pub fn plant_params_hash(p: &TtasPlantParams) -> u64 {
-    let mut h = Fnv::default();
-    for x in [
-        p.hoist_length,
-        p.payload_mass,
-        p.gravity,
-        p.sample_period,
-        p.winch_tau,
-        p.winch_rate_max,
-        p.rtol,
-        p.atol,
-        p.slack_threshold,
-        p.min_cos_psi,
-        p.speed_limit,
-    ]
-    .iter()
-    .chain(&p.initial)
-    {
-        h.f64(*x);
-    }
-    let s = &p.ship;
-    h.u64(s.kind as u64).u64(u64::from(s.condition));
-    h.f64(s.hs).f64(s.tp).f64(s.gamma).f64(s.heading_deg);
-    h.u64(s.seed).u64(u64::from(s.components));
-    if s.kind == TTAS_SHIP_JONSWAP && !s.rao_csv.is_null() {
-        // SAFETY: the caller passes a NUL-terminated string (documented at `rao_csv`).
-        h.u64(1)
-            .bytes(unsafe { CStr::from_ptr(s.rao_csv) }.to_bytes());
-    }
-    if s.kind == TTAS_SHIP_RECORDED
-        && !s.record_times.is_null()
-        && !s.record_values.is_null()
-        && s.record_len <= 10_000_000
-    {
-        // SAFETY: as in `ship_from`: `record_len` times and `6·record_len` values.
-        let times = unsafe { std::slice::from_raw_parts(s.record_times, s.record_len) };
-        let values = unsafe { std::slice::from_raw_parts(s.record_values, 6 * s.record_len) };
-        h.u64(s.record_len as u64);
-        for x in times.iter().chain(values) {
-            h.f64(*x);
-        }
-    }
-    h.finish()
-}
 
 impl TtasPlant {
     /// The outputs now.
@@ -884,8 +861,9 @@ impl TtasPlant {
     /// sample of the plant's [`HeldMotion`] at the plant's time.
     ///
     /// # Errors
-    /// [`FfiError`] when the plant's ship is not `TTAS_SHIP_INPUT` or `motion` is not finite
-    /// or its x and y angles lie outside \[−π/2, π/2\].
+    /// [`FfiError`] when the plant's ship is not `TTAS_SHIP_INPUT` or `motion` fails
+    /// [`ShipMotion::validate`] (finite, the x and y angles within \[−π/2, π/2\], every
+    /// rate, acceleration and translation within the crate's bounds).
     pub fn set_ship_motion(&mut self, motion: &ShipMotion<f64>) -> Result<(), FfiError> {
         if !matches!(self.plant.ship(), AnyShip::Held(_)) {
             return Err(FfiError::invalid(
@@ -949,7 +927,7 @@ impl TtasPlant {
             .map_err(|e| FfiError::invalid(e.to_string()))
     }
 
-    /// The hash of the parameters the plant was built from ([`plant_params_hash`]).
+    /// The hash of the description the plant was built from ([`plant_params_hash`]).
     #[must_use]
     pub fn params_hash(&self) -> u64 {
         self.params
@@ -961,13 +939,65 @@ impl TtasPlant {
         self.plant.command(command);
     }
 
-    /// Back to the initial state (Rust side of [`ttas_plant_reset`]).
+    /// Back to the initial state (Rust side of [`ttas_plant_reset`]): the point-mass form of
+    /// [`TtasPlant::reset_state`], `[θ, ψ, θ̇, ψ̇]`.
     ///
     /// # Errors
     /// [`FfiError`] for a non-finite initial state.
     pub fn reset(&mut self, initial: Option<[f64; 4]>) -> Result<(), FfiError> {
+        match initial {
+            Some(y) => self.reset_state(&y),
+            None => self
+                .plant
+                .reset(None)
+                .map_err(|e| FfiError::invalid(e.to_string())),
+        }
+    }
+
+    /// The number of components of the payload model's state ([`ttas_plant_state_dim`]; 4 for
+    /// the point mass, `[θ, ψ, θ̇, ψ̇]`).
+    #[must_use]
+    pub fn state_dim(&self) -> usize {
+        fn q<T, S, M, const Q: usize, const N: usize>(_: &Plant<T, S, M, Q, N>) -> usize
+        where
+            T: ttas::Scalar,
+        {
+            Q
+        }
+        q(&self.plant)
+    }
+
+    /// The payload model's state now: the first [`TtasPlant::state_dim`] components of the
+    /// integrated state (the winch tensions after them are not the model's).
+    #[must_use]
+    pub fn payload_state(&self) -> &[f64] {
+        &self.plant.state().as_slice()[..self.state_dim()]
+    }
+
+    /// Back to `t = 0` in the payload model's state `y` (Rust side of
+    /// [`ttas_plant_reset_state`]): `y` checked by the model
+    /// ([`ttas::swing::PayloadModel::check_state`]).
+    ///
+    /// # Errors
+    /// [`FfiError`] (the plant unchanged) for a `y` of another length or a state the model
+    /// refuses.
+    pub fn reset_state(&mut self, y: &[f64]) -> Result<(), FfiError> {
+        use ttas::swing::PayloadModel;
+        let n = self.state_dim();
+        if y.len() != n {
+            return Err(FfiError::invalid(format!(
+                "state: expected the {n} components of the {} model's state, got {}",
+                self.plant.model().name(),
+                y.len()
+            )));
+        }
+        let y = SwingState::from_column_slice(y);
         self.plant
-            .reset(initial.map(|x| SwingState::new(x[0], x[1], x[2], x[3])))
+            .model()
+            .check_state(&y)
+            .map_err(|e| FfiError::invalid(e.to_string()))?;
+        self.plant
+            .reset(Some(y))
             .map_err(|e| FfiError::invalid(e.to_string()))
     }
 
@@ -978,48 +1008,48 @@ impl TtasPlant {
     }
 }
 
-/// Fills `*out` with the defaults: the paper's plant (hoist 1.2 m, 25 kg, g = 9.8 m/s², at
-/// rest), 50 Hz sampling, winch τ = 0.1 s and 1000 N/s, Dopri5 rtol 1e-8 / atol 1e-10, slack
-/// threshold 0 N, |cos ψ| ≥ 0.1, speed limit 2 m/s, ship: Condition 1 (JONSWAP fields: Hs
-/// 2.5 m, Tp 8 s, γ 3.3, heading 135°, seed 1146, 200 components, bundled RAOs).
+/// Fills `*out` with the defaults: the library's preset plant (`preset_spec`: the paper's
+/// crane, payload, winches, tension range, integrator and thresholds, a constant hoist of
+/// 1.2 m, the paper's sine Condition 1, at rest, perfect sensing) converted into the struct,
+/// each key the spec leaves out shown with the value its build resolves it to (`resolve`); the
+/// JONSWAP fields hold the library's irregular-sea preset (Hs 2.5 m, Tp 8 s, γ 3.3, heading
+/// 135°, seed 1146, 200 components, the bundled RAOs). The keys of the kinds not selected (the
+/// RK4 step, the typical suite's) are left out (NaN, `TTAS_PRESET`, `TTAS_SEED_PRESET`).
 ///
 /// Ownership: `*out` is the caller's. Thread safety: any thread.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
+/// let p = unsafe { ttas_plant_params_default(p.as_mut_ptr()); p.assume_init() };
+/// assert_eq!((p.sample_period, p.crane.l_mn, p.actuator.tau), (0.02, 0.75, 0.1));
+/// assert!(p.integrator.step.is_nan() && p.sensors.rope_angle == TTAS_PRESET);
+/// ```
 ///
 /// # Safety
 /// `out` NULL or a valid pointer.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_plant_params_default(out: *mut TtasPlantParams) -> TtasStatus {
     guard(|| {
-        *deref_mut(out, "out")? = TtasPlantParams {
-            hoist_length: 1.2,
-            payload_mass: 25.0,
-            gravity: 9.8,
-            initial: [0.0; 4],
-            sample_period: 0.02,
-            winch_tau: 0.1,
-            winch_rate_max: 1000.0,
-            rtol: 1e-8,
-            atol: 1e-10,
-            slack_threshold: 0.0,
-            min_cos_psi: 0.1,
-            speed_limit: 2.0,
-            ship: TtasShipParams {
-                kind: TTAS_SHIP_SINE,
-                condition: 1,
-                hs: 2.5,
-                tp: 8.0,
-                gamma: 3.3,
-                heading_deg: 135.0,
-                seed: 1146,
-                components: 200,
-                rao_csv: std::ptr::null(),
-                record_times: std::ptr::null(),
-                record_values: std::ptr::null(),
-                record_len: 0,
-            },
-        };
+        let out = deref_mut(out, "out")?;
+        *out = default_plant_params()?;
         Ok(())
     })
+}
+
+/// The struct [`ttas_plant_params_default`] fills.
+///
+/// # Errors
+/// None: the preset spec builds (an [`FfiError`] would be a defect).
+pub fn default_plant_params() -> Result<TtasPlantParams, FfiError> {
+    let spec = preset_spec();
+    let mut p = params_from_spec(&spec)?;
+    let built = spec
+        .build_in_memory()
+        .map_err(|e| FfiError::invalid(e.to_string()))?;
+    resolve(&mut p, &built);
+    Ok(p)
 }
 
 /// Creates a plant from `*params`; `*out` receives the handle (owned by the caller: release
@@ -1136,8 +1166,9 @@ pub unsafe extern "C" fn ttas_plant_measurement(
 }
 
 /// Back to `t = 0` in the swing state `initial[4]` (`[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\]), or the
-/// creation's initial state when `initial` is NULL; winches unset, stop cleared. Does not
-/// allocate.
+/// creation's initial state when `initial` is NULL; winches unset, stop cleared. The point
+/// mass's form of [`ttas_plant_reset_state`] (the general one: any payload model's state, its
+/// length from [`ttas_plant_state_dim`]). Does not allocate.
 ///
 /// # Safety
 /// `plant` a live handle; `initial` NULL or 4 readable doubles.
@@ -1153,13 +1184,88 @@ pub unsafe extern "C" fn ttas_plant_reset(
     })
 }
 
+/// The number of components of the plant's payload-model state into `*dim` (the point mass:
+/// 4, `[θ, ψ, θ̇, ψ̇]` \[rad, rad/s\]): the length [`ttas_plant_state_get`] writes and
+/// [`ttas_plant_reset_state`] reads. Does not allocate.
+///
+/// # Safety
+/// `plant` a live handle; `dim` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_state_dim(plant: *const TtasPlant, dim: *mut usize) -> TtasStatus {
+    guard(|| {
+        let n = deref(plant, "plant")?.state_dim();
+        *deref_mut(dim, "dim")? = n;
+        Ok(())
+    })
+}
+
+/// The payload model's state now into `y[0..dim]` (`dim` from [`ttas_plant_state_dim`]; the
+/// general form of the point mass's `[θ, ψ, θ̇, ψ̇]`, which [`TtasPlantOutput`] also holds).
+/// `TTAS_ERR_BUFFER` (nothing written) when `len < dim`. Does not allocate (but an error
+/// message does).
+///
+/// # Safety
+/// `plant` a live handle; `y` `len` writable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_state_get(
+    plant: *const TtasPlant,
+    y: *mut f64,
+    len: usize,
+) -> TtasStatus {
+    guard(|| {
+        let plant = deref(plant, "plant")?;
+        if y.is_null() {
+            return Err(FfiError::null("y"));
+        }
+        let state = plant.payload_state();
+        if len < state.len() {
+            return Err(FfiError {
+                status: TtasStatus::TTAS_ERR_BUFFER,
+                message: format!(
+                    "y: {len} doubles, fewer than the {} of the model's state",
+                    state.len()
+                ),
+            });
+        }
+        // SAFETY: `y` has `len ≥ state.len()` writable doubles.
+        unsafe { std::ptr::copy_nonoverlapping(state.as_ptr(), y, state.len()) };
+        Ok(())
+    })
+}
+
+/// Back to `t = 0` in the payload model's state `y[0..len]` (`len` must be
+/// [`ttas_plant_state_dim`]'s), checked by the model (`PayloadModel::check_state`: finite
+/// values, the model's own ranges); winches unset, stop cleared. `TTAS_ERR_INVALID` (the plant
+/// unchanged) for another length or a state the model refuses. [`ttas_plant_reset`] is the
+/// point mass's form. Does not allocate (but an error message does).
+///
+/// # Safety
+/// `plant` a live handle; `y` `len` readable doubles.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_reset_state(
+    plant: *mut TtasPlant,
+    y: *const f64,
+    len: usize,
+) -> TtasStatus {
+    guard(|| {
+        let plant = deref_mut(plant, "plant")?;
+        if y.is_null() {
+            return Err(FfiError::null("y"));
+        }
+        // SAFETY: the caller passes `len` readable doubles.
+        let y = unsafe { std::slice::from_raw_parts(y, len) };
+        plant.reset_state(y)
+    })
+}
+
 /// The ship's motion at one instant, in the crate's `ShipMotion` layout: the rotations about
 /// the ship's x, y, z axes with their rates and accelerations, and the translation of the ship
 /// origin (inertial) with its velocity and acceleration.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct TtasShipMotion {
-    /// `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]).
+    /// `[θ1x, θ1y, θ1z]` \[rad\] (`θ1x`, `θ1y` in \[−π/2, π/2\]; the other fields within
+    /// the bounds of `ShipMotion::validate`, see [`ttas_plant_set_ship_motion`]).
     pub angle: [f64; 3],
     /// Their rates \[rad/s\].
     pub angle_rate: [f64; 3],
@@ -1201,8 +1307,13 @@ impl TtasShipMotion {
 /// integrates with the new one. At `t = 0`, [`ttas_plant_reset`] after this call makes the
 /// initial outputs use it too. Does not allocate.
 ///
-/// `TTAS_ERR_INVALID` for another ship kind, a non-finite value or `θ1x`, `θ1y` outside
-/// \[−π/2, π/2\].
+/// `TTAS_ERR_INVALID` (the plant unchanged) for another ship kind or a motion the crate's
+/// `ShipMotion::validate` refuses (the message names the field and its bound): every value
+/// finite, `θ1x` and `θ1y` within \[−π/2, π/2\], the angular rates and accelerations and the
+/// translation, velocity and acceleration of the origin each within the crate's bound
+/// (`ttas::ship::MAX_ANGLE_RATE`, `MAX_ANGLE_ACC`, `ttas::validate::MAX_POSITION`,
+/// `ttas::ship::MAX_VELOCITY`, `MAX_ACCELERATION`, per component), which keep every derived
+/// quantity finite.
 ///
 /// # Safety
 /// `plant` a live handle; `motion` valid.
@@ -1268,7 +1379,7 @@ pub unsafe extern "C" fn ttas_plant_clone(
 /// A saved run state of a plant (behind a `TtasPlantState*` handle): the crate's
 /// [`PlantState`] (the integrated state and time, the integrator, the winches' commands, the
 /// event counters and tallies, the cached outputs, the held ship sample, the hoist profile)
-/// with the hash of the plant's parameters ([`plant_params_hash`]). It restores into the plant
+/// with the hash of the plant's description ([`plant_params_hash`]). It restores into the plant
 /// that saved it or into any plant built from the same parameters.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TtasPlantState {
@@ -1724,31 +1835,10 @@ pub struct TtasControllerParams {
     pub sample_period: f64,
 }
 
-#[derive(Debug, Clone)]
-enum AnyLaw {
-    None(NoControl),
-    Pretension(ConstantPretension<f64>),
-    LineDamper(LineDamper<f64>),
-    AirDamping(AirDamping<f64>),
-    Tracking(Tracking<f64>),
-}
-
-impl AnyLaw {
-    fn as_law(&mut self) -> &mut dyn TensionLaw<f64> {
-        match self {
-            AnyLaw::None(l) => l,
-            AnyLaw::Pretension(l) => l,
-            AnyLaw::LineDamper(l) => l,
-            AnyLaw::AirDamping(l) => l,
-            AnyLaw::Tracking(l) => l,
-        }
-    }
-}
-
 /// The tension law behind a `TtasController*` handle.
 #[derive(Debug, Clone)]
 pub struct TtasController {
-    law: AnyLaw,
+    law: AnyLaw<f64>,
     sample_period: f64,
     /// The time of the last measurement the law was given since creation or reset.
     last_t: Option<f64>,
@@ -1772,41 +1862,68 @@ pub struct TtasController {
 /// # Ok::<(), FfiError>(())
 /// ```
 pub fn build_controller(p: &TtasControllerParams) -> Result<TtasController, FfiError> {
-    let pe = |e: ttas::ParamError| FfiError::invalid(e.to_string());
-    let bounds = TensionBounds::uniform(p.t_min, p.t_max, 0.0).map_err(pe)?;
-    let settings = || -> Result<AllocationSettings<f64>, FfiError> {
-        let payload = Payload::new(p.payload_mass, p.gravity).map_err(pe)?;
-        AllocationSettings::new(
-            PlantModel::new(payload, Crane::paper()),
-            bounds,
-            p.hoist_min_fraction,
-            p.pretension,
-        )
-        .map_err(pe)
+    let spec = controller_spec(p)?;
+    let built = spec
+        .build_in_memory()
+        .map_err(|e| FfiError::invalid(e.to_string()))?;
+    Ok(TtasController {
+        law: built.law,
+        sample_period: built.config.sample_period(),
+        last_t: None,
+    })
+}
+
+/// The plant description a [`TtasControllerParams`] stands for: its law (`TTAS_LAW_*` onto
+/// `[controller]`'s kinds, NaN gains left out), the believed payload, the tension bounds, the
+/// winch lag and the sample period on the paper's crane, a still ship and the preset plant's
+/// hoist, for one sample period. The law is built by the library from it
+/// ([`ttas::spec::PlantSpec::build_in_memory`]), so its checks and defaults are the spec's.
+///
+/// # Errors
+/// [`FfiError`] for a `law` out of range.
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
+/// let mut p = unsafe { ttas_controller_params_default(p.as_mut_ptr()); p.assume_init() };
+/// p.law = TTAS_LAW_TRACKING;
+/// let spec = controller_spec(&p)?;
+/// assert!(matches!(spec.controller, ttas::spec::ControllerSpec::Tracking(t) if t.kp.is_none()));
+/// # Ok::<(), FfiError>(())
+/// ```
+pub fn controller_spec(p: &TtasControllerParams) -> Result<ttas::spec::PlantSpec, FfiError> {
+    use ttas::spec::{
+        AirDampingSpec, ConstantHoist, ControllerSpec, HoistSpec, LineDamperSpec, NoKeys,
+        PlantSpec, PretensionSpec, ShipSpec, SimulationSpec, TrackingSpec,
     };
-    let law = match p.law {
-        TTAS_LAW_NONE => AnyLaw::None(NoControl),
-        TTAS_LAW_PRETENSION => {
-            AnyLaw::Pretension(ConstantPretension::new(p.pretension).map_err(pe)?)
-        }
-        TTAS_LAW_LINE_DAMPER => {
-            AnyLaw::LineDamper(LineDamper::new(p.pretension, p.damping, bounds).map_err(pe)?)
-        }
-        TTAS_LAW_AIR_DAMPING => {
-            AnyLaw::AirDamping(AirDamping::new(settings()?, p.damping).map_err(pe)?)
-        }
-        TTAS_LAW_TRACKING => {
-            let d = TrackingGains::default_for(p.winch_tau, p.sample_period).map_err(pe)?;
-            let or = |x: f64, y: f64| if x.is_nan() { y } else { x };
-            let gains = TrackingGains::new(
-                or(p.kp, d.kp()),
-                or(p.kd, d.kd()),
-                or(p.ki, d.ki()),
-                or(p.lead, d.lead()),
-            )
-            .map_err(pe)?;
-            AnyLaw::Tracking(Tracking::new(settings()?, gains, p.sample_period).map_err(pe)?)
-        }
+    let given = |x: f64| (!x.is_nan()).then_some(x);
+    let controller = match p.law {
+        TTAS_LAW_NONE => ControllerSpec::None(NoKeys {}),
+        TTAS_LAW_PRETENSION => ControllerSpec::Pretension(PretensionSpec {
+            tension: Some(p.pretension),
+            tensions: None,
+        }),
+        TTAS_LAW_LINE_DAMPER => ControllerSpec::LineDamper(LineDamperSpec {
+            pretension: Some(p.pretension),
+            damping: Some(p.damping),
+            rate_reference: None,
+        }),
+        TTAS_LAW_AIR_DAMPING => ControllerSpec::AirDamping(AirDampingSpec {
+            damping: Some(p.damping),
+            pretension: Some(p.pretension),
+            hoist_min_fraction: Some(p.hoist_min_fraction),
+            mass_error_pct: None,
+        }),
+        TTAS_LAW_TRACKING => ControllerSpec::Tracking(TrackingSpec {
+            kp: given(p.kp),
+            kd: given(p.kd),
+            ki: given(p.ki),
+            lead: given(p.lead),
+            pretension: Some(p.pretension),
+            hoist_min_fraction: Some(p.hoist_min_fraction),
+            mass_error_pct: None,
+        }),
         l => {
             return Err(FfiError::invalid(format!(
                 "law: expected TTAS_LAW_NONE (0), TTAS_LAW_PRETENSION (1), TTAS_LAW_LINE_DAMPER \
@@ -1814,18 +1931,25 @@ pub fn build_controller(p: &TtasControllerParams) -> Result<TtasController, FfiE
             )))
         }
     };
-    if !(p.sample_period.is_finite() && p.sample_period > 0.0) {
-        return Err(FfiError::invalid(format!(
-            "sample_period: expected a finite period > 0 s, got {} s",
-            p.sample_period
-        )));
-    }
-    let sample_period = p.sample_period;
-    Ok(TtasController {
-        law,
-        sample_period,
-        last_t: None,
-    })
+    let mut spec = PlantSpec::new(
+        SimulationSpec {
+            sample_period: Some(p.sample_period),
+            // One sample period: always a whole number of them (a non-finite or non-positive
+            // period is refused as `simulation.duration` first).
+            ..SimulationSpec::new(p.sample_period)
+        },
+        HoistSpec::Constant(ConstantHoist {
+            length: TTAS_PAPER_HOIST_LENGTH,
+        }),
+        ShipSpec::Still(NoKeys {}),
+        controller,
+    );
+    spec.payload = Payload::new(p.payload_mass, p.gravity)
+        .map_err(|e| FfiError::invalid(format!("key `payload`: {e}")))?;
+    spec.actuator.t_min = Some(p.t_min);
+    spec.actuator.t_max = Some(p.t_max);
+    spec.actuator.tau = Some(p.winch_tau);
+    Ok(spec)
 }
 
 impl TtasController {
@@ -1850,7 +1974,7 @@ impl TtasController {
         }
         // On a copy: an error leaves the law as it was.
         let mut law = self.law.clone();
-        let c = law.as_law().command(&m.to_measurement());
+        let c = law.command(&m.to_measurement());
         if c.iter().all(|x| x.is_finite()) {
             self.law = law;
             self.last_t = Some(m.t);
@@ -1863,7 +1987,7 @@ impl TtasController {
     }
     /// Forgets the law's state and the last measurement's time.
     pub fn reset(&mut self) {
-        self.law.as_law().reset();
+        self.law.reset();
         self.last_t = None;
     }
     /// The controller's sample period \[s\].
@@ -1874,7 +1998,7 @@ impl TtasController {
     /// The law's name.
     #[must_use]
     pub fn name(&mut self) -> &'static str {
-        self.law.as_law().name()
+        self.law.name()
     }
 }
 
@@ -1895,6 +2019,8 @@ enum LawState {
     LineDamper(LineDamper<f64>),
     AirDamping(AirDamping<f64>),
     Tracking(Tracking<f64>, TrackingMemory<f64>),
+    /// A law whose state this crate cannot save (by its name): refused by `restore_state`.
+    Unsaved(String),
 }
 
 impl TtasController {
@@ -1907,6 +2033,8 @@ impl TtasController {
             AnyLaw::LineDamper(l) => LawState::LineDamper(*l),
             AnyLaw::AirDamping(l) => LawState::AirDamping(*l),
             AnyLaw::Tracking(l) => LawState::Tracking(*l, l.memory()),
+            // A law the crate adds later: its state has no saved form here yet.
+            other => LawState::Unsaved(other.name().to_owned()),
         };
         TtasControllerState {
             law,
@@ -1950,6 +2078,11 @@ impl TtasController {
                 l.set_memory(*memory)
                     .map_err(|e| FfiError::invalid(format!("controller state: {e}")))?;
                 AnyLaw::Tracking(l)
+            }
+            (_, LawState::Unsaved(name)) => {
+                return Err(FfiError::invalid(format!(
+                    "controller state: the state of the law `{name}` cannot be saved"
+                )))
             }
             _ => {
                 return Err(FfiError::invalid(

@@ -7,7 +7,9 @@
 # `ttas::simulation::simulate`) byte for byte, and that the `command` after each step is the
 # CLI's C1-C3 of the step's start (`ttas simulate ffi/tests/ffi_air_damping.toml`); runs the
 # refusals program (out-of-range enumerations, the last error cleared) and the plant-state
-# program (save at 17.3 s, restore, serialise into a fresh plant: bit for bit); then runs them under
+# program (save at 17.3 s, restore, serialise into a fresh plant: bit for bit) and the plant
+# description program (a non-paper crane from TOML text, equal to `ttas simulate` of the same
+# file value for value: ffi/tests/c/spec.c, ffi/tests/spec_crane.toml); then runs them under
 # valgrind (no error, no leak). Honours CARGO_TARGET_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -29,6 +31,8 @@ gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/errors.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/errors_c"
 gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/state.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/state_c"
+gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/spec.c \
+    -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -lm -o "$out/spec_c"
 if ldd "$out/closed_loop_static" | grep -q libttas_ffi; then
     echo "closed_loop_static links libttas_ffi.so"; exit 1
 fi
@@ -54,6 +58,19 @@ echo "the C loop's command after each step equals the CLI's C1-C3 of the step's 
 echo "refusals: $(grep -c '^ok' "$out/errors.txt") checks (out-of-range enumerations, the last error cleared)"
 "$out/state_c" > "$out/state.txt" || { cat "$out/state.txt"; exit 1; }
 echo "plant states: $(grep -c '^ok' "$out/state.txt") checks (saved at 17.3 s, restored, serialised into a fresh plant: 60 s bit for bit; refusals)"
+# The plant description's text: ffi/tests/c/spec.c builds a non-paper crane, its hoist, ship,
+# winches and law from ffi/tests/spec_crane.toml and prints every sample's 18 columns with %.17g;
+# `ttas simulate` runs the same file. Each value of each row is parsed as a double on both
+# sides (%.17g and the CLI's shortest round-trip decimals both name the exact double) and must
+# be equal: the same doubles, the CLI's rows 0..n-1 (its last row, t = duration, has no step
+# after it in the C loop).
+"$lib/ttas" simulate ffi/tests/spec_crane.toml --out "$out/spec_cli.csv" > /dev/null
+"$out/spec_c" ffi/tests/spec_crane.toml > "$out/spec_c.csv"
+awk -F, 'NR == FNR { if (FNR > 1) { cli[FNR - 2] = $0; n = FNR - 1 } next }
+     { k = FNR - 1; split(cli[k], c, ","); for (i = 1; i <= 18; i++) if ($i + 0 != c[i] + 0) { print "row " k " column " i ": C " $i " vs CLI " c[i]; bad = 1; exit } m++ }
+     END { if (bad || m != 1000 || n != 1001) { print "spec.c vs the CLI: " m " rows of " n; exit 1 } }' \
+    "$out/spec_cli.csv" "$out/spec_c.csv"
+echo "a non-paper crane from the spec's text: the C loop's 1000 samples equal the CLI's run of the same file (18 columns, the same doubles)"
 if ! command -v valgrind > /dev/null; then
     apt-get update -q && apt-get install -y -q valgrind
 fi
@@ -67,6 +84,9 @@ if command -v valgrind > /dev/null; then
         "$out/errors_c" > "$out/errors.valgrind.txt"
     valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
         "$out/state_c" > "$out/state.valgrind.txt"
+    valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
+        "$out/spec_c" ffi/tests/spec_crane.toml > "$out/spec_c.valgrind.csv"
+    cmp "$out/spec_c.csv" "$out/spec_c.valgrind.csv"
     echo "valgrind: no error, no leak"
 else
     echo "valgrind not installed"; exit 1

@@ -73,6 +73,8 @@ mod error;
 mod files;
 mod sections;
 mod ship;
+#[cfg(feature = "spec-text")]
+mod text;
 
 pub use error::{KeyPath, Problem, SpecError};
 #[cfg(feature = "std")]
@@ -88,6 +90,9 @@ pub use sections::{
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use ship::{InterpolationKind, NormKind, SpectrumKind, SpectrumSpec, TimeseriesSpec};
 pub use ship::{ShipSpec, ShipSummary, SineSpec};
+#[cfg(feature = "spec-text")]
+#[cfg_attr(docsrs, doc(cfg(feature = "spec-text")))]
+pub use text::{SpecFormat, SpecTextError};
 
 #[cfg(feature = "std")]
 use serde::Deserialize;
@@ -287,6 +292,33 @@ impl PlantSpec {
     /// See [`PlantSpec`].
     pub fn build_in_memory(&self) -> Result<Built, SpecError> {
         self.build_with(ship::Files::Nowhere(core::marker::PhantomData))
+    }
+
+    /// Builds a spec whose files (an RAO table at `ship.rao`, a motion record at `ship.path`)
+    /// are given as texts in memory: `texts` pairs each name the spec uses with its content
+    /// (read as [`read_text`] would read the file). A name not in `texts` is refused with
+    /// [`Problem::NeedsFiles`]; the shipped `"sample_barge"` needs none.
+    ///
+    /// # Errors
+    /// As [`PlantSpec::build`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::*;
+    /// let mut spec = PlantSpec::new(SimulationSpec::new(1.0),
+    ///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
+    ///     ShipSpec::Timeseries(TimeseriesSpec { path: "ship.csv".into() }),
+    ///     ControllerSpec::None(NoKeys {}));
+    /// let record = "t,roll_deg,pitch_deg,yaw_deg,x,y,z\n0,0,0,0,0,0,0\n2,1,0,0,0,0,0\n";
+    /// let built = spec.build_with_texts(&[("ship.csv", record)])?;
+    /// assert!(built.ship.to_string().starts_with("time series ship.csv (2 samples"));
+    /// assert!(spec.build_with_texts(&[]).is_err());
+    /// # Ok::<(), SpecError>(())
+    /// ```
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    pub fn build_with_texts(&self, texts: &[(&str, &str)]) -> Result<Built, SpecError> {
+        self.build_with(ship::Files::Texts(texts))
     }
 
     /// The controller sample period the spec runs at: `simulation.sample_period`, or the

@@ -350,6 +350,9 @@ pub(super) enum Files<'a> {
     /// Paths are resolved against this directory.
     #[cfg(feature = "std")]
     In(&'a Path),
+    /// The files' texts by name (`PlantSpec::build_with_texts`).
+    #[cfg(feature = "std")]
+    Texts(&'a [(&'a str, &'a str)]),
     /// Nowhere: a spec that names a file is refused.
     Nowhere(core::marker::PhantomData<&'a ()>),
 }
@@ -482,10 +485,38 @@ fn sine(s: &SineSpec) -> Result<(AnyShip<f64>, ShipSummary), SpecError> {
 }
 
 /// The directory files are read from, or the refusal of a spec that names one.
+/// The text of the file `name` the spec names at `at`, and the path its messages name: read
+/// from the base directory, or taken from the texts given in memory.
 #[cfg(feature = "std")]
-fn base<'a>(files: Files<'a>, at: super::KeyPath) -> Result<&'a Path, SpecError> {
+fn read_named(
+    files: Files<'_>,
+    at: super::KeyPath,
+    name: &str,
+) -> Result<(String, PathBuf), SpecError> {
     match files {
-        Files::In(dir) => Ok(dir),
+        Files::In(dir) => {
+            let path = super::files::resolve(dir, name);
+            let text = super::files::read_text(&path).map_err(|error| {
+                SpecError::new(
+                    at,
+                    Problem::Read {
+                        path: path.clone(),
+                        error,
+                    },
+                )
+            })?;
+            Ok((text, path))
+        }
+        Files::Texts(texts) => texts
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, text)| {
+                (
+                    super::files::normalise((*text).to_owned()),
+                    PathBuf::from(name),
+                )
+            })
+            .ok_or_else(|| SpecError::new(at, Problem::NeedsFiles)),
         Files::Nowhere(_) => Err(SpecError::new(at, Problem::NeedsFiles)),
     }
 }
@@ -520,16 +551,7 @@ fn spectrum(s: &SpectrumSpec, files: Files<'_>) -> Result<(AnyShip<f64>, ShipSum
         })?
     } else {
         let at = key("ship", "rao");
-        let path = super::files::resolve(base(files, at)?, rao_name);
-        let text = super::files::read_text(&path).map_err(|error| {
-            SpecError::new(
-                at,
-                Problem::Read {
-                    path: path.clone(),
-                    error,
-                },
-            )
-        })?;
+        let (text, path) = read_named(files, at, rao_name)?;
         let mut fmt = RaoFormat::sample();
         fmt.damping_case = Some(case);
         RaoTable::from_csv_str(&text, &fmt).map_err(|error| {
@@ -650,16 +672,7 @@ fn timeseries(
     duration: f64,
 ) -> Result<(AnyShip<f64>, ShipSummary), SpecError> {
     let at = key("ship", "path");
-    let full = super::files::resolve(base(files, at)?, &s.path);
-    let text = super::files::read_text(&full).map_err(|error| {
-        SpecError::new(
-            at,
-            Problem::Read {
-                path: full.clone(),
-                error,
-            },
-        )
-    })?;
+    let (text, full) = read_named(files, at, &s.path)?;
     let rec = RecordedMotion::<f64>::from_csv_str(&text).map_err(|error| {
         SpecError::new(
             at,
