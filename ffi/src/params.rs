@@ -39,7 +39,7 @@ use crate::{FfiError, Fnv, TtasPlant};
 
 /// An enumeration or flag field left out: the library preset (see the [module docs](self)).
 pub const TTAS_PRESET: i32 = -1;
-/// [`TtasSensorParams::seed`] left out: the preset (`SensorsSpec::DEFAULT_SEED`).
+/// A seed left out ([`TtasSensorParams::seed`], [`TtasShipParams::seed`]): the preset.
 pub const TTAS_SEED_PRESET: u64 = u64::MAX;
 
 /// [`TtasHoistParams::kind`]: a constant rope length `length`.
@@ -193,10 +193,10 @@ pub struct TtasShipParams {
     pub gamma: f64,
     /// `TTAS_SHIP_JONSWAP`: direction the waves travel towards, from the bow towards port \[deg\].
     pub heading_deg: f64,
-    /// `TTAS_SHIP_JONSWAP`: seed of the random phases.
+    /// `TTAS_SHIP_JONSWAP`: seed of the random phases (`TTAS_SEED_PRESET`: left out).
     pub seed: u64,
     /// `TTAS_SHIP_JONSWAP`: number of harmonic components (equal Δω, jittered, over the RAO
-    /// table's band; at most the spec's `SpectrumSpec::MAX_COMPONENTS`).
+    /// table's band; at most the spec's `SpectrumSpec::MAX_COMPONENTS`; 0: left out).
     pub components: u32,
     /// `TTAS_SHIP_JONSWAP`: an RAO table as CSV text (NUL-terminated, the format of the
     /// bundled `raos_barge80.csv`), or NULL for the bundled table. Copied during the call.
@@ -457,8 +457,8 @@ fn ship_spec(s: &TtasShipParams) -> Result<(ShipSpec, Option<ShipData>, Option<S
                 tp: opt(s.tp),
                 gamma: opt(s.gamma),
                 heading_deg: opt(s.heading_deg),
-                seed: Some(s.seed),
-                components: Some(s.components as usize),
+                seed: (s.seed != TTAS_SEED_PRESET).then_some(s.seed),
+                components: (s.components != 0).then_some(s.components as usize),
                 rao: rao.as_ref().map(|_| RAO_TEXT_NAME.to_owned()),
                 ..SpectrumSpec::default()
             };
@@ -557,7 +557,7 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
         return Err(not("output.rate_hz"));
     }
     if spec.sensors.seed == Some(TTAS_SEED_PRESET) {
-        return Err(not("sensors.seed"));
+        return Err(not("sensors.seed (u64::MAX)"));
     }
     let c = &spec.crane;
     let i = &spec.initial;
@@ -568,8 +568,8 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
         tp: f64::NAN,
         gamma: f64::NAN,
         heading_deg: f64::NAN,
-        seed: VesselMotion::<f64>::PAPER_IRREGULAR_SEED,
-        components: VesselMotion::<f64>::PAPER_IRREGULAR_COMPONENTS as u32,
+        seed: TTAS_SEED_PRESET,
+        components: 0,
         rao_csv: std::ptr::null(),
         record_times: std::ptr::null(),
         record_values: std::ptr::null(),
@@ -597,7 +597,8 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
             };
             if *s != carried
                 || !matches!(s.spectrum, None | Some(SpectrumKind::Jonswap))
-                || s.components.is_some_and(|n| u32::try_from(n).is_err())
+                || s.seed == Some(TTAS_SEED_PRESET)
+                || s.components.is_some_and(|n| n == 0 || u32::try_from(n).is_err())
             {
                 return Err(not("ship (a spectrum other than JONSWAP through the bundled table)"));
             }
@@ -606,12 +607,8 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
             ship.tp = nan(s.tp);
             ship.gamma = nan(s.gamma);
             ship.heading_deg = nan(s.heading_deg);
-            if let Some(seed) = s.seed {
-                ship.seed = seed;
-            }
-            if let Some(n) = s.components {
-                ship.components = n as u32;
-            }
+            ship.seed = s.seed.unwrap_or(TTAS_SEED_PRESET);
+            ship.components = s.components.map_or(0, |n| n as u32);
         }
         ShipSpec::Timeseries(_) => return Err(not("ship.path")),
     }
@@ -816,6 +813,12 @@ pub fn resolve(p: &mut TtasPlantParams, built: &Built) {
     fill(&mut s.tp, Paper::PAPER_IRREGULAR_TP);
     fill(&mut s.gamma, Paper::PAPER_IRREGULAR_GAMMA);
     fill(&mut s.heading_deg, Paper::PAPER_IRREGULAR_HEADING_DEG);
+    if s.seed == TTAS_SEED_PRESET {
+        s.seed = Paper::PAPER_IRREGULAR_SEED;
+    }
+    if s.components == 0 {
+        s.components = u32::try_from(Paper::PAPER_IRREGULAR_COMPONENTS).unwrap_or(u32::MAX);
+    }
 }
 
 /// The hash of a plant's description: its spec (the keys the plant is built from: the
