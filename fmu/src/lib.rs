@@ -45,7 +45,7 @@ use ttas_ffi::{
 use vars::{
     measurement_from_slice, measurement_to_array, plant_extra_outputs, ship_motion_from_slice,
     variables, Causality, Model, Var, CONTROLLER_PARAMS, INT_BASE, N_HOIST_INPUTS, N_MEASUREMENT,
-    N_SHIP_INPUTS, PLANT_PARAMS,
+    N_SHIP_INPUTS, PLANT_INT_PARAMS, PLANT_PARAMS,
 };
 
 /// `fmi2Status`.
@@ -151,12 +151,15 @@ const P_EXTRA: usize = P_MEAS + N_MEASUREMENT;
 const P_SAMPLE_PERIOD: usize = 8;
 /// The plant's `excitation` value that takes the ship motion from the inputs.
 const EXCITATION_INPUT: i32 = 5;
-/// The plant's integers: parameters `excitation`, `seed`, `components`, `hoist`, outputs
-/// `flags`, `speed_events`.
+/// The plant's integers: parameters `excitation`, `seed`, `components`, `hoist`, `chain`,
+/// outputs `flags`, `speed_events`.
 const I_EXCITATION: usize = 0;
+const I_SEED: usize = 1;
+const I_COMPONENTS: usize = 2;
 const I_HOIST: usize = 3;
-const I_FLAGS: usize = 4;
-const I_SPEED_EVENTS: usize = 5;
+const I_CHAIN: usize = 4;
+const I_FLAGS: usize = PLANT_INT_PARAMS.len();
+const I_SPEED_EVENTS: usize = I_FLAGS + 1;
 /// The plant's `hoist` value that takes the hoist length and rate from the inputs.
 const HOIST_INPUT: i32 = 1;
 /// Layout of the controller's reals: parameters, inputs, outputs.
@@ -360,22 +363,17 @@ impl Instance {
         self.terminated = false;
     }
 
+    /// The plant description of the parameters: the library's preset plant
+    /// (`ttas_ffi::default_plant_params`) with each parameter's key set ([`vars::plant_param`]),
+    /// the ship and chain from the integers; built (and checked) by the library through
+    /// `ttas_ffi::build_plant`. Only the integers' enumerations are checked here.
     fn plant_params(&self) -> Result<(TtasPlantParams, Option<CString>), FfiError> {
-        let mut p = std::mem::MaybeUninit::<TtasPlantParams>::uninit();
-        // SAFETY: valid writable memory; the call initialises every field.
-        let mut p = unsafe {
-            ttas_ffi::ttas_plant_params_default(p.as_mut_ptr());
-            p.assume_init()
-        };
-        let r = &self.reals;
-        p.hoist_length = r[0];
-        p.payload_mass = r[1];
-        p.ship.hs = r[2];
-        p.ship.tp = r[3];
-        p.ship.gamma = r[4];
-        p.ship.heading_deg = r[5];
-        p.initial = [r[6], r[7], 0.0, 0.0];
-        p.sample_period = r[P_SAMPLE_PERIOD];
+        let mut p = ttas_ffi::default_plant_params()?;
+        for (i, x) in self.reals[..P_INPUTS].iter().enumerate() {
+            if let Some((field, factor)) = vars::plant_param(&mut p, i) {
+                *field = *x * factor;
+            }
+        }
         let invalid = |m: String| FfiError {
             status: TtasStatus::TTAS_ERR_INVALID,
             message: m,
@@ -404,16 +402,29 @@ impl Instance {
             EXCITATION_INPUT => p.ship.kind = ttas_ffi::TTAS_SHIP_INPUT,
             e => return Err(invalid(format!("excitation: expected 0 to 5, got {e}"))),
         }
-        p.ship.seed = u64::try_from(self.ints[1])
-            .map_err(|_| invalid(format!("seed: expected >= 0, got {}", self.ints[1])))?;
-        p.ship.components = u32::try_from(self.ints[2])
-            .map_err(|_| invalid(format!("components: expected >= 1, got {}", self.ints[2])))?;
+        p.ship.seed = u64::try_from(self.ints[I_SEED])
+            .map_err(|_| invalid(format!("seed: expected >= 0, got {}", self.ints[I_SEED])))?;
+        p.ship.components = u32::try_from(self.ints[I_COMPONENTS]).map_err(|_| {
+            invalid(format!(
+                "components: expected >= 1, got {}",
+                self.ints[I_COMPONENTS]
+            ))
+        })?;
         if !matches!(self.ints[I_HOIST], 0 | HOIST_INPUT) {
             return Err(invalid(format!(
                 "hoist: expected 0 (the constant hoist_length) or 1 (the hoist inputs), got {}",
                 self.ints[I_HOIST]
             )));
         }
+        p.crane.chain = match self.ints[I_CHAIN] {
+            0 => ttas_ffi::TTAS_CHAIN_PAPER,
+            1 => ttas_ffi::TTAS_CHAIN_DECK,
+            c => {
+                return Err(invalid(format!(
+                    "chain: expected 0 (the paper's) or 1 (slew about the deck normal), got {c}"
+                )))
+            }
+        };
         if let Some(text) = &rao {
             p.ship.rao_csv = text.as_ptr();
         }

@@ -1,7 +1,7 @@
 //! The two models' variables (one table each, used by the FMU at run time and by the builder
 //! for `modelDescription.xml`) and the model description itself.
 
-use ttas_ffi::{TtasMeasurement, TtasPlantOutput, TtasShipMotion};
+use ttas_ffi::{TtasMeasurement, TtasPlantOutput, TtasPlantParams, TtasShipMotion};
 
 /// Which of the two FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,7 +29,7 @@ impl Model {
     #[must_use]
     pub fn guid(self) -> &'static str {
         match self {
-            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e21}",
+            Model::Plant => "{8c4e2a1f-7d3b-4e59-9a62-2f0b5c7d9e21}",
             Model::Controller => "{8c4e2a1f-7d3b-4e59-9a61-2f0b5c7d9e22}",
         }
     }
@@ -40,18 +40,27 @@ impl Model {
         Model::ALL.into_iter().find(|m| m.guid() == guid)
     }
 
-    fn description(self) -> &'static str {
+    fn description(self) -> String {
         match self {
             Model::Plant => {
-                "Triple-tagline anti-swing system of a marine crane (ttas crate): payload swing \
-                 on the hoist rope (of constant length, or from the hoist inputs) with ship \
-                 motion (built in, or from the ship inputs), three tagline winches (first-order lag, rate limit) driven by commanded tensions held \
-                 over each communication step, and the slack-rope and singularity events."
+                let missing: Vec<&str> = NOT_CARRIED.iter().map(|(k, _)| *k).collect();
+                format!(
+                    "Triple-tagline anti-swing system of a marine crane (ttas crate): payload \
+                     swing on the hoist rope (of constant length, or from the hoist inputs) \
+                     with ship motion (built in, or from the ship inputs), three tagline winches \
+                     (first-order lag, rate limit) driven by commanded tensions held over each \
+                     communication step, and the slack-rope and singularity events. The \
+                     parameters are read into the library's plant description (any crane of the \
+                     paper's layout, payload, winches, bounds, thresholds, integrator \
+                     tolerances) and built and checked by it. Not carried by this FMU (see the \
+                     vendor annotation): {}.",
+                    missing.join("; ")
+                )
             }
-            Model::Controller => {
-                "Tagline tension law of the ttas crate (none, constant pretension, line damper, \
-                 air damping, tracking) sampled once per communication step."
-            }
+            Model::Controller => "Tagline tension law of the ttas crate (none, constant \
+                                  pretension, line damper, air damping, tracking) sampled once \
+                                  per communication step."
+                .to_owned(),
         }
     }
 }
@@ -95,7 +104,7 @@ pub const INT_BASE: u32 = 1000;
 /// A unit: name, `(kg, m, s, rad)` exponents, an optional display unit and its factor.
 type UnitDef = (&'static str, [i32; 4], Option<(&'static str, f64)>);
 
-const UNITS: [UnitDef; 15] = [
+const UNITS: [UnitDef; 16] = [
     ("m", [0, 1, 0, 0], None),
     ("m/s", [0, 1, -1, 0], None),
     ("m/s2", [0, 1, -2, 0], None),
@@ -103,6 +112,7 @@ const UNITS: [UnitDef; 15] = [
     ("s", [0, 0, 1, 0], None),
     ("N", [1, 1, -2, 0], None),
     ("N.s/m", [1, 0, -1, 0], None),
+    ("N/s", [1, 1, -3, 0], None),
     ("rad", [0, 0, 0, 1], Some(("deg", 57.295_779_513_082_32))),
     ("rad/s", [0, 0, -1, 1], None),
     ("rad/s2", [0, 0, -2, 1], None),
@@ -365,69 +375,189 @@ pub fn plant_extra_outputs(o: &TtasPlantOutput) -> [f64; 5] {
     ]
 }
 
-/// Plant parameters (reals, `vr 0..`): name, unit, start, description.
-pub const PLANT_PARAMS: [(&str, Option<&str>, f64, &str); 9] = [
+/// Plant parameters (reals, `vr 0..`): name, unit, description. Their start values are the
+/// library's preset plant ([`plant_param_starts`]); the FMU assembles them into the plant
+/// description (`ttas::spec::PlantSpec`, through `ttas_ffi::TtasPlantParams`), which the
+/// library builds and checks ([`plant_param`] maps each onto its key).
+pub const PLANT_PARAMS: [(&str, Option<&str>, &str); 32] = [
     (
         "hoist_length",
         Some("m"),
-        1.2,
         "hoist rope length (constant; with hoist = 1 the hoist inputs set it)",
     ),
-    ("payload_mass", Some("kg"), 25.0, "payload mass"),
-    (
-        "hs",
-        Some("m"),
-        2.5,
-        "excitation = 4: JONSWAP significant wave height",
-    ),
-    ("tp", Some("s"), 8.0, "excitation = 4: JONSWAP peak period"),
-    (
-        "gamma",
-        Some("1"),
-        3.3,
-        "excitation = 4: JONSWAP peak enhancement factor",
-    ),
+    ("payload_mass", Some("kg"), "payload mass"),
+    ("hs", Some("m"), "excitation = 4: JONSWAP significant wave height"),
+    ("tp", Some("s"), "excitation = 4: JONSWAP peak period"),
+    ("gamma", Some("1"), "excitation = 4: JONSWAP peak enhancement factor"),
     (
         "heading",
         Some("deg"),
-        135.0,
         "excitation = 4: direction the waves travel towards, from the bow towards port",
     ),
-    ("theta0", Some("rad"), 0.0, "initial rope angle theta"),
-    ("psi0", Some("rad"), 0.0, "initial rope angle psi"),
+    (
+        "theta0",
+        Some("rad"),
+        "initial hoist rope angle theta (the spec's initial.theta_deg, converted)",
+    ),
+    (
+        "psi0",
+        Some("rad"),
+        "initial hoist rope angle psi (the spec's initial.psi_deg, converted)",
+    ),
     (
         "sample_period",
         Some("s"),
-        0.02,
         "communication step size the plant is stepped with (commands held over it)",
     ),
+    ("gravity", Some("m/s2"), "gravitational acceleration"),
+    ("l_o2d", Some("m"), "crane: O2 to the jib head D"),
+    ("l_oe", Some("m"), "crane: O2 to E, the root of knuckle jib I"),
+    ("l_ef", Some("m"), "crane: knuckle jib I, E to F"),
+    ("l_oh", Some("m"), "crane: O2 to H, the root of knuckle jibs II and III"),
+    ("l_hm", Some("m"), "crane: H to M and H to R"),
+    ("l_mn", Some("m"), "crane: knuckle jibs II and III"),
+    ("beta1", Some("deg"), "crane: knuckle jib I angle beta1"),
+    ("beta2", Some("deg"), "crane: knuckle jibs II/III angle beta2"),
+    ("base_x", Some("m"), "crane base in ship coordinates, x"),
+    ("base_y", Some("m"), "crane base in ship coordinates, y"),
+    ("base_z", Some("m"), "crane base in ship coordinates, z"),
+    ("slew", Some("deg"), "crane slew theta2z"),
+    ("luff", Some("deg"), "crane luff theta2y"),
+    ("winch_tau", Some("s"), "winch first-order lag"),
+    ("winch_rate_max", Some("N/s"), "winch tension rate limit"),
+    ("t_min", Some("N"), "lowest tagline tension (the statics margin's bounds)"),
+    ("t_max", Some("N"), "highest tagline tension (the statics margin's bounds)"),
+    (
+        "speed_limit",
+        Some("m/s"),
+        "winch speed limit (flags 4/8/16 when a tagline's rate exceeds it)",
+    ),
+    (
+        "slack_threshold",
+        Some("N"),
+        "the plant stops when the hoist tension falls through this",
+    ),
+    (
+        "min_cos_psi",
+        Some("1"),
+        "the plant stops when |cos psi| falls below this",
+    ),
+    ("rtol", Some("1"), "Dormand-Prince relative tolerance"),
+    ("atol", Some("1"), "Dormand-Prince absolute tolerance"),
 ];
 
-/// Plant integer parameters (`vr INT_BASE..`).
-pub const PLANT_INT_PARAMS: [(&str, f64, &str); 4] = [
+/// The field of `p` the plant parameter `i` (of [`PLANT_PARAMS`]) sets, and the factor from
+/// the FMU's unit to the field's (the initial angles: rad to the spec's degrees).
+pub fn plant_param(p: &mut TtasPlantParams, i: usize) -> Option<(&mut f64, f64)> {
+    let deg = 180.0 / core::f64::consts::PI;
+    Some(match i {
+        0 => (&mut p.hoist.length, 1.0),
+        1 => (&mut p.payload_mass, 1.0),
+        2 => (&mut p.ship.hs, 1.0),
+        3 => (&mut p.ship.tp, 1.0),
+        4 => (&mut p.ship.gamma, 1.0),
+        5 => (&mut p.ship.heading_deg, 1.0),
+        6 => (&mut p.initial_deg[0], deg),
+        7 => (&mut p.initial_deg[1], deg),
+        8 => (&mut p.sample_period, 1.0),
+        9 => (&mut p.gravity, 1.0),
+        10 => (&mut p.crane.l_o2d, 1.0),
+        11 => (&mut p.crane.l_oe, 1.0),
+        12 => (&mut p.crane.l_ef, 1.0),
+        13 => (&mut p.crane.l_oh, 1.0),
+        14 => (&mut p.crane.l_hm, 1.0),
+        15 => (&mut p.crane.l_mn, 1.0),
+        16 => (&mut p.crane.beta1_deg, 1.0),
+        17 => (&mut p.crane.beta2_deg, 1.0),
+        18 => (&mut p.crane.base_offset[0], 1.0),
+        19 => (&mut p.crane.base_offset[1], 1.0),
+        20 => (&mut p.crane.base_offset[2], 1.0),
+        21 => (&mut p.crane.slew_deg, 1.0),
+        22 => (&mut p.crane.luff_deg, 1.0),
+        23 => (&mut p.actuator.tau, 1.0),
+        24 => (&mut p.actuator.rate_max, 1.0),
+        25 => (&mut p.actuator.t_min, 1.0),
+        26 => (&mut p.actuator.t_max, 1.0),
+        27 => (&mut p.actuator.speed_limit, 1.0),
+        28 => (&mut p.actuator.slack_threshold, 1.0),
+        29 => (&mut p.min_cos_psi, 1.0),
+        30 => (&mut p.integrator.rtol, 1.0),
+        31 => (&mut p.integrator.atol, 1.0),
+        _ => return None,
+    })
+}
+
+/// The plant parameters' start values: the library's preset plant
+/// (`ttas_ffi::default_plant_params`: the preset spec, each key resolved by its build) read
+/// through [`plant_param`]; the integers' likewise ([`PLANT_INT_PARAMS`]).
+#[must_use]
+pub fn plant_param_starts() -> ([f64; PLANT_PARAMS.len()], [f64; PLANT_INT_PARAMS.len()]) {
+    // The preset builds (tested); were it refused, the starts would be NaN and the FMU would
+    // report the build's error at its first use.
+    let Ok(mut p) = ttas_ffi::default_plant_params() else {
+        return ([f64::NAN; PLANT_PARAMS.len()], [0.0; PLANT_INT_PARAMS.len()]);
+    };
+    let mut reals = [f64::NAN; PLANT_PARAMS.len()];
+    for (i, x) in reals.iter_mut().enumerate() {
+        if let Some((field, factor)) = plant_param(&mut p, i) {
+            // The initial angles: degrees back to rad (0 either way for the preset).
+            *x = *field / factor;
+        }
+    }
+    let excitation = match p.ship.kind {
+        ttas_ffi::TTAS_SHIP_SINE => f64::from(p.ship.condition),
+        _ => 0.0,
+    };
+    let ints = [
+        excitation,
+        p.ship.seed as f64,
+        f64::from(p.ship.components),
+        0.0,
+        f64::from(p.crane.chain),
+    ];
+    (reals, ints)
+}
+
+/// What the plant FMU cannot carry of the plant description (`ttas::spec::PlantSpec`, the
+/// scenario file's keys): named in `modelDescription.xml` (its description and the vendor
+/// annotation) and `docs/embedding.md`.
+pub const NOT_CARRIED: [(&str, &str); 9] = [
+    ("ship.kind = \"timeseries\"", "a recorded motion file (excitation = 5, the ship inputs, feeds any motion)"),
+    ("ship.rao", "an RAO table other than the bundled sample barge (a file path)"),
+    ("ship.spectrum", "spectra other than JONSWAP, and the spectrum's normalisation, frequency band, jitter, damping case, interpolation and origin"),
+    ("ship (sine)", "a sine ship other than the paper's Conditions 1-3 (amplitudes, frequencies, phases)"),
+    ("hoist.kind", "the linear and smooth hoist profiles (hoist = 1, the hoist inputs, feeds any profile)"),
+    ("sensors", "a sensor suite and the loop latency (the measurement outputs are the true state)"),
+    ("simulation.actuators, simulation.law", "ideal actuators and a law evaluated inside the right-hand side (the controller is another FMU)"),
+    ("integrator.kind = \"rk4\"", "the fixed-step RK4 integrator"),
+    ("payload.external_force, initial.*_dot_deg_s", "a constant external force on the payload and the initial rope angle rates"),
+];
+
+/// Plant integer parameters (`vr INT_BASE..`): name, description (starts: [`plant_param_starts`]).
+pub const PLANT_INT_PARAMS: [(&str, &str); 5] = [
     (
         "excitation",
-        1.0,
         "ship motion: 0 still, 1/2/3 the paper's sine Condition 1/2/3, 4 JONSWAP sea through the \
          bundled RAO table (resources/raos_barge80.csv), 5 the ship inputs ship_*_in (sampled at \
          each step's start, held over the step with constant acceleration)",
     ),
     (
         "seed",
-        1146.0,
         "excitation = 4: seed of the random phases (>= 0)",
     ),
     (
         "components",
-        200.0,
         "excitation = 4: number of harmonic components (1..5000)",
     ),
     (
         "hoist",
-        0.0,
         "hoist rope: 0 the constant length hoist_length, 1 the hoist inputs hoist_l_in and \
          hoist_l_dot_in (sampled at each step's start, held over the step as l(t) = l_k + \
          l_dot_k (t - t_k))",
+    ),
+    (
+        "chain",
+        "crane rotation chain: 0 the paper's, 1 slew about the deck normal",
     ),
 ];
 
@@ -512,7 +642,8 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
     let meas = measurement_vars();
     match model {
         Model::Plant => {
-            for (n, u, s, d) in PLANT_PARAMS {
+            let (starts, int_starts) = plant_param_starts();
+            for ((n, u, d), s) in PLANT_PARAMS.into_iter().zip(starts) {
                 real(
                     &mut v,
                     n.into(),
@@ -590,7 +721,7 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                 });
                 ivr += 1;
             };
-            for (n, s, d) in PLANT_INT_PARAMS {
+            for ((n, d), s) in PLANT_INT_PARAMS.into_iter().zip(int_starts) {
                 int(&mut v, n, Causality::Parameter, s, d);
             }
             int(
@@ -717,7 +848,7 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
   <UnitDefinitions>
 "#,
         guid = model.guid(),
-        desc = esc(model.description()),
+        desc = esc(&model.description()),
     );
     for (name, [kg, m, s, rad], display) in UNITS {
         let mut base = String::new();
@@ -752,6 +883,20 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
         x,
         r#"  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.02"/>"#
     );
+    if model == Model::Plant {
+        // FMI 2.0: a tool's annotation (any content) between DefaultExperiment and
+        // ModelVariables; the keys of the plant description this FMU has no parameter for.
+        x.push_str("  <VendorAnnotations>\n    <Tool name=\"ttas\">\n");
+        for (key, what) in NOT_CARRIED {
+            let _ = writeln!(
+                x,
+                r#"      <NotCarried key="{}" what="{}"/>"#,
+                esc(key),
+                esc(what)
+            );
+        }
+        x.push_str("    </Tool>\n  </VendorAnnotations>\n");
+    }
     x.push_str("  <ModelVariables>\n");
     for (i, v) in vars.iter().enumerate() {
         let (causality, variability, initial) = match v.causality {
