@@ -16,12 +16,19 @@
    theta, psi, F_R, T1 equal bit for bit (compared with ==); the same from the states
    serialised and deserialised into fresh instances; a serialised state refused (fmi2Error) by
    a plant instance with another payload mass, and by the other FMU.
-5. Masters' time points: simulate_fmu from t = 1e6 s (steps of 0.02 +- 1.2e-10 s), a master
+5. A crane other than the paper's set through ttas_plant.fmu's parameters (lengths, knuckle
+   angles, base, slew, luff, chain, payload, gravity, winches, tension range; Condition 2),
+   simulate_fmu with constant inputs of 30 N for 30 s, against `ttas simulate
+   ffi/tests/fmu_crane.toml` (the same plant described in the scenario file): theta, psi,
+   F_R, T1..T3 within the tolerances of item 2 at every one of the 1501 samples; the FMU's
+   modelDescription.xml names what it cannot carry (its vendor annotation).
+6. Masters' time points: simulate_fmu from t = 1e6 s (steps of 0.02 +- 1.2e-10 s), a master
    accumulating t += 0.02 over 10 000 steps, and simulate_fmu with FMPy's defaults (its
    output interval 0.08 s, four samples per step), for both FMUs; the controller's warning
    for a NaN input reaches FMPy's logger.
 
 Usage: python fmu_test.py FMU_DIR REFERENCE_SIMULATE_CSV REFERENCE_COSIM_CSV REFERENCE_JACOBI_CSV
+                         REFERENCE_CRANE_CSV
 """
 import csv
 import math
@@ -197,7 +204,7 @@ def accumulate(fmu, steps, h):
 
 
 def main():
-    fmu_dir, ref_sim, ref_cosim, ref_jacobi = sys.argv[1:5]
+    fmu_dir, ref_sim, ref_cosim, ref_jacobi, ref_crane = sys.argv[1:6]
     plant = f"{fmu_dir}/ttas_plant.fmu"
     controller = f"{fmu_dir}/ttas_controller.fmu"
     failures = 0
@@ -322,6 +329,34 @@ def main():
             same = False
             break
     check("libcosimpy with OSP-IS variable-group connections: the same run", same)
+
+    # A non-paper crane through the plant FMU's parameters, against the CLI's run of the same
+    # plant described in ffi/tests/fmu_crane.toml.
+    crane = {"l_o2d": 1.35, "l_oe": 1.1, "l_ef": 0.45, "l_hm": 0.3, "l_mn": 0.65, "beta1": 5.0,
+             "beta2": 15.0, "base_x": 0.1, "base_y": 0.0, "base_z": 0.45, "slew": 20.0,
+             "luff": 40.0, "chain": 1, "payload_mass": 20.0, "gravity": 9.81, "hoist_length": 1.1,
+             "winch_tau": 0.15, "winch_rate_max": 800.0, "t_min": 4.0, "t_max": 140.0,
+             "excitation": 2, "T1_cmd": 30.0, "T2_cmd": 30.0, "T3_cmd": 30.0}
+    res = fmpy.simulate_fmu(plant, fmi_type="CoSimulation", start_time=0.0, stop_time=30.0,
+                            output_interval=0.02, start_values=crane,
+                            output=["theta", "psi", "F_R", "T1", "T2", "T3"])
+    ref = read_csv(ref_crane)
+    check("non-paper crane: simulate_fmu rows", len(res) == len(ref["t"]) == 1501, f"{len(res)} vs {len(ref['t'])}")
+    if len(res) == len(ref["t"]):
+        for name, tol in [("theta", TOL_RAD), ("psi", TOL_RAD), ("F_R", TOL_N), ("T1", TOL_N), ("T2", TOL_N), ("T3", TOL_N)]:
+            e = worst(list(res[name]), ref[name])
+            check(f"non-paper crane: simulate_fmu {name} vs ttas simulate", e <= tol,
+                  f"max |diff| = {e:.3e} (tolerance {tol:g})")
+        paper = read_csv(ref_sim)
+        apart = worst(ref["F_R"][:1501], paper["F_R"][:1501])
+        check("non-paper crane: not the paper's run", apart > 1.0, f"max |F_R - paper's| = {apart:.3e} N")
+    from fmpy import read_model_description as _read_md
+    import zipfile
+    with zipfile.ZipFile(plant) as z:
+        md_text = z.read("modelDescription.xml").decode()
+    check("modelDescription.xml names what the plant FMU cannot carry",
+          '<Tool name="ttas">' in md_text and md_text.count("<NotCarried ") >= 5
+          and "Not carried by this FMU" in _read_md(plant).description)
 
     # FMU states: get/set, then serialised into fresh instances.
     states_pair(plant, controller, check)

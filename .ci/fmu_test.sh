@@ -22,5 +22,7 @@ cmp "$out/OspSystemStructure.xml" docs/OspSystemStructure.xml || {
     echo "docs/OspSystemStructure.xml differs from the builder's: copy $out/OspSystemStructure.xml"; exit 1; }
 "$rel/ttas" simulate ffi/tests/fmu_pretension.toml --out "$out/simulate.csv" > /dev/null
 "$rel/ttas" simulate ffi/tests/fmu_jacobi.toml --out "$out/jacobi.csv" > /dev/null
+"$rel/ttas" simulate ffi/tests/fmu_crane.toml --out "$out/crane.csv" > /dev/null
 "$rel/examples/cosim_reference" > "$out/cosim_reference.csv"
-"$venv/bin/python" .ci/fmu_test.py "$out" "$out/simulate.csv" "$out/cosim_reference.csv" "$out/jacobi.csv"
+"$venv/bin/python" .ci/fmu_test.py "$out" "$out/simulate.csv" "$out/cosim_reference.csv" "$out/jacobi.csv" \
+    "$out/crane.csv"

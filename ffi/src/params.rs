@@ -266,7 +266,11 @@ fn nan(x: Option<f64>) -> f64 {
 
 /// An `int32_t` enumeration field: `TTAS_PRESET` → left out, a listed value → its variant,
 /// any other → `TTAS_ERR_INVALID` naming the field and the accepted values.
-fn enumeration<E: Copy>(field: &str, v: i32, values: &[(i32, &str, E)]) -> Result<Option<E>, FfiError> {
+fn enumeration<E: Copy>(
+    field: &str,
+    v: i32,
+    values: &[(i32, &str, E)],
+) -> Result<Option<E>, FfiError> {
     if v == TTAS_PRESET {
         return Ok(None);
     }
@@ -275,7 +279,10 @@ fn enumeration<E: Copy>(field: &str, v: i32, values: &[(i32, &str, E)]) -> Resul
         .find(|(k, _, _)| *k == v)
         .map(|(_, _, e)| Some(*e))
         .ok_or_else(|| {
-            let list: Vec<String> = values.iter().map(|(k, n, _)| format!("{n} ({k})")).collect();
+            let list: Vec<String> = values
+                .iter()
+                .map(|(k, n, _)| format!("{n} ({k})"))
+                .collect();
             FfiError::invalid(format!(
                 "{field}: expected TTAS_PRESET (-1), {}, got {v}",
                 list.join(", ")
@@ -294,16 +301,40 @@ const CHAINS: [(i32, &str, Chain); 2] = [
     (TTAS_CHAIN_DECK, "TTAS_CHAIN_DECK", Chain::Deck),
 ];
 const ACTUATORS: [(i32, &str, Actuators); 2] = [
-    (TTAS_ACTUATORS_WINCH, "TTAS_ACTUATORS_WINCH", Actuators::Winch),
-    (TTAS_ACTUATORS_IDEAL, "TTAS_ACTUATORS_IDEAL", Actuators::Ideal),
+    (
+        TTAS_ACTUATORS_WINCH,
+        "TTAS_ACTUATORS_WINCH",
+        Actuators::Winch,
+    ),
+    (
+        TTAS_ACTUATORS_IDEAL,
+        "TTAS_ACTUATORS_IDEAL",
+        Actuators::Ideal,
+    ),
 ];
 const INTEGRATORS: [(i32, &str, IntegratorKind); 2] = [
-    (TTAS_INTEGRATOR_DOPRI5, "TTAS_INTEGRATOR_DOPRI5", IntegratorKind::Dopri5),
-    (TTAS_INTEGRATOR_RK4, "TTAS_INTEGRATOR_RK4", IntegratorKind::Rk4),
+    (
+        TTAS_INTEGRATOR_DOPRI5,
+        "TTAS_INTEGRATOR_DOPRI5",
+        IntegratorKind::Dopri5,
+    ),
+    (
+        TTAS_INTEGRATOR_RK4,
+        "TTAS_INTEGRATOR_RK4",
+        IntegratorKind::Rk4,
+    ),
 ];
 const SUITES: [(i32, &str, SuiteKind); 2] = [
-    (TTAS_SENSORS_PERFECT, "TTAS_SENSORS_PERFECT", SuiteKind::Perfect),
-    (TTAS_SENSORS_TYPICAL, "TTAS_SENSORS_TYPICAL", SuiteKind::Typical),
+    (
+        TTAS_SENSORS_PERFECT,
+        "TTAS_SENSORS_PERFECT",
+        SuiteKind::Perfect,
+    ),
+    (
+        TTAS_SENSORS_TYPICAL,
+        "TTAS_SENSORS_TYPICAL",
+        SuiteKind::Typical,
+    ),
 ];
 const FLAGS: [(i32, &str, bool); 2] = [(0, "0", false), (1, "1", true)];
 
@@ -577,7 +608,13 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
     };
     match &spec.ship {
         ShipSpec::Still(_) => {}
-        ShipSpec::Sine(s) => match (s.condition, *s == SineSpec { condition: s.condition, ..SineSpec::default() }) {
+        ShipSpec::Sine(s) => match (
+            s.condition,
+            *s == SineSpec {
+                condition: s.condition,
+                ..SineSpec::default()
+            },
+        ) {
             (Some(c), true) => {
                 ship.kind = crate::TTAS_SHIP_SINE;
                 ship.condition = u32::from(c);
@@ -598,9 +635,12 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
             if *s != carried
                 || !matches!(s.spectrum, None | Some(SpectrumKind::Jonswap))
                 || s.seed == Some(TTAS_SEED_PRESET)
-                || s.components.is_some_and(|n| n == 0 || u32::try_from(n).is_err())
+                || s.components
+                    .is_some_and(|n| n == 0 || u32::try_from(n).is_err())
             {
-                return Err(not("ship (a spectrum other than JONSWAP through the bundled table)"));
+                return Err(not(
+                    "ship (a spectrum other than JONSWAP through the bundled table)",
+                ));
             }
             ship.kind = crate::TTAS_SHIP_JONSWAP;
             ship.hs = nan(s.hs);
@@ -850,7 +890,11 @@ pub(crate) fn spec_hash(spec: &PlantSpec, data: Option<&ShipData>, rao: Option<&
 }
 
 /// The plant of a built spec, its ship replaced by `data` when given.
-pub(crate) fn plant_of(built: Built, data: Option<ShipData>, hash: u64) -> Result<TtasPlant, FfiError> {
+pub(crate) fn plant_of(
+    built: Built,
+    data: Option<ShipData>,
+    hash: u64,
+) -> Result<TtasPlant, FfiError> {
     let speed_limit = built.config.speed_limit();
     let inv = |e: ttas::simulation::SimError| FfiError::invalid(e.to_string());
     let plant = match data {

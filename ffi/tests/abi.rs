@@ -184,7 +184,10 @@ fn errors_are_status_codes_with_messages() {
     p.initial_deg[1] = 85.0;
     let (s, msg) = new_plant(&p).unwrap_err();
     assert_eq!(s, TtasStatus::TTAS_ERR_INVALID);
-    assert_eq!(msg, "key `initial.psi_deg`: expected a number in [-80, 80], got 85");
+    assert_eq!(
+        msg,
+        "key `initial.psi_deg`: expected a number in [-80, 80], got 85"
+    );
     let mut p = params();
     p.initial_deg[0] = f64::INFINITY;
     assert_eq!(new_plant(&p).unwrap_err().0, TtasStatus::TTAS_ERR_INVALID);

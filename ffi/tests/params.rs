@@ -76,7 +76,12 @@ fn ship() -> impl Strategy<Value = ShipSpec> {
             ..SineSpec::default()
         })),
         (
-            (opt(1.0..3.0), opt(6.0..10.0), opt(1.0..5.0), opt(0.0..360.0)),
+            (
+                opt(1.0..3.0),
+                opt(6.0..10.0),
+                opt(1.0..5.0),
+                opt(0.0..360.0)
+            ),
             (opt(0u64..1000), opt(10usize..40)),
         )
             .prop_map(|((hs, tp, gamma, heading_deg), (seed, components))| {
@@ -104,18 +109,43 @@ fn spec() -> impl Strategy<Value = PlantSpec> {
             opt(0.05..0.3),
             opt(prop_oneof![Just(Actuators::Winch), Just(Actuators::Ideal)]),
         ),
-        (opt(-10.0..10.0), opt(-10.0..10.0), opt(-5.0..5.0), opt(-5.0..5.0)),
+        (
+            opt(-10.0..10.0),
+            opt(-10.0..10.0),
+            opt(-5.0..5.0),
+            opt(-5.0..5.0),
+        ),
         crane(),
-        (15.0..40.0, 9.7..9.9, prop_oneof![Just([0.0; 3]), Just([1.0, -2.0, 0.5])]),
+        (
+            15.0..40.0,
+            9.7..9.9,
+            prop_oneof![Just([0.0; 3]), Just([1.0, -2.0, 0.5])],
+        ),
         hoist(),
         ship(),
         (
-            (opt(2.0..6.0), opt(100.0..200.0), opt(0.05..0.2), opt(500.0..1500.0)),
+            (
+                opt(2.0..6.0),
+                opt(100.0..200.0),
+                opt(0.05..0.2),
+                opt(500.0..1500.0),
+            ),
             (opt(1.0..3.0), opt(0.0..1.0)),
         ),
-        (opt(prop_oneof![Just(IntegratorKind::Dopri5), Just(IntegratorKind::Rk4)]), opt(1e-9..1e-6), opt(1e-12..1e-9), 1u32..4),
         (
-            opt(prop_oneof![Just(SuiteKind::Perfect), Just(SuiteKind::Typical)]),
+            opt(prop_oneof![
+                Just(IntegratorKind::Dopri5),
+                Just(IntegratorKind::Rk4)
+            ]),
+            opt(1e-9..1e-6),
+            opt(1e-12..1e-9),
+            1u32..4,
+        ),
+        (
+            opt(prop_oneof![
+                Just(SuiteKind::Perfect),
+                Just(SuiteKind::Typical)
+            ]),
             (opt(0u64..1000), opt(0u32..3), opt(any::<bool>())),
             (opt(-10.0..10.0), opt(1e-4..1e-2), opt(any::<bool>())),
         ),
@@ -273,7 +303,9 @@ fn the_defaults_are_the_preset_specs_plant() {
         assert_eq!(ours.inner().state(), theirs.state());
     }
     // Every carried value shown, but the keys of the kinds not selected.
-    assert!(!p.sample_period.is_nan() && !p.crane.beta2_deg.is_nan() && !p.actuator.rate_max.is_nan());
+    assert!(
+        !p.sample_period.is_nan() && !p.crane.beta2_deg.is_nan() && !p.actuator.rate_max.is_nan()
+    );
     assert!(p.integrator.step.is_nan() && p.sensors.seed == TTAS_SEED_PRESET);
 }
 
@@ -281,7 +313,8 @@ fn the_defaults_are_the_preset_specs_plant() {
 #[test]
 fn enumerations_out_of_range_are_refused() {
     let base = default_plant_params().unwrap();
-    let cases: [(&str, fn(&mut TtasPlantParams)); 7] = [
+    type Set = fn(&mut TtasPlantParams);
+    let cases: [(&str, Set); 7] = [
         ("hoist.kind", |p| p.hoist.kind = 3),
         ("crane.chain", |p| p.crane.chain = -2),
         ("actuator.kind", |p| p.actuator.kind = 2),
@@ -295,6 +328,10 @@ fn enumerations_out_of_range_are_refused() {
         set(&mut p);
         let e = build_plant(&p).unwrap_err();
         assert_eq!(e.status, TtasStatus::TTAS_ERR_INVALID);
-        assert!(e.message.starts_with(&format!("{field}: expected")), "{}", e.message);
+        assert!(
+            e.message.starts_with(&format!("{field}: expected")),
+            "{}",
+            e.message
+        );
     }
 }

@@ -386,9 +386,17 @@ pub const PLANT_PARAMS: [(&str, Option<&str>, &str); 32] = [
         "hoist rope length (constant; with hoist = 1 the hoist inputs set it)",
     ),
     ("payload_mass", Some("kg"), "payload mass"),
-    ("hs", Some("m"), "excitation = 4: JONSWAP significant wave height"),
+    (
+        "hs",
+        Some("m"),
+        "excitation = 4: JONSWAP significant wave height",
+    ),
     ("tp", Some("s"), "excitation = 4: JONSWAP peak period"),
-    ("gamma", Some("1"), "excitation = 4: JONSWAP peak enhancement factor"),
+    (
+        "gamma",
+        Some("1"),
+        "excitation = 4: JONSWAP peak enhancement factor",
+    ),
     (
         "heading",
         Some("deg"),
@@ -411,13 +419,25 @@ pub const PLANT_PARAMS: [(&str, Option<&str>, &str); 32] = [
     ),
     ("gravity", Some("m/s2"), "gravitational acceleration"),
     ("l_o2d", Some("m"), "crane: O2 to the jib head D"),
-    ("l_oe", Some("m"), "crane: O2 to E, the root of knuckle jib I"),
+    (
+        "l_oe",
+        Some("m"),
+        "crane: O2 to E, the root of knuckle jib I",
+    ),
     ("l_ef", Some("m"), "crane: knuckle jib I, E to F"),
-    ("l_oh", Some("m"), "crane: O2 to H, the root of knuckle jibs II and III"),
+    (
+        "l_oh",
+        Some("m"),
+        "crane: O2 to H, the root of knuckle jibs II and III",
+    ),
     ("l_hm", Some("m"), "crane: H to M and H to R"),
     ("l_mn", Some("m"), "crane: knuckle jibs II and III"),
     ("beta1", Some("deg"), "crane: knuckle jib I angle beta1"),
-    ("beta2", Some("deg"), "crane: knuckle jibs II/III angle beta2"),
+    (
+        "beta2",
+        Some("deg"),
+        "crane: knuckle jibs II/III angle beta2",
+    ),
     ("base_x", Some("m"), "crane base in ship coordinates, x"),
     ("base_y", Some("m"), "crane base in ship coordinates, y"),
     ("base_z", Some("m"), "crane base in ship coordinates, z"),
@@ -425,8 +445,16 @@ pub const PLANT_PARAMS: [(&str, Option<&str>, &str); 32] = [
     ("luff", Some("deg"), "crane luff theta2y"),
     ("winch_tau", Some("s"), "winch first-order lag"),
     ("winch_rate_max", Some("N/s"), "winch tension rate limit"),
-    ("t_min", Some("N"), "lowest tagline tension (the statics margin's bounds)"),
-    ("t_max", Some("N"), "highest tagline tension (the statics margin's bounds)"),
+    (
+        "t_min",
+        Some("N"),
+        "lowest tagline tension (the statics margin's bounds)",
+    ),
+    (
+        "t_max",
+        Some("N"),
+        "highest tagline tension (the statics margin's bounds)",
+    ),
     (
         "speed_limit",
         Some("m/s"),
@@ -495,7 +523,10 @@ pub fn plant_param_starts() -> ([f64; PLANT_PARAMS.len()], [f64; PLANT_INT_PARAM
     // The preset builds (tested); were it refused, the starts would be NaN and the FMU would
     // report the build's error at its first use.
     let Ok(mut p) = ttas_ffi::default_plant_params() else {
-        return ([f64::NAN; PLANT_PARAMS.len()], [0.0; PLANT_INT_PARAMS.len()]);
+        return (
+            [f64::NAN; PLANT_PARAMS.len()],
+            [0.0; PLANT_INT_PARAMS.len()],
+        );
     };
     let mut reals = [f64::NAN; PLANT_PARAMS.len()];
     for (i, x) in reals.iter_mut().enumerate() {
@@ -541,10 +572,7 @@ pub const PLANT_INT_PARAMS: [(&str, &str); 5] = [
          bundled RAO table (resources/raos_barge80.csv), 5 the ship inputs ship_*_in (sampled at \
          each step's start, held over the step with constant acceleration)",
     ),
-    (
-        "seed",
-        "excitation = 4: seed of the random phases (>= 0)",
-    ),
+    ("seed", "excitation = 4: seed of the random phases (>= 0)"),
     (
         "components",
         "excitation = 4: number of harmonic components (1..5000)",

@@ -309,7 +309,7 @@ impl PlantSpec {
     ///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
     ///     ShipSpec::Timeseries(TimeseriesSpec { path: "ship.csv".into() }),
     ///     ControllerSpec::None(NoKeys {}));
-    /// let record = "t,roll_deg,pitch_deg,yaw_deg,x,y,z\n0,0,0,0,0,0,0\n2,1,0,0,0,0,0\n";
+    /// let record = "t,angle_x,angle_y,angle_z,x,y,z\n0,0,0,0,0,0,0\n2,0.01,0,0,0,0,0\n";
     /// let built = spec.build_with_texts(&[("ship.csv", record)])?;
     /// assert!(built.ship.to_string().starts_with("time series ship.csv (2 samples"));
     /// assert!(spec.build_with_texts(&[]).is_err());
