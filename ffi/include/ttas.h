@@ -88,10 +88,11 @@
 // [`TtasControllerParams::law`]: tracking of the jib head (PID + lead), allocated.
 #define TTAS_LAW_TRACKING 4
 
-// An enumeration or flag field left out: the library preset (see the [module docs](self)).
+// An enumeration or flag field of the parameter structs left out: the key takes the library's
+// preset (as NaN does for a `double`).
 #define TTAS_PRESET -1
 
-// [`TtasSensorParams::seed`] left out: the preset (`SensorsSpec::DEFAULT_SEED`).
+// A seed left out ([`TtasSensorParams::seed`], [`TtasShipParams::seed`]): the preset.
 #define TTAS_SEED_PRESET UINT64_MAX
 
 // [`TtasHoistParams::kind`]: a constant rope length `length`.
@@ -236,10 +237,10 @@ typedef struct TtasShipParams {
   double gamma;
   // `TTAS_SHIP_JONSWAP`: direction the waves travel towards, from the bow towards port \[deg\].
   double heading_deg;
-  // `TTAS_SHIP_JONSWAP`: seed of the random phases.
+  // `TTAS_SHIP_JONSWAP`: seed of the random phases (`TTAS_SEED_PRESET`: left out).
   uint64_t seed;
   // `TTAS_SHIP_JONSWAP`: number of harmonic components (equal Δω, jittered, over the RAO
-  // table's band; at most the spec's `SpectrumSpec::MAX_COMPONENTS`).
+  // table's band; at most the spec's `SpectrumSpec::MAX_COMPONENTS`; 0: left out).
   uint32_t components;
   // `TTAS_SHIP_JONSWAP`: an RAO table as CSV text (NUL-terminated, the format of the
   // bundled `raos_barge80.csv`), or NULL for the bundled table. Copied during the call.

@@ -37,7 +37,8 @@ use ttas::spec::{
 
 use crate::{FfiError, Fnv, TtasPlant};
 
-/// An enumeration or flag field left out: the library preset (see the [module docs](self)).
+/// An enumeration or flag field of the parameter structs left out: the key takes the library's
+/// preset (as NaN does for a `double`).
 pub const TTAS_PRESET: i32 = -1;
 /// A seed left out ([`TtasSensorParams::seed`], [`TtasShipParams::seed`]): the preset.
 pub const TTAS_SEED_PRESET: u64 = u64::MAX;

@@ -129,6 +129,19 @@ fn step_update_and_output_do_not_allocate() {
                 assert_eq!(ttas_plant_output(plant, &mut o), TtasStatus::TTAS_OK);
             }
         }
+        // The general state: its dimension, a copy, a reset into it (nothing allocated).
+        let (mut dim, mut y) = (0usize, [0.0; 4]);
+        unsafe {
+            assert_eq!(ttas_plant_state_dim(plant, &mut dim), TtasStatus::TTAS_OK);
+            assert_eq!(
+                ttas_plant_state_get(plant, y.as_mut_ptr(), y.len()),
+                TtasStatus::TTAS_OK
+            );
+            assert_eq!(
+                ttas_plant_reset_state(plant, y.as_ptr(), dim),
+                TtasStatus::TTAS_OK
+            );
+        }
         assert_eq!(
             unsafe { ttas_plant_reset(plant, null()) },
             TtasStatus::TTAS_OK

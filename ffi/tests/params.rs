@@ -335,3 +335,88 @@ fn enumerations_out_of_range_are_refused() {
         );
     }
 }
+
+/// The text constructor reads the files a spec names from the base directory (none without
+/// one: the spec's refusal), and the JSON of a spec builds the TOML's plant.
+#[test]
+fn the_text_reads_its_files_from_the_base_directory_and_json_is_the_same_plant() {
+    let dir = std::env::temp_dir().join(format!("ttas-ffi-spec-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("ship.csv"),
+        "t,angle_x,angle_y,angle_z,x,y,z\n0,0,0,0,0,0,0\n5,0.02,-0.01,0,0,0,0.1\n",
+    )
+    .unwrap();
+    let toml = "[simulation]\nduration = 4.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+                [ship]\nkind = \"timeseries\"\npath = \"ship.csv\"\n\
+                [controller]\nkind = \"line_damper\"\n";
+    let base = std::ffi::CString::new(dir.to_str().unwrap()).unwrap();
+    let mut plant = std::ptr::null_mut();
+    let mut ctl = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            ttas_plant_new_from_spec(
+                toml.as_ptr().cast(),
+                toml.len(),
+                TTAS_SPEC_TOML,
+                base.as_ptr(),
+                &mut plant
+            ),
+            TtasStatus::TTAS_OK
+        );
+        assert_eq!(
+            ttas_controller_new_from_spec(
+                toml.as_ptr().cast(),
+                toml.len(),
+                TTAS_SPEC_TOML,
+                base.as_ptr(),
+                &mut ctl
+            ),
+            TtasStatus::TTAS_OK
+        );
+        let mut o = TtasPlantOutput::default();
+        let mut m = TtasMeasurement::default();
+        let mut cmd = [0.0; 3];
+        for _ in 0..100 {
+            assert_eq!(ttas_plant_measurement(plant, &mut m), TtasStatus::TTAS_OK);
+            assert_eq!(
+                ttas_controller_update(ctl, &m, cmd.as_mut_ptr()),
+                TtasStatus::TTAS_OK
+            );
+            assert_eq!(
+                ttas_plant_step(plant, 0.02, cmd.as_ptr(), &mut o),
+                TtasStatus::TTAS_OK
+            );
+        }
+        // The recorded roll reaches the plant: 0.02 rad over 5 s, at 2 s 0.008 rad.
+        assert!(
+            (o.ship_angle[0] - 0.008).abs() < 1e-12,
+            "{:?}",
+            o.ship_angle
+        );
+        ttas_plant_free(plant);
+        ttas_controller_free(ctl);
+    }
+    let e = plant_from_spec(toml, TTAS_SPEC_TOML, None).unwrap_err();
+    assert_eq!(
+        e.message,
+        "key `ship.path`: names a file, but the spec is built without a directory to read it from"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let toml = "[simulation]\nduration = 2.0\n[crane]\nl_mn = 0.6\nchain = \"deck\"\n\
+                [hoist]\nkind = \"smooth\"\nl0 = 1.3\nl1 = 1.0\nduration = 1.5\n\
+                [ship]\nkind = \"sine\"\ncondition = 3\n[controller]\nkind = \"none\"\n";
+    let spec = PlantSpec::from_toml_str(toml).unwrap();
+    let json = serde_json::to_string(&spec).unwrap();
+    let a = plant_from_spec(toml, TTAS_SPEC_TOML, None).unwrap();
+    let b = plant_from_spec(&json, TTAS_SPEC_JSON, None).unwrap();
+    assert_eq!(a.params_hash(), b.params_hash());
+    assert_eq!(a.output(), b.output());
+    let e = plant_from_spec(&json, TTAS_SPEC_TOML, None).unwrap_err();
+    assert!(
+        e.message.starts_with("TOML, line 1, column"),
+        "{}",
+        e.message
+    );
+}

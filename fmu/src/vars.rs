@@ -1113,3 +1113,47 @@ pub fn osp_model_description(model: Model, vars: &[Var]) -> String {
     x.push_str("  </VariableGroups>\n</OspModelDescription>\n");
     x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The start values are the preset spec's (read back, they describe the default plant),
+    /// and each parameter sets a key of its own.
+    #[test]
+    fn the_parameters_start_at_the_preset_spec_and_each_sets_its_key() {
+        let (reals, ints) = plant_param_starts();
+        let d = ttas_ffi::default_plant_params().unwrap();
+        let mut p = d;
+        for (i, x) in reals.iter().enumerate() {
+            let (field, factor) = plant_param(&mut p, i).unwrap();
+            *field = *x * factor;
+        }
+        let spec = |p: &TtasPlantParams| ttas_ffi::plant_spec(p).unwrap();
+        assert_eq!(spec(&p), spec(&d));
+        type Paper = ttas::ship::VesselMotion<f64>;
+        assert_eq!(
+            ints,
+            [
+                1.0, // Condition 1, the preset's ship
+                Paper::PAPER_IRREGULAR_SEED as f64,
+                Paper::PAPER_IRREGULAR_COMPONENTS as f64,
+                0.0,
+                f64::from(ttas_ffi::TTAS_CHAIN_PAPER),
+            ]
+        );
+        let mut sea = d;
+        sea.ship.kind = ttas_ffi::TTAS_SHIP_JONSWAP;
+        let mut seen = Vec::new();
+        for i in 0..PLANT_PARAMS.len() {
+            let mut q = sea;
+            let (field, _) = plant_param(&mut q, i).unwrap();
+            *field += 0.125;
+            let s = spec(&q);
+            assert_ne!(s, spec(&sea), "{}", PLANT_PARAMS[i].0);
+            assert!(!seen.contains(&s), "{}", PLANT_PARAMS[i].0);
+            seen.push(s);
+        }
+        assert!(plant_param(&mut p, PLANT_PARAMS.len()).is_none());
+    }
+}
