@@ -865,7 +865,7 @@ impl TtasPlant {
     }
 
     /// Sets the ship motion held from now on (Rust side of [`ttas_plant_set_ship_motion`]): the
-    /// sample of the plant's [`HeldMotion`] at the plant's time.
+    /// sample of the plant's [`HeldMotion`](ttas::ship::HeldMotion) at the plant's time.
     ///
     /// # Errors
     /// [`FfiError`] when the plant's ship is not `TTAS_SHIP_INPUT` or `motion` fails
