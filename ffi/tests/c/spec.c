@@ -61,6 +61,13 @@ static char *read_file(const char *path, size_t *len) {
     return buf;
 }
 
+/* Two outputs equal: the doubles bit for bit (memcmp up to `flags`: doubles only, no padding),
+ * the flags and the event count. */
+static int same(const TtasPlantOutput *a, const TtasPlantOutput *b) {
+    return memcmp(a, b, offsetof(TtasPlantOutput, flags)) == 0 && a->flags == b->flags &&
+           a->speed_events == b->speed_events;
+}
+
 static void row(const TtasPlantOutput *o, const double *cmd) {
     const double v[18] = {o->t, o->theta, o->psi, o->theta_dot, o->psi_dot,
                           o->payload_position[0], o->payload_position[1], o->payload_position[2],
@@ -163,7 +170,7 @@ int main(int argc, char **argv) {
           "the state restores into it");
     check(ttas_plant_state_restore(plant, saved) == TTAS_OK, "and into the first");
     check(ttas_plant_step(plant, ts, cmd, &o) == TTAS_OK &&
-              ttas_plant_step(twin, ts, cmd, &o2) == TTAS_OK && memcmp(&o, &o2, sizeof o) == 0,
+              ttas_plant_step(twin, ts, cmd, &o2) == TTAS_OK && same(&o, &o2),
           "both step on alike, bit for bit");
     /* Reset into a general state, checked by the model. */
     memcpy(y, y0, sizeof y);
