@@ -355,7 +355,7 @@ def main():
     with zipfile.ZipFile(plant) as z:
         md_text = z.read("modelDescription.xml").decode()
     check("modelDescription.xml names what the plant FMU cannot carry",
-          '<Tool name="ttas">' in md_text and md_text.count("<NotCarried ") >= 5
+          '<Tool name="ttas">' in md_text and md_text.count("<ttas:Key ") >= 5
           and "Not carried by this FMU" in _read_md(plant).description)
 
     # FMU states: get/set, then serialised into fresh instances.

@@ -912,18 +912,22 @@ pub fn model_description(model: Model, vars: &[Var], version: &str) -> String {
         r#"  <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.02"/>"#
     );
     if model == Model::Plant {
-        // FMI 2.0: a tool's annotation (any content) between DefaultExperiment and
-        // ModelVariables; the keys of the plant description this FMU has no parameter for.
-        x.push_str("  <VendorAnnotations>\n    <Tool name=\"ttas\">\n");
+        // FMI 2.0: a tool's annotation between DefaultExperiment and ModelVariables, one
+        // element of any content (lax) in its own namespace; the keys of the plant
+        // description this FMU has no parameter for.
+        x.push_str(
+            "  <VendorAnnotations>\n    <Tool name=\"ttas\">\n      <ttas:NotCarried \
+             xmlns:ttas=\"urn:ttas:fmu:not-carried:1\">\n",
+        );
         for (key, what) in NOT_CARRIED {
             let _ = writeln!(
                 x,
-                r#"      <NotCarried key="{}" what="{}"/>"#,
+                r#"        <ttas:Key name="{}" what="{}"/>"#,
                 esc(key),
                 esc(what)
             );
         }
-        x.push_str("    </Tool>\n  </VendorAnnotations>\n");
+        x.push_str("      </ttas:NotCarried>\n    </Tool>\n  </VendorAnnotations>\n");
     }
     x.push_str("  <ModelVariables>\n");
     for (i, v) in vars.iter().enumerate() {
