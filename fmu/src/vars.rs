@@ -1149,13 +1149,13 @@ mod tests {
         let mut sea = d;
         sea.ship.kind = ttas_ffi::TTAS_SHIP_JONSWAP;
         let mut seen = Vec::new();
-        for i in 0..PLANT_PARAMS.len() {
+        for (i, (name, _, _)) in PLANT_PARAMS.iter().enumerate() {
             let mut q = sea;
             let (field, _) = plant_param(&mut q, i).unwrap();
             *field += 0.125;
             let s = spec(&q);
-            assert_ne!(s, spec(&sea), "{}", PLANT_PARAMS[i].0);
-            assert!(!seen.contains(&s), "{}", PLANT_PARAMS[i].0);
+            assert_ne!(s, spec(&sea), "{name}");
+            assert!(!seen.contains(&s), "{name}");
             seen.push(s);
         }
         assert!(plant_param(&mut p, PLANT_PARAMS.len()).is_none());
