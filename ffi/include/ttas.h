@@ -5,16 +5,21 @@
  * - Errors: every function returns a TtasStatus; on anything but TTAS_OK the calling thread's
  *   last-error message is set (ttas_last_error_message) and outputs are unspecified; TTAS_OK
  *   clears it. No Rust panic crosses the boundary (TTAS_ERR_PANIC would be a defect).
- * - Enumerations are int32_t fields with #define values (TTAS_SHIP_*, TTAS_LAW_*): any other
- *   value is refused with TTAS_ERR_INVALID.
+ * - Enumerations are int32_t fields with #define values (TTAS_SHIP_*, TTAS_LAW_*,
+ *   TTAS_HOIST_*, ...): any other value is refused with TTAS_ERR_INVALID.
  * - Ownership: a handle from ttas_*_new belongs to the caller until the matching ttas_*_free
  *   (which accepts NULL). Input pointers are borrowed for the call only (the plant copies
  *   recorded motion and RAO text); output pointers must be valid for writing.
  * - Thread safety: a handle may move between threads but must not be used by two threads at
  *   once; handles are independent; the last-error message is per thread.
  * - Allocation: ttas_plant_step, _measurement, _output, _reset, _set_ship_motion, _set_hoist,
- *   ttas_plant_state_restore, ttas_controller_update and _reset allocate nothing; creating or
- *   cloning a handle, saving and (de)serialising a state, and recording an error do.
+ *   _state_dim, _state_get, _reset_state, ttas_plant_state_restore, ttas_controller_update and
+ *   _reset allocate nothing; creating or cloning a handle, saving and (de)serialising a state,
+ *   and recording an error do.
+ * - One plant description: a plant is built from the library's plant description (the
+ *   scenario file's keys, docs/scenarios.md), from its text (ttas_plant_new_from_spec) or from
+ *   TtasPlantParams, the mirror of its sections (NaN, TTAS_PRESET, TTAS_SEED_PRESET: a key left
+ *   out, the library's preset); the library checks it, and refusals name the key path.
  * - Units: SI (s, m, rad, rad/s, N, kg); fields ending in _deg are in degrees. */
 
 #ifndef TTAS_H

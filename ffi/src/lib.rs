@@ -32,12 +32,14 @@
 //! - **Units.** SI throughout: s, m, rad, rad/s, N, kg; angles in rad unless a field's name
 //!   ends in `_deg`.
 //! - **Allocation.** `ttas_plant_step`, `ttas_plant_measurement`, `ttas_plant_output`,
-//!   `ttas_plant_set_hoist`, `ttas_plant_state_restore` and `ttas_controller_update` do not
-//!   allocate (tested with a counting allocator); creating or cloning a handle does, and so do
-//!   saving and (de)serialising a state and setting an error message.
+//!   `ttas_plant_set_hoist`, `ttas_plant_state_restore`, `ttas_plant_state_dim`, `_get`,
+//!   `ttas_plant_reset_state` and `ttas_controller_update` do not allocate (tested with a
+//!   counting allocator); creating or cloning a handle does (the text constructors also parse
+//!   and build the spec), and so do saving and (de)serialising a state and setting an error
+//!   message.
 //! - **States.** `ttas_plant_state_save` saves a plant's run state (a handle),
 //!   `ttas_plant_state_restore` puts it back into that plant or another built from the same
-//!   parameters (the state carries their hash), `ttas_plant_state_serialize` and
+//!   description, from the struct or the spec's text (the state carries its hash), `ttas_plant_state_serialize` and
 //!   `_deserialize` turn it into bytes and back ([`state_bytes`]: a header and CBOR);
 //!   `ttas_plant_clone` and `ttas_controller_clone` copy whole handles.
 
