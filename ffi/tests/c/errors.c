@@ -3,6 +3,7 @@
  * TTAS_ERR_INVALID with a message naming the field, and no handle; a successful call clears
  * the thread's last-error message. Prints one line per check; exits 1 on the first failure. */
 #include <stdint.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +50,44 @@ int main(void) {
                   message_contains("ship.kind"),
               what);
     }
+    /* The plant description's enumerations: hoist.kind, crane.chain, actuator.kind,
+     * integrator.kind, sensors.suite (TTAS_PRESET, -1, is "left out" for all but the hoist). */
+    for (i = 0; i < sizeof kinds / sizeof kinds[0]; ++i) {
+        const int32_t v = kinds[i] == -1 ? -2 : kinds[i];
+        ttas_plant_params_default(&pp);
+        pp.hoist.kind = kinds[i];
+        plant = NULL;
+        sprintf(what, "hoist.kind = %ld: TTAS_ERR_INVALID, the field named", (long)kinds[i]);
+        check(ttas_plant_new(&pp, &plant) == TTAS_ERR_INVALID && plant == NULL &&
+                  message_contains("hoist.kind"),
+              what);
+        ttas_plant_params_default(&pp);
+        pp.crane.chain = v;
+        sprintf(what, "crane.chain = %ld: TTAS_ERR_INVALID, the field named", (long)v);
+        check(ttas_plant_new(&pp, &plant) == TTAS_ERR_INVALID && plant == NULL &&
+                  message_contains("crane.chain"),
+              what);
+        ttas_plant_params_default(&pp);
+        pp.integrator.kind = v;
+        sprintf(what, "integrator.kind = %ld: TTAS_ERR_INVALID, the field named", (long)v);
+        check(ttas_plant_new(&pp, &plant) == TTAS_ERR_INVALID && plant == NULL &&
+                  message_contains("integrator.kind"),
+              what);
+    }
+    /* A value the library refuses: the spec's sentence naming the key path. */
+    ttas_plant_params_default(&pp);
+    pp.actuator.tau = -1.0;
+    check(ttas_plant_new(&pp, &plant) == TTAS_ERR_INVALID && plant == NULL &&
+              message_contains("key `actuator.tau`: expected a number > 0, got -1"),
+          "actuator.tau = -1: the key path named");
+    /* Left out (NaN, TTAS_PRESET): the preset, accepted. */
+    ttas_plant_params_default(&pp);
+    pp.crane.l_mn = NAN;
+    pp.crane.chain = TTAS_PRESET;
+    pp.sample_period = NAN;
+    check(ttas_plant_new(&pp, &plant) == TTAS_OK && plant != NULL, "keys left out: the presets");
+    ttas_plant_free(plant);
+    plant = NULL;
     for (i = 0; i < sizeof laws / sizeof laws[0]; ++i) {
         ttas_controller_params_default(&cp);
         cp.law = laws[i];
