@@ -55,7 +55,7 @@ awk 'NR == FNR { if (FNR > 1) { split($0, f, ","); c1[FNR - 2] = f[16]; c2[FNR -
     FS=, "$out/cli.csv" FS=' ' "$out/commands.txt"
 echo "the C loop's command after each step equals the CLI's C1-C3 of the step's start (3000 steps)"
 "$out/errors_c" > "$out/errors.txt" || { cat "$out/errors.txt"; exit 1; }
-echo "refusals: $(grep -c '^ok' "$out/errors.txt") checks (out-of-range enumerations, the last error cleared)"
+echo "refusals: $(grep -c '^ok' "$out/errors.txt") checks (out-of-range enumerations, a key path named, keys left out, the last error cleared)"
 "$out/state_c" > "$out/state.txt" || { cat "$out/state.txt"; exit 1; }
 echo "plant states: $(grep -c '^ok' "$out/state.txt") checks (saved at 17.3 s, restored, serialised into a fresh plant: 60 s bit for bit; refusals)"
 # The plant description's text: ffi/tests/c/spec.c builds a non-paper crane, its hoist, ship,

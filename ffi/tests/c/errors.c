@@ -1,7 +1,8 @@
 /* C99 client of the ttas C ABI's refusals, run under valgrind by ffi/tests/run_c.sh: every
- * out-of-range enumeration value in a parameter struct (ship.kind, law) returns
- * TTAS_ERR_INVALID with a message naming the field, and no handle; a successful call clears
- * the thread's last-error message. Prints one line per check; exits 1 on the first failure. */
+ * out-of-range enumeration value in a parameter struct (ship.kind, law, hoist.kind, crane.chain,
+ * integrator.kind) returns TTAS_ERR_INVALID with a message naming the field, and no handle; a
+ * value the library refuses names the spec's key path; keys left out (NaN, TTAS_PRESET) take
+ * the presets; a successful call clears the thread's last-error message. Prints one line per check; exits 1 on the first failure. */
 #include <stdint.h>
 #include <math.h>
 #include <stdio.h>
