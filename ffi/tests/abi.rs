@@ -129,6 +129,19 @@ fn step_update_and_output_do_not_allocate() {
                 assert_eq!(ttas_plant_output(plant, &mut o), TtasStatus::TTAS_OK);
             }
         }
+        // The general state: its dimension, a copy, a reset into it (nothing allocated).
+        let (mut dim, mut y) = (0usize, [0.0; 4]);
+        unsafe {
+            assert_eq!(ttas_plant_state_dim(plant, &mut dim), TtasStatus::TTAS_OK);
+            assert_eq!(
+                ttas_plant_state_get(plant, y.as_mut_ptr(), y.len()),
+                TtasStatus::TTAS_OK
+            );
+            assert_eq!(
+                ttas_plant_reset_state(plant, y.as_ptr(), dim),
+                TtasStatus::TTAS_OK
+            );
+        }
         assert_eq!(
             unsafe { ttas_plant_reset(plant, null()) },
             TtasStatus::TTAS_OK
@@ -181,7 +194,15 @@ fn errors_are_status_codes_with_messages() {
     let (_, msg) = new_plant(&p).unwrap_err();
     assert!(msg.contains("condition"), "{msg}");
     let mut p = params();
-    p.initial[0] = f64::NAN;
+    p.initial_deg[1] = 85.0;
+    let (s, msg) = new_plant(&p).unwrap_err();
+    assert_eq!(s, TtasStatus::TTAS_ERR_INVALID);
+    assert_eq!(
+        msg,
+        "key `initial.psi_deg`: expected a number in [-80, 80], got 85"
+    );
+    let mut p = params();
+    p.initial_deg[0] = f64::INFINITY;
     assert_eq!(new_plant(&p).unwrap_err().0, TtasStatus::TTAS_ERR_INVALID);
 
     let plant = new_plant(&params()).unwrap();
