@@ -15,6 +15,8 @@
 //! - [`statics`]: equilibrium family, feasible tension intervals, tension bounds, allocation and
 //!   the holdable workspace (Eq. 31–40);
 //! - [`waves`]: sea spectra, dispersion, irregular-sea synthesis and RAOs;
+//! - [`wind`]: the mean wind and its profile, turbulence spectra (Frøya, Kaimal) as a seeded
+//!   series, and the quadratic drag of the load in the relative wind;
 //! - [`ode`]: the ODE system and stepper traits, explicit Runge–Kutta tableaux, adaptive
 //!   Dormand–Prince 5(4) with dense output, and a driver with stop times, samples and events;
 //! - [`swing`]: the payload's swing dynamics θ̈, ψ̈ and hoist tension on the moving crane;
@@ -116,6 +118,7 @@ pub mod tagline;
 pub mod trig;
 pub mod validate;
 pub mod waves;
+pub mod wind;
 
 pub use error::Error;
 pub use scalar::{lit, to_f64, Scalar};

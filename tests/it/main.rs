@@ -35,3 +35,4 @@ mod tagline;
 mod trig;
 mod waves;
 mod waves_tabulated;
+mod wind;
