@@ -53,7 +53,7 @@ pub const MAX_LEVER: f64 = 1.0e3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DragLoad<T: Scalar> {
     air_density: T,
-    areas: Vector3<T>,
+    drag_areas: Vector3<T>,
     centre_of_pressure: Vector3<T>,
 }
 
@@ -76,18 +76,18 @@ impl<T: Scalar> DragLoad<T> {
     /// \[m\], each component within `±`[`MAX_LEVER`]; air density [`AIR_DENSITY`].
     ///
     /// # Errors
-    /// [`ParamError`] naming `drag_area_x` … or `centre_of_pressure_x` ….
-    pub fn new(areas: Vector3<T>, centre_of_pressure: Vector3<T>) -> Result<Self, ParamError> {
-        for (field, a) in ["drag_area_x", "drag_area_y", "drag_area_z"]
+    /// [`ParamError`] naming `drag_areas.x` … or `centre_of_pressure.x` ….
+    pub fn new(drag_areas: Vector3<T>, centre_of_pressure: Vector3<T>) -> Result<Self, ParamError> {
+        for (field, a) in ["drag_areas.x", "drag_areas.y", "drag_areas.z"]
             .into_iter()
-            .zip(areas.iter())
+            .zip(drag_areas.iter())
         {
             check::in_range(field, *a, 0.0, MAX_DRAG_AREA)?;
         }
         for (field, r) in [
-            "centre_of_pressure_x",
-            "centre_of_pressure_y",
-            "centre_of_pressure_z",
+            "centre_of_pressure.x",
+            "centre_of_pressure.y",
+            "centre_of_pressure.z",
         ]
         .into_iter()
         .zip(centre_of_pressure.iter())
@@ -96,7 +96,7 @@ impl<T: Scalar> DragLoad<T> {
         }
         Ok(Self {
             air_density: lit(AIR_DENSITY),
-            areas,
+            drag_areas,
             centre_of_pressure,
         })
     }
@@ -120,8 +120,8 @@ impl<T: Scalar> DragLoad<T> {
 
     /// The drag areas per body axis \[m²\].
     #[must_use]
-    pub fn areas(&self) -> Vector3<T> {
-        self.areas
+    pub fn drag_areas(&self) -> Vector3<T> {
+        self.drag_areas
     }
 
     /// The centre of pressure (body coordinates from the centre of mass) \[m\].
@@ -163,7 +163,11 @@ impl<T: Scalar> DragLoad<T> {
         }
         let u = rotation.transpose() * (wind - cop_velocity);
         for c in u.iter() {
-            if !(to_f64(c.abs()) <= MAX_RELATIVE_SPEED) {
+            let within = matches!(
+                to_f64(c.abs()).partial_cmp(&MAX_RELATIVE_SPEED),
+                Some(core::cmp::Ordering::Less | core::cmp::Ordering::Equal)
+            );
+            if !within {
                 return Err(ParamError::OutOfRange {
                     field: "relative_velocity",
                     value: to_f64(*c),
@@ -173,7 +177,7 @@ impl<T: Scalar> DragLoad<T> {
             }
         }
         let half_rho = lit::<T>(0.5) * self.air_density;
-        let force_body = Vector3::from_fn(|k, _| half_rho * self.areas[k] * u[k].abs() * u[k]);
+        let force_body = Vector3::from_fn(|k, _| half_rho * self.drag_areas[k] * u[k].abs() * u[k]);
         let moment_body = self.centre_of_pressure.cross(&force_body);
         Ok(DragWrench {
             force: rotation * force_body,
@@ -184,7 +188,7 @@ impl<T: Scalar> DragLoad<T> {
     }
 }
 
-/// `serde` (feature `serde`): `{areas, centre_of_pressure, air_density}` (`air_density`
+/// `serde` (feature `serde`): `{drag_areas, centre_of_pressure, air_density}` (`air_density`
 /// defaults to [`AIR_DENSITY`]), validated by [`DragLoad::new`] and
 /// [`DragLoad::with_air_density`].
 #[cfg(feature = "serde")]
@@ -210,7 +214,7 @@ mod serde_impl {
         )
     )]
     struct Repr<T: Scalar> {
-        areas: Vector3<T>,
+        drag_areas: Vector3<T>,
         centre_of_pressure: Vector3<T>,
         #[serde(default = "air")]
         air_density: T,
@@ -219,7 +223,7 @@ mod serde_impl {
     impl<T: Scalar> From<&DragLoad<T>> for Repr<T> {
         fn from(d: &DragLoad<T>) -> Self {
             Self {
-                areas: d.areas,
+                drag_areas: d.drag_areas,
                 centre_of_pressure: d.centre_of_pressure,
                 air_density: d.air_density,
             }
@@ -228,7 +232,8 @@ mod serde_impl {
 
     impl<T: Scalar> Repr<T> {
         fn build(self) -> Result<DragLoad<T>, ParamError> {
-            DragLoad::new(self.areas, self.centre_of_pressure)?.with_air_density(self.air_density)
+            DragLoad::new(self.drag_areas, self.centre_of_pressure)?
+                .with_air_density(self.air_density)
         }
     }
 
@@ -236,6 +241,7 @@ mod serde_impl {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact zeros and exact values are what is stated
 mod tests {
     use super::*;
     use crate::frames::rot_z;
@@ -362,14 +368,14 @@ mod tests {
         assert!(matches!(
             DragLoad::new(Vector3::new(-1.0_f64, 0.0, 0.0), Vector3::zeros()),
             Err(ParamError::OutOfRange {
-                field: "drag_area_x",
+                field: "drag_areas.x",
                 ..
             })
         ));
         assert!(matches!(
             DragLoad::new(Vector3::zeros(), Vector3::new(0.0_f64, f64::NAN, 0.0)),
             Err(ParamError::NotFinite {
-                field: "centre_of_pressure_y",
+                field: "centre_of_pressure.y",
                 ..
             })
         ));

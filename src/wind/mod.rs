@@ -75,6 +75,6 @@ pub use spectrum::WindSpectrum;
 
 /// `true` for NaN (`RealField` has no `is_nan`).
 #[inline]
-pub(crate) fn is_nan<T: crate::Scalar>(x: T) -> bool {
+pub(crate) fn is_nan<T: crate::scalar::Scalar>(x: T) -> bool {
     x.partial_cmp(&x).is_none()
 }

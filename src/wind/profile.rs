@@ -323,6 +323,7 @@ mod serde_impl {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact zeros and exact values are what is stated
 mod tests {
     use super::*;
 

@@ -318,6 +318,7 @@ impl<T: Scalar> Wind<T> {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact zeros and exact values are what is stated
 mod tests {
     use super::*;
     use crate::wind::WindProfile;

@@ -198,7 +198,7 @@ impl<T: Scalar> WindSpectrum<T> {
             return f0 + f1;
         }
         let (lo, hi) = (to_f64(f0).max(0.0), to_f64(f1));
-        if !(hi > lo) {
+        if hi.partial_cmp(&lo) != Some(core::cmp::Ordering::Greater) {
             return T::zero();
         }
         match self.kind {
@@ -290,9 +290,10 @@ mod serde_impl {
         )
     )]
     enum Repr<T: Scalar> {
-        #[serde(deny_unknown_fields)]
-        Froya { u0: T, height: T },
-        #[serde(deny_unknown_fields)]
+        Froya {
+            u0: T,
+            height: T,
+        },
         Kaimal {
             mean_speed: T,
             sigma: T,
@@ -335,6 +336,7 @@ mod serde_impl {
 }
 
 #[cfg(test)]
+#[allow(clippy::float_cmp)] // exact zeros and exact values are what is stated
 mod tests {
     use super::*;
 

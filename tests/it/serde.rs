@@ -31,6 +31,7 @@ use ttas::waves::{
     Bretschneider, CosN, CosTwoS, DepthFunction, Discretisation, Jonswap, Normalisation,
     OchiHubble, OchiHubbleSpec, ParametricVessel, PiersonMoskowitz, Tma, Torsethaugen,
 };
+use ttas::wind::{Amplitudes, DragLoad, FrequencyGrid, MeanWind, WindProfile, WindSpectrum};
 use ttas::{lit, Scalar};
 
 /// TOML documents are tables: every value is wrapped.
@@ -340,6 +341,24 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
         .unwrap()
         .with_rope_angle(false);
     both(est);
+    for profile in [
+        WindProfile::<T>::logarithmic(l(1e-3)).unwrap(),
+        WindProfile::power(l(0.14)).unwrap(),
+        WindProfile::uniform(),
+    ] {
+        both(profile);
+        both(MeanWind::new(l(12.0), l(-2.0), profile).unwrap());
+    }
+    both(WindSpectrum::<T>::froya(l(15.0), l(20.0)).unwrap());
+    both(WindSpectrum::<T>::kaimal(l(10.0), l(1.3), l(300.0)).unwrap());
+    both(
+        DragLoad::new(v(0.5, 3.0, 2.0), v(0.4, 0.0, -0.1))
+            .unwrap()
+            .with_air_density(l(1.2))
+            .unwrap(),
+    );
+    both(FrequencyGrid::new(300, 1.5).unwrap());
+    both(Amplitudes::Rayleigh);
 }
 
 #[test]
@@ -446,6 +465,12 @@ refused! {
     refuses_timing_latency_without_rate: Timing<f64>, r#"{"latency_samples": 1}"#, "latency_samples";
     refuses_mru_spec_channel: MruSpec<f64>, r#"{"angle": {"quantum": -1}}"#, "quantum";
     refuses_planar: Planar<f64>, r#"{"weight": 0}"#, "weight";
+    refuses_wind_profile: WindProfile<f64>, r#"{"Logarithmic": {"z0": 0}}"#, "z0";
+    refuses_mean_wind: MeanWind<f64>, r#"{"speed": -1, "direction": 0, "profile": "Uniform"}"#, "speed";
+    refuses_froya_height: WindSpectrum<f64>, r#"{"Froya": {"u0": 10, "height": 0}}"#, "height";
+    refuses_kaimal: WindSpectrum<f64>, r#"{"Kaimal": {"mean_speed": 10, "sigma": 1, "length_scale": -3}}"#, "length_scale";
+    refuses_drag_areas: DragLoad<f64>, r#"{"drag_areas": [1, -1, 0], "centre_of_pressure": [0, 0, 0]}"#, "drag_areas.y";
+    refuses_frequency_grid: FrequencyGrid, r#"{"n": 0, "f_max": 1}"#, "n";
     refuses_grid: Grid<f64>, r#"{"x_min": 1, "x_max": 0, "nx": 3, "y_min": 0, "y_max": 1, "ny": 3}"#, "x_min";
 }
 
