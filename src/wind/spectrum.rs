@@ -89,8 +89,8 @@ impl<T: Scalar> WindSpectrum<T> {
         check::positive("height", height)?;
         check::in_range("height", height, 0.0, MAX_SPECTRUM_HEIGHT)?;
         let (u, z) = (to_f64(u0) / 10.0, to_f64(height) / 10.0);
-        let a = 320.0 * u * u * z.powf(0.45);
-        let b = 172.0 * z.powf(2.0 / 3.0) * u.powf(-0.75);
+        let a = 320.0 * u * u * libm::pow(z, 0.45);
+        let b = 172.0 * libm::pow(z, 2.0 / 3.0) * libm::pow(u, -0.75);
         let (p, q) = (1.0 / FROYA_N, 2.0 / (3.0 * FROYA_N));
         let beta = crate::waves::gamma(p) * crate::waves::gamma(q) / crate::waves::gamma(p + q);
         Ok(Self {
@@ -206,31 +206,34 @@ impl<T: Scalar> WindSpectrum<T> {
                 sigma, time_scale, ..
             } => {
                 let ts = to_f64(time_scale);
-                let cum = |f: f64| (1.0 + 6.0 * ts * f).powf(-2.0 / 3.0);
+                let cum = |f: f64| libm::pow(1.0 + 6.0 * ts * f, -2.0 / 3.0);
                 sigma * sigma * lit::<T>(cum(lo) - cum(hi))
             }
             Kind::Froya { a, b, .. } => {
                 let (a, b, n) = (to_f64(a), to_f64(b), FROYA_N);
                 let e = 5.0 / (3.0 * n);
                 // ∫ S df = (A/B)(1/n) ∫ y^(1/n − 1) (1 + y)^(−e) dy
-                let g = |y: f64| y.powf(1.0 / n - 1.0) * (1.0 + y).powf(-e);
-                let (y0, y1) = ((b * lo).powf(n), (b * hi).powf(n));
+                let g = |y: f64| libm::pow(y, 1.0 / n - 1.0) * libm::pow(1.0 + y, -e);
+                let (y0, y1) = (libm::pow(b * lo, n), libm::pow(b * hi, n));
                 let mut sum = 0.0;
                 // y ≤ 1 through y = u⁸ (smooth in u), y ≥ 1 through y = eˢ (the decay
                 // e^(−(e − 1/n) s) is smooth; beyond 60 e-folds of y the rest is < 1e-36)
                 if y0 < 1.0 {
-                    let (u0, u1) = (y0.powf(0.125), y1.min(1.0).powf(0.125));
-                    let h = |u: f64| 8.0 * u.powi(7) * g(u.powi(8));
+                    let (u0, u1) = (libm::pow(y0, 0.125), libm::pow(y1.min(1.0), 0.125));
+                    let h = |u: f64| {
+                        let u7 = libm::pow(u, 7.0);
+                        8.0 * u7 * g(u7 * u)
+                    };
                     sum += crate::waves::quad::integrate(&h, u0, u1, 8);
                 }
                 if y1 > 1.0 {
-                    let s0 = y0.max(1.0).ln();
-                    let s1 = y1.ln().min(s0 + 60.0);
+                    let s0 = libm::log(y0.max(1.0));
+                    let s1 = libm::log(y1).min(s0 + 60.0);
                     let h = |s: f64| {
-                        let y = s.exp();
+                        let y = libm::exp(s);
                         y * g(y)
                     };
-                    let panels = (2.0 * (s1 - s0)).ceil() as usize + 1;
+                    let panels = libm::ceil(2.0 * (s1 - s0)) as usize + 1;
                     sum += crate::waves::quad::integrate(&h, s0, s1, panels);
                 }
                 lit(a / b / n * sum)

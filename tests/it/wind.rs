@@ -125,8 +125,8 @@ fn periodogram(wind: &Wind<f64>) -> Vec<f64> {
 /// each bin. 32 bins of 16 components (1/32 Hz wide, 0 to 1 Hz). Each component's power is
 /// `wᵢ = ∫ S df` over its grid bin times an exponential variable, so a bin's power over its
 /// expectation is a weighted sum of χ²₂/2 variables, taken as χ²_ν/ν with Satterthwaite's
-/// effective degrees of freedom `ν = 2 (Σwᵢ)²/Σwᵢ²` (ν = 32 for a flat bin, less in the
-/// steep lowest bin). Each bin must lie within the two-sided 99.9 % interval (a family-wise
+/// effective degrees of freedom `ν = 2 (Σwᵢ)²/Σwᵢ²` (ν = 32 for a flat bin, 10 in Frøya's
+/// steep lowest bin, 22 in Kaimal's). Each bin must lie within the two-sided 99.9 % interval (a family-wise
 /// false alarm ≤ 3.2 % over the 32 bins for a random seed; the seed is fixed). The expectation
 /// `Σwᵢ` (the crate's band variances) is checked separately against this file's quadrature of
 /// `∫ S` over the bin, to 1e-6. Power off the component bins is zero to rounding (no component
@@ -155,6 +155,7 @@ fn check_spectrum(spectrum: WindSpectrum<f64>, seed: u64) {
     }
     let df = grid.spacing();
     let per_bin = 16;
+    let (mut pooled, mut nu_total) = (0.0, 0.0);
     for b in 0..N_COMPONENTS / per_bin {
         let (lo, hi) = ((b * per_bin) as f64 * df, ((b + 1) * per_bin) as f64 * df);
         let target = integral(&spectrum, lo, hi);
@@ -177,7 +178,19 @@ fn check_spectrum(spectrum: WindSpectrum<f64>, seed: u64) {
             ratio > q_lo && ratio < q_hi,
             "bin {b} [{lo}, {hi}] Hz: power/target {ratio} outside [{q_lo}, {q_hi}] (ν = {nu})"
         );
+        pooled += nu * ratio;
+        nu_total += nu;
     }
+    // pooled over the bins (independent components): Σ ν_b r_b ~ χ² with Σ ν_b degrees of
+    // freedom (≈ 1000 here: a 99.9 % interval of about ±15 %, where one bin's is ±50 %)
+    let (q_lo, q_hi) = (
+        chi2_quantile(nu_total, 0.0005),
+        chi2_quantile(nu_total, 0.9995),
+    );
+    assert!(
+        pooled > q_lo && pooled < q_hi,
+        "pooled {pooled} outside [{q_lo}, {q_hi}] (ν = {nu_total})"
+    );
 }
 
 #[test]
