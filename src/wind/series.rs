@@ -15,9 +15,10 @@
 //! `T_rep = 2/Δf = 2n/f_max` (every `fᵢ` is an odd multiple of `Δf/2`); the variance above
 //! `f_max` is not synthesised ([`Wind::series_variance`] against
 //! [`WindSpectrum::variance`]). The spectrum is turned into the sea's per-radian density
-//! (its mean over each bin, `S_ω = σᵢ²/Δω`) and discretised by [`discretise`] with `EqualDeltaOmega` on
-//! `[0, 2π f_max]`, long-crested, so the seed, the ChaCha20 stream and the draw order are the
-//! sea's; the components keep no wavenumber (the turbulence is evaluated at the load, not
+//! (its mean over each bin, `S_ω = σᵢ²/Δω`) and discretised by [`discretise`] with
+//! `EqualDeltaOmega` on `[0, 2π f_max]`, long-crested, so the seed, the ChaCha20 stream and
+//! the draw order are the sea's; the components keep no wavenumber (the turbulence is
+//! evaluated at the load, not
 //! propagated in space).
 
 use nalgebra::Vector3;
@@ -71,8 +72,8 @@ impl FrequencyGrid {
     }
 
     /// 600 components up to 2 Hz: `Δf` = 1/300 Hz, repeat period 600 s (above a load's swing
-    /// and the ship's motion; the Frøya spectrum at 10 m/s keeps ~90 % of its variance below
-    /// 2 Hz, Kaimal with `L_k` = 340 m ~98 %).
+    /// and the ship's motion; below 2 Hz lies 95 % of the Frøya variance at 10 m/s and 10 m,
+    /// 98 % of Kaimal's with `L_k` = 340 m).
     #[must_use]
     pub fn standard() -> Self {
         Self { n: 600, f_max: 2.0 }
@@ -177,7 +178,8 @@ impl<T: Scalar> WaveSpectrum<T> for BinMean<'_, T> {
 /// assert_eq!((v.y, v.z), (0.0, 0.0));
 /// assert_eq!(v.x, 10.0 + wind.turbulence(12.5).value);
 /// // same seed, same series
-/// let again = Wind::new(mean, &spectrum, FrequencyGrid::standard(), 7, Amplitudes::Deterministic)?;
+/// let grid = FrequencyGrid::standard();
+/// let again = Wind::new(mean, &spectrum, grid, 7, Amplitudes::Deterministic)?;
 /// assert_eq!(again.velocity(12.5, 10.0), v);
 /// # Ok::<(), ttas::ParamError>(())
 /// ```
@@ -246,7 +248,8 @@ impl<T: Scalar> Wind<T> {
     }
 
     /// The still-water level's inertial `z` \[m\] (0 by default), for
-    /// [`Wind::velocity_at_z`]; finite, `|z_sea| ≤` [`MAX_POSITION`](crate::validate::MAX_POSITION).
+    /// [`Wind::velocity_at_z`]; finite, `|z_sea| ≤`
+    /// [`MAX_POSITION`](crate::validate::MAX_POSITION).
     ///
     /// # Errors
     /// [`ParamError`] naming `sea_level`.

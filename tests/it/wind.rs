@@ -126,11 +126,11 @@ fn periodogram(wind: &Wind<f64>) -> Vec<f64> {
 /// `wᵢ = ∫ S df` over its grid bin times an exponential variable, so a bin's power over its
 /// expectation is a weighted sum of χ²₂/2 variables, taken as χ²_ν/ν with Satterthwaite's
 /// effective degrees of freedom `ν = 2 (Σwᵢ)²/Σwᵢ²` (ν = 32 for a flat bin, 10 in Frøya's
-/// steep lowest bin, 22 in Kaimal's). Each bin must lie within the two-sided 99.9 % interval (a family-wise
-/// false alarm ≤ 3.2 % over the 32 bins for a random seed; the seed is fixed). The expectation
-/// `Σwᵢ` (the crate's band variances) is checked separately against this file's quadrature of
-/// `∫ S` over the bin, to 1e-6. Power off the component bins is zero to rounding (no component
-/// off the grid: a frequency in rad/s taken as Hz would show here).
+/// steep lowest bin, 22 in Kaimal's). Each bin must lie within the two-sided 99.9 % interval
+/// (a family-wise false alarm ≤ 3.2 % over the 32 bins for a random seed; the seed is fixed).
+/// The expectation `Σwᵢ` (the crate's band variances) is checked separately against this
+/// file's quadrature of `∫ S` over the bin, to 1e-6. Power off the component bins is zero to
+/// rounding (no component off the grid: a frequency in rad/s taken as Hz would show here).
 fn check_spectrum(spectrum: WindSpectrum<f64>, seed: u64) {
     let grid = FrequencyGrid::new(N_COMPONENTS, 1.0).unwrap();
     let mean = MeanWind::new(10.0, 0.0, WindProfile::open_sea()).unwrap();
@@ -372,27 +372,30 @@ proptest! {
             let v = w.turbulence(t);
             prop_assert!(v.value.is_finite() && v.rate.is_finite() && v.acc.is_finite());
         }
-        if let Ok(w) = Wind::new(MeanWind::new(speed as f32, dir as f32, WindProfile::open_sea()).unwrap(),
-                                 &WindSpectrum::froya(u0 as f32, 10.0).unwrap(), grid, seed,
-                                 Amplitudes::Deterministic) {
+        let mean32 = MeanWind::new(speed as f32, dir as f32, WindProfile::open_sea()).unwrap();
+        let s32 = WindSpectrum::froya(u0 as f32, 10.0).unwrap();
+        if let Ok(w) = Wind::new(mean32, &s32, grid, seed, Amplitudes::Deterministic) {
             prop_assert!(w.velocity(t as f32, h as f32).iter().all(|x| x.is_finite()));
         }
     }
 
     /// The drag is finite for any valid load, attitude and relative wind within the bound.
     #[test]
-    fn drag_is_finite(a in prop::array::uniform3(0.0..1e4_f64), r in prop::array::uniform3(-1e3..1e3_f64),
+    fn drag_is_finite(a in prop::array::uniform3(0.0..1e4_f64),
+                      r in prop::array::uniform3(-1e3..1e3_f64),
                       ang in prop::array::uniform3(-10.0..10.0_f64),
-                      v in prop::array::uniform3(-3e3..3e3_f64), w in prop::array::uniform3(-3e3..3e3_f64)) {
-        let d = DragLoad::new(Vector3::from(a), Vector3::from(r)).unwrap();
+                      v in prop::array::uniform3(-3e3..3e3_f64),
+                      w in prop::array::uniform3(-3e3..3e3_f64)) {
+        let (a, r, v, w) = (Vector3::from(a), Vector3::from(r), Vector3::from(v), Vector3::from(w));
+        let d = DragLoad::new(a, r).unwrap();
         let rot = rot_z(ang[2]) * rot_y(ang[1]) * rot_x(ang[0]);
-        let out = d.wrench(&rot, &Vector3::from(v), &Vector3::from(w)).unwrap();
+        let out = d.wrench(&rot, &v, &w).unwrap();
         prop_assert!(out.force.iter().chain(out.moment.iter()).all(|x| x.is_finite()));
-        // the force never feeds energy in: F · (w − v) ≥ 0
-        prop_assert!(out.force.dot(&(Vector3::from(w) - Vector3::from(v))) >= 0.0);
-        let d32 = DragLoad::new(Vector3::from(a).cast::<f32>(), Vector3::from(r).cast::<f32>()).unwrap();
-        let rot32 = rot.cast::<f32>();
-        let out = d32.wrench(&rot32, &Vector3::from(v).cast::<f32>(), &Vector3::from(w).cast::<f32>()).unwrap();
+        // the force never feeds energy in: F · (w − v) = Σ ½ρ C_dAₖ |uₖ|³ ≥ 0 (to rounding)
+        let rel = w - v;
+        prop_assert!(out.force.dot(&rel) >= -1e-12 * out.force.norm() * rel.norm());
+        let d32 = DragLoad::new(a.cast::<f32>(), r.cast::<f32>()).unwrap();
+        let out = d32.wrench(&rot.cast::<f32>(), &v.cast::<f32>(), &w.cast::<f32>()).unwrap();
         prop_assert!(out.force.iter().chain(out.moment.iter()).all(|x| x.is_finite()));
     }
 }
