@@ -1224,38 +1224,57 @@ fn restore_refuses_a_non_finite_state() {
     assert_eq!(*plant.sample(), before);
 }
 
-/// Finding of the seeded search, left to the engine's work bound: a plant at `ψ0 = 0.52` rad
-/// on a hoist paying out at 1.49 m/s from 0.62 m (winches, Dopri5), commanded `[0, 0.52, 0]` N
-/// for one sample and `[0, 20, 20]` N for the next: that `advance` spent over a minute in the
-/// event location (release build, seen in a backtrace). An `advance` must end within a bounded
-/// number of integrator steps; this checks the step count (not the time). Ignored until the
-/// bound holds.
+/// Finding of the seeded search, left to the engine's work bound: plants (winches, Dopri5, a
+/// linear hoist) stepped once and then advanced under a new command: that `advance` ran for
+/// over a minute inside the integrator and its event location (release build, seen in a
+/// backtrace; seeds 7 and 8 of the search; the cause is not isolated — clamping the hoist
+/// rate did not remove the first case). An `advance` must end within a bounded number of
+/// integrator steps; this checks the step count (not the time). Ignored until the bound holds.
 #[test]
 #[ignore = "the engine's per-advance work bound: one advance runs for over a minute"]
-fn advance_after_a_huge_command_is_bounded() {
+fn advance_while_paying_out_fast_is_bounded() {
     use ttas::crane::Crane;
     use ttas::payload::Payload;
     use ttas::ship::{HeldMotion, ShipMotion};
     use ttas::simulation::Plant;
     use ttas::swing::{SwingModel, SwingState};
-    let model = SwingModel::new(
-        Crane::<f64>::paper(),
-        Payload::paper(),
-        HoistProfile::linear(0.5 + 0.118_684_435_316_234_21, 1.490_628_650_068_034_6).unwrap(),
-        HeldMotion::new(0.0, ShipMotion::at_rest()),
-    );
-    let config = SimConfig::paper(0.1).unwrap();
-    let initial = SwingState::new(
-        3.063_322_564_125_286e-210,
-        0.517_877_211_457_867_4,
-        0.0,
-        0.0,
-    );
-    let mut plant = Plant::new(model, initial, &config).unwrap();
-    let _ = plant.step([3.063_322_564_125_286e-210, 0.517_877_211_457_867_4, 0.0]);
-    let _ = plant.command([0.0, 20.0, 20.0]);
-    let before = plant.report().stats;
-    let _ = plant.advance();
-    let s = plant.report().stats.since(&before);
-    assert!(s.n_accepted + s.n_rejected < 100_000, "{s:?}");
+    // (hoist l0, rate; initial state; first command; second command)
+    type Case = (f64, f64, [f64; 4], [f64; 3], [f64; 3]);
+    let cases: [Case; 2] = [
+        (
+            0.5 + 0.118_684_435_316_234_21,
+            1.490_628_650_068_034_6,
+            [
+                3.063_322_564_125_286e-210,
+                0.517_877_211_457_867_4,
+                0.0,
+                0.0,
+            ],
+            [3.063_322_564_125_286e-210, 0.517_877_211_457_867_4, 0.0],
+            [0.0, 20.0, 20.0],
+        ),
+        (
+            0.5,
+            1.319_097_997_939_357_1,
+            [0.0; 4],
+            [0.018_418_623_481_516_936, -0.0, 3.853_789_993_555_233_5e58],
+            [9.894_971_399_073_816, 20.0, 20.0],
+        ),
+    ];
+    for (l0, rate, y0, first, second) in cases {
+        let model = SwingModel::new(
+            Crane::<f64>::paper(),
+            Payload::paper(),
+            HoistProfile::linear(l0, rate).unwrap(),
+            HeldMotion::new(0.0, ShipMotion::at_rest()),
+        );
+        let config = SimConfig::paper(0.1).unwrap();
+        let mut plant = Plant::new(model, SwingState::from(y0), &config).unwrap();
+        let _ = plant.step(first);
+        let _ = plant.command(second);
+        let before = plant.report().stats;
+        let _ = plant.advance();
+        let s = plant.report().stats.since(&before);
+        assert!(s.n_accepted + s.n_rejected < 100_000, "{s:?}");
+    }
 }
