@@ -7,6 +7,10 @@
 //! SpeedLimit { line }    v_max − |L̇_line|          falling    record  (winch speed limit exceeded)
 //! ```
 //!
+//! A payload model whose hoist rope can go slack and snap taut again (an elastic rope: its
+//! `slack_ends_run` is false) keeps running through SlackRope: the crossing is located and
+//! the run goes on.
+//!
 //! An event whose value is already at or below zero when an interval starts (a rope slack from
 //! the first sample, a speed already beyond the limit) has no crossing to locate; the loop checks
 //! the stop events at every sample before integrating (see [`crate::simulation`]).
