@@ -291,9 +291,13 @@ fn messages_name_the_argument_file_and_table() {
 #[test]
 fn a_run_failure_is_one_readable_line() {
     let dir = scratch("run_failure");
-    // An absurd initial swing rate: the model overflows; the message has no debug form and
-    // no long digit strings.
-    let text = scenario_text().replace("theta_dot_deg_s = 0.0", "theta_dot_deg_s = 1e200");
+    // Tolerances no step can meet (valid numbers, refused by no check; an absurd initial state
+    // is refused by the scenario's bounds instead): the integrator's step underflows at the
+    // start; the message has no debug form and no long digit strings.
+    let text = scenario_text()
+        .replace("rtol = 1e-8", "rtol = 1e-300")
+        .replace("atol = 1e-10", "atol = 1e-300");
+    assert!(text.contains("rtol = 1e-300") && text.contains("atol = 1e-300"));
     std::fs::write(dir.join("s.toml"), text).unwrap();
     let (code, err) = simulate(
         &dir,
