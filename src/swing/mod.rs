@@ -307,7 +307,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> SwingModel<T, S> {
     /// assert_eq!(m.crane().config().slew(), 0.0);
     /// assert_eq!(m.payload().mass(), 25.0);
     /// assert_eq!(m.hoist().at(0.0)[0], 1.2);
-    /// assert_eq!(m.ship().omega(), SineExcitation::paper_condition(1).unwrap().omega());
+    /// assert_eq!(m.ship().omega(), SineExcitation::<f64>::paper_condition(1).unwrap().omega());
     /// ```
     #[must_use]
     pub fn crane(&self) -> &Crane<T> {
