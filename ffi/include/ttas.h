@@ -880,9 +880,22 @@ enum TtasStatus ttas_meter_summary(const struct TtasMeter *meter, struct TtasSwi
 enum TtasStatus ttas_controller_clone(const struct TtasController *controller,
                                       struct TtasController **out);
 
-// Fills `*out` with the defaults: the air-damping law (the paper's principle) with damping
-// 60 N·s/m, pretension 20 N, hoist guard 0.3, bounds \[5, 150\] N, the paper's payload (25 kg,
-// 9.8 m/s²), tracking gains NaN (defaults for τ = 0.1 s), sample period 0.02 s.
+// Fills `*out` with the defaults, each read from the library's preset (none is restated
+// here): the air-damping law (the paper's principle) with `AirDamping::paper`'s damping
+// (60 N·s/m), `AllocationSettings::paper`'s pretension (20 N) and hoist guard (0.35 of the
+// believed weight), `TensionBounds::actuator_default` (\[5, 150\] N), `Payload::paper` (25 kg,
+// 9.8 m/s²), tracking gains NaN (the law's defaults for the winch lag), and `SimConfig::paper`'s
+// winch lag (0.1 s) and sample period (0.02 s).
+//
+// # Example
+// ```
+// use ttas_ffi::*;
+// let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
+// let p = unsafe { ttas_controller_params_default(p.as_mut_ptr()); p.assume_init() };
+// let preset = ttas::control::AllocationSettings::<f64>::paper();
+// assert_eq!(p.hoist_min_fraction, preset.hoist_min_fraction());
+// assert_eq!(p.pretension, preset.pretension());
+// ```
 //
 // # Safety
 // `out` NULL or valid.

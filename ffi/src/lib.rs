@@ -59,8 +59,8 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use ttas::control::{
-    AirDamping, AnyLaw, ConstantPretension, LineDamper, Measurement, NoControl, TensionLaw,
-    Tracking, TrackingMemory,
+    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, LineDamper, Measurement, NoControl,
+    TensionLaw, Tracking, TrackingMemory,
 };
 use ttas::frames::PointMotion;
 use ttas::metrics::SwingMeter;
@@ -2134,9 +2134,47 @@ pub unsafe extern "C" fn ttas_controller_clone(
     })
 }
 
-/// Fills `*out` with the defaults: the air-damping law (the paper's principle) with damping
-/// 60 N·s/m, pretension 20 N, hoist guard 0.3, bounds \[5, 150\] N, the paper's payload (25 kg,
-/// 9.8 m/s²), tracking gains NaN (defaults for τ = 0.1 s), sample period 0.02 s.
+/// [`ttas_controller_params_default`]'s values, read from the library's presets.
+fn controller_params_preset() -> Result<TtasControllerParams, FfiError> {
+    let alloc = AllocationSettings::<f64>::paper();
+    let bounds = TensionBounds::<f64>::actuator_default();
+    let payload = Payload::<f64>::paper();
+    let config = ttas::simulation::SimConfig::<f64>::paper(1.0)
+        .map_err(|e| FfiError::invalid(e.to_string()))?;
+    Ok(TtasControllerParams {
+        law: TTAS_LAW_AIR_DAMPING,
+        pretension: alloc.pretension(),
+        damping: AirDamping::<f64>::paper().damping(),
+        hoist_min_fraction: alloc.hoist_min_fraction(),
+        t_min: bounds.t_min()[0],
+        t_max: bounds.t_max()[0],
+        payload_mass: payload.mass(),
+        gravity: payload.gravity(),
+        kp: f64::NAN,
+        kd: f64::NAN,
+        ki: f64::NAN,
+        lead: f64::NAN,
+        winch_tau: config.winch().tau(),
+        sample_period: config.sample_period(),
+    })
+}
+
+/// Fills `*out` with the defaults, each read from the library's preset (none is restated
+/// here): the air-damping law (the paper's principle) with `AirDamping::paper`'s damping
+/// (60 N·s/m), `AllocationSettings::paper`'s pretension (20 N) and hoist guard (0.35 of the
+/// believed weight), `TensionBounds::actuator_default` (\[5, 150\] N), `Payload::paper` (25 kg,
+/// 9.8 m/s²), tracking gains NaN (the law's defaults for the winch lag), and `SimConfig::paper`'s
+/// winch lag (0.1 s) and sample period (0.02 s).
+///
+/// # Example
+/// ```
+/// use ttas_ffi::*;
+/// let mut p = std::mem::MaybeUninit::<TtasControllerParams>::uninit();
+/// let p = unsafe { ttas_controller_params_default(p.as_mut_ptr()); p.assume_init() };
+/// let preset = ttas::control::AllocationSettings::<f64>::paper();
+/// assert_eq!(p.hoist_min_fraction, preset.hoist_min_fraction());
+/// assert_eq!(p.pretension, preset.pretension());
+/// ```
 ///
 /// # Safety
 /// `out` NULL or valid.
@@ -2145,22 +2183,7 @@ pub unsafe extern "C" fn ttas_controller_params_default(
     out: *mut TtasControllerParams,
 ) -> TtasStatus {
     guard(|| {
-        *deref_mut(out, "out")? = TtasControllerParams {
-            law: TTAS_LAW_AIR_DAMPING,
-            pretension: 20.0,
-            damping: 60.0,
-            hoist_min_fraction: 0.3,
-            t_min: 5.0,
-            t_max: 150.0,
-            payload_mass: 25.0,
-            gravity: 9.8,
-            kp: f64::NAN,
-            kd: f64::NAN,
-            ki: f64::NAN,
-            lead: f64::NAN,
-            winch_tau: 0.1,
-            sample_period: 0.02,
-        };
+        *deref_mut(out, "out")? = controller_params_preset()?;
         Ok(())
     })
 }

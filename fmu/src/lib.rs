@@ -441,7 +441,8 @@ impl Instance {
             t_min: r[3],
             t_max: r[4],
             payload_mass: r[5],
-            gravity: 9.8,
+            // The controller FMU has no gravity parameter: the preset payload's.
+            gravity: ttas::payload::Payload::<f64>::paper().gravity(),
             kp: r[6],
             kd: r[7],
             ki: r[8],

@@ -589,61 +589,90 @@ pub const PLANT_INT_PARAMS: [(&str, &str); 5] = [
     ),
 ];
 
-/// Controller parameters (reals, `vr 0..`).
-pub const CONTROLLER_PARAMS: [(&str, Option<&str>, f64, &str); 12] = [
-    (
-        "pretension",
-        Some("N"),
-        20.0,
-        "preferred (or constant) tagline tension",
-    ),
+/// Controller parameters (reals, `vr 0..`): name, unit, description. Their start values are
+/// the C ABI's defaults, read from the library's presets ([`controller_param_starts`]).
+pub const CONTROLLER_PARAMS: [(&str, Option<&str>, &str); 12] = [
+    ("pretension", Some("N"), "preferred (or constant) tagline tension"),
     (
         "damping",
         Some("N.s/m"),
-        60.0,
         "damping of the line damper (per line) or of the air-damping resultant",
     ),
     (
         "hoist_min_fraction",
         Some("1"),
-        0.3,
         "allocation: keep F_R >= this fraction of the believed weight",
     ),
-    ("t_min", Some("N"), 5.0, "lower tagline tension bound"),
-    ("t_max", Some("N"), 150.0, "upper tagline tension bound"),
-    (
-        "payload_mass",
-        Some("kg"),
-        25.0,
-        "the law's believed payload mass",
-    ),
-    ("kp", Some("1/s2"), 64.0, "tracking: proportional gain"),
-    ("kd", Some("1/s"), 12.0, "tracking: derivative gain"),
-    ("ki", Some("1/s3"), 0.0, "tracking: integral gain"),
+    ("t_min", Some("N"), "lower tagline tension bound"),
+    ("t_max", Some("N"), "upper tagline tension bound"),
+    ("payload_mass", Some("kg"), "the law's believed payload mass"),
+    ("kp", Some("1/s2"), "tracking: proportional gain"),
+    ("kd", Some("1/s"), "tracking: derivative gain"),
+    ("ki", Some("1/s3"), "tracking: integral gain"),
     (
         "lead",
         Some("1"),
-        5.5,
         "tracking: lead factor (default (tau + Ts/2)/Ts)",
     ),
-    (
-        "winch_tau",
-        Some("s"),
-        0.1,
-        "winch lag the tracking law is tuned for",
-    ),
+    ("winch_tau", Some("s"), "winch lag the tracking law is tuned for"),
     (
         "sample_period",
         Some("s"),
-        0.02,
         "communication step size (the law's sample period)",
     ),
 ];
 
+/// The controller parameters' start values, in [`CONTROLLER_PARAMS`] order, and the law's: the
+/// C ABI's defaults ([`ttas_ffi::ttas_controller_params_default`], the library's presets), the
+/// tracking gains resolved to the law's defaults for that winch lag and sample period
+/// ([`ttas::control::TrackingGains::default_for`]).
+///
+/// # Example
+/// ```
+/// let (r, law) = ttas_fmu::vars::controller_param_starts();
+/// let preset = ttas::control::AllocationSettings::<f64>::paper();
+/// assert_eq!(r[2], preset.hoist_min_fraction());
+/// assert_eq!(law, 3.0); // air damping, the paper's principle
+/// ```
+#[must_use]
+pub fn controller_param_starts() -> ([f64; CONTROLLER_PARAMS.len()], f64) {
+    let mut p = core::mem::MaybeUninit::<ttas_ffi::TtasControllerParams>::uninit();
+    // SAFETY: a valid pointer to writable memory; on `TTAS_OK` every field is written.
+    let p = unsafe {
+        if ttas_ffi::ttas_controller_params_default(p.as_mut_ptr()) != ttas_ffi::TtasStatus::TTAS_OK {
+            return ([f64::NAN; CONTROLLER_PARAMS.len()], f64::NAN);
+        }
+        p.assume_init()
+    };
+    // The presets are valid (tested); were they refused, the gains would be NaN and the
+    // FMU's parameter check would name them.
+    let g = ttas::control::TrackingGains::<f64>::default_for(p.winch_tau, p.sample_period);
+    let (kp, kd, ki, lead) = match g {
+        Ok(g) => (g.kp(), g.kd(), g.ki(), g.lead()),
+        Err(_) => (f64::NAN, f64::NAN, f64::NAN, f64::NAN),
+    };
+    (
+        [
+            p.pretension,
+            p.damping,
+            p.hoist_min_fraction,
+            p.t_min,
+            p.t_max,
+            p.payload_mass,
+            kp,
+            kd,
+            ki,
+            lead,
+            p.winch_tau,
+            p.sample_period,
+        ],
+        f64::from(p.law),
+    )
+}
+
 /// Controller integer parameters.
-pub const CONTROLLER_INT_PARAMS: [(&str, f64, &str); 1] = [(
+pub const CONTROLLER_INT_PARAMS: [(&str, &str); 1] = [(
     "law",
-    3.0,
     "tension law: 0 none, 1 constant pretension, 2 line damper, 3 air damping (the paper's \
      principle), 4 tracking",
 )];
@@ -769,7 +798,8 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
             );
         }
         Model::Controller => {
-            for (n, u, s, d) in CONTROLLER_PARAMS {
+            let (starts, law_start) = controller_param_starts();
+            for ((n, u, d), s) in CONTROLLER_PARAMS.into_iter().zip(starts) {
                 real(
                     &mut v,
                     n.into(),
@@ -809,8 +839,8 @@ pub fn variables(model: Model, measurement_start: &[f64; N_MEASUREMENT]) -> Vec<
                 causality: Causality::Parameter,
                 discrete: true,
                 unit: None,
-                start: CONTROLLER_INT_PARAMS[0].1,
-                description: CONTROLLER_INT_PARAMS[0].2.into(),
+                start: law_start,
+                description: CONTROLLER_INT_PARAMS[0].1.into(),
             });
         }
     }

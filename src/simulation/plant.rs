@@ -884,7 +884,8 @@ where
             law,
             self.s.held,
             self.config.winch(),
-        );
+        )
+        .sharing_instants(matches!(self.config.integrator(), Integrator::Rk4 { .. }));
         let s = &mut self.s;
         let options = Options::new();
         let event = |r: Reason<T, N>| match r {

@@ -4,7 +4,8 @@
 //! ```text
 //! state        y = [q (the payload model's Q components), T1, T2, T3]   winches  (D = Q + 3)
 //!              y = q                                                   ideal    (D = Q)
-//! each call    ship motion (memo) → crane view → tensions → the model's q̇ → winch lags
+//! each call    ship motion and crane view (once per instant) → tensions → the model's q̇ →
+//!              winch lags
 //! tensions     winches: the winch states; ideal: the held command, or the law's output
 //! law          sampled: held on the interval; continuous: evaluated here, from the perfect
 //!              measurement at (t, y) (the tensions it reads: the winch states, or with ideal
@@ -20,15 +21,16 @@
 
 use core::cell::{Cell, RefCell};
 
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 
 use super::events::SwingEvent;
 use super::report::StopReason;
 use crate::control::{Measurement, TensionLaw};
-use crate::crane::CraneRig;
+use crate::crane::{CraneRig, CraneView};
+use crate::frames::PointMotion;
 use crate::ode::{Action, Direction, EventSet, OdeSystem};
 use crate::scalar::Scalar;
-use crate::ship::{Memo, ShipMotionSource};
+use crate::ship::{Memo, ShipMotion, ShipMotionSource};
 use crate::swing::{LawForces, PayloadModel, SwingError, WinchParams};
 use crate::tagline::applied_tensions;
 
@@ -53,6 +55,21 @@ pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize, con
     /// padded to `N`.
     #[allow(clippy::type_complexity)]
     kept: RefCell<Option<(T, SVector<T, N>, SVector<T, N>)>>,
+    /// The last instant's ship motion and crane view, when `share`.
+    at: RefCell<Option<Instant<T>>>,
+    /// Whether `at` keeps the last instant (RK4: two of its four stages, and the events at a
+    /// step's end, share their times; Dormand–Prince's stages mostly do not, and keeping each
+    /// would cost more than the few repeats save).
+    share: bool,
+}
+
+/// The ship motion and the crane view at one instant `t` (`rates`: the view has the exits'
+/// rates).
+struct Instant<T: Scalar> {
+    t: T,
+    rates: bool,
+    ship: ShipMotion<T>,
+    view: CraneView<T>,
 }
 
 /// One evaluation with the law inside: the model's forces and the law's command.
@@ -86,7 +103,57 @@ where
             held,
             winch,
             kept: RefCell::new(None),
+            at: RefCell::new(None),
+            share: false,
         }
+    }
+
+    /// The same system keeping the last instant's ship motion and crane view when `share`
+    /// (see [`LoopSystem::at`]).
+    pub(super) fn sharing_instants(mut self, share: bool) -> Self {
+        self.share = share;
+        self
+    }
+
+    /// `f` of the ship motion and the crane view at `t` (with the exits' rates when `RATES`),
+    /// computed once per instant when the system shares instants: a repeated `t` (the same
+    /// bits) is served from the last one, so the answer is the one computed afresh, bit for bit.
+    // The key is the exact `t` asked again: bitwise equality is meant (a NaN never matches).
+    #[allow(clippy::float_cmp)]
+    #[inline(always)]
+    fn at<const RATES: bool, R>(
+        &self,
+        t: T,
+        f: impl FnOnce(&ShipMotion<T>, &CraneView<T>) -> R,
+    ) -> R {
+        if !self.share {
+            let ship = self.ship.ship_motion(t);
+            return f(&ship, &self.rig.view::<RATES>(&ship));
+        }
+        if let Some(at) = &*self.at.borrow()
+            && at.t == t
+            && at.t.is_sign_negative() == t.is_sign_negative()
+            && at.rates == RATES
+        {
+            return f(&at.ship, &at.view);
+        }
+        let mut memo = self.at.borrow_mut();
+        // Written in place (the first instant fills the slot): nothing is copied twice.
+        let at = memo.get_or_insert_with(|| Instant {
+            t,
+            rates: RATES,
+            ship: ShipMotion::at_rest(),
+            view: CraneView {
+                jib_head: PointMotion::at_rest(Vector3::zeros()),
+                exits: [Vector3::zeros(); 3],
+                exit_rates: [Vector3::zeros(); 3],
+            },
+        });
+        at.ship = self.ship.ship_motion(t);
+        at.view = self.rig.view::<RATES>(&at.ship);
+        at.t = t;
+        at.rates = RATES;
+        f(&at.ship, &at.view)
     }
 
     /// The evaluation at `(t, y)` on the right-hand side's path with the line rates (the law,
@@ -100,30 +167,30 @@ where
     ) -> Result<Eval<T>, SwingError> {
         let q = y.fixed_rows::<Q>(0).into_owned();
         let actual = (D == Q + 3).then(|| [y[Q], y[Q + 1], y[Q + 2]]);
-        let ship = self.ship.ship_motion(t);
-        let view = self.rig.view::<true>(&ship);
         let mut command = self.held;
-        let forces = self.model.derivative_with::<HOIST, _>(
-            t,
-            &q,
-            &view,
-            |rope, hoist, lines| {
-                if let Some(law) = self.law {
-                    let m = Measurement {
-                        t,
-                        swing: *rope,
-                        ship,
-                        hoist: *hoist,
-                        lines: *lines,
-                        tensions: actual.unwrap_or(self.held),
-                    };
-                    command =
-                        applied_tensions(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));
-                }
-                actual.unwrap_or(command)
-            },
-            dq,
-        )?;
+        let forces = self.at::<true, _>(t, |ship, view| {
+            self.model.derivative_with::<HOIST, _>(
+                t,
+                &q,
+                view,
+                |rope, hoist, lines| {
+                    if let Some(law) = self.law {
+                        let m = Measurement {
+                            t,
+                            swing: *rope,
+                            ship: *ship,
+                            hoist: *hoist,
+                            lines: *lines,
+                            tensions: actual.unwrap_or(self.held),
+                        };
+                        command =
+                            applied_tensions(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));
+                    }
+                    actual.unwrap_or(command)
+                },
+                dq,
+            )
+        })?;
         Ok(Eval { forces, command })
     }
 
@@ -179,15 +246,21 @@ where
         let mut dq = SVector::<T, Q>::zeros();
         let command = if self.law.is_none() {
             // Held tensions: the model's plain path (no line rates needed).
-            let ship = self.ship.ship_motion(t);
-            let view = self.rig.view::<false>(&ship);
             let q = y.fixed_rows::<Q>(0).into_owned();
             let tensions = if winched {
                 [y[Q], y[Q + 1], y[Q + 2]]
             } else {
                 self.held
             };
-            self.model.derivative(t, &q, &view, &tensions, &mut dq)?;
+            if self.share {
+                self.at::<false, _>(t, |_, view| {
+                    self.model.derivative(t, &q, view, &tensions, &mut dq)
+                })?;
+            } else {
+                let ship = self.ship.ship_motion(t);
+                let view = self.rig.view::<false>(&ship);
+                self.model.derivative(t, &q, &view, &tensions, &mut dq)?;
+            }
             self.held
         } else {
             self.eval::<false, D>(t, y, &mut dq)?.command
@@ -419,6 +492,46 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// Sharing instants changes no bit: RK4 steps with the law inside and held tensions, with
+    /// winch states, give the same states and event values with `share` on and off.
+    #[test]
+    fn shared_instants_change_no_bit() {
+        use crate::ode::{ExplicitRk, Stepper};
+        let ship = Memo::new(SineExcitation::<f64>::paper_condition(1).unwrap());
+        let rig = CraneRig::new(Crane::paper());
+        let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
+        let law = LineDamper::new(
+            30.0,
+            200.0,
+            TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
+        )
+        .unwrap();
+        let winch = WinchParams::new(0.1, 1000.0).unwrap();
+        for law in [Some(&law), None] {
+            let mut runs = Vec::new();
+            for share in [false, true] {
+                let sys =
+                    LoopSystem::<_, _, _, _, 4, 7>::new(&ship, &rig, &pm, law, [20.0; 3], winch)
+                        .sharing_instants(share);
+                let ev = LoopEvents::<_, _, _, _, 4, 7, 7>::new(&sys, 0.0, 0.1, 2.0);
+                let mut y =
+                    SVector::<f64, 7>::from_column_slice(&[0.05, 0.03, 0.0, 0.0, 20.0, 21.0, 22.0]);
+                let mut stepper = ExplicitRk::<f64, 7, 4>::rk4(1e-3).unwrap();
+                let mut t = 0.0;
+                let mut trace = Vec::new();
+                for _ in 0..200 {
+                    let t_end = t + 1e-3;
+                    stepper.step(&sys, &mut t, &mut y, t_end).unwrap();
+                    let mut g = [0.0; SwingEvent::COUNT];
+                    ev.values(t, &y, &mut g);
+                    trace.push((t.to_bits(), y.map(f64::to_bits), g.map(f64::to_bits)));
+                }
+                runs.push(trace);
+            }
+            assert_eq!(runs[0], runs[1], "law inside: {}", law.is_some());
         }
     }
 }
