@@ -1,0 +1,247 @@
+//! `Plant`: the engine stepped one controller sample at a time by a controller written in
+//! Python — [`Plant::command`](ttas::simulation::Plant::command) (the tensions for this
+//! sample) and [`Plant::advance`](ttas::simulation::Plant::advance) (integrate to the next
+//! one), or both at once (`step`), with the run state saved and restored
+//! ([`Plant::save_state`](ttas::simulation::Plant::save_state)).
+//!
+//! The samples are the engine's, bit for bit: a run commanded with the tensions
+//! `simulate` logged (its `C1..C3`) gives `simulate`'s samples.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard};
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use ttas::control::{AnyLaw, Measurement, TensionLaw};
+use ttas::simulation::{Advance, Sample};
+use ttas::spec::Built;
+
+use crate::engine::{self, EnginePlant, EngineState, Source};
+use crate::errors;
+use crate::run::{output_columns, outputs, report_dict, stop_parts};
+
+/// The closed-loop plant of a plant description (see the Python docstrings).
+#[pyclass(module = "ttas._ttas", name = "Plant")]
+pub struct PyPlant {
+    /// The engine's plant: `Send`, not `Sync` (its ship-motion memo is a cell), so behind a
+    /// lock that is never contended (a method holds it only for its own call).
+    plant: Mutex<EnginePlant>,
+    /// The description's own law (for `step_law`), with its memory.
+    law: AnyLaw<f64>,
+    /// The law as built (a reset puts it back).
+    law0: AnyLaw<f64>,
+    built: Built,
+}
+
+/// A saved run state of a [`PyPlant`] (the plant's and its law's).
+#[pyclass(module = "ttas._ttas", name = "PlantSnapshot", frozen)]
+pub struct PySnapshot {
+    state: EngineState,
+    law: AnyLaw<f64>,
+}
+
+#[pymethods]
+impl PySnapshot {
+    /// The plant's time when the snapshot was taken [s].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.state.time()
+    }
+}
+
+fn sample_dict<'py>(py: Python<'py>, s: &Sample<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", s.t)?;
+    for ((name, _, _), v) in output_columns().into_iter().skip(1).zip(outputs(s)) {
+        d.set_item(name, v)?;
+    }
+    Ok(d)
+}
+
+fn measurement_dict<'py>(py: Python<'py>, m: &Measurement<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", m.t)?;
+    d.set_item("swing", [m.swing[0], m.swing[1], m.swing[2], m.swing[3]])?;
+    d.set_item("hoist", m.hoist)?;
+    d.set_item("lengths", m.lines.map(|l| l.length))?;
+    d.set_item("rates", m.lines.map(|l| l.rate))?;
+    d.set_item("tensions", m.tensions)?;
+    d.set_item(
+        "ship_angle",
+        [m.ship.angle.x, m.ship.angle.y, m.ship.angle.z],
+    )?;
+    d.set_item(
+        "ship_angle_rate",
+        [
+            m.ship.angle_rate.x,
+            m.ship.angle_rate.y,
+            m.ship.angle_rate.z,
+        ],
+    )?;
+    let p = &m.ship.translation;
+    d.set_item("ship_position", [p.position.x, p.position.y, p.position.z])?;
+    Ok(d)
+}
+
+fn advance_result(a: Advance<f64>) -> Option<(&'static str, Option<f64>)> {
+    a.stop().map(|s| stop_parts(&s))
+}
+
+impl PyPlant {
+    /// The plant (a poisoned lock — a panic while it was held, which the engine does not
+    /// do — still holds a plant in a consistent sample state).
+    fn p(&self) -> MutexGuard<'_, EnginePlant> {
+        self.plant
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
+#[pymethods]
+impl PyPlant {
+    /// The plant of a description (`kind`, `text`, `base`, `duration` as `simulate_columns`).
+    #[new]
+    #[pyo3(signature = (kind, text, base=None, duration=None))]
+    fn new(
+        kind: &str,
+        text: String,
+        base: Option<PathBuf>,
+        duration: Option<f64>,
+    ) -> PyResult<Self> {
+        let source = Source::new(kind, text, base)?;
+        let (_, built) = engine::build(&source, duration)?;
+        let plant = engine::plant_of(&built).map_err(|e| errors::sim_error(&e))?;
+        Ok(Self {
+            plant: Mutex::new(plant),
+            law: built.law,
+            law0: built.law,
+            built,
+        })
+    }
+
+    /// The tensions for this sample [N] (non-finite or negative entries act as 0); returns the
+    /// sample at the current time with them acting.
+    fn command<'py>(
+        &mut self,
+        py: Python<'py>,
+        tensions: [f64; 3],
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.p().command(tensions);
+        sample_dict(py, &s)
+    }
+
+    /// Integrates to the next sample; `None`, or `(stop, t)` when an ending event stopped it.
+    fn advance(&mut self) -> PyResult<Option<(&'static str, Option<f64>)>> {
+        self.p()
+            .advance()
+            .map(advance_result)
+            .map_err(|e| errors::sim_error(&e))
+    }
+
+    /// `command(tensions)` then `advance()`: returns the sample reached.
+    fn step<'py>(&mut self, py: Python<'py>, tensions: [f64; 3]) -> PyResult<Bound<'py, PyDict>> {
+        let mut p = self.p();
+        p.step(tensions).map_err(|e| errors::sim_error(&e))?;
+        sample_dict(py, p.sample())
+    }
+
+    /// One interval under the description's own law; returns the sample reached.
+    fn step_law<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let mut law = self.law;
+        let mut p = self
+            .plant
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        p.step_law(&mut law).map_err(|e| errors::sim_error(&e))?;
+        self.law = law;
+        sample_dict(py, p.sample())
+    }
+
+    /// The sample at the current instant.
+    fn sample<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        sample_dict(py, self.p().sample())
+    }
+
+    /// What the law sees now (sensors through the estimator when the description has a
+    /// suite; `None` until its first estimate).
+    fn measure<'py>(&mut self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.p()
+            .measure()
+            .map(|m| measurement_dict(py, &m))
+            .transpose()
+    }
+
+    /// The description's law's command for the current measurement (without stepping); `None`
+    /// until the first measurement.
+    fn law_command(&mut self) -> Option<[f64; 3]> {
+        let m = self.p().measure()?;
+        let mut law = self.law;
+        Some(law.command(&m))
+    }
+
+    /// Back to the initial state (the law's memory too).
+    fn reset(&mut self) -> PyResult<()> {
+        self.p().reset(None).map_err(|e| errors::sim_error(&e))?;
+        self.law = self.law0;
+        Ok(())
+    }
+
+    /// The run state now (the plant's and its law's memory).
+    fn snapshot(&self) -> PySnapshot {
+        PySnapshot {
+            state: self.p().save_state(),
+            law: self.law,
+        }
+    }
+
+    /// Back to a snapshot of this plant (or of one of the same description).
+    fn restore(&mut self, snapshot: &PySnapshot) -> PyResult<()> {
+        self.p()
+            .restore_state(&snapshot.state)
+            .map_err(|e| errors::sim_error(&e))?;
+        self.law = snapshot.law;
+        Ok(())
+    }
+
+    /// The time [s].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.p().time()
+    }
+
+    /// Controller samples advanced.
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.p().steps()
+    }
+
+    /// The controller period [s].
+    #[getter]
+    fn sample_period(&self) -> f64 {
+        self.built.config.sample_period()
+    }
+
+    /// The description's duration [s].
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.built.config.duration()
+    }
+
+    /// The tension range `(t_min, t_max)` of the three taglines [N].
+    #[getter]
+    fn bounds(&self) -> ([f64; 3], [f64; 3]) {
+        let b = self.built.config.bounds();
+        (b.t_min(), b.t_max())
+    }
+
+    /// `(stop, t)` once an ending event stopped the plant, else `None`.
+    #[getter]
+    fn stopped(&self) -> Option<(&'static str, Option<f64>)> {
+        self.p().stopped().map(|s| stop_parts(&s))
+    }
+
+    /// The report of the run so far.
+    fn report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        report_dict(py, &self.p().report())
+    }
+}
