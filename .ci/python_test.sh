@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The Python package (python/, `import ttas`) tested from Python: a venv under target/ with the
+# pinned test tools (made once, reused while the pins match), `pip install ./python` (maturin,
+# pinned in python/pyproject.toml, builds the extension in release), then pytest on
+# python/tests against the built `ttas` CLI binary (TTAS_CLI, the release build of the test
+# step). `prepare` only makes the venv (what .ci/run starts in the background).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# The pins: the test tools and the package's runtime dependencies.
+PINS=(numpy==2.4.6 xarray==2026.9.0 pandas==3.1.2 pytest==9.2.0 hypothesis==6.177.1)
+venv=target/python-venv
+stamp="$venv/.pins"
+if [ "$(cat "$stamp" 2> /dev/null)" != "${PINS[*]}" ]; then
+    rm -rf "$venv"
+    mkdir -p target
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install -q --disable-pip-version-check "${PINS[@]}"
+    echo "${PINS[*]}" > "$stamp"
+fi
+[ "${1:-}" = prepare ] && exit 0
+target="${CARGO_TARGET_DIR:-target}"
+export TTAS_CLI="${TTAS_CLI:-$target/release/ttas}"
+[ -x "$TTAS_CLI" ] || cargo build --release -p ttas-cli
+# The README's install command, into the venv (the wheel is rebuilt when the sources change).
+"$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps ./python
+cd python
+"$venv/bin/python" -m pytest -q -p no:cacheprovider tests
