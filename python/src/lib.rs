@@ -9,6 +9,7 @@
 //! | `simulate` (the columns of `ttas simulate`, the report, the stop event) | [`ttas::simulation::simulate`] | `run.rs` |
 //! | `Plant` (`command`, `advance`, `step`, `step_law`, `snapshot`, `restore`) | [`ttas::simulation::Plant`] | `plant.rs` |
 //! | the plant a spec builds into (one type: the engine's plant of a [`ttas::spec::Built`]) | `engine::EnginePlant` | `engine.rs` |
+//! | `Spectrum` (every wave spectrum over numpy arrays, rad/s or Hz; the seeded sea) | [`ttas::waves`] | `sea.rs` |
 //! | `TtasError` (a `ValueError`), `SpecError`, `SimulationError` | [`ttas::spec::SpecError`], [`ttas::simulation::SimError`] | `errors.rs` |
 //!
 //! Every number crossing the boundary is an `f64`, the engine's own: results are the Rust
@@ -18,6 +19,7 @@ mod engine;
 mod errors;
 mod plant;
 mod run;
+mod sea;
 
 use pyo3::prelude::*;
 
@@ -29,6 +31,8 @@ fn _ttas(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::output_columns, m)?)?;
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<plant::PySnapshot>()?;
+    m.add_class::<sea::PySpectrum>()?;
+    m.add_function(wrap_pyfunction!(sea::sea_elevation, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -5,7 +5,8 @@ The plant description is the scenario file's (``docs/scenarios.md``): a path to 
 crate's, whose numbers these functions return unchanged (bit for bit):
 
 * :func:`simulate` runs a description and returns an :class:`xarray.Dataset`;
-* :class:`Plant` steps it one controller sample at a time for a controller written in Python.
+* :class:`Plant` steps it one controller sample at a time for a controller written in Python;
+* :class:`Spectrum` evaluates the crate's wave spectra over numpy arrays and draws seeded seas.
 
 Every refusal is a :class:`TtasError` (a :class:`ValueError`) whose message names the key or
 field and the value.
@@ -20,11 +21,14 @@ from typing import Any, Mapping, Optional, Tuple, Union
 
 from . import _ttas
 from ._ttas import SimulationError, SpecError, TtasError, PlantSnapshot
+from .sea import Sea, Spectrum
 
 __all__ = [
     "simulate",
     "Plant",
     "PlantSnapshot",
+    "Spectrum",
+    "Sea",
     "TtasError",
     "SpecError",
     "SimulationError",
