@@ -6,10 +6,7 @@
 //! Each value is the crate's own (`WaveSpectrum::density` per element, the GIL released);
 //! a NaN frequency is refused (naming its index), never returned as a NaN density.
 
-use numpy::{
-    PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArrayDyn,
-    PyUntypedArrayMethods,
-};
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use ttas::waves::{
     discretise, DepthFunction, Discretisation, Jonswap, Normalisation, OchiHubble, OchiHubbleSpec,
@@ -167,16 +164,15 @@ impl PySpectrum {
         self.name
     }
 
-    /// `S(ω)` [m²·s/rad] at each angular frequency of `omega` [rad/s] (any shape, float64);
+    /// `S(ω)` [m²·s/rad] at each angular frequency of `omega` [rad/s] (1-D, float64);
     /// `hz=True`: `S_f(f)` [m²/Hz] at each frequency [Hz].
     #[pyo3(signature = (x, hz=false))]
     fn density<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArrayDyn<'py, f64>,
+        x: PyReadonlyArray1<'py, f64>,
         hz: bool,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let shape = x.shape().to_vec();
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let input = x.as_array();
         if let Some((i, _)) = input.iter().enumerate().find(|(_, v)| v.is_nan()) {
             return Err(errors::value_error(format!(
@@ -191,8 +187,7 @@ impl PySpectrum {
                 py.detach(|| eval(s.as_dyn(), &owned, hz))
             }
         };
-        let out = PyArray1::from_vec(py, values);
-        Ok(out.reshape(shape)?)
+        Ok(PyArray1::from_vec(py, values))
     }
 
     /// `(m0, Hs, Tm01, Tz, Te)` of the spectrum (the crate's `SpectralMoments`, no cutoff).
