@@ -75,14 +75,28 @@ impl Source {
 }
 
 /// The description of `source`, `duration` replacing `simulation.duration` when given, built.
-pub fn build(source: &Source, duration: Option<f64>) -> PyResult<(PlantSpec, Built)> {
+/// `files` (name, text) stand for the files the description names (`ship.rao`, `ship.path`):
+/// when given, every file it names is taken from them (`PlantSpec::build_with_texts`).
+pub fn build(
+    source: &Source,
+    duration: Option<f64>,
+    files: Option<Vec<(String, String)>>,
+) -> PyResult<(PlantSpec, Built)> {
     let mut spec =
         PlantSpec::from_text(&source.text, source.format).map_err(|e| errors::text_error(&e))?;
     if let Some(d) = duration {
         spec.simulation.duration = d;
     }
-    let built = spec
-        .build(&source.base)
-        .map_err(|e| errors::build_error(&e))?;
+    let built = match files {
+        None => spec.build(&source.base),
+        Some(files) => {
+            let texts: Vec<(&str, &str)> = files
+                .iter()
+                .map(|(n, t)| (n.as_str(), t.as_str()))
+                .collect();
+            spec.build_with_texts(&texts)
+        }
+    }
+    .map_err(|e| errors::build_error(&e))?;
     Ok((spec, built))
 }

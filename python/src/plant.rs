@@ -101,15 +101,16 @@ impl PyPlant {
 impl PyPlant {
     /// The plant of a description (`kind`, `text`, `base`, `duration` as `simulate_columns`).
     #[new]
-    #[pyo3(signature = (kind, text, base=None, duration=None))]
+    #[pyo3(signature = (kind, text, base=None, duration=None, files=None))]
     fn new(
         kind: &str,
         text: String,
         base: Option<PathBuf>,
         duration: Option<f64>,
+        files: Option<Vec<(String, String)>>,
     ) -> PyResult<Self> {
         let source = Source::new(kind, text, base)?;
-        let (_, built) = engine::build(&source, duration)?;
+        let (_, built) = engine::build(&source, duration, files)?;
         let plant = engine::plant_of(&built).map_err(|e| errors::sim_error(&e))?;
         Ok(Self {
             plant: Mutex::new(plant),

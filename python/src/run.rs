@@ -104,16 +104,17 @@ pub fn stop_parts(s: &StopReason<f64>) -> (&'static str, Option<f64>) {
 /// and a dict of the run's attributes (title, ship, controller, sample period, output
 /// stride, the report, the stop event). The GIL is released while the engine runs.
 #[pyfunction]
-#[pyo3(signature = (kind, text, base=None, duration=None))]
+#[pyo3(signature = (kind, text, base=None, duration=None, files=None))]
 pub fn simulate_columns<'py>(
     py: Python<'py>,
     kind: &str,
     text: String,
     base: Option<PathBuf>,
     duration: Option<f64>,
+    files: Option<Vec<(String, String)>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let source = Source::new(kind, text, base)?;
-    let (spec, built) = engine::build(&source, duration)?;
+    let (spec, built) = engine::build(&source, duration, files)?;
     let every = built.output.every;
     let ts = built.config.sample_period();
     let law_name = built.law.name();

@@ -22,6 +22,7 @@ from typing import Any, Mapping, Optional, Tuple, Union
 from . import _ttas
 from ._ttas import SimulationError, SpecError, TtasError, PlantSnapshot
 from .sea import Sea, Spectrum
+from .vessel import DOFS, motion_record_text, rao_table_text
 
 __all__ = [
     "simulate",
@@ -29,6 +30,9 @@ __all__ = [
     "PlantSnapshot",
     "Spectrum",
     "Sea",
+    "rao_table_text",
+    "motion_record_text",
+    "DOFS",
     "TtasError",
     "SpecError",
     "SimulationError",
@@ -63,6 +67,16 @@ def _source(spec: Spec) -> Tuple[str, str]:
     )
 
 
+def _files(files: Optional[Mapping[str, str]]):
+    if files is None:
+        return None
+    if not isinstance(files, Mapping) or not all(
+        isinstance(k, str) and isinstance(v, str) for k, v in files.items()
+    ):
+        raise SpecError("files must be a dict of file name -> text")
+    return list(files.items())
+
+
 def _base(base_dir: Optional[Union[str, "os.PathLike[str]"]]) -> Optional[str]:
     return None if base_dir is None else os.fspath(base_dir)
 
@@ -72,6 +86,7 @@ def simulate(
     *,
     duration: Optional[float] = None,
     base_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+    files: Optional[Mapping[str, str]] = None,
 ):
     """Run a plant description and return its trajectory as an :class:`xarray.Dataset`.
 
@@ -107,7 +122,7 @@ def simulate(
     import xarray as xr
 
     kind, text = _source(spec)
-    columns, attrs = _ttas.simulate_columns(kind, text, _base(base_dir), duration)
+    columns, attrs = _ttas.simulate_columns(kind, text, _base(base_dir), duration, _files(files))
     return _dataset(xr, columns, attrs)
 
 
@@ -151,9 +166,11 @@ class Plant:
         *,
         duration: Optional[float] = None,
         base_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+        files: Optional[Mapping[str, str]] = None,
     ) -> None:
+        """The plant of ``spec`` (``duration``, ``base_dir``, ``files`` as :func:`simulate`)."""
         kind, text = _source(spec)
-        self._p = _ttas.Plant(kind, text, _base(base_dir), duration)
+        self._p = _ttas.Plant(kind, text, _base(base_dir), duration, _files(files))
 
     def command(self, tensions) -> dict:
         """Set the three tensions [N] for this sample (non-finite or negative act as 0).
