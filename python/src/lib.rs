@@ -10,6 +10,7 @@
 //! | `Plant` (`command`, `advance`, `step`, `step_law`, `snapshot`, `restore`) | [`ttas::simulation::Plant`] | `plant.rs` |
 //! | the plant a spec builds into (one type: the engine's plant of a [`ttas::spec::Built`]) | `engine::EnginePlant` | `engine.rs` |
 //! | `Spectrum` (every wave spectrum over numpy arrays, rad/s or Hz; the seeded sea) | [`ttas::waves`] | `sea.rs` |
+//! | `statics` (the feasible tension interval and the allocation over arrays of states) | [`ttas::statics`] | `statics.rs` |
 //! | `TtasError` (a `ValueError`), `SpecError`, `SimulationError` | [`ttas::spec::SpecError`], [`ttas::simulation::SimError`] | `errors.rs` |
 //!
 //! Every number crossing the boundary is an `f64`, the engine's own: results are the Rust
@@ -20,6 +21,7 @@ mod errors;
 mod plant;
 mod run;
 mod sea;
+mod statics;
 
 use pyo3::prelude::*;
 
@@ -33,6 +35,7 @@ fn _ttas(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::PySnapshot>()?;
     m.add_class::<sea::PySpectrum>()?;
     m.add_function(wrap_pyfunction!(sea::sea_elevation, m)?)?;
+    m.add_function(wrap_pyfunction!(statics::statics_solve, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

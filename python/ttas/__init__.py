@@ -22,6 +22,7 @@ from typing import Any, Mapping, Optional, Tuple, Union
 from . import _ttas
 from ._ttas import SimulationError, SpecError, TtasError, PlantSnapshot
 from .sea import Sea, Spectrum
+from . import statics
 from .vessel import DOFS, motion_record_text, rao_table_text
 
 __all__ = [
@@ -33,6 +34,7 @@ __all__ = [
     "rao_table_text",
     "motion_record_text",
     "DOFS",
+    "statics",
     "TtasError",
     "SpecError",
     "SimulationError",
