@@ -23,6 +23,7 @@ from . import _ttas
 from ._ttas import SimulationError, SpecError, TtasError, PlantSnapshot
 from .sea import Sea, Spectrum
 from . import statics
+from .sweep import sweep
 from .vessel import DOFS, motion_record_text, rao_table_text
 
 __all__ = [
@@ -35,6 +36,7 @@ __all__ = [
     "motion_record_text",
     "DOFS",
     "statics",
+    "sweep",
     "TtasError",
     "SpecError",
     "SimulationError",
