@@ -22,7 +22,7 @@ from typing import Any, Mapping, Optional, Tuple, Union
 from . import _ttas
 from ._ttas import SimulationError, SpecError, TtasError, PlantSnapshot
 from .sea import Sea, Spectrum
-from . import statics
+from . import capytaine, statics
 from .sweep import sweep
 from .vessel import DOFS, motion_record_text, rao_table_text
 
@@ -36,6 +36,7 @@ __all__ = [
     "motion_record_text",
     "DOFS",
     "statics",
+    "capytaine",
     "sweep",
     "TtasError",
     "SpecError",

@@ -16,6 +16,7 @@ sample format's (0, 0, −2) m unless the description's ``ship.origin`` says oth
 
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 import numpy as np
@@ -69,14 +70,17 @@ def rao_table_text(omega, heading_deg, rao, dofs: Sequence[str] = DOFS) -> str:
     _finite(r.real, "rao (real part)")
     _finite(r.imag, "rao (imaginary part)")
     lines = ["omega_rad_s,heading_deg,dof,amplitude,amplitude_unit,phase_rad"]
-    amp = np.abs(r)
-    # Lag convention: H = |H| e^{−iε}, ε = −arg H (0 for a zero RAO).
-    lag = np.where(amp > 0, -np.angle(r), 0.0)
+    # Element by element through the C library's hypot and atan2 (numpy's vectorised loops
+    # may round differently from one build to the next): lag convention H = |H| e^{−iε},
+    # ε = −arg H (0 for a zero RAO).
     for i, wi in enumerate(w.tolist()):
         for j, hj in enumerate(h.tolist()):
             for k, d in enumerate(dofs):
+                x = complex(r[i, j, k])
+                amp = abs(x)
+                lag = -math.atan2(x.imag, x.real) if amp > 0 else 0.0
                 unit = "m/m" if d in ("surge", "sway", "heave") else "rad/m"
-                lines.append(f"{wi!r},{hj!r},{d},{float(amp[i, j, k])!r},{unit},{float(lag[i, j, k])!r}")
+                lines.append(f"{wi!r},{hj!r},{d},{amp!r},{unit},{lag!r}")
     return "\n".join(lines) + "\n"
 
 
