@@ -183,7 +183,13 @@ class Plant:
         Returns the sample at the current instant with them acting (keys ``t`` and the
         :data:`OUTPUTS` names).
         """
-        return self._p.command(_tensions(tensions))
+        try:
+            return self._p.command(tensions)
+        except (TypeError, ValueError) as e:
+            if isinstance(e, TtasError):
+                raise
+            # Not three numbers (refused before anything ran): a TtasError naming them.
+            return self._p.command(_tensions(tensions))
 
     def advance(self) -> Optional[Tuple[str, Optional[float]]]:
         """Integrate to the next sample; ``None``, or ``(stop, t)`` when an ending event
@@ -192,7 +198,13 @@ class Plant:
 
     def step(self, tensions) -> dict:
         """``command(tensions)`` then ``advance()``; returns the sample reached."""
-        return self._p.step(_tensions(tensions))
+        try:
+            return self._p.step(tensions)
+        except (TypeError, ValueError) as e:
+            if isinstance(e, TtasError):
+                raise  # the engine's refusal: the step ran
+            # Not three numbers (refused before anything ran): a TtasError naming them.
+            return self._p.step(_tensions(tensions))
 
     def step_law(self) -> dict:
         """One interval under the description's own controller; returns the sample reached."""
