@@ -131,3 +131,22 @@ def test_sea_elevation_refuses_mismatched_or_bad_arrays(n, m, value):
     except ValueError:
         return
     assert n == 4 and not np.any(np.isnan(eta))
+
+
+def test_pm_and_jonswap_equal_wavespectra_where_the_definitions_coincide():
+    """wavespectra (pinned) writes PM and JONSWAP in Hz with Phillips' α: `α g² (2π)⁻⁴ f⁻⁵
+    exp(−5/4 (f/fp)⁻⁴)` (× γ^r). The crate's Hs–Tp forms are the same functions for
+    `α = 5/16 Hs² ωp⁴ / g²` (PM) and `α = (1 − 0.287 ln γ) · that` (JONSWAP, DNV
+    normalisation): equal to 1e-12 relative (the same formula, rounded in another order)."""
+    construct = pytest.importorskip("wavespectra.construct.frequency")
+    g = construct.g
+    hs, tp, gamma = 2.5, 8.0, 3.3
+    wp = 2 * np.pi / tp
+    f = np.linspace(0.03, 0.6, 400)
+    alpha = 5 / 16 * hs**2 * wp**4 / g**2
+    theirs = construct.pierson_moskowitz(f, fp=1 / tp, alpha=alpha).values
+    np.testing.assert_allclose(ttas.Spectrum.pierson_moskowitz(hs, tp).density_hz(f), theirs, rtol=1e-12)
+    a_gamma = 1 - 0.287 * np.log(gamma)
+    theirs = construct.jonswap(f, fp=1 / tp, alpha=a_gamma * alpha, gamma=gamma).values
+    ours = ttas.Spectrum.jonswap(hs, tp, gamma, normalisation="dnv").density_hz(f)
+    np.testing.assert_allclose(ours, theirs, rtol=1e-12)
