@@ -11,7 +11,8 @@ use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyString};
 use ttas::control::{AnyLaw, Measurement, TensionLaw};
 use ttas::simulation::{Advance, Sample};
 use ttas::spec::Built;
@@ -49,11 +50,21 @@ impl PySnapshot {
     }
 }
 
+/// The sample dict's keys (`t` and the outputs), made once: a step builds its dict from them
+/// without creating a string per key.
+static SAMPLE_KEYS: PyOnceLock<Vec<Py<PyString>>> = PyOnceLock::new();
+
 fn sample_dict<'py>(py: Python<'py>, s: &Sample<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let keys = SAMPLE_KEYS.get_or_init(py, || {
+        output_columns()
+            .into_iter()
+            .map(|(name, _, _)| PyString::intern(py, name).unbind())
+            .collect()
+    });
     let d = PyDict::new(py);
-    d.set_item("t", s.t)?;
-    for ((name, _, _), v) in output_columns().into_iter().skip(1).zip(outputs(s)) {
-        d.set_item(name, v)?;
+    d.set_item(keys[0].bind(py), s.t)?;
+    for (k, v) in keys[1..].iter().zip(outputs(s)) {
+        d.set_item(k.bind(py), v)?;
     }
     Ok(d)
 }
