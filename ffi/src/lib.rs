@@ -1957,7 +1957,8 @@ pub fn controller_spec(p: &TtasControllerParams) -> Result<ttas::spec::PlantSpec
         controller,
     );
     spec.payload = Payload::new(p.payload_mass, p.gravity)
-        .map_err(|e| FfiError::invalid(format!("key `payload`: {e}")))?;
+        .map_err(|e| FfiError::invalid(format!("key `payload`: {e}")))?
+        .into();
     spec.actuator.t_min = Some(p.t_min);
     spec.actuator.t_max = Some(p.t_max);
     spec.actuator.tau = Some(p.winch_tau);

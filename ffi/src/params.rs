@@ -434,7 +434,7 @@ pub(crate) fn spec_and_data(
         psi_dot_deg_s: opt(p.initial_deg[3]),
     };
     spec.crane = crane;
-    spec.payload = payload;
+    spec.payload = payload.into();
     spec.actuator = ActuatorSpec {
         t_min: opt(a.t_min),
         t_max: opt(a.t_max),
@@ -579,6 +579,17 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
              ttas_plant_new_from_spec)"
         ))
     };
+    if spec.payload.model != ttas::spec::PayloadKind::PointMass
+        || spec.payload.rigid != ttas::spec::RigidSpec::default()
+    {
+        return Err(not("payload.model (the rigid payload)"));
+    }
+    if spec.hoist_rope.is_some() {
+        return Err(not("hoist_rope"));
+    }
+    if spec.wind.is_some() {
+        return Err(not("wind"));
+    }
     if spec.title.is_some() {
         return Err(not("title"));
     }
@@ -687,7 +698,7 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
     let a = &spec.actuator;
     let it = &spec.integrator;
     let se = &spec.sensors;
-    let f = spec.payload.external_force();
+    let f = spec.payload.payload.external_force();
     Ok(TtasPlantParams {
         duration: spec.simulation.duration,
         sample_period: nan(spec.simulation.sample_period),
@@ -712,8 +723,8 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
             luff_deg: nan(c.luff_deg),
             chain: spelling(c.chain, &CHAINS),
         },
-        payload_mass: spec.payload.mass(),
-        gravity: spec.payload.gravity(),
+        payload_mass: spec.payload.payload.mass(),
+        gravity: spec.payload.payload.gravity(),
         external_force: [f.x, f.y, f.z],
         hoist,
         ship,

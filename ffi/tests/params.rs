@@ -182,7 +182,8 @@ fn spec() -> impl Strategy<Value = PlantSpec> {
                 s.crane = crane;
                 s.payload = ttas::payload::Payload::new(mass, g)
                     .and_then(|p| p.with_external_force(force.into()))
-                    .unwrap();
+                    .unwrap()
+                    .into();
                 let winch = actuators != Some(Actuators::Ideal);
                 s.actuator = ActuatorSpec {
                     t_min,

@@ -34,6 +34,7 @@
 //! piecewise constant, so that is exact). Nothing here allocates: the observer receives each
 //! [`Sample`] by reference.
 
+mod any_plant;
 mod config;
 mod continuous;
 mod events;
@@ -45,6 +46,7 @@ mod sensing;
 mod snapshot;
 mod system;
 
+pub use any_plant::{AnyPlant, AnyPlantState};
 pub use config::{Actuators, Integrator, LawEvaluation, SimConfig};
 pub use continuous::ContinuousLaw;
 pub use events::SwingEvent;

@@ -304,6 +304,22 @@ pub enum Problem {
     /// The sea state or the vessel motion could not be formed.
     #[error("{0}")]
     Wave(#[source] WaveError),
+    /// A key only the rigid payload reads, given with `payload.model = "point_mass"`.
+    #[error("`{key}` applies to the rigid payload (`payload.model = \"rigid\"`), but the payload is the point mass")]
+    RigidOnly {
+        /// The key.
+        key: &'static str,
+    },
+    /// A required key left out.
+    #[error("`{key}` is required here")]
+    Missing {
+        /// The key.
+        key: &'static str,
+    },
+    /// `[wind]` was read and validated, but the payload model does not take a wind yet: the
+    /// run is refused rather than run without it.
+    #[error("the wind is not yet coupled to the payload model; remove `[wind]` to run without it")]
+    WindNotCoupled,
     /// The spec names a file, but it is built without a base directory
     /// ([`PlantSpec::build_in_memory`](super::PlantSpec::build_in_memory)).
     #[error("names a file, but the spec is built without a directory to read it from")]

@@ -68,6 +68,7 @@
 // allocator the no_std build does not have.
 #![allow(clippy::result_large_err)]
 
+mod body;
 mod error;
 #[cfg(feature = "std")]
 mod files;
@@ -76,6 +77,13 @@ mod ship;
 #[cfg(feature = "spec-text")]
 mod text;
 
+#[cfg(feature = "std")]
+#[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+pub use body::BuiltWind;
+pub use body::{
+    BuiltRigid, HoistRopeSpec, PayloadKind, PayloadSpec, RigidSpec, WindProfileKind, WindSpec,
+    WindSpectrumKind,
+};
 pub use error::{KeyPath, Problem, SpecError};
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
@@ -109,7 +117,9 @@ use crate::estimation::EstimatorSettings;
 use crate::payload::Payload;
 use crate::sensors::SensorSuite;
 use crate::ship::AnyShip;
-use crate::simulation::{Actuators, Integrator, LawEvaluation, Sensing, SimConfig};
+use crate::simulation::{
+    Actuators, AnyPlant, Integrator, LawEvaluation, Plant, Sensing, SimConfig, SimError,
+};
 use crate::statics::TensionBounds;
 use crate::swing::{HoistProfile, PointMass, SwingModel, SwingState, WinchParams};
 use crate::validate::ParamError;
@@ -150,12 +160,17 @@ pub struct PlantSpec {
     /// Crane geometry and configuration (defaults: Table 1).
     #[serde(default)]
     pub crane: CraneSpec,
-    /// The payload: the library's own type, read through its validating constructor; missing
-    /// keys take [`Payload::paper`] (Table 1: 25 kg, 9.8 m/s², no external force).
-    #[serde(default = "Payload::paper")]
-    pub payload: Payload<f64>,
+    /// The payload: its model (`model`, default the point mass), the load (the library's own
+    /// [`Payload`], read through its validating constructor; missing keys take
+    /// [`Payload::paper`], Table 1: 25 kg, 9.8 m/s², no external force) and the rigid model's
+    /// keys ([`PayloadSpec`]).
+    #[serde(default)]
+    pub payload: PayloadSpec,
     /// Hoist length profile.
     pub hoist: HoistSpec,
+    /// An elastic hoist rope (the rigid payload only; default inextensible).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist_rope: Option<HoistRopeSpec>,
     /// Ship motion.
     pub ship: ShipSpec,
     /// Tension law.
@@ -172,6 +187,11 @@ pub struct PlantSpec {
     /// What the law sees, and the loop latency.
     #[serde(default)]
     pub sensors: SensorsSpec,
+    /// The wind on the payload (the rigid payload only).
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindSpec>,
 }
 
 /// What a [`PlantSpec`] builds into: the library objects a closed-loop run takes.
@@ -205,6 +225,40 @@ pub struct Built {
     pub output: OutputSettings,
     /// What the ship motion is, every default resolved.
     pub ship: ShipSummary,
+    /// The rigid payload and its initial state (`payload.model = "rigid"`); `None` for the
+    /// point mass, which `model` and `initial` describe. A rigid run takes `model`'s crane,
+    /// hoist and ship and this body ([`Built::plant`]).
+    pub rigid: Option<BuiltRigid>,
+}
+
+impl Built {
+    /// The plant of the payload model the spec names, at its initial state: the point mass
+    /// ([`Plant::new`](crate::simulation::Plant::new) of `model`, `initial`, `config`) or the
+    /// rigid body ([`Plant::with_model`](crate::simulation::Plant::with_model) of `model`'s
+    /// crane and ship and `rigid`'s body and state). The ship motion is cloned.
+    ///
+    /// # Errors
+    /// As [`Plant::new`](crate::simulation::Plant::new).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::*;
+    /// let spec = PlantSpec::new(SimulationSpec::new(1.0),
+    ///     HoistSpec::Constant(ConstantHoist { length: 1.2 }),
+    ///     ShipSpec::Still(NoKeys {}), ControllerSpec::None(NoKeys {}));
+    /// let plant = spec.build_in_memory()?.plant()?;
+    /// assert_eq!((plant.state_dim(), plant.model_name()), (7, "point mass"));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn plant(&self) -> Result<AnyPlant<f64, AnyShip<f64>>, SimError> {
+        match &self.rigid {
+            None => Plant::new(self.model.clone(), self.initial, &self.config).map(AnyPlant::from),
+            Some(r) => {
+                let (rig, _, ship) = self.model.clone().into_parts();
+                Plant::with_model(rig, r.body, ship, r.initial, &self.config).map(AnyPlant::from)
+            }
+        }
+    }
 }
 
 /// A run's output settings (`[output]`).
@@ -256,14 +310,17 @@ impl PlantSpec {
             simulation,
             initial: InitialSpec::default(),
             crane: CraneSpec::default(),
-            payload: Payload::paper(),
+            payload: PayloadSpec::default(),
             hoist,
+            hoist_rope: None,
             ship,
             controller,
             actuator: ActuatorSpec::default(),
             integrator: IntegratorSpec::default(),
             output: OutputSpec::default(),
             sensors: SensorsSpec::default(),
+            #[cfg(feature = "std")]
+            wind: None,
         }
     }
 
@@ -372,9 +429,10 @@ impl PlantSpec {
         }
 
         let (crane, crane_config) = self.crane()?;
-        let payload = self.payload;
+        let payload = self.payload.payload;
         let hoist = self.hoist(duration)?;
         let initial = self.initial(&PointMass::new(payload, hoist))?;
+        let rigid = self.rigid(hoist, &initial)?;
 
         // [actuator]: defaults from `SimConfig::paper`.
         let a = &self.actuator;
@@ -460,7 +518,55 @@ impl PlantSpec {
             initial,
             output: OutputSettings { every },
             ship: summary,
+            rigid,
         })
+    }
+
+    /// `[payload]` (rigid keys), `[hoist_rope]`, `[wind]`: the rigid body for the rigid model,
+    /// `None` (and no rigid key, rope or wind) for the point mass.
+    fn rigid(
+        &self,
+        hoist: HoistProfile<f64>,
+        initial: &SwingState<f64>,
+    ) -> Result<Option<BuiltRigid>, SpecError> {
+        #[cfg(feature = "std")]
+        let wind = self.wind.as_ref();
+        #[cfg(not(feature = "std"))]
+        let wind: Option<&WindSpec> = None;
+        match self.payload.model {
+            PayloadKind::PointMass => {
+                self.payload.check_point_mass()?;
+                for (table, given) in [
+                    ("hoist_rope", self.hoist_rope.is_some()),
+                    ("wind", wind.is_some()),
+                ] {
+                    if given {
+                        return Err(SpecError::new(
+                            KeyPath::table(table),
+                            Problem::RigidOnly { key: table },
+                        ));
+                    }
+                }
+                Ok(None)
+            }
+            PayloadKind::Rigid => {
+                let built = self
+                    .payload
+                    .rigid_body(hoist, self.hoist_rope.as_ref(), initial)?;
+                #[cfg(feature = "std")]
+                if let Some(w) = wind {
+                    // Every wind key is validated into the library's objects; the rigid body
+                    // does not take them yet, and a run without the wind it names is refused.
+                    let _wind: BuiltWind = w.build()?;
+                    return Err(SpecError::new(
+                        KeyPath::table("wind"),
+                        Problem::WindNotCoupled,
+                    ));
+                }
+                let _ = wind;
+                Ok(Some(built))
+            }
+        }
     }
 
     /// `[initial]`, in the point mass's range ([`PointMass::max_initial_rate`]; ψ within ±80°,
@@ -650,6 +756,7 @@ impl PlantSpec {
                 let paper = EstimatorSettings::<f64>::paper();
                 let prior = self
                     .payload
+                    .payload
                     .with_mass_error_pct(se.mass_prior_error_pct.unwrap_or(0.0))
                     .map_err(|e| {
                         param(
@@ -664,7 +771,7 @@ impl PlantSpec {
                     .mass();
                 let settings = paper
                     .with_mass_prior(prior, paper.mass_variance())
-                    .and_then(|s| s.with_gravity(self.payload.gravity()))
+                    .and_then(|s| s.with_gravity(self.payload.payload.gravity()))
                     .and_then(|s| {
                         s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise()))
                     })
@@ -689,7 +796,7 @@ impl PlantSpec {
         winch: WinchParams<f64>,
         ts: f64,
     ) -> Result<AnyLaw<f64>, SpecError> {
-        let payload = self.payload;
+        let payload = self.payload.payload;
         let plant = |mass_error_pct: Option<f64>| -> Result<PlantModel<f64>, SpecError> {
             let believed = Payload::new(payload.mass(), payload.gravity())
                 .map_err(|e| param("payload", &[], e))?;

@@ -215,7 +215,7 @@ fn the_loops_files_do_not_import_from_their_module() {
         );
     }
     assert!(
-        siblings.contains("plant") && siblings.contains("system"),
+        siblings.contains("plant") && siblings.contains("system") && siblings.contains("any_plant"),
         "{siblings:?}"
     );
     let mut checked = 0;

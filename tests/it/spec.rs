@@ -573,14 +573,16 @@ fn plant_spec(bad: bool) -> impl Strategy<Value = PlantSpec> {
                     simulation,
                     initial,
                     crane,
-                    payload,
+                    payload: payload.into(),
                     hoist,
+                    hoist_rope: None,
                     ship,
                     controller,
                     actuator,
                     integrator,
                     output: OutputSpec { rate_hz },
                     sensors,
+                    wind: None,
                 }
             },
         )
