@@ -427,14 +427,22 @@ fn every_sample_scenario_runs_short() {
         assert_eq!(o.status.code(), Some(0), "{stem}: {}", stderr(&o));
         let text = std::fs::read_to_string(&out).unwrap();
         let mut lines = text.lines();
-        assert_eq!(lines.next(), Some(HEADER), "{stem}");
+        // A rigid payload's file adds its 11 attitude columns (tests/rigid.rs checks them).
+        let rigid = stem.starts_with("rigid_");
+        let header = lines.next().unwrap_or_default();
+        assert!(header.starts_with(HEADER), "{stem}");
+        assert_eq!(
+            header.split(',').count(),
+            if rigid { 29 } else { 18 },
+            "{stem}"
+        );
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
             .collect();
         assert!(rows.len() >= 11, "{stem}: {} rows", rows.len());
         assert!(
             rows.iter()
-                .all(|r| r.len() == 18 && r.iter().all(|x| x.is_finite())),
+                .all(|r| r.len() == if rigid { 29 } else { 18 } && r.iter().all(|x| x.is_finite())),
             "{stem}"
         );
         assert_eq!(rows[0][0], 0.0, "{stem}");

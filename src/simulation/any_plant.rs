@@ -156,6 +156,13 @@ impl<T: Scalar, S: ShipMotionSource<T>> AnyPlant<T, S> {
         each!(self, p => p.run(law, n, observer))
     }
 
+    /// The number of controller intervals of the configuration's duration (what
+    /// [`simulate`](super::simulate) runs).
+    #[must_use]
+    pub fn intervals(&self) -> u64 {
+        intervals(self.config())
+    }
+
     /// The whole run of the configuration's duration from the current sample
     /// ([`Plant::run`] for the configuration's number of intervals, as
     /// [`simulate`](super::simulate) runs it).
@@ -171,7 +178,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> AnyPlant<T, S> {
         L: TensionLaw<T> + ?Sized,
         O: FnMut(&Sample<T>) + ?Sized,
     {
-        let n = intervals(self.config());
+        let n = self.intervals();
         self.run(law, n, observer)
     }
 

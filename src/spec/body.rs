@@ -468,7 +468,8 @@ fn missing(k: &'static str) -> SpecError {
 pub struct BuiltRigid {
     /// The rigid body (load, hoist profile, hoist rope).
     pub body: RigidBody<f64>,
-    /// Its initial state: the hook on the rope at `[initial]`'s angles and rates, the body at
+    /// Its initial state: the hook on the rope at `[initial]`'s angles and rates (an elastic
+    /// rope stretched by the load's weight, `m g l / EA`), the body at
     /// `payload.initial_yaw_deg`, not rotating.
     pub initial: RigidState<f64>,
 }
@@ -591,7 +592,18 @@ impl PayloadSpec {
             ));
         }
         let attitude = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw.to_radians());
-        let initial = body.state_from_rope(0.0, swing, &attitude, &Vector3::zeros());
+        let mut initial = body.state_from_rope(0.0, swing, &attitude, &Vector3::zeros());
+        if let HoistRope::Elastic(e) = body.hoist_rope() {
+            // The rope stretched by the load's weight, `δ = m g l / EA`, along the rope: the
+            // hook starts where the static pull carries the weight.
+            let hook = Vector3::new(initial[0], initial[1], initial[2])
+                + attitude * Vector3::from(r.hook.unwrap_or([0.0; 3]));
+            let stretch = self.payload.weight() * hook.norm() / e.axial_rigidity();
+            let shift = hook.normalize() * stretch;
+            for k in 0..3 {
+                initial[k] += shift[k];
+            }
+        }
         Ok(BuiltRigid { body, initial })
     }
 }
@@ -639,7 +651,9 @@ mod tests {
             r.initial[9],
         ));
         assert!(((q * Vector3::x()) - Vector3::y()).norm() < 1e-15);
-        assert!((r.initial[2] - (-1.5 - 0.5)).abs() < 1e-15);
+        // The elastic rope stretched by m g l / EA.
+        let stretch = 400.0 * 9.8 * 1.5 / 2.0e7;
+        assert!((r.initial[2] - (-1.5 - stretch - 0.5)).abs() < 1e-15);
         let plant = b.plant().unwrap();
         assert_eq!((plant.state_dim(), plant.model_name()), (16, "rigid body"));
     }

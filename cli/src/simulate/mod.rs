@@ -48,13 +48,20 @@ use input_error::{InputError, Source};
 pub use scenario::Built;
 use scenario::Scenario;
 use ttas::control::TensionLaw;
-use ttas::simulation::{simulate, Sample, SimReport, StopReason};
+use ttas::simulation::{Advance, AnyPlant, LawEvaluation, Sample, SimReport, StopReason};
+use ttas::swing::{unwrap_angle, Pose};
 
 use crate::csv_out::{num, CsvOut};
 use crate::error::CliError;
 
 /// The exact header of the trajectory CSV (one [`csv_row`] per sample).
 pub const HEADER: &str = "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3";
+
+/// The header of a rigid payload's trajectory CSV: [`HEADER`] (xP, yP, zP the centre of mass)
+/// and the attitude ([`pose_columns`]).
+pub const RIGID_HEADER: &str =
+    "t,theta,psi,theta_dot,psi_dot,xP,yP,zP,F_R,L1,L2,L3,T1,T2,T3,C1,C2,C3,\
+yaw,yaw_rate,roll,pitch,qw,qx,qy,qz,wx,wy,wz";
 
 /// At most this many events are echoed to stderr (all are in the events file).
 const STDERR_EVENTS: usize = 40;
@@ -350,7 +357,9 @@ fn run_scenario(
         let p = p.display().to_string();
         move |e: CliError| CliError::Failed(format!("cannot write {p}: {e}"))
     };
-    let mut w = CsvOut::create(tmp_csv, HEADER).map_err(named(out))?;
+    let rigid = built.rigid.is_some();
+    let mut w =
+        CsvOut::create(tmp_csv, if rigid { RIGID_HEADER } else { HEADER }).map_err(named(out))?;
 
     eprintln!(
         "simulate: {}{}",
@@ -384,40 +393,71 @@ fn run_scenario(
 
     let limits = Limits::of(&built);
     let law_uses_bounds = limits.law_uses_bounds;
+    let mut plant = built
+        .plant()
+        .map_err(|e| CliError::Failed(format!("simulation failed: {}", sim_message(&e))))?;
+    if let Some(r) = &built.rigid {
+        eprintln!(
+            "  payload: rigid body, {} kg, inertia diag [{:.4}, {:.4}, {:.4}] kg m², hoist rope {}",
+            r.body.load().payload().mass(),
+            r.body.load().inertia().matrix()[(0, 0)],
+            r.body.load().inertia().matrix()[(1, 1)],
+            r.body.load().inertia().matrix()[(2, 2)],
+            match r.body.hoist_rope() {
+                ttas::swing::HoistRope::Elastic(e) => format!(
+                    "elastic (EA {} N, damping {} N s/m)",
+                    e.axial_rigidity(),
+                    e.damping()
+                ),
+                _ => "inextensible".to_string(),
+            }
+        );
+    }
     let Built {
-        model,
         mut law,
         config,
-        initial,
         output,
         ..
     } = built;
     let every = output.every;
+    let mut yaw: Option<f64> = None;
     let mut log = EventLog::default();
     let mut index: u64 = 0;
     let mut rows: u64 = 0;
     let mut write_err: Option<CliError> = None;
-    let mut last: Option<(Sample<f64>, bool)> = None;
+    let mut last: Option<(Sample<f64>, Option<Pose<f64>>, bool)> = None;
     let started = Instant::now();
     let ts = config.sample_period();
-    let mut observer = |s: &Sample<f64>| {
+    let mut record = |w: &mut CsvOut, s: &Sample<f64>, pose: Option<&Pose<f64>>| {
+        let mut row = csv_row(s, ts).to_vec();
+        if let Some(p) = pose {
+            let y = match yaw {
+                Some(prev) => unwrap_angle(prev, p.yaw()),
+                None => p.yaw(),
+            };
+            yaw = Some(y);
+            row.extend(pose_columns(p, y));
+        }
+        w.record(row)
+    };
+    let mut observer = |s: &Sample<f64>, pose: Option<Pose<f64>>| {
         log.sample(s, &limits);
         let written = index.is_multiple_of(every);
         if written && write_err.is_none() {
-            match w.record(csv_row(s, ts)) {
+            match record(&mut w, s, pose.as_ref()) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
         }
-        last = Some((*s, written));
+        last = Some((*s, pose, written));
         index += 1;
     };
-    let report: SimReport<f64> = simulate(&model, &mut law, initial, &config, &mut observer)
+    let report: SimReport<f64> = drive(&mut plant, &mut law, &mut observer)
         .map_err(|e| CliError::Failed(format!("simulation failed: {}", sim_message(&e))))?;
     // The final sample (end of run or event) is always written.
-    if let Some((s, false)) = last {
+    if let Some((s, pose, false)) = last {
         if write_err.is_none() {
-            match w.record(csv_row(&s, ts)) {
+            match record(&mut w, &s, pose.as_ref()) {
                 Ok(()) => rows += 1,
                 Err(e) => write_err = Some(e),
             }
@@ -431,8 +471,10 @@ fn run_scenario(
 
     let (stop_kind, stop_value) = match report.stop {
         StopReason::Finished => ("finished", report.t_end),
-        StopReason::SlackRope { .. } => ("slack_rope", last.map_or(0.0, |(s, _)| s.hoist_tension)),
-        StopReason::Singular { .. } => ("singular", last.map_or(0.0, |(s, _)| s.swing[1])),
+        StopReason::SlackRope { .. } => {
+            ("slack_rope", last.map_or(0.0, |(s, _, _)| s.hoist_tension))
+        }
+        StopReason::Singular { .. } => ("singular", last.map_or(0.0, |(s, _, _)| s.swing[1])),
     };
     log.events.push(Event {
         t: report.t_end,
@@ -504,6 +546,70 @@ fn run_scenario(
         report.stats.n_eval, report.stats.n_accepted, report.stats.n_rejected, elapsed
     );
     Ok(())
+}
+
+/// The attitude columns of a rigid payload's row, in the order of [`RIGID_HEADER`]: the yaw
+/// `yaw` \[rad\] (unwrapped by the caller), its rate \[rad/s\], roll and pitch \[rad\] (the
+/// `z-y-x` Euler angles of the attitude: `R = Rz(yaw) Ry(pitch) Rx(roll)`), the unit quaternion
+/// `(w, x, y, z)` (body to inertial) and the body angular velocity \[rad/s\].
+pub fn pose_columns(p: &Pose<f64>, yaw: f64) -> [String; 11] {
+    let (roll, pitch, _) = p.attitude.euler_angles();
+    let q = p.attitude.quaternion();
+    let w = p.angular_velocity;
+    [
+        yaw,
+        p.yaw_rate(),
+        roll,
+        pitch,
+        q.w,
+        q.i,
+        q.j,
+        q.k,
+        w.x,
+        w.y,
+        w.z,
+    ]
+    .map(num)
+}
+
+/// Runs `plant` under `law` for the configuration's duration, handing `observer` every sample
+/// (and the payload's pose, for a model with one) as `Plant::run` does: the point mass (and
+/// any continuously evaluated law) through `AnyPlant::run_to_end` itself; a rigid payload one
+/// sample and one interval at a time (`run` for no interval samples the law, observes and checks
+/// a holding stop; `advance` integrates), so the observer sees the pose of each sample.
+fn drive<L, O>(
+    plant: &mut AnyPlant<f64, ttas::ship::AnyShip<f64>>,
+    law: &mut L,
+    observer: &mut O,
+) -> Result<SimReport<f64>, ttas::simulation::SimError>
+where
+    L: TensionLaw<f64>,
+    O: FnMut(&Sample<f64>, Option<Pose<f64>>),
+{
+    if plant.pose().is_none() {
+        return plant.run_to_end(law, &mut |s: &Sample<f64>| observer(s, None));
+    }
+    if plant.config().law_evaluation() == LawEvaluation::Continuous {
+        return Err(ttas::simulation::SimError::Unsupported {
+            setting: "simulation.law = \"continuous\"",
+            with: "the rigid payload in `ttas simulate`",
+        });
+    }
+    let intervals = plant.intervals();
+    loop {
+        let mut sampled: Option<Sample<f64>> = None;
+        plant.run(law, 0, &mut |s: &Sample<f64>| sampled = Some(*s))?;
+        if let Some(s) = sampled {
+            observer(&s, plant.pose());
+        }
+        if plant.stopped().is_some() || plant.steps() >= intervals {
+            break;
+        }
+        if let Advance::Event(_) = plant.advance()? {
+            observer(plant.sample(), plant.pose());
+        }
+    }
+    Ok(plant.report())
 }
 
 /// A number for a message: rounded to 6 significant digits, then in the messages' notation
