@@ -406,6 +406,28 @@ typedef struct TtasPlantOutput {
   uint64_t speed_events;
 } TtasPlantOutput;
 
+// A rigid payload's pose and twist at one instant ([`ttas_plant_pose`]; the columns of a
+// rigid run's CSV in `ttas simulate`, `docs/scenarios.md`).
+typedef struct TtasPose {
+  // Centre of mass \[m\] (inertial).
+  double position[3];
+  // Its velocity \[m/s\] (inertial).
+  double velocity[3];
+  // Attitude, the unit quaternion `(w, x, y, z)` from body to inertial axes.
+  double quaternion[4];
+  // Angular velocity \[rad/s\] in body axes.
+  double angular_velocity[3];
+  // Yaw \[rad\] in `(−π, π]`: the heading of the body x axis from `x0` towards `y0`
+  // (wrapped; the CSV's column is unwrapped over the run).
+  double yaw;
+  // The yaw's rate \[rad/s\].
+  double yaw_rate;
+  // Roll \[rad\]: the `z-y-x` Euler angle about body x (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
+  double roll;
+  // Pitch \[rad\]: the `z-y-x` Euler angle about body y.
+  double pitch;
+} TtasPose;
+
 // What the sensors give a tension law at one sample (perfect sensors: the plant's state).
 typedef struct TtasMeasurement {
   // Sample time \[s\].
@@ -694,6 +716,15 @@ enum TtasStatus ttas_plant_step(struct TtasPlant *plant,
 // # Safety
 // `plant` a live handle; `out` valid.
 enum TtasStatus ttas_plant_output(const struct TtasPlant *plant, struct TtasPlantOutput *out);
+
+// The payload's pose now into `*out`, for a plant of the rigid payload (`[payload] model =
+// "rigid"` in [`ttas_plant_new_from_spec`]'s text). `TTAS_ERR_INVALID` for the point mass,
+// which has no attitude (its position is [`TtasPlantOutput::payload_position`]). Does not
+// allocate.
+//
+// # Safety
+// `plant` a live handle; `out` valid.
+enum TtasStatus ttas_plant_pose(const struct TtasPlant *plant, struct TtasPose *out);
 
 // What perfect sensors measure now (the input of [`ttas_controller_update`]; before the first
 // step the tensions are zero). Does not allocate.

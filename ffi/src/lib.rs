@@ -66,7 +66,7 @@ use ttas::frames::PointMotion;
 use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
 use ttas::ship::{AnyShip, ShipMotion};
-use ttas::simulation::{Advance, Plant, PlantState, StopReason};
+use ttas::simulation::{Advance, AnyPlant, AnyPlantState, StopReason};
 use ttas::statics::{allocate, LineGeometry, Preference, StaticsProblem, TensionBounds};
 use ttas::swing::{HoistProfile, SwingState};
 use ttas::tagline::LineState;
@@ -276,6 +276,30 @@ pub const TTAS_FLAG_SPEED_LINE1: u32 = 4;
 /// The statics margin is undefined at this state (a degenerate geometry: a tagline of zero
 /// length, the payload at the jib head); [`TtasPlantOutput::margin`] is then 0.
 pub const TTAS_FLAG_NO_MARGIN: u32 = 32;
+
+/// A rigid payload's pose and twist at one instant ([`ttas_plant_pose`]; the columns of a
+/// rigid run's CSV in `ttas simulate`, `docs/scenarios.md`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TtasPose {
+    /// Centre of mass \[m\] (inertial).
+    pub position: [f64; 3],
+    /// Its velocity \[m/s\] (inertial).
+    pub velocity: [f64; 3],
+    /// Attitude, the unit quaternion `(w, x, y, z)` from body to inertial axes.
+    pub quaternion: [f64; 4],
+    /// Angular velocity \[rad/s\] in body axes.
+    pub angular_velocity: [f64; 3],
+    /// Yaw \[rad\] in `(−π, π]`: the heading of the body x axis from `x0` towards `y0`
+    /// (wrapped; the CSV's column is unwrapped over the run).
+    pub yaw: f64,
+    /// The yaw's rate \[rad/s\].
+    pub yaw_rate: f64,
+    /// Roll \[rad\]: the `z-y-x` Euler angle about body x (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
+    pub roll: f64,
+    /// Pitch \[rad\]: the `z-y-x` Euler angle about body y.
+    pub pitch: f64,
+}
 
 /// The plant's outputs at one instant.
 #[repr(C)]
@@ -514,7 +538,7 @@ pub fn whole_periods(h: f64, ts: f64, t: f64) -> Option<u64> {
 /// The plant behind a `TtasPlant*` handle.
 #[derive(Clone)]
 pub struct TtasPlant {
-    plant: Plant<f64, AnyShip<f64>>,
+    plant: AnyPlant<f64, AnyShip<f64>>,
     speed_limit: f64,
     /// The hash of the description it was built from (its spec, and the ship data no spec
     /// carries).
@@ -904,9 +928,11 @@ impl TtasPlant {
         let t = self.plant.time();
         let hoist = HoistProfile::linear_through(t, length, rate)
             .map_err(|e| FfiError::invalid(format!("hoist: {e}")))?;
-        self.plant
-            .update_model(|pm| pm.set_hoist(hoist))
-            .map_err(|e| FfiError::model(e.to_string()))
+        match &mut self.plant {
+            AnyPlant::PointMass(p) => p.update_model(|pm| pm.set_hoist(hoist)),
+            AnyPlant::Rigid(p) => p.update_model(|body| body.set_hoist(hoist)),
+        }
+        .map_err(|e| FfiError::model(e.to_string()))
     }
 
     /// The run state now (Rust side of [`ttas_plant_state_save`]).
@@ -964,23 +990,55 @@ impl TtasPlant {
     }
 
     /// The number of components of the payload model's state ([`ttas_plant_state_dim`]; 4 for
-    /// the point mass, `[θ, ψ, θ̇, ψ̇]`).
+    /// the point mass, `[θ, ψ, θ̇, ψ̇]`; 13 for the rigid body, `[r, v, q, ω]`).
     #[must_use]
     pub fn state_dim(&self) -> usize {
-        fn q<T, S, M, const Q: usize, const N: usize>(_: &Plant<T, S, M, Q, N>) -> usize
-        where
-            T: ttas::Scalar,
-        {
-            Q
-        }
-        q(&self.plant)
+        self.plant.payload_dim()
+    }
+
+    /// The payload's pose now, for the rigid body (`None` for the point mass): see
+    /// [`ttas_plant_pose`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas_ffi::*;
+    /// let text = "[simulation]\nduration = 1.0\n[payload]\nmodel = \"rigid\"\n\
+    ///             box_sides = [1.2, 0.4, 0.4]\nhook = [0.0, 0.0, 0.3]\ninitial_yaw_deg = 30.0\n\
+    ///             [hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"still\"\n\
+    ///             [controller]\nkind = \"none\"\n";
+    /// let mut plant = plant_from_spec(text, TTAS_SPEC_TOML, None)?;
+    /// assert_eq!(plant.state_dim(), 13);
+    /// plant.step(0.02, [0.0; 3])?;
+    /// let pose = plant.pose().expect("a rigid payload");
+    /// assert!((pose.yaw - 30f64.to_radians()).abs() < 1e-9); // hanging still, not turning
+    /// assert_eq!(pose.position, plant.output().payload_position);
+    /// let pm = text.replace("model = \"rigid\"\n", "").replace("box_sides", "#");
+    /// assert!(plant_from_spec(&pm, TTAS_SPEC_TOML, None).is_err()); // `hook` needs the rigid model
+    /// # Ok::<(), FfiError>(())
+    /// ```
+    #[must_use]
+    pub fn pose(&self) -> Option<TtasPose> {
+        self.plant.pose().map(|p| {
+            let q = p.attitude.quaternion();
+            let (roll, pitch, _) = p.attitude.euler_angles();
+            TtasPose {
+                position: arr(&p.position),
+                velocity: arr(&p.velocity),
+                quaternion: [q.w, q.i, q.j, q.k],
+                angular_velocity: arr(&p.angular_velocity),
+                yaw: p.yaw(),
+                yaw_rate: p.yaw_rate(),
+                roll,
+                pitch,
+            }
+        })
     }
 
     /// The payload model's state now: the first [`TtasPlant::state_dim`] components of the
     /// integrated state (the winch tensions after them are not the model's).
     #[must_use]
     pub fn payload_state(&self) -> &[f64] {
-        &self.plant.state().as_slice()[..self.state_dim()]
+        &self.plant.state()[..self.state_dim()]
     }
 
     /// Back to `t = 0` in the payload model's state `y` (Rust side of
@@ -996,15 +1054,17 @@ impl TtasPlant {
         if y.len() != n {
             return Err(FfiError::invalid(format!(
                 "state: expected the {n} components of the {} model's state, got {}",
-                self.plant.model().name(),
+                self.plant.model_name(),
                 y.len()
             )));
         }
-        let y = SwingState::from_column_slice(y);
-        self.plant
-            .model()
-            .check_state(&y)
-            .map_err(|e| FfiError::invalid(e.to_string()))?;
+        match &self.plant {
+            AnyPlant::PointMass(p) => p.model().check_state(&SwingState::from_column_slice(y)),
+            AnyPlant::Rigid(p) => p
+                .model()
+                .check_state(&ttas::swing::RigidState::from_column_slice(y)),
+        }
+        .map_err(|e| FfiError::invalid(e.to_string()))?;
         self.plant
             .reset(Some(y))
             .map_err(|e| FfiError::invalid(e.to_string()))
@@ -1012,7 +1072,7 @@ impl TtasPlant {
 
     /// The crate's plant.
     #[must_use]
-    pub fn inner(&self) -> &Plant<f64, AnyShip<f64>> {
+    pub fn inner(&self) -> &AnyPlant<f64, AnyShip<f64>> {
         &self.plant
     }
 }
@@ -1154,6 +1214,27 @@ pub unsafe extern "C" fn ttas_plant_output(
 ) -> TtasStatus {
     guard(|| {
         *deref_mut(out, "out")? = deref(plant, "plant")?.output();
+        Ok(())
+    })
+}
+
+/// The payload's pose now into `*out`, for a plant of the rigid payload (`[payload] model =
+/// "rigid"` in [`ttas_plant_new_from_spec`]'s text). `TTAS_ERR_INVALID` for the point mass,
+/// which has no attitude (its position is [`TtasPlantOutput::payload_position`]). Does not
+/// allocate.
+///
+/// # Safety
+/// `plant` a live handle; `out` valid.
+#[no_mangle]
+pub unsafe extern "C" fn ttas_plant_pose(
+    plant: *const TtasPlant,
+    out: *mut TtasPose,
+) -> TtasStatus {
+    guard(|| {
+        let out = deref_mut(out, "out")?;
+        *out = deref(plant, "plant")?.pose().ok_or_else(|| {
+            FfiError::invalid("plant: the point-mass payload has no pose (no attitude)")
+        })?;
         Ok(())
     })
 }
@@ -1396,7 +1477,7 @@ pub unsafe extern "C" fn ttas_plant_clone(
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TtasPlantState {
     params: u64,
-    state: PlantState<f64, AnyShip<f64>>,
+    state: AnyPlantState<f64, AnyShip<f64>>,
 }
 
 impl TtasPlantState {

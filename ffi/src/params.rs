@@ -28,7 +28,7 @@ use std::ffi::CStr;
 
 use ttas::crane::ChainOrder;
 use ttas::ship::{AnyShip, HeldMotion, RecordedMotion, ShipMotion, VesselMotion};
-use ttas::simulation::{Actuators, Integrator, Plant};
+use ttas::simulation::{Actuators, AnyPlant, Integrator, Plant};
 use ttas::spec::{
     ActuatorSpec, Built, Chain, ConstantHoist, ControllerSpec, CraneSpec, HoistSpec, InitialSpec,
     IntegratorKind, IntegratorSpec, LinearHoist, NoKeys, PlantSpec, SensorsSpec, ShipSpec,
@@ -909,15 +909,22 @@ pub(crate) fn plant_of(
 ) -> Result<TtasPlant, FfiError> {
     let speed_limit = built.config.speed_limit();
     let inv = |e: ttas::simulation::SimError| FfiError::invalid(e.to_string());
-    let plant = match data {
-        None => Plant::new(built.model, built.initial, &built.config).map_err(inv)?,
+    let plant: AnyPlant<f64, AnyShip<f64>> = match data {
+        None => built.plant().map_err(inv)?,
         Some(data) => {
             let ship = match data {
                 ShipData::Recorded(rec, _) => AnyShip::Recorded(rec),
                 ShipData::Input => AnyShip::Held(HeldMotion::new(0.0, ShipMotion::at_rest())),
             };
             let (rig, point, _) = built.model.into_parts();
-            Plant::with_model(rig, point, ship, built.initial, &built.config).map_err(inv)?
+            match built.rigid {
+                None => Plant::with_model(rig, point, ship, built.initial, &built.config)
+                    .map_err(inv)?
+                    .into(),
+                Some(r) => Plant::with_model(rig, r.body, ship, r.initial, &built.config)
+                    .map_err(inv)?
+                    .into(),
+            }
         }
     };
     Ok(TtasPlant {

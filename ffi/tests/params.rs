@@ -275,9 +275,9 @@ proptest! {
                     prop_assert_eq!(ra.is_ok(), rb.is_ok(), "step {}", k);
                     prop_assert_eq!(ra.is_ok(), rt.is_ok(), "step {}", k);
                     let bits = |y: &[f64]| y.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    let ya = bits(a.inner().state().as_slice());
+                    let ya = bits(a.inner().state());
                     prop_assert_eq!(&ya, &bits(b_plant.state().as_slice()), "step {}", k);
-                    prop_assert_eq!(&ya, &bits(t.inner().state().as_slice()), "step {}", k);
+                    prop_assert_eq!(&ya, &bits(t.inner().state()), "step {}", k);
                     prop_assert_eq!(a.output(), t.output(), "step {}", k);
                     if ra.is_err() || a.inner().stopped().is_some() {
                         break;
@@ -301,7 +301,7 @@ fn the_defaults_are_the_preset_specs_plant() {
     for _ in 0..200 {
         ours.step(0.02, [20.0; 3]).unwrap();
         theirs.step([20.0; 3]).unwrap();
-        assert_eq!(ours.inner().state(), theirs.state());
+        assert_eq!(ours.inner().state(), theirs.state().as_slice());
     }
     // Every carried value shown, but the keys of the kinds not selected.
     assert!(

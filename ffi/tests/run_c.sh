@@ -9,7 +9,9 @@
 # refusals program (out-of-range enumerations, the last error cleared) and the plant-state
 # program (save at 17.3 s, restore, serialise into a fresh plant: bit for bit) and the plant
 # description program (a non-paper crane from TOML text, equal to `ttas simulate` of the same
-# file value for value: ffi/tests/c/spec.c, ffi/tests/spec_crane.toml); then runs them under
+# file value for value: ffi/tests/c/spec.c, ffi/tests/spec_crane.toml) and the rigid payload
+# program (a rigid spec's 29 columns, pose included, equal to `ttas simulate` of the same file:
+# ffi/tests/c/rigid.c, ffi/tests/spec_rigid.toml); then runs them under
 # valgrind (no error, no leak). Honours CARGO_TARGET_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -33,6 +35,8 @@ gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/state.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -o "$out/state_c"
 gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/spec.c \
     -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -lm -o "$out/spec_c"
+gcc -std=c99 -Wall -Wextra -Werror -pedantic -I"$inc" ffi/tests/c/rigid.c \
+    -L"$lib" -lttas_ffi -Wl,-rpath,"$lib" -lm -o "$out/rigid_c"
 if ldd "$out/closed_loop_static" | grep -q libttas_ffi; then
     echo "closed_loop_static links libttas_ffi.so"; exit 1
 fi
@@ -77,6 +81,20 @@ awk -F, 'NR == FNR { if (FNR > 1) { cli[FNR - 2] = $0; n = FNR - 1 } next }
      END { if (bad || m != 1000 || n != 1001) { print "spec.c vs the CLI: " m " rows of " n; exit 1 } }' \
     "$out/spec_cli.csv" "$out/spec_c.csv"
 echo "a non-paper crane from the spec's text: the C loop's 1000 samples equal the CLI's run of the same file (18 columns, the same doubles)"
+# The rigid payload through the spec's text: ffi/tests/c/rigid.c builds the plant and the law
+# from ffi/tests/spec_rigid.toml (`[payload] model = "rigid"`, an elastic hoist rope) and prints
+# every sample's 29 columns (the 18 above and the pose: yaw, yaw rate, roll, pitch, the
+# quaternion, the body rates) with %.17g; `ttas simulate` runs the same file. Compared as for
+# spec.c above (the same doubles; row 0's T1-T3 not compared: unset before the first step).
+"$lib/ttas" simulate ffi/tests/spec_rigid.toml --out "$out/rigid_cli.csv" > /dev/null
+"$out/rigid_c" ffi/tests/spec_rigid.toml > "$out/rigid_c.csv"
+awk -F, 'NR == FNR { if (FNR > 1) { cli[FNR - 2] = $0; n = FNR - 1 } next }
+     { k = FNR - 1; split(cli[k], c, ",")
+       if (NF != 29 || $1 + 0 != k * 0.02 || c[1] - k * 0.02 > 1e-12 || k * 0.02 - c[1] > 1e-12) { print "row " k ": t = " $1 " (C), " c[1] " (CLI)"; bad = 1; exit }
+       for (i = 2; i <= 29; i++) if ((k > 0 || i < 13 || i > 15) && $i + 0 != c[i] + 0) { print "row " k " column " i ": C " $i " vs CLI " c[i]; bad = 1; exit } m++ }
+     END { if (bad || m != 200 || n != 201) { print "rigid.c vs the CLI: " m " rows of " n; exit 1 } }' \
+    "$out/rigid_cli.csv" "$out/rigid_c.csv"
+echo "the rigid payload from the spec's text: the C loop's 200 samples equal the CLI's run of the same file (29 columns, the same doubles)"
 if ! command -v valgrind > /dev/null; then
     apt-get update -q && apt-get install -y -q valgrind
 fi
@@ -93,6 +111,9 @@ if command -v valgrind > /dev/null; then
     valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
         "$out/spec_c" ffi/tests/spec_crane.toml > "$out/spec_c.valgrind.csv"
     cmp "$out/spec_c.csv" "$out/spec_c.valgrind.csv"
+    valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible \
+        "$out/rigid_c" ffi/tests/spec_rigid.toml > "$out/rigid_c.valgrind.csv"
+    cmp "$out/rigid_c.csv" "$out/rigid_c.valgrind.csv"
     echo "valgrind: no error, no leak"
 else
     echo "valgrind not installed"; exit 1

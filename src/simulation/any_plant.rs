@@ -68,13 +68,49 @@ pub enum AnyPlant<T: Scalar, S> {
     Rigid(Plant<T, S, RigidBody<T>, 13, 16>),
 }
 
-/// A saved [`AnyPlant`] (what [`AnyPlant::save_state`] returns).
+/// A saved [`AnyPlant`] (what [`AnyPlant::save_state`] returns). With the `serde` feature it
+/// serialises as the saved plant's [`PlantState`] itself (no tag: a point-mass plant's state
+/// reads and writes as it does without this wrapper); reading tries the point mass's, then
+/// the rigid body's.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        untagged,
+        bound(
+            serialize = "PlantState<T, S, PointMass<T>, 4, 7>: serde::Serialize, \
+                         PlantState<T, S, RigidBody<T>, 13, 16>: serde::Serialize",
+            deserialize = "PlantState<T, S, PointMass<T>, 4, 7>: serde::Deserialize<'de>, \
+                           PlantState<T, S, RigidBody<T>, 13, 16>: serde::Deserialize<'de>"
+        )
+    )
+)]
 pub enum AnyPlantState<T: Scalar, S: Restorable<T>> {
     /// Of a point-mass plant.
     PointMass(PlantState<T, S, PointMass<T>, 4, 7>),
     /// Of a rigid-body plant.
     Rigid(PlantState<T, S, RigidBody<T>, 13, 16>),
+}
+
+impl<T: Scalar, S: Restorable<T>> AnyPlantState<T, S> {
+    /// The plant's time when the state was saved \[s\].
+    #[must_use]
+    pub fn time(&self) -> T {
+        match self {
+            Self::PointMass(s) => s.time(),
+            Self::Rigid(s) => s.time(),
+        }
+    }
+
+    /// Completed sample intervals when the state was saved.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        match self {
+            Self::PointMass(s) => s.steps(),
+            Self::Rigid(s) => s.steps(),
+        }
+    }
 }
 
 /// `$p.$call` on whichever plant `$self` holds.
