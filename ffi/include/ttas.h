@@ -174,7 +174,7 @@ typedef struct TtasMeter TtasMeter;
 typedef struct TtasPlant TtasPlant;
 
 // A saved run state of a plant (behind a `TtasPlantState*` handle): the crate's
-// [`PlantState`] (the integrated state and time, the integrator, the winches' commands, the
+// [`PlantState`](ttas::simulation::PlantState) (the integrated state and time, the integrator, the winches' commands, the
 // event counters and tallies, the cached outputs, the held ship sample, the hoist profile)
 // with the hash of the plant's description ([`plant_params_hash`]). It restores into the plant
 // that saved it or into any plant built from the same parameters.

@@ -969,7 +969,7 @@ impl TtasPlant {
     }
 
     /// Holds `command` \[N\] from now on without integrating (the first command also starts
-    /// the winches at it): [`Plant::command`].
+    /// the winches at it): [`Plant::command`](ttas::simulation::Plant::command).
     pub fn hold(&mut self, command: [f64; 3]) {
         self.plant.command(command);
     }
@@ -1470,7 +1470,7 @@ pub unsafe extern "C" fn ttas_plant_clone(
 // Plant states
 
 /// A saved run state of a plant (behind a `TtasPlantState*` handle): the crate's
-/// [`PlantState`] (the integrated state and time, the integrator, the winches' commands, the
+/// [`PlantState`](ttas::simulation::PlantState) (the integrated state and time, the integrator, the winches' commands, the
 /// event counters and tallies, the cached outputs, the held ship sample, the hoist profile)
 /// with the hash of the plant's description ([`plant_params_hash`]). It restores into the plant
 /// that saved it or into any plant built from the same parameters.

@@ -23,7 +23,10 @@ use crate::scalar::Scalar;
 use crate::ship::ShipMotionSource;
 use crate::swing::{PointMass, Pose, RigidBody};
 
-/// The closed loop of either payload model (see the [module docs](self)).
+/// The closed loop of either payload model: the point mass or the rigid body, each method a
+/// `match` on the variant delegating to [`Plant`]'s method of the same name (no allocation, the
+/// point mass's results the plant's bit for bit). General outputs: the [`Sample`], the state as
+/// a slice ([`AnyPlant::state`]) and the pose ([`AnyPlant::pose`], `None` for the point mass).
 ///
 /// # Example
 /// ```
@@ -378,6 +381,8 @@ impl<T: Scalar, S: ShipMotionSource<T> + Restorable<T>> AnyPlant<T, S> {
 }
 
 #[cfg(test)]
+// The values compared are stored as given or copied: exact equality is the claim.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
     use crate::control::NoControl;

@@ -609,6 +609,8 @@ impl PayloadSpec {
 }
 
 #[cfg(all(test, feature = "std"))]
+// The values compared are stored as given or copied: exact equality is the claim.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::super::PlantSpec;
     use super::*;
