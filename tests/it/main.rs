@@ -14,6 +14,7 @@ mod common;
 #[global_allocator]
 static GLOBAL: common::counting_alloc::Counting = common::counting_alloc::Counting;
 
+mod any_plant_alloc;
 mod frames;
 mod gravity;
 mod layering;
