@@ -71,14 +71,18 @@ pub enum AnyPlant<T: Scalar, S> {
     Rigid(Plant<T, S, RigidBody<T>, 13, 16>),
 }
 
-/// A saved [`AnyPlant`] (what [`AnyPlant::save_state`] returns). With the `serde` feature it
+/// A saved [`AnyPlant`] (what [`AnyPlant::save_state`] returns). With `serde` and `std` it
 /// serialises as the saved plant's [`PlantState`] itself (no tag: a point-mass plant's state
 /// reads and writes as it does without this wrapper); reading tries the point mass's, then
 /// the rigid body's.
 #[derive(Debug, Clone)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// (`untagged` buffers the input: std's allocation.)
 #[cfg_attr(
-    feature = "serde",
+    all(feature = "serde", feature = "std"),
+    derive(serde::Serialize, serde::Deserialize)
+)]
+#[cfg_attr(
+    all(feature = "serde", feature = "std"),
     serde(
         untagged,
         bound(
