@@ -28,7 +28,7 @@ use std::ffi::CStr;
 
 use ttas::crane::ChainOrder;
 use ttas::ship::{AnyShip, HeldMotion, RecordedMotion, ShipMotion, VesselMotion};
-use ttas::simulation::{Actuators, Integrator, Plant};
+use ttas::simulation::{Actuators, AnyPlant, Integrator, Plant};
 use ttas::spec::{
     ActuatorSpec, Built, Chain, ConstantHoist, ControllerSpec, CraneSpec, HoistSpec, InitialSpec,
     IntegratorKind, IntegratorSpec, LinearHoist, NoKeys, PlantSpec, SensorsSpec, ShipSpec,
@@ -434,7 +434,7 @@ pub(crate) fn spec_and_data(
         psi_dot_deg_s: opt(p.initial_deg[3]),
     };
     spec.crane = crane;
-    spec.payload = payload;
+    spec.payload = payload.into();
     spec.actuator = ActuatorSpec {
         t_min: opt(a.t_min),
         t_max: opt(a.t_max),
@@ -579,6 +579,17 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
              ttas_plant_new_from_spec)"
         ))
     };
+    if spec.payload.model != ttas::spec::PayloadKind::PointMass
+        || spec.payload.rigid != ttas::spec::RigidSpec::default()
+    {
+        return Err(not("payload.model (the rigid payload)"));
+    }
+    if spec.hoist_rope.is_some() {
+        return Err(not("hoist_rope"));
+    }
+    if spec.wind.is_some() {
+        return Err(not("wind"));
+    }
     if spec.title.is_some() {
         return Err(not("title"));
     }
@@ -687,7 +698,7 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
     let a = &spec.actuator;
     let it = &spec.integrator;
     let se = &spec.sensors;
-    let f = spec.payload.external_force();
+    let f = spec.payload.payload.external_force();
     Ok(TtasPlantParams {
         duration: spec.simulation.duration,
         sample_period: nan(spec.simulation.sample_period),
@@ -712,8 +723,8 @@ pub fn params_from_spec(spec: &PlantSpec) -> Result<TtasPlantParams, FfiError> {
             luff_deg: nan(c.luff_deg),
             chain: spelling(c.chain, &CHAINS),
         },
-        payload_mass: spec.payload.mass(),
-        gravity: spec.payload.gravity(),
+        payload_mass: spec.payload.payload.mass(),
+        gravity: spec.payload.payload.gravity(),
         external_force: [f.x, f.y, f.z],
         hoist,
         ship,
@@ -898,15 +909,22 @@ pub(crate) fn plant_of(
 ) -> Result<TtasPlant, FfiError> {
     let speed_limit = built.config.speed_limit();
     let inv = |e: ttas::simulation::SimError| FfiError::invalid(e.to_string());
-    let plant = match data {
-        None => Plant::new(built.model, built.initial, &built.config).map_err(inv)?,
+    let plant: AnyPlant<f64, AnyShip<f64>> = match data {
+        None => built.plant().map_err(inv)?,
         Some(data) => {
             let ship = match data {
                 ShipData::Recorded(rec, _) => AnyShip::Recorded(rec),
                 ShipData::Input => AnyShip::Held(HeldMotion::new(0.0, ShipMotion::at_rest())),
             };
             let (rig, point, _) = built.model.into_parts();
-            Plant::with_model(rig, point, ship, built.initial, &built.config).map_err(inv)?
+            match built.rigid {
+                None => Plant::with_model(rig, point, ship, built.initial, &built.config)
+                    .map_err(inv)?
+                    .into(),
+                Some(r) => Plant::with_model(rig, r.body, ship, r.initial, &built.config)
+                    .map_err(inv)?
+                    .into(),
+            }
         }
     };
     Ok(TtasPlant {
