@@ -19,9 +19,11 @@
 
 use nalgebra::Vector3;
 
-use super::{Measurement, PlantModel, TensionLaw};
+use super::{CommandLimit, Measurement, PlantModel, TensionLaw};
 use crate::scalar::{lit, Scalar};
-use crate::statics::{allocate, LineGeometry, Preference, StaticsProblem, TensionBounds};
+use crate::statics::{
+    allocate, AllocationStatus, Constraint, LineGeometry, Preference, StaticsProblem, TensionBounds,
+};
 use crate::swing::rope_basis;
 use crate::validate::{check, ParamError};
 
@@ -49,7 +51,15 @@ pub struct AllocationSettings<T: Scalar> {
     /// serialised settings value rebuilds the same guard bit for bit).
     hoist_min_fraction: T,
     pretension: T,
+    /// The hard hoist floor's fraction of the true `m g` (see
+    /// [`AllocationSettings::with_hoist_floor`]).
+    floor_fraction: T,
+    /// The relative mass uncertainty `u` the floor holds for: true mass in `[m̂/(1+u), m̂(1+u)]`.
+    mass_uncertainty: T,
 }
+
+/// Default hard hoist floor: `F_R ≥ 0.3 m g` of the true mass.
+pub const DEFAULT_HOIST_FLOOR_FRACTION: f64 = 0.3;
 
 impl<T: Scalar> AllocationSettings<T> {
     /// `bounds`: the tagline bounds (their `hoist_min` is replaced by the guard);
@@ -88,7 +98,60 @@ impl<T: Scalar> AllocationSettings<T> {
             bounds: bounds.with_hoist_min(guard)?,
             hoist_min_fraction,
             pretension,
+            floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
+            mass_uncertainty: T::zero(),
         })
+    }
+
+    /// The same settings with the hard hoist floor `F_R ≥ fraction·m g` holding for every true
+    /// mass `m` in `[m̂/(1+u), m̂(1+u)]`, `u = mass_uncertainty_pct/100` (`m̂` the law's mass,
+    /// prior or online estimate).
+    ///
+    /// The hoist tension of the law's model is `F_R = m a_h − s` (`a_h = w·h/m̂` the load's
+    /// acceleration demand along the hoist, `s = f·h` the taglines' along-rope share), linear
+    /// in the unknown mass. The floor `m (a_h − fraction·g) ≥ s` is therefore met for the whole
+    /// interval when it is met at both ends:
+    ///
+    /// ```text
+    /// s ≤ min(m_lo (a_h − φ g), m_hi (a_h − φ g))            φ = fraction
+    /// ```
+    ///
+    /// an upper bound on `s`, i.e. a lower bound on the model's `F_R`, taken together with the
+    /// guard `hoist_min_fraction·m̂ g` (whichever is higher). The allocation then scales the
+    /// swing-reducing force down (`λ < 1`) before it lets the taglines take the hoist below
+    /// the floor; if not even `λ = 0` reaches the floor within the tension bounds, it commands
+    /// the tensions that give the highest hoist tension the bounds allow
+    /// ([`CommandLimit::FloorOutOfReach`]). The default, `fraction` = 0.3 and `u` = 0, adds
+    /// nothing to the crate's 0.35 guard.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `hoist_floor_fraction` unless in `[0, 1]`, or
+    /// `mass_uncertainty_pct` unless in `[0, 100]`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::AllocationSettings;
+    /// let s = AllocationSettings::<f64>::paper().with_hoist_floor(0.3, 30.0)?;
+    /// assert_eq!(s.hoist_floor(), (0.3, 30.0));
+    /// assert!(AllocationSettings::<f64>::paper().with_hoist_floor(0.3, 150.0).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_hoist_floor(
+        mut self,
+        fraction: T,
+        mass_uncertainty_pct: T,
+    ) -> Result<Self, ParamError> {
+        self.floor_fraction = check::in_range("hoist_floor_fraction", fraction, 0.0, 1.0)?;
+        let pct = check::in_range("mass_uncertainty_pct", mass_uncertainty_pct, 0.0, 100.0)?;
+        self.mass_uncertainty = pct / lit::<T>(100.0);
+        Ok(self)
+    }
+
+    /// The hard hoist floor: its fraction of `m g` and the mass uncertainty \[%\] it holds for
+    /// (example: [`AllocationSettings::with_hoist_floor`]).
+    #[must_use]
+    pub fn hoist_floor(&self) -> (T, T) {
+        (self.floor_fraction, self.mass_uncertainty * lit::<T>(100.0))
     }
 
     /// The crate's actuator defaults (`docs/model.md` §9): `\[5, 150\]` N, hoist guard `F_R ≥ 0.35 m̂ g`,
@@ -111,6 +174,8 @@ impl<T: Scalar> AllocationSettings<T> {
             bounds: bounds.with_hoist_min(guard).unwrap_or(bounds),
             hoist_min_fraction: fraction,
             pretension: lit(20.0),
+            floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
+            mass_uncertainty: T::zero(),
         }
     }
 
@@ -202,11 +267,41 @@ impl<T: Scalar> AllocationSettings<T> {
         }
     }
 
+    /// The hoist bound of the allocation at this sample: the guard `hoist_min_fraction·m̂ g`,
+    /// raised where the hard floor over the mass interval asks more (see
+    /// [`AllocationSettings::with_hoist_floor`]); `w_h = w·h` of the model's load.
+    fn hoist_bound(&self, w_h: T) -> T {
+        let guard = self.bounds.hoist_min();
+        if self.mass_uncertainty == T::zero() && self.floor_fraction <= self.hoist_min_fraction {
+            // m_lo = m_hi = m̂: the floor `m̂ w_h/m̂ − s ≥ φ m̂ g` is implied by the guard.
+            return guard;
+        }
+        let m = self.plant.payload().mass();
+        let g = self.plant.payload().gravity();
+        let one = T::one();
+        let a_h = w_h / m;
+        let excess = a_h - self.floor_fraction * g;
+        let (m_lo, m_hi) = (
+            m / (one + self.mass_uncertainty),
+            m * (one + self.mass_uncertainty),
+        );
+        let s_max = (m_lo * excess).min(m_hi * excess);
+        let floor = w_h - s_max;
+        if floor.is_finite() && floor > guard {
+            floor
+        } else {
+            guard
+        }
+    }
+
     /// Bounded tensions producing `f_des⊥` (or the largest feasible scaling of it); the
     /// pretension on every line if the geometry is degenerate or the inputs non-finite.
-    /// Returns the tensions and whether the allocation saturated.
-    fn allocate(&self, est: &Estimate<T>, f_des: &Vector3<T>) -> ([T; 3], bool) {
-        let fallback = (self.bounds.clamp_lines([self.pretension; 3]), true);
+    /// Returns the tensions and what limited them.
+    fn allocate(&self, est: &Estimate<T>, f_des: &Vector3<T>) -> ([T; 3], CommandLimit) {
+        let fallback = (
+            self.bounds.clamp_lines([self.pretension; 3]),
+            CommandLimit::Fallback,
+        );
         let Ok(geometry) = LineGeometry::from_directions(&(-est.u), &est.exits, lit(MAX_CONDITION))
         else {
             return fallback;
@@ -218,15 +313,54 @@ impl<T: Scalar> AllocationSettings<T> {
         else {
             return fallback;
         };
-        let problem = StaticsProblem::new(geometry, load, self.bounds);
-        match allocate(&problem, f_des, Preference::MeanTension(self.pretension)) {
-            Ok(a) => (
-                self.bounds
-                    .clamp_lines([a.tensions[0], a.tensions[1], a.tensions[2]]),
-                a.saturated,
-            ),
-            Err(_) => fallback,
-        }
+        let w_h = -load.demand().dot(&est.u);
+        let hoist_min = self.hoist_bound(w_h);
+        let Ok(bounds) = self.bounds.with_hoist_min(hoist_min) else {
+            return fallback;
+        };
+        let problem = StaticsProblem::new(geometry, load, bounds);
+        let a = match allocate(&problem, f_des, Preference::MeanTension(self.pretension)) {
+            Ok(a) => a,
+            Err(_) => return fallback,
+        };
+        let limit = match a.status {
+            AllocationStatus::Exact => CommandLimit::None,
+            AllocationStatus::Scaled { lower, upper } => {
+                if lower == Constraint::Hoist || upper == Constraint::Hoist {
+                    CommandLimit::HoistFloor
+                } else {
+                    CommandLimit::Saturated
+                }
+            }
+            AllocationStatus::Infeasible(c) if c.lower == Constraint::Hoist => {
+                // Not even λ = 0 holds the floor within the tension bounds: the tensions that
+                // give the highest hoist tension the bounds allow (no swing reduction).
+                let Ok(free) = bounds.with_hoist_min(T::zero()) else {
+                    return fallback;
+                };
+                let problem = StaticsProblem::new(geometry, load, free);
+                let best = allocate(
+                    &problem,
+                    &Vector3::zeros(),
+                    Preference::HoistTension(lit(crate::statics::MAX_FORCE)),
+                );
+                return match best {
+                    Ok(b) => (
+                        self.bounds
+                            .clamp_lines([b.tensions[0], b.tensions[1], b.tensions[2]]),
+                        CommandLimit::FloorOutOfReach,
+                    ),
+                    Err(_) => fallback,
+                };
+            }
+            // Two tension bounds conflict (the hoist is not the limit): clamped, as allocated.
+            AllocationStatus::Infeasible(_) => CommandLimit::Saturated,
+        };
+        (
+            self.bounds
+                .clamp_lines([a.tensions[0], a.tensions[1], a.tensions[2]]),
+            limit,
+        )
     }
 }
 
@@ -264,6 +398,7 @@ struct Estimate<T: Scalar> {
 pub struct AirDamping<T: Scalar> {
     settings: AllocationSettings<T>,
     damping: T,
+    limit: CommandLimit,
 }
 
 impl<T: Scalar> AirDamping<T> {
@@ -281,6 +416,7 @@ impl<T: Scalar> AirDamping<T> {
         Ok(Self {
             settings,
             damping: check::non_negative("damping", damping)?,
+            limit: CommandLimit::None,
         })
     }
 
@@ -297,6 +433,7 @@ impl<T: Scalar> AirDamping<T> {
         Self {
             settings: AllocationSettings::paper(),
             damping: lit(60.0),
+            limit: CommandLimit::None,
         }
     }
 
@@ -338,10 +475,15 @@ impl<T: Scalar> TensionLaw<T> for AirDamping<T> {
     fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
         let est = self.settings.estimate(m);
         let f_des = -est.rel_vel * self.damping;
-        self.settings.allocate(&est, &f_des).0
+        let (tensions, limit) = self.settings.allocate(&est, &f_des);
+        self.limit = limit;
+        tensions
     }
     fn set_mass_estimate(&mut self, mass: T) {
         self.settings = self.settings.with_mass_estimate(mass);
+    }
+    fn last_limit(&self) -> CommandLimit {
+        self.limit
     }
 }
 
@@ -452,6 +594,7 @@ pub struct Tracking<T: Scalar> {
     sample_period: T,
     previous: Option<Vector3<T>>,
     integral: Vector3<T>,
+    limit: CommandLimit,
 }
 
 impl<T: Scalar> Tracking<T> {
@@ -478,6 +621,7 @@ impl<T: Scalar> Tracking<T> {
             sample_period: check::positive("sample_period", sample_period)?,
             previous: None,
             integral: Vector3::zeros(),
+            limit: CommandLimit::None,
         })
     }
 }
@@ -559,15 +703,20 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
             None => f,
         };
         self.previous = Some(f);
-        let (tensions, saturated) = self.settings.allocate(&est, &f_cmd);
-        if !saturated {
+        let (tensions, limit) = self.settings.allocate(&est, &f_cmd);
+        if limit == CommandLimit::None {
             self.integral += est.offset * self.sample_period;
         }
+        self.limit = limit;
         tensions
     }
     fn reset(&mut self) {
         self.previous = None;
         self.integral = Vector3::zeros();
+        self.limit = CommandLimit::None;
+    }
+    fn last_limit(&self) -> CommandLimit {
+        self.limit
     }
     fn set_mass_estimate(&mut self, mass: T) {
         self.settings = self.settings.with_mass_estimate(mass);
@@ -576,7 +725,8 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
 
 /// `serde` (feature `serde`), each validated by its constructor:
 ///
-/// - [`AllocationSettings`]: `{plant, bounds, hoist_min_fraction, pretension}`; missing fields
+/// - [`AllocationSettings`]: `{plant, bounds, hoist_min_fraction, pretension,
+///   hoist_floor_fraction, mass_uncertainty_pct}`; missing fields
 ///   take [`AllocationSettings::paper`]. `bounds.hoist_min` is written out (it is the guard
 ///   `hoist_min_fraction·m̂·g`) but replaced by the guard on reading, as
 ///   [`AllocationSettings::new`] does.
@@ -610,15 +760,20 @@ mod serde_impl {
         bounds: TensionBounds<T>,
         hoist_min_fraction: T,
         pretension: T,
+        hoist_floor_fraction: T,
+        mass_uncertainty_pct: T,
     }
 
     impl<T: Scalar> From<&AllocationSettings<T>> for SettingsRepr<T> {
         fn from(s: &AllocationSettings<T>) -> Self {
+            let (hoist_floor_fraction, mass_uncertainty_pct) = s.hoist_floor();
             Self {
                 plant: s.plant,
                 bounds: s.bounds,
                 hoist_min_fraction: s.hoist_min_fraction,
                 pretension: s.pretension,
+                hoist_floor_fraction,
+                mass_uncertainty_pct,
             }
         }
     }
@@ -636,7 +791,8 @@ mod serde_impl {
                 self.bounds,
                 self.hoist_min_fraction,
                 self.pretension,
-            )
+            )?
+            .with_hoist_floor(self.hoist_floor_fraction, self.mass_uncertainty_pct)
         }
     }
 

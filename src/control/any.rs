@@ -110,6 +110,16 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::Tracking(l) => l.memoryless_command(m),
         }
     }
+    #[inline]
+    fn last_limit(&self) -> super::CommandLimit {
+        match self {
+            AnyLaw::None(l) => TensionLaw::<T>::last_limit(l),
+            AnyLaw::Pretension(l) => l.last_limit(),
+            AnyLaw::LineDamper(l) => l.last_limit(),
+            AnyLaw::AirDamping(l) => l.last_limit(),
+            AnyLaw::Tracking(l) => l.last_limit(),
+        }
+    }
 }
 
 impl<T: Scalar> From<NoControl> for AnyLaw<T> {

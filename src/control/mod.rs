@@ -25,7 +25,9 @@ mod any;
 mod laws;
 
 pub use allocated::TrackingMemory;
-pub use allocated::{AirDamping, AllocationSettings, Tracking, TrackingGains};
+pub use allocated::{
+    AirDamping, AllocationSettings, Tracking, TrackingGains, DEFAULT_HOIST_FLOOR_FRACTION,
+};
 pub use any::AnyLaw;
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
@@ -220,6 +222,59 @@ pub trait TensionLaw<T: Scalar> {
         let _ = m;
         None
     }
+
+    /// What limited the last command ([`TensionLaw::command`]): for the allocated laws
+    /// ([`AirDamping`], [`Tracking`]) the tension bounds or the hoist floor; a run counts them
+    /// in its report. The default: [`CommandLimit::None`].
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{CommandLimit, NoControl, TensionLaw};
+    /// assert_eq!(TensionLaw::<f64>::last_limit(&NoControl), CommandLimit::None);
+    /// ```
+    fn last_limit(&self) -> CommandLimit {
+        CommandLimit::None
+    }
+}
+
+/// What limited a law's command at one sample ([`TensionLaw::last_limit`]).
+///
+/// # Example
+/// ```
+/// use ttas::control::CommandLimit;
+/// assert!(CommandLimit::FloorOutOfReach.gave_up_for_floor());
+/// assert!(!CommandLimit::Saturated.gave_up_for_floor());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum CommandLimit {
+    /// The wanted force was produced in full.
+    #[default]
+    None,
+    /// The wanted force was scaled down by the tagline tension bounds.
+    Saturated,
+    /// The wanted force was scaled down (`λ < 1`) so that the hoist stays above its floor
+    /// (the guard or the hard floor of [`AllocationSettings::with_hoist_floor`]): swing
+    /// reduction given up for the floor.
+    HoistFloor,
+    /// Not even `λ = 0` holds the floor within the tension bounds: no swing reduction, the
+    /// tensions that give the highest hoist tension the bounds allow.
+    FloorOutOfReach,
+    /// The law's model could not allocate (degenerate geometry, non-finite input): the
+    /// pretension, clamped.
+    Fallback,
+}
+
+impl CommandLimit {
+    /// Whether swing reduction was given up for the hoist floor
+    /// ([`CommandLimit::HoistFloor`] or [`CommandLimit::FloorOutOfReach`]).
+    #[must_use]
+    pub fn gave_up_for_floor(self) -> bool {
+        matches!(
+            self,
+            CommandLimit::HoistFloor | CommandLimit::FloorOutOfReach
+        )
+    }
 }
 
 impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
@@ -237,6 +292,9 @@ impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
     }
     fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
         (**self).memoryless_command(m)
+    }
+    fn last_limit(&self) -> CommandLimit {
+        (**self).last_limit()
     }
 }
 

@@ -712,7 +712,9 @@ where
                     if let Some(mass) = mass {
                         law.set_mass_estimate(mass);
                     }
-                    applied_tensions(law.command(&m))
+                    let command = applied_tensions(law.command(&m));
+                    self.s.tally.command_limit(law.last_limit());
+                    command
                 }
                 None => self.s.pipeline.hold(),
             };

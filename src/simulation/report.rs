@@ -2,6 +2,7 @@
 //! tallied sample by sample with the crate's [`RangeMeter`]) and how it can fail ([`SimError`]).
 //! Every time in a report is in the run's float type `T`, seconds.
 
+use crate::control::CommandLimit;
 use crate::metrics::RangeMeter;
 use crate::ode::{OdeError, Stats};
 use crate::scalar::Scalar;
@@ -65,6 +66,13 @@ pub struct SimReport<T: Scalar> {
     pub speed_limit_events: u64,
     /// Time of the first located speed-limit crossing \[s\] and its tagline index (0–2).
     pub first_speed_event: Option<(T, usize)>,
+    /// Controller samples at which the law gave up swing reduction for the hoist floor
+    /// ([`CommandLimit::gave_up_for_floor`]: the wanted force scaled down, or not even zero
+    /// force holding the floor within the tension bounds).
+    pub floor_limited_samples: u64,
+    /// Of those, the samples at which not even zero swing-reducing force held the floor
+    /// within the tension bounds ([`CommandLimit::FloorOutOfReach`]).
+    pub floor_out_of_reach_samples: u64,
     /// Smallest hoist tension over the samples \[N\].
     pub min_hoist_tension: T,
     /// Smallest actual tagline tension over the samples \[N\].
@@ -80,6 +88,9 @@ pub struct SimReport<T: Scalar> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(super) struct Tally<T: Scalar> {
     saturated: u64,
+    /// Commands limited by the hoist floor, and those for which it was out of reach.
+    #[cfg_attr(feature = "serde", serde(default))]
+    floor: (u64, u64),
     hoist: RangeMeter<T>,
     tensions: RangeMeter<T>,
 }
@@ -88,8 +99,19 @@ impl<T: Scalar> Tally<T> {
     pub(super) fn new() -> Self {
         Self {
             saturated: 0,
+            floor: (0, 0),
             hoist: RangeMeter::new(),
             tensions: RangeMeter::new(),
+        }
+    }
+
+    /// Counts what limited a law's command (once per command).
+    pub(super) fn command_limit(&mut self, limit: CommandLimit) {
+        if limit.gave_up_for_floor() {
+            self.floor.0 += 1;
+        }
+        if limit == CommandLimit::FloorOutOfReach {
+            self.floor.1 += 1;
         }
     }
 
@@ -116,6 +138,8 @@ impl<T: Scalar> Tally<T> {
             stop,
             t_end,
             saturated_samples: self.saturated,
+            floor_limited_samples: self.floor.0,
+            floor_out_of_reach_samples: self.floor.1,
             speed_limit_events: speed.0,
             first_speed_event: speed.1,
             min_hoist_tension: self.hoist.min().unwrap_or(none),
