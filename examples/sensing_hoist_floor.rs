@@ -1,0 +1,173 @@
+//! The hoist floor as a hard limit: the tracking law under `SensorSuite::typical` and a 60 ms
+//! loop latency, its mass exact or wrong and not corrected (mass feedback off), with today's
+//! guard alone (`F_R ≥ 0.35 m̂ g` of the law's mass) and with the hard floor `F_R ≥ 0.3 m g`
+//! held over a mass interval `[m̂/(1+u), m̂(1+u)]`
+//! ([`AllocationSettings::with_hoist_floor`]).
+//!
+//! Cases: the study's regular cases (Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s, measured
+//! over 30–60 s), the documented irregular sea (Hs 2.5 m, Tp 8 s, heading 135°, l = 1.2 m) and
+//! a beam sea (Hs 3.5 m, Tp 6 s, heading 90°, same RAOs and seed, l = 1.2 m), both 300 s
+//! measured over 60–300 s; from rest; sensor seed 1146; Table 1 payload (25 kg). Per run: the
+//! smallest hoist tension, the share of commands that gave up swing reduction for the floor
+//! (and of those with the floor out of reach), and the reductions against the uncontrolled run.
+//!
+//! ```sh
+//! cargo run --release --example sensing_hoist_floor            # mass +30 % and exact, u = 30 %
+//! cargo run --release --example sensing_hoist_floor -- 20 25   # mass error %, u %
+//! cargo run --release --example sensing_hoist_floor -- 30 30 irregular   # the two seas only
+//! ```
+
+use ttas::control::TrackingGains;
+use ttas::control::{AllocationSettings, NoControl, PlantModel, TensionLaw, Tracking};
+use ttas::crane::Crane;
+use ttas::estimation::EstimatorSettings;
+use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::payload::Payload;
+use ttas::sensors::SensorSuite;
+use ttas::ship::{ShipMotionSource, SineExcitation, VesselMotion};
+use ttas::simulation::{simulate, Sample, Sensing, SimConfig, SimReport};
+use ttas::swing::{HoistProfile, SwingModel, SwingState};
+use ttas::waves::{
+    discretise, Discretisation, Jonswap, Normalisation, RaoTable, ResponseModel, SeaOptions,
+};
+
+type Error = Box<dyn std::error::Error>;
+
+const SEED: u64 = 1146;
+
+/// One run: its measures over `[from, duration]` and its report.
+fn run<S: ShipMotionSource<f64>>(
+    model: &SwingModel<f64, S>,
+    law: &mut dyn TensionLaw<f64>,
+    config: &SimConfig<f64>,
+    from: f64,
+) -> Result<(SwingSummary<f64>, SimReport<f64>), Error> {
+    let mut meter = SwingMeter::new();
+    let report = simulate(
+        model,
+        law,
+        SwingState::zeros(),
+        config,
+        &mut |s: &Sample<f64>| {
+            if s.t >= from - 0.01 {
+                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
+                meter.push(s.swing[0], s.swing[1], dx, dy);
+            }
+        },
+    )?;
+    Ok((meter.summary().ok_or("no samples")?, report))
+}
+
+/// A long-crested JONSWAP sea (γ 3.3) on the sample barge, as the documented irregular case.
+fn sea(hs: f64, tp: f64, heading_deg: f64) -> Result<VesselMotion<f64>, Error> {
+    let table = RaoTable::<f64>::sample_barge()?;
+    let spec = Jonswap::new(hs, tp, 3.3, Normalisation::Exact)?;
+    let (lo, hi) = table.frequency_range();
+    let sea = discretise(
+        &spec,
+        Discretisation::EqualDeltaOmega {
+            n: 200,
+            omega_min: lo,
+            omega_max: hi,
+            jitter: true,
+        },
+        &SeaOptions::long_crested(heading_deg.to_radians(), SEED),
+    )?;
+    Ok(VesselMotion::new(&sea, &table, table.reference_point())?)
+}
+
+/// Every law variant of one case, printed.
+fn case<S: ShipMotionSource<f64>>(
+    label: &str,
+    model: &SwingModel<f64, S>,
+    (duration, from): (f64, f64),
+    mass_errors: &[f64],
+    uncertainty: f64,
+) -> Result<(), Error> {
+    let payload = model.payload();
+    let floor = 0.3 * payload.mass() * payload.gravity();
+    let (none, _) = run(model, &mut NoControl, &SimConfig::paper(duration)?, from)?;
+    let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
+    let sensing = Sensing::perfect()
+        .with_suite(SensorSuite::typical(SEED), estimator)
+        .with_mass_feedback(false);
+    let sensed = SimConfig::paper(duration)?
+        .with_sensing(sensing)
+        .with_loop_latency(0.06)?;
+    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    for &error in mass_errors {
+        let plant = PlantModel::paper().with_mass_error_pct(error)?;
+        for u in [None, Some(uncertainty)] {
+            let mut alloc = AllocationSettings::paper().with_plant(plant);
+            if let Some(u) = u {
+                alloc = alloc.with_hoist_floor(0.3, u)?;
+            }
+            let mut law = Tracking::new(alloc, gains, 0.02)?;
+            let (s, r) = run(model, &mut law, &sensed, from)?;
+            let red = s.reduction_from(&none);
+            let samples = (duration / 0.02).round();
+            println!(
+                "{label:11} | {error:+4.0} % | {:6} | {:9.1} | {:6.2} ({:4.2}) | {:5.1} {:5.1} {:5.1}{}",
+                u.map_or("guard".to_string(), |u| format!("{u:.0} %")),
+                r.min_hoist_tension,
+                100.0 * r.floor_limited_samples as f64 / samples,
+                100.0 * r.floor_out_of_reach_samples as f64 / samples,
+                red.theta_amplitude,
+                red.psi_amplitude,
+                red.extent,
+                if r.min_hoist_tension < floor {
+                    "  below 0.3 m g"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    Ok(())
+}
+
+fn main() -> Result<(), Error> {
+    let args: Vec<String> = std::env::args().collect();
+    let mass_error: f64 = args.get(1).map_or(Ok(30.0), |s| s.parse())?;
+    let uncertainty: f64 = args.get(2).map_or(Ok(30.0), |s| s.parse())?;
+    let irregular_only = args.get(3).is_some_and(|s| s == "irregular");
+    let errors = [0.0, mass_error];
+    let payload = Payload::<f64>::paper();
+    println!(
+        "typical suite, 60 ms, mass feedback off; 0.3 m g = {:.1} N",
+        0.3 * payload.mass() * payload.gravity()
+    );
+    println!("case        | mass   | floor  | min F_R N | floor-limited % (out of reach) | θ %   ψ %   traj %");
+    if !irregular_only {
+        for condition in 1..=3 {
+            for l in [0.6, 1.2, 1.8] {
+                let model = SwingModel::new(
+                    Crane::paper(),
+                    payload,
+                    HoistProfile::constant(l)?,
+                    SineExcitation::paper_condition(condition)?,
+                );
+                case(
+                    &format!("C{condition} l={l:.1}"),
+                    &model,
+                    (60.0, 30.0),
+                    &errors,
+                    uncertainty,
+                )?;
+            }
+        }
+    }
+    for (label, hs, tp, heading) in [
+        ("irregular", 2.5, 8.0, 135.0),
+        ("beam 3.5/6", 3.5, 6.0, 90.0),
+    ] {
+        let model = SwingModel::new(
+            Crane::paper(),
+            payload,
+            HoistProfile::constant(1.2)?,
+            sea(hs, tp, heading)?,
+        );
+        case(label, &model, (300.0, 60.0), &errors, uncertainty)?;
+    }
+    Ok(())
+}
