@@ -56,6 +56,8 @@ pub struct AllocationSettings<T: Scalar> {
     floor_fraction: T,
     /// The relative mass uncertainty `u` the floor holds for: true mass in `[m̂/(1+u), m̂(1+u)]`.
     mass_uncertainty: T,
+    /// The loop latency \[s\] the floor looks ahead by (besides the winch lag).
+    floor_latency: T,
 }
 
 /// Default hard hoist floor: `F_R ≥ 0.3 m g` of the true mass.
@@ -100,6 +102,7 @@ impl<T: Scalar> AllocationSettings<T> {
             pretension,
             floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
             mass_uncertainty: T::zero(),
+            floor_latency: T::zero(),
         })
     }
 
@@ -147,6 +150,30 @@ impl<T: Scalar> AllocationSettings<T> {
         Ok(self)
     }
 
+    /// The same settings with the loop latency `latency` ≥ 0 \[s\] (measurement to action,
+    /// beyond the winch lag) over which the [`Tracking`] law carries the load's demand along the
+    /// hoist forward for its floor (default 0).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `floor_latency` unless finite and in `[0, 10]` s.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::control::AllocationSettings::<f64>::paper().with_floor_latency(0.06)?;
+    /// assert_eq!(s.floor_latency(), 0.06);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_floor_latency(mut self, latency: T) -> Result<Self, ParamError> {
+        self.floor_latency = check::in_range("floor_latency", latency, 0.0, 10.0)?;
+        Ok(self)
+    }
+
+    /// The loop latency the floor looks ahead by \[s\] ([`AllocationSettings::with_floor_latency`]).
+    #[must_use]
+    pub fn floor_latency(&self) -> T {
+        self.floor_latency
+    }
+
     /// The hard hoist floor: its fraction of `m g` and the mass uncertainty \[%\] it holds for
     /// (example: [`AllocationSettings::with_hoist_floor`]).
     #[must_use]
@@ -176,6 +203,7 @@ impl<T: Scalar> AllocationSettings<T> {
             pretension: lit(20.0),
             floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
             mass_uncertainty: T::zero(),
+            floor_latency: T::zero(),
         }
     }
 
@@ -269,24 +297,21 @@ impl<T: Scalar> AllocationSettings<T> {
 
     /// The hoist bound of the allocation at this sample: the guard `hoist_min_fraction·m̂ g`,
     /// raised where the hard floor over the mass interval asks more (see
-    /// [`AllocationSettings::with_hoist_floor`]); `w_h = w·h` of the model's load.
-    fn hoist_bound(&self, w_h: T) -> T {
+    /// [`AllocationSettings::with_hoist_floor`]). `a_h = w·h/m̂` is the load's acceleration
+    /// demand along the hoist now, `a_ahead` its value where the command will act (the
+    /// smaller of the two is used).
+    fn hoist_bound(&self, a_h: T, a_ahead: T) -> T {
         let guard = self.bounds.hoist_min();
-        if self.mass_uncertainty == T::zero() && self.floor_fraction <= self.hoist_min_fraction {
-            // m_lo = m_hi = m̂: the floor `m̂ w_h/m̂ − s ≥ φ m̂ g` is implied by the guard.
-            return guard;
-        }
         let m = self.plant.payload().mass();
         let g = self.plant.payload().gravity();
         let one = T::one();
-        let a_h = w_h / m;
-        let excess = a_h - self.floor_fraction * g;
+        let excess = a_h.min(a_ahead) - self.floor_fraction * g;
         let (m_lo, m_hi) = (
             m / (one + self.mass_uncertainty),
             m * (one + self.mass_uncertainty),
         );
         let s_max = (m_lo * excess).min(m_hi * excess);
-        let floor = w_h - s_max;
+        let floor = m * a_h - s_max;
         if floor.is_finite() && floor > guard {
             floor
         } else {
@@ -296,11 +321,19 @@ impl<T: Scalar> AllocationSettings<T> {
 
     /// Bounded tensions producing `f_des⊥` (or the largest feasible scaling of it); the
     /// pretension on every line if the geometry is degenerate or the inputs non-finite.
-    /// Returns the tensions and what limited them.
-    fn allocate(&self, est: &Estimate<T>, f_des: &Vector3<T>) -> ([T; 3], CommandLimit) {
+    /// `trend`: the previous sample's `a_h` and the horizon in samples over which its change
+    /// is carried forward (the floor then holds for the demand the command will meet).
+    /// Returns the tensions, what limited them and the load's `a_h` at this sample.
+    fn allocate(
+        &self,
+        est: &Estimate<T>,
+        f_des: &Vector3<T>,
+        trend: Option<(T, T)>,
+    ) -> ([T; 3], CommandLimit, Option<T>) {
         let fallback = (
             self.bounds.clamp_lines([self.pretension; 3]),
             CommandLimit::Fallback,
+            None,
         );
         let Ok(geometry) = LineGeometry::from_directions(&(-est.u), &est.exits, lit(MAX_CONDITION))
         else {
@@ -313,8 +346,12 @@ impl<T: Scalar> AllocationSettings<T> {
         else {
             return fallback;
         };
-        let w_h = -load.demand().dot(&est.u);
-        let hoist_min = self.hoist_bound(w_h);
+        let a_h = -load.demand().dot(&est.u) / self.plant.payload().mass();
+        let a_ahead = match trend {
+            Some((previous, horizon)) if previous.is_finite() => a_h + (a_h - previous) * horizon,
+            _ => a_h,
+        };
+        let hoist_min = self.hoist_bound(a_h, a_ahead);
         let Ok(bounds) = self.bounds.with_hoist_min(hoist_min) else {
             return fallback;
         };
@@ -349,6 +386,7 @@ impl<T: Scalar> AllocationSettings<T> {
                         self.bounds
                             .clamp_lines([b.tensions[0], b.tensions[1], b.tensions[2]]),
                         CommandLimit::FloorOutOfReach,
+                        Some(a_h),
                     ),
                     Err(_) => fallback,
                 };
@@ -360,6 +398,7 @@ impl<T: Scalar> AllocationSettings<T> {
             self.bounds
                 .clamp_lines([a.tensions[0], a.tensions[1], a.tensions[2]]),
             limit,
+            Some(a_h),
         )
     }
 }
@@ -475,7 +514,7 @@ impl<T: Scalar> TensionLaw<T> for AirDamping<T> {
     fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
         let est = self.settings.estimate(m);
         let f_des = -est.rel_vel * self.damping;
-        let (tensions, limit) = self.settings.allocate(&est, &f_des);
+        let (tensions, limit, _) = self.settings.allocate(&est, &f_des, None);
         self.limit = limit;
         tensions
     }
@@ -594,6 +633,8 @@ pub struct Tracking<T: Scalar> {
     sample_period: T,
     previous: Option<Vector3<T>>,
     integral: Vector3<T>,
+    /// The load's acceleration demand along the hoist `a_h` at the last sample.
+    demand: Option<T>,
     limit: CommandLimit,
 }
 
@@ -621,6 +662,7 @@ impl<T: Scalar> Tracking<T> {
             sample_period: check::positive("sample_period", sample_period)?,
             previous: None,
             integral: Vector3::zeros(),
+            demand: None,
             limit: CommandLimit::None,
         })
     }
@@ -650,6 +692,7 @@ impl<T: Scalar> Tracking<T> {
         TrackingMemory {
             previous: self.previous,
             integral: self.integral,
+            demand: self.demand,
         }
     }
 
@@ -667,8 +710,12 @@ impl<T: Scalar> Tracking<T> {
         for x in memory.integral.iter() {
             check::finite("integral", *x)?;
         }
+        if let Some(a) = memory.demand {
+            check::finite("demand", a)?;
+        }
         self.previous = memory.previous;
         self.integral = memory.integral;
+        self.demand = memory.demand;
         Ok(())
     }
 }
@@ -686,6 +733,10 @@ pub struct TrackingMemory<T: Scalar> {
     /// The integral of the payload's offset from the jib head \[m·s\] (anti-windup: not
     /// integrated while the allocation saturates).
     pub integral: Vector3<T>,
+    /// The load's acceleration demand along the hoist at the last sample \[m/s²\] (the hoist
+    /// floor carries its change forward), `None` before the first command.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub demand: Option<T>,
 }
 
 impl<T: Scalar> TensionLaw<T> for Tracking<T> {
@@ -703,7 +754,10 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
             None => f,
         };
         self.previous = Some(f);
-        let (tensions, limit) = self.settings.allocate(&est, &f_cmd);
+        let horizon = g.lead + self.settings.floor_latency / self.sample_period;
+        let trend = self.demand.map(|a| (a, horizon));
+        let (tensions, limit, demand) = self.settings.allocate(&est, &f_cmd, trend);
+        self.demand = demand;
         if limit == CommandLimit::None {
             self.integral += est.offset * self.sample_period;
         }
@@ -713,6 +767,7 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
     fn reset(&mut self) {
         self.previous = None;
         self.integral = Vector3::zeros();
+        self.demand = None;
         self.limit = CommandLimit::None;
     }
     fn last_limit(&self) -> CommandLimit {
@@ -726,7 +781,7 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
 /// `serde` (feature `serde`), each validated by its constructor:
 ///
 /// - [`AllocationSettings`]: `{plant, bounds, hoist_min_fraction, pretension,
-///   hoist_floor_fraction, mass_uncertainty_pct}`; missing fields
+///   hoist_floor_fraction, mass_uncertainty_pct, floor_latency}`; missing fields
 ///   take [`AllocationSettings::paper`]. `bounds.hoist_min` is written out (it is the guard
 ///   `hoist_min_fraction·m̂·g`) but replaced by the guard on reading, as
 ///   [`AllocationSettings::new`] does.
@@ -762,6 +817,7 @@ mod serde_impl {
         pretension: T,
         hoist_floor_fraction: T,
         mass_uncertainty_pct: T,
+        floor_latency: T,
     }
 
     impl<T: Scalar> From<&AllocationSettings<T>> for SettingsRepr<T> {
@@ -774,6 +830,7 @@ mod serde_impl {
                 pretension: s.pretension,
                 hoist_floor_fraction,
                 mass_uncertainty_pct,
+                floor_latency: s.floor_latency,
             }
         }
     }
@@ -792,7 +849,8 @@ mod serde_impl {
                 self.hoist_min_fraction,
                 self.pretension,
             )?
-            .with_hoist_floor(self.hoist_floor_fraction, self.mass_uncertainty_pct)
+            .with_hoist_floor(self.hoist_floor_fraction, self.mass_uncertainty_pct)?
+            .with_floor_latency(self.floor_latency)
         }
     }
 
@@ -898,4 +956,124 @@ mod serde_impl {
     }
 
     crate::serde_impls::via_repr!(Tracking, TrackingRepr);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::payload::Payload;
+    use proptest::prelude::*;
+
+    /// The true hoist tension `F_R = w(m)·h − f·h` the law's tensions give for a payload of
+    /// mass `m` in the state the law measured (its own exact geometry).
+    fn true_hoist(
+        settings: &AllocationSettings<f64>,
+        meas: &Measurement<f64>,
+        t: [f64; 3],
+        m: f64,
+    ) -> f64 {
+        let est = settings.estimate(meas);
+        let g = settings.plant().payload().gravity();
+        let load = Payload::new(m, g)
+            .unwrap()
+            .swinging(&est.d_acc, &est.u, est.l, est.l_dd, est.omega2)
+            .unwrap();
+        let h = -est.u;
+        let f: Vector3<f64> = (0..3).map(|i| est.exits[i].normalize() * t[i]).sum();
+        load.demand().dot(&h) - f.dot(&h)
+    }
+
+    fn measurement(swing: [f64; 4], acc: [f64; 3], roll: f64, l: f64) -> Measurement<f64> {
+        let mut m = Measurement::at_rest(l);
+        m.swing = crate::swing::SwingState::new(swing[0], swing[1], swing[2], swing[3]);
+        m.ship.angle.x = roll;
+        m.ship.translation.acceleration = Vector3::new(acc[0], acc[1], acc[2]);
+        m
+    }
+
+    fn tracking(settings: AllocationSettings<f64>) -> Tracking<f64> {
+        let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+        Tracking::new(settings, gains, 0.02).unwrap()
+    }
+
+    /// With the defaults the floor adds nothing to the guard on a first command (no trend):
+    /// the bound is the guard itself, bit for bit.
+    #[test]
+    #[allow(clippy::float_cmp)] // the same value, passed through
+    fn default_floor_is_the_guard() {
+        let s = AllocationSettings::<f64>::paper();
+        for a_h in [2.0, 9.8, 15.0] {
+            assert_eq!(s.hoist_bound(a_h, a_h), s.hoist_min());
+        }
+        // A falling demand ahead raises the bound: 0.3 m g + m (a_h − a_ahead) = 73.5 + 50.
+        let raised = s.hoist_bound(9.8, 7.8);
+        assert!(
+            (raised - (0.3 * 25.0 * 9.8 + 25.0 * 2.0)).abs() < 1e-9,
+            "{raised}"
+        );
+    }
+
+    /// A jib head falling at 6 m/s² with a swing to correct: the law gives up swing reduction
+    /// for the floor, and the hoist keeps 0.3 m g for every mass of the interval.
+    #[test]
+    fn the_floor_scales_the_force_down_first() {
+        let s = AllocationSettings::paper()
+            .with_hoist_floor(0.3, 30.0)
+            .unwrap();
+        let meas = measurement([0.2, -0.1, 0.8, 0.5], [0.0, 0.0, -6.0], 0.0, 1.2);
+        let mut law = tracking(s);
+        let t = law.command(&meas);
+        assert!(
+            law.last_limit().gave_up_for_floor(),
+            "{:?}",
+            law.last_limit()
+        );
+        for m in [25.0 / 1.3, 25.0, 25.0 * 1.3] {
+            let f_r = true_hoist(&s, &meas, t, m);
+            assert!(f_r >= 0.3 * m * 9.8 - 1e-9, "m = {m}: F_R = {f_r}");
+        }
+        // Where the load's demand is high (a jib head rising at 4 m/s²), the lightest payload
+        // of the interval needs more than the guard: `F_R,model ≥ m̂ a_h − m_lo (a_h − φ g)`.
+        let (a_h, m_lo) = (9.8 + 4.0, 25.0 / 1.3);
+        let bound = s.hoist_bound(a_h, a_h);
+        let expected = 25.0 * a_h - m_lo * (a_h - 0.3 * 9.8);
+        assert!((bound - expected).abs() < 1e-9 && bound > s.hoist_min(), "{bound}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        /// Whatever the measured swing, ship attitude and jib-head acceleration, and whatever
+        /// the true mass within the stated interval: the law's first command keeps the hoist at
+        /// or above `φ m g` (1e-9 N: the clamp of the tensions into their bounds, a rounding),
+        /// or says the floor was out of reach, and every tension is within its bounds.
+        #[test]
+        fn the_floor_holds_over_the_mass_interval(
+            th in -0.4..0.4_f64, ps in -0.4..0.4_f64,
+            thd in -1.5..1.5_f64, psd in -1.5..1.5_f64,
+            ax in -3.0..3.0_f64, ay in -3.0..3.0_f64, az in -7.0..5.0_f64,
+            roll in -0.15..0.15_f64, l in 0.6..1.8_f64,
+            u in 0.0..40.0_f64, frac in 0.0..1.0_f64, fraction in 0.1..0.5_f64,
+            err in -25.0..25.0_f64,
+        ) {
+            let plant = PlantModel::paper().with_mass_error_pct(err).unwrap();
+            let s = AllocationSettings::paper()
+                .with_plant(plant)
+                .with_hoist_floor(fraction, u)
+                .unwrap();
+            let meas = measurement([th, ps, thd, psd], [ax, ay, az], roll, l);
+            let mut law = tracking(s);
+            let t = law.command(&meas);
+            prop_assert!(t.iter().all(|&x| (5.0..=150.0).contains(&x)));
+            let m_hat = s.plant().payload().mass();
+            let k = 1.0 + u / 100.0;
+            let m = m_hat / k + frac * (m_hat * k - m_hat / k);
+            match law.last_limit() {
+                CommandLimit::FloorOutOfReach | CommandLimit::Fallback => {}
+                _ => {
+                    let f_r = true_hoist(&s, &meas, t, m);
+                    prop_assert!(f_r >= fraction * m * 9.8 - 1e-9, "F_R {} < {}", f_r, fraction * m * 9.8);
+                }
+            }
+        }
+    }
 }
