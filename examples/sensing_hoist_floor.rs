@@ -100,7 +100,7 @@ fn case<S: ShipMotionSource<f64>>(
         for u in [None, Some(uncertainty)] {
             let mut alloc = AllocationSettings::paper().with_plant(plant);
             if let Some(u) = u {
-                alloc = alloc.with_hoist_floor(0.3, u)?;
+                alloc = alloc.with_hoist_floor(0.3, u)?.with_floor_latency(0.06)?;
             }
             let mut law = Tracking::new(alloc, gains, 0.02)?;
             let (s, r) = run(model, &mut law, &sensed, from)?;

@@ -54,8 +54,9 @@ pub struct AllocationSettings<T: Scalar> {
     /// The hard hoist floor's fraction of the true `m g` (see
     /// [`AllocationSettings::with_hoist_floor`]).
     floor_fraction: T,
-    /// The relative mass uncertainty `u` the floor holds for: true mass in `[m̂/(1+u), m̂(1+u)]`.
-    mass_uncertainty: T,
+    /// The mass uncertainty `100 u` \[%\] the floor holds for: true mass in
+    /// `[m̂/(1+u), m̂(1+u)]`.
+    mass_uncertainty_pct: T,
     /// The loop latency \[s\] the floor looks ahead by (besides the winch lag).
     floor_latency: T,
 }
@@ -101,7 +102,7 @@ impl<T: Scalar> AllocationSettings<T> {
             hoist_min_fraction,
             pretension,
             floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
-            mass_uncertainty: T::zero(),
+            mass_uncertainty_pct: T::zero(),
             floor_latency: T::zero(),
         })
     }
@@ -145,8 +146,8 @@ impl<T: Scalar> AllocationSettings<T> {
         mass_uncertainty_pct: T,
     ) -> Result<Self, ParamError> {
         self.floor_fraction = check::in_range("hoist_floor_fraction", fraction, 0.0, 1.0)?;
-        let pct = check::in_range("mass_uncertainty_pct", mass_uncertainty_pct, 0.0, 100.0)?;
-        self.mass_uncertainty = pct / lit::<T>(100.0);
+        self.mass_uncertainty_pct =
+            check::in_range("mass_uncertainty_pct", mass_uncertainty_pct, 0.0, 100.0)?;
         Ok(self)
     }
 
@@ -178,7 +179,7 @@ impl<T: Scalar> AllocationSettings<T> {
     /// (example: [`AllocationSettings::with_hoist_floor`]).
     #[must_use]
     pub fn hoist_floor(&self) -> (T, T) {
-        (self.floor_fraction, self.mass_uncertainty * lit::<T>(100.0))
+        (self.floor_fraction, self.mass_uncertainty_pct)
     }
 
     /// The crate's actuator defaults (`docs/model.md` §9): `\[5, 150\]` N, hoist guard `F_R ≥ 0.35 m̂ g`,
@@ -202,7 +203,7 @@ impl<T: Scalar> AllocationSettings<T> {
             hoist_min_fraction: fraction,
             pretension: lit(20.0),
             floor_fraction: lit(DEFAULT_HOIST_FLOOR_FRACTION),
-            mass_uncertainty: T::zero(),
+            mass_uncertainty_pct: T::zero(),
             floor_latency: T::zero(),
         }
     }
@@ -306,10 +307,8 @@ impl<T: Scalar> AllocationSettings<T> {
         let g = self.plant.payload().gravity();
         let one = T::one();
         let excess = a_h.min(a_ahead) - self.floor_fraction * g;
-        let (m_lo, m_hi) = (
-            m / (one + self.mass_uncertainty),
-            m * (one + self.mass_uncertainty),
-        );
+        let k = one + self.mass_uncertainty_pct / lit::<T>(100.0);
+        let (m_lo, m_hi) = (m / k, m * k);
         let s_max = (m_lo * excess).min(m_hi * excess);
         let floor = m * a_h - s_max;
         if floor.is_finite() && floor > guard {
@@ -1037,7 +1036,10 @@ mod tests {
         let (a_h, m_lo) = (9.8 + 4.0, 25.0 / 1.3);
         let bound = s.hoist_bound(a_h, a_h);
         let expected = 25.0 * a_h - m_lo * (a_h - 0.3 * 9.8);
-        assert!((bound - expected).abs() < 1e-9 && bound > s.hoist_min(), "{bound}");
+        assert!(
+            (bound - expected).abs() < 1e-9 && bound > s.hoist_min(),
+            "{bound}"
+        );
     }
 
     proptest! {

@@ -162,6 +162,12 @@ fn round_trip_all<T: Scalar + Serialize + DeserializeOwned>() {
     both(settings);
     both(AllocationSettings::<T>::paper());
     both(AllocationSettings::<T>::paper().with_plant(plant));
+    both(
+        AllocationSettings::<T>::paper()
+            .with_hoist_floor(l(0.25), l(30.0))
+            .and_then(|s| s.with_floor_latency(l(0.06)))
+            .unwrap(),
+    );
     both(AirDamping::new(settings, l(60.0)).unwrap());
     let gains = TrackingGains::default_for(l(0.1), l(0.02)).unwrap();
     both(gains);
