@@ -106,15 +106,24 @@ fn case<S: ShipMotionSource<f64>>(
             let (s, r) = run(model, &mut law, &sensed, from)?;
             let red = s.reduction_from(&none);
             let samples = (duration / 0.02).round();
+            // A reduction of a measure the sea does not excite (ψ in a long-crested beam sea:
+            // no pitch) is not defined.
+            let pct = |x: f64| {
+                if x.is_finite() {
+                    format!("{x:5.1}")
+                } else {
+                    "  n/a".to_string()
+                }
+            };
             println!(
-                "{label:11} | {error:+4.0} % | {:6} | {:9.1} | {:6.2} ({:4.2}) | {:5.1} {:5.1} {:5.1}{}",
+                "{label:11} | {error:+4.0} % | {:6} | {:9.1} | {:6.2} ({:4.2}) | {} {} {}{}",
                 u.map_or("guard".to_string(), |u| format!("{u:.0} %")),
                 r.min_hoist_tension,
                 100.0 * r.floor_limited_samples as f64 / samples,
                 100.0 * r.floor_out_of_reach_samples as f64 / samples,
-                red.theta_amplitude,
-                red.psi_amplitude,
-                red.extent,
+                pct(red.theta_amplitude),
+                pct(red.psi_amplitude),
+                pct(red.extent),
                 if r.min_hoist_tension < floor {
                     "  below 0.3 m g"
                 } else {
@@ -170,4 +179,20 @@ fn main() -> Result<(), Error> {
         case(label, &model, (300.0, 60.0), &errors, uncertainty)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// `cargo test --examples` runs one case briefly (Condition 1, l = 0.6 m, 4 s): the runs
+    /// complete and print.
+    #[test]
+    fn runs() {
+        let model = super::SwingModel::new(
+            super::Crane::paper(),
+            super::Payload::paper(),
+            super::HoistProfile::constant(0.6).expect("valid"),
+            super::SineExcitation::paper_condition(1).expect("valid"),
+        );
+        super::case("C1 l=0.6", &model, (4.0, 2.0), &[0.0, 30.0], 30.0).expect("the runs complete");
+    }
 }

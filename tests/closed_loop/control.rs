@@ -184,3 +184,57 @@ proptest! {
         }
     }
 }
+
+/// The hard hoist floor in a sea violent enough to need it: a roll/pitch of 6.9° / 3.4° at
+/// 4 rad/s (the jib head's vertical acceleration reaches about 0.7 g), the tracking law's mass
+/// 30 % too high and not corrected, perfect sensing, 10 s. The guard alone (`0.35 m̂ g` of the
+/// wrong mass) lets the hoist fall to 49.5 N, under 0.3 m g = 73.5 N of the true 25 kg; with
+/// the floor held over a 30 % mass interval the law gives up swing reduction at 189 of 500
+/// samples and the hoist stays above 73.5 N (measured 74.2 N: the floor is exact at each
+/// sample for the commanded tensions; between samples the winch lag and the sea's change are
+/// covered by the look-ahead over the lead's horizon, not bounded by it — hence no margin
+/// below 73.5 N is allowed, and none is needed).
+#[test]
+fn the_hoist_floor_holds_with_a_wrong_mass_in_a_violent_sea() {
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        SineExcitation::new(0.12, 0.06, 4.0).unwrap(),
+    );
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let plant = PlantModel::paper().with_mass_error_pct(30.0).unwrap();
+    let floor = 0.3 * 25.0 * 9.8;
+    let config = SimConfig::paper(10.0).unwrap();
+    let run = |settings: AllocationSettings<f64>| {
+        let mut law = Tracking::new(settings, gains, 0.02).unwrap();
+        let r = simulate(
+            &model,
+            &mut law,
+            SwingState::zeros(),
+            &config,
+            &mut |_: &Sample<f64>| {},
+        )
+        .unwrap();
+        assert_eq!(r.stop, StopReason::Finished);
+        r
+    };
+    let guard = run(AllocationSettings::paper().with_plant(plant));
+    assert!(
+        guard.min_hoist_tension < floor,
+        "{}",
+        guard.min_hoist_tension
+    );
+    let held = run(AllocationSettings::paper()
+        .with_plant(plant)
+        .with_hoist_floor(0.3, 30.0)
+        .unwrap());
+    assert!(
+        held.min_hoist_tension >= floor,
+        "{}",
+        held.min_hoist_tension
+    );
+    assert!(held.floor_limited_samples > guard.floor_limited_samples);
+    assert_eq!(held.floor_out_of_reach_samples, 0);
+    assert!(held.min_tension >= 5.0 - 1e-9 && held.max_tension <= 150.0 + 1e-9);
+}
