@@ -16,6 +16,8 @@ use crate::scalar::{lit, to_f64, Scalar};
 use crate::statics::{margin_while_swinging, TensionBounds};
 use crate::tagline::{tagline, KinematicsError, LineState, MIN_LINE_LENGTH};
 use crate::validate::{check, ParamError};
+#[cfg(feature = "std")]
+use crate::wind::WindLoad;
 
 use super::hoist::HoistProfile;
 use super::payload_model::{LawForces, PayloadModel, Pose};
@@ -553,7 +555,7 @@ pub struct RopeForce<T: Scalar> {
 /// H = r + R h                 the hook; the rope runs from the jib head D to H
 /// A_i = r + R a_i             the attachments; tagline i pulls F_i = T_i (Q_i − A_i)/|Q_i − A_i|
 /// e = H − D,  n = e/|e|       the rope pulls the hook with −F_R n
-/// F = Σ F_i + f_ext − m g z0  applied force;  τ = Σ Rᵀ((R a_i) × F_i)  applied moment (body)
+/// F = Σ F_i + f_ext − m g z0 + F_w   applied force;  τ = Σ Rᵀ((R a_i) × F_i) + M_w   moment (body)
 ///
 /// m v̇        = F − F_R n                                      Newton (state: v̇ − D̈)
 /// I ω̇ + ω × Iω = τ − F_R (h × Rᵀn)                            Euler (gyroscopic term ω × Iω)
@@ -580,6 +582,12 @@ pub struct RopeForce<T: Scalar> {
 /// \mathbf I\dot{\boldsymbol\omega} + \boldsymbol\omega\times\mathbf I\boldsymbol\omega =
 /// \boldsymbol\tau - F_R\thinspace\mathbf h\times R^\top\mathbf n,\qquad
 /// \dot q = \tfrac12\thinspace q\otimes(0,\boldsymbol\omega) + \lambda_q(1-|q|^2)\thinspace q$$
+///
+/// **Wind.** With [`RigidBody::with_wind`], `F_w` and `M_w` are the drag's force (inertial)
+/// and moment about the centre of mass (body axes) of the [`WindLoad`]: the wind (inertial,
+/// ship-independent) at the centre of pressure's height, the relative velocity of the centre
+/// of pressure `v + R(ω × c) − w`, quadratic drag per body axis ([`crate::wind`]). Without a
+/// wind both are zero (and not evaluated).
 ///
 /// **Constraint drift.** The Baumgarte term brings `g` and `ġ` back to zero at rate
 /// `α` ([`RigidBody::with_baumgarte`], default [`RigidBody::DEFAULT_BAUMGARTE`] = 10 s⁻¹, well
@@ -652,9 +660,12 @@ pub struct RopeForce<T: Scalar> {
 /// assert!(dy.norm() < 1e-12);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RigidBody<T: Scalar> {
     load: RigidLoad<T>,
+    /// The wind on the load (`None`: no wind, the equations without drag).
+    #[cfg(feature = "std")]
+    wind: Option<WindLoad<T>>,
     hoist: HoistProfile<T>,
     rope: HoistRope<T>,
     baumgarte: T,
@@ -763,6 +774,8 @@ impl<T: Scalar> RigidBody<T> {
         let inv_mass = T::one() / payload.mass();
         Self {
             load,
+            #[cfg(feature = "std")]
+            wind: None,
             hoist,
             rope: HoistRope::Inextensible,
             baumgarte: lit(Self::DEFAULT_BAUMGARTE),
@@ -825,6 +838,50 @@ impl<T: Scalar> RigidBody<T> {
     #[must_use]
     pub fn quaternion_gain(&self) -> T {
         self.quaternion_gain
+    }
+
+    /// With the wind `wind` on the load: its drag's force and moment about the centre of mass
+    /// enter the Newton–Euler equations as applied loads (`F += F_w`, `τ += M_w`, see
+    /// [`RigidBody`] and [`WindLoad`]), evaluated at the load's inertial pose and twist and the
+    /// inertial wind at the centre of pressure's height. Without it (the default) the equations
+    /// are those without drag, bit for bit; so are they wherever the drag is exactly zero (no
+    /// drag area, or no relative wind). A calm wind still damps a moving load (still air).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use ttas::{crane::{Crane, CraneRig}, payload::Payload, ship::ShipMotion, swing::*};
+    /// use ttas::wind::{DragLoad, MeanWind, Wind, WindLoad, WindProfile};
+    /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
+    /// let mean = MeanWind::new(15.0, 0.0, WindProfile::uniform())?;
+    /// let wind = Wind::steady(mean).with_sea_level(-100.0)?;
+    /// let drag = DragLoad::new(Vector3::new(0.4, 0.4, 0.4), Vector3::zeros())?;
+    /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?)
+    ///     .with_wind(WindLoad::new(wind, drag));
+    /// let y = b.state_from_rope(0.0, &SwingState::zeros(), &UnitQuaternion::identity(),
+    ///     &Vector3::zeros());
+    /// let mut dy = RigidState::zeros();
+    /// let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    /// b.derivative(0.0, &y, &view, &[0.0; 3], &mut dy)?;
+    /// let drag_acc = 0.5 * 1.226 * 0.4 * 15.0 * 15.0 / 25.0; // ½ρ C_dA W² / m, downwind
+    /// assert!((dy[3] - drag_acc).abs() < 1e-12);
+    /// assert!(b.wind().is_some());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[must_use]
+    pub fn with_wind(mut self, wind: WindLoad<T>) -> Self {
+        self.wind = Some(wind);
+        self
+    }
+
+    /// The wind on the load, if any (example: [`RigidBody::with_wind`]).
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[must_use]
+    pub fn wind(&self) -> Option<&WindLoad<T>> {
+        self.wind.as_ref()
     }
 
     /// With the hoist rope `rope` (example: [`HoistRope`]).
@@ -1167,11 +1224,33 @@ impl<T: Scalar> RigidBody<T> {
             resultant += f;
             moment += arms[k].cross(&f);
         }
-        let acc0 = resultant * self.inv_mass + self.specific_force;
+        #[allow(unused_mut)] // the wind adds to both (feature `std`)
+        let mut acc0 = resultant * self.inv_mass + self.specific_force;
+        #[allow(unused_mut)]
+        let mut tau_b = rot.tr_mul(&moment);
+        #[cfg(feature = "std")]
+        if let Some(wind) = &self.wind {
+            let dw = wind
+                .wrench(
+                    t,
+                    &rot,
+                    &(r_rel + view.jib_head.position),
+                    &(v_rel + view.jib_head.velocity),
+                    &omega,
+                )
+                .map_err(|_| SwingError::NonFinite { t: tf() })?;
+            // An exactly zero drag leaves the equations bit for bit as without wind (adding
+            // +0 would turn a −0 into +0).
+            if dw.force != Vector3::zeros() {
+                acc0 += dw.force * self.inv_mass;
+            }
+            if dw.moment_body != Vector3::zeros() {
+                tau_b += dw.moment_body;
+            }
+        }
 
         // Euler without the rope: I ω̇₀ = τ − ω × Iω (body).
         let inertia = &self.load.inertia;
-        let tau_b = rot.tr_mul(&moment);
         let gyro = omega.cross(&(inertia.matrix * omega));
         let omega_dot0 = inertia.inverse * (tau_b - gyro);
 

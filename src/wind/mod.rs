@@ -1,6 +1,9 @@
 //! Wind on the load: the mean wind (speed at 10 m, direction, vertical profile), along-wind
 //! turbulence from a named spectrum (Frøya, Kaimal) synthesised as a seeded harmonic series,
-//! and the quadratic drag of the load in the relative wind (`docs/model.md` §7.1).
+//! and the quadratic drag of the load in the relative wind (`docs/model.md` §7.1); the wind
+//! on a rigid load ([`WindLoad`], a wind and a drag, what
+//! [`RigidBody::with_wind`](crate::swing::RigidBody::with_wind) couples into the load's
+//! Newton–Euler equations).
 //!
 //! ```text
 //! mean profile (DNV-RP-C205 §2.3.2, H = 10 m):
@@ -49,6 +52,9 @@
 //! components in a [`Sea`](crate::waves::Sea) (`std`); evaluating it allocates nothing.
 
 pub mod drag;
+#[cfg(feature = "std")]
+#[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+pub mod load;
 pub mod profile;
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
@@ -67,6 +73,9 @@ pub const MAX_WIND_SPEED: f64 = 100.0;
 pub const MAX_SPECTRUM_HEIGHT: f64 = 1.0e3;
 
 pub use drag::{DragLoad, DragWrench, AIR_DENSITY, MAX_DRAG_AREA, MAX_RELATIVE_SPEED};
+#[cfg(feature = "std")]
+#[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+pub use load::WindLoad;
 pub use profile::{MeanWind, WindProfile};
 #[cfg(feature = "std")]
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]

@@ -21,6 +21,7 @@ use ttas::swing::{
     unwrap_angle, ElasticRope, HoistProfile, HoistRope, Inertia, PayloadModel, PointMass,
     RigidBody, RigidLoad, RigidState, SwingError, SwingState,
 };
+use ttas::wind::{DragLoad, MeanWind, Wind, WindLoad, WindProfile};
 use ttas::ParamError;
 
 type RigidPlant<S> = Plant<f64, S, RigidBody<f64>, 13, 16>;
@@ -135,7 +136,7 @@ fn energy_and_vertical_angular_momentum_are_conserved() {
     );
     let d = rig.kinematics(&ShipMotion::at_rest()).jib_head;
     let mut plant: RigidPlant<_> =
-        Plant::with_model(rig, body, ShipMotion::at_rest(), y0, &cfg).unwrap();
+        Plant::with_model(rig, body.clone(), ShipMotion::at_rest(), y0, &cfg).unwrap();
     let e0 = body.energy(&y0, &d);
     let l0 = angular_momentum(&body, &y0).z;
     // The kinetic energy: the state with its position kept and its rates zeroed is at rest.
@@ -184,6 +185,18 @@ struct Maximal {
     hook: Vector3<f64>,
     attachments: [Vector3<f64>; 3],
     tensions: [f64; 3],
+    drag: Option<MaximalDrag>,
+}
+
+/// Quadratic drag in a steady uniform wind, written out for [`Maximal`]: with the centre of
+/// pressure `c_w = R c`, its velocity `v + ω × c_w` and `u = Rᵀ(w − v_cp)`, the body force
+/// `½ ρ C_dAₖ |uₖ| uₖ` per body axis, applied at the centre of pressure.
+#[derive(Clone, Copy)]
+struct MaximalDrag {
+    rho: f64,
+    areas: Vector3<f64>,
+    centre: Vector3<f64>,
+    wind: Vector3<f64>,
 }
 
 impl Maximal {
@@ -218,6 +231,18 @@ impl OdeSystem<f64, 18> for Maximal {
             let fi = line / line.norm() * self.tensions[i];
             f += fi;
             tau += arm.cross(&fi);
+        }
+        if let Some(dr) = self.drag {
+            let c_w = rot * dr.centre;
+            let u = rot.transpose() * (dr.wind - (v + w.cross(&c_w)));
+            let f_b = Vector3::new(
+                0.5 * dr.rho * dr.areas.x * u.x.abs() * u.x,
+                0.5 * dr.rho * dr.areas.y * u.y.abs() * u.y,
+                0.5 * dr.rho * dr.areas.z * u.z.abs() * u.z,
+            );
+            let f_w = rot * f_b;
+            f += f_w;
+            tau += c_w.cross(&f_w);
         }
         let iw = rot * self.inertia * rot.transpose();
         let h = rot * self.hook;
@@ -258,18 +283,16 @@ fn rope_angles(e: &Vector3<f64>) -> (f64, f64) {
     (u.x.atan2(-u.z), (-u.y).asin())
 }
 
-/// The crate's rigid body through the engine against the maximal-coordinate formulation
-/// above, integrated by Dopri5 alone (rtol 1e-12, atol 1e-14 for both): sine Condition 1,
-/// constant tensions (30, 20, 25) N, a crate with offset hook and attachments, 60 s; the rope
-/// angles agree to 1e-9 rad (both within ~1e-11 of the exact solution; the unstabilised
-/// constraint of the maximal formulation drifts by less than 1e-10 m, checked).
-#[test]
-fn independent_maximal_coordinates_agree_over_60_s() {
+/// The crate's rigid body `body` through the engine against the maximal-coordinate formulation
+/// above with the drag `drag` (the body's wind, written out), both integrated by Dopri5 alone
+/// (rtol 1e-12, atol 1e-14): sine Condition 1, constant tensions (30, 20, 25) N, 60 s. The
+/// largest difference of the rope angles \[rad\], the maximal formulation's constraint drift
+/// \[m\] and the largest |θ| of the run.
+fn against_maximal(body: RigidBody<f64>, drag: Option<MaximalDrag>) -> (f64, f64, f64) {
     let ship = SineExcitation::paper_condition(1).unwrap();
     let crane = Crane::paper();
     let rig = CraneRig::new(crane);
-    let load = crate_load();
-    let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+    let load = *body.load();
     let tensions = [30.0, 20.0, 25.0];
     let attitude = UnitQuaternion::from_euler_angles(0.05, -0.1, 0.4);
     let omega = Vector3::new(0.2, -0.1, 0.5);
@@ -303,6 +326,7 @@ fn independent_maximal_coordinates_agree_over_60_s() {
         hook: load.hook(),
         attachments: load.attachments(),
         tensions,
+        drag,
     };
     let d0 = crane.kinematics(&ship.ship_motion(0.0)).jib_head;
     let rot = attitude.to_rotation_matrix().into_inner();
@@ -325,7 +349,18 @@ fn independent_maximal_coordinates_agree_over_60_s() {
         let (theta, psi) = rope_angles(&e);
         worst = worst.max((theta - s.swing[0]).abs().max((psi - s.swing[1]).abs()));
     }
-    assert!(samples.iter().any(|s| s.swing[0].abs() > 0.05), "it swings");
+    let swing = samples.iter().map(|s| s.swing[0].abs()).fold(0.0, f64::max);
+    (worst, drift, swing)
+}
+
+/// The crate with offset hook and attachments against the maximal formulation: the rope
+/// angles agree to 1e-9 rad over 60 s (both within ~1e-11 of the exact solution; the
+/// unstabilised constraint of the maximal formulation drifts by less than 1e-10 m, checked).
+#[test]
+fn independent_maximal_coordinates_agree_over_60_s() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let (worst, drift, swing) = against_maximal(body, None);
+    assert!(swing > 0.05, "it swings");
     assert!(
         drift < 1e-10,
         "maximal formulation's constraint drift {drift:e} m"
@@ -736,7 +771,7 @@ proptest! {
             prop_assert!(r.axial_rigidity() > 0.0 && r.damping() >= 0.0);
         }
         let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
-        let _ = body.with_baumgarte(a);
+        let _ = body.clone().with_baumgarte(a);
         let _ = body.with_quaternion_gain(b);
     }
 }
@@ -838,13 +873,17 @@ fn drop_on_elastic_rope(damping: f64, delta: f64, duration: f64) -> (Snaps, f64)
     let ship = ShipMotion::at_rest();
     let view = CraneRig::new(Crane::paper()).view::<true>(&ship);
     let d = CraneRig::new(Crane::paper()).kinematics(&ship).jib_head;
-    let sys = Elastic { body, view };
+    let sys = Elastic {
+        body: body.clone(),
+        view,
+    };
     let mut y = RigidState::zeros();
     y[2] = -(l - delta);
     y[6] = 1.0;
     y[12] = 0.5; // spinning about the vertical: decoupled from the drop
+    let body = &body;
     let force = move |t: f64, y: &RigidState<f64>| body.rope_force(t, y, &view, &[0.0; 3]).unwrap();
-    let energy = |t: f64, y: &RigidState<f64>| {
+    let energy = move |t: f64, y: &RigidState<f64>| {
         let s = force(t, y).stretch.max(0.0);
         body.energy(y, &d) + 0.5 * ea / l * s * s
     };
@@ -1122,4 +1161,227 @@ fn a_stiff_elastic_rope_tends_to_the_inextensible_one_through_the_loop() {
     let (e7, e8) = (worst(1e7), worst(1e8));
     assert!(e8 < 1e-4, "{e8:e}");
     assert!(e8 < e7 / 5.0 && e8 > e7 / 20.0, "{e7:e} → {e8:e}");
+}
+
+// ---- Wind on the rigid load -------------------------------------------------------------
+
+/// A steady wind of `speed` towards `direction`, uniform in height, with the still-water level
+/// far below the crane (every body point in the wind), on drag areas `areas` with the centre
+/// of pressure at `centre`.
+fn steady_wind(
+    speed: f64,
+    direction: f64,
+    areas: Vector3<f64>,
+    centre: Vector3<f64>,
+) -> WindLoad<f64> {
+    let mean = MeanWind::new(speed, direction, WindProfile::uniform()).unwrap();
+    let wind = Wind::steady(mean).with_sea_level(-100.0).unwrap();
+    WindLoad::new(wind, DragLoad::new(areas, centre).unwrap())
+}
+
+/// A load with its hook at the centre of mass (the rope exerts no moment), level.
+fn hooked_at_centre() -> RigidBody<f64> {
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [1.2, 0.3, 0.3]).unwrap(),
+    );
+    RigidBody::new(load, HoistProfile::constant(1.2).unwrap())
+}
+
+fn rhs(body: &RigidBody<f64>, y: &RigidState<f64>) -> RigidState<f64> {
+    let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    let mut dy = RigidState::zeros();
+    body.derivative(0.0, y, &view, &[0.0; 3], &mut dy).unwrap();
+    dy
+}
+
+/// No drag (zero areas, any wind) and a calm wind on a load at rest are the equations without
+/// wind bit for bit; through the engine, a 10 s run with zero drag areas repeats the run
+/// without wind sample for sample.
+#[test]
+fn zero_wind_is_bit_for_bit_no_wind() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let no_drag = body.clone().with_wind(steady_wind(
+        20.0,
+        0.4,
+        Vector3::zeros(),
+        Vector3::new(0.1, 0.0, 0.0),
+    ));
+    let calm = body.clone().with_wind(WindLoad::new(
+        Wind::steady(MeanWind::calm()),
+        DragLoad::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.0)).unwrap(),
+    ));
+    let at_rest = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let bits = |v: RigidState<f64>| v.map(f64::to_bits);
+    assert_eq!(bits(rhs(&calm, &at_rest)), bits(rhs(&body, &at_rest)));
+    let moving = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.2, -0.1, 0.3, 0.2),
+        &UnitQuaternion::from_euler_angles(0.2, -0.3, 1.1),
+        &Vector3::new(0.4, -0.7, 1.3),
+    );
+    assert_eq!(bits(rhs(&no_drag, &moving)), bits(rhs(&body, &moving)));
+    // ... and a calm wind damps a moving load (still air is not no air)
+    assert_ne!(bits(rhs(&calm, &moving)), bits(rhs(&body, &moving)));
+
+    let cfg = SimConfig::paper(10.0).unwrap();
+    let run = |b: RigidBody<f64>| {
+        let ship = SineExcitation::paper_condition(2).unwrap();
+        let mut plant: RigidPlant<_> =
+            Plant::with_model(CraneRig::new(Crane::paper()), b, ship, moving, &cfg).unwrap();
+        let mut out = Vec::new();
+        plant
+            .run(&mut LineDamper::paper(), 500, &mut |s: &Sample<f64>| {
+                out.push((s.swing.map(f64::to_bits), s.hoist_tension.to_bits()));
+            })
+            .unwrap();
+        (out, *plant.state())
+    };
+    let (a, ya) = run(body);
+    let (b, yb) = run(no_drag);
+    assert_eq!(a.len(), 501);
+    assert!(a == b && ya.map(f64::to_bits) == yb.map(f64::to_bits));
+}
+
+/// A steady wind leans the load: with the hook and the centre of pressure at the centre of
+/// mass and the load level at the wind's heading, the drag is `F = ½ ρ C_dA_x W²` along the
+/// wind, and the rope hangs along `F − m g z0` (hand statics: `tan(lean) = F/(m g)`). The
+/// right-hand side vanishes there (to 1e-12) and not 0.01 rad beside it.
+#[test]
+fn steady_wind_leans_the_load_by_atan_drag_over_weight() {
+    let (w, beta, a_x) = (15.0, 0.7, 0.36);
+    let body = hooked_at_centre().with_wind(steady_wind(
+        w,
+        beta,
+        Vector3::new(a_x, 1.2, 1.2),
+        Vector3::zeros(),
+    ));
+    let f = 0.5 * 1.226 * a_x * w * w;
+    let mg = 25.0 * 9.8;
+    let lean = (f / mg).atan();
+    assert!(lean > 0.1, "a visible lean: {lean}");
+    // the rope's direction u ∝ (F cos β, F sin β, −m g): θ = atan2(u_x, −u_z), ψ = asin(−u_y)
+    let u = Vector3::new(f * beta.cos(), f * beta.sin(), -mg).normalize();
+    let (theta, psi) = (u.x.atan2(-u.z), (-u.y).asin());
+    assert!((u.z.acos() - (core::f64::consts::PI - lean)).abs() < 1e-12);
+    let yawed = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), beta);
+    let state = |th: f64, ps: f64| {
+        body.state_from_rope(
+            0.0,
+            &SwingState::new(th, ps, 0.0, 0.0),
+            &yawed,
+            &Vector3::zeros(),
+        )
+    };
+    let dy = rhs(&body, &state(theta, psi));
+    assert!(dy.norm() < 1e-12, "{:e}", dy.norm());
+    let off = rhs(&body, &state(theta + 0.01, psi));
+    assert!(off.norm() > 1e-2, "{:e}", off.norm());
+}
+
+/// A slender load (long along body x, the centre of pressure `d` = 0.4 m along +x)
+/// weathervanes: hand statics give the yaw moment `M_z = −½ ρ C_dA_y d W² |sin δ| sin δ` at a
+/// yaw `δ` off the wind (the rope, through the centre of mass, adds none), so `ω̇_z = M_z/I_zz`
+/// at rest; the heading with the centre of pressure downwind (`δ = 0`) is an equilibrium
+/// (right-hand side zero at the leaning state), stable: through the engine, 60 s from
+/// `δ = 0.6` rad the yaw swings about the wind's heading; from `δ = π − 0.02` (centre of
+/// pressure upwind, the unstable equilibrium) it turns away by more than 1 rad.
+#[test]
+fn a_slender_load_weathervanes_centre_of_pressure_downwind() {
+    let (w, beta, d) = (12.0, -0.4, 0.4);
+    let areas = Vector3::new(0.09, 0.36, 0.36);
+    let body = hooked_at_centre().with_wind(steady_wind(w, beta, areas, Vector3::new(d, 0.0, 0.0)));
+    let i_zz = body.load().inertia().matrix()[(2, 2)];
+    let yaw_q = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a);
+    for delta in [0.5_f64, -1.2, 2.0] {
+        let y = body.state_from_rope(
+            0.0,
+            &SwingState::zeros(),
+            &yaw_q(beta + delta),
+            &Vector3::zeros(),
+        );
+        let dy = rhs(&body, &y);
+        let m_z = -0.5 * 1.226 * areas.y * d * w * w * delta.sin().abs() * delta.sin();
+        assert!(
+            (dy[12] - m_z / i_zz).abs() < 1e-12 * (m_z / i_zz).abs(),
+            "{delta}: {}",
+            dy[12]
+        );
+        assert!(dy[12] * delta.sin() < 0.0, "turns back towards the wind");
+        assert!(dy[10].abs() < 1e-12 && dy[11].abs() < 1e-12);
+    }
+    // the equilibrium: drag along body x, the rope along F − m g z0
+    let f = 0.5 * 1.226 * areas.x * w * w;
+    let u = Vector3::new(f * beta.cos(), f * beta.sin(), -25.0 * 9.8).normalize();
+    let rope = SwingState::new(u.x.atan2(-u.z), (-u.y).asin(), 0.0, 0.0);
+    let eq = body.state_from_rope(0.0, &rope, &yaw_q(beta), &Vector3::zeros());
+    assert!(rhs(&body, &eq).norm() < 1e-12);
+
+    let run = |delta: f64| {
+        let y0 = body.state_from_rope(0.0, &rope, &yaw_q(beta + delta), &Vector3::zeros());
+        let cfg = SimConfig::paper(60.0)
+            .unwrap()
+            .with_actuators(Actuators::Ideal);
+        let mut plant: RigidPlant<_> = Plant::with_model(
+            CraneRig::new(Crane::paper()),
+            body.clone(),
+            ShipMotion::at_rest(),
+            y0,
+            &cfg,
+        )
+        .unwrap();
+        let (mut yaws, mut prev) = (Vec::new(), beta + delta);
+        for _ in 0..3000 {
+            plant.step([0.0; 3]).unwrap();
+            let q = plant.state().fixed_rows::<13>(0).into_owned();
+            let pose = plant
+                .model()
+                .pose(&q, &PointMotion::at_rest(Vector3::zeros()))
+                .unwrap();
+            prev = unwrap_angle(prev, pose.yaw());
+            yaws.push(prev - beta);
+        }
+        yaws
+    };
+    let stable = run(0.6);
+    let (lo, hi) = stable
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(
+        lo < -0.1 && hi < 0.6 + 1e-3,
+        "swings about the wind: [{lo}, {hi}]"
+    );
+    let pi = core::f64::consts::PI;
+    let unstable = run(pi - 0.02);
+    let away = unstable.iter().map(|x| (x - pi).abs()).fold(0.0, f64::max);
+    assert!(away > 1.0, "leaves the upwind heading: {away}");
+}
+
+/// The wind-driven rigid body against the maximal formulation with the drag written out: a
+/// crate with offset hook, attachments and centre of pressure in a 12 m/s wind at 0.6 rad,
+/// 60 s, the rope angles within 1e-9 rad.
+#[test]
+fn independent_maximal_coordinates_with_drag_agree_over_60_s() {
+    let (areas, centre) = (
+        Vector3::new(0.18, 0.24, 0.36),
+        Vector3::new(0.1, -0.05, 0.08),
+    );
+    let (w, beta) = (12.0, 0.6);
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap())
+        .with_wind(steady_wind(w, beta, areas, centre));
+    let drag = MaximalDrag {
+        rho: 1.226,
+        areas,
+        centre,
+        wind: Vector3::new(w * beta.cos(), w * beta.sin(), 0.0),
+    };
+    let (worst, drift, swing) = against_maximal(body, Some(drag));
+    assert!(swing > 0.05, "it swings");
+    assert!(drift < 1e-10, "constraint drift {drift:e} m");
+    assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
 }
