@@ -594,6 +594,7 @@ where
         let t_prev = t;
         let y_prev = *y;
         let info = stepper.step(sys, &mut t, y, t_limit)?;
+        sys.project(y);
         steps += 1;
 
         // Events: detect on the step ends, locate on the dense output.

@@ -123,6 +123,14 @@ pub trait OdeSystem<T: Scalar, const N: usize> {
     /// # Errors
     /// The model's own error when `(t, y)` is outside its domain.
     fn rhs(&self, t: T, y: &SVector<T, N>, dydt: &mut SVector<T, N>) -> Result<(), Self::Error>;
+
+    /// Projects an accepted step's end state back onto the system's manifold (a unit
+    /// quaternion renormalised, say); [`integrate`] calls it once after each accepted step,
+    /// before the events and the observer see the state. The default leaves `y` unchanged.
+    #[inline(always)]
+    fn project(&self, y: &mut SVector<T, N>) {
+        let _ = y;
+    }
 }
 
 /// Counters of a stepper (cumulative since it was built) or of one driver call.

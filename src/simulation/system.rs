@@ -170,6 +170,15 @@ where
     L: TensionLaw<T> + ?Sized,
 {
     type Error = SwingError;
+
+    /// The payload model's projection of its `Q` components ([`PayloadModel::project`]).
+    #[inline]
+    fn project(&self, y: &mut SVector<T, D>) {
+        let mut q = y.fixed_rows::<Q>(0).into_owned();
+        self.model.project(&mut q);
+        y.fixed_rows_mut::<Q>(0).copy_from(&q);
+    }
+
     #[inline]
     fn rhs(&self, t: T, y: &SVector<T, D>, dydt: &mut SVector<T, D>) -> Result<(), SwingError> {
         let winched = D == Q + 3;

@@ -233,6 +233,26 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
     /// (negative: not statically holdable within `bounds`), `None` where degenerate.
     fn statics_margin(&self, out: &SwingOutput<T>, bounds: &TensionBounds<T>) -> Option<T>;
 
+    /// Projects the state `y` at the end of an accepted step back onto the model's manifold;
+    /// the loop's integrator calls it once after each accepted step
+    /// ([`OdeSystem::project`](crate::ode::OdeSystem::project)). The default leaves `y`
+    /// unchanged (the point mass: its trajectories are those without the hook, bit for bit);
+    /// the rigid body renormalises its quaternion.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PayloadModel, PointMass, SwingState}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let mut q = SwingState::new(0.1, 0.2, 0.3, 0.4);
+    /// pm.project(&mut q);
+    /// assert_eq!(q, SwingState::new(0.1, 0.2, 0.3, 0.4));
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[inline(always)]
+    fn project(&self, y: &mut SVector<T, Q>) {
+        let _ = y;
+    }
+
     /// The payload's pose and twist in state `y` with the jib head's motion `jib_head`, for
     /// a model with an attitude (`None`, the default, for one without: the point mass).
     ///

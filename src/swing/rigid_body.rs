@@ -617,7 +617,11 @@ pub struct RopeForce<T: Scalar> {
 /// 10⁶ steps); with it `||q| − 1|` stays below 5e-12 (4.2e-12 at most; 2.4e-11 at
 /// `λ_q = 10 s⁻¹`, whose own truncation error is larger; 1.3e-12 for a crate yawing smoothly).
 /// Every use of `q` normalises it (`R(q/|q|)`, [`RigidBody::pose_of`]), so the attitude itself
-/// is unit to rounding. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
+/// is unit to rounding. **Renormalisation**: the closed loop's integrator projects the state
+/// after each accepted step ([`PayloadModel::project`], here [`RigidBody::normalise`],
+/// `q ← q/|q|`), so in a run `||q| − 1|` is a few rounding errors (below 1e-12 over 10⁶ RK4
+/// steps, `tests/it/rigid_body.rs`); the radial term keeps a caller's own integration (without
+/// the projection) from drifting. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
 ///
 /// # Outputs
 ///
@@ -1109,6 +1113,30 @@ impl<T: Scalar> RigidBody<T> {
             + p.mass() * p.gravity() * (y[2] + jib_head.position.z)
     }
 
+    /// Renormalises the quaternion of `y` in place, `q ← q/|q|` (what the closed loop does after
+    /// each accepted step, through [`PayloadModel::project`]); a zero or non-finite
+    /// quaternion is left as it is (the right-hand side reports it).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::swing::{RigidBody, RigidState};
+    /// let mut y = RigidState::<f64>::zeros();
+    /// y[6] = 2.0; y[9] = 2.0;
+    /// RigidBody::normalise(&mut y);
+    /// assert!((y[6] - 0.5_f64.sqrt()).abs() < 1e-15 && y[6] == y[9]);
+    /// ```
+    #[inline]
+    pub fn normalise(y: &mut RigidState<T>) {
+        let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
+        let usable = n > T::zero() && n.is_finite(); // false for NaN
+        if usable {
+            let inv = T::one() / n;
+            for k in 6..10 {
+                y[k] *= inv;
+            }
+        }
+    }
+
     /// `R(q)` for `q = y[6..10]` of any norm (the rotation of `q/|q|`).
     #[inline(always)]
     fn rotation(y: &RigidState<T>) -> (Matrix3<T>, T) {
@@ -1527,6 +1555,12 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
 
     fn pose(&self, y: &RigidState<T>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         Some(self.pose_of(y, jib_head))
+    }
+
+    /// Renormalises the quaternion, `q ← q/|q|` ([`RigidBody::normalise`]).
+    #[inline]
+    fn project(&self, y: &mut RigidState<T>) {
+        Self::normalise(y);
     }
 
     /// An elastic rope goes slack and snaps taut again: its slack does not end a run.

@@ -368,37 +368,38 @@ fn independent_maximal_coordinates_agree_over_60_s() {
     assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
 }
 
-/// The quaternion's norm does not drift over 10⁶ classical RK4 steps (h = 1 ms, 1000 s) of a
-/// crate tumbling about its intermediate axis while it swings on its off-centre hook (ship
-/// still, no tagline): `||q| − 1|` stays below 1e-11 throughout (4.2e-12 measured; without
-/// the model's restoring term it grows linearly, to 9e-11 after the 10⁶ steps), and the
-/// attitude the model reports is unit to 1e-15.
+/// The quaternion stays unit to 1e-12 over 10⁶ classical RK4 steps (h = 1 ms, 1000 s) through
+/// the engine, of a crate tumbling about its intermediate axis while it swings on its
+/// off-centre hook (ship still, no tagline): the engine renormalises the quaternion after each
+/// accepted step (`PayloadModel::project`), so `||q| − 1|` is a few rounding errors at every
+/// sample (without it the model's restoring term alone holds it below 5e-12, and without that
+/// it drifts linearly, to 9e-11). The attitude the model reports is unit to 1e-15.
 #[test]
 fn quaternion_stays_unit_over_a_million_rk4_steps() {
     let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
-    let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
-    let mut y = body.state_from_rope(
+    let y0 = body.state_from_rope(
         0.0,
         &SwingState::new(0.3, 0.1, 0.0, 0.0),
         &UnitQuaternion::identity(),
         &Vector3::new(0.05, 4.0, 0.05),
     );
-    let f = |t: f64, y: &RigidState<f64>| {
-        let mut dy = RigidState::zeros();
-        body.derivative(t, y, &view, &[0.0; 3], &mut dy).unwrap();
-        dy
-    };
-    let h = 1e-3;
-    let (mut worst, mut t) = (0.0_f64, 0.0);
-    let mut flips = 0;
-    let mut last_sign = 1.0;
-    for _ in 0..1_000_000 {
-        let k1 = f(t, &y);
-        let k2 = f(t + 0.5 * h, &(y + k1 * (0.5 * h)));
-        let k3 = f(t + 0.5 * h, &(y + k2 * (0.5 * h)));
-        let k4 = f(t + h, &(y + k3 * h));
-        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-        t += h;
+    let cfg = SimConfig::paper(1000.0)
+        .unwrap()
+        .with_integrator(Integrator::Rk4 { step: 1e-3 })
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body.clone(),
+        ShipMotion::at_rest(),
+        y0,
+        &cfg,
+    )
+    .unwrap();
+    let (mut worst, mut flips, mut last_sign) = (0.0_f64, 0, 1.0);
+    for _ in 0..50_000 {
+        plant.step([0.0; 3]).unwrap();
+        let y = plant.state();
         let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
         worst = worst.max((n - 1.0).abs());
         if y[11].signum() != last_sign {
@@ -406,12 +407,39 @@ fn quaternion_stays_unit_over_a_million_rk4_steps() {
             last_sign = y[11].signum();
         }
     }
+    assert_eq!(plant.steps(), 50_000);
+    assert_eq!(plant.report().stats.n_accepted, 1_000_000);
     assert!(flips > 4, "it tumbles: ω_y changed sign {flips} times");
-    assert!(worst < 1e-11, "| |q| − 1 | reached {worst:e}");
+    assert!(worst < 1e-12, "| |q| − 1 | reached {worst:e}");
+    let y = plant.state().fixed_rows::<13>(0).into_owned();
     let q = body
         .pose_of(&y, &PointMotion::at_rest(Vector3::zeros()))
         .attitude;
     assert!((q.quaternion().norm() - 1.0).abs() < 1e-15);
+}
+
+/// The projection is the renormalisation and nothing else: a quaternion of any norm becomes
+/// unit, the rest of the state is untouched, a zero quaternion is left for the right-hand
+/// side to report.
+#[test]
+fn projection_renormalises_the_quaternion_only() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let mut y = RigidState::from_fn(|i, _| 0.1 * i as f64 - 0.4);
+    let before = y;
+    body.project(&mut y);
+    let n = y.fixed_rows::<4>(6).norm();
+    assert!((n - 1.0).abs() < 1e-15);
+    assert!(
+        (y.fixed_rows::<4>(6) * before.fixed_rows::<4>(6).norm() - before.fixed_rows::<4>(6))
+            .norm()
+            < 1e-15
+    );
+    for i in (0..6).chain(10..13) {
+        assert_eq!(y[i].to_bits(), before[i].to_bits());
+    }
+    let mut zero = RigidState::zeros();
+    body.project(&mut zero);
+    assert_eq!(zero, RigidState::zeros());
 }
 
 /// Degenerate inputs are typed errors or finite results, never a panic or NaN.
