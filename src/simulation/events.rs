@@ -5,11 +5,20 @@
 //! SlackRope              F_R − F_R,min            falling    stop    (slack hoist rope)
 //! Singular               |cos ψ| − c_min          falling    stop    (θ/ψ coordinates singular)
 //! SpeedLimit { line }    v_max − |L̇_line|          falling    record  (winch speed limit exceeded)
+//! Snap                   F_R − F_R,min            rising     record  (the rope snaps taut again)
+//! SnapPeak               dF_R/dt while F_R > F_R,min, else 1
+//!                                                 falling    record  (a peak of the hoist tension)
 //! ```
 //!
 //! A payload model whose hoist rope can go slack and snap taut again (an elastic rope: its
 //! `slack_ends_run` is false) keeps running through SlackRope: the crossing is located and
-//! the run goes on.
+//! the run goes on; its `F_R` here is the rope's signed pull (negative while slack), so slack and
+//! snap are located where it crosses the threshold. The report counts the slack and snap events
+//! and keeps the largest hoist tension at a located peak after the first snap (the snap's peak
+//! tension; [`crate::simulation::SimReport`]). `dF_R/dt` is the derivative along the solution, a
+//! central difference over `±δ`, `δ = 1e-7 (1 + |t|)` s, along the right-hand side (its error,
+//! `δ² F⃛/6`, places a peak within ~1e-11 s); it is evaluated only for such a model (for the
+//! others the value is the constant 1, and Snap cannot fire before the slack stop).
 //!
 //! An event whose value is already at or below zero when an interval starts (a rope slack from
 //! the first sample, a speed already beyond the limit) has no crossing to locate; the loop checks
@@ -42,11 +51,17 @@ pub enum SwingEvent {
         /// The tagline, 0–2.
         line: usize,
     },
+    /// The hoist tension rises through the slack threshold (a rope that can go slack snaps
+    /// taut again): recorded.
+    Snap,
+    /// The hoist tension's rate falls through zero while above the threshold (a peak):
+    /// recorded (the snap's peak tension).
+    SnapPeak,
 }
 
 impl SwingEvent {
     /// How many events the loop watches.
-    pub const COUNT: usize = 5;
+    pub const COUNT: usize = 7;
 
     /// Every event, in index order.
     pub const ALL: [SwingEvent; Self::COUNT] = [
@@ -55,6 +70,8 @@ impl SwingEvent {
         SwingEvent::SpeedLimit { line: 0 },
         SwingEvent::SpeedLimit { line: 1 },
         SwingEvent::SpeedLimit { line: 2 },
+        SwingEvent::Snap,
+        SwingEvent::SnapPeak,
     ];
 
     /// The event's index in the integrator's event set.
@@ -64,6 +81,8 @@ impl SwingEvent {
             SwingEvent::SlackRope => 0,
             SwingEvent::Singular => 1,
             SwingEvent::SpeedLimit { line } => 2 + if line > 2 { 2 } else { line },
+            SwingEvent::Snap => 5,
+            SwingEvent::SnapPeak => 6,
         }
     }
 
@@ -74,6 +93,8 @@ impl SwingEvent {
             0 => Some(SwingEvent::SlackRope),
             1 => Some(SwingEvent::Singular),
             2..=4 => Some(SwingEvent::SpeedLimit { line: index - 2 }),
+            5 => Some(SwingEvent::Snap),
+            6 => Some(SwingEvent::SnapPeak),
             _ => None,
         }
     }
@@ -91,6 +112,17 @@ impl SwingEvent {
 pub(super) struct EventCounter<T: Scalar> {
     pub(super) speed: u64,
     pub(super) first: Option<(T, usize)>,
+    /// Located slack events (a stopping one included).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub(super) slack: u64,
+    /// Located snaps and the first one's time.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub(super) snaps: u64,
+    #[cfg_attr(feature = "serde", serde(default = "Option::default"))]
+    pub(super) first_snap: Option<T>,
+    /// The largest hoist tension at a located peak after the first snap, and its time.
+    #[cfg_attr(feature = "serde", serde(default = "Option::default"))]
+    pub(super) snap_peak: Option<(T, T)>,
 }
 
 impl<T: Scalar> EventCounter<T> {
@@ -98,18 +130,63 @@ impl<T: Scalar> EventCounter<T> {
         Self {
             speed: 0,
             first: None,
+            slack: 0,
+            snaps: 0,
+            first_snap: None,
+            snap_peak: None,
+        }
+    }
+
+    /// Records event `index` at `t`; `tension()` gives the hoist tension there (asked for at a
+    /// peak only).
+    pub(super) fn record(&mut self, index: usize, t: T, tension: impl FnOnce() -> Option<T>) {
+        match SwingEvent::from_index(index) {
+            Some(SwingEvent::SpeedLimit { line }) => {
+                self.speed += 1;
+                if self.first.is_none() {
+                    self.first = Some((t, line));
+                }
+            }
+            Some(SwingEvent::SlackRope) => self.slack += 1,
+            Some(SwingEvent::Snap) => {
+                self.snaps += 1;
+                if self.first_snap.is_none() {
+                    self.first_snap = Some(t);
+                }
+            }
+            Some(SwingEvent::SnapPeak) if self.snaps > 0 => {
+                if let Some(f) = tension() {
+                    let larger = self.snap_peak.is_none_or(|(_, p)| f > p);
+                    if larger && f.is_finite() {
+                        self.snap_peak = Some((t, f));
+                    }
+                }
+            }
+            _ => {}
         }
     }
 }
 
 impl<T: Scalar, const N: usize> Observer<T, N> for EventCounter<T> {
     fn event(&mut self, index: usize, t: T, _y: &nalgebra::SVector<T, N>) {
-        if let Some(SwingEvent::SpeedLimit { line }) = SwingEvent::from_index(index) {
-            self.speed += 1;
-            if self.first.is_none() {
-                self.first = Some((t, line));
-            }
-        }
+        self.record(index, t, || None);
+    }
+}
+
+/// The loop's observer: the [`EventCounter`], with the hoist tension at `(t, y)` from
+/// `tension` (the event set's evaluation) for the peaks.
+pub(super) struct Recorder<'c, T: Scalar, F> {
+    pub(super) counter: &'c mut EventCounter<T>,
+    pub(super) tension: F,
+}
+
+impl<T: Scalar, const N: usize, F> Observer<T, N> for Recorder<'_, T, F>
+where
+    F: Fn(T, &nalgebra::SVector<T, N>) -> Option<T>,
+{
+    fn event(&mut self, index: usize, t: T, y: &nalgebra::SVector<T, N>) {
+        let tension = &self.tension;
+        self.counter.record(index, t, || tension(t, y));
     }
 }
 

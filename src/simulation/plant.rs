@@ -43,7 +43,7 @@
 use nalgebra::SVector;
 
 use super::config::{Actuators, Integrator, LawEvaluation, SimConfig};
-use super::events::{EventCounter, SwingEvent};
+use super::events::{EventCounter, Recorder, SwingEvent};
 use super::report::{SimError, SimReport, StopReason, Tally};
 use super::sample::Sample;
 use super::sensing::{latency_samples, Pipeline};
@@ -899,23 +899,39 @@ where
         Ok(match &mut s.stepper {
             LoopStepper::Rk4(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+                let rec = &mut Recorder {
+                    counter,
+                    tension: |t, y: &_| ev.hoist_tension(t, y),
+                };
+                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)?.reason)
             }
             LoopStepper::Dopri5(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+                let rec = &mut Recorder {
+                    counter,
+                    tension: |t, y: &_| ev.hoist_tension(t, y),
+                };
+                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)?.reason)
             }
             LoopStepper::IdealRk4(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                let rec = &mut Recorder {
+                    counter,
+                    tension: |t, y: &_| ev.hoist_tension(t, y),
+                };
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
             LoopStepper::IdealDopri5(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                let rec = &mut Recorder {
+                    counter,
+                    tension: |t, y: &_| ev.hoist_tension(t, y),
+                };
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
@@ -1122,7 +1138,7 @@ where
         self.s.tally.finish(
             self.s.stop.unwrap_or(StopReason::Finished),
             self.s.t,
-            (self.s.counter.speed, self.s.counter.first),
+            &self.s.counter,
             self.s.stepper.stats(),
         )
     }

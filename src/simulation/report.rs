@@ -9,6 +9,7 @@ use crate::statics::TensionBounds;
 use crate::swing::SwingError;
 use crate::validate::ParamError;
 
+use super::events::EventCounter;
 use super::sample::Sample;
 
 /// Why a run ended.
@@ -65,6 +66,16 @@ pub struct SimReport<T: Scalar> {
     pub speed_limit_events: u64,
     /// Time of the first located speed-limit crossing \[s\] and its tagline index (0–2).
     pub first_speed_event: Option<(T, usize)>,
+    /// Located slack events of the hoist rope (the stopping one of an inextensible rope
+    /// included; an elastic rope's run goes on).
+    pub slack_events: u64,
+    /// Located snaps: the hoist rope taut again after a slack (an elastic rope).
+    pub snap_events: u64,
+    /// Time of the first snap \[s\].
+    pub first_snap: Option<T>,
+    /// The largest snap peak: `(t, F_R)`, the hoist tension \[N\] at the largest located peak
+    /// after the first snap, and its time \[s\] (`None` without a snap).
+    pub max_snap_tension: Option<(T, T)>,
     /// Smallest hoist tension over the samples \[N\].
     pub min_hoist_tension: T,
     /// Smallest actual tagline tension over the samples \[N\].
@@ -108,7 +119,7 @@ impl<T: Scalar> Tally<T> {
         &self,
         stop: StopReason<T>,
         t_end: T,
-        speed: (u64, Option<(T, usize)>),
+        events: &EventCounter<T>,
         stats: Stats,
     ) -> SimReport<T> {
         let none = T::zero() / T::zero();
@@ -116,8 +127,12 @@ impl<T: Scalar> Tally<T> {
             stop,
             t_end,
             saturated_samples: self.saturated,
-            speed_limit_events: speed.0,
-            first_speed_event: speed.1,
+            speed_limit_events: events.speed,
+            first_speed_event: events.first,
+            slack_events: events.slack,
+            snap_events: events.snaps,
+            first_snap: events.first_snap,
+            max_snap_tension: events.snap_peak,
             min_hoist_tension: self.hoist.min().unwrap_or(none),
             min_tension: self.tensions.min().unwrap_or(none),
             max_tension: self.tensions.max().unwrap_or(none),

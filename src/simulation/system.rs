@@ -27,7 +27,7 @@ use super::report::StopReason;
 use crate::control::{Measurement, TensionLaw};
 use crate::crane::CraneRig;
 use crate::ode::{Action, Direction, EventSet, OdeSystem};
-use crate::scalar::Scalar;
+use crate::scalar::{lit, Scalar};
 use crate::ship::{Memo, ShipMotionSource};
 use crate::swing::{LawForces, PayloadModel, SwingError, WinchParams};
 use crate::tagline::applied_tensions;
@@ -289,12 +289,48 @@ where
         Some((f, r))
     }
 
+    /// The hoist tension (the events' `F_R`) at `(t, y)`, `None` where the model cannot be
+    /// evaluated.
+    pub(super) fn hoist_tension(&self, t: T, y: &SVector<T, D>) -> Option<T> {
+        self.forces(t, y).map(|f| f.0)
+    }
+
+    /// The SnapPeak value at `(t, y)` whose `F_R` is `f_r`: `dF_R/dt` along the solution (a
+    /// central difference along the right-hand side) while `F_R` is above the threshold, for a
+    /// model whose slack does not end the run; 1 otherwise. NaN where it cannot be evaluated.
+    fn peak_value(&self, t: T, y: &SVector<T, D>, f_r: T) -> T {
+        if self.sys.model.slack_ends_run() || !(f_r > self.slack) {
+            return T::one();
+        }
+        let nan = T::zero() / T::zero();
+        let mut f = SVector::<T, D>::zeros();
+        if OdeSystem::<T, D>::rhs(self.sys, t, y, &mut f).is_err() {
+            return nan;
+        }
+        let d = lit::<T>(1e-7) * (T::one() + t.abs());
+        let (tp, tm) = (t + d, t - d);
+        let at = |s: T| self.hoist_tension(s, &(y + f * (s - t)));
+        match (at(tp), at(tm)) {
+            (Some(fp), Some(fm)) => (fp - fm) / (tp - tm),
+            _ => nan,
+        }
+    }
+
     /// The value of `event` at `(t, y)`; NaN where the model cannot be evaluated (the driver
     /// reports `EventNotFinite` with the time).
     fn value_of(&self, event: SwingEvent, t: T, y: &SVector<T, D>) -> T {
         if event == SwingEvent::Singular {
             let q = y.fixed_rows::<Q>(0).into_owned();
             return self.sys.model.singular_margin(&q, self.min_cos_psi);
+        }
+        if event == SwingEvent::SnapPeak {
+            if self.sys.model.slack_ends_run() {
+                return T::one();
+            }
+            return match self.hoist_tension(t, y) {
+                Some(f_r) => self.peak_value(t, y, f_r),
+                None => T::zero() / T::zero(),
+            };
         }
         match self.forces(t, y) {
             Some((hoist_tension, rates)) => match event {
@@ -348,15 +384,26 @@ where
                 (Some(SwingEvent::SpeedLimit { line }), Some((_, rates))) => {
                     self.speed - rates[line.min(2)].abs()
                 }
-                (Some(SwingEvent::SlackRope), Some((hoist_tension, _))) => {
+                (Some(SwingEvent::SlackRope | SwingEvent::Snap), Some((hoist_tension, _))) => {
                     hoist_tension - self.slack
                 }
+                (Some(SwingEvent::SnapPeak), _) if self.sys.model.slack_ends_run() => T::one(),
                 _ => T::zero() / T::zero(),
             };
         }
+        // Last: its evaluations along the solution move the cache off (t, y).
+        if let (Some(g), Some((f_r, _))) = (out.get_mut(SwingEvent::SnapPeak.index()), forces) {
+            if !self.sys.model.slack_ends_run() {
+                *g = self.peak_value(t, y, f_r);
+            }
+        }
     }
-    fn direction(&self, _index: usize) -> Direction {
-        Direction::Falling
+    fn direction(&self, index: usize) -> Direction {
+        if index == SwingEvent::Snap.index() {
+            Direction::Rising
+        } else {
+            Direction::Falling
+        }
     }
     fn action(&self, index: usize) -> Action {
         match SwingEvent::from_index(index) {

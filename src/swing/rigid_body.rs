@@ -685,6 +685,8 @@ pub struct RigidBody<T: Scalar> {
 struct Core<T: Scalar> {
     dy: RigidState<T>,
     hoist_tension: T,
+    /// The events' function: `F_R` for the inextensible rope, the elastic rope's signed pull.
+    pull: T,
     applied: [T; 3],
     lines: [LineState<T>; 3],
     resultant: Vector3<T>,
@@ -1288,7 +1290,7 @@ impl<T: Scalar> RigidBody<T> {
         let n_b = rot.tr_mul(&n);
         let c = self.load.hook.cross(&n_b);
         let i_inv_c = inertia.inverse * c;
-        let hoist_tension = match self.rope {
+        let hoist_tension: T = match self.rope {
             HoistRope::Inextensible => {
                 let mu = self.inv_mass + c.dot(&i_inv_c);
                 let hook_acc0 = acc0
@@ -1304,7 +1306,14 @@ impl<T: Scalar> RigidBody<T> {
                     + alpha * alpha * g;
                 rhs * inv_len / mu
             }
-            HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)).max(T::zero()),
+            HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)),
+        };
+        // The constraint force is what it is (the slack event stops a run where it falls
+        // through its threshold); an elastic rope never pushes.
+        let pull = hoist_tension;
+        let hoist_tension = match self.rope {
+            HoistRope::Inextensible => hoist_tension,
+            HoistRope::Elastic(_) => hoist_tension.max(T::zero()),
         };
 
         let acc = acc0 - n * (hoist_tension * self.inv_mass) - view.jib_head.acceleration;
@@ -1335,6 +1344,7 @@ impl<T: Scalar> RigidBody<T> {
         Ok(Core {
             dy,
             hoist_tension,
+            pull,
             applied,
             lines,
             resultant,
@@ -1498,11 +1508,15 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         *dy = c.dy;
         Ok(LawForces {
             applied: c.applied,
-            hoist_tension: if HOIST { c.hoist_tension } else { T::zero() },
+            hoist_tension: if HOIST { c.pull } else { T::zero() },
             rates: c.lines.map(|l| l.rate),
         })
     }
 
+    /// `F_R` is the events' function: the constraint force for the inextensible rope, the
+    /// signed pull `p` for an elastic one (negative while slack: its zeros are the slack and
+    /// snap events; the tension itself is `max(p, 0)`). So is `hoist_tension` of
+    /// [`derivative_with`](PayloadModel::derivative_with).
     fn forces(
         &self,
         t: T,
@@ -1511,7 +1525,7 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         tensions: &[T; 3],
     ) -> Result<(T, [T; 3]), SwingError> {
         let c = self.core::<true, _>(t, y, &Self::view_of(crane), |_, _, _, _| *tensions)?;
-        Ok((c.hoist_tension, c.lines.map(|l| l.rate)))
+        Ok((c.pull, c.lines.map(|l| l.rate)))
     }
 
     /// `|cos ψ|` of the rope less `threshold`: the dynamics have no singular coordinates, but

@@ -1413,3 +1413,105 @@ fn independent_maximal_coordinates_with_drag_agree_over_60_s() {
     assert!(drift < 1e-10, "constraint drift {drift:e} m");
     assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
 }
+
+/// The engine's report locates an elastic rope's snaps: the load of the analytic bounce above
+/// (dropped 1 cm onto an undamped rope, EA = 1e6 N, l = 1.2 m) through the loop (Dopri5 at
+/// rtol 1e-12, ideal actuators, no tagline tension, 0.5 s): every snap and slack counted, the
+/// first snap at `t_f = √(2δ/g)` and the largest snap peak at the analytic tension
+/// `m g + √((m g)² + 2 k m g δ)` (1e-6 relative, the finite-difference rate's and the
+/// integrator's error) at one of the analytic peak times, both within 1e-8 s.
+#[test]
+fn the_report_counts_snaps_and_their_peak_tension() {
+    let (m, g, ea, l, delta): (f64, f64, f64, f64, f64) = (25.0, 9.8, 1e6, 1.2, 0.01);
+    let k = ea / l;
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::from_principal([0.3, 0.4, 0.5]).unwrap(),
+    );
+    let body = RigidBody::new(load, HoistProfile::constant(l).unwrap())
+        .with_hoist_rope(HoistRope::Elastic(ElasticRope::new(ea, 0.0).unwrap()));
+    let mut y0 = RigidState::zeros();
+    y0[2] = -(l - delta);
+    y0[6] = 1.0;
+    y0[12] = 0.5;
+    let duration = 0.5;
+    let cfg = SimConfig::paper(duration)
+        .unwrap()
+        .with_integrator(tight())
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        ShipMotion::at_rest(),
+        y0,
+        &cfg,
+    )
+    .unwrap();
+    let report = plant
+        .run(&mut NoControl, 25, &mut |_: &Sample<f64>| {})
+        .unwrap();
+    assert_eq!(report.stop, StopReason::Finished);
+
+    let t_f = (2.0 * delta / g).sqrt();
+    let w = (k / m).sqrt();
+    let x_s = m * g / k;
+    let amp = (x_s * x_s + 2.0 * g * delta / (w * w)).sqrt();
+    let phi = (x_s / amp).asin();
+    let tau = (std::f64::consts::PI + 2.0 * phi) / w;
+    let period = 2.0 * t_f + tau;
+    let peak = m * g + ((m * g).powi(2) + 2.0 * k * m * g * delta).sqrt();
+    let snaps = (0..100)
+        .filter(|i| t_f + *i as f64 * period < duration)
+        .count() as u64;
+    let slacks = (0..100)
+        .filter(|i| t_f + tau + *i as f64 * period < duration)
+        .count() as u64;
+    assert!(snaps >= 4);
+    assert_eq!((report.snap_events, report.slack_events), (snaps, slacks));
+    let first = report.first_snap.expect("a snap");
+    assert!(
+        (first - t_f).abs() < 1e-8,
+        "first snap at {first}, expected {t_f}"
+    );
+    let (t_peak, f_peak) = report.max_snap_tension.expect("a snap peak");
+    assert!(
+        (f_peak - peak).abs() < 1e-6 * peak,
+        "{f_peak} N, expected {peak} N"
+    );
+    let i = ((t_peak - t_f) / period).round();
+    let expected = t_f + (std::f64::consts::FRAC_PI_2 + phi) / w + i * period;
+    assert!(
+        (t_peak - expected).abs() < 1e-8,
+        "peak at {t_peak}, expected {expected}"
+    );
+
+    // An inextensible rope has neither snaps nor peaks in its report.
+    let stiff = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let y = stiff.state_from_rope(
+        0.0,
+        &SwingState::new(0.1, 0.0, 0.0, 0.0),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        stiff,
+        ShipMotion::at_rest(),
+        y,
+        &SimConfig::paper(1.0).unwrap(),
+    )
+    .unwrap();
+    let r = plant
+        .run(&mut NoControl, 50, &mut |_: &Sample<f64>| {})
+        .unwrap();
+    assert_eq!(
+        (
+            r.snap_events,
+            r.slack_events,
+            r.first_snap,
+            r.max_snap_tension
+        ),
+        (0, 0, None, None)
+    );
+}
