@@ -299,7 +299,8 @@ where
     /// central difference along the right-hand side) while `F_R` is above the threshold, for a
     /// model whose slack does not end the run; 1 otherwise. NaN where it cannot be evaluated.
     fn peak_value(&self, t: T, y: &SVector<T, D>, f_r: T) -> T {
-        if self.sys.model.slack_ends_run() || !(f_r > self.slack) {
+        let taut = f_r > self.slack; // false for NaN
+        if self.sys.model.slack_ends_run() || !taut {
             return T::one();
         }
         let nan = T::zero() / T::zero();
@@ -392,10 +393,10 @@ where
             };
         }
         // Last: its evaluations along the solution move the cache off (t, y).
-        if let (Some(g), Some((f_r, _))) = (out.get_mut(SwingEvent::SnapPeak.index()), forces) {
-            if !self.sys.model.slack_ends_run() {
-                *g = self.peak_value(t, y, f_r);
-            }
+        if let (Some(g), Some((f_r, _))) = (out.get_mut(SwingEvent::SnapPeak.index()), forces)
+            && !self.sys.model.slack_ends_run()
+        {
+            *g = self.peak_value(t, y, f_r);
         }
     }
     fn direction(&self, index: usize) -> Direction {

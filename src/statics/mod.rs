@@ -44,7 +44,8 @@
 //! \[N\]. It is a result, never an error and never NaN.
 //!
 //! The paper's symmetric planar case (Eq. 31–40) is in [`planar`], the controller-facing
-//! allocation in [`allocation`], the holdable workspace in [`workspace`]. Derivations and the
+//! allocation in [`allocation`], the holdable workspace in [`workspace`], a rigid load's
+//! force and moment balance about its hook in [`rigid`]. Derivations and the
 //! Table 1 numbers: `docs/statics.md`.
 
 use nalgebra::{Matrix3, Vector3};
@@ -59,12 +60,14 @@ use crate::validate::{check, ParamError, Readable};
 pub mod allocation;
 mod bounds;
 pub mod planar;
+pub mod rigid;
 mod swinging;
 pub mod workspace;
 
 pub use allocation::{allocate, Allocation, AllocationStatus, Preference, MAX_FORCE};
 pub use bounds::TensionBounds;
 pub use planar::{Planar, PlanarSpec};
+pub use rigid::{HeldPose, Holding, RigidHold, Unholdable};
 pub use swinging::margin_while_swinging;
 pub use workspace::{Cell, Grid, Workspace};
 

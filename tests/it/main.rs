@@ -25,6 +25,7 @@ mod rao_interpolation;
 mod rao_loader;
 mod reliability;
 mod rigid_body;
+mod rigid_statics;
 mod sensors;
 mod serde;
 mod spec;

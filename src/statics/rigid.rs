@@ -1,0 +1,349 @@
+//! Statics of a rigid load: the tagline tensions and the hoist force that hold a load of given
+//! attitude on its rope, from the force and moment balance about the hook (`docs/statics.md` §7).
+//!
+//! ```text
+//! H = D − l h                       the hook on the rope of length l, h = (D − H)/l
+//! r = H − R b,  A_i = r + R a_i     centre of mass, attachments (b: hook, a_i: body points)
+//! e_i = (Q_i − A_i)/|Q_i − A_i|     tagline pull directions
+//! W = f_ext − m g z0,  F_w          weight and external force at r; the wind's drag at rest at
+//!                                   r_cp = r + R c (DragLoad::wrench with v_cp = 0)
+//! moment about H:  Σ T_i (A_i − H) × e_i + (r − H) × W + (r_cp − H) × F_w = 0    (3 × 3, linear)
+//! force:           Σ T_i e_i + F_R h + W + F_w = 0    ⇒   F_R h = −(E T + W + F_w)
+//! ```
+//!
+//! The rope exerts no moment about the hook, so for a given attitude `R` the moment balance
+//! alone fixes the three tagline tensions (unlike the point mass, whose tensions form a
+//! one-parameter family over `F_R`: here the set is one point, feasible within the bounds or
+//! not); the force balance then gives the hoist force and its direction, which places the
+//! hook on the rope. The directions `e_i` depend on where the load hangs, so the two are
+//! iterated (a fixed point from the load hanging plumb below the jib head, converged when the
+//! hook moves less than 1e-12 l; it contracts while the lines are long against the load's
+//! displacement). A target yaw is an attitude: [`RigidHold::level`] for a level load at that
+//! yaw; over the tilt (roll, pitch) the holding tensions form a two-parameter family that is
+//! not searched here.
+//!
+//! Every [`Holding::Held`] or [`Holding::OutOfBounds`] satisfies both balances (to the
+//! convergence tolerance); a pose that cannot be held is [`Holding::Cannot`] with the reason —
+//! never a wrong set. The inertia does not enter (statics), so a degenerate inertia cannot
+//! affect it; coincident attachment points (or points on one line through the hook) leave the
+//! moment balance singular and are reported so; no wind is `F_w = 0`.
+//!
+//! Sources: the equilibrium of a rigid body under concurrent and non-concurrent forces
+//! (J. L. Meriam, L. G. Kraige, *Engineering Mechanics: Statics*, Wiley, ch. 3: `ΣF = 0`,
+//! `ΣM_O = 0` about any point `O`).
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use crate::payload::Payload;
+use crate::scalar::{lit, to_f64, Scalar};
+use crate::tagline::MIN_LINE_LENGTH;
+use crate::validate::{check, ParamError};
+use crate::wind::DragLoad;
+
+use super::TensionBounds;
+
+/// Largest accepted distance of a body point from the centre of mass per coordinate \[m\].
+pub const MAX_BODY_POINT: f64 = 1e3;
+/// Largest Frobenius condition number of the moment balance before it is reported singular.
+pub const MAX_MOMENT_CONDITION: f64 = 1e9;
+/// Most fixed-point iterations.
+pub const MAX_ITERATIONS: usize = 200;
+
+/// The rigid load for its statics: mass, gravity and external force, the hook and the three
+/// attachment points (body coordinates from the centre of mass \[m\]) and, optionally, a
+/// steady wind's drag. Valid by construction.
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::{payload::Payload, statics::{Holding, RigidHold, TensionBounds}};
+/// let hold = RigidHold::new(Payload::<f64>::paper(), Vector3::new(0.0, 0.0, 0.2),
+///     [Vector3::new(0.3, 0.0, -0.1), Vector3::new(-0.3, -0.2, -0.1), Vector3::new(-0.3, 0.2, -0.1)])?;
+/// let d = Vector3::new(0.0, 0.0, 3.0);
+/// let exits = [Vector3::new(3.0, 0.0, 1.5), Vector3::new(-2.0, -2.5, 1.5), Vector3::new(-2.0, 2.5, 1.5)];
+/// let bounds = TensionBounds::uniform(0.0, 500.0, 10.0)?;
+/// match hold.hold(&d, &exits, 1.2, &RigidHold::level(0.3), &bounds)? {
+///     Holding::Held { pose, margin } => assert!(margin >= 0.0 && pose.hoist_tension > 0.0),
+///     other => panic!("{other:?}"),
+/// }
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidHold<T: Scalar> {
+    payload: Payload<T>,
+    hook: Vector3<T>,
+    attachments: [Vector3<T>; 3],
+    wind: Option<(DragLoad<T>, Vector3<T>)>,
+}
+
+/// A held pose: where the load hangs and what holds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldPose<T: Scalar> {
+    /// The hook `H` \[m\] (inertial).
+    pub hook: Vector3<T>,
+    /// The centre of mass \[m\] (inertial).
+    pub centre: Vector3<T>,
+    /// The attitude (body → inertial).
+    pub attitude: UnitQuaternion<T>,
+    /// The tagline tensions \[N\].
+    pub tensions: Vector3<T>,
+    /// The hoist force `F_R` \[N\].
+    pub hoist_tension: T,
+}
+
+/// Why a pose cannot be held.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Unholdable {
+    /// The moment balance about the hook is singular (coincident attachment points, points on
+    /// one line through the hook, lines whose moments are coplanar): `condition` its Frobenius
+    /// condition number (infinite when not invertible).
+    SingularMoments {
+        /// `‖M‖_F ‖M⁻¹‖_F`.
+        condition: f64,
+    },
+    /// The force the hoist would have to supply does not point up along a rope below the jib
+    /// head (`vertical` its upward component \[N\], ≤ 0): the rope would push.
+    HoistWouldPush {
+        /// The upward component \[N\].
+        vertical: f64,
+    },
+    /// An attachment reaches its exit point (a line shorter than [`MIN_LINE_LENGTH`]).
+    LineTooShort {
+        /// The tagline, 0–2.
+        line: usize,
+    },
+    /// The fixed point did not converge in [`MAX_ITERATIONS`] (`step` the last hook move \[m\]).
+    NoConvergence {
+        /// The last move of the hook \[m\].
+        step: f64,
+    },
+}
+
+/// What holding a pose gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Holding<T: Scalar> {
+    /// Held within the bounds: `margin` ≥ 0 the smallest slack of the seven bounds \[N\]
+    /// ([`TensionBounds::margin`]).
+    Held {
+        /// The pose and its tensions.
+        pose: HeldPose<T>,
+        /// The margin \[N\].
+        margin: T,
+    },
+    /// In balance, but some bound is violated (`margin` < 0): not holdable within the bounds.
+    OutOfBounds {
+        /// The pose and the (balancing) tensions.
+        pose: HeldPose<T>,
+        /// The margin \[N\], negative.
+        margin: T,
+    },
+    /// No balancing tensions.
+    Cannot(Unholdable),
+}
+
+impl<T: Scalar> Holding<T> {
+    /// The pose and tensions, if balanced (within the bounds or not).
+    #[must_use]
+    pub fn pose(&self) -> Option<&HeldPose<T>> {
+        match self {
+            Holding::Held { pose, .. } | Holding::OutOfBounds { pose, .. } => Some(pose),
+            Holding::Cannot(_) => None,
+        }
+    }
+}
+
+fn point<T: Scalar>(names: [&'static str; 3], p: &Vector3<T>) -> Result<(), ParamError> {
+    for (name, x) in names.into_iter().zip(p.iter()) {
+        check::magnitude(name, *x, MAX_BODY_POINT)?;
+    }
+    Ok(())
+}
+
+impl<T: Scalar> RigidHold<T> {
+    /// The load `payload` hung by its hook `hook`, the taglines at `attachments` (body
+    /// coordinates from the centre of mass \[m\], each within ±[`MAX_BODY_POINT`]); no wind.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `hook.x` … or `attachment_1.x` … `attachment_3.z`.
+    pub fn new(
+        payload: Payload<T>,
+        hook: Vector3<T>,
+        attachments: [Vector3<T>; 3],
+    ) -> Result<Self, ParamError> {
+        point(["hook.x", "hook.y", "hook.z"], &hook)?;
+        let names = [
+            ["attachment_1.x", "attachment_1.y", "attachment_1.z"],
+            ["attachment_2.x", "attachment_2.y", "attachment_2.z"],
+            ["attachment_3.x", "attachment_3.y", "attachment_3.z"],
+        ];
+        for (n, a) in names.into_iter().zip(attachments.iter()) {
+            point(n, a)?;
+        }
+        Ok(Self {
+            payload,
+            hook,
+            attachments,
+            wind: None,
+        })
+    }
+
+    /// With a steady wind `wind` \[m/s\] (inertial, at the centre of pressure; each component
+    /// within ±[`MAX_WIND_SPEED`](crate::wind::MAX_WIND_SPEED)) on the drag `drag`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `wind.x`, `wind.y` or `wind.z`.
+    pub fn with_wind(mut self, drag: DragLoad<T>, wind: Vector3<T>) -> Result<Self, ParamError> {
+        for (name, x) in ["wind.x", "wind.y", "wind.z"].into_iter().zip(wind.iter()) {
+            check::magnitude(name, *x, crate::wind::MAX_WIND_SPEED)?;
+        }
+        self.wind = Some((drag, wind));
+        Ok(self)
+    }
+
+    /// A level attitude at yaw `yaw` \[rad\] (a rotation about `z0`; the yaw of
+    /// `docs/conventions.md`).
+    #[must_use]
+    pub fn level(yaw: T) -> UnitQuaternion<T> {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+    }
+
+    /// Holds the load at attitude `attitude` on a rope of length `length` \[m\] from the jib
+    /// head `jib_head`, the taglines running to `exits` (inertial \[m\]), within `bounds` (see
+    /// the [module](self) docs).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `jib_head`, `exits` (not finite, or beyond
+    /// [`MAX_POSITION`](crate::validate::MAX_POSITION)) or `length` (not positive, or beyond
+    /// 1e3 m). A pose that cannot be held is a result ([`Holding::Cannot`]), not an error.
+    pub fn hold(
+        &self,
+        jib_head: &Vector3<T>,
+        exits: &[Vector3<T>; 3],
+        length: T,
+        attitude: &UnitQuaternion<T>,
+        bounds: &TensionBounds<T>,
+    ) -> Result<Holding<T>, ParamError> {
+        let max = crate::validate::MAX_POSITION;
+        for x in jib_head.iter() {
+            check::magnitude("jib_head", *x, max)?;
+        }
+        for x in exits.iter().flat_map(|e| e.iter()) {
+            check::magnitude("exits", *x, max)?;
+        }
+        check::positive("length", length)?;
+        check::in_range("length", length, 0.0, 1e3)?;
+        for x in attitude.coords.iter() {
+            check::finite("attitude", *x)?;
+        }
+        let rot = attitude.to_rotation_matrix().into_inner();
+        let p = &self.payload;
+        let weight = p.external_force() - Vector3::z() * (p.mass() * p.gravity());
+        let hook_w = rot * self.hook;
+        let arms = self.attachments.map(|a| rot * a - hook_w);
+        // The wind's drag at rest and its moment about the hook (attitude only).
+        let (f_wind, m_wind) = match &self.wind {
+            Some((drag, w)) => {
+                let dw = drag.wrench(&rot, &Vector3::zeros(), w)?;
+                let lever = rot * drag.centre_of_pressure() - hook_w;
+                (dw.force, lever.cross(&dw.force))
+            }
+            None => (Vector3::zeros(), Vector3::zeros()),
+        };
+        let b = -((-hook_w).cross(&weight) + m_wind);
+        let tol = lit::<T>(1e-12) * length;
+        let mut hook = jib_head - Vector3::z() * length;
+        let mut step = T::zero();
+        for _ in 0..MAX_ITERATIONS {
+            let centre = hook - hook_w;
+            let mut e = Matrix3::zeros();
+            let mut m = Matrix3::zeros();
+            for k in 0..3 {
+                let d = exits[k] - (hook + arms[k]);
+                let n = d.norm();
+                let long_enough = n >= lit::<T>(MIN_LINE_LENGTH); // false for NaN
+                if !long_enough {
+                    return Ok(Holding::Cannot(Unholdable::LineTooShort { line: k }));
+                }
+                let e_k = d / n;
+                e.set_column(k, &e_k);
+                m.set_column(k, &arms[k].cross(&e_k));
+            }
+            let Some(m_inv) = m.try_inverse() else {
+                return Ok(Holding::Cannot(Unholdable::SingularMoments {
+                    condition: f64::INFINITY,
+                }));
+            };
+            let condition = to_f64(m.norm() * m_inv.norm());
+            let conditioned = condition <= MAX_MOMENT_CONDITION; // false for NaN
+            if !conditioned {
+                return Ok(Holding::Cannot(Unholdable::SingularMoments { condition }));
+            }
+            let tensions = m_inv * b;
+            let f = -(e * tensions + weight + f_wind);
+            let up = f.z > T::zero(); // false for NaN
+            if !up {
+                return Ok(Holding::Cannot(Unholdable::HoistWouldPush {
+                    vertical: to_f64(f.z),
+                }));
+            }
+            let hoist_tension = f.norm();
+            let next = jib_head - f * (length / hoist_tension);
+            step = (next - hook).norm();
+            if step <= tol {
+                // Converged: the last tensions balance the moments exactly at `hook` and the
+                // forces to the hook's last move.
+                let pose = HeldPose {
+                    hook,
+                    centre,
+                    attitude: *attitude,
+                    tensions,
+                    hoist_tension,
+                };
+                let margin = bounds.margin(&tensions, hoist_tension);
+                return Ok(if margin >= T::zero() {
+                    Holding::Held { pose, margin }
+                } else {
+                    Holding::OutOfBounds { pose, margin }
+                });
+            }
+            hook = next;
+        }
+        Ok(Holding::Cannot(Unholdable::NoConvergence {
+            step: to_f64(step),
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn exits() -> [Vector3<f64>; 3] {
+        [
+            Vector3::new(3.0, 0.0, 1.5),
+            Vector3::new(-2.0, -2.5, 1.5),
+            Vector3::new(-2.0, 2.5, 1.5),
+        ]
+    }
+
+    /// Everything at the centre of mass: the moment balance is singular (reported), never NaN.
+    #[test]
+    fn coincident_points_are_reported_singular() {
+        let hold =
+            RigidHold::new(Payload::paper(), Vector3::zeros(), [Vector3::zeros(); 3]).unwrap();
+        let bounds = TensionBounds::uniform(0.0, 500.0, 0.0).unwrap();
+        let r = hold
+            .hold(
+                &Vector3::new(0.0, 0.0, 3.0),
+                &exits(),
+                1.2,
+                &RigidHold::level(0.0),
+                &bounds,
+            )
+            .unwrap();
+        assert!(
+            matches!(r, Holding::Cannot(Unholdable::SingularMoments { .. })),
+            "{r:?}"
+        );
+    }
+}
