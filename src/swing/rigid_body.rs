@@ -603,10 +603,13 @@ pub struct RopeForce<T: Scalar> {
 /// ([`ElasticRope`]); there is no constraint and no Baumgarte term. The rope goes slack where
 /// `p` falls through zero and snaps taut where it rises through zero; a snap's peak tension is
 /// where `ṗ` falls through zero ([`RigidBody::rope_force`] gives `p`, `ṗ` and the stretch, the
-/// functions a driver locates these events on). The closed loop's slack event
-/// (`F_R` through its threshold) ends a run there, as for the inextensible rope; the snaps are
-/// located by a caller integrating the model itself (`tests/it/rigid_body.rs`: a load dropped
-/// onto the rope snaps at the analytic times with the analytic peak tension).
+/// functions a driver locates these events on). In the closed loop the elastic rope's slack
+/// does not end the run: the events see the signed pull `p` (the seam's `F_R` of
+/// [`PayloadModel::forces`] and of `derivative_with`), so the slack and the snap are located
+/// where it crosses the slack threshold, and each peak where its rate falls through zero; the
+/// report counts the slack and snap events and gives the largest snap peak
+/// ([`SimReport`](crate::simulation::SimReport): a load dropped onto the rope snaps at the
+/// analytic times with the analytic peak tension, `tests/it/rigid_body.rs`).
 ///
 /// **Attitude drift.** The rotation matrix is formed from `q/|q|` (the formula scaled by
 /// `2/|q|²`), so the dynamics do not depend on `|q|`; the radial term `λ_q (1 − |q|²) q`
