@@ -806,7 +806,7 @@ impl<T: Scalar> RigidBody<T> {
     /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
     /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
     /// assert_eq!(b.baumgarte(), 10.0);
-    /// assert_eq!(b.with_baumgarte(0.0)?.baumgarte(), 0.0);
+    /// assert_eq!(b.clone().with_baumgarte(0.0)?.baumgarte(), 0.0);
     /// assert!(b.with_baumgarte(-1.0).is_err());
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
@@ -833,7 +833,7 @@ impl<T: Scalar> RigidBody<T> {
     /// use ttas::{payload::Payload, swing::*};
     /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
     /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
-    /// assert_eq!(b.with_quaternion_gain(2.0)?.quaternion_gain(), 2.0);
+    /// assert_eq!(b.clone().with_quaternion_gain(2.0)?.quaternion_gain(), 2.0);
     /// assert!(b.with_quaternion_gain(f64::NAN).is_err());
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
