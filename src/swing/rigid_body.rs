@@ -16,6 +16,8 @@ use crate::scalar::{lit, to_f64, Scalar};
 use crate::statics::{margin_while_swinging, TensionBounds};
 use crate::tagline::{tagline, KinematicsError, LineState, MIN_LINE_LENGTH};
 use crate::validate::{check, ParamError};
+#[cfg(feature = "std")]
+use crate::wind::WindLoad;
 
 use super::hoist::HoistProfile;
 use super::payload_model::{LawForces, PayloadModel, Pose};
@@ -553,7 +555,7 @@ pub struct RopeForce<T: Scalar> {
 /// H = r + R h                 the hook; the rope runs from the jib head D to H
 /// A_i = r + R a_i             the attachments; tagline i pulls F_i = T_i (Q_i − A_i)/|Q_i − A_i|
 /// e = H − D,  n = e/|e|       the rope pulls the hook with −F_R n
-/// F = Σ F_i + f_ext − m g z0  applied force;  τ = Σ Rᵀ((R a_i) × F_i)  applied moment (body)
+/// F = Σ F_i + f_ext − m g z0 + F_w   applied force;  τ = Σ Rᵀ((R a_i) × F_i) + M_w   moment (body)
 ///
 /// m v̇        = F − F_R n                                      Newton (state: v̇ − D̈)
 /// I ω̇ + ω × Iω = τ − F_R (h × Rᵀn)                            Euler (gyroscopic term ω × Iω)
@@ -581,6 +583,12 @@ pub struct RopeForce<T: Scalar> {
 /// \boldsymbol\tau - F_R\thinspace\mathbf h\times R^\top\mathbf n,\qquad
 /// \dot q = \tfrac12\thinspace q\otimes(0,\boldsymbol\omega) + \lambda_q(1-|q|^2)\thinspace q$$
 ///
+/// **Wind.** With [`RigidBody::with_wind`], `F_w` and `M_w` are the drag's force (inertial)
+/// and moment about the centre of mass (body axes) of the [`WindLoad`]: the wind (inertial,
+/// ship-independent) at the centre of pressure's height, the relative velocity of the centre
+/// of pressure `v + R(ω × c) − w`, quadratic drag per body axis ([`crate::wind`]). Without a
+/// wind both are zero (and not evaluated).
+///
 /// **Constraint drift.** The Baumgarte term brings `g` and `ġ` back to zero at rate
 /// `α` ([`RigidBody::with_baumgarte`], default [`RigidBody::DEFAULT_BAUMGARTE`] = 10 s⁻¹, well
 /// above the pendulum's ~3 rad/s and well inside the stability of explicit steps: `αh = 0.2`
@@ -595,10 +603,13 @@ pub struct RopeForce<T: Scalar> {
 /// ([`ElasticRope`]); there is no constraint and no Baumgarte term. The rope goes slack where
 /// `p` falls through zero and snaps taut where it rises through zero; a snap's peak tension is
 /// where `ṗ` falls through zero ([`RigidBody::rope_force`] gives `p`, `ṗ` and the stretch, the
-/// functions a driver locates these events on). The closed loop's slack event
-/// (`F_R` through its threshold) ends a run there, as for the inextensible rope; the snaps are
-/// located by a caller integrating the model itself (`tests/it/rigid_body.rs`: a load dropped
-/// onto the rope snaps at the analytic times with the analytic peak tension).
+/// functions a driver locates these events on). In the closed loop the elastic rope's slack
+/// does not end the run: the events see the signed pull `p` (the seam's `F_R` of
+/// [`PayloadModel::forces`] and of `derivative_with`), so the slack and the snap are located
+/// where it crosses the slack threshold, and each peak where its rate falls through zero; the
+/// report counts the slack and snap events and gives the largest snap peak
+/// ([`SimReport`](crate::simulation::SimReport): a load dropped onto the rope snaps at the
+/// analytic times with the analytic peak tension, `tests/it/rigid_body.rs`).
 ///
 /// **Attitude drift.** The rotation matrix is formed from `q/|q|` (the formula scaled by
 /// `2/|q|²`), so the dynamics do not depend on `|q|`; the radial term `λ_q (1 − |q|²) q`
@@ -609,7 +620,11 @@ pub struct RopeForce<T: Scalar> {
 /// 10⁶ steps); with it `||q| − 1|` stays below 5e-12 (4.2e-12 at most; 2.4e-11 at
 /// `λ_q = 10 s⁻¹`, whose own truncation error is larger; 1.3e-12 for a crate yawing smoothly).
 /// Every use of `q` normalises it (`R(q/|q|)`, [`RigidBody::pose_of`]), so the attitude itself
-/// is unit to rounding. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
+/// is unit to rounding. **Renormalisation**: the closed loop's integrator projects the state
+/// after each accepted step ([`PayloadModel::project`], here [`RigidBody::normalise`],
+/// `q ← q/|q|`), so in a run `||q| − 1|` is a few rounding errors (below 1e-12 over 10⁶ RK4
+/// steps, `tests/it/rigid_body.rs`); the radial term keeps a caller's own integration (without
+/// the projection) from drifting. `2λ_q h < 2.78` keeps an RK4 step of `h` stable (any step below 1 s).
 ///
 /// # Outputs
 ///
@@ -652,9 +667,12 @@ pub struct RopeForce<T: Scalar> {
 /// assert!(dy.norm() < 1e-12);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RigidBody<T: Scalar> {
     load: RigidLoad<T>,
+    /// The wind on the load (`None`: no wind, the equations without drag).
+    #[cfg(feature = "std")]
+    wind: Option<WindLoad<T>>,
     hoist: HoistProfile<T>,
     rope: HoistRope<T>,
     baumgarte: T,
@@ -670,6 +688,8 @@ pub struct RigidBody<T: Scalar> {
 struct Core<T: Scalar> {
     dy: RigidState<T>,
     hoist_tension: T,
+    /// The events' function: `F_R` for the inextensible rope, the elastic rope's signed pull.
+    pull: T,
     applied: [T; 3],
     lines: [LineState<T>; 3],
     resultant: Vector3<T>,
@@ -763,6 +783,8 @@ impl<T: Scalar> RigidBody<T> {
         let inv_mass = T::one() / payload.mass();
         Self {
             load,
+            #[cfg(feature = "std")]
+            wind: None,
             hoist,
             rope: HoistRope::Inextensible,
             baumgarte: lit(Self::DEFAULT_BAUMGARTE),
@@ -784,7 +806,7 @@ impl<T: Scalar> RigidBody<T> {
     /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
     /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
     /// assert_eq!(b.baumgarte(), 10.0);
-    /// assert_eq!(b.with_baumgarte(0.0)?.baumgarte(), 0.0);
+    /// assert_eq!(b.clone().with_baumgarte(0.0)?.baumgarte(), 0.0);
     /// assert!(b.with_baumgarte(-1.0).is_err());
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
@@ -811,7 +833,7 @@ impl<T: Scalar> RigidBody<T> {
     /// use ttas::{payload::Payload, swing::*};
     /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
     /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?);
-    /// assert_eq!(b.with_quaternion_gain(2.0)?.quaternion_gain(), 2.0);
+    /// assert_eq!(b.clone().with_quaternion_gain(2.0)?.quaternion_gain(), 2.0);
     /// assert!(b.with_quaternion_gain(f64::NAN).is_err());
     /// # Ok::<(), ttas::ParamError>(())
     /// ```
@@ -825,6 +847,50 @@ impl<T: Scalar> RigidBody<T> {
     #[must_use]
     pub fn quaternion_gain(&self) -> T {
         self.quaternion_gain
+    }
+
+    /// With the wind `wind` on the load: its drag's force and moment about the centre of mass
+    /// enter the Newton–Euler equations as applied loads (`F += F_w`, `τ += M_w`, see
+    /// [`RigidBody`] and [`WindLoad`]), evaluated at the load's inertial pose and twist and the
+    /// inertial wind at the centre of pressure's height. Without it (the default) the equations
+    /// are those without drag, bit for bit; so are they wherever the drag is exactly zero (no
+    /// drag area, or no relative wind). A calm wind still damps a moving load (still air).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use ttas::{crane::{Crane, CraneRig}, payload::Payload, ship::ShipMotion, swing::*};
+    /// use ttas::wind::{DragLoad, MeanWind, Wind, WindLoad, WindProfile};
+    /// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::from_principal([1.0, 1.0, 1.0])?);
+    /// let mean = MeanWind::new(15.0, 0.0, WindProfile::uniform())?;
+    /// let wind = Wind::steady(mean).with_sea_level(-100.0)?;
+    /// let drag = DragLoad::new(Vector3::new(0.4, 0.4, 0.4), Vector3::zeros())?;
+    /// let b = RigidBody::new(load, HoistProfile::constant(1.2)?)
+    ///     .with_wind(WindLoad::new(wind, drag));
+    /// let y = b.state_from_rope(0.0, &SwingState::zeros(), &UnitQuaternion::identity(),
+    ///     &Vector3::zeros());
+    /// let mut dy = RigidState::zeros();
+    /// let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    /// b.derivative(0.0, &y, &view, &[0.0; 3], &mut dy)?;
+    /// let drag_acc = 0.5 * 1.226 * 0.4 * 15.0 * 15.0 / 25.0; // ½ρ C_dA W² / m, downwind
+    /// assert!((dy[3] - drag_acc).abs() < 1e-12);
+    /// assert!(b.wind().is_some());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[must_use]
+    pub fn with_wind(mut self, wind: WindLoad<T>) -> Self {
+        self.wind = Some(wind);
+        self
+    }
+
+    /// The wind on the load, if any (example: [`RigidBody::with_wind`]).
+    #[cfg(feature = "std")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
+    #[must_use]
+    pub fn wind(&self) -> Option<&WindLoad<T>> {
+        self.wind.as_ref()
     }
 
     /// With the hoist rope `rope` (example: [`HoistRope`]).
@@ -1052,6 +1118,30 @@ impl<T: Scalar> RigidBody<T> {
             + p.mass() * p.gravity() * (y[2] + jib_head.position.z)
     }
 
+    /// Renormalises the quaternion of `y` in place, `q ← q/|q|` (what the closed loop does after
+    /// each accepted step, through [`PayloadModel::project`]); a zero or non-finite
+    /// quaternion is left as it is (the right-hand side reports it).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::swing::{RigidBody, RigidState};
+    /// let mut y = RigidState::<f64>::zeros();
+    /// y[6] = 2.0; y[9] = 2.0;
+    /// RigidBody::normalise(&mut y);
+    /// assert!((y[6] - 0.5_f64.sqrt()).abs() < 1e-15 && y[6] == y[9]);
+    /// ```
+    #[inline]
+    pub fn normalise(y: &mut RigidState<T>) {
+        let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
+        let usable = n > T::zero() && n.is_finite(); // false for NaN
+        if usable {
+            let inv = T::one() / n;
+            for k in 6..10 {
+                y[k] *= inv;
+            }
+        }
+    }
+
     /// `R(q)` for `q = y[6..10]` of any norm (the rotation of `q/|q|`).
     #[inline(always)]
     fn rotation(y: &RigidState<T>) -> (Matrix3<T>, T) {
@@ -1167,11 +1257,33 @@ impl<T: Scalar> RigidBody<T> {
             resultant += f;
             moment += arms[k].cross(&f);
         }
-        let acc0 = resultant * self.inv_mass + self.specific_force;
+        #[allow(unused_mut)] // the wind adds to both (feature `std`)
+        let mut acc0 = resultant * self.inv_mass + self.specific_force;
+        #[allow(unused_mut)]
+        let mut tau_b = rot.tr_mul(&moment);
+        #[cfg(feature = "std")]
+        if let Some(wind) = &self.wind {
+            let dw = wind
+                .wrench(
+                    t,
+                    &rot,
+                    &(r_rel + view.jib_head.position),
+                    &(v_rel + view.jib_head.velocity),
+                    &omega,
+                )
+                .map_err(|_| SwingError::NonFinite { t: tf() })?;
+            // An exactly zero drag leaves the equations bit for bit as without wind (adding
+            // +0 would turn a −0 into +0).
+            if dw.force != Vector3::zeros() {
+                acc0 += dw.force * self.inv_mass;
+            }
+            if dw.moment_body != Vector3::zeros() {
+                tau_b += dw.moment_body;
+            }
+        }
 
         // Euler without the rope: I ω̇₀ = τ − ω × Iω (body).
         let inertia = &self.load.inertia;
-        let tau_b = rot.tr_mul(&moment);
         let gyro = omega.cross(&(inertia.matrix * omega));
         let omega_dot0 = inertia.inverse * (tau_b - gyro);
 
@@ -1181,7 +1293,7 @@ impl<T: Scalar> RigidBody<T> {
         let n_b = rot.tr_mul(&n);
         let c = self.load.hook.cross(&n_b);
         let i_inv_c = inertia.inverse * c;
-        let hoist_tension = match self.rope {
+        let hoist_tension: T = match self.rope {
             HoistRope::Inextensible => {
                 let mu = self.inv_mass + c.dot(&i_inv_c);
                 let hook_acc0 = acc0
@@ -1197,7 +1309,14 @@ impl<T: Scalar> RigidBody<T> {
                     + alpha * alpha * g;
                 rhs * inv_len / mu
             }
-            HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)).max(T::zero()),
+            HoistRope::Elastic(rope) => rope.pull(l, l_dot, rope_len, n.dot(&e_dot)),
+        };
+        // The constraint force is what it is (the slack event stops a run where it falls
+        // through its threshold); an elastic rope never pushes.
+        let pull = hoist_tension;
+        let hoist_tension = match self.rope {
+            HoistRope::Inextensible => hoist_tension,
+            HoistRope::Elastic(_) => hoist_tension.max(T::zero()),
         };
 
         let acc = acc0 - n * (hoist_tension * self.inv_mass) - view.jib_head.acceleration;
@@ -1228,6 +1347,7 @@ impl<T: Scalar> RigidBody<T> {
         Ok(Core {
             dy,
             hoist_tension,
+            pull,
             applied,
             lines,
             resultant,
@@ -1391,11 +1511,15 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         *dy = c.dy;
         Ok(LawForces {
             applied: c.applied,
-            hoist_tension: if HOIST { c.hoist_tension } else { T::zero() },
+            hoist_tension: if HOIST { c.pull } else { T::zero() },
             rates: c.lines.map(|l| l.rate),
         })
     }
 
+    /// `F_R` is the events' function: the constraint force for the inextensible rope, the
+    /// signed pull `p` for an elastic one (negative while slack: its zeros are the slack and
+    /// snap events; the tension itself is `max(p, 0)`). So is `hoist_tension` of
+    /// [`derivative_with`](PayloadModel::derivative_with).
     fn forces(
         &self,
         t: T,
@@ -1404,7 +1528,7 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
         tensions: &[T; 3],
     ) -> Result<(T, [T; 3]), SwingError> {
         let c = self.core::<true, _>(t, y, &Self::view_of(crane), |_, _, _, _| *tensions)?;
-        Ok((c.hoist_tension, c.lines.map(|l| l.rate)))
+        Ok((c.pull, c.lines.map(|l| l.rate)))
     }
 
     /// `|cos ψ|` of the rope less `threshold`: the dynamics have no singular coordinates, but
@@ -1448,6 +1572,12 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
 
     fn pose(&self, y: &RigidState<T>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         Some(self.pose_of(y, jib_head))
+    }
+
+    /// Renormalises the quaternion, `q ← q/|q|` ([`RigidBody::normalise`]).
+    #[inline]
+    fn project(&self, y: &mut RigidState<T>) {
+        Self::normalise(y);
     }
 
     /// An elastic rope goes slack and snaps taut again: its slack does not end a run.

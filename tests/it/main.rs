@@ -26,6 +26,7 @@ mod rao_interpolation;
 mod rao_loader;
 mod reliability;
 mod rigid_body;
+mod rigid_statics;
 mod sensors;
 mod serde;
 mod spec;

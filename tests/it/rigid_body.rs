@@ -21,6 +21,7 @@ use ttas::swing::{
     unwrap_angle, ElasticRope, HoistProfile, HoistRope, Inertia, PayloadModel, PointMass,
     RigidBody, RigidLoad, RigidState, SwingError, SwingState,
 };
+use ttas::wind::{DragLoad, MeanWind, Wind, WindLoad, WindProfile};
 use ttas::ParamError;
 
 type RigidPlant<S> = Plant<f64, S, RigidBody<f64>, 13, 16>;
@@ -135,7 +136,7 @@ fn energy_and_vertical_angular_momentum_are_conserved() {
     );
     let d = rig.kinematics(&ShipMotion::at_rest()).jib_head;
     let mut plant: RigidPlant<_> =
-        Plant::with_model(rig, body, ShipMotion::at_rest(), y0, &cfg).unwrap();
+        Plant::with_model(rig, body.clone(), ShipMotion::at_rest(), y0, &cfg).unwrap();
     let e0 = body.energy(&y0, &d);
     let l0 = angular_momentum(&body, &y0).z;
     // The kinetic energy: the state with its position kept and its rates zeroed is at rest.
@@ -184,6 +185,18 @@ struct Maximal {
     hook: Vector3<f64>,
     attachments: [Vector3<f64>; 3],
     tensions: [f64; 3],
+    drag: Option<MaximalDrag>,
+}
+
+/// Quadratic drag in a steady uniform wind, written out for [`Maximal`]: with the centre of
+/// pressure `c_w = R c`, its velocity `v + ω × c_w` and `u = Rᵀ(w − v_cp)`, the body force
+/// `½ ρ C_dAₖ |uₖ| uₖ` per body axis, applied at the centre of pressure.
+#[derive(Clone, Copy)]
+struct MaximalDrag {
+    rho: f64,
+    areas: Vector3<f64>,
+    centre: Vector3<f64>,
+    wind: Vector3<f64>,
 }
 
 impl Maximal {
@@ -218,6 +231,18 @@ impl OdeSystem<f64, 18> for Maximal {
             let fi = line / line.norm() * self.tensions[i];
             f += fi;
             tau += arm.cross(&fi);
+        }
+        if let Some(dr) = self.drag {
+            let c_w = rot * dr.centre;
+            let u = rot.transpose() * (dr.wind - (v + w.cross(&c_w)));
+            let f_b = Vector3::new(
+                0.5 * dr.rho * dr.areas.x * u.x.abs() * u.x,
+                0.5 * dr.rho * dr.areas.y * u.y.abs() * u.y,
+                0.5 * dr.rho * dr.areas.z * u.z.abs() * u.z,
+            );
+            let f_w = rot * f_b;
+            f += f_w;
+            tau += c_w.cross(&f_w);
         }
         let iw = rot * self.inertia * rot.transpose();
         let h = rot * self.hook;
@@ -258,18 +283,16 @@ fn rope_angles(e: &Vector3<f64>) -> (f64, f64) {
     (u.x.atan2(-u.z), (-u.y).asin())
 }
 
-/// The crate's rigid body through the engine against the maximal-coordinate formulation
-/// above, integrated by Dopri5 alone (rtol 1e-12, atol 1e-14 for both): sine Condition 1,
-/// constant tensions (30, 20, 25) N, a crate with offset hook and attachments, 60 s; the rope
-/// angles agree to 1e-9 rad (both within ~1e-11 of the exact solution; the unstabilised
-/// constraint of the maximal formulation drifts by less than 1e-10 m, checked).
-#[test]
-fn independent_maximal_coordinates_agree_over_60_s() {
+/// The crate's rigid body `body` through the engine against the maximal-coordinate formulation
+/// above with the drag `drag` (the body's wind, written out), both integrated by Dopri5 alone
+/// (rtol 1e-12, atol 1e-14): sine Condition 1, constant tensions (30, 20, 25) N, 60 s. The
+/// largest difference of the rope angles \[rad\], the maximal formulation's constraint drift
+/// \[m\] and the largest |θ| of the run.
+fn against_maximal(body: RigidBody<f64>, drag: Option<MaximalDrag>) -> (f64, f64, f64) {
     let ship = SineExcitation::paper_condition(1).unwrap();
     let crane = Crane::paper();
     let rig = CraneRig::new(crane);
-    let load = crate_load();
-    let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+    let load = *body.load();
     let tensions = [30.0, 20.0, 25.0];
     let attitude = UnitQuaternion::from_euler_angles(0.05, -0.1, 0.4);
     let omega = Vector3::new(0.2, -0.1, 0.5);
@@ -303,6 +326,7 @@ fn independent_maximal_coordinates_agree_over_60_s() {
         hook: load.hook(),
         attachments: load.attachments(),
         tensions,
+        drag,
     };
     let d0 = crane.kinematics(&ship.ship_motion(0.0)).jib_head;
     let rot = attitude.to_rotation_matrix().into_inner();
@@ -325,7 +349,18 @@ fn independent_maximal_coordinates_agree_over_60_s() {
         let (theta, psi) = rope_angles(&e);
         worst = worst.max((theta - s.swing[0]).abs().max((psi - s.swing[1]).abs()));
     }
-    assert!(samples.iter().any(|s| s.swing[0].abs() > 0.05), "it swings");
+    let swing = samples.iter().map(|s| s.swing[0].abs()).fold(0.0, f64::max);
+    (worst, drift, swing)
+}
+
+/// The crate with offset hook and attachments against the maximal formulation: the rope
+/// angles agree to 1e-9 rad over 60 s (both within ~1e-11 of the exact solution; the
+/// unstabilised constraint of the maximal formulation drifts by less than 1e-10 m, checked).
+#[test]
+fn independent_maximal_coordinates_agree_over_60_s() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let (worst, drift, swing) = against_maximal(body, None);
+    assert!(swing > 0.05, "it swings");
     assert!(
         drift < 1e-10,
         "maximal formulation's constraint drift {drift:e} m"
@@ -333,37 +368,38 @@ fn independent_maximal_coordinates_agree_over_60_s() {
     assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
 }
 
-/// The quaternion's norm does not drift over 10⁶ classical RK4 steps (h = 1 ms, 1000 s) of a
-/// crate tumbling about its intermediate axis while it swings on its off-centre hook (ship
-/// still, no tagline): `||q| − 1|` stays below 1e-11 throughout (4.2e-12 measured; without
-/// the model's restoring term it grows linearly, to 9e-11 after the 10⁶ steps), and the
-/// attitude the model reports is unit to 1e-15.
+/// The quaternion stays unit to 1e-12 over 10⁶ classical RK4 steps (h = 1 ms, 1000 s) through
+/// the engine, of a crate tumbling about its intermediate axis while it swings on its
+/// off-centre hook (ship still, no tagline): the engine renormalises the quaternion after each
+/// accepted step (`PayloadModel::project`), so `||q| − 1|` is a few rounding errors at every
+/// sample (without it the model's restoring term alone holds it below 5e-12, and without that
+/// it drifts linearly, to 9e-11). The attitude the model reports is unit to 1e-15.
 #[test]
 fn quaternion_stays_unit_over_a_million_rk4_steps() {
     let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
-    let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
-    let mut y = body.state_from_rope(
+    let y0 = body.state_from_rope(
         0.0,
         &SwingState::new(0.3, 0.1, 0.0, 0.0),
         &UnitQuaternion::identity(),
         &Vector3::new(0.05, 4.0, 0.05),
     );
-    let f = |t: f64, y: &RigidState<f64>| {
-        let mut dy = RigidState::zeros();
-        body.derivative(t, y, &view, &[0.0; 3], &mut dy).unwrap();
-        dy
-    };
-    let h = 1e-3;
-    let (mut worst, mut t) = (0.0_f64, 0.0);
-    let mut flips = 0;
-    let mut last_sign = 1.0;
-    for _ in 0..1_000_000 {
-        let k1 = f(t, &y);
-        let k2 = f(t + 0.5 * h, &(y + k1 * (0.5 * h)));
-        let k3 = f(t + 0.5 * h, &(y + k2 * (0.5 * h)));
-        let k4 = f(t + h, &(y + k3 * h));
-        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
-        t += h;
+    let cfg = SimConfig::paper(1000.0)
+        .unwrap()
+        .with_integrator(Integrator::Rk4 { step: 1e-3 })
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body.clone(),
+        ShipMotion::at_rest(),
+        y0,
+        &cfg,
+    )
+    .unwrap();
+    let (mut worst, mut flips, mut last_sign) = (0.0_f64, 0, 1.0);
+    for _ in 0..50_000 {
+        plant.step([0.0; 3]).unwrap();
+        let y = plant.state();
         let n = (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
         worst = worst.max((n - 1.0).abs());
         if y[11].signum() != last_sign {
@@ -371,12 +407,39 @@ fn quaternion_stays_unit_over_a_million_rk4_steps() {
             last_sign = y[11].signum();
         }
     }
+    assert_eq!(plant.steps(), 50_000);
+    assert_eq!(plant.report().stats.n_accepted, 1_000_000);
     assert!(flips > 4, "it tumbles: ω_y changed sign {flips} times");
-    assert!(worst < 1e-11, "| |q| − 1 | reached {worst:e}");
+    assert!(worst < 1e-12, "| |q| − 1 | reached {worst:e}");
+    let y = plant.state().fixed_rows::<13>(0).into_owned();
     let q = body
         .pose_of(&y, &PointMotion::at_rest(Vector3::zeros()))
         .attitude;
     assert!((q.quaternion().norm() - 1.0).abs() < 1e-15);
+}
+
+/// The projection is the renormalisation and nothing else: a quaternion of any norm becomes
+/// unit, the rest of the state is untouched, a zero quaternion is left for the right-hand
+/// side to report.
+#[test]
+fn projection_renormalises_the_quaternion_only() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let mut y = RigidState::from_fn(|i, _| 0.1 * i as f64 - 0.4);
+    let before = y;
+    body.project(&mut y);
+    let n = y.fixed_rows::<4>(6).norm();
+    assert!((n - 1.0).abs() < 1e-15);
+    assert!(
+        (y.fixed_rows::<4>(6) * before.fixed_rows::<4>(6).norm() - before.fixed_rows::<4>(6))
+            .norm()
+            < 1e-15
+    );
+    for i in (0..6).chain(10..13) {
+        assert_eq!(y[i].to_bits(), before[i].to_bits());
+    }
+    let mut zero = RigidState::zeros();
+    body.project(&mut zero);
+    assert_eq!(zero, RigidState::zeros());
 }
 
 /// Degenerate inputs are typed errors or finite results, never a panic or NaN.
@@ -736,7 +799,7 @@ proptest! {
             prop_assert!(r.axial_rigidity() > 0.0 && r.damping() >= 0.0);
         }
         let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
-        let _ = body.with_baumgarte(a);
+        let _ = body.clone().with_baumgarte(a);
         let _ = body.with_quaternion_gain(b);
     }
 }
@@ -838,13 +901,17 @@ fn drop_on_elastic_rope(damping: f64, delta: f64, duration: f64) -> (Snaps, f64)
     let ship = ShipMotion::at_rest();
     let view = CraneRig::new(Crane::paper()).view::<true>(&ship);
     let d = CraneRig::new(Crane::paper()).kinematics(&ship).jib_head;
-    let sys = Elastic { body, view };
+    let sys = Elastic {
+        body: body.clone(),
+        view,
+    };
     let mut y = RigidState::zeros();
     y[2] = -(l - delta);
     y[6] = 1.0;
     y[12] = 0.5; // spinning about the vertical: decoupled from the drop
+    let body = &body;
     let force = move |t: f64, y: &RigidState<f64>| body.rope_force(t, y, &view, &[0.0; 3]).unwrap();
-    let energy = |t: f64, y: &RigidState<f64>| {
+    let energy = move |t: f64, y: &RigidState<f64>| {
         let s = force(t, y).stretch.max(0.0);
         body.energy(y, &d) + 0.5 * ea / l * s * s
     };
@@ -1122,4 +1189,329 @@ fn a_stiff_elastic_rope_tends_to_the_inextensible_one_through_the_loop() {
     let (e7, e8) = (worst(1e7), worst(1e8));
     assert!(e8 < 1e-4, "{e8:e}");
     assert!(e8 < e7 / 5.0 && e8 > e7 / 20.0, "{e7:e} → {e8:e}");
+}
+
+// ---- Wind on the rigid load -------------------------------------------------------------
+
+/// A steady wind of `speed` towards `direction`, uniform in height, with the still-water level
+/// far below the crane (every body point in the wind), on drag areas `areas` with the centre
+/// of pressure at `centre`.
+fn steady_wind(
+    speed: f64,
+    direction: f64,
+    areas: Vector3<f64>,
+    centre: Vector3<f64>,
+) -> WindLoad<f64> {
+    let mean = MeanWind::new(speed, direction, WindProfile::uniform()).unwrap();
+    let wind = Wind::steady(mean).with_sea_level(-100.0).unwrap();
+    WindLoad::new(wind, DragLoad::new(areas, centre).unwrap())
+}
+
+/// A load with its hook at the centre of mass (the rope exerts no moment), level.
+fn hooked_at_centre() -> RigidBody<f64> {
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [1.2, 0.3, 0.3]).unwrap(),
+    );
+    RigidBody::new(load, HoistProfile::constant(1.2).unwrap())
+}
+
+fn rhs(body: &RigidBody<f64>, y: &RigidState<f64>) -> RigidState<f64> {
+    let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    let mut dy = RigidState::zeros();
+    body.derivative(0.0, y, &view, &[0.0; 3], &mut dy).unwrap();
+    dy
+}
+
+/// No drag (zero areas, any wind) and a calm wind on a load at rest are the equations without
+/// wind bit for bit; through the engine, a 10 s run with zero drag areas repeats the run
+/// without wind sample for sample.
+#[test]
+fn zero_wind_is_bit_for_bit_no_wind() {
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let no_drag = body.clone().with_wind(steady_wind(
+        20.0,
+        0.4,
+        Vector3::zeros(),
+        Vector3::new(0.1, 0.0, 0.0),
+    ));
+    let calm = body.clone().with_wind(WindLoad::new(
+        Wind::steady(MeanWind::calm()),
+        DragLoad::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.0)).unwrap(),
+    ));
+    let at_rest = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let bits = |v: RigidState<f64>| v.map(f64::to_bits);
+    assert_eq!(bits(rhs(&calm, &at_rest)), bits(rhs(&body, &at_rest)));
+    let moving = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.2, -0.1, 0.3, 0.2),
+        &UnitQuaternion::from_euler_angles(0.2, -0.3, 1.1),
+        &Vector3::new(0.4, -0.7, 1.3),
+    );
+    assert_eq!(bits(rhs(&no_drag, &moving)), bits(rhs(&body, &moving)));
+    // ... and a calm wind damps a moving load (still air is not no air)
+    assert_ne!(bits(rhs(&calm, &moving)), bits(rhs(&body, &moving)));
+
+    let cfg = SimConfig::paper(10.0).unwrap();
+    let run = |b: RigidBody<f64>| {
+        let ship = SineExcitation::paper_condition(2).unwrap();
+        let mut plant: RigidPlant<_> =
+            Plant::with_model(CraneRig::new(Crane::paper()), b, ship, moving, &cfg).unwrap();
+        let mut out = Vec::new();
+        plant
+            .run(&mut LineDamper::paper(), 500, &mut |s: &Sample<f64>| {
+                out.push((s.swing.map(f64::to_bits), s.hoist_tension.to_bits()));
+            })
+            .unwrap();
+        (out, *plant.state())
+    };
+    let (a, ya) = run(body);
+    let (b, yb) = run(no_drag);
+    assert_eq!(a.len(), 501);
+    assert!(a == b && ya.map(f64::to_bits) == yb.map(f64::to_bits));
+}
+
+/// A steady wind leans the load: with the hook and the centre of pressure at the centre of
+/// mass and the load level at the wind's heading, the drag is `F = ½ ρ C_dA_x W²` along the
+/// wind, and the rope hangs along `F − m g z0` (hand statics: `tan(lean) = F/(m g)`). The
+/// right-hand side vanishes there (to 1e-12) and not 0.01 rad beside it.
+#[test]
+fn steady_wind_leans_the_load_by_atan_drag_over_weight() {
+    let (w, beta, a_x) = (15.0, 0.7, 0.36);
+    let body = hooked_at_centre().with_wind(steady_wind(
+        w,
+        beta,
+        Vector3::new(a_x, 1.2, 1.2),
+        Vector3::zeros(),
+    ));
+    let f = 0.5 * 1.226 * a_x * w * w;
+    let mg = 25.0 * 9.8;
+    let lean = (f / mg).atan();
+    assert!(lean > 0.1, "a visible lean: {lean}");
+    // the rope's direction u ∝ (F cos β, F sin β, −m g): θ = atan2(u_x, −u_z), ψ = asin(−u_y)
+    let u = Vector3::new(f * beta.cos(), f * beta.sin(), -mg).normalize();
+    let (theta, psi) = (u.x.atan2(-u.z), (-u.y).asin());
+    assert!((u.z.acos() - (core::f64::consts::PI - lean)).abs() < 1e-12);
+    let yawed = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), beta);
+    let state = |th: f64, ps: f64| {
+        body.state_from_rope(
+            0.0,
+            &SwingState::new(th, ps, 0.0, 0.0),
+            &yawed,
+            &Vector3::zeros(),
+        )
+    };
+    let dy = rhs(&body, &state(theta, psi));
+    assert!(dy.norm() < 1e-12, "{:e}", dy.norm());
+    let off = rhs(&body, &state(theta + 0.01, psi));
+    assert!(off.norm() > 1e-2, "{:e}", off.norm());
+}
+
+/// A slender load (long along body x, the centre of pressure `d` = 0.4 m along +x)
+/// weathervanes: hand statics give the yaw moment `M_z = −½ ρ C_dA_y d W² |sin δ| sin δ` at a
+/// yaw `δ` off the wind (the rope, through the centre of mass, adds none), so `ω̇_z = M_z/I_zz`
+/// at rest; the heading with the centre of pressure downwind (`δ = 0`) is an equilibrium
+/// (right-hand side zero at the leaning state), stable: through the engine, 60 s from
+/// `δ = 0.6` rad the yaw swings about the wind's heading; from `δ = π − 0.02` (centre of
+/// pressure upwind, the unstable equilibrium) it turns away by more than 1 rad.
+#[test]
+fn a_slender_load_weathervanes_centre_of_pressure_downwind() {
+    let (w, beta, d) = (12.0, -0.4, 0.4);
+    let areas = Vector3::new(0.09, 0.36, 0.36);
+    let body = hooked_at_centre().with_wind(steady_wind(w, beta, areas, Vector3::new(d, 0.0, 0.0)));
+    let i_zz = body.load().inertia().matrix()[(2, 2)];
+    let yaw_q = |a: f64| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), a);
+    for delta in [0.5_f64, -1.2, 2.0] {
+        let y = body.state_from_rope(
+            0.0,
+            &SwingState::zeros(),
+            &yaw_q(beta + delta),
+            &Vector3::zeros(),
+        );
+        let dy = rhs(&body, &y);
+        let m_z = -0.5 * 1.226 * areas.y * d * w * w * delta.sin().abs() * delta.sin();
+        assert!(
+            (dy[12] - m_z / i_zz).abs() < 1e-12 * (m_z / i_zz).abs(),
+            "{delta}: {}",
+            dy[12]
+        );
+        assert!(dy[12] * delta.sin() < 0.0, "turns back towards the wind");
+        assert!(dy[10].abs() < 1e-12 && dy[11].abs() < 1e-12);
+    }
+    // the equilibrium: drag along body x, the rope along F − m g z0
+    let f = 0.5 * 1.226 * areas.x * w * w;
+    let u = Vector3::new(f * beta.cos(), f * beta.sin(), -25.0 * 9.8).normalize();
+    let rope = SwingState::new(u.x.atan2(-u.z), (-u.y).asin(), 0.0, 0.0);
+    let eq = body.state_from_rope(0.0, &rope, &yaw_q(beta), &Vector3::zeros());
+    assert!(rhs(&body, &eq).norm() < 1e-12);
+
+    let run = |delta: f64| {
+        let y0 = body.state_from_rope(0.0, &rope, &yaw_q(beta + delta), &Vector3::zeros());
+        let cfg = SimConfig::paper(60.0)
+            .unwrap()
+            .with_actuators(Actuators::Ideal);
+        let mut plant: RigidPlant<_> = Plant::with_model(
+            CraneRig::new(Crane::paper()),
+            body.clone(),
+            ShipMotion::at_rest(),
+            y0,
+            &cfg,
+        )
+        .unwrap();
+        let (mut yaws, mut prev) = (Vec::new(), beta + delta);
+        for _ in 0..3000 {
+            plant.step([0.0; 3]).unwrap();
+            let q = plant.state().fixed_rows::<13>(0).into_owned();
+            let pose = plant
+                .model()
+                .pose(&q, &PointMotion::at_rest(Vector3::zeros()))
+                .unwrap();
+            prev = unwrap_angle(prev, pose.yaw());
+            yaws.push(prev - beta);
+        }
+        yaws
+    };
+    let stable = run(0.6);
+    let (lo, hi) = stable
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(
+        lo < -0.1 && hi < 0.6 + 1e-3,
+        "swings about the wind: [{lo}, {hi}]"
+    );
+    let pi = core::f64::consts::PI;
+    let unstable = run(pi - 0.02);
+    let away = unstable.iter().map(|x| (x - pi).abs()).fold(0.0, f64::max);
+    assert!(away > 1.0, "leaves the upwind heading: {away}");
+}
+
+/// The wind-driven rigid body against the maximal formulation with the drag written out: a
+/// crate with offset hook, attachments and centre of pressure in a 12 m/s wind at 0.6 rad,
+/// 60 s, the rope angles within 1e-9 rad.
+#[test]
+fn independent_maximal_coordinates_with_drag_agree_over_60_s() {
+    let (areas, centre) = (
+        Vector3::new(0.18, 0.24, 0.36),
+        Vector3::new(0.1, -0.05, 0.08),
+    );
+    let (w, beta) = (12.0, 0.6);
+    let body = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap())
+        .with_wind(steady_wind(w, beta, areas, centre));
+    let drag = MaximalDrag {
+        rho: 1.226,
+        areas,
+        centre,
+        wind: Vector3::new(w * beta.cos(), w * beta.sin(), 0.0),
+    };
+    let (worst, drift, swing) = against_maximal(body, Some(drag));
+    assert!(swing > 0.05, "it swings");
+    assert!(drift < 1e-10, "constraint drift {drift:e} m");
+    assert!(worst < 1e-9, "rope angles differ by {worst:e} rad");
+}
+
+/// The engine's report locates an elastic rope's snaps: the load of the analytic bounce above
+/// (dropped 1 cm onto an undamped rope, EA = 1e6 N, l = 1.2 m) through the loop (Dopri5 at
+/// rtol 1e-12, ideal actuators, no tagline tension, 0.5 s): every snap and slack counted, the
+/// first snap at `t_f = √(2δ/g)` and the largest snap peak at the analytic tension
+/// `m g + √((m g)² + 2 k m g δ)` (1e-6 relative, the finite-difference rate's and the
+/// integrator's error) at one of the analytic peak times, both within 1e-8 s.
+#[test]
+fn the_report_counts_snaps_and_their_peak_tension() {
+    let (m, g, ea, l, delta): (f64, f64, f64, f64, f64) = (25.0, 9.8, 1e6, 1.2, 0.01);
+    let k = ea / l;
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::from_principal([0.3, 0.4, 0.5]).unwrap(),
+    );
+    let body = RigidBody::new(load, HoistProfile::constant(l).unwrap())
+        .with_hoist_rope(HoistRope::Elastic(ElasticRope::new(ea, 0.0).unwrap()));
+    let mut y0 = RigidState::zeros();
+    y0[2] = -(l - delta);
+    y0[6] = 1.0;
+    y0[12] = 0.5;
+    let duration = 0.5;
+    let cfg = SimConfig::paper(duration)
+        .unwrap()
+        .with_integrator(tight())
+        .unwrap()
+        .with_actuators(Actuators::Ideal);
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        ShipMotion::at_rest(),
+        y0,
+        &cfg,
+    )
+    .unwrap();
+    let report = plant
+        .run(&mut NoControl, 25, &mut |_: &Sample<f64>| {})
+        .unwrap();
+    assert_eq!(report.stop, StopReason::Finished);
+
+    let t_f = (2.0 * delta / g).sqrt();
+    let w = (k / m).sqrt();
+    let x_s = m * g / k;
+    let amp = (x_s * x_s + 2.0 * g * delta / (w * w)).sqrt();
+    let phi = (x_s / amp).asin();
+    let tau = (std::f64::consts::PI + 2.0 * phi) / w;
+    let period = 2.0 * t_f + tau;
+    let peak = m * g + ((m * g).powi(2) + 2.0 * k * m * g * delta).sqrt();
+    let snaps = (0..100)
+        .filter(|i| t_f + *i as f64 * period < duration)
+        .count() as u64;
+    let slacks = (0..100)
+        .filter(|i| t_f + tau + *i as f64 * period < duration)
+        .count() as u64;
+    assert!(snaps >= 4);
+    assert_eq!((report.snap_events, report.slack_events), (snaps, slacks));
+    let first = report.first_snap.expect("a snap");
+    assert!(
+        (first - t_f).abs() < 1e-8,
+        "first snap at {first}, expected {t_f}"
+    );
+    let (t_peak, f_peak) = report.max_snap_tension.expect("a snap peak");
+    assert!(
+        (f_peak - peak).abs() < 1e-6 * peak,
+        "{f_peak} N, expected {peak} N"
+    );
+    let i = ((t_peak - t_f) / period).round();
+    let expected = t_f + (std::f64::consts::FRAC_PI_2 + phi) / w + i * period;
+    assert!(
+        (t_peak - expected).abs() < 1e-8,
+        "peak at {t_peak}, expected {expected}"
+    );
+
+    // An inextensible rope has neither snaps nor peaks in its report.
+    let stiff = RigidBody::new(crate_load(), HoistProfile::constant(1.2).unwrap());
+    let y = stiff.state_from_rope(
+        0.0,
+        &SwingState::new(0.1, 0.0, 0.0, 0.0),
+        &UnitQuaternion::identity(),
+        &Vector3::zeros(),
+    );
+    let mut plant: RigidPlant<_> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        stiff,
+        ShipMotion::at_rest(),
+        y,
+        &SimConfig::paper(1.0).unwrap(),
+    )
+    .unwrap();
+    let r = plant
+        .run(&mut NoControl, 50, &mut |_: &Sample<f64>| {})
+        .unwrap();
+    assert_eq!(
+        (
+            r.snap_events,
+            r.slack_events,
+            r.first_snap,
+            r.max_snap_tension
+        ),
+        (0, 0, None, None)
+    );
 }
