@@ -121,13 +121,36 @@ fn rigid_keys_rope_and_wind_are_refused_where_they_do_not_apply() {
         &["key `hoist_rope.ea`", "expected a number > 0"],
     );
     refused(
-        "wind",
-        &format!("{sample}\n[wind]\nspeed = 10.0\ndrag_areas = [0.1, 1.2, 1.2]\n"),
-        &["key `wind`", "not yet coupled"],
-    );
-    refused(
         "bad_wind",
         &format!("{sample}\n[wind]\nspeed = 10.0\ndrag_areas = [0.1, -1.2, 1.2]\n"),
         &["key `wind.drag_areas`"],
     );
+}
+
+/// A steady wind on the sample's rigid load: the run finishes and the load is carried
+/// downwind (its mean offset along the wind's heading grows against the same run without it).
+#[test]
+fn a_steady_wind_pushes_the_rigid_load_downwind() {
+    let dir = common::scratch("rigid-wind");
+    let sample = std::fs::read_to_string(scenario()).unwrap();
+    // Wind towards +y (direction 90°): the drag pushes the load along +y.
+    let windy = format!(
+        "{sample}\n[wind]\nspeed = 15.0\ndirection_deg = 90.0\ndrag_areas = [0.3, 0.6, 0.6]\n"
+    );
+    let file = dir.join("windy.toml");
+    std::fs::write(&file, windy).unwrap();
+    let mean_y = |scenario: &Path, name: &str| {
+        let out = dir.join(name);
+        let o = run(scenario, &out, &["--duration", "4", "--quiet"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{name}: {err}");
+        let rows = rows(&std::fs::read_to_string(&out).unwrap());
+        // yP (column 6) relative to the calm run's, over the last 2 s.
+        let tail: Vec<f64> = rows.iter().filter(|r| r[0] >= 2.0).map(|r| r[6]).collect();
+        tail.iter().sum::<f64>() / tail.len() as f64
+    };
+    let calm = mean_y(&scenario(), "calm.csv");
+    let windy = mean_y(&file, "windy.csv");
+    assert!(windy > calm + 1e-3, "windy {windy} vs calm {calm}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

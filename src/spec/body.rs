@@ -464,7 +464,7 @@ fn missing(k: &'static str) -> SpecError {
 }
 
 /// The rigid payload a spec builds: the model and its initial state.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BuiltRigid {
     /// The rigid body (load, hoist profile, hoist rope).
     pub body: RigidBody<f64>,
@@ -637,7 +637,7 @@ mod tests {
              initial_yaw_deg = 90.0\n[hoist_rope]\nea = 2.0e7\ndamping = 1.0e3\n"
         ))
         .unwrap();
-        let r = b.rigid.unwrap();
+        let r = b.rigid.clone().unwrap();
         let i = r.body.load().inertia().matrix();
         // The box helper: I_xx = m (b² + c²)/12 about the long axis x.
         assert!((i[(0, 0)] - 400.0 * (0.16 + 0.16) / 12.0).abs() < 1e-9);
@@ -735,8 +735,11 @@ mod tests {
             assert_eq!(w.drag.air_density(), 1.2);
             assert_eq!(w.wind.mean().speed(), 12.0);
             assert_eq!(w.wind.components().is_empty(), extra.is_empty());
-            let e = build(&text).unwrap_err();
-            assert!(matches!(e.problem(), Problem::WindNotCoupled), "{e}");
+            // The wind reaches the rigid body's right-hand side.
+            let b = build(&text).unwrap();
+            let body = b.rigid.as_ref().unwrap().body.clone();
+            let load = body.wind().expect("the rigid body carries the wind");
+            assert_eq!(load.drag().air_density(), 1.2);
             assert_eq!(e.key().to_string(), "wind");
         }
     }

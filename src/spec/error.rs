@@ -316,10 +316,6 @@ pub enum Problem {
         /// The key.
         key: &'static str,
     },
-    /// `[wind]` was read and validated, but the payload model does not take a wind yet: the
-    /// run is refused rather than run without it.
-    #[error("the wind is not yet coupled to the payload model; remove `[wind]` to run without it")]
-    WindNotCoupled,
     /// The spec names a file, but it is built without a base directory
     /// ([`PlantSpec::build_in_memory`](super::PlantSpec::build_in_memory)).
     #[error("names a file, but the spec is built without a directory to read it from")]

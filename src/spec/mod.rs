@@ -255,7 +255,7 @@ impl Built {
             None => Plant::new(self.model.clone(), self.initial, &self.config).map(AnyPlant::from),
             Some(r) => {
                 let (rig, _, ship) = self.model.clone().into_parts();
-                Plant::with_model(rig, r.body, ship, r.initial, &self.config).map(AnyPlant::from)
+                Plant::with_model(rig, r.body.clone(), ship, r.initial, &self.config).map(AnyPlant::from)
             }
         }
     }
@@ -550,18 +550,18 @@ impl PlantSpec {
                 Ok(None)
             }
             PayloadKind::Rigid => {
-                let built = self
+                #[allow(unused_mut)] // mutated with `std` only (the wind)
+                let mut built = self
                     .payload
                     .rigid_body(hoist, self.hoist_rope.as_ref(), initial)?;
                 #[cfg(feature = "std")]
                 if let Some(w) = wind {
-                    // Every wind key is validated into the library's objects; the rigid body
-                    // does not take them yet, and a run without the wind it names is refused.
-                    let _wind: BuiltWind = w.build()?;
-                    return Err(SpecError::new(
-                        KeyPath::table("wind"),
-                        Problem::WindNotCoupled,
-                    ));
+                    // Every wind key validated into the library's objects, the drag on the
+                    // rigid body's right-hand side.
+                    let BuiltWind { wind, drag } = w.build()?;
+                    built.body = built
+                        .body
+                        .with_wind(crate::wind::WindLoad::new(wind, drag));
                 }
                 let _ = wind;
                 Ok(Some(built))
