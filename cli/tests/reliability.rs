@@ -318,6 +318,44 @@ fn a_run_failure_is_one_readable_line() {
 }
 
 #[test]
+fn a_spent_work_budget_is_one_readable_line() {
+    let dir = scratch("work_budget");
+    // RK4 at 1 µs spends 4·10⁶ evaluations per simulated second: the smallest budget (10³ per
+    // second, 10⁴ + 20 per 0.02 s interval) is spent within the first interval.
+    let text =
+        scenario_text().replace("law = \"sampled\"", "law = \"sampled\"\nwork_budget = 1000");
+    let text = text.replace(
+        "kind = \"dopri5\"\nrtol = 1e-8\natol = 1e-10",
+        "kind = \"rk4\"\nstep = 1e-6",
+    );
+    assert!(text.contains("work_budget = 1000") && text.contains("step = 1e-6"));
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let (code, err) = simulate(
+        &dir,
+        &["s.toml", "--duration", "0.1", "--out", "a.csv", "--quiet"],
+    );
+    assert_eq!(code, 1, "{err}");
+    let last = err.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("error: simulation failed: integrator: work budget spent at t = "),
+        "{err}"
+    );
+    assert!(
+        last.contains("limit 10020") && last.contains("simulation.work_budget"),
+        "{last}"
+    );
+    assert!(!last.contains(" { "), "debug formatting: {last}");
+    assert!(leftovers(&dir).is_empty() && !dir.join("a.csv").exists());
+    // Out of its range, the key is refused as bad input (exit 2), named.
+    let text = scenario_text().replace("law = \"sampled\"", "law = \"sampled\"\nwork_budget = 10");
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+    let (code, err) = simulate(&dir, &["s.toml", "--duration", "0.1", "--out", "b.csv"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("work_budget"), "{err}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn embed_bench_bad_options_exit_2() {
     let o = common::ttas("embed-bench")
         .arg("--bogus")

@@ -68,6 +68,7 @@ pub struct Options<'a, T> {
     stop_times: &'a [T],
     max_steps: u64,
     max_samples: u64,
+    max_evaluations: u64,
     event_tol: Option<T>,
     keep_derivative: bool,
 }
@@ -103,6 +104,7 @@ impl<'a, T: Scalar> Options<'a, T> {
             stop_times: &[],
             max_steps: DEFAULT_MAX_STEPS,
             max_samples: DEFAULT_MAX_SAMPLES,
+            max_evaluations: u64::MAX,
             event_tol: None,
             keep_derivative: false,
         }
@@ -174,6 +176,58 @@ impl<'a, T: Scalar> Options<'a, T> {
         }
         self.max_samples = max_samples;
         Ok(self)
+    }
+
+    /// The most evaluations one call may spend (default: no limit): right-hand-side
+    /// evaluations (the stepper's [`Stats::n_eval`]) plus the event-function evaluations spent
+    /// locating crossings. Checked before each step: once spent, the call ends with
+    /// [`OdeError::WorkLimit`] at the last accepted step (the state is valid there and the run
+    /// can resume). One step can overrun the limit by its own work only — its stages and
+    /// rejected attempts (six evaluations per attempt, at most `max_rejects` attempts for
+    /// [`super::Dopri5`]) and the location of
+    /// its crossings (at most 101 evaluations per event) — so the work of a call is bounded
+    /// whatever the solution does (a step size collapsing to the rounding of `t`, an event
+    /// crossed at every step).
+    ///
+    /// # Errors
+    /// [`ParamError::NotPositive`] for 0.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::SVector;
+    /// use ttas::ode::{integrate, ExplicitRk, OdeError, OdeSystem, Options};
+    /// struct Drift;
+    /// impl OdeSystem<f64, 1> for Drift {
+    ///     type Error = core::convert::Infallible;
+    ///     fn rhs(&self, _t: f64, _y: &SVector<f64, 1>, d: &mut SVector<f64, 1>) -> Result<(), Self::Error> {
+    ///         d[0] = 1.0;
+    ///         Ok(())
+    ///     }
+    /// }
+    /// // RK4 at h = 0.1 from 0 to 1: 10 steps of 4 evaluations; a limit of 20 stops after 5.
+    /// let opts = Options::new().with_max_evaluations(20)?;
+    /// let mut y = SVector::<f64, 1>::zeros();
+    /// let e = integrate(&mut ExplicitRk::rk4(0.1)?, &Drift, 0.0, &mut y, 1.0, &opts, &mut (), &())
+    ///     .unwrap_err();
+    /// assert!(matches!(e, OdeError::WorkLimit { evaluations: 20, limit: 20, .. }));
+    /// assert!((y[0] - 0.5).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_max_evaluations(mut self, max_evaluations: u64) -> Result<Self, ParamError> {
+        if max_evaluations == 0 {
+            return Err(ParamError::NotPositive {
+                field: "max_evaluations",
+                value: 0.0,
+            });
+        }
+        self.max_evaluations = max_evaluations;
+        Ok(self)
+    }
+
+    /// The work limit of one call ([`Options::with_max_evaluations`]).
+    #[must_use]
+    pub fn max_evaluations(&self) -> u64 {
+        self.max_evaluations
     }
 
     /// The sample limit of a periodic grid.
@@ -463,7 +517,8 @@ where
 /// [`OdeError::InvalidParam`] for non-finite `t0`/`t_end` or `t_end < t0`;
 /// [`OdeError::NonFinite`] for a non-finite `y` (also when the dense output at a sample or
 /// event time is not finite); [`OdeError::StepLimit`] after
-/// `options.max_steps()` steps; [`OdeError::InvalidParam`] (`OutOfRange`, field `samples …`)
+/// `options.max_steps()` steps; [`OdeError::WorkLimit`] once `options.max_evaluations()`
+/// evaluations are spent; [`OdeError::InvalidParam`] (`OutOfRange`, field `samples …`)
 /// when a periodic sample grid puts more than `options.max_samples()` samples in
 /// `[t0, t_end]`; [`OdeError::EventNotFinite`]; and the stepper's errors. On
 /// error, `y` holds the last accepted state (at the error's `t`, or `t0`).
@@ -577,11 +632,25 @@ where
     let four_eps = T::default_epsilon() * lit(4.0);
     let mut t = t0;
     let mut steps = 0_u64;
+    // Event-function evaluations spent locating crossings (the RHS count is the stepper's).
+    let mut located = 0_u64;
     while t < t_end {
         if steps >= options.max_steps {
             return Err(OdeError::StepLimit {
                 t: to_f64(t),
                 steps,
+            });
+        }
+        let evaluations = stepper
+            .stats()
+            .since(&stats0)
+            .n_eval
+            .saturating_add(located);
+        if evaluations >= options.max_evaluations {
+            return Err(OdeError::WorkLimit {
+                t: to_f64(t),
+                evaluations,
+                limit: options.max_evaluations,
             });
         }
         while stops.get(stop_idx).is_some_and(|&s| s <= t) {
@@ -615,6 +684,7 @@ where
                 let delta = (tol * lit(100.0)).min((t - t_prev) * lit(0.5));
                 let ta = t_prev + delta;
                 if ta > t_prev && ta < t {
+                    located += 1;
                     let ya = state_at(stepper, sys, ta, t_prev, &yp, t, &yc)?;
                     let ga = event_value(events, i, ta, &ya)?;
                     let zero = T::zero();
@@ -628,6 +698,7 @@ where
                 continue;
             }
             let te = illinois(a, *gp, t, *gn, tol, MAX_EVENT_ITER, |s| {
+                located += 1;
                 let ys = state_at(stepper, sys, s, t_prev, &yp, t, &yc)?;
                 event_value(events, i, s, &ys)
             })?;
@@ -685,4 +756,110 @@ where
         reason: Reason::Finished,
         stats: stepper.stats().since(&stats0),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ode::{Direction, Dopri5, Event, ExplicitRk, Tolerances};
+
+    /// y' = 1 (the solution is t).
+    struct Drift;
+    impl OdeSystem<f64, 1> for Drift {
+        type Error = core::convert::Infallible;
+        fn rhs(
+            &self,
+            _t: f64,
+            _y: &SVector<f64, 1>,
+            d: &mut SVector<f64, 1>,
+        ) -> Result<(), Self::Error> {
+            d[0] = 1.0;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_work_limit_counts_located_events_and_resumes() {
+        // sin(50 t) crosses zero every 0.063 s; RK4 at h = 0.1: each step locates a crossing
+        // (Continue), which costs evaluations of g on top of the four RHS evaluations.
+        let g = Event::new(
+            |_t: f64, y: &SVector<f64, 1>| (50.0 * y[0]).sin(),
+            Direction::Both,
+            Action::Continue,
+        );
+        let mut rk4 = ExplicitRk::rk4(0.1).unwrap();
+        let mut y = SVector::<f64, 1>::zeros();
+        let free = integrate(
+            &mut rk4,
+            &Drift,
+            0.0,
+            &mut y,
+            1.0,
+            &Options::new(),
+            &mut (),
+            &[g],
+        );
+        let n = free.unwrap().stats.n_eval;
+        assert!((40..=50).contains(&n), "{n}");
+        // A limit of n + 1: the RHS alone would finish, with the located crossings it does not.
+        let opts = Options::new().with_max_evaluations(n + 1).unwrap();
+        let mut y = SVector::<f64, 1>::zeros();
+        let e = integrate(&mut rk4, &Drift, 0.0, &mut y, 1.0, &opts, &mut (), &[g]).unwrap_err();
+        let OdeError::WorkLimit {
+            t,
+            evaluations,
+            limit,
+        } = e
+        else {
+            panic!("{e:?}");
+        };
+        assert_eq!(limit, n + 1);
+        assert!(evaluations > n && t < 1.0, "{e:?}");
+        // The state is the last accepted step's: the run resumes from there to the end.
+        assert!((y[0] - t).abs() < 1e-12);
+        let out = integrate(
+            &mut rk4,
+            &Drift,
+            t,
+            &mut y,
+            1.0,
+            &Options::new(),
+            &mut (),
+            &[g],
+        );
+        assert_eq!(out.unwrap().t, 1.0);
+        assert!(Options::<f64>::new().with_max_evaluations(0).is_err());
+    }
+
+    #[test]
+    fn a_collapsing_step_ends_at_the_work_limit() {
+        // y' = −10¹² (y − cos t): Dopri5's stability bound keeps h near 3e-12, so 1 s would take
+        // 3·10¹¹ steps; the limit ends the call after about 10⁴ evaluations.
+        struct Stiff;
+        impl OdeSystem<f64, 1> for Stiff {
+            type Error = core::convert::Infallible;
+            fn rhs(
+                &self,
+                t: f64,
+                y: &SVector<f64, 1>,
+                d: &mut SVector<f64, 1>,
+            ) -> Result<(), Self::Error> {
+                d[0] = -1e12 * (y[0] - t.cos());
+                Ok(())
+            }
+        }
+        let mut s = Dopri5::new(Tolerances::new(1e-8, 1e-10).unwrap());
+        let mut y = SVector::<f64, 1>::new(1.0);
+        let opts = Options::new().with_max_evaluations(10_000).unwrap();
+        let e = integrate(&mut s, &Stiff, 0.0, &mut y, 1.0, &opts, &mut (), &()).unwrap_err();
+        let OdeError::WorkLimit { evaluations, .. } = e else {
+            panic!("{e:?}");
+        };
+        // One step's overrun at most: its first stage, HINIT and 6 per attempt (≤ 100).
+        assert!(
+            (10_000..=10_000 + 602).contains(&evaluations),
+            "{evaluations}"
+        );
+        assert!(y[0].is_finite());
+    }
 }

@@ -52,6 +52,20 @@ pub enum OdeError<E> {
         /// Number of accepted steps taken in this call.
         steps: u64,
     },
+    /// The call spent its work limit ([`Options::with_max_evaluations`](super::Options::with_max_evaluations)):
+    /// right-hand-side evaluations plus event-function evaluations spent locating crossings.
+    #[error(
+        "work limit reached at t = {} s: {evaluations} evaluations (limit {limit})",
+        Readable(*.t)
+    )]
+    WorkLimit {
+        /// Time reached \[s\]; the caller's state holds the solution there.
+        t: f64,
+        /// Evaluations spent in this call.
+        evaluations: u64,
+        /// The call's limit.
+        limit: u64,
+    },
     /// An event function returned NaN or infinity.
     #[error("event function {index} is not finite at t = {} s", Readable(*.t))]
     EventNotFinite {
@@ -84,6 +98,7 @@ impl<E> OdeError<E> {
             | Self::StepSizeUnderflow { t, .. }
             | Self::NonFinite { t }
             | Self::StepLimit { t, .. }
+            | Self::WorkLimit { t, .. }
             | Self::EventNotFinite { t, .. } => Some(*t),
             Self::NoStep | Self::InvalidParam(_) => None,
         }

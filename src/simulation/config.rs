@@ -89,11 +89,24 @@ pub struct SimConfig<T: Scalar> {
     loop_latency: T,
     actuators: Actuators,
     law_evaluation: LawEvaluation,
+    work_budget: u64,
 }
 
 impl<T: Scalar> SimConfig<T> {
     /// Most controller samples one run may have (`duration / sample_period`), 10⁹.
     pub const MAX_SAMPLES: u64 = 1_000_000_000;
+
+    /// Default work budget ([`SimConfig::with_work_budget`]): 10⁶ evaluations per simulated
+    /// second. The heaviest run of the crate's studies (the sample scenarios, the paper's
+    /// study with every series, the sensed study) spends under 10⁴ per second of an interval
+    /// (`docs/validation.md`): a margin of over 100; RK4 fits it down to a 4 µs step.
+    pub const DEFAULT_WORK_BUDGET: u64 = 1_000_000;
+
+    /// Evaluations every controller interval may spend beyond the budget of its simulated
+    /// span ([`SimConfig::work_limit`]): 10⁴, for the short interval (a first step's initial
+    /// step-size search, the rejections after a command jump, located events); the heaviest
+    /// interval of the crate's studies spends under 200 in all.
+    pub const WORK_ALLOWANCE: u64 = 10_000;
 
     /// The crate's realistic actuators for a run of `duration` \[s\]: 50 Hz sample-and-hold, winch
     /// lag τ = 0.1 s with a 1000 N/s rate limit, tensions `\[5, 150\]` N (counted for
@@ -128,6 +141,7 @@ impl<T: Scalar> SimConfig<T> {
             loop_latency: T::zero(),
             actuators: Actuators::Winch,
             law_evaluation: LawEvaluation::Sampled,
+            work_budget: Self::DEFAULT_WORK_BUDGET,
         })
     }
 
@@ -285,6 +299,62 @@ impl<T: Scalar> SimConfig<T> {
     pub fn with_min_cos_psi(mut self, c: T) -> Result<Self, ParamError> {
         self.min_cos_psi = check::in_range("min_cos_psi", c, 0.01, 0.99)?;
         Ok(self)
+    }
+
+    /// With another work budget: the evaluations (of the right-hand side, and of the event
+    /// functions while locating crossings) the integrator may spend per simulated second, in
+    /// `[10³, 10¹²]`. Each controller interval of span `Δt` may spend
+    /// [`SimConfig::work_limit`]`(Δt)` = `WORK_ALLOWANCE + ⌈budget · Δt⌉`; past it the run
+    /// fails with [`SimError::WorkBudget`](super::SimError::WorkBudget), so every `step`,
+    /// `advance` and whole run is bounded in work (and so in time) whatever the state and the
+    /// commands do. A fixed-step RK4 spends `4 / step` per second (4000 at the default 1 ms):
+    /// a step below `4 / budget` needs a larger budget.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `work_budget` outside `[10³, 10¹²]`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::SimConfig;
+    /// let c = SimConfig::<f64>::paper(1.0)?;
+    /// assert_eq!(c.work_budget(), SimConfig::<f64>::DEFAULT_WORK_BUDGET);
+    /// let c = c.with_work_budget(50_000)?;
+    /// assert_eq!(c.work_limit(0.02), SimConfig::<f64>::WORK_ALLOWANCE + 1000);
+    /// assert!(c.with_work_budget(10).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_work_budget(mut self, per_second: u64) -> Result<Self, ParamError> {
+        check::in_range("work_budget", per_second as f64, 1e3, 1e12)?;
+        self.work_budget = per_second;
+        Ok(self)
+    }
+
+    /// Work budget: evaluations per simulated second ([`SimConfig::with_work_budget`]).
+    #[must_use]
+    pub fn work_budget(&self) -> u64 {
+        self.work_budget
+    }
+
+    /// The evaluations an integration over `span` \[s\] of simulated time may spend:
+    /// `WORK_ALLOWANCE + ⌈work_budget · span⌉` (saturating; a non-finite or negative span
+    /// gets the allowance only).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::SimConfig;
+    /// let c = SimConfig::<f64>::paper(1.0)?;
+    /// assert_eq!(c.work_limit(0.0), SimConfig::<f64>::WORK_ALLOWANCE);
+    /// assert!(c.work_limit(0.02) > c.work_limit(0.01));
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn work_limit(&self, span: T) -> u64 {
+        let x = to_f64(span) * self.work_budget as f64;
+        // `as` saturates (NaN gives 0); the ceiling of a non-negative value below 2⁶³.
+        let x = if x > 0.0 { x.min(9.0e18) } else { 0.0 };
+        let whole = x as u64;
+        let budget = if (whole as f64) < x { whole + 1 } else { whole };
+        Self::WORK_ALLOWANCE.saturating_add(budget)
     }
 
     /// Duration \[s\].

@@ -51,7 +51,9 @@ use super::system::{LoopEvents, LoopSystem};
 
 use crate::control::{Measurement, TensionLaw};
 use crate::crane::{Crane, CraneRig};
-use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper, Tolerances};
+use crate::ode::{
+    integrate, Dopri5, ExplicitRk, OdeError, Options, Reason, Stats, Stepper, Tolerances,
+};
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::{Memo, ShipMotionSource};
 use crate::swing::{PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
@@ -886,7 +888,23 @@ where
             self.config.winch(),
         );
         let s = &mut self.s;
-        let options = Options::new();
+        // The work bound: this interval's share of the budget (see `SimConfig::work_limit`).
+        let limit = self.config.work_limit(t_next - s.t);
+        let options = Options::new().with_max_evaluations(limit)?;
+        let span = to_f64(t_next - s.t);
+        let budget = |e: OdeError<_>| match e {
+            OdeError::WorkLimit {
+                t,
+                evaluations,
+                limit,
+            } => SimError::WorkBudget {
+                t,
+                evaluations,
+                simulated: span,
+                limit,
+            },
+            e => SimError::Ode(e),
+        };
         let event = |r: Reason<T, N>| match r {
             Reason::Event { index, t, .. } => Some((index, t)),
             _ => None,
@@ -899,23 +917,33 @@ where
         Ok(match &mut s.stepper {
             LoopStepper::Rk4(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+                event(
+                    integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)
+                        .map_err(budget)?
+                        .reason,
+                )
             }
             LoopStepper::Dopri5(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)?.reason)
+                event(
+                    integrate(st, &sys, t0, &mut s.y, t_next, &options, counter, &ev)
+                        .map_err(budget)?
+                        .reason,
+                )
             }
             LoopStepper::IdealRk4(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)
+                    .map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
             LoopStepper::IdealDopri5(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
                 let mut q = s.y.fixed_rows::<Q>(0).into_owned();
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)?;
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, counter, &ev)
+                    .map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }

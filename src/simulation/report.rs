@@ -7,7 +7,7 @@ use crate::ode::{OdeError, Stats};
 use crate::scalar::Scalar;
 use crate::statics::TensionBounds;
 use crate::swing::SwingError;
-use crate::validate::ParamError;
+use crate::validate::{ParamError, Readable};
 
 use super::sample::Sample;
 
@@ -171,6 +171,28 @@ pub enum SimError {
     State {
         /// Why.
         what: &'static str,
+    },
+    /// A controller interval spent its work budget
+    /// ([`SimConfig::with_work_budget`](super::SimConfig::with_work_budget)): the integrator
+    /// made `evaluations` evaluations (of the right-hand side, and of the event functions
+    /// while locating crossings) on an interval of `simulated` seconds without finishing it,
+    /// against a limit of `limit` (the budget's share of the interval plus
+    /// [`SimConfig::WORK_ALLOWANCE`](super::SimConfig::WORK_ALLOWANCE)). As after any
+    /// integrator failure, a plant should then be reset.
+    #[error(
+        "work budget `work_budget` spent at t = {} s: {evaluations} evaluations on an interval of {} s (limit {limit})",
+        Readable(*.t),
+        Readable(*.simulated)
+    )]
+    WorkBudget {
+        /// Time reached \[s\].
+        t: f64,
+        /// Evaluations spent on the interval.
+        evaluations: u64,
+        /// Simulated span of the interval \[s\].
+        simulated: f64,
+        /// The interval's limit.
+        limit: u64,
     },
 }
 

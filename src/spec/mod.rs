@@ -360,6 +360,9 @@ impl PlantSpec {
         if let Some(c) = sim.min_cos_psi {
             config = config.with_min_cos_psi(c).map_err(sk)?;
         }
+        if let Some(w) = sim.work_budget {
+            config = config.with_work_budget(w).map_err(sk)?;
+        }
         let n = duration / ts;
         if abs(n - round(n)) > 1e-9 * n.max(1.0) {
             return Err(SpecError::new(

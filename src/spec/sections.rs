@@ -36,6 +36,11 @@ pub struct SimulationSpec {
     /// right-hand side; memoryless laws only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub law: Option<LawEvaluation>,
+    /// Evaluations the integrator may spend per simulated second, in `[10³, 10¹²]` (default:
+    /// `SimConfig::DEFAULT_WORK_BUDGET`, 10⁶); a run that needs more fails with
+    /// `SimError::WorkBudget` instead of running on (see `SimConfig::with_work_budget`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work_budget: Option<u64>,
 }
 
 impl SimulationSpec {
@@ -51,6 +56,7 @@ impl SimulationSpec {
             min_cos_psi: None,
             actuators: None,
             law: None,
+            work_budget: None,
         }
     }
 

@@ -1755,17 +1755,15 @@ proptest! {
     // Each case builds and steps plants: fewer cases than the numeric API.
     #![proptest_config(ProptestConfig::with_cases(cases(300)))]
 
-    // Ignored until the engine's per-advance work bound holds: about 0.2 % of the cases
-    // advance for over a minute (`reliability::advance_while_paying_out_fast_is_bounded`).
+    // About 0.2 % of the cases once advanced for over a minute; the work budget bounds each
+    // interval now (`reliability::advance_while_paying_out_fast_is_bounded`).
     #[test]
-    #[ignore = "the engine's per-advance work bound: some cases advance for over a minute"]
     fn plant_finite_or_typed_error_f64(i in api::input()) {
         let fails = api::exercise::<f64>(&i);
         prop_assert!(fails.is_empty(), "{fails:?}");
     }
 
     #[test]
-    #[ignore = "the engine's per-advance work bound: some cases advance for over a minute"]
     fn plant_finite_or_typed_error_f32(i in api::input()) {
         let fails = api::exercise::<f32>(&i);
         prop_assert!(fails.is_empty(), "{fails:?}");

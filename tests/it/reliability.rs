@@ -1224,19 +1224,27 @@ fn restore_refuses_a_non_finite_state() {
     assert_eq!(*plant.sample(), before);
 }
 
-/// Finding of the seeded search, left to the engine's work bound: plants (winches, Dopri5, a
-/// linear hoist) stepped once and then advanced under a new command: that `advance` ran for
-/// over a minute inside the integrator and its event location (release build, seen in a
-/// backtrace; seeds 7 and 8 of the search; the cause is not isolated — clamping the hoist
-/// rate did not remove the first case). An `advance` must end within a bounded number of
-/// integrator steps; this checks the step count (not the time). Ignored until the bound holds.
+// 8. The work bound (fourth pass) ---------------------------------------------------------------
+
+/// Evaluations one integrator step can add past the interval's limit before the check before
+/// the next step sees it: Dopri5's initial-step trial, the first stage and six per attempt for
+/// at most 100 attempts (its default `max_rejects`).
+const STEP_OVERRUN: u64 = 2 + 6 * 100;
+
+/// Finding of the seeded search (seeds 7 and 8): plants (winches, Dopri5, a linear hoist)
+/// stepped under a huge command (3.9e58 N sets the winch tension: the rope angles then turn at
+/// 1e28 rad/s, and Dopri5 follows with steps of 1e-31 s); before the work bound one `step`
+/// ended only at the driver's 10⁶-step limit (6.4·10⁶ evaluations, 2.4 s in release; over a
+/// minute with the speed-limit events located at each step in a debug build). Now the
+/// interval's work limit (`SimConfig::work_limit`) ends it with `SimError::WorkBudget`, after
+/// at most one step's work past the limit. The first case (a rate of 1.49 m/s) is a light
+/// run: it must still succeed.
 #[test]
-#[ignore = "the engine's per-advance work bound: one advance runs for over a minute"]
 fn advance_while_paying_out_fast_is_bounded() {
     use ttas::crane::Crane;
     use ttas::payload::Payload;
     use ttas::ship::{HeldMotion, ShipMotion};
-    use ttas::simulation::Plant;
+    use ttas::simulation::{Plant, SimError};
     use ttas::swing::{SwingModel, SwingState};
     // (hoist l0, rate; initial state; first command; second command)
     type Case = (f64, f64, [f64; 4], [f64; 3], [f64; 3]);
@@ -1261,20 +1269,83 @@ fn advance_while_paying_out_fast_is_bounded() {
             [9.894_971_399_073_816, 20.0, 20.0],
         ),
     ];
-    for (l0, rate, y0, first, second) in cases {
+    let config = SimConfig::paper(0.1).unwrap();
+    let limit = config.work_limit(config.sample_period());
+    for (n, (l0, rate, y0, first, second)) in cases.into_iter().enumerate() {
         let model = SwingModel::new(
             Crane::<f64>::paper(),
             Payload::paper(),
             HoistProfile::linear(l0, rate).unwrap(),
             HeldMotion::new(0.0, ShipMotion::at_rest()),
         );
-        let config = SimConfig::paper(0.1).unwrap();
         let mut plant = Plant::new(model, SwingState::from(y0), &config).unwrap();
-        let _ = plant.step(first);
+        let mut results = Vec::new();
+        let before = plant.report().stats;
+        results.push((plant.step(first), plant.report().stats.since(&before)));
         let _ = plant.command(second);
         let before = plant.report().stats;
-        let _ = plant.advance();
-        let s = plant.report().stats.since(&before);
-        assert!(s.n_accepted + s.n_rejected < 100_000, "{s:?}");
+        results.push((plant.advance(), plant.report().stats.since(&before)));
+        for (r, s) in results {
+            // RHS evaluations alone: at most the limit and one step's overrun.
+            assert!(s.n_eval <= limit + STEP_OVERRUN, "case {n}: {s:?}");
+            match r {
+                Ok(_) => assert_eq!(n, 0, "the huge command cannot finish its interval"),
+                Err(SimError::WorkBudget {
+                    evaluations,
+                    simulated,
+                    limit: l,
+                    t,
+                }) => {
+                    assert_eq!(n, 1, "the light case must finish");
+                    assert_eq!((l, simulated), (limit, 0.02));
+                    assert!(evaluations >= limit && evaluations <= limit + STEP_OVERRUN + 505);
+                    assert!((0.0..0.02).contains(&t), "{t}");
+                }
+                Err(e) => panic!("case {n}: {e}"),
+            }
+        }
+    }
+}
+
+/// Finding of the seeded search: a held ship sample that `ShipMotion::validate` refuses (an
+/// angle of −1.8e308 rad, outside `HeldMotion::set`'s contract) made one `Plant::step` run
+/// 13.9–14.9 s. Whatever the held sample, a step is now a typed error or a bounded interval.
+#[test]
+fn a_held_sample_outside_the_contract_is_bounded() {
+    use nalgebra::Vector3;
+    use ttas::crane::Crane;
+    use ttas::payload::Payload;
+    use ttas::ship::{HeldMotion, ShipMotion};
+    use ttas::simulation::Plant;
+    use ttas::swing::{SwingModel, SwingState};
+    let config = SimConfig::paper(0.1).unwrap();
+    let limit = config.work_limit(config.sample_period());
+    for angle in [-1.797_693_134_862_315_7e308, -1e10, 3.0, 1e3] {
+        let model = SwingModel::new(
+            Crane::<f64>::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            HeldMotion::new(0.0, ShipMotion::at_rest()),
+        );
+        let mut plant = Plant::new(model, SwingState::new(0.1, -0.05, 0.0, 0.2), &config).unwrap();
+        plant.step([20.0; 3]).unwrap();
+        let mut m = ShipMotion::at_rest();
+        m.angle = Vector3::new(angle, 0.0, 0.0);
+        m.angle_rate = Vector3::new(0.0, angle, 0.0);
+        let _ = plant.update_ship(|h| h.set(0.02, m));
+        for _ in 0..3 {
+            let before = plant.report().stats;
+            let r = plant.step([20.0; 3]);
+            let s = plant.report().stats.since(&before);
+            assert!(s.n_eval <= limit + STEP_OVERRUN, "{angle}: {s:?}");
+            match r {
+                Ok(_) => {
+                    assert!(
+                        plant.time().is_finite() && plant.state().iter().all(|x| x.is_finite())
+                    );
+                }
+                Err(_) => break,
+            }
+        }
     }
 }

@@ -133,6 +133,7 @@ fn simulation(bad: bool) -> impl Strategy<Value = SimulationSpec> {
                 min_cos_psi,
                 actuators,
                 law,
+                work_budget: None,
             },
         )
 }

@@ -542,6 +542,18 @@ fn sim_message(e: &ttas::simulation::SimError) -> String {
             "integrator: step limit reached at t = {} s after {steps} steps",
             human(*t)
         ),
+        SimError::WorkBudget {
+            t,
+            evaluations,
+            simulated,
+            limit,
+        } => format!(
+            "integrator: work budget spent at t = {} s: {evaluations} evaluations on a {} s \
+             interval (limit {limit}); the run is too stiff there (raise \
+             simulation.work_budget, or loosen rtol/atol)",
+            human(*t),
+            human(*simulated)
+        ),
         other => other.to_string(),
     }
 }
