@@ -827,7 +827,7 @@ mod tests {
             &mut (),
             &[g],
         );
-        assert_eq!(out.unwrap().t, 1.0);
+        assert_eq!(out.unwrap().t.to_bits(), 1f64.to_bits()); // lands on t_end exactly
         assert!(Options::<f64>::new().with_max_evaluations(0).is_err());
     }
 

@@ -835,11 +835,14 @@ mod numeric {
                 .and_then(|c| c.with_h_min(s[3]))
                 .unwrap_or_default();
             let mut st = Dopri5::<T, 2>::with_control(tol, ctl);
-            let opts = Options::new()
+            // The step and sample limits hold whether or not the wild grid is accepted (a
+            // refused grid once fell back to the default options, 10⁶ steps: 10–15 s calls
+            // under load in the seeded search).
+            let bounded = Options::new()
                 .with_max_steps(2000)
                 .and_then(|o| o.with_max_samples(10_000))
-                .and_then(|o| o.with_sample_period(s[4], s[5]))
-                .unwrap_or_default();
+                .unwrap();
+            let opts = bounded.with_sample_period(s[4], s[5]).unwrap_or(bounded);
             let mut y = SVector::<T, 2>::new(s[6], s[7]);
             let mut n_samples = 0_u64;
             let mut obs = |_t: T, y: &SVector<T, 2>| {
@@ -1168,7 +1171,10 @@ proptest! {
 /// The seeded search behind the fixes: cases until at least `TTAS_SEARCH_CALLS` calls
 /// (default 200 000) were made, every failing class and panic collected (not stopped at the
 /// first), the calls counted per kind with their outcome and the slowest call (see `meter`);
-/// `TTAS_SEARCH_SEED` (a byte, default 7) seeds the ChaCha generator.
+/// `TTAS_SEARCH_SEED` (a byte, default 7) seeds the ChaCha generator; `TTAS_SEARCH_SECONDS`
+/// (default: none) ends the search earlier, after the case running at that wall time, with
+/// the same report. The slowest case run (one API exercise of one case) is printed with its
+/// input, to be replayed alone.
 /// Each case runs the numeric API (f64, f32), the plant API (f64, f32), the spec (f64) and the
 /// no-panic exercise of frames, crane and taglines (f64, f32; timed as one call per case).
 /// It fails on a panic, a non-finite `Ok` or a call over 1 s.
@@ -1190,6 +1196,10 @@ fn search_failure_classes() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(7);
+    let deadline: Option<f64> = std::env::var("TTAS_SEARCH_SECONDS")
+        .ok()
+        .and_then(|v| v.parse().ok());
+    let mut slowest_run = (Duration::ZERO, String::new());
     let mut runner = TestRunner::new_with_rng(
         Config::default(),
         TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
@@ -1223,7 +1233,7 @@ fn search_failure_classes() {
             .unwrap_or_default()
     };
     let mut next_report = 250_000_u64;
-    while calls < target {
+    while calls < target && deadline.is_none_or(|d| start.elapsed().as_secs_f64() < d) {
         if calls >= next_report {
             next_report += 250_000;
             let slowest = tallies
@@ -1302,7 +1312,12 @@ fn search_failure_classes() {
         }
         for (ty, example, run) in &runs {
             *watch.lock().unwrap() = Some((Instant::now(), format!("{ty} {example}")));
-            let labels = match catch_unwind(AssertUnwindSafe(run)) {
+            let t_run = Instant::now();
+            let outcome = catch_unwind(AssertUnwindSafe(run));
+            if t_run.elapsed() > slowest_run.0 {
+                slowest_run = (t_run.elapsed(), format!("{ty} {example}"));
+            }
+            let labels = match outcome {
                 Ok(f) => f
                     .into_iter()
                     .map(|l| format!("{ty} {l}"))
@@ -1350,6 +1365,7 @@ fn search_failure_classes() {
         slowest.1,
         classes.len()
     );
+    println!("slowest case run {:?}: {}", slowest_run.0, slowest_run.1);
     assert!(classes.is_empty(), "failure classes found");
     assert!(slowest.0 < Duration::from_secs(1), "a call took over 1 s");
 }
