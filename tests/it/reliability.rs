@@ -1349,3 +1349,50 @@ fn a_held_sample_outside_the_contract_is_bounded() {
         }
     }
 }
+
+/// The work budget's spec key: read into the configuration, its range error named
+/// `simulation.work_budget`, and a budget too small for the integrator's fixed step ends the
+/// run with `SimError::WorkBudget` (RK4 at 1 µs: 4·10⁶ evaluations per second against 10³).
+#[cfg(feature = "serde")]
+#[test]
+fn the_work_budget_key_is_read_checked_and_named() {
+    use ttas::simulation::{simulate, SimError};
+    use ttas::spec::{KeyPath, PlantSpec};
+    let text = |budget: &str, integrator: &str| {
+        format!(
+            "[simulation]\nduration = 0.1\n{budget}\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+             [ship]\nkind = \"still\"\n[controller]\nkind = \"none\"\n{integrator}"
+        )
+    };
+    let build = |t: String| toml::from_str::<PlantSpec>(&t).unwrap().build_in_memory();
+    let b = build(text("work_budget = 50000", "")).unwrap();
+    assert_eq!(b.config.work_budget(), 50_000);
+    let b = build(text("", "")).unwrap();
+    assert_eq!(
+        b.config.work_budget(),
+        SimConfig::<f64>::DEFAULT_WORK_BUDGET
+    );
+    for bad in ["work_budget = 999", "work_budget = 1000000000001"] {
+        let e = build(text(bad, "")).err().unwrap();
+        assert_eq!(e.key(), KeyPath::new("simulation", "work_budget"), "{e}");
+    }
+    let rk4 = "[integrator]\nkind = \"rk4\"\nstep = 1e-6\n";
+    let simulate_spec = |mut b: ttas::spec::Built| {
+        simulate(&b.model, &mut b.law, b.initial, &b.config, &mut |_: &_| {})
+    };
+    let mut b = build(text("work_budget = 1000", rk4)).unwrap();
+    let r = simulate(&b.model, &mut b.law, b.initial, &b.config, &mut |_: &_| {});
+    assert!(
+        matches!(r, Err(SimError::WorkBudget { limit: 10_020, .. })),
+        "{r:?}"
+    );
+    // The default budget (10⁶ per second) runs RK4 at 5 µs (8·10⁵ per second), not at 1 µs.
+    let r = simulate_spec(build(text("", rk4)).unwrap());
+    assert!(
+        matches!(r, Err(SimError::WorkBudget { limit: 30_000, .. })),
+        "{r:?}"
+    );
+    let mut b = build(text("", &rk4.replace("1e-6", "5e-6"))).unwrap();
+    let r = simulate(&b.model, &mut b.law, b.initial, &b.config, &mut |_: &_| {});
+    assert!(r.is_ok(), "{r:?}");
+}
