@@ -1364,7 +1364,13 @@ fn the_work_budget_key_is_read_checked_and_named() {
              [ship]\nkind = \"still\"\n[controller]\nkind = \"none\"\n{integrator}"
         )
     };
-    let build = |t: String| toml::from_str::<PlantSpec>(&t).unwrap().build_in_memory();
+    // The error as its key and message (a `SpecError` is large for a closure's `Err`).
+    let build = |t: String| {
+        toml::from_str::<PlantSpec>(&t)
+            .unwrap()
+            .build_in_memory()
+            .map_err(|e| (e.key(), e.to_string()))
+    };
     let b = build(text("work_budget = 50000", "")).unwrap();
     assert_eq!(b.config.work_budget(), 50_000);
     let b = build(text("", "")).unwrap();
@@ -1373,8 +1379,8 @@ fn the_work_budget_key_is_read_checked_and_named() {
         SimConfig::<f64>::DEFAULT_WORK_BUDGET
     );
     for bad in ["work_budget = 999", "work_budget = 1000000000001"] {
-        let e = build(text(bad, "")).err().unwrap();
-        assert_eq!(e.key(), KeyPath::new("simulation", "work_budget"), "{e}");
+        let (key, message) = build(text(bad, "")).err().unwrap();
+        assert_eq!(key, KeyPath::new("simulation", "work_budget"), "{message}");
     }
     let rk4 = "[integrator]\nkind = \"rk4\"\nstep = 1e-6\n";
     let simulate_spec = |mut b: ttas::spec::Built| {
