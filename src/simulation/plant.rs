@@ -51,7 +51,9 @@ use super::system::{LoopEvents, LoopSystem};
 
 use crate::control::{Measurement, TensionLaw};
 use crate::crane::{Crane, CraneRig};
-use crate::ode::{integrate, Dopri5, ExplicitRk, Options, Reason, Stats, Stepper, Tolerances};
+use crate::ode::{
+    integrate, Dopri5, ExplicitRk, OdeError, Options, Reason, Stats, Stepper, Tolerances,
+};
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::{Memo, ShipMotionSource};
 use crate::swing::{PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
@@ -889,7 +891,23 @@ where
         )
         .sharing_instants(matches!(self.config.integrator(), Integrator::Rk4 { .. }));
         let s = &mut self.s;
-        let options = Options::new();
+        // The work bound: this interval's share of the budget (see `SimConfig::work_limit`).
+        let limit = self.config.work_limit(t_next - s.t);
+        let options = Options::new().with_max_evaluations(limit)?;
+        let span = to_f64(t_next - s.t);
+        let budget = |e: OdeError<_>| match e {
+            OdeError::WorkLimit {
+                t,
+                evaluations,
+                limit,
+            } => SimError::WorkBudget {
+                t,
+                evaluations,
+                simulated: span,
+                limit,
+            },
+            e => SimError::Ode(e),
+        };
         let event = |r: Reason<T, N>| match r {
             Reason::Event { index, t, .. } => Some((index, t)),
             _ => None,
@@ -906,7 +924,11 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)?.reason)
+                event(
+                    integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)
+                        .map_err(budget)?
+                        .reason,
+                )
             }
             LoopStepper::Dopri5(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v);
@@ -914,7 +936,11 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                event(integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)?.reason)
+                event(
+                    integrate(st, &sys, t0, &mut s.y, t_next, &options, rec, &ev)
+                        .map_err(budget)?
+                        .reason,
+                )
             }
             LoopStepper::IdealRk4(st) => {
                 let ev = LoopEvents::<_, _, _, _, Q, N, Q>::new(&sys, slack, c, v);
@@ -923,7 +949,8 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)?;
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)
+                    .map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
@@ -934,7 +961,8 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)?;
+                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)
+                    .map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
