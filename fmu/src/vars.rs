@@ -592,7 +592,11 @@ pub const PLANT_INT_PARAMS: [(&str, &str); 5] = [
 /// Controller parameters (reals, `vr 0..`): name, unit, description. Their start values are
 /// the C ABI's defaults, read from the library's presets ([`controller_param_starts`]).
 pub const CONTROLLER_PARAMS: [(&str, Option<&str>, &str); 12] = [
-    ("pretension", Some("N"), "preferred (or constant) tagline tension"),
+    (
+        "pretension",
+        Some("N"),
+        "preferred (or constant) tagline tension",
+    ),
     (
         "damping",
         Some("N.s/m"),
@@ -605,7 +609,11 @@ pub const CONTROLLER_PARAMS: [(&str, Option<&str>, &str); 12] = [
     ),
     ("t_min", Some("N"), "lower tagline tension bound"),
     ("t_max", Some("N"), "upper tagline tension bound"),
-    ("payload_mass", Some("kg"), "the law's believed payload mass"),
+    (
+        "payload_mass",
+        Some("kg"),
+        "the law's believed payload mass",
+    ),
     ("kp", Some("1/s2"), "tracking: proportional gain"),
     ("kd", Some("1/s"), "tracking: derivative gain"),
     ("ki", Some("1/s3"), "tracking: integral gain"),
@@ -614,7 +622,11 @@ pub const CONTROLLER_PARAMS: [(&str, Option<&str>, &str); 12] = [
         Some("1"),
         "tracking: lead factor (default (tau + Ts/2)/Ts)",
     ),
-    ("winch_tau", Some("s"), "winch lag the tracking law is tuned for"),
+    (
+        "winch_tau",
+        Some("s"),
+        "winch lag the tracking law is tuned for",
+    ),
     (
         "sample_period",
         Some("s"),
@@ -639,7 +651,8 @@ pub fn controller_param_starts() -> ([f64; CONTROLLER_PARAMS.len()], f64) {
     let mut p = core::mem::MaybeUninit::<ttas_ffi::TtasControllerParams>::uninit();
     // SAFETY: a valid pointer to writable memory; on `TTAS_OK` every field is written.
     let p = unsafe {
-        if ttas_ffi::ttas_controller_params_default(p.as_mut_ptr()) != ttas_ffi::TtasStatus::TTAS_OK {
+        if ttas_ffi::ttas_controller_params_default(p.as_mut_ptr()) != ttas_ffi::TtasStatus::TTAS_OK
+        {
             return ([f64::NAN; CONTROLLER_PARAMS.len()], f64::NAN);
         }
         p.assume_init()

@@ -949,8 +949,8 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)
-                    .map_err(budget)?;
+                let r =
+                    integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev).map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }
@@ -961,8 +961,8 @@ where
                     counter,
                     tension: |t, y: &_| ev.hoist_tension(t, y),
                 };
-                let r = integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev)
-                    .map_err(budget)?;
+                let r =
+                    integrate(st, &sys, t0, &mut q, t_next, &options, rec, &ev).map_err(budget)?;
                 s.y.fixed_rows_mut::<Q>(0).copy_from(&q);
                 event_q(r.reason)
             }

@@ -718,7 +718,7 @@ mod tests {
     }
 
     #[test]
-    fn a_valid_wind_is_built_then_refused_as_not_yet_coupled() {
+    fn a_valid_wind_is_built_and_carried_by_the_rigid_body() {
         for extra in [
             "",
             "spectrum = \"froya\"\nheight = 20.0\nseed = 7\n",
@@ -740,7 +740,6 @@ mod tests {
             let body = b.rigid.as_ref().unwrap().body.clone();
             let load = body.wind().expect("the rigid body carries the wind");
             assert_eq!(load.drag().air_density(), 1.2);
-            assert_eq!(e.key().to_string(), "wind");
         }
     }
 

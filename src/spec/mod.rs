@@ -255,7 +255,8 @@ impl Built {
             None => Plant::new(self.model.clone(), self.initial, &self.config).map(AnyPlant::from),
             Some(r) => {
                 let (rig, _, ship) = self.model.clone().into_parts();
-                Plant::with_model(rig, r.body.clone(), ship, r.initial, &self.config).map(AnyPlant::from)
+                Plant::with_model(rig, r.body.clone(), ship, r.initial, &self.config)
+                    .map(AnyPlant::from)
             }
         }
     }
@@ -554,17 +555,15 @@ impl PlantSpec {
             }
             PayloadKind::Rigid => {
                 #[allow(unused_mut)] // mutated with `std` only (the wind)
-                let mut built = self
-                    .payload
-                    .rigid_body(hoist, self.hoist_rope.as_ref(), initial)?;
+                let mut built =
+                    self.payload
+                        .rigid_body(hoist, self.hoist_rope.as_ref(), initial)?;
                 #[cfg(feature = "std")]
                 if let Some(w) = wind {
                     // Every wind key validated into the library's objects, the drag on the
                     // rigid body's right-hand side.
                     let BuiltWind { wind, drag } = w.build()?;
-                    built.body = built
-                        .body
-                        .with_wind(crate::wind::WindLoad::new(wind, drag));
+                    built.body = built.body.with_wind(crate::wind::WindLoad::new(wind, drag));
                 }
                 let _ = wind;
                 Ok(Some(built))
