@@ -28,4 +28,7 @@ export TTAS_CLI="${TTAS_CLI:-$target/release/ttas}"
 # The README's install command, into the venv (the wheel is rebuilt when the sources change).
 "$venv/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps ./python
 cd python
-"$venv/bin/python" -m pytest -q -p no:cacheprovider tests
+# The `pytest` script, not `python -m pytest`: the latter puts the working folder first on the
+# path, where the source tree's `ttas/` (without the built extension) would shadow the
+# installed package.
+"$venv/bin/pytest" -q -p no:cacheprovider tests

@@ -98,5 +98,8 @@ pub fn build(
         }
     }
     .map_err(|e| errors::build_error(&e))?;
+    if built.rigid.is_some() {
+        return Err(errors::rigid_not_supported());
+    }
     Ok((spec, built))
 }

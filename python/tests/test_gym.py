@@ -18,9 +18,11 @@ SPEC = {
 }
 
 
-def test_the_package_works_without_gymnasium():
+def test_the_package_works_without_gymnasium(tmp_path):
+    # Run from a neutral folder: `python -c` puts the working directory first on the path,
+    # and the source tree's `ttas/` (without the built extension) must not shadow the package.
     code = "import sys; sys.modules['gymnasium'] = None; import ttas; ttas.simulate({'simulation': {'duration': 0.1}, 'hoist': {'kind': 'constant', 'length': 1.2}, 'ship': {'kind': 'still'}, 'controller': {'kind': 'none'}})"
-    subprocess.run([sys.executable, "-c", code], check=True)
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=tmp_path)
 
 
 def test_environment_api_and_seeded_episodes():

@@ -18,7 +18,10 @@ import pytest
 import ttas
 from conftest import SCENARIOS
 
-SCENARIO_FILES = sorted(SCENARIOS.glob("*.toml"))
+# The point-mass scenarios (the package runs the point-mass payload; a rigid one is refused by
+# name, `test_a_rigid_payload_is_refused_by_name`).
+SCENARIO_FILES = sorted(p for p in SCENARIOS.glob("*.toml") if 'model = "rigid"' not in p.read_text())
+RIGID_FILES = sorted(p for p in SCENARIOS.glob("*.toml") if 'model = "rigid"' in p.read_text())
 
 
 def run_cli(cli, scenario, out):
@@ -66,6 +69,16 @@ def test_simulate_gives_the_cli_numbers_bit_for_bit(cli, scenario, tmp_path):
     mine = ds.attrs["events"][-1]
     assert last["event"] == mine["event"] == ds.attrs["report"]["stop"]
     assert float(last["value"]) == mine["value"]
+
+
+@pytest.mark.parametrize("scenario", RIGID_FILES, ids=lambda p: p.stem)
+def test_a_rigid_payload_is_refused_by_name(scenario):
+    with pytest.raises(ttas.SpecError) as e:
+        ttas.simulate(scenario)
+    assert e.value.key == "payload.model"
+    assert isinstance(e.value, ValueError)
+    with pytest.raises(ttas.SpecError):
+        ttas.Plant(scenario)
 
 
 def test_to_dataframe_has_a_column_per_output():
