@@ -126,7 +126,10 @@ impl<T: Scalar> AllocationSettings<T> {
     /// the floor; if not even `λ = 0` reaches the floor within the tension bounds, it commands
     /// the tensions that give the highest hoist tension the bounds allow
     /// ([`CommandLimit::FloorOutOfReach`]). The default, `fraction` = 0.3 and `u` = 0, adds
-    /// nothing to the crate's 0.35 guard.
+    /// nothing to the crate's 0.35 guard, and a guard fraction of 0.3 is the floor itself, bit
+    /// for bit. [`Tracking`] carries the demand forward over its lead horizon (and
+    /// [`AllocationSettings::with_floor_latency`]) only when a mass interval or a latency is
+    /// stated: the look-ahead belongs to the hard floor, and the defaults change no command.
     ///
     /// # Errors
     /// [`ParamError`] naming `hoist_floor_fraction` unless in `[0, 1]`, or
@@ -306,11 +309,17 @@ impl<T: Scalar> AllocationSettings<T> {
         let m = self.plant.payload().mass();
         let g = self.plant.payload().gravity();
         let one = T::one();
-        let excess = a_h.min(a_ahead) - self.floor_fraction * g;
+        let a_min = a_h.min(a_ahead);
+        let excess = a_min - self.floor_fraction * g;
         let k = one + self.mass_uncertainty_pct / lit::<T>(100.0);
-        let (m_lo, m_hi) = (m / k, m * k);
-        let s_max = (m_lo * excess).min(m_hi * excess);
-        let floor = m * a_h - s_max;
+        // The mass of the interval `[m̂/k, m̂ k]` that takes the most along-rope share
+        // `s_max = min(m·excess)`: the lightest while the demand exceeds the floor's.
+        let m_x = if excess >= T::zero() { m / k } else { m * k };
+        // floor = m̂ a_h − m_x (a_min − f g), summed as (m̂ a_h − m_x a_min) + f m_x g: with no
+        // mass interval and no trend the first term is exactly 0 and the floor is f·m̂·g, the
+        // guard's own product, so a floor fraction equal to the guard's adds nothing (bit for
+        // bit) and cannot win a tie by rounding.
+        let floor = (m * a_h - m_x * a_min) + self.floor_fraction * m_x * g;
         if floor.is_finite() && floor > guard {
             floor
         } else {
@@ -754,7 +763,15 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
         };
         self.previous = Some(f);
         let horizon = g.lead + self.settings.floor_latency / self.sample_period;
-        let trend = self.demand.map(|a| (a, horizon));
+        // The look-ahead is the hard floor's, engaged with a stated mass interval or latency;
+        // without them the floor is the fraction of the believed weight, as the guard is.
+        let engaged = self.settings.mass_uncertainty_pct > T::zero()
+            || self.settings.floor_latency > T::zero();
+        let trend = if engaged {
+            self.demand.map(|a| (a, horizon))
+        } else {
+            None
+        };
         let (tensions, limit, demand) = self.settings.allocate(&est, &f_cmd, trend);
         self.demand = demand;
         if limit == CommandLimit::None {
