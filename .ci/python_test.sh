@@ -22,7 +22,8 @@ if [ "$(cat "$stamp" 2> /dev/null)" != "${PINS[*]}" ]; then
     echo "${PINS[*]}" > "$stamp"
 fi
 [ "${1:-}" = prepare ] && exit 0
-target="${CARGO_TARGET_DIR:-target}"
+# Absolute: the tests run from python/ (a relative target folder would not be found there).
+target="$(realpath -m "${CARGO_TARGET_DIR:-target}")"
 export TTAS_CLI="${TTAS_CLI:-$target/release/ttas}"
 [ -x "$TTAS_CLI" ] || cargo build --release -p ttas-cli
 # The README's install command, into the venv (the wheel is rebuilt when the sources change).
