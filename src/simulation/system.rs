@@ -501,20 +501,35 @@ mod tests {
     use crate::statics::TensionBounds;
     use crate::swing::{HoistProfile, PointMass, SwingState};
 
-    /// `values` gives, index by index, the numbers `value` gives (each from its own cache): with the law inside and held
-    /// tensions, with and without winch states, at swinging and at near-singular states.
-    #[test]
-    fn all_values_at_once_equal_each_value() {
-        let ship = Memo::new(SineExcitation::<f64>::paper_condition(1).unwrap());
-        let rig = CraneRig::new(Crane::paper());
-        let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
+    /// Condition 1 on the paper's crane and payload, the damper law, the crate's winches.
+    #[allow(clippy::type_complexity)]
+    fn fixture() -> (
+        Memo<SineExcitation<f64>, f64>,
+        CraneRig<f64>,
+        PointMass<f64>,
+        LineDamper<f64>,
+        WinchParams<f64>,
+    ) {
         let law = LineDamper::new(
             30.0,
             200.0,
             TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
         )
         .unwrap();
-        let winch = WinchParams::new(0.1, 1000.0).unwrap();
+        (
+            Memo::new(SineExcitation::paper_condition(1).unwrap()),
+            CraneRig::new(Crane::paper()),
+            PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap()),
+            law,
+            WinchParams::new(0.1, 1000.0).unwrap(),
+        )
+    }
+
+    /// `values` gives, index by index, the numbers `value` gives (each from its own cache): with the law inside and held
+    /// tensions, with and without winch states, at swinging and at near-singular states.
+    #[test]
+    fn all_values_at_once_equal_each_value() {
+        let (ship, rig, pm, law, winch) = fixture();
         let states = [
             SwingState::new(0.05, 0.03, 0.1, -0.2),
             SwingState::new(-0.4, 0.2, 1.5, 0.7),
@@ -557,16 +572,7 @@ mod tests {
     #[test]
     fn shared_instants_change_no_bit() {
         use crate::ode::{ExplicitRk, Stepper};
-        let ship = Memo::new(SineExcitation::<f64>::paper_condition(1).unwrap());
-        let rig = CraneRig::new(Crane::paper());
-        let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
-        let law = LineDamper::new(
-            30.0,
-            200.0,
-            TensionBounds::uniform(5.0, 150.0, 0.0).unwrap(),
-        )
-        .unwrap();
-        let winch = WinchParams::new(0.1, 1000.0).unwrap();
+        let (ship, rig, pm, law, winch) = fixture();
         for law in [Some(&law), None] {
             let mut runs = Vec::new();
             for share in [false, true] {
