@@ -1,5 +1,7 @@
 //! Stepping either payload model through `AnyPlant` allocates nothing (counted per thread by
-//! the binary's allocator, `common::counting_alloc`).
+//! the binary's allocator, `common::counting_alloc`). The plant is built
+//! from a plant description, so the test needs the `serde` feature (as `spec.rs`).
+#![cfg(feature = "serde")]
 
 use ttas::spec::{
     ConstantHoist, ControllerSpec, HoistSpec, NoKeys, PayloadKind, PlantSpec, ShipSpec,
