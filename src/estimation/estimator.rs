@@ -5,7 +5,8 @@ use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 use crate::control::Measurement;
 use crate::crane::MountedCrane;
 use crate::estimation::{
-    mass_regressor, EstimationError, MassEstimator, PositionFixer, SwingFilter, SwingInput,
+    mass_regressor, AngleOffset, BiasSettings, EstimationError, MassEstimator, PositionFixer,
+    SwingFilter, SwingInput,
 };
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{Readings, SensorSuite};
@@ -41,6 +42,13 @@ pub struct EstimatorSettings<T: Scalar> {
     process_noise: T,
     initial_sigma: [T; 4],
     use_rope_angle: bool,
+    /// Online estimation of the fix's angle offset ([`crate::estimation::bias`]); off (`None`)
+    /// by default.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    bias: Option<BiasSettings<T>>,
 }
 
 impl<T: Scalar> EstimatorSettings<T> {
@@ -60,6 +68,7 @@ impl<T: Scalar> EstimatorSettings<T> {
             process_noise: lit(0.001),
             initial_sigma: [lit(0.02), lit(0.02), lit(0.2), lit(0.2)],
             use_rope_angle: true,
+            bias: None,
         }
     }
 
@@ -113,6 +122,28 @@ impl<T: Scalar> EstimatorSettings<T> {
     pub fn with_rope_angle(mut self, fuse: bool) -> Self {
         self.use_rope_angle = fuse;
         self
+    }
+    /// Online estimation of the observable sensor biases — the constant offset of the fix's
+    /// rope angles, [`crate::estimation::bias`] — with `settings`, or none (`None`, the
+    /// default: the estimator of every earlier run, bit for bit).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::{BiasSettings, EstimatorSettings};
+    /// let s = EstimatorSettings::<f64>::paper();
+    /// assert_eq!(s.bias_estimation(), None);
+    /// let b = s.with_bias_estimation(Some(BiasSettings::typical()));
+    /// assert_eq!(b.bias_estimation(), Some(BiasSettings::typical()));
+    /// ```
+    #[must_use]
+    pub fn with_bias_estimation(mut self, settings: Option<BiasSettings<T>>) -> Self {
+        self.bias = settings;
+        self
+    }
+    /// The bias estimation's settings, `None` when off.
+    #[must_use]
+    pub fn bias_estimation(&self) -> Option<BiasSettings<T>> {
+        self.bias
     }
 
     /// Prior payload mass \[kg\].
@@ -222,6 +253,12 @@ pub struct Estimator<T: Scalar> {
     t_filter: Option<T>,
     payload: Vector3<T>,
     input: Option<SwingInput<T>>,
+    /// The offset states augmenting the filter, with bias estimation on.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    offset: Option<AngleOffset<T>>,
 }
 
 impl<T: Scalar> Estimator<T> {
@@ -288,6 +325,7 @@ impl<T: Scalar> Estimator<T> {
             t_filter: None,
             payload: Vector3::zeros(),
             input: None,
+            offset: settings.bias.map(AngleOffset::new),
         })
     }
 
@@ -314,6 +352,23 @@ impl<T: Scalar> Estimator<T> {
     #[must_use]
     pub fn filter(&self) -> &SwingFilter<T> {
         &self.filter
+    }
+
+    /// The angle-offset states ([`crate::estimation::bias`]), `None` with bias estimation off.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::estimation::*; use ttas::crane::*; use ttas::crane::CraneConfig;
+    /// let crane = MountedCrane::new(Crane::<f64>::paper()).unwrap();
+    /// let suite = ttas::sensors::SensorSuite::perfect()
+    ///     .with_mru_point(Estimator::jib_head_in_ship(&crane)).unwrap();
+    /// let on = EstimatorSettings::paper().with_bias_estimation(Some(BiasSettings::typical()));
+    /// let est = Estimator::new(crane, &suite, on).unwrap();
+    /// assert_eq!(est.angle_offset().unwrap().offset(), nalgebra::Vector2::zeros());
+    /// ```
+    #[must_use]
+    pub fn angle_offset(&self) -> Option<&AngleOffset<T>> {
+        self.offset.as_ref()
     }
 
     /// The mass estimator.
@@ -397,6 +452,11 @@ impl<T: Scalar> Estimator<T> {
             let z = Vector2::new(fix.angles[0], fix.angles[1]);
             let rz = fix.angle_covariance + Matrix2::identity() * lit::<T>(1e-14);
             match next.t_filter {
+                None if next.offset.is_some() => {
+                    if let Some(o) = next.offset.as_mut() {
+                        o.start(&mut next.filter, &z, &rz)?;
+                    }
+                }
                 None => {
                     let mut p0 = self.filter.covariance();
                     p0.fixed_view_mut::<2, 2>(0, 0).copy_from(&rz);
@@ -409,8 +469,13 @@ impl<T: Scalar> Estimator<T> {
                     if dt < T::zero() || !dt.is_finite() {
                         return Err(EstimationError::Time { dt: to_f64(dt) });
                     }
-                    next.filter.predict(dt, &input)?;
-                    nis = Some(next.filter.update(&z, &rz)?.nis);
+                    if let Some(o) = next.offset.as_mut() {
+                        o.predict(&mut next.filter, dt, &input)?;
+                        nis = Some(o.update_fix(&mut next.filter, &z, &rz)?.nis);
+                    } else {
+                        next.filter.predict(dt, &input)?;
+                        nis = Some(next.filter.update(&z, &rz)?.nis);
+                    }
                 }
             }
             next.t_filter = Some(enc.t);
@@ -436,8 +501,12 @@ impl<T: Scalar> Estimator<T> {
         ) && ra.valid
             && ra.t <= t_f
         {
-            next.filter
-                .update_delayed(&Vector2::new(ra.theta, ra.psi), &rr, t_f - ra.t)?;
+            let z = Vector2::new(ra.theta, ra.psi);
+            if let Some(o) = next.offset.as_mut() {
+                o.update_inertial(&mut next.filter, &z, &rr, t_f - ra.t)?;
+            } else {
+                next.filter.update_delayed(&z, &rr, t_f - ra.t)?;
+            }
         }
         let horizon = (r.t - t_f).max(T::zero());
         let (swing, covariance) = match next.input {

@@ -371,12 +371,43 @@ impl<T: Scalar> SwingFilter<T> {
         })
     }
 
+    /// [`SwingFilter::predict`], returning the step's transition matrix `Φ` (the product of
+    /// the substeps' `I + JΔ + (JΔ)²/2`): what a filter augmented with constant states needs to
+    /// carry its cross-covariances ([`crate::estimation::bias`]). The state and covariance are
+    /// those of `predict`, bit for bit.
+    pub(crate) fn predict_transition(
+        &mut self,
+        dt: T,
+        input: &SwingInput<T>,
+    ) -> Result<Matrix4<T>, EstimationError> {
+        let (x, p, phi) = self.propagate_phi(dt, input)?;
+        self.x = x;
+        self.p = p;
+        Ok(phi)
+    }
+
+    /// Replaces the state and covariance (already checked finite and symmetric by the caller:
+    /// the augmented filter's joint update).
+    pub(crate) fn set(&mut self, x: SwingState<T>, p: Matrix4<T>) {
+        self.x = x;
+        self.p = p;
+    }
+
     /// `(x, P)` after `dt`.
     fn propagate(
         &self,
         dt: T,
         input: &SwingInput<T>,
     ) -> Result<(SwingState<T>, Matrix4<T>), EstimationError> {
+        self.propagate_phi(dt, input).map(|(x, p, _)| (x, p))
+    }
+
+    /// `(x, P, Φ)` after `dt`.
+    fn propagate_phi(
+        &self,
+        dt: T,
+        input: &SwingInput<T>,
+    ) -> Result<(SwingState<T>, Matrix4<T>, Matrix4<T>), EstimationError> {
         if !dt.is_finite() || dt < T::zero() {
             return Err(EstimationError::Time { dt: to_f64(dt) });
         }
@@ -390,8 +421,9 @@ impl<T: Scalar> SwingFilter<T> {
         }
         let mut x = self.x;
         let mut p = self.p;
+        let mut phi_total = Matrix4::identity();
         if dt.is_zero() {
-            return Ok((x, p));
+            return Ok((x, p, phi_total));
         }
         let n = (dt / self.max_step).ceil();
         if !(n <= lit(1e5)) {
@@ -434,13 +466,14 @@ impl<T: Scalar> SwingFilter<T> {
             }
             p = phi * p * phi.transpose() + qd;
             p = (p + p.transpose()) * half;
+            phi_total = phi * phi_total;
         }
         if !(x.iter().all(|v| v.is_finite()) && p.iter().all(|v| v.is_finite())) {
             return Err(EstimationError::Diverged {
                 quantity: "prediction",
             });
         }
-        Ok((x, p))
+        Ok((x, p, phi_total))
     }
 
     /// `ẋ` of the module docs.

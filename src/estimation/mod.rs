@@ -8,6 +8,8 @@
 //!   across a known latency;
 //! - [`mass`] — the payload mass online from the hoist load cell: recursive least squares
 //!   with forgetting on the exact hoist-tension relation;
+//! - [`bias`] — the observable sensor biases online: the constant offset of the fix's rope
+//!   angles (MRU attitude bias, encoder offsets) as two states augmenting the swing EKF;
 //! - [`Estimator`] — the three wired to [`crate::sensors::Readings`]: one
 //!   `update(&readings)` per control tick gives an [`Estimate`] (and a
 //!   [`crate::control::Measurement`] for the laws).
@@ -17,6 +19,7 @@
 // `!(x > 0)` is deliberate throughout: it is true for NaN, which `x <= 0` is not.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod bias;
 mod estimator;
 pub mod kalman;
 pub mod mass;
@@ -24,6 +27,7 @@ pub mod position_fix;
 
 use crate::validate::Readable;
 
+pub use bias::{AngleOffset, BiasSettings};
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
 pub use kalman::{Innovation, SwingFilter, SwingInput};
 pub use mass::{mass_regressor, MassEstimator};

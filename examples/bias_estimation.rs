@@ -1,0 +1,215 @@
+//! The tracking loop under sensor biases, without and with the estimator's online bias
+//! estimation (`EstimatorSettings::with_bias_estimation`, `ttas::estimation::bias`): the
+//! typical suite with, on top, an MRU attitude bias of 0.5° on both axes, encoder zero
+//! offsets of ±5 mm on every line, the hoist encoder's alone, load-cell gain errors of ±5 %,
+//! all of them at once, and the noise ×2.
+//!
+//! Cases as `examples/sensing_errors.rs`: Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from
+//! rest measured over 30–60 s; 60 ms loop latency; seed 1146; estimator process noise 1e-5;
+//! mass feedback on. Per sensor case and estimator: the worst over the nine cases (the
+//! smallest of the θ, ψ and trajectory-extent reductions against the uncontrolled run), the
+//! same with the θ and ψ amplitudes measured about their mean over the window ("about the
+//! mean": the swing, without the static lean), and the largest static lean `|mean θ|`,
+//! `|mean ψ|` \[°\] of the nine.
+//!
+//! ```sh
+//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"]
+//! ```
+
+use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
+use ttas::crane::Crane;
+use ttas::estimation::{BiasSettings, EstimatorSettings};
+use ttas::metrics::{reduction_pct, AmplitudeMeter, SwingMeter, SwingSummary};
+use ttas::payload::Payload;
+use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
+use ttas::ship::{ShipMotionSource, SineExcitation};
+use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel, SwingState};
+
+type Error = Box<dyn std::error::Error>;
+
+const SEED: u64 = 1146;
+
+/// One run's measures over `[from, end]`: the summary, the θ and ψ amplitudes about their
+/// means, and the means \[rad\].
+struct Measured {
+    summary: SwingSummary<f64>,
+    about_mean: [f64; 2],
+    mean: [f64; 2],
+}
+
+fn run<S: ShipMotionSource<f64>>(
+    model: &SwingModel<f64, S>,
+    law: &mut dyn TensionLaw<f64>,
+    config: &SimConfig<f64>,
+    from: f64,
+) -> Result<Measured, Error> {
+    let mut meter = SwingMeter::new();
+    let mut record = Vec::new();
+    simulate(
+        model,
+        law,
+        SwingState::zeros(),
+        config,
+        &mut |s: &Sample<f64>| {
+            if s.t >= from - 0.01 {
+                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
+                meter.push(s.swing[0], s.swing[1], dx, dy);
+                record.push([s.swing[0], s.swing[1]]);
+            }
+        },
+    )?;
+    let n = record.len() as f64;
+    let mean = [0, 1].map(|k| record.iter().map(|r| r[k]).sum::<f64>() / n);
+    let about_mean = [0, 1].map(|k| {
+        let mut a = AmplitudeMeter::new();
+        for r in &record {
+            a.push(r[k] - mean[k]);
+        }
+        a.amplitude().unwrap_or(f64::NAN)
+    });
+    Ok(Measured {
+        summary: meter.summary().ok_or("no samples")?,
+        about_mean,
+        mean,
+    })
+}
+
+/// The sensor cases: a label and the suite.
+fn suites() -> Result<Vec<(&'static str, SensorSuite<f64>)>, Error> {
+    let typical = SensorSuite::<f64>::typical(SEED);
+    let deg = core::f64::consts::PI / 180.0;
+    let mru_bias = |s: SensorSuite<f64>| -> Result<SensorSuite<f64>, Error> {
+        let mut mru = *s.mru();
+        for a in [MruChannel::AngleX, MruChannel::AngleY] {
+            mru = mru.with_channel(a, mru.channel_specs()[a as usize].with_bias(0.5 * deg)?);
+        }
+        Ok(s.with_mru(mru))
+    };
+    let enc = |s: SensorSuite<f64>, lines: &[usize], offset: f64| -> Result<_, Error> {
+        let mut e = *s.encoders();
+        for &l in lines {
+            e = e.with_line_length(l, e.line_specs()[l].with_bias(offset)?)?;
+        }
+        Ok(s.with_encoders(e))
+    };
+    let gain = |s: SensorSuite<f64>, g: f64| -> Result<SensorSuite<f64>, Error> {
+        let mut c = *s.load_cells();
+        for k in 0..4 {
+            c = c.with_cell(k, c.cell_specs()[k].with_scale(g)?)?;
+        }
+        Ok(s.with_load_cells(c))
+    };
+    let noise = |f: f64| -> Result<SensorSuite<f64>, Error> {
+        let scale = |c: ChannelSpec<f64>| c.with_noise_factor(f);
+        let mut m = *typical.mru();
+        for k in 0..7 {
+            let a = [
+                MruChannel::AngleX,
+                MruChannel::AngleY,
+                MruChannel::RateX,
+                MruChannel::RateY,
+                MruChannel::AccelerationX,
+                MruChannel::AccelerationY,
+                MruChannel::AccelerationZ,
+            ][k];
+            m = m.with_channel(a, scale(m.channel_specs()[k])?);
+        }
+        let mut e = *typical.encoders();
+        for l in 0..4 {
+            e = e.with_line_length(l, scale(e.line_specs()[l])?)?;
+            if let Some(s) = e.speed_spec() {
+                e = e.with_line_speed(l, scale(s)?)?;
+            }
+        }
+        let mut c = *typical.load_cells();
+        for k in 0..4 {
+            c = c.with_cell(k, scale(c.cell_specs()[k])?)?;
+        }
+        let mut r = *typical.rope_angle().ok_or("rope angle")?;
+        for k in 0..2 {
+            r = r.with_axis(k, scale(r.axis_specs()[k])?)?;
+        }
+        Ok(typical
+            .with_mru(m)
+            .with_encoders(e)
+            .with_load_cells(c)
+            .with_rope_angle(Some(r)))
+    };
+    let all = gain(enc(mru_bias(typical)?, &[0, 1, 2, 3], 0.005)?, 0.05)?;
+    Ok(vec![
+        ("typical", typical),
+        ("noise x2", noise(2.0)?),
+        ("MRU bias 0.5° x,y", mru_bias(typical)?),
+        ("encoders -5 mm", enc(typical, &[0, 1, 2, 3], -0.005)?),
+        ("encoders +5 mm", enc(typical, &[0, 1, 2, 3], 0.005)?),
+        ("hoist enc -5 mm", enc(typical, &[0], -0.005)?),
+        ("hoist enc +5 mm", enc(typical, &[0], 0.005)?),
+        ("load cells +5 %", gain(typical, 0.05)?),
+        ("load cells -5 %", gain(typical, -0.05)?),
+        ("all biases at once", all),
+        ("all, no rope angle", all.without_rope_angle()),
+    ])
+}
+
+fn main() -> Result<(), Error> {
+    let payload = Payload::<f64>::paper();
+    let plain = EstimatorSettings::paper().with_process_noise(1e-5)?;
+    let with_bias = plain.with_bias_estimation(Some(BiasSettings::typical()));
+    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    let mut cases = Vec::new();
+    for condition in 1..=3 {
+        for l in [0.6, 1.2, 1.8] {
+            let model = SwingModel::new(
+                Crane::paper(),
+                payload,
+                HoistProfile::constant(l)?,
+                SineExcitation::paper_condition(condition)?,
+            );
+            let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, 30.0)?;
+            cases.push((format!("C{condition} l={l:.1}"), model, none));
+        }
+    }
+    println!("60 ms, seed {SEED}, 9 regular cases; worst % (case) of θ, ψ, extent reductions");
+    println!(
+        "sensors              | estimator | worst %  (case)     | about the mean (case) | lean θ° ψ°"
+    );
+    // An optional argument keeps the sensor cases whose label contains it.
+    let only = std::env::args().nth(1).unwrap_or_default();
+    for (label, suite) in suites()? {
+        if !label.contains(only.as_str()) {
+            continue;
+        }
+        for (name, settings) in [("plain", plain), ("bias est.", with_bias)] {
+            let sensed = SimConfig::paper(60.0)?
+                .with_sensing(Sensing::perfect().with_suite(suite, settings))
+                .with_loop_latency(0.06)?;
+            let mut worst = (f64::INFINITY, String::new());
+            let mut worst_mean = (f64::INFINITY, String::new());
+            let mut lean = [0.0_f64; 2];
+            for (case, model, none) in &cases {
+                let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+                let m = run(model, &mut law, &sensed, 30.0)?;
+                let red = m.summary.reduction_from(&none.summary);
+                let w = red.theta_amplitude.min(red.psi_amplitude).min(red.extent);
+                if w < worst.0 {
+                    worst = (w, case.clone());
+                }
+                let wm = reduction_pct(m.about_mean[0], none.about_mean[0])
+                    .min(reduction_pct(m.about_mean[1], none.about_mean[1]))
+                    .min(red.extent);
+                if wm < worst_mean.0 {
+                    worst_mean = (wm, case.clone());
+                }
+                for k in 0..2 {
+                    lean[k] = lean[k].max(m.mean[k].abs().to_degrees());
+                }
+            }
+            println!(
+                "{label:20} | {name:9} | {:6.1}  ({:10}) | {:6.1}  ({:10})  | {:.3} {:.3}",
+                worst.0, worst.1, worst_mean.0, worst_mean.1, lean[0], lean[1]
+            );
+        }
+    }
+    Ok(())
+}
