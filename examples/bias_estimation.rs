@@ -18,11 +18,12 @@
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
 use ttas::crane::Crane;
+use ttas::estimation::observability::{Observability, ObservabilityModel, ObservabilityPoint};
 use ttas::estimation::{BiasSettings, EstimatorSettings};
 use ttas::metrics::{reduction_pct, AmplitudeMeter, SwingMeter, SwingSummary};
 use ttas::payload::Payload;
 use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
-use ttas::ship::{ShipMotionSource, SineExcitation};
+use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation, VesselMotion};
 use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
@@ -152,7 +153,98 @@ fn suites() -> Result<Vec<(&'static str, SensorSuite<f64>)>, Error> {
     ])
 }
 
+/// The observability measures along a run of the tracking law under perfect sensing (l = 1.2
+/// m, 60 s, every output sample), with and without the rope-angle sensor: the typical suite's
+/// figures (encoders 0.5 mm with their quantisation, rope angle 0.1°), unmodelled
+/// acceleration density 1e-5 rad²/s³ × l².
+fn observability<S: ShipMotionSource<f64>>(label: &str, ship: S) -> Result<(), Error> {
+    let payload = Payload::<f64>::paper();
+    let l = 1.2;
+    let model = SwingModel::new(Crane::paper(), payload, HoistProfile::constant(l)?, ship);
+    let suite = SensorSuite::<f64>::typical(SEED);
+    let sigma = suite.encoders().line_specs().map(|c| c.variance().sqrt());
+    let ra = suite
+        .rope_angle()
+        .map(|r| r.axis_specs()[0].variance().sqrt());
+    let mut obs = [ra, None].map(|ra| {
+        ObservabilityModel::new(payload.mass(), payload.gravity(), sigma, ra, 1e-5 * l * l)
+            .map(Observability::new)
+    });
+    let mut law = Tracking::new(
+        AllocationSettings::paper(),
+        TrackingGains::default_for(0.1, 0.02)?,
+        0.02,
+    )?;
+    let mut failed = None;
+    simulate(
+        &model,
+        &mut law,
+        SwingState::zeros(),
+        &SimConfig::paper(60.0)?,
+        &mut |s: &Sample<f64>| match model.evaluate(s.t, &s.swing, &s.tensions) {
+            Ok(out) => {
+                let p = ObservabilityPoint::from_output(s.t, &out);
+                for o in obs.iter_mut().flatten() {
+                    if let Err(e) = o.push(&p) {
+                        failed = Some(e.to_string());
+                    }
+                }
+            }
+            Err(e) => failed = Some(e.to_string()),
+        },
+    )?;
+    if let Some(e) = failed {
+        return Err(e.into());
+    }
+    for (o, with) in obs.iter().zip(["rope angle", "no rope angle"]) {
+        let r = o
+            .as_ref()
+            .map_err(|e| e.to_string())?
+            .report()
+            .ok_or("no samples")?;
+        let p = r.posterior_sigma;
+        println!(
+            "{label:10} {with:13} | {:2}/18 | {:6.3} {:6.3} {:6.3} | {:5.2} {:5.2} {:5.2} {:5.2} | {:5.2} {:5.2} {:5.2} {:5.2} | {:5.2} | {:.1e} {:.1e}",
+            r.rank,
+            p[6].to_degrees(),
+            p[7].to_degrees(),
+            p[8].to_degrees(),
+            p[9] * 1e3,
+            p[10] * 1e3,
+            p[11] * 1e3,
+            p[12] * 1e3,
+            p[13] * 100.0,
+            p[14] * 100.0,
+            p[15] * 100.0,
+            p[16] * 100.0,
+            p[17],
+            r.eigenvalues[0],
+            r.eigenvalues[1],
+        );
+    }
+    Ok(())
+}
+
 fn main() -> Result<(), Error> {
+    // "observability" (or no argument): the observability table first.
+    let only = std::env::args().nth(1).unwrap_or_default();
+    if only.is_empty() || only == "observability" {
+        println!("posterior σ after 60 s (priors: MRU 1°, encoders 10 mm, gains 10 %, mass 10 kg)");
+        println!(
+            "run        sensors       | rank  | MRU roll pitch yaw ° | enc l  L1    L2    L3 mm | gain F_R T1 T2 T3 % | mass kg | λ1 λ2"
+        );
+        observability("at rest", ShipMotion::at_rest())?;
+        for c in 1..=3 {
+            observability(&format!("C{c}"), SineExcitation::paper_condition(c)?)?;
+        }
+        observability(
+            "irregular",
+            VesselMotion::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED)?,
+        )?;
+        if only == "observability" {
+            return Ok(());
+        }
+    }
     let payload = Payload::<f64>::paper();
     let plain = EstimatorSettings::paper().with_process_noise(1e-5)?;
     let with_bias = plain.with_bias_estimation(Some(BiasSettings::typical()));
@@ -175,7 +267,6 @@ fn main() -> Result<(), Error> {
         "sensors              | estimator | worst %  (case)     | about the mean (case) | lean θ° ψ°"
     );
     // An optional argument keeps the sensor cases whose label contains it.
-    let only = std::env::args().nth(1).unwrap_or_default();
     for (label, suite) in suites()? {
         if !label.contains(only.as_str()) {
             continue;

@@ -10,6 +10,8 @@
 //!   with forgetting on the exact hoist-tension relation;
 //! - [`bias`] — the observable sensor biases online: the constant offset of the fix's rope
 //!   angles (MRU attitude bias, encoder offsets) as two states augmenting the swing EKF;
+//! - [`observability`] — which sensor biases the suite's redundancy determines along a run:
+//!   the rank of the prior-scaled observability Gramian and each bias's posterior σ;
 //! - [`Estimator`] — the three wired to [`crate::sensors::Readings`]: one
 //!   `update(&readings)` per control tick gives an [`Estimate`] (and a
 //!   [`crate::control::Measurement`] for the laws).
@@ -23,6 +25,7 @@ pub mod bias;
 mod estimator;
 pub mod kalman;
 pub mod mass;
+pub mod observability;
 pub mod position_fix;
 
 use crate::validate::Readable;
