@@ -577,4 +577,71 @@ mod tests {
         assert_eq!((z0, c1), before);
         assert_eq!((f, c), (f0, c0));
     }
+
+    /// The whole estimator on the typical suite with an MRU attitude bias of 0.5° on both
+    /// axes, the payload hanging still (no tagline tension, the true state zero): without bias
+    /// estimation the swing estimate leans by about the bias; with it the lean is under 0.05°
+    /// (a tenth of the bias) after 20 s, and the estimated offset is within 0.05° of the fix's
+    /// lean (the angles of its `P − D`).
+    #[test]
+    fn estimator_removes_the_mru_bias_lean() {
+        use crate::crane::{Crane, MountedCrane};
+        use crate::estimation::{Estimator, EstimatorSettings};
+        use crate::payload::Payload;
+        use crate::sensors::{MruChannel, SensorSuite, Truth};
+        use crate::ship::ShipMotion;
+        use crate::swing::{HoistProfile, SwingModel};
+        let crane = MountedCrane::new(Crane::<f64>::paper()).unwrap();
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            ShipMotion::at_rest(),
+        );
+        let typical = SensorSuite::typical(7)
+            .with_mru_point(Estimator::jib_head_in_ship(&crane))
+            .unwrap();
+        let mut mru = *typical.mru();
+        for a in [MruChannel::AngleX, MruChannel::AngleY] {
+            mru = mru.with_channel(
+                a,
+                mru.channel_specs()[a as usize]
+                    .with_bias(0.5 * DEG)
+                    .unwrap(),
+            );
+        }
+        let suite = typical.with_mru(mru);
+        let plain = EstimatorSettings::paper().with_process_noise(1e-5).unwrap();
+        let on = plain.with_bias_estimation(Some(BiasSettings::typical()));
+        let mut lean = [[0.0; 2]; 2];
+        let mut fix = [0.0; 2];
+        let mut offset = Vector2::zeros();
+        for (k, settings) in [plain, on].into_iter().enumerate() {
+            let mut s = suite;
+            let mut est = Estimator::new(crane, &s, settings).unwrap();
+            for i in 0..2000 {
+                let t = i as f64 * 0.01;
+                let truth = Truth::from_model(&model, t, &SwingState::zeros(), &[0.0; 3]).unwrap();
+                if let Ok(e) = est.update(&s.sample(t, &truth).unwrap()) {
+                    lean[k] = [e.swing[0], e.swing[1]];
+                    let r = e.payload - e.jib_head;
+                    fix = [r.x.atan2(-r.z), (-r.y / r.norm()).asin()];
+                }
+            }
+            if let Some(o) = est.angle_offset() {
+                offset = o.offset();
+            }
+        }
+        let plain_lean = lean[0][0].abs().max(lean[0][1].abs());
+        assert!(plain_lean > 0.3 * DEG, "plain lean {}°", plain_lean / DEG);
+        for i in 0..2 {
+            assert!(lean[1][i].abs() < 0.05 * DEG, "lean {}°", lean[1][i] / DEG);
+            assert!(
+                (offset[i] - fix[i]).abs() < 0.05 * DEG,
+                "{} vs {}",
+                offset[i],
+                fix[i]
+            );
+        }
+    }
 }

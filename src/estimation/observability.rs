@@ -415,6 +415,12 @@ impl<T: Scalar> Observability<T> {
         Ok(())
     }
 
+    /// The (unscaled) observability Gramian `W` so far, in [`STATE_NAMES`]' order.
+    #[must_use]
+    pub fn gramian(&self) -> &SMatrix<T, STATES, STATES> {
+        &self.gramian
+    }
+
     /// The measures so far; `None` before any sample.
     ///
     /// # Example
@@ -447,5 +453,128 @@ impl<T: Scalar> Observability<T> {
             prior_sigma: self.model.prior,
             samples: self.samples,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::Crane;
+    use crate::payload::Payload;
+    use crate::ship::{ShipMotion, ShipMotionSource, SineExcitation};
+    use crate::swing::{HoistProfile, SwingModel, SwingState};
+
+    const DEG: f64 = core::f64::consts::PI / 180.0;
+
+    /// 10 s at 20 Hz of a swing `θ = a sin(ωt)`, `ψ = a cos(ωt)/2` (`a = 0` at rest) under
+    /// `ship`, tensions 10/12/14 N, the typical suite's figures.
+    fn run<S: ShipMotionSource<f64>>(ship: S, a: f64, rope_angle: bool) -> Observability<f64> {
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            ship,
+        );
+        let m = ObservabilityModel::new(
+            25.0,
+            9.8,
+            [5e-4; 4],
+            rope_angle.then_some(0.1 * DEG),
+            1e-5 * 1.44,
+        )
+        .unwrap();
+        let mut obs = Observability::new(m);
+        let w = core::f64::consts::TAU / 2.2;
+        for k in 0..200 {
+            let t = k as f64 * 0.05;
+            let (s, c) = (w * t).sin_cos();
+            let q = SwingState::new(a * s, 0.5 * a * c, a * w * c, -0.5 * a * w * s);
+            let out = model.evaluate(t, &q, &[10.0, 12.0, 14.0]).unwrap();
+            obs.push(&ObservabilityPoint::from_output(t, &out)).unwrap();
+        }
+        obs
+    }
+
+    /// At rest the MRU's yaw is not observable (a rotation about the vertical changes no range,
+    /// no force balance and, with the rope vertical, no rope angle): its posterior keeps 99 %
+    /// of its prior. A swing under the Condition 2 sea makes it observable (below half).
+    #[test]
+    fn yaw_needs_motion() {
+        let rest = run(ShipMotion::at_rest(), 0.0, true).report().unwrap();
+        assert!(rest.posterior_sigma[8] > 0.99 * rest.prior_sigma[8]);
+        assert!(rest.rank < STATES);
+        let sea = run(SineExcitation::paper_condition(2).unwrap(), 5.0 * DEG, true)
+            .report()
+            .unwrap();
+        assert!(sea.posterior_sigma[8] < 0.5 * sea.prior_sigma[8]);
+        assert!(sea.rank > rest.rank);
+    }
+
+    /// A common load-cell gain and the mass are one unknown: `s_j = ε` for every cell with
+    /// `μ = −m ε` leaves every prediction unchanged to first order, so the Gramian has (almost)
+    /// no information along it — against at least 1e6 times more along the gain of one cell
+    /// alone — on any run.
+    #[test]
+    fn common_gain_and_mass_are_one_unknown() {
+        let obs = run(SineExcitation::paper_condition(1).unwrap(), 5.0 * DEG, true);
+        let w = obs.gramian();
+        let mut v = SMatrix::<f64, STATES, 1>::zeros();
+        for j in 13..17 {
+            v[j] = 0.01;
+        }
+        v[17] = -25.0 * 0.01;
+        let along = (v.transpose() * w * v)[(0, 0)];
+        let mut one = SMatrix::<f64, STATES, 1>::zeros();
+        one[14] = 0.01;
+        let single = (one.transpose() * w * one)[(0, 0)];
+        assert!(along < 1e-6 * single, "{along} vs {single}");
+        let r = obs.report().unwrap();
+        assert!(r.eigenvalues[0] < 1.0);
+    }
+
+    /// The rope-angle sensor adds information: every posterior σ is no larger with it.
+    /// At rest, the MRU roll/pitch bias and the encoder offsets are confounded (only the
+    /// rope's lean they cause together is seen): neither is known better than 0.3° or 5 mm.
+    #[test]
+    fn rope_angle_sensor_adds_information() {
+        let with = run(ShipMotion::at_rest(), 0.0, true).report().unwrap();
+        let without = run(ShipMotion::at_rest(), 0.0, false).report().unwrap();
+        for i in 0..STATES {
+            assert!(with.posterior_sigma[i] <= without.posterior_sigma[i] * (1.0 + 1e-9));
+        }
+        assert!(with.posterior_sigma[6] > 0.3 * DEG && with.posterior_sigma[9] > 5e-3);
+    }
+
+    /// Invalid samples are refused and change nothing.
+    #[test]
+    fn invalid_samples_change_nothing() {
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            ShipMotion::at_rest(),
+        );
+        let out = model
+            .evaluate(0.0, &SwingState::zeros(), &[10.0; 3])
+            .unwrap();
+        let m = ObservabilityModel::new(25.0, 9.8, [5e-4; 4], Some(1e-3), 0.0).unwrap();
+        let mut obs = Observability::new(m);
+        assert!(obs.report().is_none());
+        let p = ObservabilityPoint::from_output(0.0, &out);
+        obs.push(&p).unwrap();
+        let before = obs;
+        assert!(matches!(obs.push(&p), Err(EstimationError::Time { .. })));
+        let mut bad = p;
+        bad.t = 0.01;
+        bad.forces[1] = f64::NAN;
+        assert!(matches!(
+            obs.push(&bad),
+            Err(EstimationError::NonFinite { .. })
+        ));
+        let mut flat = p;
+        flat.t = 0.01;
+        flat.payload = flat.points.row(0).transpose();
+        assert!(obs.push(&flat).is_err());
+        assert_eq!(obs, before);
     }
 }
