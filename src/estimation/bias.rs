@@ -18,12 +18,17 @@
 //!   `A` (known from gravity, the load cells and the MRU), so a fix that keeps showing it
 //!   leaning against `A` has an offset.
 //!
+//! The MRU bias and the encoder offsets are confounded in what they do to the fix (at rest
+//! neither is known to better than about half its prior, [`crate::estimation::observability`]),
+//! but their sum `c` is determined within seconds: `c` is what is estimated.
+//!
 //! Not estimated, stated as limits: the rope-length part of encoder offsets (seen only through
 //! the pendulum's frequency, weakly, and harmless to the law beside the angles); a common
 //! load-cell gain (indistinguishable from the mass: every force and `m̂` scale alike, and
-//! `A = f/m̂` is unchanged); differential tagline gains (seen only through the horizontal force
-//! balance, weakly); the MRU's yaw (a rotation about the vertical leaves every range and the
-//! pendulum's equilibrium unchanged). A constant unmodelled horizontal force (a steady wind)
+//! `A = f/m̂` is unchanged); differential tagline gains (seen only through the force balance,
+//! to about 5 % in a minute: no better than the data sheet); the MRU's yaw (a rotation about
+//! the vertical changes no range and no force balance: unseen at rest, seen by the rope-angle
+//! sensor only while the rope swings). A constant unmodelled horizontal force (a steady wind)
 //! leans the pendulum as an offset would: against the dynamics alone it reads as `c`; the
 //! rope-angle sensor separates the two.
 //!
