@@ -13,7 +13,7 @@
 //! `|mean ψ|` \[°\] of the nine.
 //!
 //! ```sh
-//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"]
+//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"] [process noise]
 //! ```
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
@@ -246,7 +246,11 @@ fn main() -> Result<(), Error> {
         }
     }
     let payload = Payload::<f64>::paper();
-    let plain = EstimatorSettings::paper().with_process_noise(1e-5)?;
+    // An optional second argument: the estimator's process noise (default the study's 1e-5).
+    let q = std::env::args()
+        .nth(2)
+        .map_or(Ok(1e-5), |a| a.parse::<f64>())?;
+    let plain = EstimatorSettings::paper().with_process_noise(q)?;
     let with_bias = plain.with_bias_estimation(Some(BiasSettings::typical()));
     let gains = TrackingGains::default_for(0.1, 0.02)?;
     let mut cases = Vec::new();

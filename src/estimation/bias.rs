@@ -66,8 +66,6 @@ use crate::validate::{check, ParamError};
 /// assert!(BiasSettings::new(0.0_f64, 1e-12).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct BiasSettings<T: Scalar> {
     prior_sigma: T,
     drift: T,
@@ -111,6 +109,46 @@ impl<T: Scalar> BiasSettings<T> {
     pub fn drift(&self) -> T {
         self.drift
     }
+}
+
+#[cfg(feature = "serde")]
+mod serde_impl {
+    use serde::{Deserialize, Serialize};
+
+    use super::BiasSettings;
+    use crate::scalar::Scalar;
+    use crate::validate::ParamError;
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(
+        rename = "BiasSettings",
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Scalar + Serialize",
+            deserialize = "T: Scalar + Deserialize<'de>"
+        )
+    )]
+    struct Repr<T: Scalar> {
+        prior_sigma: T,
+        drift: T,
+    }
+
+    impl<T: Scalar> From<&BiasSettings<T>> for Repr<T> {
+        fn from(s: &BiasSettings<T>) -> Self {
+            Self {
+                prior_sigma: s.prior_sigma,
+                drift: s.drift,
+            }
+        }
+    }
+
+    impl<T: Scalar> Repr<T> {
+        fn build(self) -> Result<BiasSettings<T>, ParamError> {
+            BiasSettings::new(self.prior_sigma, self.drift)
+        }
+    }
+
+    crate::serde_impls::via_repr!(BiasSettings, Repr);
 }
 
 /// The offset part of the augmented filter (module docs: [`crate::estimation::bias`]): the
@@ -648,5 +686,23 @@ mod tests {
                 fix[i]
             );
         }
+    }
+
+    /// With bias estimation off the settings serialise as before (no `bias` key); on, they
+    /// round-trip; an invalid prior is refused by the deserializer, naming the field.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_off_is_unchanged_and_on_round_trips() {
+        use crate::estimation::EstimatorSettings;
+        let off = EstimatorSettings::<f64>::paper();
+        let text = serde_json::to_string(&off).unwrap();
+        assert!(!text.contains("bias"), "{text}");
+        let on = off.with_bias_estimation(Some(BiasSettings::typical()));
+        let back: EstimatorSettings<f64> =
+            serde_json::from_str(&serde_json::to_string(&on).unwrap()).unwrap();
+        assert_eq!(back, on);
+        let bad = r#"{"prior_sigma": -1.0, "drift": 0.0}"#;
+        let e = serde_json::from_str::<BiasSettings<f64>>(bad).unwrap_err();
+        assert!(e.to_string().contains("prior_sigma"), "{e}");
     }
 }

@@ -46,7 +46,7 @@ pub struct EstimatorSettings<T: Scalar> {
     /// by default.
     #[cfg_attr(
         feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     bias: Option<BiasSettings<T>>,
 }
@@ -256,7 +256,7 @@ pub struct Estimator<T: Scalar> {
     /// The offset states augmenting the filter, with bias estimation on.
     #[cfg_attr(
         feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     offset: Option<AngleOffset<T>>,
 }
