@@ -296,8 +296,8 @@ fn main() -> Result<(), Error> {
                 if wm < worst_mean.0 {
                     worst_mean = (wm, case.clone());
                 }
-                for k in 0..2 {
-                    lean[k] = lean[k].max(m.mean[k].abs().to_degrees());
+                for (l, mean) in lean.iter_mut().zip(m.mean) {
+                    *l = l.max(mean.abs().to_degrees());
                 }
             }
             println!(

@@ -85,6 +85,9 @@ impl<T: Scalar> SwingInput<T> {
     }
 }
 
+/// `(x, P, Φ)` of a prediction.
+type Propagated<T> = (SwingState<T>, Matrix4<T>, Matrix4<T>);
+
 /// An update's innovation: residual, its covariance and the normalised innovation squared.
 ///
 /// # Example
@@ -407,7 +410,7 @@ impl<T: Scalar> SwingFilter<T> {
         &self,
         dt: T,
         input: &SwingInput<T>,
-    ) -> Result<(SwingState<T>, Matrix4<T>, Matrix4<T>), EstimationError> {
+    ) -> Result<Propagated<T>, EstimationError> {
         if !dt.is_finite() || dt < T::zero() {
             return Err(EstimationError::Time { dt: to_f64(dt) });
         }

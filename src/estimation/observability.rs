@@ -385,23 +385,23 @@ impl<T: Scalar> Observability<T> {
         }
         let (h, rinv) = self.measurement(s)?;
         let hp = h * next.phi;
-        for k in 0..6 {
-            if rinv[k] > T::zero() {
+        for (k, &w) in rinv.iter().enumerate() {
+            if w > T::zero() {
                 let row = hp.row(k);
-                next.gramian += row.transpose() * row * rinv[k];
+                next.gramian += row.transpose() * row * w;
             }
         }
         // Joseph update, one scalar measurement at a time (R diagonal).
-        for k in 0..6 {
-            if !(rinv[k] > T::zero()) {
+        for (k, &w) in rinv.iter().enumerate() {
+            if !(w > T::zero()) {
                 continue;
             }
             let hk = h.row(k);
             let ph = next.p * hk.transpose();
-            let sk = (hk * ph)[(0, 0)] + T::one() / rinv[k];
+            let sk = (hk * ph)[(0, 0)] + T::one() / w;
             let kg = ph / sk;
             let ikh = Mat::identity() - kg * hk;
-            let p = ikh * next.p * ikh.transpose() + kg * kg.transpose() / rinv[k];
+            let p = ikh * next.p * ikh.transpose() + kg * kg.transpose() / w;
             next.p = (p + p.transpose()) * lit::<T>(0.5);
         }
         if !(next.p.iter().all(|v| v.is_finite()) && next.gramian.iter().all(|v| v.is_finite())) {
