@@ -1,6 +1,6 @@
 //! The library's closed-loop integration tests: the tension laws in the loop, the continuous law
 //! with ideal actuators against a Cartesian reference, the located events, the loop under real
-//! sensors and the estimators, and the proofs that these runs allocate nothing
+//! sensors and the estimators (with the online bias estimation), and the proofs that these runs allocate nothing
 //! (`cargo test --release -p ttas --test closed_loop`; a module alone:
 //! `--test closed_loop continuous_law::`). The tests of the parts are `tests/it/`.
 //!
@@ -14,6 +14,7 @@ mod counting_alloc;
 #[global_allocator]
 static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
+mod bias_estimation;
 mod continuous_law;
 mod control;
 mod engine;
