@@ -440,7 +440,7 @@ impl<T: Scalar> Observability<T> {
         for (e, v) in eigenvalues.iter_mut().zip(ev.iter()) {
             *e = *v;
         }
-        eigenvalues.sort_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
+        eigenvalues.sort_unstable_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
         let rank = eigenvalues.iter().filter(|e| **e > T::one()).count();
         let mut posterior_sigma = [T::zero(); STATES];
         for (i, p) in posterior_sigma.iter_mut().enumerate() {

@@ -1,7 +1,7 @@
 //! The library's closed-loop integration tests: the tension laws in the loop, the continuous law
 //! with ideal actuators against a Cartesian reference, the located events, the loop under real
-//! sensors and the estimators (with the online bias estimation), and the proofs that these runs allocate nothing
-//! (`cargo test --release -p ttas --test closed_loop`; a module alone:
+//! sensors and the estimators (with the online bias estimation), and the proofs that these runs
+//! allocate nothing (`cargo test --release -p ttas --test closed_loop`; a module alone:
 //! `--test closed_loop continuous_law::`). The tests of the parts are `tests/it/`.
 //!
 //! The binary's global allocator counts allocations per thread (`counting_alloc`), so the
