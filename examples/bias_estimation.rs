@@ -2,7 +2,7 @@
 //! estimation (`EstimatorSettings::with_bias_estimation`, `ttas::estimation::bias`): the
 //! typical suite with, on top, an MRU attitude bias of 0.5° on both axes, encoder zero
 //! offsets of ±5 mm on every line, the hoist encoder's alone, load-cell gain errors of ±5 %,
-//! all of them at once, and the noise ×2.
+//! all of them at once, and the noise ×2 (on every sensor, and on each sensor alone).
 //!
 //! Cases as `examples/sensing_errors.rs`: Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from
 //! rest measured over 30–60 s; 60 ms loop latency; seed 1146; estimator process noise 1e-5;
@@ -13,7 +13,7 @@
 //! `|mean ψ|` \[°\] of the nine.
 //!
 //! ```sh
-//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"] [process noise]
+//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"] [process noise] [unfused]
 //! ```
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
@@ -101,7 +101,8 @@ fn suites() -> Result<Vec<(&'static str, SensorSuite<f64>)>, Error> {
         }
         Ok(s.with_load_cells(c))
     };
-    let noise = |f: f64| -> Result<SensorSuite<f64>, Error> {
+    // The noise ×f on the sensors `which` = [MRU, encoders, load cells, rope angle].
+    let noise_on = |f: f64, which: [bool; 4]| -> Result<SensorSuite<f64>, Error> {
         let scale = |c: ChannelSpec<f64>| c.with_noise_factor(f);
         let mut m = *typical.mru();
         for k in 0..7 {
@@ -131,16 +132,42 @@ fn suites() -> Result<Vec<(&'static str, SensorSuite<f64>)>, Error> {
         for k in 0..2 {
             r = r.with_axis(k, scale(r.axis_specs()[k])?)?;
         }
-        Ok(typical
-            .with_mru(m)
-            .with_encoders(e)
-            .with_load_cells(c)
-            .with_rope_angle(Some(r)))
+        let mut out = typical;
+        if which[0] {
+            out = out.with_mru(m);
+        }
+        if which[1] {
+            out = out.with_encoders(e);
+        }
+        if which[2] {
+            out = out.with_load_cells(c);
+        }
+        if which[3] {
+            out = out.with_rope_angle(Some(r));
+        }
+        Ok(out)
     };
+    let noise = |f: f64| noise_on(f, [true; 4]);
     let all = gain(enc(mru_bias(typical)?, &[0, 1, 2, 3], 0.005)?, 0.05)?;
     Ok(vec![
         ("typical", typical),
         ("noise x2", noise(2.0)?),
+        (
+            "noise x2 MRU only",
+            noise_on(2.0, [true, false, false, false])?,
+        ),
+        (
+            "noise x2 encoders only",
+            noise_on(2.0, [false, true, false, false])?,
+        ),
+        (
+            "noise x2 cells only",
+            noise_on(2.0, [false, false, true, false])?,
+        ),
+        (
+            "noise x2 rope only",
+            noise_on(2.0, [false, false, false, true])?,
+        ),
         ("MRU bias 0.5° x,y", mru_bias(typical)?),
         ("encoders -5 mm", enc(typical, &[0, 1, 2, 3], -0.005)?),
         ("encoders +5 mm", enc(typical, &[0, 1, 2, 3], 0.005)?),
@@ -250,7 +277,11 @@ fn main() -> Result<(), Error> {
     let q = std::env::args()
         .nth(2)
         .map_or(Ok(1e-5), |a| a.parse::<f64>())?;
-    let plain = EstimatorSettings::paper().with_process_noise(q)?;
+    // An optional third argument "unfused": the rope-angle sensor's readings not fused.
+    let fuse = std::env::args().nth(3).is_none_or(|a| a != "unfused");
+    let plain = EstimatorSettings::paper()
+        .with_process_noise(q)?
+        .with_rope_angle(fuse);
     let with_bias = plain.with_bias_estimation(Some(BiasSettings::typical()));
     let gains = TrackingGains::default_for(0.1, 0.02)?;
     let mut cases = Vec::new();
@@ -301,7 +332,7 @@ fn main() -> Result<(), Error> {
                 }
             }
             println!(
-                "{label:20} | {name:9} | {:6.1}  ({:10}) | {:6.1}  ({:10})  | {:.3} {:.3}",
+                "{label:22} | {name:9} | {:6.1}  ({:10}) | {:6.1}  ({:10})  | {:.3} {:.3}",
                 worst.0, worst.1, worst_mean.0, worst_mean.1, lean[0], lean[1]
             );
         }
