@@ -25,7 +25,9 @@
 //! - [`Encoders`] — hoist and tagline lengths `[l, L1, L2, L3]`, optionally their speeds;
 //! - [`LoadCells`] — `[F_R, T1, T2, T3]`;
 //! - [`RopeAngleSensor`] (optional) — `θ, ψ`; no rate sensor exists: rates are estimated
-//!   ([`crate::estimation`]).
+//!   ([`crate::estimation`]);
+//! - [`LoadImu`] (optional, on a rigid load) — gyro, accelerometer and heading reference
+//!   from a [`LoadTruth`] ([`SensorSuite::with_load_imu`], [`SensorSuite::sample_with_load`]).
 //!
 //! Nothing here allocates; all state is fixed-size and `Copy`. A closed loop calls
 //! [`SensorSuite::sample`] with the [`Truth`] at every control tick and hands the
@@ -41,6 +43,7 @@
 
 mod channel;
 pub mod encoder;
+pub mod imu;
 pub mod load_cell;
 pub mod mru;
 mod noise;
@@ -49,6 +52,9 @@ pub mod suite;
 
 pub use channel::{ChannelSpec, Sensor, Stamped, Timing};
 pub use encoder::{EncoderReading, Encoders};
+pub use imu::{
+    HeadingOutages, HeadingReading, ImuReading, LoadImu, LoadImuOutput, LoadImuSpec, LoadTruth,
+};
 pub use load_cell::{LoadCellReading, LoadCells};
 pub use mru::{Mru, MruChannel, MruReading, MruSpec};
 pub use noise::{exp_neg, ln, splitmix64, NoiseSource};

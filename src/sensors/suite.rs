@@ -3,8 +3,9 @@
 
 use crate::scalar::{lit, Scalar};
 use crate::sensors::{
-    ChannelSpec, EncoderReading, Encoders, LoadCellReading, LoadCells, Mru, MruReading, MruSpec,
-    NoiseSource, RopeAngleReading, RopeAngleSensor, Timing,
+    ChannelSpec, EncoderReading, Encoders, HeadingReading, ImuReading, LoadCellReading, LoadCells,
+    LoadImu, LoadTruth, Mru, MruReading, MruSpec, NoiseSource, RopeAngleReading, RopeAngleSensor,
+    Timing,
 };
 use crate::ship::{ShipMotion, ShipMotionSource};
 use crate::swing::{SwingError, SwingModel, SwingState};
@@ -110,13 +111,22 @@ pub struct Fresh {
     pub load_cells: bool,
     /// The rope-angle sensor.
     pub rope_angle: bool,
+    /// The load IMU's gyro and accelerometer.
+    pub load_imu: bool,
+    /// The load IMU's heading reference.
+    pub heading: bool,
 }
 
 impl Fresh {
     /// Whether any sensor has a new output (example: [`Fresh`]).
     #[must_use]
     pub fn any(&self) -> bool {
-        self.mru || self.encoders || self.load_cells || self.rope_angle
+        self.mru
+            || self.encoders
+            || self.load_cells
+            || self.rope_angle
+            || self.load_imu
+            || self.heading
     }
 }
 
@@ -143,6 +153,11 @@ pub struct Readings<T: Scalar> {
     pub load_cells: Option<LoadCellReading<T>>,
     /// Latest rope-angle output (always `None` without the sensor).
     pub rope_angle: Option<RopeAngleReading<T>>,
+    /// Latest load-IMU gyro/accelerometer output (always `None` without a load IMU).
+    pub load_imu: Option<ImuReading<T>>,
+    /// Latest heading output of the load IMU (held through an outage: `fresh.heading` says
+    /// whether it is new; always `None` without a load IMU).
+    pub heading: Option<HeadingReading<T>>,
     /// Which outputs are new at this call.
     pub fresh: Fresh,
 }
@@ -170,6 +185,12 @@ pub struct SensorSuite<T: Scalar> {
     encoders: Encoders<T>,
     load_cells: LoadCells<T>,
     rope_angle: Option<RopeAngleSensor<T>>,
+    /// The load-mounted IMU (`None`: not fitted, the default).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    load_imu: Option<LoadImu<T>>,
 }
 
 impl<T: Scalar> SensorSuite<T> {
@@ -196,6 +217,7 @@ impl<T: Scalar> SensorSuite<T> {
             encoders,
             load_cells,
             rope_angle,
+            load_imu: None,
         }
     }
 
@@ -219,6 +241,7 @@ impl<T: Scalar> SensorSuite<T> {
                 encoders,
                 load_cells,
                 rope_angle,
+                load_imu: None,
             },
             _ => unreachable!("perfect sensors are valid"),
         }
@@ -284,6 +307,7 @@ impl<T: Scalar> SensorSuite<T> {
                 encoders,
                 load_cells,
                 rope_angle: ra.ok(),
+                load_imu: None,
             },
             _ => unreachable!("the typical figures are valid"),
         }
@@ -344,6 +368,35 @@ impl<T: Scalar> SensorSuite<T> {
     pub fn with_rope_angle(mut self, rope_angle: Option<RopeAngleSensor<T>>) -> Self {
         self.rope_angle = rope_angle;
         self
+    }
+
+    /// The same suite with a load-mounted IMU (`None`: not fitted, the default of every
+    /// constructor). Its readings need the load's truth: [`SensorSuite::sample_with_load`].
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*;
+    /// let imu = LoadImu::<f64>::typical(nalgebra::Vector3::zeros(), 9);
+    /// let s = SensorSuite::typical(1).with_load_imu(Some(imu));
+    /// assert_eq!(s.load_imu().unwrap().spec(), imu.spec());
+    /// ```
+    #[must_use]
+    pub fn with_load_imu(mut self, imu: Option<LoadImu<T>>) -> Self {
+        self.load_imu = imu;
+        self
+    }
+
+    /// The load-mounted IMU, if fitted.
+    #[must_use]
+    pub fn load_imu(&self) -> Option<&LoadImu<T>> {
+        self.load_imu.as_ref()
+    }
+
+    /// The load-mounted IMU, if fitted, mutable (its heading availability input:
+    /// [`LoadImu::set_heading_available`]).
+    #[must_use]
+    pub fn load_imu_mut(&mut self) -> Option<&mut LoadImu<T>> {
+        self.load_imu.as_mut()
     }
 
     /// The same suite with one noise stream per channel in every sensor: channel `k` of a
@@ -431,6 +484,36 @@ impl<T: Scalar> SensorSuite<T> {
     /// # Example
     /// See [`SensorSuite`].
     pub fn sample(&mut self, t: T, truth: &Truth<T>) -> Option<Readings<T>> {
+        self.sample_with_load(t, truth, None)
+    }
+
+    /// [`SensorSuite::sample`] with the load's truth for the load IMU (`None`, or no IMU
+    /// fitted: the IMU is not sampled, its readings held). Without a load IMU it is
+    /// [`SensorSuite::sample`] exactly.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*; use nalgebra::{UnitQuaternion, Vector3};
+    /// let imu = LoadImu::<f64>::typical(Vector3::zeros(), 9);
+    /// let mut s = SensorSuite::perfect().with_load_imu(Some(imu));
+    /// let load = LoadTruth::still(UnitQuaternion::identity(), 9.81);
+    /// let mut n = 0;
+    /// for k in 0..30 {
+    ///     let r = s.sample_with_load(k as f64 * 0.01, &Truth::at_rest(1.2, 245.0), Some(&load)).unwrap();
+    ///     n += usize::from(r.fresh.load_imu);
+    /// }
+    /// assert_eq!(n, 29); // 100 Hz, one sample late
+    /// ```
+    pub fn sample_with_load(
+        &mut self,
+        t: T,
+        truth: &Truth<T>,
+        load: Option<&LoadTruth<T>>,
+    ) -> Option<Readings<T>> {
+        let imu_out = match (self.load_imu.as_mut(), load) {
+            (Some(imu), Some(load)) => Some(imu.sample(t, load)),
+            _ => None,
+        };
         let fresh = Fresh {
             mru: self.mru.sample(t, &truth.ship).is_some(),
             encoders: self
@@ -442,6 +525,8 @@ impl<T: Scalar> SensorSuite<T> {
                 Some(s) => s.sample(t, truth.swing[0], truth.swing[1]).is_some(),
                 None => false,
             },
+            load_imu: imu_out.is_some_and(|o| o.imu.is_some()),
+            heading: imu_out.is_some_and(|o| o.heading.is_some()),
         };
         fresh.any().then(|| Readings {
             t,
@@ -449,6 +534,8 @@ impl<T: Scalar> SensorSuite<T> {
             encoders: self.encoders.latest(),
             load_cells: self.load_cells.latest(),
             rope_angle: self.rope_angle.as_ref().and_then(RopeAngleSensor::latest),
+            load_imu: self.load_imu.as_ref().and_then(LoadImu::latest_imu),
+            heading: self.load_imu.as_ref().and_then(LoadImu::latest_heading),
             fresh,
         })
     }
@@ -468,6 +555,9 @@ impl<T: Scalar> SensorSuite<T> {
         self.encoders.reset();
         self.load_cells.reset();
         if let Some(s) = self.rope_angle.as_mut() {
+            s.reset();
+        }
+        if let Some(s) = self.load_imu.as_mut() {
             s.reset();
         }
     }
