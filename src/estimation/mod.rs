@@ -6,6 +6,9 @@
 //! - [`kalman`] — the rates `θ̇, ψ̇`: an extended Kalman filter on the swing state with the
 //!   swing equations of [`crate::swing`] driven by a known specific force, with prediction
 //!   across a known latency;
+//! - [`load_attitude`] — a rigid load's attitude, gyro bias and angular velocity from a
+//!   load-mounted IMU and the tagline lengths: a multiplicative error-state EKF on the
+//!   quaternion, coasting on the gyro and the encoders when the heading reference drops out;
 //! - [`mass`] — the payload mass online from the hoist load cell: recursive least squares
 //!   with forgetting on the exact hoist-tension relation;
 //! - [`Estimator`] — the three wired to [`crate::sensors::Readings`]: one
@@ -19,6 +22,7 @@
 
 mod estimator;
 pub mod kalman;
+pub mod load_attitude;
 pub mod mass;
 pub mod position_fix;
 
@@ -26,6 +30,10 @@ use crate::validate::Readable;
 
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
 pub use kalman::{Innovation, SwingFilter, SwingInput};
+pub use load_attitude::{
+    line_length_jacobian, AttitudeFlags, LineLengths, LoadAttitudeEstimate, LoadAttitudeFilter,
+    LoadAttitudeInput, LoadAttitudeSettings,
+};
 pub use mass::{mass_regressor, MassEstimator};
 pub use position_fix::{PositionFix, PositionFixer};
 
