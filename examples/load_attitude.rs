@@ -13,12 +13,13 @@
 //! - IMU without the heading reference (gyro, accelerometer, encoders),
 //! - encoders alone (no IMU: the attitude a random walk between tagline updates),
 //! - IMU + heading without the encoders,
+//! - the first and the last with the heading reference out over 20–50 s,
 //!
 //! the tagline updates using the hook from the hoist encoder and the rope-angle sensor
 //! (`H = D + l u(θ, ψ)`, σ_H = 1 cm: the sensor's 0.1° and its 40 ms latency at the hook's
 //! speed) and the exits from the crane kinematics. It prints the yaw error (rms, worst, after
 //! the first 10 s) and the filter's own σ, and along the run the line-length Jacobian's
-//! sensitivity to yaw `|∂L/∂ψ|`, its singular values, and the yaw σ one sample of the three
+//! sensitivity to yaw `‖∂L/∂ψ‖`, its singular values, and the yaw σ one sample of the three
 //! lengths gives with the tilt known and with it unknown.
 //!
 //! `cargo run --release --example load_attitude [seconds] [seed]` (default 60 s, seed 1).
@@ -133,6 +134,8 @@ struct Config {
     imu: bool,
     heading: bool,
     lines: bool,
+    /// The heading reference out over this window \[s\].
+    dropout: Option<(f64, f64)>,
 }
 
 fn yaw(q: &UnitQuaternion<f64>) -> f64 {
@@ -178,7 +181,10 @@ fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<(f64, f
         let input = LoadAttitudeInput {
             t: fr.t,
             imu: r.load_imu.filter(|_| cfg.imu && r.fresh.load_imu),
-            heading: r.heading.filter(|_| cfg.heading && r.fresh.heading),
+            heading: r.heading.filter(|h| {
+                let out = cfg.dropout.is_some_and(|(a, b)| h.t >= a && h.t < b);
+                cfg.heading && r.fresh.heading && !out
+            }),
             lines,
         };
         let e = filter.update(&input);
@@ -230,24 +236,42 @@ fn main() -> Res<()> {
             imu: true,
             heading: true,
             lines: true,
+            dropout: None,
         },
         Config {
             name: "IMU without heading + encoders",
             imu: true,
             heading: false,
             lines: true,
+            dropout: None,
         },
         Config {
             name: "encoders alone",
             imu: false,
             heading: false,
             lines: true,
+            dropout: None,
         },
         Config {
             name: "IMU + heading, no encoders",
             imu: true,
             heading: true,
             lines: false,
+            dropout: None,
+        },
+        Config {
+            name: "IMU + heading out over 20–50 s + encoders",
+            imu: true,
+            heading: true,
+            lines: true,
+            dropout: Some((20.0, 50.0)),
+        },
+        Config {
+            name: "IMU + heading out over 20–50 s, no encoders (gyro coast)",
+            imu: true,
+            heading: true,
+            lines: false,
+            dropout: Some((20.0, 50.0)),
         },
     ] {
         let (rms, worst, sigma, inside) = estimate(&load, &frames, cfg)?;
@@ -286,7 +310,7 @@ fn main() -> Res<()> {
         sl * 1e3
     );
     for (name, xs) in [
-        ("|∂L/∂ψ| [m/rad]", &mut sens),
+        ("‖∂L/∂ψ‖ [m/rad]", &mut sens),
         ("smallest singular value of ∂L/∂δθ [m/rad]", &mut smin),
         ("largest singular value [m/rad]", &mut smax),
         ("yaw σ from one sample, tilt known [°]", &mut known),

@@ -144,6 +144,7 @@ impl<T: Scalar> LoadTruth<T> {
 
 /// One gyro and accelerometer output.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ImuReading<T: Scalar> {
     /// Time of the measured truth \[s\].
     pub t: T,
@@ -157,6 +158,7 @@ pub struct ImuReading<T: Scalar> {
 
 /// One heading-reference output.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HeadingReading<T: Scalar> {
     /// Time of the measured truth \[s\].
     pub t: T,
@@ -260,10 +262,11 @@ impl<T: Scalar> LoadImuSpec<T> {
                 .unwrap_or_else(|_| ChannelSpec::perfect())
         };
         // ARW 0.1 °/√h = 0.1/60 °/√s; white at 100 Hz behind a 50 Hz filter: σ = N √50.
-        let gyro_sigma = 0.1 / 60.0 * deg * 50f64.sqrt();
+        let sqrt_50 = 7.071_067_811_865_475; // √50, written out for no_std
+        let gyro_sigma = 0.1 / 60.0 * deg * sqrt_50;
         let gyro_bias = 10.0 * deg / 3600.0;
         // VRW 0.02 m/s/√h = 0.02/60 m/s²/√Hz.
-        let acc_sigma = 0.02 / 60.0 * 50f64.sqrt();
+        let acc_sigma = 0.02 / 60.0 * sqrt_50;
         let acc_bias = 3e-3;
         Self {
             gyro: [
@@ -584,12 +587,10 @@ mod tests {
         let mut h = vec![];
         for k in 0..n * 10 {
             let out = imu.sample(k as f64 * 0.01, &truth);
-            if let Some(r) = out.imu {
-                if g[0].len() < n {
-                    for i in 0..3 {
-                        g[i].push(r.angular_rate[i]);
-                        a[i].push(r.specific_force[i]);
-                    }
+            if let Some(r) = out.imu.filter(|_| g[0].len() < n) {
+                for i in 0..3 {
+                    g[i].push(r.angular_rate[i]);
+                    a[i].push(r.specific_force[i]);
                 }
             }
             if let Some(r) = out.heading {
@@ -668,8 +669,8 @@ mod tests {
     #[test]
     fn wrap_is_exact_at_the_bounds() {
         let pi = core::f64::consts::PI;
-        assert_eq!(wrap_pi(pi), pi);
-        assert_eq!(wrap_pi(-pi), pi);
+        assert_eq!(wrap_pi(pi).to_bits(), pi.to_bits());
+        assert_eq!(wrap_pi(-pi).to_bits(), pi.to_bits());
         assert!((wrap_pi(3.0 * pi + 0.1) - (-pi + 0.1)).abs() < 1e-12);
         assert!(wrap_pi(f64::NAN).is_nan());
     }

@@ -188,9 +188,15 @@ pub struct SensorSuite<T: Scalar> {
     /// The load-mounted IMU (`None`: not fitted, the default).
     #[cfg_attr(
         feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
+        serde(default = "no_load_imu", skip_serializing_if = "Option::is_none")
     )]
     load_imu: Option<LoadImu<T>>,
+}
+
+/// A suite read without a `load_imu` field has none.
+#[cfg(feature = "serde")]
+fn no_load_imu<T: Scalar>() -> Option<LoadImu<T>> {
+    None
 }
 
 impl<T: Scalar> SensorSuite<T> {
