@@ -666,6 +666,44 @@ mod tests {
         assert!((frac - 0.8).abs() < 0.03, "availability {frac}");
     }
 
+    /// In the suite: no IMU (the default) samples as before; a fitted IMU leaves every other
+    /// sensor's readings bit for bit as they were (its streams are its own) and reports its
+    /// outputs only when given the load's truth.
+    #[test]
+    fn suite_with_and_without_the_imu() {
+        use crate::sensors::{SensorSuite, Truth};
+        let truth = Truth::at_rest(1.2, 245.0);
+        let load = LoadTruth::still(UnitQuaternion::identity(), 9.81);
+        let imu = LoadImu::<f64>::typical(Vector3::zeros(), 5);
+        let mut plain = SensorSuite::<f64>::typical(2);
+        let mut fitted = SensorSuite::<f64>::typical(2).with_load_imu(Some(imu));
+        assert_eq!(SensorSuite::<f64>::typical(2).with_load_imu(None), plain);
+        let (mut imu_n, mut heading_n) = (0, 0);
+        for k in 0..200 {
+            let t = k as f64 * 0.005;
+            let a = plain.sample(t, &truth);
+            let b = fitted.sample_with_load(t, &truth, Some(&load));
+            let (Some(a), Some(b)) = (a, b) else {
+                assert_eq!(
+                    a.is_none(),
+                    b.is_none_or(|b| !b.fresh.mru && !b.fresh.encoders)
+                );
+                continue;
+            };
+            assert_eq!(
+                (a.mru, a.encoders, a.load_cells, a.rope_angle),
+                (b.mru, b.encoders, b.load_cells, b.rope_angle)
+            );
+            assert!(a.load_imu.is_none() && a.heading.is_none() && !a.fresh.load_imu);
+            imu_n += usize::from(b.fresh.load_imu);
+            heading_n += usize::from(b.fresh.heading);
+        }
+        assert_eq!((imu_n, heading_n), (99, 9)); // 1 s at 100 Hz and 10 Hz, one sample late
+                                                 // Without the load's truth the IMU is not sampled.
+        let r = fitted.sample_with_load(1.0, &truth, None).unwrap();
+        assert!(!r.fresh.load_imu && !r.fresh.heading);
+    }
+
     #[test]
     fn wrap_is_exact_at_the_bounds() {
         let pi = core::f64::consts::PI;
