@@ -14,8 +14,9 @@
 //! Φ = [[Exp(ω̂Δ)ᵀ, −IΔ], [0, I]],   Q = diag(N_g² Δ I, N_b² Δ I),   P ← Φ P Φᵀ + Q
 //! ```
 //!
-//! Without a gyro the attitude is held and `P` grows by a random walk of density `N_w`
-//! ([`LoadAttitudeSettings::with_attitude_walk`]): what the encoders alone can do.
+//! Without a gyro (none fused for 0.5 s) the attitude is held and `P` grows by a random walk of
+//! density `N_w` ([`LoadAttitudeSettings::with_attitude_walk`]): what the encoders alone can
+//! do. A call without a new gyro reading while the gyro is alive propagates nothing.
 //!
 //! **Updates** (each a Joseph-form update, iterated as a Gauss–Newton step for the heading and
 //! the taglines, gated by its Mahalanobis distance `νᵀS⁻¹ν` against the χ² quantile 1 − 10⁻⁴
@@ -78,6 +79,9 @@ type M6<T> = SMatrix<T, 6, 6>;
 const MAX_RATE: f64 = 100.0;
 const MAX_FORCE: f64 = 1000.0;
 const MAX_LENGTH: f64 = 1e4;
+/// A gyro reading older than this \[s\] at a call without one: the gyro is taken to be
+/// absent and the attitude walks.
+const GYRO_TIMEOUT: f64 = 0.5;
 /// Largest propagation step \[s\]: a longer gap is propagated as this (and flagged).
 const MAX_STEP: f64 = 1.0;
 /// χ² quantiles 1 − 10⁻⁴ for 1, 2, 3 degrees of freedom.
@@ -345,6 +349,8 @@ pub struct LoadAttitudeFilter<T: Scalar> {
     hist_len: usize,
     hist_next: usize,
     last_heading: Option<T>,
+    /// Stamp of the last gyro reading fused.
+    last_gyro: Option<T>,
     yaw_unwrapped: T,
     position: Option<Vector3<T>>,
     flags: AttitudeFlags,
@@ -379,6 +385,7 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
             hist_len: 0,
             hist_next: 0,
             last_heading: None,
+            last_gyro: None,
             yaw_unwrapped: T::zero(),
             position: None,
             flags: AttitudeFlags::default(),
@@ -481,6 +488,7 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
                     None => {
                         self.t = Some(r.t);
                         self.omega = rate;
+                        self.last_gyro = Some(r.t);
                         fresh_imu = Some(r);
                     }
                     Some(t0) => {
@@ -495,19 +503,39 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
                             let mid = (rate + self.omega) * lit::<T>(0.5);
                             self.propagate(mid, dt.min(max), true);
                             self.t = Some(r.t);
+                            self.last_gyro = Some(r.t);
                             self.omega = rate;
                             self.flags.gyro = true;
                             fresh_imu = Some(r);
                         } else if dt < T::zero() {
-                            self.flags.rejected = true;
+                            let alive = self
+                                .last_gyro
+                                .is_some_and(|tg| r.t - tg <= lit::<T>(GYRO_TIMEOUT));
+                            if alive {
+                                self.flags.rejected = true;
+                            } else {
+                                // The gyro starts (or returns) behind a walked attitude: its
+                                // timeline restarts at its stamp (P already grew over it).
+                                self.t = Some(r.t);
+                                self.omega = rate;
+                                self.last_gyro = Some(r.t);
+                                self.hist_len = 0;
+                                fresh_imu = Some(r);
+                            }
                         }
                     }
                 }
             }
             None => {
-                // No gyro: hold the attitude, grow P by the walk, at the call's time.
+                // A gyro fused within GYRO_TIMEOUT: nothing new this call. Otherwise (no gyro,
+                // or it stopped, or its reading was rejected for that long) hold the attitude
+                // and grow P by the walk, at the call's time.
+                let recent = self
+                    .last_gyro
+                    .is_some_and(|tg| input.t - tg <= lit::<T>(GYRO_TIMEOUT));
                 match self.t {
                     None => self.t = Some(input.t),
+                    Some(_) if recent => {}
                     Some(t0) => {
                         let dt = input.t - t0;
                         if dt > T::zero() {

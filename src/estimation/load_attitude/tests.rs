@@ -296,6 +296,45 @@ fn line_jacobian_sees_the_yaw_through_offsets() {
     assert_eq!((j0.norm(), d0.norm()), (0.0, 0.0));
 }
 
+/// A caller faster than the IMU (200 Hz calls, a gyro reading at every other one) gets, bit
+/// for bit, the estimates of a caller at the IMU's rate: a call without a new reading while
+/// the gyro is alive changes nothing (both fed from the IMU's first output on).
+#[test]
+fn calls_between_gyro_samples_change_nothing() {
+    let yaw0 = 0.7;
+    let mut imu = LoadImu::<f64>::typical(Vector3::zeros(), 4);
+    let s = settings().with_initial_sigma(0.05, 0.01, 0.005).unwrap();
+    let q0 = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw0) * tilt();
+    let (mut fast, mut slow) = (
+        LoadAttitudeFilter::new(s, q0),
+        LoadAttitudeFilter::new(s, q0),
+    );
+    let (mut compared, mut started) = (0, false);
+    for k in 0..600 {
+        let t = k as f64 * DT / 2.0;
+        let o = imu.sample(t, &truth(t, yaw0));
+        started |= o.imu.is_some();
+        if !started {
+            continue;
+        }
+        let input = LoadAttitudeInput {
+            t,
+            imu: o.imu,
+            heading: o.heading,
+            lines: None,
+        };
+        let e = fast.update(&input);
+        if k % 2 == 0 {
+            assert_eq!(e, slow.update(&input), "t {t}");
+            compared += usize::from(o.imu.is_some());
+        } else {
+            assert!(o.imu.is_none() && o.heading.is_none());
+            assert!(!e.flags.rejected && !e.flags.gyro, "t {t}");
+        }
+    }
+    assert_eq!(compared, 299); // 3 s at 100 Hz, one sample late
+}
+
 fn arb_value() -> impl Strategy<Value = f64> {
     prop_oneof![
         Just(f64::NAN),
