@@ -335,6 +335,102 @@ fn calls_between_gyro_samples_change_nothing() {
     assert_eq!(compared, 299); // 3 s at 100 Hz, one sample late
 }
 
+/// Degenerate geometry is rejected and flagged, the state unchanged: an exit at its
+/// attachment point (a line of zero length), lines of non-positive length, a heading and an
+/// IMU reading flagged invalid.
+#[test]
+fn degenerate_readings_are_rejected_and_flagged() {
+    let mut f = LoadAttitudeFilter::new(settings(), tilt());
+    let l = load();
+    let at_attachment = HOOK - tilt() * l.hook() + tilt() * l.attachments()[0];
+    let before = f.estimate();
+    for (lengths, exit0) in [
+        ([1.0; 3], at_attachment),
+        ([0.0, 1.0, 1.0], exits()[0]),
+        ([-1.0; 3], exits()[0]),
+    ] {
+        let e = f.update(&LoadAttitudeInput {
+            t: 0.0,
+            imu: None,
+            heading: Some(HeadingReading {
+                t: 0.0,
+                yaw: 0.1,
+                valid: false,
+            }),
+            lines: Some(LineLengths {
+                t: 0.0,
+                lengths,
+                exits: [exit0, exits()[1], exits()[2]],
+                hook: HOOK,
+            }),
+        });
+        assert!(e.flags.rejected && !e.flags.lines && !e.flags.heading);
+        assert_eq!(
+            (e.attitude, e.gyro_bias),
+            (before.attitude, before.gyro_bias)
+        );
+    }
+    let bad = ImuReading {
+        t: 0.01,
+        angular_rate: Vector3::zeros(),
+        specific_force: Vector3::z() * 9.8,
+        valid: false,
+    };
+    let e = f.update(&LoadAttitudeInput {
+        t: 0.01,
+        imu: Some(bad),
+        heading: None,
+        lines: None,
+    });
+    assert!(e.flags.rejected && !e.flags.gyro);
+}
+
+/// The filter in `f32`: the synthetic yawing load with the heading converges to its yaw
+/// within 0.5° and stays finite (the sensors in `f32` too).
+#[test]
+fn runs_in_f32() {
+    let l32 = RigidLoad::new(
+        Payload::<f32>::paper(),
+        Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).unwrap(),
+    );
+    let mut imu = LoadImu::<f32>::typical(Vector3::zeros(), 2);
+    let s = LoadAttitudeSettings::new(&l32, imu.spec(), 100.0, [5e-4; 3]).unwrap();
+    let mut f = LoadAttitudeFilter::new(s, UnitQuaternion::identity());
+    let mut e = f.estimate();
+    for k in 0..300 {
+        let t = k as f32 * 0.01;
+        let tr = truth(f64::from(t), 0.7);
+        let p = &tr.pose;
+        let q = p.attitude.cast::<f32>();
+        let truth32 = LoadTruth {
+            t,
+            pose: Pose {
+                position: p.position.cast(),
+                velocity: p.velocity.cast(),
+                attitude: q,
+                angular_velocity: p.angular_velocity.cast(),
+            },
+            angular_acceleration: tr.angular_acceleration.cast(),
+            acceleration: tr.acceleration.cast(),
+            gravity: 9.8,
+        };
+        let o = imu.sample(t, &truth32);
+        e = f.update(&LoadAttitudeInput {
+            t,
+            imu: o.imu,
+            heading: o.heading,
+            lines: None,
+        });
+        assert!(e.yaw.is_finite() && e.yaw_sigma.is_finite());
+    }
+    let true_yaw = truth(f64::from(e.t), 0.7).pose.yaw();
+    assert!(
+        (f64::from(e.yaw) - true_yaw).abs().to_degrees() < 0.5,
+        "{}",
+        e.yaw
+    );
+}
+
 fn arb_value() -> impl Strategy<Value = f64> {
     prop_oneof![
         Just(f64::NAN),
