@@ -148,9 +148,19 @@ fn wrap(x: f64) -> f64 {
     (x + pi).rem_euclid(2.0 * pi) - pi
 }
 
-/// Yaw error statistics after the settling time: (rms, worst, mean σ, share within 3σ) in
-/// degrees and as a fraction.
-fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<(f64, f64, f64, f64)> {
+/// Yaw error statistics after the settling time.
+struct Stats {
+    /// rms, worst, mean σ \[°\].
+    rms: f64,
+    worst: f64,
+    sigma: f64,
+    /// Share of samples within 3σ.
+    inside: f64,
+    /// Worst error \[°\] and largest σ \[°\] within the dropout window.
+    dropout: Option<(f64, f64)>,
+}
+
+fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<Stats> {
     let imu_spec = LoadImu::<f64>::typical(Vector3::new(0.5, 0.0, 0.1), 0);
     let enc = SensorSuite::<f64>::typical(0).encoders().length_spec();
     let settings =
@@ -162,6 +172,7 @@ fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<(f64, f
         * frames[0].attitude;
     let mut filter = LoadAttitudeFilter::new(settings, q0);
     let (mut sum2, mut worst, mut sum_sigma, mut inside, mut n) = (0.0, 0.0_f64, 0.0, 0, 0);
+    let mut window = None;
     for (k, fr) in frames.iter().enumerate() {
         let r = &fr.readings;
         let lines = match (cfg.lines, r.encoders, r.rope_angle) {
@@ -192,6 +203,10 @@ fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<(f64, f
         let lag = ((fr.t - e.t) / SAMPLE).round() as usize;
         let truth = &frames[k.saturating_sub(lag)];
         let err = wrap(e.yaw - yaw(&truth.attitude)).to_degrees();
+        if cfg.dropout.is_some_and(|(a, b)| fr.t >= a && fr.t < b) {
+            let (w, s) = window.unwrap_or((0.0_f64, 0.0_f64));
+            window = Some((w.max(err.abs()), s.max(e.yaw_sigma.to_degrees())));
+        }
         if fr.t >= SETTLE {
             sum2 += err * err;
             worst = worst.max(err.abs());
@@ -202,7 +217,13 @@ fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<(f64, f
         }
     }
     let n = n.max(1) as f64;
-    Ok(((sum2 / n).sqrt(), worst, sum_sigma / n, inside as f64 / n))
+    Ok(Stats {
+        rms: (sum2 / n).sqrt(),
+        worst,
+        sigma: sum_sigma / n,
+        inside: inside as f64 / n,
+        dropout: window,
+    })
 }
 
 fn percentile(xs: &mut [f64], p: f64) -> f64 {
@@ -228,8 +249,8 @@ fn main() -> Res<()> {
         "slender 2 m load, Condition 1, {seconds} s, seed {seed}: true yaw in [{lo:.2}°, {hi:.2}°]"
     );
     println!();
-    println!("| sensors | yaw error rms | worst | filter σ (mean) | within 3σ |");
-    println!("|---|---|---|---|---|");
+    println!("| sensors | yaw error rms | worst | filter σ (mean) | within 3σ | in the dropout: worst error / largest σ |");
+    println!("|---|---|---|---|---|---|");
     for cfg in [
         Config {
             name: "IMU + heading + encoders",
@@ -274,11 +295,17 @@ fn main() -> Res<()> {
             dropout: Some((20.0, 50.0)),
         },
     ] {
-        let (rms, worst, sigma, inside) = estimate(&load, &frames, cfg)?;
+        let st = estimate(&load, &frames, cfg)?;
+        let window = st
+            .dropout
+            .map_or("—".to_owned(), |(w, s)| format!("{w:.3}° / {s:.3}°"));
         println!(
-            "| {} | {rms:.3}° | {worst:.3}° | {sigma:.3}° | {:.1} % |",
+            "| {} | {:.3}° | {:.3}° | {:.3}° | {:.1} % | {window} |",
             cfg.name,
-            inside * 100.0
+            st.rms,
+            st.worst,
+            st.sigma,
+            st.inside * 100.0
         );
     }
     // The line-length Jacobian along the run.
