@@ -214,13 +214,14 @@ fn converges_from_a_wrong_yaw() {
     }
 }
 
-/// A 30 s heading dropout (t = 10…40 s): the coasting flag is set within the 1 s timeout of
-/// the last heading and cleared when it returns; nothing is non-finite; with the encoders the
-/// yaw error stays below 0.5°; on the gyro alone (no encoders) it stays within 3σ of the
-/// reported σ, and σ grows by no more than the gyro's noise and the bias uncertainty allow
-/// (σ(40 s)² ≤ σ(10 s)² + N_g² 30 s + (σ_b 30 s)² with σ_b the bias σ at the dropout, times
-/// 1.5 for the tilt coupling), and the error at its end is below 0.5° (a 10 °/h-class
-/// bias estimated to a few °/h drifts a few hundredths of a degree in 30 s).
+/// A 30 s heading dropout (t = 10…40 s), with the encoders and on the gyro alone: the
+/// coasting flag is set within the 1 s timeout (plus the heading's 0.1 s latency) of the last
+/// heading and cleared within 1.5 s of its return; nothing is non-finite; at every sample the
+/// yaw error is within 3σ of the reported σ (plus 0.1 mrad) and below 0.5° (a 10 °/h-class
+/// bias estimated before the dropout drifts a few hundredths of a degree in 30 s); on the gyro
+/// alone σ grows by no more than the gyro's noise and the bias uncertainty allow:
+/// σ(40 s)² ≤ 1.5 (σ(10 s)² + N_g² · 30 s + (σ_b · 30 s)²), σ_b the yaw-axis bias σ at the
+/// dropout, the factor 1.5 for the tilt coupling.
 #[test]
 fn coasts_through_a_heading_dropout() {
     let drop = Some((10.0, 40.0));
