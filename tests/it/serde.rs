@@ -735,3 +735,23 @@ proptest! {
         toml_rt(&d);
     }
 }
+
+/// A suite with a load IMU round-trips, its running state (clocks, rings, noise and outage
+/// streams) included; one without writes no `load_imu` key, so its text is what it was before
+/// the load IMU existed.
+#[test]
+fn sensor_suite_with_and_without_load_imu() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use ttas::sensors::{HeadingOutages, LoadImu, LoadTruth, SensorSuite, Truth};
+    let plain = SensorSuite::<f64>::typical(3);
+    assert!(!serde_json::to_string(&plain).unwrap().contains("load_imu"));
+    json(&plain);
+    let outages = HeadingOutages::new(20.0, 5.0).unwrap();
+    let imu = LoadImu::typical(Vector3::new(0.5, 0.0, 0.1), 4).with_heading_outages(Some(outages));
+    let mut fitted = plain.with_load_imu(Some(imu));
+    let load = LoadTruth::still(UnitQuaternion::from_euler_angles(0.02, -0.01, 0.4), 9.81);
+    for k in 0..37 {
+        fitted.sample_with_load(k as f64 * 0.01, &Truth::at_rest(1.2, 245.0), Some(&load));
+    }
+    json(&fitted);
+}
