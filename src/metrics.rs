@@ -8,6 +8,16 @@
 //!
 //! A local extremum is an interior sample where the last non-zero difference `x_i − x_{i−1}`
 //! and the next non-zero difference change sign; a plateau between them counts once. A record without any extremum (monotone, constant) reports `max |x|`.
+//!
+//! About the mean (a record offset by a steady bias, e.g. a payload held off the vertical by a
+//! biased attitude sensor), the amplitude is read from the same extrema without the offset:
+//!
+//! ```text
+//! amplitude about the mean = (mean of the maxima − mean of the minima) / 2
+//! ```
+//!
+//! which for `c + a·sin(ωt)` is `a` whatever `c`; a record without both a maximum and a
+//! minimum reports half its range.
 
 use crate::scalar::Scalar;
 
@@ -29,6 +39,10 @@ pub struct AmplitudeMeter<T: Scalar> {
     sum: T,
     count: u64,
     max_abs: Option<T>,
+    /// Sum and count of the maxima, then of the minima (the amplitude about the mean).
+    maxima: (T, u64),
+    minima: (T, u64),
+    range: RangeMeter<T>,
 }
 
 impl<T: Scalar> Default for AmplitudeMeter<T> {
@@ -52,6 +66,9 @@ impl<T: Scalar> AmplitudeMeter<T> {
             sum: T::zero(),
             count: 0,
             max_abs: None,
+            maxima: (T::zero(), 0),
+            minima: (T::zero(), 0),
+            range: RangeMeter::new(),
         }
     }
 
@@ -61,6 +78,7 @@ impl<T: Scalar> AmplitudeMeter<T> {
             return;
         }
         self.max_abs = Some(self.max_abs.map_or(x.abs(), |m| m.max(x.abs())));
+        self.range.push(x);
         if let Some(p) = self.prev {
             let d = x - p;
             // An extremum is where the last non-zero slope changes sign; a plateau between the
@@ -71,6 +89,13 @@ impl<T: Scalar> AmplitudeMeter<T> {
                 {
                     self.sum += p.abs();
                     self.count += 1;
+                    let side = if pd > T::zero() {
+                        &mut self.maxima
+                    } else {
+                        &mut self.minima
+                    };
+                    side.0 += p;
+                    side.1 += 1;
                 }
                 self.prev_diff = Some(d);
             }
@@ -92,6 +117,31 @@ impl<T: Scalar> AmplitudeMeter<T> {
             Some(self.sum / n)
         } else {
             self.max_abs
+        }
+    }
+
+    /// The amplitude about the mean: `(mean of the maxima − mean of the minima) / 2`; half the
+    /// range without both a maximum and a minimum; `None` if no sample.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::metrics::AmplitudeMeter;
+    /// let mut m = AmplitudeMeter::new();
+    /// for k in 0..1000 {
+    ///     m.push(0.5 + 2.0 * (k as f64 * 0.01).sin());
+    /// }
+    /// assert!((m.amplitude_about_mean().unwrap() - 2.0).abs() < 1e-3);
+    /// ```
+    #[must_use]
+    pub fn amplitude_about_mean(&self) -> Option<T> {
+        let two: T = nalgebra::convert(2.0);
+        match (self.maxima, self.minima) {
+            ((hi, nh), (lo, nl)) if nh > 0 && nl > 0 => {
+                let nh: T = nalgebra::convert(nh as f64);
+                let nl: T = nalgebra::convert(nl as f64);
+                Some((hi / nh - lo / nl) / two)
+            }
+            _ => Some(self.range.range()? / two),
         }
     }
 }
@@ -257,6 +307,17 @@ impl<T: Scalar> SwingMeter<T> {
             extent: self.x.range()?.max(self.y.range()?),
         })
     }
+    /// The three measures with the angles' amplitudes about their means
+    /// ([`AmplitudeMeter::amplitude_about_mean`]; the extent is a range, the same either way),
+    /// `None` before the first sample.
+    #[must_use]
+    pub fn summary_about_mean(&self) -> Option<SwingSummary<T>> {
+        Some(SwingSummary {
+            theta_amplitude: self.theta.amplitude_about_mean()?,
+            psi_amplitude: self.psi.amplitude_about_mean()?,
+            extent: self.x.range()?.max(self.y.range()?),
+        })
+    }
 }
 
 #[cfg(test)]
@@ -292,5 +353,20 @@ mod tests {
         }
         assert_eq!(mono.extrema(), 0);
         assert_eq!(mono.amplitude(), Some(3.0));
+        // Without both a maximum and a minimum: half the range.
+        assert_eq!(mono.amplitude_about_mean(), Some(1.5));
+    }
+
+    #[test]
+    fn amplitude_about_the_mean_removes_the_offset() {
+        // 1 + [0, 2, 0, -1, 0, 3, 0]: maxima 3 and 4 (mean 3.5), minimum 0; about zero the
+        // mean |x| over the extrema is (3 + 0 + 4) / 3, about the mean (3.5 − 0) / 2.
+        let mut m = AmplitudeMeter::new();
+        for x in [0.0, 2.0, 0.0, -1.0, 0.0, 3.0, 0.0] {
+            m.push(1.0 + x);
+        }
+        assert_eq!(m.extrema(), 3);
+        assert_eq!(m.amplitude(), Some(7.0 / 3.0));
+        assert_eq!(m.amplitude_about_mean(), Some(1.75));
     }
 }

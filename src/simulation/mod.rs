@@ -24,6 +24,7 @@
 //! | `sample.rs` | [`Sample`] |
 //! | `report.rs` | [`SimReport`], [`StopReason`], [`SimError`] |
 //! | `run.rs` | [`simulate`], the whole-run driver |
+//! | `measured.rs` | a measured run: [`measure`] over a [`Window`], its [`MeasuredRun`] and the [`Reductions`] against the uncontrolled twin |
 //! | `columns.rs` | a run's output columns (name, unit, long name, value) and its logged events: [`columns`] |
 //! | `continuous.rs` | [`ContinuousLaw`], the continuous law's raw right-hand side on its own |
 //!
@@ -40,6 +41,7 @@ pub mod columns;
 mod config;
 mod continuous;
 mod events;
+mod measured;
 mod plant;
 mod report;
 mod run;
@@ -52,6 +54,7 @@ pub use any_plant::{AnyPlant, AnyPlantState};
 pub use config::{Actuators, Integrator, LawEvaluation, SimConfig};
 pub use continuous::ContinuousLaw;
 pub use events::SwingEvent;
+pub use measured::{measure, Centre, MeasuredRun, Reductions, Window};
 pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 pub use run::simulate;
