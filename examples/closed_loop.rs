@@ -12,10 +12,10 @@
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
 use ttas::crane::Crane;
-use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::ship::SineExcitation;
-use ttas::simulation::{simulate, Sample, SimConfig};
+use ttas::simulation::{measure, Centre, Sample, SimConfig, Window};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 /// Runs 30 s under `law` and measures the swing over t ≥ 15 s.
@@ -27,19 +27,15 @@ fn run(law: &mut dyn TensionLaw<f64>) -> Result<SwingSummary<f64>, Box<dyn std::
         SineExcitation::paper_condition(1)?,
     );
     let initial = SwingState::new(5f64.to_radians(), 3f64.to_radians(), 0.0, 0.0);
-    let mut meter = SwingMeter::new();
-    let report = simulate(
+    let m = measure(
         &model,
         law,
         initial,
         &SimConfig::paper(30.0)?,
-        &mut |s: &Sample<f64>| {
-            if s.t >= 15.0 {
-                let d = s.payload - s.jib_head;
-                meter.push(s.swing[0], s.swing[1], d.x, d.y);
-            }
-        },
+        Window::at(15.0),
+        &mut |_: &Sample<f64>| {},
     )?;
+    let report = m.report;
     println!(
         "  {:<10} stop {:?}, tagline tensions [{:.1}, {:.1}] N, {} RHS evaluations",
         law.name(),
@@ -48,8 +44,7 @@ fn run(law: &mut dyn TensionLaw<f64>) -> Result<SwingSummary<f64>, Box<dyn std::
         report.max_tension,
         report.stats.n_eval
     );
-    Ok(meter
-        .summary()
+    Ok(m.summary(Centre::Zero)
         .ok_or("the run stopped before the measured window")?)
 }
 

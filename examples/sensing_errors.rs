@@ -18,11 +18,11 @@
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
 use ttas::crane::Crane;
 use ttas::estimation::EstimatorSettings;
-use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Sample, Sensing, SimConfig, SimReport};
+use ttas::simulation::{measure, Centre, Sample, Sensing, SimConfig, SimReport, Window};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 type Error = Box<dyn std::error::Error>;
@@ -36,20 +36,15 @@ fn run<S: ShipMotionSource<f64>>(
     config: &SimConfig<f64>,
     from: f64,
 ) -> Result<(SwingSummary<f64>, SimReport<f64>), Error> {
-    let mut meter = SwingMeter::new();
-    let report = simulate(
+    let m = measure(
         model,
         law,
         SwingState::zeros(),
         config,
-        &mut |s: &Sample<f64>| {
-            if s.t >= from - 0.01 {
-                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
-                meter.push(s.swing[0], s.swing[1], dx, dy);
-            }
-        },
+        Window::from_sample(from, config),
+        &mut |_: &Sample<f64>| {},
     )?;
-    Ok((meter.summary().ok_or("no samples")?, report))
+    Ok((m.summary(Centre::Zero).ok_or("no samples")?, m.report))
 }
 
 /// The sensor cases: a label and the suite.

@@ -11,11 +11,10 @@
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::{Crane, MountedCrane};
 use ttas::estimation::{Estimator, EstimatorSettings};
-use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
 use ttas::sensors::{SensorSuite, Truth};
 use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
+use ttas::simulation::{measure, simulate, Centre, Sample, Sensing, SimConfig, Window};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 const SEED: u64 = 1146;
@@ -43,20 +42,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let cfg = SimConfig::paper(60.0)?
             .with_sensing(sensing)
             .with_loop_latency(latency)?;
-        let mut meter = SwingMeter::new();
-        simulate(
+        let m = measure(
             &still,
             &mut tracking(),
             SwingState::zeros(),
             &cfg,
-            &mut |s: &Sample<f64>| {
-                if s.t >= 30.0 - 0.01 {
-                    let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
-                    meter.push(s.swing[0], s.swing[1], dx, dy);
-                }
-            },
+            Window::from_sample(30.0, &cfg),
+            &mut |_: &Sample<f64>| {},
         )?;
-        let s = meter.summary().ok_or("no samples")?;
+        let s = m.summary(Centre::Zero).ok_or("no samples")?;
         println!(
             "ship still, l = {l} m, latency {:.0} ms: θ {:.4}°, ψ {:.4}°, extent {:.2} mm",
             latency * 1e3,

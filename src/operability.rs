@@ -9,7 +9,7 @@
 //! indices ([`Case::seed`]); the ship's motion is the RAO response ([`VesselMotion`]), evaluated
 //! directly or through a quintic Hermite table ([`SeaEval`], [`tabulate`]). A run measures over
 //! `t ≥ measure_from`: the largest `|θ|`, `|ψ|`, the trajectory extent and the swing amplitudes
-//! ([`SwingMeter`]); over the whole run the smallest hoist tension, the saturated samples and
+//! ([`measure`](crate::simulation::measure)); over the whole run the smallest hoist tension, the saturated samples and
 //! the speed-limit crossings ([`Outcome`]).
 //!
 //! A run is operable ([`Outcome::operable`]) when it finished, the hoist rope never went slack,
@@ -42,10 +42,9 @@ use std::vec::Vec;
 
 use crate::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
 use crate::crane::Crane;
-use crate::metrics::SwingMeter;
 use crate::payload::Payload;
 use crate::ship::{MotionNode, ShipMotionSource, TabulatedMotion, VesselMotion};
-use crate::simulation::{simulate, Sample, SimConfig, SimError, StopReason};
+use crate::simulation::{measure, Centre, Sample, SimConfig, SimError, StopReason, Window};
 use crate::swing::{HoistProfile, SwingModel, SwingState};
 use crate::validate::{check, ParamError};
 use crate::waves::{
@@ -552,21 +551,17 @@ fn simulate_case<S: ShipMotionSource<f64>>(
             &mut tracking
         }
     };
-    let mut meter = SwingMeter::new();
-    let (mut max_theta, mut max_psi, mut seen) = (0.0_f64, 0.0_f64, false);
-    let from = sweep.measure_from;
-    let report = simulate(&model, law, SwingState::zeros(), &sim, &mut |s: &Sample<
-        f64,
-    >| {
-        if s.t >= from {
-            seen = true;
-            max_theta = max_theta.max(s.swing[0].abs());
-            max_psi = max_psi.max(s.swing[1].abs());
-            let d = s.payload - s.jib_head;
-            meter.push(s.swing[0], s.swing[1], d.x, d.y);
-        }
-    })?;
-    let summary = meter.summary();
+    let measured = measure(
+        &model,
+        law,
+        SwingState::zeros(),
+        &sim,
+        Window::at(sweep.measure_from),
+        &mut |_: &Sample<f64>| {},
+    )?;
+    let summary = measured.summary(Centre::Zero);
+    let max_abs = measured.max_abs_angles();
+    let report = measured.report;
     let (stop, slack) = match report.stop {
         StopReason::Finished => (Stop::Finished, false),
         StopReason::SlackRope { .. } => (Stop::Slack, true),
@@ -575,8 +570,8 @@ fn simulate_case<S: ShipMotionSource<f64>>(
     Ok(Outcome {
         stop,
         t_end: report.t_end,
-        max_theta_deg: seen.then(|| max_theta.to_degrees()),
-        max_psi_deg: seen.then(|| max_psi.to_degrees()),
+        max_theta_deg: max_abs.map(|m| m[0].to_degrees()),
+        max_psi_deg: max_abs.map(|m| m[1].to_degrees()),
         extent: summary.map(|s| s.extent),
         theta_amp_deg: summary.map(|s| s.theta_amplitude.to_degrees()),
         psi_amp_deg: summary.map(|s| s.psi_amplitude.to_degrees()),

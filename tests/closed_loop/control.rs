@@ -9,10 +9,10 @@ use ttas::control::{
     PlantModel, RateReference, TensionLaw, Tracking, TrackingGains,
 };
 use ttas::crane::Crane;
-use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::ship::{ShipMotion, SineExcitation};
-use ttas::simulation::{simulate, Sample, SimConfig, StopReason};
+use ttas::simulation::{measure, simulate, Centre, Sample, SimConfig, StopReason, Window};
 use ttas::statics::TensionBounds;
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
@@ -24,26 +24,17 @@ fn run(c: u8, l: f64, law: &mut dyn TensionLaw<f64>, init: SwingState<f64>) -> S
         HoistProfile::constant(l).unwrap(),
         SineExcitation::paper_condition(c).unwrap(),
     );
-    let mut meter = SwingMeter::new();
-    let report = simulate(
+    let m = measure(
         &model,
         law,
         init,
         &SimConfig::paper(40.0).unwrap(),
-        &mut |s: &Sample<f64>| {
-            if s.t >= 20.0 {
-                meter.push(
-                    s.swing[0],
-                    s.swing[1],
-                    s.payload.x - s.jib_head.x,
-                    s.payload.y - s.jib_head.y,
-                );
-            }
-        },
+        Window::at(20.0),
+        &mut |_: &Sample<f64>| {},
     )
     .unwrap();
-    assert_eq!(report.stop, StopReason::Finished);
-    meter.summary().unwrap()
+    assert_eq!(m.report.stop, StopReason::Finished);
+    m.summary(Centre::Zero).unwrap()
 }
 
 fn tracking(plant: PlantModel<f64>) -> Tracking<f64> {

@@ -6,11 +6,10 @@
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::Crane;
 use ttas::estimation::EstimatorSettings;
-use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
 use ttas::sensors::SensorSuite;
 use ttas::ship::SineExcitation;
-use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
+use ttas::simulation::{measure, Centre, Sample, Sensing, SimConfig, Window};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 use crate::counting_alloc;
@@ -33,25 +32,19 @@ fn closed_loop_with_sensors_allocates_nothing() {
             .with_sensing(sensing)
             .with_loop_latency(latency)
             .unwrap();
-        let mut meter = SwingMeter::new();
         let before = counting_alloc::count();
-        simulate(
+        // The measured run (window from the start) allocates nothing either.
+        let m = measure(
             &model,
             &mut law,
             SwingState::new(0.05, 0.03, 0.0, 0.0),
             &cfg,
-            &mut |s: &Sample<f64>| {
-                meter.push(
-                    s.swing[0],
-                    s.swing[1],
-                    s.payload.x - s.jib_head.x,
-                    s.payload.y - s.jib_head.y,
-                );
-            },
+            Window::at(0.0),
+            &mut |_: &Sample<f64>| {},
         )
         .unwrap();
         let n = counting_alloc::count() - before;
         assert_eq!(n, 0, "latency {latency} s: {n} allocations");
-        assert!(meter.summary().unwrap().theta_amplitude.is_finite());
+        assert!(m.summary(Centre::Zero).unwrap().theta_amplitude.is_finite());
     }
 }

@@ -271,6 +271,56 @@ proptest! {
     }
 }
 
+/// A long-crested JONSWAP sea (γ 3.3, 60 components with jitter over the sample barge's RAO
+/// band) on the sample barge: the ship motion of a random sea state.
+fn barge_sea(hs: f64, tp: f64, heading_deg: f64, seed: u64) -> ttas::ship::VesselMotion<f64> {
+    use ttas::waves::{
+        discretise, Discretisation, Jonswap, Normalisation, RaoTable, ResponseModel, SeaOptions,
+    };
+    let table = RaoTable::<f64>::sample_barge().unwrap();
+    let spec = Jonswap::new(hs, tp, 3.3, Normalisation::Exact).unwrap();
+    let (lo, hi) = table.frequency_range();
+    let sea = discretise(
+        &spec,
+        Discretisation::EqualDeltaOmega {
+            n: 60,
+            omega_min: lo,
+            omega_max: hi,
+            jitter: true,
+        },
+        &SeaOptions::long_crested(heading_deg.to_radians(), seed),
+    )
+    .unwrap();
+    ttas::ship::VesselMotion::new(&sea, &table, table.reference_point()).unwrap()
+}
+
+/// The floor-holding tracking law's measured run (6 s from rest, window from 0) on `ship` with
+/// a payload of `mass`.
+fn floor_run<S: ttas::ship::ShipMotionSource<f64>>(
+    ship: S,
+    l: f64,
+    mass: f64,
+    law: &mut Tracking<f64>,
+    cfg: &SimConfig<f64>,
+) -> ttas::simulation::MeasuredRun<f64> {
+    use ttas::simulation::{measure, Window};
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::new(mass, 9.8).unwrap(),
+        HoistProfile::constant(l).unwrap(),
+        ship,
+    );
+    measure(
+        &model,
+        law,
+        SwingState::zeros(),
+        cfg,
+        Window::at(0.0),
+        &mut |_: &Sample<f64>| {},
+    )
+    .unwrap()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 4, ..ProptestConfig::default() })]
     /// The hard hoist floor under sensor errors, a wrong mass and latency: the tracking law with
@@ -278,11 +328,17 @@ proptest! {
     /// margin (`AllocationSettings::with_floor_margin`), fed by the typical suite with an MRU
     /// attitude bias, encoder zero offsets and load-cell gain errors of data-sheet size, keeps
     /// the true hoist tension at or above the floor in every run (sine seas of the three
-    /// conditions, 6 s from rest; a few runs, for CI time).
+    /// conditions or a random irregular sea up to Hs 3.5 m, a payload of 20–32 kg, 6 s from
+    /// rest; a few runs, for CI time).
     #[test]
     fn the_hoist_floor_holds_under_sensor_errors_and_a_wrong_mass(
         seed in any::<u64>(),
         condition in 1u8..=3,
+        irregular in any::<bool>(),
+        hs in 0.5f64..3.5,
+        tp in 6.0f64..10.0,
+        heading in 0.0f64..360.0,
+        mass in 20.0f64..32.0,
         l in 0.6f64..1.8,
         mass_error in -23.0f64..30.0,
         bias_deg in -0.5f64..0.5,
@@ -307,16 +363,21 @@ proptest! {
             .with_suite(suite, EstimatorSettings::paper().with_process_noise(1e-5).unwrap())
             .with_mass_feedback(false);
         let cfg = SimConfig::paper(6.0).unwrap().with_sensing(sensing).with_loop_latency(0.06).unwrap();
+        let believed = Payload::new(mass, 9.8).unwrap().with_mass_error_pct(mass_error).unwrap();
         let alloc = AllocationSettings::paper()
-            .with_plant(PlantModel::paper().with_mass_error_pct(mass_error).unwrap())
+            .with_plant(PlantModel::new(believed, Crane::paper()))
             .with_hoist_floor(0.3, 30.0).unwrap()
             .with_floor_latency(0.06).unwrap()
             .with_floor_margin(0.04).unwrap();
         let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
         let mut law = Tracking::new(alloc, gains, 0.02).unwrap();
-        let r = simulate(&model(condition, l), &mut law, SwingState::zeros(), &cfg, &mut |_: &Sample<f64>| {}).unwrap();
-        let p = Payload::<f64>::paper();
-        let floor = 0.3 * p.mass() * p.gravity();
-        prop_assert!(r.min_hoist_tension >= floor, "min F_R {} < {floor}", r.min_hoist_tension);
+        let r = if irregular {
+            floor_run(barge_sea(hs, tp, heading, seed), l, mass, &mut law, &cfg)
+        } else {
+            floor_run(SineExcitation::paper_condition(condition).unwrap(), l, mass, &mut law, &cfg)
+        };
+        let floor = 0.3 * mass * 9.8;
+        prop_assert!(r.min_hoist_tension() >= floor, "min F_R {} < {floor}", r.min_hoist_tension());
+        prop_assert!(r.floor_limited_samples() <= r.samples);
     }
 }

@@ -6,11 +6,10 @@
 
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::Crane;
-use ttas::metrics::SwingMeter;
 use ttas::payload::Payload;
 use ttas::ship::VesselMotion;
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Integrator, Sample, SimConfig};
+use ttas::simulation::{measure, Centre, Integrator, Sample, SimConfig, Window};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 use crate::counting_alloc;
@@ -28,20 +27,20 @@ fn run<S: ShipMotionSource<f64>>(ship: S, integrator: Integrator<f64>) -> (usize
         .unwrap()
         .with_integrator(integrator)
         .unwrap();
-    let mut meter = SwingMeter::new();
     let initial = SwingState::new(0.05, 0.03, 0.0, 0.0);
     let before = counting_alloc::count();
-    simulate(&model, &mut law, initial, &cfg, &mut |s: &Sample<f64>| {
-        meter.push(
-            s.swing[0],
-            s.swing[1],
-            s.payload.x - s.jib_head.x,
-            s.payload.y - s.jib_head.y,
-        );
-    })
+    // The measured run (window from the start) allocates nothing either.
+    let m = measure(
+        &model,
+        &mut law,
+        initial,
+        &cfg,
+        Window::at(0.0),
+        &mut |_: &Sample<f64>| {},
+    )
     .unwrap();
     let n = counting_alloc::count() - before;
-    (n, meter.summary().unwrap().theta_amplitude)
+    (n, m.summary(Centre::Zero).unwrap().theta_amplitude)
 }
 
 #[test]

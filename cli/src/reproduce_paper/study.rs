@@ -9,10 +9,12 @@ use ttas::sensors::SensorSuite;
 use ttas::statics::TensionBounds;
 
 use ttas::crane::Crane;
-use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Sample, Sensing, SimConfig, SimReport, StopReason};
+use ttas::simulation::{
+    measure, Centre, MeasuredRun, Sample, Sensing, SimConfig, SimReport, StopReason, Window,
+};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
 use ttas::ship::Memo;
@@ -351,49 +353,56 @@ pub fn run_with(
         Sea::Irregular => (timing.irregular_duration, timing.irregular_from),
     };
     let config = sim_config(duration, law, sensing)?;
-    let mut meter = SwingMeter::new();
     let mut rows = Vec::with_capacity((duration / SAMPLE_PERIOD) as usize + 2);
-    // Sample times are k·0.02 s computed as a product; the half-sample slack keeps the sample at
-    // the window's start whatever the rounding.
-    let threshold = from - 0.5 * SAMPLE_PERIOD;
     let mut observe = |s: &Sample<f64>| {
-        let dx = s.payload.x - s.jib_head.x;
-        let dy = s.payload.y - s.jib_head.y;
-        if s.t >= threshold {
-            meter.push(s.swing[0], s.swing[1], dx, dy);
-        }
         rows.push(Row {
             t: s.t,
             theta: s.swing[0],
             psi: s.swing[1],
-            dx,
-            dy,
+            dx: s.payload.x - s.jib_head.x,
+            dy: s.payload.y - s.jib_head.y,
             hoist: s.hoist_tension,
             tensions: s.tensions,
             payload: [s.payload.x, s.payload.y, s.payload.z],
         });
     };
     let initial = case.initial.state();
-    let report = match case.sea {
+    let window = Window::from_sample(from, &config);
+    let measured: MeasuredRun<f64> = match case.sea {
         Sea::Regular {
             condition,
             hoist_length,
         } => {
             let m = model(SineExcitation::paper_condition(condition)?, hoist_length)?;
-            simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
+            measure(
+                &m,
+                tension_law.as_mut(),
+                initial,
+                &config,
+                window,
+                &mut observe,
+            )?
         }
         Sea::Irregular => {
             let m = model(Memo::new(irregular), IRREGULAR_HOIST_LENGTH)?;
-            simulate(&m, tension_law.as_mut(), initial, &config, &mut observe)?
+            measure(
+                &m,
+                tension_law.as_mut(),
+                initial,
+                &config,
+                window,
+                &mut observe,
+            )?
         }
     };
     // A run stopped before its window has no measure: NaN makes every reduction NaN (reported
     // as such, and failing every target) rather than a made-up number.
-    let summary = meter.summary().unwrap_or(SwingSummary {
+    let summary = measured.summary(Centre::Zero).unwrap_or(SwingSummary {
         theta_amplitude: f64::NAN,
         psi_amplitude: f64::NAN,
         extent: f64::NAN,
     });
+    let report = measured.report;
     Ok(Run {
         case,
         law,
