@@ -5,6 +5,7 @@
 //! ttas simulate SCENARIO.toml     # one scenario file -> trajectory CSV + event log
 //! ttas replay SCENARIO.toml --csv RUN.csv   # the run as a 3-D replay page (HTML)
 //! ttas operability                # Hs x Tp x heading x hoist-length sweep, shards, --merge
+//! ttas envelope                   # where the sensed reduction holds: noise, latency, biases, seas
 //! ttas statics-map                # holdable workspace (feasible hoist-tension interval)
 //! ttas wave-spectra               # every spectrum at one sea state, 10 min of barge motion
 //! ttas crane-geometry             # Table 1 points and tagline lengths over one cycle
@@ -27,6 +28,7 @@ mod args;
 mod crane_geometry;
 mod csv_out;
 mod embed_bench;
+mod envelope;
 mod error;
 mod operability;
 mod output_guard;
@@ -68,6 +70,8 @@ enum Command {
     Replay(replay::Args),
     /// Hs × Tp × heading × hoist-length sweep with and without control (shards, --merge).
     Operability(operability::Args),
+    /// Where the sensed tracking loop's reduction holds: noise, latency, biases, sea state.
+    Envelope(envelope::Args),
     /// Holdable workspace of the paper's crane for one ship attitude (CSV + SVG).
     StaticsMap(statics_map::Args),
     /// Every wave spectrum at one sea state, and 10 min of the sample barge's roll and pitch.
@@ -88,6 +92,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Operability(a) => operability::run(a),
+        Command::Envelope(a) => envelope::run(a),
         Command::StaticsMap(a) => statics_map::run(a),
         Command::WaveSpectra(a) => wave_spectra::run(a),
         Command::CraneGeometry(a) => crane_geometry::run(a),

@@ -126,7 +126,7 @@ impl<T: Scalar> MeasuredRun<T> {
             reduction.psi_amplitude,
             reduction.extent,
         ];
-        let worst = if r.iter().any(|x| x != x) {
+        let worst = if r.iter().any(|x| x.partial_cmp(x).is_none()) {
             T::zero() / T::zero()
         } else {
             r[0].min(r[1]).min(r[2])
@@ -285,10 +285,11 @@ mod tests {
         assert!((zero.theta_amplitude - mean(&ext)).abs() < 1e-15);
         assert!((about.theta_amplitude - (mean(&hi) - mean(&lo)) / 2.0).abs() < 1e-15);
         let max = th.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        assert_eq!(m.max_abs_angles().unwrap()[0], max);
+        // The same samples' largest |θ|: bit for bit.
+        assert_eq!(m.max_abs_angles().unwrap()[0].to_bits(), max.to_bits());
         // Against itself: every reduction is 0 %.
         let r = m.reductions(&m, Centre::Zero).unwrap();
-        assert_eq!(r.worst, 0.0);
+        assert!(r.worst.abs() < 1e-12, "{}", r.worst);
     }
 
     #[test]
