@@ -71,7 +71,8 @@ fn quick_study_json_shape_files_and_thread_independence() {
             "paper_principle",
             "constraints",
             "sensing",
-            "paper_principle_calibration"
+            "paper_principle_calibration",
+            "envelope"
         ])
     );
     assert_eq!(j["controller"], "tracking");
@@ -264,7 +265,8 @@ fn quick_study_json_shape_files_and_thread_independence() {
             "irregular",
             "model_error",
             "latency_sweep",
-            "constraints"
+            "constraints",
+            "runs"
         ])
     );
     assert_eq!(se["suite"], "typical");
@@ -277,6 +279,44 @@ fn quick_study_json_shape_files_and_thread_independence() {
     for (k, p) in sweep.iter().enumerate() {
         assert!((num(p, "latency_s") - 0.02 * k as f64).abs() < 1e-12);
         assert!(num(p, "worst_theta_reduction_pct") <= 100.0);
+    }
+    // Every sensed run's floor and saturation counts: whole numbers within its samples.
+    let counts = se["runs"].as_array().expect("runs");
+    assert!(!counts.is_empty());
+    for r in counts {
+        let n = num(r, "samples");
+        for k in [
+            "floor_limited_samples",
+            "floor_out_of_reach_samples",
+            "saturated_samples",
+        ] {
+            let c = num(r, k);
+            assert!(c >= 0.0 && c <= n && c.fract() == 0.0, "{k}: {r}");
+        }
+        assert!(num(r, "floor_out_of_reach_samples") <= num(r, "floor_limited_samples"));
+    }
+    // The coarse envelope: the nominal point is the sensing study's loop, so its worst
+    // reductions are those of the `sensing` block's cases; its files.
+    let env = &j["envelope"];
+    let worst_sensed = se["regular"]
+        .as_array()
+        .expect("regular")
+        .iter()
+        .chain(se["irregular"].as_array().expect("irregular"))
+        .map(|e| num(e, "trajectory_reduction_pct"))
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(
+        num(&env["nominal"], "worst_trajectory_reduction_pct"),
+        worst_sensed
+    );
+    for f in [
+        "noise.csv",
+        "latency.csv",
+        "hs.csv",
+        "summary.json",
+        "noise.svg",
+    ] {
+        assert!(out.join("envelope").join(f).is_file(), "envelope/{f}");
     }
     let sc = &se["constraints"];
     assert!(num(sc, "min_tagline_tension_n") >= 5.0 - 1e-9);

@@ -94,6 +94,10 @@ pub struct Args {
     /// Latencies of the noise x latency grid [ms].
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "0,60,120,200", value_parser = crate::args::non_negative)]
     grid_latency_ms: Vec<f64>,
+    /// The nominal irregular sea: Hs [m], Tp [s], heading [deg] [default: 2.5,8,135, the
+    /// study's].
+    #[arg(long, value_name = "HS,TP,HEADING", value_delimiter = ',', allow_negative_numbers = true, value_parser = crate::args::finite)]
+    nominal_sea: Option<Vec<f64>>,
     /// Skip the noise x latency grid.
     #[arg(long)]
     no_grid: bool,
@@ -118,6 +122,9 @@ pub struct Args {
     /// Hold the hard hoist floor 0.3 m g over this mass interval [%] (AllocationSettings::with_hoist_floor; default: the guard alone).
     #[arg(long, value_name = "PCT", value_parser = crate::args::non_negative)]
     hoist_floor_pct: Option<f64>,
+    /// The law keeps its fixed mass (the estimator's mass estimate does not feed it).
+    #[arg(long)]
+    no_mass_feedback: bool,
     /// The floor's demand margin [m/s^2] (AllocationSettings::with_floor_margin).
     #[arg(long, value_name = "A", default_value_t = 0.0, value_parser = crate::args::non_negative)]
     floor_margin: f64,
@@ -217,13 +224,18 @@ impl Plan {
         cases: Vec<Case>,
         timing: Timing,
         law: LawSettings,
+        nominal_sea: SeaState,
         values: &AxisValues,
     ) -> Result<Self, CliError> {
+        let nominal = Point {
+            sea: nominal_sea,
+            ..NOMINAL
+        };
         if seeds.is_empty() {
             return Err(CliError::Usage("--seeds: give at least one seed".into()));
         }
         let irregular = cases.iter().any(|c| c.regular.is_none());
-        let mut points = vec![NOMINAL];
+        let mut points = vec![nominal];
         let index = |p: Point, points: &mut Vec<Point>| {
             points.iter().position(|q| *q == p).unwrap_or_else(|| {
                 points.push(p);
@@ -234,18 +246,22 @@ impl Plan {
         let mut axis = |name: &'static str,
                         unit: &'static str,
                         vals: &[f64],
-                        nominal: f64,
+                        at: f64,
                         set: &dyn Fn(&mut Point, f64) -> Result<(), CliError>,
                         points: &mut Vec<Point>|
          -> Result<(), CliError> {
+            // An axis without values is not swept.
+            if vals.is_empty() {
+                return Ok(());
+            }
             let mut vs: Vec<f64> = vals.to_vec();
-            if !vs.iter().any(|v| v.to_bits() == nominal.to_bits()) {
-                vs.push(nominal);
+            if !vs.iter().any(|v| v.to_bits() == at.to_bits()) {
+                vs.push(at);
             }
             vs.sort_by(f64::total_cmp);
             let mut out = Vec::new();
             for v in vs {
-                let mut p = NOMINAL;
+                let mut p = nominal;
                 set(&mut p, v)?;
                 out.push((v, index(p, points)));
             }
@@ -256,7 +272,7 @@ impl Plan {
             });
             Ok(())
         };
-        let n = &NOMINAL;
+        let n = &nominal;
         axis(
             "noise",
             "x",
@@ -320,7 +336,7 @@ impl Plan {
                 n.sea.hs,
                 &|p, v| {
                     p.sea.hs = v;
-                    p.regular = v == NOMINAL.sea.hs;
+                    p.regular = v == nominal.sea.hs;
                     Ok(())
                 },
                 &mut points,
@@ -332,7 +348,7 @@ impl Plan {
                 n.sea.tp,
                 &|p, v| {
                     p.sea.tp = v;
-                    p.regular = v == NOMINAL.sea.tp;
+                    p.regular = v == nominal.sea.tp;
                     Ok(())
                 },
                 &mut points,
@@ -344,7 +360,7 @@ impl Plan {
                 n.sea.heading_deg,
                 &|p, v| {
                     p.sea.heading_deg = v;
-                    p.regular = v == NOMINAL.sea.heading_deg;
+                    p.regular = v == nominal.sea.heading_deg;
                     Ok(())
                 },
                 &mut points,
@@ -354,7 +370,7 @@ impl Plan {
         if let Some((noise, lat)) = &values.grid {
             for &f in noise {
                 for &ms in lat {
-                    let mut p = NOMINAL;
+                    let mut p = nominal;
                     p.errors.noise = f;
                     p.latency_samples = latency_samples(ms)?;
                     grid.push((f, ms, index(p, &mut points)));
@@ -431,7 +447,7 @@ pub(crate) fn sweep(plan: Plan, quiet: bool) -> Result<Envelope, CliError> {
             twin_keys.extend(keys.into_iter().map(|k| (ci, Some(k))));
         }
     }
-    let nominal_sea = NOMINAL.sea.key();
+    let nominal_sea = plan.points[0].sea.key();
     let sea_of = |k: Option<[u64; 3]>| &seas[&k.unwrap_or(nominal_sea)];
     let jobs = plan.jobs();
     let bar = crate::progress::bar(twin_keys.len() + jobs.len(), "runs", quiet);
@@ -504,6 +520,79 @@ pub(crate) fn cases(conditions: &[u8], lengths: &[f64], irregular: bool) -> Vec<
     out
 }
 
+/// The coarse envelope of `ttas reproduce-paper` (seed 1146; noise ×2, ×5; 120 and 200 ms; an
+/// MRU bias of 0.5°; encoder offsets +5 mm; load-cell gain +5 %; Hs 3.5 m, Tp 6 s, heading 90°;
+/// no grid; `quick`: noise ×2, 120 ms and Hs 3.5 m alone) over the study's cases and timing,
+/// run on `threads` workers, written into `out`; returns its JSON summary, the files written
+/// and the compute time of its runs \[s\].
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn coarse(
+    quick: bool,
+    conditions: &[u8],
+    lengths: &[f64],
+    irregular: bool,
+    timing: Timing,
+    threads: usize,
+    quiet: bool,
+    out: &std::path::Path,
+) -> Result<(output::JsonEnvelope, Vec<PathBuf>, f64), CliError> {
+    let values = if quick {
+        AxisValues {
+            noise: vec![2.0],
+            latency_ms: vec![120.0],
+            mru_bias_deg: vec![],
+            encoder_offset_mm: vec![],
+            load_cell_gain_pct: vec![],
+            hs: vec![3.5],
+            tp: vec![],
+            heading_deg: vec![],
+            grid: None,
+        }
+    } else {
+        AxisValues {
+            noise: vec![2.0, 5.0],
+            latency_ms: vec![120.0, 200.0],
+            mru_bias_deg: vec![0.5],
+            encoder_offset_mm: vec![5.0],
+            load_cell_gain_pct: vec![5.0],
+            hs: vec![3.5],
+            tp: vec![6.0],
+            heading_deg: vec![90.0],
+            grid: None,
+        }
+    };
+    let law = LawSettings {
+        mass_error_pct: 0.0,
+        floor_uncertainty_pct: None,
+        floor_margin: 0.0,
+        mass_feedback: true,
+    };
+    let plan = Plan::new(
+        vec![crate::reproduce_paper::SENSOR_SEED],
+        cases(conditions, lengths, irregular),
+        timing,
+        law,
+        NOMINAL.sea,
+        &values,
+    )?;
+    let outputs = output::outputs(&plan, out);
+    crate::output_guard::check_all(outputs.iter().map(PathBuf::as_path), "--out")?;
+    std::fs::create_dir_all(out).map_err(CliError::io(out))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| CliError::Failed(format!("envelope threads: {e}")))?;
+    let env = pool.install(|| sweep(plan, quiet))?;
+    let summary = output::summarise(&env);
+    println!(
+        "
+Envelope (coarse; `ttas envelope` for the full sweep): tracking, typical sensors"
+    );
+    output::print(&summary);
+    let written = output::write_all(&env, &summary, out)?;
+    Ok((summary, written, env.compute_s))
+}
+
 /// Runs `ttas envelope`.
 pub fn run(a: Args) -> Result<(), CliError> {
     let wall = Instant::now();
@@ -559,13 +648,33 @@ pub fn run(a: Args) -> Result<(), CliError> {
         mass_error_pct: a.mass_error_pct,
         floor_uncertainty_pct: a.hoist_floor_pct,
         floor_margin: a.floor_margin,
+        mass_feedback: !a.no_mass_feedback,
     };
     let cases = cases(
         &a.conditions.clone().unwrap_or(conditions),
         &a.lengths.clone().unwrap_or(lengths),
         !a.no_irregular,
     );
-    let plan = Plan::new(a.seeds.clone(), cases, timing, law, &values)?;
+    let sea = match a.nominal_sea.as_deref() {
+        None => NOMINAL.sea,
+        Some([hs, tp, heading_deg]) => SeaState {
+            hs: *hs,
+            tp: *tp,
+            heading_deg: *heading_deg,
+        },
+        Some(v) => {
+            return Err(CliError::Usage(format!(
+                "--nominal-sea: expected HS,TP,HEADING, got {} values",
+                v.len()
+            )))
+        }
+    };
+    if !(sea.hs > 0.0 && sea.tp > 0.0) {
+        return Err(CliError::Usage(
+            "--nominal-sea: Hs and Tp must be > 0".into(),
+        ));
+    }
+    let plan = Plan::new(a.seeds.clone(), cases, timing, law, sea, &values)?;
     let outputs = output::outputs(&plan, &a.out);
     crate::output_guard::check_all(outputs.iter().map(PathBuf::as_path), "--out")?;
     std::fs::create_dir_all(&a.out).map_err(CliError::io(&a.out))?;

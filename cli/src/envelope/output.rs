@@ -74,7 +74,10 @@ pub(crate) struct JsonEnvelope {
     pub mass_error_pct: f64,
     pub hoist_floor_mass_uncertainty_pct: Option<f64>,
     pub floor_margin_m_per_s2: f64,
-    /// Noise ×1, 60 ms, no bias, Hs 2.5 m, Tp 8 s, heading 135°.
+    pub mass_feedback: bool,
+    /// The nominal sea: Hs \[m\], Tp \[s\], heading \[deg\].
+    pub nominal_sea: [f64; 3],
+    /// Noise ×1, 60 ms, no bias, the nominal sea.
     pub nominal: JsonPoint,
     pub axes: Vec<JsonAxis>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -82,7 +85,6 @@ pub(crate) struct JsonEnvelope {
     /// Smallest hoist tension over every controlled run \[N\], against 0.3 m g.
     pub min_hoist_tension_n: f64,
     pub hoist_floor_n: f64,
-    pub compute_s: f64,
 }
 
 /// Smallest, NaN if any is NaN.
@@ -176,12 +178,16 @@ pub(crate) fn summarise(env: &Envelope) -> JsonEnvelope {
         mass_error_pct: p.law.mass_error_pct,
         hoist_floor_mass_uncertainty_pct: p.law.floor_uncertainty_pct,
         floor_margin_m_per_s2: p.law.floor_margin,
+        mass_feedback: p.law.mass_feedback,
+        nominal_sea: {
+            let s = p.points[0].sea;
+            [s.hs, s.tp, s.heading_deg]
+        },
         nominal: point(env, 0, 0.0, None),
         axes,
         grid,
         min_hoist_tension_n: worst(env.runs.iter().map(|r| r.outcome.min_hoist)),
         hoist_floor_n: 0.3 * payload.mass() * payload.gravity(),
-        compute_s: env.compute_s,
     }
 }
 
@@ -189,7 +195,10 @@ pub(crate) fn summarise(env: &Envelope) -> JsonEnvelope {
 pub(crate) fn print(s: &JsonEnvelope) {
     let n = &s.nominal;
     println!(
-        "\nnominal (noise x1, 60 ms, no bias, Hs 2.5 m / Tp 8 s / 135 deg), seeds {:?}: worst θ {:.1} %, ψ {:.1} %, traj {:.1} %; worst {:.2} % ({}, seed {}); {}/{} runs >= 90 %; min hoist {:.2} N",
+        "\nnominal (noise x1, 60 ms, no bias, Hs {} m / Tp {} s / {} deg), seeds {:?}: worst θ {:.1} %, ψ {:.1} %, traj {:.1} %; worst {:.2} % ({}, seed {}); {}/{} runs >= 90 %; min hoist {:.2} N",
+        s.nominal_sea[0],
+        s.nominal_sea[1],
+        s.nominal_sea[2],
         s.seeds,
         n.worst_theta_reduction_pct,
         n.worst_psi_reduction_pct,

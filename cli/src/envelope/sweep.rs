@@ -153,6 +153,9 @@ pub(crate) struct LawSettings {
     pub floor_uncertainty_pct: Option<f64>,
     /// The floor's demand margin \[m/s²\] (0: none).
     pub floor_margin: f64,
+    /// The estimator's mass estimate feeds the law (the sensing study's loop); off: the law
+    /// keeps its fixed, possibly wrong, mass.
+    pub mass_feedback: bool,
 }
 
 /// Below this the uncontrolled twin's θ or ψ amplitude \[rad\] or extent \[m\] is not
@@ -348,7 +351,11 @@ pub(crate) fn controlled(
         .with_mass_prior(prior, EstimatorSettings::<f64>::paper().mass_variance())?;
     let config = SimConfig::paper(duration)?
         .with_loop_latency(latency)?
-        .with_sensing(Sensing::perfect().with_suite(suite(seed, &point.errors)?, estimator));
+        .with_sensing(
+            Sensing::perfect()
+                .with_suite(suite(seed, &point.errors)?, estimator)
+                .with_mass_feedback(law.mass_feedback),
+        );
     let mut settings = AllocationSettings::paper()
         .with_plant(PlantModel::paper().with_mass_error_pct(law.mass_error_pct)?);
     if let Some(u) = law.floor_uncertainty_pct {

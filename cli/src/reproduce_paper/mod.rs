@@ -22,7 +22,9 @@
 //! Then, unless `--no-sensing`: the best law under `SensorSuite::typical` with a 60 ms loop
 //! latency, with its mass ±20 % off, a latency sweep of its worst case, and the paper
 //! principle's damping swept and calibrated (`sensing.rs`; JSON blocks `sensing`,
-//! `paper_principle_calibration`; files in `--out/sensing/`).
+//! `paper_principle_calibration`; files in `--out/sensing/`); and unless `--no-envelope`, the
+//! coarse envelope of the sensed loop (`crate::envelope::coarse`: noise, latency, biases, sea
+//! state, one axis at a time; JSON block `envelope`; files in `--out/envelope/`).
 //!
 //! Prints one table (both laws side by side per case, and the irregular sea against the paper's
 //! 63 / 82 / 92 %), PASS/FAIL per issue-6 target, and writes into `--out` (default
@@ -34,6 +36,8 @@
 mod output;
 mod sensing;
 mod study;
+
+pub(crate) use study::SENSOR_SEED;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -103,9 +107,13 @@ pub struct Args {
     #[arg(long)]
     all_series: bool,
     /// Skip the sensing study (typical sensors, loop latency) and the paper-principle
-    /// damping sweep and calibration.
+    /// damping sweep and calibration (and so the envelope).
     #[arg(long)]
     no_sensing: bool,
+    /// Skip the coarse envelope of the sensed loop (noise, latency, biases, sea state; files
+    /// in --out/envelope/, JSON block `envelope`).
+    #[arg(long)]
+    no_envelope: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -142,6 +150,8 @@ pub(crate) struct Config {
     all_series: bool,
     /// Run the sensing study and the damping calibration.
     sensing: bool,
+    /// Run the coarse envelope (with the sensing study).
+    envelope: bool,
     /// Set by `--quick` (reported in the output).
     quick: bool,
     /// No progress bar.
@@ -209,6 +219,7 @@ impl Config {
             line_damper: a.with_line_damper,
             all_series: a.all_series,
             sensing: !a.no_sensing,
+            envelope: !a.no_sensing && !a.no_envelope,
             quick: a.quick,
             quiet: a.quiet,
             sea: a.sea,
@@ -271,6 +282,9 @@ pub(crate) struct JsonResult {
     sensing: Option<sensing::JsonSensing>,
     #[serde(skip_serializing_if = "Option::is_none")]
     paper_principle_calibration: Option<sensing::JsonCalibration>,
+    /// The coarse envelope (`ttas envelope`'s sweep on a few points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    envelope: Option<crate::envelope::output::JsonEnvelope>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -420,6 +434,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let paper_law = if cfg.sensing {
         let (s, paper_law) = sensing::finish(&cfg, &sea, &cases, &res, others, &mut json)?;
         compute_s += s;
+        if cfg.envelope {
+            let (summary, files, s) = crate::envelope::coarse(
+                cfg.quick,
+                &cfg.conditions,
+                &cfg.lengths,
+                cfg.irregular,
+                crate::envelope::sweep::Timing {
+                    regular: (cfg.timing.regular_duration, cfg.timing.regular_from),
+                    irregular: (cfg.timing.irregular_duration, cfg.timing.irregular_from),
+                },
+                cfg.threads,
+                cfg.quiet,
+                &cfg.out.join("envelope"),
+            )?;
+            compute_s += s;
+            json.envelope = Some(summary);
+            written.extend(files);
+        }
         write_json(&cfg, &json)?;
         paper_law
     } else {
@@ -652,6 +684,7 @@ fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
         constraints,
         sensing: None,
         paper_principle_calibration: None,
+        envelope: None,
     })
 }
 

@@ -62,6 +62,24 @@ pub(crate) struct JsonSensing {
     model_error: JsonModelError,
     latency_sweep: Vec<JsonLatency>,
     constraints: JsonConstraints,
+    /// Every sensed run's hoist-floor and saturation counts (in run order).
+    runs: Vec<JsonRunCounts>,
+}
+
+/// One sensed run: what limited its commands.
+#[derive(Serialize)]
+struct JsonRunCounts {
+    case: String,
+    law: String,
+    latency_s: f64,
+    samples: usize,
+    /// Samples at which the law gave up swing reduction for the hoist floor.
+    floor_limited_samples: u64,
+    /// Of those, the samples with the floor out of reach within the tension bounds.
+    floor_out_of_reach_samples: u64,
+    /// Samples with a non-zero command at a tension bound.
+    saturated_samples: u64,
+    min_hoist_tension_n: f64,
 }
 
 /// One latency of the sweep of the worst case (the case whose smallest reduction at 60 ms is
@@ -355,6 +373,21 @@ pub(crate) fn finish(
         .filter(sensed)
         .filter(|r| matches!(r.law, Law::Tracking | Law::TrackingMassError(_)));
     let sensing_constraints = constraints(tracking_sensed.clone());
+    let counts = more
+        .runs
+        .iter()
+        .filter(sensed)
+        .map(|r| JsonRunCounts {
+            case: r.case.stem(),
+            law: r.law.key(),
+            latency_s: r.sensing.latency_s(),
+            samples: r.rows.len(),
+            floor_limited_samples: r.report.floor_limited_samples,
+            floor_out_of_reach_samples: r.report.floor_out_of_reach_samples,
+            saturated_samples: r.report.saturated_samples,
+            min_hoist_tension_n: r.report.min_hoist_tension,
+        })
+        .collect();
     json.sensing = Some(JsonSensing {
         suite: "typical",
         seed: study::SENSOR_SEED,
@@ -365,6 +398,7 @@ pub(crate) fn finish(
         model_error,
         latency_sweep,
         constraints: sensing_constraints,
+        runs: counts,
     });
 
     // --- the damping sweep and the calibration ---------------------------------------------
