@@ -17,6 +17,7 @@ const CASES: &[(&str, &str, &[&str], &str)] = &[
     ("simulate", "--duration", &["x.toml", "--out"], "--out"),
     ("replay", "--csv", &["x.toml", "--csv"], "--csv"),
     ("operability", "--merge", &["--tp", "8,x"], "--tp"),
+    ("envelope", "--seeds", &["--noise", "0"], "--noise"),
     ("statics-map", "--angle-x-deg", &["--n", "1"], "--n"),
     ("wave-spectra", "--gamma", &["--hs", "-1"], "--hs"),
     (

@@ -520,9 +520,9 @@ pub(crate) fn cases(conditions: &[u8], lengths: &[f64], irregular: bool) -> Vec<
     out
 }
 
-/// The coarse envelope of `ttas reproduce-paper` (seed 1146; noise ×2, ×5; 120 and 200 ms; an
-/// MRU bias of 0.5°; encoder offsets +5 mm; load-cell gain +5 %; Hs 3.5 m, Tp 6 s, heading 90°;
-/// no grid; `quick`: noise ×2, 120 ms and Hs 3.5 m alone) over the study's cases and timing,
+/// The coarse envelope of `ttas reproduce-paper` (seed 1146; noise ×2; 200 ms; an MRU bias of
+/// 0.5°; encoder offsets +5 mm; load-cell gain +5 %; Hs 3.5 m; heading 90°; no grid; `quick`:
+/// noise ×2, 120 ms and Hs 3.5 m alone) over the study's cases and timing,
 /// run on `threads` workers, written into `out`; returns its JSON summary, the files written
 /// and the compute time of its runs \[s\].
 #[allow(clippy::too_many_arguments)]
@@ -550,13 +550,13 @@ pub(crate) fn coarse(
         }
     } else {
         AxisValues {
-            noise: vec![2.0, 5.0],
-            latency_ms: vec![120.0, 200.0],
+            noise: vec![2.0],
+            latency_ms: vec![200.0],
             mru_bias_deg: vec![0.5],
             encoder_offset_mm: vec![5.0],
             load_cell_gain_pct: vec![5.0],
             hs: vec![3.5],
-            tp: vec![6.0],
+            tp: vec![],
             heading_deg: vec![90.0],
             grid: None,
         }
