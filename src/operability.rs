@@ -9,7 +9,7 @@
 //! indices ([`Case::seed`]); the ship's motion is the RAO response ([`VesselMotion`]), evaluated
 //! directly or through a quintic Hermite table ([`SeaEval`], [`tabulate`]). A run measures over
 //! `t ≥ measure_from`: the largest `|θ|`, `|ψ|`, the trajectory extent and the swing amplitudes
-//! ([`measure`](crate::simulation::measure)); over the whole run the smallest hoist tension, the saturated samples and
+//! ([`measure`]); over the whole run the smallest hoist tension, the saturated samples and
 //! the speed-limit crossings ([`Outcome`]).
 //!
 //! A run is operable ([`Outcome::operable`]) when it finished, the hoist rope never went slack,
