@@ -6,7 +6,7 @@
 
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::statics::TensionBounds;
-use crate::swing::WinchParams;
+use crate::swing::{ElasticTaglines, WinchParams};
 use crate::validate::{check, ParamError};
 
 use super::sensing::{latency_samples, Sensing};
@@ -75,7 +75,7 @@ impl<T: Scalar> Integrator<T> {
 /// assert_eq!(c.sample_period(), 0.02);
 /// assert!(SimConfig::<f64>::paper(-1.0).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct SimConfig<T: Scalar> {
     duration: T,
     sample_period: T,
@@ -90,6 +90,33 @@ pub struct SimConfig<T: Scalar> {
     actuators: Actuators,
     law_evaluation: LawEvaluation,
     work_budget: u64,
+    /// The elastic taglines of [`Actuators::Elastic`] (set with [`SimConfig::with_taglines`]).
+    taglines: Option<ElasticTaglines<T>>,
+}
+
+/// The derived form, the taglines written only when set: a configuration without them prints
+/// (and so fingerprints its snapshots) as before they existed.
+impl<T: Scalar> core::fmt::Debug for SimConfig<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let mut d = f.debug_struct("SimConfig");
+        d.field("duration", &self.duration)
+            .field("sample_period", &self.sample_period)
+            .field("winch", &self.winch)
+            .field("integrator", &self.integrator)
+            .field("bounds", &self.bounds)
+            .field("slack_threshold", &self.slack_threshold)
+            .field("min_cos_psi", &self.min_cos_psi)
+            .field("speed_limit", &self.speed_limit)
+            .field("sensing", &self.sensing)
+            .field("loop_latency", &self.loop_latency)
+            .field("actuators", &self.actuators)
+            .field("law_evaluation", &self.law_evaluation)
+            .field("work_budget", &self.work_budget);
+        if let Some(t) = &self.taglines {
+            d.field("taglines", t);
+        }
+        d.finish()
+    }
 }
 
 impl<T: Scalar> SimConfig<T> {
@@ -142,6 +169,7 @@ impl<T: Scalar> SimConfig<T> {
             actuators: Actuators::Winch,
             law_evaluation: LawEvaluation::Sampled,
             work_budget: Self::DEFAULT_WORK_BUDGET,
+            taglines: None,
         })
     }
 
@@ -470,7 +498,9 @@ impl<T: Scalar> SimConfig<T> {
     }
     /// With other actuators: [`Actuators::Winch`] (the default: the lag and rate limit of
     /// [`SimConfig::winch`]) or [`Actuators::Ideal`] (the tensions are the commands, the ODE
-    /// state is the 4-dimensional swing state).
+    /// state is the 4-dimensional swing state); [`Actuators::Elastic`] needs its lines, set
+    /// with [`SimConfig::with_taglines`] (without them [`Plant::new`](super::Plant::new)
+    /// refuses it). Any other kind drops the elastic lines.
     ///
     /// # Example
     /// ```
@@ -482,7 +512,40 @@ impl<T: Scalar> SimConfig<T> {
     #[must_use]
     pub fn with_actuators(mut self, actuators: Actuators) -> Self {
         self.actuators = actuators;
+        if actuators != Actuators::Elastic {
+            self.taglines = None;
+        }
         self
+    }
+    /// With elastic taglines on length-controlled tuggers ([`ElasticTaglines`]): the actuators
+    /// become [`Actuators::Elastic`], the loop's three tagline states the paid-out lengths
+    /// `s_i`, each tension the stretch tension of its line. The lines are paid out at the
+    /// first command to pull with it at rest (`s_i = L_i / (1 + T_cmd,i/EA)`).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::{Actuators, SimConfig};
+    /// use ttas::swing::{ElasticRope, ElasticTaglines};
+    /// let lines = ElasticTaglines::new(ElasticRope::new(2e5, 0.0)?, 1e-3, 1.0)?;
+    /// let c = SimConfig::<f64>::paper(1.0)?.with_taglines(lines);
+    /// assert_eq!((c.actuators(), c.taglines()), (Actuators::Elastic, Some(lines)));
+    /// assert_eq!(c.with_actuators(Actuators::Winch).taglines(), None);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_taglines(mut self, taglines: ElasticTaglines<T>) -> Self {
+        self.actuators = Actuators::Elastic;
+        self.taglines = Some(taglines);
+        self
+    }
+    /// The elastic taglines with [`Actuators::Elastic`], `None` otherwise (example:
+    /// [`SimConfig::with_taglines`]).
+    #[must_use]
+    pub fn taglines(&self) -> Option<ElasticTaglines<T>> {
+        match self.actuators {
+            Actuators::Elastic => self.taglines,
+            _ => None,
+        }
     }
     /// With the law evaluated another way: [`LawEvaluation::Sampled`] (the default: once per
     /// controller sample, held) or [`LawEvaluation::Continuous`] (inside the right-hand side;
@@ -519,7 +582,10 @@ impl<T: Scalar> SimConfig<T> {
 /// tiny winch lag τ makes the problem stiff: an explicit integrator then takes steps of a few
 /// τ). `Winch` is the crate's realistic default.
 ///
-/// With `serde`, written `"winch"` / `"ideal"`.
+/// `Elastic` is for users who model length-controlled tuggers: the winch pays out length and
+/// the line's stretch makes the tension.
+///
+/// With `serde`, written `"winch"` / `"ideal"` / `"elastic"`.
 ///
 /// # Example
 /// ```
@@ -539,6 +605,10 @@ pub enum Actuators {
     Winch,
     /// The tensions are the commands (negative or non-finite ones applied as zero).
     Ideal,
+    /// Elastic taglines on length-controlled tuggers ([`SimConfig::with_taglines`],
+    /// [`ElasticTaglines`]): the ODE state carries the three paid-out lengths, set at the
+    /// first command; each tension comes from its line's stretch.
+    Elastic,
 }
 
 /// When the tension law is evaluated.

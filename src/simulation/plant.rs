@@ -20,6 +20,7 @@
 //! |---|---|---|---|---|
 //! | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
 //! | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+//! | elastic | sampled only (`law_evaluation` refused) | perfect or a suite | 0 … 16 samples | any profile |
 //!
 //! A continuous law is evaluated inside the right-hand side from the perfect measurement of the
 //! state being integrated, so a sensor suite (sampled) and a command delay have no meaning for
@@ -27,7 +28,8 @@
 //! caller-commanded [`Plant::advance`] refuses the continuous mode (it has no law to evaluate).
 //!
 //! The state the integrator advances is the payload model's `Q` components followed, with
-//! winches, by the three winch tensions (`N = Q + 3`); with ideal actuators only the `Q`
+//! winches, by the three winch tensions (`N = Q + 3`; with elastic taglines by the three
+//! paid-out lengths, each line just taut until the first command); with ideal actuators only the `Q`
 //! payload components are integrated and the tensions are algebraic. The ODE system and the
 //! event set are in `system.rs`.
 //!
@@ -56,7 +58,7 @@ use crate::ode::{
 };
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::ship::{Memo, ShipMotionSource};
-use crate::swing::{PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
+use crate::swing::{ElasticTaglines, PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
 use crate::tagline::applied_tensions;
 
 /// The integrator a [`Plant`] owns: the run-time choice of [`Integrator`] on the winch state
@@ -73,8 +75,10 @@ enum LoopStepper<T: Scalar, const Q: usize, const N: usize> {
 impl<T: Scalar, const Q: usize, const N: usize> LoopStepper<T, Q, N> {
     fn new(integrator: Integrator<T>, actuators: Actuators) -> Result<Self, SimError> {
         Ok(match (actuators, integrator) {
-            (Actuators::Winch, Integrator::Rk4 { step }) => Self::Rk4(ExplicitRk::rk4(step)?),
-            (Actuators::Winch, Integrator::Dopri5 { rtol, atol }) => {
+            (Actuators::Winch | Actuators::Elastic, Integrator::Rk4 { step }) => {
+                Self::Rk4(ExplicitRk::rk4(step)?)
+            }
+            (Actuators::Winch | Actuators::Elastic, Integrator::Dopri5 { rtol, atol }) => {
                 Self::Dopri5(Dopri5::new(Tolerances::new(rtol, atol)?))
             }
             (Actuators::Ideal, Integrator::Rk4 { step }) => Self::IdealRk4(ExplicitRk::rk4(step)?),
@@ -154,6 +158,7 @@ impl<T: Scalar, const Q: usize, const N: usize> LoopState<T, Q, N> {
             && all(&sample.tensions)
             && all(&sample.commands)
             && sample.margin.is_none_or(|m| m.is_finite())
+            && sample.pay_out.is_none_or(|p| all(&p))
     }
 }
 
@@ -255,6 +260,7 @@ pub(super) struct LoopState<T: Scalar, const Q: usize, const N: usize> {
 /// |---|---|---|---|---|
 /// | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
 /// | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+/// | elastic | sampled only (`law_evaluation` refused) | perfect or a suite | 0 … 16 samples | any profile |
 ///
 /// `Plant` is `Clone` and owns its complete state (integrator, ship source, sensors and their
 /// noise generators, estimator, latency ring, tallies): a clone stepped again gives the same
@@ -387,6 +393,20 @@ where
             )
         };
         config.check_winch_step()?;
+        if config.actuators() == Actuators::Elastic {
+            if config.taglines().is_none() {
+                return Err(SimError::Unsupported {
+                    setting: "actuators",
+                    with: "no elastic taglines (set them with SimConfig::with_taglines)",
+                });
+            }
+            if config.law_evaluation() == LawEvaluation::Continuous {
+                return Err(SimError::Unsupported {
+                    setting: "law_evaluation",
+                    with: "elastic taglines",
+                });
+            }
+        }
         let with = "a continuous law";
         if config.law_evaluation() == LawEvaluation::Continuous {
             if config.sensing().suite().is_some() {
@@ -534,12 +554,25 @@ where
         s.held = s.pipeline.peek(command);
         s.commands = s.held;
         let ideal = self.config.actuators() == Actuators::Ideal;
+        let taglines = self.config.taglines();
         if s.stop.is_none() && (!s.started || ideal) {
             s.started = true;
             for i in 0..3 {
-                s.y[Q + i] = s.held[i];
+                s.y[Q + i] = match taglines {
+                    // Paid out to pull with the first command at rest.
+                    Some(lines) => lines.initial_length(s.current.out.lines[i].length, s.held[i]),
+                    None => s.held[i],
+                };
             }
-            match evaluate(&self.ship, &self.rig, &self.model, s.t, &s.y) {
+            match evaluate(
+                &self.ship,
+                &self.rig,
+                &self.model,
+                taglines,
+                s.held,
+                s.t,
+                &s.y,
+            ) {
                 Ok(c) => s.current = c,
                 // The same state with other tensions cannot fail where it succeeded before
                 // (the tensions enter linearly); should it, the next `advance` reports it.
@@ -744,7 +777,7 @@ where
         let s = &self.s;
         let mut dq = SVector::<T, Q>::zeros();
         let e = match self.config.actuators() {
-            Actuators::Winch => sys.eval::<true, N>(s.t, &s.y, &mut dq)?,
+            Actuators::Winch | Actuators::Elastic => sys.eval::<true, N>(s.t, &s.y, &mut dq)?,
             Actuators::Ideal => {
                 let q = s.y.fixed_rows::<Q>(0).into_owned();
                 sys.eval::<true, Q>(s.t, &q, &mut dq)?
@@ -771,7 +804,7 @@ where
         let (slack, c, v) = self.thresholds();
         let s = &self.s;
         match self.config.actuators() {
-            Actuators::Winch => {
+            Actuators::Winch | Actuators::Elastic => {
                 LoopEvents::<_, _, _, _, Q, N, N>::new(&sys, slack, c, v).holding_stop(s.t, &s.y)
             }
             Actuators::Ideal => {
@@ -801,6 +834,7 @@ where
             self.s.held,
             self.config.winch(),
         )
+        .with_taglines(self.config.taglines())
     }
 
     /// One interval. `stepped` (a stepping call, not [`Plant::run`], which does both itself):
@@ -833,7 +867,7 @@ where
             if let Some(law) = law {
                 self.deliver(law)?;
             } else {
-                self.s.current = evaluate(&self.ship, &self.rig, &self.model, te, &self.s.y)?;
+                self.s.current = self.evaluate_at(te)?;
             }
             let stop = match SwingEvent::from_index(index) {
                 Some(SwingEvent::Singular) => StopReason::Singular { t: te },
@@ -865,7 +899,7 @@ where
             // The continuous law's sample: its output at the new instant.
             Some(law) => self.deliver(law)?,
             None => {
-                self.s.current = evaluate(&self.ship, &self.rig, &self.model, t_next, &self.s.y)?;
+                self.s.current = self.evaluate_at(t_next)?;
             }
         }
         if stepped {
@@ -889,6 +923,7 @@ where
             self.s.held,
             self.config.winch(),
         )
+        .with_taglines(self.config.taglines())
         .sharing_instants(matches!(self.config.integrator(), Integrator::Rk4 { .. }));
         let s = &mut self.s;
         // The work bound: this interval's share of the budget (see `SimConfig::work_limit`).
@@ -997,6 +1032,10 @@ where
             tensions: c.tensions,
             commands: self.s.commands,
             margin,
+            pay_out: self
+                .config
+                .taglines()
+                .map(|_| [self.s.y[Q], self.s.y[Q + 1], self.s.y[Q + 2]]),
         };
         if tally {
             self.s.tally.record(&sample, &bounds);
@@ -1138,10 +1177,24 @@ where
         Ok(r)
     }
 
+    /// The outputs at `t` in the current state with the held command.
+    fn evaluate_at(&self, t: T) -> Result<Current<T>, SimError> {
+        let taglines = self.config.taglines();
+        evaluate(
+            &self.ship,
+            &self.rig,
+            &self.model,
+            taglines,
+            self.s.held,
+            t,
+            &self.s.y,
+        )
+    }
+
     /// The outputs at the current time evaluated again (the sample not tallied again).
     fn refresh(&mut self) -> Result<(), SimError> {
         self.s.measured = None;
-        self.s.current = evaluate(&self.ship, &self.rig, &self.model, self.s.t, &self.s.y)?;
+        self.s.current = self.evaluate_at(self.s.t)?;
         self.sample_now(false);
         Ok(())
     }
@@ -1198,7 +1251,7 @@ where
     let ts = config.sample_period();
     let tau = match config.actuators() {
         Actuators::Winch => config.winch().tau(),
-        Actuators::Ideal => T::zero(),
+        Actuators::Ideal | Actuators::Elastic => T::zero(),
     };
     let pipeline = Pipeline::new(
         rig.crane(),
@@ -1210,7 +1263,16 @@ where
     )?;
     let mut y = SVector::<T, N>::zeros();
     y.fixed_rows_mut::<Q>(0).copy_from(&initial);
-    let current = evaluate(ship, rig, model, T::zero(), &y)?;
+    let taglines = config.taglines();
+    if taglines.is_some() {
+        // Each elastic line just taut (no tension) until the first command.
+        let view = rig.view::<true>(&ship.ship_motion(T::zero()));
+        let lines = model.lines(T::zero(), &initial, &view)?;
+        for i in 0..3 {
+            y[Q + i] = lines[i].length;
+        }
+    }
+    let current = evaluate(ship, rig, model, taglines, [T::zero(); 3], T::zero(), &y)?;
     Ok(LoopState {
         stepper: LoopStepper::new(config.integrator(), config.actuators())?,
         pipeline,
@@ -1232,11 +1294,15 @@ where
     })
 }
 
-/// The outputs at `(t, y)` with the tensions in `y` (winch states, or the held command).
+/// The outputs at `(t, y)` with the tensions in `y` (winch states, or the held command), or
+/// with elastic `taglines` the stretch tensions of the paid-out lengths in `y` under `held`.
+#[allow(clippy::too_many_arguments)]
 fn evaluate<T, S, M, const Q: usize, const N: usize>(
     ship: &Memo<S, T>,
     rig: &CraneRig<T>,
     model: &M,
+    taglines: Option<ElasticTaglines<T>>,
+    held: [T; 3],
     t: T,
     y: &SVector<T, N>,
 ) -> Result<Current<T>, SimError>
@@ -1246,8 +1312,17 @@ where
     M: PayloadModel<T, Q>,
 {
     let q = y.fixed_rows::<Q>(0).into_owned();
-    let tensions = [y[Q], y[Q + 1], y[Q + 2]];
-    let crane = rig.kinematics(&ship.ship_motion(t));
+    let mut tensions = [y[Q], y[Q + 1], y[Q + 2]];
+    let motion = ship.ship_motion(t);
+    if let Some(taglines) = taglines {
+        let lines = model.lines(t, &q, &rig.view::<true>(&motion))?;
+        for i in 0..3 {
+            tensions[i] = taglines
+                .tension_and_rate(lines[i].length, lines[i].rate, y[Q + i], held[i])
+                .0;
+        }
+    }
+    let crane = rig.kinematics(&motion);
     let out = model.output(t, &q, &crane, &tensions)?;
     Ok(Current {
         rope: model.rope_angles(&q),

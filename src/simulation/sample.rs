@@ -33,7 +33,8 @@ pub struct Sample<T: Scalar> {
     /// Tagline length rates `L̇_i` \[m/s\].
     pub rates: [T; 3],
     /// Actual tensions `T_i` \[N\]: the winch states ([`Actuators::Winch`](super::Actuators::Winch)), the commands
-    /// themselves ([`Actuators::Ideal`](super::Actuators::Ideal)).
+    /// themselves ([`Actuators::Ideal`](super::Actuators::Ideal)), the lines' stretch tensions
+    /// ([`Actuators::Elastic`](super::Actuators::Elastic)).
     pub tensions: [T; 3],
     /// Commanded tensions \[N\]: held for the interval starting here
     /// ([`LawEvaluation::Sampled`](super::LawEvaluation::Sampled)), the law's output at this instant
@@ -43,6 +44,13 @@ pub struct Sample<T: Scalar> {
     /// nearest bound at the best along-rope share; negative: not statically holdable within the
     /// bounds); `None` where the geometry is degenerate.
     pub margin: Option<T>,
+    /// The elastic taglines' paid-out (unstretched) lengths `s_i` \[m\]
+    /// ([`Actuators::Elastic`](super::Actuators::Elastic)); `None` with other actuators.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub pay_out: Option<[T; 3]>,
 }
 
 impl<T: Scalar> Sample<T> {
@@ -62,6 +70,7 @@ impl<T: Scalar> Sample<T> {
             tensions: [T::zero(); 3],
             commands: [T::zero(); 3],
             margin: None,
+            pay_out: None,
         }
     }
 }

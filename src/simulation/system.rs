@@ -3,14 +3,18 @@
 //!
 //! ```text
 //! state        y = [q (the payload model's Q components), T1, T2, T3]   winches  (D = Q + 3)
+//!              y = [q, s1, s2, s3]  (paid-out lengths)                elastic  (D = Q + 3)
 //!              y = q                                                   ideal    (D = Q)
 //! each call    ship motion and crane view (once per instant) → tensions → the model's q̇ →
 //!              winch lags
-//! tensions     winches: the winch states; ideal: the held command, or the law's output
+//! tensions     winches: the winch states; ideal: the held command, or the law's output;
+//!              elastic: each line's stretch tension T_i(L_i, L̇_i, s_i, ṡ_i) with the held
+//!              command (ElasticTaglines::tension_and_rate, the lines from the model)
 //! law          sampled: held on the interval; continuous: evaluated here, from the perfect
 //!              measurement at (t, y) (the tensions it reads: the winch states, or with ideal
 //!              actuators the held tensions of the last sample)
 //! Ṫ_i          sat((c_i − T_i)/τ) toward the command c (held, or the law's output)
+//! ṡ_i          elastic: the tugger's servo sat(k (T_i − c_i)) (the law is sampled)
 //! ```
 //!
 //! The events ([`SwingEvent`]) read the payload model's `F_R` and `L̇_i` at `(t, y)`: through
@@ -31,7 +35,7 @@ use crate::frames::PointMotion;
 use crate::ode::{Action, Direction, EventSet, OdeSystem};
 use crate::scalar::{lit, Scalar};
 use crate::ship::{Memo, ShipMotion, ShipMotionSource};
-use crate::swing::{LawForces, PayloadModel, SwingError, WinchParams};
+use crate::swing::{ElasticTaglines, LawForces, PayloadModel, SwingError, WinchParams};
 use crate::tagline::applied_tensions;
 
 /// The loop's right-hand side: payload model `M` with `Q` components, on the crane `rig` on
@@ -51,6 +55,8 @@ pub(super) struct LoopSystem<'a, T: Scalar, S, M, L: ?Sized, const Q: usize, con
     /// with ideal actuators.
     pub(super) held: [T; 3],
     pub(super) winch: WinchParams<T>,
+    /// Elastic taglines: the three states after the payload's are the paid-out lengths.
+    pub(super) taglines: Option<ElasticTaglines<T>>,
     /// The last events' evaluation with the law inside: `(t, y, dy/dt)`, `y` and `dy/dt`
     /// padded to `N`.
     #[allow(clippy::type_complexity)]
@@ -96,6 +102,8 @@ impl<T: Scalar> Instant<T> {
 pub(super) struct Eval<T: Scalar> {
     pub(super) forces: LawForces<T>,
     pub(super) command: [T; 3],
+    /// The elastic taglines' pay-out rates `ṡ_i` \[m/s\] (zero without them).
+    pub(super) pay_out_rates: [T; 3],
 }
 
 impl<'a, T, S, M, L, const Q: usize, const N: usize> LoopSystem<'a, T, S, M, L, Q, N>
@@ -121,10 +129,18 @@ where
             law,
             held,
             winch,
+            taglines: None,
             kept: RefCell::new(None),
             at: RefCell::new(None),
             share: false,
         }
+    }
+
+    /// The same system on elastic taglines (`Some`: the states after the payload's are the
+    /// paid-out lengths, `D = Q + 3`).
+    pub(super) fn with_taglines(mut self, taglines: Option<ElasticTaglines<T>>) -> Self {
+        self.taglines = taglines;
+        self
     }
 
     /// The same system keeping the last instant's ship motion and crane view when `share`
@@ -184,6 +200,37 @@ where
         let q = y.fixed_rows::<Q>(0).into_owned();
         let actual = (D == Q + 3).then(|| [y[Q], y[Q + 1], y[Q + 2]]);
         let mut command = self.held;
+        let mut pay_out_rates = [T::zero(); 3];
+        if let (Some(lines), Some(paid_out)) = (self.taglines, actual) {
+            // Elastic taglines (the law is sampled: the held command).
+            let forces = self.at::<true, _>(t, |_, view| {
+                self.model.derivative_with::<HOIST, _>(
+                    t,
+                    &q,
+                    view,
+                    |_, _, line| {
+                        let mut tensions = [T::zero(); 3];
+                        for i in 0..3 {
+                            let (tension, rate) = lines.tension_and_rate(
+                                line[i].length,
+                                line[i].rate,
+                                paid_out[i],
+                                command[i],
+                            );
+                            tensions[i] = tension;
+                            pay_out_rates[i] = rate;
+                        }
+                        tensions
+                    },
+                    dq,
+                )
+            })?;
+            return Ok(Eval {
+                forces,
+                command,
+                pay_out_rates,
+            });
+        }
         let forces = self.at::<true, _>(t, |ship, view| {
             self.model.derivative_with::<HOIST, _>(
                 t,
@@ -207,7 +254,11 @@ where
                 dq,
             )
         })?;
-        Ok(Eval { forces, command })
+        Ok(Eval {
+            forces,
+            command,
+            pay_out_rates,
+        })
     }
 
     /// `dy/dt` from the kept evaluation when it is at exactly `(t, y)`.
@@ -269,6 +320,14 @@ where
             return Ok(());
         }
         let mut dq = SVector::<T, Q>::zeros();
+        if winched && self.taglines.is_some() {
+            let e = self.eval::<false, D>(t, y, &mut dq)?;
+            dydt.fixed_rows_mut::<Q>(0).copy_from(&dq);
+            for i in 0..3 {
+                dydt[Q + i] = e.pay_out_rates[i];
+            }
+            return Ok(());
+        }
         let command = if self.law.is_none() {
             // Held tensions: the model's plain path (no line rates needed).
             let q = y.fixed_rows::<Q>(0).into_owned();
@@ -358,7 +417,7 @@ where
                 return Some(self.forces.get());
             }
         }
-        let (f, r) = if self.sys.law.is_none() && D == Q + 3 {
+        let (f, r) = if self.sys.law.is_none() && D == Q + 3 && self.sys.taglines.is_none() {
             // Sampled with winches: the tensions are the state; the model's full path.
             let q = y.fixed_rows::<Q>(0).into_owned();
             let tensions = [y[Q], y[Q + 1], y[Q + 2]];

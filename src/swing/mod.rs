@@ -45,6 +45,7 @@ mod hoist;
 mod payload_model;
 mod point_mass;
 mod rigid_body;
+mod tugger;
 
 pub use hoist::HoistProfile;
 pub use payload_model::{LawForces, PayloadModel, Pose};
@@ -53,6 +54,7 @@ pub use rigid_body::{
     unwrap_angle, ElasticRope, HoistRope, Inertia, RigidBody, RigidLoad, RigidState, RopeForce,
     MAX_AXIAL_RIGIDITY, MAX_BODY_POINT, MAX_INERTIA, MAX_INERTIA_RATIO, MAX_ROPE_DAMPING,
 };
+pub use tugger::{ElasticTaglines, MAX_PAY_OUT_SPEED, MAX_SERVO_GAIN, MIN_PAY_OUT};
 
 use nalgebra::{SVector, Vector3};
 

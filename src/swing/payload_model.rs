@@ -200,6 +200,48 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
     where
         F: FnOnce(&SwingState<T>, &[T; 3], &[LineState<T>; 3]) -> [T; 3];
 
+    /// The taglines at `(t, y)` (length `L_i` and rate `L̇_i` from the crane's exit `N_i` to
+    /// the line's attachment point on the payload; `L̈_i` zero): what elastic taglines
+    /// ([`crate::swing::ElasticTaglines`]) need before the tensions are known. `view` carries
+    /// the exit rates. The default reads them from [`PayloadModel::derivative_with`] (the lines
+    /// it hands its tension function are these, for every model), its derivative discarded.
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::crane::{Crane, CraneRig};
+    /// use ttas::{payload::Payload, ship::ShipMotion};
+    /// use ttas::swing::{HoistProfile, PayloadModel, PointMass, SwingState};
+    /// let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let rig = CraneRig::new(Crane::<f64>::paper());
+    /// let view = rig.view::<true>(&ShipMotion::at_rest());
+    /// let lines = pm.lines(0.0, &SwingState::zeros(), &view)?;
+    /// assert!(lines.iter().all(|l| l.length > 0.0 && l.rate == 0.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn lines(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        view: &CraneView<T>,
+    ) -> Result<[LineState<T>; 3], SwingError> {
+        let mut seen = None;
+        let mut dy = SVector::<T, Q>::zeros();
+        self.derivative_with::<false, _>(
+            t,
+            y,
+            view,
+            |_, _, lines| {
+                seen = Some(*lines);
+                [T::zero(); 3]
+            },
+            &mut dy,
+        )?;
+        seen.ok_or(SwingError::NonFinite { t: to_f64(t) })
+    }
+
     /// `(F_R, [L̇_1, L̇_2, L̇_3])` at `(t, y)` for the crane's kinematics and the tensions: what
     /// the slack-rope and speed-limit events watch.
     ///
