@@ -16,6 +16,7 @@ static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 mod continuous_law;
 mod control;
+mod elastic_taglines;
 mod engine;
 mod estimation;
 mod estimation_alloc;
