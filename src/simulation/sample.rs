@@ -46,10 +46,8 @@ pub struct Sample<T: Scalar> {
     pub margin: Option<T>,
     /// The elastic taglines' paid-out (unstretched) lengths `s_i` \[m\]
     /// ([`Actuators::Elastic`](super::Actuators::Elastic)); `None` with other actuators.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
+    // A missing `Option` field reads as `None`: samples written before the field read back.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub pay_out: Option<[T; 3]>,
 }
 

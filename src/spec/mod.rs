@@ -92,7 +92,7 @@ pub use sections::{
     ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HoistSpec,
     InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist, NoKeys, OutputSpec,
     PretensionSpec, RateReferenceKind, SensorsSpec, SimulationSpec, SmoothHoist, SuiteKind,
-    TrackingSpec,
+    TaglinesSpec, TrackingSpec,
 };
 pub use sections::{EncoderErrorsSpec, LoadCellErrorsSpec, MruErrorsSpec, StreamsKind};
 #[cfg(feature = "std")]
@@ -122,7 +122,9 @@ use crate::simulation::{
     Actuators, AnyPlant, Integrator, LawEvaluation, Plant, Sensing, SimConfig, SimError,
 };
 use crate::statics::TensionBounds;
-use crate::swing::{HoistProfile, PointMass, SwingModel, SwingState, WinchParams};
+use crate::swing::{
+    ElasticRope, ElasticTaglines, HoistProfile, PointMass, SwingModel, SwingState, WinchParams,
+};
 use crate::validate::ParamError;
 use error::param;
 
@@ -179,6 +181,9 @@ pub struct PlantSpec {
     /// Winches and tension range.
     #[serde(default)]
     pub actuator: ActuatorSpec,
+    /// Elastic taglines on length-controlled tuggers (default: tension-controlled winches).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub taglines: Option<TaglinesSpec>,
     /// ODE integrator.
     #[serde(default)]
     pub integrator: IntegratorSpec,
@@ -318,6 +323,7 @@ impl PlantSpec {
             ship,
             controller,
             actuator: ActuatorSpec::default(),
+            taglines: None,
             integrator: IntegratorSpec::default(),
             output: OutputSpec::default(),
             sensors: SensorsSpec::default(),
@@ -490,7 +496,39 @@ impl PlantSpec {
 
         // simulation.actuators / simulation.law: the winch keys need winches, a continuous law
         // a memoryless one.
-        let actuators = sim.actuators.unwrap_or_default();
+        let actuators = match (sim.actuators, &self.taglines) {
+            (None, Some(_)) => Actuators::Elastic,
+            (Some(Actuators::Elastic), None) => {
+                return Err(SpecError::new(
+                    key("simulation", "actuators"),
+                    Problem::Conflict(
+                        "actuators = \"elastic\" needs the lines of a [taglines] table",
+                    ),
+                ));
+            }
+            (Some(a), Some(_)) if a != Actuators::Elastic => {
+                return Err(SpecError::new(
+                    KeyPath::table("taglines"),
+                    Problem::Conflict(
+                        "[taglines] describes elastic lines, but simulation.actuators is not \"elastic\"",
+                    ),
+                ));
+            }
+            (a, _) => a.unwrap_or_default(),
+        };
+        if actuators == Actuators::Elastic
+            && let Some((k, _)) = [("tau", a.tau), ("rate_max", a.rate_max)]
+                .into_iter()
+                .find(|(_, v)| v.is_some())
+        {
+            return Err(SpecError::new(
+                key("actuator", k),
+                Problem::Conflict(
+                    "a winch parameter, but simulation.actuators = \"elastic\" (the tuggers pay out \
+                     length); remove it",
+                ),
+            ));
+        }
         if actuators == Actuators::Ideal
             && let Some((k, _)) = [("tau", a.tau), ("rate_max", a.rate_max)]
                 .into_iter()
@@ -513,6 +551,23 @@ impl PlantSpec {
         config = config
             .with_actuators(actuators)
             .with_law_evaluation(evaluation);
+        if let Some(t) = &self.taglines {
+            if evaluation == LawEvaluation::Continuous {
+                return Err(SpecError::new(
+                    key("simulation", "law"),
+                    Problem::Conflict("elastic taglines take a sampled law (law = \"sampled\")"),
+                ));
+            }
+            let tk = |e| param("taglines", &[("axial_rigidity", "ea")], e);
+            let rope = ElasticRope::new(t.ea, t.damping.unwrap_or(0.0)).map_err(tk)?;
+            let lines = ElasticTaglines::new(
+                rope,
+                t.servo_gain.unwrap_or(0.0),
+                t.max_speed.unwrap_or(TaglinesSpec::DEFAULT_MAX_SPEED),
+            )
+            .map_err(tk)?;
+            config = config.with_taglines(lines);
+        }
         // The winch against the RK4 step (what `Plant::new` checks).
         config.check_winch_step().map_err(ak)?;
 

@@ -29,7 +29,9 @@ pub struct SimulationSpec {
     /// Stop when `|cos ψ|` falls below this (default: `SimConfig::paper`'s, 0.1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_cos_psi: Option<f64>,
-    /// `"winch"` (default: lag and rate limit of `[actuator]`) or `"ideal"` (tension = command).
+    /// `"winch"` (default: lag and rate limit of `[actuator]`), `"ideal"` (tension = command)
+    /// or `"elastic"` (elastic taglines on length-controlled tuggers, the lines of
+    /// `[taglines]`; the default when `[taglines]` is given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub actuators: Option<Actuators>,
     /// `"sampled"` (default: once per controller period, held) or `"continuous"` (inside the
@@ -429,6 +431,40 @@ pub struct ActuatorSpec {
     /// The run stops when the hoist tension falls through this \[N\].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slack_threshold: Option<f64>,
+}
+
+/// `[taglines]`: elastic taglines on length-controlled tuggers
+/// ([`ElasticTaglines`](crate::swing::ElasticTaglines): the tension from the line's stretch,
+/// `EA (L − s)/s` plus a dashpot while taut, the tugger paying out `s` at
+/// `ṡ = sat(k (T − T_cmd), ±v_max)`); it selects `simulation.actuators = "elastic"`.
+///
+/// # Example
+/// ```
+/// let t: ttas::spec::TaglinesSpec = toml::from_str("ea = 2.0e5\nservo_gain = 1e-3")?;
+/// assert_eq!((t.ea, t.damping, t.servo_gain), (2.0e5, None, Some(1e-3)));
+/// # Ok::<(), toml::de::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct TaglinesSpec {
+    /// Axial rigidity `EA` of each line \[N\] (required), in `(0, 1e12]`.
+    pub ea: f64,
+    /// Line damping `c` \[N s/m\] (default 0), in `[0, 1e12]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// The tugger servo's gain `k` \[m/(N s)\] (default 0: fixed-length lines), in `[0, 1]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_gain: Option<f64>,
+    /// The tugger's pay-out speed limit `v_max` \[m/s\] (default 2, `SimConfig::paper`'s
+    /// winch speed limit), in `(0, 100]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<f64>,
+}
+
+impl TaglinesSpec {
+    /// The default pay-out speed limit \[m/s\].
+    pub const DEFAULT_MAX_SPEED: f64 = 2.0;
 }
 
 /// `[integrator]`: every field defaults on its own (kind `dopri5` with

@@ -583,6 +583,7 @@ fn plant_spec(bad: bool) -> impl Strategy<Value = PlantSpec> {
                     ship,
                     controller,
                     actuator,
+                    taglines: None,
                     integrator,
                     output: OutputSpec { rate_hz },
                     sensors,
@@ -1050,6 +1051,19 @@ fn every_refused_key_is_named() {
             tagged("controller", "kind = \"tracking\"\nmass_error_pct = 2000.0"),
             "controller.mass_error_pct",
         ),
+        (with("taglines", "ea = 0.0"), "taglines.ea"),
+        (
+            with("taglines", "ea = 1e5\ndamping = -1.0"),
+            "taglines.damping",
+        ),
+        (
+            with("taglines", "ea = 1e5\nservo_gain = 2.0"),
+            "taglines.servo_gain",
+        ),
+        (
+            with("taglines", "ea = 1e5\nmax_speed = 0.0"),
+            "taglines.max_speed",
+        ),
     ];
     let mut wrong = Vec::new();
     for (text, want) in &cases {
@@ -1065,6 +1079,63 @@ fn every_refused_key_is_named() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// `[taglines]`: elastic lines on length-controlled tuggers (the actuators `"elastic"`, given
+/// or implied), each key's value in the built configuration, the defaults, and the
+/// combinations refused at the key that conflicts.
+#[test]
+fn elastic_taglines_keys() {
+    let text = with(
+        "taglines",
+        "ea = 2.0e5\ndamping = 30.0\nservo_gain = 1e-3\nmax_speed = 0.5",
+    );
+    let built = parse(&text).build(data_dir()).unwrap();
+    assert_eq!(built.config.actuators(), Actuators::Elastic);
+    let lines = built.config.taglines().unwrap();
+    assert_eq!(
+        (
+            lines.rope().axial_rigidity(),
+            lines.rope().damping(),
+            lines.servo_gain(),
+            lines.max_speed()
+        ),
+        (2.0e5, 30.0, 1e-3, 0.5)
+    );
+    let explicit = text.replace("duration = 1.0", "duration = 1.0\nactuators = \"elastic\"");
+    let same = parse(&explicit).build(data_dir()).unwrap();
+    assert_eq!(same.config.taglines(), Some(lines));
+    let defaults = parse(&with("taglines", "ea = 1e5"))
+        .build(data_dir())
+        .unwrap();
+    let d = defaults.config.taglines().unwrap();
+    assert_eq!(
+        (d.rope().damping(), d.servo_gain(), d.max_speed()),
+        (0.0, 0.0, TaglinesSpec::DEFAULT_MAX_SPEED)
+    );
+    // The text written back is the text's spec.
+    let spec = parse(&text);
+    assert_eq!(parse(&toml::to_string(&spec).unwrap()), spec);
+    let refused = [
+        (
+            BASE.replace("duration = 1.0", "duration = 1.0\nactuators = \"elastic\""),
+            "simulation.actuators",
+        ),
+        (
+            text.replace("duration = 1.0", "duration = 1.0\nactuators = \"ideal\""),
+            "taglines",
+        ),
+        (
+            text.replace("duration = 1.0", "duration = 1.0\nlaw = \"continuous\"")
+                .replace("kind = \"tracking\"", "kind = \"pretension\""),
+            "simulation.law",
+        ),
+        (format!("{text}\n[actuator]\ntau = 0.2\n"), "actuator.tau"),
+    ];
+    for (t, want) in refused {
+        let e = parse(&t).build(data_dir()).unwrap_err();
+        assert_eq!(e.key().to_string(), want, "{e}\n{t}");
+    }
 }
 
 /// A library constructor's refusal is kept (the `ParamError` names the library's field); a
