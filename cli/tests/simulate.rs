@@ -429,20 +429,18 @@ fn every_sample_scenario_runs_short() {
         let mut lines = text.lines();
         // A rigid payload's file adds its 11 attitude columns (tests/rigid.rs checks them).
         let rigid = stem.starts_with("rigid_");
+        // Elastic taglines add their 3 paid-out lengths.
+        let width = if rigid { 29 } else { 18 } + if stem.starts_with("elastic_") { 3 } else { 0 };
         let header = lines.next().unwrap_or_default();
         assert!(header.starts_with(HEADER), "{stem}");
-        assert_eq!(
-            header.split(',').count(),
-            if rigid { 29 } else { 18 },
-            "{stem}"
-        );
+        assert_eq!(header.split(',').count(), width, "{stem}");
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
             .collect();
         assert!(rows.len() >= 11, "{stem}: {} rows", rows.len());
         assert!(
             rows.iter()
-                .all(|r| r.len() == if rigid { 29 } else { 18 } && r.iter().all(|x| x.is_finite())),
+                .all(|r| r.len() == width && r.iter().all(|x| x.is_finite())),
             "{stem}"
         );
         assert_eq!(rows[0][0], 0.0, "{stem}");

@@ -422,3 +422,30 @@ fn the_text_reads_its_files_from_the_base_directory_and_json_is_the_same_plant()
         e.message
     );
 }
+
+/// Elastic taglines reach the C ABI through the plant description's text: the plant of a
+/// `[taglines]` spec steps as the library's plant of the same spec, bit for bit (its
+/// tensions the lines' stretch tensions, not the commands), and its hash is not the
+/// tension-controlled plant's.
+#[test]
+fn elastic_taglines_come_through_the_spec_text() {
+    let winch = "[simulation]\nduration = 2.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+                 [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"none\"\n";
+    let elastic = format!("{winch}[taglines]\nea = 2.0e5\ndamping = 100.0\nservo_gain = 2e-3\n");
+    let mut plant = plant_from_spec(&elastic, TTAS_SPEC_TOML, None).unwrap();
+    let built = PlantSpec::from_toml_str(&elastic)
+        .unwrap()
+        .build_in_memory()
+        .unwrap();
+    let mut lib = built.plant().unwrap();
+    for _ in 0..25 {
+        plant.step(0.02, [25.0; 3]).unwrap();
+        lib.step([25.0; 3]).unwrap();
+        let (o, s) = (plant.output(), *lib.sample());
+        assert_eq!(o.tension.map(f64::to_bits), s.tensions.map(f64::to_bits));
+        assert_eq!(o.theta.to_bits(), s.swing[0].to_bits());
+    }
+    assert_ne!(plant.output().tension, [25.0; 3]);
+    let tension_controlled = plant_from_spec(winch, TTAS_SPEC_TOML, None).unwrap();
+    assert_ne!(plant.params_hash(), tension_controlled.params_hash());
+}

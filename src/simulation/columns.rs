@@ -14,6 +14,8 @@
 //! C1, C2, C3 [N]                                 the commanded tensions
 //! ```
 //!
+//! A run on elastic taglines has the paid-out lengths as well ([`PAY_OUT_COLUMNS`]).
+//!
 //! A rigid payload adds its attitude ([`POSE_COLUMNS`]): the yaw (unwrapped along the run by
 //! [`PoseColumns`]) and its rate, roll and pitch (`R = Rz(yaw) Ry(pitch) Rx(roll)`), the unit
 //! quaternion `(w, x, y, z)` (body to inertial) and the body angular velocity.
@@ -110,6 +112,47 @@ pub const POSE_COLUMNS: [Column; 11] = [
     col("wy", "rad/s", "body angular velocity y (body axes)"),
     col("wz", "rad/s", "body angular velocity z (body axes)"),
 ];
+
+/// The elastic taglines' columns ([`Actuators::Elastic`](super::Actuators::Elastic) only, after
+/// the others), in the order of [`pay_out_values`]: each line's paid-out (unstretched)
+/// length.
+///
+/// # Example
+/// ```
+/// use ttas::simulation::columns::PAY_OUT_COLUMNS;
+/// assert_eq!(PAY_OUT_COLUMNS.map(|c| c.name).join(","), "pay_out_1,pay_out_2,pay_out_3");
+/// ```
+pub const PAY_OUT_COLUMNS: [Column; 3] = [
+    col("pay_out_1", "m", "tagline 1 paid-out (unstretched) length"),
+    col("pay_out_2", "m", "tagline 2 paid-out (unstretched) length"),
+    col("pay_out_3", "m", "tagline 3 paid-out (unstretched) length"),
+];
+
+/// The values of [`PAY_OUT_COLUMNS`] of one sample: `None` unless the run is on elastic
+/// taglines (its columns are then left out).
+///
+/// # Example
+/// ```
+/// use ttas::{crane::Crane, payload::Payload, ship::ShipMotion};
+/// use ttas::simulation::{columns::pay_out_values, Plant, SimConfig};
+/// use ttas::swing::{ElasticRope, ElasticTaglines, HoistProfile, SwingModel, SwingState};
+/// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+///     HoistProfile::constant(1.2)?, ShipMotion::at_rest());
+/// let lines = ElasticTaglines::new(ElasticRope::new(2e5, 0.0)?, 1e-3, 1.0)?;
+/// let mut plant = Plant::new(model.clone(), SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+/// assert_eq!(pay_out_values(&plant.command([20.0; 3])), None);
+/// let cfg = SimConfig::paper(1.0)?.with_taglines(lines);
+/// let mut plant = Plant::new(model, SwingState::zeros(), &cfg)?;
+/// let s = plant.command([20.0; 3]);
+/// let pay = pay_out_values(&s).unwrap();
+/// // Paid out a little short of the line: the stretch pulls with the command.
+/// assert!((0..3).all(|i| pay[i] < s.lengths[i] && (s.tensions[i] - 20.0).abs() < 1e-6));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[must_use]
+pub fn pay_out_values<T: Scalar>(s: &Sample<T>) -> Option<[T; 3]> {
+    s.pay_out
+}
 
 /// The values of [`SAMPLE_COLUMNS`] of one sample, in order (the time is `s.t`).
 ///

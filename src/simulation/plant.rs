@@ -1200,7 +1200,7 @@ where
     }
 
     /// The integrated state: the payload model's `Q` components, then the three tensions
-    /// (example: [`Plant::crane`]).
+    /// (with elastic taglines the three paid-out lengths) (example: [`Plant::crane`]).
     #[must_use]
     pub fn state(&self) -> &SVector<T, N> {
         &self.s.y

@@ -21,7 +21,7 @@
 //!
 //! The rope law is the elastic hoist rope's ([`ElasticRope`], Kelvin–Voigt: a spring `EA/s`
 //! and a dashpot `c` in parallel, the dashpot only while stretched); source: the standard
-//! axial-rope model of marine cable dynamics (Irvine, *Cable Structures*, 1981, ch. 1).
+//! axially elastic cable (H. M. Irvine, *Cable Structures*, MIT Press, 1981).
 
 use crate::scalar::{lit, Scalar};
 use crate::validate::{check, ParamError};
@@ -127,6 +127,8 @@ impl<T: Scalar> ElasticTaglines<T> {
     /// \[N\]: the fixed point of the rope law and the servo (see the [module docs](self)).
     /// Finite for finite inputs; the unstretched length is taken at least [`MIN_PAY_OUT`].
     #[must_use]
+    // `!(a > b)`: a NaN length or pay-out counts as slack, at the floor.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn tension_and_rate(&self, length: T, rate: T, paid_out: T, command: T) -> (T, T) {
         let floor = lit::<T>(MIN_PAY_OUT);
         let at_floor = !(paid_out > floor);
@@ -159,6 +161,8 @@ impl<T: Scalar> ElasticTaglines<T> {
 }
 
 #[cfg(test)]
+// An exact zero tension is what a slack line gives.
+#[allow(clippy::float_cmp)]
 mod tests {
     use super::*;
 

@@ -2,6 +2,8 @@
 //! equilibrium of fixed-length lines against an independent Newton solve, energy conservation
 //! without damping, the stiff high-gain limit against the tension-controlled winch, the rigid
 //! body on elastic lines, and the refusals and edge cases that must not panic.
+// The three lines are indexed together across several arrays.
+#![allow(clippy::needless_range_loop)]
 
 use nalgebra::{UnitQuaternion, Vector3};
 use ttas::crane::{Crane, CraneRig};
@@ -187,7 +189,7 @@ fn energy_is_conserved_without_damping() {
             plant.step([60.0; 3]).unwrap();
             let s = plant.sample();
             worst = worst.max((energy(s, ea) - e0).abs());
-            slack |= s.tensions.iter().any(|t| *t == 0.0);
+            slack |= s.tensions.contains(&0.0);
         }
         assert!(!slack, "the lines went slack: the test means them taut");
         eprintln!("h = {h}: energy drift {worst:e} J");
@@ -351,7 +353,7 @@ fn edge_cases_are_typed_or_finite() {
     }
     // Slack at the end: the lines were paid out beyond their lengths.
     let s = plant.sample();
-    assert!(s.tensions.iter().any(|t| *t == 0.0), "{s:?}");
+    assert!(s.tensions.contains(&0.0), "{s:?}");
 
     // The stiffest accepted line: a typed error (the work budget) or a finite run.
     let cfg = SimConfig::paper(0.2)

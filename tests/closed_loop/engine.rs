@@ -246,6 +246,55 @@ fn the_planar_model_runs_through_the_engine_and_agrees_with_the_point_mass() {
     assert!(a.iter().any(|s| s.swing[0] < -0.05), "the pendulum swings");
 }
 
+/// The planar pendulum and the point mass on elastic taglines (the lines' kinematics from
+/// the seam's default `PayloadModel::lines`, the same equal commands on lines 2 and 3, which
+/// are symmetric about the jib plane): the two stay together as without them, their tensions
+/// the lines' stretch tensions (not the commands). Tolerance as above: two integrations of
+/// the same motion at rtol 1e-11, 4 s.
+#[test]
+fn the_planar_model_runs_on_elastic_taglines_and_agrees_with_the_point_mass() {
+    let lines = ttas::swing::ElasticTaglines::new(
+        ttas::swing::ElasticRope::new(2e5, 100.0).unwrap(),
+        2e-3,
+        1.0,
+    )
+    .unwrap();
+    let cfg = SimConfig::paper(4.0)
+        .unwrap()
+        .with_integrator(Integrator::Dopri5 {
+            rtol: 1e-11,
+            atol: 1e-13,
+        })
+        .unwrap()
+        .with_taglines(lines);
+    let (rig, ship) = (CraneRig::new(Crane::paper()), pitch_only());
+    let mut planar: Plant<f64, _, Planar, 2, 5> = Plant::with_model(
+        rig,
+        Planar::paper(),
+        ship,
+        SVector::<f64, 2>::new(0.1, 0.0),
+        &cfg,
+    )
+    .unwrap();
+    let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
+    let mut point: Plant<f64, _> =
+        Plant::with_model(rig, pm, ship, SwingState::new(0.1, 0.0, 0.0, 0.0), &cfg).unwrap();
+    let mut worst = 0.0_f64;
+    for _ in 0..200 {
+        planar.step([30.0, 20.0, 20.0]).unwrap();
+        point.step([30.0, 20.0, 20.0]).unwrap();
+        let (p, q) = (planar.sample(), point.sample());
+        worst = worst.max((p.swing[0] - q.swing[0]).abs());
+        assert!(q.swing[1].abs() < 1e-9, "{}", q.swing[1]);
+        for i in 0..3 {
+            assert!((p.tensions[i] - q.tensions[i]).abs() < 1e-4, "{p:?}\n{q:?}");
+        }
+        assert!((p.pay_out.unwrap()[0] - q.pay_out.unwrap()[0]).abs() < 1e-9);
+    }
+    assert!(worst < 1e-8, "{worst}");
+    assert_ne!(planar.sample().tensions, [30.0, 20.0, 20.0]);
+}
+
 /// The planar model under a law, in every mode the engine runs, with its events: runs finish
 /// and report the law's tensions.
 #[test]

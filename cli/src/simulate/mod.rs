@@ -52,7 +52,8 @@ pub use scenario::Built;
 use scenario::Scenario;
 use ttas::control::TensionLaw;
 use ttas::simulation::columns::{
-    pose_values, run_observed, sample_values, EventKind, EventLog, PoseColumns,
+    pay_out_values, pose_values, run_observed, sample_values, EventKind, EventLog, PoseColumns,
+    PAY_OUT_COLUMNS,
 };
 use ttas::simulation::{Sample, SimReport, StopReason};
 use ttas::swing::Pose;
@@ -288,8 +289,15 @@ fn run_scenario(
         move |e: CliError| CliError::Failed(format!("cannot write {p}: {e}"))
     };
     let rigid = built.rigid.is_some();
-    let mut w =
-        CsvOut::create(tmp_csv, if rigid { RIGID_HEADER } else { HEADER }).map_err(named(out))?;
+    let mut header = String::from(if rigid { RIGID_HEADER } else { HEADER });
+    if built.config.taglines().is_some() {
+        // Elastic taglines add the paid-out lengths after every other column.
+        for c in PAY_OUT_COLUMNS {
+            header.push(',');
+            header.push_str(c.name);
+        }
+    }
+    let mut w = CsvOut::create(tmp_csv, &header).map_err(named(out))?;
 
     eprintln!(
         "simulate: {}{}",
@@ -361,6 +369,9 @@ fn run_scenario(
         let mut row = csv_row(s, ts).to_vec();
         if let Some(p) = pose {
             row.extend(attitude.values(p).map(num));
+        }
+        if let Some(pay) = pay_out_values(s) {
+            row.extend(pay.map(num));
         }
         w.record(row)
     };
