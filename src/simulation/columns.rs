@@ -139,9 +139,9 @@ pub const PAY_OUT_COLUMNS: [Column; 3] = [
 /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
 ///     HoistProfile::constant(1.2)?, ShipMotion::at_rest());
 /// let lines = ElasticTaglines::new(ElasticRope::new(2e5, 0.0)?, 1e-3, 1.0)?;
-/// let mut plant = Plant::new(model.clone(), SwingState::zeros(), &SimConfig::paper(1.0)?)?;
+/// let mut plant = Plant::new(model.clone(), SwingState::zeros(), &SimConfig::<f64>::paper(1.0)?)?;
 /// assert_eq!(pay_out_values(&plant.command([20.0; 3])), None);
-/// let cfg = SimConfig::paper(1.0)?.with_taglines(lines);
+/// let cfg = SimConfig::<f64>::paper(1.0)?.with_taglines(lines);
 /// let mut plant = Plant::new(model, SwingState::zeros(), &cfg)?;
 /// let s = plant.command([20.0; 3]);
 /// let pay = pay_out_values(&s).unwrap();

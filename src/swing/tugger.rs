@@ -37,9 +37,17 @@ pub const MAX_PAY_OUT_SPEED: f64 = 100.0;
 /// this length, and the tugger hauls in no further.
 pub const MIN_PAY_OUT: f64 = 1e-3;
 
-/// Three elastic taglines on length-controlled tuggers (see the [module docs](self)): the
-/// line's rope law (`EA`, `c`, shared by the three lines), the servo gain `k` and the pay-out
-/// speed limit `v_max`.
+/// Three elastic taglines on length-controlled tuggers: the line's rope law (`EA`, `c`,
+/// shared by the three lines), the servo gain `k` \[m/(N s)\] and the pay-out speed limit
+/// `v_max` \[m/s\].
+///
+/// ```text
+/// p = (EA/s)(L − s) + c (L̇ − ṡ)   (L > s),   (EA/s)(L − s)   otherwise   (ElasticRope::pull)
+/// T = max(p, 0)                  ṡ = clamp(k (T − T_cmd), −v_max, v_max)
+/// ```
+///
+/// `(T, ṡ)` is the one fixed point of the pair ([`ElasticTaglines::tension_and_rate`]); at
+/// rest it is `T = T_cmd`. `k = 0`: fixed-length lines.
 ///
 /// # Example
 /// ```
@@ -124,7 +132,7 @@ impl<T: Scalar> ElasticTaglines<T> {
 
     /// The tension `T` \[N\] (≥ 0) and the pay-out rate `ṡ` \[m/s\] of a line of geometric
     /// length `length` and rate `rate`, paid out to `paid_out`, under the command `command`
-    /// \[N\]: the fixed point of the rope law and the servo (see the [module docs](self)).
+    /// \[N\]: the fixed point of the rope law and the servo (see [`ElasticTaglines`]).
     /// Finite for finite inputs; the unstretched length is taken at least [`MIN_PAY_OUT`].
     #[must_use]
     // `!(a > b)`: a NaN length or pay-out counts as slack, at the floor.
