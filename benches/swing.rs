@@ -216,6 +216,7 @@ fn rhs(c: &mut Criterion) {
     let sys4 = SwingSystem {
         model: model(condition1()),
         tensions: TENSIONS,
+        pose: None,
     };
     let mut d4 = SwingState::zeros();
     c.bench_function("swing rhs, 4 states, 3 taglines (f64)", |b| {

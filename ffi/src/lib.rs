@@ -451,6 +451,8 @@ impl TtasMeasurement {
             hoist: self.hoist,
             lines: [line(0), line(1), line(2)],
             tensions: self.tension,
+            // The C measurement carries no pose: a law behind the ABI sees none.
+            pose: None,
         }
     }
 }

@@ -6,14 +6,16 @@
 //! command) can be copied for a snapshot and embedded in `no_std` code.
 
 use super::{
-    AirDamping, ConstantPretension, LineDamper, Measurement, NoControl, TensionLaw, Tracking,
+    AirDamping, ConstantPretension, HeadingTracking, LineDamper, Measurement, NoControl,
+    TensionLaw, Tracking,
 };
 use crate::scalar::Scalar;
 
 /// Any of the crate's tension laws, chosen at run time.
 ///
 /// Every [`TensionLaw`] method delegates to the law held; [`AnyLaw::uses_bounds`] tells
-/// whether the law works within tension bounds (`LineDamper`, `AirDamping`, `Tracking`) or
+/// whether the law works within tension bounds (`LineDamper`, `AirDamping`, `Tracking`,
+/// `Heading`) or
 /// ignores them (`NoControl`, `ConstantPretension`).
 ///
 /// # Example
@@ -42,6 +44,8 @@ pub enum AnyLaw<T: Scalar> {
     AirDamping(AirDamping<T>),
     /// Holds the payload under the jib head.
     Tracking(Tracking<T>),
+    /// Holds a rigid load's heading and damps its swing.
+    Heading(HeadingTracking<T>),
 }
 
 impl<T: Scalar> AnyLaw<T> {
@@ -68,6 +72,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.name(),
             AnyLaw::AirDamping(l) => l.name(),
             AnyLaw::Tracking(l) => l.name(),
+            AnyLaw::Heading(l) => l.name(),
         }
     }
     #[inline]
@@ -78,6 +83,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.command(m),
             AnyLaw::AirDamping(l) => l.command(m),
             AnyLaw::Tracking(l) => l.command(m),
+            AnyLaw::Heading(l) => l.command(m),
         }
     }
     #[inline]
@@ -88,6 +94,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.reset(),
             AnyLaw::AirDamping(l) => l.reset(),
             AnyLaw::Tracking(l) => l.reset(),
+            AnyLaw::Heading(l) => l.reset(),
         }
     }
     #[inline]
@@ -98,6 +105,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.set_mass_estimate(mass),
             AnyLaw::AirDamping(l) => l.set_mass_estimate(mass),
             AnyLaw::Tracking(l) => l.set_mass_estimate(mass),
+            AnyLaw::Heading(l) => l.set_mass_estimate(mass),
         }
     }
     #[inline]
@@ -108,6 +116,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.memoryless_command(m),
             AnyLaw::AirDamping(l) => l.memoryless_command(m),
             AnyLaw::Tracking(l) => l.memoryless_command(m),
+            AnyLaw::Heading(l) => l.memoryless_command(m),
         }
     }
     #[inline]
@@ -118,6 +127,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::LineDamper(l) => l.last_limit(),
             AnyLaw::AirDamping(l) => l.last_limit(),
             AnyLaw::Tracking(l) => l.last_limit(),
+            AnyLaw::Heading(l) => l.last_limit(),
         }
     }
 }
@@ -149,6 +159,12 @@ impl<T: Scalar> From<AirDamping<T>> for AnyLaw<T> {
 impl<T: Scalar> From<Tracking<T>> for AnyLaw<T> {
     fn from(l: Tracking<T>) -> Self {
         AnyLaw::Tracking(l)
+    }
+}
+
+impl<T: Scalar> From<HeadingTracking<T>> for AnyLaw<T> {
+    fn from(l: HeadingTracking<T>) -> Self {
+        AnyLaw::Heading(l)
     }
 }
 

@@ -15,13 +15,16 @@
 //! 5. [`Tracking`] — holds the payload under the jib head: feedforward `m̂·D̈⊥` of the force the
 //!    payload needs to follow D, plus PD(+I) feedback on the swing relative to D, with lead
 //!    compensation of the winch lag and sample-hold delay, through the statics allocation with
-//!    the hoist-tension guard and anti-windup.
+//!    the hoist-tension guard and anti-windup;
+//! 6. [`HeadingTracking`] — for a rigid load: holds its yaw at a setpoint and damps its swing,
+//!    through the rigid load's statics (needs the load's pose, [`Measurement::pose`]).
 //!
 //! [`AnyLaw`] holds any of them, chosen at run time (a plant specification's `[controller]`),
 //! without allocation.
 
 mod allocated;
 mod any;
+mod heading;
 mod laws;
 
 pub use allocated::TrackingMemory;
@@ -29,6 +32,7 @@ pub use allocated::{
     AirDamping, AllocationSettings, Tracking, TrackingGains, DEFAULT_HOIST_FLOOR_FRACTION,
 };
 pub use any::AnyLaw;
+pub use heading::{HeadingGains, HeadingTracking, MAX_HEADING_CONDITION, MAX_HOLD_TILT};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;
@@ -36,7 +40,7 @@ use crate::payload::Payload;
 use crate::scalar::{lit, Scalar};
 use crate::ship::ShipMotion;
 use crate::ship::ShipMotionSource;
-use crate::swing::{SwingError, SwingModel, SwingOutput, SwingState};
+use crate::swing::{Pose, SwingError, SwingModel, SwingOutput, SwingState};
 use crate::tagline::LineState;
 use crate::validate::{check, ParamError};
 
@@ -63,6 +67,15 @@ pub struct Measurement<T: Scalar> {
     pub lines: [LineState<T>; 3],
     /// Measured tagline tensions \[N\].
     pub tensions: [T; 3],
+    /// The load's pose and twist (centre of mass, attitude, body rates) for a payload with an
+    /// attitude (the rigid body), `None` for the point mass and wherever the pose is not
+    /// measured: perfect sensing fills it from the model's pose
+    /// ([`PayloadModel::pose`](crate::swing::PayloadModel::pose)); a sensor suite does not
+    /// measure it yet (`None`), and a law that needs it says what it does without it
+    /// ([`HeadingTracking`]).
+    /// (Left out of a serialised measurement when `None`; a missing one reads as `None`.)
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub pose: Option<Pose<T>>,
 }
 
 impl<T: Scalar> Measurement<T> {
@@ -133,7 +146,26 @@ impl<T: Scalar> Measurement<T> {
             hoist: out.hoist,
             lines: out.lines,
             tensions,
+            pose: None,
         }
+    }
+
+    /// The same measurement with the load's pose `pose` (`None`: not measured).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{UnitQuaternion, Vector3};
+    /// use ttas::{control::Measurement, swing::Pose};
+    /// let pose = Pose { position: Vector3::zeros(), velocity: Vector3::zeros(),
+    ///     attitude: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3_f64),
+    ///     angular_velocity: Vector3::zeros() };
+    /// let m = Measurement::at_rest(1.2).with_pose(Some(pose));
+    /// assert!((m.pose.unwrap().yaw() - 0.3).abs() < 1e-15);
+    /// ```
+    #[must_use]
+    pub fn with_pose(mut self, pose: Option<Pose<T>>) -> Self {
+        self.pose = pose;
+        self
     }
 
     /// A measurement of a payload at rest on a level ship, rope length `l`, taglines unset.
@@ -158,6 +190,7 @@ impl<T: Scalar> Measurement<T> {
             hoist: [l, T::zero(), T::zero()],
             lines: [line; 3],
             tensions: [T::zero(); 3],
+            pose: None,
         }
     }
 }

@@ -501,6 +501,7 @@ impl<T: Scalar> Estimator<T> {
             hoist: [enc.lengths[0], speeds[0], T::zero()],
             lines: [line(0), line(1), line(2)],
             tensions: lc.taglines,
+            pose: None,
         })
     }
 }

@@ -120,6 +120,7 @@ impl<'a, T: Scalar, S: ShipMotionSource<T>, L: TensionLaw<T> + ?Sized> Continuou
                     hoist: *hoist,
                     lines: *lines,
                     tensions: measured,
+                    pose: None,
                 })
                 .unwrap_or([T::zero(); 3])
             })

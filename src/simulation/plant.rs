@@ -479,10 +479,16 @@ where
         if self.s.measured.is_none() {
             let ship = self.ship.ship_motion(self.s.t);
             let c = &self.s.current;
-            let m = self
+            let mut m = self
                 .s
                 .pipeline
                 .measure(self.s.t, &c.rope, &c.out, c.tensions, ship);
+            // Perfect sensing sees the load's pose; a sensor suite does not measure it (yet).
+            if self.s.pipeline.is_perfect() {
+                if let Some((m, _)) = m.as_mut() {
+                    m.pose = self.pose_now();
+                }
+            }
             self.s.measured = Some(m);
         }
         self.s.measured.flatten()
@@ -503,6 +509,13 @@ where
             &c.out,
             c.tensions,
         )
+        .with_pose(self.pose_now())
+    }
+
+    /// The payload's true pose now (`None` for a model without an attitude).
+    fn pose_now(&self) -> Option<crate::swing::Pose<T>> {
+        let q = self.s.y.fixed_rows::<Q>(0).into_owned();
+        self.model.pose(&q, &self.s.current.out.crane.jib_head)
     }
 
     /// The command for this sample \[N\] (non-finite or negative entries become 0): it acts

@@ -265,6 +265,11 @@ impl<T: Scalar> Pipeline<T> {
             && self.estimating.is_some() == saved.estimating.is_some()
     }
 
+    /// Whether the law gets the plant's true state (perfect sensing: no estimator).
+    pub(super) fn is_perfect(&self) -> bool {
+        self.estimating.is_none()
+    }
+
     /// What the law gets at sample `t` from the plant's true state (`rope`, `out`, the actual
     /// tensions `tensions`, the true ship motion `ship`): the perfect measurement, or the
     /// sensors through the estimator forecast across the loop latency, with the mass estimate

@@ -198,6 +198,7 @@ where
                             hoist: *hoist,
                             lines: *lines,
                             tensions: actual.unwrap_or(self.held),
+                            pose: self.model.pose(&q, &view.jib_head),
                         };
                         command =
                             applied_tensions(law.memoryless_command(&m).unwrap_or([T::zero(); 3]));

@@ -69,6 +69,7 @@ pub struct LawForces<T: Scalar> {
 /// assert!((pose.yaw_rate() - 0.4).abs() < 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Pose<T: Scalar> {
     /// Centre of mass \[m\] (inertial).
     pub position: Vector3<T>,
