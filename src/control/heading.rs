@@ -589,3 +589,192 @@ fn plant_with<T: Scalar>(
     p.length_scale = scale;
     p
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::Crane;
+    use crate::payload::Payload;
+    use crate::ship::ShipMotion;
+    use crate::swing::{Inertia, SwingState};
+    use proptest::prelude::*;
+
+    /// The study's load: a 2 m box, the sling apex 0.6 m above its centre of mass, lines 1
+    /// and 2 at its ends, 3 at its middle.
+    fn load(apex: f64, mass: f64) -> RigidLoad<f64> {
+        RigidLoad::new(
+            Payload::new(mass, 9.8).unwrap(),
+            Inertia::solid_box(mass, [2.0, 0.2, 0.2]).unwrap(),
+        )
+        .with_hook(Vector3::new(0.0, 0.0, apex))
+        .unwrap()
+        .with_attachments([
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(-1.0, 0.0, 0.0),
+            Vector3::new(0.0, 0.1, 0.0),
+        ])
+        .unwrap()
+    }
+
+    fn law(load: &RigidLoad<f64>, yaw: f64) -> HeadingTracking<f64> {
+        let plant = super::super::PlantModel::new(*load.payload(), Crane::paper());
+        let settings = AllocationSettings::paper().with_plant(plant);
+        HeadingTracking::new(
+            settings,
+            load,
+            TrackingGains::default_for(0.1, 0.02).unwrap(),
+            HeadingGains::paper(),
+            0.02,
+        )
+        .unwrap()
+        .with_setpoint(yaw)
+        .unwrap()
+    }
+
+    /// A measurement of the load at rest in the pose `pose` (the hook on a rope of length `l`).
+    fn at_rest(pose: &HeldPose<f64>, l: f64) -> Measurement<f64> {
+        let d = Crane::<f64>::paper()
+            .kinematics(&ShipMotion::at_rest())
+            .jib_head
+            .position;
+        let u = (pose.hook - d) / l;
+        let swing = SwingState::new(u.x.atan2(-u.z), (-u.y).asin(), 0.0, 0.0);
+        let mut m = Measurement::at_rest(l);
+        m.swing = swing;
+        m.tensions = [pose.tensions.x, pose.tensions.y, pose.tensions.z];
+        m.with_pose(Some(Pose {
+            position: pose.centre,
+            velocity: Vector3::zeros(),
+            attitude: pose.attitude,
+            angular_velocity: Vector3::zeros(),
+        }))
+    }
+
+    /// The held pose the law finds for `yaw` (its search run to convergence from any pose).
+    fn held(law: &mut HeadingTracking<f64>, load: &RigidLoad<f64>, yaw: f64) -> HeldPose<f64> {
+        let d = Crane::<f64>::paper()
+            .kinematics(&ShipMotion::at_rest())
+            .jib_head
+            .position;
+        let apex = load.hook().z;
+        let start = HeldPose {
+            hook: d - Vector3::z() * 1.2,
+            centre: d - Vector3::z() * (1.2 + apex),
+            attitude: RigidHold::level(yaw),
+            tensions: Vector3::zeros(),
+            hoist_tension: 245.0,
+        };
+        for _ in 0..20 {
+            law.command(&at_rest(&start, 1.2));
+        }
+        let p = law.held_pose().expect("held");
+        law.reset();
+        p
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// At the statics' held pose, at rest and on the setpoint, the law commands the
+        /// statics' tensions at that attitude (computed again here by `RigidHold::hold`), to
+        /// 1e-6 N: the corrections vanish and the allocation is the statics' (the fixed point
+        /// converges to 1e-12 l, the tensions to well below a micronewton).
+        #[test]
+        fn at_the_held_pose_the_law_commands_the_statics_tensions(
+            yaw_deg in 48.0..52.0_f64,
+            apex in 0.5..0.7_f64,
+            mass in 22.0..28.0_f64,
+        ) {
+            let load = load(apex, mass);
+            let yaw = yaw_deg.to_radians();
+            let mut law = law(&load, yaw);
+            let pose = held(&mut law, &load, yaw);
+            let seen = Pose { position: pose.centre, velocity: Vector3::zeros(),
+                attitude: pose.attitude, angular_velocity: Vector3::zeros() }.yaw();
+            prop_assert!((seen - yaw).abs() < 1e-12);
+            let m = at_rest(&pose, 1.2);
+            let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
+            let hold = RigidHold::new(*load.payload(), load.hook(), load.attachments()).unwrap();
+            let wide = TensionBounds::uniform(0.0, 1e9, 0.0).unwrap();
+            let statics = *hold
+                .hold(&kin.jib_head.position, &kin.exits.map(|e| e.position), 1.2, &pose.attitude, &wide)
+                .unwrap()
+                .pose()
+                .unwrap();
+            // Over this range of yaws the holding search reaches tensions inside the bounds.
+            prop_assert!(statics.tensions.iter().all(|t| (5.0..=150.0).contains(t)), "{statics:?}");
+            for _ in 0..3 {
+                let t = law.command(&m);
+                for i in 0..3 {
+                    prop_assert!((t[i] - statics.tensions[i]).abs() < 1e-6, "{t:?} {statics:?}");
+                }
+                prop_assert_eq!(law.last_limit(), CommandLimit::None);
+            }
+        }
+    }
+
+    /// The held tensions are near the pretension where the geometry allows it (the search
+    /// converges), and a yaw error is answered by a yaw moment against it.
+    #[test]
+    fn a_yaw_error_turns_the_load_back() {
+        let load = load(0.6, 25.0);
+        let yaw = 50f64.to_radians();
+        let mut law = law(&load, yaw);
+        let pose = held(&mut law, &load, yaw);
+        assert!(
+            (pose.tensions - Vector3::repeat(20.0)).norm() < 5.0,
+            "{pose:?}"
+        );
+        let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
+        let exits = kin.exits.map(|e| e.position);
+        let moment = |m: &Measurement<f64>, t: [f64; 3]| {
+            let p = m.pose.unwrap();
+            let rot = p.attitude.to_rotation_matrix().into_inner();
+            let hook = p.position + rot * load.hook();
+            (0..3)
+                .map(|i| {
+                    let a = p.position + rot * load.attachments()[i];
+                    ((a - hook).cross(&(exits[i] - a).normalize()) * t[i]).z
+                })
+                .sum::<f64>()
+        };
+        for (d, sign) in [(2.0_f64, -1.0), (-2.0, 1.0)] {
+            let mut turned = pose;
+            turned.attitude = RigidHold::level(d.to_radians()) * pose.attitude;
+            let m = at_rest(&turned, 1.2);
+            law.reset();
+            law.set_setpoint(yaw + d.to_radians()).unwrap(); // the reference starts at the measured yaw
+            law.command(&m);
+            law.set_setpoint(yaw).unwrap();
+            let t = law.command(&m);
+            let held_moment = moment(&m, [pose.tensions.x, pose.tensions.y, pose.tensions.z]);
+            assert!(sign * (moment(&m, t) - held_moment) > 0.0, "{d}: {t:?}");
+        }
+    }
+
+    /// No pose, a point mass, degenerate attachment points: the pretension, reported as a
+    /// fallback, never NaN.
+    #[test]
+    fn without_a_pose_or_with_degenerate_points_it_falls_back() {
+        let good = load(0.6, 25.0);
+        let mut l = law(&good, 0.5);
+        assert_eq!(l.command(&Measurement::at_rest(1.2)), [20.0; 3]);
+        assert_eq!(l.last_limit(), CommandLimit::Fallback);
+        let degenerate =
+            RigidLoad::new(Payload::paper(), Inertia::from_principal([1.0; 3]).unwrap());
+        let mut l = law(&degenerate, 0.5);
+        let pose = HeldPose {
+            hook: Vector3::new(0.85, 0.0, 0.07),
+            centre: Vector3::new(0.85, 0.0, 0.07),
+            attitude: RigidHold::level(0.5),
+            tensions: Vector3::zeros(),
+            hoist_tension: 245.0,
+        };
+        let t = l.command(&at_rest(&pose, 1.2));
+        assert!(t.iter().all(|x| x.is_finite()));
+        assert_eq!(l.last_limit(), CommandLimit::Fallback);
+        let mut nan = at_rest(&pose, 1.2);
+        nan.pose.as_mut().unwrap().position.x = f64::NAN;
+        let t = law(&good, 0.5).command(&nan);
+        assert!(t.iter().all(|x| x.is_finite()), "{t:?}");
+    }
+}

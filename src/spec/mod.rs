@@ -89,10 +89,10 @@ pub use error::{KeyPath, Problem, SpecError};
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use files::{normalise, read_text, MAX_INPUT_BYTES};
 pub use sections::{
-    ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HoistSpec,
-    InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist, NoKeys, OutputSpec,
-    PretensionSpec, RateReferenceKind, SensorsSpec, SimulationSpec, SmoothHoist, SuiteKind,
-    TrackingSpec,
+    ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HeadingSpec,
+    HoistSpec, InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist, NoKeys,
+    OutputSpec, PretensionSpec, RateReferenceKind, SensorsSpec, SimulationSpec, SmoothHoist,
+    SuiteKind, TrackingSpec,
 };
 pub use sections::{EncoderErrorsSpec, LoadCellErrorsSpec, MruErrorsSpec, StreamsKind};
 #[cfg(feature = "std")]
@@ -110,8 +110,9 @@ use serde::Serialize;
 use nalgebra::Vector3;
 
 use crate::control::{
-    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, LineDamper, Measurement, NoControl,
-    PlantModel, RateReference, TensionLaw, Tracking, TrackingGains,
+    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, HeadingGains, HeadingTracking,
+    LineDamper, Measurement, NoControl, PlantModel, RateReference, TensionLaw, Tracking,
+    TrackingGains,
 };
 use crate::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
 use crate::estimation::EstimatorSettings;
@@ -486,7 +487,18 @@ impl PlantSpec {
 
         let (ship, summary) = ship::build(&self.ship, files, duration)?;
         let crane = crane.with_config(crane_config);
-        let law = self.law(crane, bounds, winch, ts)?;
+        let law = self.law(crane, bounds, winch, ts, rigid.as_ref())?;
+        if matches!(law, AnyLaw::Heading(_))
+            && self.sensors.suite.unwrap_or_default() != SuiteKind::Perfect
+        {
+            return Err(SpecError::new(
+                key("controller", "kind"),
+                Problem::Conflict(
+                    "the heading law needs the load's pose, which only perfect sensing gives \
+                     so far: remove [sensors] suite or choose another law",
+                ),
+            ));
+        }
 
         // simulation.actuators / simulation.law: the winch keys need winches, a continuous law
         // a memoryless one.
@@ -804,6 +816,7 @@ impl PlantSpec {
         bounds: TensionBounds<f64>,
         winch: WinchParams<f64>,
         ts: f64,
+        rigid: Option<&BuiltRigid>,
     ) -> Result<AnyLaw<f64>, SpecError> {
         let payload = self.payload.payload;
         let plant = |mass_error_pct: Option<f64>| -> Result<PlantModel<f64>, SpecError> {
@@ -944,6 +957,62 @@ impl PlantSpec {
                     )
                     .map_err(kc)?,
                 )
+            }
+            ControllerSpec::Heading(HeadingSpec {
+                yaw_deg,
+                yaw_rate_max_deg_s,
+                kp_yaw,
+                kd_yaw,
+                ki_yaw,
+                kp,
+                kd,
+                ki,
+                lead,
+                pretension,
+                hoist_min_fraction,
+                mass_error_pct,
+                hoist_floor_fraction,
+            }) => {
+                let Some(rigid) = rigid else {
+                    return Err(SpecError::new(
+                        key("controller", "kind"),
+                        Problem::RigidOnly {
+                            key: "kind = \"heading\"",
+                        },
+                    ));
+                };
+                let d = TrackingGains::default_for(winch.tau(), ts).map_err(kc)?;
+                let lateral = TrackingGains::new(
+                    kp.unwrap_or(d.kp()),
+                    kd.unwrap_or(d.kd()),
+                    ki.unwrap_or(d.ki()),
+                    lead.unwrap_or(d.lead()),
+                )
+                .map_err(kc)?;
+                let hp = HeadingGains::<f64>::paper();
+                let heading = HeadingGains::new(
+                    kp_yaw.unwrap_or(hp.kp()),
+                    kd_yaw.unwrap_or(hp.kd()),
+                    ki_yaw.unwrap_or(hp.ki()),
+                    yaw_rate_max_deg_s.map_or(hp.max_rate(), f64::to_radians),
+                )
+                .map_err(|e| param("controller", &[("yaw_rate_max", "yaw_rate_max_deg_s")], e))?;
+                let law = HeadingTracking::new(
+                    settings(
+                        mass_error_pct,
+                        hoist_min_fraction,
+                        pretension,
+                        (hoist_floor_fraction, None, None, None),
+                    )?,
+                    rigid.body.load(),
+                    lateral,
+                    heading,
+                    ts,
+                )
+                .map_err(kc)?
+                .with_setpoint(yaw_deg.unwrap_or(0.0).to_radians())
+                .map_err(|e| param("controller", &[("yaw_setpoint", "yaw_deg")], e))?;
+                AnyLaw::Heading(law)
             }
         })
     }

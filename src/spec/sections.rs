@@ -276,6 +276,57 @@ pub enum ControllerSpec {
     AirDamping(AirDampingSpec),
     /// `kind = "tracking"`.
     Tracking(TrackingSpec),
+    /// `kind = "heading"`: a rigid load's yaw and swing
+    /// ([`HeadingTracking`](crate::control::HeadingTracking)).
+    Heading(HeadingSpec),
+}
+
+/// `controller.kind = "heading"` (the rigid payload with perfect sensing; defaults:
+/// [`HeadingGains::paper`](crate::control::HeadingGains::paper), the swing gains
+/// `TrackingGains::default_for(tau, sample_period)`, `AllocationSettings::paper`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct HeadingSpec {
+    /// The yaw setpoint \[deg\] (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_deg: Option<f64>,
+    /// The setpoint's largest rate \[deg/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yaw_rate_max_deg_s: Option<f64>,
+    /// Yaw proportional gain \[1/s²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp_yaw: Option<f64>,
+    /// Yaw derivative gain \[1/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd_yaw: Option<f64>,
+    /// Yaw integral gain \[1/s³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki_yaw: Option<f64>,
+    /// Swing proportional gain \[1/s²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp: Option<f64>,
+    /// Swing derivative gain \[1/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd: Option<f64>,
+    /// Swing integral gain \[1/s³\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ki: Option<f64>,
+    /// Lead on the command \[samples\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead: Option<f64>,
+    /// The tension the holding search aims every line at \[N\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pretension: Option<f64>,
+    /// Hoist guard `F_R ≥ fraction·m̂·g`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist_min_fraction: Option<f64>,
+    /// The law's mass estimate off by this percentage (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_error_pct: Option<f64>,
+    /// Hard hoist floor `F_R ≥ fraction·m̂·g` (default 0.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hoist_floor_fraction: Option<f64>,
 }
 
 /// `controller.kind = "pretension"`: `tension` (every line) or `tensions` (one per line), not
