@@ -631,6 +631,15 @@ impl<T: Scalar> TrackingGains<T> {
             (tau + ts * lit::<T>(0.5)) / ts,
         )
     }
+    /// No feedback and no lead (every gain zero).
+    pub(crate) fn zero() -> Self {
+        Self {
+            kp: T::zero(),
+            kd: T::zero(),
+            ki: T::zero(),
+            lead: T::zero(),
+        }
+    }
     /// Proportional gain \[1/s²\].
     #[must_use]
     pub fn kp(&self) -> T {

@@ -58,8 +58,15 @@ use crate::validate::{check, ParamError};
 
 /// Largest Frobenius condition number of `G` before the law falls back to its pretension.
 pub const MAX_HEADING_CONDITION: f64 = 1e6;
+/// The relative damping `δ` of the allocation's least squares
+/// `(GᵀG + δ² tr(GᵀG)/3 I) ΔT = Gᵀ w`.
+pub const HEADING_DAMPING: f64 = 0.1;
 /// Largest tilt the holding search goes to \[rad\].
 pub const MAX_HOLD_TILT: f64 = 0.6;
+/// The soft start \[s\]: the held tensions and the held centre of mass are blended in from the
+/// measured tensions and position of the first sample over this time (the load is not jerked
+/// from wherever it hangs into the held pose).
+pub const START_RAMP_S: f64 = 2.0;
 /// Gauss–Newton steps of the holding search at the first sample and at every later one.
 const FIRST_STEPS: usize = 40;
 const LATER_STEPS: usize = 2;
@@ -184,6 +191,9 @@ struct Memory<T: Scalar> {
     yaw_integral: T,
     /// The last sample's held pose.
     held: Option<HeldPose<T>>,
+    /// The first sample's measured tensions and centre of mass, and the samples since.
+    start: Option<(Vector3<T>, Vector3<T>)>,
+    samples: u32,
 }
 
 impl<T: Scalar> Memory<T> {
@@ -197,6 +207,8 @@ impl<T: Scalar> Memory<T> {
             integral: Vector2::zeros(),
             yaw_integral: T::zero(),
             held: None,
+            start: None,
+            samples: 0,
         }
     }
 }
@@ -237,6 +249,20 @@ impl<T: Scalar> HeadingTracking<T> {
             memory: Memory::new(),
             limit: CommandLimit::None,
         })
+    }
+
+    /// The default swing gains: none (`kp = kd = ki = 0`, no lead), the yaw alone held.
+    ///
+    /// The swing loop is there (the [module](self) docs' `a`), but with the crate's rigid
+    /// load on the paper's exits its feedback destabilises the load's tilt about the hook
+    /// (measured in the closed loop: `kd` = 3 s⁻¹ alone, on the centre of mass's or on the
+    /// hook's velocity, lets the pitch grow to 10–25° within 5 s, with or without the
+    /// allocation's damping up to `δ` = 3): the lines' horizontal pulls nearly balance, so a
+    /// lateral force takes large tension changes, whose vertical shares rock the load on its
+    /// sling. Swing gains are the caller's to set, and to check in the closed loop.
+    #[must_use]
+    pub fn default_swing_gains() -> TrackingGains<T> {
+        TrackingGains::zero()
     }
 
     /// The same law with the yaw setpoint `yaw` \[rad\] (any finite angle within ±100 rad: the
@@ -425,11 +451,22 @@ impl<T: Scalar> HeadingTracking<T> {
         let reference = reference + moved;
         let reference_rate = moved / ts;
         let held = self.search(&d, &exits, length, reference)?;
-
-        // The geometry at the measured pose.
         let rot = pose.attitude.to_rotation_matrix().into_inner();
         let hook_w = rot * self.hook;
         let hook = pose.position + hook_w;
+        let hook_vel = pose.velocity + (rot * pose.angular_velocity).cross(&hook_w);
+        let bounds = self.settings.bounds();
+        let (start_t, start_r) = *self.memory.start.get_or_insert_with(|| {
+            let t = Vector3::from_fn(|i, _| bounds.clamp_line(i, m.tensions[i]));
+            (t, pose.position)
+        });
+        let ramp =
+            (lit::<T>(f64::from(self.memory.samples)) * ts / lit::<T>(START_RAMP_S)).min(T::one());
+        self.memory.samples = self.memory.samples.saturating_add(1);
+        let held_tensions = start_t + (held.tensions - start_t) * ramp;
+        let held_centre = start_r + (held.centre - start_r) * ramp;
+
+        // The geometry at the measured pose.
         let mut g = Matrix3::zeros();
         let mut e = Matrix3::zeros();
         for i in 0..3 {
@@ -455,8 +492,8 @@ impl<T: Scalar> HeadingTracking<T> {
         let mass = plant.payload().mass();
         let lat = &self.lateral;
         let offset = Vector2::new(
-            pose.position.x - held.centre.x,
-            pose.position.y - held.centre.y,
+            pose.position.x - held_centre.x,
+            pose.position.y - held_centre.y,
         );
         let rel = pose.velocity - kin.jib_head.velocity;
         let rel = Vector2::new(rel.x, rel.y);
@@ -473,8 +510,13 @@ impl<T: Scalar> HeadingTracking<T> {
             Some(prev) => w + (w - prev) * lat.lead(),
             None => w,
         };
-        let swing = g_inv * Vector3::new(w_cmd.x, w_cmd.y, T::zero());
-        let turn = g_inv * Vector3::new(T::zero(), T::zero(), w_cmd.z);
+        // Damped least squares (G is near-singular where the lines' horizontal pulls nearly
+        // balance: a small wrench in its weak direction would take large tensions).
+        let gtg = g.transpose() * g;
+        let mu = lit::<T>(HEADING_DAMPING * HEADING_DAMPING) * gtg.trace() / lit::<T>(3.0);
+        let solve = (gtg + Matrix3::identity() * mu).try_inverse()? * g.transpose();
+        let swing = solve * Vector3::new(w_cmd.x, w_cmd.y, T::zero());
+        let turn = solve * Vector3::new(T::zero(), T::zero(), w_cmd.z);
 
         // The hoist: the model's dynamic tension along h (up the rope) and the floor.
         let up = d - hook;
@@ -483,7 +525,6 @@ impl<T: Scalar> HeadingTracking<T> {
             return None;
         }
         let h = up / rope;
-        let hook_vel = pose.velocity + (rot * pose.angular_velocity).cross(&hook_w);
         let v = hook_vel - kin.jib_head.velocity;
         let v_perp = v - h * v.dot(&h);
         let gravity = plant.payload().gravity();
@@ -494,8 +535,7 @@ impl<T: Scalar> HeadingTracking<T> {
         let floor = self.settings.hoist_min().max(fraction * mass * gravity);
         let along = |t: &Vector3<T>| (e * t).dot(&h);
 
-        let bounds = self.settings.bounds();
-        let base = Vector3::from_fn(|i, _| bounds.clamp_line(i, held.tensions[i]));
+        let base = Vector3::from_fn(|i, _| bounds.clamp_line(i, held_tensions[i]));
         let hoist_base = dynamic - along(&base);
         if hoist_base < floor {
             // Not even the held tensions keep the hoist at its floor: the tensions that give
@@ -535,7 +575,8 @@ impl<T: Scalar> HeadingTracking<T> {
         self.memory.reference = Some(reference);
         self.memory.yaw = Some(yaw);
         self.memory.previous = Some(w);
-        let out = [tensions.x, tensions.y, tensions.z];
+        // Within the bounds exactly (the shares reach them up to rounding).
+        let out = [0, 1, 2].map(|i| bounds.clamp_line(i, tensions[i]));
         out.iter().all(|x| x.is_finite()).then_some(out)
     }
 }

@@ -981,7 +981,7 @@ impl PlantSpec {
                         },
                     ));
                 };
-                let d = TrackingGains::default_for(winch.tau(), ts).map_err(kc)?;
+                let d = HeadingTracking::<f64>::default_swing_gains();
                 let lateral = TrackingGains::new(
                     kp.unwrap_or(d.kp()),
                     kd.unwrap_or(d.kd()),

@@ -19,6 +19,7 @@ mod control;
 mod engine;
 mod estimation;
 mod estimation_alloc;
+mod heading;
 mod sensing_alloc;
 mod sensing_loop;
 mod swing_alloc;

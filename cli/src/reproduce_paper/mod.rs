@@ -31,6 +31,7 @@
 //! The runs are spread over the cores; each run is independent and deterministic, so the results
 //! do not depend on the thread count. See `docs/reproduction.md` for the measured figures.
 
+mod heading;
 mod output;
 mod sensing;
 mod study;
@@ -106,6 +107,9 @@ pub struct Args {
     /// damping sweep and calibration.
     #[arg(long)]
     no_sensing: bool,
+    /// Skip the heading study (a rigid load's yaw held by the taglines; `--quick` skips it too).
+    #[arg(long)]
+    no_heading: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -142,6 +146,8 @@ pub(crate) struct Config {
     all_series: bool,
     /// Run the sensing study and the damping calibration.
     sensing: bool,
+    /// Run the heading study.
+    heading: bool,
     /// Set by `--quick` (reported in the output).
     quick: bool,
     /// No progress bar.
@@ -209,6 +215,8 @@ impl Config {
             line_damper: a.with_line_damper,
             all_series: a.all_series,
             sensing: !a.no_sensing,
+            // The quick study leaves the heading study out (its rigid runs are the slow part).
+            heading: !a.no_heading && !a.quick,
             quick: a.quick,
             quiet: a.quiet,
             sea: a.sea,
@@ -271,6 +279,8 @@ pub(crate) struct JsonResult {
     sensing: Option<sensing::JsonSensing>,
     #[serde(skip_serializing_if = "Option::is_none")]
     paper_principle_calibration: Option<sensing::JsonCalibration>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    heading: Option<heading::JsonHeading>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -416,7 +426,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
     print_table(&cfg, &cases, &res);
     let mut json = assemble(&cases, &res)?;
     print_targets(&cfg, &res, &json);
+    let mut heading_files = Vec::new();
+    if cfg.heading {
+        let (h, files, s) = heading::run(&cfg.out, cfg.threads)?;
+        heading::print(&h);
+        json.heading = Some(h);
+        heading_files = files;
+        compute_s += s;
+    }
     let mut written = write_files(&cfg, &res, &json)?;
+    written.extend(heading_files);
     let paper_law = if cfg.sensing {
         let (s, paper_law) = sensing::finish(&cfg, &sea, &cases, &res, others, &mut json)?;
         compute_s += s;
@@ -652,6 +671,7 @@ fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
         constraints,
         sensing: None,
         paper_principle_calibration: None,
+        heading: None,
     })
 }
 

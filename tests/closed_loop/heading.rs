@@ -1,0 +1,162 @@
+//! The heading law in the closed loop (short runs; the study is `ttas reproduce-paper`'s
+//! heading section): a rigid load's yaw held through a step in the wind's direction, and the
+//! measurement's pose (the rigid body's with perfect sensing, none for the point mass).
+
+use nalgebra::{UnitQuaternion, Vector3};
+use ttas::control::{
+    AllocationSettings, CommandLimit, HeadingGains, HeadingTracking, PlantModel, TensionLaw,
+    TrackingGains,
+};
+use ttas::crane::{Crane, CraneRig};
+use ttas::estimation::EstimatorSettings;
+use ttas::payload::Payload;
+use ttas::sensors::SensorSuite;
+use ttas::ship::ShipMotion;
+use ttas::simulation::{Plant, Sensing, SimConfig};
+use ttas::swing::{HoistProfile, Inertia, PointMass, RigidBody, RigidLoad, SwingState};
+use ttas::wind::{DragLoad, MeanWind, Wind, WindLoad, WindProfile};
+
+/// The study's load: a 2 m box, 25 kg, the sling apex 0.6 m above its centre of mass, lines 1
+/// and 2 at its ends, 3 at its middle.
+fn load() -> RigidLoad<f64> {
+    RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).unwrap(),
+    )
+    .with_hook(Vector3::new(0.0, 0.0, 0.6))
+    .unwrap()
+    .with_attachments([
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-1.0, 0.0, 0.0),
+        Vector3::new(0.0, 0.1, 0.0),
+    ])
+    .unwrap()
+}
+
+/// A steady 10 m/s wind blowing towards `direction_deg`, on the study's drag (the centre of
+/// pressure 0.1 m along the body x axis: the wind turns the load).
+fn wind(direction_deg: f64) -> WindLoad<f64> {
+    let mean = MeanWind::new(10.0, direction_deg.to_radians(), WindProfile::uniform()).unwrap();
+    let drag = DragLoad::new(Vector3::new(0.042, 0.48, 0.48), Vector3::new(0.1, 0.0, 0.0)).unwrap();
+    WindLoad::new(Wind::steady(mean), drag)
+}
+
+fn heading_law(setpoint: f64) -> HeadingTracking<f64> {
+    let settings =
+        AllocationSettings::paper().with_plant(PlantModel::new(Payload::paper(), Crane::paper()));
+    HeadingTracking::new(
+        settings,
+        &load(),
+        HeadingTracking::<f64>::default_swing_gains(),
+        HeadingGains::paper(),
+        0.02,
+    )
+    .unwrap()
+    .with_setpoint(setpoint)
+    .unwrap()
+}
+
+/// The wind swings from −45° to −15° at t = 4 s: the law holds the yaw within 1° of its
+/// setpoint after the first second, and within 0.5° at the end of each 4 s stretch; the
+/// tensions stay in their bounds and the hoist above 0.3 m g. (Without control the same wind
+/// turns the load by tens of degrees: the study's uncontrolled runs.)
+#[test]
+fn the_yaw_is_held_through_a_step_in_the_wind_direction() {
+    let setpoint = 50f64.to_radians();
+    let body = RigidBody::new(load(), HoistProfile::constant(1.2).unwrap()).with_wind(wind(-45.0));
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::from_axis_angle(&Vector3::z_axis(), setpoint),
+        &Vector3::zeros(),
+    );
+    let config = SimConfig::paper(8.0).unwrap();
+    let mut plant: Plant<f64, _, RigidBody<f64>, 13, 16> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        ShipMotion::at_rest(),
+        y0,
+        &config,
+    )
+    .unwrap();
+    let mut law = heading_law(setpoint);
+    let mut worst: f64 = 0.0;
+    let mut at_ends = Vec::new();
+    let floor = 0.3 * 25.0 * 9.8;
+    for k in 0..400 {
+        if k == 200 {
+            plant
+                .update_model(|b| *b = b.clone().with_wind(wind(-15.0)))
+                .unwrap();
+        }
+        let m = plant.measure().expect("perfect sensing");
+        let pose = m.pose.expect("a rigid load's pose");
+        let err = (pose.yaw() - setpoint).to_degrees().abs();
+        if k >= 50 {
+            worst = worst.max(err);
+        }
+        if k == 199 || k == 399 {
+            at_ends.push(err);
+        }
+        plant.step_law(&mut law).unwrap();
+        let s = plant.sample();
+        assert!(
+            s.hoist_tension >= floor,
+            "t = {}: F_R = {}",
+            s.t,
+            s.hoist_tension
+        );
+        assert!(
+            s.commands.iter().all(|c| (5.0..=150.0).contains(c)),
+            "{:?}",
+            s.commands
+        );
+        assert_ne!(law.last_limit(), CommandLimit::Fallback);
+    }
+    assert!(plant.stopped().is_none(), "{:?}", plant.stopped());
+    assert!(worst < 1.0, "worst yaw error {worst}°");
+    assert!(at_ends.iter().all(|e| *e < 0.5), "{at_ends:?}");
+}
+
+/// Perfect sensing gives the rigid load's pose (the plant's own), the point mass none; with a
+/// sensor suite there is no pose, and the heading law falls back to its pretension (no NaN).
+#[test]
+fn the_measurement_carries_the_rigid_pose_only_with_perfect_sensing() {
+    let body = RigidBody::new(load(), HoistProfile::constant(1.2).unwrap());
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::new(0.05, 0.0, 0.0, 0.0),
+        &UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.8),
+        &Vector3::zeros(),
+    );
+    let rig = CraneRig::new(Crane::paper());
+    let config = SimConfig::paper(1.0).unwrap();
+    let mut rigid: Plant<f64, _, RigidBody<f64>, 13, 16> =
+        Plant::with_model(rig, body.clone(), ShipMotion::at_rest(), y0, &config).unwrap();
+    let m = rigid.measure().unwrap();
+    let pose = m.pose.expect("pose");
+    assert!((pose.yaw() - 0.8).abs() < 1e-12);
+    assert_eq!(rigid.measurement().pose, Some(pose));
+
+    let pm = PointMass::new(Payload::paper(), HoistProfile::constant(1.2).unwrap());
+    let mut point: Plant<f64, _, PointMass<f64>, 4, 7> =
+        Plant::with_model(rig, pm, ShipMotion::at_rest(), SwingState::zeros(), &config).unwrap();
+    assert_eq!(point.measure().unwrap().pose, None);
+    assert_eq!(point.measurement().pose, None);
+
+    let sensed = config.with_sensing(
+        Sensing::perfect().with_suite(SensorSuite::typical(3), EstimatorSettings::paper()),
+    );
+    let mut rigid: Plant<f64, _, RigidBody<f64>, 13, 16> =
+        Plant::with_model(rig, body, ShipMotion::at_rest(), y0, &sensed).unwrap();
+    let mut law = heading_law(0.8);
+    for _ in 0..20 {
+        if let Some(m) = rigid.measure() {
+            assert_eq!(m.pose, None);
+            let t = law.command(&m);
+            assert_eq!(t, [20.0; 3]);
+            assert_eq!(law.last_limit(), CommandLimit::Fallback);
+        }
+        rigid.step_law(&mut law).unwrap();
+    }
+}
