@@ -216,7 +216,6 @@ fn rhs(c: &mut Criterion) {
     let sys4 = SwingSystem {
         model: model(condition1()),
         tensions: TENSIONS,
-        pose: None,
     };
     let mut d4 = SwingState::zeros();
     c.bench_function("swing rhs, 4 states, 3 taglines (f64)", |b| {
@@ -290,6 +289,7 @@ fn controller(c: &mut Criterion) {
         hoist: out.hoist,
         lines: out.lines,
         tensions: TENSIONS,
+        pose: None,
     };
     let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
     let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();

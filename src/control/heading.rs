@@ -381,13 +381,13 @@ impl<T: Scalar> HeadingTracking<T> {
             let mut moved = false;
             for _ in 0..6 {
                 let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
-                if let Some(p) = self.held_at(jib_head, exits, length, yaw, &trial) {
-                    if (p.tensions - target).norm() < r.norm() {
-                        tilt = trial;
-                        pose = p;
-                        moved = true;
-                        break;
-                    }
+                if let Some(p) = self.held_at(jib_head, exits, length, yaw, &trial)
+                    && (p.tensions - target).norm() < r.norm()
+                {
+                    tilt = trial;
+                    pose = p;
+                    moved = true;
+                    break;
                 }
                 scale *= lit::<T>(0.5);
             }
@@ -473,7 +473,8 @@ impl<T: Scalar> HeadingTracking<T> {
             let a = pose.position + rot * self.attachments[i];
             let v = exits[i] - a;
             let n = v.norm();
-            if !(n > lit(crate::tagline::MIN_LINE_LENGTH)) {
+            let long_enough = n > lit(crate::tagline::MIN_LINE_LENGTH); // false for NaN
+            if !long_enough {
                 return None;
             }
             let e_i = v / n;
@@ -484,7 +485,8 @@ impl<T: Scalar> HeadingTracking<T> {
         }
         let g_inv = g.try_inverse()?;
         let condition = crate::scalar::to_f64(g.norm() * g_inv.norm());
-        if !(condition <= MAX_HEADING_CONDITION) {
+        let conditioned = condition <= MAX_HEADING_CONDITION; // false for NaN
+        if !conditioned {
             return None;
         }
 
@@ -499,7 +501,14 @@ impl<T: Scalar> HeadingTracking<T> {
         let rel = Vector2::new(rel.x, rel.y);
         let a = -(offset * lat.kp() + rel * lat.kd() + self.memory.integral * lat.ki());
         let dd = kin.jib_head.acceleration;
-        let f = (Vector2::new(dd.x, dd.y) + a) * mass;
+        // The feedforward of the jib head's acceleration belongs to the swing loop: without
+        // swing gains the law does not make the load follow D (it holds the yaw alone).
+        let follow = if lat.kp() > T::zero() || lat.kd() > T::zero() || lat.ki() > T::zero() {
+            Vector2::new(dd.x, dd.y)
+        } else {
+            Vector2::zeros()
+        };
+        let f = (follow + a) * mass;
         let err = yaw - reference;
         let hg = &self.heading;
         let alpha = -(err * hg.kp
@@ -521,7 +530,8 @@ impl<T: Scalar> HeadingTracking<T> {
         // The hoist: the model's dynamic tension along h (up the rope) and the floor.
         let up = d - hook;
         let rope = up.norm();
-        if !(rope > T::zero()) {
+        let taut = rope > T::zero(); // false for NaN
+        if !taut {
             return None;
         }
         let h = up / rope;
@@ -795,6 +805,7 @@ mod tests {
     /// No pose, a point mass, degenerate attachment points: the pretension, reported as a
     /// fallback, never NaN.
     #[test]
+    #[allow(clippy::float_cmp)] // the pretension itself, clamped into bounds it lies within
     fn without_a_pose_or_with_degenerate_points_it_falls_back() {
         let good = load(0.6, 25.0);
         let mut l = law(&good, 0.5);

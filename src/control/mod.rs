@@ -32,7 +32,10 @@ pub use allocated::{
     AirDamping, AllocationSettings, Tracking, TrackingGains, DEFAULT_HOIST_FLOOR_FRACTION,
 };
 pub use any::AnyLaw;
-pub use heading::{HeadingGains, HeadingTracking, MAX_HEADING_CONDITION, MAX_HOLD_TILT};
+pub use heading::{
+    HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, MAX_HOLD_TILT,
+    START_RAMP_S,
+};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;

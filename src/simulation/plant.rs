@@ -484,10 +484,10 @@ where
                 .pipeline
                 .measure(self.s.t, &c.rope, &c.out, c.tensions, ship);
             // Perfect sensing sees the load's pose; a sensor suite does not measure it (yet).
-            if self.s.pipeline.is_perfect() {
-                if let Some((m, _)) = m.as_mut() {
-                    m.pose = self.pose_now();
-                }
+            if self.s.pipeline.is_perfect()
+                && let Some((m, _)) = m.as_mut()
+            {
+                m.pose = self.pose_now();
             }
             self.s.measured = Some(m);
         }

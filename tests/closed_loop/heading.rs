@@ -5,7 +5,6 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use ttas::control::{
     AllocationSettings, CommandLimit, HeadingGains, HeadingTracking, PlantModel, TensionLaw,
-    TrackingGains,
 };
 use ttas::crane::{Crane, CraneRig};
 use ttas::estimation::EstimatorSettings;
