@@ -1,5 +1,6 @@
-//! The heading law: holds a rigid load's yaw at a setpoint (tracking a slow change of it) and
-//! damps its swing with the three taglines, through the rigid load's statics
+//! The heading law: holds a rigid load's yaw at a setpoint (tracking a slow change of it) and,
+//! with swing gains given (none by default: [`HeadingTracking::default_swing_gains`]), damps
+//! its swing with the three taglines, through the rigid load's statics
 //! ([`crate::statics::RigidHold`], `docs/statics.md` §7).
 //!
 //! A rigid load on the hoist rope has six degrees of freedom; the rope takes the force along
@@ -14,7 +15,7 @@
 //!           (RigidHold::hold on the measured jib head, exits, rope length); the held pose
 //!           P* = its centre of mass r*, its tensions T* = T_s(R(ψ_ref, τ*))
 //! swing     a  = −kp (r − r*)_h − kd (ṙ − Ḋ)_h − ki ∫(r − r*)_h dt   (horizontal, _h)
-//!           f  = m̂ (D̈_h + a)
+//!           f  = m̂ (D̈_h + a)         (f = 0 without swing gains: no feedforward either)
 //! yaw       e  = ψ − ψ_ref,  α = −kψp e − kψd (ψ̇ − ψ̇_ref) − kψi ∫e dt,  M = I_z α
 //! command   w  = [f_x, f_y, M],  w_c = w + k_lead (w − w_prev)
 //!           G ΔT = w_c,   G = [e_i·x0; e_i·y0; ((A_i − H) × e_i)·z0]   (measured pose)
@@ -42,6 +43,12 @@
 //! measure the load's attitude yet) the law does not guess: it commands its pretension, clamped
 //! into the bounds, and reports [`CommandLimit::Fallback`]; so it does where the statics cannot
 //! hold the setpoint (coincident attachment points, a singular `G`, a line too short).
+//!
+//! The allocation solves `G ΔT = w_c` by damped least squares,
+//! `(GᵀG + δ² tr(GᵀG)/3 I) ΔT = Gᵀ w_c` with `δ` = [`HEADING_DAMPING`]: where the lines'
+//! horizontal pulls nearly balance, `G` is near-singular and an exact solve would answer a
+//! small wrench with large tensions. The held tensions and centre are blended in from the first
+//! sample's measured tensions and position over [`START_RAMP_S`].
 //!
 //! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
 //! Statics*, Wiley, ch. 3); the PD law with feedforward and the winch-lag lead of the crate's
