@@ -289,6 +289,7 @@ fn controller(c: &mut Criterion) {
         hoist: out.hoist,
         lines: out.lines,
         tensions: TENSIONS,
+        pose: None,
     };
     let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
     let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();

@@ -21,6 +21,7 @@ mod elastic_taglines;
 mod engine;
 mod estimation;
 mod estimation_alloc;
+mod heading;
 mod sensing_alloc;
 mod sensing_loop;
 mod swing_alloc;

@@ -33,6 +33,7 @@
 //! The runs are spread over the cores; each run is independent and deterministic, so the results
 //! do not depend on the thread count. See `docs/reproduction.md` for the measured figures.
 
+mod heading;
 mod output;
 mod sensing;
 mod study;
@@ -114,6 +115,9 @@ pub struct Args {
     /// in --out/envelope/, JSON block `envelope`).
     #[arg(long)]
     no_envelope: bool,
+    /// Skip the heading study (a rigid load's yaw held by the taglines; `--quick` skips it too).
+    #[arg(long)]
+    no_heading: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -152,6 +156,8 @@ pub(crate) struct Config {
     sensing: bool,
     /// Run the coarse envelope (with the sensing study).
     envelope: bool,
+    /// Run the heading study.
+    heading: bool,
     /// Set by `--quick` (reported in the output).
     quick: bool,
     /// No progress bar.
@@ -220,6 +226,8 @@ impl Config {
             all_series: a.all_series,
             sensing: !a.no_sensing,
             envelope: !a.no_sensing && !a.no_envelope,
+            // The quick study leaves the heading study out (its rigid runs are the slow part).
+            heading: !a.no_heading && !a.quick,
             quick: a.quick,
             quiet: a.quiet,
             sea: a.sea,
@@ -285,6 +293,8 @@ pub(crate) struct JsonResult {
     /// The coarse envelope (`ttas envelope`'s sweep on a few points).
     #[serde(skip_serializing_if = "Option::is_none")]
     envelope: Option<crate::envelope::output::JsonEnvelope>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    heading: Option<heading::JsonHeading>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -430,7 +440,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
     print_table(&cfg, &cases, &res);
     let mut json = assemble(&cases, &res)?;
     print_targets(&cfg, &res, &json);
+    let mut heading_files = Vec::new();
+    if cfg.heading {
+        let (h, files, s) = heading::run(&cfg.out, cfg.threads)?;
+        heading::print(&h);
+        json.heading = Some(h);
+        heading_files = files;
+        compute_s += s;
+    }
     let mut written = write_files(&cfg, &res, &json)?;
+    written.extend(heading_files);
     let paper_law = if cfg.sensing {
         let (s, paper_law) = sensing::finish(&cfg, &sea, &cases, &res, others, &mut json)?;
         compute_s += s;
@@ -685,6 +704,7 @@ fn assemble(cases: &[Case], res: &Results) -> Result<JsonResult, ttas::Error> {
         sensing: None,
         paper_principle_calibration: None,
         envelope: None,
+        heading: None,
     })
 }
 
