@@ -439,19 +439,21 @@ impl<T: Scalar> SimConfig<T> {
         self
     }
     /// With a loop latency \[s\]: every command acts that much after the sample it was computed
-    /// from (see [`Sensing`]); a whole number of controller samples, at most
-    /// [`MAX_LOOP_LATENCY_SAMPLES`](super::MAX_LOOP_LATENCY_SAMPLES). Set the sample period first.
+    /// from (see [`Sensing`]), any duration up to
+    /// [`MAX_LOOP_LATENCY_SAMPLES`](super::MAX_LOOP_LATENCY_SAMPLES) samples; between samples
+    /// the held command switches inside the interval ([`super::BusTiming`]). Set the sample
+    /// period first.
     ///
     /// # Errors
-    /// [`ParamError`] naming `loop_latency` (negative, not finite, not a whole number of sample
-    /// periods, or too long).
+    /// [`ParamError`] naming `loop_latency` (negative, not finite, or too long).
     ///
     /// # Example
     /// ```
     /// let c = ttas::simulation::SimConfig::<f64>::paper(10.0).unwrap();
     /// assert_eq!(c.with_loop_latency(0.06).unwrap().loop_latency(), 0.06);
-    /// assert!(c.with_loop_latency(0.05).is_err()); // 2.5 samples of 20 ms
+    /// assert!(c.with_loop_latency(0.05).is_ok()); // 2.5 samples of 20 ms
     /// assert!(c.with_loop_latency(-0.02).is_err());
+    /// assert!(c.with_loop_latency(0.4).is_err()); // over 16 samples
     /// ```
     pub fn with_loop_latency(mut self, latency: T) -> Result<Self, ParamError> {
         latency_samples(latency, self.sample_period)?;

@@ -56,5 +56,5 @@ pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 pub use run::simulate;
 pub use sample::Sample;
-pub use sensing::{Sensing, MAX_LOOP_LATENCY_SAMPLES};
+pub use sensing::{BusTiming, Sensing, MAX_LOOP_LATENCY_SAMPLES};
 pub use snapshot::{AnyShipState, PlantState, Restorable};

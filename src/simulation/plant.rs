@@ -46,7 +46,7 @@ use super::config::{Actuators, Integrator, LawEvaluation, SimConfig};
 use super::events::{EventCounter, Recorder, SwingEvent};
 use super::report::{SimError, SimReport, StopReason, Tally};
 use super::sample::Sample;
-use super::sensing::{latency_samples, Pipeline};
+use super::sensing::Pipeline;
 use super::system::{LoopEvents, LoopSystem};
 
 use crate::control::{Measurement, TensionLaw};
@@ -398,6 +398,12 @@ where
             if config.loop_latency() != T::zero() {
                 return Err(SimError::Unsupported {
                     setting: "loop_latency",
+                    with,
+                });
+            }
+            if !config.sensing().bus_timing().is_ideal() {
+                return Err(SimError::Unsupported {
+                    setting: "bus_timing",
                     with,
                 });
             }
@@ -823,10 +829,36 @@ where
             return Ok(Advance::Held(stop));
         }
         let pending = self.s.pending;
-        self.s.pipeline.commit(pending);
+        let switches = self.s.pipeline.commit(pending);
         self.s.measured = None;
         let t_next = self.config.sample_period() * lit::<T>((self.s.k + 1) as f64);
-        let event = self.integrate_to(law, t_next)?;
+        // A command arriving inside the interval (a loop latency between samples, jitter):
+        // integrate to its instant and switch the held command there.
+        let mut event = None;
+        let t_k = self.s.t;
+        for &(offset, command) in switches.as_slice() {
+            let t_switch = t_k + offset;
+            if t_switch >= t_next {
+                break;
+            }
+            event = self.integrate_to(law, t_switch)?;
+            if event.is_some() {
+                break;
+            }
+            let s = &mut self.s;
+            s.t = t_switch;
+            s.held = command;
+            if self.config.actuators() == Actuators::Ideal {
+                for i in 0..3 {
+                    s.y[Q + i] = command[i];
+                }
+            }
+            s.stepper.reset();
+        }
+        let event = match event {
+            Some(e) => Some(e),
+            None => self.integrate_to(law, t_next)?,
+        };
         let continuous = law.is_some();
         if let Some((index, te)) = event {
             self.s.t = te;
@@ -1203,7 +1235,7 @@ where
     let pipeline = Pipeline::new(
         rig.crane(),
         &config.sensing(),
-        latency_samples(config.loop_latency(), ts)?,
+        config.loop_latency(),
         ts,
         config.bounds().t_min(),
         tau,

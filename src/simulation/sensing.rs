@@ -50,7 +50,9 @@ use crate::crane::{Crane, MountedCrane};
 use crate::estimation::{Estimator, EstimatorSettings, SwingInput};
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
-use crate::sensors::{SensorSuite, Truth};
+use crate::sensors::{
+    EncoderReading, LoadCellReading, MruReading, NoiseSource, Readings, SensorSuite, Truth,
+};
 use crate::ship::ShipMotion;
 use crate::swing::{SwingOutput, SwingState};
 use crate::validate::{check, ParamError};
@@ -85,6 +87,7 @@ const RING: usize = MAX_LOOP_LATENCY_SAMPLES + 1;
 pub struct Sensing<T: Scalar> {
     suite: Option<(SensorSuite<T>, EstimatorSettings<T>)>,
     mass_feedback: bool,
+    bus: BusTiming<T>,
 }
 
 impl<T: Scalar> Sensing<T> {
@@ -97,6 +100,7 @@ impl<T: Scalar> Sensing<T> {
         Self {
             suite: None,
             mass_feedback: true,
+            bus: BusTiming::ideal(),
         }
     }
 
@@ -136,6 +140,202 @@ impl<T: Scalar> Sensing<T> {
     pub fn mass_feedback(&self) -> bool {
         self.mass_feedback
     }
+
+    /// With the bus's timing faults ([`BusTiming`]; with perfect sensing too: the jitter and
+    /// missed slots act on the commands, the drops on nothing).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::simulation::{BusTiming, Sensing};
+    /// let bus = BusTiming::<f64>::ideal().with_missed_commands(0.1).unwrap();
+    /// assert_eq!(Sensing::perfect().with_bus_timing(bus).bus_timing(), bus);
+    /// ```
+    #[must_use]
+    pub fn with_bus_timing(mut self, bus: BusTiming<T>) -> Self {
+        self.bus = bus;
+        self
+    }
+
+    /// The bus's timing faults (example: [`Sensing::with_bus_timing`]).
+    #[must_use]
+    pub fn bus_timing(&self) -> BusTiming<T> {
+        self.bus
+    }
+}
+
+/// Timing faults of the bus between the sensors, the controller and the winch drives: the
+/// loop's jitter, missed command slots, dropped measurement frames and dropped sensor
+/// messages, each drawn from its own seeded stream (the draws of sample `k` are a function of
+/// the seed and `k` only, so turning one fault on does not move the others).
+///
+/// * Loop jitter `j` \[s\]: command `c_k`, computed at `t_k`, acts from `t_k + d + u_k`,
+///   `u_k ~ U[0, j)`, `d` the loop latency ([`super::SimConfig::with_loop_latency`], any
+///   duration). `d + j` is at most [`MAX_LOOP_LATENCY_SAMPLES`] samples. A command that
+///   arrives after a newer one is stale and ignored (the drive takes the newest).
+/// * Missed command slots, probability `p_c`: command `c_k` never reaches the winches, which
+///   keep the command they act on (the first command always arrives: it sets the winches).
+/// * Dropped frames, probability `p_f`: nothing the sensors output at `t_k` arrives; the
+///   estimator predicts over the gap.
+/// * Dropped readings, probability `p_r`: each sensor's output at `t_k` is lost on its own.
+///
+/// [`BusTiming::ideal`] (the default) has none of them.
+///
+/// # Example
+/// ```
+/// use ttas::simulation::BusTiming;
+/// let bus = BusTiming::<f64>::ideal()
+///     .with_loop_jitter(0.02)?
+///     .with_missed_commands(0.1)?
+///     .with_seed(7);
+/// assert_eq!((bus.loop_jitter(), bus.missed_commands(), bus.seed()), (0.02, 0.1, 7));
+/// assert!(!bus.is_ideal());
+/// assert!(BusTiming::<f64>::ideal().with_dropped_frames(1.5).is_err());
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BusTiming<T: Scalar> {
+    jitter: T,
+    missed: T,
+    frames: T,
+    readings: T,
+    seed: u64,
+}
+
+impl<T: Scalar> BusTiming<T> {
+    /// No jitter, no missed slot, no drop (seed 0).
+    ///
+    /// # Example
+    /// See [`BusTiming`].
+    #[must_use]
+    pub fn ideal() -> Self {
+        Self {
+            jitter: T::zero(),
+            missed: T::zero(),
+            frames: T::zero(),
+            readings: T::zero(),
+            seed: 0,
+        }
+    }
+
+    /// With loop jitter `jitter` \[s\] ≥ 0: each command's latency is `d + U[0, jitter)`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `loop_jitter` (negative or not finite; its sum with the latency
+    /// is checked when a run starts).
+    ///
+    /// # Example
+    /// See [`BusTiming`].
+    pub fn with_loop_jitter(mut self, jitter: T) -> Result<Self, ParamError> {
+        self.jitter = check::non_negative("loop_jitter", jitter)?;
+        Ok(self)
+    }
+
+    /// With a probability `p` ∈ \[0, 1\] that a command slot is missed.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `missed_commands`.
+    ///
+    /// # Example
+    /// See [`BusTiming`].
+    pub fn with_missed_commands(mut self, p: T) -> Result<Self, ParamError> {
+        self.missed = check::in_range("missed_commands", p, 0.0, 1.0)?;
+        Ok(self)
+    }
+
+    /// With a probability `p` ∈ \[0, 1\] that a whole measurement frame is dropped.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `dropped_frames`.
+    ///
+    /// # Example
+    /// See [`BusTiming`].
+    pub fn with_dropped_frames(mut self, p: T) -> Result<Self, ParamError> {
+        self.frames = check::in_range("dropped_frames", p, 0.0, 1.0)?;
+        Ok(self)
+    }
+
+    /// With a probability `p` ∈ \[0, 1\] that one sensor's output is dropped (each sensor on
+    /// its own).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `dropped_readings`.
+    ///
+    /// # Example
+    /// ```
+    /// let b = ttas::simulation::BusTiming::<f64>::ideal().with_dropped_readings(0.05).unwrap();
+    /// assert_eq!(b.dropped_readings(), 0.05);
+    /// ```
+    pub fn with_dropped_readings(mut self, p: T) -> Result<Self, ParamError> {
+        self.readings = check::in_range("dropped_readings", p, 0.0, 1.0)?;
+        Ok(self)
+    }
+
+    /// With the seed of the fault streams.
+    ///
+    /// # Example
+    /// See [`BusTiming`].
+    #[must_use]
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Loop jitter \[s\] (example: [`BusTiming`]).
+    #[must_use]
+    pub fn loop_jitter(&self) -> T {
+        self.jitter
+    }
+    /// Probability of a missed command slot (example: [`BusTiming`]).
+    #[must_use]
+    pub fn missed_commands(&self) -> T {
+        self.missed
+    }
+    /// Probability of a dropped frame (example: [`BusTiming`]).
+    #[must_use]
+    pub fn dropped_frames(&self) -> T {
+        self.frames
+    }
+    /// Probability of a dropped sensor output (example: [`BusTiming::with_dropped_readings`]).
+    #[must_use]
+    pub fn dropped_readings(&self) -> T {
+        self.readings
+    }
+    /// Seed of the fault streams (example: [`BusTiming`]).
+    #[must_use]
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// Whether there is no fault at all (example: [`BusTiming`]).
+    #[must_use]
+    pub fn is_ideal(&self) -> bool {
+        self.jitter.is_zero() && self.missed.is_zero() && self.frames.is_zero() && self.readings.is_zero()
+    }
+
+    /// Whether command `k` is missed, and the latency it meets beyond `d` (its jitter).
+    pub(crate) fn command_draw(&self, k: u64) -> (bool, T) {
+        let mut n = NoiseSource::new(self.seed).fork(k);
+        let (u_miss, u_jit) = (n.uniform(), n.uniform());
+        let missed = k > 0 && lit::<T>(u_miss) < self.missed;
+        (missed, self.jitter * lit::<T>(u_jit))
+    }
+
+    /// Whether the frame of sample `k` is dropped, and which of the sensors' outputs
+    /// (MRU, encoders, load cells, rope angle) are dropped on their own.
+    pub(crate) fn frame_draw(&self, k: u64) -> (bool, [bool; 4]) {
+        let mut n = NoiseSource::new(self.seed ^ FRAME_STREAM).fork(k);
+        let frame = lit::<T>(n.uniform()) < self.frames;
+        let each = core::array::from_fn(|_| lit::<T>(n.uniform()) < self.readings);
+        (frame, each)
+    }
+}
+
+/// Salt of the frame-drop stream (so that it differs from the command stream of one seed).
+const FRAME_STREAM: u64 = 0x6a09_e667_f3bc_c908;
+
+impl<T: Scalar> Default for BusTiming<T> {
+    fn default() -> Self {
+        Self::ideal()
+    }
 }
 
 impl<T: Scalar> Default for Sensing<T> {
@@ -144,19 +344,21 @@ impl<T: Scalar> Default for Sensing<T> {
     }
 }
 
-/// The loop latency \[s\] as a whole number of samples of period `ts`.
+/// The loop latency \[s\] in samples of period `ts`: `Some(n)` when it lies within 1e-4 sample
+/// of a whole number `n` (the whole-sample ring of every earlier run), `None` for a latency
+/// between samples (the timed path, [`BusTiming`]).
 ///
 /// # Errors
-/// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0, within 1e-4 sample of a whole
-/// number of samples and at most [`MAX_LOOP_LATENCY_SAMPLES`] samples.
+/// [`ParamError`] naming `loop_latency` unless it is finite, ≥ 0 and at most
+/// [`MAX_LOOP_LATENCY_SAMPLES`] samples.
 #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= max)` is also true for NaN
-pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, ParamError> {
+pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<Option<usize>, ParamError> {
     let l = check::non_negative("loop_latency", latency)?;
     // In `T` (its `round`/`abs` work without `std`); the ratio's float type is the run's.
     let n = l / ts;
     let whole = n.round();
     let max = MAX_LOOP_LATENCY_SAMPLES as f64;
-    if !(to_f64(whole) <= max) {
+    if !(to_f64(n) <= max + 1e-4) {
         return Err(ParamError::OutOfRange {
             field: "loop_latency",
             value: to_f64(l),
@@ -165,14 +367,9 @@ pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<usize, Par
         });
     }
     if !(to_f64((n - whole).abs()) <= 1e-4) {
-        return Err(ParamError::Inconsistent {
-            field: "loop_latency",
-            value: to_f64(l),
-            other: "sample_period",
-            other_value: to_f64(ts),
-        });
+        return Ok(None);
     }
-    Ok(to_f64(whole) as usize)
+    Ok(Some(to_f64(whole) as usize))
 }
 
 /// The estimating part of a run's pipeline.
@@ -206,16 +403,279 @@ pub(super) struct Pipeline<T: Scalar> {
     ring: [[T; 3]; RING],
     write: usize,
     primed: bool,
+    /// The timed path (a latency between samples, or bus faults); `None`: the whole-sample
+    /// ring above.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "no_timed", skip_serializing_if = "Option::is_none")
+    )]
+    timed: Option<Timed<T>>,
+}
+
+/// A saved pipeline of the whole-sample path has no timed state.
+#[cfg(feature = "serde")]
+fn no_timed<T: Scalar>() -> Option<Timed<T>> {
+    None
+}
+
+/// Commands the timed path remembers: those in flight (up to `MAX_LOOP_LATENCY_SAMPLES + 1`
+/// samples) and the history that late load-cell readings are brought forward through.
+const SENT: usize = 2 * MAX_LOOP_LATENCY_SAMPLES + 4;
+
+/// The held command's switches inside one controller interval: the offset from the interval's
+/// start \[s\] and the command that acts from there (at most one per command in flight).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Switches<T: Scalar> {
+    at: [(T, [T; 3]); SENT],
+    n: usize,
+}
+
+impl<T: Scalar> Switches<T> {
+    fn none() -> Self {
+        Self {
+            at: [(T::zero(), [T::zero(); 3]); SENT],
+            n: 0,
+        }
+    }
+
+    /// The switches in time order.
+    pub(super) fn as_slice(&self) -> &[(T, [T; 3])] {
+        &self.at[..self.n]
+    }
+}
+
+/// The sensor outputs that arrived last (the estimator's input while nothing new arrives).
+/// Not part of a snapshot: a restored run holds nothing until the next outputs arrive.
+#[derive(Debug, Clone, Copy)]
+struct Arrived<T: Scalar> {
+    mru: Option<MruReading<T>>,
+    encoders: Option<EncoderReading<T>>,
+    load_cells: Option<LoadCellReading<T>>,
+}
+
+impl<T: Scalar> Default for Arrived<T> {
+    fn default() -> Self {
+        Self {
+            mru: None,
+            encoders: None,
+            load_cells: None,
+        }
+    }
+}
+
+/// The timed path's state: the bus faults, the commands sent with the latency each meets
+/// (negative: missed), and the command acting.
+#[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(
+        serialize = "T: Scalar + serde::Serialize",
+        deserialize = "T: Scalar + serde::Deserialize<'de>"
+    ))
+)]
+struct Timed<T: Scalar> {
+    /// Loop latency `d` \[s\] and the bus faults ([`BusTiming`]'s figures).
+    latency: T,
+    jitter: T,
+    missed: T,
+    frames: T,
+    readings: T,
+    seed: u64,
+    ts: T,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
+    sent: [[T; 3]; SENT],
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
+    delay: [T; SENT],
+    /// Commands sent so far (the next one is command `count`, of sample `count`).
+    count: u64,
+    first: [T; 3],
+    acting: [T; 3],
+    acting_seq: u64,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    arrived: Arrived<T>,
+}
+
+impl<T: Scalar> Timed<T> {
+    fn bus(&self) -> BusTiming<T> {
+        BusTiming {
+            jitter: self.jitter,
+            missed: self.missed,
+            frames: self.frames,
+            readings: self.readings,
+            seed: self.seed,
+        }
+    }
+
+    /// The latency command `k` meets (negative: missed).
+    fn draw_delay(&self, k: u64) -> T {
+        let (missed, jitter) = self.bus().command_draw(k);
+        if missed {
+            -T::one()
+        } else {
+            self.latency + jitter
+        }
+    }
+
+    /// The sample `k + n` a command of sample `k` with latency `delay` arrives in, and the
+    /// offset `δ ∈ [0, T_s)` from that sample's start (within 1e-9 sample of a sample instant:
+    /// at that instant).
+    fn arrival(&self, k: u64, delay: T) -> (u64, T) {
+        let x = to_f64(delay / self.ts);
+        let mut n = x.floor();
+        let mut off = x - n;
+        if off >= 1.0 - 1e-9 {
+            n += 1.0;
+            off = 0.0;
+        } else if off <= 1e-9 {
+            off = 0.0;
+        }
+        // `n` ≤ MAX_LOOP_LATENCY_SAMPLES (checked when the run starts).
+        (k + n.max(0.0) as u64, lit::<T>(off) * self.ts)
+    }
+
+    /// The command at `j` (the new one, not yet stored, at `count`) with its latency.
+    fn slot(&self, j: u64, new: [T; 3], new_delay: T) -> ([T; 3], T) {
+        if j == self.count {
+            (new, new_delay)
+        } else {
+            let i = (j % SENT as u64) as usize;
+            (self.sent[i], self.delay[i])
+        }
+    }
+
+    /// The command acting from the start of sample `count` if `new` is its command: the newest
+    /// of the acting one and those arriving at that instant.
+    fn at_start(&self, new: [T; 3], new_delay: T) -> ([T; 3], u64) {
+        let k = self.count;
+        let (mut c, mut seq) = (self.acting, self.acting_seq);
+        for j in k.saturating_sub(SENT as u64 - 1)..=k {
+            let (cmd, delay) = self.slot(j, new, new_delay);
+            if delay < T::zero() || j <= seq {
+                continue;
+            }
+            let (a, off) = self.arrival(j, delay);
+            if a == k && off.is_zero() {
+                (c, seq) = (cmd, j);
+            }
+        }
+        (c, seq)
+    }
+
+    /// Enters command `new` of sample `count`: the command acting from the interval's start,
+    /// and the switches inside it, stale arrivals (older than the acting command) skipped.
+    fn commit(&mut self, new: [T; 3]) -> Switches<T> {
+        let k = self.count;
+        let delay = self.draw_delay(k);
+        (self.acting, self.acting_seq) = self.at_start(new, delay);
+        let i = (k % SENT as u64) as usize;
+        self.sent[i] = new;
+        self.delay[i] = delay;
+        self.count += 1;
+        // The arrivals inside (t_k, t_{k+1}), by time then by sequence.
+        let mut sw = Switches::none();
+        let mut cand = [(T::zero(), 0_u64); SENT];
+        let mut n = 0;
+        for j in k.saturating_sub(SENT as u64 - 1)..=k {
+            let d = self.delay[(j % SENT as u64) as usize];
+            if d < T::zero() || j <= self.acting_seq {
+                continue;
+            }
+            let (a, off) = self.arrival(j, d);
+            if a == k && off > T::zero() && n < SENT {
+                cand[n] = (off, j);
+                n += 1;
+            }
+        }
+        // Insertion sort: at most a few entries.
+        for a in 1..n {
+            let mut b = a;
+            while b > 0 && (cand[b].0 < cand[b - 1].0 || cand[b].0 == cand[b - 1].0 && cand[b].1 < cand[b - 1].1) {
+                cand.swap(b, b - 1);
+                b -= 1;
+            }
+        }
+        for &(off, j) in &cand[..n] {
+            if j > self.acting_seq {
+                self.acting_seq = j;
+                self.acting = self.sent[(j % SENT as u64) as usize];
+                sw.at[sw.n] = (off, self.acting);
+                sw.n += 1;
+            }
+        }
+        sw
+    }
+
+    /// The command believed to act on `[t_j + d̄, t_{j+1} + d̄)`: command `j` (the hold
+    /// command before the first command, the first before the run's start).
+    fn believed(&self, j: i64, primed: bool, hold: [T; 3]) -> [T; 3] {
+        if !primed || self.count == 0 {
+            return hold;
+        }
+        if j < 0 {
+            return self.first;
+        }
+        let j = (j as u64).min(self.count - 1);
+        let j = j.max(self.count.saturating_sub(SENT as u64));
+        self.sent[(j % SENT as u64) as usize]
+    }
+
+    /// The expected latency `d̄ = d + j/2` (what the forecast assumes: module docs).
+    fn expected(&self) -> T {
+        self.latency + self.jitter * lit::<T>(0.5)
+    }
+}
+
+/// The commands a forecast believes in: every command sent acting from its expected arrival
+/// `t_j + d̄` (a real controller knows neither a command's jitter nor whether its slot will be
+/// missed when it sends it).
+#[derive(Clone, Copy)]
+struct Schedule<'a, T: Scalar> {
+    timed: &'a Timed<T>,
+    primed: bool,
+    hold: [T; 3],
+}
+
+impl<T: Scalar> Schedule<'_, T> {
+    /// Calls `f(h, c)` for each piece `[s, s + h)` of `[from, to)` on which one command `c` is
+    /// believed to act, in order (at most `SENT` pieces; an earlier start is cut to them).
+    fn walk(&self, from: T, to: T, mut f: impl FnMut(T, [T; 3]) -> Option<()>) -> Option<()> {
+        let (ts, dbar) = (self.timed.ts, self.timed.expected());
+        let span = ts * lit::<T>((SENT / 2) as f64);
+        let mut s = from.max(to - span);
+        let x = to_f64(((s - dbar) / ts).floor());
+        if !x.is_finite() || !to_f64(to).is_finite() {
+            return None;
+        }
+        let mut j = x as i64;
+        let tiny = ts * lit::<T>(1e-9);
+        for _ in 0..SENT + 2 {
+            if s >= to {
+                break;
+            }
+            let b = (lit::<T>((j + 1) as f64) * ts + dbar).min(to);
+            if b - s > tiny {
+                f(b - s, self.timed.believed(j, self.primed, self.hold))?;
+            }
+            s = s.max(b);
+            j += 1;
+        }
+        Some(())
+    }
 }
 
 impl<T: Scalar> Pipeline<T> {
-    /// The pipeline of a run on `crane` with `sensing`, a loop latency of `delay` samples of
-    /// `ts`, holding `hold` until the first estimate; `tau` is the winch time constant (zero:
-    /// ideal actuators).
+    /// The pipeline of a run on `crane` with `sensing`, a loop latency of `latency` \[s\]
+    /// (controller period `ts`), holding `hold` until the first estimate; `tau` is the winch
+    /// time constant (zero: ideal actuators).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `loop_latency` ([`latency_samples`]), `loop_jitter` (the latency
+    /// and the jitter over [`MAX_LOOP_LATENCY_SAMPLES`] samples), or the suite's.
     pub(super) fn new(
         crane: &Crane<T>,
         sensing: &Sensing<T>,
-        delay: usize,
+        latency: T,
         ts: T,
         hold: [T; 3],
         tau: T,
@@ -246,13 +706,51 @@ impl<T: Scalar> Pipeline<T> {
                 })
             }
         };
+        let whole = latency_samples(latency, ts)?;
+        let bus = sensing.bus;
+        let timed = match whole {
+            Some(_) if bus.is_ideal() => None,
+            _ => {
+                let max = lit::<T>(MAX_LOOP_LATENCY_SAMPLES as f64) * ts;
+                let worst = latency + bus.jitter;
+                if !(worst <= max * lit::<T>(1.0 + 1e-9)) {
+                    return Err(ParamError::OutOfRange {
+                        field: "loop_jitter",
+                        value: to_f64(bus.jitter),
+                        min: 0.0,
+                        max: to_f64(max - latency).max(0.0),
+                    });
+                }
+                Some(Timed {
+                    latency,
+                    jitter: bus.jitter,
+                    missed: bus.missed,
+                    frames: bus.frames,
+                    readings: bus.readings,
+                    seed: bus.seed,
+                    ts,
+                    sent: [hold; SENT],
+                    delay: [T::zero(); SENT],
+                    count: 0,
+                    first: hold,
+                    acting: hold,
+                    acting_seq: 0,
+                    arrived: Arrived::default(),
+                })
+            }
+        };
+        let delay = match (&timed, whole) {
+            (None, Some(n)) => n.min(MAX_LOOP_LATENCY_SAMPLES),
+            _ => 0,
+        };
         Ok(Self {
             estimating,
-            delay: delay.min(MAX_LOOP_LATENCY_SAMPLES),
+            delay,
             hold,
             ring: [[T::zero(); 3]; RING],
             write: 0,
             primed: false,
+            timed,
         })
     }
 
@@ -263,6 +761,13 @@ impl<T: Scalar> Pipeline<T> {
             && saved.write < RING
             && self.hold == saved.hold
             && self.estimating.is_some() == saved.estimating.is_some()
+            && match (&self.timed, &saved.timed) {
+                (None, None) => true,
+                (Some(a), Some(b)) => {
+                    a.bus() == b.bus() && a.latency == b.latency && a.ts == b.ts
+                }
+                _ => false,
+            }
     }
 
     /// What the law gets at sample `t` from the plant's true state (`rope`, `out`, the actual
@@ -281,6 +786,10 @@ impl<T: Scalar> Pipeline<T> {
         let Some(est) = self.estimating.as_mut() else {
             return Some((Measurement::from_output(t, rope, ship, out, tensions), None));
         };
+        if let Some(timed) = self.timed.as_mut() {
+            let (primed, hold) = (self.primed, self.hold);
+            return est.measure_timed(t, rope, out, tensions, ship, timed, primed, hold);
+        }
         // The commands already on their way: the one acting on [t + j T_s, t + (j+1) T_s) for
         // j < delay (computed `delay − j` samples ago); and the ones that acted on
         // [t − (j+1) T_s, t − j T_s) (history, for load-cell readings older than t). Before
@@ -308,14 +817,31 @@ impl<T: Scalar> Pipeline<T> {
     /// The command that acts from this sample on if `new` is this sample's command: `new`
     /// delayed by the loop latency (the first command acts until the delayed ones arrive).
     pub(super) fn peek(&self, new: [T; 3]) -> [T; 3] {
+        if let Some(timed) = &self.timed {
+            if !self.primed {
+                return new;
+            }
+            return timed.at_start(new, timed.draw_delay(timed.count)).0;
+        }
         if !self.primed || self.delay == 0 {
             return new;
         }
         self.ring[(self.write + RING - self.delay) % RING]
     }
 
-    /// Enters `new` as this sample's command (once per sample, as the interval starts).
-    pub(super) fn commit(&mut self, new: [T; 3]) {
+    /// Enters `new` as this sample's command (once per sample, as the interval starts), and
+    /// returns the switches of the held command inside the interval (none but on the timed
+    /// path: a latency between samples, or jitter).
+    pub(super) fn commit(&mut self, new: [T; 3]) -> Switches<T> {
+        if let Some(timed) = self.timed.as_mut() {
+            if !self.primed {
+                self.primed = true;
+                timed.first = new;
+                timed.acting = new;
+                timed.acting_seq = 0;
+            }
+            return timed.commit(new);
+        }
         if !self.primed {
             // The winches start at the first command and hold it until the delayed ones arrive.
             self.ring = [new; RING];
@@ -323,6 +849,7 @@ impl<T: Scalar> Pipeline<T> {
         }
         self.ring[self.write] = new;
         self.write = (self.write + 1) % RING;
+        Switches::none()
     }
 }
 
@@ -368,6 +895,154 @@ impl<T: Scalar> Estimating<T> {
             }
             None => self.last.map(|m| (m, None)),
         }
+    }
+
+    /// [`Estimating::measure`] on the timed path: the sensors' outputs of this sample arrive
+    /// unless the bus drops them (the frame, or one sensor's output); the estimator runs on the
+    /// outputs that arrived last, each at its own time stamp (it predicts over a gap), and the
+    /// forecast carries its state across the expected latency `d̄` through the commands
+    /// believed to act ([`Schedule`]).
+    #[allow(clippy::too_many_arguments)]
+    fn measure_timed(
+        &mut self,
+        t: T,
+        rope: &SwingState<T>,
+        out: &SwingOutput<T>,
+        tensions: [T; 3],
+        ship: ShipMotion<T>,
+        timed: &mut Timed<T>,
+        primed: bool,
+        hold: [T; 3],
+    ) -> Option<(Measurement<T>, Option<T>)> {
+        let [a, b, c] = out.lines;
+        let truth = Truth {
+            t,
+            ship,
+            swing: *rope,
+            line_lengths: [out.hoist[0], a.length, b.length, c.length],
+            line_rates: [out.hoist[1], a.rate, b.rate, c.rate],
+            tensions: [out.hoist_tension, tensions[0], tensions[1], tensions[2]],
+        };
+        let (frame, each) = timed.bus().frame_draw(timed.count);
+        let sampled = self.suite.sample(t, &truth);
+        let mut fresh = crate::sensors::Fresh::default();
+        let mut rope_angle = None;
+        if let Some(r) = sampled.filter(|_| !frame) {
+            let got = &mut timed.arrived;
+            if r.fresh.mru && !each[0] {
+                got.mru = r.mru;
+                fresh.mru = true;
+            }
+            if r.fresh.encoders && !each[1] {
+                got.encoders = r.encoders;
+                fresh.encoders = true;
+            }
+            if r.fresh.load_cells && !each[2] {
+                got.load_cells = r.load_cells;
+                fresh.load_cells = true;
+            }
+            if r.fresh.rope_angle && !each[3] {
+                rope_angle = r.rope_angle;
+                fresh.rope_angle = true;
+            }
+        }
+        let r = Readings {
+            t,
+            mru: timed.arrived.mru,
+            encoders: timed.arrived.encoders,
+            load_cells: timed.arrived.load_cells,
+            rope_angle,
+            fresh,
+        };
+        let schedule = Schedule {
+            timed,
+            primed,
+            hold,
+        };
+        let estimate = self.estimator.update(&r).ok();
+        let fresh = estimate.and_then(|estimate| {
+            let mut m = self.estimator.measurement(&estimate, &r)?;
+            let mru = r.mru?;
+            m.t = t + timed.expected();
+            m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
+            m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
+            let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
+            valid.then_some((m, estimate.mass))
+        });
+        match fresh {
+            Some((m, mass)) => {
+                self.last = Some(m);
+                Some((m, self.mass_feedback.then_some(mass)))
+            }
+            None => self.last.map(|m| (m, None)),
+        }
+    }
+
+    /// [`Estimating::forecast`] on the timed path: the load cells' tensions brought from their
+    /// time stamp to `t` and then across `[t, t + d̄]` through the winch lag, piece by piece of
+    /// the commands `schedule` believes to act, the filter predicted over each piece (the
+    /// first one from the filter's own time stamp).
+    fn forecast_timed(
+        &self,
+        estimate: &crate::estimation::Estimate<T>,
+        r: &Readings<T>,
+        schedule: &Schedule<'_, T>,
+    ) -> Option<SwingState<T>> {
+        let horizon = schedule.timed.expected();
+        if !(horizon > T::zero()) {
+            return Some(estimate.swing);
+        }
+        let (mru, enc, lc) = (r.mru?, r.encoders?, r.load_cells?);
+        let tau = self.tau;
+        let decay = |h: T| if tau > T::zero() { (-h / tau).exp() } else { T::zero() };
+        let mut filter = *self.estimator.filter();
+        let points = self.estimator_points(&mru.ship_motion_at(r.t));
+        let dirs = [1, 2, 3].map(|i| {
+            let v: nalgebra::Vector3<T> = points.row(i).transpose() - estimate.payload;
+            let n = v.norm();
+            if n > lit(1e-9) {
+                v / n
+            } else {
+                nalgebra::Vector3::zeros()
+            }
+        });
+        let hoist = [
+            enc.lengths[0],
+            enc.speeds.map_or(T::zero(), |s| s[0]),
+            T::zero(),
+        ];
+        let mut tensions = lc.taglines;
+        if lc.t < r.t {
+            schedule.walk(lc.t, r.t, |h, c| {
+                let e = decay(h);
+                for i in 0..3 {
+                    tensions[i] = c[i] + (tensions[i] - c[i]) * e;
+                }
+                Some(())
+            })?;
+        }
+        let mut pending = (r.t - enc.t).max(T::zero());
+        let (mass, gravity, acc) = (estimate.mass, self.gravity, mru.acceleration);
+        schedule.walk(r.t, r.t + horizon, |h, c| {
+            let e = decay(h);
+            // The mean of c + (T − c) e^{−s/τ} over the piece.
+            let mean_factor = if tau > T::zero() {
+                tau / h * (T::one() - e)
+            } else {
+                T::zero()
+            };
+            let mut force = nalgebra::Vector3::zeros();
+            for i in 0..3 {
+                let mean = c[i] + (tensions[i] - c[i]) * mean_factor;
+                force += dirs[i] * mean.max(T::zero());
+                tensions[i] = c[i] + (tensions[i] - c[i]) * e;
+            }
+            let input = SwingInput::new(force, mass, gravity, acc, hoist);
+            filter.predict(pending + h, &input).ok()?;
+            pending = T::zero();
+            Some(())
+        })?;
+        Some(filter.state())
     }
 
     /// The swing state at `t + d`: the estimate at `t` carried across the loop latency with
@@ -470,15 +1145,15 @@ mod tests {
 
     #[test]
     fn latency_in_whole_samples_for_f32_and_f64() {
-        assert_eq!(latency_samples(0.06_f64, 0.02), Ok(3));
-        assert_eq!(latency_samples(0.06_f32, 0.02), Ok(3));
+        assert_eq!(latency_samples(0.06_f64, 0.02), Ok(Some(3)));
+        assert_eq!(latency_samples(0.06_f32, 0.02), Ok(Some(3)));
         // 16 samples: the f32 ratio is off by a few ulps (~1e-6), inside the 1e-4 slack.
         assert_eq!(
             latency_samples(0.32_f32, 0.02),
-            Ok(MAX_LOOP_LATENCY_SAMPLES)
+            Ok(Some(MAX_LOOP_LATENCY_SAMPLES))
         );
-        assert_eq!(latency_samples(0.0_f32, 0.02), Ok(0));
-        assert!(latency_samples(0.05_f32, 0.02).is_err());
+        assert_eq!(latency_samples(0.0_f32, 0.02), Ok(Some(0)));
+        assert_eq!(latency_samples(0.05_f32, 0.02), Ok(None));
         assert!(latency_samples(0.34_f64, 0.02).is_err());
         assert!(latency_samples(f32::NAN, 0.02).is_err());
     }
@@ -496,7 +1171,7 @@ mod tests {
         let hold = [5.0; 3];
         let sensing =
             Sensing::perfect().with_suite(SensorSuite::typical(2), EstimatorSettings::paper());
-        let p = Pipeline::new(model.crane(), &sensing, 0, 0.02, hold, 0.1).unwrap();
+        let p = Pipeline::new(model.crane(), &sensing, 0.0, 0.02, hold, 0.1).unwrap();
         let est = p.estimating.as_ref().unwrap();
         let mut ship = ShipMotion::<f64>::at_rest();
         ship.angle = nalgebra::Vector3::new(0.04, -0.06, 0.0);
