@@ -199,6 +199,7 @@ pub struct BusTiming<T: Scalar> {
     frames: T,
     readings: T,
     seed: u64,
+    known: bool,
 }
 
 impl<T: Scalar> BusTiming<T> {
@@ -214,6 +215,7 @@ impl<T: Scalar> BusTiming<T> {
             frames: T::zero(),
             readings: T::zero(),
             seed: 0,
+            known: true,
         }
     }
 
@@ -280,6 +282,30 @@ impl<T: Scalar> BusTiming<T> {
         self
     }
 
+    /// Whether the forecast knows each command's actual latency and the missed slots (`true`,
+    /// the default: a time-triggered bus schedules, and time-stamps, when each setpoint takes
+    /// effect, and a missed slot is the controller's own overrun, so the loop knows both when
+    /// it sends the command); `false`: it assumes the expected latency `d + j/2` for every
+    /// command and every slot delivered (a controller told nothing by the bus).
+    ///
+    /// # Example
+    /// ```
+    /// let b = ttas::simulation::BusTiming::<f64>::ideal().with_known_latency(false);
+    /// assert!(!b.known_latency() && b.is_ideal());
+    /// ```
+    #[must_use]
+    pub fn with_known_latency(mut self, known: bool) -> Self {
+        self.known = known;
+        self
+    }
+
+    /// Whether the forecast knows the actual latencies (example:
+    /// [`BusTiming::with_known_latency`]).
+    #[must_use]
+    pub fn known_latency(&self) -> bool {
+        self.known
+    }
+
     /// Loop jitter \[s\] (example: [`BusTiming`]).
     #[must_use]
     pub fn loop_jitter(&self) -> T {
@@ -308,7 +334,10 @@ impl<T: Scalar> BusTiming<T> {
     /// Whether there is no fault at all (example: [`BusTiming`]).
     #[must_use]
     pub fn is_ideal(&self) -> bool {
-        self.jitter.is_zero() && self.missed.is_zero() && self.frames.is_zero() && self.readings.is_zero()
+        self.jitter.is_zero()
+            && self.missed.is_zero()
+            && self.frames.is_zero()
+            && self.readings.is_zero()
     }
 
     /// Whether command `k` is missed, and the latency it meets beyond `d` (its jitter).
@@ -482,6 +511,7 @@ struct Timed<T: Scalar> {
     frames: T,
     readings: T,
     seed: u64,
+    known: bool,
     ts: T,
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_impls::array"))]
     sent: [[T; 3]; SENT],
@@ -504,6 +534,7 @@ impl<T: Scalar> Timed<T> {
             frames: self.frames,
             readings: self.readings,
             seed: self.seed,
+            known: self.known,
         }
     }
 
@@ -590,7 +621,10 @@ impl<T: Scalar> Timed<T> {
         // Insertion sort: at most a few entries.
         for a in 1..n {
             let mut b = a;
-            while b > 0 && (cand[b].0 < cand[b - 1].0 || cand[b].0 == cand[b - 1].0 && cand[b].1 < cand[b - 1].1) {
+            while b > 0
+                && (cand[b].0 < cand[b - 1].0
+                    || cand[b].0 == cand[b - 1].0 && cand[b].1 < cand[b - 1].1)
+            {
                 cand.swap(b, b - 1);
                 b -= 1;
             }
@@ -620,9 +654,54 @@ impl<T: Scalar> Timed<T> {
         self.sent[(j % SENT as u64) as usize]
     }
 
-    /// The expected latency `d̄ = d + j/2` (what the forecast assumes: module docs).
+    /// The expected latency `d̄ = d + j/2`.
     fn expected(&self) -> T {
         self.latency + self.jitter * lit::<T>(0.5)
+    }
+
+    /// The forecast's horizon for the command of sample `count`: its actual latency when
+    /// known (the expected one for a missed slot), else the expected latency.
+    fn horizon(&self) -> T {
+        if self.known {
+            let d = self.draw_delay(self.count);
+            if d >= T::zero() {
+                return d;
+            }
+        }
+        self.expected()
+    }
+
+    /// The command acting at `s` by the actual arrivals (the newest arrived by `s`), and the
+    /// next arrival after `s` (capped at `to`).
+    fn actual_at(&self, s: T, to: T, primed: bool, hold: [T; 3]) -> ([T; 3], T) {
+        if !primed || self.count == 0 {
+            return (hold, to);
+        }
+        let tiny = self.ts * lit::<T>(1e-9);
+        let lo = self.count.saturating_sub(SENT as u64);
+        let (mut best, mut seq) = (None, 0);
+        let mut next = to;
+        for j in lo..self.count {
+            let i = (j % SENT as u64) as usize;
+            let d = self.delay[i];
+            if d < T::zero() && j > 0 {
+                continue;
+            }
+            let a = lit::<T>(j as f64) * self.ts + d.max(T::zero());
+            if a <= s + tiny {
+                if best.is_none() || j > seq {
+                    (best, seq) = (Some(self.sent[i]), j);
+                }
+            } else if a < next {
+                next = a;
+            }
+        }
+        let c = best.unwrap_or(if lo == 0 {
+            self.first
+        } else {
+            self.sent[(lo % SENT as u64) as usize]
+        });
+        (c, next)
     }
 }
 
@@ -643,6 +722,23 @@ impl<T: Scalar> Schedule<'_, T> {
         let (ts, dbar) = (self.timed.ts, self.timed.expected());
         let span = ts * lit::<T>((SENT / 2) as f64);
         let mut s = from.max(to - span);
+        if self.timed.known {
+            let tiny = ts * lit::<T>(1e-9);
+            for _ in 0..SENT + 2 {
+                if !(s < to) {
+                    break;
+                }
+                let (c, next) = self.timed.actual_at(s, to, self.primed, self.hold);
+                if next - s > tiny {
+                    f(next - s, c)?;
+                }
+                if !(next > s) {
+                    break;
+                }
+                s = next;
+            }
+            return Some(());
+        }
         let x = to_f64(((s - dbar) / ts).floor());
         if !x.is_finite() || !to_f64(to).is_finite() {
             return None;
@@ -728,6 +824,7 @@ impl<T: Scalar> Pipeline<T> {
                     frames: bus.frames,
                     readings: bus.readings,
                     seed: bus.seed,
+                    known: bus.known,
                     ts,
                     sent: [hold; SENT],
                     delay: [T::zero(); SENT],
@@ -763,9 +860,7 @@ impl<T: Scalar> Pipeline<T> {
             && self.estimating.is_some() == saved.estimating.is_some()
             && match (&self.timed, &saved.timed) {
                 (None, None) => true,
-                (Some(a), Some(b)) => {
-                    a.bus() == b.bus() && a.latency == b.latency && a.ts == b.ts
-                }
+                (Some(a), Some(b)) => a.bus() == b.bus() && a.latency == b.latency && a.ts == b.ts,
                 _ => false,
             }
     }
@@ -963,7 +1058,7 @@ impl<T: Scalar> Estimating<T> {
         let fresh = estimate.and_then(|estimate| {
             let mut m = self.estimator.measurement(&estimate, &r)?;
             let mru = r.mru?;
-            m.t = t + timed.expected();
+            m.t = t + timed.horizon();
             m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
             m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
@@ -988,13 +1083,19 @@ impl<T: Scalar> Estimating<T> {
         r: &Readings<T>,
         schedule: &Schedule<'_, T>,
     ) -> Option<SwingState<T>> {
-        let horizon = schedule.timed.expected();
+        let horizon = schedule.timed.horizon();
         if !(horizon > T::zero()) {
             return Some(estimate.swing);
         }
         let (mru, enc, lc) = (r.mru?, r.encoders?, r.load_cells?);
         let tau = self.tau;
-        let decay = |h: T| if tau > T::zero() { (-h / tau).exp() } else { T::zero() };
+        let decay = |h: T| {
+            if tau > T::zero() {
+                (-h / tau).exp()
+            } else {
+                T::zero()
+            }
+        };
         let mut filter = *self.estimator.filter();
         let points = self.estimator_points(&mru.ship_motion_at(r.t));
         let dirs = [1, 2, 3].map(|i| {

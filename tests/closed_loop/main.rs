@@ -23,3 +23,4 @@ mod sensing_alloc;
 mod sensing_loop;
 mod swing_alloc;
 mod swing_events;
+mod timing;
