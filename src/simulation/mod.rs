@@ -56,5 +56,6 @@ pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 pub use run::simulate;
 pub use sample::Sample;
+pub(crate) use sensing::check_loop_jitter;
 pub use sensing::{BusTiming, Sensing, MAX_LOOP_LATENCY_SAMPLES};
 pub use snapshot::{AnyShipState, PlantState, Restorable};

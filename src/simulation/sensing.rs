@@ -83,7 +83,7 @@ const RING: usize = MAX_LOOP_LATENCY_SAMPLES + 1;
 ///     .with_suite(SensorSuite::typical(7), EstimatorSettings::paper());
 /// assert!(s.suite().is_some() && s.mass_feedback());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct Sensing<T: Scalar> {
     suite: Option<(SensorSuite<T>, EstimatorSettings<T>)>,
     mass_feedback: bool,
@@ -367,6 +367,20 @@ impl<T: Scalar> Default for BusTiming<T> {
     }
 }
 
+/// The bus's timing is shown only when it is not the default (a configuration's debug text,
+/// and the snapshot fingerprint made from it, are those of earlier runs without it).
+impl<T: Scalar> core::fmt::Debug for Sensing<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let mut d = f.debug_struct("Sensing");
+        d.field("suite", &self.suite)
+            .field("mass_feedback", &self.mass_feedback);
+        if self.bus != BusTiming::ideal() {
+            d.field("bus", &self.bus);
+        }
+        d.finish()
+    }
+}
+
 impl<T: Scalar> Default for Sensing<T> {
     fn default() -> Self {
         Self::perfect()
@@ -439,6 +453,24 @@ pub(super) struct Pipeline<T: Scalar> {
         serde(default = "no_timed", skip_serializing_if = "Option::is_none")
     )]
     timed: Option<Timed<T>>,
+}
+
+/// The loop latency and jitter together within [`MAX_LOOP_LATENCY_SAMPLES`] samples of `ts`.
+///
+/// # Errors
+/// [`ParamError::OutOfRange`] naming `loop_jitter`.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= max)` is also true for NaN
+pub(crate) fn check_loop_jitter<T: Scalar>(latency: T, jitter: T, ts: T) -> Result<(), ParamError> {
+    let max = lit::<T>(MAX_LOOP_LATENCY_SAMPLES as f64) * ts;
+    if !(latency + jitter <= max * lit::<T>(1.0 + 1e-9)) {
+        return Err(ParamError::OutOfRange {
+            field: "loop_jitter",
+            value: to_f64(jitter),
+            min: 0.0,
+            max: to_f64(max - latency).max(0.0),
+        });
+    }
+    Ok(())
 }
 
 /// A saved pipeline of the whole-sample path has no timed state.
@@ -807,16 +839,7 @@ impl<T: Scalar> Pipeline<T> {
         let timed = match whole {
             Some(_) if bus.is_ideal() => None,
             _ => {
-                let max = lit::<T>(MAX_LOOP_LATENCY_SAMPLES as f64) * ts;
-                let worst = latency + bus.jitter;
-                if !(worst <= max * lit::<T>(1.0 + 1e-9)) {
-                    return Err(ParamError::OutOfRange {
-                        field: "loop_jitter",
-                        value: to_f64(bus.jitter),
-                        min: 0.0,
-                        max: to_f64(max - latency).max(0.0),
-                    });
-                }
+                check_loop_jitter(latency, bus.jitter, ts)?;
                 Some(Timed {
                     latency,
                     jitter: bus.jitter,
@@ -1257,6 +1280,66 @@ mod tests {
         assert_eq!(latency_samples(0.05_f32, 0.02), Ok(None));
         assert!(latency_samples(0.34_f64, 0.02).is_err());
         assert!(latency_samples(f32::NAN, 0.02).is_err());
+    }
+
+    /// The bus's draws over 200 000 seeded samples: the fractions of missed slots, dropped
+    /// frames and dropped sensor outputs within 4.5 binomial standard errors
+    /// (`√(p(1−p)/n)`: 6.7e-4 at p = 0.1; a false failure has odds of about 1e-5 per
+    /// figure), and drops of different sensors independent (the joint fraction against
+    /// `p²`, same bound); the jitter's mean `j/2` and standard deviation `j/√12` within 4.5
+    /// of their standard errors (`σ/√n`, and `σ √0.8 / (2√n)` for the spread: the
+    /// uniform's kurtosis is 1.8).
+    #[test]
+    fn bus_draws_have_the_statistics_they_are_given() {
+        let (p_c, p_f, p_r, j) = (0.1, 0.05, 0.2, 0.02);
+        let bus = BusTiming::<f64>::ideal()
+            .with_missed_commands(p_c)
+            .unwrap()
+            .with_dropped_frames(p_f)
+            .unwrap()
+            .with_dropped_readings(p_r)
+            .unwrap()
+            .with_loop_jitter(j)
+            .unwrap()
+            .with_seed(99);
+        let n = 200_000_u64;
+        let (mut missed, mut frames, mut each, mut both) = (0.0, 0.0, [0.0; 4], 0.0);
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for k in 1..=n {
+            let (m, u) = bus.command_draw(k);
+            missed += f64::from(u8::from(m));
+            assert!((0.0..j).contains(&u));
+            sum += u;
+            sum2 += u * u;
+            let (f, e) = bus.frame_draw(k);
+            frames += f64::from(u8::from(f));
+            for (a, b) in each.iter_mut().zip(e) {
+                *a += f64::from(u8::from(b));
+            }
+            both += f64::from(u8::from(e[0] && e[1]));
+        }
+        let nf = n as f64;
+        let close = |count: f64, p: f64, what: &str| {
+            let se = (p * (1.0 - p) / nf).sqrt();
+            let got = count / nf;
+            assert!((got - p).abs() < 4.5 * se, "{what}: {got} against {p} (se {se})");
+        };
+        close(missed, p_c, "missed slots");
+        close(frames, p_f, "dropped frames");
+        for (i, c) in each.iter().enumerate() {
+            close(*c, p_r, &format!("sensor {i}"));
+        }
+        close(both, p_r * p_r, "two sensors together");
+        let mean = sum / nf;
+        let sd = (sum2 / nf - mean * mean).sqrt();
+        let sigma = j / 12.0_f64.sqrt();
+        assert!((mean - j / 2.0).abs() < 4.5 * sigma / nf.sqrt(), "mean {mean}");
+        let se_sd = sigma * (0.8 / (4.0 * nf)).sqrt();
+        assert!((sd - sigma).abs() < 4.5 * se_sd, "sd {sd} against {sigma}");
+        // The first command always arrives; the ideal bus draws nothing.
+        assert!(!bus.with_missed_commands(1.0).unwrap().command_draw(0).0);
+        assert_eq!(BusTiming::<f64>::ideal().command_draw(5), (false, 0.0));
+        assert_eq!(BusTiming::<f64>::ideal().frame_draw(5), (false, [false; 4]));
     }
 
     /// The ship motion handed to the law makes the law's own kinematics give the MRU's

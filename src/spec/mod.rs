@@ -119,7 +119,7 @@ use crate::payload::Payload;
 use crate::sensors::SensorSuite;
 use crate::ship::AnyShip;
 use crate::simulation::{
-    Actuators, AnyPlant, Integrator, LawEvaluation, Plant, Sensing, SimConfig, SimError,
+    Actuators, AnyPlant, BusTiming, Integrator, LawEvaluation, Plant, Sensing, SimConfig, SimError,
 };
 use crate::statics::TensionBounds;
 use crate::swing::{HoistProfile, PointMass, SwingModel, SwingState, WinchParams};
@@ -748,6 +748,9 @@ impl PlantSpec {
                     ("mru", se.mru.is_some()),
                     ("encoders", se.encoders.is_some()),
                     ("load_cells", se.load_cells.is_some()),
+                    ("dropped_frames", se.dropped_frames.is_some()),
+                    ("dropped_readings", se.dropped_readings.is_some()),
+                    ("known_latency", se.known_latency.is_some()),
                 ];
                 if let Some(&(k, _)) = only_typical.iter().find(|(_, set)| *set) {
                     return Err(SpecError::new(
@@ -792,9 +795,25 @@ impl PlantSpec {
                 );
             }
         }
-        config
+        let bus = BusTiming::ideal()
+            .with_loop_jitter(se.jitter_s.unwrap_or(0.0))
+            .and_then(|b| b.with_missed_commands(se.missed_commands.unwrap_or(0.0)))
+            .and_then(|b| b.with_dropped_frames(se.dropped_frames.unwrap_or(0.0)))
+            .and_then(|b| b.with_dropped_readings(se.dropped_readings.unwrap_or(0.0)))
+            .map_err(|e| param("sensors", &[("loop_jitter", "jitter_s")], e))?
+            .with_seed(se.bus_seed.unwrap_or(0))
+            .with_known_latency(se.known_latency.unwrap_or(true));
+        config = config.with_sensing(config.sensing().with_bus_timing(bus));
+        let config = config
             .with_loop_latency(se.latency_s.unwrap_or(0.0))
-            .map_err(|e| param("sensors", &[("loop_latency", "latency_s")], e))
+            .map_err(|e| param("sensors", &[("loop_latency", "latency_s")], e))?;
+        crate::simulation::check_loop_jitter(
+            config.loop_latency(),
+            bus.loop_jitter(),
+            config.sample_period(),
+        )
+        .map_err(|e| param("sensors", &[("loop_jitter", "jitter_s")], e))?;
+        Ok(config)
     }
 
     /// `[controller]`: the law, its plant model built on the spec's crane and payload.

@@ -505,10 +505,31 @@ pub struct SensorsSpec {
     /// Noise seed of the typical suite (default [`SensorsSpec::DEFAULT_SEED`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
-    /// Loop latency \[s\]: a whole number of controller periods, at most
-    /// [`MAX_LOOP_LATENCY_SAMPLES`](crate::simulation::MAX_LOOP_LATENCY_SAMPLES) (default 0).
+    /// Loop latency \[s\]: any duration up to
+    /// [`MAX_LOOP_LATENCY_SAMPLES`](crate::simulation::MAX_LOOP_LATENCY_SAMPLES) controller
+    /// periods (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub latency_s: Option<f64>,
+    /// Loop jitter \[s\]: each command's latency is `latency_s + U[0, jitter_s)` (default 0;
+    /// [`BusTiming::with_loop_jitter`](crate::simulation::BusTiming::with_loop_jitter)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter_s: Option<f64>,
+    /// Probability that a command slot is missed (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub missed_commands: Option<f64>,
+    /// Probability that a whole measurement frame is dropped (typical suite; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dropped_frames: Option<f64>,
+    /// Probability that one sensor's output is dropped (typical suite; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dropped_readings: Option<f64>,
+    /// Seed of the bus faults' streams (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bus_seed: Option<u64>,
+    /// Whether the forecast knows each command's actual latency and missed slot (typical
+    /// suite; default true; false: it assumes the expected latency).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub known_latency: Option<bool>,
     /// Fit the rope-angle sensor (typical suite; default true).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rope_angle: Option<bool>,
