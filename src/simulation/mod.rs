@@ -56,6 +56,7 @@ pub use plant::{Advance, Plant};
 pub use report::{SimError, SimReport, StopReason};
 pub use run::simulate;
 pub use sample::Sample;
+#[cfg(feature = "serde")]
 pub(crate) use sensing::check_loop_jitter;
 pub use sensing::{BusTiming, Sensing, MAX_LOOP_LATENCY_SAMPLES};
 pub use snapshot::{AnyShipState, PlantState, Restorable};
