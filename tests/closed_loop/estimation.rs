@@ -18,7 +18,7 @@ use ttas::swing::{rope_basis, HoistProfile, SwingModel, SwingState};
 const Z: f64 = 4.5;
 
 /// χ² quantile for probability `p` with `k` degrees of freedom (Wilson–Hilferty).
-fn chi2_quantile(p: f64, k: f64) -> f64 {
+pub(crate) fn chi2_quantile(p: f64, k: f64) -> f64 {
     // z_p from a rational approximation of the normal quantile (Acklam's, |error| < 1.2e-9).
     let z = normal_quantile(p);
     let a = 2.0 / (9.0 * k);

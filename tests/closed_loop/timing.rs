@@ -1,7 +1,9 @@
 //! The bus's timing in the loop (`ttas::simulation::BusTiming`): a command delayed by a
-//! fraction of a sample acts exactly at its instant; the missed command slots and the jitter
-//! have the statistics they are given; the sensed loop with jitter, missed slots and dropped
-//! frames allocates nothing.
+//! fraction of a sample acts exactly at its instant; missed command slots keep the previous
+//! command at their rate; the sensed loop with every fault allocates nothing and stays
+//! finite; the estimator takes readings in any time-stamp order, with gaps and duplicates,
+//! without a panic or a non-finite estimate; the swing filter, predicted to each reading's
+//! own time stamp over jittered gaps and dropouts, keeps its NEES in the χ² bounds.
 
 use ttas::control::{AllocationSettings, Tracking, TrackingGains};
 use ttas::crane::Crane;
@@ -52,8 +54,8 @@ fn a_half_sample_latency_switches_the_command_inside_the_interval() {
 
 /// Missed command slots through the engine: with ideal actuators and no latency the tension
 /// acting over interval `k` is command `k` unless its slot is missed, when it is the command
-/// acting before. Commands `c_k = 10 + k mod 50` tell which one acts. Over 20 000 samples at
-/// p = 0.1 the fraction of missed slots lies within 4.5 binomial standard errors (2.1e-3).
+/// acting before. Commands `c_k = 10 + k mod 50` tell which one acts. Over 4000 samples at
+/// p = 0.25 the fraction of missed slots lies within 4.5 binomial standard errors (6.8e-3).
 #[test]
 fn missed_slots_keep_the_previous_command_at_their_rate() {
     let p = 0.25;
@@ -190,5 +192,152 @@ mod faults {
                 plant.step(c).unwrap();
             }
         }
+    }
+}
+
+mod timestamps {
+    use super::*;
+    use nalgebra::{Matrix2, Matrix4, Vector3};
+    use proptest::prelude::*;
+    use ttas::crane::MountedCrane;
+    use ttas::estimation::{Estimator, SwingFilter, SwingInput};
+    use ttas::sensors::{NoiseSource, Truth};
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Readings whose sensors carry time stamps in any order (backwards, equal, far
+        /// apart, ahead of the call) never panic the estimator, and an `Ok` estimate is
+        /// finite.
+        #[test]
+        fn any_time_stamp_order_gives_finite_or_an_error(
+            stamps in prop::collection::vec((-1.0..3.0_f64, -1.0..3.0_f64, -1.0..3.0_f64, -1.0..3.0_f64), 1..12),
+            fresh in prop::collection::vec(any::<[bool; 3]>(), 12),
+        ) {
+            let crane = MountedCrane::new(Crane::paper()).unwrap();
+            let m = model();
+            let mut suite = SensorSuite::typical(4)
+                .with_mru_point(Estimator::jib_head_in_ship(&crane)).unwrap();
+            let mut est = Estimator::new(crane, &suite, EstimatorSettings::paper()).unwrap();
+            let q = SwingState::new(0.05, 0.02, 0.1, -0.05);
+            let truth = Truth::from_model(&m, 0.0, &q, &[10.0; 3]).unwrap();
+            // Fill the sensors' latency rings, then reuse one frame with other stamps.
+            let mut r = None;
+            for k in 0..5 {
+                r = suite.sample(k as f64 * 0.02, &truth).or(r);
+            }
+            let base = r.unwrap();
+            for (i, &(tc, tm, te, tl)) in stamps.iter().enumerate() {
+                let mut r = base;
+                r.t = tc;
+                r.mru.as_mut().unwrap().t = tm;
+                r.encoders.as_mut().unwrap().t = te;
+                r.load_cells.as_mut().unwrap().t = tl;
+                let [a, b, c] = fresh[i];
+                r.fresh.mru = a;
+                r.fresh.encoders = b;
+                r.fresh.load_cells = c;
+                if let Ok(e) = est.update(&r) {
+                    prop_assert!(e.swing.iter().chain(e.covariance.iter()).all(|x| x.is_finite()), "{e:?}");
+                    prop_assert!(e.mass.is_finite());
+                }
+            }
+        }
+    }
+
+    /// Monte Carlo NEES of the swing filter under bus timing: the truth follows the filter's
+    /// own dynamics on a 2 ms grid with white acceleration noise of density q drawn exactly
+    /// from the discrete Q (as `estimation::ekf_nees_is_within_chi2_bounds`); readings of the
+    /// angles are taken every 16–24 ms (a 20 ms period with ±4 ms jitter of the time stamp),
+    /// 20 % of them dropped, and the filter is predicted to each reading's own time stamp
+    /// (gaps of 16 ms to over 100 ms) and updated there. At 60 fixed check times per run
+    /// (every 50 ms, the filter's state predicted to that instant) the NEES averaged over
+    /// M = 40 runs must lie in the two-sided 95 % χ²(4M)/M interval at ≥ 90 % of the check
+    /// times (95 % expected; 60 check times × 40 runs = 2400 samples), and its grand mean
+    /// within 4 ± 5 %.
+    #[test]
+    fn filter_nees_in_chi2_bounds_with_jittered_stamps_and_dropouts() {
+        let (m_runs, steps, dt) = (40_usize, 1500_usize, 0.002_f64);
+        let check_every = 25;
+        let q = 0.02;
+        let r_sigma = 0.2_f64.to_radians();
+        let r = Matrix2::identity() * (r_sigma * r_sigma);
+        let input = |t: f64| SwingInput {
+            specific_force: Vector3::new(
+                0.3 * (1.1 * t).sin(),
+                0.2 * (0.7 * t + 1.0).sin(),
+                -9.8 + 0.5 * (1.9 * t).sin(),
+            ),
+            hoist: [
+                1.2 + 0.05 * (0.3 * t).sin(),
+                0.015 * (0.3 * t).cos(),
+                -0.0045 * (0.3 * t).sin(),
+            ],
+        };
+        let (a, b, c) = (q * dt.powi(3) / 3.0, q * dt * dt / 2.0, q * dt);
+        let l11 = a.sqrt();
+        let l21 = b / l11;
+        let l22 = (c - l21 * l21).sqrt();
+        let checks = steps / check_every;
+        let mut nees = vec![0.0; checks];
+        let mut rng = NoiseSource::new(2022);
+        let (mut updates, mut dropped) = (0, 0);
+        for _ in 0..m_runs {
+            let x0 = SwingState::new(0.1, -0.05, 0.0, 0.1);
+            let p0 = Matrix4::from_diagonal(&nalgebra::Vector4::new(1e-4, 1e-4, 1e-2, 1e-2));
+            let mut truth = SwingFilter::new(x0, Matrix4::zeros(), 0.0).unwrap();
+            let start = x0
+                + Matrix4::from_diagonal(&p0.diagonal().map(f64::sqrt))
+                    * nalgebra::Vector4::from_fn(|_, _| rng.normal());
+            let mut f = SwingFilter::new(start, p0, q).unwrap();
+            let mut t_f = 0.0;
+            let mut next = 10;
+            for k in 1..=steps {
+                truth.predict(dt, &input((k - 1) as f64 * dt)).unwrap();
+                let mut x = truth.state();
+                for axis in 0..2 {
+                    let (w1, w2) = (rng.normal(), rng.normal());
+                    x[axis] += l11 * w1;
+                    x[axis + 2] += l21 * w1 + l22 * w2;
+                }
+                truth.reset(x, Matrix4::zeros()).unwrap();
+                let t = k as f64 * dt;
+                if k == next {
+                    // 8..=12 steps of 2 ms to the next reading.
+                    next += 8 + (rng.next_u64() % 5) as usize;
+                    if rng.uniform() < 0.2 {
+                        dropped += 1;
+                    } else {
+                        f.predict(t - t_f, &input(t_f)).unwrap();
+                        let z = nalgebra::Vector2::new(
+                            x[0] + r_sigma * rng.normal(),
+                            x[1] + r_sigma * rng.normal(),
+                        );
+                        f.update(&z, &r).unwrap();
+                        t_f = t;
+                        updates += 1;
+                    }
+                }
+                if k % check_every == 0 {
+                    let (xp, pp) = f.predicted(t - t_f, &input(t_f)).unwrap();
+                    let e = nalgebra::Vector4::from_fn(|i, _| xp[i] - x[i]);
+                    let v = e.dot(&(pp.try_inverse().unwrap() * e));
+                    nees[k / check_every - 1] += v / m_runs as f64;
+                }
+            }
+        }
+        let k4 = 4.0 * m_runs as f64;
+        let (lo, hi) = (
+            crate::estimation::chi2_quantile(0.025, k4) / m_runs as f64,
+            crate::estimation::chi2_quantile(0.975, k4) / m_runs as f64,
+        );
+        let inside = nees.iter().filter(|&&v| v >= lo && v <= hi).count() as f64 / checks as f64;
+        let mean = nees.iter().sum::<f64>() / checks as f64;
+        println!(
+            "NEES with stamps and dropouts: mean {mean:.3}, {:.1} % of checks in [{lo:.3}, {hi:.3}]; {updates} updates, {dropped} dropped",
+            inside * 100.0
+        );
+        assert!(inside >= 0.90, "only {:.1} % inside", inside * 100.0);
+        assert!((mean - 4.0).abs() < 0.2, "mean NEES {mean}");
     }
 }
