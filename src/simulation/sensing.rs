@@ -1322,7 +1322,10 @@ mod tests {
         let close = |count: f64, p: f64, what: &str| {
             let se = (p * (1.0 - p) / nf).sqrt();
             let got = count / nf;
-            assert!((got - p).abs() < 4.5 * se, "{what}: {got} against {p} (se {se})");
+            assert!(
+                (got - p).abs() < 4.5 * se,
+                "{what}: {got} against {p} (se {se})"
+            );
         };
         close(missed, p_c, "missed slots");
         close(frames, p_f, "dropped frames");
@@ -1333,7 +1336,10 @@ mod tests {
         let mean = sum / nf;
         let sd = (sum2 / nf - mean * mean).sqrt();
         let sigma = j / 12.0_f64.sqrt();
-        assert!((mean - j / 2.0).abs() < 4.5 * sigma / nf.sqrt(), "mean {mean}");
+        assert!(
+            (mean - j / 2.0).abs() < 4.5 * sigma / nf.sqrt(),
+            "mean {mean}"
+        );
         let se_sd = sigma * (0.8 / (4.0 * nf)).sqrt();
         assert!((sd - sigma).abs() < 4.5 * se_sd, "sd {sd} against {sigma}");
         // The first command always arrives; the ideal bus draws nothing.

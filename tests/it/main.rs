@@ -15,6 +15,7 @@ mod common;
 static GLOBAL: common::counting_alloc::Counting = common::counting_alloc::Counting;
 
 mod any_plant_alloc;
+mod bus_timing;
 mod frames;
 mod gravity;
 mod layering;
