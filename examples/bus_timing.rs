@@ -147,5 +147,40 @@ fn main() -> Result<(), Error> {
             );
         }
     }
+    // Why the noise matters under jitter and missed slots: the commands' steps from sample to
+    // sample (C3, l = 0.6 m, 60 ms, over 30–60 s).
+    let (_, model, _) = &cases[6];
+    for (what, sensing) in [
+        (
+            "typical",
+            Sensing::perfect().with_suite(SensorSuite::typical(SEED), estimator),
+        ),
+        (
+            "exact",
+            Sensing::perfect().with_suite(SensorSuite::perfect(), estimator),
+        ),
+    ] {
+        let config = SimConfig::paper(60.0)?
+            .with_sensing(sensing)
+            .with_loop_latency(0.06)?;
+        let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+        let (mut prev, mut sum2, mut n) = (None::<[f64; 3]>, 0.0, 0.0);
+        simulate(model, &mut law, SwingState::zeros(), &config, &mut |s: &Sample<f64>| {
+            if s.t >= 30.0 - 0.01 {
+                if let Some(p) = prev {
+                    for i in 0..3 {
+                        sum2 += (s.commands[i] - p[i]).powi(2);
+                        n += 1.0;
+                    }
+                }
+                prev = Some(s.commands);
+            }
+        })?;
+        println!(
+            "{} 60 ms, {what}: command step rms {:.2} N",
+            cases[6].0,
+            (sum2 / n).sqrt()
+        );
+    }
     Ok(())
 }

@@ -1,6 +1,12 @@
 //! One measured channel (scale-factor error, bias, noise, quantisation), a sensor's clock and
 //! latency, and the generic sampled sensor with a fixed-size latency ring.
 //!
+//! Latency: `N` whole samples of the sensor's clock (the output of call `k` is the sample
+//! taken `N` samples earlier), or a duration `L` with jitter `j` (the timed path): sample `i`,
+//! taken at `t_i`, arrives at `t_i + L + u_i`, `u_i ~ U[0, j)` seeded by the sensor's seed and
+//! `i`, and is the output of the first call at or after its arrival; of several arriving
+//! together the newest is the output, and one overtaken by a newer sample never is.
+//!
 //! ```text
 //! y_k = Q( (1 + s)·x(t_k) + b + n_k ),   Q(v) = q·round(v / q)
 //! n_k = σ w_k                                        white (no bandwidth given)
@@ -21,6 +27,9 @@ use crate::validate::{check, ParamError};
 
 /// Fraction of a sample period by which a call may come early and still take the sample.
 const CLOCK_SLACK: f64 = 1e-3;
+
+/// Salt of the jitter stream (the sensor's seed salted, so that it is not its noise stream).
+const JITTER_STREAM: u64 = 0xbb67_ae85_84ca_a73b;
 
 /// Error model of one channel: `y = Q((1 + s)·x + b + n)`, scale-factor error `s`, bias `b`,
 /// noise `n` (white of standard deviation `σ`, or first-order Gauss–Markov of that standard
@@ -317,7 +326,8 @@ impl<T: Scalar> ChannelSpec<T> {
 }
 
 /// When a sensor samples: at `rate` \[Hz\] (sample `k` at `t = k/rate`) or at every call, and
-/// its latency in whole samples of its own clock.
+/// its latency: in whole samples of its own clock, or a duration with an optional jitter
+/// ([`Timing::with_latency_s`], [`Timing::with_jitter_s`]).
 ///
 /// # Example
 /// ```
@@ -326,11 +336,28 @@ impl<T: Scalar> ChannelSpec<T> {
 /// assert_eq!(t.latency_samples(), 2); // 2.4 samples, rounded to nearest
 /// assert!(Timing::new(0.0_f64, 0).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct Timing<T: Scalar> {
     /// `None`: sample at every call.
     rate: Option<T>,
     latency: usize,
+    /// Latency as a duration \[s\] (not rounded to samples) and jitter \[s\]: the timed
+    /// path of [`Sensor`] when either is not zero.
+    delay: T,
+    jitter: T,
+}
+
+/// The duration latency and jitter are shown only when set (the debug text of every earlier
+/// configuration, and the snapshot fingerprints made from it, unchanged).
+impl<T: Scalar> core::fmt::Debug for Timing<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let mut d = f.debug_struct("Timing");
+        d.field("rate", &self.rate).field("latency", &self.latency);
+        if !self.delay.is_zero() || !self.jitter.is_zero() {
+            d.field("latency_s", &self.delay).field("jitter_s", &self.jitter);
+        }
+        d.finish()
+    }
 }
 
 impl<T: Scalar> Timing<T> {
@@ -348,6 +375,8 @@ impl<T: Scalar> Timing<T> {
         Ok(Self {
             rate: Some(check::positive("rate_hz", rate_hz)?),
             latency: latency_samples,
+            delay: T::zero(),
+            jitter: T::zero(),
         })
     }
 
@@ -374,6 +403,8 @@ impl<T: Scalar> Timing<T> {
         Ok(Self {
             rate: Some(rate),
             latency: n as usize,
+            delay: T::zero(),
+            jitter: T::zero(),
         })
     }
 
@@ -389,6 +420,8 @@ impl<T: Scalar> Timing<T> {
         Self {
             rate: None,
             latency: 0,
+            delay: T::zero(),
+            jitter: T::zero(),
         }
     }
 
@@ -404,7 +437,8 @@ impl<T: Scalar> Timing<T> {
         self.latency
     }
 
-    /// Latency in seconds (0 for every-call timing).
+    /// Latency in seconds (0 for every-call timing): the whole samples', or the duration of
+    /// [`Timing::with_latency_s`].
     ///
     /// # Example
     /// ```
@@ -414,8 +448,81 @@ impl<T: Scalar> Timing<T> {
     #[must_use]
     pub fn latency_seconds(&self) -> T {
         match self.rate {
-            Some(r) => lit::<T>(self.latency as f64) / r,
+            Some(r) => lit::<T>(self.latency as f64) / r + self.delay,
             None => T::zero(),
+        }
+    }
+
+    /// The same clock with a latency of `latency_s` \[s\] ≥ 0 as a duration, not rounded to
+    /// samples (replacing a latency in samples): a sample taken at `t` arrives at
+    /// `t + latency_s + u`, `u` the jitter ([`Timing::with_jitter_s`]), and is the output of the
+    /// first call at or after that instant ([`Sensor`]).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `latency_s` (negative, not finite, or with every-call timing).
+    ///
+    /// # Example
+    /// ```
+    /// let t = ttas::sensors::Timing::new(100.0_f64, 0)?.with_latency_s(0.013)?;
+    /// assert_eq!((t.latency_samples(), t.latency_seconds()), (0, 0.013));
+    /// assert!(ttas::sensors::Timing::<f64>::every_call().with_latency_s(0.01).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_latency_s(mut self, latency_s: T) -> Result<Self, ParamError> {
+        self.delay = self.timed_figure("latency_s", latency_s)?;
+        self.latency = 0;
+        Ok(self)
+    }
+
+    /// The same clock with each sample's latency lengthened by `u ~ U[0, jitter_s)`
+    /// (seeded by the sensor's seed and the sample's index: [`Sensor`]).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `jitter_s` (negative, not finite, or with every-call timing).
+    ///
+    /// # Example
+    /// ```
+    /// let t = ttas::sensors::Timing::new(100.0_f64, 0)?.with_jitter_s(0.004)?;
+    /// assert_eq!(t.jitter_s(), 0.004);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_jitter_s(mut self, jitter_s: T) -> Result<Self, ParamError> {
+        if self.latency != 0 {
+            // A latency in samples becomes the same duration.
+            self.delay = self.latency_seconds();
+            self.latency = 0;
+        }
+        self.jitter = self.timed_figure("jitter_s", jitter_s)?;
+        Ok(self)
+    }
+
+    /// The jitter \[s\] (example: [`Timing::with_jitter_s`]).
+    #[must_use]
+    pub fn jitter_s(&self) -> T {
+        self.jitter
+    }
+
+    /// Whether the latency is a duration or jittered (the timed path of [`Sensor`]).
+    fn timed(&self) -> bool {
+        !self.delay.is_zero() || !self.jitter.is_zero()
+    }
+
+    fn timed_figure(&self, field: &'static str, x: T) -> Result<T, ParamError> {
+        let x = check::non_negative(field, x)?;
+        match self.rate {
+            Some(r) if to_f64(x * r) <= 1e6 => Ok(x),
+            Some(r) => Err(ParamError::OutOfRange {
+                field,
+                value: to_f64(x),
+                min: 0.0,
+                max: 1e6 / to_f64(r),
+            }),
+            None => Err(ParamError::OutOfRange {
+                field,
+                value: to_f64(x),
+                min: 0.0,
+                max: 0.0,
+            }),
         }
     }
 }
@@ -519,6 +626,19 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
                 min: 0.0,
                 max: CAP as f64,
             });
+        }
+        if let (true, Some(rate)) = (timing.timed(), timing.rate) {
+            // The ring holds the samples still on their way: at most `CAP − 1` periods.
+            let max = (CAP as f64 - 1.0) / to_f64(rate);
+            let worst = to_f64(timing.delay + timing.jitter);
+            if !(worst <= max) {
+                return Err(ParamError::OutOfRange {
+                    field: "latency_s",
+                    value: worst,
+                    min: 0.0,
+                    max,
+                });
+            }
         }
         let empty = Stamped {
             t: T::zero(),
@@ -696,9 +816,72 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
     /// # Example
     /// See [`Sensor`].
     pub fn sample(&mut self, t: T, truth: &[T; N]) -> Option<Stamped<T, N>> {
+        if self.timing.timed() {
+            return self.sample_timed(t, truth);
+        }
         if !self.due(t) {
             return None;
         }
+        let now = self.measure(t, truth);
+        let lat = self.timing.latency;
+        let out = if lat == 0 {
+            Some(now)
+        } else {
+            let w = (self.taken % CAP as u64) as usize;
+            let out = (self.taken >= lat as u64).then(|| {
+                let r = ((self.taken - lat as u64) % CAP as u64) as usize;
+                self.ring[r]
+            });
+            self.ring[w] = now;
+            out
+        };
+        self.taken += 1;
+        if out.is_some() {
+            self.latest = out;
+        }
+        out
+    }
+
+    /// [`Sensor::sample`] with a duration latency or jitter: a sample taken when due is
+    /// pushed into the ring with its arrival `t_i + latency_s + u_i`; the output is the newest
+    /// sample arrived by `t` that is newer than the last output (older ones, overtaken, are
+    /// superseded), whether or not a sample was due at this call.
+    fn sample_timed(&mut self, t: T, truth: &[T; N]) -> Option<Stamped<T, N>> {
+        if self.due(t) {
+            let now = self.measure(t, truth);
+            self.ring[(self.taken % CAP as u64) as usize] = now;
+            self.taken += 1;
+        }
+        let rate = self.timing.rate?;
+        let slack = lit::<T>(CLOCK_SLACK) / rate;
+        let mut best: Option<Stamped<T, N>> = None;
+        for i in self.taken.saturating_sub(CAP as u64)..self.taken {
+            let s = self.ring[(i % CAP as u64) as usize];
+            let arrival = s.t + self.arrival_delay(i);
+            let newer = self.latest.is_none_or(|l| s.t > l.t);
+            if newer && arrival <= t + slack {
+                best = Some(s); // in index order: the newest last
+            }
+        }
+        if best.is_some() {
+            self.latest = best;
+        }
+        best
+    }
+
+    /// The latency of sample `i` on the timed path: `latency_s + u_i`, `u_i ~ U[0, jitter_s)`
+    /// from the sensor's seed and `i` alone (the noise streams are untouched).
+    #[must_use]
+    pub fn arrival_delay(&self, i: u64) -> T {
+        if self.timing.jitter.is_zero() {
+            return self.timing.delay;
+        }
+        let u = NoiseSource::new(self.seed ^ JITTER_STREAM).fork(i).uniform();
+        self.timing.delay + self.timing.jitter * lit::<T>(u)
+    }
+
+    /// One measurement of `truth` at `t` (each channel through its error model).
+    fn measure(&mut self, t: T, truth: &[T; N]) -> Stamped<T, N> {
         let mut values = [T::zero(); N];
         let dt = self.last_t.map(|t0| t - t0);
         for (k, v) in values.iter_mut().enumerate() {
@@ -721,24 +904,7 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
         }
         self.last_t = Some(t);
         let valid = values.iter().all(|v| v.is_finite());
-        let now = Stamped { t, values, valid };
-        let lat = self.timing.latency;
-        let out = if lat == 0 {
-            Some(now)
-        } else {
-            let w = (self.taken % CAP as u64) as usize;
-            let out = (self.taken >= lat as u64).then(|| {
-                let r = ((self.taken - lat as u64) % CAP as u64) as usize;
-                self.ring[r]
-            });
-            self.ring[w] = now;
-            out
-        };
-        self.taken += 1;
-        if out.is_some() {
-            self.latest = out;
-        }
-        out
+        Stamped { t, values, valid }
     }
 }
 
@@ -799,7 +965,8 @@ mod tests {
 /// `serde` (feature `serde`): [`ChannelSpec`] as `{sigma, bias, quantum, scale, bandwidth_hz}`
 /// (`scale` and `bandwidth_hz` written only when not zero; validated by
 /// [`ChannelSpec::new`], missing fields from [`ChannelSpec::perfect`]); [`Timing`] as
-/// `{rate_hz, latency_samples}` (validated by [`Timing::new`]; an absent `rate_hz` is
+/// `{rate_hz, latency_samples, latency_s, jitter_s}` (the last two written only when not zero;
+/// validated by [`Timing::new`], [`Timing::with_latency_s`], [`Timing::with_jitter_s`]; an absent `rate_hz` is
 /// [`Timing::every_call`], which admits no latency; missing fields from
 /// [`Timing::every_call`]). The sensors serialise whole, their running state (noise generator,
 /// clock, latency ring) included, for snapshots of a run ([`crate::simulation::PlantState`]).
@@ -881,6 +1048,10 @@ mod serde_impl {
         #[serde(skip_serializing_if = "Option::is_none")]
         rate_hz: Option<T>,
         latency_samples: usize,
+        #[serde(skip_serializing_if = "is_zero")]
+        latency_s: T,
+        #[serde(skip_serializing_if = "is_zero")]
+        jitter_s: T,
     }
 
     impl<T: Scalar> From<&Timing<T>> for TimingRepr<T> {
@@ -888,6 +1059,8 @@ mod serde_impl {
             Self {
                 rate_hz: t.rate,
                 latency_samples: t.latency,
+                latency_s: t.delay,
+                jitter_s: t.jitter,
             }
         }
     }
@@ -901,7 +1074,16 @@ mod serde_impl {
     impl<T: Scalar> TimingRepr<T> {
         fn build(self) -> Result<Timing<T>, ParamError> {
             match self.rate_hz {
-                Some(rate) => Timing::new(rate, self.latency_samples),
+                Some(rate) => {
+                    let mut t = Timing::new(rate, self.latency_samples)?;
+                    if !self.latency_s.is_zero() {
+                        t = t.with_latency_s(self.latency_s)?;
+                    }
+                    if !self.jitter_s.is_zero() {
+                        t = t.with_jitter_s(self.jitter_s)?;
+                    }
+                    Ok(t)
+                }
                 None if self.latency_samples == 0 => Ok(Timing::every_call()),
                 #[allow(clippy::cast_precision_loss)] // an error report
                 None => Err(ParamError::OutOfRange {

@@ -7,7 +7,10 @@
 //!                                             sensors through the estimator (None: not yet)
 //!                c_k = law(m_k)               (the caller's, or Plant::step_law's)
 //!                plant.command(c_k)           acts on [t_k+n, t_k+n+1), n the loop latency in
-//!                                             samples; the winches start at the first command
+//!                                             samples (a latency between samples or a bus
+//!                                             fault: from t_k + d_k, switching inside the
+//!                                             interval, `BusTiming`); the winches start at
+//!                                             the first command
 //!                plant.advance()              stop if an ending event already holds at t_k;
 //!                                             integrate to t_k+1 = (k+1)·T_s exactly, the events
 //!                                             located on the dense output
@@ -18,8 +21,8 @@
 //!
 //! | actuators | law evaluation | sensing | loop latency | hoisting |
 //! |---|---|---|---|---|
-//! | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
-//! | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+//! | winch or ideal | sampled | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
+//! | winch or ideal | continuous | perfect only (`sensing` refused), ideal bus (`bus_timing` refused) | 0 only (`loop_latency` refused) | any profile |
 //!
 //! A continuous law is evaluated inside the right-hand side from the perfect measurement of the
 //! state being integrated, so a sensor suite (sampled) and a command delay have no meaning for
@@ -253,8 +256,8 @@ pub(super) struct LoopState<T: Scalar, const Q: usize, const N: usize> {
 ///
 /// | actuators | law evaluation | sensing | loop latency | hoisting |
 /// |---|---|---|---|---|
-/// | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
-/// | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
+/// | winch or ideal | sampled | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
+/// | winch or ideal | continuous | perfect only (`sensing` refused), ideal bus (`bus_timing` refused) | 0 only (`loop_latency` refused) | any profile |
 ///
 /// `Plant` is `Clone` and owns its complete state (integrator, ship source, sensors and their
 /// noise generators, estimator, latency ring, tallies): a clone stepped again gives the same

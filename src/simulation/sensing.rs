@@ -13,7 +13,7 @@
 //!   m         = estimator.measurement(estimate, readings) with x̂(t_k+d), the MRU's attitude
 //!               carried to t_k + d and its D̈
 //!   command_k = law.command(m)                           (law.set_mass_estimate(m̂) first)
-//!   applied on [t_k+n, t_k+n+1):  command_k                                (the loop latency)
+//!   applied on [t_k+n, t_k+n+1):  command_k         (the loop latency; timed path: below)
 //! ```
 //!
 //! This is a Smith-predictor-like forecast: the law acts on the state its command will meet.
@@ -24,8 +24,28 @@
 //! with zero loop latency the run is bit for bit the plain loop. [`Sensing::with_suite`] puts a
 //! [`SensorSuite`] and an [`Estimator`] between the plant and the law. The loop latency `d`
 //! (computation, bus and winch-drive dead time, on top of each sensor's own latency) delays
-//! every command by a whole number of controller samples through a fixed ring of
-//! [`MAX_LOOP_LATENCY_SAMPLES`] entries.
+//! every command; a whole number of controller samples goes through a fixed ring of
+//! [`MAX_LOOP_LATENCY_SAMPLES`] entries (every earlier run, bit for bit).
+//!
+//! **Timing on a real bus** ([`BusTiming`], the timed path; taken for a latency between
+//! samples or any bus fault):
+//!
+//! ```text
+//! command c_k (computed at t_k) acts from  t_k + d_k,   d_k = d + u_k,  u_k ~ U[0, j)
+//!   (missed slot, probability p_c: never; a stale one, arriving after a newer one: ignored)
+//! engine: integrates [t_k, t_{k+1}] piecewise, the held command switching at each arrival
+//! frame at t_k dropped (probability p_f), or one sensor's output (p_r): it never arrives;
+//!   the estimator runs on the outputs that arrived last, each at its own time stamp
+//!   (the filter predicted to the encoders' stamp, then over the gap to t_k)
+//! forecast: x̂ carried over [t_k, t_k + h] through the commands acting on each piece,
+//!   h = d_k and the actual arrivals (known latency, the default), or
+//!   h = d̄ = d + j/2 and every command acting from t_j + d̄ (a controller told nothing)
+//! ```
+//!
+//! Readings are used at their own time stamps by propagating the filter to them (no fixed-lag
+//! reprocessing); the newest output of each sensor is the one used, so an output older than
+//! one already used is superseded. All buffers are fixed-size: the commands of the last
+//! `2·MAX_LOOP_LATENCY_SAMPLES + 4` samples and the last output of each sensor.
 //!
 //! **The configuration is `Copy` and holds specifications and seeds only**: [`Sensing`] lives
 //! in [`super::SimConfig`]; every run builds its own stateful sensors (reset to their seeds),
