@@ -21,7 +21,7 @@ use ttas::crane::Crane;
 use ttas::estimation::EstimatorSettings;
 use ttas::metrics::{SwingMeter, SwingSummary};
 use ttas::payload::Payload;
-use ttas::sensors::SensorSuite;
+use ttas::sensors::{Encoders, LoadCells, Mru, NoiseSource, SensorSuite, Timing};
 use ttas::ship::{ShipMotionSource, SineExcitation};
 use ttas::simulation::{simulate, BusTiming, Sample, Sensing, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
@@ -147,6 +147,52 @@ fn main() -> Result<(), Error> {
             );
         }
     }
+    // The sensors' own latency as a duration with jitter: the MRU and load cells 10 ms +
+    // U[0, 5) ms, the encoders U[0, 5) ms (the typical figures otherwise), at 60 and 150 ms of
+    // loop latency: the estimator takes each reading at its own time stamp.
+    let typical = SensorSuite::<f64>::typical(SEED);
+    let jittered = |rate: f64, latency: f64| -> Result<Timing<f64>, Error> {
+        Ok(Timing::new(rate, 0)?
+            .with_latency_s(latency)?
+            .with_jitter_s(0.005)?)
+    };
+    let (m, e, c) = (typical.mru(), typical.encoders(), typical.load_cells());
+    // The suite's seeds: sensor i gets NoiseSource::new(seed).fork(i).next_u64().
+    let seed_of = |i: u64| NoiseSource::new(SEED).fork(i).next_u64();
+    let suite = typical
+        .with_mru(Mru::new(*m.spec(), jittered(100.0, 0.01)?, m.seed())?)
+        .with_encoders(Encoders::new(
+            e.length_spec(),
+            e.speed_spec(),
+            jittered(e.timing().rate_hz().ok_or("rate")?, 0.0)?,
+            seed_of(1),
+        )?)
+        .with_load_cells(LoadCells::new(
+            c.hoist_spec(),
+            c.tagline_spec(),
+            jittered(100.0, 0.01)?,
+            seed_of(2),
+        )?);
+    for latency in [0.06, 0.15] {
+        let config = SimConfig::paper(60.0)?
+            .with_sensing(Sensing::perfect().with_suite(suite, estimator))
+            .with_loop_latency(latency)?;
+        let (mut sum, mut worst, mut worst_case) = (0.0, f64::INFINITY, String::new());
+        for (name, model, none) in &cases {
+            let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+            let red = run(model, &mut law, &config, 30.0)?.reduction_from(none);
+            sum += red.extent / cases.len() as f64;
+            if red.extent < worst {
+                worst = red.extent;
+                worst_case = name.clone();
+            }
+        }
+        println!(
+            "{:.0} ms, sensors 10 ms + U[0,5) (encoders U[0,5)): mean traj {sum:.1} %, worst {worst:.1} % ({worst_case})",
+            latency * 1e3
+        );
+    }
+
     // Why the noise matters under jitter and missed slots: the commands' steps from sample to
     // sample (C3, l = 0.6 m, 60 ms, over 30–60 s).
     let (_, model, _) = &cases[6];
@@ -165,17 +211,23 @@ fn main() -> Result<(), Error> {
             .with_loop_latency(0.06)?;
         let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
         let (mut prev, mut sum2, mut n) = (None::<[f64; 3]>, 0.0, 0.0);
-        simulate(model, &mut law, SwingState::zeros(), &config, &mut |s: &Sample<f64>| {
-            if s.t >= 30.0 - 0.01 {
-                if let Some(p) = prev {
-                    for i in 0..3 {
-                        sum2 += (s.commands[i] - p[i]).powi(2);
-                        n += 1.0;
+        simulate(
+            model,
+            &mut law,
+            SwingState::zeros(),
+            &config,
+            &mut |s: &Sample<f64>| {
+                if s.t >= 30.0 - 0.01 {
+                    if let Some(p) = prev {
+                        for i in 0..3 {
+                            sum2 += (s.commands[i] - p[i]).powi(2);
+                            n += 1.0;
+                        }
                     }
+                    prev = Some(s.commands);
                 }
-                prev = Some(s.commands);
-            }
-        })?;
+            },
+        )?;
         println!(
             "{} 60 ms, {what}: command step rms {:.2} N",
             cases[6].0,

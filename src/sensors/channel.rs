@@ -354,7 +354,8 @@ impl<T: Scalar> core::fmt::Debug for Timing<T> {
         let mut d = f.debug_struct("Timing");
         d.field("rate", &self.rate).field("latency", &self.latency);
         if !self.delay.is_zero() || !self.jitter.is_zero() {
-            d.field("latency_s", &self.delay).field("jitter_s", &self.jitter);
+            d.field("latency_s", &self.delay)
+                .field("jitter_s", &self.jitter);
         }
         d.finish()
     }
@@ -876,7 +877,9 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
         if self.timing.jitter.is_zero() {
             return self.timing.delay;
         }
-        let u = NoiseSource::new(self.seed ^ JITTER_STREAM).fork(i).uniform();
+        let u = NoiseSource::new(self.seed ^ JITTER_STREAM)
+            .fork(i)
+            .uniform();
         self.timing.delay + self.timing.jitter * lit::<T>(u)
     }
 

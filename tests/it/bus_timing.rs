@@ -11,7 +11,10 @@ use ttas::sensors::{ChannelSpec, Sensor, Timing};
 /// carry the time stamps of their samples.
 #[test]
 fn a_duration_latency_is_used_at_the_first_call_after_arrival() {
-    let timing = Timing::new(100.0_f64, 0).unwrap().with_latency_s(0.013).unwrap();
+    let timing = Timing::new(100.0_f64, 0)
+        .unwrap()
+        .with_latency_s(0.013)
+        .unwrap();
     let mut s: Sensor<f64, 1> = Sensor::new([ChannelSpec::perfect()], timing, 1).unwrap();
     let mut outputs = Vec::new();
     for k in 0..40 {
@@ -24,15 +27,24 @@ fn a_duration_latency_is_used_at_the_first_call_after_arrival() {
     for &(at, stamp, value) in &outputs {
         assert_eq!(value, stamp);
         let want = stamp + 0.015;
-        assert!((at - want).abs() < 1e-12, "sample of {stamp} out at {at}, not {want}");
+        assert!(
+            (at - want).abs() < 1e-12,
+            "sample of {stamp} out at {at}, not {want}"
+        );
     }
     // Every sample taken up to 0.18 s came out.
     assert_eq!(outputs.len(), 19);
     // Too long for the ring (16 samples: at most 15 periods), and refused on every-call timing.
-    let long = Timing::new(100.0_f64, 0).unwrap().with_latency_s(0.2).unwrap();
+    let long = Timing::new(100.0_f64, 0)
+        .unwrap()
+        .with_latency_s(0.2)
+        .unwrap();
     assert!(matches!(
         Sensor::<f64, 1>::new([ChannelSpec::perfect()], long, 1),
-        Err(ttas::ParamError::OutOfRange { field: "latency_s", .. })
+        Err(ttas::ParamError::OutOfRange {
+            field: "latency_s",
+            ..
+        })
     ));
     assert!(Timing::<f64>::every_call().with_jitter_s(0.01).is_err());
 }
@@ -61,7 +73,10 @@ fn jitter_supersedes_overtaken_samples_and_has_its_statistics() {
             outs += 1;
             let i = (o.t * 100.0).round() as u64;
             let arrival = o.t + s.arrival_delay(i);
-            assert!(arrival <= t + 1e-5 + 1e-12 && arrival > t - 0.001, "{arrival} at {t}");
+            assert!(
+                arrival <= t + 1e-5 + 1e-12 && arrival > t - 0.001,
+                "{arrival} at {t}"
+            );
         }
     }
     // Some samples were overtaken (with 30 ms of jitter at 10 ms periods), most were not.
@@ -72,8 +87,14 @@ fn jitter_supersedes_overtaken_samples_and_has_its_statistics() {
     let sd = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
     let sigma = j / 12.0_f64.sqrt();
     let nf = n as f64;
-    assert!((mean - j / 2.0).abs() < 4.5 * sigma / nf.sqrt(), "mean {mean}");
-    assert!((sd - sigma).abs() < 4.5 * sigma * (0.8 / (4.0 * nf)).sqrt(), "sd {sd}");
+    assert!(
+        (mean - j / 2.0).abs() < 4.5 * sigma / nf.sqrt(),
+        "mean {mean}"
+    );
+    assert!(
+        (sd - sigma).abs() < 4.5 * sigma * (0.8 / (4.0 * nf)).sqrt(),
+        "sd {sd}"
+    );
     assert!(d.iter().all(|&x| (0.0..j).contains(&x)));
 }
 
