@@ -219,8 +219,8 @@ fn main() -> Result<(), Error> {
             &mut |s: &Sample<f64>| {
                 if s.t >= 30.0 - 0.01 {
                     if let Some(p) = prev {
-                        for i in 0..3 {
-                            sum2 += (s.commands[i] - p[i]).powi(2);
+                        for (c, q) in s.commands.iter().zip(p) {
+                            sum2 += (c - q).powi(2);
                             n += 1.0;
                         }
                     }

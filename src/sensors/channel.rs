@@ -615,6 +615,7 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
     /// let r = Sensor::<f64, 1, 2>::new([ChannelSpec::perfect()], Timing::new(10.0, 3).unwrap(), 0);
     /// assert!(matches!(r, Err(ttas::ParamError::OutOfRange { field: "latency_samples", .. })));
     /// ```
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= max)` is also true for NaN
     pub fn new(
         specs: [ChannelSpec<T>; N],
         timing: Timing<T>,

@@ -852,8 +852,8 @@ where
             s.t = t_switch;
             s.held = command;
             if self.config.actuators() == Actuators::Ideal {
-                for i in 0..3 {
-                    s.y[Q + i] = command[i];
+                for (i, c) in command.iter().enumerate() {
+                    s.y[Q + i] = *c;
                 }
             }
             s.stepper.reset();

@@ -770,6 +770,7 @@ struct Schedule<'a, T: Scalar> {
 impl<T: Scalar> Schedule<'_, T> {
     /// Calls `f(h, c)` for each piece `[s, s + h)` of `[from, to)` on which one command `c` is
     /// believed to act, in order (at most `SENT` pieces; an earlier start is cut to them).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x < y)` is also true for NaN
     fn walk(&self, from: T, to: T, mut f: impl FnMut(T, [T; 3]) -> Option<()>) -> Option<()> {
         let (ts, dbar) = (self.timed.ts, self.timed.expected());
         let span = ts * lit::<T>((SENT / 2) as f64);
@@ -795,9 +796,8 @@ impl<T: Scalar> Schedule<'_, T> {
         if !x.is_finite() || !to_f64(to).is_finite() {
             return None;
         }
-        let mut j = x as i64;
         let tiny = ts * lit::<T>(1e-9);
-        for _ in 0..SENT + 2 {
+        for j in (x as i64..).take(SENT + 2) {
             if s >= to {
                 break;
             }
@@ -806,7 +806,6 @@ impl<T: Scalar> Schedule<'_, T> {
                 f(b - s, self.timed.believed(j, self.primed, self.hold))?;
             }
             s = s.max(b);
-            j += 1;
         }
         Some(())
     }
@@ -1120,6 +1119,7 @@ impl<T: Scalar> Estimating<T> {
     /// time stamp to `t` and then across `[t, t + d̄]` through the winch lag, piece by piece of
     /// the commands `schedule` believes to act, the filter predicted over each piece (the
     /// first one from the filter's own time stamp).
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` is also true for NaN
     fn forecast_timed(
         &self,
         estimate: &crate::estimation::Estimate<T>,

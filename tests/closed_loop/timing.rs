@@ -41,14 +41,14 @@ fn a_half_sample_latency_switches_the_command_inside_the_interval() {
     // Up to the first command's own arrival nothing changes.
     assert!((plant.sample().tensions[0] - 20.0).abs() < 1e-9);
     plant.step([30.0; 3]).unwrap();
-    let tau = 0.1;
-    let want = 30.0 + (20.0 - 30.0) * (-(0.04 - 0.03) / tau as f64).exp();
+    let tau: f64 = 0.1;
+    let want = 30.0 + (20.0 - 30.0) * (-(0.04 - 0.03) / tau).exp();
     let got = plant.sample().tensions;
     for g in got {
         assert!((g - want).abs() < 1e-7, "{g} against {want}");
     }
     // Had it switched at t_1 or t_2 instead:
-    let early = 30.0 + (20.0 - 30.0) * (-0.02 / tau as f64).exp();
+    let early = 30.0 + (20.0 - 30.0) * (-0.02 / tau).exp();
     assert!((want - early).abs() > 0.5 && (want - 20.0).abs() > 0.5);
 }
 
