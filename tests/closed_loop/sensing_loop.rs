@@ -112,17 +112,18 @@ fn invalid_latencies_are_typed_errors() {
         -0.02,
         f64::NAN,
         f64::INFINITY,
-        0.03,
         0.02 * (MAX_LOOP_LATENCY_SAMPLES + 1) as f64,
     ] {
         let e = c.with_loop_latency(bad).unwrap_err();
         assert!(e.to_string().contains("loop_latency"), "{bad}: {e}");
     }
-    // A sample period set after the latency that no longer divides it: refused by the run.
+    // A latency between samples is a latency (the held command switches inside the interval).
+    assert!(c.with_loop_latency(0.03).is_ok());
+    // A sample period set after the latency that makes it too many samples: refused by the run.
     let c = c
-        .with_loop_latency(0.06)
+        .with_loop_latency(0.3)
         .unwrap()
-        .with_sample_period(0.025)
+        .with_sample_period(0.01)
         .unwrap();
     let r = simulate(
         &model(1, 1.2),
