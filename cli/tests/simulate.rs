@@ -725,8 +725,13 @@ fn sensors_table_is_checked_key_by_key() {
     );
     assert_bad_input(
         "sensors_latency",
-        &with("suite = \"typical\"\nlatency_s = 0.05"),
+        &with("suite = \"typical\"\nlatency_s = -0.05"),
         &["sensors.latency_s"],
+    );
+    assert_bad_input(
+        "sensors_jitter",
+        &with("suite = \"typical\"\nlatency_s = 0.3\njitter_s = 0.05"),
+        &["sensors.jitter_s"],
     );
     assert_bad_input(
         "sensors_latency_long",
