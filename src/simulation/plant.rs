@@ -7,7 +7,10 @@
 //!                                             sensors through the estimator (None: not yet)
 //!                c_k = law(m_k)               (the caller's, or Plant::step_law's)
 //!                plant.command(c_k)           acts on [t_k+n, t_k+n+1), n the loop latency in
-//!                                             samples; the winches start at the first command
+//!                                             samples (a latency between samples or a bus
+//!                                             fault: from t_k + d_k, switching inside the
+//!                                             interval, `BusTiming`); the winches start at
+//!                                             the first command
 //!                plant.advance()              stop if an ending event already holds at t_k;
 //!                                             integrate to t_k+1 = (k+1)·T_s exactly, the events
 //!                                             located on the dense output
@@ -18,9 +21,9 @@
 //!
 //! | actuators | law evaluation | sensing | loop latency | hoisting |
 //! |---|---|---|---|---|
-//! | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
-//! | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
-//! | elastic | sampled only (`law_evaluation` refused) | perfect or a suite | 0 … 16 samples | any profile |
+//! | winch or ideal | sampled | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
+//! | winch or ideal | continuous | perfect only (`sensing` refused), ideal bus (`bus_timing` refused) | 0 only (`loop_latency` refused) | any profile |
+//! | elastic | sampled only (`law_evaluation` refused) | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
 //!
 //! A continuous law is evaluated inside the right-hand side from the perfect measurement of the
 //! state being integrated, so a sensor suite (sampled) and a command delay have no meaning for
@@ -48,7 +51,7 @@ use super::config::{Actuators, Integrator, LawEvaluation, SimConfig};
 use super::events::{EventCounter, Recorder, SwingEvent};
 use super::report::{SimError, SimReport, StopReason, Tally};
 use super::sample::Sample;
-use super::sensing::{latency_samples, Pipeline};
+use super::sensing::Pipeline;
 use super::system::{LoopEvents, LoopSystem};
 
 use crate::control::{Measurement, TensionLaw};
@@ -258,9 +261,9 @@ pub(super) struct LoopState<T: Scalar, const Q: usize, const N: usize> {
 ///
 /// | actuators | law evaluation | sensing | loop latency | hoisting |
 /// |---|---|---|---|---|
-/// | winch or ideal | sampled | perfect or a suite | 0 … 16 samples | any profile |
-/// | winch or ideal | continuous | perfect only (`sensing` refused) | 0 only (`loop_latency` refused) | any profile |
-/// | elastic | sampled only (`law_evaluation` refused) | perfect or a suite | 0 … 16 samples | any profile |
+/// | winch or ideal | sampled | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
+/// | winch or ideal | continuous | perfect only (`sensing` refused), ideal bus (`bus_timing` refused) | 0 only (`loop_latency` refused) | any profile |
+/// | elastic | sampled only (`law_evaluation` refused) | perfect or a suite, any bus timing | 0 … 16 samples, any duration | any profile |
 ///
 /// `Plant` is `Clone` and owns its complete state (integrator, ship source, sensors and their
 /// noise generators, estimator, latency ring, tallies): a clone stepped again gives the same
@@ -418,6 +421,12 @@ where
             if config.loop_latency() != T::zero() {
                 return Err(SimError::Unsupported {
                     setting: "loop_latency",
+                    with,
+                });
+            }
+            if !config.sensing().bus_timing().is_ideal() {
+                return Err(SimError::Unsupported {
+                    setting: "bus_timing",
                     with,
                 });
             }
@@ -870,10 +879,36 @@ where
             return Ok(Advance::Held(stop));
         }
         let pending = self.s.pending;
-        self.s.pipeline.commit(pending);
+        let switches = self.s.pipeline.commit(pending);
         self.s.measured = None;
         let t_next = self.config.sample_period() * lit::<T>((self.s.k + 1) as f64);
-        let event = self.integrate_to(law, t_next)?;
+        // A command arriving inside the interval (a loop latency between samples, jitter):
+        // integrate to its instant and switch the held command there.
+        let mut event = None;
+        let t_k = self.s.t;
+        for &(offset, command) in switches.as_slice() {
+            let t_switch = t_k + offset;
+            if t_switch >= t_next {
+                break;
+            }
+            event = self.integrate_to(law, t_switch)?;
+            if event.is_some() {
+                break;
+            }
+            let s = &mut self.s;
+            s.t = t_switch;
+            s.held = command;
+            if self.config.actuators() == Actuators::Ideal {
+                for (i, c) in command.iter().enumerate() {
+                    s.y[Q + i] = *c;
+                }
+            }
+            s.stepper.reset();
+        }
+        let event = match event {
+            Some(e) => Some(e),
+            None => self.integrate_to(law, t_next)?,
+        };
         let continuous = law.is_some();
         if let Some((index, te)) = event {
             self.s.t = te;
@@ -1269,7 +1304,7 @@ where
     let pipeline = Pipeline::new(
         rig.crane(),
         &config.sensing(),
-        latency_samples(config.loop_latency(), ts)?,
+        config.loop_latency(),
         ts,
         config.bounds().t_min(),
         tau,
