@@ -1094,6 +1094,9 @@ impl<T: Scalar> Estimating<T> {
             encoders: timed.arrived.encoders,
             load_cells: timed.arrived.load_cells,
             rope_angle,
+            // The bus path carries the crane's sensors only (the load IMU is not on it yet).
+            load_imu: None,
+            heading: None,
             fresh,
         };
         let schedule = Schedule {
