@@ -10,7 +10,7 @@
 //! cargo run --release -p ttas-cli -- reproduce-paper --quick              # a few seconds
 //! ```
 //!
-//! Measures (issue 6): samples every 0.02 s; regular runs last 60 s, measured over the last
+//! Measures: samples every 0.02 s; regular runs last 60 s, measured over the last
 //! 30 s; the irregular sea runs 300 s and is measured over t ≥ 60 s.
 //!
 //! ```text
@@ -27,7 +27,7 @@
 //! state, one axis at a time; JSON block `envelope`; files in `--out/envelope/`).
 //!
 //! Prints one table (both laws side by side per case, and the irregular sea against the paper's
-//! 63 / 82 / 92 %), PASS/FAIL per issue-6 target, and writes into `--out` (default
+//! 63 / 82 / 92 %), PASS/FAIL per target of the study, and writes into `--out` (default
 //! `out/reproduce_paper`): `summary.csv`, `series/*.csv`, `fig10_*.svg`, `fig_trajectories_*.svg`,
 //! `replay_irregular_rest.html`.
 //! The runs are spread over the cores; each run is independent and deterministic, so the results
@@ -58,7 +58,7 @@ use study::{Case, Initial, Law, Loop, Run, Sea, Timing};
     about = "The study of Sun et al. 2022 §5: table against the paper's 63/82/92 %, PASS/FAIL per target, CSVs, SVGs, JSON",
     long_about = "The study of Sun et al. 2022 §5 (regular Conditions 1-3 x l in {0.6, 1.2, 1.8} m \
 and an irregular sea; no control, paper principle, best law, best law with +-20 % mass error): \
-a table against the paper's 63/82/92 %, PASS/FAIL per issue-6 target, CSVs and SVGs in --out, \
+a table against the paper's 63/82/92 %, PASS/FAIL per target of the study, CSVs and SVGs in --out, \
 and with --json the machine-readable result. Then the best law under typical sensors with a \
 60 ms loop latency (exact and +-20 % mass, a latency sweep of the worst case) and the paper \
 principle's damping swept and calibrated against the paper's figures (--no-sensing skips \
@@ -236,7 +236,7 @@ impl Config {
 }
 
 // ---------------------------------------------------------------------------------------------
-// JSON result (exactly the issue's shape).
+// JSON result (the shape docs/reproduction.md documents).
 
 #[derive(Serialize)]
 pub(crate) struct JsonRegular {
@@ -754,14 +754,14 @@ fn print_targets(cfg: &Config, res: &Results, json: &JsonResult) {
     // inside up to the integrator's rounding: 1e-9 N is that rounding, not a tolerance on the law.
     let rounding = 1e-9;
     let tensions_ok = |lo: f64, hi: f64| lo >= t_min - rounding && hi <= t_max + rounding;
-    // The issue's tension targets are for the best law with its model exact.
+    // The study's tension targets are for the best law with its model exact.
     let best: Vec<&Run> = res.runs.iter().filter(|r| r.law == Law::Tracking).collect();
     let best_lo = worst(best.iter().map(|r| r.report.min_tension));
     let best_hi = -worst(best.iter().map(|r| -r.report.max_tension));
     let best_hoist = worst(best.iter().map(|r| r.report.min_hoist_tension));
     let all_finished = res.runs.iter().all(Run::finished);
     println!(
-        "\nTargets (issue 6){}:",
+        "\nTargets{}:",
         if cfg.quick {
             " — quick run, NOT the full study"
         } else {
