@@ -376,3 +376,70 @@ fn edge_cases_are_typed_or_finite() {
         }
     }
 }
+
+/// Elastic taglines under a loop latency between samples (1.5 controller samples), loop
+/// jitter and missed command slots: the held command switches inside the interval as with the
+/// winches; the tensions stay finite and never negative, the delay changes the run, and with
+/// a constant command both runs' tensions follow the command within the servo's lag.
+///
+/// Bound over the second half (past the start transient of the first command arriving late):
+/// the servo's fixed point is the command while the line length is steady; Condition 1 keeps
+/// the lines moving, and the servo's lag behind `L̇` is `|T − c| ≈ |L̇|/k` (k = 2e-2 m/(N s)):
+/// the high-gain test's bound `1.5 |L̇|/k + 0.5 N` at each sample.
+#[test]
+fn elastic_lines_run_under_bus_timing_faults() {
+    use ttas::simulation::{BusTiming, Sensing};
+    let ship = SineExcitation::paper_condition(1).unwrap();
+    let cmd = [30.0, 20.0, 25.0];
+    let base = SimConfig::paper(4.0)
+        .unwrap()
+        .with_taglines(lines(2e5, 200.0, 2e-2));
+    let faulty = base.with_loop_latency(0.03).unwrap().with_sensing(
+        Sensing::perfect().with_bus_timing(
+            BusTiming::ideal()
+                .with_loop_jitter(0.01)
+                .unwrap()
+                .with_missed_commands(0.1)
+                .unwrap()
+                .with_seed(7),
+        ),
+    );
+    let run = |cfg: SimConfig<f64>| {
+        let mut plant = point_plant(ship, SwingState::zeros(), &cfg);
+        let mut samples = vec![plant.command(cmd)];
+        for _ in 0..200 {
+            plant.step(cmd).unwrap();
+            samples.push(*plant.sample());
+        }
+        samples
+    };
+    let plain = run(base);
+    let late = run(faulty);
+    for s in plain.iter().chain(&late) {
+        assert!(
+            s.tensions.iter().all(|t| t.is_finite() && *t >= 0.0),
+            "{s:?}"
+        );
+        assert!(s.swing.iter().all(|x| x.is_finite()));
+    }
+    assert!(
+        plain
+            .iter()
+            .zip(&late)
+            .any(|(a, b)| a.tensions != b.tensions),
+        "the delay changed nothing"
+    );
+    // The second half of both runs (past the late first command's transient).
+    for s in plain[100..].iter().chain(&late[100..]) {
+        let max_rate = s.rates.iter().fold(0.0_f64, |a, r| a.max(r.abs()));
+        let bound = 1.5 * max_rate / 2e-2 + 0.5;
+        for i in 0..3 {
+            assert!(
+                (s.tensions[i] - cmd[i]).abs() <= bound,
+                "t = {}: {:?} against {bound}",
+                s.t,
+                s.tensions
+            );
+        }
+    }
+}
