@@ -507,7 +507,7 @@ fn integrator(bad: bool) -> BoxedStrategy<IntegratorSpec> {
 }
 
 fn sensors(bad: bool) -> BoxedStrategy<SensorsSpec> {
-    let latency = opt(pick(&[0.0], &[0.05, 0.5], bad));
+    let latency = opt(pick(&[0.0], &[-0.02, 0.5], bad));
     let typical = (
         opt(any::<u64>().boxed()),
         latency.clone(),
@@ -870,7 +870,7 @@ fn every_refused_key_is_named() {
             with("sensors", "suite = \"typical\"\nprocess_noise = -1.0"),
             "sensors.process_noise",
         ),
-        (with("sensors", "latency_s = 0.05"), "sensors.latency_s"),
+        (with("sensors", "latency_s = -0.02"), "sensors.latency_s"),
         (with("sensors", "latency_s = 0.5"), "sensors.latency_s"),
         (
             tagged("ship", "kind = \"sine\"\ncondition = 4"),
