@@ -661,5 +661,134 @@ fn engine(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, controller, runs, continuous_law, engine);
+/// The point mass's sensed plant (the typical suite, 60 ms latency, Condition 1) after 2 s of
+/// the tracking law, and the law.
+fn sensed_point_mass() -> (
+    ttas::simulation::Plant<f64, SineExcitation<f64>>,
+    Tracking<f64>,
+) {
+    let gains = TrackingGains::default_for(0.1, 0.02).unwrap();
+    let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02).unwrap();
+    let cfg = SimConfig::paper(10.0)
+        .unwrap()
+        .with_sensing(
+            Sensing::perfect().with_suite(SensorSuite::typical(1146), EstimatorSettings::paper()),
+        )
+        .with_loop_latency(0.06)
+        .unwrap();
+    let mut plant = ttas::simulation::Plant::new(
+        model(condition1()),
+        SwingState::new(0.087, 0.052, 0.0, 0.0),
+        &cfg,
+    )
+    .unwrap();
+    for _ in 0..100 {
+        plant.step_law(&mut law).unwrap();
+    }
+    (plant, law)
+}
+
+type RigidPlant =
+    ttas::simulation::Plant<f64, SineExcitation<f64>, ttas::swing::RigidBody<f64>, 13, 16>;
+
+/// The heading study's rigid load on the typical suite with the typical load IMU (60 ms
+/// latency, Condition 1) after 2 s of the heading law, and the law.
+fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use ttas::swing::{Inertia, RigidBody, RigidLoad};
+    let load = RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).unwrap(),
+    )
+    .with_hook(Vector3::new(0.0, 0.0, 0.6))
+    .unwrap()
+    .with_attachments([
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-1.0, 0.0, 0.0),
+        Vector3::new(0.0, 0.1, 0.0),
+    ])
+    .unwrap();
+    let settings = AllocationSettings::paper().with_plant(ttas::control::PlantModel::new(
+        Payload::paper(),
+        Crane::paper(),
+    ));
+    let mut law = ttas::control::HeadingTracking::new(
+        settings,
+        &load,
+        ttas::control::HeadingTracking::<f64>::default_swing_gains(),
+        ttas::control::HeadingGains::paper(),
+        0.02,
+    )
+    .unwrap()
+    .with_setpoint(50f64.to_radians())
+    .unwrap();
+    let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 50f64.to_radians()),
+        &Vector3::zeros(),
+    );
+    let suite = SensorSuite::typical(1146)
+        .with_load_imu(Some(ttas::sensors::LoadImu::typical(Vector3::zeros(), 7)));
+    let cfg = SimConfig::paper(10.0)
+        .unwrap()
+        .with_sensing(Sensing::perfect().with_suite(suite, EstimatorSettings::paper()))
+        .with_loop_latency(0.06)
+        .unwrap();
+    let mut plant = RigidPlant::with_model(
+        ttas::crane::CraneRig::new(Crane::paper()),
+        body,
+        condition1(),
+        y0,
+        &cfg,
+    )
+    .unwrap();
+    for _ in 0..100 {
+        plant.step_law(&mut law).unwrap();
+    }
+    (plant, law)
+}
+
+/// One 50 Hz sample of sensors + estimator + law (no integration): the point mass's sensed
+/// sample against the rigid load's with the load IMU, its attitude filter and the heading law
+/// (the target: at most twice the point mass's). Each iteration starts from a clone of the
+/// plant at t = 2 s (the clone is outside the timing).
+fn sensed_sample(c: &mut Criterion) {
+    let (pm, pm_law) = sensed_point_mass();
+    let (rigid, rigid_law) = sensed_rigid();
+    assert!(rigid.load_attitude().is_some());
+    let mut g = c.benchmark_group("sensed sample");
+    g.bench_function(
+        "point mass: typical suite + estimator + tracking law",
+        |b| {
+            b.iter_batched(
+                || (pm.clone(), pm_law.clone()),
+                |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
+                criterion::BatchSize::SmallInput,
+            );
+        },
+    );
+    g.bench_function(
+        "rigid load: typical suite + load IMU + estimator + attitude filter + heading law",
+        |b| {
+            b.iter_batched(
+                || (rigid.clone(), rigid_law.clone()),
+                |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
+                criterion::BatchSize::SmallInput,
+            );
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    controller,
+    runs,
+    continuous_law,
+    engine,
+    sensed_sample
+);
 criterion_main!(benches);

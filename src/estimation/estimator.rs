@@ -259,6 +259,13 @@ pub struct Estimator<T: Scalar> {
         serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     offset: Option<AngleOffset<T>>,
+    /// A rigid load's tagline attachments from its hook, `R̂ (a_i − h)` (inertial axes; `None`:
+    /// the point mass, the lines meet at the payload).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
+    )]
+    line_offsets: Option<[Vector3<T>; 3]>,
 }
 
 impl<T: Scalar> Estimator<T> {
@@ -326,7 +333,45 @@ impl<T: Scalar> Estimator<T> {
             payload: Vector3::zeros(),
             input: None,
             offset: settings.bias.map(AngleOffset::new),
+            line_offsets: None,
         })
+    }
+
+    /// With a rigid load's tagline attachments offset from its hook by `offsets`
+    /// `= R̂ (a_i − h)` (inertial axes, from an attitude estimate; `None`: the lines meet at
+    /// the payload, the point mass). The position fix then solves for the hook with each exit
+    /// moved by its offset (`|N_i − R̂(a_i − h) − H| = L_i`), and the tagline directions run
+    /// from the attachments.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::estimation::*; use ttas::crane::*;
+    /// let crane = MountedCrane::new(Crane::<f64>::paper()).unwrap();
+    /// let suite = ttas::sensors::SensorSuite::perfect().with_mru_point(Estimator::jib_head_in_ship(&crane)).unwrap();
+    /// let mut est = Estimator::new(crane, &suite, EstimatorSettings::paper()).unwrap();
+    /// est.set_line_offsets(Some([nalgebra::Vector3::x(); 3]));
+    /// assert_eq!(est.line_offsets(), Some([nalgebra::Vector3::x(); 3]));
+    /// ```
+    pub fn set_line_offsets(&mut self, offsets: Option<[Vector3<T>; 3]>) {
+        self.line_offsets = offsets.filter(|o| o.iter().all(|v| v.iter().all(|x| x.is_finite())));
+    }
+
+    /// The tagline attachments' offsets from the hook (example: [`Estimator::set_line_offsets`]).
+    #[must_use]
+    pub fn line_offsets(&self) -> Option<[Vector3<T>; 3]> {
+        self.line_offsets
+    }
+
+    /// The crane points `[D, F, N, S]` (rows) with each exit moved by its line's offset.
+    fn shifted(&self, mut points: nalgebra::Matrix4x3<T>) -> nalgebra::Matrix4x3<T> {
+        if let Some(o) = &self.line_offsets {
+            for (i, v) in o.iter().enumerate() {
+                for j in 0..3 {
+                    points[(i + 1, j)] -= v[j];
+                }
+            }
+        }
+        points
     }
 
     /// The jib head `D` in ship coordinates: where the MRU must measure for this estimator
@@ -421,8 +466,8 @@ impl<T: Scalar> Estimator<T> {
         // The attitude carried to the encoders' time stamp with the measured rates (the MRU
         // is usually a sample or two late relative to the encoders).
         let ship = mru.ship_motion_at(enc.t);
-        let points = self.crane.points(&ship);
-        let d: Vector3<T> = points.position.row(0).transpose();
+        let points = self.shifted(self.crane.points(&ship).position);
+        let d: Vector3<T> = points.row(0).transpose();
         let hoist = [
             enc.lengths[0],
             enc.speeds.map_or(T::zero(), |s| s[0]),
@@ -431,12 +476,12 @@ impl<T: Scalar> Estimator<T> {
         let mut fix_chi2 = None;
         let mut nis = None;
         if r.fresh.encoders || next.t_filter.is_none() {
-            let fix = self.fixer.fix(&points.position, &enc.lengths)?;
+            let fix = self.fixer.fix(&points, &enc.lengths)?;
             fix_chi2 = Some(fix.chi2);
             next.payload = fix.position;
             let mut force = Vector3::zeros();
             for i in 0..3 {
-                let v: Vector3<T> = points.position.row(i + 1).transpose() - fix.position;
+                let v: Vector3<T> = points.row(i + 1).transpose() - fix.position;
                 let n = v.norm();
                 if n > lit(1e-9) {
                     force += v * (lc.taglines[i].max(T::zero()) / n);
@@ -551,10 +596,10 @@ impl<T: Scalar> Estimator<T> {
     pub fn measurement(&self, e: &Estimate<T>, r: &Readings<T>) -> Option<Measurement<T>> {
         let (mru, enc, lc) = (r.mru?, r.encoders?, r.load_cells?);
         let ship = mru.ship_motion();
-        let points = self.crane.points(&ship);
+        let points = self.shifted(self.crane.points(&ship).position);
         let speeds = enc.speeds.unwrap_or([T::zero(); 4]);
         let line = |i: usize| {
-            let v: Vector3<T> = points.position.row(i + 1).transpose() - e.payload;
+            let v: Vector3<T> = points.row(i + 1).transpose() - e.payload;
             let n = v.norm();
             LineState {
                 length: enc.lengths[i + 1],

@@ -314,6 +314,12 @@ impl<T: Scalar, S: ShipMotionSource<T>> AnyPlant<T, S> {
         self.state_dim() - 3
     }
 
+    /// [`Plant::load_attitude`].
+    #[must_use]
+    pub fn load_attitude(&self) -> Option<super::LoadAttitudeStatus<T>> {
+        each!(self, p => p.load_attitude())
+    }
+
     /// The payload's pose and twist now, for a model with an attitude (the rigid body: its
     /// centre of mass from the sample, the normalised attitude and the body angular velocity
     /// from the state); `None` for the point mass.

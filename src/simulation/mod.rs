@@ -58,5 +58,5 @@ pub use run::simulate;
 pub use sample::Sample;
 #[cfg(feature = "serde")]
 pub(crate) use sensing::check_loop_jitter;
-pub use sensing::{BusTiming, Sensing, MAX_LOOP_LATENCY_SAMPLES};
+pub use sensing::{BusTiming, LoadAttitudeStatus, Sensing, MAX_LOOP_LATENCY_SAMPLES};
 pub use snapshot::{AnyShipState, PlantState, Restorable};

@@ -49,7 +49,7 @@ use super::config::{Actuators, Integrator, LawEvaluation, SimConfig};
 use super::events::{EventCounter, Recorder, SwingEvent};
 use super::report::{SimError, SimReport, StopReason, Tally};
 use super::sample::Sample;
-use super::sensing::Pipeline;
+use super::sensing::{LoadLoop, Pipeline};
 use super::system::{LoopEvents, LoopSystem};
 
 use crate::control::{Measurement, TensionLaw};
@@ -58,6 +58,7 @@ use crate::ode::{
     integrate, Dopri5, ExplicitRk, OdeError, Options, Reason, Stats, Stepper, Tolerances,
 };
 use crate::scalar::{lit, to_f64, Scalar};
+use crate::sensors::LoadTruth;
 use crate::ship::{Memo, ShipMotionSource};
 use crate::swing::{PayloadModel, PointMass, SwingModel, SwingOutput, SwingState};
 use crate::tagline::applied_tensions;
@@ -299,6 +300,9 @@ pub struct Plant<T: Scalar, S, M = PointMass<T>, const Q: usize = 4, const N: us
     /// The configuration's and the crane's fingerprint (see `snapshot.rs`).
     pub(super) fingerprint: u64,
     pub(super) s: LoopState<T, Q, N>,
+    /// The load attitude filter (a rigid load with a load IMU), beside the run state: a
+    /// snapshot does not hold it ([`Plant::restore_state`] refuses one for such a plant).
+    pub(super) load: Option<LoadLoop<T>>,
 }
 
 impl<T: Scalar, S, M, const Q: usize, const N: usize> core::fmt::Debug for Plant<T, S, M, Q, N> {
@@ -413,6 +417,11 @@ where
         }
         let ship = Memo::new(ship);
         let s = start(&ship, &rig, &model, config, initial)?;
+        let load = LoadLoop::for_run(
+            &config.sensing(),
+            model.rigid_load(),
+            config.sample_period(),
+        )?;
         let fingerprint = super::snapshot::fingerprint(config, rig.crane(), Q, N);
         let mut plant = Self {
             ship,
@@ -421,6 +430,7 @@ where
             config: *config,
             fingerprint,
             s,
+            load,
         };
         plant.sample_now(false);
         Ok(plant)
@@ -449,7 +459,13 @@ where
     /// ```
     pub fn reset(&mut self, initial: Option<SVector<T, Q>>) -> Result<(), SimError> {
         let initial = initial.unwrap_or(self.s.initial);
+        let load = LoadLoop::for_run(
+            &self.config.sensing(),
+            self.model.rigid_load(),
+            self.config.sample_period(),
+        )?;
         self.s = start(&self.ship, &self.rig, &self.model, &self.config, initial)?;
+        self.load = load;
         self.sample_now(false);
         Ok(())
     }
@@ -487,12 +503,23 @@ where
     fn measure_with_mass(&mut self) -> Option<(Measurement<T>, Option<T>)> {
         if self.s.measured.is_none() {
             let ship = self.ship.ship_motion(self.s.t);
+            let load = if self.load.is_some() {
+                self.load_truth_now(&ship)
+            } else {
+                None
+            };
             let c = &self.s.current;
-            let mut m = self
-                .s
-                .pipeline
-                .measure(self.s.t, &c.rope, &c.out, c.tensions, ship);
-            // Perfect sensing sees the load's pose; a sensor suite does not measure it (yet).
+            let mut m = self.s.pipeline.measure(
+                self.s.t,
+                &c.rope,
+                &c.out,
+                c.tensions,
+                ship,
+                load.as_ref(),
+                &mut self.load,
+            );
+            // Perfect sensing sees the load's pose; a sensor suite with a load IMU estimates
+            // it (the pipeline fills it), one without leaves it `None`.
             if self.s.pipeline.is_perfect()
                 && let Some((m, _)) = m.as_mut()
             {
@@ -519,6 +546,44 @@ where
             c.tensions,
         )
         .with_pose(self.pose_now())
+    }
+
+    /// What the loop's load attitude filter has done: its last estimate, the samples it ran
+    /// at and those it coasted (no heading reference fused within its timeout); `None`
+    /// unless the payload has an attitude (the rigid body) and the sensor suite a load IMU
+    /// ([`crate::sensors::SensorSuite::with_load_imu`]).
+    ///
+    /// # Example
+    /// ```
+    /// # let model = ttas::swing::SwingModel::new(ttas::crane::Crane::paper(), ttas::payload::Payload::paper(),
+    /// #     ttas::swing::HoistProfile::constant(1.2)?, ttas::ship::SineExcitation::paper_condition(1)?);
+    /// # let mut plant = ttas::simulation::Plant::new(model, ttas::simulation::SimConfig::paper(1.0)?)?;
+    /// assert!(plant.load_attitude().is_none()); // a point mass
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn load_attitude(&self) -> Option<crate::simulation::LoadAttitudeStatus<T>> {
+        self.load.map(|l| l.status())
+    }
+
+    /// The load's truth now for a load IMU: its pose and the accelerations from the model's
+    /// derivative at the current state and tensions (`None` for a model without an attitude,
+    /// or where it cannot be evaluated: the IMU then gives no new output).
+    fn load_truth_now(&self, ship: &crate::ship::ShipMotion<T>) -> Option<LoadTruth<T>> {
+        let q = self.s.y.fixed_rows::<Q>(0).into_owned();
+        let view = self.rig.view::<false>(ship);
+        let pose = self.model.pose(&q, &view.jib_head)?;
+        let acc = self
+            .model
+            .pose_acceleration(self.s.t, &q, &view, &self.s.current.tensions)
+            .ok()??;
+        Some(LoadTruth {
+            t: self.s.t,
+            pose,
+            angular_acceleration: acc.angular,
+            acceleration: acc.linear,
+            gravity: self.model.rigid_load()?.payload().gravity(),
+        })
     }
 
     /// The payload's true pose now (`None` for a model without an attitude).

@@ -67,14 +67,18 @@
 
 use crate::control::Measurement;
 use crate::crane::{Crane, MountedCrane};
-use crate::estimation::{Estimator, EstimatorSettings, SwingInput};
+use crate::estimation::{
+    Estimator, EstimatorSettings, LoadAttitudeEstimate, LoadAttitudeFilter, LoadAttitudeInput,
+    LoadAttitudeSettings, SwingInput,
+};
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{
-    EncoderReading, LoadCellReading, MruReading, NoiseSource, Readings, SensorSuite, Truth,
+    EncoderReading, LoadCellReading, LoadTruth, MruReading, NoiseSource, Readings, SensorSuite,
+    Truth,
 };
 use crate::ship::ShipMotion;
-use crate::swing::{SwingOutput, SwingState};
+use crate::swing::{payload_motion, Pose, RigidLoad, SwingOutput, SwingState};
 use crate::validate::{check, ParamError};
 
 /// Largest loop latency, in controller samples (0.32 s at the crate's 50 Hz).
@@ -108,6 +112,7 @@ pub struct Sensing<T: Scalar> {
     suite: Option<(SensorSuite<T>, EstimatorSettings<T>)>,
     mass_feedback: bool,
     bus: BusTiming<T>,
+    heading_outage: Option<(T, T)>,
 }
 
 impl<T: Scalar> Sensing<T> {
@@ -121,6 +126,7 @@ impl<T: Scalar> Sensing<T> {
             suite: None,
             mass_feedback: true,
             bus: BusTiming::ideal(),
+            heading_outage: None,
         }
     }
 
@@ -180,6 +186,41 @@ impl<T: Scalar> Sensing<T> {
     #[must_use]
     pub fn bus_timing(&self) -> BusTiming<T> {
         self.bus
+    }
+
+    /// With the load IMU's heading reference out over `[from_s, to_s)` \[s\] of the run (a
+    /// GNSS shadow: [`crate::sensors::LoadImu::set_heading_available`] at every sample; no
+    /// effect without a load IMU).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `heading_outage` unless `0 ≤ from_s < to_s`, both finite.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::simulation::Sensing::<f64>::perfect().with_heading_outage(20.0, 40.0)?;
+    /// assert_eq!(s.heading_outage(), Some((20.0, 40.0)));
+    /// assert!(s.with_heading_outage(5.0, 5.0).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_heading_outage(mut self, from_s: T, to_s: T) -> Result<Self, ParamError> {
+        let from = check::non_negative("heading_outage", from_s)?;
+        let to = check::finite("heading_outage", to_s)?;
+        if to <= from {
+            return Err(ParamError::Inconsistent {
+                field: "heading_outage",
+                value: to_f64(to),
+                other: "its start",
+                other_value: to_f64(from),
+            });
+        }
+        self.heading_outage = Some((from, to));
+        Ok(self)
+    }
+
+    /// The heading reference's outage window \[s\] (example: [`Sensing::with_heading_outage`]).
+    #[must_use]
+    pub fn heading_outage(&self) -> Option<(T, T)> {
+        self.heading_outage
     }
 }
 
@@ -397,6 +438,9 @@ impl<T: Scalar> core::fmt::Debug for Sensing<T> {
         if self.bus != BusTiming::ideal() {
             d.field("bus", &self.bus);
         }
+        if let Some(w) = &self.heading_outage {
+            d.field("heading_outage", w);
+        }
         d.finish()
     }
 }
@@ -433,6 +477,104 @@ pub(crate) fn latency_samples<T: Scalar>(latency: T, ts: T) -> Result<Option<usi
         return Ok(None);
     }
     Ok(Some(to_f64(whole) as usize))
+}
+
+/// The yaw standard deviation \[rad\] (3°) below which the load attitude filter's pose is
+/// first handed to the law; from then on it is handed at every sample (coasting or not).
+const POSE_YAW_SIGMA: f64 = 0.052;
+
+/// Hook position standard deviation \[m\] the load attitude filter is told (the swing
+/// estimate's hook, from the hoist encoder and the estimated rope angles).
+const HOOK_SIGMA: f64 = 0.02;
+
+/// The unmodelled acceleration the load attitude filter's accelerometer update is told
+/// \[m/s²\] (a load swinging under the taglines' pull).
+const DYNAMIC_SIGMA: f64 = 1.0;
+
+/// Smallest tagline-length standard deviation \[m\] the load attitude filter is told (perfect
+/// encoders read exactly; the filter needs a positive one).
+const MIN_LENGTH_SIGMA: f64 = 1e-4;
+
+/// What the loop's load attitude filter has done in a run (a rigid load with a
+/// [`crate::sensors::LoadImu`] in the suite; [`super::Plant::load_attitude`]).
+///
+/// # Example
+/// See [`super::Plant::load_attitude`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadAttitudeStatus<T: Scalar> {
+    /// The filter's last estimate (its flags those of the last sample).
+    pub estimate: LoadAttitudeEstimate<T>,
+    /// Controller samples the filter has run at.
+    pub samples: u64,
+    /// Of those, the samples that ended coasting (no heading fused within the filter's
+    /// heading timeout: the yaw held by the gyro and the tagline lengths alone).
+    pub coasting_samples: u64,
+    /// Whether the pose is handed to the law (from the first sample whose yaw σ was within
+    /// 3° on).
+    pub pose_given: bool,
+}
+
+/// The load attitude filter beside the swing estimator, and the load's hook in body axes. The
+/// plant holds it beside its run state (not in a snapshot: a plant with one refuses to
+/// restore a saved state).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LoadLoop<T: Scalar> {
+    filter: LoadAttitudeFilter<T>,
+    hook: nalgebra::Vector3<T>,
+    /// The tagline attachments from the hook, `a_i − h` (body axes).
+    arms: [nalgebra::Vector3<T>; 3],
+    /// Whether the filter has started (at the first heading reading, level at its yaw).
+    started: bool,
+    status: LoadAttitudeStatus<T>,
+    /// The heading reference's outage window \[s\] ([`Sensing::with_heading_outage`]).
+    outage: Option<(T, T)>,
+}
+
+impl<T: Scalar> LoadLoop<T> {
+    /// What the filter has done so far.
+    pub(super) fn status(&self) -> LoadAttitudeStatus<T> {
+        self.status
+    }
+
+    /// The filter of a run with `sensing` on a payload whose rigid load is `load` (controller
+    /// period `ts`), seen by the suite's load IMU and tagline encoders: `None` without a rigid
+    /// load, a suite, or a load IMU in it.
+    ///
+    /// # Errors
+    /// [`ParamError`] from the filter's settings.
+    pub(super) fn for_run(
+        sensing: &Sensing<T>,
+        load: Option<&RigidLoad<T>>,
+        ts: T,
+    ) -> Result<Option<Self>, ParamError> {
+        let (Some(load), Some((suite, _))) = (load, sensing.suite()) else {
+            return Ok(None);
+        };
+        let outage = sensing.heading_outage;
+        let Some(imu) = suite.load_imu() else {
+            return Ok(None);
+        };
+        let rate = imu.imu_timing().rate_hz().unwrap_or_else(|| T::one() / ts);
+        let specs = suite.encoders().line_specs();
+        let sigma = [1, 2, 3].map(|i| specs[i].variance().sqrt().max(lit(MIN_LENGTH_SIGMA)));
+        let settings = LoadAttitudeSettings::new(load, imu.spec(), rate, sigma)?
+            .with_hook_sigma(lit(HOOK_SIGMA))?
+            .with_dynamic_sigma(lit(DYNAMIC_SIGMA))?;
+        let filter = LoadAttitudeFilter::new(settings, nalgebra::UnitQuaternion::identity());
+        Ok(Some(Self {
+            filter,
+            outage,
+            hook: load.hook(),
+            arms: load.attachments().map(|a| a - load.hook()),
+            started: false,
+            status: LoadAttitudeStatus {
+                estimate: filter.estimate(),
+                samples: 0,
+                coasting_samples: 0,
+                pose_given: false,
+            },
+        }))
+    }
 }
 
 /// The estimating part of a run's pipeline.
@@ -916,7 +1058,10 @@ impl<T: Scalar> Pipeline<T> {
     /// tensions `tensions`, the true ship motion `ship`): the perfect measurement, or the
     /// sensors through the estimator forecast across the loop latency, with the mass estimate
     /// to hand to the law; `None` until the estimator's first estimate (the caller then holds
-    /// [`Pipeline::hold`]). Called once per sample, before [`Pipeline::commit`].
+    /// [`Pipeline::hold`]). `load` is the load's truth for a load IMU and `filter` the load
+    /// attitude filter (`None` for a payload without an attitude, or no load IMU). Called once
+    /// per sample, before [`Pipeline::commit`].
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn measure(
         &mut self,
         t: T,
@@ -924,13 +1069,25 @@ impl<T: Scalar> Pipeline<T> {
         out: &SwingOutput<T>,
         tensions: [T; 3],
         ship: ShipMotion<T>,
+        load: Option<&LoadTruth<T>>,
+        filter: &mut Option<LoadLoop<T>>,
     ) -> Option<(Measurement<T>, Option<T>)> {
         let Some(est) = self.estimating.as_mut() else {
             return Some((Measurement::from_output(t, rope, ship, out, tensions), None));
         };
         if let Some(timed) = self.timed.as_mut() {
             let (primed, hold) = (self.primed, self.hold);
-            return est.measure_timed(t, rope, out, tensions, ship, timed, primed, hold);
+            return est.measure_timed(
+                t,
+                rope,
+                out,
+                tensions,
+                ship,
+                (load, filter),
+                timed,
+                primed,
+                hold,
+            );
         }
         // The commands already on their way: the one acting on [t + j T_s, t + (j+1) T_s) for
         // j < delay (computed `delay − j` samples ago); and the ones that acted on
@@ -948,7 +1105,7 @@ impl<T: Scalar> Pipeline<T> {
             }
         }
         let history = (&in_flight[..delay], &applied[..RING - 1 - delay]);
-        est.measure(t, rope, out, tensions, ship, history)
+        est.measure(t, rope, out, tensions, ship, (load, filter), history)
     }
 
     /// The command held until the estimator's first estimate \[N\].
@@ -1000,6 +1157,7 @@ impl<T: Scalar> Estimating<T> {
     /// (`t + d`, `d = in_flight.len()` samples), with the mass estimate to hand over; the last
     /// measurement (no mass) when nothing new could be estimated, `None` before the first
     /// estimate.
+    #[allow(clippy::too_many_arguments)]
     fn measure(
         &mut self,
         t: T,
@@ -1007,6 +1165,7 @@ impl<T: Scalar> Estimating<T> {
         out: &SwingOutput<T>,
         tensions: [T; 3],
         ship: ShipMotion<T>,
+        (load, filter): (Option<&LoadTruth<T>>, &mut Option<LoadLoop<T>>),
         history: (&[[T; 3]], &[[T; 3]]),
     ) -> Option<(Measurement<T>, Option<T>)> {
         let in_flight = history.0;
@@ -1019,7 +1178,9 @@ impl<T: Scalar> Estimating<T> {
             line_rates: [out.hoist[1], a.rate, b.rate, c.rate],
             tensions: [out.hoist_tension, tensions[0], tensions[1], tensions[2]],
         };
-        let fresh = self.suite.sample(t, &truth).and_then(|r| {
+        self.schedule_heading(filter.as_ref(), t);
+        let fresh = self.suite.sample_with_load(t, &truth, load).and_then(|r| {
+            self.update_load(filter.as_mut(), &r);
             let estimate = self.estimator.update(&r).ok()?;
             let mut m = self.estimator.measurement(&estimate, &r)?;
             let mru = r.mru?;
@@ -1027,6 +1188,7 @@ impl<T: Scalar> Estimating<T> {
             m.t = t + horizon;
             m.swing = self.forecast(&estimate, &r, history)?;
             m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
+            m.pose = self.pose_for_law(filter.as_ref(), &m);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
             valid.then_some((m, estimate.mass))
         });
@@ -1052,6 +1214,7 @@ impl<T: Scalar> Estimating<T> {
         out: &SwingOutput<T>,
         tensions: [T; 3],
         ship: ShipMotion<T>,
+        (load, filter): (Option<&LoadTruth<T>>, &mut Option<LoadLoop<T>>),
         timed: &mut Timed<T>,
         primed: bool,
         hold: [T; 3],
@@ -1066,10 +1229,22 @@ impl<T: Scalar> Estimating<T> {
             tensions: [out.hoist_tension, tensions[0], tensions[1], tensions[2]],
         };
         let (frame, each) = timed.bus().frame_draw(timed.count);
-        let sampled = self.suite.sample(t, &truth);
+        self.schedule_heading(filter.as_ref(), t);
+        let sampled = self.suite.sample_with_load(t, &truth, load);
         let mut fresh = crate::sensors::Fresh::default();
         let mut rope_angle = None;
+        // The load IMU's outputs arrive with their frame (its own drops are not drawn: the
+        // four sensors' draws stay those of runs without it).
+        let (mut load_imu, mut heading) = (None, None);
         if let Some(r) = sampled.filter(|_| !frame) {
+            if r.fresh.load_imu {
+                load_imu = r.load_imu;
+                fresh.load_imu = true;
+            }
+            if r.fresh.heading {
+                heading = r.heading;
+                fresh.heading = true;
+            }
             let got = &mut timed.arrived;
             if r.fresh.mru && !each[0] {
                 got.mru = r.mru;
@@ -1094,6 +1269,8 @@ impl<T: Scalar> Estimating<T> {
             encoders: timed.arrived.encoders,
             load_cells: timed.arrived.load_cells,
             rope_angle,
+            load_imu,
+            heading,
             fresh,
         };
         let schedule = Schedule {
@@ -1101,6 +1278,7 @@ impl<T: Scalar> Estimating<T> {
             primed,
             hold,
         };
+        self.update_load(filter.as_mut(), &r);
         let estimate = self.estimator.update(&r).ok();
         let fresh = estimate.and_then(|estimate| {
             let mut m = self.estimator.measurement(&estimate, &r)?;
@@ -1108,6 +1286,7 @@ impl<T: Scalar> Estimating<T> {
             m.t = t + timed.horizon();
             m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
             m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
+            m.pose = self.pose_for_law(filter.as_ref(), &m);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
             valid.then_some((m, estimate.mass))
         });
@@ -1261,9 +1440,105 @@ impl<T: Scalar> Estimating<T> {
         Some(filter.state())
     }
 
-    /// Crane points `[D, F, N, S]` (rows) for a ship attitude.
+    /// The heading reference out at `t` inside the outage window (if any), back after it.
+    fn schedule_heading(&mut self, filter: Option<&LoadLoop<T>>, t: T) {
+        let Some((from, to)) = filter.and_then(|l| l.outage) else {
+            return;
+        };
+        if let Some(imu) = self.suite.load_imu_mut() {
+            imu.set_heading_available(!(t >= from && t < to));
+        }
+    }
+
+    /// Runs the load attitude filter (if any) on this sample's readings (the load IMU's gyro,
+    /// accelerometer and heading when new) and hands the estimator the tagline attachments'
+    /// offsets from the hook at the estimated attitude, `R̂ (a_i − h)`, once the pose is given
+    /// ([`Estimator::set_line_offsets`]: its position fix then finds the hook). The filter's
+    /// own tagline-length update is not used: the lengths already fix the hook through these
+    /// offsets, and fusing them again would count them twice.
+    fn update_load(&mut self, filter: Option<&mut LoadLoop<T>>, r: &Readings<T>) {
+        let Some(l) = filter else {
+            return;
+        };
+        let heading = r
+            .heading
+            .filter(|h| r.fresh.heading && h.valid && h.yaw.is_finite());
+        if !l.started {
+            // Level at the first heading's yaw: the filter's updates then start near the
+            // truth (from its initial yaw σ the first heading update lands degrees off).
+            let Some(h) = heading else {
+                return;
+            };
+            let yaw =
+                nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), h.yaw);
+            l.filter = LoadAttitudeFilter::new(*l.filter.settings(), yaw);
+            l.started = true;
+        }
+        let input = LoadAttitudeInput {
+            t: r.t,
+            imu: r.load_imu.filter(|_| r.fresh.load_imu),
+            heading,
+            lines: None,
+        };
+        let e = l.filter.update(&input);
+        let s = &mut l.status;
+        s.estimate = e;
+        s.samples += 1;
+        s.coasting_samples += u64::from(e.flags.coasting);
+        if e.yaw_sigma <= lit(POSE_YAW_SIGMA) {
+            s.pose_given = true;
+        }
+        let offsets = s.pose_given.then(|| l.arms.map(|a| e.attitude * a));
+        self.estimator.set_line_offsets(offsets);
+    }
+
+    /// The load's pose for the law at the forecast instant `m.t` (`None` without a load
+    /// attitude filter, or before its yaw σ first fell within 3°): the filter's attitude
+    /// carried from its time stamp to `m.t` with its body rate `ω̂` (held), the body rate
+    /// `ω̂`; the centre of mass `H − R h` and its velocity `Ḣ − (R ω̂) × (R h)`, the hook `H`
+    /// and `Ḣ` from the measurement's forecast rope angles and hoist state on the jib head of
+    /// the law's kinematics (`m.ship`).
+    fn pose_for_law(&self, filter: Option<&LoadLoop<T>>, m: &Measurement<T>) -> Option<Pose<T>> {
+        let l = filter?;
+        if !l.status.pose_given {
+            return None;
+        }
+        let e = &l.status.estimate;
+        let w = e.angular_velocity;
+        let ahead = (m.t - e.t).max(T::zero());
+        let attitude = e.attitude * nalgebra::UnitQuaternion::from_scaled_axis(w * ahead);
+        let kin = self.crane.crane().kinematics(&m.ship);
+        let q = [m.swing[0], m.swing[1], m.swing[2], m.swing[3]];
+        let hook = payload_motion(&kin.jib_head, q, m.hoist);
+        let arm = attitude * l.hook;
+        let pose = Pose {
+            position: hook.position - arm,
+            velocity: hook.velocity - (attitude * w).cross(&arm),
+            attitude,
+            angular_velocity: w,
+        };
+        let finite = pose
+            .position
+            .iter()
+            .chain(pose.velocity.iter())
+            .all(|x| x.is_finite())
+            && attitude.coords.iter().all(|x| x.is_finite());
+        finite.then_some(pose)
+    }
+
+    /// Crane points `[D, F, N, S]` (rows) for a ship attitude, each exit moved by its line's
+    /// attachment offset for a rigid load ([`Estimator::set_line_offsets`]): the tagline
+    /// directions run from the attachments.
     fn estimator_points(&self, ship: &ShipMotion<T>) -> nalgebra::Matrix4x3<T> {
-        self.crane.points(ship).position
+        let mut points = self.crane.points(ship).position;
+        if let Some(o) = self.estimator.line_offsets() {
+            for (i, v) in o.iter().enumerate() {
+                for j in 0..3 {
+                    points[(i + 1, j)] -= v[j];
+                }
+            }
+        }
+        points
     }
 
     /// The MRU's attitude and rates with the translation acceleration set so that the jib head

@@ -482,6 +482,12 @@ where
             });
         }
         self.s.check_fits(&state.run)?;
+        if self.load.is_some() {
+            return Err(SimError::State {
+                what: "this plant runs a load attitude filter (a rigid load with a load IMU), \
+                       which a saved state does not hold",
+            });
+        }
         let old_ship = self.ship.inner().save();
         // `inner_mut` clears the memo of the ship motion.
         self.ship.inner_mut().restore(&state.ship)?;

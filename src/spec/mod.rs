@@ -90,9 +90,9 @@ pub use error::{KeyPath, Problem, SpecError};
 pub use files::{normalise, read_text, MAX_INPUT_BYTES};
 pub use sections::{
     ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HeadingSpec,
-    HoistSpec, InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist, NoKeys,
-    OutputSpec, PretensionSpec, RateReferenceKind, SensorsSpec, SimulationSpec, SmoothHoist,
-    SuiteKind, TrackingSpec,
+    HoistSpec, InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist,
+    LoadImuKeys, NoKeys, OutputSpec, PretensionSpec, RateReferenceKind, SensorsSpec,
+    SimulationSpec, SmoothHoist, SuiteKind, TrackingSpec,
 };
 pub use sections::{EncoderErrorsSpec, LoadCellErrorsSpec, MruErrorsSpec, StreamsKind};
 #[cfg(feature = "std")]
@@ -490,12 +490,21 @@ impl PlantSpec {
         let law = self.law(crane, bounds, winch, ts, rigid.as_ref())?;
         if matches!(law, AnyLaw::Heading(_))
             && self.sensors.suite.unwrap_or_default() != SuiteKind::Perfect
+            && self.sensors.load_imu.is_none()
         {
             return Err(SpecError::new(
                 key("controller", "kind"),
                 Problem::Conflict(
-                    "the heading law needs the load's pose, which only perfect sensing gives \
-                     so far: remove [sensors] suite or choose another law",
+                    "the heading law needs the load's pose: with a sensor suite fit a load IMU \
+                     ([sensors.load_imu]), or remove [sensors] suite, or choose another law",
+                ),
+            ));
+        }
+        if self.sensors.load_imu.is_some() && rigid.is_none() {
+            return Err(SpecError::new(
+                key("sensors", "load_imu"),
+                Problem::Conflict(
+                    "a load IMU measures a rigid load's attitude: it needs payload.model = \"rigid\"",
                 ),
             ));
         }
@@ -763,6 +772,7 @@ impl PlantSpec {
                     ("dropped_frames", se.dropped_frames.is_some()),
                     ("dropped_readings", se.dropped_readings.is_some()),
                     ("known_latency", se.known_latency.is_some()),
+                    ("load_imu", se.load_imu.is_some()),
                 ];
                 if let Some(&(k, _)) = only_typical.iter().find(|(_, set)| *set) {
                     return Err(SpecError::new(
@@ -777,6 +787,14 @@ impl PlantSpec {
                     suite = suite.without_rope_angle();
                 }
                 suite = sensor_errors(suite, se)?;
+                let mut outage = None;
+                if let Some(k) = &se.load_imu {
+                    let seed = k
+                        .seed
+                        .unwrap_or(se.seed.unwrap_or(SensorsSpec::DEFAULT_SEED));
+                    suite = suite.with_load_imu(Some(load_imu(k, seed)?));
+                    outage = k.heading_outage_s;
+                }
                 let paper = EstimatorSettings::<f64>::paper();
                 let prior = self
                     .payload
@@ -800,11 +818,19 @@ impl PlantSpec {
                         s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise()))
                     })
                     .map_err(sk)?;
-                config = config.with_sensing(
-                    Sensing::perfect()
-                        .with_suite(suite, settings)
-                        .with_mass_feedback(se.mass_feedback.unwrap_or(true)),
-                );
+                let mut sensing = Sensing::perfect()
+                    .with_suite(suite, settings)
+                    .with_mass_feedback(se.mass_feedback.unwrap_or(true));
+                if let Some([from, to]) = outage {
+                    sensing = sensing.with_heading_outage(from, to).map_err(|e| {
+                        param(
+                            "sensors.load_imu",
+                            &[("heading_outage", "heading_outage_s")],
+                            e,
+                        )
+                    })?;
+                }
+                config = config.with_sensing(sensing);
             }
         }
         let bus = BusTiming::ideal()
@@ -1049,6 +1075,63 @@ fn preset() -> Result<SimConfig<f64>, SpecError> {
 /// The `[sensors]` error keys on top of the typical suite: per-axis, per-line and per-cell
 /// biases and scale errors, the MRU's mounting rotation, noise bandwidths, the noise factor and
 /// the noise streams. Every error names its key.
+/// The load IMU of `[sensors.load_imu]`: [`LoadImu::typical`](crate::sensors::LoadImu::typical)
+/// with each key given overriding its figure.
+fn load_imu(k: &LoadImuKeys, seed: u64) -> Result<crate::sensors::LoadImu<f64>, SpecError> {
+    use crate::sensors::{ChannelSpec, HeadingOutages, LoadImu};
+    let deg = core::f64::consts::PI / 180.0;
+    let pk = |e| param("sensors.load_imu", &[], e);
+    let point = nalgebra::Vector3::from(k.point.unwrap_or([0.0; 3]));
+    let typical = LoadImu::typical(point, seed);
+    let mut spec = *typical.spec();
+    spec.point = point;
+    let with = |c: ChannelSpec<f64>, sigma: Option<f64>, bias: Option<f64>| {
+        ChannelSpec::new(
+            sigma.unwrap_or(c.sigma()),
+            bias.unwrap_or(c.bias()),
+            c.quantum(),
+        )
+    };
+    for i in 0..3 {
+        spec.gyro[i] = with(
+            spec.gyro[i],
+            k.gyro_sigma_deg_s.map(|s| s[i] * deg),
+            k.gyro_bias_deg_s.map(|b| b[i] * deg),
+        )
+        .map_err(pk)?;
+        spec.accelerometer[i] = with(
+            spec.accelerometer[i],
+            k.accel_sigma.map(|s| s[i]),
+            k.accel_bias.map(|b| b[i]),
+        )
+        .map_err(pk)?;
+    }
+    spec.heading = with(
+        spec.heading,
+        k.heading_sigma_deg.map(|s| s * deg),
+        k.heading_bias_deg.map(|b| b * deg),
+    )
+    .map_err(pk)?;
+    let imu =
+        LoadImu::new(spec, *typical.imu_timing(), *typical.heading_timing(), seed).map_err(pk)?;
+    let outages = match (k.heading_mean_up_s, k.heading_mean_down_s) {
+        (None, None) => None,
+        (up, down) => Some(
+            HeadingOutages::new(up.unwrap_or(f64::NAN), down.unwrap_or(f64::NAN)).map_err(|e| {
+                param(
+                    "sensors.load_imu",
+                    &[
+                        ("mean_up_s", "heading_mean_up_s"),
+                        ("mean_down_s", "heading_mean_down_s"),
+                    ],
+                    e,
+                )
+            })?,
+        ),
+    };
+    Ok(imu.with_heading_outages(outages))
+}
+
 fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuite<f64>, SpecError> {
     use crate::sensors::{ChannelSpec, MruChannel};
     type Axis = (

@@ -610,6 +610,61 @@ pub struct SensorsSpec {
     /// `[sensors.load_cells]`: per-cell load-cell errors on top of the typical suite's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub load_cells: Option<LoadCellErrorsSpec>,
+    /// `[sensors.load_imu]`: a load-mounted IMU (typical suite, rigid payload): its load
+    /// attitude filter gives the law the load's pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_imu: Option<LoadImuKeys>,
+}
+
+/// `[sensors.load_imu]`: the load-mounted IMU ([`LoadImu::typical`](crate::sensors::LoadImu::typical)'s
+/// figures and clocks, each key overriding them; every key defaults on its own).
+///
+/// # Example
+/// ```
+/// let s: ttas::spec::LoadImuKeys = toml::from_str("point = [0.5, 0.0, 0.1]\nheading_outage_s = [20.0, 40.0]")?;
+/// assert_eq!(s.heading_outage_s, Some([20.0, 40.0]));
+/// # Ok::<(), toml::de::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "std", derive(Deserialize))]
+#[serde(deny_unknown_fields)]
+pub struct LoadImuKeys {
+    /// Mounting point of the accelerometer, body coordinates from the centre of mass \[m\]
+    /// (default the centre of mass).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point: Option<[f64; 3]>,
+    /// Noise seed (default the suite's seed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Gyro noise σ per axis \[°/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gyro_sigma_deg_s: Option<[f64; 3]>,
+    /// Gyro bias per axis \[°/s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gyro_bias_deg_s: Option<[f64; 3]>,
+    /// Accelerometer noise σ per axis \[m/s²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_sigma: Option<[f64; 3]>,
+    /// Accelerometer bias per axis \[m/s²\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accel_bias: Option<[f64; 3]>,
+    /// Heading reference noise σ \[°\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_sigma_deg: Option<f64>,
+    /// Heading reference bias \[°\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_bias_deg: Option<f64>,
+    /// Random heading outages: mean time up \[s\] (with `heading_mean_down_s`;
+    /// [`HeadingOutages`](crate::sensors::HeadingOutages)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_mean_up_s: Option<f64>,
+    /// Random heading outages: mean time down \[s\] (with `heading_mean_up_s`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_mean_down_s: Option<f64>,
+    /// The heading reference out over `[from, to)` \[s\] of the run
+    /// ([`Sensing::with_heading_outage`](crate::simulation::Sensing::with_heading_outage)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_outage_s: Option<[f64; 2]>,
 }
 
 /// `sensors.streams`.

@@ -47,7 +47,7 @@ mod point_mass;
 mod rigid_body;
 
 pub use hoist::HoistProfile;
-pub use payload_model::{LawForces, PayloadModel, Pose};
+pub use payload_model::{LawForces, PayloadModel, Pose, PoseAcceleration};
 pub use point_mass::PointMass;
 pub use rigid_body::{
     unwrap_angle, ElasticRope, HoistRope, Inertia, RigidBody, RigidLoad, RigidState, RopeForce,

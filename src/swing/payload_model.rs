@@ -133,6 +133,25 @@ impl<T: Scalar> Pose<T> {
     }
 }
 
+/// A load's accelerations at one instant, what a load-mounted IMU senses besides the pose:
+/// the body angular acceleration `ω̇` (body axes) and the centre of mass's inertial
+/// acceleration `a_cm` (inertial axes); what a model with an attitude reports through
+/// [`PayloadModel::pose_acceleration`].
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// let a = ttas::swing::PoseAcceleration { angular: Vector3::zeros(), linear: Vector3::new(0.0, 0.0, -0.1_f64) };
+/// assert_eq!(a.linear.z, -0.1);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseAcceleration<T: Scalar> {
+    /// Body angular acceleration `ω̇` \[rad/s²\] (body axes).
+    pub angular: Vector3<T>,
+    /// Acceleration of the centre of mass \[m/s²\] (inertial axes).
+    pub linear: Vector3<T>,
+}
+
 /// A payload model behind the closed loop's seam (see the [module docs](crate::swing)). State
 /// dimension `Q`; the loop appends the three winch tensions after it when it models winches.
 ///
@@ -267,6 +286,49 @@ pub trait PayloadModel<T: Scalar, const Q: usize>: Clone {
     /// ```
     fn pose(&self, y: &SVector<T, Q>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         let _ = (y, jib_head);
+        None
+    }
+
+    /// The load's accelerations at `(t, y)` for the crane `view` and the applied tagline
+    /// tensions \[N\] (the model's own derivative), for a model with an attitude; `Ok(None)`,
+    /// the default, for one without (the point mass). With [`PayloadModel::pose`] it is what a
+    /// load-mounted IMU looks at ([`crate::sensors::LoadTruth`]).
+    ///
+    /// # Errors
+    /// [`SwingError`] where the model cannot be evaluated.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{crane::{Crane, CraneRig}, payload::Payload, ship::ShipMotion};
+    /// use ttas::swing::{HoistProfile, PayloadModel, PointMass, SwingState};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// let view = CraneRig::new(Crane::paper()).view::<false>(&ShipMotion::at_rest());
+    /// assert!(pm.pose_acceleration(0.0, &SwingState::zeros(), &view, &[0.0; 3])?.is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    fn pose_acceleration(
+        &self,
+        t: T,
+        y: &SVector<T, Q>,
+        view: &CraneView<T>,
+        tensions: &[T; 3],
+    ) -> Result<Option<PoseAcceleration<T>>, SwingError> {
+        let _ = (t, y, view, tensions);
+        Ok(None)
+    }
+
+    /// The rigid load's geometry (hook, tagline attachments, mass) for a model with an
+    /// attitude, `None` (the default) for one without: what a load-attitude filter in the loop
+    /// is built from.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::{payload::Payload, swing::{HoistProfile, PayloadModel, PointMass}};
+    /// let pm = PointMass::<f64>::new(Payload::paper(), HoistProfile::constant(1.2)?);
+    /// assert!(pm.rigid_load().is_none());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    fn rigid_load(&self) -> Option<&super::RigidLoad<T>> {
         None
     }
 

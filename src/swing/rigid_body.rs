@@ -20,7 +20,7 @@ use crate::validate::{check, ParamError};
 use crate::wind::WindLoad;
 
 use super::hoist::HoistProfile;
-use super::payload_model::{LawForces, PayloadModel, Pose};
+use super::payload_model::{LawForces, PayloadModel, Pose, PoseAcceleration};
 use super::{SwingError, SwingOutput, SwingState};
 
 /// The rigid body's state `[r, v, q (w, x, y, z), ω (body)]` (see [`RigidBody`]).
@@ -1619,6 +1619,26 @@ impl<T: Scalar> PayloadModel<T, 13> for RigidBody<T> {
 
     fn pose(&self, y: &RigidState<T>, jib_head: &PointMotion<T>) -> Option<Pose<T>> {
         Some(self.pose_of(y, jib_head))
+    }
+
+    /// `ω̇` from the state's derivative, `a_cm = (v̇ − D̈) + D̈`.
+    fn pose_acceleration(
+        &self,
+        t: T,
+        y: &RigidState<T>,
+        view: &CraneView<T>,
+        tensions: &[T; 3],
+    ) -> Result<Option<PoseAcceleration<T>>, SwingError> {
+        let mut dy = RigidState::zeros();
+        self.derivative(t, y, view, tensions, &mut dy)?;
+        Ok(Some(PoseAcceleration {
+            angular: Vector3::new(dy[10], dy[11], dy[12]),
+            linear: Vector3::new(dy[3], dy[4], dy[5]) + view.jib_head.acceleration,
+        }))
+    }
+
+    fn rigid_load(&self) -> Option<&RigidLoad<T>> {
+        Some(self.load())
     }
 
     /// Renormalises the quaternion, `q ← q/|q|` ([`RigidBody::normalise`]).

@@ -21,6 +21,7 @@ mod engine;
 mod estimation;
 mod estimation_alloc;
 mod heading;
+mod heading_sensed;
 mod sensing_alloc;
 mod sensing_loop;
 mod swing_alloc;

@@ -17,8 +17,12 @@
 //! ```
 //!
 //! Writes `heading/series_<initial>.csv` and `heading/fig_heading.svg`; the JSON block
-//! `heading`. Perfect sensing (the load's pose measured exactly): with a sensor suite the law
-//! has no pose yet and is refused by the specification.
+//! `heading`. The runs above have perfect sensing (the load's pose measured exactly). The
+//! sensed column (`heading.sensed`, `heading/sensed_<initial>.csv`) runs the same law on the
+//! typical crane suite with the typical load IMU (`[sensors.load_imu]`: the pose from the
+//! load attitude filter, the centre of mass from the estimated hook) and a 60 ms loop latency,
+//! then the same with the heading reference out over 20–40 s (the filter coasting on the
+//! gyro); its reductions are against the uncontrolled runs above.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -48,6 +52,13 @@ const REDUCTION_TARGET_PCT: f64 = 97.0;
 const TENSION_RANGE_N: (f64, f64) = (5.0, 150.0);
 const HOIST_FLOOR_FRACTION: f64 = 0.3;
 
+/// The sensed column: loop latency \[s\], heading outage \[s\], yaw tolerance \[deg\] and the
+/// reduction target \[%\].
+const SENSED_LATENCY_S: f64 = 0.06;
+const SENSED_OUTAGE_S: [f64; 2] = [20.0, 40.0];
+const SENSED_YAW_TOLERANCE_DEG: f64 = 2.0;
+const SENSED_REDUCTION_TARGET_PCT: f64 = 90.0;
+
 /// The initial states.
 const INITIALS: [(&str, f64, f64); 2] = [("rest", 0.0, 0.0), ("swing", 5.0, 3.0)];
 
@@ -68,9 +79,62 @@ struct Row {
 struct HeadingRun {
     initial: &'static str,
     controlled: bool,
+    /// The sensed column: `Some(heading outage)`; `None`: perfect sensing.
+    sensed: Option<bool>,
+    /// The load attitude filter's samples and coasting samples (sensed runs).
+    coasting: Option<(u64, u64)>,
     rows: Vec<Row>,
     report: SimReport<f64>,
     wall_s: f64,
+}
+
+/// One run of the sensed column.
+#[derive(Serialize)]
+pub(crate) struct JsonSensedRun {
+    initial: &'static str,
+    /// The heading reference out over `heading_outage_s`.
+    heading_outage: bool,
+    /// Largest |yaw − setpoint| over t ≥ 10 s \[deg\].
+    yaw_max_error_deg: f64,
+    theta_amplitude_deg: f64,
+    psi_amplitude_deg: f64,
+    trajectory_extent_m: f64,
+    /// Against the uncontrolled run from the same state \[%\].
+    theta_reduction_pct: f64,
+    psi_reduction_pct: f64,
+    trajectory_reduction_pct: f64,
+    min_tagline_tension_n: f64,
+    max_tagline_tension_n: f64,
+    min_hoist_tension_n: f64,
+    /// Controller samples the load attitude filter ran at, and those it ended coasting.
+    filter_samples: u64,
+    coasting_samples: u64,
+    t_end_s: f64,
+}
+
+/// The targets of the sensed column.
+#[derive(Serialize)]
+pub(crate) struct JsonSensedTargets {
+    yaw_tolerance_deg: f64,
+    worst_yaw_error_deg: f64,
+    yaw_held: bool,
+    reduction_target_pct: f64,
+    worst_reduction_pct: f64,
+    reductions_met: bool,
+    tensions_within_bounds: bool,
+    hoist_above_floor: bool,
+    /// The filter coasted during every outage run.
+    coasted_in_outages: bool,
+}
+
+/// `heading.sensed`: the law on the typical suite and load IMU.
+#[derive(Serialize)]
+pub(crate) struct JsonHeadingSensed {
+    suite: &'static str,
+    latency_s: f64,
+    heading_outage_s: [f64; 2],
+    runs: Vec<JsonSensedRun>,
+    targets: JsonSensedTargets,
 }
 
 /// One slack episode of the hoist rope.
@@ -145,6 +209,7 @@ pub(crate) struct JsonHeading {
     runs: Vec<JsonHeadingRun>,
     reductions: Vec<JsonHeadingReduction>,
     targets: JsonHeadingTargets,
+    sensed: JsonHeadingSensed,
 }
 
 fn spec(initial: (f64, f64), controlled: bool, duration: f64) -> Result<PlantSpec, CliError> {
@@ -156,6 +221,19 @@ fn spec(initial: (f64, f64), controlled: bool, duration: f64) -> Result<PlantSpe
     if !controlled {
         spec.controller = ttas::spec::ControllerSpec::None(ttas::spec::NoKeys {});
     }
+    Ok(spec)
+}
+
+/// The scenario on the typical suite with the typical load IMU, 60 ms latency, the heading
+/// reference out over [`SENSED_OUTAGE_S`] when `outage`.
+fn sensed_spec(initial: (f64, f64), outage: bool, duration: f64) -> Result<PlantSpec, CliError> {
+    let mut spec = spec(initial, true, duration)?;
+    spec.sensors.suite = Some(ttas::spec::SuiteKind::Typical);
+    spec.sensors.latency_s = Some(SENSED_LATENCY_S);
+    spec.sensors.load_imu = Some(ttas::spec::LoadImuKeys {
+        heading_outage_s: outage.then_some(SENSED_OUTAGE_S),
+        ..ttas::spec::LoadImuKeys::default()
+    });
     Ok(spec)
 }
 
@@ -171,11 +249,15 @@ fn setpoint_deg() -> Result<f64, CliError> {
 fn one(
     initial: &'static str,
     state: (f64, f64),
-    controlled: bool,
+    (controlled, sensed): (bool, Option<bool>),
     duration: f64,
 ) -> Result<HeadingRun, CliError> {
     let wall = Instant::now();
-    let built = spec(state, controlled, duration)?
+    let spec = match sensed {
+        None => spec(state, controlled, duration)?,
+        Some(outage) => sensed_spec(state, outage, duration)?,
+    };
+    let built = spec
         .build(Path::new("."))
         .map_err(|e| CliError::Failed(format!("{SCENARIO_PATH}: {e}")))?;
     let mut plant = built.plant().map_err(ttas::Error::from)?;
@@ -208,9 +290,14 @@ fn one(
         });
     })
     .map_err(ttas::Error::from)?;
+    let coasting = plant
+        .load_attitude()
+        .map(|s| (s.samples, s.coasting_samples));
     Ok(HeadingRun {
         initial,
         controlled,
+        sensed,
+        coasting,
         rows,
         report,
         wall_s: wall.elapsed().as_secs_f64(),
@@ -312,9 +399,17 @@ pub(crate) fn run(
 ) -> Result<(JsonHeading, Vec<PathBuf>, f64), CliError> {
     let duration = DURATION_S;
     let setpoint = setpoint_deg()?;
-    let jobs: Vec<(&'static str, (f64, f64), bool)> = INITIALS
+    type Job = (&'static str, (f64, f64), (bool, Option<bool>));
+    let jobs: Vec<Job> = INITIALS
         .iter()
-        .flat_map(|&(name, th, ps)| [(name, (th, ps), false), (name, (th, ps), true)])
+        .flat_map(|&(name, th, ps)| {
+            [
+                (name, (th, ps), (false, None)),
+                (name, (th, ps), (true, None)),
+                (name, (th, ps), (true, Some(false))),
+                (name, (th, ps), (true, Some(true))),
+            ]
+        })
         .collect();
     let mut slots: Vec<Option<Result<HeadingRun, CliError>>> =
         (0..jobs.len()).map(|_| None).collect();
@@ -334,11 +429,13 @@ pub(crate) fn run(
             });
         }
     });
-    let mut runs = Vec::new();
+    let mut all = Vec::new();
     for r in slots {
-        runs.push(r.ok_or_else(|| CliError::Failed("heading study: a run was lost".into()))??);
+        all.push(r.ok_or_else(|| CliError::Failed("heading study: a run was lost".into()))??);
     }
-    let compute: f64 = runs.iter().map(|r| r.wall_s).sum();
+    let compute: f64 = all.iter().map(|r| r.wall_s).sum();
+    let (sensed_runs, runs): (Vec<HeadingRun>, Vec<HeadingRun>) =
+        all.into_iter().partition(|r| r.sensed.is_some());
 
     let json_runs: Vec<JsonHeadingRun> = runs.iter().map(|r| json_run(r, setpoint)).collect();
     let mut reductions = Vec::new();
@@ -399,9 +496,41 @@ pub(crate) fn run(
             .sum(),
     };
 
+    let sensed = json_sensed(&runs, &sensed_runs, setpoint, floor);
     let dir = out.join("heading");
     std::fs::create_dir_all(&dir).map_err(CliError::io(&dir))?;
     let mut written = Vec::new();
+    for &(name, _, _) in &INITIALS {
+        let path = dir.join(format!("sensed_{name}.csv"));
+        let get = |o: bool| {
+            sensed_runs
+                .iter()
+                .find(|r| r.initial == name && r.sensed == Some(o))
+        };
+        if let (Some(a), Some(b)) = (get(false), get(true)) {
+            write_table(
+                &path,
+                "t,yaw_deg_sensed,yaw_deg_heading_out,theta_deg_sensed,theta_deg_heading_out,psi_deg_sensed,psi_deg_heading_out,F_R_sensed,F_R_heading_out,T1,T2,T3",
+                a.rows.iter().zip(&b.rows).map(|(a, b)| {
+                    vec![
+                        num(a.t),
+                        num(a.yaw.to_degrees()),
+                        num(b.yaw.to_degrees()),
+                        num(a.theta.to_degrees()),
+                        num(b.theta.to_degrees()),
+                        num(a.psi.to_degrees()),
+                        num(b.psi.to_degrees()),
+                        num(a.hoist),
+                        num(b.hoist),
+                        num(a.tensions[0]),
+                        num(a.tensions[1]),
+                        num(a.tensions[2]),
+                    ]
+                }),
+            )?;
+            written.push(path);
+        }
+    }
     for &(name, _, _) in &INITIALS {
         let path = dir.join(format!("series_{name}.csv"));
         let get = |c: bool| runs.iter().find(|r| r.initial == name && r.controlled == c);
@@ -446,10 +575,94 @@ pub(crate) fn run(
             runs: json_runs,
             reductions,
             targets,
+            sensed,
         },
         written,
         compute,
     ))
+}
+
+/// The sensed column's JSON: each sensed run against the uncontrolled run from its state.
+fn json_sensed(
+    runs: &[HeadingRun],
+    sensed: &[HeadingRun],
+    setpoint: f64,
+    floor: f64,
+) -> JsonHeadingSensed {
+    let mut out = Vec::new();
+    for r in sensed {
+        let j = json_run(r, setpoint);
+        let none = runs
+            .iter()
+            .find(|w| w.initial == r.initial && !w.controlled)
+            .and_then(summary);
+        let red = match (summary(r), none) {
+            (Some(c), Some(w)) => {
+                let x = c.reduction_from(&w);
+                (x.theta_amplitude, x.psi_amplitude, x.extent)
+            }
+            _ => (f64::NAN, f64::NAN, f64::NAN),
+        };
+        let (filter_samples, coasting_samples) = r.coasting.unwrap_or((0, 0));
+        out.push(JsonSensedRun {
+            initial: r.initial,
+            heading_outage: r.sensed == Some(true),
+            yaw_max_error_deg: j.yaw_max_error_deg,
+            theta_amplitude_deg: j.theta_amplitude_deg,
+            psi_amplitude_deg: j.psi_amplitude_deg,
+            trajectory_extent_m: j.trajectory_extent_m,
+            theta_reduction_pct: red.0,
+            psi_reduction_pct: red.1,
+            trajectory_reduction_pct: red.2,
+            min_tagline_tension_n: j.min_tagline_tension_n,
+            max_tagline_tension_n: j.max_tagline_tension_n,
+            min_hoist_tension_n: j.min_hoist_tension_n,
+            filter_samples,
+            coasting_samples,
+            t_end_s: j.t_end_s,
+        });
+    }
+    let worst_yaw = out
+        .iter()
+        .map(|r| r.yaw_max_error_deg)
+        .fold(0.0, |a: f64, b| if b.is_nan() { b } else { a.max(b) });
+    let worst_red = out
+        .iter()
+        .flat_map(|r| {
+            [
+                r.theta_reduction_pct,
+                r.psi_reduction_pct,
+                r.trajectory_reduction_pct,
+            ]
+        })
+        .fold(
+            f64::INFINITY,
+            |a, b| if b.is_nan() || b < a { b } else { a },
+        );
+    let targets = JsonSensedTargets {
+        yaw_tolerance_deg: SENSED_YAW_TOLERANCE_DEG,
+        worst_yaw_error_deg: worst_yaw,
+        yaw_held: worst_yaw <= SENSED_YAW_TOLERANCE_DEG,
+        reduction_target_pct: SENSED_REDUCTION_TARGET_PCT,
+        worst_reduction_pct: worst_red,
+        reductions_met: worst_red >= SENSED_REDUCTION_TARGET_PCT,
+        tensions_within_bounds: out.iter().all(|r| {
+            r.min_tagline_tension_n >= TENSION_RANGE_N.0 - 1e-9
+                && r.max_tagline_tension_n <= TENSION_RANGE_N.1 + 1e-9
+        }),
+        hoist_above_floor: out.iter().all(|r| r.min_hoist_tension_n >= floor),
+        coasted_in_outages: out
+            .iter()
+            .filter(|r| r.heading_outage)
+            .all(|r| r.coasting_samples > 0),
+    };
+    JsonHeadingSensed {
+        suite: "typical crane suite + typical load IMU",
+        latency_s: SENSED_LATENCY_S,
+        heading_outage_s: SENSED_OUTAGE_S,
+        runs: out,
+        targets,
+    }
 }
 
 /// Yaw, θ and the hoist tension against time, each run a line.
@@ -587,5 +800,43 @@ pub(crate) fn print(h: &JsonHeading) {
         pass(t.controlled_slack_episodes == 0),
         t.controlled_slack_episodes,
         t.uncontrolled_slack_episodes
+    );
+    let s = &h.sensed;
+    println!(
+        "  sensed ({}, {} ms loop latency; heading out over [{}, {}) s in the outage runs):",
+        s.suite,
+        s.latency_s * 1e3,
+        s.heading_outage_s[0],
+        s.heading_outage_s[1]
+    );
+    for r in &s.runs {
+        println!(
+            "    from {:<5}{} yaw error max {:7.3} deg, reduction theta {:.1} % psi {:.1} % trajectory {:.1} %, T [{:.1}, {:.1}] N, F_R min {:.1} N, coasting {} of {} samples",
+            r.initial,
+            if r.heading_outage { " heading out" } else { "            " },
+            r.yaw_max_error_deg,
+            r.theta_reduction_pct,
+            r.psi_reduction_pct,
+            r.trajectory_reduction_pct,
+            r.min_tagline_tension_n,
+            r.max_tagline_tension_n,
+            r.min_hoist_tension_n,
+            r.coasting_samples,
+            r.filter_samples
+        );
+    }
+    let st = &s.targets;
+    println!(
+        "  {} sensed: yaw within ±{} deg after {} s (worst {:.3} deg); {} swing and trajectory reduced >= {} % (worst {:.1} %); {} tensions within [5, 150] N; {} hoist >= 0.3 m g; {} the filter coasted in every outage",
+        pass(st.yaw_held),
+        st.yaw_tolerance_deg,
+        h.measured_from_s,
+        st.worst_yaw_error_deg,
+        pass(st.reductions_met),
+        st.reduction_target_pct,
+        st.worst_reduction_pct,
+        pass(st.tensions_within_bounds),
+        pass(st.hoist_above_floor),
+        pass(st.coasted_in_outages)
     );
 }
