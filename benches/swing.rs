@@ -763,7 +763,7 @@ fn sensed_sample(c: &mut Criterion) {
         "point mass: typical suite + estimator + tracking law",
         |b| {
             b.iter_batched(
-                || (pm.clone(), pm_law.clone()),
+                || (pm.clone(), pm_law),
                 |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
                 criterion::BatchSize::SmallInput,
             );
@@ -773,7 +773,7 @@ fn sensed_sample(c: &mut Criterion) {
         "rigid load: typical suite + load IMU + estimator + attitude filter + heading law",
         |b| {
             b.iter_batched(
-                || (rigid.clone(), rigid_law.clone()),
+                || (rigid.clone(), rigid_law),
                 |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
                 criterion::BatchSize::SmallInput,
             );

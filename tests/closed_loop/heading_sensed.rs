@@ -122,13 +122,11 @@ fn run(plant: &mut Rigid, setpoint: f64, from_s: f64, window: (f64, f64)) -> Run
         }
         let status = plant.load_attitude().expect("a load attitude filter runs");
         assert!(status.estimate.yaw.is_finite() && status.estimate.yaw_sigma.is_finite());
-        if t >= 1.0 {
-            if status.estimate.flags.coasting {
-                if (window.0..window.1).contains(&t) {
-                    r.coasting_in += 1;
-                } else {
-                    r.coasting_out += 1;
-                }
+        if t >= 1.0 && status.estimate.flags.coasting {
+            if (window.0..window.1).contains(&t) {
+                r.coasting_in += 1;
+            } else {
+                r.coasting_out += 1;
             }
         }
         let truth = plant.measurement().pose.expect("the true pose");
