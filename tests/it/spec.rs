@@ -1176,3 +1176,35 @@ fn in_memory_builds_need_no_files() {
     let law = spec.build_in_memory().unwrap().law;
     assert_eq!(law.name(), "tracking");
 }
+
+/// `[sensors.load_imu]`: with the typical suite and a rigid payload the plant runs a load
+/// attitude filter and the heading law is accepted; a point mass, or perfect sensing, refuses
+/// the table by name; a reversed outage window is refused naming its key.
+#[test]
+fn the_load_imu_table_builds_a_filter_or_is_refused_by_name() {
+    let rigid = "[simulation]\nduration = 1.0\n[payload]\nmodel = \"rigid\"\nmass = 25.0\n\
+                 box_sides = [2.0, 0.2, 0.2]\nhook = [0.0, 0.0, 0.6]\n\
+                 attachments = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.1, 0.0]]\n\
+                 [hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"sine\"\ncondition = 1\n\
+                 [controller]\nkind = \"heading\"\nyaw_deg = 10.0\n";
+    let with = |sensors: &str| parse(&format!("{rigid}[sensors]\n{sensors}"));
+    let built = with("suite = \"typical\"\n[sensors.load_imu]\npoint = [0.5, 0.0, 0.1]\nheading_outage_s = [0.2, 0.6]")
+        .build(data_dir())
+        .unwrap();
+    let plant = built.plant().unwrap();
+    assert!(plant.load_attitude().is_some());
+    assert_eq!(plant.config().sensing().heading_outage(), Some((0.2, 0.6)));
+    let e = with("suite = \"typical\"").build(data_dir()).unwrap_err();
+    assert_eq!(e.key().to_string(), "controller.kind", "{e}");
+    let e = with("[sensors.load_imu]").build(data_dir()).unwrap_err();
+    assert_eq!(e.key().to_string(), "sensors.load_imu", "{e}");
+    let e = with("suite = \"typical\"\n[sensors.load_imu]\nheading_outage_s = [0.6, 0.2]")
+        .build(data_dir())
+        .unwrap_err();
+    assert!(e.to_string().contains("heading_outage_s"), "{e}");
+    let point = parse(&format!(
+        "{BASE}[sensors]\nsuite = \"typical\"\n[sensors.load_imu]\n"
+    ));
+    let e = point.build(data_dir()).unwrap_err();
+    assert_eq!(e.key().to_string(), "sensors.load_imu", "{e}");
+}
