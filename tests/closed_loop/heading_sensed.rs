@@ -155,6 +155,10 @@ fn the_sensed_heading_run_holds_the_yaw() {
     let setpoint = 50f64.to_radians();
     let mut p = plant(setpoint, 0.02, None, 10.0);
     let r = run(&mut p, setpoint, 2.0, (0.0, 0.0));
+    eprintln!(
+        "sensed heading, 20 ms: worst yaw {:.3}°, T [{:.1}, {:.1}] N, F_R min {:.1} N",
+        r.worst_yaw_deg, r.tensions.0, r.tensions.1, r.hoist_min
+    );
     assert!(
         r.worst_yaw_deg < 0.5,
         "worst yaw error {}°",
@@ -180,6 +184,10 @@ fn a_heading_outage_sets_the_coasting_flag() {
     let setpoint = 50f64.to_radians();
     let mut p = plant(setpoint, 0.02, Some((3.0, 7.0)), 10.0);
     let r = run(&mut p, setpoint, 2.0, (3.0, 7.2));
+    eprintln!(
+        "heading out 3-7 s: {} samples coasting ({} outside), worst yaw {:.3}°",
+        r.coasting_in, r.coasting_out, r.worst_yaw_deg
+    );
     assert!(
         (140..=160).contains(&r.coasting_in),
         "{} samples coasting",
