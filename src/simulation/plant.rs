@@ -555,9 +555,12 @@ where
     ///
     /// # Example
     /// ```
-    /// # let model = ttas::swing::SwingModel::new(ttas::crane::Crane::paper(), ttas::payload::Payload::paper(),
-    /// #     ttas::swing::HoistProfile::constant(1.2)?, ttas::ship::SineExcitation::paper_condition(1)?);
-    /// # let mut plant = ttas::simulation::Plant::new(model, ttas::simulation::SimConfig::paper(1.0)?)?;
+    /// use ttas::{crane::Crane, payload::Payload, ship::SineExcitation};
+    /// use ttas::simulation::{Plant, SimConfig};
+    /// use ttas::swing::{HoistProfile, SwingModel, SwingState};
+    /// let model = SwingModel::new(Crane::paper(), Payload::paper(),
+    ///     HoistProfile::constant(1.2)?, SineExcitation::paper_condition(1)?);
+    /// let plant = Plant::new(model, SwingState::zeros(), &SimConfig::paper(1.0)?)?;
     /// assert!(plant.load_attitude().is_none()); // a point mass
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
