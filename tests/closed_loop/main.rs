@@ -22,6 +22,7 @@ mod engine;
 mod estimation;
 mod estimation_alloc;
 mod heading;
+mod heading_sensed;
 mod sensing_alloc;
 mod sensing_loop;
 mod swing_alloc;
