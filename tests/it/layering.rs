@@ -214,7 +214,9 @@ fn the_loops_files_do_not_import_from_their_module() {
             continue;
         }
         assert!(
-            line.starts_with("pub use ") || line.starts_with("//"),
+            line.starts_with("pub use ")
+                || line.starts_with("pub(crate) use ")
+                || line.starts_with("//"),
             "simulation/mod.rs defines more than declarations and re-exports: `{line}`"
         );
     }
