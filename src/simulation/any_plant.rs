@@ -316,7 +316,7 @@ impl<T: Scalar, S: ShipMotionSource<T>> AnyPlant<T, S> {
 
     /// [`Plant::load_attitude`].
     #[must_use]
-    pub fn load_attitude(&self) -> Option<super::LoadAttitudeStatus<T>> {
+    pub fn load_attitude(&self) -> Option<super::sensing::LoadAttitudeStatus<T>> {
         each!(self, p => p.load_attitude())
     }
 
