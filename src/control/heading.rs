@@ -144,7 +144,7 @@ impl<T: Scalar> HeadingGains<T> {
     }
 }
 
-/// The heading law for a rigid load (see the [module](self) docs).
+/// The heading law for a rigid load (see the module docs (`src/control/heading.rs`)).
 ///
 /// # Example
 /// ```
@@ -260,7 +260,7 @@ impl<T: Scalar> HeadingTracking<T> {
 
     /// The default swing gains: none (`kp = kd = ki = 0`, no lead), the yaw alone held.
     ///
-    /// The swing loop is there (the [module](self) docs' `a`), but with the crate's rigid
+    /// The swing loop is there (the module docs (`src/control/heading.rs`)' `a`), but with the crate's rigid
     /// load on the paper's exits its feedback destabilises the load's tilt about the hook
     /// (measured in the closed loop: `kd` = 3 s⁻¹ alone, on the centre of mass's or on the
     /// hook's velocity, lets the pitch grow to 10–25° within 5 s, with or without the
