@@ -747,7 +747,8 @@ impl<T: Scalar> Timed<T> {
     /// at that instant).
     fn arrival(&self, k: u64, delay: T) -> (u64, T) {
         let x = to_f64(delay / self.ts);
-        let mut n = x.floor();
+        // `floor` is exact in every implementation (std's or libm's): no_std gives the same bits.
+        let mut n = libm::floor(x);
         let mut off = x - n;
         if off >= 1.0 - 1e-9 {
             n += 1.0;
