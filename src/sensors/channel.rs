@@ -709,6 +709,31 @@ impl<T: Scalar, const N: usize, const CAP: usize> Sensor<T, N, CAP> {
         Ok(self)
     }
 
+    /// The same sensor (channels, seed, noise streams) on another clock: its sample rate,
+    /// latency and jitter (a data sheet's output rate and delay). Restarts the sensor.
+    ///
+    /// # Errors
+    /// As [`Sensor::new`]: a latency beyond the ring's capacity.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::sensors::{ChannelSpec, Sensor, Timing};
+    /// let s = Sensor::<f64, 1>::new([ChannelSpec::perfect()], Timing::every_call(), 3).unwrap();
+    /// let t = Timing::new(100.0, 0)?.with_latency_s(0.012)?;
+    /// let s = s.with_timing(t)?;
+    /// assert_eq!((s.timing(), s.seed()), (&t, 3));
+    /// assert!(s.with_timing(Timing::new(100.0, 0)?.with_latency_s(10.0)?).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_timing(self, timing: Timing<T>) -> Result<Self, ParamError> {
+        let s = Self::new(self.specs, timing, self.seed)?;
+        Ok(if self.per_channel {
+            s.with_channel_streams()
+        } else {
+            s
+        })
+    }
+
     /// The same sensor drawing each channel's noise from its own stream: channel `k` uses
     /// `NoiseSource::new(seed).fork(k)`, so the noise of one channel does not depend on which
     /// other channels are noisy (the default, one stream for the sensor drawn channel by channel

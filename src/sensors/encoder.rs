@@ -78,6 +78,26 @@ impl<T: Scalar> Encoders<T> {
         })
     }
 
+    /// The same encoders on another clock (rate, latency as samples or a duration, jitter:
+    /// [`Timing`]); errors and noise kept, restarted.
+    ///
+    /// # Errors
+    /// A latency beyond [`crate::sensors::LATENCY_CAPACITY`] samples (`latency_samples` or
+    /// `latency_s`).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*;
+    /// let e = Encoders::<f64>::new(ChannelSpec::perfect(), None, Timing::new(50.0, 0)?, 2)?;
+    /// let e = e.with_timing(Timing::new(50.0, 0)?.with_jitter_s(0.004)?)?;
+    /// assert_eq!(e.timing().jitter_s(), 0.004);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_timing(mut self, timing: Timing<T>) -> Result<Self, ParamError> {
+        self.sensor = self.sensor.with_timing(timing)?;
+        Ok(self)
+    }
+
     /// The same encoders with line `line`'s (0 = hoist, 1..3 = taglines F, N, S) length error
     /// model replaced: a per-line zero offset (`bias`), drum scale error (`scale`), noise.
     ///

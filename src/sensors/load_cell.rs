@@ -74,6 +74,27 @@ impl<T: Scalar> LoadCells<T> {
         })
     }
 
+    /// The same load cells on another clock (rate, latency as samples or a duration, jitter:
+    /// [`Timing`]); errors and noise kept, restarted.
+    ///
+    /// # Errors
+    /// A latency beyond [`crate::sensors::LATENCY_CAPACITY`] samples (`latency_samples` or
+    /// `latency_s`).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*;
+    /// let p = ChannelSpec::<f64>::perfect();
+    /// let c = LoadCells::new(p, p, Timing::new(100.0, 1)?, 0)?;
+    /// let c = c.with_timing(Timing::new(100.0, 0)?.with_latency_s(0.015)?)?;
+    /// assert_eq!(c.timing().latency_seconds(), 0.015);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_timing(mut self, timing: Timing<T>) -> Result<Self, ParamError> {
+        self.sensor = self.sensor.with_timing(timing)?;
+        Ok(self)
+    }
+
     /// The same load cells with cell `cell`'s (0 = hoist, 1..3 = taglines F, N, S) error model
     /// replaced: a per-cell gain error (`scale`), zero offset (`bias`), noise.
     ///

@@ -223,6 +223,26 @@ impl<T: Scalar> Mru<T> {
         self
     }
 
+    /// The same MRU on another clock (rate, latency as samples or a duration, jitter:
+    /// [`Timing`]); errors and noise kept, restarted.
+    ///
+    /// # Errors
+    /// A latency beyond [`crate::sensors::LATENCY_CAPACITY`] samples (`latency_samples` or
+    /// `latency_s`).
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*;
+    /// let m = Mru::<f64>::new(MruSpec::perfect(), Timing::new(100.0, 1)?, 5)?;
+    /// let m = m.with_timing(Timing::new(100.0, 0)?.with_latency_s(0.01)?.with_jitter_s(0.005)?)?;
+    /// assert_eq!((m.timing().latency_seconds(), m.timing().jitter_s(), m.seed()), (0.01, 0.005, 5));
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_timing(mut self, timing: Timing<T>) -> Result<Self, ParamError> {
+        self.sensor = self.sensor.with_timing(timing)?;
+        Ok(self)
+    }
+
     /// The same MRU mounted with the small rotation `δ = [δx, δy, δz]` \[rad\] of its axes
     /// against the ship's (each component at most 0.1 rad; first order in `δ`):
     ///

@@ -115,7 +115,7 @@ use crate::control::{
     TrackingGains,
 };
 use crate::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
-use crate::estimation::EstimatorSettings;
+use crate::estimation::{BiasSettings, EstimatorSettings};
 use crate::payload::Payload;
 use crate::sensors::SensorSuite;
 use crate::ship::AnyShip;
@@ -819,6 +819,7 @@ impl PlantSpec {
                     ("mass_prior_error_pct", se.mass_prior_error_pct.is_some()),
                     ("process_noise", se.process_noise.is_some()),
                     ("mass_feedback", se.mass_feedback.is_some()),
+                    ("bias_estimation", se.bias_estimation.is_some()),
                     ("streams", se.streams.is_some()),
                     ("noise_factor", se.noise_factor.is_some()),
                     ("mru", se.mru.is_some()),
@@ -873,6 +874,11 @@ impl PlantSpec {
                         s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise()))
                     })
                     .map_err(sk)?;
+                let settings = settings.with_bias_estimation(
+                    se.bias_estimation
+                        .unwrap_or(false)
+                        .then(BiasSettings::typical),
+                );
                 let mut sensing = Sensing::perfect()
                     .with_suite(suite, settings)
                     .with_mass_feedback(se.mass_feedback.unwrap_or(true));
@@ -1188,7 +1194,7 @@ fn load_imu(k: &LoadImuKeys, seed: u64) -> Result<crate::sensors::LoadImu<f64>, 
 }
 
 fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuite<f64>, SpecError> {
-    use crate::sensors::{ChannelSpec, MruChannel};
+    use crate::sensors::{ChannelSpec, MruChannel, Timing};
     type Axis = (
         MruChannel,
         Option<f64>,
@@ -1219,6 +1225,17 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
     let coloured = |c: ChannelSpec<f64>, b: Option<f64>, table| match b {
         Some(b) => c.with_bandwidth(b).map_err(at(table, "bandwidth_hz")),
         None => Ok(c),
+    };
+    // A sensor's own latency (a duration) and jitter, on its clock.
+    let own_timing = |timing: Timing<f64>, latency: Option<f64>, jitter: Option<f64>, table| {
+        let timing = match latency {
+            Some(l) => timing.with_latency_s(l).map_err(at(table, "latency_s"))?,
+            None => timing,
+        };
+        match jitter {
+            Some(j) => timing.with_jitter_s(j).map_err(at(table, "jitter_s")),
+            None => Ok(timing),
+        }
     };
     // MRU: per axis.
     let mut mru = *suite.mru();
@@ -1294,6 +1311,11 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
             .with_misalignment(Vector3::new(d[0], d[1], d[2]) * deg)
             .map_err(at(t, "misalignment_deg"))?;
     }
+    if m.latency_s.is_some() || m.jitter_s.is_some() {
+        mru = mru
+            .with_timing(own_timing(*mru.timing(), m.latency_s, m.jitter_s, t)?)
+            .map_err(at(t, "latency_s"))?;
+    }
     // Encoders: per line (the lengths; the speeds take the noise factor only).
     let mut enc = *suite.encoders();
     let e = se.encoders.unwrap_or_default();
@@ -1314,6 +1336,11 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
                 .map_err(at("sensors", "noise_factor"))?;
         }
     }
+    if e.latency_s.is_some() || e.jitter_s.is_some() {
+        enc = enc
+            .with_timing(own_timing(*enc.timing(), e.latency_s, e.jitter_s, t)?)
+            .map_err(at(t, "latency_s"))?;
+    }
     // Load cells: per cell.
     let mut lc = *suite.load_cells();
     let l = se.load_cells.unwrap_or_default();
@@ -1328,6 +1355,11 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
         }
         c = coloured(noise(c)?, l.bandwidth_hz, t)?;
         lc = lc.with_cell(cell, c).map_err(at(t, "offset_n"))?;
+    }
+    if l.latency_s.is_some() || l.jitter_s.is_some() {
+        lc = lc
+            .with_timing(own_timing(*lc.timing(), l.latency_s, l.jitter_s, t)?)
+            .map_err(at(t, "latency_s"))?;
     }
     // The rope-angle sensor takes the noise factor.
     let ra = match suite.rope_angle() {

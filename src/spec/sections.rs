@@ -630,6 +630,11 @@ pub struct SensorsSpec {
     /// Hand the estimated mass to the law (default true).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_feedback: Option<bool>,
+    /// Estimate the fix's constant rope-angle offset online (typical suite; default false:
+    /// [`EstimatorSettings::with_bias_estimation`](crate::estimation::EstimatorSettings::with_bias_estimation)
+    /// with [`BiasSettings::typical`](crate::estimation::BiasSettings::typical)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias_estimation: Option<bool>,
     /// `per_sensor` (default: one noise stream per sensor, the typical suite's sequences) or
     /// `per_channel` (one stream per channel, [`SensorSuite::with_channel_streams`](crate::sensors::SensorSuite::with_channel_streams)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -751,6 +756,14 @@ pub struct MruErrorsSpec {
     /// Noise-equivalent bandwidth of every MRU channel's noise \[Hz\] (σ kept; default white).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bandwidth_hz: Option<f64>,
+    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latency_s: Option<f64>,
+    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter_s: Option<f64>,
 }
 
 /// `[sensors.encoders]`: per-line errors of the winch encoders `[l, L1, L2, L3]`.
@@ -774,6 +787,14 @@ pub struct EncoderErrorsSpec {
     /// Noise-equivalent bandwidth of the length noise \[Hz\] (σ kept; default white).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bandwidth_hz: Option<f64>,
+    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latency_s: Option<f64>,
+    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter_s: Option<f64>,
 }
 
 /// `[sensors.load_cells]`: per-cell errors of the load cells `[F_R, T1, T2, T3]`.
@@ -797,6 +818,14 @@ pub struct LoadCellErrorsSpec {
     /// Noise-equivalent bandwidth of every cell's noise \[Hz\] (σ kept; default white).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bandwidth_hz: Option<f64>,
+    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub latency_s: Option<f64>,
+    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter_s: Option<f64>,
 }
 
 impl SensorsSpec {

@@ -757,6 +757,105 @@ fn sensors_error_keys_build_and_name_the_key() {
     );
 }
 
+/// `[sensors.mru|encoders|load_cells] latency_s, jitter_s` put the sensor on its own clock (the
+/// rest of its model kept), `[sensors] bias_estimation` turns on the angle-offset estimate;
+/// a refused value names its key, and the keys are refused with the perfect suite.
+#[cfg(feature = "serde")]
+#[test]
+fn sensors_timing_and_bias_keys_build_and_name_the_key() {
+    use ttas::estimation::BiasSettings;
+    use ttas::spec::PlantSpec;
+    const BASE: &str = "[simulation]\nduration = 1.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+        [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"tracking\"\n\
+        [sensors]\nsuite = \"typical\"\n";
+    let build = |extra: &str| {
+        let spec: PlantSpec = toml::from_str(&format!("{BASE}{extra}")).unwrap();
+        spec.build_in_memory().map_err(|e| e.key().to_string())
+    };
+    let built = build(
+        "bias_estimation = true\n\
+         [sensors.mru]\nlatency_s = 0.012\njitter_s = 0.004\nangle_bias_deg = [0.5, 0]\n\
+         [sensors.encoders]\njitter_s = 0.003\n\
+         [sensors.load_cells]\nlatency_s = 0.02\n",
+    )
+    .unwrap();
+    let (suite, settings) = *built.config.sensing().suite().unwrap();
+    let typ = SensorSuite::<f64>::typical(1);
+    let (m, e, c) = (
+        suite.mru().timing(),
+        suite.encoders().timing(),
+        suite.load_cells().timing(),
+    );
+    assert_eq!(
+        (m.latency_seconds(), m.jitter_s(), m.latency_samples()),
+        (0.012, 0.004, 0)
+    );
+    assert_eq!(m.rate_hz(), typ.mru().timing().rate_hz());
+    // The encoders' whole-sample latency kept as the same duration, jitter added.
+    let te = typ.encoders().timing();
+    assert_eq!(e.jitter_s(), 0.003);
+    assert!((e.latency_seconds() - te.latency_seconds()).abs() < 1e-15);
+    assert_eq!((c.latency_seconds(), c.jitter_s()), (0.02, 0.0));
+    // The error models and seeds are not touched by the clock.
+    assert_eq!(suite.mru().channel_specs()[0].bias(), 0.5_f64.to_radians());
+    assert_eq!(suite.encoders().line_specs(), typ.encoders().line_specs());
+    assert_eq!(
+        suite.load_cells().cell_specs(),
+        typ.load_cells().cell_specs()
+    );
+    assert_eq!(suite.mru().seed(), typ.mru().seed());
+    assert_eq!(settings.bias_estimation(), Some(BiasSettings::typical()));
+    // Without the keys: the suite's clocks and no bias estimation.
+    let (plain, ps) = *build("").unwrap().config.sensing().suite().unwrap();
+    assert_eq!(plain.mru().timing(), typ.mru().timing());
+    assert_eq!(plain.encoders().timing(), typ.encoders().timing());
+    assert_eq!(ps.bias_estimation(), None);
+    // A run with the keys goes through and differs from the plain one (0.05 s: the MRU read
+    // three controller periods late; a latency under one period is read at the same call as
+    // the typical one-sample latency, the sensors being sampled at the controller's instants).
+    let (a, b) = (
+        build("[sensors.mru]\nlatency_s = 0.05\n").unwrap(),
+        build("").unwrap(),
+    );
+    let run = |b: ttas::spec::Built| {
+        let (mut plant, mut law) = (b.plant().unwrap(), b.law);
+        for _ in 0..60 {
+            plant.step_law(&mut law).unwrap();
+        }
+        plant.state().to_vec()
+    };
+    let (sa, sb) = (run(a), run(b));
+    assert!(sa.iter().all(|x| x.is_finite()));
+    assert_ne!(sa, sb);
+    for (extra, key) in [
+        ("[sensors.mru]\nlatency_s = -0.01", "sensors.mru.latency_s"),
+        ("[sensors.mru]\njitter_s = nan", "sensors.mru.jitter_s"),
+        (
+            "[sensors.encoders]\nlatency_s = 10.0",
+            "sensors.encoders.latency_s",
+        ),
+        (
+            "[sensors.load_cells]\njitter_s = 1e9",
+            "sensors.load_cells.jitter_s",
+        ),
+    ] {
+        assert_eq!(build(extra).err().as_deref(), Some(key), "{extra}");
+    }
+    let perfect: PlantSpec = toml::from_str(&BASE.replace("typical", "perfect").replace(
+        "suite = \"perfect\"\n",
+        "suite = \"perfect\"\nbias_estimation = true\n",
+    ))
+    .unwrap();
+    assert_eq!(
+        perfect
+            .build_in_memory()
+            .err()
+            .map(|e| e.key().to_string())
+            .as_deref(),
+        Some("sensors.bias_estimation")
+    );
+}
+
 /// Regression: placing the MRU (`with_mru_point`, which the sensed loop does at the jib head)
 /// rebuilt it from its group spec and dropped its per-axis errors and misalignment.
 #[test]
