@@ -660,19 +660,26 @@ fn portable_exp_is_accurate() {
     assert!(exp_neg(f64::NAN).is_nan());
 }
 
+/// The plant description of the `[sensors]` key tests: Condition 1, l = 1.2 m, the tracking law
+/// on the typical suite.
+#[cfg(feature = "serde")]
+const TYPICAL_BASE: &str =
+    "[simulation]\nduration = 1.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
+    [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"tracking\"\n\
+    [sensors]\nsuite = \"typical\"\n";
+
+/// [`TYPICAL_BASE`] with `extra` appended, built; a refusal as its key alone (a `SpecError` is
+/// large for a test's `Err`).
+#[cfg(feature = "serde")]
+fn build(extra: &str) -> Result<ttas::spec::Built, String> {
+    let spec: ttas::spec::PlantSpec = toml::from_str(&format!("{TYPICAL_BASE}{extra}")).unwrap();
+    spec.build_in_memory().map_err(|e| e.key().to_string())
+}
+
 /// The `[sensors]` error keys build the suite they describe, and a refused value names its key.
 #[cfg(feature = "serde")]
 #[test]
 fn sensors_error_keys_build_and_name_the_key() {
-    use ttas::spec::PlantSpec;
-    const BASE: &str = "[simulation]\nduration = 1.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
-        [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"tracking\"\n\
-        [sensors]\nsuite = \"typical\"\n";
-    let build = |extra: &str| {
-        let spec: PlantSpec = toml::from_str(&format!("{BASE}{extra}")).unwrap();
-        // The refused key alone (a `SpecError` is large for a closure's `Err`).
-        spec.build_in_memory().map_err(|e| e.key().to_string())
-    };
     let built = build(
         "streams = \"per_channel\"\nnoise_factor = 2.0\n\
          [sensors.mru]\nangle_bias_deg = [0.5, -0.25]\nmisalignment_deg = [0, 0, 1]\nbandwidth_hz = 20\n\
@@ -744,11 +751,12 @@ fn sensors_error_keys_build_and_name_the_key() {
         assert_eq!(build(extra).unwrap_err(), key, "{extra}");
     }
     // Refused with the perfect suite, naming the key.
-    let spec: PlantSpec = toml::from_str(&BASE.replace("typical", "perfect")).unwrap();
+    let spec: ttas::spec::PlantSpec =
+        toml::from_str(&TYPICAL_BASE.replace("typical", "perfect")).unwrap();
     assert!(spec.build_in_memory().is_ok());
-    let spec: PlantSpec = toml::from_str(&format!(
+    let spec: ttas::spec::PlantSpec = toml::from_str(&format!(
         "{}[sensors.load_cells]\noffset_n = [1, 0, 0, 0]\n",
-        BASE.replace("typical", "perfect")
+        TYPICAL_BASE.replace("typical", "perfect")
     ))
     .unwrap();
     assert_eq!(
@@ -764,14 +772,6 @@ fn sensors_error_keys_build_and_name_the_key() {
 #[test]
 fn sensors_timing_and_bias_keys_build_and_name_the_key() {
     use ttas::estimation::BiasSettings;
-    use ttas::spec::PlantSpec;
-    const BASE: &str = "[simulation]\nduration = 1.0\n[hoist]\nkind = \"constant\"\nlength = 1.2\n\
-        [ship]\nkind = \"sine\"\ncondition = 1\n[controller]\nkind = \"tracking\"\n\
-        [sensors]\nsuite = \"typical\"\n";
-    let build = |extra: &str| {
-        let spec: PlantSpec = toml::from_str(&format!("{BASE}{extra}")).unwrap();
-        spec.build_in_memory().map_err(|e| e.key().to_string())
-    };
     let built = build(
         "bias_estimation = true\n\
          [sensors.mru]\nlatency_s = 0.012\njitter_s = 0.004\nangle_bias_deg = [0.5, 0]\n\
@@ -841,11 +841,12 @@ fn sensors_timing_and_bias_keys_build_and_name_the_key() {
     ] {
         assert_eq!(build(extra).err().as_deref(), Some(key), "{extra}");
     }
-    let perfect: PlantSpec = toml::from_str(&BASE.replace("typical", "perfect").replace(
-        "suite = \"perfect\"\n",
-        "suite = \"perfect\"\nbias_estimation = true\n",
-    ))
-    .unwrap();
+    let perfect: ttas::spec::PlantSpec =
+        toml::from_str(&TYPICAL_BASE.replace("typical", "perfect").replace(
+            "suite = \"perfect\"\n",
+            "suite = \"perfect\"\nbias_estimation = true\n",
+        ))
+        .unwrap();
     assert_eq!(
         perfect
             .build_in_memory()
