@@ -10,6 +10,7 @@
 //! ttas wave-spectra               # every spectrum at one sea state, 10 min of barge motion
 //! ttas crane-geometry             # Table 1 points and tagline lengths over one cycle
 //! ttas embed-bench                # the 50 Hz loop in f32/f64: allocations, latency percentiles
+//! ttas load-attitude              # how well a rigid load's yaw is known from its IMU and the lines
 //! ttas help <COMMAND>             # every option of a subcommand
 //! ```
 //!
@@ -30,6 +31,7 @@ mod csv_out;
 mod embed_bench;
 mod envelope;
 mod error;
+mod load_attitude;
 mod operability;
 mod output_guard;
 mod plot;
@@ -80,6 +82,9 @@ enum Command {
     CraneGeometry(crane_geometry::Args),
     /// The 50 Hz embedding loop in f32 and f64: allocations in the loop, latency percentiles.
     EmbedBench(embed_bench::Args),
+    /// How well a rigid load's yaw is known: the load attitude filter with the load IMU, the
+    /// tagline encoders, both, and a heading outage.
+    LoadAttitude(load_attitude::Args),
 }
 
 /// Parses the command line and runs the subcommand; the binary's whole `main`.
@@ -97,6 +102,7 @@ pub fn main() -> ExitCode {
         Command::WaveSpectra(a) => wave_spectra::run(a),
         Command::CraneGeometry(a) => crane_geometry::run(a),
         Command::EmbedBench(a) => embed_bench::run(a),
+        Command::LoadAttitude(a) => load_attitude::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -27,6 +27,12 @@ const CASES: &[(&str, &str, &[&str], &str)] = &[
         "--condition",
     ),
     ("embed-bench", "--precision", &["--steps", "0"], "--steps"),
+    (
+        "load-attitude",
+        "--seconds",
+        &["--seconds", "5"],
+        "--seconds",
+    ),
 ];
 
 fn ttas() -> Command {

@@ -75,3 +75,55 @@ fn crane_geometry_prints_points_and_lengths() {
     }
     assert!(text.contains("L1"), "{text}");
 }
+
+/// `load-attitude` (12 s, seed 1): the table in CSV, one row per sensor set; the filter's yaw
+/// error consistent with its own σ (within 3σ in ≥ 95 % of the samples, every set); with the
+/// IMU, the heading and the encoders the rms error within 0.1° (3 × the filter's σ of
+/// 0.032°, its measured rms 0.032°) and the encoders alone at least twice as far off (measured
+/// 0.57°: a slender load's roll hardly changes the line lengths); no outage within 12 s.
+#[test]
+fn load_attitude_writes_the_table() {
+    let dir = out_dir("load_attitude");
+    let csv = dir.join("yaw.csv");
+    let text = run(
+        "load-attitude",
+        &["--seconds", "12", "--csv", csv.to_str().unwrap()],
+    );
+    assert!(text.contains("line-length Jacobian"), "{text}");
+    let table = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<String>> = table
+        .lines()
+        .skip(1)
+        .map(|l| {
+            // The names with a comma are quoted.
+            let (name, rest) = match l.strip_prefix('"') {
+                Some(q) => {
+                    let (n, r) = q.split_once("\",").unwrap();
+                    (n.to_owned(), r)
+                }
+                None => {
+                    let (n, r) = l.split_once(',').unwrap();
+                    (n.to_owned(), r)
+                }
+            };
+            std::iter::once(name)
+                .chain(rest.split(',').map(str::to_owned))
+                .collect()
+        })
+        .collect();
+    assert_eq!(rows.len(), 6, "{table}");
+    let rms = |name: &str| -> f64 {
+        rows.iter().find(|r| r[0] == name).unwrap()[1]
+            .parse()
+            .unwrap()
+    };
+    for r in &rows {
+        let within: f64 = r[4].parse().unwrap();
+        assert!(within >= 95.0, "{r:?}");
+        assert_eq!((r[5].as_str(), r[6].as_str()), ("", ""), "{r:?}");
+    }
+    let best = rms("IMU + heading + encoders");
+    assert!(best > 0.0 && best <= 0.1, "{best}");
+    assert!(rms("encoders alone") >= 2.0 * best, "{table}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

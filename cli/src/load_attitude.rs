@@ -1,5 +1,5 @@
-//! How well the load's yaw is known, with the load IMU and without it (`docs/sensing.md`, "The
-//! load's attitude").
+//! `ttas load-attitude`: how well a rigid load's yaw is known, with the load IMU and without it
+//! (`docs/sensing.md`, "The load's attitude").
 //!
 //! A slender 2 m, 25 kg load (a 2 × 0.2 × 0.2 m box, its hook 0.1 m above the centre of mass,
 //! tagline 1 at one end, taglines 2 and 3 at the other, 0.1 m either side) on the paper's crane
@@ -22,7 +22,13 @@
 //! sensitivity to yaw `‖∂L/∂ψ‖`, its singular values, and the yaw σ one sample of the three
 //! lengths gives with the tilt known and with it unknown.
 //!
-//! `cargo run --release --example load_attitude [seconds] [seed]` (default 60 s, seed 1).
+//! Prints the table and the Jacobian's figures; `--csv FILE` writes the table (one row per
+//! sensor set: rms, worst, mean σ, the share within 3σ, the outage's worst error and σ).
+//!
+//! ```sh
+//! cargo run --release -p ttas-cli -- load-attitude                 # 60 s, seed 1
+//! cargo run --release -p ttas-cli -- load-attitude --seconds 120 --seed 7 --csv yaw.csv
+//! ```
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use ttas::crane::{Crane, CraneRig, CraneView};
@@ -38,7 +44,44 @@ use ttas::swing::{
     SwingState,
 };
 
-type Res<T> = Result<T, Box<dyn std::error::Error>>;
+use std::path::PathBuf;
+
+use crate::csv_out::{num, write_table};
+use crate::error::CliError;
+
+type Res<T> = Result<T, CliError>;
+
+/// `ttas load-attitude`: the command line.
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    about = "How well a rigid load's yaw is known: the load attitude filter with the load IMU, the tagline encoders, both, and a heading outage"
+)]
+pub struct Args {
+    /// Run length [s] (the statistics start at 10 s; the outage rows need 50 s).
+    #[arg(long, value_name = "S", default_value_t = 60.0, value_parser = seconds)]
+    seconds: f64,
+    /// Noise seed of the sensors (the load IMU's is this + 1000).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    seed: u64,
+    /// Write the table as CSV here.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+}
+
+/// A run length of 12 s to a day.
+fn seconds(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if (12.0..=86_400.0).contains(&x) {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not in [12, 86400] s"))
+    }
+}
+
+/// A library error of this study.
+fn lib<E: Into<ttas::Error>>(e: E) -> CliError {
+    CliError::Ttas(e.into())
+}
 
 const TENSIONS: [f64; 3] = [20.0, 15.0, 12.0];
 const STEP: f64 = 1e-3;
@@ -46,15 +89,18 @@ const SAMPLE: f64 = 0.01;
 const SETTLE: f64 = 10.0;
 
 fn slender() -> Res<RigidLoad<f64>> {
-    Ok(
-        RigidLoad::new(Payload::paper(), Inertia::solid_box(25.0, [2.0, 0.2, 0.2])?)
-            .with_hook(Vector3::new(0.0, 0.0, 0.1))?
-            .with_attachments([
-                Vector3::new(1.0, 0.0, 0.0),
-                Vector3::new(-1.0, -0.1, 0.0),
-                Vector3::new(-1.0, 0.1, 0.0),
-            ])?,
+    RigidLoad::new(
+        Payload::paper(),
+        Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).map_err(lib)?,
     )
+    .with_hook(Vector3::new(0.0, 0.0, 0.1))
+    .map_err(lib)?
+    .with_attachments([
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-1.0, -0.1, 0.0),
+        Vector3::new(-1.0, 0.1, 0.0),
+    ])
+    .map_err(lib)
 }
 
 /// One sample of the truth and of the sensors.
@@ -68,9 +114,9 @@ struct Frame {
 
 fn simulate(seconds: f64, seed: u64) -> Res<(RigidLoad<f64>, Vec<Frame>)> {
     let load = slender()?;
-    let body = RigidBody::new(load, HoistProfile::constant(1.2)?);
+    let body = RigidBody::new(load, HoistProfile::constant(1.2).map_err(lib)?);
     let rig = CraneRig::new(Crane::paper());
-    let ship = SineExcitation::paper_condition(1)?;
+    let ship = SineExcitation::paper_condition(1).map_err(lib)?;
     let mut y = body.state_from_rope(
         0.0,
         &SwingState::new(0.05, -0.03, 0.0, 0.0),
@@ -82,7 +128,8 @@ fn simulate(seconds: f64, seed: u64) -> Res<(RigidLoad<f64>, Vec<Frame>)> {
     let f = |t: f64, y: &RigidState<f64>| -> Res<RigidState<f64>> {
         let view = rig.view::<false>(&ship.ship_motion(t));
         let mut dy = RigidState::zeros();
-        body.derivative(t, y, &view, &TENSIONS, &mut dy)?;
+        body.derivative(t, y, &view, &TENSIONS, &mut dy)
+            .map_err(lib)?;
         Ok(dy)
     };
     let per_sample = (SAMPLE / STEP).round() as usize;
@@ -92,7 +139,7 @@ fn simulate(seconds: f64, seed: u64) -> Res<(RigidLoad<f64>, Vec<Frame>)> {
         let t = k as f64 * SAMPLE;
         let motion = ship.ship_motion(t);
         let view = rig.view::<false>(&motion);
-        let lt = LoadTruth::from_rigid_body(&body, t, &y, &view, &TENSIONS)?;
+        let lt = LoadTruth::from_rigid_body(&body, t, &y, &view, &TENSIONS).map_err(lib)?;
         let rot = lt.pose.attitude;
         let r = Vector3::new(y[0], y[1], y[2]);
         let hook = r + rot * load.hook();
@@ -160,14 +207,16 @@ struct Stats {
     dropout: Option<(f64, f64)>,
 }
 
+#[allow(clippy::cast_precision_loss)] // sample counts
 fn estimate(load: &RigidLoad<f64>, frames: &[Frame], cfg: Config) -> Res<Stats> {
     let imu_spec = LoadImu::<f64>::typical(Vector3::new(0.5, 0.0, 0.1), 0);
     let enc = SensorSuite::<f64>::typical(0).encoders().length_spec();
     let settings =
-        LoadAttitudeSettings::new(load, imu_spec.spec(), 100.0, [enc.variance().sqrt(); 3])?
-            .with_hook_sigma(0.01)?
-            .with_dynamic_sigma(0.5)?
-            .with_initial_sigma(0.1, 20f64.to_radians(), 0.01)?;
+        LoadAttitudeSettings::new(load, imu_spec.spec(), 100.0, [enc.variance().sqrt(); 3])
+            .and_then(|s| s.with_hook_sigma(0.01))
+            .and_then(|s| s.with_dynamic_sigma(0.5))
+            .and_then(|s| s.with_initial_sigma(0.1, 20f64.to_radians(), 0.01))
+            .map_err(lib)?;
     let q0 = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 10f64.to_radians())
         * frames[0].attitude;
     let mut filter = LoadAttitudeFilter::new(settings, q0);
@@ -231,10 +280,9 @@ fn percentile(xs: &mut [f64], p: f64) -> f64 {
     xs[((xs.len() - 1) as f64 * p).round() as usize]
 }
 
-fn main() -> Res<()> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let seconds: f64 = args.first().map_or(Ok(60.0), |s| s.parse())?;
-    let seed: u64 = args.get(1).map_or(Ok(1), |s| s.parse())?;
+/// Runs the load, the six filters and the Jacobian's figures; prints them.
+pub fn run(args: Args) -> Res<()> {
+    let (seconds, seed) = (args.seconds, args.seed);
     let (load, frames) = simulate(seconds, seed)?;
     let yaws: Vec<f64> = frames
         .iter()
@@ -251,6 +299,7 @@ fn main() -> Res<()> {
     println!();
     println!("| sensors | yaw error rms | worst | filter σ (mean) | within 3σ | in the dropout: worst error / largest σ |");
     println!("|---|---|---|---|---|---|");
+    let mut rows = Vec::new();
     for cfg in [
         Config {
             name: "IMU + heading + encoders",
@@ -307,6 +356,27 @@ fn main() -> Res<()> {
             st.sigma,
             st.inside * 100.0
         );
+        // No outage in the row (or none within the run): empty fields.
+        let (w, s) = st
+            .dropout
+            .map_or((String::new(), String::new()), |(w, s)| (num(w), num(s)));
+        rows.push([
+            cfg.name.to_owned(),
+            num(st.rms),
+            num(st.worst),
+            num(st.sigma),
+            num(st.inside * 100.0),
+            w,
+            s,
+        ]);
+    }
+    if let Some(path) = &args.csv {
+        crate::error::create_parent(path)?;
+        write_table(
+            path,
+            "sensors,yaw_rms_deg,yaw_worst_deg,sigma_mean_deg,within_3sigma_pct,outage_worst_deg,outage_max_sigma_deg",
+            rows,
+        )?;
     }
     // The line-length Jacobian along the run.
     let enc = SensorSuite::<f64>::typical(0).encoders().length_spec();
