@@ -34,6 +34,7 @@ fn _ttas(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::simulate_columns, m)?)?;
     m.add_function(wrap_pyfunction!(run::output_columns, m)?)?;
     m.add_function(wrap_pyfunction!(run::pose_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(run::pay_out_columns, m)?)?;
     m.add_class::<operability::PySweep>()?;
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<plant::PySnapshot>()?;

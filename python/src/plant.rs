@@ -14,14 +14,14 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyString};
 use ttas::control::{AnyLaw, Measurement, TensionLaw};
-use ttas::simulation::columns::{sample_values, PoseColumns};
+use ttas::simulation::columns::{pay_out_values, sample_values, PoseColumns, POSE_COLUMNS};
 use ttas::simulation::{Advance, Sample};
 use ttas::spec::Built;
 use ttas::swing::Pose;
 
 use crate::engine::{self, EnginePlant, EngineState, Source};
 use crate::errors;
-use crate::run::{output_columns, pose_columns, report_dict, stop_parts};
+use crate::run::{output_columns, pay_out_columns, pose_columns, report_dict, stop_parts};
 
 /// The closed-loop plant of a plant description (see the Python docstrings).
 #[pyclass(module = "ttas._ttas", name = "Plant")]
@@ -56,12 +56,13 @@ impl PySnapshot {
     }
 }
 
-/// The sample dict's keys (`t`, the outputs and a rigid payload's attitude), made once: a
+/// The sample dict's keys (`t`, the outputs, a rigid payload's attitude and elastic taglines'
+/// paid-out lengths), made once: a
 /// step builds its dict from them without creating a string per key.
 static SAMPLE_KEYS: PyOnceLock<Vec<Py<PyString>>> = PyOnceLock::new();
 
-/// The sample as a dict: `t`, the outputs and, for a rigid payload (`pose`), its attitude
-/// columns (`attitude` unwraps the yaw).
+/// The sample as a dict: `t`, the outputs, for a rigid payload (`pose`) its attitude columns
+/// (`attitude` unwraps the yaw) and for elastic taglines their paid-out lengths.
 fn sample_dict<'py>(
     py: Python<'py>,
     s: &Sample<f64>,
@@ -72,6 +73,7 @@ fn sample_dict<'py>(
         output_columns()
             .into_iter()
             .chain(pose_columns())
+            .chain(pay_out_columns())
             .map(|(name, _, _)| PyString::intern(py, name).unbind())
             .collect()
     });
@@ -81,8 +83,14 @@ fn sample_dict<'py>(
     for (k, v) in keys[1..].iter().zip(values) {
         d.set_item(k.bind(py), v)?;
     }
+    let pose_at = 1 + values.len();
     if let Some(p) = pose {
-        for (k, v) in keys[1 + values.len()..].iter().zip(attitude.values(&p)) {
+        for (k, v) in keys[pose_at..].iter().zip(attitude.values(&p)) {
+            d.set_item(k.bind(py), v)?;
+        }
+    }
+    if let Some(pay) = pay_out_values(s) {
+        for (k, v) in keys[pose_at + POSE_COLUMNS.len()..].iter().zip(pay) {
             d.set_item(k.bind(py), v)?;
         }
     }

@@ -5,7 +5,8 @@
 //! log.
 //!
 //! The columns and the events have one home, the library's `ttas::simulation::columns`
-//! (the trajectory file's `t,theta,psi,…,C3` and a rigid payload's attitude; the saturation,
+//! (the trajectory file's `t,theta,psi,…,C3`, a rigid payload's attitude and elastic
+//! taglines' paid-out lengths; the saturation,
 //! speed-limit and end events): the values are the CLI's, as `f64`.
 
 use std::path::PathBuf;
@@ -15,8 +16,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use ttas::control::TensionLaw;
 use ttas::simulation::columns::{
-    run_observed, sample_values, Column, Event, EventLog, PoseColumns, POSE_COLUMNS,
-    SAMPLE_COLUMNS, TIME_COLUMN,
+    pay_out_values, run_observed, sample_values, Column, Event, EventLog, PoseColumns,
+    PAY_OUT_COLUMNS, POSE_COLUMNS, SAMPLE_COLUMNS, TIME_COLUMN,
 };
 use ttas::simulation::{Sample, SimReport, StopReason};
 
@@ -42,6 +43,13 @@ pub fn output_columns() -> Vec<(&'static str, &'static str, &'static str)> {
 #[pyfunction]
 pub fn pose_columns() -> Vec<(&'static str, &'static str, &'static str)> {
     POSE_COLUMNS.iter().map(triple).collect()
+}
+
+/// `[(name, unit, long_name), …]` of the elastic taglines' paid-out lengths (after every
+/// other column, in a run with `[taglines]`).
+#[pyfunction]
+pub fn pay_out_columns() -> Vec<(&'static str, &'static str, &'static str)> {
+    PAY_OUT_COLUMNS.iter().map(triple).collect()
 }
 
 /// The report as a dict (the CLI's summary line's quantities and the integrator's counts).
@@ -104,6 +112,7 @@ pub fn simulate_columns<'py>(
     let law_name = built.law.name();
     let ship = built.ship.to_string();
     let rigid = built.rigid.is_some();
+    let elastic = built.config.taglines().is_some();
     let (report, cols, log, model) = py
         .detach(move || {
             let mut plant = engine::plant_of(&built)?;
@@ -111,7 +120,9 @@ pub fn simulate_columns<'py>(
             let ttas::spec::Built {
                 mut law, config, ..
             } = built;
-            let width = 1 + SAMPLE_COLUMNS.len() + if rigid { POSE_COLUMNS.len() } else { 0 };
+            let pose_width = if rigid { POSE_COLUMNS.len() } else { 0 };
+            let pay_width = if elastic { PAY_OUT_COLUMNS.len() } else { 0 };
+            let width = 1 + SAMPLE_COLUMNS.len() + pose_width + pay_width;
             let mut cols: Vec<Vec<f64>> = vec![Vec::new(); width];
             let mut log = EventLog::new(&config, law.uses_bounds());
             let mut attitude = PoseColumns::new();
@@ -127,6 +138,11 @@ pub fn simulate_columns<'py>(
                 }
                 if let Some(p) = pose {
                     for (c, v) in cols[n..].iter_mut().zip(attitude.values(p)) {
+                        c.push(v);
+                    }
+                }
+                if let Some(pay) = pay_out_values(s) {
+                    for (c, v) in cols[n + pose_width..].iter_mut().zip(pay) {
                         c.push(v);
                     }
                 }
@@ -154,6 +170,9 @@ pub fn simulate_columns<'py>(
     let mut names = output_columns();
     if rigid {
         names.extend(pose_columns());
+    }
+    if elastic {
+        names.extend(pay_out_columns());
     }
     for ((name, _, _), col) in names.into_iter().zip(cols) {
         columns.set_item(name, PyArray1::from_vec(py, col))?;

@@ -127,3 +127,32 @@ def test_a_rigid_plant_snapshot_replays_bit_for_bit():
     other = ttas.Plant(SCENARIOS / "condition1.toml")
     with pytest.raises(ttas.SimulationError):
         plant.restore(other.snapshot())
+
+
+ELASTIC = SCENARIOS / "elastic_taglines.toml"
+
+
+def test_an_elastic_tagline_plant_gives_the_paid_out_lengths_bit_for_bit():
+    """A plant with elastic taglines carries their paid-out lengths in its samples, as
+    ``simulate`` does (both the engine's numbers, bit for bit)."""
+    ds = ttas.simulate(ELASTIC, duration=2.0)
+    every = ds.attrs["output_every"]
+    pay = [name for name, _, _ in ttas.PAY_OUT_OUTPUTS]
+    assert pay == ["pay_out_1", "pay_out_2", "pay_out_3"]
+    plant = ttas.Plant(ELASTIC, duration=2.0)
+    rows = {k: [] for k in pay}
+    n = round(plant.duration / plant.sample_period)
+    for k in range(n + 1):
+        row = plant.command(plant.law_command())
+        if k % every == 0 or k == n:
+            for key in pay:
+                rows[key].append(row[key])
+        if k < n:
+            assert plant.advance() is None
+    for key in pay:
+        assert np.array_equal(bits(rows[key]), bits(ds[key].values)), key
+        assert np.all(ds[key].values > 0.0), key
+    assert ds["pay_out_1"].attrs["units"] == "m"
+    # A run without elastic taglines has none.
+    assert "pay_out_1" not in ttas.simulate(SCENARIOS / "condition1.toml", duration=1.0)
+    assert "pay_out_1" not in ttas.Plant(SCENARIOS / "condition1.toml").step_law()

@@ -23,6 +23,8 @@ from conftest import SCENARIOS
 # model).
 SCENARIO_FILES = sorted(SCENARIOS.glob("*.toml"))
 RIGID_FILES = [p for p in SCENARIO_FILES if 'model = "rigid"' in p.read_text()]
+# Elastic taglines: their paid-out lengths after every other column.
+ELASTIC_FILES = [p for p in SCENARIO_FILES if "[taglines]" in p.read_text()]
 
 
 def run_cli(cli, scenario, out):
@@ -45,6 +47,7 @@ def bits(a):
 def test_every_sample_scenario_is_there():
     assert len(SCENARIO_FILES) >= 10, SCENARIO_FILES
     assert RIGID_FILES, "a rigid payload's sample scenario"
+    assert ELASTIC_FILES, "an elastic-tagline sample scenario"
 
 
 def on_grid(text, t, period):
@@ -61,7 +64,12 @@ def test_simulate_gives_the_cli_numbers_bit_for_bit(cli, scenario, tmp_path):
     header, rows, events = run_cli(cli, scenario, tmp_path / "run.csv")
     ds = ttas.simulate(scenario)
     rigid = scenario in RIGID_FILES
-    columns = ttas.OUTPUTS + (ttas.POSE_OUTPUTS if rigid else ())
+    elastic = scenario in ELASTIC_FILES
+    columns = (
+        ttas.OUTPUTS
+        + (ttas.POSE_OUTPUTS if rigid else ())
+        + (ttas.PAY_OUT_OUTPUTS if elastic else ())
+    )
     assert header == [name for name, _, _ in columns]
     assert ds.attrs["payload_model"] == ("rigid body" if rigid else "point mass")
     assert ds.sizes["time"] == len(rows)

@@ -47,6 +47,7 @@ __all__ = [
     "SimulationError",
     "OUTPUTS",
     "POSE_OUTPUTS",
+    "PAY_OUT_OUTPUTS",
     "__version__",
 ]
 
@@ -59,6 +60,10 @@ OUTPUTS: Tuple[Tuple[str, str, str], ...] = tuple(_ttas.output_columns())
 #: (the CLI's rigid trajectory header): the unwrapped yaw and its rate, roll, pitch, the
 #: quaternion (body to inertial) and the body angular velocity.
 POSE_OUTPUTS: Tuple[Tuple[str, str, str], ...] = tuple(_ttas.pose_columns())
+
+#: ``(name, unit, long_name)`` of elastic taglines' paid-out (unstretched) lengths, after every
+#: other column (a description with ``[taglines]``, as the CLI's trajectory header).
+PAY_OUT_OUTPUTS: Tuple[Tuple[str, str, str], ...] = tuple(_ttas.pay_out_columns())
 
 Spec = Union[str, "os.PathLike[str]", Mapping[str, Any]]
 
@@ -122,7 +127,8 @@ def simulate(
     xarray.Dataset
         A ``time`` coordinate [s] (the engine's sample times) and one variable per output
         column of ``ttas simulate`` (``theta``, ``psi``, …, ``C3`` — :data:`OUTPUTS` — and, for
-        a rigid payload, its attitude, :data:`POSE_OUTPUTS`; ``units`` and ``long_name``
+        a rigid payload, its attitude, :data:`POSE_OUTPUTS`, and for elastic taglines their
+        paid-out lengths, :data:`PAY_OUT_OUTPUTS`; ``units`` and ``long_name``
         attributes), the samples the CLI writes (every ``output.every``-th and the last).
         ``attrs``: ``title``, ``ship``, ``controller``, ``payload_model``, ``sample_period``,
         ``output_every``, ``report`` (a dict: stop, t_end, tallies, integrator counts) and
@@ -147,7 +153,7 @@ def simulate(
 
 
 def _dataset(xr, columns, attrs):
-    units = {name: (unit, long) for name, unit, long in OUTPUTS + POSE_OUTPUTS}
+    units = {name: (unit, long) for name, unit, long in OUTPUTS + POSE_OUTPUTS + PAY_OUT_OUTPUTS}
     t = columns.pop("t")
     data_vars = {
         name: (("time",), values, {"units": units[name][0], "long_name": units[name][1]})

@@ -28,6 +28,9 @@ def output_columns() -> List[Tuple[str, str, str]]:
 def pose_columns() -> List[Tuple[str, str, str]]:
     """``(name, unit, long_name)`` of a rigid payload's attitude columns."""
 
+def pay_out_columns() -> List[Tuple[str, str, str]]:
+    """``(name, unit, long_name)`` of elastic taglines' paid-out lengths."""
+
 class OperabilitySweep:
     """The operability sweep of ``ttas operability`` (the crate's ``operability::Sweep``)."""
 
