@@ -25,6 +25,7 @@
 mod allocated;
 mod any;
 mod heading;
+mod heading_lqr;
 mod laws;
 
 pub use allocated::TrackingMemory;
@@ -36,6 +37,7 @@ pub use heading::{
     HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, MAX_HOLD_TILT,
     START_RAMP_S,
 };
+pub use heading_lqr::{HeadingLqr, MAX_LATENCY_SAMPLES};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;

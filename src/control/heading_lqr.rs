@@ -1,0 +1,1234 @@
+//! The LQR heading law ([`HeadingLqr`]): holds a rigid load's yaw at a setpoint (tracking a
+//! slow change of it) and damps its swing and tilt with the three taglines, by discrete LQR
+//! state feedback on the crate's own rigid-body dynamics linearised about the held pose
+//! ([`crate::statics::RigidHold`], `docs/statics.md` §7). It stands beside the
+//! channel-by-channel [`super::HeadingTracking`] (the plant description's `kind = "heading"`),
+//! which it is meant to replace once it holds in the sensed loop (below, "Measured").
+//!
+//! A rigid load on the hoist rope has six degrees of freedom (the rope takes the force along
+//! it: five remain, a two-axis swing of the hook, the yaw and two tilts on the sling), and the
+//! three tensions act on all of them through one coupled, nearly singular map: a law that
+//! designs each channel apart (a yaw PID, a swing PD, a damped-least-squares allocation) lets
+//! the others go (measured: such a law lost the yaw in the irregular sea and slackened the
+//! hoist, `docs/reproduction.md`, "The heading study"). This law designs them together:
+//!
+//! ```text
+//! held pose  P* = RigidHold at R(ψ_set, τ*), τ* = argmin_τ |T_s(R(ψ_set, τ)) − T0 1|
+//!            (Gauss–Newton over the tilt, the ship at rest): the centre r*, the hook H*, the
+//!            tensions T*; turned about the vertical through H* to the moving reference ψ_ref
+//! model      z = [r − D, v − Ḋ, q, ω, T] (13 + 3), the RigidBody equations (inextensible
+//!            rope, no wind, ship at rest) with the winch lag Ṫ = (u − T)/τ, one sample of
+//!            RK4 (4 substeps) → z⁺ = Φ(z, u); A, B = ∂Φ/∂z, ∂Φ/∂u at (z*, T*) (central
+//!            differences); ι⁺ = ι + T_s (H_x − H*_x, H_y − H*_y, ψ − ψ_ref)
+//! cost       Σ_k ξ_kᵀ Q ξ_k + Δu_kᵀ R Δu_k,   ξ = [z − z*, ι],   Q = Cᵀ W C (+ the integrals),
+//!            C the outputs' rows (hook x, y; yaw; tilt; their rates), W, R by Bryson's rule
+//! gain       K = (R + BᵀPB)⁻¹ BᵀPA,  P the discrete Riccati equation's solution
+//!            (structure-preserving doubling)
+//! feedfwd    F_D = −(B_cᵀB_c)⁻¹B_cᵀ E_D on the jib head's horizontal acceleration D̈ and
+//!            F_Q likewise on the exits' offsets from their places at rest (B_c, E: the
+//!            continuous accelerations m v̇, I ω̇ per tension and per disturbance)
+//! command    u = T* − K ξ̂ + F_D D̈ + F_Q ΔQ,   ξ̂ = ξ carried across the loop latency
+//!            through A, B and the commands in flight ([`HeadingLqr::with_latency`])
+//! ```
+//!
+//! The gain is designed once, at the first sample with a pose (the rope length measured
+//! there), about the held pose at the setpoint, and again after [`HeadingLqr::set_setpoint`]
+//! changes it. `ψ_ref` moves to the setpoint at most at the setpoint rate (from the measured
+//! yaw at the first sample); the reference state is the held pose turned to `ψ_ref` (turning
+//! at its rate). At the held pose, at rest, with no error, the law commands the statics'
+//! tensions `T*`. The first sample's state error is faded out over [`START_RAMP_S`] (the load
+//! is not jerked from wherever it hangs into the held pose).
+//!
+//! Saturation: each line clamped into its bounds, then the correction scaled by the largest
+//! `λ ∈ [0, 1]` that keeps the hoist at its floor (the guard `F_R ≥ fraction·m̂ g` and the
+//! hard floor's fraction of [`AllocationSettings`], the model's dynamic hoist tension
+//! `F_R = m̂ (g z0 + D̈)·h + m̂ |v⊥|²/l − m̂ l̈ − (E T)·h`, `h` up the rope); the integrals
+//! run on, each bounded (anti-windup).
+//!
+//! Without a pose ([`Measurement::pose`] `None`: a point mass, or a sensor suite without a
+//! load IMU) the law does not guess: it commands its pretension, clamped into the bounds, and
+//! reports [`CommandLimit::Fallback`]; so it does where the statics cannot hold the setpoint
+//! or the design fails (coincident attachment points, a line too short, a non-finite input).
+//!
+//! **What the geometry allows.** With three taut lines the held pose's moment balance fixes
+//! the tensions for each tilt, so the lines' net horizontal pull, and with it a steady rope
+//! angle, cannot be made zero as well (the only pose with a vertical rope has every tension
+//! zero, except where `G` is singular and the yaw is then not held): the held rope angle is
+//! part of the measured swing. The tuning (the `SIGMA_*` weights) trades the yaw's hold for
+//! the swing's damping; the study measures both.
+//!
+//! **Measured** (the heading study's scenario, `cli/scenarios/rigid_heading.toml`, 60 s,
+//! perfect sensing, over t ≥ 10 s; `docs/reproduction.md`, "The heading study"): in still
+//! water with the wind the yaw is held within 0.002° and the centre of mass within 0.7 mm;
+//! in the irregular sea no slack episode and no tension outside [5, 87] N, the trajectory
+//! extent reduced 40 % and ψ 80 %, but the yaw strays up to 10° and the hoist falls to 66 N
+//! (below 0.3 m g). With the typical sensors and the load IMU the loop is not stable (the
+//! gains amplify the filter's rate noise): not yet for the sensed loop.
+//!
+//! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
+//! Statics*, Wiley, ch. 3); discrete LQR, the integral augmentation and Bryson's rule (G. F.
+//! Franklin, J. D. Powell, M. Workman, *Digital Control of Dynamic Systems*, 3rd ed., ch. 9);
+//! the doubling algorithm (E. K.-W. Chu, H.-Y. Fan, W.-W. Lin, "A structure-preserving
+//! doubling algorithm for continuous-time algebraic Riccati equations", Linear Algebra Appl.
+//! 396 (2005) 55–80, in its discrete form); Gauss–Newton (J. Nocedal, S. J. Wright,
+//! *Numerical Optimization*, Springer, 2nd ed., §10.3).
+
+use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, UnitQuaternion, Vector2, Vector3};
+
+use crate::crane::CraneView;
+use crate::swing::{PayloadModel, RigidBody};
+
+use super::heading::{MAX_HOLD_TILT, START_RAMP_S};
+use super::{AllocationSettings, CommandLimit, Measurement, TensionLaw};
+use crate::scalar::{lit, Scalar};
+use crate::statics::{HeldPose, RigidHold, TensionBounds};
+use crate::swing::{unwrap_angle, Pose, RigidLoad};
+use crate::validate::{check, ParamError};
+
+/// Gauss–Newton steps of the holding search at the first sample and at every later one.
+const FIRST_STEPS: usize = 40;
+const LATER_STEPS: usize = 2;
+
+/// The design's state: the rigid body's 13 (relative to the jib head), the three line
+/// tensions, the three integrals (hook x, hook y, yaw).
+const N: usize = 19;
+/// The rigid body's and the lines' part of it.
+const NZ: usize = 16;
+/// The outputs the cost weighs: hook x, y; yaw; tilt x, y; hook velocity x, y; yaw rate;
+/// tilt rates x, y.
+const NO: usize = 10;
+/// The integrals' bounds \[m s\], \[rad s\] (anti-windup).
+const INTEGRAL_CAP_M_S: f64 = 0.05;
+const INTEGRAL_CAP_RAD_S: f64 = 0.05;
+/// The mass estimate's relative change that has the gain designed again.
+const REDESIGN_MASS_SHARE: f64 = 0.05;
+/// RK4 substeps of the design's one-sample flow map.
+const SUBSTEPS: usize = 4;
+/// Doubling steps of the Riccati solve (quadratic convergence: 2^40 samples is far beyond any
+/// mode's time constant).
+const DOUBLING_STEPS: usize = 40;
+/// Largest loop latency the law predicts across \[samples\].
+pub const MAX_LATENCY_SAMPLES: usize = 16;
+
+/// The design's weights (Bryson's rule: the cost is `Σ (o_i/σ_i)²` over the weighed outputs,
+/// `Σ (ΔT_i/σ_T)²` over the commands), tuned in the heading study's sea (the module docs):
+/// the hook's horizontal offset `σ_p` \[m\], the yaw `σ_ψ` \[rad\], the tilt (the body z
+/// axis's horizontal share) `σ_t`, the hook's horizontal velocity `σ_v` \[m/s\], the yaw and
+/// tilt rates `σ_ω` \[rad/s\], the integrals of the hook's offset `σ_ip` \[m s\] and of the
+/// yaw error `σ_iψ` \[rad s\], the command `σ_T` \[N\].
+const SIGMA_POSITION: f64 = 0.002;
+const SIGMA_YAW: f64 = 0.01;
+const SIGMA_TILT: f64 = 0.005;
+const SIGMA_VELOCITY: f64 = 0.02;
+const SIGMA_RATE: f64 = 0.05;
+const SIGMA_INTEGRAL_POSITION: f64 = 0.05;
+const SIGMA_INTEGRAL_YAW: f64 = 0.005;
+const SIGMA_COMMAND: f64 = 10.0;
+
+/// The gain and the discrete model it was designed on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Design<T: Scalar> {
+    gain: SMatrix<T, 3, N>,
+    /// The ship's feedforward: tension deviations per jib-head acceleration \[N s²/m\].
+    feedforward: Matrix3<T>,
+    /// The exits' feedforward: tension deviations per exit offset from its place at rest
+    /// \[N/m\].
+    exit_feedforward: SMatrix<T, 3, 9>,
+    /// The mass it was designed for \[kg\].
+    mass: T,
+    /// The exits' offsets from the jib head at rest.
+    exits_rest: [Vector3<T>; 3],
+    a: SMatrix<T, N, N>,
+    b: SMatrix<T, N, 3>,
+}
+
+/// The outputs the cost weighs, at rigid state `y` (relative to the jib head).
+fn outputs<T: Scalar>(load: &RigidLoad<T>, y: &SVector<T, 13>) -> SVector<T, NO> {
+    let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(y[6], y[7], y[8], y[9]));
+    let rot = q.to_rotation_matrix().into_inner();
+    let r = Vector3::new(y[0], y[1], y[2]);
+    let v = Vector3::new(y[3], y[4], y[5]);
+    let w = rot * Vector3::new(y[10], y[11], y[12]);
+    let arm = rot * load.hook();
+    let hook = r + arm;
+    let hv = v + w.cross(&arm);
+    let x = rot * Vector3::x();
+    let mut o = SVector::<T, NO>::zeros();
+    o[0] = hook.x;
+    o[1] = hook.y;
+    o[2] = x.y.atan2(x.x);
+    o[3] = rot[(0, 2)];
+    o[4] = rot[(1, 2)];
+    o[5] = hv.x;
+    o[6] = hv.y;
+    o[7] = w.z;
+    o[8] = w.x;
+    o[9] = w.y;
+    o
+}
+
+/// One sample of the design model from `z = [y, T]` with the command `u` held: the rigid
+/// body (the law's model: the crate's `RigidBody` on an inextensible rope, no wind, the ship
+/// at rest) under the winch lag `Ṫ = (u − T)/τ`, RK4 over [`SUBSTEPS`].
+fn flow<T: Scalar>(
+    body: &RigidBody<T>,
+    view: &CraneView<T>,
+    z: &SVector<T, NZ>,
+    u: &Vector3<T>,
+    ts: T,
+    tau: T,
+) -> Option<SVector<T, NZ>> {
+    let t0 = Vector3::new(z[13], z[14], z[15]);
+    let tension = |s: T| -> Vector3<T> {
+        if tau > T::zero() {
+            u + (t0 - u) * (-s / tau).exp()
+        } else {
+            *u
+        }
+    };
+    let mut y: SVector<T, 13> = z.fixed_rows::<13>(0).into_owned();
+    let h = ts / lit::<T>(SUBSTEPS as f64);
+    let half = lit::<T>(0.5);
+    let f = |s: T, y: &SVector<T, 13>| -> Option<SVector<T, 13>> {
+        let t = tension(s);
+        let mut dy = SVector::<T, 13>::zeros();
+        body.derivative(T::zero(), y, view, &[t.x, t.y, t.z], &mut dy)
+            .ok()?;
+        Some(dy)
+    };
+    for k in 0..SUBSTEPS {
+        let s = h * lit::<T>(k as f64);
+        let k1 = f(s, &y)?;
+        let k2 = f(s + h * half, &(y + k1 * (h * half)))?;
+        let k3 = f(s + h * half, &(y + k2 * (h * half)))?;
+        let k4 = f(s + h, &(y + k3 * h))?;
+        y += (k1 + k2 * lit::<T>(2.0) + k3 * lit::<T>(2.0) + k4) * (h / lit::<T>(6.0));
+    }
+    let t1 = tension(ts);
+    let mut out = SVector::<T, NZ>::zeros();
+    out.fixed_rows_mut::<13>(0).copy_from(&y);
+    out[13] = t1.x;
+    out[14] = t1.y;
+    out[15] = t1.z;
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
+/// The discrete LQR gain about the held state `y_star` with the held tensions `t_star`.
+#[allow(clippy::too_many_arguments)]
+fn design<T: Scalar>(
+    load: &RigidLoad<T>,
+    length: T,
+    view: &CraneView<T>,
+    y_star: &SVector<T, 13>,
+    t_star: &Vector3<T>,
+    ts: T,
+    tau: T,
+) -> Option<Design<T>> {
+    let hoist = crate::swing::HoistProfile::constant(length).ok()?;
+    let body = RigidBody::new(*load, hoist);
+    let mut z0 = SVector::<T, NZ>::zeros();
+    z0.fixed_rows_mut::<13>(0).copy_from(y_star);
+    z0[13] = t_star.x;
+    z0[14] = t_star.y;
+    z0[15] = t_star.z;
+    let eps = T::default_epsilon().sqrt();
+    // Central differences of the flow map.
+    let mut a = SMatrix::<T, N, N>::zeros();
+    let mut b = SMatrix::<T, N, 3>::zeros();
+    for j in 0..NZ {
+        let scale = if j >= 13 {
+            t_star[j - 13].abs() + T::one()
+        } else {
+            T::one()
+        };
+        let d = eps * scale;
+        let mut zp = z0;
+        zp[j] += d;
+        let mut zm = z0;
+        zm[j] -= d;
+        let col = (flow(&body, view, &zp, t_star, ts, tau)?
+            - flow(&body, view, &zm, t_star, ts, tau)?)
+            / (d + d);
+        a.fixed_view_mut::<NZ, 1>(0, j).copy_from(&col);
+    }
+    for j in 0..3 {
+        let d = eps * (t_star[j].abs() + T::one());
+        let mut up = *t_star;
+        up[j] += d;
+        let mut um = *t_star;
+        um[j] -= d;
+        let col = (flow(&body, view, &z0, &up, ts, tau)? - flow(&body, view, &z0, &um, ts, tau)?)
+            / (d + d);
+        b.fixed_view_mut::<NZ, 1>(0, j).copy_from(&col);
+    }
+    // The outputs' rows.
+    let mut c = SMatrix::<T, NO, 13>::zeros();
+    for j in 0..13 {
+        let mut yp = *y_star;
+        yp[j] += eps;
+        let mut ym = *y_star;
+        ym[j] -= eps;
+        let col = (outputs(load, &yp) - outputs(load, &ym)) / (eps + eps);
+        c.set_column(j, &col);
+    }
+    // The integrals: ι_{k+1} = ι_k + ts (hook x, hook y, yaw).
+    for (row, o) in [(NZ, 0), (NZ + 1, 1), (NZ + 2, 2)] {
+        for j in 0..13 {
+            a[(row, j)] = c[(o, j)] * ts;
+        }
+        a[(row, row)] = T::one();
+    }
+    let inv2 = |s: f64| lit::<T>(1.0 / (s * s));
+    let wo = SVector::<T, NO>::from_column_slice(&[
+        inv2(SIGMA_POSITION),
+        inv2(SIGMA_POSITION),
+        inv2(SIGMA_YAW),
+        inv2(SIGMA_TILT),
+        inv2(SIGMA_TILT),
+        inv2(SIGMA_VELOCITY),
+        inv2(SIGMA_VELOCITY),
+        inv2(SIGMA_RATE),
+        inv2(SIGMA_RATE),
+        inv2(SIGMA_RATE),
+    ]);
+    let qy = c.transpose() * SMatrix::<T, NO, NO>::from_diagonal(&wo) * c;
+    let mut q = SMatrix::<T, N, N>::zeros();
+    q.fixed_view_mut::<13, 13>(0, 0).copy_from(&qy);
+    let reg = qy.trace() * lit::<T>(1e-9);
+    for i in 0..13 {
+        q[(i, i)] += reg;
+    }
+    for i in 13..NZ {
+        q[(i, i)] = inv2(SIGMA_COMMAND) * lit::<T>(1e-3);
+    }
+    q[(NZ, NZ)] = inv2(SIGMA_INTEGRAL_POSITION);
+    q[(NZ + 1, NZ + 1)] = inv2(SIGMA_INTEGRAL_POSITION);
+    q[(NZ + 2, NZ + 2)] = inv2(SIGMA_INTEGRAL_YAW);
+    let r_inv = lit::<T>(SIGMA_COMMAND * SIGMA_COMMAND);
+    // Structure-preserving doubling for P = Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA.
+    let mut ak = a;
+    let mut gk = b * b.transpose() * r_inv;
+    let mut hk = q;
+    let id = SMatrix::<T, N, N>::identity();
+    for _ in 0..DOUBLING_STEPS {
+        let wk = (id + gk * hk).try_inverse()?;
+        let a_next = ak * wk * ak;
+        let g_next = gk + ak * wk * gk * ak.transpose();
+        let h_next = hk + ak.transpose() * hk * wk * ak;
+        let change = (h_next - hk).norm() / h_next.norm();
+        ak = a_next;
+        gk = (g_next + g_next.transpose()) * lit::<T>(0.5);
+        hk = (h_next + h_next.transpose()) * lit::<T>(0.5);
+        if !(change.is_finite()) {
+            return None;
+        }
+        if change < lit(1e-12) {
+            break;
+        }
+    }
+    let p = hk;
+    let r = SMatrix::<T, 3, 3>::identity() * (T::one() / r_inv);
+    // The feedforward: the tensions whose accelerations (of the centre of mass, weighed by
+    // the mass, and of the attitude, by the inertia) best cancel those of a jib-head
+    // acceleration, in least squares.
+    let rates = |view: &CraneView<T>, t: &Vector3<T>| -> Option<SVector<T, 6>> {
+        let mut dy = SVector::<T, 13>::zeros();
+        body.derivative(T::zero(), y_star, view, &[t.x, t.y, t.z], &mut dy)
+            .ok()?;
+        let mass = load.payload().mass();
+        let inertia = load.inertia().matrix();
+        let wdot = inertia * Vector3::new(dy[10], dy[11], dy[12]);
+        Some(SVector::<T, 6>::from_column_slice(&[
+            dy[3] * mass,
+            dy[4] * mass,
+            dy[5] * mass,
+            wdot.x,
+            wdot.y,
+            wdot.z,
+        ]))
+    };
+    let mut bc = SMatrix::<T, 6, 3>::zeros();
+    let mut ec = SMatrix::<T, 6, 3>::zeros();
+    for j in 0..3 {
+        let d = eps * (t_star[j].abs() + T::one());
+        let mut up = *t_star;
+        up[j] += d;
+        let mut um = *t_star;
+        um[j] -= d;
+        bc.set_column(j, &((rates(view, &up)? - rates(view, &um)?) / (d + d)));
+        let mut vp = *view;
+        if j == 2 {
+            // The vertical is the hoist rope's: no feedforward.
+            continue;
+        }
+        vp.jib_head.acceleration[j] += eps;
+        let mut vm = *view;
+        vm.jib_head.acceleration[j] -= eps;
+        ec.set_column(
+            j,
+            &((rates(&vp, t_star)? - rates(&vm, t_star)?) / (eps + eps)),
+        );
+    }
+    let mut eq = SMatrix::<T, 6, 9>::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            let mut vp = *view;
+            vp.exits[i][j] += eps;
+            let mut vm = *view;
+            vm.exits[i][j] -= eps;
+            eq.set_column(
+                3 * i + j,
+                &((rates(&vp, t_star)? - rates(&vm, t_star)?) / (eps + eps)),
+            );
+        }
+    }
+    let pinv = (bc.transpose() * bc).try_inverse()? * bc.transpose();
+    let feedforward = -(pinv * ec);
+    let exit_feedforward = -(pinv * eq);
+    let gain = (r + b.transpose() * p * b).try_inverse()? * b.transpose() * p * a;
+    (gain.iter().all(|x| x.is_finite()) && feedforward.iter().all(|x| x.is_finite())).then_some(
+        Design {
+            gain,
+            feedforward,
+            exit_feedforward,
+            mass: load.payload().mass(),
+            exits_rest: view.exits,
+            a,
+            b,
+        },
+    )
+}
+
+/// The LQR heading law for a rigid load (see the module docs (`src/control/heading_lqr.rs`)).
+///
+/// # Example
+/// ```
+/// use nalgebra::Vector3;
+/// use ttas::control::{AllocationSettings, CommandLimit, HeadingLqr, Measurement, TensionLaw};
+/// use ttas::{payload::Payload, swing::{Inertia, RigidLoad}};
+/// let load = RigidLoad::new(Payload::<f64>::paper(), Inertia::solid_box(25.0, [2.0, 0.2, 0.2])?)
+///     .with_hook(Vector3::new(0.0, 0.0, 0.6))?
+///     .with_attachments([Vector3::new(1.0, 0.0, 0.0), Vector3::new(-1.0, 0.0, 0.0),
+///                        Vector3::new(0.0, 0.1, 0.0)])?;
+/// let mut law = HeadingLqr::new(AllocationSettings::paper(), &load, 0.2, 0.02)?
+///     .with_setpoint(0.2)?;
+/// // No pose measured: the law says so and holds its pretension.
+/// assert_eq!(law.command(&Measurement::at_rest(1.2)), [20.0; 3]);
+/// assert_eq!(law.last_limit(), CommandLimit::Fallback);
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingLqr<T: Scalar> {
+    settings: AllocationSettings<T>,
+    hook: Vector3<T>,
+    attachments: [Vector3<T>; 3],
+    load: RigidLoad<T>,
+    actuator_lag: T,
+    latency: usize,
+    hold: RigidHold<T>,
+    /// `I_z` about the vertical through the hook at a level attitude \[kg m²\].
+    yaw_inertia: T,
+    /// The setpoint's largest rate \[rad/s\].
+    max_rate: T,
+    sample_period: T,
+    setpoint: T,
+    memory: Memory<T>,
+    limit: CommandLimit,
+}
+
+/// What the law keeps between samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Memory<T: Scalar> {
+    /// The moving reference `ψ_ref` (unwrapped) \[rad\].
+    reference: Option<T>,
+    /// The last measured yaw, unwrapped \[rad\].
+    yaw: Option<T>,
+    /// The held tilt `τ*` \[rad\].
+    tilt: Vector2<T>,
+    /// Whether `tilt` has been searched for (the first sample searches to convergence).
+    searched: bool,
+    /// The integrals of the hook's offset (x, y) and of the yaw error \[m s, rad s\].
+    integral: Vector3<T>,
+    /// The last sample's held pose.
+    held: Option<HeldPose<T>>,
+    /// The gain (designed at the first sample) and the held pose at the setpoint it was
+    /// designed about.
+    design: Option<Design<T>>,
+    target: Option<HeldPose<T>>,
+    /// The first sample's state error and the samples since (the soft start).
+    start: Option<SVector<T, N>>,
+    samples: u32,
+    /// The last commands (a ring), the next slot and how many were issued.
+    pending: [Vector3<T>; MAX_LATENCY_SAMPLES],
+    next: usize,
+    issued: u32,
+}
+
+impl<T: Scalar> Memory<T> {
+    fn new() -> Self {
+        Self {
+            reference: None,
+            yaw: None,
+            tilt: Vector2::zeros(),
+            searched: false,
+            integral: Vector3::zeros(),
+            held: None,
+            design: None,
+            target: None,
+            start: None,
+            samples: 0,
+            pending: [Vector3::zeros(); MAX_LATENCY_SAMPLES],
+            next: 0,
+            issued: 0,
+        }
+    }
+}
+
+impl<T: Scalar> HeadingLqr<T> {
+    /// The law with the allocation `settings` (the law's plant: mass, crane, bounds, the hoist
+    /// guard and floor, the pretension `T0` the holding search aims at), the law's model of the
+    /// load `load` (its hook, attachment points and inertia; the mass is the settings'), the
+    /// setpoint's largest rate `max_rate` \[rad/s\] and the controller's sample period
+    /// `sample_period` > 0 \[s\]. The setpoint is 0 (see [`HeadingLqr::with_setpoint`]); the
+    /// design's weights are the module's.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `sample_period`, `yaw_rate_max` (not in (0, 10] rad/s) or the
+    /// load's points.
+    pub fn new(
+        settings: AllocationSettings<T>,
+        load: &RigidLoad<T>,
+        max_rate: T,
+        sample_period: T,
+    ) -> Result<Self, ParamError> {
+        check::positive("sample_period", sample_period)?;
+        check::positive("yaw_rate_max", max_rate)?;
+        let max_rate = check::in_range("yaw_rate_max", max_rate, 0.0, 10.0)?;
+        let (hook, attachments) = (load.hook(), load.attachments());
+        let hold = RigidHold::new(*settings.plant().payload(), hook, attachments)?;
+        let mass = settings.plant().payload().mass();
+        let yaw_inertia =
+            load.inertia().matrix()[(2, 2)] + mass * (hook.x * hook.x + hook.y * hook.y);
+        let load = RigidLoad::new(*settings.plant().payload(), *load.inertia())
+            .with_hook(hook)?
+            .with_attachments(attachments)?;
+        Ok(Self {
+            settings,
+            hook,
+            attachments,
+            load,
+            actuator_lag: lit(0.1),
+            latency: 0,
+            hold,
+            yaw_inertia,
+            max_rate,
+            sample_period,
+            setpoint: T::zero(),
+            memory: Memory::new(),
+            limit: CommandLimit::None,
+        })
+    }
+
+    /// The same law with the yaw setpoint `yaw` \[rad\] (any finite angle within ±100 rad: the
+    /// reference turns to it the short or the long way as the number says).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `yaw_setpoint`.
+    pub fn with_setpoint(mut self, yaw: T) -> Result<Self, ParamError> {
+        self.set_setpoint(yaw)?;
+        Ok(self)
+    }
+
+    /// Changes the yaw setpoint \[rad\] during a run: the reference moves to it at most at the
+    /// gains' `max_rate`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `yaw_setpoint` (the law unchanged).
+    pub fn set_setpoint(&mut self, yaw: T) -> Result<(), ParamError> {
+        let yaw = check::in_range("yaw_setpoint", yaw, -100.0, 100.0)?;
+        if yaw != self.setpoint {
+            // The gain is designed again about the new setpoint's held pose.
+            self.memory.design = None;
+            self.memory.target = None;
+        }
+        self.setpoint = yaw;
+        Ok(())
+    }
+
+    /// The same law with the winches' time constant `tau` \[s\] (0: ideal actuators; the
+    /// default is the paper's 0.1 s) in its design model.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `actuator_lag` (negative, not finite, above 10 s).
+    pub fn with_actuator_lag(mut self, tau: T) -> Result<Self, ParamError> {
+        self.actuator_lag = check::in_range("actuator_lag", tau, 0.0, 10.0)?;
+        self.memory.design = None;
+        Ok(self)
+    }
+
+    /// The same law predicting its state across a loop latency of `samples` controller
+    /// samples (through its design model and the commands in flight; 0, the default, for a
+    /// measurement that is already forecast to the instant the command acts, as the crate's
+    /// sensed loop's is).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `latency_samples` (above [`MAX_LATENCY_SAMPLES`]).
+    pub fn with_latency(mut self, samples: usize) -> Result<Self, ParamError> {
+        if samples > MAX_LATENCY_SAMPLES {
+            return Err(ParamError::OutOfRange {
+                field: "latency_samples",
+                value: samples as f64,
+                min: 0.0,
+                max: MAX_LATENCY_SAMPLES as f64,
+            });
+        }
+        self.latency = samples;
+        Ok(self)
+    }
+
+    /// The yaw setpoint \[rad\].
+    #[must_use]
+    pub fn setpoint(&self) -> T {
+        self.setpoint
+    }
+
+    /// The moving yaw reference `ψ_ref` \[rad\] (`None` before the first pose).
+    #[must_use]
+    pub fn reference(&self) -> Option<T> {
+        self.memory.reference
+    }
+
+    /// The held pose of the last sample (`None` before the first, or where it fell back).
+    #[must_use]
+    pub fn held_pose(&self) -> Option<HeldPose<T>> {
+        self.memory.held
+    }
+
+    /// The allocation settings.
+    #[must_use]
+    pub fn settings(&self) -> &AllocationSettings<T> {
+        &self.settings
+    }
+
+    /// The law's yaw inertia about the vertical through the hook \[kg m²\].
+    #[must_use]
+    pub fn yaw_inertia(&self) -> T {
+        self.yaw_inertia
+    }
+
+    fn fallback(&mut self) -> [T; 3] {
+        self.limit = CommandLimit::Fallback;
+        self.memory.held = None;
+        let b = self.settings.bounds();
+        let p = self.settings.pretension();
+        [0, 1, 2].map(|i| b.clamp_line(i, p))
+    }
+
+    /// The statics' tensions at the setpoint attitude of tilt `tilt`.
+    fn held_at(
+        &self,
+        jib_head: &Vector3<T>,
+        exits: &[Vector3<T>; 3],
+        length: T,
+        yaw: T,
+        tilt: &Vector2<T>,
+    ) -> Option<HeldPose<T>> {
+        let attitude =
+            RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
+        let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
+        let h = self
+            .hold
+            .hold(jib_head, exits, length, &attitude, &wide)
+            .ok()?;
+        h.pose().copied()
+    }
+
+    /// Gauss–Newton steps of the holding search from the memory's tilt.
+    fn search(
+        &mut self,
+        jib_head: &Vector3<T>,
+        exits: &[Vector3<T>; 3],
+        length: T,
+        yaw: T,
+    ) -> Option<HeldPose<T>> {
+        let target = Vector3::repeat(self.settings.pretension());
+        let off = |p: &HeldPose<T>| p.tensions - target;
+        let steps = if self.memory.searched {
+            LATER_STEPS
+        } else {
+            FIRST_STEPS
+        };
+        let mut tilt = self.memory.tilt;
+        let mut pose = self.held_at(jib_head, exits, length, yaw, &tilt)?;
+        let h = lit::<T>(1e-6);
+        let limit = lit::<T>(MAX_HOLD_TILT);
+        for _ in 0..steps {
+            let r = off(&pose);
+            let mut jac = nalgebra::Matrix3x2::zeros();
+            for j in 0..2 {
+                let mut t = tilt;
+                t[j] += h;
+                let p = self.held_at(jib_head, exits, length, yaw, &t)?;
+                jac.set_column(j, &((off(&p) - r) / h));
+            }
+            let jtj: Matrix2<T> = jac.transpose() * jac;
+            let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
+            let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
+                break;
+            };
+            let cap = lit::<T>(0.1);
+            let n = step.norm();
+            let step = if n > cap { step * (cap / n) } else { step };
+            let mut scale = T::one();
+            let mut moved = false;
+            for _ in 0..6 {
+                let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
+                if let Some(p) = self.held_at(jib_head, exits, length, yaw, &trial)
+                    && off(&p).norm() < r.norm()
+                {
+                    tilt = trial;
+                    pose = p;
+                    moved = true;
+                    break;
+                }
+                scale *= lit::<T>(0.5);
+            }
+            if !moved || step.norm() * scale <= lit(1e-12) {
+                break;
+            }
+        }
+        self.memory.tilt = tilt;
+        self.memory.searched = true;
+        Some(pose)
+    }
+
+    /// The largest `λ ∈ [0, 1]` with `lo ≤ base + λ d ≤ hi` per line and
+    /// `hoist − λ hd ≥ floor`, and whether the floor was what bound it.
+    fn share(
+        bounds: &TensionBounds<T>,
+        base: &Vector3<T>,
+        d: &Vector3<T>,
+        hoist: T,
+        hd: T,
+        floor: T,
+    ) -> (T, bool) {
+        let (lo, hi) = (bounds.t_min(), bounds.t_max());
+        let mut lambda = T::one();
+        let eps = lit::<T>(1e-12);
+        for i in 0..3 {
+            if d[i] > eps {
+                lambda = lambda.min(((hi[i] - base[i]) / d[i]).max(T::zero()));
+            } else if d[i] < -eps {
+                lambda = lambda.min(((lo[i] - base[i]) / d[i]).max(T::zero()));
+            }
+        }
+        let mut by_floor = false;
+        if hd > eps {
+            let l = ((hoist - floor) / hd).max(T::zero());
+            if l < lambda {
+                lambda = l;
+                by_floor = true;
+            }
+        }
+        (lambda, by_floor)
+    }
+
+    fn allocate(&mut self, m: &Measurement<T>, pose: &Pose<T>) -> Option<[T; 3]> {
+        let plant = *self.settings.plant();
+        let kin = plant.crane().kinematics(&m.ship);
+        let d = kin.jib_head.position;
+        let rest = plant
+            .crane()
+            .kinematics(&crate::ship::ShipMotion::at_rest());
+        let d0 = rest.jib_head.position;
+        let exits0 = rest.exits.map(|q| q.position);
+        let exits = kin.exits.map(|q| q.position);
+        let length = m.hoist[0] * plant.hoist_length_scale();
+        let ts = self.sample_period;
+        // The reference: from the measured yaw at the first sample, to the setpoint at most at
+        // the setpoint rate.
+        let measured = pose.yaw();
+        let yaw = match self.memory.yaw {
+            Some(prev) => unwrap_angle(prev, measured),
+            None => measured,
+        };
+        let reference = self.memory.reference.unwrap_or(yaw);
+        let max_move = self.max_rate * ts;
+        let moved = (self.setpoint - reference).max(-max_move).min(max_move);
+        let reference = reference + moved;
+        let reference_rate = moved / ts;
+        // The gain, designed once about the held pose at the setpoint (the ship at rest).
+        if self.memory.design.is_none() {
+            self.memory.searched = false;
+            let at = self.search(&d0, &exits0, length, self.setpoint)?;
+            let y_star = rigid_state(&at, &d0);
+            let rig = crate::crane::CraneRig::new(*plant.crane());
+            let view = rig.view::<false>(&crate::ship::ShipMotion::at_rest());
+            self.memory.design = Some(design(
+                &self.load,
+                length,
+                &view,
+                &y_star,
+                &at.tensions,
+                ts,
+                self.actuator_lag,
+            )?);
+            self.memory.target = Some(at);
+        }
+        // The held pose at the setpoint turned about the vertical through its hook to the
+        // moving reference.
+        let target = self.memory.target?;
+        let turn = RigidHold::level(reference - self.setpoint);
+        let arm = turn * (target.centre - target.hook);
+        let spin = Vector3::z() * reference_rate;
+        let held = HeldPose {
+            hook: target.hook,
+            centre: target.hook + arm,
+            attitude: turn * target.attitude,
+            tensions: target.tensions,
+            hoist_tension: target.hoist_tension,
+        };
+        let held_velocity = spin.cross(&arm);
+        let held_rate = held.attitude.inverse() * spin;
+        let des = self.memory.design?;
+        // Designed again once the mass estimate has moved by more than REDESIGN_MASS_SHARE.
+        let mass_now = self.load.payload().mass();
+        if (mass_now - des.mass).abs() > des.mass * lit::<T>(REDESIGN_MASS_SHARE) {
+            self.memory.design = None;
+        }
+        let rot = pose.attitude.to_rotation_matrix().into_inner();
+        let hook_w = rot * self.hook;
+        let hook = pose.position + hook_w;
+        let hook_vel = pose.velocity + (rot * pose.angular_velocity).cross(&hook_w);
+        let bounds = self.settings.bounds();
+
+        // The state error.
+        let mut y_star = rigid_state(&held, &d0);
+        for i in 0..3 {
+            y_star[3 + i] = held_velocity[i];
+            y_star[10 + i] = held_rate[i];
+        }
+        let q_star = held.attitude.quaternion();
+        let qm = pose.attitude.quaternion();
+        let sign = if qm.coords.dot(&q_star.coords) < T::zero() {
+            -T::one()
+        } else {
+            T::one()
+        };
+        let mut xi = SVector::<T, N>::zeros();
+        let rel = pose.position - d;
+        let vel = pose.velocity - kin.jib_head.velocity;
+        for i in 0..3 {
+            xi[i] = rel[i] - y_star[i];
+            xi[3 + i] = vel[i] - y_star[3 + i];
+            xi[10 + i] = pose.angular_velocity[i] - y_star[10 + i];
+        }
+        xi[6] = qm.w * sign - y_star[6];
+        xi[7] = qm.i * sign - y_star[7];
+        xi[8] = qm.j * sign - y_star[8];
+        xi[9] = qm.k * sign - y_star[9];
+        for i in 0..3 {
+            xi[13 + i] = bounds.clamp_line(i, m.tensions[i]) - held.tensions[i];
+        }
+        let err = Vector3::new(
+            hook.x - d.x - (held.hook.x - d0.x),
+            hook.y - d.y - (held.hook.y - d0.y),
+            yaw - reference,
+        );
+        // The soft start: the first sample's error faded out over START_RAMP_S.
+        let first = *self.memory.start.get_or_insert(xi);
+        let ramp =
+            (lit::<T>(f64::from(self.memory.samples)) * ts / lit::<T>(START_RAMP_S)).min(T::one());
+        self.memory.samples = self.memory.samples.saturating_add(1);
+        xi -= first * (T::one() - ramp);
+        xi[NZ] = self.memory.integral.x;
+        xi[NZ + 1] = self.memory.integral.y;
+        xi[NZ + 2] = self.memory.integral.z;
+        if !xi.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        // Across the loop latency: the commands in flight.
+        let n = self.latency.min(MAX_LATENCY_SAMPLES);
+        for j in 0..n {
+            let idx = (self.memory.next + MAX_LATENCY_SAMPLES - n + j) % MAX_LATENCY_SAMPLES;
+            let sent = self.memory.issued as usize >= n - j;
+            let c = if sent {
+                self.memory.pending[idx]
+            } else {
+                held.tensions
+            };
+            xi = des.a * xi + des.b * (c - held.tensions);
+        }
+        let mut moved_exits = SVector::<T, 9>::zeros();
+        for i in 0..3 {
+            let o = exits[i] - d - des.exits_rest[i];
+            for j in 0..3 {
+                moved_exits[3 * i + j] = o[j];
+            }
+        }
+        let delta = -(des.gain * xi)
+            + des.feedforward * kin.jib_head.acceleration
+            + des.exit_feedforward * moved_exits;
+
+        // The hoist: the model's dynamic tension along h (up the rope) and the floor.
+        let mass = plant.payload().mass();
+        let dd = kin.jib_head.acceleration;
+        let up = d - hook;
+        let rope = up.norm();
+        let taut = rope > T::zero(); // false for NaN
+        if !taut {
+            return None;
+        }
+        let mut e = Matrix3::zeros();
+        for (i, (q, p)) in exits.iter().zip(&self.attachments).enumerate() {
+            let a = pose.position + rot * p;
+            let v = q - a;
+            let nv = v.norm();
+            let long_enough = nv > lit(crate::tagline::MIN_LINE_LENGTH); // false for NaN
+            if !long_enough {
+                return None;
+            }
+            e.set_column(i, &(v / nv));
+        }
+        let h = up / rope;
+        let v = hook_vel - kin.jib_head.velocity;
+        let v_perp = v - h * v.dot(&h);
+        let gravity = plant.payload().gravity();
+        let dynamic = (Vector3::z() * gravity + dd).dot(&h) * mass
+            + mass * v_perp.norm_squared() / rope
+            - mass * m.hoist[2] * plant.hoist_length_scale();
+        let (fraction, _) = self.settings.hoist_floor();
+        let floor = self.settings.hoist_min().max(fraction * mass * gravity);
+        let along = |t: &Vector3<T>| (e * t).dot(&h);
+
+        let base = Vector3::from_fn(|i, _| bounds.clamp_line(i, held.tensions[i]));
+        let hoist_base = dynamic - along(&base);
+        // Each line clamped into its bounds, then the correction scaled down where the hoist
+        // would fall below its floor.
+        let clamped = Vector3::from_fn(|i, _| bounds.clamp_line(i, base[i] + delta[i])) - base;
+        let (lambda, by_floor) = if hoist_base < floor {
+            (T::zero(), true)
+        } else {
+            Self::share(&bounds, &base, &clamped, hoist_base, along(&clamped), floor)
+        };
+        let tensions = base + clamped * lambda;
+        let saturated = (clamped - delta).norm() > lit::<T>(1e-9);
+        self.limit = if lambda < T::one() {
+            if hoist_base < floor {
+                CommandLimit::FloorOutOfReach
+            } else if by_floor {
+                CommandLimit::HoistFloor
+            } else {
+                CommandLimit::Saturated
+            }
+        } else if saturated {
+            CommandLimit::Saturated
+        } else {
+            CommandLimit::None
+        };
+        // The integrals run on (the loop's slow part); each is bounded (anti-windup).
+        let cap = Vector3::new(
+            lit::<T>(INTEGRAL_CAP_M_S),
+            lit::<T>(INTEGRAL_CAP_M_S),
+            lit::<T>(INTEGRAL_CAP_RAD_S),
+        );
+        self.memory.integral =
+            (self.memory.integral + err * ts).zip_map(&cap, |x, c| x.max(-c).min(c));
+        self.memory.held = Some(held);
+        self.memory.reference = Some(reference);
+        self.memory.yaw = Some(yaw);
+        // Within the bounds exactly (the share reaches them up to rounding).
+        let out = [0, 1, 2].map(|i| bounds.clamp_line(i, tensions[i]));
+        if !out.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        if n > 0 {
+            let slot = self.memory.next % MAX_LATENCY_SAMPLES;
+            self.memory.pending[slot] = Vector3::new(out[0], out[1], out[2]);
+            self.memory.next = (slot + 1) % MAX_LATENCY_SAMPLES;
+            self.memory.issued = self.memory.issued.saturating_add(1);
+        }
+        Some(out)
+    }
+}
+
+/// The rigid state `[r − D, v − Ḋ, q, ω]` of the held pose `p` (at rest) on the jib head `d`.
+fn rigid_state<T: Scalar>(p: &HeldPose<T>, d: &Vector3<T>) -> SVector<T, 13> {
+    let mut y = SVector::<T, 13>::zeros();
+    let r = p.centre - d;
+    y[0] = r.x;
+    y[1] = r.y;
+    y[2] = r.z;
+    let q = p.attitude.quaternion();
+    y[6] = q.w;
+    y[7] = q.i;
+    y[8] = q.j;
+    y[9] = q.k;
+    y
+}
+
+impl<T: Scalar> TensionLaw<T> for HeadingLqr<T> {
+    fn name(&self) -> &'static str {
+        "heading_lqr"
+    }
+    fn command(&mut self, m: &Measurement<T>) -> [T; 3] {
+        let Some(pose) = m.pose else {
+            return self.fallback();
+        };
+        match self.allocate(m, &pose) {
+            Some(t) => t,
+            None => self.fallback(),
+        }
+    }
+    fn reset(&mut self) {
+        self.memory = Memory::new();
+        self.limit = CommandLimit::None;
+    }
+    fn set_mass_estimate(&mut self, mass: T) {
+        let gravity = self.settings.plant().payload().gravity();
+        let Ok(payload) = crate::payload::Payload::new(mass, gravity) else {
+            return;
+        };
+        let Ok(hold) = RigidHold::new(payload, self.hook, self.attachments) else {
+            return;
+        };
+        let old = self.settings.plant().payload().mass();
+        let mut plant = *self.settings.plant();
+        plant = plant_with(plant, payload);
+        self.settings = self.settings.with_plant(plant);
+        self.hold = hold;
+        if let Ok(l) = RigidLoad::new(payload, *self.load.inertia())
+            .with_hook(self.hook)
+            .and_then(|l| l.with_attachments(self.attachments))
+        {
+            self.load = l;
+        }
+        // The parallel-axis share of the yaw inertia follows the mass.
+        let offset = self.hook.x * self.hook.x + self.hook.y * self.hook.y;
+        self.yaw_inertia += (mass - old) * offset;
+    }
+    fn last_limit(&self) -> CommandLimit {
+        self.limit
+    }
+}
+
+/// `plant` with `payload` in place of its own.
+fn plant_with<T: Scalar>(
+    plant: super::PlantModel<T>,
+    payload: crate::payload::Payload<T>,
+) -> super::PlantModel<T> {
+    let scale = plant.hoist_length_scale();
+    let mut p = super::PlantModel::new(payload, *plant.crane());
+    p.length_scale = scale;
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::Crane;
+    use crate::payload::Payload;
+    use crate::ship::ShipMotion;
+    use crate::swing::{Inertia, SwingState};
+    use proptest::prelude::*;
+
+    /// The study's load: a 2 m box, the sling apex 0.6 m above its centre of mass, lines 1
+    /// and 2 at its ends, 3 at its middle.
+    fn load(apex: f64, mass: f64) -> RigidLoad<f64> {
+        RigidLoad::new(
+            Payload::new(mass, 9.8).unwrap(),
+            Inertia::solid_box(mass, [2.0, 0.2, 0.2]).unwrap(),
+        )
+        .with_hook(Vector3::new(0.0, 0.0, apex))
+        .unwrap()
+        .with_attachments([
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(-1.0, 0.0, 0.0),
+            Vector3::new(0.0, 0.1, 0.0),
+        ])
+        .unwrap()
+    }
+
+    fn law(load: &RigidLoad<f64>, yaw: f64) -> HeadingLqr<f64> {
+        let plant = super::super::PlantModel::new(*load.payload(), Crane::paper());
+        let settings = AllocationSettings::paper().with_plant(plant);
+        HeadingLqr::new(settings, load, 10f64.to_radians(), 0.02)
+            .unwrap()
+            .with_setpoint(yaw)
+            .unwrap()
+    }
+
+    /// A measurement of the load at rest in the pose `pose` (the hook on a rope of length `l`).
+    fn at_rest(pose: &HeldPose<f64>, l: f64) -> Measurement<f64> {
+        let d = Crane::<f64>::paper()
+            .kinematics(&ShipMotion::at_rest())
+            .jib_head
+            .position;
+        let u = (pose.hook - d) / l;
+        let swing = SwingState::new(u.x.atan2(-u.z), (-u.y).asin(), 0.0, 0.0);
+        let mut m = Measurement::at_rest(l);
+        m.swing = swing;
+        m.tensions = [pose.tensions.x, pose.tensions.y, pose.tensions.z];
+        m.with_pose(Some(Pose {
+            position: pose.centre,
+            velocity: Vector3::zeros(),
+            attitude: pose.attitude,
+            angular_velocity: Vector3::zeros(),
+        }))
+    }
+
+    /// The held pose the law finds for `yaw` (its search run to convergence from any pose).
+    fn held(law: &mut HeadingLqr<f64>, load: &RigidLoad<f64>, yaw: f64) -> HeldPose<f64> {
+        let d = Crane::<f64>::paper()
+            .kinematics(&ShipMotion::at_rest())
+            .jib_head
+            .position;
+        let apex = load.hook().z;
+        let start = HeldPose {
+            hook: d - Vector3::z() * 1.2,
+            centre: d - Vector3::z() * (1.2 + apex),
+            attitude: RigidHold::level(yaw),
+            tensions: Vector3::zeros(),
+            hoist_tension: 245.0,
+        };
+        for _ in 0..20 {
+            law.command(&at_rest(&start, 1.2));
+        }
+        let p = law.held_pose().expect("held");
+        law.reset();
+        p
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        /// At the statics' held pose, at rest and on the setpoint, the law commands the
+        /// statics' tensions at that attitude (computed again here by `RigidHold::hold`), to
+        /// 1e-6 N: the corrections vanish and the allocation is the statics' (the fixed point
+        /// converges to 1e-12 l, the tensions to well below a micronewton).
+        #[test]
+        fn at_the_held_pose_the_law_commands_the_statics_tensions(
+            yaw_deg in 48.0..52.0_f64,
+            apex in 0.5..0.7_f64,
+            mass in 22.0..28.0_f64,
+        ) {
+            let load = load(apex, mass);
+            let yaw = yaw_deg.to_radians();
+            let mut law = law(&load, yaw);
+            let pose = held(&mut law, &load, yaw);
+            let seen = Pose { position: pose.centre, velocity: Vector3::zeros(),
+                attitude: pose.attitude, angular_velocity: Vector3::zeros() }.yaw();
+            prop_assert!((seen - yaw).abs() < 1e-12);
+            let m = at_rest(&pose, 1.2);
+            let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
+            let hold = RigidHold::new(*load.payload(), load.hook(), load.attachments()).unwrap();
+            let wide = TensionBounds::uniform(0.0, 1e9, 0.0).unwrap();
+            let statics = *hold
+                .hold(&kin.jib_head.position, &kin.exits.map(|e| e.position), 1.2, &pose.attitude, &wide)
+                .unwrap()
+                .pose()
+                .unwrap();
+            // Over this range of yaws the holding search reaches tensions inside the bounds.
+            prop_assert!(statics.tensions.iter().all(|t| (5.0..=150.0).contains(t)), "{statics:?}");
+            for _ in 0..3 {
+                let t = law.command(&m);
+                for i in 0..3 {
+                    prop_assert!((t[i] - statics.tensions[i]).abs() < 1e-6, "{t:?} {statics:?}");
+                }
+                prop_assert_eq!(law.last_limit(), CommandLimit::None);
+            }
+        }
+    }
+
+    /// The held tensions are near the pretension where the geometry allows it (the search
+    /// converges), and a yaw error is answered by a yaw moment against it.
+    #[test]
+    fn a_yaw_error_turns_the_load_back() {
+        let load = load(0.6, 25.0);
+        let yaw = 50f64.to_radians();
+        let mut law = law(&load, yaw);
+        let pose = held(&mut law, &load, yaw);
+        assert!(
+            (pose.tensions - Vector3::repeat(20.0)).norm() < 5.0,
+            "{pose:?}"
+        );
+        let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
+        let exits = kin.exits.map(|e| e.position);
+        let moment = |m: &Measurement<f64>, t: [f64; 3]| {
+            let p = m.pose.unwrap();
+            let rot = p.attitude.to_rotation_matrix().into_inner();
+            let hook = p.position + rot * load.hook();
+            (0..3)
+                .map(|i| {
+                    let a = p.position + rot * load.attachments()[i];
+                    ((a - hook).cross(&(exits[i] - a).normalize()) * t[i]).z
+                })
+                .sum::<f64>()
+        };
+        for (d, sign) in [(2.0_f64, -1.0), (-2.0, 1.0)] {
+            let mut turned = pose;
+            turned.attitude = RigidHold::level(d.to_radians()) * pose.attitude;
+            let m = at_rest(&turned, 1.2);
+            law.reset();
+            law.set_setpoint(yaw + d.to_radians()).unwrap(); // the reference starts at the measured yaw
+            law.command(&m);
+            law.set_setpoint(yaw).unwrap();
+            let t = law.command(&m);
+            let held_moment = moment(&m, [pose.tensions.x, pose.tensions.y, pose.tensions.z]);
+            assert!(sign * (moment(&m, t) - held_moment) > 0.0, "{d}: {t:?}");
+        }
+    }
+
+    /// No pose, a point mass, degenerate attachment points: the pretension, reported as a
+    /// fallback, never NaN.
+    #[test]
+    #[allow(clippy::float_cmp)] // the pretension itself, clamped into bounds it lies within
+    fn without_a_pose_or_with_degenerate_points_it_falls_back() {
+        let good = load(0.6, 25.0);
+        let mut l = law(&good, 0.5);
+        assert_eq!(l.command(&Measurement::at_rest(1.2)), [20.0; 3]);
+        assert_eq!(l.last_limit(), CommandLimit::Fallback);
+        let degenerate =
+            RigidLoad::new(Payload::paper(), Inertia::from_principal([1.0; 3]).unwrap());
+        let mut l = law(&degenerate, 0.5);
+        let pose = HeldPose {
+            hook: Vector3::new(0.85, 0.0, 0.07),
+            centre: Vector3::new(0.85, 0.0, 0.07),
+            attitude: RigidHold::level(0.5),
+            tensions: Vector3::zeros(),
+            hoist_tension: 245.0,
+        };
+        let t = l.command(&at_rest(&pose, 1.2));
+        assert!(t.iter().all(|x| x.is_finite()));
+        assert_eq!(l.last_limit(), CommandLimit::Fallback);
+        let mut nan = at_rest(&pose, 1.2);
+        nan.pose.as_mut().unwrap().position.x = f64::NAN;
+        let t = law(&good, 0.5).command(&nan);
+        assert!(t.iter().all(|x| x.is_finite()), "{t:?}");
+    }
+
+    /// The design about the study's held pose: the open loop (the load on its sling, the ship
+    /// at rest) has its swing, yaw and tilt modes undamped (|z| = 1 to 1e-6: measured 0.25,
+    /// 0.36, 0.38, 0.76 and 5.1 Hz), the closed loop every mode inside the unit circle. The
+    /// bound is stability with a margin of 1e-4 per sample, not speed: the slowest closed-loop
+    /// mode, measured |z| = 0.99955 (a 44 s time constant, the integrals' mode with these
+    /// weights), is the design's known weakness (the module docs).
+    #[test]
+    fn the_design_closes_a_stable_loop() {
+        let load = load(0.6, 25.0);
+        let yaw = 50f64.to_radians();
+        let mut law = law(&load, yaw);
+        let pose = held(&mut law, &load, yaw);
+        law.command(&at_rest(&pose, 1.2));
+        let des = law.memory.design.expect("designed");
+        let radius = |a: &SMatrix<f64, N, N>| {
+            a.complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max)
+        };
+        let open = radius(&des.a);
+        assert!((open - 1.0).abs() < 1e-6, "{open}");
+        let closed = radius(&(des.a - des.b * des.gain));
+        assert!(closed < 1.0 - 1e-4, "{closed}");
+    }
+}
