@@ -159,3 +159,68 @@ fn the_measurement_carries_the_rigid_pose_only_with_perfect_sensing() {
         rigid.step_law(&mut law).unwrap();
     }
 }
+
+/// The LQR heading law (`HeadingLqr`) in the heading study's sea: the paper's irregular sea
+/// (`VesselMotion::paper_irregular`), the study's steady 10 m/s wind at −45° and elastic hoist
+/// (EA 1e5 N, 500 N s/m), from a swing (θ 5°, ψ 3°) at 40°, the setpoint 50° reached at
+/// 2°/s, 10 s. Here the channel-by-channel `HeadingTracking` (paper gains) falls back to its
+/// pretension at 0.66 s (its held pose, searched again at each moving reference, is not
+/// holdable on the way to the setpoint), and in the study it slackened the hoist from 8.9 s;
+/// this law keeps the hoist above the study's floor 0.3 m g = 73.5 N (measured 85.9 N), every
+/// command within [5, 150] N (measured [5.0, 79.3] N), and from 5 s on the load's tilt on its
+/// sling within 4° (measured 2.57°) and the yaw within 2.5° of the setpoint (measured 1.70°).
+#[test]
+fn the_lqr_law_keeps_the_hoist_taut_in_the_study_sea() {
+    use ttas::control::HeadingLqr;
+    use ttas::ship::VesselMotion;
+    use ttas::swing::{ElasticRope, HoistRope};
+    let sea =
+        VesselMotion::<f64>::paper_irregular(VesselMotion::<f64>::PAPER_IRREGULAR_SEED).unwrap();
+    let body = RigidBody::new(load(), HoistProfile::constant(1.2).unwrap())
+        .with_wind(wind(-45.0))
+        .with_hoist_rope(HoistRope::Elastic(ElasticRope::new(1e5, 500.0).unwrap()));
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::new(5f64.to_radians(), 3f64.to_radians(), 0.0, 0.0),
+        &UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 40f64.to_radians()),
+        &Vector3::zeros(),
+    );
+    let config = SimConfig::paper(10.0).unwrap();
+    let mut plant: Plant<f64, _, RigidBody<f64>, 13, 16> =
+        Plant::with_model(CraneRig::new(Crane::paper()), body, sea, y0, &config).unwrap();
+    let setpoint = 50f64.to_radians();
+    let settings =
+        AllocationSettings::paper().with_plant(PlantModel::new(Payload::paper(), Crane::paper()));
+    let mut law = HeadingLqr::new(settings, &load(), 2f64.to_radians(), 0.02)
+        .unwrap()
+        .with_setpoint(setpoint)
+        .unwrap();
+    let (mut hoist, mut tilt, mut yaw_err) = (f64::INFINITY, 0.0_f64, 0.0_f64);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut prev: Option<f64> = None;
+    for _ in 0..500 {
+        let m = plant.measure().expect("perfect sensing");
+        let p = m.pose.expect("a rigid load's pose");
+        let yaw = prev.map_or(p.yaw(), |q| ttas::swing::unwrap_angle(q, p.yaw()));
+        prev = Some(yaw);
+        if m.t >= 5.0 {
+            let (roll, pitch, _) = p.attitude.euler_angles();
+            tilt = tilt.max(roll.abs().max(pitch.abs()).to_degrees());
+            yaw_err = yaw_err.max((yaw - setpoint).to_degrees().abs());
+        }
+        plant.step_law(&mut law).unwrap();
+        let s = plant.sample();
+        hoist = hoist.min(s.hoist_tension);
+        for t in s.commands {
+            lo = lo.min(t);
+            hi = hi.max(t);
+        }
+        assert_ne!(law.last_limit(), CommandLimit::Fallback, "t = {}", s.t);
+    }
+    println!("hoist min {hoist:.1} N, T [{lo:.1}, {hi:.1}] N, tilt {tilt:.2}°, yaw {yaw_err:.2}°");
+    assert!(plant.stopped().is_none(), "{:?}", plant.stopped());
+    assert!(hoist >= 0.3 * 25.0 * 9.8, "hoist min {hoist} N");
+    assert!(lo >= 5.0 - 1e-9 && hi <= 150.0 + 1e-9, "[{lo}, {hi}]");
+    assert!(tilt <= 4.0, "tilt {tilt}°");
+    assert!(yaw_err <= 2.5, "yaw {yaw_err}°");
+}
