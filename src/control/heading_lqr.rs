@@ -62,8 +62,10 @@
 //! water with the wind the yaw is held within 0.002° and the centre of mass within 0.7 mm;
 //! in the irregular sea no slack episode and no tension outside [5, 87] N, the trajectory
 //! extent reduced 40 % and ψ 80 %, but the yaw strays up to 10° and the hoist falls to 66 N
-//! (below 0.3 m g). With the typical sensors and the load IMU the loop is not stable (the
-//! gains amplify the filter's rate noise): not yet for the sensed loop.
+//! (below 0.3 m g). With the typical sensors and the load IMU (60 ms latency) it loses the load
+//! in the sea within 2 s (the hoist slack), and in still water with a steady wind (20 ms) it
+//! holds the yaw only within 10° (the gains amplify the attitude filter's rate noise): not
+//! yet for the sensed loop.
 //!
 //! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
 //! Statics*, Wiley, ch. 3); discrete LQR, the integral augmentation and Bryson's rule (G. F.
