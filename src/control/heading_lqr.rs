@@ -110,7 +110,7 @@ const SUBSTEPS: usize = 4;
 /// mode's time constant).
 const DOUBLING_STEPS: usize = 40;
 /// Largest loop latency the law predicts across \[samples\].
-pub const MAX_LATENCY_SAMPLES: usize = 16;
+pub const MAX_LQR_LATENCY_SAMPLES: usize = 16;
 
 /// The design's weights (Bryson's rule: the cost is `Σ (o_i/σ_i)²` over the weighed outputs,
 /// `Σ (ΔT_i/σ_T)²` over the commands), tuned in the heading study's sea (the module docs):
@@ -461,7 +461,7 @@ struct Memory<T: Scalar> {
     start: Option<SVector<T, N>>,
     samples: u32,
     /// The last commands (a ring), the next slot and how many were issued.
-    pending: [Vector3<T>; MAX_LATENCY_SAMPLES],
+    pending: [Vector3<T>; MAX_LQR_LATENCY_SAMPLES],
     next: usize,
     issued: u32,
 }
@@ -479,7 +479,7 @@ impl<T: Scalar> Memory<T> {
             target: None,
             start: None,
             samples: 0,
-            pending: [Vector3::zeros(); MAX_LATENCY_SAMPLES],
+            pending: [Vector3::zeros(); MAX_LQR_LATENCY_SAMPLES],
             next: 0,
             issued: 0,
         }
@@ -574,14 +574,14 @@ impl<T: Scalar> HeadingLqr<T> {
     /// sensed loop's is).
     ///
     /// # Errors
-    /// [`ParamError`] naming `latency_samples` (above [`MAX_LATENCY_SAMPLES`]).
+    /// [`ParamError`] naming `latency_samples` (above [`MAX_LQR_LATENCY_SAMPLES`]).
     pub fn with_latency(mut self, samples: usize) -> Result<Self, ParamError> {
-        if samples > MAX_LATENCY_SAMPLES {
+        if samples > MAX_LQR_LATENCY_SAMPLES {
             return Err(ParamError::OutOfRange {
                 field: "latency_samples",
                 value: samples as f64,
                 min: 0.0,
-                max: MAX_LATENCY_SAMPLES as f64,
+                max: MAX_LQR_LATENCY_SAMPLES as f64,
             });
         }
         self.latency = samples;
@@ -850,9 +850,9 @@ impl<T: Scalar> HeadingLqr<T> {
             return None;
         }
         // Across the loop latency: the commands in flight.
-        let n = self.latency.min(MAX_LATENCY_SAMPLES);
+        let n = self.latency.min(MAX_LQR_LATENCY_SAMPLES);
         for j in 0..n {
-            let idx = (self.memory.next + MAX_LATENCY_SAMPLES - n + j) % MAX_LATENCY_SAMPLES;
+            let idx = (self.memory.next + MAX_LQR_LATENCY_SAMPLES - n + j) % MAX_LQR_LATENCY_SAMPLES;
             let sent = self.memory.issued as usize >= n - j;
             let c = if sent {
                 self.memory.pending[idx]
@@ -945,9 +945,9 @@ impl<T: Scalar> HeadingLqr<T> {
             return None;
         }
         if n > 0 {
-            let slot = self.memory.next % MAX_LATENCY_SAMPLES;
+            let slot = self.memory.next % MAX_LQR_LATENCY_SAMPLES;
             self.memory.pending[slot] = Vector3::new(out[0], out[1], out[2]);
-            self.memory.next = (slot + 1) % MAX_LATENCY_SAMPLES;
+            self.memory.next = (slot + 1) % MAX_LQR_LATENCY_SAMPLES;
             self.memory.issued = self.memory.issued.saturating_add(1);
         }
         Some(out)

@@ -37,7 +37,7 @@ pub use heading::{
     HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, MAX_HOLD_TILT,
     START_RAMP_S,
 };
-pub use heading_lqr::{HeadingLqr, MAX_LATENCY_SAMPLES};
+pub use heading_lqr::{HeadingLqr, MAX_LQR_LATENCY_SAMPLES};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;
