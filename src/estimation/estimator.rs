@@ -5,8 +5,8 @@ use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 use crate::control::Measurement;
 use crate::crane::MountedCrane;
 use crate::estimation::{
-    mass_regressor, AngleOffset, BiasSettings, EstimationError, MassEstimator, PositionFixer,
-    SwingFilter, SwingInput,
+    mass_regressor, AngleOffset, BiasSettings, EstimationError, JibHeadFilter, MassEstimator,
+    PositionFixer, SwingFilter, SwingInput,
 };
 use crate::scalar::{lit, to_f64, Scalar};
 use crate::sensors::{Readings, SensorSuite};
@@ -49,12 +49,22 @@ pub struct EstimatorSettings<T: Scalar> {
         serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     bias: Option<BiasSettings<T>>,
+    /// Jerk noise density of the jib-head acceleration filter \[m²/s⁵\]
+    /// ([`crate::estimation::jib_head`]); `None`: the MRU's raw acceleration is used.
+    jerk_noise: Option<T>,
+    /// Whether the encoders' line speeds are fused as swing rates
+    /// ([`crate::estimation::PositionFix::rates`]).
+    use_line_speeds: bool,
+    /// Density of the unmodelled tension changes of the loop's tension observer \[N²/s\]
+    /// ([`crate::estimation::tension`]); `None`: the load cells' tensions are used as read.
+    tension_noise: Option<T>,
 }
 
 impl<T: Scalar> EstimatorSettings<T> {
     /// Table 1 payload (25 kg, g = 9.8) as prior with a 10 kg standard deviation, `λ = 0.995`
     /// (2 s memory at 100 Hz), `q = 0.001 rad²/s³`, initial σ `[0.02, 0.02, 0.2, 0.2]`, rope
-    /// angle fused.
+    /// angle fused, the jib head's acceleration filtered with the default jerk noise
+    /// ([`crate::estimation::jib_head::DEFAULT_JERK_NOISE`]).
     ///
     /// # Example
     /// See [`EstimatorSettings`].
@@ -69,6 +79,9 @@ impl<T: Scalar> EstimatorSettings<T> {
             initial_sigma: [lit(0.02), lit(0.02), lit(0.2), lit(0.2)],
             use_rope_angle: true,
             bias: None,
+            jerk_noise: Some(lit(crate::estimation::jib_head::DEFAULT_JERK_NOISE)),
+            use_line_speeds: true,
+            tension_noise: Some(lit(crate::estimation::tension::DEFAULT_TENSION_NOISE)),
         }
     }
 
@@ -139,6 +152,85 @@ impl<T: Scalar> EstimatorSettings<T> {
     pub fn with_bias_estimation(mut self, settings: Option<BiasSettings<T>>) -> Self {
         self.bias = settings;
         self
+    }
+    /// The jib head's acceleration `D̈` filtered from the MRU's accelerometer with jerk noise
+    /// density `q` ≥ 0 \[m²/s⁵\] ([`crate::estimation::jib_head`]: the swing filter's input,
+    /// the forecast and the law's feedforward take the filtered `D̈`), or the raw reading of
+    /// each sample (`None`).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `jerk_noise`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::EstimatorSettings;
+    /// let s = EstimatorSettings::<f64>::paper();
+    /// assert_eq!(s.jerk_noise(), Some(0.01));
+    /// assert_eq!(s.with_jerk_noise(None)?.jerk_noise(), None);
+    /// assert!(s.with_jerk_noise(Some(-1.0)).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_jerk_noise(mut self, q: Option<T>) -> Result<Self, ParamError> {
+        if let Some(q) = q {
+            check::non_negative("jerk_noise", q)?;
+        }
+        self.jerk_noise = q;
+        Ok(self)
+    }
+    /// Whether to fuse the encoders' line speeds as swing rates when the suite's encoders
+    /// have speed channels (`true` in [`EstimatorSettings::paper`]; off with angle-offset
+    /// estimation, whose augmented filter takes the angles only).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::EstimatorSettings;
+    /// let s = EstimatorSettings::<f64>::paper();
+    /// assert!(s.use_line_speeds() && !s.with_line_speeds(false).use_line_speeds());
+    /// ```
+    #[must_use]
+    pub fn with_line_speeds(mut self, fuse: bool) -> Self {
+        self.use_line_speeds = fuse;
+        self
+    }
+    /// Whether the line speeds are fused (example: [`EstimatorSettings::with_line_speeds`]).
+    #[must_use]
+    pub fn use_line_speeds(&self) -> bool {
+        self.use_line_speeds
+    }
+    /// The closed loop's tagline tensions estimated from the commands (through the winch
+    /// lag) and the load cells, with unmodelled tension noise density `q` ≥ 0 \[N²/s\]
+    /// ([`crate::estimation::tension`]; used by [`crate::simulation::Sensing`]'s pipeline,
+    /// which knows the commands), or the load cells as read (`None`).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `tension_noise`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::EstimatorSettings;
+    /// let s = EstimatorSettings::<f64>::paper();
+    /// assert_eq!(s.tension_noise(), Some(0.1));
+    /// assert_eq!(s.with_tension_noise(None)?.tension_noise(), None);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_tension_noise(mut self, q: Option<T>) -> Result<Self, ParamError> {
+        if let Some(q) = q {
+            check::non_negative("tension_noise", q)?;
+        }
+        self.tension_noise = q;
+        Ok(self)
+    }
+    /// The tension observer's noise density, `None` when off (example:
+    /// [`EstimatorSettings::with_tension_noise`]).
+    #[must_use]
+    pub fn tension_noise(&self) -> Option<T> {
+        self.tension_noise
+    }
+    /// The jib-head acceleration filter's jerk noise density, `None` when off (example:
+    /// [`EstimatorSettings::with_jerk_noise`]).
+    #[must_use]
+    pub fn jerk_noise(&self) -> Option<T> {
+        self.jerk_noise
     }
     /// The bias estimation's settings, `None` when off.
     #[must_use]
@@ -266,6 +358,18 @@ pub struct Estimator<T: Scalar> {
         serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     line_offsets: Option<[Vector3<T>; 3]>,
+    /// The jib head's acceleration filter (`None`: the raw MRU acceleration).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
+    )]
+    jib_head: Option<JibHeadFilter<T>>,
+    /// The line speeds' standard deviations `[l̇, L̇1, L̇2, L̇3]` when they are fused.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
+    )]
+    speed_sigma: Option<[T; 4]>,
 }
 
 impl<T: Scalar> Estimator<T> {
@@ -322,7 +426,22 @@ impl<T: Scalar> Estimator<T> {
                 let [a, b] = s.axis_specs().map(|c| c.variance().max(lit(1e-12)));
                 Matrix2::new(a, T::zero(), T::zero(), b)
             });
+        let jib_head = match settings.jerk_noise {
+            Some(q) => {
+                let specs = suite.mru().channel_specs();
+                let r = [4, 5, 6].map(|i| specs[i].variance());
+                Some(JibHeadFilter::new(q, r)?)
+            }
+            None => None,
+        };
+        let speed_sigma = suite
+            .encoders()
+            .speed_specs()
+            .filter(|_| settings.use_line_speeds && settings.bias.is_none())
+            .map(|specs| specs.map(|c| c.variance().sqrt().max(lit(1e-6))));
         Ok(Self {
+            speed_sigma,
+            jib_head,
             crane,
             settings,
             fixer: PositionFixer::for_encoders(&suite.encoders().line_specs()),
@@ -391,6 +510,47 @@ impl<T: Scalar> Estimator<T> {
             .position
             .row(0)
             .transpose()
+    }
+
+    /// Fuses the encoders' line speeds as swing rates at `fix` (nothing without speeds or
+    /// with the fusion off).
+    fn fuse_speeds(
+        &mut self,
+        fix: &crate::estimation::PositionFix<T>,
+        ship: &ShipMotion<T>,
+        enc: &crate::sensors::EncoderReading<T>,
+    ) -> Result<(), EstimationError> {
+        let (Some(sigma), Some(speeds)) = (self.speed_sigma, enc.speeds) else {
+            return Ok(());
+        };
+        if self.line_offsets.is_some() {
+            // A rigid load's attachments move with its rotation: not in this model.
+            return Ok(());
+        }
+        let pts = self.crane.points(ship);
+        let rates = fix.rates(&self.shifted(pts.position), &pts.velocity, &speeds, &sigma)?;
+        let z = Vector2::new(rates.rates[0], rates.rates[1]);
+        let rz = rates.rate_covariance + Matrix2::identity() * lit::<T>(1e-14);
+        self.filter.update_rates(&z, &rz)?;
+        Ok(())
+    }
+
+    /// The jib head's acceleration \[m/s²\] carried to `t` by the jib-head filter
+    /// ([`crate::estimation::jib_head`]), `None` with the filter off
+    /// ([`EstimatorSettings::with_jerk_noise`]) or before the first MRU reading.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::estimation::*; use ttas::crane::*;
+    /// let crane = MountedCrane::new(Crane::<f64>::paper()).unwrap();
+    /// let suite = ttas::sensors::SensorSuite::perfect()
+    ///     .with_mru_point(Estimator::jib_head_in_ship(&crane)).unwrap();
+    /// let est = Estimator::new(crane, &suite, EstimatorSettings::paper()).unwrap();
+    /// assert_eq!(est.jib_head_acceleration_at(0.0), None);
+    /// ```
+    #[must_use]
+    pub fn jib_head_acceleration_at(&self, t: T) -> Option<Vector3<T>> {
+        self.jib_head.as_ref()?.acceleration_at(t)
     }
 
     /// The swing filter (example: [`Estimator::mass_estimator`]).
@@ -463,6 +623,16 @@ impl<T: Scalar> Estimator<T> {
             return Err(EstimationError::Time { dt: to_f64(r.t) });
         }
         let mut next = *self;
+        if let Some(f) = next.jib_head.as_mut()
+            && (r.fresh.mru || f.time().is_none())
+        {
+            f.update(mru.t, &mru.acceleration)?;
+        }
+        // The jib head's acceleration at the encoders' stamp: filtered and carried there, or
+        // the MRU's reading.
+        let d_acc = next
+            .jib_head_acceleration_at(enc.t)
+            .unwrap_or(mru.acceleration);
         // The attitude carried to the encoders' time stamp with the measured rates (the MRU
         // is usually a sample or two late relative to the encoders).
         let ship = mru.ship_motion_at(enc.t);
@@ -487,13 +657,8 @@ impl<T: Scalar> Estimator<T> {
                     force += v * (lc.taglines[i].max(T::zero()) / n);
                 }
             }
-            let input = SwingInput::new(
-                force,
-                next.mass.mass(),
-                self.settings.gravity,
-                mru.acceleration,
-                hoist,
-            );
+            let input =
+                SwingInput::new(force, next.mass.mass(), self.settings.gravity, d_acc, hoist);
             let z = Vector2::new(fix.angles[0], fix.angles[1]);
             let rz = fix.angle_covariance + Matrix2::identity() * lit::<T>(1e-14);
             match next.t_filter {
@@ -520,6 +685,7 @@ impl<T: Scalar> Estimator<T> {
                     } else {
                         next.filter.predict(dt, &input)?;
                         nis = Some(next.filter.update(&z, &rz)?.nis);
+                        next.fuse_speeds(&fix, &ship, &enc)?;
                     }
                 }
             }
@@ -532,7 +698,7 @@ impl<T: Scalar> Estimator<T> {
                     lc.hoist,
                     &force,
                     self.settings.gravity,
-                    &mru.acceleration,
+                    &d_acc,
                     hoist,
                     &[s[0], s[1], s[2], s[3]],
                 );

@@ -347,6 +347,48 @@ impl<T: Scalar> SwingFilter<T> {
         }
         let (o, l) = (T::one(), T::zero());
         let h = Matrix2x4::new(o, l, -tau, l, l, o, l, -tau);
+        self.update_with(&h, z, r)
+    }
+
+    /// Fuses a measurement of the rates `z = [θ̇, ψ̇]` with covariance `r` at the filter's
+    /// time (`H = [0 I]`: the line speeds' rates, [`crate::estimation::PositionFix::rates`]).
+    ///
+    /// # Errors
+    /// As [`SwingFilter::update`].
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Matrix2, Matrix4, Vector2};
+    /// use ttas::{estimation::SwingFilter, swing::SwingState};
+    /// let mut f = SwingFilter::new(SwingState::zeros(), Matrix4::identity() * 1e-2, 0.0).unwrap();
+    /// f.update_rates(&Vector2::new(0.1, 0.0), &(Matrix2::identity() * 1e-8))?;
+    /// assert!((f.state()[2] - 0.1).abs() < 1e-6 && f.state()[0] == 0.0);
+    /// # Ok::<(), ttas::estimation::EstimationError>(())
+    /// ```
+    pub fn update_rates(
+        &mut self,
+        z: &Vector2<T>,
+        r: &Matrix2<T>,
+    ) -> Result<Innovation<T>, EstimationError> {
+        if !z.iter().all(|v| v.is_finite()) {
+            return Err(EstimationError::NonFinite { field: "z" });
+        }
+        if !r.iter().all(|v| v.is_finite()) {
+            return Err(EstimationError::NonFinite { field: "r" });
+        }
+        let (o, l) = (T::one(), T::zero());
+        let h = Matrix2x4::new(l, l, o, l, l, l, l, o);
+        self.update_with(&h, z, r)
+    }
+
+    /// The Joseph-form update with a measurement matrix `h` (inputs checked finite).
+    fn update_with(
+        &mut self,
+        h: &Matrix2x4<T>,
+        z: &Vector2<T>,
+        r: &Matrix2<T>,
+    ) -> Result<Innovation<T>, EstimationError> {
+        let h = *h;
         let residual = z - h * self.x;
         let ph = self.p * h.transpose();
         let s = h * ph + r;

@@ -26,23 +26,27 @@
 
 pub mod bias;
 mod estimator;
+pub mod jib_head;
 pub mod kalman;
 pub mod load_attitude;
 pub mod mass;
 pub mod observability;
 pub mod position_fix;
+pub mod tension;
 
 use crate::validate::Readable;
 
 pub use bias::{AngleOffset, BiasSettings};
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
+pub use jib_head::JibHeadFilter;
 pub use kalman::{Innovation, SwingFilter, SwingInput};
 pub use load_attitude::{
     line_length_jacobian, AttitudeFlags, LineLengths, LoadAttitudeEstimate, LoadAttitudeFilter,
     LoadAttitudeInput, LoadAttitudeSettings,
 };
 pub use mass::{mass_regressor, MassEstimator};
-pub use position_fix::{PositionFix, PositionFixer};
+pub use position_fix::{PositionFix, PositionFixer, RateFix};
+pub use tension::TensionObserver;
 
 /// Why an estimate could not be formed. The estimator's state is unchanged when one is
 /// returned.

@@ -19,6 +19,17 @@
 //! ∂ψ/∂r = −(e_y − (r_y/|r|²) r) / (|r| cos ψ)        (e_y = [0, 1, 0])
 //! ```
 //!
+//! **Rates.** The line speeds give the payload's velocity relative to the jib head,
+//! `v = Ṗ − Ḋ`, by weighted least squares at the fix (`L̇_i = J_i (Ṗ − Q̇_i)`, `Q̇_i − Ḋ` the
+//! crane points' velocities relative to D, from the MRU's rates; the ship's translation
+//! velocity drops out), and from it the swing rates
+//! (`v = l (e_θ θ̇ + e_ψ ψ̇) + l̇ u`, `e_θ·e_θ = cos²ψ`, `e_ψ·e_ψ = 1`, `u ⊥ e_θ, e_ψ`):
+//!
+//! ```text
+//! (Jᵀ W_v J) v = Jᵀ W_v (L̇ + J (Q̇ − Ḋ)),   W_v = diag(1/σ_v,i²),   Cov(v) = (Jᵀ W_v J)⁻¹
+//! θ̇ = e_θ·v / (l cos²ψ),   ψ̇ = e_ψ·v / l
+//! ```
+//!
 //! Three ranges alone leave a mirror ambiguity; the fourth removes it unless the four points
 //! are coplanar with `P` (the Table 1 crane's D, F, N, S are not coplanar). Positions are in
 //! inertial axes with the origin anywhere the crane points are given in (the [`crate::estimation::Estimator`]
@@ -49,6 +60,119 @@ pub struct PositionFix<T: Scalar> {
     /// Weighted residual sum of squares `Σ r_i²/σ_i²` (χ² with one degree of freedom for a
     /// consistent fix: a fault detector).
     pub chi2: T,
+}
+
+/// The swing rates from the four line speeds at a fix (module docs, "Rates").
+///
+/// # Example
+/// See [`PositionFix::rates`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RateFix<T: Scalar> {
+    /// The payload's velocity relative to the jib head, `Ṗ − Ḋ` \[m/s\].
+    pub velocity: Vector3<T>,
+    /// Its covariance `(JᵀWJ)⁻¹` \[m²/s²\].
+    pub covariance: Matrix3<T>,
+    /// `[θ̇, ψ̇]` \[rad/s\].
+    pub rates: [T; 2],
+    /// Their covariance \[rad²/s²\].
+    pub rate_covariance: Matrix2<T>,
+}
+
+impl<T: Scalar> PositionFix<T> {
+    /// The swing rates from the measured line speeds `speeds` `[l̇, L̇1, L̇2, L̇3]` (standard
+    /// deviations `sigma` > 0) at this fix, with the crane points' positions `points` and
+    /// velocities `velocities` (rows D, F, N, S, inertial; only their differences matter, so
+    /// an unknown translation velocity of the ship drops out). Weighted least squares on
+    /// `L̇_i = J_i (Ṗ − Q̇_i)` (module docs, "Rates").
+    ///
+    /// # Errors
+    /// [`EstimationError::NonFinite`] for a non-finite input or a `sigma` not > 0;
+    /// [`EstimationError::Degenerate`] for a line of zero length or a near-singular normal
+    /// matrix.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Matrix4x3, Vector3};
+    /// use ttas::estimation::PositionFixer;
+    /// let points = Matrix4x3::new(0.0, 0.0, 1.0,  1.0, 0.0, 0.0,  0.0, 1.0, 0.0,  -1.0, -1.0, 0.0);
+    /// let p = Vector3::new(0.05, 0.0, -0.2);
+    /// let lengths = [0, 1, 2, 3].map(|i| (p - points.row(i).transpose()).norm());
+    /// let fix = PositionFixer::new([1e-3; 4], 10).unwrap().fix(&points, &lengths)?;
+    /// // The payload moving along +x at 0.1 m/s, the crane still.
+    /// let v = Vector3::new(0.1, 0.0, 0.0);
+    /// let speeds = [0, 1, 2, 3].map(|i| {
+    ///     let d = p - points.row(i).transpose();
+    ///     d.dot(&v) / d.norm()
+    /// });
+    /// let rates = fix.rates(&points, &Matrix4x3::zeros(), &speeds, &[1e-3; 4])?;
+    /// assert!((rates.velocity - v).norm() < 1e-9);
+    /// # Ok::<(), ttas::estimation::EstimationError>(())
+    /// ```
+    pub fn rates(
+        &self,
+        points: &Matrix4x3<T>,
+        velocities: &Matrix4x3<T>,
+        speeds: &[T; 4],
+        sigma: &[T; 4],
+    ) -> Result<RateFix<T>, EstimationError> {
+        let finite = points
+            .iter()
+            .chain(velocities.iter())
+            .all(|x| x.is_finite())
+            && speeds.iter().all(|x| x.is_finite());
+        if !finite || !sigma.iter().all(|s| *s > T::zero() && s.is_finite()) {
+            return Err(EstimationError::NonFinite { field: "speeds" });
+        }
+        let p = self.position;
+        let vd: Vector3<T> = velocities.row(0).transpose();
+        let mut h = Matrix3::zeros();
+        let mut g = Vector3::zeros();
+        for i in 0..4 {
+            let dv = p - points.row(i).transpose();
+            let r = dv.norm();
+            if !(r > lit(1e-9)) {
+                return Err(EstimationError::Degenerate { rcond: 0.0 });
+            }
+            let j = dv / r;
+            let w = T::one() / (sigma[i] * sigma[i]);
+            // Unknown: the velocity relative to D, u = Ṗ − Ḋ; L̇_i = j·(u + Ḋ − Q̇_i).
+            let qv: Vector3<T> = velocities.row(i).transpose() - vd;
+            h += j * j.transpose() * w;
+            g += j * ((speeds[i] + j.dot(&qv)) * w);
+        }
+        let ev = h.symmetric_eigenvalues();
+        let (lo, hi) = (ev.min(), ev.max());
+        if !(hi > T::zero()) || !lo.is_finite() || lo < hi * lit(1e-12) {
+            return Err(EstimationError::Degenerate {
+                rcond: if hi > T::zero() { to_f64(lo / hi) } else { 0.0 },
+            });
+        }
+        let c = h.cholesky().ok_or(EstimationError::Degenerate {
+            rcond: to_f64(lo / hi),
+        })?;
+        let velocity = c.solve(&g);
+        let covariance = c.inverse();
+        let (st, ct) = self.angles[0].sin_cos();
+        let (sp, cp) = self.angles[1].sin_cos();
+        let l = self.rope_length;
+        let e_t = Vector3::new(ct * cp, T::zero(), st * cp) / (l * cp * cp);
+        let e_p = Vector3::new(-st * sp, -cp, ct * sp) / l;
+        let gm = Matrix2x3::new(e_t.x, e_t.y, e_t.z, e_p.x, e_p.y, e_p.z);
+        let rc = gm * covariance * gm.transpose();
+        let out = RateFix {
+            velocity,
+            covariance,
+            rates: [e_t.dot(&velocity), e_p.dot(&velocity)],
+            rate_covariance: (rc + rc.transpose()) * lit::<T>(0.5),
+        };
+        let ok = out.velocity.iter().all(|x| x.is_finite())
+            && out.rate_covariance.iter().all(|x| x.is_finite());
+        if ok {
+            Ok(out)
+        } else {
+            Err(EstimationError::Diverged { quantity: "rates" })
+        }
+    }
 }
 
 /// The Gauss–Newton fixer: range standard deviations and iteration count.

@@ -131,6 +131,21 @@ impl<T: Scalar> Encoders<T> {
         [s[0], s[1], s[2], s[3]]
     }
 
+    /// The speed error model of each line `[l̇, L̇1, L̇2, L̇3]`, `None` without speed channels.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::sensors::*;
+    /// let s = ChannelSpec::<f64>::new(2e-3, 0.0, 0.0).unwrap();
+    /// let e = Encoders::new(ChannelSpec::perfect(), Some(s), Timing::every_call(), 0).unwrap();
+    /// assert_eq!(e.speed_specs(), Some([s; 4]));
+    /// ```
+    #[must_use]
+    pub fn speed_specs(&self) -> Option<[ChannelSpec<T>; 4]> {
+        let s = self.sensor.specs();
+        self.speed.map(|_| [s[4], s[5], s[6], s[7]])
+    }
+
     /// The same encoders with one noise stream per channel ([`Sensor::with_channel_streams`]).
     #[must_use]
     pub fn with_channel_streams(mut self) -> Self {

@@ -69,7 +69,7 @@ use crate::control::Measurement;
 use crate::crane::{Crane, MountedCrane};
 use crate::estimation::{
     Estimator, EstimatorSettings, LoadAttitudeEstimate, LoadAttitudeFilter, LoadAttitudeInput,
-    LoadAttitudeSettings, SwingInput,
+    LoadAttitudeSettings, SwingInput, TensionObserver,
 };
 use crate::frames::PointMotion;
 use crate::scalar::{lit, to_f64, Scalar};
@@ -593,6 +593,12 @@ struct Estimating<T: Scalar> {
     ts: T,
     tau: T,
     gravity: T,
+    /// The tagline tensions from the commands and the load cells (`None`: the cells as read).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
+    )]
+    tension: Option<TensionObserver<T>>,
 }
 
 /// One run's sensing pipeline (stateful; built by the run from the configuration; `Copy`, so a
@@ -983,7 +989,16 @@ impl<T: Scalar> Pipeline<T> {
                 let mut suite = suite.with_mru_point(jib_head)?;
                 suite.reset();
                 let estimator = Estimator::new(crane, &suite, settings)?;
+                let tension = match settings.tension_noise() {
+                    Some(q) if tau > T::zero() => {
+                        let specs = suite.load_cells().cell_specs();
+                        let r = [1, 2, 3].map(|i| specs[i].variance());
+                        Some(TensionObserver::new(tau, q, r)?)
+                    }
+                    _ => None,
+                };
                 Some(Estimating {
+                    tension,
                     crane,
                     suite,
                     estimator,
@@ -1180,19 +1195,23 @@ impl<T: Scalar> Estimating<T> {
             tensions: [out.hoist_tension, tensions[0], tensions[1], tensions[2]],
         };
         self.schedule_heading(filter.as_ref(), t);
-        let fresh = self.suite.sample_with_load(t, &truth, load).and_then(|r| {
-            self.update_load(filter.as_mut(), &r);
-            let estimate = self.estimator.update(&r).ok()?;
-            let mut m = self.estimator.measurement(&estimate, &r)?;
-            let mru = r.mru?;
-            let horizon = self.ts * lit::<T>(in_flight.len() as f64);
-            m.t = t + horizon;
-            m.swing = self.forecast(&estimate, &r, history)?;
-            m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
-            m.pose = self.pose_for_law(filter.as_ref(), &m);
-            let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
-            valid.then_some((m, estimate.mass))
-        });
+        let fresh = self
+            .suite
+            .sample_with_load(t, &truth, load)
+            .and_then(|mut r| {
+                self.observe_tensions(&mut r, history.1);
+                self.update_load(filter.as_mut(), &r);
+                let estimate = self.estimator.update(&r).ok()?;
+                let mut m = self.estimator.measurement(&estimate, &r)?;
+                let mru = r.mru?;
+                let horizon = self.ts * lit::<T>(in_flight.len() as f64);
+                m.t = t + horizon;
+                m.swing = self.forecast(&estimate, &r, history)?;
+                m.ship = self.ship_for_law(mru.ship_motion_at(m.t), self.jib_head_acc(&mru, m.t));
+                m.pose = self.pose_for_law(filter.as_ref(), &m);
+                let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
+                valid.then_some((m, estimate.mass))
+            });
         match fresh {
             Some((m, mass)) => {
                 self.last = Some(m);
@@ -1264,6 +1283,9 @@ impl<T: Scalar> Estimating<T> {
                 fresh.rope_angle = true;
             }
         }
+        if fresh.load_cells {
+            self.observe_tensions_timed(timed, primed, hold);
+        }
         let r = Readings {
             t,
             mru: timed.arrived.mru,
@@ -1286,7 +1308,7 @@ impl<T: Scalar> Estimating<T> {
             let mru = r.mru?;
             m.t = t + timed.horizon();
             m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
-            m.ship = self.ship_for_law(mru.ship_motion_at(m.t), mru.acceleration);
+            m.ship = self.ship_for_law(mru.ship_motion_at(m.t), self.jib_head_acc(&mru, m.t));
             m.pose = self.pose_for_law(filter.as_ref(), &m);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
             valid.then_some((m, estimate.mass))
@@ -1340,9 +1362,14 @@ impl<T: Scalar> Estimating<T> {
             enc.speeds.map_or(T::zero(), |s| s[0]),
             T::zero(),
         ];
+        // The filter's state is at the encoders' stamp (older than `t` after a dropped frame
+        // or output): the tensions are brought to it from the load cells' stamp, and the
+        // filter is carried from it across the gap and the horizon, piece by piece of the
+        // commands acting (those that acted in the gap, then those believed to act).
+        let from = enc.t.min(r.t);
         let mut tensions = lc.taglines;
-        if lc.t < r.t {
-            schedule.walk(lc.t, r.t, |h, c| {
+        if lc.t < from {
+            schedule.walk(lc.t, from, |h, c| {
                 let e = decay(h);
                 for i in 0..3 {
                     tensions[i] = c[i] + (tensions[i] - c[i]) * e;
@@ -1350,9 +1377,14 @@ impl<T: Scalar> Estimating<T> {
                 Some(())
             })?;
         }
-        let mut pending = (r.t - enc.t).max(T::zero());
-        let (mass, gravity, acc) = (estimate.mass, self.gravity, mru.acceleration);
-        schedule.walk(r.t, r.t + horizon, |h, c| {
+        // The walk covers at most `SENT / 2` samples: a longer gap's start is predicted with
+        // the first piece's input.
+        let span = schedule.timed.ts * lit::<T>((SENT / 2) as f64);
+        let begin = from.max(r.t + horizon - span);
+        let mut pending = begin - from;
+        let (mass, gravity) = (estimate.mass, self.gravity);
+        let mut start = from;
+        schedule.walk(begin, r.t + horizon, |h, c| {
             let e = decay(h);
             // The mean of c + (T − c) e^{−s/τ} over the piece.
             let mean_factor = if tau > T::zero() {
@@ -1366,8 +1398,11 @@ impl<T: Scalar> Estimating<T> {
                 force += dirs[i] * mean.max(T::zero());
                 tensions[i] = c[i] + (tensions[i] - c[i]) * e;
             }
+            let step = pending + h;
+            let acc = self.jib_head_acc(&mru, start + step * lit::<T>(0.5));
             let input = SwingInput::new(force, mass, gravity, acc, hoist);
-            filter.predict(pending + h, &input).ok()?;
+            filter.predict(step, &input).ok()?;
+            start += step;
             pending = T::zero();
             Some(())
         })?;
@@ -1423,6 +1458,7 @@ impl<T: Scalar> Estimating<T> {
         }
         let lag = (r.t - enc.t).max(T::zero());
         let mut first = true;
+        let mut start = r.t - lag;
         for c in in_flight {
             let mut force = nalgebra::Vector3::zeros();
             let mut next = tensions;
@@ -1432,13 +1468,91 @@ impl<T: Scalar> Estimating<T> {
                 next[i] = c[i] + (tensions[i] - c[i]) * decay;
             }
             tensions = next;
-            let input =
-                SwingInput::new(force, estimate.mass, self.gravity, mru.acceleration, hoist);
             let dt = if first { self.ts + lag } else { self.ts };
+            let acc = self.jib_head_acc(&mru, start + dt * lit::<T>(0.5));
+            let input = SwingInput::new(force, estimate.mass, self.gravity, acc, hoist);
             first = false;
+            start += dt;
             filter.predict(dt, &input).ok()?;
         }
         Some(filter.state())
+    }
+
+    /// The whole-sample path's tension observer: a fresh load-cell reading newer than the
+    /// observer's estimate is fused after the estimate is carried to its stamp through the
+    /// commands that acted (`applied[j]` on `[t − (j+1) T_s, t − j T_s)`); the readings then
+    /// carry the estimate (the same reading seen again: the estimate at its stamp).
+    fn observe_tensions(&mut self, r: &mut Readings<T>, applied: &[[T; 3]]) {
+        let (Some(obs), Some(lc)) = (self.tension.as_mut(), r.load_cells.as_mut()) else {
+            return;
+        };
+        if !lc.valid {
+            return;
+        }
+        match obs.time() {
+            Some(t0) if t0 == lc.t => {
+                if let Some(x) = obs.tensions() {
+                    lc.taglines = x;
+                }
+            }
+            Some(t0) if t0 > lc.t => {}
+            _ if !r.fresh.load_cells => {}
+            t0 => {
+                if let Some(t0) = t0 {
+                    let samples = |s: T| {
+                        let k = to_f64(((r.t - s) / self.ts).round());
+                        if k.is_finite() && k > 0.0 {
+                            k as usize
+                        } else {
+                            0
+                        }
+                    };
+                    let (from, to) = (samples(t0), samples(lc.t));
+                    for j in (to..from).rev() {
+                        let c = applied
+                            .get(j)
+                            .or(applied.last())
+                            .copied()
+                            .unwrap_or(lc.taglines);
+                        obs.predict(self.ts, c);
+                    }
+                }
+                lc.taglines = obs.update(lc.t, lc.taglines);
+            }
+        }
+    }
+
+    /// The timed path's tension observer: the newly arrived load-cell reading fused after the
+    /// estimate is carried to its stamp through the commands that acted (by the actual
+    /// arrivals when known, [`Schedule`]); the arrived reading then carries the estimate.
+    fn observe_tensions_timed(&mut self, timed: &mut Timed<T>, primed: bool, hold: [T; 3]) {
+        let (Some(obs), Some(mut lc)) = (self.tension.as_mut(), timed.arrived.load_cells) else {
+            return;
+        };
+        if !lc.valid || obs.time().is_some_and(|t0| t0 >= lc.t) {
+            return;
+        }
+        if let Some(t0) = obs.time() {
+            let schedule = Schedule {
+                timed: &*timed,
+                primed,
+                hold,
+            };
+            let _ = schedule.walk(t0, lc.t, |h, c| {
+                obs.predict(h, c);
+                Some(())
+            });
+        }
+        lc.taglines = obs.update(lc.t, lc.taglines);
+        timed.arrived.load_cells = Some(lc);
+    }
+
+    /// The jib head's acceleration at `t`: the estimator's filtered `D̈` carried there, or
+    /// the MRU's reading (the filter off).
+    fn jib_head_acc(&self, mru: &MruReading<T>, t: T) -> nalgebra::Vector3<T> {
+        self.estimator
+            .jib_head_acceleration_at(t)
+            .unwrap_or(mru.acceleration)
     }
 
     /// The heading reference out at `t` inside the outage window (if any), back after it.

@@ -1,0 +1,209 @@
+//! Where the sensed loop's command noise comes from: the tracking law under
+//! `SensorSuite::typical` (C3, l = 0.6 m, 60 ms, seed 1146), with one sensor channel at a time
+//! made exact, and the law's inputs' sample-to-sample steps expressed in newtons of the wanted
+//! resultant (`m̂ kp l Δθ`, `m̂ kd l Δθ̇`, `m̂ ΔD̈`), before the law's lead multiplies them.
+//!
+//! ```sh
+//! cargo run --release --example noise_budget
+//! ```
+
+use ttas::control::{
+    AllocationSettings, CommandLimit, Measurement, NoControl, TensionLaw, Tracking, TrackingGains,
+};
+use ttas::crane::Crane;
+use ttas::estimation::EstimatorSettings;
+use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::payload::Payload;
+use ttas::sensors::{ChannelSpec, Encoders, LoadCells, Mru, MruChannel, NoiseSource, SensorSuite};
+use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
+use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel, SwingState};
+
+type Error = Box<dyn std::error::Error>;
+const SEED: u64 = 1146;
+
+/// The tracking law, recording the inputs it was given.
+struct Recording {
+    law: Tracking<f64>,
+    seen: Vec<Measurement<f64>>,
+}
+
+impl TensionLaw<f64> for Recording {
+    fn name(&self) -> &'static str {
+        "recording"
+    }
+    fn command(&mut self, m: &Measurement<f64>) -> [f64; 3] {
+        self.seen.push(*m);
+        self.law.command(m)
+    }
+    fn reset(&mut self) {
+        self.law.reset();
+        self.seen.clear();
+    }
+    fn last_limit(&self) -> CommandLimit {
+        self.law.last_limit()
+    }
+    fn set_mass_estimate(&mut self, mass: f64) {
+        self.law.set_mass_estimate(mass);
+    }
+}
+
+fn run<S: ShipMotionSource<f64>>(
+    model: &SwingModel<f64, S>,
+    law: &mut dyn TensionLaw<f64>,
+    config: &SimConfig<f64>,
+    steps: &mut f64,
+) -> Result<SwingSummary<f64>, Error> {
+    let mut meter = SwingMeter::new();
+    let (mut prev, mut sum2, mut n) = (None::<[f64; 3]>, 0.0, 0.0);
+    simulate(
+        model,
+        law,
+        SwingState::zeros(),
+        config,
+        &mut |s: &Sample<f64>| {
+            if s.t >= 30.0 - 0.01 {
+                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
+                meter.push(s.swing[0], s.swing[1], dx, dy);
+                if let Some(p) = prev {
+                    for (c, q) in s.commands.iter().zip(p) {
+                        sum2 += (c - q).powi(2);
+                        n += 1.0;
+                    }
+                }
+                prev = Some(s.commands);
+            }
+        },
+    )?;
+    *steps = (sum2 / n).sqrt();
+    Ok(meter.summary().ok_or("no samples")?)
+}
+
+fn main() -> Result<(), Error> {
+    let l = 0.6;
+    let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
+    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(l)?,
+        SineExcitation::paper_condition(3)?,
+    );
+    let still = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(l)?,
+        ShipMotion::<f64>::at_rest(),
+    );
+    let mut dummy = 0.0;
+    let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, &mut dummy)?;
+    let typical = SensorSuite::<f64>::typical(SEED);
+    let exact = ChannelSpec::<f64>::perfect();
+    let (m, e, c) = (*typical.mru(), *typical.encoders(), *typical.load_cells());
+    let seed_of = |i: u64| NoiseSource::new(SEED).fork(i).next_u64();
+    let mru = |chs: &[MruChannel]| -> Result<SensorSuite<f64>, Error> {
+        let mut mru = Mru::new(*m.spec(), *m.timing(), m.seed())?;
+        for ch in chs {
+            mru = mru.with_channel(*ch, exact);
+        }
+        Ok(typical.with_mru(mru))
+    };
+    use MruChannel::*;
+    let raw = estimator.with_jerk_noise(None)?;
+    let lengths_exact = typical.with_encoders(Encoders::new(
+        exact,
+        e.speed_spec(),
+        *e.timing(),
+        seed_of(1),
+    )?);
+    let speeds_exact = typical.with_encoders(Encoders::new(
+        e.length_spec(),
+        Some(exact),
+        *e.timing(),
+        seed_of(1),
+    )?);
+    let cells_exact =
+        typical.with_load_cells(LoadCells::new(exact, exact, *c.timing(), seed_of(2))?);
+    let accel = [AccelerationX, AccelerationY, AccelerationZ];
+    let raw = raw.with_tension_noise(None)?;
+    let old = raw.with_line_speeds(false);
+    let estimator_no_obs = estimator.with_tension_noise(None)?;
+    let variants: Vec<(String, SensorSuite<f64>, EstimatorSettings<f64>)> = vec![
+        ("typical, raw D̈, no speeds".into(), typical, old),
+        ("MRU accel exact, old".into(), mru(&accel)?, old),
+        ("load cells exact, old".into(), cells_exact, old),
+        ("speeds exact, old".into(), speeds_exact, old),
+        ("exact, old".into(), SensorSuite::perfect(), old),
+        ("typical, speeds, raw D̈".into(), typical, raw),
+        (
+            "typical, speeds, D̈ 1e-3".into(),
+            typical,
+            raw.with_jerk_noise(Some(1e-3))?,
+        ),
+        ("typical, speeds, D̈ 1e-2".into(), typical, estimator_no_obs),
+        ("typical, all (T observer)".into(), typical, estimator),
+        (
+            "typical, T obs q=1".into(),
+            typical,
+            estimator.with_tension_noise(Some(1.0))?,
+        ),
+        (
+            "typical, T obs q=0.01".into(),
+            typical,
+            estimator.with_tension_noise(Some(0.01))?,
+        ),
+        (
+            "typical, speeds, D̈ 1e-1".into(),
+            typical,
+            raw.with_jerk_noise(Some(1e-1))?,
+        ),
+        ("MRU accel exact, new".into(), mru(&accel)?, estimator),
+        ("load cells exact, new".into(), cells_exact, estimator),
+        ("speeds exact, new".into(), speeds_exact, estimator),
+        ("lengths exact, new".into(), lengths_exact, estimator),
+        ("exact, new".into(), SensorSuite::perfect(), estimator),
+    ];
+    println!(
+        "C3 l = 0.6 m, 60 ms, seed {SEED}; steps rms [N] of m kp l Δθ, m kd l Δθ̇, m ΔD̈ (x, y, z)"
+    );
+    println!(
+        "variant                | traj % | still mm | cmd step N | angle  rate   D̈      | mass sd"
+    );
+    for (name, suite, settings) in variants {
+        let sensing = Sensing::perfect().with_suite(suite, settings);
+        let config = SimConfig::paper(60.0)?
+            .with_sensing(sensing)
+            .with_loop_latency(0.06)?;
+        let mut law = Recording {
+            law: Tracking::new(AllocationSettings::paper(), gains, 0.02)?,
+            seen: Vec::new(),
+        };
+        let mut steps = 0.0;
+        let red = run(&model, &mut law, &config, &mut steps)?.reduction_from(&none);
+        let seen: Vec<_> = law.seen.iter().filter(|m| m.t >= 30.0).copied().collect();
+        let (mut sa, mut sr, mut sd, mut n) = (0.0, 0.0, 0.0, 0.0);
+        let mass = 25.0;
+        for w in seen.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            for i in 0..2 {
+                sa += (mass * 64.0 * l * (b.swing[i] - a.swing[i])).powi(2);
+                sr += (mass * 12.0 * l * (b.swing[i + 2] - a.swing[i + 2])).powi(2);
+            }
+            let da = b.ship.translation.acceleration - a.ship.translation.acceleration;
+            sd += (mass * da).norm_squared();
+            n += 1.0;
+        }
+        let mut still_steps = 0.0;
+        let mut law2 = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+        let s = run(&still, &mut law2, &config, &mut still_steps)?;
+        println!(
+            "{name:22} | {:6.2} | {:8.3} | {steps:10.2} | {:6.3} {:6.3} {:6.3} |",
+            red.extent,
+            s.extent * 1e3,
+            (sa / n).sqrt(),
+            (sr / n).sqrt(),
+            (sd / n).sqrt(),
+        );
+    }
+    Ok(())
+}
