@@ -1,7 +1,13 @@
-//! Where the sensed loop's command noise comes from: the tracking law under
-//! `SensorSuite::typical` (C3, l = 0.6 m, 60 ms, seed 1146), with one sensor channel at a time
-//! made exact, and the law's inputs' sample-to-sample steps expressed in newtons of the wanted
-//! resultant (`m̂ kp l Δθ`, `m̂ kd l Δθ̇`, `m̂ ΔD̈`), before the law's lead multiplies them.
+//! Where the sensed loop's command noise comes from, and the floor the noise alone sets: the
+//! tracking law under `SensorSuite::typical` (C3, l = 0.6 m, 60 ms, seed 1146, estimator process
+//! noise 1e-5) with the estimator's noise rejection off (`old`: the MRU's raw `D̈`, no line
+//! speeds, the load cells as read) or on (`new`, `EstimatorSettings::paper`'s), and one sensor
+//! channel at a time made exact. Per variant: the trajectory reduction, the extent with the ship
+//! still (the noise alone), the command's step rms from sample to sample, and the law's inputs'
+//! steps in newtons of the wanted resultant (`m̂ kp l Δθ`, `m̂ kd l Δθ̇`, `m̂ ΔD̈`) before the
+//! law's lead multiplies them. Then the floor: the extent the noise alone forces with the ship
+//! still at noise ×1 and ×2 (every channel, as `ttas envelope`'s noise axis) for seeds 1146 and
+//! 1, and the reduction it leaves of the uncontrolled extent.
 //!
 //! ```sh
 //! cargo run --release --example noise_budget
@@ -166,9 +172,7 @@ fn main() -> Result<(), Error> {
     println!(
         "C3 l = 0.6 m, 60 ms, seed {SEED}; steps rms [N] of m kp l Δθ, m kd l Δθ̇, m ΔD̈ (x, y, z)"
     );
-    println!(
-        "variant                | traj % | still mm | cmd step N | angle  rate   D̈      | mass sd"
-    );
+    println!("variant                    | traj % | still mm | cmd step N | angle  rate   D̈");
     for (name, suite, settings) in variants {
         let sensing = Sensing::perfect().with_suite(suite, settings);
         let config = SimConfig::paper(60.0)?
@@ -197,7 +201,7 @@ fn main() -> Result<(), Error> {
         let mut law2 = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
         let s = run(&still, &mut law2, &config, &mut still_steps)?;
         println!(
-            "{name:22} | {:6.2} | {:8.3} | {steps:10.2} | {:6.3} {:6.3} {:6.3} |",
+            "{name:26} | {:6.2} | {:8.3} | {steps:10.2} | {:6.3} {:6.3} {:6.3}",
             red.extent,
             s.extent * 1e3,
             (sa / n).sqrt(),
@@ -205,5 +209,70 @@ fn main() -> Result<(), Error> {
             (sd / n).sqrt(),
         );
     }
+    // The floor: the ship still, the noise alone.
+    let uncontrolled = none.extent;
+    println!(
+        "floor (ship still, C3 l = 0.6 m uncontrolled extent {:.2} mm):",
+        uncontrolled * 1e3
+    );
+    for seed in [SEED, 1] {
+        for factor in [1.0, 2.0] {
+            let config = SimConfig::paper(60.0)?
+                .with_sensing(Sensing::perfect().with_suite(scaled(seed, factor)?, estimator))
+                .with_loop_latency(0.06)?;
+            let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+            let s = run(&still, &mut law, &config, &mut dummy)?;
+            println!(
+                "  seed {seed:4}, noise x{factor}: extent {:.3} mm, reduction cap {:.1} %",
+                s.extent * 1e3,
+                100.0 * (1.0 - s.extent / uncontrolled)
+            );
+        }
+    }
     Ok(())
+}
+
+/// `SensorSuite::typical(seed)` with every channel's noise × `factor` (`ttas envelope`'s
+/// noise axis).
+fn scaled(seed: u64, factor: f64) -> Result<SensorSuite<f64>, Error> {
+    let typical = SensorSuite::<f64>::typical(seed);
+    if factor == 1.0 {
+        return Ok(typical);
+    }
+    let mut m = *typical.mru();
+    for ch in [
+        MruChannel::AngleX,
+        MruChannel::AngleY,
+        MruChannel::RateX,
+        MruChannel::RateY,
+        MruChannel::AccelerationX,
+        MruChannel::AccelerationY,
+        MruChannel::AccelerationZ,
+    ] {
+        let spec = m.channel_specs()[ch as usize].with_noise_factor(factor)?;
+        m = m.with_channel(ch, spec);
+    }
+    let mut enc = *typical.encoders();
+    for l in 0..4 {
+        enc = enc.with_line_length(l, enc.line_specs()[l].with_noise_factor(factor)?)?;
+        if let Some(s) = enc.speed_spec() {
+            enc = enc.with_line_speed(l, s.with_noise_factor(factor)?)?;
+        }
+    }
+    let mut cells = *typical.load_cells();
+    for k in 0..4 {
+        cells = cells.with_cell(k, cells.cell_specs()[k].with_noise_factor(factor)?)?;
+    }
+    let mut out = typical
+        .with_mru(m)
+        .with_encoders(enc)
+        .with_load_cells(cells);
+    if let Some(r) = typical.rope_angle() {
+        let mut r = *r;
+        for k in 0..2 {
+            r = r.with_axis(k, r.axis_specs()[k].with_noise_factor(factor)?)?;
+        }
+        out = out.with_rope_angle(Some(r));
+    }
+    Ok(out)
 }

@@ -71,7 +71,7 @@ enum Command {
     /// Hs × Tp × heading × hoist-length sweep with and without control (shards, --merge).
     Operability(operability::Args),
     /// Where the sensed tracking loop's reduction holds: noise, latency, biases, sea state.
-    Envelope(envelope::Args),
+    Envelope(Box<envelope::Args>),
     /// Holdable workspace of the paper's crane for one ship attitude (CSV + SVG).
     StaticsMap(statics_map::Args),
     /// Every wave spectrum at one sea state, and 10 min of the sample barge's roll and pitch.
@@ -92,7 +92,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Operability(a) => operability::run(a),
-        Command::Envelope(a) => envelope::run(a),
+        Command::Envelope(a) => envelope::run(*a),
         Command::StaticsMap(a) => statics_map::run(a),
         Command::WaveSpectra(a) => wave_spectra::run(a),
         Command::CraneGeometry(a) => crane_geometry::run(a),

@@ -397,3 +397,54 @@ impl<T: Scalar> PositionFixer<T> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crane::Crane;
+    use crate::ship::ShipMotion;
+
+    /// The rates from exact line speeds are the swing rates that made them, on the Table 1
+    /// crane with the ship rolling and pitching (the crane points moving) and a common
+    /// translation velocity added to every point and the payload (which must drop out):
+    /// the payload at `D + l u(θ, ψ)`, its velocity `Ḋ + l (e_θ θ̇ + e_ψ ψ̇) + l̇ u`. 1e-9 is
+    /// the fix's and the solve's rounding.
+    #[test]
+    fn rates_from_exact_speeds_are_the_swing_rates() {
+        let mut ship = ShipMotion::<f64>::sine_xy(0.05, 0.07, 1.0, 0.3);
+        ship.angle_rate = Vector3::new(0.04, -0.03, 0.0);
+        let k = Crane::<f64>::paper().kinematics(&ship);
+        let q = [k.jib_head, k.exits[0], k.exits[1], k.exits[2]];
+        let drift = Vector3::new(0.3, -0.2, 0.1);
+        let points = Matrix4x3::from_rows(&q.map(|p| p.position.transpose()));
+        let velocities = Matrix4x3::from_rows(&q.map(|p| (p.velocity + drift).transpose()));
+        let (theta, psi, td, pd, l, ld) = (0.1_f64, -0.05_f64, 0.2, -0.1, 1.2, 0.05);
+        let (st, ct) = theta.sin_cos();
+        let (sp, cp) = psi.sin_cos();
+        let u = Vector3::new(st * cp, -sp, -ct * cp);
+        let e_t = Vector3::new(ct * cp, 0.0, st * cp);
+        let e_p = Vector3::new(-st * sp, -cp, ct * sp);
+        let d = k.jib_head.position;
+        let p = d + u * l;
+        let v = k.jib_head.velocity + drift + (e_t * td + e_p * pd) * l + u * ld;
+        let lengths = [0, 1, 2, 3].map(|i| (p - q[i].position).norm());
+        let speeds = [0, 1, 2, 3].map(|i| {
+            let dv = p - q[i].position;
+            dv.dot(&(v - q[i].velocity - drift)) / dv.norm()
+        });
+        let fix = PositionFixer::new([1e-3; 4], 10)
+            .unwrap()
+            .fix(&points, &lengths)
+            .unwrap();
+        let r = fix
+            .rates(&points, &velocities, &speeds, &[2e-3; 4])
+            .unwrap();
+        assert!(
+            (r.rates[0] - td).abs() < 1e-9 && (r.rates[1] - pd).abs() < 1e-9,
+            "{r:?}"
+        );
+        assert!((r.velocity - (v - k.jib_head.velocity - drift)).norm() < 1e-9);
+        assert!(r.rate_covariance[(0, 0)] > 0.0 && r.rate_covariance[(1, 1)] > 0.0);
+        assert!(fix.rates(&points, &velocities, &speeds, &[0.0; 4]).is_err());
+    }
+}

@@ -104,9 +104,9 @@ impl<T: Scalar> TensionObserver<T> {
             return;
         }
         let a = (-h / self.tau).exp();
-        for i in 0..3 {
-            self.x[i] = command[i] + (self.x[i] - command[i]) * a;
-            self.p[i] = a * a * self.p[i] + self.q * h;
+        for ((x, p), c) in self.x.iter_mut().zip(&mut self.p).zip(command) {
+            *x = c + (*x - c) * a;
+            *p = a * a * *p + self.q * h;
         }
         self.t = Some(t + h);
     }
@@ -122,14 +122,14 @@ impl<T: Scalar> TensionObserver<T> {
             self.x = z;
             self.p = self.r;
         } else {
-            for i in 0..3 {
-                let s = self.p[i] + self.r[i];
+            for (((x, p), r), z) in self.x.iter_mut().zip(&mut self.p).zip(self.r).zip(z) {
+                let s = *p + r;
                 if s > T::zero() {
-                    let k = self.p[i] / s;
-                    self.x[i] += k * (z[i] - self.x[i]);
-                    self.p[i] = (T::one() - k) * self.p[i];
+                    let k = *p / s;
+                    *x += k * (z - *x);
+                    *p = (T::one() - k) * *p;
                 } else {
-                    self.x[i] = z[i];
+                    *x = z;
                 }
             }
         }

@@ -125,6 +125,22 @@ pub struct Args {
     /// The law keeps its fixed mass (the estimator's mass estimate does not feed it).
     #[arg(long)]
     no_mass_feedback: bool,
+    /// Every run's loop latency [ms], any duration (BusTiming's timed path; the latency axis
+    /// and the grid are then not swept).
+    #[arg(long, value_name = "MS", value_parser = crate::args::non_negative)]
+    bus_latency_ms: Option<f64>,
+    /// Loop jitter on every run [ms]: each command's latency is the loop latency + U[0, J).
+    #[arg(long, value_name = "MS", default_value_t = 0.0, value_parser = crate::args::non_negative)]
+    jitter_ms: f64,
+    /// Probability of a missed command slot on every run (the winches keep the command acting).
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability)]
+    missed_slots: f64,
+    /// Probability of a dropped measurement frame on every run.
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = probability)]
+    dropped_frames: f64,
+    /// Seed of the bus's fault draws.
+    #[arg(long, value_name = "SEED", default_value_t = 2022)]
+    bus_seed: u64,
     /// The floor's demand margin [m/s^2] (AllocationSettings::with_floor_margin).
     #[arg(long, value_name = "A", default_value_t = 0.0, value_parser = crate::args::non_negative)]
     floor_margin: f64,
@@ -139,6 +155,16 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+/// A probability in [0, 1].
+fn probability(s: &str) -> Result<f64, String> {
+    let p = crate::args::non_negative(s)?;
+    if p <= 1.0 {
+        Ok(p)
+    } else {
+        Err(format!("{p} is not a probability in [0, 1]"))
+    }
 }
 
 /// One axis: its name, unit and the points of its values.
@@ -566,6 +592,7 @@ pub(crate) fn coarse(
         floor_uncertainty_pct: None,
         floor_margin: 0.0,
         mass_feedback: true,
+        bus: sweep::BusFaults::default(),
     };
     let plan = Plan::new(
         vec![crate::reproduce_paper::SENSOR_SEED],
@@ -649,7 +676,27 @@ pub fn run(a: Args) -> Result<(), CliError> {
         floor_uncertainty_pct: a.hoist_floor_pct,
         floor_margin: a.floor_margin,
         mass_feedback: !a.no_mass_feedback,
+        bus: sweep::BusFaults {
+            latency_ms: a.bus_latency_ms,
+            jitter_ms: a.jitter_ms,
+            missed_slots: a.missed_slots,
+            dropped_frames: a.dropped_frames,
+            seed: a.bus_seed,
+        },
     };
+    let mut values = values;
+    if let Some(ms) = a.bus_latency_ms {
+        // One latency for every run: the latency axis and the grid have nothing to sweep.
+        values.latency_ms.clear();
+        values.grid = None;
+        if ms + a.jitter_ms > ttas::simulation::MAX_LOOP_LATENCY_SAMPLES as f64 * 20.0 {
+            return Err(CliError::Usage(format!(
+                "--bus-latency-ms {ms} + --jitter-ms {} is over {} ms",
+                a.jitter_ms,
+                ttas::simulation::MAX_LOOP_LATENCY_SAMPLES * 20
+            )));
+        }
+    }
     let cases = cases(
         &a.conditions.clone().unwrap_or(conditions),
         &a.lengths.clone().unwrap_or(lengths),

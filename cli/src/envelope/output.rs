@@ -59,6 +59,18 @@ pub(crate) struct JsonAxis {
     pub points: Vec<JsonPoint>,
 }
 
+/// The bus's timing faults of a sweep.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct JsonBus {
+    /// Every run's loop latency \[ms\] (absent: each point's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub latency_ms: Option<f64>,
+    pub jitter_ms: f64,
+    pub missed_slots: f64,
+    pub dropped_frames: f64,
+    pub seed: u64,
+}
+
 /// The JSON summary.
 #[derive(Debug, Clone, Serialize)]
 pub(crate) struct JsonEnvelope {
@@ -75,6 +87,9 @@ pub(crate) struct JsonEnvelope {
     pub hoist_floor_mass_uncertainty_pct: Option<f64>,
     pub floor_margin_m_per_s2: f64,
     pub mass_feedback: bool,
+    /// The bus's timing faults on every run (absent: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bus: Option<JsonBus>,
     /// The nominal sea: Hs \[m\], Tp \[s\], heading \[deg\].
     pub nominal_sea: [f64; 3],
     /// Noise ×1, 60 ms, no bias, the nominal sea.
@@ -179,6 +194,13 @@ pub(crate) fn summarise(env: &Envelope) -> JsonEnvelope {
         hoist_floor_mass_uncertainty_pct: p.law.floor_uncertainty_pct,
         floor_margin_m_per_s2: p.law.floor_margin,
         mass_feedback: p.law.mass_feedback,
+        bus: p.law.bus.any().then_some(JsonBus {
+            latency_ms: p.law.bus.latency_ms,
+            jitter_ms: p.law.bus.jitter_ms,
+            missed_slots: p.law.bus.missed_slots,
+            dropped_frames: p.law.bus.dropped_frames,
+            seed: p.law.bus.seed,
+        }),
         nominal_sea: {
             let s = p.points[0].sea;
             [s.hs, s.tp, s.heading_deg]
@@ -194,6 +216,17 @@ pub(crate) fn summarise(env: &Envelope) -> JsonEnvelope {
 /// Prints the summary: per axis and value the worst reductions, case and seed.
 pub(crate) fn print(s: &JsonEnvelope) {
     let n = &s.nominal;
+    if let Some(b) = &s.bus {
+        println!(
+            "bus on every run: latency {}, jitter U[0, {}) ms, missed slots {}, dropped frames {}, bus seed {}",
+            b.latency_ms
+                .map_or("the point's".to_string(), |ms| format!("{ms} ms")),
+            b.jitter_ms,
+            b.missed_slots,
+            b.dropped_frames,
+            b.seed
+        );
+    }
     println!(
         "\nnominal (noise x1, 60 ms, no bias, Hs {} m / Tp {} s / {} deg), seeds {:?}: worst θ {:.1} %, ψ {:.1} %, traj {:.1} %; worst {:.2} % ({}, seed {}); {}/{} runs >= 90 %; min hoist {:.2} N",
         s.nominal_sea[0],

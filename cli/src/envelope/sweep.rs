@@ -17,7 +17,7 @@ use ttas::payload::Payload;
 use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
 use ttas::ship::{Memo, ShipMotionSource, SineExcitation, VesselMotion};
 use ttas::simulation::{
-    measure, Centre, MeasuredRun, Sample, Sensing, SimConfig, StopReason, Window,
+    measure, BusTiming, Centre, MeasuredRun, Sample, Sensing, SimConfig, StopReason, Window,
 };
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 use ttas::waves::{
@@ -156,6 +156,33 @@ pub(crate) struct LawSettings {
     /// The estimator's mass estimate feeds the law (the sensing study's loop); off: the law
     /// keeps its fixed, possibly wrong, mass.
     pub mass_feedback: bool,
+    /// The bus's timing faults on every run (`BusTiming`; the default: none).
+    pub bus: BusFaults,
+}
+
+/// The bus's timing faults on every controlled run (`ttas::simulation::BusTiming`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct BusFaults {
+    /// Every run's loop latency \[ms\], any duration (`None`: the point's).
+    pub latency_ms: Option<f64>,
+    /// Loop jitter \[ms\]: each command's latency is the loop latency + U\[0, jitter).
+    pub jitter_ms: f64,
+    /// Probability of a missed command slot.
+    pub missed_slots: f64,
+    /// Probability of a dropped measurement frame.
+    pub dropped_frames: f64,
+    /// Seed of the fault draws.
+    pub seed: u64,
+}
+
+impl BusFaults {
+    /// Whether the bus has a fault (or a latency of its own).
+    pub fn any(&self) -> bool {
+        self.latency_ms.is_some()
+            || self.jitter_ms != 0.0
+            || self.missed_slots != 0.0
+            || self.dropped_frames != 0.0
+    }
 }
 
 /// Below this the uncontrolled twin's θ or ψ amplitude \[rad\] or extent \[m\] is not
@@ -342,20 +369,34 @@ pub(crate) fn controlled(
     twin: &MeasuredRun<f64>,
 ) -> Result<Outcome, ttas::Error> {
     let (duration, from) = span(case, timing);
-    let latency = f64::from(point.latency_samples) * SAMPLE_PERIOD;
+    let latency = law
+        .bus
+        .latency_ms
+        .map_or(f64::from(point.latency_samples) * SAMPLE_PERIOD, |ms| {
+            ms * 1e-3
+        });
     let prior = Payload::<f64>::paper()
         .with_mass_error_pct(law.mass_error_pct)?
         .mass();
     let estimator = EstimatorSettings::paper()
         .with_process_noise(PROCESS_NOISE)?
         .with_mass_prior(prior, EstimatorSettings::<f64>::paper().mass_variance())?;
+    let mut sensing = Sensing::perfect()
+        .with_suite(suite(seed, &point.errors)?, estimator)
+        .with_mass_feedback(law.mass_feedback);
+    if law.bus.any() {
+        let b = &law.bus;
+        sensing = sensing.with_bus_timing(
+            BusTiming::ideal()
+                .with_loop_jitter(b.jitter_ms * 1e-3)?
+                .with_missed_commands(b.missed_slots)?
+                .with_dropped_frames(b.dropped_frames)?
+                .with_seed(b.seed),
+        );
+    }
     let config = SimConfig::paper(duration)?
         .with_loop_latency(latency)?
-        .with_sensing(
-            Sensing::perfect()
-                .with_suite(suite(seed, &point.errors)?, estimator)
-                .with_mass_feedback(law.mass_feedback),
-        );
+        .with_sensing(sensing);
     let mut settings = AllocationSettings::paper()
         .with_plant(PlantModel::paper().with_mass_error_pct(law.mass_error_pct)?);
     if let Some(u) = law.floor_uncertainty_pct {
