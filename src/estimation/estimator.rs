@@ -309,7 +309,11 @@ pub struct Estimate<T: Scalar> {
 /// `A = f/m̂ − g z0 − D̈` (`f` from the load cells and the fixed directions, `D̈` from the MRU,
 /// which must measure at the jib head) and updated with the fix's angles; the rope-angle
 /// reading, when fresh, fused as a delayed measurement; the mass updated from the hoist load
-/// cell. The estimate is then propagated to the call time (latency compensation). The MRU's
+/// cell. With [`EstimatorSettings::paper`]'s noise rejection, `D̈` is the jib-head filter's
+/// ([`crate::estimation::jib_head`], carried to the encoders' stamp) rather than the MRU's raw
+/// reading, and the encoders' line speeds are fused as swing rates after the angles
+/// ([`crate::estimation::PositionFix::rates`]). The estimate is then propagated to the call
+/// time (latency compensation). The MRU's
 /// attitude is carried to the encoders' time stamp with its rates first
 /// ([`crate::sensors::MruReading::ship_motion_at`]), so that the crane points and the lengths
 /// of the fix belong to the same instant. On error nothing changes.

@@ -2,7 +2,12 @@
 //!
 //! - [`position_fix`] — the payload's position, and the rope angles `θ, ψ`, from the four
 //!   line lengths (hoist rope from D, taglines from F, N, S): weighted Gauss–Newton least
-//!   squares on four range equations, with the covariance `(JᵀR⁻¹J)⁻¹`;
+//!   squares on four range equations, with the covariance `(JᵀR⁻¹J)⁻¹`; and the swing rates
+//!   from the four line speeds at the fix;
+//! - [`jib_head`] — the jib head's acceleration from the MRU's accelerometer: a two-state
+//!   Kalman filter per axis, carried forward to each instant it is used at;
+//! - [`tension`] — the tagline tensions from the commands (through the winch lag) and the load
+//!   cells: a scalar Kalman filter per line, run by the loop's sensing pipeline;
 //! - [`kalman`] — the rates `θ̇, ψ̇`: an extended Kalman filter on the swing state with the
 //!   swing equations of [`crate::swing`] driven by a known specific force, with prediction
 //!   across a known latency;
