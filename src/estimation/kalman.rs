@@ -360,7 +360,7 @@ impl<T: Scalar> SwingFilter<T> {
     /// ```
     /// use nalgebra::{Matrix2, Matrix4, Vector2};
     /// use ttas::{estimation::SwingFilter, swing::SwingState};
-    /// let mut f = SwingFilter::new(SwingState::zeros(), Matrix4::identity() * 1e-2, 0.0).unwrap();
+    /// let mut f = SwingFilter::new(SwingState::zeros(), Matrix4::<f64>::identity() * 1e-2, 0.0).unwrap();
     /// f.update_rates(&Vector2::new(0.1, 0.0), &(Matrix2::identity() * 1e-8))?;
     /// assert!((f.state()[2] - 0.1).abs() < 1e-6 && f.state()[0] == 0.0);
     /// # Ok::<(), ttas::estimation::EstimationError>(())
