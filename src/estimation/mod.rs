@@ -2,7 +2,12 @@
 //!
 //! - [`position_fix`] — the payload's position, and the rope angles `θ, ψ`, from the four
 //!   line lengths (hoist rope from D, taglines from F, N, S): weighted Gauss–Newton least
-//!   squares on four range equations, with the covariance `(JᵀR⁻¹J)⁻¹`;
+//!   squares on four range equations, with the covariance `(JᵀR⁻¹J)⁻¹`; and the swing rates
+//!   from the four line speeds at the fix;
+//! - [`jib_head`] — the jib head's acceleration from the MRU's accelerometer: a two-state
+//!   Kalman filter per axis, carried forward to each instant it is used at;
+//! - [`tension`] — the tagline tensions from the commands (through the winch lag) and the load
+//!   cells: a scalar Kalman filter per line, run by the loop's sensing pipeline;
 //! - [`kalman`] — the rates `θ̇, ψ̇`: an extended Kalman filter on the swing state with the
 //!   swing equations of [`crate::swing`] driven by a known specific force, with prediction
 //!   across a known latency;
@@ -26,23 +31,27 @@
 
 pub mod bias;
 mod estimator;
+pub mod jib_head;
 pub mod kalman;
 pub mod load_attitude;
 pub mod mass;
 pub mod observability;
 pub mod position_fix;
+pub mod tension;
 
 use crate::validate::Readable;
 
 pub use bias::{AngleOffset, BiasSettings};
 pub use estimator::{Estimate, Estimator, EstimatorSettings};
+pub use jib_head::JibHeadFilter;
 pub use kalman::{Innovation, SwingFilter, SwingInput};
 pub use load_attitude::{
     line_length_jacobian, AttitudeFlags, LineLengths, LoadAttitudeEstimate, LoadAttitudeFilter,
     LoadAttitudeInput, LoadAttitudeSettings,
 };
 pub use mass::{mass_regressor, MassEstimator};
-pub use position_fix::{PositionFix, PositionFixer};
+pub use position_fix::{PositionFix, PositionFixer, RateFix};
+pub use tension::TensionObserver;
 
 /// Why an estimate could not be formed. The estimator's state is unchanged when one is
 /// returned.
