@@ -330,26 +330,7 @@ impl<T: Scalar> HeadingTracking<T> {
         [0, 1, 2].map(|i| b.clamp_line(i, p))
     }
 
-    /// The statics' tensions at the setpoint attitude of tilt `tilt`.
-    fn held_at(
-        &self,
-        jib_head: &Vector3<T>,
-        exits: &[Vector3<T>; 3],
-        length: T,
-        yaw: T,
-        tilt: &Vector2<T>,
-    ) -> Option<HeldPose<T>> {
-        let attitude =
-            RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
-        let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
-        let h = self
-            .hold
-            .hold(jib_head, exits, length, &attitude, &wide)
-            .ok()?;
-        h.pose().copied()
-    }
-
-    /// Gauss–Newton steps of the holding search from the memory's tilt.
+    /// The holding search at `yaw` from the memory's tilt ([`search_held`]).
     fn search(
         &mut self,
         jib_head: &Vector3<T>,
@@ -357,85 +338,16 @@ impl<T: Scalar> HeadingTracking<T> {
         length: T,
         yaw: T,
     ) -> Option<HeldPose<T>> {
-        let target = Vector3::repeat(self.settings.pretension());
-        let steps = if self.memory.searched {
-            LATER_STEPS
-        } else {
-            FIRST_STEPS
-        };
-        let mut tilt = self.memory.tilt;
-        let mut pose = self.held_at(jib_head, exits, length, yaw, &tilt)?;
-        let h = lit::<T>(1e-6);
-        let limit = lit::<T>(MAX_HOLD_TILT);
-        for _ in 0..steps {
-            let r = pose.tensions - target;
-            let mut jac = nalgebra::Matrix3x2::zeros();
-            for j in 0..2 {
-                let mut t = tilt;
-                t[j] += h;
-                let p = self.held_at(jib_head, exits, length, yaw, &t)?;
-                jac.set_column(j, &((p.tensions - pose.tensions) / h));
-            }
-            let jtj: Matrix2<T> = jac.transpose() * jac;
-            let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
-            let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
-                break;
-            };
-            let cap = lit::<T>(0.1);
-            let n = step.norm();
-            let step = if n > cap { step * (cap / n) } else { step };
-            let mut scale = T::one();
-            let mut moved = false;
-            for _ in 0..6 {
-                let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
-                if let Some(p) = self.held_at(jib_head, exits, length, yaw, &trial)
-                    && (p.tensions - target).norm() < r.norm()
-                {
-                    tilt = trial;
-                    pose = p;
-                    moved = true;
-                    break;
-                }
-                scale *= lit::<T>(0.5);
-            }
-            if !moved || step.norm() * scale <= lit(1e-12) {
-                break;
-            }
-        }
+        let (pose, tilt) = search_held(
+            &self.hold,
+            self.settings.pretension(),
+            (self.memory.tilt, self.memory.searched),
+            (jib_head, exits, length),
+            yaw,
+        )?;
         self.memory.tilt = tilt;
         self.memory.searched = true;
         Some(pose)
-    }
-
-    /// The largest `λ ∈ [0, 1]` with `lo ≤ base + λ d ≤ hi` per line and
-    /// `hoist − λ hd ≥ floor`, and whether the floor was what bound it.
-    fn share(
-        bounds: &TensionBounds<T>,
-        base: &Vector3<T>,
-        d: &Vector3<T>,
-        hoist: T,
-        hd: T,
-        floor: T,
-    ) -> (T, bool) {
-        let (lo, hi) = (bounds.t_min(), bounds.t_max());
-        let mut lambda = T::one();
-        let eps = lit::<T>(1e-12);
-        for i in 0..3 {
-            if d[i] > eps {
-                lambda = lambda.min(((hi[i] - base[i]) / d[i]).max(T::zero()));
-            } else if d[i] < -eps {
-                lambda = lambda.min(((lo[i] - base[i]) / d[i]).max(T::zero()));
-            }
-        }
-        let mut by_floor = false;
-        if hd > eps {
-            let l = ((hoist - floor) / hd).max(T::zero());
-            if l < lambda {
-                lambda = l;
-                by_floor = true;
-            }
-        }
-        (lambda, by_floor)
     }
 
     fn allocate(&mut self, m: &Measurement<T>, pose: &Pose<T>) -> Option<[T; 3]> {
@@ -571,10 +483,10 @@ impl<T: Scalar> HeadingTracking<T> {
                 }
             }));
         }
-        let (ls, floor_s) = Self::share(&bounds, &base, &swing, hoist_base, along(&swing), floor);
+        let (ls, floor_s) = share(&bounds, &base, &swing, hoist_base, along(&swing), floor);
         let mid = base + swing * ls;
         let hoist_mid = dynamic - along(&mid);
-        let (ly, floor_y) = Self::share(&bounds, &mid, &turn, hoist_mid, along(&turn), floor);
+        let (ly, floor_y) = share(&bounds, &mid, &turn, hoist_mid, along(&turn), floor);
         let tensions = mid + turn * ly;
         let full = ls >= T::one() && ly >= T::one();
         self.limit = if full {
@@ -637,8 +549,112 @@ impl<T: Scalar> TensionLaw<T> for HeadingTracking<T> {
     }
 }
 
+/// The statics' tensions at the attitude of yaw `yaw` and tilt `tilt`
+/// (`R_z(ψ) R_x(τ_1) R_y(τ_2)`), within bounds wide enough to take any that pull.
+pub(super) fn held_at<T: Scalar>(
+    hold: &RigidHold<T>,
+    (jib_head, exits, length): (&Vector3<T>, &[Vector3<T>; 3], T),
+    yaw: T,
+    tilt: &Vector2<T>,
+) -> Option<HeldPose<T>> {
+    let attitude =
+        RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
+    let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
+    let h = hold.hold(jib_head, exits, length, &attitude, &wide).ok()?;
+    h.pose().copied()
+}
+
+/// The held pose at `yaw` whose tensions are nearest the pretension: Gauss–Newton over the
+/// tilt (forward differences, a damped normal equation, steps capped at 0.1 rad and halved
+/// until the residual falls, the tilt within ±[`MAX_HOLD_TILT`]) from `start`'s tilt —
+/// 40 steps when it has not been searched yet, 2 after. Returns the
+/// pose and its tilt (the heading laws keep it as their memory), `None` where the statics
+/// cannot hold the yaw. Shared by [`HeadingTracking`] and [`super::HeadingLqr`].
+pub(super) fn search_held<T: Scalar>(
+    hold: &RigidHold<T>,
+    pretension: T,
+    (start, searched): (Vector2<T>, bool),
+    geometry: (&Vector3<T>, &[Vector3<T>; 3], T),
+    yaw: T,
+) -> Option<(HeldPose<T>, Vector2<T>)> {
+    let target = Vector3::repeat(pretension);
+    let steps = if searched { LATER_STEPS } else { FIRST_STEPS };
+    let mut tilt = start;
+    let mut pose = held_at(hold, geometry, yaw, &tilt)?;
+    let h = lit::<T>(1e-6);
+    let limit = lit::<T>(MAX_HOLD_TILT);
+    for _ in 0..steps {
+        let r = pose.tensions - target;
+        let mut jac = nalgebra::Matrix3x2::zeros();
+        for j in 0..2 {
+            let mut t = tilt;
+            t[j] += h;
+            let p = held_at(hold, geometry, yaw, &t)?;
+            jac.set_column(j, &((p.tensions - pose.tensions) / h));
+        }
+        let jtj: Matrix2<T> = jac.transpose() * jac;
+        let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
+        let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
+            break;
+        };
+        let cap = lit::<T>(0.1);
+        let n = step.norm();
+        let step = if n > cap { step * (cap / n) } else { step };
+        let mut scale = T::one();
+        let mut moved = false;
+        for _ in 0..6 {
+            let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
+            if let Some(p) = held_at(hold, geometry, yaw, &trial)
+                && (p.tensions - target).norm() < r.norm()
+            {
+                tilt = trial;
+                pose = p;
+                moved = true;
+                break;
+            }
+            scale *= lit::<T>(0.5);
+        }
+        if !moved || step.norm() * scale <= lit(1e-12) {
+            break;
+        }
+    }
+    Some((pose, tilt))
+}
+
+/// The largest `λ ∈ [0, 1]` with `lo ≤ base + λ d ≤ hi` per line and
+/// `hoist − λ hd ≥ floor`, and whether the floor was what bound it (both heading laws' share
+/// of a correction).
+pub(super) fn share<T: Scalar>(
+    bounds: &TensionBounds<T>,
+    base: &Vector3<T>,
+    d: &Vector3<T>,
+    hoist: T,
+    hd: T,
+    floor: T,
+) -> (T, bool) {
+    let (lo, hi) = (bounds.t_min(), bounds.t_max());
+    let mut lambda = T::one();
+    let eps = lit::<T>(1e-12);
+    for i in 0..3 {
+        if d[i] > eps {
+            lambda = lambda.min(((hi[i] - base[i]) / d[i]).max(T::zero()));
+        } else if d[i] < -eps {
+            lambda = lambda.min(((lo[i] - base[i]) / d[i]).max(T::zero()));
+        }
+    }
+    let mut by_floor = false;
+    if hd > eps {
+        let l = ((hoist - floor) / hd).max(T::zero());
+        if l < lambda {
+            lambda = l;
+            by_floor = true;
+        }
+    }
+    (lambda, by_floor)
+}
+
 /// `plant` with `payload` in place of its own.
-fn plant_with<T: Scalar>(
+pub(super) fn plant_with<T: Scalar>(
     plant: super::PlantModel<T>,
     payload: crate::payload::Payload<T>,
 ) -> super::PlantModel<T> {
@@ -649,7 +665,9 @@ fn plant_with<T: Scalar>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
+    //! Also the fixtures of [`super::super::HeadingLqr`]'s tests (the study's load, a measurement
+    //! at rest in a held pose, the held pose a law finds).
     use super::*;
     use crate::crane::Crane;
     use crate::payload::Payload;
@@ -659,7 +677,7 @@ mod tests {
 
     /// The study's load: a 2 m box, the sling apex 0.6 m above its centre of mass, lines 1
     /// and 2 at its ends, 3 at its middle.
-    fn load(apex: f64, mass: f64) -> RigidLoad<f64> {
+    pub(in crate::control) fn load(apex: f64, mass: f64) -> RigidLoad<f64> {
         RigidLoad::new(
             Payload::new(mass, 9.8).unwrap(),
             Inertia::solid_box(mass, [2.0, 0.2, 0.2]).unwrap(),
@@ -690,7 +708,7 @@ mod tests {
     }
 
     /// A measurement of the load at rest in the pose `pose` (the hook on a rope of length `l`).
-    fn at_rest(pose: &HeldPose<f64>, l: f64) -> Measurement<f64> {
+    pub(in crate::control) fn at_rest(pose: &HeldPose<f64>, l: f64) -> Measurement<f64> {
         let d = Crane::<f64>::paper()
             .kinematics(&ShipMotion::at_rest())
             .jib_head
@@ -708,8 +726,35 @@ mod tests {
         }))
     }
 
-    /// The held pose the law finds for `yaw` (its search run to convergence from any pose).
-    fn held(law: &mut HeadingTracking<f64>, load: &RigidLoad<f64>, yaw: f64) -> HeldPose<f64> {
+    /// A heading law under the tests shared by both heading laws.
+    pub(in crate::control) trait UnderTest: TensionLaw<f64> + Sized {
+        /// The law for `load`, its setpoint `yaw`.
+        fn for_load(load: &RigidLoad<f64>, yaw: f64) -> Self;
+        /// The held pose it holds.
+        fn held(&self) -> Option<HeldPose<f64>>;
+        /// A new setpoint.
+        fn turn_to(&mut self, yaw: f64);
+    }
+
+    impl UnderTest for HeadingTracking<f64> {
+        fn for_load(load: &RigidLoad<f64>, yaw: f64) -> Self {
+            law(load, yaw)
+        }
+        fn held(&self) -> Option<HeldPose<f64>> {
+            self.held_pose()
+        }
+        fn turn_to(&mut self, yaw: f64) {
+            self.set_setpoint(yaw).unwrap();
+        }
+    }
+
+    /// The held pose a heading law finds for `yaw` after 20 samples at rest near the hook's
+    /// place on a 1.2 m rope (its search run to convergence from any pose); the law reset after.
+    pub(in crate::control) fn held_by<L: UnderTest>(
+        law: &mut L,
+        load: &RigidLoad<f64>,
+        yaw: f64,
+    ) -> HeldPose<f64> {
         let d = Crane::<f64>::paper()
             .kinematics(&ShipMotion::at_rest())
             .jib_head
@@ -725,59 +770,85 @@ mod tests {
         for _ in 0..20 {
             law.command(&at_rest(&start, 1.2));
         }
-        let p = law.held_pose().expect("held");
+        let p = law.held().expect("held");
         law.reset();
         p
     }
 
+    /// At the statics' held pose, at rest and on the setpoint, the law commands the statics'
+    /// tensions at that attitude (computed again here by `RigidHold::hold`), to 1e-6 N: the
+    /// corrections vanish and the allocation is the statics' (the fixed point converges to
+    /// 1e-12 l, the tensions to well below a micronewton).
+    pub(in crate::control) fn commands_the_statics_tensions<L: UnderTest>(
+        yaw_deg: f64,
+        apex: f64,
+        mass: f64,
+    ) -> Result<(), TestCaseError> {
+        let load = load(apex, mass);
+        let yaw = yaw_deg.to_radians();
+        let mut law = L::for_load(&load, yaw);
+        let pose = held_by(&mut law, &load, yaw);
+        let seen = Pose {
+            position: pose.centre,
+            velocity: Vector3::zeros(),
+            attitude: pose.attitude,
+            angular_velocity: Vector3::zeros(),
+        }
+        .yaw();
+        prop_assert!((seen - yaw).abs() < 1e-12);
+        let m = at_rest(&pose, 1.2);
+        let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
+        let hold = RigidHold::new(*load.payload(), load.hook(), load.attachments()).unwrap();
+        let wide = TensionBounds::uniform(0.0, 1e9, 0.0).unwrap();
+        let statics = *hold
+            .hold(
+                &kin.jib_head.position,
+                &kin.exits.map(|e| e.position),
+                1.2,
+                &pose.attitude,
+                &wide,
+            )
+            .unwrap()
+            .pose()
+            .unwrap();
+        // Over this range of yaws the holding search reaches tensions inside the bounds.
+        prop_assert!(
+            statics.tensions.iter().all(|t| (5.0..=150.0).contains(t)),
+            "{statics:?}"
+        );
+        for _ in 0..3 {
+            let t = law.command(&m);
+            for i in 0..3 {
+                prop_assert!(
+                    (t[i] - statics.tensions[i]).abs() < 1e-6,
+                    "{t:?} {statics:?}"
+                );
+            }
+            prop_assert_eq!(law.last_limit(), CommandLimit::None);
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
-        /// At the statics' held pose, at rest and on the setpoint, the law commands the
-        /// statics' tensions at that attitude (computed again here by `RigidHold::hold`), to
-        /// 1e-6 N: the corrections vanish and the allocation is the statics' (the fixed point
-        /// converges to 1e-12 l, the tensions to well below a micronewton).
+        /// [`commands_the_statics_tensions`] over yaws, sling heights and masses.
         #[test]
         fn at_the_held_pose_the_law_commands_the_statics_tensions(
             yaw_deg in 48.0..52.0_f64,
             apex in 0.5..0.7_f64,
             mass in 22.0..28.0_f64,
         ) {
-            let load = load(apex, mass);
-            let yaw = yaw_deg.to_radians();
-            let mut law = law(&load, yaw);
-            let pose = held(&mut law, &load, yaw);
-            let seen = Pose { position: pose.centre, velocity: Vector3::zeros(),
-                attitude: pose.attitude, angular_velocity: Vector3::zeros() }.yaw();
-            prop_assert!((seen - yaw).abs() < 1e-12);
-            let m = at_rest(&pose, 1.2);
-            let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
-            let hold = RigidHold::new(*load.payload(), load.hook(), load.attachments()).unwrap();
-            let wide = TensionBounds::uniform(0.0, 1e9, 0.0).unwrap();
-            let statics = *hold
-                .hold(&kin.jib_head.position, &kin.exits.map(|e| e.position), 1.2, &pose.attitude, &wide)
-                .unwrap()
-                .pose()
-                .unwrap();
-            // Over this range of yaws the holding search reaches tensions inside the bounds.
-            prop_assert!(statics.tensions.iter().all(|t| (5.0..=150.0).contains(t)), "{statics:?}");
-            for _ in 0..3 {
-                let t = law.command(&m);
-                for i in 0..3 {
-                    prop_assert!((t[i] - statics.tensions[i]).abs() < 1e-6, "{t:?} {statics:?}");
-                }
-                prop_assert_eq!(law.last_limit(), CommandLimit::None);
-            }
+            commands_the_statics_tensions::<HeadingTracking<f64>>(yaw_deg, apex, mass)?;
         }
     }
 
     /// The held tensions are near the pretension where the geometry allows it (the search
     /// converges), and a yaw error is answered by a yaw moment against it.
-    #[test]
-    fn a_yaw_error_turns_the_load_back() {
+    pub(in crate::control) fn a_yaw_error_turns_it_back<L: UnderTest>() {
         let load = load(0.6, 25.0);
         let yaw = 50f64.to_radians();
-        let mut law = law(&load, yaw);
-        let pose = held(&mut law, &load, yaw);
+        let mut law = L::for_load(&load, yaw);
+        let pose = held_by(&mut law, &load, yaw);
         assert!(
             (pose.tensions - Vector3::repeat(20.0)).norm() < 5.0,
             "{pose:?}"
@@ -800,27 +871,31 @@ mod tests {
             turned.attitude = RigidHold::level(d.to_radians()) * pose.attitude;
             let m = at_rest(&turned, 1.2);
             law.reset();
-            law.set_setpoint(yaw + d.to_radians()).unwrap(); // the reference starts at the measured yaw
+            law.turn_to(yaw + d.to_radians()); // the reference starts at the measured yaw
             law.command(&m);
-            law.set_setpoint(yaw).unwrap();
+            law.turn_to(yaw);
             let t = law.command(&m);
             let held_moment = moment(&m, [pose.tensions.x, pose.tensions.y, pose.tensions.z]);
             assert!(sign * (moment(&m, t) - held_moment) > 0.0, "{d}: {t:?}");
         }
     }
 
+    #[test]
+    fn a_yaw_error_turns_the_load_back() {
+        a_yaw_error_turns_it_back::<HeadingTracking<f64>>();
+    }
+
     /// No pose, a point mass, degenerate attachment points: the pretension, reported as a
     /// fallback, never NaN.
-    #[test]
     #[allow(clippy::float_cmp)] // the pretension itself, clamped into bounds it lies within
-    fn without_a_pose_or_with_degenerate_points_it_falls_back() {
+    pub(in crate::control) fn falls_back_without_a_pose<L: UnderTest>() {
         let good = load(0.6, 25.0);
-        let mut l = law(&good, 0.5);
+        let mut l = L::for_load(&good, 0.5);
         assert_eq!(l.command(&Measurement::at_rest(1.2)), [20.0; 3]);
         assert_eq!(l.last_limit(), CommandLimit::Fallback);
         let degenerate =
             RigidLoad::new(Payload::paper(), Inertia::from_principal([1.0; 3]).unwrap());
-        let mut l = law(&degenerate, 0.5);
+        let mut l = L::for_load(&degenerate, 0.5);
         let pose = HeldPose {
             hook: Vector3::new(0.85, 0.0, 0.07),
             centre: Vector3::new(0.85, 0.0, 0.07),
@@ -833,7 +908,12 @@ mod tests {
         assert_eq!(l.last_limit(), CommandLimit::Fallback);
         let mut nan = at_rest(&pose, 1.2);
         nan.pose.as_mut().unwrap().position.x = f64::NAN;
-        let t = law(&good, 0.5).command(&nan);
+        let t = L::for_load(&good, 0.5).command(&nan);
         assert!(t.iter().all(|x| x.is_finite()), "{t:?}");
+    }
+
+    #[test]
+    fn without_a_pose_or_with_degenerate_points_it_falls_back() {
+        falls_back_without_a_pose::<HeadingTracking<f64>>();
     }
 }

@@ -75,21 +75,17 @@
 //! 396 (2005) 55–80, in its discrete form); Gauss–Newton (J. Nocedal, S. J. Wright,
 //! *Numerical Optimization*, Springer, 2nd ed., §10.3).
 
-use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector2, Vector3};
 
 use crate::crane::CraneView;
 use crate::swing::{PayloadModel, RigidBody};
 
-use super::heading::{MAX_HOLD_TILT, START_RAMP_S};
+use super::heading::{plant_with, search_held, share, START_RAMP_S};
 use super::{AllocationSettings, CommandLimit, Measurement, TensionLaw};
 use crate::scalar::{lit, Scalar};
-use crate::statics::{HeldPose, RigidHold, TensionBounds};
+use crate::statics::{HeldPose, RigidHold};
 use crate::swing::{unwrap_angle, Pose, RigidLoad};
 use crate::validate::{check, ParamError};
-
-/// Gauss–Newton steps of the holding search at the first sample and at every later one.
-const FIRST_STEPS: usize = 40;
-const LATER_STEPS: usize = 2;
 
 /// The design's state: the rigid body's 13 (relative to the jib head), the three line
 /// tensions, the three integrals (hook x, hook y, yaw).
@@ -626,26 +622,7 @@ impl<T: Scalar> HeadingLqr<T> {
         [0, 1, 2].map(|i| b.clamp_line(i, p))
     }
 
-    /// The statics' tensions at the setpoint attitude of tilt `tilt`.
-    fn held_at(
-        &self,
-        jib_head: &Vector3<T>,
-        exits: &[Vector3<T>; 3],
-        length: T,
-        yaw: T,
-        tilt: &Vector2<T>,
-    ) -> Option<HeldPose<T>> {
-        let attitude =
-            RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
-        let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
-        let h = self
-            .hold
-            .hold(jib_head, exits, length, &attitude, &wide)
-            .ok()?;
-        h.pose().copied()
-    }
-
-    /// Gauss–Newton steps of the holding search from the memory's tilt.
+    /// The holding search at `yaw` from the memory's tilt ([`search_held`]).
     fn search(
         &mut self,
         jib_head: &Vector3<T>,
@@ -653,86 +630,16 @@ impl<T: Scalar> HeadingLqr<T> {
         length: T,
         yaw: T,
     ) -> Option<HeldPose<T>> {
-        let target = Vector3::repeat(self.settings.pretension());
-        let off = |p: &HeldPose<T>| p.tensions - target;
-        let steps = if self.memory.searched {
-            LATER_STEPS
-        } else {
-            FIRST_STEPS
-        };
-        let mut tilt = self.memory.tilt;
-        let mut pose = self.held_at(jib_head, exits, length, yaw, &tilt)?;
-        let h = lit::<T>(1e-6);
-        let limit = lit::<T>(MAX_HOLD_TILT);
-        for _ in 0..steps {
-            let r = off(&pose);
-            let mut jac = nalgebra::Matrix3x2::zeros();
-            for j in 0..2 {
-                let mut t = tilt;
-                t[j] += h;
-                let p = self.held_at(jib_head, exits, length, yaw, &t)?;
-                jac.set_column(j, &((off(&p) - r) / h));
-            }
-            let jtj: Matrix2<T> = jac.transpose() * jac;
-            let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
-            let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
-                break;
-            };
-            let cap = lit::<T>(0.1);
-            let n = step.norm();
-            let step = if n > cap { step * (cap / n) } else { step };
-            let mut scale = T::one();
-            let mut moved = false;
-            for _ in 0..6 {
-                let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
-                if let Some(p) = self.held_at(jib_head, exits, length, yaw, &trial)
-                    && off(&p).norm() < r.norm()
-                {
-                    tilt = trial;
-                    pose = p;
-                    moved = true;
-                    break;
-                }
-                scale *= lit::<T>(0.5);
-            }
-            if !moved || step.norm() * scale <= lit(1e-12) {
-                break;
-            }
-        }
+        let (pose, tilt) = search_held(
+            &self.hold,
+            self.settings.pretension(),
+            (self.memory.tilt, self.memory.searched),
+            (jib_head, exits, length),
+            yaw,
+        )?;
         self.memory.tilt = tilt;
         self.memory.searched = true;
         Some(pose)
-    }
-
-    /// The largest `λ ∈ [0, 1]` with `lo ≤ base + λ d ≤ hi` per line and
-    /// `hoist − λ hd ≥ floor`, and whether the floor was what bound it.
-    fn share(
-        bounds: &TensionBounds<T>,
-        base: &Vector3<T>,
-        d: &Vector3<T>,
-        hoist: T,
-        hd: T,
-        floor: T,
-    ) -> (T, bool) {
-        let (lo, hi) = (bounds.t_min(), bounds.t_max());
-        let mut lambda = T::one();
-        let eps = lit::<T>(1e-12);
-        for i in 0..3 {
-            if d[i] > eps {
-                lambda = lambda.min(((hi[i] - base[i]) / d[i]).max(T::zero()));
-            } else if d[i] < -eps {
-                lambda = lambda.min(((lo[i] - base[i]) / d[i]).max(T::zero()));
-            }
-        }
-        let mut by_floor = false;
-        if hd > eps {
-            let l = ((hoist - floor) / hd).max(T::zero());
-            if l < lambda {
-                lambda = l;
-                by_floor = true;
-            }
-        }
-        (lambda, by_floor)
     }
 
     fn allocate(&mut self, m: &Measurement<T>, pose: &Pose<T>) -> Option<[T; 3]> {
@@ -852,7 +759,8 @@ impl<T: Scalar> HeadingLqr<T> {
         // Across the loop latency: the commands in flight.
         let n = self.latency.min(MAX_LQR_LATENCY_SAMPLES);
         for j in 0..n {
-            let idx = (self.memory.next + MAX_LQR_LATENCY_SAMPLES - n + j) % MAX_LQR_LATENCY_SAMPLES;
+            let idx =
+                (self.memory.next + MAX_LQR_LATENCY_SAMPLES - n + j) % MAX_LQR_LATENCY_SAMPLES;
             let sent = self.memory.issued as usize >= n - j;
             let c = if sent {
                 self.memory.pending[idx]
@@ -911,7 +819,7 @@ impl<T: Scalar> HeadingLqr<T> {
         let (lambda, by_floor) = if hoist_base < floor {
             (T::zero(), true)
         } else {
-            Self::share(&bounds, &base, &clamped, hoist_base, along(&clamped), floor)
+            share(&bounds, &base, &clamped, hoist_base, along(&clamped), floor)
         };
         let tensions = base + clamped * lambda;
         let saturated = (clamped - delta).norm() > lit::<T>(1e-9);
@@ -1014,42 +922,15 @@ impl<T: Scalar> TensionLaw<T> for HeadingLqr<T> {
     }
 }
 
-/// `plant` with `payload` in place of its own.
-fn plant_with<T: Scalar>(
-    plant: super::PlantModel<T>,
-    payload: crate::payload::Payload<T>,
-) -> super::PlantModel<T> {
-    let scale = plant.hoist_length_scale();
-    let mut p = super::PlantModel::new(payload, *plant.crane());
-    p.length_scale = scale;
-    p
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::heading::tests::{
+        a_yaw_error_turns_it_back, at_rest, commands_the_statics_tensions,
+        falls_back_without_a_pose, held_by, load, UnderTest,
+    };
     use super::*;
     use crate::crane::Crane;
-    use crate::payload::Payload;
-    use crate::ship::ShipMotion;
-    use crate::swing::{Inertia, SwingState};
     use proptest::prelude::*;
-
-    /// The study's load: a 2 m box, the sling apex 0.6 m above its centre of mass, lines 1
-    /// and 2 at its ends, 3 at its middle.
-    fn load(apex: f64, mass: f64) -> RigidLoad<f64> {
-        RigidLoad::new(
-            Payload::new(mass, 9.8).unwrap(),
-            Inertia::solid_box(mass, [2.0, 0.2, 0.2]).unwrap(),
-        )
-        .with_hook(Vector3::new(0.0, 0.0, apex))
-        .unwrap()
-        .with_attachments([
-            Vector3::new(1.0, 0.0, 0.0),
-            Vector3::new(-1.0, 0.0, 0.0),
-            Vector3::new(0.0, 0.1, 0.0),
-        ])
-        .unwrap()
-    }
 
     fn law(load: &RigidLoad<f64>, yaw: f64) -> HeadingLqr<f64> {
         let plant = super::super::PlantModel::new(*load.payload(), Crane::paper());
@@ -1060,152 +941,43 @@ mod tests {
             .unwrap()
     }
 
-    /// A measurement of the load at rest in the pose `pose` (the hook on a rope of length `l`).
-    fn at_rest(pose: &HeldPose<f64>, l: f64) -> Measurement<f64> {
-        let d = Crane::<f64>::paper()
-            .kinematics(&ShipMotion::at_rest())
-            .jib_head
-            .position;
-        let u = (pose.hook - d) / l;
-        let swing = SwingState::new(u.x.atan2(-u.z), (-u.y).asin(), 0.0, 0.0);
-        let mut m = Measurement::at_rest(l);
-        m.swing = swing;
-        m.tensions = [pose.tensions.x, pose.tensions.y, pose.tensions.z];
-        m.with_pose(Some(Pose {
-            position: pose.centre,
-            velocity: Vector3::zeros(),
-            attitude: pose.attitude,
-            angular_velocity: Vector3::zeros(),
-        }))
-    }
-
-    /// The held pose the law finds for `yaw` (its search run to convergence from any pose).
-    fn held(law: &mut HeadingLqr<f64>, load: &RigidLoad<f64>, yaw: f64) -> HeldPose<f64> {
-        let d = Crane::<f64>::paper()
-            .kinematics(&ShipMotion::at_rest())
-            .jib_head
-            .position;
-        let apex = load.hook().z;
-        let start = HeldPose {
-            hook: d - Vector3::z() * 1.2,
-            centre: d - Vector3::z() * (1.2 + apex),
-            attitude: RigidHold::level(yaw),
-            tensions: Vector3::zeros(),
-            hoist_tension: 245.0,
-        };
-        for _ in 0..20 {
-            law.command(&at_rest(&start, 1.2));
+    impl UnderTest for HeadingLqr<f64> {
+        fn for_load(load: &RigidLoad<f64>, yaw: f64) -> Self {
+            law(load, yaw)
         }
-        let p = law.held_pose().expect("held");
-        law.reset();
-        p
+        fn held(&self) -> Option<HeldPose<f64>> {
+            self.held_pose()
+        }
+        fn turn_to(&mut self, yaw: f64) {
+            self.set_setpoint(yaw).unwrap();
+        }
     }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
-        /// At the statics' held pose, at rest and on the setpoint, the law commands the
-        /// statics' tensions at that attitude (computed again here by `RigidHold::hold`), to
-        /// 1e-6 N: the corrections vanish and the allocation is the statics' (the fixed point
-        /// converges to 1e-12 l, the tensions to well below a micronewton).
+        /// At the statics' held pose with no error the law commands the statics' tensions
+        /// (the test shared with `HeadingTracking`, `heading.rs`).
         #[test]
         fn at_the_held_pose_the_law_commands_the_statics_tensions(
             yaw_deg in 48.0..52.0_f64,
             apex in 0.5..0.7_f64,
             mass in 22.0..28.0_f64,
         ) {
-            let load = load(apex, mass);
-            let yaw = yaw_deg.to_radians();
-            let mut law = law(&load, yaw);
-            let pose = held(&mut law, &load, yaw);
-            let seen = Pose { position: pose.centre, velocity: Vector3::zeros(),
-                attitude: pose.attitude, angular_velocity: Vector3::zeros() }.yaw();
-            prop_assert!((seen - yaw).abs() < 1e-12);
-            let m = at_rest(&pose, 1.2);
-            let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
-            let hold = RigidHold::new(*load.payload(), load.hook(), load.attachments()).unwrap();
-            let wide = TensionBounds::uniform(0.0, 1e9, 0.0).unwrap();
-            let statics = *hold
-                .hold(&kin.jib_head.position, &kin.exits.map(|e| e.position), 1.2, &pose.attitude, &wide)
-                .unwrap()
-                .pose()
-                .unwrap();
-            // Over this range of yaws the holding search reaches tensions inside the bounds.
-            prop_assert!(statics.tensions.iter().all(|t| (5.0..=150.0).contains(t)), "{statics:?}");
-            for _ in 0..3 {
-                let t = law.command(&m);
-                for i in 0..3 {
-                    prop_assert!((t[i] - statics.tensions[i]).abs() < 1e-6, "{t:?} {statics:?}");
-                }
-                prop_assert_eq!(law.last_limit(), CommandLimit::None);
-            }
+            commands_the_statics_tensions::<HeadingLqr<f64>>(yaw_deg, apex, mass)?;
         }
     }
 
-    /// The held tensions are near the pretension where the geometry allows it (the search
-    /// converges), and a yaw error is answered by a yaw moment against it.
+    /// A yaw error is answered by a yaw moment against it (shared with `HeadingTracking`).
     #[test]
     fn a_yaw_error_turns_the_load_back() {
-        let load = load(0.6, 25.0);
-        let yaw = 50f64.to_radians();
-        let mut law = law(&load, yaw);
-        let pose = held(&mut law, &load, yaw);
-        assert!(
-            (pose.tensions - Vector3::repeat(20.0)).norm() < 5.0,
-            "{pose:?}"
-        );
-        let kin = Crane::<f64>::paper().kinematics(&ShipMotion::at_rest());
-        let exits = kin.exits.map(|e| e.position);
-        let moment = |m: &Measurement<f64>, t: [f64; 3]| {
-            let p = m.pose.unwrap();
-            let rot = p.attitude.to_rotation_matrix().into_inner();
-            let hook = p.position + rot * load.hook();
-            (0..3)
-                .map(|i| {
-                    let a = p.position + rot * load.attachments()[i];
-                    ((a - hook).cross(&(exits[i] - a).normalize()) * t[i]).z
-                })
-                .sum::<f64>()
-        };
-        for (d, sign) in [(2.0_f64, -1.0), (-2.0, 1.0)] {
-            let mut turned = pose;
-            turned.attitude = RigidHold::level(d.to_radians()) * pose.attitude;
-            let m = at_rest(&turned, 1.2);
-            law.reset();
-            law.set_setpoint(yaw + d.to_radians()).unwrap(); // the reference starts at the measured yaw
-            law.command(&m);
-            law.set_setpoint(yaw).unwrap();
-            let t = law.command(&m);
-            let held_moment = moment(&m, [pose.tensions.x, pose.tensions.y, pose.tensions.z]);
-            assert!(sign * (moment(&m, t) - held_moment) > 0.0, "{d}: {t:?}");
-        }
+        a_yaw_error_turns_it_back::<HeadingLqr<f64>>();
     }
 
-    /// No pose, a point mass, degenerate attachment points: the pretension, reported as a
-    /// fallback, never NaN.
+    /// No pose, degenerate attachment points, a NaN pose: the pretension, a fallback, never
+    /// NaN (shared with `HeadingTracking`).
     #[test]
-    #[allow(clippy::float_cmp)] // the pretension itself, clamped into bounds it lies within
     fn without_a_pose_or_with_degenerate_points_it_falls_back() {
-        let good = load(0.6, 25.0);
-        let mut l = law(&good, 0.5);
-        assert_eq!(l.command(&Measurement::at_rest(1.2)), [20.0; 3]);
-        assert_eq!(l.last_limit(), CommandLimit::Fallback);
-        let degenerate =
-            RigidLoad::new(Payload::paper(), Inertia::from_principal([1.0; 3]).unwrap());
-        let mut l = law(&degenerate, 0.5);
-        let pose = HeldPose {
-            hook: Vector3::new(0.85, 0.0, 0.07),
-            centre: Vector3::new(0.85, 0.0, 0.07),
-            attitude: RigidHold::level(0.5),
-            tensions: Vector3::zeros(),
-            hoist_tension: 245.0,
-        };
-        let t = l.command(&at_rest(&pose, 1.2));
-        assert!(t.iter().all(|x| x.is_finite()));
-        assert_eq!(l.last_limit(), CommandLimit::Fallback);
-        let mut nan = at_rest(&pose, 1.2);
-        nan.pose.as_mut().unwrap().position.x = f64::NAN;
-        let t = law(&good, 0.5).command(&nan);
-        assert!(t.iter().all(|x| x.is_finite()), "{t:?}");
+        falls_back_without_a_pose::<HeadingLqr<f64>>();
     }
 
     /// The design about the study's held pose: the open loop (the load on its sling, the ship
@@ -1219,7 +991,7 @@ mod tests {
         let load = load(0.6, 25.0);
         let yaw = 50f64.to_radians();
         let mut law = law(&load, yaw);
-        let pose = held(&mut law, &load, yaw);
+        let pose = held_by(&mut law, &load, yaw);
         law.command(&at_rest(&pose, 1.2));
         let des = law.memory.design.expect("designed");
         let radius = |a: &SMatrix<f64, N, N>| {
