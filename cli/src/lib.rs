@@ -11,6 +11,10 @@
 //! ttas crane-geometry             # Table 1 points and tagline lengths over one cycle
 //! ttas embed-bench                # the 50 Hz loop in f32/f64: allocations, latency percentiles
 //! ttas load-attitude              # how well a rigid load's yaw is known from its IMU and the lines
+//! ttas bias-estimation         # The tracking loop under sensor biases with and without the e
+//! ttas bus-timing              # The tracking loop under the bus's timing faults (latency of
+//! ttas noise-budget            # Where the sensed loop's command noise comes from, one sensor
+//! ttas hoist-floor             # The hoist floor as a hard limit against the guard alone
 //! ttas help <COMMAND>             # every option of a subcommand
 //! ```
 //!
@@ -26,12 +30,16 @@
 #![allow(rustdoc::invalid_html_tags)]
 
 mod args;
+mod bias_estimation;
+mod bus_timing;
 mod crane_geometry;
 mod csv_out;
 mod embed_bench;
 mod envelope;
 mod error;
+mod hoist_floor;
 mod load_attitude;
+mod noise_budget;
 mod operability;
 mod output_guard;
 mod plot;
@@ -85,6 +93,14 @@ enum Command {
     /// How well a rigid load's yaw is known: the load attitude filter with the load IMU, the
     /// tagline encoders, both, and a heading outage.
     LoadAttitude(load_attitude::Args),
+    /// The tracking loop under sensor biases with and without the estimator's online bias estimation; the observability table.
+    BiasEstimation(bias_estimation::Args),
+    /// The tracking loop under the bus's timing faults (latency of any duration, jitter, missed command slots, dropped frames), nine regular cases.
+    BusTiming(bus_timing::Args),
+    /// Where the sensed loop's command noise comes from, one sensor channel at a time, and the floor the noise alone sets.
+    NoiseBudget(noise_budget::Args),
+    /// The hoist floor as a hard limit against the guard alone: mass exact and fixed wrong, regular, irregular and a beam sea.
+    HoistFloor(hoist_floor::Args),
 }
 
 /// Parses the command line and runs the subcommand; the binary's whole `main`.
@@ -103,6 +119,10 @@ pub fn main() -> ExitCode {
         Command::CraneGeometry(a) => crane_geometry::run(a),
         Command::EmbedBench(a) => embed_bench::run(a),
         Command::LoadAttitude(a) => load_attitude::run(a),
+        Command::BiasEstimation(a) => bias_estimation::main(a),
+        Command::BusTiming(a) => bus_timing::main(a),
+        Command::NoiseBudget(a) => noise_budget::main(a),
+        Command::HoistFloor(a) => hoist_floor::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -27,6 +27,10 @@ const CASES: &[(&str, &str, &[&str], &str)] = &[
         "--condition",
     ),
     ("embed-bench", "--precision", &["--steps", "0"], "--steps"),
+    ("bias-estimation", "ARG", &["--bogus"], "--bogus"),
+    ("bus-timing", "Usage", &["extra"], "extra"),
+    ("noise-budget", "Usage", &["extra"], "extra"),
+    ("hoist-floor", "ARG", &["--bogus"], "--bogus"),
     (
         "load-attitude",
         "--seconds",

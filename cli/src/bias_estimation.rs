@@ -1,4 +1,4 @@
-//! The tracking loop under sensor biases, without and with the estimator's online bias
+//! `ttas bias-estimation`: the tracking loop under sensor biases, without and with the estimator's online bias
 //! estimation (`EstimatorSettings::with_bias_estimation`, `ttas::estimation::bias`): the
 //! typical suite with, on top, an MRU attitude bias of 0.5° on both axes, encoder zero
 //! offsets of ±5 mm on every line, the hoist encoder's alone, load-cell gain errors of ±5 %,
@@ -13,7 +13,7 @@
 //! `|mean ψ|` \[°\] of the nine.
 //!
 //! ```sh
-//! cargo run --release --example bias_estimation [label filter, e.g. "MRU"] [process noise] [unfused]
+//! cargo run --release -p ttas-cli -- bias-estimation [label filter, e.g. "MRU"] [process noise] [unfused]
 //! ```
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
@@ -252,9 +252,27 @@ fn observability<S: ShipMotionSource<f64>>(label: &str, ship: S) -> Result<(), E
     Ok(())
 }
 
-fn main() -> Result<(), Error> {
+/// `ttas bias-estimation`: the command line (the arguments as the module docs give them).
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    about = "The tracking loop under sensor biases with and without the estimator's online bias estimation; the observability table"
+)]
+pub struct Args {
+    /// The study's arguments ([observability | CASE] [PROCESS_NOISE] [unfused]: as the module docs).
+    #[arg(value_name = "ARG", allow_negative_numbers = true)]
+    args: Vec<String>,
+}
+
+/// Runs the study and prints its tables.
+pub fn main(a: Args) -> Result<(), crate::error::CliError> {
+    let argv: Vec<String> = std::iter::once("ttas".to_owned()).chain(a.args).collect();
+    study(&argv).map_err(|e| crate::error::CliError::Failed(e.to_string()))
+}
+
+fn study(argv: &[String]) -> Result<(), Error> {
+    let argv = argv.to_vec();
     // "observability" (or no argument): the observability table first.
-    let only = std::env::args().nth(1).unwrap_or_default();
+    let only = argv.clone().into_iter().nth(1).unwrap_or_default();
     if only.is_empty() || only == "observability" {
         println!("posterior σ after 60 s (priors: MRU 1°, encoders 10 mm, gains 10 %, mass 10 kg)");
         println!(
@@ -274,11 +292,17 @@ fn main() -> Result<(), Error> {
     }
     let payload = Payload::<f64>::paper();
     // An optional second argument: the estimator's process noise (default the study's 1e-5).
-    let q = std::env::args()
+    let q = argv
+        .clone()
+        .into_iter()
         .nth(2)
         .map_or(Ok(1e-5), |a| a.parse::<f64>())?;
     // An optional third argument "unfused": the rope-angle sensor's readings not fused.
-    let fuse = std::env::args().nth(3).is_none_or(|a| a != "unfused");
+    let fuse = argv
+        .clone()
+        .into_iter()
+        .nth(3)
+        .is_none_or(|a| a != "unfused");
     let plain = EstimatorSettings::paper()
         .with_process_noise(q)?
         .with_rope_angle(fuse);

@@ -1,4 +1,4 @@
-//! Where the sensed loop's command noise comes from, and the floor the noise alone sets: the
+//! `ttas noise-budget`: where the sensed loop's command noise comes from, and the floor the noise alone sets: the
 //! tracking law under `SensorSuite::typical` (C3, l = 0.6 m, 60 ms, seed 1146, estimator process
 //! noise 1e-5) with the estimator's noise rejection off (`old`: the MRU's raw `D̈`, no line
 //! speeds, the load cells as read) or on (`new`, `EstimatorSettings::paper`'s), and one sensor
@@ -10,7 +10,7 @@
 //! 1, and the reduction it leaves of the uncontrolled extent.
 //!
 //! ```sh
-//! cargo run --release --example noise_budget
+//! cargo run --release -p ttas-cli -- noise-budget
 //! ```
 
 use ttas::control::{
@@ -85,7 +85,19 @@ fn run<S: ShipMotionSource<f64>>(
     Ok(meter.summary().ok_or("no samples")?)
 }
 
-fn main() -> Result<(), Error> {
+/// `ttas noise-budget`: the command line (no arguments).
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    about = "Where the sensed loop's command noise comes from, one sensor channel at a time, and the floor the noise alone sets"
+)]
+pub struct Args {}
+
+/// Runs the study and prints its tables.
+pub fn main(_: Args) -> Result<(), crate::error::CliError> {
+    study().map_err(|e| crate::error::CliError::Failed(e.to_string()))
+}
+
+fn study() -> Result<(), Error> {
     let l = 0.6;
     let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
     let gains = TrackingGains::default_for(0.1, 0.02)?;

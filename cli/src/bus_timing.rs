@@ -1,4 +1,4 @@
-//! The tracking loop under the bus's timing faults: a loop latency of any duration, loop
+//! `ttas bus-timing`: the tracking loop under the bus's timing faults: a loop latency of any duration, loop
 //! jitter, missed command slots and dropped measurement frames (`BusTiming`). Sensing:
 //! `typical` (`SensorSuite::typical` through the estimator and the forecast), `exact`
 //! (`SensorSuite::perfect` through the same: the faults' cost without noise), `state` (the
@@ -13,7 +13,7 @@
 //! worst trajectory reduction and the worst of the three (the smallest in any case).
 //!
 //! ```sh
-//! cargo run --release --example bus_timing
+//! cargo run --release -p ttas-cli -- bus-timing
 //! ```
 
 use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
@@ -57,7 +57,19 @@ fn run<S: ShipMotionSource<f64>>(
 /// A timing case: label, latency \[s\], jitter \[s\], missed slots, dropped frames.
 type Case = (&'static str, f64, f64, f64, f64);
 
-fn main() -> Result<(), Error> {
+/// `ttas bus-timing`: the command line (no arguments).
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    about = "The tracking loop under the bus's timing faults (latency of any duration, jitter, missed command slots, dropped frames), nine regular cases"
+)]
+pub struct Args {}
+
+/// Runs the study and prints its tables.
+pub fn main(_: Args) -> Result<(), crate::error::CliError> {
+    study().map_err(|e| crate::error::CliError::Failed(e.to_string()))
+}
+
+fn study() -> Result<(), Error> {
     let payload = Payload::<f64>::paper();
     let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
     let gains = TrackingGains::default_for(0.1, 0.02)?;

@@ -1,4 +1,4 @@
-//! The hoist floor as a hard limit: the tracking law under `SensorSuite::typical` and a 60 ms
+//! `ttas hoist-floor`: the hoist floor as a hard limit: the tracking law under `SensorSuite::typical` and a 60 ms
 //! loop latency, its mass exact or wrong and not corrected (mass feedback off), with today's
 //! guard alone (`F_R ≥ 0.35 m̂ g` of the law's mass) and with the hard floor `F_R ≥ 0.3 m g`
 //! held over a mass interval `[m̂/(1+u), m̂(1+u)]`
@@ -13,9 +13,9 @@
 //! (and of those with the floor out of reach), and the reductions against the uncontrolled run.
 //!
 //! ```sh
-//! cargo run --release --example sensing_hoist_floor            # mass +30 % and exact, u = 30 %
-//! cargo run --release --example sensing_hoist_floor -- 20 25   # mass error %, u %
-//! cargo run --release --example sensing_hoist_floor -- 30 30 irregular   # the two seas only
+//! cargo run --release -p ttas-cli -- hoist-floor            # mass +30 % and exact, u = 30 %
+//! cargo run --release -p ttas-cli -- hoist-floor 20 25   # mass error %, u %
+//! cargo run --release -p ttas-cli -- hoist-floor 30 30 irregular   # the two seas only
 //! ```
 
 use ttas::control::TrackingGains;
@@ -141,8 +141,26 @@ fn case<S: ShipMotionSource<f64>>(
     Ok(())
 }
 
-fn main() -> Result<(), Error> {
-    let args: Vec<String> = std::env::args().collect();
+/// `ttas hoist-floor`: the command line (the arguments as the module docs give them).
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    about = "The hoist floor as a hard limit against the guard alone: mass exact and fixed wrong, regular, irregular and a beam sea"
+)]
+pub struct Args {
+    /// The study's arguments ([MASS_ERROR_PCT] [UNCERTAINTY_PCT] [irregular]).
+    #[arg(value_name = "ARG", allow_negative_numbers = true)]
+    args: Vec<String>,
+}
+
+/// Runs the study and prints its tables.
+pub fn main(a: Args) -> Result<(), crate::error::CliError> {
+    let argv: Vec<String> = std::iter::once("ttas".to_owned()).chain(a.args).collect();
+    study(&argv).map_err(|e| crate::error::CliError::Failed(e.to_string()))
+}
+
+fn study(argv: &[String]) -> Result<(), Error> {
+    let argv = argv.to_vec();
+    let args: Vec<String> = argv.clone().into_iter().collect();
     let mass_error: f64 = args.get(1).map_or(Ok(30.0), |s| s.parse())?;
     let uncertainty: f64 = args.get(2).map_or(Ok(30.0), |s| s.parse())?;
     let irregular_only = args.get(3).is_some_and(|s| s == "irregular");
@@ -189,7 +207,7 @@ fn main() -> Result<(), Error> {
 
 #[cfg(test)]
 mod tests {
-    /// `cargo test --examples` runs one case briefly (Condition 1, l = 0.6 m, 4 s): the runs
+    /// `cargo test -p ttas-cli` runs one case briefly (Condition 1, l = 0.6 m, 4 s): the runs
     /// complete and print.
     #[test]
     fn runs() {
