@@ -15,6 +15,13 @@ use crate::swing::SwingState;
 use crate::tagline::LineState;
 use crate::validate::{check, ParamError};
 
+/// The factor `c` of the sensed inputs' noise in the swing filter's process noise in
+/// [`EstimatorSettings::paper`] ([`EstimatorSettings::with_input_noise`]). Measured over ten
+/// sensor seeds of the study's 20 cases with the typical suite at 60 ms (the sensing guide,
+/// `docs/sensing.md`): the worst case's trajectory reduction moves by less than 0.1 point for
+/// `c` from 3 to 7 at noise ×2 and by less than 0.4 point at noise ×1; 5 lies in the middle.
+pub const DEFAULT_INPUT_NOISE: f64 = 5.0;
+
 /// Tuning of an [`Estimator`], valid by construction: start from [`EstimatorSettings::paper`]
 /// and change what differs with the validating `with_*` methods.
 ///
@@ -58,6 +65,13 @@ pub struct EstimatorSettings<T: Scalar> {
     /// Density of the unmodelled tension changes of the loop's tension observer \[N²/s\]
     /// ([`crate::estimation::tension`]); `None`: the load cells' tensions are used as read.
     tension_noise: Option<T>,
+    /// Factor `c` of the sensed inputs' noise in the swing filter's process noise
+    /// ([`EstimatorSettings::with_input_noise`]); `None`: the process noise is `q` alone.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
+    )]
+    input_noise: Option<T>,
 }
 
 impl<T: Scalar> EstimatorSettings<T> {
@@ -82,6 +96,7 @@ impl<T: Scalar> EstimatorSettings<T> {
             jerk_noise: Some(lit(crate::estimation::jib_head::DEFAULT_JERK_NOISE)),
             use_line_speeds: true,
             tension_noise: Some(lit(crate::estimation::tension::DEFAULT_TENSION_NOISE)),
+            input_noise: Some(lit(DEFAULT_INPUT_NOISE)),
         }
     }
 
@@ -219,6 +234,48 @@ impl<T: Scalar> EstimatorSettings<T> {
         }
         self.tension_noise = q;
         Ok(self)
+    }
+    /// The swing filter's process noise grows with the noise of its sensed inputs: each
+    /// prediction takes
+    ///
+    /// ```text
+    /// q_eff = q + c (S_D̈ + S_T / m̂²) / l²      S_D̈ = mean(σ²_ax, σ²_ay) / f_MRU
+    ///                                           S_T = mean(σ²_T1..T3) / f_cells
+    /// ```
+    ///
+    /// — the white-noise densities \[(m/s²)²·s\] of the MRU's horizontal accelerations and of
+    /// the tagline load cells (each channel's stated variance over its sample rate; a channel
+    /// sampled on every call, without a rate, adds nothing) taken as unmodelled accelerations
+    /// of the payload, which the swing angles see divided by the hoist length `l` (from the
+    /// encoders, at least 0.1 m), with the mass estimate `m̂`. `c` ≥ 0 (`None`: `q` alone).
+    /// The filter's inputs are the filtered `D̈` and the observed tensions, whose errors are
+    /// correlated over many samples, so their effective density exceeds the raw channels'
+    /// white density: `c` is the one tuned figure ([`DEFAULT_INPUT_NOISE`]).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `input_noise`.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::estimation::{EstimatorSettings, DEFAULT_INPUT_NOISE};
+    /// let s = EstimatorSettings::<f64>::paper();
+    /// assert_eq!(s.input_noise(), Some(DEFAULT_INPUT_NOISE));
+    /// assert_eq!(s.with_input_noise(None)?.input_noise(), None);
+    /// assert!(s.with_input_noise(Some(-1.0)).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_input_noise(mut self, c: Option<T>) -> Result<Self, ParamError> {
+        if let Some(c) = c {
+            check::non_negative("input_noise", c)?;
+        }
+        self.input_noise = c;
+        Ok(self)
+    }
+    /// The factor of the inputs' noise in the swing filter's process noise, `None` when off
+    /// (example: [`EstimatorSettings::with_input_noise`]).
+    #[must_use]
+    pub fn input_noise(&self) -> Option<T> {
+        self.input_noise
     }
     /// The tension observer's noise density, `None` when off (example:
     /// [`EstimatorSettings::with_tension_noise`]).
@@ -368,6 +425,9 @@ pub struct Estimator<T: Scalar> {
         serde(default = "Option::default", skip_serializing_if = "Option::is_none")
     )]
     jib_head: Option<JibHeadFilter<T>>,
+    /// The white-noise densities `[S_D̈, S_T]` of the swing filter's inputs
+    /// ([`EstimatorSettings::with_input_noise`]).
+    input_density: [T; 2],
     /// The line speeds' standard deviations `[l̇, L̇1, L̇2, L̇3]` when they are fused.
     #[cfg_attr(
         feature = "serde",
@@ -443,7 +503,22 @@ impl<T: Scalar> Estimator<T> {
             .speed_specs()
             .filter(|_| settings.use_line_speeds && settings.bias.is_none())
             .map(|specs| specs.map(|c| c.variance().sqrt().max(lit(1e-6))));
+        let density = |specs: &[crate::sensors::ChannelSpec<T>], rate: Option<T>| {
+            let mean = specs.iter().fold(T::zero(), |a, c| a + c.variance())
+                / lit::<T>(specs.len() as f64);
+            rate.filter(|r| *r > T::zero())
+                .map_or(T::zero(), |r| mean / r)
+        };
+        let mru_specs = suite.mru().channel_specs();
+        let input_density = [
+            density(&mru_specs[4..6], suite.mru().timing().rate_hz()),
+            density(
+                &suite.load_cells().cell_specs()[1..4],
+                suite.load_cells().timing().rate_hz(),
+            ),
+        ];
         Ok(Self {
+            input_density,
             speed_sigma,
             jib_head,
             crane,
@@ -663,6 +738,17 @@ impl<T: Scalar> Estimator<T> {
             }
             let input =
                 SwingInput::new(force, next.mass.mass(), self.settings.gravity, d_acc, hoist);
+            if let Some(c) = self.settings.input_noise {
+                let l = enc.lengths[0].max(lit(0.1));
+                let m = next.mass.mass().max(lit(1e-3));
+                let [sa, st] = self.input_density;
+                let q = self.settings.process_noise + c * (sa + st / (m * m)) / (l * l);
+                if q.is_finite() {
+                    next.filter
+                        .set_process_noise(q)
+                        .map_err(|_| EstimationError::NonFinite { field: "q" })?;
+                }
+            }
             let z = Vector2::new(fix.angles[0], fix.angles[1]);
             let rz = fix.angle_covariance + Matrix2::identity() * lit::<T>(1e-14);
             match next.t_filter {

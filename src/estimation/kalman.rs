@@ -218,6 +218,25 @@ impl<T: Scalar> SwingFilter<T> {
         self.q
     }
 
+    /// Sets the process-noise density `q` ≥ 0 \[rad²/s³\] of the following predictions (the
+    /// estimate and its covariance are kept).
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `q`; the filter is then unchanged.
+    ///
+    /// # Example
+    /// ```
+    /// # use ttas::{estimation::SwingFilter, swing::SwingState};
+    /// let mut f = SwingFilter::new(SwingState::zeros(), nalgebra::Matrix4::identity(), 1.0_f64).unwrap();
+    /// f.set_process_noise(2e-5).unwrap();
+    /// assert_eq!(f.process_noise(), 2e-5);
+    /// assert!(f.set_process_noise(f64::NAN).is_err() && f.process_noise() == 2e-5);
+    /// ```
+    pub fn set_process_noise(&mut self, q: T) -> Result<(), ParamError> {
+        self.q = check::non_negative("q", q)?;
+        Ok(())
+    }
+
     /// Restarts from `x0`, `p0` (same checks as [`SwingFilter::new`]).
     ///
     /// # Errors

@@ -42,7 +42,7 @@ pub mod tension;
 use crate::validate::Readable;
 
 pub use bias::{AngleOffset, BiasSettings};
-pub use estimator::{Estimate, Estimator, EstimatorSettings};
+pub use estimator::{Estimate, Estimator, EstimatorSettings, DEFAULT_INPUT_NOISE};
 pub use jib_head::JibHeadFilter;
 pub use kalman::{Innovation, SwingFilter, SwingInput};
 pub use load_attitude::{

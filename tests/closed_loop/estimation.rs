@@ -697,3 +697,87 @@ proptest! {
         }
     }
 }
+
+/// The swing filter's process noise takes its inputs' noise: after each fix it is `q + c (S_D̈ +
+/// S_T/m̂²)/l²` with the typical suite's data-sheet figures written out here (the MRU's horizontal
+/// accelerometers 0.01 m/s² white at 100 Hz; the tagline cells 0.2 N white with a 200/65536 N step,
+/// quantisation as uniform noise, at 100 Hz), the encoders' hoist length and the mass estimate
+/// before that call (the mass is updated after the fix); with the setting off it stays `q`. Noise
+/// ×2 on every channel multiplies each white σ by 2 (the quantisation step unchanged). Relative
+/// tolerance 1e-12: the same figures in another order of operations.
+#[test]
+fn the_process_noise_takes_the_inputs_noise() {
+    let crane = mounted();
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        MultiSine,
+    );
+    let quantum = 200.0 / 65536.0;
+    // Noise ×k: σ × k, the quantisation step unchanged.
+    let s_acc = |k: f64| (0.01 * k).powi(2) / 100.0;
+    let s_cell = |k: f64| ((0.2 * k).powi(2) + quantum * quantum / 12.0) / 100.0;
+    let q = 1e-5;
+    let typical = SensorSuite::typical(3)
+        .with_mru_point(Estimator::jib_head_in_ship(&crane))
+        .unwrap();
+    let doubled = {
+        let mut m = *typical.mru();
+        use ttas::sensors::MruChannel::*;
+        let channels = [
+            AngleX,
+            AngleY,
+            RateX,
+            RateY,
+            AccelerationX,
+            AccelerationY,
+            AccelerationZ,
+        ];
+        for ch in channels {
+            let c = m.channel_specs()[ch as usize];
+            m = m.with_channel(ch, c.with_noise_factor(2.0).unwrap());
+        }
+        let mut cells = *typical.load_cells();
+        for k in 0..4 {
+            let c = cells.cell_specs()[k].with_noise_factor(2.0).unwrap();
+            cells = cells.with_cell(k, c).unwrap();
+        }
+        typical.with_mru(m).with_load_cells(cells)
+    };
+    for (mut suite, k) in [(typical, 1.0), (doubled, 2.0)] {
+        for c in [Some(DEFAULT_INPUT_NOISE), None] {
+            let settings = EstimatorSettings::paper()
+                .with_process_noise(q)
+                .unwrap()
+                .with_input_noise(c)
+                .unwrap();
+            let mut est = Estimator::new(crane, &suite, settings).unwrap();
+            suite.reset();
+            let (mut checked, mut t) = (0, 0.0);
+            while t < 0.5 {
+                let truth = Truth::from_model(&model, t, &SwingState::zeros(), &[15.0; 3]).unwrap();
+                let m = est.mass_estimator().mass();
+                if let Some(r) = suite.sample(t, &truth)
+                    && let Ok(e) = est.update(&r)
+                    && r.fresh.encoders
+                    && e.nis.is_some()
+                {
+                    let l = r.encoders.unwrap().lengths[0];
+                    let want = match c {
+                        Some(c) => q + c * (s_acc(k) + s_cell(k) / (m * m)) / (l * l),
+                        None => q,
+                    };
+                    let got = est.filter().process_noise();
+                    assert!(
+                        ((got - want) / want).abs() < 1e-12,
+                        "noise ×{k}, c {c:?}: q_eff {got:e} against {want:e}"
+                    );
+                    checked += 1;
+                }
+                t += 0.005;
+            }
+            assert!(checked > 10, "{checked} fixes checked");
+        }
+    }
+}
