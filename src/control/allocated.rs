@@ -687,6 +687,8 @@ pub struct Tracking<T: Scalar> {
     gains: TrackingGains<T>,
     sample_period: T,
     previous: Option<Vector3<T>>,
+    /// `previous` before the last command (restored when that command is missed).
+    before: Option<Vector3<T>>,
     integral: Vector3<T>,
     /// The load's acceleration demand along the hoist `a_h` at the last sample.
     demand: Option<T>,
@@ -716,6 +718,7 @@ impl<T: Scalar> Tracking<T> {
             gains,
             sample_period: check::positive("sample_period", sample_period)?,
             previous: None,
+            before: None,
             integral: Vector3::zeros(),
             demand: None,
             limit: CommandLimit::None,
@@ -769,6 +772,7 @@ impl<T: Scalar> Tracking<T> {
             check::finite("demand", a)?;
         }
         self.previous = memory.previous;
+        self.before = memory.previous;
         self.integral = memory.integral;
         self.demand = memory.demand;
         Ok(())
@@ -808,6 +812,7 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
             Some(prev) => f + (f - prev) * g.lead,
             None => f,
         };
+        self.before = self.previous;
         self.previous = Some(f);
         let horizon = g.lead + self.settings.floor_latency / self.sample_period;
         // The look-ahead is the hard floor's, engaged with a stated mass interval or latency;
@@ -830,6 +835,7 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
     }
     fn reset(&mut self) {
         self.previous = None;
+        self.before = None;
         self.integral = Vector3::zeros();
         self.demand = None;
         self.limit = CommandLimit::None;
@@ -839,6 +845,10 @@ impl<T: Scalar> TensionLaw<T> for Tracking<T> {
     }
     fn set_mass_estimate(&mut self, mass: T) {
         self.settings = self.settings.with_mass_estimate(mass);
+    }
+    /// The lead's next step is taken against the wanted force of the last command that acts.
+    fn command_missed(&mut self) {
+        self.previous = self.before;
     }
 }
 

@@ -109,6 +109,17 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
         }
     }
     #[inline]
+    fn command_missed(&mut self) {
+        match self {
+            AnyLaw::None(l) => TensionLaw::<T>::command_missed(l),
+            AnyLaw::Pretension(l) => l.command_missed(),
+            AnyLaw::LineDamper(l) => l.command_missed(),
+            AnyLaw::AirDamping(l) => l.command_missed(),
+            AnyLaw::Tracking(l) => l.command_missed(),
+            AnyLaw::Heading(l) => l.command_missed(),
+        }
+    }
+    #[inline]
     fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
         match self {
             AnyLaw::None(l) => l.memoryless_command(m),

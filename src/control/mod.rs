@@ -232,6 +232,31 @@ pub trait TensionLaw<T: Scalar> {
     /// ```
     fn set_mass_estimate(&mut self, _mass: T) {}
 
+    /// Tells the law that the command it just gave will not act: its bus slot is missed, which
+    /// the loop knows as it sends it ([`crate::simulation::BusTiming::with_missed_commands`],
+    /// the latency known), so the winches keep the command before it. A law whose next command
+    /// builds on the last one (the [`Tracking`] law's lead on the change of its wanted force)
+    /// takes that one back; the default does nothing.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::control::{AllocationSettings, Measurement, TensionLaw, Tracking, TrackingGains};
+    /// let gains = TrackingGains::default_for(0.1, 0.02)?;
+    /// let mut law = Tracking::new(AllocationSettings::<f64>::paper(), gains, 0.02)?;
+    /// let (mut a, mut b) = (Measurement::at_rest(1.2), Measurement::at_rest(1.2));
+    /// a.swing[0] = 0.02;
+    /// b.swing[0] = 0.05;
+    /// let mut told = law;
+    /// law.command(&a);
+    /// let after_a = law.command(&b);
+    /// told.command(&a);
+    /// told.command(&Measurement::at_rest(1.2));
+    /// told.command_missed(); // the second command never acted
+    /// assert_eq!(told.command(&b), after_a);
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    fn command_missed(&mut self) {}
+
     /// The command as a function of this measurement alone, for a law without memory: what
     /// the closed loop's continuous evaluation calls inside the right-hand side
     /// ([`crate::simulation::LawEvaluation::Continuous`]), at every stage of every step,
@@ -327,6 +352,9 @@ impl<T: Scalar, L: TensionLaw<T> + ?Sized> TensionLaw<T> for &mut L {
     }
     fn set_mass_estimate(&mut self, mass: T) {
         (**self).set_mass_estimate(mass);
+    }
+    fn command_missed(&mut self) {
+        (**self).command_missed();
     }
     fn memoryless_command(&self, m: &Measurement<T>) -> Option<[T; 3]> {
         (**self).memoryless_command(m)

@@ -839,6 +839,9 @@ where
                     }
                     let command = applied_tensions(law.command(&m));
                     self.s.tally.command_limit(law.last_limit());
+                    if self.s.pipeline.misses_this_command() {
+                        law.command_missed();
+                    }
                     command
                 }
                 None => self.s.pipeline.hold(),

@@ -1129,6 +1129,15 @@ impl<T: Scalar> Pipeline<T> {
         self.hold
     }
 
+    /// Whether this sample's command will be lost on the bus, as the controller knows when it
+    /// sends it: a missed slot on the timed path with the latency known
+    /// ([`BusTiming::with_known_latency`]); `false` everywhere else.
+    pub(super) fn misses_this_command(&self) -> bool {
+        self.timed
+            .as_ref()
+            .is_some_and(|t| self.primed && t.known && t.draw_delay(t.count) < T::zero())
+    }
+
     /// The command that acts from this sample on if `new` is this sample's command: `new`
     /// delayed by the loop latency (the first command acts until the delayed ones arrive).
     pub(super) fn peek(&self, new: [T; 3]) -> [T; 3] {

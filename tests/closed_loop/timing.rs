@@ -100,6 +100,76 @@ fn missed_slots_keep_the_previous_command_at_their_rate() {
     assert!((frac - p).abs() < 4.5 * se, "{frac} against {p}");
 }
 
+/// The engine tells the law of each missed slot as it sends the command, and of no other: a law
+/// giving `c_k = 10 + k mod 50` records when it is told; with ideal actuators and no latency the
+/// commands acting show which slots were missed (the command before goes on acting). With the
+/// latency not known to the loop (`with_known_latency(false)`) it is never told. Exact: the same
+/// seeded draws on both sides.
+#[test]
+fn the_law_is_told_of_each_missed_slot_and_no_other() {
+    struct Counting {
+        k: u64,
+        told: Vec<u64>,
+    }
+    impl ttas::control::TensionLaw<f64> for Counting {
+        fn name(&self) -> &'static str {
+            "counting"
+        }
+        fn command(&mut self, _: &ttas::control::Measurement<f64>) -> [f64; 3] {
+            let c = 10.0 + (self.k % 50) as f64;
+            self.k += 1;
+            [c; 3]
+        }
+        fn command_missed(&mut self) {
+            self.told.push(self.k - 1);
+        }
+    }
+    for known in [true, false] {
+        let bus = BusTiming::ideal()
+            .with_missed_commands(0.25)
+            .unwrap()
+            .with_seed(11)
+            .with_known_latency(known);
+        let cfg = SimConfig::paper(20.0)
+            .unwrap()
+            .with_actuators(ttas::simulation::Actuators::Ideal)
+            .with_sensing(Sensing::perfect().with_bus_timing(bus))
+            .with_integrator(ttas::simulation::Integrator::Rk4 { step: 0.02 })
+            .unwrap();
+        let model = SwingModel::new(
+            Crane::paper(),
+            Payload::paper(),
+            HoistProfile::constant(1.2).unwrap(),
+            ttas::ship::ShipMotion::<f64>::at_rest(),
+        );
+        let mut law = Counting { k: 0, told: vec![] };
+        let (mut k, mut acting, mut missed) = (0_u64, 0.0, vec![]);
+        simulate(
+            &model,
+            &mut law,
+            SwingState::zeros(),
+            &cfg,
+            &mut |s: &Sample<f64>| {
+                let c = 10.0 + (k % 50) as f64;
+                if k == 0 || s.commands[0] == c {
+                    acting = c;
+                } else {
+                    assert_eq!(s.commands[0], acting, "sample {k}");
+                    missed.push(k);
+                }
+                k += 1;
+            },
+        )
+        .unwrap();
+        assert!(missed.len() > 150, "{} missed of {k}", missed.len());
+        if known {
+            assert_eq!(law.told, missed);
+        } else {
+            assert!(law.told.is_empty(), "told {} times", law.told.len());
+        }
+    }
+}
+
 /// The sensed loop with every timing fault on (a latency between samples, jitter, missed
 /// slots, dropped frames and sensor outputs) allocates nothing (the binary's per-thread
 /// counting allocator), and stays finite.
