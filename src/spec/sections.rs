@@ -9,6 +9,30 @@ use serde::Serialize;
 use super::error::{KeyPath, Problem, SpecError};
 use crate::simulation::{Actuators, LawEvaluation};
 
+/// A table whose every key is optional: the struct, its derives (`Default` is every key left
+/// out), unknown keys refused, and on each field `None` when the key is absent and not written
+/// back. Each field's doc comment says what the key means, its unit and its default.
+macro_rules! optional_keys {
+    (
+        $(#[$attr:meta])*
+        pub struct $name:ident {
+            $($(#[$doc:meta])* pub $key:ident: Option<$ty:ty>,)*
+        }
+    ) => {
+        $(#[$attr])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+        #[cfg_attr(feature = "std", derive(Deserialize))]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $(
+                $(#[$doc])*
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                pub $key: Option<$ty>,
+            )*
+        }
+    };
+}
+
 /// `[simulation]`: duration, controller period, singularity threshold and the loop's modes.
 ///
 /// # Example
@@ -89,88 +113,70 @@ impl SimulationSpec {
     }
 }
 
-/// `[initial]`: the initial swing state, in degrees (each 0 when left out).
-///
-/// # Example
-/// ```
-/// use ttas::spec::InitialSpec;
-/// let i = InitialSpec { psi_deg: Some(3.0), ..Default::default() };
-/// assert_eq!(i.theta_deg, None); // 0 when built
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct InitialSpec {
-    /// θ(0) \[deg\], in `[−180, 180]`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub theta_deg: Option<f64>,
-    /// ψ(0) \[deg\], in `[−80, 80]`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub psi_deg: Option<f64>,
-    /// θ̇(0) \[deg/s\], within ± the point mass's
-    /// [`max_initial_rate`](crate::swing::PointMass::max_initial_rate) (`10 √(2 g / l(0))`:
-    /// ±2316 deg/s on a 1.2 m rope).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub theta_dot_deg_s: Option<f64>,
-    /// ψ̇(0) \[deg/s\], as θ̇(0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub psi_dot_deg_s: Option<f64>,
+optional_keys! {
+    /// `[initial]`: the initial swing state, in degrees (each 0 when left out).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::InitialSpec;
+    /// let i = InitialSpec { psi_deg: Some(3.0), ..Default::default() };
+    /// assert_eq!(i.theta_deg, None); // 0 when built
+    /// ```
+    pub struct InitialSpec {
+        /// θ(0) \[deg\], in `[−180, 180]`.
+        pub theta_deg: Option<f64>,
+        /// ψ(0) \[deg\], in `[−80, 80]`.
+        pub psi_deg: Option<f64>,
+        /// θ̇(0) \[deg/s\], within ± the point mass's
+        /// [`max_initial_rate`](crate::swing::PointMass::max_initial_rate) (`10 √(2 g / l(0))`:
+        /// ±2316 deg/s on a 1.2 m rope).
+        pub theta_dot_deg_s: Option<f64>,
+        /// ψ̇(0) \[deg/s\], as θ̇(0).
+        pub psi_dot_deg_s: Option<f64>,
+    }
 }
 
-/// `[crane]`: any crane of the paper's layout. Each length and angle left out takes
-/// [`CraneGeometrySpec::paper`](crate::crane::CraneGeometrySpec::paper)'s value (Table 1),
-/// the slew and luff [`CraneConfig::paper`](crate::crane::CraneConfig::paper)'s; the values
-/// are validated together by [`CraneGeometry::new`](crate::crane::CraneGeometry::new) and
-/// [`CraneConfig::new`](crate::crane::CraneConfig::new).
-///
-/// # Example
-/// ```
-/// use ttas::spec::{Chain, CraneSpec};
-/// let c: CraneSpec = toml::from_str("l_mn = 0.6\nchain = \"deck\"\nluff_deg = 40.0")?;
-/// assert_eq!((c.l_mn, c.chain, c.l_oe), (Some(0.6), Some(Chain::Deck), None));
-/// assert!(toml::from_str::<CraneSpec>("l_mm = 0.6").is_err()); // unknown key
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct CraneSpec {
-    /// O2 to the jib head D \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_o2d: Option<f64>,
-    /// O2 to E, the root of knuckle jib I \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_oe: Option<f64>,
-    /// Knuckle jib I, E to F \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_ef: Option<f64>,
-    /// O2 to H, the root of knuckle jibs II and III \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_oh: Option<f64>,
-    /// H to M and H to R \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_hm: Option<f64>,
-    /// Knuckle jibs II and III \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l_mn: Option<f64>,
-    /// Knuckle jib I angle β1 \[deg\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub beta1_deg: Option<f64>,
-    /// Knuckle jibs II/III angle β2 \[deg\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub beta2_deg: Option<f64>,
-    /// Crane base `1P2` in ship coordinates \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub base_offset: Option<[f64; 3]>,
-    /// Slew θ2z \[deg\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub slew_deg: Option<f64>,
-    /// Luff θ2y \[deg\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub luff_deg: Option<f64>,
-    /// The rotation chain (default `"paper"`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub chain: Option<Chain>,
+optional_keys! {
+    /// `[crane]`: any crane of the paper's layout. Each length and angle left out takes
+    /// [`CraneGeometrySpec::paper`](crate::crane::CraneGeometrySpec::paper)'s value (Table 1),
+    /// the slew and luff [`CraneConfig::paper`](crate::crane::CraneConfig::paper)'s; the values
+    /// are validated together by [`CraneGeometry::new`](crate::crane::CraneGeometry::new) and
+    /// [`CraneConfig::new`](crate::crane::CraneConfig::new).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::{Chain, CraneSpec};
+    /// let c: CraneSpec = toml::from_str("l_mn = 0.6\nchain = \"deck\"\nluff_deg = 40.0")?;
+    /// assert_eq!((c.l_mn, c.chain, c.l_oe), (Some(0.6), Some(Chain::Deck), None));
+    /// assert!(toml::from_str::<CraneSpec>("l_mm = 0.6").is_err()); // unknown key
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct CraneSpec {
+        /// O2 to the jib head D \[m\].
+        pub l_o2d: Option<f64>,
+        /// O2 to E, the root of knuckle jib I \[m\].
+        pub l_oe: Option<f64>,
+        /// Knuckle jib I, E to F \[m\].
+        pub l_ef: Option<f64>,
+        /// O2 to H, the root of knuckle jibs II and III \[m\].
+        pub l_oh: Option<f64>,
+        /// H to M and H to R \[m\].
+        pub l_hm: Option<f64>,
+        /// Knuckle jibs II and III \[m\].
+        pub l_mn: Option<f64>,
+        /// Knuckle jib I angle β1 \[deg\].
+        pub beta1_deg: Option<f64>,
+        /// Knuckle jibs II/III angle β2 \[deg\].
+        pub beta2_deg: Option<f64>,
+        /// Crane base `1P2` in ship coordinates \[m\].
+        pub base_offset: Option<[f64; 3]>,
+        /// Slew θ2z \[deg\].
+        pub slew_deg: Option<f64>,
+        /// Luff θ2y \[deg\].
+        pub luff_deg: Option<f64>,
+        /// The rotation chain (default `"paper"`).
+        pub chain: Option<Chain>,
+    }
 }
 
 /// `crane.chain`: [`ChainOrder`](crate::crane::ChainOrder) as the file spells it.
@@ -283,82 +289,61 @@ pub enum ControllerSpec {
     Heading(HeadingSpec),
 }
 
-/// `controller.kind = "heading"` (the rigid payload with perfect sensing; defaults:
-/// [`HeadingGains::paper`](crate::control::HeadingGains::paper), the swing gains
-/// `TrackingGains::default_for(tau, sample_period)`, `AllocationSettings::paper`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct HeadingSpec {
-    /// The yaw setpoint \[deg\] (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub yaw_deg: Option<f64>,
-    /// The setpoint's largest rate \[deg/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub yaw_rate_max_deg_s: Option<f64>,
-    /// Yaw proportional gain \[1/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kp_yaw: Option<f64>,
-    /// Yaw derivative gain \[1/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kd_yaw: Option<f64>,
-    /// Yaw integral gain \[1/s³\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ki_yaw: Option<f64>,
-    /// Swing proportional gain \[1/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kp: Option<f64>,
-    /// Swing derivative gain \[1/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kd: Option<f64>,
-    /// Swing integral gain \[1/s³\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ki: Option<f64>,
-    /// Lead on the command \[samples\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lead: Option<f64>,
-    /// The tension the holding search aims every line at \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pretension: Option<f64>,
-    /// Hoist guard `F_R ≥ fraction·m̂·g`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_min_fraction: Option<f64>,
-    /// The law's mass estimate off by this percentage (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_error_pct: Option<f64>,
-    /// Hard hoist floor `F_R ≥ fraction·m̂·g` (default 0.3).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_floor_fraction: Option<f64>,
+optional_keys! {
+    /// `controller.kind = "heading"` (the rigid payload with perfect sensing; defaults:
+    /// [`HeadingGains::paper`](crate::control::HeadingGains::paper), the swing gains
+    /// `TrackingGains::default_for(tau, sample_period)`, `AllocationSettings::paper`).
+    pub struct HeadingSpec {
+        /// The yaw setpoint \[deg\] (default 0).
+        pub yaw_deg: Option<f64>,
+        /// The setpoint's largest rate \[deg/s\].
+        pub yaw_rate_max_deg_s: Option<f64>,
+        /// Yaw proportional gain \[1/s²\].
+        pub kp_yaw: Option<f64>,
+        /// Yaw derivative gain \[1/s\].
+        pub kd_yaw: Option<f64>,
+        /// Yaw integral gain \[1/s³\].
+        pub ki_yaw: Option<f64>,
+        /// Swing proportional gain \[1/s²\].
+        pub kp: Option<f64>,
+        /// Swing derivative gain \[1/s\].
+        pub kd: Option<f64>,
+        /// Swing integral gain \[1/s³\].
+        pub ki: Option<f64>,
+        /// Lead on the command \[samples\].
+        pub lead: Option<f64>,
+        /// The tension the holding search aims every line at \[N\].
+        pub pretension: Option<f64>,
+        /// Hoist guard `F_R ≥ fraction·m̂·g`.
+        pub hoist_min_fraction: Option<f64>,
+        /// The law's mass estimate off by this percentage (default 0).
+        pub mass_error_pct: Option<f64>,
+        /// Hard hoist floor `F_R ≥ fraction·m̂·g` (default 0.3).
+        pub hoist_floor_fraction: Option<f64>,
+    }
 }
 
-/// `controller.kind = "pretension"`: `tension` (every line) or `tensions` (one per line), not
-/// both (default: `ConstantPretension::paper`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct PretensionSpec {
-    /// One tension for every line \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tension: Option<f64>,
-    /// `[T1, T2, T3]` \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tensions: Option<[f64; 3]>,
+optional_keys! {
+    /// `controller.kind = "pretension"`: `tension` (every line) or `tensions` (one per line), not
+    /// both (default: `ConstantPretension::paper`).
+    pub struct PretensionSpec {
+        /// One tension for every line \[N\].
+        pub tension: Option<f64>,
+        /// `[T1, T2, T3]` \[N\].
+        pub tensions: Option<[f64; 3]>,
+    }
 }
 
-/// `controller.kind = "line_damper"` (defaults: `LineDamper::paper`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct LineDamperSpec {
-    /// Pretension T0 \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pretension: Option<f64>,
-    /// Damping c \[N·s/m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<f64>,
-    /// What the line rate is measured against.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_reference: Option<RateReferenceKind>,
+optional_keys! {
+    /// `controller.kind = "line_damper"` (defaults: `LineDamper::paper`).
+    pub struct LineDamperSpec {
+        /// Pretension T0 \[N\].
+        pub pretension: Option<f64>,
+        /// Damping c \[N·s/m\].
+        pub damping: Option<f64>,
+        /// What the line rate is measured against.
+        pub rate_reference: Option<RateReferenceKind>,
+    }
 }
 
 /// `controller.rate_reference` of the line damper ([`RateReference`](crate::control::RateReference)).
@@ -372,116 +357,88 @@ pub enum RateReferenceKind {
     JibHead,
 }
 
-/// `controller.kind = "air_damping"` (defaults: `AirDamping::paper`, `AllocationSettings::paper`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct AirDampingSpec {
-    /// Damping c \[N·s/m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<f64>,
-    /// Preferred mean tagline tension \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pretension: Option<f64>,
-    /// Hoist guard `F_R ≥ fraction·m̂·g`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_min_fraction: Option<f64>,
-    /// The law's mass estimate off by this percentage (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_error_pct: Option<f64>,
-    /// Hard hoist floor `F_R ≥ fraction·m·g` of the true mass (default 0.3;
-    /// [`AllocationSettings::with_hoist_floor`](crate::control::AllocationSettings::with_hoist_floor)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_floor_fraction: Option<f64>,
-    /// The mass uncertainty the floor holds for \[%\]: true mass in `[m̂/(1+u), m̂(1+u)]`
-    /// (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_uncertainty_pct: Option<f64>,
-    /// The loop latency the floor looks ahead by \[s\] (default 0;
-    /// [`AllocationSettings::with_floor_latency`](crate::control::AllocationSettings::with_floor_latency)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub floor_latency_s: Option<f64>,
-    /// The error in the law's demand along the hoist the floor allows \[m/s²\] (default 0;
-    /// [`AllocationSettings::with_floor_margin`](crate::control::AllocationSettings::with_floor_margin)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub floor_margin: Option<f64>,
+optional_keys! {
+    /// `controller.kind = "air_damping"` (defaults: `AirDamping::paper`, `AllocationSettings::paper`).
+    pub struct AirDampingSpec {
+        /// Damping c \[N·s/m\].
+        pub damping: Option<f64>,
+        /// Preferred mean tagline tension \[N\].
+        pub pretension: Option<f64>,
+        /// Hoist guard `F_R ≥ fraction·m̂·g`.
+        pub hoist_min_fraction: Option<f64>,
+        /// The law's mass estimate off by this percentage (default 0).
+        pub mass_error_pct: Option<f64>,
+        /// Hard hoist floor `F_R ≥ fraction·m·g` of the true mass (default 0.3;
+        /// [`AllocationSettings::with_hoist_floor`](crate::control::AllocationSettings::with_hoist_floor)).
+        pub hoist_floor_fraction: Option<f64>,
+        /// The mass uncertainty the floor holds for \[%\]: true mass in `[m̂/(1+u), m̂(1+u)]`
+        /// (default 0).
+        pub mass_uncertainty_pct: Option<f64>,
+        /// The loop latency the floor looks ahead by \[s\] (default 0;
+        /// [`AllocationSettings::with_floor_latency`](crate::control::AllocationSettings::with_floor_latency)).
+        pub floor_latency_s: Option<f64>,
+        /// The error in the law's demand along the hoist the floor allows \[m/s²\] (default 0;
+        /// [`AllocationSettings::with_floor_margin`](crate::control::AllocationSettings::with_floor_margin)).
+        pub floor_margin: Option<f64>,
+    }
 }
 
-/// `controller.kind = "tracking"` (defaults: `TrackingGains::default_for(tau, sample_period)`,
-/// `AllocationSettings::paper`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct TrackingSpec {
-    /// Proportional gain \[1/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kp: Option<f64>,
-    /// Derivative gain \[1/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kd: Option<f64>,
-    /// Integral gain \[1/s³\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ki: Option<f64>,
-    /// Lead on the command \[samples\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub lead: Option<f64>,
-    /// Preferred mean tagline tension \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pretension: Option<f64>,
-    /// Hoist guard `F_R ≥ fraction·m̂·g`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_min_fraction: Option<f64>,
-    /// The law's mass estimate off by this percentage (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_error_pct: Option<f64>,
-    /// Hard hoist floor `F_R ≥ fraction·m·g` of the true mass (default 0.3;
-    /// [`AllocationSettings::with_hoist_floor`](crate::control::AllocationSettings::with_hoist_floor)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hoist_floor_fraction: Option<f64>,
-    /// The mass uncertainty the floor holds for \[%\]: true mass in `[m̂/(1+u), m̂(1+u)]`
-    /// (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_uncertainty_pct: Option<f64>,
-    /// The loop latency the floor looks ahead by \[s\] (default 0;
-    /// [`AllocationSettings::with_floor_latency`](crate::control::AllocationSettings::with_floor_latency)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub floor_latency_s: Option<f64>,
-    /// The error in the law's demand along the hoist the floor allows \[m/s²\] (default 0;
-    /// [`AllocationSettings::with_floor_margin`](crate::control::AllocationSettings::with_floor_margin)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub floor_margin: Option<f64>,
+optional_keys! {
+    /// `controller.kind = "tracking"` (defaults: `TrackingGains::default_for(tau, sample_period)`,
+    /// `AllocationSettings::paper`).
+    pub struct TrackingSpec {
+        /// Proportional gain \[1/s²\].
+        pub kp: Option<f64>,
+        /// Derivative gain \[1/s\].
+        pub kd: Option<f64>,
+        /// Integral gain \[1/s³\].
+        pub ki: Option<f64>,
+        /// Lead on the command \[samples\].
+        pub lead: Option<f64>,
+        /// Preferred mean tagline tension \[N\].
+        pub pretension: Option<f64>,
+        /// Hoist guard `F_R ≥ fraction·m̂·g`.
+        pub hoist_min_fraction: Option<f64>,
+        /// The law's mass estimate off by this percentage (default 0).
+        pub mass_error_pct: Option<f64>,
+        /// Hard hoist floor `F_R ≥ fraction·m·g` of the true mass (default 0.3;
+        /// [`AllocationSettings::with_hoist_floor`](crate::control::AllocationSettings::with_hoist_floor)).
+        pub hoist_floor_fraction: Option<f64>,
+        /// The mass uncertainty the floor holds for \[%\]: true mass in `[m̂/(1+u), m̂(1+u)]`
+        /// (default 0).
+        pub mass_uncertainty_pct: Option<f64>,
+        /// The loop latency the floor looks ahead by \[s\] (default 0;
+        /// [`AllocationSettings::with_floor_latency`](crate::control::AllocationSettings::with_floor_latency)).
+        pub floor_latency_s: Option<f64>,
+        /// The error in the law's demand along the hoist the floor allows \[m/s²\] (default 0;
+        /// [`AllocationSettings::with_floor_margin`](crate::control::AllocationSettings::with_floor_margin)).
+        pub floor_margin: Option<f64>,
+    }
 }
 
-/// `[actuator]`: the winches and the tension range (defaults: `SimConfig::paper`'s).
-///
-/// # Example
-/// ```
-/// use ttas::spec::ActuatorSpec;
-/// let a = ActuatorSpec { tau: Some(0.2), ..Default::default() };
-/// assert_eq!(a.t_max, None); // SimConfig::paper's 150 N when built
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorSpec {
-    /// Lowest tagline tension \[N\] (every line).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub t_min: Option<f64>,
-    /// Highest tagline tension \[N\] (every line).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub t_max: Option<f64>,
-    /// Winch first-order lag \[s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tau: Option<f64>,
-    /// Winch tension rate limit \[N/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_max: Option<f64>,
-    /// Winch speed limit \[m/s\] (crossings are counted).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub speed_limit: Option<f64>,
-    /// The run stops when the hoist tension falls through this \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub slack_threshold: Option<f64>,
+optional_keys! {
+    /// `[actuator]`: the winches and the tension range (defaults: `SimConfig::paper`'s).
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::ActuatorSpec;
+    /// let a = ActuatorSpec { tau: Some(0.2), ..Default::default() };
+    /// assert_eq!(a.t_max, None); // SimConfig::paper's 150 N when built
+    /// ```
+    pub struct ActuatorSpec {
+        /// Lowest tagline tension \[N\] (every line).
+        pub t_min: Option<f64>,
+        /// Highest tagline tension \[N\] (every line).
+        pub t_max: Option<f64>,
+        /// Winch first-order lag \[s\].
+        pub tau: Option<f64>,
+        /// Winch tension rate limit \[N/s\].
+        pub rate_max: Option<f64>,
+        /// Winch speed limit \[m/s\] (crossings are counted).
+        pub speed_limit: Option<f64>,
+        /// The run stops when the hoist tension falls through this \[N\].
+        pub slack_threshold: Option<f64>,
+    }
 }
 
 /// `[taglines]`: elastic taglines on length-controlled tuggers
@@ -518,34 +475,29 @@ impl TaglinesSpec {
     pub const DEFAULT_MAX_SPEED: f64 = 2.0;
 }
 
-/// `[integrator]`: every field defaults on its own (kind `dopri5` with
-/// [`Integrator::dopri5_default`](crate::simulation::Integrator::dopri5_default)'s tolerances,
-/// `rk4` with [`Integrator::rk4_default`](crate::simulation::Integrator::rk4_default)'s step).
-/// `rtol`/`atol` belong to `dopri5`, `step` to `rk4`; a key of the other kind is refused.
-///
-/// # Example
-/// ```
-/// use ttas::spec::{IntegratorKind, IntegratorSpec};
-/// let i: IntegratorSpec = toml::from_str("kind = \"rk4\"\nstep = 0.002")?;
-/// assert_eq!((i.kind, i.step, i.rtol), (Some(IntegratorKind::Rk4), Some(0.002), None));
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct IntegratorSpec {
-    /// `dopri5` (default) or `rk4`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kind: Option<IntegratorKind>,
-    /// Dopri5 relative tolerance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rtol: Option<f64>,
-    /// Dopri5 absolute tolerance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub atol: Option<f64>,
-    /// RK4 step \[s\], dividing the controller period.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub step: Option<f64>,
+optional_keys! {
+    /// `[integrator]`: every field defaults on its own (kind `dopri5` with
+    /// [`Integrator::dopri5_default`](crate::simulation::Integrator::dopri5_default)'s tolerances,
+    /// `rk4` with [`Integrator::rk4_default`](crate::simulation::Integrator::rk4_default)'s step).
+    /// `rtol`/`atol` belong to `dopri5`, `step` to `rk4`; a key of the other kind is refused.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::{IntegratorKind, IntegratorSpec};
+    /// let i: IntegratorSpec = toml::from_str("kind = \"rk4\"\nstep = 0.002")?;
+    /// assert_eq!((i.kind, i.step, i.rtol), (Some(IntegratorKind::Rk4), Some(0.002), None));
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct IntegratorSpec {
+        /// `dopri5` (default) or `rk4`.
+        pub kind: Option<IntegratorKind>,
+        /// Dopri5 relative tolerance.
+        pub rtol: Option<f64>,
+        /// Dopri5 absolute tolerance.
+        pub atol: Option<f64>,
+        /// RK4 step \[s\], dividing the controller period.
+        pub step: Option<f64>,
+    }
 }
 
 /// `integrator.kind`.
@@ -560,152 +512,117 @@ pub enum IntegratorKind {
     Rk4,
 }
 
-/// `[output]`: output sampling.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct OutputSpec {
-    /// Output rate \[Hz\]; the controller rate divided by a whole number (default: the
-    /// controller rate).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_hz: Option<f64>,
+optional_keys! {
+    /// `[output]`: output sampling.
+    pub struct OutputSpec {
+        /// Output rate \[Hz\]; the controller rate divided by a whole number (default: the
+        /// controller rate).
+        pub rate_hz: Option<f64>,
+    }
 }
 
-/// `[sensors]`: what the law sees. Every field defaults on its own (perfect sensing, no
-/// latency: the plain loop); the keys of the typical suite are refused with the perfect one.
-///
-/// # Example
-/// ```
-/// use ttas::spec::{SensorsSpec, SuiteKind};
-/// let s: SensorsSpec = toml::from_str("suite = \"typical\"\nlatency_s = 0.06")?;
-/// assert_eq!((s.suite, s.seed), (Some(SuiteKind::Typical), None)); // seed: DEFAULT_SEED
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct SensorsSpec {
-    /// `perfect` (default: the law sees the true state) or `typical`
-    /// ([`SensorSuite::typical`](crate::sensors::SensorSuite::typical) through the estimator).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub suite: Option<SuiteKind>,
-    /// Noise seed of the typical suite (default [`SensorsSpec::DEFAULT_SEED`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seed: Option<u64>,
-    /// Loop latency \[s\]: any duration up to
-    /// [`MAX_LOOP_LATENCY_SAMPLES`](crate::simulation::MAX_LOOP_LATENCY_SAMPLES) controller
-    /// periods (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub latency_s: Option<f64>,
-    /// Loop jitter \[s\]: each command's latency is `latency_s + U[0, jitter_s)` (default 0;
-    /// [`BusTiming::with_loop_jitter`](crate::simulation::BusTiming::with_loop_jitter)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jitter_s: Option<f64>,
-    /// Probability that a command slot is missed (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub missed_commands: Option<f64>,
-    /// Probability that a whole measurement frame is dropped (typical suite; default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dropped_frames: Option<f64>,
-    /// Probability that one sensor's output is dropped (typical suite; default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dropped_readings: Option<f64>,
-    /// Seed of the bus faults' streams (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bus_seed: Option<u64>,
-    /// Whether the forecast knows each command's actual latency and missed slot (typical
-    /// suite; default true; false: it assumes the expected latency).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub known_latency: Option<bool>,
-    /// Fit the rope-angle sensor (typical suite; default true).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rope_angle: Option<bool>,
-    /// The estimator's initial payload mass off by this percentage (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_prior_error_pct: Option<f64>,
-    /// Process-noise density of the swing filter \[rad²/s³\] (default:
-    /// [`EstimatorSettings::paper`](crate::estimation::EstimatorSettings::paper)'s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub process_noise: Option<f64>,
-    /// Hand the estimated mass to the law (default true).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_feedback: Option<bool>,
-    /// Estimate the fix's constant rope-angle offset online (typical suite; default false:
-    /// [`EstimatorSettings::with_bias_estimation`](crate::estimation::EstimatorSettings::with_bias_estimation)
-    /// with [`BiasSettings::typical`](crate::estimation::BiasSettings::typical)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bias_estimation: Option<bool>,
-    /// `per_sensor` (default: one noise stream per sensor, the typical suite's sequences) or
-    /// `per_channel` (one stream per channel, [`SensorSuite::with_channel_streams`](crate::sensors::SensorSuite::with_channel_streams)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub streams: Option<StreamsKind>,
-    /// Every channel's noise standard deviation times this factor ≥ 0 (default 1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub noise_factor: Option<f64>,
-    /// `[sensors.mru]`: per-axis MRU errors on top of the typical suite's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mru: Option<MruErrorsSpec>,
-    /// `[sensors.encoders]`: per-line encoder errors on top of the typical suite's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub encoders: Option<EncoderErrorsSpec>,
-    /// `[sensors.load_cells]`: per-cell load-cell errors on top of the typical suite's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub load_cells: Option<LoadCellErrorsSpec>,
-    /// `[sensors.load_imu]`: a load-mounted IMU (typical suite, rigid payload): its load
-    /// attitude filter gives the law the load's pose.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub load_imu: Option<LoadImuKeys>,
+optional_keys! {
+    /// `[sensors]`: what the law sees. Every field defaults on its own (perfect sensing, no
+    /// latency: the plain loop); the keys of the typical suite are refused with the perfect one.
+    ///
+    /// # Example
+    /// ```
+    /// use ttas::spec::{SensorsSpec, SuiteKind};
+    /// let s: SensorsSpec = toml::from_str("suite = \"typical\"\nlatency_s = 0.06")?;
+    /// assert_eq!((s.suite, s.seed), (Some(SuiteKind::Typical), None)); // seed: DEFAULT_SEED
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct SensorsSpec {
+        /// `perfect` (default: the law sees the true state) or `typical`
+        /// ([`SensorSuite::typical`](crate::sensors::SensorSuite::typical) through the estimator).
+        pub suite: Option<SuiteKind>,
+        /// Noise seed of the typical suite (default [`SensorsSpec::DEFAULT_SEED`]).
+        pub seed: Option<u64>,
+        /// Loop latency \[s\]: any duration up to
+        /// [`MAX_LOOP_LATENCY_SAMPLES`](crate::simulation::MAX_LOOP_LATENCY_SAMPLES) controller
+        /// periods (default 0).
+        pub latency_s: Option<f64>,
+        /// Loop jitter \[s\]: each command's latency is `latency_s + U[0, jitter_s)` (default 0;
+        /// [`BusTiming::with_loop_jitter`](crate::simulation::BusTiming::with_loop_jitter)).
+        pub jitter_s: Option<f64>,
+        /// Probability that a command slot is missed (default 0).
+        pub missed_commands: Option<f64>,
+        /// Probability that a whole measurement frame is dropped (typical suite; default 0).
+        pub dropped_frames: Option<f64>,
+        /// Probability that one sensor's output is dropped (typical suite; default 0).
+        pub dropped_readings: Option<f64>,
+        /// Seed of the bus faults' streams (default 0).
+        pub bus_seed: Option<u64>,
+        /// Whether the forecast knows each command's actual latency and missed slot (typical
+        /// suite; default true; false: it assumes the expected latency).
+        pub known_latency: Option<bool>,
+        /// Fit the rope-angle sensor (typical suite; default true).
+        pub rope_angle: Option<bool>,
+        /// The estimator's initial payload mass off by this percentage (default 0).
+        pub mass_prior_error_pct: Option<f64>,
+        /// Process-noise density of the swing filter \[rad²/s³\] (default:
+        /// [`EstimatorSettings::paper`](crate::estimation::EstimatorSettings::paper)'s).
+        pub process_noise: Option<f64>,
+        /// Hand the estimated mass to the law (default true).
+        pub mass_feedback: Option<bool>,
+        /// Estimate the fix's constant rope-angle offset online (typical suite; default false:
+        /// [`EstimatorSettings::with_bias_estimation`](crate::estimation::EstimatorSettings::with_bias_estimation)
+        /// with [`BiasSettings::typical`](crate::estimation::BiasSettings::typical)).
+        pub bias_estimation: Option<bool>,
+        /// `per_sensor` (default: one noise stream per sensor, the typical suite's sequences) or
+        /// `per_channel` (one stream per channel, [`SensorSuite::with_channel_streams`](crate::sensors::SensorSuite::with_channel_streams)).
+        pub streams: Option<StreamsKind>,
+        /// Every channel's noise standard deviation times this factor ≥ 0 (default 1).
+        pub noise_factor: Option<f64>,
+        /// `[sensors.mru]`: per-axis MRU errors on top of the typical suite's.
+        pub mru: Option<MruErrorsSpec>,
+        /// `[sensors.encoders]`: per-line encoder errors on top of the typical suite's.
+        pub encoders: Option<EncoderErrorsSpec>,
+        /// `[sensors.load_cells]`: per-cell load-cell errors on top of the typical suite's.
+        pub load_cells: Option<LoadCellErrorsSpec>,
+        /// `[sensors.load_imu]`: a load-mounted IMU (typical suite, rigid payload): its load
+        /// attitude filter gives the law the load's pose.
+        pub load_imu: Option<LoadImuKeys>,
+    }
 }
 
-/// `[sensors.load_imu]`: the load-mounted IMU ([`LoadImu::typical`](crate::sensors::LoadImu::typical)'s
-/// figures and clocks, each key overriding them; every key defaults on its own).
-///
-/// # Example
-/// ```
-/// let s: ttas::spec::LoadImuKeys = toml::from_str("point = [0.5, 0.0, 0.1]\nheading_outage_s = [20.0, 40.0]")?;
-/// assert_eq!(s.heading_outage_s, Some([20.0, 40.0]));
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct LoadImuKeys {
-    /// Mounting point of the accelerometer, body coordinates from the centre of mass \[m\]
-    /// (default the centre of mass).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub point: Option<[f64; 3]>,
-    /// Noise seed (default the suite's seed).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seed: Option<u64>,
-    /// Gyro noise σ per axis \[°/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gyro_sigma_deg_s: Option<[f64; 3]>,
-    /// Gyro bias per axis \[°/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gyro_bias_deg_s: Option<[f64; 3]>,
-    /// Accelerometer noise σ per axis \[m/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub accel_sigma: Option<[f64; 3]>,
-    /// Accelerometer bias per axis \[m/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub accel_bias: Option<[f64; 3]>,
-    /// Heading reference noise σ \[°\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_sigma_deg: Option<f64>,
-    /// Heading reference bias \[°\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_bias_deg: Option<f64>,
-    /// Random heading outages: mean time up \[s\] (with `heading_mean_down_s`;
-    /// [`HeadingOutages`](crate::sensors::HeadingOutages)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_mean_up_s: Option<f64>,
-    /// Random heading outages: mean time down \[s\] (with `heading_mean_up_s`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_mean_down_s: Option<f64>,
-    /// The heading reference out over `[from, to)` \[s\] of the run
-    /// ([`Sensing::with_heading_outage`](crate::simulation::Sensing::with_heading_outage)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub heading_outage_s: Option<[f64; 2]>,
+optional_keys! {
+    /// `[sensors.load_imu]`: the load-mounted IMU ([`LoadImu::typical`](crate::sensors::LoadImu::typical)'s
+    /// figures and clocks, each key overriding them; every key defaults on its own).
+    ///
+    /// # Example
+    /// ```
+    /// let s: ttas::spec::LoadImuKeys = toml::from_str("point = [0.5, 0.0, 0.1]\nheading_outage_s = [20.0, 40.0]")?;
+    /// assert_eq!(s.heading_outage_s, Some([20.0, 40.0]));
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct LoadImuKeys {
+        /// Mounting point of the accelerometer, body coordinates from the centre of mass \[m\]
+        /// (default the centre of mass).
+        pub point: Option<[f64; 3]>,
+        /// Noise seed (default the suite's seed).
+        pub seed: Option<u64>,
+        /// Gyro noise σ per axis \[°/s\].
+        pub gyro_sigma_deg_s: Option<[f64; 3]>,
+        /// Gyro bias per axis \[°/s\].
+        pub gyro_bias_deg_s: Option<[f64; 3]>,
+        /// Accelerometer noise σ per axis \[m/s²\].
+        pub accel_sigma: Option<[f64; 3]>,
+        /// Accelerometer bias per axis \[m/s²\].
+        pub accel_bias: Option<[f64; 3]>,
+        /// Heading reference noise σ \[°\].
+        pub heading_sigma_deg: Option<f64>,
+        /// Heading reference bias \[°\].
+        pub heading_bias_deg: Option<f64>,
+        /// Random heading outages: mean time up \[s\] (with `heading_mean_down_s`;
+        /// [`HeadingOutages`](crate::sensors::HeadingOutages)).
+        pub heading_mean_up_s: Option<f64>,
+        /// Random heading outages: mean time down \[s\] (with `heading_mean_up_s`).
+        pub heading_mean_down_s: Option<f64>,
+        /// The heading reference out over `[from, to)` \[s\] of the run
+        /// ([`Sensing::with_heading_outage`](crate::simulation::Sensing::with_heading_outage)).
+        pub heading_outage_s: Option<[f64; 2]>,
+    }
 }
 
 /// `sensors.streams`.
@@ -720,112 +637,89 @@ pub enum StreamsKind {
     PerChannel,
 }
 
-/// `[sensors.mru]`: per-axis errors of the MRU (each key defaults to none).
-///
-/// # Example
-/// ```
-/// let s: ttas::spec::MruErrorsSpec = toml::from_str("angle_bias_deg = [0.5, 0.5]")?;
-/// assert_eq!(s.angle_bias_deg, Some([0.5, 0.5]));
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct MruErrorsSpec {
-    /// Bias of `[θ1x, θ1y]` \[°\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub angle_bias_deg: Option<[f64; 2]>,
-    /// Scale-factor error of `[θ1x, θ1y]` (fraction).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub angle_scale: Option<[f64; 2]>,
-    /// Bias of `[θ̇1x, θ̇1y]` \[°/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_bias_deg_s: Option<[f64; 2]>,
-    /// Scale-factor error of `[θ̇1x, θ̇1y]` (fraction).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rate_scale: Option<[f64; 2]>,
-    /// Bias of the acceleration `[x, y, z]` \[m/s²\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub acceleration_bias: Option<[f64; 3]>,
-    /// Scale-factor error of the acceleration `[x, y, z]` (fraction).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub acceleration_scale: Option<[f64; 3]>,
-    /// Mounting rotation `[δx, δy, δz]` of the MRU against the ship \[°\] (each ≤ 5.7°).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub misalignment_deg: Option<[f64; 3]>,
-    /// Noise-equivalent bandwidth of every MRU channel's noise \[Hz\] (σ kept; default white).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bandwidth_hz: Option<f64>,
-    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
-    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub latency_s: Option<f64>,
-    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
-    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jitter_s: Option<f64>,
+optional_keys! {
+    /// `[sensors.mru]`: per-axis errors of the MRU (each key defaults to none).
+    ///
+    /// # Example
+    /// ```
+    /// let s: ttas::spec::MruErrorsSpec = toml::from_str("angle_bias_deg = [0.5, 0.5]")?;
+    /// assert_eq!(s.angle_bias_deg, Some([0.5, 0.5]));
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct MruErrorsSpec {
+        /// Bias of `[θ1x, θ1y]` \[°\].
+        pub angle_bias_deg: Option<[f64; 2]>,
+        /// Scale-factor error of `[θ1x, θ1y]` (fraction).
+        pub angle_scale: Option<[f64; 2]>,
+        /// Bias of `[θ̇1x, θ̇1y]` \[°/s\].
+        pub rate_bias_deg_s: Option<[f64; 2]>,
+        /// Scale-factor error of `[θ̇1x, θ̇1y]` (fraction).
+        pub rate_scale: Option<[f64; 2]>,
+        /// Bias of the acceleration `[x, y, z]` \[m/s²\].
+        pub acceleration_bias: Option<[f64; 3]>,
+        /// Scale-factor error of the acceleration `[x, y, z]` (fraction).
+        pub acceleration_scale: Option<[f64; 3]>,
+        /// Mounting rotation `[δx, δy, δz]` of the MRU against the ship \[°\] (each ≤ 5.7°).
+        pub misalignment_deg: Option<[f64; 3]>,
+        /// Noise-equivalent bandwidth of every MRU channel's noise \[Hz\] (σ kept; default white).
+        pub bandwidth_hz: Option<f64>,
+        /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+        /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+        pub latency_s: Option<f64>,
+        /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+        /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+        pub jitter_s: Option<f64>,
+    }
 }
 
-/// `[sensors.encoders]`: per-line errors of the winch encoders `[l, L1, L2, L3]`.
-///
-/// # Example
-/// ```
-/// let s: ttas::spec::EncoderErrorsSpec = toml::from_str("offset_m = [-0.005, 0, 0, 0]")?;
-/// assert_eq!(s.offset_m, Some([-0.005, 0.0, 0.0, 0.0]));
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct EncoderErrorsSpec {
-    /// Zero offset of each length \[m\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub offset_m: Option<[f64; 4]>,
-    /// Scale error of each length (fraction: a drum diameter off by this).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub scale: Option<[f64; 4]>,
-    /// Noise-equivalent bandwidth of the length noise \[Hz\] (σ kept; default white).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bandwidth_hz: Option<f64>,
-    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
-    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub latency_s: Option<f64>,
-    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
-    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jitter_s: Option<f64>,
+optional_keys! {
+    /// `[sensors.encoders]`: per-line errors of the winch encoders `[l, L1, L2, L3]`.
+    ///
+    /// # Example
+    /// ```
+    /// let s: ttas::spec::EncoderErrorsSpec = toml::from_str("offset_m = [-0.005, 0, 0, 0]")?;
+    /// assert_eq!(s.offset_m, Some([-0.005, 0.0, 0.0, 0.0]));
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct EncoderErrorsSpec {
+        /// Zero offset of each length \[m\].
+        pub offset_m: Option<[f64; 4]>,
+        /// Scale error of each length (fraction: a drum diameter off by this).
+        pub scale: Option<[f64; 4]>,
+        /// Noise-equivalent bandwidth of the length noise \[Hz\] (σ kept; default white).
+        pub bandwidth_hz: Option<f64>,
+        /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+        /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+        pub latency_s: Option<f64>,
+        /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+        /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+        pub jitter_s: Option<f64>,
+    }
 }
 
-/// `[sensors.load_cells]`: per-cell errors of the load cells `[F_R, T1, T2, T3]`.
-///
-/// # Example
-/// ```
-/// let s: ttas::spec::LoadCellErrorsSpec = toml::from_str("gain_error = [0.05, 0.05, 0.05, 0.05]")?;
-/// assert_eq!(s.gain_error, Some([0.05; 4]));
-/// # Ok::<(), toml::de::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct LoadCellErrorsSpec {
-    /// Zero offset of each cell \[N\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub offset_n: Option<[f64; 4]>,
-    /// Gain error of each cell (fraction: 0.05 reads 5 % high).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain_error: Option<[f64; 4]>,
-    /// Noise-equivalent bandwidth of every cell's noise \[Hz\] (σ kept; default white).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bandwidth_hz: Option<f64>,
-    /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
-    /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub latency_s: Option<f64>,
-    /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
-    /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jitter_s: Option<f64>,
+optional_keys! {
+    /// `[sensors.load_cells]`: per-cell errors of the load cells `[F_R, T1, T2, T3]`.
+    ///
+    /// # Example
+    /// ```
+    /// let s: ttas::spec::LoadCellErrorsSpec = toml::from_str("gain_error = [0.05, 0.05, 0.05, 0.05]")?;
+    /// assert_eq!(s.gain_error, Some([0.05; 4]));
+    /// # Ok::<(), toml::de::Error>(())
+    /// ```
+    pub struct LoadCellErrorsSpec {
+        /// Zero offset of each cell \[N\].
+        pub offset_n: Option<[f64; 4]>,
+        /// Gain error of each cell (fraction: 0.05 reads 5 % high).
+        pub gain_error: Option<[f64; 4]>,
+        /// Noise-equivalent bandwidth of every cell's noise \[Hz\] (σ kept; default white).
+        pub bandwidth_hz: Option<f64>,
+        /// The sensor's own latency as a duration \[s\], replacing the typical suite's whole
+        /// samples ([`Timing::with_latency_s`](crate::sensors::Timing::with_latency_s)).
+        pub latency_s: Option<f64>,
+        /// The sensor's own jitter \[s\]: each output's latency lengthened by `U[0, jitter_s)`
+        /// ([`Timing::with_jitter_s`](crate::sensors::Timing::with_jitter_s)).
+        pub jitter_s: Option<f64>,
+    }
 }
 
 impl SensorsSpec {
