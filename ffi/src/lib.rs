@@ -175,6 +175,32 @@ fn deref_mut<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, FfiError> {
     unsafe { p.as_mut() }.ok_or_else(|| FfiError::null(what))
 }
 
+/// The body of every call that hands out a handle (`*_new`, `*_clone`, `*_save`,
+/// `*_deserialize`): `*out` set to NULL first (so that a failure leaves it NULL), then to a
+/// handle owning what `make` builds.
+fn new_handle<H>(out: *mut *mut H, make: impl FnOnce() -> Result<H, FfiError>) -> TtasStatus {
+    guard(|| {
+        let out = deref_mut(out, "out")?;
+        *out = std::ptr::null_mut();
+        *out = Box::into_raw(Box::new(make()?));
+        Ok(())
+    })
+}
+
+/// Releases a handle from [`new_handle`] (NULL: nothing happens); a panic while dropping it does
+/// not cross into C.
+///
+/// # Safety
+/// `handle` NULL or from [`new_handle`], not yet freed.
+unsafe fn free_handle<H>(handle: *mut H) {
+    if !handle.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: from `Box::into_raw` in `new_handle`, freed once (the caller's contract).
+            drop(unsafe { Box::from_raw(handle) });
+        }));
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors
 
@@ -776,15 +802,12 @@ pub unsafe extern "C" fn ttas_plant_new_from_spec(
     base_dir: *const c_char,
     out: *mut *mut TtasPlant,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
+    new_handle(out, || {
         // SAFETY: as documented for the caller.
         let (spec, built) = unsafe { spec_of_text(text, len, format, base_dir) }?;
         let hash = params::spec_hash(&spec, None, None);
         let plant = params::plant_of(built, None, hash)?;
-        *out = Box::into_raw(Box::new(plant));
-        Ok(())
+        Ok(plant)
     })
 }
 
@@ -805,9 +828,7 @@ pub unsafe extern "C" fn ttas_controller_new_from_spec(
     base_dir: *const c_char,
     out: *mut *mut TtasController,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
+    new_handle(out, || {
         // SAFETY: as documented for the caller.
         let (_, built) = unsafe { spec_of_text(text, len, format, base_dir) }?;
         let c = TtasController {
@@ -815,8 +836,7 @@ pub unsafe extern "C" fn ttas_controller_new_from_spec(
             sample_period: built.config.sample_period(),
             last_t: None,
         };
-        *out = Box::into_raw(Box::new(c));
-        Ok(())
+        Ok(c)
     })
 }
 
@@ -1179,13 +1199,7 @@ pub unsafe extern "C" fn ttas_plant_new(
     params: *const TtasPlantParams,
     out: *mut *mut TtasPlant,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
-        let p = build_plant(deref(params, "params")?)?;
-        *out = Box::into_raw(Box::new(p));
-        Ok(())
-    })
+    new_handle(out, || build_plant(deref(params, "params")?))
 }
 
 /// Releases a plant (NULL: nothing happens). The handle must not be used afterwards.
@@ -1194,12 +1208,8 @@ pub unsafe extern "C" fn ttas_plant_new(
 /// `plant` NULL or a handle from [`ttas_plant_new`] not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_plant_free(plant: *mut TtasPlant) {
-    if !plant.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: from `Box::into_raw` in `ttas_plant_new`, freed once.
-            drop(unsafe { Box::from_raw(plant) });
-        }));
-    }
+    // SAFETY: the caller's contract (from `Box::into_raw` in `ttas_plant_new`, freed once).
+    unsafe { free_handle(plant) }
 }
 
 /// Holds `command[3]` (commanded tensions T1..T3 \[N\]; non-finite or negative entries act as
@@ -1501,13 +1511,7 @@ pub unsafe extern "C" fn ttas_plant_clone(
     plant: *const TtasPlant,
     out: *mut *mut TtasPlant,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
-        let copy = deref(plant, "plant")?.clone();
-        *out = Box::into_raw(Box::new(copy));
-        Ok(())
-    })
+    new_handle(out, || Ok(deref(plant, "plant")?.clone()))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1693,13 +1697,7 @@ pub unsafe extern "C" fn ttas_plant_state_save(
     plant: *const TtasPlant,
     out: *mut *mut TtasPlantState,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
-        let state = deref(plant, "plant")?.save_state();
-        *out = Box::into_raw(Box::new(state));
-        Ok(())
-    })
+    new_handle(out, || Ok(deref(plant, "plant")?.save_state()))
 }
 
 /// Puts `*plant` into the saved run state `*state`: stepped on, it gives the outputs the
@@ -1728,12 +1726,8 @@ pub unsafe extern "C" fn ttas_plant_state_restore(
 /// [`ttas_plant_state_deserialize`] not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_plant_state_free(state: *mut TtasPlantState) {
-    if !state.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: from `Box::into_raw` in `ttas_plant_state_save`/`_deserialize`, once.
-            drop(unsafe { Box::from_raw(state) });
-        }));
-    }
+    // SAFETY: the caller's contract (from `Box::into_raw` in `ttas_plant_state_save`/`_deserialize`, once).
+    unsafe { free_handle(state) }
 }
 
 /// Serialises `*state` into `buf` of `len` bytes; `*needed` (if not NULL) receives the size of
@@ -1786,17 +1780,14 @@ pub unsafe extern "C" fn ttas_plant_state_deserialize(
     len: usize,
     out: *mut *mut TtasPlantState,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
+    new_handle(out, || {
         if bytes.is_null() {
             return Err(FfiError::null("bytes"));
         }
         // SAFETY: the caller passes `len` readable bytes.
         let bytes = unsafe { std::slice::from_raw_parts(bytes, len) };
         let state = TtasPlantState::from_bytes(bytes)?;
-        *out = Box::into_raw(Box::new(state));
-        Ok(())
+        Ok(state)
     })
 }
 
@@ -1864,11 +1855,7 @@ impl TtasMeter {
 /// `out` valid.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_meter_new(out: *mut *mut TtasMeter) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = Box::into_raw(Box::new(TtasMeter::default()));
-        Ok(())
-    })
+    new_handle(out, || Ok(TtasMeter::default()))
 }
 
 /// Releases a meter (NULL: nothing happens).
@@ -1877,12 +1864,8 @@ pub unsafe extern "C" fn ttas_meter_new(out: *mut *mut TtasMeter) -> TtasStatus 
 /// `meter` NULL or a handle from [`ttas_meter_new`] not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_meter_free(meter: *mut TtasMeter) {
-    if !meter.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: from `Box::into_raw` in `ttas_meter_new`, freed once.
-            drop(unsafe { Box::from_raw(meter) });
-        }));
-    }
+    // SAFETY: the caller's contract (from `Box::into_raw` in `ttas_meter_new`, freed once).
+    unsafe { free_handle(meter) }
 }
 
 /// Adds the plant outputs `*o` (one sample, in time order) to the meter. Does not allocate.
@@ -2253,13 +2236,7 @@ pub unsafe extern "C" fn ttas_controller_clone(
     controller: *const TtasController,
     out: *mut *mut TtasController,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
-        let copy = deref(controller, "controller")?.clone();
-        *out = Box::into_raw(Box::new(copy));
-        Ok(())
-    })
+    new_handle(out, || Ok(deref(controller, "controller")?.clone()))
 }
 
 /// [`ttas_controller_params_default`]'s values, read from the library's presets.
@@ -2326,13 +2303,7 @@ pub unsafe extern "C" fn ttas_controller_new(
     params: *const TtasControllerParams,
     out: *mut *mut TtasController,
 ) -> TtasStatus {
-    guard(|| {
-        let out = deref_mut(out, "out")?;
-        *out = std::ptr::null_mut();
-        let c = build_controller(deref(params, "params")?)?;
-        *out = Box::into_raw(Box::new(c));
-        Ok(())
-    })
+    new_handle(out, || build_controller(deref(params, "params")?))
 }
 
 /// Releases a controller (NULL: nothing happens).
@@ -2341,12 +2312,8 @@ pub unsafe extern "C" fn ttas_controller_new(
 /// `controller` NULL or a handle from [`ttas_controller_new`] not yet freed.
 #[no_mangle]
 pub unsafe extern "C" fn ttas_controller_free(controller: *mut TtasController) {
-    if !controller.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: from `Box::into_raw` in `ttas_controller_new`, freed once.
-            drop(unsafe { Box::from_raw(controller) });
-        }));
-    }
+    // SAFETY: the caller's contract (from `Box::into_raw` in `ttas_controller_new`, freed once).
+    unsafe { free_handle(controller) }
 }
 
 /// The law's commanded tensions \[N\] for the measurement `*m` into `command[3]`. Call once
