@@ -913,6 +913,41 @@ fn guarded<F: FnOnce() -> Fmi2Status>(f: F) -> Fmi2Status {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or(FMI2_FATAL)
 }
 
+/// The body of an FMI call on the instance `c`: an error for a NULL instance, the call refused
+/// (by name) outside the `states` it is allowed in, else `f` on the instance.
+fn in_states(
+    c: *mut c_void,
+    what: &str,
+    states: &[State],
+    f: impl FnOnce(&mut Instance) -> Fmi2Status,
+) -> Fmi2Status {
+    guarded(|| match instance(c) {
+        Some(i) => i.refuse_unless(what, states).unwrap_or_else(|| f(i)),
+        None => FMI2_ERROR,
+    })
+}
+
+/// The body of the `fmi2Get…`/`fmi2Set…` calls on `n` values: as [`in_states`], then no
+/// values is a success and a NULL array (`any_null`) an error naming the call.
+fn on_values(
+    c: *mut c_void,
+    what: &str,
+    states: &[State],
+    n: usize,
+    any_null: bool,
+    f: impl FnOnce(&mut Instance) -> Fmi2Status,
+) -> Fmi2Status {
+    in_states(c, what, states, |i| {
+        if n == 0 {
+            FMI2_OK
+        } else if any_null {
+            i.fail(&format!("{what}: a NULL array for {n} values"))
+        } else {
+            f(i)
+        }
+    })
+}
+
 fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
     // SAFETY: `c` is NULL or a component from `fmi2Instantiate` not yet freed (FMI contract).
     unsafe { c.cast::<Instance>().as_mut() }
@@ -1058,21 +1093,15 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_time_defined: c_int,
     _stop_time: f64,
 ) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless("fmi2SetupExperiment", allowed::SETUP) {
-                return refused;
-            }
-            if !start_time.is_finite() {
-                return i.fail(&format!(
-                    "fmi2SetupExperiment: the start time must be finite, got {start_time}"
-                ));
-            }
-            i.start_time = start_time;
-            i.last_successful_time = start_time;
-            FMI2_OK
+    in_states(c, "fmi2SetupExperiment", allowed::SETUP, |i| {
+        if !start_time.is_finite() {
+            return i.fail(&format!(
+                "fmi2SetupExperiment: the start time must be finite, got {start_time}"
+            ));
         }
-        None => FMI2_ERROR,
+        i.start_time = start_time;
+        i.last_successful_time = start_time;
+        FMI2_OK
     })
 }
 
@@ -1082,15 +1111,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 /// FMI 2.0 contract.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless("fmi2EnterInitializationMode", allowed::SETUP) {
-                return refused;
-            }
-            i.state = Initialisation;
-            FMI2_OK
-        }
-        None => FMI2_ERROR,
+    in_states(c, "fmi2EnterInitializationMode", allowed::SETUP, |i| {
+        i.state = Initialisation;
+        FMI2_OK
     })
 }
 
@@ -1100,22 +1123,18 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> Fmi2Stat
 /// FMI 2.0 contract.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless("fmi2ExitInitializationMode", allowed::EXIT_INIT)
-            {
-                return refused;
+    in_states(
+        c,
+        "fmi2ExitInitializationMode",
+        allowed::EXIT_INIT,
+        |i| match i.exit_initialisation() {
+            Ok(()) => {
+                i.state = StepComplete;
+                FMI2_OK
             }
-            match i.exit_initialisation() {
-                Ok(()) => {
-                    i.state = StepComplete;
-                    FMI2_OK
-                }
-                Err(e) => i.fail(&format!("fmi2ExitInitializationMode: {e}")),
-            }
-        }
-        None => FMI2_ERROR,
-    })
+            Err(e) => i.fail(&format!("fmi2ExitInitializationMode: {e}")),
+        },
+    )
 }
 
 /// `fmi2Terminate`.
@@ -1124,15 +1143,9 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> Fmi2Statu
 /// FMI 2.0 contract.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless("fmi2Terminate", allowed::TERMINATE) {
-                return refused;
-            }
-            i.state = Terminated;
-            FMI2_OK
-        }
-        None => FMI2_ERROR,
+    in_states(c, "fmi2Terminate", allowed::TERMINATE, |i| {
+        i.state = Terminated;
+        FMI2_OK
     })
 }
 
@@ -1160,52 +1173,47 @@ unsafe fn get_values<T: Copy>(
     integer: bool,
     conv: fn(f64, i32) -> T,
 ) -> Fmi2Status {
-    guarded(|| {
-        let Some(i) = instance(c) else {
-            return FMI2_ERROR;
-        };
-        let function = if integer {
-            "fmi2GetInteger"
-        } else {
-            "fmi2GetReal"
-        };
-        if let Some(refused) = i.refuse_unless(function, allowed::GET) {
-            return refused;
-        }
-        if n == 0 {
-            return FMI2_OK;
-        }
-        if vr.is_null() || value.is_null() {
-            return i.fail(&format!("{function}: a NULL array for {n} values"));
-        }
-        if let Err(e) = i.before_outputs() {
-            return i.fail(&e);
-        }
-        // SAFETY: FMI contract: `n` value references and `n` writable values.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, n),
-                std::slice::from_raw_parts_mut(value, n),
-            )
-        };
-        for (k, &r) in vrs.iter().enumerate() {
-            match i.var_index(r, integer) {
-                Some(j) => {
-                    out[k] = if integer {
-                        conv(0.0, i.ints[j])
-                    } else {
-                        conv(i.reals[j], 0)
-                    };
-                }
-                None => {
-                    return i.fail(&format!(
-                        "{function}: there is no variable with value reference {r}"
-                    ))
+    let function = if integer {
+        "fmi2GetInteger"
+    } else {
+        "fmi2GetReal"
+    };
+    on_values(
+        c,
+        function,
+        allowed::GET,
+        n,
+        vr.is_null() || value.is_null(),
+        |i| {
+            if let Err(e) = i.before_outputs() {
+                return i.fail(&e);
+            }
+            // SAFETY: FMI contract: `n` value references and `n` writable values.
+            let (vrs, out) = unsafe {
+                (
+                    std::slice::from_raw_parts(vr, n),
+                    std::slice::from_raw_parts_mut(value, n),
+                )
+            };
+            for (k, &r) in vrs.iter().enumerate() {
+                match i.var_index(r, integer) {
+                    Some(j) => {
+                        out[k] = if integer {
+                            conv(0.0, i.ints[j])
+                        } else {
+                            conv(i.reals[j], 0)
+                        };
+                    }
+                    None => {
+                        return i.fail(&format!(
+                            "{function}: there is no variable with value reference {r}"
+                        ))
+                    }
                 }
             }
-        }
-        FMI2_OK
-    })
+            FMI2_OK
+        },
+    )
 }
 
 unsafe fn set_values<T: Copy>(
@@ -1216,38 +1224,33 @@ unsafe fn set_values<T: Copy>(
     integer: bool,
     conv: fn(T) -> f64,
 ) -> Fmi2Status {
-    guarded(|| {
-        let Some(i) = instance(c) else {
-            return FMI2_ERROR;
-        };
-        let function = if integer {
-            "fmi2SetInteger"
-        } else {
-            "fmi2SetReal"
-        };
-        if let Some(refused) = i.refuse_unless(function, allowed::SET) {
-            return refused;
-        }
-        if n == 0 {
-            return FMI2_OK;
-        }
-        if vr.is_null() || value.is_null() {
-            return i.fail(&format!("{function}: a NULL array for {n} values"));
-        }
-        // SAFETY: FMI contract: `n` value references and `n` values.
-        let (vrs, vals) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, n),
-                std::slice::from_raw_parts(value, n),
-            )
-        };
-        for (&r, &x) in vrs.iter().zip(vals) {
-            if let Err(e) = i.set(r, integer, conv(x)) {
-                return i.fail(&format!("{function}: {e}"));
+    let function = if integer {
+        "fmi2SetInteger"
+    } else {
+        "fmi2SetReal"
+    };
+    on_values(
+        c,
+        function,
+        allowed::SET,
+        n,
+        vr.is_null() || value.is_null(),
+        |i| {
+            // SAFETY: FMI contract: `n` value references and `n` values.
+            let (vrs, vals) = unsafe {
+                (
+                    std::slice::from_raw_parts(vr, n),
+                    std::slice::from_raw_parts(value, n),
+                )
+            };
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Err(e) = i.set(r, integer, conv(x)) {
+                    return i.fail(&format!("{function}: {e}"));
+                }
             }
-        }
-        FMI2_OK
-    })
+            FMI2_OK
+        },
+    )
 }
 
 /// `fmi2GetReal`.
@@ -1307,18 +1310,12 @@ pub unsafe extern "C" fn fmi2SetInteger(
 }
 
 fn no_variables(c: *mut c_void, n: usize, what: &str, states: &[State]) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless(what, states) {
-                return refused;
-            }
-            if n == 0 {
-                FMI2_OK
-            } else {
-                i.fail(&format!("{what}: the model has no variables of this type"))
-            }
+    in_states(c, what, states, |i| {
+        if n == 0 {
+            FMI2_OK
+        } else {
+            i.fail(&format!("{what}: the model has no variables of this type"))
         }
-        None => FMI2_ERROR,
     })
 }
 
@@ -1356,38 +1353,33 @@ pub unsafe extern "C" fn fmi2GetString(
     n: usize,
     value: *mut *const c_char,
 ) -> Fmi2Status {
-    guarded(|| {
-        let Some(i) = instance(c) else {
-            return FMI2_ERROR;
-        };
-        if let Some(refused) = i.refuse_unless("fmi2GetString", allowed::GET) {
-            return refused;
-        }
-        if n == 0 {
-            return FMI2_OK;
-        }
-        if vr.is_null() || value.is_null() {
-            return i.fail(&format!("fmi2GetString: a NULL array for {n} values"));
-        }
-        // SAFETY: FMI contract: `n` value references and `n` writable pointers.
-        let (vrs, out) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, n),
-                std::slice::from_raw_parts_mut(value, n),
-            )
-        };
-        for (k, &r) in vrs.iter().enumerate() {
-            match i.string_index(r) {
-                Some(j) => out[k] = i.strings[j].as_ptr(),
-                None => {
-                    return i.fail(&format!(
-                        "fmi2GetString: there is no String variable with value reference {r}"
-                    ))
+    on_values(
+        c,
+        "fmi2GetString",
+        allowed::GET,
+        n,
+        vr.is_null() || value.is_null(),
+        |i| {
+            // SAFETY: FMI contract: `n` value references and `n` writable pointers.
+            let (vrs, out) = unsafe {
+                (
+                    std::slice::from_raw_parts(vr, n),
+                    std::slice::from_raw_parts_mut(value, n),
+                )
+            };
+            for (k, &r) in vrs.iter().enumerate() {
+                match i.string_index(r) {
+                    Some(j) => out[k] = i.strings[j].as_ptr(),
+                    None => {
+                        return i.fail(&format!(
+                            "fmi2GetString: there is no String variable with value reference {r}"
+                        ))
+                    }
                 }
             }
-        }
-        FMI2_OK
-    })
+            FMI2_OK
+        },
+    )
 }
 
 /// `fmi2SetString`: the plant's `plant_spec` (a parameter: in Instantiated or Initialization
@@ -1404,33 +1396,28 @@ pub unsafe extern "C" fn fmi2SetString(
     n: usize,
     value: *const *const c_char,
 ) -> Fmi2Status {
-    guarded(|| {
-        let Some(i) = instance(c) else {
-            return FMI2_ERROR;
-        };
-        if let Some(refused) = i.refuse_unless("fmi2SetString", allowed::SET) {
-            return refused;
-        }
-        if n == 0 {
-            return FMI2_OK;
-        }
-        if vr.is_null() || value.is_null() {
-            return i.fail(&format!("fmi2SetString: a NULL array for {n} values"));
-        }
-        // SAFETY: FMI contract: `n` value references and `n` string pointers.
-        let (vrs, vals) = unsafe {
-            (
-                std::slice::from_raw_parts(vr, n),
-                std::slice::from_raw_parts(value, n),
-            )
-        };
-        for (&r, &p) in vrs.iter().zip(vals) {
-            if let Err(e) = i.set_string(r, p) {
-                return i.fail(&format!("fmi2SetString: {e}"));
+    on_values(
+        c,
+        "fmi2SetString",
+        allowed::SET,
+        n,
+        vr.is_null() || value.is_null(),
+        |i| {
+            // SAFETY: FMI contract: `n` value references and `n` string pointers.
+            let (vrs, vals) = unsafe {
+                (
+                    std::slice::from_raw_parts(vr, n),
+                    std::slice::from_raw_parts(value, n),
+                )
+            };
+            for (&r, &p) in vrs.iter().zip(vals) {
+                if let Err(e) = i.set_string(r, p) {
+                    return i.fail(&format!("fmi2SetString: {e}"));
+                }
             }
-        }
-        FMI2_OK
-    })
+            FMI2_OK
+        },
+    )
 }
 
 impl Instance {
@@ -1470,16 +1457,10 @@ impl Instance {
 }
 
 fn unsupported(c: *mut c_void, what: &str, states: &[State]) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless(what, states) {
-                return refused;
-            }
-            i.fail(&format!(
-                "{what} is not supported (see the capability flags in modelDescription.xml)"
-            ))
-        }
-        None => FMI2_ERROR,
+    in_states(c, what, states, |i| {
+        i.fail(&format!(
+            "{what} is not supported (see the capability flags in modelDescription.xml)"
+        ))
     })
 }
 
@@ -1564,15 +1545,7 @@ pub extern "C" fn fmi2GetStatus(
 
 /// The body of the `fmi2Get…Status` functions: refused outside their states, else `f`.
 fn status_query(c: *mut c_void, what: &str, f: impl FnOnce(&Instance) -> Fmi2Status) -> Fmi2Status {
-    guarded(|| match instance(c) {
-        Some(i) => {
-            if let Some(refused) = i.refuse_unless(what, allowed::STATUS) {
-                return refused;
-            }
-            f(i)
-        }
-        None => FMI2_ERROR,
-    })
+    in_states(c, what, allowed::STATUS, |i| f(i))
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` \[s\].

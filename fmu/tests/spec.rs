@@ -102,16 +102,32 @@ fn set_commands(c: *mut c_void, cmd: f64) {
     );
 }
 
+/// Sets the real variable `name` to `value`.
+fn set_real(c: *mut c_void, name: &str, value: f64) -> Fmi2Status {
+    unsafe { fmi2SetReal(c, [vr(name)].as_ptr(), 1, [value].as_ptr()) }
+}
+
+/// Sets the integer variable `name` to `value`.
+fn set_int(c: *mut c_void, name: &str, value: i32) -> Fmi2Status {
+    unsafe { fmi2SetInteger(c, [vr(name)].as_ptr(), 1, [value].as_ptr()) }
+}
+
+/// Sets up the experiment from t = 0, enters initialisation (both must succeed) and exits it:
+/// the exit's status (where the plant is built).
+fn initialise(c: *mut c_void) -> Fmi2Status {
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
+        fmi2ExitInitializationMode(c)
+    }
+}
+
 /// An instance of the plant of `text`, initialised with the commands `cmd`.
 fn plant_of(text: &str, cmd: f64) -> *mut c_void {
     let c = instantiate();
     assert_eq!(set_spec(c, text), FMI2_OK);
     set_commands(c, cmd);
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
-    }
+    assert_eq!(initialise(c), FMI2_OK);
     c
 }
 
@@ -283,35 +299,15 @@ fn a_refused_description_leaves_the_parameter_and_superseded_parameters_are_refu
     assert_eq!(set_spec(c, "[simulation\n"), FMI2_ERROR);
     assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     assert_eq!(set_spec(c, RIGID), FMI2_OK);
-    let r = [vr("payload_mass")];
-    assert_eq!(
-        unsafe { fmi2SetReal(c, r.as_ptr(), 1, [30.0].as_ptr()) },
-        FMI2_OK
-    );
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_ERROR);
-        assert_eq!(fmi2Reset(c), FMI2_OK);
-    }
+    assert_eq!(set_real(c, "payload_mass", 30.0), FMI2_OK);
+    assert_eq!(initialise(c), FMI2_ERROR);
+    assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     // The start value again, and hoist = 1 (the hoist inputs drive the description's plant).
     assert_eq!(set_spec(c, RIGID), FMI2_OK);
-    let h = [vr("hoist")];
-    assert_eq!(
-        unsafe { fmi2SetInteger(c, h.as_ptr(), 1, [1].as_ptr()) },
-        FMI2_OK
-    );
-    let l = [vr("hoist_l_in")];
-    assert_eq!(
-        unsafe { fmi2SetReal(c, l.as_ptr(), 1, [1.25].as_ptr()) },
-        FMI2_OK
-    );
+    assert_eq!(set_int(c, "hoist", 1), FMI2_OK);
+    assert_eq!(set_real(c, "hoist_l_in", 1.25), FMI2_OK);
     set_commands(c, 20.0);
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
-    }
+    assert_eq!(initialise(c), FMI2_OK);
     run(c, 0, 2);
     assert_eq!(get(c, &["hoist_l"]), [1.25]);
     assert_eq!(get_int(c, "state_dim"), 13);
@@ -320,22 +316,10 @@ fn a_refused_description_leaves_the_parameter_and_superseded_parameters_are_refu
     // excitation = 5: the ship inputs drive the description's plant in place of its ship.
     assert_eq!(unsafe { fmi2Reset(c) }, FMI2_OK);
     assert_eq!(set_spec(c, RIGID), FMI2_OK);
-    let e = [vr("excitation")];
-    assert_eq!(
-        unsafe { fmi2SetInteger(c, e.as_ptr(), 1, [5].as_ptr()) },
-        FMI2_OK
-    );
-    let rx = [vr("ship_rx_in")];
-    assert_eq!(
-        unsafe { fmi2SetReal(c, rx.as_ptr(), 1, [0.05].as_ptr()) },
-        FMI2_OK
-    );
+    assert_eq!(set_int(c, "excitation", 5), FMI2_OK);
+    assert_eq!(set_real(c, "ship_rx_in", 0.05), FMI2_OK);
     set_commands(c, 20.0);
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
-    }
+    assert_eq!(initialise(c), FMI2_OK);
     run(c, 0, 3);
     // The held roll (no rate): still 0.05 rad, and the description's sine ship is not used.
     assert_eq!(
@@ -351,11 +335,7 @@ fn a_refused_description_leaves_the_parameter_and_superseded_parameters_are_refu
 fn the_parameters_plant_has_the_point_mass_pose() {
     let c = instantiate();
     set_commands(c, 30.0);
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
-        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
-    }
+    assert_eq!(initialise(c), FMI2_OK);
     let names = real_outputs();
     let at = |name: &str| names.iter().position(|n| *n == name).unwrap();
     let last = run(c, 0, 10).pop().unwrap();
