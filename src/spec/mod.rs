@@ -1226,6 +1226,23 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
         Some(b) => c.with_bandwidth(b).map_err(at(table, "bandwidth_hz")),
         None => Ok(c),
     };
+    // One channel's errors from its table's keys: bias, scale, then the noise factor and the
+    // noise bandwidth.
+    let errors = |c: ChannelSpec<f64>,
+                  (bias, bias_key): (Option<f64>, &'static str),
+                  (scale, scale_key): (Option<f64>, &'static str),
+                  bandwidth: Option<f64>,
+                  table: &'static str| {
+        let c = match bias {
+            Some(b) => c.with_bias(b).map_err(at(table, bias_key))?,
+            None => c,
+        };
+        let c = match scale {
+            Some(s) => c.with_scale(s).map_err(at(table, scale_key))?,
+            None => c,
+        };
+        coloured(noise(c)?, bandwidth, table)
+    };
     // A sensor's own latency (a duration) and jitter, on its clock.
     let own_timing = |timing: Timing<f64>, latency: Option<f64>, jitter: Option<f64>, table| {
         let timing = match latency {
@@ -1296,14 +1313,8 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
         ),
     ];
     for (ch, bias, scale, bias_key, scale_key) in axes {
-        let mut c = mru.channel_specs()[ch as usize];
-        if let Some(b) = bias {
-            c = c.with_bias(b).map_err(at(t, bias_key))?;
-        }
-        if let Some(s) = scale {
-            c = c.with_scale(s).map_err(at(t, scale_key))?;
-        }
-        c = coloured(noise(c)?, m.bandwidth_hz, t)?;
+        let c = mru.channel_specs()[ch as usize];
+        let c = errors(c, (bias, bias_key), (scale, scale_key), m.bandwidth_hz, t)?;
         mru = mru.with_channel(ch, c);
     }
     if let Some(d) = m.misalignment_deg {
@@ -1321,14 +1332,13 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
     let e = se.encoders.unwrap_or_default();
     let t = "sensors.encoders";
     for line in 0..4 {
-        let mut c = enc.line_specs()[line];
-        if let Some(o) = e.offset_m {
-            c = c.with_bias(o[line]).map_err(at(t, "offset_m"))?;
-        }
-        if let Some(s) = e.scale {
-            c = c.with_scale(s[line]).map_err(at(t, "scale"))?;
-        }
-        c = coloured(noise(c)?, e.bandwidth_hz, t)?;
+        let c = errors(
+            enc.line_specs()[line],
+            (e.offset_m.map(|o| o[line]), "offset_m"),
+            (e.scale.map(|s| s[line]), "scale"),
+            e.bandwidth_hz,
+            t,
+        )?;
         enc = enc.with_line_length(line, c).map_err(at(t, "offset_m"))?;
         if let Some(sp) = enc.speed_spec() {
             enc = enc
@@ -1346,14 +1356,13 @@ fn sensor_errors(suite: SensorSuite<f64>, se: &SensorsSpec) -> Result<SensorSuit
     let l = se.load_cells.unwrap_or_default();
     let t = "sensors.load_cells";
     for cell in 0..4 {
-        let mut c = lc.cell_specs()[cell];
-        if let Some(o) = l.offset_n {
-            c = c.with_bias(o[cell]).map_err(at(t, "offset_n"))?;
-        }
-        if let Some(g) = l.gain_error {
-            c = c.with_scale(g[cell]).map_err(at(t, "gain_error"))?;
-        }
-        c = coloured(noise(c)?, l.bandwidth_hz, t)?;
+        let c = errors(
+            lc.cell_specs()[cell],
+            (l.offset_n.map(|o| o[cell]), "offset_n"),
+            (l.gain_error.map(|g| g[cell]), "gain_error"),
+            l.bandwidth_hz,
+            t,
+        )?;
         lc = lc.with_cell(cell, c).map_err(at(t, "offset_n"))?;
     }
     if l.latency_s.is_some() || l.jitter_s.is_some() {

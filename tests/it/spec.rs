@@ -699,10 +699,6 @@ fn tagged(table: &str, body: &str) -> String {
 fn every_refused_key_is_named() {
     let cases: Vec<(String, &str)> = vec![
         (
-            with("simulation", "sample_period = 0.0"),
-            "simulation.sample_period",
-        ),
-        (
             BASE.replace("duration = 1.0", "duration = -1.0"),
             "simulation.duration",
         ),
@@ -711,34 +707,9 @@ fn every_refused_key_is_named() {
             "simulation.duration",
         ),
         (
-            with("simulation", "min_cos_psi = 1.5"),
-            "simulation.min_cos_psi",
-        ),
-        (with("simulation", "law = \"continuous\""), "simulation.law"),
-        (with("initial", "theta_deg = nan"), "initial.theta_deg"),
-        (with("initial", "psi_deg = 81.0"), "initial.psi_deg"),
-        (
-            with("initial", "theta_dot_deg_s = inf"),
-            "initial.theta_dot_deg_s",
-        ),
-        (
-            with("initial", "psi_dot_deg_s = nan"),
-            "initial.psi_dot_deg_s",
-        ),
-        (with("crane", "l_o2d = 0.0"), "crane.l_o2d"),
-        (with("crane", "l_oe = -1.0"), "crane.l_oe"),
-        (with("crane", "l_ef = -1.0"), "crane.l_ef"),
-        (with("crane", "l_oh = 0.0"), "crane.l_oh"),
-        (with("crane", "l_hm = -1.0"), "crane.l_hm"),
-        (with("crane", "l_mn = -1.0"), "crane.l_mn"),
-        (with("crane", "beta1_deg = 100.0"), "crane.beta1_deg"),
-        (with("crane", "beta2_deg = -100.0"), "crane.beta2_deg"),
-        (
             with("crane", "base_offset = [0.0, 0.0, nan]"),
             "crane.base_offset.z",
         ),
-        (with("crane", "slew_deg = inf"), "crane.slew_deg"),
-        (with("crane", "luff_deg = 95.0"), "crane.luff_deg"),
         (
             tagged("hoist", "kind = \"constant\"\nlength = 0.0"),
             "hoist.length",
@@ -783,21 +754,9 @@ fn every_refused_key_is_named() {
             ),
             "hoist.duration",
         ),
-        (with("actuator", "t_min = -1.0"), "actuator.t_min"),
         (
             with("actuator", "t_min = 20.0\nt_max = 10.0"),
             "actuator.t_min",
-        ),
-        (with("actuator", "t_max = nan"), "actuator.t_max"),
-        (with("actuator", "tau = 0.0"), "actuator.tau"),
-        (with("actuator", "rate_max = 0.0"), "actuator.rate_max"),
-        (
-            with("actuator", "speed_limit = 0.0"),
-            "actuator.speed_limit",
-        ),
-        (
-            with("actuator", "slack_threshold = -1.0"),
-            "actuator.slack_threshold",
         ),
         (
             with("actuator", "tau = 0.2")
@@ -809,69 +768,6 @@ fn every_refused_key_is_named() {
                 .replace("duration = 1.0", "duration = 1.0\nactuators = \"ideal\""),
             "actuator.rate_max",
         ),
-        (with("integrator", "rtol = 0.0"), "integrator.rtol"),
-        (with("integrator", "atol = nan"), "integrator.atol"),
-        (with("integrator", "step = 0.001"), "integrator.step"),
-        (
-            with("integrator", "kind = \"rk4\"\nstep = 0.003"),
-            "integrator.step",
-        ),
-        (
-            with("integrator", "kind = \"rk4\"\nstep = 0.0"),
-            "integrator.step",
-        ),
-        (
-            with("integrator", "kind = \"rk4\"\nrtol = 1e-6"),
-            "integrator.rtol",
-        ),
-        (
-            with("integrator", "kind = \"rk4\"\natol = 1e-6"),
-            "integrator.atol",
-        ),
-        (with("output", "rate_hz = 7.0"), "output.rate_hz"),
-        (
-            with("controller", "hoist_floor_fraction = 1.5"),
-            "controller.hoist_floor_fraction",
-        ),
-        (
-            with("controller", "mass_uncertainty_pct = -1.0"),
-            "controller.mass_uncertainty_pct",
-        ),
-        (
-            with("controller", "floor_latency_s = 20.0"),
-            "controller.floor_latency_s",
-        ),
-        (
-            with("controller", "floor_margin = nan"),
-            "controller.floor_margin",
-        ),
-        (with("sensors", "seed = 3"), "sensors.seed"),
-        (with("sensors", "rope_angle = false"), "sensors.rope_angle"),
-        (
-            with("sensors", "mass_prior_error_pct = 5.0"),
-            "sensors.mass_prior_error_pct",
-        ),
-        (
-            with("sensors", "process_noise = 1e-5"),
-            "sensors.process_noise",
-        ),
-        (
-            with("sensors", "mass_feedback = false"),
-            "sensors.mass_feedback",
-        ),
-        (
-            with(
-                "sensors",
-                "suite = \"typical\"\nmass_prior_error_pct = -100.0",
-            ),
-            "sensors.mass_prior_error_pct",
-        ),
-        (
-            with("sensors", "suite = \"typical\"\nprocess_noise = -1.0"),
-            "sensors.process_noise",
-        ),
-        (with("sensors", "latency_s = -0.02"), "sensors.latency_s"),
-        (with("sensors", "latency_s = 0.5"), "sensors.latency_s"),
         (
             tagged("ship", "kind = \"sine\"\ncondition = 4"),
             "ship.condition",
@@ -1051,25 +947,80 @@ fn every_refused_key_is_named() {
             tagged("controller", "kind = \"tracking\"\nmass_error_pct = 2000.0"),
             "controller.mass_error_pct",
         ),
-        (with("taglines", "ea = 0.0"), "taglines.ea"),
-        (
-            with("taglines", "ea = 1e5\ndamping = -1.0"),
-            "taglines.damping",
-        ),
-        (
-            with("taglines", "ea = 1e5\nservo_gain = 2.0"),
-            "taglines.servo_gain",
-        ),
-        (
-            with("taglines", "ea = 1e5\nmax_speed = 0.0"),
-            "taglines.max_speed",
-        ),
     ];
+    // Keys set in a table (appended to it by `with`): the refusal names the last key set.
+    let last_key_set: &[(&str, &str)] = &[
+        ("simulation", "sample_period = 0.0"),
+        ("simulation", "min_cos_psi = 1.5"),
+        ("simulation", "law = \"continuous\""),
+        ("initial", "theta_deg = nan"),
+        ("initial", "psi_deg = 81.0"),
+        ("initial", "theta_dot_deg_s = inf"),
+        ("initial", "psi_dot_deg_s = nan"),
+        ("crane", "l_o2d = 0.0"),
+        ("crane", "l_oe = -1.0"),
+        ("crane", "l_ef = -1.0"),
+        ("crane", "l_oh = 0.0"),
+        ("crane", "l_hm = -1.0"),
+        ("crane", "l_mn = -1.0"),
+        ("crane", "beta1_deg = 100.0"),
+        ("crane", "beta2_deg = -100.0"),
+        ("crane", "slew_deg = inf"),
+        ("crane", "luff_deg = 95.0"),
+        ("actuator", "t_min = -1.0"),
+        ("actuator", "t_max = nan"),
+        ("actuator", "tau = 0.0"),
+        ("actuator", "rate_max = 0.0"),
+        ("actuator", "speed_limit = 0.0"),
+        ("actuator", "slack_threshold = -1.0"),
+        ("integrator", "rtol = 0.0"),
+        ("integrator", "atol = nan"),
+        ("integrator", "step = 0.001"),
+        ("integrator", "kind = \"rk4\"\nstep = 0.003"),
+        ("integrator", "kind = \"rk4\"\nstep = 0.0"),
+        ("integrator", "kind = \"rk4\"\nrtol = 1e-6"),
+        ("integrator", "kind = \"rk4\"\natol = 1e-6"),
+        ("output", "rate_hz = 7.0"),
+        ("controller", "hoist_floor_fraction = 1.5"),
+        ("controller", "mass_uncertainty_pct = -1.0"),
+        ("controller", "floor_latency_s = 20.0"),
+        ("controller", "floor_margin = nan"),
+        ("sensors", "seed = 3"),
+        ("sensors", "rope_angle = false"),
+        ("sensors", "mass_prior_error_pct = 5.0"),
+        ("sensors", "process_noise = 1e-5"),
+        ("sensors", "mass_feedback = false"),
+        (
+            "sensors",
+            "suite = \"typical\"\nmass_prior_error_pct = -100.0",
+        ),
+        ("sensors", "suite = \"typical\"\nprocess_noise = -1.0"),
+        ("sensors", "latency_s = -0.02"),
+        ("sensors", "latency_s = 0.5"),
+        ("taglines", "ea = 0.0"),
+        ("taglines", "ea = 1e5\ndamping = -1.0"),
+        ("taglines", "ea = 1e5\nservo_gain = 2.0"),
+        ("taglines", "ea = 1e5\nmax_speed = 0.0"),
+    ];
+    fn last_key(lines: &str) -> &str {
+        lines
+            .lines()
+            .last()
+            .and_then(|l| l.split(" = ").next())
+            .unwrap()
+    }
+    let cases =
+        cases
+            .into_iter()
+            .map(|(text, want)| (text, want.to_owned()))
+            .chain(last_key_set.iter().map(|&(table, lines)| {
+                (with(table, lines), format!("{table}.{}", last_key(lines)))
+            }));
     let mut wrong = Vec::new();
-    for (text, want) in &cases {
-        match parse(text).build(data_dir()) {
+    for (text, want) in cases {
+        match parse(&text).build(data_dir()) {
             Ok(_) => wrong.push(format!("{want}: accepted\n{text}")),
-            Err(e) if e.key().to_string() == *want => {
+            Err(e) if e.key().to_string() == want => {
                 // The message is in the file's terms, never the library's debug form.
                 let m = e.problem().to_string();
                 assert!(!m.is_empty() && !m.contains("ParamError"), "{want}: {m}");
