@@ -4,7 +4,7 @@
 //! offsets of ±5 mm on every line, the hoist encoder's alone, load-cell gain errors of ±5 %,
 //! all of them at once, and the noise ×2 (on every sensor, and on each sensor alone).
 //!
-//! Cases as `examples/sensing_errors.rs`: Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from
+//! Cases as `ttas sensing-errors`: Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from
 //! rest measured over 30–60 s; 60 ms loop latency; seed 1146; estimator process noise 1e-5;
 //! mass feedback on. Per sensor case and estimator: the worst over the nine cases (the
 //! smallest of the θ, ψ and trajectory-extent reductions against the uncontrolled run), the
@@ -16,20 +16,21 @@
 //! cargo run --release -p ttas-cli -- bias-estimation [label filter, e.g. "MRU"] [process noise] [unfused]
 //! ```
 
-use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
+use ttas::control::{AllocationSettings, NoControl, TensionLaw};
 use ttas::crane::Crane;
 use ttas::estimation::observability::{Observability, ObservabilityModel, ObservabilityPoint};
 use ttas::estimation::{BiasSettings, EstimatorSettings};
-use ttas::metrics::{reduction_pct, AmplitudeMeter, SwingMeter, SwingSummary};
+use ttas::metrics::{reduction_pct, AmplitudeMeter, SwingSummary};
 use ttas::payload::Payload;
-use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
+use ttas::sensors::{MruChannel, SensorSuite};
 use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation, VesselMotion};
 use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
 use ttas::swing::{HoistProfile, SwingModel, SwingState};
 
-type Error = Box<dyn std::error::Error>;
-
-const SEED: u64 = 1146;
+use crate::sensed_cases::{
+    cell_gain, encoder_offset, failed_as_cli, mru_bias, noise_times, regular_cases, run_observed,
+    sensed, tracking, Error, EVERY_SENSOR, SEED,
+};
 
 /// One run's measures over `[from, end]`: the summary, the θ and ψ amplitudes about their
 /// means, and the means \[rad\].
@@ -45,21 +46,10 @@ fn run<S: ShipMotionSource<f64>>(
     config: &SimConfig<f64>,
     from: f64,
 ) -> Result<Measured, Error> {
-    let mut meter = SwingMeter::new();
     let mut record = Vec::new();
-    simulate(
-        model,
-        law,
-        SwingState::zeros(),
-        config,
-        &mut |s: &Sample<f64>| {
-            if s.t >= from - 0.01 {
-                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
-                meter.push(s.swing[0], s.swing[1], dx, dy);
-                record.push([s.swing[0], s.swing[1]]);
-            }
-        },
-    )?;
+    let (summary, _) = run_observed(model, law, config, from, &mut |s| {
+        record.push([s.swing[0], s.swing[1]]);
+    })?;
     let n = record.len() as f64;
     let mean = [0, 1].map(|k| record.iter().map(|r| r[k]).sum::<f64>() / n);
     let about_mean = [0, 1].map(|k| {
@@ -70,7 +60,7 @@ fn run<S: ShipMotionSource<f64>>(
         a.amplitude().unwrap_or(f64::NAN)
     });
     Ok(Measured {
-        summary: meter.summary().ok_or("no samples")?,
+        summary,
         about_mean,
         mean,
     })
@@ -80,101 +70,37 @@ fn run<S: ShipMotionSource<f64>>(
 fn suites() -> Result<Vec<(&'static str, SensorSuite<f64>)>, Error> {
     let typical = SensorSuite::<f64>::typical(SEED);
     let deg = core::f64::consts::PI / 180.0;
-    let mru_bias = |s: SensorSuite<f64>| -> Result<SensorSuite<f64>, Error> {
-        let mut mru = *s.mru();
-        for a in [MruChannel::AngleX, MruChannel::AngleY] {
-            mru = mru.with_channel(a, mru.channel_specs()[a as usize].with_bias(0.5 * deg)?);
-        }
-        Ok(s.with_mru(mru))
-    };
-    let enc = |s: SensorSuite<f64>, lines: &[usize], offset: f64| -> Result<_, Error> {
-        let mut e = *s.encoders();
-        for &l in lines {
-            e = e.with_line_length(l, e.line_specs()[l].with_bias(offset)?)?;
-        }
-        Ok(s.with_encoders(e))
-    };
-    let gain = |s: SensorSuite<f64>, g: f64| -> Result<SensorSuite<f64>, Error> {
-        let mut c = *s.load_cells();
-        for k in 0..4 {
-            c = c.with_cell(k, c.cell_specs()[k].with_scale(g)?)?;
-        }
-        Ok(s.with_load_cells(c))
-    };
-    // The noise ×f on the sensors `which` = [MRU, encoders, load cells, rope angle].
-    let noise_on = |f: f64, which: [bool; 4]| -> Result<SensorSuite<f64>, Error> {
-        let scale = |c: ChannelSpec<f64>| c.with_noise_factor(f);
-        let mut m = *typical.mru();
-        for k in 0..7 {
-            let a = [
-                MruChannel::AngleX,
-                MruChannel::AngleY,
-                MruChannel::RateX,
-                MruChannel::RateY,
-                MruChannel::AccelerationX,
-                MruChannel::AccelerationY,
-                MruChannel::AccelerationZ,
-            ][k];
-            m = m.with_channel(a, scale(m.channel_specs()[k])?);
-        }
-        let mut e = *typical.encoders();
-        for l in 0..4 {
-            e = e.with_line_length(l, scale(e.line_specs()[l])?)?;
-            if let Some(s) = e.speed_spec() {
-                e = e.with_line_speed(l, scale(s)?)?;
-            }
-        }
-        let mut c = *typical.load_cells();
-        for k in 0..4 {
-            c = c.with_cell(k, scale(c.cell_specs()[k])?)?;
-        }
-        let mut r = *typical.rope_angle().ok_or("rope angle")?;
-        for k in 0..2 {
-            r = r.with_axis(k, scale(r.axis_specs()[k])?)?;
-        }
-        let mut out = typical;
-        if which[0] {
-            out = out.with_mru(m);
-        }
-        if which[1] {
-            out = out.with_encoders(e);
-        }
-        if which[2] {
-            out = out.with_load_cells(c);
-        }
-        if which[3] {
-            out = out.with_rope_angle(Some(r));
-        }
-        Ok(out)
-    };
-    let noise = |f: f64| noise_on(f, [true; 4]);
-    let all = gain(enc(mru_bias(typical)?, &[0, 1, 2, 3], 0.005)?, 0.05)?;
+    let attitude = |s| mru_bias(s, &[MruChannel::AngleX, MruChannel::AngleY], 0.5 * deg);
+    let all_lines = [0, 1, 2, 3];
+    let all = cell_gain(encoder_offset(attitude(typical)?, &all_lines, 0.005)?, 0.05)?;
+    // The noise ×2 on the sensors `on` = [MRU, encoders, load cells, rope angle].
+    let noise_x2 = |on| noise_times(typical, 2.0, on);
     Ok(vec![
         ("typical", typical),
-        ("noise x2", noise(2.0)?),
-        (
-            "noise x2 MRU only",
-            noise_on(2.0, [true, false, false, false])?,
-        ),
+        ("noise x2", noise_x2(EVERY_SENSOR)?),
+        ("noise x2 MRU only", noise_x2([true, false, false, false])?),
         (
             "noise x2 encoders only",
-            noise_on(2.0, [false, true, false, false])?,
+            noise_x2([false, true, false, false])?,
         ),
         (
             "noise x2 cells only",
-            noise_on(2.0, [false, false, true, false])?,
+            noise_x2([false, false, true, false])?,
+        ),
+        ("noise x2 rope only", noise_x2([false, false, false, true])?),
+        ("MRU bias 0.5° x,y", attitude(typical)?),
+        (
+            "encoders -5 mm",
+            encoder_offset(typical, &all_lines, -0.005)?,
         ),
         (
-            "noise x2 rope only",
-            noise_on(2.0, [false, false, false, true])?,
+            "encoders +5 mm",
+            encoder_offset(typical, &all_lines, 0.005)?,
         ),
-        ("MRU bias 0.5° x,y", mru_bias(typical)?),
-        ("encoders -5 mm", enc(typical, &[0, 1, 2, 3], -0.005)?),
-        ("encoders +5 mm", enc(typical, &[0, 1, 2, 3], 0.005)?),
-        ("hoist enc -5 mm", enc(typical, &[0], -0.005)?),
-        ("hoist enc +5 mm", enc(typical, &[0], 0.005)?),
-        ("load cells +5 %", gain(typical, 0.05)?),
-        ("load cells -5 %", gain(typical, -0.05)?),
+        ("hoist enc -5 mm", encoder_offset(typical, &[0], -0.005)?),
+        ("hoist enc +5 mm", encoder_offset(typical, &[0], 0.005)?),
+        ("load cells +5 %", cell_gain(typical, 0.05)?),
+        ("load cells -5 %", cell_gain(typical, -0.05)?),
         ("all biases at once", all),
         ("all, no rope angle", all.without_rope_angle()),
     ])
@@ -197,11 +123,7 @@ fn observability<S: ShipMotionSource<f64>>(label: &str, ship: S) -> Result<(), E
         ObservabilityModel::new(payload.mass(), payload.gravity(), sigma, ra, 1e-5 * l * l)
             .map(Observability::new)
     });
-    let mut law = Tracking::new(
-        AllocationSettings::paper(),
-        TrackingGains::default_for(0.1, 0.02)?,
-        0.02,
-    )?;
+    let mut law = tracking(AllocationSettings::paper())?;
     let mut failed = None;
     simulate(
         &model,
@@ -265,14 +187,12 @@ pub struct Args {
 
 /// Runs the study and prints its tables.
 pub fn main(a: Args) -> Result<(), crate::error::CliError> {
-    let argv: Vec<String> = std::iter::once("ttas".to_owned()).chain(a.args).collect();
-    study(&argv).map_err(|e| crate::error::CliError::Failed(e.to_string()))
+    failed_as_cli(study(&a.args))
 }
 
-fn study(argv: &[String]) -> Result<(), Error> {
-    let argv = argv.to_vec();
+fn study(args: &[String]) -> Result<(), Error> {
     // "observability" (or no argument): the observability table first.
-    let only = argv.clone().into_iter().nth(1).unwrap_or_default();
+    let only = args.first().cloned().unwrap_or_default();
     if only.is_empty() || only == "observability" {
         println!("posterior σ after 60 s (priors: MRU 1°, encoders 10 mm, gains 10 %, mass 10 kg)");
         println!(
@@ -290,36 +210,18 @@ fn study(argv: &[String]) -> Result<(), Error> {
             return Ok(());
         }
     }
-    let payload = Payload::<f64>::paper();
     // An optional second argument: the estimator's process noise (default the study's 1e-5).
-    let q = argv
-        .clone()
-        .into_iter()
-        .nth(2)
-        .map_or(Ok(1e-5), |a| a.parse::<f64>())?;
+    let q = args.get(1).map_or(Ok(1e-5), |a| a.parse::<f64>())?;
     // An optional third argument "unfused": the rope-angle sensor's readings not fused.
-    let fuse = argv
-        .clone()
-        .into_iter()
-        .nth(3)
-        .is_none_or(|a| a != "unfused");
+    let fuse = args.get(2).is_none_or(|a| a != "unfused");
     let plain = EstimatorSettings::paper()
         .with_process_noise(q)?
         .with_rope_angle(fuse);
     let with_bias = plain.with_bias_estimation(Some(BiasSettings::typical()));
-    let gains = TrackingGains::default_for(0.1, 0.02)?;
     let mut cases = Vec::new();
-    for condition in 1..=3 {
-        for l in [0.6, 1.2, 1.8] {
-            let model = SwingModel::new(
-                Crane::paper(),
-                payload,
-                HoistProfile::constant(l)?,
-                SineExcitation::paper_condition(condition)?,
-            );
-            let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, 30.0)?;
-            cases.push((format!("C{condition} l={l:.1}"), model, none));
-        }
+    for (name, model) in regular_cases()? {
+        let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, 30.0)?;
+        cases.push((name, model, none));
     }
     println!("60 ms, seed {SEED}, 9 regular cases; worst % (case) of θ, ψ, extent reductions");
     println!(
@@ -331,14 +233,12 @@ fn study(argv: &[String]) -> Result<(), Error> {
             continue;
         }
         for (name, settings) in [("plain", plain), ("bias est.", with_bias)] {
-            let sensed = SimConfig::paper(60.0)?
-                .with_sensing(Sensing::perfect().with_suite(suite, settings))
-                .with_loop_latency(0.06)?;
+            let sensed = sensed(60.0, Sensing::perfect().with_suite(suite, settings), 0.06)?;
             let mut worst = (f64::INFINITY, String::new());
             let mut worst_mean = (f64::INFINITY, String::new());
             let mut lean = [0.0_f64; 2];
             for (case, model, none) in &cases {
-                let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
+                let mut law = tracking(AllocationSettings::paper())?;
                 let m = run(model, &mut law, &sensed, 30.0)?;
                 let red = m.summary.reduction_from(&none.summary);
                 let w = red.theta_amplitude.min(red.psi_amplitude).min(red.extent);

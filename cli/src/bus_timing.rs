@@ -6,7 +6,7 @@
 //! latency and missed slots (the default), or assuming the expected latency `d̄ = d + j/2`
 //! and every slot delivered (`d̄`).
 //!
-//! Cases: as `sensing_errors` — Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from rest
+//! Cases: as `sensing-errors` — Conditions 1–3 × l ∈ {0.6, 1.2, 1.8} m, 60 s from rest
 //! measured over 30–60 s; sensor seed 1146, bus seed 2022; estimator process noise 1e-5; mass
 //! feedback on; Table 1 payload. Per timing case: the reductions of θ and ψ amplitude and of
 //! the trajectory's extent against the uncontrolled run, as the mean over the nine cases, the
@@ -16,43 +16,16 @@
 //! cargo run --release -p ttas-cli -- bus-timing
 //! ```
 
-use ttas::control::{AllocationSettings, NoControl, TensionLaw, Tracking, TrackingGains};
-use ttas::crane::Crane;
-use ttas::estimation::EstimatorSettings;
-use ttas::metrics::{SwingMeter, SwingSummary};
-use ttas::payload::Payload;
+use ttas::control::{AllocationSettings, NoControl};
 use ttas::sensors::{Encoders, LoadCells, Mru, NoiseSource, SensorSuite, Timing};
-use ttas::ship::{ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, BusTiming, Sample, Sensing, SimConfig};
-use ttas::swing::{HoistProfile, SwingModel, SwingState};
+use ttas::simulation::{BusTiming, Sensing, SimConfig};
 
-type Error = Box<dyn std::error::Error>;
+use crate::sensed_cases::{
+    estimator, failed_as_cli, regular_cases, run, run_observed, sensed, tracking, Error, StepRms,
+    Tally, SEED,
+};
 
-const SEED: u64 = 1146;
 const BUS_SEED: u64 = 2022;
-
-/// One run's measures over `[from, duration]`.
-fn run<S: ShipMotionSource<f64>>(
-    model: &SwingModel<f64, S>,
-    law: &mut dyn TensionLaw<f64>,
-    config: &SimConfig<f64>,
-    from: f64,
-) -> Result<SwingSummary<f64>, Error> {
-    let mut meter = SwingMeter::new();
-    simulate(
-        model,
-        law,
-        SwingState::zeros(),
-        config,
-        &mut |s: &Sample<f64>| {
-            if s.t >= from - 0.01 {
-                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
-                meter.push(s.swing[0], s.swing[1], dx, dy);
-            }
-        },
-    )?;
-    Ok(meter.summary().ok_or("no samples")?)
-}
 
 /// A timing case: label, latency \[s\], jitter \[s\], missed slots, dropped frames.
 type Case = (&'static str, f64, f64, f64, f64);
@@ -66,25 +39,15 @@ pub struct Args {}
 
 /// Runs the study and prints its tables.
 pub fn main(_: Args) -> Result<(), crate::error::CliError> {
-    study().map_err(|e| crate::error::CliError::Failed(e.to_string()))
+    failed_as_cli(study())
 }
 
 fn study() -> Result<(), Error> {
-    let payload = Payload::<f64>::paper();
-    let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
-    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    let estimator = estimator()?;
     let mut cases = Vec::new();
-    for condition in 1..=3 {
-        for l in [0.6, 1.2, 1.8] {
-            let model = SwingModel::new(
-                Crane::paper(),
-                payload,
-                HoistProfile::constant(l)?,
-                SineExcitation::paper_condition(condition)?,
-            );
-            let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, 30.0)?;
-            cases.push((format!("C{condition} l={l:.1}"), model, none));
-        }
+    for (name, model) in regular_cases()? {
+        let (none, _) = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, 30.0)?;
+        cases.push((name, model, none));
     }
     let timings: [Case; 11] = [
         ("60 ms", 0.06, 0.0, 0.0, 0.0),
@@ -129,33 +92,17 @@ fn study() -> Result<(), Error> {
                 continue;
             }
             let bus = bus.with_known_latency(known);
-            let config = SimConfig::paper(60.0)?
-                .with_sensing(sensing.with_bus_timing(bus))
-                .with_loop_latency(latency)?;
-            let mut sum = [0.0; 3];
-            let (mut worst, mut worst_case) = (f64::INFINITY, String::new());
-            let (mut worst_t, mut worst_t_case) = (f64::INFINITY, String::new());
+            let config = sensed(60.0, sensing.with_bus_timing(bus), latency)?;
+            let mut tally = Tally::new(cases.len());
             for (name, model, none) in &cases {
-                let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
-                let s = run(model, &mut law, &config, 30.0)?;
-                let red = s.reduction_from(none);
-                let r3 = [red.theta_amplitude, red.psi_amplitude, red.extent];
-                for (a, b) in sum.iter_mut().zip(r3) {
-                    *a += b / cases.len() as f64;
-                }
-                let m = r3.into_iter().fold(f64::INFINITY, f64::min);
-                if m < worst {
-                    worst = m;
-                    worst_case = name.clone();
-                }
-                if red.extent < worst_t {
-                    worst_t = red.extent;
-                    worst_t_case = name.clone();
-                }
+                let mut law = tracking(AllocationSettings::paper())?;
+                let (s, _) = run(model, &mut law, &config, 30.0)?;
+                tally.push(name, &s.reduction_from(none));
             }
+            let (mean, worst, worst_t) = (tally.mean, &tally.worst, &tally.worst_extent);
             println!(
-                "{label:27} | {what:11} | {:6.1} {:5.1} {:6.1} | {worst_t:6.1} ({worst_t_case:10}) | {worst:6.1} ({worst_case:10})",
-                sum[0], sum[1], sum[2]
+                "{label:27} | {what:11} | {:6.1} {:5.1} {:6.1} | {:6.1} ({:10}) | {:6.1} ({:10})",
+                mean[0], mean[1], mean[2], worst_t.value, worst_t.case, worst.value, worst.case
             );
         }
     }
@@ -186,22 +133,24 @@ fn study() -> Result<(), Error> {
             seed_of(2),
         )?);
     for latency in [0.06, 0.15] {
-        let config = SimConfig::paper(60.0)?
-            .with_sensing(Sensing::perfect().with_suite(suite, estimator))
-            .with_loop_latency(latency)?;
-        let (mut sum, mut worst, mut worst_case) = (0.0, f64::INFINITY, String::new());
+        let config = sensed(
+            60.0,
+            Sensing::perfect().with_suite(suite, estimator),
+            latency,
+        )?;
+        let mut tally = Tally::new(cases.len());
         for (name, model, none) in &cases {
-            let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
-            let red = run(model, &mut law, &config, 30.0)?.reduction_from(none);
-            sum += red.extent / cases.len() as f64;
-            if red.extent < worst {
-                worst = red.extent;
-                worst_case = name.clone();
-            }
+            let mut law = tracking(AllocationSettings::paper())?;
+            let (s, _) = run(model, &mut law, &config, 30.0)?;
+            tally.push(name, &s.reduction_from(none));
         }
+        let worst = &tally.worst_extent;
         println!(
-            "{:.0} ms, sensors 10 ms + U[0,5) (encoders U[0,5)): mean traj {sum:.1} %, worst {worst:.1} % ({worst_case})",
-            latency * 1e3
+            "{:.0} ms, sensors 10 ms + U[0,5) (encoders U[0,5)): mean traj {:.1} %, worst {:.1} % ({})",
+            latency * 1e3,
+            tally.mean[2],
+            worst.value,
+            worst.case
         );
     }
 
@@ -218,32 +167,16 @@ fn study() -> Result<(), Error> {
             Sensing::perfect().with_suite(SensorSuite::perfect(), estimator),
         ),
     ] {
-        let config = SimConfig::paper(60.0)?
-            .with_sensing(sensing)
-            .with_loop_latency(0.06)?;
-        let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
-        let (mut prev, mut sum2, mut n) = (None::<[f64; 3]>, 0.0, 0.0);
-        simulate(
-            model,
-            &mut law,
-            SwingState::zeros(),
-            &config,
-            &mut |s: &Sample<f64>| {
-                if s.t >= 30.0 - 0.01 {
-                    if let Some(p) = prev {
-                        for (c, q) in s.commands.iter().zip(p) {
-                            sum2 += (c - q).powi(2);
-                            n += 1.0;
-                        }
-                    }
-                    prev = Some(s.commands);
-                }
-            },
-        )?;
+        let config = sensed(60.0, sensing, 0.06)?;
+        let mut law = tracking(AllocationSettings::paper())?;
+        let mut steps = StepRms::default();
+        run_observed(model, &mut law, &config, 30.0, &mut |s| {
+            steps.push(s.commands)
+        })?;
         println!(
             "{} 60 ms, {what}: command step rms {:.2} N",
             cases[6].0,
-            (sum2 / n).sqrt()
+            steps.rms()
         );
     }
     Ok(())

@@ -18,23 +18,20 @@
 //! cargo run --release -p ttas-cli -- hoist-floor 30 30 irregular   # the two seas only
 //! ```
 
-use ttas::control::TrackingGains;
-use ttas::control::{AllocationSettings, NoControl, PlantModel, TensionLaw, Tracking};
+use ttas::control::{AllocationSettings, NoControl, PlantModel};
 use ttas::crane::Crane;
-use ttas::estimation::EstimatorSettings;
-use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::sensors::SensorSuite;
-use ttas::ship::{ShipMotionSource, SineExcitation, VesselMotion};
-use ttas::simulation::{measure, Centre, Sample, Sensing, SimConfig, SimReport, Window};
-use ttas::swing::{HoistProfile, SwingModel, SwingState};
+use ttas::ship::{ShipMotionSource, VesselMotion};
+use ttas::simulation::{Sensing, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel};
 use ttas::waves::{
     discretise, Discretisation, Jonswap, Normalisation, RaoTable, ResponseModel, SeaOptions,
 };
 
-type Error = Box<dyn std::error::Error>;
-
-const SEED: u64 = 1146;
+use crate::sensed_cases::{
+    estimator, failed_as_cli, regular_cases, run, sensed, tracking, Error, SEED,
+};
 
 /// The floor's allowance for the error of the law's demand along the hoist \[m/s²\]: 4 σ of
 /// the typical MRU's acceleration noise (0.01 m/s² per axis), the error that reaches the
@@ -42,24 +39,6 @@ const SEED: u64 = 1146;
 /// beam sea with the mass 30 % high dips to 72.9 N against the 73.5 N floor; with the MRU's
 /// acceleration noise alone removed it reaches 73.49 N.
 const FLOOR_MARGIN: f64 = 0.04;
-
-/// One run: its measures over `[from, duration]` and its report.
-fn run<S: ShipMotionSource<f64>>(
-    model: &SwingModel<f64, S>,
-    law: &mut dyn TensionLaw<f64>,
-    config: &SimConfig<f64>,
-    from: f64,
-) -> Result<(SwingSummary<f64>, SimReport<f64>), Error> {
-    let m = measure(
-        model,
-        law,
-        SwingState::zeros(),
-        config,
-        Window::from_sample(from, config),
-        &mut |_: &Sample<f64>| {},
-    )?;
-    Ok((m.summary(Centre::Zero).ok_or("no samples")?, m.report))
-}
 
 /// A long-crested JONSWAP sea (γ 3.3) on the sample barge, as the documented irregular case.
 fn sea(hs: f64, tp: f64, heading_deg: f64) -> Result<VesselMotion<f64>, Error> {
@@ -90,14 +69,10 @@ fn case<S: ShipMotionSource<f64>>(
     let payload = model.payload();
     let floor = 0.3 * payload.mass() * payload.gravity();
     let (none, _) = run(model, &mut NoControl, &SimConfig::paper(duration)?, from)?;
-    let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
     let sensing = Sensing::perfect()
-        .with_suite(SensorSuite::typical(SEED), estimator)
+        .with_suite(SensorSuite::typical(SEED), estimator()?)
         .with_mass_feedback(false);
-    let sensed = SimConfig::paper(duration)?
-        .with_sensing(sensing)
-        .with_loop_latency(0.06)?;
-    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    let sensed = sensed(duration, sensing, 0.06)?;
     for &error in mass_errors {
         let plant = PlantModel::paper().with_mass_error_pct(error)?;
         for u in [None, Some(uncertainty)] {
@@ -108,7 +83,7 @@ fn case<S: ShipMotionSource<f64>>(
                     .with_floor_latency(0.06)?
                     .with_floor_margin(FLOOR_MARGIN)?;
             }
-            let mut law = Tracking::new(alloc, gains, 0.02)?;
+            let mut law = tracking(alloc)?;
             let (s, r) = run(model, &mut law, &sensed, from)?;
             let red = s.reduction_from(&none);
             let samples = (duration / 0.02).round();
@@ -154,16 +129,13 @@ pub struct Args {
 
 /// Runs the study and prints its tables.
 pub fn main(a: Args) -> Result<(), crate::error::CliError> {
-    let argv: Vec<String> = std::iter::once("ttas".to_owned()).chain(a.args).collect();
-    study(&argv).map_err(|e| crate::error::CliError::Failed(e.to_string()))
+    failed_as_cli(study(&a.args))
 }
 
-fn study(argv: &[String]) -> Result<(), Error> {
-    let argv = argv.to_vec();
-    let args: Vec<String> = argv.clone().into_iter().collect();
-    let mass_error: f64 = args.get(1).map_or(Ok(30.0), |s| s.parse())?;
-    let uncertainty: f64 = args.get(2).map_or(Ok(30.0), |s| s.parse())?;
-    let irregular_only = args.get(3).is_some_and(|s| s == "irregular");
+fn study(args: &[String]) -> Result<(), Error> {
+    let mass_error: f64 = args.first().map_or(Ok(30.0), |s| s.parse())?;
+    let uncertainty: f64 = args.get(1).map_or(Ok(30.0), |s| s.parse())?;
+    let irregular_only = args.get(2).is_some_and(|s| s == "irregular");
     let errors = [0.0, mass_error];
     let payload = Payload::<f64>::paper();
     println!(
@@ -172,22 +144,8 @@ fn study(argv: &[String]) -> Result<(), Error> {
     );
     println!("case        | mass   | floor  | min F_R N | floor-limited % (out of reach) | θ %   ψ %   traj %");
     if !irregular_only {
-        for condition in 1..=3 {
-            for l in [0.6, 1.2, 1.8] {
-                let model = SwingModel::new(
-                    Crane::paper(),
-                    payload,
-                    HoistProfile::constant(l)?,
-                    SineExcitation::paper_condition(condition)?,
-                );
-                case(
-                    &format!("C{condition} l={l:.1}"),
-                    &model,
-                    (60.0, 30.0),
-                    &errors,
-                    uncertainty,
-                )?;
-            }
+        for (name, model) in regular_cases()? {
+            case(&name, &model, (60.0, 30.0), &errors, uncertainty)?;
         }
     }
     for (label, hs, tp, heading) in [
@@ -211,12 +169,8 @@ mod tests {
     /// complete and print.
     #[test]
     fn runs() {
-        let model = super::SwingModel::new(
-            super::Crane::paper(),
-            super::Payload::paper(),
-            super::HoistProfile::constant(0.6).expect("valid"),
-            super::SineExcitation::paper_condition(1).expect("valid"),
-        );
-        super::case("C1 l=0.6", &model, (4.0, 2.0), &[0.0, 30.0], 30.0).expect("the runs complete");
+        let cases = crate::sensed_cases::regular_cases().expect("valid");
+        let (name, model) = &cases[0];
+        super::case(name, model, (4.0, 2.0), &[0.0, 30.0], 30.0).expect("the runs complete");
     }
 }

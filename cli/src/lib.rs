@@ -15,6 +15,7 @@
 //! ttas bus-timing              # The tracking loop under the bus's timing faults (latency of
 //! ttas noise-budget            # Where the sensed loop's command noise comes from, one sensor
 //! ttas hoist-floor             # The hoist floor as a hard limit against the guard alone
+//! ttas sensing-errors          # The tracking loop under per-channel sensor errors (MRU
 //! ttas help <COMMAND>             # every option of a subcommand
 //! ```
 //!
@@ -47,6 +48,8 @@ mod progress;
 mod replay;
 mod reproduce_paper;
 mod sea;
+mod sensed_cases;
+mod sensing_errors;
 pub mod simulate;
 mod statics_map;
 mod wave_spectra;
@@ -101,6 +104,8 @@ enum Command {
     NoiseBudget(noise_budget::Args),
     /// The hoist floor as a hard limit against the guard alone: mass exact and fixed wrong, regular, irregular and a beam sea.
     HoistFloor(hoist_floor::Args),
+    /// The tracking loop under per-channel sensor errors (MRU bias and yaw, encoder offsets, load-cell gains, noise), nine regular cases.
+    SensingErrors(sensing_errors::Args),
 }
 
 /// Parses the command line and runs the subcommand; the binary's whole `main`.
@@ -123,6 +128,7 @@ pub fn main() -> ExitCode {
         Command::BusTiming(a) => bus_timing::main(a),
         Command::NoiseBudget(a) => noise_budget::main(a),
         Command::HoistFloor(a) => hoist_floor::main(a),
+        Command::SensingErrors(a) => sensing_errors::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

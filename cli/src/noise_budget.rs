@@ -14,19 +14,21 @@
 //! ```
 
 use ttas::control::{
-    AllocationSettings, CommandLimit, Measurement, NoControl, TensionLaw, Tracking, TrackingGains,
+    AllocationSettings, CommandLimit, Measurement, NoControl, TensionLaw, Tracking,
 };
 use ttas::crane::Crane;
 use ttas::estimation::EstimatorSettings;
-use ttas::metrics::{SwingMeter, SwingSummary};
+use ttas::metrics::SwingSummary;
 use ttas::payload::Payload;
 use ttas::sensors::{ChannelSpec, Encoders, LoadCells, Mru, MruChannel, NoiseSource, SensorSuite};
 use ttas::ship::{ShipMotion, ShipMotionSource, SineExcitation};
-use ttas::simulation::{simulate, Sample, Sensing, SimConfig};
-use ttas::swing::{HoistProfile, SwingModel, SwingState};
+use ttas::simulation::{Sensing, SimConfig};
+use ttas::swing::{HoistProfile, SwingModel};
 
-type Error = Box<dyn std::error::Error>;
-const SEED: u64 = 1146;
+use crate::sensed_cases::{
+    estimator, failed_as_cli, noise_times, run_observed, sensed, tracking, Error, StepRms,
+    EVERY_SENSOR, SEED,
+};
 
 /// The tracking law, recording the inputs it was given.
 struct Recording {
@@ -54,35 +56,15 @@ impl TensionLaw<f64> for Recording {
     }
 }
 
+/// One run measured over 30–60 s: its summary and its commands' step rms \[N\].
 fn run<S: ShipMotionSource<f64>>(
     model: &SwingModel<f64, S>,
     law: &mut dyn TensionLaw<f64>,
     config: &SimConfig<f64>,
-    steps: &mut f64,
-) -> Result<SwingSummary<f64>, Error> {
-    let mut meter = SwingMeter::new();
-    let (mut prev, mut sum2, mut n) = (None::<[f64; 3]>, 0.0, 0.0);
-    simulate(
-        model,
-        law,
-        SwingState::zeros(),
-        config,
-        &mut |s: &Sample<f64>| {
-            if s.t >= 30.0 - 0.01 {
-                let (dx, dy) = (s.payload.x - s.jib_head.x, s.payload.y - s.jib_head.y);
-                meter.push(s.swing[0], s.swing[1], dx, dy);
-                if let Some(p) = prev {
-                    for (c, q) in s.commands.iter().zip(p) {
-                        sum2 += (c - q).powi(2);
-                        n += 1.0;
-                    }
-                }
-                prev = Some(s.commands);
-            }
-        },
-    )?;
-    *steps = (sum2 / n).sqrt();
-    Ok(meter.summary().ok_or("no samples")?)
+) -> Result<(SwingSummary<f64>, f64), Error> {
+    let mut steps = StepRms::default();
+    let (summary, _) = run_observed(model, law, config, 30.0, &mut |s| steps.push(s.commands))?;
+    Ok((summary, steps.rms()))
 }
 
 /// `ttas noise-budget`: the command line (no arguments).
@@ -94,13 +76,12 @@ pub struct Args {}
 
 /// Runs the study and prints its tables.
 pub fn main(_: Args) -> Result<(), crate::error::CliError> {
-    study().map_err(|e| crate::error::CliError::Failed(e.to_string()))
+    failed_as_cli(study())
 }
 
 fn study() -> Result<(), Error> {
     let l = 0.6;
-    let estimator = EstimatorSettings::paper().with_process_noise(1e-5)?;
-    let gains = TrackingGains::default_for(0.1, 0.02)?;
+    let estimator = estimator()?;
     let model = SwingModel::new(
         Crane::paper(),
         Payload::paper(),
@@ -113,8 +94,7 @@ fn study() -> Result<(), Error> {
         HoistProfile::constant(l)?,
         ShipMotion::<f64>::at_rest(),
     );
-    let mut dummy = 0.0;
-    let none = run(&model, &mut NoControl, &SimConfig::paper(60.0)?, &mut dummy)?;
+    let (none, _) = run(&model, &mut NoControl, &SimConfig::paper(60.0)?)?;
     let typical = SensorSuite::<f64>::typical(SEED);
     let exact = ChannelSpec::<f64>::perfect();
     let (m, e, c) = (*typical.mru(), *typical.encoders(), *typical.load_cells());
@@ -186,16 +166,13 @@ fn study() -> Result<(), Error> {
     );
     println!("variant                    | traj % | still mm | cmd step N | angle  rate   D̈");
     for (name, suite, settings) in variants {
-        let sensing = Sensing::perfect().with_suite(suite, settings);
-        let config = SimConfig::paper(60.0)?
-            .with_sensing(sensing)
-            .with_loop_latency(0.06)?;
+        let config = sensed(60.0, Sensing::perfect().with_suite(suite, settings), 0.06)?;
         let mut law = Recording {
-            law: Tracking::new(AllocationSettings::paper(), gains, 0.02)?,
+            law: tracking(AllocationSettings::paper())?,
             seen: Vec::new(),
         };
-        let mut steps = 0.0;
-        let red = run(&model, &mut law, &config, &mut steps)?.reduction_from(&none);
+        let (s, steps) = run(&model, &mut law, &config)?;
+        let red = s.reduction_from(&none);
         let seen: Vec<_> = law.seen.iter().filter(|m| m.t >= 30.0).copied().collect();
         let (mut sa, mut sr, mut sd, mut n) = (0.0, 0.0, 0.0, 0.0);
         let mass = 25.0;
@@ -209,9 +186,7 @@ fn study() -> Result<(), Error> {
             sd += (mass * da).norm_squared();
             n += 1.0;
         }
-        let mut still_steps = 0.0;
-        let mut law2 = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
-        let s = run(&still, &mut law2, &config, &mut still_steps)?;
+        let (s, _) = run(&still, &mut tracking(AllocationSettings::paper())?, &config)?;
         println!(
             "{name:26} | {:6.2} | {:8.3} | {steps:10.2} | {:6.3} {:6.3} {:6.3}",
             red.extent,
@@ -229,11 +204,14 @@ fn study() -> Result<(), Error> {
     );
     for seed in [SEED, 1] {
         for factor in [1.0, 2.0] {
-            let config = SimConfig::paper(60.0)?
-                .with_sensing(Sensing::perfect().with_suite(scaled(seed, factor)?, estimator))
-                .with_loop_latency(0.06)?;
-            let mut law = Tracking::new(AllocationSettings::paper(), gains, 0.02)?;
-            let s = run(&still, &mut law, &config, &mut dummy)?;
+            let typical = SensorSuite::typical(seed);
+            let suite = if factor == 1.0 {
+                typical
+            } else {
+                noise_times(typical, factor, EVERY_SENSOR)?
+            };
+            let config = sensed(60.0, Sensing::perfect().with_suite(suite, estimator), 0.06)?;
+            let (s, _) = run(&still, &mut tracking(AllocationSettings::paper())?, &config)?;
             println!(
                 "  seed {seed:4}, noise x{factor}: extent {:.3} mm, reduction cap {:.1} %",
                 s.extent * 1e3,
@@ -242,49 +220,4 @@ fn study() -> Result<(), Error> {
         }
     }
     Ok(())
-}
-
-/// `SensorSuite::typical(seed)` with every channel's noise × `factor` (`ttas envelope`'s
-/// noise axis).
-fn scaled(seed: u64, factor: f64) -> Result<SensorSuite<f64>, Error> {
-    let typical = SensorSuite::<f64>::typical(seed);
-    if factor == 1.0 {
-        return Ok(typical);
-    }
-    let mut m = *typical.mru();
-    for ch in [
-        MruChannel::AngleX,
-        MruChannel::AngleY,
-        MruChannel::RateX,
-        MruChannel::RateY,
-        MruChannel::AccelerationX,
-        MruChannel::AccelerationY,
-        MruChannel::AccelerationZ,
-    ] {
-        let spec = m.channel_specs()[ch as usize].with_noise_factor(factor)?;
-        m = m.with_channel(ch, spec);
-    }
-    let mut enc = *typical.encoders();
-    for l in 0..4 {
-        enc = enc.with_line_length(l, enc.line_specs()[l].with_noise_factor(factor)?)?;
-        if let Some(s) = enc.speed_spec() {
-            enc = enc.with_line_speed(l, s.with_noise_factor(factor)?)?;
-        }
-    }
-    let mut cells = *typical.load_cells();
-    for k in 0..4 {
-        cells = cells.with_cell(k, cells.cell_specs()[k].with_noise_factor(factor)?)?;
-    }
-    let mut out = typical
-        .with_mru(m)
-        .with_encoders(enc)
-        .with_load_cells(cells);
-    if let Some(r) = typical.rope_angle() {
-        let mut r = *r;
-        for k in 0..2 {
-            r = r.with_axis(k, r.axis_specs()[k].with_noise_factor(factor)?)?;
-        }
-        out = out.with_rope_angle(Some(r));
-    }
-    Ok(out)
 }

@@ -31,6 +31,7 @@ const CASES: &[(&str, &str, &[&str], &str)] = &[
     ("bus-timing", "Usage", &["extra"], "extra"),
     ("noise-budget", "Usage", &["extra"], "extra"),
     ("hoist-floor", "ARG", &["--bogus"], "--bogus"),
+    ("sensing-errors", "CASE", &["--bogus"], "--bogus"),
     (
         "load-attitude",
         "--seconds",

@@ -127,3 +127,41 @@ fn load_attitude_writes_the_table() {
     assert!(rms("encoders alone") >= 2.0 * best, "{table}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `sensing-errors "MRU yaw"` (one sensor case over the nine regular cases, 60 s each): the two
+/// header lines and one row; the worst reduction is the smallest of θ, ψ and extent in some case,
+/// so it lies at or below each mean; its case is one of the nine; the flag below 0.3 m g agrees
+/// with the smallest hoist tension against the floor the header prints.
+#[test]
+fn sensing_errors_prints_one_row_per_sensor_case() {
+    let text = run("sensing-errors", &["MRU yaw"]);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    let floor: f64 = lines[0]
+        .split("0.3 m g = ")
+        .nth(1)
+        .and_then(|s| s.strip_suffix(" N"))
+        .expect("the floor in the header")
+        .parse()
+        .unwrap();
+    let cols: Vec<&str> = lines[2].split('|').map(str::trim).collect();
+    assert_eq!(cols[0], "MRU yaw 1°", "{text}");
+    let mean: Vec<f64> = cols[1]
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let (worst, case) = cols[2].split_once('(').expect("worst (case)");
+    let worst: f64 = worst.trim().parse().unwrap();
+    let case = case.trim_end_matches(')').trim();
+    let min_fr: f64 = cols[3].split_whitespace().next().unwrap().parse().unwrap();
+    assert_eq!(mean.len(), 3, "{text}");
+    for m in &mean {
+        assert!(worst <= *m && *m <= 100.0, "{text}");
+    }
+    let nine: Vec<String> = (1..=3)
+        .flat_map(|c| ["0.6", "1.2", "1.8"].map(|l| format!("C{c} l={l}")))
+        .collect();
+    assert!(nine.iter().any(|n| n == case), "{case:?} in {text}");
+    assert!(min_fr > 0.0, "{text}");
+    assert_eq!(cols[3].contains("below 0.3 m g"), min_fr < floor, "{text}");
+}
