@@ -41,41 +41,32 @@ pub enum PayloadKind {
     Rigid,
 }
 
-/// The keys of `[payload]` only the rigid model reads (every one optional; see
-/// `docs/scenarios.md`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct RigidSpec {
-    /// Principal moments of inertia about the body x, y, z axes \[kg m²\]
-    /// ([`Inertia::from_principal`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub inertia: Option<[f64; 3]>,
-    /// The full inertia tensor about the centre of mass, body axes, rows \[kg m²\]
-    /// ([`Inertia::new`]: symmetric, positive definite).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub inertia_matrix: Option<[[f64; 3]; 3]>,
-    /// A homogeneous box of these sides along body x, y, z \[m\] ([`Inertia::solid_box`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub box_sides: Option<[f64; 3]>,
-    /// A homogeneous cylinder `[radius, length]` \[m\], its axis along body z
-    /// ([`Inertia::solid_cylinder`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cylinder: Option<[f64; 2]>,
-    /// The hook point, body coordinates \[m\] (default: the centre of mass).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hook: Option<[f64; 3]>,
-    /// The attachment points of taglines 1, 2, 3, body coordinates \[m\] (default: the centre
-    /// of mass, each).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub attachments: Option<[[f64; 3]; 3]>,
-    /// The initial yaw about `z0` \[deg\] (default 0: body axes along the inertial ones).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub initial_yaw_deg: Option<f64>,
-    /// The constraint's Baumgarte rate \[1/s\] (inextensible rope; default
-    /// [`RigidBody::DEFAULT_BAUMGARTE`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub baumgarte: Option<f64>,
+optional_keys! {
+    /// The keys of `[payload]` only the rigid model reads (every one optional; see
+    /// `docs/scenarios.md`).
+    pub struct RigidSpec {
+        /// Principal moments of inertia about the body x, y, z axes \[kg m²\]
+        /// ([`Inertia::from_principal`]).
+        pub inertia: Option<[f64; 3]>,
+        /// The full inertia tensor about the centre of mass, body axes, rows \[kg m²\]
+        /// ([`Inertia::new`]: symmetric, positive definite).
+        pub inertia_matrix: Option<[[f64; 3]; 3]>,
+        /// A homogeneous box of these sides along body x, y, z \[m\] ([`Inertia::solid_box`]).
+        pub box_sides: Option<[f64; 3]>,
+        /// A homogeneous cylinder `[radius, length]` \[m\], its axis along body z
+        /// ([`Inertia::solid_cylinder`]).
+        pub cylinder: Option<[f64; 2]>,
+        /// The hook point, body coordinates \[m\] (default: the centre of mass).
+        pub hook: Option<[f64; 3]>,
+        /// The attachment points of taglines 1, 2, 3, body coordinates \[m\] (default: the centre
+        /// of mass, each).
+        pub attachments: Option<[[f64; 3]; 3]>,
+        /// The initial yaw about `z0` \[deg\] (default 0: body axes along the inertial ones).
+        pub initial_yaw_deg: Option<f64>,
+        /// The constraint's Baumgarte rate \[1/s\] (inextensible rope; default
+        /// [`RigidBody::DEFAULT_BAUMGARTE`]).
+        pub baumgarte: Option<f64>,
+    }
 }
 
 impl RigidSpec {

@@ -68,6 +68,31 @@
 // allocator the no_std build does not have.
 #![allow(clippy::result_large_err)]
 
+/// A table whose every key is optional (in `sections`, `body` and `ship`): the struct, its
+/// derives (`Default` is every key left out), unknown keys refused, and on each field `None`
+/// when the key is absent and not written back. Each field's doc comment says what the key
+/// means, its unit and its default.
+macro_rules! optional_keys {
+    (
+        $(#[$attr:meta])*
+        pub struct $name:ident {
+            $($(#[$doc:meta])* pub $key:ident: Option<$ty:ty>,)*
+        }
+    ) => {
+        $(#[$attr])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+        #[cfg_attr(feature = "std", derive(Deserialize))]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $(
+                $(#[$doc])*
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                pub $key: Option<$ty>,
+            )*
+        }
+    };
+}
+
 mod body;
 mod error;
 #[cfg(feature = "std")]

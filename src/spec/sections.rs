@@ -9,30 +9,6 @@ use serde::Serialize;
 use super::error::{KeyPath, Problem, SpecError};
 use crate::simulation::{Actuators, LawEvaluation};
 
-/// A table whose every key is optional: the struct, its derives (`Default` is every key left
-/// out), unknown keys refused, and on each field `None` when the key is absent and not written
-/// back. Each field's doc comment says what the key means, its unit and its default.
-macro_rules! optional_keys {
-    (
-        $(#[$attr:meta])*
-        pub struct $name:ident {
-            $($(#[$doc:meta])* pub $key:ident: Option<$ty:ty>,)*
-        }
-    ) => {
-        $(#[$attr])*
-        #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-        #[cfg_attr(feature = "std", derive(Deserialize))]
-        #[serde(deny_unknown_fields)]
-        pub struct $name {
-            $(
-                $(#[$doc])*
-                #[serde(default, skip_serializing_if = "Option::is_none")]
-                pub $key: Option<$ty>,
-            )*
-        }
-    };
-}
-
 /// `[simulation]`: duration, controller period, singularity threshold and the loop's modes.
 ///
 /// # Example

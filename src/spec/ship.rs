@@ -58,40 +58,30 @@ pub enum ShipSpec {
     Timeseries(TimeseriesSpec),
 }
 
-/// `ship.kind = "sine"`: `θ1x = a_x sin(ω_x t + φ_x)`, `θ1y = a_y sin(ω_y t + φ_y)`. Either
-/// `condition` (the paper's Condition 1–3) or amplitudes with `omega` or `period` (or both
-/// per-axis frequencies); without per-axis keys the motion is the paper's one-frequency form.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-#[cfg_attr(feature = "std", derive(Deserialize))]
-#[serde(deny_unknown_fields)]
-pub struct SineSpec {
-    /// The paper's Condition 1, 2 or 3 (excludes every other key).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub condition: Option<u8>,
-    /// Roll amplitude \[deg\], signed (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amp_x_deg: Option<f64>,
-    /// Pitch amplitude \[deg\], signed (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amp_y_deg: Option<f64>,
-    /// Frequency of both axes \[rad/s\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega: Option<f64>,
-    /// Period of both axes \[s\] (`omega = 2π/period`; not with `omega`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub period: Option<f64>,
-    /// Roll's own frequency \[rad/s\] (default `omega`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_x: Option<f64>,
-    /// Pitch's own frequency \[rad/s\] (default `omega`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_y: Option<f64>,
-    /// Roll phase \[deg\] (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub phase_x_deg: Option<f64>,
-    /// Pitch phase \[deg\] (default 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub phase_y_deg: Option<f64>,
+optional_keys! {
+    /// `ship.kind = "sine"`: `θ1x = a_x sin(ω_x t + φ_x)`, `θ1y = a_y sin(ω_y t + φ_y)`. Either
+    /// `condition` (the paper's Condition 1–3) or amplitudes with `omega` or `period` (or both
+    /// per-axis frequencies); without per-axis keys the motion is the paper's one-frequency form.
+    pub struct SineSpec {
+        /// The paper's Condition 1, 2 or 3 (excludes every other key).
+        pub condition: Option<u8>,
+        /// Roll amplitude \[deg\], signed (default 0).
+        pub amp_x_deg: Option<f64>,
+        /// Pitch amplitude \[deg\], signed (default 0).
+        pub amp_y_deg: Option<f64>,
+        /// Frequency of both axes \[rad/s\].
+        pub omega: Option<f64>,
+        /// Period of both axes \[s\] (`omega = 2π/period`; not with `omega`).
+        pub period: Option<f64>,
+        /// Roll's own frequency \[rad/s\] (default `omega`).
+        pub omega_x: Option<f64>,
+        /// Pitch's own frequency \[rad/s\] (default `omega`).
+        pub omega_y: Option<f64>,
+        /// Roll phase \[deg\] (default 0).
+        pub phase_x_deg: Option<f64>,
+        /// Pitch phase \[deg\] (default 0).
+        pub phase_y_deg: Option<f64>,
+    }
 }
 
 /// `ship.kind = "spectrum"`: every key left out gives `VesselMotion::paper_irregular`'s sea
