@@ -1,7 +1,8 @@
 //! `ttas noise-budget`: where the sensed loop's command noise comes from, and the floor the noise alone sets: the
 //! tracking law under `SensorSuite::typical` (C3, l = 0.6 m, 60 ms, seed 1146, estimator process
 //! noise 1e-5) with the estimator's noise rejection off (`old`: the MRU's raw `D̈`, no line
-//! speeds, the load cells as read) or on (`new`, `EstimatorSettings::paper`'s), and one sensor
+//! speeds, the load cells as read, the process noise `q` alone), in stages, or on (`new`,
+//! `EstimatorSettings::paper`'s, its inputs' noise in `q` included), and one sensor
 //! channel at a time made exact. Per variant: the trajectory reduction, the extent with the ship
 //! still (the noise alone), the command's step rms from sample to sample, and the law's inputs'
 //! steps in newtons of the wanted resultant (`m̂ kp l Δθ`, `m̂ kd l Δθ̇`, `m̂ ΔD̈`) before the
@@ -107,7 +108,9 @@ fn study() -> Result<(), Error> {
         Ok(typical.with_mru(mru))
     };
     use MruChannel::*;
-    let raw = estimator.with_jerk_noise(None)?;
+    // The stages before the inputs' noise in the swing filter's process noise.
+    let rejection = estimator.with_input_noise(None)?;
+    let raw = rejection.with_jerk_noise(None)?;
     let lengths_exact = typical.with_encoders(Encoders::new(
         exact,
         e.speed_spec(),
@@ -125,7 +128,7 @@ fn study() -> Result<(), Error> {
     let accel = [AccelerationX, AccelerationY, AccelerationZ];
     let raw = raw.with_tension_noise(None)?;
     let old = raw.with_line_speeds(false);
-    let estimator_no_obs = estimator.with_tension_noise(None)?;
+    let estimator_no_obs = rejection.with_tension_noise(None)?;
     let variants: Vec<(String, SensorSuite<f64>, EstimatorSettings<f64>)> = vec![
         ("typical, raw D̈, no speeds".into(), typical, old),
         ("MRU accel exact, old".into(), mru(&accel)?, old),
@@ -139,22 +142,23 @@ fn study() -> Result<(), Error> {
             raw.with_jerk_noise(Some(1e-3))?,
         ),
         ("typical, speeds, D̈ 1e-2".into(), typical, estimator_no_obs),
-        ("typical, all (T observer)".into(), typical, estimator),
+        ("typical, all (T observer)".into(), typical, rejection),
         (
             "typical, T obs q=1".into(),
             typical,
-            estimator.with_tension_noise(Some(1.0))?,
+            rejection.with_tension_noise(Some(1.0))?,
         ),
         (
             "typical, T obs q=0.01".into(),
             typical,
-            estimator.with_tension_noise(Some(0.01))?,
+            rejection.with_tension_noise(Some(0.01))?,
         ),
         (
             "typical, speeds, D̈ 1e-1".into(),
             typical,
             raw.with_jerk_noise(Some(1e-1))?,
         ),
+        ("typical, + inputs in q".into(), typical, estimator),
         ("MRU accel exact, new".into(), mru(&accel)?, estimator),
         ("load cells exact, new".into(), cells_exact, estimator),
         ("speeds exact, new".into(), speeds_exact, estimator),
