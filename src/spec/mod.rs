@@ -843,6 +843,7 @@ impl PlantSpec {
                     ("rope_angle", se.rope_angle.is_some()),
                     ("mass_prior_error_pct", se.mass_prior_error_pct.is_some()),
                     ("process_noise", se.process_noise.is_some()),
+                    ("input_noise", se.input_noise.is_some()),
                     ("mass_feedback", se.mass_feedback.is_some()),
                     ("bias_estimation", se.bias_estimation.is_some()),
                     ("streams", se.streams.is_some()),
@@ -899,6 +900,10 @@ impl PlantSpec {
                         s.with_process_noise(se.process_noise.unwrap_or(paper.process_noise()))
                     })
                     .map_err(sk)?;
+                let settings = match se.input_noise {
+                    Some(c) => settings.with_input_noise(Some(c)).map_err(sk)?,
+                    None => settings,
+                };
                 let settings = settings.with_bias_estimation(
                     se.bias_estimation
                         .unwrap_or(false)

@@ -539,6 +539,11 @@ optional_keys! {
         /// Process-noise density of the swing filter \[rad²/s³\] (default:
         /// [`EstimatorSettings::paper`](crate::estimation::EstimatorSettings::paper)'s).
         pub process_noise: Option<f64>,
+        /// Factor `c` ≥ 0 of the sensed inputs' noise in the swing filter's process noise
+        /// (default: [`DEFAULT_INPUT_NOISE`](crate::estimation::DEFAULT_INPUT_NOISE); 0: the
+        /// process noise alone,
+        /// [`EstimatorSettings::with_input_noise`](crate::estimation::EstimatorSettings::with_input_noise)).
+        pub input_noise: Option<f64>,
         /// Hand the estimated mass to the law (default true).
         pub mass_feedback: Option<bool>,
         /// Estimate the fix's constant rope-angle offset online (typical suite; default false:
