@@ -19,9 +19,11 @@
 //! model      z = [r − D, v − Ḋ, q, ω, T] (13 + 3), the RigidBody equations (inextensible
 //!            rope, no wind, ship at rest) with the winch lag Ṫ = (u − T)/τ, one sample of
 //!            RK4 (4 substeps) → z⁺ = Φ(z, u); A, B = ∂Φ/∂z, ∂Φ/∂u at (z*, T*) (central
-//!            differences); ι⁺ = ι + T_s (H_x − H*_x, H_y − H*_y, ψ − ψ_ref)
-//! cost       Σ_k ξ_kᵀ Q ξ_k + Δu_kᵀ R Δu_k,   ξ = [z − z*, ι],   Q = Cᵀ W C (+ the integrals),
-//!            C the outputs' rows (hook x, y; yaw; tilt; their rates), W, R by Bryson's rule
+//!            differences); ι⁺ = ι + T_s (ψ − ψ_ref)
+//! cost       Σ_k ξ_kᵀ Q ξ_k + Δu_kᵀ R Δu_k,   ξ = [z − z*, ι],   Q = Cᵀ W C (+ the tensions'
+//!            and the integral's weights), C the outputs' rows (hook x, y; yaw; tilt; their
+//!            rates), W by Bryson's rule, R = I/σ_T² + a aᵀ/σ_h²,  a = Eᵀh at the held pose
+//!            (the hoist tension a command takes away)
 //! gain       K = (R + BᵀPB)⁻¹ BᵀPA,  P the discrete Riccati equation's solution
 //!            (structure-preserving doubling)
 //! feedfwd    F_D = −(B_cᵀB_c)⁻¹B_cᵀ E_D on the jib head's horizontal acceleration D̈ and
@@ -42,8 +44,23 @@
 //! Saturation: each line clamped into its bounds, then the correction scaled by the largest
 //! `λ ∈ [0, 1]` that keeps the hoist at its floor (the guard `F_R ≥ fraction·m̂ g` and the
 //! hard floor's fraction of [`AllocationSettings`], the model's dynamic hoist tension
-//! `F_R = m̂ (g z0 + D̈)·h + m̂ |v⊥|²/l − m̂ l̈ − (E T)·h`, `h` up the rope); the integrals
-//! run on, each bounded (anti-windup).
+//! `F_R = m̂ (g z0 + D̈)·h + m̂ |v⊥|²/l − m̂ l̈ − (E T)·h`, `h` up the rope); the integral
+//! runs on, bounded (anti-windup). That `F_R` is the point mass's, quasi-static: the rigid
+//! load's rotation and the elastic hoist's stretch are not in it, and in the study's sea the
+//! hoist fell up to 8 N below the law's prediction at its floor (measured: 67.8 N against
+//! 73.5 N, with the lines' tensions where the law had commanded them). So the study's 0.3 m g
+//! is held with the guard at the crate's default 0.35 m g (the margin 12 N); the rigid body's
+//! instantaneous constraint force, tried in its place, swings with the load's rotation at the
+//! elastic rope's 9 Hz and let the hoist fall to 2 N.
+//!
+//! **The integrals.** Only the yaw error is integrated: the hook's horizontal offset is not
+//! (the law had both). The lines' common pull moves the hook little and mostly loads the
+//! hoist; the offset's integrals drove it through that weak map, two closed-loop modes of the
+//! common pull were as slow as 44 s and 27 s (`|z|` = 0.99955, 0.99926 per sample, the
+//! eigenvectors the three tensions together), and in the sea the correction kept the hoist at
+//! its floor with the correction scaled to a third. The feedforwards carry the ship's motion;
+//! a steady offset (the mean wind's push) is part of the held pose's lean, not of the swing.
+//! Without them the slowest closed-loop mode is 1.28 s (`|z|` = 0.98453).
 //!
 //! Without a pose ([`Measurement::pose`] `None`: a point mass, or a sensor suite without a
 //! load IMU) the law does not guess: it commands its pretension, clamped into the bounds, and
@@ -58,14 +75,16 @@
 //! the swing's damping; the study measures both.
 //!
 //! **Measured** (the heading study's scenario, `cli/scenarios/rigid_heading.toml`, 60 s,
-//! perfect sensing, over t ≥ 10 s; `docs/reproduction.md`, "The heading study"): in still
-//! water with the wind the yaw is held within 0.002° and the centre of mass within 0.7 mm;
-//! in the irregular sea no slack episode and no tension outside [5, 87] N, the trajectory
-//! extent reduced 40 % and ψ 80 %, but the yaw strays up to 10° and the hoist falls to 66 N
-//! (below 0.3 m g). With the typical sensors and the load IMU (60 ms latency) it loses the load
-//! in the sea within 2 s (the hoist slack), and in still water with a steady wind (20 ms) it
-//! holds the yaw only within 10° (the gains amplify the attitude filter's rate noise): not
-//! yet for the sensed loop.
+//! perfect sensing, over t ≥ 10 s, the guard 0.35 m g; `docs/reproduction.md`, "The heading
+//! study"): in the irregular sea no slack episode, the tensions within [5, 74.5] N, the hoist
+//! at least 74.7 N (0.3 m g = 73.5 N), the yaw within 4.2° of the setpoint (it was 10.3°
+//! with the offset's integrals and without the hoist's weight), ψ reduced 77 %, the
+//! trajectory extent 54 %, θ 34 % (from rest; 13 % from the swing), about the runs' means θ
+//! 49 % and ψ 84 % from rest. The yaw's ±0.5° is out of reach in this sea: the correction is
+//! clamped or scaled back on about a quarter of the samples (lines at 5 N, the hoist at its
+//! floor). With the typical sensors and the load IMU (60 ms latency) it lost the load in the
+//! sea within 2 s (the hoist slack, measured before these changes): not yet for the sensed
+//! loop.
 //!
 //! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
 //! Statics*, Wiley, ch. 3); discrete LQR, the integral augmentation and Bryson's rule (G. F.
@@ -88,15 +107,14 @@ use crate::swing::{unwrap_angle, Pose, RigidLoad};
 use crate::validate::{check, ParamError};
 
 /// The design's state: the rigid body's 13 (relative to the jib head), the three line
-/// tensions, the three integrals (hook x, hook y, yaw).
-const N: usize = 19;
+/// tensions, the integral of the yaw error.
+const N: usize = 17;
 /// The rigid body's and the lines' part of it.
 const NZ: usize = 16;
 /// The outputs the cost weighs: hook x, y; yaw; tilt x, y; hook velocity x, y; yaw rate;
 /// tilt rates x, y.
 const NO: usize = 10;
-/// The integrals' bounds \[m s\], \[rad s\] (anti-windup).
-const INTEGRAL_CAP_M_S: f64 = 0.05;
+/// The yaw integral's bound \[rad s\] (anti-windup).
 const INTEGRAL_CAP_RAD_S: f64 = 0.05;
 /// The mass estimate's relative change that has the gain designed again.
 const REDESIGN_MASS_SHARE: f64 = 0.05;
@@ -112,16 +130,20 @@ pub const MAX_LQR_LATENCY_SAMPLES: usize = 16;
 /// `Σ (ΔT_i/σ_T)²` over the commands), tuned in the heading study's sea (the module docs):
 /// the hook's horizontal offset `σ_p` \[m\], the yaw `σ_ψ` \[rad\], the tilt (the body z
 /// axis's horizontal share) `σ_t`, the hook's horizontal velocity `σ_v` \[m/s\], the yaw and
-/// tilt rates `σ_ω` \[rad/s\], the integrals of the hook's offset `σ_ip` \[m s\] and of the
-/// yaw error `σ_iψ` \[rad s\], the command `σ_T` \[N\].
+/// tilt rates `σ_ω` \[rad/s\], the integral of the yaw error `σ_iψ` \[rad s\], the command
+/// and the lines' tension deviations `σ_T` \[N\] (the tensions' weight was `10⁻³/σ_T²`: their
+/// common pull then decayed slowly).
 const SIGMA_POSITION: f64 = 0.002;
 const SIGMA_YAW: f64 = 0.01;
 const SIGMA_TILT: f64 = 0.005;
 const SIGMA_VELOCITY: f64 = 0.02;
 const SIGMA_RATE: f64 = 0.05;
-const SIGMA_INTEGRAL_POSITION: f64 = 0.05;
-const SIGMA_INTEGRAL_YAW: f64 = 0.005;
+const SIGMA_INTEGRAL_YAW: f64 = 0.002;
 const SIGMA_COMMAND: f64 = 10.0;
+/// The hoist's share of a command `σ_h` \[N\]: `Δu` is also weighed by `((Eᵀh)·Δu / σ_h)²`,
+/// the hoist tension it takes away at the held pose (the lines' common pull along the rope,
+/// which moves the hook little and would otherwise be spent freely against the hoist floor).
+const SIGMA_HOIST: f64 = 20.0;
 
 /// The gain and the discrete model it was designed on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -269,13 +291,11 @@ fn design<T: Scalar>(
         let col = (outputs(load, &yp) - outputs(load, &ym)) / (eps + eps);
         c.set_column(j, &col);
     }
-    // The integrals: ι_{k+1} = ι_k + ts (hook x, hook y, yaw).
-    for (row, o) in [(NZ, 0), (NZ + 1, 1), (NZ + 2, 2)] {
-        for j in 0..13 {
-            a[(row, j)] = c[(o, j)] * ts;
-        }
-        a[(row, row)] = T::one();
+    // The yaw integral: ι_{k+1} = ι_k + ts (ψ − ψ_ref).
+    for j in 0..13 {
+        a[(NZ, j)] = c[(2, j)] * ts;
     }
+    a[(NZ, NZ)] = T::one();
     let inv2 = |s: f64| lit::<T>(1.0 / (s * s));
     let wo = SVector::<T, NO>::from_column_slice(&[
         inv2(SIGMA_POSITION),
@@ -297,15 +317,30 @@ fn design<T: Scalar>(
         q[(i, i)] += reg;
     }
     for i in 13..NZ {
-        q[(i, i)] = inv2(SIGMA_COMMAND) * lit::<T>(1e-3);
+        q[(i, i)] = inv2(SIGMA_COMMAND);
     }
-    q[(NZ, NZ)] = inv2(SIGMA_INTEGRAL_POSITION);
-    q[(NZ + 1, NZ + 1)] = inv2(SIGMA_INTEGRAL_POSITION);
-    q[(NZ + 2, NZ + 2)] = inv2(SIGMA_INTEGRAL_YAW);
-    let r_inv = lit::<T>(SIGMA_COMMAND * SIGMA_COMMAND);
+    q[(NZ, NZ)] = inv2(SIGMA_INTEGRAL_YAW);
+    // The command's weight: each line's own, and the hoist tension the lines take away at the
+    // held pose, `(Eᵀh)·Δu` (`E` the lines' directions, `h` up the rope).
+    let rot_star = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        y_star[6], y_star[7], y_star[8], y_star[9],
+    ))
+    .to_rotation_matrix()
+    .into_inner();
+    let centre = Vector3::new(y_star[0], y_star[1], y_star[2]);
+    let hook = centre + rot_star * load.hook();
+    let up = -hook / hook.norm();
+    let mut along = Vector3::<T>::zeros();
+    for i in 0..3 {
+        let line = view.exits[i] - (centre + rot_star * load.attachments()[i]);
+        along[i] = (line / line.norm()).dot(&up);
+    }
+    let r = SMatrix::<T, 3, 3>::identity() * inv2(SIGMA_COMMAND)
+        + along * along.transpose() * inv2(SIGMA_HOIST);
+    let r_inv = r.try_inverse()?;
     // Structure-preserving doubling for P = Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA.
     let mut ak = a;
-    let mut gk = b * b.transpose() * r_inv;
+    let mut gk = b * r_inv * b.transpose();
     let mut hk = q;
     let id = SMatrix::<T, N, N>::identity();
     for _ in 0..DOUBLING_STEPS {
@@ -325,7 +360,6 @@ fn design<T: Scalar>(
         }
     }
     let p = hk;
-    let r = SMatrix::<T, 3, 3>::identity() * (T::one() / r_inv);
     // The feedforward: the tensions whose accelerations (of the centre of mass, weighed by
     // the mass, and of the attitude, by the inertia) best cancel those of a jib-head
     // acceleration, in least squares.
@@ -445,8 +479,8 @@ struct Memory<T: Scalar> {
     tilt: Vector2<T>,
     /// Whether `tilt` has been searched for (the first sample searches to convergence).
     searched: bool,
-    /// The integrals of the hook's offset (x, y) and of the yaw error \[m s, rad s\].
-    integral: Vector3<T>,
+    /// The integral of the yaw error \[rad s\].
+    integral: T,
     /// The last sample's held pose.
     held: Option<HeldPose<T>>,
     /// The gain (designed at the first sample) and the held pose at the setpoint it was
@@ -469,7 +503,7 @@ impl<T: Scalar> Memory<T> {
             yaw: None,
             tilt: Vector2::zeros(),
             searched: false,
-            integral: Vector3::zeros(),
+            integral: T::zero(),
             held: None,
             design: None,
             target: None,
@@ -739,20 +773,14 @@ impl<T: Scalar> HeadingLqr<T> {
         for i in 0..3 {
             xi[13 + i] = bounds.clamp_line(i, m.tensions[i]) - held.tensions[i];
         }
-        let err = Vector3::new(
-            hook.x - d.x - (held.hook.x - d0.x),
-            hook.y - d.y - (held.hook.y - d0.y),
-            yaw - reference,
-        );
+        let err = yaw - reference;
         // The soft start: the first sample's error faded out over START_RAMP_S.
         let first = *self.memory.start.get_or_insert(xi);
         let ramp =
             (lit::<T>(f64::from(self.memory.samples)) * ts / lit::<T>(START_RAMP_S)).min(T::one());
         self.memory.samples = self.memory.samples.saturating_add(1);
         xi -= first * (T::one() - ramp);
-        xi[NZ] = self.memory.integral.x;
-        xi[NZ + 1] = self.memory.integral.y;
-        xi[NZ + 2] = self.memory.integral.z;
+        xi[NZ] = self.memory.integral;
         if !xi.iter().all(|x| x.is_finite()) {
             return None;
         }
@@ -837,13 +865,9 @@ impl<T: Scalar> HeadingLqr<T> {
             CommandLimit::None
         };
         // The integrals run on (the loop's slow part); each is bounded (anti-windup).
-        let cap = Vector3::new(
-            lit::<T>(INTEGRAL_CAP_M_S),
-            lit::<T>(INTEGRAL_CAP_M_S),
-            lit::<T>(INTEGRAL_CAP_RAD_S),
-        );
-        self.memory.integral =
-            (self.memory.integral + err * ts).zip_map(&cap, |x, c| x.max(-c).min(c));
+        let cap = lit::<T>(INTEGRAL_CAP_RAD_S);
+        self.memory.integral = (self.memory.integral + err * ts).max(-cap).min(cap);
+
         self.memory.held = Some(held);
         self.memory.reference = Some(reference);
         self.memory.yaw = Some(yaw);
@@ -982,10 +1006,11 @@ mod tests {
 
     /// The design about the study's held pose: the open loop (the load on its sling, the ship
     /// at rest) has its swing, yaw and tilt modes undamped (|z| = 1 to 1e-6: measured 0.25,
-    /// 0.36, 0.38, 0.76 and 5.1 Hz), the closed loop every mode inside the unit circle. The
-    /// bound is stability with a margin of 1e-4 per sample, not speed: the slowest closed-loop
-    /// mode, measured |z| = 0.99955 (a 44 s time constant, the integrals' mode with these
-    /// weights), is the design's known weakness (the module docs).
+    /// 0.36, 0.38, 0.76 and 5.1 Hz), the closed loop every mode faster than a 5 s time
+    /// constant (|z| < e^(−0.02/5) = 0.996 per 20 ms sample; measured 0.98453, 1.28 s, the
+    /// lines' common pull with the yaw). With the integrals of the hook's offset in the design
+    /// (as the law had them) two modes of the lines' common pull were as slow as 44 s and 27 s
+    /// (|z| = 0.99955, 0.99926): the integrals drove it through the weak map.
     #[test]
     fn the_design_closes_a_stable_loop() {
         let load = load(0.6, 25.0);
@@ -1003,6 +1028,6 @@ mod tests {
         let open = radius(&des.a);
         assert!((open - 1.0).abs() < 1e-6, "{open}");
         let closed = radius(&(des.a - des.b * des.gain));
-        assert!(closed < 1.0 - 1e-4, "{closed}");
+        assert!(closed < (-0.02f64 / 5.0).exp(), "{closed}");
     }
 }

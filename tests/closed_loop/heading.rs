@@ -166,9 +166,12 @@ fn the_measurement_carries_the_rigid_pose_only_with_perfect_sensing() {
 /// 2°/s, 10 s. Here the channel-by-channel `HeadingTracking` (paper gains) falls back to its
 /// pretension at 0.66 s (its held pose, searched again at each moving reference, is not
 /// holdable on the way to the setpoint), and in the study it slackened the hoist from 8.9 s;
-/// this law keeps the hoist above the study's floor 0.3 m g = 73.5 N (measured 85.9 N), every
-/// command within [5, 150] N (measured [5.0, 79.3] N), and from 5 s on the load's tilt on its
-/// sling within 4° (measured 2.57°) and the yaw within 2.5° of the setpoint (measured 1.70°).
+/// this law keeps the hoist above the study's floor 0.3 m g = 73.5 N (measured 85.5 N), every
+/// command within [5, 150] N (measured [5.0, 81.5] N), and from 5 s on the load's tilt on its
+/// sling within 4° (measured 3.23°) and the yaw within 2.5° of the setpoint (measured 1.30°;
+/// 1.70° with the hook offset's integrals and without the hoist's weight in the design). A
+/// heavier hoist weight (`σ_h` = 5 N, 10 N) lets the hoist fall to 42.5 N, 71.0 N at 0.24 s
+/// here, as the released swing meets the soft start.
 #[test]
 fn the_lqr_law_keeps_the_hoist_taut_in_the_study_sea() {
     use ttas::control::HeadingLqr;
@@ -198,6 +201,7 @@ fn the_lqr_law_keeps_the_hoist_taut_in_the_study_sea() {
     let (mut hoist, mut tilt, mut yaw_err) = (f64::INFINITY, 0.0_f64, 0.0_f64);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut prev: Option<f64> = None;
+    let mut t_hoist = 0.0;
     for _ in 0..500 {
         let m = plant.measure().expect("perfect sensing");
         let p = m.pose.expect("a rigid load's pose");
@@ -210,6 +214,9 @@ fn the_lqr_law_keeps_the_hoist_taut_in_the_study_sea() {
         }
         plant.step_law(&mut law).unwrap();
         let s = plant.sample();
+        if s.hoist_tension < hoist {
+            t_hoist = s.t;
+        }
         hoist = hoist.min(s.hoist_tension);
         for t in s.commands {
             lo = lo.min(t);
@@ -217,10 +224,50 @@ fn the_lqr_law_keeps_the_hoist_taut_in_the_study_sea() {
         }
         assert_ne!(law.last_limit(), CommandLimit::Fallback, "t = {}", s.t);
     }
-    println!("hoist min {hoist:.1} N, T [{lo:.1}, {hi:.1}] N, tilt {tilt:.2}°, yaw {yaw_err:.2}°");
+    println!("hoist min {hoist:.1} N at {t_hoist:.2} s, T [{lo:.1}, {hi:.1}] N, tilt {tilt:.2}°, yaw {yaw_err:.2}°");
     assert!(plant.stopped().is_none(), "{:?}", plant.stopped());
     assert!(hoist >= 0.3 * 25.0 * 9.8, "hoist min {hoist} N");
     assert!(lo >= 5.0 - 1e-9 && hi <= 150.0 + 1e-9, "[{lo}, {hi}]");
     assert!(tilt <= 4.0, "tilt {tilt}°");
     assert!(yaw_err <= 2.5, "yaw {yaw_err}°");
+}
+
+/// The LQR heading law's command allocates nothing (counted on this thread), its design at the
+/// first sample included: 50 samples of the study's load in the steady wind, the ship at rest.
+#[test]
+fn the_lqr_law_allocates_nothing() {
+    use ttas::control::HeadingLqr;
+    let setpoint = 50f64.to_radians();
+    let body = RigidBody::new(load(), HoistProfile::constant(1.2).unwrap()).with_wind(wind(-45.0));
+    let y0 = body.state_from_rope(
+        0.0,
+        &SwingState::zeros(),
+        &UnitQuaternion::from_axis_angle(&Vector3::z_axis(), setpoint),
+        &Vector3::zeros(),
+    );
+    let config = SimConfig::paper(1.0).unwrap();
+    let mut plant: Plant<f64, _, RigidBody<f64>, 13, 16> = Plant::with_model(
+        CraneRig::new(Crane::paper()),
+        body,
+        ShipMotion::at_rest(),
+        y0,
+        &config,
+    )
+    .unwrap();
+    let settings =
+        AllocationSettings::paper().with_plant(PlantModel::new(Payload::paper(), Crane::paper()));
+    let mut law = HeadingLqr::new(settings, &load(), 2f64.to_radians(), 0.02)
+        .unwrap()
+        .with_setpoint(setpoint)
+        .unwrap();
+    let m = plant.measure().expect("perfect sensing");
+    let before = crate::counting_alloc::count();
+    let mut t = [0.0; 3];
+    for _ in 0..50 {
+        t = law.command(&m);
+    }
+    let n = crate::counting_alloc::count() - before;
+    assert_eq!(n, 0, "{n} allocations");
+    assert!(t.iter().all(|x| x.is_finite()), "{t:?}");
+    assert_ne!(law.last_limit(), CommandLimit::Fallback);
 }

@@ -98,10 +98,17 @@ pub(crate) struct JsonSensedRun {
     yaw_max_error_deg: f64,
     theta_amplitude_deg: f64,
     psi_amplitude_deg: f64,
+    /// θ, ψ amplitudes about the run's means over t ≥ 10 s \[deg\].
+    theta_amplitude_about_mean_deg: f64,
+    psi_amplitude_about_mean_deg: f64,
     trajectory_extent_m: f64,
-    /// Against the uncontrolled run from the same state \[%\].
+    /// Against the uncontrolled run from the same state \[%\] (θ, ψ about zero).
     theta_reduction_pct: f64,
     psi_reduction_pct: f64,
+    /// θ, ψ about their means against the uncontrolled run's about its means \[%\] (the
+    /// targets' measure).
+    theta_about_mean_reduction_pct: f64,
+    psi_about_mean_reduction_pct: f64,
     trajectory_reduction_pct: f64,
     min_tagline_tension_n: f64,
     max_tagline_tension_n: f64,
@@ -158,8 +165,13 @@ pub(crate) struct JsonHeadingRun {
     yaw_range_deg: f64,
     /// Largest |roll|, |pitch| over t ≥ 10 s \[deg\].
     max_tilt_deg: f64,
+    /// θ, ψ amplitudes about zero (the main study's measure) \[deg\].
     theta_amplitude_deg: f64,
     psi_amplitude_deg: f64,
+    /// θ, ψ amplitudes about the run's means over t ≥ 10 s (the swing about the held pose's
+    /// steady lean: the targets' measure) \[deg\].
+    theta_amplitude_about_mean_deg: f64,
+    psi_amplitude_about_mean_deg: f64,
     trajectory_extent_m: f64,
     min_tagline_tension_n: f64,
     max_tagline_tension_n: f64,
@@ -177,8 +189,12 @@ pub(crate) struct JsonHeadingRun {
 #[derive(Serialize)]
 pub(crate) struct JsonHeadingReduction {
     initial: &'static str,
+    /// θ, ψ about zero.
     theta_pct: f64,
     psi_pct: f64,
+    /// θ, ψ about their means (the targets' measure).
+    theta_about_mean_pct: f64,
+    psi_about_mean_pct: f64,
     trajectory_pct: f64,
 }
 
@@ -304,12 +320,22 @@ fn one(
     })
 }
 
-fn summary(run: &HeadingRun) -> Option<SwingSummary<f64>> {
+fn meter(run: &HeadingRun) -> SwingMeter<f64> {
     let mut m = SwingMeter::new();
     for r in run.rows.iter().filter(|r| r.t >= FROM_S) {
         m.push(r.theta, r.psi, r.dx, r.dy);
     }
-    m.summary()
+    m
+}
+
+/// The swing measures over t ≥ [`FROM_S`], θ and ψ about zero.
+fn summary(run: &HeadingRun) -> Option<SwingSummary<f64>> {
+    meter(run).summary()
+}
+
+/// The same with θ and ψ about their means over t ≥ [`FROM_S`].
+fn summary_about_mean(run: &HeadingRun) -> Option<SwingSummary<f64>> {
+    meter(run).summary_about_mean()
 }
 
 /// The slack episodes of the hoist (sampled): where its tension is at or below zero.
@@ -359,6 +385,7 @@ fn json_run(run: &HeadingRun, setpoint: f64) -> JsonHeadingRun {
         f64::max,
     );
     let s = summary(run);
+    let sm = summary_about_mean(run);
     let all = &run.rows;
     let t_lo = all
         .iter()
@@ -378,6 +405,8 @@ fn json_run(run: &HeadingRun, setpoint: f64) -> JsonHeadingRun {
         max_tilt_deg: tilt,
         theta_amplitude_deg: s.map_or(f64::NAN, |s| s.theta_amplitude.to_degrees()),
         psi_amplitude_deg: s.map_or(f64::NAN, |s| s.psi_amplitude.to_degrees()),
+        theta_amplitude_about_mean_deg: sm.map_or(f64::NAN, |s| s.theta_amplitude.to_degrees()),
+        psi_amplitude_about_mean_deg: sm.map_or(f64::NAN, |s| s.psi_amplitude.to_degrees()),
         trajectory_extent_m: s.map_or(f64::NAN, |s| s.extent),
         min_tagline_tension_n: t_lo,
         max_tagline_tension_n: t_hi,
@@ -441,12 +470,20 @@ pub(crate) fn run(
     let mut reductions = Vec::new();
     for &(name, _, _) in &INITIALS {
         let get = |c: bool| runs.iter().find(|r| r.initial == name && r.controlled == c);
-        if let (Some(Some(w)), Some(Some(c))) = (get(false).map(summary), get(true).map(summary)) {
+        if let (Some(Some(w)), Some(Some(c)), Some(Some(wm)), Some(Some(cm))) = (
+            get(false).map(summary),
+            get(true).map(summary),
+            get(false).map(summary_about_mean),
+            get(true).map(summary_about_mean),
+        ) {
             let r = c.reduction_from(&w);
+            let rm = cm.reduction_from(&wm);
             reductions.push(JsonHeadingReduction {
                 initial: name,
                 theta_pct: r.theta_amplitude,
                 psi_pct: r.psi_amplitude,
+                theta_about_mean_pct: rm.theta_amplitude,
+                psi_about_mean_pct: rm.psi_amplitude,
                 trajectory_pct: r.extent,
             });
         }
@@ -460,8 +497,14 @@ pub(crate) fn run(
         .iter()
         .flat_map(|r| {
             [
-                (r.theta_pct, format!("{} theta", r.initial)),
-                (r.psi_pct, format!("{} psi", r.initial)),
+                (
+                    r.theta_about_mean_pct,
+                    format!("{} theta about its mean", r.initial),
+                ),
+                (
+                    r.psi_about_mean_pct,
+                    format!("{} psi about its mean", r.initial),
+                ),
                 (r.trajectory_pct, format!("{} trajectory", r.initial)),
             ]
         })
@@ -603,6 +646,17 @@ fn json_sensed(
             }
             _ => (f64::NAN, f64::NAN, f64::NAN),
         };
+        let none_mean = runs
+            .iter()
+            .find(|w| w.initial == r.initial && !w.controlled)
+            .and_then(summary_about_mean);
+        let red_mean = match (summary_about_mean(r), none_mean) {
+            (Some(c), Some(w)) => {
+                let x = c.reduction_from(&w);
+                (x.theta_amplitude, x.psi_amplitude)
+            }
+            _ => (f64::NAN, f64::NAN),
+        };
         let (filter_samples, coasting_samples) = r.coasting.unwrap_or((0, 0));
         out.push(JsonSensedRun {
             initial: r.initial,
@@ -610,9 +664,13 @@ fn json_sensed(
             yaw_max_error_deg: j.yaw_max_error_deg,
             theta_amplitude_deg: j.theta_amplitude_deg,
             psi_amplitude_deg: j.psi_amplitude_deg,
+            theta_amplitude_about_mean_deg: j.theta_amplitude_about_mean_deg,
+            psi_amplitude_about_mean_deg: j.psi_amplitude_about_mean_deg,
             trajectory_extent_m: j.trajectory_extent_m,
             theta_reduction_pct: red.0,
             psi_reduction_pct: red.1,
+            theta_about_mean_reduction_pct: red_mean.0,
+            psi_about_mean_reduction_pct: red_mean.1,
             trajectory_reduction_pct: red.2,
             min_tagline_tension_n: j.min_tagline_tension_n,
             max_tagline_tension_n: j.max_tagline_tension_n,
@@ -630,8 +688,8 @@ fn json_sensed(
         .iter()
         .flat_map(|r| {
             [
-                r.theta_reduction_pct,
-                r.psi_reduction_pct,
+                r.theta_about_mean_reduction_pct,
+                r.psi_about_mean_reduction_pct,
                 r.trajectory_reduction_pct,
             ]
         })
@@ -747,13 +805,15 @@ pub(crate) fn print(h: &JsonHeading) {
     );
     for r in &h.runs {
         println!(
-            "  {:<11} from {:<5} yaw error max {:7.3} deg (range {:6.2}), theta {:6.3} psi {:6.3} deg, extent {:.4} m, T [{:.1}, {:.1}] N, F_R min {:.1} N, slack episodes {}{}",
+            "  {:<11} from {:<5} yaw error max {:7.3} deg (range {:6.2}), theta {:6.3} psi {:6.3} deg (about the means {:6.3}, {:6.3}), extent {:.4} m, T [{:.1}, {:.1}] N, F_R min {:.1} N, slack episodes {}{}",
             if r.controlled { "heading law" } else { "no control" },
             r.initial,
             r.yaw_max_error_deg,
             r.yaw_range_deg,
             r.theta_amplitude_deg,
             r.psi_amplitude_deg,
+            r.theta_amplitude_about_mean_deg,
+            r.psi_amplitude_about_mean_deg,
             r.trajectory_extent_m,
             r.min_tagline_tension_n,
             r.max_tagline_tension_n,
@@ -771,8 +831,13 @@ pub(crate) fn print(h: &JsonHeading) {
     }
     for r in &h.reductions {
         println!(
-            "  reduction from {:<5} theta {:.1} %  psi {:.1} %  trajectory {:.1} %",
-            r.initial, r.theta_pct, r.psi_pct, r.trajectory_pct
+            "  reduction from {:<5} theta {:.1} %  psi {:.1} % (about the means: theta {:.1} %  psi {:.1} %)  trajectory {:.1} %",
+            r.initial,
+            r.theta_pct,
+            r.psi_pct,
+            r.theta_about_mean_pct,
+            r.psi_about_mean_pct,
+            r.trajectory_pct
         );
     }
     let t = &h.targets;
@@ -786,7 +851,7 @@ pub(crate) fn print(h: &JsonHeading) {
         t.worst_yaw_case
     );
     println!(
-        "  {} swing and trajectory reduced >= {} % (worst {:.1} %, {})",
+        "  {} swing (about the means) and trajectory reduced >= {} % (worst {:.1} %, {})",
         pass(t.reductions_met),
         t.reduction_target_pct,
         t.worst_reduction_pct,
@@ -811,12 +876,14 @@ pub(crate) fn print(h: &JsonHeading) {
     );
     for r in &s.runs {
         println!(
-            "    from {:<5}{} yaw error max {:7.3} deg, reduction theta {:.1} % psi {:.1} % trajectory {:.1} %, T [{:.1}, {:.1}] N, F_R min {:.1} N, coasting {} of {} samples",
+            "    from {:<5}{} yaw error max {:7.3} deg, reduction theta {:.1} % psi {:.1} % (about the means {:.1} %, {:.1} %) trajectory {:.1} %, T [{:.1}, {:.1}] N, F_R min {:.1} N, coasting {} of {} samples",
             r.initial,
             if r.heading_outage { " heading out" } else { "            " },
             r.yaw_max_error_deg,
             r.theta_reduction_pct,
             r.psi_reduction_pct,
+            r.theta_about_mean_reduction_pct,
+            r.psi_about_mean_reduction_pct,
             r.trajectory_reduction_pct,
             r.min_tagline_tension_n,
             r.max_tagline_tension_n,
@@ -827,7 +894,7 @@ pub(crate) fn print(h: &JsonHeading) {
     }
     let st = &s.targets;
     println!(
-        "  {} sensed: yaw within ±{} deg after {} s (worst {:.3} deg); {} swing and trajectory reduced >= {} % (worst {:.1} %); {} tensions within [5, 150] N; {} hoist >= 0.3 m g; {} the filter coasted in every outage",
+        "  {} sensed: yaw within ±{} deg after {} s (worst {:.3} deg); {} swing (about the means) and trajectory reduced >= {} % (worst {:.1} %); {} tensions within [5, 150] N; {} hoist >= 0.3 m g; {} the filter coasted in every outage",
         pass(st.yaw_held),
         st.yaw_tolerance_deg,
         h.measured_from_s,
