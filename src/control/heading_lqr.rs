@@ -60,7 +60,7 @@
 //! eigenvectors the three tensions together), and in the sea the correction kept the hoist at
 //! its floor with the correction scaled to a third. The feedforwards carry the ship's motion;
 //! a steady offset (the mean wind's push) is part of the held pose's lean, not of the swing.
-//! Without them the slowest closed-loop mode is 1.28 s (`|z|` = 0.98453).
+//! Without them the slowest closed-loop mode is 1.22 s (`|z|` = 0.98372).
 //!
 //! Without a pose ([`Measurement::pose`] `None`: a point mass, or a sensor suite without a
 //! load IMU) the law does not guess: it commands its pretension, clamped into the bounds, and
@@ -76,13 +76,15 @@
 //!
 //! **Measured** (the heading study's scenario, `cli/scenarios/rigid_heading.toml`, 60 s,
 //! perfect sensing, over t ≥ 10 s, the guard 0.35 m g; `docs/reproduction.md`, "The heading
-//! study"): in the irregular sea no slack episode, the tensions within [5, 74.5] N, the hoist
-//! at least 74.7 N (0.3 m g = 73.5 N), the yaw within 4.2° of the setpoint (it was 10.3°
-//! with the offset's integrals and without the hoist's weight), ψ reduced 77 %, the
-//! trajectory extent 54 %, θ 34 % (from rest; 13 % from the swing), about the runs' means θ
-//! 49 % and ψ 84 % from rest. The yaw's ±0.5° is out of reach in this sea: the correction is
-//! clamped or scaled back on about a quarter of the samples (lines at 5 N, the hoist at its
-//! floor). With the typical sensors and the load IMU (60 ms latency) it lost the load in the
+//! study"): in the irregular sea no slack episode, the tensions within [5, 68.4] N, the hoist
+//! at least 83.1 N (0.3 m g = 73.5 N; 66.0 N before), the yaw within 7.2° of the setpoint
+//! (10.3° before), ψ reduced 76 %, the trajectory extent 40 %, θ 35 % from rest (14 % from
+//! the swing), about the runs' means θ 69 % and ψ 84 % from rest (−23 %, 51 % from the
+//! swing). A heavier hoist weight holds the yaw better in the study (σ_h = 5 N: 4.2°, the
+//! hoist 74.7 N) but lets the hoist fall to 42.5 N as a released 5° swing meets the soft start
+//! (`tests/closed_loop/heading.rs`). The yaw's ±0.5° is out of reach in this sea: the
+//! correction is clamped (lines at 5 N) or scaled back at the hoist floor on about a quarter
+//! of the samples. With the typical sensors and the load IMU (60 ms latency) it lost the load in the
 //! sea within 2 s (the hoist slack, measured before these changes): not yet for the sensed
 //! loop.
 //!
@@ -1007,8 +1009,7 @@ mod tests {
     /// The design about the study's held pose: the open loop (the load on its sling, the ship
     /// at rest) has its swing, yaw and tilt modes undamped (|z| = 1 to 1e-6: measured 0.25,
     /// 0.36, 0.38, 0.76 and 5.1 Hz), the closed loop every mode faster than a 5 s time
-    /// constant (|z| < e^(−0.02/5) = 0.996 per 20 ms sample; measured 0.98453, 1.28 s, the
-    /// lines' common pull with the yaw). With the integrals of the hook's offset in the design
+    /// constant (|z| < e^(−0.02/5) = 0.996 per 20 ms sample; measured 0.98372, 1.22 s). With the integrals of the hook's offset in the design
     /// (as the law had them) two modes of the lines' common pull were as slow as 44 s and 27 s
     /// (|z| = 0.99955, 0.99926): the integrals drove it through the weak map.
     #[test]
@@ -1028,6 +1029,10 @@ mod tests {
         let open = radius(&des.a);
         assert!((open - 1.0).abs() < 1e-6, "{open}");
         let closed = radius(&(des.a - des.b * des.gain));
+        println!(
+            "slowest closed-loop mode |z| = {closed:.5} ({:.2} s)",
+            -0.02 / closed.ln()
+        );
         assert!(closed < (-0.02f64 / 5.0).exp(), "{closed}");
     }
 }
