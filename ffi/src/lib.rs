@@ -2135,6 +2135,9 @@ pub struct TtasControllerState {
 }
 
 /// A law with its memory (the laws other than tracking keep none between samples).
+// The laws are held by value, as `AnyLaw` holds them: a snapshot is made on a save, never per
+// step, and boxing the largest would only move the size to the heap.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 enum LawState {
     None,
