@@ -170,7 +170,7 @@ pub(crate) fn noise_times(
     suite: SensorSuite<f64>,
     factor: f64,
     on: NoiseOn,
-) -> Result<SensorSuite<f64>, Error> {
+) -> Result<SensorSuite<f64>, ttas::ParamError> {
     let scale = |c: ChannelSpec<f64>| c.with_noise_factor(factor);
     let mut out = suite;
     if on[0] {

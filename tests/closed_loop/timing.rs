@@ -52,6 +52,27 @@ fn a_half_sample_latency_switches_the_command_inside_the_interval() {
     assert!((want - early).abs() > 0.5 && (want - 20.0).abs() > 0.5);
 }
 
+/// The ship at rest, ideal actuators, perfect sensing over `bus`, `duration` seconds, one RK4
+/// step per interval: the payload's path does not matter to these tests, the commands do.
+fn ideal_actuators_on(
+    bus: BusTiming<f64>,
+    duration: f64,
+) -> (SwingModel<f64, ttas::ship::ShipMotion<f64>>, SimConfig<f64>) {
+    let cfg = SimConfig::paper(duration)
+        .unwrap()
+        .with_actuators(ttas::simulation::Actuators::Ideal)
+        .with_sensing(Sensing::perfect().with_bus_timing(bus))
+        .with_integrator(ttas::simulation::Integrator::Rk4 { step: 0.02 })
+        .unwrap();
+    let model = SwingModel::new(
+        Crane::paper(),
+        Payload::paper(),
+        HoistProfile::constant(1.2).unwrap(),
+        ttas::ship::ShipMotion::<f64>::at_rest(),
+    );
+    (model, cfg)
+}
+
 /// Missed command slots through the engine: with ideal actuators and no latency the tension
 /// acting over interval `k` is command `k` unless its slot is missed, when it is the command
 /// acting before. Commands `c_k = 10 + k mod 50` tell which one acts. Over 4000 samples at
@@ -63,19 +84,7 @@ fn missed_slots_keep_the_previous_command_at_their_rate() {
         .with_missed_commands(p)
         .unwrap()
         .with_seed(11);
-    let cfg = SimConfig::paper(100.0)
-        .unwrap()
-        .with_actuators(ttas::simulation::Actuators::Ideal)
-        .with_sensing(Sensing::perfect().with_bus_timing(bus))
-        // One RK4 step per interval: the payload's path does not matter here, the commands do.
-        .with_integrator(ttas::simulation::Integrator::Rk4 { step: 0.02 })
-        .unwrap();
-    let model = SwingModel::new(
-        Crane::paper(),
-        Payload::paper(),
-        HoistProfile::constant(1.2).unwrap(),
-        ttas::ship::ShipMotion::<f64>::at_rest(),
-    );
+    let (model, cfg) = ideal_actuators_on(bus, 100.0);
     let mut plant = Plant::new(model, SwingState::zeros(), &cfg).unwrap();
     let n = 4000_u64;
     let (mut missed, mut acting) = (0_u64, 0.0);
@@ -130,18 +139,7 @@ fn the_law_is_told_of_each_missed_slot_and_no_other() {
             .unwrap()
             .with_seed(11)
             .with_known_latency(known);
-        let cfg = SimConfig::paper(20.0)
-            .unwrap()
-            .with_actuators(ttas::simulation::Actuators::Ideal)
-            .with_sensing(Sensing::perfect().with_bus_timing(bus))
-            .with_integrator(ttas::simulation::Integrator::Rk4 { step: 0.02 })
-            .unwrap();
-        let model = SwingModel::new(
-            Crane::paper(),
-            Payload::paper(),
-            HoistProfile::constant(1.2).unwrap(),
-            ttas::ship::ShipMotion::<f64>::at_rest(),
-        );
+        let (model, cfg) = ideal_actuators_on(bus, 20.0);
         let mut law = Counting { k: 0, told: vec![] };
         let (mut k, mut acting, mut missed) = (0_u64, 0.0, vec![]);
         simulate(

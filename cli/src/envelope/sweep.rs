@@ -8,13 +8,15 @@
 
 use std::collections::BTreeMap;
 
+use crate::sensed_cases::{noise_times, EVERY_SENSOR};
+
 use ttas::control::{
     AllocationSettings, NoControl, PlantModel, TensionLaw, Tracking, TrackingGains,
 };
 use ttas::crane::Crane;
 use ttas::estimation::EstimatorSettings;
 use ttas::payload::Payload;
-use ttas::sensors::{ChannelSpec, MruChannel, SensorSuite};
+use ttas::sensors::{MruChannel, SensorSuite};
 use ttas::ship::{Memo, ShipMotionSource, SineExcitation, VesselMotion};
 use ttas::simulation::{
     measure, BusTiming, Centre, MeasuredRun, Sample, Sensing, SimConfig, StopReason, Window,
@@ -233,71 +235,37 @@ impl Outcome {
     }
 }
 
-/// `SensorSuite::typical(seed)` with `e` on top.
+/// `SensorSuite::typical(seed)` with `e` on top: every channel's noise × `e.noise`
+/// ([`noise_times`]), then the biases.
 pub(crate) fn suite(seed: u64, e: &Errors) -> Result<SensorSuite<f64>, ttas::Error> {
     let typical = SensorSuite::<f64>::typical(seed);
-    let scale = |c: ChannelSpec<f64>| c.with_noise_factor(e.noise);
-    let mut m = *typical.mru();
-    let channels = [
-        MruChannel::AngleX,
-        MruChannel::AngleY,
-        MruChannel::RateX,
-        MruChannel::RateY,
-        MruChannel::AccelerationX,
-        MruChannel::AccelerationY,
-        MruChannel::AccelerationZ,
-    ];
-    for a in channels {
-        let mut spec = m.channel_specs()[a as usize];
-        if e.noise != 1.0 {
-            spec = scale(spec)?;
-        }
-        if e.mru_bias_deg != 0.0 && matches!(a, MruChannel::AngleX | MruChannel::AngleY) {
-            spec = spec.with_bias(e.mru_bias_deg.to_radians())?;
-        }
-        m = m.with_channel(a, spec);
-    }
-    let mut enc = *typical.encoders();
-    for l in 0..4 {
-        let mut spec = enc.line_specs()[l];
-        if e.noise != 1.0 {
-            spec = scale(spec)?;
-        }
-        if e.encoder_offset_mm != 0.0 {
-            spec = spec.with_bias(e.encoder_offset_mm * 1e-3)?;
-        }
-        enc = enc.with_line_length(l, spec)?;
-        if e.noise != 1.0 {
-            if let Some(s) = enc.speed_spec() {
-                enc = enc.with_line_speed(l, scale(s)?)?;
-            }
+    let noisy = if e.noise == 1.0 {
+        typical
+    } else {
+        noise_times(typical, e.noise, EVERY_SENSOR)?
+    };
+    let mut m = *noisy.mru();
+    if e.mru_bias_deg != 0.0 {
+        for a in [MruChannel::AngleX, MruChannel::AngleY] {
+            let spec = m.channel_specs()[a as usize].with_bias(e.mru_bias_deg.to_radians())?;
+            m = m.with_channel(a, spec);
         }
     }
-    let mut cells = *typical.load_cells();
-    for k in 0..4 {
-        let mut spec = cells.cell_specs()[k];
-        if e.noise != 1.0 {
-            spec = scale(spec)?;
-        }
-        if e.load_cell_gain_pct != 0.0 {
-            spec = spec.with_scale(e.load_cell_gain_pct / 100.0)?;
-        }
-        cells = cells.with_cell(k, spec)?;
-    }
-    let mut out = typical
-        .with_mru(m)
-        .with_encoders(enc)
-        .with_load_cells(cells);
-    if e.noise != 1.0 {
-        if let Some(r) = typical.rope_angle() {
-            let mut r = *r;
-            for k in 0..2 {
-                r = r.with_axis(k, scale(r.axis_specs()[k])?)?;
-            }
-            out = out.with_rope_angle(Some(r));
+    let mut enc = *noisy.encoders();
+    if e.encoder_offset_mm != 0.0 {
+        for l in 0..4 {
+            let spec = enc.line_specs()[l].with_bias(e.encoder_offset_mm * 1e-3)?;
+            enc = enc.with_line_length(l, spec)?;
         }
     }
-    Ok(out)
+    let mut cells = *noisy.load_cells();
+    if e.load_cell_gain_pct != 0.0 {
+        for k in 0..4 {
+            let spec = cells.cell_specs()[k].with_scale(e.load_cell_gain_pct / 100.0)?;
+            cells = cells.with_cell(k, spec)?;
+        }
+    }
+    Ok(noisy.with_mru(m).with_encoders(enc).with_load_cells(cells))
 }
 
 /// The paper's model of a case on `ship`.
