@@ -67,10 +67,6 @@ pub struct EstimatorSettings<T: Scalar> {
     tension_noise: Option<T>,
     /// Factor `c` of the sensed inputs' noise in the swing filter's process noise
     /// ([`EstimatorSettings::with_input_noise`]); `None`: the process noise is `q` alone.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default = "Option::default", skip_serializing_if = "Option::is_none")
-    )]
     input_noise: Option<T>,
 }
 
