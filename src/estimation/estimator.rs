@@ -18,8 +18,9 @@ use crate::validate::{check, ParamError};
 /// The factor `c` of the sensed inputs' noise in the swing filter's process noise in
 /// [`EstimatorSettings::paper`] ([`EstimatorSettings::with_input_noise`]). Measured over ten
 /// sensor seeds of the study's 20 cases with the typical suite at 60 ms (the sensing guide,
-/// `docs/sensing.md`): the worst case's trajectory reduction moves by less than 0.1 point for
-/// `c` from 3 to 7 at noise ×2 and by less than 0.4 point at noise ×1; 5 lies in the middle.
+/// `docs/sensing.md`; each case run with the process noise this `c` gives it, held fixed): the
+/// worst case's trajectory reduction moves by less than 0.1 point for `c` from 3 to 7 at noise
+/// ×2 and by less than 0.4 point at noise ×1; 5 lies in the middle.
 pub const DEFAULT_INPUT_NOISE: f64 = 5.0;
 
 /// Tuning of an [`Estimator`], valid by construction: start from [`EstimatorSettings::paper`]
