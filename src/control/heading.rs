@@ -55,7 +55,7 @@
 //! [`super::Tracking`]; Gauss–Newton (J. Nocedal, S. J. Wright, *Numerical Optimization*,
 //! Springer, 2nd ed., §10.3).
 
-use nalgebra::{Matrix2, Matrix3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 use super::{AllocationSettings, CommandLimit, Measurement, TensionLaw, TrackingGains};
 use crate::scalar::{lit, Scalar};
@@ -68,15 +68,13 @@ pub const MAX_HEADING_CONDITION: f64 = 1e6;
 /// The relative damping `δ` of the allocation's least squares
 /// `(GᵀG + δ² tr(GᵀG)/3 I) ΔT = Gᵀ w`.
 pub const HEADING_DAMPING: f64 = 0.1;
-/// Largest tilt the holding search goes to \[rad\].
-pub const MAX_HOLD_TILT: f64 = 0.6;
 /// The soft start \[s\]: the held tensions and the held centre of mass are blended in from the
 /// measured tensions and position of the first sample over this time (the load is not jerked
 /// from wherever it hangs into the held pose).
 pub const START_RAMP_S: f64 = 2.0;
 /// Gauss–Newton steps of the holding search at the first sample and at every later one.
-const FIRST_STEPS: usize = 40;
-const LATER_STEPS: usize = 2;
+pub(super) const FIRST_STEPS: usize = 40;
+pub(super) const LATER_STEPS: usize = 2;
 
 /// The yaw gains of [`HeadingTracking`]: `kp` \[1/s²\], `kd` \[1/s\], `ki` \[1/s³\] on the yaw
 /// error, and the setpoint's largest rate `max_rate` \[rad/s\].
@@ -330,7 +328,7 @@ impl<T: Scalar> HeadingTracking<T> {
         [0, 1, 2].map(|i| b.clamp_line(i, p))
     }
 
-    /// The holding search at `yaw` from the memory's tilt ([`search_held`]).
+    /// The holding search at `yaw` from the memory's tilt ([`RigidHold::nearest`]).
     fn search(
         &mut self,
         jib_head: &Vector3<T>,
@@ -338,12 +336,17 @@ impl<T: Scalar> HeadingTracking<T> {
         length: T,
         yaw: T,
     ) -> Option<HeldPose<T>> {
-        let (pose, tilt) = search_held(
-            &self.hold,
-            self.settings.pretension(),
-            (self.memory.tilt, self.memory.searched),
+        let steps = if self.memory.searched {
+            LATER_STEPS
+        } else {
+            FIRST_STEPS
+        };
+        let (pose, tilt) = self.hold.nearest(
             (jib_head, exits, length),
             yaw,
+            self.settings.pretension(),
+            self.memory.tilt,
+            steps,
         )?;
         self.memory.tilt = tilt;
         self.memory.searched = true;
@@ -547,78 +550,6 @@ impl<T: Scalar> TensionLaw<T> for HeadingTracking<T> {
     fn last_limit(&self) -> CommandLimit {
         self.limit
     }
-}
-
-/// The statics' tensions at the attitude of yaw `yaw` and tilt `tilt`
-/// (`R_z(ψ) R_x(τ_1) R_y(τ_2)`), within bounds wide enough to take any that pull.
-pub(super) fn held_at<T: Scalar>(
-    hold: &RigidHold<T>,
-    (jib_head, exits, length): (&Vector3<T>, &[Vector3<T>; 3], T),
-    yaw: T,
-    tilt: &Vector2<T>,
-) -> Option<HeldPose<T>> {
-    let attitude =
-        RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
-    let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
-    let h = hold.hold(jib_head, exits, length, &attitude, &wide).ok()?;
-    h.pose().copied()
-}
-
-/// The held pose at `yaw` whose tensions are nearest the pretension: Gauss–Newton over the
-/// tilt (forward differences, a damped normal equation, steps capped at 0.1 rad and halved
-/// until the residual falls, the tilt within ±[`MAX_HOLD_TILT`]) from `start`'s tilt —
-/// 40 steps when it has not been searched yet, 2 after. Returns the
-/// pose and its tilt (the heading laws keep it as their memory), `None` where the statics
-/// cannot hold the yaw. Shared by [`HeadingTracking`] and [`super::HeadingLqr`].
-pub(super) fn search_held<T: Scalar>(
-    hold: &RigidHold<T>,
-    pretension: T,
-    (start, searched): (Vector2<T>, bool),
-    geometry: (&Vector3<T>, &[Vector3<T>; 3], T),
-    yaw: T,
-) -> Option<(HeldPose<T>, Vector2<T>)> {
-    let target = Vector3::repeat(pretension);
-    let steps = if searched { LATER_STEPS } else { FIRST_STEPS };
-    let mut tilt = start;
-    let mut pose = held_at(hold, geometry, yaw, &tilt)?;
-    let h = lit::<T>(1e-6);
-    let limit = lit::<T>(MAX_HOLD_TILT);
-    for _ in 0..steps {
-        let r = pose.tensions - target;
-        let mut jac = nalgebra::Matrix3x2::zeros();
-        for j in 0..2 {
-            let mut t = tilt;
-            t[j] += h;
-            let p = held_at(hold, geometry, yaw, &t)?;
-            jac.set_column(j, &((p.tensions - pose.tensions) / h));
-        }
-        let jtj: Matrix2<T> = jac.transpose() * jac;
-        let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
-        let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
-            break;
-        };
-        let cap = lit::<T>(0.1);
-        let n = step.norm();
-        let step = if n > cap { step * (cap / n) } else { step };
-        let mut scale = T::one();
-        let mut moved = false;
-        for _ in 0..6 {
-            let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
-            if let Some(p) = held_at(hold, geometry, yaw, &trial)
-                && (p.tensions - target).norm() < r.norm()
-            {
-                tilt = trial;
-                pose = p;
-                moved = true;
-                break;
-            }
-            scale *= lit::<T>(0.5);
-        }
-        if !moved || step.norm() * scale <= lit(1e-12) {
-            break;
-        }
-    }
-    Some((pose, tilt))
 }
 
 /// The largest `λ ∈ [0, 1]` with `lo ≤ base + λ d ≤ hi` per line and

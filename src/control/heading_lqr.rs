@@ -101,7 +101,7 @@ use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector2, Vector3};
 use crate::crane::CraneView;
 use crate::swing::{PayloadModel, RigidBody};
 
-use super::heading::{plant_with, search_held, share, START_RAMP_S};
+use super::heading::{plant_with, share, FIRST_STEPS, LATER_STEPS, START_RAMP_S};
 use super::{AllocationSettings, CommandLimit, Measurement, TensionLaw};
 use crate::scalar::{lit, Scalar};
 use crate::statics::{HeldPose, RigidHold};
@@ -658,7 +658,7 @@ impl<T: Scalar> HeadingLqr<T> {
         [0, 1, 2].map(|i| b.clamp_line(i, p))
     }
 
-    /// The holding search at `yaw` from the memory's tilt ([`search_held`]).
+    /// The holding search at `yaw` from the memory's tilt ([`RigidHold::nearest`]).
     fn search(
         &mut self,
         jib_head: &Vector3<T>,
@@ -666,12 +666,17 @@ impl<T: Scalar> HeadingLqr<T> {
         length: T,
         yaw: T,
     ) -> Option<HeldPose<T>> {
-        let (pose, tilt) = search_held(
-            &self.hold,
-            self.settings.pretension(),
-            (self.memory.tilt, self.memory.searched),
+        let steps = if self.memory.searched {
+            LATER_STEPS
+        } else {
+            FIRST_STEPS
+        };
+        let (pose, tilt) = self.hold.nearest(
             (jib_head, exits, length),
             yaw,
+            self.settings.pretension(),
+            self.memory.tilt,
+            steps,
         )?;
         self.memory.tilt = tilt;
         self.memory.searched = true;

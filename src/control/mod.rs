@@ -34,8 +34,7 @@ pub use allocated::{
 };
 pub use any::AnyLaw;
 pub use heading::{
-    HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, MAX_HOLD_TILT,
-    START_RAMP_S,
+    HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, START_RAMP_S,
 };
 pub use heading_lqr::{HeadingLqr, MAX_LQR_LATENCY_SAMPLES};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};

@@ -67,7 +67,7 @@ pub mod workspace;
 pub use allocation::{allocate, Allocation, AllocationStatus, Preference, MAX_FORCE};
 pub use bounds::TensionBounds;
 pub use planar::{Planar, PlanarSpec};
-pub use rigid::{HeldPose, Holding, PoseFailure, Posed, RigidHold, Unholdable};
+pub use rigid::{HeldPose, Holding, PoseFailure, Posed, RigidHold, Unholdable, MAX_HOLD_TILT};
 pub use swinging::margin_while_swinging;
 pub use workspace::{Cell, Grid, Workspace};
 

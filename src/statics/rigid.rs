@@ -32,7 +32,7 @@
 //! (J. L. Meriam, L. G. Kraige, *Engineering Mechanics: Statics*, Wiley, ch. 3: `ΣF = 0`,
 //! `ΣM_O = 0` about any point `O`).
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix2, Matrix3, UnitQuaternion, Vector2, Vector3};
 
 use crate::payload::Payload;
 use crate::scalar::{lit, to_f64, Scalar};
@@ -52,6 +52,8 @@ pub const MAX_ITERATIONS: usize = 200;
 pub const MAX_POSE_ITERATIONS: usize = 50;
 /// Convergence of [`RigidHold::pose_for_tensions`]: `|T(R) − T*| ≤ POSE_TOLERANCE (|T*| + |W|)`.
 pub const POSE_TOLERANCE: f64 = 1e-11;
+/// Largest tilt the holding search ([`RigidHold::nearest`]) goes to \[rad\].
+pub const MAX_HOLD_TILT: f64 = 0.6;
 /// Largest accepted given tagline tension \[N\].
 pub const MAX_GIVEN_TENSION: f64 = 1e9;
 
@@ -278,6 +280,110 @@ impl<T: Scalar> RigidHold<T> {
             }
             Err(why) => Holding::Cannot(why),
         })
+    }
+
+    /// The held pose at the attitude of yaw `yaw` and tilt `tilt` (`R_z(ψ) R_x(τ_1) R_y(τ_2)`)
+    /// on the rope of length `length` from `jib_head`, the lines running to `exits`, whatever
+    /// its tensions (any that pull); `None` where it cannot be held or an argument is refused
+    /// (as [`RigidHold::hold`]).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Vector2, Vector3};
+    /// use ttas::{payload::Payload, statics::RigidHold};
+    /// let hold = RigidHold::new(Payload::<f64>::paper(), Vector3::new(0.0, 0.0, 0.2),
+    ///     [Vector3::new(0.3, 0.0, -0.1), Vector3::new(-0.3, -0.2, -0.1), Vector3::new(-0.3, 0.2, -0.1)])?;
+    /// let d = Vector3::new(0.0, 0.0, 3.0);
+    /// let exits = [Vector3::new(3.0, 0.0, 1.5), Vector3::new(-2.0, -2.5, 1.5), Vector3::new(-2.0, 2.5, 1.5)];
+    /// let pose = hold.at_tilt((&d, &exits, 1.2), 0.3, &Vector2::zeros()).expect("held");
+    /// assert!(pose.hoist_tension > 0.0 && pose.tensions.iter().all(|t| *t >= 0.0));
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn at_tilt(
+        &self,
+        (jib_head, exits, length): (&Vector3<T>, &[Vector3<T>; 3], T),
+        yaw: T,
+        tilt: &Vector2<T>,
+    ) -> Option<HeldPose<T>> {
+        let attitude =
+            RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(tilt.x, tilt.y, T::zero());
+        let wide = TensionBounds::uniform(T::zero(), lit(1e9), T::zero()).ok()?;
+        let h = self.hold(jib_head, exits, length, &attitude, &wide).ok()?;
+        h.pose().copied()
+    }
+
+    /// The held pose at yaw `yaw` whose tensions are nearest `pretension` on every line: over
+    /// the load's two-parameter family of held tilts (the [module](self) docs), Gauss–Newton
+    /// on `|T(τ) − T0 1|` (forward differences, a damped normal equation, steps capped at
+    /// 0.1 rad and halved until the residual falls, the tilt within ±[`MAX_HOLD_TILT`]) from
+    /// the tilt `start`, at most `steps` steps. Returns the pose and its tilt; `None` where the
+    /// statics cannot hold the yaw (see [`RigidHold::at_tilt`]).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Vector2, Vector3};
+    /// use ttas::{payload::Payload, statics::RigidHold};
+    /// let hold = RigidHold::new(Payload::<f64>::paper(), Vector3::new(0.0, 0.0, 0.2),
+    ///     [Vector3::new(0.3, 0.0, -0.1), Vector3::new(-0.3, -0.2, -0.1), Vector3::new(-0.3, 0.2, -0.1)])?;
+    /// let d = Vector3::new(0.0, 0.0, 3.0);
+    /// let exits = [Vector3::new(3.0, 0.0, 1.5), Vector3::new(-2.0, -2.5, 1.5), Vector3::new(-2.0, 2.5, 1.5)];
+    /// let level = hold.at_tilt((&d, &exits, 1.2), 0.3, &Vector2::zeros()).expect("held");
+    /// let (near, _tilt) = hold.nearest((&d, &exits, 1.2), 0.3, 20.0, Vector2::zeros(), 40).expect("held");
+    /// let miss = |t: Vector3<f64>| (t - Vector3::repeat(20.0)).norm();
+    /// assert!(miss(near.tensions) <= miss(level.tensions));
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn nearest(
+        &self,
+        geometry: (&Vector3<T>, &[Vector3<T>; 3], T),
+        yaw: T,
+        pretension: T,
+        start: Vector2<T>,
+        steps: usize,
+    ) -> Option<(HeldPose<T>, Vector2<T>)> {
+        let target = Vector3::repeat(pretension);
+        let mut tilt = start;
+        let mut pose = self.at_tilt(geometry, yaw, &tilt)?;
+        let h = lit::<T>(1e-6);
+        let limit = lit::<T>(MAX_HOLD_TILT);
+        for _ in 0..steps {
+            let r = pose.tensions - target;
+            let mut jac = nalgebra::Matrix3x2::zeros();
+            for j in 0..2 {
+                let mut t = tilt;
+                t[j] += h;
+                let p = self.at_tilt(geometry, yaw, &t)?;
+                jac.set_column(j, &((p.tensions - pose.tensions) / h));
+            }
+            let jtj: Matrix2<T> = jac.transpose() * jac;
+            let damped = jtj + Matrix2::identity() * (lit::<T>(1e-9) * (jtj.trace() + T::one()));
+            let Some(step) = damped.lu().solve(&(-(jac.transpose() * r))) else {
+                break;
+            };
+            let cap = lit::<T>(0.1);
+            let n = step.norm();
+            let step = if n > cap { step * (cap / n) } else { step };
+            let mut scale = T::one();
+            let mut moved = false;
+            for _ in 0..6 {
+                let trial = (tilt + step * scale).map(|x| x.max(-limit).min(limit));
+                if let Some(p) = self.at_tilt(geometry, yaw, &trial)
+                    && (p.tensions - target).norm() < r.norm()
+                {
+                    tilt = trial;
+                    pose = p;
+                    moved = true;
+                    break;
+                }
+                scale *= lit::<T>(0.5);
+            }
+            if !moved || step.norm() * scale <= lit(1e-12) {
+                break;
+            }
+        }
+        Some((pose, tilt))
     }
 
     /// The balancing tensions and hoist force at `attitude` (arguments validated by the
