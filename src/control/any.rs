@@ -6,8 +6,8 @@
 //! command) can be copied for a snapshot and embedded in `no_std` code.
 
 use super::{
-    AirDamping, ConstantPretension, HeadingTracking, LineDamper, Measurement, NoControl,
-    TensionLaw, Tracking,
+    AirDamping, ConstantPretension, HeadingLqr, HeadingTracking, LineDamper, Measurement,
+    NoControl, TensionLaw, Tracking,
 };
 use crate::scalar::Scalar;
 
@@ -15,7 +15,7 @@ use crate::scalar::Scalar;
 ///
 /// Every [`TensionLaw`] method delegates to the law held; [`AnyLaw::uses_bounds`] tells
 /// whether the law works within tension bounds (`LineDamper`, `AirDamping`, `Tracking`,
-/// `Heading`) or
+/// `Heading`, `HeadingLqr`) or
 /// ignores them (`NoControl`, `ConstantPretension`).
 ///
 /// # Example
@@ -44,8 +44,10 @@ pub enum AnyLaw<T: Scalar> {
     AirDamping(AirDamping<T>),
     /// Holds the payload under the jib head.
     Tracking(Tracking<T>),
-    /// Holds a rigid load's heading and damps its swing.
+    /// Holds a rigid load's heading and damps its swing, channel by channel.
     Heading(HeadingTracking<T>),
+    /// Holds a rigid load's heading and damps its swing by LQR state feedback.
+    HeadingLqr(HeadingLqr<T>),
 }
 
 impl<T: Scalar> AnyLaw<T> {
@@ -73,6 +75,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.name(),
             AnyLaw::Tracking(l) => l.name(),
             AnyLaw::Heading(l) => l.name(),
+            AnyLaw::HeadingLqr(l) => l.name(),
         }
     }
     #[inline]
@@ -84,6 +87,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.command(m),
             AnyLaw::Tracking(l) => l.command(m),
             AnyLaw::Heading(l) => l.command(m),
+            AnyLaw::HeadingLqr(l) => l.command(m),
         }
     }
     #[inline]
@@ -95,6 +99,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.reset(),
             AnyLaw::Tracking(l) => l.reset(),
             AnyLaw::Heading(l) => l.reset(),
+            AnyLaw::HeadingLqr(l) => l.reset(),
         }
     }
     #[inline]
@@ -106,6 +111,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.set_mass_estimate(mass),
             AnyLaw::Tracking(l) => l.set_mass_estimate(mass),
             AnyLaw::Heading(l) => l.set_mass_estimate(mass),
+            AnyLaw::HeadingLqr(l) => l.set_mass_estimate(mass),
         }
     }
     #[inline]
@@ -117,6 +123,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.command_missed(),
             AnyLaw::Tracking(l) => l.command_missed(),
             AnyLaw::Heading(l) => l.command_missed(),
+            AnyLaw::HeadingLqr(l) => l.command_missed(),
         }
     }
     #[inline]
@@ -128,6 +135,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.memoryless_command(m),
             AnyLaw::Tracking(l) => l.memoryless_command(m),
             AnyLaw::Heading(l) => l.memoryless_command(m),
+            AnyLaw::HeadingLqr(l) => l.memoryless_command(m),
         }
     }
     #[inline]
@@ -139,6 +147,7 @@ impl<T: Scalar> TensionLaw<T> for AnyLaw<T> {
             AnyLaw::AirDamping(l) => l.last_limit(),
             AnyLaw::Tracking(l) => l.last_limit(),
             AnyLaw::Heading(l) => l.last_limit(),
+            AnyLaw::HeadingLqr(l) => l.last_limit(),
         }
     }
 }
@@ -176,6 +185,12 @@ impl<T: Scalar> From<Tracking<T>> for AnyLaw<T> {
 impl<T: Scalar> From<HeadingTracking<T>> for AnyLaw<T> {
     fn from(l: HeadingTracking<T>) -> Self {
         AnyLaw::Heading(l)
+    }
+}
+
+impl<T: Scalar> From<HeadingLqr<T>> for AnyLaw<T> {
+    fn from(l: HeadingLqr<T>) -> Self {
+        AnyLaw::HeadingLqr(l)
     }
 }
 

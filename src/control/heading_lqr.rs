@@ -26,9 +26,10 @@
 //!            (the hoist tension a command takes away)
 //! gain       K = (R + BᵀPB)⁻¹ BᵀPA,  P the discrete Riccati equation's solution
 //!            (structure-preserving doubling)
-//! feedfwd    F_D = −(B_cᵀB_c)⁻¹B_cᵀ E_D on the jib head's horizontal acceleration D̈ and
-//!            F_Q likewise on the exits' offsets from their places at rest (B_c, E: the
-//!            continuous accelerations m v̇, I ω̇ per tension and per disturbance)
+//! feedfwd    F_D = −(B_cᵀ W B_c)⁻¹B_cᵀ W E_D on the jib head's horizontal acceleration D̈
+//!            and F_Q likewise on the exits' offsets from their places at rest (B_c, E: the
+//!            continuous accelerations m v̇, I ω̇ per tension and per disturbance; W weighs
+//!            the yaw moment first, then the tilt moments, then the force)
 //! command    u = T* − K ξ̂ + F_D D̈ + F_Q ΔQ,   ξ̂ = ξ carried across the loop latency
 //!            through A, B and the commands in flight ([`HeadingLqr::with_latency`])
 //! ```
@@ -71,7 +72,7 @@
 //! the tensions for each tilt, so the lines' net horizontal pull, and with it a steady rope
 //! angle, cannot be made zero as well (the only pose with a vertical rope has every tension
 //! zero, except where `G` is singular and the yaw is then not held): the held rope angle is
-//! part of the measured swing. The tuning (the `SIGMA_*` weights) trades the yaw's hold for
+//! part of the measured swing. The tuning ([`LqrWeights`]) trades the yaw's hold for
 //! the swing's damping; the study measures both.
 //!
 //! **Measured** (the heading study's scenario, `cli/scenarios/rigid_heading.toml`, 60 s,
@@ -129,23 +130,109 @@ const DOUBLING_STEPS: usize = 40;
 pub const MAX_LQR_LATENCY_SAMPLES: usize = 16;
 
 /// The design's weights (Bryson's rule: the cost is `Σ (o_i/σ_i)²` over the weighed outputs,
-/// `Σ (ΔT_i/σ_T)²` over the commands), tuned in the heading study's sea (the module docs):
-/// the hook's horizontal offset `σ_p` \[m\], the yaw `σ_ψ` \[rad\], the tilt (the body z
-/// axis's horizontal share) `σ_t`, the hook's horizontal velocity `σ_v` \[m/s\], the yaw and
-/// tilt rates `σ_ω` \[rad/s\], the integral of the yaw error `σ_iψ` \[rad s\], the command
-/// and the lines' tension deviations `σ_T` \[N\] (the tensions' weight was `10⁻³/σ_T²`: their
-/// common pull then decayed slowly).
-const SIGMA_POSITION: f64 = 0.002;
-const SIGMA_YAW: f64 = 0.01;
-const SIGMA_TILT: f64 = 0.005;
-const SIGMA_VELOCITY: f64 = 0.02;
-const SIGMA_RATE: f64 = 0.05;
-const SIGMA_INTEGRAL_YAW: f64 = 0.002;
-const SIGMA_COMMAND: f64 = 10.0;
-/// The hoist's share of a command `σ_h` \[N\]: `Δu` is also weighed by `((Eᵀh)·Δu / σ_h)²`,
-/// the hoist tension it takes away at the held pose (the lines' common pull along the rope,
-/// which moves the hook little and would otherwise be spent freely against the hoist floor).
-const SIGMA_HOIST: f64 = 20.0;
+/// `Σ (ΔT_i/σ_T)²` over the commands), each a standard deviation `σ` the law accepts for
+/// its output: the hook's horizontal offset `σ_p` \[m\], the yaw `σ_ψ` \[rad\], the tilt
+/// (the body z axis's horizontal share) `σ_t`, the hook's horizontal velocity `σ_v` \[m/s\],
+/// the yaw and tilt rates `σ_ω` \[rad/s\], the integral of the yaw error `σ_iψ` \[rad s\],
+/// the command and the lines' tension deviations `σ_T` \[N\], and the hoist's share of a
+/// command `σ_h` \[N\]: `Δu` is also weighed by `((Eᵀh)·Δu / σ_h)²`, the hoist tension it
+/// takes away at the held pose (the lines' common pull along the rope, which moves the hook
+/// little and would otherwise be spent freely against the hoist floor). A smaller `σ` weighs
+/// its output more. Valid by construction: every `σ` in (0, 1e6].
+///
+/// [`LqrWeights::default`] is the tuning of the heading study's sea (the module docs).
+///
+/// # Example
+/// ```
+/// use ttas::control::LqrWeights;
+/// let w = LqrWeights::<f64>::default().with_yaw(0.005)?;
+/// assert_eq!(w.yaw(), 0.005);
+/// assert!(LqrWeights::<f64>::default().with_hoist(0.0).is_err());
+/// # Ok::<(), ttas::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LqrWeights<T: Scalar> {
+    position: T,
+    yaw: T,
+    tilt: T,
+    velocity: T,
+    rate: T,
+    yaw_integral: T,
+    command: T,
+    hoist: T,
+}
+
+impl<T: Scalar> Default for LqrWeights<T> {
+    /// `σ_p` 2 mm, `σ_ψ` 0.01 rad, `σ_t` 0.005, `σ_v` 0.02 m/s, `σ_ω` 0.05 rad/s,
+    /// `σ_iψ` 0.002 rad s, `σ_T` 10 N, `σ_h` 20 N (the tensions' weight was `10⁻³/σ_T²` in
+    /// an earlier tuning: their common pull then decayed slowly).
+    fn default() -> Self {
+        Self {
+            position: lit(0.002),
+            yaw: lit(0.01),
+            tilt: lit(0.005),
+            velocity: lit(0.02),
+            rate: lit(0.05),
+            yaw_integral: lit(0.002),
+            command: lit(10.0),
+            hoist: lit(20.0),
+        }
+    }
+}
+
+/// Largest accepted weight `σ`.
+const MAX_SIGMA: f64 = 1e6;
+
+macro_rules! sigma {
+    ($($(#[$doc:meta])* $with:ident, $get:ident, $name:literal;)*) => {
+        impl<T: Scalar> LqrWeights<T> {
+            $(
+                $(#[$doc])*
+                ///
+                /// # Errors
+                #[doc = concat!("[`ParamError`] naming `", $name, "` (not in (0, 1e6]).")]
+                pub fn $with(mut self, sigma: T) -> Result<Self, ParamError> {
+                    check::positive($name, sigma)?;
+                    self.$get = check::in_range($name, sigma, 0.0, MAX_SIGMA)?;
+                    Ok(self)
+                }
+                #[doc = concat!("`", $name, "`.")]
+                #[must_use]
+                pub fn $get(&self) -> T {
+                    self.$get
+                }
+            )*
+        }
+    };
+}
+
+sigma! {
+    /// With the hook's horizontal offset's `σ_p` \[m\].
+    with_position, position, "sigma_position";
+    /// With the yaw's `σ_ψ` \[rad\].
+    with_yaw, yaw, "sigma_yaw";
+    /// With the tilt's `σ_t` (the body z axis's horizontal share).
+    with_tilt, tilt, "sigma_tilt";
+    /// With the hook's horizontal velocity's `σ_v` \[m/s\].
+    with_velocity, velocity, "sigma_velocity";
+    /// With the yaw and tilt rates' `σ_ω` \[rad/s\].
+    with_rate, rate, "sigma_rate";
+    /// With the yaw error integral's `σ_iψ` \[rad s\].
+    with_yaw_integral, yaw_integral, "sigma_yaw_integral";
+    /// With the command's and the lines' tension deviations' `σ_T` \[N\].
+    with_command, command, "sigma_command";
+    /// With the hoist's share of a command `σ_h` \[N\].
+    with_hoist, hoist, "sigma_hoist";
+}
+
+/// The feedforwards' residual weights: the disturbance's force on the centre of mass left
+/// uncancelled is weighed by `1/σ_F²` (\[N\]), its moments about the tilt axes by `1/σ_Mt²`
+/// and about the vertical by `1/σ_Mz²` (\[N m\]). Measured in the heading study's sea
+/// (perfect sensing, the study's tuning): with the three weighed alike (1 N, 1 N m) the yaw
+/// left the setpoint by up to 7.2°, with these by 3.3° (θ about the mean 0.88° → 1.09°).
+const FEEDFORWARD_SIGMA_FORCE: f64 = 10.0;
+const FEEDFORWARD_SIGMA_TILT: f64 = 1.0;
+const FEEDFORWARD_SIGMA_YAW: f64 = 0.1;
 
 /// The gain and the discrete model it was designed on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -245,6 +332,7 @@ fn design<T: Scalar>(
     t_star: &Vector3<T>,
     ts: T,
     tau: T,
+    weights: &LqrWeights<T>,
 ) -> Option<Design<T>> {
     let hoist = crate::swing::HoistProfile::constant(length).ok()?;
     let body = RigidBody::new(*load, hoist);
@@ -298,18 +386,19 @@ fn design<T: Scalar>(
         a[(NZ, j)] = c[(2, j)] * ts;
     }
     a[(NZ, NZ)] = T::one();
-    let inv2 = |s: f64| lit::<T>(1.0 / (s * s));
+    let inv2 = |s: T| T::one() / (s * s);
+    let w = weights;
     let wo = SVector::<T, NO>::from_column_slice(&[
-        inv2(SIGMA_POSITION),
-        inv2(SIGMA_POSITION),
-        inv2(SIGMA_YAW),
-        inv2(SIGMA_TILT),
-        inv2(SIGMA_TILT),
-        inv2(SIGMA_VELOCITY),
-        inv2(SIGMA_VELOCITY),
-        inv2(SIGMA_RATE),
-        inv2(SIGMA_RATE),
-        inv2(SIGMA_RATE),
+        inv2(w.position),
+        inv2(w.position),
+        inv2(w.yaw),
+        inv2(w.tilt),
+        inv2(w.tilt),
+        inv2(w.velocity),
+        inv2(w.velocity),
+        inv2(w.rate),
+        inv2(w.rate),
+        inv2(w.rate),
     ]);
     let qy = c.transpose() * SMatrix::<T, NO, NO>::from_diagonal(&wo) * c;
     let mut q = SMatrix::<T, N, N>::zeros();
@@ -319,9 +408,9 @@ fn design<T: Scalar>(
         q[(i, i)] += reg;
     }
     for i in 13..NZ {
-        q[(i, i)] = inv2(SIGMA_COMMAND);
+        q[(i, i)] = inv2(w.command);
     }
-    q[(NZ, NZ)] = inv2(SIGMA_INTEGRAL_YAW);
+    q[(NZ, NZ)] = inv2(w.yaw_integral);
     // The command's weight: each line's own, and the hoist tension the lines take away at the
     // held pose, `(Eᵀh)·Δu` (`E` the lines' directions, `h` up the rope).
     let rot_star = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
@@ -337,8 +426,8 @@ fn design<T: Scalar>(
         let line = view.exits[i] - (centre + rot_star * load.attachments()[i]);
         along[i] = (line / line.norm()).dot(&up);
     }
-    let r = SMatrix::<T, 3, 3>::identity() * inv2(SIGMA_COMMAND)
-        + along * along.transpose() * inv2(SIGMA_HOIST);
+    let r = SMatrix::<T, 3, 3>::identity() * inv2(w.command)
+        + along * along.transpose() * inv2(w.hoist);
     let r_inv = r.try_inverse()?;
     // Structure-preserving doubling for P = Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA.
     let mut ak = a;
@@ -416,7 +505,18 @@ fn design<T: Scalar>(
             );
         }
     }
-    let pinv = (bc.transpose() * bc).try_inverse()? * bc.transpose();
+    // Weighted least squares: the force rows by `1/σ_F²`, the tilt moments by `1/σ_Mt²`, the
+    // yaw moment by `1/σ_Mz²` (the yaw first: with equal weights the moments were spent for
+    // the force the lines can hardly make, and the yaw took the ship's motion).
+    let fw = |s: f64| lit::<T>(1.0 / (s * s));
+    let (f, t, z) = (
+        fw(FEEDFORWARD_SIGMA_FORCE),
+        fw(FEEDFORWARD_SIGMA_TILT),
+        fw(FEEDFORWARD_SIGMA_YAW),
+    );
+    let wm =
+        SMatrix::<T, 6, 6>::from_diagonal(&SVector::<T, 6>::from_column_slice(&[f, f, f, t, t, z]));
+    let pinv = (bc.transpose() * wm * bc).try_inverse()? * bc.transpose() * wm;
     let feedforward = -(pinv * ec);
     let exit_feedforward = -(pinv * eq);
     let gain = (r + b.transpose() * p * b).try_inverse()? * b.transpose() * p * a;
@@ -459,6 +559,7 @@ pub struct HeadingLqr<T: Scalar> {
     load: RigidLoad<T>,
     actuator_lag: T,
     latency: usize,
+    weights: LqrWeights<T>,
     hold: RigidHold<T>,
     /// `I_z` about the vertical through the hook at a level attitude \[kg m²\].
     yaw_inertia: T,
@@ -524,7 +625,7 @@ impl<T: Scalar> HeadingLqr<T> {
     /// load `load` (its hook, attachment points and inertia; the mass is the settings'), the
     /// setpoint's largest rate `max_rate` \[rad/s\] and the controller's sample period
     /// `sample_period` > 0 \[s\]. The setpoint is 0 (see [`HeadingLqr::with_setpoint`]); the
-    /// design's weights are the module's.
+    /// design's weights are [`LqrWeights::default`] (see [`HeadingLqr::with_weights`]).
     ///
     /// # Errors
     /// [`ParamError`] naming `sample_period`, `yaw_rate_max` (not in (0, 10] rad/s) or the
@@ -553,6 +654,7 @@ impl<T: Scalar> HeadingLqr<T> {
             load,
             actuator_lag: lit(0.1),
             latency: 0,
+            weights: LqrWeights::default(),
             hold,
             yaw_inertia,
             max_rate,
@@ -618,6 +720,21 @@ impl<T: Scalar> HeadingLqr<T> {
         }
         self.latency = samples;
         Ok(self)
+    }
+
+    /// The same law designed with the weights `weights` (the default:
+    /// [`LqrWeights::default`]).
+    #[must_use]
+    pub fn with_weights(mut self, weights: LqrWeights<T>) -> Self {
+        self.weights = weights;
+        self.memory.design = None;
+        self
+    }
+
+    /// The design's weights.
+    #[must_use]
+    pub fn weights(&self) -> &LqrWeights<T> {
+        &self.weights
     }
 
     /// The yaw setpoint \[rad\].
@@ -722,6 +839,7 @@ impl<T: Scalar> HeadingLqr<T> {
                 &at.tensions,
                 ts,
                 self.actuator_lag,
+                &self.weights,
             )?);
             self.memory.target = Some(at);
         }

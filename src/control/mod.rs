@@ -36,7 +36,7 @@ pub use any::AnyLaw;
 pub use heading::{
     HeadingGains, HeadingTracking, HEADING_DAMPING, MAX_HEADING_CONDITION, START_RAMP_S,
 };
-pub use heading_lqr::{HeadingLqr, MAX_LQR_LATENCY_SAMPLES};
+pub use heading_lqr::{HeadingLqr, LqrWeights, MAX_LQR_LATENCY_SAMPLES};
 pub use laws::{ConstantPretension, LineDamper, NoControl, RateReference};
 
 use crate::crane::Crane;

@@ -114,9 +114,9 @@ pub use error::{KeyPath, Problem, SpecError};
 #[cfg_attr(docsrs, doc(cfg(feature = "std")))]
 pub use files::{normalise, read_text, MAX_INPUT_BYTES};
 pub use sections::{
-    ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HeadingSpec,
-    HoistSpec, InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec, LinearHoist,
-    LoadImuKeys, NoKeys, OutputSpec, PretensionSpec, RateReferenceKind, SensorsSpec,
+    ActuatorSpec, AirDampingSpec, Chain, ConstantHoist, ControllerSpec, CraneSpec, HeadingLqrSpec,
+    HeadingSpec, HoistSpec, InitialSpec, IntegratorKind, IntegratorSpec, LineDamperSpec,
+    LinearHoist, LoadImuKeys, NoKeys, OutputSpec, PretensionSpec, RateReferenceKind, SensorsSpec,
     SimulationSpec, SmoothHoist, SuiteKind, TaglinesSpec, TrackingSpec,
 };
 pub use sections::{EncoderErrorsSpec, LoadCellErrorsSpec, MruErrorsSpec, StreamsKind};
@@ -135,9 +135,9 @@ use serde::Serialize;
 use nalgebra::Vector3;
 
 use crate::control::{
-    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, HeadingGains, HeadingTracking,
-    LineDamper, Measurement, NoControl, PlantModel, RateReference, TensionLaw, Tracking,
-    TrackingGains,
+    AirDamping, AllocationSettings, AnyLaw, ConstantPretension, HeadingGains, HeadingLqr,
+    HeadingTracking, LineDamper, LqrWeights, Measurement, NoControl, PlantModel, RateReference,
+    TensionLaw, Tracking, TrackingGains,
 };
 use crate::crane::{ChainOrder, Crane, CraneConfig, CraneGeometry, CraneGeometrySpec};
 use crate::estimation::{BiasSettings, EstimatorSettings};
@@ -519,7 +519,7 @@ impl PlantSpec {
         let (ship, summary) = ship::build(&self.ship, files, duration)?;
         let crane = crane.with_config(crane_config);
         let law = self.law(crane, bounds, winch, ts, rigid.as_ref())?;
-        if matches!(law, AnyLaw::Heading(_))
+        if matches!(law, AnyLaw::Heading(_) | AnyLaw::HeadingLqr(_))
             && self.sensors.suite.unwrap_or_default() != SuiteKind::Perfect
             && self.sensors.load_imu.is_none()
         {
@@ -1149,6 +1149,63 @@ impl PlantSpec {
                 .with_setpoint(yaw_deg.unwrap_or(0.0).to_radians())
                 .map_err(|e| param("controller", &[("yaw_setpoint", "yaw_deg")], e))?;
                 AnyLaw::Heading(law)
+            }
+            ControllerSpec::HeadingLqr(HeadingLqrSpec {
+                yaw_deg,
+                yaw_rate_max_deg_s,
+                sigma_position,
+                sigma_yaw,
+                sigma_tilt,
+                sigma_velocity,
+                sigma_rate,
+                sigma_yaw_integral,
+                sigma_command,
+                sigma_hoist,
+                pretension,
+                hoist_min_fraction,
+                mass_error_pct,
+                hoist_floor_fraction,
+            }) => {
+                let Some(rigid) = rigid else {
+                    return Err(SpecError::new(
+                        key("controller", "kind"),
+                        Problem::RigidOnly {
+                            key: "kind = \"heading_lqr\"",
+                        },
+                    ));
+                };
+                let d = LqrWeights::<f64>::default();
+                let weights = d
+                    .with_position(sigma_position.unwrap_or(d.position()))
+                    .and_then(|w| w.with_yaw(sigma_yaw.unwrap_or(d.yaw())))
+                    .and_then(|w| w.with_tilt(sigma_tilt.unwrap_or(d.tilt())))
+                    .and_then(|w| w.with_velocity(sigma_velocity.unwrap_or(d.velocity())))
+                    .and_then(|w| w.with_rate(sigma_rate.unwrap_or(d.rate())))
+                    .and_then(|w| {
+                        w.with_yaw_integral(sigma_yaw_integral.unwrap_or(d.yaw_integral()))
+                    })
+                    .and_then(|w| w.with_command(sigma_command.unwrap_or(d.command())))
+                    .and_then(|w| w.with_hoist(sigma_hoist.unwrap_or(d.hoist())))
+                    // The weights' fields are their keys.
+                    .map_err(|e| param("controller", &[], e))?;
+                let law = HeadingLqr::new(
+                    settings(
+                        mass_error_pct,
+                        hoist_min_fraction,
+                        pretension,
+                        (hoist_floor_fraction, None, None, None),
+                    )?,
+                    rigid.body.load(),
+                    yaw_rate_max_deg_s.unwrap_or(2.0).to_radians(),
+                    ts,
+                )
+                .map_err(|e| param("controller", &[("yaw_rate_max", "yaw_rate_max_deg_s")], e))?
+                .with_actuator_lag(winch.tau())
+                .map_err(|e| param("actuator", &[("actuator_lag", "tau")], e))?
+                .with_weights(weights)
+                .with_setpoint(yaw_deg.unwrap_or(0.0).to_radians())
+                .map_err(|e| param("controller", &[("yaw_setpoint", "yaw_deg")], e))?;
+                AnyLaw::HeadingLqr(law)
             }
         })
     }

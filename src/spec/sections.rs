@@ -263,6 +263,45 @@ pub enum ControllerSpec {
     /// `kind = "heading"`: a rigid load's yaw and swing
     /// ([`HeadingTracking`](crate::control::HeadingTracking)).
     Heading(HeadingSpec),
+    /// `kind = "heading_lqr"`: a rigid load's yaw and swing by LQR state feedback
+    /// ([`HeadingLqr`](crate::control::HeadingLqr)).
+    HeadingLqr(HeadingLqrSpec),
+}
+
+optional_keys! {
+    /// `controller.kind = "heading_lqr"` (the rigid payload; defaults: the weights
+    /// [`LqrWeights::default`](crate::control::LqrWeights), the design's winch lag the
+    /// scenario's `[actuator]` one, `AllocationSettings::paper`).
+    pub struct HeadingLqrSpec {
+        /// The yaw setpoint \[deg\] (default 0).
+        pub yaw_deg: Option<f64>,
+        /// The setpoint's largest rate \[deg/s\] (default 2).
+        pub yaw_rate_max_deg_s: Option<f64>,
+        /// The hook's horizontal offset's weight `σ_p` \[m\].
+        pub sigma_position: Option<f64>,
+        /// The yaw's weight `σ_ψ` \[rad\].
+        pub sigma_yaw: Option<f64>,
+        /// The tilt's weight `σ_t`.
+        pub sigma_tilt: Option<f64>,
+        /// The hook's horizontal velocity's weight `σ_v` \[m/s\].
+        pub sigma_velocity: Option<f64>,
+        /// The yaw and tilt rates' weight `σ_ω` \[rad/s\].
+        pub sigma_rate: Option<f64>,
+        /// The yaw error integral's weight `σ_iψ` \[rad s\].
+        pub sigma_yaw_integral: Option<f64>,
+        /// The command's weight `σ_T` \[N\].
+        pub sigma_command: Option<f64>,
+        /// The hoist's share of a command `σ_h` \[N\].
+        pub sigma_hoist: Option<f64>,
+        /// The tension the holding search aims every line at \[N\].
+        pub pretension: Option<f64>,
+        /// Hoist guard `F_R ≥ fraction·m̂·g`.
+        pub hoist_min_fraction: Option<f64>,
+        /// The law's mass estimate off by this percentage (default 0).
+        pub mass_error_pct: Option<f64>,
+        /// Hard hoist floor `F_R ≥ fraction·m̂·g` (default 0.3).
+        pub hoist_floor_fraction: Option<f64>,
+    }
 }
 
 optional_keys! {

@@ -1232,3 +1232,81 @@ fn the_load_imu_table_builds_a_filter_or_is_refused_by_name() {
     let e = point.build(data_dir()).unwrap_err();
     assert_eq!(e.key().to_string(), "sensors.load_imu", "{e}");
 }
+
+/// `controller.kind = "heading_lqr"`: the LQR heading law with its weights and setpoint from
+/// the keys (checked against the law built by hand: the same first command bit for bit); a
+/// point mass refuses the kind, a sensor suite without a load IMU refuses it naming
+/// `controller.kind`, and a weight out of range is refused naming its key.
+#[test]
+#[allow(clippy::float_cmp)] // the same law on the same measurement: bit for bit
+fn the_lqr_heading_law_builds_from_its_keys_or_is_refused_by_name() {
+    use nalgebra::Vector3;
+    use ttas::control::{
+        AllocationSettings, HeadingLqr, LqrWeights, Measurement, PlantModel, TensionLaw,
+    };
+    use ttas::swing::{Inertia, RigidLoad};
+    let rigid = "[simulation]\nduration = 1.0\n[payload]\nmodel = \"rigid\"\nmass = 25.0\n\
+                 box_sides = [2.0, 0.2, 0.2]\nhook = [0.0, 0.0, 0.6]\n\
+                 attachments = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.1, 0.0]]\n\
+                 [hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"sine\"\ncondition = 1\n";
+    let with = |controller: &str| {
+        parse(&format!(
+            "{rigid}[controller]\nkind = \"heading_lqr\"\n{controller}"
+        ))
+    };
+    let built =
+        with("yaw_deg = 50.0\nyaw_rate_max_deg_s = 3.0\nsigma_position = 0.01\nsigma_hoist = 15.0")
+            .build_in_memory()
+            .unwrap();
+    let mut from_spec = built.law;
+    assert_eq!(from_spec.name(), "heading_lqr");
+    let load = RigidLoad::new(
+        ttas::payload::Payload::paper(),
+        Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).unwrap(),
+    )
+    .with_hook(Vector3::new(0.0, 0.0, 0.6))
+    .unwrap()
+    .with_attachments([
+        Vector3::new(1.0, 0.0, 0.0),
+        Vector3::new(-1.0, 0.0, 0.0),
+        Vector3::new(0.0, 0.1, 0.0),
+    ])
+    .unwrap();
+    let settings = AllocationSettings::paper().with_plant(PlantModel::new(
+        ttas::payload::Payload::paper(),
+        ttas::crane::Crane::paper(),
+    ));
+    let weights = LqrWeights::default()
+        .with_position(0.01)
+        .unwrap()
+        .with_hoist(15.0)
+        .unwrap();
+    let mut by_hand = HeadingLqr::new(settings, &load, 3f64.to_radians(), 0.02)
+        .unwrap()
+        .with_weights(weights)
+        .with_setpoint(50f64.to_radians())
+        .unwrap();
+    let mut plant = built.plant().unwrap();
+    let m: Measurement<f64> = plant.measure().expect("perfect sensing");
+    assert!(m.pose.is_some());
+    let (a, b) = (from_spec.command(&m), by_hand.command(&m));
+    assert_eq!(a, b);
+    assert!(a.iter().all(|t| (5.0..=150.0).contains(t)), "{a:?}");
+
+    let e = with("sigma_yaw = 0.0").build_in_memory().unwrap_err();
+    assert_eq!(e.key().to_string(), "controller.sigma_yaw", "{e}");
+    let e = with("sigma_command = 2e6").build_in_memory().unwrap_err();
+    assert_eq!(e.key().to_string(), "controller.sigma_command", "{e}");
+    let text = format!("{rigid}[controller]\nkind = \"heading_lqr\"\nkp = 3.0\n");
+    let e = toml::from_str::<PlantSpec>(&text).unwrap_err();
+    assert!(e.to_string().contains("kp"), "{e}");
+    let e = parse(&format!(
+        "{rigid}[controller]\nkind = \"heading_lqr\"\n[sensors]\nsuite = \"typical\"\n"
+    ))
+    .build_in_memory()
+    .unwrap_err();
+    assert_eq!(e.key().to_string(), "controller.kind", "{e}");
+    let point = parse(&BASE.replace("kind = \"tracking\"", "kind = \"heading_lqr\""));
+    let e = point.build_in_memory().unwrap_err();
+    assert_eq!(e.key().to_string(), "controller.kind", "{e}");
+}

@@ -256,8 +256,9 @@ fn sensed_spec(initial: (f64, f64), outage: bool, duration: f64) -> Result<Plant
 fn setpoint_deg() -> Result<f64, CliError> {
     match spec((0.0, 0.0), true, 1.0)?.controller {
         ttas::spec::ControllerSpec::Heading(h) => Ok(h.yaw_deg.unwrap_or(0.0)),
+        ttas::spec::ControllerSpec::HeadingLqr(h) => Ok(h.yaw_deg.unwrap_or(0.0)),
         _ => Err(CliError::Failed(format!(
-            "{SCENARIO_PATH}: expected controller kind = \"heading\""
+            "{SCENARIO_PATH}: expected controller kind = \"heading\" or \"heading_lqr\""
         ))),
     }
 }
