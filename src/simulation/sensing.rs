@@ -113,6 +113,7 @@ pub struct Sensing<T: Scalar> {
     mass_feedback: bool,
     bus: BusTiming<T>,
     heading_outage: Option<(T, T)>,
+    forecast: bool,
 }
 
 impl<T: Scalar> Sensing<T> {
@@ -127,6 +128,7 @@ impl<T: Scalar> Sensing<T> {
             mass_feedback: true,
             bus: BusTiming::ideal(),
             heading_outage: None,
+            forecast: true,
         }
     }
 
@@ -153,6 +155,32 @@ impl<T: Scalar> Sensing<T> {
     pub fn with_mass_feedback(mut self, on: bool) -> Self {
         self.mass_feedback = on;
         self
+    }
+
+    /// Whether the measurement is forecast across the loop latency before the law sees it
+    /// (default `true`: the [module](self) docs' `x̂(t_k+d)`, the swing model's forecast). With
+    /// `false` the law gets the estimate at the sample's instant (`m.t = t_k`, the rope angles
+    /// and rates as filtered, the ship as the MRU last saw it, the load's pose at `t_k`), for a
+    /// law that carries its own state across the latency through its own model (a rigid
+    /// load's [`HeadingLqr::with_latency`](crate::control::HeadingLqr::with_latency): the
+    /// point-mass forecast is not a rigid load's motion). No effect with perfect sensing.
+    ///
+    /// # Example
+    /// ```
+    /// let s = ttas::simulation::Sensing::<f64>::perfect();
+    /// assert!(s.forecast() && !s.with_forecast(false).forecast());
+    /// ```
+    #[must_use]
+    pub fn with_forecast(mut self, on: bool) -> Self {
+        self.forecast = on;
+        self
+    }
+
+    /// Whether the measurement is forecast across the loop latency (example:
+    /// [`Sensing::with_forecast`]).
+    #[must_use]
+    pub fn forecast(&self) -> bool {
+        self.forecast
     }
 
     /// The suite and estimator settings, `None` for perfect sensing (example: [`Sensing`]).
@@ -441,6 +469,9 @@ impl<T: Scalar> core::fmt::Debug for Sensing<T> {
         if let Some(w) = &self.heading_outage {
             d.field("heading_outage", w);
         }
+        if !self.forecast {
+            d.field("forecast", &self.forecast);
+        }
         d.finish()
     }
 }
@@ -577,6 +608,12 @@ impl<T: Scalar> LoadLoop<T> {
     }
 }
 
+/// The serde default of [`Estimating::forecast`] (a snapshot from before the setting).
+#[cfg(feature = "serde")]
+fn forecast_default() -> bool {
+    true
+}
+
 /// The estimating part of a run's pipeline.
 #[derive(Debug, Clone, Copy)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -589,6 +626,9 @@ struct Estimating<T: Scalar> {
     jib_head: nalgebra::Vector3<T>,
     last: Option<Measurement<T>>,
     mass_feedback: bool,
+    /// Whether the measurement is forecast across the latency ([`Sensing::with_forecast`]).
+    #[cfg_attr(feature = "serde", serde(default = "forecast_default"))]
+    forecast: bool,
     /// Controller sample period and winch time constant \[s\] (the forecast's winch model).
     ts: T,
     tau: T,
@@ -1005,6 +1045,7 @@ impl<T: Scalar> Pipeline<T> {
                     jib_head,
                     last: None,
                     mass_feedback: sensing.mass_feedback,
+                    forecast: sensing.forecast,
                     ts,
                     tau,
                     gravity: settings.gravity(),
@@ -1213,9 +1254,13 @@ impl<T: Scalar> Estimating<T> {
                 let estimate = self.estimator.update(&r).ok()?;
                 let mut m = self.estimator.measurement(&estimate, &r)?;
                 let mru = r.mru?;
-                let horizon = self.ts * lit::<T>(in_flight.len() as f64);
-                m.t = t + horizon;
-                m.swing = self.forecast(&estimate, &r, history)?;
+                if self.forecast {
+                    let horizon = self.ts * lit::<T>(in_flight.len() as f64);
+                    m.t = t + horizon;
+                    m.swing = self.forecast(&estimate, &r, history)?;
+                } else {
+                    m.t = t;
+                }
                 m.ship = self.ship_for_law(mru.ship_motion_at(m.t), self.jib_head_acc(&mru, m.t));
                 m.pose = self.pose_for_law(filter.as_ref(), &m);
                 let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();
@@ -1315,8 +1360,12 @@ impl<T: Scalar> Estimating<T> {
         let fresh = estimate.and_then(|estimate| {
             let mut m = self.estimator.measurement(&estimate, &r)?;
             let mru = r.mru?;
-            m.t = t + timed.horizon();
-            m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
+            if self.forecast {
+                m.t = t + timed.horizon();
+                m.swing = self.forecast_timed(&estimate, &r, &schedule)?;
+            } else {
+                m.t = t;
+            }
             m.ship = self.ship_for_law(mru.ship_motion_at(m.t), self.jib_head_acc(&mru, m.t));
             m.pose = self.pose_for_law(filter.as_ref(), &m);
             let valid = m.swing.iter().all(|x| x.is_finite()) && estimate.mass.is_finite();

@@ -531,6 +531,22 @@ impl PlantSpec {
                 ),
             ));
         }
+        // The LQR heading law carries its own state across the loop latency through its
+        // rigid-body model: with a sensor suite the measurement is handed over unforecast (the
+        // pipeline's forecast is the point mass's), the law told the latency in samples (the
+        // expected one, with half the jitter).
+        let law = match law {
+            AnyLaw::HeadingLqr(l) if config.sensing().suite().is_some() => {
+                let jitter = config.sensing().bus_timing().loop_jitter();
+                let n = round((config.loop_latency() + 0.5 * jitter) / ts) as usize;
+                config = config.with_sensing(config.sensing().with_forecast(false));
+                AnyLaw::HeadingLqr(
+                    l.with_latency(n)
+                        .map_err(|e| param("sensors", &[("latency_samples", "latency_s")], e))?,
+                )
+            }
+            other => other,
+        };
         if self.sensors.load_imu.is_some() && rigid.is_none() {
             return Err(SpecError::new(
                 key("sensors", "load_imu"),

@@ -1,5 +1,5 @@
-//! The heading study: a slender rigid load's yaw held by the taglines (`HeadingTracking`)
-//! against the same load left alone, in the paper's irregular sea with a gusty wind, on an
+//! The heading study: a slender rigid load's yaw held by the taglines (the LQR heading law
+//! `HeadingLqr`, the scenario's `kind = "heading_lqr"`) against the same load left alone, in the paper's irregular sea with a gusty wind, on an
 //! elastic hoist rope (`cli/scenarios/rigid_heading.toml`, built through the plant
 //! specification: the scenario file is the study's single source).
 //!
@@ -20,8 +20,9 @@
 //! `heading`. The runs above have perfect sensing (the load's pose measured exactly). The
 //! sensed column (`heading.sensed`, `heading/sensed_<initial>.csv`) runs the same law on the
 //! typical crane suite with the typical load IMU (`[sensors.load_imu]`: the pose from the
-//! load attitude filter, the centre of mass from the estimated hook) and a 60 ms loop latency,
-//! then the same with the heading reference out over 20–40 s (the filter coasting on the
+//! load attitude filter, the centre of mass from the estimated hook) and a 60 ms loop latency
+//! (the law carrying its state across it through its own model, the measurement unforecast;
+//! the hook's offset and velocity out of its cost, [`SENSED_SIGMA_HOOK`]), then the same with the heading reference out over 20–40 s (the filter coasting on the
 //! gyro); its reductions are against the uncontrolled runs above.
 
 use std::path::{Path, PathBuf};
@@ -57,6 +58,11 @@ const HOIST_FLOOR_FRACTION: f64 = 0.3;
 const SENSED_LATENCY_S: f64 = 0.06;
 const SENSED_OUTAGE_S: [f64; 2] = [20.0, 40.0];
 const SENSED_YAW_TOLERANCE_DEG: f64 = 2.0;
+/// The sensed runs' weights of the hook's horizontal offset \[m\] and velocity \[m/s\] in the
+/// LQR heading law's cost (`sigma_position`, `sigma_velocity`): large, so that the hook's
+/// estimate does not enter the command (measured: with the perfect-sensing weights the sensed
+/// loop lost the load within 2 s).
+const SENSED_SIGMA_HOOK: f64 = 1000.0;
 const SENSED_REDUCTION_TARGET_PCT: f64 = 90.0;
 
 /// The initial states.
@@ -250,6 +256,12 @@ fn sensed_spec(initial: (f64, f64), outage: bool, duration: f64) -> Result<Plant
         heading_outage_s: outage.then_some(SENSED_OUTAGE_S),
         ..ttas::spec::LoadImuKeys::default()
     });
+    // The sensed tuning: the hook's offset and velocity left out of the cost (their estimate,
+    // the swing filter's rope angles on the point-mass model, destabilised the loop).
+    if let ttas::spec::ControllerSpec::HeadingLqr(h) = &mut spec.controller {
+        h.sigma_position = Some(SENSED_SIGMA_HOOK);
+        h.sigma_velocity = Some(SENSED_SIGMA_HOOK);
+    }
     Ok(spec)
 }
 
