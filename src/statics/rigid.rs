@@ -7,7 +7,8 @@
 //! e_i = (Q_i − A_i)/|Q_i − A_i|     tagline pull directions
 //! W = f_ext − m g z0,  F_w          weight and external force at r; the wind's drag at rest at
 //!                                   r_cp = r + R c (DragLoad::wrench with v_cp = 0)
-//! moment about H:  Σ T_i (A_i − H) × e_i + (r − H) × W + (r_cp − H) × F_w = 0    (3 × 3, linear)
+//! M_e                               an external pure moment (inertial; none by default)
+//! moment about H:  Σ T_i (A_i − H) × e_i + (r − H) × W + (r_cp − H) × F_w + M_e = 0  (3 × 3)
 //! force:           Σ T_i e_i + F_R h + W + F_w = 0    ⇒   F_R h = −(E T + W + F_w)
 //! ```
 //!
@@ -26,7 +27,9 @@
 //! convergence tolerance); a pose that cannot be held is [`Holding::Cannot`] with the reason —
 //! never a wrong set. The inertia does not enter (statics), so a degenerate inertia cannot
 //! affect it; coincident attachment points (or points on one line through the hook) leave the
-//! moment balance singular and are reported so; no wind is `F_w = 0`.
+//! moment balance singular and are reported so; no wind is `F_w = 0`. The external moment
+//! ([`RigidHold::with_external_moment`]) is a couple: the same about every point, it enters the
+//! moment balance and not the force balance.
 //!
 //! Sources: the equilibrium of a rigid body under concurrent and non-concurrent forces
 //! (J. L. Meriam, L. G. Kraige, *Engineering Mechanics: Statics*, Wiley, ch. 3: `ΣF = 0`,
@@ -56,10 +59,13 @@ pub const POSE_TOLERANCE: f64 = 1e-11;
 pub const MAX_HOLD_TILT: f64 = 0.6;
 /// Largest accepted given tagline tension \[N\].
 pub const MAX_GIVEN_TENSION: f64 = 1e9;
+/// Largest accepted component of the external moment \[N m\]
+/// ([`RigidHold::with_external_moment`]).
+pub const MAX_EXTERNAL_MOMENT: f64 = 1e12;
 
 /// The rigid load for its statics: mass, gravity and external force, the hook and the three
 /// attachment points (body coordinates from the centre of mass \[m\]) and, optionally, a
-/// steady wind's drag. Valid by construction.
+/// steady wind's drag and an external moment. Valid by construction.
 ///
 /// # Example
 /// ```
@@ -82,6 +88,7 @@ pub struct RigidHold<T: Scalar> {
     hook: Vector3<T>,
     attachments: [Vector3<T>; 3],
     wind: Option<(DragLoad<T>, Vector3<T>)>,
+    external_moment: Option<Vector3<T>>,
 }
 
 /// A held pose: where the load hangs and what holds it.
@@ -218,6 +225,7 @@ impl<T: Scalar> RigidHold<T> {
             hook,
             attachments,
             wind: None,
+            external_moment: None,
         })
     }
 
@@ -231,6 +239,46 @@ impl<T: Scalar> RigidHold<T> {
             check::magnitude(name, *x, crate::wind::MAX_WIND_SPEED)?;
         }
         self.wind = Some((drag, wind));
+        Ok(self)
+    }
+
+    /// With a steady external moment `moment` \[N m\] on the load (inertial axes; each
+    /// component within ±[`MAX_EXTERNAL_MOMENT`]): a couple, e.g. a yaw disturbance the
+    /// taglines must resist. It enters the moment balance about the hook (a couple's moment is
+    /// the same about every point) and nowhere else: the force balance, and with it the hoist
+    /// force for given tensions, is unchanged.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `external_moment.x`, `external_moment.y` or `external_moment.z`
+    /// (not finite, or beyond the bound).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Vector2, Vector3};
+    /// use ttas::{payload::Payload, statics::RigidHold};
+    /// let hold = RigidHold::new(Payload::<f64>::paper(), Vector3::new(0.0, 0.0, 0.2),
+    ///     [Vector3::new(0.3, 0.0, -0.1), Vector3::new(-0.3, -0.2, -0.1), Vector3::new(-0.3, 0.2, -0.1)])?;
+    /// let d = Vector3::new(0.0, 0.0, 3.0);
+    /// let exits = [Vector3::new(3.0, 0.0, 1.5), Vector3::new(-2.0, -2.5, 1.5), Vector3::new(-2.0, 2.5, 1.5)];
+    /// let geometry = (&d, &exits, 1.2);
+    /// let free = hold.at_tilt(geometry, 0.3, &Vector2::zeros()).expect("held");
+    /// // A yaw moment of 2 N m: the lines pull differently to resist it.
+    /// let turned = hold.with_external_moment(Vector3::new(0.0, 0.0, 2.0))?;
+    /// let resisted = turned.at_tilt(geometry, 0.3, &Vector2::zeros()).expect("held");
+    /// assert!((resisted.tensions - free.tensions).norm() > 0.1);
+    /// assert!(hold.with_external_moment(Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
+    /// # Ok::<(), ttas::ParamError>(())
+    /// ```
+    pub fn with_external_moment(mut self, moment: Vector3<T>) -> Result<Self, ParamError> {
+        let names = [
+            "external_moment.x",
+            "external_moment.y",
+            "external_moment.z",
+        ];
+        for (name, x) in names.into_iter().zip(moment.iter()) {
+            check::magnitude(name, *x, MAX_EXTERNAL_MOMENT)?;
+        }
+        self.external_moment = Some(moment);
         Ok(self)
     }
 
@@ -409,7 +457,10 @@ impl<T: Scalar> RigidHold<T> {
             }
             None => (Vector3::zeros(), Vector3::zeros()),
         };
-        let b = -((-hook_w).cross(&weight) + m_wind);
+        let mut b = -((-hook_w).cross(&weight) + m_wind);
+        if let Some(m_e) = self.external_moment {
+            b -= m_e;
+        }
         let tol = lit::<T>(1e-12) * length;
         let mut hook = jib_head - Vector3::z() * length;
         let mut step = T::zero();
@@ -632,6 +683,88 @@ mod tests {
             Vector3::new(-2.0, -2.5, 1.5),
             Vector3::new(-2.0, 2.5, 1.5),
         ]
+    }
+
+    /// The external moment, checked from the held pose's points directly (not through
+    /// `balance`): the tensions' moment about the hook, the weight's and the external moment
+    /// sum to zero, and the forces (lines, hoist along the rope of length l, weight) too. The
+    /// moment changes the tensions (the check cannot pass by ignoring it) and a zero moment
+    /// changes nothing. Tolerance 1e-9 of the weight (N, N m): the fixed point stops when the
+    /// hook moves less than 1e-12 l, which leaves the force balance off by about that times
+    /// the hoist force, far below it.
+    #[test]
+    fn external_moment_enters_the_moment_balance_about_the_hook() {
+        let payload = Payload::<f64>::paper();
+        let attachments = [
+            Vector3::new(0.3, 0.0, -0.1),
+            Vector3::new(-0.3, -0.2, -0.1),
+            Vector3::new(-0.3, 0.2, -0.1),
+        ];
+        let plain = RigidHold::new(payload, Vector3::new(0.0, 0.0, 0.2), attachments).unwrap();
+        let moment = Vector3::new(0.4, -0.3, 2.5);
+        let turned = plain.with_external_moment(moment).unwrap();
+        let d = Vector3::new(0.0, 0.0, 3.0);
+        let (length, yaw) = (1.2, 0.3);
+        let attitude = RigidHold::level(yaw) * UnitQuaternion::from_euler_angles(0.05, -0.02, 0.0);
+        let wide = TensionBounds::uniform(0.0, 1e6, 0.0).unwrap();
+        let pose = |h: &RigidHold<f64>| {
+            *h.hold(&d, &exits(), length, &attitude, &wide)
+                .unwrap()
+                .pose()
+                .expect("held")
+        };
+        let (free, p) = (pose(&plain), pose(&turned));
+        assert!((p.tensions - free.tensions).norm() > 1.0, "{p:?} {free:?}");
+        let zero = plain.with_external_moment(Vector3::zeros()).unwrap();
+        assert_eq!(pose(&zero), free);
+
+        let rot = p.attitude.to_rotation_matrix().into_inner();
+        let weight = Vector3::new(0.0, 0.0, -payload.mass() * payload.gravity());
+        let scale = weight.norm();
+        let mut moments = (p.centre - p.hook).cross(&weight) + moment;
+        let mut forces = weight;
+        for (k, a) in attachments.iter().enumerate() {
+            let at = p.centre + rot * a;
+            let line = exits()[k] - at;
+            let e = line / line.norm();
+            moments += (at - p.hook).cross(&(e * p.tensions[k]));
+            forces += e * p.tensions[k];
+        }
+        let rope = d - p.hook;
+        assert!(
+            (rope.norm() - length).abs() < 1e-9 * length,
+            "{}",
+            rope.norm()
+        );
+        forces += rope / rope.norm() * p.hoist_tension;
+        assert!(moments.norm() < 1e-9 * scale, "moments {moments:?}");
+        assert!(forces.norm() < 1e-9 * scale, "forces {forces:?}");
+        // The body's hook point is where the rope ends.
+        assert!((p.centre + rot * Vector3::new(0.0, 0.0, 0.2) - p.hook).norm() < 1e-12);
+    }
+
+    #[test]
+    fn external_moment_is_validated_and_named() {
+        let hold =
+            RigidHold::new(Payload::<f64>::paper(), Vector3::zeros(), [Vector3::x(); 3]).unwrap();
+        for (k, name) in [
+            "external_moment.x",
+            "external_moment.y",
+            "external_moment.z",
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for bad in [f64::NAN, f64::INFINITY, 2.0 * MAX_EXTERNAL_MOMENT] {
+                let mut m = Vector3::zeros();
+                m[k] = bad;
+                let e = hold.with_external_moment(m).unwrap_err();
+                assert!(e.to_string().contains(name), "{e}");
+            }
+        }
+        assert!(hold
+            .with_external_moment(Vector3::repeat(MAX_EXTERNAL_MOMENT))
+            .is_ok());
     }
 
     /// Everything at the centre of mass: the moment balance is singular (reported), never NaN.
