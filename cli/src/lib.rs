@@ -11,6 +11,7 @@
 //! ttas crane-geometry             # Table 1 points and tagline lengths over one cycle
 //! ttas embed-bench                # the 50 Hz loop in f32/f64: allocations, latency percentiles
 //! ttas load-attitude              # how well a rigid load's yaw is known from its IMU and the lines
+//! ttas heading-design             # tagline attachments and yaw setpoint of a rigid load: authority
 //! ttas bias-estimation         # The tracking loop under sensor biases with and without the e
 //! ttas bus-timing              # The tracking loop under the bus's timing faults (latency of
 //! ttas noise-budget            # Where the sensed loop's command noise comes from, one sensor
@@ -38,6 +39,7 @@ mod csv_out;
 mod embed_bench;
 mod envelope;
 mod error;
+mod heading_design;
 mod hoist_floor;
 mod load_attitude;
 mod noise_budget;
@@ -106,6 +108,8 @@ enum Command {
     HoistFloor(hoist_floor::Args),
     /// The tracking loop under per-channel sensor errors (MRU bias and yaw, encoder offsets, load-cell gains, noise), nine regular cases.
     SensingErrors(sensing_errors::Args),
+    /// Tagline attachment layouts and yaw setpoints of the heading study's rigid load: margin, rope lean and yaw authority.
+    HeadingDesign(heading_design::Args),
 }
 
 /// Parses the command line and runs the subcommand; the binary's whole `main`.
@@ -129,6 +133,7 @@ pub fn main() -> ExitCode {
         Command::NoiseBudget(a) => noise_budget::main(a),
         Command::HoistFloor(a) => hoist_floor::main(a),
         Command::SensingErrors(a) => sensing_errors::main(a),
+        Command::HeadingDesign(a) => heading_design::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

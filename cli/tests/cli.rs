@@ -38,6 +38,12 @@ const CASES: &[(&str, &str, &[&str], &str)] = &[
         &["--seconds", "5"],
         "--seconds",
     ),
+    (
+        "heading-design",
+        "--yaw-step-deg",
+        &["--yaw-step-deg", "0"],
+        "--yaw-step-deg",
+    ),
 ];
 
 fn ttas() -> Command {
