@@ -91,6 +91,9 @@ pub const CURRENT: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.1
 pub const MOMENT_TOLERANCE: f64 = 1e-2;
 /// The first trial moment of the outward doubling \[N m\].
 pub const FIRST_MOMENT: f64 = 0.25;
+/// The largest growth of the trial moment from one held moment to the next \[N m\] (the
+/// held tilt is continued from it).
+pub const MAX_GROWTH: f64 = 4.0;
 /// The largest moment tried \[N m\] (150 N on a 1 m arm is far below it).
 pub const MAX_MOMENT: f64 = 1024.0;
 /// Gauss–Newton steps of each held-pose search ([`RigidHold::nearest`]).
@@ -139,7 +142,7 @@ pub struct Args {
     #[arg(long, value_name = "GRID", default_value = "0", allow_negative_numbers = true, value_parser = crate::args::grid)]
     end_y: Grid,
     /// z offsets of lines 1 and 2 at the ends [m].
-    #[arg(long, value_name = "GRID", default_value = "-0.1,0,0.1", allow_negative_numbers = true, value_parser = crate::args::grid)]
+    #[arg(long, value_name = "GRID", default_value = "0", allow_negative_numbers = true, value_parser = crate::args::grid)]
     end_z: Grid,
     /// x positions of line 3 [m].
     #[arg(long, value_name = "GRID", default_value = "-1:1:0.25", allow_negative_numbers = true, value_parser = crate::args::grid)]
@@ -230,8 +233,10 @@ pub fn layouts(
 }
 
 /// The largest `m ∈ [0, cap]` for which `holds(m)` is known true with `holds` false within
-/// `tol` above it: doubling from `first` while `holds` stays true (to at most `cap`, returned
-/// when `holds(cap)`), then bisection of the bracket until it is narrower than `tol`. `holds(0)`
+/// `tol` above it: doubling from `first` (the growth at most [`MAX_GROWTH`] or half the
+/// moment, whichever is larger) while `holds`
+/// stays true (to at most `cap`, returned when `holds(cap)`), then bisection of the bracket
+/// until it is narrower than `tol`. `holds(0)`
 /// is assumed true (the caller checks it). Where `holds` is not monotone this is the first
 /// boundary the doubling brackets.
 pub fn reach(mut holds: impl FnMut(f64) -> bool, first: f64, cap: f64, tol: f64) -> f64 {
@@ -244,7 +249,7 @@ pub fn reach(mut holds: impl FnMut(f64) -> bool, first: f64, cap: f64, tol: f64)
             return cap;
         }
         lo = hi;
-        hi = (hi * 2.0).min(cap);
+        hi = (hi * 2.0).min(hi + MAX_GROWTH.max(0.5 * hi)).min(cap);
     }
     while hi - lo > tol {
         let mid = 0.5 * (lo + hi);
@@ -270,6 +275,7 @@ struct Setup {
     pretension: f64,
     bounds: TensionBounds<f64>,
     yaws_deg: Vec<f64>,
+    step_deg: f64,
 }
 
 /// One layout at one yaw.
@@ -350,7 +356,10 @@ impl Setup {
                     starts.push(last.1 + (last.1 - t0) * ((m - last.0) / (last.0 - m0)));
                 }
                 starts.push(last.1);
-                let found = starts.iter().find_map(|s| self.nearest(&h, yaw, *s));
+                let found = starts.iter().find_map(|s| {
+                    self.nearest(&h, yaw, *s)
+                        .filter(|(pose, _)| self.margin(pose) >= 0.0)
+                });
                 match found {
                     Some((pose, t)) if self.margin(&pose) >= 0.0 => {
                         if m > last.0 {
@@ -367,33 +376,64 @@ impl Setup {
         (side(-1.0), side(1.0))
     }
 
-    /// Every yaw of one layout.
+    /// The held pose at `yaw` \[rad\] continued from the tilts at the two yaws before it on
+    /// the path (`prev` the nearer): extrapolated through both, failing that from `prev`.
+    fn continued(
+        &self,
+        hold: &RigidHold<f64>,
+        yaw: f64,
+        prev: Option<Vector2<f64>>,
+        before: Option<Vector2<f64>>,
+    ) -> Option<(HeldPose<f64>, Vector2<f64>)> {
+        match (prev, before) {
+            (Some(p), Some(b)) => self
+                .nearest(hold, yaw, p + (p - b))
+                .or_else(|| self.nearest(hold, yaw, p)),
+            (Some(p), None) => self.nearest(hold, yaw, p),
+            _ => None,
+        }
+    }
+
+    /// Every yaw of one layout. The held pose at each yaw is the nearer to the pretension of
+    /// the searches from zero tilt and continued along the yaw grid: forward from 0°, then
+    /// (when the grid closes the circle) backward and forward again across 0°, each keeping
+    /// the nearer pose; the authority is then found at every holdable yaw.
     fn sweep(&self, layout: &Layout) -> Result<Vec<Row>, ttas::Error> {
         let hold = self.hold(layout)?;
-        // The last two yaws' held tilts.
-        let (mut prev, mut before): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
-        let mut rows = Vec::with_capacity(self.yaws_deg.len());
-        for &yaw_deg in &self.yaws_deg {
-            let yaw = yaw_deg.to_radians();
-            // From zero tilt and continued: from the previous two yaws' tilts extrapolated,
-            // failing that from the previous one's.
-            let mut held = self.nearest(&hold, yaw, Vector2::zeros());
-            let continued = match (prev, before) {
-                (Some(p), Some(b)) => self
-                    .nearest(&hold, yaw, p + (p - b))
-                    .or_else(|| self.nearest(&hold, yaw, p)),
-                (Some(p), None) => self.nearest(&hold, yaw, p),
-                _ => None,
+        let n = self.yaws_deg.len();
+        let yaw = |k: usize| self.yaws_deg[k].to_radians();
+        let mut held: Vec<Option<(HeldPose<f64>, Vector2<f64>)>> = Vec::with_capacity(n);
+        for k in 0..n {
+            let zero = self.nearest(&hold, yaw(k), Vector2::zeros());
+            let tilt = |j: Option<usize>| {
+                j.and_then(|j| held.get(j).copied().flatten())
+                    .map(|h: (HeldPose<f64>, Vector2<f64>)| h.1)
             };
-            if let Some(c) = continued {
-                if held.is_none_or(|h| self.miss(&c.0) < self.miss(&h.0)) {
-                    held = Some(c);
-                }
+            let c = self.continued(
+                &hold,
+                yaw(k),
+                tilt(k.checked_sub(1)),
+                tilt(k.checked_sub(2)),
+            );
+            held.push(self.nearer(zero, c));
+        }
+        let closes = n > 2 && (self.yaws_deg[n - 1] + self.step_deg - 360.0).abs() < 1e-6;
+        if closes {
+            // Backward from the last yaw round to the first, then forward across 0°.
+            let order: Vec<(usize, usize, usize)> = (0..n)
+                .rev()
+                .map(|k| (k, (k + 1) % n, (k + 2) % n))
+                .chain((0..n).map(|k| (k, (k + n - 1) % n, (k + n - 2) % n)))
+                .collect();
+            for (k, p, b) in order {
+                let c = self.continued(&hold, yaw(k), held[p].map(|h| h.1), held[b].map(|h| h.1));
+                held[k] = self.nearer(held[k], c);
             }
-            before = prev;
-            prev = held.map(|h| h.1);
+        }
+        let mut rows = Vec::with_capacity(n);
+        for (k, held) in held.into_iter().enumerate() {
             let mut row = Row {
-                yaw_deg,
+                yaw_deg: self.yaws_deg[k],
                 held,
                 margin: f64::NAN,
                 lean_deg: f64::NAN,
@@ -406,17 +446,34 @@ impl Setup {
                 row.lean_deg = rope.xy().norm().atan2(rope.z).to_degrees();
                 row.wind_moment = self.wind_moment(&pose);
                 if row.margin >= 0.0 {
-                    row.range = Some(self.authority(&hold, yaw, tilt));
+                    row.range = Some(self.authority(&hold, yaw(k), tilt));
                 }
             }
             rows.push(row);
         }
         Ok(rows)
     }
+
+    /// The nearer to the pretension of two searches' poses.
+    fn nearer(
+        &self,
+        a: Option<(HeldPose<f64>, Vector2<f64>)>,
+        b: Option<(HeldPose<f64>, Vector2<f64>)>,
+    ) -> Option<(HeldPose<f64>, Vector2<f64>)> {
+        match (a, b) {
+            (Some(x), Some(y)) => Some(if self.miss(&y.0) < self.miss(&x.0) {
+                y
+            } else {
+                x
+            }),
+            (x, None) => x,
+            (None, y) => y,
+        }
+    }
 }
 
-/// The holdable yaws of `rows` as intervals `a–b` \[deg\], joined across 0° when the grid
-/// closes the circle.
+/// The holdable yaws of `rows` as intervals `(a, b)` \[deg\], joined across 0° when the grid
+/// closes the circle (then `b` > 360°).
 fn intervals(rows: &[Row], step_deg: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     let mut open: Option<f64> = None;
@@ -446,6 +503,9 @@ fn intervals(rows: &[Row], step_deg: f64) -> Vec<(f64, f64)> {
     out
 }
 
+/// A figure's point: yaw \[deg\], margin \[N\], `min(−M−, M+)` \[N m\] where holdable.
+type Point = (f64, f64, Option<f64>);
+
 /// One layout's result.
 struct Outcome {
     layout: Layout,
@@ -462,6 +522,14 @@ impl Outcome {
             .and_then(Row::authority)
             .unwrap_or(f64::NEG_INFINITY)
     }
+}
+
+/// Intervals as `a-b;c-d` (an interval across 0° as `350-10`).
+fn interval_text(iv: &[(f64, f64)], sep: &str) -> String {
+    iv.iter()
+        .map(|(a, b)| format!("{a}-{}", b % 360.0))
+        .collect::<Vec<_>>()
+        .join(sep)
 }
 
 fn f(x: f64, digits: usize) -> String {
@@ -524,6 +592,7 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
         length: cfg.rope_length,
         pretension: cfg.pretension,
         bounds,
+        step_deg: cfg.yaw_step_deg,
         yaws_deg: (0..n_yaw)
             .map(|k| ((k as f64 * cfg.yaw_step_deg) * 1e9).round() / 1e9)
             .collect(),
@@ -621,13 +690,7 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
                 .iter()
                 .flat_map(|p| p.iter().map(|x| f(*x, 4)).collect::<Vec<_>>()),
         );
-        let iv = intervals(&o.rows, cfg.yaw_step_deg);
-        rec.push(
-            iv.iter()
-                .map(|(a, b)| format!("{a}-{b}"))
-                .collect::<Vec<_>>()
-                .join(";"),
-        );
+        rec.push(interval_text(&intervals(&o.rows, cfg.yaw_step_deg), ";"));
         let holdable = o.rows.iter().filter(|r| r.holdable()).count();
         rec.push(f(holdable as f64 * cfg.yaw_step_deg, 3));
         match o.best_row() {
@@ -669,14 +732,20 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
         .collect();
     shown.extend(current);
     let svg_path = with(".svg");
-    let lines: Vec<(String, Vec<(f64, f64, Option<f64>)>)> = shown
+    let lines: Vec<(String, Vec<Point>)> = shown
         .iter()
         .map(|&i| {
             let o = &outcomes[i];
             let label = if o.layout.current {
                 "current".to_string()
             } else {
-                format!("layout {i}: 3 at {}", point_text(&o.layout.points[2]))
+                let p = &o.layout.points;
+                format!(
+                    "layout {i}: {} {} {}",
+                    point_text(&p[0]),
+                    point_text(&p[1]),
+                    point_text(&p[2])
+                )
             };
             let pts = o
                 .rows
@@ -692,7 +761,7 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
         root.fill(&WHITE)?;
         let (top, bottom) = root.split_vertically(350);
         let finite = |v: f64| v.is_finite().then_some(v);
-        let span = |g: &dyn Fn(&(f64, f64, Option<f64>)) -> Option<f64>| {
+        let span = |g: &dyn Fn(&Point) -> Option<f64>| {
             lines
                 .iter()
                 .flat_map(|(_, p)| p.iter().filter_map(g))
@@ -785,11 +854,7 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
     for &id in &table {
         let o = &outcomes[id];
         let rank = order.iter().position(|&x| x == id).unwrap_or(0) + 1;
-        let iv = intervals(&o.rows, cfg.yaw_step_deg)
-            .iter()
-            .map(|(a, b)| format!("{a}-{b}"))
-            .collect::<Vec<_>>()
-            .join(",");
+        let iv = interval_text(&intervals(&o.rows, cfg.yaw_step_deg), ",");
         let p = &o.layout.points;
         let tail = match o.best_row() {
             Some(r) => {
@@ -926,6 +991,7 @@ mod tests {
             })
             .collect();
         assert_eq!(intervals(&rows, 45.0), vec![(270.0, 360.0), (90.0, 135.0)]);
+        assert_eq!(interval_text(&intervals(&rows, 45.0), ";"), "270-0;90-135");
         // Not closed (the grid stops short of 360 − step): not joined.
         assert_eq!(
             intervals(&rows[..7], 45.0),
