@@ -12,13 +12,16 @@
 //!
 //! ```text
 //! held pose   τ*(ψ) = argmin_τ |T(ψ, τ) − T0 1|     RigidHold::nearest (40 steps), from τ = 0
-//!             and from the previous yaw's τ*, the nearer kept; T, F_R, H, r, R from its pose
+//!             and continued from the neighbouring yaws' τ* (extrapolated through two, else
+//!             from one), forward from 0°, then backward and forward again round the circle,
+//!             the nearer kept; T, F_R, H, r, R from its pose
 //! margin      μ = min_i min(T_i − t_min, t_max − T_i, F_R − F_min)   (< 0: not holdable)
 //! lean        λ = ∠(D − H, z0)                       the rope's steady lean from the vertical
 //! authority   [M−, M+]: the extra steady yaw moment M z0 (a couple on the load,
 //!             RigidHold::with_external_moment) under which the pose nearest T0 (τ searched
-//!             again from τ*) still has μ ≥ 0; each end found by doubling from ±1 N m (to at
-//!             most ±MAX_MOMENT) and bisecting to MOMENT_TOLERANCE, the held end reported
+//!             again, continued in M from the held τ*) still has μ ≥ 0; each end bracketed by
+//!             doubling from ±0.25 N m (steps of at most max(4 N m, |M|/2), to ±1024 N m)
+//!             and bisected to 0.01 N m, the held end reported
 //! wind's yaw  M_w = ((r + R c − H) × F_w)·z0 at the held pose (the drag's moment about the
 //!             vertical through the hook, at rest); a gust of g× the speed adds
 //!             (g² − 1) M_w at the same attitude (quadratic drag; its extra force not counted)
@@ -32,11 +35,18 @@
 //! the paper's crane at rest hangs the load there about 0.5 m below `z = 0`, where the profile
 //! gives no wind at all.
 //!
+//! Every moment reported held was held: a pose within the bounds was found under it. Where
+//! the search misses a pose that exists (the statics' fixed point starts plumb and does not
+//! converge from every tilt), a range comes out smaller, never larger; the held tilt moves
+//! nearly linearly in `M`, which is why each trial starts from the extrapolation of the last
+//! two held.
+//!
 //! The layouts (all on or inside the box, |x| ≤ 1, |y| ≤ 0.1, |z| ≤ 0.1 m): line 1 at the
 //! `+x` end `(1, y_1, z_1)`, line 2 at the `−x` end `(−1, y_2, z_2)`, `y_1, y_2 ∈ --end-y`,
 //! `z_1, z_2 ∈ --end-z`; line 3 at `(x_3, y_3, z_3)`, `x_3 ∈ --mid-x`, `y_3 ∈ --mid-y`,
-//! `z_3 ∈ --mid-z`; the study's layout `(1, 0, 0), (−1, 0, 0), (0, 0.1, 0)` always included
-//! and named `current`. The best setpoint of a layout is the holdable yaw with the largest
+//! `z_3 ∈ --mid-z` (defaults: the ends at `y = z = 0`, line 3 at `x_3 ∈ {−1, −0.75, …, 1}`,
+//! `y_3 = ±0.1` (on the sides), `z_3 ∈ {−0.1, 0, 0.1}`: 54 layouts); the study's layout
+//! `(1, 0, 0), (−1, 0, 0), (0, 0.1, 0)` always included and named `current`. The best setpoint of a layout is the holdable yaw with the largest
 //! `min(−M−, M+)` (the yaw disturbance resisted either way); layouts rank by it.
 //!
 //! ```sh
@@ -534,7 +544,8 @@ fn interval_text(iv: &[(f64, f64)], sep: &str) -> String {
 
 fn f(x: f64, digits: usize) -> String {
     if x.is_finite() {
-        format!("{x:.digits$}")
+        // + 0.0: a negative zero is written 0.
+        format!("{:.digits$}", x + 0.0)
     } else {
         String::new()
     }
@@ -866,7 +877,7 @@ pub fn run(cfg: Args) -> Result<(), CliError> {
                     r.margin,
                     r.lean_deg,
                     format!("[{lo:.2}, {hi:.2}]"),
-                    r.wind_moment,
+                    r.wind_moment + 0.0,
                     if lo <= extra && extra <= hi {
                         "yes"
                     } else {
