@@ -166,10 +166,11 @@ fn the_measurement_carries_the_rigid_pose_only_with_perfect_sensing() {
 /// 2°/s, 10 s. Here the channel-by-channel `HeadingTracking` (paper gains) falls back to its
 /// pretension at 0.66 s (its held pose, searched again at each moving reference, is not
 /// holdable on the way to the setpoint), and in the study it slackened the hoist from 8.9 s;
-/// this law keeps the hoist above the study's floor 0.3 m g = 73.5 N (measured 85.5 N), every
-/// command within [5, 150] N (measured [5.0, 81.5] N), and from 5 s on the load's tilt on its
-/// sling within 4° (measured 3.23°) and the yaw within 2.5° of the setpoint (measured 1.30°;
-/// 1.70° with the hook offset's integrals and without the hoist's weight in the design). A
+/// this law keeps the hoist above the study's floor 0.3 m g = 73.5 N (measured 85.6 N), every
+/// command within [5, 150] N (measured [5.0, 70.3] N), and from 5 s on the load's tilt on its
+/// sling within 4° (measured 2.94°) and the yaw within 2.5° of the setpoint (measured 1.29°;
+/// 1.30° with its feedforwards' residuals weighed alike, 1.70° with the hook offset's
+/// integrals and without the hoist's weight in the design). A
 /// heavier hoist weight (`σ_h` = 5 N, 10 N) lets the hoist fall to 42.5 N, 71.0 N at 0.24 s
 /// here, as the released swing meets the soft start.
 #[test]

@@ -1310,3 +1310,57 @@ fn the_lqr_heading_law_builds_from_its_keys_or_is_refused_by_name() {
     let e = point.build_in_memory().unwrap_err();
     assert_eq!(e.key().to_string(), "controller.kind", "{e}");
 }
+
+/// The LQR heading law with a sensor suite: the plant description hands it the unforecast
+/// estimate (`Sensing::with_forecast(false)`) and tells it the loop latency (3 samples at
+/// 60 ms), so that it carries its state across the latency through its own rigid-body model.
+/// In still water with the steady 10 m/s wind at the load, turning the load from 40° to the
+/// 50° setpoint from a 2° swing, that runs the 12 s through and holds the yaw (measured:
+/// within 5.8° of the setpoint from 5 s on, bound 8°); the pipeline's point-mass forecast with
+/// the law told nothing (the other laws' arrangement) loses the load (measured: the plant stops
+/// at 2.09 s, bound 5 s). The hoist is not judged here (the law's point-mass hoist model on
+/// the sensed pose lets it fall below 0.3 m g).
+#[test]
+fn the_lqr_heading_law_predicts_across_the_latency_itself() {
+    use ttas::control::AnyLaw;
+    use ttas::simulation::columns::run_observed;
+    let text = "[simulation]\nduration = 12.0\n[payload]\nmodel = \"rigid\"\nmass = 25.0\n\
+                box_sides = [2.0, 0.2, 0.2]\nhook = [0.0, 0.0, 0.6]\n\
+                attachments = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.1, 0.0]]\n\
+                initial_yaw_deg = 40.0\n[initial]\ntheta_deg = 2.0\n\
+                [hoist]\nkind = \"constant\"\nlength = 1.2\n[ship]\nkind = \"still\"\n\
+                [wind]\nspeed = 10.0\ndirection_deg = -45.0\nprofile = \"uniform\"\n\
+                drag_areas = [0.042, 0.48, 0.48]\ncentre_of_pressure = [0.1, 0.0, 0.0]\n\
+                [controller]\nkind = \"heading_lqr\"\nyaw_deg = 50.0\n\
+                sigma_position = 1000.0\nsigma_velocity = 1000.0\nhoist_min_fraction = 0.35\n\
+                [sensors]\nsuite = \"typical\"\nseed = 1146\nlatency_s = 0.06\n[sensors.load_imu]\n";
+    let built = parse(text).build_in_memory().unwrap();
+    assert!(!built.config.sensing().forecast());
+    let worst = |mut built: ttas::spec::Built| -> (f64, f64) {
+        let mut plant = built.plant().unwrap();
+        let mut worst = 0.0_f64;
+        let report = run_observed(&mut plant, &mut built.law, &mut |s, pose| {
+            if let Some(p) = pose
+                && s.t >= 5.0
+            {
+                let err =
+                    ttas::swing::unwrap_angle(50f64.to_radians(), p.yaw()) - 50f64.to_radians();
+                worst = worst.max(err.to_degrees().abs());
+            }
+        })
+        .unwrap();
+        (worst, report.t_end)
+    };
+    let mut forecast = built.clone();
+    forecast.config = forecast
+        .config
+        .with_sensing(forecast.config.sensing().with_forecast(true));
+    let AnyLaw::HeadingLqr(l) = forecast.law else {
+        panic!("{:?}", forecast.law.name());
+    };
+    forecast.law = AnyLaw::HeadingLqr(l.with_latency(0).unwrap());
+    let (own, pipeline) = (worst(built), worst(forecast));
+    println!("own prediction {own:?}, the pipeline's forecast {pipeline:?}");
+    assert!(own.0 <= 8.0 && own.1 >= 12.0 - 1e-9, "{own:?}");
+    assert!(pipeline.1 < 5.0, "{pipeline:?}");
+}
