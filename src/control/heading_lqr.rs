@@ -2,8 +2,8 @@
 //! slow change of it) and damps its swing and tilt with the three taglines, by discrete LQR
 //! state feedback on the crate's own rigid-body dynamics linearised about the held pose
 //! ([`crate::statics::RigidHold`], `docs/statics.md` §7). It stands beside the
-//! channel-by-channel [`super::HeadingTracking`] (the plant description's `kind = "heading"`),
-//! which it is meant to replace once it holds in the sensed loop (below, "Measured").
+//! channel-by-channel [`super::HeadingTracking`] (the plant description's `kind = "heading"`);
+//! it is the heading study's law (`kind = "heading_lqr"`, below, "Measured").
 //!
 //! A rigid load on the hoist rope has six degrees of freedom (the rope takes the force along
 //! it: five remain, a two-axis swing of the hook, the yaw and two tilts on the sling), and the
@@ -76,18 +76,30 @@
 //! the swing's damping; the study measures both.
 //!
 //! **Measured** (the heading study's scenario, `cli/scenarios/rigid_heading.toml`, 60 s,
-//! perfect sensing, over t ≥ 10 s, the guard 0.35 m g; `docs/reproduction.md`, "The heading
-//! study"): in the irregular sea no slack episode, the tensions within [5, 68.4] N, the hoist
-//! at least 83.1 N (0.3 m g = 73.5 N; 66.0 N before), the yaw within 7.2° of the setpoint
-//! (10.3° before), ψ reduced 76 %, the trajectory extent 40 %, θ 35 % from rest (14 % from
-//! the swing), about the runs' means θ 69 % and ψ 84 % from rest (−23 %, 51 % from the
-//! swing). A heavier hoist weight holds the yaw better in the study (σ_h = 5 N: 4.2°, the
-//! hoist 74.7 N) but lets the hoist fall to 42.5 N as a released 5° swing meets the soft start
-//! (`tests/closed_loop/heading.rs`). The yaw's ±0.5° is out of reach in this sea: the
-//! correction is clamped (lines at 5 N) or scaled back at the hoist floor on about a quarter
-//! of the samples. With the typical sensors and the load IMU (60 ms latency) it lost the load in the
-//! sea within 2 s (the hoist slack, measured before these changes): not yet for the sensed
-//! loop.
+//! perfect sensing, over t ≥ 10 s, `sigma_position` 10 mm, the guard 0.35 m g;
+//! `docs/reproduction.md`, "The heading study"): in the irregular sea with the 10 m/s gusty
+//! wind at the load no slack episode, the tensions within [5, 95.3] N, the hoist at least
+//! 77.2 N (0.3 m g = 73.5 N), the yaw within 6.9° of the setpoint (the load left alone turns
+//! round and round), ψ reduced 79 % from rest, the trajectory extent 65–67 %, the swing about
+//! the runs' means θ 17–26 %, ψ 37–86 %. The feedforwards' residuals weighed alike (1 N,
+//! 1 N m) let the yaw stray about twice as far (7.2° against 3.3° with the wind not reaching
+//! the load). A heavier hoist weight holds the yaw better (σ_h = 5 N) but lets the hoist fall
+//! to 42.5 N as a released 5° swing meets the soft start (`tests/closed_loop/heading.rs`). The
+//! yaw's ±0.5° is out of reach in this sea: the correction is clamped (lines at 5 N) or scaled
+//! back at the hoist floor on many samples, and in still water with the same wind the yaw holds
+//! within 0.15° (the swing within 0.002°): the ship's motion through the moving exits is what
+//! moves it.
+//!
+//! **With sensors** the law carries its state across the loop latency itself
+//! ([`HeadingLqr::with_latency`], the commands in flight through `A`, `B`), on the estimate at
+//! the sample's instant (the plant description sets
+//! [`Sensing::with_forecast`](crate::simulation::Sensing::with_forecast) off for it): the
+//! sensed pipeline's own forecast is the point mass's, and on it the law lost the load within
+//! 2 s at 60 ms. With the typical suite and load IMU at 60 ms, the hook's offset and velocity
+//! out of the cost (their estimate, the swing filter's rope angles, destabilised the loop),
+//! the study measured the yaw within 9.0° from rest, the hoist down to 16–29 N (below its
+//! floor), and the load lost from a released swing (the load attitude filter then coasts on
+//! most samples).
 //!
 //! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
 //! Statics*, Wiley, ch. 3); discrete LQR, the integral augmentation and Bryson's rule (G. F.

@@ -158,7 +158,7 @@ impl<T: Scalar> Sensing<T> {
     }
 
     /// Whether the measurement is forecast across the loop latency before the law sees it
-    /// (default `true`: the [module](self) docs' `x̂(t_k+d)`, the swing model's forecast). With
+    /// (default `true`: the `simulation::sensing` module docs' `x̂(t_k+d)`, the swing model's forecast). With
     /// `false` the law gets the estimate at the sample's instant (`m.t = t_k`, the rope angles
     /// and rates as filtered, the ship as the MRU last saw it, the load's pose at `t_k`), for a
     /// law that carries its own state across the latency through its own model (a rigid
