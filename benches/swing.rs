@@ -691,12 +691,11 @@ fn sensed_point_mass() -> (
 type RigidPlant =
     ttas::simulation::Plant<f64, SineExcitation<f64>, ttas::swing::RigidBody<f64>, 13, 16>;
 
-/// The heading study's rigid load on the typical suite with the typical load IMU (60 ms
-/// latency, Condition 1) after 2 s of the heading law, and the law.
-fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
-    use nalgebra::{UnitQuaternion, Vector3};
-    use ttas::swing::{Inertia, RigidBody, RigidLoad};
-    let load = RigidLoad::new(
+/// The heading study's rigid load.
+fn study_load() -> ttas::swing::RigidLoad<f64> {
+    use nalgebra::Vector3;
+    use ttas::swing::{Inertia, RigidLoad};
+    RigidLoad::new(
         Payload::paper(),
         Inertia::solid_box(25.0, [2.0, 0.2, 0.2]).unwrap(),
     )
@@ -707,12 +706,18 @@ fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
         Vector3::new(-1.0, 0.0, 0.0),
         Vector3::new(0.0, 0.1, 0.0),
     ])
-    .unwrap();
+    .unwrap()
+}
+
+/// The heading study's rigid load on the typical suite with the typical load IMU (60 ms
+/// latency, Condition 1) after 2 s of the heading law, and the law.
+fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
+    let load = study_load();
     let settings = AllocationSettings::paper().with_plant(ttas::control::PlantModel::new(
         Payload::paper(),
         Crane::paper(),
     ));
-    let mut law = ttas::control::HeadingTracking::new(
+    let law = ttas::control::HeadingTracking::new(
         settings,
         &load,
         ttas::control::HeadingTracking::<f64>::default_swing_gains(),
@@ -722,6 +727,38 @@ fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
     .unwrap()
     .with_setpoint(50f64.to_radians())
     .unwrap();
+    sensed_rigid_with(law, true)
+}
+
+/// The same with the LQR heading law as the plant description sets it up with a suite: the
+/// measurement unforecast, the law predicting across the 3 samples of latency itself, the
+/// hook's estimate out of its cost (the heading study's sensed runs).
+fn sensed_rigid_lqr() -> (RigidPlant, ttas::control::HeadingLqr<f64>) {
+    let settings = AllocationSettings::paper().with_plant(ttas::control::PlantModel::new(
+        Payload::paper(),
+        Crane::paper(),
+    ));
+    let weights = ttas::control::LqrWeights::default()
+        .with_position(1000.0)
+        .unwrap()
+        .with_velocity(1000.0)
+        .unwrap();
+    let law = ttas::control::HeadingLqr::new(settings, &study_load(), 2f64.to_radians(), 0.02)
+        .unwrap()
+        .with_weights(weights)
+        .with_latency(3)
+        .unwrap()
+        .with_setpoint(50f64.to_radians())
+        .unwrap();
+    sensed_rigid_with(law, false)
+}
+
+/// The study's load at its setpoint on the typical suite with the load IMU, 60 ms, Condition 1,
+/// after 2 s of `law` (the pipeline's forecast on or off).
+fn sensed_rigid_with<L: TensionLaw<f64>>(mut law: L, forecast: bool) -> (RigidPlant, L) {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use ttas::swing::RigidBody;
+    let load = study_load();
     let body = RigidBody::new(load, HoistProfile::constant(1.2).unwrap());
     let y0 = body.state_from_rope(
         0.0,
@@ -733,7 +770,11 @@ fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
         .with_load_imu(Some(ttas::sensors::LoadImu::typical(Vector3::zeros(), 7)));
     let cfg = SimConfig::paper(10.0)
         .unwrap()
-        .with_sensing(Sensing::perfect().with_suite(suite, EstimatorSettings::paper()))
+        .with_sensing(
+            Sensing::perfect()
+                .with_suite(suite, EstimatorSettings::paper())
+                .with_forecast(forecast),
+        )
         .with_loop_latency(0.06)
         .unwrap();
     let mut plant = RigidPlant::with_model(
@@ -757,6 +798,13 @@ fn sensed_rigid() -> (RigidPlant, ttas::control::HeadingTracking<f64>) {
 fn sensed_sample(c: &mut Criterion) {
     let (pm, pm_law) = sensed_point_mass();
     let (rigid, rigid_law) = sensed_rigid();
+    let (lqr, lqr_law) = sensed_rigid_lqr();
+    // The LQR law commands from the estimated pose (not its pretension fallback).
+    let mut probe = (lqr.clone(), lqr_law);
+    let m = probe.0.measure().expect("a measurement");
+    assert!(m.pose.is_some());
+    probe.1.command(&m);
+    assert_ne!(probe.1.last_limit(), ttas::control::CommandLimit::Fallback);
     assert!(rigid.load_attitude().is_some());
     let mut g = c.benchmark_group("sensed sample");
     g.bench_function(
@@ -774,6 +822,16 @@ fn sensed_sample(c: &mut Criterion) {
         |b| {
             b.iter_batched(
                 || (rigid.clone(), rigid_law),
+                |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
+                criterion::BatchSize::SmallInput,
+            );
+        },
+    );
+    g.bench_function(
+        "rigid load: typical suite + load IMU + estimator + attitude filter + LQR heading law",
+        |b| {
+            b.iter_batched(
+                || (lqr.clone(), lqr_law),
                 |(mut p, mut l)| p.measure().map(|m| l.command(&m)),
                 criterion::BatchSize::SmallInput,
             );
