@@ -56,7 +56,11 @@
 //! rejected and flagged; an update whose result is not finite is undone and flagged. The
 //! estimate is always finite. When no heading reference has been fused for
 //! [`LoadAttitudeSettings::heading_timeout`] the estimate says it is coasting on the gyro and
-//! the encoders ([`AttitudeFlags::coasting`]).
+//! the encoders ([`AttitudeFlags::coasting`]). A valid heading that fails its gate while the
+//! filter coasts re-acquires it: the yaw has walked off, so the attitude and its history are
+//! turned about the vertical onto the reading, the yaw's variance is reset to its initial σ,
+//! and the reading is fused ([`AttitudeFlags::reacquired`]); without it a filter whose yaw
+//! had drifted past the gate would never take the heading again.
 //!
 //! Sources: J. Solà, *Quaternion kinematics for the error-state Kalman filter*, arXiv:1711.02508
 //! (2017), §§5–7 (local error, its dynamics, injection and reset); F. L. Markley and
@@ -284,6 +288,9 @@ pub struct AttitudeFlags {
     /// A reading was rejected (non-finite, flagged, absurd, degenerate, out of time, or
     /// failing its gate) or an update was undone.
     pub rejected: bool,
+    /// Coasting, a heading reading failed its gate: the yaw was turned onto it and its
+    /// variance reset, and the reading fused (the filter re-acquired the heading).
+    pub reacquired: bool,
 }
 
 /// The filter's output.
@@ -676,6 +683,47 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
         });
         if ok {
             self.last_heading = Some(self.t.unwrap_or(hd.t).max(hd.t));
+            return true;
+        }
+        // Re-acquisition: coasting (no heading fused within the timeout) and a valid reading
+        // failing its gate, the yaw has walked off: the attitude (and its history) is turned
+        // about the vertical onto the reading, the yaw's variance reset to its initial σ
+        // (cross terms zeroed), and the reading fused again.
+        let coasting = self
+            .last_heading
+            .is_some_and(|th| !(hd.t - th <= self.settings.heading_timeout));
+        if !coasting {
+            return false;
+        }
+        let e = crate::sensors::imu::wrap_pi(hd.yaw - yaw_of(&qm));
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), e);
+        let saved = (self.q, self.p, self.history);
+        self.q = renormalised(turn * self.q);
+        for h in &mut self.history {
+            h.1 = renormalised(turn * h.1);
+        }
+        let yaw0 = self.settings.initial_sigma[1];
+        for i in 0..6 {
+            self.p[(2, i)] = T::zero();
+            self.p[(i, 2)] = T::zero();
+        }
+        self.p[(2, 2)] = yaw0 * yaw0;
+        let Some(qm) = self.attitude_at(hd.t) else {
+            (self.q, self.p, self.history) = saved;
+            return false;
+        };
+        let ok = self.correct::<1, _>(2, GATE[0], |dtheta| {
+            let qj = qm * UnitQuaternion::from_scaled_axis(*dtheta);
+            let innov = crate::sensors::imu::wrap_pi(hd.yaw - yaw_of(&qj));
+            let mut h = SMatrix::<T, 1, 6>::zeros();
+            h.fixed_view_mut::<1, 3>(0, 0).copy_from(&yaw_jacobian(&qj));
+            Some((SVector::<T, 1>::new(innov), h, r))
+        });
+        if ok {
+            self.last_heading = Some(self.t.unwrap_or(hd.t).max(hd.t));
+            self.flags.reacquired = true;
+        } else {
+            (self.q, self.p, self.history) = saved;
         }
         ok
     }

@@ -509,3 +509,80 @@ proptest! {
         }
     }
 }
+
+/// Re-acquisition: a heading 0.2 rad off the estimate fails its gate. While the filter still
+/// has a recent heading (within the 1 s timeout) it is rejected and the yaw kept; once the filter
+/// coasts (2 s on the gyro alone) the same reading turns the yaw onto it (within 1 mrad), is
+/// fused, says so, and the filter no longer coasts. The truth is still (a perfect IMU).
+#[test]
+fn a_heading_off_the_gate_is_reacquired_only_while_coasting() {
+    let l = load();
+    let spec = LoadImuSpec::perfect();
+    let s = LoadAttitudeSettings::new(&l, &spec, 100.0, [5e-4; 3]).unwrap();
+    let imu = |t: f64| ImuReading {
+        t,
+        angular_rate: Vector3::zeros(),
+        specific_force: Vector3::new(0.0, 0.0, 9.8),
+        valid: true,
+    };
+    let heading = |t: f64, yaw: f64| HeadingReading {
+        t,
+        yaw,
+        valid: true,
+    };
+    let settle = || {
+        let mut f = LoadAttitudeFilter::new(s, UnitQuaternion::identity());
+        for k in 0..50 {
+            let t = f64::from(k) * DT;
+            f.update(&LoadAttitudeInput {
+                t,
+                imu: Some(imu(t)),
+                heading: Some(heading(t, 0.3)),
+                lines: None,
+            });
+        }
+        f
+    };
+    // Within the timeout: rejected, the yaw kept.
+    let mut f = settle();
+    let t = 0.6;
+    let e = f.update(&LoadAttitudeInput {
+        t,
+        imu: Some(imu(t)),
+        heading: Some(heading(t, 0.5)),
+        lines: None,
+    });
+    assert!(
+        e.flags.rejected && !e.flags.heading && !e.flags.reacquired,
+        "{:?}",
+        e.flags
+    );
+    assert!((e.yaw - 0.3).abs() < 1e-3, "{}", e.yaw);
+    // Coasting: re-acquired.
+    let mut f = settle();
+    let mut e = f.estimate();
+    for k in 50..250 {
+        let t = f64::from(k) * DT;
+        e = f.update(&LoadAttitudeInput {
+            t,
+            imu: Some(imu(t)),
+            heading: None,
+            lines: None,
+        });
+    }
+    assert!(e.flags.coasting);
+    let t = 2.5;
+    let e = f.update(&LoadAttitudeInput {
+        t,
+        imu: Some(imu(t)),
+        heading: Some(heading(t, 0.5)),
+        lines: None,
+    });
+    assert!(
+        e.flags.reacquired && e.flags.heading && !e.flags.coasting,
+        "{:?}",
+        e.flags
+    );
+    assert!((e.yaw - 0.5).abs() < 1e-3, "{}", e.yaw);
+    assert!(e.attitude.coords.iter().all(|x| x.is_finite()) && e.yaw_sigma.is_finite());
+}
