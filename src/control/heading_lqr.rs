@@ -97,9 +97,10 @@
 //! sensed pipeline's own forecast is the point mass's, and on it the law lost the load within
 //! 2 s at 60 ms. With the typical suite and load IMU at 60 ms, the hook's offset and velocity
 //! out of the cost (their estimate, the swing filter's rope angles, destabilised the loop),
-//! the study measured the yaw within 9.0° from rest, the hoist down to 16–29 N (below its
-//! floor), and the load lost from a released swing (the load attitude filter then coasts on
-//! most samples).
+//! the study measured the yaw within 8.2–9.2° over its four sensed runs (from rest and from a
+//! released swing, with and without a heading outage), the tensions within [5, 132.1] N, the
+//! hoist down to 5.2–28.7 N (below its floor: the guard's point-mass prediction on the sensed
+//! pose does not hold it), the swing about the means reduced about 60 %.
 //!
 //! Sources: the statics of a rigid body (J. L. Meriam, L. G. Kraige, *Engineering Mechanics:
 //! Statics*, Wiley, ch. 3); discrete LQR, the integral augmentation and Bryson's rule (G. F.
