@@ -673,15 +673,7 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
         let Some(qm) = self.attitude_at(hd.t) else {
             return false;
         };
-        let r = SMatrix::<T, 1, 1>::new(self.settings.heading_var);
-        let ok = self.correct::<1, _>(2, GATE[0], |dtheta| {
-            let qj = qm * UnitQuaternion::from_scaled_axis(*dtheta);
-            let innov = crate::sensors::imu::wrap_pi(hd.yaw - yaw_of(&qj));
-            let mut h = SMatrix::<T, 1, 6>::zeros();
-            h.fixed_view_mut::<1, 3>(0, 0).copy_from(&yaw_jacobian(&qj));
-            Some((SVector::<T, 1>::new(innov), h, r))
-        });
-        if ok {
+        if self.fuse_heading(&qm, hd) {
             self.last_heading = Some(self.t.unwrap_or(hd.t).max(hd.t));
             return true;
         }
@@ -712,13 +704,7 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
             (self.q, self.p, self.history) = saved;
             return false;
         };
-        let ok = self.correct::<1, _>(2, GATE[0], |dtheta| {
-            let qj = qm * UnitQuaternion::from_scaled_axis(*dtheta);
-            let innov = crate::sensors::imu::wrap_pi(hd.yaw - yaw_of(&qj));
-            let mut h = SMatrix::<T, 1, 6>::zeros();
-            h.fixed_view_mut::<1, 3>(0, 0).copy_from(&yaw_jacobian(&qj));
-            Some((SVector::<T, 1>::new(innov), h, r))
-        });
+        let ok = self.fuse_heading(&qm, hd);
         if ok {
             self.last_heading = Some(self.t.unwrap_or(hd.t).max(hd.t));
             self.flags.reacquired = true;
@@ -726,6 +712,18 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
             (self.q, self.p, self.history) = saved;
         }
         ok
+    }
+
+    /// The heading's update at the attitude `qm` of its time (gated).
+    fn fuse_heading(&mut self, qm: &UnitQuaternion<T>, hd: &HeadingReading<T>) -> bool {
+        let r = SMatrix::<T, 1, 1>::new(self.settings.heading_var);
+        self.correct::<1, _>(2, GATE[0], |dtheta| {
+            let qj = qm * UnitQuaternion::from_scaled_axis(*dtheta);
+            let innov = crate::sensors::imu::wrap_pi(hd.yaw - yaw_of(&qj));
+            let mut h = SMatrix::<T, 1, 6>::zeros();
+            h.fixed_view_mut::<1, 3>(0, 0).copy_from(&yaw_jacobian(&qj));
+            Some((SVector::<T, 1>::new(innov), h, r))
+        })
     }
 
     fn lines(&mut self, l: &LineLengths<T>) -> bool {

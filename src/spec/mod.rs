@@ -993,6 +993,12 @@ impl PlantSpec {
             .map_err(|e| param("controller", &[("floor_latency", "floor_latency_s")], e))
         };
         let kc = |e: ParamError| param("controller", &[("pretension", "pretension")], e);
+        // The heading laws need the rigid payload.
+        let rigid_only = |k: &'static str| {
+            rigid.ok_or_else(|| {
+                SpecError::new(key("controller", "kind"), Problem::RigidOnly { key: k })
+            })
+        };
         Ok(match self.controller {
             ControllerSpec::None(_) => AnyLaw::None(NoControl),
             ControllerSpec::Pretension(PretensionSpec { tension, tensions }) => {
@@ -1125,14 +1131,7 @@ impl PlantSpec {
                 mass_error_pct,
                 hoist_floor_fraction,
             }) => {
-                let Some(rigid) = rigid else {
-                    return Err(SpecError::new(
-                        key("controller", "kind"),
-                        Problem::RigidOnly {
-                            key: "kind = \"heading\"",
-                        },
-                    ));
-                };
+                let rigid = rigid_only("kind = \"heading\"")?;
                 let d = HeadingTracking::<f64>::default_swing_gains();
                 let lateral = TrackingGains::new(
                     kp.unwrap_or(d.kp()),
@@ -1182,14 +1181,7 @@ impl PlantSpec {
                 mass_error_pct,
                 hoist_floor_fraction,
             }) => {
-                let Some(rigid) = rigid else {
-                    return Err(SpecError::new(
-                        key("controller", "kind"),
-                        Problem::RigidOnly {
-                            key: "kind = \"heading_lqr\"",
-                        },
-                    ));
-                };
+                let rigid = rigid_only("kind = \"heading_lqr\"")?;
                 let d = LqrWeights::<f64>::default();
                 let weights = d
                     .with_position(sigma_position.unwrap_or(d.position()))

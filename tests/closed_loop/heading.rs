@@ -61,6 +61,35 @@ fn heading_law(setpoint: f64) -> HeadingTracking<f64> {
 /// turns the load by tens of degrees: the study's uncontrolled runs.)
 #[test]
 fn the_yaw_is_held_through_a_step_in_the_wind_direction() {
+    let (worst, at_ends) = through_a_wind_step(heading_law(50f64.to_radians()));
+    assert!(worst < 1.0, "worst yaw error {worst}°");
+    assert!(at_ends.iter().all(|e| *e < 0.5), "{at_ends:?}");
+}
+
+/// The same wind step under the LQR heading law (its default weights): the yaw within 1° of
+/// its setpoint after the first second (measured 0.77°, just after the step) and within 0.5°
+/// at the end of each stretch (measured 0.13°, 0.001°), the tensions in their bounds, the
+/// hoist above 0.3 m g.
+#[test]
+fn the_lqr_law_holds_the_yaw_through_a_step_in_the_wind_direction() {
+    use ttas::control::HeadingLqr;
+    let settings =
+        AllocationSettings::paper().with_plant(PlantModel::new(Payload::paper(), Crane::paper()));
+    let law = HeadingLqr::new(settings, &load(), 2f64.to_radians(), 0.02)
+        .unwrap()
+        .with_setpoint(50f64.to_radians())
+        .unwrap();
+    let (worst, at_ends) = through_a_wind_step(law);
+    println!("worst {worst:.3}°, at the ends {at_ends:?}");
+    assert!(worst < 1.0, "worst yaw error {worst}°");
+    assert!(at_ends.iter().all(|e| *e < 0.5), "{at_ends:?}");
+}
+
+/// 8 s at the 50° setpoint in still water, the steady wind stepping from −45° to −15° at 4 s,
+/// under `law`: every command within [5, 150] N, the hoist above 0.3 m g, the law never in its
+/// fallback; returns the largest yaw error after 1 s and the errors at the end of each 4 s
+/// stretch \[deg\].
+fn through_a_wind_step(mut law: impl TensionLaw<f64>) -> (f64, Vec<f64>) {
     let setpoint = 50f64.to_radians();
     let body = RigidBody::new(load(), HoistProfile::constant(1.2).unwrap()).with_wind(wind(-45.0));
     let y0 = body.state_from_rope(
@@ -78,7 +107,6 @@ fn the_yaw_is_held_through_a_step_in_the_wind_direction() {
         &config,
     )
     .unwrap();
-    let mut law = heading_law(setpoint);
     let mut worst: f64 = 0.0;
     let mut at_ends = Vec::new();
     let floor = 0.3 * 25.0 * 9.8;
@@ -113,8 +141,7 @@ fn the_yaw_is_held_through_a_step_in_the_wind_direction() {
         assert_ne!(law.last_limit(), CommandLimit::Fallback);
     }
     assert!(plant.stopped().is_none(), "{:?}", plant.stopped());
-    assert!(worst < 1.0, "worst yaw error {worst}°");
-    assert!(at_ends.iter().all(|e| *e < 0.5), "{at_ends:?}");
+    (worst, at_ends)
 }
 
 /// Perfect sensing gives the rigid load's pose (the plant's own), the point mass none; with a

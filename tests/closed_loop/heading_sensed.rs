@@ -146,7 +146,7 @@ fn run(plant: &mut Rigid, setpoint: f64, from_s: f64, window: (f64, f64)) -> Run
 }
 
 /// 10 s from the setpoint yaw with 20 ms of loop latency: the true yaw within 0.5° of the
-/// setpoint from t = 2 s on (measured 0.24°: a margin of 2; 0.21° with no latency, 0.82° with
+/// setpoint from t = 2 s on (measured 0.26°: a margin of 1.9; 0.21° with no latency, 0.82° with
 /// 40 ms, and with 60 ms the law loses the load and the hoist goes slack within 6 s), the
 /// tensions within [5, 150] N, the hoist above 0.3 m g (measured 178 N against 73.5 N), no
 /// coasting (the heading reference is up), every measurement finite.
