@@ -677,13 +677,13 @@ impl<T: Scalar> LoadAttitudeFilter<T> {
             self.last_heading = Some(self.t.unwrap_or(hd.t).max(hd.t));
             return true;
         }
-        // Re-acquisition: coasting (no heading fused within the timeout, or none yet) and a
-        // valid reading failing its gate, the yaw has walked off: the attitude (and its
-        // history) is turned about the vertical onto the reading, the yaw's variance reset to
-        // its initial σ (cross terms zeroed), and the reading fused again.
+        // Re-acquisition: coasting (no heading fused within the timeout) and a valid reading
+        // failing its gate, the yaw has walked off: the attitude (and its history) is turned
+        // about the vertical onto the reading, the yaw's variance reset to its initial σ
+        // (cross terms zeroed), and the reading fused again.
         let coasting = self
             .last_heading
-            .is_none_or(|th| !(hd.t - th <= self.settings.heading_timeout));
+            .is_some_and(|th| !(hd.t - th <= self.settings.heading_timeout));
         if !coasting {
             return false;
         }
